@@ -1,0 +1,143 @@
+// `ridgeline bench paper`: the paper's Tables 1 and 2 and its Figure 2/3 images, reproduced.
+#include <CLI/CLI.hpp>
+
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <memory>
+#include <vector>
+
+#include "cli/Cli.hpp"
+#include "cli/SearchOptions.hpp"
+#include "ridgeline/planning/GridPlanner.hpp"
+#include "ridgeline/planning/PaperMaps.hpp"
+#include "ridgeline/planning/PathPruning.hpp"
+#include "ridgeline/render/GridFigure.hpp"
+
+namespace ridgeline::cli {
+namespace {
+
+struct BenchPaperOptions {
+  std::string out{"paper"};
+  std::uint64_t seed{7};
+  int repeats{200};
+};
+
+const planning::Algorithm kAlgorithms[] = {planning::Algorithm::kAStar, planning::Algorithm::kImprovedHeuristic,
+                                           planning::Algorithm::kExpWeighted,
+                                           planning::Algorithm::kImprovedExpWeighted};
+
+const char* paper_name(planning::Algorithm a) {
+  switch (a) {
+    case planning::Algorithm::kAStar:
+      return "traditional A*";
+    case planning::Algorithm::kImprovedHeuristic:
+      return "improved heuristic";
+    case planning::Algorithm::kExpWeighted:
+      return "exponential weighted";
+    case planning::Algorithm::kImprovedExpWeighted:
+      return "improved exponential weighted";
+  }
+  return "";
+}
+
+struct Run {
+  planning::PlanResult result;
+  planning::PrunedPath pruned;
+  double median_time_s{0.0};
+};
+
+Run run_algorithm(const planning::PaperMap& map, planning::Algorithm algorithm, int repeats) {
+  planning::SearchParams params;
+  params.algorithm = algorithm;
+  params.record_expanded = true;
+  planning::GridPlanner planner(map.grid, params);
+  Run run;
+  run.result = planner.plan(map.start, map.goal);
+  if (!run.result.found()) {
+    throw CliError(kExitInternalError, std::string("paper map: ") + paper_name(algorithm) + " found no path");
+  }
+  run.pruned = planning::prune_path(planner.cost_model(), run.result.cells);
+  // The time column: median over repeated searches (a 36x36 search takes microseconds).
+  std::vector<double> times;
+  for (int i = 0; i < repeats; ++i) {
+    times.push_back(planner.plan(map.start, map.goal).stats.time_s);
+  }
+  std::nth_element(times.begin(), times.begin() + times.size() / 2, times.end());
+  run.median_time_s = times[times.size() / 2];
+  return run;
+}
+
+void write_figure(const std::string& path, const planning::PaperMap& map, const Run& run, bool with_pruned) {
+  render::GridFigureContent content;
+  content.expanded = run.result.expanded;
+  content.path = run.result.cells;
+  if (with_pruned) {
+    content.pruned = run.pruned.waypoints;
+  }
+  content.start = &map.start;
+  content.goal = &map.goal;
+  render::GridFigureStyle style;
+  style.cell_px = 20;
+  check_or_exit(terrain::write_png(path, render::draw_grid_figure(map.grid, content, style)));
+}
+
+int run_bench_paper(const BenchPaperOptions& o) {
+  if (::mkdir(o.out.c_str(), 0755) != 0 && errno != EEXIST) {
+    throw CliError(kExitBadInput, o.out + ": cannot create the output directory");
+  }
+  const planning::PaperMap l_map = planning::paper_l_shape_map();
+  const planning::PaperMap mountain = planning::paper_mountain_map(o.seed);
+
+  std::printf("## Table 1: L-shaped obstacle (36x36, start (%d, %d), goal (%d, %d), 0-based cells)\n\n",
+              l_map.start.x(), l_map.start.y(), l_map.goal.x(), l_map.goal.y());
+  std::printf("| algorithm | nodes | length (m) | time (ms) | time saved |\n| --- | --- | --- | --- | --- |\n");
+  double base_time = 0.0;
+  for (const auto a : kAlgorithms) {
+    const Run run = run_algorithm(l_map, a, o.repeats);
+    if (a == planning::Algorithm::kAStar) {
+      base_time = run.median_time_s;
+    }
+    const double saved = base_time > 0.0 ? 100.0 * (1.0 - run.median_time_s / base_time) : 0.0;
+    std::printf("| %s | %zu | %.3f | %.4f | %s |\n", paper_name(a), run.result.stats.expanded,
+                run.result.stats.length_m, run.median_time_s * 1e3,
+                a == planning::Algorithm::kAStar ? "-" : (std::to_string(static_cast<int>(saved + 0.5)) + " %").c_str());
+    write_figure(o.out + "/figure2_" + algorithm_name(a) + ".png", l_map, run, false);
+  }
+
+  std::printf("\n## Table 2: random mountain-like obstacles (36x36, seed %llu, start (1, 27), goal (36, 21), "
+              "1-based)\n\n",
+              static_cast<unsigned long long>(o.seed));
+  std::printf("| algorithm | nodes | inflections before | after | length before (m) | after (m) |\n"
+              "| --- | --- | --- | --- | --- | --- |\n");
+  for (const auto a : kAlgorithms) {
+    const Run run = run_algorithm(mountain, a, 1);
+    std::printf("| %s | %zu | %zu | %zu | %.3f | %.3f |\n", paper_name(a), run.result.stats.expanded,
+                run.pruned.inflections_before, run.pruned.inflections_after, run.pruned.length_before_m,
+                run.pruned.length_after_m);
+    write_figure(o.out + "/figure3_" + algorithm_name(a) + ".png", mountain, run, true);
+  }
+  std::printf("\nFigures written to %s/ (figure2_*.png: Table 1, figure3_*.png: Table 2 with the pruned path).\n"
+              "The exponential variants use the normalised weight exp(h / h_start); all but traditional A* are "
+              "inadmissible.\n",
+              o.out.c_str());
+  return kExitOk;
+}
+
+}  // namespace
+
+void register_bench(CLI::App& app, Runner& run) {
+  CLI::App* bench = app.add_subcommand("bench", "Reproduce the paper's experiments and print their tables");
+  bench->require_subcommand(1);
+  auto o = std::make_shared<BenchPaperOptions>();
+  CLI::App* paper = bench->add_subcommand("paper", "Tables 1 and 2 and the Figure 2/3 images of Chen et al. 2025");
+  paper->add_option("--out", o->out, "Directory for the figures")->capture_default_str();
+  paper->add_option("--seed", o->seed, "Seed of the random mountain map")->capture_default_str();
+  paper->add_option("--repeats", o->repeats, "Searches timed per algorithm (median)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  paper->callback([o, &run] { run = [o] { return run_bench_paper(*o); }; });
+}
+
+}  // namespace ridgeline::cli

@@ -1,0 +1,56 @@
+#pragma once
+
+#include <functional>
+#include <stdexcept>
+#include <string>
+
+#include "ridgeline/terrain/Expected.hpp"
+
+namespace CLI {
+class App;
+}
+
+namespace ridgeline::cli {
+
+//! The documented exit codes of the `ridgeline` executable (see README.md).
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitInternalError = 1,  //!< a bug: an unexpected exception
+  kExitUsage = 2,          //!< bad command line (unknown option, missing argument, bad value)
+  kExitBadInput = 3,       //!< an input file is missing, unreadable, malformed or over a limit
+  kExitNoPath = 4,         //!< planning found no path (or the run did not reach its goal)
+  kExitCheckFailed = 5,    //!< a check (test suite case, benchmark expectation) failed
+  kExitInterrupted = 130,  //!< stopped by SIGINT or SIGTERM
+};
+
+//! An expected failure that ends the command with a given exit code; main() prints the message.
+class CliError : public std::runtime_error {
+ public:
+  CliError(int exit_code, const std::string& message) : std::runtime_error(message), exit_code_(exit_code) {}
+  int exit_code() const { return exit_code_; }
+
+ private:
+  int exit_code_;
+};
+
+//! The exit code for a library Error (bad input for file problems, usage for bad parameters).
+int exit_code_for(const Error& error);
+//! Throws CliError for a failed Expected/Status; returns the value otherwise.
+template <class T>
+T value_or_exit(Expected<T> e) {
+  if (!e) {
+    throw CliError(exit_code_for(e.error()), e.error().message);
+  }
+  return std::move(e).value();
+}
+void check_or_exit(const Status& s);
+
+//! What a subcommand's parse callback stores: the work to do once parsing has succeeded.
+using Runner = std::function<int()>;
+
+// One function per subcommand, each in its own file, adds the subcommand to the app.
+void register_plan(CLI::App& app, Runner& run);
+void register_movingai(CLI::App& app, Runner& run);
+void register_bench(CLI::App& app, Runner& run);
+
+}  // namespace ridgeline::cli

@@ -1,0 +1,135 @@
+// `ridgeline plan`: one global plan on a map, with optional pruning, JSON and a figure.
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "cli/Cli.hpp"
+#include "cli/MapInput.hpp"
+#include "cli/PlanJson.hpp"
+#include "cli/SearchOptions.hpp"
+#include "ridgeline/planning/GridPlanner.hpp"
+#include "ridgeline/planning/PathPruning.hpp"
+#include "ridgeline/render/GridFigure.hpp"
+#include "ridgeline/terrain/AtomicFile.hpp"
+#include "ridgeline/terrain/DistanceTransform.hpp"
+
+namespace ridgeline::cli {
+namespace {
+
+struct PlanOptions {
+  std::string map;
+  std::string start;
+  std::string goal;
+  bool cells{false};
+  bool prune{false};
+  double robot_radius_m{0.0};
+  std::string json;
+  std::string image;
+  planning::SearchParams search;
+};
+
+// Parses "X,Y" into two numbers; `what` names the option in the error.
+Eigen::Vector2d parse_pair(const std::string& text, const std::string& what) {
+  std::istringstream in(text);
+  double x = 0.0;
+  double y = 0.0;
+  char comma = 0;
+  std::string rest;
+  if (!(in >> x >> comma >> y) || comma != ',' || (in >> rest) || !std::isfinite(x) || !std::isfinite(y)) {
+    throw CliError(kExitUsage, what + ": expected X,Y (two numbers separated by a comma), got '" + text + "'");
+  }
+  return {x, y};
+}
+
+terrain::Index to_cell(const std::string& text, const std::string& what, bool cells,
+                       const terrain::GridGeometry& geometry) {
+  const Eigen::Vector2d v = parse_pair(text, what);
+  if (cells) {
+    if (v.x() != std::floor(v.x()) || v.y() != std::floor(v.y())) {
+      throw CliError(kExitUsage, what + ": cell indices must be whole numbers, got '" + text + "'");
+    }
+    return terrain::Index(static_cast<int>(v.x()), static_cast<int>(v.y()));
+  }
+  return geometry.cell_at(v);
+}
+
+int run_plan(const PlanOptions& o) {
+  terrain::CostGrid grid = load_map_input(o.map);
+  if (o.robot_radius_m > 0.0) {
+    grid = terrain::inflate_lethal(grid, o.robot_radius_m);
+  }
+  const terrain::Index start = to_cell(o.start, "--start", o.cells, grid.geometry);
+  const terrain::Index goal = to_cell(o.goal, "--goal", o.cells, grid.geometry);
+  planning::SearchParams params = o.search;
+  params.record_expanded = !o.image.empty();
+  planning::GridPlanner planner(grid, params);
+  const planning::PlanResult result = planner.plan(start, goal);
+  std::unique_ptr<planning::PrunedPath> pruned;
+  if (o.prune && result.found()) {
+    pruned = std::make_unique<planning::PrunedPath>(planning::prune_path(planner.cost_model(), result.cells));
+  }
+
+  const auto& s = result.stats;
+  std::printf("status      %s\n", planning::to_string(result.status));
+  if (!result.message.empty()) {
+    std::printf("message     %s\n", result.message.c_str());
+  }
+  std::printf("algorithm   %s (%s)\n", algorithm_name(params.algorithm).c_str(), heuristic_name(params.heuristic).c_str());
+  std::printf("expanded    %zu\n", s.expanded);
+  if (result.found()) {
+    std::printf("length      %.3f m\ncost        %.3f\ninflections %zu\n", s.length_m, s.cost, s.inflection_points);
+  }
+  std::printf("time        %.6f s\n", s.time_s);
+  if (pruned) {
+    std::printf("pruned      %zu -> %zu inflection points, %.3f -> %.3f m\n", pruned->inflections_before,
+                pruned->inflections_after, pruned->length_before_m, pruned->length_after_m);
+  }
+
+  if (!o.json.empty()) {
+    const nlohmann::json j = plan_to_json(result, params, grid.geometry, pruned.get());
+    check_or_exit(write_file_atomically(o.json, j.dump(2) + "\n"));
+  }
+  if (!o.image.empty()) {
+    render::GridFigureContent content;
+    content.expanded = result.expanded;
+    content.path = result.cells;
+    if (pruned) {
+      content.pruned = pruned->waypoints;
+    }
+    if (grid.geometry.contains(start)) {
+      content.start = &start;
+    }
+    if (grid.geometry.contains(goal)) {
+      content.goal = &goal;
+    }
+    check_or_exit(terrain::write_png(o.image, render::draw_grid_figure(grid, content)));
+  }
+  return result.found() ? kExitOk : kExitNoPath;
+}
+
+}  // namespace
+
+void register_plan(CLI::App& app, Runner& run) {
+  auto o = std::make_shared<PlanOptions>();
+  CLI::App* sub = app.add_subcommand("plan", "Plan a global path on a map (A* family, optional pruning)");
+  sub->add_option("--map", o->map, "Map to plan on: map_server YAML (.yaml) or Moving AI map (.map)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  sub->add_option("--start", o->start, "Start X,Y in metres in the map frame (cell indices with --cells)")
+      ->required();
+  sub->add_option("--goal", o->goal, "Goal X,Y in metres in the map frame (cell indices with --cells)")->required();
+  sub->add_flag("--cells", o->cells, "Read --start and --goal as cell indices (column, row from the bottom)");
+  sub->add_flag("--prune", o->prune, "Prune the path to its visible inflection points (the paper's Sec. 3.1(2))");
+  sub->add_option("--robot-radius", o->robot_radius_m, "Inflate lethal cells by this radius first [m]")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--json", o->json, "Write status, statistics and waypoints as JSON here");
+  sub->add_option("--image", o->image, "Write a PNG figure (expanded cells, path, pruned path) here");
+  add_search_options(*sub, o->search);
+  sub->callback([o, &run] { run = [o] { return run_plan(*o); }; });
+}
+
+}  // namespace ridgeline::cli

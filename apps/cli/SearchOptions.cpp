@@ -1,0 +1,77 @@
+#include "cli/SearchOptions.hpp"
+
+#include <CLI/CLI.hpp>
+
+namespace ridgeline::cli {
+
+using planning::Algorithm;
+using planning::ExpWeight;
+using planning::Heuristic;
+using planning::UnknownPolicy;
+
+const std::map<std::string, Algorithm>& algorithm_names() {
+  static const std::map<std::string, Algorithm> names{{"astar", Algorithm::kAStar},
+                                                      {"improved-heuristic", Algorithm::kImprovedHeuristic},
+                                                      {"exp-weighted", Algorithm::kExpWeighted},
+                                                      {"improved-exp-weighted", Algorithm::kImprovedExpWeighted}};
+  return names;
+}
+
+std::string algorithm_name(Algorithm a) {
+  for (const auto& [name, value] : algorithm_names()) {
+    if (value == a) {
+      return name;
+    }
+  }
+  return "unknown";
+}
+
+std::string heuristic_name(Heuristic h) { return h == Heuristic::kOctile ? "octile" : "euclidean"; }
+
+void add_search_options(CLI::App& sub, planning::SearchParams& p) {
+  sub.add_option("--algorithm", p.algorithm,
+                 "Evaluation function: astar (traditional, optimal), improved-heuristic, exp-weighted, "
+                 "improved-exp-weighted (Chen et al. 2025)")
+      ->transform(CLI::CheckedTransformer(algorithm_names(), CLI::ignore_case))
+      ->default_str("astar");
+  sub.add_option("--heuristic", p.heuristic, "Distance-to-goal term: euclidean (as the paper) or octile")
+      ->transform(CLI::CheckedTransformer(
+          std::map<std::string, Heuristic>{{"euclidean", Heuristic::kEuclidean}, {"octile", Heuristic::kOctile}},
+          CLI::ignore_case))
+      ->default_str("euclidean");
+  sub.add_option("--exp-weight", p.exp_weight,
+                 "Weight of the exponential variants: normalized exp(h/h_start) or literal exp(h)")
+      ->transform(CLI::CheckedTransformer(
+          std::map<std::string, ExpWeight>{{"normalized", ExpWeight::kNormalized}, {"literal", ExpWeight::kLiteral}},
+          CLI::ignore_case))
+      ->default_str("normalized");
+  sub.add_option_function<int>(
+         "--connectivity",
+         [&p](int n) { p.connectivity = n == 4 ? planning::Connectivity::kFour : planning::Connectivity::kEight; },
+         "Neighbours per cell: 4 or 8")
+      ->check(CLI::IsMember({4, 8}))
+      ->default_str("8");
+  sub.add_flag("--corner-cutting", p.allow_corner_cutting, "Allow diagonal steps past a blocked side cell");
+  sub.add_option("--cost-weight", p.cost_weight, "Weight w of the cell cost: a step costs length * (1 + w * cost)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sub.add_option("--unknown", p.unknown_policy, "Unknown cells are: lethal, free or cost (see --unknown-cost)")
+      ->transform(CLI::CheckedTransformer(std::map<std::string, UnknownPolicy>{{"lethal", UnknownPolicy::kLethal},
+                                                                               {"free", UnknownPolicy::kFree},
+                                                                               {"cost", UnknownPolicy::kCost}},
+                                          CLI::ignore_case))
+      ->default_str("lethal");
+  sub.add_option("--unknown-cost", p.unknown_cost, "Cost of unknown cells with --unknown cost")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sub.add_option("--max-expansions", p.max_expansions, "Stop after this many expansions (0: no limit)")
+      ->capture_default_str();
+  sub.add_option("--max-time", p.max_time_s, "Stop after this many seconds (0: no limit)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sub.add_option("--goal-tolerance", p.goal_tolerance_m, "Accept cells this close to the goal [m]")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+}
+
+}  // namespace ridgeline::cli

@@ -1,0 +1,77 @@
+#pragma once
+
+#include <cstddef>
+
+namespace ridgeline::planning {
+
+/**
+ * The evaluation functions of the improved A* family (Chen et al., "Dynamic Obstacle Avoidance
+ * Approach Based on Integration of A-Star and APF Algorithms for Vehicles in Complex Mountainous
+ * Environments", Vehicles 2025, 7(3), 65, Sec. 3.1). d_e is the distance to the goal (Euclidean or
+ * octile, see Heuristic), d_l the distance to the straight line through start and goal.
+ */
+enum class Algorithm {
+  kAStar,                    //!< traditional A*: f = g + d_e (optimal)
+  kImprovedHeuristic,        //!< f = g + (d_l + d_e) (inadmissible)
+  kExpWeighted,              //!< f = g + exp(h) * h with h = d_e (inadmissible)
+  kImprovedExpWeighted,      //!< f = g + exp(h) * h with h = d_l + d_e: the paper's choice (inadmissible)
+};
+
+//! The distance-to-goal term d_e.
+enum class Heuristic {
+  kEuclidean,  //!< straight-line distance, as in the paper
+  kOctile,     //!< exact distance on an empty 8-connected grid: admissible and tighter
+};
+
+//! How the weight exp(h) of the exponential variants is taken.
+enum class ExpWeight {
+  /**
+   * exp(h / h_start), falling from e at the start to 1 at the goal. The default: the paper's
+   * literal exp(h) with h in metres is about e^40 on its own 36x36 map, which turns the search into
+   * greedy best-first (see ../shared/reference/paper-notes.md).
+   */
+  kNormalized,
+  kLiteral,  //!< exp(h) with h in metres, as printed in the paper
+};
+
+enum class Connectivity {
+  kFour,   //!< straight steps only
+  kEight,  //!< straight and diagonal steps
+};
+
+//! What a cell whose cost is CostGrid::kUnknown means to the planner.
+enum class UnknownPolicy {
+  kLethal,  //!< never entered
+  kFree,    //!< cost 0
+  kCost,    //!< cost SearchParams::unknown_cost
+};
+
+/**
+ * Everything a grid search needs to know, one flat struct with defaults (as Nav2's SearchInfo).
+ * A step between neighbouring cells a and b costs its length in metres times
+ * (1 + cost_weight * (cost(a) + cost(b)) / 2): the exact line integral of (1 + w * cost) along the
+ * segment between the two centres, so shortcuts are priced by the same rule (see CostModel).
+ */
+struct SearchParams {
+  Algorithm algorithm{Algorithm::kAStar};
+  Heuristic heuristic{Heuristic::kEuclidean};
+  ExpWeight exp_weight{ExpWeight::kNormalized};
+  Connectivity connectivity{Connectivity::kEight};
+  //! With kEight: allow a diagonal step past a blocked side cell.
+  bool allow_corner_cutting{false};
+  //! Weight w of the cell cost in the step cost [dimensionless, >= 0].
+  double cost_weight{1.0};
+  UnknownPolicy unknown_policy{UnknownPolicy::kLethal};
+  //! Cost of unknown cells with UnknownPolicy::kCost [dimensionless, >= 0].
+  float unknown_cost{0.5F};
+  //! Stop with kBudgetExhausted after this many expansions (0: no limit).
+  std::size_t max_expansions{0};
+  //! Stop with kBudgetExhausted after this much wall time [s] (0: no limit).
+  double max_time_s{0.0};
+  //! Accept any cell whose centre lies within this distance of the goal's centre [m].
+  double goal_tolerance_m{0.0};
+  //! Keep the list of expanded cells in PlanResult::expanded (for figures; costs memory).
+  bool record_expanded{false};
+};
+
+}  // namespace ridgeline::planning

@@ -1,0 +1,413 @@
+#include "ridgeline/planning/GridPlanner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace ridgeline::planning {
+namespace {
+
+constexpr double kSqrt2 = 1.4142135623730950488;
+constexpr float kBlocked = std::numeric_limits<float>::infinity();
+
+// Directions: 0 E, 1 N, 2 W, 3 S, then the diagonals 4 NE, 5 NW, 6 SW, 7 SE.
+constexpr int kDx[8] = {1, 0, -1, 0, 1, -1, -1, 1};
+constexpr int kDy[8] = {0, 1, 0, -1, 1, 1, -1, -1};
+
+struct EuclideanDistance {
+  static double cells(int dx, int dy) { return std::sqrt(static_cast<double>(dx) * dx + static_cast<double>(dy) * dy); }
+};
+struct OctileDistance {
+  static double cells(int dx, int dy) {
+    const int ax = std::abs(dx);
+    const int ay = std::abs(dy);
+    return ax > ay ? ax + (kSqrt2 - 1.0) * ay : ay + (kSqrt2 - 1.0) * ax;
+  }
+};
+
+// Distance from a cell to the straight line through start and goal (the paper's d_l) [m].
+struct LineDistance {
+  double a{0.0};
+  double b{0.0};
+  double c{0.0};
+  LineDistance(int sx, int sy, int gx, int gy, double resolution_m) {
+    a = gy - sy;
+    b = sx - gx;
+    const double norm = std::hypot(a, b);
+    if (norm > 0.0) {
+      a = a / norm * resolution_m;
+      b = b / norm * resolution_m;
+    }
+    c = -(a * sx + b * sy);
+  }
+  double operator()(int x, int y) const { return std::abs(a * x + b * y + c); }
+};
+
+// The evaluation policies: term(x, y) is what f adds to g, f = g + term.
+template <class Distance>
+struct TraditionalEvaluation {
+  int gx;
+  int gy;
+  double resolution_m;
+  double term(int x, int y) const { return Distance::cells(x - gx, y - gy) * resolution_m; }
+};
+
+template <class Distance>
+struct ImprovedHeuristicEvaluation {
+  int gx;
+  int gy;
+  double resolution_m;
+  LineDistance line;
+  double term(int x, int y) const { return Distance::cells(x - gx, y - gy) * resolution_m + line(x, y); }
+};
+
+// f = g + exp(h) * h, with h = d_e (kImproved false) or d_l + d_e (kImproved true).
+template <class Distance, bool kImproved>
+struct ExponentialEvaluation {
+  int gx;
+  int gy;
+  double resolution_m;
+  LineDistance line;
+  double inv_scale;  // 1 / h_start for the normalised weight, 1 for the literal one
+  double h(int x, int y) const {
+    const double de = Distance::cells(x - gx, y - gy) * resolution_m;
+    return kImproved ? de + line(x, y) : de;
+  }
+  double term(int x, int y) const {
+    const double hv = h(x, y);
+    return std::exp(hv * inv_scale) * hv;
+  }
+};
+
+}  // namespace
+
+const char* to_string(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::kFound:
+      return "found";
+    case PlanStatus::kNoPath:
+      return "no_path";
+    case PlanStatus::kStartBlocked:
+      return "start_blocked";
+    case PlanStatus::kGoalBlocked:
+      return "goal_blocked";
+    case PlanStatus::kOutOfBounds:
+      return "out_of_bounds";
+    case PlanStatus::kBudgetExhausted:
+      return "budget_exhausted";
+  }
+  return "unknown";
+}
+
+std::vector<std::size_t> inflection_indices(const std::vector<Index>& path) {
+  std::vector<std::size_t> out;
+  if (path.empty()) {
+    return out;
+  }
+  out.push_back(0);
+  for (std::size_t i = 1; i + 1 < path.size(); ++i) {
+    const Index d0 = path[i] - path[i - 1];
+    const Index d1 = path[i + 1] - path[i];
+    if ((d0 != d1).any()) {
+      out.push_back(i);
+    }
+  }
+  if (path.size() > 1) {
+    out.push_back(path.size() - 1);
+  }
+  return out;
+}
+
+double polyline_length(const std::vector<Index>& cells, double resolution_m) {
+  double length = 0.0;
+  for (std::size_t i = 1; i < cells.size(); ++i) {
+    const Index d = cells[i] - cells[i - 1];
+    length += std::hypot(static_cast<double>(d.x()), static_cast<double>(d.y()));
+  }
+  return length * resolution_m;
+}
+
+GridPlanner::GridPlanner(const CostGrid& grid, const SearchParams& params) : params_(params), model_(grid, params) {
+  if (grid.geometry.empty()) {
+    throw std::invalid_argument("GridPlanner: empty grid");
+  }
+  if (!(grid.geometry.resolution_m > 0.0) || !std::isfinite(grid.geometry.resolution_m)) {
+    throw std::invalid_argument("GridPlanner: resolution must be positive");
+  }
+  if (!(params.goal_tolerance_m >= 0.0) || !(params.max_time_s >= 0.0)) {
+    throw std::invalid_argument("GridPlanner: goal_tolerance_m and max_time_s must be >= 0");
+  }
+  width_ = grid.geometry.width + 2;
+  height_ = grid.geometry.height + 2;
+  const std::size_t n = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
+  if (n >= (std::size_t{1} << 31)) {
+    throw std::invalid_argument("GridPlanner: grid too large for 32-bit node indices");
+  }
+  multiplier_.assign(n, kBlocked);
+  const auto& m = model_.multipliers();
+  for (int y = 0; y < grid.geometry.height; ++y) {
+    for (int x = 0; x < grid.geometry.width; ++x) {
+      multiplier_[static_cast<std::size_t>(y + 1) * width_ + (x + 1)] =
+          m[static_cast<std::size_t>(y) * grid.geometry.width + x];
+    }
+  }
+  g_.assign(n, 0.0);
+  visit_.assign(n, 0);
+  parent_.assign(n, 0);
+}
+
+PlanResult GridPlanner::plan(const Position& start, const Position& goal) {
+  return plan(model_.geometry().cell_at(start), model_.geometry().cell_at(goal));
+}
+
+PlanResult GridPlanner::plan(const Index& start, const Index& goal) {
+  PlanResult result;
+  const GridGeometry& geo = model_.geometry();
+  auto describe = [](const Index& c) { return "(" + std::to_string(c.x()) + ", " + std::to_string(c.y()) + ")"; };
+  if (!geo.contains(start) || !geo.contains(goal)) {
+    result.status = PlanStatus::kOutOfBounds;
+    result.message = std::string(geo.contains(start) ? "goal " + describe(goal) : "start " + describe(start)) +
+                     " lies outside the " + std::to_string(geo.width) + "x" + std::to_string(geo.height) + " grid";
+    return result;
+  }
+  if (model_.blocked(start)) {
+    result.status = PlanStatus::kStartBlocked;
+    result.message = "start " + describe(start) + " is in a blocked cell";
+    return result;
+  }
+  if (model_.blocked(goal) && params_.goal_tolerance_m <= 0.0) {
+    result.status = PlanStatus::kGoalBlocked;
+    result.message = "goal " + describe(goal) + " is in a blocked cell";
+    return result;
+  }
+  // A new search id invalidates every node of earlier searches; on wrap-around, reset for real.
+  if (search_id_ >= (std::numeric_limits<std::uint32_t>::max() / 2) - 1) {
+    std::fill(visit_.begin(), visit_.end(), 0U);
+    search_id_ = 0;
+  }
+  ++search_id_;
+  const int ps = (start.y() + 1) * width_ + (start.x() + 1);
+  const int pg = (goal.y() + 1) * width_ + (goal.x() + 1);
+  const auto t0 = std::chrono::steady_clock::now();
+  if (params_.heuristic == Heuristic::kOctile) {
+    dispatch_algorithm<OctileDistance>(start, goal, ps, pg, result);
+  } else {
+    dispatch_algorithm<EuclideanDistance>(start, goal, ps, pg, result);
+  }
+  result.stats.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (result.found()) {
+    result.stats.length_m = polyline_length(result.cells, geo.resolution_m);
+    const auto inflections = inflection_indices(result.cells);
+    result.stats.inflection_points = inflections.size() >= 2 ? inflections.size() - 2 : 0;
+  }
+  return result;
+}
+
+template <class Distance>
+void GridPlanner::dispatch_algorithm(const Index& start, const Index& goal, int ps, int pg, PlanResult& result) {
+  const double res = model_.geometry().resolution_m;
+  const int sx = start.x() + 1;
+  const int sy = start.y() + 1;
+  const int gx = goal.x() + 1;
+  const int gy = goal.y() + 1;
+  const LineDistance line(sx, sy, gx, gy, res);
+  switch (params_.algorithm) {
+    case Algorithm::kAStar:
+      dispatch_mode(TraditionalEvaluation<Distance>{gx, gy, res}, ps, pg, result);
+      return;
+    case Algorithm::kImprovedHeuristic:
+      dispatch_mode(ImprovedHeuristicEvaluation<Distance>{gx, gy, res, line}, ps, pg, result);
+      return;
+    case Algorithm::kExpWeighted:
+    case Algorithm::kImprovedExpWeighted: {
+      const bool improved = params_.algorithm == Algorithm::kImprovedExpWeighted;
+      // h_start = d_e(start) (d_l is 0 on the line's own end point).
+      const double h_start = Distance::cells(sx - gx, sy - gy) * res;
+      const double inv_scale =
+          params_.exp_weight == ExpWeight::kLiteral ? 1.0 : (h_start > 0.0 ? 1.0 / h_start : 1.0);
+      if (improved) {
+        dispatch_mode(ExponentialEvaluation<Distance, true>{gx, gy, res, line, inv_scale}, ps, pg, result);
+      } else {
+        dispatch_mode(ExponentialEvaluation<Distance, false>{gx, gy, res, line, inv_scale}, ps, pg, result);
+      }
+      return;
+    }
+  }
+}
+
+template <class Evaluation>
+void GridPlanner::dispatch_mode(const Evaluation& eval, int start, int goal, PlanResult& result) {
+  if (params_.connectivity == Connectivity::kFour) {
+    search<Evaluation, 0>(eval, start, goal, result);
+  } else if (params_.allow_corner_cutting) {
+    search<Evaluation, 2>(eval, start, goal, result);
+  } else {
+    search<Evaluation, 1>(eval, start, goal, result);
+  }
+}
+
+// kMode 0: 4-connected; 1: 8-connected without corner cutting; 2: 8-connected with it.
+template <class Evaluation, int kMode>
+void GridPlanner::search(const Evaluation& eval, int start, int goal, PlanResult& result) {
+  constexpr int kDirs = kMode == 0 ? 4 : 8;
+  const double res = model_.geometry().resolution_m;
+  const int w = width_;
+  const int offset[8] = {1, w, -1, -w, w + 1, w - 1, -w - 1, -w + 1};
+  // Half the step length, so that a step costs half_len * (m_a + m_b).
+  const double half_len[8] = {0.5 * res, 0.5 * res, 0.5 * res, 0.5 * res,
+                              0.5 * res * kSqrt2, 0.5 * res * kSqrt2, 0.5 * res * kSqrt2, 0.5 * res * kSqrt2};
+  const std::uint32_t open_mark = 2 * search_id_;
+  const std::uint32_t closed_mark = open_mark + 1;
+  const int gx = goal % w;
+  const int gy = goal / w;
+  const double tol_cells = params_.goal_tolerance_m / res;
+  const double tol_sq = tol_cells * tol_cells;
+  const std::size_t max_expansions = params_.max_expansions;
+  const bool timed = params_.max_time_s > 0.0;
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                             std::chrono::duration<double>(params_.max_time_s));
+
+  float* const mult = multiplier_.data();
+  double* const g = g_.data();
+  std::uint32_t* const visit = visit_.data();
+  std::uint8_t* const parent = parent_.data();
+
+  std::vector<QueueEntry>& heap = open_;
+  heap.clear();
+  auto better = [](const QueueEntry& a, const QueueEntry& b) { return a.f < b.f || (a.f == b.f && a.h < b.h); };
+  auto push = [&heap, &better](QueueEntry e) {
+    std::size_t i = heap.size();
+    heap.push_back(e);
+    while (i > 0) {
+      const std::size_t up = (i - 1) / 2;
+      if (!better(e, heap[up])) {
+        break;
+      }
+      heap[i] = heap[up];
+      i = up;
+    }
+    heap[i] = e;
+  };
+  auto pop = [&heap, &better]() {
+    const QueueEntry top = heap.front();
+    const QueueEntry last = heap.back();
+    heap.pop_back();
+    const std::size_t n = heap.size();
+    if (n > 0) {
+      std::size_t i = 0;
+      while (true) {
+        std::size_t child = 2 * i + 1;
+        if (child >= n) {
+          break;
+        }
+        if (child + 1 < n && better(heap[child + 1], heap[child])) {
+          ++child;
+        }
+        if (!better(heap[child], last)) {
+          break;
+        }
+        heap[i] = heap[child];
+        i = child;
+      }
+      heap[i] = last;
+    }
+    return top;
+  };
+
+  std::size_t expanded = 0;
+  std::size_t generated = 1;
+  g[start] = 0.0;
+  visit[start] = open_mark;
+  {
+    const double t = eval.term(start % w, start / w);
+    push(QueueEntry{t, static_cast<float>(t), static_cast<std::uint32_t>(start)});
+  }
+  int reached = -1;
+  while (!heap.empty()) {
+    const QueueEntry top = pop();
+    const int p = static_cast<int>(top.node);
+    if (visit[p] == closed_mark) {
+      continue;
+    }
+    visit[p] = closed_mark;
+    ++expanded;
+    const int px = p % w;
+    const int py = p / w;
+    if (params_.record_expanded) {
+      result.expanded.push_back(
+          static_cast<std::uint32_t>((py - 1) * (w - 2) + (px - 1)));
+    }
+    if (p == goal) {
+      reached = p;
+      break;
+    }
+    if (tol_sq > 0.0) {
+      const double ex = px - gx;
+      const double ey = py - gy;
+      if (ex * ex + ey * ey <= tol_sq) {
+        reached = p;
+        break;
+      }
+    }
+    if ((max_expansions != 0 && expanded >= max_expansions) ||
+        (timed && (expanded & 255U) == 0 && std::chrono::steady_clock::now() >= deadline)) {
+      result.status = PlanStatus::kBudgetExhausted;
+      result.message = "search budget spent after " + std::to_string(expanded) + " expansions";
+      result.stats.expanded = expanded;
+      result.stats.generated = generated;
+      return;
+    }
+    const double gp = g[p];
+    const float mp = mult[p];
+    for (int d = 0; d < kDirs; ++d) {
+      const int q = p + offset[d];
+      const float mq = mult[q];
+      if (mq == kBlocked || visit[q] == closed_mark) {
+        continue;
+      }
+      if (kMode == 1 && d >= 4) {
+        if (mult[p + kDx[d]] == kBlocked || mult[p + kDy[d] * w] == kBlocked) {
+          continue;
+        }
+      }
+      const double ng = gp + half_len[d] * (static_cast<double>(mp) + static_cast<double>(mq));
+      if (visit[q] == open_mark && ng >= g[q]) {
+        continue;
+      }
+      visit[q] = open_mark;
+      g[q] = ng;
+      parent[q] = static_cast<std::uint8_t>(d);
+      const double t = eval.term(px + kDx[d], py + kDy[d]);
+      push(QueueEntry{ng + t, static_cast<float>(t), static_cast<std::uint32_t>(q)});
+      ++generated;
+    }
+  }
+  result.stats.expanded = expanded;
+  result.stats.generated = generated;
+  if (reached < 0) {
+    result.status = PlanStatus::kNoPath;
+    result.message = "no path: the goal is not reachable from the start (" + std::to_string(expanded) +
+                     " cells searched)";
+    return;
+  }
+  result.status = PlanStatus::kFound;
+  result.stats.cost = g[reached];
+  for (int p = reached;; p -= offset[parent[p]]) {
+    result.cells.emplace_back(p % w - 1, p / w - 1);
+    if (p == start) {
+      break;
+    }
+  }
+  std::reverse(result.cells.begin(), result.cells.end());
+}
+
+PlanResult plan(const CostGrid& grid, const Index& start, const Index& goal, const SearchParams& params) {
+  GridPlanner planner(grid, params);
+  return planner.plan(start, goal);
+}
+
+}  // namespace ridgeline::planning

@@ -1,0 +1,5 @@
+# ridgeline::render: figures and (later) the off-screen OSMesa replay renderer.
+ridgeline_add_library(render SOURCES
+  src/Canvas.cpp
+  src/GridFigure.cpp)
+target_link_libraries(ridgeline_render PUBLIC ridgeline::terrain)

@@ -1,0 +1,37 @@
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "ridgeline/render/Canvas.hpp"
+#include "ridgeline/terrain/CostGrid.hpp"
+
+namespace ridgeline::render {
+
+//! What a top-down grid figure shows, in grid cells.
+struct GridFigureContent {
+  //! Linear cell indices to shade as "expanded by the search".
+  std::vector<std::uint32_t> expanded;
+  //! The raw planned path (drawn red) and the pruned waypoints (drawn yellow).
+  std::vector<terrain::Index> path;
+  std::vector<terrain::Index> pruned;
+  const terrain::Index* start{nullptr};
+  const terrain::Index* goal{nullptr};
+};
+
+struct GridFigureStyle {
+  //! Pixels per cell; 0 chooses one that makes the longer side about 720 px [px].
+  int cell_px{0};
+  //! Draw thin grid lines between cells (only when cells are at least 8 px).
+  bool grid_lines{true};
+};
+
+/**
+ * A figure in the style of Chen et al.'s Figure 2: free cells white (cost shaded grey), expanded
+ * cells blue, lethal cells black, unknown cells light brown, the path red, the pruned path yellow,
+ * the start a red and the goal a blue marker. The grid's last row is the image's top row.
+ */
+terrain::Image draw_grid_figure(const terrain::CostGrid& grid, const GridFigureContent& content,
+                                const GridFigureStyle& style = {});
+
+}  // namespace ridgeline::render

@@ -1,0 +1,57 @@
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+
+#include "ridgeline/terrain/TypeDefs.hpp"
+
+namespace ridgeline::terrain {
+
+/**
+ * Geometry of a regular 2D grid in the map frame.
+ *
+ * Cell (x, y) covers [origin + (x, y) * resolution, origin + (x + 1, y + 1) * resolution): x grows
+ * along the map's x axis (columns) and y along its y axis (rows, upwards, as in ROS costmaps; an
+ * image's top row is the grid's last row). Cells are stored row-major: index = y * width + x.
+ */
+struct GridGeometry {
+  //! Map-frame position of the outer corner of cell (0, 0) [m].
+  Position origin_m{0.0, 0.0};
+  //! Edge length of a square cell [m/cell].
+  double resolution_m{1.0};
+  //! Number of cells along x [cells].
+  int width{0};
+  //! Number of cells along y [cells].
+  int height{0};
+
+  std::size_t cell_count() const { return static_cast<std::size_t>(width) * static_cast<std::size_t>(height); }
+  bool empty() const { return width <= 0 || height <= 0; }
+  bool contains(const Index& cell) const {
+    return cell.x() >= 0 && cell.y() >= 0 && cell.x() < width && cell.y() < height;
+  }
+  std::size_t linear(const Index& cell) const {
+    return static_cast<std::size_t>(cell.y()) * static_cast<std::size_t>(width) + static_cast<std::size_t>(cell.x());
+  }
+  Index cell_of_linear(std::size_t i) const {
+    return Index(static_cast<int>(i % static_cast<std::size_t>(width)), static_cast<int>(i / static_cast<std::size_t>(width)));
+  }
+  //! Map-frame centre of a cell [m].
+  Position center(const Index& cell) const {
+    return origin_m + resolution_m * Position(cell.x() + 0.5, cell.y() + 0.5);
+  }
+  //! The cell containing a map-frame position (may lie outside the grid: check contains()).
+  Index cell_at(const Position& p) const {
+    const Position q = (p - origin_m) / resolution_m;
+    return Index(static_cast<int>(std::floor(q.x())), static_cast<int>(std::floor(q.y())));
+  }
+  //! Map-frame extent along x and y [m].
+  Position extent_m() const { return resolution_m * Position(width, height); }
+
+  bool operator==(const GridGeometry& o) const {
+    return origin_m == o.origin_m && resolution_m == o.resolution_m && width == o.width && height == o.height;
+  }
+  bool operator!=(const GridGeometry& o) const { return !(*this == o); }
+};
+
+}  // namespace ridgeline::terrain

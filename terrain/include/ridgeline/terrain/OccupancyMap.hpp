@@ -1,0 +1,52 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "ridgeline/terrain/CostGrid.hpp"
+#include "ridgeline/terrain/Expected.hpp"
+
+namespace ridgeline::terrain {
+
+/**
+ * Loads a 2D occupancy map in the ROS map_server convention: a YAML file with `image`,
+ * `resolution`, `origin` [x, y, yaw], `negate`, `occupied_thresh`, `free_thresh` and optionally
+ * `mode` (trinary, scale or raw), and the PGM or PNG image it names (relative to the YAML file).
+ *
+ * Occupied cells become CostGrid::kLethal, free cells 0, unknown cells CostGrid::kUnknown; in
+ * `scale` mode cells between the thresholds get a cost in (0, 1), and in `raw` mode a pixel value
+ * v in [0, 100] gives cost v / 100 (100 is lethal, above 100 unknown). The image's top row is the
+ * grid's last row. A rotated origin (yaw != 0) is refused.
+ */
+Expected<CostGrid> load_map_server(const std::string& yaml_path);
+
+/**
+ * Loads a Moving AI benchmark map (`type octile`, `height`, `width`, `map` and the rows).
+ * `.`, `G` and `S` are free; `@`, `O`, `T` and `W` are lethal; anything else is an error that
+ * names its row and column. Resolution 1 m, origin (0, 0). Moving AI's (x, y) counts y from the
+ * top: it is grid cell (x, height - 1 - y), see movingai_to_cell().
+ */
+Expected<CostGrid> load_movingai_map(const std::string& path);
+
+//! Converts a Moving AI (x, y) (y from the top row) to a grid cell, and back.
+inline Index movingai_to_cell(int x, int y, int height) { return Index(x, height - 1 - y); }
+inline Index cell_to_movingai(const Index& c, int height) { return Index(c.x(), height - 1 - c.y()); }
+
+//! One problem of a Moving AI scenario file, in Moving AI coordinates.
+struct MovingAiProblem {
+  int bucket{0};
+  std::string map;
+  int map_width{0};
+  int map_height{0};
+  Index start{0, 0};
+  Index goal{0, 0};
+  double optimal_length{0.0};
+};
+
+//! Loads a Moving AI `.scen` file (`version 1` followed by one problem per line).
+Expected<std::vector<MovingAiProblem>> load_movingai_scenario(const std::string& path);
+
+//! Loads a 2D planning map by its extension: `.yaml`/`.yml` (map_server) or `.map` (Moving AI).
+Expected<CostGrid> load_planning_map(const std::string& path);
+
+}  // namespace ridgeline::terrain

@@ -1,0 +1,20 @@
+#include "ridgeline/terrain/LayeredGrid.hpp"
+
+namespace ridgeline::terrain {
+
+std::vector<float>& LayeredGrid::add(const std::string& name, float fill) {
+  auto& values = layers_[name];
+  values.assign(geometry_.cell_count(), fill);
+  return values;
+}
+
+std::vector<std::string> LayeredGrid::names() const {
+  std::vector<std::string> out;
+  out.reserve(layers_.size());
+  for (const auto& entry : layers_) {
+    out.push_back(entry.first);
+  }
+  return out;
+}
+
+}  // namespace ridgeline::terrain

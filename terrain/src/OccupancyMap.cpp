@@ -1,0 +1,330 @@
+#include "ridgeline/terrain/OccupancyMap.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "ridgeline/terrain/Image.hpp"
+
+namespace ridgeline::terrain {
+namespace {
+
+Error parse_error(const std::string& path, const std::string& what) {
+  return Error{ErrorCode::kParse, path + ": " + what};
+}
+
+std::string directory_of(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  return slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
+}
+
+std::string lowercase_extension(const std::string& path) {
+  const auto dot = path.find_last_of('.');
+  const auto slash = path.find_last_of('/');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) {
+    return {};
+  }
+  std::string ext = path.substr(dot + 1);
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+std::string where(const YAML::Node& node) {
+  return node.Mark().is_null() ? std::string() : " (line " + std::to_string(node.Mark().line + 1) + ")";
+}
+
+template <class T>
+Expected<T> scalar(const std::string& path, const YAML::Node& root, const char* key) {
+  const YAML::Node node = root[key];
+  if (!node) {
+    return parse_error(path, std::string("missing key '") + key + "'");
+  }
+  try {
+    return node.as<T>();
+  } catch (const YAML::Exception&) {
+    return parse_error(path, std::string("key '") + key + "'" + where(node) + " has a wrong type");
+  }
+}
+
+}  // namespace
+
+Expected<CostGrid> load_map_server(const std::string& yaml_path) {
+  YAML::Node root;
+  try {
+    std::ifstream in(yaml_path);
+    if (!in) {
+      return Error{ErrorCode::kIo, yaml_path + ": " + std::strerror(errno)};
+    }
+    root = YAML::Load(in);
+  } catch (const YAML::Exception& e) {
+    return parse_error(yaml_path, "invalid YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  if (!root.IsMap()) {
+    return parse_error(yaml_path, "expected a map_server YAML mapping with keys image, resolution, origin, ...");
+  }
+  auto image_name = scalar<std::string>(yaml_path, root, "image");
+  auto resolution = scalar<double>(yaml_path, root, "resolution");
+  auto negate = scalar<int>(yaml_path, root, "negate");
+  auto occupied = scalar<double>(yaml_path, root, "occupied_thresh");
+  auto free_thresh = scalar<double>(yaml_path, root, "free_thresh");
+  for (const Error* e : {image_name ? nullptr : &image_name.error(), resolution ? nullptr : &resolution.error(),
+                         negate ? nullptr : &negate.error(), occupied ? nullptr : &occupied.error(),
+                         free_thresh ? nullptr : &free_thresh.error()}) {
+    if (e != nullptr) {
+      return *e;
+    }
+  }
+  std::string mode = "trinary";
+  if (root["mode"]) {
+    auto m = scalar<std::string>(yaml_path, root, "mode");
+    if (!m) {
+      return m.error();
+    }
+    mode = *m;
+  }
+  if (mode != "trinary" && mode != "scale" && mode != "raw") {
+    return parse_error(yaml_path, "unknown mode '" + mode + "' (expected trinary, scale or raw)");
+  }
+  if (!(*resolution > 0.0) || !std::isfinite(*resolution)) {
+    return parse_error(yaml_path, "resolution must be a positive number of metres per cell");
+  }
+  if (!(*free_thresh >= 0.0 && *free_thresh < *occupied && *occupied <= 1.0)) {
+    return parse_error(yaml_path, "thresholds must satisfy 0 <= free_thresh < occupied_thresh <= 1");
+  }
+  const YAML::Node origin = root["origin"];
+  if (!origin || !origin.IsSequence() || origin.size() != 3) {
+    return parse_error(yaml_path, "key 'origin'" + where(origin) + " must be a list [x, y, yaw]");
+  }
+  double ox = 0.0;
+  double oy = 0.0;
+  double yaw = 0.0;
+  try {
+    ox = origin[0].as<double>();
+    oy = origin[1].as<double>();
+    yaw = origin[2].as<double>();
+  } catch (const YAML::Exception&) {
+    return parse_error(yaml_path, "key 'origin'" + where(origin) + " must hold three numbers");
+  }
+  if (!std::isfinite(ox) || !std::isfinite(oy) || !std::isfinite(yaw)) {
+    return parse_error(yaml_path, "origin must be finite");
+  }
+  if (std::abs(yaw) > 1e-9) {
+    return Error{ErrorCode::kUnsupported, yaml_path + ": rotated maps (origin yaw != 0) are not supported"};
+  }
+  std::string image_path = *image_name;
+  if (image_path.empty()) {
+    return parse_error(yaml_path, "key 'image' is empty");
+  }
+  if (image_path.front() != '/') {
+    image_path = directory_of(yaml_path) + image_path;
+  }
+  auto image = read_image(image_path);
+  if (!image) {
+    return Error{image.error().code, yaml_path + ": image: " + image.error().message};
+  }
+
+  GridGeometry geometry;
+  geometry.origin_m = Position(ox, oy);
+  geometry.resolution_m = *resolution;
+  geometry.width = image->width;
+  geometry.height = image->height;
+  CostGrid grid(geometry);
+  const int ch = image->channels;
+  const bool has_alpha = ch == 2 || ch == 4;
+  const int color_channels = has_alpha ? ch - 1 : ch;
+  for (int r = 0; r < image->height; ++r) {
+    const int y = image->height - 1 - r;
+    for (int x = 0; x < image->width; ++x) {
+      const std::uint8_t* px = image->at(x, r);
+      int sum = 0;
+      for (int c = 0; c < color_channels; ++c) {
+        sum += px[c];
+      }
+      const double value = static_cast<double>(sum) / color_channels;
+      float& cost = grid.at(Index(x, y));
+      if (mode == "raw") {
+        cost = value > 100.0 ? CostGrid::kUnknown : (value >= 100.0 ? CostGrid::kLethal : static_cast<float>(value / 100.0));
+        continue;
+      }
+      if (mode == "scale" && has_alpha && px[ch - 1] == 0) {
+        cost = CostGrid::kUnknown;
+        continue;
+      }
+      const double occ = *negate != 0 ? value / 255.0 : (255.0 - value) / 255.0;
+      if (occ > *occupied) {
+        cost = CostGrid::kLethal;
+      } else if (occ < *free_thresh) {
+        cost = CostGrid::kFree;
+      } else if (mode == "scale") {
+        cost = static_cast<float>((occ - *free_thresh) / (*occupied - *free_thresh));
+      } else {
+        cost = CostGrid::kUnknown;
+      }
+    }
+  }
+  return grid;
+}
+
+Expected<CostGrid> load_movingai_map(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) {
+    return Error{ErrorCode::kIo, path + ": " + std::strerror(errno)};
+  }
+  std::string line;
+  int width = -1;
+  int height = -1;
+  int line_no = 0;
+  bool seen_type = false;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') {
+      line.pop_back();
+    }
+    std::istringstream words(line);
+    std::string key;
+    words >> key;
+    if (key.empty()) {
+      continue;
+    }
+    if (key == "map") {
+      break;
+    }
+    std::string value;
+    words >> value;
+    if (key == "type") {
+      seen_type = true;
+      if (value != "octile") {
+        return parse_error(path, "line " + std::to_string(line_no) + ": unsupported map type '" + value +
+                                     "' (expected octile)");
+      }
+    } else if (key == "height" || key == "width") {
+      char* end = nullptr;
+      const long v = std::strtol(value.c_str(), &end, 10);
+      if (value.empty() || *end != '\0' || v <= 0 || v > (1 << 20)) {
+        return parse_error(path, "line " + std::to_string(line_no) + ": invalid " + key + " '" + value + "'");
+      }
+      (key == "height" ? height : width) = static_cast<int>(v);
+    } else {
+      return parse_error(path, "line " + std::to_string(line_no) + ": unexpected header key '" + key + "'");
+    }
+  }
+  if (!seen_type || width < 0 || height < 0) {
+    return parse_error(path, "truncated header: expected 'type octile', 'height H', 'width W' and 'map'");
+  }
+  if (static_cast<double>(width) * height > static_cast<double>(std::size_t{1} << 28)) {
+    return Error{ErrorCode::kLimitExceeded, path + ": map of " + std::to_string(width) + "x" +
+                                                std::to_string(height) + " cells is too large"};
+  }
+  GridGeometry geometry;
+  geometry.width = width;
+  geometry.height = height;
+  CostGrid grid(geometry);
+  for (int row = 0; row < height; ++row) {
+    if (!std::getline(in, line)) {
+      return parse_error(path, "truncated map: expected " + std::to_string(height) + " rows, found " +
+                                   std::to_string(row));
+    }
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') {
+      line.pop_back();
+    }
+    if (static_cast<int>(line.size()) != width) {
+      return parse_error(path, "line " + std::to_string(line_no) + ": row " + std::to_string(row) + " has " +
+                                   std::to_string(line.size()) + " cells, expected " + std::to_string(width));
+    }
+    for (int x = 0; x < width; ++x) {
+      float cost = 0.0F;
+      switch (line[static_cast<std::size_t>(x)]) {
+        case '.':
+        case 'G':
+        case 'S':
+          cost = CostGrid::kFree;
+          break;
+        case '@':
+        case 'O':
+        case 'T':
+        case 'W':
+          cost = CostGrid::kLethal;
+          break;
+        default:
+          return parse_error(path, "line " + std::to_string(line_no) + ", column " + std::to_string(x + 1) +
+                                       ": unknown terrain character '" + std::string(1, line[x]) + "'");
+      }
+      grid.at(movingai_to_cell(x, row, height)) = cost;
+    }
+  }
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.find_first_not_of(" \t\r") != std::string::npos) {
+      return parse_error(path, "line " + std::to_string(line_no) + ": unexpected data after the last map row");
+    }
+  }
+  return grid;
+}
+
+Expected<std::vector<MovingAiProblem>> load_movingai_scenario(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) {
+    return Error{ErrorCode::kIo, path + ": " + std::strerror(errno)};
+  }
+  std::string line;
+  int line_no = 1;
+  if (!std::getline(in, line)) {
+    return parse_error(path, "empty file (expected 'version 1')");
+  }
+  {
+    std::istringstream words(line);
+    std::string word;
+    double version = 0.0;
+    if (!(words >> word >> version) || word != "version") {
+      return parse_error(path, "line 1: expected 'version 1'");
+    }
+  }
+  std::vector<MovingAiProblem> problems;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) {
+      continue;
+    }
+    std::istringstream words(line);
+    MovingAiProblem p;
+    int sx = 0;
+    int sy = 0;
+    int gx = 0;
+    int gy = 0;
+    std::string extra;
+    if (!(words >> p.bucket >> p.map >> p.map_width >> p.map_height >> sx >> sy >> gx >> gy >> p.optimal_length) ||
+        (words >> extra)) {
+      return parse_error(path, "line " + std::to_string(line_no) +
+                                   ": expected 'bucket map width height start_x start_y goal_x goal_y length'");
+    }
+    if (p.map_width <= 0 || p.map_height <= 0 || sx < 0 || sy < 0 || gx < 0 || gy < 0 || sx >= p.map_width ||
+        gx >= p.map_width || sy >= p.map_height || gy >= p.map_height || !std::isfinite(p.optimal_length) ||
+        p.optimal_length < 0.0) {
+      return parse_error(path, "line " + std::to_string(line_no) + ": coordinates or length out of range");
+    }
+    p.start = Index(sx, sy);
+    p.goal = Index(gx, gy);
+    problems.push_back(std::move(p));
+  }
+  return problems;
+}
+
+Expected<CostGrid> load_planning_map(const std::string& path) {
+  const std::string ext = lowercase_extension(path);
+  if (ext == "yaml" || ext == "yml") {
+    return load_map_server(path);
+  }
+  if (ext == "map") {
+    return load_movingai_map(path);
+  }
+  return Error{ErrorCode::kUnsupported,
+               path + ": unknown map format '." + ext + "' (expected .yaml/.yml map_server or .map Moving AI)"};
+}
+
+}  // namespace ridgeline::terrain

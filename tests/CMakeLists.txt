@@ -1,0 +1,25 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# ridgeline_add_test(<name> SOURCES ... LIBS ...): a GoogleTest executable registered with CTest.
+# Tests run from the build directory; RIDGELINE_SOURCE_DIR and RIDGELINE_SHARED_DIR point at the
+# repository and at ../shared (the Moving AI maps) for tests that read shipped files.
+function(ridgeline_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main ridgeline_warnings)
+  target_compile_definitions(${name} PRIVATE RIDGELINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             RIDGELINE_SHARED_DIR="${RIDGELINE_SHARED_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
+endfunction()
+
+get_filename_component(_shared_default "${PROJECT_SOURCE_DIR}/../shared" ABSOLUTE)
+set(RIDGELINE_SHARED_DIR "${_shared_default}" CACHE PATH "The shared reference folder (Moving AI maps)")
+
+add_subdirectory(planning)
+add_subdirectory(terrain)
+add_subdirectory(render)
+add_subdirectory(apps)
+if(RIDGELINE_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

@@ -1,0 +1,1 @@
+# Tests of ridgeline::apps are added here.

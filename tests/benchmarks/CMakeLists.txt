@@ -1,0 +1,1 @@
+# Tests of ridgeline::benchmarks are added here.

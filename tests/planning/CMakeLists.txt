@@ -1,0 +1,4 @@
+ridgeline_add_test(test_planning
+  SOURCES test_grid_planner.cpp test_cost_model.cpp test_path_pruning.cpp test_paper_maps.cpp
+  LIBS ridgeline::planning
+  LABELS planning)

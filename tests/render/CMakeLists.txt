@@ -1,0 +1,1 @@
+# Tests of ridgeline::render are added here.

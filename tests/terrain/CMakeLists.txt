@@ -1,0 +1,1 @@
+# Tests of ridgeline::terrain are added here.
