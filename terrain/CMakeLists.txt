@@ -10,6 +10,7 @@ target_link_libraries(ridgeline_grid PUBLIC Eigen3::Eigen)
 find_package(PNG REQUIRED)
 find_package(yaml-cpp REQUIRED)
 ridgeline_add_library(terrain SOURCES
+  src/EsriAscii.cpp
   src/Image.cpp
   src/OccupancyMap.cpp)
 target_link_libraries(ridgeline_terrain PUBLIC ridgeline::grid PRIVATE PNG::PNG yaml-cpp)

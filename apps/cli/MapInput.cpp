@@ -5,6 +5,11 @@
 
 namespace ridgeline::cli {
 
-terrain::CostGrid load_map_input(const std::string& path) { return value_or_exit(terrain::load_planning_map(path)); }
+MapInput load_map_input(const std::string& path) {
+  MapInput input;
+  input.cost = value_or_exit(terrain::load_planning_map(path));
+  input.layers = terrain::LayeredGrid(input.cost.geometry);
+  return input;
+}
 
 }  // namespace ridgeline::cli

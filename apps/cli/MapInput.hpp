@@ -3,13 +3,23 @@
 #include <string>
 
 #include "ridgeline/terrain/CostGrid.hpp"
+#include "ridgeline/terrain/LayeredGrid.hpp"
 
 namespace ridgeline::cli {
 
+//! What the user passed as a map to plan on, as the planners need it.
+struct MapInput {
+  //! The cost grid to plan on.
+  terrain::CostGrid cost;
+  //! Terrain layers (`elevation`, `slope`, ...) on the same geometry when the input was terrain;
+  //! no layers for a 2D occupancy map.
+  terrain::LayeredGrid layers;
+};
+
 /**
- * Loads whatever the user passed as a map to plan on and returns its cost grid: a map_server YAML
- * or a Moving AI map. Throws CliError (bad input) with the loader's message on failure.
+ * Loads a map to plan on: a map_server YAML or a Moving AI map (terrain inputs are added by the
+ * terrain pipeline). Throws CliError (bad input) with the loader's message on failure.
  */
-terrain::CostGrid load_map_input(const std::string& path);
+MapInput load_map_input(const std::string& path);
 
 }  // namespace ridgeline::cli

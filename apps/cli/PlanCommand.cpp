@@ -58,7 +58,7 @@ terrain::Index to_cell(const std::string& text, const std::string& what, bool ce
 }
 
 int run_plan(const PlanOptions& o) {
-  terrain::CostGrid grid = load_map_input(o.map);
+  terrain::CostGrid grid = load_map_input(o.map).cost;
   if (o.robot_radius_m > 0.0) {
     grid = terrain::inflate_lethal(grid, o.robot_radius_m);
   }
