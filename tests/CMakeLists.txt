@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 include(GoogleTest)
 
 # ridgeline_add_test(<name> SOURCES ... LIBS ...): a GoogleTest executable registered with CTest.
@@ -23,3 +24,9 @@ add_subdirectory(apps)
 if(RIDGELINE_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
+
+# `cmake --install` + find_package(ridgeline) from a separate project (tests/consumer).
+add_test(NAME install_and_consume
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_work -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+set_tests_properties(install_and_consume PROPERTIES LABELS install)

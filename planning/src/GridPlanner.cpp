@@ -1,5 +1,7 @@
 #include "ridgeline/planning/GridPlanner.hpp"
 
+#include "OpenList.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -49,6 +51,7 @@ struct LineDistance {
 // The evaluation policies: term(x, y) is what f adds to g, f = g + term.
 template <class Distance>
 struct TraditionalEvaluation {
+  static constexpr bool kConsistent = true;
   int gx;
   int gy;
   double resolution_m;
@@ -57,6 +60,7 @@ struct TraditionalEvaluation {
 
 template <class Distance>
 struct ImprovedHeuristicEvaluation {
+  static constexpr bool kConsistent = false;
   int gx;
   int gy;
   double resolution_m;
@@ -67,6 +71,7 @@ struct ImprovedHeuristicEvaluation {
 // f = g + exp(h) * h, with h = d_e (kImproved false) or d_l + d_e (kImproved true).
 template <class Distance, bool kImproved>
 struct ExponentialEvaluation {
+  static constexpr bool kConsistent = false;
   int gx;
   int gy;
   double resolution_m;
@@ -130,7 +135,17 @@ double polyline_length(const std::vector<Index>& cells, double resolution_m) {
   return length * resolution_m;
 }
 
-GridPlanner::GridPlanner(const CostGrid& grid, const SearchParams& params) : params_(params), model_(grid, params) {
+struct GridPlanner::OpenLists {
+  detail::RadixHeap radix;
+  detail::FourAryHeap heap;
+};
+
+GridPlanner::~GridPlanner() = default;
+GridPlanner::GridPlanner(GridPlanner&&) noexcept = default;
+GridPlanner& GridPlanner::operator=(GridPlanner&&) noexcept = default;
+
+GridPlanner::GridPlanner(const CostGrid& grid, const SearchParams& params)
+    : params_(params), model_(grid, params), open_(std::make_unique<OpenLists>()) {
   if (grid.geometry.empty()) {
     throw std::invalid_argument("GridPlanner: empty grid");
   }
@@ -146,17 +161,15 @@ GridPlanner::GridPlanner(const CostGrid& grid, const SearchParams& params) : par
   if (n >= (std::size_t{1} << 31)) {
     throw std::invalid_argument("GridPlanner: grid too large for 32-bit node indices");
   }
-  multiplier_.assign(n, kBlocked);
+  nodes_.assign(n, Node{kBlocked, 0});
+  g_.assign(n, 0.0);
   const auto& m = model_.multipliers();
   for (int y = 0; y < grid.geometry.height; ++y) {
     for (int x = 0; x < grid.geometry.width; ++x) {
-      multiplier_[static_cast<std::size_t>(y + 1) * width_ + (x + 1)] =
+      nodes_[static_cast<std::size_t>(y + 1) * width_ + (x + 1)].multiplier =
           m[static_cast<std::size_t>(y) * grid.geometry.width + x];
     }
   }
-  g_.assign(n, 0.0);
-  visit_.assign(n, 0);
-  parent_.assign(n, 0);
 }
 
 PlanResult GridPlanner::plan(const Position& start, const Position& goal) {
@@ -184,8 +197,10 @@ PlanResult GridPlanner::plan(const Index& start, const Index& goal) {
     return result;
   }
   // A new search id invalidates every node of earlier searches; on wrap-around, reset for real.
-  if (search_id_ >= (std::numeric_limits<std::uint32_t>::max() / 2) - 1) {
-    std::fill(visit_.begin(), visit_.end(), 0U);
+  if (search_id_ >= (std::numeric_limits<std::uint32_t>::max() >> 4) - 1) {
+    for (Node& node : nodes_) {
+      node.state = 0;
+    }
     search_id_ = 0;
   }
   ++search_id_;
@@ -238,20 +253,30 @@ void GridPlanner::dispatch_algorithm(const Index& start, const Index& goal, int 
   }
 }
 
+// Traditional A* has a consistent heuristic, so its f never decreases along the search and the
+// radix heap applies; the inadmissible variants use the 4-ary heap. Both pop in (f, h) order.
 template <class Evaluation>
 void GridPlanner::dispatch_mode(const Evaluation& eval, int start, int goal, PlanResult& result) {
-  if (params_.connectivity == Connectivity::kFour) {
-    search<Evaluation, 0>(eval, start, goal, result);
-  } else if (params_.allow_corner_cutting) {
-    search<Evaluation, 2>(eval, start, goal, result);
+  constexpr bool kConsistent = Evaluation::kConsistent;
+  auto run = [&](auto& open) {
+    if (params_.connectivity == Connectivity::kFour) {
+      search<Evaluation, 0>(eval, start, goal, open, result);
+    } else if (params_.allow_corner_cutting) {
+      search<Evaluation, 2>(eval, start, goal, open, result);
+    } else {
+      search<Evaluation, 1>(eval, start, goal, open, result);
+    }
+  };
+  if constexpr (kConsistent) {
+    run(open_->radix);
   } else {
-    search<Evaluation, 1>(eval, start, goal, result);
+    run(open_->heap);
   }
 }
 
 // kMode 0: 4-connected; 1: 8-connected without corner cutting; 2: 8-connected with it.
-template <class Evaluation, int kMode>
-void GridPlanner::search(const Evaluation& eval, int start, int goal, PlanResult& result) {
+template <class Evaluation, int kMode, class Queue>
+void GridPlanner::search(const Evaluation& eval, int start, int goal, Queue& heap, PlanResult& result) {
   constexpr int kDirs = kMode == 0 ? 4 : 8;
   const double res = model_.geometry().resolution_m;
   const int w = width_;
@@ -259,8 +284,9 @@ void GridPlanner::search(const Evaluation& eval, int start, int goal, PlanResult
   // Half the step length, so that a step costs half_len * (m_a + m_b).
   const double half_len[8] = {0.5 * res, 0.5 * res, 0.5 * res, 0.5 * res,
                               0.5 * res * kSqrt2, 0.5 * res * kSqrt2, 0.5 * res * kSqrt2, 0.5 * res * kSqrt2};
-  const std::uint32_t open_mark = 2 * search_id_;
-  const std::uint32_t closed_mark = open_mark + 1;
+  // state >> 4 == search_id_: generated in this search; state >> 3 == 2 * search_id_ + 1: closed.
+  const std::uint32_t open_base = search_id_ << 4;
+  const std::uint32_t closed_key = (search_id_ << 1) | 1U;
   const int gx = goal % w;
   const int gy = goal / w;
   const double tol_cells = params_.goal_tolerance_m / res;
@@ -271,75 +297,40 @@ void GridPlanner::search(const Evaluation& eval, int start, int goal, PlanResult
       std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                              std::chrono::duration<double>(params_.max_time_s));
 
-  float* const mult = multiplier_.data();
+  Node* const nodes = nodes_.data();
   double* const g = g_.data();
-  std::uint32_t* const visit = visit_.data();
-  std::uint8_t* const parent = parent_.data();
-
-  std::vector<QueueEntry>& heap = open_;
   heap.clear();
-  auto better = [](const QueueEntry& a, const QueueEntry& b) { return a.f < b.f || (a.f == b.f && a.h < b.h); };
-  auto push = [&heap, &better](QueueEntry e) {
-    std::size_t i = heap.size();
-    heap.push_back(e);
-    while (i > 0) {
-      const std::size_t up = (i - 1) / 2;
-      if (!better(e, heap[up])) {
-        break;
-      }
-      heap[i] = heap[up];
-      i = up;
-    }
-    heap[i] = e;
-  };
-  auto pop = [&heap, &better]() {
-    const QueueEntry top = heap.front();
-    const QueueEntry last = heap.back();
-    heap.pop_back();
-    const std::size_t n = heap.size();
-    if (n > 0) {
-      std::size_t i = 0;
-      while (true) {
-        std::size_t child = 2 * i + 1;
-        if (child >= n) {
-          break;
-        }
-        if (child + 1 < n && better(heap[child + 1], heap[child])) {
-          ++child;
-        }
-        if (!better(heap[child], last)) {
-          break;
-        }
-        heap[i] = heap[child];
-        i = child;
-      }
-      heap[i] = last;
-    }
-    return top;
-  };
 
   std::size_t expanded = 0;
   std::size_t generated = 1;
   g[start] = 0.0;
-  visit[start] = open_mark;
+  nodes[start].state = open_base;
   {
     const double t = eval.term(start % w, start / w);
-    push(QueueEntry{t, static_cast<float>(t), static_cast<std::uint32_t>(start)});
+    heap.push(detail::OpenEntry{t, static_cast<float>(t), static_cast<std::uint32_t>(start)});
   }
   int reached = -1;
   while (!heap.empty()) {
-    const QueueEntry top = pop();
+    const detail::OpenEntry top = heap.pop();
     const int p = static_cast<int>(top.node);
-    if (visit[p] == closed_mark) {
+    Node& np = nodes[p];
+    if ((np.state >> 3) == closed_key) {
       continue;
     }
-    visit[p] = closed_mark;
+    np.state |= 8U;
     ++expanded;
+    std::uint32_t next = 0;
+    if (heap.peek(next)) {
+      // The next node's neighbourhood is probably not in cache: ask for it while this one is expanded.
+      __builtin_prefetch(&nodes[next - w]);
+      __builtin_prefetch(&nodes[next]);
+      __builtin_prefetch(&nodes[next + w]);
+      __builtin_prefetch(&g[next]);
+    }
     const int px = p % w;
     const int py = p / w;
     if (params_.record_expanded) {
-      result.expanded.push_back(
-          static_cast<std::uint32_t>((py - 1) * (w - 2) + (px - 1)));
+      result.expanded.push_back(static_cast<std::uint32_t>((py - 1) * (w - 2) + (px - 1)));
     }
     if (p == goal) {
       reached = p;
@@ -362,27 +353,27 @@ void GridPlanner::search(const Evaluation& eval, int start, int goal, PlanResult
       return;
     }
     const double gp = g[p];
-    const float mp = mult[p];
+    const double mp = np.multiplier;
     for (int d = 0; d < kDirs; ++d) {
       const int q = p + offset[d];
-      const float mq = mult[q];
-      if (mq == kBlocked || visit[q] == closed_mark) {
+      Node& nq = nodes[q];
+      if (nq.multiplier == kBlocked || (nq.state >> 3) == closed_key) {
         continue;
       }
       if (kMode == 1 && d >= 4) {
-        if (mult[p + kDx[d]] == kBlocked || mult[p + kDy[d] * w] == kBlocked) {
+        if (nodes[p + kDx[d]].multiplier == kBlocked || nodes[p + kDy[d] * w].multiplier == kBlocked) {
           continue;
         }
       }
-      const double ng = gp + half_len[d] * (static_cast<double>(mp) + static_cast<double>(mq));
-      if (visit[q] == open_mark && ng >= g[q]) {
+      const double ng = gp + half_len[d] * (mp + static_cast<double>(nq.multiplier));
+      const bool seen = (nq.state >> 4) == search_id_;
+      if (seen && ng >= g[q]) {
         continue;
       }
-      visit[q] = open_mark;
       g[q] = ng;
-      parent[q] = static_cast<std::uint8_t>(d);
+      nq.state = open_base | static_cast<std::uint32_t>(d);
       const double t = eval.term(px + kDx[d], py + kDy[d]);
-      push(QueueEntry{ng + t, static_cast<float>(t), static_cast<std::uint32_t>(q)});
+      heap.push(detail::OpenEntry{ng + t, static_cast<float>(t), static_cast<std::uint32_t>(q)});
       ++generated;
     }
   }
@@ -396,7 +387,7 @@ void GridPlanner::search(const Evaluation& eval, int start, int goal, PlanResult
   }
   result.status = PlanStatus::kFound;
   result.stats.cost = g[reached];
-  for (int p = reached;; p -= offset[parent[p]]) {
+  for (int p = reached;; p -= offset[nodes[p].state & 7U]) {
     result.cells.emplace_back(p % w - 1, p / w - 1);
     if (p == start) {
       break;

@@ -1,1 +1,21 @@
-# Tests of ridgeline::apps are added here.
+# Command-line tests: the `ridgeline` executable run as a user would.
+ridgeline_add_test(test_cli
+  SOURCES test_cli.cpp
+  LIBS ridgeline::terrain nlohmann_json::nlohmann_json
+  LABELS cli)
+target_compile_definitions(test_cli PRIVATE RIDGELINE_EXE="$<TARGET_FILE:ridgeline>")
+add_dependencies(test_cli ridgeline)
+
+# Every Moving AI scenario shipped in ../shared must be solved optimally (the command exits 5 on a
+# mismatch). The two 512x512 mazes take over a minute each: label `slow`, run with `ctest -L slow`.
+set(_movingai "${RIDGELINE_SHARED_DIR}/benchmarks/movingai")
+foreach(map arena den312d ost003d brc202d maze512-1-0 maze512-8-0)
+  add_test(NAME movingai_${map}
+           COMMAND ridgeline movingai "${_movingai}/${map}.map" "${_movingai}/${map}.map.scen" --heuristic octile)
+  set(_labels movingai)
+  if(map MATCHES "^maze")
+    list(APPEND _labels slow)
+  endif()
+  set_tests_properties(movingai_${map} PROPERTIES LABELS "${_labels}"
+                       REQUIRED_FILES "${_movingai}/${map}.map;${_movingai}/${map}.map.scen")
+endforeach()

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "ridgeline/planning/CostModel.hpp"
@@ -26,6 +27,9 @@ class GridPlanner {
  public:
   //! Throws std::invalid_argument for inconsistent parameters (a programming error).
   GridPlanner(const CostGrid& grid, const SearchParams& params);
+  ~GridPlanner();
+  GridPlanner(GridPlanner&&) noexcept;
+  GridPlanner& operator=(GridPlanner&&) noexcept;
 
   //! Searches from cell `start` to cell `goal`. Expected failures are statuses, never exceptions.
   PlanResult plan(const Index& start, const Index& goal);
@@ -36,28 +40,28 @@ class GridPlanner {
   const SearchParams& params() const { return params_; }
 
  private:
-  template <class Evaluation, int kMode>
-  void search(const Evaluation& eval, int start, int goal, PlanResult& result);
+  template <class Evaluation, int kMode, class Queue>
+  void search(const Evaluation& eval, int start, int goal, Queue& open, PlanResult& result);
   template <class Evaluation>
   void dispatch_mode(const Evaluation& eval, int start, int goal, PlanResult& result);
   template <class Distance>
   void dispatch_algorithm(const Index& start, const Index& goal, int ps, int pg, PlanResult& result);
 
-  struct QueueEntry {
-    double f;
-    float h;
-    std::uint32_t node;
+  // What the inner loop checks for every neighbour, in one 8-byte record; g is apart, since it is
+  // read only for neighbours that are neither blocked nor closed.
+  struct Node {
+    float multiplier;     // padded copy of the cost model; +inf = blocked (and the border)
+    std::uint32_t state;  // search_id * 16 + closed * 8 + direction of the step that reached it
   };
 
   SearchParams params_;
   CostModel model_;
   int width_{0};   // padded width
   int height_{0};  // padded height
-  std::vector<float> multiplier_;     // padded; +inf = blocked
+  std::vector<Node> nodes_;
   std::vector<double> g_;
-  std::vector<std::uint32_t> visit_;  // 2 * search_id: generated, 2 * search_id + 1: closed
-  std::vector<std::uint8_t> parent_;  // direction index of the step that reached the node
-  std::vector<QueueEntry> open_;
+  struct OpenLists;                    // the radix heap and the 4-ary heap (see src/OpenList.hpp)
+  std::unique_ptr<OpenLists> open_;
   std::uint32_t search_id_{0};
 };
 

@@ -1,0 +1,277 @@
+// Global planner throughput on a 2048x2048 grid, side by side with Boost Graph Library's
+// astar_search on the same graph and queries; checks that both find identical path costs and
+// prints expansions per second and the speed ratio.
+//
+//   bench_planner [--size N] [--queries Q] [--blocked FRACTION] [--seed S] [--no-bgl] [--no-costs]
+#include <boost/graph/astar_search.hpp>
+#include <boost/graph/compressed_sparse_row_graph.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "ridgeline/planning/GridPlanner.hpp"
+#include "ridgeline/terrain/Random.hpp"
+
+namespace {
+
+using ridgeline::Random;
+using ridgeline::planning::GridPlanner;
+using ridgeline::planning::Heuristic;
+using ridgeline::planning::SearchParams;
+using ridgeline::terrain::CostGrid;
+using ridgeline::terrain::Index;
+
+struct Args {
+  int size{2048};
+  int queries{20};
+  double blocked{0.25};
+  std::uint64_t seed{1};
+  bool bgl{true};
+  bool costs{true};
+};
+
+Args parse(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; i += 2) {
+    const std::string k = argv[i];
+    if (k == "--no-bgl" || k == "--no-costs") {
+      (k == "--no-bgl" ? a.bgl : a.costs) = false;
+      --i;
+      continue;
+    }
+    if (i + 1 >= argc) {
+      std::fprintf(stderr, "option %s needs a value\n", k.c_str());
+      std::exit(2);
+    }
+    if (k == "--size") {
+      a.size = std::atoi(argv[i + 1]);
+    } else if (k == "--queries") {
+      a.queries = std::atoi(argv[i + 1]);
+    } else if (k == "--blocked") {
+      a.blocked = std::atof(argv[i + 1]);
+    } else if (k == "--seed") {
+      a.seed = std::strtoull(argv[i + 1], nullptr, 10);
+    } else {
+      std::fprintf(stderr, "unknown option %s\n", k.c_str());
+      std::exit(2);
+    }
+  }
+  return a;
+}
+
+// Terrain-like grid: clustered obstacles (blobs) covering about `blocked` of the cells, and a
+// smooth cost field on the free ones.
+CostGrid make_grid(const Args& a) {
+  ridgeline::terrain::GridGeometry g;
+  g.width = a.size;
+  g.height = a.size;
+  g.resolution_m = 0.5;
+  CostGrid grid(g);
+  Random rng(a.seed);
+  for (int y = 0; y < a.size; ++y) {
+    for (int x = 0; x < a.size; ++x) {
+      grid.at(Index(x, y)) =
+          a.costs ? static_cast<float>(0.25 * (1.0 + std::sin(x * 0.013) * std::cos(y * 0.017))) : 0.0F;
+    }
+  }
+  const double target = a.blocked * a.size * a.size;
+  double covered = 0.0;
+  while (covered < target) {
+    const int cx = rng.uniform_int(0, a.size - 1);
+    const int cy = rng.uniform_int(0, a.size - 1);
+    const int r = rng.uniform_int(2, 12);
+    for (int y = std::max(0, cy - r); y <= std::min(a.size - 1, cy + r); ++y) {
+      for (int x = std::max(0, cx - r); x <= std::min(a.size - 1, cx + r); ++x) {
+        if ((x - cx) * (x - cx) + (y - cy) * (y - cy) <= r * r && !std::isinf(grid.at(Index(x, y)))) {
+          grid.at(Index(x, y)) = CostGrid::kLethal;
+          covered += 1.0;
+        }
+      }
+    }
+  }
+  return grid;
+}
+
+// ---- The BGL peer: the same 8-connected graph, no corner cutting, the same step costs. ----
+struct EdgeWeight {
+  double weight;
+};
+using BglGraph = boost::compressed_sparse_row_graph<boost::directedS, boost::no_property, EdgeWeight>;
+using Vertex = boost::graph_traits<BglGraph>::vertex_descriptor;
+
+struct FoundGoal {};
+
+class GoalVisitor : public boost::default_astar_visitor {
+ public:
+  explicit GoalVisitor(Vertex goal, std::size_t* examined) : goal_(goal), examined_(examined) {}
+  template <class G>
+  void examine_vertex(Vertex u, const G& /*g*/) {
+    ++*examined_;
+    if (u == goal_) {
+      throw FoundGoal{};
+    }
+  }
+
+ private:
+  Vertex goal_;
+  std::size_t* examined_;
+};
+
+class EuclideanToGoal : public boost::astar_heuristic<BglGraph, double> {
+ public:
+  EuclideanToGoal(int width, Index goal, double res) : width_(width), goal_(std::move(goal)), res_(res) {}
+  double operator()(Vertex v) const {
+    const int x = static_cast<int>(v % static_cast<Vertex>(width_));
+    const int y = static_cast<int>(v / static_cast<Vertex>(width_));
+    return std::hypot(static_cast<double>(x - goal_.x()), static_cast<double>(y - goal_.y())) * res_;
+  }
+
+ private:
+  int width_;
+  Index goal_;
+  double res_;
+};
+
+BglGraph make_bgl_graph(const GridPlanner& planner) {
+  const auto& model = planner.cost_model();
+  const auto& geo = model.geometry();
+  std::vector<std::pair<Vertex, Vertex>> edges;
+  std::vector<EdgeWeight> weights;
+  edges.reserve(geo.cell_count() * 7);
+  weights.reserve(geo.cell_count() * 7);
+  for (int y = 0; y < geo.height; ++y) {
+    for (int x = 0; x < geo.width; ++x) {
+      const Index c(x, y);
+      if (model.blocked(c)) {
+        continue;
+      }
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const Index n(x + dx, y + dy);
+          if ((dx == 0 && dy == 0) || model.blocked(n)) {
+            continue;
+          }
+          if (dx != 0 && dy != 0 && (model.blocked(Index(x + dx, y)) || model.blocked(Index(x, y + dy)))) {
+            continue;
+          }
+          const double len = (dx != 0 && dy != 0 ? std::sqrt(2.0) : 1.0) * geo.resolution_m;
+          edges.emplace_back(geo.linear(c), geo.linear(n));
+          weights.push_back({len * 0.5 * (static_cast<double>(model.multiplier(c)) + model.multiplier(n))});
+        }
+      }
+    }
+  }
+  return BglGraph(boost::edges_are_sorted, edges.begin(), edges.end(), weights.begin(), geo.cell_count());
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Args args = parse(argc, argv);
+  std::printf("grid %dx%d, %.0f %% blocked in blobs, %s, %d queries, seed %llu\n", args.size, args.size,
+              args.blocked * 100.0, args.costs ? "a smooth cost field on free cells" : "free cells cost 0",
+              args.queries, static_cast<unsigned long long>(args.seed));
+  const CostGrid grid = make_grid(args);
+
+  SearchParams euclid;
+  SearchParams octile;
+  octile.heuristic = Heuristic::kOctile;
+  GridPlanner planner(grid, euclid);
+  GridPlanner planner_octile(grid, octile);
+
+  // Queries between random free cells at least half the grid apart that are connected.
+  std::vector<std::pair<Index, Index>> queries;
+  Random rng(args.seed + 99);
+  while (static_cast<int>(queries.size()) < args.queries) {
+    const Index a(rng.uniform_int(0, args.size - 1), rng.uniform_int(0, args.size - 1));
+    const Index b(rng.uniform_int(0, args.size - 1), rng.uniform_int(0, args.size - 1));
+    if (planner.cost_model().blocked(a) || planner.cost_model().blocked(b) ||
+        std::hypot(a.x() - b.x(), a.y() - b.y()) < args.size / 2.0) {
+      continue;
+    }
+    queries.emplace_back(a, b);
+  }
+
+  auto t0 = std::chrono::steady_clock::now();
+  const BglGraph g = args.bgl ? make_bgl_graph(planner) : BglGraph();
+  std::printf("BGL graph: %zu vertices, %zu edges, built in %.1f s (not timed below)\n\n",
+              static_cast<std::size_t>(boost::num_vertices(g)), static_cast<std::size_t>(boost::num_edges(g)),
+              seconds_since(t0));
+  const std::size_t n = args.bgl ? boost::num_vertices(g) : 0;
+  std::vector<Vertex> pred(n);
+  std::vector<double> dist(n);
+  std::vector<double> rank(n);
+  std::vector<boost::default_color_type> color(n);
+
+  double t_ours = 0.0;
+  double t_octile = 0.0;
+  double t_bgl = 0.0;
+  std::size_t exp_ours = 0;
+  std::size_t exp_octile = 0;
+  std::size_t exp_bgl = 0;
+  int mismatches = 0;
+  int found = 0;
+  std::printf("| query | ours (ms) | expanded | BGL astar_search (ms) | examined | cost ours | cost BGL | ratio |\n");
+  std::printf("| --- | --- | --- | --- | --- | --- | --- | --- |\n");
+  for (std::size_t q = 0; q < queries.size(); ++q) {
+    const auto& [a, b] = queries[q];
+    t0 = std::chrono::steady_clock::now();
+    const auto r = planner.plan(a, b);
+    const double to = seconds_since(t0);
+    t0 = std::chrono::steady_clock::now();
+    const auto ro = planner_octile.plan(a, b);
+    t_octile += seconds_since(t0);
+    exp_octile += ro.stats.expanded;
+
+    const Vertex s = grid.geometry.linear(a);
+    const Vertex goal = grid.geometry.linear(b);
+    std::size_t examined = 0;
+    double bgl_cost = INFINITY;
+    t0 = std::chrono::steady_clock::now();
+    try {
+      if (!args.bgl) {
+        throw FoundGoal{};
+      }
+      boost::astar_search(g, s, EuclideanToGoal(args.size, b, grid.geometry.resolution_m),
+                          boost::predecessor_map(pred.data())
+                              .distance_map(dist.data())
+                              .rank_map(rank.data())
+                              .color_map(color.data())
+                              .weight_map(boost::get(&EdgeWeight::weight, g))
+                              .visitor(GoalVisitor(goal, &examined)));
+    } catch (const FoundGoal&) {
+      bgl_cost = args.bgl ? dist[goal] : ro.stats.cost;
+    }
+    const double tb = seconds_since(t0);
+    const double cost = r.found() ? r.stats.cost : INFINITY;
+    const bool same = (std::isinf(cost) && std::isinf(bgl_cost)) ||
+                      (std::abs(cost - bgl_cost) <= 1e-9 * std::max(1.0, bgl_cost) &&
+                       std::abs(ro.stats.cost - bgl_cost) <= 1e-9 * std::max(1.0, bgl_cost));
+    mismatches += same ? 0 : 1;
+    found += r.found() ? 1 : 0;
+    t_ours += to;
+    t_bgl += tb;
+    exp_ours += r.stats.expanded;
+    exp_bgl += examined;
+    std::printf("| %zu | %.1f | %zu | %.1f | %zu | %.3f | %.3f | %.2fx |\n", q + 1, to * 1e3, r.stats.expanded,
+                tb * 1e3, examined, cost, bgl_cost, tb / to);
+  }
+  std::printf("\n| planner | total (s) | expansions | expansions/s | vs BGL |\n| --- | --- | --- | --- | --- |\n");
+  std::printf("| ridgeline A* (euclidean) | %.3f | %zu | %.3g | %.2fx faster |\n", t_ours, exp_ours, exp_ours / t_ours,
+              t_bgl / t_ours);
+  std::printf("| ridgeline A* (octile) | %.3f | %zu | %.3g | %.2fx faster |\n", t_octile, exp_octile,
+              exp_octile / t_octile, t_bgl / t_octile);
+  std::printf("| BGL astar_search (euclidean) | %.3f | %zu | %.3g | 1.00x |\n", t_bgl, exp_bgl, exp_bgl / t_bgl);
+  std::printf("\n%d of %zu queries found a path; cost mismatches against BGL: %d\n", found, queries.size(), mismatches);
+  return mismatches == 0 ? 0 : 1;
+}

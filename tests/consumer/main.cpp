@@ -1,0 +1,24 @@
+// Plans across a small grid with a wall using the installed ridgeline::planning.
+#include <cstdio>
+
+#include <ridgeline/planning/GridPlanner.hpp>
+#include <ridgeline/planning/PathPruning.hpp>
+
+int main() {
+  ridgeline::terrain::GridGeometry geometry;
+  geometry.width = 10;
+  geometry.height = 10;
+  ridgeline::terrain::CostGrid grid(geometry);
+  for (int y = 0; y < 8; ++y) {
+    grid.at({5, y}) = ridgeline::terrain::CostGrid::kLethal;
+  }
+  ridgeline::planning::GridPlanner planner(grid, ridgeline::planning::SearchParams{});
+  const auto result = planner.plan(ridgeline::terrain::Index(0, 0), ridgeline::terrain::Index(9, 0));
+  if (!result.found()) {
+    std::printf("no path: %s\n", result.message.c_str());
+    return 1;
+  }
+  const auto pruned = ridgeline::planning::prune_path(planner.cost_model(), result.cells);
+  std::printf("found: %.3f m, %zu waypoints after pruning\n", result.stats.length_m, pruned.waypoints.size());
+  return pruned.waypoints.size() >= 3 ? 0 : 1;
+}
