@@ -153,8 +153,8 @@ INSTANTIATE_TEST_SUITE_P(
                       Setting{Connectivity::kEight, false, true, Heuristic::kOctile},
                       Setting{Connectivity::kFour, false, false, Heuristic::kEuclidean},
                       Setting{Connectivity::kFour, false, true, Heuristic::kOctile}),
-    [](const ::testing::TestParamInfo<Setting>& info) {
-      const Setting& s = info.param;
+    [](const ::testing::TestParamInfo<Setting>& param_info) {
+      const Setting& s = param_info.param;
       return std::string(s.connectivity == Connectivity::kFour ? "four" : "eight") +
              (s.corner_cutting ? "_cutting" : "") + (s.costs ? "_costs" : "_binary") +
              (s.heuristic == Heuristic::kOctile ? "_octile" : "_euclidean");
