@@ -58,10 +58,9 @@ terrain::Index to_cell(const std::string& text, const std::string& what, bool ce
 }
 
 int run_plan(const PlanOptions& o) {
-  terrain::CostGrid grid = load_map_input(o.map).cost;
-  if (o.robot_radius_m > 0.0) {
-    grid = terrain::inflate_lethal(grid, o.robot_radius_m);
-  }
+  const terrain::CostGrid original = load_map_input(o.map).cost;
+  const terrain::CostGrid grid =
+      o.robot_radius_m > 0.0 ? terrain::inflate_lethal(original, o.robot_radius_m) : original;
   const terrain::Index start = to_cell(o.start, "--start", o.cells, grid.geometry);
   const terrain::Index goal = to_cell(o.goal, "--goal", o.cells, grid.geometry);
   planning::SearchParams params = o.search;
@@ -106,7 +105,10 @@ int run_plan(const PlanOptions& o) {
     if (grid.geometry.contains(goal)) {
       content.goal = &goal;
     }
-    check_or_exit(terrain::write_png(o.image, render::draw_grid_figure(grid, content)));
+    if (o.robot_radius_m > 0.0) {
+      content.inflated = &grid;
+    }
+    check_or_exit(terrain::write_png(o.image, render::draw_grid_figure(original, content)));
   }
   return result.found() ? kExitOk : kExitNoPath;
 }

@@ -21,6 +21,8 @@ terrain::Image draw_grid_figure(const terrain::CostGrid& grid, const GridFigureC
       Rgb color{255, 255, 255};
       if (terrain::CostGrid::is_lethal(c)) {
         color = {0, 0, 0};
+      } else if (content.inflated != nullptr && terrain::CostGrid::is_lethal(content.inflated->at(terrain::Index(x, y)))) {
+        color = {150, 150, 150};
       } else if (terrain::CostGrid::is_unknown(c)) {
         color = {214, 196, 170};
       } else if (c > 0.0F) {
@@ -60,7 +62,7 @@ terrain::Image draw_grid_figure(const terrain::CostGrid& grid, const GridFigureC
   for (const auto& c : content.pruned) {
     canvas.disc(px_x(c.x() + 0.5), px_y(c.y() + 0.5), thick * 1.2, {245, 200, 0});
   }
-  const double marker = std::max(3.0, s * 0.4);
+  const double marker = std::max(5.0, s * 0.4);
   if (content.start != nullptr) {
     canvas.disc(px_x(content.start->x() + 0.5), px_y(content.start->y() + 0.5), marker, {220, 30, 30});
   }

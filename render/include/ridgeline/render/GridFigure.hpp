@@ -17,6 +17,8 @@ struct GridFigureContent {
   std::vector<terrain::Index> pruned;
   const terrain::Index* start{nullptr};
   const terrain::Index* goal{nullptr};
+  //! The grid after inflation by the vehicle's radius, if any: cells lethal only there are grey.
+  const terrain::CostGrid* inflated{nullptr};
 };
 
 struct GridFigureStyle {
