@@ -11,13 +11,7 @@ namespace {
 using terrain::CostGrid;
 using terrain::Index;
 
-CostGrid empty_grid(int w, int h, double res = 1.0) {
-  terrain::GridGeometry g;
-  g.width = w;
-  g.height = h;
-  g.resolution_m = res;
-  return CostGrid(g);
-}
+using test::empty_grid;
 
 TEST(CostModel, FreeSegmentCostsItsLength) {
   const CostModel m(empty_grid(20, 20, 0.5), SearchParams{});

@@ -161,10 +161,7 @@ INSTANTIATE_TEST_SUITE_P(
     });
 
 TEST(GridPlanner, UnknownPolicies) {
-  terrain::GridGeometry g;
-  g.width = 5;
-  g.height = 1;
-  CostGrid grid(g);
+  CostGrid grid = test::empty_grid(5, 1);
   grid.at(Index(2, 0)) = CostGrid::kUnknown;
   SearchParams p;
   EXPECT_EQ(plan(grid, Index(0, 0), Index(4, 0), p).status, PlanStatus::kNoPath);
@@ -178,10 +175,7 @@ TEST(GridPlanner, UnknownPolicies) {
 }
 
 TEST(GridPlanner, Statuses) {
-  terrain::GridGeometry g;
-  g.width = 10;
-  g.height = 10;
-  CostGrid grid(g);
+  CostGrid grid = test::empty_grid(10, 10);
   for (int y = 0; y < 10; ++y) {
     grid.at(Index(5, y)) = CostGrid::kLethal;  // a wall: left and right halves are disconnected
   }
@@ -217,10 +211,7 @@ TEST(GridPlanner, TimeBudget) {
 }
 
 TEST(GridPlanner, GoalTolerance) {
-  terrain::GridGeometry g;
-  g.width = 20;
-  g.height = 3;
-  CostGrid grid(g);
+  CostGrid grid = test::empty_grid(20, 3);
   grid.at(Index(19, 1)) = CostGrid::kLethal;
   SearchParams p;
   EXPECT_EQ(plan(grid, Index(0, 1), Index(19, 1), p).status, PlanStatus::kGoalBlocked);

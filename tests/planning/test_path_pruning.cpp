@@ -13,10 +13,7 @@ using terrain::CostGrid;
 using terrain::Index;
 
 TEST(PathPruning, StraightensAnOpenGrid) {
-  terrain::GridGeometry g;
-  g.width = 30;
-  g.height = 30;
-  const CostGrid grid(g);
+  const CostGrid grid = test::empty_grid(30, 30);
   GridPlanner planner(grid, SearchParams{});
   const PlanResult r = planner.plan(Index(0, 0), Index(29, 10));
   ASSERT_TRUE(r.found());
@@ -28,10 +25,7 @@ TEST(PathPruning, StraightensAnOpenGrid) {
 }
 
 TEST(PathPruning, KeepsTheCornerAroundAWall) {
-  terrain::GridGeometry g;
-  g.width = 20;
-  g.height = 20;
-  CostGrid grid(g);
+  CostGrid grid = test::empty_grid(20, 20);
   for (int y = 0; y < 15; ++y) {
     grid.at(Index(10, y)) = CostGrid::kLethal;
   }
@@ -81,10 +75,7 @@ TEST(PathPruning, NeverCostlierAndAlwaysCollisionFree) {
 TEST(PathPruning, CostlyShortcutIsRefused) {
   // A band of costly cells between two points: the straight line is free of lethal cells but
   // costs more than going around, so it must not replace the path.
-  terrain::GridGeometry g;
-  g.width = 21;
-  g.height = 9;
-  CostGrid grid(g);
+  CostGrid grid = test::empty_grid(21, 9);
   for (int y = 0; y < 7; ++y) {
     grid.at(Index(10, y)) = 1.0F;
   }
