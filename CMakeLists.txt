@@ -10,6 +10,8 @@ endif()
 option(BUILD_SHARED_LIBS "Build ridgeline's libraries as shared libraries" ON)
 option(RIDGELINE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(RIDGELINE_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(RIDGELINE_BUILD_FUZZERS "Build the libFuzzer harnesses (clang; instruments everything)" OFF)
+set(RIDGELINE_SANITIZE "" CACHE STRING "Sanitizers for a checking build, e.g. address,undefined")
 
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
@@ -26,6 +28,22 @@ target_compile_options(ridgeline_warnings INTERFACE
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(RidgelineModule)
+
+# A checking build instruments every target of this project the same way, so these flags are
+# directory-wide on purpose (a sanitizer build is a separate build directory).
+if(RIDGELINE_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "RIDGELINE_BUILD_FUZZERS needs clang (CC=clang CXX=clang++)")
+  endif()
+  if(NOT RIDGELINE_SANITIZE)
+    set(RIDGELINE_SANITIZE "address,undefined")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(RIDGELINE_SANITIZE)
+  add_compile_options(-fsanitize=${RIDGELINE_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${RIDGELINE_SANITIZE})
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 

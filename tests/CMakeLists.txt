@@ -24,6 +24,9 @@ add_subdirectory(apps)
 if(RIDGELINE_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
+if(RIDGELINE_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
 
 # `cmake --install` + find_package(ridgeline) from a separate project (tests/consumer).
 add_test(NAME install_and_consume
