@@ -97,6 +97,7 @@ class RadixHeap {
     ties_.clear();
     last_ = 0;
     size_ = 0;
+    occupied_ = 0;
   }
   bool empty() const { return size_ == 0; }
   //! The node that pop() returns next, if known without work (refilling early would change the
@@ -116,13 +117,17 @@ class RadixHeap {
       push_tie(Tie{e.h, e.node, e.f});
       return;
     }
-    buckets_[bucket_of(key)].push_back(Item{key, e.h, e.node});
+    const std::size_t b = bucket_of(key);
+    buckets_[b].push_back(Item{key, e.h, e.node});
+    occupied_ |= std::uint64_t{1} << (b - 1);
   }
   OpenEntry pop() {
     if (ties_.empty()) {
       refill();
     }
-    std::pop_heap(ties_.begin(), ties_.end(), tie_after);
+    if (ties_.size() > 1) {
+      std::pop_heap(ties_.begin(), ties_.end(), tie_after);
+    }
     const Tie t = ties_.back();
     ties_.pop_back();
     --size_;
@@ -156,15 +161,22 @@ class RadixHeap {
   }
   void push_tie(const Tie& t) {
     ties_.push_back(t);
-    std::push_heap(ties_.begin(), ties_.end(), tie_after);
+    if (ties_.size() > 1) {
+      std::push_heap(ties_.begin(), ties_.end(), tie_after);
+    }
   }
   // Moves the entries with the next smallest key into ties_.
   void refill() {
-    std::size_t i = 1;
-    while (buckets_[i].empty()) {
-      ++i;
-    }
+    // The lowest non-empty bucket, from the occupancy mask (bit i - 1 stands for bucket i).
+    const std::size_t i = static_cast<std::size_t>(__builtin_ctzll(occupied_)) + 1;
+    occupied_ &= occupied_ - 1;
     auto& b = buckets_[i];
+    if (b.size() == 1) {  // the common case: nothing to redistribute
+      last_ = b.front().key;
+      ties_.push_back(Tie{b.front().h, b.front().node, value(last_)});
+      b.clear();
+      return;
+    }
     std::uint64_t min_key = b.front().key;
     for (const Item& it : b) {
       min_key = std::min(min_key, it.key);
@@ -175,17 +187,22 @@ class RadixHeap {
       if (it.key == last_) {
         ties_.push_back(Tie{it.h, it.node, f});
       } else {
-        buckets_[bucket_of(it.key)].push_back(it);
+        const std::size_t to = bucket_of(it.key);
+        buckets_[to].push_back(it);
+        occupied_ |= std::uint64_t{1} << (to - 1);
       }
     }
     b.clear();
-    std::make_heap(ties_.begin(), ties_.end(), tie_after);
+    if (ties_.size() > 1) {
+      std::make_heap(ties_.begin(), ties_.end(), tie_after);
+    }
   }
 
   std::array<std::vector<Item>, 65> buckets_;
   std::vector<Tie> ties_;
   std::uint64_t last_{0};
   std::size_t size_{0};
+  std::uint64_t occupied_{0};  // bit i - 1 set: bucket i is not empty
 };
 
 }  // namespace ridgeline::planning::detail
