@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev
-  libpcl-dev libmpich-dev
+  libpcl-dev
   liboctomap-dev
   libassimp-dev
   libosmesa6-dev libgl-dev
