@@ -1,0 +1,50 @@
+#pragma once
+
+#include <vector>
+
+#include "ridgeline/terrain/GridGeometry.hpp"
+
+namespace ridgeline::terrain {
+
+/**
+ * Terrain features computed from an elevation layer (row-major, NaN unknown). All are O(cells *
+ * window). Unknown cells give NaN.
+ */
+
+/**
+ * Slope in degrees by Horn's method (Horn 1981, "Hill shading and the reflectance map"), the 3x3
+ * weighted finite difference that `gdaldem slope` uses: on every cell whose 8 neighbours are known
+ * it equals gdaldem's value. A missing neighbour is replaced by the reflection of the opposite one
+ * through the centre (or the centre value when both are missing), so edges get a slope as well.
+ */
+std::vector<float> compute_slope_deg(const GridGeometry& geometry, const std::vector<float>& elevation);
+
+/**
+ * Roughness: the RMS residual of the least-squares plane z = a x + b y + c fitted to the known
+ * cells whose centres lie within radius_m of the cell's centre (at least the 3x3 neighbourhood)
+ * [m]. Cells with fewer than 4 known samples are NaN.
+ */
+std::vector<float> compute_roughness(const GridGeometry& geometry, const std::vector<float>& elevation, double radius_m);
+
+//! Step height within a window: rise = highest neighbour above the cell, drop = lowest below it.
+struct StepLayers {
+  std::vector<float> rise;  //!< >= 0 [m]
+  std::vector<float> drop;  //!< >= 0 [m]
+  std::vector<float> step;  //!< the larger of the two, signed: +rise or -drop [m]
+};
+
+//! Step heights over the known cells within radius_m (at least the 8 neighbours) of each cell.
+StepLayers compute_step(const GridGeometry& geometry, const std::vector<float>& elevation, double radius_m);
+
+/**
+ * Gully (negative obstacle) depth [m]: along each of 4 directions (the axes and diagonals), the
+ * highest known cell within max_width_m on either side is found; the cell is in a gully along that
+ * direction when both sides are higher, by the lower of the two; the layer holds the deepest such
+ * value over the directions if it reaches min_depth_m, else 0. So a trench up to max_width_m wide
+ * reports its depth inside and 0 outside, and a drop-off edge next to a ravine narrower than that
+ * is found from both banks.
+ */
+std::vector<float> compute_gully_depth(const GridGeometry& geometry, const std::vector<float>& elevation,
+                                       double max_width_m, double min_depth_m);
+
+}  // namespace ridgeline::terrain

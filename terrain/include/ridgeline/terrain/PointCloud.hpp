@@ -1,0 +1,49 @@
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace ridgeline::terrain {
+
+/**
+ * A plain 3D point cloud. Points are stored as floats relative to `offset_m` (double), so that
+ * georeferenced data (UTM eastings of 1e5-1e6 m) keep millimetre precision: the map-frame position
+ * of point i is offset_m + points[i].cast<double>() [m].
+ */
+struct PointCloud {
+  //! Map-frame origin of the stored coordinates [m].
+  Eigen::Vector3d offset_m{0.0, 0.0, 0.0};
+  //! Points relative to offset_m [m].
+  std::vector<Eigen::Vector3f> points;
+
+  std::size_t size() const { return points.size(); }
+  bool empty() const { return points.empty(); }
+  Eigen::Vector3d position(std::size_t i) const { return offset_m + points[i].cast<double>(); }
+};
+
+/**
+ * A triangle mesh (vertices relative to offset_m as in PointCloud, and triangles as three vertex
+ * indices, counter-clockwise seen from above for an upward-facing surface).
+ */
+struct TriangleMesh {
+  Eigen::Vector3d offset_m{0.0, 0.0, 0.0};
+  std::vector<Eigen::Vector3f> vertices;
+  std::vector<std::array<std::uint32_t, 3>> triangles;
+
+  Eigen::Vector3d position(std::size_t i) const { return offset_m + vertices[i].cast<double>(); }
+};
+
+//! Axis-aligned bounds of a cloud in the map frame [m]; empty clouds give min > max.
+struct Bounds3 {
+  Eigen::Vector3d min_m{1.0, 1.0, 1.0};
+  Eigen::Vector3d max_m{0.0, 0.0, 0.0};
+  bool empty() const { return (min_m.array() > max_m.array()).any(); }
+};
+
+Bounds3 bounds_of(const PointCloud& cloud);
+Bounds3 bounds_of(const TriangleMesh& mesh);
+
+}  // namespace ridgeline::terrain

@@ -1,0 +1,70 @@
+#pragma once
+
+#include <cstddef>
+
+#include "ridgeline/terrain/EsriAscii.hpp"
+#include "ridgeline/terrain/Expected.hpp"
+#include "ridgeline/terrain/LayeredGrid.hpp"
+#include "ridgeline/terrain/PointCloud.hpp"
+#include "ridgeline/terrain/Progress.hpp"
+
+namespace ridgeline::terrain {
+
+//! Names of the layers that the terrain pipeline writes into a LayeredGrid.
+namespace layers {
+inline constexpr const char* kElevation = "elevation";  //!< ground height [m]
+inline constexpr const char* kMin = "min";              //!< lowest sample [m]
+inline constexpr const char* kMax = "max";              //!< highest sample [m]
+inline constexpr const char* kCount = "count";          //!< samples in the cell
+inline constexpr const char* kClutter = "clutter";      //!< obstacle height above ground, below clearance [m]
+inline constexpr const char* kSlope = "slope";          //!< [deg]
+inline constexpr const char* kRoughness = "roughness";  //!< plane-fit RMS residual [m]
+inline constexpr const char* kStep = "step";            //!< signed step: + rise, - drop [m]
+inline constexpr const char* kRise = "rise";            //!< [m]
+inline constexpr const char* kDrop = "drop";            //!< [m]
+inline constexpr const char* kGully = "gully";          //!< depth below both banks [m]
+}  // namespace layers
+
+//! How samples become cells.
+struct RasterizeParams {
+  //! Samples more than this above a cell's lowest sample do not belong to its ground [m].
+  double ground_band_m{0.2};
+  //! Samples above ground + ground_band and up to ground + clearance are clutter (trunks, rocks,
+  //! bushes); higher ones (canopies, overhangs) are ignored for traversability [m].
+  double clearance_height_m{2.0};
+  ProgressCallback progress;
+};
+
+/**
+ * The grid geometry covering `bounds` with square cells of `cell_size_m`, its origin snapped to a
+ * multiple of the cell size. Fails with kInvalidArgument for a bad cell size or empty bounds and
+ * with kLimitExceeded when the grid would have more than `max_cells` cells.
+ */
+Expected<GridGeometry> geometry_from_bounds(const Bounds3& bounds, double cell_size_m,
+                                            std::size_t max_cells = std::size_t{1} << 26);
+
+/**
+ * Bins a cloud into `geometry` (points outside are ignored) in two passes, O(points + cells).
+ * Layers: min, max, count, elevation = mean of the samples within ground_band_m of the lowest,
+ * clutter (see RasterizeParams). Cells without points are NaN (count 0).
+ */
+Expected<LayeredGrid> rasterize(const PointCloud& cloud, const GridGeometry& geometry, const RasterizeParams& params = {});
+
+/**
+ * Rasterises a mesh by its triangles: every cell centre inside a triangle's xy projection gets the
+ * triangle's interpolated height (so a coarse mesh fills the grid), and every vertex is binned too
+ * (so triangles smaller than a cell count). Then the same layers as for clouds.
+ */
+Expected<LayeredGrid> rasterize(const TriangleMesh& mesh, const GridGeometry& geometry, const RasterizeParams& params = {});
+
+//! A raster as a grid: elevation = min = max = the raster, count 1 (0 where NaN), clutter 0.
+LayeredGrid grid_from_raster(const Raster& raster);
+
+/**
+ * Fills unknown elevation cells whose nearest known cell is within `radius_m`, by inverse-distance
+ * weighting of the known cells within that radius; farther cells stay unknown. Known cells are
+ * not changed; min and max are set to the filled value and clutter to 0. Returns the cells filled.
+ */
+std::size_t fill_holes(LayeredGrid& grid, double radius_m);
+
+}  // namespace ridgeline::terrain

@@ -1,0 +1,84 @@
+#pragma once
+
+#include <cstddef>
+#include <string>
+
+#include "ridgeline/terrain/EsriAscii.hpp"
+#include "ridgeline/terrain/Expected.hpp"
+#include "ridgeline/terrain/LayeredGrid.hpp"
+#include "ridgeline/terrain/PointCloud.hpp"
+#include "ridgeline/terrain/Progress.hpp"
+
+namespace ridgeline::terrain {
+
+//! Options shared by the point-cloud and mesh loaders.
+struct LoadOptions {
+  //! Refuse inputs with more points (or mesh vertices) than this before allocating them [points].
+  std::size_t max_points{std::size_t{1} << 30};
+  //! Drop NaN/inf points instead of failing (organised PCD clouds always drop their NaN points).
+  bool skip_invalid_points{false};
+  ProgressCallback progress;
+};
+
+/**
+ * XYZ text: one point per line, `x y z` separated by spaces, tabs, commas or semicolons; extra
+ * columns are ignored; `#` starts a comment; a first line that is not numeric is taken as a column
+ * header. Errors name the file and line (too few columns, a number that is not finite, no points).
+ */
+Expected<PointCloud> read_xyz(const std::string& path, const LoadOptions& options = {});
+//! Writes `x y z` lines with millimetre precision, atomically.
+Status write_xyz(const std::string& path, const PointCloud& cloud);
+
+/**
+ * LAS 1.2-1.4, uncompressed, point data formats 0-3 and 6-8, read by hand (ASPRS LAS 1.4 R15):
+ * X/Y/Z records scaled and offset by the header; the stored cloud's offset_m is the header offset.
+ * LAZ (a `.laz` name or the compression bit of the point format) fails with kUnsupported and says
+ * to decompress it (`laszip -i in.laz -o out.las`). Header checks: signature, version, header size,
+ * point data offset, record length against the format, point count against the file size, finite
+ * non-zero scales; the errors name the file and the field.
+ */
+Expected<PointCloud> read_las(const std::string& path, const LoadOptions& options = {});
+//! Writes LAS 1.2 point format 0 with the given scale [m] (offset = the cloud's minimum), atomically.
+Status write_las(const std::string& path, const PointCloud& cloud, double scale_m = 0.001);
+
+/**
+ * PCD (ascii, binary, binary_compressed) and PLY (ascii, binary; float or double x/y/z; other
+ * properties ignored) through PCL. Errors name the file and what PCL or the field check found.
+ */
+Expected<PointCloud> read_pcd(const std::string& path, const LoadOptions& options = {});
+Expected<PointCloud> read_ply_cloud(const std::string& path, const LoadOptions& options = {});
+//! PCD data encodings.
+enum class PcdEncoding { kAscii, kBinary, kBinaryCompressed };
+//! Writes a PCD through PCL (float x y z in the map frame: offset_m is added back), atomically.
+Status write_pcd(const std::string& path, const PointCloud& cloud, PcdEncoding encoding = PcdEncoding::kBinary);
+//! Writes a binary little-endian PLY point cloud (float x y z), atomically.
+Status write_ply_cloud(const std::string& path, const PointCloud& cloud);
+
+/**
+ * A mesh through assimp (OBJ, PLY, STL, glTF/GLB, DAE, OFF, ... everything assimp imports),
+ * triangulated, all meshes of the scene merged with their node transforms applied.
+ */
+Expected<TriangleMesh> read_mesh(const std::string& path, const LoadOptions& options = {});
+//! Writes a Wavefront OBJ (`v` and `f` lines), atomically.
+Status write_obj(const std::string& path, const TriangleMesh& mesh);
+
+/**
+ * A GeoTIFF (or any single-band raster GDAL opens) as a Raster: band 1, nodata as NaN, north-up
+ * geotransforms only (rotated ones are refused), square cells. Errors name the file.
+ */
+Expected<Raster> read_geotiff(const std::string& path, std::size_t max_cells = std::size_t{1} << 28);
+//! Writes a Float32 GeoTIFF (deflate-compressed) with NaN written as `nodata`, atomically.
+Status write_geotiff(const std::string& path, const Raster& raster, double nodata = -9999.0);
+
+//! What load_terrain_file() recognised in a file.
+enum class TerrainKind { kPointCloud, kMesh, kOctree, kRaster };
+
+//! The kind of terrain a file name denotes (by extension, case-insensitive), or an Error.
+Expected<TerrainKind> terrain_kind_of(const std::string& path);
+
+//! Reads any supported point cloud by extension: .xyz/.txt/.csv, .las (.laz refused), .pcd, .ply.
+Expected<PointCloud> read_point_cloud(const std::string& path, const LoadOptions& options = {});
+//! Reads a raster by extension: .asc (ESRI ASCII grid) or .tif/.tiff (GDAL).
+Expected<Raster> read_raster(const std::string& path, std::size_t max_cells = std::size_t{1} << 28);
+
+}  // namespace ridgeline::terrain

@@ -1,0 +1,90 @@
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "ridgeline/terrain/CostGrid.hpp"
+#include "ridgeline/terrain/Expected.hpp"
+#include "ridgeline/terrain/LayeredGrid.hpp"
+
+namespace ridgeline::terrain {
+
+//! What unknown cells (no data after hole filling) become in the cost grid.
+enum class UnknownPolicy {
+  kUnknown,  //!< CostGrid::kUnknown: the planner's own unknown-cell policy decides
+  kLethal,   //!< never entered
+  kCost,     //!< TraversabilityParams::unknown_cost
+};
+
+/**
+ * Vehicle and traversability parameters. Each feature maps to a cost by
+ * clamp((value - safe) / (max - safe), 0, 1); beyond max the cell is lethal. The cell's cost is the
+ * weighted mean of the feature costs. Lethal cells are then inflated by footprint_radius_m +
+ * safety_margin_m (the vehicle's centre never comes closer to them than that).
+ */
+struct TraversabilityParams {
+  double safe_slope_deg{10.0};
+  double max_slope_deg{30.0};
+  double slope_weight{1.0};
+  //! Step up (a ledge, a rock, clutter under the clearance height) the vehicle can climb [m].
+  double safe_rise_m{0.05};
+  double max_rise_m{0.3};
+  //! Step down it can descend [m].
+  double safe_drop_m{0.1};
+  double max_drop_m{0.5};
+  double step_weight{1.0};
+  //! Plane-fit RMS residual [m].
+  double safe_roughness_m{0.02};
+  double max_roughness_m{0.15};
+  double roughness_weight{0.5};
+  //! Gully (negative obstacle) depth [m].
+  double safe_gully_depth_m{0.1};
+  double max_gully_depth_m{0.5};
+  double gully_weight{1.0};
+
+  //! Radius of the circle that covers the vehicle [m].
+  double footprint_radius_m{1.0};
+  //! Free height the vehicle needs above the ground [m].
+  double clearance_height_m{2.0};
+  //! Extra distance kept from static obstacles (the paper's 0.5 m) [m].
+  double safety_margin_m{0.5};
+
+  //! Window of the roughness plane fit [m].
+  double roughness_radius_m{0.5};
+  //! Window of the step height [m]; the footprint is added afterwards by the inflation.
+  double step_radius_m{0.5};
+  //! Widest trench that counts as a gully, and its least depth [m].
+  double gully_max_width_m{2.0};
+  double gully_min_depth_m{0.1};
+  //! Unknown cells whose nearest known cell is this close are filled first [m].
+  double hole_fill_radius_m{1.0};
+
+  UnknownPolicy unknown_policy{UnknownPolicy::kUnknown};
+  //! Cost of unknown cells under UnknownPolicy::kCost, in [0, 1].
+  double unknown_cost{0.5};
+};
+
+//! Checks ranges (safe < max, non-negative weights with a positive sum, radii >= 0, ...).
+Status validate(const TraversabilityParams& params);
+
+/**
+ * Adds the feature layers (slope, roughness, step, rise, drop, gully) computed from the
+ * elevation layer with the windows of `params`.
+ */
+void compute_features(LayeredGrid& grid, const TraversabilityParams& params);
+
+//! The cost grid for the planner and what the local planner needs beside it.
+struct TraversabilityResult {
+  CostGrid cost;
+  //! Distance from each cell centre to the nearest lethal cell before inflation [m] (+inf if none).
+  std::vector<float> obstacle_distance_m;
+  std::size_t lethal_before_inflation{0};
+};
+
+/**
+ * The cost grid from a grid with feature layers (see compute_features; the clutter layer, when
+ * present, counts as a rise). Fails with kInvalidArgument for invalid params or a missing layer.
+ */
+Expected<TraversabilityResult> compute_cost(const LayeredGrid& grid, const TraversabilityParams& params);
+
+}  // namespace ridgeline::terrain

@@ -1,0 +1,220 @@
+#include "ridgeline/terrain/Features.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Dense>
+
+#include "Parallel.hpp"
+
+namespace ridgeline::terrain {
+namespace {
+
+constexpr double kRadToDeg = 57.29577951308232;
+
+struct Offset {
+  int dx;
+  int dy;
+};
+
+// Cell offsets within a disk of radius_cells (at least the 8 neighbours), centre excluded.
+std::vector<Offset> disk(double radius_cells) {
+  const double r = std::max(radius_cells, std::sqrt(2.0)) + 1e-9;
+  const int ri = static_cast<int>(std::floor(r));
+  std::vector<Offset> out;
+  for (int dy = -ri; dy <= ri; ++dy) {
+    for (int dx = -ri; dx <= ri; ++dx) {
+      if ((dx != 0 || dy != 0) && dx * dx + dy * dy <= r * r) {
+        out.push_back({dx, dy});
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<float> compute_slope_deg(const GridGeometry& g, const std::vector<float>& z) {
+  std::vector<float> out(z.size(), NAN);
+  const int w = g.width;
+  const int h = g.height;
+  const double res = g.resolution_m;
+  detail::parallel_rows(h, [&](int y_begin, int y_end) {
+    for (int y = y_begin; y < y_end; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const double e = z[static_cast<std::size_t>(y) * w + x];
+        if (std::isnan(e)) {
+          continue;
+        }
+        auto raw = [&](int dx, int dy) -> double {
+          const int xx = x + dx;
+          const int yy = y + dy;
+          if (xx < 0 || yy < 0 || xx >= w || yy >= h) {
+            return NAN;
+          }
+          return z[static_cast<std::size_t>(yy) * w + xx];
+        };
+        auto value = [&](int dx, int dy) -> double {
+          const double v = raw(dx, dy);
+          if (!std::isnan(v)) {
+            return v;
+          }
+          const double opposite = raw(-dx, -dy);
+          return std::isnan(opposite) ? e : 2.0 * e - opposite;
+        };
+        // Horn's weights; rows of the grid grow northwards (y up).
+        const double dzdx = ((value(1, 1) + 2.0 * value(1, 0) + value(1, -1)) -
+                             (value(-1, 1) + 2.0 * value(-1, 0) + value(-1, -1))) / (8.0 * res);
+        const double dzdy = ((value(-1, 1) + 2.0 * value(0, 1) + value(1, 1)) -
+                             (value(-1, -1) + 2.0 * value(0, -1) + value(1, -1))) / (8.0 * res);
+        out[static_cast<std::size_t>(y) * w + x] = static_cast<float>(std::atan(std::sqrt(dzdx * dzdx + dzdy * dzdy)) * kRadToDeg);
+      }
+    }
+  });
+  return out;
+}
+
+std::vector<float> compute_roughness(const GridGeometry& g, const std::vector<float>& z, double radius_m) {
+  std::vector<float> out(z.size(), NAN);
+  const std::vector<Offset> window = disk(radius_m / g.resolution_m);
+  const int w = g.width;
+  const int h = g.height;
+  const double res = g.resolution_m;
+  detail::parallel_rows(h, [&](int y_begin, int y_end) {
+    for (int y = y_begin; y < y_end; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const float zc = z[static_cast<std::size_t>(y) * w + x];
+        if (std::isnan(zc)) {
+          continue;
+        }
+        // Moments of (u, v, dz) in local metres, the centre included (u = v = dz = 0).
+        double n = 1.0;
+        double su = 0, sv = 0, sz = 0, suu = 0, suv = 0, svv = 0, suz = 0, svz = 0, szz = 0;
+        for (const Offset& o : window) {
+          const int xx = x + o.dx;
+          const int yy = y + o.dy;
+          if (xx < 0 || yy < 0 || xx >= w || yy >= h) {
+            continue;
+          }
+          const float zn = z[static_cast<std::size_t>(yy) * w + xx];
+          if (std::isnan(zn)) {
+            continue;
+          }
+          const double u = o.dx * res;
+          const double v = o.dy * res;
+          const double d = static_cast<double>(zn) - zc;
+          n += 1.0;
+          su += u;
+          sv += v;
+          sz += d;
+          suu += u * u;
+          suv += u * v;
+          svv += v * v;
+          suz += u * d;
+          svz += v * d;
+          szz += d * d;
+        }
+        if (n < 4.0) {
+          continue;
+        }
+        Eigen::Matrix3d a;
+        a << suu, suv, su, suv, svv, sv, su, sv, n;
+        const Eigen::Vector3d b(suz, svz, sz);
+        const double det = a.determinant();
+        if (!(std::abs(det) > 1e-12 * std::pow(suu + svv + 1e-30, 2) * n)) {
+          continue;  // collinear samples: no plane
+        }
+        const Eigen::Vector3d coef = a.inverse() * b;
+        const double ssr = std::max(0.0, szz - coef.dot(b));
+        out[static_cast<std::size_t>(y) * w + x] = static_cast<float>(std::sqrt(ssr / n));
+      }
+    }
+  });
+  return out;
+}
+
+StepLayers compute_step(const GridGeometry& g, const std::vector<float>& z, double radius_m) {
+  StepLayers s;
+  s.rise.assign(z.size(), NAN);
+  s.drop.assign(z.size(), NAN);
+  s.step.assign(z.size(), NAN);
+  const std::vector<Offset> window = disk(radius_m / g.resolution_m);
+  const int w = g.width;
+  const int h = g.height;
+  detail::parallel_rows(h, [&](int y_begin, int y_end) {
+    for (int y = y_begin; y < y_end; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const std::size_t i = static_cast<std::size_t>(y) * w + x;
+        const float zc = z[i];
+        if (std::isnan(zc)) {
+          continue;
+        }
+        float hi = zc;
+        float lo = zc;
+        for (const Offset& o : window) {
+          const int xx = x + o.dx;
+          const int yy = y + o.dy;
+          if (xx < 0 || yy < 0 || xx >= w || yy >= h) {
+            continue;
+          }
+          const float zn = z[static_cast<std::size_t>(yy) * w + xx];
+          if (!std::isnan(zn)) {
+            hi = std::max(hi, zn);
+            lo = std::min(lo, zn);
+          }
+        }
+        s.rise[i] = hi - zc;
+        s.drop[i] = zc - lo;
+        s.step[i] = s.rise[i] >= s.drop[i] ? s.rise[i] : -s.drop[i];
+      }
+    }
+  });
+  return s;
+}
+
+std::vector<float> compute_gully_depth(const GridGeometry& g, const std::vector<float>& z, double max_width_m,
+                                       double min_depth_m) {
+  std::vector<float> out(z.size(), NAN);
+  const int w = g.width;
+  const int h = g.height;
+  const Offset dirs[4] = {{1, 0}, {0, 1}, {1, 1}, {1, -1}};
+  detail::parallel_rows(h, [&](int y_begin, int y_end) {
+    for (int y = y_begin; y < y_end; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const std::size_t i = static_cast<std::size_t>(y) * w + x;
+        const float zc = z[i];
+        if (std::isnan(zc)) {
+          continue;
+        }
+        float best = 0.0F;
+        for (const Offset& d : dirs) {
+          const double step_m = g.resolution_m * std::sqrt(static_cast<double>(d.dx * d.dx + d.dy * d.dy));
+          const int k_max = static_cast<int>(std::floor(max_width_m / step_m + 1e-9));
+          float side[2] = {-INFINITY, -INFINITY};
+          for (int s = 0; s < 2; ++s) {
+            const int sign = s == 0 ? 1 : -1;
+            for (int k = 1; k <= k_max; ++k) {
+              const int xx = x + sign * k * d.dx;
+              const int yy = y + sign * k * d.dy;
+              if (xx < 0 || yy < 0 || xx >= w || yy >= h) {
+                break;
+              }
+              const float zn = z[static_cast<std::size_t>(yy) * w + xx];
+              if (!std::isnan(zn)) {
+                side[s] = std::max(side[s], zn);
+              }
+            }
+          }
+          const float depth = std::min(side[0], side[1]) - zc;
+          if (std::isfinite(depth)) {
+            best = std::max(best, depth);
+          }
+        }
+        out[i] = best >= min_depth_m ? best : 0.0F;
+      }
+    }
+  });
+  return out;
+}
+
+}  // namespace ridgeline::terrain

@@ -1,0 +1,81 @@
+#pragma once
+// Small helpers shared by the terrain loaders (private to ridgeline::terrain).
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "ridgeline/terrain/Expected.hpp"
+#include "ridgeline/terrain/Progress.hpp"
+
+namespace ridgeline::terrain::detail {
+
+inline std::string lower_extension(const std::string& path) {
+  const auto slash = path.find_last_of("/\\");
+  const auto dot = path.find_last_of('.');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) {
+    return "";
+  }
+  std::string ext = path.substr(dot + 1);
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+inline Error io_error(const std::string& path, const std::string& what) {
+  return Error{ErrorCode::kIo, path + ": " + what};
+}
+inline Error parse_error(const std::string& path, const std::string& what) {
+  return Error{ErrorCode::kParse, path + ": " + what};
+}
+inline Error cancelled(const std::string& path) { return Error{ErrorCode::kCancelled, path + ": cancelled"}; }
+
+//! Reads a whole file; an Error names it when it cannot be opened or read.
+inline Expected<std::vector<char>> read_whole_file(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) {
+    return io_error(path, std::strerror(errno));
+  }
+  std::vector<char> data;
+  if (std::fseek(f, 0, SEEK_END) == 0) {
+    const long size = std::ftell(f);
+    if (size > 0) {
+      data.resize(static_cast<std::size_t>(size));
+    }
+    std::fseek(f, 0, SEEK_SET);
+  }
+  const std::size_t got = data.empty() ? 0 : std::fread(data.data(), 1, data.size(), f);
+  const bool failed = std::ferror(f) != 0;
+  std::fclose(f);
+  if (failed || got != data.size()) {
+    return io_error(path, "read failed");
+  }
+  return data;
+}
+
+//! Calls a progress callback at most every 1/256 of the work; false when the user cancelled.
+class ProgressTicker {
+ public:
+  ProgressTicker(const ProgressCallback& cb, const char* stage, std::size_t total)
+      : cb_(cb), stage_(stage), total_(total), step_(std::max<std::size_t>(total / 256, 1)), next_(step_) {}
+  bool tick(std::size_t done) {
+    if (!cb_ || done < next_) {
+      return true;
+    }
+    next_ = done + step_;
+    return cb_(stage_, total_ == 0 ? 1.0 : static_cast<double>(done) / static_cast<double>(total_));
+  }
+  bool finish() { return !cb_ || cb_(stage_, 1.0); }
+
+ private:
+  const ProgressCallback& cb_;
+  const char* stage_;
+  std::size_t total_;
+  std::size_t step_;
+  std::size_t next_;
+};
+
+}  // namespace ridgeline::terrain::detail

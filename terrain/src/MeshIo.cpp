@@ -1,0 +1,100 @@
+// Meshes through assimp (the only file of ridgeline::terrain that includes assimp).
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "IoUtil.hpp"
+#include "ridgeline/terrain/AtomicFile.hpp"
+#include "ridgeline/terrain/TerrainIo.hpp"
+
+namespace ridgeline::terrain {
+
+Expected<TriangleMesh> read_mesh(const std::string& path, const LoadOptions& options) {
+  {
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (f == nullptr) {
+      return detail::io_error(path, std::strerror(errno));
+    }
+    std::fclose(f);
+  }
+  Assimp::Importer importer;
+  // Points and lines are dropped; node transforms are applied so that every mesh is in one frame.
+  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                                                     aiProcess_PreTransformVertices | aiProcess_SortByPType);
+  if (scene == nullptr) {
+    return detail::parse_error(path, std::string("assimp could not import the mesh: ") + importer.GetErrorString());
+  }
+  std::size_t vertex_total = 0;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    vertex_total += scene->mMeshes[m]->mNumVertices;
+  }
+  if (vertex_total > options.max_points) {
+    return Error{ErrorCode::kLimitExceeded, path + ": " + std::to_string(vertex_total) + " vertices exceed the limit of " +
+                                                std::to_string(options.max_points)};
+  }
+  TriangleMesh mesh;
+  bool offset_set = false;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* am = scene->mMeshes[m];
+    if ((am->mPrimitiveTypes & aiPrimitiveType_TRIANGLE) == 0) {
+      continue;
+    }
+    const auto base = static_cast<std::uint32_t>(mesh.vertices.size());
+    for (unsigned v = 0; v < am->mNumVertices; ++v) {
+      const aiVector3D& p = am->mVertices[v];
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
+        return detail::parse_error(path, "vertex " + std::to_string(v) + " of mesh " + std::to_string(m) +
+                                             " has a coordinate that is not finite (NaN or inf)");
+      }
+      if (!offset_set) {
+        mesh.offset_m = Eigen::Vector3d(std::round(p.x / 1000.0) * 1000.0, std::round(p.y / 1000.0) * 1000.0,
+                                        std::round(p.z / 1000.0) * 1000.0);
+        offset_set = true;
+      }
+      mesh.vertices.emplace_back(static_cast<float>(p.x - mesh.offset_m.x()), static_cast<float>(p.y - mesh.offset_m.y()),
+                                 static_cast<float>(p.z - mesh.offset_m.z()));
+    }
+    for (unsigned t = 0; t < am->mNumFaces; ++t) {
+      const aiFace& face = am->mFaces[t];
+      if (face.mNumIndices != 3) {
+        continue;
+      }
+      mesh.triangles.push_back({base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]});
+    }
+  }
+  if (mesh.triangles.empty()) {
+    return detail::parse_error(path, "the mesh has no triangles");
+  }
+  if (options.progress) {
+    options.progress("read", 1.0);
+  }
+  return mesh;
+}
+
+Status write_obj(const std::string& path, const TriangleMesh& mesh) {
+  AtomicFile file(path);
+  std::FILE* f = std::fopen(file.temp_path().c_str(), "w");
+  if (f == nullptr) {
+    return detail::io_error(path, std::string("cannot open for writing: ") + std::strerror(errno));
+  }
+  std::fprintf(f, "# written by ridgeline: %zu vertices, %zu triangles, z up\n", mesh.vertices.size(), mesh.triangles.size());
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    const Eigen::Vector3d p = mesh.position(i);
+    std::fprintf(f, "v %.4f %.4f %.4f\n", p.x(), p.y(), p.z());
+  }
+  for (const auto& t : mesh.triangles) {
+    std::fprintf(f, "f %u %u %u\n", t[0] + 1, t[1] + 1, t[2] + 1);
+  }
+  const bool ok = std::ferror(f) == 0;
+  if (std::fclose(f) != 0 || !ok) {
+    return detail::io_error(path, "write failed");
+  }
+  return file.commit();
+}
+
+}  // namespace ridgeline::terrain

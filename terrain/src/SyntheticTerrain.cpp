@@ -1,0 +1,1 @@
+#include "ridgeline/terrain/SyntheticTerrain.hpp"

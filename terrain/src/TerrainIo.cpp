@@ -1,0 +1,57 @@
+#include "ridgeline/terrain/TerrainIo.hpp"
+
+#include "IoUtil.hpp"
+
+namespace ridgeline::terrain {
+
+Expected<TerrainKind> terrain_kind_of(const std::string& path) {
+  const std::string ext = detail::lower_extension(path);
+  if (ext == "xyz" || ext == "txt" || ext == "csv" || ext == "pts" || ext == "las" || ext == "laz" || ext == "pcd" ||
+      ext == "ply") {
+    return TerrainKind::kPointCloud;
+  }
+  if (ext == "obj" || ext == "stl" || ext == "gltf" || ext == "glb" || ext == "dae" || ext == "off" || ext == "fbx" ||
+      ext == "3ds") {
+    return TerrainKind::kMesh;
+  }
+  if (ext == "bt" || ext == "ot") {
+    return TerrainKind::kOctree;
+  }
+  if (ext == "asc" || ext == "tif" || ext == "tiff") {
+    return TerrainKind::kRaster;
+  }
+  return Error{ErrorCode::kUnsupported,
+               path + ": unknown terrain format '." + ext +
+                   "' (clouds: .xyz .txt .csv .las .pcd .ply; meshes: .obj .stl .gltf .glb .dae .off .fbx .3ds "
+                   "(a mesh in .ply: read_mesh); OcTrees: .bt .ot; rasters: .asc .tif)"};
+}
+
+Expected<PointCloud> read_point_cloud(const std::string& path, const LoadOptions& options) {
+  const std::string ext = detail::lower_extension(path);
+  if (ext == "las" || ext == "laz") {
+    return read_las(path, options);
+  }
+  if (ext == "pcd") {
+    return read_pcd(path, options);
+  }
+  if (ext == "ply") {
+    return read_ply_cloud(path, options);
+  }
+  if (ext == "xyz" || ext == "txt" || ext == "csv" || ext == "pts") {
+    return read_xyz(path, options);
+  }
+  return Error{ErrorCode::kUnsupported, path + ": not a point cloud format (.xyz .txt .csv .pts .las .pcd .ply)"};
+}
+
+Expected<Raster> read_raster(const std::string& path, std::size_t max_cells) {
+  const std::string ext = detail::lower_extension(path);
+  if (ext == "asc") {
+    return read_esri_ascii(path, max_cells);
+  }
+  if (ext == "tif" || ext == "tiff") {
+    return read_geotiff(path, max_cells);
+  }
+  return Error{ErrorCode::kUnsupported, path + ": not a raster format (.asc .tif .tiff)"};
+}
+
+}  // namespace ridgeline::terrain

@@ -1,0 +1,170 @@
+#include "ridgeline/terrain/Traversability.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "ridgeline/terrain/DistanceTransform.hpp"
+#include "ridgeline/terrain/Features.hpp"
+#include "ridgeline/terrain/Rasterize.hpp"
+
+namespace ridgeline::terrain {
+namespace {
+
+Error invalid(const std::string& what) { return Error{ErrorCode::kInvalidArgument, "traversability: " + what}; }
+
+// Cost of one feature value: 0 up to safe, rising linearly to 1 at max, lethal (inf) beyond.
+float feature_cost(float v, double safe, double max) {
+  if (std::isnan(v)) {
+    return NAN;
+  }
+  if (v > max) {
+    return CostGrid::kLethal;
+  }
+  if (v <= safe) {
+    return 0.0F;
+  }
+  return static_cast<float>((v - safe) / (max - safe));
+}
+
+}  // namespace
+
+Status validate(const TraversabilityParams& p) {
+  const struct {
+    const char* name;
+    double safe;
+    double max;
+  } limits[] = {{"slope_deg", p.safe_slope_deg, p.max_slope_deg},
+                {"rise_m", p.safe_rise_m, p.max_rise_m},
+                {"drop_m", p.safe_drop_m, p.max_drop_m},
+                {"roughness_m", p.safe_roughness_m, p.max_roughness_m},
+                {"gully_depth_m", p.safe_gully_depth_m, p.max_gully_depth_m}};
+  for (const auto& l : limits) {
+    if (!(l.safe >= 0.0) || !(l.max > l.safe) || !std::isfinite(l.max)) {
+      return invalid(std::string("need 0 <= safe_") + l.name + " < max_" + l.name + " (finite)");
+    }
+  }
+  if (p.max_slope_deg >= 90.0) {
+    return invalid("max_slope_deg must be below 90");
+  }
+  const double weights[] = {p.slope_weight, p.step_weight, p.roughness_weight, p.gully_weight};
+  double sum = 0.0;
+  for (double w : weights) {
+    if (!(w >= 0.0) || !std::isfinite(w)) {
+      return invalid("weights must be finite and non-negative");
+    }
+    sum += w;
+  }
+  if (!(sum > 0.0)) {
+    return invalid("at least one weight must be positive");
+  }
+  const double lengths[] = {p.footprint_radius_m, p.clearance_height_m, p.safety_margin_m, p.roughness_radius_m,
+                            p.step_radius_m, p.gully_max_width_m, p.gully_min_depth_m, p.hole_fill_radius_m};
+  for (double l : lengths) {
+    if (!(l >= 0.0) || !std::isfinite(l)) {
+      return invalid("radii, heights, widths and margins must be finite and non-negative");
+    }
+  }
+  if (!(p.unknown_cost >= 0.0 && p.unknown_cost <= 1.0)) {
+    return invalid("unknown_cost must lie in [0, 1]");
+  }
+  return {};
+}
+
+void compute_features(LayeredGrid& grid, const TraversabilityParams& p) {
+  const GridGeometry& g = grid.geometry();
+  const std::vector<float>& z = grid.layer(layers::kElevation);
+  grid.add(layers::kSlope, NAN) = compute_slope_deg(g, z);
+  grid.add(layers::kRoughness, NAN) = compute_roughness(g, z, p.roughness_radius_m);
+  StepLayers s = compute_step(g, z, p.step_radius_m);
+  grid.add(layers::kRise, NAN) = std::move(s.rise);
+  grid.add(layers::kDrop, NAN) = std::move(s.drop);
+  grid.add(layers::kStep, NAN) = std::move(s.step);
+  grid.add(layers::kGully, NAN) = compute_gully_depth(g, z, p.gully_max_width_m, p.gully_min_depth_m);
+}
+
+Expected<TraversabilityResult> compute_cost(const LayeredGrid& grid, const TraversabilityParams& p) {
+  if (Status s = validate(p); !s) {
+    return s.error();
+  }
+  for (const char* name : {layers::kElevation, layers::kSlope, layers::kRoughness, layers::kRise, layers::kDrop, layers::kGully}) {
+    if (!grid.has(name)) {
+      return invalid(std::string("the grid has no '") + name + "' layer (run compute_features first)");
+    }
+  }
+  const GridGeometry& g = grid.geometry();
+  const auto& elevation = grid.layer(layers::kElevation);
+  const auto& slope = grid.layer(layers::kSlope);
+  const auto& roughness = grid.layer(layers::kRoughness);
+  const auto& rise = grid.layer(layers::kRise);
+  const auto& drop = grid.layer(layers::kDrop);
+  const auto& gully = grid.layer(layers::kGully);
+  const std::vector<float>* clutter = grid.has(layers::kClutter) ? &grid.layer(layers::kClutter) : nullptr;
+  TraversabilityResult result;
+  result.cost = CostGrid(g, CostGrid::kFree);
+  std::vector<float>& cost = result.cost.cost;
+  std::vector<std::uint8_t> lethal(cost.size(), 0);
+  for (std::size_t i = 0; i < cost.size(); ++i) {
+    if (std::isnan(elevation[i])) {
+      switch (p.unknown_policy) {
+        case UnknownPolicy::kUnknown:
+          cost[i] = CostGrid::kUnknown;
+          break;
+        case UnknownPolicy::kLethal:
+          cost[i] = CostGrid::kLethal;
+          lethal[i] = 1;
+          break;
+        case UnknownPolicy::kCost:
+          cost[i] = static_cast<float>(p.unknown_cost);
+          break;
+      }
+      continue;
+    }
+    float up = rise[i];
+    if (clutter != nullptr && !std::isnan((*clutter)[i])) {
+      up = std::isnan(up) ? (*clutter)[i] : std::max(up, (*clutter)[i]);
+    }
+    const float c_slope = feature_cost(slope[i], p.safe_slope_deg, p.max_slope_deg);
+    const float c_rise = feature_cost(up, p.safe_rise_m, p.max_rise_m);
+    const float c_drop = feature_cost(drop[i], p.safe_drop_m, p.max_drop_m);
+    const float c_step = std::isnan(c_rise) ? c_drop : (std::isnan(c_drop) ? c_rise : std::max(c_rise, c_drop));
+    const float c_rough = feature_cost(roughness[i], p.safe_roughness_m, p.max_roughness_m);
+    const float c_gully = feature_cost(gully[i], p.safe_gully_depth_m, p.max_gully_depth_m);
+    const std::pair<float, double> parts[] = {
+        {c_slope, p.slope_weight}, {c_step, p.step_weight}, {c_rough, p.roughness_weight}, {c_gully, p.gully_weight}};
+    double sum = 0.0;
+    double wsum = 0.0;
+    bool is_lethal = false;
+    for (const auto& [c, w] : parts) {
+      if (std::isnan(c) || w <= 0.0) {
+        continue;
+      }
+      if (std::isinf(c)) {
+        is_lethal = true;
+        break;
+      }
+      sum += w * c;
+      wsum += w;
+    }
+    if (is_lethal) {
+      cost[i] = CostGrid::kLethal;
+      lethal[i] = 1;
+    } else {
+      cost[i] = wsum > 0.0 ? static_cast<float>(std::min(1.0, sum / wsum)) : 0.0F;
+    }
+  }
+  result.lethal_before_inflation = static_cast<std::size_t>(std::count(lethal.begin(), lethal.end(), 1));
+  result.obstacle_distance_m = distance_transform(g, lethal);
+  const double radius = p.footprint_radius_m + p.safety_margin_m;
+  if (radius > 0.0) {
+    const auto limit = static_cast<float>(radius * (1.0 + 1e-9));
+    for (std::size_t i = 0; i < cost.size(); ++i) {
+      if (result.obstacle_distance_m[i] <= limit) {
+        cost[i] = CostGrid::kLethal;
+      }
+    }
+  }
+  return result;
+}
+
+}  // namespace ridgeline::terrain
