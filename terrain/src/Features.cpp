@@ -59,8 +59,24 @@ std::vector<float> compute_slope_deg(const GridGeometry& g, const std::vector<fl
           if (!std::isnan(v)) {
             return v;
           }
+          // Extrapolate the plane through known cells: through the centre, else along a row or column.
           const double opposite = raw(-dx, -dy);
-          return std::isnan(opposite) ? e : 2.0 * e - opposite;
+          if (!std::isnan(opposite)) {
+            return 2.0 * e - opposite;
+          }
+          if (dx != 0 && dy != 0) {
+            const double row_mid = raw(0, dy);
+            const double row_far = raw(-dx, dy);
+            if (!std::isnan(row_mid) && !std::isnan(row_far)) {
+              return 2.0 * row_mid - row_far;
+            }
+            const double col_mid = raw(dx, 0);
+            const double col_far = raw(dx, -dy);
+            if (!std::isnan(col_mid) && !std::isnan(col_far)) {
+              return 2.0 * col_mid - col_far;
+            }
+          }
+          return e;
         };
         // Horn's weights; rows of the grid grow northwards (y up).
         const double dzdx = ((value(1, 1) + 2.0 * value(1, 0) + value(1, -1)) -

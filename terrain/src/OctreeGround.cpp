@@ -152,6 +152,9 @@ Expected<LayeredGrid> ground_of_tree(const std::string& name, const octomap::OcT
         highest = std::max(highest, top);
       }
     }
+    for (std::size_t k = i; k < j; ++k) {
+      highest = std::max(highest, voxels[k].z_hi);
+    }
     elevation[c] = ground;
     zmax[c] = highest;
     clutter[c] = 0.0F;

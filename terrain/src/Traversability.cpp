@@ -136,12 +136,12 @@ Expected<TraversabilityResult> compute_cost(const LayeredGrid& grid, const Trave
     double wsum = 0.0;
     bool is_lethal = false;
     for (const auto& [c, w] : parts) {
-      if (std::isnan(c) || w <= 0.0) {
-        continue;
-      }
-      if (std::isinf(c)) {
+      if (std::isinf(c)) {  // beyond a limit: lethal whatever the weights
         is_lethal = true;
         break;
+      }
+      if (std::isnan(c) || w <= 0.0) {
+        continue;
       }
       sum += w * c;
       wsum += w;

@@ -1,0 +1,219 @@
+// Binning, mesh rasterisation, hole filling and the OcTree ground.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "TestFiles.hpp"
+#include "ridgeline/terrain/OctreeGround.hpp"
+#include "ridgeline/terrain/Random.hpp"
+#include "ridgeline/terrain/Rasterize.hpp"
+
+namespace rt = ridgeline::terrain;
+namespace layers = rt::layers;
+using ridgeline::ErrorCode;
+using ridgeline::test::expect_error;
+using ridgeline::test::temp_path;
+
+namespace {
+
+rt::GridGeometry square(double cell, int n, rt::Position origin = rt::Position(0, 0)) {
+  rt::GridGeometry g;
+  g.origin_m = origin;
+  g.resolution_m = cell;
+  g.width = n;
+  g.height = n;
+  return g;
+}
+
+}  // namespace
+
+TEST(Geometry, FromBoundsSnapsTheOriginAndRefusesHugeGrids) {
+  rt::Bounds3 b;
+  b.min_m = Eigen::Vector3d(10.3, -4.6, 0);
+  b.max_m = Eigen::Vector3d(19.9, 5.1, 1);
+  auto g = rt::geometry_from_bounds(b, 0.5);
+  ASSERT_TRUE(g) << g.error().message;
+  EXPECT_DOUBLE_EQ(g->origin_m.x(), 10.0);
+  EXPECT_DOUBLE_EQ(g->origin_m.y(), -5.0);
+  EXPECT_EQ(g->width, 20);   // 10.0 .. 20.0 holds 19.9
+  EXPECT_EQ(g->height, 21);  // -5.0 .. 5.5 holds 5.1
+  expect_error(rt::geometry_from_bounds(b, 0.001, 1000000), ErrorCode::kLimitExceeded, {"limit", "cells"});
+  expect_error(rt::geometry_from_bounds(b, 0.0), ErrorCode::kInvalidArgument, {"cell size"});
+  expect_error(rt::geometry_from_bounds(rt::Bounds3{}, 1.0), ErrorCode::kInvalidArgument, {"no extent"});
+}
+
+TEST(Rasterize, CloudCellsGetMinMaxCountGroundAndClutter) {
+  rt::PointCloud c;
+  c.offset_m = Eigen::Vector3d(1000, 2000, 500);
+  // Cell (0, 0): ground 0.0 / 0.1 with a trunk up to 1.5 m and a canopy at 4-6 m.
+  for (float z : {0.0F, 0.1F, 0.8F, 1.5F, 4.0F, 6.0F}) {
+    c.points.emplace_back(0.2F, 0.3F, z);
+  }
+  // Cell (1, 0): plain ground.
+  c.points.emplace_back(1.5F, 0.5F, 2.0F);
+  c.points.emplace_back(1.6F, 0.4F, 2.2F);
+  c.points.emplace_back(99.0F, 99.0F, 0.0F);  // outside: ignored
+  const rt::GridGeometry g = square(1.0, 2, rt::Position(1000, 2000));
+  auto grid = rt::rasterize(c, g);
+  ASSERT_TRUE(grid) << grid.error().message;
+  const auto at = [&](const char* layer, int x, int y) { return grid->at(layer, rt::Index(x, y)); };
+  EXPECT_FLOAT_EQ(at(layers::kMin, 0, 0), 500.0F);
+  EXPECT_FLOAT_EQ(at(layers::kMax, 0, 0), 506.0F);
+  EXPECT_FLOAT_EQ(at(layers::kCount, 0, 0), 6.0F);
+  EXPECT_NEAR(at(layers::kElevation, 0, 0), 500.05, 1e-4);
+  EXPECT_NEAR(at(layers::kClutter, 0, 0), 1.45, 1e-4);  // trunk top above the ground mean; canopy ignored
+  EXPECT_NEAR(at(layers::kElevation, 1, 0), 502.0, 1e-4);  // 2.2 is above the 0.2 m ground band: clutter
+  EXPECT_NEAR(at(layers::kClutter, 1, 0), 0.2, 1e-4);
+  EXPECT_TRUE(std::isnan(at(layers::kElevation, 0, 1)));
+  EXPECT_FLOAT_EQ(at(layers::kCount, 0, 1), 0.0F);
+}
+
+TEST(Rasterize, ACoarseMeshFillsEveryCellWithItsPlane) {
+  rt::TriangleMesh m;
+  m.vertices = {{0, 0, 0}, {10, 0, 5}, {10, 10, 7}, {0, 10, 2}};  // the plane z = 0.5 x + 0.2 y
+  m.triangles = {{0, 1, 2}, {0, 2, 3}};
+  auto grid = rt::rasterize(m, square(0.5, 20));
+  ASSERT_TRUE(grid) << grid.error().message;
+  const auto& g = grid->geometry();
+  for (std::size_t i = 0; i < g.cell_count(); ++i) {
+    const rt::Position c = g.center(g.cell_of_linear(i));
+    ASSERT_FALSE(std::isnan(grid->layer(layers::kElevation)[i])) << "cell " << i;
+    EXPECT_NEAR(grid->layer(layers::kElevation)[i], 0.5 * c.x() + 0.2 * c.y(), 0.2 + 1e-4);  // vertices add samples
+    EXPECT_NEAR(grid->layer(layers::kMin)[i], 0.5 * c.x() + 0.2 * c.y(), 0.2 + 1e-4);
+  }
+}
+
+TEST(Rasterize, MeshMatchesItsDenseSampling) {
+  // A smooth surface meshed at 1 m, against 60 random samples per cell on the same triangles.
+  auto f = [](double x, double y) { return 3.0 * std::sin(x / 5.0) * std::cos(y / 7.0) + 0.1 * x; };
+  rt::TriangleMesh m;
+  const int n = 30;
+  for (int j = 0; j <= n; ++j) {
+    for (int i = 0; i <= n; ++i) {
+      m.vertices.emplace_back(static_cast<float>(i), static_cast<float>(j), static_cast<float>(f(i, j)));
+    }
+  }
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      const auto v = [n](int a, int b) { return static_cast<std::uint32_t>(b * (n + 1) + a); };
+      m.triangles.push_back({v(i, j), v(i + 1, j), v(i + 1, j + 1)});
+      m.triangles.push_back({v(i, j), v(i + 1, j + 1), v(i, j + 1)});
+    }
+  }
+  rt::PointCloud dense;
+  ridgeline::Random rng(7);
+  for (const auto& t : m.triangles) {
+    for (int k = 0; k < 120; ++k) {
+      double a = rng.uniform();
+      double b = rng.uniform();
+      if (a + b > 1.0) {
+        a = 1.0 - a;
+        b = 1.0 - b;
+      }
+      dense.points.push_back(m.vertices[t[0]] + static_cast<float>(a) * (m.vertices[t[1]] - m.vertices[t[0]]) +
+                             static_cast<float>(b) * (m.vertices[t[2]] - m.vertices[t[0]]));
+    }
+  }
+  rt::RasterizeParams params;
+  params.ground_band_m = 10.0;  // the mean of every sample, like the interpolated centre
+  params.clearance_height_m = 10.0;
+  const rt::GridGeometry g = square(0.5, 60);
+  auto from_mesh = rt::rasterize(m, g, params);
+  auto from_cloud = rt::rasterize(dense, g, params);
+  ASSERT_TRUE(from_mesh && from_cloud);
+  double max_diff = 0.0;
+  double sum = 0.0;
+  for (std::size_t i = 0; i < g.cell_count(); ++i) {
+    const double d = std::abs(from_mesh->layer(layers::kElevation)[i] - from_cloud->layer(layers::kElevation)[i]);
+    ASSERT_FALSE(std::isnan(d)) << "cell " << i;
+    max_diff = std::max(max_diff, d);
+    sum += d;
+  }
+  EXPECT_LT(sum / static_cast<double>(g.cell_count()), 0.03);
+  EXPECT_LT(max_diff, 0.12);
+}
+
+TEST(Rasterize, HoleFillingIsBoundedByItsRadius) {
+  const rt::GridGeometry g = square(0.5, 40);
+  rt::Raster r{g, std::vector<float>(g.cell_count(), 0.0F)};
+  // A plane z = 0.1 x with a small hole (radius 1 m) and a big one (radius 5 m).
+  for (std::size_t i = 0; i < g.cell_count(); ++i) {
+    const rt::Position c = g.center(g.cell_of_linear(i));
+    r.values[i] = static_cast<float>(0.1 * c.x());
+    if ((c - rt::Position(4, 4)).norm() < 1.0 || (c - rt::Position(13, 13)).norm() < 5.0) {
+      r.values[i] = NAN;
+    }
+  }
+  rt::LayeredGrid grid = rt::grid_from_raster(r);
+  const std::size_t filled = rt::fill_holes(grid, 1.5);
+  EXPECT_GT(filled, 0U);
+  for (std::size_t i = 0; i < g.cell_count(); ++i) {
+    const rt::Position c = g.center(g.cell_of_linear(i));
+    const float z = grid.layer(layers::kElevation)[i];
+    if ((c - rt::Position(4, 4)).norm() < 1.0) {
+      EXPECT_NEAR(z, 0.1 * c.x(), 0.06) << "small hole cell " << c.transpose();
+    }
+    if ((c - rt::Position(13, 13)).norm() < 3.4) {
+      EXPECT_TRUE(std::isnan(z)) << "the middle of the big hole stays unknown " << c.transpose();
+    }
+  }
+}
+
+namespace {
+
+// Ground z = 0 over 12 x 4 m; a bridge deck at 3 m over x in [4, 6); a low overhang at 1 m over
+// x in [8, 10).
+rt::PointCloud bridge_scene() {
+  rt::PointCloud c;
+  for (double y = 0.05; y < 4.0; y += 0.1) {
+    for (double x = 0.05; x < 12.0; x += 0.1) {
+      c.points.emplace_back(static_cast<float>(x), static_cast<float>(y), 0.05F);
+      if (x >= 4.0 && x < 6.0) {
+        c.points.emplace_back(static_cast<float>(x), static_cast<float>(y), 3.05F);
+      }
+      if (x >= 8.0 && x < 10.0) {
+        c.points.emplace_back(static_cast<float>(x), static_cast<float>(y), 1.05F);
+      }
+    }
+  }
+  return c;
+}
+
+void expect_bridge_ground(const rt::LayeredGrid& grid) {
+  const auto& g = grid.geometry();
+  int checked = 0;
+  for (int y = 0; y < g.height; ++y) {
+    for (int x = 0; x < g.width; ++x) {
+      const rt::Position c = g.center(rt::Index(x, y));
+      const float z = grid.at(layers::kElevation, rt::Index(x, y));
+      if (c.x() > 4.2 && c.x() < 5.8) {
+        EXPECT_NEAR(z, 0.05, 0.06) << "under the bridge at " << c.transpose();
+        EXPECT_NEAR(grid.at(layers::kMax, rt::Index(x, y)), 3.1, 0.06);
+        ++checked;
+      } else if (c.x() > 8.2 && c.x() < 9.8) {
+        EXPECT_NEAR(z, 1.05, 0.06) << "the overhang lower than the clearance is the surface at " << c.transpose();
+        ++checked;
+      } else if (c.x() < 3.8 || (c.x() > 6.2 && c.x() < 7.8) || c.x() > 10.2) {
+        EXPECT_NEAR(z, 0.05, 0.06) << c.transpose();
+      }
+    }
+  }
+  EXPECT_GT(checked, 20);
+}
+
+}  // namespace
+
+TEST(Octree, BridgeKeepsTheGroundUnderItAndALowOverhangDoesNot) {
+  const rt::PointCloud c = bridge_scene();
+  const std::string p = temp_path("bridge.bt");
+  ASSERT_TRUE(rt::write_octree(p, c, 0.1));
+  rt::OctreeGroundParams params;
+  params.clearance_height_m = 2.0;
+  params.cell_size_m = 0.5;
+  auto grid = rt::read_octree_ground(p, params);
+  ASSERT_TRUE(grid) << grid.error().message;
+  expect_bridge_ground(*grid);
+  auto direct = rt::octree_ground_from_cloud(c, 0.1, params);
+  ASSERT_TRUE(direct) << direct.error().message;
+  expect_bridge_ground(*direct);
+}

@@ -14,8 +14,9 @@ namespace ridgeline::terrain {
 /**
  * Slope in degrees by Horn's method (Horn 1981, "Hill shading and the reflectance map"), the 3x3
  * weighted finite difference that `gdaldem slope` uses: on every cell whose 8 neighbours are known
- * it equals gdaldem's value. A missing neighbour is replaced by the reflection of the opposite one
- * through the centre (or the centre value when both are missing), so edges get a slope as well.
+ * it equals gdaldem's value. A missing neighbour is extrapolated linearly from known cells (through
+ * the centre, else along its row or column; the centre value if none), so edges and corners get
+ * the exact slope of a plane as well.
  */
 std::vector<float> compute_slope_deg(const GridGeometry& geometry, const std::vector<float>& elevation);
 

@@ -1,11 +1,15 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
+#include <vector>
 
 #include "ridgeline/terrain/EsriAscii.hpp"
 #include "ridgeline/terrain/PointCloud.hpp"
 
 namespace ridgeline::terrain {
+
+struct SyntheticIndex;
 
 //! Parameters of the synthetic mountain generator.
 struct SyntheticTerrainParams {
@@ -67,6 +71,8 @@ class SyntheticTerrain {
   std::vector<Gully> gullies_;
   std::vector<Blob> rocks_;
   std::vector<Blob> trees_;
+  //! Spatial lookup of gullies, rocks and gaps (immutable, shared by copies).
+  std::shared_ptr<const SyntheticIndex> index_;
 };
 
 }  // namespace ridgeline::terrain
