@@ -31,6 +31,7 @@ ridgeline_add_library(terrain SOURCES
   src/Rasterize.cpp
   src/SyntheticTerrain.cpp
   src/TerrainIo.cpp
+  src/TerrainPipeline.cpp
   src/Traversability.cpp
   src/XyzIo.cpp)
 target_link_libraries(ridgeline_terrain PUBLIC ridgeline::grid

@@ -1,14 +1,102 @@
 #include "cli/MapInput.hpp"
 
+#include <sys/stat.h>
+
+#include <cmath>
+
 #include "cli/Cli.hpp"
 #include "ridgeline/terrain/OccupancyMap.hpp"
+#include "ridgeline/terrain/TerrainIo.hpp"
+#include "ridgeline/terrain/TerrainPipeline.hpp"
 
 namespace ridgeline::cli {
+namespace {
+
+bool is_directory(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
+}
+
+bool exists(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0;
+}
+
+std::string lower_extension(const std::string& path) {
+  const auto dot = path.find_last_of('.');
+  const auto slash = path.find_last_of('/');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) {
+    return "";
+  }
+  std::string ext = path.substr(dot + 1);
+  for (char& c : ext) {
+    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  }
+  return ext;
+}
+
+// A directory written by `ridgeline grid`: cost.(tif|asc) (lethal -1, unknown nodata) and the
+// terrain layers beside it.
+MapInput load_grid_directory(const std::string& dir) {
+  std::string ext;
+  for (const char* e : {"tif", "asc"}) {
+    if (exists(dir + "/cost." + e)) {
+      ext = e;
+      break;
+    }
+  }
+  if (ext.empty()) {
+    throw CliError(kExitBadInput, dir + ": not a grid directory (no cost.tif or cost.asc; write one with `ridgeline grid`)");
+  }
+  terrain::Raster cost = value_or_exit(terrain::read_raster(dir + "/cost." + ext));
+  MapInput input;
+  input.cost.geometry = cost.geometry;
+  input.cost.cost = std::move(cost.values);
+  for (float& c : input.cost.cost) {
+    if (c < 0.0F) {
+      c = terrain::CostGrid::kLethal;
+    }
+  }
+  input.layers = terrain::LayeredGrid(input.cost.geometry);
+  for (const char* name : {"elevation", "slope", "roughness", "step", "gully"}) {
+    const std::string path = dir + "/" + name + "." + ext;
+    if (!exists(path)) {
+      continue;
+    }
+    terrain::Raster layer = value_or_exit(terrain::read_raster(path));
+    if (layer.geometry != input.cost.geometry) {
+      throw CliError(kExitBadInput, path + ": its geometry differs from cost." + ext);
+    }
+    input.layers.add(name, NAN) = std::move(layer.values);
+  }
+  return input;
+}
+
+}  // namespace
 
 MapInput load_map_input(const std::string& path) {
+  if (is_directory(path)) {
+    return load_grid_directory(path);
+  }
+  const std::string ext = lower_extension(path);
+  if (ext == "yaml" || ext == "yml" || ext == "map") {
+    MapInput input;
+    input.cost = value_or_exit(terrain::load_planning_map(path));
+    input.layers = terrain::LayeredGrid(input.cost.geometry);
+    return input;
+  }
+  // Terrain: the whole pipeline with the default vehicle; clouds and meshes on 0.5 m cells,
+  // rasters and OcTrees on their own resolution.
+  const terrain::TerrainKind kind = value_or_exit(terrain::terrain_kind_of(path));
+  terrain::PipelineParams params;
+  if (kind == terrain::TerrainKind::kPointCloud || kind == terrain::TerrainKind::kMesh) {
+    params.cell_size_m = 0.5;
+  }
+  terrain::TerrainMap map = value_or_exit(terrain::build_terrain_map(path, params));
   MapInput input;
-  input.cost = value_or_exit(terrain::load_planning_map(path));
-  input.layers = terrain::LayeredGrid(input.cost.geometry);
+  input.cost = std::move(map.traversability.cost);
+  input.layers = std::move(map.grid);
+  input.layers.add("obstacle_distance", NAN) = std::move(map.traversability.obstacle_distance_m);
   return input;
 }
 

@@ -17,8 +17,11 @@ struct MapInput {
 };
 
 /**
- * Loads a map to plan on: a map_server YAML or a Moving AI map (terrain inputs are added by the
- * terrain pipeline). Throws CliError (bad input) with the loader's message on failure.
+ * Loads a map to plan on: a map_server YAML (.yaml/.yml), a Moving AI map (.map), a directory
+ * written by `ridgeline grid` (cost + terrain layers), or any terrain file `ridgeline grid` reads
+ * (run through the terrain pipeline with the default vehicle; clouds and meshes on 0.5 m cells;
+ * layers elevation, slope, roughness, step, gully, ... and obstacle_distance). Throws CliError
+ * (bad input) with the loader's message on failure.
  */
 MapInput load_map_input(const std::string& path);
 

@@ -116,9 +116,11 @@ int run_plan(const PlanOptions& o) {
 void register_plan(CLI::App& app, Runner& run) {
   auto o = std::make_shared<PlanOptions>();
   CLI::App* sub = app.add_subcommand("plan", "Plan a global path on a map (A* family, optional pruning)");
-  sub->add_option("--map", o->map, "Map to plan on: map_server YAML (.yaml) or Moving AI map (.map)")
+  sub->add_option("--map", o->map,
+                  "Map to plan on: map_server YAML (.yaml), Moving AI map (.map), a terrain file (cloud, mesh, "
+                  "OcTree, raster: see `ridgeline grid`) or a directory written by `ridgeline grid`")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(CLI::ExistingPath);
   sub->add_option("--start", o->start, "Start X,Y in metres in the map frame (cell indices with --cells)")
       ->required();
   sub->add_option("--goal", o->goal, "Goal X,Y in metres in the map frame (cell indices with --cells)")->required();

@@ -157,31 +157,51 @@ StepLayers compute_step(const GridGeometry& g, const std::vector<float>& z, doub
   const std::vector<Offset> window = disk(radius_m / g.resolution_m);
   const int w = g.width;
   const int h = g.height;
+  const double res = g.resolution_m;
+  auto value = [&](int x, int y) -> double {
+    if (x < 0 || y < 0 || x >= w || y >= h) {
+      return NAN;
+    }
+    return z[static_cast<std::size_t>(y) * w + x];
+  };
+  // The minmod of the two one-sided differences: the local slope, unless the two sides disagree
+  // (a ledge, a trench wall, a peak), where the gentler side wins.
+  auto minmod = [](double a, double b) {
+    if (std::isnan(a)) {
+      return std::isnan(b) ? 0.0 : b;
+    }
+    if (std::isnan(b)) {
+      return a;
+    }
+    if (a * b <= 0.0) {
+      return 0.0;
+    }
+    return std::abs(a) < std::abs(b) ? a : b;
+  };
   detail::parallel_rows(h, [&](int y_begin, int y_end) {
     for (int y = y_begin; y < y_end; ++y) {
       for (int x = 0; x < w; ++x) {
         const std::size_t i = static_cast<std::size_t>(y) * w + x;
-        const float zc = z[i];
+        const double zc = z[i];
         if (std::isnan(zc)) {
           continue;
         }
-        float hi = zc;
-        float lo = zc;
+        const double gx = minmod((value(x + 1, y) - zc) / res, (zc - value(x - 1, y)) / res);
+        const double gy = minmod((value(x, y + 1) - zc) / res, (zc - value(x, y - 1)) / res);
+        double rise = 0.0;
+        double drop = 0.0;
         for (const Offset& o : window) {
-          const int xx = x + o.dx;
-          const int yy = y + o.dy;
-          if (xx < 0 || yy < 0 || xx >= w || yy >= h) {
+          const double zn = value(x + o.dx, y + o.dy);
+          if (std::isnan(zn)) {
             continue;
           }
-          const float zn = z[static_cast<std::size_t>(yy) * w + xx];
-          if (!std::isnan(zn)) {
-            hi = std::max(hi, zn);
-            lo = std::min(lo, zn);
-          }
+          const double d = zn - zc - (gx * o.dx + gy * o.dy) * res;
+          rise = std::max(rise, d);
+          drop = std::max(drop, -d);
         }
-        s.rise[i] = hi - zc;
-        s.drop[i] = zc - lo;
-        s.step[i] = s.rise[i] >= s.drop[i] ? s.rise[i] : -s.drop[i];
+        s.rise[i] = static_cast<float>(rise);
+        s.drop[i] = static_cast<float>(drop);
+        s.step[i] = rise >= drop ? s.rise[i] : -s.drop[i];
       }
     }
   });

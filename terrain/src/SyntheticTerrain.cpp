@@ -131,7 +131,12 @@ double SyntheticTerrain::relief(double x, double y) const {
   double norm = 0.0;
   double freq = 1.0 / params_.feature_wavelength_m;
   for (int o = 0; o < 6; ++o) {
-    const double n = 1.0 - std::abs(value_noise(x * freq, y * freq, o));
+    // Each octave turned by a different angle so that the lattice of the value noise does not
+    // line up into visible terraces.
+    const double a = 0.6 + 1.1 * o;
+    const double u = std::cos(a) * x - std::sin(a) * y;
+    const double v = std::sin(a) * x + std::cos(a) * y;
+    const double n = 1.0 - std::abs(value_noise(u * freq, v * freq, o));
     sum += amp * n * n;
     norm += amp;
     amp *= 0.45;

@@ -132,6 +132,10 @@ Expected<TraversabilityResult> compute_cost(const LayeredGrid& grid, const Trave
     const float c_gully = feature_cost(gully[i], p.safe_gully_depth_m, p.max_gully_depth_m);
     const std::pair<float, double> parts[] = {
         {c_slope, p.slope_weight}, {c_step, p.step_weight}, {c_rough, p.roughness_weight}, {c_gully, p.gully_weight}};
+    result.lethal_slope += std::isinf(c_slope) ? 1 : 0;
+    result.lethal_step += std::isinf(c_step) ? 1 : 0;
+    result.lethal_roughness += std::isinf(c_rough) ? 1 : 0;
+    result.lethal_gully += std::isinf(c_gully) ? 1 : 0;
     double sum = 0.0;
     double wsum = 0.0;
     bool is_lethal = false;

@@ -137,6 +137,22 @@ TEST(Step, RiseBelowTheLedgeAndDropAboveIt) {
   }
 }
 
+TEST(Step, ASlopeIsNotAStepButALedgeOnASlopeIs) {
+  const rt::GridGeometry g = square(0.5, 30);
+  const double t = std::tan(25.0 * kDegToRad);
+  const auto plane = rt::compute_step(g, sample(g, [&](double x, double y) { return t * x + 0.2 * y; }), 1.0);
+  for (float v : plane.step) {
+    EXPECT_NEAR(v, 0.0, 1e-4);
+  }
+  // A 0.3 m ledge across a 25 degree slope: the cells next to it see exactly 0.3 m.
+  const auto ledge = rt::compute_step(g, sample(g, [&](double x, double) { return t * x + (x < 7.0 ? 0.0 : 0.3); }), 0.5);
+  const rt::Index below(13, 10);  // centre 6.75 m
+  const rt::Index above(14, 10);  // centre 7.25 m
+  EXPECT_NEAR(ledge.rise[g.linear(below)], 0.3, 1e-4);
+  EXPECT_NEAR(ledge.drop[g.linear(above)], 0.3, 1e-4);
+  EXPECT_NEAR(ledge.step[g.linear(rt::Index(5, 10))], 0.0, 1e-4);
+}
+
 TEST(Gully, TrenchIsFoundWithItsWidthAndDepth) {
   const rt::GridGeometry g = square(0.25, 48);  // 12 m
   // A 1 m wide, 0.6 m deep trench along y at x in [4, 5), on ground that climbs 5 % along x; and a

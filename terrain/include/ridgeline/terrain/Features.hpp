@@ -34,7 +34,13 @@ struct StepLayers {
   std::vector<float> step;  //!< the larger of the two, signed: +rise or -drop [m]
 };
 
-//! Step heights over the known cells within radius_m (at least the 8 neighbours) of each cell.
+/**
+ * Step heights over the known cells within radius_m (at least the 8 neighbours) of each cell,
+ * measured from the local slope so that a steady slope is not a step (slope has its own limit):
+ * the slope is the minmod of the one-sided differences along x and y (the gentler side when they
+ * agree in sign, 0 when they do not), so that a ledge, a wall or a rock keeps its full height, also
+ * on sloping ground. On a plane every step is 0; a ledge of height H reads H.
+ */
 StepLayers compute_step(const GridGeometry& geometry, const std::vector<float>& elevation, double radius_m);
 
 /**

@@ -17,9 +17,9 @@ struct SyntheticTerrainParams {
   //! Edge of the square area, origin at (0, 0) [m].
   double size_m{200.0};
   //! Peak-to-valley scale of the fractal relief [m].
-  double relief_m{40.0};
+  double relief_m{25.0};
   //! Wavelength of the largest relief features [m].
-  double feature_wavelength_m{120.0};
+  double feature_wavelength_m{150.0};
   int gullies{3};
   double gully_depth_m{1.5};
   double gully_width_m{1.5};

@@ -80,6 +80,11 @@ struct TraversabilityResult {
   //! Distance from each cell centre to the nearest lethal cell before inflation [m] (+inf if none).
   std::vector<float> obstacle_distance_m;
   std::size_t lethal_before_inflation{0};
+  //! Cells beyond each limit before inflation (a cell can exceed several).
+  std::size_t lethal_slope{0};
+  std::size_t lethal_step{0};
+  std::size_t lethal_roughness{0};
+  std::size_t lethal_gully{0};
 };
 
 /**

@@ -1,0 +1,218 @@
+// `ridgeline grid`: terrain file -> layers, cost grid, figures and a JSON summary.
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <sys/stat.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "cli/Cli.hpp"
+#include "cli/TerrainFigures.hpp"
+#include "cli/TerrainProgress.hpp"
+#include "cli/VehicleConfig.hpp"
+#include "ridgeline/terrain/AtomicFile.hpp"
+#include "ridgeline/terrain/EsriAscii.hpp"
+#include "ridgeline/terrain/TerrainIo.hpp"
+#include "ridgeline/terrain/TerrainPipeline.hpp"
+
+namespace ridgeline::cli {
+namespace {
+
+struct GridOptions {
+  std::string input;
+  double cell_m{0.0};
+  std::string vehicle;
+  std::string out;
+  std::string format{"tif"};
+  bool no_png{false};
+  bool quiet{false};
+  bool skip_invalid{false};
+  std::size_t max_cells{std::size_t{1} << 27};
+};
+
+void make_directory(const std::string& dir) {
+  if (::mkdir(dir.c_str(), 0777) != 0 && errno != EEXIST) {
+    throw CliError(kExitBadInput, dir + ": cannot create the output directory: " + std::strerror(errno));
+  }
+  struct stat st {};
+  if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) {
+    throw CliError(kExitBadInput, dir + ": not a directory");
+  }
+}
+
+std::string to_string(terrain::UnknownPolicy p) {
+  switch (p) {
+    case terrain::UnknownPolicy::kUnknown:
+      return "unknown";
+    case terrain::UnknownPolicy::kLethal:
+      return "lethal";
+    case terrain::UnknownPolicy::kCost:
+      return "cost";
+  }
+  return "?";
+}
+
+nlohmann::json vehicle_json(const terrain::TraversabilityParams& p) {
+  return {{"safe_slope_deg", p.safe_slope_deg},       {"max_slope_deg", p.max_slope_deg},
+          {"safe_rise_m", p.safe_rise_m},             {"max_rise_m", p.max_rise_m},
+          {"safe_drop_m", p.safe_drop_m},             {"max_drop_m", p.max_drop_m},
+          {"safe_roughness_m", p.safe_roughness_m},   {"max_roughness_m", p.max_roughness_m},
+          {"safe_gully_depth_m", p.safe_gully_depth_m}, {"max_gully_depth_m", p.max_gully_depth_m},
+          {"weights", {{"slope", p.slope_weight}, {"step", p.step_weight}, {"roughness", p.roughness_weight},
+                       {"gully", p.gully_weight}}},
+          {"footprint_radius_m", p.footprint_radius_m}, {"clearance_height_m", p.clearance_height_m},
+          {"safety_margin_m", p.safety_margin_m},     {"roughness_radius_m", p.roughness_radius_m},
+          {"step_radius_m", p.step_radius_m},         {"gully_max_width_m", p.gully_max_width_m},
+          {"gully_min_depth_m", p.gully_min_depth_m}, {"hole_fill_radius_m", p.hole_fill_radius_m},
+          {"unknown_policy", to_string(p.unknown_policy)}, {"unknown_cost", p.unknown_cost}};
+}
+
+int run_grid(const GridOptions& o) {
+  using Clock = std::chrono::steady_clock;
+  if (o.format != "tif" && o.format != "asc") {
+    throw CliError(kExitUsage, "--format must be tif or asc, not '" + o.format + "'");
+  }
+  terrain::PipelineParams params;
+  params.cell_size_m = o.cell_m;
+  params.max_cells = o.max_cells;
+  params.skip_invalid_points = o.skip_invalid;
+  if (!o.vehicle.empty()) {
+    params.vehicle = load_vehicle_config(o.vehicle);
+  }
+  params.progress = stderr_progress(o.quiet);
+  terrain::TerrainMap map = value_or_exit(terrain::build_terrain_map(o.input, params));
+  make_directory(o.out);
+
+  const auto t_write = Clock::now();
+  const terrain::GridGeometry& g = map.grid.geometry();
+  // The cost raster follows the run-directory convention: lethal -1, unknown nodata.
+  std::vector<float> cost_out = map.traversability.cost.cost;
+  for (float& c : cost_out) {
+    if (std::isinf(c)) {
+      c = -1.0F;
+    }
+  }
+  std::vector<float> distance_out = map.traversability.obstacle_distance_m;
+  for (float& d : distance_out) {
+    if (std::isinf(d)) {
+      d = NAN;
+    }
+  }
+  const double max_step = std::max(params.vehicle.max_rise_m, params.vehicle.max_drop_m);
+  struct Output {
+    const char* name;
+    const std::vector<float>* raster;
+    const std::vector<float>* figure;
+    LayerFigure style;
+  };
+  const std::vector<Output> outputs = {
+      {"elevation", &map.grid.layer(terrain::layers::kElevation), &map.grid.layer(terrain::layers::kElevation),
+       {"elevation [m]", LayerStyle::kElevation, NAN, NAN}},
+      {"slope", &map.grid.layer(terrain::layers::kSlope), &map.grid.layer(terrain::layers::kSlope),
+       {"slope [deg]", LayerStyle::kSequential, 0.0, params.vehicle.max_slope_deg}},
+      {"roughness", &map.grid.layer(terrain::layers::kRoughness), &map.grid.layer(terrain::layers::kRoughness),
+       {"roughness [m]", LayerStyle::kSequential, 0.0, params.vehicle.max_roughness_m}},
+      {"step", &map.grid.layer(terrain::layers::kStep), &map.grid.layer(terrain::layers::kStep),
+       {"step [m] (+ rise, - drop)", LayerStyle::kDiverging, -max_step, max_step}},
+      {"gully", &map.grid.layer(terrain::layers::kGully), &map.grid.layer(terrain::layers::kGully),
+       {"gully depth [m]", LayerStyle::kSequential, 0.0, params.vehicle.max_gully_depth_m}},
+      {"cost", &cost_out, &map.traversability.cost.cost, {"cost (lethal black)", LayerStyle::kCost, 0.0, 1.0}},
+      {"distance", &distance_out, &distance_out, {"distance to obstacle [m]", LayerStyle::kSequential, NAN, NAN}},
+  };
+  nlohmann::json files = nlohmann::json::array();
+  const auto& elevation = map.grid.layer(terrain::layers::kElevation);
+  for (const Output& out : outputs) {
+    const std::string base = o.out + "/" + out.name;
+    const terrain::Raster raster{g, *out.raster};
+    const std::string raster_path = base + "." + o.format;
+    check_or_exit(o.format == "tif" ? terrain::write_geotiff(raster_path, raster) : terrain::write_esri_ascii(raster_path, raster));
+    files.push_back(raster_path);
+    if (!o.no_png) {
+      check_or_exit(terrain::write_png(base + ".png", draw_layer(g, *out.figure, elevation, out.style)));
+      files.push_back(base + ".png");
+    }
+  }
+  const double write_s = std::chrono::duration<double>(Clock::now() - t_write).count();
+
+  std::size_t known = 0;
+  std::size_t lethal = 0;
+  std::size_t unknown_cost = 0;
+  for (std::size_t i = 0; i < elevation.size(); ++i) {
+    known += std::isnan(elevation[i]) ? 0 : 1;
+    const float c = map.traversability.cost.cost[i];
+    lethal += std::isinf(c) ? 1 : 0;
+    unknown_cost += std::isnan(c) ? 1 : 0;
+  }
+  nlohmann::json timings = nlohmann::json::object();
+  double total = write_s;
+  for (const auto& t : map.timings) {
+    timings[t.stage + "_s"] = t.seconds;
+    total += t.seconds;
+  }
+  timings["write_s"] = write_s;
+  timings["total_s"] = total;
+  const nlohmann::json summary = {
+      {"input", o.input},
+      {"input_kind", map.input_kind},
+      {"input_samples", map.input_samples},
+      {"geometry",
+       {{"origin_m", {g.origin_m.x(), g.origin_m.y()}}, {"resolution_m", g.resolution_m}, {"width", g.width},
+        {"height", g.height}}},
+      {"cells",
+       {{"total", g.cell_count()},
+        {"known", known},
+        {"unknown", g.cell_count() - known},
+        {"filled", map.filled_cells},
+        {"lethal", lethal},
+        {"lethal_before_inflation", map.traversability.lethal_before_inflation},
+        {"lethal_by_feature",
+         {{"slope", map.traversability.lethal_slope},
+          {"step", map.traversability.lethal_step},
+          {"roughness", map.traversability.lethal_roughness},
+          {"gully", map.traversability.lethal_gully}}},
+        {"unknown_cost", unknown_cost}}},
+      {"vehicle", vehicle_json(params.vehicle)},
+      {"format", o.format},
+      {"files", files},
+      {"timings", timings}};
+  check_or_exit(write_file_atomically(o.out + "/summary.json", summary.dump(2) + "\n"));
+  std::printf("grid        %d x %d cells of %.3f m, origin (%.3f, %.3f)\n", g.width, g.height, g.resolution_m,
+              g.origin_m.x(), g.origin_m.y());
+  std::printf("input       %s, %zu samples\n", map.input_kind.c_str(), map.input_samples);
+  std::printf("cells       %zu known, %zu unknown (%zu filled), %zu lethal\n", known, g.cell_count() - known,
+              map.filled_cells, lethal);
+  for (const auto& t : map.timings) {
+    std::printf("time        %-9s %.3f s\n", t.stage.c_str(), t.seconds);
+  }
+  std::printf("time        %-9s %.3f s\n", "write", write_s);
+  std::printf("wrote       %s/summary.json and %zu files\n", o.out.c_str(), files.size());
+  return kExitOk;
+}
+
+}  // namespace
+
+void register_grid(CLI::App& app, Runner& run) {
+  auto o = std::make_shared<GridOptions>();
+  CLI::App* sub = app.add_subcommand("grid", "Turn a terrain file into layers, a cost grid, figures and a summary");
+  sub->add_option("--input", o->input,
+                  "Terrain: cloud (.xyz .las .pcd .ply), mesh (.obj .stl .gltf .glb .dae ...), OcTree (.bt .ot) or "
+                  "raster (.asc .tif)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  sub->add_option("--cell", o->cell_m, "Cell size [m] (needed for clouds and meshes; rasters are resampled)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--vehicle", o->vehicle, "Vehicle and traversability YAML")->check(CLI::ExistingFile);
+  sub->add_option("--out", o->out, "Output directory (created)")->required();
+  sub->add_option("--format", o->format, "Raster format: tif (GeoTIFF) or asc (ESRI ASCII grid)")
+      ->check(CLI::IsMember({"tif", "asc"}));
+  sub->add_option("--max-cells", o->max_cells, "Refuse grids with more cells than this");
+  sub->add_flag("--skip-invalid", o->skip_invalid, "Drop NaN/inf points instead of failing");
+  sub->add_flag("--no-png", o->no_png, "Do not draw the PNG figures");
+  sub->add_flag("--quiet", o->quiet, "No progress on stderr");
+  sub->callback([o, &run] { run = [o] { return run_grid(*o); }; });
+}
+
+}  // namespace ridgeline::cli

@@ -1,0 +1,171 @@
+#include "cli/TerrainFigures.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "ridgeline/render/Canvas.hpp"
+#include "ridgeline/render/Font.hpp"
+
+namespace ridgeline::cli {
+namespace {
+
+using render::Rgb;
+
+Rgb lerp(const Rgb& a, const Rgb& b, double t) {
+  t = std::clamp(t, 0.0, 1.0);
+  Rgb out;
+  for (int i = 0; i < 3; ++i) {
+    out[i] = static_cast<std::uint8_t>(std::lround(a[i] + (b[i] - a[i]) * t));
+  }
+  return out;
+}
+
+Rgb ramp(const std::vector<Rgb>& stops, double t) {
+  t = std::clamp(t, 0.0, 1.0) * static_cast<double>(stops.size() - 1);
+  const auto i = std::min(static_cast<std::size_t>(t), stops.size() - 2);
+  return lerp(stops[i], stops[i + 1], t - static_cast<double>(i));
+}
+
+const std::vector<Rgb> kTerrain = {{40, 110, 60}, {120, 160, 80}, {200, 190, 120}, {150, 110, 70}, {240, 240, 240}};
+const std::vector<Rgb> kSequential = {{255, 255, 229}, {254, 196, 79}, {236, 112, 20}, {153, 52, 4}, {60, 20, 4}};
+const std::vector<Rgb> kDiverging = {{33, 102, 172}, {146, 197, 222}, {247, 247, 247}, {244, 165, 130}, {178, 24, 43}};
+const std::vector<Rgb> kCost = {{26, 150, 65}, {166, 217, 106}, {255, 255, 191}, {253, 174, 97}, {215, 25, 28}};
+constexpr Rgb kUnknown = {170, 170, 170};
+constexpr Rgb kLethal = {0, 0, 0};
+constexpr Rgb kInk = {20, 20, 20};
+
+Rgb colour(LayerStyle style, double t) {
+  switch (style) {
+    case LayerStyle::kElevation:
+      return ramp(kTerrain, t);
+    case LayerStyle::kSequential:
+      return ramp(kSequential, t);
+    case LayerStyle::kDiverging:
+      return ramp(kDiverging, t);
+    case LayerStyle::kCost:
+      return ramp(kCost, t);
+  }
+  return kUnknown;
+}
+
+std::string number(double v) {
+  char buf[32];
+  const double a = std::abs(v);
+  std::snprintf(buf, sizeof buf, a >= 100 ? "%.0f" : (a >= 10 ? "%.1f" : "%.2f"), v);
+  return buf;
+}
+
+}  // namespace
+
+std::vector<float> hillshade(const terrain::GridGeometry& g, const std::vector<float>& z) {
+  std::vector<float> out(z.size(), NAN);
+  const double azimuth = 315.0 * M_PI / 180.0;
+  const double altitude = 45.0 * M_PI / 180.0;
+  auto at = [&](int x, int y, float fallback) {
+    x = std::clamp(x, 0, g.width - 1);
+    y = std::clamp(y, 0, g.height - 1);
+    const float v = z[static_cast<std::size_t>(y) * g.width + x];
+    return std::isnan(v) ? fallback : v;
+  };
+  for (int y = 0; y < g.height; ++y) {
+    for (int x = 0; x < g.width; ++x) {
+      const float e = z[static_cast<std::size_t>(y) * g.width + x];
+      if (std::isnan(e)) {
+        continue;
+      }
+      const double dzdx = (at(x + 1, y, e) - at(x - 1, y, e)) / (2.0 * g.resolution_m);
+      const double dzdy = (at(x, y + 1, e) - at(x, y - 1, e)) / (2.0 * g.resolution_m);
+      const double slope = std::atan(std::hypot(dzdx, dzdy));
+      const double aspect = std::atan2(-dzdx, -dzdy);  // direction the surface faces, from north
+      const double shade = std::cos(altitude) * std::cos(slope) +
+                           std::sin(altitude) * std::sin(slope) * std::cos(azimuth - aspect);
+      out[static_cast<std::size_t>(y) * g.width + x] = static_cast<float>(std::clamp(shade, 0.0, 1.0));
+    }
+  }
+  return out;
+}
+
+terrain::Image draw_layer(const terrain::GridGeometry& g, const std::vector<float>& values,
+                          const std::vector<float>& elevation, const LayerFigure& figure) {
+  double lo = figure.lo;
+  double hi = figure.hi;
+  if (std::isnan(lo) || std::isnan(hi)) {
+    lo = INFINITY;
+    hi = -INFINITY;
+    for (float v : values) {
+      if (std::isfinite(v)) {
+        lo = std::min(lo, static_cast<double>(v));
+        hi = std::max(hi, static_cast<double>(v));
+      }
+    }
+    if (!std::isfinite(lo)) {
+      lo = 0.0;
+      hi = 1.0;
+    }
+    if (figure.style == LayerStyle::kDiverging) {
+      hi = std::max(std::abs(lo), std::abs(hi));
+      lo = -hi;
+    }
+  }
+  if (!(hi > lo)) {
+    hi = lo + 1.0;
+  }
+  // Pixels per cell (up to 4) or cells per pixel (subsampling) for about 1200 px.
+  const int longer = std::max(g.width, g.height);
+  const int px_per_cell = std::clamp(800 / std::max(longer, 1), 1, 4);
+  const int step = std::max(1, (longer + 1199) / 1200);
+  const int map_w = (g.width + step - 1) / step * px_per_cell;
+  const int map_h = (g.height + step - 1) / step * px_per_cell;
+  const int legend_h = 56;
+  const int width = std::max(map_w, 360);
+  render::Canvas canvas(width, map_h + legend_h, {255, 255, 255});
+  std::vector<float> shade;
+  if (figure.style == LayerStyle::kElevation) {
+    shade = hillshade(g, elevation);
+  }
+  for (int py = 0; py < map_h / px_per_cell; ++py) {
+    const int y = g.height - 1 - py * step;  // north up
+    for (int px = 0; px < map_w / px_per_cell; ++px) {
+      const int x = px * step;
+      const std::size_t i = static_cast<std::size_t>(y) * g.width + x;
+      const float v = values[i];
+      Rgb c = kUnknown;
+      if (std::isinf(v)) {
+        c = kLethal;
+      } else if (!std::isnan(v)) {
+        c = colour(figure.style, (v - lo) / (hi - lo));
+        if (!shade.empty() && !std::isnan(shade[i])) {
+          const double s = 0.35 + 0.65 * shade[i];
+          for (auto& ch : c) {
+            ch = static_cast<std::uint8_t>(std::lround(ch * s));
+          }
+        }
+      }
+      canvas.fill_rect(px * px_per_cell, py * px_per_cell, (px + 1) * px_per_cell, (py + 1) * px_per_cell, c);
+    }
+  }
+  // Legend: the title, the colour bar with its end values, and the unknown/lethal swatches.
+  const int top = map_h + 6;
+  render::Font::draw(canvas, 8, top, figure.title, kInk);
+  const int bar_x = 8;
+  const int bar_y = top + 12;
+  const int bar_w = 200;
+  for (int i = 0; i < bar_w; ++i) {
+    canvas.fill_rect(bar_x + i, bar_y, bar_x + i + 1, bar_y + 12, colour(figure.style, i / (bar_w - 1.0)));
+  }
+  render::Font::draw(canvas, bar_x, bar_y + 16, number(lo), kInk);
+  const std::string hi_text = number(hi);
+  render::Font::draw(canvas, bar_x + bar_w - render::Font::text_width(hi_text), bar_y + 16, hi_text, kInk);
+  int sx = bar_x + bar_w + 14;
+  canvas.fill_rect(sx, bar_y, sx + 12, bar_y + 12, kUnknown);
+  render::Font::draw(canvas, sx + 16, bar_y + 3, "unknown", kInk);
+  sx += 16 + render::Font::text_width("unknown") + 10;
+  if (sx + 60 < width) {
+    canvas.fill_rect(sx, bar_y, sx + 12, bar_y + 12, kLethal);
+    render::Font::draw(canvas, sx + 16, bar_y + 3, "lethal", kInk);
+  }
+  return canvas.image();
+}
+
+}  // namespace ridgeline::cli

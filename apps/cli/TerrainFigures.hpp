@@ -1,0 +1,39 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "ridgeline/terrain/GridGeometry.hpp"
+#include "ridgeline/terrain/Image.hpp"
+
+namespace ridgeline::cli {
+
+//! How a layer is coloured.
+enum class LayerStyle {
+  kElevation,  //!< hypsometric tint under a hillshade
+  kSequential, //!< light to dark, from `lo` to `hi`
+  kDiverging,  //!< blue (negative) - white - red (positive), symmetric about 0
+  kCost,       //!< green - yellow - red on [0, 1], lethal black
+};
+
+//! A layer to draw and the text of its legend.
+struct LayerFigure {
+  std::string title;  //!< e.g. "slope [deg]"
+  LayerStyle style{LayerStyle::kSequential};
+  //! Colour range; NaN takes the layer's own range.
+  double lo{0.0};
+  double hi{0.0};
+};
+
+/**
+ * A top-down colour image of one layer (north up, unknown cells grey, infinite values black) with
+ * a legend below: the colour bar with its end values and the title; swatches for unknown and
+ * lethal. Large grids are subsampled to about 1200 px on the longer side.
+ */
+terrain::Image draw_layer(const terrain::GridGeometry& geometry, const std::vector<float>& values,
+                          const std::vector<float>& elevation, const LayerFigure& figure);
+
+//! Hillshade in [0, 1] (sun from the north-west, 45 degrees up); NaN where unknown.
+std::vector<float> hillshade(const terrain::GridGeometry& geometry, const std::vector<float>& elevation);
+
+}  // namespace ridgeline::cli

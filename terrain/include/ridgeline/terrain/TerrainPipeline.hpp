@@ -1,0 +1,64 @@
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "ridgeline/terrain/Expected.hpp"
+#include "ridgeline/terrain/LayeredGrid.hpp"
+#include "ridgeline/terrain/PointCloud.hpp"
+#include "ridgeline/terrain/Progress.hpp"
+#include "ridgeline/terrain/Rasterize.hpp"
+#include "ridgeline/terrain/TerrainIo.hpp"
+#include "ridgeline/terrain/Traversability.hpp"
+
+namespace ridgeline::terrain {
+
+//! Everything the terrain pipeline needs: the grid, the loaders' limits and the vehicle.
+struct PipelineParams {
+  //! Cell size of the grid; 0 keeps a raster's or OcTree's own resolution (clouds and meshes need
+  //! one) [m].
+  double cell_size_m{0.0};
+  //! Refuse grids with more cells than this (each layer costs 4 bytes per cell) [cells].
+  std::size_t max_cells{std::size_t{1} << 27};
+  //! Refuse clouds and meshes with more points or vertices than this [points].
+  std::size_t max_points{std::size_t{1} << 30};
+  bool skip_invalid_points{false};
+  //! Rasterisation's ground band [m] (the clearance comes from `vehicle`).
+  double ground_band_m{0.2};
+  TraversabilityParams vehicle;
+  ProgressCallback progress;
+};
+
+//! Wall-clock time of one pipeline stage [s].
+struct StageTiming {
+  std::string stage;
+  double seconds{0.0};
+};
+
+//! The pipeline's result: the layers, the cost grid and distance field, and what it took.
+struct TerrainMap {
+  LayeredGrid grid;
+  TraversabilityResult traversability;
+  std::vector<StageTiming> timings;
+  //! What the input was ("point cloud", "mesh", "octree", "raster") and its size (points, vertices,
+  //! occupied voxels or cells).
+  std::string input_kind;
+  std::size_t input_samples{0};
+  std::size_t filled_cells{0};
+};
+
+/**
+ * Reads a terrain file (by extension, see terrain_kind_of) and runs the whole pipeline: grid,
+ * hole filling (vehicle.hole_fill_radius_m), features, cost, inflation. Timings: read, grid, fill,
+ * features, cost.
+ */
+Expected<TerrainMap> build_terrain_map(const std::string& path, const PipelineParams& params);
+
+//! The pipeline from an in-memory cloud (no read stage). The geometry comes from its extent.
+Expected<TerrainMap> build_terrain_map(const PointCloud& cloud, const PipelineParams& params);
+
+//! The pipeline's stages after gridding: hole filling, features and cost on `grid` (timed).
+Expected<TerrainMap> finish_terrain_map(LayeredGrid grid, const PipelineParams& params, std::vector<StageTiming> timings);
+
+}  // namespace ridgeline::terrain

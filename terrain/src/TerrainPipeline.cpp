@@ -1,0 +1,196 @@
+#include "ridgeline/terrain/TerrainPipeline.hpp"
+
+#include <chrono>
+
+#include "ridgeline/terrain/OctreeGround.hpp"
+
+namespace ridgeline::terrain {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+Error with_path(const std::string& path, const Error& e) {
+  if (e.message.rfind(path, 0) == 0) {
+    return e;
+  }
+  return Error{e.code, path + ": " + e.message};
+}
+
+RasterizeParams raster_params(const PipelineParams& p) {
+  RasterizeParams r;
+  r.ground_band_m = p.ground_band_m;
+  r.clearance_height_m = p.vehicle.clearance_height_m;
+  r.progress = p.progress;
+  return r;
+}
+
+LoadOptions load_options(const PipelineParams& p) {
+  LoadOptions o;
+  o.max_points = p.max_points;
+  o.skip_invalid_points = p.skip_invalid_points;
+  o.progress = p.progress;
+  return o;
+}
+
+Expected<LayeredGrid> grid_of_cloud(const PointCloud& cloud, const PipelineParams& p) {
+  if (!(p.cell_size_m > 0.0)) {
+    return Error{ErrorCode::kInvalidArgument, "a point cloud needs a cell size (--cell)"};
+  }
+  auto geometry = geometry_from_bounds(bounds_of(cloud), p.cell_size_m, p.max_cells);
+  if (!geometry) {
+    return geometry.error();
+  }
+  return rasterize(cloud, *geometry, raster_params(p));
+}
+
+}  // namespace
+
+Expected<TerrainMap> finish_terrain_map(LayeredGrid grid, const PipelineParams& p, std::vector<StageTiming> timings) {
+  if (Status s = validate(p.vehicle); !s) {
+    return s.error();
+  }
+  TerrainMap map;
+  auto t0 = Clock::now();
+  map.filled_cells = fill_holes(grid, p.vehicle.hole_fill_radius_m);
+  timings.push_back({"fill", seconds_since(t0)});
+  t0 = Clock::now();
+  compute_features(grid, p.vehicle);
+  timings.push_back({"features", seconds_since(t0)});
+  if (p.progress && !p.progress("features", 1.0)) {
+    return Error{ErrorCode::kCancelled, "cancelled"};
+  }
+  t0 = Clock::now();
+  auto cost = compute_cost(grid, p.vehicle);
+  if (!cost) {
+    return cost.error();
+  }
+  timings.push_back({"cost", seconds_since(t0)});
+  map.grid = std::move(grid);
+  map.traversability = std::move(*cost);
+  map.timings = std::move(timings);
+  return map;
+}
+
+Expected<TerrainMap> build_terrain_map(const PointCloud& cloud, const PipelineParams& p) {
+  const auto t0 = Clock::now();
+  auto grid = grid_of_cloud(cloud, p);
+  if (!grid) {
+    return grid.error();
+  }
+  auto map = finish_terrain_map(std::move(*grid), p, {{"grid", seconds_since(t0)}});
+  if (map) {
+    map->input_kind = "point cloud";
+    map->input_samples = cloud.size();
+  }
+  return map;
+}
+
+Expected<TerrainMap> build_terrain_map(const std::string& path, const PipelineParams& p) {
+  if (Status s = validate(p.vehicle); !s) {
+    return s.error();
+  }
+  auto kind = terrain_kind_of(path);
+  if (!kind) {
+    return kind.error();
+  }
+  std::vector<StageTiming> timings;
+  auto t0 = Clock::now();
+  Expected<LayeredGrid> grid = Error{};
+  std::string kind_name;
+  std::size_t samples = 0;
+  switch (*kind) {
+    case TerrainKind::kPointCloud: {
+      auto cloud = read_point_cloud(path, load_options(p));
+      if (!cloud) {
+        return cloud.error();
+      }
+      timings.push_back({"read", seconds_since(t0)});
+      t0 = Clock::now();
+      kind_name = "point cloud";
+      samples = cloud->size();
+      grid = grid_of_cloud(*cloud, p);
+      break;
+    }
+    case TerrainKind::kMesh: {
+      auto mesh = read_mesh(path, load_options(p));
+      if (!mesh) {
+        return mesh.error();
+      }
+      timings.push_back({"read", seconds_since(t0)});
+      t0 = Clock::now();
+      kind_name = "mesh";
+      samples = mesh->vertices.size();
+      if (!(p.cell_size_m > 0.0)) {
+        return Error{ErrorCode::kInvalidArgument, path + ": a mesh needs a cell size (--cell)"};
+      }
+      auto geometry = geometry_from_bounds(bounds_of(*mesh), p.cell_size_m, p.max_cells);
+      if (!geometry) {
+        return with_path(path, geometry.error());
+      }
+      grid = rasterize(*mesh, *geometry, raster_params(p));
+      break;
+    }
+    case TerrainKind::kOctree: {
+      OctreeGroundParams o;
+      o.clearance_height_m = p.vehicle.clearance_height_m;
+      o.cell_size_m = p.cell_size_m;
+      o.max_cells = p.max_cells;
+      o.progress = p.progress;
+      kind_name = "octree";
+      grid = read_octree_ground(path, o);
+      if (grid) {
+        const auto& count = grid->layer(layers::kCount);
+        for (float c : count) {
+          samples += static_cast<std::size_t>(c);
+        }
+      }
+      timings.push_back({"read", seconds_since(t0)});
+      t0 = Clock::now();
+      break;
+    }
+    case TerrainKind::kRaster: {
+      auto raster = read_raster(path, p.max_cells);
+      if (!raster) {
+        return raster.error();
+      }
+      timings.push_back({"read", seconds_since(t0)});
+      t0 = Clock::now();
+      kind_name = "raster";
+      samples = raster->values.size();
+      const double cell = raster->geometry.resolution_m;
+      if (p.cell_size_m > 0.0 && std::abs(p.cell_size_m - cell) > 1e-9 * cell) {
+        // Resample by binning the cell centres into the requested grid.
+        PointCloud centres;
+        centres.offset_m = Eigen::Vector3d(raster->geometry.origin_m.x(), raster->geometry.origin_m.y(), 0.0);
+        for (std::size_t i = 0; i < raster->values.size(); ++i) {
+          if (!std::isnan(raster->values[i])) {
+            const Position c = raster->geometry.center(raster->geometry.cell_of_linear(i)) - raster->geometry.origin_m;
+            centres.points.emplace_back(static_cast<float>(c.x()), static_cast<float>(c.y()), raster->values[i]);
+          }
+        }
+        PipelineParams q = p;
+        q.ground_band_m = 1e9;  // the mean of the cells, not the lowest band
+        q.vehicle.clearance_height_m = 1e9;
+        grid = grid_of_cloud(centres, q);
+      } else {
+        grid = grid_from_raster(*raster);
+      }
+      break;
+    }
+  }
+  if (!grid) {
+    return with_path(path, grid.error());
+  }
+  timings.push_back({"grid", seconds_since(t0)});
+  auto map = finish_terrain_map(std::move(*grid), p, std::move(timings));
+  if (!map) {
+    return with_path(path, map.error());
+  }
+  map->input_kind = kind_name;
+  map->input_samples = samples;
+  return map;
+}
+
+}  // namespace ridgeline::terrain
