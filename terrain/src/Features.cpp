@@ -96,12 +96,44 @@ std::vector<float> compute_roughness(const GridGeometry& g, const std::vector<fl
   const int w = g.width;
   const int h = g.height;
   const double res = g.resolution_m;
+  int reach = 0;
+  double sum_dx2 = 0.0;
+  double sum_dy2 = 0.0;
+  for (const Offset& o : window) {
+    reach = std::max({reach, std::abs(o.dx), std::abs(o.dy)});
+    sum_dx2 += o.dx * o.dx;
+    sum_dy2 += o.dy * o.dy;
+  }
+  const double n_full = static_cast<double>(window.size()) + 1.0;
   detail::parallel_rows(h, [&](int y_begin, int y_end) {
     for (int y = y_begin; y < y_end; ++y) {
       for (int x = 0; x < w; ++x) {
         const float zc = z[static_cast<std::size_t>(y) * w + x];
         if (std::isnan(zc)) {
           continue;
+        }
+        // Fast path: a complete window is symmetric, so the normal equations are diagonal.
+        bool complete = x - reach >= 0 && y - reach >= 0 && x + reach < w && y + reach < h;
+        if (complete) {
+          double suz = 0, svz = 0, sz = 0, szz = 0;
+          for (const Offset& o : window) {
+            const float zn = z[static_cast<std::size_t>(y + o.dy) * w + (x + o.dx)];
+            if (std::isnan(zn)) {
+              complete = false;
+              break;
+            }
+            const double d = static_cast<double>(zn) - zc;
+            suz += o.dx * d;
+            svz += o.dy * d;
+            sz += d;
+            szz += d * d;
+          }
+          if (complete) {
+            // Plane d = a u + b v + c with u = dx * res: a res = suz / sum(dx^2), etc.
+            const double ssr = szz - (suz * suz) / sum_dx2 - (svz * svz) / sum_dy2 - (sz * sz) / n_full;
+            out[static_cast<std::size_t>(y) * w + x] = static_cast<float>(std::sqrt(std::max(0.0, ssr) / n_full));
+            continue;
+          }
         }
         // Moments of (u, v, dz) in local metres, the centre included (u = v = dz = 0).
         double n = 1.0;

@@ -15,7 +15,8 @@ constexpr std::uint32_t kOutside = std::numeric_limits<std::uint32_t>::max();
 
 // The two-pass binning shared by clouds and meshes: `cells[i]` is the cell of sample i (kOutside
 // for none) and z[i] its height relative to z_offset.
-Expected<LayeredGrid> bin_samples(const GridGeometry& g, const std::vector<std::uint32_t>& cells, const std::vector<float>& z,
+template <class ZOf>
+Expected<LayeredGrid> bin_samples(const GridGeometry& g, const std::vector<std::uint32_t>& cells, const ZOf& z_of,
                                   double z_offset, const RasterizeParams& params) {
   const std::size_t n_cells = g.cell_count();
   std::vector<float> lo(n_cells, INFINITY);
@@ -25,8 +26,9 @@ Expected<LayeredGrid> bin_samples(const GridGeometry& g, const std::vector<std::
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint32_t c = cells[i];
     if (c != kOutside) {
-      lo[c] = std::min(lo[c], z[i]);
-      hi[c] = std::max(hi[c], z[i]);
+      const float z = z_of(i);
+      lo[c] = std::min(lo[c], z);
+      hi[c] = std::max(hi[c], z);
     }
     if ((i & 0xFFFFF) == 0 && !ticker.tick(i)) {
       return Error{ErrorCode::kCancelled, "rasterize: cancelled"};
@@ -44,12 +46,13 @@ Expected<LayeredGrid> bin_samples(const GridGeometry& g, const std::vector<std::
       continue;
     }
     ++all_n[c];
-    const float above = z[i] - lo[c];
+    const float z = z_of(i);
+    const float above = z - lo[c];
     if (above <= band) {
-      sum[c] += z[i];
+      sum[c] += z;
       ++ground_n[c];
     } else if (above <= clearance) {
-      clutter_top[c] = std::max(clutter_top[c], z[i]);
+      clutter_top[c] = std::max(clutter_top[c], z);
     }
     if ((i & 0xFFFFF) == 0 && !ticker.tick(n + i)) {
       return Error{ErrorCode::kCancelled, "rasterize: cancelled"};
@@ -121,19 +124,17 @@ Expected<LayeredGrid> rasterize(const PointCloud& cloud, const GridGeometry& g, 
   const double inv = 1.0 / g.resolution_m;
   const Eigen::Vector2d shift = cloud.offset_m.head<2>() - g.origin_m;
   std::vector<std::uint32_t> cells(cloud.size());
-  std::vector<float> z(cloud.size());
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const Eigen::Vector3f& p = cloud.points[i];
     const double fx = (shift.x() + p.x()) * inv;
     const double fy = (shift.y() + p.y()) * inv;
-    z[i] = p.z();
     if (fx >= 0.0 && fy >= 0.0 && fx < g.width && fy < g.height && std::isfinite(p.z())) {
       cells[i] = static_cast<std::uint32_t>(static_cast<std::size_t>(fy) * g.width + static_cast<std::size_t>(fx));
     } else {
       cells[i] = kOutside;
     }
   }
-  return bin_samples(g, cells, z, cloud.offset_m.z(), params);
+  return bin_samples(g, cells, [&cloud](std::size_t i) { return cloud.points[i].z(); }, cloud.offset_m.z(), params);
 }
 
 Expected<LayeredGrid> rasterize(const TriangleMesh& mesh, const GridGeometry& g, const RasterizeParams& params) {
@@ -195,7 +196,7 @@ Expected<LayeredGrid> rasterize(const TriangleMesh& mesh, const GridGeometry& g,
       return Error{ErrorCode::kCancelled, "rasterize: cancelled"};
     }
   }
-  return bin_samples(g, cells, z, mesh.offset_m.z(), params);
+  return bin_samples(g, cells, [&z](std::size_t i) { return z[i]; }, mesh.offset_m.z(), params);
 }
 
 LayeredGrid grid_from_raster(const Raster& raster) {
