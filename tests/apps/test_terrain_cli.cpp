@@ -1,0 +1,133 @@
+// The terrain commands end to end (`ridgeline terrain-gen`, `ridgeline grid`) and the CLI helpers
+// that read terrain for `ridgeline plan` and vehicle files.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+
+#include "cli/Cli.hpp"
+#include "cli/MapInput.hpp"
+#include "cli/VehicleConfig.hpp"
+#include "ridgeline/terrain/EsriAscii.hpp"
+#include "ridgeline/terrain/TerrainIo.hpp"
+
+namespace rc = ridgeline::cli;
+namespace rt = ridgeline::terrain;
+
+namespace {
+
+std::string temp(const std::string& name) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  return ::testing::TempDir() + "ridgeline_cli_" + info->name() + "_" + name;
+}
+
+int run(const std::string& args, std::string* stderr_text = nullptr) {
+  const std::string err = temp("stderr.txt");
+  const std::string cmd = std::string(RIDGELINE_EXE) + " " + args + " > /dev/null 2> '" + err + "'";
+  const int status = std::system(cmd.c_str());
+  if (stderr_text != nullptr) {
+    std::ifstream in(err);
+    *stderr_text = std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+bool exists(const std::string& path) { return std::ifstream(path).good(); }
+
+}  // namespace
+
+TEST(TerrainCli, GenerateThenGridWritesLayersFiguresAndSummary) {
+  const std::string cloud = temp("m.las");
+  const std::string out = temp("grid");
+  ASSERT_EQ(run("terrain-gen --seed 3 --size 40 --density 4 --out " + cloud), 0);
+  std::string err;
+  ASSERT_EQ(run("grid --input " + cloud + " --cell 0.5 --out " + out, &err), 0) << err;
+  EXPECT_NE(err.find("rasterize"), std::string::npos) << "progress goes to stderr";
+  for (const char* name : {"elevation", "slope", "roughness", "step", "gully", "cost"}) {
+    EXPECT_TRUE(exists(out + "/" + name + ".tif")) << name;
+    EXPECT_TRUE(exists(out + "/" + name + ".png")) << name;
+  }
+  std::ifstream in(out + "/summary.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["input_kind"], "point cloud");
+  EXPECT_DOUBLE_EQ(j["geometry"]["resolution_m"].get<double>(), 0.5);
+  const auto cells = j["cells"];
+  EXPECT_EQ(cells["known"].get<std::size_t>() + cells["unknown"].get<std::size_t>(), cells["total"].get<std::size_t>());
+  EXPECT_TRUE(j["timings"].contains("read_s") && j["timings"].contains("features_s") && j["timings"].contains("cost_s"));
+  // The cost raster: lethal -1, costs in [0, 1], nodata for unknown; and plan can read the directory.
+  auto cost = rt::read_geotiff(out + "/cost.tif");
+  ASSERT_TRUE(cost) << cost.error().message;
+  std::size_t lethal = 0;
+  for (float c : cost->values) {
+    if (!std::isnan(c)) {
+      EXPECT_TRUE(c == -1.0F || (c >= 0.0F && c <= 1.0F)) << c;
+      lethal += c == -1.0F ? 1 : 0;
+    }
+  }
+  EXPECT_EQ(lethal, cells["lethal"].get<std::size_t>());
+  const rc::MapInput input = rc::load_map_input(out);
+  EXPECT_EQ(input.cost.geometry, cost->geometry);
+  EXPECT_TRUE(input.layers.has("elevation") && input.layers.has("slope"));
+  std::size_t lethal_in = 0;
+  for (float c : input.cost.cost) {
+    lethal_in += std::isinf(c) ? 1 : 0;
+  }
+  EXPECT_EQ(lethal_in, lethal);
+}
+
+TEST(TerrainCli, AscFormatAndATerrainFileAsPlanMap) {
+  const std::string dem = temp("dem.asc");
+  ASSERT_EQ(run("terrain-gen --seed 5 --size 30 --cell 1 --out " + dem), 0);
+  const std::string out = temp("grid");
+  ASSERT_EQ(run("grid --input " + dem + " --out " + out + " --format asc --no-png --quiet"), 0);
+  EXPECT_TRUE(exists(out + "/cost.asc"));
+  EXPECT_FALSE(exists(out + "/cost.png"));
+  auto elevation = rt::read_esri_ascii(out + "/elevation.asc");
+  ASSERT_TRUE(elevation) << elevation.error().message;
+  EXPECT_EQ(elevation->geometry.width, 30);
+  const rc::MapInput input = rc::load_map_input(dem);
+  EXPECT_EQ(input.cost.geometry, elevation->geometry);
+  EXPECT_TRUE(input.layers.has("slope"));
+  EXPECT_TRUE(input.layers.has("obstacle_distance"));
+}
+
+TEST(TerrainCli, BadInputsGiveExitCodesAndMessages) {
+  const std::string bad = temp("bad.xyz");
+  std::ofstream(bad) << "1 2\n";
+  std::string err;
+  EXPECT_EQ(run("grid --input " + bad + " --cell 1 --out " + temp("o"), &err), rc::kExitBadInput);
+  EXPECT_NE(err.find("bad.xyz"), std::string::npos) << err;
+  EXPECT_NE(err.find("line 1"), std::string::npos) << err;
+  const std::string cloud = temp("c.xyz");
+  std::ofstream(cloud) << "0 0 0\n1 1 1\n";
+  EXPECT_EQ(run("grid --input " + cloud + " --out " + temp("o2"), &err), rc::kExitUsage) << err;  // no --cell
+  EXPECT_NE(err.find("cell"), std::string::npos) << err;
+  EXPECT_EQ(run("grid --input " + cloud + " --cell 0.000001 --max-cells 1000 --out " + temp("o3"), &err), rc::kExitBadInput);
+  EXPECT_NE(err.find("limit"), std::string::npos) << err;
+  EXPECT_EQ(run("terrain-gen --out " + temp("x.doc")), rc::kExitUsage);
+}
+
+TEST(VehicleConfig, ReadsKnownKeysAndRejectsTypos) {
+  const std::string good = temp("v.yaml");
+  std::ofstream(good) << "name: rover\nlength_m: 2.0\nfootprint_radius_m: 1.3\nsafety_margin_m: 0.7\n"
+                         "traversability:\n  max_slope_deg: 25\n  max_drop_m: 0.8\n  unknown_policy: lethal\n";
+  const rt::TraversabilityParams p = rc::load_vehicle_config(good);
+  EXPECT_DOUBLE_EQ(p.footprint_radius_m, 1.3);
+  EXPECT_DOUBLE_EQ(p.safety_margin_m, 0.7);
+  EXPECT_DOUBLE_EQ(p.max_slope_deg, 25.0);
+  EXPECT_DOUBLE_EQ(p.max_drop_m, 0.8);
+  EXPECT_EQ(p.unknown_policy, rt::UnknownPolicy::kLethal);
+  const std::string typo = temp("typo.yaml");
+  std::ofstream(typo) << "traversability:\n  max_slop_deg: 25\n";
+  try {
+    rc::load_vehicle_config(typo);
+    FAIL() << "a typo must be an error";
+  } catch (const rc::CliError& e) {
+    EXPECT_NE(std::string(e.what()).find("max_slop_deg"), std::string::npos) << e.what();
+  }
+  const std::string inconsistent = temp("bad.yaml");
+  std::ofstream(inconsistent) << "traversability:\n  safe_slope_deg: 40\n";
+  EXPECT_THROW(rc::load_vehicle_config(inconsistent), rc::CliError);
+}
