@@ -11,6 +11,7 @@
 #include "cli/MapInput.hpp"
 #include "cli/PlanJson.hpp"
 #include "cli/SearchOptions.hpp"
+#include "cli/TerrainFigures.hpp"
 #include "ridgeline/planning/GridPlanner.hpp"
 #include "ridgeline/planning/PathPruning.hpp"
 #include "ridgeline/render/GridFigure.hpp"
@@ -58,7 +59,8 @@ terrain::Index to_cell(const std::string& text, const std::string& what, bool ce
 }
 
 int run_plan(const PlanOptions& o) {
-  terrain::CostGrid grid = load_map_input(o.map).cost;
+  MapInput input = load_map_input(o.map);
+  terrain::CostGrid grid = std::move(input.cost);
   if (o.robot_radius_m > 0.0) {
     grid = terrain::inflate_lethal(grid, o.robot_radius_m);
   }
@@ -106,7 +108,12 @@ int run_plan(const PlanOptions& o) {
     if (grid.geometry.contains(goal)) {
       content.goal = &goal;
     }
-    check_or_exit(terrain::write_png(o.image, render::draw_grid_figure(grid, content)));
+    if (input.layers.has("elevation")) {  // terrain: the path on the hillshade
+      check_or_exit(terrain::write_png(o.image, draw_terrain_plan(grid, input.layers.layer("elevation"), content.path,
+                                                                  content.pruned, content.start, content.goal)));
+    } else {
+      check_or_exit(terrain::write_png(o.image, render::draw_grid_figure(grid, content)));
+    }
   }
   return result.found() ? kExitOk : kExitNoPath;
 }

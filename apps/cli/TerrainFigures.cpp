@@ -168,4 +168,62 @@ terrain::Image draw_layer(const terrain::GridGeometry& g, const std::vector<floa
   return canvas.image();
 }
 
+terrain::Image draw_terrain_plan(const terrain::CostGrid& cost, const std::vector<float>& elevation,
+                                 const std::vector<terrain::Index>& path, const std::vector<terrain::Index>& pruned,
+                                 const terrain::Index* start, const terrain::Index* goal) {
+  const terrain::GridGeometry& g = cost.geometry;
+  const int longer = std::max(g.width, g.height);
+  const double scale = std::min(8.0, 900.0 / std::max(longer, 1));  // pixels per cell (may be < 1)
+  const int w = std::max(1, static_cast<int>(std::lround(g.width * scale)));
+  const int h = std::max(1, static_cast<int>(std::lround(g.height * scale)));
+  render::Canvas canvas(w, h, kUnknown);
+  const std::vector<float> shade = hillshade(g, elevation);
+  for (int py = 0; py < h; ++py) {
+    const int y = std::min(g.height - 1, static_cast<int>((h - 1 - py) / scale));
+    for (int px = 0; px < w; ++px) {
+      const int x = std::min(g.width - 1, static_cast<int>(px / scale));
+      const std::size_t i = static_cast<std::size_t>(y) * g.width + x;
+      const float c = cost.cost[i];
+      Rgb col = kUnknown;
+      if (!std::isnan(shade[i])) {
+        const auto grey = static_cast<std::uint8_t>(std::lround(60 + 180 * shade[i]));
+        col = {grey, grey, grey};
+        if (std::isinf(c)) {
+          col = lerp(col, {120, 0, 0}, 0.65);
+        } else if (!std::isnan(c)) {
+          col = lerp(col, colour(LayerStyle::kCost, c), 0.35);
+        }
+      }
+      canvas.fill_rect(px, py, px + 1, py + 1, col);
+    }
+  }
+  auto to_px = [&](const terrain::Index& c) {
+    return std::pair<double, double>((c.x() + 0.5) * scale, (g.height - c.y() - 0.5) * scale);
+  };
+  const double thick = std::max(2.0, scale * 0.4);
+  for (std::size_t k = 1; k < path.size(); ++k) {
+    const auto [x0, y0] = to_px(path[k - 1]);
+    const auto [x1, y1] = to_px(path[k]);
+    canvas.line(x0, y0, x1, y1, thick, {220, 30, 30});
+  }
+  for (std::size_t k = 1; k < pruned.size(); ++k) {
+    const auto [x0, y0] = to_px(pruned[k - 1]);
+    const auto [x1, y1] = to_px(pruned[k]);
+    canvas.line(x0, y0, x1, y1, thick * 0.7, {250, 210, 0});
+  }
+  for (const auto& p : pruned) {
+    const auto [x, y] = to_px(p);
+    canvas.disc(x, y, thick * 1.2, {250, 210, 0});
+  }
+  if (start != nullptr) {
+    const auto [x, y] = to_px(*start);
+    canvas.disc(x, y, thick * 2.5, {220, 30, 30});
+  }
+  if (goal != nullptr) {
+    const auto [x, y] = to_px(*goal);
+    canvas.disc(x, y, thick * 2.5, {30, 60, 220});
+  }
+  return canvas.image();
+}
+
 }  // namespace ridgeline::cli

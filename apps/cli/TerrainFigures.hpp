@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "ridgeline/terrain/CostGrid.hpp"
 #include "ridgeline/terrain/GridGeometry.hpp"
 #include "ridgeline/terrain/Image.hpp"
 
@@ -35,5 +36,14 @@ terrain::Image draw_layer(const terrain::GridGeometry& geometry, const std::vect
 
 //! Hillshade in [0, 1] (sun from the north-west, 45 degrees up); NaN where unknown.
 std::vector<float> hillshade(const terrain::GridGeometry& geometry, const std::vector<float>& elevation);
+
+/**
+ * A plan drawn on the terrain: hillshaded elevation tinted by cost (lethal cells dark red, unknown
+ * grey), the raw path red, the pruned waypoints yellow, the start a red and the goal a blue disc.
+ * North up; about 900 px on the longer side.
+ */
+terrain::Image draw_terrain_plan(const terrain::CostGrid& cost, const std::vector<float>& elevation,
+                                 const std::vector<terrain::Index>& path, const std::vector<terrain::Index>& pruned,
+                                 const terrain::Index* start, const terrain::Index* goal);
 
 }  // namespace ridgeline::cli

@@ -4,7 +4,11 @@
 #include <octomap/AbstractOcTree.h>
 #include <octomap/OcTree.h>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -37,6 +41,35 @@ class CaptureCerr {
  private:
   std::ostringstream buffer_;
   std::streambuf* old_;
+};
+
+// Parts of liboctomap (built without NDEBUG on Debian) print progress with fprintf(stderr), which
+// cerr redirection cannot catch: file descriptor 2 is pointed at /dev/null while they run.
+class SilenceStderrFd {
+ public:
+  SilenceStderrFd() {
+    std::fflush(stderr);
+    saved_ = ::dup(2);
+    const int null_fd = ::open("/dev/null", O_WRONLY);
+    if (saved_ >= 0 && null_fd >= 0) {
+      ::dup2(null_fd, 2);
+    }
+    if (null_fd >= 0) {
+      ::close(null_fd);
+    }
+  }
+  ~SilenceStderrFd() {
+    std::fflush(stderr);
+    if (saved_ >= 0) {
+      ::dup2(saved_, 2);
+      ::close(saved_);
+    }
+  }
+  SilenceStderrFd(const SilenceStderrFd&) = delete;
+  SilenceStderrFd& operator=(const SilenceStderrFd&) = delete;
+
+ private:
+  int saved_{-1};
 };
 
 struct Voxel {
@@ -182,6 +215,7 @@ Expected<LayeredGrid> read_octree_ground(const std::string& path, const OctreeGr
   const std::string ext = detail::lower_extension(path);
   std::unique_ptr<octomap::OcTree> tree;
   CaptureCerr capture;
+  auto quiet = std::make_unique<SilenceStderrFd>();
   if (ext == "bt") {
     if (!starts_with_line(path, "# Octomap OcTree binary file")) {
       return detail::parse_error(path, "not an OctoMap binary file (no '# Octomap OcTree binary file' line)");
@@ -213,6 +247,7 @@ Expected<LayeredGrid> read_octree_ground(const std::string& path, const OctreeGr
   if (tree->size() == 0) {
     return detail::parse_error(path, "the OcTree is empty");
   }
+  quiet.reset();  // progress callbacks may print
   return ground_of_tree(path, *tree, params);
 }
 
@@ -225,6 +260,7 @@ Expected<std::unique_ptr<octomap::OcTree>> tree_of_cloud(const PointCloud& cloud
   if (cloud.empty()) {
     return Error{ErrorCode::kInvalidArgument, "no points to insert into an OcTree"};
   }
+  SilenceStderrFd quiet;
   auto tree = std::make_unique<octomap::OcTree>(resolution_m);
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const Eigen::Vector3d p = cloud.position(i);
@@ -244,7 +280,11 @@ Status write_octree(const std::string& path, const PointCloud& cloud, double res
   }
   AtomicFile file(path);
   CaptureCerr capture;
-  if (!(*tree)->writeBinary(file.temp_path())) {
+  SilenceStderrFd quiet;
+  // writeBinary() reports on stderr; its quiet twin needs the tree in max-likelihood form first.
+  (*tree)->toMaxLikelihood();
+  (*tree)->prune();
+  if (!(*tree)->writeBinaryConst(file.temp_path())) {
     return detail::io_error(path, "OctoMap could not write the OcTree: " + capture.text());
   }
   return file.commit();
