@@ -13,11 +13,12 @@ find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
 # PCL's config pulls in VTK, whose targets reference MPI::MPI_C (Debian 12): find MPI first.
 find_package(MPI COMPONENTS C)
-find_package(PCL 1.10 REQUIRED COMPONENTS common io)
+find_package(PCL 1.10 REQUIRED COMPONENTS common io filters segmentation)
 find_package(octomap REQUIRED)
 find_package(assimp REQUIRED)
 find_package(GDAL REQUIRED)
 ridgeline_add_library(terrain SOURCES
+  src/CloudFilter.cpp
   src/EsriAscii.cpp
   src/Features.cpp
   src/GdalIo.cpp
@@ -36,5 +37,6 @@ ridgeline_add_library(terrain SOURCES
   src/XyzIo.cpp)
 target_link_libraries(ridgeline_terrain PUBLIC ridgeline::grid
   PRIVATE PNG::PNG yaml-cpp Threads::Threads ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES}
+          ${PCL_FILTERS_LIBRARIES} ${PCL_SEGMENTATION_LIBRARIES}
           ${OCTOMAP_LIBRARIES} assimp::assimp GDAL::GDAL)
 target_include_directories(ridgeline_terrain SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS})

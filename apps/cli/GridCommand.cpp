@@ -7,6 +7,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <memory>
 
 #include "cli/Cli.hpp"
@@ -31,7 +33,37 @@ struct GridOptions {
   bool quiet{false};
   bool skip_invalid{false};
   std::size_t max_cells{std::size_t{1} << 27};
+  std::string crop;
+  double voxel_m{0.0};
+  std::string outliers;
+  bool ground{false};
 };
+
+std::vector<double> parse_numbers(const std::string& text, const std::string& what, std::size_t min_count,
+                                  std::size_t max_count) {
+  std::vector<double> v;
+  std::size_t pos = 0;
+  while (pos <= text.size()) {
+    const std::size_t comma = text.find(',', pos);
+    const std::string item = text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+    char* end = nullptr;
+    const double x = std::strtod(item.c_str(), &end);
+    if (item.empty() || *end != '\0' || !std::isfinite(x)) {
+      throw CliError(kExitUsage, what + ": expected comma-separated numbers, got '" + text + "'");
+    }
+    v.push_back(x);
+    if (comma == std::string::npos) {
+      break;
+    }
+    pos = comma + 1;
+  }
+  if (v.size() < min_count || v.size() > max_count) {
+    throw CliError(kExitUsage, what + ": expected " + std::to_string(min_count) +
+                                   (min_count == max_count ? "" : "-" + std::to_string(max_count)) + " numbers, got '" +
+                                   text + "'");
+  }
+  return v;
+}
 
 void make_directory(const std::string& dir) {
   if (::mkdir(dir.c_str(), 0777) != 0 && errno != EEXIST) {
@@ -83,6 +115,24 @@ int run_grid(const GridOptions& o) {
     params.vehicle = load_vehicle_config(o.vehicle);
   }
   params.progress = stderr_progress(o.quiet);
+  if (!o.crop.empty()) {
+    const auto c = parse_numbers(o.crop, "--crop", 4, 4);
+    params.filter.crop = true;
+    params.filter.crop_min_m = Eigen::Vector3d(c[0], c[1], -1e300);
+    params.filter.crop_max_m = Eigen::Vector3d(c[2], c[3], 1e300);
+  }
+  params.filter.voxel_size_m = o.voxel_m;
+  if (!o.outliers.empty()) {
+    const auto k = parse_numbers(o.outliers, "--outliers", 1, 2);
+    if (k[0] < 1 || k[0] != std::floor(k[0])) {
+      throw CliError(kExitUsage, "--outliers: the neighbour count must be a positive whole number");
+    }
+    params.filter.outlier_neighbours = static_cast<int>(k[0]);
+    if (k.size() > 1) {
+      params.filter.outlier_stddev = k[1];
+    }
+  }
+  params.filter.extract_ground = o.ground;
   terrain::TerrainMap map = value_or_exit(terrain::build_terrain_map(o.input, params));
   make_directory(o.out);
 
@@ -174,6 +224,12 @@ int run_grid(const GridOptions& o) {
           {"roughness", map.traversability.lethal_roughness},
           {"gully", map.traversability.lethal_gully}}},
         {"unknown_cost", unknown_cost}}},
+      {"filter",
+       {{"input_points", map.filter_stats.input},
+        {"after_crop", map.filter_stats.after_crop},
+        {"after_voxel", map.filter_stats.after_voxel},
+        {"after_outliers", map.filter_stats.after_outliers},
+        {"after_ground", map.filter_stats.after_ground}}},
       {"vehicle", vehicle_json(params.vehicle)},
       {"format", o.format},
       {"files", files},
@@ -209,6 +265,11 @@ void register_grid(CLI::App& app, Runner& run) {
   sub->add_option("--format", o->format, "Raster format: tif (GeoTIFF) or asc (ESRI ASCII grid)")
       ->check(CLI::IsMember({"tif", "asc"}));
   sub->add_option("--max-cells", o->max_cells, "Refuse grids with more cells than this");
+  sub->add_option("--crop", o->crop, "Clouds: keep only X0,Y0,X1,Y1 (map frame) [m]");
+  sub->add_option("--voxel", o->voxel_m, "Clouds: voxel-grid downsampling first (PCL VoxelGrid) [m]")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--outliers", o->outliers, "Clouds: statistical outlier removal K[,STDDEV] (PCL; e.g. 8,2)");
+  sub->add_flag("--ground", o->ground, "Clouds: keep the ground only (PCL progressive morphological filter)");
   sub->add_flag("--skip-invalid", o->skip_invalid, "Drop NaN/inf points instead of failing");
   sub->add_flag("--no-png", o->no_png, "Do not draw the PNG figures");
   sub->add_flag("--quiet", o->quiet, "No progress on stderr");

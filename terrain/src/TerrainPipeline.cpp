@@ -34,6 +34,30 @@ LoadOptions load_options(const PipelineParams& p) {
   return o;
 }
 
+Expected<LayeredGrid> grid_of_cloud(const PointCloud& cloud, const PipelineParams& p);
+
+// Filters (when asked) and grids a cloud, timing both.
+Expected<LayeredGrid> filter_and_grid(const PointCloud& cloud, const PipelineParams& p, std::vector<StageTiming>& timings,
+                                      CloudFilterStats& stats) {
+  stats.input = cloud.size();
+  auto t0 = Clock::now();
+  if (any_filter(p.filter)) {
+    auto filtered = filter_cloud(cloud, p.filter);
+    if (!filtered) {
+      return filtered.error();
+    }
+    stats = filtered->stats;
+    timings.push_back({"filter", seconds_since(t0)});
+    t0 = Clock::now();
+    auto grid = grid_of_cloud(filtered->cloud, p);
+    timings.push_back({"grid", seconds_since(t0)});
+    return grid;
+  }
+  auto grid = grid_of_cloud(cloud, p);
+  timings.push_back({"grid", seconds_since(t0)});
+  return grid;
+}
+
 Expected<LayeredGrid> grid_of_cloud(const PointCloud& cloud, const PipelineParams& p) {
   if (!(p.cell_size_m > 0.0)) {
     return Error{ErrorCode::kInvalidArgument, "a point cloud needs a cell size (--cell)"};
@@ -74,15 +98,17 @@ Expected<TerrainMap> finish_terrain_map(LayeredGrid grid, const PipelineParams& 
 }
 
 Expected<TerrainMap> build_terrain_map(const PointCloud& cloud, const PipelineParams& p) {
-  const auto t0 = Clock::now();
-  auto grid = grid_of_cloud(cloud, p);
+  std::vector<StageTiming> timings;
+  CloudFilterStats stats;
+  auto grid = filter_and_grid(cloud, p, timings, stats);
   if (!grid) {
     return grid.error();
   }
-  auto map = finish_terrain_map(std::move(*grid), p, {{"grid", seconds_since(t0)}});
+  auto map = finish_terrain_map(std::move(*grid), p, std::move(timings));
   if (map) {
     map->input_kind = "point cloud";
     map->input_samples = cloud.size();
+    map->filter_stats = stats;
   }
   return map;
 }
@@ -100,6 +126,7 @@ Expected<TerrainMap> build_terrain_map(const std::string& path, const PipelinePa
   Expected<LayeredGrid> grid = Error{};
   std::string kind_name;
   std::size_t samples = 0;
+  CloudFilterStats filter_stats;
   switch (*kind) {
     case TerrainKind::kPointCloud: {
       auto cloud = read_point_cloud(path, load_options(p));
@@ -107,11 +134,20 @@ Expected<TerrainMap> build_terrain_map(const std::string& path, const PipelinePa
         return cloud.error();
       }
       timings.push_back({"read", seconds_since(t0)});
-      t0 = Clock::now();
       kind_name = "point cloud";
       samples = cloud->size();
-      grid = grid_of_cloud(*cloud, p);
-      break;
+      grid = filter_and_grid(*cloud, p, timings, filter_stats);
+      if (!grid) {
+        return with_path(path, grid.error());
+      }
+      auto map = finish_terrain_map(std::move(*grid), p, std::move(timings));
+      if (!map) {
+        return with_path(path, map.error());
+      }
+      map->input_kind = kind_name;
+      map->input_samples = samples;
+      map->filter_stats = filter_stats;
+      return map;
     }
     case TerrainKind::kMesh: {
       auto mesh = read_mesh(path, load_options(p));

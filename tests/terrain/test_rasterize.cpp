@@ -217,3 +217,60 @@ TEST(Octree, BridgeKeepsTheGroundUnderItAndALowOverhangDoesNot) {
   ASSERT_TRUE(direct) << direct.error().message;
   expect_bridge_ground(*direct);
 }
+
+// ---- PCL preprocessing ----------------------------------------------------------------------------
+#include "ridgeline/terrain/CloudFilter.hpp"
+
+TEST(CloudFilter, CropVoxelOutliersAndGround) {
+  // Flat ground at z = 0 on 20 x 20 m (0.25 m spacing), a 4 m "tree" block at (10, 10), one
+  // outlier 30 m up.
+  rt::PointCloud c;
+  c.offset_m = Eigen::Vector3d(1000, 0, 0);
+  for (int j = 0; j < 80; ++j) {
+    for (int i = 0; i < 80; ++i) {
+      c.points.emplace_back(0.25F * i, 0.25F * j, 0.0F);
+    }
+  }
+  for (int k = 0; k < 200; ++k) {
+    c.points.emplace_back(9.5F + 0.005F * k, 10.0F + 0.002F * k, 1.0F + 0.015F * k);
+  }
+  c.points.emplace_back(5.0F, 5.0F, 30.0F);
+  rt::CloudFilterParams p;
+  p.crop = true;
+  p.crop_min_m = Eigen::Vector3d(1000, 0, -1e9);
+  p.crop_max_m = Eigen::Vector3d(1010, 20, 1e9);  // the western half
+  auto cropped = rt::filter_cloud(c, p);
+  ASSERT_TRUE(cropped) << cropped.error().message;
+  for (std::size_t i = 0; i < cropped->cloud.size(); ++i) {
+    EXPECT_LE(cropped->cloud.position(i).x(), 1010.0 + 1e-6);
+  }
+  EXPECT_LT(cropped->stats.after_crop, c.size());
+  p = {};
+  p.voxel_size_m = 1.0;
+  auto voxels = rt::filter_cloud(c, p);
+  ASSERT_TRUE(voxels);
+  EXPECT_LT(voxels->cloud.size(), c.size() / 10);
+  p = {};
+  p.outlier_neighbours = 8;
+  p.outlier_stddev = 2.0;
+  auto sor = rt::filter_cloud(c, p);
+  ASSERT_TRUE(sor);
+  for (const auto& q : sor->cloud.points) {
+    EXPECT_LT(q.z(), 29.0F) << "the outlier is removed";
+  }
+  p = {};
+  p.extract_ground = true;
+  auto ground = rt::filter_cloud(c, p);
+  ASSERT_TRUE(ground) << ground.error().message;
+  std::size_t high = 0;
+  for (const auto& q : ground->cloud.points) {
+    high += q.z() > 0.5F ? 1 : 0;
+  }
+  EXPECT_EQ(high, 0U) << "the tree and the outlier are not ground";
+  EXPECT_GT(ground->cloud.size(), 80U * 80U * 9 / 10) << "the ground stays";
+  p = {};
+  p.crop = true;
+  p.crop_min_m = Eigen::Vector3d(5, 5, 5);
+  p.crop_max_m = Eigen::Vector3d(1, 1, 1);
+  expect_error(rt::filter_cloud(c, p), ErrorCode::kInvalidArgument, {"crop"});
+}

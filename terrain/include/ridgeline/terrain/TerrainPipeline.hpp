@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "ridgeline/terrain/CloudFilter.hpp"
 #include "ridgeline/terrain/Expected.hpp"
 #include "ridgeline/terrain/LayeredGrid.hpp"
 #include "ridgeline/terrain/PointCloud.hpp"
@@ -26,6 +27,8 @@ struct PipelineParams {
   bool skip_invalid_points{false};
   //! Rasterisation's ground band [m] (the clearance comes from `vehicle`).
   double ground_band_m{0.2};
+  //! PCL preprocessing of point clouds (none by default).
+  CloudFilterParams filter;
   TraversabilityParams vehicle;
   ProgressCallback progress;
 };
@@ -46,12 +49,14 @@ struct TerrainMap {
   std::string input_kind;
   std::size_t input_samples{0};
   std::size_t filled_cells{0};
+  //! Point counts through the cloud filters (input only when none ran).
+  CloudFilterStats filter_stats;
 };
 
 /**
  * Reads a terrain file (by extension, see terrain_kind_of) and runs the whole pipeline: grid,
- * hole filling (vehicle.hole_fill_radius_m), features, cost, inflation. Timings: read, grid, fill,
- * features, cost.
+ * cloud filters (clouds only), hole filling (vehicle.hole_fill_radius_m), features, cost,
+ * inflation. Timings: read, filter (when any), grid, fill, features, cost.
  */
 Expected<TerrainMap> build_terrain_map(const std::string& path, const PipelineParams& params);
 
