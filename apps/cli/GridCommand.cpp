@@ -32,11 +32,12 @@ struct GridOptions {
   bool no_png{false};
   bool quiet{false};
   bool skip_invalid{false};
-  std::size_t max_cells{std::size_t{1} << 27};
+  std::size_t max_cells{std::size_t{1} << 26};
   std::string crop;
   double voxel_m{0.0};
   std::string outliers;
   bool ground{false};
+  double octree_m{0.0};
 };
 
 std::vector<double> parse_numbers(const std::string& text, const std::string& what, std::size_t min_count,
@@ -133,6 +134,7 @@ int run_grid(const GridOptions& o) {
     }
   }
   params.filter.extract_ground = o.ground;
+  params.octree_resolution_m = o.octree_m;
   terrain::TerrainMap map = value_or_exit(terrain::build_terrain_map(o.input, params));
   make_directory(o.out);
 
@@ -270,6 +272,9 @@ void register_grid(CLI::App& app, Runner& run) {
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--outliers", o->outliers, "Clouds: statistical outlier removal K[,STDDEV] (PCL; e.g. 8,2)");
   sub->add_flag("--ground", o->ground, "Clouds: keep the ground only (PCL progressive morphological filter)");
+  sub->add_option("--octree", o->octree_m,
+                  "Clouds: find the ground through an OcTree of this voxel size (bridges, overhangs) [m]")
+      ->check(CLI::NonNegativeNumber);
   sub->add_flag("--skip-invalid", o->skip_invalid, "Drop NaN/inf points instead of failing");
   sub->add_flag("--no-png", o->no_png, "Do not draw the PNG figures");
   sub->add_flag("--quiet", o->quiet, "No progress on stderr");

@@ -62,6 +62,14 @@ Expected<LayeredGrid> grid_of_cloud(const PointCloud& cloud, const PipelineParam
   if (!(p.cell_size_m > 0.0)) {
     return Error{ErrorCode::kInvalidArgument, "a point cloud needs a cell size (--cell)"};
   }
+  if (p.octree_resolution_m > 0.0) {
+    OctreeGroundParams o;
+    o.clearance_height_m = p.vehicle.clearance_height_m;
+    o.cell_size_m = p.cell_size_m;
+    o.max_cells = p.max_cells;
+    o.progress = p.progress;
+    return octree_ground_from_cloud(cloud, p.octree_resolution_m, o);
+  }
   auto geometry = geometry_from_bounds(bounds_of(cloud), p.cell_size_m, p.max_cells);
   if (!geometry) {
     return geometry.error();

@@ -131,3 +131,32 @@ TEST(VehicleConfig, ReadsKnownKeysAndRejectsTypos) {
   std::ofstream(inconsistent) << "traversability:\n  safe_slope_deg: 40\n";
   EXPECT_THROW(rc::load_vehicle_config(inconsistent), rc::CliError);
 }
+
+TEST(TerrainCli, OctreeRouteKeepsTheGroundUnderABridge) {
+  // Ground at z = 0 over 12 x 4 m and a bridge deck 3 m up over x in [4, 6).
+  const std::string cloud = temp("bridge.xyz");
+  {
+    std::ofstream out(cloud);
+    for (double y = 0.05; y < 4.0; y += 0.1) {
+      for (double x = 0.05; x < 12.0; x += 0.1) {
+        out << x << " " << y << " 0.05\n";
+        if (x >= 4.0 && x < 6.0) {
+          out << x << " " << y << " 3.05\n";
+        }
+      }
+    }
+  }
+  const std::string plain = temp("plain");
+  const std::string octree = temp("octree");
+  ASSERT_EQ(run("grid --input " + cloud + " --cell 0.5 --format asc --no-png --quiet --out " + plain), 0);
+  ASSERT_EQ(run("grid --input " + cloud + " --cell 0.5 --octree 0.1 --format asc --no-png --quiet --out " + octree), 0);
+  auto zp = rt::read_esri_ascii(plain + "/elevation.asc");
+  auto zo = rt::read_esri_ascii(octree + "/elevation.asc");
+  ASSERT_TRUE(zp && zo);
+  const rt::Index under = zo->geometry.cell_at(rt::Position(5.0, 2.0));
+  EXPECT_NEAR(zo->values[zo->geometry.linear(under)], 0.05, 0.06);
+  // Plain binning also takes the lowest band as the ground (the deck is clutter above the
+  // clearance), so both agree here; the OcTree route matters for overhangs the cloud samples only.
+  const rt::Index under_p = zp->geometry.cell_at(rt::Position(5.0, 2.0));
+  EXPECT_NEAR(zp->values[zp->geometry.linear(under_p)], 0.05, 0.06);
+}

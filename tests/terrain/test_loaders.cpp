@@ -8,6 +8,7 @@
 #include "TestFiles.hpp"
 #include "ridgeline/terrain/EsriAscii.hpp"
 #include "ridgeline/terrain/OctreeGround.hpp"
+#include "ridgeline/terrain/Random.hpp"
 #include "ridgeline/terrain/TerrainIo.hpp"
 
 namespace rt = ridgeline::terrain;
@@ -447,4 +448,49 @@ TEST(Octree, BadFilesGiveErrors) {
   write_text(p, full.substr(0, full.size() / 2));
   expect_error(rt::read_octree_ground(p), ErrorCode::kParse, {p});
   expect_error(rt::read_octree_ground(temp_path("none.bt")), ErrorCode::kIo, {"none.bt"});
+}
+
+TEST(Raster, TruncatedGeoTiffGivesAnError) {
+  rt::Raster r;
+  r.geometry.width = 300;
+  r.geometry.height = 300;
+  ridgeline::Random rng(3);
+  for (int i = 0; i < 300 * 300; ++i) {
+    r.values.push_back(static_cast<float>(rng.uniform(0.0, 100.0)));  // incompressible
+  }
+  const std::string p = temp_path("trunc.tif");
+  ASSERT_TRUE(rt::write_geotiff(p, r));
+  const std::string full = read_text(p);
+  write_text(p, full.substr(0, full.size() / 2));
+  expect_error(rt::read_geotiff(p), ErrorCode::kParse, {p});
+}
+
+TEST(Progress, ReadersReportAndCanBeCancelled) {
+  const std::string p = temp_path("big.xyz");
+  std::string text;
+  for (int i = 0; i < 20000; ++i) {
+    text += std::to_string(i) + " 1 2\n";
+  }
+  write_text(p, text);
+  rt::LoadOptions o;
+  int calls = 0;
+  double last = 0.0;
+  o.progress = [&](const char*, double f) {
+    ++calls;
+    EXPECT_GE(f, last);
+    last = f;
+    return true;
+  };
+  ASSERT_TRUE(rt::read_xyz(p, o));
+  EXPECT_GT(calls, 10);
+  EXPECT_DOUBLE_EQ(last, 1.0);
+  o.progress = [](const char*, double f) { return f < 0.5; };
+  expect_error(rt::read_xyz(p, o), ErrorCode::kCancelled, {p, "cancelled"});
+  const std::string las = temp_path("big.las");
+  rt::PointCloud c;
+  for (int i = 0; i < 200000; ++i) {
+    c.points.emplace_back(0.01F * static_cast<float>(i % 1000), 0.01F * static_cast<float>(i / 1000), 1.0F);
+  }
+  ASSERT_TRUE(rt::write_las(las, c));
+  expect_error(rt::read_las(las, o), ErrorCode::kCancelled, {"cancelled"});
 }

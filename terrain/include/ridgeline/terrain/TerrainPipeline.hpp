@@ -20,13 +20,17 @@ struct PipelineParams {
   //! Cell size of the grid; 0 keeps a raster's or OcTree's own resolution (clouds and meshes need
   //! one) [m].
   double cell_size_m{0.0};
-  //! Refuse grids with more cells than this (each layer costs 4 bytes per cell) [cells].
-  std::size_t max_cells{std::size_t{1} << 27};
+  //! Refuse grids with more cells than this before allocating them: the pipeline holds about 16
+  //! float layers, so 2^26 cells take about 4 GiB [cells].
+  std::size_t max_cells{std::size_t{1} << 26};
   //! Refuse clouds and meshes with more points or vertices than this [points].
   std::size_t max_points{std::size_t{1} << 30};
   bool skip_invalid_points{false};
   //! Rasterisation's ground band [m] (the clearance comes from `vehicle`).
   double ground_band_m{0.2};
+  //! When > 0, clouds go through an OcTree of this voxel size and its ground extraction (so that
+  //! bridges and overhangs in a cloud keep the ground under them) instead of plain binning [m].
+  double octree_resolution_m{0.0};
   //! PCL preprocessing of point clouds (none by default).
   CloudFilterParams filter;
   TraversabilityParams vehicle;
