@@ -89,18 +89,31 @@ std::string to_string(terrain::UnknownPolicy p) {
 }
 
 nlohmann::json vehicle_json(const terrain::TraversabilityParams& p) {
-  return {{"safe_slope_deg", p.safe_slope_deg},       {"max_slope_deg", p.max_slope_deg},
-          {"safe_rise_m", p.safe_rise_m},             {"max_rise_m", p.max_rise_m},
-          {"safe_drop_m", p.safe_drop_m},             {"max_drop_m", p.max_drop_m},
-          {"safe_roughness_m", p.safe_roughness_m},   {"max_roughness_m", p.max_roughness_m},
-          {"safe_gully_depth_m", p.safe_gully_depth_m}, {"max_gully_depth_m", p.max_gully_depth_m},
-          {"weights", {{"slope", p.slope_weight}, {"step", p.step_weight}, {"roughness", p.roughness_weight},
-                       {"gully", p.gully_weight}}},
-          {"footprint_radius_m", p.footprint_radius_m}, {"clearance_height_m", p.clearance_height_m},
-          {"safety_margin_m", p.safety_margin_m},     {"roughness_radius_m", p.roughness_radius_m},
-          {"step_radius_m", p.step_radius_m},         {"gully_max_width_m", p.gully_max_width_m},
-          {"gully_min_depth_m", p.gully_min_depth_m}, {"hole_fill_radius_m", p.hole_fill_radius_m},
-          {"unknown_policy", to_string(p.unknown_policy)}, {"unknown_cost", p.unknown_cost}};
+  return {{"safe_slope_deg", p.safe_slope_deg},
+          {"max_slope_deg", p.max_slope_deg},
+          {"safe_rise_m", p.safe_rise_m},
+          {"max_rise_m", p.max_rise_m},
+          {"safe_drop_m", p.safe_drop_m},
+          {"max_drop_m", p.max_drop_m},
+          {"safe_roughness_m", p.safe_roughness_m},
+          {"max_roughness_m", p.max_roughness_m},
+          {"safe_gully_depth_m", p.safe_gully_depth_m},
+          {"max_gully_depth_m", p.max_gully_depth_m},
+          {"weights",
+           {{"slope", p.slope_weight},
+            {"step", p.step_weight},
+            {"roughness", p.roughness_weight},
+            {"gully", p.gully_weight}}},
+          {"footprint_radius_m", p.footprint_radius_m},
+          {"clearance_height_m", p.clearance_height_m},
+          {"safety_margin_m", p.safety_margin_m},
+          {"roughness_radius_m", p.roughness_radius_m},
+          {"step_radius_m", p.step_radius_m},
+          {"gully_max_width_m", p.gully_max_width_m},
+          {"gully_min_depth_m", p.gully_min_depth_m},
+          {"hole_fill_radius_m", p.hole_fill_radius_m},
+          {"unknown_policy", to_string(p.unknown_policy)},
+          {"unknown_cost", p.unknown_cost}};
 }
 
 int run_grid(const GridOptions& o) {
@@ -161,15 +174,25 @@ int run_grid(const GridOptions& o) {
     LayerFigure style;
   };
   const std::vector<Output> outputs = {
-      {"elevation", &map.grid.layer(terrain::layers::kElevation), &map.grid.layer(terrain::layers::kElevation),
+      {"elevation",
+       &map.grid.layer(terrain::layers::kElevation),
+       &map.grid.layer(terrain::layers::kElevation),
        {"elevation [m]", LayerStyle::kElevation, NAN, NAN}},
-      {"slope", &map.grid.layer(terrain::layers::kSlope), &map.grid.layer(terrain::layers::kSlope),
+      {"slope",
+       &map.grid.layer(terrain::layers::kSlope),
+       &map.grid.layer(terrain::layers::kSlope),
        {"slope [deg]", LayerStyle::kSequential, 0.0, params.vehicle.max_slope_deg}},
-      {"roughness", &map.grid.layer(terrain::layers::kRoughness), &map.grid.layer(terrain::layers::kRoughness),
+      {"roughness",
+       &map.grid.layer(terrain::layers::kRoughness),
+       &map.grid.layer(terrain::layers::kRoughness),
        {"roughness [m]", LayerStyle::kSequential, 0.0, params.vehicle.max_roughness_m}},
-      {"step", &map.grid.layer(terrain::layers::kStep), &map.grid.layer(terrain::layers::kStep),
+      {"step",
+       &map.grid.layer(terrain::layers::kStep),
+       &map.grid.layer(terrain::layers::kStep),
        {"step [m] (+ rise, - drop)", LayerStyle::kDiverging, -max_step, max_step}},
-      {"gully", &map.grid.layer(terrain::layers::kGully), &map.grid.layer(terrain::layers::kGully),
+      {"gully",
+       &map.grid.layer(terrain::layers::kGully),
+       &map.grid.layer(terrain::layers::kGully),
        {"gully depth [m]", LayerStyle::kSequential, 0.0, params.vehicle.max_gully_depth_m}},
       {"cost", &cost_out, &map.traversability.cost.cost, {"cost (lethal black)", LayerStyle::kCost, 0.0, 1.0}},
       {"distance", &distance_out, &distance_out, {"distance to obstacle [m]", LayerStyle::kSequential, NAN, NAN}},
@@ -180,7 +203,8 @@ int run_grid(const GridOptions& o) {
     const std::string base = o.out + "/" + out.name;
     const terrain::Raster raster{g, *out.raster};
     const std::string raster_path = base + "." + o.format;
-    check_or_exit(o.format == "tif" ? terrain::write_geotiff(raster_path, raster) : terrain::write_esri_ascii(raster_path, raster));
+    check_or_exit(o.format == "tif" ? terrain::write_geotiff(raster_path, raster)
+                                    : terrain::write_esri_ascii(raster_path, raster));
     files.push_back(raster_path);
     if (!o.no_png) {
       check_or_exit(terrain::write_png(base + ".png", draw_layer(g, *out.figure, elevation, out.style)));
@@ -206,36 +230,37 @@ int run_grid(const GridOptions& o) {
   }
   timings["write_s"] = write_s;
   timings["total_s"] = total;
-  const nlohmann::json summary = {
-      {"input", o.input},
-      {"input_kind", map.input_kind},
-      {"input_samples", map.input_samples},
-      {"geometry",
-       {{"origin_m", {g.origin_m.x(), g.origin_m.y()}}, {"resolution_m", g.resolution_m}, {"width", g.width},
-        {"height", g.height}}},
-      {"cells",
-       {{"total", g.cell_count()},
-        {"known", known},
-        {"unknown", g.cell_count() - known},
-        {"filled", map.filled_cells},
-        {"lethal", lethal},
-        {"lethal_before_inflation", map.traversability.lethal_before_inflation},
-        {"lethal_by_feature",
-         {{"slope", map.traversability.lethal_slope},
-          {"step", map.traversability.lethal_step},
-          {"roughness", map.traversability.lethal_roughness},
-          {"gully", map.traversability.lethal_gully}}},
-        {"unknown_cost", unknown_cost}}},
-      {"filter",
-       {{"input_points", map.filter_stats.input},
-        {"after_crop", map.filter_stats.after_crop},
-        {"after_voxel", map.filter_stats.after_voxel},
-        {"after_outliers", map.filter_stats.after_outliers},
-        {"after_ground", map.filter_stats.after_ground}}},
-      {"vehicle", vehicle_json(params.vehicle)},
-      {"format", o.format},
-      {"files", files},
-      {"timings", timings}};
+  const nlohmann::json summary = {{"input", o.input},
+                                  {"input_kind", map.input_kind},
+                                  {"input_samples", map.input_samples},
+                                  {"geometry",
+                                   {{"origin_m", {g.origin_m.x(), g.origin_m.y()}},
+                                    {"resolution_m", g.resolution_m},
+                                    {"width", g.width},
+                                    {"height", g.height}}},
+                                  {"cells",
+                                   {{"total", g.cell_count()},
+                                    {"known", known},
+                                    {"unknown", g.cell_count() - known},
+                                    {"filled", map.filled_cells},
+                                    {"lethal", lethal},
+                                    {"lethal_before_inflation", map.traversability.lethal_before_inflation},
+                                    {"lethal_by_feature",
+                                     {{"slope", map.traversability.lethal_slope},
+                                      {"step", map.traversability.lethal_step},
+                                      {"roughness", map.traversability.lethal_roughness},
+                                      {"gully", map.traversability.lethal_gully}}},
+                                    {"unknown_cost", unknown_cost}}},
+                                  {"filter",
+                                   {{"input_points", map.filter_stats.input},
+                                    {"after_crop", map.filter_stats.after_crop},
+                                    {"after_voxel", map.filter_stats.after_voxel},
+                                    {"after_outliers", map.filter_stats.after_outliers},
+                                    {"after_ground", map.filter_stats.after_ground}}},
+                                  {"vehicle", vehicle_json(params.vehicle)},
+                                  {"format", o.format},
+                                  {"files", files},
+                                  {"timings", timings}};
   check_or_exit(write_file_atomically(o.out + "/summary.json", summary.dump(2) + "\n"));
   std::printf("grid        %d x %d cells of %.3f m, origin (%.3f, %.3f)\n", g.width, g.height, g.resolution_m,
               g.origin_m.x(), g.origin_m.y());

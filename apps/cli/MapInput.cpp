@@ -46,7 +46,8 @@ MapInput load_grid_directory(const std::string& dir) {
     }
   }
   if (ext.empty()) {
-    throw CliError(kExitBadInput, dir + ": not a grid directory (no cost.tif or cost.asc; write one with `ridgeline grid`)");
+    throw CliError(kExitBadInput,
+                   dir + ": not a grid directory (no cost.tif or cost.asc; write one with `ridgeline grid`)");
   }
   terrain::Raster cost = value_or_exit(terrain::read_raster(dir + "/cost." + ext));
   MapInput input;

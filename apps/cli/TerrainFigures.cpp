@@ -78,8 +78,8 @@ std::vector<float> hillshade(const terrain::GridGeometry& g, const std::vector<f
       const double dzdy = (at(x, y + 1, e) - at(x, y - 1, e)) / (2.0 * g.resolution_m);
       const double slope = std::atan(std::hypot(dzdx, dzdy));
       const double aspect = std::atan2(-dzdx, -dzdy);  // direction the surface faces, from north
-      const double shade = std::cos(altitude) * std::cos(slope) +
-                           std::sin(altitude) * std::sin(slope) * std::cos(azimuth - aspect);
+      const double shade =
+          std::cos(altitude) * std::cos(slope) + std::sin(altitude) * std::sin(slope) * std::cos(azimuth - aspect);
       out[static_cast<std::size_t>(y) * g.width + x] = static_cast<float>(std::clamp(shade, 0.0, 1.0));
     }
   }

@@ -11,10 +11,10 @@ namespace ridgeline::cli {
 
 //! How a layer is coloured.
 enum class LayerStyle {
-  kElevation,  //!< hypsometric tint under a hillshade
-  kSequential, //!< light to dark, from `lo` to `hi`
-  kDiverging,  //!< blue (negative) - white - red (positive), symmetric about 0
-  kCost,       //!< green - yellow - red on [0, 1], lethal black
+  kElevation,   //!< hypsometric tint under a hillshade
+  kSequential,  //!< light to dark, from `lo` to `hi`
+  kDiverging,   //!< blue (negative) - white - red (positive), symmetric about 0
+  kCost,        //!< green - yellow - red on [0, 1], lethal black
 };
 
 //! A layer to draw and the text of its legend.

@@ -24,7 +24,8 @@ struct TerrainGenOptions {
 };
 
 int run_terrain_gen(const TerrainGenOptions& o) {
-  std::string ext = o.out.substr(o.out.find_last_of('.') == std::string::npos ? o.out.size() : o.out.find_last_of('.') + 1);
+  std::string ext =
+      o.out.substr(o.out.find_last_of('.') == std::string::npos ? o.out.size() : o.out.find_last_of('.') + 1);
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
   const terrain::SyntheticTerrain terrain(o.params);
   if (ext == "xyz" || ext == "txt" || ext == "las" || ext == "pcd" || ext == "ply" || ext == "bt") {
@@ -40,8 +41,8 @@ int run_terrain_gen(const TerrainGenOptions& o) {
     } else {
       check_or_exit(terrain::write_xyz(o.out, cloud));
     }
-    std::printf("wrote       %s: %zu points over %.0f x %.0f m (seed %llu)\n", o.out.c_str(), cloud.size(), o.params.size_m,
-                o.params.size_m, static_cast<unsigned long long>(o.params.seed));
+    std::printf("wrote       %s: %zu points over %.0f x %.0f m (seed %llu)\n", o.out.c_str(), cloud.size(),
+                o.params.size_m, o.params.size_m, static_cast<unsigned long long>(o.params.seed));
   } else if (ext == "obj") {
     const terrain::TriangleMesh mesh = terrain.mesh(o.mesh_spacing_m);
     check_or_exit(terrain::write_obj(o.out, mesh));
@@ -76,7 +77,8 @@ void register_terrain_gen(CLI::App& app, Runner& run) {
   sub->add_option("--rocks", o->params.rocks_per_ha, "Rocks per hectare")->check(CLI::NonNegativeNumber);
   sub->add_option("--trees", o->params.trees_per_ha, "Trees per hectare (cloud only)")->check(CLI::NonNegativeNumber);
   sub->add_option("--noise", o->params.noise_sigma_m, "Cloud noise sigma [m]")->check(CLI::NonNegativeNumber);
-  sub->add_option("--gaps", o->params.gaps_per_ha, "Occlusion gaps per hectare (cloud only)")->check(CLI::NonNegativeNumber);
+  sub->add_option("--gaps", o->params.gaps_per_ha, "Occlusion gaps per hectare (cloud only)")
+      ->check(CLI::NonNegativeNumber);
   sub->add_option("--cell", o->cell_m, "Raster cell size [m]")->check(CLI::PositiveNumber);
   sub->add_option("--mesh-spacing", o->mesh_spacing_m, "Mesh vertex spacing [m]")->check(CLI::PositiveNumber);
   sub->add_option("--octree-resolution", o->octree_resolution_m, "OcTree voxel size [m]")->check(CLI::PositiveNumber);

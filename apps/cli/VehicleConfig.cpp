@@ -37,19 +37,29 @@ terrain::TraversabilityParams load_vehicle_config(const std::string& path) {
     throw CliError(kExitBadInput, path + ": the vehicle file must be a YAML map");
   }
   terrain::TraversabilityParams p;
-  std::map<std::string, double*> fields = {
-      {"safe_slope_deg", &p.safe_slope_deg},         {"max_slope_deg", &p.max_slope_deg},
-      {"slope_weight", &p.slope_weight},             {"safe_rise_m", &p.safe_rise_m},
-      {"max_rise_m", &p.max_rise_m},                 {"safe_drop_m", &p.safe_drop_m},
-      {"max_drop_m", &p.max_drop_m},                 {"step_weight", &p.step_weight},
-      {"safe_roughness_m", &p.safe_roughness_m},     {"max_roughness_m", &p.max_roughness_m},
-      {"roughness_weight", &p.roughness_weight},     {"safe_gully_depth_m", &p.safe_gully_depth_m},
-      {"max_gully_depth_m", &p.max_gully_depth_m},   {"gully_weight", &p.gully_weight},
-      {"footprint_radius_m", &p.footprint_radius_m}, {"clearance_height_m", &p.clearance_height_m},
-      {"safety_margin_m", &p.safety_margin_m},       {"roughness_radius_m", &p.roughness_radius_m},
-      {"step_radius_m", &p.step_radius_m},           {"gully_max_width_m", &p.gully_max_width_m},
-      {"gully_min_depth_m", &p.gully_min_depth_m},   {"hole_fill_radius_m", &p.hole_fill_radius_m},
-      {"unknown_cost", &p.unknown_cost}};
+  std::map<std::string, double*> fields = {{"safe_slope_deg", &p.safe_slope_deg},
+                                           {"max_slope_deg", &p.max_slope_deg},
+                                           {"slope_weight", &p.slope_weight},
+                                           {"safe_rise_m", &p.safe_rise_m},
+                                           {"max_rise_m", &p.max_rise_m},
+                                           {"safe_drop_m", &p.safe_drop_m},
+                                           {"max_drop_m", &p.max_drop_m},
+                                           {"step_weight", &p.step_weight},
+                                           {"safe_roughness_m", &p.safe_roughness_m},
+                                           {"max_roughness_m", &p.max_roughness_m},
+                                           {"roughness_weight", &p.roughness_weight},
+                                           {"safe_gully_depth_m", &p.safe_gully_depth_m},
+                                           {"max_gully_depth_m", &p.max_gully_depth_m},
+                                           {"gully_weight", &p.gully_weight},
+                                           {"footprint_radius_m", &p.footprint_radius_m},
+                                           {"clearance_height_m", &p.clearance_height_m},
+                                           {"safety_margin_m", &p.safety_margin_m},
+                                           {"roughness_radius_m", &p.roughness_radius_m},
+                                           {"step_radius_m", &p.step_radius_m},
+                                           {"gully_max_width_m", &p.gully_max_width_m},
+                                           {"gully_min_depth_m", &p.gully_min_depth_m},
+                                           {"hole_fill_radius_m", &p.hole_fill_radius_m},
+                                           {"unknown_cost", &p.unknown_cost}};
   for (const char* key : {"footprint_radius_m", "clearance_height_m", "safety_margin_m"}) {
     if (root[key]) {
       *fields.at(key) = number_of(root[key], path, key);

@@ -52,8 +52,10 @@ Expected<FilteredCloud> filter_cloud(const PointCloud& input, const CloudFilterP
     const Eigen::Vector3d hi = (p.crop_max_m - input.offset_m).cwiseMin(Eigen::Vector3d::Constant(1e30));
     pcl::CropBox<pcl::PointXYZ> box;
     box.setInputCloud(cloud);
-    box.setMin(Eigen::Vector4f(static_cast<float>(lo.x()), static_cast<float>(lo.y()), static_cast<float>(lo.z()), 1.0F));
-    box.setMax(Eigen::Vector4f(static_cast<float>(hi.x()), static_cast<float>(hi.y()), static_cast<float>(hi.z()), 1.0F));
+    box.setMin(
+        Eigen::Vector4f(static_cast<float>(lo.x()), static_cast<float>(lo.y()), static_cast<float>(lo.z()), 1.0F));
+    box.setMax(
+        Eigen::Vector4f(static_cast<float>(hi.x()), static_cast<float>(hi.y()), static_cast<float>(hi.z()), 1.0F));
     Cloud::Ptr out(new Cloud);
     box.filter(*out);
     cloud = out;
@@ -67,7 +69,8 @@ Expected<FilteredCloud> filter_cloud(const PointCloud& input, const CloudFilterP
     Cloud::Ptr out(new Cloud);
     grid.filter(*out);
     if (out->empty() && !cloud->empty()) {
-      return invalid("voxel size " + std::to_string(p.voxel_size_m) + " m is too small for the cloud's extent (PCL's voxel "
+      return invalid("voxel size " + std::to_string(p.voxel_size_m) +
+                     " m is too small for the cloud's extent (PCL's voxel "
                      "index would overflow): crop the cloud or use larger voxels");
     }
     cloud = out;

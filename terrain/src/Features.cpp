@@ -79,11 +79,14 @@ std::vector<float> compute_slope_deg(const GridGeometry& g, const std::vector<fl
           return e;
         };
         // Horn's weights; rows of the grid grow northwards (y up).
-        const double dzdx = ((value(1, 1) + 2.0 * value(1, 0) + value(1, -1)) -
-                             (value(-1, 1) + 2.0 * value(-1, 0) + value(-1, -1))) / (8.0 * res);
-        const double dzdy = ((value(-1, 1) + 2.0 * value(0, 1) + value(1, 1)) -
-                             (value(-1, -1) + 2.0 * value(0, -1) + value(1, -1))) / (8.0 * res);
-        out[static_cast<std::size_t>(y) * w + x] = static_cast<float>(std::atan(std::sqrt(dzdx * dzdx + dzdy * dzdy)) * kRadToDeg);
+        const double dzdx =
+            ((value(1, 1) + 2.0 * value(1, 0) + value(1, -1)) - (value(-1, 1) + 2.0 * value(-1, 0) + value(-1, -1))) /
+            (8.0 * res);
+        const double dzdy =
+            ((value(-1, 1) + 2.0 * value(0, 1) + value(1, 1)) - (value(-1, -1) + 2.0 * value(0, -1) + value(1, -1))) /
+            (8.0 * res);
+        out[static_cast<std::size_t>(y) * w + x] =
+            static_cast<float>(std::atan(std::sqrt(dzdx * dzdx + dzdy * dzdy)) * kRadToDeg);
       }
     }
   });

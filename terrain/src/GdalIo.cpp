@@ -95,11 +95,12 @@ Expected<Raster> read_geotiff(const std::string& path, std::size_t max_cells) {
     float* out = r.values.data() + static_cast<std::size_t>(y) * w;
     for (int x = 0; x < w; ++x) {
       const float v = row[static_cast<std::size_t>(x)];
-      if (std::isnan(v) || (has_nodata != 0 && static_cast<double>(v) == static_cast<double>(static_cast<float>(nodata)))) {
+      if (std::isnan(v) ||
+          (has_nodata != 0 && static_cast<double>(v) == static_cast<double>(static_cast<float>(nodata)))) {
         out[x] = NAN;
       } else if (!std::isfinite(v)) {
-        return detail::parse_error(path, "cell (" + std::to_string(x) + ", row " + std::to_string(file_row) +
-                                             " from the top) is infinite");
+        return detail::parse_error(
+            path, "cell (" + std::to_string(x) + ", row " + std::to_string(file_row) + " from the top) is infinite");
       } else {
         out[x] = v;
       }
@@ -128,7 +129,8 @@ Status write_geotiff(const std::string& path, const Raster& raster, double nodat
   if (ds == nullptr) {
     return detail::io_error(path, "GDAL could not create the GeoTIFF" + QuietGdal::last());
   }
-  double gt[6] = {g.origin_m.x(), g.resolution_m, 0.0, g.origin_m.y() + g.resolution_m * g.height, 0.0, -g.resolution_m};
+  double gt[6] = {g.origin_m.x(), g.resolution_m, 0.0, g.origin_m.y() + g.resolution_m * g.height, 0.0,
+                  -g.resolution_m};
   GDALSetGeoTransform(ds, gt);
   GDALRasterBandH band = GDALGetRasterBand(ds, 1);
   GDALSetRasterNoDataValue(band, nodata);

@@ -40,9 +40,9 @@ struct FileCloser {
 
 Expected<PointCloud> read_las(const std::string& path, const LoadOptions& options) {
   if (detail::lower_extension(path) == "laz") {
-    return Error{ErrorCode::kUnsupported,
-                 path + ": LAZ (compressed LAS) is not supported; decompress it first, e.g. "
-                        "`laszip -i in.laz -o out.las` or `pdal translate in.laz out.las`"};
+    return Error{ErrorCode::kUnsupported, path +
+                                              ": LAZ (compressed LAS) is not supported; decompress it first, e.g. "
+                                              "`laszip -i in.laz -o out.las` or `pdal translate in.laz out.las`"};
   }
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (f == nullptr) {
@@ -81,8 +81,9 @@ Expected<PointCloud> read_las(const std::string& path, const LoadOptions& option
     return detail::parse_error(path, "truncated LAS 1." + std::to_string(minor) + " header");
   }
   if ((raw_format & 0xC0) != 0) {
-    return Error{ErrorCode::kUnsupported, path + ": the point data is LAZ-compressed (point format bit 7 set); "
-                                                 "decompress it first, e.g. `laszip -i in.laz -o out.las`"};
+    return Error{ErrorCode::kUnsupported, path +
+                                              ": the point data is LAZ-compressed (point format bit 7 set); "
+                                              "decompress it first, e.g. `laszip -i in.laz -o out.las`"};
   }
   const int format = raw_format & 0x3F;
   if (format > 10) {
@@ -93,25 +94,27 @@ Expected<PointCloud> read_las(const std::string& path, const LoadOptions& option
                                               " (waveform) is not supported; formats 0-3 and 6-8 are"};
   }
   if (format >= 6 && minor < 4) {
-    return detail::parse_error(path, "point data format " + std::to_string(format) + " needs LAS 1.4, file says 1." +
-                                         std::to_string(minor));
+    return detail::parse_error(
+        path, "point data format " + std::to_string(format) + " needs LAS 1.4, file says 1." + std::to_string(minor));
   }
   if (record_length < kMinRecordLength[format]) {
-    return detail::parse_error(path, "point record length " + std::to_string(record_length) + " is shorter than format " +
-                                         std::to_string(format) + " needs (" + std::to_string(kMinRecordLength[format]) + ")");
+    return detail::parse_error(path, "point record length " + std::to_string(record_length) +
+                                         " is shorter than format " + std::to_string(format) + " needs (" +
+                                         std::to_string(kMinRecordLength[format]) + ")");
   }
   if (minor >= 4) {
     const auto count64 = get<std::uint64_t>(h + 247);
     if (count64 != 0) {
       if (count != 0 && count != count64) {
-        return detail::parse_error(path, "legacy point count " + std::to_string(count) + " contradicts the 64-bit count " +
-                                             std::to_string(count64));
+        return detail::parse_error(path, "legacy point count " + std::to_string(count) +
+                                             " contradicts the 64-bit count " + std::to_string(count64));
       }
       count = count64;
     }
   }
   if (point_offset < header_size) {
-    return detail::parse_error(path, "offset to point data (" + std::to_string(point_offset) + ") lies inside the header");
+    return detail::parse_error(path,
+                               "offset to point data (" + std::to_string(point_offset) + ") lies inside the header");
   }
   if (count == 0) {
     return detail::parse_error(path, "no points (the header's point count is 0)");
@@ -123,8 +126,9 @@ Expected<PointCloud> read_las(const std::string& path, const LoadOptions& option
   const std::uint64_t needed = static_cast<std::uint64_t>(point_offset) + count * record_length;
   if (needed > file_size) {
     return detail::parse_error(path, "truncated: the header promises " + std::to_string(count) + " points of " +
-                                         std::to_string(record_length) + " bytes from byte " + std::to_string(point_offset) +
-                                         " (" + std::to_string(needed) + " bytes), the file has " + std::to_string(file_size));
+                                         std::to_string(record_length) + " bytes from byte " +
+                                         std::to_string(point_offset) + " (" + std::to_string(needed) +
+                                         " bytes), the file has " + std::to_string(file_size));
   }
   double scale[3];
   double offset[3];
@@ -170,9 +174,10 @@ Expected<PointCloud> read_las(const std::string& path, const LoadOptions& option
           const double v = rel[i] + offset[i];
           const double tol = std::max(std::abs(scale[i]), 1e-7 * std::max(std::abs(maxv[i]), std::abs(minv[i])));
           if (v < minv[i] - tol || v > maxv[i] + tol) {
-            return detail::parse_error(path, "point " + std::to_string(done + k) + " lies outside the header's bounds in " +
-                                                 "xyz"[i] + " (" + std::to_string(v) + " not in [" + std::to_string(minv[i]) +
-                                                 ", " + std::to_string(maxv[i]) + "]): the header is wrong");
+            return detail::parse_error(path, "point " + std::to_string(done + k) +
+                                                 " lies outside the header's bounds in " + "xyz"[i] + " (" +
+                                                 std::to_string(v) + " not in [" + std::to_string(minv[i]) + ", " +
+                                                 std::to_string(maxv[i]) + "]): the header is wrong");
           }
         }
       }

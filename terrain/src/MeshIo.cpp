@@ -1,7 +1,7 @@
 // Meshes through assimp (the only file of ridgeline::terrain that includes assimp).
-#include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <assimp/Importer.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -34,8 +34,8 @@ Expected<TriangleMesh> read_mesh(const std::string& path, const LoadOptions& opt
     vertex_total += scene->mMeshes[m]->mNumVertices;
   }
   if (vertex_total > options.max_points) {
-    return Error{ErrorCode::kLimitExceeded, path + ": " + std::to_string(vertex_total) + " vertices exceed the limit of " +
-                                                std::to_string(options.max_points)};
+    return Error{ErrorCode::kLimitExceeded, path + ": " + std::to_string(vertex_total) +
+                                                " vertices exceed the limit of " + std::to_string(options.max_points)};
   }
   TriangleMesh mesh;
   bool offset_set = false;
@@ -56,7 +56,8 @@ Expected<TriangleMesh> read_mesh(const std::string& path, const LoadOptions& opt
                                         std::round(p.z / 1000.0) * 1000.0);
         offset_set = true;
       }
-      mesh.vertices.emplace_back(static_cast<float>(p.x - mesh.offset_m.x()), static_cast<float>(p.y - mesh.offset_m.y()),
+      mesh.vertices.emplace_back(static_cast<float>(p.x - mesh.offset_m.x()),
+                                 static_cast<float>(p.y - mesh.offset_m.y()),
                                  static_cast<float>(p.z - mesh.offset_m.z()));
     }
     for (unsigned t = 0; t < am->mNumFaces; ++t) {
@@ -82,7 +83,8 @@ Status write_obj(const std::string& path, const TriangleMesh& mesh) {
   if (f == nullptr) {
     return detail::io_error(path, std::string("cannot open for writing: ") + std::strerror(errno));
   }
-  std::fprintf(f, "# written by ridgeline: %zu vertices, %zu triangles, z up\n", mesh.vertices.size(), mesh.triangles.size());
+  std::fprintf(f, "# written by ridgeline: %zu vertices, %zu triangles, z up\n", mesh.vertices.size(),
+               mesh.triangles.size());
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
     const Eigen::Vector3d p = mesh.position(i);
     std::fprintf(f, "v %.4f %.4f %.4f\n", p.x(), p.y(), p.z());

@@ -8,8 +8,8 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -78,7 +78,8 @@ struct Voxel {
   float z_hi;
 };
 
-Expected<LayeredGrid> ground_of_tree(const std::string& name, const octomap::OcTree& tree, const OctreeGroundParams& params) {
+Expected<LayeredGrid> ground_of_tree(const std::string& name, const octomap::OcTree& tree,
+                                     const OctreeGroundParams& params) {
   if (!(params.clearance_height_m >= 0.0) || !(params.cell_size_m >= 0.0)) {
     return Error{ErrorCode::kInvalidArgument, name + ": clearance height and cell size must be non-negative"};
   }
@@ -143,9 +144,8 @@ Expected<LayeredGrid> ground_of_tree(const std::string& name, const octomap::OcT
       return detail::cancelled(name);
     }
   }
-  std::sort(voxels.begin(), voxels.end(), [](const Voxel& a, const Voxel& b) {
-    return a.cell != b.cell ? a.cell < b.cell : a.z_lo < b.z_lo;
-  });
+  std::sort(voxels.begin(), voxels.end(),
+            [](const Voxel& a, const Voxel& b) { return a.cell != b.cell ? a.cell < b.cell : a.z_lo < b.z_lo; });
   LayeredGrid grid(g);
   auto& elevation = grid.add(layers::kElevation, NAN);
   auto& zmin = grid.add(layers::kMin, NAN);
@@ -234,7 +234,8 @@ Expected<LayeredGrid> read_octree_ground(const std::string& path, const OctreeGr
     }
     auto* as_tree = dynamic_cast<octomap::OcTree*>(abstract.get());
     if (as_tree == nullptr) {
-      return Error{ErrorCode::kUnsupported, path + ": the tree type '" + abstract->getTreeType() + "' is not an OcTree"};
+      return Error{ErrorCode::kUnsupported,
+                   path + ": the tree type '" + abstract->getTreeType() + "' is not an OcTree"};
     }
     abstract.release();
     tree.reset(as_tree);
@@ -264,8 +265,8 @@ Expected<std::unique_ptr<octomap::OcTree>> tree_of_cloud(const PointCloud& cloud
   auto tree = std::make_unique<octomap::OcTree>(resolution_m);
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const Eigen::Vector3d p = cloud.position(i);
-    tree->updateNode(octomap::point3d(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())), true,
-                     true);
+    tree->updateNode(octomap::point3d(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())),
+                     true, true);
   }
   tree->updateInnerOccupancy();
   return tree;
@@ -290,7 +291,8 @@ Status write_octree(const std::string& path, const PointCloud& cloud, double res
   return file.commit();
 }
 
-Expected<LayeredGrid> octree_ground_from_cloud(const PointCloud& cloud, double resolution_m, const OctreeGroundParams& params) {
+Expected<LayeredGrid> octree_ground_from_cloud(const PointCloud& cloud, double resolution_m,
+                                               const OctreeGroundParams& params) {
   auto tree = tree_of_cloud(cloud, resolution_m);
   if (!tree) {
     return tree.error();

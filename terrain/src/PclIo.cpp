@@ -51,7 +51,8 @@ Expected<PointCloud> from_blob(const std::string& path, const pcl::PCLPointCloud
   }
   if (blob.data.size() < n * blob.point_step) {
     return detail::parse_error(path, "truncated: " + std::to_string(blob.data.size()) + " bytes of data for " +
-                                         std::to_string(n) + " points of " + std::to_string(blob.point_step) + " bytes");
+                                         std::to_string(n) + " points of " + std::to_string(blob.point_step) +
+                                         " bytes");
   }
   const bool organised = blob.height > 1;
   PointCloud cloud;
@@ -74,7 +75,8 @@ Expected<PointCloud> from_blob(const std::string& path, const pcl::PCLPointCloud
       if (options.skip_invalid_points || (organised && is_nan)) {
         continue;
       }
-      return detail::parse_error(path, "point " + std::to_string(k) + " has a coordinate that is not finite (NaN or inf)");
+      return detail::parse_error(path,
+                                 "point " + std::to_string(k) + " has a coordinate that is not finite (NaN or inf)");
     }
     if (!offset_set) {
       for (int i = 0; i < 3; ++i) {
@@ -82,7 +84,8 @@ Expected<PointCloud> from_blob(const std::string& path, const pcl::PCLPointCloud
       }
       offset_set = true;
     }
-    cloud.points.emplace_back(static_cast<float>(v[0] - cloud.offset_m.x()), static_cast<float>(v[1] - cloud.offset_m.y()),
+    cloud.points.emplace_back(static_cast<float>(v[0] - cloud.offset_m.x()),
+                              static_cast<float>(v[1] - cloud.offset_m.y()),
                               static_cast<float>(v[2] - cloud.offset_m.z()));
   }
   if (cloud.points.empty()) {
@@ -169,7 +172,8 @@ Status check_pcd_header(const std::string& path) {
     } else if (key == "POINTS" || key == "WIDTH" || key == "HEIGHT") {
       const auto v = numbers();
       if (v.size() != 1 || v[0] < 0) {
-        return detail::parse_error(path, "line " + std::to_string(line_no) + ": " + key + " needs one non-negative number");
+        return detail::parse_error(path,
+                                   "line " + std::to_string(line_no) + ": " + key + " needs one non-negative number");
       }
       (key == "POINTS" ? points : (key == "WIDTH" ? width : height)) = v[0];
     } else if (key == "DATA") {
@@ -231,8 +235,8 @@ Expected<PointCloud> read_pcd(const std::string& path, const LoadOptions& option
     return detail::parse_error(path, std::string("PCL could not read the PCD: ") + e.what());
   }
   if (result < 0) {
-    return detail::parse_error(path, "PCL could not read the PCD (malformed header or truncated data, code " +
-                                         std::to_string(result) + ")");
+    return detail::parse_error(
+        path, "PCL could not read the PCD (malformed header or truncated data, code " + std::to_string(result) + ")");
   }
   auto cloud = from_blob(path, blob, options);
   if (cloud && options.progress) {
@@ -298,7 +302,8 @@ Status write_ply_cloud(const std::string& path, const PointCloud& cloud) {
     return Error{ErrorCode::kInvalidArgument, path + ": no points to write"};
   }
   std::string out = "ply\nformat binary_little_endian 1.0\ncomment written by ridgeline\nelement vertex " +
-                    std::to_string(cloud.size()) + "\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+                    std::to_string(cloud.size()) +
+                    "\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
   const std::size_t head = out.size();
   out.resize(head + 12 * cloud.size());
   for (std::size_t k = 0; k < cloud.size(); ++k) {

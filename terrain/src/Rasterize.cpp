@@ -134,7 +134,8 @@ Expected<LayeredGrid> rasterize(const PointCloud& cloud, const GridGeometry& g, 
       cells[i] = kOutside;
     }
   }
-  return bin_samples(g, cells, [&cloud](std::size_t i) { return cloud.points[i].z(); }, cloud.offset_m.z(), params);
+  return bin_samples(
+      g, cells, [&cloud](std::size_t i) { return cloud.points[i].z(); }, cloud.offset_m.z(), params);
 }
 
 Expected<LayeredGrid> rasterize(const TriangleMesh& mesh, const GridGeometry& g, const RasterizeParams& params) {
@@ -162,7 +163,8 @@ Expected<LayeredGrid> rasterize(const TriangleMesh& mesh, const GridGeometry& g,
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
     const auto& tri = mesh.triangles[t];
     if (tri[0] >= uv.size() || tri[1] >= uv.size() || tri[2] >= uv.size()) {
-      return Error{ErrorCode::kInvalidArgument, "rasterize: triangle " + std::to_string(t) + " has a vertex index out of range"};
+      return Error{ErrorCode::kInvalidArgument,
+                   "rasterize: triangle " + std::to_string(t) + " has a vertex index out of range"};
     }
     const Eigen::Vector2d& a = uv[tri[0]];
     const Eigen::Vector2d& b = uv[tri[1]];
@@ -196,7 +198,8 @@ Expected<LayeredGrid> rasterize(const TriangleMesh& mesh, const GridGeometry& g,
       return Error{ErrorCode::kCancelled, "rasterize: cancelled"};
     }
   }
-  return bin_samples(g, cells, [&z](std::size_t i) { return z[i]; }, mesh.offset_m.z(), params);
+  return bin_samples(
+      g, cells, [&z](std::size_t i) { return z[i]; }, mesh.offset_m.z(), params);
 }
 
 LayeredGrid grid_from_raster(const Raster& raster) {

@@ -88,13 +88,14 @@ SyntheticTerrain::SyntheticTerrain(const SyntheticTerrainParams& params) : param
     for (std::size_t s = 0; s + 1 < line.size(); ++s) {
       const Eigen::Vector2d lo = line[s].cwiseMin(line[s + 1]);
       const Eigen::Vector2d hi = line[s].cwiseMax(line[s + 1]);
-      index.segments.insert(static_cast<int>(g * 1024 + s), lo.x() - reach, lo.y() - reach, hi.x() + reach, hi.y() + reach);
+      index.segments.insert(static_cast<int>(g * 1024 + s), lo.x() - reach, lo.y() - reach, hi.x() + reach,
+                            hi.y() + reach);
     }
   }
   for (std::size_t r = 0; r < rocks_.size(); ++r) {
     const Blob& b = rocks_[r];
-    index.rocks.insert(static_cast<int>(r), b.center.x() - b.radius_m, b.center.y() - b.radius_m, b.center.x() + b.radius_m,
-                       b.center.y() + b.radius_m);
+    index.rocks.insert(static_cast<int>(r), b.center.x() - b.radius_m, b.center.y() - b.radius_m,
+                       b.center.x() + b.radius_m, b.center.y() + b.radius_m);
   }
   const int gaps = static_cast<int>(std::round(params.gaps_per_ha * ha));
   for (int i = 0; i < gaps; ++i) {
@@ -142,7 +143,8 @@ double SyntheticTerrain::relief(double x, double y) const {
     amp *= 0.45;
     freq *= 2.0;
   }
-  const double base = 0.5 * (value_noise(x * 0.5 / params_.feature_wavelength_m, y * 0.5 / params_.feature_wavelength_m, 99) + 1.0);
+  const double base =
+      0.5 * (value_noise(x * 0.5 / params_.feature_wavelength_m, y * 0.5 / params_.feature_wavelength_m, 99) + 1.0);
   return params_.relief_m * (0.7 * sum / norm + 0.3 * base);
 }
 
@@ -223,8 +225,8 @@ PointCloud SyntheticTerrain::point_cloud() const {
       const double a = rng.uniform(0.0, 2.0 * kPi);
       const double r = t.radius_m * std::sqrt(rng.uniform());
       const double z = crown_base + (top - crown_base) * rng.uniform();
-      cloud.points.emplace_back(static_cast<float>(t.center.x() + r * std::cos(a)), static_cast<float>(t.center.y() + r * std::sin(a)),
-                                static_cast<float>(ground + z));
+      cloud.points.emplace_back(static_cast<float>(t.center.x() + r * std::cos(a)),
+                                static_cast<float>(t.center.y() + r * std::sin(a)), static_cast<float>(ground + z));
     }
   }
   return cloud;

@@ -37,8 +37,8 @@ LoadOptions load_options(const PipelineParams& p) {
 Expected<LayeredGrid> grid_of_cloud(const PointCloud& cloud, const PipelineParams& p);
 
 // Filters (when asked) and grids a cloud, timing both.
-Expected<LayeredGrid> filter_and_grid(const PointCloud& cloud, const PipelineParams& p, std::vector<StageTiming>& timings,
-                                      CloudFilterStats& stats) {
+Expected<LayeredGrid> filter_and_grid(const PointCloud& cloud, const PipelineParams& p,
+                                      std::vector<StageTiming>& timings, CloudFilterStats& stats) {
   stats.input = cloud.size();
   auto t0 = Clock::now();
   if (any_filter(p.filter)) {

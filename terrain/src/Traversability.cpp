@@ -58,8 +58,8 @@ Status validate(const TraversabilityParams& p) {
   if (!(sum > 0.0)) {
     return invalid("at least one weight must be positive");
   }
-  const double lengths[] = {p.footprint_radius_m, p.clearance_height_m, p.safety_margin_m, p.roughness_radius_m,
-                            p.step_radius_m, p.gully_max_width_m, p.gully_min_depth_m, p.hole_fill_radius_m};
+  const double lengths[] = {p.footprint_radius_m, p.clearance_height_m, p.safety_margin_m,   p.roughness_radius_m,
+                            p.step_radius_m,      p.gully_max_width_m,  p.gully_min_depth_m, p.hole_fill_radius_m};
   for (double l : lengths) {
     if (!(l >= 0.0) || !std::isfinite(l)) {
       return invalid("radii, heights, widths and margins must be finite and non-negative");
@@ -87,7 +87,8 @@ Expected<TraversabilityResult> compute_cost(const LayeredGrid& grid, const Trave
   if (Status s = validate(p); !s) {
     return s.error();
   }
-  for (const char* name : {layers::kElevation, layers::kSlope, layers::kRoughness, layers::kRise, layers::kDrop, layers::kGully}) {
+  for (const char* name :
+       {layers::kElevation, layers::kSlope, layers::kRoughness, layers::kRise, layers::kDrop, layers::kGully}) {
     if (!grid.has(name)) {
       return invalid(std::string("the grid has no '") + name + "' layer (run compute_features first)");
     }

@@ -72,11 +72,12 @@ Expected<PointCloud> read_xyz(const std::string& path, const LoadOptions& option
           return detail::parse_error(path, "line " + std::to_string(line_no) + ": expected a number, found '" +
                                                std::string(bad_at, static_cast<std::size_t>(len)) + "'");
         }
-        return detail::parse_error(path, "line " + std::to_string(line_no) + ": expected x y z, found " +
-                                             std::to_string(got) + " column(s)");
+        return detail::parse_error(
+            path, "line " + std::to_string(line_no) + ": expected x y z, found " + std::to_string(got) + " column(s)");
       } else if (!std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2])) {
         if (!options.skip_invalid_points) {
-          return detail::parse_error(path, "line " + std::to_string(line_no) + ": coordinate is not finite (NaN or inf)");
+          return detail::parse_error(path,
+                                     "line " + std::to_string(line_no) + ": coordinate is not finite (NaN or inf)");
         }
       } else {
         if (cloud.points.size() >= options.max_points) {
@@ -90,7 +91,8 @@ Expected<PointCloud> read_xyz(const std::string& path, const LoadOptions& option
           }
           offset_set = true;
         }
-        cloud.points.emplace_back(static_cast<float>(v[0] - cloud.offset_m.x()), static_cast<float>(v[1] - cloud.offset_m.y()),
+        cloud.points.emplace_back(static_cast<float>(v[0] - cloud.offset_m.x()),
+                                  static_cast<float>(v[1] - cloud.offset_m.y()),
                                   static_cast<float>(v[2] - cloud.offset_m.z()));
       }
       first_content_line = false;

@@ -55,7 +55,8 @@ TEST(TerrainCli, GenerateThenGridWritesLayersFiguresAndSummary) {
   EXPECT_DOUBLE_EQ(j["geometry"]["resolution_m"].get<double>(), 0.5);
   const auto cells = j["cells"];
   EXPECT_EQ(cells["known"].get<std::size_t>() + cells["unknown"].get<std::size_t>(), cells["total"].get<std::size_t>());
-  EXPECT_TRUE(j["timings"].contains("read_s") && j["timings"].contains("features_s") && j["timings"].contains("cost_s"));
+  EXPECT_TRUE(j["timings"].contains("read_s") && j["timings"].contains("features_s") &&
+              j["timings"].contains("cost_s"));
   // The cost raster: lethal -1, costs in [0, 1], nodata for unknown; and plan can read the directory.
   auto cost = rt::read_geotiff(out + "/cost.tif");
   ASSERT_TRUE(cost) << cost.error().message;
@@ -104,7 +105,8 @@ TEST(TerrainCli, BadInputsGiveExitCodesAndMessages) {
   std::ofstream(cloud) << "0 0 0\n1 1 1\n";
   EXPECT_EQ(run("grid --input " + cloud + " --out " + temp("o2"), &err), rc::kExitUsage) << err;  // no --cell
   EXPECT_NE(err.find("cell"), std::string::npos) << err;
-  EXPECT_EQ(run("grid --input " + cloud + " --cell 0.000001 --max-cells 1000 --out " + temp("o3"), &err), rc::kExitBadInput);
+  EXPECT_EQ(run("grid --input " + cloud + " --cell 0.000001 --max-cells 1000 --out " + temp("o3"), &err),
+            rc::kExitBadInput);
   EXPECT_NE(err.find("limit"), std::string::npos) << err;
   EXPECT_EQ(run("terrain-gen --out " + temp("x.doc")), rc::kExitUsage);
 }

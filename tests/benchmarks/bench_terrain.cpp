@@ -72,9 +72,10 @@ int main(int argc, char** argv) {
     }
   }
   const auto& g = best.grid.geometry();
-  std::printf("grid:  %d x %d cells of %.2f m (%zu cells), %zu lethal\n\n", g.width, g.height, cell, g.cell_count(),
-              static_cast<std::size_t>(std::count_if(best.traversability.cost.cost.begin(), best.traversability.cost.cost.end(),
-                                                     [](float c) { return std::isinf(c); })));
+  std::printf(
+      "grid:  %d x %d cells of %.2f m (%zu cells), %zu lethal\n\n", g.width, g.height, cell, g.cell_count(),
+      static_cast<std::size_t>(std::count_if(best.traversability.cost.cost.begin(), best.traversability.cost.cost.end(),
+                                             [](float c) { return std::isinf(c); })));
   std::printf("%-28s %10s\n", "stage (best of runs)", "time [s]");
   double binning_s = 0.0;
   for (const auto& t : best.timings) {
@@ -83,7 +84,8 @@ int main(int argc, char** argv) {
       binning_s = t.seconds;
     }
   }
-  std::printf("%-28s %10.3f   (target < 3 s: %s)\n", "total after read", best_total, best_total < 3.0 ? "met" : "MISSED");
+  std::printf("%-28s %10.3f   (target < 3 s: %s)\n", "total after read", best_total,
+              best_total < 3.0 ? "met" : "MISSED");
 
   // The feature and cost stages one by one, on the same grid.
   const auto& z = best.grid.layer(rt::layers::kElevation);
@@ -116,7 +118,8 @@ int main(int argc, char** argv) {
   for (int r = 0; r < repeat; ++r) {
     pcl::VoxelGrid<pcl::PointXYZ> vg;
     vg.setInputCloud(pcl_cloud);
-    vg.setLeafSize(static_cast<float>(cell), static_cast<float>(cell), static_cast<float>(b.max_m.z() - b.min_m.z() + 1.0));
+    vg.setLeafSize(static_cast<float>(cell), static_cast<float>(cell),
+                   static_cast<float>(b.max_m.z() - b.min_m.z() + 1.0));
     pcl::PointCloud<pcl::PointXYZ> out;
     t0 = Clock::now();
     vg.filter(out);

@@ -95,7 +95,8 @@ TEST(Slope, MatchesGdaldemOnTheInterior) {
 
 TEST(Roughness, ZeroOnAPlaneAndTheAmplitudeOnACheckerboard) {
   const rt::GridGeometry g = square(0.25, 20);
-  const auto plane = rt::compute_roughness(g, sample(g, [](double x, double y) { return 3.0 + 0.4 * x - 0.7 * y; }), 0.6);
+  const auto plane =
+      rt::compute_roughness(g, sample(g, [](double x, double y) { return 3.0 + 0.4 * x - 0.7 * y; }), 0.6);
   for (float r : plane) {
     EXPECT_NEAR(r, 0.0, 1e-4);
   }
@@ -145,7 +146,8 @@ TEST(Step, ASlopeIsNotAStepButALedgeOnASlopeIs) {
     EXPECT_NEAR(v, 0.0, 1e-4);
   }
   // A 0.3 m ledge across a 25 degree slope: the cells next to it see exactly 0.3 m.
-  const auto ledge = rt::compute_step(g, sample(g, [&](double x, double) { return t * x + (x < 7.0 ? 0.0 : 0.3); }), 0.5);
+  const auto ledge =
+      rt::compute_step(g, sample(g, [&](double x, double) { return t * x + (x < 7.0 ? 0.0 : 0.3); }), 0.5);
   const rt::Index below(13, 10);  // centre 6.75 m
   const rt::Index above(14, 10);  // centre 7.25 m
   EXPECT_NEAR(ledge.rise[g.linear(below)], 0.3, 1e-4);

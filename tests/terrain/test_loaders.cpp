@@ -166,7 +166,8 @@ TEST(Las, AppliesScaleAndOffsetForEveryVersionAndSupportedFormat) {
     int minor;
     int format;
     int length;
-  } cases[] = {{2, 0, 20}, {2, 1, 28}, {2, 2, 26}, {2, 3, 34}, {3, 1, 28}, {4, 6, 30}, {4, 7, 36}, {4, 8, 38}, {4, 0, 24}};
+  } cases[] = {{2, 0, 20}, {2, 1, 28}, {2, 2, 26}, {2, 3, 34}, {3, 1, 28},
+               {4, 6, 30}, {4, 7, 36}, {4, 8, 38}, {4, 0, 24}};
   for (const auto& c : cases) {
     LasSpec spec;
     spec.minor = c.minor;
@@ -264,9 +265,10 @@ TEST(Pcd, RoundTripsAllThreeEncodings) {
 
 TEST(Pcd, ReadsDoubleFieldsAndExtraFields) {
   const std::string p = temp_path("double.pcd");
-  write_text(p,
-             "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z intensity\nSIZE 8 8 8 4\nTYPE F F F F\nCOUNT 1 1 1 1\n"
-             "WIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n512345.125 4123456.5 10.25 7\n1 2 3 8\n");
+  write_text(
+      p,
+      "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z intensity\nSIZE 8 8 8 4\nTYPE F F F F\nCOUNT 1 1 1 1\n"
+      "WIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n512345.125 4123456.5 10.25 7\n1 2 3 8\n");
   auto c = rt::read_pcd(p);
   ASSERT_TRUE(c) << c.error().message;
   ASSERT_EQ(c->size(), 2U);
@@ -284,9 +286,13 @@ TEST(Pcd, BadFilesGiveErrors) {
   expect_error(rt::read_pcd(p), ErrorCode::kParse, {p, "truncated", "50 points"});
   write_text(p, "this is not a pcd file\n");
   expect_error(rt::read_pcd(p), ErrorCode::kParse, {p});
-  write_text(p, "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n1 2 3\nnan 1 2\n");
+  write_text(p,
+             "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA "
+             "ascii\n1 2 3\nnan 1 2\n");
   expect_error(rt::read_pcd(p), ErrorCode::kParse, {p, "point 1", "not finite"});
-  write_text(p, "VERSION 0.7\nFIELDS a b c\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n");
+  write_text(p,
+             "VERSION 0.7\nFIELDS a b c\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA "
+             "ascii\n1 2 3\n");
   expect_error(rt::read_pcd(p), ErrorCode::kParse, {p, "no 'x' field"});
   expect_error(rt::read_pcd(temp_path("none.pcd")), ErrorCode::kIo, {"none.pcd"});
 }
@@ -314,11 +320,15 @@ TEST(Ply, ReadsBinaryFloatAndAsciiDoubleWithExtraProperties) {
 
 TEST(Ply, BadFilesGiveErrors) {
   const std::string p = temp_path("bad.ply");
-  write_text(p, "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nend_header\n1 2 3\n");
+  write_text(p,
+             "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float "
+             "z\nend_header\n1 2 3\n");
   expect_error(rt::read_ply_cloud(p), ErrorCode::kParse, {p});
   write_text(p, "not a ply at all\n");
   expect_error(rt::read_ply_cloud(p), ErrorCode::kParse, {p});
-  write_text(p, "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n1 inf 3\n");
+  write_text(p,
+             "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float "
+             "z\nend_header\n1 inf 3\n");
   expect_error(rt::read_ply_cloud(p), ErrorCode::kParse, {p, "not finite"});
 }
 

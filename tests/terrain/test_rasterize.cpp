@@ -61,7 +61,7 @@ TEST(Rasterize, CloudCellsGetMinMaxCountGroundAndClutter) {
   EXPECT_FLOAT_EQ(at(layers::kMax, 0, 0), 506.0F);
   EXPECT_FLOAT_EQ(at(layers::kCount, 0, 0), 6.0F);
   EXPECT_NEAR(at(layers::kElevation, 0, 0), 500.05, 1e-4);
-  EXPECT_NEAR(at(layers::kClutter, 0, 0), 1.45, 1e-4);  // trunk top above the ground mean; canopy ignored
+  EXPECT_NEAR(at(layers::kClutter, 0, 0), 1.45, 1e-4);     // trunk top above the ground mean; canopy ignored
   EXPECT_NEAR(at(layers::kElevation, 1, 0), 502.0, 1e-4);  // 2.2 is above the 0.2 m ground band: clutter
   EXPECT_NEAR(at(layers::kClutter, 1, 0), 0.2, 1e-4);
   EXPECT_TRUE(std::isnan(at(layers::kElevation, 0, 1)));

@@ -123,10 +123,10 @@ TEST(Traversability, InflationMakesEveryCellWithinFootprintPlusMarginLethal) {
   p.footprint_radius_m = 1.0;
   p.safety_margin_m = 0.5;
   // A 2 m high block at the centre of a flat 12 m square.
-  const auto r = cost_of(grid_of(48, 0.25, [](double x, double y) {
-                           return (std::abs(x - 6.0) < 0.6 && std::abs(y - 6.0) < 0.6) ? 2.0 : 0.0;
-                         }),
-                         p);
+  const auto r = cost_of(
+      grid_of(48, 0.25,
+              [](double x, double y) { return (std::abs(x - 6.0) < 0.6 && std::abs(y - 6.0) < 0.6) ? 2.0 : 0.0; }),
+      p);
   const auto& g = r.cost.geometry;
   ASSERT_GT(r.lethal_before_inflation, 0U);
   // Brute force: distance from each cell to the nearest cell that is lethal before inflation,

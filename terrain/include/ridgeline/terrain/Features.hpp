@@ -25,7 +25,8 @@ std::vector<float> compute_slope_deg(const GridGeometry& geometry, const std::ve
  * cells whose centres lie within radius_m of the cell's centre (at least the 3x3 neighbourhood)
  * [m]. Cells with fewer than 4 known samples are NaN.
  */
-std::vector<float> compute_roughness(const GridGeometry& geometry, const std::vector<float>& elevation, double radius_m);
+std::vector<float> compute_roughness(const GridGeometry& geometry, const std::vector<float>& elevation,
+                                     double radius_m);
 
 //! Step height within a window: rise = highest neighbour above the cell, drop = lowest below it.
 struct StepLayers {

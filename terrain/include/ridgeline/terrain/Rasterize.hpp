@@ -48,14 +48,16 @@ Expected<GridGeometry> geometry_from_bounds(const Bounds3& bounds, double cell_s
  * Layers: min, max, count, elevation = mean of the samples within ground_band_m of the lowest,
  * clutter (see RasterizeParams). Cells without points are NaN (count 0).
  */
-Expected<LayeredGrid> rasterize(const PointCloud& cloud, const GridGeometry& geometry, const RasterizeParams& params = {});
+Expected<LayeredGrid> rasterize(const PointCloud& cloud, const GridGeometry& geometry,
+                                const RasterizeParams& params = {});
 
 /**
  * Rasterises a mesh by its triangles: every cell centre inside a triangle's xy projection gets the
  * triangle's interpolated height (so a coarse mesh fills the grid), and every vertex is binned too
  * (so triangles smaller than a cell count). Then the same layers as for clouds.
  */
-Expected<LayeredGrid> rasterize(const TriangleMesh& mesh, const GridGeometry& geometry, const RasterizeParams& params = {});
+Expected<LayeredGrid> rasterize(const TriangleMesh& mesh, const GridGeometry& geometry,
+                                const RasterizeParams& params = {});
 
 //! A raster as a grid: elevation = min = max = the raster, count 1 (0 where NaN), clutter 0.
 LayeredGrid grid_from_raster(const Raster& raster);

@@ -68,6 +68,7 @@ Expected<TerrainMap> build_terrain_map(const std::string& path, const PipelinePa
 Expected<TerrainMap> build_terrain_map(const PointCloud& cloud, const PipelineParams& params);
 
 //! The pipeline's stages after gridding: hole filling, features and cost on `grid` (timed).
-Expected<TerrainMap> finish_terrain_map(LayeredGrid grid, const PipelineParams& params, std::vector<StageTiming> timings);
+Expected<TerrainMap> finish_terrain_map(LayeredGrid grid, const PipelineParams& params,
+                                        std::vector<StageTiming> timings);
 
 }  // namespace ridgeline::terrain

@@ -20,8 +20,8 @@ enum class UnknownPolicy {
  * Vehicle and traversability parameters. Each feature maps to a cost by
  * clamp((value - safe) / (max - safe), 0, 1); beyond max the cell is lethal (whatever the weights).
  * The cell's cost is the weighted mean of the feature costs (so one difficult feature is diluted by
- * easy ones; set the other weights to 0 to judge by one feature only). Lethal cells are then inflated by footprint_radius_m +
- * safety_margin_m (the vehicle's centre never comes closer to them than that; unknown cells within
+ * easy ones; set the other weights to 0 to judge by one feature only). Lethal cells are then inflated by
+ * footprint_radius_m + safety_margin_m (the vehicle's centre never comes closer to them than that; unknown cells within
  * that reach become lethal too).
  */
 struct TraversabilityParams {
