@@ -504,3 +504,41 @@ TEST(Progress, ReadersReportAndCanBeCancelled) {
   ASSERT_TRUE(rt::write_las(las, c));
   expect_error(rt::read_las(las, o), ErrorCode::kCancelled, {"cancelled"});
 }
+
+TEST(Ply, ReadsBinaryDoubleCoordinates) {
+  const std::string p = temp_path("double.ply");
+  std::string s =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty double x\nproperty double y\n"
+      "property double z\nproperty uchar intensity\nend_header\n";
+  const double pts[2][3] = {{512345.125, 4123456.5, 10.25}, {1.0, 2.0, 3.0}};
+  for (const auto& q : pts) {
+    s.append(reinterpret_cast<const char*>(q), sizeof(q));
+    s.push_back('\x07');
+  }
+  write_text(p, s);
+  auto c = rt::read_ply_cloud(p);
+  ASSERT_TRUE(c) << c.error().message;
+  ASSERT_EQ(c->size(), 2U);
+  EXPECT_NEAR(c->position(0).x(), 512345.125, 1e-3);
+  EXPECT_NEAR(c->position(0).y(), 4123456.5, 1e-3);
+  EXPECT_NEAR(c->position(1).z(), 3.0, 1e-6);
+}
+
+TEST(Las, SkipsVariableLengthRecordsBeforeThePoints) {
+  std::string text = make_las({});
+  // Move the points 60 bytes further, as a VLR between header and points would.
+  const std::string head = text.substr(0, 227);
+  const std::string points = text.substr(227);
+  text = head + std::string(60, 'V') + points;
+  put<std::uint32_t>(text, 96, 227 + 60);
+  put<std::uint32_t>(text, 100, 1);
+  const std::string p = temp_path("vlr.las");
+  write_text(p, text);
+  auto c = rt::read_las(p);
+  ASSERT_TRUE(c) << c.error().message;
+  ASSERT_EQ(c->size(), 3U);
+  EXPECT_NEAR(c->position(1).z(), 1003.0, 1e-6);
+  put<std::uint32_t>(text, 96, 100);  // points "inside" the header
+  write_text(p, text);
+  expect_error(rt::read_las(p), ErrorCode::kParse, {"inside the header"});
+}
