@@ -38,6 +38,7 @@ struct GridOptions {
   std::string outliers;
   bool ground{false};
   double octree_m{0.0};
+  std::string extent;
 };
 
 std::vector<double> parse_numbers(const std::string& text, const std::string& what, std::size_t min_count,
@@ -148,6 +149,17 @@ int run_grid(const GridOptions& o) {
   }
   params.filter.extract_ground = o.ground;
   params.octree_resolution_m = o.octree_m;
+  if (!o.extent.empty()) {
+    const auto e = parse_numbers(o.extent, "--extent", 4, 4);
+    if (!(o.cell_m > 0.0) || !(e[2] > e[0]) || !(e[3] > e[1])) {
+      throw CliError(kExitUsage, "--extent X0,Y0,X1,Y1 needs X1 > X0, Y1 > Y0 and --cell");
+    }
+    params.use_geometry = true;
+    params.geometry.origin_m = terrain::Position(e[0], e[1]);
+    params.geometry.resolution_m = o.cell_m;
+    params.geometry.width = static_cast<int>(std::ceil((e[2] - e[0]) / o.cell_m - 1e-9));
+    params.geometry.height = static_cast<int>(std::ceil((e[3] - e[1]) / o.cell_m - 1e-9));
+  }
   terrain::TerrainMap map = value_or_exit(terrain::build_terrain_map(o.input, params));
   make_directory(o.out);
 
@@ -292,6 +304,9 @@ void register_grid(CLI::App& app, Runner& run) {
   sub->add_option("--format", o->format, "Raster format: tif (GeoTIFF) or asc (ESRI ASCII grid)")
       ->check(CLI::IsMember({"tif", "asc"}));
   sub->add_option("--max-cells", o->max_cells, "Refuse grids with more cells than this");
+  sub->add_option(
+      "--extent", o->extent,
+      "Clouds and meshes: grid exactly X0,Y0,X1,Y1 (map frame, with --cell) instead of the data's extent [m]");
   sub->add_option("--crop", o->crop, "Clouds: keep only X0,Y0,X1,Y1 (map frame) [m]");
   sub->add_option("--voxel", o->voxel_m, "Clouds: voxel-grid downsampling first (PCL VoxelGrid) [m]")
       ->check(CLI::NonNegativeNumber);

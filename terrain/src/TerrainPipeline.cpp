@@ -36,6 +36,22 @@ LoadOptions load_options(const PipelineParams& p) {
 
 Expected<LayeredGrid> grid_of_cloud(const PointCloud& cloud, const PipelineParams& p);
 
+// The given geometry, or one from the data's extent.
+Expected<GridGeometry> geometry_for(const Bounds3& bounds, const PipelineParams& p) {
+  if (p.use_geometry) {
+    if (p.geometry.empty() || !(p.geometry.resolution_m > 0.0)) {
+      return Error{ErrorCode::kInvalidArgument, "the given grid geometry is empty"};
+    }
+    if (p.geometry.cell_count() > p.max_cells) {
+      return Error{ErrorCode::kLimitExceeded, "the given grid of " + std::to_string(p.geometry.cell_count()) +
+                                                  " cells exceeds the limit of " + std::to_string(p.max_cells) +
+                                                  " cells"};
+    }
+    return p.geometry;
+  }
+  return geometry_from_bounds(bounds, p.cell_size_m, p.max_cells);
+}
+
 // Filters (when asked) and grids a cloud, timing both.
 Expected<LayeredGrid> filter_and_grid(const PointCloud& cloud, const PipelineParams& p,
                                       std::vector<StageTiming>& timings, CloudFilterStats& stats) {
@@ -59,7 +75,7 @@ Expected<LayeredGrid> filter_and_grid(const PointCloud& cloud, const PipelinePar
 }
 
 Expected<LayeredGrid> grid_of_cloud(const PointCloud& cloud, const PipelineParams& p) {
-  if (!(p.cell_size_m > 0.0)) {
+  if (!(p.cell_size_m > 0.0) && !p.use_geometry) {
     return Error{ErrorCode::kInvalidArgument, "a point cloud needs a cell size (--cell)"};
   }
   if (p.octree_resolution_m > 0.0) {
@@ -70,7 +86,7 @@ Expected<LayeredGrid> grid_of_cloud(const PointCloud& cloud, const PipelineParam
     o.progress = p.progress;
     return octree_ground_from_cloud(cloud, p.octree_resolution_m, o);
   }
-  auto geometry = geometry_from_bounds(bounds_of(cloud), p.cell_size_m, p.max_cells);
+  auto geometry = geometry_for(bounds_of(cloud), p);
   if (!geometry) {
     return geometry.error();
   }
@@ -166,10 +182,10 @@ Expected<TerrainMap> build_terrain_map(const std::string& path, const PipelinePa
       t0 = Clock::now();
       kind_name = "mesh";
       samples = mesh->vertices.size();
-      if (!(p.cell_size_m > 0.0)) {
+      if (!(p.cell_size_m > 0.0) && !p.use_geometry) {
         return Error{ErrorCode::kInvalidArgument, path + ": a mesh needs a cell size (--cell)"};
       }
-      auto geometry = geometry_from_bounds(bounds_of(*mesh), p.cell_size_m, p.max_cells);
+      auto geometry = geometry_for(bounds_of(*mesh), p);
       if (!geometry) {
         return with_path(path, geometry.error());
       }

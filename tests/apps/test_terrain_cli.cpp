@@ -94,6 +94,20 @@ TEST(TerrainCli, AscFormatAndATerrainFileAsPlanMap) {
   EXPECT_TRUE(input.layers.has("obstacle_distance"));
 }
 
+TEST(TerrainCli, AGivenExtentFixesTheGeometry) {
+  const std::string cloud = temp("m.xyz");
+  ASSERT_EQ(run("terrain-gen --seed 3 --size 30 --density 2 --out " + cloud), 0);
+  const std::string out = temp("grid");
+  ASSERT_EQ(run("grid --input " + cloud + " --cell 0.5 --extent 10,5,20,25 --format asc --no-png --quiet --out " + out),
+            0);
+  auto z = rt::read_esri_ascii(out + "/elevation.asc");
+  ASSERT_TRUE(z) << z.error().message;
+  EXPECT_EQ(z->geometry.width, 20);
+  EXPECT_EQ(z->geometry.height, 40);
+  EXPECT_DOUBLE_EQ(z->geometry.origin_m.x(), 10.0);
+  EXPECT_DOUBLE_EQ(z->geometry.origin_m.y(), 5.0);
+}
+
 TEST(TerrainCli, BadInputsGiveExitCodesAndMessages) {
   const std::string bad = temp("bad.xyz");
   std::ofstream(bad) << "1 2\n";

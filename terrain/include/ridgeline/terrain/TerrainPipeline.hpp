@@ -20,6 +20,10 @@ struct PipelineParams {
   //! Cell size of the grid; 0 keeps a raster's or OcTree's own resolution (clouds and meshes need
   //! one) [m].
   double cell_size_m{0.0};
+  //! When set, clouds and meshes are gridded on this geometry (its resolution wins over
+  //! cell_size_m) instead of one from their extent; samples outside it are ignored.
+  bool use_geometry{false};
+  GridGeometry geometry;
   //! Refuse grids with more cells than this before allocating them: the pipeline holds about 16
   //! float layers, so 2^26 cells take about 4 GiB [cells].
   std::size_t max_cells{std::size_t{1} << 26};
