@@ -129,11 +129,18 @@ bool file_exists(const std::string& path) {
 // PCL maps binary PCD data without checking that the file holds as many bytes as the header
 // promises, so the header is checked here first: the fields, and the data size against the file.
 Status check_pcd_header(const std::string& path) {
-  auto data = detail::read_whole_file(path);
-  if (!data) {
-    return data.error();
+  // The header and the first bytes of the data (the compressed size) are all that is needed.
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) {
+    return detail::io_error(path, std::strerror(errno));
   }
-  const std::string text(data->data(), data->size());
+  std::fseek(f, 0, SEEK_END);
+  const long file_size = std::ftell(f);
+  std::fseek(f, 0, SEEK_SET);
+  std::string text(static_cast<std::size_t>(std::min<long>(std::max<long>(file_size, 0), 1L << 20)), '\0');
+  const std::size_t got = std::fread(text.data(), 1, text.size(), f);
+  std::fclose(f);
+  text.resize(got);
   std::size_t pos = 0;
   std::size_t record = 0;
   std::vector<int> sizes;
@@ -189,7 +196,7 @@ Status check_pcd_header(const std::string& path) {
       for (std::size_t i = 0; i < sizes.size(); ++i) {
         record += static_cast<std::size_t>(sizes[i]) * static_cast<std::size_t>(i < counts.size() ? counts[i] : 1);
       }
-      const std::size_t available = text.size() - pos;
+      const std::size_t available = static_cast<std::size_t>(file_size) - pos;
       if (kind == "binary") {
         const std::size_t need = record * static_cast<std::size_t>(points);
         if (available < need) {
@@ -199,7 +206,7 @@ Status check_pcd_header(const std::string& path) {
         }
       } else if (kind == "binary_compressed") {
         std::uint32_t compressed = 0;
-        if (available < 8) {
+        if (available < 8 || pos + 8 > text.size()) {
           return detail::parse_error(path, "truncated compressed data");
         }
         std::memcpy(&compressed, text.data() + pos, 4);
