@@ -11,6 +11,7 @@
 #include "cli/MapInput.hpp"
 #include "cli/PlanJson.hpp"
 #include "cli/SearchOptions.hpp"
+#include "cli/TerrainFigures.hpp"
 #include "ridgeline/planning/GridPlanner.hpp"
 #include "ridgeline/planning/PathPruning.hpp"
 #include "ridgeline/render/GridFigure.hpp"
@@ -58,7 +59,8 @@ terrain::Index to_cell(const std::string& text, const std::string& what, bool ce
 }
 
 int run_plan(const PlanOptions& o) {
-  const terrain::CostGrid original = load_map_input(o.map).cost;
+  const MapInput input = load_map_input(o.map);
+  const terrain::CostGrid& original = input.cost;
   const terrain::CostGrid grid =
       o.robot_radius_m > 0.0 ? terrain::inflate_lethal(original, o.robot_radius_m) : original;
   const terrain::Index start = to_cell(o.start, "--start", o.cells, grid.geometry);
@@ -105,10 +107,15 @@ int run_plan(const PlanOptions& o) {
     if (grid.geometry.contains(goal)) {
       content.goal = &goal;
     }
-    if (o.robot_radius_m > 0.0) {
-      content.inflated = &grid;
+    if (input.layers.has("elevation")) {  // terrain: the path on the hillshade
+      check_or_exit(terrain::write_png(o.image, draw_terrain_plan(grid, input.layers.layer("elevation"), content.path,
+                                                                  content.pruned, content.start, content.goal)));
+    } else {
+      if (o.robot_radius_m > 0.0) {
+        content.inflated = &grid;
+      }
+      check_or_exit(terrain::write_png(o.image, render::draw_grid_figure(original, content)));
     }
-    check_or_exit(terrain::write_png(o.image, render::draw_grid_figure(original, content)));
   }
   return result.found() ? kExitOk : kExitNoPath;
 }
@@ -118,9 +125,11 @@ int run_plan(const PlanOptions& o) {
 void register_plan(CLI::App& app, Runner& run) {
   auto o = std::make_shared<PlanOptions>();
   CLI::App* sub = app.add_subcommand("plan", "Plan a global path on a map (A* family, optional pruning)");
-  sub->add_option("--map", o->map, "Map to plan on: map_server YAML (.yaml) or Moving AI map (.map)")
+  sub->add_option("--map", o->map,
+                  "Map to plan on: map_server YAML (.yaml), Moving AI map (.map), a terrain file (cloud, mesh, "
+                  "OcTree, raster: see `ridgeline grid`) or a directory written by `ridgeline grid`")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(CLI::ExistingPath);
   sub->add_option("--start", o->start, "Start X,Y in metres in the map frame (cell indices with --cells)")
       ->required();
   sub->add_option("--goal", o->goal, "Goal X,Y in metres in the map frame (cell indices with --cells)")->required();

@@ -19,3 +19,12 @@ foreach(map arena den312d ost003d brc202d maze512-1-0 maze512-8-0)
   set_tests_properties(movingai_${map} PROPERTIES LABELS "${_labels}"
                        REQUIRED_FILES "${_movingai}/${map}.map;${_movingai}/${map}.map.scen")
 endforeach()
+
+
+# Terrain commands (grid, terrain-gen, plan on terrain).
+ridgeline_add_test(test_terrain_cli
+  SOURCES test_terrain_cli.cpp
+  LIBS ridgeline_cli
+  LABELS apps)
+target_compile_definitions(test_terrain_cli PRIVATE RIDGELINE_EXE="$<TARGET_FILE:ridgeline>")
+add_dependencies(test_terrain_cli ridgeline)

@@ -5,3 +5,11 @@ target_link_libraries(bench_planner PRIVATE ridgeline::planning Boost::graph rid
 # A small run of every benchmark is a test, so they keep working; the real figures come from
 # running them by hand with their default sizes (see README).
 add_test(NAME bench_planner_small COMMAND bench_planner --size 256 --queries 5)
+
+
+# Terrain: 10-million-point cloud to cost grid, binning against PCL VoxelGrid.
+find_package(MPI COMPONENTS C)
+find_package(PCL 1.10 REQUIRED COMPONENTS common filters)
+add_executable(bench_terrain bench_terrain.cpp)
+target_link_libraries(bench_terrain PRIVATE ridgeline::terrain ${PCL_COMMON_LIBRARIES} ${PCL_FILTERS_LIBRARIES} ridgeline_warnings)
+target_include_directories(bench_terrain SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})

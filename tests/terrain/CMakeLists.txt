@@ -1,4 +1,9 @@
+# Tests of ridgeline::grid and ridgeline::terrain.
 ridgeline_add_test(test_grid
   SOURCES test_distance_transform.cpp test_map_loaders.cpp test_esri_ascii.cpp
+  LIBS ridgeline::terrain
+  LABELS terrain)
+ridgeline_add_test(test_terrain
+  SOURCES test_loaders.cpp test_rasterize.cpp test_features.cpp test_traversability.cpp test_synthetic.cpp
   LIBS ridgeline::terrain
   LABELS terrain)
