@@ -1,7 +1,13 @@
-# ridgeline::planning: global (A* family, pruning) planners. Depends on the light grid types only.
+# ridgeline::planning: global (A* family, pruning) and local (APF, fusion, simulation) planners.
+# Depends on the light grid types only.
 ridgeline_add_library(planning SOURCES
   src/CostModel.cpp
   src/GridPlanner.cpp
+  src/MovingObstacle.cpp
   src/PaperMaps.cpp
-  src/PathPruning.cpp)
+  src/PathPruning.cpp
+  src/PotentialField.cpp
+  src/Simulation.cpp
+  src/StaticField.cpp
+  src/Vehicle.cpp)
 target_link_libraries(ridgeline_planning PUBLIC ridgeline::grid)

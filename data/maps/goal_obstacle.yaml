@@ -1,0 +1,7 @@
+# a block 1 m beyond the goal: traditional APF repulsion keeps the vehicle from it
+image: goal_obstacle.pgm
+resolution: 0.5
+origin: [0.0, 0.0, 0.0]
+negate: 0
+occupied_thresh: 0.65
+free_thresh: 0.196

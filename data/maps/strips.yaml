@@ -1,0 +1,7 @@
+# two long strip barriers: APF alone stalls, the A* sub-goals lead round
+image: strips.pgm
+resolution: 0.5
+origin: [0.0, 0.0, 0.0]
+negate: 0
+occupied_thresh: 0.65
+free_thresh: 0.196

@@ -1,0 +1,58 @@
+#pragma once
+
+#include <string>
+
+#include "ridgeline/terrain/TypeDefs.hpp"
+
+namespace ridgeline::planning {
+
+using terrain::Position;
+
+//! How a moving obstacle moves (Chen et al., Vehicles 2025, Sec. 4.2).
+enum class MotionModel {
+  kConstantVelocity,  //!< straight from `from` in the direction of `to`, forever
+  kReciprocal,        //!< back and forth on the segment from `from` to `to` (the paper's main model)
+  kSinusoidal,        //!< back and forth along from->to with a sideways sine offset (erratic motion)
+};
+
+//! "constant_velocity", "reciprocal", "sinusoidal".
+const char* to_string(MotionModel model);
+
+/**
+ * A disc obstacle moving by a deterministic model, a function of time only: position(t) and
+ * velocity(t) are closed forms, so a run is repeatable bit for bit. Moving obstacles do not
+ * interact with static ones or with each other.
+ */
+struct MovingObstacle {
+  int id{0};
+  MotionModel model{MotionModel::kReciprocal};
+  //! Start point and the point that sets the direction (and for reciprocal/sinusoidal, the far end) [m].
+  Position from{0.0, 0.0};
+  Position to{1.0, 0.0};
+  //! Speed along the base line from->to [m/s] (the paper uses 0.5 to 1.0).
+  double speed_mps{0.8};
+  //! Radius of the obstacle's disc [m].
+  double radius_m{0.5};
+  //! Sinusoidal only: sideways amplitude [m] and wavelength along the base line [m].
+  double amplitude_m{1.0};
+  double wavelength_m{6.0};
+  //! Time offset: the obstacle is where it would be `phase_s` seconds into its motion at t = 0 [s].
+  double phase_s{0.0};
+
+  Position position(double t_s) const;
+  Position velocity(double t_s) const;
+};
+
+//! Time and distance of the closest approach of two points moving at constant velocity.
+struct ClosestApproach {
+  double time_s{0.0};      //!< in [0, horizon]
+  double distance_m{0.0};  //!< between the two points at that time
+};
+
+/**
+ * Closest approach within [0, horizon_s] of two points whose relative position is `rel_position`
+ * (other minus self) [m] and relative velocity `rel_velocity` [m/s].
+ */
+ClosestApproach closest_approach(const Position& rel_position, const Position& rel_velocity, double horizon_s);
+
+}  // namespace ridgeline::planning

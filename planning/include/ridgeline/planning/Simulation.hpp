@@ -1,0 +1,215 @@
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ridgeline/planning/MovingObstacle.hpp"
+#include "ridgeline/planning/PotentialField.hpp"
+#include "ridgeline/planning/SearchParams.hpp"
+#include "ridgeline/planning/Vehicle.hpp"
+#include "ridgeline/terrain/CostGrid.hpp"
+#include "ridgeline/terrain/Expected.hpp"
+#include "ridgeline/terrain/LayeredGrid.hpp"
+
+namespace ridgeline::planning {
+
+/**
+ * The A*-APF fusion of Chen et al. (Vehicles 2025, Sec. 3.3 and 4), run as a closed-loop simulation:
+ * the improved A* plans on the cost grid inflated by the vehicle's footprint and static margin, its
+ * pruned inflection points become the APF's sub-goals in order, the APF (static repulsion from the
+ * distance field, moving repulsion from current and predicted obstacle positions, attraction to the
+ * active sub-goal) gives the vehicle its command, a safety filter keeps the margins, and a local
+ * minimum triggers the paper's secondary planning.
+ */
+enum class LocalMode {
+  kFusion,   //!< A* sub-goals + APF + secondary planning (the paper's method)
+  kApfOnly,  //!< the APF attracted by the goal alone: no global plan, no secondary planning
+};
+
+struct FusionParams {
+  //! Distance at which the active sub-goal counts as reached and the next one becomes active [m].
+  double subgoal_radius_m{1.0};
+  //! Distance to the final goal at which the run has reached it [m].
+  double goal_tolerance_m{0.3};
+  //! The attraction pulls towards a point this far ahead on the route segment leading to the
+  //! active sub-goal (never past it), so the vehicle returns to its route after an avoidance; 0
+  //! pulls straight at the sub-goal as in the paper [m].
+  double route_lookahead_m{2.5};
+  //! The planning grid is inflated by footprint + static margin + this [m].
+  double plan_clearance_extra_m{0.4};
+  //! Local minimum: the distance to the active sub-goal has not improved by min_progress_m over
+  //! stagnation_window_s (not counted while avoiding a moving obstacle).
+  double stagnation_window_s{4.0};
+  double min_progress_m{0.5};
+  //! Secondary planning: at most this many replans; 0 disables secondary planning.
+  int max_replans{3};
+  /**
+   * The stagnation point is marked as a lethal disc of this radius in the planning grid. It is
+   * centred mark_ahead_m ahead of the vehicle towards its active sub-goal: marking the cell the
+   * vehicle stands on would also block the start of the new search (decision recorded here, the
+   * paper says "mark its current position") [m].
+   */
+  double mark_radius_m{1.0};
+  double mark_ahead_m{1.5};
+};
+
+struct SafetyParams {
+  //! Required gap between the footprint and any static obstacle / any moving obstacle's disc [m].
+  double static_margin_m{0.5};
+  double moving_margin_m{1.0};
+  //! Threat detection: closest approach of the vehicle and an obstacle (both at their current
+  //! velocities) within this horizon closer than radius + footprint + moving margin + threat_buffer_m.
+  double threat_horizon_s{4.0};
+  double threat_buffer_m{0.5};
+  /**
+   * Safety filter: the APF's command is rolled out over filter_horizon_s with the vehicle model,
+   * twice: holding the command, and holding it for one filter step then braking. If both break a
+   * margin (against the predicted obstacles), the closest of a fan of alternative headings and
+   * speeds whose rollout keeps them (or, if none does, the one that keeps the most) is driven instead.
+   */
+  bool safety_filter{true};
+  double filter_horizon_s{1.5};
+  double filter_step_s{0.25};
+  /**
+   * How the safety filter predicts the moving obstacles over its horizon: from their motion models
+   * (known, as in the paper's simulation; the default), or by extrapolating their current velocity
+   * (what a vehicle that only measures them would do; reversals then come as surprises).
+   */
+  bool predict_with_model{true};
+};
+
+struct SimulationParams {
+  double dt_s{0.1};
+  double max_time_s{300.0};
+  LocalMode mode{LocalMode::kFusion};
+  SearchParams search{};
+  ApfParams apf{};
+  FusionParams fusion{};
+  SafetyParams safety{};
+  VehicleParams vehicle{};
+};
+
+//! Checks every parameter's range; the Error names the parameter.
+Status validate(const SimulationParams& params);
+
+struct SimulationScene {
+  terrain::CostGrid grid;
+  //! Optional `elevation` [m] / `slope` [deg] layers on the grid's geometry; empty for a flat map.
+  terrain::LayeredGrid layers;
+  Position start{0.0, 0.0};
+  Position goal{0.0, 0.0};
+  //! Initial heading; NaN faces the first sub-goal (or the goal) [rad].
+  double start_heading_rad{std::numeric_limits<double>::quiet_NaN()};
+  std::vector<MovingObstacle> moving_obstacles;
+};
+
+enum class RunStatus { kRunning, kReached, kUnreachable, kCollision, kTimeout };
+//! "running", "reached", "unreachable", "collision", "timeout".
+const char* to_string(RunStatus status);
+
+enum class DriveMode { kTracking, kAvoiding, kReplanning };
+//! "tracking", "avoiding", "replanning".
+const char* to_string(DriveMode mode);
+
+//! One row of the trajectory: the state at time t and what the planner did from it.
+struct TrajectorySample {
+  double t_s{0.0};
+  VehicleState state;
+  int subgoal{0};                //!< index into the current plan's waypoints
+  double clearance_static_m{0};  //!< footprint to the nearest static obstacle (cell square or map edge)
+  double clearance_moving_m{0};  //!< footprint to the nearest moving disc (+inf with none)
+  DriveMode mode{DriveMode::kTracking};
+};
+
+struct ObstacleSample {
+  double t_s{0.0};
+  int id{0};
+  Position position{0.0, 0.0};
+  double radius_m{0.0};
+};
+
+enum class EventType { kSubgoalReached, kLocalMinimum, kReplan, kMarginViolation, kCollision, kGoalReached };
+//! "subgoal_reached", "local_minimum", "replan", "margin_violation", "collision", "goal_reached".
+const char* to_string(EventType type);
+
+struct Event {
+  double t_s{0.0};
+  EventType type{EventType::kSubgoalReached};
+  Position position{0.0, 0.0};  //!< the vehicle's position
+  //! subgoal_reached: its index; replan: the replan's number (1, 2, ...); moving margin/collision: obstacle id; else -1.
+  int index{-1};
+  //! margin_violation / collision: "static" or "moving"; local_minimum: "no_progress" or
+  //! "oscillation"; replan: "found" or the planner's status.
+  std::string kind;
+  //! margin_violation / collision: the clearance [m]; local_minimum: progress over the window [m].
+  double value{0.0};
+};
+
+//! A global plan in metres: the raw A* path (cell centres) and the pruned sub-goals.
+struct GlobalPlan {
+  double t_s{0.0};
+  std::vector<Position> path;
+  std::vector<Position> waypoints;
+};
+
+struct RunMetrics {
+  RunStatus status{RunStatus::kRunning};
+  std::string reason;  //!< why the run ended, in words
+  double time_s{0.0};
+  double time_to_goal_s{-1.0};  //!< -1 when not reached
+  double path_length_m{0.0};
+  double path_length_3d_m{0.0};
+  double min_clearance_static_m{std::numeric_limits<double>::infinity()};
+  double min_clearance_moving_m{std::numeric_limits<double>::infinity()};
+  int replans{0};
+  int local_minima{0};
+  int margin_violations{0};
+  int steps{0};
+  int filter_overrides{0};  //!< steps where the safety filter changed the APF's command
+  //! Mean and worst wall time of one step (planning, not measuring or recording) [us].
+  double step_compute_us{0.0};
+  double step_compute_max_us{0.0};
+};
+
+struct SimulationResult {
+  RunMetrics metrics;
+  std::vector<TrajectorySample> trajectory;
+  std::vector<ObstacleSample> obstacles;
+  std::vector<Event> events;
+  GlobalPlan plan;                  //!< the first plan (empty in kApfOnly)
+  std::vector<GlobalPlan> replans;  //!< the secondary plans, in order
+};
+
+/**
+ * The closed loop. create() checks the parameters and the scene (start and goal inside the grid and
+ * not in a lethal cell) and plans the first global path; step() advances one dt; run() steps until
+ * the run ends (reached, unreachable, collision or timeout) and returns everything as data.
+ * Deterministic: the same scene and parameters give the same trajectory bit for bit (only the
+ * step_compute timings vary). Not thread-safe; one Simulation per thread.
+ */
+class Simulation {
+ public:
+  static Expected<Simulation> create(SimulationScene scene, const SimulationParams& params);
+  ~Simulation();
+  Simulation(Simulation&&) noexcept;
+  Simulation& operator=(Simulation&&) noexcept;
+
+  //! Advances one step; returns false once the run has ended.
+  bool step();
+  //! Steps to the end and returns the result (moved out of the simulation).
+  SimulationResult run();
+
+  const SimulationResult& result() const;
+  const VehicleState& state() const;
+  bool finished() const;
+
+ private:
+  struct Impl;
+  explicit Simulation(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace ridgeline::planning

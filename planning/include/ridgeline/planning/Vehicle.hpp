@@ -1,0 +1,80 @@
+#pragma once
+
+#include <vector>
+
+#include "ridgeline/terrain/LayeredGrid.hpp"
+
+namespace ridgeline::planning {
+
+using terrain::Position;
+
+/**
+ * A ground vehicle as the simulation drives it: a unicycle (it may turn on the spot, as a tracked or
+ * skid-steered vehicle) with bounded speed, acceleration and turn rate, integrated at a fixed step.
+ * For clearance it is a disc of footprint_radius_m.
+ */
+struct VehicleParams {
+  double length_m{1.0};
+  double width_m{0.6};
+  //! Radius of the disc used for clearances and collisions [m].
+  double footprint_radius_m{0.3};
+  double max_speed_mps{1.5};
+  //! Bound on both acceleration and braking [m/s^2].
+  double max_accel_mps2{1.0};
+  double max_turn_rate_radps{1.2};
+  //! On terrain: full speed up to this slope, then linearly down to min_slope_speed_factor at
+  //! max_slope_deg and beyond [deg].
+  double slope_slowdown_start_deg{8.0};
+  double max_slope_deg{30.0};
+  double min_slope_speed_factor{0.25};
+};
+
+struct VehicleState {
+  Position position{0.0, 0.0};  //!< map frame [m]
+  double z_m{0.0};              //!< ground height under the vehicle (0 on a flat map) [m]
+  double heading_rad{0.0};      //!< counter-clockwise from +x [rad], in (-pi, pi]
+  double speed_mps{0.0};        //!< forward speed, >= 0 [m/s]
+};
+
+//! What the local planner asks for: a heading to turn to and a speed to reach.
+struct VehicleCommand {
+  double heading_rad{0.0};
+  double speed_mps{0.0};
+};
+
+//! Wraps an angle to (-pi, pi].
+double wrap_angle(double a);
+
+/**
+ * One step of dt_s: the heading turns towards the command by at most max_turn_rate * dt, the speed
+ * moves towards min(command, speed_limit) by at most max_accel * dt, then the position advances
+ * along the new heading (semi-implicit Euler). z is left to the caller (TerrainSampler).
+ */
+VehicleState step_vehicle(const VehicleState& state, const VehicleCommand& command, double speed_limit_mps,
+                          const VehicleParams& params, double dt_s);
+
+//! The factor (in [min_slope_speed_factor, 1]) applied to max_speed on a slope [deg].
+double slope_speed_factor(double slope_deg, const VehicleParams& params);
+
+/**
+ * Ground height and slope under the vehicle, bilinear in the layers `elevation` [m] and `slope`
+ * [deg] of a LayeredGrid when they exist (a missing slope layer is derived from elevation by
+ * central differences); without them the ground is flat at z = 0. NaN cells read as 0 / flat.
+ */
+class TerrainSampler {
+ public:
+  TerrainSampler() = default;
+  explicit TerrainSampler(const terrain::LayeredGrid& layers);
+  bool has_elevation() const { return !elevation_.empty(); }
+  bool has_slope() const { return !slope_.empty(); }
+  double elevation_m(const Position& p) const;
+  double slope_deg(const Position& p) const;
+
+ private:
+  double bilinear(const std::vector<float>& layer, const Position& p) const;
+  terrain::GridGeometry geometry_;
+  std::vector<float> elevation_;
+  std::vector<float> slope_;
+};
+
+}  // namespace ridgeline::planning

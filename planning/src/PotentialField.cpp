@@ -1,0 +1,50 @@
+#include "ridgeline/planning/PotentialField.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ridgeline::planning {
+
+Position attractive_force(const Position& rho, const ApfParams& params) {
+  const double d = rho.norm();
+  if (params.attraction_saturation_m > 0.0 && d > params.attraction_saturation_m) {
+    return params.k_att * params.attraction_saturation_m / d * rho;
+  }
+  return params.k_att * rho;
+}
+
+namespace {
+constexpr double kMinDistance = 1e-3;
+}
+
+RepulsiveForce repulsive_force(double q, const Position& away, const Position& rho, double k_rep, double lambda,
+                               ApfVariant variant, double n) {
+  RepulsiveForce f;
+  q = std::max(q, kMinDistance);
+  if (q >= lambda) {
+    return f;
+  }
+  const double a = 1.0 / q - 1.0 / lambda;
+  if (variant == ApfVariant::kTraditional) {
+    f.rep1 = k_rep * a / (q * q) * away;
+    return f;
+  }
+  const double r = rho.norm();
+  f.rep1 = k_rep * a / (q * q) * std::pow(r, n) * away;
+  if (r > 0.0) {
+    f.rep2 = 0.5 * n * k_rep * a * a * std::pow(r, n - 1.0) * (rho / r);
+  }
+  return f;
+}
+
+double repulsive_potential(double q, const Position& rho, double k_rep, double lambda, ApfVariant variant, double n) {
+  q = std::max(q, kMinDistance);
+  if (q >= lambda) {
+    return 0.0;
+  }
+  const double a = 1.0 / q - 1.0 / lambda;
+  const double u = 0.5 * k_rep * a * a;
+  return variant == ApfVariant::kTraditional ? u : u * std::pow(rho.norm(), n);
+}
+
+}  // namespace ridgeline::planning

@@ -1,0 +1,725 @@
+#include "ridgeline/planning/Simulation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "ridgeline/planning/GridPlanner.hpp"
+#include "ridgeline/planning/PathPruning.hpp"
+#include "ridgeline/planning/StaticField.hpp"
+#include "ridgeline/terrain/DistanceTransform.hpp"
+
+namespace ridgeline::planning {
+
+const char* to_string(RunStatus status) {
+  switch (status) {
+    case RunStatus::kRunning:
+      return "running";
+    case RunStatus::kReached:
+      return "reached";
+    case RunStatus::kUnreachable:
+      return "unreachable";
+    case RunStatus::kCollision:
+      return "collision";
+    case RunStatus::kTimeout:
+      return "timeout";
+  }
+  return "unknown";
+}
+
+const char* to_string(DriveMode mode) {
+  switch (mode) {
+    case DriveMode::kTracking:
+      return "tracking";
+    case DriveMode::kAvoiding:
+      return "avoiding";
+    case DriveMode::kReplanning:
+      return "replanning";
+  }
+  return "unknown";
+}
+
+const char* to_string(EventType type) {
+  switch (type) {
+    case EventType::kSubgoalReached:
+      return "subgoal_reached";
+    case EventType::kLocalMinimum:
+      return "local_minimum";
+    case EventType::kReplan:
+      return "replan";
+    case EventType::kMarginViolation:
+      return "margin_violation";
+    case EventType::kCollision:
+      return "collision";
+    case EventType::kGoalReached:
+      return "goal_reached";
+  }
+  return "unknown";
+}
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+Error invalid(const std::string& what) { return Error{ErrorCode::kInvalidArgument, what}; }
+
+bool positive(double v) { return std::isfinite(v) && v > 0.0; }
+bool non_negative(double v) { return std::isfinite(v) && v >= 0.0; }
+
+std::string fmt_position(const Position& p) {
+  std::ostringstream s;
+  s.precision(3);
+  s << std::fixed << "(" << p.x() << ", " << p.y() << ")";
+  return s.str();
+}
+
+}  // namespace
+
+Status validate(const SimulationParams& p) {
+  struct Check {
+    bool ok;
+    const char* what;
+  };
+  const Check checks[] = {
+      {positive(p.dt_s), "dt_s must be > 0"},
+      {positive(p.max_time_s), "max_time_s must be > 0"},
+      {positive(p.apf.k_att), "apf.k_att must be > 0"},
+      {non_negative(p.apf.k_rep), "apf.k_rep must be >= 0"},
+      {positive(p.apf.influence_radius_m), "apf.influence_radius_m must be > 0"},
+      {positive(p.apf.goal_exponent), "apf.n (goal_exponent) must be > 0"},
+      {non_negative(p.apf.attraction_saturation_m), "apf.attraction_saturation_m must be >= 0"},
+      {non_negative(p.apf.k_rep_moving), "apf.k_rep_moving must be >= 0"},
+      {positive(p.apf.moving_influence_radius_m), "apf.moving_influence_radius_m must be > 0"},
+      {positive(p.fusion.subgoal_radius_m), "planner.subgoal_radius_m must be > 0"},
+      {positive(p.fusion.goal_tolerance_m), "planner.goal_tolerance_m must be > 0"},
+      {non_negative(p.fusion.route_lookahead_m), "planner.route_lookahead_m must be >= 0"},
+      {non_negative(p.fusion.plan_clearance_extra_m), "planner.plan_clearance_extra_m must be >= 0"},
+      {positive(p.fusion.stagnation_window_s), "planner.stagnation_window_s must be > 0"},
+      {positive(p.fusion.min_progress_m), "planner.min_progress_m must be > 0"},
+      {p.fusion.max_replans >= 0 && p.fusion.max_replans <= 1000, "planner.max_replans must be in [0, 1000]"},
+      {positive(p.fusion.mark_radius_m), "planner.mark_radius_m must be > 0"},
+      {non_negative(p.fusion.mark_ahead_m), "planner.mark_ahead_m must be >= 0"},
+      {non_negative(p.safety.static_margin_m), "safety.static_margin_m must be >= 0"},
+      {non_negative(p.safety.moving_margin_m), "safety.moving_margin_m must be >= 0"},
+      {non_negative(p.safety.threat_horizon_s), "safety.threat_horizon_s must be >= 0"},
+      {non_negative(p.safety.threat_buffer_m), "safety.threat_buffer_m must be >= 0"},
+      {positive(p.safety.filter_horizon_s), "safety.filter_horizon_s must be > 0"},
+      {positive(p.safety.filter_step_s), "safety.filter_step_s must be > 0"},
+      {positive(p.vehicle.length_m), "vehicle.length_m must be > 0"},
+      {positive(p.vehicle.width_m), "vehicle.width_m must be > 0"},
+      {non_negative(p.vehicle.footprint_radius_m), "vehicle.footprint_radius_m must be >= 0"},
+      {positive(p.vehicle.max_speed_mps), "vehicle.max_speed_mps must be > 0"},
+      {positive(p.vehicle.max_accel_mps2), "vehicle.max_accel_mps2 must be > 0"},
+      {positive(p.vehicle.max_turn_rate_radps), "vehicle.max_turn_rate must be > 0"},
+      {non_negative(p.vehicle.slope_slowdown_start_deg), "vehicle.slope_slowdown_start_deg must be >= 0"},
+      {p.vehicle.max_slope_deg > p.vehicle.slope_slowdown_start_deg && p.vehicle.max_slope_deg <= 90.0,
+       "vehicle.max_slope_deg must be in (slope_slowdown_start_deg, 90]"},
+      {p.vehicle.min_slope_speed_factor > 0.0 && p.vehicle.min_slope_speed_factor <= 1.0,
+       "vehicle.min_slope_speed_factor must be in (0, 1]"},
+  };
+  for (const auto& c : checks) {
+    if (!c.ok) {
+      return invalid(c.what);
+    }
+  }
+  if (p.max_time_s / p.dt_s > 1e7) {
+    return Error{ErrorCode::kLimitExceeded, "max_time_s / dt_s exceeds 10^7 steps"};
+  }
+  return {};
+}
+
+struct Simulation::Impl {
+  SimulationScene scene;
+  SimulationParams params;
+  StaticField field;
+  TerrainSampler terrain;
+  std::vector<Position> marks;  // secondary-planning marks (virtual obstacles) [m]
+  std::vector<Position> waypoints;
+  int active{0};
+  VehicleState state;
+  long step_index{0};
+  SimulationResult result;
+  bool finished{false};
+  // Progress tracking for local-minimum detection.
+  double best_distance{kInf};
+  double progress_ref_distance{kInf};
+  double progress_ref_t{0.0};
+  double progress_ref_length{0.0};
+  // Margin-violation state, to report entries only.
+  bool static_violation{false};
+  std::vector<char> moving_violation;
+  // Per-step buffers.
+  std::vector<Position> obs_pos;
+  std::vector<Position> obs_vel;
+  std::vector<int> relevant;
+  std::vector<Position> predicted;
+  int filter_steps{1};
+  double compute_total_us{0.0};
+  int computed_steps{0};
+
+  double footprint() const { return params.vehicle.footprint_radius_m; }
+  double time() const { return static_cast<double>(step_index) * params.dt_s; }
+
+  void event(EventType type, int index, const std::string& kind, double value) {
+    Event e;
+    e.t_s = time();
+    e.type = type;
+    e.position = state.position;
+    e.index = index;
+    e.kind = kind;
+    e.value = value;
+    result.events.push_back(std::move(e));
+  }
+
+  void finish(RunStatus status, const std::string& reason) {
+    finished = true;
+    result.metrics.status = status;
+    result.metrics.reason = reason;
+  }
+
+  void reset_progress() {
+    best_distance = kInf;
+    progress_ref_distance = kInf;
+    progress_ref_t = time();
+    progress_ref_length = result.metrics.path_length_m;
+  }
+
+  // The global plan from `from` to the goal on the grid with marks, inflated for clearance.
+  bool plan_from(const Position& from, GlobalPlan& plan, std::string& status) {
+    terrain::CostGrid grid = scene.grid;
+    const auto& geo = grid.geometry;
+    for (const Position& m : marks) {
+      const int r = static_cast<int>(std::ceil(params.fusion.mark_radius_m / geo.resolution_m)) + 1;
+      const terrain::Index c = geo.cell_at(m);
+      for (int y = c.y() - r; y <= c.y() + r; ++y) {
+        for (int x = c.x() - r; x <= c.x() + r; ++x) {
+          const terrain::Index q(x, y);
+          if (geo.contains(q) && (geo.center(q) - m).norm() <= params.fusion.mark_radius_m) {
+            grid.at(q) = terrain::CostGrid::kLethal;
+          }
+        }
+      }
+    }
+    const double inflation = footprint() + params.safety.static_margin_m + params.fusion.plan_clearance_extra_m;
+    grid = terrain::inflate_lethal(grid, inflation);
+    GridPlanner planner(grid, params.search);
+    const CostModel& model = planner.cost_model();
+    // Start or goal inside the inflated band: plan from / to the nearest free cell instead.
+    auto nearest_free = [&](const Position& p) {
+      const terrain::Index c = geo.cell_at(p);
+      if (!model.blocked(c)) {
+        return c;
+      }
+      const int r = static_cast<int>(std::ceil((inflation + params.fusion.mark_radius_m) / geo.resolution_m)) + 2;
+      terrain::Index best = c;
+      double best_d = kInf;
+      for (int y = c.y() - r; y <= c.y() + r; ++y) {
+        for (int x = c.x() - r; x <= c.x() + r; ++x) {
+          const terrain::Index q(x, y);
+          const double d = (geo.center(q) - p).norm();
+          if (!model.blocked(q) && d < best_d) {
+            best_d = d;
+            best = q;
+          }
+        }
+      }
+      return best;
+    };
+    const terrain::Index s = nearest_free(from);
+    const terrain::Index g = nearest_free(scene.goal);
+    const PlanResult r = planner.plan(s, g);
+    status = to_string(r.status);
+    if (!r.found()) {
+      return false;
+    }
+    const PrunedPath pruned = prune_path(model, r.cells);
+    plan.path.clear();
+    plan.waypoints.clear();
+    plan.path.push_back(from);
+    for (const auto& c : r.cells) {
+      plan.path.push_back(geo.center(c));
+    }
+    plan.path.push_back(scene.goal);
+    plan.waypoints.push_back(from);
+    for (std::size_t i = 0; i < pruned.waypoints.size(); ++i) {
+      const Position c = geo.center(pruned.waypoints[i]);
+      const bool first = i == 0;
+      const bool last = i + 1 == pruned.waypoints.size();
+      if (last) {
+        break;
+      }
+      if (first && (c - from).norm() < geo.resolution_m) {
+        continue;  // the search started in the vehicle's own cell
+      }
+      plan.waypoints.push_back(c);
+    }
+    const Position last_cell = geo.center(pruned.waypoints.back());
+    if ((last_cell - scene.goal).norm() >= geo.resolution_m) {
+      plan.waypoints.push_back(last_cell);  // the goal lies in the inflated band: approach via its free neighbour
+    }
+    plan.waypoints.push_back(scene.goal);
+    plan.t_s = time();
+    return true;
+  }
+
+  void compute_obstacles(double t) {
+    const auto& obs = scene.moving_obstacles;
+    obs_pos.resize(obs.size());
+    obs_vel.resize(obs.size());
+    for (std::size_t i = 0; i < obs.size(); ++i) {
+      obs_pos[i] = obs[i].position(t);
+      obs_vel[i] = obs[i].velocity(t);
+    }
+  }
+
+  double speed_limit(const Position& p) const {
+    double v = params.vehicle.max_speed_mps;
+    if (terrain.has_slope()) {
+      v *= slope_speed_factor(terrain.slope_deg(p), params.vehicle);
+    }
+    return v;
+  }
+
+  // Predicted positions of the relevant moving obstacles at every filter step (row k: tau = (k+1) * step).
+  void predict_obstacles(double t) {
+    const auto& sp = params.safety;
+    filter_steps = std::max(1, static_cast<int>(std::ceil(sp.filter_horizon_s / sp.filter_step_s)));
+    predicted.resize(static_cast<std::size_t>(filter_steps) * relevant.size());
+    for (int k = 0; k < filter_steps; ++k) {
+      const double tau = (k + 1) * sp.filter_step_s;
+      for (std::size_t j = 0; j < relevant.size(); ++j) {
+        const int i = relevant[j];
+        predicted[k * relevant.size() + j] = sp.predict_with_model ? scene.moving_obstacles[i].position(t + tau)
+                                                                   : Position(obs_pos[i] + tau * obs_vel[i]);
+      }
+    }
+  }
+
+  // Smallest margin slack over a rollout (negative: a margin would be broken). With `brake`, the
+  // command is held for one filter step and the vehicle then brakes to a stop.
+  double rollout_slack(const VehicleCommand& command, bool brake) const {
+    const auto& sp = params.safety;
+    VehicleState s = state;
+    double slack = kInf;
+    for (int k = 0; k < filter_steps; ++k) {
+      VehicleCommand c = command;
+      if (brake && k > 0) {
+        c.speed_mps = 0.0;
+      }
+      s = step_vehicle(s, c, speed_limit(s.position), params.vehicle, sp.filter_step_s);
+      slack = std::min(slack, field.clearance_m(s.position) - footprint() - sp.static_margin_m);
+      for (std::size_t j = 0; j < relevant.size(); ++j) {
+        const int i = relevant[j];
+        const double gap = (s.position - predicted[k * relevant.size() + j]).norm() -
+                           scene.moving_obstacles[i].radius_m - footprint();
+        slack = std::min(slack, gap - sp.moving_margin_m);
+      }
+    }
+    return slack;
+  }
+
+  double rollout_slack(const VehicleCommand& command) const {
+    const double hold = rollout_slack(command, false);
+    return hold >= 0.0 ? hold : std::max(hold, rollout_slack(command, true));
+  }
+
+  VehicleCommand filter(const VehicleCommand& desired, bool& overridden) {
+    overridden = false;
+    const double desired_slack = rollout_slack(desired);
+    if (desired_slack >= 0.0) {
+      return desired;
+    }
+    const double vmax = speed_limit(state.position);
+    double speeds[4] = {desired.speed_mps, 0.5 * vmax, vmax, 0.0};
+    VehicleCommand best = desired;
+    double best_slack = desired_slack;
+    double best_cost = 0.0;
+    bool best_safe = false;
+    for (int k = -8; k <= 8; ++k) {
+      const double dh = k * kPi / 8.0;
+      for (double v : speeds) {
+        const VehicleCommand c{wrap_angle(desired.heading_rad + dh), v};
+        const double slack = rollout_slack(c);
+        const double cost = std::abs(dh) + std::abs(v - desired.speed_mps) / std::max(vmax, 1e-9);
+        const bool safe = slack >= 0.0;
+        bool better = false;
+        if (safe != best_safe) {
+          better = safe;
+        } else if (safe) {
+          better = cost < best_cost;
+        } else {
+          better = slack > best_slack + 1e-9 || (std::abs(slack - best_slack) <= 1e-9 && cost < best_cost);
+        }
+        if (better) {
+          best = c;
+          best_slack = slack;
+          best_cost = cost;
+          best_safe = safe;
+        }
+      }
+    }
+    overridden = best.heading_rad != desired.heading_rad || best.speed_mps != desired.speed_mps;
+    return best;
+  }
+
+  void record(double clear_static, double clear_moving, DriveMode mode) {
+    TrajectorySample s;
+    s.t_s = time();
+    s.state = state;
+    s.subgoal = active;
+    s.clearance_static_m = clear_static;
+    s.clearance_moving_m = clear_moving;
+    s.mode = mode;
+    result.trajectory.push_back(s);
+  }
+
+  bool step();
+};
+
+Expected<Simulation> Simulation::create(SimulationScene scene, const SimulationParams& params) {
+  if (Status s = validate(params); !s) {
+    return s.error();
+  }
+  const auto& geo = scene.grid.geometry;
+  if (geo.empty() || scene.grid.cost.size() != geo.cell_count()) {
+    return invalid("the map is empty or its cost layer does not match its geometry");
+  }
+  if (!scene.layers.names().empty() && scene.layers.geometry() != geo) {
+    return invalid("the terrain layers do not have the cost grid's geometry");
+  }
+  auto check_point = [&](const Position& p, const char* what) -> Status {
+    if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !geo.contains(geo.cell_at(p))) {
+      return invalid(std::string(what) + " " + fmt_position(p) + " lies outside the map");
+    }
+    const float c = scene.grid.at(geo.cell_at(p));
+    if (terrain::CostGrid::is_lethal(c)) {
+      return invalid(std::string(what) + " " + fmt_position(p) + " lies in an obstacle cell");
+    }
+    return {};
+  };
+  if (Status s = check_point(scene.start, "start"); !s) {
+    return s.error();
+  }
+  if (Status s = check_point(scene.goal, "goal"); !s) {
+    return s.error();
+  }
+  for (const auto& o : scene.moving_obstacles) {
+    if (!(o.radius_m > 0.0) || !std::isfinite(o.radius_m) || !non_negative(o.speed_mps) ||
+        !std::isfinite(o.phase_s) || !(o.wavelength_m > 0.0) || !std::isfinite(o.amplitude_m) ||
+        !std::isfinite(o.from.x()) || !std::isfinite(o.from.y()) || !std::isfinite(o.to.x()) || !std::isfinite(o.to.y())) {
+      return invalid("moving obstacle " + std::to_string(o.id) +
+                     ": radius_m and wavelength_m must be > 0, speed_mps >= 0, all values finite");
+    }
+    if (o.model == MotionModel::kConstantVelocity && (o.to - o.from).norm() == 0.0) {
+      return invalid("moving obstacle " + std::to_string(o.id) + ": `to` must differ from `from` (it sets the direction)");
+    }
+  }
+
+  auto impl = std::make_unique<Impl>();
+  impl->params = params;
+  impl->scene = std::move(scene);
+  Impl& m = *impl;
+  const bool unknown_blocks = params.search.unknown_policy == UnknownPolicy::kLethal;
+  m.field = StaticField(m.scene.grid, unknown_blocks,
+                        params.vehicle.footprint_radius_m + params.safety.static_margin_m +
+                            2.0 * m.scene.grid.geometry.resolution_m + 1.0);
+  m.terrain = TerrainSampler(m.scene.layers);
+  if (m.field.clearance_m(m.scene.start) < params.vehicle.footprint_radius_m) {
+    return invalid("start " + fmt_position(m.scene.start) + ": the vehicle's footprint overlaps a static obstacle");
+  }
+  if (m.field.clearance_m(m.scene.goal) < params.vehicle.footprint_radius_m) {
+    return invalid("goal " + fmt_position(m.scene.goal) + ": the vehicle's footprint would overlap a static obstacle");
+  }
+  m.moving_violation.assign(m.scene.moving_obstacles.size(), 0);
+  m.state.position = m.scene.start;
+  m.state.z_m = m.terrain.elevation_m(m.scene.start);
+  m.state.speed_mps = 0.0;
+  if (params.mode == LocalMode::kFusion) {
+    std::string status;
+    if (m.plan_from(m.scene.start, m.result.plan, status)) {
+      m.waypoints = m.result.plan.waypoints;
+      m.active = 1;
+    } else {
+      m.finish(RunStatus::kUnreachable, "the global planner found no path (" + status + ")");
+    }
+  } else {
+    m.waypoints = {m.scene.start, m.scene.goal};
+    m.active = 1;
+  }
+  double heading = m.scene.start_heading_rad;
+  if (!std::isfinite(heading)) {
+    const Position d = (m.waypoints.size() > 1 ? m.waypoints[1] : m.scene.goal) - m.scene.start;
+    heading = d.squaredNorm() > 0.0 ? std::atan2(d.y(), d.x()) : 0.0;
+  }
+  m.state.heading_rad = wrap_angle(heading);
+  m.reset_progress();
+  return Simulation(std::move(impl));
+}
+
+bool Simulation::Impl::step() {
+  if (finished) {
+    return false;
+  }
+  const double t = time();
+  const auto& obs = scene.moving_obstacles;
+  const auto& sp = params.safety;
+  compute_obstacles(t);
+  for (std::size_t i = 0; i < obs.size(); ++i) {
+    ObstacleSample s;
+    s.t_s = t;
+    s.id = obs[i].id;
+    s.position = obs_pos[i];
+    s.radius_m = obs[i].radius_m;
+    result.obstacles.push_back(s);
+  }
+
+  // Measure where the vehicle is now.
+  const Position p = state.position;
+  const double clear_static = field.clearance_m(p) - footprint();
+  double clear_moving = kInf;
+  int nearest_moving = -1;
+  for (std::size_t i = 0; i < obs.size(); ++i) {
+    const double gap = (p - obs_pos[i]).norm() - obs[i].radius_m - footprint();
+    if (gap < clear_moving) {
+      clear_moving = gap;
+      nearest_moving = static_cast<int>(i);
+    }
+  }
+  auto& mt = result.metrics;
+  mt.min_clearance_static_m = std::min(mt.min_clearance_static_m, clear_static);
+  mt.min_clearance_moving_m = std::min(mt.min_clearance_moving_m, clear_moving);
+  mt.steps = static_cast<int>(step_index);
+  mt.time_s = t;
+  if (clear_static < 0.0 || clear_moving < 0.0) {
+    const bool stat = clear_static < 0.0;
+    event(EventType::kCollision, stat ? -1 : obs[nearest_moving].id, stat ? "static" : "moving",
+          stat ? clear_static : clear_moving);
+    record(clear_static, clear_moving, DriveMode::kTracking);
+    finish(RunStatus::kCollision, stat ? "collided with a static obstacle at " + fmt_position(p)
+                                       : "collided with moving obstacle " + std::to_string(obs[nearest_moving].id));
+    return false;
+  }
+  if (clear_static < sp.static_margin_m) {
+    if (!static_violation) {
+      event(EventType::kMarginViolation, -1, "static", clear_static);
+      ++mt.margin_violations;
+    }
+    static_violation = true;
+  } else {
+    static_violation = false;
+  }
+  for (std::size_t i = 0; i < obs.size(); ++i) {
+    const double gap = (p - obs_pos[i]).norm() - obs[i].radius_m - footprint();
+    if (gap < sp.moving_margin_m) {
+      if (moving_violation[i] == 0) {
+        event(EventType::kMarginViolation, obs[i].id, "moving", gap);
+        ++mt.margin_violations;
+      }
+      moving_violation[i] = 1;
+    } else {
+      moving_violation[i] = 0;
+    }
+  }
+  if ((p - scene.goal).norm() <= params.fusion.goal_tolerance_m) {
+    event(EventType::kGoalReached, -1, "", (p - scene.goal).norm());
+    record(clear_static, clear_moving, DriveMode::kTracking);
+    mt.time_to_goal_s = t;
+    finish(RunStatus::kReached, "reached the goal");
+    return false;
+  }
+  if (t >= params.max_time_s) {
+    record(clear_static, clear_moving, DriveMode::kTracking);
+    finish(RunStatus::kTimeout, "max_time_s ran out");
+    return false;
+  }
+
+  const auto start_clock = std::chrono::steady_clock::now();
+  DriveMode mode = DriveMode::kTracking;
+
+  // Sub-goal switching.
+  const int last = static_cast<int>(waypoints.size()) - 1;
+  while (active < last && (p - waypoints[active]).norm() < params.fusion.subgoal_radius_m) {
+    event(EventType::kSubgoalReached, active, "", (p - waypoints[active]).norm());
+    ++active;
+    reset_progress();
+  }
+  const Position subgoal = waypoints[active];
+  const Position rho = subgoal - p;
+
+  // Attraction: to the sub-goal, or to a point ahead on the route segment leading to it.
+  Position target = subgoal;
+  if (params.fusion.route_lookahead_m > 0.0 && active > 0 && params.mode == LocalMode::kFusion) {
+    const Position a = waypoints[active - 1];
+    const Position ab = subgoal - a;
+    const double len = ab.norm();
+    if (len > 1e-9) {
+      const double s = std::clamp((p - a).dot(ab) / len, 0.0, len);
+      const double ahead = std::min(len, s + params.fusion.route_lookahead_m);
+      target = a + (ahead / len) * ab;
+    }
+  }
+  const ApfParams& apf = params.apf;
+  Position force = attractive_force(target - p, apf);
+
+  // Static repulsion from the distance field (O(1)).
+  const StaticField::Sample fs = field.sample(p);
+  const double q_static = fs.distance_m - 0.5 * scene.grid.geometry.resolution_m - footprint();
+  const double gn = fs.gradient.norm();
+  if (gn > 1e-9) {
+    force += repulsive_force(q_static, fs.gradient / gn, rho, apf.k_rep, apf.influence_radius_m, apf.variant,
+                             apf.goal_exponent)
+                 .total();
+  }
+
+  // Moving obstacles: repulsion from the current position, and threat avoidance from the
+  // predicted positions at closest approach. No goal-distance factor here: near a sub-goal it would
+  // switch off the repulsion just where an obstacle may be crossing.
+  const Position v_self = state.speed_mps * Position(std::cos(state.heading_rad), std::sin(state.heading_rad));
+  const double vmax = params.vehicle.max_speed_mps;
+  relevant.clear();
+  bool avoiding = false;
+  const double lambda_m = apf.moving_influence_radius_m;
+  for (std::size_t i = 0; i < obs.size(); ++i) {
+    const Position rel = obs_pos[i] - p;
+    const double dist = rel.norm();
+    const double gap = dist - obs[i].radius_m - footprint();
+    const double reach = (vmax + obs_vel[i].norm()) * std::max(sp.filter_horizon_s, sp.threat_horizon_s) +
+                         sp.moving_margin_m + lambda_m;
+    if (gap > reach) {
+      continue;
+    }
+    relevant.push_back(static_cast<int>(i));
+    if (gap < lambda_m && dist > 1e-9) {
+      force += repulsive_force(gap, -rel / dist, rho, apf.k_rep_moving, lambda_m, ApfVariant::kTraditional, 1.0).total();
+      avoiding = true;
+    }
+    const Position w = obs_vel[i] - v_self;
+    const ClosestApproach ca = closest_approach(rel, w, sp.threat_horizon_s);
+    const double safe = obs[i].radius_m + footprint() + sp.moving_margin_m + sp.threat_buffer_m;
+    if (ca.distance_m < safe && ca.time_s > 0.0) {
+      // Push along the predicted miss vector (vehicle minus obstacle at closest approach); head-on,
+      // to the right of the relative motion.
+      Position miss = -(rel + ca.time_s * w);
+      double mn = miss.norm();
+      if (mn < 1e-6) {
+        const double wn = w.norm();
+        miss = wn > 1e-9 ? Position(w.y() / wn, -w.x() / wn) : Position(1.0, 0.0);
+        mn = 1.0;
+      }
+      const double q_pred = ca.distance_m - obs[i].radius_m - footprint();
+      const double lambda_t = std::max(lambda_m, safe - obs[i].radius_m - footprint() + 0.5);
+      const double urgency = 1.0 - ca.time_s / std::max(sp.threat_horizon_s, 1e-9);
+      force += urgency *
+               repulsive_force(q_pred, miss / mn, rho, apf.k_rep_moving, lambda_t, ApfVariant::kTraditional, 1.0).total();
+      avoiding = true;
+    }
+  }
+  if (avoiding) {
+    mode = DriveMode::kAvoiding;
+  }
+
+  // Local minimum: no progress towards the active sub-goal over the window (paused while avoiding).
+  best_distance = std::min(best_distance, rho.norm());
+  if (avoiding) {
+    progress_ref_t = t;
+    progress_ref_distance = best_distance;
+    progress_ref_length = mt.path_length_m;
+  } else if (best_distance < progress_ref_distance - params.fusion.min_progress_m) {
+    progress_ref_distance = best_distance;
+    progress_ref_t = t;
+    progress_ref_length = mt.path_length_m;
+  } else if (t - progress_ref_t >= params.fusion.stagnation_window_s) {
+    const double travelled = mt.path_length_m - progress_ref_length;
+    const double progress = std::isfinite(progress_ref_distance) ? progress_ref_distance - best_distance : 0.0;
+    event(EventType::kLocalMinimum, -1, travelled > 3.0 * params.fusion.min_progress_m ? "oscillation" : "no_progress",
+          progress);
+    ++mt.local_minima;
+    if (params.mode == LocalMode::kFusion && mt.replans < params.fusion.max_replans) {
+      // Secondary planning: mark the stagnation point and plan again from here.
+      const double rn = rho.norm();
+      marks.push_back(rn > 1e-9 ? Position(p + std::min(params.fusion.mark_ahead_m, rn) * rho / rn) : p);
+      ++mt.replans;
+      GlobalPlan plan;
+      std::string status;
+      const bool ok = plan_from(p, plan, status);
+      event(EventType::kReplan, mt.replans, status, static_cast<double>(plan.waypoints.size()));
+      if (!ok) {
+        record(clear_static, clear_moving, DriveMode::kReplanning);
+        finish(RunStatus::kUnreachable, "secondary planning found no path (" + status + ") after a local minimum at " +
+                                            fmt_position(p));
+        return false;
+      }
+      result.replans.push_back(plan);
+      waypoints = plan.waypoints;
+      active = std::min(1, static_cast<int>(waypoints.size()) - 1);
+      reset_progress();
+      mode = DriveMode::kReplanning;
+    } else {
+      record(clear_static, clear_moving, DriveMode::kTracking);
+      finish(RunStatus::kUnreachable,
+             params.mode == LocalMode::kFusion
+                 ? "local minimum at " + fmt_position(p) + " with no replans left (max_replans " +
+                       std::to_string(params.fusion.max_replans) + ")"
+                 : "local minimum at " + fmt_position(p) + " (APF only: no secondary planning)");
+      return false;
+    }
+  }
+
+  // The command: turn to the force, go as fast as the heading error, the slope and the stop at the
+  // goal allow; then the safety filter.
+  VehicleCommand cmd;
+  const double fnorm = force.norm();
+  cmd.heading_rad = fnorm > 1e-12 ? std::atan2(force.y(), force.x()) : state.heading_rad;
+  double v = speed_limit(p);
+  const double err = std::abs(wrap_angle(cmd.heading_rad - state.heading_rad));
+  v *= std::max(0.0, std::cos(err));
+  if (active == last) {
+    v = std::min(v, std::sqrt(2.0 * 0.5 * params.vehicle.max_accel_mps2 * (p - scene.goal).norm()));
+  }
+  cmd.speed_mps = fnorm > 1e-12 ? v : 0.0;
+  if (sp.safety_filter) {
+    predict_obstacles(t);
+    bool overridden = false;
+    cmd = filter(cmd, overridden);
+    if (overridden) {
+      ++mt.filter_overrides;
+    }
+  }
+  const auto end_clock = std::chrono::steady_clock::now();
+  const double us = std::chrono::duration<double, std::micro>(end_clock - start_clock).count();
+  compute_total_us += us;
+  ++computed_steps;
+  mt.step_compute_us = compute_total_us / computed_steps;
+  mt.step_compute_max_us = std::max(mt.step_compute_max_us, us);
+
+  record(clear_static, clear_moving, mode);
+  VehicleState next = step_vehicle(state, cmd, speed_limit(p), params.vehicle, params.dt_s);
+  next.z_m = terrain.elevation_m(next.position);
+  const double dxy = (next.position - state.position).norm();
+  mt.path_length_m += dxy;
+  mt.path_length_3d_m += std::hypot(dxy, next.z_m - state.z_m);
+  state = next;
+  ++step_index;
+  return true;
+}
+
+Simulation::Simulation(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Simulation::~Simulation() = default;
+Simulation::Simulation(Simulation&&) noexcept = default;
+Simulation& Simulation::operator=(Simulation&&) noexcept = default;
+
+bool Simulation::step() { return impl_->step(); }
+
+SimulationResult Simulation::run() {
+  while (impl_->step()) {
+  }
+  return std::move(impl_->result);
+}
+
+const SimulationResult& Simulation::result() const { return impl_->result; }
+const VehicleState& Simulation::state() const { return impl_->state; }
+bool Simulation::finished() const { return impl_->finished; }
+
+}  // namespace ridgeline::planning

@@ -1,0 +1,98 @@
+#include "ridgeline/planning/Vehicle.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ridgeline::planning {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kRadToDeg = 57.29577951308232;
+}  // namespace
+
+double wrap_angle(double a) {
+  a = std::fmod(a + kPi, 2.0 * kPi);
+  if (a <= 0.0) {
+    a += 2.0 * kPi;
+  }
+  return a - kPi;
+}
+
+VehicleState step_vehicle(const VehicleState& state, const VehicleCommand& command, double speed_limit_mps,
+                          const VehicleParams& params, double dt_s) {
+  VehicleState next = state;
+  const double max_turn = params.max_turn_rate_radps * dt_s;
+  const double turn = std::clamp(wrap_angle(command.heading_rad - state.heading_rad), -max_turn, max_turn);
+  next.heading_rad = wrap_angle(state.heading_rad + turn);
+  const double target = std::clamp(command.speed_mps, 0.0, std::max(0.0, std::min(speed_limit_mps, params.max_speed_mps)));
+  const double max_dv = params.max_accel_mps2 * dt_s;
+  next.speed_mps = std::max(0.0, state.speed_mps + std::clamp(target - state.speed_mps, -max_dv, max_dv));
+  next.position = state.position + next.speed_mps * dt_s * Position(std::cos(next.heading_rad), std::sin(next.heading_rad));
+  return next;
+}
+
+double slope_speed_factor(double slope_deg, const VehicleParams& params) {
+  if (!(slope_deg > params.slope_slowdown_start_deg)) {
+    return 1.0;
+  }
+  if (slope_deg >= params.max_slope_deg || params.max_slope_deg <= params.slope_slowdown_start_deg) {
+    return params.min_slope_speed_factor;
+  }
+  const double f = (slope_deg - params.slope_slowdown_start_deg) / (params.max_slope_deg - params.slope_slowdown_start_deg);
+  return 1.0 - f * (1.0 - params.min_slope_speed_factor);
+}
+
+TerrainSampler::TerrainSampler(const terrain::LayeredGrid& layers) : geometry_(layers.geometry()) {
+  if (layers.has("elevation")) {
+    elevation_ = layers.layer("elevation");
+  }
+  if (layers.has("slope")) {
+    slope_ = layers.layer("slope");
+  } else if (!elevation_.empty()) {
+    // Derive the slope from the elevation by central differences [deg].
+    const int w = geometry_.width;
+    const int h = geometry_.height;
+    const double res = geometry_.resolution_m;
+    slope_.assign(elevation_.size(), 0.0F);
+    auto z = [&](int x, int y) {
+      const float v = elevation_[static_cast<std::size_t>(y) * w + x];
+      return std::isnan(v) ? 0.0 : static_cast<double>(v);
+    };
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const int x0 = std::max(x - 1, 0);
+        const int x1 = std::min(x + 1, w - 1);
+        const int y0 = std::max(y - 1, 0);
+        const int y1 = std::min(y + 1, h - 1);
+        const double gx = x1 > x0 ? (z(x1, y) - z(x0, y)) / ((x1 - x0) * res) : 0.0;
+        const double gy = y1 > y0 ? (z(x, y1) - z(x, y0)) / ((y1 - y0) * res) : 0.0;
+        slope_[static_cast<std::size_t>(y) * w + x] = static_cast<float>(std::atan(std::hypot(gx, gy)) * kRadToDeg);
+      }
+    }
+  }
+}
+
+double TerrainSampler::bilinear(const std::vector<float>& layer, const Position& p) const {
+  const double res = geometry_.resolution_m;
+  const int w = geometry_.width;
+  const int h = geometry_.height;
+  const double u = std::clamp((p.x() - geometry_.origin_m.x()) / res - 0.5, 0.0, w - 1.0);
+  const double v = std::clamp((p.y() - geometry_.origin_m.y()) / res - 0.5, 0.0, h - 1.0);
+  const int x0 = std::min(static_cast<int>(u), std::max(w - 2, 0));
+  const int y0 = std::min(static_cast<int>(v), std::max(h - 2, 0));
+  const int x1 = std::min(x0 + 1, w - 1);
+  const int y1 = std::min(y0 + 1, h - 1);
+  const double fx = u - x0;
+  const double fy = v - y0;
+  auto at = [&](int x, int y) {
+    const float val = layer[static_cast<std::size_t>(y) * w + x];
+    return std::isnan(val) ? 0.0 : static_cast<double>(val);
+  };
+  return (1 - fx) * (1 - fy) * at(x0, y0) + fx * (1 - fy) * at(x1, y0) + (1 - fx) * fy * at(x0, y1) + fx * fy * at(x1, y1);
+}
+
+double TerrainSampler::elevation_m(const Position& p) const { return elevation_.empty() ? 0.0 : bilinear(elevation_, p); }
+
+double TerrainSampler::slope_deg(const Position& p) const { return slope_.empty() ? 0.0 : bilinear(slope_, p); }
+
+}  // namespace ridgeline::planning
