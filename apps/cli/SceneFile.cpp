@@ -223,6 +223,8 @@ void parse_safety(Section s, planning::SafetyParams& p) {
   s.boolean("filter", p.safety_filter);
   s.number("filter_horizon_s", p.filter_horizon_s);
   s.number("filter_step_s", p.filter_step_s);
+  s.number("filter_buffer_m", p.filter_buffer_m);
+  s.boolean("predict_with_model", p.predict_with_model);
   s.finish();
 }
 

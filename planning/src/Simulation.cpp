@@ -107,6 +107,7 @@ Status validate(const SimulationParams& p) {
       {non_negative(p.safety.threat_buffer_m), "safety.threat_buffer_m must be >= 0"},
       {positive(p.safety.filter_horizon_s), "safety.filter_horizon_s must be > 0"},
       {positive(p.safety.filter_step_s), "safety.filter_step_s must be > 0"},
+      {non_negative(p.safety.filter_buffer_m), "safety.filter_buffer_m must be >= 0"},
       {positive(p.vehicle.length_m), "vehicle.length_m must be > 0"},
       {positive(p.vehicle.width_m), "vehicle.width_m must be > 0"},
       {non_negative(p.vehicle.footprint_radius_m), "vehicle.footprint_radius_m must be >= 0"},
@@ -282,13 +283,14 @@ struct Simulation::Impl {
     return v;
   }
 
-  // Predicted positions of the relevant moving obstacles at every filter step (row k: tau = (k+1) * step).
+  // Predicted positions of the relevant moving obstacles at every rollout time: the first one
+  // step dt ahead (where the vehicle really is next), then every filter step.
   void predict_obstacles(double t) {
     const auto& sp = params.safety;
-    filter_steps = std::max(1, static_cast<int>(std::ceil(sp.filter_horizon_s / sp.filter_step_s)));
+    filter_steps = 1 + std::max(0, static_cast<int>(std::ceil((sp.filter_horizon_s - params.dt_s) / sp.filter_step_s)));
     predicted.resize(static_cast<std::size_t>(filter_steps) * relevant.size());
     for (int k = 0; k < filter_steps; ++k) {
-      const double tau = (k + 1) * sp.filter_step_s;
+      const double tau = params.dt_s + k * sp.filter_step_s;
       for (std::size_t j = 0; j < relevant.size(); ++j) {
         const int i = relevant[j];
         predicted[k * relevant.size() + j] = sp.predict_with_model ? scene.moving_obstacles[i].position(t + tau)
@@ -297,66 +299,118 @@ struct Simulation::Impl {
     }
   }
 
-  // Smallest margin slack over a rollout (negative: a margin would be broken). With `brake`, the
-  // command is held for one filter step and the vehicle then brakes to a stop.
-  double rollout_slack(const VehicleCommand& command, bool brake) const {
+  // Margin slacks over a rollout (negative: a margin, with the filter's buffer, would be broken).
+  struct Slack {
+    double static_m{kInf};
+    double moving_m{kInf};
+    bool safe() const { return static_m >= 0.0 && moving_m >= 0.0; }
+  };
+
+  // Orders rollouts when none is safe: first never touch a static obstacle, then never touch a
+  // moving one, then keep the static margin (static obstacles are certain, a moving one's
+  // prediction is not), then keep as much of the moving margin as possible.
+  bool better(const Slack& a, const Slack& b) const {
     const auto& sp = params.safety;
+    const double touch = 0.5 * sp.filter_buffer_m;
+    const double a_keys[4] = {std::min(0.0, a.static_m + sp.static_margin_m - touch),
+                              std::min(0.0, a.moving_m + sp.moving_margin_m - touch),
+                              std::min(0.0, a.static_m + sp.filter_buffer_m), a.moving_m};
+    const double b_keys[4] = {std::min(0.0, b.static_m + sp.static_margin_m - touch),
+                              std::min(0.0, b.moving_m + sp.moving_margin_m - touch),
+                              std::min(0.0, b.static_m + sp.filter_buffer_m), b.moving_m};
+    for (int k = 0; k < 4; ++k) {
+      if (std::abs(a_keys[k] - b_keys[k]) > 1e-9) {
+        return a_keys[k] > b_keys[k];
+      }
+    }
+    return false;
+  }
+
+  enum class Continuation { kHold, kBrake, kTurnThenGo };
+
+  // The command rolled out over the filter horizon: held (kHold), held for the first step then
+  // braking to a stop (kBrake), or turning on the spot until the heading is within 30 degrees and
+  // only then driving (kTurnThenGo, how a vehicle facing a wall gets away along it).
+  Slack rollout(const VehicleCommand& command, Continuation how) const {
+    const auto& sp = params.safety;
+    const double static_need = footprint() + sp.static_margin_m + sp.filter_buffer_m;
+    const double moving_need = footprint() + sp.moving_margin_m + sp.filter_buffer_m;
     VehicleState s = state;
-    double slack = kInf;
+    Slack slack;
     for (int k = 0; k < filter_steps; ++k) {
       VehicleCommand c = command;
-      if (brake && k > 0) {
+      if (how == Continuation::kBrake && k > 0) {
+        c.speed_mps = 0.0;
+      } else if (how == Continuation::kTurnThenGo && std::abs(wrap_angle(c.heading_rad - s.heading_rad)) > kPi / 6.0) {
         c.speed_mps = 0.0;
       }
-      s = step_vehicle(s, c, speed_limit(s.position), params.vehicle, sp.filter_step_s);
-      slack = std::min(slack, field.clearance_m(s.position) - footprint() - sp.static_margin_m);
+      s = step_vehicle(s, c, speed_limit(s.position), params.vehicle, k == 0 ? params.dt_s : sp.filter_step_s);
+      slack.static_m = std::min(slack.static_m, field.clearance_m(s.position) - static_need);
       for (std::size_t j = 0; j < relevant.size(); ++j) {
         const int i = relevant[j];
-        const double gap = (s.position - predicted[k * relevant.size() + j]).norm() -
-                           scene.moving_obstacles[i].radius_m - footprint();
-        slack = std::min(slack, gap - sp.moving_margin_m);
+        const double gap = (s.position - predicted[k * relevant.size() + j]).norm() - scene.moving_obstacles[i].radius_m;
+        slack.moving_m = std::min(slack.moving_m, gap - moving_need);
       }
     }
     return slack;
   }
 
-  double rollout_slack(const VehicleCommand& command) const {
-    const double hold = rollout_slack(command, false);
-    return hold >= 0.0 ? hold : std::max(hold, rollout_slack(command, true));
+  // A command is as safe as the best of its continuations; `command` becomes that continuation's
+  // first step (what the vehicle will really be told to do now).
+  Slack rollout(VehicleCommand& command) const {
+    Slack best = rollout(command, Continuation::kHold);
+    if (best.safe()) {
+      return best;
+    }
+    Continuation best_how = Continuation::kHold;
+    for (const Continuation how : {Continuation::kBrake, Continuation::kTurnThenGo}) {
+      const Slack s = rollout(command, how);
+      if (s.safe() || better(s, best)) {
+        best = s;
+        best_how = how;
+        if (s.safe()) {
+          break;
+        }
+      }
+    }
+    if (best_how == Continuation::kTurnThenGo &&
+        std::abs(wrap_angle(command.heading_rad - state.heading_rad)) > kPi / 6.0) {
+      command.speed_mps = 0.0;
+    }
+    return best;
   }
 
   VehicleCommand filter(const VehicleCommand& desired, bool& overridden) {
     overridden = false;
-    const double desired_slack = rollout_slack(desired);
-    if (desired_slack >= 0.0) {
-      return desired;
+    VehicleCommand first = desired;
+    const Slack desired_slack = rollout(first);
+    if (desired_slack.safe()) {
+      overridden = first.speed_mps != desired.speed_mps;
+      return first;
     }
     const double vmax = speed_limit(state.position);
-    double speeds[4] = {desired.speed_mps, 0.5 * vmax, vmax, 0.0};
-    VehicleCommand best = desired;
-    double best_slack = desired_slack;
+    const double speeds[4] = {desired.speed_mps, 0.5 * vmax, vmax, 0.0};
+    VehicleCommand best = first;
+    Slack best_slack = desired_slack;
     double best_cost = 0.0;
-    bool best_safe = false;
     for (int k = -8; k <= 8; ++k) {
       const double dh = k * kPi / 8.0;
       for (double v : speeds) {
-        const VehicleCommand c{wrap_angle(desired.heading_rad + dh), v};
-        const double slack = rollout_slack(c);
+        VehicleCommand c{wrap_angle(desired.heading_rad + dh), v};
+        const Slack slack = rollout(c);
         const double cost = std::abs(dh) + std::abs(v - desired.speed_mps) / std::max(vmax, 1e-9);
-        const bool safe = slack >= 0.0;
-        bool better = false;
-        if (safe != best_safe) {
-          better = safe;
-        } else if (safe) {
-          better = cost < best_cost;
+        bool take = false;
+        if (slack.safe() != best_slack.safe()) {
+          take = slack.safe();
+        } else if (slack.safe()) {
+          take = cost < best_cost;
         } else {
-          better = slack > best_slack + 1e-9 || (std::abs(slack - best_slack) <= 1e-9 && cost < best_cost);
+          take = better(slack, best_slack) || (!better(best_slack, slack) && cost < best_cost);
         }
-        if (better) {
+        if (take) {
           best = c;
           best_slack = slack;
           best_cost = cost;
-          best_safe = safe;
         }
       }
     }

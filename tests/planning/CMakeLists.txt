@@ -2,3 +2,7 @@ ridgeline_add_test(test_planning
   SOURCES test_grid_planner.cpp test_cost_model.cpp test_path_pruning.cpp test_paper_maps.cpp
   LIBS ridgeline::planning
   LABELS planning)
+ridgeline_add_test(test_local_planning
+  SOURCES test_local_planning.cpp
+  LIBS ridgeline::planning ridgeline_cli
+  LABELS planning)

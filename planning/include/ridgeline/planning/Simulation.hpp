@@ -66,12 +66,15 @@ struct SafetyParams {
   double threat_buffer_m{0.5};
   /**
    * Safety filter: the APF's command is rolled out over filter_horizon_s with the vehicle model,
-   * twice: holding the command, and holding it for one filter step then braking. If both break a
+   * three ways: holding the command, holding it for one step then braking, and turning on the spot
+   * first then driving. If all break a
    * margin (against the predicted obstacles), the closest of a fan of alternative headings and
-   * speeds whose rollout keeps them (or, if none does, the one that keeps the most) is driven instead.
+   * speeds whose rollout keeps them is driven instead; if none does, the one that first never
+   * touches a static obstacle, then never touches a moving one, then keeps the static margin, then
+   * keeps the most moving margin.
    */
   bool safety_filter{true};
-  double filter_horizon_s{1.5};
+  double filter_horizon_s{2.5};
   double filter_step_s{0.25};
   /**
    * How the safety filter predicts the moving obstacles over its horizon: from their motion models
@@ -79,6 +82,8 @@ struct SafetyParams {
    * (what a vehicle that only measures them would do; reversals then come as surprises).
    */
   bool predict_with_model{true};
+  //! The filter keeps the margins plus this much, for what happens between its rollout points [m].
+  double filter_buffer_m{0.1};
 };
 
 struct SimulationParams {

@@ -1,0 +1,738 @@
+// Tests of the local planner: potential fields, moving obstacles, vehicle model, the A*-APF fusion
+// simulation (the paper's experiments from the shipped scenes), determinism, margins, and a seeded
+// batch of random dynamic scenes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <string>
+
+#include "cli/SceneFile.hpp"
+#include "ridgeline/planning/MovingObstacle.hpp"
+#include "ridgeline/planning/PotentialField.hpp"
+#include "ridgeline/planning/Simulation.hpp"
+#include "ridgeline/planning/StaticField.hpp"
+#include "ridgeline/planning/Vehicle.hpp"
+#include "ridgeline/terrain/Random.hpp"
+
+namespace rp = ridgeline::planning;
+namespace rt = ridgeline::terrain;
+using rp::Position;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+// The random batch must reach the goal in at least this many of its 200 scenes (measured: see README).
+constexpr int kRandomBatchMinReached = 190;
+
+std::string scene_path(const std::string& name) {
+  return std::string(RIDGELINE_SOURCE_DIR) + "/data/scenes/" + name + ".yaml";
+}
+
+struct LoadedScene {
+  rp::SimulationScene scene;
+  rp::SimulationParams params;
+};
+
+LoadedScene load(const std::string& name) {
+  auto file = ridgeline::cli::read_scene_file(scene_path(name));
+  if (!file) {
+    ADD_FAILURE() << file.error().message;
+    return {};
+  }
+  ridgeline::cli::load_scene_map(*file);
+  return {file->scene, file->params};
+}
+
+rp::SimulationResult run(const LoadedScene& s) {
+  auto sim = rp::Simulation::create(s.scene, s.params);
+  if (!sim) {
+    ADD_FAILURE() << sim.error().message;
+    return {};
+  }
+  return sim->run();
+}
+
+int count(const rp::SimulationResult& r, rp::EventType type) {
+  int n = 0;
+  for (const auto& e : r.events) {
+    n += e.type == type ? 1 : 0;
+  }
+  return n;
+}
+
+// Distance from p to the polyline.
+double distance_to_polyline(const Position& p, const std::vector<Position>& line) {
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 1; i < line.size(); ++i) {
+    const Position a = line[i - 1];
+    const Position ab = line[i] - a;
+    const double len2 = ab.squaredNorm();
+    const double s = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    best = std::min(best, (a + s * ab - p).norm());
+  }
+  return best;
+}
+
+rt::CostGrid open_grid(int w, int h, double res) {
+  rt::GridGeometry g;
+  g.resolution_m = res;
+  g.width = w;
+  g.height = h;
+  return rt::CostGrid(g);
+}
+
+void block(rt::CostGrid& grid, double x0, double x1, double y0, double y1) {
+  for (int y = 0; y < grid.geometry.height; ++y) {
+    for (int x = 0; x < grid.geometry.width; ++x) {
+      const Position c = grid.geometry.center(rt::Index(x, y));
+      if (c.x() >= x0 && c.x() < x1 && c.y() >= y0 && c.y() < y1) {
+        grid.at(rt::Index(x, y)) = rt::CostGrid::kLethal;
+      }
+    }
+  }
+}
+
+}  // namespace
+
+// ---- Potential fields ---------------------------------------------------------------------------
+
+// Both variants: the force is the negative gradient of the potential of a point obstacle.
+TEST(PotentialField, RepulsionIsTheNegativeGradientOfItsPotential) {
+  const Position obstacle(0.0, 0.0);
+  const Position goal(4.0, 1.0);
+  for (const auto variant : {rp::ApfVariant::kTraditional, rp::ApfVariant::kImproved}) {
+    for (const double n : {0.5, 1.0, 2.0, 3.0}) {
+      for (const Position& p : {Position(0.7, 0.4), Position(-0.5, 1.1), Position(1.2, -0.3)}) {
+        auto u = [&](const Position& x) {
+          return rp::repulsive_potential((x - obstacle).norm(), goal - x, 0.8, 2.0, variant, n);
+        };
+        const double h = 1e-6;
+        const Position grad((u(p + Position(h, 0)) - u(p - Position(h, 0))) / (2 * h),
+                            (u(p + Position(0, h)) - u(p - Position(0, h))) / (2 * h));
+        const Position away = (p - obstacle).normalized();
+        const rp::RepulsiveForce f = rp::repulsive_force((p - obstacle).norm(), away, goal - p, 0.8, 2.0, variant, n);
+        EXPECT_NEAR((f.total() + grad).norm(), 0.0, 1e-5 * std::max(1.0, grad.norm()));
+        if (variant == rp::ApfVariant::kTraditional) {
+          EXPECT_EQ(f.rep2.norm(), 0.0);
+        } else {
+          EXPECT_GT(f.rep1.dot(away), 0.0);                   // F_rep1 away from the obstacle
+          EXPECT_GT(f.rep2.dot((goal - p).normalized()), 0.0);  // F_rep2 towards the goal
+        }
+      }
+    }
+  }
+}
+
+TEST(PotentialField, ImprovedRepulsionVanishesAtTheGoalTraditionalDoesNot) {
+  const Position away(1.0, 0.0);
+  const double q = 0.7;
+  const auto trad = rp::repulsive_force(q, away, Position(1e-9, 0), 2.0, 1.5, rp::ApfVariant::kTraditional, 2.0);
+  const auto impr = rp::repulsive_force(q, away, Position(1e-9, 0), 2.0, 1.5, rp::ApfVariant::kImproved, 2.0);
+  EXPECT_GT(trad.total().norm(), 1.0);
+  EXPECT_LT(impr.total().norm(), 1e-6);
+  // Outside the influence radius: nothing.
+  EXPECT_EQ(rp::repulsive_force(1.6, away, Position(3, 0), 2.0, 1.5, rp::ApfVariant::kImproved, 2.0).total().norm(), 0.0);
+}
+
+TEST(PotentialField, AttractionIsLinearThenSaturated) {
+  rp::ApfParams p;
+  p.k_att = 2.0;
+  p.attraction_saturation_m = 3.0;
+  EXPECT_NEAR((rp::attractive_force(Position(1.0, 1.0), p) - Position(2.0, 2.0)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(rp::attractive_force(Position(30.0, 40.0), p).norm(), 6.0, 1e-12);
+  p.attraction_saturation_m = 0.0;  // Khatib's unbounded form
+  EXPECT_NEAR(rp::attractive_force(Position(30.0, 40.0), p).norm(), 100.0, 1e-9);
+}
+
+// ---- Static field -------------------------------------------------------------------------------
+
+TEST(StaticField, ClearanceMatchesBruteForceAndGradientPointsAway) {
+  ridgeline::Random rng(11);
+  rt::CostGrid grid = open_grid(40, 30, 0.5);
+  for (int k = 0; k < 25; ++k) {
+    const rt::Index c(rng.uniform_int(0, 39), rng.uniform_int(0, 29));
+    grid.at(c) = rt::CostGrid::kLethal;
+  }
+  const rp::StaticField field(grid, true, 3.0);
+  int checked = 0;
+  for (int k = 0; k < 3000; ++k) {
+    const Position p(rng.uniform(0.0, 20.0), rng.uniform(0.0, 15.0));
+    const double exact = field.clearance_exact_m(p);
+    const double fast = field.clearance_m(p);
+    if (exact <= 3.0) {
+      EXPECT_NEAR(fast, exact, 0.02 * 0.5) << p.transpose();
+      ++checked;
+    } else {
+      EXPECT_LE(fast, exact + 1e-9);  // a lower bound far from obstacles
+    }
+    EXPECT_GE(field.sample(p).distance_m, exact - 1e-9);  // the centre distance is never below the square distance
+  }
+  EXPECT_GT(checked, 500);
+  // One obstacle: the gradient points away from it.
+  rt::CostGrid one = open_grid(40, 40, 0.5);
+  one.at(rt::Index(20, 20)) = rt::CostGrid::kLethal;
+  const rp::StaticField f1(one);
+  const Position o = one.geometry.center(rt::Index(20, 20));
+  for (const Position& d : {Position(2.0, 0.3), Position(-1.5, 1.5), Position(0.2, -3.0)}) {
+    const auto s = f1.sample(o + d);
+    EXPECT_GT(s.gradient.normalized().dot(d.normalized()), 0.95);
+    EXPECT_NEAR(s.distance_m, d.norm(), 0.15);
+  }
+  // The map edge counts as an obstacle.
+  EXPECT_NEAR(f1.clearance_m(Position(0.3, 10.0)), 0.3, 1e-9);
+}
+
+// ---- Moving obstacles ---------------------------------------------------------------------------
+
+TEST(MovingObstacle, ModelsMoveAsSpecifiedAndVelocityIsTheDerivative) {
+  rp::MovingObstacle rec;
+  rec.model = rp::MotionModel::kReciprocal;
+  rec.from = Position(0, 0);
+  rec.to = Position(6, 8);  // 10 m
+  rec.speed_mps = 1.0;
+  EXPECT_NEAR((rec.position(5.0) - Position(3, 4)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((rec.position(10.0) - rec.to).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((rec.position(15.0) - Position(3, 4)).norm(), 0.0, 1e-12);  // on its way back
+  EXPECT_NEAR((rec.position(20.0) - rec.from).norm(), 0.0, 1e-9);         // period 2L / v
+  rp::MovingObstacle sine = rec;
+  sine.model = rp::MotionModel::kSinusoidal;
+  sine.amplitude_m = 1.5;
+  sine.wavelength_m = 4.0;
+  rp::MovingObstacle cv = rec;
+  cv.model = rp::MotionModel::kConstantVelocity;
+  EXPECT_NEAR((cv.position(25.0) - Position(15, 20)).norm(), 0.0, 1e-9);
+  for (const auto* o : {&rec, &sine, &cv}) {
+    for (double t = 0.3; t < 40.0; t += 1.7) {
+      const double h = 1e-6;
+      const Position fd = (o->position(t + h) - o->position(t - h)) / (2 * h);
+      EXPECT_NEAR((fd - o->velocity(t)).norm(), 0.0, 1e-4) << rp::to_string(o->model) << " t=" << t;
+    }
+  }
+  // Along the base line the speed is speed_mps; the sinusoid stays within its amplitude.
+  EXPECT_NEAR(rec.velocity(3.0).norm(), 1.0, 1e-12);
+  for (double t = 0.0; t < 30.0; t += 0.37) {
+    const Position d = sine.position(t) - sine.from;
+    const Position n(-0.8, 0.6);
+    EXPECT_LE(std::abs(d.dot(n)), 1.5 + 1e-9);
+  }
+}
+
+TEST(MovingObstacle, ClosestApproach) {
+  // Head-on at 2 m/s closing speed from 10 m: meet at t = 5 s.
+  auto ca = rp::closest_approach(Position(10, 0), Position(-2, 0), 20.0);
+  EXPECT_NEAR(ca.time_s, 5.0, 1e-12);
+  EXPECT_NEAR(ca.distance_m, 0.0, 1e-12);
+  // A crossing that misses by 3 m.
+  ca = rp::closest_approach(Position(4, 3), Position(-1, 0), 20.0);
+  EXPECT_NEAR(ca.time_s, 4.0, 1e-12);
+  EXPECT_NEAR(ca.distance_m, 3.0, 1e-12);
+  // Beyond the horizon the approach is clamped to it; receding gives t = 0.
+  ca = rp::closest_approach(Position(10, 0), Position(-1, 0), 4.0);
+  EXPECT_NEAR(ca.time_s, 4.0, 1e-12);
+  EXPECT_NEAR(ca.distance_m, 6.0, 1e-12);
+  ca = rp::closest_approach(Position(10, 0), Position(1, 0), 4.0);
+  EXPECT_EQ(ca.time_s, 0.0);
+}
+
+// ---- Vehicle ------------------------------------------------------------------------------------
+
+TEST(Vehicle, RespectsSpeedAccelerationAndTurnRate) {
+  rp::VehicleParams p;
+  p.max_speed_mps = 2.0;
+  p.max_accel_mps2 = 1.0;
+  p.max_turn_rate_radps = 0.5;
+  rp::VehicleState s;
+  for (int k = 0; k < 100; ++k) {
+    const rp::VehicleState n = rp::step_vehicle(s, {kPi, 5.0}, 10.0, p, 0.1);
+    EXPECT_LE(std::abs(rp::wrap_angle(n.heading_rad - s.heading_rad)), 0.05 + 1e-12);
+    EXPECT_LE(std::abs(n.speed_mps - s.speed_mps), 0.1 + 1e-12);
+    EXPECT_LE(n.speed_mps, 2.0);
+    EXPECT_NEAR((n.position - s.position).norm(), n.speed_mps * 0.1, 1e-12);
+    s = n;
+  }
+  EXPECT_NEAR(s.speed_mps, 2.0, 1e-12);
+  EXPECT_NEAR(std::abs(s.heading_rad), kPi, 1e-9);
+  // A lower limit (a slope) brakes at max_accel.
+  const rp::VehicleState b = rp::step_vehicle(s, {s.heading_rad, 2.0}, 0.5, p, 0.1);
+  EXPECT_NEAR(b.speed_mps, 1.9, 1e-12);
+}
+
+TEST(Vehicle, SlopeSpeedFactorAndTerrainSampling) {
+  rp::VehicleParams p;
+  p.slope_slowdown_start_deg = 10;
+  p.max_slope_deg = 30;
+  p.min_slope_speed_factor = 0.2;
+  EXPECT_EQ(rp::slope_speed_factor(5, p), 1.0);
+  EXPECT_NEAR(rp::slope_speed_factor(20, p), 0.6, 1e-12);
+  EXPECT_EQ(rp::slope_speed_factor(45, p), 0.2);
+  for (double a = 0; a < 40; a += 1) {
+    EXPECT_GE(rp::slope_speed_factor(a, p), rp::slope_speed_factor(a + 1, p));
+  }
+  // A plane tilted 20 degrees along x: the derived slope reads 20 degrees, z is the plane.
+  rt::GridGeometry g;
+  g.resolution_m = 0.5;
+  g.width = 20;
+  g.height = 10;
+  rt::LayeredGrid layers(g);
+  auto& z = layers.add("elevation", 0.0F);
+  const double t20 = std::tan(20.0 * kPi / 180.0);
+  for (int y = 0; y < g.height; ++y) {
+    for (int x = 0; x < g.width; ++x) {
+      z[g.linear(rt::Index(x, y))] = static_cast<float>(t20 * g.center(rt::Index(x, y)).x());
+    }
+  }
+  const rp::TerrainSampler ts(layers);
+  EXPECT_NEAR(ts.slope_deg(Position(5.1, 2.3)), 20.0, 1e-3);
+  EXPECT_NEAR(ts.elevation_m(Position(5.1, 2.3)), t20 * 5.1, 1e-5);
+  const rp::TerrainSampler flat;
+  EXPECT_EQ(flat.elevation_m(Position(1, 1)), 0.0);
+}
+
+// ---- The paper's experiments, from the shipped scenes -------------------------------------------
+
+TEST(PaperExperiments, Fig6TraditionalApfAloneFailsOnStripBarriers) {
+  const auto r = run(load("fig6_apf_only"));
+  EXPECT_EQ(r.metrics.status, rp::RunStatus::kUnreachable) << r.metrics.reason;
+  EXPECT_GE(count(r, rp::EventType::kLocalMinimum), 1);
+  EXPECT_EQ(count(r, rp::EventType::kCollision), 0);
+  // It stalled in front of the first barrier (x = 12 m), far from the goal.
+  EXPECT_LT(r.trajectory.back().state.position.x(), 12.0);
+}
+
+TEST(PaperExperiments, Fig6FusionReachesOnStripBarriers) {
+  const auto s = load("fig6_fusion");
+  const auto r = run(s);
+  EXPECT_EQ(r.metrics.status, rp::RunStatus::kReached) << r.metrics.reason;
+  EXPECT_EQ(r.metrics.replans, 0);
+  EXPECT_GE(r.plan.waypoints.size(), 4U);  // start, the sub-goals round the strips, goal
+  EXPECT_GE(count(r, rp::EventType::kSubgoalReached), 2);
+  EXPECT_GE(r.metrics.min_clearance_static_m, s.params.safety.static_margin_m);
+  EXPECT_EQ(r.metrics.margin_violations, 0);
+}
+
+TEST(PaperExperiments, Fig6SecondaryPlanningEscapesALocalMinimum) {
+  auto s = load("fig6_secondary_planning");
+  const auto r = run(s);
+  EXPECT_EQ(r.metrics.status, rp::RunStatus::kReached) << r.metrics.reason;
+  EXPECT_GE(count(r, rp::EventType::kLocalMinimum), 1);
+  EXPECT_GE(r.metrics.replans, 1);
+  ASSERT_FALSE(r.replans.empty());
+  // The first plan goes through the gap (y about 12 at the wall x = 17.5), the replan over the top.
+  EXPECT_LT(distance_to_polyline(Position(17.5, 12.0), r.plan.waypoints), 1.0);
+  EXPECT_GT(distance_to_polyline(Position(17.5, 12.0), r.replans.front().waypoints), 1.5);
+  double top = 0.0;
+  for (const auto& w : r.replans.front().waypoints) {
+    top = std::max(top, w.y());
+  }
+  EXPECT_GT(top, 19.0);  // over the wall's top end
+  EXPECT_GE(r.metrics.min_clearance_static_m, s.params.safety.static_margin_m);
+  // Without secondary planning the same scene ends in the local minimum, with a clear status.
+  s.params.fusion.max_replans = 0;
+  const auto stuck = run(s);
+  EXPECT_EQ(stuck.metrics.status, rp::RunStatus::kUnreachable);
+  EXPECT_NE(stuck.metrics.reason.find("local minimum"), std::string::npos) << stuck.metrics.reason;
+}
+
+TEST(PaperExperiments, Fig7ThreeMovingObstaclesAvoidedInAdvanceWithMargins) {
+  const auto s = load("fig7_dynamic");
+  ASSERT_EQ(s.scene.moving_obstacles.size(), 3U);
+  const auto r = run(s);
+  EXPECT_EQ(r.metrics.status, rp::RunStatus::kReached) << r.metrics.reason;
+  EXPECT_GE(r.metrics.min_clearance_moving_m, s.params.safety.moving_margin_m);
+  EXPECT_GE(r.metrics.min_clearance_static_m, s.params.safety.static_margin_m);
+  EXPECT_EQ(r.metrics.margin_violations, 0);
+  EXPECT_EQ(count(r, rp::EventType::kCollision), 0);
+  // Each obstacle: at its closest approach the vehicle had been avoiding for a while, and began
+  // while that obstacle was still well beyond the margin (avoidance in advance).
+  const std::size_t n = s.scene.moving_obstacles.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    std::size_t closest = 0;
+    double gap_min = std::numeric_limits<double>::infinity();
+    std::vector<double> gaps(r.trajectory.size());
+    for (std::size_t i = 0; i < r.trajectory.size(); ++i) {
+      const auto& o = r.obstacles[i * n + k];
+      gaps[i] = (r.trajectory[i].state.position - o.position).norm() - o.radius_m - s.params.vehicle.footprint_radius_m;
+      if (gaps[i] < gap_min) {
+        gap_min = gaps[i];
+        closest = i;
+      }
+    }
+    EXPECT_LT(gap_min, 3.0) << "obstacle " << k << " never came near: the scene does not test avoidance";
+    std::size_t first = closest;
+    while (first > 0 && r.trajectory[first - 1].mode == rp::DriveMode::kAvoiding) {
+      --first;
+    }
+    EXPECT_EQ(r.trajectory[closest].mode == rp::DriveMode::kAvoiding || gap_min > 2.0, true);
+    EXPECT_GT(gaps[first], s.params.safety.moving_margin_m + 1.0) << "obstacle " << k;
+  }
+  // Back on the global route at the end: the last 3 m of driving lie close to it.
+  for (const auto& t : r.trajectory) {
+    if ((t.state.position - s.scene.goal).norm() < 3.0) {
+      EXPECT_LT(distance_to_polyline(t.state.position, r.plan.waypoints), 0.5);
+    }
+  }
+  // It did deviate from the route on the way (avoidance), by more than a metre.
+  double deviation = 0.0;
+  for (const auto& t : r.trajectory) {
+    deviation = std::max(deviation, distance_to_polyline(t.state.position, r.plan.waypoints));
+  }
+  EXPECT_GT(deviation, 1.0);
+}
+
+TEST(PaperExperiments, GoalNextToObstacleStopsTraditionalApfNotImproved) {
+  const auto trad = run(load("goal_unreachable_traditional"));
+  EXPECT_EQ(trad.metrics.status, rp::RunStatus::kUnreachable) << trad.metrics.reason;
+  const Position goal(15.0, 6.0);
+  EXPECT_GT((trad.trajectory.back().state.position - goal).norm(), 0.2);
+  EXPECT_LT((trad.trajectory.back().state.position - goal).norm(), 2.0);  // it got close, then stalled
+  const auto impr = run(load("goal_unreachable_improved"));
+  EXPECT_EQ(impr.metrics.status, rp::RunStatus::kReached) << impr.metrics.reason;
+  // The same holds when the goal is reached through the fusion's last sub-goal.
+  auto s = load("goal_unreachable_traditional");
+  s.params.mode = rp::LocalMode::kFusion;
+  s.params.fusion.max_replans = 0;
+  EXPECT_EQ(run(s).metrics.status, rp::RunStatus::kUnreachable);
+  s.params.apf.variant = rp::ApfVariant::kImproved;
+  EXPECT_EQ(run(s).metrics.status, rp::RunStatus::kReached);
+}
+
+TEST(PaperExperiments, OtherMotionModelsAvoidedWithMargins) {
+  const auto s = load("sinusoidal_and_constant");
+  const auto r = run(s);
+  EXPECT_EQ(r.metrics.status, rp::RunStatus::kReached) << r.metrics.reason;
+  EXPECT_GE(r.metrics.min_clearance_moving_m, s.params.safety.moving_margin_m);
+  EXPECT_GE(r.metrics.min_clearance_static_m, s.params.safety.static_margin_m);
+}
+
+TEST(Simulation, TerrainGivesHeightAndSlowsOnSlopes) {
+  const auto s = load("terrain_ridge");
+  ASSERT_TRUE(s.scene.layers.has("elevation"));
+  const rp::TerrainSampler ts(s.scene.layers);
+  const auto r = run(s);
+  EXPECT_EQ(r.metrics.status, rp::RunStatus::kReached) << r.metrics.reason;
+  double max_slope = 0.0;
+  for (const auto& t : r.trajectory) {
+    EXPECT_NEAR(t.state.z_m, ts.elevation_m(t.state.position), 1e-9);
+    const double limit = s.params.vehicle.max_speed_mps * rp::slope_speed_factor(ts.slope_deg(t.state.position), s.params.vehicle);
+    // The speed may lag a falling limit by what braking at max_accel allows in one step.
+    EXPECT_LE(t.state.speed_mps, limit + s.params.vehicle.max_accel_mps2 * s.params.dt_s + 0.05);
+    max_slope = std::max(max_slope, ts.slope_deg(t.state.position));
+  }
+  EXPECT_GT(max_slope, 15.0);
+  EXPECT_GT(r.metrics.path_length_3d_m, r.metrics.path_length_m + 0.1);
+  // Slower than on the same map without terrain.
+  auto flat = s;
+  flat.scene.layers = rt::LayeredGrid(flat.scene.grid.geometry);
+  EXPECT_GT(r.metrics.time_to_goal_s, run(flat).metrics.time_to_goal_s + 1.0);
+}
+
+// ---- Contract, determinism, failures ------------------------------------------------------------
+
+TEST(Simulation, DeterministicBitForBit) {
+  const auto s = load("fig7_dynamic");
+  const auto a = run(s);
+  const auto b = run(s);
+  ASSERT_EQ(a.trajectory.size(), b.trajectory.size());
+  for (std::size_t i = 0; i < a.trajectory.size(); ++i) {
+    const auto& x = a.trajectory[i];
+    const auto& y = b.trajectory[i];
+    const double xa[] = {x.t_s, x.state.position.x(), x.state.position.y(), x.state.z_m, x.state.heading_rad,
+                         x.state.speed_mps, x.clearance_static_m, x.clearance_moving_m};
+    const double ya[] = {y.t_s, y.state.position.x(), y.state.position.y(), y.state.z_m, y.state.heading_rad,
+                         y.state.speed_mps, y.clearance_static_m, y.clearance_moving_m};
+    ASSERT_EQ(std::memcmp(xa, ya, sizeof xa), 0) << "step " << i;
+    ASSERT_EQ(x.subgoal, y.subgoal);
+    ASSERT_EQ(x.mode, y.mode);
+  }
+  ASSERT_EQ(a.events.size(), b.events.size());
+  for (std::size_t i = 0; i < a.events.size(); ++i) {
+    EXPECT_EQ(std::memcmp(&a.events[i].t_s, &b.events[i].t_s, sizeof(double)), 0);
+    EXPECT_EQ(a.events[i].type, b.events[i].type);
+  }
+  ASSERT_EQ(a.obstacles.size(), b.obstacles.size());
+  EXPECT_EQ(a.obstacles.size(), a.trajectory.size() * s.scene.moving_obstacles.size());
+}
+
+TEST(Simulation, UnreachableGoalAndBadInputsHaveClearStatuses) {
+  rp::SimulationScene scene;
+  scene.grid = open_grid(40, 20, 0.5);
+  block(scene.grid, 14.0, 15.0, 0.0, 10.0);  // a wall across the whole map
+  scene.start = Position(3, 5);
+  scene.goal = Position(17, 5);
+  rp::SimulationParams params;
+  auto sim = rp::Simulation::create(scene, params);
+  ASSERT_TRUE(sim);
+  const auto r = sim->run();
+  EXPECT_EQ(r.metrics.status, rp::RunStatus::kUnreachable);
+  EXPECT_NE(r.metrics.reason.find("no path"), std::string::npos) << r.metrics.reason;
+  // Start in an obstacle, goal outside, bad parameter: errors, not runs.
+  scene.start = Position(14.5, 5);
+  EXPECT_FALSE(rp::Simulation::create(scene, params));
+  scene.start = Position(3, 5);
+  scene.goal = Position(50, 5);
+  EXPECT_FALSE(rp::Simulation::create(scene, params));
+  scene.goal = Position(10, 5);
+  params.dt_s = 0.0;
+  const auto bad = rp::Simulation::create(scene, params);
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.error().message.find("dt_s"), std::string::npos);
+  // A timeout is its own status.
+  params = {};
+  params.max_time_s = 2.0;
+  EXPECT_EQ(rp::Simulation::create(scene, params)->run().metrics.status, rp::RunStatus::kTimeout);
+}
+
+TEST(Simulation, MovingObstacleOnTheRouteIsAvoidedNotHit) {
+  // A head-on obstacle on a straight corridor-free route: no collision, margin kept, goal reached.
+  rp::SimulationScene scene;
+  scene.grid = open_grid(60, 30, 0.5);
+  scene.start = Position(2, 7.5);
+  scene.goal = Position(28, 7.5);
+  rp::MovingObstacle o;
+  o.model = rp::MotionModel::kConstantVelocity;
+  o.from = Position(24, 7.5);
+  o.to = Position(0, 7.5);
+  o.speed_mps = 1.0;
+  o.radius_m = 0.6;
+  scene.moving_obstacles.push_back(o);
+  rp::SimulationParams params;
+  const auto r = rp::Simulation::create(scene, params)->run();
+  EXPECT_EQ(r.metrics.status, rp::RunStatus::kReached) << r.metrics.reason;
+  EXPECT_GE(r.metrics.min_clearance_moving_m, params.safety.moving_margin_m);
+  // With the safety filter off and no moving repulsion, the same run collides: the test can fail.
+  params.safety.safety_filter = false;
+  params.apf.k_rep_moving = 0.0;
+  const auto blind = rp::Simulation::create(scene, params)->run();
+  EXPECT_EQ(blind.metrics.status, rp::RunStatus::kCollision);
+}
+
+// ---- Scene files --------------------------------------------------------------------------------
+
+namespace {
+std::string write_temp(const std::string& name, const std::string& text) {
+  const auto dir = std::filesystem::temp_directory_path() / "ridgeline_scene_test";
+  std::filesystem::create_directories(dir);
+  const auto path = dir / name;
+  std::ofstream(path) << text;
+  return path.string();
+}
+}  // namespace
+
+TEST(SceneFile, ParsesEveryKeyAndResolvesPaths) {
+  const std::string path = write_temp("full.yaml", R"(map: maps/m.yaml
+elevation: /abs/elev.asc
+start: [1, 2]
+goal: [3.5, 4]
+start_heading_deg: 90
+mode: apf
+dt_s: 0.05
+max_time_s: 60
+vehicle: {length_m: 2, width_m: 1, footprint_radius_m: 0.6, max_speed_mps: 3, max_accel_mps2: 2,
+          max_turn_rate_degps: 45, slope_slowdown_start_deg: 5, max_slope_deg: 25, min_slope_speed_factor: 0.5}
+planner: {algorithm: astar, heuristic: octile, exp_weight: literal, connectivity: 4, corner_cutting: true,
+          cost_weight: 2, unknown: free, subgoal_radius_m: 1.5, goal_tolerance_m: 0.4, route_lookahead_m: 0,
+          plan_clearance_extra_m: 0.2, stagnation_window_s: 6, min_progress_m: 0.3, max_replans: 5,
+          mark_radius_m: 1.2, mark_ahead_m: 1}
+apf: {variant: traditional, k_att: 2, k_rep: 0.7, influence_radius_m: 2.5, n: 2, attraction_saturation_m: 4,
+      k_rep_moving: 3, moving_influence_radius_m: 2}
+safety: {static_margin_m: 0.6, moving_margin_m: 1.2, threat_horizon_s: 5, threat_buffer_m: 0.3, filter: false,
+         filter_horizon_s: 2, filter_step_s: 0.2}
+moving_obstacles:
+  - {model: reciprocal, from: [0, 0], to: [1, 1], speed_mps: 0.5, radius_m: 0.4}
+  - {id: 7, model: sinusoidal, from: [0, 0], to: [5, 0], amplitude_m: 2, wavelength_m: 3, phase_s: 1.5}
+)");
+  auto f = ridgeline::cli::read_scene_file(path);
+  ASSERT_TRUE(f) << f.error().message;
+  EXPECT_EQ(f->map, (std::filesystem::path(path).parent_path() / "maps/m.yaml").string());
+  EXPECT_EQ(f->elevation, "/abs/elev.asc");
+  EXPECT_NEAR(f->scene.start_heading_rad, kPi / 2, 1e-12);
+  EXPECT_EQ(f->params.mode, rp::LocalMode::kApfOnly);
+  EXPECT_NEAR(f->params.vehicle.max_turn_rate_radps, kPi / 4, 1e-12);
+  EXPECT_EQ(f->params.search.connectivity, rp::Connectivity::kFour);
+  EXPECT_EQ(f->params.search.heuristic, rp::Heuristic::kOctile);
+  EXPECT_EQ(f->params.fusion.max_replans, 5);
+  EXPECT_EQ(f->params.apf.variant, rp::ApfVariant::kTraditional);
+  EXPECT_EQ(f->params.apf.goal_exponent, 2.0);
+  EXPECT_FALSE(f->params.safety.safety_filter);
+  ASSERT_EQ(f->scene.moving_obstacles.size(), 2U);
+  EXPECT_EQ(f->scene.moving_obstacles[0].id, 0);
+  EXPECT_EQ(f->scene.moving_obstacles[1].id, 7);
+  EXPECT_EQ(f->scene.moving_obstacles[1].model, rp::MotionModel::kSinusoidal);
+}
+
+TEST(SceneFile, ErrorsNameTheKeyAndLine) {
+  const std::map<std::string, std::pair<std::string, std::string>> cases{
+      {"unknown_top.yaml", {"map: m.yaml\nstart: [0, 0]\ngoal: [1, 1]\nspeed: 3\n", ":4: unknown key `speed`"}},
+      {"unknown_nested.yaml",
+       {"map: m.yaml\nstart: [0, 0]\ngoal: [1, 1]\napf:\n  k_att: 1\n  kreps: 2\n", ":6: unknown key `apf.kreps`"}},
+      {"wrong_type.yaml",
+       {"map: m.yaml\nstart: [0, 0]\ngoal: [1, 1]\nvehicle:\n  max_speed_mps: fast\n", ":5: `vehicle.max_speed_mps` must be a number"}},
+      {"bad_point.yaml", {"map: m.yaml\nstart: [0]\ngoal: [1, 1]\n", ":2: `start` must be a list of two numbers"}},
+      {"missing.yaml", {"map: m.yaml\nstart: [0, 0]\n", "missing required key `goal`"}},
+      {"bad_model.yaml",
+       {"map: m.yaml\nstart: [0, 0]\ngoal: [1, 1]\nmoving_obstacles:\n  - {model: teleport, from: [0, 0], to: [1, 0]}\n",
+        ":5: `moving_obstacles[0].model` must be one of"}},
+      {"bad_range.yaml", {"map: m.yaml\nstart: [0, 0]\ngoal: [1, 1]\ndt_s: -1\n", "dt_s must be > 0"}},
+  };
+  for (const auto& [name, c] : cases) {
+    const std::string path = write_temp(name, c.first);
+    auto f = ridgeline::cli::read_scene_file(path);
+    ASSERT_FALSE(f) << name;
+    EXPECT_NE(f.error().message.find(c.second), std::string::npos) << name << ": " << f.error().message;
+    EXPECT_NE(f.error().message.find(path), std::string::npos) << name;
+  }
+}
+
+// ---- A seeded batch of random dynamic scenes ----------------------------------------------------
+
+namespace {
+
+struct BatchStats {
+  int runs{0};
+  int reached{0};
+  int collisions{0};
+  int timeouts{0};
+  int unreachable{0};
+  int margin_violations{0};
+  int runs_with_violations{0};
+  double min_moving{std::numeric_limits<double>::infinity()};
+  double min_static{std::numeric_limits<double>::infinity()};
+};
+
+// A 30 m x 20 m map (0.5 m cells) with 5 random blocks, a start on the left and a goal on the
+// right, and 3 to 6 moving obstacles of all three models whose paths keep clear of the blocks, of
+// the start and of the goal (an obstacle parked on the goal would make it unreachable by design).
+rp::SimulationScene random_scene(std::uint64_t seed, const rp::SimulationParams& params) {
+  ridgeline::Random rng(seed);
+  rp::SimulationScene s;
+  s.grid = open_grid(60, 40, 0.5);
+  s.start = Position(2.0, rng.uniform(3.0, 17.0));
+  s.goal = Position(28.0, rng.uniform(3.0, 17.0));
+  for (int k = 0; k < 5; ++k) {
+    for (int attempt = 0; attempt < 50; ++attempt) {
+      const double cx = rng.uniform(6.0, 24.0);
+      const double cy = rng.uniform(1.0, 19.0);
+      const double hw = rng.uniform(0.5, 1.5);
+      const double hh = rng.uniform(0.5, 2.0);
+      auto far = [&](const Position& p) {
+        return std::abs(p.x() - cx) > hw + 2.5 || std::abs(p.y() - cy) > hh + 2.5;
+      };
+      if (far(s.start) && far(s.goal)) {
+        block(s.grid, cx - hw, cx + hw, cy - hh, cy + hh);
+        break;
+      }
+    }
+  }
+  const rp::StaticField field(s.grid);
+  const double keep = params.vehicle.footprint_radius_m + params.safety.moving_margin_m + 1.5;
+  const int n = rng.uniform_int(3, 6);
+  for (int k = 0; k < n; ++k) {
+    for (int attempt = 0; attempt < 200; ++attempt) {
+      rp::MovingObstacle o;
+      o.id = k;
+      const int m = rng.uniform_int(0, 3);
+      o.model = m == 0 ? rp::MotionModel::kConstantVelocity
+                       : (m == 3 ? rp::MotionModel::kSinusoidal : rp::MotionModel::kReciprocal);
+      o.speed_mps = rng.uniform(0.5, 1.0);
+      o.radius_m = rng.uniform(0.3, 0.6);
+      o.from = Position(rng.uniform(6.0, 24.0), rng.uniform(1.0, 19.0));
+      o.to = Position(rng.uniform(6.0, 24.0), rng.uniform(1.0, 19.0));
+      o.phase_s = rng.uniform(0.0, 20.0);
+      o.amplitude_m = rng.uniform(0.5, 2.0);
+      o.wavelength_m = rng.uniform(4.0, 10.0);
+      if ((o.to - o.from).norm() < 4.0) {
+        continue;
+      }
+      // Keep every obstacle's whole path clear of blocks, start and goal; constant-velocity ones
+      // are checked until they leave the map.
+      bool ok = true;
+      for (double t = 0.0; t < 120.0 && ok; t += 0.25) {
+        const Position p = o.position(t);
+        if (p.x() < -2 || p.y() < -2 || p.x() > 32 || p.y() > 22) {
+          break;
+        }
+        ok = field.clearance_m(p) > o.radius_m + 0.3 && (p - s.start).norm() > o.radius_m + keep &&
+             (p - s.goal).norm() > o.radius_m + keep;
+      }
+      if (ok) {
+        s.moving_obstacles.push_back(o);
+        break;
+      }
+    }
+  }
+  return s;
+}
+
+BatchStats run_batch(int count, std::uint64_t seed0) {
+  BatchStats b;
+  rp::SimulationParams params;
+  params.max_time_s = 120.0;
+  for (int i = 0; i < count; ++i) {
+    const rp::SimulationScene scene = random_scene(seed0 + static_cast<std::uint64_t>(i), params);
+    auto sim = rp::Simulation::create(scene, params);
+    if (!sim) {
+      ADD_FAILURE() << "scene " << i << ": " << sim.error().message;
+      continue;
+    }
+    const auto r = sim->run();
+    if (const char* dump = std::getenv("RIDGELINE_BATCH_DUMP"); dump != nullptr && std::stoull(dump) == seed0 + i) {
+      const std::size_t n = scene.moving_obstacles.size();
+      for (std::size_t k = 0; k < r.trajectory.size(); ++k) {
+        const auto& t = r.trajectory[k];
+        std::printf("%.1f %.3f %.3f h %.3f v %.3f sub %d cs %.3f cm %.3f %s", t.t_s, t.state.position.x(),
+                    t.state.position.y(), t.state.heading_rad, t.state.speed_mps, t.subgoal, t.clearance_static_m,
+                    t.clearance_moving_m, rp::to_string(t.mode));
+        for (std::size_t j = 0; j < n; ++j) {
+          std::printf(" | %.2f %.2f", r.obstacles[k * n + j].position.x(), r.obstacles[k * n + j].position.y());
+        }
+        std::printf("\n");
+      }
+    }
+    ++b.runs;
+    b.reached += r.metrics.status == rp::RunStatus::kReached;
+    b.collisions += r.metrics.status == rp::RunStatus::kCollision;
+    b.timeouts += r.metrics.status == rp::RunStatus::kTimeout;
+    b.unreachable += r.metrics.status == rp::RunStatus::kUnreachable;
+    b.margin_violations += r.metrics.margin_violations;
+    b.runs_with_violations += r.metrics.margin_violations > 0;
+    b.min_moving = std::min(b.min_moving, r.metrics.min_clearance_moving_m);
+    if (std::getenv("RIDGELINE_BATCH_VERBOSE") != nullptr) {
+      std::printf("seed %llu %s min static %.3f moving %.3f\n", static_cast<unsigned long long>(seed0 + i),
+                  rp::to_string(r.metrics.status), r.metrics.min_clearance_static_m, r.metrics.min_clearance_moving_m);
+    }
+    b.min_static = std::min(b.min_static, r.metrics.min_clearance_static_m);
+    if (std::getenv("RIDGELINE_BATCH_VERBOSE") != nullptr && r.metrics.margin_violations > 0) {
+      for (const auto& e : r.events) {
+        if (e.type == rp::EventType::kMarginViolation) {
+          std::printf("seed %llu t %.1f %s id %d clearance %.3f at (%.2f, %.2f)\n",
+                      static_cast<unsigned long long>(seed0 + i), e.t_s, e.kind.c_str(), e.index, e.value,
+                      e.position.x(), e.position.y());
+        }
+      }
+    }
+    if (r.metrics.status == rp::RunStatus::kCollision) {
+      ADD_FAILURE() << "seed " << seed0 + i << ": " << r.metrics.reason;
+    }
+  }
+  return b;
+}
+
+}  // namespace
+
+// 200 seeded random dynamic scenes: no collision at all, and the success rate held below.
+TEST(RandomDynamicScenes, TwoHundredSeededScenesNoCollisions) {
+  const BatchStats b = run_batch(200, 1000);
+  std::printf("random dynamic scenes: %d runs, %d reached (%.1f%%), %d unreachable, %d timeouts, %d collisions\n",
+              b.runs, b.reached, 100.0 * b.reached / std::max(b.runs, 1), b.unreachable, b.timeouts, b.collisions);
+  std::printf("margin violations: %d in %d runs; min clearance static %.3f m, moving %.3f m\n", b.margin_violations,
+              b.runs_with_violations, b.min_static, b.min_moving);
+  EXPECT_EQ(b.runs, 200);
+  EXPECT_EQ(b.collisions, 0);
+  EXPECT_GE(b.reached, kRandomBatchMinReached);
+}
