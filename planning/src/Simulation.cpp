@@ -1,6 +1,7 @@
 #include "ridgeline/planning/Simulation.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -363,7 +364,14 @@ struct Simulation::Impl {
       return best;
     }
     Continuation best_how = Continuation::kHold;
+    if (command.speed_mps <= 0.0) {
+      return best;  // braking or turning first would do the same
+    }
+    const bool turning = std::abs(wrap_angle(command.heading_rad - state.heading_rad)) > kPi / 6.0;
     for (const Continuation how : {Continuation::kBrake, Continuation::kTurnThenGo}) {
+      if (how == Continuation::kTurnThenGo && !turning) {
+        continue;  // already within 30 degrees: the same as holding
+      }
       const Slack s = rollout(command, how);
       if (s.safe() || better(s, best)) {
         best = s;
@@ -388,30 +396,40 @@ struct Simulation::Impl {
       overridden = first.speed_mps != desired.speed_mps;
       return first;
     }
+    // The fan, cheapest deviation first: the first safe candidate is the closest safe one.
     const double vmax = speed_limit(state.position);
+    struct Candidate {
+      double cost;
+      VehicleCommand command;
+    };
+    std::array<Candidate, 17 * 4> fan;
+    std::size_t n = 0;
     const double speeds[4] = {desired.speed_mps, 0.5 * vmax, vmax, 0.0};
-    VehicleCommand best = first;
-    Slack best_slack = desired_slack;
-    double best_cost = 0.0;
     for (int k = -8; k <= 8; ++k) {
       const double dh = k * kPi / 8.0;
-      for (double v : speeds) {
-        VehicleCommand c{wrap_angle(desired.heading_rad + dh), v};
-        const Slack slack = rollout(c);
-        const double cost = std::abs(dh) + std::abs(v - desired.speed_mps) / std::max(vmax, 1e-9);
-        bool take = false;
-        if (slack.safe() != best_slack.safe()) {
-          take = slack.safe();
-        } else if (slack.safe()) {
-          take = cost < best_cost;
-        } else {
-          take = better(slack, best_slack) || (!better(best_slack, slack) && cost < best_cost);
+      for (int j = 0; j < 4; ++j) {
+        if (j > 0 && std::abs(speeds[j] - desired.speed_mps) < 1e-9) {
+          continue;  // same as the desired speed
         }
-        if (take) {
-          best = c;
-          best_slack = slack;
-          best_cost = cost;
-        }
+        const double v = speeds[j];
+        fan[n++] = {std::abs(dh) + std::abs(v - desired.speed_mps) / std::max(vmax, 1e-9),
+                    VehicleCommand{wrap_angle(desired.heading_rad + dh), v}};
+      }
+    }
+    std::stable_sort(fan.begin(), fan.begin() + static_cast<std::ptrdiff_t>(n),
+                     [](const Candidate& a, const Candidate& b) { return a.cost < b.cost; });
+    VehicleCommand best = first;
+    Slack best_slack = desired_slack;
+    for (std::size_t i = 0; i < n; ++i) {
+      VehicleCommand c = fan[i].command;
+      const Slack slack = rollout(c);
+      if (slack.safe()) {
+        best = c;
+        break;
+      }
+      if (better(slack, best_slack)) {
+        best = c;
+        best_slack = slack;
       }
     }
     overridden = best.heading_rad != desired.heading_rad || best.speed_mps != desired.speed_mps;
@@ -487,6 +505,10 @@ Expected<Simulation> Simulation::create(SimulationScene scene, const SimulationP
     return invalid("goal " + fmt_position(m.scene.goal) + ": the vehicle's footprint would overlap a static obstacle");
   }
   m.moving_violation.assign(m.scene.moving_obstacles.size(), 0);
+  // Recording must not reallocate in the loop: reserve for the whole run (up to 20000 steps).
+  const auto max_steps = static_cast<std::size_t>(std::min(20000.0, params.max_time_s / params.dt_s + 2.0));
+  m.result.trajectory.reserve(max_steps);
+  m.result.obstacles.reserve(max_steps * m.scene.moving_obstacles.size());
   m.state.position = m.scene.start;
   m.state.z_m = m.terrain.elevation_m(m.scene.start);
   m.state.speed_mps = 0.0;
@@ -639,12 +661,14 @@ bool Simulation::Impl::step() {
     const Position rel = obs_pos[i] - p;
     const double dist = rel.norm();
     const double gap = dist - obs[i].radius_m - footprint();
-    const double reach = (vmax + obs_vel[i].norm()) * std::max(sp.filter_horizon_s, sp.threat_horizon_s) +
-                         sp.moving_margin_m + lambda_m;
-    if (gap > reach) {
+    const double closing = vmax + obs_vel[i].norm();
+    if (gap > closing * std::max(sp.filter_horizon_s, sp.threat_horizon_s) + sp.moving_margin_m + lambda_m) {
       continue;
     }
-    relevant.push_back(static_cast<int>(i));
+    // The safety filter only needs the obstacles it could meet within its own horizon.
+    if (gap <= closing * (sp.filter_horizon_s + params.dt_s) + sp.moving_margin_m + sp.filter_buffer_m) {
+      relevant.push_back(static_cast<int>(i));
+    }
     if (gap < lambda_m && dist > 1e-9) {
       force += repulsive_force(gap, -rel / dist, rho, apf.k_rep_moving, lambda_m, ApfVariant::kTraditional, 1.0).total();
       avoiding = true;

@@ -1,0 +1,154 @@
+// Benchmark of the local planner's step: wall time of Simulation::step() (APF forces, threat
+// detection, safety filter, vehicle model and recording) with 0 to 100 moving obstacles on a
+// 60 m x 60 m map, against the obstacle-free run as its peer. Target: under 20 us per step with 50
+// moving obstacles. Prints a table; exits 0 (timings are machine-dependent, never asserted).
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "ridgeline/planning/Simulation.hpp"
+#include "ridgeline/terrain/Random.hpp"
+
+namespace rp = ridgeline::planning;
+namespace rt = ridgeline::terrain;
+using rp::Position;
+
+namespace {
+
+rp::SimulationScene scene_with(int obstacles, std::uint64_t seed) {
+  ridgeline::Random rng(seed);
+  rt::GridGeometry g;
+  g.resolution_m = 0.5;
+  g.width = 120;
+  g.height = 120;
+  rp::SimulationScene s;
+  s.grid = rt::CostGrid(g);
+  // A dozen blocks away from the start and goal.
+  for (int k = 0; k < 12; ++k) {
+    const int cx = rng.uniform_int(20, 100);
+    const int cy = rng.uniform_int(5, 115);
+    const int hw = rng.uniform_int(1, 4);
+    const int hh = rng.uniform_int(1, 6);
+    for (int y = std::max(0, cy - hh); y < std::min(g.height, cy + hh); ++y) {
+      for (int x = std::max(0, cx - hw); x < std::min(g.width, cx + hw); ++x) {
+        s.grid.at(rt::Index(x, y)) = rt::CostGrid::kLethal;
+      }
+    }
+  }
+  s.start = Position(3.0, 30.0);
+  s.goal = Position(57.0, 30.0);
+  for (int k = 0; k < obstacles; ++k) {
+    rp::MovingObstacle o;
+    o.id = k;
+    const int m = k % 4;
+    o.model = m == 0 ? rp::MotionModel::kConstantVelocity : (m == 3 ? rp::MotionModel::kSinusoidal : rp::MotionModel::kReciprocal);
+    o.from = Position(rng.uniform(10.0, 55.0), rng.uniform(2.0, 58.0));
+    o.to = Position(rng.uniform(10.0, 55.0), rng.uniform(2.0, 58.0));
+    if ((o.to - o.from).norm() < 3.0) {
+      o.to = o.from + Position(3.0, 1.0);
+    }
+    o.speed_mps = rng.uniform(0.5, 1.0);
+    o.radius_m = rng.uniform(0.3, 0.6);
+    o.phase_s = rng.uniform(0.0, 30.0);
+    s.moving_obstacles.push_back(o);
+  }
+  return s;
+}
+
+struct Row {
+  std::string name;
+  int obstacles{0};
+  std::size_t steps{0};
+  double mean_us{0};
+  double median_us{0};
+  double p95_us{0};
+  double internal_us{0};
+  int reached{0};
+  int collisions{0};
+  int runs{0};
+};
+
+Row measure(const std::string& name, int obstacles, const rp::SimulationParams& params, int runs) {
+  Row row;
+  row.name = name;
+  row.obstacles = obstacles;
+  std::vector<double> times;
+  double internal = 0.0;
+  for (int r = 0; r < runs; ++r) {
+    auto sim = rp::Simulation::create(scene_with(obstacles, 100 + static_cast<std::uint64_t>(r)), params);
+    if (!sim) {
+      std::fprintf(stderr, "scene: %s\n", sim.error().message.c_str());
+      continue;
+    }
+    for (;;) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const bool more = sim->step();
+      const auto t1 = std::chrono::steady_clock::now();
+      if (!more) {
+        break;
+      }
+      times.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    }
+    const auto& m = sim->result().metrics;
+    internal += m.step_compute_us;
+    row.reached += m.status == rp::RunStatus::kReached;
+    row.collisions += m.status == rp::RunStatus::kCollision;
+    ++row.runs;
+  }
+  row.steps = times.size();
+  if (!times.empty()) {
+    double sum = 0.0;
+    for (double t : times) {
+      sum += t;
+    }
+    row.mean_us = sum / static_cast<double>(times.size());
+    std::sort(times.begin(), times.end());
+    row.median_us = times[times.size() / 2];
+    row.p95_us = times[times.size() * 95 / 100];
+  }
+  row.internal_us = internal / std::max(row.runs, 1);
+  return row;
+}
+
+}  // namespace
+
+int main() {
+  const int runs = 6;
+  rp::SimulationParams base;
+  base.max_time_s = 120.0;
+  rp::SimulationParams traditional = base;
+  traditional.apf.variant = rp::ApfVariant::kTraditional;
+  rp::SimulationParams no_filter = base;
+  no_filter.safety.safety_filter = false;
+  rp::SimulationParams cv_prediction = base;
+  cv_prediction.safety.predict_with_model = false;
+
+  std::vector<Row> rows;
+  for (const int n : {0, 10, 50, 100}) {
+    rows.push_back(measure("fusion, improved APF", n, base, runs));
+  }
+  rows.push_back(measure("fusion, traditional APF", 50, traditional, runs));
+  rows.push_back(measure("fusion, no safety filter", 50, no_filter, runs));
+  rows.push_back(measure("fusion, constant-velocity prediction", 50, cv_prediction, runs));
+
+  const double peer = rows.front().median_us;
+  std::printf("Local planner step cost: Simulation::step() wall time, 60 m x 60 m map (0.5 m cells), dt 0.1 s, %d runs each\n\n",
+              runs);
+  std::printf("%-38s %9s %7s %9s %11s %9s %11s %8s %9s %10s\n", "configuration", "obstacles", "steps", "mean[us]",
+              "median[us]", "p95[us]", "compute[us]", "x peer", "reached", "collisions");
+  for (const Row& r : rows) {
+    std::printf("%-38s %9d %7zu %9.2f %11.2f %9.2f %11.2f %8.2f %6d/%-2d %10d\n", r.name.c_str(), r.obstacles, r.steps,
+                r.mean_us, r.median_us, r.p95_us, r.internal_us, peer > 0 ? r.median_us / peer : 0.0, r.reached, r.runs,
+                r.collisions);
+  }
+  const Row& fifty = rows[2];
+  std::printf("\npeer: the obstacle-free run (median %.2f us). compute = the run's own step_compute_us (planning only, no recording).\n",
+              peer);
+  std::printf("target: step with 50 moving obstacles under 20 us: median %.2f us (%s), mean planning compute %.2f us (%s),"
+              " mean wall %.2f us (%s)\n",
+              fifty.median_us, fifty.median_us < 20.0 ? "met" : "NOT met", fifty.internal_us,
+              fifty.internal_us < 20.0 ? "met" : "NOT met", fifty.mean_us, fifty.mean_us < 20.0 ? "met" : "NOT met");
+  return 0;
+}
