@@ -6,3 +6,6 @@ ridgeline_add_test(test_local_planning
   SOURCES test_local_planning.cpp
   LIBS ridgeline::planning ridgeline_cli
   LABELS planning)
+# The run-directory test drives the real executable.
+add_dependencies(test_local_planning ridgeline)
+target_compile_definitions(test_local_planning PRIVATE RIDGELINE_CLI_EXE="$<TARGET_FILE:ridgeline>")

@@ -2,13 +2,17 @@
 // simulation (the paper's experiments from the shipped scenes), determinism, margins, and a seeded
 // batch of random dynamic scenes.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <string>
 
@@ -735,4 +739,66 @@ TEST(RandomDynamicScenes, TwoHundredSeededScenesNoCollisions) {
   EXPECT_EQ(b.runs, 200);
   EXPECT_EQ(b.collisions, 0);
   EXPECT_GE(b.reached, kRandomBatchMinReached);
+}
+
+// ---- The `ridgeline simulate` run directory (the contract with the renderer) --------------------
+
+namespace {
+std::string read_all(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+std::size_t lines(const std::string& s) { return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n')); }
+}  // namespace
+
+TEST(SimulateCommand, WritesTheRunDirectoryDeterministically) {
+  const auto dir = std::filesystem::temp_directory_path() / "ridgeline_simulate_test";
+  std::filesystem::remove_all(dir);
+  const std::string exe = RIDGELINE_CLI_EXE;
+  auto run_cli = [&](const std::string& out) {
+    const std::string cmd = "'" + exe + "' simulate '" + scene_path("fig7_dynamic") + "' --out '" + out + "' --quiet";
+    return std::system(cmd.c_str());
+  };
+  ASSERT_EQ(run_cli((dir / "a").string()), 0);
+  ASSERT_EQ(run_cli((dir / "b").string()), 0);
+  const auto a = dir / "a";
+  for (const char* f : {"trajectory.csv", "obstacles.csv", "events.json", "run.json", "plan.json", "grid/cost.asc", "run.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(a / f)) << f;
+  }
+  EXPECT_FALSE(std::filesystem::exists(a / "grid/elevation.asc"));  // a flat 2D map
+  const std::string traj = read_all(a / "trajectory.csv");
+  const std::string obs = read_all(a / "obstacles.csv");
+  EXPECT_EQ(traj.substr(0, traj.find('\n')), "t,x,y,z,heading,speed,subgoal,dist_static,dist_moving,mode");
+  EXPECT_EQ(obs.substr(0, obs.find('\n')), "t,id,x,y,radius");
+  EXPECT_EQ(lines(obs) - 1, 3 * (lines(traj) - 1));
+  EXPECT_EQ(traj, read_all(dir / "b" / "trajectory.csv"));  // bit for bit
+  EXPECT_EQ(obs, read_all(dir / "b" / "obstacles.csv"));
+  EXPECT_EQ(read_all(a / "events.json"), read_all(dir / "b" / "events.json"));
+  const auto run = nlohmann::json::parse(read_all(a / "run.json"));
+  for (const char* k : {"status", "time_to_goal_s", "path_length_m", "path_length_3d_m", "min_clearance_static_m",
+                        "min_clearance_moving_m", "replans", "step_compute_us", "dt_s", "start", "goal", "vehicle", "scene"}) {
+    EXPECT_TRUE(run.contains(k)) << k;
+  }
+  EXPECT_EQ(run["status"], "reached");
+  for (const char* k : {"length_m", "width_m", "footprint_radius_m", "max_speed_mps"}) {
+    EXPECT_TRUE(run["vehicle"].contains(k)) << k;
+  }
+  const auto events = nlohmann::json::parse(read_all(a / "events.json"));
+  ASSERT_TRUE(events.is_array());
+  EXPECT_EQ(events.back()["type"], "goal_reached");
+  const auto plan = nlohmann::json::parse(read_all(a / "plan.json"));
+  EXPECT_GE(plan["path"].size(), 2U);
+  EXPECT_GE(plan["waypoints"].size(), 2U);
+  EXPECT_TRUE(plan["replans"].is_array());
+  // The terrain scene also writes the elevation grid.
+  const std::string cmd = "'" + exe + "' simulate '" + scene_path("terrain_ridge") + "' --out '" + (dir / "t").string() +
+                          "' --quiet --no-image";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  EXPECT_TRUE(std::filesystem::exists(dir / "t" / "grid/elevation.asc"));
+  // A scene that cannot reach its goal exits with the no-path code (4).
+  const std::string stuck = "'" + exe + "' simulate '" + scene_path("fig6_apf_only") + "' --out '" + (dir / "s").string() +
+                            "' --quiet --no-image";
+  const int rc = std::system(stuck.c_str());
+  EXPECT_EQ(WEXITSTATUS(rc), 4);
+  std::filesystem::remove_all(dir);
 }
