@@ -182,6 +182,12 @@ terrain::Image run_figure(const SceneFile& file, const planning::SimulationResul
       content.path.push_back(c);
     }
   }
+  for (const auto& p : r.plan.waypoints) {
+    const terrain::Index c = geo.cell_at(p);
+    if (geo.contains(c)) {
+      content.pruned.push_back(c);  // the sub-goals, yellow
+    }
+  }
   const terrain::Index start = geo.cell_at(file.scene.start);
   const terrain::Index goal = geo.cell_at(file.scene.goal);
   content.start = &start;

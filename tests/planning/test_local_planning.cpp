@@ -31,8 +31,9 @@ using rp::Position;
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-// The random batch must reach the goal in at least this many of its 200 scenes (measured: see README).
-constexpr int kRandomBatchMinReached = 190;
+// The random batch must reach the goal in at least this many of its 200 scenes: 98%. Measured on
+// this code: 199 of 200 (99.5%); the one miss ends "unreachable" (no collision, no timeout).
+constexpr int kRandomBatchMinReached = 196;
 
 std::string scene_path(const std::string& name) {
   return std::string(RIDGELINE_SOURCE_DIR) + "/data/scenes/" + name + ".yaml";
