@@ -390,6 +390,18 @@ TEST(PaperExperiments, Fig7ThreeMovingObstaclesAvoidedInAdvanceWithMargins) {
   EXPECT_GT(deviation, 1.0);
 }
 
+// The margins are parameters: wider ones are kept as well (and the run still reaches its goal).
+TEST(PaperExperiments, Fig7WiderConfiguredMarginsAreKept) {
+  auto s = load("fig7_dynamic");
+  s.params.safety.static_margin_m = 0.8;
+  s.params.safety.moving_margin_m = 1.6;
+  const auto r = run(s);
+  EXPECT_EQ(r.metrics.status, rp::RunStatus::kReached) << r.metrics.reason;
+  EXPECT_GE(r.metrics.min_clearance_static_m, 0.8);
+  EXPECT_GE(r.metrics.min_clearance_moving_m, 1.6);
+  EXPECT_EQ(r.metrics.margin_violations, 0);
+}
+
 TEST(PaperExperiments, GoalNextToObstacleStopsTraditionalApfNotImproved) {
   const auto trad = run(load("goal_unreachable_traditional"));
   EXPECT_EQ(trad.metrics.status, rp::RunStatus::kUnreachable) << trad.metrics.reason;
@@ -705,6 +717,8 @@ BatchStats run_batch(int count, std::uint64_t seed0) {
     b.timeouts += r.metrics.status == rp::RunStatus::kTimeout;
     b.unreachable += r.metrics.status == rp::RunStatus::kUnreachable;
     b.margin_violations += r.metrics.margin_violations;
+    EXPECT_LE(r.metrics.replans, params.fusion.max_replans);
+    EXPECT_NE(r.metrics.status, rp::RunStatus::kRunning);
     b.runs_with_violations += r.metrics.margin_violations > 0;
     b.min_moving = std::min(b.min_moving, r.metrics.min_clearance_moving_m);
     if (std::getenv("RIDGELINE_BATCH_VERBOSE") != nullptr) {
