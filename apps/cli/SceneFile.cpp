@@ -344,8 +344,8 @@ void load_scene_map(SceneFile& file) {
         (r.geometry.origin_m - geo.origin_m).norm() > 1e-6 * geo.resolution_m) {
       throw CliError(kExitBadInput, path + ": the " + std::string(name) + " grid (" + std::to_string(r.geometry.width) +
                                         "x" + std::to_string(r.geometry.height) + ") does not match the map " +
-                                        file.map + " (" + std::to_string(geo.width) + "x" +
-                                        std::to_string(geo.height) + ", same cell size and origin required)");
+                                        file.map + " (" + std::to_string(geo.width) + "x" + std::to_string(geo.height) +
+                                        ", same cell size and origin required)");
     }
     file.scene.layers.add(name, 0.0F) = std::move(r.values);
   };

@@ -9,10 +9,10 @@ namespace ridgeline::cli {
 
 //! A parsed scene file (see README.md, "Scene files"): what to simulate, with paths made absolute.
 struct SceneFile {
-  std::string path;            //!< the scene file itself
-  std::string map;             //!< map_server YAML or Moving AI map
-  std::string elevation;       //!< optional ESRI ASCII elevation [m] ("" when absent)
-  std::string slope;           //!< optional ESRI ASCII slope [deg] ("" when absent)
+  std::string path;                 //!< the scene file itself
+  std::string map;                  //!< map_server YAML or Moving AI map
+  std::string elevation;            //!< optional ESRI ASCII elevation [m] ("" when absent)
+  std::string slope;                //!< optional ESRI ASCII slope [deg] ("" when absent)
   planning::SimulationScene scene;  //!< start, goal, heading, moving obstacles (grid not loaded yet)
   planning::SimulationParams params;
 };

@@ -57,10 +57,11 @@ std::string trajectory_csv(const planning::SimulationResult& r) {
   std::string s = "t,x,y,z,heading,speed,subgoal,dist_static,dist_moving,mode\n";
   s.reserve(r.trajectory.size() * 90);
   for (const auto& row : r.trajectory) {
-    s += csv_number(row.t_s) + "," + csv_number(row.state.position.x()) + "," + csv_number(row.state.position.y()) + "," +
-         csv_number(row.state.z_m) + "," + csv_number(row.state.heading_rad) + "," + csv_number(row.state.speed_mps) +
-         "," + std::to_string(row.subgoal) + "," + csv_number(row.clearance_static_m) + "," +
-         csv_number(row.clearance_moving_m) + "," + planning::to_string(row.mode) + "\n";
+    s += csv_number(row.t_s) + "," + csv_number(row.state.position.x()) + "," + csv_number(row.state.position.y()) +
+         "," + csv_number(row.state.z_m) + "," + csv_number(row.state.heading_rad) + "," +
+         csv_number(row.state.speed_mps) + "," + std::to_string(row.subgoal) + "," +
+         csv_number(row.clearance_static_m) + "," + csv_number(row.clearance_moving_m) + "," +
+         planning::to_string(row.mode) + "\n";
   }
   return s;
 }
@@ -279,7 +280,8 @@ int run_simulate(const SimulateOptions& o) {
       std::printf("time_to_goal           %.2f s\n", m.time_to_goal_s);
     }
     std::printf("path_length            %.2f m (3D %.2f m)\n", m.path_length_m, m.path_length_3d_m);
-    std::printf("min_clearance_static   %.3f m (margin %.2f)\n", m.min_clearance_static_m, file.params.safety.static_margin_m);
+    std::printf("min_clearance_static   %.3f m (margin %.2f)\n", m.min_clearance_static_m,
+                file.params.safety.static_margin_m);
     if (std::isfinite(m.min_clearance_moving_m)) {
       std::printf("min_clearance_moving   %.3f m (margin %.2f)\n", m.min_clearance_moving_m,
                   file.params.safety.moving_margin_m);
@@ -304,7 +306,8 @@ int run_simulate(const SimulateOptions& o) {
 
 void register_simulate(CLI::App& app, Runner& run) {
   auto o = std::make_shared<SimulateOptions>();
-  CLI::App* sub = app.add_subcommand("simulate", "Run the A*-APF fusion (or APF alone) on a scene file, in closed loop");
+  CLI::App* sub =
+      app.add_subcommand("simulate", "Run the A*-APF fusion (or APF alone) on a scene file, in closed loop");
   sub->add_option("scene", o->scene, "Scene YAML (map, start, goal, vehicle, planner, apf, safety, moving_obstacles)")
       ->required()
       ->check(CLI::ExistingFile);

@@ -349,7 +349,8 @@ struct Simulation::Impl {
       slack.static_m = std::min(slack.static_m, field.clearance_m(s.position) - static_need);
       for (std::size_t j = 0; j < relevant.size(); ++j) {
         const int i = relevant[j];
-        const double gap = (s.position - predicted[k * relevant.size() + j]).norm() - scene.moving_obstacles[i].radius_m;
+        const double gap =
+            (s.position - predicted[k * relevant.size() + j]).norm() - scene.moving_obstacles[i].radius_m;
         slack.moving_m = std::min(slack.moving_m, gap - moving_need);
       }
     }
@@ -478,14 +479,15 @@ Expected<Simulation> Simulation::create(SimulationScene scene, const SimulationP
     return s.error();
   }
   for (const auto& o : scene.moving_obstacles) {
-    if (!(o.radius_m > 0.0) || !std::isfinite(o.radius_m) || !non_negative(o.speed_mps) ||
-        !std::isfinite(o.phase_s) || !(o.wavelength_m > 0.0) || !std::isfinite(o.amplitude_m) ||
-        !std::isfinite(o.from.x()) || !std::isfinite(o.from.y()) || !std::isfinite(o.to.x()) || !std::isfinite(o.to.y())) {
+    if (!(o.radius_m > 0.0) || !std::isfinite(o.radius_m) || !non_negative(o.speed_mps) || !std::isfinite(o.phase_s) ||
+        !(o.wavelength_m > 0.0) || !std::isfinite(o.amplitude_m) || !std::isfinite(o.from.x()) ||
+        !std::isfinite(o.from.y()) || !std::isfinite(o.to.x()) || !std::isfinite(o.to.y())) {
       return invalid("moving obstacle " + std::to_string(o.id) +
                      ": radius_m and wavelength_m must be > 0, speed_mps >= 0, all values finite");
     }
     if (o.model == MotionModel::kConstantVelocity && (o.to - o.from).norm() == 0.0) {
-      return invalid("moving obstacle " + std::to_string(o.id) + ": `to` must differ from `from` (it sets the direction)");
+      return invalid("moving obstacle " + std::to_string(o.id) +
+                     ": `to` must differ from `from` (it sets the direction)");
     }
   }
 
@@ -670,7 +672,8 @@ bool Simulation::Impl::step() {
       relevant.push_back(static_cast<int>(i));
     }
     if (gap < lambda_m && dist > 1e-9) {
-      force += repulsive_force(gap, -rel / dist, rho, apf.k_rep_moving, lambda_m, ApfVariant::kTraditional, 1.0).total();
+      force +=
+          repulsive_force(gap, -rel / dist, rho, apf.k_rep_moving, lambda_m, ApfVariant::kTraditional, 1.0).total();
       avoiding = true;
     }
     const Position w = obs_vel[i] - v_self;
@@ -689,8 +692,9 @@ bool Simulation::Impl::step() {
       const double q_pred = ca.distance_m - obs[i].radius_m - footprint();
       const double lambda_t = std::max(lambda_m, safe - obs[i].radius_m - footprint() + 0.5);
       const double urgency = 1.0 - ca.time_s / std::max(sp.threat_horizon_s, 1e-9);
-      force += urgency *
-               repulsive_force(q_pred, miss / mn, rho, apf.k_rep_moving, lambda_t, ApfVariant::kTraditional, 1.0).total();
+      force +=
+          urgency *
+          repulsive_force(q_pred, miss / mn, rho, apf.k_rep_moving, lambda_t, ApfVariant::kTraditional, 1.0).total();
       avoiding = true;
     }
   }
@@ -725,8 +729,8 @@ bool Simulation::Impl::step() {
       event(EventType::kReplan, mt.replans, status, static_cast<double>(plan.waypoints.size()));
       if (!ok) {
         record(clear_static, clear_moving, DriveMode::kReplanning);
-        finish(RunStatus::kUnreachable, "secondary planning found no path (" + status + ") after a local minimum at " +
-                                            fmt_position(p));
+        finish(RunStatus::kUnreachable,
+               "secondary planning found no path (" + status + ") after a local minimum at " + fmt_position(p));
         return false;
       }
       result.replans.push_back(plan);

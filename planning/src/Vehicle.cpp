@@ -24,10 +24,12 @@ VehicleState step_vehicle(const VehicleState& state, const VehicleCommand& comma
   const double max_turn = params.max_turn_rate_radps * dt_s;
   const double turn = std::clamp(wrap_angle(command.heading_rad - state.heading_rad), -max_turn, max_turn);
   next.heading_rad = wrap_angle(state.heading_rad + turn);
-  const double target = std::clamp(command.speed_mps, 0.0, std::max(0.0, std::min(speed_limit_mps, params.max_speed_mps)));
+  const double target =
+      std::clamp(command.speed_mps, 0.0, std::max(0.0, std::min(speed_limit_mps, params.max_speed_mps)));
   const double max_dv = params.max_accel_mps2 * dt_s;
   next.speed_mps = std::max(0.0, state.speed_mps + std::clamp(target - state.speed_mps, -max_dv, max_dv));
-  next.position = state.position + next.speed_mps * dt_s * Position(std::cos(next.heading_rad), std::sin(next.heading_rad));
+  next.position =
+      state.position + next.speed_mps * dt_s * Position(std::cos(next.heading_rad), std::sin(next.heading_rad));
   return next;
 }
 
@@ -38,7 +40,8 @@ double slope_speed_factor(double slope_deg, const VehicleParams& params) {
   if (slope_deg >= params.max_slope_deg || params.max_slope_deg <= params.slope_slowdown_start_deg) {
     return params.min_slope_speed_factor;
   }
-  const double f = (slope_deg - params.slope_slowdown_start_deg) / (params.max_slope_deg - params.slope_slowdown_start_deg);
+  const double f =
+      (slope_deg - params.slope_slowdown_start_deg) / (params.max_slope_deg - params.slope_slowdown_start_deg);
   return 1.0 - f * (1.0 - params.min_slope_speed_factor);
 }
 
@@ -88,10 +91,13 @@ double TerrainSampler::bilinear(const std::vector<float>& layer, const Position&
     const float val = layer[static_cast<std::size_t>(y) * w + x];
     return std::isnan(val) ? 0.0 : static_cast<double>(val);
   };
-  return (1 - fx) * (1 - fy) * at(x0, y0) + fx * (1 - fy) * at(x1, y0) + (1 - fx) * fy * at(x0, y1) + fx * fy * at(x1, y1);
+  return (1 - fx) * (1 - fy) * at(x0, y0) + fx * (1 - fy) * at(x1, y0) + (1 - fx) * fy * at(x0, y1) +
+         fx * fy * at(x1, y1);
 }
 
-double TerrainSampler::elevation_m(const Position& p) const { return elevation_.empty() ? 0.0 : bilinear(elevation_, p); }
+double TerrainSampler::elevation_m(const Position& p) const {
+  return elevation_.empty() ? 0.0 : bilinear(elevation_, p);
+}
 
 double TerrainSampler::slope_deg(const Position& p) const { return slope_.empty() ? 0.0 : bilinear(slope_, p); }
 

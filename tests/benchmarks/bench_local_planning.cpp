@@ -43,7 +43,8 @@ rp::SimulationScene scene_with(int obstacles, std::uint64_t seed) {
     rp::MovingObstacle o;
     o.id = k;
     const int m = k % 4;
-    o.model = m == 0 ? rp::MotionModel::kConstantVelocity : (m == 3 ? rp::MotionModel::kSinusoidal : rp::MotionModel::kReciprocal);
+    o.model = m == 0 ? rp::MotionModel::kConstantVelocity
+                     : (m == 3 ? rp::MotionModel::kSinusoidal : rp::MotionModel::kReciprocal);
     o.from = Position(rng.uniform(10.0, 55.0), rng.uniform(2.0, 58.0));
     o.to = Position(rng.uniform(10.0, 55.0), rng.uniform(2.0, 58.0));
     if ((o.to - o.from).norm() < 3.0) {
@@ -134,8 +135,10 @@ int main() {
   rows.push_back(measure("fusion, constant-velocity prediction", 50, cv_prediction, runs));
 
   const double peer = rows.front().median_us;
-  std::printf("Local planner step cost: Simulation::step() wall time, 60 m x 60 m map (0.5 m cells), dt 0.1 s, %d runs each\n\n",
-              runs);
+  std::printf(
+      "Local planner step cost: Simulation::step() wall time, 60 m x 60 m map (0.5 m cells), dt 0.1 s, %d runs "
+      "each\n\n",
+      runs);
   std::printf("%-38s %9s %7s %9s %11s %9s %11s %8s %9s %10s\n", "configuration", "obstacles", "steps", "mean[us]",
               "median[us]", "p95[us]", "compute[us]", "x peer", "reached", "collisions");
   for (const Row& r : rows) {
@@ -144,11 +147,14 @@ int main() {
                 r.collisions);
   }
   const Row& fifty = rows[2];
-  std::printf("\npeer: the obstacle-free run (median %.2f us). compute = the run's own step_compute_us (planning only, no recording).\n",
-              peer);
-  std::printf("target: step with 50 moving obstacles under 20 us: median %.2f us (%s), mean planning compute %.2f us (%s),"
-              " mean wall %.2f us (%s)\n",
-              fifty.median_us, fifty.median_us < 20.0 ? "met" : "NOT met", fifty.internal_us,
-              fifty.internal_us < 20.0 ? "met" : "NOT met", fifty.mean_us, fifty.mean_us < 20.0 ? "met" : "NOT met");
+  std::printf(
+      "\npeer: the obstacle-free run (median %.2f us). compute = the run's own step_compute_us (planning only, no "
+      "recording).\n",
+      peer);
+  std::printf(
+      "target: step with 50 moving obstacles under 20 us: median %.2f us (%s), mean planning compute %.2f us (%s),"
+      " mean wall %.2f us (%s)\n",
+      fifty.median_us, fifty.median_us < 20.0 ? "met" : "NOT met", fifty.internal_us,
+      fifty.internal_us < 20.0 ? "met" : "NOT met", fifty.mean_us, fifty.mean_us < 20.0 ? "met" : "NOT met");
   return 0;
 }

@@ -2,8 +2,8 @@
 // simulation (the paper's experiments from the shipped scenes), determinism, margins, and a seeded
 // batch of random dynamic scenes.
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 #include <sys/wait.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -126,7 +126,7 @@ TEST(PotentialField, RepulsionIsTheNegativeGradientOfItsPotential) {
         if (variant == rp::ApfVariant::kTraditional) {
           EXPECT_EQ(f.rep2.norm(), 0.0);
         } else {
-          EXPECT_GT(f.rep1.dot(away), 0.0);                   // F_rep1 away from the obstacle
+          EXPECT_GT(f.rep1.dot(away), 0.0);                     // F_rep1 away from the obstacle
           EXPECT_GT(f.rep2.dot((goal - p).normalized()), 0.0);  // F_rep2 towards the goal
         }
       }
@@ -142,7 +142,8 @@ TEST(PotentialField, ImprovedRepulsionVanishesAtTheGoalTraditionalDoesNot) {
   EXPECT_GT(trad.total().norm(), 1.0);
   EXPECT_LT(impr.total().norm(), 1e-6);
   // Outside the influence radius: nothing.
-  EXPECT_EQ(rp::repulsive_force(1.6, away, Position(3, 0), 2.0, 1.5, rp::ApfVariant::kImproved, 2.0).total().norm(), 0.0);
+  EXPECT_EQ(rp::repulsive_force(1.6, away, Position(3, 0), 2.0, 1.5, rp::ApfVariant::kImproved, 2.0).total().norm(),
+            0.0);
 }
 
 TEST(PotentialField, AttractionIsLinearThenSaturated) {
@@ -436,7 +437,8 @@ TEST(Simulation, TerrainGivesHeightAndSlowsOnSlopes) {
   double max_slope = 0.0;
   for (const auto& t : r.trajectory) {
     EXPECT_NEAR(t.state.z_m, ts.elevation_m(t.state.position), 1e-9);
-    const double limit = s.params.vehicle.max_speed_mps * rp::slope_speed_factor(ts.slope_deg(t.state.position), s.params.vehicle);
+    const double limit =
+        s.params.vehicle.max_speed_mps * rp::slope_speed_factor(ts.slope_deg(t.state.position), s.params.vehicle);
     // The speed may lag a falling limit by what braking at max_accel allows in one step.
     EXPECT_LE(t.state.speed_mps, limit + s.params.vehicle.max_accel_mps2 * s.params.dt_s + 0.05);
     max_slope = std::max(max_slope, ts.slope_deg(t.state.position));
@@ -459,10 +461,22 @@ TEST(Simulation, DeterministicBitForBit) {
   for (std::size_t i = 0; i < a.trajectory.size(); ++i) {
     const auto& x = a.trajectory[i];
     const auto& y = b.trajectory[i];
-    const double xa[] = {x.t_s, x.state.position.x(), x.state.position.y(), x.state.z_m, x.state.heading_rad,
-                         x.state.speed_mps, x.clearance_static_m, x.clearance_moving_m};
-    const double ya[] = {y.t_s, y.state.position.x(), y.state.position.y(), y.state.z_m, y.state.heading_rad,
-                         y.state.speed_mps, y.clearance_static_m, y.clearance_moving_m};
+    const double xa[] = {x.t_s,
+                         x.state.position.x(),
+                         x.state.position.y(),
+                         x.state.z_m,
+                         x.state.heading_rad,
+                         x.state.speed_mps,
+                         x.clearance_static_m,
+                         x.clearance_moving_m};
+    const double ya[] = {y.t_s,
+                         y.state.position.x(),
+                         y.state.position.y(),
+                         y.state.z_m,
+                         y.state.heading_rad,
+                         y.state.speed_mps,
+                         y.clearance_static_m,
+                         y.clearance_moving_m};
     ASSERT_EQ(std::memcmp(xa, ya, sizeof xa), 0) << "step " << i;
     ASSERT_EQ(x.subgoal, y.subgoal);
     ASSERT_EQ(x.mode, y.mode);
@@ -589,11 +603,13 @@ TEST(SceneFile, ErrorsNameTheKeyAndLine) {
       {"unknown_nested.yaml",
        {"map: m.yaml\nstart: [0, 0]\ngoal: [1, 1]\napf:\n  k_att: 1\n  kreps: 2\n", ":6: unknown key `apf.kreps`"}},
       {"wrong_type.yaml",
-       {"map: m.yaml\nstart: [0, 0]\ngoal: [1, 1]\nvehicle:\n  max_speed_mps: fast\n", ":5: `vehicle.max_speed_mps` must be a number"}},
+       {"map: m.yaml\nstart: [0, 0]\ngoal: [1, 1]\nvehicle:\n  max_speed_mps: fast\n",
+        ":5: `vehicle.max_speed_mps` must be a number"}},
       {"bad_point.yaml", {"map: m.yaml\nstart: [0]\ngoal: [1, 1]\n", ":2: `start` must be a list of two numbers"}},
       {"missing.yaml", {"map: m.yaml\nstart: [0, 0]\n", "missing required key `goal`"}},
       {"bad_model.yaml",
-       {"map: m.yaml\nstart: [0, 0]\ngoal: [1, 1]\nmoving_obstacles:\n  - {model: teleport, from: [0, 0], to: [1, 0]}\n",
+       {"map: m.yaml\nstart: [0, 0]\ngoal: [1, 1]\nmoving_obstacles:\n  - {model: teleport, from: [0, 0], to: [1, "
+        "0]}\n",
         ":5: `moving_obstacles[0].model` must be one of"}},
       {"bad_range.yaml", {"map: m.yaml\nstart: [0, 0]\ngoal: [1, 1]\ndt_s: -1\n", "dt_s must be > 0"}},
   };
@@ -637,9 +653,7 @@ rp::SimulationScene random_scene(std::uint64_t seed, const rp::SimulationParams&
       const double cy = rng.uniform(1.0, 19.0);
       const double hw = rng.uniform(0.5, 1.5);
       const double hh = rng.uniform(0.5, 2.0);
-      auto far = [&](const Position& p) {
-        return std::abs(p.x() - cx) > hw + 2.5 || std::abs(p.y() - cy) > hh + 2.5;
-      };
+      auto far = [&](const Position& p) { return std::abs(p.x() - cx) > hw + 2.5 || std::abs(p.y() - cy) > hh + 2.5; };
       if (far(s.start) && far(s.goal)) {
         block(s.grid, cx - hw, cx + hw, cy - hh, cy + hh);
         break;
@@ -777,7 +791,8 @@ TEST(SimulateCommand, WritesTheRunDirectoryDeterministically) {
   ASSERT_EQ(run_cli((dir / "a").string()), 0);
   ASSERT_EQ(run_cli((dir / "b").string()), 0);
   const auto a = dir / "a";
-  for (const char* f : {"trajectory.csv", "obstacles.csv", "events.json", "run.json", "plan.json", "grid/cost.asc", "run.png"}) {
+  for (const char* f :
+       {"trajectory.csv", "obstacles.csv", "events.json", "run.json", "plan.json", "grid/cost.asc", "run.png"}) {
     EXPECT_TRUE(std::filesystem::exists(a / f)) << f;
   }
   EXPECT_FALSE(std::filesystem::exists(a / "grid/elevation.asc"));  // a flat 2D map
@@ -790,8 +805,9 @@ TEST(SimulateCommand, WritesTheRunDirectoryDeterministically) {
   EXPECT_EQ(obs, read_all(dir / "b" / "obstacles.csv"));
   EXPECT_EQ(read_all(a / "events.json"), read_all(dir / "b" / "events.json"));
   const auto run = nlohmann::json::parse(read_all(a / "run.json"));
-  for (const char* k : {"status", "time_to_goal_s", "path_length_m", "path_length_3d_m", "min_clearance_static_m",
-                        "min_clearance_moving_m", "replans", "step_compute_us", "dt_s", "start", "goal", "vehicle", "scene"}) {
+  for (const char* k :
+       {"status", "time_to_goal_s", "path_length_m", "path_length_3d_m", "min_clearance_static_m",
+        "min_clearance_moving_m", "replans", "step_compute_us", "dt_s", "start", "goal", "vehicle", "scene"}) {
     EXPECT_TRUE(run.contains(k)) << k;
   }
   EXPECT_EQ(run["status"], "reached");
@@ -806,13 +822,13 @@ TEST(SimulateCommand, WritesTheRunDirectoryDeterministically) {
   EXPECT_GE(plan["waypoints"].size(), 2U);
   EXPECT_TRUE(plan["replans"].is_array());
   // The terrain scene also writes the elevation grid.
-  const std::string cmd = "'" + exe + "' simulate '" + scene_path("terrain_ridge") + "' --out '" + (dir / "t").string() +
-                          "' --quiet --no-image";
+  const std::string cmd = "'" + exe + "' simulate '" + scene_path("terrain_ridge") + "' --out '" +
+                          (dir / "t").string() + "' --quiet --no-image";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   EXPECT_TRUE(std::filesystem::exists(dir / "t" / "grid/elevation.asc"));
   // A scene that cannot reach its goal exits with the no-path code (4).
-  const std::string stuck = "'" + exe + "' simulate '" + scene_path("fig6_apf_only") + "' --out '" + (dir / "s").string() +
-                            "' --quiet --no-image";
+  const std::string stuck = "'" + exe + "' simulate '" + scene_path("fig6_apf_only") + "' --out '" +
+                            (dir / "s").string() + "' --quiet --no-image";
   const int rc = std::system(stuck.c_str());
   EXPECT_EQ(WEXITSTATUS(rc), 4);
   std::filesystem::remove_all(dir);

@@ -144,7 +144,8 @@ struct Event {
   double t_s{0.0};
   EventType type{EventType::kSubgoalReached};
   Position position{0.0, 0.0};  //!< the vehicle's position
-  //! subgoal_reached: its index; replan: the replan's number (1, 2, ...); moving margin/collision: obstacle id; else -1.
+  //! subgoal_reached: its index; replan: the replan's number (1, 2, ...); moving margin/collision: obstacle id; else
+  //! -1.
   int index{-1};
   //! margin_violation / collision: "static" or "moving"; local_minimum: "no_progress" or
   //! "oscillation"; replan: "found" or the planner's status.
