@@ -23,6 +23,10 @@ namespace ridgeline::planning {
  * distance field, moving repulsion from current and predicted obstacle positions, attraction to the
  * active sub-goal) gives the vehicle its command, a safety filter keeps the margins, and a local
  * minimum triggers the paper's secondary planning.
+ *
+ * The goal-distance factor |rho|^n of the improved APF (rho to the active sub-goal) applies to the
+ * static obstacles; moving obstacles are repelled with the traditional form, since with the factor
+ * their repulsion would vanish at every sub-goal, just where an obstacle may be crossing.
  */
 enum class LocalMode {
   kFusion,   //!< A* sub-goals + APF + secondary planning (the paper's method)
@@ -67,9 +71,9 @@ struct SafetyParams {
   /**
    * Safety filter: the APF's command is rolled out over filter_horizon_s with the vehicle model,
    * three ways: holding the command, holding it for one step then braking, and turning on the spot
-   * first then driving. If all break a
-   * margin (against the predicted obstacles), the closest of a fan of alternative headings and
-   * speeds whose rollout keeps them is driven instead; if none does, the one that first never
+   * first then driving. If all break a margin (against the predicted obstacles), the closest of a
+   * fan of alternative headings and speeds whose rollout keeps them is driven instead; if none does,
+   * the one that first never
    * touches a static obstacle, then never touches a moving one, then keeps the static margin, then
    * keeps the most moving margin.
    */
