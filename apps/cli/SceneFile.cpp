@@ -194,6 +194,7 @@ void parse_planner(Section s, planning::SimulationParams& p) {
   s.number("route_lookahead_m", f.route_lookahead_m);
   s.number("plan_clearance_extra_m", f.plan_clearance_extra_m);
   s.number("stagnation_window_s", f.stagnation_window_s);
+  s.number("stagnation_window_avoiding_s", f.stagnation_window_avoiding_s);
   s.number("min_progress_m", f.min_progress_m);
   s.integer("max_replans", f.max_replans);
   s.number("mark_radius_m", f.mark_radius_m);

@@ -98,6 +98,8 @@ Status validate(const SimulationParams& p) {
       {non_negative(p.fusion.route_lookahead_m), "planner.route_lookahead_m must be >= 0"},
       {non_negative(p.fusion.plan_clearance_extra_m), "planner.plan_clearance_extra_m must be >= 0"},
       {positive(p.fusion.stagnation_window_s), "planner.stagnation_window_s must be > 0"},
+      {p.fusion.stagnation_window_avoiding_s >= p.fusion.stagnation_window_s,
+       "planner.stagnation_window_avoiding_s must be >= stagnation_window_s"},
       {positive(p.fusion.min_progress_m), "planner.min_progress_m must be > 0"},
       {p.fusion.max_replans >= 0 && p.fusion.max_replans <= 1000, "planner.max_replans must be in [0, 1000]"},
       {positive(p.fusion.mark_radius_m), "planner.mark_radius_m must be > 0"},
@@ -331,8 +333,9 @@ struct Simulation::Impl {
 
   // The command rolled out over the filter horizon: held (kHold), held for the first step then
   // braking to a stop (kBrake), or turning on the spot until the heading is within 30 degrees and
-  // only then driving (kTurnThenGo, how a vehicle facing a wall gets away along it).
-  Slack rollout(const VehicleCommand& command, Continuation how) const {
+  // only then driving (kTurnThenGo, how a vehicle facing a wall gets away along it). Unless `full`,
+  // it stops as soon as the rollout is unsafe (enough to find safe commands).
+  Slack rollout(const VehicleCommand& command, Continuation how, bool full) const {
     const auto& sp = params.safety;
     const double static_need = footprint() + sp.static_margin_m + sp.filter_buffer_m;
     const double moving_need = footprint() + sp.moving_margin_m + sp.filter_buffer_m;
@@ -345,7 +348,16 @@ struct Simulation::Impl {
       } else if (how == Continuation::kTurnThenGo && std::abs(wrap_angle(c.heading_rad - s.heading_rad)) > kPi / 6.0) {
         c.speed_mps = 0.0;
       }
-      s = step_vehicle(s, c, speed_limit(s.position), params.vehicle, k == 0 ? params.dt_s : sp.filter_step_s);
+      if (k == 0) {
+        s = step_vehicle(s, c, speed_limit(s.position), params.vehicle, params.dt_s);  // exactly the next step
+      } else {
+        // Coarser steps move by the mean speed over the step (constant acceleration), which never
+        // under-estimates a braking distance of the fine semi-implicit steps the vehicle really takes.
+        const VehicleState before = s;
+        s = step_vehicle(s, c, speed_limit(s.position), params.vehicle, sp.filter_step_s);
+        s.position = before.position + 0.5 * (before.speed_mps + s.speed_mps) * sp.filter_step_s *
+                                           Position(std::cos(s.heading_rad), std::sin(s.heading_rad));
+      }
       slack.static_m = std::min(slack.static_m, field.clearance_m(s.position) - static_need);
       for (std::size_t j = 0; j < relevant.size(); ++j) {
         const int i = relevant[j];
@@ -353,14 +365,17 @@ struct Simulation::Impl {
             (s.position - predicted[k * relevant.size() + j]).norm() - scene.moving_obstacles[i].radius_m;
         slack.moving_m = std::min(slack.moving_m, gap - moving_need);
       }
+      if (!full && !slack.safe()) {
+        break;
+      }
     }
     return slack;
   }
 
   // A command is as safe as the best of its continuations; `command` becomes that continuation's
   // first step (what the vehicle will really be told to do now).
-  Slack rollout(VehicleCommand& command) const {
-    Slack best = rollout(command, Continuation::kHold);
+  Slack rollout(VehicleCommand& command, bool full) const {
+    Slack best = rollout(command, Continuation::kHold, full);
     if (best.safe()) {
       return best;
     }
@@ -373,7 +388,7 @@ struct Simulation::Impl {
       if (how == Continuation::kTurnThenGo && !turning) {
         continue;  // already within 30 degrees: the same as holding
       }
-      const Slack s = rollout(command, how);
+      const Slack s = rollout(command, how, full);
       if (s.safe() || better(s, best)) {
         best = s;
         best_how = how;
@@ -392,8 +407,7 @@ struct Simulation::Impl {
   VehicleCommand filter(const VehicleCommand& desired, bool& overridden) {
     overridden = false;
     VehicleCommand first = desired;
-    const Slack desired_slack = rollout(first);
-    if (desired_slack.safe()) {
+    if (rollout(first, false).safe()) {
       overridden = first.speed_mps != desired.speed_mps;
       return first;
     }
@@ -403,10 +417,10 @@ struct Simulation::Impl {
       double cost;
       VehicleCommand command;
     };
-    std::array<Candidate, 17 * 4> fan;
+    std::array<Candidate, 16 * 4> fan;
     std::size_t n = 0;
     const double speeds[4] = {desired.speed_mps, 0.5 * vmax, vmax, 0.0};
-    for (int k = -8; k <= 8; ++k) {
+    for (int k = -7; k <= 8; ++k) {
       const double dh = k * kPi / 8.0;
       for (int j = 0; j < 4; ++j) {
         if (j > 0 && std::abs(speeds[j] - desired.speed_mps) < 1e-9) {
@@ -419,18 +433,27 @@ struct Simulation::Impl {
     }
     std::stable_sort(fan.begin(), fan.begin() + static_cast<std::ptrdiff_t>(n),
                      [](const Candidate& a, const Candidate& b) { return a.cost < b.cost; });
+    // First pass: the first safe candidate (rollouts stop at the first unsafe point).
     VehicleCommand best = first;
-    Slack best_slack = desired_slack;
-    for (std::size_t i = 0; i < n; ++i) {
+    bool found = false;
+    for (std::size_t i = 0; i < n && !found; ++i) {
       VehicleCommand c = fan[i].command;
-      const Slack slack = rollout(c);
-      if (slack.safe()) {
+      if (rollout(c, false).safe()) {
         best = c;
-        break;
+        found = true;
       }
-      if (better(slack, best_slack)) {
-        best = c;
-        best_slack = slack;
+    }
+    // None is safe: full rollouts, and the best by the fallback order.
+    if (!found) {
+      best = desired;
+      Slack best_slack = rollout(best, true);
+      for (std::size_t i = 0; i < n; ++i) {
+        VehicleCommand c = fan[i].command;
+        const Slack slack = rollout(c, true);
+        if (better(slack, best_slack)) {
+          best = c;
+          best_slack = slack;
+        }
       }
     }
     overridden = best.heading_rad != desired.heading_rad || best.speed_mps != desired.speed_mps;
@@ -702,17 +725,15 @@ bool Simulation::Impl::step() {
     mode = DriveMode::kAvoiding;
   }
 
-  // Local minimum: no progress towards the active sub-goal over the window (paused while avoiding).
+  // Local minimum: no progress towards the active sub-goal over the window (a longer one while
+  // avoiding a moving obstacle, which may legitimately mean waiting for it to pass).
   best_distance = std::min(best_distance, rho.norm());
-  if (avoiding) {
-    progress_ref_t = t;
-    progress_ref_distance = best_distance;
-    progress_ref_length = mt.path_length_m;
-  } else if (best_distance < progress_ref_distance - params.fusion.min_progress_m) {
+  const double window = avoiding ? params.fusion.stagnation_window_avoiding_s : params.fusion.stagnation_window_s;
+  if (best_distance < progress_ref_distance - params.fusion.min_progress_m) {
     progress_ref_distance = best_distance;
     progress_ref_t = t;
     progress_ref_length = mt.path_length_m;
-  } else if (t - progress_ref_t >= params.fusion.stagnation_window_s) {
+  } else if (t - progress_ref_t >= window) {
     const double travelled = mt.path_length_m - progress_ref_length;
     const double progress = std::isfinite(progress_ref_distance) ? progress_ref_distance - best_distance : 0.0;
     event(EventType::kLocalMinimum, -1, travelled > 3.0 * params.fusion.min_progress_m ? "oscillation" : "no_progress",

@@ -45,8 +45,10 @@ struct FusionParams {
   //! The planning grid is inflated by footprint + static margin + this [m].
   double plan_clearance_extra_m{0.4};
   //! Local minimum: the distance to the active sub-goal has not improved by min_progress_m over
-  //! stagnation_window_s (not counted while avoiding a moving obstacle).
+  //! stagnation_window_s, or over stagnation_window_avoiding_s while a moving obstacle is being
+  //! avoided (waiting for one to pass is not a local minimum; one that blocks the way for long is).
   double stagnation_window_s{4.0};
+  double stagnation_window_avoiding_s{12.0};
   double min_progress_m{0.5};
   //! Secondary planning: at most this many replans; 0 disables secondary planning.
   int max_replans{3};
