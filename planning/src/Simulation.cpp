@@ -546,7 +546,10 @@ Expected<Simulation> Simulation::create(SimulationScene scene, const SimulationP
       m.finish(RunStatus::kUnreachable, "the global planner found no path (" + status + ")");
     }
   } else {
+    // APF only: the "plan" is the straight line to the goal, its one sub-goal the goal itself.
     m.waypoints = {m.scene.start, m.scene.goal};
+    m.result.plan.path = m.waypoints;
+    m.result.plan.waypoints = m.waypoints;
     m.active = 1;
   }
   double heading = m.scene.start_heading_rad;

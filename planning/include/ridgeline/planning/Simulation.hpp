@@ -191,7 +191,7 @@ struct SimulationResult {
   std::vector<TrajectorySample> trajectory;
   std::vector<ObstacleSample> obstacles;
   std::vector<Event> events;
-  GlobalPlan plan;                  //!< the first plan (empty in kApfOnly)
+  GlobalPlan plan;                  //!< the first plan (kApfOnly: the straight line start -> goal)
   std::vector<GlobalPlan> replans;  //!< the secondary plans, in order
 };
 
