@@ -11,7 +11,9 @@ add_library(ridgeline_cli STATIC
   cli/MovingAiCommand.cpp
   cli/PlanCommand.cpp
   cli/PlanJson.cpp
+  cli/SceneFile.cpp
   cli/SearchOptions.cpp
+  cli/SimulateCommand.cpp
   cli/TerrainFigures.cpp
   cli/TerrainGenCommand.cpp
   cli/TerrainProgress.cpp

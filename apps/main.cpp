@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   rc::register_bench(app, run);
   rc::register_grid(app, run);
   rc::register_terrain_gen(app, run);
+  rc::register_simulate(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
