@@ -1,5 +1,26 @@
-# ridgeline::render: figures and (later) the off-screen OSMesa replay renderer.
+# ridgeline::render: figures and the off-screen OSMesa replay renderer. OpenGL, OSMesa and assimp
+# stay private: the public headers include none of them.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+find_package(assimp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(Threads REQUIRED)
+
 ridgeline_add_library(render SOURCES
   src/Canvas.cpp
-  src/GridFigure.cpp)
-target_link_libraries(ridgeline_render PUBLIC ridgeline::terrain)
+  src/ColorMap.cpp
+  src/Font.cpp
+  src/FrameWriter.cpp
+  src/GlContext.cpp
+  src/GridFigure.cpp
+  src/ReplayRenderer.cpp
+  src/RunData.cpp
+  src/TerrainSurface.cpp
+  src/VehicleModel.cpp)
+target_link_libraries(ridgeline_render PUBLIC ridgeline::terrain Threads::Threads
+                                       PRIVATE PkgConfig::OSMESA assimp::assimp nlohmann_json::nlohmann_json yaml-cpp)
+# The default vehicle model when RenderParams::vehicle_model_path is empty.
+target_compile_definitions(ridgeline_render PRIVATE
+  RIDGELINE_DEFAULT_VEHICLE_MODEL="${PROJECT_SOURCE_DIR}/data/models/rover.obj")
+install(DIRECTORY "${PROJECT_SOURCE_DIR}/data/models" DESTINATION "${CMAKE_INSTALL_DATADIR}/ridgeline")

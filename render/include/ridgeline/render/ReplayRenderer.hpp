@@ -1,0 +1,109 @@
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "ridgeline/render/ColorMap.hpp"
+#include "ridgeline/render/RunData.hpp"
+#include "ridgeline/terrain/Expected.hpp"
+#include "ridgeline/terrain/Image.hpp"
+
+namespace ridgeline::render {
+
+//! What colours the terrain.
+enum class ColorLayer {
+  kElevation,  //!< ground elevation [m]
+  kSlope,      //!< ground slope from the elevation [deg]
+  kCost,       //!< traversal cost in [0, 1]
+  kClass,      //!< traversable / lethal / unknown
+};
+const char* to_string(ColorLayer layer);
+
+enum class CameraMode {
+  kTop,    //!< orthographic, straight down, north up (the paper's figure style)
+  kOrbit,  //!< perspective, circling the terrain's centre during the replay
+  kChase,  //!< perspective, behind and above the vehicle
+  kFixed,  //!< perspective from a given pose (CameraParams::fixed or the run's scene camera)
+};
+const char* to_string(CameraMode mode);
+
+struct RenderParams {
+  int width_px{1280};
+  int height_px{720};
+  //! Multisample anti-aliasing samples: 1 (off), 2 or 4 (llvmpipe's maximum).
+  int msaa_samples{4};
+  ColorLayer layer{ColorLayer::kElevation};
+  ColorMap colormap{ColorMap::kViridis};
+  //! Vertical exaggeration of the terrain (1 = true scale).
+  double z_scale{1.0};
+  //! Decimate the terrain mesh so it has at most about one triangle per `pixels_per_triangle`
+  //! pixels of the image; the colour layer and hillshade keep full resolution in a texture.
+  bool level_of_detail{true};
+  double pixels_per_triangle{4.0};
+  //! Vehicle model (OBJ, glTF, anything assimp reads); empty: data/models/rover.obj of the source
+  //! tree, or a plain box when that is missing too.
+  std::string vehicle_model_path;
+  //! Length of the moving obstacles' motion trails [s].
+  double trail_s{3.0};
+  //! Draw the text overlay (time, speed, mode) and the colour legend.
+  bool overlay{true};
+};
+
+struct CameraParams {
+  CameraMode mode{CameraMode::kTop};
+  //! The pose for kFixed; when empty, the run's fixed camera (scene file) is used.
+  std::optional<CameraPose> fixed;
+  double orbit_elevation_deg{35.0};
+  //! Turns of the orbit over the whole replay.
+  double orbit_revolutions{0.25};
+  //! Chase distance behind the vehicle; 0 picks 7 vehicle lengths (at least 6 m) [m].
+  double chase_distance_m{0.0};
+  double fov_deg{50.0};
+};
+
+/**
+ * Off-screen OpenGL (OSMesa, core profile 3.3+, llvmpipe) replay of a saved run: the terrain
+ * coloured by a layer with hillshading, the planned path (red), the pruned waypoints (yellow), the
+ * driven trajectory (blue), lethal cells, moving obstacles with motion trails, the active sub-goal
+ * and the vehicle model posed on the ground. One renderer owns one GL context, bound to the thread
+ * that calls it: use it from one thread at a time.
+ */
+class ReplayRenderer {
+ public:
+  /**
+   * Builds the context, the framebuffer and the scene. Fails (kUnsupported) with the reason when
+   * no OpenGL 3.3 core context can be created, and with kInvalidArgument for bad parameters.
+   */
+  static Expected<std::unique_ptr<ReplayRenderer>> create(const RunData& run, const RenderParams& params);
+  ~ReplayRenderer();
+  ReplayRenderer(const ReplayRenderer&) = delete;
+  ReplayRenderer& operator=(const ReplayRenderer&) = delete;
+
+  std::size_t step_count() const;
+  //! The frame of trajectory step `step` (RGB, rows top-down).
+  Expected<terrain::Image> render_frame(std::size_t step, const CameraParams& camera);
+  //! The whole run in one image: every plan, the full trajectory and obstacle tracks, the events.
+  Expected<terrain::Image> render_summary(const CameraParams& camera);
+
+  /**
+   * The camera of step `step`: maps map-frame points [m] (with z as drawn, i.e. ground_z + height)
+   * to OpenGL clip coordinates. Pixel = ((ndc.x + 1) / 2 * width, (1 - ndc.y) / 2 * height) from
+   * the image's top-left corner. Fails like render_frame (e.g. kFixed without a pose).
+   */
+  Expected<Eigen::Matrix4d> view_projection(std::size_t step, const CameraParams& camera) const;
+  //! Height of the drawn ground surface (the LOD mesh, z_scale applied) at a map position [m].
+  double ground_z(double x_m, double y_m) const;
+  //! Triangles in the terrain mesh after level of detail, and the vertex stride used [cells].
+  std::size_t terrain_triangle_count() const;
+  int terrain_lod_stride() const;
+
+ private:
+  struct Impl;
+  explicit ReplayRenderer(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace ridgeline::render

@@ -1,0 +1,104 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "ridgeline/terrain/CostGrid.hpp"
+#include "ridgeline/terrain/EsriAscii.hpp"
+#include "ridgeline/terrain/Expected.hpp"
+
+namespace ridgeline::render {
+
+//! One row of trajectory.csv: the vehicle's state at time t_s.
+struct TrajectorySample {
+  double t_s{0.0};
+  double x_m{0.0};
+  double y_m{0.0};
+  double z_m{0.0};
+  double heading_rad{0.0};  //!< counter-clockwise from +x [rad]
+  double speed_mps{0.0};
+  int subgoal{0};  //!< index into the active plan's waypoints
+  double dist_static_m{0.0};
+  double dist_moving_m{0.0};
+  std::string mode;  //!< tracking | avoiding | replanning
+};
+
+//! One row of obstacles.csv: a moving obstacle (a disc) at time t_s.
+struct ObstacleSample {
+  int id{0};
+  double x_m{0.0};
+  double y_m{0.0};
+  double radius_m{0.0};
+};
+
+struct RunEvent {
+  double t_s{0.0};
+  std::string type;  //!< subgoal_reached | local_minimum | replan | margin_violation | collision | goal_reached
+};
+
+//! A global plan: the raw path and the pruned sub-goals, valid from t_s on [m, s].
+struct PlanRecord {
+  double t_s{0.0};
+  std::vector<Eigen::Vector2d> path;
+  std::vector<Eigen::Vector2d> waypoints;
+};
+
+struct VehicleInfo {
+  double length_m{1.0};
+  double width_m{0.6};
+  double footprint_radius_m{0.6};
+  double max_speed_mps{1.0};
+};
+
+//! A camera placed by the user (scene file `camera:` or run.json `camera`) [m, deg].
+struct CameraPose {
+  Eigen::Vector3d eye_m{0.0, 0.0, 10.0};
+  Eigen::Vector3d target_m{0.0, 0.0, 0.0};
+  double fov_deg{45.0};
+};
+
+/**
+ * A saved simulation run (the run directory of `ridgeline simulate`, see README): the vehicle's
+ * trajectory, the moving obstacles per step, the plans, the cost grid and, when the map came from
+ * terrain, the elevation. Obstacles are grouped per trajectory step (obstacles[i] holds the
+ * obstacles at trajectory[i].t_s).
+ */
+struct RunData {
+  std::string directory;
+  std::string status;
+  double time_to_goal_s{0.0};
+  double path_length_m{0.0};
+  int replan_count{0};
+  double dt_s{0.1};
+  Eigen::Vector2d start_m{0.0, 0.0};
+  Eigen::Vector2d goal_m{0.0, 0.0};
+  VehicleInfo vehicle;
+  std::string scene_path;
+
+  std::vector<TrajectorySample> trajectory;
+  std::vector<std::vector<ObstacleSample>> obstacles;  //!< per trajectory step
+  std::vector<RunEvent> events;
+  //! The initial plan (t_s = 0) followed by each replan in time order.
+  std::vector<PlanRecord> plans;
+
+  terrain::CostGrid cost;
+  //! Ground elevation [m]; empty values when the run has no grid/elevation.asc (flat ground, z = 0).
+  terrain::Raster elevation;
+  std::optional<CameraPose> fixed_camera;
+
+  //! The plan in force at time t_s (the latest one that started at or before it).
+  const PlanRecord& plan_at(double t_s) const;
+};
+
+/**
+ * Reads a run directory. Required: run.json, trajectory.csv (at least one row), plan.json and
+ * grid/cost.asc; optional: obstacles.csv, events.json, grid/elevation.asc (must have the cost
+ * grid's size), and a fixed camera from run.json `camera` {eye, target, fov_deg} or from the scene
+ * file's `camera:` mapping. Errors name the file, the line and what is wrong.
+ */
+Expected<RunData> read_run(const std::string& directory);
+
+}  // namespace ridgeline::render

@@ -1,0 +1,55 @@
+#pragma once
+// Private to ridgeline::render: the OSMesa context, the off-screen framebuffers and GL helpers.
+
+#define GL_GLEXT_PROTOTYPES 1
+#include <GL/osmesa.h>
+#include <GL/glext.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ridgeline/terrain/Expected.hpp"
+#include "ridgeline/terrain/Image.hpp"
+
+namespace ridgeline::render::detail {
+
+/**
+ * An OSMesa core-profile context (3.3 or later) with a multisampled colour + depth framebuffer of
+ * the image size and a single-sampled one to resolve into before reading pixels back.
+ */
+class GlContext {
+ public:
+  static Expected<std::unique_ptr<GlContext>> create(int width_px, int height_px, int samples);
+  ~GlContext();
+  GlContext(const GlContext&) = delete;
+  GlContext& operator=(const GlContext&) = delete;
+
+  //! Binds the context to the calling thread and the multisampled framebuffer for drawing.
+  bool make_current();
+  //! Resolves the multisampled image and reads it back as RGB, rows top-down.
+  void read_rgb(terrain::Image& out);
+  int width() const { return width_; }
+  int height() const { return height_; }
+  int samples() const { return samples_; }
+  std::string renderer_name() const;
+
+ private:
+  GlContext() = default;
+  OSMesaContext context_{nullptr};
+  std::vector<unsigned char> dummy_buffer_;
+  int width_{0};
+  int height_{0};
+  int samples_{1};
+  GLuint draw_fbo_{0};
+  GLuint draw_color_{0};
+  GLuint draw_depth_{0};
+  GLuint resolve_fbo_{0};
+  GLuint resolve_color_{0};
+  std::vector<unsigned char> rgba_;
+};
+
+//! Compiles and links a program from vertex, optional geometry (empty) and fragment sources.
+Expected<GLuint> build_program(const char* vertex, const char* geometry, const char* fragment);
+
+}  // namespace ridgeline::render::detail

@@ -1,0 +1,908 @@
+#include "ridgeline/render/ReplayRenderer.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+
+#include "GlContext.hpp"
+#include "Shaders.hpp"
+#include "TerrainSurface.hpp"
+#include "VehicleModel.hpp"
+#include "ridgeline/render/Font.hpp"
+
+namespace ridgeline::render {
+
+const char* to_string(ColorLayer layer) {
+  switch (layer) {
+    case ColorLayer::kElevation:
+      return "elevation";
+    case ColorLayer::kSlope:
+      return "slope";
+    case ColorLayer::kCost:
+      return "cost";
+    case ColorLayer::kClass:
+      return "class";
+  }
+  return "?";
+}
+
+const char* to_string(CameraMode mode) {
+  switch (mode) {
+    case CameraMode::kTop:
+      return "top";
+    case CameraMode::kOrbit:
+      return "orbit";
+    case CameraMode::kChase:
+      return "chase";
+    case CameraMode::kFixed:
+      return "fixed";
+  }
+  return "?";
+}
+
+namespace {
+
+using detail::GlContext;
+using Vec3 = Eigen::Vector3d;
+using Vec4f = Eigen::Vector4f;
+
+const Vec4f kPathColor(0.84F, 0.10F, 0.11F, 1.0F);
+const Vec4f kOldPathColor(0.84F, 0.10F, 0.11F, 0.45F);
+const Vec4f kTrajectoryColor(0.12F, 0.40F, 0.95F, 1.0F);
+const Vec4f kWaypointColor(1.0F, 0.85F, 0.10F, 1.0F);
+const Vec4f kSubgoalColor(1.0F, 0.25F, 0.95F, 1.0F);
+const Vec4f kStartColor(0.20F, 0.80F, 0.30F, 1.0F);
+const Vec4f kGoalColor(1.0F, 1.0F, 1.0F, 1.0F);
+const Vec4f kObstacleColor(0.98F, 0.50F, 0.05F, 1.0F);
+const Vec4f kCasingColor(0.05F, 0.05F, 0.07F, 0.85F);
+const Vec4f kCollisionColor(0.95F, 0.1F, 0.1F, 1.0F);
+const Vec4f kReplanColor(0.55F, 0.30F, 0.85F, 1.0F);
+const Vec4f kMinimumColor(0.10F, 0.85F, 0.85F, 1.0F);
+
+Rgb to_rgb(const Vec4f& c) {
+  return {static_cast<std::uint8_t>(c.x() * 255.0F), static_cast<std::uint8_t>(c.y() * 255.0F),
+          static_cast<std::uint8_t>(c.z() * 255.0F)};
+}
+
+Eigen::Matrix4d look_at(const Vec3& eye, const Vec3& target, const Vec3& up_hint) {
+  const Vec3 f = (target - eye).normalized();
+  Vec3 s = f.cross(up_hint);
+  if (s.norm() < 1e-9) {
+    s = f.cross(Vec3(0.0, 1.0, 0.0));
+  }
+  s.normalize();
+  const Vec3 u = s.cross(f);
+  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+  m.block<1, 3>(0, 0) = s.transpose();
+  m.block<1, 3>(1, 0) = u.transpose();
+  m.block<1, 3>(2, 0) = -f.transpose();
+  m(0, 3) = -s.dot(eye);
+  m(1, 3) = -u.dot(eye);
+  m(2, 3) = f.dot(eye);
+  return m;
+}
+
+Eigen::Matrix4d perspective(double fovy_rad, double aspect, double near_m, double far_m) {
+  const double t = 1.0 / std::tan(0.5 * fovy_rad);
+  Eigen::Matrix4d m = Eigen::Matrix4d::Zero();
+  m(0, 0) = t / aspect;
+  m(1, 1) = t;
+  m(2, 2) = (far_m + near_m) / (near_m - far_m);
+  m(2, 3) = 2.0 * far_m * near_m / (near_m - far_m);
+  m(3, 2) = -1.0;
+  return m;
+}
+
+Eigen::Matrix4d ortho(double l, double r, double b, double t, double n, double f) {
+  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+  m(0, 0) = 2.0 / (r - l);
+  m(1, 1) = 2.0 / (t - b);
+  m(2, 2) = -2.0 / (f - n);
+  m(0, 3) = -(r + l) / (r - l);
+  m(1, 3) = -(t + b) / (t - b);
+  m(2, 3) = -(f + n) / (f - n);
+  return m;
+}
+
+struct Buffer {
+  GLuint vao{0};
+  GLuint vbo{0};
+  GLsizei count{0};  //!< vertices
+};
+
+// Uploads interleaved floats; `layout` lists the component count of each attribute.
+void upload(Buffer& b, const std::vector<float>& data, std::initializer_list<int> layout, bool dynamic = false) {
+  if (b.vao == 0) {
+    glGenVertexArrays(1, &b.vao);
+    glGenBuffers(1, &b.vbo);
+    glBindVertexArray(b.vao);
+    glBindBuffer(GL_ARRAY_BUFFER, b.vbo);
+    int stride = 0;
+    for (int n : layout) {
+      stride += n;
+    }
+    int offset = 0;
+    GLuint index = 0;
+    for (int n : layout) {
+      glEnableVertexAttribArray(index);
+      glVertexAttribPointer(index, n, GL_FLOAT, GL_FALSE, stride * static_cast<GLsizei>(sizeof(float)),
+                            reinterpret_cast<const void*>(static_cast<std::uintptr_t>(offset) * sizeof(float)));
+      offset += n;
+      ++index;
+    }
+    b.count = 0;
+  }
+  glBindBuffer(GL_ARRAY_BUFFER, b.vbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.empty() ? nullptr : data.data(),
+               dynamic ? GL_STREAM_DRAW : GL_STATIC_DRAW);
+  int stride = 0;
+  for (int n : layout) {
+    stride += n;
+  }
+  b.count = static_cast<GLsizei>(data.size() / static_cast<std::size_t>(stride));
+}
+
+void release(Buffer& b) {
+  if (b.vao != 0) {
+    glDeleteVertexArrays(1, &b.vao);
+    glDeleteBuffers(1, &b.vbo);
+    b = Buffer{};
+  }
+}
+
+void push_line_vertex(std::vector<float>& out, const Vec3& p, const Vec4f& c) {
+  out.insert(out.end(), {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()), c[0], c[1],
+                         c[2], c[3]});
+}
+
+void push_segments(std::vector<float>& out, const std::vector<Vec3>& points, const Vec4f& color) {
+  for (std::size_t i = 0; i + 1 < points.size(); ++i) {
+    push_line_vertex(out, points[i], color);
+    push_line_vertex(out, points[i + 1], color);
+  }
+}
+
+void push_marker(std::vector<float>& out, const Vec3& p, const Vec4f& c, float radius_px, float style) {
+  out.insert(out.end(), {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()), c[0], c[1],
+                         c[2], c[3], radius_px, style});
+}
+
+std::string format(const char* fmt, double a) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, fmt, a);
+  return buffer;
+}
+
+bool readable(const std::string& path) {
+  std::ifstream in(path);
+  return static_cast<bool>(in);
+}
+
+}  // namespace
+
+struct ReplayRenderer::Impl {
+  RunData run;
+  RenderParams params;
+  std::unique_ptr<GlContext> gl;
+  std::unique_ptr<detail::TerrainSurface> surface;
+  detail::VehicleModel vehicle_model;
+  detail::LayerLegend layer_legend;
+  Eigen::Vector2d offset{0.0, 0.0};  //!< map frame -> scene frame (floats stay precise)
+  double lift_m{0.1};
+  double ui_scale{1.0};
+  int legend_width_px{0};
+  terrain::Image legend;
+
+  GLuint terrain_program{0};
+  GLuint lit_program{0};
+  GLuint line_program{0};
+  GLuint marker_program{0};
+  GLuint terrain_vao{0};
+  GLuint terrain_vbo{0};
+  GLuint terrain_ibo{0};
+  GLuint terrain_texture{0};
+  GLsizei terrain_index_count{0};
+  std::vector<Buffer> vehicle_parts;
+  Buffer cylinder;
+  Buffer trajectory;
+  std::vector<std::size_t> trajectory_end;  //!< line vertices up to each step
+  std::vector<Vec3> trajectory_points;      //!< draped, scene frame
+  std::vector<Buffer> plan_paths;
+  std::vector<Buffer> plan_markers;
+  Buffer dynamic_lines;
+  Buffer dynamic_markers;
+
+  ~Impl() {
+    if (gl && gl->make_current()) {
+      for (Buffer* b : {&cylinder, &trajectory, &dynamic_lines, &dynamic_markers}) {
+        release(*b);
+      }
+      for (auto* list : {&vehicle_parts, &plan_paths, &plan_markers}) {
+        for (Buffer& b : *list) {
+          release(b);
+        }
+      }
+      glDeleteVertexArrays(1, &terrain_vao);
+      glDeleteBuffers(1, &terrain_vbo);
+      glDeleteBuffers(1, &terrain_ibo);
+      glDeleteTextures(1, &terrain_texture);
+      for (GLuint p : {terrain_program, lit_program, line_program, marker_program}) {
+        glDeleteProgram(p);
+      }
+    }
+  }
+
+  Vec3 scene_point(double x, double y, double height_above_ground) const {
+    return {x - offset.x(), y - offset.y(), surface->ground_z(x, y) + height_above_ground};
+  }
+
+  // The polyline through map points, resampled every `step_m` and draped just above the ground.
+  std::vector<Vec3> drape(const std::vector<Eigen::Vector2d>& points) const {
+    std::vector<Vec3> out;
+    const double step_m = 0.5 * run.cost.geometry.resolution_m;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      if (i > 0) {
+        const Eigen::Vector2d a = points[i - 1];
+        const Eigen::Vector2d d = points[i] - a;
+        const int pieces = static_cast<int>(std::ceil(d.norm() / step_m));
+        for (int k = 1; k < pieces; ++k) {
+          const Eigen::Vector2d p = a + d * (static_cast<double>(k) / pieces);
+          out.push_back(scene_point(p.x(), p.y(), lift_m));
+        }
+      }
+      out.push_back(scene_point(points[i].x(), points[i].y(), lift_m));
+    }
+    return out;
+  }
+
+  double vehicle_scale_z() const { return 0.5 * (run.vehicle.length_m + run.vehicle.width_m); }
+
+  // Pose of the vehicle on the ground: heading from the run, pitch and roll from the surface.
+  Eigen::Matrix4d vehicle_transform(std::size_t step) const {
+    const TrajectorySample& s = run.trajectory[step];
+    const double l = run.vehicle.length_m;
+    const double w = run.vehicle.width_m;
+    const Eigen::Vector2d fwd(std::cos(s.heading_rad), std::sin(s.heading_rad));
+    const Eigen::Vector2d left(-fwd.y(), fwd.x());
+    const auto z = [&](const Eigen::Vector2d& p) { return surface->ground_z(p.x(), p.y()); };
+    const Eigen::Vector2d c(s.x_m, s.y_m);
+    const Vec3 f = Vec3(fwd.x() * l, fwd.y() * l, z(c + 0.5 * l * fwd) - z(c - 0.5 * l * fwd)).normalized();
+    const Vec3 lft0 = Vec3(left.x() * w, left.y() * w, z(c + 0.5 * w * left) - z(c - 0.5 * w * left)).normalized();
+    const Vec3 up = f.cross(lft0).normalized();
+    const Vec3 lft = up.cross(f);
+    Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+    m.block<3, 1>(0, 0) = f * l;
+    m.block<3, 1>(0, 1) = lft * w;
+    m.block<3, 1>(0, 2) = up * vehicle_scale_z();
+    m.block<3, 1>(0, 3) = scene_point(s.x_m, s.y_m, 0.0);
+    return m;
+  }
+
+  double vehicle_height_m() const { return vehicle_model.height * vehicle_scale_z(); }
+  double obstacle_height_m(double radius_m) const { return std::max(1.4 * vehicle_height_m(), 0.8 * radius_m); }
+
+  // The camera of a step in the scene frame.
+  Expected<Eigen::Matrix4d> camera_matrix(std::size_t step, const CameraParams& cam) const {
+    const double w = params.width_px;
+    const double h = params.height_px;
+    const Eigen::Vector2d extent = run.cost.geometry.extent_m();
+    const double z_lo = surface->z_min();
+    const double z_hi = surface->z_max() + 2.0 * vehicle_height_m() + 1.0;
+    const auto bounds_far = [&](const Vec3& eye, double& near_m, double& far_m) {
+      far_m = 1.0;
+      for (int corner = 0; corner < 8; ++corner) {
+        const Vec3 p((corner & 1) ? extent.x() / 2 : -extent.x() / 2, (corner & 2) ? extent.y() / 2 : -extent.y() / 2,
+                     (corner & 4) ? z_hi : z_lo);
+        far_m = std::max(far_m, (p - eye).norm() * 1.05);
+      }
+      near_m = std::max(far_m / 4000.0, 0.02);
+    };
+    switch (cam.mode) {
+      case CameraMode::kTop: {
+        const double margin = 14.0 * ui_scale;
+        const double avail_w = w - legend_width_px - 2.0 * margin;
+        const double avail_h = h - 2.0 * margin;
+        const double ppm = std::min(avail_w / extent.x(), avail_h / extent.y());
+        const double cx = margin + 0.5 * avail_w;
+        const double cy = 0.5 * h;
+        const Eigen::Matrix4d view = look_at(Vec3(0, 0, z_hi + 10.0), Vec3(0, 0, z_lo), Vec3(0, 1, 0));
+        return Eigen::Matrix4d(ortho(-cx / ppm, (w - cx) / ppm, -cy / ppm, (h - cy) / ppm, 1.0, z_hi - z_lo + 20.0) * view);
+      }
+      case CameraMode::kOrbit: {
+        const double fov = cam.fov_deg * M_PI / 180.0;
+        const Vec3 target(0.0, 0.0, 0.5 * (z_lo + surface->z_max()));
+        const double radius = 0.5 * Vec3(extent.x(), extent.y(), surface->z_max() - z_lo).norm();
+        const double distance = radius / std::sin(0.5 * fov) * 0.72;
+        const double n = std::max<double>(static_cast<double>(run.trajectory.size()) - 1.0, 1.0);
+        const double azimuth = -0.5 * M_PI - 0.25 * M_PI + 2.0 * M_PI * cam.orbit_revolutions * step / n;
+        const double el = cam.orbit_elevation_deg * M_PI / 180.0;
+        const Vec3 eye = target + distance * Vec3(std::cos(el) * std::cos(azimuth), std::cos(el) * std::sin(azimuth), std::sin(el));
+        double near_m = 0.0;
+        double far_m = 0.0;
+        bounds_far(eye, near_m, far_m);
+        return Eigen::Matrix4d(perspective(fov, w / h, near_m, far_m) * look_at(eye, target, Vec3(0, 0, 1)));
+      }
+      case CameraMode::kChase: {
+        const TrajectorySample& s = run.trajectory[step];
+        Eigen::Vector2d dir(0.0, 0.0);
+        const std::size_t window = static_cast<std::size_t>(std::max(1.0, std::round(1.5 / std::max(run.dt_s, 1e-3))));
+        for (std::size_t k = step >= window ? step - window : 0; k <= step; ++k) {
+          dir += Eigen::Vector2d(std::cos(run.trajectory[k].heading_rad), std::sin(run.trajectory[k].heading_rad));
+        }
+        if (dir.norm() < 1e-9) {
+          dir = Eigen::Vector2d(std::cos(s.heading_rad), std::sin(s.heading_rad));
+        }
+        dir.normalize();
+        const double distance = cam.chase_distance_m > 0.0 ? cam.chase_distance_m : std::max(7.0 * run.vehicle.length_m, 6.0);
+        const Eigen::Vector2d eye_xy = Eigen::Vector2d(s.x_m, s.y_m) - distance * dir;
+        const double ground_here = surface->ground_z(s.x_m, s.y_m);
+        double eye_z = ground_here + 0.5 * distance;
+        eye_z = std::max(eye_z, surface->ground_z(eye_xy.x(), eye_xy.y()) + 0.25 * distance);
+        const Vec3 eye(eye_xy.x() - offset.x(), eye_xy.y() - offset.y(), eye_z);
+        const Eigen::Vector2d ahead = Eigen::Vector2d(s.x_m, s.y_m) + 1.5 * run.vehicle.length_m * dir;
+        const Vec3 target = scene_point(ahead.x(), ahead.y(), 0.5 * vehicle_height_m());
+        double near_m = 0.0;
+        double far_m = 0.0;
+        bounds_far(eye, near_m, far_m);
+        near_m = std::min(near_m, 0.05 * distance);
+        return Eigen::Matrix4d(perspective(cam.fov_deg * M_PI / 180.0, w / h, near_m, far_m) * look_at(eye, target, Vec3(0, 0, 1)));
+      }
+      case CameraMode::kFixed: {
+        const std::optional<CameraPose> pose = cam.fixed ? cam.fixed : run.fixed_camera;
+        if (!pose) {
+          return Error{ErrorCode::kInvalidArgument,
+                       "the fixed camera needs a pose: none given and the run's scene has no camera: {eye, target}"};
+        }
+        const Vec3 off(offset.x(), offset.y(), 0.0);
+        const Vec3 eye = pose->eye_m - off;
+        const Vec3 target = pose->target_m - off;
+        if ((target - eye).norm() < 1e-9) {
+          return Error{ErrorCode::kInvalidArgument, "the fixed camera's eye and target coincide"};
+        }
+        double near_m = 0.0;
+        double far_m = 0.0;
+        bounds_far(eye, near_m, far_m);
+        return Eigen::Matrix4d(perspective(pose->fov_deg * M_PI / 180.0, w / h, near_m, far_m) *
+                               look_at(eye, target, Vec3(0, 0, 1)));
+      }
+    }
+    return Error{ErrorCode::kInvalidArgument, "unknown camera mode"};
+  }
+
+  Status build() {
+    const terrain::GridGeometry& g = run.cost.geometry;
+    offset = g.origin_m + 0.5 * g.extent_m();
+    ui_scale = std::max(1.0, params.height_px / 720.0);
+    const double max_triangles =
+        params.level_of_detail ? static_cast<double>(params.width_px) * params.height_px / params.pixels_per_triangle : 0.0;
+    surface = std::make_unique<detail::TerrainSurface>(run, params.z_scale,
+                                                       detail::choose_lod_stride(g.width, g.height, max_triangles));
+    lift_m = std::max(0.03, 0.2 * g.resolution_m);
+
+    std::string model_path = params.vehicle_model_path;
+    if (model_path.empty()) {
+      model_path = std::string(RIDGELINE_DEFAULT_VEHICLE_MODEL);
+    }
+    if (readable(model_path)) {
+      Expected<detail::VehicleModel> model = detail::load_vehicle_model(model_path);
+      if (!model) {
+        return model.error();
+      }
+      vehicle_model = std::move(*model);
+    } else if (!params.vehicle_model_path.empty()) {
+      return Error{ErrorCode::kIo, params.vehicle_model_path + ": cannot open the vehicle model"};
+    } else {
+      vehicle_model = detail::box_vehicle_model();
+    }
+
+    using namespace detail::shaders;
+    const std::pair<GLuint*, std::array<const char*, 3>> programs[] = {
+        {&terrain_program, {kTerrainVertex, "", kTerrainFragment}},
+        {&lit_program, {kLitVertex, "", kLitFragment}},
+        {&line_program, {kLineVertex, kLineGeometry, kLineFragment}},
+        {&marker_program, {kMarkerVertex, kMarkerGeometry, kMarkerFragment}}};
+    for (const auto& [target, sources] : programs) {
+      Expected<GLuint> p = detail::build_program(sources[0], sources[1], sources[2]);
+      if (!p) {
+        return p.error();
+      }
+      *target = *p;
+    }
+
+    // Terrain mesh and texture.
+    const std::vector<float> vertices = surface->vertices(offset);
+    const std::vector<std::uint32_t> indices = surface->indices();
+    glGenVertexArrays(1, &terrain_vao);
+    glBindVertexArray(terrain_vao);
+    glGenBuffers(1, &terrain_vbo);
+    glBindBuffer(GL_ARRAY_BUFFER, terrain_vbo);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(float)), vertices.data(), GL_STATIC_DRAW);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
+    glGenBuffers(1, &terrain_ibo);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, terrain_ibo);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(std::uint32_t)), indices.data(),
+                 GL_STATIC_DRAW);
+    terrain_index_count = static_cast<GLsizei>(indices.size());
+    GLint max_texture = 0;
+    glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_texture);
+    if (g.width > max_texture || g.height > max_texture) {
+      return Error{ErrorCode::kLimitExceeded, "the grid (" + std::to_string(g.width) + "x" + std::to_string(g.height) +
+                                                  " cells) exceeds this OpenGL's texture limit of " +
+                                                  std::to_string(max_texture)};
+    }
+    const std::vector<std::uint8_t> texels =
+        detail::build_terrain_texture(run, *surface, params.layer, params.colormap, layer_legend);
+    glGenTextures(1, &terrain_texture);
+    glBindTexture(GL_TEXTURE_2D, terrain_texture);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, g.width, g.height, 0, GL_RGBA, GL_UNSIGNED_BYTE, texels.data());
+    glGenerateMipmap(GL_TEXTURE_2D);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+
+    // Vehicle parts and the obstacle cylinder.
+    for (const detail::ModelPart& part : vehicle_model.parts) {
+      Buffer b;
+      upload(b, part.vertices, {3, 3});
+      vehicle_parts.push_back(b);
+    }
+    std::vector<float> cyl;
+    const int segments = 32;
+    for (int i = 0; i < segments; ++i) {
+      const double a0 = 2.0 * M_PI * i / segments;
+      const double a1 = 2.0 * M_PI * (i + 1) / segments;
+      const float c0 = static_cast<float>(std::cos(a0));
+      const float s0 = static_cast<float>(std::sin(a0));
+      const float c1 = static_cast<float>(std::cos(a1));
+      const float s1 = static_cast<float>(std::sin(a1));
+      cyl.insert(cyl.end(), {c0, s0, 0, c0, s0, 0, c1, s1, 0, c1, s1, 0, c1, s1, 1, c1, s1, 0,
+                             c0, s0, 0, c0, s0, 0, c1, s1, 1, c1, s1, 0, c0, s0, 1, c0, s0, 0,
+                             0,  0,  1, 0,  0,  1, c0, s0, 1, 0,  0,  1, c1, s1, 1, 0,  0,  1});
+    }
+    upload(cylinder, cyl, {3, 3});
+
+    // The trajectory, draped, with the line vertex count at each step.
+    std::vector<Eigen::Vector2d> xy;
+    for (const TrajectorySample& s : run.trajectory) {
+      xy.emplace_back(s.x_m, s.y_m);
+    }
+    std::vector<float> traj;
+    trajectory_end.assign(run.trajectory.size(), 0);
+    trajectory_points.clear();
+    for (std::size_t i = 0; i < xy.size(); ++i) {
+      std::vector<Vec3> piece = i == 0 ? std::vector<Vec3>{} : drape({xy[i - 1], xy[i]});
+      push_segments(traj, piece, kTrajectoryColor);
+      trajectory_end[i] = traj.size() / 7;
+      trajectory_points.push_back(scene_point(xy[i].x(), xy[i].y(), lift_m));
+    }
+    upload(trajectory, traj, {3, 4});
+
+    // Plans: path lines and waypoint markers.
+    for (const PlanRecord& plan : run.plans) {
+      std::vector<float> lines;
+      push_segments(lines, drape(plan.path), kPathColor);
+      Buffer path;
+      upload(path, lines, {3, 4});
+      plan_paths.push_back(path);
+      std::vector<float> markers;
+      for (const Eigen::Vector2d& w : plan.waypoints) {
+        push_marker(markers, scene_point(w.x(), w.y(), lift_m), kWaypointColor, static_cast<float>(5.0 * ui_scale), 0.0F);
+      }
+      Buffer m;
+      upload(m, markers, {3, 4, 2});
+      plan_markers.push_back(m);
+    }
+    build_legend();
+    return {};
+  }
+
+  void build_legend() {
+    if (!params.overlay) {
+      legend_width_px = 0;
+      return;
+    }
+    const int scale = static_cast<int>(ui_scale + 0.5);
+    terrain::Image scratch(400 * scale, params.height_px, 3, 255);
+    int widest = 0;
+    int y = 10 * scale;
+    const int x = 10 * scale;
+    if (layer_legend.colorbar) {
+      const int bar = std::min(220 * scale, params.height_px / 3);
+      widest = std::max(widest, draw_colorbar(scratch, x, y, bar, params.colormap, layer_legend.min_value,
+                                              layer_legend.max_value, layer_legend.title, scale));
+      y += Font::text_height_px(layer_legend.title, scale) + bar + 16 * scale;
+    }
+    if (!layer_legend.entries.empty()) {
+      const std::string title = layer_legend.colorbar ? "" : layer_legend.title;
+      widest = std::max(widest, draw_categorical_legend(scratch, x, y, layer_legend.entries, title, scale));
+      y += (title.empty() ? 0 : Font::text_height_px(title, scale) + 6 * scale) +
+           static_cast<int>(layer_legend.entries.size()) * 15 * scale + 8 * scale;
+    }
+    const std::vector<LegendEntry> symbols = {{to_rgb(kPathColor), "planned path"},   {to_rgb(kWaypointColor), "waypoints"},
+                                              {to_rgb(kSubgoalColor), "sub-goal"},     {to_rgb(kTrajectoryColor), "driven"},
+                                              {to_rgb(kObstacleColor), "moving obst."}, {to_rgb(kStartColor), "start"}};
+    widest = std::max(widest, draw_categorical_legend(scratch, x, y, symbols, "", scale));
+    y += static_cast<int>(symbols.size()) * 15 * scale;
+    const int w = widest + 20 * scale;
+    const int h = y + 6 * scale;
+    legend = terrain::Image(w, h, 3);
+    for (int row = 0; row < h; ++row) {
+      std::copy_n(scratch.at(0, row), static_cast<std::size_t>(w) * 3, legend.at(0, row));
+    }
+    legend_width_px = w + 14 * scale;
+  }
+
+  void set_mvp(GLuint program, const Eigen::Matrix4d& mvp) const {
+    const Eigen::Matrix4f m = mvp.cast<float>();
+    glUniformMatrix4fv(glGetUniformLocation(program, "u_mvp"), 1, GL_FALSE, m.data());
+  }
+
+  void draw_lines(const Buffer& b, GLint first, GLsizei count, const Eigen::Matrix4d& vp, double radius_px, bool casing,
+                  double bias, const Vec4f* color = nullptr) const {
+    if (count < 2) {
+      return;
+    }
+    glUseProgram(line_program);
+    set_mvp(line_program, vp);
+    glUniform2f(glGetUniformLocation(line_program, "u_viewport"), static_cast<float>(params.width_px),
+                static_cast<float>(params.height_px));
+    glUniform1f(glGetUniformLocation(line_program, "u_depth_bias"), static_cast<float>(bias));
+    glBindVertexArray(b.vao);
+    if (casing) {
+      glUniform1i(glGetUniformLocation(line_program, "u_use_override"), 1);
+      glUniform4fv(glGetUniformLocation(line_program, "u_override"), 1, kCasingColor.data());
+      glUniform1f(glGetUniformLocation(line_program, "u_radius_px"), static_cast<float>(radius_px + 1.3 * ui_scale));
+      glDrawArrays(GL_LINES, first, count);
+    }
+    glUniform1i(glGetUniformLocation(line_program, "u_use_override"), color != nullptr ? 1 : 0);
+    if (color != nullptr) {
+      glUniform4fv(glGetUniformLocation(line_program, "u_override"), 1, color->data());
+    }
+    glUniform1f(glGetUniformLocation(line_program, "u_radius_px"), static_cast<float>(radius_px));
+    glDrawArrays(GL_LINES, first, count);
+  }
+
+  void draw_markers(const Buffer& b, const Eigen::Matrix4d& vp, double bias) const {
+    if (b.count == 0) {
+      return;
+    }
+    glUseProgram(marker_program);
+    set_mvp(marker_program, vp);
+    glUniform2f(glGetUniformLocation(marker_program, "u_viewport"), static_cast<float>(params.width_px),
+                static_cast<float>(params.height_px));
+    glUniform1f(glGetUniformLocation(marker_program, "u_depth_bias"), static_cast<float>(bias));
+    glBindVertexArray(b.vao);
+    glDrawArrays(GL_POINTS, 0, b.count);
+  }
+
+  void draw_solid(const Buffer& b, const Eigen::Matrix4d& vp, const Eigen::Matrix4d& model, const Eigen::Vector3f& color) const {
+    glUseProgram(lit_program);
+    set_mvp(lit_program, vp * model);
+    const Eigen::Matrix3f normal = model.block<3, 3>(0, 0).inverse().transpose().cast<float>();
+    glUniformMatrix3fv(glGetUniformLocation(lit_program, "u_normal_matrix"), 1, GL_FALSE, normal.data());
+    const Eigen::Vector3f light = Eigen::Vector3f(-0.45F, 0.55F, 0.70F).normalized();
+    glUniform3fv(glGetUniformLocation(lit_program, "u_light"), 1, light.data());
+    const Eigen::Vector4f c(color.x(), color.y(), color.z(), 1.0F);
+    glUniform4fv(glGetUniformLocation(lit_program, "u_color"), 1, c.data());
+    glBindVertexArray(b.vao);
+    glDrawArrays(GL_TRIANGLES, 0, b.count);
+  }
+
+  void draw_obstacle(const ObstacleSample& o, const Eigen::Matrix4d& vp) const {
+    Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+    m(0, 0) = o.radius_m;
+    m(1, 1) = o.radius_m;
+    m(2, 2) = obstacle_height_m(o.radius_m);
+    m.block<3, 1>(0, 3) = scene_point(o.x_m, o.y_m, 0.0) - Vec3(0, 0, 0.2 * o.radius_m);
+    m(2, 2) += 0.2 * o.radius_m;
+    draw_solid(cylinder, vp, m, kObstacleColor.head<3>());
+  }
+
+  void begin_frame(bool perspective_camera) const {
+    if (perspective_camera) {
+      glClearColor(0.80F, 0.86F, 0.92F, 1.0F);
+    } else {
+      glClearColor(0.97F, 0.97F, 0.96F, 1.0F);
+    }
+    glDepthMask(GL_TRUE);  // glClear honours the depth mask, which the overlays turn off
+  }
+
+  void draw_terrain(const Eigen::Matrix4d& vp) const {
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LEQUAL);
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
+    glDisable(GL_CULL_FACE);
+    glUseProgram(terrain_program);
+    set_mvp(terrain_program, vp);
+    const terrain::GridGeometry& g = run.cost.geometry;
+    const Eigen::Vector2d origin = g.origin_m - offset;
+    glUniform2f(glGetUniformLocation(terrain_program, "u_uv_origin"), static_cast<float>(origin.x()),
+                static_cast<float>(origin.y()));
+    glUniform2f(glGetUniformLocation(terrain_program, "u_uv_scale"), static_cast<float>(1.0 / g.extent_m().x()),
+                static_cast<float>(1.0 / g.extent_m().y()));
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, terrain_texture);
+    glUniform1i(glGetUniformLocation(terrain_program, "u_texture"), 0);
+    glBindVertexArray(terrain_vao);
+    glDrawElements(GL_TRIANGLES, terrain_index_count, GL_UNSIGNED_INT, nullptr);
+  }
+
+  void draw_vehicle(std::size_t step, const Eigen::Matrix4d& vp) const {
+    const Eigen::Matrix4d m = vehicle_transform(step);
+    for (std::size_t i = 0; i < vehicle_parts.size(); ++i) {
+      draw_solid(vehicle_parts[i], vp, m, vehicle_model.parts[i].color);
+    }
+  }
+
+  void begin_overlays() const {
+    glEnable(GL_BLEND);
+    glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    glDepthMask(GL_FALSE);
+  }
+
+  std::size_t plan_index_at(double t_s) const {
+    const PlanRecord& plan = run.plan_at(t_s);
+    return static_cast<std::size_t>(&plan - run.plans.data());
+  }
+
+  void paste_legend(terrain::Image& image) const {
+    if (!params.overlay || legend.width == 0) {
+      return;
+    }
+    const int scale = static_cast<int>(ui_scale + 0.5);
+    const int x0 = image.width - legend.width - 8 * scale;
+    const int y0 = 8 * scale;
+    blend_rect(image, x0 - 2, y0 - 2, x0 + legend.width + 2, y0 + legend.height + 2, {40, 40, 40}, 0.5);
+    for (int y = 0; y < legend.height && y0 + y < image.height; ++y) {
+      for (int x = 0; x < legend.width && x0 + x < image.width; ++x) {
+        const std::uint8_t* s = legend.at(x, y);
+        std::uint8_t* d = image.at(x0 + x, y0 + y);
+        for (int c = 0; c < 3; ++c) {
+          d[c] = static_cast<std::uint8_t>((s[c] * 9 + d[c]) / 10);
+        }
+      }
+    }
+  }
+
+  void paste_text(terrain::Image& image, const std::string& text) const {
+    if (!params.overlay) {
+      return;
+    }
+    const int scale = static_cast<int>(ui_scale + 0.5) * (params.height_px >= 480 ? 2 : 1);
+    const int pad = 6 * scale;
+    const int x0 = 8 * static_cast<int>(ui_scale + 0.5);
+    const int y0 = x0;
+    blend_rect(image, x0, y0, x0 + Font::text_width_px(text, scale) + 2 * pad,
+               y0 + Font::text_height_px(text, scale) + 2 * pad, {15, 18, 24}, 0.72);
+    draw_text(image, x0 + pad, y0 + pad, text, {255, 255, 255}, scale);
+  }
+
+  Expected<terrain::Image> frame(std::size_t step, const CameraParams& cam) {
+    if (!gl->make_current()) {
+      return Error{ErrorCode::kUnsupported, "cannot bind the OSMesa context to this thread"};
+    }
+    Expected<Eigen::Matrix4d> vp_or = camera_matrix(step, cam);
+    if (!vp_or) {
+      return vp_or.error();
+    }
+    const Eigen::Matrix4d& vp = *vp_or;
+    const bool persp = cam.mode != CameraMode::kTop;
+    begin_frame(persp);
+    gl->make_current();
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    draw_terrain(vp);
+    const TrajectorySample& s = run.trajectory[step];
+    for (const ObstacleSample& o : run.obstacles[step]) {
+      draw_obstacle(o, vp);
+    }
+    draw_vehicle(step, vp);
+
+    begin_overlays();
+    const double bias = persp ? 2e-5 : 1e-3;
+    const std::size_t plan = plan_index_at(s.t_s);
+    const double line_r = 2.2 * ui_scale;
+    draw_lines(plan_paths[plan], 0, plan_paths[plan].count, vp, line_r, true, bias);
+    draw_lines(trajectory, 0, static_cast<GLsizei>(trajectory_end[step]), vp, line_r * 1.1, true, bias * 1.5);
+
+    // motion trails of the moving obstacles
+    std::vector<float> lines;
+    const std::size_t trail_steps = static_cast<std::size_t>(std::round(params.trail_s / std::max(run.dt_s, 1e-3)));
+    for (const ObstacleSample& o : run.obstacles[step]) {
+      std::vector<Vec3> points;
+      std::vector<float> alphas;
+      const std::size_t first = step >= trail_steps ? step - trail_steps : 0;
+      for (std::size_t k = first; k <= step; ++k) {
+        for (const ObstacleSample& q : run.obstacles[k]) {
+          if (q.id == o.id) {
+            points.push_back(scene_point(q.x_m, q.y_m, lift_m));
+            alphas.push_back(static_cast<float>(0.9 * (static_cast<double>(k - first) + 1.0) / (step - first + 1.0)));
+          }
+        }
+      }
+      for (std::size_t i = 0; i + 1 < points.size(); ++i) {
+        Vec4f c = kObstacleColor;
+        c[3] = alphas[i];
+        push_line_vertex(lines, points[i], c);
+        c[3] = alphas[i + 1];
+        push_line_vertex(lines, points[i + 1], c);
+      }
+    }
+    upload(dynamic_lines, lines, {3, 4}, true);
+    draw_lines(dynamic_lines, 0, dynamic_lines.count, vp, 1.8 * ui_scale, false, bias);
+
+    draw_markers(plan_markers[plan], vp, bias * 2);
+    std::vector<float> markers;
+    const PlanRecord& active = run.plans[plan];
+    push_marker(markers, scene_point(run.start_m.x(), run.start_m.y(), lift_m), kStartColor,
+                static_cast<float>(6.0 * ui_scale), 0.0F);
+    push_marker(markers, scene_point(run.goal_m.x(), run.goal_m.y(), lift_m), kGoalColor,
+                static_cast<float>(7.0 * ui_scale), 2.0F);
+    if (s.subgoal >= 0 && static_cast<std::size_t>(s.subgoal) < active.waypoints.size()) {
+      const Eigen::Vector2d& g = active.waypoints[static_cast<std::size_t>(s.subgoal)];
+      push_marker(markers, scene_point(g.x(), g.y(), lift_m), kSubgoalColor, static_cast<float>(11.0 * ui_scale), 1.0F);
+    }
+    upload(dynamic_markers, markers, {3, 4, 2}, true);
+    draw_markers(dynamic_markers, vp, bias * 3);
+
+    terrain::Image image;
+    gl->read_rgb(image);
+    paste_legend(image);
+    std::string text = "t    " + format("%.1f s", s.t_s) + "\nv    " + format("%.2f m/s", s.speed_mps) + "\nmode " + s.mode;
+    if (!active.waypoints.empty()) {
+      text += "\nwp   " + std::to_string(std::min<int>(s.subgoal + 1, static_cast<int>(active.waypoints.size()))) + "/" +
+              std::to_string(active.waypoints.size());
+    }
+    paste_text(image, text);
+    return image;
+  }
+
+  Expected<terrain::Image> summary(const CameraParams& cam) {
+    if (!gl->make_current()) {
+      return Error{ErrorCode::kUnsupported, "cannot bind the OSMesa context to this thread"};
+    }
+    const std::size_t last = run.trajectory.size() - 1;
+    Expected<Eigen::Matrix4d> vp_or = camera_matrix(last, cam);
+    if (!vp_or) {
+      return vp_or.error();
+    }
+    const Eigen::Matrix4d& vp = *vp_or;
+    const bool persp = cam.mode != CameraMode::kTop;
+    begin_frame(persp);
+    gl->make_current();
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    draw_terrain(vp);
+    for (const ObstacleSample& o : run.obstacles[last]) {
+      draw_obstacle(o, vp);
+    }
+    draw_vehicle(last, vp);
+    begin_overlays();
+    const double bias = persp ? 2e-5 : 1e-3;
+    // earlier plans faded, the last plan in full
+    for (std::size_t p = 0; p + 1 < plan_paths.size(); ++p) {
+      draw_lines(plan_paths[p], 0, plan_paths[p].count, vp, 1.4 * ui_scale, false, bias, &kOldPathColor);
+    }
+    const std::size_t final_plan = plan_paths.size() - 1;
+    draw_lines(plan_paths[final_plan], 0, plan_paths[final_plan].count, vp, 2.2 * ui_scale, true, bias);
+    draw_lines(trajectory, 0, static_cast<GLsizei>(trajectory_end[last]), vp, 2.4 * ui_scale, true, bias * 1.5);
+    // the full tracks of the moving obstacles
+    std::vector<float> lines;
+    std::map<int, Vec3> previous;
+    for (std::size_t k = 0; k <= last; ++k) {
+      for (const ObstacleSample& o : run.obstacles[k]) {
+        const Vec3 p = scene_point(o.x_m, o.y_m, lift_m);
+        const auto it = previous.find(o.id);
+        if (it != previous.end()) {
+          Vec4f c = kObstacleColor;
+          c[3] = 0.55F;
+          push_line_vertex(lines, it->second, c);
+          push_line_vertex(lines, p, c);
+        }
+        previous[o.id] = p;
+      }
+    }
+    upload(dynamic_lines, lines, {3, 4}, true);
+    draw_lines(dynamic_lines, 0, dynamic_lines.count, vp, 1.2 * ui_scale, false, bias);
+    draw_markers(plan_markers[final_plan], vp, bias * 2);
+    std::vector<float> markers;
+    push_marker(markers, scene_point(run.start_m.x(), run.start_m.y(), lift_m), kStartColor,
+                static_cast<float>(6.0 * ui_scale), 0.0F);
+    push_marker(markers, scene_point(run.goal_m.x(), run.goal_m.y(), lift_m), kGoalColor,
+                static_cast<float>(7.0 * ui_scale), 2.0F);
+    for (const RunEvent& e : run.events) {
+      Vec4f color;
+      float style = 0.0F;
+      if (e.type == "collision") {
+        color = kCollisionColor;
+        style = 2.0F;
+      } else if (e.type == "replan") {
+        color = kReplanColor;
+      } else if (e.type == "local_minimum") {
+        color = kMinimumColor;
+      } else {
+        continue;
+      }
+      const auto it = std::lower_bound(run.trajectory.begin(), run.trajectory.end(), e.t_s,
+                                       [](const TrajectorySample& s, double t) { return s.t_s < t; });
+      const TrajectorySample& s = it == run.trajectory.end() ? run.trajectory.back() : *it;
+      push_marker(markers, scene_point(s.x_m, s.y_m, lift_m), color, static_cast<float>(6.0 * ui_scale), style);
+    }
+    upload(dynamic_markers, markers, {3, 4, 2}, true);
+    draw_markers(dynamic_markers, vp, bias * 3);
+
+    terrain::Image image;
+    gl->read_rgb(image);
+    paste_legend(image);
+    const TrajectorySample& end = run.trajectory[last];
+    std::string text = "run  " + run.status + "\ntime " + format("%.1f s", end.t_s) + "\npath " +
+                       format("%.1f m", run.path_length_m) + "\nreplans " + std::to_string(run.replan_count);
+    paste_text(image, text);
+    return image;
+  }
+};
+
+ReplayRenderer::ReplayRenderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+ReplayRenderer::~ReplayRenderer() = default;
+
+Expected<std::unique_ptr<ReplayRenderer>> ReplayRenderer::create(const RunData& run, const RenderParams& params) {
+  if (run.trajectory.empty() || run.plans.empty() || run.cost.geometry.empty()) {
+    return Error{ErrorCode::kInvalidArgument, "the run has no trajectory, plan or grid to render"};
+  }
+  if (run.obstacles.size() != run.trajectory.size()) {
+    return Error{ErrorCode::kInvalidArgument, "the run's obstacles are not grouped per trajectory step"};
+  }
+  if (!(params.z_scale > 0.0) || !(params.pixels_per_triangle > 0.0) || !(params.trail_s >= 0.0)) {
+    return Error{ErrorCode::kInvalidArgument, "z_scale and pixels_per_triangle must be positive, trail_s >= 0"};
+  }
+  auto impl = std::make_unique<Impl>();
+  impl->run = run;
+  impl->params = params;
+  Expected<std::unique_ptr<GlContext>> gl = GlContext::create(params.width_px, params.height_px, params.msaa_samples);
+  if (!gl) {
+    return gl.error();
+  }
+  impl->gl = std::move(*gl);
+  const Status built = impl->build();
+  if (!built) {
+    return built.error();
+  }
+  return std::unique_ptr<ReplayRenderer>(new ReplayRenderer(std::move(impl)));
+}
+
+std::size_t ReplayRenderer::step_count() const { return impl_->run.trajectory.size(); }
+
+Expected<terrain::Image> ReplayRenderer::render_frame(std::size_t step, const CameraParams& camera) {
+  if (step >= step_count()) {
+    return Error{ErrorCode::kInvalidArgument,
+                 "step " + std::to_string(step) + " is past the trajectory's " + std::to_string(step_count()) + " steps"};
+  }
+  return impl_->frame(step, camera);
+}
+
+Expected<terrain::Image> ReplayRenderer::render_summary(const CameraParams& camera) { return impl_->summary(camera); }
+
+Expected<Eigen::Matrix4d> ReplayRenderer::view_projection(std::size_t step, const CameraParams& camera) const {
+  if (step >= step_count()) {
+    return Error{ErrorCode::kInvalidArgument, "step " + std::to_string(step) + " is past the trajectory"};
+  }
+  Expected<Eigen::Matrix4d> vp = impl_->camera_matrix(step, camera);
+  if (!vp) {
+    return vp.error();
+  }
+  Eigen::Matrix4d to_scene = Eigen::Matrix4d::Identity();
+  to_scene(0, 3) = -impl_->offset.x();
+  to_scene(1, 3) = -impl_->offset.y();
+  return Eigen::Matrix4d(*vp * to_scene);
+}
+
+double ReplayRenderer::ground_z(double x_m, double y_m) const { return impl_->surface->ground_z(x_m, y_m); }
+std::size_t ReplayRenderer::terrain_triangle_count() const { return impl_->surface->triangle_count(); }
+int ReplayRenderer::terrain_lod_stride() const { return impl_->surface->stride(); }
+
+}  // namespace ridgeline::render

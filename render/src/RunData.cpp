@@ -1,0 +1,413 @@
+#include "ridgeline/render/RunData.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace ridgeline::render {
+namespace {
+
+using nlohmann::json;
+
+Error io_error(const std::string& message) { return Error{ErrorCode::kIo, message}; }
+Error parse_error(const std::string& message) { return Error{ErrorCode::kParse, message}; }
+
+bool file_exists(const std::string& path) {
+  std::ifstream in(path);
+  return static_cast<bool>(in);
+}
+
+Expected<json> read_json(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) {
+    return io_error(path + ": cannot open");
+  }
+  try {
+    return json::parse(in);
+  } catch (const json::exception& e) {
+    return parse_error(path + ": not valid JSON: " + e.what());
+  }
+}
+
+// Splits one CSV line on commas (the run files never quote fields).
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> fields;
+  std::string field;
+  std::istringstream in(line);
+  while (std::getline(in, field, ',')) {
+    while (!field.empty() && (field.back() == '\r' || field.back() == ' ')) {
+      field.pop_back();
+    }
+    fields.push_back(field);
+  }
+  if (!line.empty() && line.back() == ',') {
+    fields.emplace_back();
+  }
+  return fields;
+}
+
+// A CSV file as a header-to-column map and rows of fields.
+struct Csv {
+  std::map<std::string, std::size_t> columns;
+  std::vector<std::vector<std::string>> rows;
+  std::vector<int> line_numbers;
+};
+
+Expected<Csv> read_csv(const std::string& path, const std::vector<std::string>& required) {
+  std::ifstream in(path);
+  if (!in) {
+    return io_error(path + ": cannot open");
+  }
+  Csv csv;
+  std::string line;
+  if (!std::getline(in, line)) {
+    return parse_error(path + ": empty file, expected a header line");
+  }
+  const std::vector<std::string> header = split_csv(line);
+  for (std::size_t i = 0; i < header.size(); ++i) {
+    csv.columns[header[i]] = i;
+  }
+  for (const std::string& name : required) {
+    if (csv.columns.count(name) == 0) {
+      return parse_error(path + ": line 1: missing column '" + name + "'");
+    }
+  }
+  int line_number = 1;
+  while (std::getline(in, line)) {
+    ++line_number;
+    if (line.empty() || line == "\r") {
+      continue;
+    }
+    std::vector<std::string> fields = split_csv(line);
+    if (fields.size() < header.size()) {
+      return parse_error(path + ": line " + std::to_string(line_number) + ": expected " +
+                         std::to_string(header.size()) + " fields, got " + std::to_string(fields.size()));
+    }
+    csv.rows.push_back(std::move(fields));
+    csv.line_numbers.push_back(line_number);
+  }
+  return csv;
+}
+
+// Reads a number from a CSV field; `where` names the file and line in the error.
+bool parse_number(const std::string& text, double& value) {
+  if (text.empty()) {
+    return false;
+  }
+  char* end = nullptr;
+  value = std::strtod(text.c_str(), &end);
+  return end != nullptr && *end == '\0';
+}
+
+Expected<std::vector<Eigen::Vector2d>> read_points(const json& j, const std::string& where) {
+  std::vector<Eigen::Vector2d> points;
+  if (!j.is_array()) {
+    return parse_error(where + ": expected an array of [x, y]");
+  }
+  for (const json& p : j) {
+    if (!p.is_array() || p.size() < 2 || !p[0].is_number() || !p[1].is_number()) {
+      return parse_error(where + ": expected [x, y] numbers, got " + p.dump());
+    }
+    points.emplace_back(p[0].get<double>(), p[1].get<double>());
+  }
+  return points;
+}
+
+Expected<CameraPose> camera_from_json(const json& j, const std::string& where) {
+  CameraPose pose;
+  for (const char* key : {"eye", "target"}) {
+    if (!j.contains(key) || !j[key].is_array() || j[key].size() != 3) {
+      return parse_error(where + ": camera." + key + " must be [x, y, z]");
+    }
+  }
+  pose.eye_m = {j["eye"][0].get<double>(), j["eye"][1].get<double>(), j["eye"][2].get<double>()};
+  pose.target_m = {j["target"][0].get<double>(), j["target"][1].get<double>(), j["target"][2].get<double>()};
+  pose.fov_deg = j.value("fov_deg", 45.0);
+  return pose;
+}
+
+// The scene file's `camera:` (or `render: camera:`) mapping, if there is one.
+Expected<std::optional<CameraPose>> camera_from_scene(const std::string& path) {
+  try {
+    const YAML::Node root = YAML::LoadFile(path);
+    YAML::Node cam = root["camera"];
+    if (!cam && root["render"]) {
+      cam = root["render"]["camera"];
+    }
+    if (!cam) {
+      return std::optional<CameraPose>{};
+    }
+    CameraPose pose;
+    const YAML::Node eye = cam["eye"];
+    const YAML::Node target = cam["target"];
+    if (!eye || !target || eye.size() != 3 || target.size() != 3) {
+      return parse_error(path + ": camera: needs eye: [x, y, z] and target: [x, y, z]");
+    }
+    pose.eye_m = {eye[0].as<double>(), eye[1].as<double>(), eye[2].as<double>()};
+    pose.target_m = {target[0].as<double>(), target[1].as<double>(), target[2].as<double>()};
+    if (cam["fov_deg"]) {
+      pose.fov_deg = cam["fov_deg"].as<double>();
+    }
+    return std::optional<CameraPose>{pose};
+  } catch (const YAML::Exception& e) {
+    return parse_error(path + ": " + e.what());
+  }
+}
+
+Status read_run_json(const std::string& path, RunData& run) {
+  Expected<json> doc = read_json(path);
+  if (!doc) {
+    return doc.error();
+  }
+  const json& j = *doc;
+  if (!j.is_object()) {
+    return parse_error(path + ": expected a JSON object");
+  }
+  try {
+    run.status = j.value("status", std::string("unknown"));
+    run.time_to_goal_s = j.value("time_to_goal_s", 0.0);
+    run.path_length_m = j.value("path_length_m", 0.0);
+    run.replan_count = j.value("replans", 0);
+    run.dt_s = j.value("dt_s", 0.1);
+    if (j.contains("start")) {
+      run.start_m = {j["start"][0].get<double>(), j["start"][1].get<double>()};
+    }
+    if (j.contains("goal")) {
+      run.goal_m = {j["goal"][0].get<double>(), j["goal"][1].get<double>()};
+    }
+    if (j.contains("vehicle")) {
+      const json& v = j["vehicle"];
+      run.vehicle.length_m = v.value("length_m", run.vehicle.length_m);
+      run.vehicle.width_m = v.value("width_m", run.vehicle.width_m);
+      run.vehicle.footprint_radius_m =
+          v.value("footprint_radius_m", 0.5 * std::hypot(run.vehicle.length_m, run.vehicle.width_m));
+      run.vehicle.max_speed_mps = v.value("max_speed_mps", run.vehicle.max_speed_mps);
+    }
+    if (run.vehicle.length_m <= 0.0 || run.vehicle.width_m <= 0.0) {
+      return parse_error(path + ": vehicle length_m and width_m must be positive");
+    }
+    if (j.contains("scene") && j["scene"].is_string()) {
+      run.scene_path = j["scene"].get<std::string>();
+    }
+    if (j.contains("camera")) {
+      Expected<CameraPose> pose = camera_from_json(j["camera"], path);
+      if (!pose) {
+        return pose.error();
+      }
+      run.fixed_camera = *pose;
+    }
+  } catch (const json::exception& e) {
+    return parse_error(path + ": " + e.what());
+  }
+  return {};
+}
+
+Status read_trajectory(const std::string& path, RunData& run) {
+  const std::vector<std::string> cols = {"t", "x", "y", "z", "heading", "speed", "subgoal", "mode"};
+  Expected<Csv> csv = read_csv(path, cols);
+  if (!csv) {
+    return csv.error();
+  }
+  const auto col = [&](const std::string& name) { return csv->columns.at(name); };
+  const bool has_ds = csv->columns.count("dist_static") != 0;
+  const bool has_dm = csv->columns.count("dist_moving") != 0;
+  for (std::size_t r = 0; r < csv->rows.size(); ++r) {
+    const std::vector<std::string>& f = csv->rows[r];
+    const std::string where = path + ": line " + std::to_string(csv->line_numbers[r]);
+    TrajectorySample s;
+    double subgoal = 0.0;
+    if (!parse_number(f[col("t")], s.t_s) || !parse_number(f[col("x")], s.x_m) || !parse_number(f[col("y")], s.y_m) ||
+        !parse_number(f[col("z")], s.z_m) || !parse_number(f[col("heading")], s.heading_rad) ||
+        !parse_number(f[col("speed")], s.speed_mps) || !parse_number(f[col("subgoal")], subgoal)) {
+      return parse_error(where + ": t, x, y, z, heading, speed and subgoal must be numbers");
+    }
+    s.subgoal = static_cast<int>(subgoal);
+    if (has_ds) {
+      parse_number(f[col("dist_static")], s.dist_static_m);
+    }
+    if (has_dm) {
+      parse_number(f[col("dist_moving")], s.dist_moving_m);
+    }
+    s.mode = f[col("mode")];
+    if (!run.trajectory.empty() && s.t_s < run.trajectory.back().t_s) {
+      return parse_error(where + ": time goes backwards (" + f[col("t")] + ")");
+    }
+    run.trajectory.push_back(std::move(s));
+  }
+  if (run.trajectory.empty()) {
+    return parse_error(path + ": no trajectory rows");
+  }
+  return {};
+}
+
+Status read_obstacles(const std::string& path, RunData& run) {
+  run.obstacles.assign(run.trajectory.size(), {});
+  if (!file_exists(path)) {
+    return {};
+  }
+  Expected<Csv> csv = read_csv(path, {"t", "id", "x", "y", "radius"});
+  if (!csv) {
+    return csv.error();
+  }
+  const auto& c = csv->columns;
+  // Each row goes to the trajectory step with the nearest time (steps share the same t).
+  const double tolerance = 0.5 * std::max(run.dt_s, 1e-6);
+  for (std::size_t r = 0; r < csv->rows.size(); ++r) {
+    const std::vector<std::string>& f = csv->rows[r];
+    double t = 0.0;
+    double id = 0.0;
+    ObstacleSample o;
+    if (!parse_number(f[c.at("t")], t) || !parse_number(f[c.at("id")], id) || !parse_number(f[c.at("x")], o.x_m) ||
+        !parse_number(f[c.at("y")], o.y_m) || !parse_number(f[c.at("radius")], o.radius_m)) {
+      return parse_error(path + ": line " + std::to_string(csv->line_numbers[r]) + ": t, id, x, y, radius must be numbers");
+    }
+    o.id = static_cast<int>(id);
+    const auto it = std::lower_bound(run.trajectory.begin(), run.trajectory.end(), t,
+                                     [](const TrajectorySample& s, double v) { return s.t_s < v; });
+    std::size_t best = static_cast<std::size_t>(it - run.trajectory.begin());
+    if (best == run.trajectory.size() || (best > 0 && t - run.trajectory[best - 1].t_s < run.trajectory[best].t_s - t)) {
+      best = best == 0 ? 0 : best - 1;
+    }
+    if (std::abs(run.trajectory[best].t_s - t) <= tolerance) {
+      run.obstacles[best].push_back(o);
+    }
+  }
+  return {};
+}
+
+Status read_plan(const std::string& path, RunData& run) {
+  Expected<json> doc = read_json(path);
+  if (!doc) {
+    return doc.error();
+  }
+  const json& j = *doc;
+  PlanRecord first;
+  if (!j.is_object() || !j.contains("path")) {
+    return parse_error(path + ": expected an object with 'path'");
+  }
+  Expected<std::vector<Eigen::Vector2d>> p = read_points(j["path"], path + ": path");
+  if (!p) {
+    return p.error();
+  }
+  first.path = std::move(*p);
+  if (j.contains("waypoints")) {
+    Expected<std::vector<Eigen::Vector2d>> w = read_points(j["waypoints"], path + ": waypoints");
+    if (!w) {
+      return w.error();
+    }
+    first.waypoints = std::move(*w);
+  }
+  run.plans.push_back(std::move(first));
+  if (j.contains("replans") && j["replans"].is_array()) {
+    for (const json& r : j["replans"]) {
+      PlanRecord rec;
+      rec.t_s = r.value("t", 0.0);
+      Expected<std::vector<Eigen::Vector2d>> rp = read_points(r.value("path", json::array()), path + ": replans.path");
+      Expected<std::vector<Eigen::Vector2d>> rw =
+          read_points(r.value("waypoints", json::array()), path + ": replans.waypoints");
+      if (!rp || !rw) {
+        return !rp ? rp.error() : rw.error();
+      }
+      rec.path = std::move(*rp);
+      rec.waypoints = std::move(*rw);
+      run.plans.push_back(std::move(rec));
+    }
+  }
+  std::stable_sort(run.plans.begin() + 1, run.plans.end(),
+                   [](const PlanRecord& a, const PlanRecord& b) { return a.t_s < b.t_s; });
+  return {};
+}
+
+Status read_events(const std::string& path, RunData& run) {
+  if (!file_exists(path)) {
+    return {};
+  }
+  Expected<json> doc = read_json(path);
+  if (!doc) {
+    return doc.error();
+  }
+  if (!doc->is_array()) {
+    return parse_error(path + ": expected a JSON array of events");
+  }
+  for (const json& e : *doc) {
+    if (e.is_object()) {
+      run.events.push_back({e.value("t", 0.0), e.value("type", std::string())});
+    }
+  }
+  return {};
+}
+
+Status read_grids(const std::string& dir, RunData& run) {
+  Expected<terrain::Raster> cost = terrain::read_esri_ascii(dir + "/grid/cost.asc");
+  if (!cost) {
+    return cost.error();
+  }
+  run.cost = terrain::CostGrid(cost->geometry);
+  for (std::size_t i = 0; i < cost->values.size(); ++i) {
+    const float v = cost->values[i];
+    run.cost.cost[i] = std::isnan(v) ? terrain::CostGrid::kUnknown : (v < 0.0F ? terrain::CostGrid::kLethal : v);
+  }
+  const std::string elevation_path = dir + "/grid/elevation.asc";
+  if (file_exists(elevation_path)) {
+    Expected<terrain::Raster> elevation = terrain::read_esri_ascii(elevation_path);
+    if (!elevation) {
+      return elevation.error();
+    }
+    if (elevation->geometry.width != run.cost.geometry.width || elevation->geometry.height != run.cost.geometry.height) {
+      return parse_error(elevation_path + ": size " + std::to_string(elevation->geometry.width) + "x" +
+                         std::to_string(elevation->geometry.height) + " differs from grid/cost.asc (" +
+                         std::to_string(run.cost.geometry.width) + "x" + std::to_string(run.cost.geometry.height) + ")");
+    }
+    run.elevation = std::move(*elevation);
+  }
+  return {};
+}
+
+}  // namespace
+
+const PlanRecord& RunData::plan_at(double t_s) const {
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < plans.size(); ++i) {
+    if (plans[i].t_s <= t_s) {
+      best = i;
+    }
+  }
+  return plans.at(best);
+}
+
+Expected<RunData> read_run(const std::string& directory) {
+  RunData run;
+  run.directory = directory;
+  for (const Status& s : {read_run_json(directory + "/run.json", run), read_trajectory(directory + "/trajectory.csv", run)}) {
+    if (!s) {
+      return s.error();
+    }
+  }
+  for (const Status& s : {read_obstacles(directory + "/obstacles.csv", run), read_plan(directory + "/plan.json", run),
+                          read_events(directory + "/events.json", run), read_grids(directory, run)}) {
+    if (!s) {
+      return s.error();
+    }
+  }
+  if (!run.fixed_camera && !run.scene_path.empty()) {
+    std::string scene = run.scene_path;
+    if (!file_exists(scene) && scene.front() != '/') {
+      scene = directory + "/" + run.scene_path;
+    }
+    if (file_exists(scene)) {
+      Expected<std::optional<CameraPose>> pose = camera_from_scene(scene);
+      if (!pose) {
+        return pose.error();
+      }
+      run.fixed_camera = *pose;
+    }
+  }
+  return run;
+}
+
+}  // namespace ridgeline::render

@@ -1,0 +1,261 @@
+#include "TerrainSurface.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace ridgeline::render::detail {
+namespace {
+
+constexpr Rgb kLethalColor{38, 36, 40};
+constexpr Rgb kUnknownColor{150, 146, 140};
+constexpr Rgb kTraversableColor{204, 222, 190};
+
+std::vector<int> vertex_positions(int cells, int stride) {
+  std::vector<int> v;
+  for (int i = 0; i < cells - 1; i += stride) {
+    v.push_back(i);
+  }
+  v.push_back(std::max(cells - 1, 0));
+  if (v.size() == 1) {
+    v.push_back(v.front());  // a one-cell-wide grid still gets a (degenerate) quad
+  }
+  return v;
+}
+
+// Position of `p` among the sorted cell centres `v` (cell units): index of the interval and the
+// fraction within it.
+void locate(const std::vector<int>& v, double cell, std::size_t& i, double& f) {
+  const double c = std::clamp(cell, static_cast<double>(v.front()), static_cast<double>(v.back()));
+  const auto it = std::upper_bound(v.begin(), v.end(), static_cast<int>(std::floor(c)));
+  i = static_cast<std::size_t>(std::max<std::ptrdiff_t>(it - v.begin() - 1, 0));
+  if (i + 1 >= v.size()) {
+    i = v.size() - 2;
+  }
+  const double span = v[i + 1] - v[i];
+  f = span > 0.0 ? std::clamp((c - v[i]) / span, 0.0, 1.0) : 0.0;
+}
+
+}  // namespace
+
+int choose_lod_stride(int width, int height, double max_triangles) {
+  const double full = 2.0 * std::max(width - 1, 1) * std::max(height - 1, 1);
+  if (max_triangles <= 0.0 || full <= max_triangles) {
+    return 1;
+  }
+  return static_cast<int>(std::ceil(std::sqrt(full / max_triangles)));
+}
+
+TerrainSurface::TerrainSurface(const RunData& run, double z_scale, int stride)
+    : geometry_(run.cost.geometry), stride_(std::max(stride, 1)) {
+  const std::size_t n = geometry_.cell_count();
+  z_.assign(n, 0.0F);
+  if (!run.elevation.values.empty()) {
+    double sum = 0.0;
+    std::size_t count = 0;
+    for (float v : run.elevation.values) {
+      if (std::isfinite(v)) {
+        sum += v;
+        ++count;
+      }
+    }
+    const float fill = count > 0 ? static_cast<float>(sum / count) : 0.0F;
+    for (std::size_t i = 0; i < n; ++i) {
+      const float v = run.elevation.values[i];
+      z_[i] = static_cast<float>((std::isfinite(v) ? v : fill) * z_scale);
+    }
+  }
+  const auto [lo, hi] = std::minmax_element(z_.begin(), z_.end());
+  z_min_ = n > 0 ? *lo : 0.0;
+  z_max_ = n > 0 ? *hi : 0.0;
+  vx_ = vertex_positions(geometry_.width, stride_);
+  vy_ = vertex_positions(geometry_.height, stride_);
+  nx_ = static_cast<int>(vx_.size());
+  ny_ = static_cast<int>(vy_.size());
+  lod_z_.resize(static_cast<std::size_t>(nx_) * ny_);
+  for (int j = 0; j < ny_; ++j) {
+    for (int i = 0; i < nx_; ++i) {
+      lod_z_[static_cast<std::size_t>(j) * nx_ + i] = cell_z(vx_[i], vy_[j]);
+    }
+  }
+}
+
+double TerrainSurface::ground_z(double x_m, double y_m) const {
+  const double cx = (x_m - geometry_.origin_m.x()) / geometry_.resolution_m - 0.5;
+  const double cy = (y_m - geometry_.origin_m.y()) / geometry_.resolution_m - 0.5;
+  std::size_t i = 0;
+  std::size_t j = 0;
+  double u = 0.0;
+  double v = 0.0;
+  locate(vx_, cx, i, u);
+  locate(vy_, cy, j, v);
+  const auto z = [&](std::size_t a, std::size_t b) { return static_cast<double>(lod_z_[b * nx_ + a]); };
+  const double z00 = z(i, j);
+  const double z10 = z(i + 1, j);
+  const double z01 = z(i, j + 1);
+  const double z11 = z(i + 1, j + 1);
+  // The quad's triangles are (00, 10, 11) and (00, 11, 01), as in indices().
+  if (u >= v) {
+    return z00 + u * (z10 - z00) + v * (z11 - z10);
+  }
+  return z00 + v * (z01 - z00) + u * (z11 - z01);
+}
+
+std::vector<float> TerrainSurface::vertices(const Eigen::Vector2d& offset) const {
+  std::vector<float> out;
+  out.reserve(static_cast<std::size_t>(nx_) * ny_ * 3);
+  for (int j = 0; j < ny_; ++j) {
+    for (int i = 0; i < nx_; ++i) {
+      const terrain::Position p = geometry_.center(terrain::Index(vx_[i], vy_[j]));
+      out.push_back(static_cast<float>(p.x() - offset.x()));
+      out.push_back(static_cast<float>(p.y() - offset.y()));
+      out.push_back(lod_z_[static_cast<std::size_t>(j) * nx_ + i]);
+    }
+  }
+  return out;
+}
+
+std::vector<std::uint32_t> TerrainSurface::indices() const {
+  std::vector<std::uint32_t> out;
+  out.reserve(triangle_count() * 3);
+  for (int j = 0; j + 1 < ny_; ++j) {
+    for (int i = 0; i + 1 < nx_; ++i) {
+      const auto a = static_cast<std::uint32_t>(j * nx_ + i);
+      const std::uint32_t b = a + 1;
+      const auto c = static_cast<std::uint32_t>(a + nx_ + 1);
+      const auto d = static_cast<std::uint32_t>(a + nx_);
+      out.insert(out.end(), {a, b, c, a, c, d});
+    }
+  }
+  return out;
+}
+
+std::vector<std::uint8_t> build_terrain_texture(const RunData& run, const TerrainSurface& surface, ColorLayer layer,
+                                                ColorMap map, LayerLegend& legend) {
+  const terrain::GridGeometry& g = surface.geometry();
+  const int w = g.width;
+  const int h = g.height;
+  const double res = g.resolution_m;
+  const bool has_elevation = !run.elevation.values.empty();
+  std::vector<std::uint8_t> rgba(static_cast<std::size_t>(w) * h * 4, 255);
+
+  // Slope from the true (unscaled) elevation by central differences [deg].
+  std::vector<float> slope;
+  const auto raw_z = [&](int x, int y) {
+    x = std::clamp(x, 0, w - 1);
+    y = std::clamp(y, 0, h - 1);
+    const float v = run.elevation.values[static_cast<std::size_t>(y) * w + x];
+    return std::isfinite(v) ? v : surface.cell_z(x, y);
+  };
+  if (layer == ColorLayer::kSlope && has_elevation) {
+    slope.resize(static_cast<std::size_t>(w) * h);
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const double dx = (raw_z(x + 1, y) - raw_z(x - 1, y)) / (res * (std::min(x + 1, w - 1) - std::max(x - 1, 0)));
+        const double dy = (raw_z(x, y + 1) - raw_z(x, y - 1)) / (res * (std::min(y + 1, h - 1) - std::max(y - 1, 0)));
+        slope[static_cast<std::size_t>(y) * w + x] =
+            static_cast<float>(std::atan(std::hypot(std::isfinite(dx) ? dx : 0.0, std::isfinite(dy) ? dy : 0.0)) *
+                               57.29577951308232);
+      }
+    }
+  }
+
+  // The value range of the layer.
+  double lo = 0.0;
+  double hi = 1.0;
+  bool any_lethal = false;
+  bool any_unknown = false;
+  for (float c : run.cost.cost) {
+    any_lethal = any_lethal || terrain::CostGrid::is_lethal(c);
+    any_unknown = any_unknown || terrain::CostGrid::is_unknown(c);
+  }
+  legend = LayerLegend{};
+  switch (layer) {
+    case ColorLayer::kElevation:
+      legend.title = "elevation [m]";
+      lo = surface.z_min();
+      hi = surface.z_max();
+      if (hi - lo < 1e-6) {
+        hi = lo + 1.0;
+      }
+      break;
+    case ColorLayer::kSlope: {
+      legend.title = "slope [deg]";
+      const double max_slope = slope.empty() ? 0.0 : *std::max_element(slope.begin(), slope.end());
+      hi = std::max(5.0, std::ceil(max_slope / 5.0) * 5.0);
+      break;
+    }
+    case ColorLayer::kCost: {
+      legend.title = "cost";
+      double max_cost = 1.0;
+      for (float c : run.cost.cost) {
+        if (std::isfinite(c)) {
+          max_cost = std::max(max_cost, static_cast<double>(c));
+        }
+      }
+      hi = max_cost;
+      break;
+    }
+    case ColorLayer::kClass:
+      legend.colorbar = false;
+      legend.title = "ground";
+      legend.entries.push_back({kTraversableColor, "traversable"});
+      break;
+  }
+  legend.min_value = lo;
+  legend.max_value = hi;
+  if (any_lethal || layer == ColorLayer::kClass) {
+    legend.entries.push_back({kLethalColor, "lethal"});
+  }
+  if (any_unknown || layer == ColorLayer::kClass) {
+    legend.entries.push_back({kUnknownColor, "unknown"});
+  }
+
+  // Hillshade: light from the north-west, 45 degrees up; 1 on flat ground.
+  const double alt = 45.0 * M_PI / 180.0;
+  const Eigen::Vector3d light(-std::cos(alt) * M_SQRT1_2, std::cos(alt) * M_SQRT1_2, std::sin(alt));
+  const auto z_at = [&](int x, int y) { return surface.cell_z(std::clamp(x, 0, w - 1), std::clamp(y, 0, h - 1)); };
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * w + x;
+      const float cost = run.cost.cost[i];
+      Rgb base{};
+      if (terrain::CostGrid::is_lethal(cost)) {
+        base = kLethalColor;
+      } else if (terrain::CostGrid::is_unknown(cost)) {
+        base = kUnknownColor;
+      } else {
+        double value = 0.0;
+        switch (layer) {
+          case ColorLayer::kElevation:
+            value = surface.cell_z(x, y);
+            break;
+          case ColorLayer::kSlope:
+            value = slope.empty() ? 0.0 : slope[i];
+            break;
+          case ColorLayer::kCost:
+            value = cost;
+            break;
+          case ColorLayer::kClass:
+            break;
+        }
+        base = layer == ColorLayer::kClass ? kTraversableColor : sample(map, (value - lo) / (hi - lo));
+      }
+      double shade = 1.0;
+      if (has_elevation) {
+        const double dzdx = (z_at(x + 1, y) - z_at(x - 1, y)) / (2.0 * res);
+        const double dzdy = (z_at(x, y + 1) - z_at(x, y - 1)) / (2.0 * res);
+        const Eigen::Vector3d n = Eigen::Vector3d(-dzdx, -dzdy, 1.0).normalized();
+        shade = std::clamp(0.3 + 0.7 * n.dot(light) / std::sin(alt), 0.25, 1.25);
+      }
+      std::uint8_t* px = &rgba[i * 4];
+      for (int c = 0; c < 3; ++c) {
+        px[c] = static_cast<std::uint8_t>(std::clamp(std::lround(base[static_cast<std::size_t>(c)] * shade), 0L, 255L));
+      }
+      px[3] = 255;
+    }
+  }
+  return rgba;
+}
+
+}  // namespace ridgeline::render::detail
