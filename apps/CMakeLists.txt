@@ -9,6 +9,7 @@ add_library(ridgeline_cli STATIC
   cli/MovingAiCommand.cpp
   cli/PlanCommand.cpp
   cli/PlanJson.cpp
+  cli/RenderCommand.cpp
   cli/SearchOptions.cpp)
 target_include_directories(ridgeline_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(ridgeline_cli PUBLIC cxx_std_17)

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   rc::register_plan(app, run);
   rc::register_movingai(app, run);
   rc::register_bench(app, run);
+  rc::register_render(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

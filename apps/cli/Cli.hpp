@@ -52,5 +52,6 @@ using Runner = std::function<int()>;
 void register_plan(CLI::App& app, Runner& run);
 void register_movingai(CLI::App& app, Runner& run);
 void register_bench(CLI::App& app, Runner& run);
+void register_render(CLI::App& app, Runner& run);
 
 }  // namespace ridgeline::cli

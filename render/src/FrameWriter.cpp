@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "FastPng.hpp"
+
 namespace ridgeline::render {
 
 FrameWriter::FrameWriter(int threads, std::size_t queue_capacity) : capacity_(std::max<std::size_t>(queue_capacity, 1)) {
@@ -55,14 +57,15 @@ void FrameWriter::work() {
     Job job = std::move(queue_.front());
     queue_.pop_front();
     ++busy_;
+    const bool write = static_cast<bool>(first_error_);  // after an error, drop the rest
     lock.unlock();
     has_room_.notify_all();
-    const Status s = first_error_ ? terrain::write_png(job.path, job.image) : Status{};
+    const Status s = write ? detail::write_png_fast(job.path, job.image) : Status{};
     lock.lock();
     --busy_;
-    if (s) {
+    if (write && s) {
       ++written_;
-    } else if (first_error_) {
+    } else if (write && first_error_) {
       first_error_ = s;
     }
     lock.unlock();

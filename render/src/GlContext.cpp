@@ -103,6 +103,9 @@ GlContext::~GlContext() {
     if (make_current()) {
       glDeleteFramebuffers(1, &draw_fbo_);
       glDeleteFramebuffers(1, &resolve_fbo_);
+      glDeleteFramebuffers(1, &cache_fbo_);
+      glDeleteRenderbuffers(1, &cache_color_);
+      glDeleteRenderbuffers(1, &cache_depth_);
       glDeleteRenderbuffers(1, &draw_color_);
       glDeleteRenderbuffers(1, &draw_depth_);
       glDeleteRenderbuffers(1, &resolve_color_);
@@ -126,6 +129,33 @@ std::string GlContext::renderer_name() const {
   const auto* version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
   const auto* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
   return std::string(renderer != nullptr ? renderer : "?") + ", OpenGL " + (version != nullptr ? version : "?");
+}
+
+void GlContext::store_background() {
+  if (cache_fbo_ == 0) {
+    const GLsizei samples = samples_ > 1 ? samples_ : 0;
+    glGenFramebuffers(1, &cache_fbo_);
+    glBindFramebuffer(GL_FRAMEBUFFER, cache_fbo_);
+    glGenRenderbuffers(1, &cache_color_);
+    glBindRenderbuffer(GL_RENDERBUFFER, cache_color_);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, width_, height_);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, cache_color_);
+    glGenRenderbuffers(1, &cache_depth_);
+    glBindRenderbuffer(GL_RENDERBUFFER, cache_depth_);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT24, width_, height_);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, cache_depth_);
+  }
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, draw_fbo_);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, cache_fbo_);
+  glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT, GL_NEAREST);
+  glBindFramebuffer(GL_FRAMEBUFFER, draw_fbo_);
+}
+
+void GlContext::restore_background() {
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, cache_fbo_);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, draw_fbo_);
+  glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT, GL_NEAREST);
+  glBindFramebuffer(GL_FRAMEBUFFER, draw_fbo_);
 }
 
 void GlContext::read_rgb(terrain::Image& out) {

@@ -27,6 +27,9 @@ class GlContext {
 
   //! Binds the context to the calling thread and the multisampled framebuffer for drawing.
   bool make_current();
+  //! Copies the drawn colour and depth aside (a static background), and back into the framebuffer.
+  void store_background();
+  void restore_background();
   //! Resolves the multisampled image and reads it back as RGB, rows top-down.
   void read_rgb(terrain::Image& out);
   int width() const { return width_; }
@@ -44,6 +47,9 @@ class GlContext {
   GLuint draw_fbo_{0};
   GLuint draw_color_{0};
   GLuint draw_depth_{0};
+  GLuint cache_fbo_{0};
+  GLuint cache_color_{0};
+  GLuint cache_depth_{0};
   GLuint resolve_fbo_{0};
   GLuint resolve_color_{0};
   std::vector<unsigned char> rgba_;

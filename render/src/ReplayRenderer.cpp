@@ -214,6 +214,8 @@ struct ReplayRenderer::Impl {
   std::vector<Buffer> plan_markers;
   Buffer dynamic_lines;
   Buffer dynamic_markers;
+  bool background_valid{false};
+  Eigen::Matrix4d background_vp{Eigen::Matrix4d::Zero()};
 
   ~Impl() {
     if (gl && gl->make_current()) {
@@ -441,7 +443,7 @@ struct ReplayRenderer::Impl {
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, g.width, g.height, 0, GL_RGBA, GL_UNSIGNED_BYTE, texels.data());
     glGenerateMipmap(GL_TEXTURE_2D);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_NEAREST);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
@@ -631,7 +633,30 @@ struct ReplayRenderer::Impl {
     glBindTexture(GL_TEXTURE_2D, terrain_texture);
     glUniform1i(glGetUniformLocation(terrain_program, "u_texture"), 0);
     glBindVertexArray(terrain_vao);
+    // The terrain is the bulk of the fragments and has no edges worth smoothing but its outline:
+    // rasterised once per pixel it costs a fraction of the multisampled drawing.
+    glDisable(GL_MULTISAMPLE);
     glDrawElements(GL_TRIANGLES, terrain_index_count, GL_UNSIGNED_INT, nullptr);
+    glEnable(GL_MULTISAMPLE);
+  }
+
+  // Clears and draws the terrain, or, for a camera that has not moved since the last frame of a
+  // static camera, copies the stored terrain image and depth back (most of a frame's cost).
+  void draw_background(const Eigen::Matrix4d& vp, const CameraParams& cam) {
+    const bool perspective_camera = cam.mode != CameraMode::kTop;
+    const bool cacheable = cam.mode == CameraMode::kTop || cam.mode == CameraMode::kFixed;
+    begin_frame(perspective_camera);
+    if (cacheable && background_valid && vp == background_vp) {
+      gl->restore_background();
+      return;
+    }
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    draw_terrain(vp);
+    if (cacheable) {
+      gl->store_background();
+      background_valid = true;
+      background_vp = vp;
+    }
   }
 
   void draw_vehicle(std::size_t step, const Eigen::Matrix4d& vp) const {
@@ -694,10 +719,7 @@ struct ReplayRenderer::Impl {
     }
     const Eigen::Matrix4d& vp = *vp_or;
     const bool persp = cam.mode != CameraMode::kTop;
-    begin_frame(persp);
-    gl->make_current();
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    draw_terrain(vp);
+    draw_background(vp, cam);
     const TrajectorySample& s = run.trajectory[step];
     for (const ObstacleSample& o : run.obstacles[step]) {
       draw_obstacle(o, vp);
@@ -774,10 +796,7 @@ struct ReplayRenderer::Impl {
     }
     const Eigen::Matrix4d& vp = *vp_or;
     const bool persp = cam.mode != CameraMode::kTop;
-    begin_frame(persp);
-    gl->make_current();
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    draw_terrain(vp);
+    draw_background(vp, cam);
     for (const ObstacleSample& o : run.obstacles[last]) {
       draw_obstacle(o, vp);
     }

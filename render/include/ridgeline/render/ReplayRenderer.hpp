@@ -42,7 +42,7 @@ struct RenderParams {
   //! Decimate the terrain mesh so it has at most about one triangle per `pixels_per_triangle`
   //! pixels of the image; the colour layer and hillshade keep full resolution in a texture.
   bool level_of_detail{true};
-  double pixels_per_triangle{4.0};
+  double pixels_per_triangle{8.0};
   //! Vehicle model (OBJ, glTF, anything assimp reads); empty: data/models/rover.obj of the source
   //! tree, or a plain box when that is missing too.
   std::string vehicle_model_path;
