@@ -338,10 +338,10 @@ struct ReplayRenderer::Impl {
           dir = Eigen::Vector2d(std::cos(s.heading_rad), std::sin(s.heading_rad));
         }
         dir.normalize();
-        const double distance = cam.chase_distance_m > 0.0 ? cam.chase_distance_m : std::max(7.0 * run.vehicle.length_m, 6.0);
+        const double distance = cam.chase_distance_m > 0.0 ? cam.chase_distance_m : std::max(4.5 * run.vehicle.length_m, 5.0);
         const Eigen::Vector2d eye_xy = Eigen::Vector2d(s.x_m, s.y_m) - distance * dir;
         const double ground_here = surface->ground_z(s.x_m, s.y_m);
-        double eye_z = ground_here + 0.5 * distance;
+        double eye_z = ground_here + 0.45 * distance;
         eye_z = std::max(eye_z, surface->ground_z(eye_xy.x(), eye_xy.y()) + 0.25 * distance);
         const Vec3 eye(eye_xy.x() - offset.x(), eye_xy.y() - offset.y(), eye_z);
         const Eigen::Vector2d ahead = Eigen::Vector2d(s.x_m, s.y_m) + 1.5 * run.vehicle.length_m * dir;

@@ -59,7 +59,7 @@ struct CameraParams {
   double orbit_elevation_deg{35.0};
   //! Turns of the orbit over the whole replay.
   double orbit_revolutions{0.25};
-  //! Chase distance behind the vehicle; 0 picks 7 vehicle lengths (at least 6 m) [m].
+  //! Chase distance behind the vehicle; 0 picks 4.5 vehicle lengths (at least 5 m) [m].
   double chase_distance_m{0.0};
   double fov_deg{50.0};
 };

@@ -1,0 +1,324 @@
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <set>
+
+#include "SyntheticRun.hpp"
+#include "ridgeline/render/FrameWriter.hpp"
+#include "ridgeline/render/ReplayRenderer.hpp"
+#include "ridgeline/render/RunData.hpp"
+
+namespace ridgeline::render {
+namespace {
+
+std::string fresh_dir(const std::string& name) {
+  const std::string dir = (std::filesystem::temp_directory_path() / ("ridgeline_" + name)).string();
+  std::filesystem::remove_all(dir);
+  return dir;
+}
+
+struct Scene {
+  testing::SyntheticRun written;
+  RunData run;
+};
+
+Scene make_scene(const std::string& name, testing::SyntheticRunSpec spec) {
+  Scene s;
+  const std::string dir = fresh_dir(name);
+  s.written = testing::write_synthetic_run(dir, spec);
+  Expected<RunData> run = read_run(dir);
+  if (!run) {
+    ADD_FAILURE() << run.error().message;
+    return s;
+  }
+  s.run = std::move(*run);
+  return s;
+}
+
+std::unique_ptr<ReplayRenderer> make_renderer(const RunData& run, const RenderParams& params) {
+  Expected<std::unique_ptr<ReplayRenderer>> r = ReplayRenderer::create(run, params);
+  if (!r) {
+    ADD_FAILURE() << "cannot create the renderer: " << r.error().message;
+    return nullptr;
+  }
+  return std::move(*r);
+}
+
+// Where a map-frame point lands in the image (pixel column, row from the top), by the renderer's
+// camera matrix: the projection is done here, independently of the drawing.
+Eigen::Vector2d project(const ReplayRenderer& r, std::size_t step, const CameraParams& cam, const Eigen::Vector3d& p,
+                        const RenderParams& params) {
+  const Eigen::Matrix4d vp = *r.view_projection(step, cam);
+  const Eigen::Vector4d clip = vp * Eigen::Vector4d(p.x(), p.y(), p.z(), 1.0);
+  const Eigen::Vector3d ndc = clip.head<3>() / clip.w();
+  return {(ndc.x() + 1.0) * 0.5 * params.width_px, (1.0 - ndc.y()) * 0.5 * params.height_px};
+}
+
+Rgb pixel(const terrain::Image& image, const Eigen::Vector2d& px) {
+  const int x = std::clamp(static_cast<int>(std::floor(px.x())), 0, image.width - 1);
+  const int y = std::clamp(static_cast<int>(std::floor(px.y())), 0, image.height - 1);
+  const std::uint8_t* p = image.at(x, y);
+  return {p[0], p[1], p[2]};
+}
+
+std::string str(const Rgb& c) {
+  return "(" + std::to_string(c[0]) + ", " + std::to_string(c[1]) + ", " + std::to_string(c[2]) + ")";
+}
+
+bool is_red(const Rgb& c) { return c[0] > 150 && c[1] < 90 && c[2] < 90; }
+bool is_blue(const Rgb& c) { return c[2] > 150 && c[0] < 110 && c[1] < 150; }
+bool is_orange(const Rgb& c) { return c[0] > 80 && c[0] > 1.5 * c[1] && c[1] > 2 * c[2] && c[1] > 30; }
+bool is_white(const Rgb& c) { return std::min({c[0], c[1], c[2]}) > 165 && std::max({c[0], c[1], c[2]}) - std::min({c[0], c[1], c[2]}) < 30; }
+bool is_dark(const Rgb& c) { return std::max({c[0], c[1], c[2]}) < 70; }
+
+testing::SyntheticRunSpec small_spec() {
+  testing::SyntheticRunSpec spec;
+  spec.cells = 96;
+  spec.steps = 120;
+  spec.relief_m = 12.0;
+  return spec;
+}
+
+TEST(ReplayRenderer, FramesAreNotBlank) {
+  const Scene scene = make_scene("render_blank", small_spec());
+  RenderParams params;
+  params.width_px = 320;
+  params.height_px = 240;
+  auto r = make_renderer(scene.run, params);
+  ASSERT_TRUE(r);
+  for (CameraMode mode : {CameraMode::kTop, CameraMode::kOrbit, CameraMode::kChase}) {
+    CameraParams cam;
+    cam.mode = mode;
+    const Expected<terrain::Image> image = r->render_frame(60, cam);
+    ASSERT_TRUE(image) << image.error().message;
+    ASSERT_EQ(image->width, 320);
+    ASSERT_EQ(image->height, 240);
+    std::set<std::uint32_t> colors;
+    for (std::size_t i = 0; i < image->pixels.size(); i += 3) {
+      colors.insert(image->pixels[i] << 16U | image->pixels[i + 1] << 8U | image->pixels[i + 2]);
+    }
+    EXPECT_GT(colors.size(), 500U) << to_string(mode) << " frame has too few colours";
+  }
+  const Expected<terrain::Image> summary = r->render_summary(CameraParams{});
+  ASSERT_TRUE(summary);
+  EXPECT_EQ(summary->width, 320);
+}
+
+TEST(ReplayRenderer, TopViewShowsPathVehicleAndObstacleWhereTheyProject) {
+  const Scene scene = make_scene("render_pixels", small_spec());
+  RenderParams params;
+  params.width_px = 640;
+  params.height_px = 480;
+  auto r = make_renderer(scene.run, params);
+  ASSERT_TRUE(r);
+  CameraParams cam;  // top-down
+  const std::size_t step = 40;
+  const terrain::Image image = *r->render_frame(step, cam);
+  const auto ground = [&](const Eigen::Vector2d& p) { return Eigen::Vector3d(p.x(), p.y(), r->ground_z(p.x(), p.y())); };
+
+  // The planned path, far ahead of the vehicle: red.
+  const Eigen::Vector2d ahead = scene.written.path[scene.written.path.size() * 3 / 4 + 3];
+  const Rgb path = pixel(image, project(*r, step, cam, ground(ahead), params));
+  EXPECT_TRUE(is_red(path)) << "path pixel " << str(path);
+
+  // The driven trajectory, behind the vehicle: blue.
+  const Eigen::Vector3d behind = scene.written.trajectory[step / 2];
+  const Rgb driven = pixel(image, project(*r, step, cam, ground(behind.head<2>()), params));
+  EXPECT_TRUE(is_blue(driven)) << "trajectory pixel " << str(driven);
+
+  // The vehicle: the deck beside the heading arrow is white, the arrow is dark, and the deck's
+  // rear (behind the arrow) is white again; this also checks the heading.
+  const Eigen::Vector3d v = scene.written.trajectory[step];
+  const Eigen::Vector2d fwd(std::cos(v.z()), std::sin(v.z()));
+  const Eigen::Vector2d left(-fwd.y(), fwd.x());
+  const double length = scene.run.vehicle.length_m;
+  const double width = scene.run.vehicle.width_m;
+  const Eigen::Vector2d c = v.head<2>();
+  const Rgb side = pixel(image, project(*r, step, cam, ground(c + 0.22 * width * left), params));
+  const Rgb arrow = pixel(image, project(*r, step, cam, ground(c + 0.25 * length * fwd), params));
+  const Rgb rear = pixel(image, project(*r, step, cam, ground(c - 0.42 * length * fwd), params));
+  EXPECT_TRUE(is_white(side)) << "vehicle deck " << str(side);
+  EXPECT_TRUE(is_dark(arrow)) << "vehicle heading arrow " << str(arrow);
+  EXPECT_TRUE(is_white(rear)) << "vehicle rear deck " << str(rear);
+
+  // A moving obstacle: orange at its centre.
+  ASSERT_FALSE(scene.run.obstacles[step].empty());
+  const ObstacleSample& o = scene.run.obstacles[step][0];
+  const Rgb obstacle = pixel(image, project(*r, step, cam, ground({o.x_m, o.y_m}), params));
+  EXPECT_TRUE(is_orange(obstacle)) << "obstacle pixel " << str(obstacle);
+}
+
+TEST(ReplayRenderer, PerspectiveViewsShowTheVehicleAndObstacles) {
+  const Scene scene = make_scene("render_persp", small_spec());
+  RenderParams params;
+  params.width_px = 480;
+  params.height_px = 360;
+  auto r = make_renderer(scene.run, params);
+  ASSERT_TRUE(r);
+  const std::size_t step = 70;
+  CameraParams chase;
+  chase.mode = CameraMode::kChase;
+  const terrain::Image image = *r->render_frame(step, chase);
+  const Eigen::Vector3d v = scene.written.trajectory[step];
+  const Eigen::Vector2d fwd(std::cos(v.z()), std::sin(v.z()));
+  const Eigen::Vector2d left(-fwd.y(), fwd.x());
+  // The vehicle stands on the ground: pitch and roll from the surface under its footprint.
+  const double length = scene.run.vehicle.length_m;
+  const double width = scene.run.vehicle.width_m;
+  const Eigen::Vector2d c = v.head<2>();
+  const auto z = [&](const Eigen::Vector2d& p) { return r->ground_z(p.x(), p.y()); };
+  const Eigen::Vector3d f =
+      Eigen::Vector3d(fwd.x() * length, fwd.y() * length, z(c + 0.5 * length * fwd) - z(c - 0.5 * length * fwd)).normalized();
+  const Eigen::Vector3d l0 =
+      Eigen::Vector3d(left.x() * width, left.y() * width, z(c + 0.5 * width * left) - z(c - 0.5 * width * left)).normalized();
+  const Eigen::Vector3d up = f.cross(l0).normalized();
+  const Eigen::Vector3d l = up.cross(f);
+  // the deck's top (z = 0.43 of the model's 0.85 m mean footprint), beside the heading arrow
+  const Eigen::Vector3d deck = Eigen::Vector3d(c.x(), c.y(), z(c)) - 0.1 * length * f + 0.22 * width * l +
+                               (0.43 / 0.85) * 0.5 * (length + width) * up;
+  const Eigen::Vector2d px = project(*r, step, chase, deck, params);
+  if (std::getenv("RIDGELINE_KEEP_IMAGES") != nullptr) {
+    terrain::write_png("/tmp/chase_test.png", image);
+  }
+  EXPECT_NEAR(px.x(), 240.0, 120.0);  // the chase camera keeps the vehicle near the middle
+  EXPECT_TRUE(is_white(pixel(image, px))) << "vehicle deck in the chase view " << str(pixel(image, px));
+
+  CameraParams orbit;
+  orbit.mode = CameraMode::kOrbit;
+  const terrain::Image o_image = *r->render_frame(step, orbit);
+  int orange = 0;
+  for (const ObstacleSample& o : scene.run.obstacles[step]) {
+    const double oz = r->ground_z(o.x_m, o.y_m) + 0.5 * o.radius_m;
+    const Rgb oc = pixel(o_image, project(*r, step, orbit, {o.x_m, o.y_m, oz}, params));
+    orange += is_orange(oc) ? 1 : 0;
+  }
+  EXPECT_GE(orange, 1) << "no moving obstacle is orange where it projects in the orbit view";
+}
+
+TEST(ReplayRenderer, LevelOfDetailBoundsTheTriangles) {
+  testing::SyntheticRunSpec spec;
+  spec.cells = 300;
+  spec.steps = 5;
+  spec.moving_obstacles = 0;
+  const Scene scene = make_scene("render_lod", spec);
+  RenderParams params;
+  params.width_px = 320;
+  params.height_px = 240;
+  auto lod = make_renderer(scene.run, params);
+  ASSERT_TRUE(lod);
+  EXPECT_GT(lod->terrain_lod_stride(), 1);
+  EXPECT_LE(static_cast<double>(lod->terrain_triangle_count()), 320.0 * 240.0 / params.pixels_per_triangle);
+  // the ground under the vehicle follows the drawn (decimated) mesh: between the LOD vertices it
+  // stays within the terrain's local relief
+  const terrain::GridGeometry& g = scene.run.cost.geometry;
+  const Eigen::Vector2d p = g.center(terrain::Index(150, 150));
+  EXPECT_NEAR(lod->ground_z(p.x(), p.y()), scene.run.elevation.values[150 * 300 + 150], 1.0);
+
+  params.level_of_detail = false;
+  auto full = make_renderer(scene.run, params);
+  ASSERT_TRUE(full);
+  EXPECT_EQ(full->terrain_lod_stride(), 1);
+  EXPECT_EQ(full->terrain_triangle_count(), 2U * 299U * 299U);
+  EXPECT_NEAR(full->ground_z(p.x(), p.y()), scene.run.elevation.values[150 * 300 + 150], 1e-4);
+}
+
+TEST(ReplayRenderer, ReportsBadRequestsAsErrors) {
+  testing::SyntheticRunSpec spec = small_spec();
+  spec.cells = 32;
+  spec.steps = 10;
+  const Scene scene = make_scene("render_errors", spec);
+  RenderParams params;
+  params.width_px = 64;
+  params.height_px = 48;
+  auto r = make_renderer(scene.run, params);
+  ASSERT_TRUE(r);
+  CameraParams fixed;
+  fixed.mode = CameraMode::kFixed;
+  const Expected<terrain::Image> no_pose = r->render_frame(0, fixed);
+  ASSERT_FALSE(no_pose);
+  EXPECT_EQ(no_pose.error().code, ErrorCode::kInvalidArgument);
+  EXPECT_FALSE(r->render_frame(10, CameraParams{}));  // past the last step
+
+  CameraPose pose;
+  pose.eye_m = {1000.0, 2000.0, 40.0};
+  pose.target_m = {1016.0, 2016.0, 0.0};
+  fixed.fixed = pose;
+  EXPECT_TRUE(r->render_frame(0, fixed));
+
+  params.vehicle_model_path = "/nonexistent/rover.obj";
+  const auto bad_model = ReplayRenderer::create(scene.run, params);
+  ASSERT_FALSE(bad_model);
+  EXPECT_NE(bad_model.error().message.find("/nonexistent/rover.obj"), std::string::npos);
+  params.vehicle_model_path.clear();
+  params.width_px = 4;
+  EXPECT_FALSE(ReplayRenderer::create(scene.run, params));
+}
+
+// The top-down view of a fixed scene against a committed image. llvmpipe is deterministic for a
+// given build; the tolerance absorbs differences between Mesa versions. Regenerate with
+// RIDGELINE_UPDATE_GOLDEN=1 after a deliberate change, and look at the image before committing.
+TEST(ReplayRenderer, TopViewMatchesTheGoldenImage) {
+  testing::SyntheticRunSpec spec;
+  spec.cells = 64;
+  spec.steps = 60;
+  spec.relief_m = 10.0;
+  const Scene scene = make_scene("render_golden", spec);
+  RenderParams params;
+  params.width_px = 400;
+  params.height_px = 300;
+  auto r = make_renderer(scene.run, params);
+  ASSERT_TRUE(r);
+  const terrain::Image image = *r->render_frame(30, CameraParams{});
+  const std::string golden_path = std::string(RIDGELINE_SOURCE_DIR) + "/tests/render/golden/top_small.png";
+  if (std::getenv("RIDGELINE_UPDATE_GOLDEN") != nullptr) {
+    ASSERT_TRUE(terrain::write_png(golden_path, image));
+  }
+  const Expected<terrain::Image> golden = terrain::read_image(golden_path);
+  ASSERT_TRUE(golden) << golden.error().message;
+  ASSERT_EQ(golden->width, image.width);
+  ASSERT_EQ(golden->height, image.height);
+  ASSERT_EQ(golden->channels, 3);
+  double total = 0.0;
+  std::size_t far_off = 0;
+  for (std::size_t i = 0; i < image.pixels.size(); i += 3) {
+    int worst = 0;
+    for (int c = 0; c < 3; ++c) {
+      const int d = std::abs(int{image.pixels[i + c]} - int{golden->pixels[i + c]});
+      total += d;
+      worst = std::max(worst, d);
+    }
+    far_off += worst > 40 ? 1 : 0;
+  }
+  const double mean = total / static_cast<double>(image.pixels.size());
+  EXPECT_LT(mean, 1.5) << "mean difference per channel";
+  EXPECT_LT(static_cast<double>(far_off) / (image.width * image.height), 0.005) << "pixels far from the golden image";
+}
+
+TEST(FrameWriter, WritesEveryFrameAndReportsTheFirstError) {
+  const std::string dir = fresh_dir("frame_writer");
+  std::filesystem::create_directories(dir);
+  {
+    FrameWriter writer(2, 2);
+    for (int i = 0; i < 6; ++i) {
+      terrain::Image image(32, 16, 3, static_cast<std::uint8_t>(i * 40));
+      ASSERT_TRUE(writer.submit(std::move(image), dir + "/f" + std::to_string(i) + ".png"));
+    }
+    ASSERT_TRUE(writer.finish());
+    EXPECT_EQ(writer.written(), 6U);
+  }
+  const Expected<terrain::Image> back = terrain::read_image(dir + "/f5.png");
+  ASSERT_TRUE(back);
+  EXPECT_EQ(back->pixels[0], 200);
+  FrameWriter writer(1, 1);
+  ASSERT_TRUE(writer.submit(terrain::Image(8, 8, 3), dir + "/no/such/dir/f.png"));
+  const Status s = writer.finish();
+  ASSERT_FALSE(s);
+  EXPECT_NE(s.error().message.find("no/such/dir"), std::string::npos);
+  EXPECT_FALSE(writer.submit(terrain::Image(8, 8, 3), dir + "/g.png"));
+}
+
+}  // namespace
+}  // namespace ridgeline::render
