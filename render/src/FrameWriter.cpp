@@ -7,7 +7,7 @@
 namespace ridgeline::render {
 
 FrameWriter::FrameWriter(int threads, std::size_t queue_capacity) : capacity_(std::max<std::size_t>(queue_capacity, 1)) {
-  for (int i = 0; i < std::max(threads, 1); ++i) {
+  for (int i = 0; i < threads; ++i) {
     workers_.emplace_back([this] { work(); });
   }
 }
@@ -26,6 +26,13 @@ FrameWriter::~FrameWriter() {
 
 Status FrameWriter::submit(terrain::Image image, std::string path) {
   std::unique_lock<std::mutex> lock(mutex_);
+  if (workers_.empty()) {  // no pipeline: write here and now
+    if (first_error_) {
+      first_error_ = detail::write_png_fast(path, image);
+      written_ += first_error_ ? 1 : 0;
+    }
+    return first_error_;
+  }
   has_room_.wait(lock, [this] { return queue_.size() < capacity_ || !first_error_; });
   if (!first_error_) {
     return first_error_;

@@ -286,6 +286,45 @@ struct ReplayRenderer::Impl {
   double vehicle_height_m() const { return vehicle_model.height * vehicle_scale_z(); }
   double obstacle_height_m(double radius_m) const { return std::max(1.4 * vehicle_height_m(), 0.8 * radius_m); }
 
+  // The top view's scale: the grid fills the image left of the legend, with a margin [px/m].
+  double top_pixels_per_metre() const {
+    const Eigen::Vector2d extent = run.cost.geometry.extent_m();
+    const double margin = 14.0 * ui_scale;
+    const double avail_w = params.width_px - legend_width_px - 2.0 * margin;
+    const double avail_h = params.height_px - 2.0 * margin;
+    return std::min(avail_w / extent.x(), avail_h / extent.y());
+  }
+
+  // A scale bar of a round length (1, 2 or 5 times a power of ten) at the bottom left, top view.
+  void paste_scale_bar(terrain::Image& image) const {
+    if (!params.overlay) {
+      return;
+    }
+    const double ppm = top_pixels_per_metre();
+    const double target_m = 0.18 * (params.width_px - legend_width_px) / ppm;
+    const double decade = std::pow(10.0, std::floor(std::log10(target_m)));
+    double length_m = decade;
+    for (double f : {2.0, 5.0, 10.0}) {
+      if (f * decade <= target_m) {
+        length_m = f * decade;
+      }
+    }
+    const int scale = static_cast<int>(ui_scale + 0.5);
+    const int bar = static_cast<int>(std::lround(length_m * ppm));
+    const std::string label = length_m >= 1.0 ? format("%.0f m", length_m) : format("%.1f m", length_m);
+    const int x0 = 8 * scale;
+    const int y1 = image.height - 8 * scale;
+    const int panel_w = std::max(bar, Font::text_width_px(label, scale)) + 16 * scale;
+    const int panel_h = Font::text_height_px(label, scale) + 22 * scale;
+    blend_rect(image, x0, y1 - panel_h, x0 + panel_w, y1, {15, 18, 24}, 0.72);
+    const int bx = x0 + 8 * scale;
+    const int by = y1 - 9 * scale;
+    blend_rect(image, bx, by, bx + bar, by + 3 * scale, {255, 255, 255}, 1.0);
+    blend_rect(image, bx, by - 4 * scale, bx + scale, by + 3 * scale, {255, 255, 255}, 1.0);
+    blend_rect(image, bx + bar - scale, by - 4 * scale, bx + bar, by + 3 * scale, {255, 255, 255}, 1.0);
+    draw_text(image, bx, y1 - panel_h + 6 * scale, label, {255, 255, 255}, scale);
+  }
+
   // The camera of a step in the scene frame.
   Expected<Eigen::Matrix4d> camera_matrix(std::size_t step, const CameraParams& cam) const {
     const double w = params.width_px;
@@ -304,11 +343,8 @@ struct ReplayRenderer::Impl {
     };
     switch (cam.mode) {
       case CameraMode::kTop: {
-        const double margin = 14.0 * ui_scale;
-        const double avail_w = w - legend_width_px - 2.0 * margin;
-        const double avail_h = h - 2.0 * margin;
-        const double ppm = std::min(avail_w / extent.x(), avail_h / extent.y());
-        const double cx = margin + 0.5 * avail_w;
+        const double ppm = top_pixels_per_metre();
+        const double cx = 14.0 * ui_scale + 0.5 * (w - legend_width_px - 28.0 * ui_scale);
         const double cy = 0.5 * h;
         const Eigen::Matrix4d view = look_at(Vec3(0, 0, z_hi + 10.0), Vec3(0, 0, z_lo), Vec3(0, 1, 0));
         return Eigen::Matrix4d(ortho(-cx / ppm, (w - cx) / ppm, -cy / ppm, (h - cy) / ppm, 1.0, z_hi - z_lo + 20.0) * view);
@@ -776,6 +812,9 @@ struct ReplayRenderer::Impl {
     terrain::Image image;
     gl->read_rgb(image);
     paste_legend(image);
+    if (cam.mode == CameraMode::kTop) {
+      paste_scale_bar(image);
+    }
     std::string text = "t    " + format("%.1f s", s.t_s) + "\nv    " + format("%.2f m/s", s.speed_mps) + "\nmode " + s.mode;
     if (!active.waypoints.empty()) {
       text += "\nwp   " + std::to_string(std::min<int>(s.subgoal + 1, static_cast<int>(active.waypoints.size()))) + "/" +
@@ -858,6 +897,9 @@ struct ReplayRenderer::Impl {
     terrain::Image image;
     gl->read_rgb(image);
     paste_legend(image);
+    if (cam.mode == CameraMode::kTop) {
+      paste_scale_bar(image);
+    }
     const TrajectorySample& end = run.trajectory[last];
     std::string text = "run  " + run.status + "\ntime " + format("%.1f s", end.t_s) + "\npath " +
                        format("%.1f m", run.path_length_m) + "\nreplans " + std::to_string(run.replan_count);

@@ -1,0 +1,140 @@
+// Replay rendering speed: a 300-frame replay of a 512x512 terrain at 1280x720, PNG writing
+// included, against peers in the same run: the full-resolution terrain mesh (no level of detail)
+// and writing each PNG on the rendering thread (no pipeline).
+//
+//   bench_render [--frames N] [--cells N] [--cameras top,orbit,chase] [--keep DIR]
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "../render/SyntheticRun.hpp"
+#include "ridgeline/render/FrameWriter.hpp"
+#include "ridgeline/render/ReplayRenderer.hpp"
+#include "ridgeline/render/RunData.hpp"
+
+namespace rr = ridgeline::render;
+
+namespace {
+
+struct Case {
+  rr::CameraMode camera;
+  bool lod;
+  bool pipeline;
+};
+
+struct Result {
+  double fps{0.0};
+  std::size_t triangles{0};
+  double render_ms{0.0};  //!< rendering thread time per frame, waiting for the writer included
+};
+
+Result run_case(const rr::RunData& run, const Case& c, int frames, const std::string& out_dir) {
+  rr::RenderParams params;
+  params.level_of_detail = c.lod;
+  auto renderer = rr::ReplayRenderer::create(run, params);
+  if (!renderer) {
+    std::fprintf(stderr, "bench_render: %s\n", renderer.error().message.c_str());
+    std::exit(1);
+  }
+  rr::CameraParams cam;
+  cam.mode = c.camera;
+  std::filesystem::remove_all(out_dir);
+  std::filesystem::create_directories(out_dir);
+  Result result;
+  result.triangles = (*renderer)->terrain_triangle_count();
+  (*renderer)->render_frame(0, cam);  // compiles the shaders (llvmpipe JIT): not part of a replay's rate
+  const auto start = std::chrono::steady_clock::now();
+  {
+    rr::FrameWriter writer(c.pipeline ? 1 : 0, 4);
+    const std::size_t steps = (*renderer)->step_count();
+    for (int i = 0; i < frames; ++i) {
+      ridgeline::Expected<ridgeline::terrain::Image> image = (*renderer)->render_frame(i % steps, cam);
+      char name[32];
+      std::snprintf(name, sizeof name, "/frame_%06d.png", i);
+      if (!image || !writer.submit(std::move(*image), out_dir + name)) {
+        std::fprintf(stderr, "bench_render: frame %d failed\n", i);
+        std::exit(1);
+      }
+    }
+    if (!writer.finish()) {
+      std::fprintf(stderr, "bench_render: a frame could not be written\n");
+      std::exit(1);
+    }
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.fps = frames / seconds;
+  result.render_ms = 1000.0 * seconds / frames;
+  return result;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int frames = 300;
+  int cells = 512;
+  std::string cameras = "top,orbit,chase";
+  std::string keep;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string flag = argv[i];
+    if (flag == "--frames") {
+      frames = std::atoi(argv[i + 1]);
+    } else if (flag == "--cells") {
+      cells = std::atoi(argv[i + 1]);
+    } else if (flag == "--cameras") {
+      cameras = argv[i + 1];
+    } else if (flag == "--keep") {
+      keep = argv[i + 1];
+    }
+  }
+  const std::string base = keep.empty() ? (std::filesystem::temp_directory_path() / "ridgeline_bench_render").string() : keep;
+  ridgeline::testing::SyntheticRunSpec spec;
+  spec.cells = cells;
+  spec.steps = frames;
+  spec.relief_m = 0.12 * cells;
+  ridgeline::testing::write_synthetic_run(base + "/run", spec);
+  const auto run = rr::read_run(base + "/run");
+  if (!run) {
+    std::fprintf(stderr, "bench_render: %s\n", run.error().message.c_str());
+    return 1;
+  }
+  std::printf("replay of %d frames, %dx%d terrain, 1280x720, 4x MSAA, PNG writing included (%u hardware threads)\n\n",
+              frames, cells, cells, std::thread::hardware_concurrency());
+  std::printf("%-7s %-12s %10s %-10s %8s %10s %9s\n", "camera", "mesh", "triangles", "png", "fps", "ms/frame",
+              "vs peer");
+  std::stringstream list(cameras);
+  std::string name;
+  bool below_target = false;
+  while (std::getline(list, name, ',')) {
+    rr::CameraMode mode = rr::CameraMode::kTop;
+    if (name == "orbit") {
+      mode = rr::CameraMode::kOrbit;
+    } else if (name == "chase") {
+      mode = rr::CameraMode::kChase;
+    } else if (name != "top") {
+      std::fprintf(stderr, "bench_render: unknown camera '%s'\n", name.c_str());
+      return 2;
+    }
+    const Result peer = run_case(*run, {mode, false, true}, frames, base + "/frames");
+    const Result sequential = run_case(*run, {mode, true, false}, frames, base + "/frames");
+    const Result best = run_case(*run, {mode, true, true}, frames, base + "/frames");
+    const auto row = [&](const char* mesh, const char* png, const Result& r) {
+      std::printf("%-7s %-12s %10zu %-10s %8.1f %10.1f %8.2fx\n", name.c_str(), mesh, r.triangles, png, r.fps,
+                  r.render_ms, r.fps / peer.fps);
+    };
+    row("full", "pipelined", peer);
+    row("LOD", "inline", sequential);
+    row("LOD", "pipelined", best);
+    below_target = below_target || best.fps < 10.0;
+  }
+  std::printf("\ntarget: >= 10 fps with LOD and the pipeline: %s\n", below_target ? "NOT MET for some camera" : "met");
+  if (keep.empty()) {
+    std::filesystem::remove_all(base);
+  }
+  return 0;
+}
