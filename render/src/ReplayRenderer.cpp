@@ -309,7 +309,7 @@ struct ReplayRenderer::Impl {
         length_m = f * decade;
       }
     }
-    const int scale = static_cast<int>(ui_scale + 0.5);
+    const int scale = text_scale();
     const int bar = static_cast<int>(std::lround(length_m * ppm));
     const std::string label = length_m >= 1.0 ? format("%.0f m", length_m) : format("%.1f m", length_m);
     const int x0 = 8 * scale;
@@ -540,18 +540,21 @@ struct ReplayRenderer::Impl {
     return {};
   }
 
+  // Scale of the legend's and scale bar's text: 2 at 720 rows, 1 below 540.
+  int text_scale() const { return std::max(1, static_cast<int>(std::lround(params.height_px / 360.0))); }
+
   void build_legend() {
     if (!params.overlay) {
       legend_width_px = 0;
       return;
     }
-    const int scale = static_cast<int>(ui_scale + 0.5);
+    const int scale = text_scale();
     terrain::Image scratch(400 * scale, params.height_px, 3, 255);
     int widest = 0;
     int y = 10 * scale;
     const int x = 10 * scale;
     if (layer_legend.colorbar) {
-      const int bar = std::min(220 * scale, params.height_px / 3);
+      const int bar = std::min(200 * scale, params.height_px / 3);
       widest = std::max(widest, draw_colorbar(scratch, x, y, bar, params.colormap, layer_legend.min_value,
                                               layer_legend.max_value, layer_legend.title, scale));
       y += Font::text_height_px(layer_legend.title, scale) + bar + 16 * scale;
