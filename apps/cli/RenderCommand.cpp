@@ -1,6 +1,6 @@
 // `ridgeline render`: PNG frames, a summary image and optionally a video of a saved run.
-#include <CLI/CLI.hpp>
 #include <unistd.h>
+#include <CLI/CLI.hpp>
 
 #include <atomic>
 #include <chrono>
@@ -17,6 +17,7 @@
 #include "ridgeline/render/FrameWriter.hpp"
 #include "ridgeline/render/ReplayRenderer.hpp"
 #include "ridgeline/render/RunData.hpp"
+#include "ridgeline/terrain/AtomicFile.hpp"
 
 namespace ridgeline::cli {
 namespace {
@@ -110,17 +111,17 @@ int run_render(const RenderOptions& o) {
   params.overlay = !o.no_overlay;
   params.level_of_detail = !o.full_mesh;
   const std::map<std::string, render::ColorLayer> layers = {{"elevation", render::ColorLayer::kElevation},
-                                                           {"slope", render::ColorLayer::kSlope},
-                                                           {"cost", render::ColorLayer::kCost},
-                                                           {"class", render::ColorLayer::kClass}};
+                                                            {"slope", render::ColorLayer::kSlope},
+                                                            {"cost", render::ColorLayer::kCost},
+                                                            {"class", render::ColorLayer::kClass}};
   params.layer = layers.at(o.layer);
   params.colormap = o.colormap == "cividis" ? render::ColorMap::kCividis : render::ColorMap::kViridis;
 
   render::CameraParams camera;
   const std::map<std::string, render::CameraMode> modes = {{"top", render::CameraMode::kTop},
-                                                          {"orbit", render::CameraMode::kOrbit},
-                                                          {"chase", render::CameraMode::kChase},
-                                                          {"fixed", render::CameraMode::kFixed}};
+                                                           {"orbit", render::CameraMode::kOrbit},
+                                                           {"chase", render::CameraMode::kChase},
+                                                           {"fixed", render::CameraMode::kFixed}};
   camera.mode = modes.at(o.camera);
   camera.fov_deg = o.fov_deg;
   camera.orbit_revolutions = o.orbit_turns;
@@ -137,8 +138,9 @@ int run_render(const RenderOptions& o) {
 
   const render::RunData run = value_or_exit(render::read_run(o.run_dir));
   if (camera.mode == render::CameraMode::kFixed && !camera.fixed && !run.fixed_camera) {
-    throw CliError(kExitUsage, "--camera fixed needs --eye X,Y,Z --target X,Y,Z, or a camera: {eye, target} in the "
-                               "run's scene file");
+    throw CliError(kExitUsage,
+                   "--camera fixed needs --eye X,Y,Z --target X,Y,Z, or a camera: {eye, target} in the "
+                   "run's scene file");
   }
   std::error_code ec;
   std::filesystem::create_directories(o.out_dir, ec);
@@ -160,15 +162,19 @@ int run_render(const RenderOptions& o) {
   std::size_t done = 0;
   {
     render::FrameWriter writer(o.writers, 4);
+    std::ostringstream index;
+    index << "frame,step,t\n";
     for (std::size_t step = 0; step < renderer->step_count() && !g_interrupted; step += every) {
       terrain::Image frame = value_or_exit(renderer->render_frame(step, camera));
       char name[32];
       std::snprintf(name, sizeof name, "/frame_%06zu.png", done);
       check_or_exit(writer.submit(std::move(frame), o.out_dir + name));
+      index << done << ',' << step << ',' << run.trajectory[step].t_s << '\n';
       ++done;
       progress(done, total, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), tty);
     }
     check_or_exit(writer.finish());
+    check_or_exit(write_file_atomically(o.out_dir + "/frames.csv", index.str()));
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (tty) {
@@ -181,7 +187,8 @@ int run_render(const RenderOptions& o) {
     return kExitInterrupted;
   }
   std::printf("frames      %zu in %s/frame_%06d.png ...\n", done, o.out_dir.c_str(), 0);
-  std::printf("speed       %.1f frames/s (%.2f s, PNG writing included)\n", seconds > 0 ? done / seconds : 0.0, seconds);
+  std::printf("speed       %.1f frames/s (%.2f s, PNG writing included)\n", seconds > 0 ? done / seconds : 0.0,
+              seconds);
   if (!o.no_summary) {
     render::CameraParams top;
     top.mode = render::CameraMode::kTop;
@@ -229,7 +236,8 @@ void register_render(CLI::App& app, Runner& run) {
   sub->add_option("--width", o->width, "Image width [px]")->check(CLI::Range(16, 8192));
   sub->add_option("--height", o->height, "Image height [px]")->check(CLI::Range(16, 8192));
   sub->add_option("--every", o->every, "Render every K-th trajectory step")->check(CLI::Range(1, 1000000));
-  sub->add_option("--layer", o->layer, "Terrain colouring: elevation, slope, cost or class (traversable/lethal/unknown)")
+  sub->add_option("--layer", o->layer,
+                  "Terrain colouring: elevation, slope, cost or class (traversable/lethal/unknown)")
       ->check(CLI::IsMember({"elevation", "slope", "cost", "class"}));
   sub->add_option("--colormap", o->colormap, "viridis or cividis")->check(CLI::IsMember({"viridis", "cividis"}));
   sub->add_option("--msaa", o->msaa, "Anti-aliasing samples: 1 (off), 2 or 4")->check(CLI::IsMember({1, 2, 4}));

@@ -6,7 +6,8 @@
 
 namespace ridgeline::render {
 
-FrameWriter::FrameWriter(int threads, std::size_t queue_capacity) : capacity_(std::max<std::size_t>(queue_capacity, 1)) {
+FrameWriter::FrameWriter(int threads, std::size_t queue_capacity)
+    : capacity_(std::max<std::size_t>(queue_capacity, 1)) {
   for (int i = 0; i < threads; ++i) {
     workers_.emplace_back([this] { work(); });
   }

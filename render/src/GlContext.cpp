@@ -44,9 +44,19 @@ Expected<std::unique_ptr<GlContext>> GlContext::create(int width_px, int height_
     return Error{ErrorCode::kInvalidArgument, "image size " + std::to_string(width_px) + "x" +
                                                   std::to_string(height_px) + " is outside 16..16384 pixels"};
   }
-  const int attributes[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_STENCIL_BITS, 0,
-                            OSMESA_PROFILE, OSMESA_CORE_PROFILE, OSMESA_CONTEXT_MAJOR_VERSION, 3,
-                            OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
+  const int attributes[] = {OSMESA_FORMAT,
+                            OSMESA_RGBA,
+                            OSMESA_DEPTH_BITS,
+                            24,
+                            OSMESA_STENCIL_BITS,
+                            0,
+                            OSMESA_PROFILE,
+                            OSMESA_CORE_PROFILE,
+                            OSMESA_CONTEXT_MAJOR_VERSION,
+                            3,
+                            OSMESA_CONTEXT_MINOR_VERSION,
+                            3,
+                            0};
   std::unique_ptr<GlContext> gl(new GlContext());
   gl->context_ = OSMesaCreateContextAttribs(attributes, nullptr);
   if (gl->context_ == nullptr) {
@@ -65,8 +75,8 @@ Expected<std::unique_ptr<GlContext>> GlContext::create(int width_px, int height_
   glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
   glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
   if (width_px > max_size || height_px > max_size) {
-    return Error{ErrorCode::kInvalidArgument, "image size exceeds this OpenGL's renderbuffer limit of " +
-                                                  std::to_string(max_size) + " pixels"};
+    return Error{ErrorCode::kInvalidArgument,
+                 "image size exceeds this OpenGL's renderbuffer limit of " + std::to_string(max_size) + " pixels"};
   }
   gl->samples_ = samples < 1 ? 1 : (samples > max_samples ? max_samples : samples);
 
@@ -78,8 +88,8 @@ Expected<std::unique_ptr<GlContext>> GlContext::create(int width_px, int height_
   glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, gl->draw_color_);
   glGenRenderbuffers(1, &gl->draw_depth_);
   glBindRenderbuffer(GL_RENDERBUFFER, gl->draw_depth_);
-  glRenderbufferStorageMultisample(GL_RENDERBUFFER, gl->samples_ > 1 ? gl->samples_ : 0, GL_DEPTH_COMPONENT24,
-                                   width_px, height_px);
+  glRenderbufferStorageMultisample(GL_RENDERBUFFER, gl->samples_ > 1 ? gl->samples_ : 0, GL_DEPTH_COMPONENT24, width_px,
+                                   height_px);
   glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, gl->draw_depth_);
   if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
     return unsupported("the multisampled off-screen framebuffer is incomplete");
@@ -147,14 +157,16 @@ void GlContext::store_background() {
   }
   glBindFramebuffer(GL_READ_FRAMEBUFFER, draw_fbo_);
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, cache_fbo_);
-  glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT, GL_NEAREST);
+  glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT,
+                    GL_NEAREST);
   glBindFramebuffer(GL_FRAMEBUFFER, draw_fbo_);
 }
 
 void GlContext::restore_background() {
   glBindFramebuffer(GL_READ_FRAMEBUFFER, cache_fbo_);
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, draw_fbo_);
-  glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT, GL_NEAREST);
+  glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT,
+                    GL_NEAREST);
   glBindFramebuffer(GL_FRAMEBUFFER, draw_fbo_);
 }
 

@@ -1,9 +1,12 @@
 #pragma once
 // Private to ridgeline::render: the OSMesa context, the off-screen framebuffers and GL helpers.
 
+// osmesa.h brings gl.h, which glext.h needs first.
+// clang-format off
 #define GL_GLEXT_PROTOTYPES 1
 #include <GL/osmesa.h>
 #include <GL/glext.h>
+// clang-format on
 
 #include <memory>
 #include <string>

@@ -136,8 +136,8 @@ void upload(Buffer& b, const std::vector<float>& data, std::initializer_list<int
     b.count = 0;
   }
   glBindBuffer(GL_ARRAY_BUFFER, b.vbo);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.empty() ? nullptr : data.data(),
-               dynamic ? GL_STREAM_DRAW : GL_STATIC_DRAW);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)),
+               data.empty() ? nullptr : data.data(), dynamic ? GL_STREAM_DRAW : GL_STATIC_DRAW);
   int stride = 0;
   for (int n : layout) {
     stride += n;
@@ -154,8 +154,8 @@ void release(Buffer& b) {
 }
 
 void push_line_vertex(std::vector<float>& out, const Vec3& p, const Vec4f& c) {
-  out.insert(out.end(), {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()), c[0], c[1],
-                         c[2], c[3]});
+  out.insert(out.end(),
+             {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()), c[0], c[1], c[2], c[3]});
 }
 
 void push_segments(std::vector<float>& out, const std::vector<Vec3>& points, const Vec4f& color) {
@@ -347,7 +347,8 @@ struct ReplayRenderer::Impl {
         const double cx = 14.0 * ui_scale + 0.5 * (w - legend_width_px - 28.0 * ui_scale);
         const double cy = 0.5 * h;
         const Eigen::Matrix4d view = look_at(Vec3(0, 0, z_hi + 10.0), Vec3(0, 0, z_lo), Vec3(0, 1, 0));
-        return Eigen::Matrix4d(ortho(-cx / ppm, (w - cx) / ppm, -cy / ppm, (h - cy) / ppm, 1.0, z_hi - z_lo + 20.0) * view);
+        return Eigen::Matrix4d(ortho(-cx / ppm, (w - cx) / ppm, -cy / ppm, (h - cy) / ppm, 1.0, z_hi - z_lo + 20.0) *
+                               view);
       }
       case CameraMode::kOrbit: {
         const double fov = cam.fov_deg * M_PI / 180.0;
@@ -357,7 +358,8 @@ struct ReplayRenderer::Impl {
         const double n = std::max<double>(static_cast<double>(run.trajectory.size()) - 1.0, 1.0);
         const double azimuth = -0.5 * M_PI - 0.25 * M_PI + 2.0 * M_PI * cam.orbit_revolutions * step / n;
         const double el = cam.orbit_elevation_deg * M_PI / 180.0;
-        const Vec3 eye = target + distance * Vec3(std::cos(el) * std::cos(azimuth), std::cos(el) * std::sin(azimuth), std::sin(el));
+        const Vec3 eye =
+            target + distance * Vec3(std::cos(el) * std::cos(azimuth), std::cos(el) * std::sin(azimuth), std::sin(el));
         double near_m = 0.0;
         double far_m = 0.0;
         bounds_far(eye, near_m, far_m);
@@ -374,7 +376,8 @@ struct ReplayRenderer::Impl {
           dir = Eigen::Vector2d(std::cos(s.heading_rad), std::sin(s.heading_rad));
         }
         dir.normalize();
-        const double distance = cam.chase_distance_m > 0.0 ? cam.chase_distance_m : std::max(4.5 * run.vehicle.length_m, 5.0);
+        const double distance =
+            cam.chase_distance_m > 0.0 ? cam.chase_distance_m : std::max(4.5 * run.vehicle.length_m, 5.0);
         const Eigen::Vector2d eye_xy = Eigen::Vector2d(s.x_m, s.y_m) - distance * dir;
         const double ground_here = surface->ground_z(s.x_m, s.y_m);
         double eye_z = ground_here + 0.45 * distance;
@@ -386,7 +389,8 @@ struct ReplayRenderer::Impl {
         double far_m = 0.0;
         bounds_far(eye, near_m, far_m);
         near_m = std::min(near_m, 0.05 * distance);
-        return Eigen::Matrix4d(perspective(cam.fov_deg * M_PI / 180.0, w / h, near_m, far_m) * look_at(eye, target, Vec3(0, 0, 1)));
+        return Eigen::Matrix4d(perspective(cam.fov_deg * M_PI / 180.0, w / h, near_m, far_m) *
+                               look_at(eye, target, Vec3(0, 0, 1)));
       }
       case CameraMode::kFixed: {
         const std::optional<CameraPose> pose = cam.fixed ? cam.fixed : run.fixed_camera;
@@ -415,7 +419,8 @@ struct ReplayRenderer::Impl {
     offset = g.origin_m + 0.5 * g.extent_m();
     ui_scale = std::max(1.0, params.height_px / 720.0);
     const double max_triangles =
-        params.level_of_detail ? static_cast<double>(params.width_px) * params.height_px / params.pixels_per_triangle : 0.0;
+        params.level_of_detail ? static_cast<double>(params.width_px) * params.height_px / params.pixels_per_triangle
+                               : 0.0;
     surface = std::make_unique<detail::TerrainSurface>(run, params.z_scale,
                                                        detail::choose_lod_stride(g.width, g.height, max_triangles));
     lift_m = std::max(0.03, 0.2 * g.resolution_m);
@@ -457,13 +462,14 @@ struct ReplayRenderer::Impl {
     glBindVertexArray(terrain_vao);
     glGenBuffers(1, &terrain_vbo);
     glBindBuffer(GL_ARRAY_BUFFER, terrain_vbo);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(float)), vertices.data(), GL_STATIC_DRAW);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(float)), vertices.data(),
+                 GL_STATIC_DRAW);
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
     glGenBuffers(1, &terrain_ibo);
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, terrain_ibo);
-    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(std::uint32_t)), indices.data(),
-                 GL_STATIC_DRAW);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(std::uint32_t)),
+                 indices.data(), GL_STATIC_DRAW);
     terrain_index_count = static_cast<GLsizei>(indices.size());
     GLint max_texture = 0;
     glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_texture);
@@ -499,9 +505,9 @@ struct ReplayRenderer::Impl {
       const float s0 = static_cast<float>(std::sin(a0));
       const float c1 = static_cast<float>(std::cos(a1));
       const float s1 = static_cast<float>(std::sin(a1));
-      cyl.insert(cyl.end(), {c0, s0, 0, c0, s0, 0, c1, s1, 0, c1, s1, 0, c1, s1, 1, c1, s1, 0,
-                             c0, s0, 0, c0, s0, 0, c1, s1, 1, c1, s1, 0, c0, s0, 1, c0, s0, 0,
-                             0,  0,  1, 0,  0,  1, c0, s0, 1, 0,  0,  1, c1, s1, 1, 0,  0,  1});
+      cyl.insert(cyl.end(),
+                 {c0, s0, 0, c0, s0, 0, c1, s1, 0, c1, s1, 0, c1, s1, 1, c1, s1, 0, c0, s0, 0, c0, s0, 0, c1, s1, 1,
+                  c1, s1, 0, c0, s0, 1, c0, s0, 0, 0,  0,  1, 0,  0,  1, c0, s0, 1, 0,  0,  1, c1, s1, 1, 0,  0,  1});
     }
     upload(cylinder, cyl, {3, 3});
 
@@ -530,7 +536,8 @@ struct ReplayRenderer::Impl {
       plan_paths.push_back(path);
       std::vector<float> markers;
       for (const Eigen::Vector2d& w : plan.waypoints) {
-        push_marker(markers, scene_point(w.x(), w.y(), lift_m), kWaypointColor, static_cast<float>(5.0 * ui_scale), 0.0F);
+        push_marker(markers, scene_point(w.x(), w.y(), lift_m), kWaypointColor, static_cast<float>(5.0 * ui_scale),
+                    0.0F);
       }
       Buffer m;
       upload(m, markers, {3, 4, 2});
@@ -565,9 +572,10 @@ struct ReplayRenderer::Impl {
       y += (title.empty() ? 0 : Font::text_height_px(title, scale) + 6 * scale) +
            static_cast<int>(layer_legend.entries.size()) * 15 * scale + 8 * scale;
     }
-    const std::vector<LegendEntry> symbols = {{to_rgb(kPathColor), "planned path"},   {to_rgb(kWaypointColor), "waypoints"},
-                                              {to_rgb(kSubgoalColor), "sub-goal"},     {to_rgb(kTrajectoryColor), "driven"},
-                                              {to_rgb(kObstacleColor), "moving obst."}, {to_rgb(kStartColor), "start"}};
+    const std::vector<LegendEntry> symbols = {
+        {to_rgb(kPathColor), "planned path"},     {to_rgb(kWaypointColor), "waypoints"},
+        {to_rgb(kSubgoalColor), "sub-goal"},      {to_rgb(kTrajectoryColor), "driven"},
+        {to_rgb(kObstacleColor), "moving obst."}, {to_rgb(kStartColor), "start"}};
     widest = std::max(widest, draw_categorical_legend(scratch, x, y, symbols, "", scale));
     y += static_cast<int>(symbols.size()) * 15 * scale;
     const int w = widest + 20 * scale;
@@ -622,7 +630,8 @@ struct ReplayRenderer::Impl {
     glDrawArrays(GL_POINTS, 0, b.count);
   }
 
-  void draw_solid(const Buffer& b, const Eigen::Matrix4d& vp, const Eigen::Matrix4d& model, const Eigen::Vector3f& color) const {
+  void draw_solid(const Buffer& b, const Eigen::Matrix4d& vp, const Eigen::Matrix4d& model,
+                  const Eigen::Vector3f& color) const {
     glUseProgram(lit_program);
     set_mvp(lit_program, vp * model);
     const Eigen::Matrix3f normal = model.block<3, 3>(0, 0).inverse().transpose().cast<float>();
@@ -818,10 +827,11 @@ struct ReplayRenderer::Impl {
     if (cam.mode == CameraMode::kTop) {
       paste_scale_bar(image);
     }
-    std::string text = "t    " + format("%.1f s", s.t_s) + "\nv    " + format("%.2f m/s", s.speed_mps) + "\nmode " + s.mode;
+    std::string text =
+        "t    " + format("%.1f s", s.t_s) + "\nv    " + format("%.2f m/s", s.speed_mps) + "\nmode " + s.mode;
     if (!active.waypoints.empty()) {
-      text += "\nwp   " + std::to_string(std::min<int>(s.subgoal + 1, static_cast<int>(active.waypoints.size()))) + "/" +
-              std::to_string(active.waypoints.size());
+      text += "\nwp   " + std::to_string(std::min<int>(s.subgoal + 1, static_cast<int>(active.waypoints.size()))) +
+              "/" + std::to_string(active.waypoints.size());
     }
     paste_text(image, text);
     return image;
@@ -943,8 +953,8 @@ std::size_t ReplayRenderer::step_count() const { return impl_->run.trajectory.si
 
 Expected<terrain::Image> ReplayRenderer::render_frame(std::size_t step, const CameraParams& camera) {
   if (step >= step_count()) {
-    return Error{ErrorCode::kInvalidArgument,
-                 "step " + std::to_string(step) + " is past the trajectory's " + std::to_string(step_count()) + " steps"};
+    return Error{ErrorCode::kInvalidArgument, "step " + std::to_string(step) + " is past the trajectory's " +
+                                                  std::to_string(step_count()) + " steps"};
   }
   return impl_->frame(step, camera);
 }

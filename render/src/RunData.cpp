@@ -264,13 +264,15 @@ Status read_obstacles(const std::string& path, RunData& run) {
     ObstacleSample o;
     if (!parse_number(f[c.at("t")], t) || !parse_number(f[c.at("id")], id) || !parse_number(f[c.at("x")], o.x_m) ||
         !parse_number(f[c.at("y")], o.y_m) || !parse_number(f[c.at("radius")], o.radius_m)) {
-      return parse_error(path + ": line " + std::to_string(csv->line_numbers[r]) + ": t, id, x, y, radius must be numbers");
+      return parse_error(path + ": line " + std::to_string(csv->line_numbers[r]) +
+                         ": t, id, x, y, radius must be numbers");
     }
     o.id = static_cast<int>(id);
     const auto it = std::lower_bound(run.trajectory.begin(), run.trajectory.end(), t,
                                      [](const TrajectorySample& s, double v) { return s.t_s < v; });
     std::size_t best = static_cast<std::size_t>(it - run.trajectory.begin());
-    if (best == run.trajectory.size() || (best > 0 && t - run.trajectory[best - 1].t_s < run.trajectory[best].t_s - t)) {
+    if (best == run.trajectory.size() ||
+        (best > 0 && t - run.trajectory[best - 1].t_s < run.trajectory[best].t_s - t)) {
       best = best == 0 ? 0 : best - 1;
     }
     if (std::abs(run.trajectory[best].t_s - t) <= tolerance) {
@@ -358,10 +360,12 @@ Status read_grids(const std::string& dir, RunData& run) {
     if (!elevation) {
       return elevation.error();
     }
-    if (elevation->geometry.width != run.cost.geometry.width || elevation->geometry.height != run.cost.geometry.height) {
+    if (elevation->geometry.width != run.cost.geometry.width ||
+        elevation->geometry.height != run.cost.geometry.height) {
       return parse_error(elevation_path + ": size " + std::to_string(elevation->geometry.width) + "x" +
                          std::to_string(elevation->geometry.height) + " differs from grid/cost.asc (" +
-                         std::to_string(run.cost.geometry.width) + "x" + std::to_string(run.cost.geometry.height) + ")");
+                         std::to_string(run.cost.geometry.width) + "x" + std::to_string(run.cost.geometry.height) +
+                         ")");
     }
     run.elevation = std::move(*elevation);
   }
@@ -383,7 +387,8 @@ const PlanRecord& RunData::plan_at(double t_s) const {
 Expected<RunData> read_run(const std::string& directory) {
   RunData run;
   run.directory = directory;
-  for (const Status& s : {read_run_json(directory + "/run.json", run), read_trajectory(directory + "/trajectory.csv", run)}) {
+  for (const Status& s :
+       {read_run_json(directory + "/run.json", run), read_trajectory(directory + "/trajectory.csv", run)}) {
     if (!s) {
       return s.error();
     }

@@ -153,9 +153,8 @@ std::vector<std::uint8_t> build_terrain_texture(const RunData& run, const Terrai
       for (int x = 0; x < w; ++x) {
         const double dx = (raw_z(x + 1, y) - raw_z(x - 1, y)) / (res * (std::min(x + 1, w - 1) - std::max(x - 1, 0)));
         const double dy = (raw_z(x, y + 1) - raw_z(x, y - 1)) / (res * (std::min(y + 1, h - 1) - std::max(y - 1, 0)));
-        slope[static_cast<std::size_t>(y) * w + x] =
-            static_cast<float>(std::atan(std::hypot(std::isfinite(dx) ? dx : 0.0, std::isfinite(dy) ? dy : 0.0)) *
-                               57.29577951308232);
+        slope[static_cast<std::size_t>(y) * w + x] = static_cast<float>(
+            std::atan(std::hypot(std::isfinite(dx) ? dx : 0.0, std::isfinite(dy) ? dy : 0.0)) * 57.29577951308232);
       }
     }
   }

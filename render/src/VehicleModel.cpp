@@ -64,8 +64,8 @@ void add_box(ModelPart& part, Eigen::Vector3f lo, Eigen::Vector3f hi) {
 
 Expected<VehicleModel> load_vehicle_model(const std::string& path) {
   Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFile(
-      path, aiProcess_Triangulate | aiProcess_GenSmoothNormals | aiProcess_PreTransformVertices | aiProcess_SortByPType);
+  const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_GenSmoothNormals |
+                                                     aiProcess_PreTransformVertices | aiProcess_SortByPType);
   if (scene == nullptr || scene->mNumMeshes == 0) {
     return Error{ErrorCode::kParse, path + ": cannot load the vehicle model: " +
                                         (scene == nullptr ? std::string(importer.GetErrorString()) : "no meshes")};

@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 #include <filesystem>
+#include <fstream>
 #include <vector>
 
 #include "../render/SyntheticRun.hpp"
@@ -46,8 +47,8 @@ TEST(RenderCommand, WritesNumberedFramesAndASummary) {
   spec.cells = 32;
   spec.steps = 20;
   testing::write_synthetic_run(run_dir, spec);
-  ASSERT_EQ(run_cli({"render", run_dir, "--out", out, "--every", "5", "--width", "160", "--height", "120",
-                     "--camera", "chase", "--layer", "slope"}),
+  ASSERT_EQ(run_cli({"render", run_dir, "--out", out, "--every", "5", "--width", "160", "--height", "120", "--camera",
+                     "chase", "--layer", "slope"}),
             kExitOk);
   for (int i = 0; i < 4; ++i) {
     char name[32];
@@ -55,6 +56,15 @@ TEST(RenderCommand, WritesNumberedFramesAndASummary) {
     EXPECT_TRUE(std::filesystem::exists(out + name)) << name;
   }
   EXPECT_FALSE(std::filesystem::exists(out + "/frame_000004.png"));
+  std::ifstream index(out + "/frames.csv");
+  std::string header;
+  std::string last;
+  std::getline(index, header);
+  for (std::string line; std::getline(index, line);) {
+    last = line;
+  }
+  EXPECT_EQ(header, "frame,step,t");
+  EXPECT_EQ(last.substr(0, 5), "3,15,");  // frame 3 shows step 15 with --every 5
   const Expected<terrain::Image> summary = terrain::read_image(out + "/summary.png");
   ASSERT_TRUE(summary);
   EXPECT_EQ(summary->width, 160);
@@ -68,7 +78,8 @@ TEST(RenderCommand, BadRequestsGetTheirExitCodes) {
   spec.cells = 16;
   spec.steps = 4;
   testing::write_synthetic_run(run_dir, spec);
-  EXPECT_EQ(run_cli({"render", run_dir, "--out", out, "--camera", "fixed", "--width", "64", "--height", "48"}), kExitUsage);
+  EXPECT_EQ(run_cli({"render", run_dir, "--out", out, "--camera", "fixed", "--width", "64", "--height", "48"}),
+            kExitUsage);
   EXPECT_EQ(run_cli({"render", run_dir, "--out", out, "--camera", "sideways"}), kExitUsage);
   EXPECT_EQ(run_cli({"render", run_dir, "--out", out, "--eye", "1,2", "--target", "3,4,5", "--camera", "fixed"}),
             kExitUsage);

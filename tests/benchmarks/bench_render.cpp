@@ -92,7 +92,8 @@ int main(int argc, char** argv) {
       keep = argv[i + 1];
     }
   }
-  const std::string base = keep.empty() ? (std::filesystem::temp_directory_path() / "ridgeline_bench_render").string() : keep;
+  const std::string base =
+      keep.empty() ? (std::filesystem::temp_directory_path() / "ridgeline_bench_render").string() : keep;
   ridgeline::testing::SyntheticRunSpec spec;
   spec.cells = cells;
   spec.steps = frames;
@@ -103,8 +104,17 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bench_render: %s\n", run.error().message.c_str());
     return 1;
   }
-  std::printf("replay of %d frames, %dx%d terrain, 1280x720, 4x MSAA, PNG writing included (%u hardware threads)\n\n",
-              frames, cells, cells, std::thread::hardware_concurrency());
+  std::string load = "?";
+  if (std::FILE* f = std::fopen("/proc/loadavg", "r")) {
+    char buffer[64] = {};
+    if (std::fgets(buffer, sizeof buffer, f) != nullptr) {
+      load = std::string(buffer).substr(0, std::string(buffer).find(' '));
+    }
+    std::fclose(f);
+  }
+  std::printf("replay of %d frames, %dx%d terrain, 1280x720, 4x MSAA, PNG writing included\n", frames, cells, cells);
+  std::printf("%u hardware threads, load average %s at the start (other work on the machine slows every row)\n\n",
+              std::thread::hardware_concurrency(), load.c_str());
   std::printf("%-7s %-12s %10s %-10s %8s %10s %9s\n", "camera", "mesh", "triangles", "png", "fps", "ms/frame",
               "vs peer");
   std::stringstream list(cameras);

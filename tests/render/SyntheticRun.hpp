@@ -21,12 +21,12 @@
 namespace ridgeline::testing {
 
 struct SyntheticRunSpec {
-  int cells{128};             //!< grid is cells x cells
-  double resolution_m{1.0};   //!< [m/cell]
-  int steps{300};             //!< trajectory rows
+  int cells{128};            //!< grid is cells x cells
+  double resolution_m{1.0};  //!< [m/cell]
+  int steps{300};            //!< trajectory rows
   int moving_obstacles{2};
-  bool elevation{true};       //!< write grid/elevation.asc (else a flat 2D map)
-  double relief_m{30.0};      //!< height range of the hills [m]
+  bool elevation{true};   //!< write grid/elevation.asc (else a flat 2D map)
+  double relief_m{30.0};  //!< height range of the hills [m]
   Eigen::Vector2d origin_m{1000.0, 2000.0};
   std::uint64_t seed{7};
   bool replan{true};
@@ -34,9 +34,9 @@ struct SyntheticRunSpec {
 
 //! What the writer put where, for tests that check pixels.
 struct SyntheticRun {
-  std::vector<Eigen::Vector2d> path;       //!< initial plan [m]
-  std::vector<Eigen::Vector2d> waypoints;  //!< initial plan's pruned waypoints
-  std::vector<Eigen::Vector3d> trajectory; //!< x, y, heading per step
+  std::vector<Eigen::Vector2d> path;        //!< initial plan [m]
+  std::vector<Eigen::Vector2d> waypoints;   //!< initial plan's pruned waypoints
+  std::vector<Eigen::Vector3d> trajectory;  //!< x, y, heading per step
   double dt_s{0.1};
   double replan_t_s{0.0};
 };
@@ -209,8 +209,11 @@ inline SyntheticRun write_synthetic_run(const std::string& dir, const SyntheticR
                         {"dt_s", out.dt_s},
                         {"start", {out.trajectory.front().x(), out.trajectory.front().y()}},
                         {"goal", {out.path.back().x(), out.path.back().y()}},
-                        {"vehicle", {{"length_m", 0.035 * size}, {"width_m", 0.022 * size},
-                                     {"footprint_radius_m", 0.021 * size}, {"max_speed_mps", 1.5}}},
+                        {"vehicle",
+                         {{"length_m", 0.035 * size},
+                          {"width_m", 0.022 * size},
+                          {"footprint_radius_m", 0.021 * size},
+                          {"max_speed_mps", 1.5}}},
                         {"scene", "scene.yaml"}};
   write_file_atomically(dir + "/run.json", run.dump(2));
   return out;

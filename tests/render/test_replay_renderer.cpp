@@ -71,7 +71,9 @@ std::string str(const Rgb& c) {
 bool is_red(const Rgb& c) { return c[0] > 150 && c[1] < 90 && c[2] < 90; }
 bool is_blue(const Rgb& c) { return c[2] > 150 && c[0] < 110 && c[1] < 150; }
 bool is_orange(const Rgb& c) { return c[0] > 80 && c[0] > 1.5 * c[1] && c[1] > 2 * c[2] && c[1] > 30; }
-bool is_white(const Rgb& c) { return std::min({c[0], c[1], c[2]}) > 165 && std::max({c[0], c[1], c[2]}) - std::min({c[0], c[1], c[2]}) < 30; }
+bool is_white(const Rgb& c) {
+  return std::min({c[0], c[1], c[2]}) > 165 && std::max({c[0], c[1], c[2]}) - std::min({c[0], c[1], c[2]}) < 30;
+}
 bool is_dark(const Rgb& c) { return std::max({c[0], c[1], c[2]}) < 70; }
 
 testing::SyntheticRunSpec small_spec() {
@@ -117,7 +119,9 @@ TEST(ReplayRenderer, TopViewShowsPathVehicleAndObstacleWhereTheyProject) {
   CameraParams cam;  // top-down
   const std::size_t step = 40;
   const terrain::Image image = *r->render_frame(step, cam);
-  const auto ground = [&](const Eigen::Vector2d& p) { return Eigen::Vector3d(p.x(), p.y(), r->ground_z(p.x(), p.y())); };
+  const auto ground = [&](const Eigen::Vector2d& p) {
+    return Eigen::Vector3d(p.x(), p.y(), r->ground_z(p.x(), p.y()));
+  };
 
   // The planned path, far ahead of the vehicle: red.
   const Eigen::Vector2d ahead = scene.written.path[scene.written.path.size() * 3 / 4 + 3];
@@ -171,9 +175,11 @@ TEST(ReplayRenderer, PerspectiveViewsShowTheVehicleAndObstacles) {
   const Eigen::Vector2d c = v.head<2>();
   const auto z = [&](const Eigen::Vector2d& p) { return r->ground_z(p.x(), p.y()); };
   const Eigen::Vector3d f =
-      Eigen::Vector3d(fwd.x() * length, fwd.y() * length, z(c + 0.5 * length * fwd) - z(c - 0.5 * length * fwd)).normalized();
+      Eigen::Vector3d(fwd.x() * length, fwd.y() * length, z(c + 0.5 * length * fwd) - z(c - 0.5 * length * fwd))
+          .normalized();
   const Eigen::Vector3d l0 =
-      Eigen::Vector3d(left.x() * width, left.y() * width, z(c + 0.5 * width * left) - z(c - 0.5 * width * left)).normalized();
+      Eigen::Vector3d(left.x() * width, left.y() * width, z(c + 0.5 * width * left) - z(c - 0.5 * width * left))
+          .normalized();
   const Eigen::Vector3d up = f.cross(l0).normalized();
   const Eigen::Vector3d l = up.cross(f);
   // the deck's top (z = 0.43 of the model's 0.85 m mean footprint), beside the heading arrow
@@ -196,6 +202,68 @@ TEST(ReplayRenderer, PerspectiveViewsShowTheVehicleAndObstacles) {
     orange += is_orange(oc) ? 1 : 0;
   }
   EXPECT_GE(orange, 1) << "no moving obstacle is orange where it projects in the orbit view";
+}
+
+TEST(ReplayRenderer, FlatMapDrawsGroundAtZeroWithTheClassLayer) {
+  testing::SyntheticRunSpec spec = small_spec();
+  spec.elevation = false;
+  spec.steps = 30;
+  const Scene scene = make_scene("render_flat", spec);
+  RenderParams params;
+  params.width_px = 320;
+  params.height_px = 240;
+  params.layer = ColorLayer::kClass;
+  auto r = make_renderer(scene.run, params);
+  ASSERT_TRUE(r);
+  const terrain::GridGeometry& g = scene.run.cost.geometry;
+  const Eigen::Vector2d centre = g.origin_m + 0.5 * g.extent_m();
+  EXPECT_EQ(r->ground_z(centre.x(), centre.y()), 0.0);
+  const CameraParams top;
+  const terrain::Image image = *r->render_frame(10, top);
+  // A lethal cell far from everything drawn on top of the ground is charcoal, a free one light.
+  int lethal_checked = 0;
+  int free_checked = 0;
+  for (int y = 4; y < g.height - 4 && (lethal_checked < 3 || free_checked < 3); y += 7) {
+    for (int x = 4; x < g.width - 4; x += 7) {
+      const Eigen::Vector2d p = g.center(terrain::Index(x, y));
+      bool near_drawing = false;
+      for (const Eigen::Vector2d& q : scene.written.path) {
+        near_drawing = near_drawing || (q - p).norm() < 8.0;
+      }
+      for (const Eigen::Vector3d& q : scene.written.trajectory) {
+        near_drawing = near_drawing || (q.head<2>() - p).norm() < 8.0;
+      }
+      for (const auto& step : scene.run.obstacles) {
+        for (const ObstacleSample& o : step) {
+          near_drawing = near_drawing || (Eigen::Vector2d(o.x_m, o.y_m) - p).norm() < 8.0;
+        }
+      }
+      // the cell and its neighbours share its class, so texture filtering cannot blur it
+      const float cost = scene.run.cost.cost[g.linear(terrain::Index(x, y))];
+      bool uniform = true;
+      for (int dy = -2; dy <= 2; ++dy) {
+        for (int dx = -2; dx <= 2; ++dx) {
+          const float n = scene.run.cost.cost[g.linear(terrain::Index(x + dx, y + dy))];
+          uniform = uniform && terrain::CostGrid::is_lethal(n) == terrain::CostGrid::is_lethal(cost) &&
+                    terrain::CostGrid::is_unknown(n) == terrain::CostGrid::is_unknown(cost);
+        }
+      }
+      const Eigen::Vector2d px = project(*r, 10, top, {p.x(), p.y(), 0.0}, params);
+      if (near_drawing || !uniform || px.x() < 100 || px.y() < 60) {
+        continue;  // away from the overlays and the text panel
+      }
+      const Rgb c = pixel(image, px);
+      if (terrain::CostGrid::is_lethal(cost)) {
+        EXPECT_TRUE(is_dark(c)) << "lethal cell " << x << "," << y << " " << str(c);
+        ++lethal_checked;
+      } else if (!terrain::CostGrid::is_unknown(cost)) {
+        EXPECT_GT(std::min({c[0], c[1], c[2]}), 170) << "free cell " << x << "," << y << " " << str(c);
+        ++free_checked;
+      }
+    }
+  }
+  EXPECT_GT(lethal_checked, 0);
+  EXPECT_GT(free_checked, 0);
 }
 
 TEST(ReplayRenderer, LevelOfDetailBoundsTheTriangles) {

@@ -14,10 +14,10 @@
 namespace ridgeline::render {
 
 /**
- * Writes PNG frames (libpng with fast settings for rendered frames, atomic) on worker threads, so that encoding one frame
- * overlaps with rendering the next. submit() blocks while `queue_capacity` frames wait, which
- * bounds the memory; the first write error is kept and returned by submit() and finish().
- * With threads = 0, submit() writes the frame itself (no pipeline), for comparison.
+ * Writes PNG frames (libpng with fast settings for rendered frames, atomic) on worker threads, so that encoding one
+ * frame overlaps with rendering the next. submit() blocks while `queue_capacity` frames wait, which bounds the memory;
+ * the first write error is kept and returned by submit() and finish(). With threads = 0, submit() writes the frame
+ * itself (no pipeline), for comparison.
  */
 class FrameWriter {
  public:
