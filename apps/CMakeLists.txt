@@ -11,6 +11,7 @@ add_library(ridgeline_cli STATIC
   cli/MovingAiCommand.cpp
   cli/PlanCommand.cpp
   cli/PlanJson.cpp
+  cli/RenderCommand.cpp
   cli/SceneFile.cpp
   cli/SearchOptions.cpp
   cli/SimulateCommand.cpp

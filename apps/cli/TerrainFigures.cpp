@@ -147,23 +147,23 @@ terrain::Image draw_layer(const terrain::GridGeometry& g, const std::vector<floa
   }
   // Legend: the title, the colour bar with its end values, and the unknown/lethal swatches.
   const int top = map_h + 6;
-  render::Font::draw(canvas, 8, top, figure.title, kInk);
+  render::draw_text(canvas, 8, top, figure.title, kInk);
   const int bar_x = 8;
   const int bar_y = top + 12;
   const int bar_w = 200;
   for (int i = 0; i < bar_w; ++i) {
     canvas.fill_rect(bar_x + i, bar_y, bar_x + i + 1, bar_y + 12, colour(figure.style, i / (bar_w - 1.0)));
   }
-  render::Font::draw(canvas, bar_x, bar_y + 16, number(lo), kInk);
+  render::draw_text(canvas, bar_x, bar_y + 16, number(lo), kInk);
   const std::string hi_text = number(hi);
-  render::Font::draw(canvas, bar_x + bar_w - render::Font::text_width(hi_text), bar_y + 16, hi_text, kInk);
+  render::draw_text(canvas, bar_x + bar_w - render::Font::text_width_px(hi_text), bar_y + 16, hi_text, kInk);
   int sx = bar_x + bar_w + 14;
   canvas.fill_rect(sx, bar_y, sx + 12, bar_y + 12, kUnknown);
-  render::Font::draw(canvas, sx + 16, bar_y + 3, "unknown", kInk);
-  sx += 16 + render::Font::text_width("unknown") + 10;
+  render::draw_text(canvas, sx + 16, bar_y + 3, "unknown", kInk);
+  sx += 16 + render::Font::text_width_px("unknown") + 10;
   if (sx + 60 < width) {
     canvas.fill_rect(sx, bar_y, sx + 12, bar_y + 12, kLethal);
-    render::Font::draw(canvas, sx + 16, bar_y + 3, "lethal", kInk);
+    render::draw_text(canvas, sx + 16, bar_y + 3, "lethal", kInk);
   }
   return canvas.image();
 }

@@ -28,3 +28,8 @@ ridgeline_add_test(test_terrain_cli
   LABELS apps)
 target_compile_definitions(test_terrain_cli PRIVATE RIDGELINE_EXE="$<TARGET_FILE:ridgeline>")
 add_dependencies(test_terrain_cli ridgeline)
+# Tests of ridgeline::apps (the command-line code, called in-process).
+find_package(nlohmann_json 3 REQUIRED)
+ridgeline_add_test(test_render_command
+  SOURCES test_render_command.cpp
+  LIBS ridgeline_cli nlohmann_json::nlohmann_json)

@@ -16,3 +16,7 @@ target_include_directories(bench_terrain SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 # Benchmarks: programs that print a table (and ratios against a peer in the same run). Not tests.
 add_executable(bench_local_planning bench_local_planning.cpp)
 target_link_libraries(bench_local_planning PRIVATE ridgeline::planning ridgeline_warnings)
+# Benchmarks: programs that print a table with ratios against a peer measured in the same run.
+find_package(nlohmann_json 3 REQUIRED)
+add_executable(bench_render bench_render.cpp)
+target_link_libraries(bench_render PRIVATE ridgeline::render nlohmann_json::nlohmann_json ridgeline_warnings)
