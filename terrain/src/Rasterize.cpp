@@ -20,23 +20,36 @@ Expected<LayeredGrid> bin_samples(const GridGeometry& g, const std::vector<std::
                                   double z_offset, const RasterizeParams& params) {
   const std::size_t n_cells = g.cell_count();
   std::vector<float> lo(n_cells, INFINITY);
+  std::vector<float> lo2(n_cells, INFINITY);  // the second-lowest sample
   std::vector<float> hi(n_cells, -INFINITY);
+  std::vector<std::uint32_t> all_n(n_cells, 0);
   const std::size_t n = cells.size();
   detail::ProgressTicker ticker(params.progress, "rasterize", 2 * n);
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint32_t c = cells[i];
     if (c != kOutside) {
       const float z = z_of(i);
-      lo[c] = std::min(lo[c], z);
+      if (z < lo[c]) {
+        lo2[c] = lo[c];
+        lo[c] = z;
+      } else if (z < lo2[c]) {
+        lo2[c] = z;
+      }
       hi[c] = std::max(hi[c], z);
+      ++all_n[c];
     }
     if ((i & 0xFFFFF) == 0 && !ticker.tick(i)) {
       return Error{ErrorCode::kCancelled, "rasterize: cancelled"};
     }
   }
+  // In a cell of 4 or more samples, a lone sample more than the ground band below all others (a
+  // multipath return) is not the ground: the reference becomes the second-lowest sample.
+  std::vector<float>& ref = lo2;
+  for (std::size_t c = 0; c < n_cells; ++c) {
+    ref[c] = (all_n[c] >= 4 && lo2[c] - lo[c] > params.ground_band_m) ? lo2[c] : lo[c];
+  }
   std::vector<double> sum(n_cells, 0.0);
   std::vector<std::uint32_t> ground_n(n_cells, 0);
-  std::vector<std::uint32_t> all_n(n_cells, 0);
   std::vector<float> clutter_top(n_cells, -INFINITY);
   const auto band = static_cast<float>(params.ground_band_m);
   const auto clearance = static_cast<float>(params.clearance_height_m);
@@ -45,9 +58,11 @@ Expected<LayeredGrid> bin_samples(const GridGeometry& g, const std::vector<std::
     if (c == kOutside) {
       continue;
     }
-    ++all_n[c];
     const float z = z_of(i);
-    const float above = z - lo[c];
+    const float above = z - ref[c];
+    if (above < 0.0F) {
+      continue;  // the outlier below the ground
+    }
     if (above <= band) {
       sum[c] += z;
       ++ground_n[c];

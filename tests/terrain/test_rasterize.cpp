@@ -68,6 +68,20 @@ TEST(Rasterize, CloudCellsGetMinMaxCountGroundAndClutter) {
   EXPECT_FLOAT_EQ(at(layers::kCount, 0, 1), 0.0F);
 }
 
+TEST(Rasterize, ALoneLowOutlierIsNotTheGround) {
+  rt::PointCloud c;
+  for (float z : {0.0F, 0.05F, 0.1F, 0.08F, -1.0F}) {
+    c.points.emplace_back(0.5F, 0.5F, z);
+  }
+  rt::GridGeometry g;
+  g.width = g.height = 1;
+  auto grid = rt::rasterize(c, g);
+  ASSERT_TRUE(grid) << grid.error().message;
+  EXPECT_NEAR(grid->at(layers::kElevation, rt::Index(0, 0)), 0.0575, 1e-4);
+  EXPECT_FLOAT_EQ(grid->at(layers::kClutter, rt::Index(0, 0)), 0.0F);
+  EXPECT_FLOAT_EQ(grid->at(layers::kMin, rt::Index(0, 0)), -1.0F);
+}
+
 TEST(Rasterize, ACoarseMeshFillsEveryCellWithItsPlane) {
   rt::TriangleMesh m;
   m.vertices = {{0, 0, 0}, {10, 0, 5}, {10, 10, 7}, {0, 10, 2}};  // the plane z = 0.5 x + 0.2 y

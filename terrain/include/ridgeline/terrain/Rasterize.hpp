@@ -46,7 +46,10 @@ Expected<GridGeometry> geometry_from_bounds(const Bounds3& bounds, double cell_s
 /**
  * Bins a cloud into `geometry` (points outside are ignored) in two passes, O(points + cells).
  * Layers: min, max, count, elevation = mean of the samples within ground_band_m of the lowest,
- * clutter (see RasterizeParams). Cells without points are NaN (count 0).
+ * clutter (see RasterizeParams). In cells of 4 or more samples, a single sample lying more than
+ * ground_band_m below all others (a multipath or noise return) is ignored for the ground and the
+ * clutter (min still shows it).
+ * Cells without points are NaN (count 0).
  */
 Expected<LayeredGrid> rasterize(const PointCloud& cloud, const GridGeometry& geometry,
                                 const RasterizeParams& params = {});
