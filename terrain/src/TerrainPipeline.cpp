@@ -146,8 +146,8 @@ Expected<TerrainMap> build_terrain_map(const std::string& path, const PipelinePa
     return kind.error();
   }
   if ((*kind == TerrainKind::kPointCloud || *kind == TerrainKind::kMesh) && !(p.cell_size_m > 0.0) && !p.use_geometry) {
-    return Error{ErrorCode::kInvalidArgument,
-                 path + ": a " + (*kind == TerrainKind::kMesh ? "mesh" : "point cloud") + " needs a cell size (--cell)"};
+    return Error{ErrorCode::kInvalidArgument, path + ": a " + (*kind == TerrainKind::kMesh ? "mesh" : "point cloud") +
+                                                  " needs a cell size (--cell)"};
   }
   std::vector<StageTiming> timings;
   auto t0 = Clock::now();
