@@ -211,6 +211,7 @@ void parse_apf(Section s, planning::ApfParams& a) {
   s.number("influence_radius_m", a.influence_radius_m);
   s.number("n", a.goal_exponent);
   s.number("attraction_saturation_m", a.attraction_saturation_m);
+  s.number("goal_factor_saturation_m", a.goal_factor_saturation_m);
   s.number("k_rep_moving", a.k_rep_moving);
   s.number("moving_influence_radius_m", a.moving_influence_radius_m);
   s.finish();

@@ -251,7 +251,11 @@ int run_simulate(const SimulateOptions& o) {
   SceneFile file = value_or_exit(read_scene_file(o.scene));
   load_scene_map(file);
   planning::SimulationScene scene = file.scene;
-  planning::Simulation sim = value_or_exit(planning::Simulation::create(std::move(scene), file.params));
+  auto created = planning::Simulation::create(std::move(scene), file.params);
+  if (!created) {
+    throw CliError(kExitBadInput, file.path + ": " + created.error().message);
+  }
+  planning::Simulation sim = std::move(*created);
   const planning::SimulationResult r = sim.run();
 
   std::error_code ec;

@@ -18,7 +18,7 @@ constexpr double kMinDistance = 1e-3;
 }
 
 RepulsiveForce repulsive_force(double q, const Position& away, const Position& rho, double k_rep, double lambda,
-                               ApfVariant variant, double n) {
+                               ApfVariant variant, double n, double rho_saturation_m) {
   RepulsiveForce f;
   q = std::max(q, kMinDistance);
   if (q >= lambda) {
@@ -30,6 +30,10 @@ RepulsiveForce repulsive_force(double q, const Position& away, const Position& r
     return f;
   }
   const double r = rho.norm();
+  if (rho_saturation_m > 0.0 && r > rho_saturation_m) {
+    f.rep1 = k_rep * a / (q * q) * std::pow(rho_saturation_m, n) * away;
+    return f;
+  }
   f.rep1 = k_rep * a / (q * q) * std::pow(r, n) * away;
   if (r > 0.0) {
     f.rep2 = 0.5 * n * k_rep * a * a * std::pow(r, n - 1.0) * (rho / r);
@@ -37,14 +41,19 @@ RepulsiveForce repulsive_force(double q, const Position& away, const Position& r
   return f;
 }
 
-double repulsive_potential(double q, const Position& rho, double k_rep, double lambda, ApfVariant variant, double n) {
+double repulsive_potential(double q, const Position& rho, double k_rep, double lambda, ApfVariant variant, double n,
+                           double rho_saturation_m) {
   q = std::max(q, kMinDistance);
   if (q >= lambda) {
     return 0.0;
   }
   const double a = 1.0 / q - 1.0 / lambda;
   const double u = 0.5 * k_rep * a * a;
-  return variant == ApfVariant::kTraditional ? u : u * std::pow(rho.norm(), n);
+  double r = rho.norm();
+  if (rho_saturation_m > 0.0) {
+    r = std::min(r, rho_saturation_m);
+  }
+  return variant == ApfVariant::kTraditional ? u : u * std::pow(r, n);
 }
 
 }  // namespace ridgeline::planning

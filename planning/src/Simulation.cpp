@@ -91,6 +91,7 @@ Status validate(const SimulationParams& p) {
       {positive(p.apf.influence_radius_m), "apf.influence_radius_m must be > 0"},
       {positive(p.apf.goal_exponent), "apf.n (goal_exponent) must be > 0"},
       {non_negative(p.apf.attraction_saturation_m), "apf.attraction_saturation_m must be >= 0"},
+      {non_negative(p.apf.goal_factor_saturation_m), "apf.goal_factor_saturation_m must be >= 0"},
       {non_negative(p.apf.k_rep_moving), "apf.k_rep_moving must be >= 0"},
       {positive(p.apf.moving_influence_radius_m), "apf.moving_influence_radius_m must be > 0"},
       {positive(p.fusion.subgoal_radius_m), "planner.subgoal_radius_m must be > 0"},
@@ -673,7 +674,7 @@ bool Simulation::Impl::step() {
   const double gn = fs.gradient.norm();
   if (gn > 1e-9) {
     force += repulsive_force(q_static, fs.gradient / gn, rho, apf.k_rep, apf.influence_radius_m, apf.variant,
-                             apf.goal_exponent)
+                             apf.goal_exponent, apf.goal_factor_saturation_m)
                  .total();
   }
 
@@ -749,7 +750,16 @@ bool Simulation::Impl::step() {
       ++mt.replans;
       GlobalPlan plan;
       std::string status;
-      const bool ok = plan_from(p, plan, status);
+      bool ok = plan_from(p, plan, status);
+      if (!ok && !marks.empty()) {
+        // The new mark closed every route (the stagnation was not at the only way through): drop it
+        // and plan again without it, so the vehicle retries rather than gives up.
+        marks.pop_back();
+        ok = plan_from(p, plan, status);
+        if (ok) {
+          status = "found_without_mark";
+        }
+      }
       event(EventType::kReplan, mt.replans, status, static_cast<double>(plan.waypoints.size()));
       if (!ok) {
         record(clear_static, clear_moving, DriveMode::kReplanning);

@@ -32,7 +32,8 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 // The random batch must reach the goal in at least this many of its 200 scenes: 98%. Measured on
-// this code: 199 of 200 (99.5%); the one miss ends "unreachable" (no collision, no timeout).
+// this code: 199 of 200 (99.5%); the one miss ends "unreachable" after its 3 replans in a dense
+// swarm (no collision, no timeout).
 constexpr int kRandomBatchMinReached = 196;
 
 std::string scene_path(const std::string& name) {
@@ -113,21 +114,25 @@ TEST(PotentialField, RepulsionIsTheNegativeGradientOfItsPotential) {
   const Position goal(4.0, 1.0);
   for (const auto variant : {rp::ApfVariant::kTraditional, rp::ApfVariant::kImproved}) {
     for (const double n : {0.5, 1.0, 2.0, 3.0}) {
-      for (const Position& p : {Position(0.7, 0.4), Position(-0.5, 1.1), Position(1.2, -0.3)}) {
-        auto u = [&](const Position& x) {
-          return rp::repulsive_potential((x - obstacle).norm(), goal - x, 0.8, 2.0, variant, n);
-        };
-        const double h = 1e-6;
-        const Position grad((u(p + Position(h, 0)) - u(p - Position(h, 0))) / (2 * h),
-                            (u(p + Position(0, h)) - u(p - Position(0, h))) / (2 * h));
-        const Position away = (p - obstacle).normalized();
-        const rp::RepulsiveForce f = rp::repulsive_force((p - obstacle).norm(), away, goal - p, 0.8, 2.0, variant, n);
-        EXPECT_NEAR((f.total() + grad).norm(), 0.0, 1e-5 * std::max(1.0, grad.norm()));
-        if (variant == rp::ApfVariant::kTraditional) {
-          EXPECT_EQ(f.rep2.norm(), 0.0);
-        } else {
-          EXPECT_GT(f.rep1.dot(away), 0.0);                     // F_rep1 away from the obstacle
-          EXPECT_GT(f.rep2.dot((goal - p).normalized()), 0.0);  // F_rep2 towards the goal
+      // Without and with the goal-factor saturation (2.5 m: all points below lie beyond it).
+      for (const double sat : {0.0, 2.5}) {
+        for (const Position& p : {Position(0.7, 0.4), Position(-0.5, 1.1), Position(1.2, -0.3)}) {
+          auto u = [&](const Position& x) {
+            return rp::repulsive_potential((x - obstacle).norm(), goal - x, 0.8, 2.0, variant, n, sat);
+          };
+          const double h = 1e-6;
+          const Position grad((u(p + Position(h, 0)) - u(p - Position(h, 0))) / (2 * h),
+                              (u(p + Position(0, h)) - u(p - Position(0, h))) / (2 * h));
+          const Position away = (p - obstacle).normalized();
+          const rp::RepulsiveForce f =
+              rp::repulsive_force((p - obstacle).norm(), away, goal - p, 0.8, 2.0, variant, n, sat);
+          EXPECT_NEAR((f.total() + grad).norm(), 0.0, 1e-5 * std::max(1.0, grad.norm()));
+          if (variant == rp::ApfVariant::kTraditional || sat > 0.0) {
+            EXPECT_EQ(f.rep2.norm(), 0.0);
+          } else {
+            EXPECT_GT(f.rep1.dot(away), 0.0);                     // F_rep1 away from the obstacle
+            EXPECT_GT(f.rep2.dot((goal - p).normalized()), 0.0);  // F_rep2 towards the goal
+          }
         }
       }
     }
@@ -736,8 +741,10 @@ BatchStats run_batch(int count, std::uint64_t seed0) {
     b.runs_with_violations += r.metrics.margin_violations > 0;
     b.min_moving = std::min(b.min_moving, r.metrics.min_clearance_moving_m);
     if (std::getenv("RIDGELINE_BATCH_VERBOSE") != nullptr) {
-      std::printf("seed %llu %s min static %.3f moving %.3f\n", static_cast<unsigned long long>(seed0 + i),
-                  rp::to_string(r.metrics.status), r.metrics.min_clearance_static_m, r.metrics.min_clearance_moving_m);
+      std::printf("seed %llu %s min static %.3f moving %.3f replans %d (%s)\n",
+                  static_cast<unsigned long long>(seed0 + i), rp::to_string(r.metrics.status),
+                  r.metrics.min_clearance_static_m, r.metrics.min_clearance_moving_m, r.metrics.replans,
+                  r.metrics.reason.c_str());
     }
     b.min_static = std::min(b.min_static, r.metrics.min_clearance_static_m);
     if (std::getenv("RIDGELINE_BATCH_VERBOSE") != nullptr && r.metrics.margin_violations > 0) {

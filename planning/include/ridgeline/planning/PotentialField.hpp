@@ -36,6 +36,13 @@ struct ApfParams {
    * Khatib's unbounded F_att = k_att * rho [m].
    */
   double attraction_saturation_m{3.0};
+  /**
+   * The goal-distance factor uses min(|rho|, this)^n: beyond it the static repulsion stops growing
+   * with the distance to the sub-goal (and F_rep2 vanishes, the factor being constant there), so a
+   * far sub-goal does not turn every narrow passage into a local minimum. Near the goal the
+   * factor, and the goal's reachability, are the paper's. 0 keeps the literal |rho|^n [m].
+   */
+  double goal_factor_saturation_m{5.0};
   //! Repulsive gain and influence radius of moving obstacles (measured from both footprints).
   double k_rep_moving{4.0};
   double moving_influence_radius_m{3.0};
@@ -59,12 +66,14 @@ struct RepulsiveForce {
  *   F_rep1 = k_rep (1/q - 1/lambda) (1/q^2) |rho|^n * away,
  *   F_rep2 = (n/2) k_rep (1/q - 1/lambda)^2 |rho|^(n-1) * rho/|rho|,
  * the negative gradient of U_rep when q is the distance to a point obstacle. `away` is the unit
- * vector from the obstacle to the vehicle.
+ * vector from the obstacle to the vehicle. With rho_saturation_m > 0 and |rho| beyond it, |rho| is
+ * replaced by rho_saturation_m and F_rep2 is zero (see ApfParams::goal_factor_saturation_m).
  */
 RepulsiveForce repulsive_force(double q, const Position& away, const Position& rho, double k_rep, double lambda,
-                               ApfVariant variant, double n);
+                               ApfVariant variant, double n, double rho_saturation_m = 0.0);
 
 //! U_rep of the same obstacle (for tests and figures).
-double repulsive_potential(double q, const Position& rho, double k_rep, double lambda, ApfVariant variant, double n);
+double repulsive_potential(double q, const Position& rho, double k_rep, double lambda, ApfVariant variant, double n,
+                           double rho_saturation_m = 0.0);
 
 }  // namespace ridgeline::planning

@@ -56,7 +56,8 @@ struct FusionParams {
    * The stagnation point is marked as a lethal disc of this radius in the planning grid. It is
    * centred mark_ahead_m ahead of the vehicle towards its active sub-goal: marking the cell the
    * vehicle stands on would also block the start of the new search (decision recorded here, the
-   * paper says "mark its current position") [m].
+   * paper says "mark its current position"). When a new mark closes every route to the goal it is
+   * dropped again and the replan made without it (event status "found_without_mark") [m].
    */
   double mark_radius_m{1.0};
   double mark_ahead_m{1.5};
@@ -96,7 +97,12 @@ struct SimulationParams {
   double dt_s{0.1};
   double max_time_s{300.0};
   LocalMode mode{LocalMode::kFusion};
-  SearchParams search{};
+  //! The global planner; defaults to the paper's choice, the improved exponential-weighted A*.
+  SearchParams search{[] {
+    SearchParams p;
+    p.algorithm = Algorithm::kImprovedExpWeighted;
+    return p;
+  }()};
   ApfParams apf{};
   FusionParams fusion{};
   SafetyParams safety{};
