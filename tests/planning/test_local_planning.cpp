@@ -602,6 +602,90 @@ moving_obstacles:
   EXPECT_EQ(f->scene.moving_obstacles[1].model, rp::MotionModel::kSinusoidal);
 }
 
+// The shipped reference scene lists every key with the library's default: it must stay true.
+TEST(SceneFile, ReferenceSceneStatesTheDefaults) {
+  auto f = ridgeline::cli::read_scene_file(scene_path("reference_all_keys"));
+  ASSERT_TRUE(f) << f.error().message;
+  const rp::SimulationParams d;
+  const rp::SimulationParams& p = f->params;
+  EXPECT_EQ(p.mode, d.mode);
+  EXPECT_EQ(p.dt_s, d.dt_s);
+  EXPECT_EQ(p.max_time_s, d.max_time_s);
+  const double v[] = {p.vehicle.length_m,           p.vehicle.width_m,
+                      p.vehicle.footprint_radius_m, p.vehicle.max_speed_mps,
+                      p.vehicle.max_accel_mps2,     p.vehicle.slope_slowdown_start_deg,
+                      p.vehicle.max_slope_deg,      p.vehicle.min_slope_speed_factor};
+  const double dv[] = {d.vehicle.length_m,           d.vehicle.width_m,
+                       d.vehicle.footprint_radius_m, d.vehicle.max_speed_mps,
+                       d.vehicle.max_accel_mps2,     d.vehicle.slope_slowdown_start_deg,
+                       d.vehicle.max_slope_deg,      d.vehicle.min_slope_speed_factor};
+  for (std::size_t i = 0; i < std::size(v); ++i) {
+    EXPECT_EQ(v[i], dv[i]) << "vehicle value " << i;
+  }
+  EXPECT_NEAR(p.vehicle.max_turn_rate_radps, d.vehicle.max_turn_rate_radps, 1e-12);
+  EXPECT_EQ(p.search.algorithm, d.search.algorithm);
+  EXPECT_EQ(p.search.heuristic, d.search.heuristic);
+  EXPECT_EQ(p.search.exp_weight, d.search.exp_weight);
+  EXPECT_EQ(p.search.connectivity, d.search.connectivity);
+  EXPECT_EQ(p.search.allow_corner_cutting, d.search.allow_corner_cutting);
+  EXPECT_EQ(p.search.cost_weight, d.search.cost_weight);
+  EXPECT_EQ(p.search.unknown_policy, d.search.unknown_policy);
+  const double fz[] = {
+      p.fusion.subgoal_radius_m,       p.fusion.goal_tolerance_m,    p.fusion.route_lookahead_m,
+      p.fusion.plan_clearance_extra_m, p.fusion.stagnation_window_s, p.fusion.stagnation_window_avoiding_s,
+      p.fusion.min_progress_m,         p.fusion.mark_radius_m,       p.fusion.mark_ahead_m};
+  const double dfz[] = {
+      d.fusion.subgoal_radius_m,       d.fusion.goal_tolerance_m,    d.fusion.route_lookahead_m,
+      d.fusion.plan_clearance_extra_m, d.fusion.stagnation_window_s, d.fusion.stagnation_window_avoiding_s,
+      d.fusion.min_progress_m,         d.fusion.mark_radius_m,       d.fusion.mark_ahead_m};
+  for (std::size_t i = 0; i < std::size(fz); ++i) {
+    EXPECT_EQ(fz[i], dfz[i]) << "planner value " << i;
+  }
+  EXPECT_EQ(p.fusion.max_replans, d.fusion.max_replans);
+  EXPECT_EQ(p.apf.variant, d.apf.variant);
+  const double a[] = {p.apf.k_att,
+                      p.apf.k_rep,
+                      p.apf.influence_radius_m,
+                      p.apf.goal_exponent,
+                      p.apf.attraction_saturation_m,
+                      p.apf.goal_factor_saturation_m,
+                      p.apf.k_rep_moving,
+                      p.apf.moving_influence_radius_m};
+  const double da[] = {d.apf.k_att,
+                       d.apf.k_rep,
+                       d.apf.influence_radius_m,
+                       d.apf.goal_exponent,
+                       d.apf.attraction_saturation_m,
+                       d.apf.goal_factor_saturation_m,
+                       d.apf.k_rep_moving,
+                       d.apf.moving_influence_radius_m};
+  for (std::size_t i = 0; i < std::size(a); ++i) {
+    EXPECT_EQ(a[i], da[i]) << "apf value " << i;
+  }
+  const double sf[] = {p.safety.static_margin_m, p.safety.moving_margin_m,  p.safety.threat_horizon_s,
+                       p.safety.threat_buffer_m, p.safety.filter_horizon_s, p.safety.filter_step_s,
+                       p.safety.filter_buffer_m};
+  const double dsf[] = {d.safety.static_margin_m, d.safety.moving_margin_m,  d.safety.threat_horizon_s,
+                        d.safety.threat_buffer_m, d.safety.filter_horizon_s, d.safety.filter_step_s,
+                        d.safety.filter_buffer_m};
+  for (std::size_t i = 0; i < std::size(sf); ++i) {
+    EXPECT_EQ(sf[i], dsf[i]) << "safety value " << i;
+  }
+  EXPECT_EQ(p.safety.safety_filter, d.safety.safety_filter);
+  EXPECT_EQ(p.safety.predict_with_model, d.safety.predict_with_model);
+  ASSERT_EQ(f->scene.moving_obstacles.size(), 1U);
+  const rp::MovingObstacle o = f->scene.moving_obstacles[0];
+  const rp::MovingObstacle od;
+  EXPECT_EQ(o.model, od.model);
+  EXPECT_EQ(o.speed_mps, od.speed_mps);
+  EXPECT_EQ(o.radius_m, od.radius_m);
+  EXPECT_EQ(o.amplitude_m, od.amplitude_m);
+  EXPECT_EQ(o.wavelength_m, od.wavelength_m);
+  EXPECT_EQ(o.phase_s, od.phase_s);
+  // And it runs.
+  EXPECT_EQ(run(load("reference_all_keys")).metrics.status, rp::RunStatus::kReached);
+}
+
 TEST(SceneFile, ErrorsNameTheKeyAndLine) {
   const std::map<std::string, std::pair<std::string, std::string>> cases{
       {"unknown_top.yaml", {"map: m.yaml\nstart: [0, 0]\ngoal: [1, 1]\nspeed: 3\n", ":4: unknown key `speed`"}},
