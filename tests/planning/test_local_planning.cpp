@@ -3,6 +3,7 @@
 // batch of random dynamic scenes.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -552,7 +553,8 @@ TEST(Simulation, MovingObstacleOnTheRouteIsAvoidedNotHit) {
 
 namespace {
 std::string write_temp(const std::string& name, const std::string& text) {
-  const auto dir = std::filesystem::temp_directory_path() / "ridgeline_scene_test";
+  // Unique per process: several checkouts may run their suites at once.
+  const auto dir = std::filesystem::temp_directory_path() / ("ridgeline_scene_test_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   const auto path = dir / name;
   std::ofstream(path) << text;
@@ -600,6 +602,7 @@ moving_obstacles:
   EXPECT_EQ(f->scene.moving_obstacles[0].id, 0);
   EXPECT_EQ(f->scene.moving_obstacles[1].id, 7);
   EXPECT_EQ(f->scene.moving_obstacles[1].model, rp::MotionModel::kSinusoidal);
+  std::filesystem::remove_all(std::filesystem::path(path).parent_path());
 }
 
 // The shipped reference scene lists every key with the library's default: it must stay true.
@@ -709,6 +712,7 @@ TEST(SceneFile, ErrorsNameTheKeyAndLine) {
     EXPECT_NE(f.error().message.find(c.second), std::string::npos) << name << ": " << f.error().message;
     EXPECT_NE(f.error().message.find(path), std::string::npos) << name;
   }
+  std::filesystem::remove_all(std::filesystem::path(write_temp("last.yaml", "")).parent_path());
 }
 
 // ---- A seeded batch of random dynamic scenes ----------------------------------------------------
@@ -872,7 +876,7 @@ std::size_t lines(const std::string& s) { return static_cast<std::size_t>(std::c
 }  // namespace
 
 TEST(SimulateCommand, WritesTheRunDirectoryDeterministically) {
-  const auto dir = std::filesystem::temp_directory_path() / "ridgeline_simulate_test";
+  const auto dir = std::filesystem::temp_directory_path() / ("ridgeline_simulate_test_" + std::to_string(getpid()));
   std::filesystem::remove_all(dir);
   const std::string exe = RIDGELINE_CLI_EXE;
   auto run_cli = [&](const std::string& out) {
