@@ -114,7 +114,11 @@ nlohmann::json plan_json(const planning::SimulationResult& r) {
   nlohmann::json j{{"path", points(r.plan.path)}, {"waypoints", points(r.plan.waypoints)}};
   nlohmann::json replans = nlohmann::json::array();
   for (const auto& p : r.replans) {
-    replans.push_back({{"t", p.t_s}, {"path", points(p.path)}, {"waypoints", points(p.waypoints)}});
+    nlohmann::json rp{{"t", p.t_s}, {"path", points(p.path)}, {"waypoints", points(p.waypoints)}};
+    if (std::isfinite(p.mark.x())) {
+      rp["mark"] = point(p.mark);  // the stagnation point marked as an obstacle for this plan
+    }
+    replans.push_back(rp);
   }
   j["replans"] = replans;
   return j;
@@ -209,6 +213,10 @@ terrain::Image run_figure(const SceneFile& file, const planning::SimulationResul
   };
   for (const auto& rp : r.replans) {
     polyline(rp.waypoints, std::max(1.5, s * 0.15), {240, 140, 0});
+    if (std::isfinite(rp.mark.x())) {
+      const Position c = px(rp.mark);
+      canvas.ring(c.x(), c.y(), file.params.fusion.mark_radius_m / geo.resolution_m * s, 2.0, {200, 0, 200});
+    }
   }
   // Obstacle tracks (thin) and their final discs.
   const std::size_t n_obs = file.scene.moving_obstacles.size();

@@ -767,6 +767,9 @@ bool Simulation::Impl::step() {
                "secondary planning found no path (" + status + ") after a local minimum at " + fmt_position(p));
         return false;
       }
+      if (status != "found_without_mark") {
+        plan.mark = marks.back();
+      }
       result.replans.push_back(plan);
       waypoints = plan.waypoints;
       active = std::min(1, static_cast<int>(waypoints.size()) - 1);

@@ -343,6 +343,10 @@ TEST(PaperExperiments, Fig6SecondaryPlanningEscapesALocalMinimum) {
     top = std::max(top, w.y());
   }
   EXPECT_GT(top, 19.0);  // over the wall's top end
+  // The mark lies at the gap's mouth, ahead of where the vehicle stalled.
+  const Position mark = r.replans.front().mark;
+  ASSERT_TRUE(std::isfinite(mark.x()));
+  EXPECT_LT((mark - Position(17.0, 12.0)).norm(), 2.0) << mark.transpose();
   EXPECT_GE(r.metrics.min_clearance_static_m, s.params.safety.static_margin_m);
   // Without secondary planning the same scene ends in the local minimum, with a clear status.
   s.params.fusion.max_replans = 0;

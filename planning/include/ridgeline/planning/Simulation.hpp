@@ -171,6 +171,8 @@ struct GlobalPlan {
   double t_s{0.0};
   std::vector<Position> path;
   std::vector<Position> waypoints;
+  //! Secondary plans: the centre of the stagnation mark this plan avoids (NaN when none).
+  Position mark{std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
 };
 
 struct RunMetrics {
