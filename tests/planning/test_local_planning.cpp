@@ -3,6 +3,7 @@
 // batch of random dynamic scenes.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -32,7 +33,8 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 // The random batch must reach the goal in at least this many of its 200 scenes: 98%. Measured on
-// this code: 199 of 200 (99.5%); the one miss ends "unreachable" (no collision, no timeout).
+// this code: 199 of 200 (99.5%); the one miss ends "unreachable" after its 3 replans in a dense
+// swarm (no collision, no timeout).
 constexpr int kRandomBatchMinReached = 196;
 
 std::string scene_path(const std::string& name) {
@@ -113,21 +115,25 @@ TEST(PotentialField, RepulsionIsTheNegativeGradientOfItsPotential) {
   const Position goal(4.0, 1.0);
   for (const auto variant : {rp::ApfVariant::kTraditional, rp::ApfVariant::kImproved}) {
     for (const double n : {0.5, 1.0, 2.0, 3.0}) {
-      for (const Position& p : {Position(0.7, 0.4), Position(-0.5, 1.1), Position(1.2, -0.3)}) {
-        auto u = [&](const Position& x) {
-          return rp::repulsive_potential((x - obstacle).norm(), goal - x, 0.8, 2.0, variant, n);
-        };
-        const double h = 1e-6;
-        const Position grad((u(p + Position(h, 0)) - u(p - Position(h, 0))) / (2 * h),
-                            (u(p + Position(0, h)) - u(p - Position(0, h))) / (2 * h));
-        const Position away = (p - obstacle).normalized();
-        const rp::RepulsiveForce f = rp::repulsive_force((p - obstacle).norm(), away, goal - p, 0.8, 2.0, variant, n);
-        EXPECT_NEAR((f.total() + grad).norm(), 0.0, 1e-5 * std::max(1.0, grad.norm()));
-        if (variant == rp::ApfVariant::kTraditional) {
-          EXPECT_EQ(f.rep2.norm(), 0.0);
-        } else {
-          EXPECT_GT(f.rep1.dot(away), 0.0);                     // F_rep1 away from the obstacle
-          EXPECT_GT(f.rep2.dot((goal - p).normalized()), 0.0);  // F_rep2 towards the goal
+      // Without and with the goal-factor saturation (2.5 m: all points below lie beyond it).
+      for (const double sat : {0.0, 2.5}) {
+        for (const Position& p : {Position(0.7, 0.4), Position(-0.5, 1.1), Position(1.2, -0.3)}) {
+          auto u = [&](const Position& x) {
+            return rp::repulsive_potential((x - obstacle).norm(), goal - x, 0.8, 2.0, variant, n, sat);
+          };
+          const double h = 1e-6;
+          const Position grad((u(p + Position(h, 0)) - u(p - Position(h, 0))) / (2 * h),
+                              (u(p + Position(0, h)) - u(p - Position(0, h))) / (2 * h));
+          const Position away = (p - obstacle).normalized();
+          const rp::RepulsiveForce f =
+              rp::repulsive_force((p - obstacle).norm(), away, goal - p, 0.8, 2.0, variant, n, sat);
+          EXPECT_NEAR((f.total() + grad).norm(), 0.0, 1e-5 * std::max(1.0, grad.norm()));
+          if (variant == rp::ApfVariant::kTraditional || sat > 0.0) {
+            EXPECT_EQ(f.rep2.norm(), 0.0);
+          } else {
+            EXPECT_GT(f.rep1.dot(away), 0.0);                     // F_rep1 away from the obstacle
+            EXPECT_GT(f.rep2.dot((goal - p).normalized()), 0.0);  // F_rep2 towards the goal
+          }
         }
       }
     }
@@ -337,6 +343,10 @@ TEST(PaperExperiments, Fig6SecondaryPlanningEscapesALocalMinimum) {
     top = std::max(top, w.y());
   }
   EXPECT_GT(top, 19.0);  // over the wall's top end
+  // The mark lies at the gap's mouth, ahead of where the vehicle stalled.
+  const Position mark = r.replans.front().mark;
+  ASSERT_TRUE(std::isfinite(mark.x()));
+  EXPECT_LT((mark - Position(17.0, 12.0)).norm(), 2.0) << mark.transpose();
   EXPECT_GE(r.metrics.min_clearance_static_m, s.params.safety.static_margin_m);
   // Without secondary planning the same scene ends in the local minimum, with a clear status.
   s.params.fusion.max_replans = 0;
@@ -547,7 +557,8 @@ TEST(Simulation, MovingObstacleOnTheRouteIsAvoidedNotHit) {
 
 namespace {
 std::string write_temp(const std::string& name, const std::string& text) {
-  const auto dir = std::filesystem::temp_directory_path() / "ridgeline_scene_test";
+  // Unique per process: several checkouts may run their suites at once.
+  const auto dir = std::filesystem::temp_directory_path() / ("ridgeline_scene_test_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   const auto path = dir / name;
   std::ofstream(path) << text;
@@ -595,6 +606,91 @@ moving_obstacles:
   EXPECT_EQ(f->scene.moving_obstacles[0].id, 0);
   EXPECT_EQ(f->scene.moving_obstacles[1].id, 7);
   EXPECT_EQ(f->scene.moving_obstacles[1].model, rp::MotionModel::kSinusoidal);
+  std::filesystem::remove_all(std::filesystem::path(path).parent_path());
+}
+
+// The shipped reference scene lists every key with the library's default: it must stay true.
+TEST(SceneFile, ReferenceSceneStatesTheDefaults) {
+  auto f = ridgeline::cli::read_scene_file(scene_path("reference_all_keys"));
+  ASSERT_TRUE(f) << f.error().message;
+  const rp::SimulationParams d;
+  const rp::SimulationParams& p = f->params;
+  EXPECT_EQ(p.mode, d.mode);
+  EXPECT_EQ(p.dt_s, d.dt_s);
+  EXPECT_EQ(p.max_time_s, d.max_time_s);
+  const double v[] = {p.vehicle.length_m,           p.vehicle.width_m,
+                      p.vehicle.footprint_radius_m, p.vehicle.max_speed_mps,
+                      p.vehicle.max_accel_mps2,     p.vehicle.slope_slowdown_start_deg,
+                      p.vehicle.max_slope_deg,      p.vehicle.min_slope_speed_factor};
+  const double dv[] = {d.vehicle.length_m,           d.vehicle.width_m,
+                       d.vehicle.footprint_radius_m, d.vehicle.max_speed_mps,
+                       d.vehicle.max_accel_mps2,     d.vehicle.slope_slowdown_start_deg,
+                       d.vehicle.max_slope_deg,      d.vehicle.min_slope_speed_factor};
+  for (std::size_t i = 0; i < std::size(v); ++i) {
+    EXPECT_EQ(v[i], dv[i]) << "vehicle value " << i;
+  }
+  EXPECT_NEAR(p.vehicle.max_turn_rate_radps, d.vehicle.max_turn_rate_radps, 1e-12);
+  EXPECT_EQ(p.search.algorithm, d.search.algorithm);
+  EXPECT_EQ(p.search.heuristic, d.search.heuristic);
+  EXPECT_EQ(p.search.exp_weight, d.search.exp_weight);
+  EXPECT_EQ(p.search.connectivity, d.search.connectivity);
+  EXPECT_EQ(p.search.allow_corner_cutting, d.search.allow_corner_cutting);
+  EXPECT_EQ(p.search.cost_weight, d.search.cost_weight);
+  EXPECT_EQ(p.search.unknown_policy, d.search.unknown_policy);
+  const double fz[] = {
+      p.fusion.subgoal_radius_m,       p.fusion.goal_tolerance_m,    p.fusion.route_lookahead_m,
+      p.fusion.plan_clearance_extra_m, p.fusion.stagnation_window_s, p.fusion.stagnation_window_avoiding_s,
+      p.fusion.min_progress_m,         p.fusion.mark_radius_m,       p.fusion.mark_ahead_m};
+  const double dfz[] = {
+      d.fusion.subgoal_radius_m,       d.fusion.goal_tolerance_m,    d.fusion.route_lookahead_m,
+      d.fusion.plan_clearance_extra_m, d.fusion.stagnation_window_s, d.fusion.stagnation_window_avoiding_s,
+      d.fusion.min_progress_m,         d.fusion.mark_radius_m,       d.fusion.mark_ahead_m};
+  for (std::size_t i = 0; i < std::size(fz); ++i) {
+    EXPECT_EQ(fz[i], dfz[i]) << "planner value " << i;
+  }
+  EXPECT_EQ(p.fusion.max_replans, d.fusion.max_replans);
+  EXPECT_EQ(p.apf.variant, d.apf.variant);
+  const double a[] = {p.apf.k_att,
+                      p.apf.k_rep,
+                      p.apf.influence_radius_m,
+                      p.apf.goal_exponent,
+                      p.apf.attraction_saturation_m,
+                      p.apf.goal_factor_saturation_m,
+                      p.apf.k_rep_moving,
+                      p.apf.moving_influence_radius_m};
+  const double da[] = {d.apf.k_att,
+                       d.apf.k_rep,
+                       d.apf.influence_radius_m,
+                       d.apf.goal_exponent,
+                       d.apf.attraction_saturation_m,
+                       d.apf.goal_factor_saturation_m,
+                       d.apf.k_rep_moving,
+                       d.apf.moving_influence_radius_m};
+  for (std::size_t i = 0; i < std::size(a); ++i) {
+    EXPECT_EQ(a[i], da[i]) << "apf value " << i;
+  }
+  const double sf[] = {p.safety.static_margin_m, p.safety.moving_margin_m,  p.safety.threat_horizon_s,
+                       p.safety.threat_buffer_m, p.safety.filter_horizon_s, p.safety.filter_step_s,
+                       p.safety.filter_buffer_m};
+  const double dsf[] = {d.safety.static_margin_m, d.safety.moving_margin_m,  d.safety.threat_horizon_s,
+                        d.safety.threat_buffer_m, d.safety.filter_horizon_s, d.safety.filter_step_s,
+                        d.safety.filter_buffer_m};
+  for (std::size_t i = 0; i < std::size(sf); ++i) {
+    EXPECT_EQ(sf[i], dsf[i]) << "safety value " << i;
+  }
+  EXPECT_EQ(p.safety.safety_filter, d.safety.safety_filter);
+  EXPECT_EQ(p.safety.predict_with_model, d.safety.predict_with_model);
+  ASSERT_EQ(f->scene.moving_obstacles.size(), 1U);
+  const rp::MovingObstacle o = f->scene.moving_obstacles[0];
+  const rp::MovingObstacle od;
+  EXPECT_EQ(o.model, od.model);
+  EXPECT_EQ(o.speed_mps, od.speed_mps);
+  EXPECT_EQ(o.radius_m, od.radius_m);
+  EXPECT_EQ(o.amplitude_m, od.amplitude_m);
+  EXPECT_EQ(o.wavelength_m, od.wavelength_m);
+  EXPECT_EQ(o.phase_s, od.phase_s);
+  // And it runs.
+  EXPECT_EQ(run(load("reference_all_keys")).metrics.status, rp::RunStatus::kReached);
 }
 
 TEST(SceneFile, ErrorsNameTheKeyAndLine) {
@@ -620,6 +716,7 @@ TEST(SceneFile, ErrorsNameTheKeyAndLine) {
     EXPECT_NE(f.error().message.find(c.second), std::string::npos) << name << ": " << f.error().message;
     EXPECT_NE(f.error().message.find(path), std::string::npos) << name;
   }
+  std::filesystem::remove_all(std::filesystem::path(write_temp("last.yaml", "")).parent_path());
 }
 
 // ---- A seeded batch of random dynamic scenes ----------------------------------------------------
@@ -736,8 +833,10 @@ BatchStats run_batch(int count, std::uint64_t seed0) {
     b.runs_with_violations += r.metrics.margin_violations > 0;
     b.min_moving = std::min(b.min_moving, r.metrics.min_clearance_moving_m);
     if (std::getenv("RIDGELINE_BATCH_VERBOSE") != nullptr) {
-      std::printf("seed %llu %s min static %.3f moving %.3f\n", static_cast<unsigned long long>(seed0 + i),
-                  rp::to_string(r.metrics.status), r.metrics.min_clearance_static_m, r.metrics.min_clearance_moving_m);
+      std::printf("seed %llu %s min static %.3f moving %.3f replans %d (%s)\n",
+                  static_cast<unsigned long long>(seed0 + i), rp::to_string(r.metrics.status),
+                  r.metrics.min_clearance_static_m, r.metrics.min_clearance_moving_m, r.metrics.replans,
+                  r.metrics.reason.c_str());
     }
     b.min_static = std::min(b.min_static, r.metrics.min_clearance_static_m);
     if (std::getenv("RIDGELINE_BATCH_VERBOSE") != nullptr && r.metrics.margin_violations > 0) {
@@ -781,7 +880,7 @@ std::size_t lines(const std::string& s) { return static_cast<std::size_t>(std::c
 }  // namespace
 
 TEST(SimulateCommand, WritesTheRunDirectoryDeterministically) {
-  const auto dir = std::filesystem::temp_directory_path() / "ridgeline_simulate_test";
+  const auto dir = std::filesystem::temp_directory_path() / ("ridgeline_simulate_test_" + std::to_string(getpid()));
   std::filesystem::remove_all(dir);
   const std::string exe = RIDGELINE_CLI_EXE;
   auto run_cli = [&](const std::string& out) {
