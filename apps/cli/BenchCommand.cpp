@@ -1,8 +1,6 @@
 // `ridgeline bench paper`: the paper's Tables 1 and 2 and its Figure 2/3 images, reproduced.
 #include <CLI/CLI.hpp>
 
-#include <sys/stat.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <memory>
@@ -84,9 +82,7 @@ void write_figure(const std::string& path, const planning::PaperMap& map, const 
 }
 
 int run_bench_paper(const BenchPaperOptions& o) {
-  if (::mkdir(o.out.c_str(), 0755) != 0 && errno != EEXIST) {
-    throw CliError(kExitBadInput, o.out + ": cannot create the output directory");
-  }
+  ensure_directory(o.out);
   const planning::PaperMap l_map = planning::paper_l_shape_map();
   const planning::PaperMap mountain = planning::paper_mountain_map(o.seed);
 

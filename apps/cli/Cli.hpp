@@ -44,6 +44,9 @@ T value_or_exit(Expected<T> e) {
   return std::move(e).value();
 }
 void check_or_exit(const Status& s);
+//! Creates `dir` and its parents if needed; throws CliError (bad input) naming it when that fails
+//! or when it exists and is not a directory.
+void ensure_directory(const std::string& dir);
 
 //! What a subcommand's parse callback stores: the work to do once parsing has succeeded.
 using Runner = std::function<int()>;

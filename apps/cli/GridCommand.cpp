@@ -2,7 +2,6 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include <sys/stat.h>
 
 #include <chrono>
 #include <cmath>
@@ -65,16 +64,6 @@ std::vector<double> parse_numbers(const std::string& text, const std::string& wh
                                    text + "'");
   }
   return v;
-}
-
-void make_directory(const std::string& dir) {
-  if (::mkdir(dir.c_str(), 0777) != 0 && errno != EEXIST) {
-    throw CliError(kExitBadInput, dir + ": cannot create the output directory: " + std::strerror(errno));
-  }
-  struct stat st {};
-  if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) {
-    throw CliError(kExitBadInput, dir + ": not a directory");
-  }
 }
 
 std::string to_string(terrain::UnknownPolicy p) {
@@ -161,7 +150,7 @@ int run_grid(const GridOptions& o) {
     params.geometry.height = static_cast<int>(std::ceil((e[3] - e[1]) / o.cell_m - 1e-9));
   }
   terrain::TerrainMap map = value_or_exit(terrain::build_terrain_map(o.input, params));
-  make_directory(o.out);
+  ensure_directory(o.out);
 
   const auto t_write = Clock::now();
   const terrain::GridGeometry& g = map.grid.geometry();

@@ -142,11 +142,7 @@ int run_render(const RenderOptions& o) {
                    "--camera fixed needs --eye X,Y,Z --target X,Y,Z, or a camera: {eye, target} in the "
                    "run's scene file");
   }
-  std::error_code ec;
-  std::filesystem::create_directories(o.out_dir, ec);
-  if (ec) {
-    throw CliError(kExitBadInput, o.out_dir + ": cannot create the output directory: " + ec.message());
-  }
+  ensure_directory(o.out_dir);
   std::unique_ptr<render::ReplayRenderer> renderer = value_or_exit(render::ReplayRenderer::create(run, params));
 
   g_interrupted = false;

@@ -266,11 +266,7 @@ int run_simulate(const SimulateOptions& o) {
   planning::Simulation sim = std::move(*created);
   const planning::SimulationResult r = sim.run();
 
-  std::error_code ec;
-  fs::create_directories(fs::path(o.out) / "grid", ec);
-  if (ec) {
-    throw CliError(kExitBadInput, o.out + ": cannot create the run directory: " + ec.message());
-  }
+  ensure_directory((fs::path(o.out) / "grid").string());
   const fs::path out(o.out);
   check_or_exit(write_file_atomically((out / "trajectory.csv").string(), trajectory_csv(r)));
   check_or_exit(write_file_atomically((out / "obstacles.csv").string(), obstacles_csv(r)));
