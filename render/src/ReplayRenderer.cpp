@@ -478,8 +478,13 @@ struct ReplayRenderer::Impl {
                                                   " cells) exceeds this OpenGL's texture limit of " +
                                                   std::to_string(max_texture)};
     }
+    // A flat map has no elevation or slope to show: it shows its classes instead.
+    const bool flat = run.elevation.values.empty();
+    const ColorLayer layer = flat && (params.layer == ColorLayer::kElevation || params.layer == ColorLayer::kSlope)
+                                 ? ColorLayer::kClass
+                                 : params.layer;
     const std::vector<std::uint8_t> texels =
-        detail::build_terrain_texture(run, *surface, params.layer, params.colormap, layer_legend);
+        detail::build_terrain_texture(run, *surface, layer, params.colormap, layer_legend);
     glGenTextures(1, &terrain_texture);
     glBindTexture(GL_TEXTURE_2D, terrain_texture);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
@@ -663,7 +668,7 @@ struct ReplayRenderer::Impl {
     glDepthMask(GL_TRUE);  // glClear honours the depth mask, which the overlays turn off
   }
 
-  void draw_terrain(const Eigen::Matrix4d& vp) const {
+  void draw_terrain(const Eigen::Matrix4d& vp, bool crisp_cells) const {
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LEQUAL);
     glDepthMask(GL_TRUE);
@@ -679,6 +684,8 @@ struct ReplayRenderer::Impl {
                 static_cast<float>(1.0 / g.extent_m().y()));
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, terrain_texture);
+    // Top-down, cells are drawn as the crisp squares they are; in perspective, smoothly.
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, crisp_cells ? GL_NEAREST : GL_LINEAR);
     glUniform1i(glGetUniformLocation(terrain_program, "u_texture"), 0);
     glBindVertexArray(terrain_vao);
     // The terrain is the bulk of the fragments and has no edges worth smoothing but its outline:
@@ -699,7 +706,7 @@ struct ReplayRenderer::Impl {
       return;
     }
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    draw_terrain(vp);
+    draw_terrain(vp, !perspective_camera);
     if (cacheable) {
       gl->store_background();
       background_valid = true;

@@ -118,6 +118,13 @@ Expected<std::vector<Eigen::Vector2d>> read_points(const json& j, const std::str
   return points;
 }
 
+// A number from a JSON object, or `fallback` when the key is absent, null (e.g. no time to goal) or
+// not a number.
+double number_or(const json& j, const char* key, double fallback) {
+  const auto it = j.find(key);
+  return it != j.end() && it->is_number() ? it->get<double>() : fallback;
+}
+
 Expected<CameraPose> camera_from_json(const json& j, const std::string& where) {
   CameraPose pose;
   for (const char* key : {"eye", "target"}) {
@@ -127,7 +134,7 @@ Expected<CameraPose> camera_from_json(const json& j, const std::string& where) {
   }
   pose.eye_m = {j["eye"][0].get<double>(), j["eye"][1].get<double>(), j["eye"][2].get<double>()};
   pose.target_m = {j["target"][0].get<double>(), j["target"][1].get<double>(), j["target"][2].get<double>()};
-  pose.fov_deg = j.value("fov_deg", 45.0);
+  pose.fov_deg = number_or(j, "fov_deg", 45.0);
   return pose;
 }
 
@@ -170,10 +177,10 @@ Status read_run_json(const std::string& path, RunData& run) {
   }
   try {
     run.status = j.value("status", std::string("unknown"));
-    run.time_to_goal_s = j.value("time_to_goal_s", 0.0);
-    run.path_length_m = j.value("path_length_m", 0.0);
-    run.replan_count = j.value("replans", 0);
-    run.dt_s = j.value("dt_s", 0.1);
+    run.time_to_goal_s = number_or(j, "time_to_goal_s", -1.0);
+    run.path_length_m = number_or(j, "path_length_m", 0.0);
+    run.replan_count = static_cast<int>(number_or(j, "replans", 0.0));
+    run.dt_s = number_or(j, "dt_s", 0.1);
     if (j.contains("start")) {
       run.start_m = {j["start"][0].get<double>(), j["start"][1].get<double>()};
     }
@@ -182,11 +189,11 @@ Status read_run_json(const std::string& path, RunData& run) {
     }
     if (j.contains("vehicle")) {
       const json& v = j["vehicle"];
-      run.vehicle.length_m = v.value("length_m", run.vehicle.length_m);
-      run.vehicle.width_m = v.value("width_m", run.vehicle.width_m);
+      run.vehicle.length_m = number_or(v, "length_m", run.vehicle.length_m);
+      run.vehicle.width_m = number_or(v, "width_m", run.vehicle.width_m);
       run.vehicle.footprint_radius_m =
-          v.value("footprint_radius_m", 0.5 * std::hypot(run.vehicle.length_m, run.vehicle.width_m));
-      run.vehicle.max_speed_mps = v.value("max_speed_mps", run.vehicle.max_speed_mps);
+          number_or(v, "footprint_radius_m", 0.5 * std::hypot(run.vehicle.length_m, run.vehicle.width_m));
+      run.vehicle.max_speed_mps = number_or(v, "max_speed_mps", run.vehicle.max_speed_mps);
     }
     if (run.vehicle.length_m <= 0.0 || run.vehicle.width_m <= 0.0) {
       return parse_error(path + ": vehicle length_m and width_m must be positive");
@@ -308,7 +315,7 @@ Status read_plan(const std::string& path, RunData& run) {
   if (j.contains("replans") && j["replans"].is_array()) {
     for (const json& r : j["replans"]) {
       PlanRecord rec;
-      rec.t_s = r.value("t", 0.0);
+      rec.t_s = number_or(r, "t", 0.0);
       Expected<std::vector<Eigen::Vector2d>> rp = read_points(r.value("path", json::array()), path + ": replans.path");
       Expected<std::vector<Eigen::Vector2d>> rw =
           read_points(r.value("waypoints", json::array()), path + ": replans.waypoints");
@@ -338,7 +345,9 @@ Status read_events(const std::string& path, RunData& run) {
   }
   for (const json& e : *doc) {
     if (e.is_object()) {
-      run.events.push_back({e.value("t", 0.0), e.value("type", std::string())});
+      const auto type = e.find("type");
+      run.events.push_back(
+          {number_or(e, "t", 0.0), type != e.end() && type->is_string() ? type->get<std::string>() : ""});
     }
   }
   return {};

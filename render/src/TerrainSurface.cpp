@@ -203,10 +203,10 @@ std::vector<std::uint8_t> build_terrain_texture(const RunData& run, const Terrai
   }
   legend.min_value = lo;
   legend.max_value = hi;
-  if (any_lethal || layer == ColorLayer::kClass) {
+  if (any_lethal) {
     legend.entries.push_back({kLethalColor, "lethal"});
   }
-  if (any_unknown || layer == ColorLayer::kClass) {
+  if (any_unknown) {
     legend.entries.push_back({kUnknownColor, "unknown"});
   }
 

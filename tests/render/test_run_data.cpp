@@ -68,6 +68,26 @@ TEST(RunData, FlatMapHasNoElevationAndSceneCameraIsRead) {
   EXPECT_DOUBLE_EQ(run->fixed_camera->fov_deg, 40.0);
 }
 
+TEST(RunData, NullMetricsOfAnUnfinishedRunAreAccepted) {
+  const std::string dir = fresh_dir("run_null");
+  testing::SyntheticRunSpec spec;
+  spec.cells = 20;
+  spec.steps = 10;
+  testing::write_synthetic_run(dir, spec);
+  nlohmann::json run_json;
+  std::ifstream(dir + "/run.json") >> run_json;
+  run_json["status"] = "timeout";
+  run_json["time_to_goal_s"] = nullptr;
+  run_json["min_clearance_moving_m"] = nullptr;
+  std::ofstream(dir + "/run.json") << run_json.dump();
+  std::ofstream(dir + "/obstacles.csv") << "t,id,x,y,radius\n";
+  const Expected<RunData> run = read_run(dir);
+  ASSERT_TRUE(run) << run.error().message;
+  EXPECT_EQ(run->status, "timeout");
+  EXPECT_LT(run->time_to_goal_s, 0.0);
+  EXPECT_TRUE(run->obstacles[3].empty());
+}
+
 TEST(RunData, ErrorsNameTheFileAndTheProblem) {
   const std::string dir = fresh_dir("run_bad");
   testing::SyntheticRunSpec spec;

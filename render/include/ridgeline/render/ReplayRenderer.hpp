@@ -35,6 +35,7 @@ struct RenderParams {
   int height_px{720};
   //! Multisample anti-aliasing samples: 1 (off), 2 or 4 (llvmpipe's maximum).
   int msaa_samples{4};
+  //! A run without elevation shows kClass for kElevation and kSlope.
   ColorLayer layer{ColorLayer::kElevation};
   ColorMap colormap{ColorMap::kViridis};
   //! Vertical exaggeration of the terrain (1 = true scale).

@@ -69,7 +69,7 @@ struct CameraPose {
 struct RunData {
   std::string directory;
   std::string status;
-  double time_to_goal_s{0.0};
+  double time_to_goal_s{-1.0};  //!< -1 when the goal was not reached (null in run.json)
   double path_length_m{0.0};
   int replan_count{0};
   double dt_s{0.1};
