@@ -197,6 +197,7 @@ struct ReplayRenderer::Impl {
   terrain::Image legend;
 
   GLuint terrain_program{0};
+  GLuint depth_program{0};
   GLuint lit_program{0};
   GLuint line_program{0};
   GLuint marker_program{0};
@@ -207,6 +208,7 @@ struct ReplayRenderer::Impl {
   GLsizei terrain_index_count{0};
   std::vector<Buffer> vehicle_parts;
   Buffer cylinder;
+  Buffer skirt;
   Buffer trajectory;
   std::vector<std::size_t> trajectory_end;  //!< line vertices up to each step
   std::vector<Vec3> trajectory_points;      //!< draped, scene frame
@@ -219,7 +221,7 @@ struct ReplayRenderer::Impl {
 
   ~Impl() {
     if (gl && gl->make_current()) {
-      for (Buffer* b : {&cylinder, &trajectory, &dynamic_lines, &dynamic_markers}) {
+      for (Buffer* b : {&cylinder, &skirt, &trajectory, &dynamic_lines, &dynamic_markers}) {
         release(*b);
       }
       for (auto* list : {&vehicle_parts, &plan_paths, &plan_markers}) {
@@ -231,7 +233,7 @@ struct ReplayRenderer::Impl {
       glDeleteBuffers(1, &terrain_vbo);
       glDeleteBuffers(1, &terrain_ibo);
       glDeleteTextures(1, &terrain_texture);
-      for (GLuint p : {terrain_program, lit_program, line_program, marker_program}) {
+      for (GLuint p : {terrain_program, depth_program, lit_program, line_program, marker_program}) {
         glDeleteProgram(p);
       }
     }
@@ -444,6 +446,7 @@ struct ReplayRenderer::Impl {
     using namespace detail::shaders;
     const std::pair<GLuint*, std::array<const char*, 3>> programs[] = {
         {&terrain_program, {kTerrainVertex, "", kTerrainFragment}},
+        {&depth_program, {kDepthVertex, "", kDepthFragment}},
         {&lit_program, {kLitVertex, "", kLitFragment}},
         {&line_program, {kLineVertex, kLineGeometry, kLineFragment}},
         {&marker_program, {kMarkerVertex, kMarkerGeometry, kMarkerFragment}}};
@@ -494,6 +497,10 @@ struct ReplayRenderer::Impl {
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+
+    const double relief = surface->z_max() - surface->z_min();
+    const double base_z = surface->z_min() - std::max(0.15 * relief, 0.02 * g.extent_m().maxCoeff());
+    upload(skirt, surface->skirt(offset, base_z), {3, 3});
 
     // Vehicle parts and the obstacle cylinder.
     for (const detail::ModelPart& part : vehicle_model.parts) {
@@ -689,10 +696,19 @@ struct ReplayRenderer::Impl {
     glUniform1i(glGetUniformLocation(terrain_program, "u_texture"), 0);
     glBindVertexArray(terrain_vao);
     // The terrain is the bulk of the fragments and has no edges worth smoothing but its outline:
-    // rasterised once per pixel it costs a fraction of the multisampled drawing.
+    // its colour is shaded once per pixel (a fraction of multisampled shading). Without
+    // multisampling llvmpipe leaves the other samples' depth untouched, so a depth-only
+    // multisampled pass follows; the solids drawn later are then hidden by hills correctly.
     glDisable(GL_MULTISAMPLE);
     glDrawElements(GL_TRIANGLES, terrain_index_count, GL_UNSIGNED_INT, nullptr);
     glEnable(GL_MULTISAMPLE);
+    if (gl->samples() > 1) {
+      glUseProgram(depth_program);
+      set_mvp(depth_program, vp);
+      glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+      glDrawElements(GL_TRIANGLES, terrain_index_count, GL_UNSIGNED_INT, nullptr);
+      glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    }
   }
 
   // Clears and draws the terrain, or, for a camera that has not moved since the last frame of a
@@ -707,6 +723,9 @@ struct ReplayRenderer::Impl {
     }
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     draw_terrain(vp, !perspective_camera);
+    if (perspective_camera) {
+      draw_solid(skirt, vp, Eigen::Matrix4d::Identity(), Eigen::Vector3f(0.50F, 0.46F, 0.41F));
+    }
     if (cacheable) {
       gl->store_background();
       background_valid = true;

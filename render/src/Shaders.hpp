@@ -20,6 +20,14 @@ uniform sampler2D u_texture;
 out vec4 o_color;
 void main() { o_color = vec4(texture(u_texture, v_uv).rgb, 1.0); })";
 
+// Depth only (the terrain's multisampled depth, see draw_terrain).
+inline constexpr const char* kDepthVertex = R"(#version 330 core
+layout(location = 0) in vec3 a_position;
+uniform mat4 u_mvp;
+void main() { gl_Position = u_mvp * vec4(a_position, 1.0); })";
+inline constexpr const char* kDepthFragment = R"(#version 330 core
+void main() {})";
+
 // Lit solids (vehicle, obstacles): one colour per draw, Lambert light plus ambient.
 inline constexpr const char* kLitVertex = R"(#version 330 core
 layout(location = 0) in vec3 a_position;

@@ -130,6 +130,31 @@ std::vector<std::uint32_t> TerrainSurface::indices() const {
   return out;
 }
 
+std::vector<float> TerrainSurface::skirt(const Eigen::Vector2d& offset, double base_z) const {
+  std::vector<float> out;
+  const auto vertex = [&](int i, int j) {
+    const terrain::Position p = geometry_.center(terrain::Index(vx_[i], vy_[j]));
+    return Eigen::Vector3f(static_cast<float>(p.x() - offset.x()), static_cast<float>(p.y() - offset.y()),
+                           lod_z_[static_cast<std::size_t>(j) * nx_ + i]);
+  };
+  const auto wall = [&](const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& n) {
+    const Eigen::Vector3f a0(a.x(), a.y(), static_cast<float>(base_z));
+    const Eigen::Vector3f b0(b.x(), b.y(), static_cast<float>(base_z));
+    for (const Eigen::Vector3f* v : {&a, &b, &b0, &a, &b0, &a0}) {
+      out.insert(out.end(), {v->x(), v->y(), v->z(), n.x(), n.y(), n.z()});
+    }
+  };
+  for (int i = 0; i + 1 < nx_; ++i) {
+    wall(vertex(i, 0), vertex(i + 1, 0), {0.0F, -1.0F, 0.0F});
+    wall(vertex(i, ny_ - 1), vertex(i + 1, ny_ - 1), {0.0F, 1.0F, 0.0F});
+  }
+  for (int j = 0; j + 1 < ny_; ++j) {
+    wall(vertex(0, j), vertex(0, j + 1), {-1.0F, 0.0F, 0.0F});
+    wall(vertex(nx_ - 1, j), vertex(nx_ - 1, j + 1), {1.0F, 0.0F, 0.0F});
+  }
+  return out;
+}
+
 std::vector<std::uint8_t> build_terrain_texture(const RunData& run, const TerrainSurface& surface, ColorLayer layer,
                                                 ColorMap map, LayerLegend& legend) {
   const terrain::GridGeometry& g = surface.geometry();

@@ -30,6 +30,9 @@ class TerrainSurface {
   //! Interleaved x, y, z of the LOD vertices, relative to `offset` (x, y) [m].
   std::vector<float> vertices(const Eigen::Vector2d& offset) const;
   std::vector<std::uint32_t> indices() const;
+  //! The walls under the mesh's border down to `base_z` (interleaved position + outward normal,
+  //! triangles), so that perspective views show the terrain as a solid block.
+  std::vector<float> skirt(const Eigen::Vector2d& offset, double base_z) const;
   std::size_t triangle_count() const { return 2 * static_cast<std::size_t>(nx_ - 1) * (ny_ - 1); }
   int stride() const { return stride_; }
   double z_min() const { return z_min_; }

@@ -26,6 +26,7 @@ struct Case {
   rr::CameraMode camera;
   bool lod;
   bool pipeline;
+  int msaa{4};
 };
 
 struct Result {
@@ -37,6 +38,7 @@ struct Result {
 Result run_case(const rr::RunData& run, const Case& c, int frames, const std::string& out_dir) {
   rr::RenderParams params;
   params.level_of_detail = c.lod;
+  params.msaa_samples = c.msaa;
   auto renderer = rr::ReplayRenderer::create(run, params);
   if (!renderer) {
     std::fprintf(stderr, "bench_render: %s\n", renderer.error().message.c_str());
@@ -112,7 +114,8 @@ int main(int argc, char** argv) {
     }
     std::fclose(f);
   }
-  std::printf("replay of %d frames, %dx%d terrain, 1280x720, 4x MSAA, PNG writing included\n", frames, cells, cells);
+  std::printf("replay of %d frames, %dx%d terrain, 1280x720, 4x MSAA unless said, PNG writing included\n", frames,
+              cells, cells);
   std::printf("%u hardware threads, load average %s at the start (other work on the machine slows every row)\n\n",
               std::thread::hardware_concurrency(), load.c_str());
   std::printf("%-7s %-12s %10s %-10s %8s %10s %9s\n", "camera", "mesh", "triangles", "png", "fps", "ms/frame",
@@ -133,6 +136,7 @@ int main(int argc, char** argv) {
     const Result peer = run_case(*run, {mode, false, true}, frames, base + "/frames");
     const Result sequential = run_case(*run, {mode, true, false}, frames, base + "/frames");
     const Result best = run_case(*run, {mode, true, true}, frames, base + "/frames");
+    const Result no_msaa = run_case(*run, {mode, true, true, 1}, frames, base + "/frames");
     const auto row = [&](const char* mesh, const char* png, const Result& r) {
       std::printf("%-7s %-12s %10zu %-10s %8.1f %10.1f %8.2fx\n", name.c_str(), mesh, r.triangles, png, r.fps,
                   r.render_ms, r.fps / peer.fps);
@@ -140,6 +144,7 @@ int main(int argc, char** argv) {
     row("full", "pipelined", peer);
     row("LOD", "inline", sequential);
     row("LOD", "pipelined", best);
+    row("LOD no MSAA", "pipelined", no_msaa);
     below_target = below_target || best.fps < 10.0;
   }
   std::printf("\ntarget: >= 10 fps with LOD and the pipeline: %s\n", below_target ? "NOT MET for some camera" : "met");
