@@ -21,8 +21,8 @@ ridgeline_add_library(render SOURCES
   src/RunData.cpp
   src/TerrainSurface.cpp
   src/VehicleModel.cpp)
-target_link_libraries(ridgeline_render PUBLIC ridgeline::terrain Threads::Threads
-                                       PRIVATE PkgConfig::OSMESA PNG::PNG ZLIB::ZLIB assimp::assimp nlohmann_json::nlohmann_json yaml-cpp)
+target_link_libraries(ridgeline_render PUBLIC ridgeline::terrain
+                                       PRIVATE Threads::Threads PkgConfig::OSMESA PNG::PNG ZLIB::ZLIB assimp::assimp nlohmann_json::nlohmann_json yaml-cpp)
 # The default vehicle model when RenderParams::vehicle_model_path is empty.
 target_compile_definitions(ridgeline_render PRIVATE
   RIDGELINE_DEFAULT_VEHICLE_MODEL="${PROJECT_SOURCE_DIR}/data/models/rover.obj")
