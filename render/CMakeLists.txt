@@ -6,13 +6,10 @@ find_package(assimp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
-find_package(PNG REQUIRED)
-find_package(ZLIB REQUIRED)
 
 ridgeline_add_library(render SOURCES
   src/Canvas.cpp
   src/ColorMap.cpp
-  src/FastPng.cpp
   src/Font.cpp
   src/FrameWriter.cpp
   src/GlContext.cpp
@@ -22,7 +19,7 @@ ridgeline_add_library(render SOURCES
   src/TerrainSurface.cpp
   src/VehicleModel.cpp)
 target_link_libraries(ridgeline_render PUBLIC ridgeline::terrain
-                                       PRIVATE Threads::Threads PkgConfig::OSMESA PNG::PNG ZLIB::ZLIB assimp::assimp nlohmann_json::nlohmann_json yaml-cpp)
+                                       PRIVATE Threads::Threads PkgConfig::OSMESA assimp::assimp nlohmann_json::nlohmann_json yaml-cpp)
 # The default vehicle model when RenderParams::vehicle_model_path is empty.
 target_compile_definitions(ridgeline_render PRIVATE
   RIDGELINE_DEFAULT_VEHICLE_MODEL="${PROJECT_SOURCE_DIR}/data/models/rover.obj")

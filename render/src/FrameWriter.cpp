@@ -2,7 +2,6 @@
 
 #include <algorithm>
 
-#include "FastPng.hpp"
 
 namespace ridgeline::render {
 
@@ -29,7 +28,7 @@ Status FrameWriter::submit(terrain::Image image, std::string path) {
   std::unique_lock<std::mutex> lock(mutex_);
   if (workers_.empty()) {  // no pipeline: write here and now
     if (first_error_) {
-      first_error_ = detail::write_png_fast(path, image);
+      first_error_ = terrain::write_png(path, image, terrain::PngSpeed::kFast);
       written_ += first_error_ ? 1 : 0;
     }
     return first_error_;
@@ -68,7 +67,7 @@ void FrameWriter::work() {
     const bool write = static_cast<bool>(first_error_);  // after an error, drop the rest
     lock.unlock();
     has_room_.notify_all();
-    const Status s = write ? detail::write_png_fast(job.path, job.image) : Status{};
+    const Status s = write ? terrain::write_png(job.path, job.image, terrain::PngSpeed::kFast) : Status{};
     lock.lock();
     --busy_;
     if (write && s) {

@@ -1,6 +1,7 @@
 #include "ridgeline/terrain/Image.hpp"
 
 #include <png.h>
+#include <zlib.h>
 
 #include <cerrno>
 #include <cstdio>
@@ -169,7 +170,7 @@ Expected<Image> read_image(const std::string& path, std::size_t max_pixels) {
   return parse_error(path, got == 0 ? "empty file" : "not a PNG or PGM image");
 }
 
-Status write_png(const std::string& path, const Image& image) {
+Status write_png(const std::string& path, const Image& image, PngSpeed speed) {
   if (image.width <= 0 || image.height <= 0 || image.channels < 1 || image.channels > 4 ||
       image.pixels.size() != static_cast<std::size_t>(image.width) * image.height * image.channels) {
     return Error{ErrorCode::kInvalidArgument, path + ": cannot write an image with inconsistent dimensions"};
@@ -197,8 +198,14 @@ Status write_png(const std::string& path, const Image& image) {
   png_set_IHDR(png, info, static_cast<png_uint_32>(image.width), static_cast<png_uint_32>(image.height), 8,
                kColorTypes[image.channels - 1], PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
                PNG_FILTER_TYPE_DEFAULT);
-  // Fast settings: these images are mostly flat colour, which compresses well at a low level.
-  png_set_compression_level(png, 3);
+  if (speed == PngSpeed::kFast) {
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
+    png_set_compression_strategy(png, Z_RLE);
+    png_set_compression_level(png, 2);
+  } else {
+    // These images are mostly flat colour, which compresses well at a low level.
+    png_set_compression_level(png, 3);
+  }
   png_write_info(png, info);
   for (int y = 0; y < image.height; ++y) {
     rows[static_cast<std::size_t>(y)] = const_cast<png_bytep>(image.at(0, y));

@@ -32,10 +32,21 @@ struct Image {
  */
 Expected<Image> read_image(const std::string& path, std::size_t max_pixels = std::size_t{1} << 28);
 
+//! How write_png() trades speed for size.
+enum class PngSpeed {
+  //! libpng's adaptive row filters at zlib level 3: small files for figures and rasters.
+  kCompact,
+  /**
+   * The "up" row filter and zlib's run-length strategy at level 2: about 3x faster on rendered
+   * 1280x720 frames for files about 3 % larger (the replay renderer's frames).
+   */
+  kFast,
+};
+
 /**
  * Writes an image as PNG through libpng. The file appears only when complete: it is written to a
  * temporary name beside `path` and renamed into place.
  */
-Status write_png(const std::string& path, const Image& image);
+Status write_png(const std::string& path, const Image& image, PngSpeed speed = PngSpeed::kCompact);
 
 }  // namespace ridgeline::terrain
