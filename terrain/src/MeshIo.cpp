@@ -3,6 +3,7 @@
 #include <assimp/scene.h>
 #include <assimp/Importer.hpp>
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -12,6 +13,31 @@
 #include "ridgeline/terrain/TerrainIo.hpp"
 
 namespace ridgeline::terrain {
+namespace {
+
+std::string lowercase_extension(const std::string& path) {
+  const auto dot = path.find_last_of('.');
+  std::string ext = dot == std::string::npos ? std::string() : path.substr(dot + 1);
+  for (char& c : ext) {
+    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  }
+  return ext;
+}
+
+// True when the imported scene's vertical axis is y (see read_mesh's contract).
+bool scene_is_y_up(const aiScene& scene, const std::string& path) {
+  const std::string ext = lowercase_extension(path);
+  if (ext == "gltf" || ext == "glb" || ext == "dae") {
+    return true;
+  }
+  int up_axis = 2;
+  if (scene.mMetaData != nullptr && scene.mMetaData->Get("UpAxis", up_axis)) {
+    return up_axis == 1;
+  }
+  return false;
+}
+
+}  // namespace
 
 Expected<TriangleMesh> read_mesh(const std::string& path, const LoadOptions& options) {
   {
@@ -37,6 +63,7 @@ Expected<TriangleMesh> read_mesh(const std::string& path, const LoadOptions& opt
     return Error{ErrorCode::kLimitExceeded, path + ": " + std::to_string(vertex_total) +
                                                 " vertices exceed the limit of " + std::to_string(options.max_points)};
   }
+  const bool y_up = scene_is_y_up(*scene, path);
   TriangleMesh mesh;
   bool offset_set = false;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
@@ -46,7 +73,8 @@ Expected<TriangleMesh> read_mesh(const std::string& path, const LoadOptions& opt
     }
     const auto base = static_cast<std::uint32_t>(mesh.vertices.size());
     for (unsigned v = 0; v < am->mNumVertices; ++v) {
-      const aiVector3D& p = am->mVertices[v];
+      const aiVector3D& raw = am->mVertices[v];
+      const aiVector3D p = y_up ? aiVector3D(raw.x, -raw.z, raw.y) : raw;
       if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
         return detail::parse_error(path, "vertex " + std::to_string(v) + " of mesh " + std::to_string(m) +
                                              " has a coordinate that is not finite (NaN or inf)");

@@ -359,6 +359,52 @@ TEST(Mesh, ReadsObjAndStlAndRoundTripsTheWriter) {
   EXPECT_EQ(quad->triangles.size(), 2U);
 }
 
+// glTF is y-up by its specification: a ramp rising towards +x with y_gltf as its height must come
+// out z-up, its height in z and its glTF -z axis as north (+y).
+std::string base64(const std::string& bytes) {
+  static const char* kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  for (std::size_t i = 0; i < bytes.size(); i += 3) {
+    const std::uint32_t n = (static_cast<std::uint8_t>(bytes[i]) << 16) |
+                            (i + 1 < bytes.size() ? static_cast<std::uint8_t>(bytes[i + 1]) << 8 : 0) |
+                            (i + 2 < bytes.size() ? static_cast<std::uint8_t>(bytes[i + 2]) : 0);
+    out += kAlphabet[(n >> 18) & 63];
+    out += kAlphabet[(n >> 12) & 63];
+    out += i + 1 < bytes.size() ? kAlphabet[(n >> 6) & 63] : '=';
+    out += i + 2 < bytes.size() ? kAlphabet[n & 63] : '=';
+  }
+  return out;
+}
+
+TEST(Mesh, GltfIsTurnedZUp) {
+  // Vertices (glTF frame): a 4 m x 4 m ramp, height y = 0.5 * x, north = -z.
+  const float positions[] = {0, 0, 0, 4, 2, 0, 4, 2, -4, 0, 0, -4};
+  const std::uint16_t indices[] = {0, 1, 2, 0, 2, 3};
+  std::string buffer(reinterpret_cast<const char*>(positions), sizeof positions);
+  buffer.append(reinterpret_cast<const char*>(indices), sizeof indices);
+  const std::string gltf =
+      R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+ "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}],
+ "buffers": [{"byteLength": 60, "uri": "data:application/octet-stream;base64,)" +
+      base64(buffer) + R"("}],
+ "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 48}, {"buffer": 0, "byteOffset": 48, "byteLength": 12}],
+ "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [0, 0, -4], "max": [4, 2, 0]},
+               {"bufferView": 1, "componentType": 5123, "count": 6, "type": "SCALAR"}]})";
+  const std::string p = temp_path("ramp.gltf");
+  write_text(p, gltf);
+  auto mesh = rt::read_mesh(p);
+  ASSERT_TRUE(mesh) << mesh.error().message;
+  ASSERT_EQ(mesh->triangles.size(), 2U);
+  double max_y = -1e9;
+  for (const auto& v : mesh->vertices) {
+    const Eigen::Vector3d w = v.cast<double>() + mesh->offset_m;
+    EXPECT_NEAR(w.z(), 0.5 * w.x(), 1e-6) << "height must be z";
+    EXPECT_GE(w.y(), -1e-6) << "glTF -z is north (+y)";
+    max_y = std::max(max_y, w.y());
+  }
+  EXPECT_NEAR(max_y, 4.0, 1e-6);
+}
+
 TEST(Mesh, BadFilesGiveErrors) {
   const std::string p = temp_path("bad.obj");
   write_text(p, "v 0 0 0\nv 1 0 0\n");

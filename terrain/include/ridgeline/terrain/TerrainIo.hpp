@@ -56,7 +56,11 @@ Status write_ply_cloud(const std::string& path, const PointCloud& cloud);
 
 /**
  * A mesh through assimp (OBJ, PLY, STL, glTF/GLB, DAE, OFF, ... everything assimp imports),
- * triangulated, all meshes of the scene merged with their node transforms applied.
+ * triangulated, all meshes of the scene merged with their node transforms applied, in a z-up
+ * frame (x east, y north, z up). Formats whose frame is y-up are turned z-up, (x, y, z) ->
+ * (x, -z, y): glTF/GLB (y-up by its specification), and files whose metadata says UpAxis = Y
+ * (FBX); Collada files are y-up after assimp's import. Other formats (OBJ, STL, PLY, OFF) carry no
+ * axis convention and are taken as z-up, as terrain exports are.
  */
 Expected<TriangleMesh> read_mesh(const std::string& path, const LoadOptions& options = {});
 //! Writes a Wavefront OBJ (`v` and `f` lines), atomically.
