@@ -305,6 +305,31 @@ Expected<SceneFile> read_scene_file(const std::string& path) {
     if (YAML::Node n = s.get("safety")) {
       parse_safety(Section(n, "safety", path), p.safety);
     }
+    if (YAML::Node n = s.get("camera")) {
+      Section c(n, "camera", path);
+      SceneFile::Camera cam;
+      auto triple = [&c](const char* key, std::array<double, 3>& out) {
+        c.require(key);
+        const YAML::Node v = c.get(key);
+        if (!v.IsSequence() || v.size() != 3) {
+          c.fail(v, std::string("`camera.") + key + "` must be a list of three numbers [x, y, z] (metres)");
+        }
+        for (std::size_t i = 0; i < 3; ++i) {
+          out[i] = c.as<double>(v[i], key, "a list of three numbers");
+          if (!std::isfinite(out[i])) {
+            c.fail(v, std::string("`camera.") + key + "` must be finite");
+          }
+        }
+      };
+      triple("eye", cam.eye_m);
+      triple("target", cam.target_m);
+      c.number("fov_deg", cam.fov_deg);
+      if (!(cam.fov_deg > 0.0 && cam.fov_deg < 180.0)) {
+        c.fail(n, "`camera.fov_deg` must lie between 0 and 180 degrees");
+      }
+      c.finish();
+      file.camera = cam;
+    }
     if (YAML::Node n = s.get("moving_obstacles")) {
       if (!n.IsSequence()) {
         s.fail(n, "`moving_obstacles` must be a list");

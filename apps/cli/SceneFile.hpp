@@ -1,5 +1,7 @@
 #pragma once
 
+#include <array>
+#include <optional>
 #include <string>
 
 #include "ridgeline/planning/Simulation.hpp"
@@ -14,6 +16,13 @@ struct SceneFile {
   std::string elevation;            //!< optional ESRI ASCII elevation [m] ("" when absent)
   std::string slope;                //!< optional ESRI ASCII slope [deg] ("" when absent)
   planning::SimulationScene scene;  //!< start, goal, heading, moving obstacles (grid not loaded yet)
+  //! The fixed camera of `ridgeline render --camera fixed`, from the scene's `camera:` key.
+  struct Camera {
+    std::array<double, 3> eye_m{};
+    std::array<double, 3> target_m{};
+    double fov_deg{45.0};
+  };
+  std::optional<Camera> camera;
   planning::SimulationParams params;
 };
 

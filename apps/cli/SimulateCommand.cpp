@@ -160,6 +160,9 @@ nlohmann::json run_json(const SceneFile& file, const planning::SimulationResult&
   j["moving_obstacles"] = static_cast<int>(file.scene.moving_obstacles.size());
   j["scene"] = file.path;
   j["map"] = file.map;
+  if (file.camera) {
+    j["camera"] = {{"eye", file.camera->eye_m}, {"target", file.camera->target_m}, {"fov_deg", file.camera->fov_deg}};
+  }
   return j;
 }
 

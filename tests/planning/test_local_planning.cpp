@@ -588,6 +588,7 @@ safety: {static_margin_m: 0.6, moving_margin_m: 1.2, threat_horizon_s: 5, threat
 moving_obstacles:
   - {model: reciprocal, from: [0, 0], to: [1, 1], speed_mps: 0.5, radius_m: 0.4}
   - {id: 7, model: sinusoidal, from: [0, 0], to: [5, 0], amplitude_m: 2, wavelength_m: 3, phase_s: 1.5}
+camera: {eye: [-5, -5, 12], target: [2, 2, 0], fov_deg: 50}
 )");
   auto f = ridgeline::cli::read_scene_file(path);
   ASSERT_TRUE(f) << f.error().message;
@@ -606,6 +607,10 @@ moving_obstacles:
   EXPECT_EQ(f->scene.moving_obstacles[0].id, 0);
   EXPECT_EQ(f->scene.moving_obstacles[1].id, 7);
   EXPECT_EQ(f->scene.moving_obstacles[1].model, rp::MotionModel::kSinusoidal);
+  ASSERT_TRUE(f->camera.has_value());
+  EXPECT_EQ(f->camera->eye_m[2], 12.0);
+  EXPECT_EQ(f->camera->target_m[0], 2.0);
+  EXPECT_EQ(f->camera->fov_deg, 50.0);
   std::filesystem::remove_all(std::filesystem::path(path).parent_path());
 }
 
@@ -708,6 +713,12 @@ TEST(SceneFile, ErrorsNameTheKeyAndLine) {
         "0]}\n",
         ":5: `moving_obstacles[0].model` must be one of"}},
       {"bad_range.yaml", {"map: m.yaml\nstart: [0, 0]\ngoal: [1, 1]\ndt_s: -1\n", "dt_s must be > 0"}},
+      {"bad_camera.yaml",
+       {"map: m.yaml\nstart: [0, 0]\ngoal: [1, 1]\ncamera:\n  eye: [0, 1]\n  target: [0, 0, 0]\n",
+        ":5: `camera.eye` must be a list of three numbers"}},
+      {"camera_key.yaml",
+       {"map: m.yaml\nstart: [0, 0]\ngoal: [1, 1]\ncamera:\n  eye: [0, 1, 2]\n  target: [0, 0, 0]\n  zoom: 2\n",
+        ":7: unknown key `camera.zoom`"}},
   };
   for (const auto& [name, c] : cases) {
     const std::string path = write_temp(name, c.first);
