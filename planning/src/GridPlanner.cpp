@@ -51,7 +51,6 @@ struct LineDistance {
 // The evaluation policies: term(x, y) is what f adds to g, f = g + term.
 template <class Distance>
 struct TraditionalEvaluation {
-  static constexpr bool kConsistent = true;
   int gx;
   int gy;
   double resolution_m;
@@ -60,7 +59,6 @@ struct TraditionalEvaluation {
 
 template <class Distance>
 struct ImprovedHeuristicEvaluation {
-  static constexpr bool kConsistent = false;
   int gx;
   int gy;
   double resolution_m;
@@ -71,7 +69,6 @@ struct ImprovedHeuristicEvaluation {
 // f = g + exp(h) * h, with h = d_e (kImproved false) or d_l + d_e (kImproved true).
 template <class Distance, bool kImproved>
 struct ExponentialEvaluation {
-  static constexpr bool kConsistent = false;
   int gx;
   int gy;
   double resolution_m;
@@ -135,17 +132,12 @@ double polyline_length(const std::vector<Index>& cells, double resolution_m) {
   return length * resolution_m;
 }
 
-struct GridPlanner::OpenLists {
-  detail::RadixHeap radix;
-  detail::FourAryHeap heap;
-};
-
 GridPlanner::~GridPlanner() = default;
 GridPlanner::GridPlanner(GridPlanner&&) noexcept = default;
 GridPlanner& GridPlanner::operator=(GridPlanner&&) noexcept = default;
 
 GridPlanner::GridPlanner(const CostGrid& grid, const SearchParams& params)
-    : params_(params), model_(grid, params), open_(std::make_unique<OpenLists>()) {
+    : params_(params), model_(grid, params), open_(std::make_unique<detail::OpenList>()) {
   if (grid.geometry.empty()) {
     throw std::invalid_argument("GridPlanner: empty grid");
   }
@@ -162,6 +154,7 @@ GridPlanner::GridPlanner(const CostGrid& grid, const SearchParams& params)
     throw std::invalid_argument("GridPlanner: grid too large for 32-bit node indices");
   }
   nodes_.assign(n, Node{kBlocked, 0});
+  open_->reserve_nodes(n);
   g_.assign(n, 0.0);
   const auto& m = model_.multipliers();
   for (int y = 0; y < grid.geometry.height; ++y) {
@@ -253,24 +246,15 @@ void GridPlanner::dispatch_algorithm(const Index& start, const Index& goal, int 
   }
 }
 
-// Traditional A* has a consistent heuristic, so its f never decreases along the search and the
-// radix heap applies; the inadmissible variants use the 4-ary heap. Both pop in (f, h) order.
 template <class Evaluation>
 void GridPlanner::dispatch_mode(const Evaluation& eval, int start, int goal, PlanResult& result) {
-  constexpr bool kConsistent = Evaluation::kConsistent;
-  auto run = [&](auto& open) {
-    if (params_.connectivity == Connectivity::kFour) {
-      search<Evaluation, 0>(eval, start, goal, open, result);
-    } else if (params_.allow_corner_cutting) {
-      search<Evaluation, 2>(eval, start, goal, open, result);
-    } else {
-      search<Evaluation, 1>(eval, start, goal, open, result);
-    }
-  };
-  if constexpr (kConsistent) {
-    run(open_->radix);
+  detail::OpenList& open = *open_;
+  if (params_.connectivity == Connectivity::kFour) {
+    search<Evaluation, 0>(eval, start, goal, open, result);
+  } else if (params_.allow_corner_cutting) {
+    search<Evaluation, 2>(eval, start, goal, open, result);
   } else {
-    run(open_->heap);
+    search<Evaluation, 1>(eval, start, goal, open, result);
   }
 }
 
@@ -373,7 +357,12 @@ void GridPlanner::search(const Evaluation& eval, int start, int goal, Queue& hea
       g[q] = ng;
       nq.state = open_base | static_cast<std::uint32_t>(d);
       const double t = eval.term(px + kDx[d], py + kDy[d]);
-      heap.push(detail::OpenEntry{ng + t, static_cast<float>(t), static_cast<std::uint32_t>(q)});
+      const detail::OpenEntry entry{ng + t, static_cast<float>(t), static_cast<std::uint32_t>(q)};
+      if (seen) {
+        heap.decrease(entry);  // still open: closed nodes were skipped above
+      } else {
+        heap.push(entry);
+      }
       ++generated;
     }
   }

@@ -10,6 +10,10 @@
 
 namespace ridgeline::planning {
 
+namespace detail {
+class OpenList;
+}
+
 /**
  * The improved A* family of Chen et al. (Vehicles 2025, Sec. 3.1) on a cost grid: one search
  * engine whose evaluation function f is a compile-time policy chosen by SearchParams::algorithm.
@@ -60,8 +64,7 @@ class GridPlanner {
   int height_{0};  // padded height
   std::vector<Node> nodes_;
   std::vector<double> g_;
-  struct OpenLists;                    // the radix heap and the 4-ary heap (see src/OpenList.hpp)
-  std::unique_ptr<OpenLists> open_;
+  std::unique_ptr<detail::OpenList> open_;  // see src/OpenList.hpp
   std::uint32_t search_id_{0};
 };
 
