@@ -22,5 +22,6 @@ target_link_libraries(ridgeline_render PUBLIC ridgeline::terrain
                                        PRIVATE Threads::Threads PkgConfig::OSMESA assimp::assimp nlohmann_json::nlohmann_json yaml-cpp)
 # The default vehicle model when RenderParams::vehicle_model_path is empty.
 target_compile_definitions(ridgeline_render PRIVATE
-  RIDGELINE_DEFAULT_VEHICLE_MODEL="${PROJECT_SOURCE_DIR}/data/models/rover.obj")
+  RIDGELINE_DEFAULT_VEHICLE_MODEL="${PROJECT_SOURCE_DIR}/data/models/rover.obj"
+  RIDGELINE_INSTALLED_VEHICLE_MODEL="${CMAKE_INSTALL_FULL_DATADIR}/ridgeline/models/rover.obj")
 install(DIRECTORY "${PROJECT_SOURCE_DIR}/data/models" DESTINATION "${CMAKE_INSTALL_DATADIR}/ridgeline")

@@ -429,7 +429,9 @@ struct ReplayRenderer::Impl {
 
     std::string model_path = params.vehicle_model_path;
     if (model_path.empty()) {
-      model_path = std::string(RIDGELINE_DEFAULT_VEHICLE_MODEL);
+      // The source tree's model, else the installed copy (cmake --install puts it in share/).
+      model_path = readable(RIDGELINE_DEFAULT_VEHICLE_MODEL) ? std::string(RIDGELINE_DEFAULT_VEHICLE_MODEL)
+                                                             : std::string(RIDGELINE_INSTALLED_VEHICLE_MODEL);
     }
     if (readable(model_path)) {
       Expected<detail::VehicleModel> model = detail::load_vehicle_model(model_path);
