@@ -298,10 +298,7 @@ void GridPlanner::search(const Evaluation& eval, int start, int goal, Queue& hea
     const detail::OpenEntry top = heap.pop();
     const int p = static_cast<int>(top.node);
     Node& np = nodes[p];
-    if ((np.state >> 3) == closed_key) {
-      continue;
-    }
-    np.state |= 8U;
+    np.state |= 8U;  // closed; with decrease-key a node is in the open list once, so never popped twice
     ++expanded;
     std::uint32_t next = 0;
     if (heap.peek(next)) {
