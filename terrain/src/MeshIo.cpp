@@ -80,8 +80,7 @@ Expected<TriangleMesh> read_mesh(const std::string& path, const LoadOptions& opt
                                              " has a coordinate that is not finite (NaN or inf)");
       }
       if (!offset_set) {
-        mesh.offset_m = Eigen::Vector3d(std::round(p.x / 1000.0) * 1000.0, std::round(p.y / 1000.0) * 1000.0,
-                                        std::round(p.z / 1000.0) * 1000.0);
+        mesh.offset_m = float_origin_for(Eigen::Vector3d(p.x, p.y, p.z));
         offset_set = true;
       }
       mesh.vertices.emplace_back(static_cast<float>(p.x - mesh.offset_m.x()),

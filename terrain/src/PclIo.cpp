@@ -79,9 +79,7 @@ Expected<PointCloud> from_blob(const std::string& path, const pcl::PCLPointCloud
                                  "point " + std::to_string(k) + " has a coordinate that is not finite (NaN or inf)");
     }
     if (!offset_set) {
-      for (int i = 0; i < 3; ++i) {
-        cloud.offset_m[i] = std::round(v[i] / 1000.0) * 1000.0;
-      }
+      cloud.offset_m = float_origin_for(Eigen::Vector3d(v[0], v[1], v[2]));
       offset_set = true;
     }
     cloud.points.emplace_back(static_cast<float>(v[0] - cloud.offset_m.x()),

@@ -85,10 +85,7 @@ Expected<PointCloud> read_xyz(const std::string& path, const LoadOptions& option
                        path + ": more than the limit of " + std::to_string(options.max_points) + " points"};
         }
         if (!offset_set) {
-          // Keep coordinates small relative to the first point (rounded to 1 km) for float precision.
-          for (int i = 0; i < 3; ++i) {
-            cloud.offset_m[i] = std::round(v[i] / 1000.0) * 1000.0;
-          }
+          cloud.offset_m = float_origin_for(Eigen::Vector3d(v[0], v[1], v[2]));
           offset_set = true;
         }
         cloud.points.emplace_back(static_cast<float>(v[0] - cloud.offset_m.x()),

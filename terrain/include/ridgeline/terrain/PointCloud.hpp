@@ -25,6 +25,14 @@ struct PointCloud {
 };
 
 /**
+ * The offset_m to store a cloud or mesh whose first coordinate is `first`: that point rounded to
+ * whole kilometres, so that every stored float stays small (and precise) for data within a few km.
+ */
+inline Eigen::Vector3d float_origin_for(const Eigen::Vector3d& first) {
+  return (first / 1000.0).array().round().matrix() * 1000.0;
+}
+
+/**
  * A triangle mesh (vertices relative to offset_m as in PointCloud, and triangles as three vertex
  * indices, counter-clockwise seen from above for an upward-facing surface).
  */
