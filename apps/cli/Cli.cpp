@@ -1,5 +1,6 @@
 #include "cli/Cli.hpp"
 
+#include <csignal>
 #include <filesystem>
 #include <system_error>
 
@@ -23,6 +24,38 @@ int exit_code_for(const Error& error) {
 void check_or_exit(const Status& s) {
   if (!s) {
     throw CliError(exit_code_for(s.error()), s.error().message);
+  }
+}
+
+namespace {
+std::atomic<bool> g_interrupted{false};
+extern "C" void on_interrupt_signal(int /*signal*/) { g_interrupted.store(true); }
+}  // namespace
+
+struct InterruptGuard::Saved {
+  struct sigaction int_action {};
+  struct sigaction term_action {};
+};
+
+InterruptGuard::InterruptGuard() : saved_(std::make_unique<Saved>()) {
+  g_interrupted.store(false);
+  struct sigaction action {};
+  action.sa_handler = on_interrupt_signal;
+  sigemptyset(&action.sa_mask);
+  ::sigaction(SIGINT, &action, &saved_->int_action);
+  ::sigaction(SIGTERM, &action, &saved_->term_action);
+}
+
+InterruptGuard::~InterruptGuard() {
+  ::sigaction(SIGINT, &saved_->int_action, nullptr);
+  ::sigaction(SIGTERM, &saved_->term_action, nullptr);
+}
+
+bool InterruptGuard::interrupted() { return g_interrupted.load(); }
+const std::atomic<bool>& InterruptGuard::flag() { return g_interrupted; }
+void InterruptGuard::throw_if_interrupted(const std::string& what) {
+  if (interrupted()) {
+    throw CliError(kExitInterrupted, what + ": interrupted");
   }
 }
 

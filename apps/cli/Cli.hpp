@@ -1,6 +1,8 @@
 #pragma once
 
+#include <atomic>
 #include <functional>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
@@ -47,6 +49,29 @@ void check_or_exit(const Status& s);
 //! Creates `dir` and its parents if needed; throws CliError (bad input) naming it when that fails
 //! or when it exists and is not a directory.
 void ensure_directory(const std::string& dir);
+
+/**
+ * While alive, SIGINT and SIGTERM set a flag instead of ending the process (the previous handlers
+ * are restored on destruction), so that a long command can stop between steps, leave no partial
+ * output that looks complete, and exit with kExitInterrupted. Guards nest; one per command is usual.
+ */
+class InterruptGuard {
+ public:
+  InterruptGuard();
+  ~InterruptGuard();
+  InterruptGuard(const InterruptGuard&) = delete;
+  InterruptGuard& operator=(const InterruptGuard&) = delete;
+  //! True once SIGINT or SIGTERM arrived while a guard was alive.
+  static bool interrupted();
+  //! The flag itself, for library calls that take a cancellation flag.
+  static const std::atomic<bool>& flag();
+  //! Throws CliError(kExitInterrupted, "<what>: interrupted") when interrupted() is true.
+  static void throw_if_interrupted(const std::string& what);
+
+ private:
+  struct Saved;  // the previous handlers
+  std::unique_ptr<Saved> saved_;
+};
 
 //! What a subcommand's parse callback stores: the work to do once parsing has succeeded.
 using Runner = std::function<int()>;

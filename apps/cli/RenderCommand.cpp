@@ -22,8 +22,6 @@
 namespace ridgeline::cli {
 namespace {
 
-std::atomic<bool> g_interrupted{false};
-extern "C" void on_render_signal(int /*signal*/) { g_interrupted = true; }
 
 struct RenderOptions {
   std::string run_dir;
@@ -145,9 +143,7 @@ int run_render(const RenderOptions& o) {
   ensure_directory(o.out_dir);
   std::unique_ptr<render::ReplayRenderer> renderer = value_or_exit(render::ReplayRenderer::create(run, params));
 
-  g_interrupted = false;
-  auto previous_int = std::signal(SIGINT, on_render_signal);
-  auto previous_term = std::signal(SIGTERM, on_render_signal);
+  InterruptGuard interrupt_guard;
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   const std::size_t every = static_cast<std::size_t>(o.every);
   const std::size_t total = (renderer->step_count() + every - 1) / every;
@@ -160,7 +156,7 @@ int run_render(const RenderOptions& o) {
     render::FrameWriter writer(o.writers, 4);
     std::ostringstream index;
     index << "frame,step,t\n";
-    for (std::size_t step = 0; step < renderer->step_count() && !g_interrupted; step += every) {
+    for (std::size_t step = 0; step < renderer->step_count() && !InterruptGuard::interrupted(); step += every) {
       terrain::Image frame = value_or_exit(renderer->render_frame(step, camera));
       char name[32];
       std::snprintf(name, sizeof name, "/frame_%06zu.png", done);
@@ -176,9 +172,7 @@ int run_render(const RenderOptions& o) {
   if (tty) {
     std::fprintf(stderr, "\n");
   }
-  std::signal(SIGINT, previous_int);
-  std::signal(SIGTERM, previous_term);
-  if (g_interrupted) {
+  if (InterruptGuard::interrupted()) {
     std::fprintf(stderr, "render: interrupted after %zu frames\n", done);
     return kExitInterrupted;
   }
