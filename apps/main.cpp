@@ -18,7 +18,10 @@ int main(int argc, char** argv) {
   rc::register_bench(app, run);
   rc::register_grid(app, run);
   rc::register_terrain_gen(app, run);
+  rc::register_run(app, run);
+  rc::register_demo(app, run);
   rc::register_simulate(app, run);
+  rc::register_check(app, run);
   rc::register_render(app, run);
   try {
     app.parse(argc, argv);

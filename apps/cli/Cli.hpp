@@ -82,7 +82,10 @@ void register_movingai(CLI::App& app, Runner& run);
 void register_bench(CLI::App& app, Runner& run);
 void register_grid(CLI::App& app, Runner& run);
 void register_terrain_gen(CLI::App& app, Runner& run);
+void register_run(CLI::App& app, Runner& run);
+void register_demo(CLI::App& app, Runner& run);
 void register_simulate(CLI::App& app, Runner& run);
+void register_check(CLI::App& app, Runner& run);
 void register_render(CLI::App& app, Runner& run);
 
 }  // namespace ridgeline::cli

@@ -11,7 +11,7 @@
 #include <memory>
 
 #include "cli/Cli.hpp"
-#include "cli/TerrainFigures.hpp"
+#include "ridgeline/pipeline/TerrainFigures.hpp"
 #include "cli/TerrainProgress.hpp"
 #include "cli/VehicleConfig.hpp"
 #include "ridgeline/terrain/AtomicFile.hpp"
@@ -21,6 +21,11 @@
 
 namespace ridgeline::cli {
 namespace {
+
+using pipeline::draw_layer;
+using pipeline::draw_terrain_plan;
+using pipeline::LayerFigure;
+using pipeline::LayerStyle;
 
 struct GridOptions {
   std::string input;

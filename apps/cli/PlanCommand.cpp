@@ -11,7 +11,7 @@
 #include "cli/MapInput.hpp"
 #include "cli/PlanJson.hpp"
 #include "cli/SearchOptions.hpp"
-#include "cli/TerrainFigures.hpp"
+#include "ridgeline/pipeline/TerrainFigures.hpp"
 #include "ridgeline/planning/GridPlanner.hpp"
 #include "ridgeline/planning/PathPruning.hpp"
 #include "ridgeline/render/GridFigure.hpp"
@@ -20,6 +20,11 @@
 
 namespace ridgeline::cli {
 namespace {
+
+using pipeline::draw_layer;
+using pipeline::draw_terrain_plan;
+using pipeline::LayerFigure;
+using pipeline::LayerStyle;
 
 struct PlanOptions {
   std::string map;

@@ -142,10 +142,10 @@ Expected<CameraPose> camera_from_json(const json& j, const std::string& where) {
 Expected<std::optional<CameraPose>> camera_from_scene(const std::string& path) {
   try {
     const YAML::Node root = YAML::LoadFile(path);
-    YAML::Node cam = root["camera"];
-    if (!cam && root["render"]) {
-      cam = root["render"]["camera"];
-    }
+    // (Assigning to a YAML::Node that came from a missing key throws: pick the node first.)
+    const YAML::Node cam = root["camera"]                                         ? root["camera"]
+                           : (root["render"] && root["render"].IsMap())           ? root["render"]["camera"]
+                                                                                  : YAML::Node();
     if (!cam) {
       return std::optional<CameraPose>{};
     }

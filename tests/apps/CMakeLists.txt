@@ -33,3 +33,17 @@ find_package(nlohmann_json 3 REQUIRED)
 ridgeline_add_test(test_render_command
   SOURCES test_render_command.cpp
   LIBS ridgeline_cli nlohmann_json::nlohmann_json)
+
+# The library facade (scenes, SceneRunner, suites) and the run / demo / check commands.
+ridgeline_add_test(test_pipeline
+  SOURCES test_pipeline.cpp
+  LIBS ridgeline::pipeline nlohmann_json::nlohmann_json
+  LABELS apps)
+target_compile_definitions(test_pipeline PRIVATE RIDGELINE_EXE="$<TARGET_FILE:ridgeline>")
+add_dependencies(test_pipeline ridgeline)
+
+# The shipped example suite must keep passing (JUnit XML in the build tree).
+add_test(NAME check_mountain_suite
+         COMMAND ridgeline check "${PROJECT_SOURCE_DIR}/data/suites/mountain.yaml" --jobs 2
+                 --junit "${CMAKE_CURRENT_BINARY_DIR}/mountain_suite.xml")
+set_tests_properties(check_mountain_suite PROPERTIES LABELS apps)

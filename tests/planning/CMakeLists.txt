@@ -4,7 +4,7 @@ ridgeline_add_test(test_planning
   LABELS planning)
 ridgeline_add_test(test_local_planning
   SOURCES test_local_planning.cpp
-  LIBS ridgeline::planning ridgeline_cli
+  LIBS ridgeline::planning ridgeline::pipeline
   LABELS planning)
 # The run-directory test drives the real executable.
 add_dependencies(test_local_planning ridgeline)

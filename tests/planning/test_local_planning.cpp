@@ -17,7 +17,8 @@
 #include <map>
 #include <string>
 
-#include "cli/SceneFile.hpp"
+#include "ridgeline/pipeline/Scene.hpp"
+#include "ridgeline/pipeline/SceneRunner.hpp"
 #include "ridgeline/planning/MovingObstacle.hpp"
 #include "ridgeline/planning/PotentialField.hpp"
 #include "ridgeline/planning/Simulation.hpp"
@@ -47,13 +48,20 @@ struct LoadedScene {
 };
 
 LoadedScene load(const std::string& name) {
-  auto file = ridgeline::cli::read_scene_file(scene_path(name));
-  if (!file) {
-    ADD_FAILURE() << file.error().message;
+  auto scene = ridgeline::pipeline::load_scene(scene_path(name));
+  if (!scene) {
+    ADD_FAILURE() << scene.error().message;
     return {};
   }
-  ridgeline::cli::load_scene_map(*file);
-  return {file->scene, file->params};
+  ridgeline::pipeline::SceneRunner runner(*scene);
+  if (auto s = runner.setup(); !s) {
+    ADD_FAILURE() << s.error().message;
+    return {};
+  }
+  LoadedScene loaded{scene->setup, scene->params};
+  loaded.scene.grid = runner.ground().cost;
+  loaded.scene.layers = runner.ground().layers;
+  return loaded;
 }
 
 rp::SimulationResult run(const LoadedScene& s) {
@@ -590,11 +598,11 @@ moving_obstacles:
   - {id: 7, model: sinusoidal, from: [0, 0], to: [5, 0], amplitude_m: 2, wavelength_m: 3, phase_s: 1.5}
 camera: {eye: [-5, -5, 12], target: [2, 2, 0], fov_deg: 50}
 )");
-  auto f = ridgeline::cli::read_scene_file(path);
+  auto f = ridgeline::pipeline::load_scene(path);
   ASSERT_TRUE(f) << f.error().message;
-  EXPECT_EQ(f->map, (std::filesystem::path(path).parent_path() / "maps/m.yaml").string());
-  EXPECT_EQ(f->elevation, "/abs/elev.asc");
-  EXPECT_NEAR(f->scene.start_heading_rad, kPi / 2, 1e-12);
+  EXPECT_EQ(f->terrain.path, (std::filesystem::path(path).parent_path() / "maps/m.yaml").string());
+  EXPECT_EQ(f->terrain.elevation_path, "/abs/elev.asc");
+  EXPECT_NEAR(f->setup.start_heading_rad, kPi / 2, 1e-12);
   EXPECT_EQ(f->params.mode, rp::LocalMode::kApfOnly);
   EXPECT_NEAR(f->params.vehicle.max_turn_rate_radps, kPi / 4, 1e-12);
   EXPECT_EQ(f->params.search.connectivity, rp::Connectivity::kFour);
@@ -603,10 +611,10 @@ camera: {eye: [-5, -5, 12], target: [2, 2, 0], fov_deg: 50}
   EXPECT_EQ(f->params.apf.variant, rp::ApfVariant::kTraditional);
   EXPECT_EQ(f->params.apf.goal_exponent, 2.0);
   EXPECT_FALSE(f->params.safety.safety_filter);
-  ASSERT_EQ(f->scene.moving_obstacles.size(), 2U);
-  EXPECT_EQ(f->scene.moving_obstacles[0].id, 0);
-  EXPECT_EQ(f->scene.moving_obstacles[1].id, 7);
-  EXPECT_EQ(f->scene.moving_obstacles[1].model, rp::MotionModel::kSinusoidal);
+  ASSERT_EQ(f->setup.moving_obstacles.size(), 2U);
+  EXPECT_EQ(f->setup.moving_obstacles[0].id, 0);
+  EXPECT_EQ(f->setup.moving_obstacles[1].id, 7);
+  EXPECT_EQ(f->setup.moving_obstacles[1].model, rp::MotionModel::kSinusoidal);
   ASSERT_TRUE(f->camera.has_value());
   EXPECT_EQ(f->camera->eye_m[2], 12.0);
   EXPECT_EQ(f->camera->target_m[0], 2.0);
@@ -616,7 +624,7 @@ camera: {eye: [-5, -5, 12], target: [2, 2, 0], fov_deg: 50}
 
 // The shipped reference scene lists every key with the library's default: it must stay true.
 TEST(SceneFile, ReferenceSceneStatesTheDefaults) {
-  auto f = ridgeline::cli::read_scene_file(scene_path("reference_all_keys"));
+  auto f = ridgeline::pipeline::load_scene(scene_path("reference_all_keys"));
   ASSERT_TRUE(f) << f.error().message;
   const rp::SimulationParams d;
   const rp::SimulationParams& p = f->params;
@@ -685,8 +693,8 @@ TEST(SceneFile, ReferenceSceneStatesTheDefaults) {
   }
   EXPECT_EQ(p.safety.safety_filter, d.safety.safety_filter);
   EXPECT_EQ(p.safety.predict_with_model, d.safety.predict_with_model);
-  ASSERT_EQ(f->scene.moving_obstacles.size(), 1U);
-  const rp::MovingObstacle o = f->scene.moving_obstacles[0];
+  ASSERT_EQ(f->setup.moving_obstacles.size(), 1U);
+  const rp::MovingObstacle o = f->setup.moving_obstacles[0];
   const rp::MovingObstacle od;
   EXPECT_EQ(o.model, od.model);
   EXPECT_EQ(o.speed_mps, od.speed_mps);
@@ -712,7 +720,7 @@ TEST(SceneFile, ErrorsNameTheKeyAndLine) {
        {"map: m.yaml\nstart: [0, 0]\ngoal: [1, 1]\nmoving_obstacles:\n  - {model: teleport, from: [0, 0], to: [1, "
         "0]}\n",
         ":5: `moving_obstacles[0].model` must be one of"}},
-      {"bad_range.yaml", {"map: m.yaml\nstart: [0, 0]\ngoal: [1, 1]\ndt_s: -1\n", "dt_s must be > 0"}},
+      {"bad_range.yaml", {"map: m.yaml\nstart: [0, 0]\ngoal: [1, 1]\ndt_s: -1\n", ":4: `dt_s` must be > 0"}},
       {"bad_camera.yaml",
        {"map: m.yaml\nstart: [0, 0]\ngoal: [1, 1]\ncamera:\n  eye: [0, 1]\n  target: [0, 0, 0]\n",
         ":5: `camera.eye` must be a list of three numbers"}},
@@ -722,7 +730,7 @@ TEST(SceneFile, ErrorsNameTheKeyAndLine) {
   };
   for (const auto& [name, c] : cases) {
     const std::string path = write_temp(name, c.first);
-    auto f = ridgeline::cli::read_scene_file(path);
+    auto f = ridgeline::pipeline::load_scene(path);
     ASSERT_FALSE(f) << name;
     EXPECT_NE(f.error().message.find(c.second), std::string::npos) << name << ": " << f.error().message;
     EXPECT_NE(f.error().message.find(path), std::string::npos) << name;
@@ -933,12 +941,12 @@ TEST(SimulateCommand, WritesTheRunDirectoryDeterministically) {
   EXPECT_TRUE(plan["replans"].is_array());
   // The terrain scene also writes the elevation grid.
   const std::string cmd = "'" + exe + "' simulate '" + scene_path("terrain_ridge") + "' --out '" +
-                          (dir / "t").string() + "' --quiet --no-image";
+                          (dir / "t").string() + "' --quiet";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   EXPECT_TRUE(std::filesystem::exists(dir / "t" / "grid/elevation.asc"));
   // A scene that cannot reach its goal exits with the no-path code (4).
   const std::string stuck = "'" + exe + "' simulate '" + scene_path("fig6_apf_only") + "' --out '" +
-                            (dir / "s").string() + "' --quiet --no-image";
+                            (dir / "s").string() + "' --quiet";
   const int rc = std::system(stuck.c_str());
   EXPECT_EQ(WEXITSTATUS(rc), 4);
   std::filesystem::remove_all(dir);

@@ -1,4 +1,4 @@
-#include "cli/TerrainFigures.hpp"
+#include "ridgeline/pipeline/TerrainFigures.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include "ridgeline/render/Canvas.hpp"
 #include "ridgeline/render/Font.hpp"
 
-namespace ridgeline::cli {
+namespace ridgeline::pipeline {
 namespace {
 
 using render::Rgb;
@@ -226,4 +226,4 @@ terrain::Image draw_terrain_plan(const terrain::CostGrid& cost, const std::vecto
   return canvas.image();
 }
 
-}  // namespace ridgeline::cli
+}  // namespace ridgeline::pipeline

@@ -7,7 +7,7 @@
 #include "ridgeline/terrain/GridGeometry.hpp"
 #include "ridgeline/terrain/Image.hpp"
 
-namespace ridgeline::cli {
+namespace ridgeline::pipeline {
 
 //! How a layer is coloured.
 enum class LayerStyle {
@@ -46,4 +46,4 @@ terrain::Image draw_terrain_plan(const terrain::CostGrid& cost, const std::vecto
                                  const std::vector<terrain::Index>& path, const std::vector<terrain::Index>& pruned,
                                  const terrain::Index* start, const terrain::Index* goal);
 
-}  // namespace ridgeline::cli
+}  // namespace ridgeline::pipeline

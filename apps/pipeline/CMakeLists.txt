@@ -1,0 +1,17 @@
+# ridgeline::pipeline: the library facade. Scene files, the ground of a scene (map, terrain scan or
+# generator), SceneRunner (terrain -> grid -> plan -> simulation -> run directory -> replay) and
+# offline test suites. The `ridgeline` command is built on it.
+find_package(nlohmann_json 3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(Threads REQUIRED)
+ridgeline_add_library(pipeline SOURCES
+  src/RunOutputs.cpp
+  src/SceneJson.cpp
+  src/SceneParser.cpp
+  src/SceneRunner.cpp
+  src/Suite.cpp
+  src/TerrainFigures.cpp
+  src/VehicleFile.cpp)
+target_link_libraries(ridgeline_pipeline
+  PUBLIC ridgeline::planning ridgeline::terrain ridgeline::render
+  PRIVATE nlohmann_json::nlohmann_json yaml-cpp Threads::Threads)

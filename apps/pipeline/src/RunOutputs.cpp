@@ -1,0 +1,199 @@
+// The run directory's files (private to the pipeline library); see README.md, "Run directory".
+#include "RunOutputs.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "ridgeline/render/Canvas.hpp"
+#include "ridgeline/render/GridFigure.hpp"
+
+namespace ridgeline::pipeline {
+
+using planning::Position;
+
+nlohmann::json point(const Position& p) { return nlohmann::json::array({p.x(), p.y()}); }
+
+nlohmann::json points(const std::vector<Position>& ps) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& p : ps) {
+    a.push_back(point(p));
+  }
+  return a;
+}
+
+// A JSON number, or null for +-inf/NaN (JSON has no infinity).
+nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+std::string csv_number(double v) {
+  if (std::isinf(v)) {
+    return v > 0 ? "inf" : "-inf";
+  }
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6f", v);
+  return buf;
+}
+
+std::string trajectory_csv(const planning::SimulationResult& r) {
+  std::string s = "t,x,y,z,heading,speed,subgoal,dist_static,dist_moving,mode\n";
+  s.reserve(r.trajectory.size() * 90);
+  for (const auto& row : r.trajectory) {
+    s += csv_number(row.t_s) + "," + csv_number(row.state.position.x()) + "," + csv_number(row.state.position.y()) +
+         "," + csv_number(row.state.z_m) + "," + csv_number(row.state.heading_rad) + "," +
+         csv_number(row.state.speed_mps) + "," + std::to_string(row.subgoal) + "," +
+         csv_number(row.clearance_static_m) + "," + csv_number(row.clearance_moving_m) + "," +
+         planning::to_string(row.mode) + "\n";
+  }
+  return s;
+}
+
+std::string obstacles_csv(const planning::SimulationResult& r) {
+  std::string s = "t,id,x,y,radius\n";
+  s.reserve(r.obstacles.size() * 50);
+  for (const auto& o : r.obstacles) {
+    s += csv_number(o.t_s) + "," + std::to_string(o.id) + "," + csv_number(o.position.x()) + "," +
+         csv_number(o.position.y()) + "," + csv_number(o.radius_m) + "\n";
+  }
+  return s;
+}
+
+nlohmann::json events_json(const planning::SimulationResult& r) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& e : r.events) {
+    nlohmann::json j{{"t", e.t_s}, {"type", planning::to_string(e.type)}, {"position", point(e.position)}};
+    switch (e.type) {
+      case planning::EventType::kSubgoalReached:
+        j["subgoal"] = e.index;
+        break;
+      case planning::EventType::kLocalMinimum:
+        j["kind"] = e.kind;
+        j["progress_m"] = e.value;
+        break;
+      case planning::EventType::kReplan:
+        j["replan"] = e.index;
+        j["status"] = e.kind;
+        j["waypoints"] = static_cast<int>(e.value);
+        break;
+      case planning::EventType::kMarginViolation:
+      case planning::EventType::kCollision:
+        j["kind"] = e.kind;
+        if (e.kind == "moving") {
+          j["obstacle"] = e.index;
+        }
+        j["clearance_m"] = e.value;
+        break;
+      case planning::EventType::kGoalReached:
+        j["distance_m"] = e.value;
+        break;
+    }
+    a.push_back(j);
+  }
+  return a;
+}
+
+nlohmann::json plan_json(const planning::SimulationResult& r) {
+  nlohmann::json j{{"path", points(r.plan.path)}, {"waypoints", points(r.plan.waypoints)}};
+  nlohmann::json replans = nlohmann::json::array();
+  for (const auto& p : r.replans) {
+    nlohmann::json rp{{"t", p.t_s}, {"path", points(p.path)}, {"waypoints", points(p.waypoints)}};
+    if (std::isfinite(p.mark.x())) {
+      rp["mark"] = point(p.mark);  // the stagnation point marked as an obstacle for this plan
+    }
+    replans.push_back(rp);
+  }
+  j["replans"] = replans;
+  return j;
+}
+
+terrain::Raster cost_raster(const terrain::CostGrid& grid) {
+  terrain::Raster r{grid.geometry, grid.cost};
+  for (float& v : r.values) {
+    if (terrain::CostGrid::is_lethal(v)) {
+      v = -1.0F;
+    }
+  }
+  return r;  // NaN (unknown) is written as NODATA
+}
+
+terrain::Image run_figure(const Scene& scene, const terrain::CostGrid& grid, const planning::SimulationResult& r) {
+  const auto& geo = grid.geometry;
+  render::GridFigureStyle style;
+  style.cell_px = std::clamp(900 / std::max({geo.width, geo.height, 1}), 1, 40);
+  style.grid_lines = false;
+  const int s = style.cell_px;
+  render::GridFigureContent content;
+  for (const auto& p : r.plan.path) {
+    const terrain::Index c = geo.cell_at(p);
+    if (geo.contains(c) && (content.path.empty() || (content.path.back() != c).any())) {
+      content.path.push_back(c);
+    }
+  }
+  for (const auto& p : r.plan.waypoints) {
+    const terrain::Index c = geo.cell_at(p);
+    if (geo.contains(c)) {
+      content.pruned.push_back(c);  // the sub-goals, yellow
+    }
+  }
+  const terrain::Index start = geo.cell_at(scene.setup.start);
+  const terrain::Index goal = geo.cell_at(scene.setup.goal);
+  content.start = &start;
+  content.goal = &goal;
+  const terrain::Image base = render::draw_grid_figure(grid, content, style);
+  render::Canvas canvas(base.width, base.height);
+  canvas.image() = base;
+  auto px = [&](const Position& p) {
+    return Position((p.x() - geo.origin_m.x()) / geo.resolution_m * s,
+                    (geo.height - (p.y() - geo.origin_m.y()) / geo.resolution_m) * s);
+  };
+  auto polyline = [&](const std::vector<Position>& ps, double w, render::Rgb c) {
+    for (std::size_t i = 1; i < ps.size(); ++i) {
+      const Position a = px(ps[i - 1]);
+      const Position b = px(ps[i]);
+      canvas.line(a.x(), a.y(), b.x(), b.y(), w, c);
+    }
+  };
+  for (const auto& rp : r.replans) {
+    polyline(rp.waypoints, std::max(1.5, s * 0.15), {240, 140, 0});
+    if (std::isfinite(rp.mark.x())) {
+      const Position c = px(rp.mark);
+      canvas.ring(c.x(), c.y(), scene.params.fusion.mark_radius_m / geo.resolution_m * s, 2.0, {200, 0, 200});
+    }
+  }
+  // Obstacle tracks (thin) and their final discs.
+  const std::size_t n_obs = scene.setup.moving_obstacles.size();
+  if (n_obs > 0) {
+    std::vector<std::vector<Position>> tracks(n_obs);
+    for (std::size_t i = 0; i < r.obstacles.size(); ++i) {
+      tracks[i % n_obs].push_back(r.obstacles[i].position);
+    }
+    for (std::size_t k = 0; k < n_obs; ++k) {
+      polyline(tracks[k], std::max(1.0, s * 0.08), {60, 150, 80});
+      if (!tracks[k].empty()) {
+        const Position c = px(tracks[k].back());
+        canvas.disc(c.x(), c.y(), scene.setup.moving_obstacles[k].radius_m / geo.resolution_m * s, {20, 100, 40});
+      }
+    }
+  }
+  std::vector<Position> driven;
+  driven.reserve(r.trajectory.size());
+  for (const auto& t : r.trajectory) {
+    driven.push_back(t.state.position);
+  }
+  polyline(driven, std::max(2.0, s * 0.2), {30, 70, 230});
+  for (const auto& e : r.events) {
+    const Position c = px(e.position);
+    if (e.type == planning::EventType::kLocalMinimum) {
+      canvas.ring(c.x(), c.y(), std::max(5.0, s * 0.8), 2.0, {200, 0, 200});
+    } else if (e.type == planning::EventType::kCollision) {
+      canvas.ring(c.x(), c.y(), std::max(6.0, s * 1.0), 3.0, {255, 0, 0});
+    }
+  }
+  if (!driven.empty()) {
+    const Position c = px(driven.back());
+    canvas.disc(c.x(), c.y(), std::max(3.0, scene.params.vehicle.footprint_radius_m / geo.resolution_m * s),
+                {30, 70, 230});
+  }
+  return std::move(canvas.image());
+}
+
+}  // namespace ridgeline::pipeline

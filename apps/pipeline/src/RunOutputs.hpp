@@ -1,0 +1,31 @@
+#pragma once
+// Writers of the run directory's files (private to the pipeline library).
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+#include "ridgeline/pipeline/Scene.hpp"
+#include "ridgeline/terrain/EsriAscii.hpp"
+#include "ridgeline/terrain/Image.hpp"
+
+namespace ridgeline::pipeline {
+
+nlohmann::json point(const planning::Position& p);
+nlohmann::json points(const std::vector<planning::Position>& ps);
+//! A JSON number, or null for +-inf and NaN (JSON has neither).
+nlohmann::json finite_or_null(double v);
+//! trajectory.csv: t,x,y,z,heading,speed,subgoal,dist_static,dist_moving,mode.
+std::string trajectory_csv(const planning::SimulationResult& r);
+//! obstacles.csv: t,id,x,y,radius.
+std::string obstacles_csv(const planning::SimulationResult& r);
+nlohmann::json events_json(const planning::SimulationResult& r);
+nlohmann::json plan_json(const planning::SimulationResult& r);
+//! The cost grid as written to grid/cost.asc: lethal -1, unknown NaN (NODATA).
+terrain::Raster cost_raster(const terrain::CostGrid& grid);
+//! run.png: the run from above on the cost grid (plans, driven path, obstacle tracks, events).
+terrain::Image run_figure(const Scene& scene, const terrain::CostGrid& grid, const planning::SimulationResult& r);
+//! Every parameter of the scene, nested by section, with the names a scene file uses.
+nlohmann::json scene_parameters(const Scene& scene);
+
+}  // namespace ridgeline::pipeline

@@ -1,0 +1,162 @@
+// run.json's `parameters`: every parameter of a scene under the key a scene file gives it.
+#include "Names.hpp"
+#include "RunOutputs.hpp"
+
+namespace ridgeline::pipeline {
+
+nlohmann::json scene_parameters(const Scene& scene) {
+  using nlohmann::json;
+  const auto& p = scene.params;
+  const auto& v = p.vehicle;
+  const auto& s = p.search;
+  const auto& f = p.fusion;
+  const auto& a = p.apf;
+  const auto& sf = p.safety;
+  const auto& t = scene.terrain;
+  const auto& tr = t.traversability;
+  json j;
+  j["mode"] = names::of(names::modes(), p.mode);
+  j["dt_s"] = p.dt_s;
+  j["max_time_s"] = p.max_time_s;
+  j["start"] = point(scene.setup.start);
+  j["goal"] = point(scene.setup.goal);
+  j["start_heading_deg"] = finite_or_null(scene.setup.start_heading_rad * 57.29577951308232);
+  j["vehicle"] = {{"length_m", v.length_m},
+                  {"width_m", v.width_m},
+                  {"footprint_radius_m", v.footprint_radius_m},
+                  {"max_speed_mps", v.max_speed_mps},
+                  {"max_accel_mps2", v.max_accel_mps2},
+                  {"max_turn_rate_degps", v.max_turn_rate_radps * 57.29577951308232},
+                  {"slope_slowdown_start_deg", v.slope_slowdown_start_deg},
+                  {"max_slope_deg", v.max_slope_deg},
+                  {"min_slope_speed_factor", v.min_slope_speed_factor}};
+  j["planner"] = {{"algorithm", names::of(names::algorithms(), s.algorithm)},
+                  {"heuristic", names::of(names::heuristics(), s.heuristic)},
+                  {"exp_weight", names::of(names::exp_weights(), s.exp_weight)},
+                  {"connectivity", s.connectivity == planning::Connectivity::kFour ? 4 : 8},
+                  {"corner_cutting", s.allow_corner_cutting},
+                  {"cost_weight", s.cost_weight},
+                  {"unknown", names::of(names::planner_unknown(), s.unknown_policy)},
+                  {"subgoal_radius_m", f.subgoal_radius_m},
+                  {"goal_tolerance_m", f.goal_tolerance_m},
+                  {"route_lookahead_m", f.route_lookahead_m},
+                  {"plan_clearance_extra_m", f.plan_clearance_extra_m},
+                  {"stagnation_window_s", f.stagnation_window_s},
+                  {"stagnation_window_avoiding_s", f.stagnation_window_avoiding_s},
+                  {"min_progress_m", f.min_progress_m},
+                  {"max_replans", f.max_replans},
+                  {"mark_radius_m", f.mark_radius_m},
+                  {"mark_ahead_m", f.mark_ahead_m}};
+  j["apf"] = {{"variant", names::of(names::apf_variants(), a.variant)},
+              {"k_att", a.k_att},
+              {"k_rep", a.k_rep},
+              {"influence_radius_m", a.influence_radius_m},
+              {"n", a.goal_exponent},
+              {"attraction_saturation_m", a.attraction_saturation_m},
+              {"goal_factor_saturation_m", a.goal_factor_saturation_m},
+              {"k_rep_moving", a.k_rep_moving},
+              {"moving_influence_radius_m", a.moving_influence_radius_m}};
+  j["safety"] = {{"static_margin_m", sf.static_margin_m},
+                 {"moving_margin_m", sf.moving_margin_m},
+                 {"threat_horizon_s", sf.threat_horizon_s},
+                 {"threat_buffer_m", sf.threat_buffer_m},
+                 {"filter", sf.safety_filter},
+                 {"filter_horizon_s", sf.filter_horizon_s},
+                 {"filter_step_s", sf.filter_step_s},
+                 {"filter_buffer_m", sf.filter_buffer_m},
+                 {"predict_with_model", sf.predict_with_model}};
+  json terrain{{"source", to_string(t.kind)}};
+  if (t.kind == TerrainSourceKind::kGenerator) {
+    const auto& g = t.generator;
+    terrain["generator"] = {{"seed", g.seed},
+                            {"size_m", g.size_m},
+                            {"relief_m", g.relief_m},
+                            {"wavelength_m", g.feature_wavelength_m},
+                            {"gullies", g.gullies},
+                            {"gully_depth_m", g.gully_depth_m},
+                            {"gully_width_m", g.gully_width_m},
+                            {"rocks_per_ha", g.rocks_per_ha},
+                            {"trees_per_ha", g.trees_per_ha},
+                            {"points_per_m2", g.points_per_m2},
+                            {"noise_m", g.noise_sigma_m},
+                            {"gaps_per_ha", g.gaps_per_ha}};
+  } else {
+    terrain["file"] = t.path;
+  }
+  if (!t.elevation_path.empty()) {
+    terrain["elevation"] = t.elevation_path;
+  }
+  if (!t.slope_path.empty()) {
+    terrain["slope"] = t.slope_path;
+  }
+  if (t.kind != TerrainSourceKind::kMap) {
+    terrain["cell_m"] = t.cell_m;
+    terrain["octree_m"] = t.octree_m;
+    terrain["max_cells"] = t.max_cells;
+    terrain["max_points"] = t.max_points;
+    terrain["traversability"] = {{"safe_slope_deg", tr.safe_slope_deg},
+                                 {"max_slope_deg", tr.max_slope_deg},
+                                 {"slope_weight", tr.slope_weight},
+                                 {"safe_rise_m", tr.safe_rise_m},
+                                 {"max_rise_m", tr.max_rise_m},
+                                 {"safe_drop_m", tr.safe_drop_m},
+                                 {"max_drop_m", tr.max_drop_m},
+                                 {"step_weight", tr.step_weight},
+                                 {"safe_roughness_m", tr.safe_roughness_m},
+                                 {"max_roughness_m", tr.max_roughness_m},
+                                 {"roughness_weight", tr.roughness_weight},
+                                 {"safe_gully_depth_m", tr.safe_gully_depth_m},
+                                 {"max_gully_depth_m", tr.max_gully_depth_m},
+                                 {"gully_weight", tr.gully_weight},
+                                 {"clearance_height_m", tr.clearance_height_m},
+                                 {"roughness_radius_m", tr.roughness_radius_m},
+                                 {"step_radius_m", tr.step_radius_m},
+                                 {"gully_max_width_m", tr.gully_max_width_m},
+                                 {"gully_min_depth_m", tr.gully_min_depth_m},
+                                 {"hole_fill_radius_m", tr.hole_fill_radius_m},
+                                 {"unknown_policy", names::of(names::terrain_unknown(), tr.unknown_policy)},
+                                 {"unknown_cost", tr.unknown_cost}};
+  }
+  j["terrain"] = terrain;
+  const auto& r = scene.render;
+  json cameras = json::array();
+  for (render::CameraMode m : r.cameras) {
+    cameras.push_back(names::of(names::cameras(), m));
+  }
+  j["render"] = {{"enabled", r.enabled},
+                 {"cameras", cameras},
+                 {"every", r.every},
+                 {"max_frames", r.max_frames},
+                 {"width_px", r.width_px},
+                 {"height_px", r.height_px},
+                 {"msaa", r.msaa_samples},
+                 {"layer", names::of(names::color_layers(), r.layer)},
+                 {"colormap", names::of(names::color_maps(), r.colormap)},
+                 {"z_scale", r.z_scale},
+                 {"summary", r.summary}};
+  if (!r.vehicle_model.empty()) {
+    j["render"]["vehicle_model"] = r.vehicle_model;
+  }
+  json obstacles = json::array();
+  for (const auto& o : scene.setup.moving_obstacles) {
+    obstacles.push_back({{"id", o.id},
+                         {"model", names::of(names::motion_models(), o.model)},
+                         {"from", point(o.from)},
+                         {"to", point(o.to)},
+                         {"speed_mps", o.speed_mps},
+                         {"radius_m", o.radius_m},
+                         {"amplitude_m", o.amplitude_m},
+                         {"wavelength_m", o.wavelength_m},
+                         {"phase_s", o.phase_s}});
+  }
+  j["moving_obstacles"] = obstacles;
+  if (scene.camera) {
+    const auto& c = *scene.camera;
+    j["camera"] = {{"eye", {c.eye_m.x(), c.eye_m.y(), c.eye_m.z()}},
+                   {"target", {c.target_m.x(), c.target_m.y(), c.target_m.z()}},
+                   {"fov_deg", c.fov_deg}};
+  }
+  return j;
+}
+
+}  // namespace ridgeline::pipeline

@@ -1,0 +1,486 @@
+// Scene files: the YAML format documented in README.md, "Scene files".
+#include <sys/stat.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "Names.hpp"
+#include "SceneYaml.hpp"
+#include "YamlSection.hpp"
+#include "ridgeline/pipeline/Scene.hpp"
+#include "ridgeline/pipeline/VehicleFile.hpp"
+
+namespace ridgeline::pipeline {
+
+const char* to_string(TerrainSourceKind kind) {
+  switch (kind) {
+    case TerrainSourceKind::kMap:
+      return "map";
+    case TerrainSourceKind::kFile:
+      return "file";
+    case TerrainSourceKind::kGenerator:
+      return "generator";
+  }
+  return "?";
+}
+
+namespace names {
+const Table<planning::Algorithm>& algorithms() {
+  static const Table<planning::Algorithm> t{{"astar", planning::Algorithm::kAStar},
+                                            {"improved-heuristic", planning::Algorithm::kImprovedHeuristic},
+                                            {"exp-weighted", planning::Algorithm::kExpWeighted},
+                                            {"improved-exp-weighted", planning::Algorithm::kImprovedExpWeighted}};
+  return t;
+}
+const Table<planning::Heuristic>& heuristics() {
+  static const Table<planning::Heuristic> t{{"euclidean", planning::Heuristic::kEuclidean},
+                                            {"octile", planning::Heuristic::kOctile}};
+  return t;
+}
+const Table<planning::ExpWeight>& exp_weights() {
+  static const Table<planning::ExpWeight> t{{"normalized", planning::ExpWeight::kNormalized},
+                                            {"literal", planning::ExpWeight::kLiteral}};
+  return t;
+}
+const Table<planning::UnknownPolicy>& planner_unknown() {
+  static const Table<planning::UnknownPolicy> t{{"lethal", planning::UnknownPolicy::kLethal},
+                                                {"free", planning::UnknownPolicy::kFree},
+                                                {"cost", planning::UnknownPolicy::kCost}};
+  return t;
+}
+const Table<planning::LocalMode>& modes() {
+  static const Table<planning::LocalMode> t{{"fusion", planning::LocalMode::kFusion},
+                                            {"apf", planning::LocalMode::kApfOnly}};
+  return t;
+}
+const Table<planning::ApfVariant>& apf_variants() {
+  static const Table<planning::ApfVariant> t{{"improved", planning::ApfVariant::kImproved},
+                                             {"traditional", planning::ApfVariant::kTraditional}};
+  return t;
+}
+const Table<planning::MotionModel>& motion_models() {
+  static const Table<planning::MotionModel> t{{"constant_velocity", planning::MotionModel::kConstantVelocity},
+                                              {"reciprocal", planning::MotionModel::kReciprocal},
+                                              {"sinusoidal", planning::MotionModel::kSinusoidal}};
+  return t;
+}
+const Table<terrain::UnknownPolicy>& terrain_unknown() {
+  static const Table<terrain::UnknownPolicy> t{{"unknown", terrain::UnknownPolicy::kUnknown},
+                                               {"lethal", terrain::UnknownPolicy::kLethal},
+                                               {"cost", terrain::UnknownPolicy::kCost}};
+  return t;
+}
+const Table<render::CameraMode>& cameras() {
+  static const Table<render::CameraMode> t{{"top", render::CameraMode::kTop},
+                                           {"orbit", render::CameraMode::kOrbit},
+                                           {"chase", render::CameraMode::kChase},
+                                           {"fixed", render::CameraMode::kFixed}};
+  return t;
+}
+const Table<render::ColorLayer>& color_layers() {
+  static const Table<render::ColorLayer> t{{"elevation", render::ColorLayer::kElevation},
+                                           {"slope", render::ColorLayer::kSlope},
+                                           {"cost", render::ColorLayer::kCost},
+                                           {"class", render::ColorLayer::kClass}};
+  return t;
+}
+const Table<render::ColorMap>& color_maps() {
+  static const Table<render::ColorMap> t{{"viridis", render::ColorMap::kViridis},
+                                         {"cividis", render::ColorMap::kCividis}};
+  return t;
+}
+}  // namespace names
+
+namespace yaml {
+std::string resolve_path(const std::string& base_dir, const std::string& p) {
+  namespace fs = std::filesystem;
+  if (p.empty() || fs::path(p).is_absolute()) {
+    return p;
+  }
+  return (fs::path(base_dir.empty() ? "." : base_dir) / p).lexically_normal().string();
+}
+}  // namespace yaml
+
+namespace {
+
+using yaml::Section;
+
+bool is_directory(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
+}
+
+std::string lower_extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) {
+    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  }
+  return ext.empty() ? ext : ext.substr(1);
+}
+
+void parse_vehicle(Section s, planning::VehicleParams& v) {
+  s.positive("length_m", v.length_m);
+  s.positive("width_m", v.width_m);
+  s.positive("footprint_radius_m", v.footprint_radius_m);
+  s.positive("max_speed_mps", v.max_speed_mps);
+  s.positive("max_accel_mps2", v.max_accel_mps2);
+  s.angle_deg("max_turn_rate_degps", v.max_turn_rate_radps);
+  s.number("slope_slowdown_start_deg", v.slope_slowdown_start_deg);
+  s.number("max_slope_deg", v.max_slope_deg);
+  s.number("min_slope_speed_factor", v.min_slope_speed_factor);
+  s.finish();
+}
+
+void parse_planner(Section s, planning::SimulationParams& p) {
+  auto& search = p.search;
+  s.choice("algorithm", search.algorithm, names::algorithms());
+  s.choice("heuristic", search.heuristic, names::heuristics());
+  s.choice("exp_weight", search.exp_weight, names::exp_weights());
+  int connectivity = search.connectivity == planning::Connectivity::kFour ? 4 : 8;
+  if (s.integer("connectivity", connectivity, 4, 8) && connectivity != 4 && connectivity != 8) {
+    s.fail(s.node()["connectivity"], "`" + s.name("connectivity") + "` must be 4 or 8");
+  }
+  search.connectivity = connectivity == 4 ? planning::Connectivity::kFour : planning::Connectivity::kEight;
+  s.boolean("corner_cutting", search.allow_corner_cutting);
+  s.number("cost_weight", search.cost_weight);
+  s.choice("unknown", search.unknown_policy, names::planner_unknown());
+  auto& f = p.fusion;
+  s.number("subgoal_radius_m", f.subgoal_radius_m);
+  s.number("goal_tolerance_m", f.goal_tolerance_m);
+  s.number("route_lookahead_m", f.route_lookahead_m);
+  s.number("plan_clearance_extra_m", f.plan_clearance_extra_m);
+  s.number("stagnation_window_s", f.stagnation_window_s);
+  s.number("stagnation_window_avoiding_s", f.stagnation_window_avoiding_s);
+  s.number("min_progress_m", f.min_progress_m);
+  s.integer("max_replans", f.max_replans, 0, 1000);
+  s.number("mark_radius_m", f.mark_radius_m);
+  s.number("mark_ahead_m", f.mark_ahead_m);
+  s.finish();
+}
+
+void parse_apf(Section s, planning::ApfParams& a) {
+  s.choice("variant", a.variant, names::apf_variants());
+  s.number("k_att", a.k_att);
+  s.number("k_rep", a.k_rep);
+  s.number("influence_radius_m", a.influence_radius_m);
+  s.number("n", a.goal_exponent);
+  s.number("attraction_saturation_m", a.attraction_saturation_m);
+  s.number("goal_factor_saturation_m", a.goal_factor_saturation_m);
+  s.number("k_rep_moving", a.k_rep_moving);
+  s.number("moving_influence_radius_m", a.moving_influence_radius_m);
+  s.finish();
+}
+
+void parse_safety(Section s, planning::SafetyParams& p) {
+  s.number("static_margin_m", p.static_margin_m);
+  s.number("moving_margin_m", p.moving_margin_m);
+  s.number("threat_horizon_s", p.threat_horizon_s);
+  s.number("threat_buffer_m", p.threat_buffer_m);
+  s.boolean("filter", p.safety_filter);
+  s.number("filter_horizon_s", p.filter_horizon_s);
+  s.number("filter_step_s", p.filter_step_s);
+  s.number("filter_buffer_m", p.filter_buffer_m);
+  s.boolean("predict_with_model", p.predict_with_model);
+  s.finish();
+}
+
+planning::MovingObstacle parse_obstacle(Section s, int index) {
+  planning::MovingObstacle o;
+  o.id = index;
+  s.integer("id", o.id, -1000000, 1000000);
+  s.require("model");
+  s.choice("model", o.model, names::motion_models());
+  s.require("from");
+  s.vector("from", o.from, 2, "a list of two numbers [x, y] (metres)");
+  s.require("to");
+  s.vector("to", o.to, 2, "a list of two numbers [x, y] (metres)");
+  s.number("speed_mps", o.speed_mps);
+  s.positive("radius_m", o.radius_m);
+  s.number("amplitude_m", o.amplitude_m);
+  s.number("wavelength_m", o.wavelength_m);
+  s.number("phase_s", o.phase_s);
+  s.finish();
+  return o;
+}
+
+void parse_generator(Section s, terrain::SyntheticTerrainParams& g) {
+  s.integer("seed", g.seed, 0, std::numeric_limits<long long>::max());
+  s.positive("size_m", g.size_m);
+  if (g.size_m > 100000.0) {
+    s.fail(s.node()["size_m"], "`" + s.name("size_m") + "` must be at most 100000 m");
+  }
+  s.number("relief_m", g.relief_m);
+  s.positive("wavelength_m", g.feature_wavelength_m);
+  s.integer("gullies", g.gullies, 0, 1000);
+  s.number("gully_depth_m", g.gully_depth_m);
+  s.positive("gully_width_m", g.gully_width_m);
+  s.number("rocks_per_ha", g.rocks_per_ha);
+  s.number("trees_per_ha", g.trees_per_ha);
+  s.positive("points_per_m2", g.points_per_m2);
+  s.number("noise_m", g.noise_sigma_m);
+  s.number("gaps_per_ha", g.gaps_per_ha);
+  for (const char* key : {"relief_m", "gully_depth_m", "rocks_per_ha", "trees_per_ha", "noise_m", "gaps_per_ha"}) {
+    if (s.has(key) && s.node()[key].as<double>(0.0) < 0.0) {
+      s.fail(s.node()[key], "`" + s.name(key) + "` must be >= 0");
+    }
+  }
+  s.finish();
+}
+
+void parse_terrain(Section s, TerrainSource& t, const std::string& base_dir) {
+  std::string file;
+  const bool has_file = s.text("file", file);
+  const bool has_generator = s.has("generator");
+  if (has_file == has_generator) {
+    s.fail(s.node(), "`terrain` needs exactly one of `file` (a terrain scan) and `generator` (synthetic terrain)");
+  }
+  if (has_file) {
+    t.kind = TerrainSourceKind::kFile;
+    t.path = yaml::resolve_path(base_dir, file);
+  } else {
+    t.kind = TerrainSourceKind::kGenerator;
+    parse_generator(s.section("generator"), t.generator);
+  }
+  if (s.has("cell_m")) {
+    s.number("cell_m", t.cell_m);
+    if (!(t.cell_m >= 0.0) || (t.kind == TerrainSourceKind::kGenerator && !(t.cell_m > 0.0))) {
+      s.fail(s.node()["cell_m"], "`" + s.name("cell_m") + "` must be > 0 (0 keeps a raster's own cells, files only)");
+    }
+  }
+  s.number("octree_m", t.octree_m);
+  s.integer("max_cells", t.max_cells, 1, std::numeric_limits<long long>::max());
+  s.integer("max_points", t.max_points, 1, std::numeric_limits<long long>::max());
+  std::string vehicle_file;
+  if (s.text("vehicle", vehicle_file)) {
+    Expected<terrain::TraversabilityParams> v = load_vehicle_file(yaml::resolve_path(base_dir, vehicle_file));
+    if (!v) {
+      s.fail(s.node()["vehicle"], v.error().message);
+    }
+    t.traversability = *v;
+  }
+  if (s.has("traversability")) {
+    parse_traversability(s.section("traversability"), t.traversability);
+  }
+  s.finish();
+}
+
+void parse_render(Section s, RenderSettings& r, const std::string& base_dir) {
+  s.boolean("enabled", r.enabled);
+  if (const YAML::Node n = s.get("cameras")) {
+    if (!n.IsSequence() || n.size() == 0) {
+      s.fail(n, "`" + s.name("cameras") + "` must be a non-empty list of top, orbit, chase, fixed");
+    }
+    r.cameras.clear();
+    std::set<render::CameraMode> seen;
+    for (const auto& c : n) {
+      const std::string name = s.as<std::string>(c, "cameras", "a camera name");
+      const auto it = names::cameras().find(name);
+      if (it == names::cameras().end()) {
+        s.fail(c, "`" + s.name("cameras") + "`: unknown camera '" + name + "' (top, orbit, chase, fixed)");
+      }
+      if (seen.insert(it->second).second) {
+        r.cameras.push_back(it->second);
+      }
+    }
+  }
+  s.integer("every", r.every, 1, 1000000);
+  s.integer("max_frames", r.max_frames, 1, 1000000);
+  s.integer("width_px", r.width_px, 16, 8192);
+  s.integer("height_px", r.height_px, 16, 8192);
+  s.integer("msaa", r.msaa_samples, 1, 4);
+  if (r.msaa_samples == 3) {
+    s.fail(s.node()["msaa"], "`" + s.name("msaa") + "` must be 1, 2 or 4");
+  }
+  s.choice("layer", r.layer, names::color_layers());
+  s.choice("colormap", r.colormap, names::color_maps());
+  s.positive("z_scale", r.z_scale);
+  std::string model;
+  if (s.text("vehicle_model", model)) {
+    r.vehicle_model = yaml::resolve_path(base_dir, model);
+  }
+  s.boolean("summary", r.summary);
+  s.finish();
+}
+
+}  // namespace
+
+void parse_traversability(yaml::Section s, terrain::TraversabilityParams& p) {
+  const std::pair<const char*, double*> fields[] = {{"safe_slope_deg", &p.safe_slope_deg},
+                                                    {"max_slope_deg", &p.max_slope_deg},
+                                                    {"slope_weight", &p.slope_weight},
+                                                    {"safe_rise_m", &p.safe_rise_m},
+                                                    {"max_rise_m", &p.max_rise_m},
+                                                    {"safe_drop_m", &p.safe_drop_m},
+                                                    {"max_drop_m", &p.max_drop_m},
+                                                    {"step_weight", &p.step_weight},
+                                                    {"safe_roughness_m", &p.safe_roughness_m},
+                                                    {"max_roughness_m", &p.max_roughness_m},
+                                                    {"roughness_weight", &p.roughness_weight},
+                                                    {"safe_gully_depth_m", &p.safe_gully_depth_m},
+                                                    {"max_gully_depth_m", &p.max_gully_depth_m},
+                                                    {"gully_weight", &p.gully_weight},
+                                                    {"footprint_radius_m", &p.footprint_radius_m},
+                                                    {"clearance_height_m", &p.clearance_height_m},
+                                                    {"safety_margin_m", &p.safety_margin_m},
+                                                    {"roughness_radius_m", &p.roughness_radius_m},
+                                                    {"step_radius_m", &p.step_radius_m},
+                                                    {"gully_max_width_m", &p.gully_max_width_m},
+                                                    {"gully_min_depth_m", &p.gully_min_depth_m},
+                                                    {"hole_fill_radius_m", &p.hole_fill_radius_m},
+                                                    {"unknown_cost", &p.unknown_cost}};
+  for (const auto& [key, field] : fields) {
+    s.number(key, *field);
+  }
+  s.choice("unknown_policy", p.unknown_policy, names::terrain_unknown());
+  s.finish();
+  if (Status st = terrain::validate(p); !st) {
+    s.fail(s.node(), "`" + s.prefix() + "`: " + st.error().message);
+  }
+}
+
+Scene scene_from_yaml(const YAML::Node& root, const std::string& file, const std::string& base_dir) {
+  Scene scene;
+  scene.path = file;
+  scene.name = std::filesystem::path(file).stem().string();
+  Section s(root, "", file);
+  s.text("name", scene.name);
+  if (s.has("map") == s.has("terrain")) {
+    s.fail(root, "a scene needs exactly one of `map` (a 2D map or terrain file) and `terrain` (file or generator)");
+  }
+  TerrainSource& t = scene.terrain;
+  std::string map;
+  if (s.text("map", map)) {
+    t.path = yaml::resolve_path(base_dir, map);
+    const std::string ext = lower_extension(t.path);
+    t.kind = (ext == "yaml" || ext == "yml" || ext == "map" || is_directory(t.path)) ? TerrainSourceKind::kMap
+                                                                                       : TerrainSourceKind::kFile;
+  } else {
+    parse_terrain(s.section("terrain"), t, base_dir);
+  }
+  std::string layer;
+  for (auto [key, out] : {std::pair<const char*, std::string*>{"elevation", &t.elevation_path},
+                          std::pair<const char*, std::string*>{"slope", &t.slope_path}}) {
+    if (s.text(key, layer)) {
+      if (t.kind != TerrainSourceKind::kMap) {
+        s.fail(root[key], std::string("`") + key + "` goes with a 2D `map` only (terrain computes its own layers)");
+      }
+      *out = yaml::resolve_path(base_dir, layer);
+    }
+  }
+  s.require("start");
+  s.require("goal");
+  s.vector("start", scene.setup.start, 2, "a list of two numbers [x, y] (metres)");
+  s.vector("goal", scene.setup.goal, 2, "a list of two numbers [x, y] (metres)");
+  if (s.has("start_heading_deg")) {
+    double h = 0.0;
+    s.angle_deg("start_heading_deg", h);
+    scene.setup.start_heading_rad = h;
+  }
+  auto& p = scene.params;
+  s.choice("mode", p.mode, names::modes());
+  s.positive("dt_s", p.dt_s);
+  s.positive("max_time_s", p.max_time_s);
+  if (s.has("vehicle")) {
+    parse_vehicle(s.section("vehicle"), p.vehicle);
+  }
+  if (s.has("planner")) {
+    parse_planner(s.section("planner"), p);
+  }
+  if (s.has("apf")) {
+    parse_apf(s.section("apf"), p.apf);
+  }
+  if (s.has("safety")) {
+    parse_safety(s.section("safety"), p.safety);
+  }
+  if (s.has("camera")) {
+    Section c = s.section("camera");
+    render::CameraPose cam;
+    c.require("eye");
+    c.require("target");
+    c.vector("eye", cam.eye_m, 3, "a list of three numbers [x, y, z] (metres)");
+    c.vector("target", cam.target_m, 3, "a list of three numbers [x, y, z] (metres)");
+    c.number("fov_deg", cam.fov_deg);
+    if (!(cam.fov_deg > 0.0 && cam.fov_deg < 180.0)) {
+      c.fail(c.node(), "`camera.fov_deg` must lie between 0 and 180 degrees");
+    }
+    c.finish();
+    scene.camera = cam;
+  }
+  if (s.has("render")) {
+    parse_render(s.section("render"), scene.render, base_dir);
+  }
+  for (render::CameraMode m : scene.render.cameras) {
+    if (m == render::CameraMode::kFixed && !scene.camera) {
+      s.fail(root["render"], "`render.cameras` lists fixed, which needs a `camera: {eye, target}` section");
+    }
+  }
+  if (const YAML::Node n = s.get("moving_obstacles")) {
+    if (!n.IsSequence()) {
+      s.fail(n, "`moving_obstacles` must be a list");
+    }
+    std::set<int> ids;
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      const std::string prefix = "moving_obstacles[" + std::to_string(i) + "]";
+      planning::MovingObstacle o = parse_obstacle(Section(n[i], prefix, file), static_cast<int>(i));
+      if (!ids.insert(o.id).second) {
+        s.fail(n[i], "`" + prefix + ".id` " + std::to_string(o.id) + " is used twice");
+      }
+      scene.setup.moving_obstacles.push_back(o);
+    }
+  }
+  s.finish();
+  if (Status st = planning::validate(p); !st) {
+    throw yaml::ParseFailure(file + ": " + st.error().message);
+  }
+  return scene;
+}
+
+Expected<YAML::Node> load_yaml_file(const std::string& path, const char* what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    return Error{ErrorCode::kIo, path + ": cannot open the " + std::string(what) + " file"};
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_yaml_text(text.str(), path);
+}
+
+Expected<YAML::Node> parse_yaml_text(const std::string& text, const std::string& source_name) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    return Error{ErrorCode::kParse, source_name + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg};
+  } catch (const YAML::Exception& e) {
+    return Error{ErrorCode::kParse, source_name + ": not valid YAML: " + e.msg};
+  }
+}
+
+Expected<Scene> parse_scene_node(const YAML::Node& root, const std::string& file, const std::string& base_dir) {
+  try {
+    return scene_from_yaml(root, file, base_dir);
+  } catch (const yaml::ParseFailure& e) {
+    return Error{ErrorCode::kParse, e.what()};
+  } catch (const YAML::Exception& e) {
+    return Error{ErrorCode::kParse, file + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg};
+  }
+}
+
+Expected<Scene> parse_scene(const std::string& yaml_text, const std::string& source_name, const std::string& base_dir) {
+  Expected<YAML::Node> root = parse_yaml_text(yaml_text, source_name);
+  if (!root) {
+    return root.error();
+  }
+  return parse_scene_node(*root, source_name, base_dir);
+}
+
+Expected<Scene> load_scene(const std::string& path) {
+  Expected<YAML::Node> root = load_yaml_file(path, "scene");
+  if (!root) {
+    return root.error();
+  }
+  return parse_scene_node(*root, path, std::filesystem::path(path).parent_path().string());
+}
+
+}  // namespace ridgeline::pipeline

@@ -1,0 +1,583 @@
+#include "ridgeline/pipeline/SceneRunner.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+#include <system_error>
+
+#include "Names.hpp"
+#include "RunOutputs.hpp"
+#include "ridgeline/pipeline/TerrainFigures.hpp"
+#include "ridgeline/render/FrameWriter.hpp"
+#include "ridgeline/render/ReplayRenderer.hpp"
+#include "ridgeline/render/RunData.hpp"
+#include "ridgeline/terrain/AtomicFile.hpp"
+#include "ridgeline/terrain/EsriAscii.hpp"
+#include "ridgeline/terrain/OccupancyMap.hpp"
+#include "ridgeline/terrain/Rasterize.hpp"
+#include "ridgeline/terrain/TerrainIo.hpp"
+
+namespace ridgeline::pipeline {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// A directory written by `ridgeline grid`: cost.(tif|asc) (lethal -1, unknown nodata) and the
+// terrain layers beside it.
+Expected<GroundMap> load_grid_directory(const std::string& dir) {
+  std::string ext;
+  for (const char* e : {"tif", "asc"}) {
+    if (fs::exists(dir + "/cost." + e)) {
+      ext = e;
+      break;
+    }
+  }
+  if (ext.empty()) {
+    return Error{ErrorCode::kIo, dir + ": not a grid directory (no cost.tif or cost.asc; write one with `ridgeline grid`)"};
+  }
+  Expected<terrain::Raster> cost = terrain::read_raster(dir + "/cost." + ext);
+  if (!cost) {
+    return cost.error();
+  }
+  GroundMap ground;
+  ground.input_kind = "grid directory";
+  ground.cost.geometry = cost->geometry;
+  ground.cost.cost = std::move(cost->values);
+  for (float& c : ground.cost.cost) {
+    if (c < 0.0F) {
+      c = terrain::CostGrid::kLethal;
+    }
+  }
+  ground.layers = terrain::LayeredGrid(ground.cost.geometry);
+  for (const char* name : {"elevation", "slope", "roughness", "step", "gully"}) {
+    const std::string path = dir + "/" + name + "." + ext;
+    if (!fs::exists(path)) {
+      continue;
+    }
+    Expected<terrain::Raster> layer = terrain::read_raster(path);
+    if (!layer) {
+      return layer.error();
+    }
+    if (layer->geometry != ground.cost.geometry) {
+      return Error{ErrorCode::kParse, path + ": its geometry differs from cost." + ext};
+    }
+    ground.layers.add(name, NAN) = std::move(layer->values);
+  }
+  ground.input_samples = ground.cost.cost.size();
+  return ground;
+}
+
+Status add_layer(GroundMap& ground, const std::string& path, const char* name, const std::string& map_path) {
+  if (path.empty()) {
+    return {};
+  }
+  Expected<terrain::Raster> r = terrain::read_esri_ascii(path);
+  if (!r) {
+    return r.error();
+  }
+  const auto& geo = ground.cost.geometry;
+  if (r->geometry.width != geo.width || r->geometry.height != geo.height ||
+      std::abs(r->geometry.resolution_m - geo.resolution_m) > 1e-9 * geo.resolution_m ||
+      (r->geometry.origin_m - geo.origin_m).norm() > 1e-6 * geo.resolution_m) {
+    return Error{ErrorCode::kParse, path + ": the " + std::string(name) + " grid (" + std::to_string(r->geometry.width) +
+                                        "x" + std::to_string(r->geometry.height) + ") does not match the map " +
+                                        map_path + " (" + std::to_string(geo.width) + "x" + std::to_string(geo.height) +
+                                        ", same cell size and origin required)"};
+  }
+  ground.layers.add(name, 0.0F) = std::move(r->values);
+  return {};
+}
+
+GroundMap from_terrain_map(terrain::TerrainMap map) {
+  GroundMap ground;
+  ground.cost = std::move(map.traversability.cost);
+  ground.layers = std::move(map.grid);
+  ground.input_kind = map.input_kind;
+  ground.input_samples = map.input_samples;
+  ground.timings = std::move(map.timings);
+  return ground;
+}
+
+double polyline_length(const std::vector<planning::Position>& ps) {
+  double length = 0.0;
+  for (std::size_t i = 1; i < ps.size(); ++i) {
+    length += (ps[i] - ps[i - 1]).norm();
+  }
+  return length;
+}
+
+// Largest |value| of a layer under the driven route (NaN when the layer is missing or unknown).
+double max_along_route(const GroundMap& ground, const char* layer, const planning::SimulationResult& r) {
+  if (!ground.layers.has(layer)) {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  const auto& values = ground.layers.layer(layer);
+  const auto& geo = ground.layers.geometry();
+  double worst = std::numeric_limits<double>::quiet_NaN();
+  for (const auto& row : r.trajectory) {
+    const terrain::Index c = geo.cell_at(row.state.position);
+    if (!geo.contains(c)) {
+      continue;
+    }
+    const double v = std::abs(values[geo.linear(c)]);
+    if (std::isfinite(v) && !(v <= worst)) {
+      worst = v;
+    }
+  }
+  return worst;
+}
+
+// The hidden folder a run is staged in, removed unless committed.
+class Staging {
+ public:
+  explicit Staging(const std::string& out_dir) : out_(out_dir) {
+    static std::atomic<int> counter{0};
+    dir_ = out_ / (".ridgeline-partial-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
+  }
+  ~Staging() {
+    if (!committed_) {
+      std::error_code ec;
+      fs::remove_all(dir_, ec);
+    }
+  }
+  Staging(const Staging&) = delete;
+  Staging& operator=(const Staging&) = delete;
+
+  Status create() {
+    std::error_code ec;
+    fs::create_directories(out_, ec);
+    if (ec || !fs::is_directory(out_)) {
+      return Error{ErrorCode::kIo, out_.string() + ": cannot create the run directory" +
+                                       (ec ? ": " + ec.message() : std::string(": not a directory"))};
+    }
+    fs::create_directories(dir_ / "grid", ec);
+    if (ec) {
+      return Error{ErrorCode::kIo, dir_.string() + ": cannot create: " + ec.message()};
+    }
+    return {};
+  }
+  std::string path(const std::string& relative) const { return (dir_ / relative).string(); }
+  const fs::path& dir() const { return dir_; }
+
+  //! Moves every staged entry into the run directory, replacing what a previous run left there.
+  Status commit() {
+    std::error_code ec;
+    for (const auto& entry : fs::directory_iterator(dir_, ec)) {
+      const fs::path target = out_ / entry.path().filename();
+      if (fs::exists(target)) {
+        fs::remove_all(target, ec);
+      }
+      fs::rename(entry.path(), target, ec);
+      if (ec) {
+        return Error{ErrorCode::kIo, target.string() + ": cannot move the run's output into place: " + ec.message()};
+      }
+    }
+    committed_ = true;
+    fs::remove_all(dir_, ec);
+    return {};
+  }
+
+ private:
+  fs::path out_;
+  fs::path dir_;
+  bool committed_{false};
+};
+
+nlohmann::json run_json(const Scene& scene, const GroundMap& ground, const RunOutcome& outcome) {
+  const auto& r = outcome.result;
+  const auto& m = r.metrics;
+  const auto& p = scene.params;
+  nlohmann::json j;
+  j["name"] = scene.name;
+  j["status"] = planning::to_string(m.status);
+  j["reason"] = m.reason;
+  j["time_to_goal_s"] = m.time_to_goal_s >= 0.0 ? nlohmann::json(m.time_to_goal_s) : nlohmann::json(nullptr);
+  j["time_s"] = m.time_s;
+  j["path_length_m"] = m.path_length_m;
+  j["path_length_3d_m"] = m.path_length_3d_m;
+  j["astar_length_m"] = outcome.astar_length_m;
+  j["min_clearance_static_m"] = finite_or_null(m.min_clearance_static_m);
+  j["min_clearance_moving_m"] = finite_or_null(m.min_clearance_moving_m);
+  j["static_margin_m"] = p.safety.static_margin_m;
+  j["moving_margin_m"] = p.safety.moving_margin_m;
+  j["max_slope_deg"] = finite_or_null(outcome.max_slope_deg);
+  j["max_step_m"] = finite_or_null(outcome.max_step_m);
+  j["margin_violations"] = m.margin_violations;
+  j["replans"] = m.replans;
+  j["local_minima"] = m.local_minima;
+  j["filter_overrides"] = m.filter_overrides;
+  j["steps"] = m.steps;
+  j["step_compute_us"] = m.step_compute_us;
+  j["step_compute_max_us"] = m.step_compute_max_us;
+  j["frames"] = outcome.frames;
+  j["dt_s"] = p.dt_s;
+  j["start"] = point(scene.setup.start);
+  j["goal"] = point(scene.setup.goal);
+  j["vehicle"] = {{"length_m", p.vehicle.length_m},
+                  {"width_m", p.vehicle.width_m},
+                  {"footprint_radius_m", p.vehicle.footprint_radius_m},
+                  {"max_speed_mps", p.vehicle.max_speed_mps},
+                  {"max_accel_mps2", p.vehicle.max_accel_mps2},
+                  {"max_turn_rate_degps", p.vehicle.max_turn_rate_radps * 57.29577951308232}};
+  j["mode"] = names::of(names::modes(), p.mode);
+  j["apf_variant"] = names::of(names::apf_variants(), p.apf.variant);
+  j["algorithm"] = names::of(names::algorithms(), p.search.algorithm);
+  j["moving_obstacles"] = static_cast<int>(scene.setup.moving_obstacles.size());
+  j["scene"] = scene.path;
+  j["map"] = scene.terrain.path;
+  const auto& geo = ground.cost.geometry;
+  j["terrain"] = {{"source", to_string(scene.terrain.kind)},
+                  {"input_kind", ground.input_kind},
+                  {"input_samples", ground.input_samples},
+                  {"cell_m", geo.resolution_m},
+                  {"width", geo.width},
+                  {"height", geo.height},
+                  {"origin_m", {geo.origin_m.x(), geo.origin_m.y()}}};
+  if (scene.camera) {
+    const auto& c = *scene.camera;
+    j["camera"] = {{"eye", {c.eye_m.x(), c.eye_m.y(), c.eye_m.z()}},
+                   {"target", {c.target_m.x(), c.target_m.y(), c.target_m.z()}},
+                   {"fov_deg", c.fov_deg}};
+  }
+  nlohmann::json timings = nlohmann::json::object();
+  for (const auto& t : outcome.timings) {
+    timings[t.stage] = t.seconds;
+  }
+  j["timings"] = timings;
+  j["parameters"] = scene_parameters(scene);
+  return j;
+}
+
+// The layers written to grid/ and how their figures are drawn.
+struct LayerOutput {
+  const char* name;
+  LayerFigure style;
+};
+
+}  // namespace
+
+terrain::TraversabilityParams ground_traversability(const Scene& scene) {
+  terrain::TraversabilityParams t = scene.terrain.traversability;
+  t.footprint_radius_m = 0.0;
+  t.safety_margin_m = 0.0;
+  return t;
+}
+
+Expected<GroundMap> load_ground(const TerrainSource& source, const terrain::ProgressCallback& progress) {
+  const auto t0 = Clock::now();
+  if (source.kind == TerrainSourceKind::kMap) {
+    Expected<GroundMap> ground = Error{ErrorCode::kIo, ""};
+    std::error_code ec;
+    if (fs::is_directory(source.path, ec)) {
+      ground = load_grid_directory(source.path);
+    } else {
+      Expected<terrain::CostGrid> cost = terrain::load_planning_map(source.path);
+      if (!cost) {
+        return cost.error();
+      }
+      GroundMap g;
+      g.cost = std::move(*cost);
+      g.layers = terrain::LayeredGrid(g.cost.geometry);
+      g.input_kind = "occupancy map";
+      g.input_samples = g.cost.cost.size();
+      ground = std::move(g);
+    }
+    if (!ground) {
+      return ground.error();
+    }
+    for (auto [path, name] : {std::pair<const std::string*, const char*>{&source.elevation_path, "elevation"},
+                              std::pair<const std::string*, const char*>{&source.slope_path, "slope"}}) {
+      if (Status s = add_layer(*ground, *path, name, source.path); !s) {
+        return s.error();
+      }
+    }
+    ground->timings.push_back({"read", seconds_since(t0)});
+    return ground;
+  }
+  terrain::PipelineParams params;
+  params.vehicle = source.traversability;
+  params.max_cells = source.max_cells;
+  params.max_points = source.max_points;
+  params.octree_resolution_m = source.octree_m;
+  params.progress = progress;
+  if (source.kind == TerrainSourceKind::kGenerator) {
+    params.cell_size_m = source.cell_m > 0.0 ? source.cell_m : 0.5;
+    if (progress && !progress("generate", 0.0)) {
+      return Error{ErrorCode::kCancelled, "terrain generation cancelled"};
+    }
+    const terrain::PointCloud cloud = terrain::SyntheticTerrain(source.generator).point_cloud();
+    const double generate_s = seconds_since(t0);
+    Expected<terrain::TerrainMap> map = terrain::build_terrain_map(cloud, params);
+    if (!map) {
+      return map.error();
+    }
+    GroundMap ground = from_terrain_map(std::move(*map));
+    ground.input_kind = "generated point cloud";
+    ground.timings.insert(ground.timings.begin(), {"generate", generate_s});
+    return ground;
+  }
+  Expected<terrain::TerrainKind> kind = terrain::terrain_kind_of(source.path);
+  if (!kind) {
+    return kind.error();
+  }
+  params.cell_size_m = source.cell_m;
+  if (!(params.cell_size_m > 0.0) &&
+      (*kind == terrain::TerrainKind::kPointCloud || *kind == terrain::TerrainKind::kMesh)) {
+    params.cell_size_m = 0.5;
+  }
+  Expected<terrain::TerrainMap> map = terrain::build_terrain_map(source.path, params);
+  if (!map) {
+    return map.error();
+  }
+  return from_terrain_map(std::move(*map));
+}
+
+SceneRunner::SceneRunner(Scene scene) : scene_(std::move(scene)) {}
+
+Status SceneRunner::setup(const terrain::ProgressCallback& progress) {
+  if (ground_) {
+    return {};
+  }
+  TerrainSource source = scene_.terrain;
+  source.traversability = ground_traversability(scene_);
+  Expected<GroundMap> ground = load_ground(source, progress);
+  if (!ground) {
+    return ground.error();
+  }
+  ground_ = std::make_shared<const GroundMap>(std::move(*ground));
+  return {};
+}
+
+void SceneRunner::set_ground(std::shared_ptr<const GroundMap> ground) { ground_ = std::move(ground); }
+
+Expected<RunOutcome> SceneRunner::run(const RunOptions& options) {
+  auto cancelled = [&options] { return options.cancel != nullptr && options.cancel->load(); };
+  auto log = [&options](const std::string& line) {
+    if (options.log) {
+      options.log(line);
+    }
+  };
+  const Error interrupted{ErrorCode::kCancelled, (scene_.path.empty() ? scene_.name : scene_.path) + ": interrupted"};
+  RunOutcome outcome;
+  if (!ground_) {
+    const auto t0 = Clock::now();
+    Status s = setup([&cancelled](const char*, double) { return !cancelled(); });
+    if (!s) {
+      return s.error();
+    }
+    const auto& geo = ground_->cost.geometry;
+    char line[200];
+    std::snprintf(line, sizeof line, "terrain: %s, %zu samples -> %d x %d cells of %.2f m in %.2f s",
+                  ground_->input_kind.c_str(), ground_->input_samples, geo.width, geo.height, geo.resolution_m,
+                  seconds_since(t0));
+    log(line);
+  }
+  for (const auto& t : ground_->timings) {
+    outcome.timings.push_back({"terrain." + t.stage, t.seconds});
+  }
+  if (cancelled()) {
+    return interrupted;
+  }
+
+  // Simulate.
+  auto t0 = Clock::now();
+  planning::SimulationScene setup = scene_.setup;
+  setup.grid = ground_->cost;
+  setup.layers = ground_->layers;
+  auto created = planning::Simulation::create(std::move(setup), scene_.params);
+  if (!created) {
+    return Error{ErrorCode::kParse, (scene_.path.empty() ? scene_.name : scene_.path) + ": " + created.error().message};
+  }
+  planning::Simulation sim = std::move(*created);
+  while (sim.step()) {
+    if (cancelled()) {
+      return interrupted;
+    }
+  }
+  outcome.result = sim.run();
+  outcome.timings.push_back({"simulate", seconds_since(t0)});
+  const auto& r = outcome.result;
+  outcome.astar_length_m = polyline_length(r.plan.path);
+  outcome.max_slope_deg = max_along_route(*ground_, terrain::layers::kSlope, r);
+  outcome.max_step_m = max_along_route(*ground_, terrain::layers::kStep, r);
+  {
+    char line[200];
+    std::snprintf(line, sizeof line, "simulate: %s after %.1f s simulated (%d steps, %d replans) in %.2f s",
+                  planning::to_string(r.metrics.status), r.metrics.time_s, r.metrics.steps, r.metrics.replans,
+                  seconds_since(t0));
+    log(line);
+  }
+  if (options.out_dir.empty()) {
+    return outcome;
+  }
+
+  // Write the run directory, staged.
+  t0 = Clock::now();
+  Staging stage(options.out_dir);
+  if (Status s = stage.create(); !s) {
+    return s.error();
+  }
+  auto write = [&](const std::string& relative, const std::string& text) -> Status {
+    outcome.files.push_back(relative);
+    return write_file_atomically(stage.path(relative), text);
+  };
+  auto write_png = [&](const std::string& relative, const terrain::Image& image) -> Status {
+    outcome.files.push_back(relative);
+    return terrain::write_png(stage.path(relative), image);
+  };
+  auto write_asc = [&](const std::string& relative, const terrain::Raster& raster) -> Status {
+    outcome.files.push_back(relative);
+    return terrain::write_esri_ascii(stage.path(relative), raster);
+  };
+  const auto& geo = ground_->cost.geometry;
+  for (Status s : {write("trajectory.csv", trajectory_csv(r)), write("obstacles.csv", obstacles_csv(r)),
+                   write("events.json", events_json(r).dump(2) + "\n"), write("plan.json", plan_json(r).dump(1) + "\n"),
+                   write_asc("grid/cost.asc", cost_raster(ground_->cost)),
+                   write_png("run.png", run_figure(scene_, ground_->cost, r))}) {
+    if (!s) {
+      return s.error();
+    }
+  }
+  const auto& tr = scene_.terrain.traversability;
+  const double max_step = std::max(tr.max_rise_m, tr.max_drop_m);
+  const std::vector<LayerOutput> layers = {
+      {"elevation", {"elevation [m]", LayerStyle::kElevation, NAN, NAN}},
+      {"slope", {"slope [deg]", LayerStyle::kSequential, 0.0, tr.max_slope_deg}},
+      {"roughness", {"roughness [m]", LayerStyle::kSequential, 0.0, tr.max_roughness_m}},
+      {"step", {"step [m] (+ rise, - drop)", LayerStyle::kDiverging, -max_step, max_step}},
+      {"gully", {"gully depth [m]", LayerStyle::kSequential, 0.0, tr.max_gully_depth_m}},
+  };
+  const std::vector<float> no_elevation;
+  const std::vector<float>& elevation =
+      ground_->layers.has("elevation") ? ground_->layers.layer("elevation") : no_elevation;
+  for (const LayerOutput& layer : layers) {
+    if (!ground_->layers.has(layer.name)) {
+      continue;
+    }
+    const auto& values = ground_->layers.layer(layer.name);
+    const std::string base = std::string("grid/") + layer.name;
+    if (Status s = write_asc(base + ".asc", terrain::Raster{geo, values}); !s) {
+      return s.error();
+    }
+    if (Status s = write_png(base + ".png", draw_layer(geo, values, elevation, layer.style)); !s) {
+      return s.error();
+    }
+  }
+  if (Status s = write_png("grid/cost.png", draw_layer(geo, ground_->cost.cost, elevation,
+                                                         {"cost (lethal black)", LayerStyle::kCost, 0.0, 1.0}));
+      !s) {
+    return s.error();
+  }
+  outcome.timings.push_back({"write", seconds_since(t0)});
+  // run.json now (the renderer reads the run back from the staged directory), again at the end.
+  if (Status s = write("run.json", run_json(scene_, *ground_, outcome).dump(2) + "\n"); !s) {
+    return s.error();
+  }
+  if (cancelled()) {
+    return interrupted;
+  }
+
+  // Render the replay.
+  if (options.render && scene_.render.enabled) {
+    t0 = Clock::now();
+    const RenderSettings& rs = scene_.render;
+    Expected<render::RunData> run = render::read_run(stage.dir().string());
+    if (!run) {
+      return run.error();
+    }
+    render::RenderParams params;
+    params.width_px = rs.width_px;
+    params.height_px = rs.height_px;
+    params.msaa_samples = rs.msaa_samples;
+    params.layer = rs.layer;
+    params.colormap = rs.colormap;
+    params.z_scale = rs.z_scale;
+    params.vehicle_model_path = rs.vehicle_model;
+    Expected<std::unique_ptr<render::ReplayRenderer>> renderer = render::ReplayRenderer::create(*run, params);
+    if (!renderer) {
+      return renderer.error();
+    }
+    const std::size_t every = static_cast<std::size_t>(rs.every);
+    const std::size_t per_camera = ((*renderer)->step_count() + every - 1) / every;
+    if (per_camera > static_cast<std::size_t>(rs.max_frames)) {
+      return Error{ErrorCode::kLimitExceeded,
+                   (scene_.path.empty() ? scene_.name : scene_.path) + ": the replay needs " +
+                       std::to_string(per_camera) + " frames per camera, over render.max_frames " +
+                       std::to_string(rs.max_frames) + " (raise render.every or render.max_frames)"};
+    }
+    render::FrameWriter writer(1, 4);
+    for (render::CameraMode mode : rs.cameras) {
+      render::CameraParams camera;
+      camera.mode = mode;
+      camera.fixed = scene_.camera;
+      const std::string name = names::of(names::cameras(), mode);
+      const std::string dir = "frames/" + name;
+      std::error_code ec;
+      fs::create_directories(stage.path(dir), ec);
+      if (ec) {
+        return Error{ErrorCode::kIo, stage.path(dir) + ": cannot create: " + ec.message()};
+      }
+      std::ostringstream index;
+      index << "frame,step,t\n";
+      std::size_t frame = 0;
+      for (std::size_t step = 0; step < (*renderer)->step_count(); step += every, ++frame) {
+        if (cancelled()) {
+          return interrupted;
+        }
+        Expected<terrain::Image> image = (*renderer)->render_frame(step, camera);
+        if (!image) {
+          return image.error();
+        }
+        char file[40];
+        std::snprintf(file, sizeof file, "/frame_%06zu.png", frame);
+        if (Status s = writer.submit(std::move(*image), stage.path(dir) + file); !s) {
+          return s.error();
+        }
+        index << frame << ',' << step << ',' << run->trajectory[step].t_s << '\n';
+      }
+      outcome.frames += frame;
+      if (Status s = write(dir + "/frames.csv", index.str()); !s) {
+        return s.error();
+      }
+      char line[160];
+      std::snprintf(line, sizeof line, "render: %zu frames from the %s camera in %s/", frame, name.c_str(),
+                    dir.c_str());
+      log(line);
+    }
+    if (Status s = writer.finish(); !s) {
+      return s.error();
+    }
+    if (rs.summary) {
+      render::CameraParams top;
+      top.mode = render::CameraMode::kTop;
+      Expected<terrain::Image> summary = (*renderer)->render_summary(top);
+      if (!summary) {
+        return summary.error();
+      }
+      if (Status s = write_png("summary.png", *summary); !s) {
+        return s.error();
+      }
+    }
+    outcome.timings.push_back({"render", seconds_since(t0)});
+  }
+  if (cancelled()) {
+    return interrupted;
+  }
+  if (Status s = write_file_atomically(stage.path("run.json"), run_json(scene_, *ground_, outcome).dump(2) + "\n");
+      !s) {
+    return s.error();
+  }
+  if (Status s = stage.commit(); !s) {
+    return s.error();
+  }
+  return outcome;
+}
+
+}  // namespace ridgeline::pipeline

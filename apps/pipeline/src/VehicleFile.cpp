@@ -1,0 +1,32 @@
+#include "ridgeline/pipeline/VehicleFile.hpp"
+
+#include "SceneYaml.hpp"
+
+namespace ridgeline::pipeline {
+
+Expected<terrain::TraversabilityParams> load_vehicle_file(const std::string& path) {
+  Expected<YAML::Node> root = load_yaml_file(path, "vehicle");
+  if (!root) {
+    return root.error();
+  }
+  terrain::TraversabilityParams p;
+  try {
+    yaml::Section s(*root, "", path);
+    s.number("footprint_radius_m", p.footprint_radius_m);
+    s.number("clearance_height_m", p.clearance_height_m);
+    s.number("safety_margin_m", p.safety_margin_m);
+    if (s.has("traversability")) {
+      parse_traversability(s.section("traversability"), p);
+    } else if (Status st = terrain::validate(p); !st) {
+      return Error{ErrorCode::kParse, path + ": " + st.error().message};
+    }
+    // Other top-level keys (a simulator's length_m, max_speed_mps, ...) are not ours to refuse.
+  } catch (const yaml::ParseFailure& e) {
+    return Error{ErrorCode::kParse, e.what()};
+  } catch (const YAML::Exception& e) {
+    return Error{ErrorCode::kParse, path + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg};
+  }
+  return p;
+}
+
+}  // namespace ridgeline::pipeline

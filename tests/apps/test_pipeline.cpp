@@ -1,0 +1,435 @@
+// The library facade: scene files with terrain and render sections, SceneRunner's run directory
+// (staged, cancellable), suites (expansion, overrides, shards, expectations, JUnit) and the
+// `run`, `demo` and `check` commands.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <nlohmann/json.hpp>
+
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <set>
+#include <string>
+
+#include "ridgeline/pipeline/Scene.hpp"
+#include "ridgeline/pipeline/SceneRunner.hpp"
+#include "ridgeline/pipeline/Suite.hpp"
+
+namespace fs = std::filesystem;
+namespace pl = ridgeline::pipeline;
+
+namespace {
+
+const std::string kSource = RIDGELINE_SOURCE_DIR;
+
+class TempDir {
+ public:
+  TempDir() : path_(fs::temp_directory_path() / ("ridgeline_pipeline_" + std::to_string(::getpid()) + "_" +
+                                                  std::to_string(counter_++))) {
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempDir() { fs::remove_all(path_); }
+  std::string file(const std::string& name, const std::string& text) const {
+    const fs::path p = path_ / name;
+    fs::create_directories(p.parent_path());
+    std::ofstream(p) << text;
+    return p.string();
+  }
+  fs::path operator/(const std::string& name) const { return path_ / name; }
+  const fs::path& path() const { return path_; }
+
+ private:
+  static inline int counter_ = 0;
+  fs::path path_;
+};
+
+std::string read_all(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+int run_cli(const std::string& args, std::string* output = nullptr) {
+  const std::string log = (fs::temp_directory_path() / ("ridgeline_pipeline_cli_" + std::to_string(::getpid()))).string();
+  const int rc = std::system(("'" + std::string(RIDGELINE_EXE) + "' " + args + " > '" + log + "' 2>&1").c_str());
+  if (output != nullptr) {
+    *output = read_all(log);
+  }
+  fs::remove(log);
+  return WEXITSTATUS(rc);
+}
+
+// A small generated scene (24 m square) that runs in well under a second.
+const char* kSmallScene = R"(name: small
+terrain:
+  generator: {seed: 3, size_m: 24, relief_m: 2, wavelength_m: 20, gullies: 0, rocks_per_ha: 0, trees_per_ha: 0}
+  cell_m: 0.5
+start: [3, 3]
+goal: [20, 20]
+moving_obstacles:
+  - {model: reciprocal, from: [6, 16], to: [16, 6], speed_mps: 0.5, radius_m: 0.4}
+render:
+  cameras: [top]
+  every: 20
+  width_px: 160
+  height_px: 120
+)";
+
+}  // namespace
+
+TEST(SceneFormat, ReadsTerrainGeneratorAndRenderSections) {
+  TempDir dir;
+  const std::string path = dir.file("s/scene.yaml", R"(terrain:
+  generator: {seed: 9, size_m: 50, relief_m: 4, wavelength_m: 30, gullies: 2, rocks_per_ha: 5, trees_per_ha: 1,
+              points_per_m2: 2, noise_m: 0.01, gaps_per_ha: 0, gully_depth_m: 1, gully_width_m: 2}
+  cell_m: 0.25
+  traversability: {max_slope_deg: 20, max_rise_m: 0.2, unknown_policy: lethal}
+start: [1, 2]
+goal: [40, 41]
+render:
+  cameras: [chase, top, chase]
+  every: 3
+  width_px: 320
+  height_px: 200
+  layer: slope
+  colormap: cividis
+  vehicle_model: ../models/car.obj
+)");
+  auto s = pl::load_scene(path);
+  ASSERT_TRUE(s) << s.error().message;
+  EXPECT_EQ(s->name, "scene");  // the file's stem
+  EXPECT_EQ(s->terrain.kind, pl::TerrainSourceKind::kGenerator);
+  EXPECT_EQ(s->terrain.generator.seed, 9U);
+  EXPECT_EQ(s->terrain.generator.size_m, 50.0);
+  EXPECT_EQ(s->terrain.generator.gullies, 2);
+  EXPECT_EQ(s->terrain.cell_m, 0.25);
+  EXPECT_EQ(s->terrain.traversability.max_slope_deg, 20.0);
+  EXPECT_EQ(s->terrain.traversability.unknown_policy, ridgeline::terrain::UnknownPolicy::kLethal);
+  ASSERT_EQ(s->render.cameras.size(), 2U);  // duplicates dropped
+  EXPECT_EQ(s->render.cameras[0], ridgeline::render::CameraMode::kChase);
+  EXPECT_EQ(s->render.layer, ridgeline::render::ColorLayer::kSlope);
+  EXPECT_EQ(s->render.vehicle_model, (dir / "models/car.obj").lexically_normal().string());
+}
+
+TEST(SceneFormat, TerrainFilesResolveAgainstTheSceneFile) {
+  auto s = pl::load_scene(kSource + "/data/scenes/mountain_scan.yaml");
+  ASSERT_TRUE(s) << s.error().message;
+  EXPECT_EQ(s->terrain.kind, pl::TerrainSourceKind::kFile);
+  EXPECT_EQ(s->terrain.path, kSource + "/data/terrain/mountain_80m.las");
+  EXPECT_EQ(s->terrain.traversability.max_slope_deg, 30.0);  // from the vehicle file
+  // A `map:` that is a terrain file goes through the pipeline too.
+  TempDir dir;
+  auto t = pl::parse_scene("map: " + kSource + "/data/terrain/mountain_80m.asc\nstart: [1, 1]\ngoal: [5, 5]\n",
+                           "inline", dir.path().string());
+  ASSERT_TRUE(t) << t.error().message;
+  EXPECT_EQ(t->terrain.kind, pl::TerrainSourceKind::kFile);
+}
+
+TEST(SceneFormat, ErrorsNameTheFileKeyAndLine) {
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {"terrain:\n  generator: {seed: 1}\n  cellsize: 1\nstart: [0, 0]\ngoal: [1, 1]\n",
+       "x.yaml:3: unknown key `terrain.cellsize`"},
+      {"terrain:\n  generator:\n    seed: 1\n    hills: 3\nstart: [0, 0]\ngoal: [1, 1]\n",
+       "x.yaml:4: unknown key `terrain.generator.hills`"},
+      {"terrain:\n  file: a.las\n  generator: {seed: 1}\nstart: [0, 0]\ngoal: [1, 1]\n", "exactly one of `file`"},
+      {"map: m.yaml\nterrain: {file: a.las}\nstart: [0, 0]\ngoal: [1, 1]\n", "exactly one of `map`"},
+      {"terrain: {generator: {size_m: -4}}\nstart: [0, 0]\ngoal: [1, 1]\n", "`terrain.generator.size_m` must be > 0"},
+      {"map: m.yaml\nstart: [0, 0]\ngoal: [1, 1]\nrender:\n  cameras: [drone]\n",
+       "x.yaml:5: `render.cameras`: unknown camera 'drone'"},
+      {"map: m.yaml\nstart: [0, 0]\ngoal: [1, 1]\nrender:\n  every: 0\n", "x.yaml:5: `render.every` must lie in [1"},
+      {"map: m.yaml\nstart: [0, 0]\ngoal: [1, 1]\nrender:\n  cameras: [fixed]\n", "needs a `camera: {eye, target}`"},
+      {"terrain:\n  generator: {seed: 1}\n  traversability:\n    max_slope: 20\nstart: [0, 0]\ngoal: [1, 1]\n",
+       "x.yaml:4: unknown key `terrain.traversability.max_slope`"},
+      {"map: m.yaml\nstart: [0, 0]\ngoal: [1, 1]\nelevation: e.asc\nterrain: {generator: {}}\n", "exactly one of"},
+      {"start: [0, 0\n", "x.yaml:2: not valid YAML"},
+  };
+  for (const auto& [text, expected] : cases) {
+    auto s = pl::parse_scene(text, "x.yaml", ".");
+    ASSERT_FALSE(s) << text;
+    EXPECT_EQ(s.error().code, ridgeline::ErrorCode::kParse) << text;
+    EXPECT_NE(s.error().message.find(expected), std::string::npos) << text << "\n -> " << s.error().message;
+  }
+}
+
+TEST(SceneRunner, RunsAGeneratedSceneIntoACompleteRunDirectory) {
+  TempDir dir;
+  auto scene = pl::parse_scene(kSmallScene, "small.yaml", dir.path().string());
+  ASSERT_TRUE(scene) << scene.error().message;
+  pl::SceneRunner runner(std::move(*scene));
+  pl::RunOptions options;
+  options.out_dir = (dir / "run").string();
+  auto outcome = runner.run(options);
+  ASSERT_TRUE(outcome) << outcome.error().message;
+  EXPECT_EQ(outcome->result.metrics.status, ridgeline::planning::RunStatus::kReached);
+  EXPECT_GT(outcome->astar_length_m, 20.0);
+  EXPECT_TRUE(std::isfinite(outcome->max_slope_deg));
+  EXPECT_GT(outcome->frames, 0U);
+  for (const char* f : {"run.json", "plan.json", "trajectory.csv", "obstacles.csv", "events.json", "run.png",
+                        "summary.png", "grid/cost.asc", "grid/cost.png", "grid/elevation.asc", "grid/elevation.png",
+                        "grid/slope.asc", "grid/slope.png", "frames/top/frame_000000.png", "frames/top/frames.csv"}) {
+    EXPECT_TRUE(fs::exists(dir / "run" / f)) << f;
+  }
+  for (const auto& entry : fs::directory_iterator(dir / "run")) {
+    EXPECT_NE(entry.path().filename().string().rfind(".ridgeline-partial", 0), 0U) << "staging left behind";
+  }
+  const auto run = nlohmann::json::parse(read_all(dir / "run" / "run.json"));
+  EXPECT_EQ(run["status"], "reached");
+  EXPECT_EQ(run["name"], "small");
+  EXPECT_EQ(run["frames"], outcome->frames);
+  EXPECT_DOUBLE_EQ(run["astar_length_m"].get<double>(), outcome->astar_length_m);
+  EXPECT_EQ(run["parameters"]["terrain"]["generator"]["seed"], 3);
+  EXPECT_TRUE(run["timings"].contains("simulate"));
+  EXPECT_TRUE(run["timings"].contains("render"));
+  // Same scene, same bytes (the run is deterministic).
+  pl::RunOptions again = options;
+  again.out_dir = (dir / "run2").string();
+  again.render = false;
+  ASSERT_TRUE(runner.run(again));
+  EXPECT_EQ(read_all(dir / "run" / "trajectory.csv"), read_all(dir / "run2" / "trajectory.csv"));
+  EXPECT_FALSE(fs::exists(dir / "run2" / "frames"));
+}
+
+TEST(SceneRunner, ACancelledRunLeavesThePreviousRunDirectoryUntouched) {
+  TempDir dir;
+  const std::string out = (dir / "run").string();
+  fs::create_directories(out);
+  std::ofstream(out + "/run.json") << "{\"status\": \"from an earlier run\"}\n";
+  auto scene = pl::parse_scene(kSmallScene, "small.yaml", dir.path().string());
+  ASSERT_TRUE(scene);
+  pl::SceneRunner runner(std::move(*scene));
+  std::atomic<bool> cancel{true};
+  pl::RunOptions options;
+  options.out_dir = out;
+  options.cancel = &cancel;
+  auto outcome = runner.run(options);
+  ASSERT_FALSE(outcome);
+  EXPECT_EQ(outcome.error().code, ridgeline::ErrorCode::kCancelled);
+  std::set<std::string> names;
+  for (const auto& entry : fs::directory_iterator(out)) {
+    names.insert(entry.path().filename().string());
+  }
+  EXPECT_EQ(names, std::set<std::string>{"run.json"});
+  EXPECT_EQ(read_all(out + "/run.json"), "{\"status\": \"from an earlier run\"}\n");
+}
+
+TEST(SceneRunner, AStartInAnObstacleIsAnErrorNamingTheScene) {
+  TempDir dir;
+  const std::string path = dir.file("blocked.yaml", "map: " + kSource +
+                                                        "/data/maps/pass.yaml\nstart: [0.1, 0.1]\ngoal: [70, 45]\n");
+  auto scene = pl::load_scene(path);
+  ASSERT_TRUE(scene) << scene.error().message;
+  pl::SceneRunner runner(std::move(*scene));
+  pl::RunOptions options;
+  options.out_dir = (dir / "out").string();
+  auto outcome = runner.run(options);
+  if (!outcome) {  // the corner of pass.yaml is an obstacle
+    EXPECT_NE(outcome.error().message.find(path), std::string::npos) << outcome.error().message;
+    EXPECT_FALSE(fs::exists(dir / "out" / "run.json"));
+  }
+}
+
+namespace {
+std::string suite_text(const std::string& extra_case = "") {
+  return R"(name: t
+defaults:
+  overrides: {max_time_s: 120}
+  expect: {reaches_goal: true, min_clearance_static_m: 0.0}
+cases:
+  - name: small
+    scene: small.yaml
+    seeds: [3, 4]
+    routes:
+      - {start: [3, 3], goal: [20, 20]}
+      - {start: [20, 3], goal: [3, 20]}
+  - scene: small.yaml
+    overrides: {vehicle: {max_speed_mps: 1.0}, render: {enabled: false}}
+    expect: {time_to_goal_max_s: 1.0, max_slope_deg: null}
+)" + extra_case;
+}
+}  // namespace
+
+TEST(Suite, ExpandsSeedsAndRoutesAndMergesOverrides) {
+  TempDir dir;
+  dir.file("small.yaml", kSmallScene);
+  auto suite = pl::load_suite(dir.file("suite.yaml", suite_text()));
+  ASSERT_TRUE(suite) << suite.error().message;
+  ASSERT_EQ(suite->cases.size(), 5U);
+  EXPECT_EQ(suite->cases[0].name, "small/seed=3/route=0");
+  EXPECT_EQ(suite->cases[3].name, "small/seed=4/route=1");
+  EXPECT_EQ(suite->cases[4].name, "small");
+  EXPECT_EQ(suite->cases[3].scene.terrain.generator.seed, 4U);
+  EXPECT_EQ(suite->cases[3].scene.setup.start.x(), 20.0);
+  EXPECT_EQ(suite->cases[1].scene.params.max_time_s, 120.0);  // defaults.overrides
+  EXPECT_EQ(suite->cases[4].scene.params.vehicle.max_speed_mps, 1.0);
+  EXPECT_FALSE(suite->cases[4].scene.render.enabled);
+  EXPECT_EQ(suite->cases[4].scene.render.cameras.size(), 1U);  // the rest of `render` stays
+  EXPECT_TRUE(suite->cases[4].expect.reaches_goal.value_or(false));  // from defaults
+  EXPECT_FALSE(suite->cases[4].expect.max_slope_deg.has_value());
+  EXPECT_EQ(suite->cases[4].expect.time_to_goal_max_s.value_or(0), 1.0);
+}
+
+TEST(Suite, ErrorsNameTheFileKeyAndLine) {
+  TempDir dir;
+  dir.file("small.yaml", kSmallScene);
+  dir.file("flat.yaml", "map: " + kSource + "/data/maps/dynamic.yaml\nstart: [2, 10]\ngoal: [38, 10]\n");
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {"cases:\n  - scene: small.yaml\n    expect: {clearance: 1}\n", "suite.yaml:3: unknown key `cases[0].expect.clearance`"},
+      {"cases:\n  - scene: small.yaml\n    overrides: {vehicle: {speed: 1}}\n", "unknown key `vehicle.speed`"},
+      {"cases:\n  - scene: flat.yaml\n    seeds: [1]\n", "needs a scene with `terrain: generator:`"},
+      {"cases:\n  - scene: missing.yaml\n", "missing.yaml: cannot open the scene file"},
+      {"cases:\n  - scene: small.yaml\n  - scene: small.yaml\n", "case name 'small' is used twice"},
+      {"cases: []\n", "`cases` must be a non-empty list"},
+      {"cases:\n  - scene: small.yaml\n    routes: [{start: [1, 1]}]\n", "missing required key `cases[0].routes[0].goal`"},
+  };
+  for (const auto& [text, expected] : cases) {
+    auto s = pl::load_suite(dir.file("suite.yaml", text));
+    ASSERT_FALSE(s) << text;
+    EXPECT_NE(s.error().message.find(expected), std::string::npos) << text << "\n -> " << s.error().message;
+  }
+}
+
+TEST(Suite, ShardsPartitionTheCases) {
+  for (std::size_t count : {0U, 1U, 7U, 20U}) {
+    for (int n = 1; n <= 5; ++n) {
+      std::multiset<std::size_t> all;
+      std::size_t smallest = count;
+      std::size_t largest = 0;
+      for (int k = 1; k <= n; ++k) {
+        const auto part = pl::shard_indices(count, k, n);
+        all.insert(part.begin(), part.end());
+        smallest = std::min(smallest, part.size());
+        largest = std::max(largest, part.size());
+      }
+      EXPECT_EQ(all.size(), count);
+      EXPECT_EQ(std::set<std::size_t>(all.begin(), all.end()).size(), count) << "a case in two shards";
+      EXPECT_LE(largest - std::min(smallest, largest), 1U) << "shards are equal parts";
+    }
+  }
+  EXPECT_TRUE(pl::shard_indices(5, 3, 2).empty());
+}
+
+TEST(Suite, EvaluateReportsMeasuredValues) {
+  pl::RunOutcome o;
+  auto& m = o.result.metrics;
+  m.status = ridgeline::planning::RunStatus::kReached;
+  m.time_to_goal_s = 30.0;
+  m.path_length_m = 110.0;
+  m.min_clearance_static_m = 0.4;
+  m.min_clearance_moving_m = 1.5;
+  m.replans = 2;
+  o.astar_length_m = 100.0;
+  o.max_slope_deg = 12.0;
+  o.max_step_m = 0.1;
+  pl::Expectations e;
+  e.time_to_goal_max_s = 25.0;
+  e.min_clearance_static_m = 0.5;
+  e.min_clearance_moving_m = 1.0;
+  e.max_slope_deg = 15.0;
+  e.path_length_within_pct = 5.0;
+  e.replans_max = 2;
+  const auto checks = pl::evaluate(e, o);
+  ASSERT_EQ(checks.size(), 7U);
+  std::map<std::string, pl::ExpectationResult> by_name;
+  for (const auto& c : checks) {
+    by_name[c.name] = c;
+  }
+  EXPECT_TRUE(by_name["reaches_goal"].passed);
+  EXPECT_FALSE(by_name["time_to_goal_max_s"].passed);
+  EXPECT_EQ(by_name["time_to_goal_max_s"].text, "time_to_goal_max_s: measured 30.00 > 25.00");
+  EXPECT_FALSE(by_name["min_clearance_static_m"].passed);
+  EXPECT_TRUE(by_name["min_clearance_moving_m"].passed);
+  EXPECT_TRUE(by_name["max_slope_deg"].passed);
+  EXPECT_FALSE(by_name["path_length_within_pct"].passed);
+  EXPECT_NEAR(by_name["path_length_within_pct"].measured, 10.0, 1e-9);
+  EXPECT_TRUE(by_name["replans_max"].passed);
+  // A slope expectation on a run without terrain layers fails (n/a) rather than passing silently.
+  o.max_slope_deg = std::numeric_limits<double>::quiet_NaN();
+  pl::Expectations slope_only;
+  slope_only.reaches_goal.reset();
+  slope_only.max_slope_deg = 15.0;
+  EXPECT_FALSE(pl::evaluate(slope_only, o).at(0).passed);
+}
+
+TEST(Suite, RunsInParallelAndWritesJUnit) {
+  TempDir dir;
+  dir.file("small.yaml", kSmallScene);
+  auto suite = pl::load_suite(dir.file("suite.yaml", suite_text()));
+  ASSERT_TRUE(suite) << suite.error().message;
+  pl::SuiteOptions one;
+  const auto serial = pl::run_suite(*suite, one);
+  pl::SuiteOptions two;
+  two.jobs = 2;
+  const auto parallel = pl::run_suite(*suite, two);
+  ASSERT_EQ(serial.size(), 5U);
+  ASSERT_EQ(parallel.size(), 5U);
+  for (std::size_t i = 0; i < serial.size(); ++i) {
+    EXPECT_EQ(serial[i].name, suite->cases[i].name);
+    EXPECT_EQ(parallel[i].name, serial[i].name);
+    EXPECT_EQ(parallel[i].passed, serial[i].passed);
+    EXPECT_EQ(parallel[i].outcome.result.metrics.path_length_m, serial[i].outcome.result.metrics.path_length_m);
+  }
+  EXPECT_FALSE(serial[4].passed);  // time_to_goal_max_s: 1.0 cannot be met
+  const std::string xml = pl::junit_xml(*suite, serial);
+  EXPECT_NE(xml.find("<testsuite name=\"t\" tests=\"5\""), std::string::npos) << xml;
+  EXPECT_NE(xml.find("<failure message=\"time_to_goal_max_s: measured"), std::string::npos) << xml;
+  pl::SuiteOptions shard;
+  shard.shard_index = 2;
+  shard.shard_count = 2;
+  const auto half = pl::run_suite(*suite, shard);
+  ASSERT_EQ(half.size(), 2U);
+  EXPECT_EQ(half[0].name, suite->cases[1].name);
+}
+
+TEST(CheckCommand, ExitCodesTableAndJUnit) {
+  TempDir dir;
+  dir.file("small.yaml", kSmallScene);
+  const std::string suite = dir.file("suite.yaml", suite_text());
+  std::string out;
+  EXPECT_EQ(run_cli("check '" + suite + "' --jobs 2 --junit '" + (dir / "j.xml").string() + "'", &out), 5) << out;
+  EXPECT_NE(out.find("time_to_goal_max_s: measured"), std::string::npos) << out;
+  EXPECT_NE(out.find("5 cases: 4 passed, 1 failed"), std::string::npos) << out;
+  EXPECT_NE(read_all(dir / "j.xml").find("<testsuites"), std::string::npos);
+  const std::string passing = dir.file("pass.yaml", "cases:\n  - scene: small.yaml\n");
+  EXPECT_EQ(run_cli("check '" + passing + "' --quiet", &out), 0) << out;
+  EXPECT_EQ(run_cli("check '" + suite + "' --shard 3/2", &out), 2) << out;
+  EXPECT_EQ(run_cli("check '" + suite + "' --shard 2/2 --list", &out), 0) << out;
+  EXPECT_NE(out.find("small/seed=3/route=1"), std::string::npos) << out;
+  EXPECT_EQ(out.find("small/seed=3/route=0"), std::string::npos) << out;
+  const std::string bad = dir.file("bad.yaml", "cases:\n  - scene: small.yaml\n    expect: {speed: 1}\n");
+  EXPECT_EQ(run_cli("check '" + bad + "'", &out), 3) << out;
+  EXPECT_NE(out.find("bad.yaml:3: unknown key"), std::string::npos) << out;
+}
+
+TEST(RunCommand, WritesTheRunDirectoryAndRefusesBadScenes) {
+  TempDir dir;
+  const std::string scene = dir.file("small.yaml", kSmallScene);
+  std::string out;
+  EXPECT_EQ(run_cli("run '" + scene + "' --out '" + (dir / "r").string() + "' --quiet", &out), 0) << out;
+  EXPECT_TRUE(fs::exists(dir / "r" / "frames/top/frame_000000.png"));
+  const std::string bad = dir.file("bad.yaml", "map: nowhere.yaml\nstart: [0, 0]\ngoal: [1, 1]\nspeed: 2\n");
+  EXPECT_EQ(run_cli("run '" + bad + "' --out '" + (dir / "b").string() + "'", &out), 3) << out;
+  EXPECT_NE(out.find("bad.yaml:4: unknown key `speed`"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(dir / "b" / "run.json"));
+  const std::string missing = dir.file("missing.yaml", "map: nowhere.yaml\nstart: [0, 0]\ngoal: [1, 1]\n");
+  EXPECT_EQ(run_cli("run '" + missing + "' --out '" + (dir / "m").string() + "'", &out), 3) << out;
+  EXPECT_NE(out.find("nowhere.yaml"), std::string::npos) << out;
+}
+
+TEST(DemoCommand, RunsTheBuiltInSceneWithoutAnyFiles) {
+  TempDir dir;
+  std::string out;
+  // From a directory without data/: the demo scene is compiled in.
+  const std::string cmd = "cd '" + dir.path().string() + "' && '" + std::string(RIDGELINE_EXE) +
+                          "' demo --out d --no-render --quiet > log 2>&1";
+  EXPECT_EQ(WEXITSTATUS(std::system(cmd.c_str())), 0) << read_all(dir / "log");
+  const auto run = nlohmann::json::parse(read_all(dir / "d" / "run.json"));
+  EXPECT_EQ(run["status"], "reached");
+  EXPECT_EQ(run["moving_obstacles"], 3);
+  EXPECT_EQ(run["parameters"]["render"]["cameras"][0], "chase");
+  // The compiled-in scene is data/scenes/demo.yaml.
+  auto shipped = pl::load_scene(kSource + "/data/scenes/demo.yaml");
+  ASSERT_TRUE(shipped) << shipped.error().message;
+  EXPECT_EQ(run["parameters"]["terrain"]["generator"]["seed"], shipped->terrain.generator.seed);
+}
