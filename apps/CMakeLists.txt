@@ -2,6 +2,9 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 
+# The run report library (report.html), used by `ridgeline run`.
+add_subdirectory(report)
+
 # The command-line code is a static library so that tests can call it directly.
 add_library(ridgeline_cli STATIC
   cli/BenchCommand.cpp

@@ -20,6 +20,7 @@ set(RIDGELINE_SHARED_DIR "${_shared_default}" CACHE PATH "The shared reference f
 add_subdirectory(planning)
 add_subdirectory(terrain)
 add_subdirectory(render)
+add_subdirectory(report)
 add_subdirectory(apps)
 if(RIDGELINE_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

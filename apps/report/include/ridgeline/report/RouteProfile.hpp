@@ -1,0 +1,41 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "ridgeline/terrain/Expected.hpp"
+
+namespace ridgeline::report {
+
+//! Where RouteProfile::slope_deg came from.
+enum class SlopeSource {
+  kNone,           //!< neither grid/slope.asc nor grid/elevation.asc: no slope
+  kSlopeGrid,      //!< bilinear samples of grid/slope.asc
+  kElevationGrid,  //!< slope of grid/elevation.asc by central differences, sampled bilinearly
+};
+
+//! Elevation, slope and speed along the driven route, one entry per trajectory.csv row.
+struct RouteProfile {
+  //! Cumulative xy distance driven since the first row [m].
+  std::vector<double> distance_m;
+  //! Vehicle elevation: trajectory.csv `z`, else grid/elevation.asc under (x, y); empty when
+  //! neither exists; NaN where the route leaves the grid [m].
+  std::vector<double> elevation_m;
+  //! Ground slope under (x, y); empty when there is no grid; NaN off the grid or on no-data [deg].
+  std::vector<double> slope_deg;
+  //! trajectory.csv `speed`; empty when the column is missing [m/s].
+  std::vector<double> speed_mps;
+  SlopeSource slope_source{SlopeSource::kNone};
+};
+
+/**
+ * Reads run_dir/trajectory.csv (columns x and y required, z and speed optional) and samples the
+ * slope under each row from grid/slope.asc, or, without it, from grid/elevation.asc (slope =
+ * atan(|grad z|) with central differences, one-sided at edges and next to no-data). Samples are
+ * bilinear between cell centres; where one of the four cells has no data, the nearest cell is used.
+ * A missing trajectory.csv gives an empty profile. Errors name the file and line (kParse) or the
+ * file (kIo).
+ */
+Expected<RouteProfile> read_route_profile(const std::string& run_dir);
+
+}  // namespace ridgeline::report

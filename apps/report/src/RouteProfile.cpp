@@ -1,0 +1,238 @@
+#include "ridgeline/report/RouteProfile.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
+
+#include "ridgeline/terrain/EsriAscii.hpp"
+
+namespace ridgeline::report {
+namespace {
+
+namespace fs = std::filesystem;
+using terrain::Raster;
+
+std::string trim(std::string s) {
+  const auto not_space = [](unsigned char c) { return std::isspace(c) == 0; };
+  while (!s.empty() && !not_space(static_cast<unsigned char>(s.back()))) {
+    s.pop_back();
+  }
+  std::size_t i = 0;
+  while (i < s.size() && !not_space(static_cast<unsigned char>(s[i]))) {
+    ++i;
+  }
+  return s.substr(i);
+}
+
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> fields;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = line.find(',', start);
+    fields.push_back(trim(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
+    if (comma == std::string::npos) {
+      return fields;
+    }
+    start = comma + 1;
+  }
+}
+
+// Value of cell (x, y), or NaN outside the grid.
+double cell_value(const Raster& r, int x, int y) {
+  const auto& g = r.geometry;
+  if (x < 0 || y < 0 || x >= g.width || y >= g.height) {
+    return NAN;
+  }
+  return r.values[static_cast<std::size_t>(y) * g.width + x];
+}
+
+// Slope of an elevation cell by central differences (one-sided at edges and next to no-data) [deg].
+double slope_of_cell(const Raster& elevation, int x, int y) {
+  const double z = cell_value(elevation, x, y);
+  if (!std::isfinite(z)) {
+    return NAN;
+  }
+  const double res = elevation.geometry.resolution_m;
+  const auto derivative = [&](int dx, int dy) {
+    const double plus = cell_value(elevation, x + dx, y + dy);
+    const double minus = cell_value(elevation, x - dx, y - dy);
+    if (std::isfinite(plus) && std::isfinite(minus)) {
+      return (plus - minus) / (2.0 * res);
+    }
+    if (std::isfinite(plus)) {
+      return (plus - z) / res;
+    }
+    if (std::isfinite(minus)) {
+      return (z - minus) / res;
+    }
+    return 0.0;
+  };
+  const double gx = derivative(1, 0);
+  const double gy = derivative(0, 1);
+  return std::atan(std::hypot(gx, gy)) * 180.0 / M_PI;
+}
+
+// Bilinear sample between cell centres of `value(x, y)`; the nearest cell where one of the four
+// is no data; NaN outside the grid.
+template <class CellValue>
+double sample(const terrain::GridGeometry& g, double px, double py, CellValue value) {
+  const double u = (px - g.origin_m.x()) / g.resolution_m;
+  const double v = (py - g.origin_m.y()) / g.resolution_m;
+  if (!(u >= 0.0 && v >= 0.0 && u <= g.width && v <= g.height)) {
+    return NAN;
+  }
+  const int nx = std::min(static_cast<int>(u), g.width - 1);
+  const int ny = std::min(static_cast<int>(v), g.height - 1);
+  const double cu = std::clamp(u - 0.5, 0.0, g.width - 1.0);
+  const double cv = std::clamp(v - 0.5, 0.0, g.height - 1.0);
+  const int x0 = std::min(static_cast<int>(cu), std::max(g.width - 2, 0));
+  const int y0 = std::min(static_cast<int>(cv), std::max(g.height - 2, 0));
+  const int x1 = std::min(x0 + 1, g.width - 1);
+  const int y1 = std::min(y0 + 1, g.height - 1);
+  const double fx = cu - x0;
+  const double fy = cv - y0;
+  const double v00 = value(x0, y0);
+  const double v10 = value(x1, y0);
+  const double v01 = value(x0, y1);
+  const double v11 = value(x1, y1);
+  if (!(std::isfinite(v00) && std::isfinite(v10) && std::isfinite(v01) && std::isfinite(v11))) {
+    return value(nx, ny);
+  }
+  return (v00 * (1 - fx) + v10 * fx) * (1 - fy) + (v01 * (1 - fx) + v11 * fx) * fy;
+}
+
+Expected<std::optional<Raster>> read_optional_grid(const fs::path& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) {
+    return std::optional<Raster>();
+  }
+  Expected<Raster> raster = terrain::read_esri_ascii(path.string());
+  if (!raster) {
+    return raster.error();
+  }
+  return std::optional<Raster>(std::move(raster.value()));
+}
+
+}  // namespace
+
+Expected<RouteProfile> read_route_profile(const std::string& run_dir) {
+  RouteProfile profile;
+  const fs::path dir(run_dir);
+  const fs::path csv_path = dir / "trajectory.csv";
+  std::error_code ec;
+  if (!fs::exists(csv_path, ec)) {
+    return profile;
+  }
+  const std::string name = csv_path.string();
+  std::ifstream in(csv_path, std::ios::binary);
+  if (!in) {
+    return Error{ErrorCode::kIo, name + ": " + std::strerror(errno)};
+  }
+  std::string line;
+  if (!std::getline(in, line)) {
+    return Error{ErrorCode::kParse, name + ": line 1: empty file, expected a header line"};
+  }
+  const std::vector<std::string> header = split_csv(line);
+  std::map<std::string, std::size_t> column;
+  for (std::size_t i = 0; i < header.size(); ++i) {
+    column.emplace(header[i], i);
+  }
+  for (const char* required : {"x", "y"}) {
+    if (column.count(required) == 0) {
+      return Error{ErrorCode::kParse, name + ": line 1: missing column '" + required + "'"};
+    }
+  }
+  const bool has_z = column.count("z") != 0;
+  const bool has_speed = column.count("speed") != 0;
+
+  std::vector<double> xs;
+  std::vector<double> ys;
+  std::vector<double> zs;
+  int line_number = 1;
+  while (std::getline(in, line)) {
+    ++line_number;
+    if (trim(line).empty()) {
+      continue;
+    }
+    const std::vector<std::string> fields = split_csv(line);
+    if (fields.size() != header.size()) {
+      return Error{ErrorCode::kParse, name + ": line " + std::to_string(line_number) + ": expected " +
+                                          std::to_string(header.size()) + " fields, got " +
+                                          std::to_string(fields.size())};
+    }
+    const auto number = [&](const std::string& col, double& out) -> Status {
+      const std::string& text = fields[column.at(col)];
+      char* end = nullptr;
+      out = std::strtod(text.c_str(), &end);
+      if (text.empty() || *end != '\0') {
+        return Error{ErrorCode::kParse, name + ": line " + std::to_string(line_number) + ": column '" + col +
+                                            "': '" + text + "' is not a number"};
+      }
+      return Status();
+    };
+    double x = 0.0;
+    double y = 0.0;
+    double z = NAN;
+    double speed = NAN;
+    for (const Status& s : {number("x", x), number("y", y), has_z ? number("z", z) : Status(),
+                            has_speed ? number("speed", speed) : Status()}) {
+      if (!s) {
+        return s.error();
+      }
+    }
+    if (!std::isfinite(x) || !std::isfinite(y)) {
+      return Error{ErrorCode::kParse, name + ": line " + std::to_string(line_number) + ": x and y must be finite"};
+    }
+    const double step = xs.empty() ? 0.0 : std::hypot(x - xs.back(), y - ys.back());
+    profile.distance_m.push_back(profile.distance_m.empty() ? 0.0 : profile.distance_m.back() + step);
+    xs.push_back(x);
+    ys.push_back(y);
+    zs.push_back(z);
+    if (has_speed) {
+      profile.speed_mps.push_back(speed);
+    }
+  }
+
+  Expected<std::optional<Raster>> slope = read_optional_grid(dir / "grid" / "slope.asc");
+  if (!slope) {
+    return slope.error();
+  }
+  Expected<std::optional<Raster>> elevation = read_optional_grid(dir / "grid" / "elevation.asc");
+  if (!elevation) {
+    return elevation.error();
+  }
+  if (has_z) {
+    profile.elevation_m = zs;
+  } else if (elevation->has_value()) {
+    const Raster& e = **elevation;
+    for (std::size_t i = 0; i < xs.size(); ++i) {
+      profile.elevation_m.push_back(
+          sample(e.geometry, xs[i], ys[i], [&](int cx, int cy) { return cell_value(e, cx, cy); }));
+    }
+  }
+  if (slope->has_value()) {
+    profile.slope_source = SlopeSource::kSlopeGrid;
+    const Raster& s = **slope;
+    for (std::size_t i = 0; i < xs.size(); ++i) {
+      profile.slope_deg.push_back(
+          sample(s.geometry, xs[i], ys[i], [&](int cx, int cy) { return cell_value(s, cx, cy); }));
+    }
+  } else if (elevation->has_value()) {
+    profile.slope_source = SlopeSource::kElevationGrid;
+    const Raster& e = **elevation;
+    for (std::size_t i = 0; i < xs.size(); ++i) {
+      profile.slope_deg.push_back(
+          sample(e.geometry, xs[i], ys[i], [&](int cx, int cy) { return slope_of_cell(e, cx, cy); }));
+    }
+  }
+  return profile;
+}
+
+}  // namespace ridgeline::report

@@ -1,0 +1,611 @@
+#include "ridgeline/report/RunReport.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "Base64.hpp"
+#include "Html.hpp"
+#include "ProfilePlot.hpp"
+#include "ridgeline/report/RouteProfile.hpp"
+#include "ridgeline/terrain/AtomicFile.hpp"
+
+namespace ridgeline::report {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;  // keeps the files' key order (timings run in stage order)
+
+constexpr char kCss[] = R"css(
+body{font-family:system-ui,-apple-system,"Segoe UI",Roboto,sans-serif;margin:0 auto;max-width:1120px;padding:16px 24px;color:#1d1d1f;background:#fafafa}
+h1{font-size:1.6em;margin:0.2em 0;display:flex;align-items:center;gap:12px;flex-wrap:wrap}
+h2{font-size:1.2em;margin-top:1.6em;border-bottom:1px solid #d0d0d0;padding-bottom:4px}
+h3{font-size:1em;margin:1em 0 0.4em}
+.badge{display:inline-block;padding:3px 12px;border-radius:12px;color:#fff;font-size:0.7em;font-weight:600;letter-spacing:0.02em}
+.badge.ok{background:#1e8e3e}
+.badge.fail{background:#c5221f}
+.reason{color:#c5221f;font-weight:600}
+.meta{color:#555;margin:0.2em 0}
+table{border-collapse:collapse;font-size:0.9em;background:#fff;margin:0.4em 0}
+th,td{border:1px solid #d8d8d8;padding:3px 10px;text-align:left;vertical-align:top}
+th{background:#f0f0f0}
+td.num{text-align:right;font-variant-numeric:tabular-nums}
+td.key{font-family:ui-monospace,Menlo,Consolas,monospace}
+tr.bad td{background:#fdecea}
+.figures{display:flex;flex-wrap:wrap;gap:12px}
+figure{margin:0;background:#fff;border:1px solid #d8d8d8;padding:6px;max-width:100%}
+figure img{max-width:100%;height:auto;display:block}
+figure.wide{flex:1 1 100%}
+figure.third{flex:1 1 30%}
+figure.half{flex:1 1 45%}
+figcaption{font-size:0.85em;color:#555;margin-top:4px}
+svg.plot{max-width:100%;height:auto;background:#fff;border:1px solid #d8d8d8}
+.notes{color:#555;font-size:0.9em}
+footer{margin-top:2em;color:#888;font-size:0.8em}
+)css";
+
+struct Page {
+  std::string body;
+  std::vector<std::string> notes;  // parts left out, shown at the end
+};
+
+std::string read_bytes(const fs::path& path, bool& ok) {
+  std::ifstream in(path, std::ios::binary);
+  ok = static_cast<bool>(in);
+  if (!ok) {
+    return {};
+  }
+  std::ostringstream out;
+  out << in.rdbuf();
+  ok = !in.bad();
+  return out.str();
+}
+
+bool file_exists(const fs::path& path) {
+  std::error_code ec;
+  return fs::exists(path, ec);
+}
+
+// The 1-based line of a byte offset in `text`.
+int line_of(const std::string& text, std::size_t byte) {
+  const std::size_t end = std::min(byte, text.size());
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(end), '\n'));
+}
+
+// A JSON file, or nullopt when it does not exist; parse errors name the file and line.
+Expected<std::optional<Json>> read_json(const fs::path& path, bool required) {
+  const std::string name = path.string();
+  if (!file_exists(path)) {
+    if (required) {
+      return Error{ErrorCode::kIo, name + ": no such file"};
+    }
+    return std::optional<Json>();
+  }
+  bool ok = false;
+  const std::string text = read_bytes(path, ok);
+  if (!ok) {
+    return Error{ErrorCode::kIo, name + ": " + std::strerror(errno)};
+  }
+  try {
+    return std::optional<Json>(Json::parse(text));
+  } catch (const Json::parse_error& e) {
+    const std::size_t byte = e.byte > 0 ? e.byte - 1 : 0;
+    std::string what = e.what();
+    const std::size_t colon = what.rfind(": ");
+    if (colon != std::string::npos) {
+      what = what.substr(colon + 2);
+    }
+    return Error{ErrorCode::kParse,
+                 name + ": line " + std::to_string(line_of(text, byte)) + ": not valid JSON: " + what};
+  }
+}
+
+bool is_scalar(const Json& j) { return j.is_primitive(); }
+
+// A scalar (or a compact array) as table-cell text, not yet escaped.
+std::string value_text(const Json& j) {
+  if (j.is_null()) {
+    return "\u2014";
+  }
+  if (j.is_string()) {
+    return j.get<std::string>();
+  }
+  if (j.is_boolean()) {
+    return j.get<bool>() ? "true" : "false";
+  }
+  if (j.is_number_integer() || j.is_number_unsigned()) {
+    return j.dump();
+  }
+  if (j.is_number()) {
+    return format_number(j.get<double>());
+  }
+  if (j.is_array()) {
+    std::string s = "[";
+    for (std::size_t i = 0; i < j.size(); ++i) {
+      s += (i ? ", " : "") + value_text(j[i]);
+    }
+    return s + "]";
+  }
+  return j.dump();
+}
+
+// A short array of scalars reads best on one line.
+bool is_compact_array(const Json& j) {
+  if (!j.is_array() || j.size() > 16) {
+    return false;
+  }
+  return std::all_of(j.begin(), j.end(), [](const Json& e) { return is_scalar(e) || (e.is_array() && e.size() <= 4 && std::all_of(e.begin(), e.end(), is_scalar)); });
+}
+
+void flatten(const Json& j, const std::string& prefix, std::vector<std::pair<std::string, const Json*>>& rows) {
+  if (j.is_object() && !j.empty()) {
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      flatten(it.value(), prefix.empty() ? it.key() : prefix + "." + it.key(), rows);
+    }
+  } else if (j.is_array() && !j.empty() && !is_compact_array(j)) {
+    for (std::size_t i = 0; i < j.size(); ++i) {
+      flatten(j[i], prefix + "." + std::to_string(i), rows);
+    }
+  } else {
+    rows.emplace_back(prefix, &j);
+  }
+}
+
+std::string cell_class(const Json& j) { return j.is_number() ? " class=\"num\"" : ""; }
+
+// A two-column table of an object flattened to dotted keys.
+std::string nested_table(const Json& object) {
+  std::vector<std::pair<std::string, const Json*>> rows;
+  flatten(object, "", rows);
+  std::string html = "<table>\n<tr><th>key</th><th>value</th><th>unit</th></tr>\n";
+  for (const auto& [key, value] : rows) {
+    const std::string leaf = key.substr(key.rfind('.') == std::string::npos ? 0 : key.rfind('.') + 1);
+    html += "<tr><td class=\"key\">" + escape_html(key) + "</td><td" + cell_class(*value) + ">" +
+            escape_html(value_text(*value)) + "</td><td>" + escape_html(unit_of_key(leaf)) + "</td></tr>\n";
+  }
+  return html + "</table>\n";
+}
+
+// Width and height from a PNG's IHDR chunk; false when `bytes` is no PNG.
+bool png_size(const std::string& bytes, int& width, int& height) {
+  static const char kSignature[] = "\x89PNG\r\n\x1a\n";
+  if (bytes.size() < 24 || bytes.compare(0, 8, kSignature, 8) != 0 || bytes.compare(12, 4, "IHDR") != 0) {
+    return false;
+  }
+  const auto be32 = [&](std::size_t at) {
+    std::uint32_t v = 0;
+    for (std::size_t i = 0; i < 4; ++i) {
+      v = (v << 8) | static_cast<unsigned char>(bytes[at + i]);
+    }
+    return static_cast<int>(v);
+  };
+  width = be32(16);
+  height = be32(20);
+  return width > 0 && height > 0;
+}
+
+// A <figure> with the PNG at `path` as a data: URI, or "" (with a note) when it cannot be embedded.
+std::string figure(const fs::path& path, const std::string& caption, const std::string& css_class,
+                   const ReportParams& params, Page& page) {
+  const std::string name = path.filename().string();
+  std::error_code ec;
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (ec) {
+    page.notes.push_back(caption + ": cannot read " + path.string());
+    return "";
+  }
+  if (size > params.max_image_bytes) {
+    page.notes.push_back(caption + ": " + std::to_string(size) + " bytes, over the limit of " +
+                         std::to_string(params.max_image_bytes) + " bytes, left out");
+    return "";
+  }
+  bool ok = false;
+  const std::string bytes = read_bytes(path, ok);
+  int width = 0;
+  int height = 0;
+  if (!ok) {
+    page.notes.push_back(caption + ": cannot read " + path.string());
+    return "";
+  }
+  if (!png_size(bytes, width, height)) {
+    page.notes.push_back(caption + ": " + path.string() + " is not a PNG, left out");
+    return "";
+  }
+  return "<figure class=\"" + css_class + "\"><img alt=\"" + escape_html(caption) + "\" width=\"" +
+         std::to_string(width) + "\" height=\"" + std::to_string(height) + "\" src=\"data:image/png;base64," +
+         base64_encode(bytes) + "\"><figcaption>" + escape_html(caption) + "</figcaption></figure>\n";
+}
+
+// frames/frame_*.png in frame order (by the number in the name, then by name).
+std::vector<fs::path> frame_files(const fs::path& frames_dir) {
+  std::vector<std::pair<long long, fs::path>> frames;
+  std::error_code ec;
+  if (!fs::is_directory(frames_dir, ec)) {
+    return {};
+  }
+  for (const auto& entry : fs::directory_iterator(frames_dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() > 10 && name.rfind("frame_", 0) == 0 && name.compare(name.size() - 4, 4, ".png") == 0) {
+      const std::string digits = name.substr(6, name.size() - 10);
+      long long number = -1;
+      if (!digits.empty() && std::all_of(digits.begin(), digits.end(), [](unsigned char c) { return std::isdigit(c); })) {
+        number = std::stoll(digits.substr(0, 18));
+      }
+      frames.emplace_back(number, entry.path());
+    }
+  }
+  std::sort(frames.begin(), frames.end());
+  std::vector<fs::path> paths;
+  for (auto& f : frames) {
+    paths.push_back(std::move(f.second));
+  }
+  return paths;
+}
+
+std::vector<fs::path> grid_images(const fs::path& grid_dir) {
+  std::vector<fs::path> images;
+  std::error_code ec;
+  if (!fs::is_directory(grid_dir, ec)) {
+    return images;
+  }
+  for (const auto& entry : fs::directory_iterator(grid_dir, ec)) {
+    if (entry.path().extension() == ".png" && entry.is_regular_file(ec)) {
+      images.push_back(entry.path());
+    }
+  }
+  std::sort(images.begin(), images.end());
+  return images;
+}
+
+void images_section(const fs::path& dir, const ReportParams& params, Page& page) {
+  std::string overview;
+  for (const auto& [file, caption] : std::vector<std::pair<std::string, std::string>>{
+           {"summary.png", "overview (summary.png)"},
+           {"run.png", "route, obstacles and clearance (run.png)"},
+           {"frames/summary.png", "rendered summary (frames/summary.png)"}}) {
+    if (file_exists(dir / file)) {
+      overview += figure(dir / file, caption, "half", params, page);
+    }
+  }
+  std::string frames;
+  const std::vector<fs::path> all_frames = frame_files(dir / "frames");
+  if (!all_frames.empty()) {
+    std::vector<std::pair<std::size_t, std::string>> picks = {{0, "first frame"}};
+    if (all_frames.size() > 2) {
+      picks.emplace_back(all_frames.size() / 2, "middle frame");
+    }
+    if (all_frames.size() > 1) {
+      picks.emplace_back(all_frames.size() - 1, "last frame");
+    }
+    for (const auto& [index, label] : picks) {
+      frames += figure(all_frames[index], label + " (" + all_frames[index].filename().string() + ", " +
+                                              std::to_string(index + 1) + " of " + std::to_string(all_frames.size()) +
+                                              ")",
+                       "third", params, page);
+    }
+  }
+  std::string grids;
+  for (const fs::path& image : grid_images(dir / "grid")) {
+    grids += figure(image, "grid/" + image.filename().string(), "half", params, page);
+  }
+  if (overview.empty() && frames.empty() && grids.empty()) {
+    page.notes.push_back("images: no summary.png, run.png, frames/frame_*.png or grid/*.png");
+    return;
+  }
+  page.body += "<h2>Images</h2>\n";
+  if (!overview.empty()) {
+    page.body += "<div class=\"figures\">\n" + overview + "</div>\n";
+  }
+  if (!frames.empty()) {
+    page.body += "<h3>Rendered frames</h3>\n<div class=\"figures\">\n" + frames + "</div>\n";
+  }
+  if (!grids.empty()) {
+    page.body += "<h3>Traversability</h3>\n<div class=\"figures\">\n" + grids + "</div>\n";
+  }
+}
+
+void metrics_section(const Json& run, Page& page) {
+  std::string rows;
+  for (auto it = run.begin(); it != run.end(); ++it) {
+    const Json& v = it.value();
+    if (!is_scalar(v) && !(v.is_array() && v.size() <= 4 && std::all_of(v.begin(), v.end(), is_scalar))) {
+      continue;
+    }
+    rows += "<tr><td class=\"key\">" + escape_html(it.key()) + "</td><td" + cell_class(v) + ">" +
+            escape_html(value_text(v)) + "</td><td>" + escape_html(unit_of_key(it.key())) + "</td></tr>\n";
+  }
+  if (rows.empty()) {
+    page.notes.push_back("metrics: run.json has no scalar values");
+    return;
+  }
+  page.body += "<h2>Metrics</h2>\n<table class=\"metrics\">\n<tr><th>metric</th><th>value</th><th>unit</th></tr>\n" +
+               rows + "</table>\n";
+}
+
+Status profile_section(const fs::path& dir, const ReportParams& params, Page& page) {
+  Expected<RouteProfile> profile = read_route_profile(dir.string());
+  if (!profile) {
+    return profile.error();
+  }
+  if (profile->distance_m.empty()) {
+    page.notes.push_back("route profile: no trajectory.csv (or no rows in it)");
+    return Status();
+  }
+  const auto any_finite = [](const std::vector<double>& v) {
+    return std::any_of(v.begin(), v.end(), [](double d) { return std::isfinite(d); });
+  };
+  std::vector<PlotSeries> series;
+  if (any_finite(profile->elevation_m)) {
+    series.push_back({"elevation", "m", "#1f6fb4", profile->elevation_m});
+  } else {
+    page.notes.push_back("route profile: no elevation (no z column and no grid/elevation.asc)");
+  }
+  if (any_finite(profile->slope_deg)) {
+    series.push_back({"slope", "deg", "#d2691e", profile->slope_deg});
+  } else {
+    page.notes.push_back("route profile: no slope (no grid/slope.asc or grid/elevation.asc under the route)");
+  }
+  if (any_finite(profile->speed_mps)) {
+    series.push_back({"speed", "m/s", "#2a9d3a", profile->speed_mps});
+  } else {
+    page.notes.push_back("route profile: no speed column in trajectory.csv");
+  }
+  if (series.empty()) {
+    return Status();
+  }
+  std::string caption = "Against the distance driven along the route (cumulative xy distance of trajectory.csv, " +
+                        format_number(profile->distance_m.back()) + " m over " +
+                        std::to_string(profile->distance_m.size()) + " rows).";
+  if (profile->slope_source == SlopeSource::kSlopeGrid) {
+    caption += " Slope sampled from grid/slope.asc.";
+  } else if (profile->slope_source == SlopeSource::kElevationGrid) {
+    caption += " Slope from grid/elevation.asc by central differences.";
+  }
+  if (profile->distance_m.size() > params.max_plot_points) {
+    caption += " Each curve is reduced to at most " + std::to_string(params.max_plot_points) +
+               " points (the minimum and maximum of equal intervals).";
+  }
+  page.body += "<h2>Route profile</h2>\n<p class=\"meta\">" + escape_html(caption) + "</p>\n";
+  page.body += render_profile_plot(profile->distance_m, series, "distance driven along the route [m]",
+                                   params.max_plot_points);
+  return Status();
+}
+
+Status events_section(const fs::path& dir, const ReportParams& params, Page& page) {
+  const fs::path path = dir / "events.json";
+  Expected<std::optional<Json>> events = read_json(path, false);
+  if (!events) {
+    return events.error();
+  }
+  if (!events->has_value()) {
+    page.notes.push_back("events: no events.json");
+    return Status();
+  }
+  const Json& list = **events;
+  if (!list.is_array()) {
+    return Error{ErrorCode::kParse, path.string() + ": line 1: expected a JSON array of events"};
+  }
+  std::vector<std::pair<std::string, int>> counts;
+  std::string rows;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const Json& e = list[i];
+    if (!e.is_object()) {
+      return Error{ErrorCode::kParse, path.string() + ": event " + std::to_string(i) + " is not a JSON object"};
+    }
+    const std::string type = e.contains("type") ? value_text(e["type"]) : "(no type)";
+    auto count = std::find_if(counts.begin(), counts.end(), [&](const auto& c) { return c.first == type; });
+    if (count == counts.end()) {
+      counts.emplace_back(type, 1);
+    } else {
+      ++count->second;
+    }
+    if (i >= params.max_event_rows) {
+      continue;
+    }
+    std::string details;
+    for (auto it = e.begin(); it != e.end(); ++it) {
+      if (it.key() == "t" || it.key() == "type") {
+        continue;
+      }
+      details += (details.empty() ? "" : ", ") + it.key() + " = " + value_text(it.value());
+      const std::string unit = unit_of_key(it.key());
+      if (!unit.empty() && it.value().is_number()) {
+        details += " " + unit;
+      }
+    }
+    const bool bad = type == "collision" || type == "margin_violation" || type == "local_minimum";
+    rows += std::string("<tr") + (bad ? " class=\"bad\"" : "") + "><td class=\"num\">" +
+            (e.contains("t") ? escape_html(value_text(e["t"])) : "\u2014") + "</td><td>" + escape_html(type) +
+            "</td><td>" + escape_html(details) + "</td></tr>\n";
+  }
+  if (list.size() > params.max_event_rows) {
+    rows += "<tr><td></td><td colspan=\"2\">\u2026 " + std::to_string(list.size() - params.max_event_rows) +
+            " more events not shown</td></tr>\n";
+  }
+  page.body += "<h2>Events</h2>\n";
+  if (list.empty()) {
+    page.body += "<p class=\"meta\">No events.</p>\n";
+    return Status();
+  }
+  std::string summary;
+  for (const auto& [type, n] : counts) {
+    summary += (summary.empty() ? "" : ", ") + type + ": " + std::to_string(n);
+  }
+  page.body += "<p class=\"meta\">" + escape_html(std::to_string(list.size()) + " events (" + summary + ")") +
+               "</p>\n<table class=\"events\">\n<tr><th>t [s]</th><th>type</th><th>details</th></tr>\n" + rows +
+               "</table>\n";
+  return Status();
+}
+
+void timings_section(const Json& run, Page& page) {
+  if (!run.contains("timings") || !run["timings"].is_object() || run["timings"].empty()) {
+    page.notes.push_back("timings: run.json has no timings");
+    return;
+  }
+  const Json& timings = run["timings"];
+  double total = 0.0;
+  std::optional<double> stated_total;
+  for (auto it = timings.begin(); it != timings.end(); ++it) {
+    if (!it.value().is_number()) {
+      continue;
+    }
+    if (it.key() == "total" || it.key() == "total_s") {
+      stated_total = it.value().get<double>();
+    } else {
+      total += it.value().get<double>();
+    }
+  }
+  const double denominator = stated_total.value_or(total);
+  std::string rows;
+  for (auto it = timings.begin(); it != timings.end(); ++it) {
+    const Json& v = it.value();
+    std::string share;
+    if (v.is_number() && denominator > 0.0) {
+      char buffer[32];
+      std::snprintf(buffer, sizeof buffer, "%.1f %%", 100.0 * v.get<double>() / denominator);
+      share = buffer;
+    }
+    rows += "<tr><td class=\"key\">" + escape_html(it.key()) + "</td><td" + cell_class(v) + ">" +
+            escape_html(value_text(v)) + "</td><td class=\"num\">" + escape_html(share) + "</td></tr>\n";
+  }
+  if (!stated_total) {
+    rows += "<tr><th>total</th><td class=\"num\">" + escape_html(format_number(total)) +
+            "</td><td class=\"num\">100.0 %</td></tr>\n";
+  }
+  page.body += "<h2>Timings</h2>\n<table class=\"timings\">\n<tr><th>stage</th><th>time [s]</th><th>share</th></tr>\n" +
+               rows + "</table>\n";
+}
+
+void objects_section(const Json& run, Page& page) {
+  if (run.contains("parameters") && run["parameters"].is_object()) {
+    page.body += "<h2>Parameters</h2>\n" + nested_table(run["parameters"]);
+  } else {
+    page.notes.push_back("parameters: run.json has no parameters");
+  }
+  std::string details;
+  for (auto it = run.begin(); it != run.end(); ++it) {
+    if (it.key() == "parameters" || it.key() == "timings") {
+      continue;
+    }
+    const Json& v = it.value();
+    if (v.is_object() || (v.is_array() && !(v.size() <= 4 && std::all_of(v.begin(), v.end(), is_scalar)))) {
+      details += "<h3>" + escape_html(it.key()) + "</h3>\n";
+      Json wrapped = Json::object();
+      wrapped[it.key()] = v;
+      details += nested_table(wrapped);
+    }
+  }
+  if (!details.empty()) {
+    page.body += "<h2>Run details</h2>\n" + details;
+  }
+}
+
+std::string string_or(const Json& run, const char* key, const std::string& fallback) {
+  return run.contains(key) && run[key].is_string() && !run[key].get<std::string>().empty() ? run[key].get<std::string>()
+                                                                                            : fallback;
+}
+
+std::string header(const fs::path& dir, const Json& run, std::string& title) {
+  std::string dir_name = dir.filename().string();
+  if (dir_name.empty() || dir_name == ".") {
+    dir_name = fs::absolute(dir).lexically_normal().parent_path().filename().string();
+  }
+  const std::string scene = string_or(run, "scene", "");
+  title = string_or(run, "name", scene.empty() ? dir_name : fs::path(scene).stem().string());
+  const std::string status = string_or(run, "status", "unknown");
+  const bool reached = status == "reached";
+  std::string html = "<header>\n<h1>" + escape_html(title) + " <span class=\"badge " + (reached ? "ok" : "fail") +
+                     "\">" + escape_html(status) + "</span>";
+  const std::string reason = string_or(run, "reason", "");
+  if (!reached && !reason.empty()) {
+    html += " <span class=\"reason\">" + escape_html(reason) + "</span>";
+  }
+  html += "</h1>\n";
+  if (!scene.empty()) {
+    html += "<p class=\"meta\">scene: " + escape_html(scene) + "</p>\n";
+  }
+  if (run.contains("terrain") && run["terrain"].is_object()) {
+    std::string terrain;
+    for (auto it = run["terrain"].begin(); it != run["terrain"].end(); ++it) {
+      if (is_scalar(it.value())) {
+        const std::string unit = unit_of_key(it.key());
+        terrain += (terrain.empty() ? "" : ", ") + it.key() + " " + value_text(it.value()) +
+                   (unit.empty() || !it.value().is_number() ? "" : " " + unit);
+      }
+    }
+    if (!terrain.empty()) {
+      html += "<p class=\"meta\">terrain: " + escape_html(terrain) + "</p>\n";
+    }
+  }
+  html += "<p class=\"meta\">run directory: " + escape_html(dir_name) + "</p>\n</header>\n";
+  return html;
+}
+
+}  // namespace
+
+Expected<std::string> build_run_report(const std::string& run_dir, const ReportParams& params) {
+  const fs::path dir(run_dir);
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) {
+    return Error{ErrorCode::kIo, run_dir + ": not a run directory (no such directory)"};
+  }
+  const fs::path run_path = dir / "run.json";
+  Expected<std::optional<Json>> run_file = read_json(run_path, true);
+  if (!run_file) {
+    return run_file.error();
+  }
+  const Json& run = **run_file;
+  if (!run.is_object()) {
+    return Error{ErrorCode::kParse, run_path.string() + ": line 1: expected a JSON object"};
+  }
+
+  Page page;
+  std::string title;
+  page.body += header(dir, run, title);
+  images_section(dir, params, page);
+  metrics_section(run, page);
+  for (const Status& s : {profile_section(dir, params, page), events_section(dir, params, page)}) {
+    if (!s) {
+      return s.error();
+    }
+  }
+  timings_section(run, page);
+  objects_section(run, page);
+  if (!page.notes.empty()) {
+    page.body += "<h2>Not in this report</h2>\n<ul class=\"notes\">\n";
+    for (const std::string& note : page.notes) {
+      page.body += "<li>" + escape_html(note) + "</li>\n";
+    }
+    page.body += "</ul>\n";
+  }
+
+  std::string html = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+                     "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n<title>" +
+                     escape_html("ridgeline run: " + title) + "</title>\n<style>" + kCss + "</style>\n</head>\n<body>\n";
+  html += page.body;
+  html += "<footer>Written by ridgeline from the files of the run directory.</footer>\n</body>\n</html>\n";
+  return html;
+}
+
+Status write_run_report(const std::string& run_dir, const ReportParams& params) {
+  Expected<std::string> html = build_run_report(run_dir, params);
+  if (!html) {
+    return html.error();
+  }
+  return write_file_atomically((fs::path(run_dir) / "report.html").string(), *html);
+}
+
+}  // namespace ridgeline::report
