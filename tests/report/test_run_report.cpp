@@ -298,6 +298,10 @@ TEST(RunReport, FullRunHasBadgeMetricsImagesPlotAndTables) {
   for (const char* label : {"elevation [m]", "slope [deg]", "speed [m/s]", "distance driven along the route [m]"}) {
     EXPECT_GE(count(page, label), 1u) << label;
   }
+  // The violation and the goal are marked across all three panels, in the legend too.
+  EXPECT_EQ(count(page, "<title>margin violation at "), 3u);
+  EXPECT_EQ(count(page, "<title>goal reached at "), 3u);
+  EXPECT_EQ(count(page, ">margin violation</text>"), 1u);
   // Speed and elevation increase along the route: the curves go up (SVG y down).
   EXPECT_LT(lines[0].back().second, lines[0].front().second);
   EXPECT_LT(lines[2].back().second, lines[2].front().second);

@@ -116,10 +116,19 @@ std::vector<std::size_t> decimate_min_max(const std::vector<double>& y, std::siz
 }
 
 std::string render_profile_plot(const std::vector<double>& x, const std::vector<PlotSeries>& series,
-                                const std::string& x_label, std::size_t max_points) {
+                                const std::string& x_label, std::size_t max_points,
+                                const std::vector<PlotMarker>& markers) {
   const std::size_t panels = std::max<std::size_t>(series.size(), 1);
+  std::vector<std::pair<std::string, std::string>> marker_kinds;
+  for (const PlotMarker& m : markers) {
+    if (std::none_of(marker_kinds.begin(), marker_kinds.end(), [&](const auto& k) { return k.first == m.label; })) {
+      marker_kinds.emplace_back(m.label, m.color);
+    }
+  }
+  // A second legend row for the markers.
+  const double plot_top = kTop + (marker_kinds.empty() ? 0.0 : 22.0);
   const double plot_width = kWidth - kLeft - kRight;
-  const double height = kTop + panels * kPanelHeight + (panels - 1) * kGap + kBottom;
+  const double height = plot_top + panels * kPanelHeight + (panels - 1) * kGap + kBottom;
 
   double x_max = 0.0;
   for (const double v : x) {
@@ -144,11 +153,18 @@ std::string render_profile_plot(const std::vector<double>& x, const std::vector<
     svg += "<text x=\"" + px(lx + 34) + "\" y=\"22\">" + escape_html(series[i].label) + " [" +
            escape_html(series[i].unit) + "]</text>\n";
   }
+  double lx = kLeft;
+  for (const auto& [label, color] : marker_kinds) {
+    svg += "<line x1=\"" + px(lx + 14) + "\" y1=\"32\" x2=\"" + px(lx + 14) + "\" y2=\"48\" stroke=\"" +
+           escape_html(color) + "\" stroke-width=\"1.5\" stroke-dasharray=\"4 3\"/>";
+    svg += "<text x=\"" + px(lx + 34) + "\" y=\"44\">" + escape_html(label) + "</text>\n";
+    lx += 50.0 + 7.0 * static_cast<double>(label.size());
+  }
   svg += "</g>\n";
 
   for (std::size_t p = 0; p < series.size(); ++p) {
     const PlotSeries& s = series[p];
-    const double top = kTop + p * (kPanelHeight + kGap);
+    const double top = plot_top + p * (kPanelHeight + kGap);
     const double bottom = top + kPanelHeight;
     double lo = std::numeric_limits<double>::infinity();
     double hi = -std::numeric_limits<double>::infinity();
@@ -183,6 +199,15 @@ std::string render_profile_plot(const std::vector<double>& x, const std::vector<
     }
     svg += "<rect x=\"" + px(kLeft) + "\" y=\"" + px(top) + "\" width=\"" + px(plot_width) + "\" height=\"" +
            px(kPanelHeight) + "\" fill=\"none\" stroke=\"#333333\"/>\n";
+    for (const PlotMarker& m : markers) {
+      if (!std::isfinite(m.x) || m.x < x_axis.lo || m.x > x_axis.hi) {
+        continue;
+      }
+      const double xx = to_px_x(m.x);
+      svg += "<line x1=\"" + px(xx) + "\" y1=\"" + px(top) + "\" x2=\"" + px(xx) + "\" y2=\"" + px(bottom) +
+             "\" stroke=\"" + escape_html(m.color) + "\" stroke-width=\"1\" stroke-dasharray=\"4 3\"><title>" +
+             escape_html(m.label + " at " + fixed(m.x, 1) + " m") + "</title></line>\n";
+    }
     svg += "<text transform=\"translate(" + px(18) + "," + px(top + kPanelHeight / 2) +
            ") rotate(-90)\" text-anchor=\"middle\">" + escape_html(s.label) + " [" + escape_html(s.unit) +
            "]</text>\n";
@@ -205,7 +230,7 @@ std::string render_profile_plot(const std::vector<double>& x, const std::vector<
     }
     svg += "</g>\n";
   }
-  const double axis_title_y = kTop + panels * kPanelHeight + (panels - 1) * kGap + 44.0;
+  const double axis_title_y = plot_top + panels * kPanelHeight + (panels - 1) * kGap + 44.0;
   svg += "<text x=\"" + px(kLeft + plot_width / 2) + "\" y=\"" + px(axis_title_y) + "\" text-anchor=\"middle\">" +
          escape_html(x_label) + "</text>\n";
   svg += "</svg>\n";

@@ -151,6 +151,7 @@ Expected<RouteProfile> read_route_profile(const std::string& run_dir) {
   }
   const bool has_z = column.count("z") != 0;
   const bool has_speed = column.count("speed") != 0;
+  const bool has_t = column.count("t") != 0;
 
   std::vector<double> xs;
   std::vector<double> ys;
@@ -181,8 +182,9 @@ Expected<RouteProfile> read_route_profile(const std::string& run_dir) {
     double y = 0.0;
     double z = NAN;
     double speed = NAN;
+    double t = NAN;
     for (const Status& s : {number("x", x), number("y", y), has_z ? number("z", z) : Status(),
-                            has_speed ? number("speed", speed) : Status()}) {
+                            has_speed ? number("speed", speed) : Status(), has_t ? number("t", t) : Status()}) {
       if (!s) {
         return s.error();
       }
@@ -197,6 +199,9 @@ Expected<RouteProfile> read_route_profile(const std::string& run_dir) {
     zs.push_back(z);
     if (has_speed) {
       profile.speed_mps.push_back(speed);
+    }
+    if (has_t) {
+      profile.time_s.push_back(t);
     }
   }
 

@@ -335,7 +335,48 @@ void metrics_section(const Json& run, Page& page) {
                rows + "</table>\n";
 }
 
-Status profile_section(const fs::path& dir, const ReportParams& params, Page& page) {
+// The distance driven at time t, interpolated in the trajectory's times; NaN outside them.
+double distance_at(const RouteProfile& profile, double t) {
+  const std::vector<double>& times = profile.time_s;
+  if (times.empty() || !(t >= times.front() && t <= times.back())) {
+    return NAN;
+  }
+  const std::size_t hi = static_cast<std::size_t>(std::lower_bound(times.begin(), times.end(), t) - times.begin());
+  if (hi == 0 || times[hi] == t) {
+    return profile.distance_m[hi];
+  }
+  const double f = (t - times[hi - 1]) / (times[hi] - times[hi - 1]);
+  return profile.distance_m[hi - 1] + f * (profile.distance_m[hi] - profile.distance_m[hi - 1]);
+}
+
+// Dashed lines in the profile plot where the notable events happened.
+std::vector<PlotMarker> event_markers(const RouteProfile& profile, const Json* events, std::size_t max_markers) {
+  static const std::vector<std::pair<std::string, std::pair<const char*, const char*>>> kKinds = {
+      {"collision", {"collision", "#c5221f"}},
+      {"margin_violation", {"margin violation", "#e37400"}},
+      {"local_minimum", {"local minimum", "#8e24aa"}},
+      {"replan", {"replan", "#5f6368"}},
+      {"goal_reached", {"goal reached", "#1e8e3e"}}};
+  std::vector<PlotMarker> markers;
+  if (events == nullptr || !std::is_sorted(profile.time_s.begin(), profile.time_s.end())) {
+    return markers;
+  }
+  for (const Json& e : *events) {
+    if (markers.size() >= max_markers || !e.contains("t") || !e["t"].is_number() || !e.contains("type") ||
+        !e["type"].is_string()) {
+      continue;
+    }
+    const std::string type = e["type"].get<std::string>();
+    const auto kind = std::find_if(kKinds.begin(), kKinds.end(), [&](const auto& k) { return k.first == type; });
+    const double d = distance_at(profile, e["t"].get<double>());
+    if (kind != kKinds.end() && std::isfinite(d)) {
+      markers.push_back({d, kind->second.first, kind->second.second});
+    }
+  }
+  return markers;
+}
+
+Status profile_section(const fs::path& dir, const Json* events, const ReportParams& params, Page& page) {
   Expected<RouteProfile> profile = read_route_profile(dir.string());
   if (!profile) {
     return profile.error();
@@ -379,32 +420,44 @@ Status profile_section(const fs::path& dir, const ReportParams& params, Page& pa
                " points (the minimum and maximum of equal intervals).";
   }
   page.body += "<h2>Route profile</h2>\n<p class=\"meta\">" + escape_html(caption) + "</p>\n";
+  const std::vector<PlotMarker> markers = event_markers(*profile, events, params.max_event_rows);
+  if (!markers.empty()) {
+    caption += " Dashed lines mark events (see the events table).";
+  }
   page.body += render_profile_plot(profile->distance_m, series, "distance driven along the route [m]",
-                                   params.max_plot_points);
+                                   params.max_plot_points, markers);
   return Status();
 }
 
-Status events_section(const fs::path& dir, const ReportParams& params, Page& page) {
+// events.json as an array of objects, or nullopt when there is none.
+Expected<std::optional<Json>> read_events(const fs::path& dir) {
   const fs::path path = dir / "events.json";
   Expected<std::optional<Json>> events = read_json(path, false);
-  if (!events) {
-    return events.error();
-  }
-  if (!events->has_value()) {
-    page.notes.push_back("events: no events.json");
-    return Status();
+  if (!events || !events->has_value()) {
+    return events;
   }
   const Json& list = **events;
   if (!list.is_array()) {
     return Error{ErrorCode::kParse, path.string() + ": line 1: expected a JSON array of events"};
   }
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    if (!list[i].is_object()) {
+      return Error{ErrorCode::kParse, path.string() + ": event " + std::to_string(i) + " is not a JSON object"};
+    }
+  }
+  return events;
+}
+
+void events_section(const Json* events, const ReportParams& params, Page& page) {
+  if (events == nullptr) {
+    page.notes.push_back("events: no events.json");
+    return;
+  }
+  const Json& list = *events;
   std::vector<std::pair<std::string, int>> counts;
   std::string rows;
   for (std::size_t i = 0; i < list.size(); ++i) {
     const Json& e = list[i];
-    if (!e.is_object()) {
-      return Error{ErrorCode::kParse, path.string() + ": event " + std::to_string(i) + " is not a JSON object"};
-    }
     const std::string type = e.contains("type") ? value_text(e["type"]) : "(no type)";
     auto count = std::find_if(counts.begin(), counts.end(), [&](const auto& c) { return c.first == type; });
     if (count == counts.end()) {
@@ -438,7 +491,7 @@ Status events_section(const fs::path& dir, const ReportParams& params, Page& pag
   page.body += "<h2>Events</h2>\n";
   if (list.empty()) {
     page.body += "<p class=\"meta\">No events.</p>\n";
-    return Status();
+    return;
   }
   std::string summary;
   for (const auto& [type, n] : counts) {
@@ -447,7 +500,6 @@ Status events_section(const fs::path& dir, const ReportParams& params, Page& pag
   page.body += "<p class=\"meta\">" + escape_html(std::to_string(list.size()) + " events (" + summary + ")") +
                "</p>\n<table class=\"events\">\n<tr><th>t [s]</th><th>type</th><th>details</th></tr>\n" + rows +
                "</table>\n";
-  return Status();
 }
 
 void timings_section(const Json& run, Page& page) {
@@ -577,11 +629,15 @@ Expected<std::string> build_run_report(const std::string& run_dir, const ReportP
   page.body += header(dir, run, title);
   images_section(dir, params, page);
   metrics_section(run, page);
-  for (const Status& s : {profile_section(dir, params, page), events_section(dir, params, page)}) {
-    if (!s) {
-      return s.error();
-    }
+  Expected<std::optional<Json>> events = read_events(dir);
+  if (!events) {
+    return events.error();
   }
+  const Json* event_list = events->has_value() ? &**events : nullptr;
+  if (Status s = profile_section(dir, event_list, params, page); !s) {
+    return s.error();
+  }
+  events_section(event_list, params, page);
   timings_section(run, page);
   objects_section(run, page);
   if (!page.notes.empty()) {

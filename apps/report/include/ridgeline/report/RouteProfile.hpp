@@ -16,6 +16,8 @@ enum class SlopeSource {
 
 //! Elevation, slope and speed along the driven route, one entry per trajectory.csv row.
 struct RouteProfile {
+  //! trajectory.csv `t`; empty when the column is missing [s].
+  std::vector<double> time_s;
   //! Cumulative xy distance driven since the first row [m].
   std::vector<double> distance_m;
   //! Vehicle elevation: trajectory.csv `z`, else grid/elevation.asc under (x, y); empty when
@@ -29,7 +31,7 @@ struct RouteProfile {
 };
 
 /**
- * Reads run_dir/trajectory.csv (columns x and y required, z and speed optional) and samples the
+ * Reads run_dir/trajectory.csv (columns x and y required, t, z and speed optional) and samples the
  * slope under each row from grid/slope.asc, or, without it, from grid/elevation.asc (slope =
  * atan(|grad z|) with central differences, one-sided at edges and next to no-data). Samples are
  * bilinear between cell centres; where one of the four cells has no data, the nearest cell is used.
