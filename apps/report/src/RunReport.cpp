@@ -542,7 +542,7 @@ void timings_section(const Json& run, Page& page) {
 }
 
 void objects_section(const Json& run, Page& page) {
-  if (run.contains("parameters") && run["parameters"].is_object()) {
+  if (run.contains("parameters") && run["parameters"].is_object() && !run["parameters"].empty()) {
     page.body += "<h2>Parameters</h2>\n" + nested_table(run["parameters"]);
   } else {
     page.notes.push_back("parameters: run.json has no parameters");
