@@ -30,8 +30,8 @@ class RunDir {
  public:
   RunDir() {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::path(::testing::TempDir()) / (std::string("ridgeline_report_") + info->test_suite_name() + "_" +
-                                             info->name());
+    path_ = fs::path(::testing::TempDir()) /
+            (std::string("ridgeline_report_") + info->test_suite_name() + "_" + info->name());
     fs::remove_all(path_);
     fs::create_directories(path_);
   }
@@ -400,8 +400,7 @@ TEST(RunReport, MalformedFilesAreErrorsNamingFileAndLine) {
   html = build_run_report(dir.str());
   ASSERT_FALSE(html);
   EXPECT_EQ(html.error().code, ErrorCode::kParse);
-  EXPECT_NE(html.error().message.find("trajectory.csv: line 4: column 'x': 'abc' is not a number"),
-            std::string::npos)
+  EXPECT_NE(html.error().message.find("trajectory.csv: line 4: column 'x': 'abc' is not a number"), std::string::npos)
       << html.error().message;
 
   write_text(dir / "trajectory.csv", "t,y\n0,0\n");

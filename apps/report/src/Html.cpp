@@ -11,12 +11,23 @@ std::string escape_html(const std::string& text) {
   out.reserve(text.size());
   for (const char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&#39;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -37,9 +48,9 @@ std::string format_number(double value) {
 
 std::string unit_of_key(const std::string& key) {
   static const std::pair<const char*, const char*> kSuffixes[] = {
-      {"_mps2", "m/s\u00b2"}, {"_mps", "m/s"}, {"_radps", "rad/s"}, {"_degps", "deg/s"}, {"_deg", "deg"},
+      {"_mps2", "m/s\u00b2"}, {"_mps", "m/s"},    {"_radps", "rad/s"}, {"_degps", "deg/s"}, {"_deg", "deg"},
       {"_rad", "rad"},        {"_us", "\u00b5s"}, {"_ms", "ms"},       {"_s", "s"},         {"_m", "m"},
-      {"_m2", "m\u00b2"},     {"_hz", "Hz"},    {"_pct", "%"},        {"_kg", "kg"}};
+      {"_m2", "m\u00b2"},     {"_hz", "Hz"},      {"_pct", "%"},       {"_kg", "kg"}};
   for (const auto& [suffix, unit] : kSuffixes) {
     const std::string s(suffix);
     if (key.size() > s.size() && key.compare(key.size() - s.size(), s.size(), s) == 0) {

@@ -139,9 +139,8 @@ std::string render_profile_plot(const std::vector<double>& x, const std::vector<
   const Axis x_axis = nice_axis(0.0, x_max > 0.0 ? x_max : 1.0, 8);
   const auto to_px_x = [&](double v) { return kLeft + plot_width * (v - x_axis.lo) / (x_axis.hi - x_axis.lo); };
 
-  std::string svg = "<svg class=\"plot\" role=\"img\" viewBox=\"0 0 " + px(kWidth) + " " + px(height) +
-                    "\" width=\"" + px(kWidth) + "\" height=\"" + px(height) +
-                    "\" font-family=\"sans-serif\" font-size=\"12\">\n";
+  std::string svg = "<svg class=\"plot\" role=\"img\" viewBox=\"0 0 " + px(kWidth) + " " + px(height) + "\" width=\"" +
+                    px(kWidth) + "\" height=\"" + px(height) + "\" font-family=\"sans-serif\" font-size=\"12\">\n";
   svg += "<rect x=\"0\" y=\"0\" width=\"" + px(kWidth) + "\" height=\"" + px(height) + "\" fill=\"#ffffff\"/>\n";
 
   // Legend.
@@ -209,8 +208,7 @@ std::string render_profile_plot(const std::vector<double>& x, const std::vector<
              escape_html(m.label + " at " + fixed(m.x, 1) + " m") + "</title></line>\n";
     }
     svg += "<text transform=\"translate(" + px(18) + "," + px(top + kPanelHeight / 2) +
-           ") rotate(-90)\" text-anchor=\"middle\">" + escape_html(s.label) + " [" + escape_html(s.unit) +
-           "]</text>\n";
+           ") rotate(-90)\" text-anchor=\"middle\">" + escape_html(s.label) + " [" + escape_html(s.unit) + "]</text>\n";
     if (has_data) {
       svg += "<polyline fill=\"none\" stroke=\"" + escape_html(s.color) +
              "\" stroke-width=\"1.5\" stroke-linejoin=\"round\" points=\"";

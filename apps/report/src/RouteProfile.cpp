@@ -173,8 +173,8 @@ Expected<RouteProfile> read_route_profile(const std::string& run_dir) {
       char* end = nullptr;
       out = std::strtod(text.c_str(), &end);
       if (text.empty() || *end != '\0') {
-        return Error{ErrorCode::kParse, name + ": line " + std::to_string(line_number) + ": column '" + col +
-                                            "': '" + text + "' is not a number"};
+        return Error{ErrorCode::kParse, name + ": line " + std::to_string(line_number) + ": column '" + col + "': '" +
+                                            text + "' is not a number"};
       }
       return Status();
     };

@@ -147,7 +147,9 @@ bool is_compact_array(const Json& j) {
   if (!j.is_array() || j.size() > 16) {
     return false;
   }
-  return std::all_of(j.begin(), j.end(), [](const Json& e) { return is_scalar(e) || (e.is_array() && e.size() <= 4 && std::all_of(e.begin(), e.end(), is_scalar)); });
+  return std::all_of(j.begin(), j.end(), [](const Json& e) {
+    return is_scalar(e) || (e.is_array() && e.size() <= 4 && std::all_of(e.begin(), e.end(), is_scalar));
+  });
 }
 
 void flatten(const Json& j, const std::string& prefix, std::vector<std::pair<std::string, const Json*>>& rows) {
@@ -166,7 +168,7 @@ void flatten(const Json& j, const std::string& prefix, std::vector<std::pair<std
 
 std::string cell_class(const Json& j) { return j.is_number() ? " class=\"num\"" : ""; }
 
-// A two-column table of an object flattened to dotted keys.
+// A key / value / unit table of an object flattened to dotted keys.
 std::string nested_table(const Json& object) {
   std::vector<std::pair<std::string, const Json*>> rows;
   flatten(object, "", rows);
@@ -241,7 +243,8 @@ std::vector<fs::path> frame_files(const fs::path& frames_dir) {
     if (name.size() > 10 && name.rfind("frame_", 0) == 0 && name.compare(name.size() - 4, 4, ".png") == 0) {
       const std::string digits = name.substr(6, name.size() - 10);
       long long number = -1;
-      if (!digits.empty() && std::all_of(digits.begin(), digits.end(), [](unsigned char c) { return std::isdigit(c); })) {
+      if (!digits.empty() &&
+          std::all_of(digits.begin(), digits.end(), [](unsigned char c) { return std::isdigit(c); })) {
         number = std::stoll(digits.substr(0, 18));
       }
       frames.emplace_back(number, entry.path());
@@ -291,9 +294,9 @@ void images_section(const fs::path& dir, const ReportParams& params, Page& page)
       picks.emplace_back(all_frames.size() - 1, "last frame");
     }
     for (const auto& [index, label] : picks) {
-      frames += figure(all_frames[index], label + " (" + all_frames[index].filename().string() + ", " +
-                                              std::to_string(index + 1) + " of " + std::to_string(all_frames.size()) +
-                                              ")",
+      frames += figure(all_frames[index],
+                       label + " (" + all_frames[index].filename().string() + ", " + std::to_string(index + 1) +
+                           " of " + std::to_string(all_frames.size()) + ")",
                        "third", params, page);
     }
   }
@@ -567,7 +570,7 @@ void objects_section(const Json& run, Page& page) {
 
 std::string string_or(const Json& run, const char* key, const std::string& fallback) {
   return run.contains(key) && run[key].is_string() && !run[key].get<std::string>().empty() ? run[key].get<std::string>()
-                                                                                            : fallback;
+                                                                                           : fallback;
 }
 
 std::string header(const fs::path& dir, const Json& run, std::string& title) {
@@ -648,9 +651,10 @@ Expected<std::string> build_run_report(const std::string& run_dir, const ReportP
     page.body += "</ul>\n";
   }
 
-  std::string html = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
-                     "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n<title>" +
-                     escape_html("ridgeline run: " + title) + "</title>\n<style>" + kCss + "</style>\n</head>\n<body>\n";
+  std::string html =
+      "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+      "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n<title>" +
+      escape_html("ridgeline run: " + title) + "</title>\n<style>" + kCss + "</style>\n</head>\n<body>\n";
   html += page.body;
   html += "<footer>Written by ridgeline from the files of the run directory.</footer>\n</body>\n</html>\n";
   return html;
