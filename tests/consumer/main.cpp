@@ -1,8 +1,10 @@
-// Plans across a small grid with a wall using the installed ridgeline::planning.
+// Plans across a small grid with a wall using the installed ridgeline::planning, and asks the
+// installed ridgeline::report for the report of a missing run directory (an Error, not a crash).
 #include <cstdio>
 
 #include <ridgeline/planning/GridPlanner.hpp>
 #include <ridgeline/planning/PathPruning.hpp>
+#include <ridgeline/report/RunReport.hpp>
 
 int main() {
   ridgeline::terrain::GridGeometry geometry;
@@ -16,6 +18,11 @@ int main() {
   const auto result = planner.plan(ridgeline::terrain::Index(0, 0), ridgeline::terrain::Index(9, 0));
   if (!result.found()) {
     std::printf("no path: %s\n", result.message.c_str());
+    return 1;
+  }
+  const auto report = ridgeline::report::build_run_report("no/such/run");
+  if (report.has_value() || report.error().code != ridgeline::ErrorCode::kIo) {
+    std::printf("report of a missing run directory did not fail with an I/O error\n");
     return 1;
   }
   const auto pruned = ridgeline::planning::prune_path(planner.cost_model(), result.cells);
