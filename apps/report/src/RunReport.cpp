@@ -500,9 +500,10 @@ void events_section(const Json* events, const ReportParams& params, Page& page) 
   for (const auto& [type, n] : counts) {
     summary += (summary.empty() ? "" : ", ") + type + ": " + std::to_string(n);
   }
-  page.body += "<p class=\"meta\">" + escape_html(std::to_string(list.size()) + " events (" + summary + ")") +
-               "</p>\n<table class=\"events\">\n<tr><th>t [s]</th><th>type</th><th>details</th></tr>\n" + rows +
-               "</table>\n";
+  page.body +=
+      "<p class=\"meta\">" +
+      escape_html(std::to_string(list.size()) + (list.size() == 1 ? " event (" : " events (") + summary + ")") +
+      "</p>\n<table class=\"events\">\n<tr><th>t [s]</th><th>type</th><th>details</th></tr>\n" + rows + "</table>\n";
 }
 
 void timings_section(const Json& run, Page& page) {
