@@ -15,6 +15,7 @@ add_library(ridgeline_cli STATIC
   cli/PlanCommand.cpp
   cli/PlanJson.cpp
   cli/RenderCommand.cpp
+  cli/ReportCommand.cpp
   cli/SceneFile.cpp
   cli/SearchOptions.cpp
   cli/SimulateCommand.cpp
@@ -25,7 +26,7 @@ add_library(ridgeline_cli STATIC
 target_include_directories(ridgeline_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(ridgeline_cli PUBLIC cxx_std_17)
 target_link_libraries(ridgeline_cli
-  PUBLIC ridgeline::planning ridgeline::terrain ridgeline::render CLI11::CLI11 nlohmann_json::nlohmann_json
+  PUBLIC ridgeline::planning ridgeline::terrain ridgeline::render ridgeline::report CLI11::CLI11 nlohmann_json::nlohmann_json
   PRIVATE ridgeline_warnings yaml-cpp)
 
 add_executable(ridgeline main.cpp)

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   rc::register_terrain_gen(app, run);
   rc::register_simulate(app, run);
   rc::register_render(app, run);
+  rc::register_report(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

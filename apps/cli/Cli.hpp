@@ -84,5 +84,6 @@ void register_grid(CLI::App& app, Runner& run);
 void register_terrain_gen(CLI::App& app, Runner& run);
 void register_simulate(CLI::App& app, Runner& run);
 void register_render(CLI::App& app, Runner& run);
+void register_report(CLI::App& app, Runner& run);
 
 }  // namespace ridgeline::cli
