@@ -14,7 +14,8 @@ struct ReportParams {
   std::size_t max_plot_points{1000};
   //! Images larger than this are left out of the page (and named in its notes) [bytes].
   std::size_t max_image_bytes{std::size_t{8} << 20};
-  //! Most rows of the events table; the rest are counted in a closing row [rows].
+  //! Most rows of the events table (the rest are counted in a closing row) and most event markers
+  //! in the profile plot [rows].
   std::size_t max_event_rows{500};
 };
 
