@@ -2,6 +2,8 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 
+# The run report library (report.html) and the facade that uses it.
+add_subdirectory(report)
 add_subdirectory(pipeline)
 
 # `ridgeline demo` carries its scene in the executable, so it runs from any directory.
@@ -21,6 +23,7 @@ add_library(ridgeline_cli STATIC
   cli/PlanCommand.cpp
   cli/PlanJson.cpp
   cli/RenderCommand.cpp
+  cli/ReportCommand.cpp
   cli/SearchOptions.cpp
   cli/RunCommand.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/DemoScene.cpp
@@ -30,7 +33,8 @@ add_library(ridgeline_cli STATIC
 target_include_directories(ridgeline_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(ridgeline_cli PUBLIC cxx_std_17)
 target_link_libraries(ridgeline_cli
-  PUBLIC ridgeline::pipeline ridgeline::planning ridgeline::terrain ridgeline::render CLI11::CLI11 nlohmann_json::nlohmann_json
+  PUBLIC ridgeline::pipeline ridgeline::report ridgeline::planning ridgeline::terrain ridgeline::render CLI11::CLI11
+         nlohmann_json::nlohmann_json
   PRIVATE ridgeline_warnings yaml-cpp)
 
 add_executable(ridgeline main.cpp)

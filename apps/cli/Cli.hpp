@@ -87,5 +87,6 @@ void register_demo(CLI::App& app, Runner& run);
 void register_simulate(CLI::App& app, Runner& run);
 void register_check(CLI::App& app, Runner& run);
 void register_render(CLI::App& app, Runner& run);
+void register_report(CLI::App& app, Runner& run);
 
 }  // namespace ridgeline::cli

@@ -13,5 +13,5 @@ ridgeline_add_library(pipeline SOURCES
   src/TerrainFigures.cpp
   src/VehicleFile.cpp)
 target_link_libraries(ridgeline_pipeline
-  PUBLIC ridgeline::planning ridgeline::terrain ridgeline::render
+  PUBLIC ridgeline::planning ridgeline::terrain ridgeline::render ridgeline::report
   PRIVATE nlohmann_json::nlohmann_json yaml-cpp Threads::Threads)

@@ -15,6 +15,7 @@
 #include "ridgeline/render/FrameWriter.hpp"
 #include "ridgeline/render/ReplayRenderer.hpp"
 #include "ridgeline/render/RunData.hpp"
+#include "ridgeline/report/RunReport.hpp"
 #include "ridgeline/terrain/AtomicFile.hpp"
 #include "ridgeline/terrain/EsriAscii.hpp"
 #include "ridgeline/terrain/OccupancyMap.hpp"
@@ -573,6 +574,15 @@ Expected<RunOutcome> SceneRunner::run(const RunOptions& options) {
   if (Status s = write_file_atomically(stage.path("run.json"), run_json(scene_, *ground_, outcome).dump(2) + "\n");
       !s) {
     return s.error();
+  }
+  if (options.report) {
+    t0 = Clock::now();
+    if (Status s = report::write_run_report(stage.dir().string()); !s) {
+      return s.error();
+    }
+    outcome.files.push_back("report.html");
+    outcome.timings.push_back({"report", seconds_since(t0)});  // after run.json, which the report shows
+    log("report: report.html");
   }
   if (Status s = stage.commit(); !s) {
     return s.error();
