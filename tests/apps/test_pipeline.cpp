@@ -2,11 +2,13 @@
 // (staged, cancellable), suites (expansion, overrides, shards, expectations, JUnit) and the
 // `run`, `demo` and `check` commands.
 #include <gtest/gtest.h>
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <nlohmann/json.hpp>
 
 #include <atomic>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -168,7 +170,8 @@ TEST(SceneRunner, RunsAGeneratedSceneIntoACompleteRunDirectory) {
   EXPECT_GT(outcome->frames, 0U);
   for (const char* f : {"run.json", "plan.json", "trajectory.csv", "obstacles.csv", "events.json", "run.png",
                         "summary.png", "grid/cost.asc", "grid/cost.png", "grid/elevation.asc", "grid/elevation.png",
-                        "grid/slope.asc", "grid/slope.png", "frames/top/frame_000000.png", "frames/top/frames.csv"}) {
+                        "grid/slope.asc", "grid/slope.png", "frames/top/frame_000000.png", "frames/top/frames.csv",
+                        "report.html"}) {
     EXPECT_TRUE(fs::exists(dir / "run" / f)) << f;
   }
   for (const auto& entry : fs::directory_iterator(dir / "run")) {
@@ -182,6 +185,9 @@ TEST(SceneRunner, RunsAGeneratedSceneIntoACompleteRunDirectory) {
   EXPECT_EQ(run["parameters"]["terrain"]["generator"]["seed"], 3);
   EXPECT_TRUE(run["timings"].contains("simulate"));
   EXPECT_TRUE(run["timings"].contains("render"));
+  const std::string report = read_all(dir / "run" / "report.html");
+  EXPECT_NE(report.find("top camera, first frame"), std::string::npos);
+  EXPECT_EQ(report.find("http://"), std::string::npos);
   // Same scene, same bytes (the run is deterministic).
   pl::RunOptions again = options;
   again.out_dir = (dir / "run2").string();
@@ -432,4 +438,41 @@ TEST(DemoCommand, RunsTheBuiltInSceneWithoutAnyFiles) {
   auto shipped = pl::load_scene(kSource + "/data/scenes/demo.yaml");
   ASSERT_TRUE(shipped) << shipped.error().message;
   EXPECT_EQ(run["parameters"]["terrain"]["generator"]["seed"], shipped->terrain.generator.seed);
+}
+
+TEST(RunCommand, SigintStopsTheRunAndLeavesNothingThatLooksComplete) {
+  TempDir dir;
+  const std::string out = (dir / "run").string();
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    // Every step rendered: about 500 frames, far longer than the wait below.
+    const int null_fd = ::open("/dev/null", O_WRONLY);
+    ::dup2(null_fd, 1);
+    ::dup2(null_fd, 2);
+    ::execl(RIDGELINE_EXE, RIDGELINE_EXE, "demo", "--out", out.c_str(), "--every", "1", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // Wait until it is rendering (its staging folder exists), then interrupt it.
+  bool staged = false;
+  for (int i = 0; i < 600 && !staged; ++i) {
+    ::usleep(50000);
+    std::error_code ec;
+    for (const auto& entry : fs::directory_iterator(out, ec)) {
+      staged = staged || fs::exists(entry.path() / "frames", ec);
+    }
+  }
+  EXPECT_TRUE(staged) << "the run never started rendering";
+  ::kill(pid, SIGINT);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  std::error_code ec;
+  std::size_t entries = 0;
+  for (const auto& entry : fs::directory_iterator(out, ec)) {
+    ADD_FAILURE() << "left behind: " << entry.path();
+    ++entries;
+  }
+  EXPECT_EQ(entries, 0U);
 }
