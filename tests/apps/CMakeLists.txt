@@ -47,3 +47,7 @@ add_test(NAME check_mountain_suite
          COMMAND ridgeline check "${PROJECT_SOURCE_DIR}/data/suites/mountain.yaml" --jobs 2
                  --junit "${CMAKE_CURRENT_BINARY_DIR}/mountain_suite.xml")
 set_tests_properties(check_mountain_suite PROPERTIES LABELS apps)
+add_test(NAME check_paper_suite
+         COMMAND ridgeline check "${PROJECT_SOURCE_DIR}/data/suites/paper.yaml" --jobs 2
+                 --junit "${CMAKE_CURRENT_BINARY_DIR}/paper_suite.xml")
+set_tests_properties(check_paper_suite PROPERTIES LABELS apps)
