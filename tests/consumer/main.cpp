@@ -1,8 +1,10 @@
 // Plans across a small grid with a wall using the installed ridgeline::planning, and asks the
-// installed ridgeline::report for the report of a missing run directory (an Error, not a crash).
+// installed ridgeline::report for the report of a missing run directory (an Error, not a crash), and
+// runs a small generated scene end to end with the installed ridgeline::pipeline.
 #include <cstdio>
 
 #include <ridgeline/planning/GridPlanner.hpp>
+#include <ridgeline/pipeline/SceneRunner.hpp>
 #include <ridgeline/planning/PathPruning.hpp>
 #include <ridgeline/report/RunReport.hpp>
 
@@ -25,6 +27,22 @@ int main() {
     std::printf("report of a missing run directory did not fail with an I/O error\n");
     return 1;
   }
+  auto scene = ridgeline::pipeline::parse_scene(
+      "terrain: {generator: {seed: 2, size_m: 20, relief_m: 1, gullies: 0, rocks_per_ha: 0, trees_per_ha: 0}}\n"
+      "start: [3, 3]\ngoal: [16, 16]\n",
+      "consumer.yaml", ".");
+  if (!scene) {
+    std::printf("scene: %s\n", scene.error().message.c_str());
+    return 1;
+  }
+  ridgeline::pipeline::SceneRunner runner(std::move(*scene));
+  const auto outcome = runner.run();  // no run directory: nothing written
+  if (!outcome || outcome->result.metrics.status != ridgeline::planning::RunStatus::kReached) {
+    std::printf("the generated scene was not reached\n");
+    return 1;
+  }
+  std::printf("scene: reached in %.1f s over %.1f m\n", outcome->result.metrics.time_to_goal_s,
+              outcome->result.metrics.path_length_m);
   const auto pruned = ridgeline::planning::prune_path(planner.cost_model(), result.cells);
   std::printf("found: %.3f m, %zu waypoints after pruning\n", result.stats.length_m, pruned.waypoints.size());
   return pruned.waypoints.size() >= 3 ? 0 : 1;
