@@ -143,12 +143,12 @@ Expected<std::optional<CameraPose>> camera_from_scene(const std::string& path) {
   try {
     const YAML::Node root = YAML::LoadFile(path);
     // (Assigning to a YAML::Node that came from a missing key throws: pick the node first.)
-    const YAML::Node cam = root["camera"]                                         ? root["camera"]
-                           : (root["render"] && root["render"].IsMap())           ? root["render"]["camera"]
-                                                                                  : YAML::Node();
-    if (!cam) {
+    const bool top_level = static_cast<bool>(root["camera"]);
+    const bool in_render = !top_level && root["render"] && root["render"].IsMap() && root["render"]["camera"];
+    if (!top_level && !in_render) {
       return std::optional<CameraPose>{};
     }
+    const YAML::Node cam = top_level ? root["camera"] : root["render"]["camera"];
     CameraPose pose;
     const YAML::Node eye = cam["eye"];
     const YAML::Node target = cam["target"];

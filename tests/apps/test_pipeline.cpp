@@ -403,6 +403,16 @@ TEST(CheckCommand, ExitCodesTableAndJUnit) {
   EXPECT_EQ(run_cli("check '" + suite + "' --shard 2/2 --list", &out), 0) << out;
   EXPECT_NE(out.find("small/seed=3/route=1"), std::string::npos) << out;
   EXPECT_EQ(out.find("small/seed=3/route=0"), std::string::npos) << out;
+  // --out --render: each case's run directory with its replay, two cases rendering at once.
+  const std::string rendered = dir.file(
+      "rendered.yaml", "defaults:\n  overrides: {render: {every: 50, width_px: 160, height_px: 120, cameras: [top]}}\n"
+                       "cases:\n  - scene: small.yaml\n  - scene: " +
+                           kSource + "/data/scenes/fig7_dynamic.yaml\n    expect: {max_slope_deg: null}\n");
+  EXPECT_EQ(run_cli("check '" + rendered + "' --jobs 2 --render --out '" + (dir / "cases").string() + "'", &out), 0)
+      << out;
+  EXPECT_TRUE(fs::exists(dir / "cases" / "small" / "frames/top/frame_000000.png"));
+  EXPECT_TRUE(fs::exists(dir / "cases" / "fig7_dynamic" / "frames/top/frame_000000.png"));
+  EXPECT_TRUE(fs::exists(dir / "cases" / "fig7_dynamic" / "report.html"));
   const std::string bad = dir.file("bad.yaml", "cases:\n  - scene: small.yaml\n    expect: {speed: 1}\n");
   EXPECT_EQ(run_cli("check '" + bad + "'", &out), 3) << out;
   EXPECT_NE(out.find("bad.yaml:3: unknown key"), std::string::npos) << out;
