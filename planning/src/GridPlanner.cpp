@@ -153,14 +153,30 @@ GridPlanner::GridPlanner(const CostGrid& grid, const SearchParams& params)
   if (n >= (std::size_t{1} << 31)) {
     throw std::invalid_argument("GridPlanner: grid too large for 32-bit node indices");
   }
-  nodes_.assign(n, Node{kBlocked, 0});
+  cells_.assign(n, Cell{0.0, kBlocked, 0});
   open_->reserve_nodes(n);
-  g_.assign(n, 0.0);
   const auto& m = model_.multipliers();
   for (int y = 0; y < grid.geometry.height; ++y) {
     for (int x = 0; x < grid.geometry.width; ++x) {
-      nodes_[static_cast<std::size_t>(y + 1) * width_ + (x + 1)].multiplier =
+      cells_[static_cast<std::size_t>(y + 1) * width_ + (x + 1)].multiplier =
           m[static_cast<std::size_t>(y) * grid.geometry.width + x];
+    }
+  }
+  const int dirs = params.connectivity == Connectivity::kFour ? 4 : 8;
+  const bool check_sides = !params.allow_corner_cutting;
+  auto free = [&](int p) { return cells_[static_cast<std::size_t>(p)].multiplier != kBlocked; };
+  moves_.assign(n, 0);
+  for (int y = 1; y + 1 < height_; ++y) {
+    for (int x = 1; x + 1 < width_; ++x) {
+      const int p = y * width_ + x;
+      unsigned bits = 0;
+      for (int d = 0; d < dirs; ++d) {
+        const bool side_ok = d < 4 || !check_sides || (free(p + kDx[d]) && free(p + kDy[d] * width_));
+        if (free(p + kDy[d] * width_ + kDx[d]) && side_ok) {
+          bits |= 1U << d;
+        }
+      }
+      moves_[static_cast<std::size_t>(p)] = static_cast<std::uint8_t>(bits);
     }
   }
 }
@@ -191,8 +207,8 @@ PlanResult GridPlanner::plan(const Index& start, const Index& goal) {
   }
   // A new search id invalidates every node of earlier searches; on wrap-around, reset for real.
   if (search_id_ >= (std::numeric_limits<std::uint32_t>::max() >> 4) - 1) {
-    for (Node& node : nodes_) {
-      node.state = 0;
+    for (Cell& cell : cells_) {
+      cell.state = 0;
     }
     search_id_ = 0;
   }
@@ -224,10 +240,10 @@ void GridPlanner::dispatch_algorithm(const Index& start, const Index& goal, int 
   const LineDistance line(sx, sy, gx, gy, res);
   switch (params_.algorithm) {
     case Algorithm::kAStar:
-      dispatch_mode(TraditionalEvaluation<Distance>{gx, gy, res}, ps, pg, result);
+      search(TraditionalEvaluation<Distance>{gx, gy, res}, ps, pg, result);
       return;
     case Algorithm::kImprovedHeuristic:
-      dispatch_mode(ImprovedHeuristicEvaluation<Distance>{gx, gy, res, line}, ps, pg, result);
+      search(ImprovedHeuristicEvaluation<Distance>{gx, gy, res, line}, ps, pg, result);
       return;
     case Algorithm::kExpWeighted:
     case Algorithm::kImprovedExpWeighted: {
@@ -237,9 +253,9 @@ void GridPlanner::dispatch_algorithm(const Index& start, const Index& goal, int 
       const double inv_scale =
           params_.exp_weight == ExpWeight::kLiteral ? 1.0 : (h_start > 0.0 ? 1.0 / h_start : 1.0);
       if (improved) {
-        dispatch_mode(ExponentialEvaluation<Distance, true>{gx, gy, res, line, inv_scale}, ps, pg, result);
+        search(ExponentialEvaluation<Distance, true>{gx, gy, res, line, inv_scale}, ps, pg, result);
       } else {
-        dispatch_mode(ExponentialEvaluation<Distance, false>{gx, gy, res, line, inv_scale}, ps, pg, result);
+        search(ExponentialEvaluation<Distance, false>{gx, gy, res, line, inv_scale}, ps, pg, result);
       }
       return;
     }
@@ -247,21 +263,7 @@ void GridPlanner::dispatch_algorithm(const Index& start, const Index& goal, int 
 }
 
 template <class Evaluation>
-void GridPlanner::dispatch_mode(const Evaluation& eval, int start, int goal, PlanResult& result) {
-  detail::OpenList& open = *open_;
-  if (params_.connectivity == Connectivity::kFour) {
-    search<Evaluation, 0>(eval, start, goal, open, result);
-  } else if (params_.allow_corner_cutting) {
-    search<Evaluation, 2>(eval, start, goal, open, result);
-  } else {
-    search<Evaluation, 1>(eval, start, goal, open, result);
-  }
-}
-
-// kMode 0: 4-connected; 1: 8-connected without corner cutting; 2: 8-connected with it.
-template <class Evaluation, int kMode, class Queue>
-void GridPlanner::search(const Evaluation& eval, int start, int goal, Queue& heap, PlanResult& result) {
-  constexpr int kDirs = kMode == 0 ? 4 : 8;
+void GridPlanner::search(const Evaluation& eval, int start, int goal, PlanResult& result) {
   const double res = model_.geometry().resolution_m;
   const int w = width_;
   const int offset[8] = {1, w, -1, -w, w + 1, w - 1, -w - 1, -w + 1};
@@ -269,55 +271,60 @@ void GridPlanner::search(const Evaluation& eval, int start, int goal, Queue& hea
   const double half_len[8] = {0.5 * res, 0.5 * res, 0.5 * res, 0.5 * res,
                               0.5 * res * kSqrt2, 0.5 * res * kSqrt2, 0.5 * res * kSqrt2, 0.5 * res * kSqrt2};
   // state >> 4 == search_id_: generated in this search; state >> 3 == 2 * search_id_ + 1: closed.
-  const std::uint32_t open_base = search_id_ << 4;
-  const std::uint32_t closed_key = (search_id_ << 1) | 1U;
+  const std::uint32_t id = search_id_;
+  const std::uint32_t open_base = id << 4;
+  const std::uint32_t closed_key = (id << 1) | 1U;
   const int gx = goal % w;
   const int gy = goal / w;
   const double tol_cells = params_.goal_tolerance_m / res;
   const double tol_sq = tol_cells * tol_cells;
   const std::size_t max_expansions = params_.max_expansions;
   const bool timed = params_.max_time_s > 0.0;
+  const bool record = params_.record_expanded;
   const auto deadline =
       std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                              std::chrono::duration<double>(params_.max_time_s));
 
-  Node* const nodes = nodes_.data();
-  double* const g = g_.data();
+  Cell* const cells = cells_.data();
+  const std::uint8_t* const moves = moves_.data();
+  detail::OpenList& heap = *open_;
   heap.clear();
 
   std::size_t expanded = 0;
   std::size_t generated = 1;
-  g[start] = 0.0;
-  nodes[start].state = open_base;
+  cells[start].g = 0.0;
+  cells[start].state = open_base;
   {
     const double t = eval.term(start % w, start / w);
-    heap.push(detail::OpenEntry{t, static_cast<float>(t), static_cast<std::uint32_t>(start)});
+    heap.push(detail::OpenEntry::make(t, static_cast<float>(t), static_cast<std::uint32_t>(start)));
   }
   int reached = -1;
   while (!heap.empty()) {
-    const detail::OpenEntry top = heap.pop();
-    const int p = static_cast<int>(top.node);
-    Node& np = nodes[p];
-    np.state |= 8U;  // closed; with decrease-key a node is in the open list once, so never popped twice
+    const int p = static_cast<int>(heap.pop().node());
+    Cell& cp = cells[p];
+    cp.state |= 8U;  // closed; with decrease-key a node is in the open list once, so never popped twice
     ++expanded;
     std::uint32_t next = 0;
     if (heap.peek(next)) {
       // The next node's neighbourhood is probably not in cache: ask for it while this one is expanded.
-      __builtin_prefetch(&nodes[next - w]);
-      __builtin_prefetch(&nodes[next]);
-      __builtin_prefetch(&nodes[next + w]);
-      __builtin_prefetch(&g[next]);
+      __builtin_prefetch(&cells[next - w - 1]);
+      __builtin_prefetch(&cells[next - w + 1]);
+      __builtin_prefetch(&cells[next - 1]);
+      __builtin_prefetch(&cells[next + 1]);
+      __builtin_prefetch(&cells[next + w - 1]);
+      __builtin_prefetch(&cells[next + w + 1]);
+      __builtin_prefetch(&moves[next]);
     }
     const int px = p % w;
     const int py = p / w;
-    if (params_.record_expanded) {
+    if (__builtin_expect(record, 0)) {
       result.expanded.push_back(static_cast<std::uint32_t>((py - 1) * (w - 2) + (px - 1)));
     }
     if (p == goal) {
       reached = p;
       break;
     }
-    if (tol_sq > 0.0) {
+    if (__builtin_expect(tol_sq > 0.0, 0)) {
       const double ex = px - gx;
       const double ey = py - gy;
       if (ex * ex + ey * ey <= tol_sq) {
@@ -325,36 +332,34 @@ void GridPlanner::search(const Evaluation& eval, int start, int goal, Queue& hea
         break;
       }
     }
-    if ((max_expansions != 0 && expanded >= max_expansions) ||
-        (timed && (expanded & 255U) == 0 && std::chrono::steady_clock::now() >= deadline)) {
+    if (__builtin_expect((max_expansions != 0 && expanded >= max_expansions) ||
+                             (timed && (expanded & 255U) == 0 && std::chrono::steady_clock::now() >= deadline),
+                         0)) {
       result.status = PlanStatus::kBudgetExhausted;
       result.message = "search budget spent after " + std::to_string(expanded) + " expansions";
       result.stats.expanded = expanded;
       result.stats.generated = generated;
       return;
     }
-    const double gp = g[p];
-    const double mp = np.multiplier;
-    for (int d = 0; d < kDirs; ++d) {
+    const double gp = cp.g;
+    const double mp = cp.multiplier;
+    for (unsigned bits = moves[p]; bits != 0; bits &= bits - 1) {
+      const int d = __builtin_ctz(bits);
       const int q = p + offset[d];
-      Node& nq = nodes[q];
-      if (nq.multiplier == kBlocked || (nq.state >> 3) == closed_key) {
+      Cell& cq = cells[q];
+      const std::uint32_t state = cq.state;
+      if ((state >> 3) == closed_key) {
         continue;
       }
-      if (kMode == 1 && d >= 4) {
-        if (nodes[p + kDx[d]].multiplier == kBlocked || nodes[p + kDy[d] * w].multiplier == kBlocked) {
-          continue;
-        }
-      }
-      const double ng = gp + half_len[d] * (mp + static_cast<double>(nq.multiplier));
-      const bool seen = (nq.state >> 4) == search_id_;
-      if (seen && ng >= g[q]) {
+      const double ng = gp + half_len[d] * (mp + static_cast<double>(cq.multiplier));
+      const bool seen = (state >> 4) == id;
+      if (seen && ng >= cq.g) {
         continue;
       }
-      g[q] = ng;
-      nq.state = open_base | static_cast<std::uint32_t>(d);
+      cq.g = ng;
+      cq.state = open_base | static_cast<std::uint32_t>(d);
       const double t = eval.term(px + kDx[d], py + kDy[d]);
-      const detail::OpenEntry entry{ng + t, static_cast<float>(t), static_cast<std::uint32_t>(q)};
+      const detail::OpenEntry entry = detail::OpenEntry::make(ng + t, static_cast<float>(t), static_cast<std::uint32_t>(q));
       if (seen) {
         heap.decrease(entry);  // still open: closed nodes were skipped above
       } else {
@@ -372,8 +377,8 @@ void GridPlanner::search(const Evaluation& eval, int start, int goal, Queue& hea
     return;
   }
   result.status = PlanStatus::kFound;
-  result.stats.cost = g[reached];
-  for (int p = reached;; p -= offset[nodes[p].state & 7U]) {
+  result.stats.cost = cells[reached].g;
+  for (int p = reached;; p -= offset[cells[p].state & 7U]) {
     result.cells.emplace_back(p % w - 1, p / w - 1);
     if (p == start) {
       break;

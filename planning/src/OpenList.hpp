@@ -3,88 +3,124 @@
 // The open list of GridPlanner (private to the planning library).
 
 #include <algorithm>
+#include <cstddef>
 #include <cstdint>
+#include <cstring>
+#include <memory>
 #include <vector>
 
 namespace ridgeline::planning::detail {
 
-//! An open-list entry: f orders, h breaks ties (the node nearer the goal first).
-struct OpenEntry {
-  double f;
-  float h;
-  std::uint32_t node;
-};
-
-inline bool better(const OpenEntry& a, const OpenEntry& b) { return a.f < b.f || (a.f == b.f && a.h < b.h); }
+__extension__ typedef unsigned __int128 OpenKey;
 
 /**
- * The open list: a 4-ary min-heap on (f, h) with each node's position kept, so that a node whose
- * g improves moves up in place (decrease-key) instead of leaving a stale entry behind. The heap
- * then holds each open node once, which keeps it small (the search frontier) and cache-resident;
- * with lazy duplicates there were about 2.2 entries per expansion. Positions are valid only for
+ * An open-list entry: f orders, h breaks ties (the node nearer the goal first), then the node
+ * index. f and h are never negative, so their IEEE bit patterns order like the values, and the
+ * whole entry compares as one 128-bit unsigned integer (f bits high, then h bits, then the node):
+ * a comparison is two instructions and the choice of the best child needs no branch.
+ */
+struct OpenEntry {
+  std::uint64_t low;   // h bits << 32 | node
+  std::uint64_t high;  // f bits
+
+  static OpenEntry make(double f, float h, std::uint32_t node) {
+    std::uint64_t fb;
+    std::uint32_t hb;
+    std::memcpy(&fb, &f, sizeof fb);
+    std::memcpy(&hb, &h, sizeof hb);
+    return OpenEntry{(static_cast<std::uint64_t>(hb) << 32) | node, fb};
+  }
+  std::uint32_t node() const { return static_cast<std::uint32_t>(low); }
+  OpenKey key() const { return (static_cast<OpenKey>(high) << 64) | low; }
+};
+
+/**
+ * The open list: a 4-ary min-heap with each node's position kept, so that a node whose g improves
+ * moves up in place (decrease-key) instead of leaving a stale entry behind; the heap then holds
+ * each open node once. Children of slot i are 4i+1 .. 4i+4: the storage is offset so that each
+ * group of four (64 bytes) is one cache line, and the slots past the end hold the largest key, so
+ * the best child is found without a branch and without a bounds check per child. pop() walks the
+ * hole down to a leaf and sifts the last entry up from there (Floyd), which saves a comparison per
+ * level, since the last entry almost always belongs near the bottom. Positions are valid only for
  * nodes in the heap, so nothing needs resetting between searches.
  */
 class OpenList {
  public:
   //! Room for node indices 0 .. node_count - 1.
   void reserve_nodes(std::size_t node_count) { pos_.resize(node_count); }
-  void clear() { heap_.clear(); }
-  bool empty() const { return heap_.empty(); }
+  void clear() {
+    if (heap_ == nullptr) {
+      grow();
+    }
+    std::fill(heap_, heap_ + size_ + kPad, sentinel());
+    size_ = 0;
+  }
+  bool empty() const { return size_ == 0; }
   //! The node that pop() returns next; false when empty.
   bool peek(std::uint32_t& node) const {
-    if (heap_.empty()) {
-      return false;
-    }
-    node = heap_.front().node;
-    return true;
+    node = heap_[0].node();
+    return size_ != 0;
   }
   //! Adds a node that is not in the heap.
   void push(const OpenEntry& e) {
-    heap_.push_back(e);
-    sift_up(heap_.size() - 1, e);
+    if (size_ + kPad >= capacity_) {
+      grow();
+    }
+    sift_up(size_++, e);
   }
   //! Lowers the key of a node that is in the heap.
-  void decrease(const OpenEntry& e) { sift_up(pos_[e.node], e); }
+  void decrease(const OpenEntry& e) { sift_up(pos_[e.node()], e); }
   OpenEntry pop() {
-    const OpenEntry top = heap_.front();
-    const OpenEntry last = heap_.back();
-    heap_.pop_back();
-    const std::size_t n = heap_.size();
+    const OpenEntry top = heap_[0];
+    const std::size_t n = --size_;
+    const OpenEntry last = heap_[n];
+    heap_[n] = sentinel();
     if (n == 0) {
       return top;
     }
     std::size_t i = 0;
-    while (true) {
-      const std::size_t first = 4 * i + 1;
-      if (first >= n) {
-        break;
-      }
-      std::size_t best = first;
-      const std::size_t end = std::min(first + 4, n);
-      for (std::size_t c = first + 1; c < end; ++c) {
-        if (better(heap_[c], heap_[best])) {
-          best = c;
-        }
-      }
-      if (!better(heap_[best], last)) {
-        break;
-      }
+    for (std::size_t c = 1; c < n; c = 4 * i + 1) {
+      const std::size_t a = c + static_cast<std::size_t>(heap_[c + 1].key() < heap_[c].key());
+      const std::size_t b = c + 2 + static_cast<std::size_t>(heap_[c + 3].key() < heap_[c + 2].key());
+      std::size_t take_b = std::size_t{0} - static_cast<std::size_t>(heap_[b].key() < heap_[a].key());
+      opaque(take_b);  // keeps the compiler from turning the select back into a branch
+      const std::size_t best = a ^ ((a ^ b) & take_b);
       place(i, heap_[best]);
       i = best;
     }
-    place(i, last);
+    sift_up(i, last);
     return top;
   }
 
  private:
+  static constexpr std::size_t kPad = 5;  // sentinel slots past the end (a full group of children)
+  // An unpredictable choice must stay a data dependency: the compiler may not know the value.
+  static void opaque(std::size_t& v) { __asm__("" : "+r"(v)); }
+  static OpenEntry sentinel() { return OpenEntry{~std::uint64_t{0}, ~std::uint64_t{0}}; }
+
+  void grow() {
+    const std::size_t capacity = capacity_ == 0 ? 4096 : 2 * capacity_;
+    // 64-byte alignment of slot 1: the base is 48 bytes past a line boundary.
+    std::unique_ptr<OpenEntry[]> storage(new OpenEntry[capacity + 4]);
+    const auto address = reinterpret_cast<std::uintptr_t>(storage.get());
+    OpenEntry* heap = storage.get() + ((48 - address % 64 + 64) % 64) / sizeof(OpenEntry);
+    std::fill(heap, heap + capacity, sentinel());
+    if (heap_ != nullptr) {
+      std::copy(heap_, heap_ + size_, heap);
+    }
+    storage_ = std::move(storage);
+    heap_ = heap;
+    capacity_ = capacity;
+  }
   void place(std::size_t i, const OpenEntry& e) {
     heap_[i] = e;
-    pos_[e.node] = static_cast<std::uint32_t>(i);
+    pos_[e.node()] = static_cast<std::uint32_t>(i);
   }
   void sift_up(std::size_t i, const OpenEntry& e) {
+    const OpenKey k = e.key();
     while (i > 0) {
       const std::size_t up = (i - 1) >> 2;
-      if (!better(e, heap_[up])) {
+      if (!(k < heap_[up].key())) {
         break;
       }
       place(i, heap_[up]);
@@ -93,8 +129,11 @@ class OpenList {
     place(i, e);
   }
 
-  std::vector<OpenEntry> heap_;
-  std::vector<std::uint32_t> pos_;  // position in heap_ of each node that is in it
+  std::unique_ptr<OpenEntry[]> storage_;
+  OpenEntry* heap_{nullptr};
+  std::size_t size_{0};
+  std::size_t capacity_{0};
+  std::vector<std::uint32_t> pos_;  // position in the heap of each node that is in it
 };
 
 }  // namespace ridgeline::planning::detail

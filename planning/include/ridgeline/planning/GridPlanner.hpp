@@ -44,16 +44,15 @@ class GridPlanner {
   const SearchParams& params() const { return params_; }
 
  private:
-  template <class Evaluation, int kMode, class Queue>
-  void search(const Evaluation& eval, int start, int goal, Queue& open, PlanResult& result);
   template <class Evaluation>
-  void dispatch_mode(const Evaluation& eval, int start, int goal, PlanResult& result);
+  void search(const Evaluation& eval, int start, int goal, PlanResult& result);
   template <class Distance>
   void dispatch_algorithm(const Index& start, const Index& goal, int ps, int pg, PlanResult& result);
 
-  // What the inner loop checks for every neighbour, in one 8-byte record; g is apart, since it is
-  // read only for neighbours that are neither blocked nor closed.
-  struct Node {
+  // Everything a search reads or writes for a neighbour, in one 16-byte record (a quarter of a
+  // cache line).
+  struct alignas(16) Cell {
+    double g;             // cost from the start [m], valid when state says generated
     float multiplier;     // padded copy of the cost model; +inf = blocked (and the border)
     std::uint32_t state;  // search_id * 16 + closed * 8 + direction of the step that reached it
   };
@@ -62,8 +61,10 @@ class GridPlanner {
   CostModel model_;
   int width_{0};   // padded width
   int height_{0};  // padded height
-  std::vector<Node> nodes_;
-  std::vector<double> g_;
+  std::vector<Cell> cells_;
+  // Bit d set: the step in direction d from this cell is allowed (the neighbour is not blocked and,
+  // without corner cutting, neither side cell of a diagonal). Fixed by the grid and the parameters.
+  std::vector<std::uint8_t> moves_;
   std::unique_ptr<detail::OpenList> open_;  // see src/OpenList.hpp
   std::uint32_t search_id_{0};
 };
