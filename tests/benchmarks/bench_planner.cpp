@@ -1,8 +1,11 @@
 // Global planner throughput on a 2048x2048 grid, side by side with Boost Graph Library's
 // astar_search on the same graph and queries; checks that both find identical path costs and
-// prints expansions per second and the speed ratio.
+// prints expansions per second and the speed ratio. Times are wall clock and the thread's CPU
+// time (the latter is what a busy shared machine leaves comparable); with --repeat R every query
+// of every planner runs R times and its fastest run counts (the same rule for both planners).
 //
-//   bench_planner [--size N] [--queries Q] [--blocked FRACTION] [--seed S] [--no-bgl] [--no-costs]
+//   bench_planner [--size N] [--queries Q] [--blocked FRACTION] [--seed S] [--repeat R] [--no-bgl]
+//                 [--no-costs]
 #include <boost/graph/astar_search.hpp>
 #include <boost/graph/compressed_sparse_row_graph.hpp>
 
@@ -11,6 +14,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <string>
 #include <utility>
 #include <vector>
@@ -32,6 +36,7 @@ struct Args {
   int queries{20};
   double blocked{0.25};
   std::uint64_t seed{1};
+  int repeat{1};
   bool bgl{true};
   bool costs{true};
 };
@@ -55,6 +60,8 @@ Args parse(int argc, char** argv) {
       a.queries = std::atoi(argv[i + 1]);
     } else if (k == "--blocked") {
       a.blocked = std::atof(argv[i + 1]);
+    } else if (k == "--repeat") {
+      a.repeat = std::max(1, std::atoi(argv[i + 1]));
     } else if (k == "--seed") {
       a.seed = std::strtoull(argv[i + 1], nullptr, 10);
     } else {
@@ -174,6 +181,36 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// Wall and CPU seconds of the fastest of `repeat` runs of f (each is timed apart).
+struct Timing {
+  double wall{INFINITY};
+  double cpu{INFINITY};
+  Timing& operator+=(const Timing& o) {
+    wall = (std::isinf(wall) ? 0.0 : wall) + o.wall;
+    cpu = (std::isinf(cpu) ? 0.0 : cpu) + o.cpu;
+    return *this;
+  }
+};
+
+template <class F>
+Timing fastest_of(int repeat, F&& f) {
+  Timing best;
+  for (int i = 0; i < repeat; ++i) {
+    const double c0 = thread_cpu_seconds();
+    const auto t0 = std::chrono::steady_clock::now();
+    f();
+    best.wall = std::min(best.wall, seconds_since(t0));
+    best.cpu = std::min(best.cpu, thread_cpu_seconds() - c0);
+  }
+  return best;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -213,9 +250,9 @@ int main(int argc, char** argv) {
   std::vector<double> rank(n);
   std::vector<boost::default_color_type> color(n);
 
-  double t_ours = 0.0;
-  double t_octile = 0.0;
-  double t_bgl = 0.0;
+  Timing t_ours;
+  Timing t_octile;
+  Timing t_bgl;
   std::size_t exp_ours = 0;
   std::size_t exp_octile = 0;
   std::size_t exp_bgl = 0;
@@ -225,34 +262,33 @@ int main(int argc, char** argv) {
   std::printf("| --- | --- | --- | --- | --- | --- | --- | --- |\n");
   for (std::size_t q = 0; q < queries.size(); ++q) {
     const auto& [a, b] = queries[q];
-    t0 = std::chrono::steady_clock::now();
-    const auto r = planner.plan(a, b);
-    const double to = seconds_since(t0);
-    t0 = std::chrono::steady_clock::now();
-    const auto ro = planner_octile.plan(a, b);
-    t_octile += seconds_since(t0);
+    ridgeline::planning::PlanResult r;
+    ridgeline::planning::PlanResult ro;
+    const Timing to = fastest_of(args.repeat, [&] { r = planner.plan(a, b); });
+    t_octile += fastest_of(args.repeat, [&] { ro = planner_octile.plan(a, b); });
     exp_octile += ro.stats.expanded;
 
     const Vertex s = grid.geometry.linear(a);
     const Vertex goal = grid.geometry.linear(b);
     std::size_t examined = 0;
     double bgl_cost = INFINITY;
-    t0 = std::chrono::steady_clock::now();
-    try {
-      if (!args.bgl) {
-        throw FoundGoal{};
+    const Timing tb = fastest_of(args.bgl ? args.repeat : 1, [&] {
+      examined = 0;
+      try {
+        if (!args.bgl) {
+          throw FoundGoal{};
+        }
+        boost::astar_search(g, s, EuclideanToGoal(args.size, b, grid.geometry.resolution_m),
+                            boost::predecessor_map(pred.data())
+                                .distance_map(dist.data())
+                                .rank_map(rank.data())
+                                .color_map(color.data())
+                                .weight_map(boost::get(&EdgeWeight::weight, g))
+                                .visitor(GoalVisitor(goal, &examined)));
+      } catch (const FoundGoal&) {
+        bgl_cost = args.bgl ? dist[goal] : ro.stats.cost;
       }
-      boost::astar_search(g, s, EuclideanToGoal(args.size, b, grid.geometry.resolution_m),
-                          boost::predecessor_map(pred.data())
-                              .distance_map(dist.data())
-                              .rank_map(rank.data())
-                              .color_map(color.data())
-                              .weight_map(boost::get(&EdgeWeight::weight, g))
-                              .visitor(GoalVisitor(goal, &examined)));
-    } catch (const FoundGoal&) {
-      bgl_cost = args.bgl ? dist[goal] : ro.stats.cost;
-    }
-    const double tb = seconds_since(t0);
+    });
     const double cost = r.found() ? r.stats.cost : INFINITY;
     const bool same = (std::isinf(cost) && std::isinf(bgl_cost)) ||
                       (std::abs(cost - bgl_cost) <= 1e-9 * std::max(1.0, bgl_cost) &&
@@ -263,15 +299,18 @@ int main(int argc, char** argv) {
     t_bgl += tb;
     exp_ours += r.stats.expanded;
     exp_bgl += examined;
-    std::printf("| %zu | %.1f | %zu | %.1f | %zu | %.3f | %.3f | %.2fx |\n", q + 1, to * 1e3, r.stats.expanded,
-                tb * 1e3, examined, cost, bgl_cost, tb / to);
+    std::printf("| %zu | %.1f | %zu | %.1f | %zu | %.3f | %.3f | %.2fx |\n", q + 1, to.wall * 1e3, r.stats.expanded,
+                tb.wall * 1e3, examined, cost, bgl_cost, tb.wall / to.wall);
   }
-  std::printf("\n| planner | total (s) | expansions | expansions/s | vs BGL |\n| --- | --- | --- | --- | --- |\n");
-  std::printf("| ridgeline A* (euclidean) | %.3f | %zu | %.3g | %.2fx faster |\n", t_ours, exp_ours, exp_ours / t_ours,
-              t_bgl / t_ours);
-  std::printf("| ridgeline A* (octile) | %.3f | %zu | %.3g | %.2fx faster |\n", t_octile, exp_octile,
-              exp_octile / t_octile, t_bgl / t_octile);
-  std::printf("| BGL astar_search (euclidean) | %.3f | %zu | %.3g | 1.00x |\n", t_bgl, exp_bgl, exp_bgl / t_bgl);
+  std::printf("\n| planner | wall (s) | CPU (s) | expansions | expansions/s wall | expansions/s CPU | vs BGL wall | vs BGL CPU |\n");
+  std::printf("| --- | --- | --- | --- | --- | --- | --- | --- |\n");
+  auto row = [&](const char* name, const Timing& t, std::size_t expansions) {
+    std::printf("| %s | %.3f | %.3f | %zu | %.3g | %.3g | %.2fx | %.2fx |\n", name, t.wall, t.cpu, expansions,
+                expansions / t.wall, expansions / t.cpu, t_bgl.wall / t.wall, t_bgl.cpu / t.cpu);
+  };
+  row("ridgeline A* (euclidean)", t_ours, exp_ours);
+  row("ridgeline A* (octile)", t_octile, exp_octile);
+  row("BGL astar_search (euclidean)", t_bgl, exp_bgl);
   std::printf("\n%d of %zu queries found a path; cost mismatches against BGL: %d\n", found, queries.size(), mismatches);
   return mismatches == 0 ? 0 : 1;
 }
