@@ -80,13 +80,22 @@ class OpenList {
     }
     std::size_t i = 0;
     for (std::size_t c = 1; c < n; c = 4 * i + 1) {
-      const std::size_t a = c + static_cast<std::size_t>(heap_[c + 1].key() < heap_[c].key());
-      const std::size_t b = c + 2 + static_cast<std::size_t>(heap_[c + 3].key() < heap_[c + 2].key());
-      std::size_t take_b = std::size_t{0} - static_cast<std::size_t>(heap_[b].key() < heap_[a].key());
-      opaque(take_b);  // keeps the compiler from turning the select back into a branch
-      const std::size_t best = a ^ ((a ^ b) & take_b);
-      place(i, heap_[best]);
-      i = best;
+      // The best of four without a branch and without reading the winner again: a tournament
+      // on values held in registers (the entry is its own key).
+      const OpenEntry* g = heap_ + c;
+      std::uint64_t m1 = std::uint64_t{0} - static_cast<std::uint64_t>(g[1].key() < g[0].key());
+      std::uint64_t m3 = std::uint64_t{0} - static_cast<std::uint64_t>(g[3].key() < g[2].key());
+      opaque(m1);
+      opaque(m3);
+      const OpenEntry a{select(g[0].low, g[1].low, m1), select(g[0].high, g[1].high, m1)};
+      const OpenEntry b{select(g[2].low, g[3].low, m3), select(g[2].high, g[3].high, m3)};
+      const std::size_t ia = c + (m1 & 1U);
+      const std::size_t ib = c + 2 + (m3 & 1U);
+      std::uint64_t mb = std::uint64_t{0} - static_cast<std::uint64_t>(b.key() < a.key());
+      opaque(mb);
+      const OpenEntry best{select(a.low, b.low, mb), select(a.high, b.high, mb)};
+      place(i, best);
+      i = select(ia, ib, mb);
     }
     sift_up(i, last);
     return top;
@@ -95,7 +104,9 @@ class OpenList {
  private:
   static constexpr std::size_t kPad = 5;  // sentinel slots past the end (a full group of children)
   // An unpredictable choice must stay a data dependency: the compiler may not know the value.
-  static void opaque(std::size_t& v) { __asm__("" : "+r"(v)); }
+  static void opaque(std::uint64_t& v) { __asm__("" : "+r"(v)); }
+  //! x where mask is 0, y where it is all ones.
+  static std::uint64_t select(std::uint64_t x, std::uint64_t y, std::uint64_t mask) { return x ^ ((x ^ y) & mask); }
   static OpenEntry sentinel() { return OpenEntry{~std::uint64_t{0}, ~std::uint64_t{0}}; }
 
   void grow() {
