@@ -79,7 +79,8 @@ class OpenList {
       return top;
     }
     std::size_t i = 0;
-    for (std::size_t c = 1; c < n; c = 4 * i + 1) {
+    std::size_t next_c = 1;
+    for (std::size_t c = 1; c < n; c = next_c) {
       // The best of four without a branch and without reading the winner again: a tournament
       // on values held in registers (the entry is its own key).
       const OpenEntry* g = heap_ + c;
@@ -96,6 +97,7 @@ class OpenList {
       const OpenEntry best{select(a.low, b.low, mb), select(a.high, b.high, mb)};
       place(i, best);
       i = select(ia, ib, mb);
+      next_c = select(4 * ia + 1, 4 * ib + 1, mb);  // both ready before mb: one step off the chain
     }
     sift_up(i, last);
     return top;
