@@ -52,29 +52,31 @@ class OpenList {
     if (heap_ == nullptr) {
       grow();
     }
-    std::fill(heap_, heap_ + size_ + kPad, sentinel());
-    size_ = 0;
+    std::fill(heap_, end_ + kPad, sentinel());
+    end_ = heap_;
   }
-  bool empty() const { return size_ == 0; }
+  bool empty() const { return end_ == heap_; }
   //! The node that pop() returns next; false when empty.
   bool peek(std::uint32_t& node) const {
     node = heap_[0].node();
-    return size_ != 0;
+    return end_ != heap_;
   }
   //! Adds a node that is not in the heap.
   void push(const OpenEntry& e) {
-    if (size_ + kPad >= capacity_) {
+    if (end_ >= limit_) {
       grow();
     }
-    sift_up(size_++, e);
+    sift_up(static_cast<std::size_t>(end_ - heap_), e);
+    ++end_;
   }
   //! Lowers the key of a node that is in the heap.
   void decrease(const OpenEntry& e) { sift_up(pos_[e.node()], e); }
   OpenEntry pop() {
     const OpenEntry top = heap_[0];
-    const std::size_t n = --size_;
-    const OpenEntry last = heap_[n];
-    heap_[n] = sentinel();
+    --end_;
+    const std::size_t n = static_cast<std::size_t>(end_ - heap_);
+    const OpenEntry last = *end_;
+    *end_ = sentinel();
     if (n == 0) {
       return top;
     }
@@ -112,18 +114,20 @@ class OpenList {
   static OpenEntry sentinel() { return OpenEntry{~std::uint64_t{0}, ~std::uint64_t{0}}; }
 
   void grow() {
-    const std::size_t capacity = capacity_ == 0 ? 4096 : 2 * capacity_;
+    const std::size_t size = static_cast<std::size_t>(end_ - heap_);
+    const std::size_t capacity = heap_ == nullptr ? 4096 : 2 * static_cast<std::size_t>(limit_ - heap_ + kPad);
     // 64-byte alignment of slot 1: the base is 48 bytes past a line boundary.
     std::unique_ptr<OpenEntry[]> storage(new OpenEntry[capacity + 4]);
     const auto address = reinterpret_cast<std::uintptr_t>(storage.get());
     OpenEntry* heap = storage.get() + ((48 - address % 64 + 64) % 64) / sizeof(OpenEntry);
     std::fill(heap, heap + capacity, sentinel());
     if (heap_ != nullptr) {
-      std::copy(heap_, heap_ + size_, heap);
+      std::copy(heap_, end_, heap);
     }
     storage_ = std::move(storage);
     heap_ = heap;
-    capacity_ = capacity;
+    end_ = heap + size;
+    limit_ = heap + capacity - kPad;
   }
   void place(std::size_t i, const OpenEntry& e) {
     heap_[i] = e;
@@ -143,9 +147,11 @@ class OpenList {
   }
 
   std::unique_ptr<OpenEntry[]> storage_;
+  // Pointers, not sizes: a store of an entry (64-bit integers) may alias a size_t member, which
+  // would make the compiler reload every member after each store.
   OpenEntry* heap_{nullptr};
-  std::size_t size_{0};
-  std::size_t capacity_{0};
+  OpenEntry* end_{nullptr};    // one past the last entry
+  OpenEntry* limit_{nullptr};  // push() grows the storage when end_ reaches this
   std::vector<std::uint32_t> pos_;  // position in the heap of each node that is in it
 };
 
