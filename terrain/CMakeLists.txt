@@ -3,7 +3,8 @@
 ridgeline_add_library(grid SOURCES
   src/AtomicFile.cpp
   src/DistanceTransform.cpp
-  src/LayeredGrid.cpp)
+  src/LayeredGrid.cpp
+  src/Limits.cpp)
 target_link_libraries(ridgeline_grid PUBLIC Eigen3::Eigen)
 
 # ridgeline::terrain: everything that reads terrain and maps from files, and the traversability
@@ -28,6 +29,7 @@ ridgeline_add_library(terrain SOURCES
   src/OccupancyMap.cpp
   src/OctreeGround.cpp
   src/PclIo.cpp
+  src/PlyHeader.cpp
   src/PointCloud.cpp
   src/Rasterize.cpp
   src/SyntheticTerrain.cpp

@@ -97,7 +97,8 @@ Expected<Raster> read_esri_ascii(const std::string& path, std::size_t max_cells)
   if (static_cast<double>(ncols) * static_cast<double>(nrows) > static_cast<double>(max_cells)) {
     return Error{ErrorCode::kLimitExceeded, path + ": grid of " + std::to_string(ncols) + "x" +
                                                 std::to_string(nrows) + " cells exceeds the limit of " +
-                                                std::to_string(max_cells) + " cells"};
+                                                std::to_string(max_cells) + " cells",
+                 "max_cells"};
   }
   Raster r;
   r.geometry.width = static_cast<int>(ncols);

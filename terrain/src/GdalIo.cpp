@@ -42,7 +42,10 @@ class QuietGdal {
 Expected<Raster> read_geotiff(const std::string& path, std::size_t max_cells) {
   register_gdal();
   QuietGdal quiet;
-  GDALDatasetH ds = GDALOpen(path.c_str(), GA_ReadOnly);
+  // Only the GeoTIFF driver: probing every driver GDAL has would expose dozens of parsers to
+  // files that are named .tif but are something else.
+  static const char* const kDrivers[] = {"GTiff", nullptr};
+  GDALDatasetH ds = GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, kDrivers, nullptr, nullptr);
   if (ds == nullptr) {
     std::FILE* f = std::fopen(path.c_str(), "rb");
     if (f == nullptr) {
@@ -62,7 +65,8 @@ Expected<Raster> read_geotiff(const std::string& path, std::size_t max_cells) {
   }
   if (static_cast<double>(w) * h > static_cast<double>(max_cells)) {
     return Error{ErrorCode::kLimitExceeded, path + ": raster of " + std::to_string(w) + "x" + std::to_string(h) +
-                                                " cells exceeds the limit of " + std::to_string(max_cells) + " cells"};
+                                                " cells exceeds the limit of " + std::to_string(max_cells) + " cells",
+                 "max_cells"};
   }
   double gt[6];
   if (GDALGetGeoTransform(ds, gt) != CE_None) {

@@ -62,7 +62,8 @@ Expected<Image> read_png(const std::string& path, std::FILE* file, std::size_t m
   if (static_cast<std::size_t>(w) * h > max_pixels) {
     png_destroy_read_struct(&png, &info, nullptr);
     return Error{ErrorCode::kLimitExceeded, path + ": image of " + std::to_string(w) + "x" + std::to_string(h) +
-                                                " pixels exceeds the limit of " + std::to_string(max_pixels)};
+                                                " pixels exceeds the limit of " + std::to_string(max_pixels),
+                 "max_pixels"};
   }
   png_set_strip_16(png);
   png_set_packing(png);
@@ -111,7 +112,8 @@ Expected<Image> read_pgm(const std::string& path, std::size_t max_pixels) {
   }
   if (static_cast<double>(w) * static_cast<double>(h) > static_cast<double>(max_pixels)) {
     return Error{ErrorCode::kLimitExceeded, path + ": image of " + std::to_string(w) + "x" + std::to_string(h) +
-                                                " pixels exceeds the limit of " + std::to_string(max_pixels)};
+                                                " pixels exceeds the limit of " + std::to_string(max_pixels),
+                 "max_pixels"};
   }
   Image image(static_cast<int>(w), static_cast<int>(h), 1);
   const std::size_t n = image.pixels.size();

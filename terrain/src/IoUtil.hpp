@@ -56,6 +56,17 @@ inline Expected<std::vector<char>> read_whole_file(const std::string& path) {
   return data;
 }
 
+/**
+ * Checks a PLY header line by line before PCL or assimp parse the file (PCL allocates each
+ * element before reading it; assimp 5.2 loops forever on some malformed headers, found by
+ * fuzz_ply and fuzz_mesh): `ply`, a `format` line (ascii, binary_little_endian or
+ * binary_big_endian 1.0), then only comment, obj_info, element NAME COUNT, property TYPE NAME and
+ * property list TYPE TYPE NAME lines up to end_header, with known types, every property after an
+ * element, and at most max_vertices vertices (kLimitExceeded, Error::limit "max_points"). Errors
+ * name the file and the line and say what was expected.
+ */
+Status check_ply_header(const std::string& path, std::size_t max_vertices);
+
 //! Calls a progress callback at most every 1/256 of the work; false when the user cancelled.
 class ProgressTicker {
  public:

@@ -121,7 +121,8 @@ Expected<PointCloud> read_las(const std::string& path, const LoadOptions& option
   }
   if (count > options.max_points) {
     return Error{ErrorCode::kLimitExceeded, path + ": " + std::to_string(count) + " points exceed the limit of " +
-                                                std::to_string(options.max_points)};
+                                                std::to_string(options.max_points),
+                 "max_points"};
   }
   const std::uint64_t needed = static_cast<std::uint64_t>(point_offset) + count * record_length;
   if (needed > file_size) {
@@ -161,7 +162,8 @@ Expected<PointCloud> read_las(const std::string& path, const LoadOptions& option
   for (std::uint64_t done = 0; done < count;) {
     const std::uint64_t n = std::min(kChunk, count - done);
     if (std::fread(buffer.data(), record_length, n, f) != n) {
-      return detail::parse_error(path, "truncated point data at point " + std::to_string(done));
+      return detail::parse_error(path, "byte " + std::to_string(point_offset + done * record_length) +
+                                           ": truncated point data at point " + std::to_string(done));
     }
     for (std::uint64_t k = 0; k < n; ++k) {
       const unsigned char* r = buffer.data() + k * record_length;
@@ -174,7 +176,8 @@ Expected<PointCloud> read_las(const std::string& path, const LoadOptions& option
           const double v = rel[i] + offset[i];
           const double tol = std::max(std::abs(scale[i]), 1e-7 * std::max(std::abs(maxv[i]), std::abs(minv[i])));
           if (v < minv[i] - tol || v > maxv[i] + tol) {
-            return detail::parse_error(path, "point " + std::to_string(done + k) +
+            return detail::parse_error(path, "byte " + std::to_string(point_offset + (done + k) * record_length) +
+                                                 ": point " + std::to_string(done + k) +
                                                  " lies outside the header's bounds in " + "xyz"[i] + " (" +
                                                  std::to_string(v) + " not in [" + std::to_string(minv[i]) + ", " +
                                                  std::to_string(maxv[i]) + "]): the header is wrong");

@@ -47,13 +47,42 @@ Expected<TriangleMesh> read_mesh(const std::string& path, const LoadOptions& opt
     }
     std::fclose(f);
   }
+  if (detail::lower_extension(path) == "ply") {
+    if (Status s = detail::check_ply_header(path, options.max_points); !s) {
+      return s.error();
+    }
+  }
   Assimp::Importer importer;
   // Points and lines are dropped; node transforms are applied so that every mesh is in one frame.
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                                                     aiProcess_PreTransformVertices | aiProcess_SortByPType);
-  if (scene == nullptr) {
+  // Import and validate first, post-process after: Debian's assimp keeps its internal asserts,
+  // and its triangulation aborts the process on faces without indices (found by fuzz_mesh and
+  // fuzz_ply), so such faces are refused here before any post-processing step sees them.
+  const aiScene* imported = importer.ReadFile(path, aiProcess_ValidateDataStructure);
+  if (imported == nullptr) {
     return detail::parse_error(path, std::string("assimp could not import the mesh: ") + importer.GetErrorString());
+  }
+  for (unsigned m = 0; m < imported->mNumMeshes; ++m) {
+    const aiMesh* am = imported->mMeshes[m];
+    for (unsigned t = 0; t < am->mNumFaces; ++t) {
+      const aiFace& face = am->mFaces[t];
+      if (face.mNumIndices == 0 || face.mIndices == nullptr) {
+        return detail::parse_error(path, "face " + std::to_string(t) + " of mesh " + std::to_string(m) +
+                                             " has no vertex indices (expected at least 3)");
+      }
+      for (unsigned k = 0; k < face.mNumIndices; ++k) {
+        if (face.mIndices[k] >= am->mNumVertices) {
+          return detail::parse_error(path, "face " + std::to_string(t) + " of mesh " + std::to_string(m) +
+                                               " uses vertex " + std::to_string(face.mIndices[k]) + ", expected below " +
+                                               std::to_string(am->mNumVertices));
+        }
+      }
+    }
+  }
+  const aiScene* scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                                                      aiProcess_PreTransformVertices | aiProcess_SortByPType);
+  if (scene == nullptr) {
+    return detail::parse_error(path, std::string("assimp could not process the mesh: ") + importer.GetErrorString());
   }
   std::size_t vertex_total = 0;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
@@ -61,7 +90,8 @@ Expected<TriangleMesh> read_mesh(const std::string& path, const LoadOptions& opt
   }
   if (vertex_total > options.max_points) {
     return Error{ErrorCode::kLimitExceeded, path + ": " + std::to_string(vertex_total) +
-                                                " vertices exceed the limit of " + std::to_string(options.max_points)};
+                                                " vertices exceed the limit of " + std::to_string(options.max_points),
+                 "max_points"};
   }
   const bool y_up = scene_is_y_up(*scene, path);
   TriangleMesh mesh;

@@ -53,7 +53,7 @@ Expected<T> scalar(const std::string& path, const YAML::Node& root, const char* 
 
 }  // namespace
 
-Expected<CostGrid> load_map_server(const std::string& yaml_path) {
+Expected<CostGrid> load_map_server(const std::string& yaml_path, std::size_t max_cells) {
   YAML::Node root;
   try {
     std::ifstream in(yaml_path);
@@ -123,9 +123,11 @@ Expected<CostGrid> load_map_server(const std::string& yaml_path) {
   if (image_path.front() != '/') {
     image_path = directory_of(yaml_path) + image_path;
   }
-  auto image = read_image(image_path);
+  auto image = read_image(image_path, max_cells);
   if (!image) {
-    return Error{image.error().code, yaml_path + ": image: " + image.error().message};
+    // The image of a map is its grid: its pixel limit is the map's cell limit.
+    return Error{image.error().code, yaml_path + ": image: " + image.error().message,
+                 image.error().limit.empty() ? std::string() : std::string("max_cells")};
   }
 
   GridGeometry geometry;
@@ -170,7 +172,7 @@ Expected<CostGrid> load_map_server(const std::string& yaml_path) {
   return grid;
 }
 
-Expected<CostGrid> load_movingai_map(const std::string& path) {
+Expected<CostGrid> load_movingai_map(const std::string& path, std::size_t max_cells) {
   std::ifstream in(path);
   if (!in) {
     return Error{ErrorCode::kIo, path + ": " + std::strerror(errno)};
@@ -216,9 +218,11 @@ Expected<CostGrid> load_movingai_map(const std::string& path) {
   if (!seen_type || width < 0 || height < 0) {
     return parse_error(path, "truncated header: expected 'type octile', 'height H', 'width W' and 'map'");
   }
-  if (static_cast<double>(width) * height > static_cast<double>(std::size_t{1} << 28)) {
-    return Error{ErrorCode::kLimitExceeded, path + ": map of " + std::to_string(width) + "x" +
-                                                std::to_string(height) + " cells is too large"};
+  if (static_cast<double>(width) * height > static_cast<double>(max_cells)) {
+    return Error{ErrorCode::kLimitExceeded,
+                 path + ": map of " + std::to_string(width) + "x" + std::to_string(height) +
+                     " cells exceeds the limit of " + std::to_string(max_cells) + " cells",
+                 "max_cells"};
   }
   GridGeometry geometry;
   geometry.width = width;
@@ -315,13 +319,13 @@ Expected<std::vector<MovingAiProblem>> load_movingai_scenario(const std::string&
   return problems;
 }
 
-Expected<CostGrid> load_planning_map(const std::string& path) {
+Expected<CostGrid> load_planning_map(const std::string& path, std::size_t max_cells) {
   const std::string ext = lowercase_extension(path);
   if (ext == "yaml" || ext == "yml") {
-    return load_map_server(path);
+    return load_map_server(path, max_cells);
   }
   if (ext == "map") {
-    return load_movingai_map(path);
+    return load_movingai_map(path, max_cells);
   }
   return Error{ErrorCode::kUnsupported,
                path + ": unknown map format '." + ext + "' (expected .yaml/.yml map_server or .map Moving AI)"};

@@ -109,7 +109,7 @@ Expected<LayeredGrid> ground_of_tree(const std::string& name, const octomap::OcT
   inner.max_m.head<2>() -= Eigen::Vector2d::Constant(1e-6 * cell);
   auto geometry = geometry_from_bounds(inner, cell, params.max_cells);
   if (!geometry) {
-    return Error{geometry.error().code, name + ": " + geometry.error().message};
+    return Error{geometry.error().code, name + ": " + geometry.error().message, geometry.error().limit};
   }
   const GridGeometry& g = *geometry;
   std::vector<Voxel> voxels;

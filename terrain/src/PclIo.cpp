@@ -4,10 +4,14 @@
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "IoUtil.hpp"
 #include "ridgeline/terrain/AtomicFile.hpp"
@@ -47,7 +51,8 @@ Expected<PointCloud> from_blob(const std::string& path, const pcl::PCLPointCloud
   }
   if (n > options.max_points) {
     return Error{ErrorCode::kLimitExceeded,
-                 path + ": " + std::to_string(n) + " points exceed the limit of " + std::to_string(options.max_points)};
+                 path + ": " + std::to_string(n) + " points exceed the limit of " + std::to_string(options.max_points),
+                 "max_points"};
   }
   if (blob.data.size() < n * blob.point_step) {
     return detail::parse_error(path, "truncated: " + std::to_string(blob.data.size()) + " bytes of data for " +
@@ -124,31 +129,58 @@ bool file_exists(const std::string& path) {
   return true;
 }
 
-// PCL maps binary PCD data without checking that the file holds as many bytes as the header
-// promises, so the header is checked here first: the fields, and the data size against the file.
-Status check_pcd_header(const std::string& path) {
-  // The header and the first bytes of the data (the compressed size) are all that is needed.
+// PCL trusts the PCD header: a missing VERSION, field lists of different lengths, odd sizes or a
+// data block shorter than the header promises make it read out of bounds (found by fuzz_pcd). So
+// the whole header is validated here first, and PCL only ever sees a well-formed one: known
+// keywords in the specified order (PCD v0.7), FIELDS/SIZE/TYPE/COUNT of one length, SIZE in
+// {1, 2, 4, 8}, TYPE in {I, U, F} (F only with 4 or 8), COUNT >= 1, WIDTH * HEIGHT == POINTS,
+// POINTS within the point limit, and the data size against the file.
+struct PcdHeader {
+  std::vector<std::string> names;
+  std::vector<std::string> types;
+  std::vector<std::uint64_t> sizes;
+  std::vector<std::uint64_t> counts;
+  std::uint64_t width{0};
+  std::uint64_t height{0};
+  std::uint64_t points{0};
+  std::string kind;            // ascii, binary or binary_compressed
+  std::uint64_t data_offset{0};  // byte offset of the data
+  int data_line{0};            // line number of the DATA line
+};
+
+Status check_pcd_header(const std::string& path, const LoadOptions& options, PcdHeader& header) {
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (f == nullptr) {
     return detail::io_error(path, std::strerror(errno));
   }
   std::fseek(f, 0, SEEK_END);
-  const long file_size = std::ftell(f);
+  const long file_size_l = std::ftell(f);
   std::fseek(f, 0, SEEK_SET);
-  std::string text(static_cast<std::size_t>(std::min<long>(std::max<long>(file_size, 0), 1L << 20)), '\0');
+  const auto file_size = static_cast<std::uint64_t>(std::max<long>(file_size_l, 0));
+  // The header and the first bytes of the data (the compressed sizes) are all that is needed.
+  std::string text(static_cast<std::size_t>(std::min<std::uint64_t>(file_size, 1U << 16)), '\0');
   const std::size_t got = std::fread(text.data(), 1, text.size(), f);
   std::fclose(f);
   text.resize(got);
+  static const char* const kOrder[] = {"VERSION", "FIELDS", "SIZE", "TYPE", "COUNT",
+                                       "WIDTH",   "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
+  constexpr int kKeys = 10;
+  int next_key = 0;  // index into kOrder of the next keyword allowed
+  std::vector<std::string> names;
+  std::vector<std::string> types;
+  std::vector<std::uint64_t> sizes;
+  std::vector<std::uint64_t> counts;
+  std::uint64_t width = 0;
+  std::uint64_t height = 0;
+  std::uint64_t points = 0;
   std::size_t pos = 0;
-  std::size_t record = 0;
-  std::vector<int> sizes;
-  std::vector<int> counts;
-  long long points = -1;
-  long long width = -1;
-  long long height = 1;
   int line_no = 0;
+  auto at_line = [&](int line) { return "line " + std::to_string(line) + ": "; };
   while (pos < text.size()) {
     const std::size_t eol = text.find('\n', pos);
+    if (eol == std::string::npos && text.size() == file_size) {
+      break;
+    }
     const std::string line = text.substr(pos, eol == std::string::npos ? std::string::npos : eol - pos);
     pos = eol == std::string::npos ? text.size() : eol + 1;
     ++line_no;
@@ -158,93 +190,363 @@ Status check_pcd_header(const std::string& path) {
     if (key.empty() || key[0] == '#') {
       continue;
     }
-    auto numbers = [&words]() {
-      std::vector<long long> v;
-      long long x = 0;
-      while (words >> x) {
-        v.push_back(x);
+    int k = next_key;
+    while (k < kKeys && key != kOrder[k]) {
+      ++k;
+    }
+    // FIELDS may be spelled COLUMNS (PCD v0.5); VIEWPOINT is optional; everything else is required.
+    if (k == kKeys) {
+      return detail::parse_error(path, at_line(line_no) + "expected " +
+                                           (next_key < kKeys ? std::string(kOrder[next_key]) : std::string("data")) +
+                                           ", found '" + key.substr(0, 20) + "' (PCD header keywords in order: "
+                                           "VERSION FIELDS SIZE TYPE COUNT WIDTH HEIGHT [VIEWPOINT] POINTS DATA)");
+    }
+    if (k != next_key && !(k == 8 && next_key == 7)) {
+      return detail::parse_error(path, at_line(line_no) + "expected " + kOrder[next_key] + " before " + key);
+    }
+    next_key = k + 1;
+    std::vector<std::string> values;
+    for (std::string w; words >> w;) {
+      values.push_back(w);
+    }
+    auto number = [&](const std::string& w, std::uint64_t max, std::uint64_t& out) {
+      if (w.empty() || w.size() > 19 || w.find_first_not_of("0123456789") != std::string::npos) {
+        return false;
       }
-      return v;
+      out = std::stoull(w);
+      return out <= max;
     };
-    if (key == "SIZE") {
-      for (long long v : numbers()) {
-        sizes.push_back(static_cast<int>(v));
+    constexpr std::uint64_t kMaxDimension = 0xFFFFFFFFULL;
+    if (key == "VERSION" || key == "VIEWPOINT") {
+      continue;
+    }
+    if (key == "FIELDS") {
+      names = values;
+      if (names.empty() || names.size() > 1024) {
+        return detail::parse_error(path, at_line(line_no) + "FIELDS needs 1 to 1024 field names");
       }
-    } else if (key == "COUNT") {
-      for (long long v : numbers()) {
-        counts.push_back(static_cast<int>(v));
+      continue;
+    }
+    if (key != "DATA" && key != "TYPE" && values.size() != (key == "SIZE" || key == "COUNT" ? names.size() : 1)) {
+      return detail::parse_error(path, at_line(line_no) + key + " needs " +
+                                           std::to_string(key == "SIZE" || key == "COUNT" ? names.size() : 1) +
+                                           " value(s), found " + std::to_string(values.size()));
+    }
+    if (key == "SIZE" || key == "COUNT") {
+      for (const auto& w : values) {
+        std::uint64_t v = 0;
+        if (!number(w, key == "SIZE" ? 8 : 1U << 20, v) || v == 0 || (key == "SIZE" && (v & (v - 1)) != 0)) {
+          return detail::parse_error(path, at_line(line_no) + key + " values must be " +
+                                               (key == "SIZE" ? "1, 2, 4 or 8" : "positive") + ", found '" +
+                                               w.substr(0, 20) + "'");
+        }
+        (key == "SIZE" ? sizes : counts).push_back(v);
       }
-    } else if (key == "POINTS" || key == "WIDTH" || key == "HEIGHT") {
-      const auto v = numbers();
-      if (v.size() != 1 || v[0] < 0) {
-        return detail::parse_error(path,
-                                   "line " + std::to_string(line_no) + ": " + key + " needs one non-negative number");
+    } else if (key == "TYPE") {
+      if (values.size() != names.size()) {
+        return detail::parse_error(path, at_line(line_no) + "TYPE needs " + std::to_string(names.size()) +
+                                             " value(s), found " + std::to_string(values.size()));
       }
-      (key == "POINTS" ? points : (key == "WIDTH" ? width : height)) = v[0];
+      for (std::size_t i = 0; i < values.size(); ++i) {
+        const std::string& t = values[i];
+        if (t != "I" && t != "U" && !(t == "F" && (sizes[i] == 4 || sizes[i] == 8))) {
+          return detail::parse_error(path, at_line(line_no) + "TYPE of field '" + names[i] +
+                                               "' must be I, U or F (F of size 4 or 8), found '" + t.substr(0, 20) +
+                                               "'");
+        }
+      }
+      types = values;
+    } else if (key == "WIDTH" || key == "HEIGHT" || key == "POINTS") {
+      std::uint64_t v = 0;
+      if (!number(values[0], kMaxDimension, v)) {
+        return detail::parse_error(path, at_line(line_no) + key + " must be a number from 0 to 2^32 - 1, found '" +
+                                             values[0].substr(0, 20) + "'");
+      }
+      (key == "WIDTH" ? width : (key == "HEIGHT" ? height : points)) = v;
     } else if (key == "DATA") {
-      std::string kind;
-      words >> kind;
-      if (sizes.empty() || points < 0) {
-        return detail::parse_error(path, "PCD header without SIZE or POINTS before DATA");
-      }
-      if (width >= 0 && width * height != points) {
-        return detail::parse_error(path, "PCD header: WIDTH * HEIGHT (" + std::to_string(width * height) +
+      const std::string kind = values.empty() ? std::string() : values[0];
+      if (width * height != points) {
+        return detail::parse_error(path, at_line(line_no) + "WIDTH * HEIGHT (" + std::to_string(width * height) +
                                              ") contradicts POINTS (" + std::to_string(points) + ")");
       }
-      for (std::size_t i = 0; i < sizes.size(); ++i) {
-        record += static_cast<std::size_t>(sizes[i]) * static_cast<std::size_t>(i < counts.size() ? counts[i] : 1);
+      if (points > options.max_points) {
+        return Error{ErrorCode::kLimitExceeded,
+                     path + ": " + at_line(line_no) + "POINTS " + std::to_string(points) +
+                         " exceeds the limit of " + std::to_string(options.max_points) + " points",
+                     "max_points"};
       }
-      const std::size_t available = static_cast<std::size_t>(file_size) - pos;
+      std::uint64_t record = 0;
+      for (std::size_t i = 0; i < sizes.size(); ++i) {
+        record += sizes[i] * counts[i];
+      }
+      const std::uint64_t available = file_size - pos;
       if (kind == "binary") {
-        const std::size_t need = record * static_cast<std::size_t>(points);
+        const std::uint64_t need = record * points;
         if (available < need) {
-          return detail::parse_error(path, "truncated: the header promises " + std::to_string(points) + " points of " +
-                                               std::to_string(record) + " bytes (" + std::to_string(need) +
-                                               " bytes), the file holds " + std::to_string(available));
+          return detail::parse_error(path, "truncated: the header promises " + std::to_string(points) +
+                                               " points of " + std::to_string(record) + " bytes (" +
+                                               std::to_string(need) + " bytes from byte " + std::to_string(pos) +
+                                               "), the file holds " + std::to_string(available));
         }
       } else if (kind == "binary_compressed") {
-        std::uint32_t compressed = 0;
         if (available < 8 || pos + 8 > text.size()) {
-          return detail::parse_error(path, "truncated compressed data");
+          return detail::parse_error(path, "byte " + std::to_string(pos) +
+                                               ": expected the compressed and uncompressed sizes (8 bytes)");
         }
+        std::uint32_t compressed = 0;
+        std::uint32_t uncompressed = 0;
         std::memcpy(&compressed, text.data() + pos, 4);
-        if (available < 8 + static_cast<std::size_t>(compressed)) {
-          return detail::parse_error(path, "truncated: " + std::to_string(compressed) + " compressed bytes promised, " +
-                                               std::to_string(available - 8) + " present");
+        std::memcpy(&uncompressed, text.data() + pos + 4, 4);
+        if (available < 8 + static_cast<std::uint64_t>(compressed)) {
+          return detail::parse_error(path, "byte " + std::to_string(pos) + ": " + std::to_string(compressed) +
+                                               " compressed bytes promised, " + std::to_string(available - 8) +
+                                               " present");
+        }
+        if (uncompressed != record * points) {
+          return detail::parse_error(path, "byte " + std::to_string(pos + 4) + ": uncompressed size " +
+                                               std::to_string(uncompressed) + " does not match " +
+                                               std::to_string(points) + " points of " + std::to_string(record) +
+                                               " bytes");
         }
       } else if (kind != "ascii") {
-        return detail::parse_error(path, "unknown PCD DATA kind '" + kind + "'");
+        return detail::parse_error(path, at_line(line_no) + "expected DATA ascii, binary or binary_compressed, found '" +
+                                             kind.substr(0, 20) + "'");
       }
+      header = PcdHeader{names, types, sizes, counts, width, height, points, kind, pos, line_no};
       return {};
     }
   }
-  return detail::parse_error(path, "not a PCD file (no DATA line)");
+  return detail::parse_error(path, "not a PCD file: the header ends before its DATA line (expected " +
+                                       std::string(next_key < kKeys ? kOrder[next_key] : "DATA") + ")");
 }
 
 }  // namespace
 
+namespace {
+
+// LZF decompression (the format of PCD binary_compressed, liblzf's lzf_decompress), with every
+// read and write checked; false on corrupt data.
+bool lzf_decompress(const std::uint8_t* in, std::size_t in_size, std::uint8_t* out, std::size_t out_size) {
+  const std::uint8_t* ip = in;
+  const std::uint8_t* const in_end = in + in_size;
+  std::uint8_t* op = out;
+  std::uint8_t* const out_end = out + out_size;
+  while (ip < in_end) {
+    std::size_t ctrl = *ip++;
+    if (ctrl < 32) {  // a literal run of ctrl + 1 bytes
+      const std::size_t len = ctrl + 1;
+      if (static_cast<std::size_t>(in_end - ip) < len || static_cast<std::size_t>(out_end - op) < len) {
+        return false;
+      }
+      std::memcpy(op, ip, len);
+      ip += len;
+      op += len;
+    } else {  // a back reference
+      std::size_t len = ctrl >> 5;
+      std::size_t back = (ctrl & 0x1f) << 8;
+      if (len == 7) {
+        if (ip >= in_end) {
+          return false;
+        }
+        len += *ip++;
+      }
+      if (ip >= in_end) {
+        return false;
+      }
+      back += *ip++;
+      len += 2;
+      if (back + 1 > static_cast<std::size_t>(op - out) || static_cast<std::size_t>(out_end - op) < len) {
+        return false;
+      }
+      const std::uint8_t* ref = op - back - 1;
+      for (std::size_t k = 0; k < len; ++k) {
+        *op++ = *ref++;
+      }
+    }
+  }
+  return op == out_end;
+}
+
+double read_value(const std::uint8_t* p, std::uint64_t size) {
+  if (size == 4) {
+    float f;
+    std::memcpy(&f, p, 4);
+    return f;
+  }
+  double d;
+  std::memcpy(&d, p, 8);
+  return d;
+}
+
+}  // namespace
+
+// PCD is read by hand after the strict header check (PCL's reader crashed on fuzzed data that
+// passed every header check, fuzz_pcd); PCL still writes PCD files.
 Expected<PointCloud> read_pcd(const std::string& path, const LoadOptions& options) {
-  silence_pcl();
   if (!file_exists(path)) {
     return detail::io_error(path, std::strerror(errno));
   }
-  if (Status s = check_pcd_header(path); !s) {
+  PcdHeader h;
+  if (Status s = check_pcd_header(path, options, h); !s) {
     return s.error();
   }
-  pcl::PCLPointCloud2 blob;
-  pcl::PCDReader reader;
-  int result = -1;
-  try {
-    result = reader.read(path, blob);
-  } catch (const std::exception& e) {
-    return detail::parse_error(path, std::string("PCL could not read the PCD: ") + e.what());
+  // The x, y, z fields: float or double, one value each.
+  int field[3] = {-1, -1, -1};
+  std::uint64_t offset[3] = {0, 0, 0};
+  std::uint64_t record = 0;
+  std::vector<std::uint64_t> field_offset(h.names.size());
+  std::vector<std::uint64_t> token_index(h.names.size());
+  std::uint64_t tokens = 0;
+  for (std::size_t i = 0; i < h.names.size(); ++i) {
+    field_offset[i] = record;
+    token_index[i] = tokens;
+    record += h.sizes[i] * h.counts[i];
+    tokens += h.counts[i];
+    for (int c = 0; c < 3; ++c) {
+      if (h.names[i] == std::string(1, "xyz"[c]) && field[c] < 0) {
+        field[c] = static_cast<int>(i);
+        offset[c] = field_offset[i];
+      }
+    }
   }
-  if (result < 0) {
-    return detail::parse_error(
-        path, "PCL could not read the PCD (malformed header or truncated data, code " + std::to_string(result) + ")");
+  for (int c = 0; c < 3; ++c) {
+    if (field[c] < 0) {
+      return detail::parse_error(path, std::string("no '") + "xyz"[c] + "' field");
+    }
+    if (h.types[field[c]] != "F") {
+      return detail::parse_error(path, std::string("field '") + "xyz"[c] + "' is not float or double (TYPE F)");
+    }
   }
-  auto cloud = from_blob(path, blob, options);
-  if (cloud && options.progress) {
+  if (h.points == 0) {
+    return detail::parse_error(path, "no points");
+  }
+  if (Status s = check_file_size(path, options.max_file_bytes); !s) {
+    return s.error();
+  }
+  auto data = detail::read_whole_file(path);
+  if (!data) {
+    return data.error();
+  }
+  const std::uint64_t available = data->size() - std::min<std::uint64_t>(data->size(), h.data_offset);
+  if (h.kind == "ascii" && available / (2 * tokens) < h.points) {
+    return detail::parse_error(path, "truncated: " + std::to_string(h.points) + " points of " +
+                                         std::to_string(tokens) + " values need at least " +
+                                         std::to_string(2 * tokens * h.points) + " bytes from byte " +
+                                         std::to_string(h.data_offset) + ", the file holds " +
+                                         std::to_string(available));
+  }
+  if (h.kind == "binary_compressed") {
+    std::uint32_t compressed = 0;
+    std::memcpy(&compressed, data->data() + h.data_offset, 4);
+    // LZF expands at most 264 bytes from 3: anything more is a lie of the header.
+    if (record * h.points > 90 * static_cast<std::uint64_t>(compressed) + 64) {
+      return detail::parse_error(path, "byte " + std::to_string(h.data_offset) + ": " +
+                                           std::to_string(compressed) + " LZF bytes cannot hold " +
+                                           std::to_string(record * h.points) + " bytes of points");
+    }
+  }
+  const auto* bytes = reinterpret_cast<const std::uint8_t*>(data->data());
+  const std::size_t size = data->size();
+  std::vector<double> xyz(3 * h.points);
+  if (h.kind == "binary") {
+    for (std::uint64_t k = 0; k < h.points; ++k) {
+      for (int c = 0; c < 3; ++c) {
+        xyz[3 * k + c] = read_value(bytes + h.data_offset + k * record + offset[c], h.sizes[field[c]]);
+      }
+    }
+  } else if (h.kind == "binary_compressed") {
+    std::uint32_t compressed = 0;
+    std::memcpy(&compressed, bytes + h.data_offset, 4);
+    std::vector<std::uint8_t> plain(record * h.points);
+    if (!lzf_decompress(bytes + h.data_offset + 8, compressed, plain.data(), plain.size())) {
+      return detail::parse_error(path, "byte " + std::to_string(h.data_offset + 8) +
+                                           ": corrupt LZF data (expected " + std::to_string(plain.size()) +
+                                           " bytes once decompressed)");
+    }
+    // Compressed data are stored field by field: all values of a field, then the next field.
+    for (int c = 0; c < 3; ++c) {
+      const std::uint64_t start = field_offset[field[c]] * h.points;
+      const std::uint64_t step = h.sizes[field[c]] * h.counts[field[c]];
+      for (std::uint64_t k = 0; k < h.points; ++k) {
+        xyz[3 * k + c] = read_value(plain.data() + start + k * step, h.sizes[field[c]]);
+      }
+    }
+  } else {  // ascii: one point per line, the values of every field separated by blanks
+    const char* p = data->data() + h.data_offset;
+    const char* const end = data->data() + size;
+    int line_no = h.data_line;
+    for (std::uint64_t k = 0; k < h.points; ++k) {
+      ++line_no;
+      if (p >= end) {
+        return detail::parse_error(path, "line " + std::to_string(line_no) + ": expected point " +
+                                             std::to_string(k + 1) + " of " + std::to_string(h.points) +
+                                             ", found the end of the file");
+      }
+      const char* eol = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
+      if (eol == nullptr) {
+        eol = end;
+      }
+      std::uint64_t t = 0;
+      const char* q = p;
+      while (q < eol && t < tokens) {
+        while (q < eol && (*q == ' ' || *q == '\t' || *q == '\r')) {
+          ++q;
+        }
+        if (q >= eol) {
+          break;
+        }
+        const char* word_end = q;
+        while (word_end < eol && *word_end != ' ' && *word_end != '\t' && *word_end != '\r') {
+          ++word_end;
+        }
+        for (int c = 0; c < 3; ++c) {
+          if (t == token_index[field[c]]) {
+            const std::string word(q, static_cast<std::size_t>(std::min<std::ptrdiff_t>(word_end - q, 64)));
+            char* parsed_end = nullptr;
+            const double v = std::strtod(word.c_str(), &parsed_end);
+            if (word.empty() || *parsed_end != '\0') {
+              return detail::parse_error(path, "line " + std::to_string(line_no) + ": expected a number for " +
+                                                   "xyz"[c] + ", found '" + word.substr(0, 20) + "'");
+            }
+            xyz[3 * k + c] = v;
+          }
+        }
+        ++t;
+        q = word_end;
+      }
+      if (t < tokens) {
+        return detail::parse_error(path, "line " + std::to_string(line_no) + ": expected " + std::to_string(tokens) +
+                                             " values, found " + std::to_string(t));
+      }
+      p = eol + 1;
+    }
+  }
+  const bool organised = h.height > 1;
+  PointCloud cloud;
+  cloud.points.reserve(h.points);
+  bool offset_set = false;
+  for (std::uint64_t k = 0; k < h.points; ++k) {
+    const double* v = &xyz[3 * k];
+    if (!std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2])) {
+      const bool is_nan = std::isnan(v[0]) || std::isnan(v[1]) || std::isnan(v[2]);
+      if (options.skip_invalid_points || (organised && is_nan)) {
+        continue;
+      }
+      return detail::parse_error(path,
+                                 "point " + std::to_string(k) + " has a coordinate that is not finite (NaN or inf)");
+    }
+    if (!offset_set) {
+      cloud.offset_m = float_origin_for(Eigen::Vector3d(v[0], v[1], v[2]));
+      offset_set = true;
+    }
+    cloud.points.emplace_back(static_cast<float>(v[0] - cloud.offset_m.x()),
+                              static_cast<float>(v[1] - cloud.offset_m.y()),
+                              static_cast<float>(v[2] - cloud.offset_m.z()));
+  }
+  if (cloud.points.empty()) {
+    return detail::parse_error(path, "no valid points");
+  }
+  if (options.progress) {
     options.progress("read", 1.0);
   }
   return cloud;
@@ -254,6 +556,9 @@ Expected<PointCloud> read_ply_cloud(const std::string& path, const LoadOptions& 
   silence_pcl();
   if (!file_exists(path)) {
     return detail::io_error(path, std::strerror(errno));
+  }
+  if (Status s = detail::check_ply_header(path, options.max_points); !s) {
+    return s.error();
   }
   pcl::PCLPointCloud2 blob;
   pcl::PLYReader reader;

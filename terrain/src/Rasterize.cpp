@@ -99,7 +99,7 @@ Status check_params(const GridGeometry& g, const RasterizeParams& params) {
     return Error{ErrorCode::kInvalidArgument, "rasterize: the grid geometry is empty"};
   }
   if (g.cell_count() >= kOutside) {
-    return Error{ErrorCode::kLimitExceeded, "rasterize: more than 2^32 cells"};
+    return Error{ErrorCode::kLimitExceeded, "rasterize: more than 2^32 cells", "max_cells"};
   }
   if (!(params.ground_band_m >= 0.0) || !(params.clearance_height_m >= params.ground_band_m)) {
     return Error{ErrorCode::kInvalidArgument, "rasterize: need 0 <= ground_band_m <= clearance_height_m"};
@@ -124,7 +124,8 @@ Expected<GridGeometry> geometry_from_bounds(const Bounds3& bounds, double cell_s
     return Error{ErrorCode::kLimitExceeded, "a grid of " + std::to_string(static_cast<long long>(cells.x())) + " x " +
                                                 std::to_string(static_cast<long long>(cells.y())) + " cells of " +
                                                 std::to_string(cell_size_m) + " m exceeds the limit of " +
-                                                std::to_string(max_cells) + " cells; use larger cells"};
+                                                std::to_string(max_cells) + " cells; use larger cells",
+                 "max_cells"};
   }
   g.origin_m = lo;
   g.width = static_cast<int>(cells.x());

@@ -29,6 +29,7 @@ RasterizeParams raster_params(const PipelineParams& p) {
 LoadOptions load_options(const PipelineParams& p) {
   LoadOptions o;
   o.max_points = p.max_points;
+  o.max_file_bytes = p.max_file_bytes;
   o.skip_invalid_points = p.skip_invalid_points;
   o.progress = p.progress;
   return o;
@@ -45,7 +46,8 @@ Expected<GridGeometry> geometry_for(const Bounds3& bounds, const PipelineParams&
     if (p.geometry.cell_count() > p.max_cells) {
       return Error{ErrorCode::kLimitExceeded, "the given grid of " + std::to_string(p.geometry.cell_count()) +
                                                   " cells exceeds the limit of " + std::to_string(p.max_cells) +
-                                                  " cells"};
+                                                  " cells",
+                   "max_cells"};
     }
     return p.geometry;
   }

@@ -16,6 +16,9 @@ bool is_separator(char c) { return c == ' ' || c == '\t' || c == ',' || c == ';'
 }  // namespace
 
 Expected<PointCloud> read_xyz(const std::string& path, const LoadOptions& options) {
+  if (Status s = check_file_size(path, options.max_file_bytes); !s) {
+    return s.error();
+  }
   auto data = detail::read_whole_file(path);
   if (!data) {
     return data.error();
@@ -82,7 +85,9 @@ Expected<PointCloud> read_xyz(const std::string& path, const LoadOptions& option
       } else {
         if (cloud.points.size() >= options.max_points) {
           return Error{ErrorCode::kLimitExceeded,
-                       path + ": more than the limit of " + std::to_string(options.max_points) + " points"};
+                       path + ": line " + std::to_string(line_no) + ": more than the limit of " +
+                           std::to_string(options.max_points) + " points",
+                       "max_points"};
         }
         if (!offset_set) {
           cloud.offset_m = float_origin_for(Eigen::Vector3d(v[0], v[1], v[2]));

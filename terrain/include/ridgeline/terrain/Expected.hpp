@@ -18,8 +18,14 @@ enum class ErrorCode {
 
 //! An expected failure: a code and a message that names the input and what is wrong with it.
 struct Error {
+  Error() = default;
+  Error(ErrorCode code_in, std::string message_in, std::string limit_in = {})
+      : code(code_in), message(std::move(message_in)), limit(std::move(limit_in)) {}
   ErrorCode code{ErrorCode::kIo};
   std::string message;
+  //! For kLimitExceeded: the parameter that sets the exceeded limit (e.g. "max_points"), so that
+  //! the CLI can name the option that raises it; empty otherwise.
+  std::string limit;
 };
 
 //! Either a value or an Error (a small stand-in for C++23 std::expected).

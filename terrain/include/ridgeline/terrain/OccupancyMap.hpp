@@ -5,6 +5,7 @@
 
 #include "ridgeline/terrain/CostGrid.hpp"
 #include "ridgeline/terrain/Expected.hpp"
+#include "ridgeline/terrain/Limits.hpp"
 
 namespace ridgeline::terrain {
 
@@ -16,17 +17,19 @@ namespace ridgeline::terrain {
  * Occupied cells become CostGrid::kLethal, free cells 0, unknown cells CostGrid::kUnknown; in
  * `scale` mode cells between the thresholds get a cost in (0, 1), and in `raw` mode a pixel value
  * v in [0, 100] gives cost v / 100 (100 is lethal, above 100 unknown). The image's top row is the
- * grid's last row. A rotated origin (yaw != 0) is refused.
+ * grid's last row. A rotated origin (yaw != 0) is refused. Images of more than `max_cells` pixels are
+ * refused before they are decoded (kLimitExceeded, Error::limit "max_cells").
  */
-Expected<CostGrid> load_map_server(const std::string& yaml_path);
+Expected<CostGrid> load_map_server(const std::string& yaml_path, std::size_t max_cells = kDefaultMaxCells);
 
 /**
  * Loads a Moving AI benchmark map (`type octile`, `height`, `width`, `map` and the rows).
  * `.`, `G` and `S` are free; `@`, `O`, `T` and `W` are lethal; anything else is an error that
  * names its row and column. Resolution 1 m, origin (0, 0). Moving AI's (x, y) counts y from the
- * top: it is grid cell (x, height - 1 - y), see movingai_to_cell().
+ * top: it is grid cell (x, height - 1 - y), see movingai_to_cell(). Maps of more than `max_cells`
+ * cells are refused before allocation (kLimitExceeded, Error::limit "max_cells").
  */
-Expected<CostGrid> load_movingai_map(const std::string& path);
+Expected<CostGrid> load_movingai_map(const std::string& path, std::size_t max_cells = kDefaultMaxCells);
 
 //! Converts a Moving AI (x, y) (y from the top row) to a grid cell, and back.
 inline Index movingai_to_cell(int x, int y, int height) { return Index(x, height - 1 - y); }
@@ -47,6 +50,6 @@ struct MovingAiProblem {
 Expected<std::vector<MovingAiProblem>> load_movingai_scenario(const std::string& path);
 
 //! Loads a 2D planning map by its extension: `.yaml`/`.yml` (map_server) or `.map` (Moving AI).
-Expected<CostGrid> load_planning_map(const std::string& path);
+Expected<CostGrid> load_planning_map(const std::string& path, std::size_t max_cells = kDefaultMaxCells);
 
 }  // namespace ridgeline::terrain

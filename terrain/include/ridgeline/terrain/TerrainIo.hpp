@@ -6,6 +6,7 @@
 #include "ridgeline/terrain/EsriAscii.hpp"
 #include "ridgeline/terrain/Expected.hpp"
 #include "ridgeline/terrain/LayeredGrid.hpp"
+#include "ridgeline/terrain/Limits.hpp"
 #include "ridgeline/terrain/PointCloud.hpp"
 #include "ridgeline/terrain/Progress.hpp"
 
@@ -14,7 +15,9 @@ namespace ridgeline::terrain {
 //! Options shared by the point-cloud and mesh loaders.
 struct LoadOptions {
   //! Refuse inputs with more points (or mesh vertices) than this before allocating them [points].
-  std::size_t max_points{std::size_t{1} << 30};
+  std::size_t max_points{kDefaultMaxPoints};
+  //! Refuse text files (XYZ) larger than this before reading them [bytes].
+  std::size_t max_file_bytes{kDefaultMaxFileBytes};
   //! Drop NaN/inf points instead of failing (organised PCD clouds always drop their NaN points).
   bool skip_invalid_points{false};
   ProgressCallback progress;
@@ -67,7 +70,7 @@ Expected<TriangleMesh> read_mesh(const std::string& path, const LoadOptions& opt
 Status write_obj(const std::string& path, const TriangleMesh& mesh);
 
 /**
- * A GeoTIFF (or any single-band raster GDAL opens) as a Raster: band 1, nodata as NaN, north-up
+ * A GeoTIFF (GDAL's GTiff driver only) as a Raster: band 1, nodata as NaN, north-up
  * geotransforms only (rotated ones are refused), square cells. Errors name the file.
  */
 Expected<Raster> read_geotiff(const std::string& path, std::size_t max_cells = std::size_t{1} << 28);

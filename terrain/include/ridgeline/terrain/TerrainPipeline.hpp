@@ -29,6 +29,8 @@ struct PipelineParams {
   std::size_t max_cells{std::size_t{1} << 26};
   //! Refuse clouds and meshes with more points or vertices than this [points].
   std::size_t max_points{std::size_t{1} << 30};
+  //! Refuse text inputs (XYZ) larger than this [bytes].
+  std::size_t max_file_bytes{std::size_t{8} << 30};
   bool skip_invalid_points{false};
   //! Rasterisation's ground band [m] (the clearance comes from `vehicle`).
   double ground_band_m{0.2};

@@ -1,0 +1,28 @@
+#pragma once
+
+#include <cstddef>
+#include <string>
+
+#include "ridgeline/terrain/Expected.hpp"
+
+namespace ridgeline {
+
+//! Default input limits. Every limit fails with ErrorCode::kLimitExceeded and Error::limit naming
+//! the parameter, so the CLI can name the option that raises it (see README.md, "Limits").
+//! Points read from one cloud or mesh [points].
+inline constexpr std::size_t kDefaultMaxPoints = std::size_t{1} << 30;
+//! Cells of one grid or raster [cells].
+inline constexpr std::size_t kDefaultMaxCells = std::size_t{1} << 28;
+//! Pixels of one image (map_server images, PNG/PGM) [pixels].
+inline constexpr std::size_t kDefaultMaxImagePixels = std::size_t{1} << 28;
+//! Size of one text input file (XYZ, ESRI ASCII, map YAML, Moving AI, scene) [bytes].
+inline constexpr std::size_t kDefaultMaxFileBytes = std::size_t{8} << 30;
+
+/**
+ * Ok when the file at `path` is at most `max_bytes` long (or cannot be inspected: the loader that
+ * opens it reports that); else kLimitExceeded naming the file, its size and the limit, with
+ * Error::limit = "max_file_bytes".
+ */
+Status check_file_size(const std::string& path, std::size_t max_bytes);
+
+}  // namespace ridgeline

@@ -1,0 +1,70 @@
+# Every scene key with its default value and unit (see README.md, "Scene file"). Running it gives
+# the default fusion on the dynamic map with one reciprocal obstacle. A test checks that the values
+# below are the library's defaults, so this file cannot drift from the code.
+map: ../maps/dynamic.yaml          # required: map_server YAML or Moving AI .map (relative to this file)
+# elevation: hill.asc              # optional ESRI ASCII elevation [m] on the map's geometry
+# slope: slope.asc                 # optional ESRI ASCII slope [deg] (else derived from elevation)
+start: [2.0, 10.0]                 # required [x, y] m, map frame
+goal: [38.0, 10.0]                 # required [x, y] m
+# start_heading_deg: 0             # default: facing the first sub-goal
+mode: fusion                       # fusion | apf
+dt_s: 0.1                          # s
+max_time_s: 300.0                  # s
+vehicle:
+  length_m: 1.0
+  width_m: 0.6
+  footprint_radius_m: 0.3          # m, the disc used for clearances
+  max_speed_mps: 1.5
+  max_accel_mps2: 1.0
+  max_turn_rate_degps: 68.75493541569879   # 1.2 rad/s
+  slope_slowdown_start_deg: 8.0
+  max_slope_deg: 30.0
+  min_slope_speed_factor: 0.25
+planner:
+  algorithm: improved-exp-weighted # astar | improved-heuristic | exp-weighted | improved-exp-weighted
+  heuristic: euclidean             # euclidean | octile
+  exp_weight: normalized           # normalized | literal
+  connectivity: 8                  # 4 | 8
+  corner_cutting: false
+  cost_weight: 1.0
+  unknown: lethal                  # lethal | free | cost
+  subgoal_radius_m: 1.0
+  goal_tolerance_m: 0.3
+  route_lookahead_m: 2.5
+  plan_clearance_extra_m: 0.4
+  stagnation_window_s: 4.0
+  stagnation_window_avoiding_s: 12.0
+  min_progress_m: 0.5
+  max_replans: 3
+  mark_radius_m: 1.0
+  mark_ahead_m: 1.5
+apf:
+  variant: improved                # improved | traditional
+  k_att: 1.0
+  k_rep: 0.5
+  influence_radius_m: 1.5          # lambda, from the footprint
+  n: 1.0                           # exponent of |rho|^n
+  attraction_saturation_m: 3.0
+  goal_factor_saturation_m: 5.0
+  k_rep_moving: 4.0
+  moving_influence_radius_m: 3.0
+safety:
+  static_margin_m: 0.5
+  moving_margin_m: 1.0
+  threat_horizon_s: 4.0
+  threat_buffer_m: 0.5
+  filter: true
+  filter_horizon_s: 2.5
+  filter_step_s: 0.25
+  filter_buffer_m: 0.1
+  predict_with_model: true
+moving_obstacles:
+  - id: 1                          # default: its index in the list
+    model: reciprocal              # reciprocal | sinusoidal | constant_velocity
+    from: [20.0, 4.0]              # required [x, y] m
+    to: [20.0, 16.0]               # required [x, y] m
+    speed_mps: 0.8                 # along from -> to
+    radius_m: 0.5
+    amplitude_m: 1.0               # sinusoidal only
+    wavelength_m: 6.0              # sinusoidal only
+    phase_s: 0.0                   # time offset
