@@ -592,8 +592,10 @@ struct ReplayRenderer::Impl {
         {to_rgb(kObstacleColor), "moving obst."}, {to_rgb(kStartColor), "start"}};
     widest = std::max(widest, draw_categorical_legend(scratch, x, y, symbols, "", scale));
     y += static_cast<int>(symbols.size()) * 15 * scale;
-    const int w = widest + 20 * scale;
-    const int h = y + 6 * scale;
+    // Clipped to the scratch image: on small frames the legend is taller than the frame (the
+    // sanitizer build found the copy below reading past the scratch image).
+    const int w = std::min(widest + 20 * scale, scratch.width);
+    const int h = std::min(y + 6 * scale, scratch.height);
     legend = terrain::Image(w, h, 3);
     for (int row = 0; row < h; ++row) {
       std::copy_n(scratch.at(0, row), static_cast<std::size_t>(w) * 3, legend.at(0, row));

@@ -25,17 +25,22 @@ class Buckets {
   void insert(int item, double x0, double y0, double x1, double y1) {
     for (long by = key(y0); by <= key(y1); ++by) {
       for (long bx = key(x0); bx <= key(x1); ++bx) {
-        map_[(bx << 32) ^ (by & 0xFFFFFFFF)].push_back(item);
+        map_[bucket_id(bx, by)].push_back(item);
       }
     }
   }
   const std::vector<int>* at(double x, double y) const {
-    const auto it = map_.find((key(x) << 32) ^ (key(y) & 0xFFFFFFFF));
+    const auto it = map_.find(bucket_id(key(x), key(y)));
     return it == map_.end() ? nullptr : &it->second;
   }
 
  private:
   static long key(double v) { return static_cast<long>(std::floor(v / kBucketM)); }
+  // Both keys in one: shifting the (negative) key itself is undefined behaviour (UBSan found it),
+  // so the bits are shifted as unsigned.
+  static long bucket_id(long bx, long by) {
+    return static_cast<long>((static_cast<std::uint64_t>(bx) << 32) ^ (static_cast<std::uint64_t>(by) & 0xFFFFFFFFULL));
+  }
   std::unordered_map<long, std::vector<int>> map_;
 };
 
