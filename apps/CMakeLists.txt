@@ -7,6 +7,7 @@ add_library(ridgeline_cli STATIC
   cli/BenchCommand.cpp
   cli/Cli.cpp
   cli/GridCommand.cpp
+  cli/Limits.cpp
   cli/MapInput.cpp
   cli/MovingAiCommand.cpp
   cli/PlanCommand.cpp

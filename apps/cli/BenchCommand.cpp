@@ -82,6 +82,9 @@ void write_figure(const std::string& path, const planning::PaperMap& map, const 
 }
 
 int run_bench_paper(const BenchPaperOptions& o) {
+  // SIGINT/SIGTERM stop the benchmark between algorithms with exit code 130 (each figure already
+  // written is complete: write_png is atomic).
+  InterruptGuard interrupt_guard;
   ensure_directory(o.out);
   const planning::PaperMap l_map = planning::paper_l_shape_map();
   const planning::PaperMap mountain = planning::paper_mountain_map(o.seed);
@@ -91,6 +94,7 @@ int run_bench_paper(const BenchPaperOptions& o) {
   std::printf("| algorithm | nodes | length (m) | time (ms) | time saved |\n| --- | --- | --- | --- | --- |\n");
   double base_time = 0.0;
   for (const auto a : kAlgorithms) {
+    InterruptGuard::throw_if_interrupted("bench paper");
     const Run run = run_algorithm(l_map, a, o.repeats);
     if (a == planning::Algorithm::kAStar) {
       base_time = run.median_time_s;
@@ -108,6 +112,7 @@ int run_bench_paper(const BenchPaperOptions& o) {
   std::printf("| algorithm | nodes | inflections before | after | length before (m) | after (m) |\n"
               "| --- | --- | --- | --- | --- | --- |\n");
   for (const auto a : kAlgorithms) {
+    InterruptGuard::throw_if_interrupted("bench paper");
     const Run run = run_algorithm(mountain, a, 1);
     std::printf("| %s | %zu | %zu | %zu | %.3f | %.3f |\n", paper_name(a), run.result.stats.expanded,
                 run.pruned.inflections_before, run.pruned.inflections_after, run.pruned.length_before_m,

@@ -1,5 +1,7 @@
 #include "cli/Cli.hpp"
 
+#include "cli/Limits.hpp"
+
 #include <csignal>
 #include <filesystem>
 #include <system_error>
@@ -21,9 +23,20 @@ int exit_code_for(const Error& error) {
   return kExitInternalError;
 }
 
+void throw_error(const Error& error) {
+  std::string message = error.message;
+  if (error.code == ErrorCode::kLimitExceeded) {
+    const std::string option = option_for_limit(error.limit);
+    if (!option.empty()) {
+      message += " (raise it with " + option + ")";
+    }
+  }
+  throw CliError(exit_code_for(error), message);
+}
+
 void check_or_exit(const Status& s) {
   if (!s) {
-    throw CliError(exit_code_for(s.error()), s.error().message);
+    throw_error(s.error());
   }
 }
 

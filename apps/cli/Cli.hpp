@@ -37,11 +37,14 @@ class CliError : public std::runtime_error {
 
 //! The exit code for a library Error (bad input for file problems, usage for bad parameters).
 int exit_code_for(const Error& error);
+//! Throws the CliError for a library Error; for kLimitExceeded the message ends with the option
+//! that raises the limit (see Limits.hpp).
+[[noreturn]] void throw_error(const Error& error);
 //! Throws CliError for a failed Expected/Status; returns the value otherwise.
 template <class T>
 T value_or_exit(Expected<T> e) {
   if (!e) {
-    throw CliError(exit_code_for(e.error()), e.error().message);
+    throw_error(e.error());
   }
   return std::move(e).value();
 }

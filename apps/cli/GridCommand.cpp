@@ -11,6 +11,7 @@
 #include <memory>
 
 #include "cli/Cli.hpp"
+#include "cli/Limits.hpp"
 #include "cli/TerrainFigures.hpp"
 #include "cli/TerrainProgress.hpp"
 #include "cli/VehicleConfig.hpp"
@@ -32,6 +33,7 @@ struct GridOptions {
   bool quiet{false};
   bool skip_invalid{false};
   std::size_t max_cells{std::size_t{1} << 26};
+  InputLimits limits;
   std::string crop;
   double voxel_m{0.0};
   std::string outliers;
@@ -114,10 +116,15 @@ int run_grid(const GridOptions& o) {
   terrain::PipelineParams params;
   params.cell_size_m = o.cell_m;
   params.max_cells = o.max_cells;
+  params.max_points = o.limits.max_points;
+  params.max_file_bytes = o.limits.max_file_bytes();
   params.skip_invalid_points = o.skip_invalid;
   if (!o.vehicle.empty()) {
     params.vehicle = load_vehicle_config(o.vehicle);
   }
+  // SIGINT/SIGTERM: the pipeline stops at its next progress report (kCancelled, exit code 130),
+  // and the writing below stops before summary.json, the file that marks a complete directory.
+  InterruptGuard interrupt_guard;
   params.progress = stderr_progress(o.quiet);
   if (!o.crop.empty()) {
     const auto c = parse_numbers(o.crop, "--crop", 4, 4);
@@ -150,7 +157,10 @@ int run_grid(const GridOptions& o) {
     params.geometry.height = static_cast<int>(std::ceil((e[3] - e[1]) / o.cell_m - 1e-9));
   }
   terrain::TerrainMap map = value_or_exit(terrain::build_terrain_map(o.input, params));
+  InterruptGuard::throw_if_interrupted("grid");
   ensure_directory(o.out);
+  // A summary.json from an earlier run would make a half-rewritten directory look complete.
+  std::remove((o.out + "/summary.json").c_str());
 
   const auto t_write = Clock::now();
   const terrain::GridGeometry& g = map.grid.geometry();
@@ -201,6 +211,9 @@ int run_grid(const GridOptions& o) {
   nlohmann::json files = nlohmann::json::array();
   const auto& elevation = map.grid.layer(terrain::layers::kElevation);
   for (const Output& out : outputs) {
+    if (InterruptGuard::interrupted()) {
+      throw CliError(kExitInterrupted, "grid: interrupted; " + o.out + " is incomplete (no summary.json)");
+    }
     const std::string base = o.out + "/" + out.name;
     const terrain::Raster raster{g, *out.raster};
     const std::string raster_path = base + "." + o.format;
@@ -262,6 +275,7 @@ int run_grid(const GridOptions& o) {
                                   {"format", o.format},
                                   {"files", files},
                                   {"timings", timings}};
+  InterruptGuard::throw_if_interrupted("grid: " + o.out + " is incomplete (no summary.json)");
   check_or_exit(write_file_atomically(o.out + "/summary.json", summary.dump(2) + "\n"));
   std::printf("grid        %d x %d cells of %.3f m, origin (%.3f, %.3f)\n", g.width, g.height, g.resolution_m,
               g.origin_m.x(), g.origin_m.y());
@@ -307,6 +321,7 @@ void register_grid(CLI::App& app, Runner& run) {
   sub->add_flag("--skip-invalid", o->skip_invalid, "Drop NaN/inf points instead of failing");
   sub->add_flag("--no-png", o->no_png, "Do not draw the PNG figures");
   sub->add_flag("--quiet", o->quiet, "No progress on stderr");
+  add_limit_options(*sub, o->limits, kLimitPoints | kLimitFileSize);
   sub->callback([o, &run] { run = [o] { return run_grid(*o); }; });
 }
 

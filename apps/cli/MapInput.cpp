@@ -37,7 +37,7 @@ std::string lower_extension(const std::string& path) {
 
 // A directory written by `ridgeline grid`: cost.(tif|asc) (lethal -1, unknown nodata) and the
 // terrain layers beside it.
-MapInput load_grid_directory(const std::string& dir) {
+MapInput load_grid_directory(const std::string& dir, const InputLimits& limits) {
   std::string ext;
   for (const char* e : {"tif", "asc"}) {
     if (exists(dir + "/cost." + e)) {
@@ -49,7 +49,7 @@ MapInput load_grid_directory(const std::string& dir) {
     throw CliError(kExitBadInput,
                    dir + ": not a grid directory (no cost.tif or cost.asc; write one with `ridgeline grid`)");
   }
-  terrain::Raster cost = value_or_exit(terrain::read_raster(dir + "/cost." + ext));
+  terrain::Raster cost = value_or_exit(terrain::read_raster(dir + "/cost." + ext, limits.max_cells));
   MapInput input;
   input.cost.geometry = cost.geometry;
   input.cost.cost = std::move(cost.values);
@@ -64,7 +64,7 @@ MapInput load_grid_directory(const std::string& dir) {
     if (!exists(path)) {
       continue;
     }
-    terrain::Raster layer = value_or_exit(terrain::read_raster(path));
+    terrain::Raster layer = value_or_exit(terrain::read_raster(path, limits.max_cells));
     if (layer.geometry != input.cost.geometry) {
       throw CliError(kExitBadInput, path + ": its geometry differs from cost." + ext);
     }
@@ -75,14 +75,15 @@ MapInput load_grid_directory(const std::string& dir) {
 
 }  // namespace
 
-MapInput load_map_input(const std::string& path) {
+MapInput load_map_input(const std::string& path, const InputLimits& limits) {
   if (is_directory(path)) {
-    return load_grid_directory(path);
+    return load_grid_directory(path, limits);
   }
   const std::string ext = lower_extension(path);
   if (ext == "yaml" || ext == "yml" || ext == "map") {
     MapInput input;
-    input.cost = value_or_exit(terrain::load_planning_map(path));
+    check_file_size_or_exit(path, limits);
+    input.cost = value_or_exit(terrain::load_planning_map(path, limits.max_cells));
     input.layers = terrain::LayeredGrid(input.cost.geometry);
     return input;
   }
@@ -90,6 +91,9 @@ MapInput load_map_input(const std::string& path) {
   // rasters and OcTrees on their own resolution.
   const terrain::TerrainKind kind = value_or_exit(terrain::terrain_kind_of(path));
   terrain::PipelineParams params;
+  params.max_cells = limits.max_cells;
+  params.max_points = limits.max_points;
+  params.max_file_bytes = limits.max_file_bytes();
   if (kind == terrain::TerrainKind::kPointCloud || kind == terrain::TerrainKind::kMesh) {
     params.cell_size_m = 0.5;
   }

@@ -2,6 +2,7 @@
 
 #include <string>
 
+#include "cli/Limits.hpp"
 #include "ridgeline/terrain/CostGrid.hpp"
 #include "ridgeline/terrain/LayeredGrid.hpp"
 
@@ -21,8 +22,9 @@ struct MapInput {
  * written by `ridgeline grid` (cost + terrain layers), or any terrain file `ridgeline grid` reads
  * (run through the terrain pipeline with the default vehicle; clouds and meshes on 0.5 m cells;
  * layers elevation, slope, roughness, step, gully, ... and obstacle_distance). Throws CliError
- * (bad input) with the loader's message on failure.
+ * (bad input) with the loader's message on failure, or when an input is over one of `limits`
+ * (cells, points, text file size).
  */
-MapInput load_map_input(const std::string& path);
+MapInput load_map_input(const std::string& path, const InputLimits& limits = {});
 
 }  // namespace ridgeline::cli

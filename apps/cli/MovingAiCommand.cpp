@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/Cli.hpp"
+#include "cli/Limits.hpp"
 #include "cli/SearchOptions.hpp"
 #include "ridgeline/planning/GridPlanner.hpp"
 #include "ridgeline/terrain/AtomicFile.hpp"
@@ -23,10 +24,14 @@ struct MovingAiOptions {
   std::string json;
   double tolerance{1e-5};
   planning::SearchParams search;
+  InputLimits limits;
 };
 
 int run_movingai(const MovingAiOptions& o) {
-  const terrain::CostGrid grid = value_or_exit(terrain::load_movingai_map(o.map));
+  InterruptGuard interrupt_guard;
+  check_file_size_or_exit(o.map, o.limits);
+  check_file_size_or_exit(o.scenario, o.limits);
+  const terrain::CostGrid grid = value_or_exit(terrain::load_movingai_map(o.map, o.limits.max_cells));
   const auto problems = value_or_exit(terrain::load_movingai_scenario(o.scenario));
   const int height = grid.geometry.height;
   planning::GridPlanner planner(grid, o.search);
@@ -39,6 +44,11 @@ int run_movingai(const MovingAiOptions& o) {
   nlohmann::json worst;
   const auto t0 = std::chrono::steady_clock::now();
   for (std::size_t i = 0; i < problems.size(); ++i) {
+    if (InterruptGuard::interrupted()) {
+      std::fprintf(stderr, "movingai: interrupted after %zu of %zu problems; no summary written\n", i,
+                   problems.size());
+      return kExitInterrupted;
+    }
     const auto& p = problems[i];
     if (p.map_width != grid.geometry.width || p.map_height != height) {
       throw CliError(kExitBadInput, o.scenario + ": problem " + std::to_string(i + 1) + " is for a " +
@@ -48,6 +58,9 @@ int run_movingai(const MovingAiOptions& o) {
     }
     const auto r = planner.plan(terrain::movingai_to_cell(p.start.x(), p.start.y(), height),
                                 terrain::movingai_to_cell(p.goal.x(), p.goal.y(), height));
+    if (r.found()) {
+      check_path_cells_or_exit(r.cells.size(), o.limits, o.scenario + ": problem " + std::to_string(i + 1));
+    }
     expansions += r.stats.expanded;
     search_seconds += r.stats.time_s;
     double rel = 0.0;
@@ -86,6 +99,7 @@ int run_movingai(const MovingAiOptions& o) {
                 worst["optimal"].get<double>(), worst["found"].get<double>(),
                 worst["status"].get<std::string>().c_str());
   }
+  InterruptGuard::throw_if_interrupted("movingai");
   if (!o.json.empty()) {
     nlohmann::json j = {{"map", o.map},
                         {"scenario", o.scenario},
@@ -119,6 +133,7 @@ void register_movingai(CLI::App& app, Runner& run) {
   sub->add_option("--json", o->json, "Write the summary as JSON here");
   sub->add_option("--tolerance", o->tolerance, "Relative length tolerance for a match")->capture_default_str();
   add_search_options(*sub, o->search);
+  add_limit_options(*sub, o->limits, kLimitCells | kLimitFileSize | kLimitPathCells);
   sub->callback([o, &run] { run = [o] { return run_movingai(*o); }; });
 }
 

@@ -31,6 +31,7 @@ struct PlanOptions {
   std::string json;
   std::string image;
   planning::SearchParams search;
+  InputLimits limits;
 };
 
 // Parses "X,Y" into two numbers; `what` names the option in the error.
@@ -59,7 +60,11 @@ terrain::Index to_cell(const std::string& text, const std::string& what, bool ce
 }
 
 int run_plan(const PlanOptions& o) {
-  const MapInput input = load_map_input(o.map);
+  // SIGINT/SIGTERM stop the command between its steps (the search itself is bounded by
+  // --max-expansions and --max-time); nothing is written once one arrived.
+  InterruptGuard interrupt_guard;
+  const MapInput input = load_map_input(o.map, o.limits);
+  InterruptGuard::throw_if_interrupted("plan");
   const terrain::CostGrid& original = input.cost;
   const terrain::CostGrid grid =
       o.robot_radius_m > 0.0 ? terrain::inflate_lethal(original, o.robot_radius_m) : original;
@@ -69,6 +74,10 @@ int run_plan(const PlanOptions& o) {
   params.record_expanded = !o.image.empty();
   planning::GridPlanner planner(grid, params);
   const planning::PlanResult result = planner.plan(start, goal);
+  InterruptGuard::throw_if_interrupted("plan");
+  if (result.found()) {
+    check_path_cells_or_exit(result.cells.size(), o.limits, "plan");
+  }
   std::unique_ptr<planning::PrunedPath> pruned;
   if (o.prune && result.found()) {
     pruned = std::make_unique<planning::PrunedPath>(planning::prune_path(planner.cost_model(), result.cells));
@@ -90,11 +99,13 @@ int run_plan(const PlanOptions& o) {
                 pruned->inflections_after, pruned->length_before_m, pruned->length_after_m);
   }
 
+  InterruptGuard::throw_if_interrupted("plan");
   if (!o.json.empty()) {
     const nlohmann::json j = plan_to_json(result, params, grid.geometry, pruned.get());
     check_or_exit(write_file_atomically(o.json, j.dump(2) + "\n"));
   }
   if (!o.image.empty()) {
+    InterruptGuard::throw_if_interrupted("plan");
     render::GridFigureContent content;
     content.expanded = result.expanded;
     content.path = result.cells;
@@ -140,6 +151,7 @@ void register_plan(CLI::App& app, Runner& run) {
   sub->add_option("--json", o->json, "Write status, statistics and waypoints as JSON here");
   sub->add_option("--image", o->image, "Write a PNG figure (expanded cells, path, pruned path) here");
   add_search_options(*sub, o->search);
+  add_limit_options(*sub, o->limits, kLimitPoints | kLimitCells | kLimitFileSize | kLimitPathCells);
   sub->callback([o, &run] { run = [o] { return run_plan(*o); }; });
 }
 

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "cli/Cli.hpp"
+#include "cli/Limits.hpp"
 #include "ridgeline/render/FrameWriter.hpp"
 #include "ridgeline/render/ReplayRenderer.hpp"
 #include "ridgeline/render/RunData.hpp"
@@ -24,6 +25,7 @@ namespace {
 
 
 struct RenderOptions {
+  InputLimits limits;
   std::string run_dir;
   std::string out_dir;
   std::string camera{"top"};
@@ -147,6 +149,11 @@ int run_render(const RenderOptions& o) {
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   const std::size_t every = static_cast<std::size_t>(o.every);
   const std::size_t total = (renderer->step_count() + every - 1) / every;
+  if (total > o.limits.max_frames) {
+    throw CliError(kExitBadInput, o.run_dir + ": " + std::to_string(total) + " frames exceed the limit of " +
+                                      std::to_string(o.limits.max_frames) +
+                                      " (raise it with --max-frames, or render every K-th step with --every)");
+  }
   std::fprintf(stderr, "render: %zu of %zu steps, %dx%d, camera %s, layer %s, terrain %zu triangles (stride %d)\n",
                total, renderer->step_count(), o.width, o.height, o.camera.c_str(), o.layer.c_str(),
                renderer->terrain_triangle_count(), renderer->terrain_lod_stride());
@@ -246,6 +253,7 @@ void register_render(CLI::App& app, Runner& run) {
   sub->add_option("--video-format", o->video_format, "mp4 or gif")->check(CLI::IsMember({"mp4", "gif"}));
   sub->add_option("--fps", o->fps, "Video frame rate (default: real time, 1 / (dt * every))")
       ->check(CLI::PositiveNumber);
+  add_limit_options(*sub, o->limits, kLimitFrames);
   sub->add_option("--writers", o->writers, "PNG encoder threads working alongside the renderer")
       ->check(CLI::Range(1, 16));
   sub->callback([o, &run] { run = [o] { return run_render(*o); }; });

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "cli/Cli.hpp"
+#include "cli/Limits.hpp"
 #include "ridgeline/terrain/EsriAscii.hpp"
 #include "ridgeline/terrain/OctreeGround.hpp"
 #include "ridgeline/terrain/SyntheticTerrain.hpp"
@@ -21,15 +22,41 @@ struct TerrainGenOptions {
   double cell_m{0.5};
   double mesh_spacing_m{1.0};
   double octree_resolution_m{0.2};
+  InputLimits limits;
 };
+
+// Refuses outputs over the point or cell limit before anything is generated.
+void check_size_or_exit(const TerrainGenOptions& o, const std::string& ext) {
+  const double area = o.params.size_m * o.params.size_m;
+  const bool cloud = ext != "obj" && ext != "asc" && ext != "tif" && ext != "tiff";
+  const double points = cloud ? area * o.params.points_per_m2
+                              : (ext == "obj" ? area / (o.mesh_spacing_m * o.mesh_spacing_m) : 0.0);
+  if (points > static_cast<double>(o.limits.max_points)) {
+    throw CliError(kExitBadInput, o.out + ": about " + std::to_string(static_cast<unsigned long long>(points)) +
+                                      " points exceed the limit of " + std::to_string(o.limits.max_points) +
+                                      " (raise it with --max-points)");
+  }
+  const double cells = (ext == "asc" || ext == "tif" || ext == "tiff") ? area / (o.cell_m * o.cell_m) : 0.0;
+  if (cells > static_cast<double>(o.limits.max_cells)) {
+    throw CliError(kExitBadInput, o.out + ": about " + std::to_string(static_cast<unsigned long long>(cells)) +
+                                      " cells exceed the limit of " + std::to_string(o.limits.max_cells) +
+                                      " (raise it with --max-cells)");
+  }
+}
 
 int run_terrain_gen(const TerrainGenOptions& o) {
   std::string ext =
       o.out.substr(o.out.find_last_of('.') == std::string::npos ? o.out.size() : o.out.find_last_of('.') + 1);
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  check_size_or_exit(o, ext);
+  // SIGINT/SIGTERM: generation runs to its end, then nothing is written (outputs are atomic, so
+  // an interrupted write leaves no file either).
+  InterruptGuard interrupt_guard;
   const terrain::SyntheticTerrain terrain(o.params);
+  InterruptGuard::throw_if_interrupted("terrain-gen");
   if (ext == "xyz" || ext == "txt" || ext == "las" || ext == "pcd" || ext == "ply" || ext == "bt") {
     const terrain::PointCloud cloud = terrain.point_cloud();
+    InterruptGuard::throw_if_interrupted("terrain-gen");
     if (ext == "las") {
       check_or_exit(terrain::write_las(o.out, cloud));
     } else if (ext == "pcd") {
@@ -45,11 +72,13 @@ int run_terrain_gen(const TerrainGenOptions& o) {
                 o.params.size_m, o.params.size_m, static_cast<unsigned long long>(o.params.seed));
   } else if (ext == "obj") {
     const terrain::TriangleMesh mesh = terrain.mesh(o.mesh_spacing_m);
+    InterruptGuard::throw_if_interrupted("terrain-gen");
     check_or_exit(terrain::write_obj(o.out, mesh));
     std::printf("wrote       %s: %zu vertices, %zu triangles (seed %llu)\n", o.out.c_str(), mesh.vertices.size(),
                 mesh.triangles.size(), static_cast<unsigned long long>(o.params.seed));
   } else if (ext == "asc" || ext == "tif" || ext == "tiff") {
     const terrain::Raster raster = terrain.raster(o.cell_m);
+    InterruptGuard::throw_if_interrupted("terrain-gen");
     check_or_exit(ext == "asc" ? terrain::write_esri_ascii(o.out, raster) : terrain::write_geotiff(o.out, raster));
     std::printf("wrote       %s: %d x %d cells of %.3f m (seed %llu)\n", o.out.c_str(), raster.geometry.width,
                 raster.geometry.height, o.cell_m, static_cast<unsigned long long>(o.params.seed));
@@ -82,6 +111,7 @@ void register_terrain_gen(CLI::App& app, Runner& run) {
   sub->add_option("--cell", o->cell_m, "Raster cell size [m]")->check(CLI::PositiveNumber);
   sub->add_option("--mesh-spacing", o->mesh_spacing_m, "Mesh vertex spacing [m]")->check(CLI::PositiveNumber);
   sub->add_option("--octree-resolution", o->octree_resolution_m, "OcTree voxel size [m]")->check(CLI::PositiveNumber);
+  add_limit_options(*sub, o->limits, kLimitPoints | kLimitCells);
   sub->callback([o, &run] { run = [o] { return run_terrain_gen(*o); }; });
 }
 

@@ -1,5 +1,7 @@
 #include "cli/TerrainProgress.hpp"
 
+#include "cli/Cli.hpp"
+
 #include <unistd.h>
 
 #include <cstdio>
@@ -10,7 +12,7 @@ namespace ridgeline::cli {
 
 terrain::ProgressCallback stderr_progress(bool quiet) {
   if (quiet) {
-    return {};
+    return [](const char* /*stage*/, double /*fraction*/) { return !InterruptGuard::interrupted(); };
   }
   struct State {
     std::string stage;
@@ -41,7 +43,7 @@ terrain::ProgressCallback stderr_progress(bool quiet) {
       std::fflush(stderr);
       state->percent = percent;
     }
-    return true;
+    return !InterruptGuard::interrupted();
   };
 }
 

@@ -33,3 +33,11 @@ find_package(nlohmann_json 3 REQUIRED)
 ridgeline_add_test(test_render_command
   SOURCES test_render_command.cpp
   LIBS ridgeline_cli nlohmann_json::nlohmann_json)
+
+# Hardening: SIGINT/SIGTERM on long commands (exit 130, no complete-looking output) and limits.
+ridgeline_add_test(test_hardening_cli
+  SOURCES test_hardening_cli.cpp
+  LIBS ridgeline::grid
+  LABELS cli)
+target_compile_definitions(test_hardening_cli PRIVATE RIDGELINE_EXE="$<TARGET_FILE:ridgeline>")
+add_dependencies(test_hardening_cli ridgeline)

@@ -1,0 +1,54 @@
+#pragma once
+
+#include <cstddef>
+#include <string>
+
+#include "ridgeline/terrain/Limits.hpp"
+
+namespace CLI {
+class App;
+}
+
+namespace ridgeline::cli {
+
+/**
+ * The input limits a command enforces (README.md, "Limits"). Each has a default and an option;
+ * going over one is ErrorCode::kLimitExceeded (exit code 3) with a message that names the file,
+ * the limit, the value and the option that raises it.
+ */
+struct InputLimits {
+  std::size_t max_points{kDefaultMaxPoints};           //!< --max-points [points]
+  std::size_t max_cells{kDefaultMaxCells};             //!< --max-cells [cells]
+  std::size_t max_image_pixels{kDefaultMaxImagePixels};  //!< --max-image-pixels [pixels]
+  std::size_t max_file_mb{kDefaultMaxFileBytes >> 20};   //!< --max-file-mb [MiB]
+  std::size_t max_path_cells{std::size_t{1} << 24};     //!< --max-path-cells [cells]
+  std::size_t max_frames{1000000};                      //!< --max-frames [frames]
+
+  std::size_t max_file_bytes() const { return max_file_mb << 20; }
+};
+
+//! Which options add_limit_options() adds.
+enum LimitOption : unsigned {
+  kLimitPoints = 1U << 0,
+  kLimitCells = 1U << 1,
+  kLimitImagePixels = 1U << 2,
+  kLimitFileSize = 1U << 3,
+  kLimitPathCells = 1U << 4,
+  kLimitFrames = 1U << 5,
+};
+
+//! Adds the `--max-...` options named by `which` (LimitOption bits) to a subcommand.
+void add_limit_options(CLI::App& sub, InputLimits& limits, unsigned which);
+
+//! The command-line option that raises the library limit `limit` (Error::limit), e.g.
+//! "max_points" -> "--max-points"; empty for an unknown name.
+std::string option_for_limit(const std::string& limit);
+
+//! Throws CliError (bad input) naming the option --max-file-mb when `path` is larger than allowed.
+void check_file_size_or_exit(const std::string& path, const InputLimits& limits);
+
+//! Throws CliError (bad input) naming `what`, the value and --max-path-cells when a path has more
+//! cells than allowed.
+void check_path_cells_or_exit(std::size_t cells, const InputLimits& limits, const std::string& what);
+
+}  // namespace ridgeline::cli
