@@ -82,6 +82,23 @@ Expected<Raster> read_geotiff(const std::string& path, std::size_t max_cells) {
   }
   const bool north_up = gt[5] < 0.0;
   GDALRasterBandH band = GDALGetRasterBand(ds, 1);
+  // GDAL allocates a whole strip or tile to read one row, and a lying header can declare blocks
+  // far larger than the raster (found by fuzz_geotiff): blocks count against the cell limit too.
+  int block_w = 0;
+  int block_h = 0;
+  GDALGetBlockSize(band, &block_w, &block_h);
+  // Pixel-interleaved files read every band's samples with band 1, so bands count as well (a
+  // 300-byte file declared 24944 bands).
+  const int bands = GDALGetRasterCount(ds);
+  const double block_cells = static_cast<double>(block_w) * block_h * bands;
+  if (block_cells > static_cast<double>(max_cells) ||
+      block_cells > 4.0 * static_cast<double>(w) * h * bands + 1048576.0) {
+    return Error{ErrorCode::kLimitExceeded,
+                 path + ": TIFF blocks of " + std::to_string(block_w) + "x" + std::to_string(block_h) + " cells x " +
+                     std::to_string(bands) + " band(s) for a " + std::to_string(w) + "x" + std::to_string(h) +
+                     " raster exceed the limit of " + std::to_string(max_cells) + " cells (or the raster's size)",
+                 "max_cells"};
+  }
   int has_nodata = 0;
   const double nodata = GDALGetRasterNoDataValue(band, &has_nodata);
   Raster r;

@@ -5,7 +5,9 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <string>
 
 #include "IoUtil.hpp"
@@ -37,6 +39,48 @@ bool scene_is_y_up(const aiScene& scene, const std::string& path) {
   return false;
 }
 
+// assimp allocates what a binary glTF's header and chunk lengths claim before it checks them
+// against the file (a 4 GiB allocation from a 600-byte file, found by fuzz_mesh), so GLB files
+// (recognised by their magic, whatever their name) are checked here first (glTF 2.0, sec. 4.4).
+Status check_glb(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) {
+    return detail::io_error(path, std::strerror(errno));
+  }
+  unsigned char h[20] = {};
+  const std::size_t got = std::fread(h, 1, sizeof h, f);
+  std::fseek(f, 0, SEEK_END);
+  const long size_l = std::ftell(f);
+  std::fclose(f);
+  if (got < 4 || std::memcmp(h, "glTF", 4) != 0) {
+    return {};
+  }
+  const auto file_size = static_cast<std::uint64_t>(size_l < 0 ? 0 : size_l);
+  auto u32 = [&h](int at) {
+    return static_cast<std::uint32_t>(h[at]) | (static_cast<std::uint32_t>(h[at + 1]) << 8) |
+           (static_cast<std::uint32_t>(h[at + 2]) << 16) | (static_cast<std::uint32_t>(h[at + 3]) << 24);
+  };
+  if (got < 20) {
+    return detail::parse_error(path, "byte " + std::to_string(got) + ": truncated GLB header (expected 20 bytes)");
+  }
+  if (u32(4) != 2) {
+    return Error{ErrorCode::kUnsupported, path + ": byte 4: GLB version " + std::to_string(u32(4)) +
+                                              " (expected 2)"};
+  }
+  if (u32(8) != file_size) {
+    return detail::parse_error(path, "byte 8: the GLB header says " + std::to_string(u32(8)) +
+                                         " bytes, the file has " + std::to_string(file_size));
+  }
+  if (std::memcmp(h + 16, "JSON", 4) != 0) {
+    return detail::parse_error(path, "byte 16: expected the JSON chunk first");
+  }
+  if (20 + static_cast<std::uint64_t>(u32(12)) > file_size || u32(12) % 4 != 0) {
+    return detail::parse_error(path, "byte 12: JSON chunk of " + std::to_string(u32(12)) +
+                                         " bytes (expected a multiple of 4 that fits the file)");
+  }
+  return {};
+}
+
 }  // namespace
 
 Expected<TriangleMesh> read_mesh(const std::string& path, const LoadOptions& options) {
@@ -46,6 +90,9 @@ Expected<TriangleMesh> read_mesh(const std::string& path, const LoadOptions& opt
       return detail::io_error(path, std::strerror(errno));
     }
     std::fclose(f);
+  }
+  if (Status s = check_glb(path); !s) {
+    return s.error();
   }
   if (detail::lower_extension(path) == "ply") {
     if (Status s = detail::check_ply_header(path, options.max_points); !s) {

@@ -183,7 +183,7 @@ TEST_F(HardeningCli, LimitsNameTheFileTheValueAndTheOption) {
   write_movingai(20, 30, 2);
   const auto cells = run("plan --map " + path("open.map") + " --start 0,0 --goal 19,29 --cells --max-cells 100");
   EXPECT_EQ(cells.exit_code, 3) << cells.output;
-  for (const char* part : {"open.map", "600", "100", "--max-cells"}) {
+  for (const char* part : {"open.map", "20x30", "100", "--max-cells"}) {
     EXPECT_NE(cells.output.find(part), std::string::npos) << part << " in " << cells.output;
   }
   const auto path_cells =

@@ -147,3 +147,27 @@ TEST(FuzzRegressions, XyzFileSizeLimit) {
   expect_error(cloud, ErrorCode::kLimitExceeded, {p, "4103 bytes", "1000"});
   EXPECT_EQ(cloud.error().limit, "max_file_bytes");
 }
+
+// assimp allocated what a GLB header claimed: the header is checked against the file first.
+TEST(FuzzRegressions, GlbHeaderIsCheckedAgainstTheFile) {
+  const std::string p = temp_path("bad.glb");
+  std::string glb("glTF\x02\x00\x00\x00\xff\xff\xff\x0f\x08\x00\x00\x00JSON{}  ", 28);
+  write_text(p, glb);
+  expect_error(rt::read_mesh(p), ErrorCode::kParse, {p, "byte 8", "268435455", "28"});
+  glb.replace(8, 4, std::string("\x1c\x00\x00\x00", 4));  // the right total, a JSON chunk too long
+  glb.replace(12, 4, std::string("\x00\x01\x00\x00", 4));
+  write_text(p, glb);
+  expect_error(rt::read_mesh(p), ErrorCode::kParse, {p, "byte 12", "JSON chunk"});
+}
+
+// GDAL allocated a strip of 24944 pixel-interleaved bands for a 300-byte file: blocks and bands
+// count against the cell limit.
+TEST(FuzzRegressions, GeoTiffInputsFailCleanly) {
+  const auto inputs = regression_inputs("fuzz_geotiff", [](unsigned char) { return std::string(".tif"); }, false);
+  EXPECT_FALSE(inputs.empty());
+  for (const auto& in : inputs) {
+    const auto raster = rt::read_geotiff(in.path, std::size_t{1} << 20);
+    ASSERT_FALSE(raster) << in.path;
+    EXPECT_NE(raster.error().message.find(in.path), std::string::npos) << raster.error().message;
+  }
+}
