@@ -151,10 +151,12 @@ TEST(FuzzRegressions, XyzFileSizeLimit) {
 // assimp allocated what a GLB header claimed: the header is checked against the file first.
 TEST(FuzzRegressions, GlbHeaderIsCheckedAgainstTheFile) {
   const std::string p = temp_path("bad.glb");
-  std::string glb("glTF\x02\x00\x00\x00\xff\xff\xff\x0f\x08\x00\x00\x00JSON{}  ", 28);
+  const char bytes[] = "glTF\x02\x00\x00\x00\xff\xff\xff\x0f\x04\x00\x00\x00JSON{}  ";
+  std::string glb(bytes, sizeof bytes - 1);  // 24 bytes
+  ASSERT_EQ(glb.size(), 24U);
   write_text(p, glb);
-  expect_error(rt::read_mesh(p), ErrorCode::kParse, {p, "byte 8", "268435455", "28"});
-  glb.replace(8, 4, std::string("\x1c\x00\x00\x00", 4));  // the right total, a JSON chunk too long
+  expect_error(rt::read_mesh(p), ErrorCode::kParse, {p, "byte 8", "268435455", "24"});
+  glb.replace(8, 4, std::string("\x18\x00\x00\x00", 4));  // the right total, a JSON chunk too long
   glb.replace(12, 4, std::string("\x00\x01\x00\x00", 4));
   write_text(p, glb);
   expect_error(rt::read_mesh(p), ErrorCode::kParse, {p, "byte 12", "JSON chunk"});
