@@ -18,6 +18,7 @@ add_library(ridgeline_cli STATIC
   cli/CheckCommand.cpp
   cli/Cli.cpp
   cli/GridCommand.cpp
+  cli/Limits.cpp
   cli/MapInput.cpp
   cli/MovingAiCommand.cpp
   cli/PlanCommand.cpp

@@ -42,7 +42,10 @@ class QuietGdal {
 Expected<Raster> read_geotiff(const std::string& path, std::size_t max_cells) {
   register_gdal();
   QuietGdal quiet;
-  GDALDatasetH ds = GDALOpen(path.c_str(), GA_ReadOnly);
+  // Only the GeoTIFF driver: probing every driver GDAL has would expose dozens of parsers to
+  // files that are named .tif but are something else.
+  static const char* const kDrivers[] = {"GTiff", nullptr};
+  GDALDatasetH ds = GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, kDrivers, nullptr, nullptr);
   if (ds == nullptr) {
     std::FILE* f = std::fopen(path.c_str(), "rb");
     if (f == nullptr) {
@@ -62,7 +65,8 @@ Expected<Raster> read_geotiff(const std::string& path, std::size_t max_cells) {
   }
   if (static_cast<double>(w) * h > static_cast<double>(max_cells)) {
     return Error{ErrorCode::kLimitExceeded, path + ": raster of " + std::to_string(w) + "x" + std::to_string(h) +
-                                                " cells exceeds the limit of " + std::to_string(max_cells) + " cells"};
+                                                " cells exceeds the limit of " + std::to_string(max_cells) + " cells",
+                 "max_cells"};
   }
   double gt[6];
   if (GDALGetGeoTransform(ds, gt) != CE_None) {
@@ -78,6 +82,23 @@ Expected<Raster> read_geotiff(const std::string& path, std::size_t max_cells) {
   }
   const bool north_up = gt[5] < 0.0;
   GDALRasterBandH band = GDALGetRasterBand(ds, 1);
+  // GDAL allocates a whole strip or tile to read one row, and a lying header can declare blocks
+  // far larger than the raster (found by fuzz_geotiff): blocks count against the cell limit too.
+  int block_w = 0;
+  int block_h = 0;
+  GDALGetBlockSize(band, &block_w, &block_h);
+  // Pixel-interleaved files read every band's samples with band 1, so bands count as well (a
+  // 300-byte file declared 24944 bands).
+  const int bands = GDALGetRasterCount(ds);
+  const double block_cells = static_cast<double>(block_w) * block_h * bands;
+  if (block_cells > static_cast<double>(max_cells) ||
+      block_cells > 4.0 * static_cast<double>(w) * h * bands + 1048576.0) {
+    return Error{ErrorCode::kLimitExceeded,
+                 path + ": TIFF blocks of " + std::to_string(block_w) + "x" + std::to_string(block_h) + " cells x " +
+                     std::to_string(bands) + " band(s) for a " + std::to_string(w) + "x" + std::to_string(h) +
+                     " raster exceed the limit of " + std::to_string(max_cells) + " cells (or the raster's size)",
+                 "max_cells"};
+  }
   int has_nodata = 0;
   const double nodata = GDALGetRasterNoDataValue(band, &has_nodata);
   Raster r;

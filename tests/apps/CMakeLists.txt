@@ -51,3 +51,11 @@ add_test(NAME check_paper_suite
          COMMAND ridgeline check "${PROJECT_SOURCE_DIR}/data/suites/paper.yaml" --jobs 2
                  --junit "${CMAKE_CURRENT_BINARY_DIR}/paper_suite.xml")
 set_tests_properties(check_paper_suite PROPERTIES LABELS apps)
+
+# Hardening: SIGINT/SIGTERM on long commands (exit 130, no complete-looking output) and limits.
+ridgeline_add_test(test_hardening_cli
+  SOURCES test_hardening_cli.cpp
+  LIBS ridgeline::grid
+  LABELS cli)
+target_compile_definitions(test_hardening_cli PRIVATE RIDGELINE_EXE="$<TARGET_FILE:ridgeline>")
+add_dependencies(test_hardening_cli ridgeline)

@@ -1,0 +1,2 @@
+cases:
+  - scene: s.yaml
