@@ -65,7 +65,11 @@ SyntheticTerrain::SyntheticTerrain(const SyntheticTerrainParams& params) : param
   const double size = params.size_m;
   for (int g = 0; g < params.gullies; ++g) {
     Gully gully;
-    Eigen::Vector2d p(rng.uniform(0.1, 0.9) * size, rng.uniform(0.1, 0.9) * size);
+    // Drawn y first, then x: the order gcc evaluated these as constructor arguments, made explicit so
+    // that every compiler gives the same terrain for a seed.
+    const double py = rng.uniform(0.1, 0.9) * size;
+    const double px = rng.uniform(0.1, 0.9) * size;
+    Eigen::Vector2d p(px, py);
     double heading = rng.uniform(0.0, 2.0 * kPi);
     const int segments = std::min(1000, std::max(8, static_cast<int>(size / 8.0)));
     gully.polyline.push_back(p);
@@ -104,7 +108,10 @@ SyntheticTerrain::SyntheticTerrain(const SyntheticTerrainParams& params) : param
   }
   const int gaps = static_cast<int>(std::round(params.gaps_per_ha * ha));
   for (int i = 0; i < gaps; ++i) {
-    const Eigen::Vector3d c(rng.uniform(0.0, size), rng.uniform(0.0, size), rng.uniform(1.0, 3.0));
+    const double cz = rng.uniform(1.0, 3.0);  // z, y, x: see the gully start above
+    const double cy = rng.uniform(0.0, size);
+    const double cx = rng.uniform(0.0, size);
+    const Eigen::Vector3d c(cx, cy, cz);
     index.gaps.insert(i, c.x() - c.z(), c.y() - c.z(), c.x() + c.z(), c.y() + c.z());
     index.gap_circles.push_back(c);
   }

@@ -45,8 +45,12 @@ rp::SimulationScene scene_with(int obstacles, std::uint64_t seed) {
     const int m = k % 4;
     o.model = m == 0 ? rp::MotionModel::kConstantVelocity
                      : (m == 3 ? rp::MotionModel::kSinusoidal : rp::MotionModel::kReciprocal);
-    o.from = Position(rng.uniform(10.0, 55.0), rng.uniform(2.0, 58.0));
-    o.to = Position(rng.uniform(10.0, 55.0), rng.uniform(2.0, 58.0));
+    const double o_from_second = rng.uniform(2.0, 58.0);  // drawn first, as gcc evaluated the arguments
+    const double o_from_first = rng.uniform(10.0, 55.0);
+    o.from = Position(o_from_first, o_from_second);
+    const double o_to_second = rng.uniform(2.0, 58.0);  // drawn first, as gcc evaluated the arguments
+    const double o_to_first = rng.uniform(10.0, 55.0);
+    o.to = Position(o_to_first, o_to_second);
     if ((o.to - o.from).norm() < 3.0) {
       o.to = o.from + Position(3.0, 1.0);
     }

@@ -230,8 +230,12 @@ int main(int argc, char** argv) {
   std::vector<std::pair<Index, Index>> queries;
   Random rng(args.seed + 99);
   while (static_cast<int>(queries.size()) < args.queries) {
-    const Index a(rng.uniform_int(0, args.size - 1), rng.uniform_int(0, args.size - 1));
-    const Index b(rng.uniform_int(0, args.size - 1), rng.uniform_int(0, args.size - 1));
+    const int a_second = rng.uniform_int(0, args.size - 1);  // drawn first, as gcc evaluated the arguments
+    const int a_first = rng.uniform_int(0, args.size - 1);
+    const Index a(a_first, a_second);
+    const int b_second = rng.uniform_int(0, args.size - 1);  // drawn first, as gcc evaluated the arguments
+    const int b_first = rng.uniform_int(0, args.size - 1);
+    const Index b(b_first, b_second);
     if (planner.cost_model().blocked(a) || planner.cost_model().blocked(b) ||
         std::hypot(a.x() - b.x(), a.y() - b.y()) < args.size / 2.0) {
       continue;

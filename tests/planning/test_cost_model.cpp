@@ -48,8 +48,12 @@ TEST(CostModel, SupercoverMatchesBruteForceSampling) {
     const CostGrid grid = test::random_grid(seed, 25, 25, 0.08, false);
     const CostModel m(grid, SearchParams{});
     Random rng(seed);
-    const Index a(rng.uniform_int(0, 24), rng.uniform_int(0, 24));
-    const Index b(rng.uniform_int(0, 24), rng.uniform_int(0, 24));
+    const int a_second = rng.uniform_int(0, 24);  // drawn first, as gcc evaluated the arguments
+    const int a_first = rng.uniform_int(0, 24);
+    const Index a(a_first, a_second);
+    const int b_second = rng.uniform_int(0, 24);  // drawn first, as gcc evaluated the arguments
+    const int b_first = rng.uniform_int(0, 24);
+    const Index b(b_first, b_second);
     bool hit = m.blocked(a) || m.blocked(b);
     const int samples = 20000;
     for (int i = 0; i <= samples && !hit; ++i) {

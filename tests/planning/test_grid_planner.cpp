@@ -121,8 +121,12 @@ TEST_P(AStarMatchesDijkstra, OnSeededRandomGrids) {
     GridPlanner planner(grid, p);
     Random rng(seed * 31);
     for (int q = 0; q < 4; ++q) {  // several queries reuse one planner
-      const Index a(rng.uniform_int(0, w - 1), rng.uniform_int(0, h - 1));
-      const Index b(rng.uniform_int(0, w - 1), rng.uniform_int(0, h - 1));
+      const int a_second = rng.uniform_int(0, h - 1);  // drawn first, as gcc evaluated the arguments
+      const int a_first = rng.uniform_int(0, w - 1);
+      const Index a(a_first, a_second);
+      const int b_second = rng.uniform_int(0, h - 1);  // drawn first, as gcc evaluated the arguments
+      const int b_first = rng.uniform_int(0, w - 1);
+      const Index b(b_first, b_second);
       const PlanResult r = planner.plan(a, b);
       if (planner.cost_model().blocked(a) || planner.cost_model().blocked(b)) {
         EXPECT_NE(r.status, PlanStatus::kFound);

@@ -176,13 +176,17 @@ TEST(StaticField, ClearanceMatchesBruteForceAndGradientPointsAway) {
   ridgeline::Random rng(11);
   rt::CostGrid grid = open_grid(40, 30, 0.5);
   for (int k = 0; k < 25; ++k) {
-    const rt::Index c(rng.uniform_int(0, 39), rng.uniform_int(0, 29));
+    const int c_second = rng.uniform_int(0, 29);  // drawn first, as gcc evaluated the arguments
+    const int c_first = rng.uniform_int(0, 39);
+    const rt::Index c(c_first, c_second);
     grid.at(c) = rt::CostGrid::kLethal;
   }
   const rp::StaticField field(grid, true, 3.0);
   int checked = 0;
   for (int k = 0; k < 3000; ++k) {
-    const Position p(rng.uniform(0.0, 20.0), rng.uniform(0.0, 15.0));
+    const double p_second = rng.uniform(0.0, 15.0);  // drawn first, as gcc evaluated the arguments
+    const double p_first = rng.uniform(0.0, 20.0);
+    const Position p(p_first, p_second);
     const double exact = field.clearance_exact_m(p);
     const double fast = field.clearance_m(p);
     if (exact <= 3.0) {
@@ -788,8 +792,12 @@ rp::SimulationScene random_scene(std::uint64_t seed, const rp::SimulationParams&
                        : (m == 3 ? rp::MotionModel::kSinusoidal : rp::MotionModel::kReciprocal);
       o.speed_mps = rng.uniform(0.5, 1.0);
       o.radius_m = rng.uniform(0.3, 0.6);
-      o.from = Position(rng.uniform(6.0, 24.0), rng.uniform(1.0, 19.0));
-      o.to = Position(rng.uniform(6.0, 24.0), rng.uniform(1.0, 19.0));
+      const double o_from_second = rng.uniform(1.0, 19.0);  // drawn first, as gcc evaluated the arguments
+      const double o_from_first = rng.uniform(6.0, 24.0);
+      o.from = Position(o_from_first, o_from_second);
+      const double o_to_second = rng.uniform(1.0, 19.0);  // drawn first, as gcc evaluated the arguments
+      const double o_to_first = rng.uniform(6.0, 24.0);
+      o.to = Position(o_to_first, o_to_second);
       o.phase_s = rng.uniform(0.0, 20.0);
       o.amplitude_m = rng.uniform(0.5, 2.0);
       o.wavelength_m = rng.uniform(4.0, 10.0);

@@ -103,7 +103,9 @@ inline SyntheticRun write_synthetic_run(const std::string& dir, const SyntheticR
   terrain::Raster cost{g, std::vector<float>(g.cell_count(), 0.0F)};
   std::vector<Eigen::Vector2d> rocks;
   while (rocks.size() < 6) {
-    const Eigen::Vector2d c = g.origin_m + Eigen::Vector2d(rng.uniform(0.1, 0.9), rng.uniform(0.1, 0.9)) * n * res;
+    const double fy = rng.uniform(0.1, 0.9);  // y drawn first: the order gcc evaluated the arguments in
+    const double fx = rng.uniform(0.1, 0.9);
+    const Eigen::Vector2d c = g.origin_m + Eigen::Vector2d(fx, fy) * n * res;
     if (distance_to_path(c) > 0.12 * n * res) {
       rocks.push_back(c);
     }
