@@ -24,13 +24,8 @@ cmake --build build-asan -j"${jobs}"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:alloc_dealloc_mismatch=0:check_initialization_order=1"
 export LSAN_OPTIONS="suppressions=${PWD}/scripts/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:suppressions=${PWD}/scripts/ubsan.supp"
-# Left out: install_and_consume (installs and builds a separate project: packaging, not memory),
-# and two renderer tests whose expectations hold for the gcc release build only (no sanitizer
-# report; both pass in build/): FlatMapDrawsGroundAtZeroWithTheClassLayer finds no lethal cell far
-# enough from the drawings to sample, TopViewMatchesTheGoldenImage differs from its gcc-made golden
-# image by a mean of 2.2 (tolerance 1.5) -- for the renderer's owner to make compiler-independent.
-ctest --test-dir build-asan --output-on-failure -j"${jobs}" --label-exclude slow \
-  -E '^(install_and_consume|ReplayRenderer\.(FlatMapDrawsGroundAtZeroWithTheClassLayer|TopViewMatchesTheGoldenImage))$'
+# Left out: install_and_consume (installs and builds a separate project: packaging, not memory).
+ctest --test-dir build-asan --output-on-failure -j"${jobs}" --label-exclude slow -E '^install_and_consume$'
 
 if [[ "${fuzz_seconds}" -gt 0 ]]; then
   work="$(mktemp -d)"
