@@ -8,6 +8,7 @@ include(GoogleTest)
 function(ridgeline_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
+  target_compile_features(${name} PRIVATE cxx_std_17)  # also for tests that link no ridgeline library
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main ridgeline_warnings)
   target_compile_definitions(${name} PRIVATE RIDGELINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              RIDGELINE_SHARED_DIR="${RIDGELINE_SHARED_DIR}")
