@@ -220,20 +220,21 @@ TEST(SceneRunner, ACancelledRunLeavesThePreviousRunDirectoryUntouched) {
   EXPECT_EQ(read_all(out + "/run.json"), "{\"status\": \"from an earlier run\"}\n");
 }
 
-TEST(SceneRunner, AStartInAnObstacleIsAnErrorNamingTheScene) {
+TEST(SceneRunner, AnEndpointInAnObstacleIsAnErrorNamingTheScene) {
   TempDir dir;
+  // (70, 45) lies in one of pass.yaml's obstacles.
   const std::string path = dir.file("blocked.yaml", "map: " + kSource +
-                                                        "/data/maps/pass.yaml\nstart: [0.1, 0.1]\ngoal: [70, 45]\n");
+                                                        "/data/maps/pass.yaml\nstart: [2, 2]\ngoal: [70, 45]\n");
   auto scene = pl::load_scene(path);
   ASSERT_TRUE(scene) << scene.error().message;
   pl::SceneRunner runner(std::move(*scene));
   pl::RunOptions options;
   options.out_dir = (dir / "out").string();
   auto outcome = runner.run(options);
-  if (!outcome) {  // the corner of pass.yaml is an obstacle
-    EXPECT_NE(outcome.error().message.find(path), std::string::npos) << outcome.error().message;
-    EXPECT_FALSE(fs::exists(dir / "out" / "run.json"));
-  }
+  ASSERT_FALSE(outcome);
+  EXPECT_NE(outcome.error().message.find(path), std::string::npos) << outcome.error().message;
+  EXPECT_NE(outcome.error().message.find("obstacle"), std::string::npos) << outcome.error().message;
+  EXPECT_FALSE(fs::exists(dir / "out" / "run.json"));
 }
 
 namespace {
