@@ -380,8 +380,7 @@ std::vector<CaseResult> run_suite(const Suite& suite, const SuiteOptions& option
     if (build) {
       Status s = runner.setup([&cancelled](const char*, double) { return !cancelled(); });
       if (s) {
-        // SceneRunner owns its ground as shared_ptr<const>; hand a copy of the pointer to the others.
-        promise.set_value(std::make_shared<const GroundMap>(runner.ground()));
+        promise.set_value(runner.shared_ground());  // the others share this runner's ground, not a copy
       } else {
         promise.set_value(s.error());
       }

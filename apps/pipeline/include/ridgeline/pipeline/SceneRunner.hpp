@@ -91,6 +91,8 @@ class SceneRunner {
   void set_ground(std::shared_ptr<const GroundMap> ground);
   //! The ground; valid after setup() succeeded.
   const GroundMap& ground() const { return *ground_; }
+  //! The same ground, to share with other runners (set_ground); null before setup().
+  std::shared_ptr<const GroundMap> shared_ground() const { return ground_; }
   bool has_ground() const { return ground_ != nullptr; }
 
   //! Simulates and, with options.out_dir, writes the run directory (and renders, reports).
