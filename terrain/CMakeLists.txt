@@ -19,6 +19,7 @@ find_package(octomap REQUIRED)
 find_package(assimp REQUIRED)
 find_package(GDAL REQUIRED)
 ridgeline_add_library(terrain SOURCES
+  src/ChildProcess.cpp
   src/CloudFilter.cpp
   src/EsriAscii.cpp
   src/Features.cpp

@@ -3,6 +3,7 @@
 #include <assimp/scene.h>
 #include <assimp/Importer.hpp>
 
+#include <array>
 #include <cctype>
 #include <cmath>
 #include <cstdint>
@@ -10,6 +11,7 @@
 #include <cstring>
 #include <string>
 
+#include "ChildProcess.hpp"
 #include "IoUtil.hpp"
 #include "ridgeline/terrain/AtomicFile.hpp"
 #include "ridgeline/terrain/TerrainIo.hpp"
@@ -81,6 +83,180 @@ Status check_glb(const std::string& path) {
   return {};
 }
 
+bool starts_with_ply_magic(const std::string& path) {
+  char head[4] = {};
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) {
+    return false;
+  }
+  const std::size_t got = std::fread(head, 1, sizeof head, f);
+  std::fclose(f);
+  return got == 4 && std::memcmp(head, "ply", 3) == 0 && (head[3] == '\n' || head[3] == '\r');
+}
+
+// The import runs in a child process (run_in_child): what it sends back is a reply of this form,
+// all in the host's byte order: u8 1 (an Error follows: u32 code, then the message and the limit
+// as u32 length + bytes) or u8 0 (a mesh follows: u8 y-up, u32 mesh count, then per mesh u32
+// vertex count, that many float x y z, u32 triangle count, that many u32 i j k).
+
+// The child's side: assimp reads, checks and post-processes the file; the triangles go to `out`.
+void import_in_child(const std::string& path, const LoadOptions& options, std::vector<char>& out) {
+  detail::ReplyWriter w(out);
+  Assimp::Importer importer;
+  // Points and lines are dropped; node transforms are applied so that every mesh is in one frame.
+  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  // Import and validate first, post-process after: Debian's assimp keeps its internal asserts,
+  // and its triangulation aborts the process on faces without indices (found by fuzz_mesh and
+  // fuzz_ply), so such faces are refused here before any post-processing step sees them.
+  const aiScene* imported = importer.ReadFile(path, aiProcess_ValidateDataStructure);
+  if (imported == nullptr) {
+    w.put_error(detail::parse_error(path, std::string("assimp could not import the mesh: ") + importer.GetErrorString()));
+    return;
+  }
+  for (unsigned m = 0; m < imported->mNumMeshes; ++m) {
+    const aiMesh* am = imported->mMeshes[m];
+    for (unsigned t = 0; t < am->mNumFaces; ++t) {
+      const aiFace& face = am->mFaces[t];
+      if (face.mNumIndices == 0 || face.mIndices == nullptr) {
+        w.put_error(detail::parse_error(path, "face " + std::to_string(t) + " of mesh " + std::to_string(m) +
+                                                  " has no vertex indices (expected at least 3)"));
+        return;
+      }
+      for (unsigned k = 0; k < face.mNumIndices; ++k) {
+        if (face.mIndices[k] >= am->mNumVertices) {
+          w.put_error(detail::parse_error(path, "face " + std::to_string(t) + " of mesh " + std::to_string(m) +
+                                                    " uses vertex " + std::to_string(face.mIndices[k]) +
+                                                    ", expected below " + std::to_string(am->mNumVertices)));
+          return;
+        }
+      }
+    }
+  }
+  const aiScene* scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                                                      aiProcess_PreTransformVertices | aiProcess_SortByPType);
+  if (scene == nullptr) {
+    w.put_error(detail::parse_error(path, std::string("assimp could not process the mesh: ") + importer.GetErrorString()));
+    return;
+  }
+  std::size_t vertex_total = 0;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    vertex_total += scene->mMeshes[m]->mNumVertices;
+  }
+  if (vertex_total > options.max_points) {
+    w.put_error(Error{ErrorCode::kLimitExceeded,
+                      path + ": " + std::to_string(vertex_total) + " vertices exceed the limit of " +
+                          std::to_string(options.max_points),
+                      "max_points"});
+    return;
+  }
+  w.put(std::uint8_t{0});
+  w.put(static_cast<std::uint8_t>(scene_is_y_up(*scene, path) ? 1 : 0));
+  std::uint32_t triangle_meshes = 0;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    triangle_meshes += (scene->mMeshes[m]->mPrimitiveTypes & aiPrimitiveType_TRIANGLE) != 0 ? 1 : 0;
+  }
+  w.put(triangle_meshes);
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* am = scene->mMeshes[m];
+    if ((am->mPrimitiveTypes & aiPrimitiveType_TRIANGLE) == 0) {
+      continue;
+    }
+    w.put(static_cast<std::uint32_t>(am->mNumVertices));
+    for (unsigned v = 0; v < am->mNumVertices; ++v) {
+      const aiVector3D& p = am->mVertices[v];
+      w.put(static_cast<float>(p.x));
+      w.put(static_cast<float>(p.y));
+      w.put(static_cast<float>(p.z));
+    }
+    std::uint32_t triangles = 0;
+    for (unsigned t = 0; t < am->mNumFaces; ++t) {
+      triangles += am->mFaces[t].mNumIndices == 3 ? 1 : 0;
+    }
+    w.put(triangles);
+    for (unsigned t = 0; t < am->mNumFaces; ++t) {
+      const aiFace& face = am->mFaces[t];
+      if (face.mNumIndices == 3) {
+        w.put(static_cast<std::uint32_t>(face.mIndices[0]));
+        w.put(static_cast<std::uint32_t>(face.mIndices[1]));
+        w.put(static_cast<std::uint32_t>(face.mIndices[2]));
+      }
+    }
+  }
+}
+
+// The parent's side: every count and index of the reply is checked before it is used.
+Expected<TriangleMesh> mesh_from_reply(const std::string& path, const std::vector<char>& reply,
+                                       const LoadOptions& options) {
+  const Error malformed = detail::parse_error(path, "the mesh import process sent a malformed reply");
+  detail::ReplyReader r(reply);
+  std::uint8_t tag = 0;
+  if (!r.get(tag)) {
+    return malformed;
+  }
+  if (tag == 1) {
+    Error e;
+    return r.get_error(e) ? e : malformed;
+  }
+  std::uint8_t y_up = 0;
+  std::uint32_t mesh_count = 0;
+  if (tag != 0 || !r.get(y_up) || !r.get(mesh_count)) {
+    return malformed;
+  }
+  TriangleMesh mesh;
+  bool offset_set = false;
+  for (std::uint32_t m = 0; m < mesh_count; ++m) {
+    std::uint32_t vertex_count = 0;
+    if (!r.get(vertex_count) || !r.has(vertex_count, 3 * sizeof(float))) {
+      return malformed;
+    }
+    if (mesh.vertices.size() + vertex_count > options.max_points) {
+      return Error{ErrorCode::kLimitExceeded,
+                   path + ": more than " + std::to_string(options.max_points) + " vertices (the limit)", "max_points"};
+    }
+    const auto base = static_cast<std::uint32_t>(mesh.vertices.size());
+    for (std::uint32_t v = 0; v < vertex_count; ++v) {
+      float x = 0.0F;
+      float y = 0.0F;
+      float z = 0.0F;
+      r.get(x);
+      r.get(y);
+      r.get(z);
+      const Eigen::Vector3d p = y_up != 0 ? Eigen::Vector3d(x, -z, y) : Eigen::Vector3d(x, y, z);
+      if (!p.allFinite()) {
+        return detail::parse_error(path, "vertex " + std::to_string(v) + " of mesh " + std::to_string(m) +
+                                             " has a coordinate that is not finite (NaN or inf)");
+      }
+      if (!offset_set) {
+        mesh.offset_m = float_origin_for(p);
+        offset_set = true;
+      }
+      mesh.vertices.emplace_back((p - mesh.offset_m).cast<float>());
+    }
+    std::uint32_t triangle_count = 0;
+    if (!r.get(triangle_count) || !r.has(triangle_count, 3 * sizeof(std::uint32_t))) {
+      return malformed;
+    }
+    for (std::uint32_t t = 0; t < triangle_count; ++t) {
+      std::array<std::uint32_t, 3> tri{};
+      for (auto& index : tri) {
+        r.get(index);
+        if (index >= vertex_count) {
+          return malformed;
+        }
+        index += base;
+      }
+      mesh.triangles.push_back(tri);
+    }
+  }
+  if (!r.done()) {
+    return malformed;
+  }
+  if (mesh.triangles.empty()) {
+    return detail::parse_error(path, "the mesh has no triangles");
+  }
+  return mesh;
+}
+
 }  // namespace
 
 Expected<TriangleMesh> read_mesh(const std::string& path, const LoadOptions& options) {
@@ -94,88 +270,22 @@ Expected<TriangleMesh> read_mesh(const std::string& path, const LoadOptions& opt
   if (Status s = check_glb(path); !s) {
     return s.error();
   }
-  if (detail::lower_extension(path) == "ply") {
+  // assimp picks its PLY reader by content when no other importer takes the name (a PLY body in a
+  // .gltf file looped forever: fuzz_mesh), so the header check goes by the magic as well.
+  if (detail::lower_extension(path) == "ply" || starts_with_ply_magic(path)) {
     if (Status s = detail::check_ply_header(path, options.max_points); !s) {
       return s.error();
     }
   }
-  Assimp::Importer importer;
-  // Points and lines are dropped; node transforms are applied so that every mesh is in one frame.
-  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  // Import and validate first, post-process after: Debian's assimp keeps its internal asserts,
-  // and its triangulation aborts the process on faces without indices (found by fuzz_mesh and
-  // fuzz_ply), so such faces are refused here before any post-processing step sees them.
-  const aiScene* imported = importer.ReadFile(path, aiProcess_ValidateDataStructure);
-  if (imported == nullptr) {
-    return detail::parse_error(path, std::string("assimp could not import the mesh: ") + importer.GetErrorString());
+  detail::ChildLimits limits;
+  limits.timeout_s = options.import_timeout_s;
+  auto reply = detail::run_in_child(path, "assimp", limits, options.progress, "read",
+                                    [&](std::vector<char>& out) { import_in_child(path, options, out); });
+  if (!reply) {
+    return reply.error();
   }
-  for (unsigned m = 0; m < imported->mNumMeshes; ++m) {
-    const aiMesh* am = imported->mMeshes[m];
-    for (unsigned t = 0; t < am->mNumFaces; ++t) {
-      const aiFace& face = am->mFaces[t];
-      if (face.mNumIndices == 0 || face.mIndices == nullptr) {
-        return detail::parse_error(path, "face " + std::to_string(t) + " of mesh " + std::to_string(m) +
-                                             " has no vertex indices (expected at least 3)");
-      }
-      for (unsigned k = 0; k < face.mNumIndices; ++k) {
-        if (face.mIndices[k] >= am->mNumVertices) {
-          return detail::parse_error(path, "face " + std::to_string(t) + " of mesh " + std::to_string(m) +
-                                               " uses vertex " + std::to_string(face.mIndices[k]) + ", expected below " +
-                                               std::to_string(am->mNumVertices));
-        }
-      }
-    }
-  }
-  const aiScene* scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                                                      aiProcess_PreTransformVertices | aiProcess_SortByPType);
-  if (scene == nullptr) {
-    return detail::parse_error(path, std::string("assimp could not process the mesh: ") + importer.GetErrorString());
-  }
-  std::size_t vertex_total = 0;
-  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
-    vertex_total += scene->mMeshes[m]->mNumVertices;
-  }
-  if (vertex_total > options.max_points) {
-    return Error{ErrorCode::kLimitExceeded, path + ": " + std::to_string(vertex_total) +
-                                                " vertices exceed the limit of " + std::to_string(options.max_points),
-                 "max_points"};
-  }
-  const bool y_up = scene_is_y_up(*scene, path);
-  TriangleMesh mesh;
-  bool offset_set = false;
-  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
-    const aiMesh* am = scene->mMeshes[m];
-    if ((am->mPrimitiveTypes & aiPrimitiveType_TRIANGLE) == 0) {
-      continue;
-    }
-    const auto base = static_cast<std::uint32_t>(mesh.vertices.size());
-    for (unsigned v = 0; v < am->mNumVertices; ++v) {
-      const aiVector3D& raw = am->mVertices[v];
-      const aiVector3D p = y_up ? aiVector3D(raw.x, -raw.z, raw.y) : raw;
-      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
-        return detail::parse_error(path, "vertex " + std::to_string(v) + " of mesh " + std::to_string(m) +
-                                             " has a coordinate that is not finite (NaN or inf)");
-      }
-      if (!offset_set) {
-        mesh.offset_m = float_origin_for(Eigen::Vector3d(p.x, p.y, p.z));
-        offset_set = true;
-      }
-      mesh.vertices.emplace_back(static_cast<float>(p.x - mesh.offset_m.x()),
-                                 static_cast<float>(p.y - mesh.offset_m.y()),
-                                 static_cast<float>(p.z - mesh.offset_m.z()));
-    }
-    for (unsigned t = 0; t < am->mNumFaces; ++t) {
-      const aiFace& face = am->mFaces[t];
-      if (face.mNumIndices != 3) {
-        continue;
-      }
-      mesh.triangles.push_back({base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]});
-    }
-  }
-  if (mesh.triangles.empty()) {
-    return detail::parse_error(path, "the mesh has no triangles");
-  }
-  if (options.progress) {
+  auto mesh = mesh_from_reply(path, *reply, options);
+  if (mesh && options.progress) {
     options.progress("read", 1.0);
   }
   return mesh;

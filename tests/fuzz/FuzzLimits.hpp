@@ -15,6 +15,7 @@ inline terrain::LoadOptions small_load_options() {
   terrain::LoadOptions options;
   options.max_points = kMaxPoints;
   options.skip_invalid_points = true;
+  options.import_timeout_s = 5.0;  // below libFuzzer's -timeout, so a looping import is an Error
   return options;
 }
 

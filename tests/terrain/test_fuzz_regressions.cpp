@@ -67,15 +67,45 @@ TEST(FuzzRegressions, PcdInputsFailCleanly) {
   }
 }
 
-// assimp hung or aborted (its own asserts) on these; they are refused before assimp post-processes.
+// assimp hung, aborted (its own asserts), dereferenced null or allocated 16-96 GiB on these. Some
+// are refused before assimp sees them; the rest crash or exhaust the import's child process.
+// Either way each one is an Error that names the file, and this process carries on.
 TEST(FuzzRegressions, MeshInputsFailCleanly) {
   static const char* const kExtensions[] = {".obj", ".stl", ".gltf", ".glb", ".off", ".dae", ".ply", ".mesh"};
   const auto inputs =
       regression_inputs("fuzz_mesh", [](unsigned char c) { return std::string(kExtensions[c % 8]); }, true);
-  EXPECT_FALSE(inputs.empty());
+  EXPECT_GE(inputs.size(), 9U);
   for (const auto& in : inputs) {
-    (void)rt::read_mesh(in.path, small());  // the STL one is valid enough to load; none may crash
+    rt::LoadOptions o = small();
+    o.import_timeout_s = 20.0;
+    const auto mesh = rt::read_mesh(in.path, o);
+    if (in.path.find("assimp_stl_leak") != std::string::npos) {
+      continue;  // valid enough to load; it leaked inside assimp
+    }
+    ASSERT_FALSE(mesh) << in.path;
+    EXPECT_NE(mesh.error().message.find(in.path), std::string::npos) << mesh.error().message;
   }
+}
+
+// A PLY body under another name is checked like a .ply (assimp took it by its magic and looped).
+TEST(FuzzRegressions, PlyContentIsCheckedWhateverTheName) {
+  const std::string p = temp_path("ply_body.gltf");
+  write_text(p, "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float z3\n");
+  expect_error(rt::read_mesh(p), ErrorCode::kParse, {p, "end_header"});
+}
+
+// What assimp does on a crash-inducing Collada file (a float_array whose count says 0) is
+// contained: the child process dies, the caller gets an Error naming the file and assimp.
+TEST(FuzzRegressions, AnAssimpCrashIsAnErrorNotACrash) {
+  const auto inputs = regression_inputs("fuzz_mesh", [](unsigned char) { return std::string(".dae"); }, true);
+  bool seen = false;
+  for (const auto& in : inputs) {
+    if (in.path.find("assimp_collada_float_array_count_zero_segv") != std::string::npos) {
+      seen = true;
+      expect_error(rt::read_mesh(in.path), ErrorCode::kParse, {in.path, "assimp"});
+    }
+  }
+  EXPECT_TRUE(seen);
 }
 
 TEST(FuzzRegressions, PlyInputsFailCleanly) {

@@ -20,6 +20,10 @@ struct LoadOptions {
   std::size_t max_file_bytes{kDefaultMaxFileBytes};
   //! Drop NaN/inf points instead of failing (organised PCD clouds always drop their NaN points).
   bool skip_invalid_points{false};
+  //! Give up on a mesh import after this long [s]. assimp runs in a child process, so a file that
+  //! crashes it or makes it loop fails with an Error instead of taking the caller down.
+  double import_timeout_s{300.0};
+  //! Called as the load goes; returning false cancels it (kCancelled).
   ProgressCallback progress;
 };
 
@@ -45,8 +49,10 @@ Expected<PointCloud> read_las(const std::string& path, const LoadOptions& option
 Status write_las(const std::string& path, const PointCloud& cloud, double scale_m = 0.001);
 
 /**
- * PCD (ascii, binary, binary_compressed) and PLY (ascii, binary; float or double x/y/z; other
- * properties ignored) through PCL. Errors name the file and what PCL or the field check found.
+ * PCD (ascii, binary, binary_compressed with a bounds-checked LZF; read by hand, since PCL's reader
+ * crashed on malformed files) and PLY (ascii, binary; float or double x/y/z; other properties
+ * ignored; the header is checked here, then PCL reads the file in a child process, as read_mesh
+ * does with assimp). Errors name the file and what the reader or the field check found.
  */
 Expected<PointCloud> read_pcd(const std::string& path, const LoadOptions& options = {});
 Expected<PointCloud> read_ply_cloud(const std::string& path, const LoadOptions& options = {});
@@ -64,6 +70,12 @@ Status write_ply_cloud(const std::string& path, const PointCloud& cloud);
  * (x, -z, y): glTF/GLB (y-up by its specification), and files whose metadata says UpAxis = Y
  * (FBX); Collada files are y-up after assimp's import. Other formats (OBJ, STL, PLY, OFF) carry no
  * axis convention and are taken as z-up, as terrain exports are.
+ *
+ * assimp imports in a forked child process: a file on which it crashes, aborts, runs out of
+ * address space (8 GiB beyond the caller's) or runs past options.import_timeout_s fails with an
+ * Error that names the file (kParse; kLimitExceeded with limit "timeout"), and the caller's
+ * process is untouched. The progress callback is polled while the child runs, so a cancel ends
+ * the import at once.
  */
 Expected<TriangleMesh> read_mesh(const std::string& path, const LoadOptions& options = {});
 //! Writes a Wavefront OBJ (`v` and `f` lines), atomically.
