@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "ChildProcess.hpp"
 #include "IoUtil.hpp"
 #include "ridgeline/terrain/AtomicFile.hpp"
 #include "ridgeline/terrain/TerrainIo.hpp"
@@ -560,19 +561,73 @@ Expected<PointCloud> read_ply_cloud(const std::string& path, const LoadOptions& 
   if (Status s = detail::check_ply_header(path, options.max_points); !s) {
     return s.error();
   }
-  pcl::PCLPointCloud2 blob;
-  pcl::PLYReader reader;
-  Eigen::Vector4f origin;
-  Eigen::Quaternionf orientation;
-  int version = 0;
-  int result = -1;
-  try {
-    result = reader.read(path, blob, origin, orientation, version, 0);
-  } catch (const std::exception& e) {
-    return detail::parse_error(path, std::string("PCL could not read the PLY: ") + e.what());
+  // PCL's PLY reader runs in a child process, as assimp does (see read_mesh): the blob it reads
+  // comes back as u8 0, width, height, point_step, the fields (u32 count; name, offset, datatype,
+  // count each) and the data, or as u8 1 and an Error; from_blob then checks it here.
+  detail::ChildLimits limits;
+  limits.timeout_s = options.import_timeout_s;
+  auto reply = detail::run_in_child(path, "PCL's PLY reader", limits, options.progress, "read",
+                                    [&path](std::vector<char>& out) {
+                                      detail::ReplyWriter w(out);
+                                      pcl::PCLPointCloud2 read;
+                                      pcl::PLYReader reader;
+                                      Eigen::Vector4f origin;
+                                      Eigen::Quaternionf orientation;
+                                      int version = 0;
+                                      int result = -1;
+                                      try {
+                                        result = reader.read(path, read, origin, orientation, version, 0);
+                                      } catch (const std::exception& e) {
+                                        w.put_error(detail::parse_error(
+                                            path, std::string("PCL could not read the PLY: ") + e.what()));
+                                        return;
+                                      }
+                                      if (result < 0) {
+                                        w.put_error(detail::parse_error(
+                                            path, "PCL could not read the PLY (malformed header or truncated data)"));
+                                        return;
+                                      }
+                                      w.put(std::uint8_t{0});
+                                      w.put(read.width);
+                                      w.put(read.height);
+                                      w.put(read.point_step);
+                                      w.put(static_cast<std::uint32_t>(read.fields.size()));
+                                      for (const auto& f : read.fields) {
+                                        w.put_string(f.name);
+                                        w.put(f.offset);
+                                        w.put(f.datatype);
+                                        w.put(f.count);
+                                      }
+                                      w.put_bytes(read.data.data(), read.data.size());
+                                    });
+  if (!reply) {
+    return reply.error();
   }
-  if (result < 0) {
-    return detail::parse_error(path, "PCL could not read the PLY (malformed header or truncated data)");
+  const Error malformed = detail::parse_error(path, "PCL's PLY reader process sent a malformed reply");
+  detail::ReplyReader r(*reply);
+  std::uint8_t tag = 0;
+  if (!r.get(tag) || tag > 1) {
+    return malformed;
+  }
+  if (tag == 1) {
+    Error e;
+    return r.get_error(e) ? e : malformed;
+  }
+  pcl::PCLPointCloud2 blob;
+  std::uint32_t field_count = 0;
+  if (!r.get(blob.width) || !r.get(blob.height) || !r.get(blob.point_step) || !r.get(field_count) ||
+      !r.has(field_count, 4 + sizeof(pcl::PCLPointField::offset) + sizeof(pcl::PCLPointField::datatype) +
+                              sizeof(pcl::PCLPointField::count))) {
+    return malformed;
+  }
+  blob.fields.resize(field_count);
+  for (auto& f : blob.fields) {
+    if (!r.get_string(f.name) || !r.get(f.offset) || !r.get(f.datatype) || !r.get(f.count)) {
+      return malformed;
+    }
+  }
+  if (!r.get_bytes(blob.data) || !r.done()) {
+    return malformed;
   }
   auto cloud = from_blob(path, blob, options);
   if (cloud && options.progress) {
