@@ -137,8 +137,8 @@ Expected<std::vector<char>> run_in_child(const std::string& path, const std::str
   ::close(fds[1]);
 
   using Clock = std::chrono::steady_clock;
-  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                           std::chrono::duration<double>(limits.timeout_s));
+  const auto deadline =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(limits.timeout_s));
   std::vector<char> reply;
   char buffer[65536];
   for (;;) {
@@ -185,11 +185,10 @@ Expected<std::vector<char>> run_in_child(const std::string& path, const std::str
   if (WIFSIGNALED(status)) {
     const int sig = WTERMSIG(status);
     const char* name = ::strsignal(sig);
-    std::string why = sig == SIGKILL || sig == SIGSEGV
-                          ? " (the file is malformed, or the import ran out of memory)"
-                          : " (the file is malformed)";
-    return Error{ErrorCode::kParse, path + ": " + what + " crashed on this file: signal " + std::to_string(sig) +
-                                        " (" + (name != nullptr ? name : "unknown") + ")" + why};
+    std::string why = sig == SIGKILL || sig == SIGSEGV ? " (the file is malformed, or the import ran out of memory)"
+                                                       : " (the file is malformed)";
+    return Error{ErrorCode::kParse, path + ": " + what + " crashed on this file: signal " + std::to_string(sig) + " (" +
+                                        (name != nullptr ? name : "unknown") + ")" + why};
   }
   if (WIFEXITED(status) && WEXITSTATUS(status) == kExitOutOfMemory) {
     return Error{ErrorCode::kLimitExceeded,

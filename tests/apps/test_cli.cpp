@@ -12,32 +12,15 @@
 #include <sstream>
 #include <string>
 
+#include "../common/RunCommand.hpp"
 #include "ridgeline/terrain/Image.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct CommandResult {
-  int exit_code{-1};
-  std::string output;  // stdout and stderr together
-};
-
-CommandResult run(const std::string& args) {
-  const std::string cmd = std::string(RIDGELINE_EXE) + " " + args + " 2>&1";
-  CommandResult r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (pipe == nullptr) {
-    return r;
-  }
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), pipe) != nullptr) {
-    r.output += buf.data();
-  }
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using ridgeline::test::CommandResult;
+using ridgeline::test::run;
 
 class CliTest : public ::testing::Test {
  protected:
