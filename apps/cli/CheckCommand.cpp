@@ -1,4 +1,4 @@
-// `ridgeline check SUITE.yaml [--jobs N] [--shard K/N] [--junit FILE]`: offline terrain test suites.
+// `ridgeline check SUITE.yaml [--jobs N] [--shard K/N] [--junit FILE] [--timeout S]`: offline terrain test suites.
 #include <CLI/CLI.hpp>
 
 #include <chrono>
@@ -20,6 +20,7 @@ struct CheckOptions {
   std::string shard{"1/1"};
   std::string junit;
   std::string out;
+  double timeout_s{0.0};
   bool render{false};
   bool list{false};
   bool quiet{false};
@@ -61,6 +62,7 @@ int run_check(const CheckOptions& o) {
   options.out_dir = o.out;
   options.render = o.render;
   options.cancel = &InterruptGuard::flag();
+  options.default_wall_time_max_s = o.timeout_s;
   std::size_t width = 4;
   for (std::size_t i : mine) {
     width = std::max(width, suite.cases[i].name.size());
@@ -76,7 +78,7 @@ int run_check(const CheckOptions& o) {
       return;
     }
     const auto& m = r.outcome.result.metrics;
-    const std::string status = r.error.empty() ? planning::to_string(m.status) : "error";
+    const std::string status = r.timed_out ? "timed out" : r.error.empty() ? planning::to_string(m.status) : "error";
     std::printf("%-*s  %-11s  %8.2f  %8.2f  %s\n", static_cast<int>(width), r.name.c_str(), status.c_str(),
                 m.path_length_m, r.seconds, r.passed ? "PASS" : "FAIL");
     if (!r.error.empty()) {
@@ -122,6 +124,10 @@ void register_check(CLI::App& app, Runner& run) {
   sub->add_option("--shard", o->shard, "Run the K-th of N equal parts of the suite (K/N, 1-based)");
   sub->add_option("--junit", o->junit, "Write JUnit XML results to this file");
   sub->add_option("--out", o->out, "Write each case's run directory to DIR/<case>");
+  sub->add_option("--timeout", o->timeout_s,
+                  "Stop and fail a case after this many wall-clock seconds, unless its expect sets "
+                  "wall_time_max_s (default: no limit)")
+      ->check(CLI::PositiveNumber);
   sub->add_flag("--render", o->render, "Also render each case's replay (with --out)");
   sub->add_flag("--list", o->list, "List the shard's cases and where they are defined, run nothing");
   sub->add_flag("--quiet", o->quiet, "Print only failures and the summary line");

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <atomic>
+#include <chrono>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -389,6 +390,57 @@ TEST(Suite, RunsInParallelAndWritesJUnit) {
   EXPECT_EQ(half[0].name, suite->cases[1].name);
 }
 
+// A case past its wall_time_max_s is stopped and fails with that check; its neighbour on other
+// terrain (another seed, so no shared ground) with a generous limit passes.
+TEST(Suite, AWallTimeLimitStopsTheCaseAndFailsIt) {
+  TempDir dir;
+  dir.file("small.yaml", kSmallScene);
+  auto suite = pl::load_suite(dir.file("suite.yaml", R"(cases:
+  - {name: quick, scene: small.yaml, expect: {wall_time_max_s: 0.000001}}
+  - name: roomy
+    scene: small.yaml
+    overrides: {terrain: {generator: {seed: 9}}}
+    expect: {wall_time_max_s: 600}
+)"));
+  ASSERT_TRUE(suite) << suite.error().message;
+  EXPECT_EQ(suite->cases[0].expect.wall_time_max_s.value_or(0), 0.000001);
+  pl::SuiteOptions options;
+  options.jobs = 2;
+  const auto results = pl::run_suite(*suite, options);
+  ASSERT_EQ(results.size(), 2U);
+  EXPECT_TRUE(results[0].timed_out);
+  EXPECT_FALSE(results[0].passed);
+  EXPECT_TRUE(results[0].error.empty()) << results[0].error;
+  ASSERT_EQ(results[0].checks.size(), 1U);
+  EXPECT_EQ(results[0].checks[0].name, "wall_time_max_s");
+  EXPECT_NE(results[0].checks[0].text.find("wall_time_max_s: stopped after"), std::string::npos);
+  EXPECT_FALSE(results[1].timed_out);
+  EXPECT_TRUE(results[1].passed) << results[1].error;
+  const std::string xml = pl::junit_xml(*suite, results);
+  EXPECT_NE(xml.find("<failure message=\"wall_time_max_s: stopped after"), std::string::npos) << xml;
+
+  auto bad = pl::load_suite(dir.file("bad.yaml", "cases:\n  - scene: small.yaml\n    expect: {wall_time_max_s: 0}\n"));
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.error().message.find("`wall_time_max_s` must be positive"), std::string::npos) << bad.error().message;
+}
+
+// A run past its deadline stops like a cancelled one (nothing written) but says why.
+TEST(SceneRunner, ADeadlineStopsTheRunAndLeavesNoOutput) {
+  TempDir dir;
+  auto scene = pl::load_scene(dir.file("small.yaml", kSmallScene));
+  ASSERT_TRUE(scene) << scene.error().message;
+  pl::SceneRunner runner(std::move(*scene));
+  pl::RunOptions options;
+  options.out_dir = (dir / "out").string();
+  options.deadline = std::chrono::steady_clock::now();
+  auto outcome = runner.run(options);
+  ASSERT_FALSE(outcome);
+  EXPECT_EQ(outcome.error().code, ridgeline::ErrorCode::kLimitExceeded);
+  EXPECT_EQ(outcome.error().limit, "wall_time");
+  EXPECT_NE(outcome.error().message.find("wall-time limit"), std::string::npos) << outcome.error().message;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
 TEST(CheckCommand, ExitCodesTableAndJUnit) {
   TempDir dir;
   dir.file("small.yaml", kSmallScene);
@@ -400,6 +452,11 @@ TEST(CheckCommand, ExitCodesTableAndJUnit) {
   EXPECT_NE(read_all(dir / "j.xml").find("<testsuites"), std::string::npos);
   const std::string passing = dir.file("pass.yaml", "cases:\n  - scene: small.yaml\n");
   EXPECT_EQ(run_cli("check '" + passing + "' --quiet", &out), 0) << out;
+  EXPECT_EQ(run_cli("check '" + passing + "' --timeout 0.000001", &out), 5) << out;
+  EXPECT_NE(out.find("timed out"), std::string::npos) << out;
+  EXPECT_NE(out.find("wall_time_max_s: stopped after"), std::string::npos) << out;
+  EXPECT_EQ(run_cli("check '" + passing + "' --timeout 600 --quiet", &out), 0) << out;
+  EXPECT_EQ(run_cli("check '" + passing + "' --timeout -1", &out), 2) << out;
   EXPECT_EQ(run_cli("check '" + suite + "' --shard 3/2", &out), 2) << out;
   EXPECT_EQ(run_cli("check '" + suite + "' --shard 2/2 --list", &out), 0) << out;
   EXPECT_NE(out.find("small/seed=3/route=1"), std::string::npos) << out;

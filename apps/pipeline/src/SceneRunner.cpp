@@ -359,19 +359,28 @@ Status SceneRunner::setup(const terrain::ProgressCallback& progress) {
 void SceneRunner::set_ground(std::shared_ptr<const GroundMap> ground) { ground_ = std::move(ground); }
 
 Expected<RunOutcome> SceneRunner::run(const RunOptions& options) {
-  auto cancelled = [&options] { return options.cancel != nullptr && options.cancel->load(); };
+  const std::string who = scene_.path.empty() ? scene_.name : scene_.path;
+  bool past_deadline = false;
+  auto cancelled = [&options, &past_deadline] {
+    if (options.deadline != Clock::time_point::max() && Clock::now() > options.deadline) {
+      past_deadline = true;
+    }
+    return past_deadline || (options.cancel != nullptr && options.cancel->load());
+  };
   auto log = [&options](const std::string& line) {
     if (options.log) {
       options.log(line);
     }
   };
-  const Error interrupted{ErrorCode::kCancelled, (scene_.path.empty() ? scene_.name : scene_.path) + ": interrupted"};
+  const Error cancelled_error{ErrorCode::kCancelled, who + ": interrupted"};
+  const Error deadline_error{ErrorCode::kLimitExceeded, who + ": stopped at its wall-time limit", "wall_time"};
+  auto stop_error = [&] { return past_deadline ? deadline_error : cancelled_error; };
   RunOutcome outcome;
   if (!ground_) {
     const auto t0 = Clock::now();
     Status s = setup([&cancelled](const char*, double) { return !cancelled(); });
     if (!s) {
-      return s.error();
+      return past_deadline ? deadline_error : s.error();  // setup's own kCancelled otherwise
     }
     const auto& geo = ground_->cost.geometry;
     char line[200];
@@ -384,7 +393,7 @@ Expected<RunOutcome> SceneRunner::run(const RunOptions& options) {
     outcome.timings.push_back({"terrain." + t.stage, t.seconds});
   }
   if (cancelled()) {
-    return interrupted;
+    return stop_error();
   }
 
   // Simulate.
@@ -399,7 +408,7 @@ Expected<RunOutcome> SceneRunner::run(const RunOptions& options) {
   planning::Simulation sim = std::move(*created);
   while (sim.step()) {
     if (cancelled()) {
-      return interrupted;
+      return stop_error();
     }
   }
   outcome.result = sim.run();
@@ -482,7 +491,7 @@ Expected<RunOutcome> SceneRunner::run(const RunOptions& options) {
     return s.error();
   }
   if (cancelled()) {
-    return interrupted;
+    return stop_error();
   }
 
   // Render the replay.
@@ -530,7 +539,7 @@ Expected<RunOutcome> SceneRunner::run(const RunOptions& options) {
       std::size_t frame = 0;
       for (std::size_t step = 0; step < (*renderer)->step_count(); step += every, ++frame) {
         if (cancelled()) {
-          return interrupted;
+          return stop_error();
         }
         Expected<terrain::Image> image = (*renderer)->render_frame(step, camera);
         if (!image) {
@@ -569,7 +578,7 @@ Expected<RunOutcome> SceneRunner::run(const RunOptions& options) {
     outcome.timings.push_back({"render", seconds_since(t0)});
   }
   if (cancelled()) {
-    return interrupted;
+    return stop_error();
   }
   if (Status s = write_file_atomically(stage.path("run.json"), run_json(scene_, *ground_, outcome).dump(2) + "\n");
       !s) {

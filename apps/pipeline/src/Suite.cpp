@@ -74,6 +74,10 @@ void parse_expect(Section s, Expectations& e) {
   number("path_length_within_pct", e.path_length_within_pct);
   count("replans_max", e.replans_max);
   count("margin_violations_max", e.margin_violations_max);
+  number("wall_time_max_s", e.wall_time_max_s);
+  if (e.wall_time_max_s && !(*e.wall_time_max_s > 0.0)) {
+    s.fail(s.node()["wall_time_max_s"], "`wall_time_max_s` must be positive [s]");
+  }
   s.finish();
 }
 
@@ -360,6 +364,15 @@ std::vector<CaseResult> run_suite(const Suite& suite, const SuiteOptions& option
     CaseResult r;
     r.name = c.name;
     const auto t0 = std::chrono::steady_clock::now();
+    const double limit_s = c.expect.wall_time_max_s.value_or(options.default_wall_time_max_s);
+    auto deadline_from = [limit_s](std::chrono::steady_clock::time_point start) {
+      return limit_s > 0.0 ? start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                         std::chrono::duration<double>(limit_s))
+                           : std::chrono::steady_clock::time_point::max();
+    };
+    auto own_start = t0;
+    auto deadline = deadline_from(own_start);
+    auto past_deadline = [&deadline] { return std::chrono::steady_clock::now() > deadline; };
     SceneRunner runner(c.scene);
     // One ground per distinct terrain: the first case to need it builds it, the others wait.
     std::shared_future<Expected<std::shared_ptr<const GroundMap>>> ground;
@@ -377,27 +390,41 @@ std::vector<CaseResult> run_suite(const Suite& suite, const SuiteOptions& option
         ground = it->second;
       }
     }
+    bool stopped = false;
     if (build) {
-      Status s = runner.setup([&cancelled](const char*, double) { return !cancelled(); });
+      Status s = runner.setup([&](const char*, double) { return !cancelled() && !past_deadline(); });
       if (s) {
         promise.set_value(runner.shared_ground());  // the others share this runner's ground, not a copy
+      } else if (past_deadline()) {
+        stopped = true;
+        promise.set_value(Error{ErrorCode::kLimitExceeded,
+                                c.name + " was stopped at its wall_time_max_s while it prepared this terrain"});
       } else {
         promise.set_value(s.error());
       }
     }
     Expected<std::shared_ptr<const GroundMap>> g = ground.get();
-    if (!g) {
+    if (!build) {
+      own_start = std::chrono::steady_clock::now();  // the wait was another case's work
+      deadline = deadline_from(own_start);
+    }
+    if (stopped) {
+      r.timed_out = true;
+    } else if (!g) {
       r.error = g.error().message;
     } else {
       runner.set_ground(*g);
       RunOptions run_options;
       run_options.cancel = options.cancel;
+      run_options.deadline = deadline;
       run_options.render = options.render;
       if (!options.out_dir.empty()) {
         run_options.out_dir = (fs::path(options.out_dir) / safe_dir_name(c.name)).string();
       }
       Expected<RunOutcome> outcome = runner.run(run_options);
-      if (!outcome) {
+      if (!outcome && outcome.error().limit == "wall_time") {
+        r.timed_out = true;
+      } else if (!outcome) {
         r.error = outcome.error().message;
       } else {
         r.outcome = std::move(*outcome);
@@ -409,6 +436,12 @@ std::vector<CaseResult> run_suite(const Suite& suite, const SuiteOptions& option
       }
     }
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (r.timed_out) {
+      const double own_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - own_start).count();
+      r.checks = {{"wall_time_max_s", false, own_s, limit_s,
+                   "wall_time_max_s: stopped after " + fmt(own_s, 2) + " s > " + fmt(limit_s, 2)}};
+      r.passed = false;
+    }
     return r;
   };
 
@@ -482,7 +515,7 @@ std::string junit_xml(const Suite& suite, const std::vector<CaseResult>& results
       x += "      <failure message=\"" + xml_escape(message) + "\">" + xml_escape(body) + "</failure>\n";
     }
     const auto& m = r.outcome.result.metrics;
-    if (r.error.empty()) {
+    if (r.error.empty() && !r.timed_out) {
       x += "      <system-out>" +
            xml_escape("status " + std::string(planning::to_string(m.status)) + ", path " + fmt(m.path_length_m, 2) +
                       " m, time " + fmt(m.time_s, 2) + " s, replans " + std::to_string(m.replans)) +

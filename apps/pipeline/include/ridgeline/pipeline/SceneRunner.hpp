@@ -1,6 +1,7 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -45,6 +46,9 @@ struct RunOptions {
   //! Checked between steps, stages and frames; when it becomes true the run stops with
   //! ErrorCode::kCancelled and leaves the run directory as it was.
   const std::atomic<bool>* cancel{nullptr};
+  //! Checked at the same points as `cancel`: past it, the run stops with ErrorCode::kLimitExceeded
+  //! (limit "wall_time") and leaves the run directory as it was. The default never comes.
+  std::chrono::steady_clock::time_point deadline{std::chrono::steady_clock::time_point::max()};
   //! Called with one line of progress per stage ("terrain: generated 80 x 80 m ...").
   std::function<void(const std::string&)> log;
 };

@@ -26,6 +26,9 @@ struct Expectations {
   std::optional<double> path_length_within_pct;
   std::optional<int> replans_max;
   std::optional<int> margin_violations_max;
+  //! The case (its own terrain preparation, simulation, outputs) takes at most this wall-clock
+  //! time; at the limit it is stopped and fails [s]. Not a judgement of the run: a guard for CI.
+  std::optional<double> wall_time_max_s;
 };
 
 //! One expectation judged against a run.
@@ -71,6 +74,8 @@ struct CaseResult {
   std::vector<ExpectationResult> checks;
   RunOutcome outcome;
   double seconds{0.0};  //!< wall time
+  //! Stopped at its wall_time_max_s (then `checks` holds that one failed check, `outcome` is empty).
+  bool timed_out{false};
 };
 
 struct SuiteOptions {
@@ -83,6 +88,8 @@ struct SuiteOptions {
   std::string out_dir;
   bool render{false};
   const std::atomic<bool>* cancel{nullptr};
+  //! The wall-time limit of cases whose expectations set none [s]; 0 means none.
+  double default_wall_time_max_s{0.0};
   //! Called (from the worker threads, serialised) after each case.
   std::function<void(const CaseResult&, std::size_t done, std::size_t total)> on_case;
 };
@@ -93,6 +100,9 @@ std::vector<std::size_t> shard_indices(std::size_t case_count, int shard_index, 
 /**
  * Runs the shard's cases, `jobs` at a time; cases on the same terrain share one ground map. The
  * results come in case order. A cancel stops the cases not yet started (they are left out).
+ * A case's wall-time limit counts from when it starts its own work: the case that builds a shared
+ * ground map spends its time on it, the cases waiting for that map start their clocks when it is
+ * ready, so whether a case passes does not depend on `jobs`.
  */
 std::vector<CaseResult> run_suite(const Suite& suite, const SuiteOptions& options);
 
