@@ -48,8 +48,10 @@ void close_other_descriptors(int keep) {
   }
 }
 
+// The limit is what the child inherits plus `extra_bytes`, so it also holds under ASan, whose
+// terabytes of shadow and allocator space are mapped before main(): there it bounds the large
+// allocations (each a new mapping), which is what malformed files ask for.
 void limit_address_space(std::size_t extra_bytes) {
-#if !defined(RIDGELINE_CHILD_ASAN)
   long pages = 0;
   if (std::FILE* f = std::fopen("/proc/self/statm", "r")) {
     if (std::fscanf(f, "%ld", &pages) != 1) {
@@ -64,9 +66,6 @@ void limit_address_space(std::size_t extra_bytes) {
     limit.rlim_max = limit.rlim_cur;
     ::setrlimit(RLIMIT_AS, &limit);
   }
-#else
-  (void)extra_bytes;
-#endif
 }
 
 bool write_all(int fd, const char* data, std::size_t size) {

@@ -17,8 +17,7 @@ namespace ridgeline::terrain::detail {
 struct ChildLimits {
   //! Kill the child after this long [s].
   double timeout_s{300.0};
-  //! Address space the child may add to what it inherits [bytes] (not applied under ASan, whose
-  //! shadow memory needs terabytes of address space).
+  //! Address space the child may add to what it inherits [bytes].
   std::size_t extra_address_space_bytes{std::size_t{8} << 30};
 };
 

@@ -114,16 +114,16 @@ TEST(ChildProcess, CancellingFromTheProgressCallbackKillsTheChild) {
 }
 
 TEST(ChildProcess, RunningOutOfAddressSpaceIsAnError) {
-#if defined(TEST_UNDER_ASAN)
-  GTEST_SKIP() << "AddressSanitizer needs terabytes of address space, so the child is not limited";
-#else
   rd::ChildLimits limits;
   limits.extra_address_space_bytes = std::size_t{256} << 20;
   const auto reply = run(
       [](std::vector<char>& out) {
-        out.resize(std::size_t{4} << 30);  // throws std::bad_alloc
+        out.resize(std::size_t{4} << 30);  // std::bad_alloc; under ASan its allocator reports and dies
       },
       limits);
+#if defined(TEST_UNDER_ASAN)
+  expect_error(reply, ErrorCode::kParse, {"/data/scan.obj", "the importer"});
+#else
   expect_error(reply, ErrorCode::kLimitExceeded, {"/data/scan.obj", "the importer ran out of memory"});
   EXPECT_EQ(reply.error().limit, "memory");
 #endif
