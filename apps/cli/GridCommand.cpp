@@ -123,6 +123,7 @@ int run_grid(const GridOptions& o) {
   params.max_cells = o.max_cells;
   params.max_points = o.limits.max_points;
   params.max_file_bytes = o.limits.max_file_bytes();
+  params.import_timeout_s = o.limits.import_timeout_s;
   params.skip_invalid_points = o.skip_invalid;
   if (!o.vehicle.empty()) {
     params.vehicle = load_vehicle_config(o.vehicle);
@@ -326,7 +327,7 @@ void register_grid(CLI::App& app, Runner& run) {
   sub->add_flag("--skip-invalid", o->skip_invalid, "Drop NaN/inf points instead of failing");
   sub->add_flag("--no-png", o->no_png, "Do not draw the PNG figures");
   sub->add_flag("--quiet", o->quiet, "No progress on stderr");
-  add_limit_options(*sub, o->limits, kLimitPoints | kLimitFileSize);
+  add_limit_options(*sub, o->limits, kLimitPoints | kLimitFileSize | kLimitImportTime);
   sub->callback([o, &run] { run = [o] { return run_grid(*o); }; });
 }
 

@@ -32,6 +32,12 @@ void add_limit_options(CLI::App& sub, InputLimits& limits, unsigned which) {
         ->capture_default_str()
         ->check(CLI::PositiveNumber);
   }
+  if ((which & kLimitImportTime) != 0) {
+    sub.add_option("--import-timeout", limits.import_timeout_s,
+                   "Give up on a mesh or PLY import (assimp, PCL; run in a child process) after this long [s]")
+        ->capture_default_str()
+        ->check(CLI::PositiveNumber);
+  }
   if ((which & kLimitFrames) != 0) {
     sub.add_option("--max-frames", limits.max_frames, "Refuse to render more frames than this")
         ->capture_default_str()
@@ -45,6 +51,9 @@ std::string option_for_limit(const std::string& limit) {
   }
   if (limit == "max_file_bytes") {
     return "--max-file-mb";
+  }
+  if (limit == "import_timeout_s") {
+    return "--import-timeout";
   }
   if (limit == "max_points" || limit == "max_cells" || limit == "max_path_cells" || limit == "max_frames") {
     std::string option = "--" + limit;

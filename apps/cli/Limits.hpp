@@ -23,6 +23,7 @@ struct InputLimits {
   std::size_t max_file_mb{kDefaultMaxFileBytes >> 20};   //!< --max-file-mb [MiB]
   std::size_t max_path_cells{std::size_t{1} << 24};     //!< --max-path-cells [cells]
   std::size_t max_frames{1000000};                      //!< --max-frames [frames]
+  double import_timeout_s{300.0};                       //!< --import-timeout [s]
 
   std::size_t max_file_bytes() const { return max_file_mb << 20; }
 };
@@ -35,6 +36,7 @@ enum LimitOption : unsigned {
   kLimitFileSize = 1U << 3,
   kLimitPathCells = 1U << 4,
   kLimitFrames = 1U << 5,
+  kLimitImportTime = 1U << 6,
 };
 
 //! Adds the `--max-...` options named by `which` (LimitOption bits) to a subcommand.

@@ -94,6 +94,7 @@ MapInput load_map_input(const std::string& path, const InputLimits& limits) {
   params.max_cells = limits.max_cells;
   params.max_points = limits.max_points;
   params.max_file_bytes = limits.max_file_bytes();
+  params.import_timeout_s = limits.import_timeout_s;
   if (kind == terrain::TerrainKind::kPointCloud || kind == terrain::TerrainKind::kMesh) {
     params.cell_size_m = 0.5;
   }

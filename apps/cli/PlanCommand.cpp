@@ -156,7 +156,8 @@ void register_plan(CLI::App& app, Runner& run) {
   sub->add_option("--json", o->json, "Write status, statistics and waypoints as JSON here");
   sub->add_option("--image", o->image, "Write a PNG figure (expanded cells, path, pruned path) here");
   add_search_options(*sub, o->search);
-  add_limit_options(*sub, o->limits, kLimitPoints | kLimitCells | kLimitFileSize | kLimitPathCells);
+  add_limit_options(*sub, o->limits,
+                    kLimitPoints | kLimitCells | kLimitFileSize | kLimitPathCells | kLimitImportTime);
   sub->callback([o, &run] { run = [o] { return run_plan(*o); }; });
 }
 

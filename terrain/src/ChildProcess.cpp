@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
@@ -138,11 +139,13 @@ Expected<std::vector<char>> run_in_child(const std::string& path, const std::str
   using Clock = std::chrono::steady_clock;
   const auto deadline =
       Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(limits.timeout_s));
+  auto next_progress = Clock::now() + std::chrono::milliseconds(250);
   std::vector<char> reply;
   char buffer[65536];
   for (;;) {
     pollfd p{fds[0], POLLIN, 0};
-    const int ready = ::poll(&p, 1, 250);
+    const auto left_ms = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
+    const int ready = ::poll(&p, 1, static_cast<int>(std::clamp<long long>(left_ms + 1, 1, 250)));
     if (ready > 0) {
       const ssize_t n = ::read(fds[0], buffer, sizeof buffer);
       if (n == 0) {
@@ -150,9 +153,7 @@ Expected<std::vector<char>> run_in_child(const std::string& path, const std::str
       }
       if (n > 0) {
         reply.insert(reply.end(), buffer, buffer + n);
-        continue;
-      }
-      if (errno != EINTR && errno != EAGAIN) {
+      } else if (errno != EINTR && errno != EAGAIN) {
         const int err = errno;
         ::close(fds[0]);
         reap(pid, true);
@@ -164,19 +165,25 @@ Expected<std::vector<char>> run_in_child(const std::string& path, const std::str
       reap(pid, true);
       return Error{ErrorCode::kIo, path + ": cannot wait for the " + what + " process: " + std::strerror(err)};
     }
-    if (progress && !progress(stage, 0.0)) {
-      ::close(fds[0]);
-      reap(pid, true);
-      return Error{ErrorCode::kCancelled, path + ": cancelled"};
+    // The callback about four times a second, the deadline at every wake-up (so that a child
+    // that keeps writing is stopped at the deadline too).
+    const auto now = Clock::now();
+    if (progress && now >= next_progress) {
+      next_progress = now + std::chrono::milliseconds(250);
+      if (!progress(stage, 0.0)) {
+        ::close(fds[0]);
+        reap(pid, true);
+        return Error{ErrorCode::kCancelled, path + ": cancelled"};
+      }
     }
-    if (Clock::now() > deadline) {
+    if (now > deadline) {
       ::close(fds[0]);
       reap(pid, true);
       char seconds[32];
       std::snprintf(seconds, sizeof seconds, "%g", limits.timeout_s);
       return Error{ErrorCode::kLimitExceeded,
                    path + ": " + what + " did not finish within " + seconds + " s (the file may be malformed)",
-                   "timeout"};
+                   "import_timeout_s"};
     }
   }
   ::close(fds[0]);

@@ -39,7 +39,7 @@ struct ChildLimits {
  * An exception thrown by `work` ends the child (std::bad_alloc is reported as memory exhaustion).
  *
  * Errors: kIo when the child cannot be started or its output not read; kParse for a crash or an
- * exit with an error (`what` names the parser); kLimitExceeded for the timeout (limit "timeout")
+ * exit with an error (`what` names the parser); kLimitExceeded for the timeout (limit "import_timeout_s")
  * and for running out of memory (limit "memory"); kCancelled.
  */
 Expected<std::vector<char>> run_in_child(const std::string& path, const std::string& what, const ChildLimits& limits,

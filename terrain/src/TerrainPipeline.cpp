@@ -30,6 +30,7 @@ LoadOptions load_options(const PipelineParams& p) {
   LoadOptions o;
   o.max_points = p.max_points;
   o.max_file_bytes = p.max_file_bytes;
+  o.import_timeout_s = p.import_timeout_s;
   o.skip_invalid_points = p.skip_invalid_points;
   o.progress = p.progress;
   return o;

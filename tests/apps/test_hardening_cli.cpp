@@ -192,6 +192,33 @@ TEST_F(HardeningCli, LimitsNameTheFileTheValueAndTheOption) {
     EXPECT_NE(file.output.find(part), std::string::npos) << part << " in " << file.output;
   }
 
+  // A mesh that takes assimp longer than --import-timeout: its child process is killed.
+  {
+    std::ostringstream obj;
+    constexpr int kSide = 400;
+    for (int y = 0; y < kSide; ++y) {
+      for (int x = 0; x < kSide; ++x) {
+        obj << "v " << x << ' ' << y << ' ' << ((x * 7 + y * 3) % 11) * 0.1 << '\n';
+      }
+    }
+    for (int y = 0; y + 1 < kSide; ++y) {
+      for (int x = 0; x + 1 < kSide; ++x) {
+        const int a = y * kSide + x + 1;
+        obj << "f " << a << ' ' << a + 1 << ' ' << a + kSide << "\nf " << a + 1 << ' ' << a + kSide + 1 << ' '
+            << a + kSide << '\n';
+      }
+    }
+    write("big.obj", obj.str());
+  }
+  const auto slow = run("grid --input " + path("big.obj") + " --cell 1 --out " + path("m") + " --import-timeout 0.05");
+  EXPECT_EQ(slow.exit_code, 3) << slow.output;
+  for (const char* part : {"big.obj", "did not finish within 0.05 s", "--import-timeout"}) {
+    EXPECT_NE(slow.output.find(part), std::string::npos) << part << " in " << slow.output;
+  }
+  EXPECT_FALSE(fs::exists(path("m")));
+  EXPECT_EQ(run("grid --input " + path("big.obj") + " --cell 1 --out " + path("m") + " --import-timeout 0").exit_code,
+            2);
+
   const auto gen = run("terrain-gen --size 1000 --density 10 --out " + path("t.xyz") + " --max-points 1000");
   EXPECT_EQ(gen.exit_code, 3) << gen.output;
   EXPECT_NE(gen.output.find("--max-points"), std::string::npos) << gen.output;

@@ -88,6 +88,7 @@ TEST(SceneFormat, ReadsTerrainGeneratorAndRenderSections) {
   generator: {seed: 9, size_m: 50, relief_m: 4, wavelength_m: 30, gullies: 2, rocks_per_ha: 5, trees_per_ha: 1,
               points_per_m2: 2, noise_m: 0.01, gaps_per_ha: 0, gully_depth_m: 1, gully_width_m: 2}
   cell_m: 0.25
+  import_timeout_s: 45
   traversability: {max_slope_deg: 20, max_rise_m: 0.2, unknown_policy: lethal}
 start: [1, 2]
 goal: [40, 41]
@@ -108,6 +109,7 @@ render:
   EXPECT_EQ(s->terrain.generator.size_m, 50.0);
   EXPECT_EQ(s->terrain.generator.gullies, 2);
   EXPECT_EQ(s->terrain.cell_m, 0.25);
+  EXPECT_EQ(s->terrain.import_timeout_s, 45.0);
   EXPECT_EQ(s->terrain.traversability.max_slope_deg, 20.0);
   EXPECT_EQ(s->terrain.traversability.unknown_policy, ridgeline::terrain::UnknownPolicy::kLethal);
   ASSERT_EQ(s->render.cameras.size(), 2U);  // duplicates dropped
@@ -139,6 +141,8 @@ TEST(SceneFormat, ErrorsNameTheFileKeyAndLine) {
       {"terrain:\n  file: a.las\n  generator: {seed: 1}\nstart: [0, 0]\ngoal: [1, 1]\n", "exactly one of `file`"},
       {"map: m.yaml\nterrain: {file: a.las}\nstart: [0, 0]\ngoal: [1, 1]\n", "exactly one of `map`"},
       {"terrain: {generator: {size_m: -4}}\nstart: [0, 0]\ngoal: [1, 1]\n", "`terrain.generator.size_m` must be > 0"},
+      {"terrain: {file: a.obj, import_timeout_s: 0}\nstart: [0, 0]\ngoal: [1, 1]\n",
+       "x.yaml:1: `terrain.import_timeout_s` must be > 0"},
       {"map: m.yaml\nstart: [0, 0]\ngoal: [1, 1]\nrender:\n  cameras: [drone]\n",
        "x.yaml:5: `render.cameras`: unknown camera 'drone'"},
       {"map: m.yaml\nstart: [0, 0]\ngoal: [1, 1]\nrender:\n  every: 0\n", "x.yaml:5: `render.every` must lie in [1"},

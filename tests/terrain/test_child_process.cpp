@@ -97,7 +97,7 @@ TEST(ChildProcess, AHangIsKilledAtTheTimeout) {
   const auto reply = run([](std::vector<char>&) { ::sleep(30); }, limits);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   expect_error(reply, ErrorCode::kLimitExceeded, {"/data/scan.obj", "did not finish within 0.3 s"});
-  EXPECT_EQ(reply.error().limit, "timeout");
+  EXPECT_EQ(reply.error().limit, "import_timeout_s");
   EXPECT_LT(seconds, 20.0);  // far below the child's 30 s: it was killed, not waited for
 }
 

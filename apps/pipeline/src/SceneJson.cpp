@@ -94,6 +94,7 @@ nlohmann::json scene_parameters(const Scene& scene) {
     terrain["octree_m"] = t.octree_m;
     terrain["max_cells"] = t.max_cells;
     terrain["max_points"] = t.max_points;
+    terrain["import_timeout_s"] = t.import_timeout_s;
     terrain["traversability"] = {{"safe_slope_deg", tr.safe_slope_deg},
                                  {"max_slope_deg", tr.max_slope_deg},
                                  {"slope_weight", tr.slope_weight},

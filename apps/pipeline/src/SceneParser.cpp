@@ -252,6 +252,10 @@ void parse_terrain(Section s, TerrainSource& t, const std::string& base_dir) {
   s.number("octree_m", t.octree_m);
   s.integer("max_cells", t.max_cells, 1, std::numeric_limits<long long>::max());
   s.integer("max_points", t.max_points, 1, std::numeric_limits<long long>::max());
+  s.number("import_timeout_s", t.import_timeout_s);
+  if (!(t.import_timeout_s > 0.0)) {
+    s.fail(s.node()["import_timeout_s"], "`" + s.name("import_timeout_s") + "` must be > 0 [s]");
+  }
   std::string vehicle_file;
   if (s.text("vehicle", vehicle_file)) {
     Expected<terrain::TraversabilityParams> v = load_vehicle_file(yaml::resolve_path(base_dir, vehicle_file));

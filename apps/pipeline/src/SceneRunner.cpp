@@ -306,6 +306,7 @@ Expected<GroundMap> load_ground(const TerrainSource& source, const terrain::Prog
   params.vehicle = source.traversability;
   params.max_cells = source.max_cells;
   params.max_points = source.max_points;
+  params.import_timeout_s = source.import_timeout_s;
   params.octree_resolution_m = source.octree_m;
   params.progress = progress;
   if (source.kind == TerrainSourceKind::kGenerator) {

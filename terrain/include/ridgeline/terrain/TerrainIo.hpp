@@ -73,7 +73,7 @@ Status write_ply_cloud(const std::string& path, const PointCloud& cloud);
  *
  * assimp imports in a forked child process: a file on which it crashes, aborts, runs out of
  * address space (8 GiB beyond the caller's) or runs past options.import_timeout_s fails with an
- * Error that names the file (kParse; kLimitExceeded with limit "timeout"), and the caller's
+ * Error that names the file (kParse; kLimitExceeded with limit "import_timeout_s"), and the caller's
  * process is untouched. The progress callback is polled while the child runs, so a cancel ends
  * the import at once.
  */

@@ -31,6 +31,8 @@ struct PipelineParams {
   std::size_t max_points{std::size_t{1} << 30};
   //! Refuse text inputs (XYZ) larger than this [bytes].
   std::size_t max_file_bytes{std::size_t{8} << 30};
+  //! Give up on a mesh or PLY import (run in a child process) after this long [s].
+  double import_timeout_s{300.0};
   bool skip_invalid_points{false};
   //! Rasterisation's ground band [m] (the clearance comes from `vehicle`).
   double ground_band_m{0.2};

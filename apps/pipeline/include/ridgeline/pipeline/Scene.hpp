@@ -49,6 +49,8 @@ struct TerrainSource {
   //! Refuse inputs larger than these (see terrain::PipelineParams).
   std::size_t max_cells{std::size_t{1} << 26};
   std::size_t max_points{std::size_t{1} << 30};
+  //! kFile meshes and PLY clouds: give up on the import after this long [s].
+  double import_timeout_s{300.0};
 };
 
 //! The replay rendered after the simulation (`render:` in a scene file).
