@@ -1,6 +1,7 @@
 #include "cli/Cli.hpp"
 
 #include "cli/Limits.hpp"
+#include "ridgeline/render/ReplayRenderer.hpp"
 
 #include <csignal>
 #include <filesystem>
@@ -70,6 +71,14 @@ void InterruptGuard::throw_if_interrupted(const std::string& what) {
   if (interrupted()) {
     throw CliError(kExitInterrupted, what + ": interrupted");
   }
+}
+
+std::vector<std::string> camera_names() {
+  std::vector<std::string> names;
+  for (render::CameraMode mode : render::kCameraModes) {
+    names.emplace_back(render::to_string(mode));
+  }
+  return names;
 }
 
 void ensure_directory(const std::string& dir) {

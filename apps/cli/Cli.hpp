@@ -5,6 +5,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "ridgeline/terrain/Expected.hpp"
 
@@ -52,6 +53,8 @@ void check_or_exit(const Status& s);
 //! Creates `dir` and its parents if needed; throws CliError (bad input) naming it when that fails
 //! or when it exists and is not a directory.
 void ensure_directory(const std::string& dir);
+//! The names --camera accepts (render::to_string of every render::CameraMode).
+std::vector<std::string> camera_names();
 
 /**
  * While alive, SIGINT and SIGTERM set a flag instead of ending the process (the previous handlers

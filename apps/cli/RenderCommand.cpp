@@ -118,11 +118,7 @@ int run_render(const RenderOptions& o) {
   params.colormap = o.colormap == "cividis" ? render::ColorMap::kCividis : render::ColorMap::kViridis;
 
   render::CameraParams camera;
-  const std::map<std::string, render::CameraMode> modes = {{"top", render::CameraMode::kTop},
-                                                           {"orbit", render::CameraMode::kOrbit},
-                                                           {"chase", render::CameraMode::kChase},
-                                                           {"fixed", render::CameraMode::kFixed}};
-  camera.mode = modes.at(o.camera);
+  camera.mode = render::camera_mode_from_string(o.camera).value();  // checked by --camera
   camera.fov_deg = o.fov_deg;
   camera.orbit_revolutions = o.orbit_turns;
   if (!o.eye.empty() || !o.target.empty()) {
@@ -229,7 +225,7 @@ void register_render(CLI::App& app, Runner& run) {
       ->check(CLI::ExistingDirectory);
   sub->add_option("--out", o->out_dir, "Directory for frame_000000.png ..., summary.png and the video")->required();
   sub->add_option("--camera", o->camera, "top (orthographic, north up), orbit, chase, or fixed")
-      ->check(CLI::IsMember({"top", "orbit", "chase", "fixed"}));
+      ->check(CLI::IsMember(camera_names()));
   sub->add_option("--width", o->width, "Image width [px]")->check(CLI::Range(16, 8192));
   sub->add_option("--height", o->height, "Image height [px]")->check(CLI::Range(16, 8192));
   sub->add_option("--every", o->every, "Render every K-th trajectory step")->check(CLI::Range(1, 1000000));

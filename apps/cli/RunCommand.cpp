@@ -59,10 +59,7 @@ int run_scene(pipeline::Scene scene, const RunCliOptions& o, bool render) {
   if (!o.cameras.empty()) {
     scene.render.cameras.clear();
     for (const std::string& c : o.cameras) {
-      scene.render.cameras.push_back(c == "top"     ? render::CameraMode::kTop
-                                     : c == "orbit" ? render::CameraMode::kOrbit
-                                     : c == "chase" ? render::CameraMode::kChase
-                                                    : render::CameraMode::kFixed);
+      scene.render.cameras.push_back(render::camera_mode_from_string(c).value());  // checked by --camera
       if (c == "fixed" && !scene.camera) {
         throw CliError(kExitUsage, "--camera fixed needs a `camera: {eye, target}` section in " + scene.path);
       }
@@ -103,7 +100,7 @@ void add_common(CLI::App* sub, RunCliOptions& o) {
 void add_render_options(CLI::App* sub, RunCliOptions& o) {
   sub->add_flag("--no-render", o.no_render, "Skip the rendered replay (frames/, summary.png)");
   sub->add_option("--camera", o.cameras, "Render these cameras instead of the scene's (top, orbit, chase, fixed)")
-      ->check(CLI::IsMember({"top", "orbit", "chase", "fixed"}));
+      ->check(CLI::IsMember(camera_names()));
   sub->add_option("--every", o.every, "Render every K-th step (overrides render.every)")->check(CLI::Range(1, 1000000));
 }
 

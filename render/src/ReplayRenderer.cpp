@@ -43,6 +43,15 @@ const char* to_string(CameraMode mode) {
   return "?";
 }
 
+std::optional<CameraMode> camera_mode_from_string(const std::string& name) {
+  for (CameraMode mode : kCameraModes) {
+    if (name == to_string(mode)) {
+      return mode;
+    }
+  }
+  return std::nullopt;
+}
+
 namespace {
 
 using detail::GlContext;

@@ -84,6 +84,14 @@ testing::SyntheticRunSpec small_spec() {
   return spec;
 }
 
+TEST(CameraMode, NamesRoundTrip) {
+  for (CameraMode mode : kCameraModes) {
+    EXPECT_EQ(camera_mode_from_string(to_string(mode)), mode) << to_string(mode);
+  }
+  EXPECT_FALSE(camera_mode_from_string("drone"));
+  EXPECT_FALSE(camera_mode_from_string("?"));
+}
+
 TEST(ReplayRenderer, FramesAreNotBlank) {
   const Scene scene = make_scene("render_blank", small_spec());
   RenderParams params;

@@ -29,6 +29,11 @@ enum class CameraMode {
   kFixed,  //!< perspective from a given pose (CameraParams::fixed or the run's scene camera)
 };
 const char* to_string(CameraMode mode);
+//! Every camera mode, in declaration order.
+inline constexpr CameraMode kCameraModes[] = {CameraMode::kTop, CameraMode::kOrbit, CameraMode::kChase,
+                                              CameraMode::kFixed};
+//! The mode whose to_string() is `name`, or nullopt.
+std::optional<CameraMode> camera_mode_from_string(const std::string& name);
 
 struct RenderParams {
   int width_px{1280};
