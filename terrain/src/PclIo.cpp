@@ -23,6 +23,23 @@ namespace {
 
 void silence_pcl() { pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS); }
 
+// Appends the point v (x, y, z in the map frame) to `cloud`. A point with a NaN or inf coordinate
+// is dropped with skip_invalid, and a NaN one in an organised cloud (where NaN marks "no return");
+// otherwise it is an Error naming point k.
+Status add_point(PointCloud& cloud, const double* v, std::uint64_t k, bool skip_invalid, bool organised,
+                 const std::string& path) {
+  if (!std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2])) {
+    const bool is_nan = std::isnan(v[0]) || std::isnan(v[1]) || std::isnan(v[2]);
+    if (skip_invalid || (organised && is_nan)) {
+      return {};
+    }
+    return detail::parse_error(path,
+                               "point " + std::to_string(k) + " has a coordinate that is not finite (NaN or inf)");
+  }
+  cloud.add_map_point(Eigen::Vector3d(v[0], v[1], v[2]));
+  return {};
+}
+
 // The x, y, z fields of a PCL blob as a PointCloud; NaN/inf are errors unless skipped.
 Expected<PointCloud> from_blob(const std::string& path, const pcl::PCLPointCloud2& blob, const LoadOptions& options) {
   const pcl::PCLPointField* fields[3] = {nullptr, nullptr, nullptr};
@@ -63,7 +80,6 @@ Expected<PointCloud> from_blob(const std::string& path, const pcl::PCLPointCloud
   const bool organised = blob.height > 1;
   PointCloud cloud;
   cloud.points.reserve(n);
-  bool offset_set = false;
   for (std::size_t k = 0; k < n; ++k) {
     const std::uint8_t* rec = blob.data.data() + k * blob.point_step;
     double v[3];
@@ -76,21 +92,9 @@ Expected<PointCloud> from_blob(const std::string& path, const pcl::PCLPointCloud
         std::memcpy(&v[i], rec + fields[i]->offset, 8);
       }
     }
-    if (!std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2])) {
-      const bool is_nan = std::isnan(v[0]) || std::isnan(v[1]) || std::isnan(v[2]);
-      if (options.skip_invalid_points || (organised && is_nan)) {
-        continue;
-      }
-      return detail::parse_error(path,
-                                 "point " + std::to_string(k) + " has a coordinate that is not finite (NaN or inf)");
+    if (Status st = add_point(cloud, v, k, options.skip_invalid_points, organised, path); !st) {
+      return st.error();
     }
-    if (!offset_set) {
-      cloud.offset_m = float_origin_for(Eigen::Vector3d(v[0], v[1], v[2]));
-      offset_set = true;
-    }
-    cloud.points.emplace_back(static_cast<float>(v[0] - cloud.offset_m.x()),
-                              static_cast<float>(v[1] - cloud.offset_m.y()),
-                              static_cast<float>(v[2] - cloud.offset_m.z()));
   }
   if (cloud.points.empty()) {
     return detail::parse_error(path, "no valid points");
@@ -525,24 +529,11 @@ Expected<PointCloud> read_pcd(const std::string& path, const LoadOptions& option
   const bool organised = h.height > 1;
   PointCloud cloud;
   cloud.points.reserve(h.points);
-  bool offset_set = false;
   for (std::uint64_t k = 0; k < h.points; ++k) {
     const double* v = &xyz[3 * k];
-    if (!std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2])) {
-      const bool is_nan = std::isnan(v[0]) || std::isnan(v[1]) || std::isnan(v[2]);
-      if (options.skip_invalid_points || (organised && is_nan)) {
-        continue;
-      }
-      return detail::parse_error(path,
-                                 "point " + std::to_string(k) + " has a coordinate that is not finite (NaN or inf)");
+    if (Status st = add_point(cloud, v, k, options.skip_invalid_points, organised, path); !st) {
+      return st.error();
     }
-    if (!offset_set) {
-      cloud.offset_m = float_origin_for(Eigen::Vector3d(v[0], v[1], v[2]));
-      offset_set = true;
-    }
-    cloud.points.emplace_back(static_cast<float>(v[0] - cloud.offset_m.x()),
-                              static_cast<float>(v[1] - cloud.offset_m.y()),
-                              static_cast<float>(v[2] - cloud.offset_m.z()));
   }
   if (cloud.points.empty()) {
     return detail::parse_error(path, "no valid points");

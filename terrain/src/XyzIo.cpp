@@ -32,7 +32,6 @@ Expected<PointCloud> read_xyz(const std::string& path, const LoadOptions& option
   const char* p = begin;
   std::size_t line_no = 0;
   bool first_content_line = true;
-  bool offset_set = false;
   while (p < end) {
     ++line_no;
     const char* eol = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
@@ -89,13 +88,7 @@ Expected<PointCloud> read_xyz(const std::string& path, const LoadOptions& option
                            std::to_string(options.max_points) + " points",
                        "max_points"};
         }
-        if (!offset_set) {
-          cloud.offset_m = float_origin_for(Eigen::Vector3d(v[0], v[1], v[2]));
-          offset_set = true;
-        }
-        cloud.points.emplace_back(static_cast<float>(v[0] - cloud.offset_m.x()),
-                                  static_cast<float>(v[1] - cloud.offset_m.y()),
-                                  static_cast<float>(v[2] - cloud.offset_m.z()));
+        cloud.add_map_point(Eigen::Vector3d(v[0], v[1], v[2]));
       }
       first_content_line = false;
     }

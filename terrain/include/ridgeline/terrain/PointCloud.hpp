@@ -9,6 +9,14 @@
 namespace ridgeline::terrain {
 
 /**
+ * The offset_m to store a cloud or mesh whose first coordinate is `first`: that point rounded to
+ * whole kilometres, so that every stored float stays small (and precise) for data within a few km.
+ */
+inline Eigen::Vector3d float_origin_for(const Eigen::Vector3d& first) {
+  return (first / 1000.0).array().round().matrix() * 1000.0;
+}
+
+/**
  * A plain 3D point cloud. Points are stored as floats relative to `offset_m` (double), so that
  * georeferenced data (UTM eastings of 1e5-1e6 m) keep millimetre precision: the map-frame position
  * of point i is offset_m + points[i].cast<double>() [m].
@@ -22,15 +30,16 @@ struct PointCloud {
   std::size_t size() const { return points.size(); }
   bool empty() const { return points.empty(); }
   Eigen::Vector3d position(std::size_t i) const { return offset_m + points[i].cast<double>(); }
+  //! Appends a point given in the map frame [m]. The first point of an empty cloud sets offset_m
+  //! (float_origin_for), so readers without an origin of their own just add points.
+  void add_map_point(const Eigen::Vector3d& p) {
+    if (points.empty()) {
+      offset_m = float_origin_for(p);
+    }
+    points.emplace_back((p - offset_m).cast<float>());
+  }
 };
 
-/**
- * The offset_m to store a cloud or mesh whose first coordinate is `first`: that point rounded to
- * whole kilometres, so that every stored float stays small (and precise) for data within a few km.
- */
-inline Eigen::Vector3d float_origin_for(const Eigen::Vector3d& first) {
-  return (first / 1000.0).array().round().matrix() * 1000.0;
-}
 
 /**
  * A triangle mesh (vertices relative to offset_m as in PointCloud, and triangles as three vertex
