@@ -19,18 +19,9 @@
 namespace ridgeline::terrain {
 namespace {
 
-std::string lowercase_extension(const std::string& path) {
-  const auto dot = path.find_last_of('.');
-  std::string ext = dot == std::string::npos ? std::string() : path.substr(dot + 1);
-  for (char& c : ext) {
-    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  }
-  return ext;
-}
-
 // True when the imported scene's vertical axis is y (see read_mesh's contract).
 bool scene_is_y_up(const aiScene& scene, const std::string& path) {
-  const std::string ext = lowercase_extension(path);
+  const std::string ext = detail::lower_extension(path);
   if (ext == "gltf" || ext == "glb" || ext == "dae") {
     return true;
   }
@@ -41,57 +32,62 @@ bool scene_is_y_up(const aiScene& scene, const std::string& path) {
   return false;
 }
 
-// assimp allocates what a binary glTF's header and chunk lengths claim before it checks them
-// against the file (a 4 GiB allocation from a 600-byte file, found by fuzz_mesh), so GLB files
-// (recognised by their magic, whatever their name) are checked here first (glTF 2.0, sec. 4.4).
-Status check_glb(const std::string& path) {
+// The first bytes of a file and its size: the magic numbers read_mesh checks before assimp.
+struct FileHead {
+  unsigned char bytes[20] = {};
+  std::size_t got{0};
+  std::uint64_t size{0};
+};
+
+Expected<FileHead> read_head(const std::string& path) {
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (f == nullptr) {
     return detail::io_error(path, std::strerror(errno));
   }
-  unsigned char h[20] = {};
-  const std::size_t got = std::fread(h, 1, sizeof h, f);
+  FileHead h;
+  h.got = std::fread(h.bytes, 1, sizeof h.bytes, f);
   std::fseek(f, 0, SEEK_END);
-  const long size_l = std::ftell(f);
+  const long size = std::ftell(f);
   std::fclose(f);
-  if (got < 4 || std::memcmp(h, "glTF", 4) != 0) {
+  h.size = static_cast<std::uint64_t>(size < 0 ? 0 : size);
+  return h;
+}
+
+// assimp allocates what a binary glTF's header and chunk lengths claim before it checks them
+// against the file (a 4 GiB allocation from a 600-byte file, found by fuzz_mesh), so GLB files
+// (recognised by their magic, whatever their name) are checked here first (glTF 2.0, sec. 4.4).
+Status check_glb(const std::string& path, const FileHead& head) {
+  const unsigned char* h = head.bytes;
+  if (head.got < 4 || std::memcmp(h, "glTF", 4) != 0) {
     return {};
   }
-  const auto file_size = static_cast<std::uint64_t>(size_l < 0 ? 0 : size_l);
-  auto u32 = [&h](int at) {
+  auto u32 = [h](int at) {
     return static_cast<std::uint32_t>(h[at]) | (static_cast<std::uint32_t>(h[at + 1]) << 8) |
            (static_cast<std::uint32_t>(h[at + 2]) << 16) | (static_cast<std::uint32_t>(h[at + 3]) << 24);
   };
-  if (got < 20) {
-    return detail::parse_error(path, "byte " + std::to_string(got) + ": truncated GLB header (expected 20 bytes)");
+  if (head.got < 20) {
+    return detail::parse_error(path, "byte " + std::to_string(head.got) + ": truncated GLB header (expected 20 bytes)");
   }
   if (u32(4) != 2) {
     return Error{ErrorCode::kUnsupported, path + ": byte 4: GLB version " + std::to_string(u32(4)) +
                                               " (expected 2)"};
   }
-  if (u32(8) != file_size) {
+  if (u32(8) != head.size) {
     return detail::parse_error(path, "byte 8: the GLB header says " + std::to_string(u32(8)) +
-                                         " bytes, the file has " + std::to_string(file_size));
+                                         " bytes, the file has " + std::to_string(head.size));
   }
   if (std::memcmp(h + 16, "JSON", 4) != 0) {
     return detail::parse_error(path, "byte 16: expected the JSON chunk first");
   }
-  if (20 + static_cast<std::uint64_t>(u32(12)) > file_size || u32(12) % 4 != 0) {
+  if (20 + static_cast<std::uint64_t>(u32(12)) > head.size || u32(12) % 4 != 0) {
     return detail::parse_error(path, "byte 12: JSON chunk of " + std::to_string(u32(12)) +
                                          " bytes (expected a multiple of 4 that fits the file)");
   }
   return {};
 }
 
-bool starts_with_ply_magic(const std::string& path) {
-  char head[4] = {};
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (f == nullptr) {
-    return false;
-  }
-  const std::size_t got = std::fread(head, 1, sizeof head, f);
-  std::fclose(f);
-  return got == 4 && std::memcmp(head, "ply", 3) == 0 && (head[3] == '\n' || head[3] == '\r');
+bool starts_with_ply_magic(const FileHead& head) {
+  return head.got >= 4 && std::memcmp(head.bytes, "ply", 3) == 0 && (head.bytes[3] == '\n' || head.bytes[3] == '\r');
 }
 
 // The import runs in a child process (run_in_child): what it sends back is a reply of this form,
@@ -260,19 +256,16 @@ Expected<TriangleMesh> mesh_from_reply(const std::string& path, const std::vecto
 }  // namespace
 
 Expected<TriangleMesh> read_mesh(const std::string& path, const LoadOptions& options) {
-  {
-    std::FILE* f = std::fopen(path.c_str(), "rb");
-    if (f == nullptr) {
-      return detail::io_error(path, std::strerror(errno));
-    }
-    std::fclose(f);
+  const Expected<FileHead> head = read_head(path);
+  if (!head) {
+    return head.error();
   }
-  if (Status s = check_glb(path); !s) {
+  if (Status s = check_glb(path, *head); !s) {
     return s.error();
   }
   // assimp picks its PLY reader by content when no other importer takes the name (a PLY body in a
   // .gltf file looped forever: fuzz_mesh), so the header check goes by the magic as well.
-  if (detail::lower_extension(path) == "ply" || starts_with_ply_magic(path)) {
+  if (detail::lower_extension(path) == "ply" || starts_with_ply_magic(*head)) {
     if (Status s = detail::check_ply_header(path, options.max_points); !s) {
       return s.error();
     }

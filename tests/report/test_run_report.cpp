@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "ridgeline/report/Markup.hpp"
 #include "ridgeline/report/RouteProfile.hpp"
 #include "ridgeline/report/RunReport.hpp"
 #include "ridgeline/terrain/EsriAscii.hpp"
@@ -517,4 +518,11 @@ TEST(RouteProfile, MissingTrajectoryGivesAnEmptyProfile) {
   ASSERT_TRUE(profile);
   EXPECT_TRUE(profile->distance_m.empty());
   EXPECT_EQ(profile->slope_source, SlopeSource::kNone);
+}
+
+// One escaping for report.html and the JUnit XML of `check`: entities for the five specials, and
+// no control character XML 1.0 forbids.
+TEST(Markup, EscapesTheSpecialsAndDropsForbiddenControlCharacters) {
+  EXPECT_EQ(ridgeline::report::escape_markup("a<b & \"c\" 'd'>"), "a&lt;b &amp; &quot;c&quot; &#39;d&#39;&gt;");
+  EXPECT_EQ(ridgeline::report::escape_markup(std::string("x\x01y\tz\n\r\x1f")), "xy\tz\n\r");
 }

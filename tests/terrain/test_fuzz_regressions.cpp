@@ -74,7 +74,7 @@ TEST(FuzzRegressions, MeshInputsFailCleanly) {
   static const char* const kExtensions[] = {".obj", ".stl", ".gltf", ".glb", ".off", ".dae", ".ply", ".mesh"};
   const auto inputs =
       regression_inputs("fuzz_mesh", [](unsigned char c) { return std::string(kExtensions[c % 8]); }, true);
-  EXPECT_GE(inputs.size(), 9U);
+  EXPECT_GE(inputs.size(), 9U);  // the nine files in tests/fuzz/regressions/fuzz_mesh/
   for (const auto& in : inputs) {
     rt::LoadOptions o = small();
     o.import_timeout_s = 20.0;

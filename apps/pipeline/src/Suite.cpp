@@ -13,6 +13,7 @@
 #include "RunOutputs.hpp"
 #include "SceneYaml.hpp"
 #include "YamlSection.hpp"
+#include "ridgeline/report/Markup.hpp"
 
 namespace ridgeline::pipeline {
 namespace {
@@ -228,35 +229,6 @@ std::string fmt(double v, int decimals) {
 
 // The terrain key two cases share a ground map under: every terrain parameter.
 std::string ground_key(const Scene& scene) { return scene_parameters(scene)["terrain"].dump(); }
-
-std::string xml_escape(const std::string& s) {
-  std::string out;
-  for (char ch : s) {
-    switch (ch) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&apos;";
-        break;
-      default:
-        // XML 1.0 allows no control characters other than tab, newline and carriage return.
-        if (static_cast<unsigned char>(ch) >= 0x20 || ch == '\t' || ch == '\n' || ch == '\r') {
-          out += ch;
-        }
-    }
-  }
-  return out;
-}
 
 std::string safe_dir_name(const std::string& name) {
   std::string out;
@@ -492,17 +464,17 @@ std::string junit_xml(const Suite& suite, const std::vector<CaseResult>& results
     total += r.seconds;
   }
   std::string x = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  x += "<testsuites name=\"" + xml_escape(suite.name) + "\" tests=\"" + std::to_string(results.size()) +
+  x += "<testsuites name=\"" + report::escape_markup(suite.name) + "\" tests=\"" + std::to_string(results.size()) +
        "\" failures=\"" + std::to_string(failures) + "\" errors=\"" + std::to_string(errors) + "\" time=\"" +
        fmt(total, 3) + "\">\n";
-  x += "  <testsuite name=\"" + xml_escape(suite.name) + "\" tests=\"" + std::to_string(results.size()) +
+  x += "  <testsuite name=\"" + report::escape_markup(suite.name) + "\" tests=\"" + std::to_string(results.size()) +
        "\" failures=\"" + std::to_string(failures) + "\" errors=\"" + std::to_string(errors) + "\" time=\"" +
        fmt(total, 3) + "\">\n";
   for (const auto& r : results) {
-    x += "    <testcase classname=\"" + xml_escape(suite.name) + "\" name=\"" + xml_escape(r.name) + "\" time=\"" +
+    x += "    <testcase classname=\"" + report::escape_markup(suite.name) + "\" name=\"" + report::escape_markup(r.name) + "\" time=\"" +
          fmt(r.seconds, 3) + "\">\n";
     if (!r.error.empty()) {
-      x += "      <error message=\"" + xml_escape(r.error) + "\">" + xml_escape(r.error) + "</error>\n";
+      x += "      <error message=\"" + report::escape_markup(r.error) + "\">" + report::escape_markup(r.error) + "</error>\n";
     } else if (!r.passed) {
       std::string message;
       std::string body;
@@ -512,12 +484,12 @@ std::string junit_xml(const Suite& suite, const std::vector<CaseResult>& results
         }
         body += std::string(c.passed ? "pass " : "FAIL ") + c.text + "\n";
       }
-      x += "      <failure message=\"" + xml_escape(message) + "\">" + xml_escape(body) + "</failure>\n";
+      x += "      <failure message=\"" + report::escape_markup(message) + "\">" + report::escape_markup(body) + "</failure>\n";
     }
     const auto& m = r.outcome.result.metrics;
     if (r.error.empty() && !r.timed_out) {
       x += "      <system-out>" +
-           xml_escape("status " + std::string(planning::to_string(m.status)) + ", path " + fmt(m.path_length_m, 2) +
+           report::escape_markup("status " + std::string(planning::to_string(m.status)) + ", path " + fmt(m.path_length_m, 2) +
                       " m, time " + fmt(m.time_s, 2) + " s, replans " + std::to_string(m.replans)) +
            "</system-out>\n";
     }

@@ -6,7 +6,7 @@
 
 namespace ridgeline::report {
 
-std::string escape_html(const std::string& text) {
+std::string escape_markup(const std::string& text) {
   std::string out;
   out.reserve(text.size());
   for (const char c : text) {
@@ -27,7 +27,9 @@ std::string escape_html(const std::string& text) {
         out += "&#39;";
         break;
       default:
-        out += c;
+        if (static_cast<unsigned char>(c) >= 0x20 || c == '\t' || c == '\n' || c == '\r') {
+          out += c;
+        }
     }
   }
   return out;

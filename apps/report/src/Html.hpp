@@ -2,10 +2,9 @@
 
 #include <string>
 
-namespace ridgeline::report {
+#include "ridgeline/report/Markup.hpp"
 
-//! `text` with & < > " ' replaced by entities, safe inside elements and quoted attributes.
-std::string escape_html(const std::string& text);
+namespace ridgeline::report {
 
 //! A number for a table cell: integers exactly, others with 6 significant digits; "—" for NaN.
 std::string format_number(double value);

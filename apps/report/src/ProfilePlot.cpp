@@ -148,15 +148,15 @@ std::string render_profile_plot(const std::vector<double>& x, const std::vector<
   for (std::size_t i = 0; i < series.size(); ++i) {
     const double lx = kLeft + 220.0 * static_cast<double>(i);
     svg += "<line x1=\"" + px(lx) + "\" y1=\"18\" x2=\"" + px(lx + 28) + "\" y2=\"18\" stroke=\"" +
-           escape_html(series[i].color) + "\" stroke-width=\"3\"/>";
-    svg += "<text x=\"" + px(lx + 34) + "\" y=\"22\">" + escape_html(series[i].label) + " [" +
-           escape_html(series[i].unit) + "]</text>\n";
+           escape_markup(series[i].color) + "\" stroke-width=\"3\"/>";
+    svg += "<text x=\"" + px(lx + 34) + "\" y=\"22\">" + escape_markup(series[i].label) + " [" +
+           escape_markup(series[i].unit) + "]</text>\n";
   }
   double lx = kLeft;
   for (const auto& [label, color] : marker_kinds) {
     svg += "<line x1=\"" + px(lx + 14) + "\" y1=\"32\" x2=\"" + px(lx + 14) + "\" y2=\"48\" stroke=\"" +
-           escape_html(color) + "\" stroke-width=\"1.5\" stroke-dasharray=\"4 3\"/>";
-    svg += "<text x=\"" + px(lx + 34) + "\" y=\"44\">" + escape_html(label) + "</text>\n";
+           escape_markup(color) + "\" stroke-width=\"1.5\" stroke-dasharray=\"4 3\"/>";
+    svg += "<text x=\"" + px(lx + 34) + "\" y=\"44\">" + escape_markup(label) + "</text>\n";
     lx += 50.0 + 7.0 * static_cast<double>(label.size());
   }
   svg += "</g>\n";
@@ -204,13 +204,13 @@ std::string render_profile_plot(const std::vector<double>& x, const std::vector<
       }
       const double xx = to_px_x(m.x);
       svg += "<line x1=\"" + px(xx) + "\" y1=\"" + px(top) + "\" x2=\"" + px(xx) + "\" y2=\"" + px(bottom) +
-             "\" stroke=\"" + escape_html(m.color) + "\" stroke-width=\"1\" stroke-dasharray=\"4 3\"><title>" +
-             escape_html(m.label + " at " + fixed(m.x, 1) + " m") + "</title></line>\n";
+             "\" stroke=\"" + escape_markup(m.color) + "\" stroke-width=\"1\" stroke-dasharray=\"4 3\"><title>" +
+             escape_markup(m.label + " at " + fixed(m.x, 1) + " m") + "</title></line>\n";
     }
     svg += "<text transform=\"translate(" + px(18) + "," + px(top + kPanelHeight / 2) +
-           ") rotate(-90)\" text-anchor=\"middle\">" + escape_html(s.label) + " [" + escape_html(s.unit) + "]</text>\n";
+           ") rotate(-90)\" text-anchor=\"middle\">" + escape_markup(s.label) + " [" + escape_markup(s.unit) + "]</text>\n";
     if (has_data) {
-      svg += "<polyline fill=\"none\" stroke=\"" + escape_html(s.color) +
+      svg += "<polyline fill=\"none\" stroke=\"" + escape_markup(s.color) +
              "\" stroke-width=\"1.5\" stroke-linejoin=\"round\" points=\"";
       bool first = true;
       for (const std::size_t i : decimate_min_max(s.y, max_points)) {
@@ -230,7 +230,7 @@ std::string render_profile_plot(const std::vector<double>& x, const std::vector<
   }
   const double axis_title_y = plot_top + panels * kPanelHeight + (panels - 1) * kGap + 44.0;
   svg += "<text x=\"" + px(kLeft + plot_width / 2) + "\" y=\"" + px(axis_title_y) + "\" text-anchor=\"middle\">" +
-         escape_html(x_label) + "</text>\n";
+         escape_markup(x_label) + "</text>\n";
   svg += "</svg>\n";
   return svg;
 }

@@ -175,8 +175,8 @@ std::string nested_table(const Json& object) {
   std::string html = "<table>\n<tr><th>key</th><th>value</th><th>unit</th></tr>\n";
   for (const auto& [key, value] : rows) {
     const std::string leaf = key.substr(key.rfind('.') == std::string::npos ? 0 : key.rfind('.') + 1);
-    html += "<tr><td class=\"key\">" + escape_html(key) + "</td><td" + cell_class(*value) + ">" +
-            escape_html(value_text(*value)) + "</td><td>" + escape_html(unit_of_key(leaf)) + "</td></tr>\n";
+    html += "<tr><td class=\"key\">" + escape_markup(key) + "</td><td" + cell_class(*value) + ">" +
+            escape_markup(value_text(*value)) + "</td><td>" + escape_markup(unit_of_key(leaf)) + "</td></tr>\n";
   }
   return html + "</table>\n";
 }
@@ -226,9 +226,9 @@ std::string figure(const fs::path& path, const std::string& caption, const std::
     page.notes.push_back(caption + ": " + path.string() + " is not a PNG, left out");
     return "";
   }
-  return "<figure class=\"" + css_class + "\"><img alt=\"" + escape_html(caption) + "\" width=\"" +
+  return "<figure class=\"" + css_class + "\"><img alt=\"" + escape_markup(caption) + "\" width=\"" +
          std::to_string(width) + "\" height=\"" + std::to_string(height) + "\" src=\"data:image/png;base64," +
-         base64_encode(bytes) + "\"><figcaption>" + escape_html(caption) + "</figcaption></figure>\n";
+         base64_encode(bytes) + "\"><figcaption>" + escape_markup(caption) + "</figcaption></figure>\n";
 }
 
 // frames/frame_*.png in frame order (by the number in the name, then by name).
@@ -344,8 +344,8 @@ void metrics_section(const Json& run, Page& page) {
     if (!is_scalar(v) && !(v.is_array() && v.size() <= 4 && std::all_of(v.begin(), v.end(), is_scalar))) {
       continue;
     }
-    rows += "<tr><td class=\"key\">" + escape_html(it.key()) + "</td><td" + cell_class(v) + ">" +
-            escape_html(value_text(v)) + "</td><td>" + escape_html(unit_of_key(it.key())) + "</td></tr>\n";
+    rows += "<tr><td class=\"key\">" + escape_markup(it.key()) + "</td><td" + cell_class(v) + ">" +
+            escape_markup(value_text(v)) + "</td><td>" + escape_markup(unit_of_key(it.key())) + "</td></tr>\n";
   }
   if (rows.empty()) {
     page.notes.push_back("metrics: run.json has no scalar values");
@@ -439,7 +439,7 @@ Status profile_section(const fs::path& dir, const Json* events, const ReportPara
     caption += " Each curve is reduced to at most " + std::to_string(params.max_plot_points) +
                " points (the minimum and maximum of equal intervals).";
   }
-  page.body += "<h2>Route profile</h2>\n<p class=\"meta\">" + escape_html(caption) + "</p>\n";
+  page.body += "<h2>Route profile</h2>\n<p class=\"meta\">" + escape_markup(caption) + "</p>\n";
   const std::vector<PlotMarker> markers = event_markers(*profile, events, params.max_event_rows);
   if (!markers.empty()) {
     caption += " Dashed lines mark events (see the events table).";
@@ -501,8 +501,8 @@ void events_section(const Json* events, const ReportParams& params, Page& page) 
     }
     const bool bad = type == "collision" || type == "margin_violation" || type == "local_minimum";
     rows += std::string("<tr") + (bad ? " class=\"bad\"" : "") + "><td class=\"num\">" +
-            (e.contains("t") ? escape_html(value_text(e["t"])) : "\u2014") + "</td><td>" + escape_html(type) +
-            "</td><td>" + escape_html(details) + "</td></tr>\n";
+            (e.contains("t") ? escape_markup(value_text(e["t"])) : "\u2014") + "</td><td>" + escape_markup(type) +
+            "</td><td>" + escape_markup(details) + "</td></tr>\n";
   }
   if (list.size() > params.max_event_rows) {
     rows += "<tr><td></td><td colspan=\"2\">\u2026 " + std::to_string(list.size() - params.max_event_rows) +
@@ -519,7 +519,7 @@ void events_section(const Json* events, const ReportParams& params, Page& page) 
   }
   page.body +=
       "<p class=\"meta\">" +
-      escape_html(std::to_string(list.size()) + (list.size() == 1 ? " event (" : " events (") + summary + ")") +
+      escape_markup(std::to_string(list.size()) + (list.size() == 1 ? " event (" : " events (") + summary + ")") +
       "</p>\n<table class=\"events\">\n<tr><th>t [s]</th><th>type</th><th>details</th></tr>\n" + rows + "</table>\n";
 }
 
@@ -551,11 +551,11 @@ void timings_section(const Json& run, Page& page) {
       std::snprintf(buffer, sizeof buffer, "%.1f %%", 100.0 * v.get<double>() / denominator);
       share = buffer;
     }
-    rows += "<tr><td class=\"key\">" + escape_html(it.key()) + "</td><td" + cell_class(v) + ">" +
-            escape_html(value_text(v)) + "</td><td class=\"num\">" + escape_html(share) + "</td></tr>\n";
+    rows += "<tr><td class=\"key\">" + escape_markup(it.key()) + "</td><td" + cell_class(v) + ">" +
+            escape_markup(value_text(v)) + "</td><td class=\"num\">" + escape_markup(share) + "</td></tr>\n";
   }
   if (!stated_total) {
-    rows += "<tr><th>total</th><td class=\"num\">" + escape_html(format_number(total)) +
+    rows += "<tr><th>total</th><td class=\"num\">" + escape_markup(format_number(total)) +
             "</td><td class=\"num\">100.0 %</td></tr>\n";
   }
   page.body += "<h2>Timings</h2>\n<table class=\"timings\">\n<tr><th>stage</th><th>time [s]</th><th>share</th></tr>\n" +
@@ -575,7 +575,7 @@ void objects_section(const Json& run, Page& page) {
     }
     const Json& v = it.value();
     if (v.is_object() || (v.is_array() && !(v.size() <= 4 && std::all_of(v.begin(), v.end(), is_scalar)))) {
-      details += "<h3>" + escape_html(it.key()) + "</h3>\n";
+      details += "<h3>" + escape_markup(it.key()) + "</h3>\n";
       Json wrapped = Json::object();
       wrapped[it.key()] = v;
       details += nested_table(wrapped);
@@ -600,15 +600,15 @@ std::string header(const fs::path& dir, const Json& run, std::string& title) {
   title = string_or(run, "name", scene.empty() ? dir_name : fs::path(scene).stem().string());
   const std::string status = string_or(run, "status", "unknown");
   const bool reached = status == "reached";
-  std::string html = "<header>\n<h1>" + escape_html(title) + " <span class=\"badge " + (reached ? "ok" : "fail") +
-                     "\">" + escape_html(status) + "</span>";
+  std::string html = "<header>\n<h1>" + escape_markup(title) + " <span class=\"badge " + (reached ? "ok" : "fail") +
+                     "\">" + escape_markup(status) + "</span>";
   const std::string reason = string_or(run, "reason", "");
   if (!reached && !reason.empty()) {
-    html += " <span class=\"reason\">" + escape_html(reason) + "</span>";
+    html += " <span class=\"reason\">" + escape_markup(reason) + "</span>";
   }
   html += "</h1>\n";
   if (!scene.empty()) {
-    html += "<p class=\"meta\">scene: " + escape_html(scene) + "</p>\n";
+    html += "<p class=\"meta\">scene: " + escape_markup(scene) + "</p>\n";
   }
   if (run.contains("terrain") && run["terrain"].is_object()) {
     std::string terrain;
@@ -620,10 +620,10 @@ std::string header(const fs::path& dir, const Json& run, std::string& title) {
       }
     }
     if (!terrain.empty()) {
-      html += "<p class=\"meta\">terrain: " + escape_html(terrain) + "</p>\n";
+      html += "<p class=\"meta\">terrain: " + escape_markup(terrain) + "</p>\n";
     }
   }
-  html += "<p class=\"meta\">run directory: " + escape_html(dir_name) + "</p>\n</header>\n";
+  html += "<p class=\"meta\">run directory: " + escape_markup(dir_name) + "</p>\n</header>\n";
   return html;
 }
 
@@ -664,7 +664,7 @@ Expected<std::string> build_run_report(const std::string& run_dir, const ReportP
   if (!page.notes.empty()) {
     page.body += "<h2>Not in this report</h2>\n<ul class=\"notes\">\n";
     for (const std::string& note : page.notes) {
-      page.body += "<li>" + escape_html(note) + "</li>\n";
+      page.body += "<li>" + escape_markup(note) + "</li>\n";
     }
     page.body += "</ul>\n";
   }
@@ -672,7 +672,7 @@ Expected<std::string> build_run_report(const std::string& run_dir, const ReportP
   std::string html =
       "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
       "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n<title>" +
-      escape_html("ridgeline run: " + title) + "</title>\n<style>" + kCss + "</style>\n</head>\n<body>\n";
+      escape_markup("ridgeline run: " + title) + "</title>\n<style>" + kCss + "</style>\n</head>\n<body>\n";
   html += page.body;
   html += "<footer>Written by ridgeline from the files of the run directory.</footer>\n</body>\n</html>\n";
   return html;
