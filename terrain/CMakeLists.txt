@@ -24,6 +24,7 @@ ridgeline_add_library(terrain SOURCES
   src/EsriAscii.cpp
   src/Features.cpp
   src/GdalIo.cpp
+  src/Georeference.cpp
   src/Image.cpp
   src/LasIo.cpp
   src/MeshIo.cpp

@@ -9,33 +9,15 @@
 #include <string>
 
 #include "IoUtil.hpp"
+#include "OgrCrs.hpp"
 #include "ridgeline/terrain/AtomicFile.hpp"
 #include "ridgeline/terrain/TerrainIo.hpp"
 
 namespace ridgeline::terrain {
 namespace {
 
-void register_gdal() {
-  static std::once_flag once;
-  std::call_once(once, [] { GDALAllRegister(); });
-}
-
-// Keeps GDAL quiet (libraries never print) for the lifetime of the object; the last GDAL error
-// message is available for our own Error.
-class QuietGdal {
- public:
-  QuietGdal() {
-    CPLPushErrorHandler(CPLQuietErrorHandler);
-    CPLErrorReset();
-  }
-  ~QuietGdal() { CPLPopErrorHandler(); }
-  QuietGdal(const QuietGdal&) = delete;
-  QuietGdal& operator=(const QuietGdal&) = delete;
-  static std::string last() {
-    const char* m = CPLGetLastErrorMsg();
-    return m != nullptr && *m != '\0' ? std::string(": ") + m : std::string();
-  }
-};
+using detail::QuietGdal;
+using detail::register_gdal;
 
 }  // namespace
 
@@ -106,6 +88,9 @@ Expected<Raster> read_geotiff(const std::string& path, std::size_t max_cells) {
   r.geometry.height = h;
   r.geometry.resolution_m = cell;
   r.geometry.origin_m = Position(gt[0], north_up ? gt[3] + gt[5] * h : gt[3]);
+  if (const OGRSpatialReferenceH srs = GDALGetSpatialRef(ds); srs != nullptr) {
+    r.geometry.crs = detail::crs_of(*OGRSpatialReference::FromHandle(srs));
+  }
   r.values.assign(r.geometry.cell_count(), NAN);
   std::vector<float> row(static_cast<std::size_t>(w));
   for (int file_row = 0; file_row < h; ++file_row) {
@@ -153,6 +138,9 @@ Status write_geotiff(const std::string& path, const Raster& raster, double nodat
   double gt[6] = {g.origin_m.x(), g.resolution_m, 0.0, g.origin_m.y() + g.resolution_m * g.height, 0.0,
                   -g.resolution_m};
   GDALSetGeoTransform(ds, gt);
+  if (g.crs.known()) {
+    GDALSetProjection(ds, g.crs.wkt.c_str());
+  }
   GDALRasterBandH band = GDALGetRasterBand(ds, 1);
   GDALSetRasterNoDataValue(band, nodata);
   std::vector<float> row(static_cast<std::size_t>(g.width));

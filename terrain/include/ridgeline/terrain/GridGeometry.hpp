@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "ridgeline/terrain/Crs.hpp"
 #include "ridgeline/terrain/TypeDefs.hpp"
 
 namespace ridgeline::terrain {
@@ -24,6 +25,10 @@ struct GridGeometry {
   int width{0};
   //! Number of cells along y [cells].
   int height{0};
+  //! The CRS of the map frame (x, y are then its easting and northing in metres); unknown for a
+  //! local frame. It travels with the geometry into every layer written, but operator== compares
+  //! only the cells.
+  Crs crs;
 
   std::size_t cell_count() const { return static_cast<std::size_t>(width) * static_cast<std::size_t>(height); }
   bool empty() const { return width <= 0 || height <= 0; }

@@ -6,6 +6,8 @@
 
 #include <Eigen/Core>
 
+#include "ridgeline/terrain/Crs.hpp"
+
 namespace ridgeline::terrain {
 
 /**
@@ -26,6 +28,10 @@ struct PointCloud {
   Eigen::Vector3d offset_m{0.0, 0.0, 0.0};
   //! Points relative to offset_m [m].
   std::vector<Eigen::Vector3f> points;
+  //! The CRS the file declared (LAS GeoKey/WKT VLRs), unknown otherwise. While it is not metric
+  //! (degrees, feet) the coordinates are in its units, not metres: the terrain pipeline
+  //! reprojects such clouds before gridding.
+  Crs crs;
 
   std::size_t size() const { return points.size(); }
   bool empty() const { return points.empty(); }
