@@ -17,6 +17,7 @@
 #include "cli/VehicleConfig.hpp"
 #include "ridgeline/terrain/AtomicFile.hpp"
 #include "ridgeline/terrain/EsriAscii.hpp"
+#include "ridgeline/terrain/Georeference.hpp"
 #include "ridgeline/terrain/TerrainIo.hpp"
 #include "ridgeline/terrain/TerrainPipeline.hpp"
 
@@ -45,7 +46,44 @@ struct GridOptions {
   bool ground{false};
   double octree_m{0.0};
   std::string extent;
+  std::string t_srs;
+  std::string s_srs;
+  std::string resample{"bilinear"};
 };
+
+terrain::Crs crs_option(const std::string& text, const char* option) {
+  auto crs = terrain::crs_from_user_input(text);
+  if (!crs) {
+    throw CliError(kExitUsage, std::string(option) + ": " + crs.error().message);
+  }
+  if (!crs->metric() && std::string(option) == "--t-srs") {
+    throw CliError(kExitUsage, std::string(option) + ": the grid's CRS must be projected in metres, not " +
+                                   crs->linear_unit + " (" + crs->label() + ")");
+  }
+  return *crs;
+}
+
+}  // namespace
+
+static nlohmann::json crs_json(const terrain::Crs& crs) {
+  if (!crs.known()) {
+    return nullptr;
+  }
+  return {{"wkt", crs.wkt},
+          {"epsg", crs.epsg > 0 ? nlohmann::json(crs.epsg) : nlohmann::json(nullptr)},
+          {"name", crs.label()},
+          {"linear_unit", crs.linear_unit},
+          {"linear_unit_m", crs.linear_unit_m}};
+}
+
+static nlohmann::json resolution_json(const terrain::ResolutionReport& r) {
+  auto one = [](const terrain::FeatureResolution& f) {
+    return nlohmann::json{{"resolved", f.resolved}, {"source", f.source}, {"reason", f.reason}};
+  };
+  return {{"slope", one(r.slope)}, {"step", one(r.step)}, {"roughness", one(r.roughness)}, {"gully", one(r.gully)}};
+}
+
+namespace {
 
 std::vector<double> parse_numbers(const std::string& text, const std::string& what, std::size_t min_count,
                                   std::size_t max_count) {
@@ -150,6 +188,13 @@ int run_grid(const GridOptions& o) {
     }
   }
   params.filter.extract_ground = o.ground;
+  if (!o.t_srs.empty()) {
+    params.target_crs = crs_option(o.t_srs, "--t-srs");
+  }
+  if (!o.s_srs.empty()) {
+    params.source_crs = crs_option(o.s_srs, "--s-srs");
+  }
+  params.resample = value_or_exit(terrain::resample_from_string(o.resample));
   params.octree_resolution_m = o.octree_m;
   if (!o.extent.empty()) {
     const auto e = parse_numbers(o.extent, "--extent", 4, 4);
@@ -164,6 +209,14 @@ int run_grid(const GridOptions& o) {
   }
   terrain::TerrainMap map = value_or_exit(terrain::build_terrain_map(o.input, params));
   InterruptGuard::throw_if_interrupted("grid");
+  if (!o.quiet) {
+    for (const auto& note : map.notes) {
+      std::fprintf(stderr, "grid: %s\n", note.c_str());
+    }
+  }
+  for (const auto& warning : map.warnings) {
+    std::fprintf(stderr, "grid: warning: %s\n", warning.c_str());
+  }
   ensure_directory(o.out);
   // A summary.json from an earlier run would make a half-rewritten directory look complete.
   std::remove((o.out + "/summary.json").c_str());
@@ -258,6 +311,12 @@ int run_grid(const GridOptions& o) {
                                     {"resolution_m", g.resolution_m},
                                     {"width", g.width},
                                     {"height", g.height}}},
+                                  {"crs", crs_json(g.crs)},
+                                  {"point_spacing_m", map.point_spacing_m > 0.0 ? nlohmann::json(map.point_spacing_m)
+                                                                                : nlohmann::json(nullptr)},
+                                  {"resolved", resolution_json(map.resolution)},
+                                  {"notes", map.notes},
+                                  {"warnings", map.warnings},
                                   {"cells",
                                    {{"total", g.cell_count()},
                                     {"known", known},
@@ -283,8 +342,8 @@ int run_grid(const GridOptions& o) {
                                   {"timings", timings}};
   InterruptGuard::throw_if_interrupted("grid: " + o.out + " is incomplete (no summary.json)");
   check_or_exit(write_file_atomically(o.out + "/summary.json", summary.dump(2) + "\n"));
-  std::printf("grid        %d x %d cells of %.3f m, origin (%.3f, %.3f)\n", g.width, g.height, g.resolution_m,
-              g.origin_m.x(), g.origin_m.y());
+  std::printf("grid        %d x %d cells of %.3f m, origin (%.3f, %.3f), CRS %s\n", g.width, g.height,
+              g.resolution_m, g.origin_m.x(), g.origin_m.y(), g.crs.known() ? g.crs.label().c_str() : "none (local frame)");
   std::printf("input       %s, %zu samples\n", map.input_kind.c_str(), map.input_samples);
   std::printf("cells       %zu known, %zu unknown (%zu filled), %zu lethal\n", known, g.cell_count() - known,
               map.filled_cells, lethal);
@@ -308,6 +367,12 @@ void register_grid(CLI::App& app, Runner& run) {
       ->check(CLI::ExistingFile);
   sub->add_option("--cell", o->cell_m, "Cell size [m] (needed for clouds and meshes; rasters are resampled)")
       ->check(CLI::PositiveNumber);
+  sub->add_option("--resample", o->resample, "Rasters: resampling for --cell and reprojection (as gdalwarp -r)")
+      ->check(CLI::IsMember({"bilinear", "cubic", "nearest"}))
+      ->default_str("bilinear");
+  sub->add_option("--t-srs", o->t_srs,
+                  "CRS of the grid, e.g. EPSG:32632 (default: the input's if in metres, else its UTM zone)");
+  sub->add_option("--s-srs", o->s_srs, "CRS of the input, for files without one (or to override it), e.g. EPSG:2992");
   sub->add_option("--vehicle", o->vehicle, "Vehicle and traversability YAML")->check(CLI::ExistingFile);
   sub->add_option("--out", o->out, "Output directory (created)")->required();
   sub->add_option("--format", o->format, "Raster format: tif (GeoTIFF) or asc (ESRI ASCII grid)")

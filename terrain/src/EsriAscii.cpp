@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "ridgeline/terrain/AtomicFile.hpp"
+#include "ridgeline/terrain/Georeference.hpp"
 
 namespace ridgeline::terrain {
 namespace {
@@ -25,6 +26,15 @@ std::string lower(std::string s) {
 }
 
 }  // namespace
+
+std::string prj_path_of(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  const auto dot = path.find_last_of('.');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) {
+    return path + ".prj";
+  }
+  return path.substr(0, dot) + ".prj";
+}
 
 Expected<Raster> read_esri_ascii(const std::string& path, std::size_t max_cells) {
   std::ifstream in(path, std::ios::binary);
@@ -151,6 +161,16 @@ Expected<Raster> read_esri_ascii(const std::string& path, std::size_t max_cells)
                                               std::to_string(ncols) + "x" + std::to_string(nrows) + "), found " +
                                               std::to_string(count));
   }
+  // The CRS, when a .prj file stands beside the grid (as ArcGIS and GDAL write it).
+  const std::string prj = prj_path_of(path);
+  if (std::FILE* f = std::fopen(prj.c_str(), "rb"); f != nullptr) {
+    std::fclose(f);
+    auto crs = read_prj(prj);
+    if (!crs) {
+      return crs.error();
+    }
+    r.geometry.crs = std::move(*crs);
+  }
   return r;
 }
 
@@ -177,7 +197,16 @@ Status write_esri_ascii(const std::string& path, const Raster& raster, double no
   if (std::fclose(f) != 0 || !ok) {
     return Error{ErrorCode::kIo, path + ": write failed"};
   }
-  return file.commit();
+  if (Status s = file.commit(); !s) {
+    return s;
+  }
+  // A .prj beside the grid carries its CRS; a stale one from an earlier grid must not stay.
+  const std::string prj = prj_path_of(path);
+  if (raster.geometry.crs.known()) {
+    return write_prj(prj, raster.geometry.crs);
+  }
+  std::remove(prj.c_str());
+  return {};
 }
 
 }  // namespace ridgeline::terrain

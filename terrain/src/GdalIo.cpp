@@ -1,16 +1,23 @@
-// GeoTIFF rasters through GDAL (the only file of ridgeline::terrain that includes GDAL).
+// Rasters through GDAL: reading any raster driver, warping (reprojection, resampling), GeoTIFF output.
 #include <cpl_conv.h>
 #include <cpl_error.h>
 #include <cpl_string.h>
 #include <gdal.h>
+#include <gdal_utils.h>
+#include <ogr_spatialref.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstdio>
+#include <memory>
 #include <mutex>
 #include <string>
 
 #include "IoUtil.hpp"
 #include "OgrCrs.hpp"
 #include "ridgeline/terrain/AtomicFile.hpp"
+#include "ridgeline/terrain/Georeference.hpp"
 #include "ridgeline/terrain/TerrainIo.hpp"
 
 namespace ridgeline::terrain {
@@ -19,15 +26,17 @@ namespace {
 using detail::QuietGdal;
 using detail::register_gdal;
 
-}  // namespace
+struct DatasetCloser {
+  void operator()(void* ds) const {
+    if (ds != nullptr) {
+      GDALClose(static_cast<GDALDatasetH>(ds));
+    }
+  }
+};
+using Dataset = std::unique_ptr<void, DatasetCloser>;
 
-Expected<Raster> read_geotiff(const std::string& path, std::size_t max_cells) {
-  register_gdal();
-  QuietGdal quiet;
-  // Only the GeoTIFF driver: probing every driver GDAL has would expose dozens of parsers to
-  // files that are named .tif but are something else.
-  static const char* const kDrivers[] = {"GTiff", nullptr};
-  GDALDatasetH ds = GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, kDrivers, nullptr, nullptr);
+Expected<Dataset> open_dataset(const std::string& path, const char* const* drivers) {
+  GDALDatasetH ds = GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, drivers, nullptr, nullptr);
   if (ds == nullptr) {
     std::FILE* f = std::fopen(path.c_str(), "rb");
     if (f == nullptr) {
@@ -36,10 +45,31 @@ Expected<Raster> read_geotiff(const std::string& path, std::size_t max_cells) {
     std::fclose(f);
     return detail::parse_error(path, "GDAL could not open the raster" + QuietGdal::last());
   }
-  struct Closer {
-    GDALDatasetH ds;
-    ~Closer() { GDALClose(ds); }
-  } closer{ds};
+  return Dataset(ds);
+}
+
+Crs crs_of_dataset(GDALDatasetH ds) {
+  if (const OGRSpatialReferenceH srs = GDALGetSpatialRef(ds); srs != nullptr) {
+    return detail::crs_of(*OGRSpatialReference::FromHandle(srs));
+  }
+  return {};
+}
+
+// Metres per unit of the band's values, from its unit type ("ft", "metre", ...): 1 when unknown.
+double band_unit_m(GDALRasterBandH band) {
+  std::string unit = GDALGetRasterUnitType(band);
+  std::transform(unit.begin(), unit.end(), unit.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (unit == "ft" || unit == "foot" || unit == "feet" || unit == "international foot") {
+    return 0.3048;
+  }
+  if (unit == "us-ft" || unit == "us survey foot" || unit == "ftus" || unit == "us_survey_foot") {
+    return 1200.0 / 3937.0;
+  }
+  return 1.0;
+}
+
+// Checks a dataset's size and blocks against the cell limit before anything is allocated.
+Status check_dataset_size(GDALDatasetH ds, const std::string& path, std::size_t max_cells) {
   const int w = GDALGetRasterXSize(ds);
   const int h = GDALGetRasterYSize(ds);
   if (GDALGetRasterCount(ds) < 1 || w <= 0 || h <= 0) {
@@ -50,19 +80,6 @@ Expected<Raster> read_geotiff(const std::string& path, std::size_t max_cells) {
                                                 " cells exceeds the limit of " + std::to_string(max_cells) + " cells",
                  "max_cells"};
   }
-  double gt[6];
-  if (GDALGetGeoTransform(ds, gt) != CE_None) {
-    return detail::parse_error(path, "the raster has no geotransform (cell size and origin unknown)");
-  }
-  if (gt[2] != 0.0 || gt[4] != 0.0) {
-    return Error{ErrorCode::kUnsupported, path + ": rotated or sheared geotransforms are not supported"};
-  }
-  const double cell = gt[1];
-  if (!(cell > 0.0) || !std::isfinite(cell) || std::abs(std::abs(gt[5]) - cell) > 1e-9 * cell) {
-    return Error{ErrorCode::kUnsupported, path + ": cells must be square with a positive size (got " +
-                                              std::to_string(gt[1]) + " x " + std::to_string(gt[5]) + ")"};
-  }
-  const bool north_up = gt[5] < 0.0;
   GDALRasterBandH band = GDALGetRasterBand(ds, 1);
   // GDAL allocates a whole strip or tile to read one row, and a lying header can declare blocks
   // far larger than the raster (found by fuzz_geotiff): blocks count against the cell limit too.
@@ -81,6 +98,31 @@ Expected<Raster> read_geotiff(const std::string& path, std::size_t max_cells) {
                      " raster exceed the limit of " + std::to_string(max_cells) + " cells (or the raster's size)",
                  "max_cells"};
   }
+  return {};
+}
+
+// Band 1 of a north-up dataset with square cells as a Raster (nodata and NaN as NaN).
+Expected<Raster> read_band(GDALDatasetH ds, const std::string& path, std::size_t max_cells) {
+  if (Status s = check_dataset_size(ds, path, max_cells); !s) {
+    return s.error();
+  }
+  const int w = GDALGetRasterXSize(ds);
+  const int h = GDALGetRasterYSize(ds);
+  double gt[6];
+  if (GDALGetGeoTransform(ds, gt) != CE_None) {
+    return detail::parse_error(path, "the raster has no geotransform (cell size and origin unknown)");
+  }
+  if (gt[2] != 0.0 || gt[4] != 0.0) {
+    return Error{ErrorCode::kUnsupported, path + ": rotated or sheared geotransforms are not supported"};
+  }
+  const double cell = gt[1];
+  if (!(cell > 0.0) || !std::isfinite(cell) || std::abs(std::abs(gt[5]) - cell) > 1e-9 * cell) {
+    return Error{ErrorCode::kUnsupported, path + ": cells must be square with a positive size (got " +
+                                              detail::compact(gt[1]) + " x " + detail::compact(gt[5]) +
+                                              "; give --cell to resample)"};
+  }
+  const bool north_up = gt[5] < 0.0;
+  GDALRasterBandH band = GDALGetRasterBand(ds, 1);
   int has_nodata = 0;
   const double nodata = GDALGetRasterNoDataValue(band, &has_nodata);
   Raster r;
@@ -88,9 +130,7 @@ Expected<Raster> read_geotiff(const std::string& path, std::size_t max_cells) {
   r.geometry.height = h;
   r.geometry.resolution_m = cell;
   r.geometry.origin_m = Position(gt[0], north_up ? gt[3] + gt[5] * h : gt[3]);
-  if (const OGRSpatialReferenceH srs = GDALGetSpatialRef(ds); srs != nullptr) {
-    r.geometry.crs = detail::crs_of(*OGRSpatialReference::FromHandle(srs));
-  }
+  r.geometry.crs = crs_of_dataset(ds);
   r.values.assign(r.geometry.cell_count(), NAN);
   std::vector<float> row(static_cast<std::size_t>(w));
   for (int file_row = 0; file_row < h; ++file_row) {
@@ -113,6 +153,235 @@ Expected<Raster> read_geotiff(const std::string& path, std::size_t max_cells) {
     }
   }
   return r;
+}
+
+// An in-memory GDAL dataset holding a Raster (NaN as nodata), for warping rasters read by hand.
+Expected<Dataset> memory_dataset(const Raster& raster) {
+  const auto& g = raster.geometry;
+  GDALDriverH driver = GDALGetDriverByName("MEM");
+  if (driver == nullptr) {
+    return Error{ErrorCode::kUnsupported, "this GDAL has no MEM driver"};
+  }
+  Dataset ds(GDALCreate(driver, "", g.width, g.height, 1, GDT_Float32, nullptr));
+  if (!ds) {
+    return Error{ErrorCode::kIo, "GDAL could not create an in-memory raster" + QuietGdal::last()};
+  }
+  double gt[6] = {g.origin_m.x(), g.resolution_m, 0.0, g.origin_m.y() + g.resolution_m * g.height, 0.0,
+                  -g.resolution_m};
+  GDALSetGeoTransform(ds.get(), gt);
+  if (g.crs.known()) {
+    GDALSetProjection(ds.get(), g.crs.wkt.c_str());
+  }
+  GDALRasterBandH band = GDALGetRasterBand(ds.get(), 1);
+  GDALSetRasterNoDataValue(band, NAN);
+  for (int file_row = 0; file_row < g.height; ++file_row) {
+    const int y = g.height - 1 - file_row;
+    float* row = const_cast<float*>(raster.values.data()) + static_cast<std::size_t>(y) * g.width;
+    if (GDALRasterIO(band, GF_Write, 0, file_row, g.width, 1, row, g.width, 1, GDT_Float32, 0, 0) != CE_None) {
+      return Error{ErrorCode::kIo, "GDAL could not fill an in-memory raster" + QuietGdal::last()};
+    }
+  }
+  return ds;
+}
+
+std::string format_number(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+// The extensions read with GDAL's GTiff driver only: probing every driver GDAL has would expose
+// dozens of parsers to files that are named .tif but are something else.
+bool is_tiff(const std::string& path) {
+  const std::string ext = detail::lower_extension(path);
+  return ext == "tif" || ext == "tiff";
+}
+
+}  // namespace
+
+Expected<Raster> read_geotiff(const std::string& path, std::size_t max_cells) {
+  register_gdal();
+  QuietGdal quiet;
+  static const char* const kDrivers[] = {"GTiff", nullptr};
+  auto ds = open_dataset(path, is_tiff(path) ? kDrivers : nullptr);
+  if (!ds) {
+    return ds.error();
+  }
+  return read_band(ds->get(), path, max_cells);
+}
+
+const char* to_string(Resample r) {
+  switch (r) {
+    case Resample::kNearest:
+      return "nearest";
+    case Resample::kBilinear:
+      return "bilinear";
+    case Resample::kCubic:
+      return "cubic";
+  }
+  return "bilinear";
+}
+
+Expected<Resample> resample_from_string(const std::string& name) {
+  for (Resample r : {Resample::kNearest, Resample::kBilinear, Resample::kCubic}) {
+    if (name == to_string(r)) {
+      return r;
+    }
+  }
+  return Error{ErrorCode::kInvalidArgument, "resampling must be nearest, bilinear or cubic, not '" + name + "'"};
+}
+
+Expected<Raster> load_raster(const std::string& path, const RasterLoadOptions& options,
+                             std::vector<std::string>* notes) {
+  register_gdal();
+  QuietGdal quiet;
+  const std::string ext = detail::lower_extension(path);
+  // The dataset to read: the file itself, or an ESRI ASCII grid read by hand (with its .prj).
+  Dataset ds;
+  Raster hand_read;
+  if (ext == "asc") {
+    auto r = read_esri_ascii(path, options.max_cells);
+    if (!r) {
+      return r.error();
+    }
+    hand_read = std::move(*r);
+  } else {
+    static const char* const kDrivers[] = {"GTiff", nullptr};
+    auto opened = open_dataset(path, is_tiff(path) ? kDrivers : nullptr);
+    if (!opened) {
+      return opened.error();
+    }
+    ds = std::move(*opened);
+    if (Status s = check_dataset_size(ds.get(), path, options.max_cells); !s) {
+      return s.error();
+    }
+  }
+  const Crs file_crs = ds ? crs_of_dataset(ds.get()) : hand_read.geometry.crs;
+  const Crs source = options.source_crs.known() ? options.source_crs : file_crs;
+  double z_unit_m = source.vertical_unit_m;
+  if (ds && z_unit_m == 1.0) {
+    z_unit_m = band_unit_m(GDALGetRasterBand(ds.get(), 1));
+  }
+  // Where the grid must end up: the requested CRS, else the UTM zone of a non-metric one.
+  Crs target;
+  if (options.target_crs.known()) {
+    target = options.target_crs;
+  } else if (source.known() && !source.metric()) {
+    double gt[6] = {0, 1, 0, 0, 0, 1};
+    int w = hand_read.geometry.width;
+    int h = hand_read.geometry.height;
+    if (ds) {
+      GDALGetGeoTransform(ds.get(), gt);
+      w = GDALGetRasterXSize(ds.get());
+      h = GDALGetRasterYSize(ds.get());
+    } else {
+      const auto& g = hand_read.geometry;
+      gt[0] = g.origin_m.x();
+      gt[1] = g.resolution_m;
+      gt[3] = g.origin_m.y() + g.resolution_m * g.height;
+      gt[5] = -g.resolution_m;
+    }
+    std::vector<Eigen::Vector3d> centre{{gt[0] + gt[1] * w / 2.0 + gt[2] * h / 2.0,
+                                         gt[3] + gt[4] * w / 2.0 + gt[5] * h / 2.0, 0.0}};
+    auto wgs84 = crs_from_epsg(4326);
+    if (!wgs84) {
+      return wgs84.error();
+    }
+    if (Status s = transform_points(source, *wgs84, centre); !s) {
+      return Error{s.error().code, path + ": " + s.error().message};
+    }
+    target = utm_crs_for(centre[0].x(), centre[0].y());
+  }
+  const bool reproject = target.known() && (!source.known() || target.wkt != source.wkt);
+  if (reproject && !source.known()) {
+    return Error{ErrorCode::kInvalidArgument,
+                 path + ": the raster has no CRS to reproject from (give the source CRS with --s-srs)"};
+  }
+  bool square = true;
+  double native_cell = hand_read.geometry.resolution_m;
+  if (ds) {
+    double gt[6];
+    if (GDALGetGeoTransform(ds.get(), gt) != CE_None) {
+      return detail::parse_error(path, "the raster has no geotransform (cell size and origin unknown)");
+    }
+    native_cell = gt[1];
+    square = gt[2] == 0.0 && gt[4] == 0.0 && std::abs(std::abs(gt[5]) - gt[1]) <= 1e-9 * std::abs(gt[1]);
+  }
+  const bool resample = options.cell_size_m > 0.0 && std::abs(options.cell_size_m - native_cell) > 1e-9 * native_cell;
+  Expected<Raster> out = Error{};
+  if (!reproject && !resample && square) {
+    out = ds ? read_band(ds.get(), path, options.max_cells) : Expected<Raster>(std::move(hand_read));
+    if (out && options.source_crs.known()) {
+      out->geometry.crs = options.source_crs;
+    }
+  } else {
+    if (!ds) {
+      auto mem = memory_dataset(hand_read);
+      if (!mem) {
+        return Error{mem.error().code, path + ": " + mem.error().message};
+      }
+      ds = std::move(*mem);
+    }
+    // A warped VRT: its size is known (and checked) before any cell is computed, and reading it
+    // warps block by block.
+    std::vector<std::string> args = {"-of", "VRT", "-ot", "Float32", "-r", to_string(options.resample),
+                                     "-dstnodata", "nan"};
+    if (options.source_crs.known()) {
+      args.insert(args.end(), {"-s_srs", options.source_crs.wkt});
+    }
+    if (reproject) {
+      args.insert(args.end(), {"-t_srs", target.wkt});
+    }
+    if (options.cell_size_m > 0.0) {
+      const std::string c = format_number(options.cell_size_m);
+      args.insert(args.end(), {"-tr", c, c, "-tap"});
+    }
+    std::vector<char*> argv;
+    for (auto& a : args) {
+      argv.push_back(a.data());
+    }
+    argv.push_back(nullptr);
+    GDALWarpAppOptions* wo = GDALWarpAppOptionsNew(argv.data(), nullptr);
+    if (wo == nullptr) {
+      return Error{ErrorCode::kInvalidArgument, path + ": GDAL refused the warp options" + QuietGdal::last()};
+    }
+    GDALDatasetH src = ds.get();
+    int usage_error = 0;
+    Dataset warped(GDALWarp("", nullptr, 1, &src, wo, &usage_error));
+    GDALWarpAppOptionsFree(wo);
+    if (!warped) {
+      return Error{ErrorCode::kInvalidArgument, path + ": GDAL could not warp the raster" + QuietGdal::last()};
+    }
+    out = read_band(warped.get(), path, options.max_cells);
+    if (out) {
+      if (!out->geometry.crs.known()) {
+        out->geometry.crs = reproject ? target : source;
+      }
+      if (notes != nullptr) {
+        char line[512];
+        const auto& g = out->geometry;
+        if (reproject) {
+          std::snprintf(line, sizeof line, "reprojected %s (%s) to %s (metre), %d x %d cells of %.6g m (%s)",
+                        path.c_str(), source.label().c_str(), target.label().c_str(), g.width, g.height,
+                        g.resolution_m, to_string(options.resample));
+        } else {
+          std::snprintf(line, sizeof line, "resampled %s to %d x %d cells of %.6g m (%s)", path.c_str(), g.width,
+                        g.height, g.resolution_m, to_string(options.resample));
+        }
+        notes->push_back(line);
+      }
+    }
+  }
+  if (out && z_unit_m != 1.0) {
+    for (float& v : out->values) {
+      v = static_cast<float>(v * z_unit_m);
+    }
+    out->geometry.crs.vertical_unit_m = 1.0;
+    if (notes != nullptr) {
+      notes->push_back(path + ": elevations converted to metres (" + format_number(z_unit_m) + " m per unit)");
+    }
+  }
+  return out;
 }
 
 Status write_geotiff(const std::string& path, const Raster& raster, double nodata) {

@@ -16,6 +16,7 @@
 #include "IoUtil.hpp"
 #include "OgrCrs.hpp"
 #include "ridgeline/terrain/AtomicFile.hpp"
+#include "ridgeline/terrain/PointCloud.hpp"
 
 namespace ridgeline::terrain {
 namespace detail {
@@ -51,14 +52,23 @@ Crs crs_of(const OGRSpatialReference& srs_in) {
   const char* authority = srs.GetAuthorityName(nullptr);
   const char* code = srs.GetAuthorityCode(nullptr);
   if (authority == nullptr || code == nullptr) {
+    // A WKT without authority (ESRI .prj, GeoKeys): the EPSG CRS PROJ finds equivalent, if any.
     OGRSpatialReference probe(srs);
+    const char* a = nullptr;
+    const char* c = nullptr;
     if (probe.AutoIdentifyEPSG() == OGRERR_NONE) {
-      authority = nullptr;
-      const char* a = probe.GetAuthorityName(nullptr);
-      const char* c = probe.GetAuthorityCode(nullptr);
-      if (a != nullptr && c != nullptr && EQUAL(a, "EPSG")) {
-        crs.epsg = std::atoi(c);
-      }
+      a = probe.GetAuthorityName(nullptr);
+      c = probe.GetAuthorityCode(nullptr);
+    }
+    std::unique_ptr<OGRSpatialReference, void (*)(OGRSpatialReference*)> match(
+        a == nullptr ? srs.FindBestMatch(90, "EPSG", nullptr) : nullptr,
+        [](OGRSpatialReference* m) { OGRSpatialReference::DestroySpatialReference(m); });
+    if (match) {
+      a = match->GetAuthorityName(nullptr);
+      c = match->GetAuthorityCode(nullptr);
+    }
+    if (a != nullptr && c != nullptr && EQUAL(a, "EPSG")) {
+      crs.epsg = std::atoi(c);
     }
   } else if (EQUAL(authority, "EPSG")) {
     crs.epsg = std::atoi(code);
@@ -275,6 +285,85 @@ Expected<std::vector<Eigen::Vector2d>> to_lon_lat(const Crs& crs, const std::vec
     out[i] = p[i].head<2>();
   }
   return out;
+}
+
+}  // namespace ridgeline::terrain
+
+namespace ridgeline::terrain {
+
+Status georeference_cloud(PointCloud& cloud, const Crs& source, const Crs& target, std::vector<std::string>* notes) {
+  if (source.known()) {
+    cloud.crs = source;
+  }
+  const Crs from = cloud.crs;
+  if (!from.known()) {
+    if (target.known()) {
+      return Error{ErrorCode::kInvalidArgument,
+                   "the cloud has no CRS to reproject from (give the source CRS with --s-srs)"};
+    }
+    return {};
+  }
+  Crs to = target;
+  if (!to.known() && !from.metric()) {
+    const Bounds3 b = bounds_of(cloud);
+    std::vector<Eigen::Vector3d> centre{0.5 * (b.min_m + b.max_m)};
+    auto wgs84 = crs_from_epsg(4326);
+    if (!wgs84) {
+      return wgs84.error();
+    }
+    if (Status s = transform_points(from, *wgs84, centre); !s) {
+      return s;
+    }
+    to = utm_crs_for(centre[0].x(), centre[0].y());
+  }
+  const bool reproject = to.known() && to.wkt != from.wkt;
+  // z in the vertical CRS's unit; a CRS in feet with no vertical unit of its own is taken to
+  // measure z in the same feet (as LAS files in state-plane feet do), and a note says so.
+  double z_unit = from.vertical_unit_m > 0.0 ? from.vertical_unit_m : 1.0;
+  const bool z_assumed = z_unit == 1.0 && !from.geographic && from.linear_unit_m > 0.3 && from.linear_unit_m < 0.31;
+  if (z_assumed) {
+    z_unit = from.linear_unit_m;
+  }
+  if (!reproject && z_unit == 1.0) {
+    return {};
+  }
+  // Transformed in double precision, then stored again relative to a new float origin.
+  constexpr std::size_t kBatch = 1 << 16;
+  std::vector<Eigen::Vector3d> batch;
+  PointCloud out;
+  out.points.reserve(cloud.points.size());
+  for (std::size_t first = 0; first < cloud.points.size(); first += kBatch) {
+    const std::size_t n = std::min(kBatch, cloud.points.size() - first);
+    batch.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      batch[i] = cloud.position(first + i);
+    }
+    if (reproject) {
+      if (Status s = transform_points(from, to, batch); !s) {
+        return s;
+      }
+    }
+    for (auto& p : batch) {
+      p.z() *= z_unit;
+      out.add_map_point(p);
+    }
+  }
+  out.crs = reproject ? to : from;
+  out.crs.vertical_unit_m = 1.0;
+  if (notes != nullptr) {
+    if (reproject) {
+      notes->push_back("reprojected " + std::to_string(cloud.points.size()) + " points from " + from.label() + " (" +
+                       from.linear_unit + ") to " + to.label() + " (metre)");
+    }
+    if (z_unit != 1.0) {
+      notes->push_back("z converted to metres (" + detail::compact(z_unit) + " m per unit" +
+                       (z_assumed ? ", taken from the horizontal unit: the CRS has no vertical unit)" : ")"));
+    }
+  }
+  std::swap(cloud.points, out.points);
+  cloud.offset_m = out.offset_m;
+  cloud.crs = out.crs;
+  return {};
 }
 
 }  // namespace ridgeline::terrain

@@ -25,6 +25,13 @@ inline std::string lower_extension(const std::string& path) {
   return ext;
 }
 
+//! A number in at most 6 significant digits (%g), for error messages: never 300 digits.
+inline std::string compact(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
 inline Error io_error(const std::string& path, const std::string& what) {
   return Error{ErrorCode::kIo, path + ": " + what};
 }

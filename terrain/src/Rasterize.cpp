@@ -13,28 +13,130 @@ namespace {
 
 constexpr std::uint32_t kOutside = std::numeric_limits<std::uint32_t>::max();
 
-// The two-pass binning shared by clouds and meshes: `cells[i]` is the cell of sample i (kOutside
-// for none) and z[i] its height relative to z_offset.
-template <class ZOf>
+// Least-squares sums of the samples of one cell, in coordinates relative to the cell's centre
+// [m] (z relative to the binning's z offset).
+struct PlaneSums {
+  double n{0}, x{0}, y{0}, z{0}, xx{0}, xy{0}, yy{0}, xz{0}, yz{0}, zz{0};
+  void add(double px, double py, double pz) {
+    n += 1;
+    x += px;
+    y += py;
+    z += pz;
+    xx += px * px;
+    xy += px * py;
+    yy += py * py;
+    xz += px * pz;
+    yz += py * pz;
+    zz += pz * pz;
+  }
+};
+
+// z = a x + b y + c fitted to the sums; false (and a = b = 0, c = mean) when the samples do not
+// span the cell in both directions (then a tilt would be invented). rms is the residual's RMS.
+struct Plane {
+  double a{0}, b{0}, c{0}, rms{0};
+  bool tilted{false};
+};
+Plane fit_plane(const PlaneSums& s, double cell_m) {
+  Plane p;
+  if (s.n <= 0) {
+    return p;
+  }
+  const double mx = s.x / s.n;
+  const double my = s.y / s.n;
+  const double mz = s.z / s.n;
+  const double cxx = s.xx / s.n - mx * mx;
+  const double cxy = s.xy / s.n - mx * my;
+  const double cyy = s.yy / s.n - my * my;
+  const double cxz = s.xz / s.n - mx * mz;
+  const double cyz = s.yz / s.n - my * mz;
+  const double czz = s.zz / s.n - mz * mz;
+  const double det = cxx * cyy - cxy * cxy;
+  // Samples spread over at least about a tenth of the cell both ways (uniform: cell^2 / 12 each).
+  const double min_var = cell_m * cell_m / 1200.0;
+  if (cxx > min_var && cyy > min_var && det > min_var * min_var) {
+    p.a = (cyy * cxz - cxy * cyz) / det;
+    p.b = (cxx * cyz - cxy * cxz) / det;
+    p.tilted = true;
+  }
+  p.c = mz - p.a * mx - p.b * my;
+  const double residual = czz - p.a * cxz - p.b * cyz;
+  p.rms = std::sqrt(std::max(0.0, residual));
+  return p;
+}
+
+// The mean of a sparse cell's ground samples is the ground's height where they lie, not at the
+// centre: shifted there along the local gradient, so that a slope of sparse points reads as the
+// same slope on the grid.
+void move_to_cell_centres(const GridGeometry& g, const std::vector<std::uint32_t>& slot,
+                          const std::vector<float>& dx, const std::vector<float>& dy, std::vector<float>& elevation) {
+  const std::vector<float> z = elevation;
+  const double c = g.resolution_m;
+  // d z / d(axis) at a cell: the minmod of the one-sided slopes to its two neighbours (measured
+  // between where their samples lie): the gentler when both agree in sign, else 0, and 0 at an
+  // edge. So a steady slope moves the cell's height to its centre, while a ledge or a rock, where
+  // the two sides disagree, keeps its full height.
+  auto known = [&](long k, long n, std::size_t at) { return k >= 0 && k < n && !std::isnan(z[at]); };
+  // The one-sided slope from cell a to cell b one step further along the axis.
+  auto one_sided = [&](std::size_t a, std::size_t b, const std::vector<float>& d) {
+    return (z[b] - z[a]) / (c + d[b] - d[a]);
+  };
+  // At an edge the two one-sided slopes come from the two cells on the inner side.
+  auto slope_along = [&](long k, long n, std::size_t i, long stride, const std::vector<float>& d) -> double {
+    const auto at = [&](long off) { return static_cast<std::size_t>(static_cast<long>(i) + off * stride); };
+    double s1 = NAN;
+    double s2 = NAN;
+    if (known(k - 1, n, at(-1)) && known(k + 1, n, at(1))) {
+      s1 = one_sided(at(-1), i, d);
+      s2 = one_sided(i, at(1), d);
+    } else if (known(k + 1, n, at(1)) && known(k + 2, n, at(2))) {
+      s1 = one_sided(i, at(1), d);
+      s2 = one_sided(at(1), at(2), d);
+    } else if (known(k - 1, n, at(-1)) && known(k - 2, n, at(-2))) {
+      s1 = one_sided(at(-1), i, d);
+      s2 = one_sided(at(-2), at(-1), d);
+    }
+    if (!(s1 * s2 > 0.0)) {
+      return 0.0;
+    }
+    return std::abs(s1) < std::abs(s2) ? s1 : s2;
+  };
+  for (int y = 0; y < g.height; ++y) {
+    for (int x = 0; x < g.width; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * g.width + x;
+      if (std::isnan(z[i]) || slot[i] != kOutside || (dx[i] == 0.0F && dy[i] == 0.0F)) {
+        continue;
+      }
+      const double gx = slope_along(x, g.width, i, 1, dx);
+      const double gy = slope_along(y, g.height, i, g.width, dy);
+      if (std::isfinite(gx) && std::isfinite(gy)) {
+        elevation[i] = static_cast<float>(z[i] - gx * dx[i] - gy * dy[i]);
+      }
+    }
+  }
+}
+
+// The binning shared by clouds and meshes: `cells[i]` is the cell of sample i (kOutside for none),
+// z_of(i) its height relative to z_offset and xy_of(i) its position relative to the cell's centre.
+// Cells with at least kMinPlaneSamples samples are judged about the plane through them (so a
+// sloping cell's high side is not taken for clutter); the others about the horizontal, as cells
+// of a few samples cannot show a tilt.
+template <class ZOf, class XyOf>
 Expected<LayeredGrid> bin_samples(const GridGeometry& g, const std::vector<std::uint32_t>& cells, const ZOf& z_of,
-                                  double z_offset, const RasterizeParams& params) {
+                                  const XyOf& xy_of, double z_offset, const RasterizeParams& params) {
   const std::size_t n_cells = g.cell_count();
   std::vector<float> lo(n_cells, INFINITY);
   std::vector<float> lo2(n_cells, INFINITY);  // the second-lowest sample
   std::vector<float> hi(n_cells, -INFINITY);
   std::vector<std::uint32_t> all_n(n_cells, 0);
   const std::size_t n = cells.size();
-  detail::ProgressTicker ticker(params.progress, "rasterize", 2 * n);
+  detail::ProgressTicker ticker(params.progress, "rasterize", 3 * n);
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint32_t c = cells[i];
     if (c != kOutside) {
       const float z = z_of(i);
-      if (z < lo[c]) {
-        lo2[c] = lo[c];
-        lo[c] = z;
-      } else if (z < lo2[c]) {
-        lo2[c] = z;
-      }
+      lo2[c] = std::min(lo2[c], std::max(lo[c], z));
+      lo[c] = std::min(lo[c], z);
       hi[c] = std::max(hi[c], z);
       ++all_n[c];
     }
@@ -42,6 +144,55 @@ Expected<LayeredGrid> bin_samples(const GridGeometry& g, const std::vector<std::
       return Error{ErrorCode::kCancelled, "rasterize: cancelled"};
     }
   }
+  // Dense cells get a slot for their plane sums: memory grows with the dense cells only.
+  std::vector<std::uint32_t> slot(n_cells, kOutside);
+  std::uint32_t n_slots = 0;
+  if (params.fit_cell_planes) {
+    for (std::size_t c = 0; c < n_cells; ++c) {
+      if (all_n[c] >= RasterizeParams::kMinPlaneSamples) {
+        slot[c] = n_slots++;
+      }
+    }
+  }
+  std::vector<Plane> tilt(n_slots);
+  const std::vector<float> raw_lo = n_slots > 0 ? lo : std::vector<float>();
+  if (n_slots > 0) {
+    std::vector<PlaneSums> sums(n_slots);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint32_t c = cells[i];
+      if (c != kOutside && slot[c] != kOutside) {
+        const Eigen::Vector2f xy = xy_of(i);
+        sums[slot[c]].add(xy.x(), xy.y(), z_of(i));
+      }
+    }
+    for (std::uint32_t k = 0; k < n_slots; ++k) {
+      tilt[k] = fit_plane(sums[k], g.resolution_m);
+    }
+    // The lowest samples again, about the cell's plane.
+    for (std::size_t c = 0; c < n_cells; ++c) {
+      if (slot[c] != kOutside && tilt[slot[c]].tilted) {
+        lo[c] = lo2[c] = INFINITY;
+      }
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint32_t c = cells[i];
+      if (c != kOutside && slot[c] != kOutside && tilt[slot[c]].tilted) {
+        const Eigen::Vector2f xy = xy_of(i);
+        const Plane& p = tilt[slot[c]];
+        const auto z = static_cast<float>(z_of(i) - p.a * xy.x() - p.b * xy.y());
+        lo2[c] = std::min(lo2[c], std::max(lo[c], z));
+        lo[c] = std::min(lo[c], z);
+      }
+    }
+  }
+  auto detrended = [&](std::size_t i, std::uint32_t c) -> float {
+    if (slot[c] == kOutside || !tilt[slot[c]].tilted) {
+      return z_of(i);
+    }
+    const Eigen::Vector2f xy = xy_of(i);
+    const Plane& p = tilt[slot[c]];
+    return static_cast<float>(z_of(i) - p.a * xy.x() - p.b * xy.y());
+  };
   // In a cell of 4 or more samples, a lone sample more than the ground band below all others (a
   // multipath return) is not the ground: the reference becomes the second-lowest sample.
   std::vector<float>& ref = lo2;
@@ -51,6 +202,10 @@ Expected<LayeredGrid> bin_samples(const GridGeometry& g, const std::vector<std::
   std::vector<double> sum(n_cells, 0.0);
   std::vector<std::uint32_t> ground_n(n_cells, 0);
   std::vector<float> clutter_top(n_cells, -INFINITY);
+  std::vector<PlaneSums> ground_sums(n_slots);
+  // Where the ground samples of the other cells lie relative to their centre [m].
+  std::vector<float> ground_dx(params.fit_cell_planes ? n_cells : 0, 0.0F);
+  std::vector<float> ground_dy(params.fit_cell_planes ? n_cells : 0, 0.0F);
   const auto band = static_cast<float>(params.ground_band_m);
   const auto clearance = static_cast<float>(params.clearance_height_m);
   for (std::size_t i = 0; i < n; ++i) {
@@ -58,7 +213,7 @@ Expected<LayeredGrid> bin_samples(const GridGeometry& g, const std::vector<std::
     if (c == kOutside) {
       continue;
     }
-    const float z = z_of(i);
+    const float z = detrended(i, c);
     const float above = z - ref[c];
     if (above < 0.0F) {
       continue;  // the outlier below the ground
@@ -66,10 +221,18 @@ Expected<LayeredGrid> bin_samples(const GridGeometry& g, const std::vector<std::
     if (above <= band) {
       sum[c] += z;
       ++ground_n[c];
+      if (slot[c] != kOutside) {
+        const Eigen::Vector2f xy = xy_of(i);
+        ground_sums[slot[c]].add(xy.x(), xy.y(), z_of(i));
+      } else if (params.fit_cell_planes) {
+        const Eigen::Vector2f xy = xy_of(i);
+        ground_dx[c] += xy.x();
+        ground_dy[c] += xy.y();
+      }
     } else if (above <= clearance) {
       clutter_top[c] = std::max(clutter_top[c], z);
     }
-    if ((i & 0xFFFFF) == 0 && !ticker.tick(n + i)) {
+    if ((i & 0xFFFFF) == 0 && !ticker.tick(2 * n + i)) {
       return Error{ErrorCode::kCancelled, "rasterize: cancelled"};
     }
   }
@@ -79,16 +242,33 @@ Expected<LayeredGrid> bin_samples(const GridGeometry& g, const std::vector<std::
   auto& zmax = grid.add(layers::kMax, NAN);
   auto& count = grid.add(layers::kCount, 0.0F);
   auto& clutter = grid.add(layers::kClutter, NAN);
+  std::vector<float>* point_roughness = n_slots > 0 ? &grid.add(layers::kPointRoughness, NAN) : nullptr;
   for (std::size_t c = 0; c < n_cells; ++c) {
     if (all_n[c] == 0) {
       continue;
     }
-    const double ground = sum[c] / ground_n[c];
+    // The ground's height at the cell's centre: its plane there when the ground samples show one,
+    // else their mean.
+    double ground = sum[c] / ground_n[c];
+    if (slot[c] != kOutside && ground_sums[slot[c]].n >= RasterizeParams::kMinPlaneSamples) {
+      const Plane p = fit_plane(ground_sums[slot[c]], g.resolution_m);
+      if (tilt[slot[c]].tilted) {
+        ground = p.c;
+      }
+      (*point_roughness)[c] = static_cast<float>(p.rms);
+    }
     elevation[c] = static_cast<float>(z_offset + ground);
-    zmin[c] = static_cast<float>(z_offset + lo[c]);
+    zmin[c] = static_cast<float>(z_offset + (n_slots > 0 ? raw_lo[c] : lo[c]));
     zmax[c] = static_cast<float>(z_offset + hi[c]);
     count[c] = static_cast<float>(all_n[c]);
-    clutter[c] = std::isfinite(clutter_top[c]) ? static_cast<float>(clutter_top[c] - ground) : 0.0F;
+    clutter[c] = std::isfinite(clutter_top[c]) ? static_cast<float>(clutter_top[c] - sum[c] / ground_n[c]) : 0.0F;
+    if (!ground_dx.empty()) {
+      ground_dx[c] /= static_cast<float>(ground_n[c]);
+      ground_dy[c] /= static_cast<float>(ground_n[c]);
+    }
+  }
+  if (!ground_dx.empty()) {
+    move_to_cell_centres(g, slot, ground_dx, ground_dy, elevation);
   }
   ticker.finish();
   return grid;
@@ -150,8 +330,16 @@ Expected<LayeredGrid> rasterize(const PointCloud& cloud, const GridGeometry& g, 
       cells[i] = kOutside;
     }
   }
+  // Positions relative to each sample's cell centre [m], for the in-cell plane.
+  const Eigen::Vector2d half(0.5 * g.resolution_m, 0.5 * g.resolution_m);
+  auto xy_of = [&](std::size_t i) -> Eigen::Vector2f {
+    const Eigen::Vector3f& p = cloud.points[i];
+    const Eigen::Vector2d q(shift.x() + p.x(), shift.y() + p.y());
+    const Index c = g.cell_of_linear(cells[i]);
+    return (q - g.resolution_m * Eigen::Vector2d(c.x(), c.y()) - half).cast<float>();
+  };
   return bin_samples(
-      g, cells, [&cloud](std::size_t i) { return cloud.points[i].z(); }, cloud.offset_m.z(), params);
+      g, cells, [&cloud](std::size_t i) { return cloud.points[i].z(); }, xy_of, cloud.offset_m.z(), params);
 }
 
 Expected<LayeredGrid> rasterize(const TriangleMesh& mesh, const GridGeometry& g, const RasterizeParams& params) {
@@ -214,8 +402,12 @@ Expected<LayeredGrid> rasterize(const TriangleMesh& mesh, const GridGeometry& g,
       return Error{ErrorCode::kCancelled, "rasterize: cancelled"};
     }
   }
+  // A mesh's samples are exact surface heights: no in-cell plane (its triangles give the cells).
+  RasterizeParams mesh_params = params;
+  mesh_params.fit_cell_planes = false;
   return bin_samples(
-      g, cells, [&z](std::size_t i) { return z[i]; }, mesh.offset_m.z(), params);
+      g, cells, [&z](std::size_t i) { return z[i]; }, [](std::size_t) { return Eigen::Vector2f(0.0F, 0.0F); },
+      mesh.offset_m.z(), mesh_params);
 }
 
 LayeredGrid grid_from_raster(const Raster& raster) {

@@ -3,6 +3,21 @@
 #include "IoUtil.hpp"
 
 namespace ridgeline::terrain {
+namespace {
+
+// Raster formats by extension: ESRI ASCII (read by hand) and the GDAL drivers of elevation data.
+bool is_raster_extension(const std::string& ext) {
+  static const char* const kExtensions[] = {"asc", "tif", "tiff", "hgt", "dem", "dt0", "dt1", "dt2", "img",
+                                            "vrt", "bil", "flt", "grd", "nc", "adf"};
+  for (const char* e : kExtensions) {
+    if (ext == e) {
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
 
 Expected<TerrainKind> terrain_kind_of(const std::string& path) {
   const std::string ext = detail::lower_extension(path);
@@ -17,13 +32,13 @@ Expected<TerrainKind> terrain_kind_of(const std::string& path) {
   if (ext == "bt" || ext == "ot") {
     return TerrainKind::kOctree;
   }
-  if (ext == "asc" || ext == "tif" || ext == "tiff") {
+  if (is_raster_extension(ext)) {
     return TerrainKind::kRaster;
   }
   return Error{ErrorCode::kUnsupported,
                path + ": unknown terrain format '." + ext +
                    "' (clouds: .xyz .txt .csv .las .pcd .ply; meshes: .obj .stl .gltf .glb .dae .off .fbx .3ds "
-                   "(a mesh in .ply: read_mesh); OcTrees: .bt .ot; rasters: .asc .tif)"};
+                   "(a mesh in .ply: read_mesh); OcTrees: .bt .ot; rasters: .asc .tif .hgt .dem .dt0-.dt2 .img .vrt .bil .flt .grd .nc .adf)"};
 }
 
 Expected<PointCloud> read_point_cloud(const std::string& path, const LoadOptions& options) {
@@ -48,10 +63,10 @@ Expected<Raster> read_raster(const std::string& path, std::size_t max_cells) {
   if (ext == "asc") {
     return read_esri_ascii(path, max_cells);
   }
-  if (ext == "tif" || ext == "tiff") {
+  if (is_raster_extension(ext)) {
     return read_geotiff(path, max_cells);
   }
-  return Error{ErrorCode::kUnsupported, path + ": not a raster format (.asc .tif .tiff)"};
+  return Error{ErrorCode::kUnsupported, path + ": not a raster format (.asc .tif .hgt .dem .img .vrt ...)"};
 }
 
 }  // namespace ridgeline::terrain

@@ -1,7 +1,11 @@
 #include "ridgeline/terrain/TerrainPipeline.hpp"
 
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 
+#include "IoUtil.hpp"
+#include "ridgeline/terrain/Georeference.hpp"
 #include "ridgeline/terrain/OctreeGround.hpp"
 
 namespace ridgeline::terrain {
@@ -22,6 +26,7 @@ RasterizeParams raster_params(const PipelineParams& p) {
   RasterizeParams r;
   r.ground_band_m = p.ground_band_m;
   r.clearance_height_m = p.vehicle.clearance_height_m;
+  r.dense_spacing_m = step_scale_m(p.vehicle);
   r.progress = p.progress;
   return r;
 }
@@ -37,6 +42,16 @@ LoadOptions load_options(const PipelineParams& p) {
 }
 
 Expected<LayeredGrid> grid_of_cloud(const PointCloud& cloud, const PipelineParams& p);
+
+// The spacing of points spread evenly over the cloud's xy extent [m] (0 for fewer than 2 points).
+double mean_point_spacing_m(const PointCloud& cloud) {
+  const Bounds3 b = bounds_of(cloud);
+  if (cloud.size() < 2 || b.empty()) {
+    return 0.0;
+  }
+  const Eigen::Vector3d e = b.max_m - b.min_m;
+  return std::sqrt(std::max(e.x() * e.y(), 1e-12) / static_cast<double>(cloud.size()));
+}
 
 // The given geometry, or one from the data's extent.
 Expected<GridGeometry> geometry_for(const Bounds3& bounds, const PipelineParams& p) {
@@ -87,13 +102,90 @@ Expected<LayeredGrid> grid_of_cloud(const PointCloud& cloud, const PipelineParam
     o.cell_size_m = p.cell_size_m;
     o.max_cells = p.max_cells;
     o.progress = p.progress;
-    return octree_ground_from_cloud(cloud, p.octree_resolution_m, o);
+    auto grid = octree_ground_from_cloud(cloud, p.octree_resolution_m, o);
+    if (grid) {
+      grid->set_crs(cloud.crs);
+    }
+    return grid;
   }
   auto geometry = geometry_for(bounds_of(cloud), p);
   if (!geometry) {
     return geometry.error();
   }
+  if (!geometry->crs.known()) {
+    geometry->crs = cloud.crs;
+  }
   return rasterize(cloud, *geometry, raster_params(p));
+}
+
+std::string percent(std::size_t part, std::size_t whole) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "%.0f%%", whole > 0 ? 100.0 * static_cast<double>(part) / static_cast<double>(whole) : 0.0);
+  return buf;
+}
+
+std::string metres(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g m", v);
+  return buf;
+}
+
+// Warnings for a grid that is mostly lethal or unknown: the dominant cause, the limit key that
+// decides it, the data's resolution and the option that would change it.
+std::vector<std::string> diagnose(const TerrainMap& map, const TraversabilityParams& v) {
+  std::vector<std::string> out;
+  const GridGeometry& g = map.grid.geometry();
+  const auto& cost = map.traversability.cost.cost;
+  const std::size_t total = cost.size();
+  std::size_t lethal = 0;
+  std::size_t unknown = 0;
+  for (float c : cost) {
+    lethal += std::isinf(c) ? 1 : 0;
+    unknown += std::isnan(c) ? 1 : 0;
+  }
+  const std::string cell = metres(g.resolution_m);
+  const std::string data = map.point_spacing_m > 0.0
+                               ? "the points are about " + metres(map.point_spacing_m) + " apart and the cells " + cell
+                               : "the cells are " + cell;
+  if (2 * lethal > total) {
+    const TraversabilityResult& t = map.traversability;
+    struct Cause {
+      std::size_t cells;
+      std::string what;
+    };
+    const Cause causes[] = {
+        {t.lethal_slope, "slope beyond max_slope_deg (" + detail::compact(v.max_slope_deg) + " deg)"},
+        {t.lethal_step, "steps beyond max_rise_m / max_drop_m (" + detail::compact(v.max_rise_m) + " / " +
+                            detail::compact(v.max_drop_m) + " m)"},
+        {t.lethal_roughness, "roughness beyond max_roughness_m (" + detail::compact(v.max_roughness_m) + " m)"},
+        {t.lethal_gully, "gullies deeper than max_gully_depth_m (" + detail::compact(v.max_gully_depth_m) + " m)"}};
+    const Cause* top = &causes[0];
+    for (const Cause& c : causes) {
+      top = c.cells > top->cells ? &c : top;
+    }
+    std::string why;
+    if (2 * t.lethal_before_inflation <= total) {
+      why = "mostly through the inflation of " + percent(t.lethal_before_inflation, total) +
+            " lethal cells by footprint_radius_m + safety_margin_m (" +
+            metres(v.footprint_radius_m + v.safety_margin_m) + ")";
+    } else {
+      why = "dominated by " + top->what + " in " + percent(top->cells, total) + " of the cells";
+    }
+    out.push_back(percent(lethal, total) + " of the cells are lethal, " + why + "; " + data +
+                  " (change the limit in a --vehicle file, or grid at another --cell)");
+  }
+  if (2 * unknown > total) {
+    std::string hint;
+    if (map.point_spacing_m > 0.0) {
+      const double suggested = std::ceil(2.0 * map.point_spacing_m * 10.0) / 10.0;
+      hint = "; try --cell " + detail::compact(std::max(suggested, g.resolution_m * 2.0)) +
+             " or a larger hole_fill_radius_m (" + metres(v.hole_fill_radius_m) + " now)";
+    } else if (map.input_kind == "raster") {
+      hint = ": the raster has nodata there";
+    }
+    out.push_back(percent(unknown, total) + " of the cells are unknown; " + data + hint);
+  }
+  return out;
 }
 
 }  // namespace
@@ -107,7 +199,7 @@ Expected<TerrainMap> finish_terrain_map(LayeredGrid grid, const PipelineParams& 
   map.filled_cells = fill_holes(grid, p.vehicle.hole_fill_radius_m);
   timings.push_back({"fill", seconds_since(t0)});
   t0 = Clock::now();
-  compute_features(grid, p.vehicle);
+  map.resolution = compute_features(grid, p.vehicle);
   timings.push_back({"features", seconds_since(t0)});
   if (p.progress && !p.progress("features", 1.0)) {
     return Error{ErrorCode::kCancelled, "cancelled"};
@@ -121,6 +213,7 @@ Expected<TerrainMap> finish_terrain_map(LayeredGrid grid, const PipelineParams& 
   map.grid = std::move(grid);
   map.traversability = std::move(*cost);
   map.timings = std::move(timings);
+  map.warnings = diagnose(map, p.vehicle);
   return map;
 }
 
@@ -136,6 +229,8 @@ Expected<TerrainMap> build_terrain_map(const PointCloud& cloud, const PipelinePa
     map->input_kind = "point cloud";
     map->input_samples = cloud.size();
     map->filter_stats = stats;
+    map->point_spacing_m = mean_point_spacing_m(cloud);
+    map->warnings = diagnose(*map, p.vehicle);
   }
   return map;
 }
@@ -158,12 +253,17 @@ Expected<TerrainMap> build_terrain_map(const std::string& path, const PipelinePa
   std::string kind_name;
   std::size_t samples = 0;
   CloudFilterStats filter_stats;
+  std::vector<std::string> notes;
   switch (*kind) {
     case TerrainKind::kPointCloud: {
       auto cloud = read_point_cloud(path, load_options(p));
       if (!cloud) {
         return cloud.error();
       }
+      if (Status s = georeference_cloud(*cloud, p.source_crs, p.target_crs, &notes); !s) {
+        return with_path(path, s.error());
+      }
+      const double point_spacing_m = mean_point_spacing_m(*cloud);
       timings.push_back({"read", seconds_since(t0)});
       kind_name = "point cloud";
       samples = cloud->size();
@@ -178,6 +278,9 @@ Expected<TerrainMap> build_terrain_map(const std::string& path, const PipelinePa
       map->input_kind = kind_name;
       map->input_samples = samples;
       map->filter_stats = filter_stats;
+      map->point_spacing_m = point_spacing_m;
+      map->warnings = diagnose(*map, p.vehicle);
+      map->notes.insert(map->notes.begin(), notes.begin(), notes.end());
       return map;
     }
     case TerrainKind::kMesh: {
@@ -218,7 +321,13 @@ Expected<TerrainMap> build_terrain_map(const std::string& path, const PipelinePa
       break;
     }
     case TerrainKind::kRaster: {
-      auto raster = read_raster(path, p.max_cells);
+      RasterLoadOptions ro;
+      ro.max_cells = p.max_cells;
+      ro.cell_size_m = p.cell_size_m;
+      ro.resample = p.resample;
+      ro.source_crs = p.source_crs;
+      ro.target_crs = p.target_crs;
+      auto raster = load_raster(path, ro, &notes);
       if (!raster) {
         return raster.error();
       }
@@ -226,24 +335,7 @@ Expected<TerrainMap> build_terrain_map(const std::string& path, const PipelinePa
       t0 = Clock::now();
       kind_name = "raster";
       samples = raster->values.size();
-      const double cell = raster->geometry.resolution_m;
-      if (p.cell_size_m > 0.0 && std::abs(p.cell_size_m - cell) > 1e-9 * cell) {
-        // Resample by binning the cell centres into the requested grid.
-        PointCloud centres;
-        centres.offset_m = Eigen::Vector3d(raster->geometry.origin_m.x(), raster->geometry.origin_m.y(), 0.0);
-        for (std::size_t i = 0; i < raster->values.size(); ++i) {
-          if (!std::isnan(raster->values[i])) {
-            const Position c = raster->geometry.center(raster->geometry.cell_of_linear(i)) - raster->geometry.origin_m;
-            centres.points.emplace_back(static_cast<float>(c.x()), static_cast<float>(c.y()), raster->values[i]);
-          }
-        }
-        PipelineParams q = p;
-        q.ground_band_m = 1e9;  // the mean of the cells, not the lowest band
-        q.vehicle.clearance_height_m = 1e9;
-        grid = grid_of_cloud(centres, q);
-      } else {
-        grid = grid_from_raster(*raster);
-      }
+      grid = grid_from_raster(*raster);
       break;
     }
   }
@@ -257,6 +349,8 @@ Expected<TerrainMap> build_terrain_map(const std::string& path, const PipelinePa
   }
   map->input_kind = kind_name;
   map->input_samples = samples;
+  map->notes.insert(map->notes.begin(), notes.begin(), notes.end());
+  map->warnings = diagnose(*map, p.vehicle);
   return map;
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "ridgeline/terrain/DistanceTransform.hpp"
@@ -10,6 +11,14 @@
 
 namespace ridgeline::terrain {
 namespace {
+
+std::string compact(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
 Error invalid(const std::string& what) { return Error{ErrorCode::kInvalidArgument, "traversability: " + what}; }
 
@@ -71,16 +80,94 @@ Status validate(const TraversabilityParams& p) {
   return {};
 }
 
-void compute_features(LayeredGrid& grid, const TraversabilityParams& p) {
+ResolutionReport resolve_features(const LayeredGrid& grid, const TraversabilityParams& p) {
+  const double c = grid.geometry().resolution_m;
+  const std::string cell = "cells of " + compact(c) + " m";
+  // Dense cells: the median sample count of the known cells reaches the in-cell plane's minimum.
+  bool dense = false;
+  if (grid.has(layers::kCount) && grid.has(layers::kPointRoughness)) {
+    std::vector<float> counts;
+    for (float n : grid.layer(layers::kCount)) {
+      if (n > 0.0F) {
+        counts.push_back(n);
+      }
+    }
+    if (!counts.empty()) {
+      auto mid = counts.begin() + static_cast<std::ptrdiff_t>(counts.size() / 2);
+      std::nth_element(counts.begin(), mid, counts.end());
+      dense = is_dense_cell(*mid, c, step_scale_m(p));
+    }
+  }
+  const std::string sparse = dense ? "" : " and the samples are too few inside the cells to measure it there (the "
+                                              "median cell needs " + std::to_string(RasterizeParams::kMinPlaneSamples) +
+                                              ", at most " + compact(step_scale_m(p)) + " m apart)";
+  ResolutionReport r;
+  r.slope.reason = "Horn's 3x3 window over " + compact(2.0 * c) + " m";
+  if (2.0 * c > 2.0 * p.footprint_radius_m) {
+    r.slope.reason += ": steeper pitches shorter than that are averaged away";
+  }
+  if (c <= step_scale_m(p)) {
+    r.step.reason = "between neighbouring cells within " + compact(std::max(p.step_radius_m, c * std::sqrt(2.0))) + " m";
+  } else if (dense) {
+    r.step.source = "points";
+    r.step.reason = cell + " are coarser than footprint_radius_m (" + compact(step_scale_m(p)) +
+                    " m): rises are measured from the samples above each cell's ground plane; drops are not resolved";
+  } else {
+    r.step = {false, "none", cell + " are coarser than footprint_radius_m (" + compact(step_scale_m(p)) + " m)" +
+                                 sparse};
+  }
+  if (c <= p.roughness_radius_m) {
+    r.roughness.reason = "plane fit over neighbouring cells within " + compact(std::max(p.roughness_radius_m, c)) + " m";
+  } else if (dense) {
+    r.roughness.source = "points";
+    r.roughness.reason = cell + " are coarser than roughness_radius_m (" + compact(p.roughness_radius_m) +
+                         " m): measured from the samples inside each cell about their plane";
+  } else {
+    r.roughness = {false, "none",
+                   cell + " are coarser than roughness_radius_m (" + compact(p.roughness_radius_m) + " m)" + sparse};
+  }
+  if (c <= 0.5 * p.gully_max_width_m) {
+    r.gully.reason = "trenches up to gully_max_width_m (" + compact(p.gully_max_width_m) + " m) across";
+  } else {
+    r.gully = {false, "none",
+               cell + " are coarser than half of gully_max_width_m (" + compact(p.gully_max_width_m) +
+                   " m): a trench that narrow falls between cells"};
+  }
+  return r;
+}
+
+ResolutionReport compute_features(LayeredGrid& grid, const TraversabilityParams& p) {
   const GridGeometry& g = grid.geometry();
+  const ResolutionReport r = resolve_features(grid, p);
   const std::vector<float>& z = grid.layer(layers::kElevation);
   grid.add(layers::kSlope, NAN) = compute_slope_deg(g, z);
-  grid.add(layers::kRoughness, NAN) = compute_roughness(g, z, p.roughness_radius_m);
-  StepLayers s = compute_step(g, z, p.step_radius_m);
-  grid.add(layers::kRise, NAN) = std::move(s.rise);
-  grid.add(layers::kDrop, NAN) = std::move(s.drop);
-  grid.add(layers::kStep, NAN) = std::move(s.step);
-  grid.add(layers::kGully, NAN) = compute_gully_depth(g, z, p.gully_max_width_m, p.gully_min_depth_m);
+  if (r.roughness.source == "grid") {
+    grid.add(layers::kRoughness, NAN) = compute_roughness(g, z, p.roughness_radius_m);
+  } else if (r.roughness.source == "points") {
+    grid.add(layers::kRoughness, NAN) = grid.layer(layers::kPointRoughness);
+  } else {
+    grid.add(layers::kRoughness, NAN);
+  }
+  if (r.step.source == "grid") {
+    StepLayers s = compute_step(g, z, p.step_radius_m);
+    grid.add(layers::kRise, NAN) = std::move(s.rise);
+    grid.add(layers::kDrop, NAN) = std::move(s.drop);
+    grid.add(layers::kStep, NAN) = std::move(s.step);
+  } else {
+    // Not measured between cells; compute_cost still counts the clutter above each cell's ground.
+    grid.add(layers::kRise, NAN);
+    grid.add(layers::kDrop, NAN);
+    auto& step = grid.add(layers::kStep, NAN);
+    if (r.step.source == "points" && grid.has(layers::kClutter)) {
+      step = grid.layer(layers::kClutter);
+    }
+  }
+  if (r.gully.resolved) {
+    grid.add(layers::kGully, NAN) = compute_gully_depth(g, z, p.gully_max_width_m, p.gully_min_depth_m);
+  } else {
+    grid.add(layers::kGully, NAN);
+  }
+  return r;
 }
 
 Expected<TraversabilityResult> compute_cost(const LayeredGrid& grid, const TraversabilityParams& p) {
@@ -100,7 +187,13 @@ Expected<TraversabilityResult> compute_cost(const LayeredGrid& grid, const Trave
   const auto& rise = grid.layer(layers::kRise);
   const auto& drop = grid.layer(layers::kDrop);
   const auto& gully = grid.layer(layers::kGully);
+  // Clutter counts as a rise. In cells coarser than the step scale that are too sparse for an
+  // in-cell plane, the samples also spread by the relief across the cell: that part (up to
+  // sqrt(2) c tan(slope)) is not clutter.
   const std::vector<float>* clutter = grid.has(layers::kClutter) ? &grid.layer(layers::kClutter) : nullptr;
+  const std::vector<float>* count = grid.has(layers::kCount) ? &grid.layer(layers::kCount) : nullptr;
+  const bool coarse = g.resolution_m > step_scale_m(p);
+  const double diagonal = std::sqrt(2.0) * g.resolution_m;
   TraversabilityResult result;
   result.cost = CostGrid(g, CostGrid::kFree);
   std::vector<float>& cost = result.cost.cost;
@@ -123,7 +216,12 @@ Expected<TraversabilityResult> compute_cost(const LayeredGrid& grid, const Trave
     }
     float up = rise[i];
     if (clutter != nullptr && !std::isnan((*clutter)[i])) {
-      up = std::isnan(up) ? (*clutter)[i] : std::max(up, (*clutter)[i]);
+      float above = (*clutter)[i];
+      if (coarse && (count == nullptr || !is_dense_cell((*count)[i], g.resolution_m, step_scale_m(p))) &&
+          !std::isnan(slope[i])) {
+        above = std::max(0.0F, above - static_cast<float>(diagonal * std::tan(slope[i] * kDegToRad)));
+      }
+      up = std::isnan(up) ? above : std::max(up, above);
     }
     const float c_slope = feature_cost(slope[i], p.safe_slope_deg, p.max_slope_deg);
     const float c_rise = feature_cost(up, p.safe_rise_m, p.max_rise_m);

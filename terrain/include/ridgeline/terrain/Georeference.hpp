@@ -40,3 +40,19 @@ Status transform_points(const Crs& from, const Crs& to, std::vector<Eigen::Vecto
 Expected<std::vector<Eigen::Vector2d>> to_lon_lat(const Crs& crs, const std::vector<Eigen::Vector2d>& xy);
 
 }  // namespace ridgeline::terrain
+
+namespace ridgeline::terrain {
+
+struct PointCloud;
+
+/**
+ * Puts a cloud into metres: `source` (when known) overrides the cloud's own crs; a CRS in degrees
+ * or feet is reprojected to `target` or, when that is unknown, to the WGS 84 / UTM zone of the
+ * cloud's centre; a metric CRS is reprojected only to a known `target` different from it. z is
+ * scaled by the CRS's vertical unit. The cloud's crs is then the CRS of its coordinates. Adds one
+ * line to `notes` per step taken. Fails (kInvalidArgument) when a target is asked for but the
+ * cloud has no CRS, naming what to give.
+ */
+Status georeference_cloud(PointCloud& cloud, const Crs& source, const Crs& target, std::vector<std::string>* notes);
+
+}  // namespace ridgeline::terrain

@@ -2,6 +2,7 @@
 
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ridgeline/terrain/GridGeometry.hpp"
@@ -18,6 +19,8 @@ class LayeredGrid {
   explicit LayeredGrid(const GridGeometry& geometry) : geometry_(geometry) {}
 
   const GridGeometry& geometry() const { return geometry_; }
+  //! Sets the CRS of the geometry (the cells stay as they are).
+  void set_crs(Crs crs) { geometry_.crs = std::move(crs); }
 
   //! Adds (or resets) a layer filled with `fill`, and returns it.
   std::vector<float>& add(const std::string& name, float fill);

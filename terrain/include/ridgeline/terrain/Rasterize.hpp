@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 
 #include "ridgeline/terrain/EsriAscii.hpp"
 #include "ridgeline/terrain/Expected.hpp"
@@ -23,6 +24,8 @@ inline constexpr const char* kStep = "step";            //!< signed step: + rise
 inline constexpr const char* kRise = "rise";            //!< [m]
 inline constexpr const char* kDrop = "drop";            //!< [m]
 inline constexpr const char* kGully = "gully";          //!< depth below both banks [m]
+//! RMS residual of a dense cell's ground samples about their own plane [m] (clouds only).
+inline constexpr const char* kPointRoughness = "point_roughness";
 }  // namespace layers
 
 //! How samples become cells.
@@ -32,8 +35,22 @@ struct RasterizeParams {
   //! Samples above ground + ground_band and up to ground + clearance are clutter (trunks, rocks,
   //! bushes); higher ones (canopies, overhangs) are ignored for traversability [m].
   double clearance_height_m{2.0};
+  //! Judge the ground band and clutter of dense cells (is_dense_cell) about the least-squares
+  //! plane through their samples instead of the horizontal, so that a sloping cell's high side is
+  //! not clutter; also gives their in-cell roughness (layer point_roughness).
+  bool fit_cell_planes{true};
+  //! Samples at most this far apart inside a cell make it dense: about the vehicle's scale, at
+  //! which a rock can be told from the relief [m].
+  double dense_spacing_m{1.0};
+  static constexpr std::uint32_t kMinPlaneSamples = 8;
   ProgressCallback progress;
 };
+
+//! A cell of `count` samples is dense when it has at least kMinPlaneSamples of them, spaced at
+//! most `spacing_m` apart on average (cell_m / sqrt(count)).
+inline bool is_dense_cell(double count, double cell_m, double spacing_m) {
+  return count >= RasterizeParams::kMinPlaneSamples && cell_m * cell_m <= spacing_m * spacing_m * count;
+}
 
 /**
  * The grid geometry covering `bounds` with square cells of `cell_size_m`, its origin snapped to a
@@ -44,11 +61,15 @@ Expected<GridGeometry> geometry_from_bounds(const Bounds3& bounds, double cell_s
                                             std::size_t max_cells = std::size_t{1} << 26);
 
 /**
- * Bins a cloud into `geometry` (points outside are ignored) in two passes, O(points + cells).
+ * Bins a cloud into `geometry` (points outside are ignored), O(points + cells).
  * Layers: min, max, count, elevation = mean of the samples within ground_band_m of the lowest,
  * clutter (see RasterizeParams). In cells of 4 or more samples, a single sample lying more than
  * ground_band_m below all others (a multipath or noise return) is ignored for the ground and the
- * clutter (min still shows it).
+ * clutter (min still shows it). Cells of kMinPlaneSamples or more samples spread over the cell are
+ * measured about the plane through their samples (fit_cell_planes): "lowest" and "above" are then
+ * heights above that plane, the elevation is the ground samples' plane at the cell centre, and
+ * point_roughness their RMS residual about it, so coarse cells over dense points keep a sloping
+ * ground as ground and still see the rocks on it.
  * Cells without points are NaN (count 0).
  */
 Expected<LayeredGrid> rasterize(const PointCloud& cloud, const GridGeometry& geometry,

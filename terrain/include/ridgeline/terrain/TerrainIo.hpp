@@ -2,7 +2,9 @@
 
 #include <cstddef>
 #include <string>
+#include <vector>
 
+#include "ridgeline/terrain/Crs.hpp"
 #include "ridgeline/terrain/EsriAscii.hpp"
 #include "ridgeline/terrain/Expected.hpp"
 #include "ridgeline/terrain/LayeredGrid.hpp"
@@ -82,10 +84,44 @@ Expected<TriangleMesh> read_mesh(const std::string& path, const LoadOptions& opt
 Status write_obj(const std::string& path, const TriangleMesh& mesh);
 
 /**
- * A GeoTIFF (GDAL's GTiff driver only) as a Raster: band 1, nodata as NaN, north-up
- * geotransforms only (rotated ones are refused), square cells. Errors name the file.
+ * A raster through GDAL as a Raster: band 1, nodata as NaN, north-up geotransforms only (rotated
+ * ones are refused), square cells, the file's CRS in geometry.crs. `.tif`/`.tiff` names are
+ * opened with the GTiff driver only; any other name with every raster driver GDAL has (SRTM
+ * `.hgt`, DTED, `.img`, VRT, ...). No reprojection or resampling: see load_raster. Errors name
+ * the file.
  */
 Expected<Raster> read_geotiff(const std::string& path, std::size_t max_cells = std::size_t{1} << 28);
+
+//! Resampling kernels, as `gdalwarp -r`.
+enum class Resample { kNearest, kBilinear, kCubic };
+const char* to_string(Resample r);
+Expected<Resample> resample_from_string(const std::string& name);
+
+//! How a raster becomes a grid in metres.
+struct RasterLoadOptions {
+  //! Refuse rasters (the file's, and the warped result) with more cells than this [cells].
+  std::size_t max_cells{std::size_t{1} << 28};
+  //! Cell size of the result; 0 keeps the raster's own (or, when reprojecting, GDAL's choice,
+  //! which keeps the number of cells along the diagonal) [m].
+  double cell_size_m{0.0};
+  Resample resample{Resample::kBilinear};
+  //! Taken as the raster's CRS instead of the file's (for files without one), as `-s_srs`.
+  Crs source_crs;
+  //! Reproject to this CRS. Unknown: a metric CRS is kept, and a CRS in degrees or feet is
+  //! reprojected to the WGS 84 / UTM zone of the raster's centre.
+  Crs target_crs;
+};
+
+/**
+ * Reads a raster (ESRI ASCII grid with its `.prj`, or any GDAL raster as read_geotiff) and turns
+ * it into square cells in metres: reprojected (PROJ through GDAL's warper) when its CRS is not in
+ * metres or `target_crs` is given, resampled to `cell_size_m` with `resample` (GDAL's kernels,
+ * which skip nodata cells, so every cell whose centre lies inside the valid data gets a value),
+ * elevations in feet (band unit or vertical CRS) converted to metres. Each such step adds one
+ * line to `notes`. The result's geometry.crs is the CRS of its cells (unknown if the file had none).
+ */
+Expected<Raster> load_raster(const std::string& path, const RasterLoadOptions& options,
+                             std::vector<std::string>* notes = nullptr);
 //! Writes a Float32 GeoTIFF (deflate-compressed) with NaN written as `nodata`, atomically.
 Status write_geotiff(const std::string& path, const Raster& raster, double nodata = -9999.0);
 
@@ -97,7 +133,8 @@ Expected<TerrainKind> terrain_kind_of(const std::string& path);
 
 //! Reads any supported point cloud by extension: .xyz/.txt/.csv, .las (.laz refused), .pcd, .ply.
 Expected<PointCloud> read_point_cloud(const std::string& path, const LoadOptions& options = {});
-//! Reads a raster by extension: .asc (ESRI ASCII grid) or .tif/.tiff (GDAL).
+//! Reads a raster by extension: .asc (ESRI ASCII grid, with the CRS of a `.prj` beside it) or any
+//! other raster GDAL reads (see read_geotiff), as stored.
 Expected<Raster> read_raster(const std::string& path, std::size_t max_cells = std::size_t{1} << 28);
 
 }  // namespace ridgeline::terrain

@@ -39,6 +39,13 @@ struct PipelineParams {
   //! When > 0, clouds go through an OcTree of this voxel size and its ground extraction (so that
   //! bridges and overhangs in a cloud keep the ground under them) instead of plain binning [m].
   double octree_resolution_m{0.0};
+  //! Rasters: the kernel that resamples them to cell_size_m or reprojects them (`--resample`).
+  Resample resample{Resample::kBilinear};
+  //! Taken as the input's CRS instead of the file's own (`--s-srs`).
+  Crs source_crs;
+  //! The CRS of the grid (`--t-srs`). Unknown: a metric input CRS is kept, and one in degrees or
+  //! feet is reprojected to the WGS 84 / UTM zone of the data's centre.
+  Crs target_crs;
   //! PCL preprocessing of point clouds (none by default).
   CloudFilterParams filter;
   TraversabilityParams vehicle;
@@ -63,6 +70,15 @@ struct TerrainMap {
   std::size_t filled_cells{0};
   //! Point counts through the cloud filters (input only when none ran).
   CloudFilterStats filter_stats;
+  //! Clouds: the spacing of the points in xy [m]; 0 for other inputs.
+  double point_spacing_m{0.0};
+  //! What the pipeline did to the input beyond gridding it (reprojection, unit conversion,
+  //! resampling), one line each, for the caller to show.
+  std::vector<std::string> notes;
+  //! Whether each feature could be judged at this cell size (see FeatureResolution).
+  ResolutionReport resolution;
+  //! Problems with the result a user should hear about (most cells lethal or unknown, ...).
+  std::vector<std::string> warnings;
 };
 
 /**

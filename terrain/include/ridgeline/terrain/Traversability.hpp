@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstddef>
+#include <string>
 #include <vector>
 
 #include "ridgeline/terrain/CostGrid.hpp"
@@ -66,14 +67,58 @@ struct TraversabilityParams {
   double unknown_cost{0.5};
 };
 
+//! The length over which a height change is a step under the vehicle rather than slope: its
+//! footprint radius, or the step window for a point-sized vehicle [m].
+inline double step_scale_m(const TraversabilityParams& p) {
+  return p.footprint_radius_m > p.step_radius_m ? p.footprint_radius_m : p.step_radius_m;
+}
+
 //! Checks ranges (safe < max, non-negative weights with a positive sum, radii >= 0, ...).
 Status validate(const TraversabilityParams& params);
 
+//! Whether a feature can be judged on a grid of a given cell size, and from what.
+struct FeatureResolution {
+  bool resolved{true};
+  //! "grid" (from neighbouring cells), "points" (from the samples inside each cell) or "none".
+  std::string source{"grid"};
+  //! One sentence: why it is not resolved, or what it is measured over.
+  std::string reason;
+};
+
+//! The resolution of each feature of a grid (see resolve_features).
+struct ResolutionReport {
+  FeatureResolution slope;
+  FeatureResolution step;
+  FeatureResolution roughness;
+  FeatureResolution gully;
+};
+
+/**
+ * Which features a grid can resolve, judged at the scale each describes. Cell size c:
+ *  - slope: always (Horn's 3x3 window, so over 2c; the reason says so when 2c exceeds the
+ *    vehicle's footprint diameter);
+ *  - step (rise/drop between neighbours): from the grid when c <= max(footprint_radius_m,
+ *    step_radius_m), since
+ *    neighbours farther apart than that show slope, not a step under the vehicle; else from the
+ *    points inside each cell (the clutter above the cell's ground plane counts as a rise) when the
+ *    cells are dense (the median cell is, see is_dense_cell with step_scale_m), else none
+ *    (in coarse cells too sparse for a plane, clutter counts only beyond the relief the cell's slope
+ *    explains across it);
+ *  - roughness: from the grid when c <= roughness_radius_m; else from the points in dense cells
+ *    (layer point_roughness), else none;
+ *  - gully: from the grid when c <= gully_max_width_m / 2 (a trench needs two cells across); else
+ *    none.
+ * An unresolved feature is left out of the cost (its layer is NaN) instead of being invented from
+ * the differences between coarse cells.
+ */
+ResolutionReport resolve_features(const LayeredGrid& grid, const TraversabilityParams& params);
+
 /**
  * Adds the feature layers (slope, roughness, step, rise, drop, gully) computed from the
- * elevation layer with the windows of `params`.
+ * elevation layer with the windows of `params`, at the resolution resolve_features() finds (the
+ * layers of unresolved features are NaN), and returns that resolution.
  */
-void compute_features(LayeredGrid& grid, const TraversabilityParams& params);
+ResolutionReport compute_features(LayeredGrid& grid, const TraversabilityParams& params);
 
 //! The cost grid for the planner and what the local planner needs beside it.
 struct TraversabilityResult {
