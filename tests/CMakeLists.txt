@@ -3,20 +3,16 @@ find_package(nlohmann_json 3 REQUIRED)
 include(GoogleTest)
 
 # ridgeline_add_test(<name> SOURCES ... LIBS ...): a GoogleTest executable registered with CTest.
-# Tests run from the build directory; RIDGELINE_SOURCE_DIR and RIDGELINE_SHARED_DIR point at the
-# repository and at ../shared (the Moving AI maps) for tests that read shipped files.
+# Tests run from the build directory; RIDGELINE_SOURCE_DIR points at the repository for tests that
+# read shipped files (tests/data/, data/).
 function(ridgeline_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_compile_features(${name} PRIVATE cxx_std_17)  # also for tests that link no ridgeline library
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main ridgeline_warnings)
-  target_compile_definitions(${name} PRIVATE RIDGELINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                             RIDGELINE_SHARED_DIR="${RIDGELINE_SHARED_DIR}")
+  target_compile_definitions(${name} PRIVATE RIDGELINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
 endfunction()
-
-get_filename_component(_shared_default "${PROJECT_SOURCE_DIR}/../shared" ABSOLUTE)
-set(RIDGELINE_SHARED_DIR "${_shared_default}" CACHE PATH "The shared reference folder (Moving AI maps)")
 
 add_subdirectory(planning)
 add_subdirectory(terrain)

@@ -6,9 +6,9 @@ ridgeline_add_test(test_cli
 target_compile_definitions(test_cli PRIVATE RIDGELINE_EXE="$<TARGET_FILE:ridgeline>")
 add_dependencies(test_cli ridgeline)
 
-# Every Moving AI scenario shipped in ../shared must be solved optimally (the command exits 5 on a
+# Every Moving AI scenario shipped in tests/data/movingai must be solved optimally (the command exits 5 on a
 # mismatch). The two 512x512 mazes take over a minute each: label `slow`, run with `ctest -L slow`.
-set(_movingai "${RIDGELINE_SHARED_DIR}/benchmarks/movingai")
+set(_movingai "${PROJECT_SOURCE_DIR}/tests/data/movingai")
 foreach(map arena den312d ost003d brc202d maze512-1-0 maze512-8-0)
   add_test(NAME movingai_${map}
            COMMAND ridgeline movingai "${_movingai}/${map}.map" "${_movingai}/${map}.map.scen" --heuristic octile)
@@ -16,8 +16,7 @@ foreach(map arena den312d ost003d brc202d maze512-1-0 maze512-8-0)
   if(map MATCHES "^maze")
     list(APPEND _labels slow)
   endif()
-  set_tests_properties(movingai_${map} PROPERTIES LABELS "${_labels}"
-                       REQUIRED_FILES "${_movingai}/${map}.map;${_movingai}/${map}.map.scen")
+  set_tests_properties(movingai_${map} PROPERTIES LABELS "${_labels}")
 endforeach()
 
 
