@@ -45,6 +45,7 @@ std::pair<int, int> parse_shard(const std::string& text) {
 
 int run_check(const CheckOptions& o) {
   const auto [shard_index, shard_count] = parse_shard(o.shard);
+  const std::string junit_path = data_output_path(o.junit);
   const pipeline::Suite suite = value_or_exit(pipeline::load_suite(o.suite));
   const auto mine = pipeline::shard_indices(suite.cases.size(), shard_index, shard_count);
   if (o.list) {
@@ -104,7 +105,7 @@ int run_check(const CheckOptions& o) {
     passed += r.passed ? 1 : 0;
   }
   if (!o.junit.empty()) {
-    check_or_exit(write_file_atomically(o.junit, pipeline::junit_xml(suite, results)));
+    check_or_exit(write_file_atomically(junit_path, pipeline::junit_xml(suite, results)));
   }
   if (!o.quiet || passed != results.size()) {
     std::printf("\n%zu cases: %zu passed, %zu failed in %.1f s%s%s\n", results.size(), passed, results.size() - passed,
@@ -122,7 +123,7 @@ void register_check(CLI::App& app, Runner& run) {
   sub->add_option("--jobs,-j", o->jobs, "Cases run in parallel (default: the number of cores)")
       ->check(CLI::Range(1, 256));
   sub->add_option("--shard", o->shard, "Run the K-th of N equal parts of the suite (K/N, 1-based)");
-  sub->add_option("--junit", o->junit, "Write JUnit XML results to this file");
+  sub->add_option("--junit", o->junit, "Write JUnit XML results to this file (`-`: stdout)");
   sub->add_option("--out", o->out, "Write each case's run directory to DIR/<case>");
   sub->add_option("--timeout", o->timeout_s,
                   "Stop and fail a case after this many wall-clock seconds, unless its expect sets "

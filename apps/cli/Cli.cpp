@@ -3,7 +3,13 @@
 #include "cli/Limits.hpp"
 #include "ridgeline/render/ReplayRenderer.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <csignal>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <system_error>
 
@@ -79,6 +85,21 @@ std::vector<std::string> camera_names() {
     names.emplace_back(render::to_string(mode));
   }
   return names;
+}
+
+std::string data_output_path(const std::string& option) {
+  if (option != "-") {
+    return option;
+  }
+  static const int data_fd = [] {
+    std::fflush(stdout);
+    const int fd = ::fcntl(STDOUT_FILENO, F_DUPFD_CLOEXEC, 3);
+    if (fd < 0 || ::dup2(STDERR_FILENO, STDOUT_FILENO) < 0) {
+      throw CliError(kExitInternalError, std::string("cannot set stdout aside for `-`: ") + std::strerror(errno));
+    }
+    return fd;
+  }();
+  return "/proc/self/fd/" + std::to_string(data_fd);  // written in place (see AtomicFile)
 }
 
 void ensure_directory(const std::string& dir) {

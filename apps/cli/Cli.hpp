@@ -53,6 +53,9 @@ void check_or_exit(const Status& s);
 //! Creates `dir` and its parents if needed; throws CliError (bad input) naming it when that fails
 //! or when it exists and is not a directory.
 void ensure_directory(const std::string& dir);
+//! For a data output option (--json, --junit): `-` means stdout, which from then on carries only
+//! that data (the command's own text goes to stderr); returns the path to write, unchanged otherwise.
+std::string data_output_path(const std::string& option);
 //! The names --camera accepts (render::to_string of every render::CameraMode).
 std::vector<std::string> camera_names();
 

@@ -29,6 +29,7 @@ struct MovingAiOptions {
 
 int run_movingai(const MovingAiOptions& o) {
   InterruptGuard interrupt_guard;
+  const std::string json_path = data_output_path(o.json);
   check_file_size_or_exit(o.map, o.limits);
   check_file_size_or_exit(o.scenario, o.limits);
   const terrain::CostGrid grid = value_or_exit(terrain::load_movingai_map(o.map, o.limits.max_cells));
@@ -115,7 +116,7 @@ int run_movingai(const MovingAiOptions& o) {
     if (mismatches > 0) {
       j["worst"] = worst;
     }
-    check_or_exit(write_file_atomically(o.json, j.dump(2) + "\n"));
+    check_or_exit(write_file_atomically(json_path, j.dump(2) + "\n"));
   }
   // Mismatches are failures only for the optimal variant; the others are inadmissible by design.
   const bool optimal = o.search.algorithm == planning::Algorithm::kAStar;
@@ -130,7 +131,7 @@ void register_movingai(CLI::App& app, Runner& run) {
       "movingai", "Solve every problem of a Moving AI scenario file and compare with the optimal lengths");
   sub->add_option("map", o->map, "Moving AI .map file")->required()->check(CLI::ExistingFile);
   sub->add_option("scenario", o->scenario, "Moving AI .map.scen file")->required()->check(CLI::ExistingFile);
-  sub->add_option("--json", o->json, "Write the summary as JSON here");
+  sub->add_option("--json", o->json, "Write the summary as JSON here (`-`: stdout)");
   sub->add_option("--tolerance", o->tolerance, "Relative length tolerance for a match")->capture_default_str();
   add_search_options(*sub, o->search);
   add_limit_options(*sub, o->limits, kLimitCells | kLimitFileSize | kLimitPathCells);

@@ -68,6 +68,7 @@ int run_plan(const PlanOptions& o) {
   // SIGINT/SIGTERM stop the command between its steps (the search itself is bounded by
   // --max-expansions and --max-time); nothing is written once one arrived.
   InterruptGuard interrupt_guard;
+  const std::string json_path = data_output_path(o.json);
   const MapInput input = load_map_input(o.map, o.limits);
   InterruptGuard::throw_if_interrupted("plan");
   const terrain::CostGrid& original = input.cost;
@@ -107,7 +108,7 @@ int run_plan(const PlanOptions& o) {
   InterruptGuard::throw_if_interrupted("plan");
   if (!o.json.empty()) {
     const nlohmann::json j = plan_to_json(result, params, grid.geometry, pruned.get());
-    check_or_exit(write_file_atomically(o.json, j.dump(2) + "\n"));
+    check_or_exit(write_file_atomically(json_path, j.dump(2) + "\n"));
   }
   if (!o.image.empty()) {
     InterruptGuard::throw_if_interrupted("plan");
@@ -153,7 +154,7 @@ void register_plan(CLI::App& app, Runner& run) {
   sub->add_flag("--prune", o->prune, "Prune the path to its visible inflection points (the paper's Sec. 3.1(2))");
   sub->add_option("--robot-radius", o->robot_radius_m, "Inflate lethal cells by this radius first [m]")
       ->check(CLI::NonNegativeNumber);
-  sub->add_option("--json", o->json, "Write status, statistics and waypoints as JSON here");
+  sub->add_option("--json", o->json, "Write status, statistics and waypoints as JSON here (`-`: stdout)");
   sub->add_option("--image", o->image, "Write a PNG figure (expanded cells, path, pruned path) here");
   add_search_options(*sub, o->search);
   add_limit_options(*sub, o->limits,

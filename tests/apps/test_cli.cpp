@@ -21,6 +21,7 @@ namespace {
 
 using ridgeline::test::CommandResult;
 using ridgeline::test::run;
+using ridgeline::test::run_shell;
 
 class CliTest : public ::testing::Test {
  protected:
@@ -183,3 +184,46 @@ TEST_F(CliTest, BenchPaperPrintsTablesAndWritesFigures) {
 }
 
 }  // namespace
+
+// `-` is stdout for --json / --junit: stdout then holds only the JSON, the summary goes to stderr.
+TEST_F(CliTest, DashWritesTheJsonToStdoutAlone) {
+  const std::string map = write_map_server();
+  const std::string args = "plan --map " + map + " --cells --start 0,0 --goal 19,0 --json -";
+  const CommandResult r = run_shell(std::string(RIDGELINE_EXE) + " " + args + " 2>" + path("err.txt"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(r.output);  // nothing else on stdout
+  EXPECT_EQ(j["status"], "found");
+  std::ifstream err(path("err.txt"));
+  EXPECT_NE(std::string(std::istreambuf_iterator<char>(err), {}).find("status      found"), std::string::npos);
+  EXPECT_FALSE(fs::exists(path("-")));
+  // Also to stdout redirected to a file (written in place, not renamed over).
+  ASSERT_EQ(run_shell(std::string(RIDGELINE_EXE) + " " + args + " >" + path("out.json") + " 2>/dev/null").exit_code, 0);
+  std::ifstream out(path("out.json"));
+  EXPECT_EQ(nlohmann::json::parse(out)["status"], "found");
+}
+
+// In a private mount namespace with its own tmpfs /dev (never the real one): --json and --image
+// into /dev/null leave a character device, --json /dev/stdout prints and keeps the symlink.
+TEST_F(CliTest, SpecialFilesAreWrittenInPlaceNotReplaced) {
+  const std::string map = write_map_server();
+  const std::string exe = RIDGELINE_EXE;
+  const std::string plan = "\"" + exe + "\" plan --map " + map + " --cells --start 0,0 --goal 19,0";
+  write("m.map", "type octile\nheight 3\nwidth 4\nmap\n....\n.@@.\n....\n");
+  write("ok.scen", "version 1\n0\tm.map\t4\t3\t0\t0\t3\t2\t5\n");
+  const std::string script =
+      "mount -t tmpfs tmpfs /dev && mknod -m 666 /dev/null c 1 3 && ln -s /proc/self/fd/1 /dev/stdout && "
+      "echo private-dev-ready && " +
+      plan + " --json /dev/null --image /dev/null >" + path("log1") + " && test -c /dev/null && " + plan +
+      " --json /dev/stdout >" + path("stdout.json") + " && test -L /dev/stdout && \"" + exe + "\" movingai " +
+      path("m.map") + " " + path("ok.scen") + " --json /dev/null >" + path("log2") +
+      " && test -c /dev/null && ls -A /dev";
+  const CommandResult r = run_shell("unshare --mount --propagation private sh -c \"" + script + "\" 2>&1");
+  if (r.output.find("private-dev-ready") == std::string::npos) {
+    GTEST_SKIP() << "no private mount namespace with a tmpfs /dev here (unshare -m needs CAP_SYS_ADMIN): " << r.output;
+  }
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("null\nstdout\n"), std::string::npos) << r.output;  // nothing else in /dev
+  std::ifstream in(path("stdout.json"));
+  const std::string text(std::istreambuf_iterator<char>(in), {});
+  EXPECT_NE(text.find("\"status\": \"found\""), std::string::npos) << text;
+}

@@ -15,11 +15,10 @@ struct CommandResult {
   std::string output;  //!< stdout and stderr together
 };
 
-//! `ridgeline ARGS 2>&1`; ARGS is shell text, so quote paths that may hold spaces.
-inline CommandResult run(const std::string& args) {
-  const std::string cmd = std::string(RIDGELINE_EXE) + " " + args + " 2>&1";
+//! `sh -c COMMAND` with stdout and stderr read together (COMMAND is shell text, quote it as such).
+inline CommandResult run_shell(const std::string& command) {
   CommandResult r;
-  FILE* pipe = popen(cmd.c_str(), "r");
+  FILE* pipe = popen(command.c_str(), "r");
   if (pipe == nullptr) {
     return r;
   }
@@ -31,5 +30,8 @@ inline CommandResult run(const std::string& args) {
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
 }
+
+//! `ridgeline ARGS 2>&1`; ARGS is shell text, so quote paths that may hold spaces.
+inline CommandResult run(const std::string& args) { return run_shell(std::string(RIDGELINE_EXE) + " " + args + " 2>&1"); }
 
 }  // namespace ridgeline::test
