@@ -292,6 +292,9 @@ TEST(Suite, ErrorsNameTheFileKeyAndLine) {
       {"cases:\n  - scene: flat.yaml\n    seeds: [1]\n", "needs a scene with `terrain: generator:`"},
       {"cases:\n  - scene: missing.yaml\n", "missing.yaml: cannot open the scene file"},
       {"cases:\n  - scene: small.yaml\n  - scene: small.yaml\n", "case name 'small' is used twice"},
+      // Names that differ but map to one output folder would overwrite each other's results.
+      {"cases:\n  - {name: x/y, scene: small.yaml}\n  - {name: x_y, scene: small.yaml}\n  - {name: 'x:y', scene: small.yaml}\n",
+       "suite.yaml:2) and 'x_y' share the output folder 'x_y'"},
       {"cases: []\n", "`cases` must be a non-empty list"},
       {"cases:\n  - scene: small.yaml\n    routes: [{start: [1, 1]}]\n", "missing required key `cases[0].routes[0].goal`"},
   };
@@ -478,6 +481,10 @@ TEST(CheckCommand, ExitCodesTableAndJUnit) {
   const std::string bad = dir.file("bad.yaml", "cases:\n  - scene: small.yaml\n    expect: {speed: 1}\n");
   EXPECT_EQ(run_cli("check '" + bad + "'", &out), 3) << out;
   EXPECT_NE(out.find("bad.yaml:3: unknown key"), std::string::npos) << out;
+  const std::string clash = dir.file("clash.yaml", "cases:\n  - {name: x/y, scene: small.yaml}\n  - {name: 'x:y', scene: small.yaml}\n");
+  EXPECT_EQ(run_cli("check '" + clash + "' --out '" + (dir / "clash").string() + "'", &out), 3) << out;
+  EXPECT_NE(out.find("share the output folder 'x_y'"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(dir / "clash"));
 }
 
 TEST(RunCommand, WritesTheRunDirectoryAndRefusesBadScenes) {

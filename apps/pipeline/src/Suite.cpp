@@ -84,6 +84,19 @@ void parse_expect(Section s, Expectations& e) {
 
 std::string line_of(const std::string& file, const YAML::Node& n) { return file + ":" + std::to_string(n.Mark().line + 1); }
 
+// The case's folder below `check --out`: the name with every character other than letters, digits
+// and `-_.=` replaced by `_` (a name of dots only, which would leave the folder, too).
+std::string safe_dir_name(const std::string& name) {
+  std::string out;
+  for (char ch : name) {
+    out += (std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '_' || ch == '.' || ch == '=') ? ch : '_';
+  }
+  if (out.find_first_not_of('.') == std::string::npos) {
+    out.replace(0, out.size(), out.size(), '_');
+  }
+  return out;
+}
+
 Suite suite_from_yaml(const YAML::Node& root, const std::string& path) {
   Suite suite;
   suite.path = path;
@@ -112,6 +125,7 @@ Suite suite_from_yaml(const YAML::Node& root, const std::string& path) {
     s.fail(cases, "`cases` must be a non-empty list");
   }
   std::map<std::string, std::string> names;  // case name -> where it was defined
+  std::map<std::string, std::string> folders;  // safe_dir_name -> the case name that has it
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const std::string prefix = "cases[" + std::to_string(i) + "]";
     Section c(cases[i], prefix, path);
@@ -209,6 +223,11 @@ Suite suite_from_yaml(const YAML::Node& root, const std::string& path) {
         if (!fresh) {
           c.fail(cases[i], "case name '" + case_name + "' is used twice (first at " + it->second +
                                "); give the cases distinct `name`s");
+        } else if (const auto [f, new_folder] = folders.emplace(safe_dir_name(case_name), case_name); !new_folder) {
+          c.fail(cases[i], "case names '" + f->second + "' (" + names[f->second] + ") and '" + case_name +
+                               "' share the output folder '" + f->first +
+                               "' (characters other than letters, digits and -_.= become _); give the cases "
+                               "distinct `name`s");
         }
         suite.cases.push_back({case_name, where, std::move(*scene), expect});
       }
@@ -229,14 +248,6 @@ std::string fmt(double v, int decimals) {
 
 // The terrain key two cases share a ground map under: every terrain parameter.
 std::string ground_key(const Scene& scene) { return scene_parameters(scene)["terrain"].dump(); }
-
-std::string safe_dir_name(const std::string& name) {
-  std::string out;
-  for (char ch : name) {
-    out += (std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '_' || ch == '.' || ch == '=') ? ch : '_';
-  }
-  return out;
-}
 
 }  // namespace
 
