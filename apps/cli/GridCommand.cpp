@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -229,6 +230,16 @@ int run_grid(const GridOptions& o) {
     if (!o.no_png) {
       check_or_exit(terrain::write_png(base + ".png", draw_layer(g, *out.figure, elevation, out.style)));
       files.push_back(base + ".png");
+    }
+  }
+  // The directory describes this run alone: the layers of an earlier run in another format or with
+  // figures are removed (only the names written here; anything else stays).
+  for (const Output& out : outputs) {
+    for (const char* ext : {"tif", "asc", "png"}) {
+      const std::string path = o.out + "/" + out.name + "." + ext;
+      if (std::find(files.begin(), files.end(), path) == files.end()) {
+        std::remove(path.c_str());
+      }
     }
   }
   const double write_s = std::chrono::duration<double>(Clock::now() - t_write).count();

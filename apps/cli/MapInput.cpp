@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "cli/Cli.hpp"
+#include "ridgeline/pipeline/SceneRunner.hpp"
 #include "ridgeline/terrain/OccupancyMap.hpp"
 #include "ridgeline/terrain/TerrainIo.hpp"
 #include "ridgeline/terrain/TerrainPipeline.hpp"
@@ -15,11 +16,6 @@ namespace {
 bool is_directory(const std::string& path) {
   struct stat st {};
   return ::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
-}
-
-bool exists(const std::string& path) {
-  struct stat st {};
-  return ::stat(path.c_str(), &st) == 0;
 }
 
 std::string lower_extension(const std::string& path) {
@@ -35,49 +31,12 @@ std::string lower_extension(const std::string& path) {
   return ext;
 }
 
-// A directory written by `ridgeline grid`: cost.(tif|asc) (lethal -1, unknown nodata) and the
-// terrain layers beside it.
-MapInput load_grid_directory(const std::string& dir, const InputLimits& limits) {
-  std::string ext;
-  for (const char* e : {"tif", "asc"}) {
-    if (exists(dir + "/cost." + e)) {
-      ext = e;
-      break;
-    }
-  }
-  if (ext.empty()) {
-    throw CliError(kExitBadInput,
-                   dir + ": not a grid directory (no cost.tif or cost.asc; write one with `ridgeline grid`)");
-  }
-  terrain::Raster cost = value_or_exit(terrain::read_raster(dir + "/cost." + ext, limits.max_cells));
-  MapInput input;
-  input.cost.geometry = cost.geometry;
-  input.cost.cost = std::move(cost.values);
-  for (float& c : input.cost.cost) {
-    if (c < 0.0F) {
-      c = terrain::CostGrid::kLethal;
-    }
-  }
-  input.layers = terrain::LayeredGrid(input.cost.geometry);
-  for (const char* name : {"elevation", "slope", "roughness", "step", "gully"}) {
-    const std::string path = dir + "/" + name + "." + ext;
-    if (!exists(path)) {
-      continue;
-    }
-    terrain::Raster layer = value_or_exit(terrain::read_raster(path, limits.max_cells));
-    if (layer.geometry != input.cost.geometry) {
-      throw CliError(kExitBadInput, path + ": its geometry differs from cost." + ext);
-    }
-    input.layers.add(name, NAN) = std::move(layer.values);
-  }
-  return input;
-}
-
 }  // namespace
 
 MapInput load_map_input(const std::string& path, const InputLimits& limits) {
   if (is_directory(path)) {
-    return load_grid_directory(path, limits);
+    pipeline::GroundMap ground = value_or_exit(pipeline::load_grid_directory(path, limits.max_cells));
+    return {std::move(ground.cost), std::move(ground.layers)};
   }
   const std::string ext = lower_extension(path);
   if (ext == "yaml" || ext == "yml" || ext == "map") {

@@ -181,6 +181,10 @@ Status read_run_json(const std::string& path, RunData& run) {
     run.path_length_m = number_or(j, "path_length_m", 0.0);
     run.replan_count = static_cast<int>(number_or(j, "replans", 0.0));
     run.dt_s = number_or(j, "dt_s", 0.1);
+    if (j.contains("files")) {
+      run.files = j["files"].get<std::vector<std::string>>();
+      std::sort(run.files.begin(), run.files.end());
+    }
     if (j.contains("start")) {
       run.start_m = {j["start"][0].get<double>(), j["start"][1].get<double>()};
     }
@@ -364,7 +368,7 @@ Status read_grids(const std::string& dir, RunData& run) {
     run.cost.cost[i] = std::isnan(v) ? terrain::CostGrid::kUnknown : (v < 0.0F ? terrain::CostGrid::kLethal : v);
   }
   const std::string elevation_path = dir + "/grid/elevation.asc";
-  if (file_exists(elevation_path)) {
+  if (run.lists("grid/elevation.asc") && file_exists(elevation_path)) {
     Expected<terrain::Raster> elevation = terrain::read_esri_ascii(elevation_path);
     if (!elevation) {
       return elevation.error();
@@ -382,6 +386,10 @@ Status read_grids(const std::string& dir, RunData& run) {
 }
 
 }  // namespace
+
+bool RunData::lists(const std::string& relative) const {
+  return files.empty() || std::binary_search(files.begin(), files.end(), relative);
+}
 
 const PlanRecord& RunData::plan_at(double t_s) const {
   std::size_t best = 0;

@@ -3,10 +3,12 @@
 // `run`, `demo` and `check` commands.
 #include <gtest/gtest.h>
 #include <fcntl.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -14,7 +16,9 @@
 #include <fstream>
 #include <iterator>
 #include <set>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "ridgeline/pipeline/Scene.hpp"
 #include "ridgeline/pipeline/SceneRunner.hpp"
@@ -554,4 +558,131 @@ TEST(RunCommand, SigintStopsTheRunAndLeavesNothingThatLooksComplete) {
     ++entries;
   }
   EXPECT_EQ(entries, 0U);
+}
+
+namespace {
+
+// The first 8 characters of the boot id and this process's start time (/proc/self/stat field 22),
+// as a staging folder's name holds them.
+std::string boot_id8() { return read_all("/proc/sys/kernel/random/boot_id").substr(0, 8); }
+std::string own_start_time() {
+  const std::string stat = read_all("/proc/self/stat");
+  std::istringstream fields(stat.substr(stat.rfind(')') + 2));
+  std::string field;
+  for (int i = 3; i <= 22; ++i) {
+    fields >> field;
+  }
+  return field;
+}
+
+// A SceneRunner of kSmallScene with its paths relative to `dir`.
+pl::SceneRunner small_runner(const TempDir& dir) {
+  auto scene = pl::parse_scene(kSmallScene, "small.yaml", dir.path().string());
+  EXPECT_TRUE(scene) << scene.error().message;
+  return pl::SceneRunner(std::move(*scene));
+}
+
+}  // namespace
+
+// A rerun replaces only the files a run writes and removes the ones it no longer writes (a
+// --no-render rerun: summary.png, frames/); the user's files in grid/ and frames/ stay, and
+// run.json lists exactly the run's files, which is what the report shows.
+TEST(SceneRunner, ARerunReplacesOnlyItsOwnFilesAndRemovesItsStaleOnes) {
+  TempDir dir;
+  pl::SceneRunner runner = small_runner(dir);
+  pl::RunOptions options;
+  options.out_dir = (dir / "run").string();
+  ASSERT_TRUE(runner.run(options));
+  ASSERT_TRUE(fs::exists(dir / "run/summary.png"));
+  ASSERT_TRUE(fs::exists(dir / "run/frames/top/frame_000000.png"));
+  for (const char* mine : {"notes.txt", "grid/notes.txt", "frames/notes.txt", "frames/top/notes.txt"}) {
+    dir.file("run/" + std::string(mine), "mine");
+  }
+  options.render = false;
+  ASSERT_TRUE(runner.run(options));
+  for (const char* mine : {"notes.txt", "grid/notes.txt", "frames/notes.txt", "frames/top/notes.txt"}) {
+    EXPECT_EQ(read_all(dir / "run" / mine), "mine") << mine;
+  }
+  EXPECT_FALSE(fs::exists(dir / "run/summary.png"));
+  EXPECT_FALSE(fs::exists(dir / "run/frames/top/frame_000000.png"));
+  EXPECT_FALSE(fs::exists(dir / "run/frames/top/frames.csv"));
+  EXPECT_TRUE(fs::exists(dir / "run/grid/cost.asc"));
+  const auto run = nlohmann::json::parse(read_all(dir / "run/run.json"));
+  ASSERT_TRUE(run.contains("files"));
+  const auto files = run["files"].get<std::vector<std::string>>();
+  for (const char* f : {"run.json", "trajectory.csv", "grid/cost.asc", "run.png", "report.html"}) {
+    EXPECT_NE(std::find(files.begin(), files.end(), f), files.end()) << f;
+  }
+  for (const std::string& f : files) {
+    EXPECT_TRUE(fs::exists(dir / "run" / f)) << f;
+    EXPECT_EQ(f.find("summary.png"), std::string::npos);
+    EXPECT_EQ(f.find("frames/"), std::string::npos);
+  }
+  // A summary.png put back by hand is not the run's: the report leaves it out.
+  fs::copy_file(dir / "run/run.png", dir / "run/summary.png");
+  ASSERT_EQ(run_cli("report '" + (dir / "run").string() + "'"), 0);
+  EXPECT_EQ(read_all(dir / "run/report.html").find("summary.png"), std::string::npos);
+}
+
+// A run directory over the scene's own inputs (its map is that directory's grid/) is refused
+// before anything is written, naming the input.
+TEST(RunCommand, RefusesAnOutThatWouldOverwriteTheScenesInputs) {
+  TempDir dir;
+  const std::string small = dir.file("small.yaml", kSmallScene);
+  std::string out;
+  ASSERT_EQ(run_cli("run '" + small + "' --out '" + (dir / "r").string() + "' --no-render --quiet", &out), 0) << out;
+  dir.file("r/grid/notes.txt", "mine");
+  const std::string cost_before = read_all(dir / "r/grid/cost.asc");
+  const std::string on_grid = dir.file("on_grid.yaml", "map: r/grid\nstart: [3, 3]\ngoal: [20, 20]\n");
+  EXPECT_EQ(run_cli("run '" + on_grid + "' --out '" + (dir / "r").string() + "' --quiet", &out), 3) << out;
+  EXPECT_NE(out.find("would overwrite the scene's map or terrain file " + (dir / "r/grid").string()), std::string::npos)
+      << out;
+  EXPECT_EQ(read_all(dir / "r/grid/cost.asc"), cost_before);
+  EXPECT_EQ(read_all(dir / "r/grid/notes.txt"), "mine");
+  // The same map into another directory runs; so does an elevation grid the run does not write.
+  EXPECT_EQ(run_cli("run '" + on_grid + "' --out '" + (dir / "other").string() + "' --no-render --quiet", &out), 0)
+      << out;
+  const std::string on_file =
+      dir.file("on_file.yaml", "map: other/grid/cost.asc\nstart: [3, 3]\ngoal: [20, 20]\n");
+  EXPECT_EQ(run_cli("run '" + on_file + "' --out '" + (dir / "other").string() + "' --quiet", &out), 3) << out;
+}
+
+// Staging folders of dead runs (SIGKILL, OOM) are removed by the next run into the directory;
+// those of live processes stay.
+TEST(SceneRunner, ANewRunRemovesTheStagingFoldersOfDeadRuns) {
+  TempDir dir;
+  const std::string prefix = "run/.ridgeline-partial-";
+  const std::string boot = boot_id8();
+  const std::vector<std::string> dead = {
+      prefix + boot + "-999999999-123-0",                                   // no such pid
+      prefix + boot + "-" + std::to_string(::getpid()) + "-1-0",            // this pid, another start time
+      prefix + "zzzzzzzz-" + std::to_string(::getpid()) + "-" + own_start_time() + "-0",  // another boot
+      prefix + "999999999-4",                                               // old name, no such pid
+  };
+  const std::vector<std::string> alive = {
+      prefix + boot + "-" + std::to_string(::getpid()) + "-" + own_start_time() + "-99",  // this process
+      prefix + boot + "-999999999-123-1",  // locked: its owner lives (in another pid namespace, say)
+      prefix + "something-else",
+  };
+  for (const auto& d : dead) {
+    dir.file(d + "/trajectory.csv", "t\n");
+  }
+  for (const auto& a : alive) {
+    dir.file(a + "/trajectory.csv", "t\n");
+  }
+  const int lock = ::open((dir / alive[1]).c_str(), O_RDONLY | O_DIRECTORY);
+  ASSERT_GE(lock, 0);
+  ASSERT_EQ(::flock(lock, LOCK_EX | LOCK_NB), 0);
+  pl::SceneRunner runner = small_runner(dir);
+  pl::RunOptions options;
+  options.out_dir = (dir / "run").string();
+  options.render = false;
+  ASSERT_TRUE(runner.run(options));
+  ::close(lock);
+  for (const auto& d : dead) {
+    EXPECT_FALSE(fs::exists(dir / d)) << d;
+  }
+  for (const auto& a : alive) {
+    EXPECT_TRUE(fs::exists(dir / a)) << a;
+  }
 }

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 
 #include "cli/Cli.hpp"
@@ -175,4 +176,32 @@ TEST(TerrainCli, OctreeRouteKeepsTheGroundUnderABridge) {
   // clearance), so both agree here; the OcTree route matters for overhangs the cloud samples only.
   const rt::Index under_p = zp->geometry.cell_at(rt::Position(5.0, 2.0));
   EXPECT_NEAR(zp->values[zp->geometry.linear(under_p)], 0.05, 0.06);
+}
+
+// A grid directory describes one run: `grid --format asc` over an earlier .tif grid removes the
+// .tif layers and figures it does not rewrite (the user's files stay), and `plan --map DIR`
+// reads only the files summary.json lists, even when an old cost.tif is put back.
+TEST(TerrainCli, ARegridLeavesNoStaleLayersAndReadersTakeTheListedFiles) {
+  const std::string dem = temp("dem.asc");
+  ASSERT_EQ(run("terrain-gen --seed 5 --size 30 --cell 1 --out " + dem), 0);
+  const std::string out = temp("grid");
+  const std::string fine = temp("fine");
+  std::filesystem::remove_all(out);
+  ASSERT_EQ(run("grid --input " + dem + " --out " + fine + " --format tif --no-png --quiet --cell 0.5"), 0);
+  ASSERT_EQ(run("grid --input " + dem + " --out " + out + " --format tif --quiet --cell 0.5"), 0);
+  std::ofstream(out + "/notes.txt") << "mine";
+  ASSERT_EQ(run("grid --input " + dem + " --out " + out + " --format asc --no-png --quiet"), 0);
+  for (const char* name : {"elevation", "slope", "roughness", "step", "gully", "cost"}) {
+    EXPECT_TRUE(exists(out + "/" + name + ".asc")) << name;
+    EXPECT_FALSE(exists(out + "/" + name + ".tif")) << name;
+    EXPECT_FALSE(exists(out + "/" + name + ".png")) << name;
+  }
+  EXPECT_TRUE(exists(out + "/notes.txt"));
+  std::filesystem::copy_file(fine + "/cost.tif", out + "/cost.tif");  // 59x59, not this run's 30x30
+  const rc::MapInput input = rc::load_map_input(out);
+  EXPECT_EQ(input.cost.geometry.width, 30);
+  EXPECT_TRUE(input.layers.has("elevation"));
+  // Without a list (a directory from an older ridgeline), what is there counts, .tif first.
+  std::filesystem::remove(out + "/summary.json");
+  EXPECT_GT(rc::load_map_input(out).cost.geometry.width, 30);
 }

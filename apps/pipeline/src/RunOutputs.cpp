@@ -3,8 +3,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cctype>
 #include <cstdio>
+#include <filesystem>
 
+#include "Names.hpp"
 #include "ridgeline/render/Canvas.hpp"
 #include "ridgeline/render/GridFigure.hpp"
 
@@ -103,6 +106,48 @@ nlohmann::json plan_json(const planning::SimulationResult& r) {
   }
   j["replans"] = replans;
   return j;
+}
+
+namespace {
+bool is_camera_folder(const std::string& name) {
+  const auto& cameras = names::cameras();
+  return std::any_of(cameras.begin(), cameras.end(), [&](const auto& kv) { return name == kv.first; });
+}
+
+// frame_000123.png
+bool is_frame_name(const std::string& name) {
+  return name.size() > 10 && name.rfind("frame_", 0) == 0 && name.compare(name.size() - 4, 4, ".png") == 0 &&
+         std::all_of(name.begin() + 6, name.end() - 4, [](unsigned char c) { return std::isdigit(c) != 0; });
+}
+}  // namespace
+
+bool is_run_output_folder(const std::string& relative) {
+  const std::filesystem::path p = std::filesystem::path(relative).lexically_normal();
+  const std::string parent = p.parent_path().string();
+  return p == "grid" || p == "frames" || (parent == "frames" && is_camera_folder(p.filename().string()));
+}
+
+bool is_run_output(const std::string& relative) {
+  const std::filesystem::path p = std::filesystem::path(relative).lexically_normal();
+  const std::string name = p.filename().string();
+  const std::string parent = p.parent_path().string();
+  if (parent.empty()) {
+    for (const char* top : {"trajectory.csv", "obstacles.csv", "events.json", "plan.json", "run.json", "run.png",
+                            "summary.png", "report.html"}) {
+      if (name == top) {
+        return true;
+      }
+    }
+    return false;
+  }
+  if (parent == "grid") {
+    const std::string stem = p.stem().string();
+    const std::string ext = p.extension().string();
+    return (ext == ".asc" || ext == ".png") && (stem == "cost" || stem == "elevation" || stem == "slope" ||
+                                                stem == "roughness" || stem == "step" || stem == "gully");
+  }
+  return is_run_output_folder(parent) && parent != "grid" && parent != "frames" &&
+         (name == "frames.csv" || is_frame_name(name));
 }
 
 terrain::Raster cost_raster(const terrain::CostGrid& grid) {

@@ -25,6 +25,12 @@ nlohmann::json plan_json(const planning::SimulationResult& r);
 terrain::Raster cost_raster(const terrain::CostGrid& grid);
 //! run.png: the run from above on the cost grid (plans, driven path, obstacle tracks, events).
 terrain::Image run_figure(const Scene& scene, const terrain::CostGrid& grid, const planning::SimulationResult& r);
+//! True for the paths (relative to the run directory) of the files a run writes, whatever the run:
+//! trajectory.csv, run.json, summary.png, grid/<layer>.{asc,png}, frames/<camera>/frame_N.png ...
+//! Only these are replaced or removed in a run directory; anything else there is the user's.
+bool is_run_output(const std::string& relative);
+//! True for the folders a run writes into: grid, frames, frames/<camera>.
+bool is_run_output_folder(const std::string& relative);
 //! Every parameter of the scene, nested by section, with the names a scene file uses.
 nlohmann::json scene_parameters(const Scene& scene);
 

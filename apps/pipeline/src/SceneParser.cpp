@@ -258,7 +258,8 @@ void parse_terrain(Section s, TerrainSource& t, const std::string& base_dir) {
   }
   std::string vehicle_file;
   if (s.text("vehicle", vehicle_file)) {
-    Expected<terrain::TraversabilityParams> v = load_vehicle_file(yaml::resolve_path(base_dir, vehicle_file));
+    t.vehicle_path = yaml::resolve_path(base_dir, vehicle_file);
+    Expected<terrain::TraversabilityParams> v = load_vehicle_file(t.vehicle_path);
     if (!v) {
       s.fail(s.node()["vehicle"], v.error().message);
     }

@@ -1,11 +1,20 @@
 #include "ridgeline/pipeline/SceneRunner.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <optional>
+#include <set>
 #include <sstream>
 #include <system_error>
 
@@ -30,20 +39,46 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-// A directory written by `ridgeline grid`: cost.(tif|asc) (lethal -1, unknown nodata) and the
-// terrain layers beside it.
-Expected<GroundMap> load_grid_directory(const std::string& dir) {
+// The file names a grid directory's summary.json lists under `files` (as written, paths of the
+// directory's files), or nothing when it has no summary.json or no list (older directories).
+std::optional<std::set<std::string>> listed_grid_files(const std::string& dir) {
+  std::ifstream in(dir + "/summary.json");
+  if (!in) {
+    return std::nullopt;
+  }
+  const nlohmann::json summary = nlohmann::json::parse(in, nullptr, false);
+  if (!summary.is_object() || !summary.contains("files") || !summary["files"].is_array()) {
+    return std::nullopt;
+  }
+  std::set<std::string> names;
+  for (const auto& f : summary["files"]) {
+    if (f.is_string()) {
+      names.insert(fs::path(f.get<std::string>()).filename().string());
+    }
+  }
+  return names;
+}
+
+}  // namespace
+
+Expected<GroundMap> load_grid_directory(const std::string& dir, std::size_t max_cells) {
+  const std::optional<std::set<std::string>> listed = listed_grid_files(dir);
+  auto present = [&](const std::string& name) {
+    return (!listed || listed->count(name) > 0) && fs::exists(dir + "/" + name);
+  };
   std::string ext;
   for (const char* e : {"tif", "asc"}) {
-    if (fs::exists(dir + "/cost." + e)) {
+    if (present(std::string("cost.") + e)) {
       ext = e;
       break;
     }
   }
   if (ext.empty()) {
-    return Error{ErrorCode::kIo, dir + ": not a grid directory (no cost.tif or cost.asc; write one with `ridgeline grid`)"};
+    return Error{ErrorCode::kIo, dir + ": not a grid directory (no cost.tif or cost.asc" +
+                                     std::string(listed ? " listed in its summary.json" : "") +
+                                     "; write one with `ridgeline grid`)"};
   }
-  Expected<terrain::Raster> cost = terrain::read_raster(dir + "/cost." + ext);
+  Expected<terrain::Raster> cost = terrain::read_raster(dir + "/cost." + ext, max_cells);
   if (!cost) {
     return cost.error();
   }
@@ -59,10 +94,10 @@ Expected<GroundMap> load_grid_directory(const std::string& dir) {
   ground.layers = terrain::LayeredGrid(ground.cost.geometry);
   for (const char* name : {"elevation", "slope", "roughness", "step", "gully"}) {
     const std::string path = dir + "/" + name + "." + ext;
-    if (!fs::exists(path)) {
+    if (!present(std::string(name) + "." + ext)) {
       continue;
     }
-    Expected<terrain::Raster> layer = terrain::read_raster(path);
+    Expected<terrain::Raster> layer = terrain::read_raster(path, max_cells);
     if (!layer) {
       return layer.error();
     }
@@ -74,6 +109,8 @@ Expected<GroundMap> load_grid_directory(const std::string& dir) {
   ground.input_samples = ground.cost.cost.size();
   return ground;
 }
+
+namespace {
 
 Status add_layer(GroundMap& ground, const std::string& path, const char* name, const std::string& map_path) {
   if (path.empty()) {
@@ -135,17 +172,84 @@ double max_along_route(const GroundMap& ground, const char* layer, const plannin
   return worst;
 }
 
-// The hidden folder a run is staged in, removed unless committed.
+constexpr const char* kStagingPrefix = ".ridgeline-partial-";
+
+// The first 8 characters of the kernel's boot id ("" when unknown).
+std::string boot_id() {
+  std::ifstream in("/proc/sys/kernel/random/boot_id");
+  std::string id;
+  std::getline(in, id);
+  return id.substr(0, std::min<std::size_t>(8, id.size()));
+}
+
+// The start time of process `pid` in clock ticks since boot (field 22 of /proc/PID/stat), or ""
+// when there is no such process.
+std::string start_time(long pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string stat;
+  std::getline(in, stat);
+  const std::size_t comm_end = stat.rfind(')');  // the command name may hold spaces
+  if (comm_end == std::string::npos) {
+    return "";
+  }
+  std::istringstream fields(stat.substr(comm_end + 2));
+  std::string field;
+  for (int i = 3; i <= 22 && fields >> field; ++i) {
+  }
+  return field;
+}
+
+// The staging folder names the process that owns it (boot, pid, start time) and that process holds
+// flock() on it while alive. A folder is its owner's leftover when the lock is free and its owner is
+// gone: another boot, no such pid, or a pid reused by a later process. Old names
+// (.ridgeline-partial-PID-N) count as dead when their pid is gone.
+bool owner_is_gone(const fs::path& folder) {
+  const std::string name = folder.filename().string().substr(std::strlen(kStagingPrefix));
+  const int fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) {
+    return false;
+  }
+  const bool unlocked = ::flock(fd, LOCK_EX | LOCK_NB) == 0;
+  ::close(fd);
+  if (!unlocked) {
+    return false;
+  }
+  std::vector<std::string> parts;
+  std::istringstream in(name);
+  for (std::string part; std::getline(in, part, '-');) {
+    parts.push_back(part);
+  }
+  char* end = nullptr;
+  if (parts.size() == 2) {
+    const long pid = std::strtol(parts[0].c_str(), &end, 10);
+    return *end == '\0' && pid > 0 && start_time(pid).empty();
+  }
+  if (parts.size() != 4) {
+    return false;  // not a name ridgeline makes: leave it
+  }
+  const long pid = std::strtol(parts[1].c_str(), &end, 10);
+  if (*end != '\0' || pid <= 0) {
+    return false;
+  }
+  return parts[0] != boot_id() || start_time(pid) != parts[2];
+}
+
+// The hidden folder a run is staged in (`.ridgeline-partial-BOOT-PID-START-N`, locked while the
+// run lives), removed unless committed. Creating one removes the folders of dead runs.
 class Staging {
  public:
   explicit Staging(const std::string& out_dir) : out_(out_dir) {
     static std::atomic<int> counter{0};
-    dir_ = out_ / (".ridgeline-partial-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
+    dir_ = out_ / (kStagingPrefix + boot_id() + "-" + std::to_string(::getpid()) + "-" + start_time(::getpid()) +
+                   "-" + std::to_string(counter++));
   }
   ~Staging() {
     if (!committed_) {
       std::error_code ec;
       fs::remove_all(dir_, ec);
+    }
+    if (lock_fd_ >= 0) {
+      ::close(lock_fd_);
     }
   }
   Staging(const Staging&) = delete;
@@ -158,26 +262,56 @@ class Staging {
       return Error{ErrorCode::kIo, out_.string() + ": cannot create the run directory" +
                                        (ec ? ": " + ec.message() : std::string(": not a directory"))};
     }
+    remove_dead_stagings();
     fs::create_directories(dir_ / "grid", ec);
     if (ec) {
       return Error{ErrorCode::kIo, dir_.string() + ": cannot create: " + ec.message()};
+    }
+    lock_fd_ = ::open(dir_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (lock_fd_ < 0 || ::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
+      return Error{ErrorCode::kIo, dir_.string() + ": cannot lock the staging folder: " + std::strerror(errno)};
     }
     return {};
   }
   std::string path(const std::string& relative) const { return (dir_ / relative).string(); }
   const fs::path& dir() const { return dir_; }
 
-  //! Moves every staged entry into the run directory, replacing what a previous run left there.
-  Status commit() {
+  //! The staged files, relative to the staging folder, sorted.
+  std::vector<std::string> files() const {
+    std::vector<std::string> files;
     std::error_code ec;
-    for (const auto& entry : fs::directory_iterator(dir_, ec)) {
-      const fs::path target = out_ / entry.path().filename();
-      if (fs::exists(target)) {
-        fs::remove_all(target, ec);
+    for (auto it = fs::recursive_directory_iterator(dir_, ec); !ec && it != fs::recursive_directory_iterator();
+         it.increment(ec)) {
+      if (it->is_regular_file(ec)) {
+        files.push_back(it->path().lexically_relative(dir_).generic_string());
       }
-      fs::rename(entry.path(), target, ec);
-      if (ec) {
-        return Error{ErrorCode::kIo, target.string() + ": cannot move the run's output into place: " + ec.message()};
+    }
+    std::sort(files.begin(), files.end());
+    return files;
+  }
+
+  //! Moves every staged file into the run directory, replacing only the files of the same names,
+  //! and removes the run files (is_run_output) of a previous run that this one did not write. The
+  //! old run.json goes first and the new one comes last, so the directory never looks complete
+  //! while it holds parts of two runs.
+  Status commit() {
+    const std::vector<std::string> staged = files();
+    std::error_code ec;
+    fs::remove(out_ / "run.json", ec);
+    for (int pass = 0; pass < 2; ++pass) {
+      for (const std::string& relative : staged) {
+        if ((relative == "run.json") != (pass == 1)) {
+          continue;
+        }
+        const fs::path target = out_ / relative;
+        fs::create_directories(target.parent_path(), ec);
+        fs::rename(dir_ / relative, target, ec);
+        if (ec) {
+          return Error{ErrorCode::kIo, target.string() + ": cannot move the run's output into place: " + ec.message()};
+        }
+      }
+      if (pass == 0) {
+        remove_stale(staged);
       }
     }
     committed_ = true;
@@ -186,10 +320,76 @@ class Staging {
   }
 
  private:
+  void remove_dead_stagings() const {
+    std::error_code ec;
+    std::vector<fs::path> dead;
+    for (const auto& entry : fs::directory_iterator(out_, ec)) {
+      if (entry.path().filename().string().rfind(kStagingPrefix, 0) == 0 && entry.is_directory(ec) &&
+          owner_is_gone(entry.path())) {
+        dead.push_back(entry.path());
+      }
+    }
+    for (const fs::path& folder : dead) {
+      fs::remove_all(folder, ec);
+    }
+  }
+
+  // Removes the run files of out_ not in `written` (and run folders left empty); nothing else.
+  void remove_stale(const std::vector<std::string>& written) const {
+    std::error_code ec;
+    std::vector<fs::path> stale;
+    std::vector<fs::path> folders;
+    for (auto it = fs::recursive_directory_iterator(out_, ec); !ec && it != fs::recursive_directory_iterator();
+         it.increment(ec)) {
+      const std::string relative = it->path().lexically_relative(out_).generic_string();
+      if (it->is_directory(ec) && !it->is_symlink(ec)) {
+        if (is_run_output_folder(relative)) {
+          folders.push_back(it->path());
+        } else {
+          it.disable_recursion_pending();  // the staging folders and the user's own
+        }
+      } else if (is_run_output(relative) && !std::binary_search(written.begin(), written.end(), relative)) {
+        stale.push_back(it->path());
+      }
+    }
+    for (const fs::path& file : stale) {
+      fs::remove(file, ec);
+    }
+    for (auto it = folders.rbegin(); it != folders.rend(); ++it) {
+      if (fs::is_empty(*it, ec)) {
+        fs::remove(*it, ec);
+      }
+    }
+  }
+
   fs::path out_;
   fs::path dir_;
+  int lock_fd_{-1};
   bool committed_{false};
 };
+
+// An Error when writing the run directory `out_dir` would replace or remove one of the scene's
+// inputs: a file of a run's own names there, or a grid directory the run writes into.
+Status check_inputs_outside_outputs(const Scene& scene, const std::string& out_dir) {
+  std::error_code ec;
+  const fs::path out = fs::weakly_canonical(out_dir, ec);
+  const std::vector<std::pair<std::string, const char*>> inputs = {
+      {scene.path, "scene file"},          {scene.terrain.path, "map or terrain file"},
+      {scene.terrain.elevation_path, "elevation grid"}, {scene.terrain.slope_path, "slope grid"},
+      {scene.terrain.vehicle_path, "vehicle file"},     {scene.render.vehicle_model, "vehicle model"}};
+  for (const auto& [input, what] : inputs) {
+    if (input.empty()) {
+      continue;
+    }
+    const std::string relative = fs::weakly_canonical(input, ec).lexically_relative(out).generic_string();
+    if (!relative.empty() && relative.rfind("..", 0) != 0 &&
+        (is_run_output(relative) || is_run_output_folder(relative))) {
+      return Error{ErrorCode::kParse, out_dir + ": the run directory would overwrite the scene's " + what + " " +
+                                          input + "; choose another output directory"};
+    }
+  }
+  return {};
+}
 
 nlohmann::json run_json(const Scene& scene, const GroundMap& ground, const RunOutcome& outcome) {
   const auto& r = outcome.result;
@@ -376,6 +576,11 @@ Expected<RunOutcome> SceneRunner::run(const RunOptions& options) {
   const Error cancelled_error{ErrorCode::kCancelled, who + ": interrupted"};
   const Error deadline_error{ErrorCode::kLimitExceeded, who + ": stopped at its wall-time limit", "wall_time"};
   auto stop_error = [&] { return past_deadline ? deadline_error : cancelled_error; };
+  if (!options.out_dir.empty()) {
+    if (Status s = check_inputs_outside_outputs(scene_, options.out_dir); !s) {
+      return s.error();
+    }
+  }
   RunOutcome outcome;
   if (!ground_) {
     const auto t0 = Clock::now();
@@ -581,8 +786,17 @@ Expected<RunOutcome> SceneRunner::run(const RunOptions& options) {
   if (cancelled()) {
     return stop_error();
   }
-  if (Status s = write_file_atomically(stage.path("run.json"), run_json(scene_, *ground_, outcome).dump(2) + "\n");
-      !s) {
+  // The final run.json lists every file of the run: readers take those and ignore anything else.
+  nlohmann::json final_json = run_json(scene_, *ground_, outcome);
+  std::vector<std::string> files = stage.files();
+  files.push_back("run.json");
+  if (options.report) {
+    files.push_back("report.html");
+  }
+  std::sort(files.begin(), files.end());
+  files.erase(std::unique(files.begin(), files.end()), files.end());
+  final_json["files"] = files;
+  if (Status s = write_file_atomically(stage.path("run.json"), final_json.dump(2) + "\n"); !s) {
     return s.error();
   }
   if (options.report) {

@@ -11,7 +11,9 @@
 #include <fstream>
 #include <map>
 #include <optional>
+#include <set>
 #include <sstream>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -231,8 +233,32 @@ std::string figure(const fs::path& path, const std::string& caption, const std::
          base64_encode(bytes) + "\"><figcaption>" + escape_markup(caption) + "</figcaption></figure>\n";
 }
 
+// The files of the run by run.json `files`; without the list (older runs) every file present counts.
+struct RunFiles {
+  fs::path dir;
+  std::optional<std::set<std::string>> listed;
+
+  bool has(const fs::path& path) const {
+    return (!listed || listed->count(path.lexically_relative(dir).generic_string()) > 0) && file_exists(path);
+  }
+};
+
+RunFiles run_files(const fs::path& dir, const Json& run) {
+  RunFiles files{dir, std::nullopt};
+  const auto it = run.find("files");
+  if (it != run.end() && it->is_array()) {
+    files.listed.emplace();
+    for (const Json& f : *it) {
+      if (f.is_string()) {
+        files.listed->insert(f.get<std::string>());
+      }
+    }
+  }
+  return files;
+}
+
 // frames/frame_*.png in frame order (by the number in the name, then by name).
-std::vector<fs::path> frame_files(const fs::path& frames_dir) {
+std::vector<fs::path> frame_files(const fs::path& frames_dir, const RunFiles& files) {
   std::vector<std::pair<long long, fs::path>> frames;
   std::error_code ec;
   if (!fs::is_directory(frames_dir, ec)) {
@@ -247,7 +273,9 @@ std::vector<fs::path> frame_files(const fs::path& frames_dir) {
           std::all_of(digits.begin(), digits.end(), [](unsigned char c) { return std::isdigit(c); })) {
         number = std::stoll(digits.substr(0, 18));
       }
-      frames.emplace_back(number, entry.path());
+      if (files.has(entry.path())) {
+        frames.emplace_back(number, entry.path());
+      }
     }
   }
   std::sort(frames.begin(), frames.end());
@@ -258,14 +286,14 @@ std::vector<fs::path> frame_files(const fs::path& frames_dir) {
   return paths;
 }
 
-std::vector<fs::path> grid_images(const fs::path& grid_dir) {
+std::vector<fs::path> grid_images(const fs::path& grid_dir, const RunFiles& files) {
   std::vector<fs::path> images;
   std::error_code ec;
   if (!fs::is_directory(grid_dir, ec)) {
     return images;
   }
   for (const auto& entry : fs::directory_iterator(grid_dir, ec)) {
-    if (entry.path().extension() == ".png" && entry.is_regular_file(ec)) {
+    if (entry.path().extension() == ".png" && entry.is_regular_file(ec) && files.has(entry.path())) {
       images.push_back(entry.path());
     }
   }
@@ -273,13 +301,13 @@ std::vector<fs::path> grid_images(const fs::path& grid_dir) {
   return images;
 }
 
-void images_section(const fs::path& dir, const ReportParams& params, Page& page) {
+void images_section(const fs::path& dir, const RunFiles& files, const ReportParams& params, Page& page) {
   std::string overview;
   for (const auto& [file, caption] : std::vector<std::pair<std::string, std::string>>{
            {"summary.png", "overview (summary.png)"},
            {"run.png", "route, obstacles and clearance (run.png)"},
            {"frames/summary.png", "rendered summary (frames/summary.png)"}}) {
-    if (file_exists(dir / file)) {
+    if (files.has(dir / file)) {
       overview += figure(dir / file, caption, "half", params, page);
     }
   }
@@ -298,7 +326,7 @@ void images_section(const fs::path& dir, const ReportParams& params, Page& page)
   }
   std::string frames;
   for (const fs::path& frame_dir : frame_dirs) {
-    const std::vector<fs::path> all_frames = frame_files(frame_dir);
+    const std::vector<fs::path> all_frames = frame_files(frame_dir, files);
     if (all_frames.empty()) {
       continue;
     }
@@ -318,7 +346,7 @@ void images_section(const fs::path& dir, const ReportParams& params, Page& page)
     }
   }
   std::string grids;
-  for (const fs::path& image : grid_images(dir / "grid")) {
+  for (const fs::path& image : grid_images(dir / "grid", files)) {
     grids += figure(image, "grid/" + image.filename().string(), "half", params, page);
   }
   if (overview.empty() && frames.empty() && grids.empty()) {
@@ -341,7 +369,7 @@ void metrics_section(const Json& run, Page& page) {
   std::string rows;
   for (auto it = run.begin(); it != run.end(); ++it) {
     const Json& v = it.value();
-    if (!is_scalar(v) && !(v.is_array() && v.size() <= 4 && std::all_of(v.begin(), v.end(), is_scalar))) {
+    if (it.key() == "files" || (!is_scalar(v) && !(v.is_array() && v.size() <= 4 && std::all_of(v.begin(), v.end(), is_scalar)))) {
       continue;
     }
     rows += "<tr><td class=\"key\">" + escape_markup(it.key()) + "</td><td" + cell_class(v) + ">" +
@@ -648,7 +676,7 @@ Expected<std::string> build_run_report(const std::string& run_dir, const ReportP
   Page page;
   std::string title;
   page.body += header(dir, run, title);
-  images_section(dir, params, page);
+  images_section(dir, run_files(dir, run), params, page);
   metrics_section(run, page);
   Expected<std::optional<Json>> events = read_events(dir);
   if (!events) {

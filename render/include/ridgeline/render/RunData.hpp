@@ -77,6 +77,12 @@ struct RunData {
   Eigen::Vector2d goal_m{0.0, 0.0};
   VehicleInfo vehicle;
   std::string scene_path;
+  //! run.json `files`: every file of the run, relative and sorted; empty for a run.json without
+  //! the list (older runs), where every file present counts.
+  std::vector<std::string> files;
+
+  //! Whether `relative` is one of the run's files by `files` (true for every name when it is empty).
+  bool lists(const std::string& relative) const;
 
   std::vector<TrajectorySample> trajectory;
   std::vector<std::vector<ObstacleSample>> obstacles;  //!< per trajectory step
@@ -96,7 +102,7 @@ struct RunData {
 /**
  * Reads a run directory. Required: run.json, trajectory.csv (at least one row), plan.json and
  * grid/cost.asc; optional: obstacles.csv, events.json, grid/elevation.asc (must have the cost
- * grid's size), and a fixed camera from run.json `camera` {eye, target, fov_deg} or from the scene
+ * grid's size; optional files count only when run.json `files` lists them, if it has the list), and a fixed camera from run.json `camera` {eye, target, fov_deg} or from the scene
  * file's `camera:` mapping. Errors name the file, the line and what is wrong.
  */
 Expected<RunData> read_run(const std::string& directory);

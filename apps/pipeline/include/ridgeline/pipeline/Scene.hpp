@@ -37,6 +37,8 @@ struct TerrainSource {
   //! kMap only: optional ESRI ASCII elevation [m] and slope [deg] on the map's geometry.
   std::string elevation_path;
   std::string slope_path;
+  //! The vehicle file `terrain.vehicle` named (read into `traversability`; empty: none).
+  std::string vehicle_path;
   //! kGenerator: the synthetic terrain; it is sampled as a point cloud (ground, rocks, trees, gaps).
   terrain::SyntheticTerrainParams generator;
   //! Grid cell size for clouds, meshes and generated terrain; 0 keeps a raster's or OcTree's own

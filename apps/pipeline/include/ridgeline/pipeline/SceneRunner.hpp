@@ -33,6 +33,13 @@ struct GroundMap {
  * source.traversability as given (including its footprint inflation: SceneRunner zeroes it, since
  * the simulation keeps its own clearances). `progress` may cancel (ErrorCode::kCancelled).
  */
+/**
+ * Reads a directory written by `ridgeline grid`: cost.tif or cost.asc (lethal -1, unknown nodata)
+ * and the terrain layers beside it in the same format. When its summary.json lists `files`, only
+ * those are read (stale files of an earlier run are ignored). Errors name the directory or file.
+ */
+Expected<GroundMap> load_grid_directory(const std::string& dir, std::size_t max_cells = std::size_t{1} << 28);
+
 Expected<GroundMap> load_ground(const TerrainSource& source, const terrain::ProgressCallback& progress = {});
 
 //! What SceneRunner::run does besides simulating.
