@@ -189,7 +189,9 @@ TEST_F(CliTest, BenchPaperPrintsTablesAndWritesFigures) {
 TEST_F(CliTest, DashWritesTheJsonToStdoutAlone) {
   const std::string map = write_map_server();
   const std::string args = "plan --map " + map + " --cells --start 0,0 --goal 19,0 --json -";
-  const CommandResult r = run_shell(std::string(RIDGELINE_EXE) + " " + args + " 2>" + path("err.txt"));
+  // From the test's directory, where a file named `-` would appear.
+  const CommandResult r =
+      run_shell("cd '" + dir_.string() + "' && " + std::string(RIDGELINE_EXE) + " " + args + " 2>" + path("err.txt"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const nlohmann::json j = nlohmann::json::parse(r.output);  // nothing else on stdout
   EXPECT_EQ(j["status"], "found");
