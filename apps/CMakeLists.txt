@@ -22,7 +22,6 @@ add_library(ridgeline_cli STATIC
   cli/MapInput.cpp
   cli/MovingAiCommand.cpp
   cli/PlanCommand.cpp
-  cli/PlanJson.cpp
   cli/RenderCommand.cpp
   cli/ReportCommand.cpp
   cli/SearchOptions.cpp

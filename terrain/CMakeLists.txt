@@ -34,6 +34,7 @@ ridgeline_add_library(terrain SOURCES
   src/PlyHeader.cpp
   src/PointCloud.cpp
   src/Rasterize.cpp
+  src/RouteIo.cpp
   src/SyntheticTerrain.cpp
   src/TerrainIo.cpp
   src/TerrainPipeline.cpp

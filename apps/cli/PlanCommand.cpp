@@ -9,14 +9,15 @@
 
 #include "cli/Cli.hpp"
 #include "cli/MapInput.hpp"
-#include "cli/PlanJson.hpp"
 #include "cli/SearchOptions.hpp"
+#include "ridgeline/pipeline/PlanOutput.hpp"
 #include "ridgeline/pipeline/TerrainFigures.hpp"
 #include "ridgeline/planning/GridPlanner.hpp"
 #include "ridgeline/planning/PathPruning.hpp"
 #include "ridgeline/render/GridFigure.hpp"
 #include "ridgeline/terrain/AtomicFile.hpp"
 #include "ridgeline/terrain/DistanceTransform.hpp"
+#include "ridgeline/terrain/RouteIo.hpp"
 
 namespace ridgeline::cli {
 namespace {
@@ -34,6 +35,7 @@ struct PlanOptions {
   bool prune{false};
   double robot_radius_m{0.0};
   std::string json;
+  std::string route;
   std::string image;
   planning::SearchParams search;
   InputLimits limits;
@@ -64,7 +66,44 @@ terrain::Index to_cell(const std::string& text, const std::string& what, bool ce
   return geometry.cell_at(v);
 }
 
+// plan.json's content: the path and its waypoints (the pruned ones, else the path's start, turns and
+// goal) with z from the elevation layer and lon/lat where the map has a CRS.
+pipeline::PlanDocument plan_document(const planning::PlanResult& result, const planning::SearchParams& params,
+                                     const terrain::GridGeometry& geometry, const terrain::LayeredGrid& layers,
+                                     const planning::PrunedPath* pruned) {
+  pipeline::PlanDocument doc;
+  doc.status = planning::to_string(result.status);
+  doc.message = result.message;
+  doc.search = params;
+  doc.geometry = geometry;
+  doc.stats = result.stats;
+  std::vector<terrain::Index> waypoint_cells;
+  if (pruned != nullptr) {
+    doc.pruned = *pruned;
+    waypoint_cells = pruned->waypoints;
+  } else if (!result.cells.empty()) {
+    for (std::size_t i : planning::inflection_indices(result.cells)) {
+      waypoint_cells.push_back(result.cells[i]);
+    }
+  }
+  auto centres = [&](const std::vector<terrain::Index>& cells) {
+    std::vector<terrain::Position> xy;
+    xy.reserve(cells.size());
+    for (const auto& c : cells) {
+      xy.push_back(geometry.center(c));
+    }
+    return xy;
+  };
+  const std::vector<float>* elevation = layers.has("elevation") ? &layers.layer("elevation") : nullptr;
+  doc.path = value_or_exit(terrain::route_points(geometry, elevation, centres(result.cells)));
+  doc.waypoints = value_or_exit(terrain::route_points(geometry, elevation, centres(waypoint_cells)));
+  return doc;
+}
+
 int run_plan(const PlanOptions& o) {
+  if (!o.route.empty() && !terrain::is_route_extension(o.route)) {
+    throw CliError(kExitUsage, "--route " + o.route + ": unknown format (expected .geojson, .gpx, .kml or .csv)");
+  }
   // SIGINT/SIGTERM stop the command between its steps (the search itself is bounded by
   // --max-expansions and --max-time); nothing is written once one arrived.
   InterruptGuard interrupt_guard;
@@ -105,9 +144,14 @@ int run_plan(const PlanOptions& o) {
   }
 
   InterruptGuard::throw_if_interrupted("plan");
-  if (!o.json.empty()) {
-    const nlohmann::json j = plan_to_json(result, params, grid.geometry, pruned.get());
-    check_or_exit(write_file_atomically(o.json, j.dump(2) + "\n"));
+  if (!o.json.empty() || !o.route.empty()) {
+    const pipeline::PlanDocument doc = plan_document(result, params, grid.geometry, input.layers, pruned.get());
+    if (!o.json.empty()) {
+      check_or_exit(write_file_atomically(o.json, pipeline::plan_json_text(doc)));
+    }
+    if (!o.route.empty() && result.found()) {
+      check_or_exit(terrain::write_route(o.route, pipeline::plan_route(doc)));
+    }
   }
   if (!o.image.empty()) {
     InterruptGuard::throw_if_interrupted("plan");
@@ -154,6 +198,9 @@ void register_plan(CLI::App& app, Runner& run) {
   sub->add_option("--robot-radius", o->robot_radius_m, "Inflate lethal cells by this radius first [m]")
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--json", o->json, "Write status, statistics and waypoints as JSON here");
+  sub->add_option("--route", o->route,
+                  "Write the route (waypoints and path, z, lon/lat) here: .geojson, .gpx, .kml or .csv (GPX and "
+                  "KML need a map with a CRS)");
   sub->add_option("--image", o->image, "Write a PNG figure (expanded cells, path, pruned path) here");
   add_search_options(*sub, o->search);
   add_limit_options(*sub, o->limits,

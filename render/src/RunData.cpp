@@ -109,9 +109,11 @@ Expected<std::vector<Eigen::Vector2d>> read_points(const json& j, const std::str
   if (!j.is_array()) {
     return parse_error(where + ": expected an array of [x, y]");
   }
-  for (const json& p : j) {
+  for (const json& item : j) {
+    // plan.json's points are {"cell", "world": [x, y], ...}; older run directories hold [x, y].
+    const json& p = item.is_object() && item.contains("world") ? item["world"] : item;
     if (!p.is_array() || p.size() < 2 || !p[0].is_number() || !p[1].is_number()) {
-      return parse_error(where + ": expected [x, y] numbers, got " + p.dump());
+      return parse_error(where + ": expected [x, y] numbers or {\"world\": [x, y]}, got " + item.dump());
     }
     points.emplace_back(p[0].get<double>(), p[1].get<double>());
   }

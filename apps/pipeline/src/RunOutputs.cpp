@@ -91,18 +91,53 @@ nlohmann::json events_json(const planning::SimulationResult& r) {
   return a;
 }
 
-nlohmann::json plan_json(const planning::SimulationResult& r) {
-  nlohmann::json j{{"path", points(r.plan.path)}, {"waypoints", points(r.plan.waypoints)}};
-  nlohmann::json replans = nlohmann::json::array();
-  for (const auto& p : r.replans) {
-    nlohmann::json rp{{"t", p.t_s}, {"path", points(p.path)}, {"waypoints", points(p.waypoints)}};
-    if (std::isfinite(p.mark.x())) {
-      rp["mark"] = point(p.mark);  // the stagnation point marked as an obstacle for this plan
-    }
-    replans.push_back(rp);
+Expected<PlanDocument> plan_document(const Scene& scene, const terrain::CostGrid& grid,
+                                     const terrain::LayeredGrid& layers, const planning::SimulationResult& r) {
+  const auto& geo = grid.geometry;
+  const std::vector<float>* elevation = layers.has("elevation") ? &layers.layer("elevation") : nullptr;
+  PlanDocument doc;
+  doc.status = r.plan.path.empty() ? "no_path" : "found";
+  doc.search = scene.params.search;
+  doc.geometry = geo;
+  std::vector<terrain::Index> cells;
+  for (const auto& p : r.plan.path) {
+    cells.push_back(geo.cell_at(p));
   }
-  j["replans"] = replans;
-  return j;
+  doc.stats.length_m = planning::polyline_length(cells, geo.resolution_m);
+  doc.stats.cost = doc.stats.length_m;
+  doc.stats.inflection_points = cells.size() > 2 ? planning::inflection_indices(cells).size() - 2 : 0;
+  auto path = terrain::route_points(geo, elevation, r.plan.path);
+  auto waypoints = terrain::route_points(geo, elevation, r.plan.waypoints);
+  if (!path || !waypoints) {
+    return !path ? path.error() : waypoints.error();
+  }
+  doc.path = std::move(*path);
+  doc.waypoints = std::move(*waypoints);
+  doc.replans.emplace();
+  for (const auto& p : r.replans) {
+    auto rp = terrain::route_points(geo, elevation, p.path);
+    auto rw = terrain::route_points(geo, elevation, p.waypoints);
+    if (!rp || !rw) {
+      return !rp ? rp.error() : rw.error();
+    }
+    doc.replans->push_back({p.t_s, std::move(*rp), std::move(*rw), p.mark});
+  }
+  return doc;
+}
+
+Expected<terrain::Route> run_route(const PlanDocument& doc, const terrain::LayeredGrid& layers,
+                                   const planning::SimulationResult& r) {
+  std::vector<Position> driven;
+  driven.reserve(r.trajectory.size());
+  for (const auto& t : r.trajectory) {
+    driven.push_back(t.state.position);
+  }
+  const std::vector<float>* elevation = layers.has("elevation") ? &layers.layer("elevation") : nullptr;
+  auto points = terrain::route_points(doc.geometry, elevation, driven);
+  if (!points) {
+    return points.error();
+  }
+  return plan_route(doc, *points);
 }
 
 terrain::Raster cost_raster(const terrain::CostGrid& grid) {

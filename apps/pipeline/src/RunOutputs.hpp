@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "ridgeline/pipeline/PlanOutput.hpp"
 #include "ridgeline/pipeline/Scene.hpp"
 #include "ridgeline/terrain/EsriAscii.hpp"
 #include "ridgeline/terrain/Image.hpp"
@@ -20,7 +21,12 @@ std::string trajectory_csv(const planning::SimulationResult& r);
 //! obstacles.csv: t,id,x,y,radius.
 std::string obstacles_csv(const planning::SimulationResult& r);
 nlohmann::json events_json(const planning::SimulationResult& r);
-nlohmann::json plan_json(const planning::SimulationResult& r);
+//! plan.json of a run: the first plan, its replans, points with z (elevation layer) and lon/lat.
+Expected<PlanDocument> plan_document(const Scene& scene, const terrain::CostGrid& grid,
+                                     const terrain::LayeredGrid& layers, const planning::SimulationResult& r);
+//! route.geojson of a run: the plan's route and the driven trajectory.
+Expected<terrain::Route> run_route(const PlanDocument& doc, const terrain::LayeredGrid& layers,
+                                   const planning::SimulationResult& r);
 //! The cost grid as written to grid/cost.asc: lethal -1, unknown NaN (NODATA).
 terrain::Raster cost_raster(const terrain::CostGrid& grid);
 //! run.png: the run from above on the cost grid (plans, driven path, obstacle tracks, events).

@@ -20,6 +20,7 @@
 #include "ridgeline/terrain/EsriAscii.hpp"
 #include "ridgeline/terrain/OccupancyMap.hpp"
 #include "ridgeline/terrain/Rasterize.hpp"
+#include "ridgeline/terrain/RouteIo.hpp"
 #include "ridgeline/terrain/TerrainIo.hpp"
 
 namespace ridgeline::pipeline {
@@ -448,8 +449,18 @@ Expected<RunOutcome> SceneRunner::run(const RunOptions& options) {
     return terrain::write_esri_ascii(stage.path(relative), raster);
   };
   const auto& geo = ground_->cost.geometry;
+  Expected<PlanDocument> plan = plan_document(scene_, ground_->cost, ground_->layers, r);
+  if (!plan) {
+    return plan.error();
+  }
+  Expected<terrain::Route> route = run_route(*plan, ground_->layers, r);
+  if (!route) {
+    return route.error();
+  }
+  outcome.files.push_back("route.geojson");
   for (Status s : {write("trajectory.csv", trajectory_csv(r)), write("obstacles.csv", obstacles_csv(r)),
-                   write("events.json", events_json(r).dump(2) + "\n"), write("plan.json", plan_json(r).dump(1) + "\n"),
+                   write("events.json", events_json(r).dump(2) + "\n"), write("plan.json", plan_json_text(*plan)),
+                   terrain::write_route(stage.path("route.geojson"), *route),
                    write_asc("grid/cost.asc", cost_raster(ground_->cost)),
                    write_png("run.png", run_figure(scene_, ground_->cost, r))}) {
     if (!s) {

@@ -1,0 +1,109 @@
+// plan.json and the route of a plan; see README.md, "Outputs".
+#include "ridgeline/pipeline/PlanOutput.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+
+#include "Names.hpp"
+
+namespace ridgeline::pipeline {
+namespace {
+
+nlohmann::json point_json(const terrain::RoutePoint& p, const terrain::GridGeometry& g) {
+  const terrain::Index c = g.cell_at(p.xy_m);
+  nlohmann::json j{{"cell", {c.x(), c.y()}}, {"world", {p.xy_m.x(), p.xy_m.y()}}};
+  if (p.has_z()) {
+    j["z"] = p.z_m;
+  }
+  if (p.has_lon_lat()) {
+    j["lon"] = p.lon_deg;
+    j["lat"] = p.lat_deg;
+  }
+  return j;
+}
+
+nlohmann::json points_json(const std::vector<terrain::RoutePoint>& ps, const terrain::GridGeometry& g) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& p : ps) {
+    a.push_back(point_json(p, g));
+  }
+  return a;
+}
+
+nlohmann::json grid_json(const terrain::GridGeometry& g) {
+  nlohmann::json j{{"width", g.width},
+                   {"height", g.height},
+                   {"resolution_m", g.resolution_m},
+                   {"origin_m", {g.origin_m.x(), g.origin_m.y()}}};
+  if (g.crs.known()) {
+    j["crs"] = {{"label", g.crs.label()}, {"wkt", g.crs.wkt}, {"linear_unit", g.crs.linear_unit}};
+    if (g.crs.epsg > 0) {
+      j["crs"]["epsg"] = g.crs.epsg;
+    }
+  }
+  return j;
+}
+
+}  // namespace
+
+std::string plan_json_text(const PlanDocument& doc) {
+  const terrain::GridGeometry& g = doc.geometry;
+  nlohmann::json j;
+  j["status"] = doc.status;
+  if (!doc.message.empty()) {
+    j["message"] = doc.message;
+  }
+  j["algorithm"] = names::of(names::algorithms(), doc.search.algorithm);
+  j["heuristic"] = names::of(names::heuristics(), doc.search.heuristic);
+  j["connectivity"] = doc.search.connectivity == planning::Connectivity::kFour ? 4 : 8;
+  j["corner_cutting"] = doc.search.allow_corner_cutting;
+  j["grid"] = grid_json(g);
+  const auto& s = doc.stats;
+  j["stats"] = {{"expanded", s.expanded},   {"generated", s.generated}, {"length_m", s.length_m},
+                {"cost", s.cost},           {"time_s", s.time_s},       {"inflection_points", s.inflection_points},
+                {"path_cells", doc.path.size()}};
+  j["path"] = points_json(doc.path, g);
+  j["waypoints"] = points_json(doc.waypoints, g);
+  if (doc.pruned) {
+    const planning::PrunedPath& p = *doc.pruned;
+    j["pruned"] = {{"waypoints", j["waypoints"]},
+                   {"inflections_before", p.inflections_before},
+                   {"inflections_after", p.inflections_after},
+                   {"length_before_m", p.length_before_m},
+                   {"length_after_m", p.length_after_m},
+                   {"cost_before", p.cost_before},
+                   {"cost_after", p.cost_after}};
+  }
+  if (doc.replans) {
+    nlohmann::json replans = nlohmann::json::array();
+    for (const ReplanRecord& r : *doc.replans) {
+      nlohmann::json rp{{"t", r.t_s}, {"path", points_json(r.path, g)}, {"waypoints", points_json(r.waypoints, g)}};
+      if (std::isfinite(r.mark.x())) {
+        rp["mark"] = {r.mark.x(), r.mark.y()};  // the stagnation point marked as an obstacle for this plan
+      }
+      replans.push_back(rp);
+    }
+    j["replans"] = replans;
+  }
+  return j.dump(1) + "\n";
+}
+
+terrain::Route plan_route(const PlanDocument& doc, const std::vector<terrain::RoutePoint>& driven) {
+  using Kind = terrain::RouteLine::Kind;
+  terrain::Route route;
+  route.crs = doc.geometry.crs;
+  route.waypoints = doc.waypoints;
+  route.lines.push_back({Kind::kPlanned, "path", doc.path});
+  if (doc.replans) {
+    for (std::size_t k = 0; k < doc.replans->size(); ++k) {
+      route.lines.push_back({Kind::kPlanned, "replan_" + std::to_string(k + 1), (*doc.replans)[k].path});
+    }
+  }
+  if (!driven.empty()) {
+    route.lines.push_back({Kind::kDriven, "driven", driven});
+  }
+  return route;
+}
+
+}  // namespace ridgeline::pipeline
