@@ -17,6 +17,7 @@
 #include "cli/VehicleConfig.hpp"
 #include "ridgeline/terrain/AtomicFile.hpp"
 #include "ridgeline/terrain/EsriAscii.hpp"
+#include "ridgeline/terrain/OccupancyMap.hpp"
 #include "ridgeline/terrain/TerrainIo.hpp"
 #include "ridgeline/terrain/TerrainPipeline.hpp"
 
@@ -34,6 +35,7 @@ struct GridOptions {
   std::string vehicle;
   std::string out;
   std::string format{"tif"};
+  std::string ros_mode{"trinary"};
   bool no_png{false};
   bool quiet{false};
   bool skip_invalid{false};
@@ -115,9 +117,12 @@ nlohmann::json vehicle_json(const terrain::TraversabilityParams& p) {
 
 int run_grid(const GridOptions& o) {
   using Clock = std::chrono::steady_clock;
-  if (o.format != "tif" && o.format != "asc") {
-    throw CliError(kExitUsage, "--format must be tif or asc, not '" + o.format + "'");
+  if (o.format != "tif" && o.format != "asc" && o.format != "ros") {
+    throw CliError(kExitUsage, "--format must be tif, asc or ros, not '" + o.format + "'");
   }
+  // ros: the cost grid as map_server's cost.pgm + cost.yaml, the other layers as GeoTIFF.
+  const bool ros = o.format == "ros";
+  const std::string layer_format = ros ? "tif" : o.format;
   terrain::PipelineParams params;
   params.cell_size_m = o.cell_m;
   params.max_cells = o.max_cells;
@@ -222,10 +227,18 @@ int run_grid(const GridOptions& o) {
     }
     const std::string base = o.out + "/" + out.name;
     const terrain::Raster raster{g, *out.raster};
-    const std::string raster_path = base + "." + o.format;
-    check_or_exit(o.format == "tif" ? terrain::write_geotiff(raster_path, raster)
-                                    : terrain::write_esri_ascii(raster_path, raster));
-    files.push_back(raster_path);
+    if (ros && std::strcmp(out.name, "cost") == 0) {
+      check_or_exit(terrain::write_map_server(base + ".yaml", map.traversability.cost,
+                                              o.ros_mode == "raw" ? terrain::MapServerMode::kRaw
+                                                                  : terrain::MapServerMode::kTrinary));
+      files.push_back(base + ".pgm");
+      files.push_back(base + ".yaml");
+    } else {
+      const std::string raster_path = base + "." + layer_format;
+      check_or_exit(layer_format == "tif" ? terrain::write_geotiff(raster_path, raster)
+                                          : terrain::write_esri_ascii(raster_path, raster));
+      files.push_back(raster_path);
+    }
     if (!o.no_png) {
       check_or_exit(terrain::write_png(base + ".png", draw_layer(g, *out.figure, elevation, out.style)));
       files.push_back(base + ".png");
@@ -310,8 +323,14 @@ void register_grid(CLI::App& app, Runner& run) {
       ->check(CLI::PositiveNumber);
   sub->add_option("--vehicle", o->vehicle, "Vehicle and traversability YAML")->check(CLI::ExistingFile);
   sub->add_option("--out", o->out, "Output directory (created)")->required();
-  sub->add_option("--format", o->format, "Raster format: tif (GeoTIFF) or asc (ESRI ASCII grid)")
-      ->check(CLI::IsMember({"tif", "asc"}));
+  sub->add_option("--format", o->format,
+                  "Raster format: tif (GeoTIFF), asc (ESRI ASCII grid) or ros (cost as map_server cost.pgm + "
+                  "cost.yaml, the other layers GeoTIFF)")
+      ->check(CLI::IsMember({"tif", "asc", "ros"}));
+  sub->add_option("--ros-mode", o->ros_mode,
+                  "With --format ros: trinary (lethal black, free white, unknown 205) or raw (cost x 100, lethal "
+                  "100, unknown 255)")
+      ->check(CLI::IsMember({"trinary", "raw"}));
   sub->add_option("--max-cells", o->max_cells, "Refuse grids with more cells than this");
   sub->add_option(
       "--extent", o->extent,

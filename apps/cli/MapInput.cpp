@@ -37,25 +37,33 @@ std::string lower_extension(const std::string& path) {
 
 // A directory written by `ridgeline grid`: cost.(tif|asc) (lethal -1, unknown nodata) and the
 // terrain layers beside it.
+// `grid --format ros` writes cost.pgm + cost.yaml (map_server) and the other layers as GeoTIFF.
 MapInput load_grid_directory(const std::string& dir, const InputLimits& limits) {
   std::string ext;
-  for (const char* e : {"tif", "asc"}) {
+  for (const char* e : {"tif", "asc", "yaml"}) {
     if (exists(dir + "/cost." + e)) {
       ext = e;
       break;
     }
   }
   if (ext.empty()) {
-    throw CliError(kExitBadInput,
-                   dir + ": not a grid directory (no cost.tif or cost.asc; write one with `ridgeline grid`)");
+    throw CliError(kExitBadInput, dir +
+                                      ": not a grid directory (no cost.tif, cost.asc or cost.yaml; write one with "
+                                      "`ridgeline grid`)");
   }
-  terrain::Raster cost = value_or_exit(terrain::read_raster(dir + "/cost." + ext, limits.max_cells));
   MapInput input;
-  input.cost.geometry = cost.geometry;
-  input.cost.cost = std::move(cost.values);
-  for (float& c : input.cost.cost) {
-    if (c < 0.0F) {
-      c = terrain::CostGrid::kLethal;
+  if (ext == "yaml") {
+    check_file_size_or_exit(dir + "/cost.yaml", limits);
+    input.cost = value_or_exit(terrain::load_map_server(dir + "/cost.yaml", limits.max_cells));
+    ext = "tif";
+  } else {
+    terrain::Raster cost = value_or_exit(terrain::read_raster(dir + "/cost." + ext, limits.max_cells));
+    input.cost.geometry = cost.geometry;
+    input.cost.cost = std::move(cost.values);
+    for (float& c : input.cost.cost) {
+      if (c < 0.0F) {
+        c = terrain::CostGrid::kLethal;
+      }
     }
   }
   input.layers = terrain::LayeredGrid(input.cost.geometry);
@@ -66,9 +74,19 @@ MapInput load_grid_directory(const std::string& dir, const InputLimits& limits) 
     }
     terrain::Raster layer = value_or_exit(terrain::read_raster(path, limits.max_cells));
     if (layer.geometry != input.cost.geometry) {
-      throw CliError(kExitBadInput, path + ": its geometry differs from cost." + ext);
+      throw CliError(kExitBadInput, path + ": its geometry differs from the cost grid's");
+    }
+    if (!input.cost.geometry.crs.known()) {  // cost.yaml has no CRS: the GeoTIFF layers carry it
+      input.cost.geometry.crs = layer.geometry.crs;
     }
     input.layers.add(name, NAN) = std::move(layer.values);
+  }
+  if (input.layers.geometry().crs.wkt != input.cost.geometry.crs.wkt) {
+    terrain::LayeredGrid layers(input.cost.geometry);
+    for (const std::string& name : input.layers.names()) {
+      layers.add(name, NAN) = std::move(input.layers.layer(name));
+    }
+    input.layers = std::move(layers);
   }
   return input;
 }

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "ridgeline/terrain/AtomicFile.hpp"
 #include "ridgeline/terrain/Image.hpp"
 
 namespace ridgeline::terrain {
@@ -170,6 +171,48 @@ Expected<CostGrid> load_map_server(const std::string& yaml_path, std::size_t max
     }
   }
   return grid;
+}
+
+Status write_map_server(const std::string& yaml_path, const CostGrid& grid, MapServerMode mode) {
+  const GridGeometry& g = grid.geometry;
+  if (g.empty() || grid.cost.size() != g.cell_count()) {
+    return Error{ErrorCode::kInvalidArgument, yaml_path + ": the cost grid does not match its geometry"};
+  }
+  const std::string ext = lowercase_extension(yaml_path);
+  const std::string stem = ext.empty() ? yaml_path : yaml_path.substr(0, yaml_path.size() - ext.size() - 1);
+  const std::string image_path = stem + ".pgm";
+  const bool raw = mode == MapServerMode::kRaw;
+  std::string pgm = "P5\n# ridgeline cost grid, map_server " + std::string(raw ? "raw" : "trinary") + " mode\n" +
+                    std::to_string(g.width) + " " + std::to_string(g.height) + "\n255\n";
+  const std::size_t header = pgm.size();
+  pgm.resize(header + g.cell_count());
+  for (int r = 0; r < g.height; ++r) {
+    const int y = g.height - 1 - r;  // the image's top row is the grid's north row
+    for (int x = 0; x < g.width; ++x) {
+      const float c = grid.at(Index(x, y));
+      int v = 0;
+      if (CostGrid::is_unknown(c)) {
+        v = raw ? 255 : 205;
+      } else if (CostGrid::is_lethal(c)) {
+        v = raw ? 100 : 0;
+      } else {
+        v = raw ? std::clamp(static_cast<int>(std::lround(c * 100.0F)), 0, 99) : 254;
+      }
+      pgm[header + static_cast<std::size_t>(r) * g.width + x] = static_cast<char>(v);
+    }
+  }
+  const auto slash = image_path.find_last_of('/');
+  std::ostringstream yaml;
+  yaml.precision(17);
+  yaml << "image: " << (slash == std::string::npos ? image_path : image_path.substr(slash + 1)) << "\n"
+       << "mode: " << (raw ? "raw" : "trinary") << "\n"
+       << "resolution: " << g.resolution_m << "\n"
+       << "origin: [" << g.origin_m.x() << ", " << g.origin_m.y() << ", 0]\n"
+       << "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  if (Status s = write_file_atomically(image_path, pgm); !s) {
+    return s;
+  }
+  return write_file_atomically(yaml_path, yaml.str());
 }
 
 Expected<CostGrid> load_movingai_map(const std::string& path, std::size_t max_cells) {

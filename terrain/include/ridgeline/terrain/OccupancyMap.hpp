@@ -22,6 +22,23 @@ namespace ridgeline::terrain {
  */
 Expected<CostGrid> load_map_server(const std::string& yaml_path, std::size_t max_cells = kDefaultMaxCells);
 
+//! How write_map_server() encodes costs (map_server's `mode`).
+enum class MapServerMode {
+  //! Lethal 0 (black, occupied), every known cost 254 (white, free), unknown 205 (grey).
+  kTrinary,
+  //! The cost x 100 as the pixel (0-99; lethal 100, unknown 255), as map_server's `raw` mode reads it.
+  kRaw,
+};
+
+/**
+ * Writes a cost grid as map_server writes maps (map_saver): `<yaml_path>` (image, mode,
+ * resolution, origin [x, y, 0], negate 0, occupied_thresh 0.65, free_thresh 0.196) and the PGM it
+ * names beside it (same name with `.pgm`), the top image row the grid's last (north) row. Both
+ * files are written atomically; load_map_server() reads them back to the same lethal, free and
+ * unknown cells (raw: costs within 1/100). The CRS is not written (map_server has none).
+ */
+Status write_map_server(const std::string& yaml_path, const CostGrid& grid, MapServerMode mode = MapServerMode::kTrinary);
+
 /**
  * Loads a Moving AI benchmark map (`type octile`, `height`, `width`, `map` and the rows).
  * `.`, `G` and `S` are free; `@`, `O`, `T` and `W` are lethal; anything else is an error that
