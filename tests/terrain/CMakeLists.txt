@@ -9,3 +9,9 @@ ridgeline_add_test(test_terrain
   LABELS terrain)
 # test_child_process exercises the private process wall around assimp (terrain/src/ChildProcess.hpp).
 target_include_directories(test_terrain PRIVATE ${PROJECT_SOURCE_DIR}/terrain/src)
+# Routes and map_server maps out, read back by GDAL/OGR itself (and checked with ogrinfo, gdaltransform).
+find_package(GDAL REQUIRED)
+ridgeline_add_test(test_route_io
+  SOURCES test_route_io.cpp
+  LIBS ridgeline::terrain GDAL::GDAL
+  LABELS terrain)
