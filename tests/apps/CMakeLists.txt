@@ -59,3 +59,12 @@ ridgeline_add_test(test_hardening_cli
   LABELS cli)
 target_compile_definitions(test_hardening_cli PRIVATE RIDGELINE_EXE="$<TARGET_FILE:ridgeline>")
 add_dependencies(test_hardening_cli ridgeline)
+
+# Routes and grids out: grid --format ros read back by plan --map, plan --route checked with
+# ogrinfo and gdaltransform.
+ridgeline_add_test(test_routes_cli
+  SOURCES test_routes_cli.cpp
+  LIBS ridgeline::terrain nlohmann_json::nlohmann_json
+  LABELS cli)
+target_compile_definitions(test_routes_cli PRIVATE RIDGELINE_EXE="$<TARGET_FILE:ridgeline>")
+add_dependencies(test_routes_cli ridgeline)

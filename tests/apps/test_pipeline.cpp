@@ -16,6 +16,7 @@
 #include <set>
 #include <string>
 
+#include "../common/RunCommand.hpp"
 #include "ridgeline/pipeline/Scene.hpp"
 #include "ridgeline/pipeline/SceneRunner.hpp"
 #include "ridgeline/pipeline/Suite.hpp"
@@ -173,7 +174,7 @@ TEST(SceneRunner, RunsAGeneratedSceneIntoACompleteRunDirectory) {
   EXPECT_GT(outcome->astar_length_m, 20.0);
   EXPECT_TRUE(std::isfinite(outcome->max_slope_deg));
   EXPECT_GT(outcome->frames, 0U);
-  for (const char* f : {"run.json", "plan.json", "trajectory.csv", "obstacles.csv", "events.json", "run.png",
+  for (const char* f : {"run.json", "plan.json", "route.geojson", "trajectory.csv", "obstacles.csv", "events.json", "run.png",
                         "summary.png", "grid/cost.asc", "grid/cost.png", "grid/elevation.asc", "grid/elevation.png",
                         "grid/slope.asc", "grid/slope.png", "frames/top/frame_000000.png", "frames/top/frames.csv",
                         "report.html"}) {
@@ -193,12 +194,29 @@ TEST(SceneRunner, RunsAGeneratedSceneIntoACompleteRunDirectory) {
   const std::string report = read_all(dir / "run" / "report.html");
   EXPECT_NE(report.find("top camera, first frame"), std::string::npos);
   EXPECT_EQ(report.find("http://"), std::string::npos);
+  // plan.json has plan --json's schema plus replans; route.geojson holds waypoints, path and the
+  // driven line, as ogrinfo reads it (a generated scene has no CRS: map-frame coordinates).
+  const auto plan = nlohmann::json::parse(read_all(dir / "run" / "plan.json"));
+  for (const char* key : {"status", "algorithm", "grid", "stats", "path", "waypoints", "replans"}) {
+    EXPECT_TRUE(plan.contains(key)) << key;
+  }
+  ASSERT_FALSE(plan["waypoints"].empty());
+  EXPECT_TRUE(plan["waypoints"][0].contains("cell") && plan["waypoints"][0].contains("world") &&
+              plan["waypoints"][0].contains("z"));
+  const std::string info =
+      ridgeline::test::shell("ogrinfo -al " + (dir / "run" / "route.geojson").string()).output;
+  EXPECT_NE(info.find("Feature Count: " + std::to_string(plan["waypoints"].size() + 2 + plan["replans"].size())),
+            std::string::npos)
+      << info;
+  EXPECT_NE(info.find("name (String) = driven"), std::string::npos) << info;
+  EXPECT_NE(info.find("name (String) = path"), std::string::npos) << info;
   // Same scene, same bytes (the run is deterministic).
   pl::RunOptions again = options;
   again.out_dir = (dir / "run2").string();
   again.render = false;
   ASSERT_TRUE(runner.run(again));
   EXPECT_EQ(read_all(dir / "run" / "trajectory.csv"), read_all(dir / "run2" / "trajectory.csv"));
+  EXPECT_EQ(read_all(dir / "run" / "route.geojson"), read_all(dir / "run2" / "route.geojson"));
   EXPECT_FALSE(fs::exists(dir / "run2" / "frames"));
 }
 

@@ -1,11 +1,13 @@
 #pragma once
-// Runs the ridgeline executable (RIDGELINE_EXE, set by the test's CMake target) through the
-// shell, for the tests of the command line.
+// Runs commands through the shell for the tests: the ridgeline executable (RIDGELINE_EXE, set by the
+// test's CMake target) and GDAL's tools (ogrinfo, gdaltransform).
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 
 #include <array>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 
 namespace ridgeline::test {
@@ -15,11 +17,10 @@ struct CommandResult {
   std::string output;  //!< stdout and stderr together
 };
 
-//! `ridgeline ARGS 2>&1`; ARGS is shell text, so quote paths that may hold spaces.
-inline CommandResult run(const std::string& args) {
-  const std::string cmd = std::string(RIDGELINE_EXE) + " " + args + " 2>&1";
+//! Runs a shell command; its stdout and stderr together and its exit status.
+inline CommandResult shell(const std::string& cmd) {
   CommandResult r;
-  FILE* pipe = popen(cmd.c_str(), "r");
+  FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
   if (pipe == nullptr) {
     return r;
   }
@@ -30,6 +31,20 @@ inline CommandResult run(const std::string& args) {
   const int status = pclose(pipe);
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
+}
+
+#ifdef RIDGELINE_EXE
+//! `ridgeline ARGS 2>&1`; ARGS is shell text, so quote paths that may hold spaces.
+inline CommandResult run(const std::string& args) { return shell(std::string(RIDGELINE_EXE) + " " + args); }
+#endif
+
+//! An empty directory for the running test: <TempDir>/<prefix><test name>.
+inline std::filesystem::path fresh_test_dir(const std::string& prefix) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / (prefix + info->name());
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
 }
 
 }  // namespace ridgeline::test

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "../common/RunCommand.hpp"
 #include "ridgeline/terrain/Georeference.hpp"
 #include "ridgeline/terrain/OccupancyMap.hpp"
 #include "ridgeline/terrain/RouteIo.hpp"
@@ -21,27 +22,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path temp_dir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  fs::path dir = fs::path(::testing::TempDir()) / (std::string("ridgeline_route_") + info->name());
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path temp_dir() { return ridgeline::test::fresh_test_dir("ridgeline_route_"); }
 
-std::string shell(const std::string& cmd) {
-  std::string out;
-  FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
-  if (pipe == nullptr) {
-    return out;
-  }
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), pipe) != nullptr) {
-    out += buf.data();
-  }
-  pclose(pipe);
-  return out;
-}
+std::string shell(const std::string& cmd) { return ridgeline::test::shell(cmd).output; }
 
 // lon, lat of a UTM 32N position by gdaltransform (PROJ through another path than the library's).
 Eigen::Vector2d gdaltransform_lon_lat(const rt::Position& p) {
