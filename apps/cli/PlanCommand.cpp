@@ -151,6 +151,8 @@ int run_plan(const PlanOptions& o) {
     }
     if (!o.route.empty() && result.found()) {
       check_or_exit(terrain::write_route(o.route, pipeline::plan_route(doc)));
+    } else if (!o.route.empty()) {
+      std::fprintf(stderr, "ridgeline: %s not written: no path\n", o.route.c_str());
     }
   }
   if (!o.image.empty()) {

@@ -202,4 +202,10 @@ TEST(RoutesCli, GpxOnAMapWithoutCrsIsBadInputNamingTheFile) {
   EXPECT_TRUE(fs::exists(csv));
   EXPECT_EQ(run("plan --map " + ros + "/cost.yaml" + kStartGoal + " --route " + (dir / "r.txt").string()).exit_code,
             2);
+  const fs::path none = dir / "none.csv";
+  const auto no_path = run("plan --map " + ros + "/cost.yaml --start 400000,0 --goal 500057.5,5200002.5 --route " +
+                           none.string());
+  EXPECT_EQ(no_path.exit_code, 4) << no_path.output;
+  EXPECT_NE(no_path.output.find("not written"), std::string::npos) << no_path.output;
+  EXPECT_FALSE(fs::exists(none));
 }
