@@ -173,6 +173,22 @@ Expected<CostGrid> load_map_server(const std::string& yaml_path, std::size_t max
   return grid;
 }
 
+namespace {
+
+// The shortest decimal text that reads back to exactly `v` (0.1, not 0.10000000000000001).
+std::string shortest(double v) {
+  char buf[40];
+  for (int digits = 6; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    if (std::strtod(buf, nullptr) == v) {
+      break;
+    }
+  }
+  return buf;
+}
+
+}  // namespace
+
 Status write_map_server(const std::string& yaml_path, const CostGrid& grid, MapServerMode mode) {
   const GridGeometry& g = grid.geometry;
   if (g.empty() || grid.cost.size() != g.cell_count()) {
@@ -203,11 +219,10 @@ Status write_map_server(const std::string& yaml_path, const CostGrid& grid, MapS
   }
   const auto slash = image_path.find_last_of('/');
   std::ostringstream yaml;
-  yaml.precision(17);
   yaml << "image: " << (slash == std::string::npos ? image_path : image_path.substr(slash + 1)) << "\n"
        << "mode: " << (raw ? "raw" : "trinary") << "\n"
-       << "resolution: " << g.resolution_m << "\n"
-       << "origin: [" << g.origin_m.x() << ", " << g.origin_m.y() << ", 0]\n"
+       << "resolution: " << shortest(g.resolution_m) << "\n"
+       << "origin: [" << shortest(g.origin_m.x()) << ", " << shortest(g.origin_m.y()) << ", 0]\n"
        << "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
   if (Status s = write_file_atomically(image_path, pgm); !s) {
     return s;

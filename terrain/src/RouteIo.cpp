@@ -4,7 +4,9 @@
 #include <gdal_priv.h>
 #include <ogrsf_frmts.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 
 #include "IoUtil.hpp"
@@ -291,12 +293,7 @@ Status write_route(const std::string& path, const Route& route) {
   const std::string scratch = file.temp_path() + "." + detail::lower_extension(path);
   bool ok = false;
   {
-    char** options = nullptr;
-    if (format == Format::kGpx) {
-      options = CSLSetNameValue(options, "GPX_USE_EXTENSIONS", "NO");
-    }
-    DatasetPtr ds(driver->Create(scratch.c_str(), 0, 0, 0, GDT_Unknown, options));
-    CSLDestroy(options);
+    DatasetPtr ds(driver->Create(scratch.c_str(), 0, 0, 0, GDT_Unknown, nullptr));
     if (ds == nullptr) {
       return detail::io_error(path, std::string("GDAL could not create the ") + driver_name + " file" +
                                         detail::QuietGdal::last());

@@ -251,8 +251,8 @@ TEST(RouteIo, WithoutCrsGeoJsonAndCsvStayInTheMapFrameAndGpxKmlFail) {
 TEST(MapServerWriter, TrinaryAndRawReadBackToTheSameCells) {
   const fs::path dir = temp_dir();
   rt::GridGeometry g;
-  g.origin_m = rt::Position(-3.25, 12.5);
-  g.resolution_m = 0.25;
+  g.origin_m = rt::Position(-3.25, 12.1);
+  g.resolution_m = 0.1;
   g.width = 7;
   g.height = 5;
   rt::CostGrid grid(g);
@@ -302,5 +302,6 @@ TEST(MapServerWriter, TrinaryAndRawReadBackToTheSameCells) {
   std::ifstream in(dir / "raw.yaml");
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("mode: raw"), std::string::npos) << text;
-  EXPECT_NE(text.find("origin: [-3.25, 12.5, 0]"), std::string::npos) << text;
+  EXPECT_NE(text.find("origin: [-3.25, 12.1, 0]"), std::string::npos) << text;
+  EXPECT_NE(text.find("resolution: 0.1\n"), std::string::npos) << text;
 }
