@@ -35,9 +35,8 @@ std::string lower_extension(const std::string& path) {
   return ext;
 }
 
-// A directory written by `ridgeline grid`: cost.(tif|asc) (lethal -1, unknown nodata) and the
-// terrain layers beside it.
-// `grid --format ros` writes cost.pgm + cost.yaml (map_server) and the other layers as GeoTIFF.
+// A directory written by `ridgeline grid`: cost.(tif|asc) (lethal -1, unknown nodata), or with
+// `--format ros` cost.yaml + cost.pgm (map_server), and the terrain layers beside it.
 MapInput load_grid_directory(const std::string& dir, const InputLimits& limits) {
   std::string ext;
   for (const char* e : {"tif", "asc", "yaml"}) {
