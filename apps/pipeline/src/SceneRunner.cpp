@@ -29,6 +29,7 @@
 #include "ridgeline/terrain/EsriAscii.hpp"
 #include "ridgeline/terrain/OccupancyMap.hpp"
 #include "ridgeline/terrain/Rasterize.hpp"
+#include "ridgeline/terrain/RouteIo.hpp"
 #include "ridgeline/terrain/TerrainIo.hpp"
 
 namespace ridgeline::pipeline {
@@ -67,31 +68,41 @@ Expected<GroundMap> load_grid_directory(const std::string& dir, std::size_t max_
     return (!listed || listed->count(name) > 0) && fs::exists(dir + "/" + name);
   };
   std::string ext;
-  for (const char* e : {"tif", "asc"}) {
+  for (const char* e : {"tif", "asc", "yaml"}) {
     if (present(std::string("cost.") + e)) {
       ext = e;
       break;
     }
   }
   if (ext.empty()) {
-    return Error{ErrorCode::kIo, dir + ": not a grid directory (no cost.tif or cost.asc" +
+    return Error{ErrorCode::kIo, dir + ": not a grid directory (no cost.tif, cost.asc or cost.yaml" +
                                      std::string(listed ? " listed in its summary.json" : "") +
                                      "; write one with `ridgeline grid`)"};
   }
-  Expected<terrain::Raster> cost = terrain::read_raster(dir + "/cost." + ext, max_cells);
-  if (!cost) {
-    return cost.error();
-  }
   GroundMap ground;
   ground.input_kind = "grid directory";
-  ground.cost.geometry = cost->geometry;
-  ground.cost.cost = std::move(cost->values);
-  for (float& c : ground.cost.cost) {
-    if (c < 0.0F) {
-      c = terrain::CostGrid::kLethal;
+  if (ext == "yaml") {
+    // `grid --format ros`: the cost as map_server cost.yaml + cost.pgm, the layers as GeoTIFF.
+    Expected<terrain::CostGrid> cost = terrain::load_map_server(dir + "/cost.yaml", max_cells);
+    if (!cost) {
+      return cost.error();
+    }
+    ground.cost = std::move(*cost);
+    ext = "tif";
+  } else {
+    Expected<terrain::Raster> cost = terrain::read_raster(dir + "/cost." + ext, max_cells);
+    if (!cost) {
+      return cost.error();
+    }
+    ground.cost.geometry = cost->geometry;
+    ground.cost.cost = std::move(cost->values);
+    for (float& c : ground.cost.cost) {
+      if (c < 0.0F) {
+        c = terrain::CostGrid::kLethal;
+      }
     }
   }
-  ground.layers = terrain::LayeredGrid(ground.cost.geometry);
+  std::vector<std::pair<std::string, std::vector<float>>> layers;
   for (const char* name : {"elevation", "slope", "roughness", "step", "gully"}) {
     const std::string path = dir + "/" + name + "." + ext;
     if (!present(std::string(name) + "." + ext)) {
@@ -102,9 +113,16 @@ Expected<GroundMap> load_grid_directory(const std::string& dir, std::size_t max_
       return layer.error();
     }
     if (layer->geometry != ground.cost.geometry) {
-      return Error{ErrorCode::kParse, path + ": its geometry differs from cost." + ext};
+      return Error{ErrorCode::kParse, path + ": its geometry differs from the cost grid's"};
     }
-    ground.layers.add(name, NAN) = std::move(layer->values);
+    if (!ground.cost.geometry.crs.known()) {  // cost.yaml has no CRS: the GeoTIFF layers carry it
+      ground.cost.geometry.crs = layer->geometry.crs;
+    }
+    layers.emplace_back(name, std::move(layer->values));
+  }
+  ground.layers = terrain::LayeredGrid(ground.cost.geometry);
+  for (auto& [name, values] : layers) {
+    ground.layers.add(name, NAN) = std::move(values);
   }
   ground.input_samples = ground.cost.cost.size();
   return ground;
@@ -653,8 +671,18 @@ Expected<RunOutcome> SceneRunner::run(const RunOptions& options) {
     return terrain::write_esri_ascii(stage.path(relative), raster);
   };
   const auto& geo = ground_->cost.geometry;
+  Expected<PlanDocument> plan = plan_document(scene_, ground_->cost, ground_->layers, r);
+  if (!plan) {
+    return plan.error();
+  }
+  Expected<terrain::Route> route = run_route(*plan, ground_->layers, r);
+  if (!route) {
+    return route.error();
+  }
+  outcome.files.push_back("route.geojson");
   for (Status s : {write("trajectory.csv", trajectory_csv(r)), write("obstacles.csv", obstacles_csv(r)),
-                   write("events.json", events_json(r).dump(2) + "\n"), write("plan.json", plan_json(r).dump(1) + "\n"),
+                   write("events.json", events_json(r).dump(2) + "\n"), write("plan.json", plan_json_text(*plan)),
+                   terrain::write_route(stage.path("route.geojson"), *route),
                    write_asc("grid/cost.asc", cost_raster(ground_->cost)),
                    write_png("run.png", run_figure(scene_, ground_->cost, r))}) {
     if (!s) {
