@@ -1,13 +1,18 @@
 // LAS 1.2-1.4 (ASPRS LAS Specification 1.4 R15), uncompressed, read and written by hand.
+#include <array>
+#include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <map>
 #include <string>
 #include <vector>
 
 #include "IoUtil.hpp"
 #include "ridgeline/terrain/AtomicFile.hpp"
+#include "ridgeline/terrain/Georeference.hpp"
 #include "ridgeline/terrain/TerrainIo.hpp"
 
 namespace ridgeline::terrain {
@@ -36,7 +41,251 @@ struct FileCloser {
   }
 };
 
+// The CRS records of a file: the GeoKey directory (34735), its doubles (34736) and ASCII (34737),
+// and OGC WKT (2112), all under the user id LASF_Projection (LAS 1.4 R15, sec. 2.5).
+struct ProjectionRecords {
+  std::vector<std::uint16_t> keys;
+  std::vector<double> doubles;
+  std::string ascii;
+  std::string wkt;
+  bool has_keys{false};
+  bool has_wkt{false};
+};
+
+void take_record(ProjectionRecords& out, const char* user_id, int record_id, const unsigned char* body,
+                 std::size_t length) {
+  if (std::strncmp(user_id, "LASF_Projection", 16) != 0 &&
+      !(record_id == 2112 && std::strncmp(user_id, "liblas", 16) == 0)) {
+    return;
+  }
+  if (record_id == 34735) {
+    out.has_keys = true;
+    out.keys.resize(length / 2);
+    std::memcpy(out.keys.data(), body, out.keys.size() * 2);
+  } else if (record_id == 34736) {
+    out.doubles.resize(length / 8);
+    std::memcpy(out.doubles.data(), body, out.doubles.size() * 8);
+  } else if (record_id == 34737) {
+    out.ascii.assign(reinterpret_cast<const char*>(body), length);
+  } else if (record_id == 2112 && !out.has_wkt) {
+    out.has_wkt = true;
+    out.wkt.assign(reinterpret_cast<const char*>(body), strnlen(reinterpret_cast<const char*>(body), length));
+  }
+}
+
+// Reads the VLRs between the header and the points, and (LAS 1.4) the EVLRs after them. Records
+// that do not fit are not an error (the points do not depend on them): a warning says where the
+// reading stopped.
+void read_projection_records(std::FILE* f, const std::string& path, const unsigned char* h, int minor,
+                             std::uint64_t file_size, ProjectionRecords& out, std::vector<std::string>& warnings) {
+  const auto header_size = get<std::uint16_t>(h + 94);
+  const auto point_offset = get<std::uint32_t>(h + 96);
+  const auto vlr_count = get<std::uint32_t>(h + 100);
+  std::vector<unsigned char> area(point_offset - header_size);
+  if (std::fseek(f, header_size, SEEK_SET) != 0 || std::fread(area.data(), 1, area.size(), f) != area.size()) {
+    warnings.push_back(path + ": the variable length records cannot be read; the CRS stays unknown");
+    return;
+  }
+  auto stop = [&](std::uint64_t byte, const std::string& what) {
+    warnings.push_back(path + ": byte " + std::to_string(byte) + ": " + what +
+                       "; the records from there on are ignored (a CRS among them stays unknown)");
+  };
+  std::size_t at = 0;
+  for (std::uint32_t v = 0; v < vlr_count; ++v) {
+    const std::size_t length = at + 54 <= area.size() ? get<std::uint16_t>(area.data() + at + 20) : 0;
+    if (at + 54 + length > area.size()) {
+      stop(header_size + at, "variable length record " + std::to_string(v) + " of " + std::to_string(vlr_count) +
+                                 " runs into the point data");
+      break;
+    }
+    char user_id[17] = {};
+    std::memcpy(user_id, area.data() + at + 2, 16);
+    take_record(out, user_id, get<std::uint16_t>(area.data() + at + 18), area.data() + at + 54, length);
+    at += 54 + length;
+  }
+  if (minor < 4) {
+    return;
+  }
+  std::uint64_t evlr_at = get<std::uint64_t>(h + 235);
+  const auto evlr_count = get<std::uint32_t>(h + 243);
+  for (std::uint32_t v = 0; v < evlr_count && evlr_at != 0; ++v) {
+    unsigned char eh[60];
+    if (evlr_at + 60 > file_size || std::fseek(f, static_cast<long>(evlr_at), SEEK_SET) != 0 ||
+        std::fread(eh, 1, 60, f) != 60) {
+      stop(evlr_at, "extended variable length record " + std::to_string(v) + " is truncated");
+      return;
+    }
+    char user_id[17] = {};
+    std::memcpy(user_id, eh + 2, 16);
+    const int record_id = get<std::uint16_t>(eh + 18);
+    const auto length = get<std::uint64_t>(eh + 20);
+    if (length > file_size - evlr_at - 60) {
+      stop(evlr_at, "extended variable length record " + std::to_string(v) + " (" + std::to_string(length) +
+                        " bytes) runs past the end of the file");
+      return;
+    }
+    // Only the CRS records are read (the others, e.g. waveforms, may be large).
+    constexpr std::uint64_t kMaxCrsRecord = 1 << 20;
+    if ((record_id == 2112 || (record_id >= 34735 && record_id <= 34737)) && length <= kMaxCrsRecord) {
+      std::vector<unsigned char> body(length);
+      if (std::fread(body.data(), 1, body.size(), f) != body.size()) {
+        stop(evlr_at + 60, "truncated CRS record");
+        return;
+      }
+      take_record(out, user_id, record_id, body.data(), body.size());
+    }
+    evlr_at += 60 + length;
+  }
+}
+
+// Metres per unit of an EPSG linear unit code (GeoTIFF 1.1, 7.1.4), 0 when not one of these.
+double metres_per_unit_code(int code) {
+  switch (code) {
+    case 9001:
+      return 1.0;
+    case 9002:
+      return 0.3048;
+    case 9003:
+      return 1200.0 / 3937.0;
+    default:
+      return 0.0;
+  }
+}
+
+// The CRS of the GeoKey directory (GeoTIFF 1.1): EPSG codes and units; `why` when it cannot tell.
+Crs crs_from_geokeys(const ProjectionRecords& r, std::string& why) {
+  const auto& k = r.keys;
+  if (k.size() < 4 || k[0] != 1 || k.size() < 4 + 4 * static_cast<std::size_t>(k[3])) {
+    why = "the GeoKey directory (LASF_Projection 34735) is malformed";
+    return {};
+  }
+  std::map<int, int> value;  // keys stored in place (TIFFTagLocation 0)
+  for (std::size_t i = 0; i < k[3]; ++i) {
+    const std::uint16_t* e = k.data() + 4 + 4 * i;
+    if (e[1] == 0) {
+      value[e[0]] = e[3];
+    }
+  }
+  auto key = [&](int id) { return value.count(id) != 0 ? value[id] : 0; };
+  constexpr int kUserDefined = 32767;
+  const int model = key(1024);   // GTModelTypeGeoKey: 1 projected, 2 geographic, 3 geocentric
+  const int pcs = key(3072);     // ProjectedCSTypeGeoKey
+  const int gcs = key(2048);     // GeographicTypeGeoKey
+  int code = 0;
+  if (pcs > 0 && pcs != kUserDefined) {
+    code = pcs;
+  } else if (model == 1 || pcs == kUserDefined) {
+    why = pcs == kUserDefined ? "the projection is user-defined (ProjectedCSTypeGeoKey 32767)"
+                              : "the GeoKeys declare a projected CRS without ProjectedCSTypeGeoKey";
+    return {};
+  } else if (gcs > 0 && gcs != kUserDefined) {
+    code = gcs;
+  } else {
+    why = gcs == kUserDefined ? "the geographic CRS is user-defined (GeographicTypeGeoKey 32767)"
+                              : "the GeoKeys name neither a projected nor a geographic CRS";
+    return {};
+  }
+  auto crs = crs_from_epsg(code);
+  if (!crs) {
+    why = "the GeoKeys name " + crs.error().message;
+    return {};
+  }
+  if (const int unit = key(3076); unit != 0 && !crs->geographic) {
+    const double m = metres_per_unit_code(unit);
+    if (m > 0.0 && std::abs(m - crs->linear_unit_m) > 1e-9) {
+      why = "ProjLinearUnitsGeoKey " + std::to_string(unit) + " contradicts the unit of EPSG:" + std::to_string(code) +
+            " (" + crs->linear_unit + "); the EPSG definition is taken";
+    }
+  }
+  if (const int vunit = key(4099); vunit != 0) {
+    const double m = metres_per_unit_code(vunit);
+    if (m > 0.0) {
+      crs->vertical_unit_m = m;
+    } else {
+      why = "VerticalUnitsGeoKey " + std::to_string(vunit) + " is not a unit known here (9001-9003); z taken as metres";
+    }
+  } else if (const int vcs = key(4096); vcs > 0 && vcs != kUserDefined) {
+    if (auto vertical = crs_from_epsg(vcs)) {
+      crs->vertical_unit_m = vertical->vertical_unit_m;
+    }
+  }
+  return *crs;
+}
+
+// The vertical unit of a VERTCS nested in a WKT1 PROJCS, as liblas writes it (GDAL drops such a
+// VERTCS): its UNIT's factor, or its name when the factor is 1 but the name says feet. 0: none.
+double nested_vertical_unit_m(const std::string& wkt) {
+  const std::size_t vert = wkt.find("VERTCS[");
+  const std::size_t unit = vert == std::string::npos ? vert : wkt.find("UNIT[\"", vert);
+  if (unit == std::string::npos) {
+    return 0.0;
+  }
+  const std::size_t name_end = wkt.find('"', unit + 6);
+  if (name_end == std::string::npos || name_end + 1 >= wkt.size() || wkt[name_end + 1] != ',') {
+    return 0.0;
+  }
+  std::string name = wkt.substr(unit + 6, name_end - unit - 6);
+  for (char& c : name) {
+    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  }
+  const double factor = std::strtod(wkt.c_str() + name_end + 2, nullptr);
+  if (factor > 0.0 && std::abs(factor - 1.0) > 1e-12) {
+    return factor;
+  }
+  if (name.find("foot") != std::string::npos || name.find("feet") != std::string::npos) {
+    return name.find("us") != std::string::npos ? 1200.0 / 3937.0 : 0.3048;
+  }
+  return factor > 0.0 ? 1.0 : 0.0;
+}
+
+// The file's CRS from its records (see read_las); warnings say what could not be read.
+Crs crs_of_records(const ProjectionRecords& r, bool wkt_flag, const std::string& path,
+                   std::vector<std::string>& warnings) {
+  std::string why;
+  Crs crs;
+  if (r.has_wkt && (wkt_flag || !r.has_keys)) {
+    auto parsed = crs_from_wkt(r.wkt);
+    if (parsed) {
+      crs = *parsed;
+    } else {
+      why = "its WKT record (2112) does not parse: " + parsed.error().message;
+    }
+  } else if (r.has_keys) {
+    crs = crs_from_geokeys(r, why);
+    if (!crs.known() && r.has_wkt) {
+      if (auto parsed = crs_from_wkt(r.wkt)) {
+        crs = *parsed;
+        why.clear();
+      }
+    }
+  }
+  if (!why.empty()) {
+    warnings.push_back(path + ": " + (crs.known() ? why : "the CRS stays unknown: " + why));
+  }
+  if (crs.known() && r.has_wkt && crs.vertical_unit_m == 1.0 && crs.wkt.find("VERT") == std::string::npos) {
+    if (const double v = nested_vertical_unit_m(r.wkt); v > 0.0) {
+      crs.vertical_unit_m = v;
+      if (v != 1.0) {
+        warnings.push_back(path + ": the WKT's vertical CS is nested in its PROJCS (as liblas writes it); z is taken as " +
+                           std::to_string(v) + " m per unit from it");
+      }
+      return crs;
+    }
+  }
+  bool vertical_key = false;
+  for (std::size_t i = 4; i + 3 < r.keys.size(); i += 4) {
+    vertical_key = vertical_key || r.keys[i] == 4096 || r.keys[i] == 4099;
+  }
+  if (crs.known() && !crs.metric() && !crs.geographic && crs.vertical_unit_m == 1.0 && !vertical_key &&
+      crs.wkt.find("VERT") == std::string::npos) {
+    warnings.push_back(path + ": the CRS is in " + crs.linear_unit + " but gives no vertical unit; z is taken as metres");
+  }
+  return crs;
+}
+
 }  // namespace
+
+bool is_noise_class(int code) { return code == 7 || code == 18; }
 
 Expected<PointCloud> read_las(const std::string& path, const LoadOptions& options) {
   if (detail::lower_extension(path) == "laz") {
@@ -148,7 +397,23 @@ Expected<PointCloud> read_las(const std::string& path, const LoadOptions& option
     }
   }
   const bool bounds_given = !(maxv[0] == 0 && minv[0] == 0 && maxv[1] == 0 && minv[1] == 0);
+  std::array<bool, 256> keep{};
+  for (int c = 0; c < 256; ++c) {
+    keep[c] = options.classes.empty() && !is_noise_class(c);
+  }
+  for (int c : options.classes) {
+    if (c < 0 || c > 255) {
+      return Error{ErrorCode::kInvalidArgument,
+                   path + ": class " + std::to_string(c) + " is not a LAS classification code (0-255)"};
+    }
+    keep[c] = true;
+  }
   PointCloud cloud;
+  ProjectionRecords records;
+  read_projection_records(f, path, h, minor, file_size, records, cloud.warnings);
+  const bool wkt_flag = (get<std::uint16_t>(h + 6) & 0x10) != 0;  // global encoding bit 4: WKT
+  cloud.crs = crs_of_records(records, wkt_flag, path, cloud.warnings);
+  std::array<std::size_t, 256> class_count{};
   for (int i = 0; i < 3; ++i) {
     cloud.offset_m[i] = offset[i];
   }
@@ -184,7 +449,18 @@ Expected<PointCloud> read_las(const std::string& path, const LoadOptions& option
           }
         }
       }
-      cloud.points.emplace_back(static_cast<float>(rel[0]), static_cast<float>(rel[1]), static_cast<float>(rel[2]));
+      // Formats 0-5: class in bits 0-4, withheld bit 7; formats 6-10: a class byte, withheld flag bit 2.
+      const int cls = format >= 6 ? r[16] : (r[15] & 0x1F);
+      const bool withheld = format >= 6 ? (r[15] & 0x04) != 0 : (r[15] & 0x80) != 0;
+      ++class_count[cls];
+      if (withheld && !options.keep_withheld) {
+        ++cloud.classes.dropped_withheld;
+      } else if (!keep[cls]) {
+        ++(is_noise_class(cls) ? cloud.classes.dropped_noise : cloud.classes.dropped_class);
+      } else {
+        cloud.points.emplace_back(static_cast<float>(rel[0]), static_cast<float>(rel[1]),
+                                  static_cast<float>(rel[2]));
+      }
     }
     done += n;
     if (!ticker.tick(done)) {
@@ -192,6 +468,22 @@ Expected<PointCloud> read_las(const std::string& path, const LoadOptions& option
     }
   }
   ticker.finish();
+  for (int c = 0; c < 256; ++c) {
+    if (class_count[c] != 0) {
+      cloud.classes.counts[c] = class_count[c];
+    }
+  }
+  if (cloud.points.empty()) {
+    std::string found;
+    for (const auto& [c, n] : cloud.classes.counts) {
+      found += (found.empty() ? "" : ", ") + std::to_string(c) + ": " + std::to_string(n);
+    }
+    return Error{ErrorCode::kInvalidArgument,
+                 path + ": no point is left after dropping " + std::to_string(cloud.classes.dropped_withheld) +
+                     " withheld, " + std::to_string(cloud.classes.dropped_noise) + " noise and " +
+                     std::to_string(cloud.classes.dropped_class) +
+                     " points of other classes (points per class in the file: " + found + ")"};
+  }
   return cloud;
 }
 

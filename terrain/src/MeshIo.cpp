@@ -180,6 +180,39 @@ void import_in_child(const std::string& path, const LoadOptions& options, std::v
   }
 }
 
+// A point of the file's frame in the z-up frame, for the file's up axis (see read_mesh).
+Eigen::Vector3d to_z_up(UpAxis up, float x, float y, float z) {
+  switch (up) {
+    case UpAxis::kX:
+      return {y, z, x};
+    case UpAxis::kY:
+      return {x, -z, y};
+    default:
+      return {x, y, z};
+  }
+}
+
+// Under --up auto: a warning when the mesh is taller than wide, naming the axis that would fit.
+void warn_if_tall(const std::string& path, bool metadata_y_up, TriangleMesh& mesh) {
+  const Bounds3 b = bounds_of(mesh);
+  const Eigen::Vector3d e = b.max_m - b.min_m;
+  if (!(e.z() > std::sqrt(e.x() * e.y()))) {
+    return;
+  }
+  // The file's axis of least extent (never the one taken as up here) is the likeliest up axis.
+  const Eigen::Vector3d file_extent = metadata_y_up ? Eigen::Vector3d(e.x(), e.z(), e.y()) : e;
+  Eigen::Index smallest = 0;
+  file_extent.minCoeff(&smallest);
+  char buf[320];
+  std::snprintf(buf, sizeof buf,
+                "%s: the mesh is %.6g high but %.6g x %.6g wide with %s up (%s); if its up axis is another, "
+                "say so with --up %c (terrain.up in a scene)",
+                path.c_str(), e.z(), e.x(), e.y(), metadata_y_up ? "y" : "z",
+                metadata_y_up ? "from the format's metadata" : "the format says nothing",
+                "xyz"[smallest]);
+  mesh.warnings.emplace_back(buf);
+}
+
 // The parent's side: every count and index of the reply is checked before it is used.
 Expected<TriangleMesh> mesh_from_reply(const std::string& path, const std::vector<char>& reply,
                                        const LoadOptions& options) {
@@ -198,6 +231,7 @@ Expected<TriangleMesh> mesh_from_reply(const std::string& path, const std::vecto
   if (tag != 0 || !r.get(y_up) || !r.get(mesh_count)) {
     return malformed;
   }
+  const UpAxis up = options.up_axis != UpAxis::kAuto ? options.up_axis : (y_up != 0 ? UpAxis::kY : UpAxis::kZ);
   TriangleMesh mesh;
   bool offset_set = false;
   for (std::uint32_t m = 0; m < mesh_count; ++m) {
@@ -217,7 +251,7 @@ Expected<TriangleMesh> mesh_from_reply(const std::string& path, const std::vecto
       r.get(x);
       r.get(y);
       r.get(z);
-      const Eigen::Vector3d p = y_up != 0 ? Eigen::Vector3d(x, -z, y) : Eigen::Vector3d(x, y, z);
+      const Eigen::Vector3d p = to_z_up(up, x, y, z);
       if (!p.allFinite()) {
         return detail::parse_error(path, "vertex " + std::to_string(v) + " of mesh " + std::to_string(m) +
                                              " has a coordinate that is not finite (NaN or inf)");
@@ -250,6 +284,9 @@ Expected<TriangleMesh> mesh_from_reply(const std::string& path, const std::vecto
   if (mesh.triangles.empty()) {
     return detail::parse_error(path, "the mesh has no triangles");
   }
+  if (options.up_axis == UpAxis::kAuto) {
+    warn_if_tall(path, y_up != 0, mesh);
+  }
   return mesh;
 }
 
@@ -280,6 +317,9 @@ Expected<TriangleMesh> read_mesh(const std::string& path, const LoadOptions& opt
   auto mesh = mesh_from_reply(path, *reply, options);
   if (mesh && options.progress) {
     options.progress("read", 1.0);
+  }
+  if (mesh && options.on_mesh) {
+    options.on_mesh(*mesh);
   }
   return mesh;
 }

@@ -1,5 +1,8 @@
 #include "ridgeline/terrain/PointCloud.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace ridgeline::terrain {
 namespace {
 
@@ -19,7 +22,102 @@ Bounds3 bounds_of_points(const Eigen::Vector3d& offset, const std::vector<Eigen:
   return b;
 }
 
+// Metres per unit of x and y at `centre` (in the cloud's units): the CRS's linear unit, or for
+// degrees the meridian and parallel arc lengths of one degree on WGS 84 at that latitude.
+Eigen::Vector2d metres_per_unit(const Crs& crs, const Eigen::Vector2d& centre) {
+  if (crs.geographic) {
+    const double phi = centre.y() * M_PI / 180.0;
+    return {111412.84 * std::cos(phi) - 93.5 * std::cos(3 * phi) + 0.118 * std::cos(5 * phi),
+            111132.954 - 559.822 * std::cos(2 * phi) + 1.175 * std::cos(4 * phi)};
+  }
+  const double s = crs.linear_unit_m > 0.0 ? crs.linear_unit_m : 1.0;
+  return {s, s};
+}
+
 }  // namespace
+
+double median_point_spacing_m(const PointCloud& cloud, std::size_t max_samples) {
+  const std::size_t n = cloud.size();
+  if (n < 2 || max_samples == 0) {
+    return NAN;
+  }
+  const Bounds3 b = bounds_of(cloud);
+  const Eigen::Vector2d lo = b.min_m.head<2>();
+  const Eigen::Vector2d scale = metres_per_unit(cloud.crs, (b.min_m + b.max_m).head<2>() / 2.0);
+  const Eigen::Vector2d extent = (b.max_m.head<2>() - lo).cwiseProduct(scale);
+  if (!(extent.maxCoeff() > 0.0)) {
+    return NAN;
+  }
+  std::vector<Eigen::Vector2d> xy(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    xy[i] = (cloud.position(i).head<2>() - lo).cwiseProduct(scale);
+  }
+  // Buckets of about one point each (at least extent / n wide, so that a line of points gets no
+  // more than about 3n buckets), filled by a counting sort.
+  const double h = std::max(std::sqrt(extent.x() * extent.y() / static_cast<double>(n)),
+                            extent.maxCoeff() / static_cast<double>(n));
+  const int w = static_cast<int>(extent.x() / h) + 1;
+  const int ht = static_cast<int>(extent.y() / h) + 1;
+  auto cell_of = [&](const Eigen::Vector2d& q) {
+    return Eigen::Vector2i(std::clamp(static_cast<int>(q.x() / h), 0, w - 1),
+                           std::clamp(static_cast<int>(q.y() / h), 0, ht - 1));
+  };
+  std::vector<std::size_t> start(static_cast<std::size_t>(w) * ht + 1, 0);
+  for (const auto& q : xy) {
+    const Eigen::Vector2i c = cell_of(q);
+    ++start[static_cast<std::size_t>(c.y()) * w + c.x() + 1];
+  }
+  for (std::size_t k = 1; k < start.size(); ++k) {
+    start[k] += start[k - 1];
+  }
+  std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2i c = cell_of(xy[i]);
+    order[fill[static_cast<std::size_t>(c.y()) * w + c.x()]++] = i;
+  }
+  constexpr double kSameSq = 1e-12;  // closer than 1 micrometre: the same xy position (another return)
+  const std::size_t stride = (n + max_samples - 1) / max_samples;
+  std::vector<double> nearest;
+  nearest.reserve(n / stride + 1);
+  for (std::size_t i = 0; i < n; i += stride) {
+    const Eigen::Vector2i c = cell_of(xy[i]);
+    double best_sq = INFINITY;
+    // Rings of buckets at Chebyshev distance r; every point beyond ring r is at least r * h away.
+    for (int r = 0; r <= std::max(w, ht); ++r) {
+      for (int cy = c.y() - r; cy <= c.y() + r; ++cy) {
+        if (cy < 0 || cy >= ht) {
+          continue;
+        }
+        const bool edge_row = cy == c.y() - r || cy == c.y() + r;
+        for (int cx = c.x() - r; cx <= c.x() + r; cx += edge_row ? 1 : 2 * std::max(r, 1)) {
+          if (cx < 0 || cx >= w) {
+            continue;
+          }
+          const std::size_t cell = static_cast<std::size_t>(cy) * w + cx;
+          for (std::size_t k = start[cell]; k < start[cell + 1]; ++k) {
+            const double d_sq = (xy[order[k]] - xy[i]).squaredNorm();
+            if (d_sq > kSameSq && d_sq < best_sq) {
+              best_sq = d_sq;
+            }
+          }
+        }
+      }
+      if (best_sq <= (r * h) * (r * h)) {
+        break;
+      }
+    }
+    if (std::isfinite(best_sq)) {
+      nearest.push_back(std::sqrt(best_sq));
+    }
+  }
+  if (nearest.empty()) {
+    return NAN;
+  }
+  auto mid = nearest.begin() + static_cast<std::ptrdiff_t>(nearest.size() / 2);
+  std::nth_element(nearest.begin(), mid, nearest.end());
+  return *mid;
+}
 
 Bounds3 bounds_of(const PointCloud& cloud) { return bounds_of_points(cloud.offset_m, cloud.points); }
 Bounds3 bounds_of(const TriangleMesh& mesh) { return bounds_of_points(mesh.offset_m, mesh.vertices); }

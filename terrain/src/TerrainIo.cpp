@@ -4,6 +4,28 @@
 
 namespace ridgeline::terrain {
 
+const char* to_string(UpAxis axis) {
+  switch (axis) {
+    case UpAxis::kX:
+      return "x";
+    case UpAxis::kY:
+      return "y";
+    case UpAxis::kZ:
+      return "z";
+    default:
+      return "auto";
+  }
+}
+
+Expected<UpAxis> up_axis_from_string(const std::string& name) {
+  for (UpAxis a : {UpAxis::kAuto, UpAxis::kX, UpAxis::kY, UpAxis::kZ}) {
+    if (name == to_string(a)) {
+      return a;
+    }
+  }
+  return Error{ErrorCode::kInvalidArgument, "up axis must be auto, x, y or z, not '" + name + "'"};
+}
+
 Expected<TerrainKind> terrain_kind_of(const std::string& path) {
   const std::string ext = detail::lower_extension(path);
   if (ext == "xyz" || ext == "txt" || ext == "csv" || ext == "pts" || ext == "las" || ext == "laz" || ext == "pcd" ||
@@ -26,7 +48,9 @@ Expected<TerrainKind> terrain_kind_of(const std::string& path) {
                    "(a mesh in .ply: read_mesh); OcTrees: .bt .ot; rasters: .asc .tif)"};
 }
 
-Expected<PointCloud> read_point_cloud(const std::string& path, const LoadOptions& options) {
+namespace {
+
+Expected<PointCloud> read_cloud_by_extension(const std::string& path, const LoadOptions& options) {
   const std::string ext = detail::lower_extension(path);
   if (ext == "las" || ext == "laz") {
     return read_las(path, options);
@@ -41,6 +65,16 @@ Expected<PointCloud> read_point_cloud(const std::string& path, const LoadOptions
     return read_xyz(path, options);
   }
   return Error{ErrorCode::kUnsupported, path + ": not a point cloud format (.xyz .txt .csv .pts .las .pcd .ply)"};
+}
+
+}  // namespace
+
+Expected<PointCloud> read_point_cloud(const std::string& path, const LoadOptions& options) {
+  auto cloud = read_cloud_by_extension(path, options);
+  if (cloud && options.on_cloud) {
+    options.on_cloud(*cloud);
+  }
+  return cloud;
 }
 
 Expected<Raster> read_raster(const std::string& path, std::size_t max_cells) {

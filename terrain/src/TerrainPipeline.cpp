@@ -32,6 +32,11 @@ LoadOptions load_options(const PipelineParams& p) {
   o.max_file_bytes = p.max_file_bytes;
   o.import_timeout_s = p.import_timeout_s;
   o.skip_invalid_points = p.skip_invalid_points;
+  o.classes = p.classes;
+  o.keep_withheld = p.keep_withheld;
+  o.up_axis = p.up_axis;
+  o.on_cloud = p.on_cloud;
+  o.on_mesh = p.on_mesh;
   o.progress = p.progress;
   return o;
 }

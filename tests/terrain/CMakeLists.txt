@@ -9,3 +9,8 @@ ridgeline_add_test(test_terrain
   LABELS terrain)
 # test_child_process exercises the private process wall around assimp (terrain/src/ChildProcess.hpp).
 target_include_directories(test_terrain PRIVATE ${PROJECT_SOURCE_DIR}/terrain/src)
+# LAS classes and CRS on real files (tests/data/real), point spacing, mesh up axes.
+ridgeline_add_test(test_input_semantics
+  SOURCES test_las_semantics.cpp test_mesh_up.cpp
+  LIBS ridgeline::terrain
+  LABELS terrain)

@@ -1,7 +1,10 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
+#include <map>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -19,6 +22,21 @@ inline Eigen::Vector3d float_origin_for(const Eigen::Vector3d& first) {
 }
 
 /**
+ * What a reader learned about the classes of a cloud's points (LAS classification codes, ASPRS
+ * LAS 1.4 R15 table 17) and which points it dropped. Empty for formats without classes.
+ */
+struct ClassCounts {
+  //! Points of each class in the file, before any was dropped (withheld ones included) [points].
+  std::map<int, std::size_t> counts;
+  //! Points dropped because they are flagged withheld [points].
+  std::size_t dropped_withheld{0};
+  //! Points dropped because their class is a noise class (7 low noise, 18 high noise) [points].
+  std::size_t dropped_noise{0};
+  //! Points dropped because their class is not among the kept ones (other than noise) [points].
+  std::size_t dropped_class{0};
+};
+
+/**
  * A plain 3D point cloud. Points are stored as floats relative to `offset_m` (double), so that
  * georeferenced data (UTM eastings of 1e5-1e6 m) keep millimetre precision: the map-frame position
  * of point i is offset_m + points[i].cast<double>() [m].
@@ -32,6 +50,10 @@ struct PointCloud {
   //! (degrees, feet) the coordinates are in its units, not metres: the terrain pipeline
   //! reprojects such clouds before gridding.
   Crs crs;
+  //! Class counts and dropped points (LAS).
+  ClassCounts classes;
+  //! What the reader could not take from the file, for the user (e.g. why the CRS is unknown).
+  std::vector<std::string> warnings;
 
   std::size_t size() const { return points.size(); }
   bool empty() const { return points.empty(); }
@@ -55,6 +77,8 @@ struct TriangleMesh {
   Eigen::Vector3d offset_m{0.0, 0.0, 0.0};
   std::vector<Eigen::Vector3f> vertices;
   std::vector<std::array<std::uint32_t, 3>> triangles;
+  //! What the reader found doubtful, for the user (e.g. a mesh taller than wide: a y-up export?).
+  std::vector<std::string> warnings;
 
   Eigen::Vector3d position(std::size_t i) const { return offset_m + vertices[i].cast<double>(); }
 };
@@ -68,5 +92,15 @@ struct Bounds3 {
 
 Bounds3 bounds_of(const PointCloud& cloud);
 Bounds3 bounds_of(const TriangleMesh& mesh);
+
+/**
+ * The median distance in xy from a point to its nearest neighbour with a different xy position,
+ * in metres: coordinates in feet are scaled by cloud.crs.linear_unit_m, degrees (a geographic CRS)
+ * by the local metres per degree at the cloud's centre. The median runs over a deterministic
+ * sample of at most `max_samples` points (every k-th); the neighbours are searched among all
+ * points through a bucket grid of about one point per bucket, so the cost is O(n) for data that
+ * are not strongly clustered. NaN when the cloud has fewer than two distinct xy positions [m].
+ */
+double median_point_spacing_m(const PointCloud& cloud, std::size_t max_samples = 100000);
 
 }  // namespace ridgeline::terrain

@@ -1,7 +1,9 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <string>
+#include <vector>
 
 #include "ridgeline/terrain/EsriAscii.hpp"
 #include "ridgeline/terrain/Expected.hpp"
@@ -11,6 +13,16 @@
 #include "ridgeline/terrain/Progress.hpp"
 
 namespace ridgeline::terrain {
+
+//! Which axis of a mesh file points up (meshes only; see read_mesh).
+enum class UpAxis { kAuto, kX, kY, kZ };
+//! "auto", "x", "y", "z".
+const char* to_string(UpAxis axis);
+//! The axis of one of those names; kInvalidArgument names the text otherwise.
+Expected<UpAxis> up_axis_from_string(const std::string& name);
+
+//! The LAS classes kept when LoadOptions::classes is empty: all but 7 (low noise) and 18 (high noise).
+bool is_noise_class(int code);
 
 //! Options shared by the point-cloud and mesh loaders.
 struct LoadOptions {
@@ -23,8 +35,21 @@ struct LoadOptions {
   //! Give up on a mesh import after this long [s]. assimp runs in a child process, so a file that
   //! crashes it or makes it loop fails with an Error instead of taking the caller down.
   double import_timeout_s{300.0};
+  //! LAS: the classification codes to keep (0-255); empty keeps every class but the noise ones
+  //! (is_noise_class). Other formats have no classes and ignore it.
+  std::vector<int> classes;
+  //! LAS: keep the points flagged withheld (dropped by default, as the LAS specification asks).
+  bool keep_withheld{false};
+  //! Meshes: the file's up axis (kAuto: the format's metadata, else z, with a warning when the
+  //! mesh is taller than wide).
+  UpAxis up_axis{UpAxis::kAuto};
   //! Called as the load goes; returning false cancels it (kCancelled).
   ProgressCallback progress;
+  //! Called with each cloud (read_point_cloud) or mesh (read_mesh) as read, in the file's units,
+  //! before a pipeline reprojects, filters or grids it: how a caller of build_terrain_map sees the
+  //! class counts, warnings and point spacing of its input. May be empty.
+  std::function<void(const PointCloud&)> on_cloud;
+  std::function<void(const TriangleMesh&)> on_mesh;
 };
 
 /**
@@ -39,6 +64,16 @@ Status write_xyz(const std::string& path, const PointCloud& cloud);
 /**
  * LAS 1.2-1.4, uncompressed, point data formats 0-3 and 6-8, read by hand (ASPRS LAS 1.4 R15):
  * X/Y/Z records scaled and offset by the header; the stored cloud's offset_m is the header offset.
+ * Classes: formats 0-5 keep theirs in the 5 low bits of the classification byte (bit 7: withheld),
+ * formats 6-10 in a byte of their own (withheld: bit 2 of the flags byte). Points flagged withheld
+ * (unless options.keep_withheld) and of classes not in options.classes are dropped; cloud.classes
+ * counts every class of the file and the dropped points; no point left is a kInvalidArgument.
+ * CRS (cloud.crs, in the file's units: nothing is reprojected here): the OGC WKT VLR or EVLR
+ * (record 2112) when the global encoding says WKT (LAS 1.4) or there are no GeoKeys, else the
+ * GeoKey directory (LASF_Projection 34735, with 34736 doubles and 34737 ASCII): the EPSG code of
+ * ProjectedCSTypeGeoKey or GeographicTypeGeoKey, the linear unit of ProjLinearUnitsGeoKey, and the
+ * vertical unit of VerticalUnitsGeoKey (or of the EPSG VerticalCSTypeGeoKey). A CRS that cannot be
+ * read (user-defined keys, an unparsable WKT) stays unknown with the reason in cloud.warnings.
  * LAZ (a `.laz` name or the compression bit of the point format) fails with kUnsupported and says
  * to decompress it (`laszip -i in.laz -o out.las`). Header checks: signature, version, header size,
  * point data offset, record length against the format, point count against the file size, finite
@@ -66,10 +101,12 @@ Status write_ply_cloud(const std::string& path, const PointCloud& cloud);
 /**
  * A mesh through assimp (OBJ, PLY, STL, glTF/GLB, DAE, OFF, ... everything assimp imports),
  * triangulated, all meshes of the scene merged with their node transforms applied, in a z-up
- * frame (x east, y north, z up). Formats whose frame is y-up are turned z-up, (x, y, z) ->
- * (x, -z, y): glTF/GLB (y-up by its specification), and files whose metadata says UpAxis = Y
- * (FBX); Collada files are y-up after assimp's import. Other formats (OBJ, STL, PLY, OFF) carry no
- * axis convention and are taken as z-up, as terrain exports are.
+ * frame (x east, y north, z up). options.up_axis names the file's up axis: y is turned z-up by
+ * (x, y, z) -> (x, -z, y), x by (x, y, z) -> (y, z, x) (both rotations). kAuto takes y for glTF/GLB
+ * (y-up by its specification) and files whose metadata says UpAxis = Y (FBX; Collada files are
+ * y-up after assimp's import), else z (OBJ, STL, PLY, OFF carry no axis convention), and adds a
+ * warning to mesh.warnings when the result's vertical extent exceeds its horizontal one (the
+ * geometric mean of the x and y extents), naming the --up that would fit.
  *
  * assimp imports in a forked child process: a file on which it crashes, aborts, runs out of
  * address space (8 GiB beyond the caller's) or runs past options.import_timeout_s fails with an

@@ -34,6 +34,14 @@ struct PipelineParams {
   //! Give up on a mesh or PLY import (run in a child process) after this long [s].
   double import_timeout_s{300.0};
   bool skip_invalid_points{false};
+  //! LAS: the classes to keep (empty: all but noise) and whether withheld points stay (LoadOptions).
+  std::vector<int> classes;
+  bool keep_withheld{false};
+  //! Meshes: the file's up axis (LoadOptions::up_axis).
+  UpAxis up_axis{UpAxis::kAuto};
+  //! Called with the cloud or mesh as read (LoadOptions::on_cloud, on_mesh).
+  std::function<void(const PointCloud&)> on_cloud;
+  std::function<void(const TriangleMesh&)> on_mesh;
   //! Rasterisation's ground band [m] (the clearance comes from `vehicle`).
   double ground_band_m{0.2};
   //! When > 0, clouds go through an OcTree of this voxel size and its ground extraction (so that
