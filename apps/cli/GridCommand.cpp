@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -45,6 +46,9 @@ struct GridOptions {
   bool ground{false};
   double octree_m{0.0};
   std::string extent;
+  std::string classes;
+  bool keep_withheld{false};
+  std::string up{"auto"};
 };
 
 std::vector<double> parse_numbers(const std::string& text, const std::string& what, std::size_t min_count,
@@ -113,6 +117,42 @@ nlohmann::json vehicle_json(const terrain::TraversabilityParams& p) {
           {"unknown_cost", p.unknown_cost}};
 }
 
+// What the reader said about the input: LAS classes, point spacing and warnings.
+struct InputNotes {
+  bool cloud{false};
+  terrain::ClassCounts classes;
+  double spacing_m{NAN};
+  std::vector<std::string> warnings;
+};
+
+// summary.json's "classes" (LAS clouds) and "point_spacing_m" (clouds), and the readers' warnings.
+nlohmann::json input_notes_json(const InputNotes& n, const terrain::PipelineParams& params) {
+  nlohmann::json j = nlohmann::json::object();
+  if (!n.classes.counts.empty()) {
+    nlohmann::json counts = nlohmann::json::object();
+    nlohmann::json kept = nlohmann::json::array();
+    for (const auto& [c, count] : n.classes.counts) {
+      counts[std::to_string(c)] = count;
+      const bool keep = params.classes.empty()
+                            ? !terrain::is_noise_class(c)
+                            : std::find(params.classes.begin(), params.classes.end(), c) != params.classes.end();
+      if (keep) {
+        kept.push_back(c);
+      }
+    }
+    j["classes"] = {{"counts", counts},
+                    {"kept", kept},
+                    {"dropped",
+                     {{"withheld", n.classes.dropped_withheld},
+                      {"noise", n.classes.dropped_noise},
+                      {"class", n.classes.dropped_class}}}};
+  }
+  if (n.cloud) {
+    j["point_spacing_m"] = std::isfinite(n.spacing_m) ? nlohmann::json(n.spacing_m) : nlohmann::json(nullptr);
+  }
+  return j;
+}
+
 int run_grid(const GridOptions& o) {
   using Clock = std::chrono::steady_clock;
   if (o.format != "tif" && o.format != "asc") {
@@ -125,6 +165,26 @@ int run_grid(const GridOptions& o) {
   params.max_file_bytes = o.limits.max_file_bytes();
   params.import_timeout_s = o.limits.import_timeout_s;
   params.skip_invalid_points = o.skip_invalid;
+  if (!o.classes.empty()) {
+    for (double c : parse_numbers(o.classes, "--classes", 1, 256)) {
+      if (c < 0 || c > 255 || c != std::floor(c)) {
+        throw CliError(kExitUsage, "--classes: LAS classes are whole numbers 0-255, got '" + o.classes + "'");
+      }
+      params.classes.push_back(static_cast<int>(c));
+    }
+  }
+  params.keep_withheld = o.keep_withheld;
+  params.up_axis = value_or_exit(terrain::up_axis_from_string(o.up));
+  InputNotes notes;
+  params.on_cloud = [&notes](const terrain::PointCloud& cloud) {
+    notes.cloud = true;
+    notes.classes = cloud.classes;
+    notes.spacing_m = terrain::median_point_spacing_m(cloud);
+    notes.warnings.insert(notes.warnings.end(), cloud.warnings.begin(), cloud.warnings.end());
+  };
+  params.on_mesh = [&notes](const terrain::TriangleMesh& mesh) {
+    notes.warnings.insert(notes.warnings.end(), mesh.warnings.begin(), mesh.warnings.end());
+  };
   if (!o.vehicle.empty()) {
     params.vehicle = load_vehicle_config(o.vehicle);
   }
@@ -163,6 +223,12 @@ int run_grid(const GridOptions& o) {
     params.geometry.height = static_cast<int>(std::ceil((e[3] - e[1]) / o.cell_m - 1e-9));
   }
   terrain::TerrainMap map = value_or_exit(terrain::build_terrain_map(o.input, params));
+  if (!params.classes.empty() && notes.classes.counts.empty()) {
+    notes.warnings.push_back(o.input + ": --classes has no effect: the input has no LAS classes");
+  }
+  for (const std::string& w : notes.warnings) {
+    std::fprintf(stderr, "warning: %s\n", w.c_str());
+  }
   InterruptGuard::throw_if_interrupted("grid");
   ensure_directory(o.out);
   // A summary.json from an earlier run would make a half-rewritten directory look complete.
@@ -250,7 +316,7 @@ int run_grid(const GridOptions& o) {
   }
   timings["write_s"] = write_s;
   timings["total_s"] = total;
-  const nlohmann::json summary = {{"input", o.input},
+  nlohmann::json summary = {{"input", o.input},
                                   {"input_kind", map.input_kind},
                                   {"input_samples", map.input_samples},
                                   {"geometry",
@@ -281,11 +347,22 @@ int run_grid(const GridOptions& o) {
                                   {"format", o.format},
                                   {"files", files},
                                   {"timings", timings}};
+  summary.update(input_notes_json(notes, params));
+  for (const std::string& w : notes.warnings) {
+    summary["warnings"].push_back(w);
+  }
   InterruptGuard::throw_if_interrupted("grid: " + o.out + " is incomplete (no summary.json)");
   check_or_exit(write_file_atomically(o.out + "/summary.json", summary.dump(2) + "\n"));
   std::printf("grid        %d x %d cells of %.3f m, origin (%.3f, %.3f)\n", g.width, g.height, g.resolution_m,
               g.origin_m.x(), g.origin_m.y());
   std::printf("input       %s, %zu samples\n", map.input_kind.c_str(), map.input_samples);
+  if (!notes.classes.counts.empty()) {
+    std::printf("dropped     %zu noise, %zu withheld, %zu of other classes\n", notes.classes.dropped_noise,
+                notes.classes.dropped_withheld, notes.classes.dropped_class);
+  }
+  if (std::isfinite(notes.spacing_m)) {
+    std::printf("spacing     %.3f m (median nearest neighbour)\n", notes.spacing_m);
+  }
   std::printf("cells       %zu known, %zu unknown (%zu filled), %zu lethal\n", known, g.cell_count() - known,
               map.filled_cells, lethal);
   for (const auto& t : map.timings) {
@@ -324,6 +401,12 @@ void register_grid(CLI::App& app, Runner& run) {
   sub->add_option("--octree", o->octree_m,
                   "Clouds: find the ground through an OcTree of this voxel size (bridges, overhangs) [m]")
       ->check(CLI::NonNegativeNumber);
+  sub->add_option("--classes", o->classes,
+                  "LAS: keep only these classes, e.g. 2 (ground) or 2,3,4,5 (default: all but noise, 7 and 18)");
+  sub->add_flag("--keep-withheld", o->keep_withheld, "LAS: keep the points flagged withheld (dropped by default)");
+  sub->add_option("--up", o->up, "Meshes: the file's up axis; auto: the format's metadata, else z, with a warning "
+                                 "when the mesh is taller than wide (a Y-up OBJ from Blender needs --up y)")
+      ->check(CLI::IsMember({"auto", "x", "y", "z"}));
   sub->add_flag("--skip-invalid", o->skip_invalid, "Drop NaN/inf points instead of failing");
   sub->add_flag("--no-png", o->no_png, "Do not draw the PNG figures");
   sub->add_flag("--quiet", o->quiet, "No progress on stderr");

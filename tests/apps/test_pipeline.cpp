@@ -132,6 +132,24 @@ TEST(SceneFormat, TerrainFilesResolveAgainstTheSceneFile) {
   EXPECT_EQ(t->terrain.kind, pl::TerrainSourceKind::kFile);
 }
 
+TEST(SceneFormat, ReadsLasClassesAndMeshUpAxis) {
+  auto s = pl::parse_scene("terrain: {file: a.las, classes: [2, 9], keep_withheld: true, up: y}\nstart: [0, 0]\n"
+                           "goal: [1, 1]\n",
+                           "x.yaml", ".");
+  ASSERT_TRUE(s) << s.error().message;
+  EXPECT_EQ(s->terrain.classes, (std::vector<int>{2, 9}));
+  EXPECT_TRUE(s->terrain.keep_withheld);
+  EXPECT_EQ(s->terrain.up_axis, ridgeline::terrain::UpAxis::kY);
+  for (const auto& [text, expected] :
+       std::vector<std::pair<std::string, std::string>>{{"classes: [2, 256]", "x.yaml:1: `terrain.classes`: 256"},
+                                                        {"classes: []", "non-empty list"},
+                                                        {"up: w", "`terrain.up`: up axis must be auto, x, y or z"}}) {
+    auto bad = pl::parse_scene("terrain: {file: a.las, " + text + "}\nstart: [0, 0]\ngoal: [1, 1]\n", "x.yaml", ".");
+    ASSERT_FALSE(bad) << text;
+    EXPECT_NE(bad.error().message.find(expected), std::string::npos) << bad.error().message;
+  }
+}
+
 TEST(SceneFormat, ErrorsNameTheFileKeyAndLine) {
   const std::vector<std::pair<std::string, std::string>> cases{
       {"terrain:\n  generator: {seed: 1}\n  cellsize: 1\nstart: [0, 0]\ngoal: [1, 1]\n",

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 
 #include "cli/Cli.hpp"
@@ -175,4 +176,74 @@ TEST(TerrainCli, OctreeRouteKeepsTheGroundUnderABridge) {
   // clearance), so both agree here; the OcTree route matters for overhangs the cloud samples only.
   const rt::Index under_p = zp->geometry.cell_at(rt::Position(5.0, 2.0));
   EXPECT_NEAR(zp->values[zp->geometry.linear(under_p)], 0.05, 0.06);
+}
+
+namespace {
+
+nlohmann::json read_summary(const std::string& dir) {
+  std::ifstream in(dir + "/summary.json");
+  return nlohmann::json::parse(in);
+}
+
+}  // namespace
+
+TEST(TerrainCli, GridLasClassesAndSpacingInTheSummary) {
+  // warsaw_small.las (PDAL test data): classes 0, 2, 3, 4, 5; a WKT record without WKT.
+  const std::string las = std::string(RIDGELINE_SOURCE_DIR) + "/tests/data/real/warsaw_small.las";
+  std::ifstream raw(las, std::ios::binary);
+  std::string head(227, '\0');
+  raw.read(head.data(), 227);
+  std::uint32_t header_count = 0;
+  std::memcpy(&header_count, head.data() + 107, 4);
+  const std::string out = temp("ground");
+  std::string err;
+  ASSERT_EQ(run("grid --input " + las + " --cell 2 --classes 2 --no-png --quiet --out " + out, &err), 0) << err;
+  EXPECT_NE(err.find("warning: "), std::string::npos) << "the unknown CRS is reported";
+  const nlohmann::json j = read_summary(out);
+  std::size_t total = 0;
+  for (const auto& [cls, n] : j["classes"]["counts"].items()) {
+    total += n.get<std::size_t>();
+  }
+  EXPECT_EQ(total, header_count);
+  EXPECT_EQ(j["classes"]["kept"], nlohmann::json::array({2}));
+  EXPECT_EQ(j["input_samples"].get<std::size_t>(), j["classes"]["counts"]["2"].get<std::size_t>());
+  EXPECT_EQ(j["classes"]["dropped"]["class"].get<std::size_t>(), total - j["input_samples"].get<std::size_t>());
+  EXPECT_GT(j["point_spacing_m"].get<double>(), 0.0);
+  ASSERT_TRUE(j["warnings"].is_array());
+  EXPECT_NE(j["warnings"][0].get<std::string>().find("2112"), std::string::npos);
+  EXPECT_EQ(run("grid --input " + las + " --cell 2 --classes 2,x --out " + temp("bad")), 2);
+  EXPECT_EQ(run("grid --input " + las + " --cell 2 --classes 300 --out " + temp("bad")), 2);
+}
+
+TEST(TerrainCli, GridYUpObjWithUpY) {
+  // A 40 x 30 m patch with 2 m hills, written y-up as Blender exports OBJ: (east, up, -north).
+  const std::string obj = temp("patch.obj");
+  {
+    std::ofstream f(obj);
+    for (int j = 0; j <= 30; ++j) {
+      for (int i = 0; i <= 40; ++i) {
+        f << "v " << i << " " << 1.0 + std::sin(i / 5.0) * std::cos(j / 6.0) << " " << -j << "\n";
+      }
+    }
+    for (int j = 0; j < 30; ++j) {
+      for (int i = 0; i < 40; ++i) {
+        const int a = j * 41 + i + 1;
+        f << "f " << a << " " << a + 1 << " " << a + 42 << "\nf " << a << " " << a + 42 << " " << a + 41 << "\n";
+      }
+    }
+  }
+  const std::string right = temp("right");
+  std::string err;
+  ASSERT_EQ(run("grid --input " + obj + " --cell 1 --up y --no-png --quiet --out " + right, &err), 0) << err;
+  EXPECT_EQ(err.find("warning"), std::string::npos) << err;
+  const nlohmann::json j = read_summary(right);
+  EXPECT_NEAR(j["geometry"]["width"].get<int>(), 40, 1);
+  EXPECT_NEAR(j["geometry"]["height"].get<int>(), 30, 1);
+  EXPECT_FALSE(j.contains("warnings"));
+  const std::string guessed = temp("guessed");
+  ASSERT_EQ(run("grid --input " + obj + " --cell 1 --no-png --quiet --out " + guessed, &err), 0) << err;
+  EXPECT_NE(err.find("--up y"), std::string::npos) << err;
+  const nlohmann::json g = read_summary(guessed);
+  EXPECT_LE(g["geometry"]["height"].get<int>(), 3);  // the strip: the hills' height taken as north
+  EXPECT_NE(g["warnings"][0].get<std::string>().find("--up y"), std::string::npos);
 }

@@ -95,6 +95,11 @@ nlohmann::json scene_parameters(const Scene& scene) {
     terrain["max_cells"] = t.max_cells;
     terrain["max_points"] = t.max_points;
     terrain["import_timeout_s"] = t.import_timeout_s;
+    if (!t.classes.empty()) {
+      terrain["classes"] = t.classes;
+    }
+    terrain["keep_withheld"] = t.keep_withheld;
+    terrain["up"] = terrain::to_string(t.up_axis);
     terrain["traversability"] = {{"safe_slope_deg", tr.safe_slope_deg},
                                  {"max_slope_deg", tr.max_slope_deg},
                                  {"slope_weight", tr.slope_weight},

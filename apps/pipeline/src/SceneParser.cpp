@@ -256,6 +256,27 @@ void parse_terrain(Section s, TerrainSource& t, const std::string& base_dir) {
   if (!(t.import_timeout_s > 0.0)) {
     s.fail(s.node()["import_timeout_s"], "`" + s.name("import_timeout_s") + "` must be > 0 [s]");
   }
+  if (const YAML::Node n = s.get("classes")) {
+    if (!n.IsSequence() || n.size() == 0) {
+      s.fail(n, "`" + s.name("classes") + "` must be a non-empty list of LAS classes (0-255), e.g. [2, 3]");
+    }
+    for (const auto& c : n) {
+      const auto code = s.as<int>(c, "classes", "a list of LAS classes (0-255)");
+      if (code < 0 || code > 255) {
+        s.fail(c, "`" + s.name("classes") + "`: " + std::to_string(code) + " is not a LAS class (0-255)");
+      }
+      t.classes.push_back(code);
+    }
+  }
+  s.boolean("keep_withheld", t.keep_withheld);
+  std::string up;
+  if (s.text("up", up)) {
+    Expected<terrain::UpAxis> axis = terrain::up_axis_from_string(up);
+    if (!axis) {
+      s.fail(s.node()["up"], "`" + s.name("up") + "`: " + axis.error().message);
+    }
+    t.up_axis = *axis;
+  }
   std::string vehicle_file;
   if (s.text("vehicle", vehicle_file)) {
     Expected<terrain::TraversabilityParams> v = load_vehicle_file(yaml::resolve_path(base_dir, vehicle_file));

@@ -307,6 +307,9 @@ Expected<GroundMap> load_ground(const TerrainSource& source, const terrain::Prog
   params.max_cells = source.max_cells;
   params.max_points = source.max_points;
   params.import_timeout_s = source.import_timeout_s;
+  params.classes = source.classes;
+  params.keep_withheld = source.keep_withheld;
+  params.up_axis = source.up_axis;
   params.octree_resolution_m = source.octree_m;
   params.progress = progress;
   if (source.kind == TerrainSourceKind::kGenerator) {

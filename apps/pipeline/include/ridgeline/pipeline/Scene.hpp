@@ -11,6 +11,7 @@
 #include "ridgeline/render/RunData.hpp"
 #include "ridgeline/terrain/Expected.hpp"
 #include "ridgeline/terrain/SyntheticTerrain.hpp"
+#include "ridgeline/terrain/TerrainIo.hpp"
 #include "ridgeline/terrain/Traversability.hpp"
 
 namespace ridgeline::pipeline {
@@ -51,6 +52,11 @@ struct TerrainSource {
   std::size_t max_points{std::size_t{1} << 30};
   //! kFile meshes and PLY clouds: give up on the import after this long [s].
   double import_timeout_s{300.0};
+  //! kFile LAS clouds: the classes to keep (empty: all but noise) and whether withheld points stay.
+  std::vector<int> classes;
+  bool keep_withheld{false};
+  //! kFile meshes: the file's up axis (terrain::LoadOptions::up_axis).
+  terrain::UpAxis up_axis{terrain::UpAxis::kAuto};
 };
 
 //! The replay rendered after the simulation (`render:` in a scene file).
