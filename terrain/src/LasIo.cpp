@@ -1,4 +1,5 @@
 // LAS 1.2-1.4 (ASPRS LAS Specification 1.4 R15), uncompressed, read and written by hand.
+#include <algorithm>
 #include <array>
 #include <cctype>
 #include <cmath>
@@ -243,7 +244,12 @@ Crs crs_of_records(const ProjectionRecords& r, bool wkt_flag, const std::string&
                    std::vector<std::string>& warnings) {
   std::string why;
   Crs crs;
-  if (r.has_wkt && (wkt_flag || !r.has_keys)) {
+  const bool wkt_is_text = std::all_of(r.wkt.begin(), r.wkt.end(), [](char c) {
+    return std::isprint(static_cast<unsigned char>(c)) || std::isspace(static_cast<unsigned char>(c));
+  });
+  if (r.has_wkt && !wkt_is_text && (wkt_flag || !r.has_keys)) {
+    why = "its WKT record (2112) is not text";
+  } else if (r.has_wkt && (wkt_flag || !r.has_keys)) {
     auto parsed = crs_from_wkt(r.wkt);
     if (parsed) {
       crs = *parsed;
@@ -252,7 +258,7 @@ Crs crs_of_records(const ProjectionRecords& r, bool wkt_flag, const std::string&
     }
   } else if (r.has_keys) {
     crs = crs_from_geokeys(r, why);
-    if (!crs.known() && r.has_wkt) {
+    if (!crs.known() && r.has_wkt && wkt_is_text) {
       if (auto parsed = crs_from_wkt(r.wkt)) {
         crs = *parsed;
         why.clear();
