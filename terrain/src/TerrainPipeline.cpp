@@ -37,20 +37,21 @@ LoadOptions load_options(const PipelineParams& p) {
   o.max_file_bytes = p.max_file_bytes;
   o.import_timeout_s = p.import_timeout_s;
   o.skip_invalid_points = p.skip_invalid_points;
+  o.classes = p.classes;
+  o.keep_withheld = p.keep_withheld;
+  o.up_axis = p.up_axis;
+  o.on_cloud = p.on_cloud;
+  o.on_mesh = p.on_mesh;
   o.progress = p.progress;
   return o;
 }
 
 Expected<LayeredGrid> grid_of_cloud(const PointCloud& cloud, const PipelineParams& p);
 
-// The spacing of points spread evenly over the cloud's xy extent [m] (0 for fewer than 2 points).
-double mean_point_spacing_m(const PointCloud& cloud) {
-  const Bounds3 b = bounds_of(cloud);
-  if (cloud.size() < 2 || b.empty()) {
-    return 0.0;
-  }
-  const Eigen::Vector3d e = b.max_m - b.min_m;
-  return std::sqrt(std::max(e.x() * e.y(), 1e-12) / static_cast<double>(cloud.size()));
+// The median nearest-neighbour spacing of a cloud in metres, 0 when there is none.
+double point_spacing_of(const PointCloud& cloud) {
+  const double s = median_point_spacing_m(cloud);
+  return std::isfinite(s) ? s : 0.0;
 }
 
 // The given geometry, or one from the data's extent.
@@ -229,7 +230,7 @@ Expected<TerrainMap> build_terrain_map(const PointCloud& cloud, const PipelinePa
     map->input_kind = "point cloud";
     map->input_samples = cloud.size();
     map->filter_stats = stats;
-    map->point_spacing_m = mean_point_spacing_m(cloud);
+    map->point_spacing_m = point_spacing_of(cloud);
     map->warnings = diagnose(*map, p.vehicle);
   }
   return map;
@@ -263,7 +264,7 @@ Expected<TerrainMap> build_terrain_map(const std::string& path, const PipelinePa
       if (Status s = georeference_cloud(*cloud, p.source_crs, p.target_crs, &notes); !s) {
         return with_path(path, s.error());
       }
-      const double point_spacing_m = mean_point_spacing_m(*cloud);
+      const double point_spacing_m = point_spacing_of(*cloud);
       timings.push_back({"read", seconds_since(t0)});
       kind_name = "point cloud";
       samples = cloud->size();

@@ -15,3 +15,8 @@ ridgeline_add_test(test_route_io
   SOURCES test_route_io.cpp
   LIBS ridgeline::terrain GDAL::GDAL
   LABELS terrain)
+# LAS classes and CRS on real files (tests/data/real), point spacing, mesh up axes.
+ridgeline_add_test(test_input_semantics
+  SOURCES test_las_semantics.cpp test_mesh_up.cpp
+  LIBS ridgeline::terrain
+  LABELS terrain)
