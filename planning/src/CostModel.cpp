@@ -13,11 +13,8 @@ CostModel::CostModel(const CostGrid& grid, const SearchParams& params) : geometr
     throw std::invalid_argument("CostModel: cost grid has " + std::to_string(grid.cost.size()) +
                                 " values for " + std::to_string(geometry_.cell_count()) + " cells");
   }
-  if (!(params.cost_weight >= 0.0) || !std::isfinite(params.cost_weight)) {
-    throw std::invalid_argument("CostModel: cost_weight must be finite and >= 0");
-  }
-  if (!(params.unknown_cost >= 0.0F) || !std::isfinite(params.unknown_cost)) {
-    throw std::invalid_argument("CostModel: unknown_cost must be finite and >= 0");
+  if (Status s = validate(params); !s) {
+    throw std::invalid_argument("CostModel: " + s.error().message);
   }
   multiplier_.resize(grid.cost.size());
   const auto w = static_cast<float>(params.cost_weight);

@@ -1,6 +1,7 @@
 #include "ridgeline/planning/GridPlanner.hpp"
 
 #include "OpenList.hpp"
+#include "ridgeline/terrain/Deadline.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -144,9 +145,6 @@ GridPlanner::GridPlanner(const CostGrid& grid, const SearchParams& params)
   if (!(grid.geometry.resolution_m > 0.0) || !std::isfinite(grid.geometry.resolution_m)) {
     throw std::invalid_argument("GridPlanner: resolution must be positive");
   }
-  if (!(params.goal_tolerance_m >= 0.0) || !(params.max_time_s >= 0.0)) {
-    throw std::invalid_argument("GridPlanner: goal_tolerance_m and max_time_s must be >= 0");
-  }
   width_ = grid.geometry.width + 2;
   height_ = grid.geometry.height + 2;
   const std::size_t n = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
@@ -281,9 +279,7 @@ void GridPlanner::search(const Evaluation& eval, int start, int goal, PlanResult
   const std::size_t max_expansions = params_.max_expansions;
   const bool timed = params_.max_time_s > 0.0;
   const bool record = params_.record_expanded;
-  const auto deadline =
-      std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                             std::chrono::duration<double>(params_.max_time_s));
+  const auto deadline = deadline_after(std::chrono::steady_clock::now(), params_.max_time_s);
 
   Cell* const cells = cells_.data();
   const std::uint8_t* const moves = moves_.data();

@@ -84,7 +84,7 @@ Status validate(const SimulationParams& p) {
     const char* what;
   };
   const Check checks[] = {
-      {positive(p.dt_s), "dt_s must be > 0"},
+      {positive(p.dt_s) && p.dt_s <= kMaxDtS, "dt_s must be in (0, 10] s"},
       {positive(p.max_time_s), "max_time_s must be > 0"},
       {positive(p.apf.k_att), "apf.k_att must be > 0"},
       {non_negative(p.apf.k_rep), "apf.k_rep must be >= 0"},
@@ -128,6 +128,9 @@ Status validate(const SimulationParams& p) {
     if (!c.ok) {
       return invalid(c.what);
     }
+  }
+  if (Status s = validate(p.search); !s) {
+    return invalid("planner: " + s.error().message);
   }
   if (p.max_time_s / p.dt_s > 1e7) {
     return Error{ErrorCode::kLimitExceeded, "max_time_s / dt_s exceeds 10^7 steps"};

@@ -103,6 +103,8 @@ bool parse_number(const std::string& text, double& value) {
   value = std::strtod(text.c_str(), &end);
   return end != nullptr && *end == '\0';
 }
+//! parse_number, and the value is finite (a NaN position would reach the renderer's casts).
+bool parse_finite(const std::string& text, double& value) { return parse_number(text, value) && std::isfinite(value); }
 
 Expected<std::vector<Eigen::Vector2d>> read_points(const json& j, const std::string& where) {
   std::vector<Eigen::Vector2d> points;
@@ -228,10 +230,11 @@ Status read_trajectory(const std::string& path, RunData& run) {
     const std::string where = path + ": line " + std::to_string(csv->line_numbers[r]);
     TrajectorySample s;
     double subgoal = 0.0;
-    if (!parse_number(f[col("t")], s.t_s) || !parse_number(f[col("x")], s.x_m) || !parse_number(f[col("y")], s.y_m) ||
-        !parse_number(f[col("z")], s.z_m) || !parse_number(f[col("heading")], s.heading_rad) ||
-        !parse_number(f[col("speed")], s.speed_mps) || !parse_number(f[col("subgoal")], subgoal)) {
-      return parse_error(where + ": t, x, y, z, heading, speed and subgoal must be numbers");
+    if (!parse_finite(f[col("t")], s.t_s) || !parse_finite(f[col("x")], s.x_m) || !parse_finite(f[col("y")], s.y_m) ||
+        !parse_finite(f[col("z")], s.z_m) || !parse_finite(f[col("heading")], s.heading_rad) ||
+        !parse_finite(f[col("speed")], s.speed_mps) || !parse_finite(f[col("subgoal")], subgoal) ||
+        std::abs(subgoal) > 1e9) {
+      return parse_error(where + ": t, x, y, z, heading, speed and subgoal must be finite numbers");
     }
     s.subgoal = static_cast<int>(subgoal);
     if (has_ds) {
@@ -269,10 +272,10 @@ Status read_obstacles(const std::string& path, RunData& run) {
     double t = 0.0;
     double id = 0.0;
     ObstacleSample o;
-    if (!parse_number(f[c.at("t")], t) || !parse_number(f[c.at("id")], id) || !parse_number(f[c.at("x")], o.x_m) ||
-        !parse_number(f[c.at("y")], o.y_m) || !parse_number(f[c.at("radius")], o.radius_m)) {
+    if (!parse_finite(f[c.at("t")], t) || !parse_finite(f[c.at("id")], id) || !parse_finite(f[c.at("x")], o.x_m) ||
+        !parse_finite(f[c.at("y")], o.y_m) || !parse_finite(f[c.at("radius")], o.radius_m) || std::abs(id) > 1e9) {
       return parse_error(path + ": line " + std::to_string(csv->line_numbers[r]) +
-                         ": t, id, x, y, radius must be numbers");
+                         ": t, id, x, y, radius must be finite numbers");
     }
     o.id = static_cast<int>(id);
     const auto it = std::lower_bound(run.trajectory.begin(), run.trajectory.end(), t,

@@ -14,6 +14,8 @@
 #include <cstring>
 #include <new>
 
+#include "ridgeline/terrain/Deadline.hpp"
+
 #if defined(__has_feature)
 #if __has_feature(address_sanitizer)
 #define RIDGELINE_CHILD_ASAN 1
@@ -137,8 +139,7 @@ Expected<std::vector<char>> run_in_child(const std::string& path, const std::str
   ::close(fds[1]);
 
   using Clock = std::chrono::steady_clock;
-  const auto deadline =
-      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(limits.timeout_s));
+  const auto deadline = deadline_after(Clock::now(), limits.timeout_s);
   auto next_progress = Clock::now() + std::chrono::milliseconds(250);
   std::vector<char> reply;
   char buffer[65536];

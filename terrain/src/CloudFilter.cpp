@@ -12,6 +12,8 @@
 
 #include <cmath>
 
+#include "ridgeline/terrain/Format.hpp"
+
 namespace ridgeline::terrain {
 namespace {
 
@@ -69,7 +71,7 @@ Expected<FilteredCloud> filter_cloud(const PointCloud& input, const CloudFilterP
     Cloud::Ptr out(new Cloud);
     grid.filter(*out);
     if (out->empty() && !cloud->empty()) {
-      return invalid("voxel size " + std::to_string(p.voxel_size_m) +
+      return invalid("voxel size " + compact_number(p.voxel_size_m) +
                      " m is too small for the cloud's extent (PCL's voxel "
                      "index would overflow): crop the cloud or use larger voxels");
     }

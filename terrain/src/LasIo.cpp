@@ -9,6 +9,7 @@
 #include "IoUtil.hpp"
 #include "ridgeline/terrain/AtomicFile.hpp"
 #include "ridgeline/terrain/TerrainIo.hpp"
+#include "ridgeline/terrain/Format.hpp"
 
 namespace ridgeline::terrain {
 namespace {
@@ -179,8 +180,8 @@ Expected<PointCloud> read_las(const std::string& path, const LoadOptions& option
             return detail::parse_error(path, "byte " + std::to_string(point_offset + (done + k) * record_length) +
                                                  ": point " + std::to_string(done + k) +
                                                  " lies outside the header's bounds in " + "xyz"[i] + " (" +
-                                                 std::to_string(v) + " not in [" + std::to_string(minv[i]) + ", " +
-                                                 std::to_string(maxv[i]) + "]): the header is wrong");
+                                                 compact_number(v) + " not in [" + compact_number(minv[i]) + ", " +
+                                                 compact_number(maxv[i]) + "]): the header is wrong");
           }
         }
       }

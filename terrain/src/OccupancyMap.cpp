@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "ridgeline/terrain/Image.hpp"
+#include "ridgeline/terrain/Limits.hpp"
 
 namespace ridgeline::terrain {
 namespace {
@@ -56,11 +57,11 @@ Expected<T> scalar(const std::string& path, const YAML::Node& root, const char* 
 Expected<CostGrid> load_map_server(const std::string& yaml_path, std::size_t max_cells) {
   YAML::Node root;
   try {
-    std::ifstream in(yaml_path);
-    if (!in) {
-      return Error{ErrorCode::kIo, yaml_path + ": " + std::strerror(errno)};
+    Expected<std::string> text = read_text_file(yaml_path, kDefaultMaxYamlBytes, "max_yaml_bytes");  // bounded: may be a FIFO
+    if (!text) {
+      return text.error();
     }
-    root = YAML::Load(in);
+    root = YAML::Load(*text);
   } catch (const YAML::Exception& e) {
     return parse_error(yaml_path, "invalid YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }

@@ -7,6 +7,7 @@
 
 #include "IoUtil.hpp"
 #include "ridgeline/terrain/DistanceTransform.hpp"
+#include "ridgeline/terrain/Format.hpp"
 
 namespace ridgeline::terrain {
 namespace {
@@ -114,7 +115,9 @@ Expected<GridGeometry> geometry_from_bounds(const Bounds3& bounds, double cell_s
     return Error{ErrorCode::kInvalidArgument, "cell size must be a positive number of metres"};
   }
   if (bounds.empty() || !bounds.min_m.allFinite() || !bounds.max_m.allFinite()) {
-    return Error{ErrorCode::kInvalidArgument, "the data have no extent (no points)"};
+    // Bad data, not a bad parameter: no point with finite coordinates (an all-NODATA raster, an
+    // empty cloud) or coordinates too far apart for the map frame.
+    return Error{ErrorCode::kParse, "the data have no extent (no points, or coordinates not finite or too far apart)"};
   }
   GridGeometry g;
   g.resolution_m = cell_size_m;
@@ -123,7 +126,7 @@ Expected<GridGeometry> geometry_from_bounds(const Bounds3& bounds, double cell_s
   if (cells.x() * cells.y() > static_cast<double>(max_cells) || cells.maxCoeff() > 1e9) {
     return Error{ErrorCode::kLimitExceeded, "a grid of " + std::to_string(static_cast<long long>(cells.x())) + " x " +
                                                 std::to_string(static_cast<long long>(cells.y())) + " cells of " +
-                                                std::to_string(cell_size_m) + " m exceeds the limit of " +
+                                                compact_number(cell_size_m) + " m exceeds the limit of " +
                                                 std::to_string(max_cells) + " cells; use larger cells",
                  "max_cells"};
   }

@@ -39,7 +39,7 @@ TEST(Geometry, FromBoundsSnapsTheOriginAndRefusesHugeGrids) {
   EXPECT_EQ(g->height, 21);  // -5.0 .. 5.5 holds 5.1
   expect_error(rt::geometry_from_bounds(b, 0.001, 1000000), ErrorCode::kLimitExceeded, {"limit", "cells"});
   expect_error(rt::geometry_from_bounds(b, 0.0), ErrorCode::kInvalidArgument, {"cell size"});
-  expect_error(rt::geometry_from_bounds(rt::Bounds3{}, 1.0), ErrorCode::kInvalidArgument, {"no extent"});
+  expect_error(rt::geometry_from_bounds(rt::Bounds3{}, 1.0), ErrorCode::kParse, {"no extent"});
 }
 
 TEST(Rasterize, CloudCellsGetMinMaxCountGroundAndClutter) {

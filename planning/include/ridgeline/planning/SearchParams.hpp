@@ -2,6 +2,8 @@
 
 #include <cstddef>
 
+#include "ridgeline/terrain/Expected.hpp"
+
 namespace ridgeline::planning {
 
 /**
@@ -73,5 +75,12 @@ struct SearchParams {
   //! Keep the list of expanded cells in PlanResult::expanded (for figures; costs memory).
   bool record_expanded{false};
 };
+
+/**
+ * Ok when every number is finite and in range (cost_weight, unknown_cost, max_time_s and
+ * goal_tolerance_m >= 0); else kInvalidArgument naming the field. GridPlanner and CostModel throw
+ * std::invalid_argument for parameters this refuses, so callers with outside input check first.
+ */
+Status validate(const SearchParams& params);
 
 }  // namespace ridgeline::planning

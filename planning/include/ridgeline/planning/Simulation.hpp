@@ -93,7 +93,11 @@ struct SafetyParams {
   double filter_buffer_m{0.1};
 };
 
+//! The longest simulation step validate() accepts [s]: beyond it a step jumps past obstacles.
+inline constexpr double kMaxDtS = 10.0;
+
 struct SimulationParams {
+  //! Simulation step, in (0, kMaxDtS] [s].
   double dt_s{0.1};
   double max_time_s{300.0};
   LocalMode mode{LocalMode::kFusion};

@@ -41,9 +41,17 @@ struct GridGeometry {
     return origin_m + resolution_m * Position(cell.x() + 0.5, cell.y() + 0.5);
   }
   //! The cell containing a map-frame position (may lie outside the grid: check contains()).
+  //! Indices saturate at +-2^30, so a far-away or NaN position gives an outside cell, never an
+  //! undefined cast.
   Index cell_at(const Position& p) const {
     const Position q = (p - origin_m) / resolution_m;
-    return Index(static_cast<int>(std::floor(q.x())), static_cast<int>(std::floor(q.y())));
+    return Index(saturated_index(q.x()), saturated_index(q.y()));
+  }
+  //! floor(v) as an index, clamped to [-2^30, 2^30]; NaN gives -2^30.
+  static int saturated_index(double v) {
+    constexpr double kMax = 1073741824.0;
+    const double f = std::floor(v);
+    return f < kMax ? (f > -kMax ? static_cast<int>(f) : -static_cast<int>(kMax)) : static_cast<int>(kMax);
   }
   //! Map-frame extent along x and y [m].
   Position extent_m() const { return resolution_m * Position(width, height); }

@@ -37,8 +37,9 @@ struct RasterizeParams {
 
 /**
  * The grid geometry covering `bounds` with square cells of `cell_size_m`, its origin snapped to a
- * multiple of the cell size. Fails with kInvalidArgument for a bad cell size or empty bounds and
- * with kLimitExceeded when the grid would have more than `max_cells` cells.
+ * multiple of the cell size. Fails with kInvalidArgument for a bad cell size, with kParse for
+ * empty or non-finite bounds (bad data) and with kLimitExceeded when the grid would have more than
+ * `max_cells` cells.
  */
 Expected<GridGeometry> geometry_from_bounds(const Bounds3& bounds, double cell_size_m,
                                             std::size_t max_cells = std::size_t{1} << 26);
