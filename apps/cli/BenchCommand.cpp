@@ -6,6 +6,7 @@
 #include <memory>
 #include <vector>
 
+#include "cli/Checks.hpp"
 #include "cli/Cli.hpp"
 #include "cli/SearchOptions.hpp"
 #include "ridgeline/planning/GridPlanner.hpp"
@@ -133,10 +134,10 @@ void register_bench(CLI::App& app, Runner& run) {
   bench->require_subcommand(1);
   auto o = std::make_shared<BenchPaperOptions>();
   CLI::App* paper = bench->add_subcommand("paper", "Tables 1 and 2 and the Figure 2/3 images of Chen et al. 2025");
-  paper->add_option("--out", o->out, "Directory for the figures")->capture_default_str();
+  paper->add_option("--out", o->out, "Directory for the figures")->check(non_empty_path())->capture_default_str();
   paper->add_option("--seed", o->seed, "Seed of the random mountain map")->capture_default_str();
   paper->add_option("--repeats", o->repeats, "Searches timed per algorithm (median)")
-      ->check(CLI::PositiveNumber)
+      ->check(finite_number(NumberRange::kPositive))
       ->capture_default_str();
   paper->callback([o, &run] { run = [o] { return run_bench_paper(*o); }; });
 }

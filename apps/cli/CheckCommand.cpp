@@ -7,6 +7,7 @@
 #include <string>
 #include <thread>
 
+#include "cli/Checks.hpp"
 #include "cli/Cli.hpp"
 #include "ridgeline/pipeline/Suite.hpp"
 #include "ridgeline/terrain/AtomicFile.hpp"
@@ -123,11 +124,11 @@ void register_check(CLI::App& app, Runner& run) {
       ->check(CLI::Range(1, 256));
   sub->add_option("--shard", o->shard, "Run the K-th of N equal parts of the suite (K/N, 1-based)");
   sub->add_option("--junit", o->junit, "Write JUnit XML results to this file");
-  sub->add_option("--out", o->out, "Write each case's run directory to DIR/<case>");
+  sub->add_option("--out", o->out, "Write each case's run directory to DIR/<case>")->check(non_empty_path());
   sub->add_option("--timeout", o->timeout_s,
                   "Stop and fail a case after this many wall-clock seconds, unless its expect sets "
                   "wall_time_max_s (default: no limit)")
-      ->check(CLI::PositiveNumber);
+      ->check(finite_number(NumberRange::kPositive));
   sub->add_flag("--render", o->render, "Also render each case's replay (with --out)");
   sub->add_flag("--list", o->list, "List the shard's cases and where they are defined, run nothing");
   sub->add_flag("--quiet", o->quiet, "Print only failures and the summary line");

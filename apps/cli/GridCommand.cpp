@@ -10,7 +10,9 @@
 #include <cstring>
 #include <memory>
 
+#include "cli/Checks.hpp"
 #include "cli/Cli.hpp"
+#include "cli/PlanJson.hpp"
 #include "cli/Limits.hpp"
 #include "ridgeline/pipeline/TerrainFigures.hpp"
 #include "cli/TerrainProgress.hpp"
@@ -282,7 +284,7 @@ int run_grid(const GridOptions& o) {
                                   {"files", files},
                                   {"timings", timings}};
   InterruptGuard::throw_if_interrupted("grid: " + o.out + " is incomplete (no summary.json)");
-  check_or_exit(write_file_atomically(o.out + "/summary.json", summary.dump(2) + "\n"));
+  check_or_exit(write_file_atomically(o.out + "/summary.json", json_text(summary, 2) + "\n"));
   std::printf("grid        %d x %d cells of %.3f m, origin (%.3f, %.3f)\n", g.width, g.height, g.resolution_m,
               g.origin_m.x(), g.origin_m.y());
   std::printf("input       %s, %zu samples\n", map.input_kind.c_str(), map.input_samples);
@@ -307,9 +309,9 @@ void register_grid(CLI::App& app, Runner& run) {
       ->required()
       ->check(CLI::ExistingFile);
   sub->add_option("--cell", o->cell_m, "Cell size [m] (needed for clouds and meshes; rasters are resampled)")
-      ->check(CLI::PositiveNumber);
+      ->check(finite_number(NumberRange::kPositive));
   sub->add_option("--vehicle", o->vehicle, "Vehicle and traversability YAML")->check(CLI::ExistingFile);
-  sub->add_option("--out", o->out, "Output directory (created)")->required();
+  sub->add_option("--out", o->out, "Output directory (created)")->check(non_empty_path())->required();
   sub->add_option("--format", o->format, "Raster format: tif (GeoTIFF) or asc (ESRI ASCII grid)")
       ->check(CLI::IsMember({"tif", "asc"}));
   sub->add_option("--max-cells", o->max_cells, "Refuse grids with more cells than this");
@@ -318,12 +320,12 @@ void register_grid(CLI::App& app, Runner& run) {
       "Clouds and meshes: grid exactly X0,Y0,X1,Y1 (map frame, with --cell) instead of the data's extent [m]");
   sub->add_option("--crop", o->crop, "Clouds: keep only X0,Y0,X1,Y1 (map frame) [m]");
   sub->add_option("--voxel", o->voxel_m, "Clouds: voxel-grid downsampling first (PCL VoxelGrid) [m]")
-      ->check(CLI::NonNegativeNumber);
+      ->check(finite_number(NumberRange::kNonNegative));
   sub->add_option("--outliers", o->outliers, "Clouds: statistical outlier removal K[,STDDEV] (PCL; e.g. 8,2)");
   sub->add_flag("--ground", o->ground, "Clouds: keep the ground only (PCL progressive morphological filter)");
   sub->add_option("--octree", o->octree_m,
                   "Clouds: find the ground through an OcTree of this voxel size (bridges, overhangs) [m]")
-      ->check(CLI::NonNegativeNumber);
+      ->check(finite_number(NumberRange::kNonNegative));
   sub->add_flag("--skip-invalid", o->skip_invalid, "Drop NaN/inf points instead of failing");
   sub->add_flag("--no-png", o->no_png, "Do not draw the PNG figures");
   sub->add_flag("--quiet", o->quiet, "No progress on stderr");

@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cli/Checks.hpp"
 #include "cli/Cli.hpp"
 
 namespace ridgeline::cli {
@@ -10,38 +11,38 @@ void add_limit_options(CLI::App& sub, InputLimits& limits, unsigned which) {
   if ((which & kLimitPoints) != 0) {
     sub.add_option("--max-points", limits.max_points, "Refuse clouds and meshes with more points or vertices")
         ->capture_default_str()
-        ->check(CLI::PositiveNumber);
+        ->check(finite_number(NumberRange::kPositive));
   }
   if ((which & kLimitCells) != 0) {
     sub.add_option("--max-cells", limits.max_cells, "Refuse grids, rasters and maps with more cells")
         ->capture_default_str()
-        ->check(CLI::PositiveNumber);
+        ->check(finite_number(NumberRange::kPositive));
   }
   if ((which & kLimitImagePixels) != 0) {
     sub.add_option("--max-image-pixels", limits.max_image_pixels, "Refuse images with more pixels")
         ->capture_default_str()
-        ->check(CLI::PositiveNumber);
+        ->check(finite_number(NumberRange::kPositive));
   }
   if ((which & kLimitFileSize) != 0) {
     sub.add_option("--max-file-mb", limits.max_file_mb, "Refuse text inputs (XYZ, maps, scenarios) larger than this [MiB]")
         ->capture_default_str()
-        ->check(CLI::PositiveNumber);
+        ->check(finite_number(NumberRange::kPositive));
   }
   if ((which & kLimitPathCells) != 0) {
     sub.add_option("--max-path-cells", limits.max_path_cells, "Refuse planned paths longer than this [cells]")
         ->capture_default_str()
-        ->check(CLI::PositiveNumber);
+        ->check(finite_number(NumberRange::kPositive));
   }
   if ((which & kLimitImportTime) != 0) {
     sub.add_option("--import-timeout", limits.import_timeout_s,
                    "Give up on a mesh or PLY import (assimp, PCL; run in a child process) after this long [s]")
         ->capture_default_str()
-        ->check(CLI::PositiveNumber);
+        ->check(finite_number(NumberRange::kPositive));
   }
   if ((which & kLimitFrames) != 0) {
     sub.add_option("--max-frames", limits.max_frames, "Refuse to render more frames than this")
         ->capture_default_str()
-        ->check(CLI::PositiveNumber);
+        ->check(finite_number(NumberRange::kPositive));
   }
 }
 

@@ -8,7 +8,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli/Checks.hpp"
 #include "cli/Cli.hpp"
+#include "cli/PlanJson.hpp"
 #include "cli/Limits.hpp"
 #include "cli/SearchOptions.hpp"
 #include "ridgeline/planning/GridPlanner.hpp"
@@ -115,7 +117,7 @@ int run_movingai(const MovingAiOptions& o) {
     if (mismatches > 0) {
       j["worst"] = worst;
     }
-    check_or_exit(write_file_atomically(o.json, j.dump(2) + "\n"));
+    check_or_exit(write_file_atomically(o.json, json_text(j, 2) + "\n"));
   }
   // Mismatches are failures only for the optimal variant; the others are inadmissible by design.
   const bool optimal = o.search.algorithm == planning::Algorithm::kAStar;
@@ -131,7 +133,9 @@ void register_movingai(CLI::App& app, Runner& run) {
   sub->add_option("map", o->map, "Moving AI .map file")->required()->check(CLI::ExistingFile);
   sub->add_option("scenario", o->scenario, "Moving AI .map.scen file")->required()->check(CLI::ExistingFile);
   sub->add_option("--json", o->json, "Write the summary as JSON here");
-  sub->add_option("--tolerance", o->tolerance, "Relative length tolerance for a match")->capture_default_str();
+  sub->add_option("--tolerance", o->tolerance, "Relative length tolerance for a match")
+      ->check(finite_number(NumberRange::kNonNegative))
+      ->capture_default_str();
   add_search_options(*sub, o->search);
   add_limit_options(*sub, o->limits, kLimitCells | kLimitFileSize | kLimitPathCells);
   sub->callback([o, &run] { run = [o] { return run_movingai(*o); }; });

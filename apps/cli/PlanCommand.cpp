@@ -7,6 +7,7 @@
 #include <memory>
 #include <sstream>
 
+#include "cli/Checks.hpp"
 #include "cli/Cli.hpp"
 #include "cli/MapInput.hpp"
 #include "cli/PlanJson.hpp"
@@ -17,6 +18,7 @@
 #include "ridgeline/render/GridFigure.hpp"
 #include "ridgeline/terrain/AtomicFile.hpp"
 #include "ridgeline/terrain/DistanceTransform.hpp"
+#include "ridgeline/terrain/Format.hpp"
 
 namespace ridgeline::cli {
 namespace {
@@ -59,9 +61,20 @@ terrain::Index to_cell(const std::string& text, const std::string& what, bool ce
     if (v.x() != std::floor(v.x()) || v.y() != std::floor(v.y())) {
       throw CliError(kExitUsage, what + ": cell indices must be whole numbers, got '" + text + "'");
     }
-    return terrain::Index(static_cast<int>(v.x()), static_cast<int>(v.y()));
+  } else {
+    const Eigen::Vector2d far = geometry.origin_m + geometry.extent_m();
+    if ((v.array() < geometry.origin_m.array() - 1e9).any() || (v.array() > far.array() + 1e9).any()) {
+      throw CliError(kExitUsage, what + ": " + text + " lies far outside the map (" + compact_number(geometry.origin_m.x()) +
+                                     " to " + compact_number(far.x()) + " m by " + compact_number(geometry.origin_m.y()) +
+                                     " to " + compact_number(far.y()) + " m)");
+    }
+    return geometry.cell_at(v);
   }
-  return geometry.cell_at(v);
+  if (std::abs(v.x()) > 1e9 || std::abs(v.y()) > 1e9) {
+    throw CliError(kExitUsage, what + ": " + text + " lies far outside the " + std::to_string(geometry.width) + "x" +
+                                   std::to_string(geometry.height) + " grid");
+  }
+  return terrain::Index(static_cast<int>(v.x()), static_cast<int>(v.y()));
 }
 
 int run_plan(const PlanOptions& o) {
@@ -107,7 +120,7 @@ int run_plan(const PlanOptions& o) {
   InterruptGuard::throw_if_interrupted("plan");
   if (!o.json.empty()) {
     const nlohmann::json j = plan_to_json(result, params, grid.geometry, pruned.get());
-    check_or_exit(write_file_atomically(o.json, j.dump(2) + "\n"));
+    check_or_exit(write_file_atomically(o.json, json_text(j, 2) + "\n"));
   }
   if (!o.image.empty()) {
     InterruptGuard::throw_if_interrupted("plan");
@@ -152,7 +165,7 @@ void register_plan(CLI::App& app, Runner& run) {
   sub->add_flag("--cells", o->cells, "Read --start and --goal as cell indices (column, row from the bottom)");
   sub->add_flag("--prune", o->prune, "Prune the path to its visible inflection points (the paper's Sec. 3.1(2))");
   sub->add_option("--robot-radius", o->robot_radius_m, "Inflate lethal cells by this radius first [m]")
-      ->check(CLI::NonNegativeNumber);
+      ->check(finite_number(NumberRange::kNonNegative));
   sub->add_option("--json", o->json, "Write status, statistics and waypoints as JSON here");
   sub->add_option("--image", o->image, "Write a PNG figure (expanded cells, path, pruned path) here");
   add_search_options(*sub, o->search);

@@ -13,6 +13,7 @@
 #include <memory>
 #include <sstream>
 
+#include "cli/Checks.hpp"
 #include "cli/Cli.hpp"
 #include "cli/Limits.hpp"
 #include "ridgeline/render/FrameWriter.hpp"
@@ -223,7 +224,7 @@ void register_render(CLI::App& app, Runner& run) {
   sub->add_option("run_dir", o->run_dir, "Run directory (run.json, trajectory.csv, plan.json, grid/cost.asc, ...)")
       ->required()
       ->check(CLI::ExistingDirectory);
-  sub->add_option("--out", o->out_dir, "Directory for frame_000000.png ..., summary.png and the video")->required();
+  sub->add_option("--out", o->out_dir, "Directory for frame_000000.png ..., summary.png and the video")->check(non_empty_path())->required();
   sub->add_option("--camera", o->camera, "top (orthographic, north up), orbit, chase, or fixed")
       ->check(CLI::IsMember(camera_names()));
   sub->add_option("--width", o->width, "Image width [px]")->check(CLI::Range(16, 8192));
@@ -234,21 +235,21 @@ void register_render(CLI::App& app, Runner& run) {
       ->check(CLI::IsMember({"elevation", "slope", "cost", "class"}));
   sub->add_option("--colormap", o->colormap, "viridis or cividis")->check(CLI::IsMember({"viridis", "cividis"}));
   sub->add_option("--msaa", o->msaa, "Anti-aliasing samples: 1 (off), 2 or 4")->check(CLI::IsMember({1, 2, 4}));
-  sub->add_option("--z-scale", o->z_scale, "Vertical exaggeration of the terrain")->check(CLI::PositiveNumber);
-  sub->add_option("--trail", o->trail_s, "Length of the moving obstacles' trails [s]")->check(CLI::NonNegativeNumber);
-  sub->add_option("--orbit-turns", o->orbit_turns, "Turns of the orbit camera over the replay");
+  sub->add_option("--z-scale", o->z_scale, "Vertical exaggeration of the terrain")->check(finite_number(NumberRange::kPositive));
+  sub->add_option("--trail", o->trail_s, "Length of the moving obstacles' trails [s]")->check(finite_number(NumberRange::kNonNegative));
+  sub->add_option("--orbit-turns", o->orbit_turns, "Turns of the orbit camera over the replay")->check(finite_number());
   sub->add_option("--model", o->model, "Vehicle model (OBJ, glTF, ...; default data/models/rover.obj)");
   sub->add_option("--eye", o->eye, "Fixed camera position X,Y,Z [m, map frame]");
   sub->add_option("--target", o->target, "Fixed camera target X,Y,Z [m, map frame]");
   sub->add_option("--fov", o->fov_deg, "Vertical field of view of the perspective cameras [deg]")
-      ->check(CLI::Range(5.0, 150.0));
+      ->check(finite_number())->check(CLI::Range(5.0, 150.0));
   sub->add_flag("--no-overlay", o->no_overlay, "No text overlay or legend");
   sub->add_flag("--full-mesh", o->full_mesh, "Draw the full-resolution terrain mesh (no level of detail)");
   sub->add_flag("--no-summary", o->no_summary, "Do not write summary.png");
   sub->add_flag("--video", o->video, "Also make a video from the frames with ffmpeg (when it is on PATH)");
   sub->add_option("--video-format", o->video_format, "mp4 or gif")->check(CLI::IsMember({"mp4", "gif"}));
   sub->add_option("--fps", o->fps, "Video frame rate (default: real time, 1 / (dt * every))")
-      ->check(CLI::PositiveNumber);
+      ->check(finite_number(NumberRange::kPositive));
   add_limit_options(*sub, o->limits, kLimitFrames);
   sub->add_option("--writers", o->writers, "PNG encoder threads working alongside the renderer")
       ->check(CLI::Range(1, 16));

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/Checks.hpp"
 #include "cli/Cli.hpp"
 #include "cli/DemoScene.hpp"
 #include "ridgeline/pipeline/Scene.hpp"
@@ -111,7 +112,7 @@ void register_run(CLI::App& app, Runner& run) {
   CLI::App* sub = app.add_subcommand(
       "run", "Run a scene end to end: terrain -> grid -> plan -> simulation -> run directory and rendered replay");
   sub->add_option("scene", o->scene, "Scene YAML (see README, \"Scene files\")")->required()->check(CLI::ExistingFile);
-  sub->add_option("--out", o->out, "Run directory to write (created if needed)")->required();
+  sub->add_option("--out", o->out, "Run directory to write (created if needed)")->check(non_empty_path())->required();
   add_common(sub, *o);
   add_render_options(sub, *o);
   sub->callback([o, &run] {
@@ -124,7 +125,7 @@ void register_demo(CLI::App& app, Runner& run) {
   o->out = "ridgeline-demo";
   CLI::App* sub = app.add_subcommand(
       "demo", "Run the shipped demo scene (generated mountains, three moving obstacles, chase-camera replay)");
-  sub->add_option("--out", o->out, "Run directory to write")->capture_default_str();
+  sub->add_option("--out", o->out, "Run directory to write")->check(non_empty_path())->capture_default_str();
   add_common(sub, *o);
   add_render_options(sub, *o);
   sub->callback([o, &run] {
@@ -140,7 +141,7 @@ void register_simulate(CLI::App& app, Runner& run) {
   CLI::App* sub = app.add_subcommand(
       "simulate", "Run the A*-APF fusion (or APF alone) on a scene in closed loop and write the run directory");
   sub->add_option("scene", o->scene, "Scene YAML (see README, \"Scene files\")")->required()->check(CLI::ExistingFile);
-  sub->add_option("--out", o->out, "Run directory to write (created if needed)")->required();
+  sub->add_option("--out", o->out, "Run directory to write (created if needed)")->check(non_empty_path())->required();
   add_common(sub, *o);
   sub->callback([o, &run] {
     run = [o] { return run_scene(value_or_exit(pipeline::load_scene(o->scene)), *o, false); };

@@ -1,3 +1,4 @@
+#include "cli/Checks.hpp"
 #include "cli/SearchOptions.hpp"
 
 #include <CLI/CLI.hpp>
@@ -53,7 +54,7 @@ void add_search_options(CLI::App& sub, planning::SearchParams& p) {
       ->default_str("8");
   sub.add_flag("--corner-cutting", p.allow_corner_cutting, "Allow diagonal steps past a blocked side cell");
   sub.add_option("--cost-weight", p.cost_weight, "Weight w of the cell cost: a step costs length * (1 + w * cost)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(finite_number(NumberRange::kNonNegative))
       ->capture_default_str();
   sub.add_option("--unknown", p.unknown_policy, "Unknown cells are: lethal, free or cost (see --unknown-cost)")
       ->transform(CLI::CheckedTransformer(std::map<std::string, UnknownPolicy>{{"lethal", UnknownPolicy::kLethal},
@@ -62,15 +63,15 @@ void add_search_options(CLI::App& sub, planning::SearchParams& p) {
                                           CLI::ignore_case))
       ->default_str("lethal");
   sub.add_option("--unknown-cost", p.unknown_cost, "Cost of unknown cells with --unknown cost")
-      ->check(CLI::NonNegativeNumber)
+      ->check(finite_number(NumberRange::kNonNegative))
       ->capture_default_str();
   sub.add_option("--max-expansions", p.max_expansions, "Stop after this many expansions (0: no limit)")
       ->capture_default_str();
   sub.add_option("--max-time", p.max_time_s, "Stop after this many seconds (0: no limit)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(finite_number(NumberRange::kNonNegative))
       ->capture_default_str();
   sub.add_option("--goal-tolerance", p.goal_tolerance_m, "Accept cells this close to the goal [m]")
-      ->check(CLI::NonNegativeNumber)
+      ->check(finite_number(NumberRange::kNonNegative))
       ->capture_default_str();
 }
 

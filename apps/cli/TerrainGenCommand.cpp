@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "cli/Checks.hpp"
 #include "cli/Cli.hpp"
 #include "cli/Limits.hpp"
 #include "ridgeline/terrain/EsriAscii.hpp"
@@ -95,22 +96,22 @@ void register_terrain_gen(CLI::App& app, Runner& run) {
   auto o = std::make_shared<TerrainGenOptions>();
   CLI::App* sub = app.add_subcommand("terrain-gen", "Generate seeded synthetic mountain terrain (format from --out)");
   sub->add_option("--seed", o->params.seed, "Random seed");
-  sub->add_option("--size", o->params.size_m, "Edge of the square area [m]")->check(CLI::Range(1.0, 1e5));
-  sub->add_option("--out", o->out, "Output: .xyz .las .pcd .ply (cloud), .bt (OcTree), .obj (mesh), .asc .tif (raster)")
+  sub->add_option("--size", o->params.size_m, "Edge of the square area [m]")->check(finite_number())->check(CLI::Range(1.0, 1e5));
+  sub->add_option("--out", o->out, "Output: .xyz .las .pcd .ply (cloud), .bt (OcTree), .obj (mesh), .asc .tif (raster)")->check(non_empty_path())
       ->required();
-  sub->add_option("--density", o->params.points_per_m2, "Cloud points per m^2")->check(CLI::Range(0.01, 1000.0));
-  sub->add_option("--relief", o->params.relief_m, "Relief scale [m]")->check(CLI::NonNegativeNumber);
+  sub->add_option("--density", o->params.points_per_m2, "Cloud points per m^2")->check(finite_number())->check(CLI::Range(0.01, 1000.0));
+  sub->add_option("--relief", o->params.relief_m, "Relief scale [m]")->check(finite_number(NumberRange::kNonNegative));
   sub->add_option("--wavelength", o->params.feature_wavelength_m, "Wavelength of the largest ridges [m]")
-      ->check(CLI::PositiveNumber);
+      ->check(finite_number(NumberRange::kPositive));
   sub->add_option("--gullies", o->params.gullies, "Number of carved gullies")->check(CLI::Range(0, 1000));
-  sub->add_option("--rocks", o->params.rocks_per_ha, "Rocks per hectare")->check(CLI::NonNegativeNumber);
-  sub->add_option("--trees", o->params.trees_per_ha, "Trees per hectare (cloud only)")->check(CLI::NonNegativeNumber);
-  sub->add_option("--noise", o->params.noise_sigma_m, "Cloud noise sigma [m]")->check(CLI::NonNegativeNumber);
+  sub->add_option("--rocks", o->params.rocks_per_ha, "Rocks per hectare")->check(finite_number(NumberRange::kNonNegative));
+  sub->add_option("--trees", o->params.trees_per_ha, "Trees per hectare (cloud only)")->check(finite_number(NumberRange::kNonNegative));
+  sub->add_option("--noise", o->params.noise_sigma_m, "Cloud noise sigma [m]")->check(finite_number(NumberRange::kNonNegative));
   sub->add_option("--gaps", o->params.gaps_per_ha, "Occlusion gaps per hectare (cloud only)")
-      ->check(CLI::NonNegativeNumber);
-  sub->add_option("--cell", o->cell_m, "Raster cell size [m]")->check(CLI::PositiveNumber);
-  sub->add_option("--mesh-spacing", o->mesh_spacing_m, "Mesh vertex spacing [m]")->check(CLI::PositiveNumber);
-  sub->add_option("--octree-resolution", o->octree_resolution_m, "OcTree voxel size [m]")->check(CLI::PositiveNumber);
+      ->check(finite_number(NumberRange::kNonNegative));
+  sub->add_option("--cell", o->cell_m, "Raster cell size [m]")->check(finite_number(NumberRange::kPositive));
+  sub->add_option("--mesh-spacing", o->mesh_spacing_m, "Mesh vertex spacing [m]")->check(finite_number(NumberRange::kPositive));
+  sub->add_option("--octree-resolution", o->octree_resolution_m, "OcTree voxel size [m]")->check(finite_number(NumberRange::kPositive));
   add_limit_options(*sub, o->limits, kLimitPoints | kLimitCells);
   sub->callback([o, &run] { run = [o] { return run_terrain_gen(*o); }; });
 }

@@ -59,3 +59,10 @@ ridgeline_add_test(test_hardening_cli
   LABELS cli)
 target_compile_definitions(test_hardening_cli PRIVATE RIDGELINE_EXE="$<TARGET_FILE:ridgeline>")
 add_dependencies(test_hardening_cli ridgeline)
+
+# Issue 12: bad values, endless inputs and huge numbers get the documented exit codes.
+ridgeline_add_test(test_bounds_cli
+  SOURCES test_bounds_cli.cpp
+  LABELS cli)
+target_compile_definitions(test_bounds_cli PRIVATE RIDGELINE_EXE="$<TARGET_FILE:ridgeline>")
+add_dependencies(test_bounds_cli ridgeline)

@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 
 #include <array>
+#include <cstddef>
 #include <cstdio>
 #include <string>
 
@@ -15,9 +16,8 @@ struct CommandResult {
   std::string output;  //!< stdout and stderr together
 };
 
-//! `ridgeline ARGS 2>&1`; ARGS is shell text, so quote paths that may hold spaces.
-inline CommandResult run(const std::string& args) {
-  const std::string cmd = std::string(RIDGELINE_EXE) + " " + args + " 2>&1";
+//! Runs shell text `cmd` (which should redirect stderr into stdout) and collects its output.
+inline CommandResult run_shell(const std::string& cmd) {
   CommandResult r;
   FILE* pipe = popen(cmd.c_str(), "r");
   if (pipe == nullptr) {
@@ -30,6 +30,18 @@ inline CommandResult run(const std::string& args) {
   const int status = pclose(pipe);
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
+}
+
+//! `ridgeline ARGS 2>&1`; ARGS is shell text, so quote paths that may hold spaces.
+inline CommandResult run(const std::string& args) {
+  return run_shell(std::string(RIDGELINE_EXE) + " " + args + " 2>&1");
+}
+
+//! run(args) with the address space limited to `max_bytes` (ulimit -v), for tests that check a
+//! command's memory stays bounded: an allocation past it fails instead of taking the machine.
+inline CommandResult run_limited(const std::string& args, std::size_t max_bytes) {
+  return run_shell("(ulimit -v " + std::to_string(max_bytes >> 10) + " && exec " + std::string(RIDGELINE_EXE) + " " +
+                   args + ") 2>&1");
 }
 
 }  // namespace ridgeline::test

@@ -3,14 +3,17 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
+#include <vector>
 
 #include "Names.hpp"
 #include "SceneYaml.hpp"
 #include "YamlSection.hpp"
 #include "ridgeline/pipeline/Scene.hpp"
 #include "ridgeline/pipeline/VehicleFile.hpp"
+#include "ridgeline/terrain/Limits.hpp"
 
 namespace ridgeline::pipeline {
 
@@ -442,18 +445,60 @@ Scene scene_from_yaml(const YAML::Node& root, const std::string& file, const std
 }
 
 Expected<YAML::Node> load_yaml_file(const std::string& path, const char* what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    return Error{ErrorCode::kIo, path + ": cannot open the " + std::string(what) + " file"};
+  Expected<std::string> text = read_text_file(path, kDefaultMaxYamlBytes, "max_yaml_bytes");
+  if (!text) {
+    return text.error().code == ErrorCode::kIo
+               ? Error{ErrorCode::kIo, path + ": cannot open the " + std::string(what) + " file"}
+               : text.error();
   }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_yaml_text(text.str(), path);
+  return parse_yaml_text(*text, path);
 }
+
+namespace {
+
+// yaml-cpp keeps every pair of a mapping but a lookup finds the first: a repeated key would be
+// silently ignored, so refuse it (with both lines). `budget` caps the nodes visited: aliases can
+// make a small file a tree of exponential size.
+void refuse_duplicate_keys(const YAML::Node& node, const std::string& source_name, std::size_t& budget) {
+  if (budget == 0) {
+    return;
+  }
+  --budget;
+  if (node.IsMap()) {
+    std::map<std::string, int> lines;
+    for (const auto& kv : node) {
+      if (kv.first.IsScalar()) {
+        const auto [it, fresh] = lines.emplace(kv.first.Scalar(), kv.first.Mark().line + 1);
+        if (!fresh) {
+          throw yaml::ParseFailure(source_name + ":" + std::to_string(kv.first.Mark().line + 1) + ": the key `" +
+                                   kv.first.Scalar() + "` appears twice (first on line " +
+                                   std::to_string(it->second) + ")");
+        }
+      }
+      refuse_duplicate_keys(kv.second, source_name, budget);
+    }
+  } else if (node.IsSequence()) {
+    for (const auto& item : node) {
+      refuse_duplicate_keys(item, source_name, budget);
+    }
+  }
+}
+
+}  // namespace
 
 Expected<YAML::Node> parse_yaml_text(const std::string& text, const std::string& source_name) {
   try {
-    return YAML::Load(text);
+    std::vector<YAML::Node> documents = YAML::LoadAll(text);
+    if (documents.size() > 1) {
+      return Error{ErrorCode::kParse, source_name + ":" + std::to_string(documents[1].Mark().line + 1) +
+                                          ": a second YAML document (after `---`): one file holds one document"};
+    }
+    YAML::Node root = documents.empty() ? YAML::Node() : documents.front();
+    std::size_t budget = 1000000;
+    refuse_duplicate_keys(root, source_name, budget);
+    return root;
+  } catch (const yaml::ParseFailure& e) {
+    return Error{ErrorCode::kParse, e.what()};
   } catch (const YAML::ParserException& e) {
     return Error{ErrorCode::kParse, source_name + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg};
   } catch (const YAML::Exception& e) {

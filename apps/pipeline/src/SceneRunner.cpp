@@ -449,7 +449,7 @@ Expected<RunOutcome> SceneRunner::run(const RunOptions& options) {
   };
   const auto& geo = ground_->cost.geometry;
   for (Status s : {write("trajectory.csv", trajectory_csv(r)), write("obstacles.csv", obstacles_csv(r)),
-                   write("events.json", events_json(r).dump(2) + "\n"), write("plan.json", plan_json(r).dump(1) + "\n"),
+                   write("events.json", json_text(events_json(r), 2) + "\n"), write("plan.json", json_text(plan_json(r), 1) + "\n"),
                    write_asc("grid/cost.asc", cost_raster(ground_->cost)),
                    write_png("run.png", run_figure(scene_, ground_->cost, r))}) {
     if (!s) {
@@ -488,7 +488,7 @@ Expected<RunOutcome> SceneRunner::run(const RunOptions& options) {
   }
   outcome.timings.push_back({"write", seconds_since(t0)});
   // run.json now (the renderer reads the run back from the staged directory), again at the end.
-  if (Status s = write("run.json", run_json(scene_, *ground_, outcome).dump(2) + "\n"); !s) {
+  if (Status s = write("run.json", json_text(run_json(scene_, *ground_, outcome), 2) + "\n"); !s) {
     return s.error();
   }
   if (cancelled()) {
@@ -581,7 +581,7 @@ Expected<RunOutcome> SceneRunner::run(const RunOptions& options) {
   if (cancelled()) {
     return stop_error();
   }
-  if (Status s = write_file_atomically(stage.path("run.json"), run_json(scene_, *ground_, outcome).dump(2) + "\n");
+  if (Status s = write_file_atomically(stage.path("run.json"), json_text(run_json(scene_, *ground_, outcome), 2) + "\n");
       !s) {
     return s.error();
   }

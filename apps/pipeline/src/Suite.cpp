@@ -14,6 +14,7 @@
 #include "SceneYaml.hpp"
 #include "YamlSection.hpp"
 #include "ridgeline/report/Markup.hpp"
+#include "ridgeline/terrain/Deadline.hpp"
 
 namespace ridgeline::pipeline {
 namespace {
@@ -228,7 +229,7 @@ std::string fmt(double v, int decimals) {
 }
 
 // The terrain key two cases share a ground map under: every terrain parameter.
-std::string ground_key(const Scene& scene) { return scene_parameters(scene)["terrain"].dump(); }
+std::string ground_key(const Scene& scene) { return json_text(scene_parameters(scene)["terrain"]); }
 
 std::string safe_dir_name(const std::string& name) {
   std::string out;
@@ -338,9 +339,7 @@ std::vector<CaseResult> run_suite(const Suite& suite, const SuiteOptions& option
     const auto t0 = std::chrono::steady_clock::now();
     const double limit_s = c.expect.wall_time_max_s.value_or(options.default_wall_time_max_s);
     auto deadline_from = [limit_s](std::chrono::steady_clock::time_point start) {
-      return limit_s > 0.0 ? start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                         std::chrono::duration<double>(limit_s))
-                           : std::chrono::steady_clock::time_point::max();
+      return deadline_after(start, limit_s);
     };
     auto own_start = t0;
     auto deadline = deadline_from(own_start);

@@ -20,7 +20,13 @@ Expected<terrain::TraversabilityParams> load_vehicle_file(const std::string& pat
     } else if (Status st = terrain::validate(p); !st) {
       return Error{ErrorCode::kParse, path + ": " + st.error().message};
     }
-    // Other top-level keys (a simulator's length_m, max_speed_mps, ...) are not ours to refuse.
+    // A simulator's vehicle keys (a scene's `vehicle.*`) may share the file; anything else is a
+    // misspelling or the wrong file, refused as scene files refuse it.
+    for (const char* key : {"name", "length_m", "width_m", "max_speed_mps", "max_accel_mps2", "max_turn_rate_degps",
+                            "slope_slowdown_start_deg", "max_slope_deg", "min_slope_speed_factor"}) {
+      s.get(key);
+    }
+    s.finish();
   } catch (const yaml::ParseFailure& e) {
     return Error{ErrorCode::kParse, e.what()};
   } catch (const YAML::Exception& e) {

@@ -1,0 +1,171 @@
+// Issue 12: bad values, endless inputs and huge numbers end with the documented exit code and a
+// clear message, never an internal error, a wrapped-around number or unbounded memory.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "../common/RunCommand.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using ridgeline::test::run;
+
+class BoundsCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("ridgeline_bounds_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  std::string write(const std::string& name, const std::string& text) const {
+    std::ofstream(path(name), std::ios::binary) << text;
+    return path(name);
+  }
+  // A small fusion scene on the shipped strips map, plus `extra` YAML lines.
+  std::string scene(const std::string& name, const std::string& extra) const {
+    return write(name, "map: " + std::string(RIDGELINE_SOURCE_DIR) +
+                           "/data/maps/strips.yaml\nstart: [3.0, 12.0]\ngoal: [33.0, 12.0]\nmode: fusion\n" + extra);
+  }
+  std::string plan_args() const {
+    return "plan --map " + std::string(RIDGELINE_SOURCE_DIR) + "/data/maps/open_terrain.yaml --start 2,2 ";
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(BoundsCli, HugeTimeoutsMeanNoLimitNotAnInstantTimeout) {
+  const std::string s = scene("s.yaml", "");
+  const std::string suite = write("suite.yaml", "name: t\ncases:\n  - scene: s.yaml\n    expect: {wall_time_max_s: 1e10}\n");
+  auto r = run("check '" + suite + "' --jobs 1");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.output.find("timed out"), std::string::npos) << r.output;
+  r = run("check '" + suite + "' --jobs 1 --timeout 1e300");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  r = run(plan_args() + "--goal 10,10 --max-time 1e300");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+}
+
+TEST_F(BoundsCli, BadSearchSettingsAreUsageOrBadInputNotInternalErrors) {
+  for (const char* option : {"--goal-tolerance nan", "--max-time nan", "--cost-weight inf", "--max-time -1"}) {
+    const auto r = run(plan_args() + "--goal 10,10 " + option);
+    EXPECT_EQ(r.exit_code, 2) << option << "\n" << r.output;
+  }
+  const auto r = run("simulate '" + scene("w.yaml", "planner: {cost_weight: -1}\n") + "' --out '" + path("o") + "'");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("cost_weight"), std::string::npos) << r.output;
+}
+
+TEST_F(BoundsCli, AFarAwayGoalIsRefusedWithoutAWrappedCell) {
+  const auto r = run(plan_args() + "--goal 1e300,48");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_EQ(r.output.find("2147483"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("1e300,48"), std::string::npos) << r.output;
+}
+
+TEST_F(BoundsCli, DataWithNoExtentIsBadInput) {
+  const std::string asc = write("nodata.asc",
+                                "ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 1\nNODATA_value -9999\n"
+                                "-9999 -9999\n-9999 -9999\n");
+  auto r = run("grid --input '" + asc + "' --cell 0.5 --out '" + path("g") + "'");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  const std::string xyz = write("far.xyz", "0 0 0\n1e300 1e300 0\n1 0 0\n");
+  r = run("grid --input '" + xyz + "' --cell 1 --out '" + path("g2") + "'");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+}
+
+TEST_F(BoundsCli, NonFiniteOrEmptyOptionsAreRefused) {
+  EXPECT_EQ(run("terrain-gen --size nan --out '" + path("t.xyz") + "'").exit_code, 2);
+  EXPECT_EQ(run("terrain-gen --size 20 --density inf --out '" + path("t.xyz") + "'").exit_code, 2);
+  EXPECT_EQ(run("grid --input " + std::string(RIDGELINE_SOURCE_DIR) + "/data/maps/hill.asc --out ''").exit_code, 2);
+  EXPECT_EQ(run("simulate '" + scene("s.yaml", "") + "' --out ''").exit_code, 2);
+  const std::string suite = write("suite.yaml", "name: t\ncases:\n  - scene: s.yaml\n");
+  EXPECT_EQ(run("check '" + suite + "' --timeout nan").exit_code, 2);
+}
+
+TEST_F(BoundsCli, MessagesPrintCompactNumbers) {
+  const auto r = run("grid --input " + std::string(RIDGELINE_SOURCE_DIR) + "/data/maps/hill.asc --cell 1e-300 --out '" +
+                     path("g") + "'");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_EQ(r.output.find("0.000000"), std::string::npos) << r.output;
+  EXPECT_LT(r.output.size(), 1000U) << r.output;
+}
+
+TEST_F(BoundsCli, YamlWithRepeatedKeysOrASecondDocumentIsRefused) {
+  auto r = run("simulate '" + scene("dup.yaml", "mode: apf\n") + "' --out '" + path("o") + "'");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("twice"), std::string::npos) << r.output;
+  r = run("simulate '" + scene("two.yaml", "---\nmode: apf\n") + "' --out '" + path("o") + "'");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("second YAML document"), std::string::npos) << r.output;
+}
+
+TEST_F(BoundsCli, SimulationStepsLongerThanTenSecondsAreRefused) {
+  const auto r = run("simulate '" + scene("dt.yaml", "dt_s: 1e300\n") + "' --out '" + path("o") + "'");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("dt_s"), std::string::npos) << r.output;
+}
+
+TEST_F(BoundsCli, VehicleFilesRefuseUnknownKeys) {
+  const std::string hill = std::string(RIDGELINE_SOURCE_DIR) + "/data/maps/hill.asc";
+  auto r = run("grid --input " + hill + " --out '" + path("g") + "' --vehicle '" +
+               write("v.yaml", "footprint_radius_mm: 1.0\n") + "'");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("footprint_radius_mm"), std::string::npos) << r.output;
+  r = run("grid --input " + hill + " --out '" + path("g") + "' --vehicle " + RIDGELINE_SOURCE_DIR +
+          "/data/maps/strips.yaml");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  r = run("grid --input " + hill + " --out '" + path("g") + "' --vehicle " + RIDGELINE_SOURCE_DIR +
+          "/data/terrain/vehicle.yaml");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+}
+
+TEST_F(BoundsCli, EndlessSettingsFilesAreReadWithABound) {
+  // /dev/zero is only read; without the bound the scene reader grows to gigabytes, and the address
+  // space limit turns that into a failure that is not exit code 3.
+  for (const std::string& command :
+       {std::string("simulate /dev/zero --out '") + path("o") + "'",
+        std::string("grid --input ") + RIDGELINE_SOURCE_DIR + "/data/maps/hill.asc --out '" + path("g") +
+            "' --vehicle /dev/zero",
+        std::string("plan --map /dev/zero --start 2,2 --goal 10,10")}) {
+    const auto r = ridgeline::test::run_limited(command, std::size_t{2} << 30);
+    EXPECT_EQ(r.exit_code, 3) << command << "\n" << r.output;
+  }
+}
+
+TEST_F(BoundsCli, NonUtf8NamesAndPathsWork) {
+  const std::string s = scene("n\xff.yaml", "name: \"bad \\xFF name\"\n");
+  const std::string out = path("out\xfe");
+  const auto r = run("simulate '" + s + "' --out '" + out + "'");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(fs::path(out) / "run.json")) << r.output;
+}
+
+TEST_F(BoundsCli, TrajectoriesWithNonFinitePositionsAreBadInput) {
+  const std::string out = path("run");
+  ASSERT_EQ(run("simulate '" + scene("s.yaml", "") + "' --out '" + out + "'").exit_code, 0);
+  std::ifstream in(out + "/trajectory.csv");
+  std::string header;
+  std::string first;
+  std::getline(in, header);
+  std::getline(in, first);
+  in.close();
+  const auto comma = first.find(',');
+  const auto second = first.find(',', comma + 1);
+  std::ofstream(out + "/trajectory.csv") << header << "\n" << first.substr(0, comma + 1) << "nan" << first.substr(second)
+                                        << "\n";
+  const auto r = run("render '" + out + "' --out '" + path("frames") + "' --camera top --width 64 --height 64");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("finite"), std::string::npos) << r.output;
+}
+
+}  // namespace
