@@ -157,7 +157,9 @@ Expected<PointCloud> read_las(const std::string& path, const LoadOptions& option
   if (std::fseek(f, static_cast<long>(point_offset), SEEK_SET) != 0) {
     return detail::io_error(path, "seek to the point data failed");
   }
-  constexpr std::uint64_t kChunk = 65536;
+  // At most 4 MiB of records at a time, and never more than the file holds: a 65535-byte record
+  // length once made this buffer 4 GiB for a file of one point.
+  const std::uint64_t kChunk = std::max<std::uint64_t>(1, std::min<std::uint64_t>(count, (std::uint64_t{4} << 20) / record_length));
   std::vector<unsigned char> buffer(kChunk * record_length);
   detail::ProgressTicker ticker(options.progress, "read", count);
   for (std::uint64_t done = 0; done < count;) {

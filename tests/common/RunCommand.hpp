@@ -39,7 +39,19 @@ inline CommandResult run(const std::string& args) {
 
 //! run(args) with the address space limited to `max_bytes` (ulimit -v), for tests that check a
 //! command's memory stays bounded: an allocation past it fails instead of taking the machine.
+//! Under AddressSanitizer (which reserves terabytes of address space) the limit is left out: its
+//! max_allocation_size_mb (scripts/sanitize.sh) catches a huge allocation instead.
 inline CommandResult run_limited(const std::string& args, std::size_t max_bytes) {
+#if defined(__SANITIZE_ADDRESS__)
+  constexpr bool kAsan = true;
+#elif defined(__has_feature)
+  constexpr bool kAsan = __has_feature(address_sanitizer);
+#else
+  constexpr bool kAsan = false;
+#endif
+  if (kAsan) {
+    return run(args);
+  }
   return run_shell("(ulimit -v " + std::to_string(max_bytes >> 10) + " && exec " + std::string(RIDGELINE_EXE) + " " +
                    args + ") 2>&1");
 }

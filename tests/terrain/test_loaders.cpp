@@ -1,6 +1,10 @@
 // Every terrain loader with good and bad files written by the tests.
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cmath>
 #include <cstring>
 #include <vector>
@@ -183,6 +187,38 @@ TEST(Las, AppliesScaleAndOffsetForEveryVersionAndSupportedFormat) {
     EXPECT_NEAR(cloud->position(1).z(), 1003.0, 1e-6);
     EXPECT_NEAR(cloud->position(2).x(), 499998.5, 1e-6);
   }
+}
+
+TEST(Las, ReadBufferIsBoundedByTheFileNotTheRecordLength) {
+  // One point in records of 65535 bytes: the reader's buffer was 65536 records (4 GiB). Read in a
+  // child whose address space is limited to 1 GiB (left out under ASan, whose allocation size
+  // limit catches it instead).
+  LasSpec spec;
+  spec.record_length = 65535;
+  spec.records = {{0, 0, 0}};
+  const std::string p = temp_path("long_records.las");
+  write_text(p, make_las(spec));
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    bool asan = false;
+#if defined(__SANITIZE_ADDRESS__)
+    asan = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+    asan = true;
+#endif
+#endif
+    if (!asan) {
+      const rlimit limit{rlim_t{1} << 30, rlim_t{1} << 30};
+      ::setrlimit(RLIMIT_AS, &limit);
+    }
+    auto cloud = rt::read_las(p);
+    ::_exit(cloud && cloud->size() == 1 ? 0 : 1);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "status " << status;
 }
 
 TEST(Las, RoundTripsThroughTheWriter) {
