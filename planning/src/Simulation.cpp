@@ -64,6 +64,12 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// A search radius in cells, clipped to the grid (equivalent: no cell lies farther away), so that
+// plan_clearance_extra_m: 1e9 neither overflows the int nor makes the work grow with its square.
+int radius_cells(double radius_m, const terrain::GridGeometry& geo) {
+  return static_cast<int>(std::min(std::ceil(radius_m / geo.resolution_m), static_cast<double>(std::max(geo.width, geo.height))));
+}
+
 Error invalid(const std::string& what) { return Error{ErrorCode::kInvalidArgument, what}; }
 
 bool positive(double v) { return std::isfinite(v) && v > 0.0; }
@@ -199,7 +205,7 @@ struct Simulation::Impl {
     terrain::CostGrid grid = scene.grid;
     const auto& geo = grid.geometry;
     for (const Position& m : marks) {
-      const int r = static_cast<int>(std::ceil(params.fusion.mark_radius_m / geo.resolution_m)) + 1;
+      const int r = radius_cells(params.fusion.mark_radius_m, geo) + 1;
       const terrain::Index c = geo.cell_at(m);
       for (int y = c.y() - r; y <= c.y() + r; ++y) {
         for (int x = c.x() - r; x <= c.x() + r; ++x) {
@@ -220,7 +226,7 @@ struct Simulation::Impl {
       if (!model.blocked(c)) {
         return c;
       }
-      const int r = static_cast<int>(std::ceil((inflation + params.fusion.mark_radius_m) / geo.resolution_m)) + 2;
+      const int r = radius_cells(inflation + params.fusion.mark_radius_m, geo) + 2;
       terrain::Index best = c;
       double best_d = kInf;
       for (int y = c.y() - r; y <= c.y() + r; ++y) {

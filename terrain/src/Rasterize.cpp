@@ -248,7 +248,9 @@ std::size_t fill_holes(LayeredGrid& grid, double radius_m) {
     return 0;
   }
   const std::vector<float> distance = distance_transform(g, known);
-  const int r = static_cast<int>(std::floor(radius_m / g.resolution_m));
+  // Clipped to the grid (equivalent: no cell lies farther away); 1e9 m once overflowed the int
+  // and made the work grow with the radius squared.
+  const int r = static_cast<int>(std::min(std::floor(radius_m / g.resolution_m), static_cast<double>(std::max(g.width, g.height))));
   const double r2 = (radius_m / g.resolution_m) * (radius_m / g.resolution_m) + 1e-9;
   std::vector<std::pair<std::size_t, float>> filled;
   for (std::size_t i = 0; i < elevation.size(); ++i) {
@@ -258,8 +260,8 @@ std::size_t fill_holes(LayeredGrid& grid, double radius_m) {
     const Index c = g.cell_of_linear(i);
     double wsum = 0.0;
     double zsum = 0.0;
-    for (int dy = -r; dy <= r; ++dy) {
-      for (int dx = -r; dx <= r; ++dx) {
+    for (int dy = std::max(-r, -c.y()); dy <= std::min(r, g.height - 1 - c.y()); ++dy) {
+      for (int dx = std::max(-r, -c.x()); dx <= std::min(r, g.width - 1 - c.x()); ++dx) {
         const double d2 = static_cast<double>(dx) * dx + static_cast<double>(dy) * dy;
         const Index n(c.x() + dx, c.y() + dy);
         if (d2 > r2 || !g.contains(n)) {

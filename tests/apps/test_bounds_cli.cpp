@@ -15,6 +15,7 @@ namespace fs = std::filesystem;
 namespace {
 
 using ridgeline::test::run;
+using ridgeline::test::run_shell;
 
 class BoundsCli : public ::testing::Test {
  protected:
@@ -140,6 +141,20 @@ TEST_F(BoundsCli, EndlessSettingsFilesAreReadWithABound) {
     const auto r = ridgeline::test::run_limited(command, std::size_t{2} << 30);
     EXPECT_EQ(r.exit_code, 3) << command << "\n" << r.output;
   }
+}
+
+TEST_F(BoundsCli, HugeRadiiAreClippedToTheGrid) {
+  // Both loops once grew with the radius squared (hours for 1e9 m); `timeout` ends a hang.
+  const std::string asc = write("hole.asc",
+                                "ncols 3\nnrows 3\nxllcorner 0\nyllcorner 0\ncellsize 1\nNODATA_value -9999\n"
+                                "0 0 0\n0 -9999 0\n0 0 0\n");
+  const std::string vehicle = write("v.yaml", "traversability: {hole_fill_radius_m: 1e9}\n");
+  auto r = run_shell("timeout 60 " + std::string(RIDGELINE_EXE) + " grid --input '" + asc + "' --out '" + path("g") +
+                     "' --vehicle '" + vehicle + "' 2>&1");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  r = run_shell("timeout 60 " + std::string(RIDGELINE_EXE) + " simulate '" +
+                scene("c.yaml", "planner: {plan_clearance_extra_m: 1e9}\n") + "' --out '" + path("o") + "' 2>&1");
+  EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 4) << r.output;
 }
 
 TEST_F(BoundsCli, NonUtf8NamesAndPathsWork) {
