@@ -104,11 +104,16 @@ void register_terrain_gen(CLI::App& app, Runner& run) {
   sub->add_option("--wavelength", o->params.feature_wavelength_m, "Wavelength of the largest ridges [m]")
       ->check(finite_number(NumberRange::kPositive));
   sub->add_option("--gullies", o->params.gullies, "Number of carved gullies")->check(CLI::Range(0, 1000));
-  sub->add_option("--rocks", o->params.rocks_per_ha, "Rocks per hectare")->check(finite_number(NumberRange::kNonNegative));
-  sub->add_option("--trees", o->params.trees_per_ha, "Trees per hectare (cloud only)")->check(finite_number(NumberRange::kNonNegative));
+  sub->add_option("--rocks", o->params.rocks_per_ha, "Rocks per hectare")
+      ->check(finite_number(NumberRange::kNonNegative))
+      ->check(CLI::Range(0.0, terrain::kMaxObjectsPerHa));
+  sub->add_option("--trees", o->params.trees_per_ha, "Trees per hectare (cloud only)")
+      ->check(finite_number(NumberRange::kNonNegative))
+      ->check(CLI::Range(0.0, terrain::kMaxObjectsPerHa));
   sub->add_option("--noise", o->params.noise_sigma_m, "Cloud noise sigma [m]")->check(finite_number(NumberRange::kNonNegative));
   sub->add_option("--gaps", o->params.gaps_per_ha, "Occlusion gaps per hectare (cloud only)")
-      ->check(finite_number(NumberRange::kNonNegative));
+      ->check(finite_number(NumberRange::kNonNegative))
+      ->check(CLI::Range(0.0, terrain::kMaxObjectsPerHa));
   sub->add_option("--cell", o->cell_m, "Raster cell size [m]")->check(finite_number(NumberRange::kPositive));
   sub->add_option("--mesh-spacing", o->mesh_spacing_m, "Mesh vertex spacing [m]")->check(finite_number(NumberRange::kPositive));
   sub->add_option("--octree-resolution", o->octree_resolution_m, "OcTree voxel size [m]")->check(finite_number(NumberRange::kPositive));

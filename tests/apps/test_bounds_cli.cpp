@@ -157,6 +157,17 @@ TEST_F(BoundsCli, HugeRadiiAreClippedToTheGrid) {
   EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 4) << r.output;
 }
 
+TEST_F(BoundsCli, ObjectDensitiesHaveALimit) {
+  const std::string s = write("trees.yaml",
+                              "terrain:\n  generator: {size_m: 40, trees_per_ha: 1e9}\n  cell_m: 1.0\n"
+                              "start: [5, 5]\ngoal: [30, 30]\n");
+  auto r = ridgeline::test::run_limited("simulate '" + s + "' --out '" + path("o") + "'", std::size_t{2} << 30);
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("trees_per_ha"), std::string::npos) << r.output;
+  r = ridgeline::test::run_limited("terrain-gen --size 40 --trees 1e9 --out '" + path("t.xyz") + "'", std::size_t{2} << 30);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+}
+
 TEST_F(BoundsCli, NonUtf8NamesAndPathsWork) {
   const std::string s = scene("n\xff.yaml", "name: \"bad \\xFF name\"\n");
   const std::string out = path("out\xfe");

@@ -229,6 +229,12 @@ void parse_generator(Section s, terrain::SyntheticTerrainParams& g) {
       s.fail(s.node()[key], "`" + s.name(key) + "` must be >= 0");
     }
   }
+  // Each rock, tree and gap is an object in memory: 1e9 per hectare took 8 GB.
+  for (const char* key : {"rocks_per_ha", "trees_per_ha", "gaps_per_ha"}) {
+    if (s.has(key) && s.node()[key].as<double>(0.0) > terrain::kMaxObjectsPerHa) {
+      s.fail(s.node()[key], "`" + s.name(key) + "` must be at most " + std::to_string(static_cast<int>(terrain::kMaxObjectsPerHa)));
+    }
+  }
   s.finish();
 }
 

@@ -11,6 +11,10 @@ namespace ridgeline::terrain {
 
 struct SyntheticIndex;
 
+//! The densest rocks_per_ha, trees_per_ha and gaps_per_ha the scene parser and terrain-gen accept
+//! (one per m^2): each object is kept in memory [1/ha].
+inline constexpr double kMaxObjectsPerHa = 10000.0;
+
 //! Parameters of the synthetic mountain generator.
 struct SyntheticTerrainParams {
   std::uint64_t seed{1};
