@@ -168,6 +168,16 @@ TEST_F(BoundsCli, ObjectDensitiesHaveALimit) {
   EXPECT_EQ(r.exit_code, 2) << r.output;
 }
 
+TEST_F(BoundsCli, MovingObstacleCountHasALimit) {
+  std::string obstacles = "moving_obstacles:\n";
+  for (int i = 0; i < 1001; ++i) {
+    obstacles += "  - {model: reciprocal, from: [10, 2], to: [10, 4], speed_mps: 0.1, radius_m: 0.1}\n";
+  }
+  const auto r = run("simulate '" + scene("many.yaml", "max_time_s: 0.5\n" + obstacles) + "' --out '" + path("o") + "'");
+  EXPECT_EQ(r.exit_code, 3) << r.output.substr(0, 2000);
+  EXPECT_NE(r.output.find("moving_obstacles"), std::string::npos) << r.output.substr(0, 2000);
+}
+
 TEST_F(BoundsCli, NonUtf8NamesAndPathsWork) {
   const std::string s = scene("n\xff.yaml", "name: \"bad \\xFF name\"\n");
   const std::string out = path("out\xfe");

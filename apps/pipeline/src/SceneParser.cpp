@@ -433,6 +433,12 @@ Scene scene_from_yaml(const YAML::Node& root, const std::string& file, const std
     if (!n.IsSequence()) {
       s.fail(n, "`moving_obstacles` must be a list");
     }
+    // Every obstacle is simulated and written at every step: 10^5 of them took 3.5 GB and wrote a
+    // 1.1 GB obstacles.csv.
+    if (n.size() > kMaxMovingObstacles) {
+      s.fail(n, "`moving_obstacles` has " + std::to_string(n.size()) + " entries, over the limit of " +
+                    std::to_string(kMaxMovingObstacles));
+    }
     std::set<int> ids;
     for (std::size_t i = 0; i < n.size(); ++i) {
       const std::string prefix = "moving_obstacles[" + std::to_string(i) + "]";

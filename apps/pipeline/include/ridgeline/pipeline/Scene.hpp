@@ -15,6 +15,9 @@
 
 namespace ridgeline::pipeline {
 
+//! The most `moving_obstacles` a scene file may list (each is simulated and logged every step).
+inline constexpr std::size_t kMaxMovingObstacles = 1000;
+
 //! Where a scene's ground comes from.
 enum class TerrainSourceKind {
   kMap,        //!< a 2D map: map_server YAML, Moving AI .map or a `ridgeline grid` directory
