@@ -11,7 +11,9 @@
 #include <cstring>
 #include <memory>
 
+#include "cli/Checks.hpp"
 #include "cli/Cli.hpp"
+#include "cli/JsonText.hpp"
 #include "cli/Limits.hpp"
 #include "ridgeline/pipeline/TerrainFigures.hpp"
 #include "cli/TerrainProgress.hpp"
@@ -434,7 +436,7 @@ int run_grid(const GridOptions& o) {
     summary["warnings"].push_back(w);
   }
   InterruptGuard::throw_if_interrupted("grid: " + o.out + " is incomplete (no summary.json)");
-  check_or_exit(write_file_atomically(o.out + "/summary.json", summary.dump(2) + "\n"));
+  check_or_exit(write_file_atomically(o.out + "/summary.json", json_text(summary, 2) + "\n"));
   std::printf("grid        %d x %d cells of %.3f m, origin (%.3f, %.3f), CRS %s\n", g.width, g.height,
               g.resolution_m, g.origin_m.x(), g.origin_m.y(), g.crs.known() ? g.crs.label().c_str() : "none (local frame)");
   std::printf("input       %s, %zu samples\n", map.input_kind.c_str(), map.input_samples);
@@ -466,7 +468,7 @@ void register_grid(CLI::App& app, Runner& run) {
       ->required()
       ->check(CLI::ExistingFile);
   sub->add_option("--cell", o->cell_m, "Cell size [m] (needed for clouds and meshes; rasters are resampled)")
-      ->check(CLI::PositiveNumber);
+      ->check(finite_number(NumberRange::kPositive));
   sub->add_option("--resample", o->resample, "Rasters: resampling for --cell and reprojection (as gdalwarp -r)")
       ->check(CLI::IsMember({"bilinear", "cubic", "nearest"}))
       ->default_str("bilinear");
@@ -474,7 +476,7 @@ void register_grid(CLI::App& app, Runner& run) {
                   "CRS of the grid, e.g. EPSG:32632 (default: the input's if in metres, else its UTM zone)");
   sub->add_option("--s-srs", o->s_srs, "CRS of the input, for files without one (or to override it), e.g. EPSG:2992");
   sub->add_option("--vehicle", o->vehicle, "Vehicle and traversability YAML")->check(CLI::ExistingFile);
-  sub->add_option("--out", o->out, "Output directory (created)")->required();
+  sub->add_option("--out", o->out, "Output directory (created)")->check(non_empty_path())->required();
   sub->add_option("--format", o->format,
                   "Raster format: tif (GeoTIFF), asc (ESRI ASCII grid) or ros (cost as map_server cost.pgm + "
                   "cost.yaml, the other layers GeoTIFF)")
@@ -489,12 +491,12 @@ void register_grid(CLI::App& app, Runner& run) {
       "Clouds and meshes: grid exactly X0,Y0,X1,Y1 (map frame, with --cell) instead of the data's extent [m]");
   sub->add_option("--crop", o->crop, "Clouds: keep only X0,Y0,X1,Y1 (map frame) [m]");
   sub->add_option("--voxel", o->voxel_m, "Clouds: voxel-grid downsampling first (PCL VoxelGrid) [m]")
-      ->check(CLI::NonNegativeNumber);
+      ->check(finite_number(NumberRange::kNonNegative));
   sub->add_option("--outliers", o->outliers, "Clouds: statistical outlier removal K[,STDDEV] (PCL; e.g. 8,2)");
   sub->add_flag("--ground", o->ground, "Clouds: keep the ground only (PCL progressive morphological filter)");
   sub->add_option("--octree", o->octree_m,
                   "Clouds: find the ground through an OcTree of this voxel size (bridges, overhangs) [m]")
-      ->check(CLI::NonNegativeNumber);
+      ->check(finite_number(NumberRange::kNonNegative));
   sub->add_option("--classes", o->classes,
                   "LAS: keep only these classes, e.g. 2 (ground) or 2,3,4,5 (default: all but noise, 7 and 18)");
   sub->add_flag("--keep-withheld", o->keep_withheld, "LAS: keep the points flagged withheld (dropped by default)");

@@ -7,6 +7,7 @@
 #include <memory>
 #include <sstream>
 
+#include "cli/Checks.hpp"
 #include "cli/Cli.hpp"
 #include "cli/MapInput.hpp"
 #include "cli/SearchOptions.hpp"
@@ -18,6 +19,7 @@
 #include "ridgeline/terrain/AtomicFile.hpp"
 #include "ridgeline/terrain/DistanceTransform.hpp"
 #include "ridgeline/terrain/RouteIo.hpp"
+#include "ridgeline/terrain/Format.hpp"
 
 namespace ridgeline::cli {
 namespace {
@@ -61,9 +63,20 @@ terrain::Index to_cell(const std::string& text, const std::string& what, bool ce
     if (v.x() != std::floor(v.x()) || v.y() != std::floor(v.y())) {
       throw CliError(kExitUsage, what + ": cell indices must be whole numbers, got '" + text + "'");
     }
-    return terrain::Index(static_cast<int>(v.x()), static_cast<int>(v.y()));
+  } else {
+    const Eigen::Vector2d far = geometry.origin_m + geometry.extent_m();
+    if ((v.array() < geometry.origin_m.array() - 1e9).any() || (v.array() > far.array() + 1e9).any()) {
+      throw CliError(kExitUsage, what + ": " + text + " lies far outside the map (" + compact_number(geometry.origin_m.x()) +
+                                     " to " + compact_number(far.x()) + " m by " + compact_number(geometry.origin_m.y()) +
+                                     " to " + compact_number(far.y()) + " m)");
+    }
+    return geometry.cell_at(v);
   }
-  return geometry.cell_at(v);
+  if (std::abs(v.x()) > 1e9 || std::abs(v.y()) > 1e9) {
+    throw CliError(kExitUsage, what + ": " + text + " lies far outside the " + std::to_string(geometry.width) + "x" +
+                                   std::to_string(geometry.height) + " grid");
+  }
+  return terrain::Index(static_cast<int>(v.x()), static_cast<int>(v.y()));
 }
 
 // plan.json's content: the path and its waypoints (the pruned ones, else the path's start, turns and
@@ -199,7 +212,7 @@ void register_plan(CLI::App& app, Runner& run) {
   sub->add_flag("--cells", o->cells, "Read --start and --goal as cell indices (column, row from the bottom)");
   sub->add_flag("--prune", o->prune, "Prune the path to its visible inflection points (the paper's Sec. 3.1(2))");
   sub->add_option("--robot-radius", o->robot_radius_m, "Inflate lethal cells by this radius first [m]")
-      ->check(CLI::NonNegativeNumber);
+      ->check(finite_number(NumberRange::kNonNegative));
   sub->add_option("--json", o->json, "Write status, statistics and waypoints as JSON here (`-`: stdout)");
   sub->add_option("--route", o->route,
                   "Write the route (waypoints and path, z, lon/lat) here: .geojson, .gpx, .kml or .csv (GPX and "

@@ -64,6 +64,12 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// A search radius in cells, clipped to the grid (equivalent: no cell lies farther away), so that
+// plan_clearance_extra_m: 1e9 neither overflows the int nor makes the work grow with its square.
+int radius_cells(double radius_m, const terrain::GridGeometry& geo) {
+  return static_cast<int>(std::min(std::ceil(radius_m / geo.resolution_m), static_cast<double>(std::max(geo.width, geo.height))));
+}
+
 Error invalid(const std::string& what) { return Error{ErrorCode::kInvalidArgument, what}; }
 
 bool positive(double v) { return std::isfinite(v) && v > 0.0; }
@@ -84,7 +90,7 @@ Status validate(const SimulationParams& p) {
     const char* what;
   };
   const Check checks[] = {
-      {positive(p.dt_s), "dt_s must be > 0"},
+      {positive(p.dt_s) && p.dt_s <= kMaxDtS, "dt_s must be in (0, 10] s"},
       {positive(p.max_time_s), "max_time_s must be > 0"},
       {positive(p.apf.k_att), "apf.k_att must be > 0"},
       {non_negative(p.apf.k_rep), "apf.k_rep must be >= 0"},
@@ -128,6 +134,9 @@ Status validate(const SimulationParams& p) {
     if (!c.ok) {
       return invalid(c.what);
     }
+  }
+  if (Status s = validate(p.search); !s) {
+    return invalid("planner: " + s.error().message);
   }
   if (p.max_time_s / p.dt_s > 1e7) {
     return Error{ErrorCode::kLimitExceeded, "max_time_s / dt_s exceeds 10^7 steps"};
@@ -196,7 +205,7 @@ struct Simulation::Impl {
     terrain::CostGrid grid = scene.grid;
     const auto& geo = grid.geometry;
     for (const Position& m : marks) {
-      const int r = static_cast<int>(std::ceil(params.fusion.mark_radius_m / geo.resolution_m)) + 1;
+      const int r = radius_cells(params.fusion.mark_radius_m, geo) + 1;
       const terrain::Index c = geo.cell_at(m);
       for (int y = c.y() - r; y <= c.y() + r; ++y) {
         for (int x = c.x() - r; x <= c.x() + r; ++x) {
@@ -217,7 +226,7 @@ struct Simulation::Impl {
       if (!model.blocked(c)) {
         return c;
       }
-      const int r = static_cast<int>(std::ceil((inflation + params.fusion.mark_radius_m) / geo.resolution_m)) + 2;
+      const int r = radius_cells(inflation + params.fusion.mark_radius_m, geo) + 2;
       terrain::Index best = c;
       double best_d = kInf;
       for (int y = c.y() - r; y <= c.y() + r; ++y) {

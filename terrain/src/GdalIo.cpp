@@ -308,6 +308,19 @@ Expected<Raster> load_raster(const std::string& path, const RasterLoadOptions& o
     square = gt[2] == 0.0 && gt[4] == 0.0 && std::abs(std::abs(gt[5]) - gt[1]) <= 1e-9 * std::abs(gt[1]);
   }
   const bool resample = options.cell_size_m > 0.0 && std::abs(options.cell_size_m - native_cell) > 1e-9 * native_cell;
+  if (resample && !reproject && source.metric()) {
+    // The result's size, before GDAL is asked to make it: a tiny --cell must hit the cell limit.
+    const double w = ds ? GDALGetRasterXSize(ds.get()) : hand_read.geometry.width;
+    const double h = ds ? GDALGetRasterYSize(ds.get()) : hand_read.geometry.height;
+    const double cells = (w * std::abs(native_cell) / options.cell_size_m) * (h * std::abs(native_cell) / options.cell_size_m);
+    if (!(cells <= static_cast<double>(options.max_cells))) {
+      return Error{ErrorCode::kLimitExceeded,
+                   path + ": resampled to cells of " + detail::compact(options.cell_size_m) + " m, the raster would have " +
+                       detail::compact(cells) + " cells, more than the limit of " +
+                       std::to_string(options.max_cells) + " (use larger cells)",
+                   "max_cells"};
+    }
+  }
   Expected<Raster> out = Error{};
   if (!reproject && !resample && square) {
     out = ds ? read_band(ds.get(), path, options.max_cells) : Expected<Raster>(std::move(hand_read));
@@ -350,7 +363,7 @@ Expected<Raster> load_raster(const std::string& path, const RasterLoadOptions& o
     Dataset warped(GDALWarp("", nullptr, 1, &src, wo, &usage_error));
     GDALWarpAppOptionsFree(wo);
     if (!warped) {
-      return Error{ErrorCode::kInvalidArgument, path + ": GDAL could not warp the raster" + QuietGdal::last()};
+      return Error{ErrorCode::kParse, path + ": GDAL could not warp the raster" + QuietGdal::last()};
     }
     out = read_band(warped.get(), path, options.max_cells);
     if (out) {

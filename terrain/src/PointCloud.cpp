@@ -56,8 +56,13 @@ double median_point_spacing_m(const PointCloud& cloud, std::size_t max_samples) 
   // more than about 3n buckets), filled by a counting sort.
   const double h = std::max(std::sqrt(extent.x() * extent.y() / static_cast<double>(n)),
                             extent.maxCoeff() / static_cast<double>(n));
-  const int w = static_cast<int>(extent.x() / h) + 1;
-  const int ht = static_cast<int>(extent.y() / h) + 1;
+  // An extent too large for doubles (coordinates 1e300 apart) has no spacing to speak of.
+  if (!std::isfinite(h) || !(h > 0.0) || !extent.allFinite()) {
+    return NAN;
+  }
+  const double max_side = 4.0 * static_cast<double>(n) + 1.0;
+  const int w = static_cast<int>(std::min(extent.x() / h, max_side)) + 1;
+  const int ht = static_cast<int>(std::min(extent.y() / h, max_side)) + 1;
   auto cell_of = [&](const Eigen::Vector2d& q) {
     return Eigen::Vector2i(std::clamp(static_cast<int>(q.x() / h), 0, w - 1),
                            std::clamp(static_cast<int>(q.y() / h), 0, ht - 1));

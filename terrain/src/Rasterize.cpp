@@ -7,6 +7,7 @@
 
 #include "IoUtil.hpp"
 #include "ridgeline/terrain/DistanceTransform.hpp"
+#include "ridgeline/terrain/Format.hpp"
 
 namespace ridgeline::terrain {
 namespace {
@@ -294,7 +295,9 @@ Expected<GridGeometry> geometry_from_bounds(const Bounds3& bounds, double cell_s
     return Error{ErrorCode::kInvalidArgument, "cell size must be a positive number of metres"};
   }
   if (bounds.empty() || !bounds.min_m.allFinite() || !bounds.max_m.allFinite()) {
-    return Error{ErrorCode::kInvalidArgument, "the data have no extent (no points)"};
+    // Bad data, not a bad parameter: no point with finite coordinates (an all-NODATA raster, an
+    // empty cloud) or coordinates too far apart for the map frame.
+    return Error{ErrorCode::kParse, "the data have no extent (no points, or coordinates not finite or too far apart)"};
   }
   GridGeometry g;
   g.resolution_m = cell_size_m;
@@ -303,7 +306,7 @@ Expected<GridGeometry> geometry_from_bounds(const Bounds3& bounds, double cell_s
   if (cells.x() * cells.y() > static_cast<double>(max_cells) || cells.maxCoeff() > 1e9) {
     return Error{ErrorCode::kLimitExceeded, "a grid of " + std::to_string(static_cast<long long>(cells.x())) + " x " +
                                                 std::to_string(static_cast<long long>(cells.y())) + " cells of " +
-                                                std::to_string(cell_size_m) + " m exceeds the limit of " +
+                                                compact_number(cell_size_m) + " m exceeds the limit of " +
                                                 std::to_string(max_cells) + " cells; use larger cells",
                  "max_cells"};
   }
@@ -437,7 +440,9 @@ std::size_t fill_holes(LayeredGrid& grid, double radius_m) {
     return 0;
   }
   const std::vector<float> distance = distance_transform(g, known);
-  const int r = static_cast<int>(std::floor(radius_m / g.resolution_m));
+  // Clipped to the grid (equivalent: no cell lies farther away); 1e9 m once overflowed the int
+  // and made the work grow with the radius squared.
+  const int r = static_cast<int>(std::min(std::floor(radius_m / g.resolution_m), static_cast<double>(std::max(g.width, g.height))));
   const double r2 = (radius_m / g.resolution_m) * (radius_m / g.resolution_m) + 1e-9;
   std::vector<std::pair<std::size_t, float>> filled;
   for (std::size_t i = 0; i < elevation.size(); ++i) {
@@ -447,8 +452,8 @@ std::size_t fill_holes(LayeredGrid& grid, double radius_m) {
     const Index c = g.cell_of_linear(i);
     double wsum = 0.0;
     double zsum = 0.0;
-    for (int dy = -r; dy <= r; ++dy) {
-      for (int dx = -r; dx <= r; ++dx) {
+    for (int dy = std::max(-r, -c.y()); dy <= std::min(r, g.height - 1 - c.y()); ++dy) {
+      for (int dx = std::max(-r, -c.x()); dx <= std::min(r, g.width - 1 - c.x()); ++dx) {
         const double d2 = static_cast<double>(dx) * dx + static_cast<double>(dy) * dy;
         const Index n(c.x() + dx, c.y() + dy);
         if (d2 > r2 || !g.contains(n)) {

@@ -1,5 +1,6 @@
 #include "ridgeline/terrain/TerrainPipeline.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -336,6 +337,9 @@ Expected<TerrainMap> build_terrain_map(const std::string& path, const PipelinePa
       t0 = Clock::now();
       kind_name = "raster";
       samples = raster->values.size();
+      if (std::all_of(raster->values.begin(), raster->values.end(), [](float v) { return std::isnan(v); })) {
+        return Error{ErrorCode::kParse, path + ": the raster holds no data (every cell is nodata)"};
+      }
       grid = grid_from_raster(*raster);
       break;
     }

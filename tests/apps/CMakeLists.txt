@@ -67,3 +67,16 @@ ridgeline_add_test(test_routes_cli
   LABELS cli)
 target_compile_definitions(test_routes_cli PRIVATE RIDGELINE_EXE="$<TARGET_FILE:ridgeline>")
 add_dependencies(test_routes_cli ridgeline)
+# Issue 12: bad values, endless inputs and huge numbers get the documented exit codes.
+ridgeline_add_test(test_bounds_cli
+  SOURCES test_bounds_cli.cpp
+  LABELS cli)
+target_compile_definitions(test_bounds_cli PRIVATE RIDGELINE_EXE="$<TARGET_FILE:ridgeline>")
+add_dependencies(test_bounds_cli ridgeline)
+# Issue 11's acceptance on the real files of tests/data/real (gdalsrsinfo and ogrinfo as oracles).
+ridgeline_add_test(test_real_terrain_cli
+  SOURCES test_real_terrain_cli.cpp
+  LIBS nlohmann_json::nlohmann_json
+  LABELS cli)
+target_compile_definitions(test_real_terrain_cli PRIVATE RIDGELINE_EXE="$<TARGET_FILE:ridgeline>")
+add_dependencies(test_real_terrain_cli ridgeline)

@@ -86,7 +86,7 @@ std::string plan_json_text(const PlanDocument& doc) {
     }
     j["replans"] = replans;
   }
-  return j.dump(1) + "\n";
+  return j.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 terrain::Route plan_route(const PlanDocument& doc, const std::vector<terrain::RoutePoint>& driven) {

@@ -3,14 +3,17 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
+#include <vector>
 
 #include "Names.hpp"
 #include "SceneYaml.hpp"
 #include "YamlSection.hpp"
 #include "ridgeline/pipeline/Scene.hpp"
 #include "ridgeline/pipeline/VehicleFile.hpp"
+#include "ridgeline/terrain/Limits.hpp"
 
 namespace ridgeline::pipeline {
 
@@ -224,6 +227,12 @@ void parse_generator(Section s, terrain::SyntheticTerrainParams& g) {
   for (const char* key : {"relief_m", "gully_depth_m", "rocks_per_ha", "trees_per_ha", "noise_m", "gaps_per_ha"}) {
     if (s.has(key) && s.node()[key].as<double>(0.0) < 0.0) {
       s.fail(s.node()[key], "`" + s.name(key) + "` must be >= 0");
+    }
+  }
+  // Each rock, tree and gap is an object in memory: 1e9 per hectare took 8 GB.
+  for (const char* key : {"rocks_per_ha", "trees_per_ha", "gaps_per_ha"}) {
+    if (s.has(key) && s.node()[key].as<double>(0.0) > terrain::kMaxObjectsPerHa) {
+      s.fail(s.node()[key], "`" + s.name(key) + "` must be at most " + std::to_string(static_cast<int>(terrain::kMaxObjectsPerHa)));
     }
   }
   s.finish();
@@ -446,6 +455,12 @@ Scene scene_from_yaml(const YAML::Node& root, const std::string& file, const std
     if (!n.IsSequence()) {
       s.fail(n, "`moving_obstacles` must be a list");
     }
+    // Every obstacle is simulated and written at every step: 10^5 of them took 3.5 GB and wrote a
+    // 1.1 GB obstacles.csv.
+    if (n.size() > kMaxMovingObstacles) {
+      s.fail(n, "`moving_obstacles` has " + std::to_string(n.size()) + " entries, over the limit of " +
+                    std::to_string(kMaxMovingObstacles));
+    }
     std::set<int> ids;
     for (std::size_t i = 0; i < n.size(); ++i) {
       const std::string prefix = "moving_obstacles[" + std::to_string(i) + "]";
@@ -464,18 +479,60 @@ Scene scene_from_yaml(const YAML::Node& root, const std::string& file, const std
 }
 
 Expected<YAML::Node> load_yaml_file(const std::string& path, const char* what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    return Error{ErrorCode::kIo, path + ": cannot open the " + std::string(what) + " file"};
+  Expected<std::string> text = read_text_file(path, kDefaultMaxYamlBytes, "max_yaml_bytes");
+  if (!text) {
+    return text.error().code == ErrorCode::kIo
+               ? Error{ErrorCode::kIo, path + ": cannot open the " + std::string(what) + " file"}
+               : text.error();
   }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_yaml_text(text.str(), path);
+  return parse_yaml_text(*text, path);
 }
+
+namespace {
+
+// yaml-cpp keeps every pair of a mapping but a lookup finds the first: a repeated key would be
+// silently ignored, so refuse it (with both lines). `budget` caps the nodes visited: aliases can
+// make a small file a tree of exponential size.
+void refuse_duplicate_keys(const YAML::Node& node, const std::string& source_name, std::size_t& budget) {
+  if (budget == 0) {
+    return;
+  }
+  --budget;
+  if (node.IsMap()) {
+    std::map<std::string, int> lines;
+    for (const auto& kv : node) {
+      if (kv.first.IsScalar()) {
+        const auto [it, fresh] = lines.emplace(kv.first.Scalar(), kv.first.Mark().line + 1);
+        if (!fresh) {
+          throw yaml::ParseFailure(source_name + ":" + std::to_string(kv.first.Mark().line + 1) + ": the key `" +
+                                   kv.first.Scalar() + "` appears twice (first on line " +
+                                   std::to_string(it->second) + ")");
+        }
+      }
+      refuse_duplicate_keys(kv.second, source_name, budget);
+    }
+  } else if (node.IsSequence()) {
+    for (const auto& item : node) {
+      refuse_duplicate_keys(item, source_name, budget);
+    }
+  }
+}
+
+}  // namespace
 
 Expected<YAML::Node> parse_yaml_text(const std::string& text, const std::string& source_name) {
   try {
-    return YAML::Load(text);
+    std::vector<YAML::Node> documents = YAML::LoadAll(text);
+    if (documents.size() > 1) {
+      return Error{ErrorCode::kParse, source_name + ":" + std::to_string(documents[1].Mark().line + 1) +
+                                          ": a second YAML document (after `---`): one file holds one document"};
+    }
+    YAML::Node root = documents.empty() ? YAML::Node() : documents.front();
+    std::size_t budget = 1000000;
+    refuse_duplicate_keys(root, source_name, budget);
+    return root;
+  } catch (const yaml::ParseFailure& e) {
+    return Error{ErrorCode::kParse, e.what()};
   } catch (const YAML::ParserException& e) {
     return Error{ErrorCode::kParse, source_name + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg};
   } catch (const YAML::Exception& e) {

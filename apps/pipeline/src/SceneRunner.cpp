@@ -684,7 +684,7 @@ Expected<RunOutcome> SceneRunner::run(const RunOptions& options) {
   }
   outcome.files.push_back("route.geojson");
   for (Status s : {write("trajectory.csv", trajectory_csv(r)), write("obstacles.csv", obstacles_csv(r)),
-                   write("events.json", events_json(r).dump(2) + "\n"), write("plan.json", plan_json_text(*plan)),
+                   write("events.json", json_text(events_json(r), 2) + "\n"), write("plan.json", plan_json_text(*plan)),
                    terrain::write_route(stage.path("route.geojson"), *route),
                    write_asc("grid/cost.asc", cost_raster(ground_->cost)),
                    write_png("run.png", run_figure(scene_, ground_->cost, r))}) {
@@ -724,7 +724,7 @@ Expected<RunOutcome> SceneRunner::run(const RunOptions& options) {
   }
   outcome.timings.push_back({"write", seconds_since(t0)});
   // run.json now (the renderer reads the run back from the staged directory), again at the end.
-  if (Status s = write("run.json", run_json(scene_, *ground_, outcome).dump(2) + "\n"); !s) {
+  if (Status s = write("run.json", json_text(run_json(scene_, *ground_, outcome), 2) + "\n"); !s) {
     return s.error();
   }
   if (cancelled()) {
@@ -827,7 +827,7 @@ Expected<RunOutcome> SceneRunner::run(const RunOptions& options) {
   std::sort(files.begin(), files.end());
   files.erase(std::unique(files.begin(), files.end()), files.end());
   final_json["files"] = files;
-  if (Status s = write_file_atomically(stage.path("run.json"), final_json.dump(2) + "\n"); !s) {
+  if (Status s = write_file_atomically(stage.path("run.json"), json_text(final_json, 2) + "\n"); !s) {
     return s.error();
   }
   if (options.report) {
