@@ -3,6 +3,7 @@
 #include <assimp/scene.h>
 #include <assimp/Importer.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cctype>
 #include <cmath>
@@ -93,7 +94,22 @@ bool starts_with_ply_magic(const FileHead& head) {
 // The import runs in a child process (run_in_child): what it sends back is a reply of this form,
 // all in the host's byte order: u8 1 (an Error follows: u32 code, then the message and the limit
 // as u32 length + bytes) or u8 0 (a mesh follows: u8 y-up, u32 mesh count, then per mesh u32
-// vertex count, that many float x y z, u32 triangle count, that many u32 i j k).
+// vertex count, that many float x y z, u32 triangle count, that many u32 i j k, float r g b of
+// its material).
+
+// The diffuse colour of a mesh's material (glTF's PBR base colour when it has one).
+std::array<float, 3> material_color(const aiScene& scene, const aiMesh& mesh) {
+  aiColor4D color(0.8F, 0.8F, 0.8F, 1.0F);
+  if (mesh.mMaterialIndex < scene.mNumMaterials) {
+    const aiMaterial* material = scene.mMaterials[mesh.mMaterialIndex];
+    aiGetMaterialColor(material, AI_MATKEY_COLOR_DIFFUSE, &color);
+    aiColor4D base;
+    if (aiGetMaterialColor(material, AI_MATKEY_BASE_COLOR, &base) == AI_SUCCESS) {
+      color = base;
+    }
+  }
+  return {color.r, color.g, color.b};
+}
 
 // The child's side: assimp reads, checks and post-processes the file; the triangles go to `out`.
 void import_in_child(const std::string& path, const LoadOptions& options, std::vector<char>& out) {
@@ -177,6 +193,9 @@ void import_in_child(const std::string& path, const LoadOptions& options, std::v
         w.put(static_cast<std::uint32_t>(face.mIndices[2]));
       }
     }
+    for (float c : material_color(*scene, *am)) {
+      w.put(c);
+    }
   }
 }
 
@@ -243,6 +262,18 @@ Expected<TriangleMesh> mesh_from_reply(const std::string& path, const std::vecto
       }
       mesh.triangles.push_back(tri);
     }
+    TriangleMesh::Part part;
+    part.first_triangle = mesh.triangles.size() - triangle_count;
+    part.triangle_count = triangle_count;
+    for (int k = 0; k < 3; ++k) {
+      float c = 0.0F;
+      if (!r.get(c)) {
+        return malformed;
+      }
+      // A colour out of range (or NaN) from the file is clamped, not refused: it is only a look.
+      part.color[k] = std::isfinite(c) ? std::clamp(c, 0.0F, 1.0F) : 0.8F;
+    }
+    mesh.parts.push_back(part);
   }
   if (!r.done()) {
     return malformed;

@@ -359,6 +359,33 @@ TEST(Mesh, ReadsObjAndStlAndRoundTripsTheWriter) {
   EXPECT_EQ(quad->triangles.size(), 2U);
 }
 
+// Each material of the file becomes one part with its MTL diffuse colour (the renderer's vehicle
+// colours): a red quad at z = 0 and a blue triangle at z = 1.
+TEST(Mesh, MaterialsBecomePartsWithTheirColours) {
+  write_text(temp_path("parts.mtl"), "newmtl red\nKd 0.9 0.1 0.2\nnewmtl blue\nKd 0.1 0.2 0.7\n");
+  const std::string p = temp_path("parts.obj");
+  write_text(p, "mtllib parts.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 0 1 1\n"
+                "usemtl red\nf 1 2 3 4\nusemtl blue\nf 5 6 7\n");
+  auto mesh = rt::read_mesh(p);
+  ASSERT_TRUE(mesh) << mesh.error().message;
+  ASSERT_EQ(mesh->parts.size(), 2U);
+  std::size_t covered = 0;
+  for (const rt::TriangleMesh::Part& part : mesh->parts) {
+    const bool red = part.color.x() > 0.5F;
+    EXPECT_TRUE(part.color.isApprox(red ? Eigen::Vector3f(0.9F, 0.1F, 0.2F) : Eigen::Vector3f(0.1F, 0.2F, 0.7F), 1e-5F))
+        << part.color.transpose();
+    EXPECT_EQ(part.triangle_count, red ? 2U : 1U);
+    EXPECT_EQ(part.first_triangle, covered);
+    covered += part.triangle_count;
+    for (std::size_t t = part.first_triangle; t < part.first_triangle + part.triangle_count; ++t) {
+      for (std::uint32_t v : mesh->triangles[t]) {
+        EXPECT_NEAR(mesh->position(v).z(), red ? 0.0 : 1.0, 1e-9);
+      }
+    }
+  }
+  EXPECT_EQ(covered, mesh->triangles.size());
+}
+
 // glTF is y-up by its specification: a ramp rising towards +x with y_gltf as its height must come
 // out z-up, its height in z and its glTF -z axis as north (+y).
 std::string base64(const std::string& bytes) {

@@ -71,7 +71,8 @@ Status write_ply_cloud(const std::string& path, const PointCloud& cloud);
  * frame (x east, y north, z up). Formats whose frame is y-up are turned z-up, (x, y, z) ->
  * (x, -z, y): glTF/GLB (y-up by its specification), and files whose metadata says UpAxis = Y
  * (FBX); Collada files are y-up after assimp's import. Other formats (OBJ, STL, PLY, OFF) carry no
- * axis convention and are taken as z-up, as terrain exports are.
+ * axis convention and are taken as z-up, as terrain exports are. Each mesh of the file becomes
+ * one TriangleMesh::Part with its material's colour (the vehicle model in the renderer uses them).
  *
  * assimp imports in a forked child process: a file on which it crashes, aborts, runs out of
  * address space (8 GiB beyond the caller's) or runs past options.import_timeout_s fails with an
