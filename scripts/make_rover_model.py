@@ -53,14 +53,16 @@ def add_wheel(material, cx, cy, cz, radius, width, segments=20):
     for s in range(segments):
         t = (s + 1) % segments
         na, nb = first_normal + s, first_normal + t
-        faces.append([(ring0[s], na), (ring0[t], nb), (ring1[t], nb)])
-        faces.append([(ring0[s], na), (ring1[t], nb), (ring1[s], na)])
+        # Counter-clockwise seen from outside, as the normals point (the renderer's own normals
+        # come from the winding: it reads models through terrain::read_mesh).
+        faces.append([(ring0[s], na), (ring1[t], nb), (ring0[t], nb)])
+        faces.append([(ring0[s], na), (ring1[s], na), (ring1[t], nb)])
     for ring, ny in ((ring0, -1), (ring1, 1)):
         normals.append((0, ny, 0))
         n = len(normals)
         for s in range(1, segments - 1):
             tri = [(ring[0], n), (ring[s], n), (ring[s + 1], n)]
-            faces.append(tri if ny > 0 else tri[::-1])
+            faces.append(tri if ny < 0 else tri[::-1])
     groups.append((material, faces))
 
 
