@@ -1,12 +1,11 @@
 #include "VehicleModel.hpp"
 
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
-
 #include <algorithm>
-#include <assimp/Importer.hpp>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+
+#include "ridgeline/terrain/TerrainIo.hpp"
 
 namespace ridgeline::render::detail {
 namespace {
@@ -60,49 +59,59 @@ void add_box(ModelPart& part, Eigen::Vector3f lo, Eigen::Vector3f hi) {
   }
 }
 
+// Smooth per-vertex normals: the mean of the normals of the triangles at each vertex, weighted by
+// the triangle's angle there (so that a quad counts the same whichever way it was split).
+// read_mesh joins only vertices that are identical in the file (normals included), so the edges
+// that a model's own normals keep sharp stay sharp.
+std::vector<Eigen::Vector3f> vertex_normals(const terrain::TriangleMesh& mesh) {
+  std::vector<Eigen::Vector3f> normals(mesh.vertices.size(), Eigen::Vector3f::Zero());
+  for (const auto& t : mesh.triangles) {
+    const Eigen::Vector3f face =
+        (mesh.vertices[t[1]] - mesh.vertices[t[0]]).cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]);
+    if (!(face.norm() > 0.0F)) {
+      continue;  // a degenerate triangle has no normal to give
+    }
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3f a = mesh.vertices[t[(k + 1) % 3]] - mesh.vertices[t[k]];
+      const Eigen::Vector3f b = mesh.vertices[t[(k + 2) % 3]] - mesh.vertices[t[k]];
+      normals[t[k]] += std::atan2(a.cross(b).norm(), a.dot(b)) * face.normalized();
+    }
+  }
+  for (Eigen::Vector3f& n : normals) {
+    const float length = n.norm();
+    n = length > 0.0F ? Eigen::Vector3f(n / length) : Eigen::Vector3f::UnitZ();
+  }
+  return normals;
+}
+
 }  // namespace
 
 Expected<VehicleModel> load_vehicle_model(const std::string& path) {
-  Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_GenSmoothNormals |
-                                                     aiProcess_PreTransformVertices | aiProcess_SortByPType);
-  if (scene == nullptr || scene->mNumMeshes == 0) {
-    return Error{ErrorCode::kParse, path + ": cannot load the vehicle model: " +
-                                        (scene == nullptr ? std::string(importer.GetErrorString()) : "no meshes")};
+  // assimp runs in read_mesh's child process: a model that crashes or hangs it is an Error here.
+  Expected<terrain::TriangleMesh> mesh = terrain::read_mesh(path);
+  if (!mesh) {
+    // The limits of the terrain options (--import-timeout, --max-points) do not apply here.
+    return Error{mesh.error().code, "cannot load the vehicle model: " + mesh.error().message};
   }
+  std::vector<terrain::TriangleMesh::Part> pieces = mesh->parts;
+  if (pieces.empty()) {
+    pieces.push_back({0, mesh->triangles.size(), Eigen::Vector3f(0.8F, 0.8F, 0.8F)});
+  }
+  const std::vector<Eigen::Vector3f> normals = vertex_normals(*mesh);
   VehicleModel model;
-  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
-    const aiMesh* mesh = scene->mMeshes[m];
-    if ((mesh->mPrimitiveTypes & aiPrimitiveType_TRIANGLE) == 0 || !mesh->HasNormals()) {
-      continue;
-    }
+  for (const terrain::TriangleMesh::Part& piece : pieces) {
     ModelPart part;
-    aiColor4D diffuse(0.8F, 0.8F, 0.8F, 1.0F);
-    if (mesh->mMaterialIndex < scene->mNumMaterials) {
-      aiGetMaterialColor(scene->mMaterials[mesh->mMaterialIndex], AI_MATKEY_COLOR_DIFFUSE, &diffuse);
-      aiColor4D base;
-      if (aiGetMaterialColor(scene->mMaterials[mesh->mMaterialIndex], AI_MATKEY_BASE_COLOR, &base) == AI_SUCCESS) {
-        diffuse = base;  // glTF's PBR base colour
-      }
-    }
-    part.color = Eigen::Vector3f(diffuse.r, diffuse.g, diffuse.b);
-    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
-      const aiFace& face = mesh->mFaces[f];
-      if (face.mNumIndices != 3) {
-        continue;
-      }
-      for (unsigned k = 0; k < 3; ++k) {
-        const aiVector3D& p = mesh->mVertices[face.mIndices[k]];
-        const aiVector3D& n = mesh->mNormals[face.mIndices[k]];
-        part.vertices.insert(part.vertices.end(), {p.x, p.y, p.z, n.x, n.y, n.z});
+    part.color = piece.color;
+    for (std::size_t t = piece.first_triangle; t < piece.first_triangle + piece.triangle_count; ++t) {
+      for (std::uint32_t v : mesh->triangles[t]) {
+        const Eigen::Vector3f p = mesh->position(v).cast<float>();
+        part.vertices.insert(part.vertices.end(),
+                             {p.x(), p.y(), p.z(), normals[v].x(), normals[v].y(), normals[v].z()});
       }
     }
     if (!part.vertices.empty()) {
       model.parts.push_back(std::move(part));
     }
-  }
-  if (model.parts.empty()) {
-    return Error{ErrorCode::kParse, path + ": the vehicle model has no triangles"};
   }
   normalise(model);
   return model;

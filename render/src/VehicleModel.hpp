@@ -1,5 +1,5 @@
 #pragma once
-// Private to ridgeline::render: a triangle model for the vehicle, loaded with assimp.
+// Private to ridgeline::render: a triangle model for the vehicle, loaded with terrain::read_mesh.
 
 #include <string>
 #include <vector>
@@ -26,7 +26,11 @@ struct VehicleModel {
   float height{0.5F};  //!< normalised height (z extent)
 };
 
-//! Loads any format assimp reads (OBJ with MTL colours, glTF, ...). Errors name the file.
+/**
+ * Loads any mesh terrain::read_mesh reads (OBJ with MTL colours, glTF, ...; y-up formats turned
+ * z-up as there): one part per material, smooth normals from the triangles. assimp runs in
+ * read_mesh's child process, so a model it crashes on is an Error that names the file.
+ */
 Expected<VehicleModel> load_vehicle_model(const std::string& path);
 //! A plain box with a dark nose, for when no model file is available.
 VehicleModel box_vehicle_model();

@@ -704,3 +704,48 @@ TEST(SceneRunner, ANewRunRemovesTheStagingFoldersOfDeadRuns) {
     EXPECT_TRUE(fs::exists(dir / a)) << a;
   }
 }
+
+// A vehicle model on which assimp crashes (a fuzz_mesh find) is an error naming the file, not a
+// SIGSEGV: `render` exits 3, `run` exits 3 and leaves no staging folder, and in `check --render`
+// only its case fails: the other case runs, and the JUnit file is written with both.
+TEST(CheckCommand, AVehicleModelThatCrashesAssimpFailsOnlyItsCase) {
+  TempDir dir;
+  const std::string model = (dir / "model.dae").string();
+  fs::copy_file(kSource + "/tests/fuzz/regressions/fuzz_mesh/assimp_collada_accessor_stride_segv", model);
+  const std::string scene = dir.file("small.yaml", kSmallScene);
+  dir.file("crashing.yaml", std::string(kSmallScene) + "  vehicle_model: model.dae\n");
+  std::string out;
+  ASSERT_EQ(run_cli("run '" + scene + "' --out '" + (dir / "r").string() + "' --no-render --quiet", &out), 0) << out;
+  EXPECT_EQ(run_cli("render '" + (dir / "r").string() + "' --out '" + (dir / "f").string() +
+                        "' --camera top --width 64 --height 48 --model '" + model + "'",
+                    &out),
+            3)
+      << out;
+  EXPECT_NE(out.find("vehicle model: " + model + ": "), std::string::npos) << out;
+
+  const std::string crashing = (dir / "crashing.yaml").string();
+  EXPECT_EQ(run_cli("run '" + crashing + "' --out '" + (dir / "c").string() + "' --quiet", &out), 3) << out;
+  EXPECT_NE(out.find(model), std::string::npos) << out;
+  EXPECT_TRUE(fs::is_empty(dir / "c")) << "the staging folder must go";
+
+  const std::string suite =
+      dir.file("suite.yaml", "cases:\n  - scene: small.yaml\n  - scene: crashing.yaml\n    name: crashing\n");
+  const std::string junit = (dir / "j.xml").string();
+  const int rc = run_cli(
+      "check '" + suite + "' --jobs 2 --render --out '" + (dir / "cases").string() + "' --junit '" + junit + "'", &out);
+  EXPECT_EQ(rc, 5) << out;  // one case failed (it could not run: an <error> in the JUnit file)
+  EXPECT_TRUE(fs::exists(dir / "cases" / "small" / "frames/top/frame_000000.png")) << out;
+  EXPECT_FALSE(fs::exists(dir / "cases" / "crashing" / "run.json")) << out;
+  const std::string xml = read_all(junit);
+  EXPECT_NE(xml.find("name=\"small\" time="), std::string::npos) << xml;
+  EXPECT_NE(xml.find("name=\"crashing\" time="), std::string::npos) << xml;
+  EXPECT_NE(xml.find("<error message=\"cannot load the vehicle model: " + model + ": "), std::string::npos) << xml;
+  for (const fs::path& d : {dir / "cases", dir / "cases" / "crashing"}) {
+    if (!fs::exists(d)) {
+      continue;
+    }
+    for (const auto& entry : fs::directory_iterator(d)) {
+      EXPECT_EQ(entry.path().filename().string().rfind(".ridgeline-partial-", 0), std::string::npos) << entry.path();
+    }
+  }
+}
