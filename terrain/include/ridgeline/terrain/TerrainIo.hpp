@@ -107,7 +107,9 @@ Status write_ply_cloud(const std::string& path, const PointCloud& cloud);
  * (y-up by its specification) and files whose metadata says UpAxis = Y (FBX; Collada files are
  * y-up after assimp's import), else z (OBJ, STL, PLY, OFF carry no axis convention), and adds a
  * warning to mesh.warnings when the result's vertical extent exceeds its horizontal one (the
- * geometric mean of the x and y extents), naming the --up that would fit.
+ * geometric mean of the x and y extents), naming the --up that would fit. Each mesh of
+ * the file becomes one TriangleMesh::Part with its material's colour (the vehicle model in the
+ * renderer uses them).
  *
  * assimp imports in a forked child process: a file on which it crashes, aborts, runs out of
  * address space (8 GiB beyond the caller's) or runs past options.import_timeout_s fails with an
