@@ -15,6 +15,7 @@
 #include "cli/Cli.hpp"
 #include "cli/JsonText.hpp"
 #include "cli/Limits.hpp"
+#include "ridgeline/pipeline/CrsJson.hpp"
 #include "ridgeline/pipeline/TerrainFigures.hpp"
 #include "cli/TerrainProgress.hpp"
 #include "cli/VehicleConfig.hpp"
@@ -72,17 +73,6 @@ terrain::Crs crs_option(const std::string& text, const char* option) {
 }
 
 }  // namespace
-
-static nlohmann::json crs_json(const terrain::Crs& crs) {
-  if (!crs.known()) {
-    return nullptr;
-  }
-  return {{"wkt", crs.wkt},
-          {"epsg", crs.epsg > 0 ? nlohmann::json(crs.epsg) : nlohmann::json(nullptr)},
-          {"name", crs.label()},
-          {"linear_unit", crs.linear_unit},
-          {"linear_unit_m", crs.linear_unit_m}};
-}
 
 static nlohmann::json resolution_json(const terrain::ResolutionReport& r) {
   auto one = [](const terrain::FeatureResolution& f) {
@@ -402,7 +392,7 @@ int run_grid(const GridOptions& o) {
                                     {"resolution_m", g.resolution_m},
                                     {"width", g.width},
                                     {"height", g.height}}},
-                                  {"crs", crs_json(g.crs)},
+                                  {"crs", pipeline::crs_json(g.crs)},
                                   {"point_spacing_m", map.point_spacing_m > 0.0 ? nlohmann::json(map.point_spacing_m)
                                                                                 : nlohmann::json(nullptr)},
                                   {"resolved", resolution_json(map.resolution)},
@@ -464,7 +454,7 @@ void register_grid(CLI::App& app, Runner& run) {
   CLI::App* sub = app.add_subcommand("grid", "Turn a terrain file into layers, a cost grid, figures and a summary");
   sub->add_option("--input", o->input,
                   "Terrain: cloud (.xyz .las .pcd .ply), mesh (.obj .stl .gltf .glb .dae ...), OcTree (.bt .ot) or "
-                  "raster (.asc .tif)")
+                  "raster (.tif .asc .hgt .img .vrt ... any GDAL raster)")
       ->required()
       ->check(CLI::ExistingFile);
   sub->add_option("--cell", o->cell_m, "Cell size [m] (needed for clouds and meshes; rasters are resampled)")

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "Names.hpp"
+#include "ridgeline/pipeline/CrsJson.hpp"
 
 namespace ridgeline::pipeline {
 namespace {
@@ -37,10 +38,7 @@ nlohmann::json grid_json(const terrain::GridGeometry& g) {
                    {"resolution_m", g.resolution_m},
                    {"origin_m", {g.origin_m.x(), g.origin_m.y()}}};
   if (g.crs.known()) {
-    j["crs"] = {{"label", g.crs.label()}, {"wkt", g.crs.wkt}, {"linear_unit", g.crs.linear_unit}};
-    if (g.crs.epsg > 0) {
-      j["crs"]["epsg"] = g.crs.epsg;
-    }
+    j["crs"] = crs_json(g.crs);
   }
   return j;
 }

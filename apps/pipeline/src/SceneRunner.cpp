@@ -20,6 +20,7 @@
 
 #include "Names.hpp"
 #include "RunOutputs.hpp"
+#include "ridgeline/pipeline/CrsJson.hpp"
 #include "ridgeline/pipeline/TerrainFigures.hpp"
 #include "ridgeline/render/FrameWriter.hpp"
 #include "ridgeline/render/ReplayRenderer.hpp"
@@ -439,6 +440,7 @@ nlohmann::json run_json(const Scene& scene, const GroundMap& ground, const RunOu
   j["dt_s"] = p.dt_s;
   j["start"] = point(scene.setup.start);
   j["goal"] = point(scene.setup.goal);
+  j["crs"] = crs_json(ground.cost.geometry.crs);
   j["vehicle"] = {{"length_m", p.vehicle.length_m},
                   {"width_m", p.vehicle.width_m},
                   {"footprint_radius_m", p.vehicle.footprint_radius_m},
