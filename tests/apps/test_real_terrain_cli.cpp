@@ -142,3 +142,29 @@ TEST(RealTerrain, ARouteAcrossLuxembourgLeavesAsGpxAndGeojsonInsideLuxembourg) {
     EXPECT_GT(extents, 0) << info;
   }
 }
+
+TEST(RealTerrain, SceneTerrainKeysNameTheCrsAndRunJsonCarriesIt) {
+  const fs::path dir = temp_dir();
+  auto scene = [&](const std::string& name, const std::string& terrain_keys) {
+    const fs::path p = dir / name;
+    std::ofstream(p) << "terrain:\n  file: " << kReal << "luxembourg_elev_epsg4326.tif\n  cell_m: 100\n"
+                     << terrain_keys << "start: [719473, 5520858]\ngoal: [720192, 5520887]\nmax_time_s: 3000\n";
+    return p.string();
+  };
+  // UTM 31N instead of the default 32N, and its name in run.json.
+  const auto ok = run("simulate " + scene("ok.yaml", "  t_srs: EPSG:32631\n  resample: cubic\n") + " --out " +
+                      (dir / "run").string());
+  ASSERT_TRUE(ok.exit_code == 0 || ok.exit_code == 4) << ok.output;
+  const nlohmann::json j = read_json(dir / "run" / "run.json");
+  EXPECT_EQ(j["crs"]["name"], "EPSG:32631");
+  EXPECT_EQ(j["parameters"]["terrain"]["t_srs"], "EPSG:32631");
+  EXPECT_EQ(j["parameters"]["terrain"]["resample"], "cubic");
+  EXPECT_EQ(epsg_of(dir / "run" / "grid" / "cost.asc"), "EPSG:32631");
+  // A grid in degrees, or a CRS nobody knows, is a bad scene naming the key.
+  auto bad = run("simulate " + scene("deg.yaml", "  t_srs: EPSG:4326\n") + " --out " + (dir / "bad").string());
+  EXPECT_EQ(bad.exit_code, 3) << bad.output;
+  EXPECT_NE(bad.output.find("t_srs"), std::string::npos) << bad.output;
+  bad = run("simulate " + scene("unknown.yaml", "  s_srs: EPSG:999999\n") + " --out " + (dir / "bad").string());
+  EXPECT_EQ(bad.exit_code, 3) << bad.output;
+  EXPECT_NE(bad.output.find("s_srs"), std::string::npos) << bad.output;
+}

@@ -100,6 +100,9 @@ nlohmann::json scene_parameters(const Scene& scene) {
     }
     terrain["keep_withheld"] = t.keep_withheld;
     terrain["up"] = terrain::to_string(t.up_axis);
+    terrain["t_srs"] = t.target_crs.known() ? nlohmann::json(t.target_crs.label()) : nlohmann::json(nullptr);
+    terrain["s_srs"] = t.source_crs.known() ? nlohmann::json(t.source_crs.label()) : nlohmann::json(nullptr);
+    terrain["resample"] = terrain::to_string(t.resample);
     terrain["traversability"] = {{"safe_slope_deg", tr.safe_slope_deg},
                                  {"max_slope_deg", tr.max_slope_deg},
                                  {"slope_weight", tr.slope_weight},

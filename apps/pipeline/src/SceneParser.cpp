@@ -11,6 +11,7 @@
 #include "Names.hpp"
 #include "SceneYaml.hpp"
 #include "YamlSection.hpp"
+#include "ridgeline/terrain/Georeference.hpp"
 #include "ridgeline/pipeline/Scene.hpp"
 #include "ridgeline/pipeline/VehicleFile.hpp"
 #include "ridgeline/terrain/Limits.hpp"
@@ -285,6 +286,30 @@ void parse_terrain(Section s, TerrainSource& t, const std::string& base_dir) {
       s.fail(s.node()["up"], "`" + s.name("up") + "`: " + axis.error().message);
     }
     t.up_axis = *axis;
+  }
+  // CRSs and raster resampling, as grid's --t-srs, --s-srs and --resample.
+  for (const auto& [key, crs] : {std::pair<const char*, terrain::Crs*>{"t_srs", &t.target_crs},
+                                 std::pair<const char*, terrain::Crs*>{"s_srs", &t.source_crs}}) {
+    std::string text;
+    if (s.text(key, text)) {
+      Expected<terrain::Crs> parsed = terrain::crs_from_user_input(text);
+      if (!parsed) {
+        s.fail(s.node()[key], "`" + s.name(key) + "`: " + parsed.error().message);
+      }
+      if (std::string(key) == "t_srs" && !parsed->metric()) {
+        s.fail(s.node()[key], "`" + s.name(key) + "`: the grid's CRS must be projected in metres, not " +
+                                  parsed->linear_unit);
+      }
+      *crs = *parsed;
+    }
+  }
+  std::string resample;
+  if (s.text("resample", resample)) {
+    Expected<terrain::Resample> r = terrain::resample_from_string(resample);
+    if (!r) {
+      s.fail(s.node()["resample"], "`" + s.name("resample") + "`: " + r.error().message);
+    }
+    t.resample = *r;
   }
   std::string vehicle_file;
   if (s.text("vehicle", vehicle_file)) {

@@ -530,6 +530,9 @@ Expected<GroundMap> load_ground(const TerrainSource& source, const terrain::Prog
   params.classes = source.classes;
   params.keep_withheld = source.keep_withheld;
   params.up_axis = source.up_axis;
+  params.target_crs = source.target_crs;
+  params.source_crs = source.source_crs;
+  params.resample = source.resample;
   params.octree_resolution_m = source.octree_m;
   params.progress = progress;
   if (source.kind == TerrainSourceKind::kGenerator) {

@@ -62,6 +62,11 @@ struct TerrainSource {
   bool keep_withheld{false};
   //! kFile meshes: the file's up axis (terrain::LoadOptions::up_axis).
   terrain::UpAxis up_axis{terrain::UpAxis::kAuto};
+  //! kFile: the grid's CRS (`t_srs`; unknown: the input's if metric, else its UTM zone), the input's
+  //! CRS when the file has none (`s_srs`), and the kernel that resamples rasters (`resample`).
+  terrain::Crs target_crs;
+  terrain::Crs source_crs;
+  terrain::Resample resample{terrain::Resample::kBilinear};
 };
 
 //! The replay rendered after the simulation (`render:` in a scene file).
