@@ -196,6 +196,25 @@ Expected<TerrainMap> finish_terrain_map(LayeredGrid grid, const PipelineParams& 
   if (Status s = validate(p.vehicle); !s) {
     return s.error();
   }
+  // The plane-fit and step windows cost their area in cells for every cell: a radius of 1e6 m
+  // would take terabytes and years. Windows that the grid resolves are bounded in cells.
+  const double c = grid.geometry().resolution_m;
+  const struct {
+    const char* key;
+    double radius_m;
+    bool used;
+  } windows[] = {{"roughness_radius_m", p.vehicle.roughness_radius_m, c <= p.vehicle.roughness_radius_m},
+                 {"step_radius_m", p.vehicle.step_radius_m, c <= step_scale_m(p.vehicle)}};
+  for (const auto& w : windows) {
+    if (w.used && w.radius_m / c > kMaxWindowCells) {
+      return Error{ErrorCode::kLimitExceeded,
+                   std::string(w.key) + " of " + detail::compact(w.radius_m) + " m spans " +
+                       detail::compact(w.radius_m / c) + " cells of " + detail::compact(c) +
+                       " m, more than the limit of " + detail::compact(kMaxWindowCells) +
+                       " cells (use a smaller window or larger cells)",
+                   w.key};
+    }
+  }
   TerrainMap map;
   auto t0 = Clock::now();
   map.filled_cells = fill_holes(grid, p.vehicle.hole_fill_radius_m);

@@ -253,3 +253,16 @@ TEST(Resolution, WarnsWhenSparsePointsLeaveMostCellsUnknownAndSuggestsACell) {
   EXPECT_NE(w.find("apart"), std::string::npos) << w;
   EXPECT_NE(w.find("--cell"), std::string::npos) << w;
 }
+
+TEST(Resolution, HugeFeatureWindowsAreRefusedNotComputed) {
+  // Issue 12: roughness_radius_m / step_radius_m of 1e6 m took 8 GB; now a limit names the key.
+  for (const char* key : {"roughness_radius_m", "step_radius_m"}) {
+    rt::PipelineParams p = params_at(1.0);
+    (std::string(key) == "step_radius_m" ? p.vehicle.step_radius_m : p.vehicle.roughness_radius_m) = 1e6;
+    auto map = rt::finish_terrain_map(raster_of(1.0, plane(5.0)), p, {});
+    ASSERT_FALSE(map) << key;
+    EXPECT_EQ(map.error().code, ridgeline::ErrorCode::kLimitExceeded);
+    EXPECT_EQ(map.error().limit, key);
+    EXPECT_NE(map.error().message.find("1e+06 m"), std::string::npos) << map.error().message;
+  }
+}

@@ -60,6 +60,10 @@ struct PipelineParams {
   ProgressCallback progress;
 };
 
+//! The largest roughness and step window radius the pipeline computes, in cells: each cell's
+//! window costs its area, so larger ones are refused (kLimitExceeded naming the parameter).
+inline constexpr double kMaxWindowCells = 128.0;
+
 //! Wall-clock time of one pipeline stage [s].
 struct StageTiming {
   std::string stage;
