@@ -118,7 +118,7 @@ Expected<Raster> read_band(GDALDatasetH ds, const std::string& path, std::size_t
   const double cell = gt[1];
   if (!(cell > 0.0) || !std::isfinite(cell) || std::abs(std::abs(gt[5]) - cell) > 1e-9 * cell) {
     return Error{ErrorCode::kUnsupported, path + ": cells must be square with a positive size (got " +
-                                              detail::compact(gt[1]) + " x " + detail::compact(gt[5]) +
+                                              compact_number(gt[1]) + " x " + compact_number(gt[5]) +
                                               "; give --cell to resample)"};
   }
   const bool north_up = gt[5] < 0.0;
@@ -281,16 +281,12 @@ Expected<Raster> load_raster(const std::string& path, const RasterLoadOptions& o
       gt[3] = g.origin_m.y() + g.resolution_m * g.height;
       gt[5] = -g.resolution_m;
     }
-    std::vector<Eigen::Vector3d> centre{{gt[0] + gt[1] * w / 2.0 + gt[2] * h / 2.0,
-                                         gt[3] + gt[4] * w / 2.0 + gt[5] * h / 2.0, 0.0}};
-    auto wgs84 = crs_from_epsg(4326);
-    if (!wgs84) {
-      return wgs84.error();
+    auto utm = utm_crs_at(source, Eigen::Vector2d(gt[0] + gt[1] * w / 2.0 + gt[2] * h / 2.0,
+                                                  gt[3] + gt[4] * w / 2.0 + gt[5] * h / 2.0));
+    if (!utm) {
+      return Error{utm.error().code, path + ": " + utm.error().message};
     }
-    if (Status s = transform_points(source, *wgs84, centre); !s) {
-      return Error{s.error().code, path + ": " + s.error().message};
-    }
-    target = utm_crs_for(centre[0].x(), centre[0].y());
+    target = std::move(*utm);
   }
   const bool reproject = target.known() && (!source.known() || target.wkt != source.wkt);
   if (reproject && !source.known()) {
@@ -315,8 +311,8 @@ Expected<Raster> load_raster(const std::string& path, const RasterLoadOptions& o
     const double cells = (w * std::abs(native_cell) / options.cell_size_m) * (h * std::abs(native_cell) / options.cell_size_m);
     if (!(cells <= static_cast<double>(options.max_cells))) {
       return Error{ErrorCode::kLimitExceeded,
-                   path + ": resampled to cells of " + detail::compact(options.cell_size_m) + " m, the raster would have " +
-                       detail::compact(cells) + " cells, more than the limit of " +
+                   path + ": resampled to cells of " + compact_number(options.cell_size_m) + " m, the raster would have " +
+                       compact_number(cells) + " cells, more than the limit of " +
                        std::to_string(options.max_cells) + " (use larger cells)",
                    "max_cells"};
     }

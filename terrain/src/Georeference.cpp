@@ -166,6 +166,14 @@ Crs utm_crs_for(double lon_deg, double lat_deg) {
   return *crs;
 }
 
+Expected<Crs> utm_crs_at(const Crs& crs, const Eigen::Vector2d& xy) {
+  auto ll = to_lon_lat(crs, {xy});
+  if (!ll) {
+    return ll.error();
+  }
+  return utm_crs_for(ll->front().x(), ll->front().y());
+}
+
 std::string crs_to_esri_wkt(const Crs& crs) {
   auto srs = detail::srs_of(crs);
   if (!srs) {
@@ -306,15 +314,11 @@ Status georeference_cloud(PointCloud& cloud, const Crs& source, const Crs& targe
   Crs to = target;
   if (!to.known() && !from.metric()) {
     const Bounds3 b = bounds_of(cloud);
-    std::vector<Eigen::Vector3d> centre{0.5 * (b.min_m + b.max_m)};
-    auto wgs84 = crs_from_epsg(4326);
-    if (!wgs84) {
-      return wgs84.error();
+    auto utm = utm_crs_at(from, 0.5 * (b.min_m + b.max_m).head<2>());
+    if (!utm) {
+      return utm.error();
     }
-    if (Status s = transform_points(from, *wgs84, centre); !s) {
-      return s;
-    }
-    to = utm_crs_for(centre[0].x(), centre[0].y());
+    to = std::move(*utm);
   }
   const bool reproject = to.known() && to.wkt != from.wkt;
   // z in the vertical CRS's unit; a CRS in feet with no vertical unit of its own is taken to
@@ -356,7 +360,7 @@ Status georeference_cloud(PointCloud& cloud, const Crs& source, const Crs& targe
                        from.linear_unit + ") to " + to.label() + " (metre)");
     }
     if (z_unit != 1.0) {
-      notes->push_back("z converted to metres (" + detail::compact(z_unit) + " m per unit" +
+      notes->push_back("z converted to metres (" + compact_number(z_unit) + " m per unit" +
                        (z_assumed ? ", taken from the horizontal unit: the CRS has no vertical unit)" : ")"));
     }
   }

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "ridgeline/terrain/Expected.hpp"
+#include "ridgeline/terrain/Format.hpp"
 #include "ridgeline/terrain/Progress.hpp"
 
 namespace ridgeline::terrain::detail {
@@ -23,13 +24,6 @@ inline std::string lower_extension(const std::string& path) {
   std::string ext = path.substr(dot + 1);
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
   return ext;
-}
-
-//! A number in at most 6 significant digits (%g), for error messages: never 300 digits.
-inline std::string compact(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
 }
 
 inline Error io_error(const std::string& path, const std::string& what) {

@@ -27,7 +27,6 @@ RasterizeParams raster_params(const PipelineParams& p) {
   RasterizeParams r;
   r.ground_band_m = p.ground_band_m;
   r.clearance_height_m = p.vehicle.clearance_height_m;
-  r.dense_spacing_m = step_scale_m(p.vehicle);
   r.progress = p.progress;
   return r;
 }
@@ -156,11 +155,11 @@ std::vector<std::string> diagnose(const TerrainMap& map, const TraversabilityPar
       std::string what;
     };
     const Cause causes[] = {
-        {t.lethal_slope, "slope beyond max_slope_deg (" + detail::compact(v.max_slope_deg) + " deg)"},
-        {t.lethal_step, "steps beyond max_rise_m / max_drop_m (" + detail::compact(v.max_rise_m) + " / " +
-                            detail::compact(v.max_drop_m) + " m)"},
-        {t.lethal_roughness, "roughness beyond max_roughness_m (" + detail::compact(v.max_roughness_m) + " m)"},
-        {t.lethal_gully, "gullies deeper than max_gully_depth_m (" + detail::compact(v.max_gully_depth_m) + " m)"}};
+        {t.lethal_slope, "slope beyond max_slope_deg (" + compact_number(v.max_slope_deg) + " deg)"},
+        {t.lethal_step, "steps beyond max_rise_m / max_drop_m (" + compact_number(v.max_rise_m) + " / " +
+                            compact_number(v.max_drop_m) + " m)"},
+        {t.lethal_roughness, "roughness beyond max_roughness_m (" + compact_number(v.max_roughness_m) + " m)"},
+        {t.lethal_gully, "gullies deeper than max_gully_depth_m (" + compact_number(v.max_gully_depth_m) + " m)"}};
     const Cause* top = &causes[0];
     for (const Cause& c : causes) {
       top = c.cells > top->cells ? &c : top;
@@ -180,7 +179,7 @@ std::vector<std::string> diagnose(const TerrainMap& map, const TraversabilityPar
     std::string hint;
     if (map.point_spacing_m > 0.0) {
       const double suggested = std::ceil(2.0 * map.point_spacing_m * 10.0) / 10.0;
-      hint = "; try --cell " + detail::compact(std::max(suggested, g.resolution_m * 2.0)) +
+      hint = "; try --cell " + compact_number(std::max(suggested, g.resolution_m * 2.0)) +
              " or a larger hole_fill_radius_m (" + metres(v.hole_fill_radius_m) + " now)";
     } else if (map.input_kind == "raster") {
       hint = ": the raster has nodata there";
@@ -208,9 +207,9 @@ Expected<TerrainMap> finish_terrain_map(LayeredGrid grid, const PipelineParams& 
   for (const auto& w : windows) {
     if (w.used && w.radius_m / c > kMaxWindowCells) {
       return Error{ErrorCode::kLimitExceeded,
-                   std::string(w.key) + " of " + detail::compact(w.radius_m) + " m spans " +
-                       detail::compact(w.radius_m / c) + " cells of " + detail::compact(c) +
-                       " m, more than the limit of " + detail::compact(kMaxWindowCells) +
+                   std::string(w.key) + " of " + compact_number(w.radius_m) + " m spans " +
+                       compact_number(w.radius_m / c) + " cells of " + compact_number(c) +
+                       " m, more than the limit of " + compact_number(kMaxWindowCells) +
                        " cells (use a smaller window or larger cells)",
                    w.key};
     }

@@ -23,6 +23,9 @@ Expected<Crs> crs_from_epsg(int code);
 Expected<Crs> crs_from_wkt(const std::string& wkt);
 //! WGS 84 / UTM zone of a longitude and latitude (EPSG 326zz north, 327zz south).
 Crs utm_crs_for(double lon_deg, double lat_deg);
+//! The WGS 84 / UTM zone at a position given in `crs` (fails when `crs` is unknown or PROJ cannot
+//! transform the position).
+Expected<Crs> utm_crs_at(const Crs& crs, const Eigen::Vector2d& xy);
 //! The CRS as ESRI WKT (for a `.prj` beside an ESRI ASCII grid); empty for an unknown CRS.
 std::string crs_to_esri_wkt(const Crs& crs);
 //! Writes `<path>` as a `.prj` (ESRI WKT), atomically. A no-op for an unknown CRS.

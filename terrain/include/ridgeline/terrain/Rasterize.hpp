@@ -35,13 +35,10 @@ struct RasterizeParams {
   //! Samples above ground + ground_band and up to ground + clearance are clutter (trunks, rocks,
   //! bushes); higher ones (canopies, overhangs) are ignored for traversability [m].
   double clearance_height_m{2.0};
-  //! Judge the ground band and clutter of dense cells (is_dense_cell) about the least-squares
-  //! plane through their samples instead of the horizontal, so that a sloping cell's high side is
-  //! not clutter; also gives their in-cell roughness (layer point_roughness).
+  //! Judge the ground band and clutter of cells of kMinPlaneSamples or more samples about the
+  //! least-squares plane through them instead of the horizontal, so that a sloping cell's high
+  //! side is not clutter; also gives their in-cell roughness (layer point_roughness).
   bool fit_cell_planes{true};
-  //! Samples at most this far apart inside a cell make it dense: about the vehicle's scale, at
-  //! which a rock can be told from the relief [m].
-  double dense_spacing_m{1.0};
   static constexpr std::uint32_t kMinPlaneSamples = 8;
   ProgressCallback progress;
 };
