@@ -106,7 +106,9 @@ TEST(RealTerrain, ARouteAcrossLuxembourgLeavesAsGpxAndGeojsonInsideLuxembourg) {
                grid.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const nlohmann::json s = read_json(grid / "summary.json");
-  // About 56 km x 83 km of UTM 32N.
+  // The UTM 32N box around the file's 0.79 deg x 0.75 deg: 57 km x 83 km of data, widened by the
+  // ~2.3 deg grid convergence 3 deg west of zone 32's meridian (83 km x sin 2.3 deg = 3.3 km, and
+  // 57 km x sin 2.3 deg = 2.3 km): about 60 km x 86 km.
   const double w_km = s["geometry"]["width"].get<double>() * 0.2;
   const double h_km = s["geometry"]["height"].get<double>() * 0.2;
   EXPECT_NEAR(w_km, 60.0, 8.0);
