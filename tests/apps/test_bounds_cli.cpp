@@ -110,6 +110,17 @@ TEST_F(BoundsCli, YamlWithRepeatedKeysOrASecondDocumentIsRefused) {
   EXPECT_NE(r.output.find("second YAML document"), std::string::npos) << r.output;
 }
 
+// yaml-cpp 0.7's LoadAll never gets past a stray top-level `,` and fills the memory with empty
+// documents (found by fuzz_scene); the scene reader must stop at once with the line.
+TEST_F(BoundsCli, AStrayCommaIsAnErrorNotAHang) {
+  for (const std::string text : {",", "# a comment\n\n,\n", ", 8.0]\ngoal: [28.0, 8.0]\n"}) {
+    const auto r = run("simulate '" + write("comma.yaml", text) + "' --out '" + path("o") + "'");
+    EXPECT_EQ(r.exit_code, 3) << text << "\n" << r.output;
+    EXPECT_NE(r.output.find("comma.yaml:"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("`,`"), std::string::npos) << r.output;
+  }
+}
+
 TEST_F(BoundsCli, SimulationStepsLongerThanTenSecondsAreRefused) {
   const auto r = run("simulate '" + scene("dt.yaml", "dt_s: 1e300\n") + "' --out '" + path("o") + "'");
   EXPECT_EQ(r.exit_code, 3) << r.output;

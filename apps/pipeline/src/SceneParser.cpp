@@ -4,9 +4,12 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <vector>
+
+#include <yaml-cpp/eventhandler.h>
 
 #include "Names.hpp"
 #include "SceneYaml.hpp"
@@ -543,16 +546,49 @@ void refuse_duplicate_keys(const YAML::Node& node, const std::string& source_nam
   }
 }
 
+// Records where each document starts and nothing else: enough to tell a second document from the
+// first without building either.
+class DocumentStarts : public YAML::EventHandler {
+ public:
+  std::vector<YAML::Mark> starts;
+  void OnDocumentStart(const YAML::Mark& mark) override { starts.push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+// Looks at the first two documents only. YAML::LoadAll is not used: yaml-cpp 0.7 never consumes a
+// stray top-level `,`, so LoadAll(",") returns empty documents forever and fills the memory.
+std::optional<Error> refuse_second_document(const std::string& text, const std::string& source_name) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DocumentStarts starts;
+  if (!parser.HandleNextDocument(starts) || !parser.HandleNextDocument(starts) || starts.starts.size() < 2) {
+    return std::nullopt;
+  }
+  const YAML::Mark second = starts.starts[1];
+  const std::string where = source_name + ":" + std::to_string(second.line + 1);
+  if (second.pos == starts.starts[0].pos) {  // The parser made no progress: a token no value starts with.
+    const char c = second.pos >= 0 && static_cast<std::size_t>(second.pos) < text.size() ? text[second.pos] : '?';
+    return Error{ErrorCode::kParse, where + ": not valid YAML: `" + std::string(1, c) + "` at column " +
+                                        std::to_string(second.column + 1) + " cannot start a value"};
+  }
+  return Error{ErrorCode::kParse, where + ": a second YAML document (after `---`): one file holds one document"};
+}
+
 }  // namespace
 
 Expected<YAML::Node> parse_yaml_text(const std::string& text, const std::string& source_name) {
   try {
-    std::vector<YAML::Node> documents = YAML::LoadAll(text);
-    if (documents.size() > 1) {
-      return Error{ErrorCode::kParse, source_name + ":" + std::to_string(documents[1].Mark().line + 1) +
-                                          ": a second YAML document (after `---`): one file holds one document"};
+    if (std::optional<Error> refused = refuse_second_document(text, source_name)) {
+      return *refused;
     }
-    YAML::Node root = documents.empty() ? YAML::Node() : documents.front();
+    YAML::Node root = YAML::Load(text);
     std::size_t budget = 1000000;
     refuse_duplicate_keys(root, source_name, budget);
     return root;
