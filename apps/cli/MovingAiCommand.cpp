@@ -34,8 +34,8 @@ int run_movingai(const MovingAiOptions& o) {
   const std::string json_path = data_output_path(o.json);
   check_file_size_or_exit(o.map, o.limits);
   check_file_size_or_exit(o.scenario, o.limits);
-  const terrain::CostGrid grid = value_or_exit(terrain::load_movingai_map(o.map, o.limits.max_cells));
-  const auto problems = value_or_exit(terrain::load_movingai_scenario(o.scenario));
+  const terrain::CostGrid grid = value_or_exit(terrain::load_movingai_map(o.map, o.limits.max_cells, o.limits.max_file_bytes()));
+  const auto problems = value_or_exit(terrain::load_movingai_scenario(o.scenario, o.limits.max_file_bytes()));
   const int height = grid.geometry.height;
   planning::GridPlanner planner(grid, o.search);
 

@@ -93,9 +93,11 @@ std::vector<float> compute_slope_deg(const GridGeometry& g, const std::vector<fl
   return out;
 }
 
-std::vector<float> compute_roughness(const GridGeometry& g, const std::vector<float>& z, double radius_m) {
+Expected<std::vector<float>> compute_roughness(const GridGeometry& g, const std::vector<float>& z, double radius_m,
+                                               const ProgressCallback& progress) {
   std::vector<float> out(z.size(), NAN);
-  const std::vector<Offset> window = disk(radius_m / g.resolution_m);
+  // No cell lies farther than the grid's diagonal: the window is clipped to it, to the same result.
+  const std::vector<Offset> window = disk(std::min(radius_m / g.resolution_m, std::hypot(g.width, g.height)));
   const int w = g.width;
   const int h = g.height;
   const double res = g.resolution_m;
@@ -108,7 +110,7 @@ std::vector<float> compute_roughness(const GridGeometry& g, const std::vector<fl
     sum_dy2 += o.dy * o.dy;
   }
   const double n_full = static_cast<double>(window.size()) + 1.0;
-  detail::parallel_rows(h, [&](int y_begin, int y_end) {
+  const bool finished = detail::parallel_rows(h, progress, "features", [&](int y_begin, int y_end) {
     for (int y = y_begin; y < y_end; ++y) {
       for (int x = 0; x < w; ++x) {
         const float zc = z[static_cast<std::size_t>(y) * w + x];
@@ -181,15 +183,20 @@ std::vector<float> compute_roughness(const GridGeometry& g, const std::vector<fl
       }
     }
   });
+  if (!finished) {
+    return Error{ErrorCode::kCancelled, "features: cancelled"};
+  }
   return out;
 }
 
-StepLayers compute_step(const GridGeometry& g, const std::vector<float>& z, double radius_m) {
+Expected<StepLayers> compute_step(const GridGeometry& g, const std::vector<float>& z, double radius_m,
+                                  const ProgressCallback& progress) {
   StepLayers s;
   s.rise.assign(z.size(), NAN);
   s.drop.assign(z.size(), NAN);
   s.step.assign(z.size(), NAN);
-  const std::vector<Offset> window = disk(radius_m / g.resolution_m);
+  // No cell lies farther than the grid's diagonal: the window is clipped to it, to the same result.
+  const std::vector<Offset> window = disk(std::min(radius_m / g.resolution_m, std::hypot(g.width, g.height)));
   const int w = g.width;
   const int h = g.height;
   const double res = g.resolution_m;
@@ -213,7 +220,7 @@ StepLayers compute_step(const GridGeometry& g, const std::vector<float>& z, doub
     }
     return std::abs(a) < std::abs(b) ? a : b;
   };
-  detail::parallel_rows(h, [&](int y_begin, int y_end) {
+  const bool finished = detail::parallel_rows(h, progress, "features", [&](int y_begin, int y_end) {
     for (int y = y_begin; y < y_end; ++y) {
       for (int x = 0; x < w; ++x) {
         const std::size_t i = static_cast<std::size_t>(y) * w + x;
@@ -240,16 +247,20 @@ StepLayers compute_step(const GridGeometry& g, const std::vector<float>& z, doub
       }
     }
   });
+  if (!finished) {
+    return Error{ErrorCode::kCancelled, "features: cancelled"};
+  }
   return s;
 }
 
-std::vector<float> compute_gully_depth(const GridGeometry& g, const std::vector<float>& z, double max_width_m,
-                                       double min_depth_m) {
+Expected<std::vector<float>> compute_gully_depth(const GridGeometry& g, const std::vector<float>& z,
+                                                 double max_width_m, double min_depth_m,
+                                                 const ProgressCallback& progress) {
   std::vector<float> out(z.size(), NAN);
   const int w = g.width;
   const int h = g.height;
   const Offset dirs[4] = {{1, 0}, {0, 1}, {1, 1}, {1, -1}};
-  detail::parallel_rows(h, [&](int y_begin, int y_end) {
+  const bool finished = detail::parallel_rows(h, progress, "features", [&](int y_begin, int y_end) {
     for (int y = y_begin; y < y_end; ++y) {
       for (int x = 0; x < w; ++x) {
         const std::size_t i = static_cast<std::size_t>(y) * w + x;
@@ -260,7 +271,8 @@ std::vector<float> compute_gully_depth(const GridGeometry& g, const std::vector<
         float best = 0.0F;
         for (const Offset& d : dirs) {
           const double step_m = g.resolution_m * std::sqrt(static_cast<double>(d.dx * d.dx + d.dy * d.dy));
-          const int k_max = static_cast<int>(std::floor(max_width_m / step_m + 1e-9));
+          const int k_max = static_cast<int>(
+              std::min(std::floor(max_width_m / step_m + 1e-9), static_cast<double>(std::max(w, h))));
           float side[2] = {-INFINITY, -INFINITY};
           for (int s = 0; s < 2; ++s) {
             const int sign = s == 0 ? 1 : -1;
@@ -285,6 +297,9 @@ std::vector<float> compute_gully_depth(const GridGeometry& g, const std::vector<
       }
     }
   });
+  if (!finished) {
+    return Error{ErrorCode::kCancelled, "features: cancelled"};
+  }
   return out;
 }
 

@@ -6,7 +6,10 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <istream>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ridgeline/terrain/Expected.hpp"
@@ -67,6 +70,68 @@ inline Expected<std::vector<char>> read_whole_file(const std::string& path) {
  * name the file and the line and say what was expected.
  */
 Status check_ply_header(const std::string& path, std::size_t max_vertices);
+
+/**
+ * Reads a text stream line by line with a bound on each line and on the whole input, so that a
+ * FIFO, /dev/zero or a file with no line breaks cannot exhaust memory or loop forever. next()
+ * gives the next line without its '\n' (and '\r'); false at the end, or when a line is longer
+ * than `max_line` or the input longer than `max_bytes`: then error() says which, naming the file
+ * and the line (kLimitExceeded, Error::limit "max_file_bytes" for the whole input).
+ */
+class LineReader {
+ public:
+  LineReader(std::istream& in, std::string path, std::size_t max_line, std::size_t max_bytes)
+      : in_(*in.rdbuf()), path_(std::move(path)), max_line_(max_line), max_bytes_(max_bytes) {}
+  bool next(std::string& line) {
+    line.clear();
+    if (failed_) {
+      return false;
+    }
+    bool any = false;
+    for (int c = in_.sbumpc(); c != std::char_traits<char>::eof(); c = in_.sbumpc()) {
+      any = true;
+      if (++bytes_ > max_bytes_) {
+        failed_ = true;
+        error_ = Error{ErrorCode::kLimitExceeded,
+                       path_ + ": more than the limit of " + std::to_string(max_bytes_) + " bytes", "max_file_bytes"};
+        return false;
+      }
+      if (c == '\n') {
+        break;
+      }
+      if (line.size() >= max_line_) {
+        failed_ = true;
+        error_ = parse_error(path_, "line " + std::to_string(line_no_ + 1) + ": longer than " +
+                                        std::to_string(max_line_) + " characters");
+        return false;
+      }
+      line.push_back(static_cast<char>(c));
+    }
+    if (!any) {
+      return false;
+    }
+    ++line_no_;
+    if (!line.empty() && line.back() == '\r') {
+      line.pop_back();
+    }
+    return true;
+  }
+  //! Set when next() stopped on a bound rather than at the end.
+  const std::optional<Error>& error() const { return error_; }
+  std::size_t line_no() const { return line_no_; }
+  //! Raises the line bound, e.g. once a header gave the row length.
+  void set_max_line(std::size_t max_line) { max_line_ = max_line; }
+
+ private:
+  std::streambuf& in_;
+  std::string path_;
+  std::size_t max_line_;
+  std::size_t max_bytes_;
+  std::size_t bytes_{0};
+  std::size_t line_no_{0};
+  bool failed_{false};
+  std::optional<Error> error_;
+};
 
 //! Calls a progress callback at most every 1/256 of the work; false when the user cancelled.
 class ProgressTicker {

@@ -9,12 +9,16 @@
 #include <fstream>
 #include <sstream>
 
+#include "IoUtil.hpp"
 #include "ridgeline/terrain/AtomicFile.hpp"
 #include "ridgeline/terrain/Image.hpp"
 #include "ridgeline/terrain/Limits.hpp"
 
 namespace ridgeline::terrain {
 namespace {
+
+//! The longest header, scenario or trailing line of a Moving AI file read [characters].
+constexpr std::size_t kMaxHeaderLine = 4096;
 
 Error parse_error(const std::string& path, const std::string& what) {
   return Error{ErrorCode::kParse, path + ": " + what};
@@ -231,21 +235,19 @@ Status write_map_server(const std::string& yaml_path, const CostGrid& grid, MapS
   return write_file_atomically(yaml_path, yaml.str());
 }
 
-Expected<CostGrid> load_movingai_map(const std::string& path, std::size_t max_cells) {
-  std::ifstream in(path);
+Expected<CostGrid> load_movingai_map(const std::string& path, std::size_t max_cells, std::size_t max_file_bytes) {
+  std::ifstream in(path, std::ios::binary);
   if (!in) {
     return Error{ErrorCode::kIo, path + ": " + std::strerror(errno)};
   }
+  // Bounded lines and bytes: a FIFO or /dev/zero given as a map fails instead of filling the memory.
+  detail::LineReader reader(in, path, kMaxHeaderLine, max_file_bytes);
   std::string line;
   int width = -1;
   int height = -1;
-  int line_no = 0;
   bool seen_type = false;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') {
-      line.pop_back();
-    }
+  while (reader.next(line)) {
+    const std::size_t line_no = reader.line_no();
     std::istringstream words(line);
     std::string key;
     words >> key;
@@ -274,6 +276,9 @@ Expected<CostGrid> load_movingai_map(const std::string& path, std::size_t max_ce
       return parse_error(path, "line " + std::to_string(line_no) + ": unexpected header key '" + key + "'");
     }
   }
+  if (reader.error()) {
+    return *reader.error();
+  }
   if (!seen_type || width < 0 || height < 0) {
     return parse_error(path, "truncated header: expected 'type octile', 'height H', 'width W' and 'map'");
   }
@@ -287,15 +292,16 @@ Expected<CostGrid> load_movingai_map(const std::string& path, std::size_t max_ce
   geometry.width = width;
   geometry.height = height;
   CostGrid grid(geometry);
+  reader.set_max_line(static_cast<std::size_t>(width) + 4096);  // a row a little long is reported as such
   for (int row = 0; row < height; ++row) {
-    if (!std::getline(in, line)) {
+    if (!reader.next(line)) {
+      if (reader.error()) {
+        return *reader.error();
+      }
       return parse_error(path, "truncated map: expected " + std::to_string(height) + " rows, found " +
                                    std::to_string(row));
     }
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') {
-      line.pop_back();
-    }
+    const std::size_t line_no = reader.line_no();
     if (static_cast<int>(line.size()) != width) {
       return parse_error(path, "line " + std::to_string(line_no) + ": row " + std::to_string(row) + " has " +
                                    std::to_string(line.size()) + " cells, expected " + std::to_string(width));
@@ -321,23 +327,29 @@ Expected<CostGrid> load_movingai_map(const std::string& path, std::size_t max_ce
       grid.at(movingai_to_cell(x, row, height)) = cost;
     }
   }
-  while (std::getline(in, line)) {
-    ++line_no;
+  reader.set_max_line(kMaxHeaderLine);
+  while (reader.next(line)) {
     if (line.find_first_not_of(" \t\r") != std::string::npos) {
-      return parse_error(path, "line " + std::to_string(line_no) + ": unexpected data after the last map row");
+      return parse_error(path, "line " + std::to_string(reader.line_no()) + ": unexpected data after the last map row");
     }
+  }
+  if (reader.error()) {
+    return *reader.error();
   }
   return grid;
 }
 
-Expected<std::vector<MovingAiProblem>> load_movingai_scenario(const std::string& path) {
-  std::ifstream in(path);
+Expected<std::vector<MovingAiProblem>> load_movingai_scenario(const std::string& path, std::size_t max_file_bytes) {
+  std::ifstream in(path, std::ios::binary);
   if (!in) {
     return Error{ErrorCode::kIo, path + ": " + std::strerror(errno)};
   }
+  detail::LineReader reader(in, path, kMaxHeaderLine, max_file_bytes);
   std::string line;
-  int line_no = 1;
-  if (!std::getline(in, line)) {
+  if (!reader.next(line)) {
+    if (reader.error()) {
+      return *reader.error();
+    }
     return parse_error(path, "empty file (expected 'version 1')");
   }
   {
@@ -349,8 +361,8 @@ Expected<std::vector<MovingAiProblem>> load_movingai_scenario(const std::string&
     }
   }
   std::vector<MovingAiProblem> problems;
-  while (std::getline(in, line)) {
-    ++line_no;
+  while (reader.next(line)) {
+    const std::size_t line_no = reader.line_no();
     if (line.find_first_not_of(" \t\r") == std::string::npos) {
       continue;
     }
@@ -375,16 +387,19 @@ Expected<std::vector<MovingAiProblem>> load_movingai_scenario(const std::string&
     p.goal = Index(gx, gy);
     problems.push_back(std::move(p));
   }
+  if (reader.error()) {
+    return *reader.error();
+  }
   return problems;
 }
 
-Expected<CostGrid> load_planning_map(const std::string& path, std::size_t max_cells) {
+Expected<CostGrid> load_planning_map(const std::string& path, std::size_t max_cells, std::size_t max_file_bytes) {
   const std::string ext = lowercase_extension(path);
   if (ext == "yaml" || ext == "yml") {
     return load_map_server(path, max_cells);
   }
   if (ext == "map") {
-    return load_movingai_map(path, max_cells);
+    return load_movingai_map(path, max_cells, max_file_bytes);
   }
   return Error{ErrorCode::kUnsupported,
                path + ": unknown map format '." + ext + "' (expected .yaml/.yml map_server or .map Moving AI)"};

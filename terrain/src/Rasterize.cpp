@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "IoUtil.hpp"
+#include "Parallel.hpp"
 #include "ridgeline/terrain/DistanceTransform.hpp"
 #include "ridgeline/terrain/Format.hpp"
 
@@ -429,7 +430,7 @@ LayeredGrid grid_from_raster(const Raster& raster) {
   return grid;
 }
 
-std::size_t fill_holes(LayeredGrid& grid, double radius_m) {
+Expected<std::size_t> fill_holes(LayeredGrid& grid, double radius_m, const ProgressCallback& progress) {
   const GridGeometry& g = grid.geometry();
   auto& elevation = grid.layer(layers::kElevation);
   std::vector<std::uint8_t> known(elevation.size());
@@ -437,38 +438,51 @@ std::size_t fill_holes(LayeredGrid& grid, double radius_m) {
     known[i] = std::isnan(elevation[i]) ? 0 : 1;
   }
   if (!(radius_m > 0.0)) {
-    return 0;
+    return std::size_t{0};
   }
   const std::vector<float> distance = distance_transform(g, known);
   // Clipped to the grid (equivalent: no cell lies farther away); 1e9 m once overflowed the int
   // and made the work grow with the radius squared.
   const int r = static_cast<int>(std::min(std::floor(radius_m / g.resolution_m), static_cast<double>(std::max(g.width, g.height))));
   const double r2 = (radius_m / g.resolution_m) * (radius_m / g.resolution_m) + 1e-9;
-  std::vector<std::pair<std::size_t, float>> filled;
-  for (std::size_t i = 0; i < elevation.size(); ++i) {
-    if (known[i] != 0 || !(distance[i] <= radius_m * (1.0 + 1e-9))) {
-      continue;
-    }
-    const Index c = g.cell_of_linear(i);
-    double wsum = 0.0;
-    double zsum = 0.0;
-    for (int dy = std::max(-r, -c.y()); dy <= std::min(r, g.height - 1 - c.y()); ++dy) {
-      for (int dx = std::max(-r, -c.x()); dx <= std::min(r, g.width - 1 - c.x()); ++dx) {
-        const double d2 = static_cast<double>(dx) * dx + static_cast<double>(dy) * dy;
-        const Index n(c.x() + dx, c.y() + dy);
-        if (d2 > r2 || !g.contains(n)) {
+  // Each row is computed from the known cells alone, so rows are independent.
+  std::vector<float> value(elevation.size(), NAN);
+  const bool finished = detail::parallel_rows(g.height, progress, "fill", [&](int y_begin, int y_end) {
+    for (int y = y_begin; y < y_end; ++y) {
+      for (int x = 0; x < g.width; ++x) {
+        const std::size_t i = g.linear(Index(x, y));
+        if (known[i] != 0 || !(distance[i] <= radius_m * (1.0 + 1e-9))) {
           continue;
         }
-        const std::size_t j = g.linear(n);
-        if (known[j] != 0) {
-          const double w = 1.0 / d2;
-          wsum += w;
-          zsum += w * elevation[j];
+        double wsum = 0.0;
+        double zsum = 0.0;
+        for (int dy = std::max(-r, -y); dy <= std::min(r, g.height - 1 - y); ++dy) {
+          for (int dx = std::max(-r, -x); dx <= std::min(r, g.width - 1 - x); ++dx) {
+            const double d2 = static_cast<double>(dx) * dx + static_cast<double>(dy) * dy;
+            if (d2 > r2) {
+              continue;
+            }
+            const std::size_t j = g.linear(Index(x + dx, y + dy));
+            if (known[j] != 0) {
+              const double w = 1.0 / d2;
+              wsum += w;
+              zsum += w * elevation[j];
+            }
+          }
+        }
+        if (wsum > 0.0) {
+          value[i] = static_cast<float>(zsum / wsum);
         }
       }
     }
-    if (wsum > 0.0) {
-      filled.emplace_back(i, static_cast<float>(zsum / wsum));
+  });
+  if (!finished) {
+    return Error{ErrorCode::kCancelled, "fill: cancelled"};
+  }
+  std::vector<std::pair<std::size_t, float>> filled;
+  for (std::size_t i = 0; i < value.size(); ++i) {
+    if (!std::isnan(value[i])) {
+      filled.emplace_back(i, value[i]);
     }
   }
   const bool has_min = grid.has(layers::kMin);

@@ -195,15 +195,17 @@ Expected<TerrainMap> finish_terrain_map(LayeredGrid grid, const PipelineParams& 
   if (Status s = validate(p.vehicle); !s) {
     return s.error();
   }
-  // The plane-fit and step windows cost their area in cells for every cell: a radius of 1e6 m
-  // would take terabytes and years. Windows that the grid resolves are bounded in cells.
+  // The plane-fit, step and hole-filling windows cost their area in cells for every cell: a radius
+  // of 1e6 m would take terabytes and years. Windows that the grid resolves are bounded in cells.
+  // (The gully search is linear in its width, clipped to the grid, and so is not limited.)
   const double c = grid.geometry().resolution_m;
   const struct {
     const char* key;
     double radius_m;
     bool used;
   } windows[] = {{"roughness_radius_m", p.vehicle.roughness_radius_m, c <= p.vehicle.roughness_radius_m},
-                 {"step_radius_m", p.vehicle.step_radius_m, c <= step_scale_m(p.vehicle)}};
+                 {"step_radius_m", p.vehicle.step_radius_m, c <= step_scale_m(p.vehicle)},
+                 {"hole_fill_radius_m", p.vehicle.hole_fill_radius_m, c <= p.vehicle.hole_fill_radius_m}};
   for (const auto& w : windows) {
     if (w.used && w.radius_m / c > kMaxWindowCells) {
       return Error{ErrorCode::kLimitExceeded,
@@ -216,10 +218,18 @@ Expected<TerrainMap> finish_terrain_map(LayeredGrid grid, const PipelineParams& 
   }
   TerrainMap map;
   auto t0 = Clock::now();
-  map.filled_cells = fill_holes(grid, p.vehicle.hole_fill_radius_m);
+  Expected<std::size_t> filled = fill_holes(grid, p.vehicle.hole_fill_radius_m, p.progress);
+  if (!filled) {
+    return filled.error();
+  }
+  map.filled_cells = *filled;
   timings.push_back({"fill", seconds_since(t0)});
   t0 = Clock::now();
-  map.resolution = compute_features(grid, p.vehicle);
+  Expected<ResolutionReport> resolution = compute_features(grid, p.vehicle, p.progress);
+  if (!resolution) {
+    return resolution.error();
+  }
+  map.resolution = *resolution;
   timings.push_back({"features", seconds_since(t0)});
   if (p.progress && !p.progress("features", 1.0)) {
     return Error{ErrorCode::kCancelled, "cancelled"};

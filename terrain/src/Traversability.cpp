@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <string>
 
 #include "ridgeline/terrain/DistanceTransform.hpp"
@@ -131,34 +132,60 @@ ResolutionReport resolve_features(const LayeredGrid& grid, const TraversabilityP
   return r;
 }
 
-ResolutionReport compute_features(LayeredGrid& grid, const TraversabilityParams& p) {
+Expected<ResolutionReport> compute_features(LayeredGrid& grid, const TraversabilityParams& p,
+                                            const ProgressCallback& progress) {
   const GridGeometry& g = grid.geometry();
   const ResolutionReport r = resolve_features(grid, p);
   const std::vector<float>& z = grid.layer(layers::kElevation);
-  grid.add(layers::kSlope, NAN) = compute_slope_deg(g, z);
+  // Computed before any layer is added, so that a cancelled call leaves the grid as it was.
+  std::optional<std::vector<float>> roughness;
   if (r.roughness.source == "grid") {
-    grid.add(layers::kRoughness, NAN) = compute_roughness(g, z, p.roughness_radius_m);
+    Expected<std::vector<float>> computed = compute_roughness(g, z, p.roughness_radius_m, progress);
+    if (!computed) {
+      return computed.error();
+    }
+    roughness = std::move(*computed);
+  }
+  std::optional<StepLayers> step;
+  if (r.step.source == "grid") {
+    Expected<StepLayers> computed = compute_step(g, z, p.step_radius_m, progress);
+    if (!computed) {
+      return computed.error();
+    }
+    step = std::move(*computed);
+  }
+  std::optional<std::vector<float>> gully;
+  if (r.gully.resolved) {
+    Expected<std::vector<float>> computed =
+        compute_gully_depth(g, z, p.gully_max_width_m, p.gully_min_depth_m, progress);
+    if (!computed) {
+      return computed.error();
+    }
+    gully = std::move(*computed);
+  }
+  grid.add(layers::kSlope, NAN) = compute_slope_deg(g, z);
+  if (roughness) {
+    grid.add(layers::kRoughness, NAN) = std::move(*roughness);
   } else if (r.roughness.source == "points") {
     grid.add(layers::kRoughness, NAN) = grid.layer(layers::kPointRoughness);
   } else {
     grid.add(layers::kRoughness, NAN);
   }
-  if (r.step.source == "grid") {
-    StepLayers s = compute_step(g, z, p.step_radius_m);
-    grid.add(layers::kRise, NAN) = std::move(s.rise);
-    grid.add(layers::kDrop, NAN) = std::move(s.drop);
-    grid.add(layers::kStep, NAN) = std::move(s.step);
+  if (step) {
+    grid.add(layers::kRise, NAN) = std::move(step->rise);
+    grid.add(layers::kDrop, NAN) = std::move(step->drop);
+    grid.add(layers::kStep, NAN) = std::move(step->step);
   } else {
     // Not measured between cells; compute_cost still counts the clutter above each cell's ground.
     grid.add(layers::kRise, NAN);
     grid.add(layers::kDrop, NAN);
-    auto& step = grid.add(layers::kStep, NAN);
+    auto& s = grid.add(layers::kStep, NAN);
     if (r.step.source == "points" && grid.has(layers::kClutter)) {
-      step = grid.layer(layers::kClutter);
+      s = grid.layer(layers::kClutter);
     }
   }
-  if (r.gully.resolved) {
-    grid.add(layers::kGully, NAN) = compute_gully_depth(g, z, p.gully_max_width_m, p.gully_min_depth_m);
+  if (gully) {
+    grid.add(layers::kGully, NAN) = std::move(*gully);
   } else {
     grid.add(layers::kGully, NAN);
   }

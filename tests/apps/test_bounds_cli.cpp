@@ -2,8 +2,10 @@
 // clear message, never an internal error, a wrapped-around number or unbounded memory.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -154,18 +156,69 @@ TEST_F(BoundsCli, EndlessSettingsFilesAreReadWithABound) {
   }
 }
 
-TEST_F(BoundsCli, HugeRadiiAreClippedToTheGrid) {
-  // Both loops once grew with the radius squared (hours for 1e9 m); `timeout` ends a hang.
+// Moving AI maps and scenarios were read with std::getline: /dev/zero (no line break) grew without
+// bound. Lines are now bounded, and so is the whole input (--max-file-mb), which a FIFO of empty
+// lines reaches.
+TEST_F(BoundsCli, EndlessMovingAiInputsAreReadWithABound) {
+  const std::string data = std::string(RIDGELINE_SOURCE_DIR) + "/tests/data/movingai/";
+  fs::create_symlink("/dev/zero", path("zero.map"));
+  fs::create_symlink("/dev/zero", path("zero.scen"));
+  for (const std::string& command :
+       {"movingai '" + path("zero.map") + "' " + data + "arena.map.scen",
+        "movingai " + data + "arena.map '" + path("zero.scen") + "'",
+        "plan --map '" + path("zero.map") + "' --start 2,2 --goal 10,10"}) {
+    const auto r = ridgeline::test::run_limited(command, std::size_t{2} << 30);
+    EXPECT_EQ(r.exit_code, 3) << command << "\n" << r.output;
+    EXPECT_NE(r.output.find("line 1: longer than 4096 characters"), std::string::npos) << r.output;
+  }
+  ASSERT_EQ(::mkfifo(path("blank.scen").c_str(), 0600), 0);
+  // The writer has no descriptor of ours and ends with the reader (or after 60 s if it never opens).
+  const auto r = run_shell("timeout 60 sh -c '{ echo version 1; exec yes \"\"; } > \"" + path("blank.scen") +
+                           "\"' </dev/null >/dev/null 2>&1 & timeout 60 " + std::string(RIDGELINE_EXE) + " movingai " +
+                           data + "arena.map '" + path("blank.scen") + "' --max-file-mb 1 2>&1");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("--max-file-mb"), std::string::npos) << r.output;
+}
+
+TEST_F(BoundsCli, HugeRadiiAreRefusedOrClippedToTheGrid) {
+  // Both loops once grew with the radius squared (hours for 1e9 m); `timeout` ends a hang. The
+  // hole-filling window is bounded in cells like the roughness and step windows.
   const std::string asc = write("hole.asc",
                                 "ncols 3\nnrows 3\nxllcorner 0\nyllcorner 0\ncellsize 1\nNODATA_value -9999\n"
                                 "0 0 0\n0 -9999 0\n0 0 0\n");
   const std::string vehicle = write("v.yaml", "traversability: {hole_fill_radius_m: 1e9}\n");
   auto r = run_shell("timeout 60 " + std::string(RIDGELINE_EXE) + " grid --input '" + asc + "' --out '" + path("g") +
                      "' --vehicle '" + vehicle + "' 2>&1");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("hole_fill_radius_m of 1e+09 m spans"), std::string::npos) << r.output;
+  r = run_shell("timeout 60 " + std::string(RIDGELINE_EXE) + " grid --input '" + asc + "' --out '" + path("g") +
+                "' --vehicle '" + write("v2.yaml", "traversability: {hole_fill_radius_m: 100}\n") + "' 2>&1");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   r = run_shell("timeout 60 " + std::string(RIDGELINE_EXE) + " simulate '" +
                 scene("c.yaml", "planner: {plan_clearance_extra_m: 1e9}\n") + "' --out '" + path("o") + "' 2>&1");
   EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 4) << r.output;
+}
+
+// Hole filling and the feature windows poll the interrupt between rows: a SIGINT three seconds
+// into a minute of plane fits (1000 x 1000 cells, a 120-cell roughness window) ends the command
+// with exit 130 at once and leaves no output. They once ran to the end first.
+TEST_F(BoundsCli, SigintStopsTheFeatureWindowsAtOnce) {
+  std::string asc = "ncols 1000\nnrows 1000\nxllcorner 0\nyllcorner 0\ncellsize 1\nNODATA_value -9999\n";
+  for (int y = 0; y < 1000; ++y) {
+    for (int x = 0; x < 1000; ++x) {
+      asc += std::to_string((x * 7 + y * 3) % 11) + (x + 1 < 1000 ? " " : "\n");
+    }
+  }
+  const std::string input = write("big.asc", asc);
+  const std::string vehicle = write("v.yaml", "traversability: {roughness_radius_m: 120}\n");
+  const auto start = std::chrono::steady_clock::now();
+  const auto r = run_shell("timeout 120 timeout --preserve-status -s INT 3 " + std::string(RIDGELINE_EXE) +
+                           " grid --input '" + input + "' --out '" + path("g") + "' --vehicle '" + vehicle +
+                           "' --no-png 2>&1");
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_EQ(r.exit_code, 130) << r.output;
+  EXPECT_LT(seconds, 20.0) << r.output;
+  EXPECT_FALSE(fs::exists(path("g"))) << r.output;
 }
 
 TEST_F(BoundsCli, ObjectDensitiesHaveALimit) {

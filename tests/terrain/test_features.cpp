@@ -96,7 +96,7 @@ TEST(Slope, MatchesGdaldemOnTheInterior) {
 TEST(Roughness, ZeroOnAPlaneAndTheAmplitudeOnACheckerboard) {
   const rt::GridGeometry g = square(0.25, 20);
   const auto plane =
-      rt::compute_roughness(g, sample(g, [](double x, double y) { return 3.0 + 0.4 * x - 0.7 * y; }), 0.6);
+      *rt::compute_roughness(g, sample(g, [](double x, double y) { return 3.0 + 0.4 * x - 0.7 * y; }), 0.6);
   for (float r : plane) {
     EXPECT_NEAR(r, 0.0, 1e-4);
   }
@@ -108,7 +108,7 @@ TEST(Roughness, ZeroOnAPlaneAndTheAmplitudeOnACheckerboard) {
     const rt::Index c = g.cell_of_linear(i);
     z[i] += static_cast<float>(((c.x() + c.y()) % 2 == 0 ? h : -h));
   }
-  const auto rough = rt::compute_roughness(g, z, 0.6);
+  const auto rough = *rt::compute_roughness(g, z, 0.6);
   for (int y = 4; y < 16; ++y) {
     for (int x = 4; x < 16; ++x) {
       EXPECT_NEAR(rough[g.linear(rt::Index(x, y))], h, 0.01);
@@ -119,7 +119,7 @@ TEST(Roughness, ZeroOnAPlaneAndTheAmplitudeOnACheckerboard) {
 TEST(Step, RiseBelowTheLedgeAndDropAboveIt) {
   const rt::GridGeometry g = square(0.25, 40);  // 10 m; the ledge at x = 5 m
   const auto z = sample(g, [](double x, double) { return x < 5.0 ? 0.0 : 0.4; });
-  const rt::StepLayers s = rt::compute_step(g, z, 0.5);
+  const rt::StepLayers s = *rt::compute_step(g, z, 0.5);
   for (int y = 0; y < g.height; ++y) {
     for (int x = 0; x < g.width; ++x) {
       const std::size_t i = g.linear(rt::Index(x, y));
@@ -141,13 +141,13 @@ TEST(Step, RiseBelowTheLedgeAndDropAboveIt) {
 TEST(Step, ASlopeIsNotAStepButALedgeOnASlopeIs) {
   const rt::GridGeometry g = square(0.5, 30);
   const double t = std::tan(25.0 * kDegToRad);
-  const auto plane = rt::compute_step(g, sample(g, [&](double x, double y) { return t * x + 0.2 * y; }), 1.0);
+  const auto plane = *rt::compute_step(g, sample(g, [&](double x, double y) { return t * x + 0.2 * y; }), 1.0);
   for (float v : plane.step) {
     EXPECT_NEAR(v, 0.0, 1e-4);
   }
   // A 0.3 m ledge across a 25 degree slope: the cells next to it see exactly 0.3 m.
   const auto ledge =
-      rt::compute_step(g, sample(g, [&](double x, double) { return t * x + (x < 7.0 ? 0.0 : 0.3); }), 0.5);
+      *rt::compute_step(g, sample(g, [&](double x, double) { return t * x + (x < 7.0 ? 0.0 : 0.3); }), 0.5);
   const rt::Index below(13, 10);  // centre 6.75 m
   const rt::Index above(14, 10);  // centre 7.25 m
   EXPECT_NEAR(ledge.rise[g.linear(below)], 0.3, 1e-4);
@@ -169,7 +169,7 @@ TEST(Gully, TrenchIsFoundWithItsWidthAndDepth) {
     }
     return ground;
   });
-  const auto depth = rt::compute_gully_depth(g, z, 2.0, 0.2);
+  const auto depth = *rt::compute_gully_depth(g, z, 2.0, 0.2);
   for (int y = 0; y < g.height; ++y) {
     int width_cells = 0;
     for (int x = 0; x < g.width; ++x) {
@@ -187,4 +187,33 @@ TEST(Gully, TrenchIsFoundWithItsWidthAndDepth) {
     }
     EXPECT_EQ(width_cells, 4);  // 1 m
   }
+}
+
+// The windows poll their progress callback between rows; false stops them with kCancelled, and the
+// rows are independent, so the layers do not depend on the number of threads or their order.
+TEST(Features, ProgressCanCancelTheWindowsAndDoesNotChangeTheResult) {
+  const rt::GridGeometry g = square(0.5, 300);
+  const auto z = sample(g, [](double x, double y) { return std::sin(0.3 * x) * std::cos(0.2 * y) + 0.01 * x * y; });
+  int calls = 0;
+  const rt::ProgressCallback stop_at_once = [&calls](const char* stage, double) {
+    EXPECT_STREQ(stage, "features");
+    ++calls;
+    return false;
+  };
+  const auto expect_cancelled = [](const auto& result) {
+    ASSERT_FALSE(result);
+    EXPECT_EQ(result.error().code, ridgeline::ErrorCode::kCancelled);
+  };
+  expect_cancelled(rt::compute_roughness(g, z, 2.0, stop_at_once));
+  expect_cancelled(rt::compute_step(g, z, 2.0, stop_at_once));
+  expect_cancelled(rt::compute_gully_depth(g, z, 3.0, 0.1, stop_at_once));
+  EXPECT_EQ(calls, 3);
+  double last = 0.0;
+  const rt::ProgressCallback go_on = [&last](const char*, double f) {
+    EXPECT_GE(f, last);
+    last = f;
+    return true;
+  };
+  EXPECT_EQ(*rt::compute_roughness(g, z, 2.0, go_on), *rt::compute_roughness(g, z, 2.0));
+  EXPECT_GT(last, 0.9);
 }

@@ -159,7 +159,7 @@ TEST(Rasterize, HoleFillingIsBoundedByItsRadius) {
     }
   }
   rt::LayeredGrid grid = rt::grid_from_raster(r);
-  const std::size_t filled = rt::fill_holes(grid, 1.5);
+  const std::size_t filled = *rt::fill_holes(grid, 1.5);
   EXPECT_GT(filled, 0U);
   for (std::size_t i = 0; i < g.cell_count(); ++i) {
     const rt::Position c = g.center(g.cell_of_linear(i));
@@ -171,6 +171,23 @@ TEST(Rasterize, HoleFillingIsBoundedByItsRadius) {
       EXPECT_TRUE(std::isnan(z)) << "the middle of the big hole stays unknown " << c.transpose();
     }
   }
+}
+
+TEST(Rasterize, HoleFillingCanBeCancelledAndThenLeavesTheGrid) {
+  const rt::GridGeometry g = square(0.5, 200);
+  rt::Raster r{g, std::vector<float>(g.cell_count(), 1.0F)};
+  for (std::size_t i = 0; i < g.cell_count(); i += 3) {
+    r.values[i] = NAN;
+  }
+  rt::LayeredGrid grid = rt::grid_from_raster(r);
+  const ridgeline::Expected<std::size_t> filled = rt::fill_holes(grid, 2.0, [](const char* stage, double) {
+    EXPECT_STREQ(stage, "fill");
+    return false;
+  });
+  ASSERT_FALSE(filled);
+  EXPECT_EQ(filled.error().code, ridgeline::ErrorCode::kCancelled);
+  EXPECT_TRUE(std::isnan(grid.layer(layers::kElevation)[0]));
+  EXPECT_EQ(*rt::fill_holes(grid, 2.0, [](const char*, double) { return true; }), (g.cell_count() + 2) / 3);
 }
 
 namespace {

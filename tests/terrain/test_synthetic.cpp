@@ -47,7 +47,7 @@ TEST(Synthetic, HasMountainReliefGulliesAndGaps) {
     hi = std::max(hi, v);
   }
   EXPECT_GT(hi - lo, 5.0F) << "relief";
-  const auto gully = rt::compute_gully_depth(r.geometry, r.values, 2.5, 0.5);
+  const auto gully = *rt::compute_gully_depth(r.geometry, r.values, 2.5, 0.5);
   const auto found = std::count_if(gully.begin(), gully.end(), [](float d) { return d > 0.5F; });
   EXPECT_GT(found, 50) << "carved gullies are negative obstacles";
 

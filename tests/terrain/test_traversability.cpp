@@ -28,7 +28,7 @@ rt::LayeredGrid grid_of(int n, double cell, const std::function<double(double, d
 }
 
 rt::TraversabilityResult cost_of(rt::LayeredGrid grid, const rt::TraversabilityParams& p) {
-  rt::compute_features(grid, p);
+  EXPECT_TRUE(rt::compute_features(grid, p));
   auto r = rt::compute_cost(grid, p);
   EXPECT_TRUE(r) << (r ? "" : r.error().message);
   return r ? *r : rt::TraversabilityResult{};

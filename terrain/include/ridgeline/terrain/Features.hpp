@@ -2,13 +2,16 @@
 
 #include <vector>
 
+#include "ridgeline/terrain/Expected.hpp"
 #include "ridgeline/terrain/GridGeometry.hpp"
+#include "ridgeline/terrain/Progress.hpp"
 
 namespace ridgeline::terrain {
 
 /**
  * Terrain features computed from an elevation layer (row-major, NaN unknown). All are O(cells *
- * window). Unknown cells give NaN.
+ * window). Unknown cells give NaN. The windowed ones report `progress` as they go (stage
+ * "features"); false from it stops them with ErrorCode::kCancelled.
  */
 
 /**
@@ -25,8 +28,8 @@ std::vector<float> compute_slope_deg(const GridGeometry& geometry, const std::ve
  * cells whose centres lie within radius_m of the cell's centre (at least the 3x3 neighbourhood)
  * [m]. Cells with fewer than 4 known samples are NaN.
  */
-std::vector<float> compute_roughness(const GridGeometry& geometry, const std::vector<float>& elevation,
-                                     double radius_m);
+Expected<std::vector<float>> compute_roughness(const GridGeometry& geometry, const std::vector<float>& elevation,
+                                               double radius_m, const ProgressCallback& progress = {});
 
 //! Step height within a window: rise = highest neighbour above the cell, drop = lowest below it.
 struct StepLayers {
@@ -42,7 +45,8 @@ struct StepLayers {
  * agree in sign, 0 when they do not), so that a ledge, a wall or a rock keeps its full height, also
  * on sloping ground. On a plane every step is 0; a ledge of height H reads H.
  */
-StepLayers compute_step(const GridGeometry& geometry, const std::vector<float>& elevation, double radius_m);
+Expected<StepLayers> compute_step(const GridGeometry& geometry, const std::vector<float>& elevation, double radius_m,
+                                  const ProgressCallback& progress = {});
 
 /**
  * Gully (negative obstacle) depth [m]: along each of 4 directions (the axes and diagonals), the
@@ -52,7 +56,8 @@ StepLayers compute_step(const GridGeometry& geometry, const std::vector<float>& 
  * reports its depth inside and 0 outside, and a drop-off edge next to a ravine narrower than that
  * is found from both banks.
  */
-std::vector<float> compute_gully_depth(const GridGeometry& geometry, const std::vector<float>& elevation,
-                                       double max_width_m, double min_depth_m);
+Expected<std::vector<float>> compute_gully_depth(const GridGeometry& geometry, const std::vector<float>& elevation,
+                                                 double max_width_m, double min_depth_m,
+                                                 const ProgressCallback& progress = {});
 
 }  // namespace ridgeline::terrain

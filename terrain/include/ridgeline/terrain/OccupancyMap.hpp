@@ -44,9 +44,12 @@ Status write_map_server(const std::string& yaml_path, const CostGrid& grid, MapS
  * `.`, `G` and `S` are free; `@`, `O`, `T` and `W` are lethal; anything else is an error that
  * names its row and column. Resolution 1 m, origin (0, 0). Moving AI's (x, y) counts y from the
  * top: it is grid cell (x, height - 1 - y), see movingai_to_cell(). Maps of more than `max_cells`
- * cells are refused before allocation (kLimitExceeded, Error::limit "max_cells").
+ * cells are refused before allocation (kLimitExceeded, Error::limit "max_cells"). The file is
+ * read with bounded lines and at most `max_file_bytes` (kLimitExceeded, "max_file_bytes"), so a
+ * FIFO or /dev/zero fails too.
  */
-Expected<CostGrid> load_movingai_map(const std::string& path, std::size_t max_cells = kDefaultMaxCells);
+Expected<CostGrid> load_movingai_map(const std::string& path, std::size_t max_cells = kDefaultMaxCells,
+                                     std::size_t max_file_bytes = kDefaultMaxFileBytes);
 
 //! Converts a Moving AI (x, y) (y from the top row) to a grid cell, and back.
 inline Index movingai_to_cell(int x, int y, int height) { return Index(x, height - 1 - y); }
@@ -63,10 +66,13 @@ struct MovingAiProblem {
   double optimal_length{0.0};
 };
 
-//! Loads a Moving AI `.scen` file (`version 1` followed by one problem per line).
-Expected<std::vector<MovingAiProblem>> load_movingai_scenario(const std::string& path);
+//! Loads a Moving AI `.scen` file (`version 1` followed by one problem per line), with lines of
+//! at most 4096 characters and at most `max_file_bytes` in all (kLimitExceeded, "max_file_bytes").
+Expected<std::vector<MovingAiProblem>> load_movingai_scenario(const std::string& path,
+                                                              std::size_t max_file_bytes = kDefaultMaxFileBytes);
 
 //! Loads a 2D planning map by its extension: `.yaml`/`.yml` (map_server) or `.map` (Moving AI).
-Expected<CostGrid> load_planning_map(const std::string& path, std::size_t max_cells = kDefaultMaxCells);
+Expected<CostGrid> load_planning_map(const std::string& path, std::size_t max_cells = kDefaultMaxCells,
+                                     std::size_t max_file_bytes = kDefaultMaxFileBytes);
 
 }  // namespace ridgeline::terrain

@@ -88,7 +88,9 @@ LayeredGrid grid_from_raster(const Raster& raster);
  * Fills unknown elevation cells whose nearest known cell is within `radius_m`, by inverse-distance
  * weighting of the known cells within that radius; farther cells stay unknown. Known cells are
  * not changed; min and max are set to the filled value and clutter to 0. Returns the cells filled.
+ * `progress` is asked as the rows go (stage "fill"); false from it gives ErrorCode::kCancelled and
+ * leaves the grid as it was.
  */
-std::size_t fill_holes(LayeredGrid& grid, double radius_m);
+Expected<std::size_t> fill_holes(LayeredGrid& grid, double radius_m, const ProgressCallback& progress = {});
 
 }  // namespace ridgeline::terrain

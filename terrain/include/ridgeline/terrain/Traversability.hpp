@@ -7,6 +7,7 @@
 #include "ridgeline/terrain/CostGrid.hpp"
 #include "ridgeline/terrain/Expected.hpp"
 #include "ridgeline/terrain/LayeredGrid.hpp"
+#include "ridgeline/terrain/Progress.hpp"
 
 namespace ridgeline::terrain {
 
@@ -116,9 +117,12 @@ ResolutionReport resolve_features(const LayeredGrid& grid, const TraversabilityP
 /**
  * Adds the feature layers (slope, roughness, step, rise, drop, gully) computed from the
  * elevation layer with the windows of `params`, at the resolution resolve_features() finds (the
- * layers of unresolved features are NaN), and returns that resolution.
+ * layers of unresolved features are NaN), and returns that resolution. `progress` is asked as
+ * the windows go (stage "features"); false from it gives ErrorCode::kCancelled and leaves the
+ * grid as it was.
  */
-ResolutionReport compute_features(LayeredGrid& grid, const TraversabilityParams& params);
+Expected<ResolutionReport> compute_features(LayeredGrid& grid, const TraversabilityParams& params,
+                                            const ProgressCallback& progress = {});
 
 //! The cost grid for the planner and what the local planner needs beside it.
 struct TraversabilityResult {
