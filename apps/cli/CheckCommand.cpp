@@ -9,6 +9,7 @@
 
 #include "cli/Checks.hpp"
 #include "cli/Cli.hpp"
+#include "cli/Limits.hpp"
 #include "ridgeline/pipeline/Suite.hpp"
 #include "ridgeline/terrain/AtomicFile.hpp"
 
@@ -25,6 +26,7 @@ struct CheckOptions {
   bool render{false};
   bool list{false};
   bool quiet{false};
+  InputLimits limits;
 };
 
 std::pair<int, int> parse_shard(const std::string& text) {
@@ -47,7 +49,7 @@ std::pair<int, int> parse_shard(const std::string& text) {
 int run_check(const CheckOptions& o) {
   const auto [shard_index, shard_count] = parse_shard(o.shard);
   const std::string junit_path = data_output_path(o.junit);
-  const pipeline::Suite suite = value_or_exit(pipeline::load_suite(o.suite));
+  const pipeline::Suite suite = value_or_exit(pipeline::load_suite(o.suite, scene_limits(o.limits)));
   const auto mine = pipeline::shard_indices(suite.cases.size(), shard_index, shard_count);
   if (o.list) {
     for (std::size_t i : mine) {
@@ -133,6 +135,7 @@ void register_check(CLI::App& app, Runner& run) {
   sub->add_flag("--render", o->render, "Also render each case's replay (with --out)");
   sub->add_flag("--list", o->list, "List the shard's cases and where they are defined, run nothing");
   sub->add_flag("--quiet", o->quiet, "Print only failures and the summary line");
+  add_limit_options(*sub, o->limits, kLimitYamlSize | kLimitObstacles);
   sub->callback([o, &run] { run = [o] { return run_check(*o); }; });
 }
 

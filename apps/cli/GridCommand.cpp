@@ -221,7 +221,7 @@ int run_grid(const GridOptions& o) {
     notes.warnings.insert(notes.warnings.end(), mesh.warnings.begin(), mesh.warnings.end());
   };
   if (!o.vehicle.empty()) {
-    params.vehicle = load_vehicle_config(o.vehicle);
+    params.vehicle = load_vehicle_config(o.vehicle, o.limits.max_yaml_bytes());
   }
   // SIGINT/SIGTERM: the pipeline stops at its next progress report (kCancelled, exit code 130),
   // and the writing below stops before summary.json, the file that marks a complete directory.
@@ -496,7 +496,7 @@ void register_grid(CLI::App& app, Runner& run) {
   sub->add_flag("--skip-invalid", o->skip_invalid, "Drop NaN/inf points instead of failing");
   sub->add_flag("--no-png", o->no_png, "Do not draw the PNG figures");
   sub->add_flag("--quiet", o->quiet, "No progress on stderr");
-  add_limit_options(*sub, o->limits, kLimitPoints | kLimitFileSize | kLimitImportTime);
+  add_limit_options(*sub, o->limits, kLimitPoints | kLimitFileSize | kLimitImportTime | kLimitYamlSize);
   sub->callback([o, &run] { run = [o] { return run_grid(*o); }; });
 }
 

@@ -1,9 +1,11 @@
 #include "cli/Limits.hpp"
 
 #include <CLI/CLI.hpp>
+#include <map>
 
 #include "cli/Checks.hpp"
 #include "cli/Cli.hpp"
+#include "ridgeline/pipeline/Scene.hpp"
 
 namespace ridgeline::cli {
 
@@ -39,6 +41,22 @@ void add_limit_options(CLI::App& sub, InputLimits& limits, unsigned which) {
         ->capture_default_str()
         ->check(finite_number(NumberRange::kPositive));
   }
+  if ((which & kLimitYamlSize) != 0) {
+    sub.add_option("--max-yaml-mb", limits.max_yaml_mb,
+                   "Refuse YAML settings files (scene, suite, vehicle, map_server YAML) larger than this [MiB]")
+        ->capture_default_str()
+        ->check(finite_number(NumberRange::kPositive))
+        ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 20));
+  }
+  if ((which & kLimitObstacles) != 0) {
+    sub.add_option("--max-obstacles", limits.max_obstacles, "Refuse scenes with more moving obstacles")
+        ->capture_default_str()
+        ->check(finite_number(NumberRange::kPositive));
+    sub.add_option("--max-obstacle-states", limits.max_obstacle_states,
+                   "Refuse scenes whose moving obstacles x (max_time_s / dt_s) exceed this (each state is logged)")
+        ->capture_default_str()
+        ->check(finite_number(NumberRange::kPositive));
+  }
   if ((which & kLimitFrames) != 0) {
     sub.add_option("--max-frames", limits.max_frames, "Refuse to render more frames than this")
         ->capture_default_str()
@@ -47,23 +65,22 @@ void add_limit_options(CLI::App& sub, InputLimits& limits, unsigned which) {
 }
 
 std::string option_for_limit(const std::string& limit) {
-  if (limit == "max_pixels") {
-    return "--max-image-pixels";
-  }
-  if (limit == "max_file_bytes") {
-    return "--max-file-mb";
-  }
-  if (limit == "import_timeout_s") {
-    return "--import-timeout";
-  }
-  if (limit == "max_points" || limit == "max_cells" || limit == "max_path_cells" || limit == "max_frames") {
-    std::string option = "--" + limit;
-    for (char& c : option) {
-      c = c == '_' ? '-' : c;
-    }
-    return option;
-  }
-  return {};
+  static const std::map<std::string, std::string> options{
+      {"max_pixels", "--max-image-pixels"},         {"max_file_bytes", "--max-file-mb"},
+      {"import_timeout_s", "--import-timeout"},     {"max_yaml_bytes", "--max-yaml-mb"},
+      {"max_moving_obstacles", "--max-obstacles"},  {"max_obstacle_states", "--max-obstacle-states"},
+      {"max_points", "--max-points"},               {"max_cells", "--max-cells"},
+      {"max_path_cells", "--max-path-cells"},       {"max_frames", "--max-frames"}};
+  const auto it = options.find(limit);
+  return it == options.end() ? std::string() : it->second;
+}
+
+pipeline::SceneLimits scene_limits(const InputLimits& limits) {
+  pipeline::SceneLimits s;
+  s.max_yaml_bytes = limits.max_yaml_bytes();
+  s.max_moving_obstacles = limits.max_obstacles;
+  s.max_obstacle_states = limits.max_obstacle_states;
+  return s;
 }
 
 void check_file_size_or_exit(const std::string& path, const InputLimits& limits) {

@@ -220,7 +220,8 @@ void register_plan(CLI::App& app, Runner& run) {
   sub->add_option("--image", o->image, "Write a PNG figure (expanded cells, path, pruned path) here");
   add_search_options(*sub, o->search);
   add_limit_options(*sub, o->limits,
-                    kLimitPoints | kLimitCells | kLimitFileSize | kLimitPathCells | kLimitImportTime);
+                    kLimitPoints | kLimitCells | kLimitFileSize | kLimitPathCells | kLimitImportTime |
+                        kLimitYamlSize);
   sub->callback([o, &run] { run = [o] { return run_plan(*o); }; });
 }
 

@@ -11,6 +11,7 @@
 #include "cli/Checks.hpp"
 #include "cli/Cli.hpp"
 #include "cli/DemoScene.hpp"
+#include "cli/Limits.hpp"
 #include "ridgeline/pipeline/Scene.hpp"
 #include "ridgeline/pipeline/SceneRunner.hpp"
 
@@ -25,6 +26,7 @@ struct RunCliOptions {
   bool no_report{false};
   std::vector<std::string> cameras;
   int every{0};
+  InputLimits limits;
 };
 
 void print_summary(const pipeline::Scene& scene, const pipeline::RunOutcome& outcome, const std::string& out) {
@@ -96,6 +98,7 @@ int run_scene(pipeline::Scene scene, const RunCliOptions& o, bool render) {
 void add_common(CLI::App* sub, RunCliOptions& o) {
   sub->add_flag("--quiet", o.quiet, "Print nothing on success");
   sub->add_flag("--no-report", o.no_report, "Do not write report.html");
+  add_limit_options(*sub, o.limits, kLimitYamlSize | kLimitObstacles);
 }
 
 void add_render_options(CLI::App* sub, RunCliOptions& o) {
@@ -116,7 +119,7 @@ void register_run(CLI::App& app, Runner& run) {
   add_common(sub, *o);
   add_render_options(sub, *o);
   sub->callback([o, &run] {
-    run = [o] { return run_scene(value_or_exit(pipeline::load_scene(o->scene)), *o, true); };
+    run = [o] { return run_scene(value_or_exit(pipeline::load_scene(o->scene, scene_limits(o->limits))), *o, true); };
   });
 }
 
@@ -130,7 +133,8 @@ void register_demo(CLI::App& app, Runner& run) {
   add_render_options(sub, *o);
   sub->callback([o, &run] {
     run = [o] {
-      return run_scene(value_or_exit(pipeline::parse_scene(demo_scene_yaml(), "demo.yaml (built in)", ".")), *o,
+      return run_scene(value_or_exit(pipeline::parse_scene(demo_scene_yaml(), "demo.yaml (built in)", ".",
+                                                           scene_limits(o->limits))), *o,
                        true);
     };
   });
@@ -144,7 +148,7 @@ void register_simulate(CLI::App& app, Runner& run) {
   sub->add_option("--out", o->out, "Run directory to write (created if needed)")->check(non_empty_path())->required();
   add_common(sub, *o);
   sub->callback([o, &run] {
-    run = [o] { return run_scene(value_or_exit(pipeline::load_scene(o->scene)), *o, false); };
+    run = [o] { return run_scene(value_or_exit(pipeline::load_scene(o->scene, scene_limits(o->limits))), *o, false); };
   });
 }
 

@@ -59,10 +59,10 @@ Expected<T> scalar(const std::string& path, const YAML::Node& root, const char* 
 
 }  // namespace
 
-Expected<CostGrid> load_map_server(const std::string& yaml_path, std::size_t max_cells) {
+Expected<CostGrid> load_map_server(const std::string& yaml_path, std::size_t max_cells, std::size_t max_yaml_bytes) {
   YAML::Node root;
   try {
-    Expected<std::string> text = read_text_file(yaml_path, kDefaultMaxYamlBytes, "max_yaml_bytes");  // bounded: may be a FIFO
+    Expected<std::string> text = read_text_file(yaml_path, max_yaml_bytes, "max_yaml_bytes");  // bounded: may be a FIFO
     if (!text) {
       return text.error();
     }
@@ -393,10 +393,11 @@ Expected<std::vector<MovingAiProblem>> load_movingai_scenario(const std::string&
   return problems;
 }
 
-Expected<CostGrid> load_planning_map(const std::string& path, std::size_t max_cells, std::size_t max_file_bytes) {
+Expected<CostGrid> load_planning_map(const std::string& path, std::size_t max_cells, std::size_t max_file_bytes,
+                                     std::size_t max_yaml_bytes) {
   const std::string ext = lowercase_extension(path);
   if (ext == "yaml" || ext == "yml") {
-    return load_map_server(path, max_cells);
+    return load_map_server(path, max_cells, max_yaml_bytes);
   }
   if (ext == "map") {
     return load_movingai_map(path, max_cells, max_file_bytes);

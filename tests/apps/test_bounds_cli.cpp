@@ -237,9 +237,43 @@ TEST_F(BoundsCli, MovingObstacleCountHasALimit) {
   for (int i = 0; i < 1001; ++i) {
     obstacles += "  - {model: reciprocal, from: [10, 2], to: [10, 4], speed_mps: 0.1, radius_m: 0.1}\n";
   }
-  const auto r = run("simulate '" + scene("many.yaml", "max_time_s: 0.5\n" + obstacles) + "' --out '" + path("o") + "'");
+  const std::string many = scene("many.yaml", "max_time_s: 0.5\n" + obstacles);
+  auto r = run("simulate '" + many + "' --out '" + path("o") + "'");
   EXPECT_EQ(r.exit_code, 3) << r.output.substr(0, 2000);
   EXPECT_NE(r.output.find("moving_obstacles"), std::string::npos) << r.output.substr(0, 2000);
+  EXPECT_NE(r.output.find("(raise it with --max-obstacles)"), std::string::npos) << r.output.substr(0, 2000);
+  r = run("simulate '" + many + "' --max-obstacles 1001 --out '" + path("o") + "' --quiet");
+  EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 4) << r.output.substr(0, 2000);
+  // Few obstacles over many steps log as many states: 100 x 10^6 steps would be 5 GB.
+  obstacles = "moving_obstacles:\n";
+  for (int i = 0; i < 100; ++i) {
+    obstacles += "  - {model: reciprocal, from: [10, 2], to: [10, 4], speed_mps: 0.1, radius_m: 0.1}\n";
+  }
+  r = run("simulate '" + scene("long.yaml", "max_time_s: 100000\ndt_s: 0.1\n" + obstacles) + "' --out '" +
+          path("o2") + "'");
+  EXPECT_EQ(r.exit_code, 3) << r.output.substr(0, 2000);
+  EXPECT_NE(r.output.find("(raise it with --max-obstacle-states)"), std::string::npos) << r.output.substr(0, 2000);
+  EXPECT_FALSE(fs::exists(path("o2")));
+}
+
+TEST_F(BoundsCli, YamlSizeLimitHasAnOption) {
+  const std::string padding = "# " + std::string(1 << 20, 'x') + "\n";
+  const std::string big = scene("big.yaml", padding);
+  auto r = run("simulate '" + big + "' --max-yaml-mb 1 --out '" + path("o") + "'");
+  EXPECT_EQ(r.exit_code, 3) << r.output.substr(0, 2000);
+  EXPECT_NE(r.output.find("(raise it with --max-yaml-mb)"), std::string::npos) << r.output.substr(0, 2000);
+  r = run("simulate '" + big + "' --max-yaml-mb 2 --quiet --out '" + path("o") + "'");
+  EXPECT_EQ(r.exit_code, 0) << r.output.substr(0, 2000);
+  const std::string vehicle = write("v.yaml", padding + "footprint_radius_m: 0.5\n");
+  r = run("grid --input " + std::string(RIDGELINE_SOURCE_DIR) + "/data/maps/hill.asc --out '" + path("g") +
+          "' --vehicle '" + vehicle + "' --max-yaml-mb 1");
+  EXPECT_EQ(r.exit_code, 3) << r.output.substr(0, 2000);
+  EXPECT_NE(r.output.find("(raise it with --max-yaml-mb)"), std::string::npos) << r.output.substr(0, 2000);
+  const std::string suite = write("suite.yaml", padding + "name: t\ncases:\n  - scene: s.yaml\n");
+  scene("s.yaml", "");
+  r = run("check '" + suite + "' --max-yaml-mb 1");
+  EXPECT_EQ(r.exit_code, 3) << r.output.substr(0, 2000);
+  EXPECT_NE(r.output.find("(raise it with --max-yaml-mb)"), std::string::npos) << r.output.substr(0, 2000);
 }
 
 TEST_F(BoundsCli, NonUtf8NamesAndPathsWork) {

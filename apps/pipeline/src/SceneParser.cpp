@@ -14,6 +14,7 @@
 #include "Names.hpp"
 #include "SceneYaml.hpp"
 #include "YamlSection.hpp"
+#include "ridgeline/terrain/Format.hpp"
 #include "ridgeline/terrain/Georeference.hpp"
 #include "ridgeline/pipeline/Scene.hpp"
 #include "ridgeline/pipeline/VehicleFile.hpp"
@@ -242,7 +243,7 @@ void parse_generator(Section s, terrain::SyntheticTerrainParams& g) {
   s.finish();
 }
 
-void parse_terrain(Section s, TerrainSource& t, const std::string& base_dir) {
+void parse_terrain(Section s, TerrainSource& t, const std::string& base_dir, const SceneLimits& limits) {
   std::string file;
   const bool has_file = s.text("file", file);
   const bool has_generator = s.has("generator");
@@ -317,9 +318,9 @@ void parse_terrain(Section s, TerrainSource& t, const std::string& base_dir) {
   std::string vehicle_file;
   if (s.text("vehicle", vehicle_file)) {
     t.vehicle_path = yaml::resolve_path(base_dir, vehicle_file);
-    Expected<terrain::TraversabilityParams> v = load_vehicle_file(t.vehicle_path);
+    Expected<terrain::TraversabilityParams> v = load_vehicle_file(t.vehicle_path, limits.max_yaml_bytes);
     if (!v) {
-      s.fail(s.node()["vehicle"], v.error().message);
+      s.fail(s.node()["vehicle"], v.error().message, v.error().limit);
     }
     t.traversability = *v;
   }
@@ -403,7 +404,8 @@ void parse_traversability(yaml::Section s, terrain::TraversabilityParams& p) {
   }
 }
 
-Scene scene_from_yaml(const YAML::Node& root, const std::string& file, const std::string& base_dir) {
+Scene scene_from_yaml(const YAML::Node& root, const std::string& file, const std::string& base_dir,
+                      const SceneLimits& limits) {
   Scene scene;
   scene.path = file;
   scene.name = std::filesystem::path(file).stem().string();
@@ -420,7 +422,7 @@ Scene scene_from_yaml(const YAML::Node& root, const std::string& file, const std
     t.kind = (ext == "yaml" || ext == "yml" || ext == "map" || is_directory(t.path)) ? TerrainSourceKind::kMap
                                                                                        : TerrainSourceKind::kFile;
   } else {
-    parse_terrain(s.section("terrain"), t, base_dir);
+    parse_terrain(s.section("terrain"), t, base_dir, limits);
   }
   std::string layer;
   for (auto [key, out] : {std::pair<const char*, std::string*>{"elevation", &t.elevation_path},
@@ -485,9 +487,20 @@ Scene scene_from_yaml(const YAML::Node& root, const std::string& file, const std
     }
     // Every obstacle is simulated and written at every step: 10^5 of them took 3.5 GB and wrote a
     // 1.1 GB obstacles.csv.
-    if (n.size() > kMaxMovingObstacles) {
-      s.fail(n, "`moving_obstacles` has " + std::to_string(n.size()) + " entries, over the limit of " +
-                    std::to_string(kMaxMovingObstacles));
+    if (n.size() > limits.max_moving_obstacles) {
+      s.fail(n,
+             "`moving_obstacles` has " + std::to_string(n.size()) + " entries, over the limit of " +
+                 std::to_string(limits.max_moving_obstacles),
+             "max_moving_obstacles");
+    }
+    const double steps = std::floor(p.max_time_s / p.dt_s) + 1.0;
+    if (static_cast<double>(n.size()) * steps > static_cast<double>(limits.max_obstacle_states)) {
+      s.fail(n,
+             std::to_string(n.size()) + " moving obstacles over " + compact_number(steps) +
+                 " steps (max_time_s / dt_s) would log " + compact_number(static_cast<double>(n.size()) * steps) +
+                 " obstacle states, over the limit of " + std::to_string(limits.max_obstacle_states) +
+                 " (a shorter max_time_s, a longer dt_s or fewer obstacles)",
+             "max_obstacle_states");
     }
     std::set<int> ids;
     for (std::size_t i = 0; i < n.size(); ++i) {
@@ -506,8 +519,8 @@ Scene scene_from_yaml(const YAML::Node& root, const std::string& file, const std
   return scene;
 }
 
-Expected<YAML::Node> load_yaml_file(const std::string& path, const char* what) {
-  Expected<std::string> text = read_text_file(path, kDefaultMaxYamlBytes, "max_yaml_bytes");
+Expected<YAML::Node> load_yaml_file(const std::string& path, const char* what, std::size_t max_bytes) {
+  Expected<std::string> text = read_text_file(path, max_bytes, "max_yaml_bytes");
   if (!text) {
     return text.error().code == ErrorCode::kIo
                ? Error{ErrorCode::kIo, path + ": cannot open the " + std::string(what) + " file"}
@@ -593,7 +606,7 @@ Expected<YAML::Node> parse_yaml_text(const std::string& text, const std::string&
     refuse_duplicate_keys(root, source_name, budget);
     return root;
   } catch (const yaml::ParseFailure& e) {
-    return Error{ErrorCode::kParse, e.what()};
+    return e.error();
   } catch (const YAML::ParserException& e) {
     return Error{ErrorCode::kParse, source_name + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg};
   } catch (const YAML::Exception& e) {
@@ -601,30 +614,32 @@ Expected<YAML::Node> parse_yaml_text(const std::string& text, const std::string&
   }
 }
 
-Expected<Scene> parse_scene_node(const YAML::Node& root, const std::string& file, const std::string& base_dir) {
+Expected<Scene> parse_scene_node(const YAML::Node& root, const std::string& file, const std::string& base_dir,
+                                 const SceneLimits& limits) {
   try {
-    return scene_from_yaml(root, file, base_dir);
+    return scene_from_yaml(root, file, base_dir, limits);
   } catch (const yaml::ParseFailure& e) {
-    return Error{ErrorCode::kParse, e.what()};
+    return e.error();
   } catch (const YAML::Exception& e) {
     return Error{ErrorCode::kParse, file + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg};
   }
 }
 
-Expected<Scene> parse_scene(const std::string& yaml_text, const std::string& source_name, const std::string& base_dir) {
+Expected<Scene> parse_scene(const std::string& yaml_text, const std::string& source_name, const std::string& base_dir,
+                            const SceneLimits& limits) {
   Expected<YAML::Node> root = parse_yaml_text(yaml_text, source_name);
   if (!root) {
     return root.error();
   }
-  return parse_scene_node(*root, source_name, base_dir);
+  return parse_scene_node(*root, source_name, base_dir, limits);
 }
 
-Expected<Scene> load_scene(const std::string& path) {
-  Expected<YAML::Node> root = load_yaml_file(path, "scene");
+Expected<Scene> load_scene(const std::string& path, const SceneLimits& limits) {
+  Expected<YAML::Node> root = load_yaml_file(path, "scene", limits.max_yaml_bytes);
   if (!root) {
     return root.error();
   }
-  return parse_scene_node(*root, path, std::filesystem::path(path).parent_path().string());
+  return parse_scene_node(*root, path, std::filesystem::path(path).parent_path().string(), limits);
 }
 
 }  // namespace ridgeline::pipeline

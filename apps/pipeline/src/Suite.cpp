@@ -98,7 +98,7 @@ std::string safe_dir_name(const std::string& name) {
   return out;
 }
 
-Suite suite_from_yaml(const YAML::Node& root, const std::string& path) {
+Suite suite_from_yaml(const YAML::Node& root, const std::string& path, const SceneLimits& limits) {
   Suite suite;
   suite.path = path;
   suite.name = fs::path(path).stem().string();
@@ -183,9 +183,9 @@ Suite suite_from_yaml(const YAML::Node& root, const std::string& path) {
     }
     c.finish();
 
-    Expected<YAML::Node> scene_root = load_yaml_file(scene_file, "scene");
+    Expected<YAML::Node> scene_root = load_yaml_file(scene_file, "scene", limits.max_yaml_bytes);
     if (!scene_root) {
-      c.fail(cases[i]["scene"], scene_root.error().message);
+      c.fail(cases[i]["scene"], scene_root.error().message, scene_root.error().limit);
     }
     for (std::size_t si = 0; si < seeds.size(); ++si) {
       for (std::size_t ri = 0; ri < routes.size(); ++ri) {
@@ -214,9 +214,9 @@ Suite suite_from_yaml(const YAML::Node& root, const std::string& path) {
         const bool changed = default_overrides || overrides || seeds[si] || routes[ri];
         Expected<Scene> scene = parse_scene_node(
             merged, changed ? scene_file + " (with the overrides of " + where + ")" : scene_file,
-            fs::path(scene_file).parent_path().string());
+            fs::path(scene_file).parent_path().string(), limits);
         if (!scene) {
-          throw yaml::ParseFailure(scene.error().message);
+          throw yaml::ParseFailure(scene.error().message, scene.error().limit);
         }
         scene->path = scene_file;
         scene->name = case_name;
@@ -252,15 +252,15 @@ std::string ground_key(const Scene& scene) { return json_text(scene_parameters(s
 
 }  // namespace
 
-Expected<Suite> load_suite(const std::string& path) {
-  Expected<YAML::Node> root = load_yaml_file(path, "suite");
+Expected<Suite> load_suite(const std::string& path, const SceneLimits& limits) {
+  Expected<YAML::Node> root = load_yaml_file(path, "suite", limits.max_yaml_bytes);
   if (!root) {
     return root.error();
   }
   try {
-    return suite_from_yaml(*root, path);
+    return suite_from_yaml(*root, path, limits);
   } catch (const yaml::ParseFailure& e) {
-    return Error{ErrorCode::kParse, e.what()};
+    return e.error();
   } catch (const YAML::Exception& e) {
     return Error{ErrorCode::kParse, path + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg};
   }

@@ -4,8 +4,8 @@
 
 namespace ridgeline::pipeline {
 
-Expected<terrain::TraversabilityParams> load_vehicle_file(const std::string& path) {
-  Expected<YAML::Node> root = load_yaml_file(path, "vehicle");
+Expected<terrain::TraversabilityParams> load_vehicle_file(const std::string& path, std::size_t max_yaml_bytes) {
+  Expected<YAML::Node> root = load_yaml_file(path, "vehicle", max_yaml_bytes);
   if (!root) {
     return root.error();
   }
@@ -28,7 +28,7 @@ Expected<terrain::TraversabilityParams> load_vehicle_file(const std::string& pat
     }
     s.finish();
   } catch (const yaml::ParseFailure& e) {
-    return Error{ErrorCode::kParse, e.what()};
+    return e.error();
   } catch (const YAML::Exception& e) {
     return Error{ErrorCode::kParse, path + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg};
   }

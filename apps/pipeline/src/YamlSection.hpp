@@ -8,12 +8,19 @@
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <utility>
+
+#include "ridgeline/terrain/Expected.hpp"
 
 namespace ridgeline::pipeline::yaml {
 
-//! Thrown inside the parsers and turned into an ErrorCode::kParse Error at their boundary.
+//! Thrown inside the parsers and turned into an Error at their boundary (error()): kParse, or
+//! kLimitExceeded naming the limit (Error::limit) when `limit` is set.
 struct ParseFailure : std::runtime_error {
-  using std::runtime_error::runtime_error;
+  explicit ParseFailure(const std::string& what, std::string limit_name = {})
+      : std::runtime_error(what), limit(std::move(limit_name)) {}
+  Error error() const { return Error{limit.empty() ? ErrorCode::kParse : ErrorCode::kLimitExceeded, what(), limit}; }
+  std::string limit;
 };
 
 class Section {
@@ -25,8 +32,8 @@ class Section {
     }
   }
 
-  [[noreturn]] void fail(const YAML::Node& at, const std::string& what) const {
-    throw ParseFailure(file_ + ":" + std::to_string(at.Mark().line + 1) + ": " + what);
+  [[noreturn]] void fail(const YAML::Node& at, const std::string& what, const std::string& limit = {}) const {
+    throw ParseFailure(file_ + ":" + std::to_string(at.Mark().line + 1) + ": " + what, limit);
   }
   std::string name(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
   const std::string& prefix() const { return prefix_; }

@@ -18,9 +18,11 @@ namespace ridgeline::terrain {
  * `scale` mode cells between the thresholds get a cost in (0, 1), and in `raw` mode a pixel value
  * v in [0, 100] gives cost v / 100 (100 is lethal, above 100 unknown). The image's top row is the
  * grid's last row. A rotated origin (yaw != 0) is refused. Images of more than `max_cells` pixels are
- * refused before they are decoded (kLimitExceeded, Error::limit "max_cells").
+ * refused before they are decoded (kLimitExceeded, Error::limit "max_cells"), and so is a YAML file
+ * of more than `max_yaml_bytes` (read with that bound, so a FIFO fails too: "max_yaml_bytes").
  */
-Expected<CostGrid> load_map_server(const std::string& yaml_path, std::size_t max_cells = kDefaultMaxCells);
+Expected<CostGrid> load_map_server(const std::string& yaml_path, std::size_t max_cells = kDefaultMaxCells,
+                                   std::size_t max_yaml_bytes = kDefaultMaxYamlBytes);
 
 //! How write_map_server() encodes costs (map_server's `mode`).
 enum class MapServerMode {
@@ -73,6 +75,7 @@ Expected<std::vector<MovingAiProblem>> load_movingai_scenario(const std::string&
 
 //! Loads a 2D planning map by its extension: `.yaml`/`.yml` (map_server) or `.map` (Moving AI).
 Expected<CostGrid> load_planning_map(const std::string& path, std::size_t max_cells = kDefaultMaxCells,
-                                     std::size_t max_file_bytes = kDefaultMaxFileBytes);
+                                     std::size_t max_file_bytes = kDefaultMaxFileBytes,
+                                     std::size_t max_yaml_bytes = kDefaultMaxYamlBytes);
 
 }  // namespace ridgeline::terrain

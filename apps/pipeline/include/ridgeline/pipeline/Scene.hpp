@@ -10,14 +10,31 @@
 #include "ridgeline/render/ReplayRenderer.hpp"
 #include "ridgeline/render/RunData.hpp"
 #include "ridgeline/terrain/Expected.hpp"
+#include "ridgeline/terrain/Limits.hpp"
 #include "ridgeline/terrain/SyntheticTerrain.hpp"
 #include "ridgeline/terrain/TerrainIo.hpp"
 #include "ridgeline/terrain/Traversability.hpp"
 
 namespace ridgeline::pipeline {
 
-//! The most `moving_obstacles` a scene file may list (each is simulated and logged every step).
+//! Default of SceneLimits::max_moving_obstacles.
 inline constexpr std::size_t kMaxMovingObstacles = 1000;
+//! Default of SceneLimits::max_obstacle_states.
+inline constexpr std::size_t kMaxObstacleStates = std::size_t{25} * 1000 * 1000;
+
+/**
+ * Limits on what a scene or suite file may ask for (README.md, "Limits"). Going over one is
+ * ErrorCode::kLimitExceeded with Error::limit naming the field.
+ */
+struct SceneLimits {
+  //! Size of each YAML file read: scene, suite, vehicle file [bytes].
+  std::size_t max_yaml_bytes{kDefaultMaxYamlBytes};
+  //! Entries of `moving_obstacles` (each is simulated and logged every step).
+  std::size_t max_moving_obstacles{kMaxMovingObstacles};
+  //! Obstacle states the run may log: obstacles x (max_time_s / dt_s + 1), about 50 bytes each in
+  //! memory and in obstacles.csv.
+  std::size_t max_obstacle_states{kMaxObstacleStates};
+};
 
 //! Where a scene's ground comes from.
 enum class TerrainSourceKind {
@@ -114,11 +131,12 @@ struct Scene {
  * keys are ErrorCode::kParse errors naming the file, the key and its line; paths in the file are
  * relative to the file's folder. Loads no terrain (SceneRunner does).
  */
-Expected<Scene> load_scene(const std::string& path);
+Expected<Scene> load_scene(const std::string& path, const SceneLimits& limits = {});
 
 /**
  * The same from text: `source_name` names it in errors and `base_dir` resolves its relative paths.
  */
-Expected<Scene> parse_scene(const std::string& yaml_text, const std::string& source_name, const std::string& base_dir);
+Expected<Scene> parse_scene(const std::string& yaml_text, const std::string& source_name, const std::string& base_dir,
+                            const SceneLimits& limits = {});
 
 }  // namespace ridgeline::pipeline

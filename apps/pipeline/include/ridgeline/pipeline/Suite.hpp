@@ -59,9 +59,10 @@ struct Suite {
  * `scene` (relative to the suite file), optional `name`, `overrides` (a mapping merged into the
  * scene file key by key), `seeds` (terrain.generator.seed values, one case each), `routes`
  * ({start, goal} pairs, one case each) and `expect`. Every scene is parsed now, so a typo anywhere
- * is an error before anything runs; errors name the file, the line and the key.
+ * is an error before anything runs; errors name the file, the line and the key. `limits` applies
+ * to the suite file and to every scene.
  */
-Expected<Suite> load_suite(const std::string& path);
+Expected<Suite> load_suite(const std::string& path, const SceneLimits& limits = {});
 
 //! Judges a run against the expectations, in the order of the Expectations fields.
 std::vector<ExpectationResult> evaluate(const Expectations& expect, const RunOutcome& outcome);

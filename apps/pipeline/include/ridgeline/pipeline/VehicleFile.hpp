@@ -1,8 +1,10 @@
 #pragma once
 
+#include <cstddef>
 #include <string>
 
 #include "ridgeline/terrain/Expected.hpp"
+#include "ridgeline/terrain/Limits.hpp"
 #include "ridgeline/terrain/Traversability.hpp"
 
 namespace ridgeline::pipeline {
@@ -14,8 +16,10 @@ namespace ridgeline::pipeline {
  * rise_m, drop_m, roughness_m, gully_depth_m; *_weight; roughness_radius_m, step_radius_m,
  * gully_max_width_m, gully_min_depth_m, hole_fill_radius_m, unknown_policy, unknown_cost). Other
  * top-level keys belong to other readers and are ignored; a typo inside `traversability` is an
- * error naming the file, line and key.
+ * error naming the file, line and key. A file over `max_yaml_bytes` is kLimitExceeded
+ * ("max_yaml_bytes").
  */
-Expected<terrain::TraversabilityParams> load_vehicle_file(const std::string& path);
+Expected<terrain::TraversabilityParams> load_vehicle_file(const std::string& path,
+                                                          std::size_t max_yaml_bytes = kDefaultMaxYamlBytes);
 
 }  // namespace ridgeline::pipeline
