@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <optional>
 #include <set>
@@ -688,12 +689,20 @@ Expected<RunOutcome> SceneRunner::run(const RunOptions& options) {
     return route.error();
   }
   outcome.files.push_back("route.geojson");
-  for (Status s : {write("trajectory.csv", trajectory_csv(r)), write("obstacles.csv", obstacles_csv(r)),
-                   write("events.json", json_text(events_json(r), 2) + "\n"), write("plan.json", plan_json_text(*plan)),
-                   terrain::write_route(stage.path("route.geojson"), *route),
-                   write_asc("grid/cost.asc", cost_raster(ground_->cost)),
-                   write_png("run.png", run_figure(scene_, ground_->cost, r))}) {
-    if (!s) {
+  // One at a time, with the interrupt polled between them: obstacles.csv alone can be a gigabyte.
+  const std::function<Status()> writes[] = {
+      [&] { return write("trajectory.csv", trajectory_csv(r)); },
+      [&] { return write("obstacles.csv", obstacles_csv(r)); },
+      [&] { return write("events.json", json_text(events_json(r), 2) + "\n"); },
+      [&] { return write("plan.json", plan_json_text(*plan)); },
+      [&] { return terrain::write_route(stage.path("route.geojson"), *route); },
+      [&] { return write_asc("grid/cost.asc", cost_raster(ground_->cost)); },
+      [&] { return write_png("run.png", run_figure(scene_, ground_->cost, r)); }};
+  for (const auto& write_one : writes) {
+    if (cancelled()) {
+      return stop_error();
+    }
+    if (Status s = write_one(); !s) {
       return s.error();
     }
   }
@@ -712,6 +721,9 @@ Expected<RunOutcome> SceneRunner::run(const RunOptions& options) {
   for (const LayerOutput& layer : layers) {
     if (!ground_->layers.has(layer.name)) {
       continue;
+    }
+    if (cancelled()) {
+      return stop_error();
     }
     const auto& values = ground_->layers.layer(layer.name);
     const std::string base = std::string("grid/") + layer.name;
