@@ -35,7 +35,7 @@ std::string lower_extension(const std::string& path) {
 
 MapInput load_map_input(const std::string& path, const InputLimits& limits) {
   if (is_directory(path)) {
-    pipeline::GroundMap ground = value_or_exit(pipeline::load_grid_directory(path, limits.max_cells));
+    pipeline::GroundMap ground = value_or_exit(pipeline::load_grid_directory(path, limits.max_cells, {"elevation"}));
     return {std::move(ground.cost), std::move(ground.layers)};
   }
   const std::string ext = lower_extension(path);

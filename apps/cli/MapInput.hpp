@@ -19,7 +19,8 @@ struct MapInput {
 
 /**
  * Loads a map to plan on: a map_server YAML (.yaml/.yml), a Moving AI map (.map), a directory
- * written by `ridgeline grid` (cost + terrain layers), or any terrain file `ridgeline grid` reads
+ * written by `ridgeline grid` (its cost and elevation: `plan` uses no other layer, and reading
+ * only these halves the load), or any terrain file `ridgeline grid` reads
  * (run through the terrain pipeline with the default vehicle; clouds and meshes on 0.5 m cells;
  * layers elevation, slope, roughness, step, gully, ... and obstacle_distance). Throws CliError
  * (bad input) with the loader's message on failure, or when an input is over one of `limits`

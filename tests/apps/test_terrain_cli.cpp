@@ -12,6 +12,7 @@
 #include "cli/Cli.hpp"
 #include "cli/MapInput.hpp"
 #include "cli/VehicleConfig.hpp"
+#include "ridgeline/pipeline/SceneRunner.hpp"
 #include "ridgeline/terrain/EsriAscii.hpp"
 #include "ridgeline/terrain/TerrainIo.hpp"
 
@@ -72,7 +73,7 @@ TEST(TerrainCli, GenerateThenGridWritesLayersFiguresAndSummary) {
   EXPECT_EQ(lethal, cells["lethal"].get<std::size_t>());
   const rc::MapInput input = rc::load_map_input(out);
   EXPECT_EQ(input.cost.geometry, cost->geometry);
-  EXPECT_TRUE(input.layers.has("elevation") && input.layers.has("slope"));
+  EXPECT_TRUE(input.layers.has("elevation"));  // all that `plan` uses of a grid directory
   std::size_t lethal_in = 0;
   for (float c : input.cost.cost) {
     lethal_in += std::isinf(c) ? 1 : 0;
@@ -202,6 +203,14 @@ TEST(TerrainCli, ARegridLeavesNoStaleLayersAndReadersTakeTheListedFiles) {
   const rc::MapInput input = rc::load_map_input(out);
   EXPECT_EQ(input.cost.geometry.width, 30);
   EXPECT_TRUE(input.layers.has("elevation"));
+  // `plan` needs the elevation alone (route z, figure): the other layers are not read.
+  EXPECT_FALSE(input.layers.has("slope"));
+  const auto ground = ridgeline::pipeline::load_grid_directory(out);
+  ASSERT_TRUE(ground) << ground.error().message;
+  for (const char* name : {"elevation", "slope", "roughness", "step", "gully"}) {
+    EXPECT_TRUE(ground->layers.has(name)) << name;
+  }
+  EXPECT_EQ(ground->layers.layer("elevation"), input.layers.layer("elevation"));
   // Without a list (a directory from an older ridgeline), what is there counts, .tif first.
   std::filesystem::remove(out + "/summary.json");
   EXPECT_GT(rc::load_map_input(out).cost.geometry.width, 30);

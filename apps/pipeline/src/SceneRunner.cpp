@@ -13,6 +13,7 @@
 #include <cstring>
 #include <filesystem>
 #include <functional>
+#include <future>
 #include <fstream>
 #include <optional>
 #include <set>
@@ -64,7 +65,8 @@ std::optional<std::set<std::string>> listed_grid_files(const std::string& dir) {
 
 }  // namespace
 
-Expected<GroundMap> load_grid_directory(const std::string& dir, std::size_t max_cells) {
+Expected<GroundMap> load_grid_directory(const std::string& dir, std::size_t max_cells,
+                                        const std::vector<std::string>& layer_names) {
   const std::optional<std::set<std::string>> listed = listed_grid_files(dir);
   auto present = [&](const std::string& name) {
     return (!listed || listed->count(name) > 0) && fs::exists(dir + "/" + name);
@@ -81,6 +83,17 @@ Expected<GroundMap> load_grid_directory(const std::string& dir, std::size_t max_
                                      std::string(listed ? " listed in its summary.json" : "") +
                                      "; write one with `ridgeline grid`)"};
   }
+  const std::string layer_ext = ext == "yaml" ? "tif" : ext;  // `grid --format ros`: layers as GeoTIFF
+  // Every file is read on a thread of its own: GDAL decodes each dataset on one core.
+  std::vector<std::pair<std::string, std::future<Expected<terrain::Raster>>>> layers;
+  for (const std::string& name : layer_names) {
+    if (present(name + "." + layer_ext)) {
+      const std::string path = dir + "/" + name + "." + layer_ext;
+      layers.emplace_back(path, std::async(std::launch::async, [path, max_cells] {
+                            return terrain::read_raster(path, max_cells);
+                          }));
+    }
+  }
   GroundMap ground;
   ground.input_kind = "grid directory";
   if (ext == "yaml") {
@@ -90,7 +103,6 @@ Expected<GroundMap> load_grid_directory(const std::string& dir, std::size_t max_
       return cost.error();
     }
     ground.cost = std::move(*cost);
-    ext = "tif";
   } else {
     Expected<terrain::Raster> cost = terrain::read_raster(dir + "/cost." + ext, max_cells);
     if (!cost) {
@@ -104,15 +116,12 @@ Expected<GroundMap> load_grid_directory(const std::string& dir, std::size_t max_
       }
     }
   }
-  std::vector<std::pair<std::string, std::vector<float>>> layers;
-  for (const char* name : {"elevation", "slope", "roughness", "step", "gully"}) {
-    const std::string path = dir + "/" + name + "." + ext;
-    if (!present(std::string(name) + "." + ext)) {
-      continue;
-    }
-    Expected<terrain::Raster> layer = terrain::read_raster(path, max_cells);
+  std::vector<std::pair<std::string, std::vector<float>>> loaded;
+  for (std::size_t i = 0; i < layers.size(); ++i) {
+    Expected<terrain::Raster> layer = layers[i].second.get();
+    const std::string& path = layers[i].first;
     if (!layer) {
-      return layer.error();
+      return layer.error();  // the futures still running are waited for by their destructors
     }
     if (layer->geometry != ground.cost.geometry) {
       return Error{ErrorCode::kParse, path + ": its geometry differs from the cost grid's"};
@@ -120,10 +129,10 @@ Expected<GroundMap> load_grid_directory(const std::string& dir, std::size_t max_
     if (!ground.cost.geometry.crs.known()) {  // cost.yaml has no CRS: the GeoTIFF layers carry it
       ground.cost.geometry.crs = layer->geometry.crs;
     }
-    layers.emplace_back(name, std::move(layer->values));
+    loaded.emplace_back(fs::path(path).stem().string(), std::move(layer->values));
   }
   ground.layers = terrain::LayeredGrid(ground.cost.geometry);
-  for (auto& [name, values] : layers) {
+  for (auto& [name, values] : loaded) {
     ground.layers.add(name, NAN) = std::move(values);
   }
   ground.input_samples = ground.cost.cost.size();
