@@ -10,6 +10,7 @@ find_package(Threads REQUIRED)
 ridgeline_add_library(render SOURCES
   src/Canvas.cpp
   src/ColorMap.cpp
+  src/EdgeSmoothing.cpp
   src/Font.cpp
   src/FrameWriter.cpp
   src/GlContext.cpp

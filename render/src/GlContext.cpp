@@ -170,15 +170,22 @@ void GlContext::restore_background() {
   glBindFramebuffer(GL_FRAMEBUFFER, draw_fbo_);
 }
 
-void GlContext::read_rgb(terrain::Image& out) {
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, draw_fbo_);
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo_);
-  glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, resolve_fbo_);
+const std::vector<unsigned char>& GlContext::read_rgba() {
+  if (samples_ > 1) {
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, draw_fbo_);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo_);
+    glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  }
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, samples_ > 1 ? resolve_fbo_ : draw_fbo_);
   glPixelStorei(GL_PACK_ALIGNMENT, 4);
   rgba_.resize(static_cast<std::size_t>(width_) * height_ * 4);
   glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, rgba_.data());
   glBindFramebuffer(GL_FRAMEBUFFER, draw_fbo_);
+  return rgba_;
+}
+
+void GlContext::read_rgb(terrain::Image& out) {
+  read_rgba();
   if (out.width != width_ || out.height != height_ || out.channels != 3) {
     out = terrain::Image(width_, height_, 3);
   }

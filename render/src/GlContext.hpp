@@ -35,6 +35,8 @@ class GlContext {
   void restore_background();
   //! Resolves the multisampled image and reads it back as RGB, rows top-down.
   void read_rgb(terrain::Image& out);
+  //! The same as OpenGL's RGBA, rows bottom-up (valid until the next read).
+  const std::vector<unsigned char>& read_rgba();
   int width() const { return width_; }
   int height() const { return height_; }
   int samples() const { return samples_; }

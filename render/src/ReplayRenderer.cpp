@@ -7,6 +7,7 @@
 #include <fstream>
 #include <map>
 
+#include "EdgeSmoothing.hpp"
 #include "GlContext.hpp"
 #include "Shaders.hpp"
 #include "TerrainSurface.hpp"
@@ -679,11 +680,14 @@ struct ReplayRenderer::Impl {
     draw_solid(cylinder, vp, m, kObstacleColor.head<3>());
   }
 
+  // Alpha tells the edge smoothing (RenderParams::fxaa) what it may change: 1 what it smooths
+  // (everything in perspective, the solids top-down), 0.5 what it changes only next to that (the
+  // top view's crisp cells and the background), 0 nothing (overlays clear alpha where drawn).
   void begin_frame(bool perspective_camera) const {
     if (perspective_camera) {
       glClearColor(0.80F, 0.86F, 0.92F, 1.0F);
     } else {
-      glClearColor(0.97F, 0.97F, 0.96F, 1.0F);
+      glClearColor(0.97F, 0.97F, 0.96F, 0.5F);
     }
     glDepthMask(GL_TRUE);  // glClear honours the depth mask, which the overlays turn off
   }
@@ -707,6 +711,7 @@ struct ReplayRenderer::Impl {
     // Top-down, cells are drawn as the crisp squares they are; in perspective, smoothly.
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, crisp_cells ? GL_NEAREST : GL_LINEAR);
     glUniform1i(glGetUniformLocation(terrain_program, "u_texture"), 0);
+    glUniform1f(glGetUniformLocation(terrain_program, "u_edge_alpha"), crisp_cells ? 0.5F : 1.0F);
     glBindVertexArray(terrain_vao);
     // The terrain is the bulk of the fragments and has no edges worth smoothing but its outline:
     // its colour is shaded once per pixel (a fraction of multisampled shading). Without
@@ -755,13 +760,22 @@ struct ReplayRenderer::Impl {
 
   void begin_overlays() const {
     glEnable(GL_BLEND);
-    glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    // Alpha: cleared by coverage, so that the edge smoothing leaves the overlays alone.
+    glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE_MINUS_SRC_ALPHA);
     glDepthMask(GL_FALSE);
   }
 
   std::size_t plan_index_at(double t_s) const {
     const PlanRecord& plan = run.plan_at(t_s);
     return static_cast<std::size_t>(&plan - run.plans.data());
+  }
+
+  void read_image(terrain::Image& image) const {
+    if (params.fxaa) {
+      detail::smooth_edges(gl->read_rgba(), params.width_px, params.height_px, image);
+    } else {
+      gl->read_rgb(image);
+    }
   }
 
   void paste_legend(terrain::Image& image) const {
@@ -861,7 +875,7 @@ struct ReplayRenderer::Impl {
     draw_markers(dynamic_markers, vp, bias * 3);
 
     terrain::Image image;
-    gl->read_rgb(image);
+    read_image(image);
     paste_legend(image);
     if (cam.mode == CameraMode::kTop) {
       paste_scale_bar(image);
@@ -947,7 +961,7 @@ struct ReplayRenderer::Impl {
     draw_markers(dynamic_markers, vp, bias * 3);
 
     terrain::Image image;
-    gl->read_rgb(image);
+    read_image(image);
     paste_legend(image);
     if (cam.mode == CameraMode::kTop) {
       paste_scale_bar(image);
@@ -976,7 +990,8 @@ Expected<std::unique_ptr<ReplayRenderer>> ReplayRenderer::create(const RunData& 
   auto impl = std::make_unique<Impl>();
   impl->run = run;
   impl->params = params;
-  Expected<std::unique_ptr<GlContext>> gl = GlContext::create(params.width_px, params.height_px, params.msaa_samples);
+  Expected<std::unique_ptr<GlContext>> gl =
+      GlContext::create(params.width_px, params.height_px, params.fxaa ? 1 : params.msaa_samples);
   if (!gl) {
     return gl.error();
   }

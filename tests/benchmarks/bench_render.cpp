@@ -1,8 +1,13 @@
 // Replay rendering speed: a 300-frame replay of a 512x512 terrain at 1280x720, PNG writing
 // included, against peers in the same run: the full-resolution terrain mesh (no level of detail)
-// and writing each PNG on the rendering thread (no pipeline).
+// and writing each PNG on the rendering thread (no pipeline); anti-aliased by 4x MSAA, by nothing
+// and by the FXAA-like post pass.
 //
 //   bench_render [--frames N] [--cells N] [--cameras top,orbit,chase] [--keep DIR]
+//
+// --keep DIR keeps the run and, to compare the images of the rows, the middle frame of each row as
+// DIR/<camera>_<row>.png (row: full, lod_inline, lod, lod_no_msaa, lod_fxaa).
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -27,6 +32,7 @@ struct Case {
   bool lod;
   bool pipeline;
   int msaa{4};
+  bool fxaa{false};
 };
 
 struct Result {
@@ -35,10 +41,12 @@ struct Result {
   double render_ms{0.0};  //!< rendering thread time per frame, waiting for the writer included
 };
 
-Result run_case(const rr::RunData& run, const Case& c, int frames, const std::string& out_dir) {
+Result run_case(const rr::RunData& run, const Case& c, int frames, const std::string& out_dir,
+                const std::string& keep_middle) {
   rr::RenderParams params;
   params.level_of_detail = c.lod;
   params.msaa_samples = c.msaa;
+  params.fxaa = c.fxaa;
   auto renderer = rr::ReplayRenderer::create(run, params);
   if (!renderer) {
     std::fprintf(stderr, "bench_render: %s\n", renderer.error().message.c_str());
@@ -70,6 +78,11 @@ Result run_case(const rr::RunData& run, const Case& c, int frames, const std::st
     }
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!keep_middle.empty()) {
+    char name[32];
+    std::snprintf(name, sizeof name, "/frame_%06d.png", frames / 2);
+    std::filesystem::copy_file(out_dir + name, keep_middle, std::filesystem::copy_options::overwrite_existing);
+  }
   result.fps = frames / seconds;
   result.render_ms = 1000.0 * seconds / frames;
   return result;
@@ -133,10 +146,14 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "bench_render: unknown camera '%s'\n", name.c_str());
       return 2;
     }
-    const Result peer = run_case(*run, {mode, false, true}, frames, base + "/frames");
-    const Result sequential = run_case(*run, {mode, true, false}, frames, base + "/frames");
-    const Result best = run_case(*run, {mode, true, true}, frames, base + "/frames");
-    const Result no_msaa = run_case(*run, {mode, true, true, 1}, frames, base + "/frames");
+    const auto measure = [&](const Case& c, const char* row) {
+      return run_case(*run, c, frames, base + "/frames", keep.empty() ? "" : base + "/" + name + "_" + row + ".png");
+    };
+    const Result peer = measure({mode, false, true}, "full");
+    const Result sequential = measure({mode, true, false}, "lod_inline");
+    const Result best = measure({mode, true, true}, "lod");
+    const Result no_msaa = measure({mode, true, true, 1}, "lod_no_msaa");
+    const Result fxaa = measure({mode, true, true, 1, true}, "lod_fxaa");
     const auto row = [&](const char* mesh, const char* png, const Result& r) {
       std::printf("%-7s %-12s %10zu %-10s %8.1f %10.1f %8.2fx\n", name.c_str(), mesh, r.triangles, png, r.fps,
                   r.render_ms, r.fps / peer.fps);
@@ -145,9 +162,11 @@ int main(int argc, char** argv) {
     row("LOD", "inline", sequential);
     row("LOD", "pipelined", best);
     row("LOD no MSAA", "pipelined", no_msaa);
-    below_target = below_target || best.fps < 10.0;
+    row("LOD FXAA", "pipelined", fxaa);
+    below_target = below_target || std::max(best.fps, fxaa.fps) < 30.0;
   }
-  std::printf("\ntarget: >= 10 fps with LOD and the pipeline: %s\n", below_target ? "NOT MET for some camera" : "met");
+  std::printf("\ntarget: >= 30 fps anti-aliased (LOD, pipeline, 4x MSAA or FXAA): %s\n",
+              below_target ? "NOT MET for some camera" : "met");
   if (keep.empty()) {
     std::filesystem::remove_all(base);
   }

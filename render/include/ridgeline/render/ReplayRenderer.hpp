@@ -40,6 +40,11 @@ struct RenderParams {
   int height_px{720};
   //! Multisample anti-aliasing samples: 1 (off), 2 or 4 (llvmpipe's maximum).
   int msaa_samples{4};
+  //! Anti-alias by smoothing edges in the read-back frame, in the manner of FXAA, instead of
+  //! multisampling (msaa_samples is then ignored): the solids (vehicle, obstacles, skirt) and, in
+  //! perspective, the terrain's outline; about as smooth as 4x MSAA and much cheaper on llvmpipe.
+  //! Lines and markers are anti-aliased by their shaders either way and left alone.
+  bool fxaa{false};
   //! A run without elevation shows kClass for kElevation and kSlope.
   ColorLayer layer{ColorLayer::kElevation};
   ColorMap colormap{ColorMap::kViridis};
