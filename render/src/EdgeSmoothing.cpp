@@ -22,8 +22,7 @@ struct Frame {
     return luma[static_cast<std::size_t>(std::clamp(y, 0, height - 1)) * width + std::clamp(x, 0, width - 1)];
   }
   std::uint8_t alpha(int x, int y) const {
-    return rgba[(static_cast<std::size_t>(std::clamp(y, 0, height - 1)) * width + std::clamp(x, 0, width - 1)) * 4 +
-                3];
+    return rgba[(static_cast<std::size_t>(std::clamp(y, 0, height - 1)) * width + std::clamp(x, 0, width - 1)) * 4 + 3];
   }
   const std::uint8_t* px(int x, int y) const {
     return &rgba[(static_cast<std::size_t>(std::clamp(y, 0, height - 1)) * width + std::clamp(x, 0, width - 1)) * 4];

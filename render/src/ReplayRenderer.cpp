@@ -215,7 +215,7 @@ struct ReplayRenderer::Impl {
   GLuint terrain_vbo{0};
   GLuint terrain_ibo{0};
   GLuint terrain_texture{0};
-  GLsizei terrain_index_count{0};
+  std::vector<detail::TerrainSurface::Chunk> terrain_chunks;
   std::vector<Buffer> vehicle_parts;
   Buffer cylinder;
   Buffer skirt;
@@ -485,7 +485,7 @@ struct ReplayRenderer::Impl {
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, terrain_ibo);
     glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(std::uint32_t)),
                  indices.data(), GL_STATIC_DRAW);
-    terrain_index_count = static_cast<GLsizei>(indices.size());
+    terrain_chunks = surface->chunks(offset);
     GLint max_texture = 0;
     glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_texture);
     if (g.width > max_texture || g.height > max_texture) {
@@ -692,6 +692,41 @@ struct ReplayRenderer::Impl {
     glDepthMask(GL_TRUE);  // glClear honours the depth mask, which the overlays turn off
   }
 
+  struct VisibleChunks {
+    std::vector<GLsizei> counts;
+    std::vector<const void*> offsets;  //!< into the index buffer [bytes]
+  };
+
+  // The terrain chunks whose bounding boxes the camera may see, nearest first (depth-tested
+  // fragments behind drawn ground are not shaded, so near-to-far saves shading on hills).
+  VisibleChunks visible_chunks(const Eigen::Matrix4d& vp) const {
+    std::vector<std::pair<double, const detail::TerrainSurface::Chunk*>> order;
+    for (const detail::TerrainSurface::Chunk& c : terrain_chunks) {
+      int outside[6] = {0, 0, 0, 0, 0, 0};
+      for (int corner = 0; corner < 8; ++corner) {
+        const Eigen::Vector4d p =
+            vp * Eigen::Vector4d((corner & 1) ? c.hi.x() : c.lo.x(), (corner & 2) ? c.hi.y() : c.lo.y(),
+                                 (corner & 4) ? c.hi.z() : c.lo.z(), 1.0);
+        for (int axis = 0; axis < 3; ++axis) {
+          outside[2 * axis] += p[axis] < -p.w() ? 1 : 0;
+          outside[2 * axis + 1] += p[axis] > p.w() ? 1 : 0;
+        }
+      }
+      if (std::find(std::begin(outside), std::end(outside), 8) == std::end(outside)) {
+        const Eigen::Vector3f centre = 0.5F * (c.lo + c.hi);
+        order.emplace_back((vp.row(3) * Eigen::Vector4d(centre.x(), centre.y(), centre.z(), 1.0))(0), &c);
+      }
+    }
+    std::sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    VisibleChunks out;
+    for (const auto& [depth, c] : order) {
+      out.counts.push_back(static_cast<GLsizei>(c->index_count));
+      out.offsets.push_back(
+          reinterpret_cast<const void*>(static_cast<std::uintptr_t>(c->first_index) * sizeof(std::uint32_t)));
+    }
+    return out;
+  }
+
   void draw_terrain(const Eigen::Matrix4d& vp, bool crisp_cells) const {
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LEQUAL);
@@ -713,18 +748,23 @@ struct ReplayRenderer::Impl {
     glUniform1i(glGetUniformLocation(terrain_program, "u_texture"), 0);
     glUniform1f(glGetUniformLocation(terrain_program, "u_edge_alpha"), crisp_cells ? 0.5F : 1.0F);
     glBindVertexArray(terrain_vao);
+    const VisibleChunks visible = visible_chunks(vp);
+    const auto draw = [&] {
+      glMultiDrawElements(GL_TRIANGLES, visible.counts.data(), GL_UNSIGNED_INT, visible.offsets.data(),
+                          static_cast<GLsizei>(visible.counts.size()));
+    };
     // The terrain is the bulk of the fragments and has no edges worth smoothing but its outline:
     // its colour is shaded once per pixel (a fraction of multisampled shading). Without
     // multisampling llvmpipe leaves the other samples' depth untouched, so a depth-only
     // multisampled pass follows; the solids drawn later are then hidden by hills correctly.
     glDisable(GL_MULTISAMPLE);
-    glDrawElements(GL_TRIANGLES, terrain_index_count, GL_UNSIGNED_INT, nullptr);
+    draw();
     glEnable(GL_MULTISAMPLE);
     if (gl->samples() > 1) {
       glUseProgram(depth_program);
       set_mvp(depth_program, vp);
       glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-      glDrawElements(GL_TRIANGLES, terrain_index_count, GL_UNSIGNED_INT, nullptr);
+      draw();
       glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     }
   }

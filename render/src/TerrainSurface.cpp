@@ -118,13 +118,48 @@ std::vector<float> TerrainSurface::vertices(const Eigen::Vector2d& offset) const
 std::vector<std::uint32_t> TerrainSurface::indices() const {
   std::vector<std::uint32_t> out;
   out.reserve(triangle_count() * 3);
-  for (int j = 0; j + 1 < ny_; ++j) {
-    for (int i = 0; i + 1 < nx_; ++i) {
-      const auto a = static_cast<std::uint32_t>(j * nx_ + i);
-      const std::uint32_t b = a + 1;
-      const auto c = static_cast<std::uint32_t>(a + nx_ + 1);
-      const auto d = static_cast<std::uint32_t>(a + nx_);
-      out.insert(out.end(), {a, b, c, a, c, d});
+  for (int cj = 0; cj + 1 < ny_; cj += kChunkQuads) {
+    for (int ci = 0; ci + 1 < nx_; ci += kChunkQuads) {
+      for (int j = cj; j + 1 < std::min(ny_, cj + kChunkQuads + 1); ++j) {
+        for (int i = ci; i + 1 < std::min(nx_, ci + kChunkQuads + 1); ++i) {
+          const auto a = static_cast<std::uint32_t>(j * nx_ + i);
+          const std::uint32_t b = a + 1;
+          const auto c = static_cast<std::uint32_t>(a + nx_ + 1);
+          const auto d = static_cast<std::uint32_t>(a + nx_);
+          out.insert(out.end(), {a, b, c, a, c, d});
+        }
+      }
+    }
+  }
+  return out;
+}
+
+std::vector<TerrainSurface::Chunk> TerrainSurface::chunks(const Eigen::Vector2d& offset) const {
+  std::vector<Chunk> out;
+  std::uint32_t first = 0;
+  for (int cj = 0; cj + 1 < ny_; cj += kChunkQuads) {
+    for (int ci = 0; ci + 1 < nx_; ci += kChunkQuads) {
+      const int i1 = std::min(nx_ - 1, ci + kChunkQuads);
+      const int j1 = std::min(ny_ - 1, cj + kChunkQuads);
+      Chunk c;
+      c.first_index = first;
+      c.index_count = static_cast<std::uint32_t>(6 * (i1 - ci) * (j1 - cj));
+      first += c.index_count;
+      const terrain::Position p0 = geometry_.center(terrain::Index(vx_[ci], vy_[cj]));
+      const terrain::Position p1 = geometry_.center(terrain::Index(vx_[i1], vy_[j1]));
+      float z_lo = std::numeric_limits<float>::max();
+      float z_hi = std::numeric_limits<float>::lowest();
+      for (int j = cj; j <= j1; ++j) {
+        for (int i = ci; i <= i1; ++i) {
+          z_lo = std::min(z_lo, lod_z_[static_cast<std::size_t>(j) * nx_ + i]);
+          z_hi = std::max(z_hi, lod_z_[static_cast<std::size_t>(j) * nx_ + i]);
+        }
+      }
+      c.lo = Eigen::Vector3f(static_cast<float>(std::min(p0.x(), p1.x()) - offset.x()),
+                             static_cast<float>(std::min(p0.y(), p1.y()) - offset.y()), z_lo);
+      c.hi = Eigen::Vector3f(static_cast<float>(std::max(p0.x(), p1.x()) - offset.x()),
+                             static_cast<float>(std::max(p0.y(), p1.y()) - offset.y()), z_hi);
+      out.push_back(c);
     }
   }
   return out;

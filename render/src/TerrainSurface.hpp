@@ -29,10 +29,22 @@ class TerrainSurface {
   double ground_z(double x_m, double y_m) const;
   //! Interleaved x, y, z of the LOD vertices, relative to `offset` (x, y) [m].
   std::vector<float> vertices(const Eigen::Vector2d& offset) const;
+  //! A square block of the mesh's quads: its range in indices() and its bounding box (relative to
+  //! the offset of vertices()), for drawing only the blocks in view, nearest first.
+  struct Chunk {
+    std::uint32_t first_index{0};
+    std::uint32_t index_count{0};
+    Eigen::Vector3f lo;
+    Eigen::Vector3f hi;
+  };
+  //! Triangles of the mesh, chunk after chunk (chunks() in order).
   std::vector<std::uint32_t> indices() const;
+  std::vector<Chunk> chunks(const Eigen::Vector2d& offset) const;
   //! The walls under the mesh's border down to `base_z` (interleaved position + outward normal,
   //! triangles), so that perspective views show the terrain as a solid block.
   std::vector<float> skirt(const Eigen::Vector2d& offset, double base_z) const;
+  //! Quads along a chunk's edge.
+  static constexpr int kChunkQuads = 16;
   std::size_t triangle_count() const { return 2 * static_cast<std::size_t>(nx_ - 1) * (ny_ - 1); }
   int stride() const { return stride_; }
   double z_min() const { return z_min_; }
