@@ -8,18 +8,20 @@ namespace {
 
 // Steps of the search for an edge's ends, in pixels (FXAA's quality preset, rounded to pixels).
 constexpr int kSearchSteps[] = {1, 1, 2, 2, 2, 2, 4, 8};
-constexpr float kEdgeThresholdMin = 0.0312F;
-constexpr float kEdgeThreshold = 0.125F;
+// Luma contrast that makes an edge: at least 1/32, and 1/8 of the brightest neighbour [luma 0..255].
+constexpr int kEdgeThresholdMin = 8;
+constexpr int kEdgeThresholdShift = 3;
 constexpr float kSubpixel = 0.75F;
 
 struct Frame {
   const std::vector<std::uint8_t>& rgba;
   int width;
   int height;
-  std::vector<float> luma;  //!< perceptual (square root of the weighted sum), rows bottom-up
+  std::vector<std::uint8_t> luma;  //!< of the (gamma-encoded) colour, rows bottom-up
 
   float l(int x, int y) const {
-    return luma[static_cast<std::size_t>(std::clamp(y, 0, height - 1)) * width + std::clamp(x, 0, width - 1)];
+    return (1.0F / 255.0F) *
+           luma[static_cast<std::size_t>(std::clamp(y, 0, height - 1)) * width + std::clamp(x, 0, width - 1)];
   }
   std::uint8_t alpha(int x, int y) const {
     return rgba[(static_cast<std::size_t>(std::clamp(y, 0, height - 1)) * width + std::clamp(x, 0, width - 1)) * 4 + 3];
@@ -44,18 +46,17 @@ bool smoothable(const Frame& f, int x, int y) {
   return surface;
 }
 
-// The pixel (x, y) smoothed into dst (RGB); false when it is no edge pixel.
+// The edge pixel (x, y) smoothed into dst (RGB); false when it is not to be changed.
 bool smooth_pixel(const Frame& f, int x, int y, std::uint8_t* dst) {
+  if (!smoothable(f, x, y)) {
+    return false;
+  }
   const float lm = f.l(x, y);
   const float ln = f.l(x, y + 1);
   const float ls = f.l(x, y - 1);
   const float le = f.l(x + 1, y);
   const float lw = f.l(x - 1, y);
-  const float hi = std::max({lm, ln, ls, le, lw});
-  const float range = hi - std::min({lm, ln, ls, le, lw});
-  if (range < std::max(kEdgeThresholdMin, kEdgeThreshold * hi) || !smoothable(f, x, y)) {
-    return false;
-  }
+  const float range = std::max({lm, ln, ls, le, lw}) - std::min({lm, ln, ls, le, lw});
   const float lne = f.l(x + 1, y + 1);
   const float lnw = f.l(x - 1, y + 1);
   const float lse = f.l(x + 1, y - 1);
@@ -119,15 +120,26 @@ void smooth_edges(const std::vector<std::uint8_t>& rgba, int width, int height, 
   if (out.width != width || out.height != height || out.channels != 3) {
     out = terrain::Image(width, height, 3);
   }
-  Frame f{rgba, width, height, std::vector<float>(static_cast<std::size_t>(width) * height)};
+  Frame f{rgba, width, height, std::vector<std::uint8_t>(static_cast<std::size_t>(width) * height)};
   for (std::size_t i = 0; i < f.luma.size(); ++i) {
     const std::uint8_t* p = &rgba[i * 4];
-    f.luma[i] = std::sqrt((0.299F * p[0] + 0.587F * p[1] + 0.114F * p[2]) * (1.0F / 255.0F));
+    f.luma[i] = static_cast<std::uint8_t>((77 * p[0] + 150 * p[1] + 29 * p[2]) >> 8);
   }
   for (int y = 0; y < height; ++y) {
     std::uint8_t* dst = out.at(0, height - 1 - y);  // OpenGL's rows come bottom-up
+    const std::uint8_t* row = &f.luma[static_cast<std::size_t>(y) * width];
+    const std::uint8_t* up = &f.luma[static_cast<std::size_t>(std::min(y + 1, height - 1)) * width];
+    const std::uint8_t* down = &f.luma[static_cast<std::size_t>(std::max(y - 1, 0)) * width];
     for (int x = 0; x < width; ++x, dst += 3) {
-      if (!smooth_pixel(f, x, y, dst)) {
+      // The contrast test first, in integers: most pixels end here.
+      const int lm = row[x];
+      const int ln = up[x];
+      const int ls = down[x];
+      const int le = row[std::min(x + 1, width - 1)];
+      const int lw = row[std::max(x - 1, 0)];
+      const int hi = std::max({lm, ln, ls, le, lw});
+      const bool edge = hi - std::min({lm, ln, ls, le, lw}) >= std::max(kEdgeThresholdMin, hi >> kEdgeThresholdShift);
+      if (!edge || !smooth_pixel(f, x, y, dst)) {
         const std::uint8_t* p = f.px(x, y);
         dst[0] = p[0];
         dst[1] = p[1];

@@ -14,11 +14,13 @@ void main() {
   v_uv = (a_position.xy - u_uv_origin) * u_uv_scale;
   gl_Position = u_mvp * vec4(a_position, 1.0);
 })";
+// Alpha: what the edge smoothing may change (see begin_frame in ReplayRenderer.cpp).
 inline constexpr const char* kTerrainFragment = R"(#version 330 core
 in vec2 v_uv;
 uniform sampler2D u_texture;
+uniform float u_edge_alpha;
 out vec4 o_color;
-void main() { o_color = vec4(texture(u_texture, v_uv).rgb, 1.0); })";
+void main() { o_color = vec4(texture(u_texture, v_uv).rgb, u_edge_alpha); })";
 
 // Depth only (the terrain's multisampled depth, see draw_terrain).
 inline constexpr const char* kDepthVertex = R"(#version 330 core

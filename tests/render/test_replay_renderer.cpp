@@ -373,6 +373,116 @@ TEST(ReplayRenderer, TopViewMatchesTheGoldenImage) {
   EXPECT_LT(static_cast<double>(far_off) / (image.width * image.height), 0.005) << "pixels far from the golden image";
 }
 
+// RenderParams::fxaa against no anti-aliasing and 4x MSAA, frames of the same step and camera.
+// The edge smoothing is new with issue 13; the default (4x MSAA) images, golden one included, are
+// unchanged by it.
+struct AntiAliasedFrames {
+  terrain::Image aliased;
+  terrain::Image fxaa;
+  terrain::Image msaa4;
+};
+
+RenderParams sized(int width_px, int height_px) {
+  RenderParams params;
+  params.width_px = width_px;
+  params.height_px = height_px;
+  return params;
+}
+
+AntiAliasedFrames render_three_ways(const RunData& run, RenderParams params, std::size_t step,
+                                    const CameraParams& cam) {
+  AntiAliasedFrames out;
+  params.msaa_samples = 1;
+  out.aliased = *make_renderer(run, params)->render_frame(step, cam);
+  params.fxaa = true;
+  out.fxaa = *make_renderer(run, params)->render_frame(step, cam);
+  params.fxaa = false;
+  params.msaa_samples = 4;
+  out.msaa4 = *make_renderer(run, params)->render_frame(step, cam);
+  if (std::getenv("RIDGELINE_KEEP_IMAGES") != nullptr) {  // to look at them: /tmp/<camera>_<aa>.png
+    const std::string stem = std::string("/tmp/") + to_string(cam.mode);
+    terrain::write_png(stem + "_aliased.png", out.aliased);
+    terrain::write_png(stem + "_fxaa.png", out.fxaa);
+    terrain::write_png(stem + "_msaa4.png", out.msaa4);
+  }
+  return out;
+}
+
+int channel_difference(const terrain::Image& a, const terrain::Image& b, int x, int y) {
+  int d = 0;
+  for (int c = 0; c < 3; ++c) {
+    d += std::abs(int{a.at(x, y)[c]} - int{b.at(x, y)[c]});
+  }
+  return d;
+}
+
+// Top-down, the edge smoothing changes the solids' outlines only: the crisp cells, the lines and
+// the markers are the aliased frame's, pixel for pixel, away from the vehicle and the obstacles.
+TEST(ReplayRenderer, FxaaTopViewSmoothsOnlyTheSolids) {
+  const Scene scene = make_scene("render_fxaa_top", small_spec());
+  const RenderParams params = sized(640, 480);
+  const std::size_t step = 40;
+  const CameraParams top;
+  const AntiAliasedFrames f = render_three_ways(scene.run, params, step, top);
+  auto r = make_renderer(scene.run, params);
+  ASSERT_TRUE(r);
+  std::vector<Eigen::Vector2d> solids;  // pixel centres and radii of the vehicle and obstacles
+  std::vector<double> radii;
+  const Eigen::Vector3d v = scene.written.trajectory[step];
+  const auto px_per_m = [&](const Eigen::Vector2d& p) {
+    const Eigen::Vector3d a(p.x(), p.y(), r->ground_z(p.x(), p.y()));
+    return (project(*r, step, top, a + Eigen::Vector3d(1.0, 0.0, 0.0), params) - project(*r, step, top, a, params))
+        .norm();
+  };
+  solids.push_back(project(*r, step, top, {v.x(), v.y(), r->ground_z(v.x(), v.y())}, params));
+  radii.push_back(px_per_m(v.head<2>()) * 0.6 * (scene.run.vehicle.length_m + scene.run.vehicle.width_m) + 3.0);
+  for (const ObstacleSample& o : scene.run.obstacles[step]) {
+    solids.push_back(project(*r, step, top, {o.x_m, o.y_m, r->ground_z(o.x_m, o.y_m)}, params));
+    radii.push_back(px_per_m({o.x_m, o.y_m}) * o.radius_m * 1.5 + 3.0);
+  }
+  int changed_near = 0;
+  int changed_far = 0;
+  for (int y = 0; y < params.height_px; ++y) {
+    for (int x = 0; x < params.width_px; ++x) {
+      if (channel_difference(f.fxaa, f.aliased, x, y) == 0) {
+        continue;
+      }
+      bool near = false;
+      for (std::size_t i = 0; i < solids.size(); ++i) {
+        near = near || (Eigen::Vector2d(x + 0.5, y + 0.5) - solids[i]).norm() < radii[i];
+      }
+      ++(near ? changed_near : changed_far);
+    }
+  }
+  EXPECT_GT(changed_near, 20) << "the solids' outlines are not smoothed";
+  EXPECT_EQ(changed_far, 0) << "pixels changed away from the solids (crisp cells, lines or markers)";
+}
+
+// In the chase view the vehicle's outline is close to 4x MSAA's: nearer to it than the aliased one.
+TEST(ReplayRenderer, FxaaChaseViewIsCloseToMsaa) {
+  const Scene scene = make_scene("render_fxaa_chase", small_spec());
+  const RenderParams params = sized(480, 360);
+  const std::size_t step = 70;
+  CameraParams chase;
+  chase.mode = CameraMode::kChase;
+  const AntiAliasedFrames f = render_three_ways(scene.run, params, step, chase);
+  long aliased_to_msaa = 0;
+  long fxaa_to_msaa = 0;
+  int edge_pixels = 0;
+  for (int y = 1; y + 1 < params.height_px; ++y) {
+    for (int x = 1; x + 1 < params.width_px; ++x) {
+      const int d = channel_difference(f.aliased, f.msaa4, x, y);
+      if (d > 0) {  // where multisampling made a difference: the solids' edges
+        aliased_to_msaa += d;
+        fxaa_to_msaa += channel_difference(f.fxaa, f.msaa4, x, y);
+        ++edge_pixels;
+      }
+    }
+  }
+  ASSERT_GT(edge_pixels, 100);
+  EXPECT_LT(fxaa_to_msaa, 0.75 * aliased_to_msaa) << "over " << edge_pixels << " pixels that 4x MSAA changes";
+}
+
 TEST(FrameWriter, WritesEveryFrameAndReportsTheFirstError) {
   const std::string dir = fresh_dir("frame_writer");
   std::filesystem::create_directories(dir);
