@@ -19,10 +19,10 @@ struct Frame {
   int height;
   std::vector<std::uint8_t> luma;  //!< of the (gamma-encoded) colour, rows bottom-up
 
-  float l(int x, int y) const {
-    return (1.0F / 255.0F) *
-           luma[static_cast<std::size_t>(std::clamp(y, 0, height - 1)) * width + std::clamp(x, 0, width - 1)];
+  int luma8(int x, int y) const {
+    return luma[static_cast<std::size_t>(std::clamp(y, 0, height - 1)) * width + std::clamp(x, 0, width - 1)];
   }
+  float l(int x, int y) const { return (1.0F / 255.0F) * static_cast<float>(luma8(x, y)); }
   std::uint8_t alpha(int x, int y) const {
     return rgba[(static_cast<std::size_t>(std::clamp(y, 0, height - 1)) * width + std::clamp(x, 0, width - 1)) * 4 + 3];
   }
@@ -30,6 +30,9 @@ struct Frame {
     return &rgba[(static_cast<std::size_t>(std::clamp(y, 0, height - 1)) * width + std::clamp(x, 0, width - 1)) * 4];
   }
 };
+
+// Whether the luma range around a pixel (itself and its 4 neighbours) makes an edge.
+bool contrast_edge(int hi, int lo) { return hi - lo >= std::max(kEdgeThresholdMin, hi >> kEdgeThresholdShift); }
 
 // Whether the 3x3 neighbourhood has a surface to smooth and nothing anti-aliased already.
 bool smoothable(const Frame& f, int x, int y) {
@@ -46,7 +49,7 @@ bool smoothable(const Frame& f, int x, int y) {
   return surface;
 }
 
-// The edge pixel (x, y) smoothed into dst (RGB); false when it is not to be changed.
+// The pixel (x, y) smoothed into dst (RGB) if it is on an edge to smooth; false (dst untouched) if not.
 bool smooth_pixel(const Frame& f, int x, int y, std::uint8_t* dst) {
   if (!smoothable(f, x, y)) {
     return false;
@@ -57,6 +60,11 @@ bool smooth_pixel(const Frame& f, int x, int y, std::uint8_t* dst) {
   const float le = f.l(x + 1, y);
   const float lw = f.l(x - 1, y);
   const float range = std::max({lm, ln, ls, le, lw}) - std::min({lm, ln, ls, le, lw});
+  const std::initializer_list<int> cross = {f.luma8(x, y), f.luma8(x, y + 1), f.luma8(x, y - 1), f.luma8(x + 1, y),
+                                            f.luma8(x - 1, y)};
+  if (!contrast_edge(std::max(cross), std::min(cross))) {
+    return false;  // the border columns come here untested
+  }
   const float lne = f.l(x + 1, y + 1);
   const float lnw = f.l(x - 1, y + 1);
   const float lse = f.l(x + 1, y - 1);
@@ -125,25 +133,30 @@ void smooth_edges(const std::vector<std::uint8_t>& rgba, int width, int height, 
     const std::uint8_t* p = &rgba[i * 4];
     f.luma[i] = static_cast<std::uint8_t>((77 * p[0] + 150 * p[1] + 29 * p[2]) >> 8);
   }
+  // The plain copy first, then the edge pixels over it: these are a few per cent. The contrast
+  // test runs on whole rows of 8-bit luma (the compiler vectorises it).
+  std::vector<std::uint8_t> edge(static_cast<std::size_t>(width));
   for (int y = 0; y < height; ++y) {
     std::uint8_t* dst = out.at(0, height - 1 - y);  // OpenGL's rows come bottom-up
+    const std::uint8_t* src = &rgba[static_cast<std::size_t>(y) * width * 4];
+    for (int x = 0; x < width; ++x) {
+      dst[3 * x] = src[4 * x];
+      dst[3 * x + 1] = src[4 * x + 1];
+      dst[3 * x + 2] = src[4 * x + 2];
+    }
     const std::uint8_t* row = &f.luma[static_cast<std::size_t>(y) * width];
     const std::uint8_t* up = &f.luma[static_cast<std::size_t>(std::min(y + 1, height - 1)) * width];
     const std::uint8_t* down = &f.luma[static_cast<std::size_t>(std::max(y - 1, 0)) * width];
-    for (int x = 0; x < width; ++x, dst += 3) {
-      // The contrast test first, in integers: most pixels end here.
-      const int lm = row[x];
-      const int ln = up[x];
-      const int ls = down[x];
-      const int le = row[std::min(x + 1, width - 1)];
-      const int lw = row[std::max(x - 1, 0)];
-      const int hi = std::max({lm, ln, ls, le, lw});
-      const bool edge = hi - std::min({lm, ln, ls, le, lw}) >= std::max(kEdgeThresholdMin, hi >> kEdgeThresholdShift);
-      if (!edge || !smooth_pixel(f, x, y, dst)) {
-        const std::uint8_t* p = f.px(x, y);
-        dst[0] = p[0];
-        dst[1] = p[1];
-        dst[2] = p[2];
+    for (int x = 1; x + 1 < width; ++x) {
+      const int hi = std::max(std::max(std::max(row[x], up[x]), std::max(down[x], row[x + 1])), row[x - 1]);
+      const int lo = std::min(std::min(std::min(row[x], up[x]), std::min(down[x], row[x + 1])), row[x - 1]);
+      edge[x] = contrast_edge(hi, lo) ? 1 : 0;
+    }
+    edge[0] = 1;  // the border columns go through the full test
+    edge[static_cast<std::size_t>(width - 1)] = 1;
+    for (int x = 0; x < width; ++x) {
+      if (edge[static_cast<std::size_t>(x)] != 0) {
+        smooth_pixel(f, x, y, dst + 3 * x);
       }
     }
   }
