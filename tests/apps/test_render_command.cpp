@@ -48,7 +48,7 @@ TEST(RenderCommand, WritesNumberedFramesAndASummary) {
   spec.steps = 20;
   testing::write_synthetic_run(run_dir, spec);
   ASSERT_EQ(run_cli({"render", run_dir, "--out", out, "--every", "5", "--width", "160", "--height", "120", "--camera",
-                     "chase", "--layer", "slope"}),
+                     "chase", "--layer", "slope", "--fxaa"}),
             kExitOk);
   for (int i = 0; i < 4; ++i) {
     char name[32];
