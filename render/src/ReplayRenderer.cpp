@@ -684,6 +684,7 @@ struct ReplayRenderer::Impl {
   // (everything in perspective, the solids top-down), 0.5 what it changes only next to that (the
   // top view's crisp cells and the background), 0 nothing (overlays clear alpha where drawn).
   void begin_frame(bool perspective_camera) const {
+    glDisable(GL_BLEND);  // the overlays' blending, from the frame before, must not reach the solids' alpha
     if (perspective_camera) {
       glClearColor(0.80F, 0.86F, 0.92F, 1.0F);
     } else {

@@ -389,16 +389,22 @@ RenderParams sized(int width_px, int height_px) {
   return params;
 }
 
+// Each renders the step before first, as in a replay (static cameras then reuse the terrain).
 AntiAliasedFrames render_three_ways(const RunData& run, RenderParams params, std::size_t step,
                                     const CameraParams& cam) {
   AntiAliasedFrames out;
+  const auto second_frame = [&] {
+    auto r = make_renderer(run, params);
+    EXPECT_TRUE(r->render_frame(step - 1, cam));
+    return *r->render_frame(step, cam);
+  };
   params.msaa_samples = 1;
-  out.aliased = *make_renderer(run, params)->render_frame(step, cam);
+  out.aliased = second_frame();
   params.fxaa = true;
-  out.fxaa = *make_renderer(run, params)->render_frame(step, cam);
+  out.fxaa = second_frame();
   params.fxaa = false;
   params.msaa_samples = 4;
-  out.msaa4 = *make_renderer(run, params)->render_frame(step, cam);
+  out.msaa4 = second_frame();
   if (std::getenv("RIDGELINE_KEEP_IMAGES") != nullptr) {  // to look at them: /tmp/<camera>_<aa>.png
     const std::string stem = std::string("/tmp/") + to_string(cam.mode);
     terrain::write_png(stem + "_aliased.png", out.aliased);
