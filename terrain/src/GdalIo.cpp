@@ -406,8 +406,13 @@ Status write_geotiff(const std::string& path, const Raster& raster, double nodat
   }
   AtomicFile file(path);
   char** options = nullptr;
+  // Lossless and fast: DEFLATE at its fastest level with the floating-point predictor, in
+  // 256 x 256 tiles that GDAL compresses on every core (and readers can fetch a window of).
   options = CSLSetNameValue(options, "COMPRESS", "DEFLATE");
   options = CSLSetNameValue(options, "PREDICTOR", "3");
+  options = CSLSetNameValue(options, "ZLEVEL", "1");
+  options = CSLSetNameValue(options, "TILED", "YES");
+  options = CSLSetNameValue(options, "NUM_THREADS", "ALL_CPUS");
   GDALDatasetH ds = GDALCreate(driver, file.temp_path().c_str(), g.width, g.height, 1, GDT_Float32, options);
   CSLDestroy(options);
   if (ds == nullptr) {
