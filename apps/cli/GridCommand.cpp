@@ -377,13 +377,16 @@ int run_grid(const GridOptions& o) {
     unknown_cost += std::isnan(c) ? 1 : 0;
   }
   nlohmann::json timings = nlohmann::json::object();
+  nlohmann::json peak_rss = nlohmann::json::object();  // MiB at the end of each stage
   double total = write_s;
   for (const auto& t : map.timings) {
     timings[t.stage + "_s"] = t.seconds;
+    peak_rss[t.stage] = std::round(t.peak_rss_mib * 10.0) / 10.0;
     total += t.seconds;
   }
   timings["write_s"] = write_s;
   timings["total_s"] = total;
+  peak_rss["write"] = std::round(terrain::peak_rss_mib() * 10.0) / 10.0;
   nlohmann::json summary = {{"input", o.input},
                                   {"input_kind", map.input_kind},
                                   {"input_samples", map.input_samples},
@@ -420,7 +423,8 @@ int run_grid(const GridOptions& o) {
                                   {"vehicle", vehicle_json(params.vehicle)},
                                   {"format", o.format},
                                   {"files", files},
-                                  {"timings", timings}};
+                                  {"timings", timings},
+                                  {"peak_rss_mib", peak_rss}};
   summary.update(input_notes_json(notes, params));
   for (const std::string& w : notes.warnings) {
     summary["warnings"].push_back(w);
@@ -440,9 +444,9 @@ int run_grid(const GridOptions& o) {
   std::printf("cells       %zu known, %zu unknown (%zu filled), %zu lethal\n", known, g.cell_count() - known,
               map.filled_cells, lethal);
   for (const auto& t : map.timings) {
-    std::printf("time        %-9s %.3f s\n", t.stage.c_str(), t.seconds);
+    std::printf("time        %-9s %.3f s  (peak memory %.0f MiB)\n", t.stage.c_str(), t.seconds, t.peak_rss_mib);
   }
-  std::printf("time        %-9s %.3f s\n", "write", write_s);
+  std::printf("time        %-9s %.3f s  (peak memory %.0f MiB)\n", "write", write_s, terrain::peak_rss_mib());
   std::printf("wrote       %s/summary.json and %zu files\n", o.out.c_str(), files.size());
   return kExitOk;
 }

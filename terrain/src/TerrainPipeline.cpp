@@ -1,5 +1,7 @@
 #include "ridgeline/terrain/TerrainPipeline.hpp"
 
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -15,6 +17,8 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+StageTiming stage_done(const char* stage, Clock::time_point t0) { return {stage, seconds_since(t0), peak_rss_mib()}; }
 
 Error with_path(const std::string& path, const Error& e) {
   if (e.message.rfind(path, 0) == 0) {
@@ -82,14 +86,14 @@ Expected<LayeredGrid> filter_and_grid(const PointCloud& cloud, const PipelinePar
       return filtered.error();
     }
     stats = filtered->stats;
-    timings.push_back({"filter", seconds_since(t0)});
+    timings.push_back(stage_done("filter", t0));
     t0 = Clock::now();
     auto grid = grid_of_cloud(filtered->cloud, p);
-    timings.push_back({"grid", seconds_since(t0)});
+    timings.push_back(stage_done("grid", t0));
     return grid;
   }
   auto grid = grid_of_cloud(cloud, p);
-  timings.push_back({"grid", seconds_since(t0)});
+  timings.push_back(stage_done("grid", t0));
   return grid;
 }
 
@@ -191,6 +195,11 @@ std::vector<std::string> diagnose(const TerrainMap& map, const TraversabilityPar
 
 }  // namespace
 
+double peak_rss_mib() {
+  struct rusage usage {};
+  return ::getrusage(RUSAGE_SELF, &usage) == 0 ? static_cast<double>(usage.ru_maxrss) / 1024.0 : 0.0;
+}
+
 Expected<TerrainMap> finish_terrain_map(LayeredGrid grid, const PipelineParams& p, std::vector<StageTiming> timings) {
   if (Status s = validate(p.vehicle); !s) {
     return s.error();
@@ -223,14 +232,14 @@ Expected<TerrainMap> finish_terrain_map(LayeredGrid grid, const PipelineParams& 
     return filled.error();
   }
   map.filled_cells = *filled;
-  timings.push_back({"fill", seconds_since(t0)});
+  timings.push_back(stage_done("fill", t0));
   t0 = Clock::now();
   Expected<ResolutionReport> resolution = compute_features(grid, p.vehicle, p.progress);
   if (!resolution) {
     return resolution.error();
   }
   map.resolution = *resolution;
-  timings.push_back({"features", seconds_since(t0)});
+  timings.push_back(stage_done("features", t0));
   if (p.progress && !p.progress("features", 1.0)) {
     return Error{ErrorCode::kCancelled, "cancelled"};
   }
@@ -239,7 +248,7 @@ Expected<TerrainMap> finish_terrain_map(LayeredGrid grid, const PipelineParams& 
   if (!cost) {
     return cost.error();
   }
-  timings.push_back({"cost", seconds_since(t0)});
+  timings.push_back(stage_done("cost", t0));
   map.grid = std::move(grid);
   map.traversability = std::move(*cost);
   map.timings = std::move(timings);
@@ -294,7 +303,7 @@ Expected<TerrainMap> build_terrain_map(const std::string& path, const PipelinePa
         return with_path(path, s.error());
       }
       const double point_spacing_m = point_spacing_of(*cloud);
-      timings.push_back({"read", seconds_since(t0)});
+      timings.push_back(stage_done("read", t0));
       kind_name = "point cloud";
       samples = cloud->size();
       grid = filter_and_grid(*cloud, p, timings, filter_stats);
@@ -318,7 +327,7 @@ Expected<TerrainMap> build_terrain_map(const std::string& path, const PipelinePa
       if (!mesh) {
         return mesh.error();
       }
-      timings.push_back({"read", seconds_since(t0)});
+      timings.push_back(stage_done("read", t0));
       t0 = Clock::now();
       kind_name = "mesh";
       samples = mesh->vertices.size();
@@ -346,7 +355,7 @@ Expected<TerrainMap> build_terrain_map(const std::string& path, const PipelinePa
           samples += static_cast<std::size_t>(c);
         }
       }
-      timings.push_back({"read", seconds_since(t0)});
+      timings.push_back(stage_done("read", t0));
       t0 = Clock::now();
       break;
     }
@@ -361,7 +370,7 @@ Expected<TerrainMap> build_terrain_map(const std::string& path, const PipelinePa
       if (!raster) {
         return raster.error();
       }
-      timings.push_back({"read", seconds_since(t0)});
+      timings.push_back(stage_done("read", t0));
       t0 = Clock::now();
       kind_name = "raster";
       samples = raster->values.size();
@@ -375,7 +384,7 @@ Expected<TerrainMap> build_terrain_map(const std::string& path, const PipelinePa
   if (!grid) {
     return with_path(path, grid.error());
   }
-  timings.push_back({"grid", seconds_since(t0)});
+  timings.push_back(stage_done("grid", t0));
   auto map = finish_terrain_map(std::move(*grid), p, std::move(timings));
   if (!map) {
     return with_path(path, map.error());

@@ -60,6 +60,14 @@ TEST(TerrainCli, GenerateThenGridWritesLayersFiguresAndSummary) {
   EXPECT_EQ(cells["known"].get<std::size_t>() + cells["unknown"].get<std::size_t>(), cells["total"].get<std::size_t>());
   EXPECT_TRUE(j["timings"].contains("read_s") && j["timings"].contains("features_s") &&
               j["timings"].contains("cost_s"));
+  // The peak memory after each stage, in stage order: a peak never shrinks.
+  double peak = 0.0;
+  for (const char* stage : {"read", "grid", "fill", "features", "cost", "write"}) {
+    ASSERT_TRUE(j["peak_rss_mib"].contains(stage)) << stage;
+    EXPECT_GE(j["peak_rss_mib"][stage].get<double>(), peak) << stage;
+    peak = j["peak_rss_mib"][stage].get<double>();
+  }
+  EXPECT_GT(peak, 1.0);
   // The cost raster: lethal -1, costs in [0, 1], nodata for unknown; and plan can read the directory.
   auto cost = rt::read_geotiff(out + "/cost.tif");
   ASSERT_TRUE(cost) << cost.error().message;

@@ -64,11 +64,16 @@ struct PipelineParams {
 //! window costs its area, so larger ones are refused (kLimitExceeded naming the parameter).
 inline constexpr double kMaxWindowCells = 128.0;
 
-//! Wall-clock time of one pipeline stage [s].
+//! Wall-clock time of one pipeline stage [s] and the process's peak memory at its end.
 struct StageTiming {
   std::string stage;
   double seconds{0.0};
+  //! The process's peak resident memory so far (getrusage ru_maxrss) when the stage ended [MiB].
+  double peak_rss_mib{0.0};
 };
+
+//! The process's peak resident memory so far [MiB] (0 when the system does not say).
+double peak_rss_mib();
 
 //! The pipeline's result: the layers, the cost grid and distance field, and what it took.
 struct TerrainMap {
