@@ -26,6 +26,7 @@ struct RunCliOptions {
   bool no_report{false};
   std::vector<std::string> cameras;
   int every{0};
+  bool fxaa{false};
   InputLimits limits;
 };
 
@@ -68,6 +69,9 @@ int run_scene(pipeline::Scene scene, const RunCliOptions& o, bool render) {
       }
     }
   }
+  if (o.fxaa) {
+    scene.render.fxaa = true;
+  }
   if (o.every > 0) {
     scene.render.every = o.every;
   }
@@ -106,6 +110,7 @@ void add_render_options(CLI::App* sub, RunCliOptions& o) {
   sub->add_option("--camera", o.cameras, "Render these cameras instead of the scene's (top, orbit, chase, fixed)")
       ->check(CLI::IsMember(camera_names()));
   sub->add_option("--every", o.every, "Render every K-th step (overrides render.every)")->check(CLI::Range(1, 1000000));
+  sub->add_flag("--fxaa", o.fxaa, "Anti-alias by edge smoothing instead of multisampling (as render.fxaa: true)");
 }
 
 }  // namespace

@@ -104,6 +104,7 @@ render:
   height_px: 200
   layer: slope
   colormap: cividis
+  fxaa: true
   vehicle_model: ../models/car.obj
 )");
   auto s = pl::load_scene(path);
@@ -120,6 +121,7 @@ render:
   ASSERT_EQ(s->render.cameras.size(), 2U);  // duplicates dropped
   EXPECT_EQ(s->render.cameras[0], ridgeline::render::CameraMode::kChase);
   EXPECT_EQ(s->render.layer, ridgeline::render::ColorLayer::kSlope);
+  EXPECT_TRUE(s->render.fxaa);
   EXPECT_EQ(s->render.vehicle_model, (dir / "models/car.obj").lexically_normal().string());
 }
 
@@ -533,6 +535,11 @@ TEST(RunCommand, WritesTheRunDirectoryAndRefusesBadScenes) {
   std::string out;
   EXPECT_EQ(run_cli("run '" + scene + "' --out '" + (dir / "r").string() + "' --quiet", &out), 0) << out;
   EXPECT_TRUE(fs::exists(dir / "r" / "frames/top/frame_000000.png"));
+  // --fxaa renders with edge smoothing and says so in run.json's parameters.
+  EXPECT_EQ(run_cli("run '" + scene + "' --fxaa --out '" + (dir / "f").string() + "' --quiet", &out), 0) << out;
+  EXPECT_TRUE(fs::exists(dir / "f" / "frames/top/frame_000000.png"));
+  std::ifstream run_json(dir / "f" / "run.json");
+  EXPECT_TRUE(nlohmann::json::parse(run_json)["parameters"]["render"]["fxaa"].get<bool>());
   const std::string bad = dir.file("bad.yaml", "map: nowhere.yaml\nstart: [0, 0]\ngoal: [1, 1]\nspeed: 2\n");
   EXPECT_EQ(run_cli("run '" + bad + "' --out '" + (dir / "b").string() + "'", &out), 3) << out;
   EXPECT_NE(out.find("bad.yaml:4: unknown key `speed`"), std::string::npos) << out;

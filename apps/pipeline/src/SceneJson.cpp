@@ -139,6 +139,7 @@ nlohmann::json scene_parameters(const Scene& scene) {
                  {"width_px", r.width_px},
                  {"height_px", r.height_px},
                  {"msaa", r.msaa_samples},
+                 {"fxaa", r.fxaa},
                  {"layer", names::of(names::color_layers(), r.layer)},
                  {"colormap", names::of(names::color_maps(), r.colormap)},
                  {"z_scale", r.z_scale},

@@ -357,6 +357,7 @@ void parse_render(Section s, RenderSettings& r, const std::string& base_dir) {
   if (r.msaa_samples == 3) {
     s.fail(s.node()["msaa"], "`" + s.name("msaa") + "` must be 1, 2 or 4");
   }
+  s.boolean("fxaa", r.fxaa);
   s.choice("layer", r.layer, names::color_layers());
   s.choice("colormap", r.colormap, names::color_maps());
   s.positive("z_scale", r.z_scale);

@@ -769,6 +769,7 @@ Expected<RunOutcome> SceneRunner::run(const RunOptions& options) {
     params.width_px = rs.width_px;
     params.height_px = rs.height_px;
     params.msaa_samples = rs.msaa_samples;
+    params.fxaa = rs.fxaa;
     params.layer = rs.layer;
     params.colormap = rs.colormap;
     params.z_scale = rs.z_scale;

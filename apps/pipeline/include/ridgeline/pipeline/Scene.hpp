@@ -98,6 +98,8 @@ struct RenderSettings {
   int width_px{960};
   int height_px{540};
   int msaa_samples{4};
+  //! Anti-alias by edge smoothing instead of multisampling (render::RenderParams::fxaa).
+  bool fxaa{false};
   render::ColorLayer layer{render::ColorLayer::kElevation};
   render::ColorMap colormap{render::ColorMap::kViridis};
   double z_scale{1.0};
