@@ -535,6 +535,11 @@ TEST(RunCommand, WritesTheRunDirectoryAndRefusesBadScenes) {
   std::string out;
   EXPECT_EQ(run_cli("run '" + scene + "' --out '" + (dir / "r").string() + "' --quiet", &out), 0) << out;
   EXPECT_TRUE(fs::exists(dir / "r" / "frames/top/frame_000000.png"));
+  // The report names the run directory, not the staging folder it was written in.
+  std::ifstream report_html(dir / "r" / "report.html");
+  const std::string report((std::istreambuf_iterator<char>(report_html)), std::istreambuf_iterator<char>());
+  EXPECT_NE(report.find("run directory: r</p>"), std::string::npos);
+  EXPECT_EQ(report.find(".ridgeline-partial"), std::string::npos);
   // --fxaa renders with edge smoothing and says so in run.json's parameters.
   EXPECT_EQ(run_cli("run '" + scene + "' --fxaa --out '" + (dir / "f").string() + "' --quiet", &out), 0) << out;
   EXPECT_TRUE(fs::exists(dir / "f" / "frames/top/frame_000000.png"));

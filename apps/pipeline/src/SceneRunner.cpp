@@ -859,7 +859,9 @@ Expected<RunOutcome> SceneRunner::run(const RunOptions& options) {
   }
   if (options.report) {
     t0 = Clock::now();
-    if (Status s = report::write_run_report(stage.dir().string()); !s) {
+    report::ReportParams report_params;
+    report_params.run_dir_name = options.out_dir;  // not the staging folder it is written in
+    if (Status s = report::write_run_report(stage.dir().string(), report_params); !s) {
       return s.error();
     }
     outcome.files.push_back("report.html");

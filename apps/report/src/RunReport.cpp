@@ -620,7 +620,7 @@ std::string string_or(const Json& run, const char* key, const std::string& fallb
 }
 
 std::string header(const fs::path& dir, const Json& run, std::string& title) {
-  std::string dir_name = dir.filename().string();
+  std::string dir_name = dir.lexically_normal().filename().string();
   if (dir_name.empty() || dir_name == ".") {
     dir_name = fs::absolute(dir).lexically_normal().parent_path().filename().string();
   }
@@ -675,7 +675,7 @@ Expected<std::string> build_run_report(const std::string& run_dir, const ReportP
 
   Page page;
   std::string title;
-  page.body += header(dir, run, title);
+  page.body += header(params.run_dir_name.empty() ? dir : fs::path(params.run_dir_name), run, title);
   images_section(dir, run_files(dir, run), params, page);
   metrics_section(run, page);
   Expected<std::optional<Json>> events = read_events(dir);

@@ -17,6 +17,9 @@ struct ReportParams {
   //! Most rows of the events table (the rest are counted in a closing row) and most event markers
   //! in the profile plot [rows].
   std::size_t max_event_rows{500};
+  //! The run directory the header names; empty: run_dir. A run writes its report in a staging
+  //! folder before renaming it, and names the final directory here.
+  std::string run_dir_name;
 };
 
 /**
