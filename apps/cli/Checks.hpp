@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <map>
 #include <string>
 
 namespace ridgeline::cli {
@@ -39,6 +40,34 @@ inline CLI::Validator finite_number(NumberRange range = NumberRange::kAny) {
 inline CLI::Validator non_empty_path() {
   return CLI::Validator(
       [](std::string& text) -> std::string { return text.empty() ? "must not be empty" : std::string(); }, "PATH");
+}
+
+/**
+ * Makes `option` take one of the words of `names` (any case) and store its value, with the words
+ * in --help as `a|b|c` and the default `default_word`, instead of CLI11's enum mapping
+ * (`ENUM:value in {a->0,...} OR {0,...}`). A wrong word is a usage error listing the words.
+ */
+template <class E>
+CLI::Option* word_choice(CLI::Option* option, const std::map<std::string, E>& names, const std::string& default_word) {
+  std::string words;
+  for (const auto& entry : names) {
+    words += (words.empty() ? "" : "|") + entry.first;
+  }
+  // transform() puts a validator first: the word check below runs before the mapping.
+  const CLI::Validator known_word(
+      [names, words](std::string& text) -> std::string {
+        for (const auto& entry : names) {
+          if (CLI::detail::to_lower(entry.first) == CLI::detail::to_lower(text)) {
+            return {};
+          }
+        }
+        return "must be one of " + words + ", got '" + text + "'";
+      },
+      "");
+  return option->transform(CLI::CheckedTransformer(names, CLI::ignore_case).description(""))
+      ->transform(known_word)
+      ->type_name(words)
+      ->default_str(default_word);
 }
 
 }  // namespace ridgeline::cli

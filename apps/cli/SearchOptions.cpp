@@ -30,22 +30,17 @@ std::string algorithm_name(Algorithm a) {
 std::string heuristic_name(Heuristic h) { return h == Heuristic::kOctile ? "octile" : "euclidean"; }
 
 void add_search_options(CLI::App& sub, planning::SearchParams& p) {
-  sub.add_option("--algorithm", p.algorithm,
-                 "Evaluation function: astar (traditional, optimal), improved-heuristic, exp-weighted, "
-                 "improved-exp-weighted (Chen et al. 2025)")
-      ->transform(CLI::CheckedTransformer(algorithm_names(), CLI::ignore_case))
-      ->default_str("astar");
-  sub.add_option("--heuristic", p.heuristic, "Distance-to-goal term: euclidean (as the paper) or octile")
-      ->transform(CLI::CheckedTransformer(
-          std::map<std::string, Heuristic>{{"euclidean", Heuristic::kEuclidean}, {"octile", Heuristic::kOctile}},
-          CLI::ignore_case))
-      ->default_str("euclidean");
-  sub.add_option("--exp-weight", p.exp_weight,
-                 "Weight of the exponential variants: normalized exp(h/h_start) or literal exp(h)")
-      ->transform(CLI::CheckedTransformer(
-          std::map<std::string, ExpWeight>{{"normalized", ExpWeight::kNormalized}, {"literal", ExpWeight::kLiteral}},
-          CLI::ignore_case))
-      ->default_str("normalized");
+  word_choice(sub.add_option("--algorithm", p.algorithm,
+                              "Evaluation function: astar (traditional, optimal), improved-heuristic, exp-weighted, "
+                              "improved-exp-weighted (Chen et al. 2025)"),
+              algorithm_names(), "astar");
+  word_choice(sub.add_option("--heuristic", p.heuristic, "Distance-to-goal term: euclidean (as the paper) or octile"),
+              std::map<std::string, Heuristic>{{"euclidean", Heuristic::kEuclidean}, {"octile", Heuristic::kOctile}},
+              "euclidean");
+  word_choice(sub.add_option("--exp-weight", p.exp_weight,
+                             "Weight of the exponential variants: normalized exp(h/h_start) or literal exp(h)"),
+              std::map<std::string, ExpWeight>{{"normalized", ExpWeight::kNormalized}, {"literal", ExpWeight::kLiteral}},
+              "normalized");
   sub.add_option_function<int>(
          "--connectivity",
          [&p](int n) { p.connectivity = n == 4 ? planning::Connectivity::kFour : planning::Connectivity::kEight; },
@@ -56,12 +51,10 @@ void add_search_options(CLI::App& sub, planning::SearchParams& p) {
   sub.add_option("--cost-weight", p.cost_weight, "Weight w of the cell cost: a step costs length * (1 + w * cost)")
       ->check(finite_number(NumberRange::kNonNegative))
       ->capture_default_str();
-  sub.add_option("--unknown", p.unknown_policy, "Unknown cells are: lethal, free or cost (see --unknown-cost)")
-      ->transform(CLI::CheckedTransformer(std::map<std::string, UnknownPolicy>{{"lethal", UnknownPolicy::kLethal},
-                                                                               {"free", UnknownPolicy::kFree},
-                                                                               {"cost", UnknownPolicy::kCost}},
-                                          CLI::ignore_case))
-      ->default_str("lethal");
+  word_choice(sub.add_option("--unknown", p.unknown_policy, "Unknown cells are: lethal, free or cost (see --unknown-cost)"),
+              std::map<std::string, UnknownPolicy>{
+                  {"lethal", UnknownPolicy::kLethal}, {"free", UnknownPolicy::kFree}, {"cost", UnknownPolicy::kCost}},
+              "lethal");
   sub.add_option("--unknown-cost", p.unknown_cost, "Cost of unknown cells with --unknown cost")
       ->check(finite_number(NumberRange::kNonNegative))
       ->capture_default_str();

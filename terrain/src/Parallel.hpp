@@ -15,8 +15,9 @@ namespace ridgeline::terrain::detail {
  * Calls body(row, row + 1) for every row of [0, rows), the rows handed out one at a time to the
  * machine's cores (a thread for every 64 rows at most). The calling thread works too and, between
  * its rows, reports `progress(stage, done fraction)` every 1/256 of the rows or every second,
- * whichever comes first; false from it stops every thread after its current row, and then the
- * function returns false (some rows not computed). Each row must be independent of the others, so
+ * whichever comes first, and once more when no row is left to take; false from it stops every
+ * thread after its current row, and then the function returns false (some rows may not be
+ * computed). Each row must be independent of the others, so
  * the result does not depend on the order or the number of threads.
  */
 template <class Body>
@@ -35,6 +36,11 @@ bool parallel_rows(int rows, const ProgressCallback& progress, const char* stage
       }
       const int y = next.fetch_add(1, std::memory_order_relaxed);
       if (y >= rows) {
+        // The other threads may have taken every row: ask once more, so that a cancel is seen.
+        if (report && progress && reported < done.load() &&
+            !progress(stage, static_cast<double>(done.load()) / rows)) {
+          stop.store(true, std::memory_order_relaxed);
+        }
         return;
       }
       body(y, y + 1);

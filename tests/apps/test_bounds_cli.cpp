@@ -303,3 +303,19 @@ TEST_F(BoundsCli, TrajectoriesWithNonFinitePositionsAreBadInput) {
 }
 
 }  // namespace
+
+// --help shows the words an option takes and its default, not CLI11's enum mapping, and a wrong
+// word is a usage error that lists them.
+TEST_F(BoundsCli, ChoicesAreWordsInHelpAndErrors) {
+  auto r = run("plan --help");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("--algorithm astar|exp-weighted|improved-exp-weighted|improved-heuristic=astar"),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(r.output.find("->0"), std::string::npos) << r.output;
+  r = run(plan_args() + "--goal 10,10 --algorithm foo");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("must be one of astar|"), std::string::npos) << r.output;
+  r = run(plan_args() + "--goal 10,10 --algorithm IMPROVED-HEURISTIC");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+}
