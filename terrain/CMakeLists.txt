@@ -31,6 +31,7 @@ ridgeline_add_library(terrain SOURCES
   src/OccupancyMap.cpp
   src/OctreeGround.cpp
   src/PclIo.cpp
+  src/PlyBody.cpp
   src/PlyHeader.cpp
   src/PointCloud.cpp
   src/Rasterize.cpp

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <istream>
@@ -14,6 +16,7 @@
 
 #include "ridgeline/terrain/Expected.hpp"
 #include "ridgeline/terrain/Format.hpp"
+#include "ridgeline/terrain/PointCloud.hpp"
 #include "ridgeline/terrain/Progress.hpp"
 
 namespace ridgeline::terrain::detail {
@@ -60,6 +63,29 @@ inline Expected<std::vector<char>> read_whole_file(const std::string& path) {
   return data;
 }
 
+//! A property of a PLY element: `type` is the scalar type, or the item type of a list.
+struct PlyProperty {
+  std::string name;
+  std::string type;
+  bool list{false};
+  std::string count_type;  //!< the type of a list's length
+};
+
+//! An element of a PLY header, with its properties in the order of the records.
+struct PlyElement {
+  std::string name;
+  std::uint64_t count{0};
+  std::vector<PlyProperty> properties;
+};
+
+//! A PLY header as check_ply_header read it.
+struct PlyHeader {
+  std::string format;  //!< ascii, binary_little_endian or binary_big_endian
+  std::vector<PlyElement> elements;
+  bool has_obj_info{false};
+  std::uint64_t body_offset{0};  //!< the byte after the end_header line
+};
+
 /**
  * Checks a PLY header line by line before PCL or assimp parse the file (PCL allocates each
  * element before reading it; assimp 5.2 loops forever on some malformed headers, found by
@@ -67,9 +93,28 @@ inline Expected<std::vector<char>> read_whole_file(const std::string& path) {
  * binary_big_endian 1.0), then only comment, obj_info, element NAME COUNT, property TYPE NAME and
  * property list TYPE TYPE NAME lines up to end_header, with known types, every property after an
  * element, and at most max_vertices vertices (kLimitExceeded, Error::limit "max_points"). Errors
- * name the file and the line and say what was expected.
+ * name the file and the line and say what was expected. When `header` is given, it receives the
+ * header that passed.
  */
-Status check_ply_header(const std::string& path, std::size_t max_vertices);
+Status check_ply_header(const std::string& path, std::size_t max_vertices, PlyHeader* header = nullptr);
+
+/**
+ * Appends the point v (x, y, z in the map frame) to `cloud`. A point with a NaN or inf coordinate
+ * is dropped with skip_invalid, and a NaN one in an organised cloud (where NaN marks "no return");
+ * otherwise it is an Error naming point k.
+ */
+inline Status add_point(PointCloud& cloud, const double* v, std::uint64_t k, bool skip_invalid, bool organised,
+                        const std::string& path) {
+  if (!std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2])) {
+    const bool is_nan = std::isnan(v[0]) || std::isnan(v[1]) || std::isnan(v[2]);
+    if (skip_invalid || (organised && is_nan)) {
+      return {};
+    }
+    return parse_error(path, "point " + std::to_string(k) + " has a coordinate that is not finite (NaN or inf)");
+  }
+  cloud.add_map_point(Eigen::Vector3d(v[0], v[1], v[2]));
+  return {};
+}
 
 /**
  * Reads a text stream line by line with a bound on each line and on the whole input, so that a

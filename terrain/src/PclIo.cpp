@@ -9,12 +9,14 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "ChildProcess.hpp"
 #include "IoUtil.hpp"
+#include "PlyBody.hpp"
 #include "ridgeline/terrain/AtomicFile.hpp"
 #include "ridgeline/terrain/TerrainIo.hpp"
 
@@ -22,23 +24,6 @@ namespace ridgeline::terrain {
 namespace {
 
 void silence_pcl() { pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS); }
-
-// Appends the point v (x, y, z in the map frame) to `cloud`. A point with a NaN or inf coordinate
-// is dropped with skip_invalid, and a NaN one in an organised cloud (where NaN marks "no return");
-// otherwise it is an Error naming point k.
-Status add_point(PointCloud& cloud, const double* v, std::uint64_t k, bool skip_invalid, bool organised,
-                 const std::string& path) {
-  if (!std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2])) {
-    const bool is_nan = std::isnan(v[0]) || std::isnan(v[1]) || std::isnan(v[2]);
-    if (skip_invalid || (organised && is_nan)) {
-      return {};
-    }
-    return detail::parse_error(path,
-                               "point " + std::to_string(k) + " has a coordinate that is not finite (NaN or inf)");
-  }
-  cloud.add_map_point(Eigen::Vector3d(v[0], v[1], v[2]));
-  return {};
-}
 
 // The x, y, z fields of a PCL blob as a PointCloud; NaN/inf are errors unless skipped.
 Expected<PointCloud> from_blob(const std::string& path, const pcl::PCLPointCloud2& blob, const LoadOptions& options) {
@@ -92,7 +77,7 @@ Expected<PointCloud> from_blob(const std::string& path, const pcl::PCLPointCloud
         std::memcpy(&v[i], rec + fields[i]->offset, 8);
       }
     }
-    if (Status st = add_point(cloud, v, k, options.skip_invalid_points, organised, path); !st) {
+    if (Status st = detail::add_point(cloud, v, k, options.skip_invalid_points, organised, path); !st) {
       return st.error();
     }
   }
@@ -531,7 +516,7 @@ Expected<PointCloud> read_pcd(const std::string& path, const LoadOptions& option
   cloud.points.reserve(h.points);
   for (std::uint64_t k = 0; k < h.points; ++k) {
     const double* v = &xyz[3 * k];
-    if (Status st = add_point(cloud, v, k, options.skip_invalid_points, organised, path); !st) {
+    if (Status st = detail::add_point(cloud, v, k, options.skip_invalid_points, organised, path); !st) {
       return st.error();
     }
   }
@@ -582,17 +567,12 @@ void read_ply_in_child(const std::string& path, std::vector<char>& out) {
 
 }  // namespace
 
-Expected<PointCloud> read_ply_cloud(const std::string& path, const LoadOptions& options) {
-  silence_pcl();
-  if (!file_exists(path)) {
-    return detail::io_error(path, std::strerror(errno));
-  }
-  if (Status s = detail::check_ply_header(path, options.max_points); !s) {
-    return s.error();
-  }
-  // PCL's PLY reader runs in a child process, as assimp does (see read_mesh): the blob it reads
-  // comes back as u8 0, width, height, point_step, the fields (u32 count; name, offset, datatype,
-  // count each) and the data, or as u8 1 and an Error; from_blob then checks it here.
+namespace {
+
+// PCL's PLY reader runs in a child process, as assimp does (see read_mesh): the blob it reads
+// comes back as u8 0, width, height, point_step, the fields (u32 count; name, offset, datatype,
+// count each) and the data, or as u8 1 and an Error; from_blob then checks it here.
+Expected<PointCloud> read_ply_with_pcl(const std::string& path, const LoadOptions& options) {
   detail::ChildLimits limits;
   limits.timeout_s = options.import_timeout_s;
   auto reply = detail::run_in_child(path, "PCL's PLY reader", limits, options.progress, "read",
@@ -626,11 +606,36 @@ Expected<PointCloud> read_ply_cloud(const std::string& path, const LoadOptions& 
   if (!r.get_bytes(blob.data) || !r.done()) {
     return malformed;
   }
-  auto cloud = from_blob(path, blob, options);
+  return from_blob(path, blob, options);
+}
+
+// The header check, then the vertices read by ridgeline when `direct` and the layout allows
+// (binary, fixed-size records: see detail::ply_body_layout), else by PCL.
+Expected<PointCloud> read_ply(const std::string& path, const LoadOptions& options, bool direct) {
+  silence_pcl();
+  if (!file_exists(path)) {
+    return detail::io_error(path, std::strerror(errno));
+  }
+  detail::PlyHeader header;
+  if (Status s = detail::check_ply_header(path, options.max_points, &header); !s) {
+    return s.error();
+  }
+  const auto layout = direct ? detail::ply_body_layout(header) : std::nullopt;
+  auto cloud = layout ? detail::read_ply_body(path, *layout, options) : read_ply_with_pcl(path, options);
   if (cloud && options.progress) {
     options.progress("read", 1.0);
   }
   return cloud;
+}
+
+}  // namespace
+
+Expected<PointCloud> read_ply_cloud(const std::string& path, const LoadOptions& options) {
+  return read_ply(path, options, true);
+}
+
+Expected<PointCloud> detail::read_ply_cloud_pcl(const std::string& path, const LoadOptions& options) {
+  return read_ply(path, options, false);
 }
 
 Status write_pcd(const std::string& path, const PointCloud& cloud, PcdEncoding encoding) {

@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "IoUtil.hpp"
@@ -28,7 +29,7 @@ bool is_count(const std::string& w) {
 
 }  // namespace
 
-Status check_ply_header(const std::string& path, std::size_t max_vertices) {
+Status check_ply_header(const std::string& path, std::size_t max_vertices, PlyHeader* header) {
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (f == nullptr) {
     return io_error(path, std::strerror(errno));
@@ -39,6 +40,7 @@ Status check_ply_header(const std::string& path, std::size_t max_vertices) {
   std::size_t pos = 0;
   int line_no = 0;
   bool in_element = false;
+  PlyHeader read;
   auto at = [&](const std::string& what) { return parse_error(path, "line " + std::to_string(line_no) + ": " + what); };
   while (pos < text.size()) {
     std::size_t eol = text.find('\n', pos);
@@ -68,13 +70,22 @@ Status check_ply_header(const std::string& path, std::size_t max_vertices) {
           (w[1] != "ascii" && w[1] != "binary_little_endian" && w[1] != "binary_big_endian") || w[2] != "1.0") {
         return at("expected 'format ascii|binary_little_endian|binary_big_endian 1.0'");
       }
+      read.format = w[1];
       continue;
     }
     if (key == "comment" || key == "obj_info") {
+      read.has_obj_info = read.has_obj_info || key == "obj_info";
       continue;
     }
     if (key == "end_header") {
-      return w.size() == 1 ? Status{} : at("expected nothing after end_header");
+      if (w.size() != 1) {
+        return at("expected nothing after end_header");
+      }
+      if (header != nullptr) {
+        read.body_offset = pos;
+        *header = std::move(read);
+      }
+      return {};
     }
     if (key == "element") {
       if (w.size() != 3 || !is_count(w[2])) {
@@ -87,6 +98,7 @@ Status check_ply_header(const std::string& path, std::size_t max_vertices) {
                      "max_points"};
       }
       in_element = true;
+      read.elements.push_back({w[1], std::stoull(w[2]), {}});
       continue;
     }
     if (key == "property") {
@@ -100,6 +112,8 @@ Status check_ply_header(const std::string& path, std::size_t max_vertices) {
         return at("expected 'property TYPE NAME' or 'property list COUNT_TYPE TYPE NAME' (types char uchar "
                   "short ushort int uint float double, or int8 ... float64)");
       }
+      read.elements.back().properties.push_back(scalar ? PlyProperty{w[2], w[1], false, {}}
+                                                       : PlyProperty{w[4], w[3], true, w[2]});
       continue;
     }
     return at("expected comment, element, property or end_header, found '" + key.substr(0, 20) + "'");

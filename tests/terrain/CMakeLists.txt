@@ -4,10 +4,11 @@ ridgeline_add_test(test_grid
   LIBS ridgeline::terrain
   LABELS terrain)
 ridgeline_add_test(test_terrain
-  SOURCES test_loaders.cpp test_child_process.cpp test_fuzz_regressions.cpp test_rasterize.cpp test_features.cpp test_traversability.cpp test_synthetic.cpp test_resolution.cpp test_georeference.cpp
+  SOURCES test_loaders.cpp test_ply_body.cpp test_child_process.cpp test_fuzz_regressions.cpp test_rasterize.cpp test_features.cpp test_traversability.cpp test_synthetic.cpp test_resolution.cpp test_georeference.cpp
   LIBS ridgeline::terrain
   LABELS terrain)
-# test_child_process exercises the private process wall around assimp (terrain/src/ChildProcess.hpp).
+# test_child_process exercises the private process wall around assimp (terrain/src/ChildProcess.hpp),
+# test_ply_body the PLY reader against PCL (terrain/src/PlyBody.hpp).
 target_include_directories(test_terrain PRIVATE ${PROJECT_SOURCE_DIR}/terrain/src)
 # Routes and map_server maps out, read back by GDAL/OGR itself (and checked with ogrinfo, gdaltransform).
 find_package(GDAL REQUIRED)
