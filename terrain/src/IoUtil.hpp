@@ -98,6 +98,11 @@ struct PlyHeader {
  */
 Status check_ply_header(const std::string& path, std::size_t max_vertices, PlyHeader* header = nullptr);
 
+//! The Error of a cloud's point k that has a NaN or inf coordinate.
+inline Error non_finite_error(const std::string& path, std::uint64_t k) {
+  return parse_error(path, "point " + std::to_string(k) + " has a coordinate that is not finite (NaN or inf)");
+}
+
 /**
  * Appends the point v (x, y, z in the map frame) to `cloud`. A point with a NaN or inf coordinate
  * is dropped with skip_invalid, and a NaN one in an organised cloud (where NaN marks "no return");
@@ -110,7 +115,7 @@ inline Status add_point(PointCloud& cloud, const double* v, std::uint64_t k, boo
     if (skip_invalid || (organised && is_nan)) {
       return {};
     }
-    return parse_error(path, "point " + std::to_string(k) + " has a coordinate that is not finite (NaN or inf)");
+    return non_finite_error(path, k);
   }
   cloud.add_map_point(Eigen::Vector3d(v[0], v[1], v[2]));
   return {};

@@ -4,6 +4,7 @@
 #include "PlyBody.hpp"
 
 #include <fcntl.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -193,23 +194,70 @@ Status check_after(const std::string& path, const PlyBodyLayout& layout, BlockRe
   return {};
 }
 
-// The vertex loop: x, y and z of `count` records at `p` into the cloud (point numbers from k0).
-template <bool kSwap>
-Status add_records(PointCloud& cloud, const PlyBodyLayout& l, const std::uint8_t* p, std::size_t count,
-                   std::uint64_t k0, const LoadOptions& options, const std::string& path) {
-  for (std::size_t i = 0; i < count; ++i, p += l.record_size) {
-    double v[3];
-    for (int c = 0; c < 3; ++c) {
-      v[c] = l.xyz_double[c] ? load<double>(p + l.xyz_offset[c], kSwap)
-                             : static_cast<double>(load<float>(p + l.xyz_offset[c], kSwap));
+// The vertex loop: points out[i] from up to `count` records at `p`, relative to `origin`, while
+// x, y and z are finite; returns how many it converted.
+template <bool kSwap, class Tx, class Ty, class Tz>
+std::size_t convert(const std::uint8_t* p, std::size_t count, const PlyBodyLayout& l, const Eigen::Vector3d& origin,
+                    Eigen::Vector3f* out) {
+  const std::size_t record = l.record_size;
+  const std::size_t ox = l.xyz_offset[0];
+  const std::size_t oy = l.xyz_offset[1];
+  const std::size_t oz = l.xyz_offset[2];
+  const double x0 = origin.x();
+  const double y0 = origin.y();
+  const double z0 = origin.z();
+  for (std::size_t i = 0; i < count; ++i, p += record) {
+    const double x = load<Tx>(p + ox, kSwap);
+    const double y = load<Ty>(p + oy, kSwap);
+    const double z = load<Tz>(p + oz, kSwap);
+    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) {
+      return i;
     }
-    if (std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]) && !cloud.points.empty()) {
-      cloud.points.emplace_back((Eigen::Vector3d(v[0], v[1], v[2]) - cloud.offset_m).cast<float>());
-    } else if (Status st = add_point(cloud, v, k0 + i, options.skip_invalid_points, false, path); !st) {
-      return st;
-    }
+    // As PointCloud::add_map_point: (p - offset_m).cast<float>().
+    out[i] = Eigen::Vector3f(static_cast<float>(x - x0), static_cast<float>(y - y0), static_cast<float>(z - z0));
   }
-  return {};
+  return count;
+}
+
+using Convert = std::size_t (*)(const std::uint8_t*, std::size_t, const PlyBodyLayout&, const Eigen::Vector3d&,
+                                Eigen::Vector3f*);
+
+template <bool kSwap, class Tx, class Ty>
+Convert convert_for(bool z_double) {
+  return z_double ? &convert<kSwap, Tx, Ty, double> : &convert<kSwap, Tx, Ty, float>;
+}
+template <bool kSwap, class Tx>
+Convert convert_for(bool y_double, bool z_double) {
+  return y_double ? convert_for<kSwap, Tx, double>(z_double) : convert_for<kSwap, Tx, float>(z_double);
+}
+template <bool kSwap>
+Convert convert_for(const bool* d) {
+  return d[0] ? convert_for<kSwap, double>(d[1], d[2]) : convert_for<kSwap, float>(d[1], d[2]);
+}
+
+// x, y and z of one record, for the points convert stops at.
+void read_xyz(const std::uint8_t* p, const PlyBodyLayout& l, bool swap, double* v) {
+  for (int c = 0; c < 3; ++c) {
+    v[c] = l.xyz_double[c] ? load<double>(p + l.xyz_offset[c], swap)
+                           : static_cast<double>(load<float>(p + l.xyz_offset[c], swap));
+  }
+}
+
+// Asks for transparent huge pages on a large buffer about to be written: one page fault per 2 MiB
+// rather than per 4 KiB (on a VM the faults of a 10 M point cloud cost more than reading it).
+void prefer_huge_pages(void* data, std::size_t bytes) {
+#ifdef MADV_HUGEPAGE
+  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
+  const auto at = reinterpret_cast<std::uintptr_t>(data);
+  const std::uintptr_t begin = (at + kHuge - 1) & ~(kHuge - 1);
+  const std::uintptr_t end = (at + bytes) & ~(kHuge - 1);
+  if (end > begin) {
+    (void)::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+  }
+#else
+  (void)data;
+  (void)bytes;
+#endif
 }
 
 }  // namespace
@@ -297,9 +345,13 @@ Expected<PointCloud> read_ply_body(const std::string& path, const PlyBodyLayout&
   const std::size_t per_block = std::max<std::size_t>(kBlock / std::max<std::size_t>(record, 1), 1);
   BlockReader reader(file.fd, layout.vertex_offset, layout.vertex_offset + vertex_bytes, per_block * record);
   const bool swap = layout.big_endian != kHostBigEndian;
+  const Convert convert_records = swap ? convert_for<true>(layout.xyz_double) : convert_for<false>(layout.xyz_double);
   ProgressTicker ticker(options.progress, "read", static_cast<std::size_t>(layout.vertex_count));
   PointCloud cloud;
-  cloud.points.reserve(static_cast<std::size_t>(layout.vertex_count));
+  // Room for every vertex (Eigen leaves it uninitialised), cut to the points kept at the end.
+  cloud.points.resize(static_cast<std::size_t>(layout.vertex_count));
+  prefer_huge_pages(cloud.points.data(), cloud.points.size() * sizeof(Eigen::Vector3f));
+  std::size_t kept = 0;
   for (std::uint64_t k = 0; k < layout.vertex_count;) {
     const auto n = static_cast<std::size_t>(std::min<std::uint64_t>(per_block, layout.vertex_count - k));
     const std::uint8_t* p = reader.next(n * record);
@@ -307,16 +359,33 @@ Expected<PointCloud> read_ply_body(const std::string& path, const PlyBodyLayout&
       return reader.failed() ? io_error(path, std::strerror(errno))
                              : parse_error(path, "truncated: the file ended within vertex " + std::to_string(k));
     }
-    const Status s = swap ? add_records<true>(cloud, layout, p, n, k, options, path)
-                          : add_records<false>(cloud, layout, p, n, k, options, path);
-    if (!s) {
-      return s.error();
+    for (std::size_t i = 0; i < n;) {
+      if (kept > 0) {
+        const std::size_t done = convert_records(p + i * record, n - i, layout, cloud.offset_m, &cloud.points[kept]);
+        i += done;
+        kept += done;
+        if (i == n) {
+          break;
+        }
+      }
+      // The first point of the cloud, or one that is not finite: the rules of add_point.
+      double v[3];
+      read_xyz(p + i * record, layout, swap, v);
+      if (std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2])) {
+        const Eigen::Vector3d first(v[0], v[1], v[2]);
+        cloud.offset_m = float_origin_for(first);
+        cloud.points[kept++] = (first - cloud.offset_m).cast<float>();
+      } else if (!options.skip_invalid_points) {
+        return non_finite_error(path, k + i);
+      }
+      ++i;
     }
     k += n;
     if (!ticker.tick(static_cast<std::size_t>(k))) {
       return cancelled(path);
     }
   }
+  cloud.points.resize(kept);
   if (cloud.points.empty()) {
     return parse_error(path, "no valid points");
   }

@@ -302,6 +302,7 @@ TEST(PlyBody, ReportsProgressAndCanBeCancelled) {
   s.rows = rows_for(s.props, 200000, 2);
   const std::string p = temp_path("progress.ply");
   write_text(p, ply_bytes(s));
+  expect_same(rt::read_ply_cloud(p), detail::read_ply_cloud_pcl(p));  // 2.4 MB: several blocks
   rt::LoadOptions o;
   std::vector<double> seen;
   o.progress = [&seen](const std::string& stage, double f) {
