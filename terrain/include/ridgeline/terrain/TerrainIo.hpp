@@ -87,8 +87,10 @@ Status write_las(const std::string& path, const PointCloud& cloud, double scale_
 /**
  * PCD (ascii, binary, binary_compressed with a bounds-checked LZF; read by hand, since PCL's reader
  * crashed on malformed files) and PLY (ascii, binary; float or double x/y/z; other properties
- * ignored; the header is checked here, then PCL reads the file in a child process, as read_mesh
- * does with assimp). Errors name the file and what the reader or the field check found.
+ * ignored; the header is checked here; binary vertices of a fixed record size are then read here
+ * in large blocks, bounds-checked against the size the header implies; other layouts, ascii
+ * among them, PCL reads in a child process, as read_mesh does with assimp). Errors name the file
+ * and what the reader or the field check found (a file shorter than its header says: "truncated").
  */
 Expected<PointCloud> read_pcd(const std::string& path, const LoadOptions& options = {});
 Expected<PointCloud> read_ply_cloud(const std::string& path, const LoadOptions& options = {});
