@@ -7,11 +7,13 @@ target_link_libraries(bench_planner PRIVATE ridgeline::planning Boost::graph rid
 add_test(NAME bench_planner_small COMMAND bench_planner --size 256 --queries 5)
 
 
-# Terrain: 10-million-point cloud to cost grid, binning against PCL VoxelGrid.
+# Terrain: 10-million-point cloud read from binary PLY against PCL loadPLYFile, then to cost grid,
+# binning against PCL VoxelGrid.
 find_package(MPI COMPONENTS C)
-find_package(PCL 1.10 REQUIRED COMPONENTS common filters)
+find_package(PCL 1.10 REQUIRED COMPONENTS common filters io)
 add_executable(bench_terrain bench_terrain.cpp)
-target_link_libraries(bench_terrain PRIVATE ridgeline::terrain ${PCL_COMMON_LIBRARIES} ${PCL_FILTERS_LIBRARIES} ridgeline_warnings)
+target_link_libraries(bench_terrain PRIVATE ridgeline::terrain ${PCL_COMMON_LIBRARIES} ${PCL_FILTERS_LIBRARIES}
+                      ${PCL_IO_LIBRARIES} ridgeline_warnings)
 target_include_directories(bench_terrain SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 # Benchmarks: programs that print a table (and ratios against a peer in the same run). Not tests.
 add_executable(bench_local_planning bench_local_planning.cpp)

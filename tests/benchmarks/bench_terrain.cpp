@@ -1,10 +1,15 @@
 // Terrain pipeline benchmark: a 10-million-point cloud -> full cost grid at 0.5 m cells, with the
-// binning step compared against PCL's VoxelGrid on the same cloud in the same run.
+// binning step compared against PCL's VoxelGrid on the same cloud in the same run; first the
+// cloud is written as a binary PLY (to --dir) and read back by ridgeline and by PCL's
+// loadPLYFile, from a warm page cache.
 //
-//   bench_terrain [--points N] [--cell M] [--repeat R]
+//   bench_terrain [--points N] [--cell M] [--repeat R] [--dir DIR] [--read-only]
 //
-// Target (issue 3): under 3 s after the cloud is in memory, and binning at least as fast as VoxelGrid.
+// Targets: reading binary PLY at >= 1 GB/s (issue 13); under 3 s after the cloud is in memory,
+// and binning at least as fast as VoxelGrid (issue 3).
+#include <pcl/PCLPointCloud2.h>
 #include <pcl/filters/voxel_grid.h>
+#include <pcl/io/ply_io.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
@@ -20,6 +25,7 @@
 #include "ridgeline/terrain/Features.hpp"
 #include "ridgeline/terrain/Rasterize.hpp"
 #include "ridgeline/terrain/SyntheticTerrain.hpp"
+#include "ridgeline/terrain/TerrainIo.hpp"
 #include "ridgeline/terrain/TerrainPipeline.hpp"
 
 namespace rt = ridgeline::terrain;
@@ -27,14 +33,67 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// Writes `cloud` as a binary PLY under `dir`, reads it once with each reader (to warm the page
+// cache), then `repeat` times each, alternating; prints the best MB/s of each and the ratio.
+bool bench_ply_read(const rt::PointCloud& cloud, const std::string& dir, int repeat) {
+  const std::string path = dir + "/bench_terrain_read.ply";
+  if (auto st = rt::write_ply_cloud(path, cloud); !st) {
+    std::fprintf(stderr, "cannot write %s: %s\n", path.c_str(), st.error().message.c_str());
+    return false;
+  }
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  std::fseek(f, 0, SEEK_END);
+  const double mb = static_cast<double>(std::ftell(f)) / 1e6;
+  std::fclose(f);
+  double ours = INFINITY;
+  double theirs = INFINITY;
+  bool ok = true;
+  for (int r = 0; r <= repeat && ok; ++r) {  // run 0 warms the cache
+    auto t0 = Clock::now();
+    const auto back = rt::read_point_cloud(path);
+    const double ours_s = since(t0);
+    ok = back && back->size() == cloud.size();
+    pcl::PCLPointCloud2 blob;
+    t0 = Clock::now();
+    ok = ok && pcl::io::loadPLYFile(path, blob) == 0;
+    const double theirs_s = since(t0);
+    ok = ok && static_cast<std::size_t>(blob.width) * blob.height == cloud.size();
+    if (r > 0) {
+      ours = std::min(ours, ours_s);
+      theirs = std::min(theirs, theirs_s);
+    }
+  }
+  std::remove(path.c_str());
+  if (!ok) {
+    std::fprintf(stderr, "reading %s back failed\n", path.c_str());
+    return false;
+  }
+  std::printf("%-28s %10s %10s   (%.0f MB binary PLY, %zu points, best of %d, warm cache)\n", "read binary PLY",
+              "time [s]", "MB/s", mb, cloud.size(), repeat);
+  std::printf("%-28s %10.3f %10.0f\n", "ridgeline read_point_cloud", ours, mb / ours);
+  std::printf("%-28s %10.3f %10.0f\n", "PCL loadPLYFile", theirs, mb / theirs);
+  std::printf("%-28s %10.2f   (loadPLYFile time / read_point_cloud time)\n", "ratio", theirs / ours);
+  std::printf("target: >= 1 GB/s: %s\n\n", mb / ours >= 1000.0 ? "met" : "NOT MET");
+  return true;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
   double points = 10e6;
   double cell = 0.5;
   int repeat = 3;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (std::strcmp(argv[i], "--points") == 0) {
+  std::string dir = "/tmp";
+  bool read_only = false;
+  for (int i = 1; i < argc; i += 2) {
+    if (std::strcmp(argv[i], "--read-only") == 0) {
+      read_only = true;
+      --i;
+    } else if (i + 1 >= argc) {
+      break;
+    } else if (std::strcmp(argv[i], "--dir") == 0) {
+      dir = argv[i + 1];
+    } else if (std::strcmp(argv[i], "--points") == 0) {
       points = std::atof(argv[i + 1]);
     } else if (std::strcmp(argv[i], "--cell") == 0) {
       cell = std::atof(argv[i + 1]);
@@ -53,6 +112,12 @@ int main(int argc, char** argv) {
   const double gen_s = since(t0);
   std::printf("cloud: %zu points over %.0f x %.0f m (generated in %.2f s, not timed below)\n", cloud.size(), sp.size_m,
               sp.size_m, gen_s);
+  if (!bench_ply_read(cloud, dir, repeat)) {
+    return 1;
+  }
+  if (read_only) {
+    return 0;
+  }
 
   rt::PipelineParams params;
   params.cell_size_m = cell;
