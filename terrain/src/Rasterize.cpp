@@ -479,16 +479,17 @@ Expected<std::size_t> fill_holes(LayeredGrid& grid, double radius_m, const Progr
   if (!finished) {
     return Error{ErrorCode::kCancelled, "fill: cancelled"};
   }
-  std::vector<std::pair<std::size_t, float>> filled;
-  for (std::size_t i = 0; i < value.size(); ++i) {
-    if (!std::isnan(value[i])) {
-      filled.emplace_back(i, value[i]);
-    }
-  }
+  // `value` is NaN except where a cell was filled: no second list of the filled cells is needed.
   const bool has_min = grid.has(layers::kMin);
   const bool has_max = grid.has(layers::kMax);
   const bool has_clutter = grid.has(layers::kClutter);
-  for (const auto& [i, v] : filled) {
+  std::size_t filled = 0;
+  for (std::size_t i = 0; i < value.size(); ++i) {
+    const float v = value[i];
+    if (std::isnan(v)) {
+      continue;
+    }
+    ++filled;
     elevation[i] = v;
     if (has_min) {
       grid.layer(layers::kMin)[i] = v;
@@ -500,7 +501,7 @@ Expected<std::size_t> fill_holes(LayeredGrid& grid, double radius_m, const Progr
       grid.layer(layers::kClutter)[i] = 0.0F;
     }
   }
-  return filled.size();
+  return filled;
 }
 
 }  // namespace ridgeline::terrain
