@@ -122,7 +122,7 @@ int run_check(const CheckOptions& o) {
 void register_check(CLI::App& app, Runner& run) {
   auto o = std::make_shared<CheckOptions>();
   CLI::App* sub = app.add_subcommand("check", "Run an offline terrain test suite and judge every case");
-  sub->add_option("suite", o->suite, "Suite YAML (see README, \"Test suites\")")->required()->check(CLI::ExistingFile);
+  sub->add_option("suite", o->suite, "Suite YAML (see docs/running.md, \"Test suites\")")->required()->check(CLI::ExistingFile);
   sub->add_option("--jobs,-j", o->jobs, "Cases run in parallel (default: the number of cores)")
       ->check(CLI::Range(1, 256));
   sub->add_option("--shard", o->shard, "Run the K-th of N equal parts of the suite (K/N, 1-based)");

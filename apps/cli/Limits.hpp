@@ -16,7 +16,7 @@ struct SceneLimits;
 namespace ridgeline::cli {
 
 /**
- * The input limits a command enforces (README.md, "Limits"). Each has a default and an option;
+ * The input limits a command enforces (docs/limits.md). Each has a default and an option;
  * going over one is ErrorCode::kLimitExceeded (exit code 3) with a message that names the file,
  * the limit, the value and the option that raises it.
  */

@@ -119,7 +119,7 @@ void register_run(CLI::App& app, Runner& run) {
   auto o = std::make_shared<RunCliOptions>();
   CLI::App* sub = app.add_subcommand(
       "run", "Run a scene end to end: terrain -> grid -> plan -> simulation -> run directory and rendered replay");
-  sub->add_option("scene", o->scene, "Scene YAML (see README, \"Scene files\")")->required()->check(CLI::ExistingFile);
+  sub->add_option("scene", o->scene, "Scene YAML (see docs/running.md, \"Scene files\")")->required()->check(CLI::ExistingFile);
   sub->add_option("--out", o->out, "Run directory to write (created if needed)")->check(non_empty_path())->required();
   add_common(sub, *o);
   add_render_options(sub, *o);
@@ -149,7 +149,7 @@ void register_simulate(CLI::App& app, Runner& run) {
   auto o = std::make_shared<RunCliOptions>();
   CLI::App* sub = app.add_subcommand(
       "simulate", "Run the A*-APF fusion (or APF alone) on a scene in closed loop and write the run directory");
-  sub->add_option("scene", o->scene, "Scene YAML (see README, \"Scene files\")")->required()->check(CLI::ExistingFile);
+  sub->add_option("scene", o->scene, "Scene YAML (see docs/running.md, \"Scene files\")")->required()->check(CLI::ExistingFile);
   sub->add_option("--out", o->out, "Run directory to write (created if needed)")->check(non_empty_path())->required();
   add_common(sub, *o);
   sub->callback([o, &run] {

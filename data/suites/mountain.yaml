@@ -1,4 +1,4 @@
-# An offline terrain test suite (README.md, "Test suites"): `ridgeline check data/suites/mountain.yaml`.
+# An offline terrain test suite (docs/running.md, "Test suites"): `ridgeline check data/suites/mountain.yaml`.
 # Every case must reach its goal, keep the vehicle's footprint off lethal ground and outside the
 # safety margins, and stay on ground the vehicle can drive.
 name: mountain

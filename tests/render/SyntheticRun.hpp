@@ -1,5 +1,5 @@
 #pragma once
-// A synthetic run directory in the format of `ridgeline simulate` (see README, "The run
+// A synthetic run directory in the format of `ridgeline simulate` (see docs/simulation.md, "The run
 // directory"), for the renderer's tests and benchmark: seeded hills, a slope cost with lethal rock
 // fields and an unknown patch, a planned S-curve with pruned waypoints and one replan, a trajectory
 // that follows it, and moving obstacles that cross it.

@@ -1,4 +1,4 @@
-// plan.json and the route of a plan; see README.md, "Outputs".
+// plan.json and the route of a plan; see docs/outputs.md.
 #include "ridgeline/pipeline/PlanOutput.hpp"
 
 #include <nlohmann/json.hpp>

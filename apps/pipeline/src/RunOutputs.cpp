@@ -1,4 +1,4 @@
-// The run directory's files (private to the pipeline library); see README.md, "Run directory".
+// The run directory's files (private to the pipeline library); see docs/simulation.md, "Run directory".
 #include "RunOutputs.hpp"
 
 #include <algorithm>

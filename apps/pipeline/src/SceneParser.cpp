@@ -1,4 +1,4 @@
-// Scene files: the YAML format documented in README.md, "Scene files".
+// Scene files: the YAML format documented in docs/running.md, "Scene files".
 #include <sys/stat.h>
 
 #include <filesystem>

@@ -8,7 +8,7 @@ using terrain::Position;
 
 /**
  * Artificial potential fields for the local planner (Chen et al., Vehicles 2025, Sec. 2.2 and 3.2;
- * see README.md, "Local planning and simulation"). rho is the vector from the vehicle to the (sub-)goal, q
+ * see docs/simulation.md). rho is the vector from the vehicle to the (sub-)goal, q
  * the distance from the vehicle to an obstacle, lambda the obstacle's influence radius.
  */
 enum class ApfVariant {

@@ -30,7 +30,7 @@ enum class ExpWeight {
   /**
    * exp(h / h_start), falling from e at the start to 1 at the goal. The default: the paper's
    * literal exp(h) with h in metres is about e^40 on its own 36x36 map, which turns the search into
-   * greedy best-first (see README.md, "The global planner").
+   * greedy best-first (see docs/commands.md, "The global planner").
    */
   kNormalized,
   kLiteral,  //!< exp(h) with h in metres, as printed in the paper

@@ -61,7 +61,7 @@ struct CameraPose {
 };
 
 /**
- * A saved simulation run (the run directory of `ridgeline simulate`, see README): the vehicle's
+ * A saved simulation run (the run directory of `ridgeline simulate`, see docs/simulation.md): the vehicle's
  * trajectory, the moving obstacles per step, the plans, the cost grid and, when the map came from
  * terrain, the elevation. Obstacles are grouped per trajectory step (obstacles[i] holds the
  * obstacles at trajectory[i].t_s).

@@ -8,7 +8,7 @@
 namespace ridgeline {
 
 //! Default input limits. Every limit fails with ErrorCode::kLimitExceeded and Error::limit naming
-//! the parameter, so the CLI can name the option that raises it (see README.md, "Limits").
+//! the parameter, so the CLI can name the option that raises it (see docs/limits.md).
 //! Points read from one cloud or mesh [points].
 inline constexpr std::size_t kDefaultMaxPoints = std::size_t{1} << 30;
 //! Cells of one grid or raster [cells].

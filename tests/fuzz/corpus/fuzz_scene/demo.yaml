@@ -1,6 +1,6 @@
 # The demo (`ridgeline demo`, compiled into the executable): generated mountainous terrain with
 # gullies, rocks and trees, a rover crossing it diagonally, three moving obstacles crossing its
-# route, and a chase-camera replay. Every key is documented in README.md, "Scene files".
+# route, and a chase-camera replay. Every key is documented in docs/running.md, "Scene files".
 name: demo
 terrain:
   generator:

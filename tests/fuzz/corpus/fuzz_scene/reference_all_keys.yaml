@@ -1,4 +1,4 @@
-# Every scene key with its default value and unit (see README.md, "Scene file"). Running it gives
+# Every scene key with its default value and unit (see docs/running.md, "Scene files"). Running it gives
 # the default fusion on the dynamic map with one reciprocal obstacle. A test checks that the values
 # below are the library's defaults, so this file cannot drift from the code.
 map: ../maps/dynamic.yaml          # required: map_server YAML or Moving AI .map (relative to this file)

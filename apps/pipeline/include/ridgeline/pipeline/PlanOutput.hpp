@@ -24,7 +24,7 @@ struct ReplanRecord {
 };
 
 /**
- * Everything plan.json holds, for `plan --json` and a run's plan.json alike (README, "Outputs"):
+ * Everything plan.json holds, for `plan --json` and a run's plan.json alike (docs/outputs.md):
  * status, search settings, grid (with `crs` when known), stats, path and waypoints as points
  * {cell, world, z, lon, lat}, `pruned` after `plan --prune`, `replans` for runs.
  */

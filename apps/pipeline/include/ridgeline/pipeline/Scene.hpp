@@ -23,7 +23,7 @@ inline constexpr std::size_t kMaxMovingObstacles = 1000;
 inline constexpr std::size_t kMaxObstacleStates = std::size_t{25} * 1000 * 1000;
 
 /**
- * Limits on what a scene or suite file may ask for (README.md, "Limits"). Going over one is
+ * Limits on what a scene or suite file may ask for (docs/limits.md). Going over one is
  * ErrorCode::kLimitExceeded with Error::limit naming the field.
  */
 struct SceneLimits {
@@ -129,7 +129,7 @@ struct Scene {
 };
 
 /**
- * Reads a scene file (README.md, "Scene files"). Unknown keys, wrong types and missing required
+ * Reads a scene file (docs/running.md, "Scene files"). Unknown keys, wrong types and missing required
  * keys are ErrorCode::kParse errors naming the file, the key and its line; paths in the file are
  * relative to the file's folder. Loads no terrain (SceneRunner does).
  */

@@ -12,7 +12,7 @@
 
 namespace ridgeline::pipeline {
 
-//! What a case must achieve (README.md, "Test suites"). Unset expectations are not checked.
+//! What a case must achieve (docs/running.md, "Test suites"). Unset expectations are not checked.
 struct Expectations {
   //! The run reaches the goal (default: true).
   std::optional<bool> reaches_goal{true};

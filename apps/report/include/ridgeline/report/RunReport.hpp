@@ -23,7 +23,7 @@ struct ReportParams {
 };
 
 /**
- * Builds report.html for a run directory (the run-directory contract in the README): one
+ * Builds report.html for a run directory (the run-directory contract in docs/simulation.md, "Run directory"): one
  * self-contained HTML page (inline CSS, PNGs as data: URIs, an inline SVG plot, no scripts and no
  * external references) with
  * - a title with the run's name and a status badge (green when `status` is `reached`, red
