@@ -27,6 +27,10 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
+    if (const std::string unknown = rc::unknown_subcommand_message(app, argc, argv); !unknown.empty()) {
+      std::cerr << "ridgeline: error: " << unknown << "\n";
+      return rc::kExitUsage;
+    }
     const int code = app.exit(e);
     return code == 0 ? rc::kExitOk : rc::kExitUsage;
   }

@@ -3,9 +3,12 @@
 #include "cli/Limits.hpp"
 #include "ridgeline/render/ReplayRenderer.hpp"
 
+#include <CLI/CLI.hpp>
+
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
@@ -109,6 +112,65 @@ void ensure_directory(const std::string& dir) {
     throw CliError(kExitBadInput, dir + ": cannot create the output directory" +
                                       (ec ? ": " + ec.message() : std::string(": not a directory")));
   }
+}
+
+namespace {
+// Levenshtein distance between two short words.
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) {
+    row[j] = j;
+  }
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+}  // namespace
+
+std::string unknown_subcommand_message(const CLI::App& app, int argc, const char* const* argv) {
+  const CLI::App* level = &app;
+  std::string path = "ridgeline";  // get_name() is argv[0] after parsing
+  for (int i = 1; i < argc; ++i) {
+    const std::string word = argv[i];
+    const auto subcommands = level->get_subcommands([](const CLI::App*) { return true; });
+    if (subcommands.empty() || word.empty() || word[0] == '-') {
+      return {};
+    }
+    const CLI::App* next = nullptr;
+    std::string names;
+    std::string nearest;
+    std::size_t nearest_distance = 3;  // suggest only within 2 edits, or a prefix
+    for (const CLI::App* sub : subcommands) {
+      const std::string& name = sub->get_name();
+      if (name == word) {
+        next = sub;
+        break;
+      }
+      names += (names.empty() ? "" : ", ") + name;
+      const std::size_t d = name.rfind(word, 0) == 0 ? 1 : edit_distance(word, name);
+      if (d < nearest_distance) {
+        nearest_distance = d;
+        nearest = name;
+      }
+    }
+    if (next == nullptr) {
+      std::string message = "'" + word + "' is not a " + path + " command";
+      if (!nearest.empty()) {
+        message += "; did you mean '" + nearest + "'?";
+      }
+      return message + "\nCommands: " + names;
+    }
+    level = next;
+    path += " " + next->get_name();
+  }
+  return {};
 }
 
 }  // namespace ridgeline::cli

@@ -15,7 +15,7 @@ class App;
 
 namespace ridgeline::cli {
 
-//! The documented exit codes of the `ridgeline` executable (see README.md).
+//! The documented exit codes of the `ridgeline` executable (see docs/limits.md).
 enum ExitCode : int {
   kExitOk = 0,
   kExitInternalError = 1,  //!< a bug: an unexpected exception
@@ -58,6 +58,14 @@ void ensure_directory(const std::string& dir);
 std::string data_output_path(const std::string& option);
 //! The names --camera accepts (render::to_string of every render::CameraMode).
 std::vector<std::string> camera_names();
+
+/**
+ * For a command line that failed to parse: when a word where a subcommand belongs names none
+ * (`ridgeline plna`, `ridgeline bench papr`), the message saying so, with the nearest name
+ * ("did you mean 'plan'?", by edit distance, at most 2 edits or a prefix) and the list of names;
+ * empty otherwise (CLI11's own message is then the right one).
+ */
+std::string unknown_subcommand_message(const CLI::App& app, int argc, const char* const* argv);
 
 /**
  * While alive, SIGINT and SIGTERM set a flag instead of ending the process (the previous handlers

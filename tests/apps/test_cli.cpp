@@ -113,6 +113,27 @@ TEST_F(CliTest, UsageErrorsExitTwo) {
   EXPECT_EQ(run("plan --help").exit_code, 0);
 }
 
+TEST_F(CliTest, AMistypedCommandGetsDidYouMean) {
+  auto r = run("plna --map x");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("'plna' is not a ridgeline command; did you mean 'plan'?"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("Commands: plan, movingai, bench, grid"), std::string::npos) << r.output;
+  r = run("bench papr");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("'papr' is not a ridgeline bench command; did you mean 'paper'?"), std::string::npos)
+      << r.output;
+  r = run("terrain");  // a prefix of terrain-gen
+  EXPECT_NE(r.output.find("did you mean 'terrain-gen'?"), std::string::npos) << r.output;
+  r = run("frobnicate");  // nothing near: no guess, but the list
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.output.find("did you mean"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("Commands: "), std::string::npos) << r.output;
+  // A known command with a bad option keeps CLI11's own message.
+  r = run("plan --bogus");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.output.find("is not a ridgeline command"), std::string::npos) << r.output;
+}
+
 TEST_F(CliTest, BadMapsNameTheFileAndTheProblem) {
   struct Case {
     std::string file;
