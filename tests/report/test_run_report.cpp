@@ -177,6 +177,9 @@ void write_full_run(const RunDir& dir) {
   "reason": "",
   "time_to_goal_s": 41.25,
   "path_length_m": 123.5,
+  "astar_length_m": 120.123456789,
+  "min_clearance_static_m": 0.3456789,
+  "static_margin_m": 0.4,
   "min_clearance_moving_m": null,
   "replans": 2,
   "max_slope_deg": 18.75,
@@ -266,6 +269,18 @@ TEST(RunReport, FullRunHasBadgeMetricsImagesPlotAndTables) {
     EXPECT_NE(page.find(row), std::string::npos) << row;
   }
   EXPECT_NE(page.find("terrain: kind generator, cell_size_m 1 m"), std::string::npos);
+  // The headline cards come before the images, rounded to four significant digits; a clearance
+  // under its margin is marked bad, a missing one (null) has no card.
+  const std::size_t headline = page.find("<div class=\"headline\">");
+  ASSERT_NE(headline, std::string::npos);
+  EXPECT_LT(headline, page.find("<h2>Images</h2>"));
+  EXPECT_NE(page.find("<div class=\"label\">distance driven</div><div class=\"value\">123.5 m (A* 120.1 m)</div>"),
+            std::string::npos);
+  EXPECT_NE(page.find("<div class=\"card bad\"><div class=\"label\">closest to a static obstacle</div>"
+                      "<div class=\"value\">0.3457 m (margin 0.4 m)</div>"),
+            std::string::npos);
+  EXPECT_EQ(page.find("closest to a moving obstacle"), std::string::npos);
+  EXPECT_NE(page.find("<td class=\"key\">astar_length_m</td><td class=\"num\">120.1</td>"), std::string::npos);
   // Timings keep the file's stage order.
   EXPECT_LT(page.find("<td class=\"key\">terrain</td>"), page.find("<td class=\"key\">grid</td>"));
   EXPECT_LT(page.find("<td class=\"key\">grid</td>"), page.find("<td class=\"key\">plan</td>"));

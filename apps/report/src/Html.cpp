@@ -39,11 +39,15 @@ std::string format_number(double value) {
   if (!std::isfinite(value)) {
     return std::isnan(value) ? "\u2014" : (value > 0 ? "\u221e" : "\u2212\u221e");
   }
+  // Rounded for reading (run.json keeps every digit): whole numbers as they are, four significant
+  // digits below 1000, one decimal above (an easting stays 5492781.3, not 5.493e+06).
   char buffer[64];
   if (value == std::floor(value) && std::fabs(value) < 1e15) {
     std::snprintf(buffer, sizeof buffer, "%.0f", value);
+  } else if (std::fabs(value) >= 1000.0 && std::fabs(value) < 1e15) {
+    std::snprintf(buffer, sizeof buffer, "%.1f", value);
   } else {
-    std::snprintf(buffer, sizeof buffer, "%.6g", value);
+    std::snprintf(buffer, sizeof buffer, "%.4g", value);
   }
   return buffer;
 }

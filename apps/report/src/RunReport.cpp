@@ -11,6 +11,7 @@
 #include <fstream>
 #include <map>
 #include <optional>
+#include <tuple>
 #include <set>
 #include <sstream>
 #include <string>
@@ -56,6 +57,12 @@ figure.half{flex:1 1 45%}
 figcaption{font-size:0.85em;color:#555;margin-top:4px}
 svg.plot{max-width:100%;height:auto;background:#fff;border:1px solid #d8d8d8}
 .notes{color:#555;font-size:0.9em}
+.headline{display:flex;flex-wrap:wrap;gap:10px;margin:0.8em 0}
+.card{background:#fff;border:1px solid #d8d8d8;border-radius:6px;padding:6px 14px;min-width:120px}
+.card .label{color:#555;font-size:0.8em}
+.card .value{font-size:1.3em;font-weight:600;font-variant-numeric:tabular-nums}
+.card.bad{border-color:#c5221f;background:#fdecea}
+.card.good{border-color:#1e8e3e}
 footer{margin-top:2em;color:#888;font-size:0.8em}
 )css";
 
@@ -362,6 +369,61 @@ void images_section(const fs::path& dir, const RunFiles& files, const ReportPara
   }
   if (!grids.empty()) {
     page.body += "<h3>Traversability</h3>\n<div class=\"figures\">\n" + grids + "</div>\n";
+  }
+}
+
+std::optional<double> number_of(const Json& run, const char* key) {
+  if (run.contains(key) && run[key].is_number()) {
+    return run[key].get<double>();
+  }
+  return std::nullopt;
+}
+
+// The few figures a reader looks for first, as cards above the images: how far and how long, the
+// closest approaches against their margins, and what went wrong on the way.
+void headline_section(const Json& run, Page& page) {
+  std::string cards;
+  auto card = [&cards](const std::string& label, const std::string& value, const char* state = "") {
+    cards += std::string("<div class=\"card") + (*state ? " " : "") + state + "\"><div class=\"label\">" +
+             escape_markup(label) + "</div><div class=\"value\">" + escape_markup(value) + "</div></div>\n";
+  };
+  if (auto t = number_of(run, "time_to_goal_s")) {
+    card("time to goal", format_number(*t) + " s");
+  } else if (auto t_run = number_of(run, "time_s")) {
+    card("time driven", format_number(*t_run) + " s");
+  }
+  if (auto length = number_of(run, "path_length_m")) {
+    std::string text = format_number(*length) + " m";
+    if (auto planned = number_of(run, "astar_length_m")) {
+      text += " (A* " + format_number(*planned) + " m)";
+    }
+    card("distance driven", text);
+  }
+  for (const auto& [clearance, margin, label] :
+       {std::tuple<const char*, const char*, const char*>{"min_clearance_static_m", "static_margin_m",
+                                                          "closest to a static obstacle"},
+        {"min_clearance_moving_m", "moving_margin_m", "closest to a moving obstacle"}}) {
+    const auto c = number_of(run, clearance);
+    if (!c) {
+      continue;
+    }
+    const auto m = number_of(run, margin);
+    card(label, format_number(*c) + " m" + (m ? " (margin " + format_number(*m) + " m)" : ""),
+         m ? (*c >= *m ? "good" : "bad") : "");
+  }
+  if (auto violations = number_of(run, "margin_violations")) {
+    card("margin violations", format_number(*violations), *violations > 0 ? "bad" : "good");
+  }
+  if (auto replans = number_of(run, "replans")) {
+    const auto minima = number_of(run, "local_minima");
+    card("replans", format_number(*replans) + (minima ? " (" + format_number(*minima) + " local minima)" : ""));
+  }
+  if (auto compute = number_of(run, "step_compute_us")) {
+    const auto worst = number_of(run, "step_compute_max_us");
+    card("compute per step", format_number(*compute) + " \u00b5s" + (worst ? " (max " + format_number(*worst) + ")" : ""));
+  }
+  if (!cards.empty()) {
+    page.body += "<div class=\"headline\">\n" + cards + "</div>\n";
   }
 }
 
@@ -676,6 +738,7 @@ Expected<std::string> build_run_report(const std::string& run_dir, const ReportP
   Page page;
   std::string title;
   page.body += header(params.run_dir_name.empty() ? dir : fs::path(params.run_dir_name), run, title);
+  headline_section(run, page);
   images_section(dir, run_files(dir, run), params, page);
   metrics_section(run, page);
   Expected<std::optional<Json>> events = read_events(dir);
