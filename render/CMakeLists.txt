@@ -8,6 +8,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
 
 ridgeline_add_library(render SOURCES
+  src/Camera.cpp
   src/Canvas.cpp
   src/ColorMap.cpp
   src/EdgeSmoothing.cpp

@@ -30,29 +30,6 @@ const char* to_string(ColorLayer layer) {
   return "?";
 }
 
-const char* to_string(CameraMode mode) {
-  switch (mode) {
-    case CameraMode::kTop:
-      return "top";
-    case CameraMode::kOrbit:
-      return "orbit";
-    case CameraMode::kChase:
-      return "chase";
-    case CameraMode::kFixed:
-      return "fixed";
-  }
-  return "?";
-}
-
-std::optional<CameraMode> camera_mode_from_string(const std::string& name) {
-  for (CameraMode mode : kCameraModes) {
-    if (name == to_string(mode)) {
-      return mode;
-    }
-  }
-  return std::nullopt;
-}
-
 namespace {
 
 using detail::GlContext;
@@ -75,46 +52,6 @@ const Vec4f kMinimumColor(0.10F, 0.85F, 0.85F, 1.0F);
 Rgb to_rgb(const Vec4f& c) {
   return {static_cast<std::uint8_t>(c.x() * 255.0F), static_cast<std::uint8_t>(c.y() * 255.0F),
           static_cast<std::uint8_t>(c.z() * 255.0F)};
-}
-
-Eigen::Matrix4d look_at(const Vec3& eye, const Vec3& target, const Vec3& up_hint) {
-  const Vec3 f = (target - eye).normalized();
-  Vec3 s = f.cross(up_hint);
-  if (s.norm() < 1e-9) {
-    s = f.cross(Vec3(0.0, 1.0, 0.0));
-  }
-  s.normalize();
-  const Vec3 u = s.cross(f);
-  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
-  m.block<1, 3>(0, 0) = s.transpose();
-  m.block<1, 3>(1, 0) = u.transpose();
-  m.block<1, 3>(2, 0) = -f.transpose();
-  m(0, 3) = -s.dot(eye);
-  m(1, 3) = -u.dot(eye);
-  m(2, 3) = f.dot(eye);
-  return m;
-}
-
-Eigen::Matrix4d perspective(double fovy_rad, double aspect, double near_m, double far_m) {
-  const double t = 1.0 / std::tan(0.5 * fovy_rad);
-  Eigen::Matrix4d m = Eigen::Matrix4d::Zero();
-  m(0, 0) = t / aspect;
-  m(1, 1) = t;
-  m(2, 2) = (far_m + near_m) / (near_m - far_m);
-  m(2, 3) = 2.0 * far_m * near_m / (near_m - far_m);
-  m(3, 2) = -1.0;
-  return m;
-}
-
-Eigen::Matrix4d ortho(double l, double r, double b, double t, double n, double f) {
-  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
-  m(0, 0) = 2.0 / (r - l);
-  m(1, 1) = 2.0 / (t - b);
-  m(2, 2) = -2.0 / (f - n);
-  m(0, 3) = -(r + l) / (r - l);
-  m(1, 3) = -(t + b) / (t - b);
-  m(2, 3) = -(f + n) / (f - n);
-  return m;
 }
 
 struct Buffer {
@@ -226,6 +163,7 @@ struct ReplayRenderer::Impl {
   std::vector<Buffer> plan_markers;
   Buffer dynamic_lines;
   Buffer dynamic_markers;
+  CameraScene camera_scene;
   bool background_valid{false};
   Eigen::Matrix4d background_vp{Eigen::Matrix4d::Zero()};
 
@@ -298,14 +236,7 @@ struct ReplayRenderer::Impl {
   double vehicle_height_m() const { return vehicle_model.height * vehicle_scale_z(); }
   double obstacle_height_m(double radius_m) const { return std::max(1.4 * vehicle_height_m(), 0.8 * radius_m); }
 
-  // The top view's scale: the grid fills the image left of the legend, with a margin [px/m].
-  double top_pixels_per_metre() const {
-    const Eigen::Vector2d extent = run.cost.geometry.extent_m();
-    const double margin = 14.0 * ui_scale;
-    const double avail_w = params.width_px - legend_width_px - 2.0 * margin;
-    const double avail_h = params.height_px - 2.0 * margin;
-    return std::min(avail_w / extent.x(), avail_h / extent.y());
-  }
+  double top_pixels_per_metre() const { return render::top_pixels_per_metre(camera_scene); }
 
   // A scale bar of a round length (1, 2 or 5 times a power of ten) at the bottom left, top view.
   void paste_scale_bar(terrain::Image& image) const {
@@ -339,91 +270,26 @@ struct ReplayRenderer::Impl {
 
   // The camera of a step in the scene frame.
   Expected<Eigen::Matrix4d> camera_matrix(std::size_t step, const CameraParams& cam) const {
-    const double w = params.width_px;
-    const double h = params.height_px;
-    const Eigen::Vector2d extent = run.cost.geometry.extent_m();
-    const double z_lo = surface->z_min();
-    const double z_hi = surface->z_max() + 2.0 * vehicle_height_m() + 1.0;
-    const auto bounds_far = [&](const Vec3& eye, double& near_m, double& far_m) {
-      far_m = 1.0;
-      for (int corner = 0; corner < 8; ++corner) {
-        const Vec3 p((corner & 1) ? extent.x() / 2 : -extent.x() / 2, (corner & 2) ? extent.y() / 2 : -extent.y() / 2,
-                     (corner & 4) ? z_hi : z_lo);
-        far_m = std::max(far_m, (p - eye).norm() * 1.05);
-      }
-      near_m = std::max(far_m / 4000.0, 0.02);
-    };
-    switch (cam.mode) {
-      case CameraMode::kTop: {
-        const double ppm = top_pixels_per_metre();
-        const double cx = 14.0 * ui_scale + 0.5 * (w - legend_width_px - 28.0 * ui_scale);
-        const double cy = 0.5 * h;
-        const Eigen::Matrix4d view = look_at(Vec3(0, 0, z_hi + 10.0), Vec3(0, 0, z_lo), Vec3(0, 1, 0));
-        return Eigen::Matrix4d(ortho(-cx / ppm, (w - cx) / ppm, -cy / ppm, (h - cy) / ppm, 1.0, z_hi - z_lo + 20.0) *
-                               view);
-      }
-      case CameraMode::kOrbit: {
-        const double fov = cam.fov_deg * M_PI / 180.0;
-        const Vec3 target(0.0, 0.0, 0.5 * (z_lo + surface->z_max()));
-        const double radius = 0.5 * Vec3(extent.x(), extent.y(), surface->z_max() - z_lo).norm();
-        const double distance = radius / std::sin(0.5 * fov) * 0.72;
-        const double n = std::max<double>(static_cast<double>(run.trajectory.size()) - 1.0, 1.0);
-        const double azimuth = -0.5 * M_PI - 0.25 * M_PI + 2.0 * M_PI * cam.orbit_revolutions * step / n;
-        const double el = cam.orbit_elevation_deg * M_PI / 180.0;
-        const Vec3 eye =
-            target + distance * Vec3(std::cos(el) * std::cos(azimuth), std::cos(el) * std::sin(azimuth), std::sin(el));
-        double near_m = 0.0;
-        double far_m = 0.0;
-        bounds_far(eye, near_m, far_m);
-        return Eigen::Matrix4d(perspective(fov, w / h, near_m, far_m) * look_at(eye, target, Vec3(0, 0, 1)));
-      }
-      case CameraMode::kChase: {
-        const TrajectorySample& s = run.trajectory[step];
-        Eigen::Vector2d dir(0.0, 0.0);
-        const std::size_t window = static_cast<std::size_t>(std::max(1.0, std::round(1.5 / std::max(run.dt_s, 1e-3))));
-        for (std::size_t k = step >= window ? step - window : 0; k <= step; ++k) {
-          dir += Eigen::Vector2d(std::cos(run.trajectory[k].heading_rad), std::sin(run.trajectory[k].heading_rad));
-        }
-        if (dir.norm() < 1e-9) {
-          dir = Eigen::Vector2d(std::cos(s.heading_rad), std::sin(s.heading_rad));
-        }
-        dir.normalize();
-        const double distance =
-            cam.chase_distance_m > 0.0 ? cam.chase_distance_m : std::max(4.5 * run.vehicle.length_m, 5.0);
-        const Eigen::Vector2d eye_xy = Eigen::Vector2d(s.x_m, s.y_m) - distance * dir;
-        const double ground_here = surface->ground_z(s.x_m, s.y_m);
-        double eye_z = ground_here + 0.45 * distance;
-        eye_z = std::max(eye_z, surface->ground_z(eye_xy.x(), eye_xy.y()) + 0.25 * distance);
-        const Vec3 eye(eye_xy.x() - offset.x(), eye_xy.y() - offset.y(), eye_z);
-        const Eigen::Vector2d ahead = Eigen::Vector2d(s.x_m, s.y_m) + 1.5 * run.vehicle.length_m * dir;
-        const Vec3 target = scene_point(ahead.x(), ahead.y(), 0.5 * vehicle_height_m());
-        double near_m = 0.0;
-        double far_m = 0.0;
-        bounds_far(eye, near_m, far_m);
-        near_m = std::min(near_m, 0.05 * distance);
-        return Eigen::Matrix4d(perspective(cam.fov_deg * M_PI / 180.0, w / h, near_m, far_m) *
-                               look_at(eye, target, Vec3(0, 0, 1)));
-      }
-      case CameraMode::kFixed: {
-        const std::optional<CameraPose> pose = cam.fixed ? cam.fixed : run.fixed_camera;
-        if (!pose) {
-          return Error{ErrorCode::kInvalidArgument,
-                       "the fixed camera needs a pose: none given and the run's scene has no camera: {eye, target}"};
-        }
-        const Vec3 off(offset.x(), offset.y(), 0.0);
-        const Vec3 eye = pose->eye_m - off;
-        const Vec3 target = pose->target_m - off;
-        if ((target - eye).norm() < 1e-9) {
-          return Error{ErrorCode::kInvalidArgument, "the fixed camera's eye and target coincide"};
-        }
-        double near_m = 0.0;
-        double far_m = 0.0;
-        bounds_far(eye, near_m, far_m);
-        return Eigen::Matrix4d(perspective(pose->fov_deg * M_PI / 180.0, w / h, near_m, far_m) *
-                               look_at(eye, target, Vec3(0, 0, 1)));
-      }
-    }
-    return Error{ErrorCode::kInvalidArgument, "unknown camera mode"};
+    return camera_view_projection(camera_scene, step, cam);
+  }
+
+  // What the cameras need to know of the scene, once the surface, vehicle and legend are built.
+  void build_camera_scene() {
+    camera_scene.width_px = params.width_px;
+    camera_scene.height_px = params.height_px;
+    camera_scene.legend_width_px = legend_width_px;
+    camera_scene.ui_scale = ui_scale;
+    camera_scene.extent_m = run.cost.geometry.extent_m();
+    camera_scene.offset_m = offset;
+    camera_scene.z_min_m = surface->z_min();
+    camera_scene.z_max_m = surface->z_max();
+    camera_scene.vehicle_length_m = run.vehicle.length_m;
+    camera_scene.vehicle_height_m = vehicle_height_m();
+    camera_scene.dt_s = run.dt_s;
+    camera_scene.trajectory = run.trajectory;
+    camera_scene.scene_camera = run.fixed_camera;
+    const detail::TerrainSurface* ground = surface.get();
+    camera_scene.ground_z = [ground](double x_m, double y_m) { return ground->ground_z(x_m, y_m); };
   }
 
   Status build() {
@@ -568,6 +434,7 @@ struct ReplayRenderer::Impl {
       plan_markers.push_back(m);
     }
     build_legend();
+    build_camera_scene();
     return {};
   }
 

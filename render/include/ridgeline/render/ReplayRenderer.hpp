@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include "ridgeline/render/Camera.hpp"
 #include "ridgeline/render/ColorMap.hpp"
 #include "ridgeline/render/RunData.hpp"
 #include "ridgeline/terrain/Expected.hpp"
@@ -21,19 +22,6 @@ enum class ColorLayer {
   kClass,      //!< traversable / lethal / unknown
 };
 const char* to_string(ColorLayer layer);
-
-enum class CameraMode {
-  kTop,    //!< orthographic, straight down, north up (the paper's figure style)
-  kOrbit,  //!< perspective, circling the terrain's centre during the replay
-  kChase,  //!< perspective, behind and above the vehicle
-  kFixed,  //!< perspective from a given pose (CameraParams::fixed or the run's scene camera)
-};
-const char* to_string(CameraMode mode);
-//! Every camera mode, in declaration order.
-inline constexpr CameraMode kCameraModes[] = {CameraMode::kTop, CameraMode::kOrbit, CameraMode::kChase,
-                                              CameraMode::kFixed};
-//! The mode whose to_string() is `name`, or nullopt.
-std::optional<CameraMode> camera_mode_from_string(const std::string& name);
 
 struct RenderParams {
   int width_px{1280};
@@ -61,18 +49,6 @@ struct RenderParams {
   double trail_s{3.0};
   //! Draw the text overlay (time, speed, mode) and the colour legend.
   bool overlay{true};
-};
-
-struct CameraParams {
-  CameraMode mode{CameraMode::kTop};
-  //! The pose for kFixed; when empty, the run's fixed camera (scene file) is used.
-  std::optional<CameraPose> fixed;
-  double orbit_elevation_deg{35.0};
-  //! Turns of the orbit over the whole replay.
-  double orbit_revolutions{0.25};
-  //! Chase distance behind the vehicle; 0 picks 4.5 vehicle lengths (at least 5 m) [m].
-  double chase_distance_m{0.0};
-  double fov_deg{50.0};
 };
 
 /**
