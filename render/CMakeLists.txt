@@ -16,6 +16,7 @@ ridgeline_add_library(render SOURCES
   src/FrameWriter.cpp
   src/GlContext.cpp
   src/GridFigure.cpp
+  src/Replay.cpp
   src/ReplayRenderer.cpp
   src/RunData.cpp
   src/TerrainSurface.cpp

@@ -11,15 +11,13 @@
 #include <iostream>
 #include <map>
 #include <memory>
-#include <sstream>
 
 #include "cli/Checks.hpp"
 #include "cli/Cli.hpp"
 #include "cli/Limits.hpp"
-#include "ridgeline/render/FrameWriter.hpp"
+#include "ridgeline/render/Replay.hpp"
 #include "ridgeline/render/ReplayRenderer.hpp"
 #include "ridgeline/render/RunData.hpp"
-#include "ridgeline/terrain/AtomicFile.hpp"
 
 namespace ridgeline::cli {
 namespace {
@@ -147,7 +145,7 @@ int run_render(const RenderOptions& o) {
   InterruptGuard interrupt_guard;
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   const std::size_t every = static_cast<std::size_t>(o.every);
-  const std::size_t total = (renderer->step_count() + every - 1) / every;
+  const std::size_t total = render::replay_frame_count(renderer->step_count(), every);
   if (total > o.limits.max_frames) {
     throw CliError(kExitBadInput, o.run_dir + ": " + std::to_string(total) + " frames exceed the limit of " +
                                       std::to_string(o.limits.max_frames) +
@@ -157,24 +155,21 @@ int run_render(const RenderOptions& o) {
                total, renderer->step_count(), o.width, o.height, o.camera.c_str(), o.layer.c_str(),
                renderer->terrain_triangle_count(), renderer->terrain_lod_stride());
   const auto start = std::chrono::steady_clock::now();
-  std::size_t done = 0;
-  {
-    render::FrameWriter writer(o.writers, 4);
-    std::ostringstream index;
-    index << "frame,step,t\n";
-    for (std::size_t step = 0; step < renderer->step_count() && !InterruptGuard::interrupted(); step += every) {
-      terrain::Image frame = value_or_exit(renderer->render_frame(step, camera));
-      char name[32];
-      std::snprintf(name, sizeof name, "/frame_%06zu.png", done);
-      check_or_exit(writer.submit(std::move(frame), o.out_dir + name));
-      index << done << ',' << step << ',' << run.trajectory[step].t_s << '\n';
-      ++done;
-      progress(done, total, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), tty);
-    }
-    check_or_exit(writer.finish());
-    check_or_exit(write_file_atomically(o.out_dir + "/frames.csv", index.str()));
-  }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const auto elapsed_s = [start] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  render::ReplayFramesParams frames_params;
+  frames_params.dir = o.out_dir;
+  frames_params.every = every;
+  frames_params.writers = o.writers;
+  const std::size_t done =
+      value_or_exit(render::render_replay_frames(*renderer, run, camera, frames_params,
+                                                 [&](std::size_t frames, std::size_t all) {
+                                                   progress(frames, all, elapsed_s(), tty);
+                                                   return !InterruptGuard::interrupted();
+                                                 }))
+          .frames;
+  const double seconds = elapsed_s();
   if (tty) {
     std::fprintf(stderr, "\n");
   }

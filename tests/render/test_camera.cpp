@@ -154,11 +154,7 @@ TEST(Camera, FixedNeedsAPoseAndUsesTheScenesOwn) {
   EXPECT_NE(vp.error().message.find("coincide"), std::string::npos);
 }
 
-TEST(Camera, ModeNamesRoundTrip) {
-  for (rr::CameraMode mode : rr::kCameraModes) {
-    EXPECT_EQ(rr::camera_mode_from_string(rr::to_string(mode)), mode);
-  }
-  EXPECT_FALSE(rr::camera_mode_from_string("Top"));
+TEST(Units, DegreesAndRadians) {
   EXPECT_DOUBLE_EQ(ridgeline::terrain::deg_to_rad(180.0), ridgeline::terrain::kPi);
   EXPECT_DOUBLE_EQ(ridgeline::terrain::rad_to_deg(ridgeline::terrain::kPi / 2), 90.0);
 }

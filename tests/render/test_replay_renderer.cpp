@@ -3,11 +3,14 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstdlib>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <set>
 
 #include "SyntheticRun.hpp"
 #include "ridgeline/render/FrameWriter.hpp"
+#include "ridgeline/render/Replay.hpp"
 #include "ridgeline/render/ReplayRenderer.hpp"
 #include "ridgeline/render/RunData.hpp"
 
@@ -487,6 +490,67 @@ TEST(ReplayRenderer, FxaaChaseViewIsCloseToMsaa) {
   }
   ASSERT_GT(edge_pixels, 100);
   EXPECT_LT(fxaa_to_msaa, 0.75 * aliased_to_msaa) << "over " << edge_pixels << " pixels that 4x MSAA changes";
+}
+
+TEST(Replay, WritesEveryKthStepAndListsWhatItWrote) {
+  const Scene scene = make_scene("replay_loop", {});
+  RenderParams params;
+  params.width_px = 160;
+  params.height_px = 96;
+  params.msaa_samples = 1;
+  auto renderer = make_renderer(scene.run, params);
+  ASSERT_TRUE(renderer);
+  const std::string dir = fresh_dir("replay_loop_frames");
+  std::filesystem::create_directories(dir);
+  ReplayFramesParams frames;
+  frames.dir = dir;
+  frames.every = 7;
+  std::size_t asked = 0;
+  const Expected<ReplayFrames> all = render_replay_frames(*renderer, scene.run, CameraParams{}, frames,
+                                                          [&](std::size_t done, std::size_t total) {
+                                                            EXPECT_EQ(done, ++asked);
+                                                            EXPECT_EQ(total, replay_frame_count(renderer->step_count(), 7));
+                                                            return true;
+                                                          });
+  ASSERT_TRUE(all) << all.error().message;
+  const std::size_t expected = (renderer->step_count() + 6) / 7;
+  EXPECT_EQ(all->frames, expected);
+  EXPECT_FALSE(all->stopped);
+  EXPECT_EQ(asked, expected);
+  std::ifstream csv(dir + "/frames.csv");
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "frame,step,t");
+  std::size_t rows = 0;
+  while (std::getline(csv, line)) {
+    EXPECT_EQ(line.substr(0, line.find(',', line.find(',') + 1)), std::to_string(rows) + "," + std::to_string(7 * rows));
+    ++rows;
+  }
+  EXPECT_EQ(rows, expected);
+  char last[32];
+  std::snprintf(last, sizeof last, "/frame_%06zu.png", expected - 1);
+  EXPECT_TRUE(terrain::read_image(dir + last));
+
+  // Stopped after the third frame: three frames, all three listed, nothing after them.
+  const std::string stopped_dir = fresh_dir("replay_loop_stopped");
+  std::filesystem::create_directories(stopped_dir);
+  frames.dir = stopped_dir;
+  frames.every = 1;
+  const Expected<ReplayFrames> part = render_replay_frames(*renderer, scene.run, CameraParams{}, frames,
+                                                           [](std::size_t done, std::size_t) { return done < 3; });
+  ASSERT_TRUE(part) << part.error().message;
+  EXPECT_TRUE(part->stopped);
+  EXPECT_EQ(part->frames, 3U);
+  EXPECT_TRUE(std::filesystem::exists(stopped_dir + "/frame_000002.png"));
+  EXPECT_FALSE(std::filesystem::exists(stopped_dir + "/frame_000003.png"));
+  std::ifstream part_csv(stopped_dir + "/frames.csv");
+  rows = 0;
+  while (std::getline(part_csv, line)) {
+    ++rows;
+  }
+  EXPECT_EQ(rows, 4U);  // header + 3
+  frames.every = 0;
+  EXPECT_FALSE(render_replay_frames(*renderer, scene.run, CameraParams{}, frames));
 }
 
 TEST(FrameWriter, WritesEveryFrameAndReportsTheFirstError) {

@@ -24,7 +24,7 @@
 #include "RunOutputs.hpp"
 #include "ridgeline/pipeline/CrsJson.hpp"
 #include "ridgeline/pipeline/TerrainFigures.hpp"
-#include "ridgeline/render/FrameWriter.hpp"
+#include "ridgeline/render/Replay.hpp"
 #include "ridgeline/render/ReplayRenderer.hpp"
 #include "ridgeline/render/RunData.hpp"
 #include "ridgeline/report/RunReport.hpp"
@@ -779,14 +779,13 @@ Expected<RunOutcome> SceneRunner::run(const RunOptions& options) {
       return renderer.error();
     }
     const std::size_t every = static_cast<std::size_t>(rs.every);
-    const std::size_t per_camera = ((*renderer)->step_count() + every - 1) / every;
+    const std::size_t per_camera = render::replay_frame_count((*renderer)->step_count(), every);
     if (per_camera > static_cast<std::size_t>(rs.max_frames)) {
       return Error{ErrorCode::kLimitExceeded,
                    (scene_.path.empty() ? scene_.name : scene_.path) + ": the replay needs " +
                        std::to_string(per_camera) + " frames per camera, over render.max_frames " +
                        std::to_string(rs.max_frames) + " (raise render.every or render.max_frames)"};
     }
-    render::FrameWriter writer(1, 4);
     for (render::CameraMode mode : rs.cameras) {
       render::CameraParams camera;
       camera.mode = mode;
@@ -798,35 +797,23 @@ Expected<RunOutcome> SceneRunner::run(const RunOptions& options) {
       if (ec) {
         return Error{ErrorCode::kIo, stage.path(dir) + ": cannot create: " + ec.message()};
       }
-      std::ostringstream index;
-      index << "frame,step,t\n";
-      std::size_t frame = 0;
-      for (std::size_t step = 0; step < (*renderer)->step_count(); step += every, ++frame) {
-        if (cancelled()) {
-          return stop_error();
-        }
-        Expected<terrain::Image> image = (*renderer)->render_frame(step, camera);
-        if (!image) {
-          return image.error();
-        }
-        char file[40];
-        std::snprintf(file, sizeof file, "/frame_%06zu.png", frame);
-        if (Status s = writer.submit(std::move(*image), stage.path(dir) + file); !s) {
-          return s.error();
-        }
-        index << frame << ',' << step << ',' << run->trajectory[step].t_s << '\n';
+      render::ReplayFramesParams frames_params;
+      frames_params.dir = stage.path(dir);
+      frames_params.every = every;
+      Expected<render::ReplayFrames> frames = render::render_replay_frames(
+          **renderer, *run, camera, frames_params, [&](std::size_t, std::size_t) { return !cancelled(); });
+      if (!frames) {
+        return frames.error();
       }
-      outcome.frames += frame;
-      if (Status s = write(dir + "/frames.csv", index.str()); !s) {
-        return s.error();
+      if (frames->stopped) {
+        return stop_error();
       }
+      outcome.frames += frames->frames;
+      outcome.files.push_back(dir + "/frames.csv");
       char line[160];
-      std::snprintf(line, sizeof line, "render: %zu frames from the %s camera in %s/", frame, name.c_str(),
+      std::snprintf(line, sizeof line, "render: %zu frames from the %s camera in %s/", frames->frames, name.c_str(),
                     dir.c_str());
       log(line);
-    }
-    if (Status s = writer.finish(); !s) {
-      return s.error();
     }
     if (rs.summary) {
       render::CameraParams top;
