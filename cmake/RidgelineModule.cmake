@@ -14,6 +14,11 @@ function(ridgeline_add_library name)
   target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${ARG_INCLUDE_DIR}>
                                               $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:ridgeline_warnings>)
+  # A shared library names every library it needs: a missing link fails here, not in a user's
+  # program. (Sanitizer builds leave the runtime's symbols to the executable, so not there.)
+  if(BUILD_SHARED_LIBS AND NOT RIDGELINE_SANITIZE AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    target_link_options(${target} PRIVATE "LINKER:--no-undefined")
+  endif()
   install(TARGETS ${target} EXPORT ridgelineTargets
           LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -1,5 +1,6 @@
 #include "VehicleModel.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
