@@ -51,6 +51,8 @@ const char* to_string(EventType type) {
       return "replan";
     case EventType::kMarginViolation:
       return "margin_violation";
+    case EventType::kStartInMargin:
+      return "start_in_margin";
     case EventType::kCollision:
       return "collision";
     case EventType::kGoalReached:
@@ -161,9 +163,11 @@ struct Simulation::Impl {
   double progress_ref_distance{kInf};
   double progress_ref_t{0.0};
   double progress_ref_length{0.0};
-  // Margin-violation state, to report entries only.
-  bool static_violation{false};
-  std::vector<char> moving_violation;
+  // Margin state per zone (static, and each moving obstacle), to report entries only: kOutside,
+  // kInside (entered, counted), or kStartZone (inside since t = 0, not counted until left once).
+  enum MarginState : char { kOutside, kInside, kStartZone };
+  MarginState static_margin_state{kOutside};
+  std::vector<MarginState> moving_margin_state;
   // Per-step buffers.
   std::vector<Position> obs_pos;
   std::vector<Position> obs_vel;
@@ -539,7 +543,7 @@ Expected<Simulation> Simulation::create(SimulationScene scene, const SimulationP
   if (m.field.clearance_m(m.scene.goal) < params.vehicle.footprint_radius_m) {
     return invalid("goal " + fmt_position(m.scene.goal) + ": the vehicle's footprint would overlap a static obstacle");
   }
-  m.moving_violation.assign(m.scene.moving_obstacles.size(), 0);
+  m.moving_margin_state.assign(m.scene.moving_obstacles.size(), Impl::kOutside);
   // Recording must not reallocate in the loop: reserve for the whole run (up to 20000 steps).
   const auto max_steps = static_cast<std::size_t>(std::min(20000.0, params.max_time_s / params.dt_s + 2.0));
   m.result.trajectory.reserve(max_steps);
@@ -615,26 +619,24 @@ bool Simulation::Impl::step() {
                                        : "collided with moving obstacle " + std::to_string(obs[nearest_moving].id));
     return false;
   }
-  if (clear_static < sp.static_margin_m) {
-    if (!static_violation) {
-      event(EventType::kMarginViolation, -1, "static", clear_static);
-      ++mt.margin_violations;
-    }
-    static_violation = true;
-  } else {
-    static_violation = false;
-  }
-  for (std::size_t i = 0; i < obs.size(); ++i) {
-    const double gap = (p - obs_pos[i]).norm() - obs[i].radius_m - footprint();
-    if (gap < sp.moving_margin_m) {
-      if (moving_violation[i] == 0) {
-        event(EventType::kMarginViolation, obs[i].id, "moving", gap);
+  // A run that starts inside a margin (the scene's doing) is not in violation until it has left
+  // that margin once: a start_in_margin event says so, and a later entry counts.
+  const bool first_step = step_index == 0;
+  auto margin_entry = [&](MarginState& zone, bool inside, int id, const char* kind, double clearance) {
+    if (!inside) {
+      zone = kOutside;
+    } else if (zone == kOutside) {
+      event(first_step ? EventType::kStartInMargin : EventType::kMarginViolation, id, kind, clearance);
+      if (!first_step) {
         ++mt.margin_violations;
       }
-      moving_violation[i] = 1;
-    } else {
-      moving_violation[i] = 0;
+      zone = first_step ? kStartZone : kInside;
     }
+  };
+  margin_entry(static_margin_state, clear_static < sp.static_margin_m, -1, "static", clear_static);
+  for (std::size_t i = 0; i < obs.size(); ++i) {
+    const double gap = (p - obs_pos[i]).norm() - obs[i].radius_m - footprint();
+    margin_entry(moving_margin_state[i], gap < sp.moving_margin_m, obs[i].id, "moving", gap);
   }
   if ((p - scene.goal).norm() <= params.fusion.goal_tolerance_m) {
     event(EventType::kGoalReached, -1, "", (p - scene.goal).norm());

@@ -565,6 +565,50 @@ TEST(Simulation, MovingObstacleOnTheRouteIsAvoidedNotHit) {
   EXPECT_EQ(blind.metrics.status, rp::RunStatus::kCollision);
 }
 
+TEST(Simulation, AStartInsideTheMarginIsNotAViolationUntilLeft) {
+  // A wall 0.6 m above the start: 0.3 m of clearance after the 0.3 m footprint, inside the 0.5 m
+  // static margin from t = 0. The goal lies away from the wall.
+  rp::SimulationScene scene;
+  scene.grid = open_grid(60, 30, 0.5);
+  block(scene.grid, 0.0, 6.0, 8.5, 10.0);
+  scene.start = Position(2, 7.9);
+  scene.goal = Position(26, 4);
+  rp::SimulationParams params;
+  const auto r = rp::Simulation::create(scene, params)->run();
+  EXPECT_EQ(r.metrics.status, rp::RunStatus::kReached) << r.metrics.reason;
+  ASSERT_FALSE(r.trajectory.empty());
+  ASSERT_GT(r.metrics.min_clearance_static_m, 0.0);
+  ASSERT_LT(r.metrics.min_clearance_static_m, params.safety.static_margin_m) << "the start must be inside the margin";
+  EXPECT_EQ(count(r, rp::EventType::kStartInMargin), 1);
+  EXPECT_EQ(count(r, rp::EventType::kMarginViolation), 0);
+  EXPECT_EQ(r.metrics.margin_violations, 0);
+  for (const auto& e : r.events) {
+    if (e.type == rp::EventType::kStartInMargin) {
+      EXPECT_EQ(e.t_s, 0.0);
+      EXPECT_EQ(e.kind, "static");
+      EXPECT_NEAR(e.value, r.metrics.min_clearance_static_m, 0.05);
+    }
+  }
+  // The vehicle did leave the margin on its way (so "until left" was exercised).
+  EXPECT_TRUE(std::any_of(r.trajectory.begin(), r.trajectory.end(), [&](const auto& sample) {
+    return sample.clearance_static_m >= params.safety.static_margin_m;
+  }));
+  // A goal inside the margin of another wall: arriving there enters a margin after the start zone
+  // was left, which counts as it always has. Driven by the attraction alone (no repulsion, no
+  // safety filter), so the vehicle goes straight there.
+  block(scene.grid, 27.0, 28.0, 0.0, 15.0);
+  scene.goal = Position(26.6, 4.0);  // 0.4 m left of the wall: clearance 0.1 m, so within the
+                                     // 0.3 m goal tolerance the clearance is at most 0.4 m
+  params.mode = rp::LocalMode::kApfOnly;
+  params.apf.k_rep = 0.0;
+  params.safety.safety_filter = false;
+  const auto into = rp::Simulation::create(scene, params)->run();
+  EXPECT_EQ(into.metrics.status, rp::RunStatus::kReached) << into.metrics.reason;
+  EXPECT_EQ(count(into, rp::EventType::kStartInMargin), 1);
+  EXPECT_GE(count(into, rp::EventType::kMarginViolation), 1);
+  EXPECT_EQ(into.metrics.margin_violations, count(into, rp::EventType::kMarginViolation));
+}
+
 // ---- Scene files --------------------------------------------------------------------------------
 
 namespace {

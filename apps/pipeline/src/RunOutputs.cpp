@@ -78,6 +78,7 @@ nlohmann::json events_json(const planning::SimulationResult& r) {
         j["waypoints"] = static_cast<int>(e.value);
         break;
       case planning::EventType::kMarginViolation:
+      case planning::EventType::kStartInMargin:
       case planning::EventType::kCollision:
         j["kind"] = e.kind;
         if (e.kind == "moving") {

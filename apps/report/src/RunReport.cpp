@@ -464,6 +464,7 @@ std::vector<PlotMarker> event_markers(const RouteProfile& profile, const Json* e
   static const std::vector<std::pair<std::string, std::pair<const char*, const char*>>> kKinds = {
       {"collision", {"collision", "#c5221f"}},
       {"margin_violation", {"margin violation", "#e37400"}},
+      {"start_in_margin", {"started inside a margin", "#f9ab00"}},
       {"local_minimum", {"local minimum", "#8e24aa"}},
       {"replan", {"replan", "#5f6368"}},
       {"goal_reached", {"goal reached", "#1e8e3e"}}};

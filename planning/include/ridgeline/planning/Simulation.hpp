@@ -152,8 +152,18 @@ struct ObstacleSample {
   double radius_m{0.0};
 };
 
-enum class EventType { kSubgoalReached, kLocalMinimum, kReplan, kMarginViolation, kCollision, kGoalReached };
-//! "subgoal_reached", "local_minimum", "replan", "margin_violation", "collision", "goal_reached".
+enum class EventType {
+  kSubgoalReached,
+  kLocalMinimum,
+  kReplan,
+  kMarginViolation,
+  kCollision,
+  kGoalReached,
+  //! The run starts inside a margin: not a violation until the vehicle has left that margin once.
+  kStartInMargin,
+};
+//! "subgoal_reached", "local_minimum", "replan", "margin_violation", "collision", "goal_reached",
+//! "start_in_margin".
 const char* to_string(EventType type);
 
 struct Event {
@@ -163,10 +173,10 @@ struct Event {
   //! subgoal_reached: its index; replan: the replan's number (1, 2, ...); moving margin/collision: obstacle id; else
   //! -1.
   int index{-1};
-  //! margin_violation / collision: "static" or "moving"; local_minimum: "no_progress" or
+  //! margin_violation / start_in_margin / collision: "static" or "moving"; local_minimum: "no_progress" or
   //! "oscillation"; replan: "found" or the planner's status.
   std::string kind;
-  //! margin_violation / collision: the clearance [m]; local_minimum: progress over the window [m].
+  //! margin_violation / start_in_margin / collision: the clearance [m]; local_minimum: progress over the window [m].
   double value{0.0};
 };
 
