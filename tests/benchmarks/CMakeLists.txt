@@ -12,7 +12,7 @@ add_test(NAME bench_planner_small COMMAND bench_planner --size 256 --queries 5)
 find_package(MPI COMPONENTS C)
 find_package(PCL 1.10 REQUIRED COMPONENTS common filters io)
 add_executable(bench_terrain bench_terrain.cpp)
-target_link_libraries(bench_terrain PRIVATE ridgeline::terrain ${PCL_COMMON_LIBRARIES} ${PCL_FILTERS_LIBRARIES}
+target_link_libraries(bench_terrain PRIVATE ridgeline::terrain ridgeline::pipeline ${PCL_COMMON_LIBRARIES} ${PCL_FILTERS_LIBRARIES}
                       ${PCL_IO_LIBRARIES} ridgeline_warnings)
 target_include_directories(bench_terrain SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 # Benchmarks: programs that print a table (and ratios against a peer in the same run). Not tests.
