@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "BlockReader.hpp"
 #include "IoUtil.hpp"
 #include "ridgeline/terrain/AtomicFile.hpp"
 #include "ridgeline/terrain/Georeference.hpp"
@@ -424,23 +425,42 @@ Expected<PointCloud> read_las(const std::string& path, const LoadOptions& option
   for (int i = 0; i < 3; ++i) {
     cloud.offset_m[i] = offset[i];
   }
-  cloud.points.reserve(count);
-  if (std::fseek(f, static_cast<long>(point_offset), SEEK_SET) != 0) {
-    return detail::io_error(path, "seek to the point data failed");
+  // Records read in blocks of about 1 MiB (pread) straight into the cloud; which points are kept
+  // is a table lookup on the class and flag bytes.
+  detail::Fd file{::open(path.c_str(), O_RDONLY | O_CLOEXEC)};
+  if (file.fd < 0) {
+    return detail::io_error(path, std::strerror(errno));
   }
-  // At most 4 MiB of records at a time, and never more than the file holds: a 65535-byte record
-  // length once made this buffer 4 GiB for a file of one point.
-  const std::uint64_t kChunk = std::max<std::uint64_t>(1, std::min<std::uint64_t>(count, (std::uint64_t{4} << 20) / record_length));
-  std::vector<unsigned char> buffer(kChunk * record_length);
+  // At most 1 MiB of records at a time (at least one), and never more than the file holds: a
+  // 65535-byte record length once made this buffer 4 GiB for a file of one point.
+  const std::uint64_t kChunk =
+      std::max<std::uint64_t>(1, std::min<std::uint64_t>(count, (std::uint64_t{1} << 20) / record_length));
+  detail::BlockReader reader(file.fd, point_offset, needed, static_cast<std::size_t>(kChunk * record_length));
+  // What becomes of a point of each class [0, 256) and withheld flag (+256): kept (0) or dropped
+  // as withheld (1), noise (2) or of another class (3).
+  std::array<std::uint8_t, 512> fate{};
+  for (int c = 0; c < 256; ++c) {
+    fate[c] = keep[c] ? 0 : (is_noise_class(c) ? 2 : 3);
+    fate[256 + c] = options.keep_withheld ? fate[c] : 1;
+  }
+  double tol[3];
+  for (int i = 0; i < 3; ++i) {
+    tol[i] = std::max(std::abs(scale[i]), 1e-7 * std::max(std::abs(maxv[i]), std::abs(minv[i])));
+  }
+  std::array<std::size_t, 4> dropped{};
+  cloud.points.resize(count);
+  detail::prefer_huge_pages(cloud.points.data(), cloud.points.size() * sizeof(Eigen::Vector3f));
+  std::size_t kept = 0;
   detail::ProgressTicker ticker(options.progress, "read", count);
   for (std::uint64_t done = 0; done < count;) {
     const std::uint64_t n = std::min(kChunk, count - done);
-    if (std::fread(buffer.data(), record_length, n, f) != n) {
+    const unsigned char* block = reader.next(static_cast<std::size_t>(n * record_length));
+    if (block == nullptr) {
       return detail::parse_error(path, "byte " + std::to_string(point_offset + done * record_length) +
                                            ": truncated point data at point " + std::to_string(done));
     }
     for (std::uint64_t k = 0; k < n; ++k) {
-      const unsigned char* r = buffer.data() + k * record_length;
+      const unsigned char* r = block + k * record_length;
       double rel[3];
       for (int i = 0; i < 3; ++i) {
         rel[i] = get<std::int32_t>(r + 4 * i) * scale[i];
@@ -448,8 +468,7 @@ Expected<PointCloud> read_las(const std::string& path, const LoadOptions& option
       if (bounds_given) {
         for (int i = 0; i < 3; ++i) {
           const double v = rel[i] + offset[i];
-          const double tol = std::max(std::abs(scale[i]), 1e-7 * std::max(std::abs(maxv[i]), std::abs(minv[i])));
-          if (v < minv[i] - tol || v > maxv[i] + tol) {
+          if (v < minv[i] - tol[i] || v > maxv[i] + tol[i]) {
             return detail::parse_error(path, "byte " + std::to_string(point_offset + (done + k) * record_length) +
                                                  ": point " + std::to_string(done + k) +
                                                  " lies outside the header's bounds in " + "xyz"[i] + " (" +
@@ -462,20 +481,21 @@ Expected<PointCloud> read_las(const std::string& path, const LoadOptions& option
       const int cls = format >= 6 ? r[16] : (r[15] & 0x1F);
       const bool withheld = format >= 6 ? (r[15] & 0x04) != 0 : (r[15] & 0x80) != 0;
       ++class_count[cls];
-      if (withheld && !options.keep_withheld) {
-        ++cloud.classes.dropped_withheld;
-      } else if (!keep[cls]) {
-        ++(is_noise_class(cls) ? cloud.classes.dropped_noise : cloud.classes.dropped_class);
-      } else {
-        cloud.points.emplace_back(static_cast<float>(rel[0]), static_cast<float>(rel[1]),
-                                  static_cast<float>(rel[2]));
-      }
+      const std::uint8_t what = fate[(withheld ? 256 : 0) + cls];
+      cloud.points[kept] = Eigen::Vector3f(static_cast<float>(rel[0]), static_cast<float>(rel[1]),
+                                           static_cast<float>(rel[2]));
+      kept += what == 0 ? 1 : 0;
+      ++dropped[what];
     }
     done += n;
     if (!ticker.tick(done)) {
       return detail::cancelled(path);
     }
   }
+  cloud.points.resize(kept);
+  cloud.classes.dropped_withheld += dropped[1];
+  cloud.classes.dropped_noise += dropped[2];
+  cloud.classes.dropped_class += dropped[3];
   ticker.finish();
   for (int c = 0; c < 256; ++c) {
     if (class_count[c] != 0) {

@@ -4,11 +4,14 @@
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
 
+#include <fcntl.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -349,8 +352,13 @@ bool lzf_decompress(const std::uint8_t* in, std::size_t in_size, std::uint8_t* o
         return false;
       }
       const std::uint8_t* ref = op - back - 1;
-      for (std::size_t k = 0; k < len; ++k) {
-        *op++ = *ref++;
+      if (back + 1 >= len) {  // the source ends before the copy starts
+        std::memcpy(op, ref, len);
+        op += len;
+      } else {  // a run that repeats its own start
+        for (std::size_t k = 0; k < len; ++k) {
+          *op++ = *ref++;
+        }
       }
     }
   }
@@ -369,6 +377,82 @@ double read_value(const std::uint8_t* p, std::uint64_t size) {
 }
 
 }  // namespace
+
+// The points of a PCD binary_compressed file whose header passed check_pcd_header: the LZF
+// block read in one piece (pread) and decompressed, then x, y and z taken field by field into
+// the cloud with the rules of detail::add_point. Memory: the compressed and the plain block.
+Expected<PointCloud> read_pcd_compressed(const std::string& path, const PcdHeader& h, std::uint64_t record,
+                                         const int* field, const std::vector<std::uint64_t>& field_offset,
+                                         const LoadOptions& options) {
+  detail::Fd file{::open(path.c_str(), O_RDONLY | O_CLOEXEC)};
+  std::uint8_t sizes[8];
+  if (file.fd < 0 || !detail::read_range(file.fd, h.data_offset, sizes, 8)) {
+    return detail::io_error(path, file.fd < 0 ? std::strerror(errno) : "read failed");
+  }
+  std::uint32_t compressed = 0;
+  std::memcpy(&compressed, sizes, 4);
+  // LZF expands at most 264 bytes from 3: anything more is a lie of the header.
+  if (record * h.points > 90 * static_cast<std::uint64_t>(compressed) + 64) {
+    return detail::parse_error(path, "byte " + std::to_string(h.data_offset) + ": " + std::to_string(compressed) +
+                                         " LZF bytes cannot hold " + std::to_string(record * h.points) +
+                                         " bytes of points");
+  }
+  // Left uninitialised (and so untouched until written: huge pages can still be asked for).
+  std::unique_ptr<std::uint8_t[]> lzf(new std::uint8_t[compressed]);
+  detail::prefer_huge_pages(lzf.get(), compressed);
+  if (!detail::read_range(file.fd, h.data_offset + 8, lzf.get(), compressed)) {
+    return detail::io_error(path, "read failed");
+  }
+  const std::size_t plain_size = record * h.points;
+  std::unique_ptr<std::uint8_t[]> plain(new std::uint8_t[plain_size]);
+  detail::prefer_huge_pages(plain.get(), plain_size);
+  if (!lzf_decompress(lzf.get(), compressed, plain.get(), plain_size)) {
+    return detail::parse_error(path, "byte " + std::to_string(h.data_offset + 8) + ": corrupt LZF data (expected " +
+                                         std::to_string(plain_size) + " bytes once decompressed)");
+  }
+  lzf.reset();
+  // Compressed data are stored field by field: all values of a field, then the next field.
+  const std::uint8_t* start[3];
+  std::uint64_t step[3];
+  std::uint64_t size[3];
+  for (int c = 0; c < 3; ++c) {
+    start[c] = plain.get() + field_offset[field[c]] * h.points;
+    step[c] = h.sizes[field[c]] * h.counts[field[c]];
+    size[c] = h.sizes[field[c]];
+  }
+  const bool organised = h.height > 1;
+  PointCloud cloud;
+  cloud.points.resize(h.points);
+  detail::prefer_huge_pages(cloud.points.data(), cloud.points.size() * sizeof(Eigen::Vector3f));
+  std::size_t kept = 0;
+  for (std::uint64_t k = 0; k < h.points; ++k) {
+    double v[3];
+    for (int c = 0; c < 3; ++c) {
+      v[c] = read_value(start[c] + k * step[c], size[c]);
+    }
+    if (kept > 0 && std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2])) {
+      // As PointCloud::add_map_point: (p - offset_m).cast<float>().
+      cloud.points[kept++] = (Eigen::Vector3d(v[0], v[1], v[2]) - cloud.offset_m).cast<float>();
+      continue;
+    }
+    PointCloud first;  // the first point, or one that is not finite: the rules of add_point
+    if (Status st = detail::add_point(first, v, k, options.skip_invalid_points, organised, path); !st) {
+      return st.error();
+    }
+    if (!first.points.empty()) {
+      cloud.offset_m = first.offset_m;
+      cloud.points[kept++] = first.points[0];
+    }
+  }
+  cloud.points.resize(kept);
+  if (cloud.points.empty()) {
+    return detail::parse_error(path, "no valid points");
+  }
+  if (options.progress) {
+    options.progress("read", 1.0);
+  }
+  return cloud;
+}
 
 // PCD is read by hand after the strict header check (PCL's reader crashed on fuzzed data that
 // passed every header check, fuzz_pcd); PCL still writes PCD files.
@@ -413,6 +497,26 @@ Expected<PointCloud> read_pcd(const std::string& path, const LoadOptions& option
   if (Status s = check_file_size(path, options.max_file_bytes); !s) {
     return s.error();
   }
+  if (h.kind == "binary") {
+    // Fixed-size records: read in large blocks straight into the cloud, as binary PLY vertices.
+    detail::PlyBodyLayout layout;
+    layout.vertex_offset = h.data_offset;
+    layout.vertex_count = h.points;
+    layout.record_size = record;
+    for (int c = 0; c < 3; ++c) {
+      layout.xyz_offset[c] = offset[c];
+      layout.xyz_double[c] = h.sizes[field[c]] == 8;
+    }
+    layout.drop_nan = h.height > 1;
+    auto cloud = detail::read_ply_body(path, layout, options);
+    if (cloud && options.progress) {
+      options.progress("read", 1.0);
+    }
+    return cloud;
+  }
+  if (h.kind == "binary_compressed") {
+    return read_pcd_compressed(path, h, record, field, field_offset, options);
+  }
   auto data = detail::read_whole_file(path);
   if (!data) {
     return data.error();
@@ -425,43 +529,9 @@ Expected<PointCloud> read_pcd(const std::string& path, const LoadOptions& option
                                          std::to_string(h.data_offset) + ", the file holds " +
                                          std::to_string(available));
   }
-  if (h.kind == "binary_compressed") {
-    std::uint32_t compressed = 0;
-    std::memcpy(&compressed, data->data() + h.data_offset, 4);
-    // LZF expands at most 264 bytes from 3: anything more is a lie of the header.
-    if (record * h.points > 90 * static_cast<std::uint64_t>(compressed) + 64) {
-      return detail::parse_error(path, "byte " + std::to_string(h.data_offset) + ": " +
-                                           std::to_string(compressed) + " LZF bytes cannot hold " +
-                                           std::to_string(record * h.points) + " bytes of points");
-    }
-  }
-  const auto* bytes = reinterpret_cast<const std::uint8_t*>(data->data());
   const std::size_t size = data->size();
   std::vector<double> xyz(3 * h.points);
-  if (h.kind == "binary") {
-    for (std::uint64_t k = 0; k < h.points; ++k) {
-      for (int c = 0; c < 3; ++c) {
-        xyz[3 * k + c] = read_value(bytes + h.data_offset + k * record + offset[c], h.sizes[field[c]]);
-      }
-    }
-  } else if (h.kind == "binary_compressed") {
-    std::uint32_t compressed = 0;
-    std::memcpy(&compressed, bytes + h.data_offset, 4);
-    std::vector<std::uint8_t> plain(record * h.points);
-    if (!lzf_decompress(bytes + h.data_offset + 8, compressed, plain.data(), plain.size())) {
-      return detail::parse_error(path, "byte " + std::to_string(h.data_offset + 8) +
-                                           ": corrupt LZF data (expected " + std::to_string(plain.size()) +
-                                           " bytes once decompressed)");
-    }
-    // Compressed data are stored field by field: all values of a field, then the next field.
-    for (int c = 0; c < 3; ++c) {
-      const std::uint64_t start = field_offset[field[c]] * h.points;
-      const std::uint64_t step = h.sizes[field[c]] * h.counts[field[c]];
-      for (std::uint64_t k = 0; k < h.points; ++k) {
-        xyz[3 * k + c] = read_value(plain.data() + start + k * step, h.sizes[field[c]]);
-      }
-    }
-  } else {  // ascii: one point per line, the values of every field separated by blanks
+  {  // ascii: one point per line, the values of every field separated by blanks
     const char* p = data->data() + h.data_offset;
     const char* const end = data->data() + size;
     int line_no = h.data_line;

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "BlockReader.hpp"
 #include "IoUtil.hpp"
 #include "ridgeline/terrain/TerrainIo.hpp"
 
@@ -20,6 +21,8 @@ struct PlyBodyLayout {
   std::uint64_t xyz_offset[3]{0, 0, 0};  //!< byte offsets of x, y and z within a record
   bool xyz_double[3]{false, false, false};  //!< float64 (else float32)
   std::vector<PlyElement> after;   //!< the elements after the vertices: their sizes are checked
+  //! Drop points with a NaN coordinate silently (an organised PCD cloud, where NaN is "no return").
+  bool drop_nan{false};
 };
 
 /**
@@ -33,7 +36,8 @@ struct PlyBodyLayout {
 std::optional<PlyBodyLayout> ply_body_layout(const PlyHeader& header);
 
 /**
- * Reads the vertices of `layout` into a cloud in large blocks, with the result of PCL's reader
+ * Reads the vertices of `layout` into a cloud in large blocks (also the points of a binary PCD,
+ * described as such a layout), with the result of PCL's reader
  * (read_ply_cloud_pcl): the same points in the same order, the same Errors for non-finite
  * coordinates (or the points dropped with options.skip_invalid_points), "no valid points".
  * The file must hold every element the header declares (the lists after the vertices are walked,
