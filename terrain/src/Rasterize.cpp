@@ -1,6 +1,7 @@
 #include "ridgeline/terrain/Rasterize.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -70,8 +71,9 @@ Plane fit_plane(const PlaneSums& s, double cell_m) {
 // The mean of a sparse cell's ground samples is the ground's height where they lie, not at the
 // centre: shifted there along the local gradient, so that a slope of sparse points reads as the
 // same slope on the grid.
-void move_to_cell_centres(const GridGeometry& g, const std::vector<std::uint32_t>& slot,
-                          const std::vector<float>& dx, const std::vector<float>& dy, std::vector<float>& elevation) {
+// Cells of kMinPlaneSamples samples or more (`count`) have their plane instead and stay.
+void move_to_cell_centres(const GridGeometry& g, const std::vector<float>& count, const std::vector<float>& dx,
+                          const std::vector<float>& dy, std::vector<float>& elevation) {
   const std::vector<float> z = elevation;
   const double c = g.resolution_m;
   // d z / d(axis) at a cell: the minmod of the one-sided slopes to its two neighbours (measured
@@ -103,19 +105,34 @@ void move_to_cell_centres(const GridGeometry& g, const std::vector<std::uint32_t
     }
     return std::abs(s1) < std::abs(s2) ? s1 : s2;
   };
-  for (int y = 0; y < g.height; ++y) {
-    for (int x = 0; x < g.width; ++x) {
-      const std::size_t i = static_cast<std::size_t>(y) * g.width + x;
-      if (std::isnan(z[i]) || slot[i] != kOutside || (dx[i] == 0.0F && dy[i] == 0.0F)) {
-        continue;
-      }
-      const double gx = slope_along(x, g.width, i, 1, dx);
-      const double gy = slope_along(y, g.height, i, g.width, dy);
-      if (std::isfinite(gx) && std::isfinite(gy)) {
-        elevation[i] = static_cast<float>(z[i] - gx * dx[i] - gy * dy[i]);
+  constexpr auto kPlane = static_cast<float>(RasterizeParams::kMinPlaneSamples);
+  // Each cell reads the heights before the move (z) and writes only itself: rows are independent.
+  detail::parallel_rows(g.height, [&](int y_begin, int y_end) {
+    for (int y = y_begin; y < y_end; ++y) {
+      for (int x = 0; x < g.width; ++x) {
+        const std::size_t i = static_cast<std::size_t>(y) * g.width + x;
+        if (std::isnan(z[i]) || count[i] >= kPlane || (dx[i] == 0.0F && dy[i] == 0.0F)) {
+          continue;
+        }
+        const double gx = slope_along(x, g.width, i, 1, dx);
+        const double gy = slope_along(y, g.height, i, g.width, dy);
+        if (std::isfinite(gx) && std::isfinite(gy)) {
+          elevation[i] = static_cast<float>(z[i] - gx * dx[i] - gy * dy[i]);
+        }
       }
     }
-  }
+  });
+}
+
+// Calls body(begin, end) for the chunks of [0, n) (of at least 16384 items, at most 256 chunks),
+// on the machine's cores; chunk k is [k * n / chunks, (k + 1) * n / chunks).
+template <class Body>
+std::size_t for_chunks(std::size_t n, const Body& body) {
+  const std::size_t chunks = std::clamp<std::size_t>(n / 16384, 1, 256);
+  detail::parallel_rows(static_cast<int>(chunks), [&](int k, int) {
+    body(static_cast<std::size_t>(k), k * n / chunks, (k + 1) * n / chunks);
+  });
+  return chunks;
 }
 
 // The binning shared by clouds and meshes: `cells[i]` is the cell of sample i (kOutside for none),
@@ -123,156 +140,210 @@ void move_to_cell_centres(const GridGeometry& g, const std::vector<std::uint32_t
 // Cells with at least kMinPlaneSamples samples are judged about the plane through them (so a
 // sloping cell's high side is not taken for clutter); the others about the horizontal, as cells
 // of a few samples cannot show a tilt.
+//
+// The samples are sorted by cell first (a stable two-level counting sort: into blocks of rows,
+// then within each block by cell), so that each cell is then judged from its own samples alone,
+// in the order they came (the sums add up in the same order as one pass over the samples would:
+// the layers do not depend on the number of threads). The blocks of rows go to the machine's
+// cores, each writing only its own rows. Memory: the sorted sample indices (4 bytes a sample) and
+// one block's counts, besides the layers.
 template <class ZOf, class XyOf>
 Expected<LayeredGrid> bin_samples(const GridGeometry& g, const std::vector<std::uint32_t>& cells, const ZOf& z_of,
                                   const XyOf& xy_of, double z_offset, const RasterizeParams& params) {
   const std::size_t n_cells = g.cell_count();
-  std::vector<float> lo(n_cells, INFINITY);
-  std::vector<float> lo2(n_cells, INFINITY);  // the second-lowest sample
-  std::vector<float> hi(n_cells, -INFINITY);
-  std::vector<std::uint32_t> all_n(n_cells, 0);
   const std::size_t n = cells.size();
-  detail::ProgressTicker ticker(params.progress, "rasterize", 3 * n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::uint32_t c = cells[i];
-    if (c != kOutside) {
-      const float z = z_of(i);
-      lo2[c] = std::min(lo2[c], std::max(lo[c], z));
-      lo[c] = std::min(lo[c], z);
-      hi[c] = std::max(hi[c], z);
-      ++all_n[c];
-    }
-    if ((i & 0xFFFFF) == 0 && !ticker.tick(i)) {
-      return Error{ErrorCode::kCancelled, "rasterize: cancelled"};
-    }
-  }
-  // Dense cells get a slot for their plane sums: memory grows with the dense cells only.
-  std::vector<std::uint32_t> slot(n_cells, kOutside);
-  std::uint32_t n_slots = 0;
-  if (params.fit_cell_planes) {
-    for (std::size_t c = 0; c < n_cells; ++c) {
-      if (all_n[c] >= RasterizeParams::kMinPlaneSamples) {
-        slot[c] = n_slots++;
+  const auto width = static_cast<std::size_t>(g.width);
+  // Blocks of rows: about 1024 of them (so both cores share the work evenly).
+  const std::size_t rows_per_block = (static_cast<std::size_t>(g.height) + 1023) / 1024;
+  const std::size_t cells_per_block = rows_per_block * width;
+  const std::size_t n_blocks = (n_cells + cells_per_block - 1) / cells_per_block;
+  // Level 1: the samples of each chunk counted per block, then placed block by block (chunk by
+  // chunk within a block, so in their order).
+  const std::size_t chunks = std::clamp<std::size_t>(n / 16384, 1, 256);
+  std::vector<std::uint32_t> at(chunks * n_blocks, 0);
+  for_chunks(n, [&](std::size_t k, std::size_t begin, std::size_t end) {
+    std::uint32_t* h = &at[k * n_blocks];
+    for (std::size_t i = begin; i < end; ++i) {
+      if (cells[i] != kOutside) {
+        ++h[cells[i] / cells_per_block];
       }
     }
-  }
-  std::vector<Plane> tilt(n_slots);
-  const std::vector<float> raw_lo = n_slots > 0 ? lo : std::vector<float>();
-  if (n_slots > 0) {
-    std::vector<PlaneSums> sums(n_slots);
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::uint32_t c = cells[i];
-      if (c != kOutside && slot[c] != kOutside) {
-        const Eigen::Vector2f xy = xy_of(i);
-        sums[slot[c]].add(xy.x(), xy.y(), z_of(i));
-      }
-    }
-    for (std::uint32_t k = 0; k < n_slots; ++k) {
-      tilt[k] = fit_plane(sums[k], g.resolution_m);
-    }
-    // The lowest samples again, about the cell's plane.
-    for (std::size_t c = 0; c < n_cells; ++c) {
-      if (slot[c] != kOutside && tilt[slot[c]].tilted) {
-        lo[c] = lo2[c] = INFINITY;
-      }
-    }
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::uint32_t c = cells[i];
-      if (c != kOutside && slot[c] != kOutside && tilt[slot[c]].tilted) {
-        const Eigen::Vector2f xy = xy_of(i);
-        const Plane& p = tilt[slot[c]];
-        const auto z = static_cast<float>(z_of(i) - p.a * xy.x() - p.b * xy.y());
-        lo2[c] = std::min(lo2[c], std::max(lo[c], z));
-        lo[c] = std::min(lo[c], z);
-      }
+  });
+  std::vector<std::size_t> block_start(n_blocks + 1, 0);
+  std::size_t placed = 0;
+  for (std::size_t b = 0; b < n_blocks; ++b) {
+    block_start[b] = placed;
+    for (std::size_t k = 0; k < chunks; ++k) {
+      const std::uint32_t c = at[k * n_blocks + b];
+      at[k * n_blocks + b] = static_cast<std::uint32_t>(placed);
+      placed += c;
     }
   }
-  auto detrended = [&](std::size_t i, std::uint32_t c) -> float {
-    if (slot[c] == kOutside || !tilt[slot[c]].tilted) {
-      return z_of(i);
-    }
-    const Eigen::Vector2f xy = xy_of(i);
-    const Plane& p = tilt[slot[c]];
-    return static_cast<float>(z_of(i) - p.a * xy.x() - p.b * xy.y());
-  };
-  // In a cell of 4 or more samples, a lone sample more than the ground band below all others (a
-  // multipath return) is not the ground: the reference becomes the second-lowest sample.
-  std::vector<float>& ref = lo2;
-  for (std::size_t c = 0; c < n_cells; ++c) {
-    ref[c] = (all_n[c] >= 4 && lo2[c] - lo[c] > params.ground_band_m) ? lo2[c] : lo[c];
-  }
-  std::vector<double> sum(n_cells, 0.0);
-  std::vector<std::uint32_t> ground_n(n_cells, 0);
-  std::vector<float> clutter_top(n_cells, -INFINITY);
-  std::vector<PlaneSums> ground_sums(n_slots);
-  // Where the ground samples of the other cells lie relative to their centre [m].
-  std::vector<float> ground_dx(params.fit_cell_planes ? n_cells : 0, 0.0F);
-  std::vector<float> ground_dy(params.fit_cell_planes ? n_cells : 0, 0.0F);
-  const auto band = static_cast<float>(params.ground_band_m);
-  const auto clearance = static_cast<float>(params.clearance_height_m);
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::uint32_t c = cells[i];
-    if (c == kOutside) {
-      continue;
-    }
-    const float z = detrended(i, c);
-    const float above = z - ref[c];
-    if (above < 0.0F) {
-      continue;  // the outlier below the ground
-    }
-    if (above <= band) {
-      sum[c] += z;
-      ++ground_n[c];
-      if (slot[c] != kOutside) {
-        const Eigen::Vector2f xy = xy_of(i);
-        ground_sums[slot[c]].add(xy.x(), xy.y(), z_of(i));
-      } else if (params.fit_cell_planes) {
-        const Eigen::Vector2f xy = xy_of(i);
-        ground_dx[c] += xy.x();
-        ground_dy[c] += xy.y();
+  block_start[n_blocks] = placed;
+  std::vector<std::uint32_t> order(placed);
+  for_chunks(n, [&](std::size_t k, std::size_t begin, std::size_t end) {
+    std::uint32_t* next = &at[k * n_blocks];
+    for (std::size_t i = begin; i < end; ++i) {
+      if (cells[i] != kOutside) {
+        order[next[cells[i] / cells_per_block]++] = static_cast<std::uint32_t>(i);
       }
-    } else if (above <= clearance) {
-      clutter_top[c] = std::max(clutter_top[c], z);
     }
-    if ((i & 0xFFFFF) == 0 && !ticker.tick(2 * n + i)) {
-      return Error{ErrorCode::kCancelled, "rasterize: cancelled"};
-    }
-  }
+  });
+  at = std::vector<std::uint32_t>();
+
   LayeredGrid grid(g);
   auto& elevation = grid.add(layers::kElevation, NAN);
   auto& zmin = grid.add(layers::kMin, NAN);
   auto& zmax = grid.add(layers::kMax, NAN);
   auto& count = grid.add(layers::kCount, 0.0F);
   auto& clutter = grid.add(layers::kClutter, NAN);
-  std::vector<float>* point_roughness = n_slots > 0 ? &grid.add(layers::kPointRoughness, NAN) : nullptr;
-  for (std::size_t c = 0; c < n_cells; ++c) {
-    if (all_n[c] == 0) {
-      continue;
+  std::vector<float> point_roughness(params.fit_cell_planes ? n_cells : 0, NAN);
+  std::atomic<bool> any_plane{false};
+  // Where the ground samples of the other cells lie relative to their centre [m].
+  std::vector<float> ground_dx(params.fit_cell_planes ? n_cells : 0, 0.0F);
+  std::vector<float> ground_dy(params.fit_cell_planes ? n_cells : 0, 0.0F);
+  const auto band = static_cast<float>(params.ground_band_m);
+  const auto clearance = static_cast<float>(params.clearance_height_m);
+
+  // One cell from its samples s[0, m) (in their order).
+  auto judge_cell = [&](std::size_t c, const std::uint32_t* s, std::size_t m) {
+    float lo = INFINITY;
+    float lo2 = INFINITY;  // the second-lowest sample
+    float hi = -INFINITY;
+    for (std::size_t k = 0; k < m; ++k) {
+      const float z = z_of(s[k]);
+      lo2 = std::min(lo2, std::max(lo, z));
+      lo = std::min(lo, z);
+      hi = std::max(hi, z);
+    }
+    const float raw_lo = lo;
+    // Dense cells are judged about their plane: the lowest samples again, about it.
+    const bool dense = params.fit_cell_planes && m >= RasterizeParams::kMinPlaneSamples;
+    Plane tilt;
+    if (dense) {
+      PlaneSums sums;
+      for (std::size_t k = 0; k < m; ++k) {
+        const Eigen::Vector2f xy = xy_of(s[k]);
+        sums.add(xy.x(), xy.y(), z_of(s[k]));
+      }
+      tilt = fit_plane(sums, g.resolution_m);
+    }
+    auto detrended = [&](std::uint32_t i) -> float {
+      if (!tilt.tilted) {
+        return z_of(i);
+      }
+      const Eigen::Vector2f xy = xy_of(i);
+      return static_cast<float>(z_of(i) - tilt.a * xy.x() - tilt.b * xy.y());
+    };
+    if (tilt.tilted) {
+      lo = lo2 = INFINITY;
+      for (std::size_t k = 0; k < m; ++k) {
+        const float z = detrended(s[k]);
+        lo2 = std::min(lo2, std::max(lo, z));
+        lo = std::min(lo, z);
+      }
+    }
+    // In a cell of 4 or more samples, a lone sample more than the ground band below all others (a
+    // multipath return) is not the ground: the reference becomes the second-lowest sample.
+    const float ref = (m >= 4 && lo2 - lo > params.ground_band_m) ? lo2 : lo;
+    double sum = 0.0;
+    std::uint32_t ground_n = 0;
+    float clutter_top = -INFINITY;
+    PlaneSums ground_sums;
+    float dx = 0.0F;
+    float dy = 0.0F;
+    for (std::size_t k = 0; k < m; ++k) {
+      const std::uint32_t i = s[k];
+      const float z = detrended(i);
+      const float above = z - ref;
+      if (above < 0.0F) {
+        continue;  // the outlier below the ground
+      }
+      if (above <= band) {
+        sum += z;
+        ++ground_n;
+        if (dense) {
+          const Eigen::Vector2f xy = xy_of(i);
+          ground_sums.add(xy.x(), xy.y(), z_of(i));
+        } else if (params.fit_cell_planes) {
+          const Eigen::Vector2f xy = xy_of(i);
+          dx += xy.x();
+          dy += xy.y();
+        }
+      } else if (above <= clearance) {
+        clutter_top = std::max(clutter_top, z);
+      }
     }
     // The ground's height at the cell's centre: its plane there when the ground samples show one,
     // else their mean.
-    double ground = sum[c] / ground_n[c];
-    if (slot[c] != kOutside && ground_sums[slot[c]].n >= RasterizeParams::kMinPlaneSamples) {
-      const Plane p = fit_plane(ground_sums[slot[c]], g.resolution_m);
-      if (tilt[slot[c]].tilted) {
+    double ground = sum / ground_n;
+    if (dense && ground_sums.n >= RasterizeParams::kMinPlaneSamples) {
+      const Plane p = fit_plane(ground_sums, g.resolution_m);
+      if (tilt.tilted) {
         ground = p.c;
       }
-      (*point_roughness)[c] = static_cast<float>(p.rms);
+      point_roughness[c] = static_cast<float>(p.rms);
     }
     elevation[c] = static_cast<float>(z_offset + ground);
-    zmin[c] = static_cast<float>(z_offset + (n_slots > 0 ? raw_lo[c] : lo[c]));
-    zmax[c] = static_cast<float>(z_offset + hi[c]);
-    count[c] = static_cast<float>(all_n[c]);
-    clutter[c] = std::isfinite(clutter_top[c]) ? static_cast<float>(clutter_top[c] - sum[c] / ground_n[c]) : 0.0F;
-    if (!ground_dx.empty()) {
-      ground_dx[c] /= static_cast<float>(ground_n[c]);
-      ground_dy[c] /= static_cast<float>(ground_n[c]);
+    zmin[c] = static_cast<float>(z_offset + raw_lo);
+    zmax[c] = static_cast<float>(z_offset + hi);
+    count[c] = static_cast<float>(m);
+    clutter[c] = std::isfinite(clutter_top) ? static_cast<float>(clutter_top - sum / ground_n) : 0.0F;
+    if (params.fit_cell_planes) {
+      ground_dx[c] = dx / static_cast<float>(ground_n);
+      ground_dy[c] = dy / static_cast<float>(ground_n);
     }
+    return dense;
+  };
+
+  // Level 2: each block's samples sorted by cell, then its cells judged.
+  const bool finished = detail::parallel_rows(static_cast<int>(n_blocks), params.progress, "rasterize",
+                                              [&](int b_begin, int b_end) {
+    std::vector<std::uint32_t> start;
+    std::vector<std::uint32_t> sorted;
+    bool dense_seen = false;
+    for (int b = b_begin; b < b_end; ++b) {
+      const std::size_t c0 = static_cast<std::size_t>(b) * cells_per_block;
+      const std::size_t c1 = std::min(n_cells, c0 + cells_per_block);
+      const std::uint32_t* samples = order.data() + block_start[b];
+      const std::size_t m = block_start[b + 1] - block_start[b];
+      start.assign(c1 - c0 + 1, 0);
+      for (std::size_t k = 0; k < m; ++k) {
+        ++start[cells[samples[k]] - c0 + 1];
+      }
+      for (std::size_t c = 1; c < start.size(); ++c) {
+        start[c] += start[c - 1];
+      }
+      sorted.resize(m);
+      for (std::size_t k = 0; k < m; ++k) {
+        sorted[start[cells[samples[k]] - c0]++] = samples[k];
+      }
+      // start[c] is now the end of cell c's samples (the start of cell c + 1).
+      std::uint32_t begin = 0;
+      for (std::size_t c = c0; c < c1; ++c) {
+        const std::uint32_t end = start[c - c0];
+        if (end > begin) {
+          dense_seen = judge_cell(c, sorted.data() + begin, end - begin) || dense_seen;
+        }
+        begin = end;
+      }
+    }
+    if (dense_seen) {
+      any_plane.store(true, std::memory_order_relaxed);
+    }
+  });
+  if (!finished) {
+    return Error{ErrorCode::kCancelled, "rasterize: cancelled"};
   }
-  if (!ground_dx.empty()) {
-    move_to_cell_centres(g, slot, ground_dx, ground_dy, elevation);
+  if (any_plane.load()) {
+    grid.add(layers::kPointRoughness, NAN) = std::move(point_roughness);
   }
-  ticker.finish();
+  if (params.fit_cell_planes) {
+    move_to_cell_centres(g, count, ground_dx, ground_dy, elevation);
+  }
+  if (params.progress) {
+    params.progress("rasterize", 1.0);
+  }
   return grid;
 }
 
@@ -324,16 +395,18 @@ Expected<LayeredGrid> rasterize(const PointCloud& cloud, const GridGeometry& g, 
   const double inv = 1.0 / g.resolution_m;
   const Eigen::Vector2d shift = cloud.offset_m.head<2>() - g.origin_m;
   std::vector<std::uint32_t> cells(cloud.size());
-  for (std::size_t i = 0; i < cloud.size(); ++i) {
-    const Eigen::Vector3f& p = cloud.points[i];
-    const double fx = (shift.x() + p.x()) * inv;
-    const double fy = (shift.y() + p.y()) * inv;
-    if (fx >= 0.0 && fy >= 0.0 && fx < g.width && fy < g.height && std::isfinite(p.z())) {
-      cells[i] = static_cast<std::uint32_t>(static_cast<std::size_t>(fy) * g.width + static_cast<std::size_t>(fx));
-    } else {
-      cells[i] = kOutside;
+  for_chunks(cloud.size(), [&](std::size_t, std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const Eigen::Vector3f& p = cloud.points[i];
+      const double fx = (shift.x() + p.x()) * inv;
+      const double fy = (shift.y() + p.y()) * inv;
+      if (fx >= 0.0 && fy >= 0.0 && fx < g.width && fy < g.height && std::isfinite(p.z())) {
+        cells[i] = static_cast<std::uint32_t>(static_cast<std::size_t>(fy) * g.width + static_cast<std::size_t>(fx));
+      } else {
+        cells[i] = kOutside;
+      }
     }
-  }
+  });
   // Positions relative to each sample's cell centre [m], for the in-cell plane.
   const Eigen::Vector2d half(0.5 * g.resolution_m, 0.5 * g.resolution_m);
   auto xy_of = [&](std::size_t i) -> Eigen::Vector2f {
