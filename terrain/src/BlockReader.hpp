@@ -124,4 +124,15 @@ inline void prefer_huge_pages(void* data, std::size_t bytes) {
 #endif
 }
 
+//! A vector of n copies of `fill` on huge pages where the system gives them (see
+//! prefer_huge_pages): asked for before the first write, so the fill itself faults them in.
+template <class T>
+std::vector<T> huge_page_vector(std::size_t n, const T& fill) {
+  std::vector<T> v;
+  v.reserve(n);
+  prefer_huge_pages(v.data(), n * sizeof(T));
+  v.assign(n, fill);
+  return v;
+}
+
 }  // namespace ridgeline::terrain::detail

@@ -1,10 +1,16 @@
 #include "ridgeline/terrain/LayeredGrid.hpp"
 
+#include "BlockReader.hpp"
+
 namespace ridgeline::terrain {
 
 std::vector<float>& LayeredGrid::add(const std::string& name, float fill) {
   auto& values = layers_[name];
-  values.assign(geometry_.cell_count(), fill);
+  if (values.capacity() < geometry_.cell_count()) {
+    values = detail::huge_page_vector(geometry_.cell_count(), fill);  // a page fault per 2 MiB, not 4 KiB
+  } else {
+    values.assign(geometry_.cell_count(), fill);
+  }
   return values;
 }
 

@@ -5,7 +5,9 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
 
+#include "BlockReader.hpp"
 #include "IoUtil.hpp"
 #include "Parallel.hpp"
 #include "ridgeline/terrain/DistanceTransform.hpp"
@@ -74,7 +76,8 @@ Plane fit_plane(const PlaneSums& s, double cell_m) {
 // Cells of kMinPlaneSamples samples or more (`count`) have their plane instead and stay.
 void move_to_cell_centres(const GridGeometry& g, const std::vector<float>& count, const std::vector<float>& dx,
                           const std::vector<float>& dy, std::vector<float>& elevation) {
-  const std::vector<float> z = elevation;
+  std::vector<float> z = detail::huge_page_vector(elevation.size(), 0.0F);
+  std::copy(elevation.begin(), elevation.end(), z.begin());
   const double c = g.resolution_m;
   // d z / d(axis) at a cell: the minmod of the one-sided slopes to its two neighbours (measured
   // between where their samples lie): the gentler when both agree in sign, else 0, and 0 at an
@@ -148,10 +151,9 @@ std::size_t for_chunks(std::size_t n, const Body& body) {
 // cores, each writing only its own rows. Memory: the sorted sample indices (4 bytes a sample) and
 // one block's counts, besides the layers.
 template <class ZOf, class XyOf>
-Expected<LayeredGrid> bin_samples(const GridGeometry& g, const std::vector<std::uint32_t>& cells, const ZOf& z_of,
+Expected<LayeredGrid> bin_samples(const GridGeometry& g, const std::uint32_t* cells, std::size_t n, const ZOf& z_of,
                                   const XyOf& xy_of, double z_offset, const RasterizeParams& params) {
   const std::size_t n_cells = g.cell_count();
-  const std::size_t n = cells.size();
   const auto width = static_cast<std::size_t>(g.width);
   // Blocks of rows: about 1024 of them (so both cores share the work evenly).
   const std::size_t rows_per_block = (static_cast<std::size_t>(g.height) + 1023) / 1024;
@@ -180,7 +182,9 @@ Expected<LayeredGrid> bin_samples(const GridGeometry& g, const std::vector<std::
     }
   }
   block_start[n_blocks] = placed;
-  std::vector<std::uint32_t> order(placed);
+  // Written in parallel, first touched there (no zero fill).
+  std::unique_ptr<std::uint32_t[]> order(new std::uint32_t[std::max<std::size_t>(placed, 1)]);
+  detail::prefer_huge_pages(order.get(), placed * sizeof(std::uint32_t));
   for_chunks(n, [&](std::size_t k, std::size_t begin, std::size_t end) {
     std::uint32_t* next = &at[k * n_blocks];
     for (std::size_t i = begin; i < end; ++i) {
@@ -197,11 +201,11 @@ Expected<LayeredGrid> bin_samples(const GridGeometry& g, const std::vector<std::
   auto& zmax = grid.add(layers::kMax, NAN);
   auto& count = grid.add(layers::kCount, 0.0F);
   auto& clutter = grid.add(layers::kClutter, NAN);
-  std::vector<float> point_roughness(params.fit_cell_planes ? n_cells : 0, NAN);
+  std::vector<float> point_roughness = detail::huge_page_vector(params.fit_cell_planes ? n_cells : 0, NAN);
   std::atomic<bool> any_plane{false};
   // Where the ground samples of the other cells lie relative to their centre [m].
-  std::vector<float> ground_dx(params.fit_cell_planes ? n_cells : 0, 0.0F);
-  std::vector<float> ground_dy(params.fit_cell_planes ? n_cells : 0, 0.0F);
+  std::vector<float> ground_dx = detail::huge_page_vector(params.fit_cell_planes ? n_cells : 0, 0.0F);
+  std::vector<float> ground_dy = detail::huge_page_vector(params.fit_cell_planes ? n_cells : 0, 0.0F);
   const auto band = static_cast<float>(params.ground_band_m);
   const auto clearance = static_cast<float>(params.clearance_height_m);
 
@@ -305,7 +309,7 @@ Expected<LayeredGrid> bin_samples(const GridGeometry& g, const std::vector<std::
     for (int b = b_begin; b < b_end; ++b) {
       const std::size_t c0 = static_cast<std::size_t>(b) * cells_per_block;
       const std::size_t c1 = std::min(n_cells, c0 + cells_per_block);
-      const std::uint32_t* samples = order.data() + block_start[b];
+      const std::uint32_t* samples = order.get() + block_start[b];
       const std::size_t m = block_start[b + 1] - block_start[b];
       start.assign(c1 - c0 + 1, 0);
       for (std::size_t k = 0; k < m; ++k) {
@@ -394,7 +398,9 @@ Expected<LayeredGrid> rasterize(const PointCloud& cloud, const GridGeometry& g, 
   }
   const double inv = 1.0 / g.resolution_m;
   const Eigen::Vector2d shift = cloud.offset_m.head<2>() - g.origin_m;
-  std::vector<std::uint32_t> cells(cloud.size());
+  // Written in parallel, first touched there (no zero fill).
+  std::unique_ptr<std::uint32_t[]> cells(new std::uint32_t[std::max<std::size_t>(cloud.size(), 1)]);
+  detail::prefer_huge_pages(cells.get(), cloud.size() * sizeof(std::uint32_t));
   for_chunks(cloud.size(), [&](std::size_t, std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
       const Eigen::Vector3f& p = cloud.points[i];
@@ -416,7 +422,7 @@ Expected<LayeredGrid> rasterize(const PointCloud& cloud, const GridGeometry& g, 
     return (q - g.resolution_m * Eigen::Vector2d(c.x(), c.y()) - half).cast<float>();
   };
   return bin_samples(
-      g, cells, [&cloud](std::size_t i) { return cloud.points[i].z(); }, xy_of, cloud.offset_m.z(), params);
+      g, cells.get(), cloud.size(), [&cloud](std::size_t i) { return cloud.points[i].z(); }, xy_of, cloud.offset_m.z(), params);
 }
 
 Expected<LayeredGrid> rasterize(const TriangleMesh& mesh, const GridGeometry& g, const RasterizeParams& params) {
@@ -483,7 +489,7 @@ Expected<LayeredGrid> rasterize(const TriangleMesh& mesh, const GridGeometry& g,
   RasterizeParams mesh_params = params;
   mesh_params.fit_cell_planes = false;
   return bin_samples(
-      g, cells, [&z](std::size_t i) { return z[i]; }, [](std::size_t) { return Eigen::Vector2f(0.0F, 0.0F); },
+      g, cells.data(), cells.size(), [&z](std::size_t i) { return z[i]; }, [](std::size_t) { return Eigen::Vector2f(0.0F, 0.0F); },
       mesh.offset_m.z(), mesh_params);
 }
 
