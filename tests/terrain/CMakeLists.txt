@@ -4,7 +4,7 @@ ridgeline_add_test(test_grid
   LIBS ridgeline::terrain
   LABELS terrain)
 ridgeline_add_test(test_terrain
-  SOURCES test_loaders.cpp test_ply_body.cpp test_child_process.cpp test_fuzz_regressions.cpp test_rasterize.cpp test_features.cpp test_traversability.cpp test_synthetic.cpp test_resolution.cpp test_georeference.cpp
+  SOURCES test_loaders.cpp test_fast_readers.cpp test_ply_body.cpp test_child_process.cpp test_fuzz_regressions.cpp test_rasterize.cpp test_features.cpp test_traversability.cpp test_synthetic.cpp test_resolution.cpp test_georeference.cpp
   LIBS ridgeline::terrain
   LABELS terrain)
 # test_child_process exercises the private process wall around assimp (terrain/src/ChildProcess.hpp),
