@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "BlockReader.hpp"
+
 namespace ridgeline::terrain {
 namespace {
 
@@ -48,10 +50,8 @@ double median_point_spacing_m(const PointCloud& cloud, std::size_t max_samples) 
   if (!(extent.maxCoeff() > 0.0)) {
     return NAN;
   }
-  std::vector<Eigen::Vector2d> xy(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    xy[i] = (cloud.position(i).head<2>() - lo).cwiseProduct(scale);
-  }
+  // Positions in metres from `lo`, computed again where needed (no copy of the cloud in doubles).
+  auto xy = [&](std::size_t i) -> Eigen::Vector2d { return (cloud.position(i).head<2>() - lo).cwiseProduct(scale); };
   // Buckets of about one point each (at least extent / n wide, so that a line of points gets no
   // more than about 3n buckets), filled by a counting sort.
   const double h = std::max(std::sqrt(extent.x() * extent.y() / static_cast<double>(n)),
@@ -67,26 +67,32 @@ double median_point_spacing_m(const PointCloud& cloud, std::size_t max_samples) 
     return Eigen::Vector2i(std::clamp(static_cast<int>(q.x() / h), 0, w - 1),
                            std::clamp(static_cast<int>(q.y() / h), 0, ht - 1));
   };
-  std::vector<std::size_t> start(static_cast<std::size_t>(w) * ht + 1, 0);
-  for (const auto& q : xy) {
-    const Eigen::Vector2i c = cell_of(q);
-    ++start[static_cast<std::size_t>(c.y()) * w + c.x() + 1];
-  }
-  for (std::size_t k = 1; k < start.size(); ++k) {
-    start[k] += start[k - 1];
-  }
-  std::vector<std::size_t> fill(start.begin(), start.end() - 1);
-  std::vector<std::size_t> order(n);
+  auto bucket_of = [&](std::size_t i) {
+    const Eigen::Vector2i c = cell_of(xy(i));
+    return static_cast<std::size_t>(c.y()) * w + c.x();
+  };
+  // end[b]: the end of bucket b's points in `order` (and so the start of bucket b + 1).
+  std::vector<std::size_t> end = detail::huge_page_vector(static_cast<std::size_t>(w) * ht, std::size_t{0});
   for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector2i c = cell_of(xy[i]);
-    order[fill[static_cast<std::size_t>(c.y()) * w + c.x()]++] = i;
+    ++end[bucket_of(i)];
   }
+  std::size_t total = 0;
+  for (auto& e : end) {
+    total += e;
+    e = total - e;  // for now, the start
+  }
+  std::vector<std::size_t> order = detail::huge_page_vector(n, std::size_t{0});
+  for (std::size_t i = 0; i < n; ++i) {
+    order[end[bucket_of(i)]++] = i;
+  }
+  auto start_of = [&](std::size_t k) { return k == 0 ? std::size_t{0} : end[k - 1]; };
   constexpr double kSameSq = 1e-12;  // closer than 1 micrometre: the same xy position (another return)
   const std::size_t stride = (n + max_samples - 1) / max_samples;
   std::vector<double> nearest;
   nearest.reserve(n / stride + 1);
   for (std::size_t i = 0; i < n; i += stride) {
-    const Eigen::Vector2i c = cell_of(xy[i]);
+    const Eigen::Vector2d qi = xy(i);
+    const Eigen::Vector2i c = cell_of(qi);
     double best_sq = INFINITY;
     // Rings of buckets at Chebyshev distance r; every point beyond ring r is at least r * h away.
     for (int r = 0; r <= std::max(w, ht); ++r) {
@@ -100,8 +106,8 @@ double median_point_spacing_m(const PointCloud& cloud, std::size_t max_samples) 
             continue;
           }
           const std::size_t cell = static_cast<std::size_t>(cy) * w + cx;
-          for (std::size_t k = start[cell]; k < start[cell + 1]; ++k) {
-            const double d_sq = (xy[order[k]] - xy[i]).squaredNorm();
+          for (std::size_t k = start_of(cell); k < end[cell]; ++k) {
+            const double d_sq = (xy(order[k]) - qi).squaredNorm();
             if (d_sq > kSameSq && d_sq < best_sq) {
               best_sq = d_sq;
             }
