@@ -76,8 +76,10 @@ Plane fit_plane(const PlaneSums& s, double cell_m) {
 // Cells of kMinPlaneSamples samples or more (`count`) have their plane instead and stay.
 void move_to_cell_centres(const GridGeometry& g, const std::vector<float>& count, const std::vector<float>& dx,
                           const std::vector<float>& dy, std::vector<float>& elevation) {
-  std::vector<float> z = detail::huge_page_vector(elevation.size(), 0.0F);
-  std::copy(elevation.begin(), elevation.end(), z.begin());
+  std::vector<float> z;  // the heights before the move, on huge pages
+  z.reserve(elevation.size());
+  detail::prefer_huge_pages(z.data(), elevation.size() * sizeof(float));
+  z.assign(elevation.begin(), elevation.end());
   const double c = g.resolution_m;
   // d z / d(axis) at a cell: the minmod of the one-sided slopes to its two neighbours (measured
   // between where their samples lie): the gentler when both agree in sign, else 0, and 0 at an
