@@ -15,6 +15,8 @@ add_executable(bench_terrain bench_terrain.cpp)
 target_link_libraries(bench_terrain PRIVATE ridgeline::terrain ridgeline::pipeline ${PCL_COMMON_LIBRARIES} ${PCL_FILTERS_LIBRARIES}
                       ${PCL_IO_LIBRARIES} ridgeline_warnings)
 target_include_directories(bench_terrain SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+# Every section at CI-smoke size (a tenth of the points, one run): the figures are not checked.
+add_test(NAME bench_terrain_quick COMMAND bench_terrain --quick --dir ${CMAKE_CURRENT_BINARY_DIR})
 # Benchmarks: programs that print a table (and ratios against a peer in the same run). Not tests.
 add_executable(bench_local_planning bench_local_planning.cpp)
 target_link_libraries(bench_local_planning PRIVATE ridgeline::planning ridgeline_warnings)
