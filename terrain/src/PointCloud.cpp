@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "BlockReader.hpp"
 
@@ -71,63 +72,68 @@ double median_point_spacing_m(const PointCloud& cloud, std::size_t max_samples) 
     const Eigen::Vector2i c = cell_of(xy(i));
     return static_cast<std::size_t>(c.y()) * w + c.x();
   };
-  // end[b]: the end of bucket b's points in `order` (and so the start of bucket b + 1).
-  std::vector<std::size_t> end = detail::huge_page_vector(static_cast<std::size_t>(w) * ht, std::size_t{0});
-  for (std::size_t i = 0; i < n; ++i) {
-    ++end[bucket_of(i)];
-  }
-  std::size_t total = 0;
-  for (auto& e : end) {
-    total += e;
-    e = total - e;  // for now, the start
-  }
-  std::vector<std::size_t> order = detail::huge_page_vector(n, std::size_t{0});
-  for (std::size_t i = 0; i < n; ++i) {
-    order[end[bucket_of(i)]++] = i;
-  }
-  auto start_of = [&](std::size_t k) { return k == 0 ? std::size_t{0} : end[k - 1]; };
-  constexpr double kSameSq = 1e-12;  // closer than 1 micrometre: the same xy position (another return)
-  const std::size_t stride = (n + max_samples - 1) / max_samples;
-  std::vector<double> nearest;
-  nearest.reserve(n / stride + 1);
-  for (std::size_t i = 0; i < n; i += stride) {
-    const Eigen::Vector2d qi = xy(i);
-    const Eigen::Vector2i c = cell_of(qi);
-    double best_sq = INFINITY;
-    // Rings of buckets at Chebyshev distance r; every point beyond ring r is at least r * h away.
-    for (int r = 0; r <= std::max(w, ht); ++r) {
-      for (int cy = c.y() - r; cy <= c.y() + r; ++cy) {
-        if (cy < 0 || cy >= ht) {
-          continue;
-        }
-        const bool edge_row = cy == c.y() - r || cy == c.y() + r;
-        for (int cx = c.x() - r; cx <= c.x() + r; cx += edge_row ? 1 : 2 * std::max(r, 1)) {
-          if (cx < 0 || cx >= w) {
+  // The buckets and the order of the points in them: 32-bit indices where they fit (half the memory).
+  auto search = [&](auto index_type) -> double {
+    using Idx = decltype(index_type);
+    // end[b]: the end of bucket b's points in `order` (and so the start of bucket b + 1).
+    std::vector<Idx> end = detail::huge_page_vector(static_cast<std::size_t>(w) * ht, Idx{0});
+    for (std::size_t i = 0; i < n; ++i) {
+      ++end[bucket_of(i)];
+    }
+    std::size_t total = 0;
+    for (auto& e : end) {
+      total += e;
+      e = static_cast<Idx>(total - e);  // for now, the start
+    }
+    std::vector<Idx> order = detail::huge_page_vector(n, Idx{0});
+    for (std::size_t i = 0; i < n; ++i) {
+      order[end[bucket_of(i)]++] = static_cast<Idx>(i);
+    }
+    auto start_of = [&](std::size_t k) { return k == 0 ? std::size_t{0} : std::size_t{end[k - 1]}; };
+    constexpr double kSameSq = 1e-12;  // closer than 1 micrometre: the same xy position (another return)
+    const std::size_t stride = (n + max_samples - 1) / max_samples;
+    std::vector<double> nearest;
+    nearest.reserve(n / stride + 1);
+    for (std::size_t i = 0; i < n; i += stride) {
+      const Eigen::Vector2d qi = xy(i);
+      const Eigen::Vector2i c = cell_of(qi);
+      double best_sq = INFINITY;
+      // Rings of buckets at Chebyshev distance r; every point beyond ring r is at least r * h away.
+      for (int r = 0; r <= std::max(w, ht); ++r) {
+        for (int cy = c.y() - r; cy <= c.y() + r; ++cy) {
+          if (cy < 0 || cy >= ht) {
             continue;
           }
-          const std::size_t cell = static_cast<std::size_t>(cy) * w + cx;
-          for (std::size_t k = start_of(cell); k < end[cell]; ++k) {
-            const double d_sq = (xy(order[k]) - qi).squaredNorm();
-            if (d_sq > kSameSq && d_sq < best_sq) {
-              best_sq = d_sq;
+          const bool edge_row = cy == c.y() - r || cy == c.y() + r;
+          for (int cx = c.x() - r; cx <= c.x() + r; cx += edge_row ? 1 : 2 * std::max(r, 1)) {
+            if (cx < 0 || cx >= w) {
+              continue;
+            }
+            const std::size_t cell = static_cast<std::size_t>(cy) * w + cx;
+            for (std::size_t k = start_of(cell); k < end[cell]; ++k) {
+              const double d_sq = (xy(order[k]) - qi).squaredNorm();
+              if (d_sq > kSameSq && d_sq < best_sq) {
+                best_sq = d_sq;
+              }
             }
           }
         }
+        if (best_sq <= (r * h) * (r * h)) {
+          break;
+        }
       }
-      if (best_sq <= (r * h) * (r * h)) {
-        break;
+      if (std::isfinite(best_sq)) {
+        nearest.push_back(std::sqrt(best_sq));
       }
     }
-    if (std::isfinite(best_sq)) {
-      nearest.push_back(std::sqrt(best_sq));
+    if (nearest.empty()) {
+      return NAN;
     }
-  }
-  if (nearest.empty()) {
-    return NAN;
-  }
-  auto mid = nearest.begin() + static_cast<std::ptrdiff_t>(nearest.size() / 2);
-  std::nth_element(nearest.begin(), mid, nearest.end());
-  return *mid;
+    auto mid = nearest.begin() + static_cast<std::ptrdiff_t>(nearest.size() / 2);
+    std::nth_element(nearest.begin(), mid, nearest.end());
+    return *mid;
+  };
+  return n <= 0xFFFFFFFFULL ? search(std::uint32_t{0}) : search(std::size_t{0});
 }
 
 Bounds3 bounds_of(const PointCloud& cloud) { return bounds_of_points(cloud.offset_m, cloud.points); }
