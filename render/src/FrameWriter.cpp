@@ -13,7 +13,7 @@ FrameWriter::FrameWriter(int threads, std::size_t queue_capacity)
 }
 
 FrameWriter::~FrameWriter() {
-  finish();
+  (void)finish();  // a write error was the caller's to ask for with finish(); nothing to report here
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stopping_ = true;

@@ -58,7 +58,7 @@ Result run_case(const rr::RunData& run, const Case& c, int frames, const std::st
   std::filesystem::create_directories(out_dir);
   Result result;
   result.triangles = (*renderer)->terrain_triangle_count();
-  (*renderer)->render_frame(0, cam);  // compiles the shaders (llvmpipe JIT): not part of a replay's rate
+  (void)(*renderer)->render_frame(0, cam);  // compiles the shaders (llvmpipe JIT): not part of a replay's rate
   const auto start = std::chrono::steady_clock::now();
   {
     rr::FrameWriter writer(c.pipeline ? 1 : 0, 4);

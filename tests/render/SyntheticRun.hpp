@@ -5,6 +5,8 @@
 // that follows it, and moving obstacles that cross it.
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -19,6 +21,14 @@
 #include "ridgeline/terrain/Random.hpp"
 
 namespace ridgeline::testing {
+
+//! A fixture file that cannot be written leaves nothing to test: stop with the reason.
+inline void must(const Status& s) {
+  if (!s) {
+    std::fprintf(stderr, "synthetic run: %s\n", s.error().message.c_str());
+    std::abort();
+  }
+}
 
 struct SyntheticRunSpec {
   int cells{128};            //!< grid is cells x cells
@@ -132,9 +142,9 @@ inline SyntheticRun write_synthetic_run(const std::string& dir, const SyntheticR
       cost.values[i] = c;
     }
   }
-  terrain::write_esri_ascii(dir + "/grid/cost.asc", cost);
+  must(terrain::write_esri_ascii(dir + "/grid/cost.asc", cost));
   if (spec.elevation) {
-    terrain::write_esri_ascii(dir + "/grid/elevation.asc", elevation);
+    must(terrain::write_esri_ascii(dir + "/grid/elevation.asc", elevation));
   } else {
     std::filesystem::remove(dir + "/grid/elevation.asc");
   }
@@ -167,8 +177,8 @@ inline SyntheticRun write_synthetic_run(const std::string& dir, const SyntheticR
       obs << t << ',' << o << ',' << q.x() << ',' << q.y() << ',' << 0.015 * size << "\n";
     }
   }
-  write_file_atomically(dir + "/trajectory.csv", traj.str());
-  write_file_atomically(dir + "/obstacles.csv", obs.str());
+  must(write_file_atomically(dir + "/trajectory.csv", traj.str()));
+  must(write_file_atomically(dir + "/obstacles.csv", obs.str()));
 
   nlohmann::json plan;
   const auto points = [](const std::vector<Eigen::Vector2d>& v) {
@@ -197,8 +207,8 @@ inline SyntheticRun write_synthetic_run(const std::string& dir, const SyntheticR
     events.push_back({{"t", out.replan_t_s}, {"type", "replan"}});
   }
   events.push_back({{"t", (spec.steps - 1) * out.dt_s}, {"type", "goal_reached"}});
-  write_file_atomically(dir + "/plan.json", plan.dump());
-  write_file_atomically(dir + "/events.json", events.dump());
+  must(write_file_atomically(dir + "/plan.json", plan.dump()));
+  must(write_file_atomically(dir + "/events.json", events.dump()));
 
   nlohmann::json run = {{"status", "reached"},
                         {"time_to_goal_s", (spec.steps - 1) * out.dt_s},
@@ -217,7 +227,7 @@ inline SyntheticRun write_synthetic_run(const std::string& dir, const SyntheticR
                           {"footprint_radius_m", 0.021 * size},
                           {"max_speed_mps", 1.5}}},
                         {"scene", "scene.yaml"}};
-  write_file_atomically(dir + "/run.json", run.dump(2));
+  must(write_file_atomically(dir + "/run.json", run.dump(2)));
   return out;
 }
 

@@ -198,7 +198,7 @@ TEST(ReplayRenderer, PerspectiveViewsShowTheVehicleAndObstacles) {
                                (0.43 / 0.85) * 0.5 * (length + width) * up;
   const Eigen::Vector2d px = project(*r, step, chase, deck, params);
   if (std::getenv("RIDGELINE_KEEP_IMAGES") != nullptr) {
-    terrain::write_png("/tmp/chase_test.png", image);
+    EXPECT_TRUE(terrain::write_png("/tmp/chase_test.png", image));
   }
   EXPECT_NEAR(px.x(), 240.0, 120.0);  // the chase camera keeps the vehicle near the middle
   EXPECT_TRUE(is_white(pixel(image, px))) << "vehicle deck in the chase view " << str(pixel(image, px));
@@ -410,9 +410,9 @@ AntiAliasedFrames render_three_ways(const RunData& run, RenderParams params, std
   out.msaa4 = second_frame();
   if (std::getenv("RIDGELINE_KEEP_IMAGES") != nullptr) {  // to look at them: /tmp/<camera>_<aa>.png
     const std::string stem = std::string("/tmp/") + to_string(cam.mode);
-    terrain::write_png(stem + "_aliased.png", out.aliased);
-    terrain::write_png(stem + "_fxaa.png", out.fxaa);
-    terrain::write_png(stem + "_msaa4.png", out.msaa4);
+    EXPECT_TRUE(terrain::write_png(stem + "_aliased.png", out.aliased));
+    EXPECT_TRUE(terrain::write_png(stem + "_fxaa.png", out.fxaa));
+    EXPECT_TRUE(terrain::write_png(stem + "_msaa4.png", out.msaa4));
   }
   return out;
 }

@@ -28,9 +28,10 @@ struct Error {
   std::string limit;
 };
 
-//! Either a value or an Error (a small stand-in for C++23 std::expected).
+//! Either a value or an Error (a small stand-in for C++23 std::expected). [[nodiscard]], as is
+//! Status: dropping one unread is a compiler warning; `(void)` says it is meant.
 template <class T>
-class Expected {
+class [[nodiscard]] Expected {
  public:
   Expected(T value) : data_(std::move(value)) {}       // NOLINT(google-explicit-constructor)
   Expected(Error error) : data_(std::move(error)) {}   // NOLINT(google-explicit-constructor)
@@ -53,7 +54,7 @@ class Expected {
 };
 
 //! Success or an Error, for operations with no value to return.
-class Status {
+class [[nodiscard]] Status {
  public:
   Status() = default;
   Status(Error error) : error_(std::move(error)), ok_(false) {}  // NOLINT(google-explicit-constructor)
