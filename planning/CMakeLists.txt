@@ -10,5 +10,6 @@ ridgeline_add_library(planning SOURCES
   src/SearchParams.cpp
   src/Simulation.cpp
   src/StaticField.cpp
+  src/TerrainCost.cpp
   src/Vehicle.cpp)
 target_link_libraries(ridgeline_planning PUBLIC ridgeline::grid)

@@ -16,9 +16,14 @@ namespace {
 constexpr double kSqrt2 = 1.4142135623730950488;
 constexpr float kBlocked = std::numeric_limits<float>::infinity();
 
-// Directions: 0 E, 1 N, 2 W, 3 S, then the diagonals 4 NE, 5 NW, 6 SW, 7 SE.
-constexpr int kDx[8] = {1, 0, -1, 0, 1, -1, -1, 1};
-constexpr int kDy[8] = {0, 1, 0, -1, 1, 1, -1, -1};
+// Directions: 0 E, 1 N, 2 W, 3 S, then the diagonals 4 NE, 5 NW, 6 SW, 7 SE, then the knight
+// moves counter-clockwise from east-north-east (8) to east-south-east (15).
+constexpr int kDx[16] = {1, 0, -1, 0, 1, -1, -1, 1, 2, 1, -1, -2, -2, -1, 1, 2};
+constexpr int kDy[16] = {0, 1, 0, -1, 1, 1, -1, -1, 1, 2, 2, 1, -1, -2, -2, -1};
+// Cell state: search id above the closed bit, above the direction of the step that reached it.
+constexpr std::uint32_t kDirBits = 4;
+constexpr std::uint32_t kDirMask = (1U << kDirBits) - 1U;
+constexpr std::uint32_t kClosedBit = 1U << kDirBits;
 
 struct EuclideanDistance {
   static double cells(int dx, int dy) { return std::sqrt(static_cast<double>(dx) * dx + static_cast<double>(dy) * dy); }
@@ -28,6 +33,40 @@ struct OctileDistance {
     const int ax = std::abs(dx);
     const int ay = std::abs(dy);
     return ax > ay ? ax + (kSqrt2 - 1.0) * ay : ay + (kSqrt2 - 1.0) * ax;
+  }
+};
+// The exact distance on an empty 16-connected grid: the target splits into the two move directions
+// that bracket it, (1, 0) and (2, 1) below 26.6 degrees, (2, 1) and (1, 1) above (per octant).
+struct SixteenDistance {
+  static double cells(int dx, int dy) {
+    constexpr double kSqrt5 = 2.2360679774997896964;
+    const int ax = std::abs(dx);
+    const int ay = std::abs(dy);
+    const int lo = std::min(ax, ay);
+    const int hi = std::max(ax, ay);
+    if (2 * lo <= hi) {
+      return lo * kSqrt5 + (hi - 2 * lo);
+    }
+    return (hi - lo) * kSqrt5 + (2 * lo - hi) * kSqrt2;
+  }
+};
+
+// A heuristic in metres turned into the objective's unit: k * term plus, for energy, the recovery
+// credit r m g (z_goal - z), clamped at 0 (a max of consistent bounds and 0 stays consistent).
+template <class Inner>
+struct ScaledEvaluation {
+  Inner inner;
+  double k;
+  double credit;      // r m g [J/m], 0 unless the objective is energy
+  const double* z;    // padded elevation, null without credit
+  int width;          // padded width
+  double z_goal;
+  double term(int x, int y) const {
+    double t = k * inner.term(x, y);
+    if (credit > 0.0) {
+      t += credit * (z_goal - z[y * width + x]);
+    }
+    return t > 0.0 ? t : 0.0;
   }
 };
 
@@ -139,12 +178,34 @@ GridPlanner& GridPlanner::operator=(GridPlanner&&) noexcept = default;
 
 GridPlanner::GridPlanner(const CostGrid& grid, const SearchParams& params)
     : params_(params), model_(grid, params), open_(std::make_unique<detail::OpenList>()) {
+  if (params.connectivity == Connectivity::kSixteen || params.objective != Objective::kDistance) {
+    terrain_ = std::make_unique<TerrainCost>(grid, params);
+  }
+  build_isotropic(grid);
+  if (terrain_) {
+    build_table();
+  }
+}
+
+GridPlanner::GridPlanner(const TerrainCost& terrain)
+    : params_(terrain.params()),
+      model_(terrain.cell_model()),
+      terrain_(std::make_unique<TerrainCost>(terrain)),
+      open_(std::make_unique<detail::OpenList>()) {
+  CostGrid shape;
+  shape.geometry = terrain.geometry();
+  build_isotropic(shape);
+  build_table();
+}
+
+void GridPlanner::build_isotropic(const CostGrid& grid) {
   if (grid.geometry.empty()) {
     throw std::invalid_argument("GridPlanner: empty grid");
   }
   if (!(grid.geometry.resolution_m > 0.0) || !std::isfinite(grid.geometry.resolution_m)) {
     throw std::invalid_argument("GridPlanner: resolution must be positive");
   }
+  const SearchParams& params = params_;
   width_ = grid.geometry.width + 2;
   height_ = grid.geometry.height + 2;
   const std::size_t n = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
@@ -159,6 +220,9 @@ GridPlanner::GridPlanner(const CostGrid& grid, const SearchParams& params)
       cells_[static_cast<std::size_t>(y + 1) * width_ + (x + 1)].multiplier =
           m[static_cast<std::size_t>(y) * grid.geometry.width + x];
     }
+  }
+  if (terrain_) {
+    return;  // the moves come from the edge table
   }
   const int dirs = params.connectivity == Connectivity::kFour ? 4 : 8;
   const bool check_sides = !params.allow_corner_cutting;
@@ -175,6 +239,43 @@ GridPlanner::GridPlanner(const CostGrid& grid, const SearchParams& params)
         }
       }
       moves_[static_cast<std::size_t>(p)] = static_cast<std::uint8_t>(bits);
+    }
+  }
+}
+
+void GridPlanner::build_table() {
+  const TerrainCost& terrain = *terrain_;
+  const int used = neighbour_count(params_.connectivity);
+  dirs_ = used == 16 ? 16 : 8;
+  const std::size_t n = cells_.size();
+  edges_.assign(n * static_cast<std::size_t>(dirs_), std::numeric_limits<double>::infinity());
+  if (dirs_ == 16) {
+    moves16_.assign(n, 0);
+  } else {
+    moves_.assign(n, 0);
+  }
+  elevation_.assign(n, 0.0);
+  for (int y = 1; y + 1 < height_; ++y) {
+    for (int x = 1; x + 1 < width_; ++x) {
+      const int p = y * width_ + x;
+      const Index a(x - 1, y - 1);
+      elevation_[static_cast<std::size_t>(p)] = terrain.has_elevation() ? terrain.elevation_m(a) : 0.0;
+      if (model_.blocked(a)) {
+        continue;
+      }
+      unsigned bits = 0;
+      for (int d = 0; d < used; ++d) {
+        const double cost = terrain.segment_cost(a, Index(a.x() + kDx[d], a.y() + kDy[d]));
+        if (cost < std::numeric_limits<double>::infinity()) {
+          edges_[static_cast<std::size_t>(p) * dirs_ + d] = cost;
+          bits |= 1U << d;
+        }
+      }
+      if (dirs_ == 16) {
+        moves16_[static_cast<std::size_t>(p)] = static_cast<std::uint16_t>(bits);
+      } else {
+        moves_[static_cast<std::size_t>(p)] = static_cast<std::uint8_t>(bits);
+      }
     }
   }
 }
@@ -204,7 +305,7 @@ PlanResult GridPlanner::plan(const Index& start, const Index& goal) {
     return result;
   }
   // A new search id invalidates every node of earlier searches; on wrap-around, reset for real.
-  if (search_id_ >= (std::numeric_limits<std::uint32_t>::max() >> 4) - 1) {
+  if (search_id_ >= (std::numeric_limits<std::uint32_t>::max() >> (kDirBits + 1)) - 1) {
     for (Cell& cell : cells_) {
       cell.state = 0;
     }
@@ -214,7 +315,9 @@ PlanResult GridPlanner::plan(const Index& start, const Index& goal) {
   const int ps = (start.y() + 1) * width_ + (start.x() + 1);
   const int pg = (goal.y() + 1) * width_ + (goal.x() + 1);
   const auto t0 = std::chrono::steady_clock::now();
-  if (params_.heuristic == Heuristic::kOctile) {
+  if (params_.heuristic == Heuristic::kOctile && params_.connectivity == Connectivity::kSixteen) {
+    dispatch_algorithm<SixteenDistance>(start, goal, ps, pg, result);
+  } else if (params_.heuristic == Heuristic::kOctile) {
     dispatch_algorithm<OctileDistance>(start, goal, ps, pg, result);
   } else {
     dispatch_algorithm<EuclideanDistance>(start, goal, ps, pg, result);
@@ -222,6 +325,15 @@ PlanResult GridPlanner::plan(const Index& start, const Index& goal) {
   result.stats.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (result.found()) {
     result.stats.length_m = polyline_length(result.cells, geo.resolution_m);
+    if (terrain_) {
+      for (std::size_t i = 1; i < result.cells.size(); ++i) {
+        const SegmentTerms t = terrain_->measure(result.cells[i - 1], result.cells[i]);
+        result.stats.max_pitch_deg = std::max(result.stats.max_pitch_deg, t.max_pitch_deg());
+        result.stats.max_roll_deg = std::max(result.stats.max_roll_deg, t.max_roll_deg);
+        result.stats.travel_time_s += t.time_s;
+        result.stats.energy_j += t.energy_j;
+      }
+    }
     const auto inflections = inflection_indices(result.cells);
     result.stats.inflection_points = inflections.size() >= 2 ? inflections.size() - 2 : 0;
   }
@@ -238,10 +350,10 @@ void GridPlanner::dispatch_algorithm(const Index& start, const Index& goal, int 
   const LineDistance line(sx, sy, gx, gy, res);
   switch (params_.algorithm) {
     case Algorithm::kAStar:
-      search(TraditionalEvaluation<Distance>{gx, gy, res}, ps, pg, result);
+      run(TraditionalEvaluation<Distance>{gx, gy, res}, ps, pg, result);
       return;
     case Algorithm::kImprovedHeuristic:
-      search(ImprovedHeuristicEvaluation<Distance>{gx, gy, res, line}, ps, pg, result);
+      run(ImprovedHeuristicEvaluation<Distance>{gx, gy, res, line}, ps, pg, result);
       return;
     case Algorithm::kExpWeighted:
     case Algorithm::kImprovedExpWeighted: {
@@ -251,9 +363,9 @@ void GridPlanner::dispatch_algorithm(const Index& start, const Index& goal, int 
       const double inv_scale =
           params_.exp_weight == ExpWeight::kLiteral ? 1.0 : (h_start > 0.0 ? 1.0 / h_start : 1.0);
       if (improved) {
-        search(ExponentialEvaluation<Distance, true>{gx, gy, res, line, inv_scale}, ps, pg, result);
+        run(ExponentialEvaluation<Distance, true>{gx, gy, res, line, inv_scale}, ps, pg, result);
       } else {
-        search(ExponentialEvaluation<Distance, false>{gx, gy, res, line, inv_scale}, ps, pg, result);
+        run(ExponentialEvaluation<Distance, false>{gx, gy, res, line, inv_scale}, ps, pg, result);
       }
       return;
     }
@@ -261,16 +373,38 @@ void GridPlanner::dispatch_algorithm(const Index& start, const Index& goal, int 
 }
 
 template <class Evaluation>
+void GridPlanner::run(const Evaluation& eval, int start, int goal, PlanResult& result) {
+  if (!terrain_) {
+    search<Mode::kIsotropic>(eval, start, goal, result);
+    return;
+  }
+  const double credit = terrain_->climb_credit_per_m();
+  const ScaledEvaluation<Evaluation> scaled{eval,  terrain_->least_cost_per_m(), credit, elevation_.data(),
+                                            width_, elevation_[static_cast<std::size_t>(goal)]};
+  if (dirs_ == 16) {
+    search<Mode::kTable16>(scaled, start, goal, result);
+  } else {
+    search<Mode::kTable8>(scaled, start, goal, result);
+  }
+}
+
+template <GridPlanner::Mode kMode, class Evaluation>
 void GridPlanner::search(const Evaluation& eval, int start, int goal, PlanResult& result) {
+  constexpr bool kTable = kMode != Mode::kIsotropic;
+  constexpr int kDirs = kMode == Mode::kTable16 ? 16 : 8;
   const double res = model_.geometry().resolution_m;
   const int w = width_;
-  const int offset[8] = {1, w, -1, -w, w + 1, w - 1, -w - 1, -w + 1};
+  int offset[16];
+  for (int d = 0; d < 16; ++d) {
+    offset[d] = kDy[d] * w + kDx[d];
+  }
+  const double* const edges = edges_.data();
   // Half the step length, so that a step costs half_len * (m_a + m_b).
-  const double half_len[8] = {0.5 * res, 0.5 * res, 0.5 * res, 0.5 * res,
+  [[maybe_unused]] const double half_len[8] = {0.5 * res, 0.5 * res, 0.5 * res, 0.5 * res,
                               0.5 * res * kSqrt2, 0.5 * res * kSqrt2, 0.5 * res * kSqrt2, 0.5 * res * kSqrt2};
-  // state >> 4 == search_id_: generated in this search; state >> 3 == 2 * search_id_ + 1: closed.
+  // state >> 5 == search_id_: generated in this search; state >> 4 == 2 * search_id_ + 1: closed.
   const std::uint32_t id = search_id_;
-  const std::uint32_t open_base = id << 4;
+  const std::uint32_t open_base = id << (kDirBits + 1);
   const std::uint32_t closed_key = (id << 1) | 1U;
   const int gx = goal % w;
   const int gy = goal / w;
@@ -283,6 +417,7 @@ void GridPlanner::search(const Evaluation& eval, int start, int goal, PlanResult
 
   Cell* const cells = cells_.data();
   const std::uint8_t* const moves = moves_.data();
+  const std::uint16_t* const moves16 = moves16_.data();
   detail::OpenList& heap = *open_;
   heap.clear();
 
@@ -298,7 +433,7 @@ void GridPlanner::search(const Evaluation& eval, int start, int goal, PlanResult
   while (!heap.empty()) {
     const int p = static_cast<int>(heap.pop().node());
     Cell& cp = cells[p];
-    cp.state |= 8U;  // closed; with decrease-key a node is in the open list once, so never popped twice
+    cp.state |= kClosedBit;  // closed; with decrease-key a node is in the open list once, so never popped twice
     ++expanded;
     std::uint32_t next = 0;
     if (heap.peek(next)) {
@@ -309,7 +444,11 @@ void GridPlanner::search(const Evaluation& eval, int start, int goal, PlanResult
       __builtin_prefetch(&cells[next + 1]);
       __builtin_prefetch(&cells[next + w - 1]);
       __builtin_prefetch(&cells[next + w + 1]);
-      __builtin_prefetch(&moves[next]);
+      if constexpr (kTable) {
+        __builtin_prefetch(&edges[static_cast<std::size_t>(next) * kDirs]);
+      } else {
+        __builtin_prefetch(&moves[next]);
+      }
     }
     const int px = p % w;
     const int py = p / w;
@@ -338,17 +477,24 @@ void GridPlanner::search(const Evaluation& eval, int start, int goal, PlanResult
       return;
     }
     const double gp = cp.g;
-    const double mp = cp.multiplier;
-    for (unsigned bits = moves[p]; bits != 0; bits &= bits - 1) {
+    [[maybe_unused]] const double mp = cp.multiplier;
+    [[maybe_unused]] const double* const step_cost = kTable ? edges + static_cast<std::size_t>(p) * kDirs : nullptr;
+    const unsigned all_bits = kMode == Mode::kTable16 ? moves16[p] : moves[p];
+    for (unsigned bits = all_bits; bits != 0; bits &= bits - 1) {
       const int d = __builtin_ctz(bits);
       const int q = p + offset[d];
       Cell& cq = cells[q];
       const std::uint32_t state = cq.state;
-      if ((state >> 3) == closed_key) {
+      if ((state >> kDirBits) == closed_key) {
         continue;
       }
-      const double ng = gp + half_len[d] * (mp + static_cast<double>(cq.multiplier));
-      const bool seen = (state >> 4) == id;
+      double ng = 0.0;
+      if constexpr (kTable) {
+        ng = gp + step_cost[d];
+      } else {
+        ng = gp + half_len[d] * (mp + static_cast<double>(cq.multiplier));
+      }
+      const bool seen = (state >> (kDirBits + 1)) == id;
       if (seen && ng >= cq.g) {
         continue;
       }
@@ -374,7 +520,7 @@ void GridPlanner::search(const Evaluation& eval, int start, int goal, PlanResult
   }
   result.status = PlanStatus::kFound;
   result.stats.cost = cells[reached].g;
-  for (int p = reached;; p -= offset[cells[p].state & 7U]) {
+  for (int p = reached;; p -= offset[cells[p].state & kDirMask]) {
     result.cells.emplace_back(p % w - 1, p / w - 1);
     if (p == start) {
       break;

@@ -5,6 +5,53 @@
 
 namespace ridgeline::planning {
 
+int neighbour_count(Connectivity connectivity) {
+  switch (connectivity) {
+    case Connectivity::kFour:
+      return 4;
+    case Connectivity::kEight:
+      return 8;
+    case Connectivity::kSixteen:
+      return 16;
+  }
+  return 8;
+}
+
+Expected<Connectivity> connectivity_from_count(int neighbours) {
+  switch (neighbours) {
+    case 4:
+      return Connectivity::kFour;
+    case 8:
+      return Connectivity::kEight;
+    case 16:
+      return Connectivity::kSixteen;
+    default:
+      return Error{ErrorCode::kInvalidArgument,
+                   "connectivity must be 4, 8 or 16 neighbours, got " + std::to_string(neighbours)};
+  }
+}
+
+const char* to_string(Objective objective) {
+  switch (objective) {
+    case Objective::kDistance:
+      return "distance";
+    case Objective::kTime:
+      return "time";
+    case Objective::kEnergy:
+      return "energy";
+  }
+  return "unknown";
+}
+
+Expected<Objective> objective_from_string(const std::string& name) {
+  for (Objective o : {Objective::kDistance, Objective::kTime, Objective::kEnergy}) {
+    if (name == to_string(o)) {
+      return o;
+    }
+  }
+  return Error{ErrorCode::kInvalidArgument, "objective must be distance, time or energy, got '" + name + "'"};
+}
+
 Status validate(const SearchParams& p) {
   struct Check {
     double value;

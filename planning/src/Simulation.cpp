@@ -289,11 +289,7 @@ struct Simulation::Impl {
   }
 
   double speed_limit(const Position& p) const {
-    double v = params.vehicle.max_speed_mps;
-    if (terrain.has_slope()) {
-      v *= slope_speed_factor(terrain.slope_deg(p), params.vehicle);
-    }
-    return v;
+    return terrain.has_slope() ? speed_on_slope_mps(terrain.slope_deg(p), params.vehicle) : params.vehicle.max_speed_mps;
   }
 
   // Predicted positions of the relevant moving obstacles at every rollout time: the first one

@@ -35,6 +35,12 @@ struct PlanStats {
   double time_s{0.0};
   //! Interior cells of the path where its direction changes.
   std::size_t inflection_points{0};
+  //! Direction-aware planning only (GridPlanner::terrain_cost()), over the path's moves: the
+  //! steepest climb or descent and roll [deg], the driving time [s] and the energy [J] (TerrainCost).
+  double max_pitch_deg{0.0};
+  double max_roll_deg{0.0};
+  double travel_time_s{0.0};
+  double energy_j{0.0};
 };
 
 struct PlanResult {

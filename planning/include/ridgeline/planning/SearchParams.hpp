@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstddef>
+#include <string>
 
 #include "ridgeline/terrain/Expected.hpp"
 
@@ -37,9 +38,30 @@ enum class ExpWeight {
 };
 
 enum class Connectivity {
-  kFour,   //!< straight steps only
-  kEight,  //!< straight and diagonal steps
+  kFour,     //!< straight steps only
+  kEight,    //!< straight and diagonal steps
+  kSixteen,  //!< straight, diagonal and knight steps (2, 1): switchbacks and contours without staircases
 };
+
+//! Neighbours per cell: 4, 8 or 16.
+int neighbour_count(Connectivity connectivity);
+//! The connectivity with 4, 8 or 16 neighbours; kInvalidArgument for any other count.
+Expected<Connectivity> connectivity_from_count(int neighbours);
+
+/**
+ * What a path's cost measures (see TerrainCost for the exact edge costs). Each is multiplied by the
+ * cell and direction penalties (1 + w * cost), so a cost-free flat grid gives the plain quantity.
+ */
+enum class Objective {
+  kDistance,  //!< horizontal length [m]
+  kTime,      //!< driving time at the vehicle's speed on the move's pitch [s]
+  kEnergy,    //!< work against gravity and rolling resistance, minus recovery when descending [J]
+};
+
+//! "distance", "time" or "energy".
+const char* to_string(Objective objective);
+//! The objective named `name` (as to_string writes it); kInvalidArgument naming the word otherwise.
+Expected<Objective> objective_from_string(const std::string& name);
 
 //! What a cell whose cost is CostGrid::kUnknown means to the planner.
 enum class UnknownPolicy {
@@ -59,6 +81,9 @@ struct SearchParams {
   Heuristic heuristic{Heuristic::kEuclidean};
   ExpWeight exp_weight{ExpWeight::kNormalized};
   Connectivity connectivity{Connectivity::kEight};
+  //! What the path cost measures. Anything but kDistance (like kSixteen) takes the planner's edge
+  //! table path; elevation, limits and the vehicle come from TerrainCost.
+  Objective objective{Objective::kDistance};
   //! With kEight: allow a diagonal step past a blocked side cell.
   bool allow_corner_cutting{false};
   //! Weight w of the cell cost in the step cost [dimensionless, >= 0].

@@ -2,6 +2,7 @@
 
 #include <vector>
 
+#include "ridgeline/terrain/Expected.hpp"
 #include "ridgeline/terrain/LayeredGrid.hpp"
 
 namespace ridgeline::planning {
@@ -27,6 +28,21 @@ struct VehicleParams {
   double slope_slowdown_start_deg{8.0};
   double max_slope_deg{30.0};
   double min_slope_speed_factor{0.25};
+
+  //! Direction-aware limits (TerrainCost): a move climbing, descending or rolling (tilting sideways)
+  //! beyond max_* is forbidden; between safe_* and max_* it costs a ramp from 0 to 1 like a terrain
+  //! feature. A safe_* above its max_* counts as max_* [deg].
+  double max_climb_deg{25.0};
+  double safe_climb_deg{10.0};
+  double max_descent_deg{25.0};
+  double safe_descent_deg{10.0};
+  double max_roll_deg{20.0};
+  double safe_roll_deg{8.0};
+  //! For the energy objective: mass [kg], rolling resistance coefficient Crr [dimensionless] and
+  //! the fraction of the potential energy recovered when descending, in [0, 1].
+  double mass_kg{200.0};
+  double rolling_resistance_coeff{0.05};
+  double descent_recovery_fraction{0.0};
 };
 
 struct VehicleState {
@@ -55,6 +71,17 @@ VehicleState step_vehicle(const VehicleState& state, const VehicleCommand& comma
 
 //! The factor (in [min_slope_speed_factor, 1]) applied to max_speed on a slope [deg].
 double slope_speed_factor(double slope_deg, const VehicleParams& params);
+
+/**
+ * The vehicle's speed on a slope: max_speed_mps * slope_speed_factor [m/s]. The one speed-on-slope
+ * rule: the simulation's speed limit (with the terrain's slope under the vehicle) and the planner's
+ * time objective (with a move's pitch) both use it.
+ */
+double speed_on_slope_mps(double slope_deg, const VehicleParams& params);
+
+//! Ok when the direction-aware fields are in range (limits in (0, 90], safe_* >= 0, mass > 0,
+//! Crr >= 0, recovery in [0, 1], speed > 0); else kInvalidArgument naming the field.
+Status validate_terrain_limits(const VehicleParams& params);
 
 /**
  * Ground height and slope under the vehicle, bilinear in the layers `elevation` [m] and `slope`
