@@ -5,8 +5,11 @@
 #include "ridgeline/planning/PlanResult.hpp"
 
 namespace ridgeline::planning {
+namespace {
 
-PrunedPath prune_path(const CostModel& model, const std::vector<Index>& path) {
+// The pruning for any model with geometry() and segment_cost(a, b) (+infinity when not allowed).
+template <class Model>
+PrunedPath prune_with(const Model& model, const std::vector<Index>& path) {
   PrunedPath out;
   if (path.empty()) {
     return out;
@@ -52,5 +55,11 @@ PrunedPath prune_path(const CostModel& model, const std::vector<Index>& path) {
   out.cost_after = cost_after;
   return out;
 }
+
+}  // namespace
+
+PrunedPath prune_path(const CostModel& model, const std::vector<Index>& path) { return prune_with(model, path); }
+
+PrunedPath prune_path(const TerrainCost& cost, const std::vector<Index>& path) { return prune_with(cost, path); }
 
 }  // namespace ridgeline::planning

@@ -1,6 +1,11 @@
 #pragma once
 
+#include <cmath>
 #include <cstdint>
+#include <functional>
+#include <queue>
+#include <utility>
+#include <vector>
 
 #include "ridgeline/terrain/CostGrid.hpp"
 #include "ridgeline/terrain/Random.hpp"
@@ -30,6 +35,44 @@ inline terrain::CostGrid random_grid(std::uint64_t seed, int width, int height, 
     }
   }
   return grid;
+}
+
+/**
+ * A plain Dijkstra (std::priority_queue, lazy deletion), the reference for optimal costs: from each
+ * cell every step of `steps` costs edge(cell, step), +infinity when not allowed (edge must also
+ * refuse steps that leave the grid). Returns the cost to `goal`, +infinity when unreachable.
+ */
+template <class Edge>
+double dijkstra(const terrain::GridGeometry& geo, const terrain::Index& start, const terrain::Index& goal,
+                const std::vector<terrain::Index>& steps, const Edge& edge) {
+  std::vector<double> dist(geo.cell_count(), INFINITY);
+  using Item = std::pair<double, std::size_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> q;
+  dist[geo.linear(start)] = 0.0;
+  q.push({0.0, geo.linear(start)});
+  while (!q.empty()) {
+    const auto [d, i] = q.top();
+    q.pop();
+    if (d > dist[i]) {
+      continue;
+    }
+    const terrain::Index c = geo.cell_of_linear(i);
+    if ((c == goal).all()) {
+      return d;
+    }
+    for (const terrain::Index& s : steps) {
+      const double e = edge(c, s);
+      if (std::isinf(e)) {
+        continue;
+      }
+      const std::size_t j = geo.linear(c + s);
+      if (d + e < dist[j]) {
+        dist[j] = d + e;
+        q.push({d + e, j});
+      }
+    }
+  }
+  return INFINITY;
 }
 
 }  // namespace ridgeline::test

@@ -30,45 +30,22 @@ double dijkstra_cost(const CostGrid& grid, const SearchParams& p, const Index& s
     // The model keeps its per-metre multipliers as floats; mirror that rounding exactly.
     return std::isinf(v) ? INFINITY : static_cast<double>(1.0F + static_cast<float>(p.cost_weight) * v);
   };
-  std::vector<double> dist(geo.cell_count(), INFINITY);
-  using Item = std::pair<double, std::size_t>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> q;
-  dist[geo.linear(start)] = 0.0;
-  q.push({0.0, geo.linear(start)});
-  const bool eight = p.connectivity == Connectivity::kEight;
-  while (!q.empty()) {
-    auto [d, i] = q.top();
-    q.pop();
-    if (d > dist[i]) {
-      continue;
-    }
-    const Index c = geo.cell_of_linear(i);
-    if ((c == goal).all()) {
-      return d;
-    }
-    for (int dy = -1; dy <= 1; ++dy) {
-      for (int dx = -1; dx <= 1; ++dx) {
-        if ((dx == 0 && dy == 0) || (!eight && dx != 0 && dy != 0)) {
-          continue;
-        }
-        const Index n = c + Index(dx, dy);
-        if (std::isinf(mult(n))) {
-          continue;
-        }
-        if (dx != 0 && dy != 0 && !p.allow_corner_cutting &&
-            (std::isinf(mult(c + Index(dx, 0))) || std::isinf(mult(c + Index(0, dy))))) {
-          continue;
-        }
-        const double len = (dx != 0 && dy != 0 ? std::sqrt(2.0) : 1.0) * geo.resolution_m;
-        const double nd = d + len * 0.5 * (mult(c) + mult(n));
-        if (nd < dist[geo.linear(n)]) {
-          dist[geo.linear(n)] = nd;
-          q.push({nd, geo.linear(n)});
-        }
-      }
-    }
+  std::vector<Index> steps{{1, 0}, {0, 1}, {-1, 0}, {0, -1}};
+  if (p.connectivity == Connectivity::kEight) {
+    steps.insert(steps.end(), {{1, 1}, {-1, 1}, {-1, -1}, {1, -1}});
   }
-  return INFINITY;
+  return test::dijkstra(geo, start, goal, steps, [&](const Index& c, const Index& s) -> double {
+    const Index n = c + s;
+    if (std::isinf(mult(n))) {
+      return INFINITY;
+    }
+    if (s.x() != 0 && s.y() != 0 && !p.allow_corner_cutting &&
+        (std::isinf(mult(c + Index(s.x(), 0))) || std::isinf(mult(c + Index(0, s.y()))))) {
+      return INFINITY;
+    }
+    const double len = (s.x() != 0 && s.y() != 0 ? std::sqrt(2.0) : 1.0) * geo.resolution_m;
+    return len * 0.5 * (mult(c) + mult(n));
+  });
 }
 
 // Checks that a path is connected, stays on unblocked cells, and cuts no corner when forbidden;

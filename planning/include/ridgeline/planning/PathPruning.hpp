@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "ridgeline/planning/CostModel.hpp"
+#include "ridgeline/planning/TerrainCost.hpp"
 
 namespace ridgeline::planning {
 
@@ -33,5 +34,13 @@ struct PrunedPath {
  * `path` must be a connected cell path, start first, as GridPlanner returns it.
  */
 PrunedPath prune_path(const CostModel& model, const std::vector<Index>& path);
+
+/**
+ * The same pruning priced direction-aware: a shortcut is sampled along its length
+ * (TerrainCost::measure) and refused when any piece climbs, descends or rolls beyond the vehicle's
+ * limits, or when it costs more (in the objective's unit) than the stretch it replaces. Costs in
+ * PrunedPath are then in that unit. The path may contain knight moves (Connectivity::kSixteen).
+ */
+PrunedPath prune_path(const TerrainCost& cost, const std::vector<Index>& path);
 
 }  // namespace ridgeline::planning
