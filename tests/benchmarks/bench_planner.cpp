@@ -1,11 +1,12 @@
 // Global planner throughput on a 2048x2048 grid, side by side with Boost Graph Library's
 // astar_search on the same graph and queries; checks that both find identical path costs and
-// prints expansions per second and the speed ratio. Times are wall clock and the thread's CPU
+// prints expansions per second and the speed ratio. Then the direction-aware planner (issue 16) on
+// the same grid and queries with a hilly elevation layer: 8 and 16 neighbours, distance and time. Times are wall clock and the thread's CPU
 // time (the latter is what a busy shared machine leaves comparable); with --repeat R every query
 // of every planner runs R times and its fastest run counts (the same rule for both planners).
 //
 //   bench_planner [--size N] [--queries Q] [--blocked FRACTION] [--seed S] [--repeat R] [--no-bgl]
-//                 [--no-costs]
+//                 [--no-costs] [--no-terrain]
 #include <boost/graph/astar_search.hpp>
 #include <boost/graph/compressed_sparse_row_graph.hpp>
 
@@ -20,6 +21,7 @@
 #include <vector>
 
 #include "ridgeline/planning/GridPlanner.hpp"
+#include "ridgeline/planning/TerrainCost.hpp"
 #include "ridgeline/terrain/Random.hpp"
 
 namespace {
@@ -39,14 +41,15 @@ struct Args {
   int repeat{1};
   bool bgl{true};
   bool costs{true};
+  bool terrain{true};
 };
 
 Args parse(int argc, char** argv) {
   Args a;
   for (int i = 1; i < argc; i += 2) {
     const std::string k = argv[i];
-    if (k == "--no-bgl" || k == "--no-costs") {
-      (k == "--no-bgl" ? a.bgl : a.costs) = false;
+    if (k == "--no-bgl" || k == "--no-costs" || k == "--no-terrain") {
+      (k == "--no-bgl" ? a.bgl : k == "--no-costs" ? a.costs : a.terrain) = false;
       --i;
       continue;
     }
@@ -103,6 +106,20 @@ CostGrid make_grid(const Args& a) {
     }
   }
   return grid;
+}
+
+// Rolling hills on the grid [m]: slopes up to about 30 degrees, so that some moves exceed the
+// default vehicle's limits in some directions only.
+std::vector<float> make_elevation(const CostGrid& grid) {
+  const auto& g = grid.geometry;
+  std::vector<float> z(g.cell_count());
+  for (int y = 0; y < g.height; ++y) {
+    for (int x = 0; x < g.width; ++x) {
+      z[static_cast<std::size_t>(y) * g.width + x] =
+          static_cast<float>(8.0 * std::sin(x * 0.021) * std::cos(y * 0.017) + 3.0 * std::sin(x * 0.05 + y * 0.03));
+    }
+  }
+  return z;
 }
 
 // ---- The BGL peer: the same 8-connected graph, no corner cutting, the same step costs. ----
@@ -316,5 +333,48 @@ int main(int argc, char** argv) {
   row("ridgeline A* (octile)", t_octile, exp_octile);
   row("BGL astar_search (euclidean)", t_bgl, exp_bgl);
   std::printf("\n%d of %zu queries found a path; cost mismatches against BGL: %d\n", found, queries.size(), mismatches);
+  if (!args.terrain) {
+    return mismatches == 0 ? 0 : 1;
+  }
+
+  // Direction-aware: the same cost grid and queries with hills under them (default vehicle limits:
+  // climb and descent 25, roll 20 degrees). Built one at a time: the edge table is 8 or 16 doubles
+  // a cell.
+  const std::vector<float> elevation = make_elevation(grid);
+  struct Variant {
+    const char* name;
+    ridgeline::planning::Connectivity connectivity;
+    ridgeline::planning::Objective objective;
+  };
+  const Variant variants[] = {
+      {"direction-aware A* 8 (octile, distance)", ridgeline::planning::Connectivity::kEight,
+       ridgeline::planning::Objective::kDistance},
+      {"direction-aware A* 16 (octile, distance)", ridgeline::planning::Connectivity::kSixteen,
+       ridgeline::planning::Objective::kDistance},
+      {"direction-aware A* 16 (octile, time)", ridgeline::planning::Connectivity::kSixteen,
+       ridgeline::planning::Objective::kTime},
+  };
+  std::printf("\nDirection-aware on hills up to ~30 degrees (same grid and queries):\n\n");
+  std::printf("| planner | table build (s) | found | wall (s) | CPU (s) | expansions | expansions/s wall | expansions/s CPU |\n");
+  std::printf("| --- | --- | --- | --- | --- | --- | --- | --- |\n");
+  for (const Variant& v : variants) {
+    SearchParams p = octile;
+    p.connectivity = v.connectivity;
+    p.objective = v.objective;
+    const auto t_build = std::chrono::steady_clock::now();
+    GridPlanner aware(ridgeline::planning::TerrainCost(grid, elevation, ridgeline::planning::VehicleParams{}, p));
+    const double build_s = seconds_since(t_build);
+    Timing t;
+    std::size_t expansions = 0;
+    int aware_found = 0;
+    for (const auto& [a, b] : queries) {
+      ridgeline::planning::PlanResult r;
+      t += fastest_of(args.repeat, [&] { r = aware.plan(a, b); });
+      expansions += r.stats.expanded;
+      aware_found += r.found() ? 1 : 0;
+    }
+    std::printf("| %s | %.2f | %d/%zu | %.3f | %.3f | %zu | %.3g | %.3g |\n", v.name, build_s, aware_found,
+                queries.size(), t.wall, t.cpu, expansions, expansions / t.wall, expansions / t.cpu);
+  }
   return mismatches == 0 ? 0 : 1;
 }
