@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "cli/Checks.hpp"
@@ -41,7 +42,25 @@ struct PlanOptions {
   std::string image;
   planning::SearchParams search;
   InputLimits limits;
+  // Direction-aware planning: on when any of these is given.
+  std::optional<double> max_climb_deg;
+  std::optional<double> max_descent_deg;
+  std::optional<double> max_roll_deg;
+  std::optional<planning::Objective> objective;
 };
+
+bool direction_aware(const PlanOptions& o) {
+  return o.max_climb_deg || o.max_descent_deg || o.max_roll_deg || o.objective;
+}
+
+// The default vehicle with the limits given on the command line.
+planning::VehicleParams plan_vehicle(const PlanOptions& o) {
+  planning::VehicleParams v;
+  v.max_climb_deg = o.max_climb_deg.value_or(v.max_climb_deg);
+  v.max_descent_deg = o.max_descent_deg.value_or(v.max_descent_deg);
+  v.max_roll_deg = o.max_roll_deg.value_or(v.max_roll_deg);
+  return v;
+}
 
 // Parses "X,Y" into two numbers; `what` names the option in the error.
 Eigen::Vector2d parse_pair(const std::string& text, const std::string& what) {
@@ -83,13 +102,21 @@ terrain::Index to_cell(const std::string& text, const std::string& what, bool ce
 // goal) with z from the elevation layer and lon/lat where the map has a CRS.
 pipeline::PlanDocument plan_document(const planning::PlanResult& result, const planning::SearchParams& params,
                                      const terrain::GridGeometry& geometry, const terrain::LayeredGrid& layers,
-                                     const planning::PrunedPath* pruned) {
+                                     const planning::PrunedPath* pruned, const planning::TerrainCost* terrain,
+                                     const std::optional<planning::VehicleParams>& vehicle) {
   pipeline::PlanDocument doc;
   doc.status = planning::to_string(result.status);
   doc.message = result.message;
   doc.search = params;
   doc.geometry = geometry;
   doc.stats = result.stats;
+  doc.vehicle = vehicle;
+  if (terrain != nullptr && terrain->has_elevation() && result.found()) {
+    doc.route = planning::measure_path(*terrain, result.cells);
+    if (pruned != nullptr) {
+      doc.pruned_route = planning::measure_path(*terrain, pruned->waypoints);
+    }
+  }
   std::vector<terrain::Index> waypoint_cells;
   if (pruned != nullptr) {
     doc.pruned = *pruned;
@@ -130,7 +157,29 @@ int run_plan(const PlanOptions& o) {
   const terrain::Index goal = to_cell(o.goal, "--goal", o.cells, grid.geometry);
   planning::SearchParams params = o.search;
   params.record_expanded = !o.image.empty();
-  planning::GridPlanner planner(grid, params);
+  params.objective = o.objective.value_or(planning::Objective::kDistance);
+  const bool aware = direction_aware(o);
+  const bool has_elevation = input.layers.has("elevation");
+  if ((o.max_climb_deg || o.max_descent_deg || o.max_roll_deg) && !has_elevation) {
+    throw CliError(kExitUsage, "--max-climb-deg, --max-descent-deg and --max-roll-deg need a map with an elevation "
+                               "layer (a terrain file or a `ridgeline grid` directory); " + o.map + " has none");
+  }
+  const std::optional<planning::VehicleParams> vehicle =
+      aware ? std::optional<planning::VehicleParams>(plan_vehicle(o)) : std::nullopt;
+  if (vehicle) {
+    if (Status s = planning::validate_terrain_limits(*vehicle); !s) {
+      throw CliError(kExitUsage, s.error().message + " (--max-climb-deg, --max-descent-deg, --max-roll-deg)");
+    }
+  }
+  // The terrain's costs price the search when direction-aware, and measure the route (pitch, roll,
+  // time, energy) whenever there is an elevation layer.
+  std::unique_ptr<planning::TerrainCost> terrain;
+  if (aware || has_elevation) {
+    terrain = std::make_unique<planning::TerrainCost>(
+        grid, has_elevation ? input.layers.layer("elevation") : std::vector<float>{},
+        vehicle.value_or(planning::VehicleParams{}), params);
+  }
+  planning::GridPlanner planner = aware ? planning::GridPlanner(*terrain) : planning::GridPlanner(grid, params);
   const planning::PlanResult result = planner.plan(start, goal);
   InterruptGuard::throw_if_interrupted("plan");
   if (result.found()) {
@@ -138,7 +187,8 @@ int run_plan(const PlanOptions& o) {
   }
   std::unique_ptr<planning::PrunedPath> pruned;
   if (o.prune && result.found()) {
-    pruned = std::make_unique<planning::PrunedPath>(planning::prune_path(planner.cost_model(), result.cells));
+    pruned = std::make_unique<planning::PrunedPath>(aware ? planning::prune_path(*terrain, result.cells)
+                                                          : planning::prune_path(planner.cost_model(), result.cells));
   }
 
   const auto& s = result.stats;
@@ -152,6 +202,15 @@ int run_plan(const PlanOptions& o) {
     std::printf("length      %.3f m\ncost        %.3f\ninflections %zu\n", s.length_m, s.cost, s.inflection_points);
   }
   std::printf("time        %.6f s\n", s.time_s);
+  if (aware) {
+    std::printf("objective   %s\n", planning::to_string(params.objective));
+  }
+  if (terrain && terrain->has_elevation() && result.found()) {
+    const planning::SegmentTerms t = planning::measure_path(*terrain, result.cells);
+    std::printf("pitch       %.2f deg max (climb %.2f, descent %.2f)\nroll        %.2f deg max\n", t.max_pitch_deg(),
+                t.max_climb_deg, t.max_descent_deg, t.max_roll_deg);
+    std::printf("drive time  %.3f s\nenergy      %.1f J\n", t.time_s, t.energy_j);
+  }
   if (pruned) {
     std::printf("pruned      %zu -> %zu inflection points, %.3f -> %.3f m\n", pruned->inflections_before,
                 pruned->inflections_after, pruned->length_before_m, pruned->length_after_m);
@@ -159,7 +218,7 @@ int run_plan(const PlanOptions& o) {
 
   InterruptGuard::throw_if_interrupted("plan");
   if (!o.json.empty() || !o.route.empty()) {
-    const pipeline::PlanDocument doc = plan_document(result, params, grid.geometry, input.layers, pruned.get());
+    const pipeline::PlanDocument doc = plan_document(result, params, grid.geometry, input.layers, pruned.get(), terrain.get(), vehicle);
     if (!o.json.empty()) {
       check_or_exit(write_file_atomically(json_path, pipeline::plan_json_text(doc)));
     }
@@ -219,6 +278,26 @@ void register_plan(CLI::App& app, Runner& run) {
                   "KML need a map with a CRS)");
   sub->add_option("--image", o->image, "Write a PNG figure (expanded cells, path, pruned path) here");
   add_search_options(*sub, o->search);
+  const char* aware_note = " (direction-aware planning on the map's elevation layer; default ";
+  sub->add_option("--max-climb-deg", o->max_climb_deg,
+                  std::string("Forbid moves climbing steeper than this") + aware_note +
+                      compact_number(planning::VehicleParams{}.max_climb_deg) + ") [deg]")
+      ->check(finite_number(NumberRange::kPositive));
+  sub->add_option("--max-descent-deg", o->max_descent_deg,
+                  std::string("Forbid moves descending steeper than this") + aware_note +
+                      compact_number(planning::VehicleParams{}.max_descent_deg) + ") [deg]")
+      ->check(finite_number(NumberRange::kPositive));
+  sub->add_option("--max-roll-deg", o->max_roll_deg,
+                  std::string("Forbid moves tilting sideways more than this") + aware_note +
+                      compact_number(planning::VehicleParams{}.max_roll_deg) + ") [deg]")
+      ->check(finite_number(NumberRange::kPositive));
+  word_choice(sub->add_option("--objective", o->objective,
+                              "What the path minimises: distance [m], time (speed on slope) [s] or energy "
+                              "(climb, rolling resistance) [J]; direction-aware"),
+              std::map<std::string, planning::Objective>{{"distance", planning::Objective::kDistance},
+                                                         {"time", planning::Objective::kTime},
+                                                         {"energy", planning::Objective::kEnergy}},
+              "distance");
   add_limit_options(*sub, o->limits,
                     kLimitPoints | kLimitCells | kLimitFileSize | kLimitPathCells | kLimitImportTime |
                         kLimitYamlSize);

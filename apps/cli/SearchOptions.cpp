@@ -42,10 +42,9 @@ void add_search_options(CLI::App& sub, planning::SearchParams& p) {
               std::map<std::string, ExpWeight>{{"normalized", ExpWeight::kNormalized}, {"literal", ExpWeight::kLiteral}},
               "normalized");
   sub.add_option_function<int>(
-         "--connectivity",
-         [&p](int n) { p.connectivity = n == 4 ? planning::Connectivity::kFour : planning::Connectivity::kEight; },
-         "Neighbours per cell: 4 or 8")
-      ->check(CLI::IsMember({4, 8}))
+         "--connectivity", [&p](int n) { p.connectivity = *planning::connectivity_from_count(n); },
+         "Neighbours per cell: 4, 8 or 16 (16 adds knight moves (2, 1): switchbacks and contours without staircases)")
+      ->check(CLI::IsMember({4, 8, 16}))
       ->default_str("8");
   sub.add_flag("--corner-cutting", p.allow_corner_cutting, "Allow diagonal steps past a blocked side cell");
   sub.add_option("--cost-weight", p.cost_weight, "Weight w of the cell cost: a step costs length * (1 + w * cost)")

@@ -326,13 +326,11 @@ PlanResult GridPlanner::plan(const Index& start, const Index& goal) {
   if (result.found()) {
     result.stats.length_m = polyline_length(result.cells, geo.resolution_m);
     if (terrain_) {
-      for (std::size_t i = 1; i < result.cells.size(); ++i) {
-        const SegmentTerms t = terrain_->measure(result.cells[i - 1], result.cells[i]);
-        result.stats.max_pitch_deg = std::max(result.stats.max_pitch_deg, t.max_pitch_deg());
-        result.stats.max_roll_deg = std::max(result.stats.max_roll_deg, t.max_roll_deg);
-        result.stats.travel_time_s += t.time_s;
-        result.stats.energy_j += t.energy_j;
-      }
+      const SegmentTerms t = measure_path(*terrain_, result.cells);
+      result.stats.max_pitch_deg = t.max_pitch_deg();
+      result.stats.max_roll_deg = t.max_roll_deg;
+      result.stats.travel_time_s = t.time_s;
+      result.stats.energy_j = t.energy_j;
     }
     const auto inflections = inflection_indices(result.cells);
     result.stats.inflection_points = inflections.size() >= 2 ? inflections.size() - 2 : 0;

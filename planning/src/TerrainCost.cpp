@@ -41,7 +41,26 @@ const VehicleParams& checked(const VehicleParams& vehicle) {
   return vehicle;
 }
 
+// Adds the terms of the next piece of a polyline.
+void accumulate(SegmentTerms& total, const SegmentTerms& next) {
+  total.length_m += next.length_m;
+  total.max_climb_deg = std::max(total.max_climb_deg, next.max_climb_deg);
+  total.max_descent_deg = std::max(total.max_descent_deg, next.max_descent_deg);
+  total.max_roll_deg = std::max(total.max_roll_deg, next.max_roll_deg);
+  total.time_s += next.time_s;
+  total.energy_j += next.energy_j;
+  total.cost += next.cost;
+}
+
 }  // namespace
+
+SegmentTerms measure_path(const TerrainCost& cost, const std::vector<Index>& points) {
+  SegmentTerms total;
+  for (std::size_t i = 1; i < points.size(); ++i) {
+    accumulate(total, cost.measure(points[i - 1], points[i]));
+  }
+  return total;
+}
 
 TerrainCost::TerrainCost(const CostGrid& grid, const SearchParams& params)
     : TerrainCost(grid, {}, VehicleParams{}, params) {}
@@ -248,14 +267,7 @@ SegmentTerms TerrainCost::measure(const Index& a, const Index& b) const {
     // A straight run of k equal moves: priced as those moves.
     SegmentTerms t;
     for (int i = 0; i < k; ++i) {
-      const SegmentTerms m = measure_move(Index(a.x() + i * (dx / k), a.y() + i * (dy / k)), dx / k, dy / k);
-      t.length_m += m.length_m;
-      t.max_climb_deg = std::max(t.max_climb_deg, m.max_climb_deg);
-      t.max_descent_deg = std::max(t.max_descent_deg, m.max_descent_deg);
-      t.max_roll_deg = std::max(t.max_roll_deg, m.max_roll_deg);
-      t.time_s += m.time_s;
-      t.energy_j += m.energy_j;
-      t.cost += m.cost;
+      accumulate(t, measure_move(Index(a.x() + i * (dx / k), a.y() + i * (dy / k)), dx / k, dy / k));
     }
     return t;
   }

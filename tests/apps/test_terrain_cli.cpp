@@ -293,3 +293,50 @@ TEST(TerrainCli, GridYUpObjWithUpY) {
   EXPECT_LE(g["geometry"]["height"].get<int>(), 3);  // the strip: the hills' height taken as north
   EXPECT_NE(g["warnings"].dump().find("--up y"), std::string::npos) << g["warnings"].dump();
 }
+
+TEST(TerrainCli, PlanDirectionAwareKeepsToTheLimitsAndReportsTheRoute) {
+  const std::string dem = temp("dem.asc");
+  ASSERT_EQ(run("terrain-gen --seed 5 --size 60 --cell 1 --out " + dem), 0);
+  const std::string grid = temp("grid");
+  ASSERT_EQ(run("grid --input " + dem + " --out " + grid + " --format asc --no-png --quiet"), 0);
+  auto read_json = [](const std::string& path) {
+    std::ifstream in(path);
+    return nlohmann::json::parse(in);
+  };
+  const std::string plain = temp("plain.json");
+  ASSERT_EQ(run("plan --map " + grid + " --start 2,2 --goal 55,55 --json " + plain), 0);
+  const auto p = read_json(plain);
+  EXPECT_FALSE(p.contains("objective"));  // isotropic: the route is measured, not priced by direction
+  ASSERT_TRUE(p.contains("route"));
+  EXPECT_GT(p["route"]["max_climb_deg"].get<double>(), 10.0);  // so the limit below has work to do
+
+  const std::string aware = temp("aware.json");
+  ASSERT_EQ(run("plan --map " + grid + " --start 2,2 --goal 55,55 --max-climb-deg 10 --max-descent-deg 12 "
+                "--max-roll-deg 15 --connectivity 16 --objective time --prune --json " + aware),
+            0);
+  const auto a = read_json(aware);
+  EXPECT_EQ(a["objective"], "time");
+  EXPECT_EQ(a["connectivity"], 16);
+  EXPECT_EQ(a["vehicle_limits"]["max_climb_deg"], 10.0);
+  for (const auto& r : {a["route"], a["pruned"]["route"]}) {
+    EXPECT_TRUE(r["within_limits"].get<bool>());
+    EXPECT_LE(r["max_climb_deg"].get<double>(), 10.0);
+    EXPECT_LE(r["max_descent_deg"].get<double>(), 12.0);
+    EXPECT_LE(r["max_roll_deg"].get<double>(), 15.0);
+    EXPECT_GT(r["time_s"].get<double>(), 0.0);
+    EXPECT_GT(r["energy_j"].get<double>(), 0.0);
+  }
+  // The cost is the time in seconds times penalties of at least 1.
+  EXPECT_GE(a["stats"]["cost"].get<double>(), a["route"]["time_s"].get<double>() - 1e-9);
+
+  // Limits need elevation; objectives and 16 neighbours work on any map.
+  const std::string map = temp("flat.map");
+  std::ofstream(map) << "type octile\nheight 3\nwidth 5\nmap\n.....\n.....\n.....\n";
+  std::string err;
+  EXPECT_EQ(run("plan --map " + map + " --cells --start 0,0 --goal 4,2 --max-roll-deg 10", &err), rc::kExitUsage);
+  EXPECT_NE(err.find("elevation"), std::string::npos) << err;
+  EXPECT_EQ(run("plan --map " + map + " --cells --start 0,0 --goal 4,2 --objective energy --connectivity 16"), 0);
+  EXPECT_EQ(run("plan --map " + map + " --cells --start 0,0 --goal 4,2 --objective speed", &err), rc::kExitUsage);
+  EXPECT_NE(err.find("distance|energy|time"), std::string::npos) << err;
+  EXPECT_EQ(run("plan --map " + map + " --cells --start 0,0 --goal 4,2 --connectivity 12"), rc::kExitUsage);
+}

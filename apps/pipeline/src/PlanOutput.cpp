@@ -43,6 +43,13 @@ nlohmann::json grid_json(const terrain::GridGeometry& g) {
   return j;
 }
 
+nlohmann::json terms_json(const planning::SegmentTerms& t) {
+  return {{"length_m", t.length_m},         {"max_pitch_deg", t.max_pitch_deg()},
+          {"max_climb_deg", t.max_climb_deg}, {"max_descent_deg", t.max_descent_deg},
+          {"max_roll_deg", t.max_roll_deg},   {"time_s", t.time_s},
+          {"energy_j", t.energy_j},           {"within_limits", t.allowed()}};
+}
+
 }  // namespace
 
 std::string plan_json_text(const PlanDocument& doc) {
@@ -54,13 +61,23 @@ std::string plan_json_text(const PlanDocument& doc) {
   }
   j["algorithm"] = names::of(names::algorithms(), doc.search.algorithm);
   j["heuristic"] = names::of(names::heuristics(), doc.search.heuristic);
-  j["connectivity"] = doc.search.connectivity == planning::Connectivity::kFour ? 4 : 8;
+  j["connectivity"] = planning::neighbour_count(doc.search.connectivity);
+  if (doc.vehicle) {
+    const planning::VehicleParams& v = *doc.vehicle;
+    j["objective"] = planning::to_string(doc.search.objective);
+    j["vehicle_limits"] = {{"max_climb_deg", v.max_climb_deg},     {"safe_climb_deg", v.safe_climb_deg},
+                           {"max_descent_deg", v.max_descent_deg}, {"safe_descent_deg", v.safe_descent_deg},
+                           {"max_roll_deg", v.max_roll_deg},       {"safe_roll_deg", v.safe_roll_deg}};
+  }
   j["corner_cutting"] = doc.search.allow_corner_cutting;
   j["grid"] = grid_json(g);
   const auto& s = doc.stats;
   j["stats"] = {{"expanded", s.expanded},   {"generated", s.generated}, {"length_m", s.length_m},
                 {"cost", s.cost},           {"time_s", s.time_s},       {"inflection_points", s.inflection_points},
                 {"path_cells", doc.path.size()}};
+  if (doc.route) {
+    j["route"] = terms_json(*doc.route);
+  }
   j["path"] = points_json(doc.path, g);
   j["waypoints"] = points_json(doc.waypoints, g);
   if (doc.pruned) {
@@ -72,6 +89,9 @@ std::string plan_json_text(const PlanDocument& doc) {
                    {"length_after_m", p.length_after_m},
                    {"cost_before", p.cost_before},
                    {"cost_after", p.cost_after}};
+    if (doc.pruned_route) {
+      j["pruned"]["route"] = terms_json(*doc.pruned_route);
+    }
   }
   if (doc.replans) {
     nlohmann::json replans = nlohmann::json::array();

@@ -33,7 +33,7 @@ nlohmann::json scene_parameters(const Scene& scene) {
   j["planner"] = {{"algorithm", names::of(names::algorithms(), s.algorithm)},
                   {"heuristic", names::of(names::heuristics(), s.heuristic)},
                   {"exp_weight", names::of(names::exp_weights(), s.exp_weight)},
-                  {"connectivity", s.connectivity == planning::Connectivity::kFour ? 4 : 8},
+                  {"connectivity", planning::neighbour_count(s.connectivity)},
                   {"corner_cutting", s.allow_corner_cutting},
                   {"cost_weight", s.cost_weight},
                   {"unknown", names::of(names::planner_unknown(), s.unknown_policy)},

@@ -120,4 +120,11 @@ class TerrainCost {
   std::vector<double> grad_y_;
 };
 
+/**
+ * The terms of a polyline through cell centres (a planned path or pruned waypoints): lengths,
+ * times, energies and costs add up, angles take the maximum (TerrainCost::measure per piece).
+ * Zero terms for fewer than two points.
+ */
+SegmentTerms measure_path(const TerrainCost& cost, const std::vector<Index>& points);
+
 }  // namespace ridgeline::planning

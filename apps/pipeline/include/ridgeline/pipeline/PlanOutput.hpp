@@ -9,6 +9,7 @@
 #include "ridgeline/planning/PathPruning.hpp"
 #include "ridgeline/planning/PlanResult.hpp"
 #include "ridgeline/planning/SearchParams.hpp"
+#include "ridgeline/planning/TerrainCost.hpp"
 #include "ridgeline/terrain/GridGeometry.hpp"
 #include "ridgeline/terrain/RouteIo.hpp"
 
@@ -26,7 +27,8 @@ struct ReplanRecord {
 /**
  * Everything plan.json holds, for `plan --json` and a run's plan.json alike (README, "Outputs"):
  * status, search settings, grid (with `crs` when known), stats, path and waypoints as points
- * {cell, world, z, lon, lat}, `pruned` after `plan --prune`, `replans` for runs.
+ * {cell, world, z, lon, lat}, `pruned` after `plan --prune`, `replans` for runs; `objective` and
+ * `vehicle_limits` when direction-aware, `route` (pitch, roll, time, energy) with elevation.
  */
 struct PlanDocument {
   std::string status{"found"};
@@ -38,6 +40,13 @@ struct PlanDocument {
   //! The route's sub-goals: the pruned waypoints, else the path's start, turns and goal.
   std::vector<terrain::RoutePoint> waypoints;
   std::optional<planning::PrunedPath> pruned;
+  //! Direction-aware planning: the vehicle whose limits and objective priced the moves.
+  std::optional<planning::VehicleParams> vehicle;
+  //! With an elevation layer: the path's and the pruned waypoints' terms (measure_path), written as
+  //! `route` and `pruned.route` {length_m, max_pitch_deg, max_climb_deg, max_descent_deg,
+  //! max_roll_deg, time_s, energy_j, within_limits}.
+  std::optional<planning::SegmentTerms> route;
+  std::optional<planning::SegmentTerms> pruned_route;
   //! Runs only (an empty list is written for a run, nothing for `plan`).
   std::optional<std::vector<ReplanRecord>> replans;
 };
