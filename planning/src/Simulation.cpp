@@ -138,6 +138,9 @@ Status validate(const SimulationParams& p) {
   if (Status s = validate(p.search); !s) {
     return invalid("planner: " + s.error().message);
   }
+  if (Status s = validate_terrain_limits(p.vehicle); !s) {
+    return invalid(s.error().message);
+  }
   if (p.max_time_s / p.dt_s > 1e7) {
     return Error{ErrorCode::kLimitExceeded, "max_time_s / dt_s exceeds 10^7 steps"};
   }
@@ -218,7 +221,13 @@ struct Simulation::Impl {
     }
     const double inflation = footprint() + params.safety.static_margin_m + params.fusion.plan_clearance_extra_m;
     grid = terrain::inflate_lethal(grid, inflation);
-    GridPlanner planner(grid, params.search);
+    std::unique_ptr<TerrainCost> aware;
+    if (params.direction_aware || params.search.objective != Objective::kDistance) {
+      aware = std::make_unique<TerrainCost>(
+          grid, scene.layers.has("elevation") ? scene.layers.layer("elevation") : std::vector<float>{},
+          params.vehicle, params.search);
+    }
+    GridPlanner planner = aware ? GridPlanner(*aware) : GridPlanner(grid, params.search);
     const CostModel& model = planner.cost_model();
     // Start or goal inside the inflated band: plan from / to the nearest free cell instead.
     auto nearest_free = [&](const Position& p) {
@@ -248,7 +257,7 @@ struct Simulation::Impl {
     if (!r.found()) {
       return false;
     }
-    const PrunedPath pruned = prune_path(model, r.cells);
+    const PrunedPath pruned = aware ? prune_path(*aware, r.cells) : prune_path(model, r.cells);
     plan.path.clear();
     plan.waypoints.clear();
     plan.path.push_back(from);

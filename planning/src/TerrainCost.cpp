@@ -147,9 +147,7 @@ void TerrainCost::add_piece(const Piece& piece, double mean_multiplier, SegmentT
   const double ramp_roll = ramp(roll, v.safe_roll_deg, v.max_roll_deg);
   const double penalty = mean_multiplier + params_.cost_weight * (ramp_pitch + ramp_roll);
   const double time = piece.length_m * std::sqrt(1.0 + tan_pitch * tan_pitch) / speed_on_slope_mps(std::abs(pitch), v);
-  const double lift = piece.dz_m > 0.0 ? piece.dz_m : v.descent_recovery_fraction * piece.dz_m;
-  const double energy =
-      v.mass_kg * kGravity_mps2 * std::max(0.0, v.rolling_resistance_coeff * piece.length_m + lift);
+  const double energy = move_energy_j(piece.length_m, piece.dz_m, v);
   terms.time_s += time;
   terms.energy_j += energy;
   double quantity = piece.length_m;

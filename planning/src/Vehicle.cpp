@@ -49,6 +49,11 @@ double speed_on_slope_mps(double slope_deg, const VehicleParams& params) {
   return params.max_speed_mps * slope_speed_factor(slope_deg, params);
 }
 
+double move_energy_j(double length_m, double dz_m, const VehicleParams& params) {
+  const double lift = dz_m > 0.0 ? dz_m : params.descent_recovery_fraction * dz_m;
+  return params.mass_kg * kGravity_mps2 * std::max(0.0, params.rolling_resistance_coeff * length_m + lift);
+}
+
 Status validate_terrain_limits(const VehicleParams& p) {
   struct Check {
     bool ok;

@@ -244,6 +244,43 @@ TEST(SceneRunner, RunsAGeneratedSceneIntoACompleteRunDirectory) {
   EXPECT_FALSE(fs::exists(dir / "run2" / "frames"));
 }
 
+TEST(SceneRunner, DirectionAwareKeysReachThePlannerAndRunJson) {
+  TempDir dir;
+  const std::string text = R"(name: aware
+terrain:
+  generator: {seed: 3, size_m: 24, relief_m: 2, wavelength_m: 20, gullies: 0, rocks_per_ha: 0, trees_per_ha: 0}
+  cell_m: 0.5
+start: [3, 3]
+goal: [20, 20]
+vehicle: {max_climb_deg: 12, max_descent_deg: 14, max_roll_deg: 15, mass_kg: 300, descent_recovery_fraction: 0.2}
+planner: {direction_aware: true, objective: energy, connectivity: 16, algorithm: astar}
+)";
+  auto scene = pl::parse_scene(text, "aware.yaml", dir.path().string());
+  ASSERT_TRUE(scene) << scene.error().message;
+  EXPECT_TRUE(scene->params.direction_aware);
+  EXPECT_EQ(scene->params.search.objective, ridgeline::planning::Objective::kEnergy);
+  EXPECT_EQ(scene->params.search.connectivity, ridgeline::planning::Connectivity::kSixteen);
+  EXPECT_EQ(scene->params.vehicle.max_climb_deg, 12.0);
+  pl::SceneRunner runner(std::move(*scene));
+  pl::RunOptions options;
+  options.out_dir = (dir / "run").string();
+  options.render = false;
+  auto outcome = runner.run(options);
+  ASSERT_TRUE(outcome) << outcome.error().message;
+  const auto run = nlohmann::json::parse(read_all(dir / "run" / "run.json"));
+  EXPECT_EQ(run["parameters"]["planner"]["objective"], "energy");
+  EXPECT_EQ(run["parameters"]["planner"]["connectivity"], 16);
+  EXPECT_EQ(run["parameters"]["vehicle"]["max_roll_deg"], 15.0);
+  EXPECT_GT(run["energy_j"].get<double>(), 0.0);
+  EXPECT_GE(run["max_pitch_deg"].get<double>(), 0.0);
+  EXPECT_GE(run["max_roll_deg"].get<double>(), 0.0);
+  for (const std::string bad : {"planner: {connectivity: 12}", "planner: {objective: speed}",
+                                "vehicle: {max_climb_deg: 120}"}) {
+    auto s = pl::parse_scene("start: [1, 1]\ngoal: [5, 5]\n" + bad + "\n", "x.yaml", ".");
+    EXPECT_FALSE(s) << bad;
+  }
+}
+
 TEST(SceneRunner, ACancelledRunLeavesThePreviousRunDirectoryUntouched) {
   TempDir dir;
   const std::string out = (dir / "run").string();

@@ -14,6 +14,7 @@ const Table<planning::Algorithm>& algorithms();
 const Table<planning::Heuristic>& heuristics();
 const Table<planning::ExpWeight>& exp_weights();
 const Table<planning::UnknownPolicy>& planner_unknown();
+const Table<planning::Objective>& objectives();
 const Table<planning::LocalMode>& modes();
 const Table<planning::ApfVariant>& apf_variants();
 const Table<planning::MotionModel>& motion_models();

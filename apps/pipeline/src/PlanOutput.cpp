@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "Names.hpp"
+#include "VehicleLimitsJson.hpp"
 #include "ridgeline/pipeline/CrsJson.hpp"
 
 namespace ridgeline::pipeline {
@@ -63,11 +64,8 @@ std::string plan_json_text(const PlanDocument& doc) {
   j["heuristic"] = names::of(names::heuristics(), doc.search.heuristic);
   j["connectivity"] = planning::neighbour_count(doc.search.connectivity);
   if (doc.vehicle) {
-    const planning::VehicleParams& v = *doc.vehicle;
     j["objective"] = planning::to_string(doc.search.objective);
-    j["vehicle_limits"] = {{"max_climb_deg", v.max_climb_deg},     {"safe_climb_deg", v.safe_climb_deg},
-                           {"max_descent_deg", v.max_descent_deg}, {"safe_descent_deg", v.safe_descent_deg},
-                           {"max_roll_deg", v.max_roll_deg},       {"safe_roll_deg", v.safe_roll_deg}};
+    j["vehicle_limits"] = vehicle_limits_json(*doc.vehicle);
   }
   j["corner_cutting"] = doc.search.allow_corner_cutting;
   j["grid"] = grid_json(g);

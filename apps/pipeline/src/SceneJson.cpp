@@ -1,5 +1,6 @@
 // run.json's `parameters`: every parameter of a scene under the key a scene file gives it.
 #include "Names.hpp"
+#include "VehicleLimitsJson.hpp"
 #include "RunOutputs.hpp"
 
 namespace ridgeline::pipeline {
@@ -29,11 +30,17 @@ nlohmann::json scene_parameters(const Scene& scene) {
                   {"max_turn_rate_degps", v.max_turn_rate_radps * 57.29577951308232},
                   {"slope_slowdown_start_deg", v.slope_slowdown_start_deg},
                   {"max_slope_deg", v.max_slope_deg},
-                  {"min_slope_speed_factor", v.min_slope_speed_factor}};
+                  {"min_slope_speed_factor", v.min_slope_speed_factor},
+                  {"mass_kg", v.mass_kg},
+                  {"rolling_resistance_coeff", v.rolling_resistance_coeff},
+                  {"descent_recovery_fraction", v.descent_recovery_fraction}};
+  j["vehicle"].update(vehicle_limits_json(v));
   j["planner"] = {{"algorithm", names::of(names::algorithms(), s.algorithm)},
                   {"heuristic", names::of(names::heuristics(), s.heuristic)},
                   {"exp_weight", names::of(names::exp_weights(), s.exp_weight)},
                   {"connectivity", planning::neighbour_count(s.connectivity)},
+                  {"objective", names::of(names::objectives(), s.objective)},
+                  {"direction_aware", p.direction_aware},
                   {"corner_cutting", s.allow_corner_cutting},
                   {"cost_weight", s.cost_weight},
                   {"unknown", names::of(names::planner_unknown(), s.unknown_policy)},

@@ -58,6 +58,12 @@ const Table<planning::UnknownPolicy>& planner_unknown() {
                                                 {"cost", planning::UnknownPolicy::kCost}};
   return t;
 }
+const Table<planning::Objective>& objectives() {
+  static const Table<planning::Objective> t{{"distance", planning::Objective::kDistance},
+                                            {"time", planning::Objective::kTime},
+                                            {"energy", planning::Objective::kEnergy}};
+  return t;
+}
 const Table<planning::LocalMode>& modes() {
   static const Table<planning::LocalMode> t{{"fusion", planning::LocalMode::kFusion},
                                             {"apf", planning::LocalMode::kApfOnly}};
@@ -138,6 +144,15 @@ void parse_vehicle(Section s, planning::VehicleParams& v) {
   s.number("slope_slowdown_start_deg", v.slope_slowdown_start_deg);
   s.number("max_slope_deg", v.max_slope_deg);
   s.number("min_slope_speed_factor", v.min_slope_speed_factor);
+  s.number("max_climb_deg", v.max_climb_deg);
+  s.number("safe_climb_deg", v.safe_climb_deg);
+  s.number("max_descent_deg", v.max_descent_deg);
+  s.number("safe_descent_deg", v.safe_descent_deg);
+  s.number("max_roll_deg", v.max_roll_deg);
+  s.number("safe_roll_deg", v.safe_roll_deg);
+  s.number("mass_kg", v.mass_kg);
+  s.number("rolling_resistance_coeff", v.rolling_resistance_coeff);
+  s.number("descent_recovery_fraction", v.descent_recovery_fraction);
   s.finish();
 }
 
@@ -146,11 +161,16 @@ void parse_planner(Section s, planning::SimulationParams& p) {
   s.choice("algorithm", search.algorithm, names::algorithms());
   s.choice("heuristic", search.heuristic, names::heuristics());
   s.choice("exp_weight", search.exp_weight, names::exp_weights());
-  int connectivity = search.connectivity == planning::Connectivity::kFour ? 4 : 8;
-  if (s.integer("connectivity", connectivity, 4, 8) && connectivity != 4 && connectivity != 8) {
-    s.fail(s.node()["connectivity"], "`" + s.name("connectivity") + "` must be 4 or 8");
+  int connectivity = planning::neighbour_count(search.connectivity);
+  if (s.integer("connectivity", connectivity, 4, 16)) {
+    if (const auto c = planning::connectivity_from_count(connectivity)) {
+      search.connectivity = *c;
+    } else {
+      s.fail(s.node()["connectivity"], "`" + s.name("connectivity") + "` must be 4, 8 or 16");
+    }
   }
-  search.connectivity = connectivity == 4 ? planning::Connectivity::kFour : planning::Connectivity::kEight;
+  s.choice("objective", search.objective, names::objectives());
+  s.boolean("direction_aware", p.direction_aware);
   s.boolean("corner_cutting", search.allow_corner_cutting);
   s.number("cost_weight", search.cost_weight);
   s.choice("unknown", search.unknown_policy, names::planner_unknown());

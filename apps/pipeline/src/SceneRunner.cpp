@@ -201,6 +201,36 @@ double max_along_route(const GroundMap& ground, const char* layer, const plannin
   return worst;
 }
 
+// Pitch, roll and energy along the driven trajectory, sampled between consecutive states on the
+// bilinear elevation; roll from the elevation half a cell either side of the direction of travel.
+void driven_terms(const GroundMap& ground, const planning::VehicleParams& vehicle,
+                  const planning::SimulationResult& r, RunOutcome& outcome) {
+  if (!ground.layers.has("elevation")) {
+    return;
+  }
+  constexpr double kDeg = 57.29577951308232;
+  const planning::TerrainSampler sampler(ground.layers);
+  const double h = 0.5 * ground.layers.geometry().resolution_m;
+  outcome.max_pitch_deg = 0.0;
+  outcome.max_roll_deg = 0.0;
+  outcome.energy_j = 0.0;
+  for (std::size_t i = 1; i < r.trajectory.size(); ++i) {
+    const planning::Position a = r.trajectory[i - 1].state.position;
+    const planning::Position b = r.trajectory[i].state.position;
+    const double length = (b - a).norm();
+    if (!(length > 1e-9)) {
+      continue;
+    }
+    const double dz = sampler.elevation_m(b) - sampler.elevation_m(a);
+    const planning::Position n = planning::Position(a.y() - b.y(), b.x() - a.x()) / length;
+    const planning::Position mid = 0.5 * (a + b);
+    const double across = (sampler.elevation_m(mid + h * n) - sampler.elevation_m(mid - h * n)) / (2.0 * h);
+    outcome.max_pitch_deg = std::max(outcome.max_pitch_deg, std::abs(std::atan(dz / length)) * kDeg);
+    outcome.max_roll_deg = std::max(outcome.max_roll_deg, std::atan(std::abs(across)) * kDeg);
+    outcome.energy_j += planning::move_energy_j(length, dz, vehicle);
+  }
+}
+
 constexpr const char* kStagingPrefix = ".ridgeline-partial-";
 
 // The first 8 characters of the kernel's boot id ("" when unknown).
@@ -439,6 +469,9 @@ nlohmann::json run_json(const Scene& scene, const GroundMap& ground, const RunOu
   j["moving_margin_m"] = p.safety.moving_margin_m;
   j["max_slope_deg"] = finite_or_null(outcome.max_slope_deg);
   j["max_step_m"] = finite_or_null(outcome.max_step_m);
+  j["max_pitch_deg"] = finite_or_null(outcome.max_pitch_deg);
+  j["max_roll_deg"] = finite_or_null(outcome.max_roll_deg);
+  j["energy_j"] = finite_or_null(outcome.energy_j);
   j["margin_violations"] = m.margin_violations;
   j["replans"] = m.replans;
   j["local_minima"] = m.local_minima;
@@ -659,6 +692,7 @@ Expected<RunOutcome> SceneRunner::run(const RunOptions& options) {
   outcome.astar_length_m = polyline_length(r.plan.path);
   outcome.max_slope_deg = max_along_route(*ground_, terrain::layers::kSlope, r);
   outcome.max_step_m = max_along_route(*ground_, terrain::layers::kStep, r);
+  driven_terms(*ground_, scene_.params.vehicle, r, outcome);
   {
     char line[200];
     std::snprintf(line, sizeof line, "simulate: %s after %.1f s simulated (%d steps, %d replans) in %.2f s",

@@ -111,6 +111,12 @@ struct SimulationParams {
   FusionParams fusion{};
   SafetyParams safety{};
   VehicleParams vehicle{};
+  /**
+   * Plan direction-aware (TerrainCost on the scene's `elevation` layer, flat without one) with the
+   * vehicle's climb, descent and roll limits; also implied by an objective other than distance.
+   * The local planner does not check the limits (yet): it follows the pruned route.
+   */
+  bool direction_aware{false};
 };
 
 //! Checks every parameter's range; the Error names the parameter.

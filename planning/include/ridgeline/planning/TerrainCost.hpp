@@ -9,9 +9,6 @@
 
 namespace ridgeline::planning {
 
-//! Standard gravity, as the energy objective uses it [m/s^2].
-constexpr double kGravity_mps2 = 9.80665;
-
 //! What a straight move or segment does to the vehicle (TerrainCost::measure).
 struct SegmentTerms {
   //! Horizontal length [m].

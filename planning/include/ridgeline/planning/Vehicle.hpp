@@ -79,6 +79,16 @@ double slope_speed_factor(double slope_deg, const VehicleParams& params);
  */
 double speed_on_slope_mps(double slope_deg, const VehicleParams& params);
 
+/**
+ * Energy to drive a stretch of horizontal length L rising dz [m]: m g max(0, Crr L + dz) climbing,
+ * m g max(0, Crr L - r |dz|) descending (r = descent_recovery_fraction); rolling resistance
+ * Crr m g cos(pitch) over the slope length is Crr m g L [J]. The energy objective and run.json use it.
+ */
+double move_energy_j(double length_m, double dz_m, const VehicleParams& params);
+
+//! Standard gravity [m/s^2].
+constexpr double kGravity_mps2 = 9.80665;
+
 //! Ok when the direction-aware fields are in range (limits in (0, 90], safe_* >= 0, mass > 0,
 //! Crr >= 0, recovery in [0, 1], speed > 0); else kInvalidArgument naming the field.
 Status validate_terrain_limits(const VehicleParams& params);

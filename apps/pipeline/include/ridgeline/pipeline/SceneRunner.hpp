@@ -72,6 +72,11 @@ struct RunOutcome {
   //! Largest ground slope [deg] and |step| [m] under the driven route; NaN without terrain layers.
   double max_slope_deg{std::numeric_limits<double>::quiet_NaN()};
   double max_step_m{std::numeric_limits<double>::quiet_NaN()};
+  //! Along the driven route, from the elevation layer (NaN without one): the steepest pitch along
+  //! and roll across the direction of travel [deg], and the energy (planning::move_energy_j) [J].
+  double max_pitch_deg{std::numeric_limits<double>::quiet_NaN()};
+  double max_roll_deg{std::numeric_limits<double>::quiet_NaN()};
+  double energy_j{std::numeric_limits<double>::quiet_NaN()};
   //! Wall time of each stage: terrain stages, simulate, write, render, report [s].
   std::vector<terrain::StageTiming> timings;
   //! Frames rendered, over all cameras.
