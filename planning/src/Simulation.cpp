@@ -140,6 +140,9 @@ Status validate(const SimulationParams& p) {
   if (Status s = validate(p.search); !s) {
     return invalid("planner: " + s.error().message);
   }
+  if (Status s = validate_terrain_limits(p.vehicle); !s) {
+    return invalid(s.error().message);
+  }
   if (p.max_time_s / p.dt_s > 1e7) {
     return Error{ErrorCode::kLimitExceeded, "max_time_s / dt_s exceeds 10^7 steps"};
   }
@@ -222,7 +225,13 @@ struct Simulation::Impl {
     }
     const double inflation = footprint() + params.safety.static_margin_m + params.fusion.plan_clearance_extra_m;
     grid = terrain::inflate_lethal(grid, inflation);
-    GridPlanner planner(grid, params.search);
+    std::unique_ptr<TerrainCost> aware;
+    if (params.direction_aware || params.search.objective != Objective::kDistance) {
+      aware = std::make_unique<TerrainCost>(
+          grid, scene.layers.has("elevation") ? scene.layers.layer("elevation") : std::vector<float>{},
+          params.vehicle, params.search);
+    }
+    GridPlanner planner = aware ? GridPlanner(*aware) : GridPlanner(grid, params.search);
     const CostModel& model = planner.cost_model();
     // Start or goal inside the inflated band: plan from / to the nearest free cell instead.
     auto nearest_free = [&](const Position& p) {
@@ -252,7 +261,7 @@ struct Simulation::Impl {
     if (!r.found()) {
       return false;
     }
-    const PrunedPath pruned = prune_path(model, r.cells);
+    const PrunedPath pruned = aware ? prune_path(*aware, r.cells) : prune_path(model, r.cells);
     plan.path.clear();
     plan.waypoints.clear();
     plan.path.push_back(from);
@@ -293,11 +302,7 @@ struct Simulation::Impl {
   }
 
   double speed_limit(const Position& p) const {
-    double v = params.vehicle.max_speed_mps;
-    if (terrain.has_slope()) {
-      v *= slope_speed_factor(terrain.slope_deg(p), params.vehicle);
-    }
-    return v;
+    return terrain.has_slope() ? speed_on_slope_mps(terrain.slope_deg(p), params.vehicle) : params.vehicle.max_speed_mps;
   }
 
   // Predicted positions of the relevant moving obstacles at every rollout time: the first one
