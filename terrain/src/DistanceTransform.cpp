@@ -1,7 +1,11 @@
 #include "ridgeline/terrain/DistanceTransform.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+
+#include "LayerMemory.hpp"
+#include "Parallel.hpp"
 
 namespace ridgeline::terrain {
 namespace {
@@ -59,37 +63,76 @@ void transform_1d(const double* f, int n, double* d, int* v, double* z) {
 std::vector<float> distance_transform(const GridGeometry& geometry, const std::vector<std::uint8_t>& is_obstacle) {
   const int w = geometry.width;
   const int h = geometry.height;
-  std::vector<float> out(geometry.cell_count(), std::numeric_limits<float>::infinity());
+  std::vector<float> out = detail::layer_of(geometry.cell_count(), std::numeric_limits<float>::infinity());
   if (geometry.empty()) {
     return out;
   }
-  const int n = std::max(w, h);
-  std::vector<double> grid(geometry.cell_count());
-  std::vector<double> f(static_cast<std::size_t>(n));
-  std::vector<double> d(static_cast<std::size_t>(n));
-  std::vector<int> v(static_cast<std::size_t>(n));
-  std::vector<double> z(static_cast<std::size_t>(n) + 1);
-  for (std::size_t i = 0; i < grid.size(); ++i) {
-    grid[i] = is_obstacle[i] != 0 ? 0.0 : kInf;
-  }
-  // Columns, then rows.
-  for (int x = 0; x < w; ++x) {
-    for (int y = 0; y < h; ++y) {
-      f[static_cast<std::size_t>(y)] = grid[static_cast<std::size_t>(y) * w + x];
+  // Columns first: with obstacles at 0 and the rest at infinity, the 1-D transform of a column is
+  // the squared distance to its nearest obstacle, found exactly by a sweep down and one up. The
+  // sweeps go along rows in stripes of 16 columns (one cache line of `column`) so that memory is
+  // read in order, and the stripes are spread over the cores. `column` holds the distance in
+  // cells (kNone: no obstacle in the column), 4 bytes a cell instead of the 8 of a double grid:
+  // the row pass squares it into the same double as before, so the result is bit for bit the
+  // same as the transform of both passes with transform_1d.
+  constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+  constexpr int kStripe = 16;
+  std::vector<std::uint32_t> column = detail::layer_of<std::uint32_t>(geometry.cell_count(), 0);
+  const int stripes = (w + kStripe - 1) / kStripe;
+  detail::parallel_rows(stripes, [&](int s_begin, int s_end) {
+    for (int s = s_begin; s < s_end; ++s) {
+      const int x0 = s * kStripe;
+      const int n = std::min(kStripe, w - x0);
+      std::int64_t last[kStripe];
+      for (int k = 0; k < n; ++k) {
+        last[k] = -1;
+      }
+      for (int y = 0; y < h; ++y) {
+        const std::size_t row = static_cast<std::size_t>(y) * w + x0;
+        for (int k = 0; k < n; ++k) {
+          if (is_obstacle[row + k] != 0) {
+            last[k] = y;
+          }
+          column[row + k] = last[k] < 0 ? kNone : static_cast<std::uint32_t>(y - last[k]);
+        }
+      }
+      for (int k = 0; k < n; ++k) {
+        last[k] = -1;
+      }
+      for (int y = h - 1; y >= 0; --y) {
+        const std::size_t row = static_cast<std::size_t>(y) * w + x0;
+        for (int k = 0; k < n; ++k) {
+          if (is_obstacle[row + k] != 0) {
+            last[k] = y;
+          }
+          if (last[k] >= 0) {
+            column[row + k] = std::min(column[row + k], static_cast<std::uint32_t>(last[k] - y));
+          }
+        }
+      }
     }
-    transform_1d(f.data(), h, d.data(), v.data(), z.data());
-    for (int y = 0; y < h; ++y) {
-      grid[static_cast<std::size_t>(y) * w + x] = d[static_cast<std::size_t>(y)];
+  });
+  detail::parallel_rows(h, [&](int y_begin, int y_end) {
+    // Scratch kept by each thread: parallel_rows hands out one row at a time.
+    thread_local std::vector<double> f;
+    thread_local std::vector<double> d;
+    thread_local std::vector<int> v;
+    thread_local std::vector<double> z;
+    f.resize(static_cast<std::size_t>(w));
+    d.resize(static_cast<std::size_t>(w));
+    v.resize(static_cast<std::size_t>(w));
+    z.resize(static_cast<std::size_t>(w) + 1);
+    for (int y = y_begin; y < y_end; ++y) {
+      const std::size_t row = static_cast<std::size_t>(y) * w;
+      for (int x = 0; x < w; ++x) {
+        const std::uint32_t c = column[row + x];
+        f[static_cast<std::size_t>(x)] = c == kNone ? kInf : static_cast<double>(c) * static_cast<double>(c);
+      }
+      transform_1d(f.data(), w, d.data(), v.data(), z.data());
+      for (int x = 0; x < w; ++x) {
+        out[row + x] = static_cast<float>(std::sqrt(d[static_cast<std::size_t>(x)]) * geometry.resolution_m);
+      }
     }
-  }
-  for (int y = 0; y < h; ++y) {
-    double* row = grid.data() + static_cast<std::size_t>(y) * w;
-    transform_1d(row, w, d.data(), v.data(), z.data());
-    for (int x = 0; x < w; ++x) {
-      out[static_cast<std::size_t>(y) * w + x] =
-          static_cast<float>(std::sqrt(d[static_cast<std::size_t>(x)]) * geometry.resolution_m);
-    }
-  }
+  });
   return out;
 }
 

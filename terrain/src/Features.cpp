@@ -5,6 +5,7 @@
 
 #include <Eigen/Dense>
 
+#include "LayerMemory.hpp"
 #include "Parallel.hpp"
 
 namespace ridgeline::terrain {
@@ -35,16 +36,34 @@ std::vector<Offset> disk(double radius_cells) {
 }  // namespace
 
 std::vector<float> compute_slope_deg(const GridGeometry& g, const std::vector<float>& z) {
-  std::vector<float> out(z.size(), NAN);
+  std::vector<float> out = detail::layer_of(z.size(), NAN);
   const int w = g.width;
   const int h = g.height;
   const double res = g.resolution_m;
   detail::parallel_rows(h, [&](int y_begin, int y_end) {
     for (int y = y_begin; y < y_end; ++y) {
+      const std::size_t row = static_cast<std::size_t>(y) * w;
+      const bool inner_row = y > 0 && y + 1 < h;
       for (int x = 0; x < w; ++x) {
-        const double e = z[static_cast<std::size_t>(y) * w + x];
+        const double e = z[row + x];
         if (std::isnan(e)) {
           continue;
+        }
+        // Fast path: an inner cell with its 8 neighbours known takes them as they are (the same
+        // arithmetic, in the same order, as the general path below).
+        if (inner_row && x > 0 && x + 1 < w) {
+          const float* up = z.data() + row + w + x;    // y + 1
+          const float* mid = z.data() + row + x;       // y
+          const float* down = z.data() + row - w + x;  // y - 1
+          const double nw = up[-1], n = up[0], ne = up[1];
+          const double wv = mid[-1], ev = mid[1];
+          const double sw = down[-1], sv = down[0], se = down[1];
+          if (!std::isnan(nw + n + ne + wv + ev + sw + sv + se)) {
+            const double dzdx = ((ne + 2.0 * ev + se) - (nw + 2.0 * wv + sw)) / (8.0 * res);
+            const double dzdy = ((nw + 2.0 * n + ne) - (sw + 2.0 * sv + se)) / (8.0 * res);
+            out[row + x] = static_cast<float>(std::atan(std::sqrt(dzdx * dzdx + dzdy * dzdy)) * kRadToDeg);
+            continue;
+          }
         }
         auto raw = [&](int dx, int dy) -> double {
           const int xx = x + dx;
@@ -85,8 +104,7 @@ std::vector<float> compute_slope_deg(const GridGeometry& g, const std::vector<fl
         const double dzdy =
             ((value(-1, 1) + 2.0 * value(0, 1) + value(1, 1)) - (value(-1, -1) + 2.0 * value(0, -1) + value(1, -1))) /
             (8.0 * res);
-        out[static_cast<std::size_t>(y) * w + x] =
-            static_cast<float>(std::atan(std::sqrt(dzdx * dzdx + dzdy * dzdy)) * kRadToDeg);
+        out[row + x] = static_cast<float>(std::atan(std::sqrt(dzdx * dzdx + dzdy * dzdy)) * kRadToDeg);
       }
     }
   });
@@ -95,7 +113,7 @@ std::vector<float> compute_slope_deg(const GridGeometry& g, const std::vector<fl
 
 Expected<std::vector<float>> compute_roughness(const GridGeometry& g, const std::vector<float>& z, double radius_m,
                                                const ProgressCallback& progress) {
-  std::vector<float> out(z.size(), NAN);
+  std::vector<float> out = detail::layer_of(z.size(), NAN);
   // No cell lies farther than the grid's diagonal: the window is clipped to it, to the same result.
   const std::vector<Offset> window = disk(std::min(radius_m / g.resolution_m, std::hypot(g.width, g.height)));
   const int w = g.width;
@@ -192,9 +210,9 @@ Expected<std::vector<float>> compute_roughness(const GridGeometry& g, const std:
 Expected<StepLayers> compute_step(const GridGeometry& g, const std::vector<float>& z, double radius_m,
                                   const ProgressCallback& progress) {
   StepLayers s;
-  s.rise.assign(z.size(), NAN);
-  s.drop.assign(z.size(), NAN);
-  s.step.assign(z.size(), NAN);
+  s.rise = detail::layer_of(z.size(), NAN);
+  s.drop = detail::layer_of(z.size(), NAN);
+  s.step = detail::layer_of(z.size(), NAN);
   // No cell lies farther than the grid's diagonal: the window is clipped to it, to the same result.
   const std::vector<Offset> window = disk(std::min(radius_m / g.resolution_m, std::hypot(g.width, g.height)));
   const int w = g.width;
@@ -256,7 +274,7 @@ Expected<StepLayers> compute_step(const GridGeometry& g, const std::vector<float
 Expected<std::vector<float>> compute_gully_depth(const GridGeometry& g, const std::vector<float>& z,
                                                  double max_width_m, double min_depth_m,
                                                  const ProgressCallback& progress) {
-  std::vector<float> out(z.size(), NAN);
+  std::vector<float> out = detail::layer_of(z.size(), NAN);
   const int w = g.width;
   const int h = g.height;
   const Offset dirs[4] = {{1, 0}, {0, 1}, {1, 1}, {1, -1}};

@@ -1,11 +1,19 @@
 #include "ridgeline/terrain/LayeredGrid.hpp"
 
+#include "LayerMemory.hpp"
+
 namespace ridgeline::terrain {
 
 std::vector<float>& LayeredGrid::add(const std::string& name, float fill) {
   auto& values = layers_[name];
-  values.assign(geometry_.cell_count(), fill);
+  detail::assign_layer(values, geometry_.cell_count(), fill);
   return values;
+}
+
+std::vector<float>& LayeredGrid::add(const std::string& name, std::vector<float>&& values) {
+  auto& layer = layers_[name];
+  layer = std::move(values);
+  return layer;
 }
 
 std::vector<std::string> LayeredGrid::names() const {

@@ -13,6 +13,8 @@
 #include <cstring>
 #include <set>
 
+#include "LayerMemory.hpp"
+
 namespace ridgeline::terrain::detail {
 namespace {
 
@@ -243,23 +245,6 @@ void read_xyz(const std::uint8_t* p, const PlyBodyLayout& l, bool swap, double* 
   }
 }
 
-// Asks for transparent huge pages on a large buffer about to be written: one page fault per 2 MiB
-// rather than per 4 KiB (on a VM the faults of a 10 M point cloud cost more than reading it).
-void prefer_huge_pages(void* data, std::size_t bytes) {
-#ifdef MADV_HUGEPAGE
-  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
-  const auto at = reinterpret_cast<std::uintptr_t>(data);
-  const std::uintptr_t begin = (at + kHuge - 1) & ~(kHuge - 1);
-  const std::uintptr_t end = (at + bytes) & ~(kHuge - 1);
-  if (end > begin) {
-    (void)::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
-  }
-#else
-  (void)data;
-  (void)bytes;
-#endif
-}
-
 }  // namespace
 
 std::optional<PlyBodyLayout> ply_body_layout(const PlyHeader& header) {
@@ -350,6 +335,7 @@ Expected<PointCloud> read_ply_body(const std::string& path, const PlyBodyLayout&
   PointCloud cloud;
   // Room for every vertex (Eigen leaves it uninitialised), cut to the points kept at the end.
   cloud.points.resize(static_cast<std::size_t>(layout.vertex_count));
+  // On a VM the page faults of a 10 M point cloud cost more than reading it.
   prefer_huge_pages(cloud.points.data(), cloud.points.size() * sizeof(Eigen::Vector3f));
   std::size_t kept = 0;
   for (std::uint64_t k = 0; k < layout.vertex_count;) {

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "IoUtil.hpp"
+#include "LayerMemory.hpp"
 #include "Parallel.hpp"
 #include "ridgeline/terrain/DistanceTransform.hpp"
 #include "ridgeline/terrain/Format.hpp"
@@ -433,45 +434,67 @@ LayeredGrid grid_from_raster(const Raster& raster) {
 Expected<std::size_t> fill_holes(LayeredGrid& grid, double radius_m, const ProgressCallback& progress) {
   const GridGeometry& g = grid.geometry();
   auto& elevation = grid.layer(layers::kElevation);
-  std::vector<std::uint8_t> known(elevation.size());
-  for (std::size_t i = 0; i < elevation.size(); ++i) {
-    known[i] = std::isnan(elevation[i]) ? 0 : 1;
-  }
   if (!(radius_m > 0.0)) {
     return std::size_t{0};
   }
-  const std::vector<float> distance = distance_transform(g, known);
   // Clipped to the grid (equivalent: no cell lies farther away); 1e9 m once overflowed the int
   // and made the work grow with the radius squared.
   const int r = static_cast<int>(std::min(std::floor(radius_m / g.resolution_m), static_cast<double>(std::max(g.width, g.height))));
+  if (r < 1) {
+    return std::size_t{0};  // a radius below one cell reaches no other cell's centre: nothing to fill
+  }
   const double r2 = (radius_m / g.resolution_m) * (radius_m / g.resolution_m) + 1e-9;
-  // Each row is computed from the known cells alone, so rows are independent.
-  std::vector<float> value(elevation.size(), NAN);
-  const bool finished = detail::parallel_rows(g.height, progress, "fill", [&](int y_begin, int y_end) {
+  const int w = g.width;
+  const int h = g.height;
+  // next_known[i]: the first column at or right of cell i's whose cell in the row is known (w if
+  // none), so that a row of the window without a known cell costs one look-up.
+  std::vector<int> next_known = detail::layer_of(elevation.size(), 0);
+  detail::parallel_rows(h, [&](int y_begin, int y_end) {
     for (int y = y_begin; y < y_end; ++y) {
-      for (int x = 0; x < g.width; ++x) {
-        const std::size_t i = g.linear(Index(x, y));
-        if (known[i] != 0 || !(distance[i] <= radius_m * (1.0 + 1e-9))) {
+      const std::size_t row = static_cast<std::size_t>(y) * w;
+      int next = w;
+      for (int x = w - 1; x >= 0; --x) {
+        next = std::isnan(elevation[row + x]) ? next : x;
+        next_known[row + x] = next;
+      }
+    }
+  });
+  // Each row is computed from the known cells alone, so rows are independent. A cell is filled
+  // when its nearest known cell lies within the radius: the nearest is in the window whenever any
+  // known cell within the radius is, and its distance is taken as the float that the exact
+  // distance transform gives (sqrt of the integer squared distance in cells, times the cell size).
+  std::vector<std::vector<std::pair<int, float>>> filled_rows(static_cast<std::size_t>(h));
+  const bool finished = detail::parallel_rows(h, progress, "fill", [&](int y_begin, int y_end) {
+    for (int y = y_begin; y < y_end; ++y) {
+      const std::size_t row = static_cast<std::size_t>(y) * w;
+      for (int x = 0; x < w; ++x) {
+        if (!std::isnan(elevation[row + x])) {
           continue;
         }
+        const int x0 = std::max(-r, -x);
+        const int x1 = std::min(r, w - 1 - x);
         double wsum = 0.0;
         double zsum = 0.0;
-        for (int dy = std::max(-r, -y); dy <= std::min(r, g.height - 1 - y); ++dy) {
-          for (int dx = std::max(-r, -x); dx <= std::min(r, g.width - 1 - x); ++dx) {
+        double nearest = INFINITY;
+        for (int dy = std::max(-r, -y); dy <= std::min(r, h - 1 - y); ++dy) {
+          const std::size_t other = static_cast<std::size_t>(y + dy) * w;
+          for (int dx = next_known[other + x + x0] - x; dx <= x1; ++dx) {
+            const std::size_t j = other + x + dx;
+            if (std::isnan(elevation[j])) {
+              continue;
+            }
             const double d2 = static_cast<double>(dx) * dx + static_cast<double>(dy) * dy;
             if (d2 > r2) {
               continue;
             }
-            const std::size_t j = g.linear(Index(x + dx, y + dy));
-            if (known[j] != 0) {
-              const double w = 1.0 / d2;
-              wsum += w;
-              zsum += w * elevation[j];
-            }
+            const double wt = 1.0 / d2;
+            wsum += wt;
+            zsum += wt * elevation[j];
+            nearest = std::min(nearest, d2);
           }
         }
-        if (wsum > 0.0) {
-          value[i] = static_cast<float>(zsum / wsum);
+        if (wsum > 0.0 && static_cast<float>(std::sqrt(nearest) * g.resolution_m) <= radius_m * (1.0 + 1e-9)) {
+          filled_rows[static_cast<std::size_t>(y)].emplace_back(x, static_cast<float>(zsum / wsum));
         }
       }
     }
@@ -479,26 +502,24 @@ Expected<std::size_t> fill_holes(LayeredGrid& grid, double radius_m, const Progr
   if (!finished) {
     return Error{ErrorCode::kCancelled, "fill: cancelled"};
   }
-  // `value` is NaN except where a cell was filled: no second list of the filled cells is needed.
-  const bool has_min = grid.has(layers::kMin);
-  const bool has_max = grid.has(layers::kMax);
-  const bool has_clutter = grid.has(layers::kClutter);
+  std::vector<float>* zmin = grid.has(layers::kMin) ? &grid.layer(layers::kMin) : nullptr;
+  std::vector<float>* zmax = grid.has(layers::kMax) ? &grid.layer(layers::kMax) : nullptr;
+  std::vector<float>* clutter = grid.has(layers::kClutter) ? &grid.layer(layers::kClutter) : nullptr;
   std::size_t filled = 0;
-  for (std::size_t i = 0; i < value.size(); ++i) {
-    const float v = value[i];
-    if (std::isnan(v)) {
-      continue;
-    }
-    ++filled;
-    elevation[i] = v;
-    if (has_min) {
-      grid.layer(layers::kMin)[i] = v;
-    }
-    if (has_max) {
-      grid.layer(layers::kMax)[i] = v;
-    }
-    if (has_clutter) {
-      grid.layer(layers::kClutter)[i] = 0.0F;
+  for (int y = 0; y < h; ++y) {
+    for (const auto& [x, v] : filled_rows[static_cast<std::size_t>(y)]) {
+      const std::size_t i = static_cast<std::size_t>(y) * w + x;
+      ++filled;
+      elevation[i] = v;
+      if (zmin != nullptr) {
+        (*zmin)[i] = v;
+      }
+      if (zmax != nullptr) {
+        (*zmax)[i] = v;
+      }
+      if (clutter != nullptr) {
+        (*clutter)[i] = 0.0F;
+      }
     }
   }
   return filled;

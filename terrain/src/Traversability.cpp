@@ -6,9 +6,11 @@
 #include <optional>
 #include <string>
 
+#include "LayerMemory.hpp"
+#include "Parallel.hpp"
 #include "ridgeline/terrain/DistanceTransform.hpp"
-#include "ridgeline/terrain/Format.hpp"
 #include "ridgeline/terrain/Features.hpp"
+#include "ridgeline/terrain/Format.hpp"
 #include "ridgeline/terrain/Rasterize.hpp"
 
 namespace ridgeline::terrain {
@@ -30,6 +32,49 @@ float feature_cost(float v, double safe, double max) {
     return 0.0F;
   }
   return static_cast<float>((v - safe) / (max - safe));
+}
+
+// The median (the element at size / 2 in sorted order) of the positive counts, none if none is.
+// Counts are whole numbers: a histogram finds it without a copy of the layer; other values fall
+// back to nth_element on a copy.
+std::optional<float> median_positive_count(const std::vector<float>& count) {
+  constexpr int kBins = 4096;
+  std::vector<std::size_t> histogram(kBins, 0);
+  std::size_t positive = 0;
+  bool whole = true;
+  for (float n : count) {
+    if (n > 0.0F) {
+      ++positive;
+      if (n != std::floor(n)) {
+        whole = false;
+      } else if (n < kBins) {
+        ++histogram[static_cast<std::size_t>(n)];
+      }  // larger whole counts lie above every bin
+    }
+  }
+  if (positive == 0) {
+    return std::nullopt;
+  }
+  if (whole) {
+    const std::size_t rank = positive / 2;
+    std::size_t below = 0;
+    for (int b = 1; b < kBins; ++b) {
+      below += histogram[static_cast<std::size_t>(b)];
+      if (below > rank) {
+        return static_cast<float>(b);
+      }
+    }
+  }
+  std::vector<float> counts;
+  counts.reserve(positive);
+  for (float n : count) {
+    if (n > 0.0F) {
+      counts.push_back(n);
+    }
+  }
+  auto mid = counts.begin() + static_cast<std::ptrdiff_t>(counts.size() / 2);
+  std::nth_element(counts.begin(), mid, counts.end());
+  return *mid;
 }
 
 }  // namespace
@@ -82,16 +127,9 @@ ResolutionReport resolve_features(const LayeredGrid& grid, const TraversabilityP
   // Dense cells: the median sample count of the known cells reaches the in-cell plane's minimum.
   bool dense = false;
   if (grid.has(layers::kCount) && grid.has(layers::kPointRoughness)) {
-    std::vector<float> counts;
-    for (float n : grid.layer(layers::kCount)) {
-      if (n > 0.0F) {
-        counts.push_back(n);
-      }
-    }
-    if (!counts.empty()) {
-      auto mid = counts.begin() + static_cast<std::ptrdiff_t>(counts.size() / 2);
-      std::nth_element(counts.begin(), mid, counts.end());
-      dense = is_dense_cell(*mid, c, step_scale_m(p));
+    const std::optional<float> median = median_positive_count(grid.layer(layers::kCount));
+    if (median) {
+      dense = is_dense_cell(*median, c, step_scale_m(p));
     }
   }
   const std::string sparse = dense ? "" : " and the samples are too few inside the cells to measure it there (the "
@@ -163,29 +201,30 @@ Expected<ResolutionReport> compute_features(LayeredGrid& grid, const Traversabil
     }
     gully = std::move(*computed);
   }
-  grid.add(layers::kSlope, NAN) = compute_slope_deg(g, z);
+  grid.add(layers::kSlope, compute_slope_deg(g, z));
   if (roughness) {
-    grid.add(layers::kRoughness, NAN) = std::move(*roughness);
+    grid.add(layers::kRoughness, std::move(*roughness));
   } else if (r.roughness.source == "points") {
-    grid.add(layers::kRoughness, NAN) = grid.layer(layers::kPointRoughness);
+    grid.add(layers::kRoughness, detail::copy_of(grid.layer(layers::kPointRoughness)));
   } else {
     grid.add(layers::kRoughness, NAN);
   }
   if (step) {
-    grid.add(layers::kRise, NAN) = std::move(step->rise);
-    grid.add(layers::kDrop, NAN) = std::move(step->drop);
-    grid.add(layers::kStep, NAN) = std::move(step->step);
+    grid.add(layers::kRise, std::move(step->rise));
+    grid.add(layers::kDrop, std::move(step->drop));
+    grid.add(layers::kStep, std::move(step->step));
   } else {
     // Not measured between cells; compute_cost still counts the clutter above each cell's ground.
     grid.add(layers::kRise, NAN);
     grid.add(layers::kDrop, NAN);
-    auto& s = grid.add(layers::kStep, NAN);
     if (r.step.source == "points" && grid.has(layers::kClutter)) {
-      s = grid.layer(layers::kClutter);
+      grid.add(layers::kStep, detail::copy_of(grid.layer(layers::kClutter)));
+    } else {
+      grid.add(layers::kStep, NAN);
     }
   }
   if (gully) {
-    grid.add(layers::kGully, NAN) = std::move(*gully);
+    grid.add(layers::kGully, std::move(*gully));
   } else {
     grid.add(layers::kGully, NAN);
   }
@@ -217,77 +256,104 @@ Expected<TraversabilityResult> compute_cost(const LayeredGrid& grid, const Trave
   const bool coarse = g.resolution_m > step_scale_m(p);
   const double diagonal = std::sqrt(2.0) * g.resolution_m;
   TraversabilityResult result;
-  result.cost = CostGrid(g, CostGrid::kFree);
+  result.cost.geometry = g;
+  result.cost.cost = detail::layer_of(g.cell_count(), CostGrid::kFree);
   std::vector<float>& cost = result.cost.cost;
-  std::vector<std::uint8_t> lethal(cost.size(), 0);
-  for (std::size_t i = 0; i < cost.size(); ++i) {
-    if (std::isnan(elevation[i])) {
-      switch (p.unknown_policy) {
-        case UnknownPolicy::kUnknown:
-          cost[i] = CostGrid::kUnknown;
-          break;
-        case UnknownPolicy::kLethal:
+  std::vector<std::uint8_t> lethal = detail::layer_of<std::uint8_t>(cost.size(), 0);
+  // Rows are independent: each counts its lethal cells by cause, and the counts are summed after.
+  struct Counts {
+    std::size_t slope{0}, step{0}, roughness{0}, gully{0}, lethal{0};
+  };
+  std::vector<Counts> row_counts(static_cast<std::size_t>(g.height));
+  const int w = g.width;
+  detail::parallel_rows(g.height, [&](int y_begin, int y_end) {
+    for (int y = y_begin; y < y_end; ++y) {
+      Counts& counted = row_counts[static_cast<std::size_t>(y)];
+      for (std::size_t i = static_cast<std::size_t>(y) * w; i < static_cast<std::size_t>(y + 1) * w; ++i) {
+        if (std::isnan(elevation[i])) {
+          switch (p.unknown_policy) {
+            case UnknownPolicy::kUnknown:
+              cost[i] = CostGrid::kUnknown;
+              break;
+            case UnknownPolicy::kLethal:
+              cost[i] = CostGrid::kLethal;
+              lethal[i] = 1;
+              ++counted.lethal;
+              break;
+            case UnknownPolicy::kCost:
+              cost[i] = static_cast<float>(p.unknown_cost);
+              break;
+          }
+          continue;
+        }
+        float up = rise[i];
+        if (clutter != nullptr && !std::isnan((*clutter)[i])) {
+          float above = (*clutter)[i];
+          if (coarse && (count == nullptr || !is_dense_cell((*count)[i], g.resolution_m, step_scale_m(p))) &&
+              !std::isnan(slope[i])) {
+            above = std::max(0.0F, above - static_cast<float>(diagonal * std::tan(slope[i] * kDegToRad)));
+          }
+          up = std::isnan(up) ? above : std::max(up, above);
+        }
+        const float c_slope = feature_cost(slope[i], p.safe_slope_deg, p.max_slope_deg);
+        const float c_rise = feature_cost(up, p.safe_rise_m, p.max_rise_m);
+        const float c_drop = feature_cost(drop[i], p.safe_drop_m, p.max_drop_m);
+        const float c_step = std::isnan(c_rise) ? c_drop : (std::isnan(c_drop) ? c_rise : std::max(c_rise, c_drop));
+        const float c_rough = feature_cost(roughness[i], p.safe_roughness_m, p.max_roughness_m);
+        const float c_gully = feature_cost(gully[i], p.safe_gully_depth_m, p.max_gully_depth_m);
+        const std::pair<float, double> parts[] = {{c_slope, p.slope_weight},
+                                                  {c_step, p.step_weight},
+                                                  {c_rough, p.roughness_weight},
+                                                  {c_gully, p.gully_weight}};
+        counted.slope += std::isinf(c_slope) ? 1 : 0;
+        counted.step += std::isinf(c_step) ? 1 : 0;
+        counted.roughness += std::isinf(c_rough) ? 1 : 0;
+        counted.gully += std::isinf(c_gully) ? 1 : 0;
+        double sum = 0.0;
+        double wsum = 0.0;
+        bool is_lethal = false;
+        for (const auto& [c, weight] : parts) {
+          if (std::isinf(c)) {  // beyond a limit: lethal whatever the weights
+            is_lethal = true;
+            break;
+          }
+          if (std::isnan(c) || weight <= 0.0) {
+            continue;
+          }
+          sum += weight * c;
+          wsum += weight;
+        }
+        if (is_lethal) {
           cost[i] = CostGrid::kLethal;
           lethal[i] = 1;
-          break;
-        case UnknownPolicy::kCost:
-          cost[i] = static_cast<float>(p.unknown_cost);
-          break;
+          ++counted.lethal;
+        } else {
+          cost[i] = wsum > 0.0 ? static_cast<float>(std::min(1.0, sum / wsum)) : 0.0F;
+        }
       }
-      continue;
     }
-    float up = rise[i];
-    if (clutter != nullptr && !std::isnan((*clutter)[i])) {
-      float above = (*clutter)[i];
-      if (coarse && (count == nullptr || !is_dense_cell((*count)[i], g.resolution_m, step_scale_m(p))) &&
-          !std::isnan(slope[i])) {
-        above = std::max(0.0F, above - static_cast<float>(diagonal * std::tan(slope[i] * kDegToRad)));
-      }
-      up = std::isnan(up) ? above : std::max(up, above);
-    }
-    const float c_slope = feature_cost(slope[i], p.safe_slope_deg, p.max_slope_deg);
-    const float c_rise = feature_cost(up, p.safe_rise_m, p.max_rise_m);
-    const float c_drop = feature_cost(drop[i], p.safe_drop_m, p.max_drop_m);
-    const float c_step = std::isnan(c_rise) ? c_drop : (std::isnan(c_drop) ? c_rise : std::max(c_rise, c_drop));
-    const float c_rough = feature_cost(roughness[i], p.safe_roughness_m, p.max_roughness_m);
-    const float c_gully = feature_cost(gully[i], p.safe_gully_depth_m, p.max_gully_depth_m);
-    const std::pair<float, double> parts[] = {
-        {c_slope, p.slope_weight}, {c_step, p.step_weight}, {c_rough, p.roughness_weight}, {c_gully, p.gully_weight}};
-    result.lethal_slope += std::isinf(c_slope) ? 1 : 0;
-    result.lethal_step += std::isinf(c_step) ? 1 : 0;
-    result.lethal_roughness += std::isinf(c_rough) ? 1 : 0;
-    result.lethal_gully += std::isinf(c_gully) ? 1 : 0;
-    double sum = 0.0;
-    double wsum = 0.0;
-    bool is_lethal = false;
-    for (const auto& [c, w] : parts) {
-      if (std::isinf(c)) {  // beyond a limit: lethal whatever the weights
-        is_lethal = true;
-        break;
-      }
-      if (std::isnan(c) || w <= 0.0) {
-        continue;
-      }
-      sum += w * c;
-      wsum += w;
-    }
-    if (is_lethal) {
-      cost[i] = CostGrid::kLethal;
-      lethal[i] = 1;
-    } else {
-      cost[i] = wsum > 0.0 ? static_cast<float>(std::min(1.0, sum / wsum)) : 0.0F;
-    }
+  });
+  std::size_t lethal_cells = 0;
+  for (const Counts& c : row_counts) {
+    result.lethal_slope += c.slope;
+    result.lethal_step += c.step;
+    result.lethal_roughness += c.roughness;
+    result.lethal_gully += c.gully;
+    lethal_cells += c.lethal;
   }
-  result.lethal_before_inflation = static_cast<std::size_t>(std::count(lethal.begin(), lethal.end(), 1));
+  result.lethal_before_inflation = lethal_cells;
   result.obstacle_distance_m = distance_transform(g, lethal);
   const double radius = p.footprint_radius_m + p.safety_margin_m;
   if (radius > 0.0) {
     const auto limit = static_cast<float>(radius * (1.0 + 1e-9));
-    for (std::size_t i = 0; i < cost.size(); ++i) {
-      if (result.obstacle_distance_m[i] <= limit) {
-        cost[i] = CostGrid::kLethal;
+    const std::vector<float>& distance = result.obstacle_distance_m;
+    detail::parallel_rows(g.height, [&](int y_begin, int y_end) {
+      for (std::size_t i = static_cast<std::size_t>(y_begin) * w; i < static_cast<std::size_t>(y_end) * w; ++i) {
+        if (distance[i] <= limit) {
+          cost[i] = CostGrid::kLethal;
+        }
       }
-    }
+    });
   }
   return result;
 }

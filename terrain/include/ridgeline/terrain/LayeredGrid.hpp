@@ -24,6 +24,9 @@ class LayeredGrid {
 
   //! Adds (or resets) a layer filled with `fill`, and returns it.
   std::vector<float>& add(const std::string& name, float fill);
+  //! Adds (or replaces) a layer with these values (geometry().cell_count() of them), moved in
+  //! without a fill or a copy, and returns it.
+  std::vector<float>& add(const std::string& name, std::vector<float>&& values);
   bool has(const std::string& name) const { return layers_.count(name) != 0; }
   //! The layer called `name`; throws std::out_of_range if there is none (a programming error).
   std::vector<float>& layer(const std::string& name) { return layers_.at(name); }
