@@ -4,12 +4,15 @@
 
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <memory>
+#include <mutex>
+#include <thread>
 
 #include "cli/Checks.hpp"
 #include "cli/Cli.hpp"
@@ -286,73 +289,111 @@ int run_grid(const GridOptions& o) {
 
   const auto t_write = Clock::now();
   const terrain::GridGeometry& g = map.grid.geometry();
-  // The cost raster follows the run-directory convention: lethal -1, unknown nodata.
-  std::vector<float> cost_out = map.traversability.cost.cost;
-  for (float& c : cost_out) {
-    if (std::isinf(c)) {
-      c = -1.0F;
-    }
-  }
-  std::vector<float> distance_out = map.traversability.obstacle_distance_m;
-  for (float& d : distance_out) {
-    if (std::isinf(d)) {
-      d = NAN;
-    }
-  }
+  // The cost raster follows the run-directory convention: lethal -1, unknown nodata; distances
+  // are nodata where no obstacle exists. The writer maps the infinities as it goes: no copies.
+  // The distance figure draws them as unknown (LayerFigure::infinite_unknown).
   const double max_step = std::max(params.vehicle.max_rise_m, params.vehicle.max_drop_m);
   struct Output {
     const char* name;
     const std::vector<float>* raster;
-    const std::vector<float>* figure;
+    float infinity_as;  // how the raster stores infinite values
     LayerFigure style;
   };
   const std::vector<Output> outputs = {
       {"elevation",
        &map.grid.layer(terrain::layers::kElevation),
-       &map.grid.layer(terrain::layers::kElevation),
+       INFINITY,
        {"elevation [m]", LayerStyle::kElevation, NAN, NAN}},
       {"slope",
        &map.grid.layer(terrain::layers::kSlope),
-       &map.grid.layer(terrain::layers::kSlope),
+       INFINITY,
        {"slope [deg]", LayerStyle::kSequential, 0.0, params.vehicle.max_slope_deg}},
       {"roughness",
        &map.grid.layer(terrain::layers::kRoughness),
-       &map.grid.layer(terrain::layers::kRoughness),
+       INFINITY,
        {"roughness [m]", LayerStyle::kSequential, 0.0, params.vehicle.max_roughness_m}},
       {"step",
        &map.grid.layer(terrain::layers::kStep),
-       &map.grid.layer(terrain::layers::kStep),
+       INFINITY,
        {"step [m] (+ rise, - drop)", LayerStyle::kDiverging, -max_step, max_step}},
       {"gully",
        &map.grid.layer(terrain::layers::kGully),
-       &map.grid.layer(terrain::layers::kGully),
+       INFINITY,
        {"gully depth [m]", LayerStyle::kSequential, 0.0, params.vehicle.max_gully_depth_m}},
-      {"cost", &cost_out, &map.traversability.cost.cost, {"cost (lethal black)", LayerStyle::kCost, 0.0, 1.0}},
-      {"distance", &distance_out, &distance_out, {"distance to obstacle [m]", LayerStyle::kSequential, NAN, NAN}},
+      {"cost", &map.traversability.cost.cost, -1.0F, {"cost (lethal black)", LayerStyle::kCost, 0.0, 1.0}},
+      {"distance",
+       &map.traversability.obstacle_distance_m,
+       NAN,
+       {"distance to obstacle [m]", LayerStyle::kSequential, NAN, NAN, true}},
   };
   nlohmann::json files = nlohmann::json::array();
   const auto& elevation = map.grid.layer(terrain::layers::kElevation);
-  for (const Output& out : outputs) {
-    if (InterruptGuard::interrupted()) {
-      throw CliError(kExitInterrupted, "grid: interrupted; " + o.out + " is incomplete (no summary.json)");
+  // Each layer (raster and figure) is one task; the machine's cores take the tasks in turn (GDAL
+  // also compresses each file's tiles on every core). Errors are thrown here, after the threads.
+  struct Written {
+    std::vector<std::string> files;
+    Status status;
+  };
+  std::vector<Written> written(outputs.size());
+  std::atomic<std::size_t> next{0};
+  std::atomic<std::size_t> finished{0};
+  std::mutex progress_mutex;
+  auto write_layers = [&] {
+    for (std::size_t k = next++; k < outputs.size(); k = next++) {
+      if (InterruptGuard::interrupted()) {
+        return;
+      }
+      const Output& out = outputs[k];
+      Written& w = written[k];
+      const std::string base = o.out + "/" + out.name;
+      if (ros && std::strcmp(out.name, "cost") == 0) {
+        w.status = terrain::write_map_server(
+            base + ".yaml", map.traversability.cost,
+            o.ros_mode == "raw" ? terrain::MapServerMode::kRaw : terrain::MapServerMode::kTrinary);
+        w.files = {base + ".pgm", base + ".yaml"};
+      } else {
+        const std::string raster_path = base + "." + layer_format;
+        if (layer_format == "tif") {
+          w.status = terrain::write_geotiff(raster_path, g, out.raster->data(), -9999.0, out.infinity_as);
+        } else {
+          std::vector<float> values = *out.raster;
+          for (float& v : values) {
+            v = std::isinf(v) ? out.infinity_as : v;
+          }
+          w.status = terrain::write_esri_ascii(raster_path, terrain::Raster{g, std::move(values)});
+        }
+        w.files = {raster_path};
+      }
+      if (w.status && !o.no_png) {
+        w.status = terrain::write_png(base + ".png", draw_layer(g, *out.raster, elevation, out.style),
+                                      terrain::PngSpeed::kFast);
+        w.files.push_back(base + ".png");
+      }
+      const std::size_t done = ++finished;
+      if (params.progress) {
+        const std::lock_guard<std::mutex> lock(progress_mutex);
+        (void)params.progress("write", static_cast<double>(done) / static_cast<double>(outputs.size()));
+      }
     }
-    const std::string base = o.out + "/" + out.name;
-    const terrain::Raster raster{g, *out.raster};
-    if (ros && std::strcmp(out.name, "cost") == 0) {
-      check_or_exit(terrain::write_map_server(base + ".yaml", map.traversability.cost,
-                                              o.ros_mode == "raw" ? terrain::MapServerMode::kRaw
-                                                                  : terrain::MapServerMode::kTrinary));
-      files.push_back(base + ".pgm");
-      files.push_back(base + ".yaml");
-    } else {
-      const std::string raster_path = base + "." + layer_format;
-      check_or_exit(layer_format == "tif" ? terrain::write_geotiff(raster_path, raster)
-                                          : terrain::write_esri_ascii(raster_path, raster));
-      files.push_back(raster_path);
+  };
+  {
+    std::vector<std::thread> pool;
+    const unsigned threads = std::max(1U, std::min<unsigned>(std::thread::hardware_concurrency(), 4U));
+    for (unsigned t = 1; t < threads; ++t) {
+      pool.emplace_back(write_layers);
     }
-    if (!o.no_png) {
-      check_or_exit(terrain::write_png(base + ".png", draw_layer(g, *out.figure, elevation, out.style)));
-      files.push_back(base + ".png");
+    write_layers();
+    for (auto& t : pool) {
+      t.join();
+    }
+  }
+  if (InterruptGuard::interrupted()) {
+    throw CliError(kExitInterrupted, "grid: interrupted; " + o.out + " is incomplete (no summary.json)");
+  }
+  for (const Written& w : written) {
+    check_or_exit(w.status);
+    for (const std::string& f : w.files) {
+      files.push_back(f);
     }
   }
   // The directory describes this run alone: the layers of an earlier run in another format or with

@@ -394,8 +394,15 @@ Expected<Raster> load_raster(const std::string& path, const RasterLoadOptions& o
 }
 
 Status write_geotiff(const std::string& path, const Raster& raster, double nodata) {
-  const auto& g = raster.geometry;
-  if (raster.values.size() != g.cell_count() || g.empty()) {
+  if (raster.values.size() != raster.geometry.cell_count()) {
+    return Error{ErrorCode::kInvalidArgument, path + ": raster values do not match its geometry"};
+  }
+  return write_geotiff(path, raster.geometry, raster.values.data(), nodata);
+}
+
+Status write_geotiff(const std::string& path, const GridGeometry& g, const float* values, double nodata,
+                     float infinity_as) {
+  if (values == nullptr || g.empty()) {
     return Error{ErrorCode::kInvalidArgument, path + ": raster values do not match its geometry"};
   }
   register_gdal();
@@ -408,10 +415,13 @@ Status write_geotiff(const std::string& path, const Raster& raster, double nodat
   char** options = nullptr;
   // Lossless and fast: DEFLATE at its fastest level with the floating-point predictor, in
   // 256 x 256 tiles that GDAL compresses on every core (and readers can fetch a window of).
+  constexpr int kTile = 256;
   options = CSLSetNameValue(options, "COMPRESS", "DEFLATE");
   options = CSLSetNameValue(options, "PREDICTOR", "3");
   options = CSLSetNameValue(options, "ZLEVEL", "1");
   options = CSLSetNameValue(options, "TILED", "YES");
+  options = CSLSetNameValue(options, "BLOCKXSIZE", std::to_string(kTile).c_str());
+  options = CSLSetNameValue(options, "BLOCKYSIZE", std::to_string(kTile).c_str());
   options = CSLSetNameValue(options, "NUM_THREADS", "ALL_CPUS");
   GDALDatasetH ds = GDALCreate(driver, file.temp_path().c_str(), g.width, g.height, 1, GDT_Float32, options);
   CSLDestroy(options);
@@ -426,15 +436,25 @@ Status write_geotiff(const std::string& path, const Raster& raster, double nodat
   }
   GDALRasterBandH band = GDALGetRasterBand(ds, 1);
   GDALSetRasterNoDataValue(band, nodata);
-  std::vector<float> row(static_cast<std::size_t>(g.width));
+  // A whole row of tiles at a time: GDAL compresses the tiles of a strip on its threads as soon
+  // as the strip is written, and no block waits in its cache.
+  const auto nodata_f = static_cast<float>(nodata);
+  const float inf_out = std::isnan(infinity_as) ? nodata_f : infinity_as;
+  const bool map_inf = !(std::isinf(infinity_as) && infinity_as > 0.0F);  // else both signs kept
+  std::vector<float> strip(static_cast<std::size_t>(g.width) * kTile);
   bool ok = true;
-  for (int file_row = 0; file_row < g.height && ok; ++file_row) {
-    const int y = g.height - 1 - file_row;
-    for (int x = 0; x < g.width; ++x) {
-      const float v = raster.values[static_cast<std::size_t>(y) * g.width + x];
-      row[static_cast<std::size_t>(x)] = std::isnan(v) ? static_cast<float>(nodata) : v;
+  for (int top = 0; top < g.height && ok; top += kTile) {
+    const int rows = std::min(kTile, g.height - top);
+    for (int r = 0; r < rows; ++r) {
+      const int y = g.height - 1 - (top + r);
+      const float* in = values + static_cast<std::size_t>(y) * g.width;
+      float* out = strip.data() + static_cast<std::size_t>(r) * g.width;
+      for (int x = 0; x < g.width; ++x) {
+        const float v = in[x];
+        out[x] = std::isnan(v) ? nodata_f : (map_inf && std::isinf(v) ? inf_out : v);
+      }
     }
-    ok = GDALRasterIO(band, GF_Write, 0, file_row, g.width, 1, row.data(), g.width, 1, GDT_Float32, 0, 0) == CE_None;
+    ok = GDALRasterIO(band, GF_Write, 0, top, g.width, rows, strip.data(), g.width, rows, GDT_Float32, 0, 0) == CE_None;
   }
   GDALClose(ds);
   if (!ok) {

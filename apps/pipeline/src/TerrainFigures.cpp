@@ -58,29 +58,39 @@ std::string number(double v) {
 
 }  // namespace
 
-std::vector<float> hillshade(const terrain::GridGeometry& g, const std::vector<float>& z) {
-  std::vector<float> out(z.size(), NAN);
+namespace {
+
+// The hillshade of cell (x, y), NaN where the cell is unknown: figures subsample large grids and
+// so shade only the cells they draw.
+float shade_at(const terrain::GridGeometry& g, const std::vector<float>& z, int x, int y) {
   const double azimuth = 315.0 * M_PI / 180.0;
   const double altitude = 45.0 * M_PI / 180.0;
-  auto at = [&](int x, int y, float fallback) {
-    x = std::clamp(x, 0, g.width - 1);
-    y = std::clamp(y, 0, g.height - 1);
-    const float v = z[static_cast<std::size_t>(y) * g.width + x];
+  auto at = [&](int xx, int yy, float fallback) {
+    xx = std::clamp(xx, 0, g.width - 1);
+    yy = std::clamp(yy, 0, g.height - 1);
+    const float v = z[static_cast<std::size_t>(yy) * g.width + xx];
     return std::isnan(v) ? fallback : v;
   };
+  const float e = z[static_cast<std::size_t>(y) * g.width + x];
+  if (std::isnan(e)) {
+    return NAN;
+  }
+  const double dzdx = (at(x + 1, y, e) - at(x - 1, y, e)) / (2.0 * g.resolution_m);
+  const double dzdy = (at(x, y + 1, e) - at(x, y - 1, e)) / (2.0 * g.resolution_m);
+  const double slope = std::atan(std::hypot(dzdx, dzdy));
+  const double aspect = std::atan2(-dzdx, -dzdy);  // direction the surface faces, from north
+  const double shade =
+      std::cos(altitude) * std::cos(slope) + std::sin(altitude) * std::sin(slope) * std::cos(azimuth - aspect);
+  return static_cast<float>(std::clamp(shade, 0.0, 1.0));
+}
+
+}  // namespace
+
+std::vector<float> hillshade(const terrain::GridGeometry& g, const std::vector<float>& z) {
+  std::vector<float> out(z.size(), NAN);
   for (int y = 0; y < g.height; ++y) {
     for (int x = 0; x < g.width; ++x) {
-      const float e = z[static_cast<std::size_t>(y) * g.width + x];
-      if (std::isnan(e)) {
-        continue;
-      }
-      const double dzdx = (at(x + 1, y, e) - at(x - 1, y, e)) / (2.0 * g.resolution_m);
-      const double dzdy = (at(x, y + 1, e) - at(x, y - 1, e)) / (2.0 * g.resolution_m);
-      const double slope = std::atan(std::hypot(dzdx, dzdy));
-      const double aspect = std::atan2(-dzdx, -dzdy);  // direction the surface faces, from north
-      const double shade =
-          std::cos(altitude) * std::cos(slope) + std::sin(altitude) * std::sin(slope) * std::cos(azimuth - aspect);
-      out[static_cast<std::size_t>(y) * g.width + x] = static_cast<float>(std::clamp(shade, 0.0, 1.0));
+      out[static_cast<std::size_t>(y) * g.width + x] = shade_at(g, z, x, y);
     }
   }
   return out;
@@ -120,10 +130,7 @@ terrain::Image draw_layer(const terrain::GridGeometry& g, const std::vector<floa
   const int legend_h = 56;
   const int width = std::max(map_w, 360);
   render::Canvas canvas(width, map_h + legend_h, {255, 255, 255});
-  std::vector<float> shade;
-  if (figure.style == LayerStyle::kElevation) {
-    shade = hillshade(g, elevation);
-  }
+  const bool shaded = figure.style == LayerStyle::kElevation;
   for (int py = 0; py < map_h / px_per_cell; ++py) {
     const int y = g.height - 1 - py * step;  // north up
     for (int px = 0; px < map_w / px_per_cell; ++px) {
@@ -132,11 +139,12 @@ terrain::Image draw_layer(const terrain::GridGeometry& g, const std::vector<floa
       const float v = values[i];
       Rgb c = kUnknown;
       if (std::isinf(v)) {
-        c = kLethal;
+        c = figure.infinite_unknown ? kUnknown : kLethal;
       } else if (!std::isnan(v)) {
         c = colour(figure.style, (v - lo) / (hi - lo));
-        if (!shade.empty() && !std::isnan(shade[i])) {
-          const double s = 0.35 + 0.65 * shade[i];
+        const float shade = shaded ? shade_at(g, elevation, x, y) : NAN;
+        if (!std::isnan(shade)) {
+          const double s = 0.35 + 0.65 * shade;
           for (auto& ch : c) {
             ch = static_cast<std::uint8_t>(std::lround(ch * s));
           }
@@ -177,7 +185,6 @@ terrain::Image draw_terrain_plan(const terrain::CostGrid& cost, const std::vecto
   const int w = std::max(1, static_cast<int>(std::lround(g.width * scale)));
   const int h = std::max(1, static_cast<int>(std::lround(g.height * scale)));
   render::Canvas canvas(w, h, kUnknown);
-  const std::vector<float> shade = hillshade(g, elevation);
   for (int py = 0; py < h; ++py) {
     const int y = std::min(g.height - 1, static_cast<int>((h - 1 - py) / scale));
     for (int px = 0; px < w; ++px) {
@@ -185,8 +192,9 @@ terrain::Image draw_terrain_plan(const terrain::CostGrid& cost, const std::vecto
       const std::size_t i = static_cast<std::size_t>(y) * g.width + x;
       const float c = cost.cost[i];
       Rgb col = kUnknown;
-      if (!std::isnan(shade[i])) {
-        const auto grey = static_cast<std::uint8_t>(std::lround(60 + 180 * shade[i]));
+      const float shade = shade_at(g, elevation, x, y);
+      if (!std::isnan(shade)) {
+        const auto grey = static_cast<std::uint8_t>(std::lround(60 + 180 * shade));
         col = {grey, grey, grey};
         if (std::isinf(c)) {
           col = lerp(col, {120, 0, 0}, 0.65);

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <functional>
 #include <string>
@@ -164,6 +165,13 @@ Expected<Raster> load_raster(const std::string& path, const RasterLoadOptions& o
                              std::vector<std::string>* notes = nullptr);
 //! Writes a Float32 GeoTIFF (deflate-compressed) with NaN written as `nodata`, atomically.
 Status write_geotiff(const std::string& path, const Raster& raster, double nodata = -9999.0);
+/**
+ * write_geotiff of geometry.cell_count() values laid out as Raster::values, read in place (no
+ * copy of the layer), with infinite values written as `infinity_as` (NaN: as nodata). Safe to
+ * call for different files on several threads at once.
+ */
+Status write_geotiff(const std::string& path, const GridGeometry& geometry, const float* values,
+                     double nodata = -9999.0, float infinity_as = INFINITY);
 
 //! What load_terrain_file() recognised in a file.
 enum class TerrainKind { kPointCloud, kMesh, kOctree, kRaster };

@@ -24,6 +24,8 @@ struct LayerFigure {
   //! Colour range; NaN takes the layer's own range.
   double lo{0.0};
   double hi{0.0};
+  //! Draw infinite values as unknown (e.g. distances where no obstacle exists), not as lethal.
+  bool infinite_unknown{false};
 };
 
 /**
