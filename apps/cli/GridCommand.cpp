@@ -354,7 +354,10 @@ int run_grid(const GridOptions& o) {
       } else {
         const std::string raster_path = base + "." + layer_format;
         if (layer_format == "tif") {
-          w.status = terrain::write_geotiff(raster_path, g, out.raster->data(), -9999.0, out.infinity_as);
+          // The floating-point predictor pays off on the smooth layers only (on a noisy 10 m grid:
+          // distance 12 MB with it, 25 MB without; cost 12 MB with it, 8 MB without).
+          const bool smooth = std::strcmp(out.name, "elevation") == 0 || std::strcmp(out.name, "distance") == 0;
+          w.status = terrain::write_geotiff(raster_path, g, out.raster->data(), -9999.0, out.infinity_as, smooth);
         } else {
           std::vector<float> values = *out.raster;
           for (float& v : values) {

@@ -7,14 +7,18 @@
 #include <ogr_spatialref.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
+#include <thread>
 
 #include "IoUtil.hpp"
+#include "LayerMemory.hpp"
 #include "OgrCrs.hpp"
 #include "ridgeline/terrain/AtomicFile.hpp"
 #include "ridgeline/terrain/Georeference.hpp"
@@ -101,8 +105,17 @@ Status check_dataset_size(GDALDatasetH ds, const std::string& path, std::size_t 
   return {};
 }
 
-// Band 1 of a north-up dataset with square cells as a Raster (nodata and NaN as NaN).
-Expected<Raster> read_band(GDALDatasetH ds, const std::string& path, std::size_t max_cells) {
+// The extensions read with GDAL's GTiff driver only: probing every driver GDAL has would expose
+// dozens of parsers to files that are named .tif but are something else.
+bool is_tiff(const std::string& path) {
+  const std::string ext = detail::lower_extension(path);
+  return ext == "tif" || ext == "tiff";
+}
+
+// Band 1 of a north-up dataset with square cells as a Raster (nodata and NaN as NaN). With
+// `reopen` (ds is the file at `path`), the strips are decoded on every core, each thread through
+// a dataset of its own (a GDAL dataset is not to be shared between threads).
+Expected<Raster> read_band(GDALDatasetH ds, const std::string& path, std::size_t max_cells, bool reopen = false) {
   if (Status s = check_dataset_size(ds, path, max_cells); !s) {
     return s.error();
   }
@@ -131,25 +144,74 @@ Expected<Raster> read_band(GDALDatasetH ds, const std::string& path, std::size_t
   r.geometry.resolution_m = cell;
   r.geometry.origin_m = Position(gt[0], north_up ? gt[3] + gt[5] * h : gt[3]);
   r.geometry.crs = crs_of_dataset(ds);
-  r.values.assign(r.geometry.cell_count(), NAN);
-  std::vector<float> row(static_cast<std::size_t>(w));
-  for (int file_row = 0; file_row < h; ++file_row) {
-    if (GDALRasterIO(band, GF_Read, 0, file_row, w, 1, row.data(), w, 1, GDT_Float32, 0, 0) != CE_None) {
-      return detail::parse_error(path, "GDAL could not read row " + std::to_string(file_row) + QuietGdal::last());
-    }
-    const int y = north_up ? h - 1 - file_row : file_row;
-    float* out = r.values.data() + static_cast<std::size_t>(y) * w;
-    for (int x = 0; x < w; ++x) {
-      const float v = row[static_cast<std::size_t>(x)];
-      if (std::isnan(v) ||
-          (has_nodata != 0 && static_cast<double>(v) == static_cast<double>(static_cast<float>(nodata)))) {
-        out[x] = NAN;
-      } else if (!std::isfinite(v)) {
-        return detail::parse_error(
-            path, "cell (" + std::to_string(x) + ", row " + std::to_string(file_row) + " from the top) is infinite");
-      } else {
-        out[x] = v;
+  r.values = detail::layer_of(r.geometry.cell_count(), NAN);
+  // Strips of whole blocks (at least 256 rows), read into a buffer and put in place bottom-up.
+  int block_w = 0;
+  int block_h = 0;
+  GDALGetBlockSize(band, &block_w, &block_h);
+  block_h = std::max(block_h, 1);
+  const int strip_rows = std::min(h, (std::max(256, block_h) + block_h - 1) / block_h * block_h);
+  const int strips = (h + strip_rows - 1) / strip_rows;
+  const auto nodata_f = static_cast<float>(nodata);
+  // The first failure in file order wins, whatever thread met it.
+  std::vector<std::optional<Error>> errors(static_cast<std::size_t>(strips));
+  std::atomic<int> next{0};
+  std::atomic<bool> failed{false};
+  auto work = [&](GDALRasterBandH b) {
+    std::vector<float> buffer(static_cast<std::size_t>(w) * strip_rows);
+    for (int s = next++; s < strips && !failed; s = next++) {
+      const int top = s * strip_rows;
+      const int rows = std::min(strip_rows, h - top);
+      if (GDALRasterIO(b, GF_Read, 0, top, w, rows, buffer.data(), w, rows, GDT_Float32, 0, 0) != CE_None) {
+        errors[static_cast<std::size_t>(s)] =
+            detail::parse_error(path, "GDAL could not read row " + std::to_string(top) + QuietGdal::last());
+        failed = true;
+        return;
       }
+      for (int k = 0; k < rows; ++k) {
+        const int file_row = top + k;
+        const int y = north_up ? h - 1 - file_row : file_row;
+        const float* in = buffer.data() + static_cast<std::size_t>(k) * w;
+        float* out = r.values.data() + static_cast<std::size_t>(y) * w;
+        for (int x = 0; x < w; ++x) {
+          const float v = in[x];
+          if (std::isnan(v) || (has_nodata != 0 && v == nodata_f)) {
+            out[x] = NAN;
+          } else if (!std::isfinite(v)) {
+            errors[static_cast<std::size_t>(s)] =
+                detail::parse_error(path, "cell (" + std::to_string(x) + ", row " + std::to_string(file_row) +
+                                              " from the top) is infinite");
+            failed = true;
+            return;
+          } else {
+            out[x] = v;
+          }
+        }
+      }
+    }
+  };
+  const int threads =
+      reopen ? std::max(1, std::min({static_cast<int>(std::thread::hardware_concurrency()), strips, 4})) : 1;
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) {
+    pool.emplace_back([&] {
+      QuietGdal quiet;
+      static const char* const kDrivers[] = {"GTiff", nullptr};
+      GDALDatasetH own = GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, is_tiff(path) ? kDrivers : nullptr,
+                                    nullptr, nullptr);
+      if (own != nullptr) {
+        work(GDALGetRasterBand(own, 1));
+        GDALClose(own);
+      }  // else the other threads read its strips
+    });
+  }
+  work(band);
+  for (auto& t : pool) {
+    t.join();
+  }
+  for (auto& e : errors) {
+    if (e) {
+      return *e;
     }
   }
   return r;
@@ -190,13 +252,6 @@ std::string format_number(double v) {
   return buf;
 }
 
-// The extensions read with GDAL's GTiff driver only: probing every driver GDAL has would expose
-// dozens of parsers to files that are named .tif but are something else.
-bool is_tiff(const std::string& path) {
-  const std::string ext = detail::lower_extension(path);
-  return ext == "tif" || ext == "tiff";
-}
-
 }  // namespace
 
 Expected<Raster> read_geotiff(const std::string& path, std::size_t max_cells) {
@@ -207,7 +262,7 @@ Expected<Raster> read_geotiff(const std::string& path, std::size_t max_cells) {
   if (!ds) {
     return ds.error();
   }
-  return read_band(ds->get(), path, max_cells);
+  return read_band(ds->get(), path, max_cells, true);
 }
 
 const char* to_string(Resample r) {
@@ -319,7 +374,7 @@ Expected<Raster> load_raster(const std::string& path, const RasterLoadOptions& o
   }
   Expected<Raster> out = Error{};
   if (!reproject && !resample && square) {
-    out = ds ? read_band(ds.get(), path, options.max_cells) : Expected<Raster>(std::move(hand_read));
+    out = ds ? read_band(ds.get(), path, options.max_cells, true) : Expected<Raster>(std::move(hand_read));
     if (out && options.source_crs.known()) {
       out->geometry.crs = options.source_crs;
     }
@@ -401,7 +456,7 @@ Status write_geotiff(const std::string& path, const Raster& raster, double nodat
 }
 
 Status write_geotiff(const std::string& path, const GridGeometry& g, const float* values, double nodata,
-                     float infinity_as) {
+                     float infinity_as, bool float_predictor) {
   if (values == nullptr || g.empty()) {
     return Error{ErrorCode::kInvalidArgument, path + ": raster values do not match its geometry"};
   }
@@ -413,11 +468,12 @@ Status write_geotiff(const std::string& path, const GridGeometry& g, const float
   }
   AtomicFile file(path);
   char** options = nullptr;
-  // Lossless and fast: DEFLATE at its fastest level with the floating-point predictor, in
-  // 256 x 256 tiles that GDAL compresses on every core (and readers can fetch a window of).
+  // Lossless and fast: DEFLATE at its fastest level (with the floating-point predictor where
+  // asked), in 256 x 256 tiles that GDAL compresses on every core (and readers can fetch a
+  // window of).
   constexpr int kTile = 256;
   options = CSLSetNameValue(options, "COMPRESS", "DEFLATE");
-  options = CSLSetNameValue(options, "PREDICTOR", "3");
+  options = CSLSetNameValue(options, "PREDICTOR", float_predictor ? "3" : "1");
   options = CSLSetNameValue(options, "ZLEVEL", "1");
   options = CSLSetNameValue(options, "TILED", "YES");
   options = CSLSetNameValue(options, "BLOCKXSIZE", std::to_string(kTile).c_str());

@@ -168,10 +168,12 @@ Status write_geotiff(const std::string& path, const Raster& raster, double nodat
 /**
  * write_geotiff of geometry.cell_count() values laid out as Raster::values, read in place (no
  * copy of the layer), with infinite values written as `infinity_as` (NaN: as nodata). Safe to
- * call for different files on several threads at once.
+ * call for different files on several threads at once. `float_predictor` (TIFF predictor 3)
+ * shrinks smooth surfaces such as elevation; without it (no predictor) derived layers full of
+ * repeated values and noise come out smaller and decode about 20 % faster.
  */
 Status write_geotiff(const std::string& path, const GridGeometry& geometry, const float* values,
-                     double nodata = -9999.0, float infinity_as = INFINITY);
+                     double nodata = -9999.0, float infinity_as = INFINITY, bool float_predictor = true);
 
 //! What load_terrain_file() recognised in a file.
 enum class TerrainKind { kPointCloud, kMesh, kOctree, kRaster };
