@@ -47,7 +47,7 @@ struct GridOptions {
   bool no_png{false};
   bool quiet{false};
   bool skip_invalid{false};
-  std::size_t max_cells{std::size_t{1} << 26};
+  std::size_t max_cells{kDefaultMaxCells};
   InputLimits limits;
   std::string crop;
   double voxel_m{0.0};
@@ -523,7 +523,9 @@ void register_grid(CLI::App& app, Runner& run) {
                   "With --format ros: trinary (lethal black, free white, unknown 205) or raw (cost x 100, lethal "
                   "100, unknown 255)")
       ->check(CLI::IsMember({"trinary", "raw"}));
-  sub->add_option("--max-cells", o->max_cells, "Refuse grids with more cells than this");
+  sub->add_option("--max-cells", o->max_cells,
+                  "Refuse grids with more cells than this (the pipeline needs about 60 bytes a cell)")
+      ->capture_default_str();
   sub->add_option(
       "--extent", o->extent,
       "Clouds and meshes: grid exactly X0,Y0,X1,Y1 (map frame, with --cell) instead of the data's extent [m]");

@@ -7,6 +7,7 @@
 #include "ridgeline/terrain/CloudFilter.hpp"
 #include "ridgeline/terrain/Expected.hpp"
 #include "ridgeline/terrain/LayeredGrid.hpp"
+#include "ridgeline/terrain/Limits.hpp"
 #include "ridgeline/terrain/PointCloud.hpp"
 #include "ridgeline/terrain/Progress.hpp"
 #include "ridgeline/terrain/Rasterize.hpp"
@@ -24,9 +25,10 @@ struct PipelineParams {
   //! cell_size_m) instead of one from their extent; samples outside it are ignored.
   bool use_geometry{false};
   GridGeometry geometry;
-  //! Refuse grids with more cells than this before allocating them: the pipeline holds about 16
-  //! float layers, so 2^26 cells take about 4 GiB [cells].
-  std::size_t max_cells{std::size_t{1} << 26};
+  //! Refuse grids with more cells than this before allocating them: the pipeline holds its ~13
+  //! output layers (grid, features, cost, distance) and at most about 2 more float layers at a
+  //! time, so 2^28 cells (16 k x 16 k) take about 15 GiB besides the input [cells].
+  std::size_t max_cells{kDefaultMaxCells};
   //! Refuse clouds and meshes with more points or vertices than this [points].
   std::size_t max_points{std::size_t{1} << 30};
   //! Refuse text inputs (XYZ) larger than this [bytes].

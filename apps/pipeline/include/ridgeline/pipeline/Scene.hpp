@@ -70,7 +70,7 @@ struct TerrainSource {
   //! The vehicle's terrain limits (slope, step, roughness, gully, clearance height).
   terrain::TraversabilityParams traversability;
   //! Refuse inputs larger than these (see terrain::PipelineParams).
-  std::size_t max_cells{std::size_t{1} << 26};
+  std::size_t max_cells{std::size_t{1} << 28};
   std::size_t max_points{std::size_t{1} << 30};
   //! kFile meshes and PLY clouds: give up on the import after this long [s].
   double import_timeout_s{300.0};
