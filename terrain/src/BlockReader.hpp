@@ -3,7 +3,6 @@
 // buffer, no per-record calls, and huge pages for the large arrays the records go to.
 
 #include <fcntl.h>
-#include <sys/mman.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -11,6 +10,8 @@
 #include <cstdint>
 #include <cstring>
 #include <vector>
+
+#include "LayerMemory.hpp"
 
 namespace ridgeline::terrain::detail {
 
@@ -105,34 +106,6 @@ inline bool read_range(int fd, std::uint64_t offset, std::uint8_t* out, std::siz
     offset += static_cast<std::uint64_t>(got);
   }
   return true;
-}
-
-// Asks for transparent huge pages on a large buffer about to be written: one page fault per 2 MiB
-// rather than per 4 KiB (on a VM the faults of a 10 M point cloud cost more than reading it).
-inline void prefer_huge_pages(void* data, std::size_t bytes) {
-#ifdef MADV_HUGEPAGE
-  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
-  const auto at = reinterpret_cast<std::uintptr_t>(data);
-  const std::uintptr_t begin = (at + kHuge - 1) & ~(kHuge - 1);
-  const std::uintptr_t end = (at + bytes) & ~(kHuge - 1);
-  if (end > begin) {
-    (void)::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
-  }
-#else
-  (void)data;
-  (void)bytes;
-#endif
-}
-
-//! A vector of n copies of `fill` on huge pages where the system gives them (see
-//! prefer_huge_pages): asked for before the first write, so the fill itself faults them in.
-template <class T>
-std::vector<T> huge_page_vector(std::size_t n, const T& fill) {
-  std::vector<T> v;
-  v.reserve(n);
-  prefer_huge_pages(v.data(), n * sizeof(T));
-  v.assign(n, fill);
-  return v;
 }
 
 }  // namespace ridgeline::terrain::detail

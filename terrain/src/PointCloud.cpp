@@ -76,7 +76,7 @@ double median_point_spacing_m(const PointCloud& cloud, std::size_t max_samples) 
   auto search = [&](auto index_type) -> double {
     using Idx = decltype(index_type);
     // end[b]: the end of bucket b's points in `order` (and so the start of bucket b + 1).
-    std::vector<Idx> end = detail::huge_page_vector(static_cast<std::size_t>(w) * ht, Idx{0});
+    std::vector<Idx> end = detail::layer_of(static_cast<std::size_t>(w) * ht, Idx{0});
     for (std::size_t i = 0; i < n; ++i) {
       ++end[bucket_of(i)];
     }
@@ -85,7 +85,7 @@ double median_point_spacing_m(const PointCloud& cloud, std::size_t max_samples) 
       total += e;
       e = static_cast<Idx>(total - e);  // for now, the start
     }
-    std::vector<Idx> order = detail::huge_page_vector(n, Idx{0});
+    std::vector<Idx> order = detail::layer_of(n, Idx{0});
     for (std::size_t i = 0; i < n; ++i) {
       order[end[bucket_of(i)]++] = static_cast<Idx>(i);
     }
