@@ -336,7 +336,8 @@ cases:
       - {start: [20, 3], goal: [3, 20]}
   - scene: small.yaml
     overrides: {vehicle: {max_speed_mps: 1.0}, render: {enabled: false}}
-    expect: {time_to_goal_max_s: 1.0, max_slope_deg: null}
+    expect: {time_to_goal_max_s: 1.0, max_slope_deg: null, max_pitch_deg: 12, max_roll_deg: 9.5,
+             energy_max_j: 1e5}
 )" + extra_case;
 }
 }  // namespace
@@ -359,6 +360,10 @@ TEST(Suite, ExpandsSeedsAndRoutesAndMergesOverrides) {
   EXPECT_TRUE(suite->cases[4].expect.reaches_goal.value_or(false));  // from defaults
   EXPECT_FALSE(suite->cases[4].expect.max_slope_deg.has_value());
   EXPECT_EQ(suite->cases[4].expect.time_to_goal_max_s.value_or(0), 1.0);
+  EXPECT_EQ(suite->cases[4].expect.max_pitch_deg.value_or(0), 12.0);
+  EXPECT_EQ(suite->cases[4].expect.max_roll_deg.value_or(0), 9.5);
+  EXPECT_EQ(suite->cases[4].expect.energy_max_j.value_or(0), 1e5);
+  EXPECT_FALSE(suite->cases[0].expect.max_pitch_deg.has_value());
 }
 
 TEST(Suite, ErrorsNameTheFileKeyAndLine) {
@@ -444,6 +449,35 @@ TEST(Suite, EvaluateReportsMeasuredValues) {
   slope_only.reaches_goal.reset();
   slope_only.max_slope_deg = 15.0;
   EXPECT_FALSE(pl::evaluate(slope_only, o).at(0).passed);
+}
+
+TEST(Suite, PitchRollAndEnergyExpectations) {
+  pl::RunOutcome o;
+  o.result.metrics.status = ridgeline::planning::RunStatus::kReached;
+  o.max_pitch_deg = 14.2;
+  o.max_roll_deg = 9.5;
+  o.energy_j = 52000.0;
+  pl::Expectations e;
+  e.reaches_goal.reset();
+  e.max_pitch_deg = 15.0;
+  e.max_roll_deg = 8.0;
+  e.energy_max_j = 50000.0;
+  std::map<std::string, pl::ExpectationResult> by_name;
+  for (const auto& c : pl::evaluate(e, o)) {
+    by_name[c.name] = c;
+  }
+  ASSERT_EQ(by_name.size(), 3U);
+  EXPECT_TRUE(by_name["max_pitch_deg"].passed);
+  EXPECT_EQ(by_name["max_pitch_deg"].text, "max_pitch_deg: measured 14.2 <= 15.0");
+  EXPECT_FALSE(by_name["max_roll_deg"].passed);
+  EXPECT_EQ(by_name["max_roll_deg"].text, "max_roll_deg: measured 9.5 > 8.0");
+  EXPECT_FALSE(by_name["energy_max_j"].passed);
+  // Without elevation the run has no pitch: the expectation fails rather than passing silently.
+  o.max_pitch_deg = std::numeric_limits<double>::quiet_NaN();
+  pl::Expectations pitch_only;
+  pitch_only.reaches_goal.reset();
+  pitch_only.max_pitch_deg = 15.0;
+  EXPECT_FALSE(pl::evaluate(pitch_only, o).at(0).passed);
 }
 
 TEST(Suite, RunsInParallelAndWritesJUnit) {

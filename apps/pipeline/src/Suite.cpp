@@ -72,6 +72,9 @@ void parse_expect(Section s, Expectations& e) {
   number("min_clearance_moving_m", e.min_clearance_moving_m);
   number("max_slope_deg", e.max_slope_deg);
   number("max_step_m", e.max_step_m);
+  number("max_pitch_deg", e.max_pitch_deg);
+  number("max_roll_deg", e.max_roll_deg);
+  number("energy_max_j", e.energy_max_j);
   number("path_length_max_m", e.path_length_max_m);
   number("path_length_within_pct", e.path_length_within_pct);
   count("replans_max", e.replans_max);
@@ -304,6 +307,17 @@ std::vector<ExpectationResult> evaluate(const Expectations& e, const RunOutcome&
   }
   if (e.max_step_m) {
     at_most("max_step_m", outcome.max_step_m, *e.max_step_m, 3);
+  }
+  // Pitch, roll and energy along the driven route need elevation: without it they are NaN, so
+  // the expectation fails (n/a) rather than passing silently.
+  if (e.max_pitch_deg) {
+    at_most("max_pitch_deg", outcome.max_pitch_deg, *e.max_pitch_deg, 1);
+  }
+  if (e.max_roll_deg) {
+    at_most("max_roll_deg", outcome.max_roll_deg, *e.max_roll_deg, 1);
+  }
+  if (e.energy_max_j) {
+    at_most("energy_max_j", outcome.energy_j, *e.energy_max_j, 0);
   }
   if (e.path_length_max_m) {
     at_most("path_length_max_m", m.path_length_m, *e.path_length_max_m, 2);
