@@ -274,6 +274,25 @@ planner: {direction_aware: true, objective: energy, connectivity: 16, algorithm:
   EXPECT_GT(run["energy_j"].get<double>(), 0.0);
   EXPECT_GE(run["max_pitch_deg"].get<double>(), 0.0);
   EXPECT_GE(run["max_roll_deg"].get<double>(), 0.0);
+  // trajectory.csv carries the attitude per row; its extremes are run.json's.
+  std::ifstream traj(dir / "run" / "trajectory.csv");
+  std::string line;
+  std::getline(traj, line);
+  EXPECT_EQ(line, "t,x,y,z,heading,speed,subgoal,dist_static,dist_moving,mode,pitch,roll");
+  double max_pitch = 0.0;
+  double max_roll = 0.0;
+  std::size_t rows = 0;
+  while (std::getline(traj, line)) {
+    const std::size_t roll_at = line.rfind(',');
+    const std::size_t pitch_at = line.rfind(',', roll_at - 1);
+    max_pitch = std::max(max_pitch, std::abs(std::stod(line.substr(pitch_at + 1, roll_at - pitch_at - 1))));
+    max_roll = std::max(max_roll, std::stod(line.substr(roll_at + 1)));
+    ++rows;
+  }
+  EXPECT_EQ(rows, outcome->result.trajectory.size());
+  EXPECT_NEAR(max_pitch, run["max_pitch_deg"].get<double>(), 1e-6);
+  EXPECT_NEAR(max_roll, run["max_roll_deg"].get<double>(), 1e-6);
+  EXPECT_GT(max_pitch, 0.0);
   for (const std::string bad : {"planner: {connectivity: 12}", "planner: {objective: speed}",
                                 "vehicle: {max_climb_deg: 120}"}) {
     auto s = pl::parse_scene("start: [1, 1]\ngoal: [5, 5]\n" + bad + "\n", "x.yaml", ".");

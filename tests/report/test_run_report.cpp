@@ -373,6 +373,25 @@ TEST(RunReport, TrajectoryWithoutGridsPlotsOnlyWhatExists) {
   EXPECT_EQ(check_balanced(*html), "");
 }
 
+TEST(RunReport, PitchAndRollColumnsArePlotted) {
+  RunDir dir;
+  write_text(dir / "run.json", R"({"status": "reached"})");
+  write_text(dir / "trajectory.csv", "t,x,y,speed,pitch,roll\n0,0,0,1,4.5,1\n1,3,4,2,-6.25,2.5\n2,6,8,2,nan,3\n");
+  const auto html = build_run_report(dir.str());
+  ASSERT_TRUE(html) << html.error().message;
+  EXPECT_EQ(polylines(*html).size(), 3u);  // pitch, roll, speed
+  EXPECT_NE(html->find("pitch [deg]"), std::string::npos);
+  EXPECT_NE(html->find("roll [deg]"), std::string::npos);
+  EXPECT_NE(html->find("Pitch (climbing &gt; 0) and roll are the vehicle"), std::string::npos);
+  // A broken attitude value is a parse error naming the line and column, as for the other columns.
+  write_text(dir / "trajectory.csv", "t,x,y,pitch,roll\n0,0,0,abc,1\n");
+  const auto bad = build_run_report(dir.str());
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.error().message.find("trajectory.csv: line 2: column 'pitch': 'abc' is not a number"),
+            std::string::npos)
+      << bad.error().message;
+}
+
 TEST(RunReport, LongRoutesAreDecimatedKeepingPeaks) {
   RunDir dir;
   write_text(dir / "run.json", R"({"status": "reached"})");

@@ -37,15 +37,24 @@ std::string csv_number(double v) {
   return buf;
 }
 
-std::string trajectory_csv(const planning::SimulationResult& r) {
-  std::string s = "t,x,y,z,heading,speed,subgoal,dist_static,dist_moving,mode\n";
-  s.reserve(r.trajectory.size() * 90);
-  for (const auto& row : r.trajectory) {
+std::string trajectory_csv(const planning::SimulationResult& r, const std::vector<double>& pitch_deg,
+                           const std::vector<double>& roll_deg) {
+  const bool attitude = pitch_deg.size() == r.trajectory.size() && roll_deg.size() == r.trajectory.size() &&
+                        !r.trajectory.empty();
+  std::string s = attitude ? "t,x,y,z,heading,speed,subgoal,dist_static,dist_moving,mode,pitch,roll\n"
+                           : "t,x,y,z,heading,speed,subgoal,dist_static,dist_moving,mode\n";
+  s.reserve(r.trajectory.size() * (attitude ? 110 : 90));
+  for (std::size_t i = 0; i < r.trajectory.size(); ++i) {
+    const auto& row = r.trajectory[i];
     s += csv_number(row.t_s) + "," + csv_number(row.state.position.x()) + "," + csv_number(row.state.position.y()) +
          "," + csv_number(row.state.z_m) + "," + csv_number(row.state.heading_rad) + "," +
          csv_number(row.state.speed_mps) + "," + std::to_string(row.subgoal) + "," +
          csv_number(row.clearance_static_m) + "," + csv_number(row.clearance_moving_m) + "," +
-         planning::to_string(row.mode) + "\n";
+         planning::to_string(row.mode);
+    if (attitude) {
+      s += "," + csv_number(pitch_deg[i]) + "," + csv_number(roll_deg[i]);
+    }
+    s += "\n";
   }
   return s;
 }

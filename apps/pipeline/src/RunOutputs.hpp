@@ -22,8 +22,10 @@ nlohmann::json point(const planning::Position& p);
 nlohmann::json points(const std::vector<planning::Position>& ps);
 //! A JSON number, or null for +-inf and NaN (JSON has neither).
 nlohmann::json finite_or_null(double v);
-//! trajectory.csv: t,x,y,z,heading,speed,subgoal,dist_static,dist_moving,mode.
-std::string trajectory_csv(const planning::SimulationResult& r);
+//! trajectory.csv: t,x,y,z,heading,speed,subgoal,dist_static,dist_moving,mode, and pitch,roll [deg]
+//! when they are given (one per row: a run on terrain with elevation).
+std::string trajectory_csv(const planning::SimulationResult& r, const std::vector<double>& pitch_deg = {},
+                           const std::vector<double>& roll_deg = {});
 //! obstacles.csv: t,id,x,y,radius.
 std::string obstacles_csv(const planning::SimulationResult& r);
 nlohmann::json events_json(const planning::SimulationResult& r);

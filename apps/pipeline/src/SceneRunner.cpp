@@ -214,20 +214,30 @@ void driven_terms(const GroundMap& ground, const planning::VehicleParams& vehicl
   outcome.max_pitch_deg = 0.0;
   outcome.max_roll_deg = 0.0;
   outcome.energy_j = 0.0;
+  outcome.pitch_deg.assign(r.trajectory.size(), 0.0);
+  outcome.roll_deg.assign(r.trajectory.size(), 0.0);
   for (std::size_t i = 1; i < r.trajectory.size(); ++i) {
     const planning::Position a = r.trajectory[i - 1].state.position;
     const planning::Position b = r.trajectory[i].state.position;
     const double length = (b - a).norm();
-    if (!(length > 1e-9)) {
+    if (!(length > 1e-9)) {  // standing: the last move's attitude
+      outcome.pitch_deg[i] = outcome.pitch_deg[i - 1];
+      outcome.roll_deg[i] = outcome.roll_deg[i - 1];
       continue;
     }
     const double dz = sampler.elevation_m(b) - sampler.elevation_m(a);
     const planning::Position n = planning::Position(a.y() - b.y(), b.x() - a.x()) / length;
     const planning::Position mid = 0.5 * (a + b);
     const double across = (sampler.elevation_m(mid + h * n) - sampler.elevation_m(mid - h * n)) / (2.0 * h);
-    outcome.max_pitch_deg = std::max(outcome.max_pitch_deg, std::abs(std::atan(dz / length)) * kDeg);
-    outcome.max_roll_deg = std::max(outcome.max_roll_deg, std::atan(std::abs(across)) * kDeg);
+    outcome.pitch_deg[i] = std::atan(dz / length) * kDeg;
+    outcome.roll_deg[i] = std::atan(std::abs(across)) * kDeg;
+    outcome.max_pitch_deg = std::max(outcome.max_pitch_deg, std::abs(outcome.pitch_deg[i]));
+    outcome.max_roll_deg = std::max(outcome.max_roll_deg, outcome.roll_deg[i]);
     outcome.energy_j += planning::move_energy_j(length, dz, vehicle);
+  }
+  if (outcome.pitch_deg.size() > 1) {
+    outcome.pitch_deg[0] = outcome.pitch_deg[1];
+    outcome.roll_deg[0] = outcome.roll_deg[1];
   }
 }
 
@@ -734,7 +744,7 @@ Expected<RunOutcome> SceneRunner::run(const RunOptions& options) {
   outcome.files.push_back("route.geojson");
   // One at a time, with the interrupt polled between them: obstacles.csv alone can be a gigabyte.
   const std::function<Status()> writes[] = {
-      [&] { return write("trajectory.csv", trajectory_csv(r)); },
+      [&] { return write("trajectory.csv", trajectory_csv(r, outcome.pitch_deg, outcome.roll_deg)); },
       [&] { return write("obstacles.csv", obstacles_csv(r)); },
       [&] { return write("events.json", json_text(events_json(r), 2) + "\n"); },
       [&] { return write("plan.json", plan_json_text(*plan)); },

@@ -152,6 +152,7 @@ Expected<RouteProfile> read_route_profile(const std::string& run_dir) {
   const bool has_z = column.count("z") != 0;
   const bool has_speed = column.count("speed") != 0;
   const bool has_t = column.count("t") != 0;
+  const bool has_attitude = column.count("pitch") != 0 && column.count("roll") != 0;
 
   std::vector<double> xs;
   std::vector<double> ys;
@@ -183,8 +184,12 @@ Expected<RouteProfile> read_route_profile(const std::string& run_dir) {
     double z = NAN;
     double speed = NAN;
     double t = NAN;
+    double pitch = NAN;
+    double roll = NAN;
     for (const Status& s : {number("x", x), number("y", y), has_z ? number("z", z) : Status(),
-                            has_speed ? number("speed", speed) : Status(), has_t ? number("t", t) : Status()}) {
+                            has_speed ? number("speed", speed) : Status(), has_t ? number("t", t) : Status(),
+                            has_attitude ? number("pitch", pitch) : Status(),
+                            has_attitude ? number("roll", roll) : Status()}) {
       if (!s) {
         return s.error();
       }
@@ -202,6 +207,10 @@ Expected<RouteProfile> read_route_profile(const std::string& run_dir) {
     }
     if (has_t) {
       profile.time_s.push_back(t);
+    }
+    if (has_attitude) {
+      profile.pitch_deg.push_back(pitch);
+      profile.roll_deg.push_back(roll);
     }
   }
 

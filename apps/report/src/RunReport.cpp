@@ -510,6 +510,10 @@ Status profile_section(const fs::path& dir, const Json* events, const ReportPara
   } else {
     page.notes.push_back("route profile: no slope (no grid/slope.asc or grid/elevation.asc under the route)");
   }
+  if (any_finite(profile->pitch_deg)) {
+    series.push_back({"pitch", "deg", "#8e24aa", profile->pitch_deg});
+    series.push_back({"roll", "deg", "#c2185b", profile->roll_deg});
+  }
   if (any_finite(profile->speed_mps)) {
     series.push_back({"speed", "m/s", "#2a9d3a", profile->speed_mps});
   } else {
@@ -521,6 +525,9 @@ Status profile_section(const fs::path& dir, const Json* events, const ReportPara
   std::string caption = "Against the distance driven along the route (cumulative xy distance of trajectory.csv, " +
                         format_number(profile->distance_m.back()) + " m over " +
                         std::to_string(profile->distance_m.size()) + " rows).";
+  if (any_finite(profile->pitch_deg)) {
+    caption += " Pitch (climbing > 0) and roll are the vehicle's, from trajectory.csv.";
+  }
   if (profile->slope_source == SlopeSource::kSlopeGrid) {
     caption += " Slope sampled from grid/slope.asc.";
   } else if (profile->slope_source == SlopeSource::kElevationGrid) {

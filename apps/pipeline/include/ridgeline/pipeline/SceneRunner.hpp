@@ -77,6 +77,10 @@ struct RunOutcome {
   double max_pitch_deg{std::numeric_limits<double>::quiet_NaN()};
   double max_roll_deg{std::numeric_limits<double>::quiet_NaN()};
   double energy_j{std::numeric_limits<double>::quiet_NaN()};
+  //! Per trajectory row, the pitch (climbing > 0) and roll of the move into that row (row 0: the
+  //! move out of it) [deg]; empty without an elevation layer. trajectory.csv `pitch`, `roll`.
+  std::vector<double> pitch_deg;
+  std::vector<double> roll_deg;
   //! Wall time of each stage: terrain stages, simulate, write, render, report [s].
   std::vector<terrain::StageTiming> timings;
   //! Frames rendered, over all cameras.

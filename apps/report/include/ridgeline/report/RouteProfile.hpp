@@ -27,11 +27,15 @@ struct RouteProfile {
   std::vector<double> slope_deg;
   //! trajectory.csv `speed`; empty when the column is missing [m/s].
   std::vector<double> speed_mps;
+  //! trajectory.csv `pitch` (climbing > 0) and `roll`, the vehicle's attitude along the route as the
+  //! run computed it from the elevation; empty when the columns are missing [deg].
+  std::vector<double> pitch_deg;
+  std::vector<double> roll_deg;
   SlopeSource slope_source{SlopeSource::kNone};
 };
 
 /**
- * Reads run_dir/trajectory.csv (columns x and y required, t, z and speed optional) and samples the
+ * Reads run_dir/trajectory.csv (columns x and y required, t, z, speed, pitch and roll optional) and samples the
  * slope under each row from grid/slope.asc, or, without it, from grid/elevation.asc (slope =
  * atan(|grad z|) with central differences, one-sided at edges and next to no-data). Samples are
  * bilinear between cell centres; where one of the four cells has no data, the nearest cell is used.
