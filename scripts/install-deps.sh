@@ -18,7 +18,7 @@ packages=(
   libboost-graph-dev
   libgtest-dev libgmock-dev googletest
   libbenchmark-dev
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev clang-format
 )
 
 sudo_cmd=()

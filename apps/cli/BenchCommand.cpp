@@ -101,17 +101,20 @@ int run_bench_paper(const BenchPaperOptions& o) {
       base_time = run.median_time_s;
     }
     const double saved = base_time > 0.0 ? 100.0 * (1.0 - run.median_time_s / base_time) : 0.0;
-    std::printf("| %s | %zu | %.3f | %.4f | %s |\n", paper_name(a), run.result.stats.expanded,
-                run.result.stats.length_m, run.median_time_s * 1e3,
-                a == planning::Algorithm::kAStar ? "-" : (std::to_string(static_cast<int>(saved + 0.5)) + " %").c_str());
+    std::printf(
+        "| %s | %zu | %.3f | %.4f | %s |\n", paper_name(a), run.result.stats.expanded, run.result.stats.length_m,
+        run.median_time_s * 1e3,
+        a == planning::Algorithm::kAStar ? "-" : (std::to_string(static_cast<int>(saved + 0.5)) + " %").c_str());
     write_figure(o.out + "/figure2_" + algorithm_name(a) + ".png", l_map, run, false);
   }
 
-  std::printf("\n## Table 2: random mountain-like obstacles (36x36, seed %llu, start (1, 27), goal (36, 21), "
-              "1-based)\n\n",
-              static_cast<unsigned long long>(o.seed));
-  std::printf("| algorithm | nodes | inflections before | after | length before (m) | after (m) |\n"
-              "| --- | --- | --- | --- | --- | --- |\n");
+  std::printf(
+      "\n## Table 2: random mountain-like obstacles (36x36, seed %llu, start (1, 27), goal (36, 21), "
+      "1-based)\n\n",
+      static_cast<unsigned long long>(o.seed));
+  std::printf(
+      "| algorithm | nodes | inflections before | after | length before (m) | after (m) |\n"
+      "| --- | --- | --- | --- | --- | --- |\n");
   for (const auto a : kAlgorithms) {
     InterruptGuard::throw_if_interrupted("bench paper");
     const Run run = run_algorithm(mountain, a, 1);
@@ -120,10 +123,11 @@ int run_bench_paper(const BenchPaperOptions& o) {
                 run.pruned.length_after_m);
     write_figure(o.out + "/figure3_" + algorithm_name(a) + ".png", mountain, run, true);
   }
-  std::printf("\nFigures written to %s/ (figure2_*.png: Table 1, figure3_*.png: Table 2 with the pruned path).\n"
-              "The exponential variants use the normalised weight exp(h / h_start); all but traditional A* are "
-              "inadmissible.\n",
-              o.out.c_str());
+  std::printf(
+      "\nFigures written to %s/ (figure2_*.png: Table 1, figure3_*.png: Table 2 with the pruned path).\n"
+      "The exponential variants use the normalised weight exp(h / h_start); all but traditional A* are "
+      "inadmissible.\n",
+      o.out.c_str());
   return kExitOk;
 }
 

@@ -74,8 +74,7 @@ int run_check(const CheckOptions& o) {
   if (!o.quiet) {
     std::printf("suite %s: %zu of %zu cases (shard %d/%d), %d jobs\n\n", suite.name.c_str(), mine.size(),
                 suite.cases.size(), shard_index, shard_count, jobs);
-    std::printf("%-*s  %-11s  %8s  %8s  %s\n", static_cast<int>(width), "case", "status", "path m", "wall s",
-                "result");
+    std::printf("%-*s  %-11s  %8s  %8s  %s\n", static_cast<int>(width), "case", "status", "path m", "wall s", "result");
   }
   options.on_case = [&](const pipeline::CaseResult& r, std::size_t, std::size_t) {
     if (o.quiet) {
@@ -122,7 +121,9 @@ int run_check(const CheckOptions& o) {
 void register_check(CLI::App& app, Runner& run) {
   auto o = std::make_shared<CheckOptions>();
   CLI::App* sub = app.add_subcommand("check", "Run an offline terrain test suite and judge every case");
-  sub->add_option("suite", o->suite, "Suite YAML (see docs/running.md, \"Test suites\")")->required()->check(CLI::ExistingFile);
+  sub->add_option("suite", o->suite, "Suite YAML (see docs/running.md, \"Test suites\")")
+      ->required()
+      ->check(CLI::ExistingFile);
   sub->add_option("--jobs,-j", o->jobs, "Cases run in parallel (default: the number of cores)")
       ->check(CLI::Range(1, 256));
   sub->add_option("--shard", o->shard, "Run the K-th of N equal parts of the suite (K/N, 1-based)");

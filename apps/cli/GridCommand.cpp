@@ -2,7 +2,6 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -18,10 +17,10 @@
 #include "cli/Cli.hpp"
 #include "cli/JsonText.hpp"
 #include "cli/Limits.hpp"
-#include "ridgeline/pipeline/CrsJson.hpp"
-#include "ridgeline/pipeline/TerrainFigures.hpp"
 #include "cli/TerrainProgress.hpp"
 #include "cli/VehicleConfig.hpp"
+#include "ridgeline/pipeline/CrsJson.hpp"
+#include "ridgeline/pipeline/TerrainFigures.hpp"
 #include "ridgeline/terrain/AtomicFile.hpp"
 #include "ridgeline/terrain/EsriAscii.hpp"
 #include "ridgeline/terrain/Georeference.hpp"
@@ -431,52 +430,52 @@ int run_grid(const GridOptions& o) {
   timings["write_s"] = write_s;
   timings["total_s"] = total;
   peak_rss["write"] = std::round(terrain::peak_rss_mib() * 10.0) / 10.0;
-  nlohmann::json summary = {{"input", o.input},
-                                  {"input_kind", map.input_kind},
-                                  {"input_samples", map.input_samples},
-                                  {"geometry",
-                                   {{"origin_m", {g.origin_m.x(), g.origin_m.y()}},
-                                    {"resolution_m", g.resolution_m},
-                                    {"width", g.width},
-                                    {"height", g.height}}},
-                                  {"crs", pipeline::crs_json(g.crs)},
-                                  {"point_spacing_m", map.point_spacing_m > 0.0 ? nlohmann::json(map.point_spacing_m)
-                                                                                : nlohmann::json(nullptr)},
-                                  {"resolved", resolution_json(map.resolution)},
-                                  {"notes", map.notes},
-                                  {"warnings", map.warnings},
-                                  {"cells",
-                                   {{"total", g.cell_count()},
-                                    {"known", known},
-                                    {"unknown", g.cell_count() - known},
-                                    {"filled", map.filled_cells},
-                                    {"lethal", lethal},
-                                    {"lethal_before_inflation", map.traversability.lethal_before_inflation},
-                                    {"lethal_by_feature",
-                                     {{"slope", map.traversability.lethal_slope},
-                                      {"step", map.traversability.lethal_step},
-                                      {"roughness", map.traversability.lethal_roughness},
-                                      {"gully", map.traversability.lethal_gully}}},
-                                    {"unknown_cost", unknown_cost}}},
-                                  {"filter",
-                                   {{"input_points", map.filter_stats.input},
-                                    {"after_crop", map.filter_stats.after_crop},
-                                    {"after_voxel", map.filter_stats.after_voxel},
-                                    {"after_outliers", map.filter_stats.after_outliers},
-                                    {"after_ground", map.filter_stats.after_ground}}},
-                                  {"vehicle", vehicle_json(params.vehicle)},
-                                  {"format", o.format},
-                                  {"files", files},
-                                  {"timings", timings},
-                                  {"peak_rss_mib", peak_rss}};
+  nlohmann::json summary = {
+      {"input", o.input},
+      {"input_kind", map.input_kind},
+      {"input_samples", map.input_samples},
+      {"geometry",
+       {{"origin_m", {g.origin_m.x(), g.origin_m.y()}},
+        {"resolution_m", g.resolution_m},
+        {"width", g.width},
+        {"height", g.height}}},
+      {"crs", pipeline::crs_json(g.crs)},
+      {"point_spacing_m", map.point_spacing_m > 0.0 ? nlohmann::json(map.point_spacing_m) : nlohmann::json(nullptr)},
+      {"resolved", resolution_json(map.resolution)},
+      {"notes", map.notes},
+      {"warnings", map.warnings},
+      {"cells",
+       {{"total", g.cell_count()},
+        {"known", known},
+        {"unknown", g.cell_count() - known},
+        {"filled", map.filled_cells},
+        {"lethal", lethal},
+        {"lethal_before_inflation", map.traversability.lethal_before_inflation},
+        {"lethal_by_feature",
+         {{"slope", map.traversability.lethal_slope},
+          {"step", map.traversability.lethal_step},
+          {"roughness", map.traversability.lethal_roughness},
+          {"gully", map.traversability.lethal_gully}}},
+        {"unknown_cost", unknown_cost}}},
+      {"filter",
+       {{"input_points", map.filter_stats.input},
+        {"after_crop", map.filter_stats.after_crop},
+        {"after_voxel", map.filter_stats.after_voxel},
+        {"after_outliers", map.filter_stats.after_outliers},
+        {"after_ground", map.filter_stats.after_ground}}},
+      {"vehicle", vehicle_json(params.vehicle)},
+      {"format", o.format},
+      {"files", files},
+      {"timings", timings},
+      {"peak_rss_mib", peak_rss}};
   summary.update(input_notes_json(notes, params));
   for (const std::string& w : notes.warnings) {
     summary["warnings"].push_back(w);
   }
   InterruptGuard::throw_if_interrupted("grid: " + o.out + " is incomplete (no summary.json)");
   check_or_exit(write_file_atomically(o.out + "/summary.json", json_text(summary, 2) + "\n"));
-  std::printf("grid        %d x %d cells of %.3f m, origin (%.3f, %.3f), CRS %s\n", g.width, g.height,
-              g.resolution_m, g.origin_m.x(), g.origin_m.y(), g.crs.known() ? g.crs.label().c_str() : "none (local frame)");
+  std::printf("grid        %d x %d cells of %.3f m, origin (%.3f, %.3f), CRS %s\n", g.width, g.height, g.resolution_m,
+              g.origin_m.x(), g.origin_m.y(), g.crs.known() ? g.crs.label().c_str() : "none (local frame)");
   std::printf("input       %s, %zu samples\n", map.input_kind.c_str(), map.input_samples);
   if (!notes.classes.counts.empty()) {
     std::printf("dropped     %zu noise, %zu withheld, %zu of other classes\n", notes.classes.dropped_noise,
@@ -540,8 +539,9 @@ void register_grid(CLI::App& app, Runner& run) {
   sub->add_option("--classes", o->classes,
                   "LAS: keep only these classes, e.g. 2 (ground) or 2,3,4,5 (default: all but noise, 7 and 18)");
   sub->add_flag("--keep-withheld", o->keep_withheld, "LAS: keep the points flagged withheld (dropped by default)");
-  sub->add_option("--up", o->up, "Meshes: the file's up axis; auto: the format's metadata, else z, with a warning "
-                                 "when the mesh is taller than wide (a Y-up OBJ from Blender needs --up y)")
+  sub->add_option("--up", o->up,
+                  "Meshes: the file's up axis; auto: the format's metadata, else z, with a warning "
+                  "when the mesh is taller than wide (a Y-up OBJ from Blender needs --up y)")
       ->check(CLI::IsMember({"auto", "x", "y", "z"}));
   sub->add_flag("--skip-invalid", o->skip_invalid, "Drop NaN/inf points instead of failing");
   sub->add_flag("--no-png", o->no_png, "Do not draw the PNG figures");

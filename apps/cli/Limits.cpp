@@ -26,7 +26,8 @@ void add_limit_options(CLI::App& sub, InputLimits& limits, unsigned which) {
         ->check(finite_number(NumberRange::kPositive));
   }
   if ((which & kLimitFileSize) != 0) {
-    sub.add_option("--max-file-mb", limits.max_file_mb, "Refuse text inputs (XYZ, maps, scenarios) larger than this [MiB]")
+    sub.add_option("--max-file-mb", limits.max_file_mb,
+                   "Refuse text inputs (XYZ, maps, scenarios) larger than this [MiB]")
         ->capture_default_str()
         ->check(finite_number(NumberRange::kPositive));
   }
@@ -65,12 +66,16 @@ void add_limit_options(CLI::App& sub, InputLimits& limits, unsigned which) {
 }
 
 std::string option_for_limit(const std::string& limit) {
-  static const std::map<std::string, std::string> options{
-      {"max_pixels", "--max-image-pixels"},         {"max_file_bytes", "--max-file-mb"},
-      {"import_timeout_s", "--import-timeout"},     {"max_yaml_bytes", "--max-yaml-mb"},
-      {"max_moving_obstacles", "--max-obstacles"},  {"max_obstacle_states", "--max-obstacle-states"},
-      {"max_points", "--max-points"},               {"max_cells", "--max-cells"},
-      {"max_path_cells", "--max-path-cells"},       {"max_frames", "--max-frames"}};
+  static const std::map<std::string, std::string> options{{"max_pixels", "--max-image-pixels"},
+                                                          {"max_file_bytes", "--max-file-mb"},
+                                                          {"import_timeout_s", "--import-timeout"},
+                                                          {"max_yaml_bytes", "--max-yaml-mb"},
+                                                          {"max_moving_obstacles", "--max-obstacles"},
+                                                          {"max_obstacle_states", "--max-obstacle-states"},
+                                                          {"max_points", "--max-points"},
+                                                          {"max_cells", "--max-cells"},
+                                                          {"max_path_cells", "--max-path-cells"},
+                                                          {"max_frames", "--max-frames"}};
   const auto it = options.find(limit);
   return it == options.end() ? std::string() : it->second;
 }

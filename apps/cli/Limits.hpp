@@ -21,16 +21,16 @@ namespace ridgeline::cli {
  * the limit, the value and the option that raises it.
  */
 struct InputLimits {
-  std::size_t max_points{kDefaultMaxPoints};           //!< --max-points [points]
-  std::size_t max_cells{kDefaultMaxCells};             //!< --max-cells [cells]
+  std::size_t max_points{kDefaultMaxPoints};             //!< --max-points [points]
+  std::size_t max_cells{kDefaultMaxCells};               //!< --max-cells [cells]
   std::size_t max_image_pixels{kDefaultMaxImagePixels};  //!< --max-image-pixels [pixels]
   std::size_t max_file_mb{kDefaultMaxFileBytes >> 20};   //!< --max-file-mb [MiB]
-  std::size_t max_path_cells{std::size_t{1} << 24};     //!< --max-path-cells [cells]
-  std::size_t max_frames{1000000};                      //!< --max-frames [frames]
-  double import_timeout_s{300.0};                       //!< --import-timeout [s]
-  std::size_t max_yaml_mb{kDefaultMaxYamlBytes >> 20};  //!< --max-yaml-mb [MiB]
-  std::size_t max_obstacles{1000};                      //!< --max-obstacles [moving obstacles]
-  std::size_t max_obstacle_states{25000000};            //!< --max-obstacle-states [states]
+  std::size_t max_path_cells{std::size_t{1} << 24};      //!< --max-path-cells [cells]
+  std::size_t max_frames{1000000};                       //!< --max-frames [frames]
+  double import_timeout_s{300.0};                        //!< --import-timeout [s]
+  std::size_t max_yaml_mb{kDefaultMaxYamlBytes >> 20};   //!< --max-yaml-mb [MiB]
+  std::size_t max_obstacles{1000};                       //!< --max-obstacles [moving obstacles]
+  std::size_t max_obstacle_states{25000000};             //!< --max-obstacle-states [states]
 
   std::size_t max_file_bytes() const { return max_file_mb << 20; }
   std::size_t max_yaml_bytes() const { return max_yaml_mb << 20; }

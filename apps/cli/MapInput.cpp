@@ -42,8 +42,8 @@ MapInput load_map_input(const std::string& path, const InputLimits& limits) {
   if (ext == "yaml" || ext == "yml" || ext == "map") {
     MapInput input;
     check_file_size_or_exit(path, limits);
-    input.cost = value_or_exit(terrain::load_planning_map(path, limits.max_cells, limits.max_file_bytes(),
-                                                                    limits.max_yaml_bytes()));
+    input.cost = value_or_exit(
+        terrain::load_planning_map(path, limits.max_cells, limits.max_file_bytes(), limits.max_yaml_bytes()));
     input.layers = terrain::LayeredGrid(input.cost.geometry);
     return input;
   }

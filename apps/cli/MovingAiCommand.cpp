@@ -34,7 +34,8 @@ int run_movingai(const MovingAiOptions& o) {
   const std::string json_path = data_output_path(o.json);
   check_file_size_or_exit(o.map, o.limits);
   check_file_size_or_exit(o.scenario, o.limits);
-  const terrain::CostGrid grid = value_or_exit(terrain::load_movingai_map(o.map, o.limits.max_cells, o.limits.max_file_bytes()));
+  const terrain::CostGrid grid =
+      value_or_exit(terrain::load_movingai_map(o.map, o.limits.max_cells, o.limits.max_file_bytes()));
   const auto problems = value_or_exit(terrain::load_movingai_scenario(o.scenario, o.limits.max_file_bytes()));
   const int height = grid.geometry.height;
   planning::GridPlanner planner(grid, o.search);
@@ -48,16 +49,15 @@ int run_movingai(const MovingAiOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   for (std::size_t i = 0; i < problems.size(); ++i) {
     if (InterruptGuard::interrupted()) {
-      std::fprintf(stderr, "movingai: interrupted after %zu of %zu problems; no summary written\n", i,
-                   problems.size());
+      std::fprintf(stderr, "movingai: interrupted after %zu of %zu problems; no summary written\n", i, problems.size());
       return kExitInterrupted;
     }
     const auto& p = problems[i];
     if (p.map_width != grid.geometry.width || p.map_height != height) {
       throw CliError(kExitBadInput, o.scenario + ": problem " + std::to_string(i + 1) + " is for a " +
                                         std::to_string(p.map_width) + "x" + std::to_string(p.map_height) +
-                                        " map, but " + o.map + " is " + std::to_string(grid.geometry.width) +
-                                        "x" + std::to_string(height));
+                                        " map, but " + o.map + " is " + std::to_string(grid.geometry.width) + "x" +
+                                        std::to_string(height));
     }
     const auto r = planner.plan(terrain::movingai_to_cell(p.start.x(), p.start.y(), height),
                                 terrain::movingai_to_cell(p.goal.x(), p.goal.y(), height));

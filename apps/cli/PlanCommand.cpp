@@ -19,8 +19,8 @@
 #include "ridgeline/render/GridFigure.hpp"
 #include "ridgeline/terrain/AtomicFile.hpp"
 #include "ridgeline/terrain/DistanceTransform.hpp"
-#include "ridgeline/terrain/RouteIo.hpp"
 #include "ridgeline/terrain/Format.hpp"
+#include "ridgeline/terrain/RouteIo.hpp"
 
 namespace ridgeline::cli {
 namespace {
@@ -85,9 +85,10 @@ terrain::Index to_cell(const std::string& text, const std::string& what, bool ce
   } else {
     const Eigen::Vector2d far = geometry.origin_m + geometry.extent_m();
     if ((v.array() < geometry.origin_m.array() - 1e9).any() || (v.array() > far.array() + 1e9).any()) {
-      throw CliError(kExitUsage, what + ": " + text + " lies far outside the map (" + compact_number(geometry.origin_m.x()) +
-                                     " to " + compact_number(far.x()) + " m by " + compact_number(geometry.origin_m.y()) +
-                                     " to " + compact_number(far.y()) + " m)");
+      throw CliError(kExitUsage, what + ": " + text + " lies far outside the map (" +
+                                     compact_number(geometry.origin_m.x()) + " to " + compact_number(far.x()) +
+                                     " m by " + compact_number(geometry.origin_m.y()) + " to " +
+                                     compact_number(far.y()) + " m)");
     }
     return geometry.cell_at(v);
   }
@@ -161,8 +162,10 @@ int run_plan(const PlanOptions& o) {
   const bool aware = direction_aware(o);
   const bool has_elevation = input.layers.has("elevation");
   if ((o.max_climb_deg || o.max_descent_deg || o.max_roll_deg) && !has_elevation) {
-    throw CliError(kExitUsage, "--max-climb-deg, --max-descent-deg and --max-roll-deg need a map with an elevation "
-                               "layer (a terrain file or a `ridgeline grid` directory); " + o.map + " has none");
+    throw CliError(kExitUsage,
+                   "--max-climb-deg, --max-descent-deg and --max-roll-deg need a map with an elevation "
+                   "layer (a terrain file or a `ridgeline grid` directory); " +
+                       o.map + " has none");
   }
   const std::optional<planning::VehicleParams> vehicle =
       aware ? std::optional<planning::VehicleParams>(plan_vehicle(o)) : std::nullopt;
@@ -196,7 +199,8 @@ int run_plan(const PlanOptions& o) {
   if (!result.message.empty()) {
     std::printf("message     %s\n", result.message.c_str());
   }
-  std::printf("algorithm   %s (%s)\n", algorithm_name(params.algorithm).c_str(), heuristic_name(params.heuristic).c_str());
+  std::printf("algorithm   %s (%s)\n", algorithm_name(params.algorithm).c_str(),
+              heuristic_name(params.heuristic).c_str());
   std::printf("expanded    %zu\n", s.expanded);
   if (result.found()) {
     std::printf("length      %.3f m\ncost        %.3f\ninflections %zu\n", s.length_m, s.cost, s.inflection_points);
@@ -218,7 +222,8 @@ int run_plan(const PlanOptions& o) {
 
   InterruptGuard::throw_if_interrupted("plan");
   if (!o.json.empty() || !o.route.empty()) {
-    const pipeline::PlanDocument doc = plan_document(result, params, grid.geometry, input.layers, pruned.get(), terrain.get(), vehicle);
+    const pipeline::PlanDocument doc =
+        plan_document(result, params, grid.geometry, input.layers, pruned.get(), terrain.get(), vehicle);
     if (!o.json.empty()) {
       check_or_exit(write_file_atomically(json_path, pipeline::plan_json_text(doc)));
     }
@@ -265,8 +270,7 @@ void register_plan(CLI::App& app, Runner& run) {
                   "OcTree, raster: see `ridgeline grid`) or a directory written by `ridgeline grid`")
       ->required()
       ->check(CLI::ExistingPath);
-  sub->add_option("--start", o->start, "Start X,Y in metres in the map frame (cell indices with --cells)")
-      ->required();
+  sub->add_option("--start", o->start, "Start X,Y in metres in the map frame (cell indices with --cells)")->required();
   sub->add_option("--goal", o->goal, "Goal X,Y in metres in the map frame (cell indices with --cells)")->required();
   sub->add_flag("--cells", o->cells, "Read --start and --goal as cell indices (column, row from the bottom)");
   sub->add_flag("--prune", o->prune, "Prune the path to its visible inflection points (the paper's Sec. 3.1(2))");
@@ -299,8 +303,7 @@ void register_plan(CLI::App& app, Runner& run) {
                                                          {"energy", planning::Objective::kEnergy}},
               "distance");
   add_limit_options(*sub, o->limits,
-                    kLimitPoints | kLimitCells | kLimitFileSize | kLimitPathCells | kLimitImportTime |
-                        kLimitYamlSize);
+                    kLimitPoints | kLimitCells | kLimitFileSize | kLimitPathCells | kLimitImportTime | kLimitYamlSize);
   sub->callback([o, &run] { run = [o] { return run_plan(*o); }; });
 }
 

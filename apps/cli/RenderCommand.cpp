@@ -22,7 +22,6 @@
 namespace ridgeline::cli {
 namespace {
 
-
 struct RenderOptions {
   InputLimits limits;
   std::string run_dir;
@@ -162,13 +161,12 @@ int run_render(const RenderOptions& o) {
   frames_params.dir = o.out_dir;
   frames_params.every = every;
   frames_params.writers = o.writers;
-  const std::size_t done =
-      value_or_exit(render::render_replay_frames(*renderer, run, camera, frames_params,
-                                                 [&](std::size_t frames, std::size_t all) {
-                                                   progress(frames, all, elapsed_s(), tty);
-                                                   return !InterruptGuard::interrupted();
-                                                 }))
-          .frames;
+  const std::size_t done = value_or_exit(render::render_replay_frames(*renderer, run, camera, frames_params,
+                                                                      [&](std::size_t frames, std::size_t all) {
+                                                                        progress(frames, all, elapsed_s(), tty);
+                                                                        return !InterruptGuard::interrupted();
+                                                                      }))
+                               .frames;
   const double seconds = elapsed_s();
   if (tty) {
     std::fprintf(stderr, "\n");
@@ -221,7 +219,9 @@ void register_render(CLI::App& app, Runner& run) {
   sub->add_option("run_dir", o->run_dir, "Run directory (run.json, trajectory.csv, plan.json, grid/cost.asc, ...)")
       ->required()
       ->check(CLI::ExistingDirectory);
-  sub->add_option("--out", o->out_dir, "Directory for frame_000000.png ..., summary.png and the video")->check(non_empty_path())->required();
+  sub->add_option("--out", o->out_dir, "Directory for frame_000000.png ..., summary.png and the video")
+      ->check(non_empty_path())
+      ->required();
   sub->add_option("--camera", o->camera, "top (orthographic, north up), orbit, chase, or fixed")
       ->check(CLI::IsMember(camera_names()));
   sub->add_option("--width", o->width, "Image width [px]")->check(CLI::Range(16, 8192));
@@ -232,15 +232,19 @@ void register_render(CLI::App& app, Runner& run) {
       ->check(CLI::IsMember({"elevation", "slope", "cost", "class"}));
   sub->add_option("--colormap", o->colormap, "viridis or cividis")->check(CLI::IsMember({"viridis", "cividis"}));
   sub->add_option("--msaa", o->msaa, "Anti-aliasing samples: 1 (off), 2 or 4")->check(CLI::IsMember({1, 2, 4}));
-  sub->add_flag("--fxaa", o->fxaa, "Anti-alias by smoothing edges (FXAA-like) instead of --msaa: as smooth, ~2x faster");
-  sub->add_option("--z-scale", o->z_scale, "Vertical exaggeration of the terrain")->check(finite_number(NumberRange::kPositive));
-  sub->add_option("--trail", o->trail_s, "Length of the moving obstacles' trails [s]")->check(finite_number(NumberRange::kNonNegative));
+  sub->add_flag("--fxaa", o->fxaa,
+                "Anti-alias by smoothing edges (FXAA-like) instead of --msaa: as smooth, ~2x faster");
+  sub->add_option("--z-scale", o->z_scale, "Vertical exaggeration of the terrain")
+      ->check(finite_number(NumberRange::kPositive));
+  sub->add_option("--trail", o->trail_s, "Length of the moving obstacles' trails [s]")
+      ->check(finite_number(NumberRange::kNonNegative));
   sub->add_option("--orbit-turns", o->orbit_turns, "Turns of the orbit camera over the replay")->check(finite_number());
   sub->add_option("--model", o->model, "Vehicle model (OBJ, glTF, ...; default data/models/rover.obj)");
   sub->add_option("--eye", o->eye, "Fixed camera position X,Y,Z [m, map frame]");
   sub->add_option("--target", o->target, "Fixed camera target X,Y,Z [m, map frame]");
   sub->add_option("--fov", o->fov_deg, "Vertical field of view of the perspective cameras [deg]")
-      ->check(finite_number())->check(CLI::Range(5.0, 150.0));
+      ->check(finite_number())
+      ->check(CLI::Range(5.0, 150.0));
   sub->add_flag("--no-overlay", o->no_overlay, "No text overlay or legend");
   sub->add_flag("--full-mesh", o->full_mesh, "Draw the full-resolution terrain mesh (no level of detail)");
   sub->add_flag("--no-summary", o->no_summary, "Do not write summary.png");

@@ -119,7 +119,9 @@ void register_run(CLI::App& app, Runner& run) {
   auto o = std::make_shared<RunCliOptions>();
   CLI::App* sub = app.add_subcommand(
       "run", "Run a scene end to end: terrain -> grid -> plan -> simulation -> run directory and rendered replay");
-  sub->add_option("scene", o->scene, "Scene YAML (see docs/running.md, \"Scene files\")")->required()->check(CLI::ExistingFile);
+  sub->add_option("scene", o->scene, "Scene YAML (see docs/running.md, \"Scene files\")")
+      ->required()
+      ->check(CLI::ExistingFile);
   sub->add_option("--out", o->out, "Run directory to write (created if needed)")->check(non_empty_path())->required();
   add_common(sub, *o);
   add_render_options(sub, *o);
@@ -138,9 +140,9 @@ void register_demo(CLI::App& app, Runner& run) {
   add_render_options(sub, *o);
   sub->callback([o, &run] {
     run = [o] {
-      return run_scene(value_or_exit(pipeline::parse_scene(demo_scene_yaml(), "demo.yaml (built in)", ".",
-                                                           scene_limits(o->limits))), *o,
-                       true);
+      return run_scene(
+          value_or_exit(pipeline::parse_scene(demo_scene_yaml(), "demo.yaml (built in)", ".", scene_limits(o->limits))),
+          *o, true);
     };
   });
 }
@@ -149,7 +151,9 @@ void register_simulate(CLI::App& app, Runner& run) {
   auto o = std::make_shared<RunCliOptions>();
   CLI::App* sub = app.add_subcommand(
       "simulate", "Run the A*-APF fusion (or APF alone) on a scene in closed loop and write the run directory");
-  sub->add_option("scene", o->scene, "Scene YAML (see docs/running.md, \"Scene files\")")->required()->check(CLI::ExistingFile);
+  sub->add_option("scene", o->scene, "Scene YAML (see docs/running.md, \"Scene files\")")
+      ->required()
+      ->check(CLI::ExistingFile);
   sub->add_option("--out", o->out, "Run directory to write (created if needed)")->check(non_empty_path())->required();
   add_common(sub, *o);
   sub->callback([o, &run] {

@@ -1,5 +1,5 @@
-#include "cli/Checks.hpp"
 #include "cli/SearchOptions.hpp"
+#include "cli/Checks.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -31,16 +31,17 @@ std::string heuristic_name(Heuristic h) { return h == Heuristic::kOctile ? "octi
 
 void add_search_options(CLI::App& sub, planning::SearchParams& p) {
   word_choice(sub.add_option("--algorithm", p.algorithm,
-                              "Evaluation function: astar (traditional, optimal), improved-heuristic, exp-weighted, "
-                              "improved-exp-weighted (Chen et al. 2025)"),
+                             "Evaluation function: astar (traditional, optimal), improved-heuristic, exp-weighted, "
+                             "improved-exp-weighted (Chen et al. 2025)"),
               algorithm_names(), "astar");
   word_choice(sub.add_option("--heuristic", p.heuristic, "Distance-to-goal term: euclidean (as the paper) or octile"),
               std::map<std::string, Heuristic>{{"euclidean", Heuristic::kEuclidean}, {"octile", Heuristic::kOctile}},
               "euclidean");
-  word_choice(sub.add_option("--exp-weight", p.exp_weight,
-                             "Weight of the exponential variants: normalized exp(h/h_start) or literal exp(h)"),
-              std::map<std::string, ExpWeight>{{"normalized", ExpWeight::kNormalized}, {"literal", ExpWeight::kLiteral}},
-              "normalized");
+  word_choice(
+      sub.add_option("--exp-weight", p.exp_weight,
+                     "Weight of the exponential variants: normalized exp(h/h_start) or literal exp(h)"),
+      std::map<std::string, ExpWeight>{{"normalized", ExpWeight::kNormalized}, {"literal", ExpWeight::kLiteral}},
+      "normalized");
   sub.add_option_function<int>(
          "--connectivity", [&p](int n) { p.connectivity = *planning::connectivity_from_count(n); },
          "Neighbours per cell: 4, 8 or 16 (16 adds knight moves (2, 1): switchbacks and contours without staircases)")
@@ -50,10 +51,11 @@ void add_search_options(CLI::App& sub, planning::SearchParams& p) {
   sub.add_option("--cost-weight", p.cost_weight, "Weight w of the cell cost: a step costs length * (1 + w * cost)")
       ->check(finite_number(NumberRange::kNonNegative))
       ->capture_default_str();
-  word_choice(sub.add_option("--unknown", p.unknown_policy, "Unknown cells are: lethal, free or cost (see --unknown-cost)"),
-              std::map<std::string, UnknownPolicy>{
-                  {"lethal", UnknownPolicy::kLethal}, {"free", UnknownPolicy::kFree}, {"cost", UnknownPolicy::kCost}},
-              "lethal");
+  word_choice(
+      sub.add_option("--unknown", p.unknown_policy, "Unknown cells are: lethal, free or cost (see --unknown-cost)"),
+      std::map<std::string, UnknownPolicy>{
+          {"lethal", UnknownPolicy::kLethal}, {"free", UnknownPolicy::kFree}, {"cost", UnknownPolicy::kCost}},
+      "lethal");
   sub.add_option("--unknown-cost", p.unknown_cost, "Cost of unknown cells with --unknown cost")
       ->check(finite_number(NumberRange::kNonNegative))
       ->capture_default_str();

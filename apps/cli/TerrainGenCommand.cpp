@@ -30,8 +30,8 @@ struct TerrainGenOptions {
 void check_size_or_exit(const TerrainGenOptions& o, const std::string& ext) {
   const double area = o.params.size_m * o.params.size_m;
   const bool cloud = ext != "obj" && ext != "asc" && ext != "tif" && ext != "tiff";
-  const double points = cloud ? area * o.params.points_per_m2
-                              : (ext == "obj" ? area / (o.mesh_spacing_m * o.mesh_spacing_m) : 0.0);
+  const double points =
+      cloud ? area * o.params.points_per_m2 : (ext == "obj" ? area / (o.mesh_spacing_m * o.mesh_spacing_m) : 0.0);
   if (points > static_cast<double>(o.limits.max_points)) {
     throw CliError(kExitBadInput, o.out + ": about " + std::to_string(static_cast<unsigned long long>(points)) +
                                       " points exceed the limit of " + std::to_string(o.limits.max_points) +
@@ -96,10 +96,15 @@ void register_terrain_gen(CLI::App& app, Runner& run) {
   auto o = std::make_shared<TerrainGenOptions>();
   CLI::App* sub = app.add_subcommand("terrain-gen", "Generate seeded synthetic mountain terrain (format from --out)");
   sub->add_option("--seed", o->params.seed, "Random seed");
-  sub->add_option("--size", o->params.size_m, "Edge of the square area [m]")->check(finite_number())->check(CLI::Range(1.0, 1e5));
-  sub->add_option("--out", o->out, "Output: .xyz .las .pcd .ply (cloud), .bt (OcTree), .obj (mesh), .asc .tif (raster)")->check(non_empty_path())
+  sub->add_option("--size", o->params.size_m, "Edge of the square area [m]")
+      ->check(finite_number())
+      ->check(CLI::Range(1.0, 1e5));
+  sub->add_option("--out", o->out, "Output: .xyz .las .pcd .ply (cloud), .bt (OcTree), .obj (mesh), .asc .tif (raster)")
+      ->check(non_empty_path())
       ->required();
-  sub->add_option("--density", o->params.points_per_m2, "Cloud points per m^2")->check(finite_number())->check(CLI::Range(0.01, 1000.0));
+  sub->add_option("--density", o->params.points_per_m2, "Cloud points per m^2")
+      ->check(finite_number())
+      ->check(CLI::Range(0.01, 1000.0));
   sub->add_option("--relief", o->params.relief_m, "Relief scale [m]")->check(finite_number(NumberRange::kNonNegative));
   sub->add_option("--wavelength", o->params.feature_wavelength_m, "Wavelength of the largest ridges [m]")
       ->check(finite_number(NumberRange::kPositive));
@@ -110,13 +115,16 @@ void register_terrain_gen(CLI::App& app, Runner& run) {
   sub->add_option("--trees", o->params.trees_per_ha, "Trees per hectare (cloud only)")
       ->check(finite_number(NumberRange::kNonNegative))
       ->check(CLI::Range(0.0, terrain::kMaxObjectsPerHa));
-  sub->add_option("--noise", o->params.noise_sigma_m, "Cloud noise sigma [m]")->check(finite_number(NumberRange::kNonNegative));
+  sub->add_option("--noise", o->params.noise_sigma_m, "Cloud noise sigma [m]")
+      ->check(finite_number(NumberRange::kNonNegative));
   sub->add_option("--gaps", o->params.gaps_per_ha, "Occlusion gaps per hectare (cloud only)")
       ->check(finite_number(NumberRange::kNonNegative))
       ->check(CLI::Range(0.0, terrain::kMaxObjectsPerHa));
   sub->add_option("--cell", o->cell_m, "Raster cell size [m]")->check(finite_number(NumberRange::kPositive));
-  sub->add_option("--mesh-spacing", o->mesh_spacing_m, "Mesh vertex spacing [m]")->check(finite_number(NumberRange::kPositive));
-  sub->add_option("--octree-resolution", o->octree_resolution_m, "OcTree voxel size [m]")->check(finite_number(NumberRange::kPositive));
+  sub->add_option("--mesh-spacing", o->mesh_spacing_m, "Mesh vertex spacing [m]")
+      ->check(finite_number(NumberRange::kPositive));
+  sub->add_option("--octree-resolution", o->octree_resolution_m, "OcTree voxel size [m]")
+      ->check(finite_number(NumberRange::kPositive));
   add_limit_options(*sub, o->limits, kLimitPoints | kLimitCells);
   sub->callback([o, &run] { run = [o] { return run_terrain_gen(*o); }; });
 }

@@ -17,6 +17,7 @@ namespace ridgeline::cli {
  * step_radius_m, gully_max_width_m, gully_min_depth_m, hole_fill_radius_m, unknown_policy
  * (unknown|lethal|cost), unknown_cost. Throws CliError naming the file and key.
  */
-terrain::TraversabilityParams load_vehicle_config(const std::string& path, std::size_t max_yaml_bytes = kDefaultMaxYamlBytes);
+terrain::TraversabilityParams load_vehicle_config(const std::string& path,
+                                                  std::size_t max_yaml_bytes = kDefaultMaxYamlBytes);
 
 }  // namespace ridgeline::cli

@@ -10,8 +10,8 @@ namespace ridgeline::planning {
 
 CostModel::CostModel(const CostGrid& grid, const SearchParams& params) : geometry_(grid.geometry) {
   if (grid.cost.size() != geometry_.cell_count()) {
-    throw std::invalid_argument("CostModel: cost grid has " + std::to_string(grid.cost.size()) +
-                                " values for " + std::to_string(geometry_.cell_count()) + " cells");
+    throw std::invalid_argument("CostModel: cost grid has " + std::to_string(grid.cost.size()) + " values for " +
+                                std::to_string(geometry_.cell_count()) + " cells");
   }
   if (Status s = validate(params); !s) {
     throw std::invalid_argument("CostModel: " + s.error().message);
@@ -94,8 +94,6 @@ double CostModel::traverse(const Index& a, const Index& b) const {
 
 double CostModel::segment_cost(const Index& a, const Index& b) const { return traverse<true>(a, b); }
 
-bool CostModel::line_of_sight(const Index& a, const Index& b) const {
-  return std::isfinite(traverse<false>(a, b));
-}
+bool CostModel::line_of_sight(const Index& a, const Index& b) const { return std::isfinite(traverse<false>(a, b)); }
 
 }  // namespace ridgeline::planning

@@ -57,9 +57,9 @@ template <class Inner>
 struct ScaledEvaluation {
   Inner inner;
   double k;
-  double credit;      // r m g [J/m], 0 unless the objective is energy
-  const double* z;    // padded elevation, null without credit
-  int width;          // padded width
+  double credit;    // r m g [J/m], 0 unless the objective is energy
+  const double* z;  // padded elevation, null without credit
+  int width;        // padded width
   double z_goal;
   double term(int x, int y) const {
     double t = k * inner.term(x, y);
@@ -358,8 +358,7 @@ void GridPlanner::dispatch_algorithm(const Index& start, const Index& goal, int 
       const bool improved = params_.algorithm == Algorithm::kImprovedExpWeighted;
       // h_start = d_e(start) (d_l is 0 on the line's own end point).
       const double h_start = Distance::cells(sx - gx, sy - gy) * res;
-      const double inv_scale =
-          params_.exp_weight == ExpWeight::kLiteral ? 1.0 : (h_start > 0.0 ? 1.0 / h_start : 1.0);
+      const double inv_scale = params_.exp_weight == ExpWeight::kLiteral ? 1.0 : (h_start > 0.0 ? 1.0 / h_start : 1.0);
       if (improved) {
         run(ExponentialEvaluation<Distance, true>{gx, gy, res, line, inv_scale}, ps, pg, result);
       } else {
@@ -377,7 +376,8 @@ void GridPlanner::run(const Evaluation& eval, int start, int goal, PlanResult& r
     return;
   }
   const double credit = terrain_->climb_credit_per_m();
-  const ScaledEvaluation<Evaluation> scaled{eval,  terrain_->least_cost_per_m(), credit, elevation_.data(),
+  const ScaledEvaluation<Evaluation> scaled{eval,   terrain_->least_cost_per_m(),
+                                            credit, elevation_.data(),
                                             width_, elevation_[static_cast<std::size_t>(goal)]};
   if (dirs_ == 16) {
     search<Mode::kTable16>(scaled, start, goal, result);
@@ -398,8 +398,9 @@ void GridPlanner::search(const Evaluation& eval, int start, int goal, PlanResult
   }
   const double* const edges = edges_.data();
   // Half the step length, so that a step costs half_len * (m_a + m_b).
-  [[maybe_unused]] const double half_len[8] = {0.5 * res, 0.5 * res, 0.5 * res, 0.5 * res,
-                              0.5 * res * kSqrt2, 0.5 * res * kSqrt2, 0.5 * res * kSqrt2, 0.5 * res * kSqrt2};
+  [[maybe_unused]] const double half_len[8] = {0.5 * res,          0.5 * res,          0.5 * res,
+                                               0.5 * res,          0.5 * res * kSqrt2, 0.5 * res * kSqrt2,
+                                               0.5 * res * kSqrt2, 0.5 * res * kSqrt2};
   // state >> 5 == search_id_: generated in this search; state >> 4 == 2 * search_id_ + 1: closed.
   const std::uint32_t id = search_id_;
   const std::uint32_t open_base = id << (kDirBits + 1);
@@ -499,7 +500,8 @@ void GridPlanner::search(const Evaluation& eval, int start, int goal, PlanResult
       cq.g = ng;
       cq.state = open_base | static_cast<std::uint32_t>(d);
       const double t = eval.term(px + kDx[d], py + kDy[d]);
-      const detail::OpenEntry entry = detail::OpenEntry::make(ng + t, static_cast<float>(t), static_cast<std::uint32_t>(q));
+      const detail::OpenEntry entry =
+          detail::OpenEntry::make(ng + t, static_cast<float>(t), static_cast<std::uint32_t>(q));
       if (seen) {
         heap.decrease(entry);  // still open: closed nodes were skipped above
       } else {
@@ -512,8 +514,8 @@ void GridPlanner::search(const Evaluation& eval, int start, int goal, PlanResult
   result.stats.generated = generated;
   if (reached < 0) {
     result.status = PlanStatus::kNoPath;
-    result.message = "no path: the goal is not reachable from the start (" + std::to_string(expanded) +
-                     " cells searched)";
+    result.message =
+        "no path: the goal is not reachable from the start (" + std::to_string(expanded) + " cells searched)";
     return;
   }
   result.status = PlanStatus::kFound;

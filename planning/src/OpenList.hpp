@@ -150,8 +150,8 @@ class OpenList {
   // Pointers, not sizes: a store of an entry (64-bit integers) may alias a size_t member, which
   // would make the compiler reload every member after each store.
   OpenEntry* heap_{nullptr};
-  OpenEntry* end_{nullptr};    // one past the last entry
-  OpenEntry* limit_{nullptr};  // push() grows the storage when end_ reaches this
+  OpenEntry* end_{nullptr};         // one past the last entry
+  OpenEntry* limit_{nullptr};       // push() grows the storage when end_ reaches this
   std::vector<std::uint32_t> pos_;  // position in the heap of each node that is in it
 };
 

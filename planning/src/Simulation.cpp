@@ -69,7 +69,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // A search radius in cells, clipped to the grid (equivalent: no cell lies farther away), so that
 // plan_clearance_extra_m: 1e9 neither overflows the int nor makes the work grow with its square.
 int radius_cells(double radius_m, const terrain::GridGeometry& geo) {
-  return static_cast<int>(std::min(std::ceil(radius_m / geo.resolution_m), static_cast<double>(std::max(geo.width, geo.height))));
+  return static_cast<int>(
+      std::min(std::ceil(radius_m / geo.resolution_m), static_cast<double>(std::max(geo.width, geo.height))));
 }
 
 Error invalid(const std::string& what) { return Error{ErrorCode::kInvalidArgument, what}; }
@@ -228,8 +229,8 @@ struct Simulation::Impl {
     std::unique_ptr<TerrainCost> aware;
     if (params.direction_aware || params.search.objective != Objective::kDistance) {
       aware = std::make_unique<TerrainCost>(
-          grid, scene.layers.has("elevation") ? scene.layers.layer("elevation") : std::vector<float>{},
-          params.vehicle, params.search);
+          grid, scene.layers.has("elevation") ? scene.layers.layer("elevation") : std::vector<float>{}, params.vehicle,
+          params.search);
     }
     GridPlanner planner = aware ? GridPlanner(*aware) : GridPlanner(grid, params.search);
     const CostModel& model = planner.cost_model();
@@ -302,7 +303,8 @@ struct Simulation::Impl {
   }
 
   double speed_limit(const Position& p) const {
-    return terrain.has_slope() ? speed_on_slope_mps(terrain.slope_deg(p), params.vehicle) : params.vehicle.max_speed_mps;
+    return terrain.has_slope() ? speed_on_slope_mps(terrain.slope_deg(p), params.vehicle)
+                               : params.vehicle.max_speed_mps;
   }
 
   // Predicted positions of the relevant moving obstacles at every rollout time: the first one

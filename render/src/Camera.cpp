@@ -117,7 +117,8 @@ Eigen::Matrix4d orbit(const CameraScene& scene, std::size_t step, const CameraPa
   const double radius = 0.5 * Vec3(scene.extent_m.x(), scene.extent_m.y(), scene.z_max_m - scene.z_min_m).norm();
   const double distance = radius / std::sin(0.5 * fov) * 0.72;
   const double n = std::max<double>(static_cast<double>(scene.trajectory.size()) - 1.0, 1.0);
-  const double azimuth = -0.5 * terrain::kPi - 0.25 * terrain::kPi + 2.0 * terrain::kPi * cam.orbit_revolutions * step / n;
+  const double azimuth =
+      -0.5 * terrain::kPi - 0.25 * terrain::kPi + 2.0 * terrain::kPi * cam.orbit_revolutions * step / n;
   const double el = terrain::deg_to_rad(cam.orbit_elevation_deg);
   const Vec3 eye =
       target + distance * Vec3(std::cos(el) * std::cos(azimuth), std::cos(el) * std::sin(azimuth), std::sin(el));
@@ -143,7 +144,8 @@ Eigen::Matrix4d chase(const CameraScene& scene, std::size_t step, const CameraPa
     dir = Eigen::Vector2d(std::cos(s.heading_rad), std::sin(s.heading_rad));
   }
   dir.normalize();
-  const double distance = cam.chase_distance_m > 0.0 ? cam.chase_distance_m : std::max(4.5 * scene.vehicle_length_m, 5.0);
+  const double distance =
+      cam.chase_distance_m > 0.0 ? cam.chase_distance_m : std::max(4.5 * scene.vehicle_length_m, 5.0);
   const Eigen::Vector2d eye_xy = Eigen::Vector2d(s.x_m, s.y_m) - distance * dir;
   double eye_z = ground(scene, s.x_m, s.y_m) + 0.45 * distance;
   eye_z = std::max(eye_z, ground(scene, eye_xy.x(), eye_xy.y()) + 0.25 * distance);
@@ -162,8 +164,7 @@ Eigen::Matrix4d chase(const CameraScene& scene, std::size_t step, const CameraPa
 
 }  // namespace
 
-Expected<Eigen::Matrix4d> camera_view_projection(const CameraScene& scene, std::size_t step,
-                                                 const CameraParams& cam) {
+Expected<Eigen::Matrix4d> camera_view_projection(const CameraScene& scene, std::size_t step, const CameraParams& cam) {
   switch (cam.mode) {
     case CameraMode::kTop:
       return top(scene);

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 
-
 namespace ridgeline::render {
 
 FrameWriter::FrameWriter(int threads, std::size_t queue_capacity)

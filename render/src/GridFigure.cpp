@@ -21,7 +21,8 @@ terrain::Image draw_grid_figure(const terrain::CostGrid& grid, const GridFigureC
       Rgb color{255, 255, 255};
       if (terrain::CostGrid::is_lethal(c)) {
         color = {0, 0, 0};
-      } else if (content.inflated != nullptr && terrain::CostGrid::is_lethal(content.inflated->at(terrain::Index(x, y)))) {
+      } else if (content.inflated != nullptr &&
+                 terrain::CostGrid::is_lethal(content.inflated->at(terrain::Index(x, y)))) {
         color = {150, 150, 150};
       } else if (terrain::CostGrid::is_unknown(c)) {
         color = {214, 196, 170};

@@ -64,7 +64,8 @@ class BlockReader {
     avail_ -= at_;
     at_ = 0;
     while (avail_ < n) {
-      const std::size_t want = static_cast<std::size_t>(std::min<std::uint64_t>(buf_.size() - avail_, end_ - file_pos_));
+      const std::size_t want =
+          static_cast<std::size_t>(std::min<std::uint64_t>(buf_.size() - avail_, end_ - file_pos_));
       if (want == 0) {
         return false;
       }

@@ -105,9 +105,9 @@ Expected<Raster> read_esri_ascii(const std::string& path, std::size_t max_cells)
     return parse_error(path, line_no, "incomplete header: expected ncols, nrows, xllcorner, yllcorner, cellsize");
   }
   if (static_cast<double>(ncols) * static_cast<double>(nrows) > static_cast<double>(max_cells)) {
-    return Error{ErrorCode::kLimitExceeded, path + ": grid of " + std::to_string(ncols) + "x" +
-                                                std::to_string(nrows) + " cells exceeds the limit of " +
-                                                std::to_string(max_cells) + " cells",
+    return Error{ErrorCode::kLimitExceeded,
+                 path + ": grid of " + std::to_string(ncols) + "x" + std::to_string(nrows) +
+                     " cells exceeds the limit of " + std::to_string(max_cells) + " cells",
                  "max_cells"};
   }
   Raster r;
@@ -135,7 +135,9 @@ Expected<Raster> read_esri_ascii(const std::string& path, std::size_t max_cells)
       char* end = nullptr;
       const double v = std::strtod(p, &end);
       if (end == p) {
-        return parse_error(path, line_no, "expected a number, found '" + std::string(p, std::min<std::size_t>(16, std::strlen(p))) + "'");
+        return parse_error(
+            path, line_no,
+            "expected a number, found '" + std::string(p, std::min<std::size_t>(16, std::strlen(p))) + "'");
       }
       if (count >= total) {
         return parse_error(path, line_no, "more than ncols * nrows = " + std::to_string(total) + " values");
@@ -157,9 +159,9 @@ Expected<Raster> read_esri_ascii(const std::string& path, std::size_t max_cells)
     ++line_no;
   }
   if (count != total) {
-    return parse_error(path, line_no - 1, "truncated data: expected " + std::to_string(total) + " values (" +
-                                              std::to_string(ncols) + "x" + std::to_string(nrows) + "), found " +
-                                              std::to_string(count));
+    return parse_error(path, line_no - 1,
+                       "truncated data: expected " + std::to_string(total) + " values (" + std::to_string(ncols) + "x" +
+                           std::to_string(nrows) + "), found " + std::to_string(count));
   }
   // The CRS, when a .prj file stands beside the grid (as ArcGIS and GDAL write it).
   const std::string prj = prj_path_of(path);
@@ -184,8 +186,8 @@ Status write_esri_ascii(const std::string& path, const Raster& raster, double no
   if (f == nullptr) {
     return Error{ErrorCode::kIo, path + ": cannot open for writing: " + std::strerror(errno)};
   }
-  std::fprintf(f, "ncols %d\nnrows %d\nxllcorner %.10g\nyllcorner %.10g\ncellsize %.10g\nNODATA_value %.10g\n",
-               g.width, g.height, g.origin_m.x(), g.origin_m.y(), g.resolution_m, nodata);
+  std::fprintf(f, "ncols %d\nnrows %d\nxllcorner %.10g\nyllcorner %.10g\ncellsize %.10g\nNODATA_value %.10g\n", g.width,
+               g.height, g.origin_m.x(), g.origin_m.y(), g.resolution_m, nodata);
   for (int y = g.height - 1; y >= 0; --y) {
     for (int x = 0; x < g.width; ++x) {
       const float v = raster.values[static_cast<std::size_t>(y) * g.width + x];

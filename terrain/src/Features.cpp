@@ -271,9 +271,8 @@ Expected<StepLayers> compute_step(const GridGeometry& g, const std::vector<float
   return s;
 }
 
-Expected<std::vector<float>> compute_gully_depth(const GridGeometry& g, const std::vector<float>& z,
-                                                 double max_width_m, double min_depth_m,
-                                                 const ProgressCallback& progress) {
+Expected<std::vector<float>> compute_gully_depth(const GridGeometry& g, const std::vector<float>& z, double max_width_m,
+                                                 double min_depth_m, const ProgressCallback& progress) {
   std::vector<float> out = detail::layer_of(z.size(), NAN);
   const int w = g.width;
   const int h = g.height;
@@ -289,8 +288,8 @@ Expected<std::vector<float>> compute_gully_depth(const GridGeometry& g, const st
         float best = 0.0F;
         for (const Offset& d : dirs) {
           const double step_m = g.resolution_m * std::sqrt(static_cast<double>(d.dx * d.dx + d.dy * d.dy));
-          const int k_max = static_cast<int>(
-              std::min(std::floor(max_width_m / step_m + 1e-9), static_cast<double>(std::max(w, h))));
+          const int k_max =
+              static_cast<int>(std::min(std::floor(max_width_m / step_m + 1e-9), static_cast<double>(std::max(w, h))));
           float side[2] = {-INFINITY, -INFINITY};
           for (int s = 0; s < 2; ++s) {
             const int sign = s == 0 ? 1 : -1;

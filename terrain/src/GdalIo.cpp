@@ -80,8 +80,9 @@ Status check_dataset_size(GDALDatasetH ds, const std::string& path, std::size_t 
     return detail::parse_error(path, "the raster has no band or no cells");
   }
   if (static_cast<double>(w) * h > static_cast<double>(max_cells)) {
-    return Error{ErrorCode::kLimitExceeded, path + ": raster of " + std::to_string(w) + "x" + std::to_string(h) +
-                                                " cells exceeds the limit of " + std::to_string(max_cells) + " cells",
+    return Error{ErrorCode::kLimitExceeded,
+                 path + ": raster of " + std::to_string(w) + "x" + std::to_string(h) + " cells exceeds the limit of " +
+                     std::to_string(max_cells) + " cells",
                  "max_cells"};
   }
   GDALRasterBandH band = GDALGetRasterBand(ds, 1);
@@ -336,8 +337,8 @@ Expected<Raster> load_raster(const std::string& path, const RasterLoadOptions& o
       gt[3] = g.origin_m.y() + g.resolution_m * g.height;
       gt[5] = -g.resolution_m;
     }
-    auto utm = utm_crs_at(source, Eigen::Vector2d(gt[0] + gt[1] * w / 2.0 + gt[2] * h / 2.0,
-                                                  gt[3] + gt[4] * w / 2.0 + gt[5] * h / 2.0));
+    auto utm = utm_crs_at(
+        source, Eigen::Vector2d(gt[0] + gt[1] * w / 2.0 + gt[2] * h / 2.0, gt[3] + gt[4] * w / 2.0 + gt[5] * h / 2.0));
     if (!utm) {
       return Error{utm.error().code, path + ": " + utm.error().message};
     }
@@ -363,11 +364,12 @@ Expected<Raster> load_raster(const std::string& path, const RasterLoadOptions& o
     // The result's size, before GDAL is asked to make it: a tiny --cell must hit the cell limit.
     const double w = ds ? GDALGetRasterXSize(ds.get()) : hand_read.geometry.width;
     const double h = ds ? GDALGetRasterYSize(ds.get()) : hand_read.geometry.height;
-    const double cells = (w * std::abs(native_cell) / options.cell_size_m) * (h * std::abs(native_cell) / options.cell_size_m);
+    const double cells =
+        (w * std::abs(native_cell) / options.cell_size_m) * (h * std::abs(native_cell) / options.cell_size_m);
     if (!(cells <= static_cast<double>(options.max_cells))) {
       return Error{ErrorCode::kLimitExceeded,
-                   path + ": resampled to cells of " + compact_number(options.cell_size_m) + " m, the raster would have " +
-                       compact_number(cells) + " cells, more than the limit of " +
+                   path + ": resampled to cells of " + compact_number(options.cell_size_m) +
+                       " m, the raster would have " + compact_number(cells) + " cells, more than the limit of " +
                        std::to_string(options.max_cells) + " (use larger cells)",
                    "max_cells"};
     }
@@ -388,7 +390,7 @@ Expected<Raster> load_raster(const std::string& path, const RasterLoadOptions& o
     }
     // A warped VRT: its size is known (and checked) before any cell is computed, and reading it
     // warps block by block.
-    std::vector<std::string> args = {"-of", "VRT", "-ot", "Float32", "-r", to_string(options.resample),
+    std::vector<std::string> args = {"-of",        "VRT", "-ot", "Float32", "-r", to_string(options.resample),
                                      "-dstnodata", "nan"};
     if (options.source_crs.known()) {
       args.insert(args.end(), {"-s_srs", options.source_crs.wkt});
@@ -426,8 +428,8 @@ Expected<Raster> load_raster(const std::string& path, const RasterLoadOptions& o
         const auto& g = out->geometry;
         if (reproject) {
           std::snprintf(line, sizeof line, "reprojected %s (%s) to %s (metre), %d x %d cells of %.6g m (%s)",
-                        path.c_str(), source.label().c_str(), target.label().c_str(), g.width, g.height,
-                        g.resolution_m, to_string(options.resample));
+                        path.c_str(), source.label().c_str(), target.label().c_str(), g.width, g.height, g.resolution_m,
+                        to_string(options.resample));
         } else {
           std::snprintf(line, sizeof line, "resampled %s to %d x %d cells of %.6g m (%s)", path.c_str(), g.width,
                         g.height, g.resolution_m, to_string(options.resample));

@@ -112,9 +112,7 @@ Expected<OGRSpatialReference> srs_of(const Crs& crs) {
 
 namespace {
 
-std::string shorten(const std::string& text) {
-  return text.size() > 80 ? text.substr(0, 77) + "..." : text;
-}
+std::string shorten(const std::string& text) { return text.size() > 80 ? text.substr(0, 77) + "..." : text; }
 
 }  // namespace
 
@@ -122,9 +120,9 @@ Expected<Crs> crs_from_user_input(const std::string& text) {
   detail::QuietGdal quiet;
   OGRSpatialReference srs;
   if (text.empty() || srs.SetFromUserInput(text.c_str()) != OGRERR_NONE) {
-    return Error{ErrorCode::kInvalidArgument,
-                 "'" + shorten(text) + "' is not a CRS GDAL knows (e.g. EPSG:32632, a WKT or a .prj file)" +
-                     detail::QuietGdal::last()};
+    return Error{ErrorCode::kInvalidArgument, "'" + shorten(text) +
+                                                  "' is not a CRS GDAL knows (e.g. EPSG:32632, a WKT or a .prj file)" +
+                                                  detail::QuietGdal::last()};
   }
   return detail::crs_of(srs);
 }
@@ -243,8 +241,8 @@ Status transform_points(const Crs& from, const Crs& to, std::vector<Eigen::Vecto
   detail::QuietGdal quiet;
   std::unique_ptr<OGRCoordinateTransformation> ct(OGRCreateCoordinateTransformation(&*src, &*dst));
   if (!ct) {
-    return Error{ErrorCode::kUnsupported, "PROJ cannot transform from " + from.label() + " to " + to.label() +
-                                              detail::QuietGdal::last()};
+    return Error{ErrorCode::kUnsupported,
+                 "PROJ cannot transform from " + from.label() + " to " + to.label() + detail::QuietGdal::last()};
   }
   constexpr std::size_t kBatch = 4096;
   std::vector<double> x(kBatch);

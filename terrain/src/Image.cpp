@@ -61,8 +61,9 @@ Expected<Image> read_png(const std::string& path, std::FILE* file, std::size_t m
   const png_uint_32 h = png_get_image_height(png, info);
   if (static_cast<std::size_t>(w) * h > max_pixels) {
     png_destroy_read_struct(&png, &info, nullptr);
-    return Error{ErrorCode::kLimitExceeded, path + ": image of " + std::to_string(w) + "x" + std::to_string(h) +
-                                                " pixels exceeds the limit of " + std::to_string(max_pixels),
+    return Error{ErrorCode::kLimitExceeded,
+                 path + ": image of " + std::to_string(w) + "x" + std::to_string(h) + " pixels exceeds the limit of " +
+                     std::to_string(max_pixels),
                  "max_pixels"};
   }
   png_set_strip_16(png);
@@ -111,8 +112,9 @@ Expected<Image> read_pgm(const std::string& path, std::size_t max_pixels) {
                                  ", maxval " + std::to_string(maxval));
   }
   if (static_cast<double>(w) * static_cast<double>(h) > static_cast<double>(max_pixels)) {
-    return Error{ErrorCode::kLimitExceeded, path + ": image of " + std::to_string(w) + "x" + std::to_string(h) +
-                                                " pixels exceeds the limit of " + std::to_string(max_pixels),
+    return Error{ErrorCode::kLimitExceeded,
+                 path + ": image of " + std::to_string(w) + "x" + std::to_string(h) + " pixels exceeds the limit of " +
+                     std::to_string(max_pixels),
                  "max_pixels"};
   }
   Image image(static_cast<int>(w), static_cast<int>(h), 1);
@@ -138,8 +140,8 @@ Expected<Image> read_pgm(const std::string& path, std::size_t max_pixels) {
     for (std::size_t i = 0; i < n; ++i) {
       long v = 0;
       if (!next_number(v)) {
-        return parse_error(path, "truncated PGM data: expected " + std::to_string(n) + " values, found " +
-                                     std::to_string(i));
+        return parse_error(path,
+                           "truncated PGM data: expected " + std::to_string(n) + " values, found " + std::to_string(i));
       }
       if (v < 0 || v > maxval) {
         return parse_error(path, "pixel " + std::to_string(i) + " out of range 0.." + std::to_string(maxval));

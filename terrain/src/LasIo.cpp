@@ -3,9 +3,9 @@
 #include <array>
 #include <cctype>
 #include <cmath>
-#include <cstdlib>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <map>
 #include <string>
@@ -14,9 +14,9 @@
 #include "BlockReader.hpp"
 #include "IoUtil.hpp"
 #include "ridgeline/terrain/AtomicFile.hpp"
+#include "ridgeline/terrain/Format.hpp"
 #include "ridgeline/terrain/Georeference.hpp"
 #include "ridgeline/terrain/TerrainIo.hpp"
-#include "ridgeline/terrain/Format.hpp"
 
 namespace ridgeline::terrain {
 namespace {
@@ -171,9 +171,9 @@ Crs crs_from_geokeys(const ProjectionRecords& r, std::string& why) {
   }
   auto key = [&](int id) { return value.count(id) != 0 ? value[id] : 0; };
   constexpr int kUserDefined = 32767;
-  const int model = key(1024);   // GTModelTypeGeoKey: 1 projected, 2 geographic, 3 geocentric
-  const int pcs = key(3072);     // ProjectedCSTypeGeoKey
-  const int gcs = key(2048);     // GeographicTypeGeoKey
+  const int model = key(1024);  // GTModelTypeGeoKey: 1 projected, 2 geographic, 3 geocentric
+  const int pcs = key(3072);    // ProjectedCSTypeGeoKey
+  const int gcs = key(2048);    // GeographicTypeGeoKey
   int code = 0;
   if (pcs > 0 && pcs != kUserDefined) {
     code = pcs;
@@ -274,7 +274,8 @@ Crs crs_of_records(const ProjectionRecords& r, bool wkt_flag, const std::string&
     if (const double v = nested_vertical_unit_m(r.wkt); v > 0.0) {
       crs.vertical_unit_m = v;
       if (v != 1.0) {
-        warnings.push_back(path + ": the WKT's vertical CS is nested in its PROJCS (as liblas writes it); z is taken as " +
+        warnings.push_back(path +
+                           ": the WKT's vertical CS is nested in its PROJCS (as liblas writes it); z is taken as " +
                            std::to_string(v) + " m per unit from it");
       }
       return crs;
@@ -286,7 +287,8 @@ Crs crs_of_records(const ProjectionRecords& r, bool wkt_flag, const std::string&
   }
   if (crs.known() && !crs.metric() && !crs.geographic && crs.vertical_unit_m == 1.0 && !vertical_key &&
       crs.wkt.find("VERT") == std::string::npos) {
-    warnings.push_back(path + ": the CRS is in " + crs.linear_unit + " but gives no vertical unit; z is taken as metres");
+    warnings.push_back(path + ": the CRS is in " + crs.linear_unit +
+                       " but gives no vertical unit; z is taken as metres");
   }
   return crs;
 }
@@ -377,9 +379,10 @@ Expected<PointCloud> read_las(const std::string& path, const LoadOptions& option
     return detail::parse_error(path, "no points (the header's point count is 0)");
   }
   if (count > options.max_points) {
-    return Error{ErrorCode::kLimitExceeded, path + ": " + std::to_string(count) + " points exceed the limit of " +
-                                                std::to_string(options.max_points),
-                 "max_points"};
+    return Error{
+        ErrorCode::kLimitExceeded,
+        path + ": " + std::to_string(count) + " points exceed the limit of " + std::to_string(options.max_points),
+        "max_points"};
   }
   const std::uint64_t needed = static_cast<std::uint64_t>(point_offset) + count * record_length;
   if (needed > file_size) {
@@ -482,8 +485,8 @@ Expected<PointCloud> read_las(const std::string& path, const LoadOptions& option
       const bool withheld = format >= 6 ? (r[15] & 0x04) != 0 : (r[15] & 0x80) != 0;
       ++class_count[cls];
       const std::uint8_t what = fate[(withheld ? 256 : 0) + cls];
-      cloud.points[kept] = Eigen::Vector3f(static_cast<float>(rel[0]), static_cast<float>(rel[1]),
-                                           static_cast<float>(rel[2]));
+      cloud.points[kept] =
+          Eigen::Vector3f(static_cast<float>(rel[0]), static_cast<float>(rel[1]), static_cast<float>(rel[2]));
       kept += what == 0 ? 1 : 0;
       ++dropped[what];
     }

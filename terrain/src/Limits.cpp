@@ -35,8 +35,8 @@ Expected<std::string> read_text_file(const std::string& path, std::size_t max_by
   for (;;) {
     const std::size_t n = std::fread(chunk, 1, sizeof chunk, f.get());
     if (n > max_bytes - std::min(max_bytes, text.size())) {
-      return Error{ErrorCode::kLimitExceeded,
-                   path + ": more than the limit of " + std::to_string(max_bytes) + " bytes", limit};
+      return Error{ErrorCode::kLimitExceeded, path + ": more than the limit of " + std::to_string(max_bytes) + " bytes",
+                   limit};
     }
     text.append(chunk, n);
     if (n < sizeof chunk) {

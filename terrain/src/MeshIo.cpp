@@ -70,12 +70,11 @@ Status check_glb(const std::string& path, const FileHead& head) {
     return detail::parse_error(path, "byte " + std::to_string(head.got) + ": truncated GLB header (expected 20 bytes)");
   }
   if (u32(4) != 2) {
-    return Error{ErrorCode::kUnsupported, path + ": byte 4: GLB version " + std::to_string(u32(4)) +
-                                              " (expected 2)"};
+    return Error{ErrorCode::kUnsupported, path + ": byte 4: GLB version " + std::to_string(u32(4)) + " (expected 2)"};
   }
   if (u32(8) != head.size) {
-    return detail::parse_error(path, "byte 8: the GLB header says " + std::to_string(u32(8)) +
-                                         " bytes, the file has " + std::to_string(head.size));
+    return detail::parse_error(path, "byte 8: the GLB header says " + std::to_string(u32(8)) + " bytes, the file has " +
+                                         std::to_string(head.size));
   }
   if (std::memcmp(h + 16, "JSON", 4) != 0) {
     return detail::parse_error(path, "byte 16: expected the JSON chunk first");
@@ -122,7 +121,8 @@ void import_in_child(const std::string& path, const LoadOptions& options, std::v
   // fuzz_ply), so such faces are refused here before any post-processing step sees them.
   const aiScene* imported = importer.ReadFile(path, aiProcess_ValidateDataStructure);
   if (imported == nullptr) {
-    w.put_error(detail::parse_error(path, std::string("assimp could not import the mesh: ") + importer.GetErrorString()));
+    w.put_error(
+        detail::parse_error(path, std::string("assimp could not import the mesh: ") + importer.GetErrorString()));
     return;
   }
   for (unsigned m = 0; m < imported->mNumMeshes; ++m) {
@@ -147,7 +147,8 @@ void import_in_child(const std::string& path, const LoadOptions& options, std::v
   const aiScene* scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
                                                       aiProcess_PreTransformVertices | aiProcess_SortByPType);
   if (scene == nullptr) {
-    w.put_error(detail::parse_error(path, std::string("assimp could not process the mesh: ") + importer.GetErrorString()));
+    w.put_error(
+        detail::parse_error(path, std::string("assimp could not process the mesh: ") + importer.GetErrorString()));
     return;
   }
   std::size_t vertex_total = 0;
@@ -227,8 +228,7 @@ void warn_if_tall(const std::string& path, bool metadata_y_up, TriangleMesh& mes
                 "%s: the mesh is %.6g high but %.6g x %.6g wide with %s up (%s); if its up axis is another, "
                 "say so with --up %c (terrain.up in a scene)",
                 path.c_str(), e.z(), e.x(), e.y(), metadata_y_up ? "y" : "z",
-                metadata_y_up ? "from the format's metadata" : "the format says nothing",
-                "xyz"[smallest]);
+                metadata_y_up ? "from the format's metadata" : "the format says nothing", "xyz"[smallest]);
   mesh.warnings.emplace_back(buf);
 }
 

@@ -156,7 +156,8 @@ Expected<CostGrid> load_map_server(const std::string& yaml_path, std::size_t max
       const double value = static_cast<double>(sum) / color_channels;
       float& cost = grid.at(Index(x, y));
       if (mode == "raw") {
-        cost = value > 100.0 ? CostGrid::kUnknown : (value >= 100.0 ? CostGrid::kLethal : static_cast<float>(value / 100.0));
+        cost = value > 100.0 ? CostGrid::kUnknown
+                             : (value >= 100.0 ? CostGrid::kLethal : static_cast<float>(value / 100.0));
         continue;
       }
       if (mode == "scale" && has_alpha && px[ch - 1] == 0) {
@@ -262,8 +263,8 @@ Expected<CostGrid> load_movingai_map(const std::string& path, std::size_t max_ce
     if (key == "type") {
       seen_type = true;
       if (value != "octile") {
-        return parse_error(path, "line " + std::to_string(line_no) + ": unsupported map type '" + value +
-                                     "' (expected octile)");
+        return parse_error(
+            path, "line " + std::to_string(line_no) + ": unsupported map type '" + value + "' (expected octile)");
       }
     } else if (key == "height" || key == "width") {
       char* end = nullptr;
@@ -298,8 +299,8 @@ Expected<CostGrid> load_movingai_map(const std::string& path, std::size_t max_ce
       if (reader.error()) {
         return *reader.error();
       }
-      return parse_error(path, "truncated map: expected " + std::to_string(height) + " rows, found " +
-                                   std::to_string(row));
+      return parse_error(path,
+                         "truncated map: expected " + std::to_string(height) + " rows, found " + std::to_string(row));
     }
     const std::size_t line_no = reader.line_no();
     if (static_cast<int>(line.size()) != width) {

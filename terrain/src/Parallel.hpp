@@ -37,8 +37,7 @@ bool parallel_rows(int rows, const ProgressCallback& progress, const char* stage
       const int y = next.fetch_add(1, std::memory_order_relaxed);
       if (y >= rows) {
         // The other threads may have taken every row: ask once more, so that a cancel is seen.
-        if (report && progress && reported < done.load() &&
-            !progress(stage, static_cast<double>(done.load()) / rows)) {
+        if (report && progress && reported < done.load() && !progress(stage, static_cast<double>(done.load()) / rows)) {
           stop.store(true, std::memory_order_relaxed);
         }
         return;

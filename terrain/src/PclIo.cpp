@@ -136,9 +136,9 @@ struct PcdHeader {
   std::uint64_t width{0};
   std::uint64_t height{0};
   std::uint64_t points{0};
-  std::string kind;            // ascii, binary or binary_compressed
+  std::string kind;              // ascii, binary or binary_compressed
   std::uint64_t data_offset{0};  // byte offset of the data
-  int data_line{0};            // line number of the DATA line
+  int data_line{0};              // line number of the DATA line
 };
 
 Status check_pcd_header(const std::string& path, const LoadOptions& options, PcdHeader& header) {
@@ -155,7 +155,7 @@ Status check_pcd_header(const std::string& path, const LoadOptions& options, Pcd
   const std::size_t got = std::fread(text.data(), 1, text.size(), f);
   std::fclose(f);
   text.resize(got);
-  static const char* const kOrder[] = {"VERSION", "FIELDS", "SIZE", "TYPE", "COUNT",
+  static const char* const kOrder[] = {"VERSION", "FIELDS", "SIZE",      "TYPE",   "COUNT",
                                        "WIDTH",   "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
   constexpr int kKeys = 10;
   int next_key = 0;  // index into kOrder of the next keyword allowed
@@ -191,7 +191,8 @@ Status check_pcd_header(const std::string& path, const LoadOptions& options, Pcd
     if (k == kKeys) {
       return detail::parse_error(path, at_line(line_no) + "expected " +
                                            (next_key < kKeys ? std::string(kOrder[next_key]) : std::string("data")) +
-                                           ", found '" + key.substr(0, 20) + "' (PCD header keywords in order: "
+                                           ", found '" + key.substr(0, 20) +
+                                           "' (PCD header keywords in order: "
                                            "VERSION FIELDS SIZE TYPE COUNT WIDTH HEIGHT [VIEWPOINT] POINTS DATA)");
     }
     if (k != next_key && !(k == 8 && next_key == 7)) {
@@ -264,8 +265,8 @@ Status check_pcd_header(const std::string& path, const LoadOptions& options, Pcd
       }
       if (points > options.max_points) {
         return Error{ErrorCode::kLimitExceeded,
-                     path + ": " + at_line(line_no) + "POINTS " + std::to_string(points) +
-                         " exceeds the limit of " + std::to_string(options.max_points) + " points",
+                     path + ": " + at_line(line_no) + "POINTS " + std::to_string(points) + " exceeds the limit of " +
+                         std::to_string(options.max_points) + " points",
                      "max_points"};
       }
       std::uint64_t record = 0;
@@ -276,15 +277,15 @@ Status check_pcd_header(const std::string& path, const LoadOptions& options, Pcd
       if (kind == "binary") {
         const std::uint64_t need = record * points;
         if (available < need) {
-          return detail::parse_error(path, "truncated: the header promises " + std::to_string(points) +
-                                               " points of " + std::to_string(record) + " bytes (" +
-                                               std::to_string(need) + " bytes from byte " + std::to_string(pos) +
-                                               "), the file holds " + std::to_string(available));
+          return detail::parse_error(path, "truncated: the header promises " + std::to_string(points) + " points of " +
+                                               std::to_string(record) + " bytes (" + std::to_string(need) +
+                                               " bytes from byte " + std::to_string(pos) + "), the file holds " +
+                                               std::to_string(available));
         }
       } else if (kind == "binary_compressed") {
         if (available < 8 || pos + 8 > text.size()) {
-          return detail::parse_error(path, "byte " + std::to_string(pos) +
-                                               ": expected the compressed and uncompressed sizes (8 bytes)");
+          return detail::parse_error(
+              path, "byte " + std::to_string(pos) + ": expected the compressed and uncompressed sizes (8 bytes)");
         }
         std::uint32_t compressed = 0;
         std::uint32_t uncompressed = 0;
@@ -302,8 +303,9 @@ Status check_pcd_header(const std::string& path, const LoadOptions& options, Pcd
                                                " bytes");
         }
       } else if (kind != "ascii") {
-        return detail::parse_error(path, at_line(line_no) + "expected DATA ascii, binary or binary_compressed, found '" +
-                                             kind.substr(0, 20) + "'");
+        return detail::parse_error(
+            path,
+            at_line(line_no) + "expected DATA ascii, binary or binary_compressed, found '" + kind.substr(0, 20) + "'");
       }
       header = PcdHeader{names, types, sizes, counts, width, height, points, kind, pos, line_no};
       return {};
@@ -523,10 +525,9 @@ Expected<PointCloud> read_pcd(const std::string& path, const LoadOptions& option
   }
   const std::uint64_t available = data->size() - std::min<std::uint64_t>(data->size(), h.data_offset);
   if (h.kind == "ascii" && available / (2 * tokens) < h.points) {
-    return detail::parse_error(path, "truncated: " + std::to_string(h.points) + " points of " +
-                                         std::to_string(tokens) + " values need at least " +
-                                         std::to_string(2 * tokens * h.points) + " bytes from byte " +
-                                         std::to_string(h.data_offset) + ", the file holds " +
+    return detail::parse_error(path, "truncated: " + std::to_string(h.points) + " points of " + std::to_string(tokens) +
+                                         " values need at least " + std::to_string(2 * tokens * h.points) +
+                                         " bytes from byte " + std::to_string(h.data_offset) + ", the file holds " +
                                          std::to_string(available));
   }
   const std::size_t size = data->size();

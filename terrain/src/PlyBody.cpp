@@ -34,8 +34,8 @@ bool is_float(const std::string& t) { return t == "float" || t == "float32" || t
 // PCL packs uchar colours into one float `rgb` (or uint `rgba`) field, written when blue is read:
 // only red green blue in a row (optionally alpha next) keep its fields where the data go.
 bool colours_as_pcl_expects(const std::vector<PlyProperty>& props) {
-  static const char* const kColours[] = {"red", "green", "blue", "diffuse_red", "diffuse_green", "diffuse_blue",
-                                         "alpha"};
+  static const char* const kColours[] = {"red",           "green",        "blue", "diffuse_red",
+                                         "diffuse_green", "diffuse_blue", "alpha"};
   std::vector<std::string> seen;
   for (const auto& p : props) {
     if (is_uchar(p.type) && std::find(std::begin(kColours), std::end(kColours), p.name) != std::end(kColours)) {
@@ -236,11 +236,10 @@ Expected<PointCloud> read_ply_body(const std::string& path, const PlyBodyLayout&
   const auto size = static_cast<std::uint64_t>(std::max<off_t>(st.st_size, 0));
   const std::uint64_t vertex_bytes = layout.vertex_count * layout.record_size;
   if (layout.vertex_offset > size || vertex_bytes > size - layout.vertex_offset) {
-    return parse_error(path, "truncated: the header promises " + std::to_string(layout.vertex_count) +
-                                 " vertices of " + std::to_string(layout.record_size) + " bytes (" +
-                                 std::to_string(vertex_bytes) + " bytes from byte " +
-                                 std::to_string(layout.vertex_offset) + "), the file holds " + std::to_string(size) +
-                                 " bytes in all");
+    return parse_error(path, "truncated: the header promises " + std::to_string(layout.vertex_count) + " vertices of " +
+                                 std::to_string(layout.record_size) + " bytes (" + std::to_string(vertex_bytes) +
+                                 " bytes from byte " + std::to_string(layout.vertex_offset) + "), the file holds " +
+                                 std::to_string(size) + " bytes in all");
   }
   // PCL reads every element: a file that ends within the ones after the vertices fails there.
   constexpr std::size_t kBlock = std::size_t{1} << 20;

@@ -17,10 +17,10 @@ struct PlyBodyLayout {
   bool big_endian{false};
   std::uint64_t vertex_offset{0};  //!< byte offset of the first vertex record in the file
   std::uint64_t vertex_count{0};
-  std::uint64_t record_size{0};    //!< bytes of one vertex record
-  std::uint64_t xyz_offset[3]{0, 0, 0};  //!< byte offsets of x, y and z within a record
+  std::uint64_t record_size{0};             //!< bytes of one vertex record
+  std::uint64_t xyz_offset[3]{0, 0, 0};     //!< byte offsets of x, y and z within a record
   bool xyz_double[3]{false, false, false};  //!< float64 (else float32)
-  std::vector<PlyElement> after;   //!< the elements after the vertices: their sizes are checked
+  std::vector<PlyElement> after;            //!< the elements after the vertices: their sizes are checked
   //! Drop points with a NaN coordinate silently (an organised PCD cloud, where NaN is "no return").
   bool drop_nan{false};
 };

@@ -11,9 +11,8 @@ namespace ridgeline::terrain::detail {
 namespace {
 
 bool is_ply_type(const std::string& t) {
-  static const char* const kTypes[] = {"char",  "uchar",  "short", "ushort",  "int",     "uint",
-                                       "float", "double", "int8",  "uint8",   "int16",   "uint16",
-                                       "int32", "uint32", "float32", "float64"};
+  static const char* const kTypes[] = {"char", "uchar", "short", "ushort", "int",   "uint",   "float",   "double",
+                                       "int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64"};
   for (const char* k : kTypes) {
     if (t == k) {
       return true;
@@ -106,11 +105,12 @@ Status check_ply_header(const std::string& path, std::size_t max_vertices, PlyHe
         return at("expected an element line before its properties");
       }
       const bool scalar = w.size() == 3 && is_ply_type(w[1]);
-      const bool list = w.size() == 5 && w[1] == "list" && is_ply_type(w[2]) && is_ply_type(w[3]) &&
-                        w[2] != "float" && w[2] != "double" && w[2] != "float32" && w[2] != "float64";
+      const bool list = w.size() == 5 && w[1] == "list" && is_ply_type(w[2]) && is_ply_type(w[3]) && w[2] != "float" &&
+                        w[2] != "double" && w[2] != "float32" && w[2] != "float64";
       if (!scalar && !list) {
-        return at("expected 'property TYPE NAME' or 'property list COUNT_TYPE TYPE NAME' (types char uchar "
-                  "short ushort int uint float double, or int8 ... float64)");
+        return at(
+            "expected 'property TYPE NAME' or 'property list COUNT_TYPE TYPE NAME' (types char uchar "
+            "short ushort int uint float double, or int8 ... float64)");
       }
       read.elements.back().properties.push_back(scalar ? PlyProperty{w[2], w[1], false, {}}
                                                        : PlyProperty{w[4], w[3], true, w[2]});

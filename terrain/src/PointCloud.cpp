@@ -55,8 +55,8 @@ double median_point_spacing_m(const PointCloud& cloud, std::size_t max_samples) 
   auto xy = [&](std::size_t i) -> Eigen::Vector2d { return (cloud.position(i).head<2>() - lo).cwiseProduct(scale); };
   // Buckets of about one point each (at least extent / n wide, so that a line of points gets no
   // more than about 3n buckets), filled by a counting sort.
-  const double h = std::max(std::sqrt(extent.x() * extent.y() / static_cast<double>(n)),
-                            extent.maxCoeff() / static_cast<double>(n));
+  const double h =
+      std::max(std::sqrt(extent.x() * extent.y() / static_cast<double>(n)), extent.maxCoeff() / static_cast<double>(n));
   // An extent too large for doubles (coordinates 1e300 apart) has no spacing to speak of.
   if (!std::isfinite(h) || !(h > 0.0) || !extent.allFinite()) {
     return NAN;

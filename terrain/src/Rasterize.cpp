@@ -135,9 +135,8 @@ void move_to_cell_centres(const GridGeometry& g, const std::vector<float>& count
 template <class Body>
 std::size_t for_chunks(std::size_t n, const Body& body) {
   const std::size_t chunks = std::clamp<std::size_t>(n / 16384, 1, 256);
-  detail::parallel_rows(static_cast<int>(chunks), [&](int k, int) {
-    body(static_cast<std::size_t>(k), k * n / chunks, (k + 1) * n / chunks);
-  });
+  detail::parallel_rows(static_cast<int>(chunks),
+                        [&](int k, int) { body(static_cast<std::size_t>(k), k * n / chunks, (k + 1) * n / chunks); });
   return chunks;
 }
 
@@ -304,41 +303,41 @@ Expected<LayeredGrid> bin_samples(const GridGeometry& g, const std::uint32_t* ce
   };
 
   // Level 2: each block's samples sorted by cell, then its cells judged.
-  const bool finished = detail::parallel_rows(static_cast<int>(n_blocks), params.progress, "rasterize",
-                                              [&](int b_begin, int b_end) {
-    std::vector<std::uint32_t> start;
-    std::vector<std::uint32_t> sorted;
-    bool dense_seen = false;
-    for (int b = b_begin; b < b_end; ++b) {
-      const std::size_t c0 = static_cast<std::size_t>(b) * cells_per_block;
-      const std::size_t c1 = std::min(n_cells, c0 + cells_per_block);
-      const std::uint32_t* samples = order.get() + block_start[b];
-      const std::size_t m = block_start[b + 1] - block_start[b];
-      start.assign(c1 - c0 + 1, 0);
-      for (std::size_t k = 0; k < m; ++k) {
-        ++start[cells[samples[k]] - c0 + 1];
-      }
-      for (std::size_t c = 1; c < start.size(); ++c) {
-        start[c] += start[c - 1];
-      }
-      sorted.resize(m);
-      for (std::size_t k = 0; k < m; ++k) {
-        sorted[start[cells[samples[k]] - c0]++] = samples[k];
-      }
-      // start[c] is now the end of cell c's samples (the start of cell c + 1).
-      std::uint32_t begin = 0;
-      for (std::size_t c = c0; c < c1; ++c) {
-        const std::uint32_t end = start[c - c0];
-        if (end > begin) {
-          dense_seen = judge_cell(c, sorted.data() + begin, end - begin) || dense_seen;
+  const bool finished =
+      detail::parallel_rows(static_cast<int>(n_blocks), params.progress, "rasterize", [&](int b_begin, int b_end) {
+        std::vector<std::uint32_t> start;
+        std::vector<std::uint32_t> sorted;
+        bool dense_seen = false;
+        for (int b = b_begin; b < b_end; ++b) {
+          const std::size_t c0 = static_cast<std::size_t>(b) * cells_per_block;
+          const std::size_t c1 = std::min(n_cells, c0 + cells_per_block);
+          const std::uint32_t* samples = order.get() + block_start[b];
+          const std::size_t m = block_start[b + 1] - block_start[b];
+          start.assign(c1 - c0 + 1, 0);
+          for (std::size_t k = 0; k < m; ++k) {
+            ++start[cells[samples[k]] - c0 + 1];
+          }
+          for (std::size_t c = 1; c < start.size(); ++c) {
+            start[c] += start[c - 1];
+          }
+          sorted.resize(m);
+          for (std::size_t k = 0; k < m; ++k) {
+            sorted[start[cells[samples[k]] - c0]++] = samples[k];
+          }
+          // start[c] is now the end of cell c's samples (the start of cell c + 1).
+          std::uint32_t begin = 0;
+          for (std::size_t c = c0; c < c1; ++c) {
+            const std::uint32_t end = start[c - c0];
+            if (end > begin) {
+              dense_seen = judge_cell(c, sorted.data() + begin, end - begin) || dense_seen;
+            }
+            begin = end;
+          }
         }
-        begin = end;
-      }
-    }
-    if (dense_seen) {
-      any_plane.store(true, std::memory_order_relaxed);
-    }
-  });
+        if (dense_seen) {
+          any_plane.store(true, std::memory_order_relaxed);
+        }
+      });
   if (!finished) {
     return Error{ErrorCode::kCancelled, "rasterize: cancelled"};
   }
@@ -383,10 +382,10 @@ Expected<GridGeometry> geometry_from_bounds(const Bounds3& bounds, double cell_s
   const Eigen::Vector2d lo = (bounds.min_m.head<2>() / cell_size_m).array().floor() * cell_size_m;
   const Eigen::Vector2d cells = ((bounds.max_m.head<2>() - lo) / cell_size_m).array().floor() + 1.0;
   if (cells.x() * cells.y() > static_cast<double>(max_cells) || cells.maxCoeff() > 1e9) {
-    return Error{ErrorCode::kLimitExceeded, "a grid of " + std::to_string(static_cast<long long>(cells.x())) + " x " +
-                                                std::to_string(static_cast<long long>(cells.y())) + " cells of " +
-                                                compact_number(cell_size_m) + " m exceeds the limit of " +
-                                                std::to_string(max_cells) + " cells; use larger cells",
+    return Error{ErrorCode::kLimitExceeded,
+                 "a grid of " + std::to_string(static_cast<long long>(cells.x())) + " x " +
+                     std::to_string(static_cast<long long>(cells.y())) + " cells of " + compact_number(cell_size_m) +
+                     " m exceeds the limit of " + std::to_string(max_cells) + " cells; use larger cells",
                  "max_cells"};
   }
   g.origin_m = lo;
@@ -425,7 +424,8 @@ Expected<LayeredGrid> rasterize(const PointCloud& cloud, const GridGeometry& g, 
     return (q - g.resolution_m * Eigen::Vector2d(c.x(), c.y()) - half).cast<float>();
   };
   return bin_samples(
-      g, cells.get(), cloud.size(), [&cloud](std::size_t i) { return cloud.points[i].z(); }, xy_of, cloud.offset_m.z(), params);
+      g, cells.get(), cloud.size(), [&cloud](std::size_t i) { return cloud.points[i].z(); }, xy_of, cloud.offset_m.z(),
+      params);
 }
 
 Expected<LayeredGrid> rasterize(const TriangleMesh& mesh, const GridGeometry& g, const RasterizeParams& params) {
@@ -492,8 +492,8 @@ Expected<LayeredGrid> rasterize(const TriangleMesh& mesh, const GridGeometry& g,
   RasterizeParams mesh_params = params;
   mesh_params.fit_cell_planes = false;
   return bin_samples(
-      g, cells.data(), cells.size(), [&z](std::size_t i) { return z[i]; }, [](std::size_t) { return Eigen::Vector2f(0.0F, 0.0F); },
-      mesh.offset_m.z(), mesh_params);
+      g, cells.data(), cells.size(), [&z](std::size_t i) { return z[i]; },
+      [](std::size_t) { return Eigen::Vector2f(0.0F, 0.0F); }, mesh.offset_m.z(), mesh_params);
 }
 
 LayeredGrid grid_from_raster(const Raster& raster) {
@@ -520,7 +520,8 @@ Expected<std::size_t> fill_holes(LayeredGrid& grid, double radius_m, const Progr
   }
   // Clipped to the grid (equivalent: no cell lies farther away); 1e9 m once overflowed the int
   // and made the work grow with the radius squared.
-  const int r = static_cast<int>(std::min(std::floor(radius_m / g.resolution_m), static_cast<double>(std::max(g.width, g.height))));
+  const int r = static_cast<int>(
+      std::min(std::floor(radius_m / g.resolution_m), static_cast<double>(std::max(g.width, g.height))));
   if (r < 1) {
     return std::size_t{0};  // a radius below one cell reaches no other cell's centre: nothing to fill
   }

@@ -95,9 +95,9 @@ bool write_features(GDALDataset& ds, const Route& route, OGRSpatialReference* sr
   if (layer == nullptr) {
     return false;
   }
-  for (const auto& [name, type] : {std::pair{"name", OFTString}, std::pair{"kind", OFTString},
-                                   std::pair{"index", OFTInteger}, std::pair{"x", OFTReal}, std::pair{"y", OFTReal},
-                                   std::pair{"z", OFTReal}}) {
+  for (const auto& [name, type] :
+       {std::pair{"name", OFTString}, std::pair{"kind", OFTString}, std::pair{"index", OFTInteger},
+        std::pair{"x", OFTReal}, std::pair{"y", OFTReal}, std::pair{"z", OFTReal}}) {
     if (!add_field(*layer, name, type)) {
       return false;
     }
@@ -265,14 +265,14 @@ Expected<std::vector<RoutePoint>> route_points(const GridGeometry& geometry, con
 Status write_route(const std::string& path, const Route& route) {
   const Format format = format_of(path);
   if (format == Format::kNone) {
-    return Error{ErrorCode::kUnsupported,
-                 path + ": unknown route format (expected .geojson, .gpx, .kml or .csv)"};
+    return Error{ErrorCode::kUnsupported, path + ": unknown route format (expected .geojson, .gpx, .kml or .csv)"};
   }
   const bool geographic = route.crs.known() && all_geolocated(route);
   if ((format == Format::kGpx || format == Format::kKml) && !geographic) {
     return Error{ErrorCode::kUnsupported,
-                 path + ": GPX and KML need longitude and latitude, but the map has no CRS (grid a georeferenced "
-                        "input, e.g. a GeoTIFF or a LAS file with a CRS, or write .geojson or .csv in the map frame)"};
+                 path +
+                     ": GPX and KML need longitude and latitude, but the map has no CRS (grid a georeferenced "
+                     "input, e.g. a GeoTIFF or a LAS file with a CRS, or write .geojson or .csv in the map frame)"};
   }
   detail::register_gdal();
   detail::QuietGdal quiet;
@@ -295,8 +295,8 @@ Status write_route(const std::string& path, const Route& route) {
   {
     DatasetPtr ds(driver->Create(scratch.c_str(), 0, 0, 0, GDT_Unknown, nullptr));
     if (ds == nullptr) {
-      return detail::io_error(path, std::string("GDAL could not create the ") + driver_name + " file" +
-                                        detail::QuietGdal::last());
+      return detail::io_error(
+          path, std::string("GDAL could not create the ") + driver_name + " file" + detail::QuietGdal::last());
     }
     char** layer_options = nullptr;
     if (format == Format::kGeoJson && geographic) {

@@ -7,8 +7,8 @@ namespace {
 
 // Raster formats by extension: ESRI ASCII (read by hand) and the GDAL drivers of elevation data.
 bool is_raster_extension(const std::string& ext) {
-  static const char* const kExtensions[] = {"asc", "tif", "tiff", "hgt", "dem", "dt0", "dt1", "dt2", "img",
-                                            "vrt", "bil", "flt", "grd", "nc", "adf"};
+  static const char* const kExtensions[] = {"asc", "tif", "tiff", "hgt", "dem", "dt0", "dt1", "dt2",
+                                            "img", "vrt", "bil",  "flt", "grd", "nc",  "adf"};
   for (const char* e : kExtensions) {
     if (ext == e) {
       return true;
@@ -60,7 +60,8 @@ Expected<TerrainKind> terrain_kind_of(const std::string& path) {
   return Error{ErrorCode::kUnsupported,
                path + ": unknown terrain format '." + ext +
                    "' (clouds: .xyz .txt .csv .las .pcd .ply; meshes: .obj .stl .gltf .glb .dae .off .fbx .3ds "
-                   "(a mesh in .ply: read_mesh); OcTrees: .bt .ot; rasters: .asc .tif .hgt .dem .dt0-.dt2 .img .vrt .bil .flt .grd .nc .adf)"};
+                   "(a mesh in .ply: read_mesh); OcTrees: .bt .ot; rasters: .asc .tif .hgt .dem .dt0-.dt2 .img .vrt "
+                   ".bil .flt .grd .nc .adf)"};
 }
 
 namespace {

@@ -65,9 +65,9 @@ Expected<GridGeometry> geometry_for(const Bounds3& bounds, const PipelineParams&
       return Error{ErrorCode::kInvalidArgument, "the given grid geometry is empty"};
     }
     if (p.geometry.cell_count() > p.max_cells) {
-      return Error{ErrorCode::kLimitExceeded, "the given grid of " + std::to_string(p.geometry.cell_count()) +
-                                                  " cells exceeds the limit of " + std::to_string(p.max_cells) +
-                                                  " cells",
+      return Error{ErrorCode::kLimitExceeded,
+                   "the given grid of " + std::to_string(p.geometry.cell_count()) + " cells exceeds the limit of " +
+                       std::to_string(p.max_cells) + " cells",
                    "max_cells"};
     }
     return p.geometry;
@@ -125,7 +125,8 @@ Expected<LayeredGrid> grid_of_cloud(const PointCloud& cloud, const PipelineParam
 
 std::string percent(std::size_t part, std::size_t whole) {
   char buf[16];
-  std::snprintf(buf, sizeof buf, "%.0f%%", whole > 0 ? 100.0 * static_cast<double>(part) / static_cast<double>(whole) : 0.0);
+  std::snprintf(buf, sizeof buf, "%.0f%%",
+                whole > 0 ? 100.0 * static_cast<double>(part) / static_cast<double>(whole) : 0.0);
   return buf;
 }
 

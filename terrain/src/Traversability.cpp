@@ -132,33 +132,38 @@ ResolutionReport resolve_features(const LayeredGrid& grid, const TraversabilityP
       dense = is_dense_cell(*median, c, step_scale_m(p));
     }
   }
-  const std::string sparse = dense ? "" : " and the samples are too few inside the cells to measure it there (the "
-                                              "median cell needs " + std::to_string(RasterizeParams::kMinPlaneSamples) +
-                                              ", at most " + compact_number(step_scale_m(p)) + " m apart)";
+  const std::string sparse = dense ? ""
+                                   : " and the samples are too few inside the cells to measure it there (the "
+                                     "median cell needs " +
+                                         std::to_string(RasterizeParams::kMinPlaneSamples) + ", at most " +
+                                         compact_number(step_scale_m(p)) + " m apart)";
   ResolutionReport r;
   r.slope.reason = "Horn's 3x3 window over " + compact_number(2.0 * c) + " m";
   if (2.0 * c > 2.0 * p.footprint_radius_m) {
     r.slope.reason += ": steeper pitches shorter than that are averaged away";
   }
   if (c <= step_scale_m(p)) {
-    r.step.reason = "between neighbouring cells within " + compact_number(std::max(p.step_radius_m, c * std::sqrt(2.0))) + " m";
+    r.step.reason =
+        "between neighbouring cells within " + compact_number(std::max(p.step_radius_m, c * std::sqrt(2.0))) + " m";
   } else if (dense) {
     r.step.source = "points";
     r.step.reason = cell + " are coarser than footprint_radius_m (" + compact_number(step_scale_m(p)) +
                     " m): rises are measured from the samples above each cell's ground plane; drops are not resolved";
   } else {
-    r.step = {false, "none", cell + " are coarser than footprint_radius_m (" + compact_number(step_scale_m(p)) + " m)" +
-                                 sparse};
+    r.step = {false, "none",
+              cell + " are coarser than footprint_radius_m (" + compact_number(step_scale_m(p)) + " m)" + sparse};
   }
   if (c <= p.roughness_radius_m) {
-    r.roughness.reason = "plane fit over neighbouring cells within " + compact_number(std::max(p.roughness_radius_m, c)) + " m";
+    r.roughness.reason =
+        "plane fit over neighbouring cells within " + compact_number(std::max(p.roughness_radius_m, c)) + " m";
   } else if (dense) {
     r.roughness.source = "points";
     r.roughness.reason = cell + " are coarser than roughness_radius_m (" + compact_number(p.roughness_radius_m) +
                          " m): measured from the samples inside each cell about their plane";
   } else {
-    r.roughness = {false, "none",
-                   cell + " are coarser than roughness_radius_m (" + compact_number(p.roughness_radius_m) + " m)" + sparse};
+    r.roughness = {
+        false, "none",
+        cell + " are coarser than roughness_radius_m (" + compact_number(p.roughness_radius_m) + " m)" + sparse};
   }
   if (c <= 0.5 * p.gully_max_width_m) {
     r.gully.reason = "trenches up to gully_max_width_m (" + compact_number(p.gully_max_width_m) + " m) across";

@@ -173,24 +173,25 @@ std::optional<Expected<PointCloud>> read_xyz_parallel(const std::string& path, c
     const Eigen::Vector3d origin = cloud.offset_m;
     bool over = false;
     result[k] = scan_lines(
-        cut[k], cut[k + 1], k == 0, options.skip_invalid_points,
-        [&](const double* v) {
-          if (out.size() >= options.max_points) {
-            over = true;  // the line-by-line read names the line
-            return false;
-          }
-          out.emplace_back((Eigen::Vector3d(v[0], v[1], v[2]) - origin).cast<float>());
-          return true;
-        },
-        [&](const char* p, std::size_t line) {
-          if ((line & 4095) != 0) {
-            return true;
-          }
-          if (k == 0 && !ticker.tick(static_cast<std::size_t>(p - begin))) {
-            stop.store(true);
-          }
-          return !stop.load(std::memory_order_relaxed);
-        }).kind;
+                    cut[k], cut[k + 1], k == 0, options.skip_invalid_points,
+                    [&](const double* v) {
+                      if (out.size() >= options.max_points) {
+                        over = true;  // the line-by-line read names the line
+                        return false;
+                      }
+                      out.emplace_back((Eigen::Vector3d(v[0], v[1], v[2]) - origin).cast<float>());
+                      return true;
+                    },
+                    [&](const char* p, std::size_t line) {
+                      if ((line & 4095) != 0) {
+                        return true;
+                      }
+                      if (k == 0 && !ticker.tick(static_cast<std::size_t>(p - begin))) {
+                        stop.store(true);
+                      }
+                      return !stop.load(std::memory_order_relaxed);
+                    })
+                    .kind;
     if (over) {
       result[k] = ScanEnd::kProblem;
     }
@@ -276,8 +277,8 @@ Expected<PointCloud> read_xyz(const std::string& path, const LoadOptions& option
   const LineValues& r = e.values;
   if (e.kind == ScanEnd::kProblem && r.bad) {
     const auto len = std::min<std::ptrdiff_t>(r.bad_end - r.bad_at, 20);
-    return detail::parse_error(path, at_line + "expected a number, found '" +
-                                         std::string(r.bad_at, static_cast<std::size_t>(len)) + "'");
+    return detail::parse_error(
+        path, at_line + "expected a number, found '" + std::string(r.bad_at, static_cast<std::size_t>(len)) + "'");
   }
   if (e.kind == ScanEnd::kProblem && r.got < 3) {
     return detail::parse_error(path, at_line + "expected x y z, found " + std::to_string(r.got) + " column(s)");

@@ -48,7 +48,8 @@ class BoundsCli : public ::testing::Test {
 
 TEST_F(BoundsCli, HugeTimeoutsMeanNoLimitNotAnInstantTimeout) {
   const std::string s = scene("s.yaml", "");
-  const std::string suite = write("suite.yaml", "name: t\ncases:\n  - scene: s.yaml\n    expect: {wall_time_max_s: 1e10}\n");
+  const std::string suite =
+      write("suite.yaml", "name: t\ncases:\n  - scene: s.yaml\n    expect: {wall_time_max_s: 1e10}\n");
   auto r = run("check '" + suite + "' --jobs 1");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(r.output.find("timed out"), std::string::npos) << r.output;
@@ -146,11 +147,10 @@ TEST_F(BoundsCli, VehicleFilesRefuseUnknownKeys) {
 TEST_F(BoundsCli, EndlessSettingsFilesAreReadWithABound) {
   // /dev/zero is only read; without the bound the scene reader grows to gigabytes, and the address
   // space limit turns that into a failure that is not exit code 3.
-  for (const std::string& command :
-       {std::string("simulate /dev/zero --out '") + path("o") + "'",
-        std::string("grid --input ") + RIDGELINE_SOURCE_DIR + "/data/maps/hill.asc --out '" + path("g") +
-            "' --vehicle /dev/zero",
-        std::string("plan --map /dev/zero --start 2,2 --goal 10,10")}) {
+  for (const std::string& command : {std::string("simulate /dev/zero --out '") + path("o") + "'",
+                                     std::string("grid --input ") + RIDGELINE_SOURCE_DIR +
+                                         "/data/maps/hill.asc --out '" + path("g") + "' --vehicle /dev/zero",
+                                     std::string("plan --map /dev/zero --start 2,2 --goal 10,10")}) {
     const auto r = ridgeline::test::run_limited(command, std::size_t{2} << 30);
     EXPECT_EQ(r.exit_code, 3) << command << "\n" << r.output;
   }
@@ -163,10 +163,9 @@ TEST_F(BoundsCli, EndlessMovingAiInputsAreReadWithABound) {
   const std::string data = std::string(RIDGELINE_SOURCE_DIR) + "/tests/data/movingai/";
   fs::create_symlink("/dev/zero", path("zero.map"));
   fs::create_symlink("/dev/zero", path("zero.scen"));
-  for (const std::string& command :
-       {"movingai '" + path("zero.map") + "' " + data + "arena.map.scen",
-        "movingai " + data + "arena.map '" + path("zero.scen") + "'",
-        "plan --map '" + path("zero.map") + "' --start 2,2 --goal 10,10"}) {
+  for (const std::string& command : {"movingai '" + path("zero.map") + "' " + data + "arena.map.scen",
+                                     "movingai " + data + "arena.map '" + path("zero.scen") + "'",
+                                     "plan --map '" + path("zero.map") + "' --start 2,2 --goal 10,10"}) {
     const auto r = ridgeline::test::run_limited(command, std::size_t{2} << 30);
     EXPECT_EQ(r.exit_code, 3) << command << "\n" << r.output;
     EXPECT_NE(r.output.find("line 1: longer than 4096 characters"), std::string::npos) << r.output;
@@ -212,9 +211,9 @@ TEST_F(BoundsCli, SigintStopsTheFeatureWindowsAtOnce) {
   const std::string input = write("big.asc", asc);
   const std::string vehicle = write("v.yaml", "traversability: {roughness_radius_m: 120}\n");
   const auto start = std::chrono::steady_clock::now();
-  const auto r = run_shell("timeout 120 timeout --preserve-status -s INT 3 " + std::string(RIDGELINE_EXE) +
-                           " grid --input '" + input + "' --out '" + path("g") + "' --vehicle '" + vehicle +
-                           "' --no-png 2>&1");
+  const auto r =
+      run_shell("timeout 120 timeout --preserve-status -s INT 3 " + std::string(RIDGELINE_EXE) + " grid --input '" +
+                input + "' --out '" + path("g") + "' --vehicle '" + vehicle + "' --no-png 2>&1");
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   EXPECT_EQ(r.exit_code, 130) << r.output;
   EXPECT_LT(seconds, 20.0) << r.output;
@@ -228,7 +227,8 @@ TEST_F(BoundsCli, ObjectDensitiesHaveALimit) {
   auto r = ridgeline::test::run_limited("simulate '" + s + "' --out '" + path("o") + "'", std::size_t{2} << 30);
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_NE(r.output.find("trees_per_ha"), std::string::npos) << r.output;
-  r = ridgeline::test::run_limited("terrain-gen --size 40 --trees 1e9 --out '" + path("t.xyz") + "'", std::size_t{2} << 30);
+  r = ridgeline::test::run_limited("terrain-gen --size 40 --trees 1e9 --out '" + path("t.xyz") + "'",
+                                   std::size_t{2} << 30);
   EXPECT_EQ(r.exit_code, 2) << r.output;
 }
 
@@ -249,8 +249,8 @@ TEST_F(BoundsCli, MovingObstacleCountHasALimit) {
   for (int i = 0; i < 100; ++i) {
     obstacles += "  - {model: reciprocal, from: [10, 2], to: [10, 4], speed_mps: 0.1, radius_m: 0.1}\n";
   }
-  r = run("simulate '" + scene("long.yaml", "max_time_s: 100000\ndt_s: 0.1\n" + obstacles) + "' --out '" +
-          path("o2") + "'");
+  r = run("simulate '" + scene("long.yaml", "max_time_s: 100000\ndt_s: 0.1\n" + obstacles) + "' --out '" + path("o2") +
+          "'");
   EXPECT_EQ(r.exit_code, 3) << r.output.substr(0, 2000);
   EXPECT_NE(r.output.find("(raise it with --max-obstacle-states)"), std::string::npos) << r.output.substr(0, 2000);
   EXPECT_FALSE(fs::exists(path("o2")));
@@ -295,8 +295,8 @@ TEST_F(BoundsCli, TrajectoriesWithNonFinitePositionsAreBadInput) {
   in.close();
   const auto comma = first.find(',');
   const auto second = first.find(',', comma + 1);
-  std::ofstream(out + "/trajectory.csv") << header << "\n" << first.substr(0, comma + 1) << "nan" << first.substr(second)
-                                        << "\n";
+  std::ofstream(out + "/trajectory.csv") << header << "\n"
+                                         << first.substr(0, comma + 1) << "nan" << first.substr(second) << "\n";
   const auto r = run("render '" + out + "' --out '" + path("frames") + "' --camera top --width 64 --height 64");
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_NE(r.output.find("finite"), std::string::npos) << r.output;

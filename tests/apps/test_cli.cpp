@@ -26,9 +26,8 @@ using ridgeline::test::run_shell;
 class CliTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("ridgeline_cli_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() / ("ridgeline_cli_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -60,8 +59,8 @@ class CliTest : public ::testing::Test {
 
 TEST_F(CliTest, PlanWritesJsonAndFigure) {
   const std::string map = write_map_server();
-  const CommandResult r = run("plan --map " + map + " --start -0.75,2.25 --goal 8.75,2.25 --prune --json " + path("p.json") +
-                    " --image " + path("p.png"));
+  const CommandResult r = run("plan --map " + map + " --start -0.75,2.25 --goal 8.75,2.25 --prune --json " +
+                              path("p.json") + " --image " + path("p.png"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("status      found"), std::string::npos) << r.output;
   std::ifstream in(path("p.json"));
@@ -141,8 +140,10 @@ TEST_F(CliTest, BadMapsNameTheFileAndTheProblem) {
     std::string expected;
   };
   const Case cases[] = {
-      {"missing_image.yaml", "image: nowhere.pgm\nresolution: 1\norigin: [0, 0, 0]\nnegate: 0\n"
-                             "occupied_thresh: 0.65\nfree_thresh: 0.2\n", "nowhere.pgm"},
+      {"missing_image.yaml",
+       "image: nowhere.pgm\nresolution: 1\norigin: [0, 0, 0]\nnegate: 0\n"
+       "occupied_thresh: 0.65\nfree_thresh: 0.2\n",
+       "nowhere.pgm"},
       {"no_resolution.yaml", "image: x.pgm\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.2\n",
        "missing key 'resolution'"},
       {"bad_yaml.yaml", "image: [unclosed\n", "invalid YAML"},
@@ -161,7 +162,8 @@ TEST_F(CliTest, BadMapsNameTheFileAndTheProblem) {
   }
   // A truncated binary PGM behind a valid YAML.
   write("t.pgm", std::string("P5\n4 4\n255\n") + std::string(7, '\xfe'));
-  write("t.yaml", "image: t.pgm\nresolution: 1\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.2\n");
+  write("t.yaml",
+        "image: t.pgm\nresolution: 1\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.2\n");
   const CommandResult r = run("plan --map " + path("t.yaml") + " --start 0,0 --goal 1,1");
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_NE(r.output.find("truncated PGM data"), std::string::npos) << r.output;

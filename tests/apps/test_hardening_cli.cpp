@@ -44,8 +44,8 @@ bool catches_signal(pid_t pid, int signal) {
 }
 
 struct Interrupted {
-  int exit_code{-1};       // -1 when the process did not exit normally
-  bool signalled{false};   // the signal was sent while the command was still running
+  int exit_code{-1};      // -1 when the process did not exit normally
+  bool signalled{false};  // the signal was sent while the command was still running
   std::string output;
 };
 
@@ -131,8 +131,8 @@ class HardeningCli : public ::testing::Test {
 TEST_F(HardeningCli, SigintStopsMovingAiWithExit130AndNoSummary) {
   write_movingai(256, 256, 100000);  // minutes of work: the signal always arrives in the loop
   const std::string json = path("summary.json");
-  const Interrupted r = run_and_interrupt({"movingai", path("open.map"), path("open.map.scen"), "--json", json},
-                                          SIGINT, path("log.txt"), std::chrono::milliseconds(200));
+  const Interrupted r = run_and_interrupt({"movingai", path("open.map"), path("open.map.scen"), "--json", json}, SIGINT,
+                                          path("log.txt"), std::chrono::milliseconds(200));
   ASSERT_TRUE(r.signalled) << r.output;
   EXPECT_EQ(r.exit_code, 130) << r.output;
   EXPECT_NE(r.output.find("interrupted"), std::string::npos) << r.output;
@@ -170,9 +170,8 @@ TEST_F(HardeningCli, LimitsNameTheFileTheValueAndTheOption) {
   for (const char* part : {"open.map", "20x30", "100", "--max-cells"}) {
     EXPECT_NE(cells.output.find(part), std::string::npos) << part << " in " << cells.output;
   }
-  const auto path_cells =
-      run("plan --map " + path("open.map") + " --start 0,0 --goal 19,29 --cells --max-path-cells 5 --json " +
-          path("plan.json"));
+  const auto path_cells = run("plan --map " + path("open.map") +
+                              " --start 0,0 --goal 19,29 --cells --max-path-cells 5 --json " + path("plan.json"));
   EXPECT_EQ(path_cells.exit_code, 3) << path_cells.output;
   EXPECT_NE(path_cells.output.find("--max-path-cells"), std::string::npos) << path_cells.output;
   EXPECT_FALSE(fs::exists(path("plan.json")));

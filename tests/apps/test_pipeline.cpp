@@ -1,8 +1,8 @@
 // The library facade: scene files with terrain and render sections, SceneRunner's run directory
 // (staged, cancellable), suites (expansion, overrides, shards, expectations, JUnit) and the
 // `run`, `demo` and `check` commands.
-#include <gtest/gtest.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -34,8 +34,9 @@ const std::string kSource = RIDGELINE_SOURCE_DIR;
 
 class TempDir {
  public:
-  TempDir() : path_(fs::temp_directory_path() / ("ridgeline_pipeline_" + std::to_string(::getpid()) + "_" +
-                                                  std::to_string(counter_++))) {
+  TempDir()
+      : path_(fs::temp_directory_path() /
+              ("ridgeline_pipeline_" + std::to_string(::getpid()) + "_" + std::to_string(counter_++))) {
     fs::remove_all(path_);
     fs::create_directories(path_);
   }
@@ -60,7 +61,8 @@ std::string read_all(const fs::path& p) {
 }
 
 int run_cli(const std::string& args, std::string* output = nullptr) {
-  const std::string log = (fs::temp_directory_path() / ("ridgeline_pipeline_cli_" + std::to_string(::getpid()))).string();
+  const std::string log =
+      (fs::temp_directory_path() / ("ridgeline_pipeline_cli_" + std::to_string(::getpid()))).string();
   const int rc = std::system(("'" + std::string(RIDGELINE_EXE) + "' " + args + " > '" + log + "' 2>&1").c_str());
   if (output != nullptr) {
     *output = read_all(log);
@@ -140,9 +142,10 @@ TEST(SceneFormat, TerrainFilesResolveAgainstTheSceneFile) {
 }
 
 TEST(SceneFormat, ReadsLasClassesAndMeshUpAxis) {
-  auto s = pl::parse_scene("terrain: {file: a.las, classes: [2, 9], keep_withheld: true, up: y}\nstart: [0, 0]\n"
-                           "goal: [1, 1]\n",
-                           "x.yaml", ".");
+  auto s = pl::parse_scene(
+      "terrain: {file: a.las, classes: [2, 9], keep_withheld: true, up: y}\nstart: [0, 0]\n"
+      "goal: [1, 1]\n",
+      "x.yaml", ".");
   ASSERT_TRUE(s) << s.error().message;
   EXPECT_EQ(s->terrain.classes, (std::vector<int>{2, 9}));
   EXPECT_TRUE(s->terrain.keep_withheld);
@@ -198,10 +201,10 @@ TEST(SceneRunner, RunsAGeneratedSceneIntoACompleteRunDirectory) {
   EXPECT_GT(outcome->astar_length_m, 20.0);
   EXPECT_TRUE(std::isfinite(outcome->max_slope_deg));
   EXPECT_GT(outcome->frames, 0U);
-  for (const char* f : {"run.json", "plan.json", "route.geojson", "trajectory.csv", "obstacles.csv", "events.json", "run.png",
-                        "summary.png", "grid/cost.asc", "grid/cost.png", "grid/elevation.asc", "grid/elevation.png",
-                        "grid/slope.asc", "grid/slope.png", "frames/top/frame_000000.png", "frames/top/frames.csv",
-                        "report.html"}) {
+  for (const char* f :
+       {"run.json", "plan.json", "route.geojson", "trajectory.csv", "obstacles.csv", "events.json", "run.png",
+        "summary.png", "grid/cost.asc", "grid/cost.png", "grid/elevation.asc", "grid/elevation.png", "grid/slope.asc",
+        "grid/slope.png", "frames/top/frame_000000.png", "frames/top/frames.csv", "report.html"}) {
     EXPECT_TRUE(fs::exists(dir / "run" / f)) << f;
   }
   for (const auto& entry : fs::directory_iterator(dir / "run")) {
@@ -227,8 +230,7 @@ TEST(SceneRunner, RunsAGeneratedSceneIntoACompleteRunDirectory) {
   ASSERT_FALSE(plan["waypoints"].empty());
   EXPECT_TRUE(plan["waypoints"][0].contains("cell") && plan["waypoints"][0].contains("world") &&
               plan["waypoints"][0].contains("z"));
-  const std::string info =
-      ridgeline::test::shell("ogrinfo -al " + (dir / "run" / "route.geojson").string()).output;
+  const std::string info = ridgeline::test::shell("ogrinfo -al " + (dir / "run" / "route.geojson").string()).output;
   EXPECT_NE(info.find("Feature Count: " + std::to_string(plan["waypoints"].size() + 2 + plan["replans"].size())),
             std::string::npos)
       << info;
@@ -293,8 +295,8 @@ planner: {direction_aware: true, objective: energy, connectivity: 16, algorithm:
   EXPECT_NEAR(max_pitch, run["max_pitch_deg"].get<double>(), 1e-6);
   EXPECT_NEAR(max_roll, run["max_roll_deg"].get<double>(), 1e-6);
   EXPECT_GT(max_pitch, 0.0);
-  for (const std::string bad : {"planner: {connectivity: 12}", "planner: {objective: speed}",
-                                "vehicle: {max_climb_deg: 120}"}) {
+  for (const std::string bad :
+       {"planner: {connectivity: 12}", "planner: {objective: speed}", "vehicle: {max_climb_deg: 120}"}) {
     auto s = pl::parse_scene("start: [1, 1]\ngoal: [5, 5]\n" + bad + "\n", "x.yaml", ".");
     EXPECT_FALSE(s) << bad;
   }
@@ -326,8 +328,8 @@ TEST(SceneRunner, ACancelledRunLeavesThePreviousRunDirectoryUntouched) {
 TEST(SceneRunner, AnEndpointInAnObstacleIsAnErrorNamingTheScene) {
   TempDir dir;
   // (70, 45) lies in one of pass.yaml's obstacles.
-  const std::string path = dir.file("blocked.yaml", "map: " + kSource +
-                                                        "/data/maps/pass.yaml\nstart: [2, 2]\ngoal: [70, 45]\n");
+  const std::string path =
+      dir.file("blocked.yaml", "map: " + kSource + "/data/maps/pass.yaml\nstart: [2, 2]\ngoal: [70, 45]\n");
   auto scene = pl::load_scene(path);
   ASSERT_TRUE(scene) << scene.error().message;
   pl::SceneRunner runner(std::move(*scene));
@@ -375,7 +377,7 @@ TEST(Suite, ExpandsSeedsAndRoutesAndMergesOverrides) {
   EXPECT_EQ(suite->cases[1].scene.params.max_time_s, 120.0);  // defaults.overrides
   EXPECT_EQ(suite->cases[4].scene.params.vehicle.max_speed_mps, 1.0);
   EXPECT_FALSE(suite->cases[4].scene.render.enabled);
-  EXPECT_EQ(suite->cases[4].scene.render.cameras.size(), 1U);  // the rest of `render` stays
+  EXPECT_EQ(suite->cases[4].scene.render.cameras.size(), 1U);        // the rest of `render` stays
   EXPECT_TRUE(suite->cases[4].expect.reaches_goal.value_or(false));  // from defaults
   EXPECT_FALSE(suite->cases[4].expect.max_slope_deg.has_value());
   EXPECT_EQ(suite->cases[4].expect.time_to_goal_max_s.value_or(0), 1.0);
@@ -390,16 +392,19 @@ TEST(Suite, ErrorsNameTheFileKeyAndLine) {
   dir.file("small.yaml", kSmallScene);
   dir.file("flat.yaml", "map: " + kSource + "/data/maps/dynamic.yaml\nstart: [2, 10]\ngoal: [38, 10]\n");
   const std::vector<std::pair<std::string, std::string>> cases{
-      {"cases:\n  - scene: small.yaml\n    expect: {clearance: 1}\n", "suite.yaml:3: unknown key `cases[0].expect.clearance`"},
+      {"cases:\n  - scene: small.yaml\n    expect: {clearance: 1}\n",
+       "suite.yaml:3: unknown key `cases[0].expect.clearance`"},
       {"cases:\n  - scene: small.yaml\n    overrides: {vehicle: {speed: 1}}\n", "unknown key `vehicle.speed`"},
       {"cases:\n  - scene: flat.yaml\n    seeds: [1]\n", "needs a scene with `terrain: generator:`"},
       {"cases:\n  - scene: missing.yaml\n", "missing.yaml: cannot open the scene file"},
       {"cases:\n  - scene: small.yaml\n  - scene: small.yaml\n", "case name 'small' is used twice"},
       // Names that differ but map to one output folder would overwrite each other's results.
-      {"cases:\n  - {name: x/y, scene: small.yaml}\n  - {name: x_y, scene: small.yaml}\n  - {name: 'x:y', scene: small.yaml}\n",
+      {"cases:\n  - {name: x/y, scene: small.yaml}\n  - {name: x_y, scene: small.yaml}\n  - {name: 'x:y', scene: "
+       "small.yaml}\n",
        "suite.yaml:2) and 'x_y' share the output folder 'x_y'"},
       {"cases: []\n", "`cases` must be a non-empty list"},
-      {"cases:\n  - scene: small.yaml\n    routes: [{start: [1, 1]}]\n", "missing required key `cases[0].routes[0].goal`"},
+      {"cases:\n  - scene: small.yaml\n    routes: [{start: [1, 1]}]\n",
+       "missing required key `cases[0].routes[0].goal`"},
   };
   for (const auto& [text, expected] : cases) {
     auto s = pl::load_suite(dir.file("suite.yaml", text));
@@ -601,10 +606,11 @@ TEST(CheckCommand, ExitCodesTableAndJUnit) {
   EXPECT_NE(out.find("small/seed=3/route=1"), std::string::npos) << out;
   EXPECT_EQ(out.find("small/seed=3/route=0"), std::string::npos) << out;
   // --out --render: each case's run directory with its replay, two cases rendering at once.
-  const std::string rendered = dir.file(
-      "rendered.yaml", "defaults:\n  overrides: {render: {every: 50, width_px: 160, height_px: 120, cameras: [top]}}\n"
-                       "cases:\n  - scene: small.yaml\n  - scene: " +
-                           kSource + "/data/scenes/fig7_dynamic.yaml\n    expect: {max_slope_deg: null}\n");
+  const std::string rendered =
+      dir.file("rendered.yaml",
+               "defaults:\n  overrides: {render: {every: 50, width_px: 160, height_px: 120, cameras: [top]}}\n"
+               "cases:\n  - scene: small.yaml\n  - scene: " +
+                   kSource + "/data/scenes/fig7_dynamic.yaml\n    expect: {max_slope_deg: null}\n");
   EXPECT_EQ(run_cli("check '" + rendered + "' --jobs 2 --render --out '" + (dir / "cases").string() + "'", &out), 0)
       << out;
   EXPECT_TRUE(fs::exists(dir / "cases" / "small" / "frames/top/frame_000000.png"));
@@ -613,7 +619,8 @@ TEST(CheckCommand, ExitCodesTableAndJUnit) {
   const std::string bad = dir.file("bad.yaml", "cases:\n  - scene: small.yaml\n    expect: {speed: 1}\n");
   EXPECT_EQ(run_cli("check '" + bad + "'", &out), 3) << out;
   EXPECT_NE(out.find("bad.yaml:3: unknown key"), std::string::npos) << out;
-  const std::string clash = dir.file("clash.yaml", "cases:\n  - {name: x/y, scene: small.yaml}\n  - {name: 'x:y', scene: small.yaml}\n");
+  const std::string clash =
+      dir.file("clash.yaml", "cases:\n  - {name: x/y, scene: small.yaml}\n  - {name: 'x:y', scene: small.yaml}\n");
   EXPECT_EQ(run_cli("check '" + clash + "' --out '" + (dir / "clash").string() + "'", &out), 3) << out;
   EXPECT_NE(out.find("share the output folder 'x_y'"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(dir / "clash"));
@@ -780,8 +787,7 @@ TEST(RunCommand, RefusesAnOutThatWouldOverwriteTheScenesInputs) {
   // The same map into another directory runs; so does an elevation grid the run does not write.
   EXPECT_EQ(run_cli("run '" + on_grid + "' --out '" + (dir / "other").string() + "' --no-render --quiet", &out), 0)
       << out;
-  const std::string on_file =
-      dir.file("on_file.yaml", "map: other/grid/cost.asc\nstart: [3, 3]\ngoal: [20, 20]\n");
+  const std::string on_file = dir.file("on_file.yaml", "map: other/grid/cost.asc\nstart: [3, 3]\ngoal: [20, 20]\n");
   EXPECT_EQ(run_cli("run '" + on_file + "' --out '" + (dir / "other").string() + "' --quiet", &out), 3) << out;
 }
 
@@ -792,10 +798,10 @@ TEST(SceneRunner, ANewRunRemovesTheStagingFoldersOfDeadRuns) {
   const std::string prefix = "run/.ridgeline-partial-";
   const std::string boot = boot_id8();
   const std::vector<std::string> dead = {
-      prefix + boot + "-999999999-123-0",                                   // no such pid
-      prefix + boot + "-" + std::to_string(::getpid()) + "-1-0",            // this pid, another start time
+      prefix + boot + "-999999999-123-0",                         // no such pid
+      prefix + boot + "-" + std::to_string(::getpid()) + "-1-0",  // this pid, another start time
       prefix + "zzzzzzzz-" + std::to_string(::getpid()) + "-" + own_start_time() + "-0",  // another boot
-      prefix + "999999999-4",                                               // old name, no such pid
+      prefix + "999999999-4",                                                             // old name, no such pid
   };
   const std::vector<std::string> alive = {
       prefix + boot + "-" + std::to_string(::getpid()) + "-" + own_start_time() + "-99",  // this process

@@ -44,16 +44,16 @@ TEST(RealTerrain, EveryRealFileGridsInMetresWithItsCrsOnEveryLayer) {
   struct Case {
     const char* file;
     const char* extra;
-    const char* epsg;  // of the grid
+    const char* epsg;     // of the grid
     double min_extent_m;  // the grid's larger side: metres, not degrees or feet
     double max_extent_m;
   };
   const Case cases[] = {
-      {"luxembourg_elev_epsg4326.tif", "", "EPSG:32632", 80e3, 95e3},  // degrees -> UTM 32N
-      {"autzen-dd.las", "--cell 20", "EPSG:32610", 1e3, 3e3},          // degrees -> UTM 10N
-      {"autzen-utm.las", "--cell 20", "EPSG:26910", 1e3, 3e3},         // NAD83 / UTM 10N, kept
-      {"epsg_4326.las", "--cell 20", "EPSG:32615", 1e3, 5e3},          // Texas, degrees -> UTM 15N
-      {"4_6_crop.las", "--cell 5", "EPSG:32613", 55.0, 80.0},          // 200 US survey feet -> UTM 13N
+      {"luxembourg_elev_epsg4326.tif", "", "EPSG:32632", 80e3, 95e3},               // degrees -> UTM 32N
+      {"autzen-dd.las", "--cell 20", "EPSG:32610", 1e3, 3e3},                       // degrees -> UTM 10N
+      {"autzen-utm.las", "--cell 20", "EPSG:26910", 1e3, 3e3},                      // NAD83 / UTM 10N, kept
+      {"epsg_4326.las", "--cell 20", "EPSG:32615", 1e3, 5e3},                       // Texas, degrees -> UTM 15N
+      {"4_6_crop.las", "--cell 5", "EPSG:32613", 55.0, 80.0},                       // 200 US survey feet -> UTM 13N
       {"warsaw_small.las", "--cell 5 --s-srs EPSG:2180", "EPSG:2180", 20.0, 60.0},  // no readable CRS
   };
   for (const Case& c : cases) {
@@ -102,8 +102,8 @@ TEST(RealTerrain, AutzenInDegreesAndInUtmGiveTheSameGrid) {
 TEST(RealTerrain, ARouteAcrossLuxembourgLeavesAsGpxAndGeojsonInsideLuxembourg) {
   const fs::path dir = temp_dir();
   const fs::path grid = dir / "lux";
-  auto r = run("grid --input " + kReal + "luxembourg_elev_epsg4326.tif --cell 200 --no-png --quiet --out " +
-               grid.string());
+  auto r =
+      run("grid --input " + kReal + "luxembourg_elev_epsg4326.tif --cell 200 --no-png --quiet --out " + grid.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const nlohmann::json s = read_json(grid / "summary.json");
   // The UTM 32N box around the file's 0.79 deg x 0.75 deg: 57 km x 83 km of data, widened by the

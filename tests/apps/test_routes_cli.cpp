@@ -59,8 +59,7 @@ fs::path write_utm_dem(const fs::path& dir) {
 // lon, lat of UTM 32N positions by gdaltransform.
 Eigen::Vector2d lon_lat(double x, double y) {
   char cmd[200];
-  std::snprintf(cmd, sizeof cmd, "echo %.6f %.6f | gdaltransform -s_srs EPSG:32632 -t_srs EPSG:4326 -output_xy", x,
-                y);
+  std::snprintf(cmd, sizeof cmd, "echo %.6f %.6f | gdaltransform -s_srs EPSG:32632 -t_srs EPSG:4326 -output_xy", x, y);
   std::istringstream in(shell(cmd));
   double lon = NAN;
   double lat = NAN;
@@ -78,7 +77,8 @@ TEST(RoutesCli, GridRosReadsBackToTheSameCells) {
   const std::string tif = (dir / "tif").string();
   const std::string ros = (dir / "ros").string();
   const std::string raw = (dir / "raw").string();
-  for (const std::string& args : {"--out " + tif, "--format ros --out " + ros, "--format ros --ros-mode raw --out " + raw}) {
+  for (const std::string& args :
+       {"--out " + tif, "--format ros --out " + ros, "--format ros --ros-mode raw --out " + raw}) {
     const auto r = run("grid --quiet --no-png --input " + dem.string() + " " + args);
     ASSERT_EQ(r.exit_code, 0) << args << "\n" << r.output;
   }
@@ -142,8 +142,8 @@ TEST(RoutesCli, PlanRouteGpxGeoJsonOnAUtmMapMatchGdaltransform) {
   const fs::path gpx = dir / "route.gpx";
   const fs::path geojson = dir / "route.geojson";
   for (const fs::path& route : {gpx, geojson}) {
-    const auto r = run("plan --prune --map " + grid + kStartGoal + " --json " + json.string() + " --route " +
-                       route.string());
+    const auto r =
+        run("plan --prune --map " + grid + kStartGoal + " --json " + json.string() + " --route " + route.string());
     ASSERT_EQ(r.exit_code, 0) << r.output;
   }
   const auto plan = read_json(json);
@@ -200,11 +200,10 @@ TEST(RoutesCli, GpxOnAMapWithoutCrsIsBadInputNamingTheFile) {
   EXPECT_EQ(run("plan --map " + ros + "/cost.yaml" + kStartGoal + " --route " + csv.string()).exit_code, 0)
       << "CSV stays in the map frame";
   EXPECT_TRUE(fs::exists(csv));
-  EXPECT_EQ(run("plan --map " + ros + "/cost.yaml" + kStartGoal + " --route " + (dir / "r.txt").string()).exit_code,
-            2);
+  EXPECT_EQ(run("plan --map " + ros + "/cost.yaml" + kStartGoal + " --route " + (dir / "r.txt").string()).exit_code, 2);
   const fs::path none = dir / "none.csv";
-  const auto no_path = run("plan --map " + ros + "/cost.yaml --start 400000,0 --goal 500057.5,5200002.5 --route " +
-                           none.string());
+  const auto no_path =
+      run("plan --map " + ros + "/cost.yaml --start 400000,0 --goal 500057.5,5200002.5 --route " + none.string());
   EXPECT_EQ(no_path.exit_code, 4) << no_path.output;
   EXPECT_NE(no_path.output.find("not written"), std::string::npos) << no_path.output;
   EXPECT_FALSE(fs::exists(none));

@@ -5,8 +5,8 @@
 
 #include <cmath>
 #include <cstdlib>
-#include <filesystem>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 
 #include "cli/Cli.hpp"
@@ -311,8 +311,10 @@ TEST(TerrainCli, PlanDirectionAwareKeepsToTheLimitsAndReportsTheRoute) {
   EXPECT_GT(p["route"]["max_climb_deg"].get<double>(), 10.0);  // so the limit below has work to do
 
   const std::string aware = temp("aware.json");
-  ASSERT_EQ(run("plan --map " + grid + " --start 2,2 --goal 55,55 --max-climb-deg 10 --max-descent-deg 12 "
-                "--max-roll-deg 15 --connectivity 16 --objective time --prune --json " + aware),
+  ASSERT_EQ(run("plan --map " + grid +
+                " --start 2,2 --goal 55,55 --max-climb-deg 10 --max-descent-deg 12 "
+                "--max-roll-deg 15 --connectivity 16 --objective time --prune --json " +
+                aware),
             0);
   const auto a = read_json(aware);
   EXPECT_EQ(a["objective"], "time");

@@ -1,8 +1,8 @@
 // Global planner throughput on a 2048x2048 grid, side by side with Boost Graph Library's
 // astar_search on the same graph and queries; checks that both find identical path costs and
 // prints expansions per second and the speed ratio. Then the direction-aware planner (issue 16) on
-// the same grid and queries with a hilly elevation layer: 8 and 16 neighbours, distance and time. Times are wall clock and the thread's CPU
-// time (the latter is what a busy shared machine leaves comparable); with --repeat R every query
+// the same grid and queries with a hilly elevation layer: 8 and 16 neighbours, distance and time. Times are wall clock
+// and the thread's CPU time (the latter is what a busy shared machine leaves comparable); with --repeat R every query
 // of every planner runs R times and its fastest run counts (the same rule for both planners).
 //
 //   bench_planner [--size N] [--queries Q] [--blocked FRACTION] [--seed S] [--repeat R] [--no-bgl]
@@ -323,7 +323,9 @@ int main(int argc, char** argv) {
     std::printf("| %zu | %.1f | %zu | %.1f | %zu | %.3f | %.3f | %.2fx |\n", q + 1, to.wall * 1e3, r.stats.expanded,
                 tb.wall * 1e3, examined, cost, bgl_cost, tb.wall / to.wall);
   }
-  std::printf("\n| planner | wall (s) | CPU (s) | expansions | expansions/s wall | expansions/s CPU | vs BGL wall | vs BGL CPU |\n");
+  std::printf(
+      "\n| planner | wall (s) | CPU (s) | expansions | expansions/s wall | expansions/s CPU | vs BGL wall | vs BGL CPU "
+      "|\n");
   std::printf("| --- | --- | --- | --- | --- | --- | --- | --- |\n");
   auto row = [&](const char* name, const Timing& t, std::size_t expansions) {
     std::printf("| %s | %.3f | %.3f | %zu | %.3g | %.3g | %.2fx | %.2fx |\n", name, t.wall, t.cpu, expansions,
@@ -355,7 +357,9 @@ int main(int argc, char** argv) {
        ridgeline::planning::Objective::kTime},
   };
   std::printf("\nDirection-aware on hills up to ~30 degrees (same grid and queries):\n\n");
-  std::printf("| planner | table build (s) | found | wall (s) | CPU (s) | expansions | expansions/s wall | expansions/s CPU |\n");
+  std::printf(
+      "| planner | table build (s) | found | wall (s) | CPU (s) | expansions | expansions/s wall | expansions/s CPU "
+      "|\n");
   std::printf("| --- | --- | --- | --- | --- | --- | --- | --- |\n");
   for (const Variant& v : variants) {
     SearchParams p = octile;

@@ -23,6 +23,7 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include <sys/stat.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -32,7 +33,6 @@
 #include <fstream>
 #include <functional>
 #include <string>
-#include <sys/stat.h>
 #include <vector>
 
 #include "ridgeline/pipeline/SceneRunner.hpp"
@@ -162,15 +162,19 @@ bool bench_read(const char* title, const rt::PointCloud& cloud, const std::strin
 bool write_grid_layers(const rt::TerrainMap& map, const std::string& dir) {
   const rt::GridGeometry& g = map.grid.geometry();
   auto inf_as = [](std::vector<float> v, float value) {
-    std::replace_if(v.begin(), v.end(), [](float x) { return std::isinf(x); }, value);
+    std::replace_if(
+        v.begin(), v.end(), [](float x) { return std::isinf(x); }, value);
     return v;
   };
   const std::vector<float> cost_out = inf_as(map.traversability.cost.cost, -1.0F);
   const std::vector<float> distance_out = inf_as(map.traversability.obstacle_distance_m, NAN);
   const std::pair<const char*, const std::vector<float>*> outputs[] = {
-      {"elevation", &map.grid.layer(rt::layers::kElevation)}, {"slope", &map.grid.layer(rt::layers::kSlope)},
-      {"roughness", &map.grid.layer(rt::layers::kRoughness)}, {"step", &map.grid.layer(rt::layers::kStep)},
-      {"gully", &map.grid.layer(rt::layers::kGully)},         {"cost", &cost_out},
+      {"elevation", &map.grid.layer(rt::layers::kElevation)},
+      {"slope", &map.grid.layer(rt::layers::kSlope)},
+      {"roughness", &map.grid.layer(rt::layers::kRoughness)},
+      {"step", &map.grid.layer(rt::layers::kStep)},
+      {"gully", &map.grid.layer(rt::layers::kGully)},
+      {"cost", &cost_out},
       {"distance", &distance_out}};
   for (const auto& [name, values] : outputs) {
     if (auto st = rt::write_geotiff(dir + "/" + name + ".tif", rt::Raster{g, *values}); !st) {
@@ -226,9 +230,10 @@ bool bench_scenario(double points, double size_x, double size_y, const std::vect
   }
   const double mb = file_mb(path);
   const rt::Bounds3 b = rt::bounds_of(cloud);
-  std::printf("scenario: %zu points over %.0f x %.0f m, relief %.0f m (z %.0f..%.0f m), %.0f MB binary PLY "
-              "(generated in %.1f s, not timed)\n\n",
-              cloud.size(), size_x, size_y, sp.relief_m, b.min_m.z(), b.max_m.z(), mb, since(t0));
+  std::printf(
+      "scenario: %zu points over %.0f x %.0f m, relief %.0f m (z %.0f..%.0f m), %.0f MB binary PLY "
+      "(generated in %.1f s, not timed)\n\n",
+      cloud.size(), size_x, size_y, sp.relief_m, b.min_m.z(), b.max_m.z(), mb, since(t0));
   const std::size_t n_points = cloud.size();
   cloud = rt::PointCloud();
   bool ok = true;
@@ -279,8 +284,8 @@ bool bench_scenario(double points, double size_x, double size_y, const std::vect
       return false;
     }
     const auto& g = best.grid.geometry();
-    std::printf("%-28s %10s   (%d x %d cells of %.0f m, %zu cells; best of %d)\n", "grid scenario", "time [s]",
-                g.width, g.height, cell, g.cell_count(), repeat);
+    std::printf("%-28s %10s   (%d x %d cells of %.0f m, %zu cells; best of %d)\n", "grid scenario", "time [s]", g.width,
+                g.height, cell, g.cell_count(), repeat);
     for (const auto& t : best.timings) {
       std::printf("  %-26s %10.3f   (peak RSS %.0f MiB)\n", t.stage.c_str(), t.seconds, t.peak_rss_mib);
     }
@@ -319,8 +324,7 @@ bool bench_scenario(double points, double size_x, double size_y, const std::vect
                 "write grid layers", write_s, cells_m, std::max(repeat, 1));
     std::printf("target: <= %.1f s for ~%.0f M cells: %.2f of it, %s\n", write_target, cells_m < 4.0 ? 2.0 : 9.0,
                 write_s / write_target, met(write_s <= write_target));
-    std::printf("%-28s %10.3f   (load_grid_directory, cost + elevation, as `plan`)\n", "load grid directory",
-                read_s);
+    std::printf("%-28s %10.3f   (load_grid_directory, cost + elevation, as `plan`)\n", "load grid directory", read_s);
     if (cells_m >= 4.0) {
       std::printf("target: <= 0.5 s for ~9 M cells: %.2f of it, %s\n", read_s / 0.5, met(read_s <= 0.5));
     }

@@ -36,7 +36,9 @@ inline CommandResult run_shell(const std::string& command) {
 
 #ifdef RIDGELINE_EXE
 //! `ridgeline ARGS 2>&1`; ARGS is shell text, so quote paths that may hold spaces.
-inline CommandResult run(const std::string& args) { return run_shell(std::string(RIDGELINE_EXE) + " " + args + " 2>&1"); }
+inline CommandResult run(const std::string& args) {
+  return run_shell(std::string(RIDGELINE_EXE) + " " + args + " 2>&1");
+}
 #endif
 
 //! Runs a shell command; its stdout and stderr together and its exit status.

@@ -3,8 +3,8 @@
 // runs a small generated scene end to end with the installed ridgeline::pipeline.
 #include <cstdio>
 
-#include <ridgeline/planning/GridPlanner.hpp>
 #include <ridgeline/pipeline/SceneRunner.hpp>
+#include <ridgeline/planning/GridPlanner.hpp>
 #include <ridgeline/planning/PathPruning.hpp>
 #include <ridgeline/report/RunReport.hpp>
 

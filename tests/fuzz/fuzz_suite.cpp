@@ -11,9 +11,10 @@ namespace {
 void write_scene_once() {
   static const bool written = [] {
     if (std::FILE* f = std::fopen((ridgeline::fuzz::fuzz_dir() + "/s.yaml").c_str(), "wb")) {
-      std::fputs("terrain:\n  generator: {seed: 1, size_m: 20}\nstart: [2, 2]\ngoal: [15, 15]\n"
-                 "vehicle: {max_speed_mps: 1.5}\nrender: {cameras: [top]}\n",
-                 f);
+      std::fputs(
+          "terrain:\n  generator: {seed: 1, size_m: 20}\nstart: [2, 2]\ngoal: [15, 15]\n"
+          "vehicle: {max_speed_mps: 1.5}\nrender: {cameras: [top]}\n",
+          f);
       std::fclose(f);
     }
     return true;

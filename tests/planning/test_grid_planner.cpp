@@ -97,7 +97,7 @@ TEST_P(AStarMatchesDijkstra, OnSeededRandomGrids) {
     p.cost_weight = s.costs ? 2.0 : 1.0;
     GridPlanner planner(grid, p);
     Random rng(seed * 31);
-    for (int q = 0; q < 4; ++q) {  // several queries reuse one planner
+    for (int q = 0; q < 4; ++q) {                      // several queries reuse one planner
       const int a_second = rng.uniform_int(0, h - 1);  // drawn first, as gcc evaluated the arguments
       const int a_first = rng.uniform_int(0, w - 1);
       const Index a(a_first, a_second);
@@ -125,21 +125,20 @@ TEST_P(AStarMatchesDijkstra, OnSeededRandomGrids) {
   EXPECT_GT(found, 150);  // the comparison must actually have happened on most queries
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    AllConnectivities, AStarMatchesDijkstra,
-    ::testing::Values(Setting{Connectivity::kEight, false, false, Heuristic::kEuclidean},
-                      Setting{Connectivity::kEight, false, true, Heuristic::kEuclidean},
-                      Setting{Connectivity::kEight, true, false, Heuristic::kOctile},
-                      Setting{Connectivity::kEight, true, true, Heuristic::kOctile},
-                      Setting{Connectivity::kEight, false, true, Heuristic::kOctile},
-                      Setting{Connectivity::kFour, false, false, Heuristic::kEuclidean},
-                      Setting{Connectivity::kFour, false, true, Heuristic::kOctile}),
-    [](const ::testing::TestParamInfo<Setting>& param_info) {
-      const Setting& s = param_info.param;
-      return std::string(s.connectivity == Connectivity::kFour ? "four" : "eight") +
-             (s.corner_cutting ? "_cutting" : "") + (s.costs ? "_costs" : "_binary") +
-             (s.heuristic == Heuristic::kOctile ? "_octile" : "_euclidean");
-    });
+INSTANTIATE_TEST_SUITE_P(AllConnectivities, AStarMatchesDijkstra,
+                         ::testing::Values(Setting{Connectivity::kEight, false, false, Heuristic::kEuclidean},
+                                           Setting{Connectivity::kEight, false, true, Heuristic::kEuclidean},
+                                           Setting{Connectivity::kEight, true, false, Heuristic::kOctile},
+                                           Setting{Connectivity::kEight, true, true, Heuristic::kOctile},
+                                           Setting{Connectivity::kEight, false, true, Heuristic::kOctile},
+                                           Setting{Connectivity::kFour, false, false, Heuristic::kEuclidean},
+                                           Setting{Connectivity::kFour, false, true, Heuristic::kOctile}),
+                         [](const ::testing::TestParamInfo<Setting>& param_info) {
+                           const Setting& s = param_info.param;
+                           return std::string(s.connectivity == Connectivity::kFour ? "four" : "eight") +
+                                  (s.corner_cutting ? "_cutting" : "") + (s.costs ? "_costs" : "_binary") +
+                                  (s.heuristic == Heuristic::kOctile ? "_octile" : "_euclidean");
+                         });
 
 TEST(GridPlanner, UnknownPolicies) {
   CostGrid grid = test::empty_grid(5, 1);

@@ -992,13 +992,13 @@ TEST(SimulateCommand, WritesTheRunDirectoryDeterministically) {
   EXPECT_GE(plan["waypoints"].size(), 2U);
   EXPECT_TRUE(plan["replans"].is_array());
   // The terrain scene also writes the elevation grid.
-  const std::string cmd = "'" + exe + "' simulate '" + scene_path("terrain_ridge") + "' --out '" +
-                          (dir / "t").string() + "' --quiet";
+  const std::string cmd =
+      "'" + exe + "' simulate '" + scene_path("terrain_ridge") + "' --out '" + (dir / "t").string() + "' --quiet";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   EXPECT_TRUE(std::filesystem::exists(dir / "t" / "grid/elevation.asc"));
   // A scene that cannot reach its goal exits with the no-path code (4).
-  const std::string stuck = "'" + exe + "' simulate '" + scene_path("fig6_apf_only") + "' --out '" +
-                            (dir / "s").string() + "' --quiet";
+  const std::string stuck =
+      "'" + exe + "' simulate '" + scene_path("fig6_apf_only") + "' --out '" + (dir / "s").string() + "' --quiet";
   const int rc = std::system(stuck.c_str());
   EXPECT_EQ(WEXITSTATUS(rc), 4);
   std::filesystem::remove_all(dir);

@@ -36,8 +36,8 @@ TEST(PaperMaps, MountainMapIsDeterministicAndPruningHelps) {
   ASSERT_EQ(a.grid.cost, b.grid.cost);
   EXPECT_TRUE((a.start == terrain::Index(0, 26)).all());
   EXPECT_TRUE((a.goal == terrain::Index(35, 20)).all());
-  for (const auto alg : {Algorithm::kAStar, Algorithm::kImprovedHeuristic, Algorithm::kExpWeighted,
-                         Algorithm::kImprovedExpWeighted}) {
+  for (const auto alg :
+       {Algorithm::kAStar, Algorithm::kImprovedHeuristic, Algorithm::kExpWeighted, Algorithm::kImprovedExpWeighted}) {
     SearchParams p;
     p.algorithm = alg;
     GridPlanner planner(a.grid, p);

@@ -47,8 +47,7 @@ Vector3d project(const Eigen::Matrix4d& vp, const Vector3d& p, const rr::CameraS
 }
 
 bool in_view(const Vector3d& px, const rr::CameraScene& s) {
-  return px.x() >= 0 && px.x() <= s.width_px && px.y() >= 0 && px.y() <= s.height_px && px.z() > -1.0 &&
-         px.z() < 1.0;
+  return px.x() >= 0 && px.x() <= s.width_px && px.y() >= 0 && px.y() <= s.height_px && px.z() > -1.0 && px.z() < 1.0;
 }
 
 }  // namespace

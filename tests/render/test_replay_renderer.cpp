@@ -2,8 +2,8 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -506,12 +506,12 @@ TEST(Replay, WritesEveryKthStepAndListsWhatItWrote) {
   frames.dir = dir;
   frames.every = 7;
   std::size_t asked = 0;
-  const Expected<ReplayFrames> all = render_replay_frames(*renderer, scene.run, CameraParams{}, frames,
-                                                          [&](std::size_t done, std::size_t total) {
-                                                            EXPECT_EQ(done, ++asked);
-                                                            EXPECT_EQ(total, replay_frame_count(renderer->step_count(), 7));
-                                                            return true;
-                                                          });
+  const Expected<ReplayFrames> all =
+      render_replay_frames(*renderer, scene.run, CameraParams{}, frames, [&](std::size_t done, std::size_t total) {
+        EXPECT_EQ(done, ++asked);
+        EXPECT_EQ(total, replay_frame_count(renderer->step_count(), 7));
+        return true;
+      });
   ASSERT_TRUE(all) << all.error().message;
   const std::size_t expected = (renderer->step_count() + 6) / 7;
   EXPECT_EQ(all->frames, expected);
@@ -523,7 +523,8 @@ TEST(Replay, WritesEveryKthStepAndListsWhatItWrote) {
   EXPECT_EQ(line, "frame,step,t");
   std::size_t rows = 0;
   while (std::getline(csv, line)) {
-    EXPECT_EQ(line.substr(0, line.find(',', line.find(',') + 1)), std::to_string(rows) + "," + std::to_string(7 * rows));
+    EXPECT_EQ(line.substr(0, line.find(',', line.find(',') + 1)),
+              std::to_string(rows) + "," + std::to_string(7 * rows));
     ++rows;
   }
   EXPECT_EQ(rows, expected);

@@ -29,8 +29,7 @@ mode_t file_type(const std::string& path) {
 // Reads a FIFO to its end on a thread while the test writes it.
 class FifoReader {
  public:
-  explicit FifoReader(const std::string& path)
-      : thread_([this, path] { text_ = read_text(path); }) {}
+  explicit FifoReader(const std::string& path) : thread_([this, path] { text_ = read_text(path); }) {}
   std::string finish() {
     thread_.join();
     return text_;

@@ -39,21 +39,33 @@ std::string big_xyz(rt::PointCloud& expected, std::size_t lines = 400000) {
     const double y = 4123000.0 + 0.001 * static_cast<double>(i * 104729 % 999983);
     const double z = 800.0 + 0.001 * static_cast<double>(i % 100000);
     switch (i % 6) {
-      case 0: std::snprintf(buf, sizeof buf, "%.3f %.3f %.3f\n", x, y, z); break;
-      case 1: std::snprintf(buf, sizeof buf, "%.3f,%.3f,%.3f,17\r\n", x, y, z); break;
-      case 2: std::snprintf(buf, sizeof buf, "\t%.3f\t%.3f\t+%.3f # c\n", x, y, z); break;
-      case 3: std::snprintf(buf, sizeof buf, "# comment %zu\n\n%.3f; %.3f; %.3f; 1 2 3\n", i, x, y, z); break;
-      case 4: std::snprintf(buf, sizeof buf, "   \n%.3fe0 %.3f %.3f\n", x, y, z); break;
-      default: std::snprintf(buf, sizeof buf, "%.3f %.3f %.3f 0.5 0.25", x, y, z);
-               std::strcat(buf, "\n"); break;
+      case 0:
+        std::snprintf(buf, sizeof buf, "%.3f %.3f %.3f\n", x, y, z);
+        break;
+      case 1:
+        std::snprintf(buf, sizeof buf, "%.3f,%.3f,%.3f,17\r\n", x, y, z);
+        break;
+      case 2:
+        std::snprintf(buf, sizeof buf, "\t%.3f\t%.3f\t+%.3f # c\n", x, y, z);
+        break;
+      case 3:
+        std::snprintf(buf, sizeof buf, "# comment %zu\n\n%.3f; %.3f; %.3f; 1 2 3\n", i, x, y, z);
+        break;
+      case 4:
+        std::snprintf(buf, sizeof buf, "   \n%.3fe0 %.3f %.3f\n", x, y, z);
+        break;
+      default:
+        std::snprintf(buf, sizeof buf, "%.3f %.3f %.3f 0.5 0.25", x, y, z);
+        std::strcat(buf, "\n");
+        break;
     }
     text += buf;
     char num[3][32];
     std::snprintf(num[0], 32, "%.3f", x);
     std::snprintf(num[1], 32, "%.3f", y);
     std::snprintf(num[2], 32, "%.3f", z);
-    expected.add_map_point(Eigen::Vector3d(std::strtod(num[0], nullptr), std::strtod(num[1], nullptr),
-                                           std::strtod(num[2], nullptr)));
+    expected.add_map_point(
+        Eigen::Vector3d(std::strtod(num[0], nullptr), std::strtod(num[1], nullptr), std::strtod(num[2], nullptr)));
   }
   return text;
 }

@@ -29,8 +29,7 @@ struct RegressionInput {
 // `suffix_of` maps the input's first byte to a file suffix; when `skip_first_byte` the file gets
 // the bytes after it (as the harness does).
 template <class SuffixOf>
-std::vector<RegressionInput> regression_inputs(const std::string& harness, SuffixOf suffix_of,
-                                               bool skip_first_byte) {
+std::vector<RegressionInput> regression_inputs(const std::string& harness, SuffixOf suffix_of, bool skip_first_byte) {
   std::vector<RegressionInput> inputs;
   const fs::path dir = fs::path(RIDGELINE_SOURCE_DIR) / "tests" / "fuzz" / "regressions" / harness;
   if (!fs::is_directory(dir)) {
@@ -58,7 +57,8 @@ rt::LoadOptions small() {
 }  // namespace
 
 TEST(FuzzRegressions, PcdInputsFailCleanly) {
-  const auto inputs = regression_inputs("fuzz_pcd", [](unsigned char) { return std::string(".pcd"); }, false);
+  const auto inputs = regression_inputs(
+      "fuzz_pcd", [](unsigned char) { return std::string(".pcd"); }, false);
   EXPECT_FALSE(inputs.empty());
   for (const auto& in : inputs) {
     const auto cloud = rt::read_pcd(in.path, small());
@@ -72,8 +72,8 @@ TEST(FuzzRegressions, PcdInputsFailCleanly) {
 // Either way each one is an Error that names the file, and this process carries on.
 TEST(FuzzRegressions, MeshInputsFailCleanly) {
   static const char* const kExtensions[] = {".obj", ".stl", ".gltf", ".glb", ".off", ".dae", ".ply", ".mesh"};
-  const auto inputs =
-      regression_inputs("fuzz_mesh", [](unsigned char c) { return std::string(kExtensions[c % 8]); }, true);
+  const auto inputs = regression_inputs(
+      "fuzz_mesh", [](unsigned char c) { return std::string(kExtensions[c % 8]); }, true);
   EXPECT_GE(inputs.size(), 9U);  // the nine files in tests/fuzz/regressions/fuzz_mesh/
   for (const auto& in : inputs) {
     rt::LoadOptions o = small();
@@ -97,7 +97,8 @@ TEST(FuzzRegressions, PlyContentIsCheckedWhateverTheName) {
 // What assimp does on a crash-inducing Collada file (a float_array whose count says 0) is
 // contained: the child process dies, the caller gets an Error naming the file and assimp.
 TEST(FuzzRegressions, AnAssimpCrashIsAnErrorNotACrash) {
-  const auto inputs = regression_inputs("fuzz_mesh", [](unsigned char) { return std::string(".dae"); }, true);
+  const auto inputs = regression_inputs(
+      "fuzz_mesh", [](unsigned char) { return std::string(".dae"); }, true);
   bool seen = false;
   for (const auto& in : inputs) {
     if (in.path.find("assimp_collada_float_array_count_zero_segv") != std::string::npos) {
@@ -109,7 +110,8 @@ TEST(FuzzRegressions, AnAssimpCrashIsAnErrorNotACrash) {
 }
 
 TEST(FuzzRegressions, PlyInputsFailCleanly) {
-  const auto inputs = regression_inputs("fuzz_ply", [](unsigned char) { return std::string(".ply"); }, true);
+  const auto inputs = regression_inputs(
+      "fuzz_ply", [](unsigned char) { return std::string(".ply"); }, true);
   EXPECT_FALSE(inputs.empty());
   for (const auto& in : inputs) {
     const bool as_mesh = (in.selector & 1) != 0;
@@ -141,27 +143,32 @@ TEST(FuzzRegressions, PcdHeaderIsCheckedLineByLine) {
   const std::string p = temp_path("bad.pcd");
   write_text(p, "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n");
   expect_error(rt::read_pcd(p), ErrorCode::kParse, {p, "line 1", "expected VERSION"});
-  write_text(p, "VERSION 0.7\nFIELDS x y z\nSIZE 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\nPOINTS 1\n"
-                "DATA ascii\n1 2 3\n");
+  write_text(p,
+             "VERSION 0.7\nFIELDS x y z\nSIZE 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\nPOINTS 1\n"
+             "DATA ascii\n1 2 3\n");
   expect_error(rt::read_pcd(p), ErrorCode::kParse, {p, "line 3", "SIZE needs 3"});
-  write_text(p, "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 3\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\nPOINTS 1\n"
-                "DATA ascii\n1 2 3\n");
+  write_text(p,
+             "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 3\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\nPOINTS 1\n"
+             "DATA ascii\n1 2 3\n");
   expect_error(rt::read_pcd(p), ErrorCode::kParse, {p, "line 3", "1, 2, 4 or 8"});
-  write_text(p, "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 99999999\nHEIGHT 1\n"
-                "POINTS 99999999\nDATA ascii\n1 2 3\n");
+  write_text(p,
+             "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 99999999\nHEIGHT 1\n"
+             "POINTS 99999999\nDATA ascii\n1 2 3\n");
   const auto over = rt::read_pcd(p, small());
   expect_error(over, ErrorCode::kLimitExceeded, {p, "line 9", "99999999", "262144"});
   EXPECT_EQ(over.error().limit, "max_points");
-  write_text(p, "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\nPOINTS 2\n"
-                "DATA binary\n123456789012");
+  write_text(p,
+             "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\nPOINTS 2\n"
+             "DATA binary\n123456789012");
   expect_error(rt::read_pcd(p), ErrorCode::kParse, {p, "truncated", "24 bytes from byte"});
 }
 
 // PCL allocates a PLY's vertex element before reading it: the count is checked against the limit.
 TEST(FuzzRegressions, PlyVertexCountIsCheckedAgainstTheLimit) {
   const std::string p = temp_path("huge.ply");
-  write_text(p, "ply\nformat ascii 1.0\nelement vertex 4000000000\nproperty float x\nproperty float y\n"
-                "property float z\nend_header\n0 0 0\n");
+  write_text(p,
+             "ply\nformat ascii 1.0\nelement vertex 4000000000\nproperty float x\nproperty float y\n"
+             "property float z\nend_header\n0 0 0\n");
   const auto cloud = rt::read_ply_cloud(p, small());
   expect_error(cloud, ErrorCode::kLimitExceeded, {p, "line 3", "4000000000", "262144"});
   EXPECT_EQ(cloud.error().limit, "max_points");
@@ -195,7 +202,8 @@ TEST(FuzzRegressions, GlbHeaderIsCheckedAgainstTheFile) {
 // GDAL allocated a strip of 24944 pixel-interleaved bands for a 300-byte file: blocks and bands
 // count against the cell limit.
 TEST(FuzzRegressions, GeoTiffInputsFailCleanly) {
-  const auto inputs = regression_inputs("fuzz_geotiff", [](unsigned char) { return std::string(".tif"); }, false);
+  const auto inputs = regression_inputs(
+      "fuzz_geotiff", [](unsigned char) { return std::string(".tif"); }, false);
   EXPECT_FALSE(inputs.empty());
   for (const auto& in : inputs) {
     const auto raster = rt::read_geotiff(in.path, std::size_t{1} << 20);

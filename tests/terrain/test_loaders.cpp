@@ -400,8 +400,9 @@ TEST(Mesh, ReadsObjAndStlAndRoundTripsTheWriter) {
 TEST(Mesh, MaterialsBecomePartsWithTheirColours) {
   write_text(temp_path("parts.mtl"), "newmtl red\nKd 0.9 0.1 0.2\nnewmtl blue\nKd 0.1 0.2 0.7\n");
   const std::string p = temp_path("parts.obj");
-  write_text(p, "mtllib parts.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 0 1 1\n"
-                "usemtl red\nf 1 2 3 4\nusemtl blue\nf 5 6 7\n");
+  write_text(p,
+             "mtllib parts.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 0 1 1\n"
+             "usemtl red\nf 1 2 3 4\nusemtl blue\nf 5 6 7\n");
   auto mesh = rt::read_mesh(p);
   ASSERT_TRUE(mesh) << mesh.error().message;
   ASSERT_EQ(mesh->parts.size(), 2U);

@@ -93,8 +93,7 @@ TEST_F(MapLoaders, MapServerErrorsNameKeyAndFile) {
        "must be a list [x, y, yaw]"},
       {"image: m.pgm\nresolution: 1\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.1\nfree_thresh: 0.2\n",
        "thresholds"},
-      {"image: m.pgm\nresolution: 1\norigin: [0, 0, 0.5]\nnegate: 0\noccupied_thresh: 0.6\nfree_thresh: 0.2\n",
-       "yaw"},
+      {"image: m.pgm\nresolution: 1\norigin: [0, 0, 0.5]\nnegate: 0\noccupied_thresh: 0.6\nfree_thresh: 0.2\n", "yaw"},
       {"- just\n- a list\n", "expected a map_server YAML mapping"},
       {yaml("absent.png"), "absent.png"},
   };

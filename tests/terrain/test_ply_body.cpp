@@ -92,7 +92,7 @@ std::vector<std::vector<double>> rows_for(const std::vector<Prop>& props, std::s
   for (auto& row : rows) {
     for (std::size_t i = 0; i < props.size(); ++i) {
       const std::string& name = props[i].name;
-      row[i] = name == "x" ? 512000.0 + 900.0 * u(rng)
+      row[i] = name == "x"   ? 512000.0 + 900.0 * u(rng)
                : name == "y" ? 4123000.0 + 900.0 * u(rng)
                : name == "z" ? 300.0 + 50.0 * u(rng)
                              : std::floor(100.0 * u(rng));
@@ -149,10 +149,9 @@ TEST(PlyBody, FloatAndDoubleInBothByteOrdersMatchPcl) {
 
 TEST(PlyBody, PropertiesBeforeAndBetweenXyzMatchPcl) {
   PlySpec s;
-  s.props = {{"uchar", "flags"}, {"double", "x"}, {"short", "s"},     {"float", "z"},
-             {"int", "i"},       {"uchar", "red"}, {"uchar", "green"}, {"uchar", "blue"},
-             {"uchar", "alpha"}, {"ushort", "u"},  {"char", "c"},      {"uint", "w"},
-             {"float", "y"},     {"uchar", "intensity"}};
+  s.props = {{"uchar", "flags"}, {"double", "x"},    {"short", "s"},    {"float", "z"},        {"int", "i"},
+             {"uchar", "red"},   {"uchar", "green"}, {"uchar", "blue"}, {"uchar", "alpha"},    {"ushort", "u"},
+             {"char", "c"},      {"uint", "w"},      {"float", "y"},    {"uchar", "intensity"}};
   s.rows = rows_for(s.props, 2000, 11);
   write_and_compare(temp_path("mixed_le.ply"), s);
   s.big = true;
@@ -168,8 +167,9 @@ TEST(PlyBody, ElementsBeforeAndAfterTheVerticesMatchPcl) {
     put(s.pre_body, "int", i, false);
     put(s.pre_body, "double", 0.5 * i, false);
   }
-  s.post_header = "element face 4\nproperty uchar kind\nproperty list uchar int vertex_indices\n"
-                  "element edge 2\nproperty int a\nproperty int b\n";
+  s.post_header =
+      "element face 4\nproperty uchar kind\nproperty list uchar int vertex_indices\n"
+      "element edge 2\nproperty int a\nproperty int b\n";
   for (int f = 0; f < 4; ++f) {
     put(s.post_body, "uchar", 1, false);
     put(s.post_body, "uchar", f, false);  // lists of 0 to 3 indices
@@ -272,9 +272,10 @@ TEST(PlyBody, OtherLayoutsAreLeftToPcl) {
     EXPECT_EQ(read_directly(p), direct) << text.substr(0, text.find("end_header"));
     expect_same(rt::read_ply_cloud(p), detail::read_ply_cloud_pcl(p));
   };
-  check("ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\n"
-        "end_header\n1 2 3\n4 5 6\n",
-        false);
+  check(
+      "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\n"
+      "end_header\n1 2 3\n4 5 6\n",
+      false);
   PlySpec s;
   s.props = {{"float", "x"}, {"uchar", "blue"}, {"uchar", "green"}, {"uchar", "red"}, {"float", "y"}, {"float", "z"}};
   s.rows = rows_for(s.props, 4, 1);

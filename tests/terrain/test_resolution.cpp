@@ -200,8 +200,8 @@ TEST(Resolution, CoarseCellsOverDensePointsStillSeeABoulder) {
 TEST(Resolution, SummaryOfWhatACellSizeResolves) {
   auto fine = rt::finish_terrain_map(raster_of(0.5, plane(5.0)), params_at(0.5), {});
   ASSERT_TRUE(fine);
-  for (const auto* f : {&fine->resolution.slope, &fine->resolution.step, &fine->resolution.roughness,
-                        &fine->resolution.gully}) {
+  for (const auto* f :
+       {&fine->resolution.slope, &fine->resolution.step, &fine->resolution.roughness, &fine->resolution.gully}) {
     EXPECT_TRUE(f->resolved);
     EXPECT_EQ(f->source, "grid");
   }

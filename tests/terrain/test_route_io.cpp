@@ -29,8 +29,8 @@ std::string shell(const std::string& cmd) { return ridgeline::test::shell(cmd).o
 // lon, lat of a UTM 32N position by gdaltransform (PROJ through another path than the library's).
 Eigen::Vector2d gdaltransform_lon_lat(const rt::Position& p) {
   char cmd[200];
-  std::snprintf(cmd, sizeof cmd, "echo %.6f %.6f | gdaltransform -s_srs EPSG:32632 -t_srs EPSG:4326 -output_xy",
-                p.x(), p.y());
+  std::snprintf(cmd, sizeof cmd, "echo %.6f %.6f | gdaltransform -s_srs EPSG:32632 -t_srs EPSG:4326 -output_xy", p.x(),
+                p.y());
   std::istringstream in(shell(cmd));
   double lon = NAN;
   double lat = NAN;
@@ -57,8 +57,8 @@ struct UtmMap {
 
 rt::Route sample_route(const rt::GridGeometry& g, const std::vector<float>* elevation) {
   const std::vector<rt::Position> waypoints = {{500001.0, 5200001.0}, {500041.0, 5200021.0}, {500079.0, 5200059.0}};
-  const std::vector<rt::Position> path = {{500001.0, 5200001.0}, {500021.0, 5200011.0}, {500041.0, 5200021.0},
-                                          {500079.0, 5200059.0}};
+  const std::vector<rt::Position> path = {
+      {500001.0, 5200001.0}, {500021.0, 5200011.0}, {500041.0, 5200021.0}, {500079.0, 5200059.0}};
   const std::vector<rt::Position> driven = {{500001.0, 5200001.0}, {500030.0, 5200020.0}, {500078.5, 5200058.5}};
   rt::Route route;
   route.crs = g.crs;

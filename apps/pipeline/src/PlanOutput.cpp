@@ -45,7 +45,7 @@ nlohmann::json grid_json(const terrain::GridGeometry& g) {
 }
 
 nlohmann::json terms_json(const planning::SegmentTerms& t) {
-  return {{"length_m", t.length_m},         {"max_pitch_deg", t.max_pitch_deg()},
+  return {{"length_m", t.length_m},           {"max_pitch_deg", t.max_pitch_deg()},
           {"max_climb_deg", t.max_climb_deg}, {"max_descent_deg", t.max_descent_deg},
           {"max_roll_deg", t.max_roll_deg},   {"time_s", t.time_s},
           {"energy_j", t.energy_j},           {"within_limits", t.allowed()}};
@@ -70,8 +70,9 @@ std::string plan_json_text(const PlanDocument& doc) {
   j["corner_cutting"] = doc.search.allow_corner_cutting;
   j["grid"] = grid_json(g);
   const auto& s = doc.stats;
-  j["stats"] = {{"expanded", s.expanded},   {"generated", s.generated}, {"length_m", s.length_m},
-                {"cost", s.cost},           {"time_s", s.time_s},       {"inflection_points", s.inflection_points},
+  j["stats"] = {{"expanded", s.expanded},       {"generated", s.generated},
+                {"length_m", s.length_m},       {"cost", s.cost},
+                {"time_s", s.time_s},           {"inflection_points", s.inflection_points},
                 {"path_cells", doc.path.size()}};
   if (doc.route) {
     j["route"] = terms_json(*doc.route);

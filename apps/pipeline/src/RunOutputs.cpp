@@ -2,8 +2,8 @@
 #include "RunOutputs.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -39,8 +39,8 @@ std::string csv_number(double v) {
 
 std::string trajectory_csv(const planning::SimulationResult& r, const std::vector<double>& pitch_deg,
                            const std::vector<double>& roll_deg) {
-  const bool attitude = pitch_deg.size() == r.trajectory.size() && roll_deg.size() == r.trajectory.size() &&
-                        !r.trajectory.empty();
+  const bool attitude =
+      pitch_deg.size() == r.trajectory.size() && roll_deg.size() == r.trajectory.size() && !r.trajectory.empty();
   std::string s = attitude ? "t,x,y,z,heading,speed,subgoal,dist_static,dist_moving,mode,pitch,roll\n"
                            : "t,x,y,z,heading,speed,subgoal,dist_static,dist_moving,mode\n";
   s.reserve(r.trajectory.size() * (attitude ? 110 : 90));

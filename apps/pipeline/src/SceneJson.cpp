@@ -1,7 +1,7 @@
 // run.json's `parameters`: every parameter of a scene under the key a scene file gives it.
 #include "Names.hpp"
-#include "VehicleLimitsJson.hpp"
 #include "RunOutputs.hpp"
+#include "VehicleLimitsJson.hpp"
 
 namespace ridgeline::pipeline {
 

@@ -14,10 +14,10 @@
 #include "Names.hpp"
 #include "SceneYaml.hpp"
 #include "YamlSection.hpp"
-#include "ridgeline/terrain/Format.hpp"
-#include "ridgeline/terrain/Georeference.hpp"
 #include "ridgeline/pipeline/Scene.hpp"
 #include "ridgeline/pipeline/VehicleFile.hpp"
+#include "ridgeline/terrain/Format.hpp"
+#include "ridgeline/terrain/Georeference.hpp"
 #include "ridgeline/terrain/Limits.hpp"
 
 namespace ridgeline::pipeline {
@@ -257,7 +257,8 @@ void parse_generator(Section s, terrain::SyntheticTerrainParams& g) {
   // Each rock, tree and gap is an object in memory: 1e9 per hectare took 8 GB.
   for (const char* key : {"rocks_per_ha", "trees_per_ha", "gaps_per_ha"}) {
     if (s.has(key) && s.node()[key].as<double>(0.0) > terrain::kMaxObjectsPerHa) {
-      s.fail(s.node()[key], "`" + s.name(key) + "` must be at most " + std::to_string(static_cast<int>(terrain::kMaxObjectsPerHa)));
+      s.fail(s.node()[key],
+             "`" + s.name(key) + "` must be at most " + std::to_string(static_cast<int>(terrain::kMaxObjectsPerHa)));
     }
   }
   s.finish();
@@ -321,8 +322,8 @@ void parse_terrain(Section s, TerrainSource& t, const std::string& base_dir, con
         s.fail(s.node()[key], "`" + s.name(key) + "`: " + parsed.error().message);
       }
       if (std::string(key) == "t_srs" && !parsed->metric()) {
-        s.fail(s.node()[key], "`" + s.name(key) + "`: the grid's CRS must be projected in metres, not " +
-                                  parsed->linear_unit);
+        s.fail(s.node()[key],
+               "`" + s.name(key) + "`: the grid's CRS must be projected in metres, not " + parsed->linear_unit);
       }
       *crs = *parsed;
     }
@@ -441,7 +442,7 @@ Scene scene_from_yaml(const YAML::Node& root, const std::string& file, const std
     t.path = yaml::resolve_path(base_dir, map);
     const std::string ext = lower_extension(t.path);
     t.kind = (ext == "yaml" || ext == "yml" || ext == "map" || is_directory(t.path)) ? TerrainSourceKind::kMap
-                                                                                       : TerrainSourceKind::kFile;
+                                                                                     : TerrainSourceKind::kFile;
   } else {
     parse_terrain(s.section("terrain"), t, base_dir, limits);
   }
@@ -567,8 +568,8 @@ void refuse_duplicate_keys(const YAML::Node& node, const std::string& source_nam
         const auto [it, fresh] = lines.emplace(kv.first.Scalar(), kv.first.Mark().line + 1);
         if (!fresh) {
           throw yaml::ParseFailure(source_name + ":" + std::to_string(kv.first.Mark().line + 1) + ": the key `" +
-                                   kv.first.Scalar() + "` appears twice (first on line " +
-                                   std::to_string(it->second) + ")");
+                                   kv.first.Scalar() + "` appears twice (first on line " + std::to_string(it->second) +
+                                   ")");
         }
       }
       refuse_duplicate_keys(kv.second, source_name, budget);

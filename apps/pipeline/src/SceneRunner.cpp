@@ -12,9 +12,9 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <future>
-#include <fstream>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -89,9 +89,8 @@ Expected<GroundMap> load_grid_directory(const std::string& dir, std::size_t max_
   for (const std::string& name : layer_names) {
     if (present(name + "." + layer_ext)) {
       const std::string path = dir + "/" + name + "." + layer_ext;
-      layers.emplace_back(path, std::async(std::launch::async, [path, max_cells] {
-                            return terrain::read_raster(path, max_cells);
-                          }));
+      layers.emplace_back(
+          path, std::async(std::launch::async, [path, max_cells] { return terrain::read_raster(path, max_cells); }));
     }
   }
   GroundMap ground;
@@ -153,10 +152,10 @@ Status add_layer(GroundMap& ground, const std::string& path, const char* name, c
   if (r->geometry.width != geo.width || r->geometry.height != geo.height ||
       std::abs(r->geometry.resolution_m - geo.resolution_m) > 1e-9 * geo.resolution_m ||
       (r->geometry.origin_m - geo.origin_m).norm() > 1e-6 * geo.resolution_m) {
-    return Error{ErrorCode::kParse, path + ": the " + std::string(name) + " grid (" + std::to_string(r->geometry.width) +
-                                        "x" + std::to_string(r->geometry.height) + ") does not match the map " +
-                                        map_path + " (" + std::to_string(geo.width) + "x" + std::to_string(geo.height) +
-                                        ", same cell size and origin required)"};
+    return Error{ErrorCode::kParse, path + ": the " + std::string(name) + " grid (" +
+                                        std::to_string(r->geometry.width) + "x" + std::to_string(r->geometry.height) +
+                                        ") does not match the map " + map_path + " (" + std::to_string(geo.width) +
+                                        "x" + std::to_string(geo.height) + ", same cell size and origin required)"};
   }
   ground.layers.add(name, 0.0F) = std::move(r->values);
   return {};
@@ -203,8 +202,8 @@ double max_along_route(const GroundMap& ground, const char* layer, const plannin
 
 // Pitch, roll and energy along the driven trajectory, sampled between consecutive states on the
 // bilinear elevation; roll from the elevation half a cell either side of the direction of travel.
-void driven_terms(const GroundMap& ground, const planning::VehicleParams& vehicle,
-                  const planning::SimulationResult& r, RunOutcome& outcome) {
+void driven_terms(const GroundMap& ground, const planning::VehicleParams& vehicle, const planning::SimulationResult& r,
+                  RunOutcome& outcome) {
   if (!ground.layers.has("elevation")) {
     return;
   }
@@ -309,8 +308,8 @@ class Staging {
  public:
   explicit Staging(const std::string& out_dir) : out_(out_dir) {
     static std::atomic<int> counter{0};
-    dir_ = out_ / (kStagingPrefix + boot_id() + "-" + std::to_string(::getpid()) + "-" + start_time(::getpid()) +
-                   "-" + std::to_string(counter++));
+    dir_ = out_ / (kStagingPrefix + boot_id() + "-" + std::to_string(::getpid()) + "-" + start_time(::getpid()) + "-" +
+                   std::to_string(counter++));
   }
   ~Staging() {
     if (!committed_) {
@@ -442,10 +441,12 @@ class Staging {
 Status check_inputs_outside_outputs(const Scene& scene, const std::string& out_dir) {
   std::error_code ec;
   const fs::path out = fs::weakly_canonical(out_dir, ec);
-  const std::vector<std::pair<std::string, const char*>> inputs = {
-      {scene.path, "scene file"},          {scene.terrain.path, "map or terrain file"},
-      {scene.terrain.elevation_path, "elevation grid"}, {scene.terrain.slope_path, "slope grid"},
-      {scene.terrain.vehicle_path, "vehicle file"},     {scene.render.vehicle_model, "vehicle model"}};
+  const std::vector<std::pair<std::string, const char*>> inputs = {{scene.path, "scene file"},
+                                                                   {scene.terrain.path, "map or terrain file"},
+                                                                   {scene.terrain.elevation_path, "elevation grid"},
+                                                                   {scene.terrain.slope_path, "slope grid"},
+                                                                   {scene.terrain.vehicle_path, "vehicle file"},
+                                                                   {scene.render.vehicle_model, "vehicle model"}};
   for (const auto& [input, what] : inputs) {
     if (input.empty()) {
       continue;
@@ -788,7 +789,7 @@ Expected<RunOutcome> SceneRunner::run(const RunOptions& options) {
     }
   }
   if (Status s = write_png("grid/cost.png", draw_layer(geo, ground_->cost.cost, elevation,
-                                                         {"cost (lethal black)", LayerStyle::kCost, 0.0, 1.0}));
+                                                       {"cost (lethal black)", LayerStyle::kCost, 0.0, 1.0}));
       !s) {
     return s.error();
   }

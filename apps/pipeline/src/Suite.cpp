@@ -86,14 +86,17 @@ void parse_expect(Section s, Expectations& e) {
   s.finish();
 }
 
-std::string line_of(const std::string& file, const YAML::Node& n) { return file + ":" + std::to_string(n.Mark().line + 1); }
+std::string line_of(const std::string& file, const YAML::Node& n) {
+  return file + ":" + std::to_string(n.Mark().line + 1);
+}
 
 // The case's folder below `check --out`: the name with every character other than letters, digits
 // and `-_.=` replaced by `_` (a name of dots only, which would leave the folder, too).
 std::string safe_dir_name(const std::string& name) {
   std::string out;
   for (char ch : name) {
-    out += (std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '_' || ch == '.' || ch == '=') ? ch : '_';
+    out +=
+        (std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '_' || ch == '.' || ch == '=') ? ch : '_';
   }
   if (out.find_first_not_of('.') == std::string::npos) {
     out.replace(0, out.size(), out.size(), '_');
@@ -128,7 +131,7 @@ Suite suite_from_yaml(const YAML::Node& root, const std::string& path, const Sce
   if (!cases.IsSequence() || cases.size() == 0) {
     s.fail(cases, "`cases` must be a non-empty list");
   }
-  std::map<std::string, std::string> names;  // case name -> where it was defined
+  std::map<std::string, std::string> names;    // case name -> where it was defined
   std::map<std::string, std::string> folders;  // safe_dir_name -> the case name that has it
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const std::string prefix = "cases[" + std::to_string(i) + "]";
@@ -202,8 +205,8 @@ Suite suite_from_yaml(const YAML::Node& root, const std::string& path, const Sce
         std::string case_name = name;
         if (seeds[si]) {
           if (!merged["terrain"] || !merged["terrain"]["generator"]) {
-            c.fail(cases[i]["seeds"], "`" + prefix + ".seeds` needs a scene with `terrain: generator:` (" +
-                                          scene_file + " has none)");
+            c.fail(cases[i]["seeds"],
+                   "`" + prefix + ".seeds` needs a scene with `terrain: generator:` (" + scene_file + " has none)");
           }
           merged["terrain"]["generator"]["seed"] = *seeds[si];
           case_name += "/seed=" + std::to_string(*seeds[si]);
@@ -215,9 +218,9 @@ Suite suite_from_yaml(const YAML::Node& root, const std::string& path, const Sce
         }
         const std::string where = line_of(path, cases[i]);
         const bool changed = default_overrides || overrides || seeds[si] || routes[ri];
-        Expected<Scene> scene = parse_scene_node(
-            merged, changed ? scene_file + " (with the overrides of " + where + ")" : scene_file,
-            fs::path(scene_file).parent_path().string(), limits);
+        Expected<Scene> scene =
+            parse_scene_node(merged, changed ? scene_file + " (with the overrides of " + where + ")" : scene_file,
+                             fs::path(scene_file).parent_path().string(), limits);
         if (!scene) {
           throw yaml::ParseFailure(scene.error().message, scene.error().limit);
         }
@@ -275,22 +278,24 @@ std::vector<ExpectationResult> evaluate(const Expectations& e, const RunOutcome&
   // at_most: measured <= limit passes; at_least: measured >= limit passes (NaN fails both).
   auto at_most = [&out](const char* name, double measured, double limit, int decimals) {
     const bool ok = measured <= limit;
-    out.push_back({name, ok, measured, limit,
-                   std::string(name) + ": measured " + fmt(measured, decimals) + (ok ? " <= " : " > ") +
-                       fmt(limit, decimals)});
+    out.push_back(
+        {name, ok, measured, limit,
+         std::string(name) + ": measured " + fmt(measured, decimals) + (ok ? " <= " : " > ") + fmt(limit, decimals)});
   };
   auto at_least = [&out](const char* name, double measured, double limit, int decimals) {
     const bool ok = measured >= limit;
-    out.push_back({name, ok, measured, limit,
-                   std::string(name) + ": measured " + fmt(measured, decimals) + (ok ? " >= " : " < ") +
-                       fmt(limit, decimals)});
+    out.push_back(
+        {name, ok, measured, limit,
+         std::string(name) + ": measured " + fmt(measured, decimals) + (ok ? " >= " : " < ") + fmt(limit, decimals)});
   };
   const bool reached = m.status == planning::RunStatus::kReached;
   if (e.reaches_goal) {
     const bool ok = reached == *e.reaches_goal;
     out.push_back({"reaches_goal", ok, reached ? 1.0 : 0.0, *e.reaches_goal ? 1.0 : 0.0,
                    std::string("reaches_goal: ") + planning::to_string(m.status) + " (" + m.reason + ")" +
-                       (ok ? "" : *e.reaches_goal ? ", expected reached" : ", expected not to reach the goal")});
+                       (ok                ? ""
+                        : *e.reaches_goal ? ", expected reached"
+                                          : ", expected not to reach the goal")});
   }
   if (e.time_to_goal_max_s) {
     at_most("time_to_goal_max_s", reached ? m.time_to_goal_s : std::numeric_limits<double>::infinity(),
@@ -323,9 +328,8 @@ std::vector<ExpectationResult> evaluate(const Expectations& e, const RunOutcome&
     at_most("path_length_max_m", m.path_length_m, *e.path_length_max_m, 2);
   }
   if (e.path_length_within_pct) {
-    const double pct = outcome.astar_length_m > 0.0
-                           ? 100.0 * (m.path_length_m / outcome.astar_length_m - 1.0)
-                           : std::numeric_limits<double>::quiet_NaN();
+    const double pct = outcome.astar_length_m > 0.0 ? 100.0 * (m.path_length_m / outcome.astar_length_m - 1.0)
+                                                    : std::numeric_limits<double>::quiet_NaN();
     at_most("path_length_within_pct", pct, *e.path_length_within_pct, 1);
   }
   if (e.replans_max) {
@@ -495,10 +499,11 @@ std::string junit_xml(const Suite& suite, const std::vector<CaseResult>& results
        "\" failures=\"" + std::to_string(failures) + "\" errors=\"" + std::to_string(errors) + "\" time=\"" +
        fmt(total, 3) + "\">\n";
   for (const auto& r : results) {
-    x += "    <testcase classname=\"" + report::escape_markup(suite.name) + "\" name=\"" + report::escape_markup(r.name) + "\" time=\"" +
-         fmt(r.seconds, 3) + "\">\n";
+    x += "    <testcase classname=\"" + report::escape_markup(suite.name) + "\" name=\"" +
+         report::escape_markup(r.name) + "\" time=\"" + fmt(r.seconds, 3) + "\">\n";
     if (!r.error.empty()) {
-      x += "      <error message=\"" + report::escape_markup(r.error) + "\">" + report::escape_markup(r.error) + "</error>\n";
+      x += "      <error message=\"" + report::escape_markup(r.error) + "\">" + report::escape_markup(r.error) +
+           "</error>\n";
     } else if (!r.passed) {
       std::string message;
       std::string body;
@@ -508,13 +513,15 @@ std::string junit_xml(const Suite& suite, const std::vector<CaseResult>& results
         }
         body += std::string(c.passed ? "pass " : "FAIL ") + c.text + "\n";
       }
-      x += "      <failure message=\"" + report::escape_markup(message) + "\">" + report::escape_markup(body) + "</failure>\n";
+      x += "      <failure message=\"" + report::escape_markup(message) + "\">" + report::escape_markup(body) +
+           "</failure>\n";
     }
     const auto& m = r.outcome.result.metrics;
     if (r.error.empty() && !r.timed_out) {
       x += "      <system-out>" +
-           report::escape_markup("status " + std::string(planning::to_string(m.status)) + ", path " + fmt(m.path_length_m, 2) +
-                      " m, time " + fmt(m.time_s, 2) + " s, replans " + std::to_string(m.replans)) +
+           report::escape_markup("status " + std::string(planning::to_string(m.status)) + ", path " +
+                                 fmt(m.path_length_m, 2) + " m, time " + fmt(m.time_s, 2) + " s, replans " +
+                                 std::to_string(m.replans)) +
            "</system-out>\n";
     }
     x += "    </testcase>\n";

@@ -208,7 +208,8 @@ std::string render_profile_plot(const std::vector<double>& x, const std::vector<
              escape_markup(m.label + " at " + fixed(m.x, 1) + " m") + "</title></line>\n";
     }
     svg += "<text transform=\"translate(" + px(18) + "," + px(top + kPanelHeight / 2) +
-           ") rotate(-90)\" text-anchor=\"middle\">" + escape_markup(s.label) + " [" + escape_markup(s.unit) + "]</text>\n";
+           ") rotate(-90)\" text-anchor=\"middle\">" + escape_markup(s.label) + " [" + escape_markup(s.unit) +
+           "]</text>\n";
     if (has_data) {
       svg += "<polyline fill=\"none\" stroke=\"" + escape_markup(s.color) +
              "\" stroke-width=\"1.5\" stroke-linejoin=\"round\" points=\"";

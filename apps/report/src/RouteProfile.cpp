@@ -186,10 +186,10 @@ Expected<RouteProfile> read_route_profile(const std::string& run_dir) {
     double t = NAN;
     double pitch = NAN;
     double roll = NAN;
-    for (const Status& s : {number("x", x), number("y", y), has_z ? number("z", z) : Status(),
-                            has_speed ? number("speed", speed) : Status(), has_t ? number("t", t) : Status(),
-                            has_attitude ? number("pitch", pitch) : Status(),
-                            has_attitude ? number("roll", roll) : Status()}) {
+    for (const Status& s :
+         {number("x", x), number("y", y), has_z ? number("z", z) : Status(),
+          has_speed ? number("speed", speed) : Status(), has_t ? number("t", t) : Status(),
+          has_attitude ? number("pitch", pitch) : Status(), has_attitude ? number("roll", roll) : Status()}) {
       if (!s) {
         return s.error();
       }

@@ -11,10 +11,10 @@
 #include <fstream>
 #include <map>
 #include <optional>
-#include <tuple>
 #include <set>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -420,7 +420,8 @@ void headline_section(const Json& run, Page& page) {
   }
   if (auto compute = number_of(run, "step_compute_us")) {
     const auto worst = number_of(run, "step_compute_max_us");
-    card("compute per step", format_number(*compute) + " \u00b5s" + (worst ? " (max " + format_number(*worst) + ")" : ""));
+    card("compute per step",
+         format_number(*compute) + " \u00b5s" + (worst ? " (max " + format_number(*worst) + ")" : ""));
   }
   if (!cards.empty()) {
     page.body += "<div class=\"headline\">\n" + cards + "</div>\n";
@@ -431,7 +432,8 @@ void metrics_section(const Json& run, Page& page) {
   std::string rows;
   for (auto it = run.begin(); it != run.end(); ++it) {
     const Json& v = it.value();
-    if (it.key() == "files" || (!is_scalar(v) && !(v.is_array() && v.size() <= 4 && std::all_of(v.begin(), v.end(), is_scalar)))) {
+    if (it.key() == "files" ||
+        (!is_scalar(v) && !(v.is_array() && v.size() <= 4 && std::all_of(v.begin(), v.end(), is_scalar)))) {
       continue;
     }
     rows += "<tr><td class=\"key\">" + escape_markup(it.key()) + "</td><td" + cell_class(v) + ">" +

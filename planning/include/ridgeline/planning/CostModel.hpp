@@ -24,9 +24,7 @@ class CostModel {
 
   const GridGeometry& geometry() const { return geometry_; }
   //! Cost per metre in a cell [1/m * m = dimensionless]; +infinity when blocked or outside.
-  float multiplier(const Index& c) const {
-    return geometry_.contains(c) ? multiplier_[geometry_.linear(c)] : kBlocked;
-  }
+  float multiplier(const Index& c) const { return geometry_.contains(c) ? multiplier_[geometry_.linear(c)] : kBlocked; }
   bool blocked(const Index& c) const { return multiplier(c) == kBlocked; }
   const std::vector<float>& multipliers() const { return multiplier_; }
 

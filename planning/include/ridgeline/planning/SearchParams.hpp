@@ -14,10 +14,10 @@ namespace ridgeline::planning {
  * octile, see Heuristic), d_l the distance to the straight line through start and goal.
  */
 enum class Algorithm {
-  kAStar,                    //!< traditional A*: f = g + d_e (optimal)
-  kImprovedHeuristic,        //!< f = g + (d_l + d_e) (inadmissible)
-  kExpWeighted,              //!< f = g + exp(h) * h with h = d_e (inadmissible)
-  kImprovedExpWeighted,      //!< f = g + exp(h) * h with h = d_l + d_e: the paper's choice (inadmissible)
+  kAStar,                //!< traditional A*: f = g + d_e (optimal)
+  kImprovedHeuristic,    //!< f = g + (d_l + d_e) (inadmissible)
+  kExpWeighted,          //!< f = g + exp(h) * h with h = d_e (inadmissible)
+  kImprovedExpWeighted,  //!< f = g + exp(h) * h with h = d_l + d_e: the paper's choice (inadmissible)
 };
 
 //! The distance-to-goal term d_e.

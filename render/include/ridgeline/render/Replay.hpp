@@ -38,8 +38,8 @@ inline std::size_t replay_frame_count(std::size_t step_count, std::size_t every)
  * submitted are finished and listed, so nothing half-written or unlisted is left. Fails with the
  * first render or write error.
  */
-Expected<ReplayFrames> render_replay_frames(ReplayRenderer& renderer, const RunData& run, const CameraParams& camera,
-                                            const ReplayFramesParams& params,
-                                            const std::function<bool(std::size_t done, std::size_t total)>& keep_going = {});
+Expected<ReplayFrames> render_replay_frames(
+    ReplayRenderer& renderer, const RunData& run, const CameraParams& camera, const ReplayFramesParams& params,
+    const std::function<bool(std::size_t done, std::size_t total)>& keep_going = {});
 
 }  // namespace ridgeline::render

@@ -102,8 +102,9 @@ struct RunData {
 /**
  * Reads a run directory. Required: run.json, trajectory.csv (at least one row), plan.json and
  * grid/cost.asc; optional: obstacles.csv, events.json, grid/elevation.asc (must have the cost
- * grid's size; optional files count only when run.json `files` lists them, if it has the list), and a fixed camera from run.json `camera` {eye, target, fov_deg} or from the scene
- * file's `camera:` mapping. Errors name the file, the line and what is wrong.
+ * grid's size; optional files count only when run.json `files` lists them, if it has the list), and a fixed camera from
+ * run.json `camera` {eye, target, fov_deg} or from the scene file's `camera:` mapping. Errors name the file, the line
+ * and what is wrong.
  */
 Expected<RunData> read_run(const std::string& directory);
 

@@ -39,7 +39,8 @@ struct GridGeometry {
     return static_cast<std::size_t>(cell.y()) * static_cast<std::size_t>(width) + static_cast<std::size_t>(cell.x());
   }
   Index cell_of_linear(std::size_t i) const {
-    return Index(static_cast<int>(i % static_cast<std::size_t>(width)), static_cast<int>(i / static_cast<std::size_t>(width)));
+    return Index(static_cast<int>(i % static_cast<std::size_t>(width)),
+                 static_cast<int>(i / static_cast<std::size_t>(width)));
   }
   //! Map-frame centre of a cell [m].
   Position center(const Index& cell) const {

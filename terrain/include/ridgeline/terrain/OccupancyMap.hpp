@@ -39,7 +39,8 @@ enum class MapServerMode {
  * files are written atomically; load_map_server() reads them back to the same lethal, free and
  * unknown cells (raw: costs within 1/100). The CRS is not written (map_server has none).
  */
-Status write_map_server(const std::string& yaml_path, const CostGrid& grid, MapServerMode mode = MapServerMode::kTrinary);
+Status write_map_server(const std::string& yaml_path, const CostGrid& grid,
+                        MapServerMode mode = MapServerMode::kTrinary);
 
 /**
  * Loads a Moving AI benchmark map (`type octile`, `height`, `width`, `map` and the rows).

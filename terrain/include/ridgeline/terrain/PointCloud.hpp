@@ -68,7 +68,6 @@ struct PointCloud {
   }
 };
 
-
 /**
  * A triangle mesh (vertices relative to offset_m as in PointCloud, and triangles as three vertex
  * indices, counter-clockwise seen from above for an upward-facing surface).

@@ -21,9 +21,9 @@ struct Expectations {
   std::optional<double> min_clearance_moving_m;  //!< the smallest moving clearance is at least this [m]
   std::optional<double> max_slope_deg;           //!< the steepest ground under the driven route [deg]
   std::optional<double> max_step_m;              //!< the largest |step| under the driven route [m]
-  std::optional<double> max_pitch_deg;  //!< the steepest climb or descent along the driven route [deg]
-  std::optional<double> max_roll_deg;   //!< the largest sideways tilt along the driven route [deg]
-  std::optional<double> energy_max_j;   //!< the driven route's energy (run.json energy_j) [J]
+  std::optional<double> max_pitch_deg;           //!< the steepest climb or descent along the driven route [deg]
+  std::optional<double> max_roll_deg;            //!< the largest sideways tilt along the driven route [deg]
+  std::optional<double> energy_max_j;            //!< the driven route's energy (run.json energy_j) [J]
   std::optional<double> path_length_max_m;       //!< driven length at most this [m]
   //! Driven length at most (1 + P / 100) times the length of the first A* plan [%].
   std::optional<double> path_length_within_pct;
