@@ -39,4 +39,5 @@ target_link_libraries(ridgeline_cli
 
 add_executable(ridgeline main.cpp)
 target_link_libraries(ridgeline PRIVATE ridgeline_cli ridgeline_warnings)
+add_dependencies(ridgeline ridgeline_import)  # the import helper of threaded commands
 install(TARGETS ridgeline RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -12,6 +12,7 @@ function(ridgeline_add_test name)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main ridgeline_warnings)
   target_compile_definitions(${name} PRIVATE RIDGELINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
+  add_dependencies(${name} ridgeline_import)  # threaded tests import through it
 endfunction()
 
 add_subdirectory(planning)

@@ -22,21 +22,29 @@ struct ChildLimits {
 };
 
 /**
- * Runs `work` in a forked child process and returns the bytes it appended to its argument.
+ * Runs a parser in a child process and returns the bytes it appended to its reply.
  *
  * assimp imports some 40 formats, and malformed files crash it (null dereferences, aborts on its
  * internal asserts, unbounded allocations, endless loops: fuzz_mesh keeps finding new ones), so
  * the import runs in a child: a crash, an abort, memory exhaustion or a hang there becomes an
  * Error that names `path` and says what happened, and the calling process carries on.
  *
- * The child is a fork without exec: it holds a copy of the caller's memory and only the calling
- * thread. `work` must therefore not wait on locks that other threads may hold (glibc's malloc
- * and stdio are safe); should it block anyway, the timeout ends it. The child closes every other
- * file descriptor, ends with _exit (no atexit handlers, no stdio flush of the caller's buffers)
- * and is always reaped. `progress` (if set) is called with (`stage`, 0.0) about four times a
- * second while the child runs; returning false kills the child and gives kCancelled.
+ * How the child starts (choose_child_start):
+ * - **fork** when the caller is the only thread of its process: the child is a copy that runs
+ *   `work` directly. With one thread, no lock can be held by a thread the child lacks.
+ * - **the import helper** (`ridgeline-import`, see import_helper_path) when other threads run and
+ *   `helper_args` names the work: fork + exec of a fresh process that runs the same work by name
+ *   (run_helper_work). A fork of a threaded process copies the locks other threads held at that
+ *   instant, and the child deadlocks on the first one it takes: AddressSanitizer's allocator did
+ *   exactly that when `check --jobs 2 --render` loaded two vehicle models at once. Without the
+ *   helper (a static build, or it was not installed), such a caller forks too, with that risk,
+ *   which the timeout bounds.
  *
- * An exception thrown by `work` ends the child (std::bad_alloc is reported as memory exhaustion).
+ * Either way the child holds no other file descriptor of the caller's (so no other thread's pipe
+ * stays open), ends with _exit (no atexit handlers, no stdio flush of the caller's buffers) and
+ * is always reaped. `progress` (if set) is called with (`stage`, 0.0) about four times a second
+ * while the child runs; returning false kills the child and gives kCancelled. An exception thrown
+ * by the work ends the child (std::bad_alloc is reported as memory exhaustion).
  *
  * Errors: kIo when the child cannot be started or its output not read; kParse for a crash or an
  * exit with an error (`what` names the parser); kLimitExceeded for the timeout (limit "import_timeout_s")
@@ -44,7 +52,42 @@ struct ChildLimits {
  */
 Expected<std::vector<char>> run_in_child(const std::string& path, const std::string& what, const ChildLimits& limits,
                                          const ProgressCallback& progress, const char* stage,
-                                         const std::function<void(std::vector<char>& out)>& work);
+                                         const std::function<void(std::vector<char>& out)>& work,
+                                         const std::vector<std::string>& helper_args = {});
+
+//! How run_in_child starts its child.
+enum class ChildStart { kFork, kHelper };
+
+/**
+ * kFork when this thread is the only one of the process or no helper exists, else kHelper. The
+ * environment variable RIDGELINE_IMPORT_CHILD=fork or =helper overrides it, for tests and
+ * diagnosis; with =helper and no helper, run_in_child fails (kIo) instead of forking.
+ */
+ChildStart choose_child_start();
+
+/**
+ * The import helper executable: `ridgeline-import` beside the library that holds this function
+ * (the build tree), else in `../libexec/ridgeline/` from it (an installed tree); empty when
+ * neither is an executable file.
+ */
+const std::string& import_helper_path();
+
+/**
+ * The work a helper runs by name: `args[0]` is the name, the rest its arguments; the reply goes
+ * to `out`. Names: "mesh PATH MAX_POINTS" (read_mesh's assimp import) and "ply PATH" (PCL's PLY
+ * reader). Returns false for an unknown name or malformed arguments.
+ */
+bool run_helper_work(const std::vector<std::string>& args, std::vector<char>& out);
+
+/**
+ * The helper's main(): `argv[1]` is the child's extra address space in bytes, `argv[2]...` the
+ * work (run_helper_work). It writes the reply to descriptor 3 and ends as a forked child does.
+ */
+int import_helper_main(int argc, char** argv);
+
+//! The work names of run_helper_work, implemented beside their parsers.
+void import_mesh_work(const std::string& path, std::size_t max_points, std::vector<char>& out);
+void read_ply_work(const std::string& path, std::vector<char>& out);
 
 /**
  * The byte form of a child's reply, in the host's byte order (parent and child are one binary):

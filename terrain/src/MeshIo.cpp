@@ -1,8 +1,4 @@
-// Meshes through assimp (the only file of ridgeline::terrain that includes assimp).
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
-#include <assimp/Importer.hpp>
-
+// Meshes: checked here, imported by assimp in a child process (ImportWork.cpp).
 #include <algorithm>
 #include <array>
 #include <cctype>
@@ -19,19 +15,6 @@
 
 namespace ridgeline::terrain {
 namespace {
-
-// True when the imported scene's vertical axis is y (see read_mesh's contract).
-bool scene_is_y_up(const aiScene& scene, const std::string& path) {
-  const std::string ext = detail::lower_extension(path);
-  if (ext == "gltf" || ext == "glb" || ext == "dae") {
-    return true;
-  }
-  int up_axis = 2;
-  if (scene.mMetaData != nullptr && scene.mMetaData->Get("UpAxis", up_axis)) {
-    return up_axis == 1;
-  }
-  return false;
-}
 
 // The first bytes of a file and its size: the magic numbers read_mesh checks before assimp.
 struct FileHead {
@@ -90,115 +73,7 @@ bool starts_with_ply_magic(const FileHead& head) {
   return head.got >= 4 && std::memcmp(head.bytes, "ply", 3) == 0 && (head.bytes[3] == '\n' || head.bytes[3] == '\r');
 }
 
-// The import runs in a child process (run_in_child): what it sends back is a reply of this form,
-// all in the host's byte order: u8 1 (an Error follows: u32 code, then the message and the limit
-// as u32 length + bytes) or u8 0 (a mesh follows: u8 y-up, u32 mesh count, then per mesh u32
-// vertex count, that many float x y z, u32 triangle count, that many u32 i j k, float r g b of
-// its material).
-
-// The diffuse colour of a mesh's material (glTF's PBR base colour when it has one).
-std::array<float, 3> material_color(const aiScene& scene, const aiMesh& mesh) {
-  aiColor4D color(0.8F, 0.8F, 0.8F, 1.0F);
-  if (mesh.mMaterialIndex < scene.mNumMaterials) {
-    const aiMaterial* material = scene.mMaterials[mesh.mMaterialIndex];
-    aiGetMaterialColor(material, AI_MATKEY_COLOR_DIFFUSE, &color);
-    aiColor4D base;
-    if (aiGetMaterialColor(material, AI_MATKEY_BASE_COLOR, &base) == AI_SUCCESS) {
-      color = base;
-    }
-  }
-  return {color.r, color.g, color.b};
-}
-
-// The child's side: assimp reads, checks and post-processes the file; the triangles go to `out`.
-void import_in_child(const std::string& path, const LoadOptions& options, std::vector<char>& out) {
-  detail::ReplyWriter w(out);
-  Assimp::Importer importer;
-  // Points and lines are dropped; node transforms are applied so that every mesh is in one frame.
-  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  // Import and validate first, post-process after: Debian's assimp keeps its internal asserts,
-  // and its triangulation aborts the process on faces without indices (found by fuzz_mesh and
-  // fuzz_ply), so such faces are refused here before any post-processing step sees them.
-  const aiScene* imported = importer.ReadFile(path, aiProcess_ValidateDataStructure);
-  if (imported == nullptr) {
-    w.put_error(
-        detail::parse_error(path, std::string("assimp could not import the mesh: ") + importer.GetErrorString()));
-    return;
-  }
-  for (unsigned m = 0; m < imported->mNumMeshes; ++m) {
-    const aiMesh* am = imported->mMeshes[m];
-    for (unsigned t = 0; t < am->mNumFaces; ++t) {
-      const aiFace& face = am->mFaces[t];
-      if (face.mNumIndices == 0 || face.mIndices == nullptr) {
-        w.put_error(detail::parse_error(path, "face " + std::to_string(t) + " of mesh " + std::to_string(m) +
-                                                  " has no vertex indices (expected at least 3)"));
-        return;
-      }
-      for (unsigned k = 0; k < face.mNumIndices; ++k) {
-        if (face.mIndices[k] >= am->mNumVertices) {
-          w.put_error(detail::parse_error(path, "face " + std::to_string(t) + " of mesh " + std::to_string(m) +
-                                                    " uses vertex " + std::to_string(face.mIndices[k]) +
-                                                    ", expected below " + std::to_string(am->mNumVertices)));
-          return;
-        }
-      }
-    }
-  }
-  const aiScene* scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                                                      aiProcess_PreTransformVertices | aiProcess_SortByPType);
-  if (scene == nullptr) {
-    w.put_error(
-        detail::parse_error(path, std::string("assimp could not process the mesh: ") + importer.GetErrorString()));
-    return;
-  }
-  std::size_t vertex_total = 0;
-  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
-    vertex_total += scene->mMeshes[m]->mNumVertices;
-  }
-  if (vertex_total > options.max_points) {
-    w.put_error(Error{ErrorCode::kLimitExceeded,
-                      path + ": " + std::to_string(vertex_total) + " vertices exceed the limit of " +
-                          std::to_string(options.max_points),
-                      "max_points"});
-    return;
-  }
-  w.put(std::uint8_t{0});
-  w.put(static_cast<std::uint8_t>(scene_is_y_up(*scene, path) ? 1 : 0));
-  std::uint32_t triangle_meshes = 0;
-  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
-    triangle_meshes += (scene->mMeshes[m]->mPrimitiveTypes & aiPrimitiveType_TRIANGLE) != 0 ? 1 : 0;
-  }
-  w.put(triangle_meshes);
-  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
-    const aiMesh* am = scene->mMeshes[m];
-    if ((am->mPrimitiveTypes & aiPrimitiveType_TRIANGLE) == 0) {
-      continue;
-    }
-    w.put(static_cast<std::uint32_t>(am->mNumVertices));
-    for (unsigned v = 0; v < am->mNumVertices; ++v) {
-      const aiVector3D& p = am->mVertices[v];
-      w.put(static_cast<float>(p.x));
-      w.put(static_cast<float>(p.y));
-      w.put(static_cast<float>(p.z));
-    }
-    std::uint32_t triangles = 0;
-    for (unsigned t = 0; t < am->mNumFaces; ++t) {
-      triangles += am->mFaces[t].mNumIndices == 3 ? 1 : 0;
-    }
-    w.put(triangles);
-    for (unsigned t = 0; t < am->mNumFaces; ++t) {
-      const aiFace& face = am->mFaces[t];
-      if (face.mNumIndices == 3) {
-        w.put(static_cast<std::uint32_t>(face.mIndices[0]));
-        w.put(static_cast<std::uint32_t>(face.mIndices[1]));
-        w.put(static_cast<std::uint32_t>(face.mIndices[2]));
-      }
-    }
-    for (float c : material_color(*scene, *am)) {
-      w.put(c);
-    }
-  }
-}
+// The reply of import_mesh_work (ImportWork.cpp) is read back here.
 
 // A point of the file's frame in the z-up frame, for the file's up axis (see read_mesh).
 Eigen::Vector3d to_z_up(UpAxis up, float x, float y, float z) {
@@ -340,8 +215,10 @@ Expected<TriangleMesh> read_mesh(const std::string& path, const LoadOptions& opt
   }
   detail::ChildLimits limits;
   limits.timeout_s = options.import_timeout_s;
-  auto reply = detail::run_in_child(path, "assimp", limits, options.progress, "read",
-                                    [&](std::vector<char>& out) { import_in_child(path, options, out); });
+  auto reply =
+      detail::run_in_child(path, "assimp", limits, options.progress, "read",
+                           [&](std::vector<char>& out) { detail::import_mesh_work(path, options.max_points, out); },
+                           {"mesh", path, std::to_string(options.max_points)});
   if (!reply) {
     return reply.error();
   }

@@ -602,52 +602,15 @@ Expected<PointCloud> read_pcd(const std::string& path, const LoadOptions& option
 
 namespace {
 
-// The child's side of read_ply_cloud: PCL reads the file; the blob goes to `out` in the form that
-// read_ply_cloud describes.
-void read_ply_in_child(const std::string& path, std::vector<char>& out) {
-  detail::ReplyWriter w(out);
-  pcl::PCLPointCloud2 read;
-  pcl::PLYReader reader;
-  Eigen::Vector4f origin;
-  Eigen::Quaternionf orientation;
-  int version = 0;
-  int result = -1;
-  try {
-    result = reader.read(path, read, origin, orientation, version, 0);
-  } catch (const std::exception& e) {
-    w.put_error(detail::parse_error(path, std::string("PCL could not read the PLY: ") + e.what()));
-    return;
-  }
-  if (result < 0) {
-    w.put_error(detail::parse_error(path, "PCL could not read the PLY (malformed header or truncated data)"));
-    return;
-  }
-  w.put(std::uint8_t{0});
-  w.put(read.width);
-  w.put(read.height);
-  w.put(read.point_step);
-  w.put(static_cast<std::uint32_t>(read.fields.size()));
-  for (const auto& f : read.fields) {
-    w.put_string(f.name);
-    w.put(f.offset);
-    w.put(f.datatype);
-    w.put(f.count);
-  }
-  w.put_bytes(read.data.data(), read.data.size());
-}
-
-}  // namespace
-
-namespace {
-
 // PCL's PLY reader runs in a child process, as assimp does (see read_mesh): the blob it reads
 // comes back as u8 0, width, height, point_step, the fields (u32 count; name, offset, datatype,
 // count each) and the data, or as u8 1 and an Error; from_blob then checks it here.
 Expected<PointCloud> read_ply_with_pcl(const std::string& path, const LoadOptions& options) {
   detail::ChildLimits limits;
   limits.timeout_s = options.import_timeout_s;
-  auto reply = detail::run_in_child(path, "PCL's PLY reader", limits, options.progress, "read",
-                                    [&path](std::vector<char>& out) { read_ply_in_child(path, out); });
+  auto reply =
+      detail::run_in_child(path, "PCL's PLY reader", limits, options.progress, "read",
+                           [&path](std::vector<char>& out) { detail::read_ply_work(path, out); }, {"ply", path});
   if (!reply) {
     return reply.error();
   }

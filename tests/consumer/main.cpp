@@ -1,12 +1,17 @@
 // Plans across a small grid with a wall using the installed ridgeline::planning, and asks the
 // installed ridgeline::report for the report of a missing run directory (an Error, not a crash), and
-// runs a small generated scene end to end with the installed ridgeline::pipeline.
+// runs a small generated scene end to end with the installed ridgeline::pipeline, and imports a
+// mesh through the installed import helper (libexec/ridgeline/ridgeline-import).
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
 
 #include <ridgeline/pipeline/SceneRunner.hpp>
 #include <ridgeline/planning/GridPlanner.hpp>
 #include <ridgeline/planning/PathPruning.hpp>
 #include <ridgeline/report/RunReport.hpp>
+#include <ridgeline/terrain/TerrainIo.hpp>
 
 int main() {
   ridgeline::terrain::GridGeometry geometry;
@@ -43,6 +48,16 @@ int main() {
   }
   std::printf("scene: reached in %.1f s over %.1f m\n", outcome->result.metrics.time_to_goal_s,
               outcome->result.metrics.path_length_m);
+  // Forced through the helper: an installed library that cannot find it fails here instead of
+  // forking quietly.
+  const std::string obj = "consumer_cube.obj";
+  std::ofstream(obj) << "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n";
+  ::setenv("RIDGELINE_IMPORT_CHILD", "helper", 1);
+  const auto mesh = ridgeline::terrain::read_mesh(obj);
+  if (!mesh || mesh->triangles.size() != 2) {
+    std::printf("mesh through the import helper: %s\n", mesh ? "wrong triangle count" : mesh.error().message.c_str());
+    return 1;
+  }
   const auto pruned = ridgeline::planning::prune_path(planner.cost_model(), result.cells);
   std::printf("found: %.3f m, %zu waypoints after pruning\n", result.stats.length_m, pruned.waypoints.size());
   return pruned.waypoints.size() >= 3 ? 0 : 1;

@@ -2,7 +2,8 @@
 # Installs the build into WORK_DIR/install, then configures, builds and runs the consumer project.
 file(REMOVE_RECURSE "${WORK_DIR}")
 function(step)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  file(MAKE_DIRECTORY "${WORK_DIR}")
+  execute_process(COMMAND ${ARGN} WORKING_DIRECTORY "${WORK_DIR}" RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "step failed (${rc}): ${ARGN}\n${out}\n${err}")
   endif()

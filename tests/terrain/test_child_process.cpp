@@ -3,9 +3,13 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <csignal>
 #include <cstdlib>
+#include <memory>
+#include <mutex>
 #include <new>
 #include <stdexcept>
 #include <string>
@@ -14,6 +18,7 @@
 
 #include "ChildProcess.hpp"
 #include "TestFiles.hpp"
+#include "ridgeline/terrain/TerrainIo.hpp"
 
 namespace rd = ridgeline::terrain::detail;
 using ridgeline::ErrorCode;
@@ -152,5 +157,155 @@ TEST(ChildProcess, ConcurrentChildrenFromSeveralThreads) {
   }
   for (int t = 0; t < kThreads; ++t) {
     EXPECT_EQ(replies[static_cast<std::size_t>(t)], "child " + std::to_string(t));
+  }
+}
+
+// ---- The import helper: how a threaded process imports ---------------------------------------
+
+namespace {
+
+// A second thread for as long as it lives; with `allocate`, it allocates and frees all the while
+// (as a renderer or a parallel suite case does next to an import).
+class OtherThread {
+ public:
+  explicit OtherThread(bool allocate = false)
+      : thread_([this, allocate] {
+          std::size_t n = 1;
+          std::unique_lock<std::mutex> lock(mutex_);
+          while (!stop_) {
+            if (!allocate) {
+              wake_.wait(lock);
+              continue;
+            }
+            lock.unlock();
+            for (int k = 0; k < 1000; ++k) {
+              n = n * 1103515245U + 12345U;
+              auto block = std::make_unique<char[]>(16 + n % 200000);
+              block[0] = static_cast<char>(n);
+            }
+            lock.lock();
+          }
+        }) {}
+  OtherThread(const OtherThread&) = delete;
+  OtherThread& operator=(const OtherThread&) = delete;
+  ~OtherThread() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_all();
+    thread_.join();
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool stop_{false};
+  std::thread thread_;
+};
+
+// Sets an environment variable for its lifetime.
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const char* value) : name_(name) { ::setenv(name, value, 1); }
+  ScopedEnv(const ScopedEnv&) = delete;
+  ScopedEnv& operator=(const ScopedEnv&) = delete;
+  ~ScopedEnv() { ::unsetenv(name_); }
+
+ private:
+  const char* name_;
+};
+
+std::string write_cube_obj() {
+  const std::string path = ridgeline::test::temp_path("cube.obj");
+  ridgeline::test::write_text(path,
+                              "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
+                              "f 1 2 3 4\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n");
+  return path;
+}
+
+}  // namespace
+
+TEST(ImportHelper, IsBuiltBesideTheLibrary) {
+  const std::string& helper = rd::import_helper_path();
+  ASSERT_FALSE(helper.empty());
+  EXPECT_EQ(helper.substr(helper.rfind('/') + 1), "ridgeline-import");
+  // Run by hand, it says what it is and exits 2.
+  const std::string cmd = "'" + helper + "' 2>&1";
+  std::FILE* p = ::popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  char line[256] = {};
+  const bool got = std::fgets(line, sizeof line, p) != nullptr;
+  const int status = ::pclose(p);
+  EXPECT_TRUE(got);
+  EXPECT_NE(std::string(line).find("import helper"), std::string::npos) << line;
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+}
+
+TEST(ImportHelper, AThreadedCallerUsesTheHelperAndALoneThreadForks) {
+  EXPECT_EQ(rd::choose_child_start(), rd::ChildStart::kFork);
+  OtherThread other;
+  EXPECT_EQ(rd::choose_child_start(), rd::ChildStart::kHelper);
+  {
+    ScopedEnv forced("RIDGELINE_IMPORT_CHILD", "fork");
+    EXPECT_EQ(rd::choose_child_start(), rd::ChildStart::kFork);
+  }
+}
+
+// The helper reads what a fork reads: assimp's mesh and PCL's PLY, replies compared whole.
+TEST(ImportHelper, GivesTheSameRepliesAsAFork) {
+  const std::string obj = write_cube_obj();
+  const std::string ply = ridgeline::test::temp_path("ascii.ply");
+  ridgeline::test::write_text(ply,
+                              "ply\nformat ascii 1.0\nelement vertex 2\nproperty float quality\nproperty double x\n"
+                              "property double y\nproperty double z\nend_header\n0.5 512345.125 4123456.5 10.25\n"
+                              "0.1 1 2 3\n");
+  const std::vector<std::vector<std::string>> works = {{"mesh", obj, "1000"}, {"ply", ply}, {"mesh", obj, "3"}};
+  for (const auto& args : works) {
+    std::vector<char> direct;
+    ASSERT_TRUE(rd::run_helper_work(args, direct));
+    std::vector<std::vector<char>> replies;
+    for (const char* mode : {"fork", "helper"}) {
+      ScopedEnv forced("RIDGELINE_IMPORT_CHILD", mode);
+      const auto reply = rd::run_in_child(
+          args[1], "the importer", {}, {}, "read", [&](std::vector<char>& out) { rd::run_helper_work(args, out); },
+          args);
+      ASSERT_TRUE(reply) << mode << ": " << reply.error().message;
+      EXPECT_EQ(*reply, direct) << mode << " " << args[0];
+    }
+  }
+  std::vector<char> out;
+  EXPECT_FALSE(rd::run_helper_work({"nope", obj}, out));
+  EXPECT_FALSE(rd::run_helper_work({"mesh", obj, "12x"}, out));
+  ScopedEnv forced("RIDGELINE_IMPORT_CHILD", "helper");
+  const auto unknown = rd::run_in_child(obj, "the importer", {}, {}, "read", [](std::vector<char>&) {}, {"nope"});
+  expect_error(unknown, ErrorCode::kParse, {obj, "the importer failed", "status 6"});
+}
+
+// A crash in the helper is an Error naming the file, as in a forked child.
+TEST(ImportHelper, ACrashInTheHelperIsAnError) {
+  const std::string model =
+      std::string(RIDGELINE_SOURCE_DIR) + "/tests/fuzz/regressions/fuzz_mesh/assimp_collada_accessor_stride_segv";
+  OtherThread other;
+  ASSERT_EQ(rd::choose_child_start(), rd::ChildStart::kHelper);
+  const auto mesh = ridgeline::terrain::read_mesh(model);
+  expect_error(mesh, ErrorCode::kParse, {model, "assimp"});
+}
+
+// The failure this exists for: a fork taken while another thread allocates inherits the
+// allocator's locks as they were at that instant (AddressSanitizer's allocator is not fork-safe),
+// and the child can hang on one. Imports from a threaded process go through the helper instead.
+TEST(ImportHelper, ImportsWhileAnotherThreadAllocates) {
+  const std::string obj = write_cube_obj();
+  OtherThread allocating(true);
+  ridgeline::terrain::LoadOptions options;
+  options.import_timeout_s = 30.0;
+  // Forced to fork (RIDGELINE_IMPORT_CHILD=fork), the ASan build hung within the first 20 imports
+  // in each of two runs; through the helper, 400 imports passed.
+  constexpr int kImports = 16;
+  for (int k = 0; k < kImports; ++k) {
+    const auto mesh = ridgeline::terrain::read_mesh(obj, options);
+    ASSERT_TRUE(mesh) << k << ": " << mesh.error().message;
+    EXPECT_EQ(mesh->triangles.size(), 12U);
   }
 }
