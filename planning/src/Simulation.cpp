@@ -155,6 +155,8 @@ struct Simulation::Impl {
   SimulationParams params;
   StaticField field;
   TerrainSampler terrain;
+  // Plan and drive with the direction-aware limits (SimulationParams::direction_aware).
+  bool aware_driving{false};
   std::vector<Position> marks;  // secondary-planning marks (virtual obstacles) [m]
   std::vector<Position> waypoints;
   int active{0};
@@ -227,7 +229,7 @@ struct Simulation::Impl {
     const double inflation = footprint() + params.safety.static_margin_m + params.fusion.plan_clearance_extra_m;
     grid = terrain::inflate_lethal(grid, inflation);
     std::unique_ptr<TerrainCost> aware;
-    if (params.direction_aware || params.search.objective != Objective::kDistance) {
+    if (aware_driving) {
       aware = std::make_unique<TerrainCost>(
           grid, scene.layers.has("elevation") ? scene.layers.layer("elevation") : std::vector<float>{}, params.vehicle,
           params.search);
@@ -302,9 +304,45 @@ struct Simulation::Impl {
     }
   }
 
+  // The speed limit at `p` whatever the heading: the slope rule on the steepest slope [m/s].
   double speed_limit(const Position& p) const {
     return terrain.has_slope() ? speed_on_slope_mps(terrain.slope_deg(p), params.vehicle)
                                : params.vehicle.max_speed_mps;
+  }
+
+  // The speed limit of a step of `dt` from `s` under `c`, on the heading the vehicle will move on
+  // (turned towards the command by at most max_turn_rate * dt). Direction-aware (as the planner
+  // is), the attitude rule: the pitch along the heading sets the speed, as the time objective
+  // assumes, and a heading beyond a limit gets 0 (the vehicle brakes, at max_accel).
+  double speed_limit(const VehicleState& s, const VehicleCommand& c, double dt) const {
+    if (!aware_driving || !terrain.has_elevation()) {
+      return speed_limit(s.position);
+    }
+    const double max_turn = params.vehicle.max_turn_rate_radps * dt;
+    const double heading =
+        wrap_angle(s.heading_rad + std::clamp(wrap_angle(c.heading_rad - s.heading_rad), -max_turn, max_turn));
+    return speed_on_attitude_mps(terrain.attitude(s.position, heading), params.vehicle);
+  }
+
+  // Direction-aware: `desired` when the attitude along it keeps the limits, else the nearest
+  // heading (in steps of 1/64 turn, either side) that does, as a driver traverses a slope too steep
+  // to take head-on; `desired` when none does.
+  double admissible_heading(const Position& p, double desired) const {
+    if (!aware_driving || !terrain.has_elevation()) {
+      return desired;
+    }
+    for (int j = 0; j <= 32; ++j) {
+      for (const int side : {1, -1}) {
+        const double h = wrap_angle(desired + side * j * kPi / 32.0);
+        if (speed_on_attitude_mps(terrain.attitude(p, h), params.vehicle) > 0.0) {
+          return h;
+        }
+        if (j == 0 || j == 32) {
+          break;
+        }
+      }
+    }
+    return desired;
   }
 
   // Predicted positions of the relevant moving obstacles at every rollout time: the first one
@@ -370,12 +408,12 @@ struct Simulation::Impl {
         c.speed_mps = 0.0;
       }
       if (k == 0) {
-        s = step_vehicle(s, c, speed_limit(s.position), params.vehicle, params.dt_s);  // exactly the next step
+        s = step_vehicle(s, c, speed_limit(s, c, params.dt_s), params.vehicle, params.dt_s);  // exactly the next step
       } else {
         // Coarser steps move by the mean speed over the step (constant acceleration), which never
         // under-estimates a braking distance of the fine semi-implicit steps the vehicle really takes.
         const VehicleState before = s;
-        s = step_vehicle(s, c, speed_limit(s.position), params.vehicle, sp.filter_step_s);
+        s = step_vehicle(s, c, speed_limit(s, c, sp.filter_step_s), params.vehicle, sp.filter_step_s);
         s.position = before.position + 0.5 * (before.speed_mps + s.speed_mps) * sp.filter_step_s *
                                            Position(std::cos(s.heading_rad), std::sin(s.heading_rad));
       }
@@ -537,6 +575,7 @@ Expected<Simulation> Simulation::create(SimulationScene scene, const SimulationP
 
   auto impl = std::make_unique<Impl>();
   impl->params = params;
+  impl->aware_driving = params.direction_aware || params.search.objective != Objective::kDistance;
   impl->scene = std::move(scene);
   Impl& m = *impl;
   const bool unknown_blocks = params.search.unknown_policy == UnknownPolicy::kLethal;
@@ -808,8 +847,8 @@ bool Simulation::Impl::step() {
   // goal allow; then the safety filter.
   VehicleCommand cmd;
   const double fnorm = force.norm();
-  cmd.heading_rad = fnorm > 1e-12 ? std::atan2(force.y(), force.x()) : state.heading_rad;
-  double v = speed_limit(p);
+  cmd.heading_rad = admissible_heading(p, fnorm > 1e-12 ? std::atan2(force.y(), force.x()) : state.heading_rad);
+  double v = speed_limit(state, cmd, params.dt_s);
   const double err = std::abs(wrap_angle(cmd.heading_rad - state.heading_rad));
   v *= std::max(0.0, std::cos(err));
   if (active == last) {
@@ -832,7 +871,7 @@ bool Simulation::Impl::step() {
   mt.step_compute_max_us = std::max(mt.step_compute_max_us, us);
 
   record(clear_static, clear_moving, mode);
-  VehicleState next = step_vehicle(state, cmd, speed_limit(p), params.vehicle, params.dt_s);
+  VehicleState next = step_vehicle(state, cmd, speed_limit(state, cmd, params.dt_s), params.vehicle, params.dt_s);
   next.z_m = terrain.elevation_m(next.position);
   const double dxy = (next.position - state.position).norm();
   mt.path_length_m += dxy;

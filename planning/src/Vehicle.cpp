@@ -140,4 +140,24 @@ double TerrainSampler::elevation_m(const Position& p) const {
 
 double TerrainSampler::slope_deg(const Position& p) const { return slope_.empty() ? 0.0 : bilinear(slope_, p); }
 
+Attitude TerrainSampler::attitude(const Position& p, double heading_rad) const {
+  if (elevation_.empty()) {
+    return {};
+  }
+  const double h = 0.5 * geometry_.resolution_m;
+  const Position along(std::cos(heading_rad), std::sin(heading_rad));
+  const Position across(-along.y(), along.x());
+  const double ahead = (bilinear(elevation_, p + h * along) - bilinear(elevation_, p - h * along)) / (2.0 * h);
+  const double side = (bilinear(elevation_, p + h * across) - bilinear(elevation_, p - h * across)) / (2.0 * h);
+  return {std::atan(ahead) * kRadToDeg, std::atan(std::abs(side)) * kRadToDeg};
+}
+
+double speed_on_attitude_mps(const Attitude& attitude, const VehicleParams& params) {
+  if (attitude.pitch_deg > params.max_climb_deg || -attitude.pitch_deg > params.max_descent_deg ||
+      attitude.roll_deg > params.max_roll_deg) {
+    return 0.0;
+  }
+  return speed_on_slope_mps(std::abs(attitude.pitch_deg), params);
+}
+
 }  // namespace ridgeline::planning

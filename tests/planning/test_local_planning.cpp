@@ -318,6 +318,94 @@ TEST(Vehicle, SlopeSpeedFactorAndTerrainSampling) {
   EXPECT_EQ(flat.elevation_m(Position(1, 1)), 0.0);
 }
 
+// The direction-aware speed rule: the pitch along the heading sets the speed, a heading beyond a
+// limit gets 0. On a plane z = a x + b y, pitch = atan(a cos h + b sin h) and roll =
+// atan(|-a sin h + b cos h|).
+TEST(Vehicle, AttitudeAndItsSpeedRule) {
+  rt::GridGeometry g;
+  g.resolution_m = 0.5;
+  g.width = 40;
+  g.height = 40;
+  rt::LayeredGrid layers(g);
+  auto& z = layers.add("elevation", 0.0F);
+  const double a = 0.30;
+  const double b = -0.12;
+  for (int y = 0; y < g.height; ++y) {
+    for (int x = 0; x < g.width; ++x) {
+      const Position c = g.center(rt::Index(x, y));
+      z[g.linear(rt::Index(x, y))] = static_cast<float>(a * c.x() + b * c.y());
+    }
+  }
+  const rp::TerrainSampler ts(layers);
+  constexpr double kDeg = 180.0 / kPi;
+  for (double h = -3.0; h < 3.2; h += 0.37) {
+    const rp::Attitude at = ts.attitude(Position(9.7, 10.2), h);
+    EXPECT_NEAR(at.pitch_deg, std::atan(a * std::cos(h) + b * std::sin(h)) * kDeg, 1e-3) << h;
+    EXPECT_NEAR(at.roll_deg, std::atan(std::abs(-a * std::sin(h) + b * std::cos(h))) * kDeg, 1e-3) << h;
+  }
+  EXPECT_EQ(rp::TerrainSampler().attitude(Position(1, 1), 0.3).pitch_deg, 0.0);
+
+  rp::VehicleParams v;
+  v.max_climb_deg = 15.0;
+  v.max_descent_deg = 10.0;
+  v.max_roll_deg = 12.0;
+  EXPECT_EQ(rp::speed_on_attitude_mps({16.0, 0.0}, v), 0.0);
+  EXPECT_EQ(rp::speed_on_attitude_mps({-11.0, 0.0}, v), 0.0);
+  EXPECT_EQ(rp::speed_on_attitude_mps({0.0, 12.5}, v), 0.0);
+  EXPECT_EQ(rp::speed_on_attitude_mps({14.0, 11.0}, v), rp::speed_on_slope_mps(14.0, v));
+  EXPECT_EQ(rp::speed_on_attitude_mps({-9.0, 0.0}, v), rp::speed_on_slope_mps(9.0, v));
+  EXPECT_LT(rp::speed_on_slope_mps(14.0, v), v.max_speed_mps);
+}
+
+namespace {
+
+// A scene on a DEM: `height(x, y)` [m] on a free grid of `w` x `h` cells of 1 m.
+template <class Height>
+rp::SimulationScene dem_scene(int w, int h, Height height) {
+  rp::SimulationScene scene;
+  scene.grid = open_grid(w, h, 1.0);
+  scene.layers = rt::LayeredGrid(scene.grid.geometry);
+  auto& z = scene.layers.add("elevation", 0.0F);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const Position c = scene.grid.geometry.center(rt::Index(x, y));
+      z[scene.grid.geometry.linear(rt::Index(x, y))] = static_cast<float>(height(c.x(), c.y()));
+    }
+  }
+  return scene;
+}
+
+}  // namespace
+
+// --objective time: around a hill rather than over it, and the drive confirms it is faster (69.7 m
+// in 57.1 s over the top, 73.8 m in 50.6 s around). The drive sets its speed by the pitch along
+// its heading, as the planner does: with the speed of the steepest slope instead, the route around
+// the hill's flank drove slower (61.3 s) than the one over it.
+TEST(Simulation, TheTimeObjectiveDrivesFasterAroundAHill) {
+  rp::SimulationScene scene = dem_scene(90, 60, [](double x, double y) {
+    return 6.0 * std::exp(-((x - 45.0) * (x - 45.0) + (y - 30.0) * (y - 30.0)) / (2.0 * 10.0 * 10.0));
+  });
+  scene.start = Position(10.5, 30.5);
+  scene.goal = Position(80.5, 30.5);
+  rp::SimulationParams params;
+  params.direction_aware = true;
+  params.vehicle.max_climb_deg = 30.0;
+  params.vehicle.max_descent_deg = 30.0;
+  params.vehicle.max_roll_deg = 30.0;
+  params.search.connectivity = rp::Connectivity::kSixteen;
+  params.search.cost_weight = 0.0;
+  // A*: under the paper's exp(h) * h heuristic (the scene default), h in seconds outweighs g and
+  // the search runs straight at the goal, over the hill.
+  params.search.algorithm = rp::Algorithm::kAStar;
+  const auto shortest = rp::Simulation::create(scene, params)->run();
+  params.search.objective = rp::Objective::kTime;
+  const auto fastest = rp::Simulation::create(scene, params)->run();
+  ASSERT_EQ(shortest.metrics.status, rp::RunStatus::kReached) << shortest.metrics.reason;
+  ASSERT_EQ(fastest.metrics.status, rp::RunStatus::kReached) << fastest.metrics.reason;
+  EXPECT_GT(fastest.metrics.path_length_m, shortest.metrics.path_length_m + 1.0);
+  EXPECT_LT(fastest.metrics.time_to_goal_s, shortest.metrics.time_to_goal_s);
+}
+
 // ---- The paper's experiments, from the shipped scenes -------------------------------------------
 
 TEST(PaperExperiments, Fig6TraditionalApfAloneFailsOnStripBarriers) {

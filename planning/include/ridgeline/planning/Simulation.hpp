@@ -113,8 +113,12 @@ struct SimulationParams {
   VehicleParams vehicle{};
   /**
    * Plan direction-aware (TerrainCost on the scene's `elevation` layer, flat without one) with the
-   * vehicle's climb, descent and roll limits; also implied by an objective other than distance.
-   * The local planner does not check the limits (yet): it follows the pruned route.
+   * vehicle's climb, descent and roll limits, and drive by them on terrain with elevation: the
+   * speed for a heading is speed_on_attitude_mps (the pitch along it sets the speed, as the time
+   * objective assumes; beyond a limit the vehicle brakes), and the local planner steers to the
+   * nearest heading within the limits. Also implied by an objective other than distance. The
+   * vehicle's dynamics are not planned for: on a route that zigzags cell by cell up a slope it
+   * cannot follow the zigzag and passes the climb limit while it weaves (docs/direction-aware-planning.md).
    */
   bool direction_aware{false};
 };

@@ -93,6 +93,20 @@ constexpr double kGravity_mps2 = 9.80665;
 //! Crr >= 0, recovery in [0, 1], speed > 0); else kInvalidArgument naming the field.
 Status validate_terrain_limits(const VehicleParams& params);
 
+//! The vehicle's attitude on the ground for a heading: signed pitch along it (positive climbing)
+//! and roll across it (>= 0) [deg].
+struct Attitude {
+  double pitch_deg{0.0};
+  double roll_deg{0.0};
+};
+
+/**
+ * The direction-aware speed rule: 0 when the attitude climbs beyond max_climb_deg, descends beyond
+ * max_descent_deg or rolls beyond max_roll_deg (the vehicle refuses that heading), else
+ * speed_on_slope_mps(|pitch|), the speed the planner's time objective assumes for the move [m/s].
+ */
+double speed_on_attitude_mps(const Attitude& attitude, const VehicleParams& params);
+
 /**
  * Ground height and slope under the vehicle, bilinear in the layers `elevation` [m] and `slope`
  * [deg] of a LayeredGrid when they exist (a missing slope layer is derived from elevation by
@@ -106,6 +120,11 @@ class TerrainSampler {
   bool has_slope() const { return !slope_.empty(); }
   double elevation_m(const Position& p) const;
   double slope_deg(const Position& p) const;
+  /**
+   * Pitch and roll at `p` heading `heading_rad`: central differences of the bilinear elevation
+   * half a cell ahead and behind, and half a cell either side (flat without elevation).
+   */
+  Attitude attitude(const Position& p, double heading_rad) const;
 
  private:
   double bilinear(const std::vector<float>& layer, const Position& p) const;
