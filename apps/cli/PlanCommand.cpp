@@ -247,9 +247,26 @@ int run_plan(const PlanOptions& o) {
     if (grid.geometry.contains(goal)) {
       content.goal = &goal;
     }
-    if (input.layers.has("elevation")) {  // terrain: the path on the hillshade
-      check_or_exit(terrain::write_png(o.image, draw_terrain_plan(grid, input.layers.layer("elevation"), content.path,
-                                                                  content.pruned, content.start, content.goal)));
+    if (input.layers.has("elevation")) {  // terrain: the path on the hillshade, its pitch and roll below
+      pipeline::AttitudeProfile profile;
+      if (terrain && terrain->has_elevation() && result.found()) {
+        double along = 0.0;
+        for (std::size_t k = 1; k < result.cells.size(); ++k) {
+          const planning::SegmentTerms t = terrain->measure(result.cells[k - 1], result.cells[k]);
+          along += t.length_m;
+          profile.distance_m.push_back(along);
+          profile.pitch_deg.push_back(t.max_climb_deg >= t.max_descent_deg ? t.max_climb_deg : -t.max_descent_deg);
+          profile.roll_deg.push_back(t.max_roll_deg);
+        }
+        if (vehicle) {
+          profile.max_climb_deg = vehicle->max_climb_deg;
+          profile.max_descent_deg = vehicle->max_descent_deg;
+          profile.max_roll_deg = vehicle->max_roll_deg;
+        }
+      }
+      check_or_exit(
+          terrain::write_png(o.image, draw_terrain_plan(grid, input.layers.layer("elevation"), content.path,
+                                                        content.pruned, content.start, content.goal, &profile)));
     } else {
       if (o.robot_radius_m > 0.0) {
         content.inflated = &grid;
@@ -280,7 +297,9 @@ void register_plan(CLI::App& app, Runner& run) {
   sub->add_option("--route", o->route,
                   "Write the route (waypoints and path, z, lon/lat) here: .geojson, .gpx, .kml or .csv (GPX and "
                   "KML need a map with a CRS)");
-  sub->add_option("--image", o->image, "Write a PNG figure (expanded cells, path, pruned path) here");
+  sub->add_option("--image", o->image,
+                  "Write a PNG figure (expanded cells, path, pruned path; on terrain, pitch and roll along the "
+                  "route) here");
   add_search_options(*sub, o->search);
   const char* aware_note = " (direction-aware planning on the map's elevation layer; default ";
   sub->add_option("--max-climb-deg", o->max_climb_deg,

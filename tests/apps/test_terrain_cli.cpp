@@ -14,6 +14,7 @@
 #include "cli/VehicleConfig.hpp"
 #include "ridgeline/pipeline/SceneRunner.hpp"
 #include "ridgeline/terrain/EsriAscii.hpp"
+#include "ridgeline/terrain/Image.hpp"
 #include "ridgeline/terrain/TerrainIo.hpp"
 
 namespace rc = ridgeline::cli;
@@ -330,6 +331,27 @@ TEST(TerrainCli, PlanDirectionAwareKeepsToTheLimitsAndReportsTheRoute) {
   }
   // The cost is the time in seconds times penalties of at least 1.
   EXPECT_GE(a["stats"]["cost"].get<double>(), a["route"]["time_s"].get<double>() - 1e-9);
+
+  // --image on terrain: the map (60 cells at 8 px) and below it the pitch (red) and roll (blue)
+  // profile strip.
+  const std::string figure = temp("aware.png");
+  ASSERT_EQ(
+      run("plan --map " + grid + " --start 2,2 --goal 55,55 --max-climb-deg 10 --connectivity 16 --image " + figure),
+      0);
+  const auto image = ridgeline::terrain::read_image(figure);
+  ASSERT_TRUE(image) << image.error().message;
+  EXPECT_EQ(image->height, 480 + 180);
+  int pitch_ink = 0;
+  int roll_ink = 0;
+  for (int y = 480; y < image->height; ++y) {
+    for (int x = 0; x < image->width; ++x) {
+      const std::uint8_t* px = image->at(x, y);
+      pitch_ink += px[0] == 200 && px[1] == 40 && px[2] == 40 ? 1 : 0;
+      roll_ink += px[0] == 40 && px[1] == 80 && px[2] == 200 ? 1 : 0;
+    }
+  }
+  EXPECT_GT(pitch_ink, 100);
+  EXPECT_GT(roll_ink, 100);
 
   // Limits need elevation; objectives and 16 neighbours work on any map.
   const std::string map = temp("flat.map");

@@ -176,18 +176,98 @@ terrain::Image draw_layer(const terrain::GridGeometry& g, const std::vector<floa
   return canvas.image();
 }
 
+namespace {
+
+constexpr Rgb kPitchInk = {200, 40, 40};
+constexpr Rgb kRollInk = {40, 80, 200};
+constexpr int kProfileHeight = 180;
+
+// A horizontal dashed line from x0 to x1 at y.
+void dashed(render::Canvas& canvas, double x0, double x1, double y, Rgb color) {
+  for (double x = x0; x < x1; x += 10.0) {
+    canvas.line(x, y, std::min(x + 6.0, x1), y, 1.0, color);
+  }
+}
+
+// The profile strip in [0, width) x [top, top + kProfileHeight).
+void draw_profile(render::Canvas& canvas, int top, const AttitudeProfile& p) {
+  const int left = 44;
+  const int right = canvas.width() - 12;
+  const int plot_top = top + 22;
+  const int plot_bottom = top + kProfileHeight - 22;
+  double extent = 5.0;
+  for (std::size_t i = 0; i < p.pitch_deg.size(); ++i) {
+    extent = std::max({extent, std::abs(p.pitch_deg[i]), p.roll_deg[i]});
+  }
+  for (const auto& limit : {p.max_climb_deg, p.max_descent_deg, p.max_roll_deg}) {
+    if (limit) {
+      extent = std::max(extent, *limit);
+    }
+  }
+  extent = 5.0 * std::ceil(extent * 1.05 / 5.0);
+  const double length = std::max(p.distance_m.back(), 1e-9);
+  auto px = [&](double d) { return left + (right - left) * d / length; };
+  auto py = [&](double deg) { return plot_top + (plot_bottom - plot_top) * (extent - deg) / (2.0 * extent); };
+  render::draw_text(canvas, 8, top + 6, "pitch", kPitchInk);
+  render::draw_text(canvas, 8 + render::Font::text_width_px("pitch "), top + 6, "and", kInk);
+  render::draw_text(canvas, 8 + render::Font::text_width_px("pitch and "), top + 6, "roll", kRollInk);
+  render::draw_text(canvas, 8 + render::Font::text_width_px("pitch and roll "), top + 6,
+                    "along the route [deg] (climbing positive; limits dashed)", kInk);
+  canvas.line(left, plot_top, left, plot_bottom, 1.0, kInk);
+  canvas.line(left, py(0.0), right, py(0.0), 1.0, {150, 150, 150});
+  for (const double tick : {extent, 0.0, -extent}) {
+    char text[16];
+    std::snprintf(text, sizeof text, "%.0f", tick);
+    render::draw_text(canvas, left - 4 - render::Font::text_width_px(text), static_cast<int>(py(tick)) - 3, text, kInk);
+  }
+  if (p.max_climb_deg) {
+    dashed(canvas, left, right, py(*p.max_climb_deg), kPitchInk);
+  }
+  if (p.max_descent_deg) {
+    dashed(canvas, left, right, py(-*p.max_descent_deg), kPitchInk);
+  }
+  if (p.max_roll_deg) {
+    dashed(canvas, left, right, py(*p.max_roll_deg), kRollInk);
+  }
+  for (const auto& [values, color] : {std::pair<const std::vector<double>*, Rgb>{&p.roll_deg, kRollInk},
+                                      std::pair<const std::vector<double>*, Rgb>{&p.pitch_deg, kPitchInk}}) {
+    double x0 = px(0.0);
+    double y0 = py((*values)[0]);
+    for (std::size_t i = 0; i < values->size(); ++i) {
+      const double x1 = px(p.distance_m[i]);
+      const double y1 = py((*values)[i]);
+      canvas.line(x0, y0, x1, y1, 1.5, color);
+      x0 = x1;
+      y0 = y1;
+    }
+  }
+  render::draw_text(canvas, left, plot_bottom + 6, "0 m", kInk);
+  const std::string end = number(length) + " m";
+  render::draw_text(canvas, right - render::Font::text_width_px(end), plot_bottom + 6, end, kInk);
+}
+
+}  // namespace
+
 terrain::Image draw_terrain_plan(const terrain::CostGrid& cost, const std::vector<float>& elevation,
                                  const std::vector<terrain::Index>& path, const std::vector<terrain::Index>& pruned,
-                                 const terrain::Index* start, const terrain::Index* goal) {
+                                 const terrain::Index* start, const terrain::Index* goal,
+                                 const AttitudeProfile* profile) {
   const terrain::GridGeometry& g = cost.geometry;
   const int longer = std::max(g.width, g.height);
   const double scale = std::min(8.0, 900.0 / std::max(longer, 1));  // pixels per cell (may be < 1)
-  const int w = std::max(1, static_cast<int>(std::lround(g.width * scale)));
+  const int map_w = std::max(1, static_cast<int>(std::lround(g.width * scale)));
   const int h = std::max(1, static_cast<int>(std::lround(g.height * scale)));
-  render::Canvas canvas(w, h, kUnknown);
+  const bool with_profile = profile != nullptr && !profile->distance_m.empty() &&
+                            profile->pitch_deg.size() == profile->distance_m.size() &&
+                            profile->roll_deg.size() == profile->distance_m.size();
+  const int w = with_profile ? std::max(map_w, 480) : map_w;
+  render::Canvas canvas(w, with_profile ? h + kProfileHeight : h, with_profile ? Rgb{255, 255, 255} : kUnknown);
+  if (with_profile) {
+    canvas.fill_rect(0, 0, map_w, h, kUnknown);
+  }
   for (int py = 0; py < h; ++py) {
     const int y = std::min(g.height - 1, static_cast<int>((h - 1 - py) / scale));
-    for (int px = 0; px < w; ++px) {
+    for (int px = 0; px < map_w; ++px) {
       const int x = std::min(g.width - 1, static_cast<int>(px / scale));
       const std::size_t i = static_cast<std::size_t>(y) * g.width + x;
       const float c = cost.cost[i];
@@ -230,6 +310,9 @@ terrain::Image draw_terrain_plan(const terrain::CostGrid& cost, const std::vecto
   if (goal != nullptr) {
     const auto [x, y] = to_px(*goal);
     canvas.disc(x, y, thick * 2.5, {30, 60, 220});
+  }
+  if (with_profile) {
+    draw_profile(canvas, h, *profile);
   }
   return canvas.image();
 }

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -39,13 +40,26 @@ terrain::Image draw_layer(const terrain::GridGeometry& geometry, const std::vect
 //! Hillshade in [0, 1] (sun from the north-west, 45 degrees up); NaN where unknown.
 std::vector<float> hillshade(const terrain::GridGeometry& geometry, const std::vector<float>& elevation);
 
+//! Pitch and roll along a route (one value per move, at the distance where it ends) and the
+//! vehicle's limits when the plan had them.
+struct AttitudeProfile {
+  std::vector<double> distance_m;  //!< from the start, along the route, increasing [m]
+  std::vector<double> pitch_deg;   //!< signed: positive climbing [deg]
+  std::vector<double> roll_deg;    //!< >= 0 [deg]
+  std::optional<double> max_climb_deg;
+  std::optional<double> max_descent_deg;
+  std::optional<double> max_roll_deg;
+};
+
 /**
  * A plan drawn on the terrain: hillshaded elevation tinted by cost (lethal cells dark red, unknown
  * grey), the raw path red, the pruned waypoints yellow, the start a red and the goal a blue disc.
- * North up; about 900 px on the longer side.
+ * North up; about 900 px on the longer side. With a `profile` (non-empty), a strip below the map
+ * plots pitch (red) and roll (blue) against the distance along the route, with the limits dashed.
  */
 terrain::Image draw_terrain_plan(const terrain::CostGrid& cost, const std::vector<float>& elevation,
                                  const std::vector<terrain::Index>& path, const std::vector<terrain::Index>& pruned,
-                                 const terrain::Index* start, const terrain::Index* goal);
+                                 const terrain::Index* start, const terrain::Index* goal,
+                                 const AttitudeProfile* profile = nullptr);
 
 }  // namespace ridgeline::pipeline
