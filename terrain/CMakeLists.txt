@@ -37,6 +37,7 @@ ridgeline_add_library(terrain SOURCES
   src/MeshIo.cpp
   src/OccupancyMap.cpp
   src/OctreeGround.cpp
+  src/PcdIo.cpp
   src/PclIo.cpp
   src/PlyBody.cpp
   src/PlyHeader.cpp

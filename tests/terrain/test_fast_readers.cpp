@@ -8,9 +8,12 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <functional>
 #include <string>
 
 #include "TestFiles.hpp"
+#include "ridgeline/terrain/Random.hpp"
 #include "ridgeline/terrain/TerrainIo.hpp"
 
 namespace rt = ridgeline::terrain;
@@ -176,19 +179,85 @@ TEST(FastPcd, BinaryOddLayoutsGiveTheSamePointsAsAscii) {
   expect_identical(*s, *a);
 }
 
-// PCD binary_compressed (PCL's LZF writer) gives the points the binary encoding gives.
+// PCD binary_compressed (PCL's LZF writer) gives the points the binary encoding gives: on a
+// regular grid (back references of every length and distance), on noise (mostly literal runs),
+// and on constant and short-period values (back references overlapping their own output).
 TEST(FastPcd, CompressedGivesTheSamePointsAsBinary) {
-  rt::PointCloud c;
+  std::vector<rt::PointCloud> clouds(3);
+  ridgeline::Random random(17);
   for (int i = 0; i < 200000; ++i) {
-    c.add_map_point(Eigen::Vector3d(500000.0 + 0.01 * (i % 1000), 4100000.0 + 0.01 * (i / 1000), 0.001 * (i % 7)));
+    clouds[0].add_map_point(
+        Eigen::Vector3d(500000.0 + 0.01 * (i % 1000), 4100000.0 + 0.01 * (i / 1000), 0.001 * (i % 7)));
+    clouds[1].add_map_point(
+        Eigen::Vector3d(random.uniform(0.0, 1000.0), random.uniform(0.0, 1000.0), random.uniform(-50.0, 50.0)));
+    clouds[2].add_map_point(Eigen::Vector3d(i % 3, 7.0, i < 100000 ? 1.0 : 0.25 * (i % 2)));
   }
-  const std::string pb = temp_path("lzf_ref.pcd");
-  const std::string pc = temp_path("lzf.pcd");
-  ASSERT_TRUE(rt::write_pcd(pb, c, rt::PcdEncoding::kBinary));
-  ASSERT_TRUE(rt::write_pcd(pc, c, rt::PcdEncoding::kBinaryCompressed));
-  auto b = rt::read_pcd(pb);
-  auto z = rt::read_pcd(pc);
+  for (std::size_t k = 0; k < clouds.size(); ++k) {
+    const std::string pb = temp_path("lzf_ref" + std::to_string(k) + ".pcd");
+    const std::string pc = temp_path("lzf" + std::to_string(k) + ".pcd");
+    ASSERT_TRUE(rt::write_pcd(pb, clouds[k], rt::PcdEncoding::kBinary));
+    ASSERT_TRUE(rt::write_pcd(pc, clouds[k], rt::PcdEncoding::kBinaryCompressed));
+    auto b = rt::read_pcd(pb);
+    auto z = rt::read_pcd(pc);
+    ASSERT_TRUE(b) << b.error().message;
+    ASSERT_TRUE(z) << k << ": " << z.error().message;
+    expect_identical(*z, *b);
+  }
+  // A point that is not finite far into the file: an error naming it, or skipped on request as
+  // in the binary encoding.
+  rt::PointCloud holes = clouds[0];
+  holes.points[150000].y() = NAN;
+  const std::string pb = temp_path("nan_ref.pcd");
+  const std::string pc = temp_path("lzf_nan.pcd");
+  ASSERT_TRUE(rt::write_pcd(pb, holes, rt::PcdEncoding::kBinary));
+  ASSERT_TRUE(rt::write_pcd(pc, holes, rt::PcdEncoding::kBinaryCompressed));
+  expect_error(rt::read_pcd(pc), ErrorCode::kParse, {pc, "point 150000", "not finite"});
+  rt::LoadOptions skip;
+  skip.skip_invalid_points = true;
+  auto b = rt::read_pcd(pb, skip);
+  auto z = rt::read_pcd(pc, skip);
   ASSERT_TRUE(b) << b.error().message;
   ASSERT_TRUE(z) << z.error().message;
+  ASSERT_EQ(z->size(), holes.size() - 1);
   expect_identical(*z, *b);
+}
+
+// UTM coordinates survive a round trip through every cloud writer: float32 would round a northing
+// of 4.1e6 m to 0.5 m, so coordinates from 8192 m on are written as doubles; local ones stay float.
+TEST(CloudWriters, KeepUtmCoordinatesToTheMillimetre) {
+  rt::PointCloud utm;
+  rt::PointCloud local;
+  for (int i = 0; i < 5000; ++i) {
+    utm.add_map_point(Eigen::Vector3d(512345.123 + 0.013 * i, 4123456.789 - 0.007 * i, 812.345 + 0.001 * i));
+    local.add_map_point(Eigen::Vector3d(0.013 * i, 100.0 - 0.007 * i, 0.001 * i));
+  }
+  struct Writer {
+    const char* name;
+    std::function<ridgeline::Status(const std::string&, const rt::PointCloud&)> write;
+  };
+  const Writer writers[] = {
+      {"ascii.pcd",
+       [](const std::string& p, const rt::PointCloud& c) { return rt::write_pcd(p, c, rt::PcdEncoding::kAscii); }},
+      {"binary.pcd", [](const std::string& p, const rt::PointCloud& c) { return rt::write_pcd(p, c); }},
+      {"lzf.pcd", [](const std::string& p,
+                     const rt::PointCloud& c) { return rt::write_pcd(p, c, rt::PcdEncoding::kBinaryCompressed); }},
+      {"cloud.ply", [](const std::string& p, const rt::PointCloud& c) { return rt::write_ply_cloud(p, c); }},
+  };
+  for (const Writer& w : writers) {
+    for (const rt::PointCloud* cloud : {&utm, &local}) {
+      const std::string path = temp_path(std::string(cloud == &utm ? "utm_" : "local_") + w.name);
+      ASSERT_TRUE(w.write(path, *cloud)) << path;
+      const auto back = rt::read_point_cloud(path);
+      ASSERT_TRUE(back) << back.error().message;
+      ASSERT_EQ(back->size(), cloud->size()) << path;
+      double worst = 0.0;
+      for (std::size_t k = 0; k < cloud->size(); ++k) {
+        worst = std::max(worst, (back->position(k) - cloud->position(k)).cwiseAbs().maxCoeff());
+      }
+      EXPECT_LT(worst, 1e-3) << path;
+    }
+  }
+  // The binary files: 24 bytes a point in UTM, 12 for local coordinates.
+  EXPECT_GT(std::filesystem::file_size(temp_path("utm_cloud.ply")), 24U * 5000);
+  EXPECT_LT(std::filesystem::file_size(temp_path("local_cloud.ply")), 12U * 5000 + 200);
 }

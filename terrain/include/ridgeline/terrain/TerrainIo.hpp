@@ -97,9 +97,14 @@ Expected<PointCloud> read_pcd(const std::string& path, const LoadOptions& option
 Expected<PointCloud> read_ply_cloud(const std::string& path, const LoadOptions& options = {});
 //! PCD data encodings.
 enum class PcdEncoding { kAscii, kBinary, kBinaryCompressed };
-//! Writes a PCD through PCL (float x y z in the map frame: offset_m is added back), atomically.
+/**
+ * Writes a PCD through PCL, atomically: x y z in the map frame (offset_m added back), as float32,
+ * or as float64 when a coordinate reaches 8192 m (UTM, say), where float32 would round it by
+ * more than 1 mm. ASCII writes 8 significant digits of floats and 17 of doubles.
+ */
 Status write_pcd(const std::string& path, const PointCloud& cloud, PcdEncoding encoding = PcdEncoding::kBinary);
-//! Writes a binary little-endian PLY point cloud (float x y z), atomically.
+//! Writes a binary little-endian PLY point cloud atomically: x y z as write_pcd does (float, or
+//! double from 8192 m).
 Status write_ply_cloud(const std::string& path, const PointCloud& cloud);
 
 /**
