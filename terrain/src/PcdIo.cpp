@@ -237,9 +237,10 @@ bool lzf_decompress(const std::uint8_t* in, std::size_t in_size, std::uint8_t* o
   const std::uint8_t* const in_end = in + in_size;
   std::uint8_t* op = out;
   std::uint8_t* const out_end = out + out_size;
-  // Reads a back reference's length and distance after its control byte; false when corrupt.
-  auto back_reference = [&](std::size_t ctrl, std::size_t& len, std::size_t& distance) {
-    len = ctrl >> 5;
+  // Reads a back reference after its control byte and copies it: exactly (`exact`), or in 16-byte
+  // pieces when it starts at least 16 bytes back; false when corrupt.
+  auto copy_reference = [&](std::size_t ctrl, bool exact) {
+    std::size_t len = ctrl >> 5;
     std::size_t back = (ctrl & 0x1f) << 8;
     if (len == 7) {
       if (ip >= in_end) {
@@ -252,8 +253,24 @@ bool lzf_decompress(const std::uint8_t* in, std::size_t in_size, std::uint8_t* o
     }
     back += *ip++;
     len += 2;
-    distance = back + 1;
-    return distance <= static_cast<std::size_t>(op - out) && static_cast<std::size_t>(out_end - op) >= len;
+    const std::size_t distance = back + 1;
+    if (distance > static_cast<std::size_t>(op - out) || static_cast<std::size_t>(out_end - op) < len) {
+      return false;
+    }
+    const std::uint8_t* ref = op - distance;
+    if (!exact && distance >= 16) {  // each 16-byte piece reads only bytes before the piece it writes
+      for (std::size_t k = 0; k < len; k += 16) {
+        std::memcpy(op + k, ref + k, 16);
+      }
+    } else if (distance == 1) {
+      std::memset(op, *ref, len);
+    } else {  // a run that repeats its own start, a few bytes long (or the exact tail)
+      for (std::size_t k = 0; k < len; ++k) {
+        op[k] = ref[k];
+      }
+    }
+    op += len;
+    return true;
   };
   for (;;) {
     const std::size_t ready = input.ready.load(std::memory_order_acquire);
@@ -267,24 +284,9 @@ bool lzf_decompress(const std::uint8_t* in, std::size_t in_size, std::uint8_t* o
         op += ctrl + 1;
         continue;
       }
-      std::size_t len = 0;
-      std::size_t distance = 0;
-      if (!back_reference(ctrl, len, distance)) {
+      if (!copy_reference(ctrl, false)) {
         return false;
       }
-      const std::uint8_t* ref = op - distance;
-      if (distance >= 16) {  // each 16-byte piece reads only bytes before the piece it writes
-        for (std::size_t k = 0; k < len; k += 16) {
-          std::memcpy(op + k, ref + k, 16);
-        }
-      } else if (distance == 1) {
-        std::memset(op, *ref, len);
-      } else {  // a run that repeats its own start, a few bytes long
-        for (std::size_t k = 0; k < len; ++k) {
-          op[k] = ref[k];
-        }
-      }
-      op += len;
     }
     if (ready == in_size) {
       break;
@@ -307,16 +309,9 @@ bool lzf_decompress(const std::uint8_t* in, std::size_t in_size, std::uint8_t* o
       op += len;
       continue;
     }
-    std::size_t len = 0;
-    std::size_t distance = 0;
-    if (!back_reference(ctrl, len, distance)) {
+    if (!copy_reference(ctrl, true)) {
       return false;
     }
-    const std::uint8_t* ref = op - distance;
-    for (std::size_t k = 0; k < len; ++k) {
-      op[k] = ref[k];
-    }
-    op += len;
   }
   return op == out_end;
 }
