@@ -195,13 +195,20 @@ void draw_profile(render::Canvas& canvas, int top, const AttitudeProfile& p) {
   const int right = canvas.width() - 12;
   const int plot_top = top + 22;
   const int plot_bottom = top + kProfileHeight - 22;
-  double extent = 5.0;
+  // The scale fits the route's angles (a limit far above them would flatten the curves): limits
+  // within twice the largest angle widen it to show them, the others are named in the title.
+  double largest = 1.0;
   for (std::size_t i = 0; i < p.pitch_deg.size(); ++i) {
-    extent = std::max({extent, std::abs(p.pitch_deg[i]), p.roll_deg[i]});
+    largest = std::max({largest, std::abs(p.pitch_deg[i]), p.roll_deg[i]});
   }
-  for (const auto& limit : {p.max_climb_deg, p.max_descent_deg, p.max_roll_deg}) {
-    if (limit) {
+  double extent = largest;
+  std::string off_scale;
+  for (const auto& [limit, name] : {std::pair{p.max_climb_deg, "climb"}, std::pair{p.max_descent_deg, "descent"},
+                                    std::pair{p.max_roll_deg, "roll"}}) {
+    if (limit && *limit <= 2.0 * largest) {
       extent = std::max(extent, *limit);
+    } else if (limit) {
+      off_scale += std::string(off_scale.empty() ? "; off the scale: " : ", ") + name + " " + number(*limit);
     }
   }
   extent = 5.0 * std::ceil(extent * 1.05 / 5.0);
@@ -212,7 +219,7 @@ void draw_profile(render::Canvas& canvas, int top, const AttitudeProfile& p) {
   render::draw_text(canvas, 8 + render::Font::text_width_px("pitch "), top + 6, "and", kInk);
   render::draw_text(canvas, 8 + render::Font::text_width_px("pitch and "), top + 6, "roll", kRollInk);
   render::draw_text(canvas, 8 + render::Font::text_width_px("pitch and roll "), top + 6,
-                    "along the route [deg] (climbing positive; limits dashed)", kInk);
+                    "along the route [deg] (climbing positive; limits dashed" + off_scale + ")", kInk);
   canvas.line(left, plot_top, left, plot_bottom, 1.0, kInk);
   canvas.line(left, py(0.0), right, py(0.0), 1.0, {150, 150, 150});
   for (const double tick : {extent, 0.0, -extent}) {
@@ -220,13 +227,13 @@ void draw_profile(render::Canvas& canvas, int top, const AttitudeProfile& p) {
     std::snprintf(text, sizeof text, "%.0f", tick);
     render::draw_text(canvas, left - 4 - render::Font::text_width_px(text), static_cast<int>(py(tick)) - 3, text, kInk);
   }
-  if (p.max_climb_deg) {
+  if (p.max_climb_deg && *p.max_climb_deg <= extent) {
     dashed(canvas, left, right, py(*p.max_climb_deg), kPitchInk);
   }
-  if (p.max_descent_deg) {
+  if (p.max_descent_deg && *p.max_descent_deg <= extent) {
     dashed(canvas, left, right, py(-*p.max_descent_deg), kPitchInk);
   }
-  if (p.max_roll_deg) {
+  if (p.max_roll_deg && *p.max_roll_deg <= extent) {
     dashed(canvas, left, right, py(*p.max_roll_deg), kRollInk);
   }
   for (const auto& [values, color] : {std::pair<const std::vector<double>*, Rgb>{&p.roll_deg, kRollInk},
@@ -260,7 +267,7 @@ terrain::Image draw_terrain_plan(const terrain::CostGrid& cost, const std::vecto
   const bool with_profile = profile != nullptr && !profile->distance_m.empty() &&
                             profile->pitch_deg.size() == profile->distance_m.size() &&
                             profile->roll_deg.size() == profile->distance_m.size();
-  const int w = with_profile ? std::max(map_w, 480) : map_w;
+  const int w = with_profile ? std::max(map_w, 600) : map_w;  // room for the title
   render::Canvas canvas(w, with_profile ? h + kProfileHeight : h, with_profile ? Rgb{255, 255, 255} : kUnknown);
   if (with_profile) {
     canvas.fill_rect(0, 0, map_w, h, kUnknown);
