@@ -63,7 +63,7 @@ Status validate(const SearchParams& p) {
                           {p.goal_tolerance_m, "goal_tolerance_m"}};
   for (const auto& c : checks) {
     if (!std::isfinite(c.value) || c.value < 0.0) {
-      return Error{ErrorCode::kInvalidArgument, std::string("search ") + c.name + " must be finite and >= 0"};
+      return Error{ErrorCode::kInvalidArgument, std::string("search.") + c.name + " must be finite and >= 0"};
     }
   }
   return {};

@@ -98,22 +98,22 @@ Status validate(const SimulationParams& p) {
       {positive(p.apf.k_att), "apf.k_att must be > 0"},
       {non_negative(p.apf.k_rep), "apf.k_rep must be >= 0"},
       {positive(p.apf.influence_radius_m), "apf.influence_radius_m must be > 0"},
-      {positive(p.apf.goal_exponent), "apf.n (goal_exponent) must be > 0"},
+      {positive(p.apf.goal_exponent), "apf.goal_exponent must be > 0"},
       {non_negative(p.apf.attraction_saturation_m), "apf.attraction_saturation_m must be >= 0"},
       {non_negative(p.apf.goal_factor_saturation_m), "apf.goal_factor_saturation_m must be >= 0"},
       {non_negative(p.apf.k_rep_moving), "apf.k_rep_moving must be >= 0"},
       {positive(p.apf.moving_influence_radius_m), "apf.moving_influence_radius_m must be > 0"},
-      {positive(p.fusion.subgoal_radius_m), "planner.subgoal_radius_m must be > 0"},
-      {positive(p.fusion.goal_tolerance_m), "planner.goal_tolerance_m must be > 0"},
-      {non_negative(p.fusion.route_lookahead_m), "planner.route_lookahead_m must be >= 0"},
-      {non_negative(p.fusion.plan_clearance_extra_m), "planner.plan_clearance_extra_m must be >= 0"},
-      {positive(p.fusion.stagnation_window_s), "planner.stagnation_window_s must be > 0"},
+      {positive(p.fusion.subgoal_radius_m), "fusion.subgoal_radius_m must be > 0"},
+      {positive(p.fusion.goal_tolerance_m), "fusion.goal_tolerance_m must be > 0"},
+      {non_negative(p.fusion.route_lookahead_m), "fusion.route_lookahead_m must be >= 0"},
+      {non_negative(p.fusion.plan_clearance_extra_m), "fusion.plan_clearance_extra_m must be >= 0"},
+      {positive(p.fusion.stagnation_window_s), "fusion.stagnation_window_s must be > 0"},
       {p.fusion.stagnation_window_avoiding_s >= p.fusion.stagnation_window_s,
-       "planner.stagnation_window_avoiding_s must be >= stagnation_window_s"},
-      {positive(p.fusion.min_progress_m), "planner.min_progress_m must be > 0"},
-      {p.fusion.max_replans >= 0 && p.fusion.max_replans <= 1000, "planner.max_replans must be in [0, 1000]"},
-      {positive(p.fusion.mark_radius_m), "planner.mark_radius_m must be > 0"},
-      {non_negative(p.fusion.mark_ahead_m), "planner.mark_ahead_m must be >= 0"},
+       "fusion.stagnation_window_avoiding_s must be >= fusion.stagnation_window_s"},
+      {positive(p.fusion.min_progress_m), "fusion.min_progress_m must be > 0"},
+      {p.fusion.max_replans >= 0 && p.fusion.max_replans <= 1000, "fusion.max_replans must be in [0, 1000]"},
+      {positive(p.fusion.mark_radius_m), "fusion.mark_radius_m must be > 0"},
+      {non_negative(p.fusion.mark_ahead_m), "fusion.mark_ahead_m must be >= 0"},
       {non_negative(p.safety.static_margin_m), "safety.static_margin_m must be >= 0"},
       {non_negative(p.safety.moving_margin_m), "safety.moving_margin_m must be >= 0"},
       {non_negative(p.safety.threat_horizon_s), "safety.threat_horizon_s must be >= 0"},
@@ -126,10 +126,10 @@ Status validate(const SimulationParams& p) {
       {non_negative(p.vehicle.footprint_radius_m), "vehicle.footprint_radius_m must be >= 0"},
       {positive(p.vehicle.max_speed_mps), "vehicle.max_speed_mps must be > 0"},
       {positive(p.vehicle.max_accel_mps2), "vehicle.max_accel_mps2 must be > 0"},
-      {positive(p.vehicle.max_turn_rate_radps), "vehicle.max_turn_rate must be > 0"},
+      {positive(p.vehicle.max_turn_rate_radps), "vehicle.max_turn_rate_radps must be > 0"},
       {non_negative(p.vehicle.slope_slowdown_start_deg), "vehicle.slope_slowdown_start_deg must be >= 0"},
       {p.vehicle.max_slope_deg > p.vehicle.slope_slowdown_start_deg && p.vehicle.max_slope_deg <= 90.0,
-       "vehicle.max_slope_deg must be in (slope_slowdown_start_deg, 90]"},
+       "vehicle.max_slope_deg must be in (vehicle.slope_slowdown_start_deg, 90]"},
       {p.vehicle.min_slope_speed_factor > 0.0 && p.vehicle.min_slope_speed_factor <= 1.0,
        "vehicle.min_slope_speed_factor must be in (0, 1]"},
   };
@@ -139,7 +139,7 @@ Status validate(const SimulationParams& p) {
     }
   }
   if (Status s = validate(p.search); !s) {
-    return invalid("planner: " + s.error().message);
+    return invalid(s.error().message);
   }
   if (Status s = validate_terrain_limits(p.vehicle); !s) {
     return invalid(s.error().message);

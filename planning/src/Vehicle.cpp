@@ -62,19 +62,19 @@ Status validate_terrain_limits(const VehicleParams& p) {
   auto angle = [](double v) { return std::isfinite(v) && v > 0.0 && v <= 90.0; };
   auto non_negative = [](double v) { return std::isfinite(v) && v >= 0.0; };
   const Check checks[] = {
-      {angle(p.max_climb_deg), "vehicle max_climb_deg must be in (0, 90]"},
-      {angle(p.max_descent_deg), "vehicle max_descent_deg must be in (0, 90]"},
-      {angle(p.max_roll_deg), "vehicle max_roll_deg must be in (0, 90]"},
-      {non_negative(p.safe_climb_deg), "vehicle safe_climb_deg must be finite and >= 0"},
-      {non_negative(p.safe_descent_deg), "vehicle safe_descent_deg must be finite and >= 0"},
-      {non_negative(p.safe_roll_deg), "vehicle safe_roll_deg must be finite and >= 0"},
-      {std::isfinite(p.mass_kg) && p.mass_kg > 0.0, "vehicle mass_kg must be finite and > 0"},
-      {non_negative(p.rolling_resistance_coeff), "vehicle rolling_resistance_coeff must be finite and >= 0"},
+      {angle(p.max_climb_deg), "vehicle.max_climb_deg must be in (0, 90]"},
+      {angle(p.max_descent_deg), "vehicle.max_descent_deg must be in (0, 90]"},
+      {angle(p.max_roll_deg), "vehicle.max_roll_deg must be in (0, 90]"},
+      {non_negative(p.safe_climb_deg), "vehicle.safe_climb_deg must be finite and >= 0"},
+      {non_negative(p.safe_descent_deg), "vehicle.safe_descent_deg must be finite and >= 0"},
+      {non_negative(p.safe_roll_deg), "vehicle.safe_roll_deg must be finite and >= 0"},
+      {std::isfinite(p.mass_kg) && p.mass_kg > 0.0, "vehicle.mass_kg must be finite and > 0"},
+      {non_negative(p.rolling_resistance_coeff), "vehicle.rolling_resistance_coeff must be finite and >= 0"},
       {non_negative(p.descent_recovery_fraction) && p.descent_recovery_fraction <= 1.0,
-       "vehicle descent_recovery_fraction must be in [0, 1]"},
-      {std::isfinite(p.max_speed_mps) && p.max_speed_mps > 0.0, "vehicle max_speed_mps must be finite and > 0"},
+       "vehicle.descent_recovery_fraction must be in [0, 1]"},
+      {std::isfinite(p.max_speed_mps) && p.max_speed_mps > 0.0, "vehicle.max_speed_mps must be finite and > 0"},
       {p.min_slope_speed_factor > 0.0 && p.min_slope_speed_factor <= 1.0,
-       "vehicle min_slope_speed_factor must be in (0, 1]"},
+       "vehicle.min_slope_speed_factor must be in (0, 1]"},
   };
   for (const auto& c : checks) {
     if (!c.ok) {

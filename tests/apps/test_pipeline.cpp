@@ -169,6 +169,12 @@ TEST(SceneFormat, ErrorsNameTheFileKeyAndLine) {
       {"terrain:\n  file: a.las\n  generator: {seed: 1}\nstart: [0, 0]\ngoal: [1, 1]\n", "exactly one of `file`"},
       {"map: m.yaml\nterrain: {file: a.las}\nstart: [0, 0]\ngoal: [1, 1]\n", "exactly one of `map`"},
       {"terrain: {generator: {size_m: -4}}\nstart: [0, 0]\ngoal: [1, 1]\n", "`terrain.generator.size_m` must be > 0"},
+      // Ranges planning checks come back in the scene's keys, not SimulationParams' fields.
+      {"map: m.yaml\nstart: [0, 0]\ngoal: [1, 1]\nplanner: {subgoal_radius_m: -1}\n",
+       "x.yaml: planner.subgoal_radius_m must be > 0"},
+      {"map: m.yaml\nstart: [0, 0]\ngoal: [1, 1]\napf: {n: 0}\n", "x.yaml: apf.n must be > 0"},
+      {"map: m.yaml\nstart: [0, 0]\ngoal: [1, 1]\nplanner: {cost_weight: -2}\n",
+       "x.yaml: planner.cost_weight must be finite and >= 0"},
       {"terrain: {file: a.obj, import_timeout_s: 0}\nstart: [0, 0]\ngoal: [1, 1]\n",
        "x.yaml:1: `terrain.import_timeout_s` must be > 0"},
       {"map: m.yaml\nstart: [0, 0]\ngoal: [1, 1]\nrender:\n  cameras: [drone]\n",

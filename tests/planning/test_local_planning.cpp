@@ -623,6 +623,16 @@ TEST(Simulation, UnreachableGoalAndBadInputsHaveClearStatuses) {
   const auto bad = rp::Simulation::create(scene, params);
   ASSERT_FALSE(bad);
   EXPECT_NE(bad.error().message.find("dt_s"), std::string::npos);
+  // The errors name SimulationParams' fields (a scene file's reader maps them to its keys).
+  rp::SimulationParams fields;
+  fields.fusion.subgoal_radius_m = -1.0;
+  EXPECT_NE(rp::validate(fields).error().message.find("fusion.subgoal_radius_m must be > 0"), std::string::npos);
+  fields = rp::SimulationParams{};
+  fields.apf.goal_exponent = 0.0;
+  EXPECT_NE(rp::validate(fields).error().message.find("apf.goal_exponent must be > 0"), std::string::npos);
+  fields = rp::SimulationParams{};
+  fields.search.cost_weight = -1.0;
+  EXPECT_NE(rp::validate(fields).error().message.find("search.cost_weight"), std::string::npos);
   // A timeout is its own status.
   params = {};
   params.max_time_s = 2.0;

@@ -1,6 +1,7 @@
 // Scene files: the YAML format documented in docs/running.md, "Scene files".
 #include <sys/stat.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -118,6 +119,24 @@ std::string resolve_path(const std::string& base_dir, const std::string& p) {
 }  // namespace yaml
 
 namespace {
+
+// planning::validate names SimulationParams' fields (fusion.subgoal_radius_m); a scene file's
+// reader knows them by their keys (planner.subgoal_radius_m). The fields whose key differs.
+std::string in_scene_keys(std::string message) {
+  static const std::pair<const char*, const char*> kKeys[] = {
+      {"fusion.", "planner."},
+      {"search.", "planner."},
+      {"apf.goal_exponent", "apf.n"},
+      {"vehicle.max_turn_rate_radps", "vehicle.max_turn_rate_degps"},
+  };
+  for (const auto& [field, key] : kKeys) {
+    for (std::size_t at = message.find(field); at != std::string::npos; at = message.find(field, at)) {
+      message.replace(at, std::strlen(field), key);
+      at += std::strlen(key);
+    }
+  }
+  return message;
+}
 
 using yaml::Section;
 
@@ -536,7 +555,7 @@ Scene scene_from_yaml(const YAML::Node& root, const std::string& file, const std
   }
   s.finish();
   if (Status st = planning::validate(p); !st) {
-    throw yaml::ParseFailure(file + ": " + st.error().message);
+    throw yaml::ParseFailure(file + ": " + in_scene_keys(st.error().message));
   }
   return scene;
 }
