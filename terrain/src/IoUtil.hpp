@@ -38,32 +38,6 @@ inline Error io_error(const std::string& path, const std::string& what) {
 inline Error parse_error(const std::string& path, const std::string& what) {
   return Error{ErrorCode::kParse, path + ": " + what};
 }
-/**
- * Whether a cloud's map-frame coordinates need 64-bit floats in a file: float32 keeps 1 mm only
- * below 8192 m (its spacing there is 0.98 mm), and UTM eastings and northings are 10^5 to 10^7 m,
- * where float32 rounds to 8-500 mm.
- */
-inline bool needs_double_coordinates(const PointCloud& cloud) {
-  constexpr double kFloatExactM = 8192.0;
-  for (std::size_t k = 0; k < cloud.size(); ++k) {
-    if (!(cloud.position(k).cwiseAbs().maxCoeff() < kFloatExactM)) {
-      return true;
-    }
-  }
-  return false;
-}
-
-//! Writes point k's map-frame x, y, z at `out` as three doubles (`wide`) or three floats.
-inline void put_position(const PointCloud& cloud, std::size_t k, bool wide, std::uint8_t* out) {
-  const Eigen::Vector3d p = cloud.position(k);
-  if (wide) {
-    std::memcpy(out, p.data(), 24);
-  } else {
-    const Eigen::Vector3f f = p.cast<float>();
-    std::memcpy(out, f.data(), 12);
-  }
-}
-
 //! Whether `path` opens for reading (errno tells why not).
 inline bool file_exists(const std::string& path) {
   std::FILE* f = std::fopen(path.c_str(), "rb");

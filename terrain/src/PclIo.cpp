@@ -91,26 +91,25 @@ Expected<PointCloud> from_blob(const std::string& path, const pcl::PCLPointCloud
   return cloud;
 }
 
-// `wide`: double fields (detail::needs_double_coordinates), else float.
-pcl::PCLPointCloud2 to_blob(const PointCloud& cloud, bool wide) {
-  const std::uint32_t size = wide ? 8 : 4;
+pcl::PCLPointCloud2 to_blob(const PointCloud& cloud) {
   pcl::PCLPointCloud2 blob;
   blob.height = 1;
   blob.width = static_cast<std::uint32_t>(cloud.size());
   blob.is_dense = true;
-  blob.point_step = 3 * size;
+  blob.point_step = 12;
   blob.row_step = blob.point_step * blob.width;
-  for (std::uint32_t i = 0; i < 3; ++i) {
+  for (int i = 0; i < 3; ++i) {
     pcl::PCLPointField f;
     f.name = std::string(1, "xyz"[i]);
-    f.offset = size * i;
-    f.datatype = wide ? pcl::PCLPointField::FLOAT64 : pcl::PCLPointField::FLOAT32;
+    f.offset = static_cast<std::uint32_t>(4 * i);
+    f.datatype = pcl::PCLPointField::FLOAT32;
     f.count = 1;
     blob.fields.push_back(f);
   }
-  blob.data.resize(cloud.size() * blob.point_step);
+  blob.data.resize(cloud.size() * 12);
   for (std::size_t k = 0; k < cloud.size(); ++k) {
-    detail::put_position(cloud, k, wide, blob.data.data() + blob.point_step * k);
+    const Eigen::Vector3f p = cloud.position(k).cast<float>();
+    std::memcpy(blob.data.data() + 12 * k, p.data(), 12);
   }
   return blob;
 }
@@ -195,14 +194,12 @@ Status write_pcd(const std::string& path, const PointCloud& cloud, PcdEncoding e
     return Error{ErrorCode::kInvalidArgument, path + ": no points to write"};
   }
   AtomicFile file(path);
-  const bool wide = detail::needs_double_coordinates(cloud);
-  const pcl::PCLPointCloud2 blob = to_blob(cloud, wide);
+  const pcl::PCLPointCloud2 blob = to_blob(cloud);
   pcl::PCDWriter writer;
   int result = -1;
   switch (encoding) {
     case PcdEncoding::kAscii:
-      result = writer.writeASCII(file.temp_path(), blob, Eigen::Vector4f::Zero(), Eigen::Quaternionf::Identity(),
-                                 wide ? 17 : 8);
+      result = writer.writeASCII(file.temp_path(), blob, Eigen::Vector4f::Zero(), Eigen::Quaternionf::Identity(), 8);
       break;
     case PcdEncoding::kBinary:
       result = writer.writeBinary(file.temp_path(), blob);
@@ -221,16 +218,14 @@ Status write_ply_cloud(const std::string& path, const PointCloud& cloud) {
   if (cloud.empty()) {
     return Error{ErrorCode::kInvalidArgument, path + ": no points to write"};
   }
-  const bool wide = detail::needs_double_coordinates(cloud);
-  const char* type = wide ? "double" : "float";
   std::string out = "ply\nformat binary_little_endian 1.0\ncomment written by ridgeline\nelement vertex " +
-                    std::to_string(cloud.size()) + "\nproperty " + type + " x\nproperty " + type + " y\nproperty " +
-                    type + " z\nend_header\n";
+                    std::to_string(cloud.size()) +
+                    "\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
   const std::size_t head = out.size();
-  const std::size_t record = wide ? 24 : 12;
-  out.resize(head + record * cloud.size());
+  out.resize(head + 12 * cloud.size());
   for (std::size_t k = 0; k < cloud.size(); ++k) {
-    detail::put_position(cloud, k, wide, reinterpret_cast<std::uint8_t*>(&out[head + record * k]));
+    const Eigen::Vector3f p = cloud.position(k).cast<float>();
+    std::memcpy(&out[head + 12 * k], p.data(), 12);
   }
   return write_file_atomically(path, out);
 }

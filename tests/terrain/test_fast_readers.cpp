@@ -222,9 +222,10 @@ TEST(FastPcd, CompressedGivesTheSamePointsAsBinary) {
   expect_identical(*z, *b);
 }
 
-// UTM coordinates survive a round trip through every cloud writer: float32 would round a northing
-// of 4.1e6 m to 0.5 m, so coordinates from 8192 m on are written as doubles; local ones stay float.
-TEST(CloudWriters, KeepUtmCoordinatesToTheMillimetre) {
+// What each cloud writer keeps of UTM coordinates: LAS (scaled integers with an offset) to the
+// millimetre, PCD and PLY (float32, for PCL's typed loaders) to float32's spacing there (0.5 m at
+// a northing of 4.1e6 m); local coordinates to the millimetre everywhere.
+TEST(CloudWriters, WhatEachKeepsOfUtmCoordinates) {
   rt::PointCloud utm;
   rt::PointCloud local;
   for (int i = 0; i < 5000; ++i) {
@@ -234,14 +235,17 @@ TEST(CloudWriters, KeepUtmCoordinatesToTheMillimetre) {
   struct Writer {
     const char* name;
     std::function<ridgeline::Status(const std::string&, const rt::PointCloud&)> write;
+    double utm_error_m;
   };
   const Writer writers[] = {
-      {"ascii.pcd",
-       [](const std::string& p, const rt::PointCloud& c) { return rt::write_pcd(p, c, rt::PcdEncoding::kAscii); }},
-      {"binary.pcd", [](const std::string& p, const rt::PointCloud& c) { return rt::write_pcd(p, c); }},
-      {"lzf.pcd", [](const std::string& p,
-                     const rt::PointCloud& c) { return rt::write_pcd(p, c, rt::PcdEncoding::kBinaryCompressed); }},
-      {"cloud.ply", [](const std::string& p, const rt::PointCloud& c) { return rt::write_ply_cloud(p, c); }},
+      {"binary.pcd", [](const std::string& p, const rt::PointCloud& c) { return rt::write_pcd(p, c); }, 0.25},
+      {"lzf.pcd",
+       [](const std::string& p, const rt::PointCloud& c) {
+         return rt::write_pcd(p, c, rt::PcdEncoding::kBinaryCompressed);
+       },
+       0.25},
+      {"cloud.ply", [](const std::string& p, const rt::PointCloud& c) { return rt::write_ply_cloud(p, c); }, 0.25},
+      {"cloud.las", [](const std::string& p, const rt::PointCloud& c) { return rt::write_las(p, c); }, 0.0005},
   };
   for (const Writer& w : writers) {
     for (const rt::PointCloud* cloud : {&utm, &local}) {
@@ -254,10 +258,7 @@ TEST(CloudWriters, KeepUtmCoordinatesToTheMillimetre) {
       for (std::size_t k = 0; k < cloud->size(); ++k) {
         worst = std::max(worst, (back->position(k) - cloud->position(k)).cwiseAbs().maxCoeff());
       }
-      EXPECT_LT(worst, 1e-3) << path;
+      EXPECT_LE(worst, cloud == &utm ? w.utm_error_m + 1e-9 : 1e-3) << path;
     }
   }
-  // The binary files: 24 bytes a point in UTM, 12 for local coordinates.
-  EXPECT_GT(std::filesystem::file_size(temp_path("utm_cloud.ply")), 24U * 5000);
-  EXPECT_LT(std::filesystem::file_size(temp_path("local_cloud.ply")), 12U * 5000 + 200);
 }

@@ -98,13 +98,13 @@ Expected<PointCloud> read_ply_cloud(const std::string& path, const LoadOptions& 
 //! PCD data encodings.
 enum class PcdEncoding { kAscii, kBinary, kBinaryCompressed };
 /**
- * Writes a PCD through PCL, atomically: x y z in the map frame (offset_m added back), as float32,
- * or as float64 when a coordinate reaches 8192 m (UTM, say), where float32 would round it by
- * more than 1 mm. ASCII writes 8 significant digits of floats and 17 of doubles.
+ * Writes a PCD through PCL, atomically: x y z in the map frame (offset_m added back) as float32,
+ * the type PCL's typed loaders (pcl::PointXYZ) require. float32 keeps 1 mm only below 8192 m: a
+ * UTM cloud (eastings and northings of 10^5 to 10^7 m) is rounded by 8 to 500 mm, so write
+ * georeferenced clouds as LAS (write_las: scaled integers with an offset, exact to its scale).
  */
 Status write_pcd(const std::string& path, const PointCloud& cloud, PcdEncoding encoding = PcdEncoding::kBinary);
-//! Writes a binary little-endian PLY point cloud atomically: x y z as write_pcd does (float, or
-//! double from 8192 m).
+//! Writes a binary little-endian PLY point cloud (float x y z, rounded as write_pcd's), atomically.
 Status write_ply_cloud(const std::string& path, const PointCloud& cloud);
 
 /**
