@@ -422,8 +422,8 @@ Expected<PointCloud> read_pcd_compressed(const std::string& path, const PcdHeade
         cloud.points[k] = (Eigen::Vector3d(v[0], v[1], v[2]) - cloud.offset_m).cast<float>();
       }
     });
-    kept = all_finite.load() ? h.points : 1;
-    k0 = all_finite.load() ? h.points : 1;
+    kept = all_finite.load() ? h.points : 1;  // not all finite: the loop below from point 1
+    k0 = kept;
   }
   for (std::uint64_t k = k0; k < h.points; ++k) {
     double v[3];

@@ -102,6 +102,20 @@ rt::CostGrid open_grid(int w, int h, double res) {
   return rt::CostGrid(g);
 }
 
+// Layers on `g` with an `elevation` of height(x, y) [m] at each cell centre.
+template <class Height>
+rt::LayeredGrid elevation_layers(const rt::GridGeometry& g, Height height) {
+  rt::LayeredGrid layers(g);
+  auto& z = layers.add("elevation", 0.0F);
+  for (int y = 0; y < g.height; ++y) {
+    for (int x = 0; x < g.width; ++x) {
+      const Position c = g.center(rt::Index(x, y));
+      z[g.linear(rt::Index(x, y))] = static_cast<float>(height(c.x(), c.y()));
+    }
+  }
+  return layers;
+}
+
 void block(rt::CostGrid& grid, double x0, double x1, double y0, double y1) {
   for (int y = 0; y < grid.geometry.height; ++y) {
     for (int x = 0; x < grid.geometry.width; ++x) {
@@ -303,15 +317,8 @@ TEST(Vehicle, SlopeSpeedFactorAndTerrainSampling) {
   g.resolution_m = 0.5;
   g.width = 20;
   g.height = 10;
-  rt::LayeredGrid layers(g);
-  auto& z = layers.add("elevation", 0.0F);
   const double t20 = std::tan(20.0 * kPi / 180.0);
-  for (int y = 0; y < g.height; ++y) {
-    for (int x = 0; x < g.width; ++x) {
-      z[g.linear(rt::Index(x, y))] = static_cast<float>(t20 * g.center(rt::Index(x, y)).x());
-    }
-  }
-  const rp::TerrainSampler ts(layers);
+  const rp::TerrainSampler ts(elevation_layers(g, [t20](double x, double) { return t20 * x; }));
   EXPECT_NEAR(ts.slope_deg(Position(5.1, 2.3)), 20.0, 1e-3);
   EXPECT_NEAR(ts.elevation_m(Position(5.1, 2.3)), t20 * 5.1, 1e-5);
   const rp::TerrainSampler flat;
@@ -326,17 +333,9 @@ TEST(Vehicle, AttitudeAndItsSpeedRule) {
   g.resolution_m = 0.5;
   g.width = 40;
   g.height = 40;
-  rt::LayeredGrid layers(g);
-  auto& z = layers.add("elevation", 0.0F);
   const double a = 0.30;
   const double b = -0.12;
-  for (int y = 0; y < g.height; ++y) {
-    for (int x = 0; x < g.width; ++x) {
-      const Position c = g.center(rt::Index(x, y));
-      z[g.linear(rt::Index(x, y))] = static_cast<float>(a * c.x() + b * c.y());
-    }
-  }
-  const rp::TerrainSampler ts(layers);
+  const rp::TerrainSampler ts(elevation_layers(g, [a, b](double x, double y) { return a * x + b * y; }));
   constexpr double kDeg = 180.0 / kPi;
   for (double h = -3.0; h < 3.2; h += 0.37) {
     const rp::Attitude at = ts.attitude(Position(9.7, 10.2), h);
@@ -364,14 +363,7 @@ template <class Height>
 rp::SimulationScene dem_scene(int w, int h, Height height) {
   rp::SimulationScene scene;
   scene.grid = open_grid(w, h, 1.0);
-  scene.layers = rt::LayeredGrid(scene.grid.geometry);
-  auto& z = scene.layers.add("elevation", 0.0F);
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      const Position c = scene.grid.geometry.center(rt::Index(x, y));
-      z[scene.grid.geometry.linear(rt::Index(x, y))] = static_cast<float>(height(c.x(), c.y()));
-    }
-  }
+  scene.layers = elevation_layers(scene.grid.geometry, height);
   return scene;
 }
 

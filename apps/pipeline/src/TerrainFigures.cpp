@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <tuple>
 
 #include "ridgeline/render/Canvas.hpp"
 #include "ridgeline/render/Font.hpp"
@@ -227,14 +228,12 @@ void draw_profile(render::Canvas& canvas, int top, const AttitudeProfile& p) {
     std::snprintf(text, sizeof text, "%.0f", tick);
     render::draw_text(canvas, left - 4 - render::Font::text_width_px(text), static_cast<int>(py(tick)) - 3, text, kInk);
   }
-  if (p.max_climb_deg && *p.max_climb_deg <= extent) {
-    dashed(canvas, left, right, py(*p.max_climb_deg), kPitchInk);
-  }
-  if (p.max_descent_deg && *p.max_descent_deg <= extent) {
-    dashed(canvas, left, right, py(-*p.max_descent_deg), kPitchInk);
-  }
-  if (p.max_roll_deg && *p.max_roll_deg <= extent) {
-    dashed(canvas, left, right, py(*p.max_roll_deg), kRollInk);
+  for (const auto& [limit, sign, ink] :
+       {std::tuple{p.max_climb_deg, 1.0, kPitchInk}, std::tuple{p.max_descent_deg, -1.0, kPitchInk},
+        std::tuple{p.max_roll_deg, 1.0, kRollInk}}) {
+    if (limit && *limit <= extent) {
+      dashed(canvas, left, right, py(sign * *limit), ink);
+    }
   }
   for (const auto& [values, color] : {std::pair<const std::vector<double>*, Rgb>{&p.roll_deg, kRollInk},
                                       std::pair<const std::vector<double>*, Rgb>{&p.pitch_deg, kPitchInk}}) {
