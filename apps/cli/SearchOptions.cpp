@@ -48,6 +48,11 @@ void add_search_options(CLI::App& sub, planning::SearchParams& p) {
       ->check(CLI::IsMember({4, 8, 16}))
       ->default_str("8");
   sub.add_flag("--corner-cutting", p.allow_corner_cutting, "Allow diagonal steps past a blocked side cell");
+  sub.add_option("--turn-cost", p.turn_cost_m_per_rad,
+                 "Cost of a change of heading, in metres of straight driving per radian (0: none; > 0 prefers "
+                 "long legs to zigzags, e.g. switchbacks up a slope too steep to climb head-on)")
+      ->check(finite_number(NumberRange::kNonNegative))
+      ->capture_default_str();
   sub.add_option("--cost-weight", p.cost_weight, "Weight w of the cell cost: a step costs length * (1 + w * cost)")
       ->check(finite_number(NumberRange::kNonNegative))
       ->capture_default_str();

@@ -20,12 +20,24 @@ vehicle:
   slope_slowdown_start_deg: 8.0
   max_slope_deg: 30.0
   min_slope_speed_factor: 0.25
+  max_climb_deg: 25.0              # direction-aware: a move climbing, descending or rolling beyond max_* is forbidden
+  safe_climb_deg: 10.0             # between safe_* and max_* it costs a ramp from 0 to 1
+  max_descent_deg: 25.0
+  safe_descent_deg: 10.0
+  max_roll_deg: 20.0
+  safe_roll_deg: 8.0
+  mass_kg: 200.0                   # energy objective
+  rolling_resistance_coeff: 0.05
+  descent_recovery_fraction: 0.0
 planner:
   algorithm: improved-exp-weighted # astar | improved-heuristic | exp-weighted | improved-exp-weighted
   heuristic: euclidean             # euclidean | octile
   exp_weight: normalized           # normalized | literal
-  connectivity: 8                  # 4 | 8
+  connectivity: 8                  # 4 | 8 | 16
+  objective: distance              # distance | time | energy (anything but distance is direction-aware)
+  direction_aware: false           # plan and drive by pitch and roll along each move
   corner_cutting: false
+  turn_cost_m_per_rad: 0.0         # m of straight driving per radian of heading change (0: none)
   cost_weight: 1.0
   unknown: lethal                  # lethal | free | cost
   subgoal_radius_m: 1.0

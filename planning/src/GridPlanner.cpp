@@ -124,6 +124,76 @@ struct ExponentialEvaluation {
   }
 };
 
+// The search budgets of SearchParams: expansions, and wall time checked every 256 expansions.
+class Budget {
+ public:
+  explicit Budget(const SearchParams& p)
+      : max_expansions_(p.max_expansions),
+        timed_(p.max_time_s > 0.0),
+        deadline_(deadline_after(std::chrono::steady_clock::now(), p.max_time_s)) {}
+  bool spent(std::size_t expanded) const {
+    return __builtin_expect((max_expansions_ != 0 && expanded >= max_expansions_) ||
+                                (timed_ && (expanded & 255U) == 0 && std::chrono::steady_clock::now() >= deadline_),
+                            0);
+  }
+
+ private:
+  std::size_t max_expansions_;
+  bool timed_;
+  std::chrono::steady_clock::time_point deadline_;
+};
+
+// The goal test: the goal cell, or any cell whose centre lies within SearchParams::goal_tolerance_m
+// of the goal's (padded cell indices).
+class GoalTest {
+ public:
+  GoalTest(int goal, int w, double tolerance_m, double resolution_m)
+      : goal_(goal),
+        gx_(goal % w),
+        gy_(goal / w),
+        tol_sq_((tolerance_m / resolution_m) * (tolerance_m / resolution_m)) {}
+  bool operator()(int p, int px, int py) const {
+    if (p == goal_) {
+      return true;
+    }
+    if (__builtin_expect(tol_sq_ > 0.0, 0)) {
+      const double ex = px - gx_;
+      const double ey = py - gy_;
+      return ex * ex + ey * ey <= tol_sq_;
+    }
+    return false;
+  }
+
+ private:
+  int goal_;
+  int gx_;
+  int gy_;
+  double tol_sq_;
+};
+
+// Ends a search that found nothing: the budget ran out (`budget`) or the open list did. `unit`
+// names what was expanded: cells, or (cell, heading) states.
+void finish_without_path(PlanResult& result, bool budget, std::size_t expanded, std::size_t generated,
+                         const char* unit) {
+  result.stats.expanded = expanded;
+  result.stats.generated = generated;
+  if (budget) {
+    result.status = PlanStatus::kBudgetExhausted;
+    result.message = "search budget spent after " + std::to_string(expanded) + " expansions";
+  } else {
+    result.status = PlanStatus::kNoPath;
+    result.message =
+        "no path: the goal is not reachable from the start (" + std::to_string(expanded) + " " + unit + " searched)";
+  }
+}
+
+// Index offsets of the 16 moves on a padded grid of width w.
+void move_offsets(int w, int (&offset)[16]) {
+  for (int d = 0; d < 16; ++d) {
+    offset[d] = kDy[d] * w + kDx[d];
+  }
+}
+
 }  // namespace
 
 const char* to_string(PlanStatus status) {
@@ -178,7 +248,8 @@ GridPlanner& GridPlanner::operator=(GridPlanner&&) noexcept = default;
 
 GridPlanner::GridPlanner(const CostGrid& grid, const SearchParams& params)
     : params_(params), model_(grid, params), open_(std::make_unique<detail::OpenList>()) {
-  if (params.connectivity == Connectivity::kSixteen || params.objective != Objective::kDistance) {
+  if (params.connectivity == Connectivity::kSixteen || params.objective != Objective::kDistance ||
+      params.turn_cost_m_per_rad > 0.0) {
     terrain_ = std::make_unique<TerrainCost>(grid, params);
   }
   build_isotropic(grid);
@@ -278,6 +349,26 @@ void GridPlanner::build_table() {
       }
     }
   }
+  if (params_.turn_cost_m_per_rad > 0.0) {
+    const std::size_t states = n * static_cast<std::size_t>(dirs_);
+    if (states >= (std::size_t{1} << 32)) {
+      throw std::invalid_argument("GridPlanner: " + std::to_string(n) + " cells x " + std::to_string(dirs_) +
+                                  " headings are too many search states for a turning cost (limit 2^32)");
+    }
+    turn_g_.assign(states, 0.0);
+    turn_state_.assign(states, 0);
+    open_->reserve_nodes(states);
+    // The heading change between two moves is the angle between their directions, in [0, pi].
+    const double per_rad = params_.turn_cost_m_per_rad * terrain.least_cost_per_m();
+    turn_.assign(16 * 16, 0.0);
+    for (int a = 0; a < 16; ++a) {
+      for (int b = 0; b < 16; ++b) {
+        const double change = std::abs(
+            std::remainder(std::atan2(kDy[b], kDx[b]) - std::atan2(kDy[a], kDx[a]), 2.0 * 3.14159265358979323846));
+        turn_[static_cast<std::size_t>(a) * 16 + b] = per_rad * change;
+      }
+    }
+  }
 }
 
 PlanResult GridPlanner::plan(const Position& start, const Position& goal) {
@@ -305,10 +396,12 @@ PlanResult GridPlanner::plan(const Index& start, const Index& goal) {
     return result;
   }
   // A new search id invalidates every node of earlier searches; on wrap-around, reset for real.
-  if (search_id_ >= (std::numeric_limits<std::uint32_t>::max() >> (kDirBits + 1)) - 1) {
+  // (The turning search keeps one more bit per state word, so the ids wrap at 2^26.)
+  if (search_id_ >= (std::numeric_limits<std::uint32_t>::max() >> (kDirBits + 2)) - 1) {
     for (Cell& cell : cells_) {
       cell.state = 0;
     }
+    std::fill(turn_state_.begin(), turn_state_.end(), 0U);
     search_id_ = 0;
   }
   ++search_id_;
@@ -379,11 +472,135 @@ void GridPlanner::run(const Evaluation& eval, int start, int goal, PlanResult& r
   const ScaledEvaluation<Evaluation> scaled{eval,   terrain_->least_cost_per_m(),
                                             credit, elevation_.data(),
                                             width_, elevation_[static_cast<std::size_t>(goal)]};
-  if (dirs_ == 16) {
+  if (!turn_.empty()) {
+    if (dirs_ == 16) {
+      search_turning<16>(scaled, start, goal, result);
+    } else {
+      search_turning<8>(scaled, start, goal, result);
+    }
+  } else if (dirs_ == 16) {
     search<Mode::kTable16>(scaled, start, goal, result);
   } else {
     search<Mode::kTable8>(scaled, start, goal, result);
   }
+}
+
+// The search over (cell, heading) states: state p * kDirs + d is cell p entered by move d. Its word
+// holds the search id, the closed bit and the heading of the state it was reached from (kFromStart
+// for the moves out of the start, whose heading is free).
+template <int kDirs, class Evaluation>
+void GridPlanner::search_turning(const Evaluation& eval, int start, int goal, PlanResult& result) {
+  constexpr std::uint32_t kParentBits = 5;
+  constexpr std::uint32_t kParentMask = (1U << kParentBits) - 1U;
+  constexpr std::uint32_t kFromStart = 16;
+  constexpr std::uint32_t kClosed = 1U << kParentBits;
+  const double res = model_.geometry().resolution_m;
+  const int w = width_;
+  int offset[16];
+  move_offsets(w, offset);
+  const double* const edges = edges_.data();
+  const double* const turn = turn_.data();
+  static constexpr double kNoTurn[16] = {};
+  double* const g = turn_g_.data();
+  std::uint32_t* const word = turn_state_.data();
+  const std::uint8_t* const moves = moves_.data();
+  const std::uint16_t* const moves16 = moves16_.data();
+  const std::uint32_t id = search_id_;
+  const std::uint32_t open_base = id << (kParentBits + 1);
+  const std::uint32_t closed_key = (id << 1) | 1U;
+  const GoalTest goal_test(goal, w, params_.goal_tolerance_m, res);
+  auto at_goal = [&](int p) { return goal_test(p, p % w, p / w); };
+  const Budget budget(params_);
+  const bool record = params_.record_expanded;
+  detail::OpenList& heap = *open_;
+  heap.clear();
+  std::size_t expanded = 1;
+  std::size_t generated = 1;
+  if (record) {
+    result.expanded.push_back(static_cast<std::uint32_t>((start / w - 1) * (w - 2) + (start % w - 1)));
+  }
+  if (at_goal(start)) {
+    result.status = PlanStatus::kFound;
+    result.stats.cost = 0.0;
+    result.stats.expanded = expanded;
+    result.stats.generated = generated;
+    result.cells.emplace_back(start % w - 1, start / w - 1);
+    return;
+  }
+  // Generates the moves out of cell p, entered by heading `from` (kFromStart: no turning cost).
+  auto relax = [&](int p, std::uint32_t from, double gp) {
+    const double* const step_cost = edges + static_cast<std::size_t>(p) * kDirs;
+    const double* const turn_cost = from == kFromStart ? kNoTurn : turn + static_cast<std::size_t>(from) * 16;
+    const unsigned all_bits = kDirs == 16 ? moves16[p] : moves[p];
+    const int px = p % w;
+    const int py = p / w;
+    for (unsigned bits = all_bits; bits != 0; bits &= bits - 1) {
+      const int d = __builtin_ctz(bits);
+      const std::size_t sq = static_cast<std::size_t>(p + offset[d]) * kDirs + static_cast<std::size_t>(d);
+      const std::uint32_t state = word[sq];
+      if ((state >> kParentBits) == closed_key) {
+        continue;
+      }
+      const double ng = gp + step_cost[d] + turn_cost[d];
+      const bool seen = (state >> (kParentBits + 1)) == id;
+      if (seen && ng >= g[sq]) {
+        continue;
+      }
+      g[sq] = ng;
+      word[sq] = open_base | from;
+      const double t = eval.term(px + kDx[d], py + kDy[d]);
+      const detail::OpenEntry entry =
+          detail::OpenEntry::make(ng + t, static_cast<float>(t), static_cast<std::uint32_t>(sq));
+      if (seen) {
+        heap.decrease(entry);
+      } else {
+        heap.push(entry);
+      }
+      ++generated;
+    }
+  };
+  relax(start, kFromStart, 0.0);
+  std::int64_t reached = -1;
+  while (!heap.empty()) {
+    const std::uint32_t s = heap.pop().node();
+    word[s] |= kClosed;
+    ++expanded;
+    const int p = static_cast<int>(s / kDirs);
+    if (__builtin_expect(record, 0)) {
+      result.expanded.push_back(static_cast<std::uint32_t>((p / w - 1) * (w - 2) + (p % w - 1)));
+    }
+    if (at_goal(p)) {
+      reached = s;
+      break;
+    }
+    if (budget.spent(expanded)) {
+      finish_without_path(result, true, expanded, generated, "");
+      return;
+    }
+    relax(p, s % kDirs, g[s]);
+  }
+  if (reached < 0) {
+    finish_without_path(result, false, expanded, generated, "states");
+    return;
+  }
+  result.stats.expanded = expanded;
+  result.stats.generated = generated;
+  result.status = PlanStatus::kFound;
+  result.stats.cost = g[reached];
+  std::size_t s = static_cast<std::size_t>(reached);
+  for (;;) {
+    const int p = static_cast<int>(s / kDirs);
+    const int d = static_cast<int>(s % kDirs);
+    result.cells.emplace_back(p % w - 1, p / w - 1);
+    const std::uint32_t from = word[s] & kParentMask;
+    const int before = p - offset[d];
+    if (from == kFromStart) {
+      result.cells.emplace_back(before % w - 1, before / w - 1);
+      break;
+    }
+    s = static_cast<std::size_t>(before) * kDirs + from;
+  }
+  std::reverse(result.cells.begin(), result.cells.end());
 }
 
 template <GridPlanner::Mode kMode, class Evaluation>
@@ -393,9 +610,7 @@ void GridPlanner::search(const Evaluation& eval, int start, int goal, PlanResult
   const double res = model_.geometry().resolution_m;
   const int w = width_;
   int offset[16];
-  for (int d = 0; d < 16; ++d) {
-    offset[d] = kDy[d] * w + kDx[d];
-  }
+  move_offsets(w, offset);
   const double* const edges = edges_.data();
   // Half the step length, so that a step costs half_len * (m_a + m_b).
   [[maybe_unused]] const double half_len[8] = {0.5 * res,          0.5 * res,          0.5 * res,
@@ -405,14 +620,9 @@ void GridPlanner::search(const Evaluation& eval, int start, int goal, PlanResult
   const std::uint32_t id = search_id_;
   const std::uint32_t open_base = id << (kDirBits + 1);
   const std::uint32_t closed_key = (id << 1) | 1U;
-  const int gx = goal % w;
-  const int gy = goal / w;
-  const double tol_cells = params_.goal_tolerance_m / res;
-  const double tol_sq = tol_cells * tol_cells;
-  const std::size_t max_expansions = params_.max_expansions;
-  const bool timed = params_.max_time_s > 0.0;
+  const GoalTest at_goal(goal, w, params_.goal_tolerance_m, res);
+  const Budget budget(params_);
   const bool record = params_.record_expanded;
-  const auto deadline = deadline_after(std::chrono::steady_clock::now(), params_.max_time_s);
 
   Cell* const cells = cells_.data();
   const std::uint8_t* const moves = moves_.data();
@@ -454,25 +664,12 @@ void GridPlanner::search(const Evaluation& eval, int start, int goal, PlanResult
     if (__builtin_expect(record, 0)) {
       result.expanded.push_back(static_cast<std::uint32_t>((py - 1) * (w - 2) + (px - 1)));
     }
-    if (p == goal) {
+    if (at_goal(p, px, py)) {
       reached = p;
       break;
     }
-    if (__builtin_expect(tol_sq > 0.0, 0)) {
-      const double ex = px - gx;
-      const double ey = py - gy;
-      if (ex * ex + ey * ey <= tol_sq) {
-        reached = p;
-        break;
-      }
-    }
-    if (__builtin_expect((max_expansions != 0 && expanded >= max_expansions) ||
-                             (timed && (expanded & 255U) == 0 && std::chrono::steady_clock::now() >= deadline),
-                         0)) {
-      result.status = PlanStatus::kBudgetExhausted;
-      result.message = "search budget spent after " + std::to_string(expanded) + " expansions";
-      result.stats.expanded = expanded;
-      result.stats.generated = generated;
+    if (budget.spent(expanded)) {
+      finish_without_path(result, true, expanded, generated, "");
       return;
     }
     const double gp = cp.g;
@@ -510,14 +707,12 @@ void GridPlanner::search(const Evaluation& eval, int start, int goal, PlanResult
       ++generated;
     }
   }
-  result.stats.expanded = expanded;
-  result.stats.generated = generated;
   if (reached < 0) {
-    result.status = PlanStatus::kNoPath;
-    result.message =
-        "no path: the goal is not reachable from the start (" + std::to_string(expanded) + " cells searched)";
+    finish_without_path(result, false, expanded, generated, "cells");
     return;
   }
+  result.stats.expanded = expanded;
+  result.stats.generated = generated;
   result.status = PlanStatus::kFound;
   result.stats.cost = cells[reached].g;
   for (int p = reached;; p -= offset[cells[p].state & kDirMask]) {

@@ -60,7 +60,8 @@ Status validate(const SearchParams& p) {
   const Check checks[] = {{p.cost_weight, "cost_weight"},
                           {p.unknown_cost, "unknown_cost"},
                           {p.max_time_s, "max_time_s"},
-                          {p.goal_tolerance_m, "goal_tolerance_m"}};
+                          {p.goal_tolerance_m, "goal_tolerance_m"},
+                          {p.turn_cost_m_per_rad, "turn_cost_m_per_rad"}};
   for (const auto& c : checks) {
     if (!std::isfinite(c.value) || c.value < 0.0) {
       return Error{ErrorCode::kInvalidArgument, std::string("search.") + c.name + " must be finite and >= 0"};

@@ -345,6 +345,27 @@ struct Simulation::Impl {
     return desired;
   }
 
+  // Direction-aware: a vehicle in motion never turns onto a heading beyond its limits. When this
+  // step's turn would reach one (a switchback's corner, where the turn sweeps past the fall line),
+  // it brakes on its present heading, if that one keeps the limits, and turns once it stands: at
+  // speed 0 the heading turns on the spot, and speed_limit keeps it standing until the heading
+  // keeps the limits again.
+  void hold_limits(VehicleCommand& c) const {
+    if (!aware_driving || !terrain.has_elevation() || !(state.speed_mps > 0.0)) {
+      return;
+    }
+    const double max_turn = params.vehicle.max_turn_rate_radps * params.dt_s;
+    const double next =
+        wrap_angle(state.heading_rad + std::clamp(wrap_angle(c.heading_rad - state.heading_rad), -max_turn, max_turn));
+    const auto keeps = [&](double h) {
+      return speed_on_attitude_mps(terrain.attitude(state.position, h), params.vehicle) > 0.0;
+    };
+    if (!keeps(next) && keeps(state.heading_rad)) {
+      c.heading_rad = state.heading_rad;
+      c.speed_mps = 0.0;
+    }
+  }
+
   // Predicted positions of the relevant moving obstacles at every rollout time: the first one
   // step dt ahead (where the vehicle really is next), then every filter step.
   void predict_obstacles(double t) {
@@ -863,6 +884,7 @@ bool Simulation::Impl::step() {
       ++mt.filter_overrides;
     }
   }
+  hold_limits(cmd);
   const auto end_clock = std::chrono::steady_clock::now();
   const double us = std::chrono::duration<double, std::micro>(end_clock - start_clock).count();
   compute_total_us += us;

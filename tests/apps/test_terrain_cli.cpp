@@ -295,6 +295,42 @@ TEST(TerrainCli, GridYUpObjWithUpY) {
   EXPECT_NE(g["warnings"].dump().find("--up y"), std::string::npos) << g["warnings"].dump();
 }
 
+// --turn-cost up a ramp steeper than the climb limit: the same length in two switchback legs
+// instead of a zigzag that turns at every cell.
+TEST(TerrainCli, PlanTurnCostClimbsARampInSwitchbacks) {
+  const std::string dem = temp("ramp.asc");
+  {
+    std::ofstream out(dem);
+    out << "ncols 40\nnrows 50\nxllcorner 0\nyllcorner 0\ncellsize 1\nNODATA_value -9999\n";
+    for (int row = 0; row < 50; ++row) {
+      for (int col = 0; col < 40; ++col) {
+        out << std::tan(18.0 * 3.14159265358979323846 / 180.0) * (49 - row + 0.5) << (col + 1 < 40 ? " " : "\n");
+      }
+    }
+  }
+  auto plan_json = [&](const std::string& turn) {
+    const std::string json = temp("turn" + turn + ".json");
+    EXPECT_EQ(run("plan --map " + dem + " --start 20.5,3.5 --goal 20.5,45.5 --max-climb-deg 14 --turn-cost " + turn +
+                  " --json " + json),
+              0);
+    std::ifstream in(json);
+    return nlohmann::json::parse(in);
+  };
+  const auto zigzag = plan_json("0");
+  const auto switchback = plan_json("1");
+  EXPECT_EQ(switchback["turn_cost_m_per_rad"], 1.0);
+  EXPECT_NEAR(switchback["stats"]["length_m"].get<double>(), zigzag["stats"]["length_m"].get<double>(), 1e-9);
+  EXPECT_GT(zigzag["stats"]["inflection_points"].get<int>(), 20);
+  EXPECT_LE(switchback["stats"]["inflection_points"].get<int>(), 3);
+  for (const auto& j : {zigzag, switchback}) {
+    EXPECT_TRUE(j["route"]["within_limits"].get<bool>());
+    EXPECT_LE(j["route"]["max_climb_deg"].get<double>(), 14.0);
+  }
+  std::string err;
+  EXPECT_EQ(run("plan --map " + dem + " --start 20.5,3.5 --goal 20.5,45.5 --turn-cost -1", &err), rc::kExitUsage);
+  EXPECT_NE(err.find("--turn-cost"), std::string::npos) << err;
+}
+
 TEST(TerrainCli, PlanDirectionAwareKeepsToTheLimitsAndReportsTheRoute) {
   const std::string dem = temp("dem.asc");
   ASSERT_EQ(run("terrain-gen --seed 5 --size 60 --cell 1 --out " + dem), 0);

@@ -1,7 +1,8 @@
 // Global planner throughput on a 2048x2048 grid, side by side with Boost Graph Library's
 // astar_search on the same graph and queries; checks that both find identical path costs and
 // prints expansions per second and the speed ratio. Then the direction-aware planner (issue 16) on
-// the same grid and queries with a hilly elevation layer: 8 and 16 neighbours, distance and time. Times are wall clock
+// the same grid and queries with a hilly elevation layer: 8 and 16 neighbours, distance and time, and 8 neighbours
+// with a turning cost ((cell, heading) states). Times are wall clock
 // and the thread's CPU time (the latter is what a busy shared machine leaves comparable); with --repeat R every query
 // of every planner runs R times and its fastest run counts (the same rule for both planners).
 //
@@ -347,14 +348,18 @@ int main(int argc, char** argv) {
     const char* name;
     ridgeline::planning::Connectivity connectivity;
     ridgeline::planning::Objective objective;
+    double turn_cost_m_per_rad;
   };
   const Variant variants[] = {
       {"direction-aware A* 8 (octile, distance)", ridgeline::planning::Connectivity::kEight,
-       ridgeline::planning::Objective::kDistance},
+       ridgeline::planning::Objective::kDistance, 0.0},
       {"direction-aware A* 16 (octile, distance)", ridgeline::planning::Connectivity::kSixteen,
-       ridgeline::planning::Objective::kDistance},
+       ridgeline::planning::Objective::kDistance, 0.0},
       {"direction-aware A* 16 (octile, time)", ridgeline::planning::Connectivity::kSixteen,
-       ridgeline::planning::Objective::kTime},
+       ridgeline::planning::Objective::kTime, 0.0},
+      // (cell, heading) states: 8 times as many, each expansion one state.
+      {"direction-aware A* 8 + turn cost 1 m/rad", ridgeline::planning::Connectivity::kEight,
+       ridgeline::planning::Objective::kDistance, 1.0},
   };
   std::printf("\nDirection-aware on hills up to ~30 degrees (same grid and queries):\n\n");
   std::printf(
@@ -365,6 +370,7 @@ int main(int argc, char** argv) {
     SearchParams p = octile;
     p.connectivity = v.connectivity;
     p.objective = v.objective;
+    p.turn_cost_m_per_rad = v.turn_cost_m_per_rad;
     const auto t_build = std::chrono::steady_clock::now();
     GridPlanner aware(ridgeline::planning::TerrainCost(grid, elevation, ridgeline::planning::VehicleParams{}, p));
     const double build_s = seconds_since(t_build);

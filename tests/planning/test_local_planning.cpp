@@ -367,6 +367,20 @@ rp::SimulationScene dem_scene(int w, int h, Height height) {
   return scene;
 }
 
+// Direction-aware planning and driving with these climb (= descent) and roll limits [deg], on the
+// terrain alone (no cell cost). A*: under the paper's exp(h) * h heuristic (the scene default), h
+// in seconds outweighs g and the search runs straight at the goal.
+rp::SimulationParams aware_params(double climb_deg, double roll_deg) {
+  rp::SimulationParams params;
+  params.direction_aware = true;
+  params.vehicle.max_climb_deg = climb_deg;
+  params.vehicle.max_descent_deg = climb_deg;
+  params.vehicle.max_roll_deg = roll_deg;
+  params.search.algorithm = rp::Algorithm::kAStar;
+  params.search.cost_weight = 0.0;
+  return params;
+}
+
 }  // namespace
 
 // --objective time: around a hill rather than over it, and the drive confirms it is faster (69.7 m
@@ -379,16 +393,8 @@ TEST(Simulation, TheTimeObjectiveDrivesFasterAroundAHill) {
   });
   scene.start = Position(10.5, 30.5);
   scene.goal = Position(80.5, 30.5);
-  rp::SimulationParams params;
-  params.direction_aware = true;
-  params.vehicle.max_climb_deg = 30.0;
-  params.vehicle.max_descent_deg = 30.0;
-  params.vehicle.max_roll_deg = 30.0;
+  rp::SimulationParams params = aware_params(30.0, 30.0);
   params.search.connectivity = rp::Connectivity::kSixteen;
-  params.search.cost_weight = 0.0;
-  // A*: under the paper's exp(h) * h heuristic (the scene default), h in seconds outweighs g and
-  // the search runs straight at the goal, over the hill.
-  params.search.algorithm = rp::Algorithm::kAStar;
   const auto shortest = rp::Simulation::create(scene, params)->run();
   params.search.objective = rp::Objective::kTime;
   const auto fastest = rp::Simulation::create(scene, params)->run();
@@ -396,6 +402,48 @@ TEST(Simulation, TheTimeObjectiveDrivesFasterAroundAHill) {
   ASSERT_EQ(fastest.metrics.status, rp::RunStatus::kReached) << fastest.metrics.reason;
   EXPECT_GT(fastest.metrics.path_length_m, shortest.metrics.path_length_m + 1.0);
   EXPECT_LT(fastest.metrics.time_to_goal_s, shortest.metrics.time_to_goal_s);
+}
+
+// Up an 18 degree ramp with a 14 degree climb limit: the route climbs in switchbacks, and the
+// vehicle drives them without ever moving at a pitch beyond the limit (it stops and turns on the
+// spot at each corner, where its turn sweeps through headings too steep to drive).
+TEST(Simulation, TheVehicleHoldsItsClimbLimitUpASwitchback) {
+  const double tan_ramp = std::tan(18.0 * kPi / 180.0);
+  rp::SimulationScene scene = dem_scene(40, 50, [tan_ramp](double, double y) { return tan_ramp * y; });
+  scene.start = Position(20.5, 3.5);
+  scene.goal = Position(20.5, 45.5);
+  rp::SimulationParams params = aware_params(14.0, 30.0);
+  rp::SimulationResult zigzag;
+  for (const double turn : {0.0, 1.0}) {
+    params.search.turn_cost_m_per_rad = turn;
+    const auto r = rp::Simulation::create(scene, params)->run();
+    double above_s = 0.0;
+    double max_pitch = 0.0;
+    for (std::size_t i = 1; i < r.trajectory.size(); ++i) {
+      const Position a = r.trajectory[i - 1].state.position;
+      const Position b = r.trajectory[i].state.position;
+      const double len = (b - a).norm();
+      if (len < 1e-9) {
+        continue;
+      }
+      const double pitch = std::atan(tan_ramp * (b.y() - a.y()) / len) * 180.0 / kPi;
+      max_pitch = std::max(max_pitch, std::abs(pitch));
+      above_s += std::abs(pitch) > 14.0 + 0.05 ? r.trajectory[i].t_s - r.trajectory[i - 1].t_s : 0.0;
+    }
+    ASSERT_EQ(r.metrics.status, rp::RunStatus::kReached) << "turn cost " << turn << ": " << r.metrics.reason;
+    EXPECT_LE(max_pitch, 14.05) << "turn cost " << turn;
+    EXPECT_EQ(above_s, 0.0) << "turn cost " << turn;
+    EXPECT_EQ(r.metrics.margin_violations, 0) << "turn cost " << turn;
+    if (turn == 0.0) {
+      zigzag = r;
+      continue;
+    }
+    // Measured: the zigzag has 43 waypoints and takes 148 s (a stop and a turn at each), the
+    // switchback 3 and 52 s.
+    EXPECT_LE(r.plan.waypoints.size(), 5U);
+    EXPECT_GT(zigzag.plan.waypoints.size(), 20U);
+    EXPECT_LT(r.metrics.time_to_goal_s, 0.5 * zigzag.metrics.time_to_goal_s);
+  }
 }
 
 // ---- The paper's experiments, from the shipped scenes -------------------------------------------
@@ -724,7 +772,7 @@ max_time_s: 60
 vehicle: {length_m: 2, width_m: 1, footprint_radius_m: 0.6, max_speed_mps: 3, max_accel_mps2: 2,
           max_turn_rate_degps: 45, slope_slowdown_start_deg: 5, max_slope_deg: 25, min_slope_speed_factor: 0.5}
 planner: {algorithm: astar, heuristic: octile, exp_weight: literal, connectivity: 4, corner_cutting: true,
-          cost_weight: 2, unknown: free, subgoal_radius_m: 1.5, goal_tolerance_m: 0.4, route_lookahead_m: 0,
+          turn_cost_m_per_rad: 0.5, cost_weight: 2, unknown: free, subgoal_radius_m: 1.5, goal_tolerance_m: 0.4, route_lookahead_m: 0,
           plan_clearance_extra_m: 0.2, stagnation_window_s: 6, min_progress_m: 0.3, max_replans: 5,
           mark_radius_m: 1.2, mark_ahead_m: 1}
 apf: {variant: traditional, k_att: 2, k_rep: 0.7, influence_radius_m: 2.5, n: 2, attraction_saturation_m: 4,
@@ -745,6 +793,7 @@ camera: {eye: [-5, -5, 12], target: [2, 2, 0], fov_deg: 50}
   EXPECT_NEAR(f->params.vehicle.max_turn_rate_radps, kPi / 4, 1e-12);
   EXPECT_EQ(f->params.search.connectivity, rp::Connectivity::kFour);
   EXPECT_EQ(f->params.search.heuristic, rp::Heuristic::kOctile);
+  EXPECT_EQ(f->params.search.turn_cost_m_per_rad, 0.5);
   EXPECT_EQ(f->params.fusion.max_replans, 5);
   EXPECT_EQ(f->params.apf.variant, rp::ApfVariant::kTraditional);
   EXPECT_EQ(f->params.apf.goal_exponent, 2.0);
@@ -769,14 +818,27 @@ TEST(SceneFile, ReferenceSceneStatesTheDefaults) {
   EXPECT_EQ(p.mode, d.mode);
   EXPECT_EQ(p.dt_s, d.dt_s);
   EXPECT_EQ(p.max_time_s, d.max_time_s);
-  const double v[] = {p.vehicle.length_m,           p.vehicle.width_m,
-                      p.vehicle.footprint_radius_m, p.vehicle.max_speed_mps,
-                      p.vehicle.max_accel_mps2,     p.vehicle.slope_slowdown_start_deg,
-                      p.vehicle.max_slope_deg,      p.vehicle.min_slope_speed_factor};
-  const double dv[] = {d.vehicle.length_m,           d.vehicle.width_m,
-                       d.vehicle.footprint_radius_m, d.vehicle.max_speed_mps,
-                       d.vehicle.max_accel_mps2,     d.vehicle.slope_slowdown_start_deg,
-                       d.vehicle.max_slope_deg,      d.vehicle.min_slope_speed_factor};
+  const auto vehicle_values = [](const rp::VehicleParams& x) {
+    return std::vector<double>{x.length_m,
+                               x.width_m,
+                               x.footprint_radius_m,
+                               x.max_speed_mps,
+                               x.max_accel_mps2,
+                               x.slope_slowdown_start_deg,
+                               x.max_slope_deg,
+                               x.min_slope_speed_factor,
+                               x.max_climb_deg,
+                               x.safe_climb_deg,
+                               x.max_descent_deg,
+                               x.safe_descent_deg,
+                               x.max_roll_deg,
+                               x.safe_roll_deg,
+                               x.mass_kg,
+                               x.rolling_resistance_coeff,
+                               x.descent_recovery_fraction};
+  };
+  const std::vector<double> v = vehicle_values(p.vehicle);
+  const std::vector<double> dv = vehicle_values(d.vehicle);
   for (std::size_t i = 0; i < std::size(v); ++i) {
     EXPECT_EQ(v[i], dv[i]) << "vehicle value " << i;
   }
@@ -786,6 +848,9 @@ TEST(SceneFile, ReferenceSceneStatesTheDefaults) {
   EXPECT_EQ(p.search.exp_weight, d.search.exp_weight);
   EXPECT_EQ(p.search.connectivity, d.search.connectivity);
   EXPECT_EQ(p.search.allow_corner_cutting, d.search.allow_corner_cutting);
+  EXPECT_EQ(p.search.objective, d.search.objective);
+  EXPECT_EQ(p.direction_aware, d.direction_aware);
+  EXPECT_EQ(p.search.turn_cost_m_per_rad, d.search.turn_cost_m_per_rad);
   EXPECT_EQ(p.search.cost_weight, d.search.cost_weight);
   EXPECT_EQ(p.search.unknown_policy, d.search.unknown_policy);
   const double fz[] = {

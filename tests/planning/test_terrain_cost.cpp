@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <queue>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -280,6 +282,159 @@ INSTANTIATE_TEST_SUITE_P(
                        ::testing::Values(Heuristic::kEuclidean, Heuristic::kOctile)),
     setting_name);
 
+// ---- The turning cost: a Dijkstra over (cell, heading) states. ----
+
+// The least cost per metre of each objective, from its definition (flat, cost-free ground at top speed).
+double least_per_m(Objective o, const VehicleParams& v) {
+  switch (o) {
+    case Objective::kDistance:
+      return 1.0;
+    case Objective::kTime:
+      return 1.0 / v.max_speed_mps;
+    case Objective::kEnergy:
+      return v.mass_kg * 9.80665 * v.rolling_resistance_coeff;
+  }
+  return 1.0;
+}
+
+// The unsigned angle between two moves [rad], from their cross and dot products.
+double angle_between(const Index& a, const Index& b) {
+  const double cross = static_cast<double>(a.x()) * b.y() - static_cast<double>(a.y()) * b.x();
+  const double dot = static_cast<double>(a.x()) * b.x() + static_cast<double>(a.y()) * b.y();
+  return std::abs(std::atan2(cross, dot));
+}
+
+// The cheapest cost from start to goal when each change of heading between consecutive moves costs
+// `per_rad` times its angle; the start's heading is free. Brute force: states are (cell, move index).
+double dijkstra_turning(const Reference& ref, const Index& start, const Index& goal, double per_rad) {
+  const std::vector<Index> moves = ref.moves();
+  const std::size_t m = moves.size();
+  const terrain::GridGeometry& geo = ref.grid.geometry;
+  if ((start == goal).all()) {
+    return 0.0;
+  }
+  auto turn = [&](std::size_t a, std::size_t b) { return per_rad * angle_between(moves[a], moves[b]); };
+  std::vector<double> dist(geo.cell_count() * m, INFINITY);
+  using Item = std::pair<double, std::size_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> q;
+  for (std::size_t k = 0; k < m; ++k) {
+    const Index b = start + moves[k];
+    if (!geo.contains(b)) {
+      continue;
+    }
+    const double e = ref.edge(start.x(), start.y(), moves[k].x(), moves[k].y());
+    if (!std::isinf(e) && e < dist[geo.linear(b) * m + k]) {
+      dist[geo.linear(b) * m + k] = e;
+      q.push({e, geo.linear(b) * m + k});
+    }
+  }
+  while (!q.empty()) {
+    const auto [d, i] = q.top();
+    q.pop();
+    if (d > dist[i]) {
+      continue;
+    }
+    const Index c = geo.cell_of_linear(i / m);
+    if ((c == goal).all()) {
+      return d;
+    }
+    for (std::size_t k = 0; k < m; ++k) {
+      if (!geo.contains(c + moves[k])) {
+        continue;
+      }
+      const double e = ref.edge(c.x(), c.y(), moves[k].x(), moves[k].y());
+      if (std::isinf(e)) {
+        continue;
+      }
+      const std::size_t j = geo.linear(c + moves[k]) * m + k;
+      const double nd = d + e + turn(i % m, k);
+      if (nd < dist[j]) {
+        dist[j] = nd;
+        q.push({nd, j});
+      }
+    }
+  }
+  return INFINITY;
+}
+
+// The cost of `path` by the same rule, to check that the planner's cells add up to its cost.
+double turning_cost_along(const Reference& ref, const std::vector<Index>& path, double per_rad) {
+  double total = 0.0;
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const Index s = path[i] - path[i - 1];
+    total += ref.edge(path[i - 1].x(), path[i - 1].y(), s.x(), s.y());
+    if (i >= 2) {
+      total += per_rad * angle_between(path[i - 1] - path[i - 2], s);
+    }
+  }
+  return total;
+}
+
+using TurningSetting = std::tuple<Connectivity, Objective>;
+std::string turning_name(const ::testing::TestParamInfo<TurningSetting>& info) {
+  return "n" + std::to_string(neighbour_count(std::get<0>(info.param))) + "_" + to_string(std::get<1>(info.param));
+}
+class TurningAStar : public ::testing::TestWithParam<TurningSetting> {};
+
+TEST_P(TurningAStar, MatchesBruteForceDijkstraOverHeadings) {
+  const auto [connectivity, objective] = GetParam();
+  int found = 0;
+  int turned = 0;
+  for (std::uint64_t seed = 1; seed <= 24; ++seed) {
+    const int w = 9 + static_cast<int>(seed % 11);
+    const int h = 8 + static_cast<int>((seed * 5) % 9);
+    const double res = 0.5 + 0.25 * (seed % 3);
+    const CostGrid grid = test::random_grid(seed, w, h, 0.05 + 0.02 * (seed % 5), seed % 3 != 0, res);
+    const Dem dem = random_dem(seed, w, h, res);
+    SearchParams p;
+    p.connectivity = connectivity;
+    p.objective = objective;
+    p.cost_weight = 1.5;
+    p.allow_corner_cutting = seed % 4 == 0;
+    p.turn_cost_m_per_rad = 0.3 + 0.5 * static_cast<double>(seed % 4);
+    const VehicleParams v = test_vehicle();
+    const TerrainCost cost(grid, dem.z, v, p);
+    GridPlanner planner(cost);
+    SearchParams straight_p = p;
+    straight_p.turn_cost_m_per_rad = 0.0;
+    GridPlanner straight(TerrainCost(grid, dem.z, v, straight_p));
+    const Reference ref{grid, dem, v, p};
+    const double per_rad = p.turn_cost_m_per_rad * least_per_m(objective, v);
+    Random rng(seed + 2000);
+    for (int query = 0; query < 5; ++query) {
+      const Index a(rng.uniform_int(0, w - 1), rng.uniform_int(0, h - 1));
+      const Index b(rng.uniform_int(0, w - 1), rng.uniform_int(0, h - 1));
+      if (std::isinf(grid.at(a)) || std::isinf(grid.at(b))) {
+        continue;
+      }
+      const double expected = dijkstra_turning(ref, a, b, per_rad);
+      const PlanResult r = planner.plan(a, b);
+      if (std::isinf(expected)) {
+        EXPECT_EQ(r.status, PlanStatus::kNoPath) << "seed " << seed << " query " << query;
+        continue;
+      }
+      ASSERT_TRUE(r.found()) << "seed " << seed << " query " << query << ": " << r.message;
+      const double tol = 1e-9 * std::max(1.0, expected);
+      EXPECT_NEAR(r.stats.cost, expected, tol) << "seed " << seed << " query " << query;
+      EXPECT_NEAR(turning_cost_along(ref, r.cells, per_rad), expected, tol) << "seed " << seed << " query " << query;
+      // Turning costs only add: never cheaper than the plain search, and dearer once it turns.
+      const PlanResult plain = straight.plan(a, b);
+      ASSERT_TRUE(plain.found());
+      EXPECT_GE(r.stats.cost, plain.stats.cost - tol);
+      turned += r.stats.inflection_points > 0 ? 1 : 0;
+      ++found;
+    }
+  }
+  EXPECT_GT(found, 40);  // the comparison is not vacuous
+  EXPECT_GT(turned, 10);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    AllObjectives, TurningAStar,
+    ::testing::Combine(::testing::Values(Connectivity::kFour, Connectivity::kEight, Connectivity::kSixteen),
+                       ::testing::Values(Objective::kDistance, Objective::kTime, Objective::kEnergy)),
+    turning_name);
+
 // ---- A mesa steeper than the vehicle may climb. ----
 
 // A truncated cone: flat top of radius 5 cells, flanks at 25 degrees out to radius 25.
@@ -366,6 +521,54 @@ TEST(DirectionAwarePlanning, ClimbsAMesaTooSteepForTheIsotropicPlanner) {
       EXPECT_LE(t.max_roll_deg, v.max_roll_deg);
     }
   }
+}
+
+// Up a plane steeper than the climb limit the cheapest routes are all zigzags of equal length: with
+// no turning cost the search may turn at every cell, with one it climbs in long switchback legs.
+TEST(DirectionAwarePlanning, ATurningCostClimbsARampInLongLegs) {
+  constexpr int kW = 30;
+  constexpr int kH = 40;
+  Dem dem{kW, kH, 1.0, std::vector<float>(kW * kH, 0.0F)};
+  for (int y = 0; y < kH; ++y) {
+    for (int x = 0; x < kW; ++x) {
+      dem.z[static_cast<std::size_t>(y) * kW + x] = static_cast<float>(std::tan(18.0 * kPi / 180.0) * y);
+    }
+  }
+  const VehicleParams v = limited(14.0, 5.0, 14.0, 5.0, 30.0, 10.0);
+  const CostGrid free_grid = test::empty_grid(kW, kH, 1.0);
+  const Index start(15, 2);
+  const Index goal(15, 37);
+  std::size_t turns_without = 0;
+  double cost_without = 0.0;
+  for (const double turn : {0.0, 1.0}) {
+    SearchParams p;
+    p.cost_weight = 0.0;
+    p.turn_cost_m_per_rad = turn;
+    const TerrainCost cost(free_grid, dem.z, v, p);
+    GridPlanner planner(cost);
+    const PlanResult r = planner.plan(start, goal);
+    ASSERT_TRUE(r.found()) << r.message;
+    expect_within_limits(dem, v, r.cells);
+    const double length = r.stats.length_m;
+    if (turn == 0.0) {
+      turns_without = r.stats.inflection_points;
+      cost_without = r.stats.cost;
+      continue;
+    }
+    // The same length (every allowed route up is made of the 45 degree diagonals), far fewer turns.
+    EXPECT_NEAR(length, cost_without, 1e-9);
+    EXPECT_LE(r.stats.inflection_points, 4U) << "without a turning cost: " << turns_without;
+    EXPECT_LT(r.stats.inflection_points, turns_without);
+    // Long legs (here 14 and 18 moves, then 3 and 1 to end on the goal's column): at least 85 % of
+    // the moves lie in legs of 10 moves or more.
+    const auto corners = inflection_indices(r.cells);
+    std::size_t in_long_legs = 0;
+    for (std::size_t i = 1; i < corners.size(); ++i) {
+      in_long_legs += corners[i] - corners[i - 1] >= 10 ? corners[i] - corners[i - 1] : 0;
+    }
+    EXPECT_GE(static_cast<double>(in_long_legs), 0.85 * static_cast<double>(r.cells.size() - 1));
+  }
+  EXPECT_GT(turns_without, 4U);  // the test is not vacuous: the plain search does zigzag
 }
 
 TEST(DirectionAwarePlanning, PruningRefusesAShortcutStraightUpARamp) {

@@ -68,6 +68,7 @@ std::string plan_json_text(const PlanDocument& doc) {
     j["vehicle_limits"] = vehicle_limits_json(*doc.vehicle);
   }
   j["corner_cutting"] = doc.search.allow_corner_cutting;
+  j["turn_cost_m_per_rad"] = doc.search.turn_cost_m_per_rad;
   j["grid"] = grid_json(g);
   const auto& s = doc.stats;
   j["stats"] = {{"expanded", s.expanded},       {"generated", s.generated},

@@ -42,6 +42,7 @@ nlohmann::json scene_parameters(const Scene& scene) {
                   {"objective", names::of(names::objectives(), s.objective)},
                   {"direction_aware", p.direction_aware},
                   {"corner_cutting", s.allow_corner_cutting},
+                  {"turn_cost_m_per_rad", s.turn_cost_m_per_rad},
                   {"cost_weight", s.cost_weight},
                   {"unknown", names::of(names::planner_unknown(), s.unknown_policy)},
                   {"subgoal_radius_m", f.subgoal_radius_m},

@@ -191,6 +191,7 @@ void parse_planner(Section s, planning::SimulationParams& p) {
   s.choice("objective", search.objective, names::objectives());
   s.boolean("direction_aware", p.direction_aware);
   s.boolean("corner_cutting", search.allow_corner_cutting);
+  s.number("turn_cost_m_per_rad", search.turn_cost_m_per_rad);
   s.number("cost_weight", search.cost_weight);
   s.choice("unknown", search.unknown_policy, names::planner_unknown());
   auto& f = p.fusion;

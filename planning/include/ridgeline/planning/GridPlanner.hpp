@@ -35,6 +35,10 @@ class OpenList;
  * climb credit, clamped at 0), so kAStar stays optimal for every objective; with kSixteen the
  * octile heuristic becomes the exact 16-neighbour distance on an empty grid. The isotropic 4/8
  * connected search keeps its own loop without the table.
+ *
+ * With SearchParams::turn_cost_m_per_rad > 0 the search states are (cell, heading of the move that
+ * entered it), and a move costs its table entry plus the turning cost of its change of heading; the
+ * heuristics are unchanged (turning costs are >= 0), so kAStar stays optimal over those states.
  */
 class GridPlanner {
  public:
@@ -64,6 +68,8 @@ class GridPlanner {
   void run(const Evaluation& eval, int start, int goal, PlanResult& result);
   void build_isotropic(const CostGrid& grid);
   void build_table();
+  template <int kDirs, class Evaluation>
+  void search_turning(const Evaluation& eval, int start, int goal, PlanResult& result);
   template <class Distance>
   void dispatch_algorithm(const Index& start, const Index& goal, int ps, int pg, PlanResult& result);
 
@@ -91,6 +97,12 @@ class GridPlanner {
   std::vector<double> edges_;
   std::vector<std::uint16_t> moves16_;
   std::vector<double> elevation_;
+  // Turning search (turn_cost_m_per_rad > 0): per state p * dirs_ + d, its g and its state word
+  // (search id, closed bit, heading of the predecessor state or the start mark); turn_[a * 16 + b]
+  // is the cost of the heading change from move a to move b in the objective's unit.
+  std::vector<double> turn_g_;
+  std::vector<std::uint32_t> turn_state_;
+  std::vector<double> turn_;
   std::unique_ptr<detail::OpenList> open_;  // see src/OpenList.hpp
   std::uint32_t search_id_{0};
 };

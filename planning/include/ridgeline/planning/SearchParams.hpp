@@ -86,6 +86,15 @@ struct SearchParams {
   Objective objective{Objective::kDistance};
   //! With kEight: allow a diagonal step past a blocked side cell.
   bool allow_corner_cutting{false};
+  /**
+   * Cost of a change of heading between consecutive moves, in metres of straight driving per radian
+   * [m/rad, >= 0], turned into the objective's unit by TerrainCost::least_cost_per_m() (1/v_max for
+   * time). 0: no turning cost, one search state per cell. Above 0 the search runs over (cell,
+   * heading of the move that entered it) states, 8 or 16 per cell (12 bytes each), and of routes of
+   * equal cost prefers long legs to a zigzag: switchbacks a vehicle can follow. Like kSixteen, it
+   * takes the edge table path; the start's heading is free.
+   */
+  double turn_cost_m_per_rad{0.0};
   //! Weight w of the cell cost in the step cost [dimensionless, >= 0].
   double cost_weight{1.0};
   UnknownPolicy unknown_policy{UnknownPolicy::kLethal};
@@ -102,9 +111,9 @@ struct SearchParams {
 };
 
 /**
- * Ok when every number is finite and in range (cost_weight, unknown_cost, max_time_s and
- * goal_tolerance_m >= 0); else kInvalidArgument naming the field. GridPlanner and CostModel throw
- * std::invalid_argument for parameters this refuses, so callers with outside input check first.
+ * Ok when every number is finite and in range (cost_weight, unknown_cost, max_time_s,
+ * goal_tolerance_m and turn_cost_m_per_rad >= 0); else kInvalidArgument naming the field. GridPlanner and CostModel
+ * throw std::invalid_argument for parameters this refuses, so callers with outside input check first.
  */
 Status validate(const SearchParams& params);
 
