@@ -105,7 +105,7 @@ int run_bench_paper(const BenchPaperOptions& o) {
         "| %s | %zu | %.3f | %.4f | %s |\n", paper_name(a), run.result.stats.expanded, run.result.stats.length_m,
         run.median_time_s * 1e3,
         a == planning::Algorithm::kAStar ? "-" : (std::to_string(static_cast<int>(saved + 0.5)) + " %").c_str());
-    write_figure(o.out + "/figure2_" + algorithm_name(a) + ".png", l_map, run, false);
+    write_figure(o.out + "/figure2_" + std::string(planning::to_string(a)) + ".png", l_map, run, false);
   }
 
   std::printf(
@@ -121,7 +121,7 @@ int run_bench_paper(const BenchPaperOptions& o) {
     std::printf("| %s | %zu | %zu | %zu | %.3f | %.3f |\n", paper_name(a), run.result.stats.expanded,
                 run.pruned.inflections_before, run.pruned.inflections_after, run.pruned.length_before_m,
                 run.pruned.length_after_m);
-    write_figure(o.out + "/figure3_" + algorithm_name(a) + ".png", mountain, run, true);
+    write_figure(o.out + "/figure3_" + std::string(planning::to_string(a)) + ".png", mountain, run, true);
   }
   std::printf(
       "\nFigures written to %s/ (figure2_*.png: Table 1, figure3_*.png: Table 2 with the pruned path).\n"

@@ -82,14 +82,6 @@ void InterruptGuard::throw_if_interrupted(const std::string& what) {
   }
 }
 
-std::vector<std::string> camera_names() {
-  std::vector<std::string> names;
-  for (render::CameraMode mode : render::kCameraModes) {
-    names.emplace_back(render::to_string(mode));
-  }
-  return names;
-}
-
 std::string data_output_path(const std::string& option) {
   if (option != "-") {
     return option;

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "ridgeline/terrain/EnumNames.hpp"
 #include "ridgeline/terrain/Expected.hpp"
 
 namespace CLI {
@@ -56,8 +57,15 @@ void ensure_directory(const std::string& dir);
 //! For a data output option (--json, --junit): `-` means stdout, which from then on carries only
 //! that data (the command's own text goes to stderr); returns the path to write, unchanged otherwise.
 std::string data_output_path(const std::string& option);
-//! The names --camera accepts (render::to_string of every render::CameraMode).
-std::vector<std::string> camera_names();
+//! The words of an enumeration's table (EnumNames.hpp), for CLI::IsMember.
+template <class E>
+std::vector<std::string> words(const EnumNames<E>& table) {
+  std::vector<std::string> out;
+  for (const auto& entry : table) {
+    out.push_back(entry.first);
+  }
+  return out;
+}
 
 /**
  * For a command line that failed to parse: when a word where a subcommand belongs names none

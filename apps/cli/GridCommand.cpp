@@ -111,18 +111,6 @@ std::vector<double> parse_numbers(const std::string& text, const std::string& wh
   return v;
 }
 
-std::string to_string(terrain::UnknownPolicy p) {
-  switch (p) {
-    case terrain::UnknownPolicy::kUnknown:
-      return "unknown";
-    case terrain::UnknownPolicy::kLethal:
-      return "lethal";
-    case terrain::UnknownPolicy::kCost:
-      return "cost";
-  }
-  return "?";
-}
-
 nlohmann::json vehicle_json(const terrain::TraversabilityParams& p) {
   return {{"safe_slope_deg", p.safe_slope_deg},
           {"max_slope_deg", p.max_slope_deg},

@@ -89,8 +89,8 @@ int run_movingai(const MovingAiOptions& o) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double eps = search_seconds > 0.0 ? static_cast<double>(expansions) / search_seconds : 0.0;
   std::printf("map                 %s (%dx%d)\n", o.map.c_str(), grid.geometry.width, height);
-  std::printf("algorithm           %s (%s)\n", algorithm_name(o.search.algorithm).c_str(),
-              heuristic_name(o.search.heuristic).c_str());
+  std::printf("algorithm           %s (%s)\n", planning::to_string(o.search.algorithm),
+              planning::to_string(o.search.heuristic));
   std::printf("problems            %zu\n", problems.size());
   std::printf("optimal matches     %zu\n", problems.size() - mismatches);
   std::printf("mismatches          %zu (not found: %zu)\n", mismatches, failures);
@@ -106,8 +106,8 @@ int run_movingai(const MovingAiOptions& o) {
   if (!o.json.empty()) {
     nlohmann::json j = {{"map", o.map},
                         {"scenario", o.scenario},
-                        {"algorithm", algorithm_name(o.search.algorithm)},
-                        {"heuristic", heuristic_name(o.search.heuristic)},
+                        {"algorithm", planning::to_string(o.search.algorithm)},
+                        {"heuristic", planning::to_string(o.search.heuristic)},
                         {"problems", problems.size()},
                         {"mismatches", mismatches},
                         {"not_found", failures},

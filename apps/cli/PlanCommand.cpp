@@ -199,8 +199,7 @@ int run_plan(const PlanOptions& o) {
   if (!result.message.empty()) {
     std::printf("message     %s\n", result.message.c_str());
   }
-  std::printf("algorithm   %s (%s)\n", algorithm_name(params.algorithm).c_str(),
-              heuristic_name(params.heuristic).c_str());
+  std::printf("algorithm   %s (%s)\n", planning::to_string(params.algorithm), planning::to_string(params.heuristic));
   std::printf("expanded    %zu\n", s.expanded);
   if (result.found()) {
     std::printf("length      %.3f m\ncost        %.3f\ninflections %zu\n", s.length_m, s.cost, s.inflection_points);
@@ -317,10 +316,7 @@ void register_plan(CLI::App& app, Runner& run) {
   word_choice(sub->add_option("--objective", o->objective,
                               "What the path minimises: distance [m], time (speed on slope) [s] or energy "
                               "(climb, rolling resistance) [J]; direction-aware"),
-              std::map<std::string, planning::Objective>{{"distance", planning::Objective::kDistance},
-                                                         {"time", planning::Objective::kTime},
-                                                         {"energy", planning::Objective::kEnergy}},
-              "distance");
+              planning::objective_names(), "distance");
   add_limit_options(*sub, o->limits,
                     kLimitPoints | kLimitCells | kLimitFileSize | kLimitPathCells | kLimitImportTime | kLimitYamlSize);
   sub->callback([o, &run] { run = [o] { return run_plan(*o); }; });

@@ -110,12 +110,8 @@ int run_render(const RenderOptions& o) {
   params.vehicle_model_path = o.model;
   params.overlay = !o.no_overlay;
   params.level_of_detail = !o.full_mesh;
-  const std::map<std::string, render::ColorLayer> layers = {{"elevation", render::ColorLayer::kElevation},
-                                                            {"slope", render::ColorLayer::kSlope},
-                                                            {"cost", render::ColorLayer::kCost},
-                                                            {"class", render::ColorLayer::kClass}};
-  params.layer = layers.at(o.layer);
-  params.colormap = o.colormap == "cividis" ? render::ColorMap::kCividis : render::ColorMap::kViridis;
+  params.layer = render::color_layer_names().at(o.layer);      // checked by --layer
+  params.colormap = render::color_map_names().at(o.colormap);  // checked by --colormap
 
   render::CameraParams camera;
   camera.mode = render::camera_mode_from_string(o.camera).value();  // checked by --camera
@@ -223,14 +219,15 @@ void register_render(CLI::App& app, Runner& run) {
       ->check(non_empty_path())
       ->required();
   sub->add_option("--camera", o->camera, "top (orthographic, north up), orbit, chase, or fixed")
-      ->check(CLI::IsMember(camera_names()));
+      ->check(CLI::IsMember(words(render::camera_mode_names())));
   sub->add_option("--width", o->width, "Image width [px]")->check(CLI::Range(16, 8192));
   sub->add_option("--height", o->height, "Image height [px]")->check(CLI::Range(16, 8192));
   sub->add_option("--every", o->every, "Render every K-th trajectory step")->check(CLI::Range(1, 1000000));
   sub->add_option("--layer", o->layer,
                   "Terrain colouring: elevation, slope, cost or class (traversable/lethal/unknown)")
-      ->check(CLI::IsMember({"elevation", "slope", "cost", "class"}));
-  sub->add_option("--colormap", o->colormap, "viridis or cividis")->check(CLI::IsMember({"viridis", "cividis"}));
+      ->check(CLI::IsMember(words(render::color_layer_names())));
+  sub->add_option("--colormap", o->colormap, "viridis or cividis")
+      ->check(CLI::IsMember(words(render::color_map_names())));
   sub->add_option("--msaa", o->msaa, "Anti-aliasing samples: 1 (off), 2 or 4")->check(CLI::IsMember({1, 2, 4}));
   sub->add_flag("--fxaa", o->fxaa,
                 "Anti-alias by smoothing edges (FXAA-like) instead of --msaa: as smooth, ~2x faster");

@@ -108,7 +108,7 @@ void add_common(CLI::App* sub, RunCliOptions& o) {
 void add_render_options(CLI::App* sub, RunCliOptions& o) {
   sub->add_flag("--no-render", o.no_render, "Skip the rendered replay (frames/, summary.png)");
   sub->add_option("--camera", o.cameras, "Render these cameras instead of the scene's (top, orbit, chase, fixed)")
-      ->check(CLI::IsMember(camera_names()));
+      ->check(CLI::IsMember(words(render::camera_mode_names())));
   sub->add_option("--every", o.every, "Render every K-th step (overrides render.every)")->check(CLI::Range(1, 1000000));
   sub->add_flag("--fxaa", o.fxaa, "Anti-alias by edge smoothing instead of multisampling (as render.fxaa: true)");
 }

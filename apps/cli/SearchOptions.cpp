@@ -5,43 +5,16 @@
 
 namespace ridgeline::cli {
 
-using planning::Algorithm;
-using planning::ExpWeight;
-using planning::Heuristic;
-using planning::UnknownPolicy;
-
-const std::map<std::string, Algorithm>& algorithm_names() {
-  static const std::map<std::string, Algorithm> names{{"astar", Algorithm::kAStar},
-                                                      {"improved-heuristic", Algorithm::kImprovedHeuristic},
-                                                      {"exp-weighted", Algorithm::kExpWeighted},
-                                                      {"improved-exp-weighted", Algorithm::kImprovedExpWeighted}};
-  return names;
-}
-
-std::string algorithm_name(Algorithm a) {
-  for (const auto& [name, value] : algorithm_names()) {
-    if (value == a) {
-      return name;
-    }
-  }
-  return "unknown";
-}
-
-std::string heuristic_name(Heuristic h) { return h == Heuristic::kOctile ? "octile" : "euclidean"; }
-
 void add_search_options(CLI::App& sub, planning::SearchParams& p) {
   word_choice(sub.add_option("--algorithm", p.algorithm,
                              "Evaluation function: astar (traditional, optimal), improved-heuristic, exp-weighted, "
                              "improved-exp-weighted (Chen et al. 2025)"),
-              algorithm_names(), "astar");
+              planning::algorithm_names(), "astar");
   word_choice(sub.add_option("--heuristic", p.heuristic, "Distance-to-goal term: euclidean (as the paper) or octile"),
-              std::map<std::string, Heuristic>{{"euclidean", Heuristic::kEuclidean}, {"octile", Heuristic::kOctile}},
-              "euclidean");
-  word_choice(
-      sub.add_option("--exp-weight", p.exp_weight,
-                     "Weight of the exponential variants: normalized exp(h/h_start) or literal exp(h)"),
-      std::map<std::string, ExpWeight>{{"normalized", ExpWeight::kNormalized}, {"literal", ExpWeight::kLiteral}},
-      "normalized");
+              planning::heuristic_names(), "euclidean");
+  word_choice(sub.add_option("--exp-weight", p.exp_weight,
+                             "Weight of the exponential variants: normalized exp(h/h_start) or literal exp(h)"),
+              planning::exp_weight_names(), "normalized");
   sub.add_option_function<int>(
          "--connectivity", [&p](int n) { p.connectivity = *planning::connectivity_from_count(n); },
          "Neighbours per cell: 4, 8 or 16 (16 adds knight moves (2, 1): switchbacks and contours without staircases)")
@@ -58,9 +31,7 @@ void add_search_options(CLI::App& sub, planning::SearchParams& p) {
       ->capture_default_str();
   word_choice(
       sub.add_option("--unknown", p.unknown_policy, "Unknown cells are: lethal, free or cost (see --unknown-cost)"),
-      std::map<std::string, UnknownPolicy>{
-          {"lethal", UnknownPolicy::kLethal}, {"free", UnknownPolicy::kFree}, {"cost", UnknownPolicy::kCost}},
-      "lethal");
+      planning::unknown_policy_names(), "lethal");
   sub.add_option("--unknown-cost", p.unknown_cost, "Cost of unknown cells with --unknown cost")
       ->check(finite_number(NumberRange::kNonNegative))
       ->capture_default_str();

@@ -17,6 +17,16 @@ const char* to_string(MotionModel model) {
   return "unknown";
 }
 
+const EnumNames<MotionModel>& motion_model_names() {
+  static const auto table =
+      enum_names({MotionModel::kConstantVelocity, MotionModel::kReciprocal, MotionModel::kSinusoidal});
+  return table;
+}
+
+Expected<MotionModel> motion_model_from_string(const std::string& word) {
+  return parse_enum(motion_model_names(), word, "model");
+}
+
 namespace {
 
 constexpr double kTwoPi = 6.283185307179586;

@@ -13,6 +13,17 @@ Position attractive_force(const Position& rho, const ApfParams& params) {
   return params.k_att * rho;
 }
 
+const char* to_string(ApfVariant variant) { return variant == ApfVariant::kTraditional ? "traditional" : "improved"; }
+
+const EnumNames<ApfVariant>& apf_variant_names() {
+  static const auto table = enum_names({ApfVariant::kTraditional, ApfVariant::kImproved});
+  return table;
+}
+
+Expected<ApfVariant> apf_variant_from_string(const std::string& word) {
+  return parse_enum(apf_variant_names(), word, "variant");
+}
+
 namespace {
 constexpr double kMinDistance = 1e-3;
 }

@@ -43,13 +43,80 @@ const char* to_string(Objective objective) {
   return "unknown";
 }
 
+const EnumNames<Objective>& objective_names() {
+  static const auto table = enum_names({Objective::kDistance, Objective::kTime, Objective::kEnergy});
+  return table;
+}
+
 Expected<Objective> objective_from_string(const std::string& name) {
-  for (Objective o : {Objective::kDistance, Objective::kTime, Objective::kEnergy}) {
-    if (name == to_string(o)) {
-      return o;
-    }
+  return parse_enum(objective_names(), name, "objective");
+}
+
+const char* to_string(Algorithm algorithm) {
+  switch (algorithm) {
+    case Algorithm::kAStar:
+      return "astar";
+    case Algorithm::kImprovedHeuristic:
+      return "improved-heuristic";
+    case Algorithm::kExpWeighted:
+      return "exp-weighted";
+    case Algorithm::kImprovedExpWeighted:
+      return "improved-exp-weighted";
   }
-  return Error{ErrorCode::kInvalidArgument, "objective must be distance, time or energy, got '" + name + "'"};
+  return "unknown";
+}
+
+const EnumNames<Algorithm>& algorithm_names() {
+  static const auto table = enum_names(
+      {Algorithm::kAStar, Algorithm::kImprovedHeuristic, Algorithm::kExpWeighted, Algorithm::kImprovedExpWeighted});
+  return table;
+}
+
+Expected<Algorithm> algorithm_from_string(const std::string& word) {
+  return parse_enum(algorithm_names(), word, "algorithm");
+}
+
+const char* to_string(Heuristic heuristic) { return heuristic == Heuristic::kOctile ? "octile" : "euclidean"; }
+
+const EnumNames<Heuristic>& heuristic_names() {
+  static const auto table = enum_names({Heuristic::kEuclidean, Heuristic::kOctile});
+  return table;
+}
+
+Expected<Heuristic> heuristic_from_string(const std::string& word) {
+  return parse_enum(heuristic_names(), word, "heuristic");
+}
+
+const char* to_string(ExpWeight weight) { return weight == ExpWeight::kLiteral ? "literal" : "normalized"; }
+
+const EnumNames<ExpWeight>& exp_weight_names() {
+  static const auto table = enum_names({ExpWeight::kNormalized, ExpWeight::kLiteral});
+  return table;
+}
+
+Expected<ExpWeight> exp_weight_from_string(const std::string& word) {
+  return parse_enum(exp_weight_names(), word, "exp_weight");
+}
+
+const char* to_string(UnknownPolicy policy) {
+  switch (policy) {
+    case UnknownPolicy::kLethal:
+      return "lethal";
+    case UnknownPolicy::kFree:
+      return "free";
+    case UnknownPolicy::kCost:
+      return "cost";
+  }
+  return "unknown";
+}
+
+const EnumNames<UnknownPolicy>& unknown_policy_names() {
+  static const auto table = enum_names({UnknownPolicy::kLethal, UnknownPolicy::kFree, UnknownPolicy::kCost});
+  return table;
+}
+
+Expected<UnknownPolicy> unknown_policy_from_string(const std::string& word) {
+  return parse_enum(unknown_policy_names(), word, "unknown");
 }
 
 Status validate(const SearchParams& p) {

@@ -61,6 +61,17 @@ const char* to_string(EventType type) {
   return "unknown";
 }
 
+const char* to_string(LocalMode mode) { return mode == LocalMode::kApfOnly ? "apf" : "fusion"; }
+
+const EnumNames<LocalMode>& local_mode_names() {
+  static const auto table = enum_names({LocalMode::kFusion, LocalMode::kApfOnly});
+  return table;
+}
+
+Expected<LocalMode> local_mode_from_string(const std::string& word) {
+  return parse_enum(local_mode_names(), word, "mode");
+}
+
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;

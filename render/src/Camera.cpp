@@ -22,13 +22,13 @@ const char* to_string(CameraMode mode) {
   return "?";
 }
 
-std::optional<CameraMode> camera_mode_from_string(const std::string& name) {
-  for (CameraMode mode : kCameraModes) {
-    if (name == to_string(mode)) {
-      return mode;
-    }
-  }
-  return std::nullopt;
+const EnumNames<CameraMode>& camera_mode_names() {
+  static const auto table = enum_names({CameraMode::kTop, CameraMode::kOrbit, CameraMode::kChase, CameraMode::kFixed});
+  return table;
+}
+
+Expected<CameraMode> camera_mode_from_string(const std::string& name) {
+  return parse_enum(camera_mode_names(), name, "camera");
 }
 
 using Vec3 = Eigen::Vector3d;

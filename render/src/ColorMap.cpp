@@ -76,6 +76,15 @@ Rgb sample(ColorMap map, double t) {
 
 const char* to_string(ColorMap map) { return map == ColorMap::kViridis ? "viridis" : "cividis"; }
 
+const EnumNames<ColorMap>& color_map_names() {
+  static const auto table = enum_names({ColorMap::kViridis, ColorMap::kCividis});
+  return table;
+}
+
+Expected<ColorMap> color_map_from_string(const std::string& word) {
+  return parse_enum(color_map_names(), word, "colormap");
+}
+
 int draw_colorbar(terrain::Image& image, int x, int y, int bar_height_px, ColorMap map, double min_value,
                   double max_value, const std::string& title, int scale, int ticks) {
   const Rgb ink{20, 20, 20};

@@ -30,6 +30,16 @@ const char* to_string(ColorLayer layer) {
   return "?";
 }
 
+const EnumNames<ColorLayer>& color_layer_names() {
+  static const auto table =
+      enum_names({ColorLayer::kElevation, ColorLayer::kSlope, ColorLayer::kCost, ColorLayer::kClass});
+  return table;
+}
+
+Expected<ColorLayer> color_layer_from_string(const std::string& word) {
+  return parse_enum(color_layer_names(), word, "layer");
+}
+
 namespace {
 
 using detail::GlContext;

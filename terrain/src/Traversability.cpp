@@ -14,6 +14,28 @@
 #include "ridgeline/terrain/Rasterize.hpp"
 
 namespace ridgeline::terrain {
+
+const char* to_string(UnknownPolicy policy) {
+  switch (policy) {
+    case UnknownPolicy::kUnknown:
+      return "unknown";
+    case UnknownPolicy::kLethal:
+      return "lethal";
+    case UnknownPolicy::kCost:
+      return "cost";
+  }
+  return "?";
+}
+
+const EnumNames<UnknownPolicy>& unknown_policy_names() {
+  static const auto table = enum_names({UnknownPolicy::kUnknown, UnknownPolicy::kLethal, UnknownPolicy::kCost});
+  return table;
+}
+
+Expected<UnknownPolicy> unknown_policy_from_string(const std::string& word) {
+  return parse_enum(unknown_policy_names(), word, "unknown");
+}
+
 namespace {
 
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;

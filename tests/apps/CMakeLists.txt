@@ -80,3 +80,9 @@ ridgeline_add_test(test_real_terrain_cli
   LABELS cli)
 target_compile_definitions(test_real_terrain_cli PRIVATE RIDGELINE_EXE="$<TARGET_FILE:ridgeline>")
 add_dependencies(test_real_terrain_cli ridgeline)
+
+# The words of every enumeration in scenes, run.json and the CLI (one table beside each enum).
+ridgeline_add_test(test_enum_names
+  SOURCES test_enum_names.cpp
+  LIBS ridgeline::planning ridgeline::render ridgeline::terrain
+  LABELS apps)

@@ -88,10 +88,15 @@ testing::SyntheticRunSpec small_spec() {
 }
 
 TEST(CameraMode, NamesRoundTrip) {
+  EXPECT_EQ(camera_mode_names().size(), std::size(kCameraModes));
   for (CameraMode mode : kCameraModes) {
-    EXPECT_EQ(camera_mode_from_string(to_string(mode)), mode) << to_string(mode);
+    const auto parsed = camera_mode_from_string(to_string(mode));
+    ASSERT_TRUE(parsed) << to_string(mode);
+    EXPECT_EQ(*parsed, mode) << to_string(mode);
   }
-  EXPECT_FALSE(camera_mode_from_string("drone"));
+  const auto drone = camera_mode_from_string("drone");
+  ASSERT_FALSE(drone);
+  EXPECT_EQ(drone.error().message, "camera must be chase|fixed|orbit|top, got 'drone'");
   EXPECT_FALSE(camera_mode_from_string("?"));
 }
 

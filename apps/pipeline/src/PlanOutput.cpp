@@ -5,7 +5,6 @@
 
 #include <cmath>
 
-#include "Names.hpp"
 #include "VehicleLimitsJson.hpp"
 #include "ridgeline/pipeline/CrsJson.hpp"
 
@@ -60,8 +59,8 @@ std::string plan_json_text(const PlanDocument& doc) {
   if (!doc.message.empty()) {
     j["message"] = doc.message;
   }
-  j["algorithm"] = names::of(names::algorithms(), doc.search.algorithm);
-  j["heuristic"] = names::of(names::heuristics(), doc.search.heuristic);
+  j["algorithm"] = planning::to_string(doc.search.algorithm);
+  j["heuristic"] = planning::to_string(doc.search.heuristic);
   j["connectivity"] = planning::neighbour_count(doc.search.connectivity);
   if (doc.vehicle) {
     j["objective"] = planning::to_string(doc.search.objective);

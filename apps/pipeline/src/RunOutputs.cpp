@@ -7,7 +7,6 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "Names.hpp"
 #include "ridgeline/render/Canvas.hpp"
 #include "ridgeline/render/GridFigure.hpp"
 
@@ -155,7 +154,7 @@ Expected<terrain::Route> run_route(const PlanDocument& doc, const terrain::Layer
 
 namespace {
 bool is_camera_folder(const std::string& name) {
-  const auto& cameras = names::cameras();
+  const auto& cameras = render::camera_mode_names();
   return std::any_of(cameras.begin(), cameras.end(), [&](const auto& kv) { return name == kv.first; });
 }
 

@@ -1,5 +1,4 @@
 // run.json's `parameters`: every parameter of a scene under the key a scene file gives it.
-#include "Names.hpp"
 #include "RunOutputs.hpp"
 #include "VehicleLimitsJson.hpp"
 
@@ -16,7 +15,7 @@ nlohmann::json scene_parameters(const Scene& scene) {
   const auto& t = scene.terrain;
   const auto& tr = t.traversability;
   json j;
-  j["mode"] = names::of(names::modes(), p.mode);
+  j["mode"] = planning::to_string(p.mode);
   j["dt_s"] = p.dt_s;
   j["max_time_s"] = p.max_time_s;
   j["start"] = point(scene.setup.start);
@@ -35,16 +34,16 @@ nlohmann::json scene_parameters(const Scene& scene) {
                   {"rolling_resistance_coeff", v.rolling_resistance_coeff},
                   {"descent_recovery_fraction", v.descent_recovery_fraction}};
   j["vehicle"].update(vehicle_limits_json(v));
-  j["planner"] = {{"algorithm", names::of(names::algorithms(), s.algorithm)},
-                  {"heuristic", names::of(names::heuristics(), s.heuristic)},
-                  {"exp_weight", names::of(names::exp_weights(), s.exp_weight)},
+  j["planner"] = {{"algorithm", planning::to_string(s.algorithm)},
+                  {"heuristic", planning::to_string(s.heuristic)},
+                  {"exp_weight", planning::to_string(s.exp_weight)},
                   {"connectivity", planning::neighbour_count(s.connectivity)},
-                  {"objective", names::of(names::objectives(), s.objective)},
+                  {"objective", planning::to_string(s.objective)},
                   {"direction_aware", p.direction_aware},
                   {"corner_cutting", s.allow_corner_cutting},
                   {"turn_cost_m_per_rad", s.turn_cost_m_per_rad},
                   {"cost_weight", s.cost_weight},
-                  {"unknown", names::of(names::planner_unknown(), s.unknown_policy)},
+                  {"unknown", planning::to_string(s.unknown_policy)},
                   {"subgoal_radius_m", f.subgoal_radius_m},
                   {"goal_tolerance_m", f.goal_tolerance_m},
                   {"route_lookahead_m", f.route_lookahead_m},
@@ -55,7 +54,7 @@ nlohmann::json scene_parameters(const Scene& scene) {
                   {"max_replans", f.max_replans},
                   {"mark_radius_m", f.mark_radius_m},
                   {"mark_ahead_m", f.mark_ahead_m}};
-  j["apf"] = {{"variant", names::of(names::apf_variants(), a.variant)},
+  j["apf"] = {{"variant", planning::to_string(a.variant)},
               {"k_att", a.k_att},
               {"k_rep", a.k_rep},
               {"influence_radius_m", a.influence_radius_m},
@@ -131,14 +130,14 @@ nlohmann::json scene_parameters(const Scene& scene) {
                                  {"gully_max_width_m", tr.gully_max_width_m},
                                  {"gully_min_depth_m", tr.gully_min_depth_m},
                                  {"hole_fill_radius_m", tr.hole_fill_radius_m},
-                                 {"unknown_policy", names::of(names::terrain_unknown(), tr.unknown_policy)},
+                                 {"unknown_policy", terrain::to_string(tr.unknown_policy)},
                                  {"unknown_cost", tr.unknown_cost}};
   }
   j["terrain"] = terrain;
   const auto& r = scene.render;
   json cameras = json::array();
   for (render::CameraMode m : r.cameras) {
-    cameras.push_back(names::of(names::cameras(), m));
+    cameras.push_back(render::to_string(m));
   }
   j["render"] = {{"enabled", r.enabled},
                  {"cameras", cameras},
@@ -148,8 +147,8 @@ nlohmann::json scene_parameters(const Scene& scene) {
                  {"height_px", r.height_px},
                  {"msaa", r.msaa_samples},
                  {"fxaa", r.fxaa},
-                 {"layer", names::of(names::color_layers(), r.layer)},
-                 {"colormap", names::of(names::color_maps(), r.colormap)},
+                 {"layer", render::to_string(r.layer)},
+                 {"colormap", render::to_string(r.colormap)},
                  {"z_scale", r.z_scale},
                  {"summary", r.summary}};
   if (!r.vehicle_model.empty()) {
@@ -158,7 +157,7 @@ nlohmann::json scene_parameters(const Scene& scene) {
   json obstacles = json::array();
   for (const auto& o : scene.setup.moving_obstacles) {
     obstacles.push_back({{"id", o.id},
-                         {"model", names::of(names::motion_models(), o.model)},
+                         {"model", planning::to_string(o.model)},
                          {"from", point(o.from)},
                          {"to", point(o.to)},
                          {"speed_mps", o.speed_mps},

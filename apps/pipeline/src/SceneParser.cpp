@@ -12,7 +12,6 @@
 
 #include <yaml-cpp/eventhandler.h>
 
-#include "Names.hpp"
 #include "SceneYaml.hpp"
 #include "YamlSection.hpp"
 #include "ridgeline/pipeline/Scene.hpp"
@@ -34,79 +33,6 @@ const char* to_string(TerrainSourceKind kind) {
   }
   return "?";
 }
-
-namespace names {
-const Table<planning::Algorithm>& algorithms() {
-  static const Table<planning::Algorithm> t{{"astar", planning::Algorithm::kAStar},
-                                            {"improved-heuristic", planning::Algorithm::kImprovedHeuristic},
-                                            {"exp-weighted", planning::Algorithm::kExpWeighted},
-                                            {"improved-exp-weighted", planning::Algorithm::kImprovedExpWeighted}};
-  return t;
-}
-const Table<planning::Heuristic>& heuristics() {
-  static const Table<planning::Heuristic> t{{"euclidean", planning::Heuristic::kEuclidean},
-                                            {"octile", planning::Heuristic::kOctile}};
-  return t;
-}
-const Table<planning::ExpWeight>& exp_weights() {
-  static const Table<planning::ExpWeight> t{{"normalized", planning::ExpWeight::kNormalized},
-                                            {"literal", planning::ExpWeight::kLiteral}};
-  return t;
-}
-const Table<planning::UnknownPolicy>& planner_unknown() {
-  static const Table<planning::UnknownPolicy> t{{"lethal", planning::UnknownPolicy::kLethal},
-                                                {"free", planning::UnknownPolicy::kFree},
-                                                {"cost", planning::UnknownPolicy::kCost}};
-  return t;
-}
-const Table<planning::Objective>& objectives() {
-  static const Table<planning::Objective> t{{"distance", planning::Objective::kDistance},
-                                            {"time", planning::Objective::kTime},
-                                            {"energy", planning::Objective::kEnergy}};
-  return t;
-}
-const Table<planning::LocalMode>& modes() {
-  static const Table<planning::LocalMode> t{{"fusion", planning::LocalMode::kFusion},
-                                            {"apf", planning::LocalMode::kApfOnly}};
-  return t;
-}
-const Table<planning::ApfVariant>& apf_variants() {
-  static const Table<planning::ApfVariant> t{{"improved", planning::ApfVariant::kImproved},
-                                             {"traditional", planning::ApfVariant::kTraditional}};
-  return t;
-}
-const Table<planning::MotionModel>& motion_models() {
-  static const Table<planning::MotionModel> t{{"constant_velocity", planning::MotionModel::kConstantVelocity},
-                                              {"reciprocal", planning::MotionModel::kReciprocal},
-                                              {"sinusoidal", planning::MotionModel::kSinusoidal}};
-  return t;
-}
-const Table<terrain::UnknownPolicy>& terrain_unknown() {
-  static const Table<terrain::UnknownPolicy> t{{"unknown", terrain::UnknownPolicy::kUnknown},
-                                               {"lethal", terrain::UnknownPolicy::kLethal},
-                                               {"cost", terrain::UnknownPolicy::kCost}};
-  return t;
-}
-const Table<render::CameraMode>& cameras() {
-  static const Table<render::CameraMode> t{{"top", render::CameraMode::kTop},
-                                           {"orbit", render::CameraMode::kOrbit},
-                                           {"chase", render::CameraMode::kChase},
-                                           {"fixed", render::CameraMode::kFixed}};
-  return t;
-}
-const Table<render::ColorLayer>& color_layers() {
-  static const Table<render::ColorLayer> t{{"elevation", render::ColorLayer::kElevation},
-                                           {"slope", render::ColorLayer::kSlope},
-                                           {"cost", render::ColorLayer::kCost},
-                                           {"class", render::ColorLayer::kClass}};
-  return t;
-}
-const Table<render::ColorMap>& color_maps() {
-  static const Table<render::ColorMap> t{{"viridis", render::ColorMap::kViridis},
-                                         {"cividis", render::ColorMap::kCividis}};
-  return t;
-}
-}  // namespace names
 
 namespace yaml {
 std::string resolve_path(const std::string& base_dir, const std::string& p) {
@@ -177,9 +103,9 @@ void parse_vehicle(Section s, planning::VehicleParams& v) {
 
 void parse_planner(Section s, planning::SimulationParams& p) {
   auto& search = p.search;
-  s.choice("algorithm", search.algorithm, names::algorithms());
-  s.choice("heuristic", search.heuristic, names::heuristics());
-  s.choice("exp_weight", search.exp_weight, names::exp_weights());
+  s.choice("algorithm", search.algorithm, planning::algorithm_names());
+  s.choice("heuristic", search.heuristic, planning::heuristic_names());
+  s.choice("exp_weight", search.exp_weight, planning::exp_weight_names());
   int connectivity = planning::neighbour_count(search.connectivity);
   if (s.integer("connectivity", connectivity, 4, 16)) {
     if (const auto c = planning::connectivity_from_count(connectivity)) {
@@ -188,12 +114,12 @@ void parse_planner(Section s, planning::SimulationParams& p) {
       s.fail(s.node()["connectivity"], "`" + s.name("connectivity") + "` must be 4, 8 or 16");
     }
   }
-  s.choice("objective", search.objective, names::objectives());
+  s.choice("objective", search.objective, planning::objective_names());
   s.boolean("direction_aware", p.direction_aware);
   s.boolean("corner_cutting", search.allow_corner_cutting);
   s.number("turn_cost_m_per_rad", search.turn_cost_m_per_rad);
   s.number("cost_weight", search.cost_weight);
-  s.choice("unknown", search.unknown_policy, names::planner_unknown());
+  s.choice("unknown", search.unknown_policy, planning::unknown_policy_names());
   auto& f = p.fusion;
   s.number("subgoal_radius_m", f.subgoal_radius_m);
   s.number("goal_tolerance_m", f.goal_tolerance_m);
@@ -209,7 +135,7 @@ void parse_planner(Section s, planning::SimulationParams& p) {
 }
 
 void parse_apf(Section s, planning::ApfParams& a) {
-  s.choice("variant", a.variant, names::apf_variants());
+  s.choice("variant", a.variant, planning::apf_variant_names());
   s.number("k_att", a.k_att);
   s.number("k_rep", a.k_rep);
   s.number("influence_radius_m", a.influence_radius_m);
@@ -239,7 +165,7 @@ planning::MovingObstacle parse_obstacle(Section s, int index) {
   o.id = index;
   s.integer("id", o.id, -1000000, 1000000);
   s.require("model");
-  s.choice("model", o.model, names::motion_models());
+  s.choice("model", o.model, planning::motion_model_names());
   s.require("from");
   s.vector("from", o.from, 2, "a list of two numbers [x, y] (metres)");
   s.require("to");
@@ -381,8 +307,8 @@ void parse_render(Section s, RenderSettings& r, const std::string& base_dir) {
     std::set<render::CameraMode> seen;
     for (const auto& c : n) {
       const std::string name = s.as<std::string>(c, "cameras", "a camera name");
-      const auto it = names::cameras().find(name);
-      if (it == names::cameras().end()) {
+      const auto it = render::camera_mode_names().find(name);
+      if (it == render::camera_mode_names().end()) {
         s.fail(c, "`" + s.name("cameras") + "`: unknown camera '" + name + "' (top, orbit, chase, fixed)");
       }
       if (seen.insert(it->second).second) {
@@ -399,8 +325,8 @@ void parse_render(Section s, RenderSettings& r, const std::string& base_dir) {
     s.fail(s.node()["msaa"], "`" + s.name("msaa") + "` must be 1, 2 or 4");
   }
   s.boolean("fxaa", r.fxaa);
-  s.choice("layer", r.layer, names::color_layers());
-  s.choice("colormap", r.colormap, names::color_maps());
+  s.choice("layer", r.layer, render::color_layer_names());
+  s.choice("colormap", r.colormap, render::color_map_names());
   s.positive("z_scale", r.z_scale);
   std::string model;
   if (s.text("vehicle_model", model)) {
@@ -439,7 +365,7 @@ void parse_traversability(yaml::Section s, terrain::TraversabilityParams& p) {
   for (const auto& [key, field] : fields) {
     s.number(key, *field);
   }
-  s.choice("unknown_policy", p.unknown_policy, names::terrain_unknown());
+  s.choice("unknown_policy", p.unknown_policy, terrain::unknown_policy_names());
   s.finish();
   if (Status st = terrain::validate(p); !st) {
     s.fail(s.node(), "`" + s.prefix() + "`: " + st.error().message);
@@ -486,7 +412,7 @@ Scene scene_from_yaml(const YAML::Node& root, const std::string& file, const std
     scene.setup.start_heading_rad = h;
   }
   auto& p = scene.params;
-  s.choice("mode", p.mode, names::modes());
+  s.choice("mode", p.mode, planning::local_mode_names());
   s.positive("dt_s", p.dt_s);
   s.positive("max_time_s", p.max_time_s);
   if (s.has("vehicle")) {

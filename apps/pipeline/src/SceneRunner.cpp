@@ -20,7 +20,6 @@
 #include <sstream>
 #include <system_error>
 
-#include "Names.hpp"
 #include "RunOutputs.hpp"
 #include "ridgeline/pipeline/CrsJson.hpp"
 #include "ridgeline/pipeline/TerrainFigures.hpp"
@@ -501,9 +500,9 @@ nlohmann::json run_json(const Scene& scene, const GroundMap& ground, const RunOu
                   {"max_speed_mps", p.vehicle.max_speed_mps},
                   {"max_accel_mps2", p.vehicle.max_accel_mps2},
                   {"max_turn_rate_degps", p.vehicle.max_turn_rate_radps * 57.29577951308232}};
-  j["mode"] = names::of(names::modes(), p.mode);
-  j["apf_variant"] = names::of(names::apf_variants(), p.apf.variant);
-  j["algorithm"] = names::of(names::algorithms(), p.search.algorithm);
+  j["mode"] = planning::to_string(p.mode);
+  j["apf_variant"] = planning::to_string(p.apf.variant);
+  j["algorithm"] = planning::to_string(p.search.algorithm);
   j["moving_obstacles"] = static_cast<int>(scene.setup.moving_obstacles.size());
   j["scene"] = scene.path;
   j["map"] = scene.terrain.path;
@@ -835,7 +834,7 @@ Expected<RunOutcome> SceneRunner::run(const RunOptions& options) {
       render::CameraParams camera;
       camera.mode = mode;
       camera.fixed = scene_.camera;
-      const std::string name = names::of(names::cameras(), mode);
+      const std::string name = render::to_string(mode);
       const std::string dir = "frames/" + name;
       std::error_code ec;
       fs::create_directories(stage.path(dir), ec);

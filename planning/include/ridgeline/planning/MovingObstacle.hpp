@@ -2,6 +2,7 @@
 
 #include <string>
 
+#include "ridgeline/terrain/EnumNames.hpp"
 #include "ridgeline/terrain/TypeDefs.hpp"
 
 namespace ridgeline::planning {
@@ -17,6 +18,8 @@ enum class MotionModel {
 
 //! "constant_velocity", "reciprocal", "sinusoidal".
 const char* to_string(MotionModel model);
+const EnumNames<MotionModel>& motion_model_names();
+Expected<MotionModel> motion_model_from_string(const std::string& word);
 
 /**
  * A disc obstacle moving by a deterministic model, a function of time only: position(t) and

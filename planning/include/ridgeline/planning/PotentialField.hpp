@@ -1,5 +1,8 @@
 #pragma once
 
+#include <string>
+
+#include "ridgeline/terrain/EnumNames.hpp"
 #include "ridgeline/terrain/TypeDefs.hpp"
 
 namespace ridgeline::planning {
@@ -19,6 +22,11 @@ enum class ApfVariant {
   //! force has the two components F_rep1 (away from the obstacle) and F_rep2 (towards the goal).
   kImproved,
 };
+
+//! "traditional", "improved".
+const char* to_string(ApfVariant variant);
+const EnumNames<ApfVariant>& apf_variant_names();
+Expected<ApfVariant> apf_variant_from_string(const std::string& word);
 
 struct ApfParams {
   ApfVariant variant{ApfVariant::kImproved};

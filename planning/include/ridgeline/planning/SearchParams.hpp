@@ -3,6 +3,7 @@
 #include <cstddef>
 #include <string>
 
+#include "ridgeline/terrain/EnumNames.hpp"
 #include "ridgeline/terrain/Expected.hpp"
 
 namespace ridgeline::planning {
@@ -43,6 +44,19 @@ enum class Connectivity {
   kSixteen,  //!< straight, diagonal and knight steps (2, 1): switchbacks and contours without staircases
 };
 
+//! The words of the enums above and below, as scene files, run.json and the CLI spell them
+//! (EnumNames.hpp): "astar", "improved-heuristic", "exp-weighted", "improved-exp-weighted";
+//! "euclidean", "octile"; "normalized", "literal".
+const char* to_string(Algorithm algorithm);
+const char* to_string(Heuristic heuristic);
+const char* to_string(ExpWeight weight);
+const EnumNames<Algorithm>& algorithm_names();
+const EnumNames<Heuristic>& heuristic_names();
+const EnumNames<ExpWeight>& exp_weight_names();
+Expected<Algorithm> algorithm_from_string(const std::string& word);
+Expected<Heuristic> heuristic_from_string(const std::string& word);
+Expected<ExpWeight> exp_weight_from_string(const std::string& word);
+
 //! Neighbours per cell: 4, 8 or 16.
 int neighbour_count(Connectivity connectivity);
 //! The connectivity with 4, 8 or 16 neighbours; kInvalidArgument for any other count.
@@ -60,6 +74,7 @@ enum class Objective {
 
 //! "distance", "time" or "energy".
 const char* to_string(Objective objective);
+const EnumNames<Objective>& objective_names();
 //! The objective named `name` (as to_string writes it); kInvalidArgument naming the word otherwise.
 Expected<Objective> objective_from_string(const std::string& name);
 
@@ -69,6 +84,11 @@ enum class UnknownPolicy {
   kFree,    //!< cost 0
   kCost,    //!< cost SearchParams::unknown_cost
 };
+
+//! "lethal", "free", "cost".
+const char* to_string(UnknownPolicy policy);
+const EnumNames<UnknownPolicy>& unknown_policy_names();
+Expected<UnknownPolicy> unknown_policy_from_string(const std::string& word);
 
 /**
  * Everything a grid search needs to know, one flat struct with defaults (as Nav2's SearchInfo).

@@ -33,6 +33,11 @@ enum class LocalMode {
   kApfOnly,  //!< the APF attracted by the goal alone: no global plan, no secondary planning
 };
 
+//! "fusion", "apf".
+const char* to_string(LocalMode mode);
+const EnumNames<LocalMode>& local_mode_names();
+Expected<LocalMode> local_mode_from_string(const std::string& word);
+
 struct FusionParams {
   //! Distance at which the active sub-goal counts as reached and the next one becomes active [m].
   double subgoal_radius_m{1.0};

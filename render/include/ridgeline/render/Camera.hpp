@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include "ridgeline/render/RunData.hpp"
+#include "ridgeline/terrain/EnumNames.hpp"
 #include "ridgeline/terrain/Expected.hpp"
 
 namespace ridgeline::render {
@@ -23,8 +24,9 @@ const char* to_string(CameraMode mode);
 //! Every camera mode, in declaration order.
 inline constexpr CameraMode kCameraModes[] = {CameraMode::kTop, CameraMode::kOrbit, CameraMode::kChase,
                                               CameraMode::kFixed};
-//! The mode whose to_string() is `name`, or nullopt.
-std::optional<CameraMode> camera_mode_from_string(const std::string& name);
+const EnumNames<CameraMode>& camera_mode_names();
+//! The mode whose to_string() is `name`; kInvalidArgument listing the modes otherwise.
+Expected<CameraMode> camera_mode_from_string(const std::string& name);
 
 struct CameraParams {
   CameraMode mode{CameraMode::kTop};

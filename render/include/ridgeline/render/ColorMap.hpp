@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "ridgeline/render/Canvas.hpp"
+#include "ridgeline/terrain/EnumNames.hpp"
 #include "ridgeline/terrain/Image.hpp"
 
 namespace ridgeline::render {
@@ -18,6 +19,8 @@ enum class ColorMap { kViridis, kCividis };
 //! The colour at t in [0, 1] (clamped; NaN gives the lowest colour).
 Rgb sample(ColorMap map, double t);
 const char* to_string(ColorMap map);
+const EnumNames<ColorMap>& color_map_names();
+Expected<ColorMap> color_map_from_string(const std::string& word);
 
 //! One entry of a categorical legend.
 struct LegendEntry {

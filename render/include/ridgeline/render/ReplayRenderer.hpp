@@ -22,6 +22,8 @@ enum class ColorLayer {
   kClass,      //!< traversable / lethal / unknown
 };
 const char* to_string(ColorLayer layer);
+const EnumNames<ColorLayer>& color_layer_names();
+Expected<ColorLayer> color_layer_from_string(const std::string& word);
 
 struct RenderParams {
   int width_px{1280};

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "ridgeline/terrain/CostGrid.hpp"
+#include "ridgeline/terrain/EnumNames.hpp"
 #include "ridgeline/terrain/Expected.hpp"
 #include "ridgeline/terrain/LayeredGrid.hpp"
 #include "ridgeline/terrain/Progress.hpp"
@@ -17,6 +18,11 @@ enum class UnknownPolicy {
   kLethal,   //!< never entered
   kCost,     //!< TraversabilityParams::unknown_cost
 };
+
+//! "unknown", "lethal", "cost".
+const char* to_string(UnknownPolicy policy);
+const EnumNames<UnknownPolicy>& unknown_policy_names();
+Expected<UnknownPolicy> unknown_policy_from_string(const std::string& word);
 
 /**
  * Vehicle and traversability parameters. Each feature maps to a cost by
