@@ -2,6 +2,7 @@
 
 #include "OpenList.hpp"
 #include "ridgeline/terrain/Deadline.hpp"
+#include "ridgeline/terrain/Units.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -363,8 +364,8 @@ void GridPlanner::build_table() {
     turn_.assign(16 * 16, 0.0);
     for (int a = 0; a < 16; ++a) {
       for (int b = 0; b < 16; ++b) {
-        const double change = std::abs(
-            std::remainder(std::atan2(kDy[b], kDx[b]) - std::atan2(kDy[a], kDx[a]), 2.0 * 3.14159265358979323846));
+        const double change =
+            std::abs(std::remainder(std::atan2(kDy[b], kDx[b]) - std::atan2(kDy[a], kDx[a]), 2.0 * terrain::kPi));
         turn_[static_cast<std::size_t>(a) * 16 + b] = per_rad * change;
       }
     }

@@ -44,6 +44,7 @@ PaperMap paper_mountain_map(std::uint64_t seed) {
       const double cy = rng.uniform(2.0, 34.0);
       const double r = rng.uniform(1.2, 3.2);
       const double stretch = rng.uniform(0.6, 1.6);
+      // (Pi and 2 pi to 14 digits, not kPi: the shipped paper maps were drawn with these bounds.)
       const double angle = rng.uniform(0.0, 3.14159265358979);
       const double phase = rng.uniform(0.0, 6.28318530717959);
       for (int y = 0; y < 36; ++y) {

@@ -10,6 +10,7 @@
 #include "ridgeline/planning/PathPruning.hpp"
 #include "ridgeline/planning/StaticField.hpp"
 #include "ridgeline/terrain/DistanceTransform.hpp"
+#include "ridgeline/terrain/Units.hpp"
 
 namespace ridgeline::planning {
 
@@ -74,7 +75,7 @@ Expected<LocalMode> local_mode_from_string(const std::string& word) {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using terrain::kPi;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // A search radius in cells, clipped to the grid (equivalent: no cell lies farther away), so that

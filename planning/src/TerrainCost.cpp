@@ -1,4 +1,5 @@
 #include "ridgeline/planning/TerrainCost.hpp"
+#include "ridgeline/terrain/Units.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -11,7 +12,7 @@ namespace ridgeline::planning {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kRadToDeg = 57.29577951308232;
+using terrain::kRadToDeg;
 
 // The cost grid with every cell of unknown elevation made lethal.
 CostGrid block_unknown_elevation(const CostGrid& grid, const std::vector<float>& elevation_m) {

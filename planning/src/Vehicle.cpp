@@ -1,4 +1,5 @@
 #include "ridgeline/planning/Vehicle.hpp"
+#include "ridgeline/terrain/Units.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,8 +7,8 @@
 namespace ridgeline::planning {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kRadToDeg = 57.29577951308232;
+using terrain::kPi;
+using terrain::kRadToDeg;
 }  // namespace
 
 double wrap_angle(double a) {

@@ -13,6 +13,7 @@
 #include "TerrainSurface.hpp"
 #include "VehicleModel.hpp"
 #include "ridgeline/render/Font.hpp"
+#include "ridgeline/terrain/Units.hpp"
 
 namespace ridgeline::render {
 
@@ -399,8 +400,8 @@ struct ReplayRenderer::Impl {
     std::vector<float> cyl;
     const int segments = 32;
     for (int i = 0; i < segments; ++i) {
-      const double a0 = 2.0 * M_PI * i / segments;
-      const double a1 = 2.0 * M_PI * (i + 1) / segments;
+      const double a0 = 2.0 * terrain::kPi * i / segments;
+      const double a1 = 2.0 * terrain::kPi * (i + 1) / segments;
       const float c0 = static_cast<float>(std::cos(a0));
       const float s0 = static_cast<float>(std::sin(a0));
       const float c1 = static_cast<float>(std::cos(a1));

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include "ridgeline/terrain/Units.hpp"
 
 namespace ridgeline::render::detail {
 namespace {
@@ -214,7 +215,7 @@ std::vector<std::uint8_t> build_terrain_texture(const RunData& run, const Terrai
         const double dx = (raw_z(x + 1, y) - raw_z(x - 1, y)) / (res * (std::min(x + 1, w - 1) - std::max(x - 1, 0)));
         const double dy = (raw_z(x, y + 1) - raw_z(x, y - 1)) / (res * (std::min(y + 1, h - 1) - std::max(y - 1, 0)));
         slope[static_cast<std::size_t>(y) * w + x] = static_cast<float>(
-            std::atan(std::hypot(std::isfinite(dx) ? dx : 0.0, std::isfinite(dy) ? dy : 0.0)) * 57.29577951308232);
+            std::atan(std::hypot(std::isfinite(dx) ? dx : 0.0, std::isfinite(dy) ? dy : 0.0)) * terrain::kRadToDeg);
       }
     }
   }
@@ -271,7 +272,7 @@ std::vector<std::uint8_t> build_terrain_texture(const RunData& run, const Terrai
   }
 
   // Hillshade: light from the north-west, 45 degrees up; 1 on flat ground.
-  const double alt = 45.0 * M_PI / 180.0;
+  const double alt = terrain::deg_to_rad(45.0);
   const Eigen::Vector3d light(-std::cos(alt) * M_SQRT1_2, std::cos(alt) * M_SQRT1_2, std::sin(alt));
   const auto z_at = [&](int x, int y) { return surface.cell_z(std::clamp(x, 0, w - 1), std::clamp(y, 0, h - 1)); };
   for (int y = 0; y < h; ++y) {

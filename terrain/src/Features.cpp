@@ -1,4 +1,5 @@
 #include "ridgeline/terrain/Features.hpp"
+#include "ridgeline/terrain/Units.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,8 +11,6 @@
 
 namespace ridgeline::terrain {
 namespace {
-
-constexpr double kRadToDeg = 57.29577951308232;
 
 struct Offset {
   int dx;

@@ -1,4 +1,5 @@
 #include "ridgeline/terrain/PointCloud.hpp"
+#include "ridgeline/terrain/Units.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -29,7 +30,7 @@ Bounds3 bounds_of_points(const Eigen::Vector3d& offset, const std::vector<Eigen:
 // degrees the meridian and parallel arc lengths of one degree on WGS 84 at that latitude.
 Eigen::Vector2d metres_per_unit(const Crs& crs, const Eigen::Vector2d& centre) {
   if (crs.geographic) {
-    const double phi = centre.y() * M_PI / 180.0;
+    const double phi = deg_to_rad(centre.y());
     return {111412.84 * std::cos(phi) - 93.5 * std::cos(3 * phi) + 0.118 * std::cos(5 * phi),
             111132.954 - 559.822 * std::cos(2 * phi) + 1.175 * std::cos(4 * phi)};
   }

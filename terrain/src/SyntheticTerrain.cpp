@@ -5,11 +5,11 @@
 #include <unordered_map>
 
 #include "ridgeline/terrain/Random.hpp"
+#include "ridgeline/terrain/Units.hpp"
 
 namespace ridgeline::terrain {
 namespace {
 
-constexpr double kPi = 3.141592653589793;
 constexpr double kBucketM = 10.0;
 
 std::uint64_t mix(std::uint64_t a, std::uint64_t b) {

@@ -12,6 +12,7 @@
 #include "ridgeline/terrain/Features.hpp"
 #include "ridgeline/terrain/Format.hpp"
 #include "ridgeline/terrain/Rasterize.hpp"
+#include "ridgeline/terrain/Units.hpp"
 
 namespace ridgeline::terrain {
 
@@ -37,8 +38,6 @@ Expected<UnknownPolicy> unknown_policy_from_string(const std::string& word) {
 }
 
 namespace {
-
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
 Error invalid(const std::string& what) { return Error{ErrorCode::kInvalidArgument, "traversability: " + what}; }
 

@@ -1,6 +1,7 @@
 // run.json's `parameters`: every parameter of a scene under the key a scene file gives it.
 #include "RunOutputs.hpp"
 #include "VehicleLimitsJson.hpp"
+#include "ridgeline/terrain/Units.hpp"
 
 namespace ridgeline::pipeline {
 
@@ -20,13 +21,13 @@ nlohmann::json scene_parameters(const Scene& scene) {
   j["max_time_s"] = p.max_time_s;
   j["start"] = point(scene.setup.start);
   j["goal"] = point(scene.setup.goal);
-  j["start_heading_deg"] = finite_or_null(scene.setup.start_heading_rad * 57.29577951308232);
+  j["start_heading_deg"] = finite_or_null(scene.setup.start_heading_rad * terrain::kRadToDeg);
   j["vehicle"] = {{"length_m", v.length_m},
                   {"width_m", v.width_m},
                   {"footprint_radius_m", v.footprint_radius_m},
                   {"max_speed_mps", v.max_speed_mps},
                   {"max_accel_mps2", v.max_accel_mps2},
-                  {"max_turn_rate_degps", v.max_turn_rate_radps * 57.29577951308232},
+                  {"max_turn_rate_degps", v.max_turn_rate_radps * terrain::kRadToDeg},
                   {"slope_slowdown_start_deg", v.slope_slowdown_start_deg},
                   {"max_slope_deg", v.max_slope_deg},
                   {"min_slope_speed_factor", v.min_slope_speed_factor},

@@ -7,6 +7,7 @@
 
 #include "ridgeline/render/Canvas.hpp"
 #include "ridgeline/render/Font.hpp"
+#include "ridgeline/terrain/Units.hpp"
 
 namespace ridgeline::pipeline {
 namespace {
@@ -64,8 +65,8 @@ namespace {
 // The hillshade of cell (x, y), NaN where the cell is unknown: figures subsample large grids and
 // so shade only the cells they draw.
 float shade_at(const terrain::GridGeometry& g, const std::vector<float>& z, int x, int y) {
-  const double azimuth = 315.0 * M_PI / 180.0;
-  const double altitude = 45.0 * M_PI / 180.0;
+  const double azimuth = terrain::deg_to_rad(315.0);
+  const double altitude = terrain::deg_to_rad(45.0);
   auto at = [&](int xx, int yy, float fallback) {
     xx = std::clamp(xx, 0, g.width - 1);
     yy = std::clamp(yy, 0, g.height - 1);

@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "ridgeline/terrain/Expected.hpp"
+#include "ridgeline/terrain/Units.hpp"
 
 namespace ridgeline::pipeline::yaml {
 
@@ -77,7 +78,7 @@ class Section {
     }
   }
   void angle_deg(const std::string& key, double& out_rad) {
-    constexpr double kDegToRad = 0.017453292519943295;
+    using terrain::kDegToRad;
     double deg = out_rad / kDegToRad;
     number(key, deg);
     out_rad = deg * kDegToRad;

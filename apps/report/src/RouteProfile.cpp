@@ -12,6 +12,7 @@
 #include <optional>
 
 #include "ridgeline/terrain/EsriAscii.hpp"
+#include "ridgeline/terrain/Units.hpp"
 
 namespace ridgeline::report {
 namespace {
@@ -76,7 +77,7 @@ double slope_of_cell(const Raster& elevation, int x, int y) {
   };
   const double gx = derivative(1, 0);
   const double gy = derivative(0, 1);
-  return std::atan(std::hypot(gx, gy)) * 180.0 / M_PI;
+  return terrain::rad_to_deg(std::atan(std::hypot(gx, gy)));
 }
 
 // Bilinear sample between cell centres of `value(x, y)`; the nearest cell where one of the four
