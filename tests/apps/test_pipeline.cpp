@@ -345,7 +345,26 @@ TEST(SceneRunner, AnEndpointInAnObstacleIsAnErrorNamingTheScene) {
   ASSERT_FALSE(outcome);
   EXPECT_NE(outcome.error().message.find(path), std::string::npos) << outcome.error().message;
   EXPECT_NE(outcome.error().message.find("obstacle"), std::string::npos) << outcome.error().message;
+  EXPECT_EQ(outcome.error().code, ridgeline::ErrorCode::kParse);  // the scene file is bad input (exit 3)
   EXPECT_FALSE(fs::exists(dir / "out" / "run.json"));
+
+  // The same scene built in code: the caller's argument was bad, and the library's code stays.
+  auto in_code = pl::load_scene(path);
+  ASSERT_TRUE(in_code);
+  in_code->path.clear();
+  pl::SceneRunner code_runner(std::move(*in_code));
+  auto refused = code_runner.run(options);
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.error().code, ridgeline::ErrorCode::kInvalidArgument) << refused.error().message;
+
+  // A limit keeps its code too, and the message names the scene's keys.
+  auto long_run = pl::load_scene(path);
+  ASSERT_TRUE(long_run);
+  long_run->params.max_time_s = 1e9;
+  pl::SceneRunner limit_runner(std::move(*long_run));
+  auto limited = limit_runner.run(options);
+  ASSERT_FALSE(limited);
+  EXPECT_EQ(limited.error().code, ridgeline::ErrorCode::kLimitExceeded) << limited.error().message;
 }
 
 namespace {

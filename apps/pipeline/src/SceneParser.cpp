@@ -44,8 +44,6 @@ std::string resolve_path(const std::string& base_dir, const std::string& p) {
 }
 }  // namespace yaml
 
-namespace {
-
 // planning::validate names SimulationParams' fields (fusion.subgoal_radius_m); a scene file's
 // reader knows them by their keys (planner.subgoal_radius_m). The fields whose key differs.
 std::string in_scene_keys(std::string message) {
@@ -63,6 +61,8 @@ std::string in_scene_keys(std::string message) {
   }
   return message;
 }
+
+namespace {
 
 using yaml::Section;
 

@@ -21,6 +21,7 @@
 #include <system_error>
 
 #include "RunOutputs.hpp"
+#include "SceneYaml.hpp"
 #include "ridgeline/pipeline/CrsJson.hpp"
 #include "ridgeline/pipeline/TerrainFigures.hpp"
 #include "ridgeline/render/Replay.hpp"
@@ -33,6 +34,7 @@
 #include "ridgeline/terrain/Rasterize.hpp"
 #include "ridgeline/terrain/RouteIo.hpp"
 #include "ridgeline/terrain/TerrainIo.hpp"
+#include "ridgeline/terrain/Units.hpp"
 
 namespace ridgeline::pipeline {
 namespace {
@@ -206,7 +208,7 @@ void driven_terms(const GroundMap& ground, const planning::VehicleParams& vehicl
   if (!ground.layers.has("elevation")) {
     return;
   }
-  constexpr double kDeg = 57.29577951308232;
+  constexpr double kDeg = terrain::kRadToDeg;
   const planning::TerrainSampler sampler(ground.layers);
   const double h = 0.5 * ground.layers.geometry().resolution_m;
   outcome.max_pitch_deg = 0.0;
@@ -499,7 +501,7 @@ nlohmann::json run_json(const Scene& scene, const GroundMap& ground, const RunOu
                   {"footprint_radius_m", p.vehicle.footprint_radius_m},
                   {"max_speed_mps", p.vehicle.max_speed_mps},
                   {"max_accel_mps2", p.vehicle.max_accel_mps2},
-                  {"max_turn_rate_degps", p.vehicle.max_turn_rate_radps * 57.29577951308232}};
+                  {"max_turn_rate_degps", p.vehicle.max_turn_rate_radps * terrain::kRadToDeg}};
   j["mode"] = planning::to_string(p.mode);
   j["apf_variant"] = planning::to_string(p.apf.variant);
   j["algorithm"] = planning::to_string(p.search.algorithm);
@@ -688,7 +690,15 @@ Expected<RunOutcome> SceneRunner::run(const RunOptions& options) {
   setup.layers = ground_->layers;
   auto created = planning::Simulation::create(std::move(setup), scene_.params);
   if (!created) {
-    return Error{ErrorCode::kParse, (scene_.path.empty() ? scene_.name : scene_.path) + ": " + created.error().message};
+    // What Simulation::create refuses in a scene read from a file (a start in an obstacle) is that
+    // file's content: bad input (kParse), named by its keys. A scene built in code keeps the
+    // library's kInvalidArgument, and any other code (a limit) is kept as it is.
+    Error error = created.error();
+    if (!scene_.path.empty() && error.code == ErrorCode::kInvalidArgument) {
+      error.code = ErrorCode::kParse;
+    }
+    error.message = (scene_.path.empty() ? scene_.name : scene_.path) + ": " + in_scene_keys(error.message);
+    return error;
   }
   planning::Simulation sim = std::move(*created);
   while (sim.step()) {

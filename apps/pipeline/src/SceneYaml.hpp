@@ -16,6 +16,9 @@ Expected<YAML::Node> parse_yaml_text(const std::string& text, const std::string&
 //! A scene from a parsed YAML document (paths relative to base_dir).
 Expected<Scene> parse_scene_node(const YAML::Node& root, const std::string& file, const std::string& base_dir,
                                  const SceneLimits& limits);
+//! `message` of planning::validate (or Simulation::create) with SimulationParams' field names
+//! (fusion.subgoal_radius_m) replaced by the scene keys a scene author writes (planner.subgoal_radius_m).
+std::string in_scene_keys(std::string message);
 //! Every TraversabilityParams field by its name; checks the result with terrain::validate.
 void parse_traversability(yaml::Section s, terrain::TraversabilityParams& p);
 
