@@ -126,6 +126,10 @@ Status validate(const SimulationParams& p) {
       {p.fusion.max_replans >= 0 && p.fusion.max_replans <= 1000, "fusion.max_replans must be in [0, 1000]"},
       {positive(p.fusion.mark_radius_m), "fusion.mark_radius_m must be > 0"},
       {non_negative(p.fusion.mark_ahead_m), "fusion.mark_ahead_m must be >= 0"},
+      {p.fusion.oscillation_factor >= 1.0 && std::isfinite(p.fusion.oscillation_factor),
+       "fusion.oscillation_factor must be >= 1"},
+      {p.fusion.goal_braking_fraction > 0.0 && p.fusion.goal_braking_fraction <= 1.0,
+       "fusion.goal_braking_fraction must be in (0, 1]"},
       {non_negative(p.safety.static_margin_m), "safety.static_margin_m must be >= 0"},
       {non_negative(p.safety.moving_margin_m), "safety.moving_margin_m must be >= 0"},
       {non_negative(p.safety.threat_horizon_s), "safety.threat_horizon_s must be >= 0"},
@@ -133,6 +137,10 @@ Status validate(const SimulationParams& p) {
       {positive(p.safety.filter_horizon_s), "safety.filter_horizon_s must be > 0"},
       {positive(p.safety.filter_step_s), "safety.filter_step_s must be > 0"},
       {non_negative(p.safety.filter_buffer_m), "safety.filter_buffer_m must be >= 0"},
+      {p.safety.filter_turn_gate_rad > 0.0 && p.safety.filter_turn_gate_rad <= kPi,
+       "safety.filter_turn_gate_rad must be in (0, pi]"},
+      {p.safety.filter_fan_headings >= 4 && p.safety.filter_fan_headings <= 64 && p.safety.filter_fan_headings % 2 == 0,
+       "safety.filter_fan_headings must be an even number in [4, 64]"},
       {positive(p.vehicle.length_m), "vehicle.length_m must be > 0"},
       {positive(p.vehicle.width_m), "vehicle.width_m must be > 0"},
       {non_negative(p.vehicle.footprint_radius_m), "vehicle.footprint_radius_m must be >= 0"},
@@ -191,6 +199,12 @@ struct Simulation::Impl {
   std::vector<Position> obs_vel;
   std::vector<int> relevant;
   std::vector<Position> predicted;
+  // The safety filter's fan of alternative commands, kept between steps (no allocation per step).
+  struct FanCandidate {
+    double cost;
+    VehicleCommand command;
+  };
+  std::vector<FanCandidate> fan_;
   int filter_steps{1};
   double compute_total_us{0.0};
   int computed_steps{0};
@@ -437,7 +451,8 @@ struct Simulation::Impl {
       VehicleCommand c = command;
       if (how == Continuation::kBrake && k > 0) {
         c.speed_mps = 0.0;
-      } else if (how == Continuation::kTurnThenGo && std::abs(wrap_angle(c.heading_rad - s.heading_rad)) > kPi / 6.0) {
+      } else if (how == Continuation::kTurnThenGo &&
+                 std::abs(wrap_angle(c.heading_rad - s.heading_rad)) > params.safety.filter_turn_gate_rad) {
         c.speed_mps = 0.0;
       }
       if (k == 0) {
@@ -475,10 +490,11 @@ struct Simulation::Impl {
     if (command.speed_mps <= 0.0) {
       return best;  // braking or turning first would do the same
     }
-    const bool turning = std::abs(wrap_angle(command.heading_rad - state.heading_rad)) > kPi / 6.0;
+    const bool turning =
+        std::abs(wrap_angle(command.heading_rad - state.heading_rad)) > params.safety.filter_turn_gate_rad;
     for (const Continuation how : {Continuation::kBrake, Continuation::kTurnThenGo}) {
       if (how == Continuation::kTurnThenGo && !turning) {
-        continue;  // already within 30 degrees: the same as holding
+        continue;  // already within the turn gate: the same as holding
       }
       const Slack s = rollout(command, how, full);
       if (s.safe() || better(s, best)) {
@@ -490,7 +506,7 @@ struct Simulation::Impl {
       }
     }
     if (best_how == Continuation::kTurnThenGo &&
-        std::abs(wrap_angle(command.heading_rad - state.heading_rad)) > kPi / 6.0) {
+        std::abs(wrap_angle(command.heading_rad - state.heading_rad)) > params.safety.filter_turn_gate_rad) {
       command.speed_mps = 0.0;
     }
     return best;
@@ -505,15 +521,13 @@ struct Simulation::Impl {
     }
     // The fan, cheapest deviation first: the first safe candidate is the closest safe one.
     const double vmax = speed_limit(state.position);
-    struct Candidate {
-      double cost;
-      VehicleCommand command;
-    };
-    std::array<Candidate, 16 * 4> fan;
+    const int half_fan = params.safety.filter_fan_headings / 2;
+    std::vector<FanCandidate>& fan = fan_;
+    fan.resize(static_cast<std::size_t>(params.safety.filter_fan_headings) * 4);
     std::size_t n = 0;
     const double speeds[4] = {desired.speed_mps, 0.5 * vmax, vmax, 0.0};
-    for (int k = -7; k <= 8; ++k) {
-      const double dh = k * kPi / 8.0;
+    for (int k = -(half_fan - 1); k <= half_fan; ++k) {
+      const double dh = k * kPi / static_cast<double>(half_fan);
       for (int j = 0; j < 4; ++j) {
         if (j > 0 && std::abs(speeds[j] - desired.speed_mps) < 1e-9) {
           continue;  // same as the desired speed
@@ -524,7 +538,7 @@ struct Simulation::Impl {
       }
     }
     std::stable_sort(fan.begin(), fan.begin() + static_cast<std::ptrdiff_t>(n),
-                     [](const Candidate& a, const Candidate& b) { return a.cost < b.cost; });
+                     [](const FanCandidate& a, const FanCandidate& b) { return a.cost < b.cost; });
     // First pass: the first safe candidate (rollouts stop at the first unsafe point).
     VehicleCommand best = first;
     bool found = false;
@@ -830,7 +844,8 @@ bool Simulation::Impl::step() {
   } else if (t - progress_ref_t >= window) {
     const double travelled = mt.path_length_m - progress_ref_length;
     const double progress = std::isfinite(progress_ref_distance) ? progress_ref_distance - best_distance : 0.0;
-    event(EventType::kLocalMinimum, -1, travelled > 3.0 * params.fusion.min_progress_m ? "oscillation" : "no_progress",
+    event(EventType::kLocalMinimum, -1,
+          travelled > params.fusion.oscillation_factor * params.fusion.min_progress_m ? "oscillation" : "no_progress",
           progress);
     ++mt.local_minima;
     if (params.mode == LocalMode::kFusion && mt.replans < params.fusion.max_replans) {
@@ -885,7 +900,8 @@ bool Simulation::Impl::step() {
   const double err = std::abs(wrap_angle(cmd.heading_rad - state.heading_rad));
   v *= std::max(0.0, std::cos(err));
   if (active == last) {
-    v = std::min(v, std::sqrt(2.0 * 0.5 * params.vehicle.max_accel_mps2 * (p - scene.goal).norm()));
+    v = std::min(v, std::sqrt(2.0 * params.fusion.goal_braking_fraction * params.vehicle.max_accel_mps2 *
+                              (p - scene.goal).norm()));
   }
   cmd.speed_mps = fnorm > 1e-12 ? v : 0.0;
   if (sp.safety_filter) {

@@ -446,6 +446,39 @@ TEST(Simulation, TheVehicleHoldsItsClimbLimitUpASwitchback) {
   }
 }
 
+// The local planner's former hidden constants are parameters: checked, and they act.
+TEST(Simulation, TuningParametersAreCheckedAndAct) {
+  rp::SimulationParams bad;
+  bad.safety.filter_fan_headings = 15;
+  EXPECT_FALSE(rp::validate(bad));
+  bad = {};
+  bad.safety.filter_turn_gate_rad = 0.0;
+  EXPECT_FALSE(rp::validate(bad));
+  bad = {};
+  bad.fusion.oscillation_factor = 0.5;
+  EXPECT_FALSE(rp::validate(bad));
+  bad = {};
+  bad.fusion.goal_braking_fraction = 1.5;
+  const auto status = rp::validate(bad);
+  ASSERT_FALSE(status);
+  EXPECT_NE(status.error().message.find("fusion.goal_braking_fraction"), std::string::npos);
+
+  // Braking harder at the goal gets there sooner on an open straight run; the fan's size does not
+  // matter where nothing is in the way.
+  rp::SimulationScene scene;
+  scene.grid = open_grid(30, 10, 1.0);
+  scene.start = Position(2.5, 5.5);
+  scene.goal = Position(27.5, 5.5);
+  rp::SimulationParams params;
+  const auto gentle = rp::Simulation::create(scene, params)->run();
+  params.fusion.goal_braking_fraction = 1.0;
+  params.safety.filter_fan_headings = 32;
+  const auto firm = rp::Simulation::create(scene, params)->run();
+  ASSERT_EQ(gentle.metrics.status, rp::RunStatus::kReached) << gentle.metrics.reason;
+  ASSERT_EQ(firm.metrics.status, rp::RunStatus::kReached) << firm.metrics.reason;
+  EXPECT_LT(firm.metrics.time_to_goal_s, gentle.metrics.time_to_goal_s - 0.3);
+}
+
 // ---- The paper's experiments, from the shipped scenes -------------------------------------------
 
 TEST(PaperExperiments, Fig6TraditionalApfAloneFailsOnStripBarriers) {
@@ -854,13 +887,15 @@ TEST(SceneFile, ReferenceSceneStatesTheDefaults) {
   EXPECT_EQ(p.search.cost_weight, d.search.cost_weight);
   EXPECT_EQ(p.search.unknown_policy, d.search.unknown_policy);
   const double fz[] = {
-      p.fusion.subgoal_radius_m,       p.fusion.goal_tolerance_m,    p.fusion.route_lookahead_m,
-      p.fusion.plan_clearance_extra_m, p.fusion.stagnation_window_s, p.fusion.stagnation_window_avoiding_s,
-      p.fusion.min_progress_m,         p.fusion.mark_radius_m,       p.fusion.mark_ahead_m};
+      p.fusion.subgoal_radius_m,       p.fusion.goal_tolerance_m,     p.fusion.route_lookahead_m,
+      p.fusion.plan_clearance_extra_m, p.fusion.stagnation_window_s,  p.fusion.stagnation_window_avoiding_s,
+      p.fusion.min_progress_m,         p.fusion.mark_radius_m,        p.fusion.mark_ahead_m,
+      p.fusion.oscillation_factor,     p.fusion.goal_braking_fraction};
   const double dfz[] = {
-      d.fusion.subgoal_radius_m,       d.fusion.goal_tolerance_m,    d.fusion.route_lookahead_m,
-      d.fusion.plan_clearance_extra_m, d.fusion.stagnation_window_s, d.fusion.stagnation_window_avoiding_s,
-      d.fusion.min_progress_m,         d.fusion.mark_radius_m,       d.fusion.mark_ahead_m};
+      d.fusion.subgoal_radius_m,       d.fusion.goal_tolerance_m,     d.fusion.route_lookahead_m,
+      d.fusion.plan_clearance_extra_m, d.fusion.stagnation_window_s,  d.fusion.stagnation_window_avoiding_s,
+      d.fusion.min_progress_m,         d.fusion.mark_radius_m,        d.fusion.mark_ahead_m,
+      d.fusion.oscillation_factor,     d.fusion.goal_braking_fraction};
   for (std::size_t i = 0; i < std::size(fz); ++i) {
     EXPECT_EQ(fz[i], dfz[i]) << "planner value " << i;
   }
@@ -896,6 +931,8 @@ TEST(SceneFile, ReferenceSceneStatesTheDefaults) {
   }
   EXPECT_EQ(p.safety.safety_filter, d.safety.safety_filter);
   EXPECT_EQ(p.safety.predict_with_model, d.safety.predict_with_model);
+  EXPECT_NEAR(p.safety.filter_turn_gate_rad, d.safety.filter_turn_gate_rad, 1e-12);
+  EXPECT_EQ(p.safety.filter_fan_headings, d.safety.filter_fan_headings);
   ASSERT_EQ(f->setup.moving_obstacles.size(), 1U);
   const rp::MovingObstacle o = f->setup.moving_obstacles[0];
   const rp::MovingObstacle od;

@@ -54,7 +54,9 @@ nlohmann::json scene_parameters(const Scene& scene) {
                   {"min_progress_m", f.min_progress_m},
                   {"max_replans", f.max_replans},
                   {"mark_radius_m", f.mark_radius_m},
-                  {"mark_ahead_m", f.mark_ahead_m}};
+                  {"mark_ahead_m", f.mark_ahead_m},
+                  {"oscillation_factor", f.oscillation_factor},
+                  {"goal_braking_fraction", f.goal_braking_fraction}};
   j["apf"] = {{"variant", planning::to_string(a.variant)},
               {"k_att", a.k_att},
               {"k_rep", a.k_rep},
@@ -72,6 +74,8 @@ nlohmann::json scene_parameters(const Scene& scene) {
                  {"filter_horizon_s", sf.filter_horizon_s},
                  {"filter_step_s", sf.filter_step_s},
                  {"filter_buffer_m", sf.filter_buffer_m},
+                 {"filter_turn_gate_deg", sf.filter_turn_gate_rad * terrain::kRadToDeg},
+                 {"filter_fan_headings", sf.filter_fan_headings},
                  {"predict_with_model", sf.predict_with_model}};
   json terrain{{"source", to_string(t.kind)}};
   if (t.kind == TerrainSourceKind::kGenerator) {

@@ -52,6 +52,7 @@ std::string in_scene_keys(std::string message) {
       {"search.", "planner."},
       {"apf.goal_exponent", "apf.n"},
       {"vehicle.max_turn_rate_radps", "vehicle.max_turn_rate_degps"},
+      {"safety.filter_turn_gate_rad must be in (0, pi]", "safety.filter_turn_gate_deg must be in (0, 180]"},
   };
   for (const auto& [field, key] : kKeys) {
     for (std::size_t at = message.find(field); at != std::string::npos; at = message.find(field, at)) {
@@ -131,6 +132,8 @@ void parse_planner(Section s, planning::SimulationParams& p) {
   s.integer("max_replans", f.max_replans, 0, 1000);
   s.number("mark_radius_m", f.mark_radius_m);
   s.number("mark_ahead_m", f.mark_ahead_m);
+  s.number("oscillation_factor", f.oscillation_factor);
+  s.number("goal_braking_fraction", f.goal_braking_fraction);
   s.finish();
 }
 
@@ -156,6 +159,8 @@ void parse_safety(Section s, planning::SafetyParams& p) {
   s.number("filter_horizon_s", p.filter_horizon_s);
   s.number("filter_step_s", p.filter_step_s);
   s.number("filter_buffer_m", p.filter_buffer_m);
+  s.angle_deg("filter_turn_gate_deg", p.filter_turn_gate_rad);
+  s.integer("filter_fan_headings", p.filter_fan_headings, 4, 64);
   s.boolean("predict_with_model", p.predict_with_model);
   s.finish();
 }

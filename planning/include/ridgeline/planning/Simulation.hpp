@@ -66,6 +66,12 @@ struct FusionParams {
    */
   double mark_radius_m{1.0};
   double mark_ahead_m{1.5};
+  //! A local minimum is reported as "oscillation" when the vehicle drove more than this many times
+  //! min_progress_m over the window, else as "no_progress" [dimensionless, >= 1].
+  double oscillation_factor{3.0};
+  //! Towards the final goal the speed is capped so that braking at this fraction of
+  //! vehicle.max_accel_mps2 stops at the goal: v <= sqrt(2 f a d) [dimensionless, (0, 1]].
+  double goal_braking_fraction{0.5};
 };
 
 struct SafetyParams {
@@ -96,6 +102,12 @@ struct SafetyParams {
   bool predict_with_model{true};
   //! The filter keeps the margins plus this much, for what happens between its rollout points [m].
   double filter_buffer_m{0.1};
+  //! A rollout's "turn on the spot first" continuation stands still while the heading is further
+  //! than this from the command [rad, in (0, pi]] (scene key filter_turn_gate_deg, default 30 deg).
+  double filter_turn_gate_rad{3.14159265358979323846 / 6.0};
+  //! The fan of alternative commands: this many headings evenly around the desired one (an even
+  //! number in [4, 64]), each at four speeds (the desired one, half and full speed, stop).
+  int filter_fan_headings{16};
 };
 
 //! The longest simulation step validate() accepts [s]: beyond it a step jumps past obstacles.

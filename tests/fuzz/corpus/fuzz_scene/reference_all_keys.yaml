@@ -50,6 +50,8 @@ planner:
   max_replans: 3
   mark_radius_m: 1.0
   mark_ahead_m: 1.5
+  oscillation_factor: 3.0          # a local minimum is "oscillation" above this x min_progress_m driven
+  goal_braking_fraction: 0.5       # approach the goal braking at this fraction of max_accel_mps2
 apf:
   variant: improved                # improved | traditional
   k_att: 1.0
@@ -69,6 +71,8 @@ safety:
   filter_horizon_s: 2.5
   filter_step_s: 0.25
   filter_buffer_m: 0.1
+  filter_turn_gate_deg: 30.0       # a rollout turns on the spot first beyond this heading error
+  filter_fan_headings: 16          # alternative headings of the fan (even, 4-64), 4 speeds each
   predict_with_model: true
 moving_obstacles:
   - id: 1                          # default: its index in the list
