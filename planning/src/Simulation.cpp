@@ -4,6 +4,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "ridgeline/planning/GridPlanner.hpp"
@@ -635,6 +636,23 @@ Expected<Simulation> Simulation::create(SimulationScene scene, const SimulationP
   }
   if (m.field.clearance_m(m.scene.goal) < params.vehicle.footprint_radius_m) {
     return invalid("goal " + fmt_position(m.scene.goal) + ": the vehicle's footprint would overlap a static obstacle");
+  }
+  // The safety filter keeps the static margin plus its buffer, so a goal deep inside them can never
+  // be reached: the gap grows at most as fast as the vehicle moves, so when even the goal's gap
+  // plus the goal tolerance is short of them, no stop within the tolerance keeps them. Refused up
+  // front rather than left to end, much later, as a local minimum.
+  const double goal_gap = m.field.clearance_m(m.scene.goal) - params.vehicle.footprint_radius_m;
+  const double kept = params.safety.static_margin_m + params.safety.filter_buffer_m;
+  if (params.safety.safety_filter && goal_gap + params.fusion.goal_tolerance_m < kept) {
+    char text[400];
+    std::snprintf(text, sizeof text,
+                  ": the footprint there is %.2f m from a static obstacle, and no stop within the %.2f m goal "
+                  "tolerance keeps the %.2f m static margin plus the safety filter's %.2f m buffer, so the filter "
+                  "cannot reach it (move the goal, or lower safety.static_margin_m, or raise "
+                  "fusion.goal_tolerance_m, or turn safety.safety_filter off)",
+                  goal_gap, params.fusion.goal_tolerance_m, params.safety.static_margin_m,
+                  params.safety.filter_buffer_m);
+    return invalid("goal " + fmt_position(m.scene.goal) + text);
   }
   m.moving_margin_state.assign(m.scene.moving_obstacles.size(), Impl::kOutside);
   // Recording must not reallocate in the loop: reserve for the whole run (up to 20000 steps).

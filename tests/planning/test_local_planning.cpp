@@ -479,6 +479,33 @@ TEST(Simulation, TuningParametersAreCheckedAndAct) {
   EXPECT_LT(firm.metrics.time_to_goal_s, gentle.metrics.time_to_goal_s - 0.3);
 }
 
+// A goal so deep in a wall's static margin that no stop within the goal tolerance keeps it: the
+// safety filter could never reach it, so the run is refused up front (it used to end, 49 s later,
+// as a "local minimum with no replans left"). Without the filter, or with the goal just reachable,
+// the run goes ahead.
+TEST(Simulation, AGoalTheMarginMakesUnreachableIsRefusedUpFront) {
+  rp::SimulationScene scene;
+  scene.grid = open_grid(40, 20, 1.0);
+  for (int y = 3; y <= 16; ++y) {
+    scene.grid.at(rt::Index(30, y)) = rt::CostGrid::kLethal;  // a wall from x = 30 m
+  }
+  scene.start = Position(3.0, 10.0);
+  scene.goal = Position(29.45, 10.0);  // footprint gap 0.25 m; + tolerance 0.3 m < margin 0.5 + buffer 0.1 m
+  rp::SimulationParams params;
+  const auto refused = rp::Simulation::create(scene, params);
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.error().code, ridgeline::ErrorCode::kInvalidArgument);
+  EXPECT_NE(refused.error().message.find("keeps the 0.50 m static margin plus"), std::string::npos)
+      << refused.error().message;
+  params.safety.safety_filter = false;
+  EXPECT_TRUE(rp::Simulation::create(scene, params));
+  params.safety.safety_filter = true;
+  scene.goal = Position(29.35, 10.0);  // gap 0.35 m + 0.3 m tolerance: a stop 0.25 m back keeps both
+  const auto r = rp::Simulation::create(scene, params)->run();
+  EXPECT_EQ(r.metrics.status, rp::RunStatus::kReached) << r.metrics.reason;
+  EXPECT_EQ(r.metrics.margin_violations, 0);
+}
+
 // ---- The paper's experiments, from the shipped scenes -------------------------------------------
 
 TEST(PaperExperiments, Fig6TraditionalApfAloneFailsOnStripBarriers) {

@@ -53,6 +53,7 @@ std::string in_scene_keys(std::string message) {
       {"apf.goal_exponent", "apf.n"},
       {"vehicle.max_turn_rate_radps", "vehicle.max_turn_rate_degps"},
       {"safety.filter_turn_gate_rad must be in (0, pi]", "safety.filter_turn_gate_deg must be in (0, 180]"},
+      {"safety.safety_filter", "safety.filter"},
   };
   for (const auto& [field, key] : kKeys) {
     for (std::size_t at = message.find(field); at != std::string::npos; at = message.find(field, at)) {
