@@ -25,6 +25,7 @@
 
 #include <sys/stat.h>
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -33,6 +34,7 @@
 #include <fstream>
 #include <functional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "ridgeline/pipeline/SceneRunner.hpp"
@@ -157,32 +159,48 @@ bool bench_read(const char* title, const rt::PointCloud& cloud, const std::strin
   return true;
 }
 
-// The layers `ridgeline grid` writes (GridCommand.cpp), each as a GeoTIFF under `dir`, the cost
-// with lethal -1 and the distance with inf as nodata, as it writes them.
+// The layers `ridgeline grid` writes (GridCommand.cpp), each as a GeoTIFF under `dir`, as it writes
+// them: read in place, the cost with lethal -1 and the distance with inf as nodata, the
+// floating-point predictor on the smooth layers only, one layer per task on up to 4 threads (GDAL
+// compressing each file's tiles on every core). No PNG figures (`grid --no-png`).
 bool write_grid_layers(const rt::TerrainMap& map, const std::string& dir) {
   const rt::GridGeometry& g = map.grid.geometry();
-  auto inf_as = [](std::vector<float> v, float value) {
-    std::replace_if(
-        v.begin(), v.end(), [](float x) { return std::isinf(x); }, value);
-    return v;
+  struct Output {
+    const char* name;
+    const std::vector<float>* values;
+    float infinity_as;
+    bool smooth;
   };
-  const std::vector<float> cost_out = inf_as(map.traversability.cost.cost, -1.0F);
-  const std::vector<float> distance_out = inf_as(map.traversability.obstacle_distance_m, NAN);
-  const std::pair<const char*, const std::vector<float>*> outputs[] = {
-      {"elevation", &map.grid.layer(rt::layers::kElevation)},
-      {"slope", &map.grid.layer(rt::layers::kSlope)},
-      {"roughness", &map.grid.layer(rt::layers::kRoughness)},
-      {"step", &map.grid.layer(rt::layers::kStep)},
-      {"gully", &map.grid.layer(rt::layers::kGully)},
-      {"cost", &cost_out},
-      {"distance", &distance_out}};
-  for (const auto& [name, values] : outputs) {
-    if (auto st = rt::write_geotiff(dir + "/" + name + ".tif", rt::Raster{g, *values}); !st) {
-      std::fprintf(stderr, "%s\n", st.error().message.c_str());
-      return false;
+  const Output outputs[] = {{"elevation", &map.grid.layer(rt::layers::kElevation), INFINITY, true},
+                            {"slope", &map.grid.layer(rt::layers::kSlope), INFINITY, false},
+                            {"roughness", &map.grid.layer(rt::layers::kRoughness), INFINITY, false},
+                            {"step", &map.grid.layer(rt::layers::kStep), INFINITY, false},
+                            {"gully", &map.grid.layer(rt::layers::kGully), INFINITY, false},
+                            {"cost", &map.traversability.cost.cost, -1.0F, false},
+                            {"distance", &map.traversability.obstacle_distance_m, NAN, true}};
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> ok{true};
+  auto work = [&] {
+    for (std::size_t k = next++; k < std::size(outputs); k = next++) {
+      const Output& o = outputs[k];
+      if (auto st =
+              rt::write_geotiff(dir + "/" + o.name + ".tif", g, o.values->data(), -9999.0, o.infinity_as, o.smooth);
+          !st) {
+        std::fprintf(stderr, "%s\n", st.error().message.c_str());
+        ok = false;
+      }
     }
+  };
+  std::vector<std::thread> pool;
+  const unsigned threads = std::max(1U, std::min<unsigned>(std::thread::hardware_concurrency(), 4U));
+  for (unsigned t = 1; t < threads; ++t) {
+    pool.emplace_back(work);
   }
-  return true;
+  work();
+  for (auto& t : pool) {
+    t.join();
+  }
+  return ok;
 }
 
 void remove_grid_layers(const std::string& dir) {
