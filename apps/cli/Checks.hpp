@@ -8,6 +8,8 @@
 #include <map>
 #include <string>
 
+#include "ridgeline/terrain/EnumNames.hpp"
+
 namespace ridgeline::cli {
 
 //! The range a number option must lie in (always finite).
@@ -49,10 +51,7 @@ inline CLI::Validator non_empty_path() {
  */
 template <class E>
 CLI::Option* word_choice(CLI::Option* option, const std::map<std::string, E>& names, const std::string& default_word) {
-  std::string words;
-  for (const auto& entry : names) {
-    words += (words.empty() ? "" : "|") + entry.first;
-  }
+  const std::string words = enum_choices(names);
   // transform() puts a validator first: the word check below runs before the mapping.
   const CLI::Validator known_word(
       [names, words](std::string& text) -> std::string {

@@ -1,7 +1,6 @@
 #include "ridgeline/planning/Simulation.hpp"
 
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -205,7 +204,7 @@ struct Simulation::Impl {
     double cost;
     VehicleCommand command;
   };
-  std::vector<FanCandidate> fan_;
+  std::vector<FanCandidate> fan;
   int filter_steps{1};
   double compute_total_us{0.0};
   int computed_steps{0};
@@ -345,10 +344,19 @@ struct Simulation::Impl {
     if (!aware_driving || !terrain.has_elevation()) {
       return speed_limit(s.position);
     }
+    return speed_on_attitude_mps(terrain.attitude(s.position, turned_heading(s, c, dt)), params.vehicle);
+  }
+
+  // The heading after a step of `dt` from `s` under `c`: turned towards the command by at most
+  // max_turn_rate * dt (as step_vehicle turns).
+  double turned_heading(const VehicleState& s, const VehicleCommand& c, double dt) const {
     const double max_turn = params.vehicle.max_turn_rate_radps * dt;
-    const double heading =
-        wrap_angle(s.heading_rad + std::clamp(wrap_angle(c.heading_rad - s.heading_rad), -max_turn, max_turn));
-    return speed_on_attitude_mps(terrain.attitude(s.position, heading), params.vehicle);
+    return wrap_angle(s.heading_rad + std::clamp(wrap_angle(c.heading_rad - s.heading_rad), -max_turn, max_turn));
+  }
+
+  // Whether driving from `p` on heading `h` keeps the direction-aware limits.
+  bool keeps_limits(const Position& p, double h) const {
+    return speed_on_attitude_mps(terrain.attitude(p, h), params.vehicle) > 0.0;
   }
 
   // Direction-aware: `desired` when the attitude along it keeps the limits, else the nearest
@@ -361,7 +369,7 @@ struct Simulation::Impl {
     for (int j = 0; j <= 32; ++j) {
       for (const int side : {1, -1}) {
         const double h = wrap_angle(desired + side * j * kPi / 32.0);
-        if (speed_on_attitude_mps(terrain.attitude(p, h), params.vehicle) > 0.0) {
+        if (keeps_limits(p, h)) {
           return h;
         }
         if (j == 0 || j == 32) {
@@ -381,13 +389,8 @@ struct Simulation::Impl {
     if (!aware_driving || !terrain.has_elevation() || !(state.speed_mps > 0.0)) {
       return;
     }
-    const double max_turn = params.vehicle.max_turn_rate_radps * params.dt_s;
-    const double next =
-        wrap_angle(state.heading_rad + std::clamp(wrap_angle(c.heading_rad - state.heading_rad), -max_turn, max_turn));
-    const auto keeps = [&](double h) {
-      return speed_on_attitude_mps(terrain.attitude(state.position, h), params.vehicle) > 0.0;
-    };
-    if (!keeps(next) && keeps(state.heading_rad)) {
+    if (!keeps_limits(state.position, turned_heading(state, c, params.dt_s)) &&
+        keeps_limits(state.position, state.heading_rad)) {
       c.heading_rad = state.heading_rad;
       c.speed_mps = 0.0;
     }
@@ -523,7 +526,6 @@ struct Simulation::Impl {
     // The fan, cheapest deviation first: the first safe candidate is the closest safe one.
     const double vmax = speed_limit(state.position);
     const int half_fan = params.safety.filter_fan_headings / 2;
-    std::vector<FanCandidate>& fan = fan_;
     fan.resize(static_cast<std::size_t>(params.safety.filter_fan_headings) * 4);
     std::size_t n = 0;
     const double speeds[4] = {desired.speed_mps, 0.5 * vmax, vmax, 0.0};
@@ -634,14 +636,15 @@ Expected<Simulation> Simulation::create(SimulationScene scene, const SimulationP
   if (m.field.clearance_m(m.scene.start) < params.vehicle.footprint_radius_m) {
     return invalid("start " + fmt_position(m.scene.start) + ": the vehicle's footprint overlaps a static obstacle");
   }
-  if (m.field.clearance_m(m.scene.goal) < params.vehicle.footprint_radius_m) {
+  // The gap between the footprint at the goal and the nearest static obstacle.
+  const double goal_gap = m.field.clearance_m(m.scene.goal) - params.vehicle.footprint_radius_m;
+  if (goal_gap < 0.0) {
     return invalid("goal " + fmt_position(m.scene.goal) + ": the vehicle's footprint would overlap a static obstacle");
   }
   // The safety filter keeps the static margin plus its buffer, so a goal deep inside them can never
   // be reached: the gap grows at most as fast as the vehicle moves, so when even the goal's gap
   // plus the goal tolerance is short of them, no stop within the tolerance keeps them. Refused up
   // front rather than left to end, much later, as a local minimum.
-  const double goal_gap = m.field.clearance_m(m.scene.goal) - params.vehicle.footprint_radius_m;
   const double kept = params.safety.static_margin_m + params.safety.filter_buffer_m;
   if (params.safety.safety_filter && goal_gap + params.fusion.goal_tolerance_m < kept) {
     char text[400];

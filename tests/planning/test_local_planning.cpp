@@ -464,7 +464,9 @@ TEST(Simulation, TuningParametersAreCheckedAndAct) {
   EXPECT_NE(status.error().message.find("fusion.goal_braking_fraction"), std::string::npos);
 
   // Braking harder at the goal gets there sooner on an open straight run; the fan's size does not
-  // matter where nothing is in the way.
+  // matter where nothing is in the way. From 1.5 m/s at 1 m/s^2, braking at half of it takes 3 s
+  // over the last 2.25 m; at all of it, 1.5 s over 1.125 m plus 0.75 s at full speed before: 0.75 s
+  // sooner, less the goal tolerance's share, so at least 0.3 s.
   rp::SimulationScene scene;
   scene.grid = open_grid(30, 10, 1.0);
   scene.start = Position(2.5, 5.5);

@@ -539,7 +539,7 @@ TEST(DirectionAwarePlanning, ATurningCostClimbsARampInLongLegs) {
   const Index start(15, 2);
   const Index goal(15, 37);
   std::size_t turns_without = 0;
-  double cost_without = 0.0;
+  double length_without = 0.0;
   for (const double turn : {0.0, 1.0}) {
     SearchParams p;
     p.cost_weight = 0.0;
@@ -552,11 +552,11 @@ TEST(DirectionAwarePlanning, ATurningCostClimbsARampInLongLegs) {
     const double length = r.stats.length_m;
     if (turn == 0.0) {
       turns_without = r.stats.inflection_points;
-      cost_without = r.stats.cost;
+      length_without = length;
       continue;
     }
     // The same length (every allowed route up is made of the 45 degree diagonals), far fewer turns.
-    EXPECT_NEAR(length, cost_without, 1e-9);
+    EXPECT_NEAR(length, length_without, 1e-9);
     EXPECT_LE(r.stats.inflection_points, 4U) << "without a turning cost: " << turns_without;
     EXPECT_LT(r.stats.inflection_points, turns_without);
     // Long legs (here 14 and 18 moves, then 3 and 1 to end on the goal's column): at least 85 % of

@@ -307,18 +307,19 @@ void parse_render(Section s, RenderSettings& r, const std::string& base_dir) {
   s.boolean("enabled", r.enabled);
   if (const YAML::Node n = s.get("cameras")) {
     if (!n.IsSequence() || n.size() == 0) {
-      s.fail(n, "`" + s.name("cameras") + "` must be a non-empty list of top, orbit, chase, fixed");
+      s.fail(n, "`" + s.name("cameras") + "` must be a non-empty list of " + enum_choices(render::camera_mode_names()));
     }
     r.cameras.clear();
     std::set<render::CameraMode> seen;
     for (const auto& c : n) {
       const std::string name = s.as<std::string>(c, "cameras", "a camera name");
-      const auto it = render::camera_mode_names().find(name);
-      if (it == render::camera_mode_names().end()) {
-        s.fail(c, "`" + s.name("cameras") + "`: unknown camera '" + name + "' (top, orbit, chase, fixed)");
+      const auto mode = render::camera_mode_from_string(name);
+      if (!mode) {
+        s.fail(c, "`" + s.name("cameras") + "`: unknown camera '" + name + "' (" +
+                      enum_choices(render::camera_mode_names()) + ")");
       }
-      if (seen.insert(it->second).second) {
-        r.cameras.push_back(it->second);
+      if (seen.insert(*mode).second) {
+        r.cameras.push_back(*mode);
       }
     }
   }
