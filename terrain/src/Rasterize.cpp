@@ -4,8 +4,11 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <future>
 #include <limits>
 #include <memory>
+#include <thread>
+#include <vector>
 
 #include "BlockReader.hpp"
 #include "IoUtil.hpp"
@@ -18,6 +21,12 @@ namespace ridgeline::terrain {
 namespace {
 
 constexpr std::uint32_t kOutside = std::numeric_limits<std::uint32_t>::max();
+
+// A sample's cell (linear index) and the cell's row; both kOutside for a sample outside the grid.
+struct Located {
+  std::uint32_t cell;
+  std::uint32_t row;
+};
 
 // Least-squares sums of the samples of one cell, in coordinates relative to the cell's centre
 // [m] (z relative to the binning's z offset).
@@ -75,58 +84,168 @@ Plane fit_plane(const PlaneSums& s, double cell_m) {
 // centre: shifted there along the local gradient, so that a slope of sparse points reads as the
 // same slope on the grid.
 // Cells of kMinPlaneSamples samples or more (`count`) have their plane instead and stay.
+//
+// d z / d(axis) at a cell: the minmod of the one-sided slopes to its two neighbours (measured
+// between where their samples lie): the gentler when both agree in sign, else 0, and 0 at an
+// edge. So a steady slope moves the cell's height to its centre, while a ledge or a rock, where
+// the two sides disagree, keeps its full height. At an edge the two one-sided slopes come from the
+// two cells on the inner side.
+//
+// Every cell is computed from the heights before the move, in bands of rows, one band per core at
+// a time. Within a band the rows go in order and each one-sided slope is computed once: along x
+// for the row at hand, along y for the pairs of rows kept in a ring of four. The rows within two of
+// a band's edge that the next band reads are copied before any band writes, so no full copy of
+// the heights is needed. The move keeps which cells are known (a known height stays finite), so
+// the written rows still tell it.
 void move_to_cell_centres(const GridGeometry& g, const std::vector<float>& count, const std::vector<float>& dx,
                           const std::vector<float>& dy, std::vector<float>& elevation) {
-  std::vector<float> z;  // the heights before the move, on huge pages
-  z.reserve(elevation.size());
-  detail::prefer_huge_pages(z.data(), elevation.size() * sizeof(float));
-  z.assign(elevation.begin(), elevation.end());
+  const int w = g.width;
+  const int h = g.height;
+  const auto uw = static_cast<std::size_t>(w);
   const double c = g.resolution_m;
-  // d z / d(axis) at a cell: the minmod of the one-sided slopes to its two neighbours (measured
-  // between where their samples lie): the gentler when both agree in sign, else 0, and 0 at an
-  // edge. So a steady slope moves the cell's height to its centre, while a ledge or a rock, where
-  // the two sides disagree, keeps its full height.
-  auto known = [&](long k, long n, std::size_t at) { return k >= 0 && k < n && !std::isnan(z[at]); };
-  // The one-sided slope from cell a to cell b one step further along the axis.
-  auto one_sided = [&](std::size_t a, std::size_t b, const std::vector<float>& d) {
-    return (z[b] - z[a]) / (c + d[b] - d[a]);
-  };
-  // At an edge the two one-sided slopes come from the two cells on the inner side.
-  auto slope_along = [&](long k, long n, std::size_t i, long stride, const std::vector<float>& d) -> double {
-    const auto at = [&](long off) { return static_cast<std::size_t>(static_cast<long>(i) + off * stride); };
-    double s1 = NAN;
-    double s2 = NAN;
-    if (known(k - 1, n, at(-1)) && known(k + 1, n, at(1))) {
-      s1 = one_sided(at(-1), i, d);
-      s2 = one_sided(i, at(1), d);
-    } else if (known(k + 1, n, at(1)) && known(k + 2, n, at(2))) {
-      s1 = one_sided(i, at(1), d);
-      s2 = one_sided(at(1), at(2), d);
-    } else if (known(k - 1, n, at(-1)) && known(k - 2, n, at(-2))) {
-      s1 = one_sided(at(-1), i, d);
-      s2 = one_sided(at(-2), at(-1), d);
+  constexpr int kMinBandRows = 16;
+  const int threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int bands = std::clamp(h / kMinBandRows, 1, 4 * threads);
+  auto band_start = [&](int b) { return static_cast<int>(static_cast<long long>(b) * h / bands); };
+  // Rows [B - 2, B + 2) of every inner band start B, before the move.
+  std::vector<float> saved(static_cast<std::size_t>(std::max(0, bands - 1)) * 4 * uw);
+  for (int b = 1; b < bands; ++b) {
+    for (int k = 0; k < 4; ++k) {
+      const int r = band_start(b) - 2 + k;
+      if (r >= 0 && r < h) {
+        std::copy_n(elevation.data() + static_cast<std::size_t>(r) * uw, uw,
+                    saved.data() + (static_cast<std::size_t>(b - 1) * 4 + k) * uw);
+      }
     }
-    if (!(s1 * s2 > 0.0)) {
-      return 0.0;
-    }
-    return std::abs(s1) < std::abs(s2) ? s1 : s2;
+  }
+  // The minmod of two one-sided slopes (0 unless both agree in sign; NaN gives 0).
+  auto minmod = [](double s1, double s2) {
+    const double gentler = std::abs(s1) < std::abs(s2) ? s1 : s2;
+    return s1 * s2 > 0.0 ? gentler : 0.0;
   };
   constexpr auto kPlane = static_cast<float>(RasterizeParams::kMinPlaneSamples);
-  // Each cell reads the heights before the move (z) and writes only itself: rows are independent.
-  detail::parallel_rows(g.height, [&](int y_begin, int y_end) {
-    for (int y = y_begin; y < y_end; ++y) {
-      for (int x = 0; x < g.width; ++x) {
-        const std::size_t i = static_cast<std::size_t>(y) * g.width + x;
-        if (std::isnan(z[i]) || count[i] >= kPlane || (dx[i] == 0.0F && dy[i] == 0.0F)) {
+  auto run_band = [&](int b) {
+    const int y0 = band_start(b);
+    const int y1 = band_start(b + 1);
+    // Row r's heights before the move (rows of the band not yet written, else their copy); for a
+    // row of the band already written, its heights after it (which tell the same cells known).
+    auto row = [&](int r) -> const float* {
+      if (r >= y0 && r < y1) {
+        return elevation.data() + static_cast<std::size_t>(r) * uw;
+      }
+      const int bb = r < y0 ? b : b + 1;  // the band start B with r in [B - 2, B + 2)
+      return saved.data() + (static_cast<std::size_t>(bb - 1) * 4 + (r - band_start(bb) + 2)) * uw;
+    };
+    // pair[(r & 3)][x]: the one-sided slope from row r to row r + 1 in column x.
+    std::vector<double> pair(4 * uw);
+    auto fill_pair = [&](int r) {
+      if (r < 0 || r + 1 >= h) {
+        return;
+      }
+      const float* za = row(r);
+      const float* zb = row(r + 1);
+      const float* da = dy.data() + static_cast<std::size_t>(r) * uw;
+      const float* db = da + uw;
+      double* p = pair.data() + static_cast<std::size_t>(r & 3) * uw;
+      for (std::size_t x = 0; x < uw; ++x) {
+        p[x] = (zb[x] - za[x]) / (c + db[x] - da[x]);
+      }
+    };
+    std::vector<double> along_x(uw);  // along_x[x]: from column x to x + 1 in the row at hand
+    for (int r = y0 - 2; r < y0 + 1; ++r) {
+      fill_pair(r);
+    }
+    for (int y = y0; y < y1; ++y) {
+      fill_pair(y + 1);
+      const std::size_t base = static_cast<std::size_t>(y) * uw;
+      float* z = elevation.data() + base;
+      const float* rdx = dx.data() + base;
+      const float* rdy = dy.data() + base;
+      const float* rcount = count.data() + base;
+      for (std::size_t x = 0; x + 1 < uw; ++x) {
+        along_x[x] = (z[x + 1] - z[x]) / (c + rdx[x + 1] - rdx[x]);
+      }
+      const float* up1 = y + 1 < h ? row(y + 1) : nullptr;
+      const float* up2 = y + 2 < h ? row(y + 2) : nullptr;
+      const float* down1 = y >= 1 ? row(y - 1) : nullptr;
+      const float* down2 = y >= 2 ? row(y - 2) : nullptr;
+      const double* p_down2 = pair.data() + static_cast<std::size_t>((y - 2) & 3) * uw;
+      const double* p_down1 = pair.data() + static_cast<std::size_t>((y - 1) & 3) * uw;
+      const double* p_here = pair.data() + static_cast<std::size_t>(y & 3) * uw;
+      const double* p_up1 = pair.data() + static_cast<std::size_t>((y + 1) & 3) * uw;
+      for (int x = 0; x < w; ++x) {
+        if (std::isnan(z[x]) || rcount[x] >= kPlane || (rdx[x] == 0.0F && rdy[x] == 0.0F)) {
           continue;
         }
-        const double gx = slope_along(x, g.width, i, 1, dx);
-        const double gy = slope_along(y, g.height, i, g.width, dy);
+        const bool l1 = x >= 1 && !std::isnan(z[x - 1]);
+        const bool l2 = x >= 2 && !std::isnan(z[x - 2]);
+        const bool r1 = x + 1 < w && !std::isnan(z[x + 1]);
+        const bool r2 = x + 2 < w && !std::isnan(z[x + 2]);
+        double gx = 0.0;
+        if (l1 && r1) {
+          gx = minmod(along_x[x - 1], along_x[x]);
+        } else if (r1 && r2) {
+          gx = minmod(along_x[x], along_x[x + 1]);
+        } else if (l1 && l2) {
+          gx = minmod(along_x[x - 1], along_x[x - 2]);
+        }
+        const bool d1 = down1 != nullptr && !std::isnan(down1[x]);
+        const bool d2 = down2 != nullptr && !std::isnan(down2[x]);
+        const bool u1 = up1 != nullptr && !std::isnan(up1[x]);
+        const bool u2 = up2 != nullptr && !std::isnan(up2[x]);
+        double gy = 0.0;
+        if (d1 && u1) {
+          gy = minmod(p_down1[x], p_here[x]);
+        } else if (u1 && u2) {
+          gy = minmod(p_here[x], p_up1[x]);
+        } else if (d1 && d2) {
+          gy = minmod(p_down1[x], p_down2[x]);
+        }
         if (std::isfinite(gx) && std::isfinite(gy)) {
-          elevation[i] = static_cast<float>(z[i] - gx * dx[i] - gy * dy[i]);
+          z[x] = static_cast<float>(z[x] - gx * rdx[x] - gy * rdy[x]);
         }
       }
     }
+  };
+  std::atomic<int> next{0};
+  auto work = [&] {
+    for (int b = next++; b < bands; b = next++) {
+      run_band(b);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < std::min(threads, bands); ++t) {
+    pool.emplace_back(work);
+  }
+  work();
+  for (auto& t : pool) {
+    t.join();
+  }
+}
+
+// The layers bin_samples fills.
+struct Layers {
+  LayeredGrid grid;
+  std::vector<float> point_roughness;
+  std::vector<float> ground_dx;
+  std::vector<float> ground_dy;
+};
+
+// Allocates and fills the layers bin_samples writes, on a thread of its own: mostly page faults,
+// they overlap the sorting of the samples.
+std::future<Layers> start_layers(const GridGeometry& g, bool fit_cell_planes) {
+  return std::async(std::launch::async, [g, fit_cell_planes] {
+    const std::size_t n = fit_cell_planes ? g.cell_count() : 0;
+    Layers made{LayeredGrid(g), {}, {}, {}};
+    made.grid.add(layers::kElevation, NAN);
+    made.grid.add(layers::kMin, NAN);
+    made.grid.add(layers::kMax, NAN);
+    made.grid.add(layers::kCount, 0.0F);
+    made.grid.add(layers::kClutter, NAN);
+    made.point_roughness = detail::layer_of(n, NAN);
+    made.ground_dx = detail::layer_of(n, 0.0F);
+    made.ground_dy = detail::layer_of(n, 0.0F);
+    return made;
   });
 }
 
@@ -140,8 +259,11 @@ std::size_t for_chunks(std::size_t n, const Body& body) {
   return chunks;
 }
 
-// The binning shared by clouds and meshes: `cells[i]` is the cell of sample i (kOutside for none),
-// z_of(i) its height relative to z_offset and xy_of(i) its position relative to the cell's centre.
+// The binning shared by clouds and meshes: locate(i) gives the cell of sample i and its row (both
+// kOutside for none),
+// z_of(i) its height relative to z_offset and xy_of(i, corner) its position relative to the centre
+// of its cell, whose lower-left corner is `corner` (the cell's index times the resolution, relative
+// to the grid's origin).
 // Cells with at least kMinPlaneSamples samples are judged about the plane through them (so a
 // sloping cell's high side is not taken for clutter); the others about the horizontal, as cells
 // of a few samples cannot show a tilt.
@@ -151,15 +273,20 @@ std::size_t for_chunks(std::size_t n, const Body& body) {
 // in the order they came (the sums add up in the same order as one pass over the samples would:
 // the layers do not depend on the number of threads). The blocks of rows go to the machine's
 // cores, each writing only its own rows. Memory: the sorted sample indices (4 bytes a sample) and
-// one block's counts, besides the layers.
-template <class ZOf, class XyOf>
-Expected<LayeredGrid> bin_samples(const GridGeometry& g, const std::uint32_t* cells, std::size_t n, const ZOf& z_of,
-                                  const XyOf& xy_of, double z_offset, const RasterizeParams& params) {
+// one block's counts, besides the layers. locate() is called three times a sample (to count, to
+// place and within its block), so it must give the same answer each time.
+template <class LocateOf, class ZOf, class XyOf>
+Expected<LayeredGrid> bin_samples(const GridGeometry& g, std::size_t n, const LocateOf& locate, const ZOf& z_of,
+                                  const XyOf& xy_of, double z_offset, const RasterizeParams& params,
+                                  std::future<Layers> made_layers) {
   const std::size_t n_cells = g.cell_count();
   const auto width = static_cast<std::size_t>(g.width);
-  // Blocks of rows: about 1024 of them (so both cores share the work evenly).
-  const std::size_t rows_per_block = (static_cast<std::size_t>(g.height) + 1023) / 1024;
-  const std::size_t cells_per_block = rows_per_block * width;
+  // Blocks of a power of two of rows, 513 to 1024 of them (so both cores share the work evenly).
+  int block_shift = 0;
+  while ((static_cast<std::size_t>(1024) << block_shift) < static_cast<std::size_t>(g.height)) {
+    ++block_shift;
+  }
+  const std::size_t cells_per_block = (std::size_t{1} << block_shift) * width;
   const std::size_t n_blocks = (n_cells + cells_per_block - 1) / cells_per_block;
   // Level 1: the samples of each chunk counted per block, then placed block by block (chunk by
   // chunk within a block, so in their order).
@@ -168,8 +295,9 @@ Expected<LayeredGrid> bin_samples(const GridGeometry& g, const std::uint32_t* ce
   for_chunks(n, [&](std::size_t k, std::size_t begin, std::size_t end) {
     std::uint32_t* h = &at[k * n_blocks];
     for (std::size_t i = begin; i < end; ++i) {
-      if (cells[i] != kOutside) {
-        ++h[cells[i] / cells_per_block];
+      const Located l = locate(i);
+      if (l.row != kOutside) {
+        ++h[l.row >> block_shift];
       }
     }
   });
@@ -190,37 +318,52 @@ Expected<LayeredGrid> bin_samples(const GridGeometry& g, const std::uint32_t* ce
   for_chunks(n, [&](std::size_t k, std::size_t begin, std::size_t end) {
     std::uint32_t* next = &at[k * n_blocks];
     for (std::size_t i = begin; i < end; ++i) {
-      if (cells[i] != kOutside) {
-        order[next[cells[i] / cells_per_block]++] = static_cast<std::uint32_t>(i);
+      const Located l = locate(i);
+      if (l.row != kOutside) {
+        order[next[l.row >> block_shift]++] = static_cast<std::uint32_t>(i);
       }
     }
   });
   at = std::vector<std::uint32_t>();
 
-  LayeredGrid grid(g);
-  auto& elevation = grid.add(layers::kElevation, NAN);
-  auto& zmin = grid.add(layers::kMin, NAN);
-  auto& zmax = grid.add(layers::kMax, NAN);
-  auto& count = grid.add(layers::kCount, 0.0F);
-  auto& clutter = grid.add(layers::kClutter, NAN);
-  std::vector<float> point_roughness = detail::layer_of(params.fit_cell_planes ? n_cells : 0, NAN);
+  Layers made = made_layers.get();
+  LayeredGrid& grid = made.grid;
+  auto& elevation = grid.layer(layers::kElevation);
+  auto& zmin = grid.layer(layers::kMin);
+  auto& zmax = grid.layer(layers::kMax);
+  auto& count = grid.layer(layers::kCount);
+  auto& clutter = grid.layer(layers::kClutter);
+  std::vector<float>& point_roughness = made.point_roughness;
   std::atomic<bool> any_plane{false};
   // Where the ground samples of the other cells lie relative to their centre [m].
-  std::vector<float> ground_dx = detail::layer_of(params.fit_cell_planes ? n_cells : 0, 0.0F);
-  std::vector<float> ground_dy = detail::layer_of(params.fit_cell_planes ? n_cells : 0, 0.0F);
+  std::vector<float>& ground_dx = made.ground_dx;
+  std::vector<float>& ground_dy = made.ground_dy;
   const auto band = static_cast<float>(params.ground_band_m);
   const auto clearance = static_cast<float>(params.clearance_height_m);
 
-  // One cell from its samples s[0, m) (in their order).
-  auto judge_cell = [&](std::size_t c, const std::uint32_t* s, std::size_t m) {
+  // One cell from its samples s[0, m) (in their order), gathered first into zs and xys (their
+  // heights, and positions relative to the cell's centre when needed).
+  const bool need_xy = params.fit_cell_planes;
+  auto judge_cell = [&](std::size_t c, const std::uint32_t* s, std::size_t m, std::vector<float>& zs,
+                        std::vector<Eigen::Vector2f>& xys) {
+    zs.resize(m);
     float lo = INFINITY;
     float lo2 = INFINITY;  // the second-lowest sample
     float hi = -INFINITY;
     for (std::size_t k = 0; k < m; ++k) {
       const float z = z_of(s[k]);
+      zs[k] = z;
       lo2 = std::min(lo2, std::max(lo, z));
       lo = std::min(lo, z);
       hi = std::max(hi, z);
+    }
+    if (need_xy) {
+      xys.resize(m);
+      const Index cell = g.cell_of_linear(c);
+      const Eigen::Vector2d corner = g.resolution_m * Eigen::Vector2d(cell.x(), cell.y());
+      for (std::size_t k = 0; k < m; ++k) {
+        xys[k] = xy_of(s[k], corner);
+      }
     }
     const float raw_lo = lo;
     // Dense cells are judged about their plane: the lowest samples again, about it.
@@ -229,22 +372,20 @@ Expected<LayeredGrid> bin_samples(const GridGeometry& g, const std::uint32_t* ce
     if (dense) {
       PlaneSums sums;
       for (std::size_t k = 0; k < m; ++k) {
-        const Eigen::Vector2f xy = xy_of(s[k]);
-        sums.add(xy.x(), xy.y(), z_of(s[k]));
+        sums.add(xys[k].x(), xys[k].y(), zs[k]);
       }
       tilt = fit_plane(sums, g.resolution_m);
     }
-    auto detrended = [&](std::uint32_t i) -> float {
+    auto detrended = [&](std::size_t k) -> float {
       if (!tilt.tilted) {
-        return z_of(i);
+        return zs[k];
       }
-      const Eigen::Vector2f xy = xy_of(i);
-      return static_cast<float>(z_of(i) - tilt.a * xy.x() - tilt.b * xy.y());
+      return static_cast<float>(zs[k] - tilt.a * xys[k].x() - tilt.b * xys[k].y());
     };
     if (tilt.tilted) {
       lo = lo2 = INFINITY;
       for (std::size_t k = 0; k < m; ++k) {
-        const float z = detrended(s[k]);
+        const float z = detrended(k);
         lo2 = std::min(lo2, std::max(lo, z));
         lo = std::min(lo, z);
       }
@@ -259,8 +400,7 @@ Expected<LayeredGrid> bin_samples(const GridGeometry& g, const std::uint32_t* ce
     float dx = 0.0F;
     float dy = 0.0F;
     for (std::size_t k = 0; k < m; ++k) {
-      const std::uint32_t i = s[k];
-      const float z = detrended(i);
+      const float z = detrended(k);
       const float above = z - ref;
       if (above < 0.0F) {
         continue;  // the outlier below the ground
@@ -269,12 +409,10 @@ Expected<LayeredGrid> bin_samples(const GridGeometry& g, const std::uint32_t* ce
         sum += z;
         ++ground_n;
         if (dense) {
-          const Eigen::Vector2f xy = xy_of(i);
-          ground_sums.add(xy.x(), xy.y(), z_of(i));
-        } else if (params.fit_cell_planes) {
-          const Eigen::Vector2f xy = xy_of(i);
-          dx += xy.x();
-          dy += xy.y();
+          ground_sums.add(xys[k].x(), xys[k].y(), zs[k]);
+        } else if (need_xy) {
+          dx += xys[k].x();
+          dy += xys[k].y();
         }
       } else if (above <= clearance) {
         clutter_top = std::max(clutter_top, z);
@@ -306,7 +444,10 @@ Expected<LayeredGrid> bin_samples(const GridGeometry& g, const std::uint32_t* ce
   const bool finished =
       detail::parallel_rows(static_cast<int>(n_blocks), params.progress, "rasterize", [&](int b_begin, int b_end) {
         std::vector<std::uint32_t> start;
+        std::vector<std::uint32_t> local;  // each sample's cell within its block
         std::vector<std::uint32_t> sorted;
+        std::vector<float> zs;
+        std::vector<Eigen::Vector2f> xys;
         bool dense_seen = false;
         for (int b = b_begin; b < b_end; ++b) {
           const std::size_t c0 = static_cast<std::size_t>(b) * cells_per_block;
@@ -314,22 +455,24 @@ Expected<LayeredGrid> bin_samples(const GridGeometry& g, const std::uint32_t* ce
           const std::uint32_t* samples = order.get() + block_start[b];
           const std::size_t m = block_start[b + 1] - block_start[b];
           start.assign(c1 - c0 + 1, 0);
+          local.resize(m);
           for (std::size_t k = 0; k < m; ++k) {
-            ++start[cells[samples[k]] - c0 + 1];
+            local[k] = static_cast<std::uint32_t>(locate(samples[k]).cell - c0);
+            ++start[local[k] + 1];
           }
           for (std::size_t c = 1; c < start.size(); ++c) {
             start[c] += start[c - 1];
           }
           sorted.resize(m);
           for (std::size_t k = 0; k < m; ++k) {
-            sorted[start[cells[samples[k]] - c0]++] = samples[k];
+            sorted[start[local[k]]++] = samples[k];
           }
           // start[c] is now the end of cell c's samples (the start of cell c + 1).
           std::uint32_t begin = 0;
           for (std::size_t c = c0; c < c1; ++c) {
             const std::uint32_t end = start[c - c0];
             if (end > begin) {
-              dense_seen = judge_cell(c, sorted.data() + begin, end - begin) || dense_seen;
+              dense_seen = judge_cell(c, sorted.data() + begin, end - begin, zs, xys) || dense_seen;
             }
             begin = end;
           }
@@ -350,7 +493,7 @@ Expected<LayeredGrid> bin_samples(const GridGeometry& g, const std::uint32_t* ce
   if (params.progress) {
     params.progress("rasterize", 1.0);
   }
-  return grid;
+  return std::move(made.grid);
 }
 
 Status check_params(const GridGeometry& g, const RasterizeParams& params) {
@@ -398,40 +541,41 @@ Expected<LayeredGrid> rasterize(const PointCloud& cloud, const GridGeometry& g, 
   if (Status s = check_params(g, params); !s) {
     return s.error();
   }
+  std::future<Layers> made_layers = start_layers(g, params.fit_cell_planes);
   const double inv = 1.0 / g.resolution_m;
   const Eigen::Vector2d shift = cloud.offset_m.head<2>() - g.origin_m;
-  // Written in parallel, first touched there (no zero fill).
-  std::unique_ptr<std::uint32_t[]> cells(new std::uint32_t[std::max<std::size_t>(cloud.size(), 1)]);
-  detail::prefer_huge_pages(cells.get(), cloud.size() * sizeof(std::uint32_t));
-  for_chunks(cloud.size(), [&](std::size_t, std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i) {
-      const Eigen::Vector3f& p = cloud.points[i];
-      const double fx = (shift.x() + p.x()) * inv;
-      const double fy = (shift.y() + p.y()) * inv;
-      if (fx >= 0.0 && fy >= 0.0 && fx < g.width && fy < g.height && std::isfinite(p.z())) {
-        cells[i] = static_cast<std::uint32_t>(static_cast<std::size_t>(fy) * g.width + static_cast<std::size_t>(fx));
-      } else {
-        cells[i] = kOutside;
-      }
+  // A point's cell, computed again each time it is asked for (cheaper than keeping 4 bytes a point).
+  const auto width = static_cast<std::uint32_t>(g.width);
+  auto locate = [&](std::size_t i) -> Located {
+    const Eigen::Vector3f& p = cloud.points[i];
+    const double fx = (shift.x() + p.x()) * inv;
+    const double fy = (shift.y() + p.y()) * inv;
+    if (fx >= 0.0 && fy >= 0.0 && fx < g.width && fy < g.height && std::isfinite(p.z())) {
+      const auto row = static_cast<std::uint32_t>(fy);
+      return {row * width + static_cast<std::uint32_t>(fx), row};
     }
-  });
+    return {kOutside, kOutside};
+  };
   // Positions relative to each sample's cell centre [m], for the in-cell plane.
   const Eigen::Vector2d half(0.5 * g.resolution_m, 0.5 * g.resolution_m);
-  auto xy_of = [&](std::size_t i) -> Eigen::Vector2f {
+  auto xy_of = [&](std::size_t i, const Eigen::Vector2d& corner) -> Eigen::Vector2f {
     const Eigen::Vector3f& p = cloud.points[i];
     const Eigen::Vector2d q(shift.x() + p.x(), shift.y() + p.y());
-    const Index c = g.cell_of_linear(cells[i]);
-    return (q - g.resolution_m * Eigen::Vector2d(c.x(), c.y()) - half).cast<float>();
+    return (q - corner - half).cast<float>();
   };
   return bin_samples(
-      g, cells.get(), cloud.size(), [&cloud](std::size_t i) { return cloud.points[i].z(); }, xy_of, cloud.offset_m.z(),
-      params);
+      g, cloud.size(), locate, [&cloud](std::size_t i) { return cloud.points[i].z(); }, xy_of, cloud.offset_m.z(),
+      params, std::move(made_layers));
 }
 
 Expected<LayeredGrid> rasterize(const TriangleMesh& mesh, const GridGeometry& g, const RasterizeParams& params) {
   if (Status s = check_params(g, params); !s) {
     return s.error();
   }
+  // A mesh's samples are exact surface heights: no in-cell plane (its triangles give the cells).
+  RasterizeParams mesh_params = params;
+  mesh_params.fit_cell_planes = false;
+  std::future<Layers> made_layers = start_layers(g, mesh_params.fit_cell_planes);
   const double inv = 1.0 / g.resolution_m;
   const Eigen::Vector2d shift = mesh.offset_m.head<2>() - g.origin_m;
   std::vector<std::uint32_t> cells;
@@ -488,12 +632,14 @@ Expected<LayeredGrid> rasterize(const TriangleMesh& mesh, const GridGeometry& g,
       return Error{ErrorCode::kCancelled, "rasterize: cancelled"};
     }
   }
-  // A mesh's samples are exact surface heights: no in-cell plane (its triangles give the cells).
-  RasterizeParams mesh_params = params;
-  mesh_params.fit_cell_planes = false;
   return bin_samples(
-      g, cells.data(), cells.size(), [&z](std::size_t i) { return z[i]; },
-      [](std::size_t) { return Eigen::Vector2f(0.0F, 0.0F); }, mesh.offset_m.z(), mesh_params);
+      g, cells.size(),
+      [&cells, width = static_cast<std::uint32_t>(g.width)](std::size_t i) {
+        return Located{cells[i], cells[i] / width};
+      },
+      [&z](std::size_t i) { return z[i]; },
+      [](std::size_t, const Eigen::Vector2d&) { return Eigen::Vector2f(0.0F, 0.0F); }, mesh.offset_m.z(), mesh_params,
+      std::move(made_layers));
 }
 
 LayeredGrid grid_from_raster(const Raster& raster) {

@@ -351,6 +351,50 @@ bool bench_scenario(double points, double size_x, double size_y, const std::vect
   std::remove(path.c_str());
   return ok;
 }
+
+// The binning alone: rasterize against PCL VoxelGrid on the same points, best of `repeat` runs.
+bool bench_binning(const rt::PointCloud& cloud, double cell, int repeat, std::size_t max_cells) {
+  Clock::time_point t0;
+  // PCL VoxelGrid on the same points: 2D bins of the same cell size (one voxel over the height).
+  pcl::PointCloud<pcl::PointXYZ>::Ptr pcl_cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  pcl_cloud->points.reserve(cloud.size());
+  for (const auto& p : cloud.points) {
+    pcl_cloud->points.emplace_back(p.x(), p.y(), p.z());
+  }
+  pcl_cloud->width = static_cast<std::uint32_t>(pcl_cloud->points.size());
+  pcl_cloud->height = 1;
+  const rt::Bounds3 b = rt::bounds_of(cloud);
+  double voxel_best = INFINITY;
+  double bin_best = INFINITY;
+  std::size_t voxels = 0;
+  for (int r = 0; r < repeat; ++r) {
+    pcl::VoxelGrid<pcl::PointXYZ> vg;
+    vg.setInputCloud(pcl_cloud);
+    vg.setLeafSize(static_cast<float>(cell), static_cast<float>(cell),
+                   static_cast<float>(b.max_m.z() - b.min_m.z() + 1.0));
+    pcl::PointCloud<pcl::PointXYZ> out;
+    t0 = Clock::now();
+    vg.filter(out);
+    voxel_best = std::min(voxel_best, since(t0));
+    voxels = out.size();
+    t0 = Clock::now();
+    auto geometry = rt::geometry_from_bounds(b, cell, max_cells);
+    auto grid = rt::rasterize(cloud, *geometry);
+    bin_best = std::min(bin_best, since(t0));
+    if (!grid) {
+      return false;
+    }
+  }
+  std::printf("\n%-28s %10s\n", "binning, same cloud", "time [s]");
+  std::printf("%-28s %10.3f\n", "ridgeline rasterize", bin_best);
+  std::printf("%-28s %10.3f   (%zu voxels)\n", "PCL VoxelGrid", voxel_best, voxels);
+  std::printf("%-28s %10.2f   (VoxelGrid time / rasterize time; >= 1 means at least as fast: %s)\n", "ratio",
+              voxel_best / bin_best, voxel_best >= bin_best ? "met" : "MISSED");
+  std::printf("target: >= 10x VoxelGrid (issue 13): %.2f of it, %s\n", voxel_best / bin_best / 10.0,
+              met(voxel_best >= 10.0 * bin_best));
+  print_rss("binning");
+  return true;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -359,6 +403,7 @@ int main(int argc, char** argv) {
   int repeat = 3;
   std::string dir = "/tmp";
   bool read_only = false;
+  bool binning_only = false;
   bool scenario = true;
   double scenario_points = 10e6;
   double size_x = 32000.0;
@@ -366,6 +411,9 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; i += 2) {
     if (std::strcmp(argv[i], "--read-only") == 0) {
       read_only = true;
+      --i;
+    } else if (std::strcmp(argv[i], "--binning-only") == 0) {
+      binning_only = true;
       --i;
     } else if (std::strcmp(argv[i], "--quick") == 0) {
       // CI-smoke size: a tenth of the points on a tenth of the area, one timed run.
@@ -408,6 +456,9 @@ int main(int argc, char** argv) {
   const double gen_s = since(t0);
   std::printf("cloud: %zu points over %.0f x %.0f m (generated in %.2f s, not timed below)\n", cloud.size(), sp.size_m,
               sp.size_m, gen_s);
+  if (binning_only) {
+    return bench_binning(cloud, cell, repeat, ridgeline::kDefaultMaxCells) ? 0 : 1;
+  }
   const double ply_mbs = bench_ply_read(cloud, dir, repeat);
   if (!(ply_mbs > 0.0)) {
     return 1;
@@ -483,12 +534,8 @@ int main(int argc, char** argv) {
       static_cast<std::size_t>(std::count_if(best.traversability.cost.cost.begin(), best.traversability.cost.cost.end(),
                                              [](float c) { return std::isinf(c); })));
   std::printf("%-28s %10s\n", "stage (best of runs)", "time [s]");
-  double binning_s = 0.0;
   for (const auto& t : best.timings) {
     std::printf("%-28s %10.3f\n", t.stage.c_str(), t.seconds);
-    if (t.stage == "grid") {
-      binning_s = t.seconds;
-    }
   }
   std::printf("%-28s %10.3f   (target < 3 s: %s)\n", "total after read", best_total,
               best_total < 3.0 ? "met" : "MISSED");
@@ -510,45 +557,9 @@ int main(int argc, char** argv) {
   time_it("cost + EDT inflation", [&] { (void)rt::compute_cost(best.grid, v); });
   time_it("EDT alone", [&] { (void)rt::obstacle_distance(best.traversability.cost); });
 
-  // PCL VoxelGrid on the same points: 2D bins of the same cell size (one voxel over the height).
-  pcl::PointCloud<pcl::PointXYZ>::Ptr pcl_cloud(new pcl::PointCloud<pcl::PointXYZ>);
-  pcl_cloud->points.reserve(cloud.size());
-  for (const auto& p : cloud.points) {
-    pcl_cloud->points.emplace_back(p.x(), p.y(), p.z());
+  if (!bench_binning(cloud, cell, repeat, params.max_cells)) {
+    return 1;
   }
-  pcl_cloud->width = static_cast<std::uint32_t>(pcl_cloud->points.size());
-  pcl_cloud->height = 1;
-  const rt::Bounds3 b = rt::bounds_of(cloud);
-  double voxel_best = INFINITY;
-  double bin_best = INFINITY;
-  std::size_t voxels = 0;
-  for (int r = 0; r < repeat; ++r) {
-    pcl::VoxelGrid<pcl::PointXYZ> vg;
-    vg.setInputCloud(pcl_cloud);
-    vg.setLeafSize(static_cast<float>(cell), static_cast<float>(cell),
-                   static_cast<float>(b.max_m.z() - b.min_m.z() + 1.0));
-    pcl::PointCloud<pcl::PointXYZ> out;
-    t0 = Clock::now();
-    vg.filter(out);
-    voxel_best = std::min(voxel_best, since(t0));
-    voxels = out.size();
-    t0 = Clock::now();
-    auto geometry = rt::geometry_from_bounds(b, cell, params.max_cells);
-    auto grid = rt::rasterize(cloud, *geometry);
-    bin_best = std::min(bin_best, since(t0));
-    if (!grid) {
-      return 1;
-    }
-  }
-  (void)binning_s;
-  std::printf("\n%-28s %10s\n", "binning, same cloud", "time [s]");
-  std::printf("%-28s %10.3f\n", "ridgeline rasterize", bin_best);
-  std::printf("%-28s %10.3f   (%zu voxels)\n", "PCL VoxelGrid", voxel_best, voxels);
-  std::printf("%-28s %10.2f   (VoxelGrid time / rasterize time; >= 1 means at least as fast: %s)\n", "ratio",
-              voxel_best / bin_best, voxel_best >= bin_best ? "met" : "MISSED");
-  std::printf("target: >= 10x VoxelGrid (issue 13): %.2f of it, %s\n", voxel_best / bin_best / 10.0,
-              met(voxel_best >= 10.0 * bin_best));
-  print_rss("binning");
   if (scenario && !bench_scenario(scenario_points, size_x, size_y, {20.0, 10.0}, dir, std::min(repeat, 2))) {
     return 1;
   }

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "TestFiles.hpp"
 #include "ridgeline/terrain/OctreeGround.hpp"
@@ -66,6 +67,73 @@ TEST(Rasterize, CloudCellsGetMinMaxCountGroundAndClutter) {
   EXPECT_NEAR(at(layers::kClutter, 1, 0), 0.2, 1e-4);
   EXPECT_TRUE(std::isnan(at(layers::kElevation, 0, 1)));
   EXPECT_FLOAT_EQ(at(layers::kCount, 0, 1), 0.0F);
+}
+
+// One sample a cell on a plane, each cell's sample offset from its centre by a random amount per
+// column along x and per row along y, with random holes and two empty rows: the grid is tall
+// enough to be moved in several bands of rows at once. Along each axis the two one-sided slopes
+// are then exactly the plane's, so a cell with two known neighbours along an axis (both sides, or
+// two on one side at an edge or a hole) is moved to the plane's height at its centre along it; a
+// cell without keeps its sample's offset along that axis.
+TEST(Rasterize, SparseCellsMoveToTheirCentresInEveryBandOfRows) {
+  constexpr int kW = 40;
+  constexpr int kH = 211;
+  constexpr double kCell = 0.5;
+  constexpr double kA = 0.3;    // dz/dx
+  constexpr double kB = -0.45;  // dz/dy
+  ridgeline::Random rng(17);
+  std::vector<double> ox(kW);
+  std::vector<double> oy(kH);
+  for (double& o : ox) {
+    o = rng.uniform(-0.2, 0.2);
+  }
+  for (double& o : oy) {
+    o = rng.uniform(-0.2, 0.2);
+  }
+  std::vector<bool> known(static_cast<std::size_t>(kW) * kH);
+  rt::PointCloud c;
+  for (int y = 0; y < kH; ++y) {
+    for (int x = 0; x < kW; ++x) {
+      const bool hole = rng.uniform() < 0.15 || y == 53 || y == 130;
+      known[static_cast<std::size_t>(y) * kW + x] = !hole;
+      if (!hole) {
+        const double px = (x + 0.5) * kCell + ox[x];
+        const double py = (y + 0.5) * kCell + oy[y];
+        c.points.emplace_back(static_cast<float>(px), static_cast<float>(py), static_cast<float>(kA * px + kB * py));
+      }
+    }
+  }
+  rt::GridGeometry g = square(kCell, kW);
+  g.height = kH;
+  auto grid = rt::rasterize(c, g);
+  ASSERT_TRUE(grid) << grid.error().message;
+  auto is_known = [&](int x, int y) {
+    return x >= 0 && y >= 0 && x < kW && y < kH && known[static_cast<std::size_t>(y) * kW + x];
+  };
+  // Two known neighbours along (ux, uy): on both sides, or two on one side.
+  auto has_pair = [&](int x, int y, int ux, int uy) {
+    const bool l1 = is_known(x - ux, y - uy);
+    const bool r1 = is_known(x + ux, y + uy);
+    return (l1 && r1) || (r1 && is_known(x + 2 * ux, y + 2 * uy)) || (l1 && is_known(x - 2 * ux, y - 2 * uy));
+  };
+  int moved_both = 0;
+  for (int y = 0; y < kH; ++y) {
+    for (int x = 0; x < kW; ++x) {
+      const float z = grid->at(layers::kElevation, rt::Index(x, y));
+      if (!is_known(x, y)) {
+        EXPECT_TRUE(std::isnan(z)) << x << "," << y;
+        continue;
+      }
+      const bool along_x = has_pair(x, y, 1, 0);
+      const bool along_y = has_pair(x, y, 0, 1);
+      moved_both += along_x && along_y ? 1 : 0;
+      const double expected =
+          kA * (x + 0.5) * kCell + kB * (y + 0.5) * kCell + (along_x ? 0.0 : kA * ox[x]) + (along_y ? 0.0 : kB * oy[y]);
+      ASSERT_NEAR(z, expected, 2e-5) << "cell " << x << "," << y << (along_x ? "" : ", no pair along x")
+                                     << (along_y ? "" : ", no pair along y");
+    }
+  }
+  EXPECT_GT(moved_both, kW * kH / 2);
 }
 
 TEST(Rasterize, ALoneLowOutlierIsNotTheGround) {
