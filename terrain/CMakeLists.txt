@@ -7,9 +7,16 @@ ridgeline_add_library(grid SOURCES
   src/Limits.cpp)
 target_link_libraries(ridgeline_grid PUBLIC Eigen3::Eigen)
 
+# ridgeline::raster: the light raster files a run directory holds (ESRI ASCII grids as text, PNG),
+# for render and report: libpng only, no GDAL, PROJ, PCL or assimp.
+find_package(PNG REQUIRED)
+ridgeline_add_library(raster SOURCES
+  src/EsriAscii.cpp
+  src/Image.cpp)
+target_link_libraries(ridgeline_raster PUBLIC ridgeline::grid PRIVATE PNG::PNG)
+
 # ridgeline::terrain: everything that reads terrain and maps from files, and the traversability
 # pipeline. Heavy dependencies are PRIVATE and each is included by one .cpp file only.
-find_package(PNG REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
 # PCL's config pulls in VTK, whose targets reference MPI::MPI_C (Debian 12): find MPI first.
@@ -28,11 +35,10 @@ target_compile_features(ridgeline_import_work PRIVATE cxx_std_17)
 ridgeline_add_library(terrain SOURCES
   $<TARGET_OBJECTS:ridgeline_import_work>
   src/CloudFilter.cpp
-  src/EsriAscii.cpp
+  src/EsriAsciiPrj.cpp
   src/Features.cpp
   src/GdalIo.cpp
   src/Georeference.cpp
-  src/Image.cpp
   src/LasIo.cpp
   src/MeshIo.cpp
   src/OccupancyMap.cpp
@@ -49,8 +55,8 @@ ridgeline_add_library(terrain SOURCES
   src/TerrainPipeline.cpp
   src/Traversability.cpp
   src/XyzIo.cpp)
-target_link_libraries(ridgeline_terrain PUBLIC ridgeline::grid
-  PRIVATE PNG::PNG yaml-cpp Threads::Threads ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES}
+target_link_libraries(ridgeline_terrain PUBLIC ridgeline::grid ridgeline::raster
+  PRIVATE yaml-cpp Threads::Threads ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES}
           ${PCL_FILTERS_LIBRARIES} ${PCL_SEGMENTATION_LIBRARIES}
           ${OCTOMAP_LIBRARIES} assimp::assimp GDAL::GDAL)
 target_include_directories(ridgeline_terrain SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS})

@@ -32,3 +32,16 @@ add_test(NAME install_and_consume
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_work -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
 set_tests_properties(install_and_consume PROPERTIES LABELS install)
+
+# Module boundaries (issue 15): render and report read a run directory through the light raster
+# library, so loading them maps no point-cloud, mesh, OcTree or GDAL library; planning needs Eigen
+# and the grid core only.
+if(BUILD_SHARED_LIBS)
+  set(heavy "pcl|vtk|octomap|octomath|gdal|proj|assimp|ridgeline_terrain")
+  foreach(lib render report planning)
+    add_test(NAME boundary_${lib}
+             COMMAND ${CMAKE_COMMAND} -DLIB=$<TARGET_FILE:ridgeline_${lib}> "-DFORBIDDEN=${heavy}"
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/boundaries/check_links.cmake)
+    set_tests_properties(boundary_${lib} PROPERTIES LABELS boundaries)
+  endforeach()
+endif()

@@ -15,6 +15,7 @@
 #include "cli/Checks.hpp"
 #include "cli/Cli.hpp"
 #include "cli/Limits.hpp"
+#include "ridgeline/pipeline/VehicleModel.hpp"
 #include "ridgeline/render/Replay.hpp"
 #include "ridgeline/render/ReplayRenderer.hpp"
 #include "ridgeline/render/RunData.hpp"
@@ -107,7 +108,6 @@ int run_render(const RenderOptions& o) {
   params.fxaa = o.fxaa;
   params.z_scale = o.z_scale;
   params.trail_s = o.trail_s;
-  params.vehicle_model_path = o.model;
   params.overlay = !o.no_overlay;
   params.level_of_detail = !o.full_mesh;
   params.layer = render::color_layer_names().at(o.layer);      // checked by --layer
@@ -134,6 +134,7 @@ int run_render(const RenderOptions& o) {
                    "--camera fixed needs --eye X,Y,Z --target X,Y,Z, or a camera: {eye, target} in the "
                    "run's scene file");
   }
+  params.vehicle_model = value_or_exit(pipeline::load_vehicle_model(o.model));
   ensure_directory(o.out_dir);
   std::unique_ptr<render::ReplayRenderer> renderer = value_or_exit(render::ReplayRenderer::create(run, params));
 

@@ -12,7 +12,12 @@ ridgeline_add_library(pipeline SOURCES
   src/SceneRunner.cpp
   src/Suite.cpp
   src/TerrainFigures.cpp
-  src/VehicleFile.cpp)
+  src/VehicleFile.cpp
+  src/VehicleModel.cpp)
 target_link_libraries(ridgeline_pipeline
   PUBLIC ridgeline::planning ridgeline::terrain ridgeline::render ridgeline::report
   PRIVATE nlohmann_json::nlohmann_json yaml-cpp Threads::Threads)
+# The default vehicle model for load_vehicle_model("").
+target_compile_definitions(ridgeline_pipeline PRIVATE
+  RIDGELINE_DEFAULT_VEHICLE_MODEL="${PROJECT_SOURCE_DIR}/data/models/rover.obj"
+  RIDGELINE_INSTALLED_VEHICLE_MODEL="${CMAKE_INSTALL_FULL_DATADIR}/ridgeline/models/rover.obj")

@@ -1,5 +1,6 @@
 # ridgeline::report: the self-contained report.html of a run directory. Reads the run's files with
-# ridgeline::terrain (ESRI ASCII grids, atomic writes) and nlohmann-json (private); no OpenGL.
+# the light ridgeline::raster (ESRI ASCII grids) and ridgeline::grid (atomic writes) and
+# nlohmann-json (private); no OpenGL, PCL, VTK, OctoMap, GDAL or assimp.
 find_package(nlohmann_json 3 REQUIRED)
 
 ridgeline_add_library(report SOURCES
@@ -8,4 +9,4 @@ ridgeline_add_library(report SOURCES
   src/ProfilePlot.cpp
   src/RouteProfile.cpp
   src/RunReport.cpp)
-target_link_libraries(ridgeline_report PUBLIC ridgeline::terrain PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(ridgeline_report PUBLIC ridgeline::grid ridgeline::raster PRIVATE nlohmann_json::nlohmann_json)

@@ -134,11 +134,6 @@ std::string format(const char* fmt, double a) {
   return buffer;
 }
 
-bool readable(const std::string& path) {
-  std::ifstream in(path);
-  return static_cast<bool>(in);
-}
-
 }  // namespace
 
 struct ReplayRenderer::Impl {
@@ -314,20 +309,12 @@ struct ReplayRenderer::Impl {
                                                        detail::choose_lod_stride(g.width, g.height, max_triangles));
     lift_m = std::max(0.03, 0.2 * g.resolution_m);
 
-    std::string model_path = params.vehicle_model_path;
-    if (model_path.empty()) {
-      // The source tree's model, else the installed copy (cmake --install puts it in share/).
-      model_path = readable(RIDGELINE_DEFAULT_VEHICLE_MODEL) ? std::string(RIDGELINE_DEFAULT_VEHICLE_MODEL)
-                                                             : std::string(RIDGELINE_INSTALLED_VEHICLE_MODEL);
-    }
-    if (readable(model_path)) {
-      Expected<detail::VehicleModel> model = detail::load_vehicle_model(model_path);
+    if (params.vehicle_model) {
+      Expected<detail::VehicleModel> model = detail::vehicle_model_from_mesh(*params.vehicle_model);
       if (!model) {
         return model.error();
       }
       vehicle_model = std::move(*model);
-    } else if (!params.vehicle_model_path.empty()) {
-      return Error{ErrorCode::kIo, params.vehicle_model_path + ": cannot open the vehicle model"};
     } else {
       vehicle_model = detail::box_vehicle_model();
     }

@@ -363,7 +363,7 @@ Status read_events(const std::string& path, RunData& run) {
 }
 
 Status read_grids(const std::string& dir, RunData& run) {
-  Expected<terrain::Raster> cost = terrain::read_esri_ascii(dir + "/grid/cost.asc");
+  Expected<terrain::Raster> cost = terrain::read_esri_ascii_grid(dir + "/grid/cost.asc");
   if (!cost) {
     return cost.error();
   }
@@ -374,7 +374,7 @@ Status read_grids(const std::string& dir, RunData& run) {
   }
   const std::string elevation_path = dir + "/grid/elevation.asc";
   if (run.lists("grid/elevation.asc") && file_exists(elevation_path)) {
-    Expected<terrain::Raster> elevation = terrain::read_esri_ascii(elevation_path);
+    Expected<terrain::Raster> elevation = terrain::read_esri_ascii_grid(elevation_path);
     if (!elevation) {
       return elevation.error();
     }

@@ -6,8 +6,6 @@
 #include <cstdint>
 #include <limits>
 
-#include "ridgeline/terrain/TerrainIo.hpp"
-
 namespace ridgeline::render::detail {
 namespace {
 
@@ -87,25 +85,33 @@ std::vector<Eigen::Vector3f> vertex_normals(const terrain::TriangleMesh& mesh) {
 
 }  // namespace
 
-Expected<VehicleModel> load_vehicle_model(const std::string& path) {
-  // assimp runs in read_mesh's child process: a model that crashes or hangs it is an Error here.
-  Expected<terrain::TriangleMesh> mesh = terrain::read_mesh(path);
-  if (!mesh) {
-    // The limits of the terrain options (--import-timeout, --max-points) do not apply here.
-    return Error{mesh.error().code, "cannot load the vehicle model: " + mesh.error().message};
+Expected<VehicleModel> vehicle_model_from_mesh(const terrain::TriangleMesh& mesh) {
+  if (mesh.triangles.empty()) {
+    return Error{ErrorCode::kInvalidArgument, "the vehicle model has no triangles"};
   }
-  std::vector<terrain::TriangleMesh::Part> pieces = mesh->parts;
+  for (const auto& t : mesh.triangles) {
+    if (t[0] >= mesh.vertices.size() || t[1] >= mesh.vertices.size() || t[2] >= mesh.vertices.size()) {
+      return Error{ErrorCode::kInvalidArgument, "the vehicle model has a vertex index out of range"};
+    }
+  }
+  for (const auto& part : mesh.parts) {
+    if (part.first_triangle > mesh.triangles.size() ||
+        part.triangle_count > mesh.triangles.size() - part.first_triangle) {
+      return Error{ErrorCode::kInvalidArgument, "the vehicle model has a part beyond its triangles"};
+    }
+  }
+  std::vector<terrain::TriangleMesh::Part> pieces = mesh.parts;
   if (pieces.empty()) {
-    pieces.push_back({0, mesh->triangles.size(), Eigen::Vector3f(0.8F, 0.8F, 0.8F)});
+    pieces.push_back({0, mesh.triangles.size(), Eigen::Vector3f(0.8F, 0.8F, 0.8F)});
   }
-  const std::vector<Eigen::Vector3f> normals = vertex_normals(*mesh);
+  const std::vector<Eigen::Vector3f> normals = vertex_normals(mesh);
   VehicleModel model;
   for (const terrain::TriangleMesh::Part& piece : pieces) {
     ModelPart part;
     part.color = piece.color;
     for (std::size_t t = piece.first_triangle; t < piece.first_triangle + piece.triangle_count; ++t) {
-      for (std::uint32_t v : mesh->triangles[t]) {
-        const Eigen::Vector3f p = mesh->position(v).cast<float>();
+      for (std::uint32_t v : mesh.triangles[t]) {
+        const Eigen::Vector3f p = mesh.position(v).cast<float>();
         part.vertices.insert(part.vertices.end(),
                              {p.x(), p.y(), p.z(), normals[v].x(), normals[v].y(), normals[v].z()});
       }

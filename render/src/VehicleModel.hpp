@@ -1,12 +1,12 @@
 #pragma once
-// Private to ridgeline::render: a triangle model for the vehicle, loaded with terrain::read_mesh.
+// Private to ridgeline::render: a triangle model for the vehicle, from any triangle mesh.
 
-#include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "ridgeline/terrain/Expected.hpp"
+#include "ridgeline/terrain/PointCloud.hpp"
 
 namespace ridgeline::render::detail {
 
@@ -27,11 +27,11 @@ struct VehicleModel {
 };
 
 /**
- * Loads any mesh terrain::read_mesh reads (OBJ with MTL colours, glTF, ...; y-up formats turned
- * z-up as there): one part per material, smooth normals from the triangles. assimp runs in
- * read_mesh's child process, so a model it crashes on is an Error that names the file.
+ * The model of a mesh (as terrain::read_mesh gives it: OBJ with MTL colours, glTF, ...): one part
+ * per material (mesh.parts; all one grey part without), smooth normals from the triangles. A mesh
+ * without triangles, with a vertex index or a part out of range is kInvalidArgument.
  */
-Expected<VehicleModel> load_vehicle_model(const std::string& path);
+Expected<VehicleModel> vehicle_model_from_mesh(const terrain::TriangleMesh& mesh);
 //! A plain box with a dark nose, for when no model file is available.
 VehicleModel box_vehicle_model();
 

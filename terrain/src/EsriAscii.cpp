@@ -1,4 +1,4 @@
-#include "ridgeline/terrain/EsriAscii.hpp"
+#include "ridgeline/terrain/EsriAsciiGrid.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -11,7 +11,6 @@
 #include <sstream>
 
 #include "ridgeline/terrain/AtomicFile.hpp"
-#include "ridgeline/terrain/Georeference.hpp"
 
 namespace ridgeline::terrain {
 namespace {
@@ -36,7 +35,7 @@ std::string prj_path_of(const std::string& path) {
   return path.substr(0, dot) + ".prj";
 }
 
-Expected<Raster> read_esri_ascii(const std::string& path, std::size_t max_cells) {
+Expected<Raster> read_esri_ascii_grid(const std::string& path, std::size_t max_cells) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     return Error{ErrorCode::kIo, path + ": " + std::strerror(errno)};
@@ -163,20 +162,10 @@ Expected<Raster> read_esri_ascii(const std::string& path, std::size_t max_cells)
                        "truncated data: expected " + std::to_string(total) + " values (" + std::to_string(ncols) + "x" +
                            std::to_string(nrows) + "), found " + std::to_string(count));
   }
-  // The CRS, when a .prj file stands beside the grid (as ArcGIS and GDAL write it).
-  const std::string prj = prj_path_of(path);
-  if (std::FILE* f = std::fopen(prj.c_str(), "rb"); f != nullptr) {
-    std::fclose(f);
-    auto crs = read_prj(prj);
-    if (!crs) {
-      return crs.error();
-    }
-    r.geometry.crs = std::move(*crs);
-  }
   return r;
 }
 
-Status write_esri_ascii(const std::string& path, const Raster& raster, double nodata) {
+Status write_esri_ascii_grid(const std::string& path, const Raster& raster, double nodata) {
   const auto& g = raster.geometry;
   if (raster.values.size() != g.cell_count() || g.empty()) {
     return Error{ErrorCode::kInvalidArgument, path + ": raster values do not match its geometry"};
@@ -199,16 +188,7 @@ Status write_esri_ascii(const std::string& path, const Raster& raster, double no
   if (std::fclose(f) != 0 || !ok) {
     return Error{ErrorCode::kIo, path + ": write failed"};
   }
-  if (Status s = file.commit(); !s) {
-    return s;
-  }
-  // A .prj beside the grid carries its CRS; a stale one from an earlier grid must not stay.
-  const std::string prj = prj_path_of(path);
-  if (raster.geometry.crs.known()) {
-    return write_prj(prj, raster.geometry.crs);
-  }
-  std::remove(prj.c_str());
-  return {};
+  return file.commit();
 }
 
 }  // namespace ridgeline::terrain

@@ -24,6 +24,7 @@
 #include "ridgeline/pipeline/Scene.hpp"
 #include "ridgeline/pipeline/SceneRunner.hpp"
 #include "ridgeline/pipeline/Suite.hpp"
+#include "ridgeline/pipeline/VehicleModel.hpp"
 
 namespace fs = std::filesystem;
 namespace pl = ridgeline::pipeline;
@@ -88,6 +89,30 @@ render:
 )";
 
 }  // namespace
+
+// The vehicle model a replay draws: the repository's rover by default; a missing or unreadable
+// model is an error that names the file (the renderer itself reads no file).
+TEST(VehicleModel, TheDefaultIsTheRoverAndABadFileIsNamed) {
+  auto rover = pl::load_vehicle_model("");
+  ASSERT_TRUE(rover) << rover.error().message;
+  ASSERT_NE(*rover, nullptr);
+  EXPECT_GT((*rover)->triangles.size(), 100u);
+  auto same = pl::load_vehicle_model(kSource + "/data/models/rover.obj");
+  ASSERT_TRUE(same) << same.error().message;
+  EXPECT_EQ((*same)->triangles.size(), (*rover)->triangles.size());
+
+  auto missing = pl::load_vehicle_model("/nonexistent/rover.obj");
+  ASSERT_FALSE(missing);
+  EXPECT_EQ(missing.error().code, ridgeline::ErrorCode::kIo);
+  EXPECT_NE(missing.error().message.find("/nonexistent/rover.obj"), std::string::npos);
+
+  TempDir dir;
+  const std::string junk = dir.file("junk.obj", "this is not a mesh\n");
+  auto bad = pl::load_vehicle_model(junk);
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.error().message.find("cannot load the vehicle model"), std::string::npos);
+  EXPECT_NE(bad.error().message.find(junk), std::string::npos) << bad.error().message;
+}
 
 TEST(SceneFormat, ReadsTerrainGeneratorAndRenderSections) {
   TempDir dir;

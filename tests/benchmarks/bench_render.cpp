@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "../render/SyntheticRun.hpp"
+#include "ridgeline/pipeline/VehicleModel.hpp"
 #include "ridgeline/render/FrameWriter.hpp"
 #include "ridgeline/render/ReplayRenderer.hpp"
 #include "ridgeline/render/RunData.hpp"
@@ -47,6 +48,13 @@ Result run_case(const rr::RunData& run, const Case& c, int frames, const std::st
   params.level_of_detail = c.lod;
   params.msaa_samples = c.msaa;
   params.fxaa = c.fxaa;
+  // The rover `ridgeline render` draws by default.
+  static const auto model = ridgeline::pipeline::load_vehicle_model("");
+  if (!model) {
+    std::fprintf(stderr, "bench_render: %s\n", model.error().message.c_str());
+    std::exit(1);
+  }
+  params.vehicle_model = *model;
   auto renderer = rr::ReplayRenderer::create(run, params);
   if (!renderer) {
     std::fprintf(stderr, "bench_render: %s\n", renderer.error().message.c_str());

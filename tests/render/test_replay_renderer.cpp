@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <set>
 
 #include "SyntheticRun.hpp"
@@ -13,6 +14,7 @@
 #include "ridgeline/render/Replay.hpp"
 #include "ridgeline/render/ReplayRenderer.hpp"
 #include "ridgeline/render/RunData.hpp"
+#include "ridgeline/terrain/TerrainIo.hpp"
 
 namespace ridgeline::render {
 namespace {
@@ -41,7 +43,21 @@ Scene make_scene(const std::string& name, testing::SyntheticRunSpec spec) {
   return s;
 }
 
-std::unique_ptr<ReplayRenderer> make_renderer(const RunData& run, const RenderParams& params) {
+// The repository's rover (what `ridgeline render` draws by default), read once.
+std::shared_ptr<const terrain::TriangleMesh> rover() {
+  static const std::shared_ptr<const terrain::TriangleMesh> mesh = [] {
+    Expected<terrain::TriangleMesh> m = terrain::read_mesh(RIDGELINE_SOURCE_DIR "/data/models/rover.obj");
+    EXPECT_TRUE(m) << m.error().message;
+    return m ? std::make_shared<const terrain::TriangleMesh>(std::move(*m)) : nullptr;
+  }();
+  return mesh;
+}
+
+// A renderer with `params`, drawing the rover unless params names another model.
+std::unique_ptr<ReplayRenderer> make_renderer(const RunData& run, RenderParams params) {
+  if (!params.vehicle_model) {
+    params.vehicle_model = rover();
+  }
   Expected<std::unique_ptr<ReplayRenderer>> r = ReplayRenderer::create(run, params);
   if (!r) {
     ADD_FAILURE() << "cannot create the renderer: " << r.error().message;
@@ -332,11 +348,22 @@ TEST(ReplayRenderer, ReportsBadRequestsAsErrors) {
   fixed.fixed = pose;
   EXPECT_TRUE(r->render_frame(0, fixed));
 
-  params.vehicle_model_path = "/nonexistent/rover.obj";
+  // A model mesh that does not hold together is an error, not a crash.
+  auto broken = std::make_shared<terrain::TriangleMesh>();
+  broken->vertices = {Eigen::Vector3f(0, 0, 0), Eigen::Vector3f(1, 0, 0), Eigen::Vector3f(0, 1, 0)};
+  broken->triangles = {{0, 1, 3}};
+  params.vehicle_model = broken;
   const auto bad_model = ReplayRenderer::create(scene.run, params);
   ASSERT_FALSE(bad_model);
-  EXPECT_NE(bad_model.error().message.find("/nonexistent/rover.obj"), std::string::npos);
-  params.vehicle_model_path.clear();
+  EXPECT_EQ(bad_model.error().code, ErrorCode::kInvalidArgument);
+  EXPECT_NE(bad_model.error().message.find("vertex index out of range"), std::string::npos);
+  broken->triangles = {{0, 1, 2}};
+  broken->parts = {{0, 2, Eigen::Vector3f(1, 0, 0)}};
+  EXPECT_FALSE(ReplayRenderer::create(scene.run, params));
+  params.vehicle_model = std::make_shared<terrain::TriangleMesh>();
+  EXPECT_FALSE(ReplayRenderer::create(scene.run, params));
+  params.vehicle_model = nullptr;  // a plain box
+  EXPECT_TRUE(ReplayRenderer::create(scene.run, params));
   params.width_px = 4;
   EXPECT_FALSE(ReplayRenderer::create(scene.run, params));
 }

@@ -24,6 +24,7 @@
 #include "SceneYaml.hpp"
 #include "ridgeline/pipeline/CrsJson.hpp"
 #include "ridgeline/pipeline/TerrainFigures.hpp"
+#include "ridgeline/pipeline/VehicleModel.hpp"
 #include "ridgeline/render/Replay.hpp"
 #include "ridgeline/render/ReplayRenderer.hpp"
 #include "ridgeline/render/RunData.hpp"
@@ -827,7 +828,11 @@ Expected<RunOutcome> SceneRunner::run(const RunOptions& options) {
     params.layer = rs.layer;
     params.colormap = rs.colormap;
     params.z_scale = rs.z_scale;
-    params.vehicle_model_path = rs.vehicle_model;
+    Expected<std::shared_ptr<const terrain::TriangleMesh>> model = load_vehicle_model(rs.vehicle_model);
+    if (!model) {
+      return model.error();
+    }
+    params.vehicle_model = std::move(*model);
     Expected<std::unique_ptr<render::ReplayRenderer>> renderer = render::ReplayRenderer::create(*run, params);
     if (!renderer) {
       return renderer.error();

@@ -11,7 +11,7 @@
 #include <map>
 #include <optional>
 
-#include "ridgeline/terrain/EsriAscii.hpp"
+#include "ridgeline/terrain/EsriAsciiGrid.hpp"
 #include "ridgeline/terrain/Units.hpp"
 
 namespace ridgeline::report {
@@ -114,7 +114,7 @@ Expected<std::optional<Raster>> read_optional_grid(const fs::path& path) {
   if (!fs::exists(path, ec)) {
     return std::optional<Raster>();
   }
-  Expected<Raster> raster = terrain::read_esri_ascii(path.string());
+  Expected<Raster> raster = terrain::read_esri_ascii_grid(path.string());
   if (!raster) {
     return raster.error();
   }

@@ -11,6 +11,7 @@
 #include "ridgeline/render/RunData.hpp"
 #include "ridgeline/terrain/Expected.hpp"
 #include "ridgeline/terrain/Image.hpp"
+#include "ridgeline/terrain/PointCloud.hpp"
 
 namespace ridgeline::render {
 
@@ -44,9 +45,10 @@ struct RenderParams {
   //! pixels of the image; the colour layer and hillshade keep full resolution in a texture.
   bool level_of_detail{true};
   double pixels_per_triangle{8.0};
-  //! Vehicle model (OBJ, glTF, anything assimp reads); empty: data/models/rover.obj of the source
-  //! tree, or a plain box when that is missing too.
-  std::string vehicle_model_path;
+  //! The vehicle's shape, a mesh of any size (its footprint is scaled to the vehicle's): e.g. from
+  //! terrain::read_mesh, or pipeline::load_vehicle_model (which finds data/models/rover.obj); null
+  //! draws a plain box.
+  std::shared_ptr<const terrain::TriangleMesh> vehicle_model;
   //! Length of the moving obstacles' motion trails [s].
   double trail_s{3.0};
   //! Draw the text overlay (time, speed, mode) and the colour legend.

@@ -7,7 +7,7 @@
 #include <Eigen/Core>
 
 #include "ridgeline/terrain/CostGrid.hpp"
-#include "ridgeline/terrain/EsriAscii.hpp"
+#include "ridgeline/terrain/EsriAsciiGrid.hpp"
 #include "ridgeline/terrain/Expected.hpp"
 
 namespace ridgeline::render {

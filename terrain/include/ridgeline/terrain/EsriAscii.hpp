@@ -1,37 +1,24 @@
 #pragma once
+// ESRI ASCII grids with their CRS (the `.prj` beside them, through OGR); the text alone is in
+// EsriAsciiGrid.hpp (library ridgeline::raster).
 
 #include <string>
-#include <vector>
 
+#include "ridgeline/terrain/EsriAsciiGrid.hpp"
 #include "ridgeline/terrain/Expected.hpp"
-#include "ridgeline/terrain/GridGeometry.hpp"
 
 namespace ridgeline::terrain {
 
-//! One float layer with its geometry; NaN marks no data.
-struct Raster {
-  GridGeometry geometry;
-  std::vector<float> values;  //!< row-major, y up (row 0 is the southern row)
-};
-
 /**
- * Reads an ESRI ASCII grid (.asc): `ncols`, `nrows`, `xllcorner`/`xllcenter`, `yllcorner`/
- * `yllcenter`, `cellsize`, optional `NODATA_value`, then nrows rows of ncols numbers, north first.
- * Cells equal to NODATA_value become NaN. Errors name the file, the line and what was expected;
- * grids over `max_cells` are refused before allocation. A `.prj` beside the file (same stem) gives
- * the CRS (geometry.crs); one that does not parse is an error naming it.
+ * read_esri_ascii_grid(), and a `.prj` beside the file (same stem) gives the CRS (geometry.crs);
+ * one that does not parse is an error naming it.
  */
 Expected<Raster> read_esri_ascii(const std::string& path, std::size_t max_cells = std::size_t{1} << 28);
 
 /**
- * Writes an ESRI ASCII grid (NaN as `nodata`), atomically (see AtomicFile). Values are written
- * with 7 significant digits, which round-trips floats of terrain magnitude to 1e-6 relative. With a
- * known geometry.crs a `.prj` (ESRI WKT) is written beside it; without one, a stale `.prj` of that
- * name is removed.
+ * write_esri_ascii_grid(), and with a known geometry.crs a `.prj` (ESRI WKT) is written beside
+ * it; without one, a stale `.prj` of that name is removed.
  */
 Status write_esri_ascii(const std::string& path, const Raster& raster, double nodata = -9999.0);
-
-//! The `.prj` file that belongs to a grid file: the same path with the extension `.prj`.
-std::string prj_path_of(const std::string& path);
 
 }  // namespace ridgeline::terrain
