@@ -50,6 +50,8 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 add_subdirectory(terrain)
 add_subdirectory(planning)
 add_subdirectory(render)
+add_subdirectory(report)
+add_subdirectory(pipeline)
 add_subdirectory(apps)
 
 if(RIDGELINE_BUILD_TESTS)

@@ -2,10 +2,6 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 
-# The run report library (report.html) and the facade that uses it.
-add_subdirectory(report)
-add_subdirectory(pipeline)
-
 # `ridgeline demo` carries its scene in the executable, so it runs from any directory.
 set(demo_scene "${PROJECT_SOURCE_DIR}/data/scenes/demo.yaml")
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${demo_scene}")

@@ -20,6 +20,7 @@ ridgeline_add_library(render SOURCES
   src/Replay.cpp
   src/ReplayRenderer.cpp
   src/RunData.cpp
+  src/TerrainFigures.cpp
   src/TerrainSurface.cpp
   src/VehicleModel.cpp)
 target_link_libraries(ridgeline_render PUBLIC ridgeline::grid ridgeline::raster

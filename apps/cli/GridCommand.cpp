@@ -20,7 +20,7 @@
 #include "cli/TerrainProgress.hpp"
 #include "cli/VehicleConfig.hpp"
 #include "ridgeline/pipeline/CrsJson.hpp"
-#include "ridgeline/pipeline/TerrainFigures.hpp"
+#include "ridgeline/render/TerrainFigures.hpp"
 #include "ridgeline/terrain/AtomicFile.hpp"
 #include "ridgeline/terrain/EsriAscii.hpp"
 #include "ridgeline/terrain/Georeference.hpp"
@@ -31,10 +31,10 @@
 namespace ridgeline::cli {
 namespace {
 
-using pipeline::draw_layer;
-using pipeline::draw_terrain_plan;
-using pipeline::LayerFigure;
-using pipeline::LayerStyle;
+using render::draw_layer;
+using render::draw_terrain_plan;
+using render::LayerFigure;
+using render::LayerStyle;
 
 struct GridOptions {
   std::string input;

@@ -13,7 +13,7 @@
 #include "cli/MapInput.hpp"
 #include "cli/SearchOptions.hpp"
 #include "ridgeline/pipeline/PlanOutput.hpp"
-#include "ridgeline/pipeline/TerrainFigures.hpp"
+#include "ridgeline/render/TerrainFigures.hpp"
 #include "ridgeline/planning/GridPlanner.hpp"
 #include "ridgeline/planning/PathPruning.hpp"
 #include "ridgeline/render/GridFigure.hpp"
@@ -25,10 +25,10 @@
 namespace ridgeline::cli {
 namespace {
 
-using pipeline::draw_layer;
-using pipeline::draw_terrain_plan;
-using pipeline::LayerFigure;
-using pipeline::LayerStyle;
+using render::draw_layer;
+using render::draw_terrain_plan;
+using render::LayerFigure;
+using render::LayerStyle;
 
 struct PlanOptions {
   std::string map;
@@ -247,7 +247,7 @@ int run_plan(const PlanOptions& o) {
       content.goal = &goal;
     }
     if (input.layers.has("elevation")) {  // terrain: the path on the hillshade, its pitch and roll below
-      pipeline::AttitudeProfile profile;
+      render::AttitudeProfile profile;
       if (terrain && terrain->has_elevation() && result.found()) {
         double along = 0.0;
         for (std::size_t k = 1; k < result.cells.size(); ++k) {

@@ -1,4 +1,4 @@
-#include "ridgeline/pipeline/TerrainFigures.hpp"
+#include "ridgeline/render/TerrainFigures.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 #include "ridgeline/render/Font.hpp"
 #include "ridgeline/terrain/Units.hpp"
 
-namespace ridgeline::pipeline {
+namespace ridgeline::render {
 namespace {
 
 using render::Rgb;
@@ -324,4 +324,4 @@ terrain::Image draw_terrain_plan(const terrain::CostGrid& cost, const std::vecto
   return canvas.image();
 }
 
-}  // namespace ridgeline::pipeline
+}  // namespace ridgeline::render

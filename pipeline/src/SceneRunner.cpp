@@ -23,11 +23,11 @@
 #include "RunOutputs.hpp"
 #include "SceneYaml.hpp"
 #include "ridgeline/pipeline/CrsJson.hpp"
-#include "ridgeline/pipeline/TerrainFigures.hpp"
 #include "ridgeline/pipeline/VehicleModel.hpp"
 #include "ridgeline/render/Replay.hpp"
 #include "ridgeline/render/ReplayRenderer.hpp"
 #include "ridgeline/render/RunData.hpp"
+#include "ridgeline/render/TerrainFigures.hpp"
 #include "ridgeline/report/RunReport.hpp"
 #include "ridgeline/terrain/AtomicFile.hpp"
 #include "ridgeline/terrain/EsriAscii.hpp"
@@ -38,6 +38,11 @@
 #include "ridgeline/terrain/Units.hpp"
 
 namespace ridgeline::pipeline {
+
+using render::draw_layer;
+using render::LayerFigure;
+using render::LayerStyle;
+
 namespace {
 
 namespace fs = std::filesystem;

@@ -11,7 +11,6 @@ ridgeline_add_library(pipeline SOURCES
   src/SceneParser.cpp
   src/SceneRunner.cpp
   src/Suite.cpp
-  src/TerrainFigures.cpp
   src/VehicleFile.cpp
   src/VehicleModel.cpp)
 target_link_libraries(ridgeline_pipeline

@@ -1,4 +1,6 @@
 #pragma once
+// Figures of terrain layers and plans (PNG-ready images): the layer maps of `ridgeline grid` and
+// the plan figure of `ridgeline plan --image`.
 
 #include <optional>
 #include <string>
@@ -8,7 +10,7 @@
 #include "ridgeline/terrain/GridGeometry.hpp"
 #include "ridgeline/terrain/Image.hpp"
 
-namespace ridgeline::pipeline {
+namespace ridgeline::render {
 
 //! How a layer is coloured.
 enum class LayerStyle {
@@ -62,4 +64,4 @@ terrain::Image draw_terrain_plan(const terrain::CostGrid& cost, const std::vecto
                                  const terrain::Index* start, const terrain::Index* goal,
                                  const AttitudeProfile* profile = nullptr);
 
-}  // namespace ridgeline::pipeline
+}  // namespace ridgeline::render
