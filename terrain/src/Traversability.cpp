@@ -317,7 +317,9 @@ Expected<TraversabilityResult> compute_cost(const LayeredGrid& grid, const Trave
           float above = (*clutter)[i];
           if (coarse && (count == nullptr || !is_dense_cell((*count)[i], g.resolution_m, step_scale_m(p))) &&
               !std::isnan(slope[i])) {
-            above = std::max(0.0F, above - static_cast<float>(diagonal * std::tan(slope[i] * kDegToRad)));
+            // (No clutter stays none: the tangent is only taken when there is some.)
+            above = above > 0.0F ? std::max(0.0F, above - static_cast<float>(diagonal * std::tan(slope[i] * kDegToRad)))
+                                 : 0.0F;
           }
           up = std::isnan(up) ? above : std::max(up, above);
         }
