@@ -7,6 +7,7 @@ ridgeline_add_library(planning SOURCES
   src/PaperMaps.cpp
   src/PathPruning.cpp
   src/PotentialField.cpp
+  src/RoutePlanner.cpp
   src/SearchParams.cpp
   src/Simulation.cpp
   src/StaticField.cpp

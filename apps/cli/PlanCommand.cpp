@@ -13,10 +13,10 @@
 #include "cli/MapInput.hpp"
 #include "cli/SearchOptions.hpp"
 #include "ridgeline/pipeline/PlanOutput.hpp"
-#include "ridgeline/render/TerrainFigures.hpp"
-#include "ridgeline/planning/GridPlanner.hpp"
 #include "ridgeline/planning/PathPruning.hpp"
+#include "ridgeline/planning/RoutePlanner.hpp"
 #include "ridgeline/render/GridFigure.hpp"
+#include "ridgeline/render/TerrainFigures.hpp"
 #include "ridgeline/terrain/AtomicFile.hpp"
 #include "ridgeline/terrain/DistanceTransform.hpp"
 #include "ridgeline/terrain/Format.hpp"
@@ -152,10 +152,8 @@ int run_plan(const PlanOptions& o) {
   const MapInput input = load_map_input(o.map, o.limits);
   InterruptGuard::throw_if_interrupted("plan");
   const terrain::CostGrid& original = input.cost;
-  const terrain::CostGrid grid =
-      o.robot_radius_m > 0.0 ? terrain::inflate_lethal(original, o.robot_radius_m) : original;
-  const terrain::Index start = to_cell(o.start, "--start", o.cells, grid.geometry);
-  const terrain::Index goal = to_cell(o.goal, "--goal", o.cells, grid.geometry);
+  const terrain::Index start = to_cell(o.start, "--start", o.cells, original.geometry);
+  const terrain::Index goal = to_cell(o.goal, "--goal", o.cells, original.geometry);
   planning::SearchParams params = o.search;
   params.record_expanded = !o.image.empty();
   params.objective = o.objective.value_or(planning::Objective::kDistance);
@@ -176,22 +174,22 @@ int run_plan(const PlanOptions& o) {
   }
   // The terrain's costs price the search when direction-aware, and measure the route (pitch, roll,
   // time, energy) whenever there is an elevation layer.
-  std::unique_ptr<planning::TerrainCost> terrain;
-  if (aware || has_elevation) {
-    terrain = std::make_unique<planning::TerrainCost>(
-        grid, has_elevation ? input.layers.layer("elevation") : std::vector<float>{},
-        vehicle.value_or(planning::VehicleParams{}), params);
-  }
-  planning::GridPlanner planner = aware ? planning::GridPlanner(*terrain) : planning::GridPlanner(grid, params);
-  const planning::PlanResult result = planner.plan(start, goal);
+  planning::RouteParams route_params;
+  route_params.search = params;
+  route_params.inflation_m = std::max(0.0, o.robot_radius_m);
+  route_params.vehicle = vehicle;
+  route_params.prune = o.prune;
+  static const std::vector<float> kNoElevation;
+  const planning::Route route =
+      planning::plan_route(original, original.geometry.center(start), original.geometry.center(goal),
+                           has_elevation ? input.layers.layer("elevation") : kNoElevation, route_params);
+  const terrain::CostGrid& grid = route.grid;  // inflated by --robot-radius
+  const planning::PlanResult& result = route.result;
+  const planning::TerrainCost* terrain = route.terrain ? &*route.terrain : nullptr;
+  const planning::PrunedPath* pruned = route.pruned ? &*route.pruned : nullptr;
   InterruptGuard::throw_if_interrupted("plan");
   if (result.found()) {
     check_path_cells_or_exit(result.cells.size(), o.limits, "plan");
-  }
-  std::unique_ptr<planning::PrunedPath> pruned;
-  if (o.prune && result.found()) {
-    pruned = std::make_unique<planning::PrunedPath>(aware ? planning::prune_path(*terrain, result.cells)
-                                                          : planning::prune_path(planner.cost_model(), result.cells));
   }
 
   const auto& s = result.stats;
@@ -222,7 +220,7 @@ int run_plan(const PlanOptions& o) {
   InterruptGuard::throw_if_interrupted("plan");
   if (!o.json.empty() || !o.route.empty()) {
     const pipeline::PlanDocument doc =
-        plan_document(result, params, grid.geometry, input.layers, pruned.get(), terrain.get(), vehicle);
+        plan_document(result, params, grid.geometry, input.layers, pruned, terrain, vehicle);
     if (!o.json.empty()) {
       check_or_exit(write_file_atomically(json_path, pipeline::plan_json_text(doc)));
     }

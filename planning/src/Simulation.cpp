@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <sstream>
 
-#include "ridgeline/planning/GridPlanner.hpp"
 #include "ridgeline/planning/PathPruning.hpp"
+#include "ridgeline/planning/RoutePlanner.hpp"
 #include "ridgeline/planning/StaticField.hpp"
 #include "ridgeline/terrain/DistanceTransform.hpp"
 #include "ridgeline/terrain/Units.hpp"
@@ -80,11 +80,6 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // A search radius in cells, clipped to the grid (equivalent: no cell lies farther away), so that
 // plan_clearance_extra_m: 1e9 neither overflows the int nor makes the work grow with its square.
-int radius_cells(double radius_m, const terrain::GridGeometry& geo) {
-  return static_cast<int>(
-      std::min(std::ceil(radius_m / geo.resolution_m), static_cast<double>(std::max(geo.width, geo.height))));
-}
-
 Error invalid(const std::string& what) { return Error{ErrorCode::kInvalidArgument, what}; }
 
 bool positive(double v) { return std::isfinite(v) && v > 0.0; }
@@ -238,84 +233,26 @@ struct Simulation::Impl {
 
   // The global plan from `from` to the goal on the grid with marks, inflated for clearance.
   bool plan_from(const Position& from, GlobalPlan& plan, std::string& status) {
-    terrain::CostGrid grid = scene.grid;
-    const auto& geo = grid.geometry;
-    for (const Position& m : marks) {
-      const int r = radius_cells(params.fusion.mark_radius_m, geo) + 1;
-      const terrain::Index c = geo.cell_at(m);
-      for (int y = c.y() - r; y <= c.y() + r; ++y) {
-        for (int x = c.x() - r; x <= c.x() + r; ++x) {
-          const terrain::Index q(x, y);
-          if (geo.contains(q) && (geo.center(q) - m).norm() <= params.fusion.mark_radius_m) {
-            grid.at(q) = terrain::CostGrid::kLethal;
-          }
-        }
-      }
-    }
-    const double inflation = footprint() + params.safety.static_margin_m + params.fusion.plan_clearance_extra_m;
-    grid = terrain::inflate_lethal(grid, inflation);
-    std::unique_ptr<TerrainCost> aware;
+    RouteParams route_params;
+    route_params.search = params.search;
+    route_params.inflation_m = footprint() + params.safety.static_margin_m + params.fusion.plan_clearance_extra_m;
+    route_params.marks = marks;
+    route_params.mark_radius_m = params.fusion.mark_radius_m;
+    route_params.snap_to_free = true;
+    static const std::vector<float> kNoElevation;
+    const std::vector<float>* elevation = &kNoElevation;
     if (aware_driving) {
-      aware = std::make_unique<TerrainCost>(
-          grid, scene.layers.has("elevation") ? scene.layers.layer("elevation") : std::vector<float>{}, params.vehicle,
-          params.search);
+      route_params.vehicle = params.vehicle;
+      if (scene.layers.has("elevation")) {
+        elevation = &scene.layers.layer("elevation");
+      }
     }
-    GridPlanner planner = aware ? GridPlanner(*aware) : GridPlanner(grid, params.search);
-    const CostModel& model = planner.cost_model();
-    // Start or goal inside the inflated band: plan from / to the nearest free cell instead.
-    auto nearest_free = [&](const Position& p) {
-      const terrain::Index c = geo.cell_at(p);
-      if (!model.blocked(c)) {
-        return c;
-      }
-      const int r = radius_cells(inflation + params.fusion.mark_radius_m, geo) + 2;
-      terrain::Index best = c;
-      double best_d = kInf;
-      for (int y = c.y() - r; y <= c.y() + r; ++y) {
-        for (int x = c.x() - r; x <= c.x() + r; ++x) {
-          const terrain::Index q(x, y);
-          const double d = (geo.center(q) - p).norm();
-          if (!model.blocked(q) && d < best_d) {
-            best_d = d;
-            best = q;
-          }
-        }
-      }
-      return best;
-    };
-    const terrain::Index s = nearest_free(from);
-    const terrain::Index g = nearest_free(scene.goal);
-    const PlanResult r = planner.plan(s, g);
-    status = to_string(r.status);
-    if (!r.found()) {
+    const Route route = plan_route(scene.grid, from, scene.goal, *elevation, route_params);
+    status = to_string(route.result.status);
+    if (!route.result.found()) {
       return false;
     }
-    const PrunedPath pruned = aware ? prune_path(*aware, r.cells) : prune_path(model, r.cells);
-    plan.path.clear();
-    plan.waypoints.clear();
-    plan.path.push_back(from);
-    for (const auto& c : r.cells) {
-      plan.path.push_back(geo.center(c));
-    }
-    plan.path.push_back(scene.goal);
-    plan.waypoints.push_back(from);
-    for (std::size_t i = 0; i < pruned.waypoints.size(); ++i) {
-      const Position c = geo.center(pruned.waypoints[i]);
-      const bool first = i == 0;
-      const bool last = i + 1 == pruned.waypoints.size();
-      if (last) {
-        break;
-      }
-      if (first && (c - from).norm() < geo.resolution_m) {
-        continue;  // the search started in the vehicle's own cell
-      }
-      plan.waypoints.push_back(c);
-    }
-    const Position last_cell = geo.center(pruned.waypoints.back());
-    if ((last_cell - scene.goal).norm() >= geo.resolution_m) {
-      plan.waypoints.push_back(last_cell);  // the goal lies in the inflated band: approach via its free neighbour
-    }
-    plan.waypoints.push_back(scene.goal);
+    plan = route.plan;
     plan.t_s = time();
     return true;
   }

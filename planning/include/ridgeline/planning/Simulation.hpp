@@ -8,6 +8,7 @@
 
 #include "ridgeline/planning/MovingObstacle.hpp"
 #include "ridgeline/planning/PotentialField.hpp"
+#include "ridgeline/planning/RoutePlanner.hpp"
 #include "ridgeline/planning/SearchParams.hpp"
 #include "ridgeline/planning/Vehicle.hpp"
 #include "ridgeline/terrain/CostGrid.hpp"
@@ -205,15 +206,6 @@ struct Event {
   std::string kind;
   //! margin_violation / start_in_margin / collision: the clearance [m]; local_minimum: progress over the window [m].
   double value{0.0};
-};
-
-//! A global plan in metres: the raw A* path (cell centres) and the pruned sub-goals.
-struct GlobalPlan {
-  double t_s{0.0};
-  std::vector<Position> path;
-  std::vector<Position> waypoints;
-  //! Secondary plans: the centre of the stagnation mark this plan avoids (NaN when none).
-  Position mark{std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
 };
 
 struct RunMetrics {
