@@ -1,10 +1,11 @@
 # ridgeline::grid: the light grid vocabulary (geometry, layered grid, cost grid, distance transform,
-# result types). Eigen only, so planning can use it without any heavy dependency.
+# slope and hillshade, result types). Eigen only, so planning can use it without any heavy dependency.
 ridgeline_add_library(grid SOURCES
   src/AtomicFile.cpp
   src/DistanceTransform.cpp
   src/LayeredGrid.cpp
-  src/Limits.cpp)
+  src/Limits.cpp
+  src/Slope.cpp)
 target_link_libraries(ridgeline_grid PUBLIC Eigen3::Eigen)
 
 # ridgeline::raster: the light raster files a run directory holds (ESRI ASCII grids as text, PNG),

@@ -1,4 +1,5 @@
 #include "ridgeline/planning/Vehicle.hpp"
+#include "ridgeline/terrain/Slope.hpp"
 #include "ridgeline/terrain/Units.hpp"
 
 #include <algorithm>
@@ -92,25 +93,11 @@ TerrainSampler::TerrainSampler(const terrain::LayeredGrid& layers) : geometry_(l
   if (layers.has("slope")) {
     slope_ = layers.layer("slope");
   } else if (!elevation_.empty()) {
-    // Derive the slope from the elevation by central differences [deg].
-    const int w = geometry_.width;
-    const int h = geometry_.height;
-    const double res = geometry_.resolution_m;
-    slope_.assign(elevation_.size(), 0.0F);
-    auto z = [&](int x, int y) {
-      const float v = elevation_[static_cast<std::size_t>(y) * w + x];
-      return std::isnan(v) ? 0.0 : static_cast<double>(v);
-    };
-    for (int y = 0; y < h; ++y) {
-      for (int x = 0; x < w; ++x) {
-        const int x0 = std::max(x - 1, 0);
-        const int x1 = std::min(x + 1, w - 1);
-        const int y0 = std::max(y - 1, 0);
-        const int y1 = std::min(y + 1, h - 1);
-        const double gx = x1 > x0 ? (z(x1, y) - z(x0, y)) / ((x1 - x0) * res) : 0.0;
-        const double gy = y1 > y0 ? (z(x, y1) - z(x, y0)) / ((y1 - y0) * res) : 0.0;
-        slope_[static_cast<std::size_t>(y) * w + x] = static_cast<float>(std::atan(std::hypot(gx, gy)) * kRadToDeg);
-      }
+    // The slope layer the terrain pipeline would give (Horn's method), 0 where the elevation is
+    // unknown [deg].
+    slope_ = terrain::compute_slope_deg(geometry_, elevation_);
+    for (float& v : slope_) {
+      v = std::isnan(v) ? 0.0F : v;
     }
   }
 }

@@ -7,6 +7,7 @@
 
 #include "ridgeline/render/Canvas.hpp"
 #include "ridgeline/render/Font.hpp"
+#include "ridgeline/terrain/Slope.hpp"
 #include "ridgeline/terrain/Units.hpp"
 
 namespace ridgeline::render {
@@ -60,44 +61,6 @@ std::string number(double v) {
 
 }  // namespace
 
-namespace {
-
-// The hillshade of cell (x, y), NaN where the cell is unknown: figures subsample large grids and
-// so shade only the cells they draw.
-float shade_at(const terrain::GridGeometry& g, const std::vector<float>& z, int x, int y) {
-  const double azimuth = terrain::deg_to_rad(315.0);
-  const double altitude = terrain::deg_to_rad(45.0);
-  auto at = [&](int xx, int yy, float fallback) {
-    xx = std::clamp(xx, 0, g.width - 1);
-    yy = std::clamp(yy, 0, g.height - 1);
-    const float v = z[static_cast<std::size_t>(yy) * g.width + xx];
-    return std::isnan(v) ? fallback : v;
-  };
-  const float e = z[static_cast<std::size_t>(y) * g.width + x];
-  if (std::isnan(e)) {
-    return NAN;
-  }
-  const double dzdx = (at(x + 1, y, e) - at(x - 1, y, e)) / (2.0 * g.resolution_m);
-  const double dzdy = (at(x, y + 1, e) - at(x, y - 1, e)) / (2.0 * g.resolution_m);
-  const double slope = std::atan(std::hypot(dzdx, dzdy));
-  const double aspect = std::atan2(-dzdx, -dzdy);  // direction the surface faces, from north
-  const double shade =
-      std::cos(altitude) * std::cos(slope) + std::sin(altitude) * std::sin(slope) * std::cos(azimuth - aspect);
-  return static_cast<float>(std::clamp(shade, 0.0, 1.0));
-}
-
-}  // namespace
-
-std::vector<float> hillshade(const terrain::GridGeometry& g, const std::vector<float>& z) {
-  std::vector<float> out(z.size(), NAN);
-  for (int y = 0; y < g.height; ++y) {
-    for (int x = 0; x < g.width; ++x) {
-      out[static_cast<std::size_t>(y) * g.width + x] = shade_at(g, z, x, y);
-    }
-  }
-  return out;
-}
-
 terrain::Image draw_layer(const terrain::GridGeometry& g, const std::vector<float>& values,
                           const std::vector<float>& elevation, const LayerFigure& figure) {
   double lo = figure.lo;
@@ -144,7 +107,7 @@ terrain::Image draw_layer(const terrain::GridGeometry& g, const std::vector<floa
         c = figure.infinite_unknown ? kUnknown : kLethal;
       } else if (!std::isnan(v)) {
         c = colour(figure.style, (v - lo) / (hi - lo));
-        const float shade = shaded ? shade_at(g, elevation, x, y) : NAN;
+        const float shade = shaded ? terrain::hillshade_at(g, elevation, x, y) : NAN;
         if (!std::isnan(shade)) {
           const double s = 0.35 + 0.65 * shade;
           for (auto& ch : c) {
@@ -279,7 +242,7 @@ terrain::Image draw_terrain_plan(const terrain::CostGrid& cost, const std::vecto
       const std::size_t i = static_cast<std::size_t>(y) * g.width + x;
       const float c = cost.cost[i];
       Rgb col = kUnknown;
-      const float shade = shade_at(g, elevation, x, y);
+      const float shade = terrain::hillshade_at(g, elevation, x, y);
       if (!std::isnan(shade)) {
         const auto grey = static_cast<std::uint8_t>(std::lround(60 + 180 * shade));
         col = {grey, grey, grey};

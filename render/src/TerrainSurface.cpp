@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include "ridgeline/terrain/Slope.hpp"
 #include "ridgeline/terrain/Units.hpp"
 
 namespace ridgeline::render::detail {
@@ -200,23 +201,13 @@ std::vector<std::uint8_t> build_terrain_texture(const RunData& run, const Terrai
   const bool has_elevation = !run.elevation.values.empty();
   std::vector<std::uint8_t> rgba(static_cast<std::size_t>(w) * h * 4, 255);
 
-  // Slope from the true (unscaled) elevation by central differences [deg].
+  // Slope from the true (unscaled) elevation, as the terrain pipeline's slope layer (Horn's
+  // method); 0 where the elevation is unknown [deg].
   std::vector<float> slope;
-  const auto raw_z = [&](int x, int y) {
-    x = std::clamp(x, 0, w - 1);
-    y = std::clamp(y, 0, h - 1);
-    const float v = run.elevation.values[static_cast<std::size_t>(y) * w + x];
-    return std::isfinite(v) ? v : surface.cell_z(x, y);
-  };
   if (layer == ColorLayer::kSlope && has_elevation) {
-    slope.resize(static_cast<std::size_t>(w) * h);
-    for (int y = 0; y < h; ++y) {
-      for (int x = 0; x < w; ++x) {
-        const double dx = (raw_z(x + 1, y) - raw_z(x - 1, y)) / (res * (std::min(x + 1, w - 1) - std::max(x - 1, 0)));
-        const double dy = (raw_z(x, y + 1) - raw_z(x, y - 1)) / (res * (std::min(y + 1, h - 1) - std::max(y - 1, 0)));
-        slope[static_cast<std::size_t>(y) * w + x] = static_cast<float>(
-            std::atan(std::hypot(std::isfinite(dx) ? dx : 0.0, std::isfinite(dy) ? dy : 0.0)) * terrain::kRadToDeg);
-      }
+    slope = terrain::compute_slope_deg(g, run.elevation.values);
+    for (float& v : slope) {
+      v = std::isnan(v) ? 0.0F : v;
     }
   }
 

@@ -12,6 +12,7 @@
 #include <optional>
 
 #include "ridgeline/terrain/EsriAsciiGrid.hpp"
+#include "ridgeline/terrain/Slope.hpp"
 #include "ridgeline/terrain/Units.hpp"
 
 namespace ridgeline::report {
@@ -54,30 +55,14 @@ double cell_value(const Raster& r, int x, int y) {
   return r.values[static_cast<std::size_t>(y) * g.width + x];
 }
 
-// Slope of an elevation cell by central differences (one-sided at edges and next to no-data) [deg].
+// Slope of an elevation cell as the terrain pipeline's slope layer has it (Horn's method); NaN off
+// the grid or where unknown [deg].
 double slope_of_cell(const Raster& elevation, int x, int y) {
-  const double z = cell_value(elevation, x, y);
-  if (!std::isfinite(z)) {
+  const auto& g = elevation.geometry;
+  if (x < 0 || y < 0 || x >= g.width || y >= g.height) {
     return NAN;
   }
-  const double res = elevation.geometry.resolution_m;
-  const auto derivative = [&](int dx, int dy) {
-    const double plus = cell_value(elevation, x + dx, y + dy);
-    const double minus = cell_value(elevation, x - dx, y - dy);
-    if (std::isfinite(plus) && std::isfinite(minus)) {
-      return (plus - minus) / (2.0 * res);
-    }
-    if (std::isfinite(plus)) {
-      return (plus - z) / res;
-    }
-    if (std::isfinite(minus)) {
-      return (z - minus) / res;
-    }
-    return 0.0;
-  };
-  const double gx = derivative(1, 0);
-  const double gy = derivative(0, 1);
-  return terrain::rad_to_deg(std::atan(std::hypot(gx, gy)));
+  return terrain::slope_deg_at(g, elevation.values, x, y);
 }
 
 // Bilinear sample between cell centres of `value(x, y)`; the nearest cell where one of the four

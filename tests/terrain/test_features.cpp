@@ -50,6 +50,42 @@ TEST(Slope, InclinedPlaneReadsItsAngleEverywhereIncludingEdges) {
   }
 }
 
+// The one gradient everybody reads (slope layer, planner, simulation, figures, report): a plane's
+// own gradient at every cell, at the edges and beside holes too; the layer and the per-cell slope
+// agree to the bit; the hillshade lights a plane by its facing.
+TEST(Slope, OneGradientForTheLayerTheCellsAndTheHillshade) {
+  const rt::GridGeometry g = square(2.0, 20);
+  const double a = 0.3;
+  const double b = -0.2;
+  auto z = sample(g, [&](double x, double y) { return 50.0 + a * x + b * y; });
+  for (const rt::Index& hole : {rt::Index(5, 5), rt::Index(6, 5), rt::Index(0, 10), rt::Index(19, 19)}) {
+    z[g.linear(hole)] = NAN;
+  }
+  const auto layer = rt::compute_slope_deg(g, z);
+  for (int y = 0; y < g.height; ++y) {
+    for (int x = 0; x < g.width; ++x) {
+      const std::size_t i = g.linear(rt::Index(x, y));
+      const Eigen::Vector2d gradient = rt::horn_gradient(g, z, x, y);
+      if (std::isnan(z[i])) {
+        EXPECT_TRUE(std::isnan(gradient.x()) && std::isnan(layer[i]));
+        continue;
+      }
+      EXPECT_NEAR(gradient.x(), a, 1e-5) << x << "," << y;
+      EXPECT_NEAR(gradient.y(), b, 1e-5) << x << "," << y;
+      EXPECT_EQ(static_cast<float>(rt::slope_deg_at(g, z, x, y)), layer[i]) << x << "," << y;
+    }
+  }
+  // The sun is in the north-west, 45 degrees up: flat ground gets cos 45; a 45-degree face towards
+  // it is lit fully, one facing away gets none.
+  const rt::GridGeometry s = square(1.0, 5);
+  const double c = 1.0 / std::sqrt(2.0);  // a unit gradient towards the north-west: 45 degrees
+  EXPECT_NEAR(rt::hillshade_at(s, sample(s, [](double, double) { return 3.0; }), 2, 2), std::cos(45.0 * kDegToRad),
+              1e-6);
+  EXPECT_NEAR(rt::hillshade_at(s, sample(s, [&](double x, double y) { return c * x - c * y; }), 2, 2), 1.0, 1e-6);
+  EXPECT_NEAR(rt::hillshade_at(s, sample(s, [&](double x, double y) { return -c * x + c * y; }), 2, 2), 0.0, 1e-6);
+  EXPECT_TRUE(std::isnan(rt::hillshade(g, z)[g.linear(rt::Index(5, 5))]));
+}
+
 TEST(Slope, UnknownCellsStayUnknownAndDoNotPoisonNeighbours) {
   const rt::GridGeometry g = square(1.0, 8);
   auto z = sample(g, [](double x, double) { return 0.5 * x; });

@@ -109,8 +109,9 @@ double speed_on_attitude_mps(const Attitude& attitude, const VehicleParams& para
 
 /**
  * Ground height and slope under the vehicle, bilinear in the layers `elevation` [m] and `slope`
- * [deg] of a LayeredGrid when they exist (a missing slope layer is derived from elevation by
- * central differences); without them the ground is flat at z = 0. NaN cells read as 0 / flat.
+ * [deg] of a LayeredGrid when they exist (a missing slope layer is derived from elevation as the
+ * terrain pipeline does, terrain::compute_slope_deg); without them the ground is flat at z = 0.
+ * NaN cells read as 0 / flat.
  */
 class TerrainSampler {
  public:

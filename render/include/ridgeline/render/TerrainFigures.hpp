@@ -39,9 +39,6 @@ struct LayerFigure {
 terrain::Image draw_layer(const terrain::GridGeometry& geometry, const std::vector<float>& values,
                           const std::vector<float>& elevation, const LayerFigure& figure);
 
-//! Hillshade in [0, 1] (sun from the north-west, 45 degrees up); NaN where unknown.
-std::vector<float> hillshade(const terrain::GridGeometry& geometry, const std::vector<float>& elevation);
-
 //! Pitch and roll along a route (one value per move, at the distance where it ends) and the
 //! vehicle's limits when the plan had them.
 struct AttitudeProfile {

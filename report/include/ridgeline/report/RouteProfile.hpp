@@ -11,7 +11,7 @@ namespace ridgeline::report {
 enum class SlopeSource {
   kNone,           //!< neither grid/slope.asc nor grid/elevation.asc: no slope
   kSlopeGrid,      //!< bilinear samples of grid/slope.asc
-  kElevationGrid,  //!< slope of grid/elevation.asc by central differences, sampled bilinearly
+  kElevationGrid,  //!< slope of grid/elevation.asc (Horn's method, as the slope layer), sampled bilinearly
 };
 
 //! Elevation, slope and speed along the driven route, one entry per trajectory.csv row.
@@ -36,8 +36,8 @@ struct RouteProfile {
 
 /**
  * Reads run_dir/trajectory.csv (columns x and y required, t, z, speed, pitch and roll optional) and samples the
- * slope under each row from grid/slope.asc, or, without it, from grid/elevation.asc (slope =
- * atan(|grad z|) with central differences, one-sided at edges and next to no-data). Samples are
+ * slope under each row from grid/slope.asc, or, without it, from grid/elevation.asc (the slope the
+ * terrain pipeline's slope layer would have: terrain::slope_deg_at, Horn's method). Samples are
  * bilinear between cell centres; where one of the four cells has no data, the nearest cell is used.
  * A missing trajectory.csv gives an empty profile. Errors name the file and line (kParse) or the
  * file (kIo).

@@ -5,6 +5,7 @@
 #include "ridgeline/terrain/Expected.hpp"
 #include "ridgeline/terrain/GridGeometry.hpp"
 #include "ridgeline/terrain/Progress.hpp"
+#include "ridgeline/terrain/Slope.hpp"  // compute_slope_deg
 
 namespace ridgeline::terrain {
 
@@ -13,15 +14,6 @@ namespace ridgeline::terrain {
  * window). Unknown cells give NaN. The windowed ones report `progress` as they go (stage
  * "features"); false from it stops them with ErrorCode::kCancelled.
  */
-
-/**
- * Slope in degrees by Horn's method (Horn 1981, "Hill shading and the reflectance map"), the 3x3
- * weighted finite difference that `gdaldem slope` uses: on every cell whose 8 neighbours are known
- * it equals gdaldem's value. A missing neighbour is extrapolated linearly from known cells (through
- * the centre, else along its row or column; the centre value if none), so edges and corners get
- * the exact slope of a plane as well.
- */
-std::vector<float> compute_slope_deg(const GridGeometry& geometry, const std::vector<float>& elevation);
 
 /**
  * Roughness: the RMS residual of the least-squares plane z = a x + b y + c fitted to the known
