@@ -8,6 +8,7 @@ ridgeline_add_library(planning SOURCES
   src/PathPruning.cpp
   src/PotentialField.cpp
   src/RoutePlanner.cpp
+  src/RunMonitors.cpp
   src/SearchParams.cpp
   src/Simulation.cpp
   src/StaticField.cpp

@@ -8,6 +8,7 @@
 
 #include "ridgeline/planning/PathPruning.hpp"
 #include "ridgeline/planning/RoutePlanner.hpp"
+#include "ridgeline/planning/RunMonitors.hpp"
 #include "ridgeline/planning/StaticField.hpp"
 #include "ridgeline/terrain/DistanceTransform.hpp"
 #include "ridgeline/terrain/Units.hpp"
@@ -179,16 +180,10 @@ struct Simulation::Impl {
   long step_index{0};
   SimulationResult result;
   bool finished{false};
-  // Progress tracking for local-minimum detection.
-  double best_distance{kInf};
-  double progress_ref_distance{kInf};
-  double progress_ref_t{0.0};
-  double progress_ref_length{0.0};
-  // Margin state per zone (static, and each moving obstacle), to report entries only: kOutside,
-  // kInside (entered, counted), or kStartZone (inside since t = 0, not counted until left once).
-  enum MarginState : char { kOutside, kInside, kStartZone };
-  MarginState static_margin_state{kOutside};
-  std::vector<MarginState> moving_margin_state;
+  // Progress towards the active sub-goal, for local-minimum detection.
+  StagnationMonitor stagnation;
+  // Entries into the static margin (zone 0) and each moving obstacle's (zone 1 + i).
+  MarginMonitor margins;
   // Per-step buffers.
   std::vector<Position> obs_pos;
   std::vector<Position> obs_vel;
@@ -224,12 +219,7 @@ struct Simulation::Impl {
     result.metrics.reason = reason;
   }
 
-  void reset_progress() {
-    best_distance = kInf;
-    progress_ref_distance = kInf;
-    progress_ref_t = time();
-    progress_ref_length = result.metrics.path_length_m;
-  }
+  void reset_progress() { stagnation.reset(time(), result.metrics.path_length_m); }
 
   // The global plan from `from` to the goal on the grid with marks, inflated for clearance.
   bool plan_from(const Position& from, GlobalPlan& plan, std::string& status) {
@@ -594,7 +584,7 @@ Expected<Simulation> Simulation::create(SimulationScene scene, const SimulationP
                   params.safety.filter_buffer_m);
     return invalid("goal " + fmt_position(m.scene.goal) + text);
   }
-  m.moving_margin_state.assign(m.scene.moving_obstacles.size(), Impl::kOutside);
+  m.margins = MarginMonitor(m.scene.moving_obstacles.size());
   // Recording must not reallocate in the loop: reserve for the whole run (up to 20000 steps).
   const auto max_steps = static_cast<std::size_t>(std::min(20000.0, params.max_time_s / params.dt_s + 2.0));
   m.result.trajectory.reserve(max_steps);
@@ -673,21 +663,18 @@ bool Simulation::Impl::step() {
   // A run that starts inside a margin (the scene's doing) is not in violation until it has left
   // that margin once: a start_in_margin event says so, and a later entry counts.
   const bool first_step = step_index == 0;
-  auto margin_entry = [&](MarginState& zone, bool inside, int id, const char* kind, double clearance) {
-    if (!inside) {
-      zone = kOutside;
-    } else if (zone == kOutside) {
-      event(first_step ? EventType::kStartInMargin : EventType::kMarginViolation, id, kind, clearance);
-      if (!first_step) {
-        ++mt.margin_violations;
-      }
-      zone = first_step ? kStartZone : kInside;
+  auto margin_entry = [&](std::size_t zone, bool inside, int id, const char* kind, double clearance) {
+    const MarginMonitor::Entry entry = margins.update(zone, inside, first_step);
+    if (entry != MarginMonitor::Entry::kNone) {
+      const bool violation = entry == MarginMonitor::Entry::kViolation;
+      event(violation ? EventType::kMarginViolation : EventType::kStartInMargin, id, kind, clearance);
+      mt.margin_violations += violation ? 1 : 0;
     }
   };
-  margin_entry(static_margin_state, clear_static < sp.static_margin_m, -1, "static", clear_static);
+  margin_entry(0, clear_static < sp.static_margin_m, -1, "static", clear_static);
   for (std::size_t i = 0; i < obs.size(); ++i) {
     const double gap = (p - obs_pos[i]).norm() - obs[i].radius_m - footprint();
-    margin_entry(moving_margin_state[i], gap < sp.moving_margin_m, obs[i].id, "moving", gap);
+    margin_entry(1 + i, gap < sp.moving_margin_m, obs[i].id, "moving", gap);
   }
   if ((p - scene.goal).norm() <= params.fusion.goal_tolerance_m) {
     event(EventType::kGoalReached, -1, "", (p - scene.goal).norm());
@@ -793,18 +780,13 @@ bool Simulation::Impl::step() {
 
   // Local minimum: no progress towards the active sub-goal over the window (a longer one while
   // avoiding a moving obstacle, which may legitimately mean waiting for it to pass).
-  best_distance = std::min(best_distance, rho.norm());
   const double window = avoiding ? params.fusion.stagnation_window_avoiding_s : params.fusion.stagnation_window_s;
-  if (best_distance < progress_ref_distance - params.fusion.min_progress_m) {
-    progress_ref_distance = best_distance;
-    progress_ref_t = t;
-    progress_ref_length = mt.path_length_m;
-  } else if (t - progress_ref_t >= window) {
-    const double travelled = mt.path_length_m - progress_ref_length;
-    const double progress = std::isfinite(progress_ref_distance) ? progress_ref_distance - best_distance : 0.0;
+  if (const std::optional<StagnationMonitor::Stagnation> stalled =
+          stagnation.update(t, rho.norm(), mt.path_length_m, window, params.fusion.min_progress_m)) {
     event(EventType::kLocalMinimum, -1,
-          travelled > params.fusion.oscillation_factor * params.fusion.min_progress_m ? "oscillation" : "no_progress",
-          progress);
+          stalled->travelled_m > params.fusion.oscillation_factor * params.fusion.min_progress_m ? "oscillation"
+                                                                                                 : "no_progress",
+          stalled->progress_m);
     ++mt.local_minima;
     if (params.mode == LocalMode::kFusion && mt.replans < params.fusion.max_replans) {
       // Secondary planning: mark the stagnation point and plan again from here.
