@@ -19,6 +19,7 @@ target_link_libraries(ridgeline_raster PUBLIC ridgeline::grid PRIVATE PNG::PNG)
 # ridgeline::terrain: everything that reads terrain and maps from files, and the traversability
 # pipeline. Heavy dependencies are PRIVATE and each is included by one .cpp file only.
 find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 # PCL's config pulls in VTK, whose targets reference MPI::MPI_C (Debian 12): find MPI first.
 find_package(MPI COMPONENTS C)
@@ -40,6 +41,7 @@ ridgeline_add_library(terrain SOURCES
   src/Features.cpp
   src/GdalIo.cpp
   src/Georeference.cpp
+  src/GridDirectory.cpp
   src/LasIo.cpp
   src/MeshIo.cpp
   src/OccupancyMap.cpp
@@ -57,7 +59,7 @@ ridgeline_add_library(terrain SOURCES
   src/Traversability.cpp
   src/XyzIo.cpp)
 target_link_libraries(ridgeline_terrain PUBLIC ridgeline::grid ridgeline::raster
-  PRIVATE yaml-cpp Threads::Threads ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES}
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json Threads::Threads ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES}
           ${PCL_FILTERS_LIBRARIES} ${PCL_SEGMENTATION_LIBRARIES}
           ${OCTOMAP_LIBRARIES} assimp::assimp GDAL::GDAL)
 target_include_directories(ridgeline_terrain SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS})

@@ -7,10 +7,12 @@
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <vector>
 
 #include "TestFiles.hpp"
 #include "ridgeline/terrain/EsriAscii.hpp"
+#include "ridgeline/terrain/GridDirectory.hpp"
 #include "ridgeline/terrain/OctreeGround.hpp"
 #include "ridgeline/terrain/Random.hpp"
 #include "ridgeline/terrain/TerrainIo.hpp"
@@ -651,4 +653,47 @@ TEST(Las, SkipsVariableLengthRecordsBeforeThePoints) {
   put<std::uint32_t>(text, 96, 100);  // points "inside" the header
   write_text(p, text);
   expect_error(rt::read_las(p), ErrorCode::kParse, {"inside the header"});
+}
+
+// A `ridgeline grid` directory read back: the cost (lethal -1), the layers asked for, only the files
+// its summary.json lists, and errors that name what is wrong.
+TEST(GridDirectory, ReadsTheListedLayersAndNamesWhatIsWrong) {
+  const std::string dir = temp_path("grid");
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  rt::Raster cost;
+  cost.geometry.width = 4;
+  cost.geometry.height = 3;
+  cost.geometry.resolution_m = 2.0;
+  cost.values = {0.0F, 0.5F, -1.0F, NAN, 0.0F, 0.0F, 0.0F, 0.0F, 0.25F, 0.0F, 0.0F, 1.0F};
+  ASSERT_TRUE(rt::write_esri_ascii(dir + "/cost.asc", cost));
+  rt::Raster elevation = cost;
+  elevation.values.assign(12, 100.0F);
+  ASSERT_TRUE(rt::write_esri_ascii(dir + "/elevation.asc", elevation));
+  ASSERT_TRUE(rt::write_esri_ascii(dir + "/slope.asc", elevation));
+
+  auto all = rt::read_grid_directory(dir);
+  ASSERT_TRUE(all) << all.error().message;
+  EXPECT_EQ(all->cost.geometry.width, 4);
+  EXPECT_TRUE(std::isinf(all->cost.cost[2]));  // -1: lethal
+  EXPECT_TRUE(std::isnan(all->cost.cost[3]));  // nodata: unknown
+  EXPECT_FLOAT_EQ(all->cost.cost[1], 0.5F);
+  EXPECT_TRUE(all->layers.has("elevation") && all->layers.has("slope"));
+  auto only = rt::read_grid_directory(dir, std::size_t{1} << 28, {"elevation"});
+  ASSERT_TRUE(only);
+  EXPECT_FALSE(only->layers.has("slope"));
+  // summary.json lists its files: a stale slope.asc beside them is not read.
+  write_text(dir + "/summary.json", R"({"files": ["cost.asc", "elevation.asc"]})");
+  auto listed = rt::read_grid_directory(dir);
+  ASSERT_TRUE(listed);
+  EXPECT_TRUE(listed->layers.has("elevation"));
+  EXPECT_FALSE(listed->layers.has("slope"));
+
+  expect_error(rt::read_grid_directory(dir, 10), ErrorCode::kLimitExceeded, {"cost.asc"});
+  rt::Raster wrong = elevation;
+  wrong.geometry.resolution_m = 1.0;
+  ASSERT_TRUE(rt::write_esri_ascii(dir + "/elevation.asc", wrong));
+  expect_error(rt::read_grid_directory(dir), ErrorCode::kParse, {"elevation.asc", "geometry"});
+  std::filesystem::remove(dir + "/cost.asc");
+  expect_error(rt::read_grid_directory(dir), ErrorCode::kIo, {dir, "not a grid directory"});
 }

@@ -33,13 +33,7 @@ struct GroundMap {
  * source.traversability as given (including its footprint inflation: SceneRunner zeroes it, since
  * the simulation keeps its own clearances). `progress` may cancel (ErrorCode::kCancelled).
  */
-/**
- * Reads a directory written by `ridgeline grid`: cost.tif or cost.asc (lethal -1, unknown nodata)
- * and the terrain layers beside it in the same format. When its summary.json lists `files`, only
- * those are read (stale files of an earlier run are ignored). Of the terrain layers only those in
- * `layers` are read (`plan` needs just the elevation), each on a thread of its own. Errors name the
- * directory or file.
- */
+//! terrain::read_grid_directory as a scene's ground (input_kind "grid directory").
 Expected<GroundMap> load_grid_directory(const std::string& dir, std::size_t max_cells = std::size_t{1} << 28,
                                         const std::vector<std::string>& layers = {"elevation", "slope", "roughness",
                                                                                   "step", "gully"});
