@@ -9,6 +9,7 @@
 #include "ridgeline/planning/PathPruning.hpp"
 #include "ridgeline/planning/RoutePlanner.hpp"
 #include "ridgeline/planning/RunMonitors.hpp"
+#include "ridgeline/planning/SafetyFilter.hpp"
 #include "ridgeline/planning/StaticField.hpp"
 #include "ridgeline/terrain/DistanceTransform.hpp"
 #include "ridgeline/terrain/Units.hpp"
@@ -166,7 +167,7 @@ Status validate(const SimulationParams& p) {
   return {};
 }
 
-struct Simulation::Impl {
+struct Simulation::Impl : SpeedRule {
   SimulationScene scene;
   SimulationParams params;
   StaticField field;
@@ -189,13 +190,9 @@ struct Simulation::Impl {
   std::vector<Position> obs_vel;
   std::vector<int> relevant;
   std::vector<Position> predicted;
-  // The safety filter's fan of alternative commands, kept between steps (no allocation per step).
-  struct FanCandidate {
-    double cost;
-    VehicleCommand command;
-  };
-  std::vector<FanCandidate> fan;
-  int filter_steps{1};
+  std::vector<double> relevant_radius;
+  // The safety filter (made in create, once the parameters and the field are set).
+  std::optional<SafetyFilter> safety;
   double compute_total_us{0.0};
   int computed_steps{0};
 
@@ -274,6 +271,11 @@ struct Simulation::Impl {
     return speed_on_attitude_mps(terrain.attitude(s.position, turned_heading(s, c, dt)), params.vehicle);
   }
 
+  // The safety filter's rollouts drive by the same rule (SpeedRule).
+  double limit(const VehicleState& s, const VehicleCommand& c, double dt) const override {
+    return speed_limit(s, c, dt);
+  }
+
   // The heading after a step of `dt` from `s` under `c`: turned towards the command by at most
   // max_turn_rate * dt (as step_vehicle turns).
   double turned_heading(const VehicleState& s, const VehicleCommand& c, double dt) const {
@@ -327,173 +329,21 @@ struct Simulation::Impl {
   // step dt ahead (where the vehicle really is next), then every filter step.
   void predict_obstacles(double t) {
     const auto& sp = params.safety;
-    filter_steps = 1 + std::max(0, static_cast<int>(std::ceil((sp.filter_horizon_s - params.dt_s) / sp.filter_step_s)));
-    predicted.resize(static_cast<std::size_t>(filter_steps) * relevant.size());
-    for (int k = 0; k < filter_steps; ++k) {
-      const double tau = params.dt_s + k * sp.filter_step_s;
+    const int steps = safety->steps();
+    predicted.resize(static_cast<std::size_t>(steps) * relevant.size());
+    for (int k = 0; k < steps; ++k) {
+      const double tau = safety->time_of(k);
       for (std::size_t j = 0; j < relevant.size(); ++j) {
         const int i = relevant[j];
         predicted[k * relevant.size() + j] = sp.predict_with_model ? scene.moving_obstacles[i].position(t + tau)
                                                                    : Position(obs_pos[i] + tau * obs_vel[i]);
       }
     }
-  }
-
-  // Margin slacks over a rollout (negative: a margin, with the filter's buffer, would be broken).
-  struct Slack {
-    double static_m{kInf};
-    double moving_m{kInf};
-    bool safe() const { return static_m >= 0.0 && moving_m >= 0.0; }
-  };
-
-  // Orders rollouts when none is safe: first never touch a static obstacle, then never touch a
-  // moving one, then keep the static margin (static obstacles are certain, a moving one's
-  // prediction is not), then keep as much of the moving margin as possible.
-  bool better(const Slack& a, const Slack& b) const {
-    const auto& sp = params.safety;
-    const double touch = 0.5 * sp.filter_buffer_m;
-    const double a_keys[4] = {std::min(0.0, a.static_m + sp.static_margin_m - touch),
-                              std::min(0.0, a.moving_m + sp.moving_margin_m - touch),
-                              std::min(0.0, a.static_m + sp.filter_buffer_m), a.moving_m};
-    const double b_keys[4] = {std::min(0.0, b.static_m + sp.static_margin_m - touch),
-                              std::min(0.0, b.moving_m + sp.moving_margin_m - touch),
-                              std::min(0.0, b.static_m + sp.filter_buffer_m), b.moving_m};
-    for (int k = 0; k < 4; ++k) {
-      if (std::abs(a_keys[k] - b_keys[k]) > 1e-9) {
-        return a_keys[k] > b_keys[k];
-      }
+    relevant_radius.resize(relevant.size());
+    for (std::size_t j = 0; j < relevant.size(); ++j) {
+      relevant_radius[j] = scene.moving_obstacles[relevant[j]].radius_m;
     }
-    return false;
-  }
-
-  enum class Continuation { kHold, kBrake, kTurnThenGo };
-
-  // The command rolled out over the filter horizon: held (kHold), held for the first step then
-  // braking to a stop (kBrake), or turning on the spot until the heading is within 30 degrees and
-  // only then driving (kTurnThenGo, how a vehicle facing a wall gets away along it). Unless `full`,
-  // it stops as soon as the rollout is unsafe (enough to find safe commands).
-  Slack rollout(const VehicleCommand& command, Continuation how, bool full) const {
-    const auto& sp = params.safety;
-    const double static_need = footprint() + sp.static_margin_m + sp.filter_buffer_m;
-    const double moving_need = footprint() + sp.moving_margin_m + sp.filter_buffer_m;
-    VehicleState s = state;
-    Slack slack;
-    for (int k = 0; k < filter_steps; ++k) {
-      VehicleCommand c = command;
-      if (how == Continuation::kBrake && k > 0) {
-        c.speed_mps = 0.0;
-      } else if (how == Continuation::kTurnThenGo &&
-                 std::abs(wrap_angle(c.heading_rad - s.heading_rad)) > params.safety.filter_turn_gate_rad) {
-        c.speed_mps = 0.0;
-      }
-      if (k == 0) {
-        s = step_vehicle(s, c, speed_limit(s, c, params.dt_s), params.vehicle, params.dt_s);  // exactly the next step
-      } else {
-        // Coarser steps move by the mean speed over the step (constant acceleration), which never
-        // under-estimates a braking distance of the fine semi-implicit steps the vehicle really takes.
-        const VehicleState before = s;
-        s = step_vehicle(s, c, speed_limit(s, c, sp.filter_step_s), params.vehicle, sp.filter_step_s);
-        s.position = before.position + 0.5 * (before.speed_mps + s.speed_mps) * sp.filter_step_s *
-                                           Position(std::cos(s.heading_rad), std::sin(s.heading_rad));
-      }
-      slack.static_m = std::min(slack.static_m, field.clearance_m(s.position) - static_need);
-      for (std::size_t j = 0; j < relevant.size(); ++j) {
-        const int i = relevant[j];
-        const double gap =
-            (s.position - predicted[k * relevant.size() + j]).norm() - scene.moving_obstacles[i].radius_m;
-        slack.moving_m = std::min(slack.moving_m, gap - moving_need);
-      }
-      if (!full && !slack.safe()) {
-        break;
-      }
-    }
-    return slack;
-  }
-
-  // A command is as safe as the best of its continuations; `command` becomes that continuation's
-  // first step (what the vehicle will really be told to do now).
-  Slack rollout(VehicleCommand& command, bool full) const {
-    Slack best = rollout(command, Continuation::kHold, full);
-    if (best.safe()) {
-      return best;
-    }
-    Continuation best_how = Continuation::kHold;
-    if (command.speed_mps <= 0.0) {
-      return best;  // braking or turning first would do the same
-    }
-    const bool turning =
-        std::abs(wrap_angle(command.heading_rad - state.heading_rad)) > params.safety.filter_turn_gate_rad;
-    for (const Continuation how : {Continuation::kBrake, Continuation::kTurnThenGo}) {
-      if (how == Continuation::kTurnThenGo && !turning) {
-        continue;  // already within the turn gate: the same as holding
-      }
-      const Slack s = rollout(command, how, full);
-      if (s.safe() || better(s, best)) {
-        best = s;
-        best_how = how;
-        if (s.safe()) {
-          break;
-        }
-      }
-    }
-    if (best_how == Continuation::kTurnThenGo &&
-        std::abs(wrap_angle(command.heading_rad - state.heading_rad)) > params.safety.filter_turn_gate_rad) {
-      command.speed_mps = 0.0;
-    }
-    return best;
-  }
-
-  VehicleCommand filter(const VehicleCommand& desired, bool& overridden) {
-    overridden = false;
-    VehicleCommand first = desired;
-    if (rollout(first, false).safe()) {
-      overridden = first.speed_mps != desired.speed_mps;
-      return first;
-    }
-    // The fan, cheapest deviation first: the first safe candidate is the closest safe one.
-    const double vmax = speed_limit(state.position);
-    const int half_fan = params.safety.filter_fan_headings / 2;
-    fan.resize(static_cast<std::size_t>(params.safety.filter_fan_headings) * 4);
-    std::size_t n = 0;
-    const double speeds[4] = {desired.speed_mps, 0.5 * vmax, vmax, 0.0};
-    for (int k = -(half_fan - 1); k <= half_fan; ++k) {
-      const double dh = k * kPi / static_cast<double>(half_fan);
-      for (int j = 0; j < 4; ++j) {
-        if (j > 0 && std::abs(speeds[j] - desired.speed_mps) < 1e-9) {
-          continue;  // same as the desired speed
-        }
-        const double v = speeds[j];
-        fan[n++] = {std::abs(dh) + std::abs(v - desired.speed_mps) / std::max(vmax, 1e-9),
-                    VehicleCommand{wrap_angle(desired.heading_rad + dh), v}};
-      }
-    }
-    std::stable_sort(fan.begin(), fan.begin() + static_cast<std::ptrdiff_t>(n),
-                     [](const FanCandidate& a, const FanCandidate& b) { return a.cost < b.cost; });
-    // First pass: the first safe candidate (rollouts stop at the first unsafe point).
-    VehicleCommand best = first;
-    bool found = false;
-    for (std::size_t i = 0; i < n && !found; ++i) {
-      VehicleCommand c = fan[i].command;
-      if (rollout(c, false).safe()) {
-        best = c;
-        found = true;
-      }
-    }
-    // None is safe: full rollouts, and the best by the fallback order.
-    if (!found) {
-      best = desired;
-      Slack best_slack = rollout(best, true);
-      for (std::size_t i = 0; i < n; ++i) {
-        VehicleCommand c = fan[i].command;
-        const Slack slack = rollout(c, true);
-        if (better(slack, best_slack)) {
-          best = c;
-          best_slack = slack;
-        }
-      }
-    }
-    overridden = best.heading_rad != desired.heading_rad || best.speed_mps != desired.speed_mps;
-    return best;
+    safety->set_obstacles(relevant_radius, predicted);
   }
 
   void record(double clear_static, double clear_moving, DriveMode mode) {
@@ -560,6 +410,7 @@ Expected<Simulation> Simulation::create(SimulationScene scene, const SimulationP
                         params.vehicle.footprint_radius_m + params.safety.static_margin_m +
                             2.0 * m.scene.grid.geometry.resolution_m + 1.0);
   m.terrain = TerrainSampler(m.scene.layers);
+  m.safety.emplace(m.params, m.field, m);
   if (m.field.clearance_m(m.scene.start) < params.vehicle.footprint_radius_m) {
     return invalid("start " + fmt_position(m.scene.start) + ": the vehicle's footprint overlaps a static obstacle");
   }
@@ -847,7 +698,7 @@ bool Simulation::Impl::step() {
   if (sp.safety_filter) {
     predict_obstacles(t);
     bool overridden = false;
-    cmd = filter(cmd, overridden);
+    cmd = safety->filter(state, cmd, speed_limit(state.position), overridden);
     if (overridden) {
       ++mt.filter_overrides;
     }

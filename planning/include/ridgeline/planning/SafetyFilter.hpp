@@ -1,0 +1,83 @@
+#pragma once
+// The simulation's safety filter (SafetyParams::safety_filter) on its own: a command is kept only
+// when rolling it out over a short horizon keeps the margins; else the closest command that does.
+
+#include <vector>
+
+#include "ridgeline/planning/Simulation.hpp"
+#include "ridgeline/planning/StaticField.hpp"
+#include "ridgeline/planning/Vehicle.hpp"
+
+namespace ridgeline::planning {
+
+//! How fast the vehicle may go on a step of `dt_s` from state `s` under command `c` [m/s]: the
+//! terrain's speed rule, which the filter's rollouts drive by (the simulation's own).
+class SpeedRule {
+ public:
+  virtual ~SpeedRule() = default;
+  virtual double limit(const VehicleState& s, const VehicleCommand& c, double dt_s) const = 0;
+};
+
+/**
+ * Rolls a command out over SafetyParams::filter_horizon_s (the first step of dt_s exactly as the
+ * vehicle will take it, then steps of filter_step_s) against the static field and the moving
+ * obstacles' predicted positions, and keeps it when every point keeps footprint + margin +
+ * filter_buffer_m from both. A command that is not safe held may still be safe held for one step
+ * and then braked, or turned on the spot first (until within filter_turn_gate_rad) and then driven;
+ * else the fan (filter_fan_headings headings x 4 speeds) is tried, cheapest deviation first; when
+ * none is safe, the least unsafe by a fixed order (never touch a static obstacle, then a moving one,
+ * then keep the static margin, then as much of the moving margin as possible).
+ */
+class SafetyFilter {
+ public:
+  //! `params` (its safety, vehicle and dt_s), `field` and `speed` must outlive the filter.
+  SafetyFilter(const SimulationParams& params, const StaticField& field, const SpeedRule& speed);
+
+  //! The number of rollout points, and the time of point k after now: dt_s + k filter_step_s [s].
+  int steps() const { return steps_; }
+  double time_of(int k) const;
+
+  /**
+   * The moving obstacles the next filter() must keep clear of: radius_m[j], and predicted[k *
+   * radius_m.size() + j] obstacle j's position at time_of(k) (steps() of them each). Copied; no
+   * allocation once the vectors have grown.
+   */
+  void set_obstacles(const std::vector<double>& radius_m, const std::vector<Position>& predicted);
+
+  /**
+   * The command to drive from `state`: `desired` (perhaps braked or turned first) when safe, else
+   * the closest safe one, else the least unsafe. `vmax` is the speed limit at the vehicle's
+   * position whatever the heading (the fan's top speed) [m/s]. `overridden` tells whether the
+   * result differs from `desired`.
+   */
+  VehicleCommand filter(const VehicleState& state, const VehicleCommand& desired, double vmax, bool& overridden);
+
+  //! Margin slacks over a rollout (negative: a margin, with the filter's buffer, would be broken) [m].
+  struct Slack {
+    double static_m;
+    double moving_m;
+    bool safe() const { return static_m >= 0.0 && moving_m >= 0.0; }
+  };
+  //! The slacks of holding `command` from `state` over the whole horizon (for tests and reports).
+  Slack hold_slack(const VehicleState& state, const VehicleCommand& command) const;
+
+ private:
+  enum class Continuation { kHold, kBrake, kTurnThenGo };
+  struct FanCandidate {
+    double cost;
+    VehicleCommand command;
+  };
+  bool better(const Slack& a, const Slack& b) const;
+  Slack rollout(const VehicleState& state, const VehicleCommand& command, Continuation how, bool full) const;
+  Slack rollout(const VehicleState& state, VehicleCommand& command, bool full) const;
+
+  const SimulationParams& params_;
+  const StaticField& field_;
+  const SpeedRule& speed_;
+  int steps_{1};
+  std::vector<double> radius_m_;
+  std::vector<Position> predicted_;
+  std::vector<FanCandidate> fan_;  // kept between calls: no allocation per step
+};
+
+}  // namespace ridgeline::planning

@@ -1,0 +1,182 @@
+#include "ridgeline/planning/SafetyFilter.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+
+#include "ridgeline/terrain/Units.hpp"
+
+namespace ridgeline::planning {
+namespace {
+
+using terrain::kPi;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+}  // namespace
+
+SafetyFilter::SafetyFilter(const SimulationParams& params, const StaticField& field, const SpeedRule& speed)
+    : params_(params), field_(field), speed_(speed) {
+  const auto& sp = params.safety;
+  steps_ = 1 + std::max(0, static_cast<int>(std::ceil((sp.filter_horizon_s - params.dt_s) / sp.filter_step_s)));
+}
+
+double SafetyFilter::time_of(int k) const { return params_.dt_s + k * params_.safety.filter_step_s; }
+
+void SafetyFilter::set_obstacles(const std::vector<double>& radius_m, const std::vector<Position>& predicted) {
+  radius_m_.assign(radius_m.begin(), radius_m.end());
+  predicted_.assign(predicted.begin(), predicted.end());
+}
+
+SafetyFilter::Slack SafetyFilter::hold_slack(const VehicleState& state, const VehicleCommand& command) const {
+  return rollout(state, command, Continuation::kHold, true);
+}
+
+// Orders rollouts when none is safe: first never touch a static obstacle, then never touch a
+// moving one, then keep the static margin (static obstacles are certain, a moving one's
+// prediction is not), then keep as much of the moving margin as possible.
+bool SafetyFilter::better(const Slack& a, const Slack& b) const {
+  const auto& sp = params_.safety;
+  const double touch = 0.5 * sp.filter_buffer_m;
+  const double a_keys[4] = {std::min(0.0, a.static_m + sp.static_margin_m - touch),
+                            std::min(0.0, a.moving_m + sp.moving_margin_m - touch),
+                            std::min(0.0, a.static_m + sp.filter_buffer_m), a.moving_m};
+  const double b_keys[4] = {std::min(0.0, b.static_m + sp.static_margin_m - touch),
+                            std::min(0.0, b.moving_m + sp.moving_margin_m - touch),
+                            std::min(0.0, b.static_m + sp.filter_buffer_m), b.moving_m};
+  for (int k = 0; k < 4; ++k) {
+    if (std::abs(a_keys[k] - b_keys[k]) > 1e-9) {
+      return a_keys[k] > b_keys[k];
+    }
+  }
+  return false;
+}
+
+// The command rolled out over the filter horizon: held (kHold), held for the first step then
+// braking to a stop (kBrake), or turning on the spot until the heading is within 30 degrees and
+// only then driving (kTurnThenGo, how a vehicle facing a wall gets away along it). Unless `full`,
+// it stops as soon as the rollout is unsafe (enough to find safe commands).
+SafetyFilter::Slack SafetyFilter::rollout(const VehicleState& state, const VehicleCommand& command, Continuation how,
+                                          bool full) const {
+  const auto& sp = params_.safety;
+  const double static_need = params_.vehicle.footprint_radius_m + sp.static_margin_m + sp.filter_buffer_m;
+  const double moving_need = params_.vehicle.footprint_radius_m + sp.moving_margin_m + sp.filter_buffer_m;
+  VehicleState s = state;
+  Slack slack{kInf, kInf};
+  for (int k = 0; k < steps_; ++k) {
+    VehicleCommand c = command;
+    if (how == Continuation::kBrake && k > 0) {
+      c.speed_mps = 0.0;
+    } else if (how == Continuation::kTurnThenGo &&
+               std::abs(wrap_angle(c.heading_rad - s.heading_rad)) > params_.safety.filter_turn_gate_rad) {
+      c.speed_mps = 0.0;
+    }
+    if (k == 0) {
+      s = step_vehicle(s, c, speed_.limit(s, c, params_.dt_s), params_.vehicle, params_.dt_s);  // exactly the next step
+    } else {
+      // Coarser steps move by the mean speed over the step (constant acceleration), which never
+      // under-estimates a braking distance of the fine semi-implicit steps the vehicle really takes.
+      const VehicleState before = s;
+      s = step_vehicle(s, c, speed_.limit(s, c, sp.filter_step_s), params_.vehicle, sp.filter_step_s);
+      s.position = before.position + 0.5 * (before.speed_mps + s.speed_mps) * sp.filter_step_s *
+                                         Position(std::cos(s.heading_rad), std::sin(s.heading_rad));
+    }
+    slack.static_m = std::min(slack.static_m, field_.clearance_m(s.position) - static_need);
+    for (std::size_t j = 0; j < radius_m_.size(); ++j) {
+      const double gap = (s.position - predicted_[k * radius_m_.size() + j]).norm() - radius_m_[j];
+      slack.moving_m = std::min(slack.moving_m, gap - moving_need);
+    }
+    if (!full && !slack.safe()) {
+      break;
+    }
+  }
+  return slack;
+}
+
+// A command is as safe as the best of its continuations; `command` becomes that continuation's
+// first step (what the vehicle will really be told to do now).
+SafetyFilter::Slack SafetyFilter::rollout(const VehicleState& state, VehicleCommand& command, bool full) const {
+  Slack best = rollout(state, command, Continuation::kHold, full);
+  if (best.safe()) {
+    return best;
+  }
+  Continuation best_how = Continuation::kHold;
+  if (command.speed_mps <= 0.0) {
+    return best;  // braking or turning first would do the same
+  }
+  const bool turning =
+      std::abs(wrap_angle(command.heading_rad - state.heading_rad)) > params_.safety.filter_turn_gate_rad;
+  for (const Continuation how : {Continuation::kBrake, Continuation::kTurnThenGo}) {
+    if (how == Continuation::kTurnThenGo && !turning) {
+      continue;  // already within the turn gate: the same as holding
+    }
+    const Slack s = rollout(state, command, how, full);
+    if (s.safe() || better(s, best)) {
+      best = s;
+      best_how = how;
+      if (s.safe()) {
+        break;
+      }
+    }
+  }
+  if (best_how == Continuation::kTurnThenGo &&
+      std::abs(wrap_angle(command.heading_rad - state.heading_rad)) > params_.safety.filter_turn_gate_rad) {
+    command.speed_mps = 0.0;
+  }
+  return best;
+}
+
+VehicleCommand SafetyFilter::filter(const VehicleState& state, const VehicleCommand& desired, double vmax,
+                                    bool& overridden) {
+  overridden = false;
+  VehicleCommand first = desired;
+  if (rollout(state, first, false).safe()) {
+    overridden = first.speed_mps != desired.speed_mps;
+    return first;
+  }
+  // The fan, cheapest deviation first: the first safe candidate is the closest safe one.
+  const int half_fan = params_.safety.filter_fan_headings / 2;
+  fan_.resize(static_cast<std::size_t>(params_.safety.filter_fan_headings) * 4);
+  std::size_t n = 0;
+  const double speeds[4] = {desired.speed_mps, 0.5 * vmax, vmax, 0.0};
+  for (int k = -(half_fan - 1); k <= half_fan; ++k) {
+    const double dh = k * kPi / static_cast<double>(half_fan);
+    for (int j = 0; j < 4; ++j) {
+      if (j > 0 && std::abs(speeds[j] - desired.speed_mps) < 1e-9) {
+        continue;  // same as the desired speed
+      }
+      const double v = speeds[j];
+      fan_[n++] = {std::abs(dh) + std::abs(v - desired.speed_mps) / std::max(vmax, 1e-9),
+                   VehicleCommand{wrap_angle(desired.heading_rad + dh), v}};
+    }
+  }
+  std::stable_sort(fan_.begin(), fan_.begin() + static_cast<std::ptrdiff_t>(n),
+                   [](const FanCandidate& a, const FanCandidate& b) { return a.cost < b.cost; });
+  // First pass: the first safe candidate (rollouts stop at the first unsafe point).
+  VehicleCommand best = first;
+  bool found = false;
+  for (std::size_t i = 0; i < n && !found; ++i) {
+    VehicleCommand c = fan_[i].command;
+    if (rollout(state, c, false).safe()) {
+      best = c;
+      found = true;
+    }
+  }
+  // None is safe: full rollouts, and the best by the fallback order.
+  if (!found) {
+    best = desired;
+    Slack best_slack = rollout(state, best, true);
+    for (std::size_t i = 0; i < n; ++i) {
+      VehicleCommand c = fan_[i].command;
+      const Slack slack = rollout(state, c, true);
+      if (better(slack, best_slack)) {
+        best = c;
+        best_slack = slack;
+      }
+    }
+  }
+  overridden = best.heading_rad != desired.heading_rad || best.speed_mps != desired.speed_mps;
+  return best;
+}
+
+}  // namespace ridgeline::planning
