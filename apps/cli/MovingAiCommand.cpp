@@ -29,6 +29,24 @@ struct MovingAiOptions {
   InputLimits limits;
 };
 
+// Why the scenario's optimal lengths do not bind these settings (empty: they do). The benchmark's
+// optima are for 8-connected moves without corner cutting, each costing its length.
+std::string not_checked_because(const planning::SearchParams& p) {
+  if (p.algorithm != planning::Algorithm::kAStar) {
+    return std::string("--algorithm ") + planning::to_string(p.algorithm) + " is not admissible";
+  }
+  if (p.connectivity != planning::Connectivity::kEight) {
+    return "--connectivity other than 8 changes the moves the optima are for";
+  }
+  if (p.allow_corner_cutting) {
+    return "--corner-cutting allows moves the benchmark forbids";
+  }
+  if (p.turn_cost_m_per_rad > 0.0) {
+    return "--turn-cost prices turns the optima do not";
+  }
+  return "";
+}
+
 int run_movingai(const MovingAiOptions& o) {
   InterruptGuard interrupt_guard;
   const std::string json_path = data_output_path(o.json);
@@ -97,6 +115,10 @@ int run_movingai(const MovingAiOptions& o) {
   std::printf("max relative error  %.3g\n", max_rel_error);
   std::printf("total time          %.3f s\n", seconds);
   std::printf("expansions          %zu (%.3g per second)\n", expansions, eps);
+  const std::string unchecked = not_checked_because(o.search);
+  if (!unchecked.empty()) {
+    std::printf("check               off: %s (mismatches are reported, not failed)\n", unchecked.c_str());
+  }
   if (mismatches > 0 && worst.contains("problem")) {
     std::printf("worst               problem %d, optimal %.6f, found %.6f (%s)\n", worst["problem"].get<int>(),
                 worst["optimal"].get<double>(), worst["found"].get<double>(),
@@ -114,15 +136,18 @@ int run_movingai(const MovingAiOptions& o) {
                         {"max_rel_error", std::isfinite(max_rel_error) ? max_rel_error : -1.0},
                         {"seconds", seconds},
                         {"expansions", expansions},
-                        {"expansions_per_second", eps}};
+                        {"expansions_per_second", eps},
+                        {"checked", unchecked.empty()}};
+    if (!unchecked.empty()) {
+      j["not_checked_because"] = unchecked;
+    }
     if (mismatches > 0) {
       j["worst"] = worst;
     }
     check_or_exit(write_file_atomically(json_path, json_text(j, 2) + "\n"));
   }
-  // Mismatches are failures only for the optimal variant; the others are inadmissible by design.
-  const bool optimal = o.search.algorithm == planning::Algorithm::kAStar;
-  return (optimal && mismatches > 0) ? kExitCheckFailed : kExitOk;
+  // Mismatches are failures only where the optima bind: A* on the benchmark's own moves.
+  return (unchecked.empty() && mismatches > 0) ? kExitCheckFailed : kExitOk;
 }
 
 }  // namespace

@@ -185,6 +185,18 @@ TEST_F(CliTest, MovingAiReportsAndChecksLengths) {
   write("bad.scen", "version 1\n0\tm.map\t4\t3\t0\t0\t3\t2\t3.5\n");
   EXPECT_EQ(run("movingai " + path("m.map") + " " + path("bad.scen")).exit_code, 5);
   EXPECT_EQ(run("movingai " + path("m.map") + " " + path("bad.scen") + " --algorithm exp-weighted").exit_code, 0);
+  // Settings the optima are not for are reported, not failed, and say why.
+  for (const char* other : {"--turn-cost 1", "--connectivity 16", "--corner-cutting"}) {
+    r = run("movingai " + path("m.map") + " " + path("bad.scen") + " " + other + " --json " + path("o.json"));
+    EXPECT_EQ(r.exit_code, 0) << other << ": " << r.output;
+    EXPECT_NE(r.output.find("check               off: "), std::string::npos) << r.output;
+    std::ifstream o(path("o.json"));
+    const nlohmann::json oj = nlohmann::json::parse(o);
+    EXPECT_FALSE(oj["checked"].get<bool>());
+    EXPECT_NE(oj["not_checked_because"].get<std::string>().find(std::string(other).substr(0, 8)), std::string::npos)
+        << oj.dump();
+  }
+  EXPECT_TRUE(j["checked"].get<bool>());
   write("size.scen", "version 1\n0\tm.map\t5\t3\t0\t0\t3\t2\t3.82842712\n");
   r = run("movingai " + path("m.map") + " " + path("size.scen"));
   EXPECT_EQ(r.exit_code, 3);
