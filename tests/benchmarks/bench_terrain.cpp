@@ -340,8 +340,13 @@ bool bench_scenario(double points, double size_x, double size_y, const std::vect
     const double write_target = cells_m < 4.0 ? 0.5 : 2.0;
     std::printf("%-28s %10.3f   (7 GeoTIFF layers of %.1f M cells, write_geotiff as `ridgeline grid`; best of %d)\n",
                 "write grid layers", write_s, cells_m, std::max(repeat, 1));
-    std::printf("target: <= %.1f s for ~%.0f M cells: %.2f of it, %s\n", write_target, cells_m < 4.0 ? 2.0 : 9.0,
-                write_s / write_target, met(write_s <= write_target));
+    // The targets are for the sizes (~2 M and ~9 M cells); a smaller grid (--quick) only
+    // shows where it stands against the nearer one.
+    const double target_cells_m = cells_m < 4.0 ? 2.0 : 9.0;
+    const bool at_size = cells_m > 0.5 * target_cells_m;
+    std::printf("target: <= %.1f s for ~%.0f M cells: %.2f of it, %s\n", write_target, target_cells_m,
+                write_s / write_target,
+                at_size ? met(write_s <= write_target) : "not judged (this grid is far smaller than the target's)");
     std::printf("%-28s %10.3f   (load_grid_directory, cost + elevation, as `plan`)\n", "load grid directory", read_s);
     if (cells_m >= 4.0) {
       std::printf("target: <= 0.5 s for ~9 M cells: %.2f of it, %s\n", read_s / 0.5, met(read_s <= 0.5));
