@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 
@@ -58,6 +59,17 @@ int run_terrain_gen(const TerrainGenOptions& o) {
   if (ext == "xyz" || ext == "txt" || ext == "las" || ext == "pcd" || ext == "ply" || ext == "bt") {
     const terrain::PointCloud cloud = terrain.point_cloud();
     InterruptGuard::throw_if_interrupted("terrain-gen");
+    if (ext == "pcd" || ext == "ply") {
+      // PCD and PLY keep float32 coordinates: past 8192 m they round by more than half a millimetre.
+      const terrain::Bounds3 b = terrain::bounds_of(cloud);
+      const double far = std::max(b.min_m.cwiseAbs().maxCoeff(), b.max_m.cwiseAbs().maxCoeff());
+      if (far > 8192.0) {
+        std::fprintf(stderr,
+                     "ridgeline: warning: %s stores float32 coordinates; at %.0f m they round by up to %.2g m "
+                     "(write .las for exact ones)\n",
+                     o.out.c_str(), far, std::ldexp(far, -24));
+      }
+    }
     if (ext == "las") {
       check_or_exit(terrain::write_las(o.out, cloud));
     } else if (ext == "pcd") {

@@ -137,6 +137,19 @@ TEST(TerrainCli, BadInputsGiveExitCodesAndMessages) {
   EXPECT_EQ(run("terrain-gen --out " + temp("x.doc")), rc::kExitUsage);
 }
 
+// PCD and PLY keep float32 coordinates: a cloud reaching past 8192 m is written with a warning
+// that says by how much they round and that LAS keeps them exact; LAS and small clouds get none.
+TEST(TerrainCli, AFloat32CloudFarFromTheOriginIsWrittenWithAWarning) {
+  std::string err;
+  ASSERT_EQ(run("terrain-gen --size 8500 --density 0.01 --out " + temp("far.pcd"), &err), 0) << err;
+  EXPECT_NE(err.find("float32"), std::string::npos) << err;
+  EXPECT_NE(err.find(".las"), std::string::npos) << err;
+  ASSERT_EQ(run("terrain-gen --size 8500 --density 0.01 --out " + temp("far.las"), &err), 0) << err;
+  EXPECT_EQ(err.find("warning"), std::string::npos) << err;
+  ASSERT_EQ(run("terrain-gen --size 500 --density 0.01 --out " + temp("near.ply"), &err), 0) << err;
+  EXPECT_EQ(err.find("warning"), std::string::npos) << err;
+}
+
 TEST(VehicleConfig, ReadsKnownKeysAndRejectsTypos) {
   const std::string good = temp("v.yaml");
   std::ofstream(good) << "name: rover\nlength_m: 2.0\nfootprint_radius_m: 1.3\nsafety_margin_m: 0.7\n"
