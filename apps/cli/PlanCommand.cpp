@@ -225,7 +225,7 @@ int run_plan(const PlanOptions& o) {
       check_or_exit(write_file_atomically(json_path, pipeline::plan_json_text(doc)));
     }
     if (!o.route.empty() && result.found()) {
-      check_or_exit(terrain::write_route(o.route, pipeline::plan_route(doc)));
+      check_or_exit(terrain::write_route(o.route, pipeline::route_of_plan(doc)));
     } else if (!o.route.empty()) {
       std::fprintf(stderr, "ridgeline: %s not written: no path\n", o.route.c_str());
     }

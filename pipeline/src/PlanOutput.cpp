@@ -106,7 +106,7 @@ std::string plan_json_text(const PlanDocument& doc) {
   return j.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
-terrain::Route plan_route(const PlanDocument& doc, const std::vector<terrain::RoutePoint>& driven) {
+terrain::Route route_of_plan(const PlanDocument& doc, const std::vector<terrain::RoutePoint>& driven) {
   using Kind = terrain::RouteLine::Kind;
   terrain::Route route;
   route.crs = doc.geometry.crs;

@@ -149,7 +149,7 @@ Expected<terrain::Route> run_route(const PlanDocument& doc, const terrain::Layer
   if (!points) {
     return points.error();
   }
-  return plan_route(doc, *points);
+  return route_of_plan(doc, *points);
 }
 
 namespace {

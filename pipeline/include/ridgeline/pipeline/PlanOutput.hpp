@@ -56,6 +56,6 @@ std::string plan_json_text(const PlanDocument& doc);
 
 //! The route of a plan: its waypoints, the planned path ("path"), every replan ("replan_K") and,
 //! when given, the driven trajectory ("driven"), in the plan's CRS.
-terrain::Route plan_route(const PlanDocument& doc, const std::vector<terrain::RoutePoint>& driven = {});
+terrain::Route route_of_plan(const PlanDocument& doc, const std::vector<terrain::RoutePoint>& driven = {});
 
 }  // namespace ridgeline::pipeline
