@@ -143,7 +143,9 @@ TEST(RoutePlanner, DirectionAwareWithAVehicleAndMeasuredWithElevationAlone) {
   ASSERT_TRUE(measured.result.found());
   ASSERT_TRUE(measured.terrain);
   EXPECT_TRUE(measured.terrain->has_elevation());
-  EXPECT_NEAR(rp::measure_path(*measured.terrain, measured.result.cells).max_climb_deg, 14.04, 0.01);
+  // Straight moves along x climb 0.25 m per metre: atan(0.25) = 14.04 deg, the route's steepest.
+  EXPECT_NEAR(rp::measure_path(*measured.terrain, measured.result.cells).max_climb_deg, std::atan(0.25) * 180.0 / M_PI,
+              0.01);
   // A vehicle that climbs at most 12 degrees (diagonals, 10 deg, are within): the direction-aware search,
   // as GridPlanner(TerrainCost).
   rp::VehicleParams vehicle;

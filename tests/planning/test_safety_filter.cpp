@@ -67,6 +67,7 @@ TEST(SafetyFilter, KeepsASafeCommandAndTurnsAwayFromAWall) {
   EXPECT_FALSE(filter.hold_slack(near_wall, east).safe());
   const rp::VehicleCommand changed = filter.filter(near_wall, east, v, overridden);
   EXPECT_TRUE(overridden);
+  // Turned: the fan's headings are multiples of pi / (filter_fan_headings / 2) = 0.39 rad apart.
   EXPECT_TRUE(changed.speed_mps < east.speed_mps || std::abs(changed.heading_rad) > 0.3)
       << changed.heading_rad << " rad, " << changed.speed_mps << " m/s";
   // Heading away from the wall is safe held, and kept.

@@ -129,6 +129,7 @@ TEST(Rasterize, SparseCellsMoveToTheirCentresInEveryBandOfRows) {
       moved_both += along_x && along_y ? 1 : 0;
       const double expected =
           kA * (x + 0.5) * kCell + kB * (y + 0.5) * kCell + (along_x ? 0.0 : kA * ox[x]) + (along_y ? 0.0 : kB * oy[y]);
+      // Heights reach about 50 m, where a float's step is 3.8e-6 m: a few roundings' worth.
       ASSERT_NEAR(z, expected, 2e-5) << "cell " << x << "," << y << (along_x ? "" : ", no pair along x")
                                      << (along_y ? "" : ", no pair along y");
     }
