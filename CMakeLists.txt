@@ -47,6 +47,8 @@ endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
+add_subdirectory(grid)
+add_subdirectory(raster)
 add_subdirectory(terrain)
 add_subdirectory(planning)
 add_subdirectory(render)

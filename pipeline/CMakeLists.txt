@@ -6,6 +6,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
 ridgeline_add_library(pipeline SOURCES
   src/PlanOutput.cpp
+  src/ReplayRun.cpp
   src/RunOutputs.cpp
   src/SceneJson.cpp
   src/SceneParser.cpp

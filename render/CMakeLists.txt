@@ -5,7 +5,6 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
 
 ridgeline_add_library(render SOURCES
@@ -24,5 +23,5 @@ ridgeline_add_library(render SOURCES
   src/TerrainSurface.cpp
   src/VehicleModel.cpp)
 target_link_libraries(ridgeline_render PUBLIC ridgeline::grid ridgeline::raster
-                                       PRIVATE Threads::Threads PkgConfig::OSMESA nlohmann_json::nlohmann_json yaml-cpp)
+                                       PRIVATE Threads::Threads PkgConfig::OSMESA nlohmann_json::nlohmann_json)
 install(DIRECTORY "${PROJECT_SOURCE_DIR}/data/models" DESTINATION "${CMAKE_INSTALL_DATADIR}/ridgeline")

@@ -1,21 +1,3 @@
-# ridgeline::grid: the light grid vocabulary (geometry, layered grid, cost grid, distance transform,
-# slope and hillshade, result types). Eigen only, so planning can use it without any heavy dependency.
-ridgeline_add_library(grid SOURCES
-  src/AtomicFile.cpp
-  src/DistanceTransform.cpp
-  src/LayeredGrid.cpp
-  src/Limits.cpp
-  src/Slope.cpp)
-target_link_libraries(ridgeline_grid PUBLIC Eigen3::Eigen)
-
-# ridgeline::raster: the light raster files a run directory holds (ESRI ASCII grids as text, PNG),
-# for render and report: libpng only, no GDAL, PROJ, PCL or assimp.
-find_package(PNG REQUIRED)
-ridgeline_add_library(raster SOURCES
-  src/EsriAscii.cpp
-  src/Image.cpp)
-target_link_libraries(ridgeline_raster PUBLIC ridgeline::grid PRIVATE PNG::PNG)
-
 # ridgeline::terrain: everything that reads terrain and maps from files, and the traversability
 # pipeline. Heavy dependencies are PRIVATE and each is included by one .cpp file only.
 find_package(yaml-cpp REQUIRED)
@@ -30,7 +12,7 @@ find_package(GDAL REQUIRED)
 # The import child's code (terrain/src/ChildProcess.hpp), compiled once for the library and the
 # import helper: assimp and PCL's I/O only, so that the helper starts fast.
 add_library(ridgeline_import_work OBJECT src/ChildProcess.cpp src/ImportWork.cpp)
-target_include_directories(ridgeline_import_work PRIVATE include)
+target_include_directories(ridgeline_import_work PRIVATE include ${PROJECT_SOURCE_DIR}/grid/include)
 target_include_directories(ridgeline_import_work SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(ridgeline_import_work PRIVATE Eigen3::Eigen assimp::assimp ridgeline_warnings)
 target_compile_features(ridgeline_import_work PRIVATE cxx_std_17)
@@ -71,7 +53,7 @@ file(RELATIVE_PATH helper_from_libdir "${CMAKE_INSTALL_FULL_LIBDIR}" "${CMAKE_IN
 file(RELATIVE_PATH libdir_from_helper "${CMAKE_INSTALL_FULL_LIBEXECDIR}/ridgeline" "${CMAKE_INSTALL_FULL_LIBDIR}")
 target_compile_definitions(ridgeline_import_work PRIVATE RIDGELINE_HELPER_FROM_LIBDIR="${helper_from_libdir}")
 add_executable(ridgeline_import tools/ridgeline_import.cpp $<TARGET_OBJECTS:ridgeline_import_work>)
-target_include_directories(ridgeline_import PRIVATE src include)
+target_include_directories(ridgeline_import PRIVATE src include ${PROJECT_SOURCE_DIR}/grid/include)
 target_compile_features(ridgeline_import PRIVATE cxx_std_17)
 target_link_libraries(ridgeline_import PRIVATE Eigen3::Eigen assimp::assimp ${PCL_IO_LIBRARIES} ${CMAKE_DL_LIBS}
                                                ridgeline_warnings)

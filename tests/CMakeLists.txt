@@ -15,6 +15,7 @@ function(ridgeline_add_test name)
   add_dependencies(${name} ridgeline_import)  # threaded tests import through it
 endfunction()
 
+add_subdirectory(grid)
 add_subdirectory(planning)
 add_subdirectory(terrain)
 add_subdirectory(render)
@@ -34,13 +35,19 @@ add_test(NAME install_and_consume
 set_tests_properties(install_and_consume PROPERTIES LABELS install)
 
 # Module boundaries (issue 15): render and report read a run directory through the light raster
-# library, so loading them maps no point-cloud, mesh, OcTree or GDAL library; planning needs Eigen
-# and the grid core only.
+# library, so loading them maps no point-cloud, mesh, OcTree, GDAL or YAML library; planning needs Eigen
+# and the grid core only; the grid core needs the C++ runtime alone, and raster adds libpng.
 if(BUILD_SHARED_LIBS)
   set(heavy "pcl|vtk|octomap|octomath|gdal|proj|assimp|ridgeline_terrain")
-  foreach(lib render report planning)
+  set(above_raster "ridgeline_(planning|render|report|pipeline)|yaml")
+  set(forbidden_render "${heavy}|yaml")
+  set(forbidden_report "${heavy}|yaml")
+  set(forbidden_planning "${heavy}|ridgeline_raster|png")
+  set(forbidden_raster "${heavy}|${above_raster}")
+  set(forbidden_grid "${heavy}|${above_raster}|ridgeline_raster|png|json")
+  foreach(lib render report planning raster grid)
     add_test(NAME boundary_${lib}
-             COMMAND ${CMAKE_COMMAND} -DLIB=$<TARGET_FILE:ridgeline_${lib}> "-DFORBIDDEN=${heavy}"
+             COMMAND ${CMAKE_COMMAND} -DLIB=$<TARGET_FILE:ridgeline_${lib}> "-DFORBIDDEN=${forbidden_${lib}}"
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/boundaries/check_links.cmake)
     set_tests_properties(boundary_${lib} PROPERTIES LABELS boundaries)
   endforeach()

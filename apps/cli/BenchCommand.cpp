@@ -79,7 +79,7 @@ void write_figure(const std::string& path, const planning::PaperMap& map, const 
   content.goal = &map.goal;
   render::GridFigureStyle style;
   style.cell_px = 20;
-  check_or_exit(terrain::write_png(path, render::draw_grid_figure(map.grid, content, style)));
+  check_or_exit(raster::write_png(path, render::draw_grid_figure(map.grid, content, style)));
 }
 
 int run_bench_paper(const BenchPaperOptions& o) {

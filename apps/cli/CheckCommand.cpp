@@ -10,8 +10,8 @@
 #include "cli/Checks.hpp"
 #include "cli/Cli.hpp"
 #include "cli/Limits.hpp"
+#include "ridgeline/grid/AtomicFile.hpp"
 #include "ridgeline/pipeline/Suite.hpp"
-#include "ridgeline/terrain/AtomicFile.hpp"
 
 namespace ridgeline::cli {
 namespace {

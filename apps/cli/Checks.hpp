@@ -8,7 +8,7 @@
 #include <map>
 #include <string>
 
-#include "ridgeline/terrain/EnumNames.hpp"
+#include "ridgeline/grid/EnumNames.hpp"
 
 namespace ridgeline::cli {
 

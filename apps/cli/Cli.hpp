@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "ridgeline/terrain/EnumNames.hpp"
-#include "ridgeline/terrain/Expected.hpp"
+#include "ridgeline/grid/EnumNames.hpp"
+#include "ridgeline/grid/Expected.hpp"
 
 namespace CLI {
 class App;

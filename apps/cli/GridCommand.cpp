@@ -19,9 +19,9 @@
 #include "cli/Limits.hpp"
 #include "cli/TerrainProgress.hpp"
 #include "cli/VehicleConfig.hpp"
+#include "ridgeline/grid/AtomicFile.hpp"
 #include "ridgeline/pipeline/CrsJson.hpp"
 #include "ridgeline/render/TerrainFigures.hpp"
-#include "ridgeline/terrain/AtomicFile.hpp"
 #include "ridgeline/terrain/EsriAscii.hpp"
 #include "ridgeline/terrain/Georeference.hpp"
 #include "ridgeline/terrain/OccupancyMap.hpp"
@@ -62,7 +62,7 @@ struct GridOptions {
   std::string up{"auto"};
 };
 
-terrain::Crs crs_option(const std::string& text, const char* option) {
+grid::Crs crs_option(const std::string& text, const char* option) {
   auto crs = terrain::crs_from_user_input(text);
   if (!crs) {
     throw CliError(kExitUsage, std::string(option) + ": " + crs.error().message);
@@ -207,7 +207,7 @@ int run_grid(const GridOptions& o) {
     notes.spacing_m = terrain::median_point_spacing_m(cloud);
     notes.warnings.insert(notes.warnings.end(), cloud.warnings.begin(), cloud.warnings.end());
   };
-  params.on_mesh = [&notes](const terrain::TriangleMesh& mesh) {
+  params.on_mesh = [&notes](const TriangleMesh& mesh) {
     notes.warnings.insert(notes.warnings.end(), mesh.warnings.begin(), mesh.warnings.end());
   };
   if (!o.vehicle.empty()) {
@@ -249,7 +249,7 @@ int run_grid(const GridOptions& o) {
       throw CliError(kExitUsage, "--extent X0,Y0,X1,Y1 needs X1 > X0, Y1 > Y0 and --cell");
     }
     params.use_geometry = true;
-    params.geometry.origin_m = terrain::Position(e[0], e[1]);
+    params.geometry.origin_m = grid::Position(e[0], e[1]);
     params.geometry.resolution_m = o.cell_m;
     params.geometry.width = static_cast<int>(std::ceil((e[2] - e[0]) / o.cell_m - 1e-9));
     params.geometry.height = static_cast<int>(std::ceil((e[3] - e[1]) / o.cell_m - 1e-9));
@@ -275,7 +275,7 @@ int run_grid(const GridOptions& o) {
   std::remove((o.out + "/summary.json").c_str());
 
   const auto t_write = Clock::now();
-  const terrain::GridGeometry& g = map.grid.geometry();
+  const grid::GridGeometry& g = map.grid.geometry();
   // The cost raster follows the run-directory convention: lethal -1, unknown nodata; distances
   // are nodata where no obstacle exists. The writer maps the infinities as it goes: no copies.
   // The distance figure draws them as unknown (LayerFigure::infinite_unknown).
@@ -288,23 +288,23 @@ int run_grid(const GridOptions& o) {
   };
   const std::vector<Output> outputs = {
       {"elevation",
-       &map.grid.layer(terrain::layers::kElevation),
+       &map.grid.layer(grid::layers::kElevation),
        INFINITY,
        {"elevation [m]", LayerStyle::kElevation, NAN, NAN}},
       {"slope",
-       &map.grid.layer(terrain::layers::kSlope),
+       &map.grid.layer(grid::layers::kSlope),
        INFINITY,
        {"slope [deg]", LayerStyle::kSequential, 0.0, params.vehicle.max_slope_deg}},
       {"roughness",
-       &map.grid.layer(terrain::layers::kRoughness),
+       &map.grid.layer(grid::layers::kRoughness),
        INFINITY,
        {"roughness [m]", LayerStyle::kSequential, 0.0, params.vehicle.max_roughness_m}},
       {"step",
-       &map.grid.layer(terrain::layers::kStep),
+       &map.grid.layer(grid::layers::kStep),
        INFINITY,
        {"step [m] (+ rise, - drop)", LayerStyle::kDiverging, -max_step, max_step}},
       {"gully",
-       &map.grid.layer(terrain::layers::kGully),
+       &map.grid.layer(grid::layers::kGully),
        INFINITY,
        {"gully depth [m]", LayerStyle::kSequential, 0.0, params.vehicle.max_gully_depth_m}},
       {"cost", &map.traversability.cost.cost, -1.0F, {"cost (lethal black)", LayerStyle::kCost, 0.0, 1.0}},
@@ -314,7 +314,7 @@ int run_grid(const GridOptions& o) {
        {"distance to obstacle [m]", LayerStyle::kSequential, NAN, NAN, true}},
   };
   nlohmann::json files = nlohmann::json::array();
-  const auto& elevation = map.grid.layer(terrain::layers::kElevation);
+  const auto& elevation = map.grid.layer(grid::layers::kElevation);
   // Each layer (raster and figure) is one task; the machine's cores take the tasks in turn (GDAL
   // also compresses each file's tiles on every core). Errors are thrown here, after the threads.
   struct Written {
@@ -350,13 +350,13 @@ int run_grid(const GridOptions& o) {
           for (float& v : values) {
             v = std::isinf(v) ? out.infinity_as : v;
           }
-          w.status = terrain::write_esri_ascii(raster_path, terrain::Raster{g, std::move(values)});
+          w.status = terrain::write_esri_ascii(raster_path, grid::Raster{g, std::move(values)});
         }
         w.files = {raster_path};
       }
       if (w.status && !o.no_png) {
-        w.status = terrain::write_png(base + ".png", draw_layer(g, *out.raster, elevation, out.style),
-                                      terrain::PngSpeed::kFast);
+        w.status =
+            raster::write_png(base + ".png", draw_layer(g, *out.raster, elevation, out.style), raster::PngSpeed::kFast);
         w.files.push_back(base + ".png");
       }
       const std::size_t done = ++finished;

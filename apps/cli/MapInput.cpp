@@ -44,7 +44,7 @@ MapInput load_map_input(const std::string& path, const InputLimits& limits) {
     check_file_size_or_exit(path, limits);
     input.cost = value_or_exit(
         terrain::load_planning_map(path, limits.max_cells, limits.max_file_bytes(), limits.max_yaml_bytes()));
-    input.layers = terrain::LayeredGrid(input.cost.geometry);
+    input.layers = grid::LayeredGrid(input.cost.geometry);
     return input;
   }
   // Terrain: the whole pipeline with the default vehicle; clouds and meshes on 0.5 m cells,

@@ -3,18 +3,18 @@
 #include <string>
 
 #include "cli/Limits.hpp"
-#include "ridgeline/terrain/CostGrid.hpp"
-#include "ridgeline/terrain/LayeredGrid.hpp"
+#include "ridgeline/grid/CostGrid.hpp"
+#include "ridgeline/grid/LayeredGrid.hpp"
 
 namespace ridgeline::cli {
 
 //! What the user passed as a map to plan on, as the planners need it.
 struct MapInput {
   //! The cost grid to plan on.
-  terrain::CostGrid cost;
+  grid::CostGrid cost;
   //! Terrain layers (`elevation`, `slope`, ...) on the same geometry when the input was terrain;
   //! no layers for a 2D occupancy map.
-  terrain::LayeredGrid layers;
+  grid::LayeredGrid layers;
 };
 
 /**

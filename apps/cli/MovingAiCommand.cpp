@@ -13,8 +13,8 @@
 #include "cli/JsonText.hpp"
 #include "cli/Limits.hpp"
 #include "cli/SearchOptions.hpp"
+#include "ridgeline/grid/AtomicFile.hpp"
 #include "ridgeline/planning/GridPlanner.hpp"
-#include "ridgeline/terrain/AtomicFile.hpp"
 #include "ridgeline/terrain/OccupancyMap.hpp"
 
 namespace ridgeline::cli {
@@ -52,7 +52,7 @@ int run_movingai(const MovingAiOptions& o) {
   const std::string json_path = data_output_path(o.json);
   check_file_size_or_exit(o.map, o.limits);
   check_file_size_or_exit(o.scenario, o.limits);
-  const terrain::CostGrid grid =
+  const grid::CostGrid grid =
       value_or_exit(terrain::load_movingai_map(o.map, o.limits.max_cells, o.limits.max_file_bytes()));
   const auto problems = value_or_exit(terrain::load_movingai_scenario(o.scenario, o.limits.max_file_bytes()));
   const int height = grid.geometry.height;

@@ -12,14 +12,14 @@
 #include "cli/Cli.hpp"
 #include "cli/MapInput.hpp"
 #include "cli/SearchOptions.hpp"
+#include "ridgeline/grid/AtomicFile.hpp"
+#include "ridgeline/grid/DistanceTransform.hpp"
+#include "ridgeline/grid/Format.hpp"
 #include "ridgeline/pipeline/PlanOutput.hpp"
 #include "ridgeline/planning/PathPruning.hpp"
 #include "ridgeline/planning/RoutePlanner.hpp"
 #include "ridgeline/render/GridFigure.hpp"
 #include "ridgeline/render/TerrainFigures.hpp"
-#include "ridgeline/terrain/AtomicFile.hpp"
-#include "ridgeline/terrain/DistanceTransform.hpp"
-#include "ridgeline/terrain/Format.hpp"
 #include "ridgeline/terrain/RouteIo.hpp"
 
 namespace ridgeline::cli {
@@ -75,8 +75,7 @@ Eigen::Vector2d parse_pair(const std::string& text, const std::string& what) {
   return {x, y};
 }
 
-terrain::Index to_cell(const std::string& text, const std::string& what, bool cells,
-                       const terrain::GridGeometry& geometry) {
+grid::Index to_cell(const std::string& text, const std::string& what, bool cells, const grid::GridGeometry& geometry) {
   const Eigen::Vector2d v = parse_pair(text, what);
   if (cells) {
     if (v.x() != std::floor(v.x()) || v.y() != std::floor(v.y())) {
@@ -96,13 +95,13 @@ terrain::Index to_cell(const std::string& text, const std::string& what, bool ce
     throw CliError(kExitUsage, what + ": " + text + " lies far outside the " + std::to_string(geometry.width) + "x" +
                                    std::to_string(geometry.height) + " grid");
   }
-  return terrain::Index(static_cast<int>(v.x()), static_cast<int>(v.y()));
+  return grid::Index(static_cast<int>(v.x()), static_cast<int>(v.y()));
 }
 
 // plan.json's content: the path and its waypoints (the pruned ones, else the path's start, turns and
 // goal) with z from the elevation layer and lon/lat where the map has a CRS.
 pipeline::PlanDocument plan_document(const planning::PlanResult& result, const planning::SearchParams& params,
-                                     const terrain::GridGeometry& geometry, const terrain::LayeredGrid& layers,
+                                     const grid::GridGeometry& geometry, const grid::LayeredGrid& layers,
                                      const planning::PrunedPath* pruned, const planning::TerrainCost* terrain,
                                      const std::optional<planning::VehicleParams>& vehicle) {
   pipeline::PlanDocument doc;
@@ -118,7 +117,7 @@ pipeline::PlanDocument plan_document(const planning::PlanResult& result, const p
       doc.pruned_route = planning::measure_path(*terrain, pruned->waypoints);
     }
   }
-  std::vector<terrain::Index> waypoint_cells;
+  std::vector<grid::Index> waypoint_cells;
   if (pruned != nullptr) {
     doc.pruned = *pruned;
     waypoint_cells = pruned->waypoints;
@@ -127,8 +126,8 @@ pipeline::PlanDocument plan_document(const planning::PlanResult& result, const p
       waypoint_cells.push_back(result.cells[i]);
     }
   }
-  auto centres = [&](const std::vector<terrain::Index>& cells) {
-    std::vector<terrain::Position> xy;
+  auto centres = [&](const std::vector<grid::Index>& cells) {
+    std::vector<grid::Position> xy;
     xy.reserve(cells.size());
     for (const auto& c : cells) {
       xy.push_back(geometry.center(c));
@@ -151,9 +150,9 @@ int run_plan(const PlanOptions& o) {
   const std::string json_path = data_output_path(o.json);
   const MapInput input = load_map_input(o.map, o.limits);
   InterruptGuard::throw_if_interrupted("plan");
-  const terrain::CostGrid& original = input.cost;
-  const terrain::Index start = to_cell(o.start, "--start", o.cells, original.geometry);
-  const terrain::Index goal = to_cell(o.goal, "--goal", o.cells, original.geometry);
+  const grid::CostGrid& original = input.cost;
+  const grid::Index start = to_cell(o.start, "--start", o.cells, original.geometry);
+  const grid::Index goal = to_cell(o.goal, "--goal", o.cells, original.geometry);
   planning::SearchParams params = o.search;
   params.record_expanded = !o.image.empty();
   params.objective = o.objective.value_or(planning::Objective::kDistance);
@@ -183,7 +182,7 @@ int run_plan(const PlanOptions& o) {
   const planning::Route route =
       planning::plan_route(original, original.geometry.center(start), original.geometry.center(goal),
                            has_elevation ? input.layers.layer("elevation") : kNoElevation, route_params);
-  const terrain::CostGrid& grid = route.grid;  // inflated by --robot-radius
+  const grid::CostGrid& grid = route.grid;  // inflated by --robot-radius
   const planning::PlanResult& result = route.result;
   const planning::TerrainCost* terrain = route.terrain ? &*route.terrain : nullptr;
   const planning::PrunedPath* pruned = route.pruned ? &*route.pruned : nullptr;
@@ -262,13 +261,13 @@ int run_plan(const PlanOptions& o) {
         }
       }
       check_or_exit(
-          terrain::write_png(o.image, draw_terrain_plan(grid, input.layers.layer("elevation"), content.path,
-                                                        content.pruned, content.start, content.goal, &profile)));
+          raster::write_png(o.image, draw_terrain_plan(grid, input.layers.layer("elevation"), content.path,
+                                                       content.pruned, content.start, content.goal, &profile)));
     } else {
       if (o.robot_radius_m > 0.0) {
         content.inflated = &grid;
       }
-      check_or_exit(terrain::write_png(o.image, render::draw_grid_figure(original, content)));
+      check_or_exit(raster::write_png(o.image, render::draw_grid_figure(original, content)));
     }
   }
   return result.found() ? kExitOk : kExitNoPath;

@@ -15,6 +15,7 @@
 #include "cli/Checks.hpp"
 #include "cli/Cli.hpp"
 #include "cli/Limits.hpp"
+#include "ridgeline/pipeline/ReplayRun.hpp"
 #include "ridgeline/pipeline/VehicleModel.hpp"
 #include "ridgeline/render/Replay.hpp"
 #include "ridgeline/render/ReplayRenderer.hpp"
@@ -128,7 +129,7 @@ int run_render(const RenderOptions& o) {
     camera.fixed = pose;
   }
 
-  const render::RunData run = value_or_exit(render::read_run(o.run_dir));
+  const render::RunData run = value_or_exit(pipeline::read_run_for_replay(o.run_dir));
   if (camera.mode == render::CameraMode::kFixed && !camera.fixed && !run.fixed_camera) {
     throw CliError(kExitUsage,
                    "--camera fixed needs --eye X,Y,Z --target X,Y,Z, or a camera: {eye, target} in the "
@@ -178,8 +179,8 @@ int run_render(const RenderOptions& o) {
   if (!o.no_summary) {
     render::CameraParams top;
     top.mode = render::CameraMode::kTop;
-    const terrain::Image summary = value_or_exit(renderer->render_summary(top));
-    check_or_exit(terrain::write_png(o.out_dir + "/summary.png", summary));
+    const raster::Image summary = value_or_exit(renderer->render_summary(top));
+    check_or_exit(raster::write_png(o.out_dir + "/summary.png", summary));
     std::printf("summary     %s/summary.png\n", o.out_dir.c_str());
   }
   if (o.video) {

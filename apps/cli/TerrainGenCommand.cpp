@@ -84,13 +84,13 @@ int run_terrain_gen(const TerrainGenOptions& o) {
     std::printf("wrote       %s: %zu points over %.0f x %.0f m (seed %llu)\n", o.out.c_str(), cloud.size(),
                 o.params.size_m, o.params.size_m, static_cast<unsigned long long>(o.params.seed));
   } else if (ext == "obj") {
-    const terrain::TriangleMesh mesh = terrain.mesh(o.mesh_spacing_m);
+    const TriangleMesh mesh = terrain.mesh(o.mesh_spacing_m);
     InterruptGuard::throw_if_interrupted("terrain-gen");
     check_or_exit(terrain::write_obj(o.out, mesh));
     std::printf("wrote       %s: %zu vertices, %zu triangles (seed %llu)\n", o.out.c_str(), mesh.vertices.size(),
                 mesh.triangles.size(), static_cast<unsigned long long>(o.params.seed));
   } else if (ext == "asc" || ext == "tif" || ext == "tiff") {
-    const terrain::Raster raster = terrain.raster(o.cell_m);
+    const grid::Raster raster = terrain.raster(o.cell_m);
     InterruptGuard::throw_if_interrupted("terrain-gen");
     check_or_exit(ext == "asc" ? terrain::write_esri_ascii(o.out, raster) : terrain::write_geotiff(o.out, raster));
     std::printf("wrote       %s: %d x %d cells of %.3f m (seed %llu)\n", o.out.c_str(), raster.geometry.width,

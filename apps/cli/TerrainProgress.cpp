@@ -10,7 +10,7 @@
 
 namespace ridgeline::cli {
 
-terrain::ProgressCallback stderr_progress(bool quiet) {
+grid::ProgressCallback stderr_progress(bool quiet) {
   if (quiet) {
     return [](const char* /*stage*/, double /*fraction*/) { return !InterruptGuard::interrupted(); };
   }

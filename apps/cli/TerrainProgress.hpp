@@ -1,12 +1,12 @@
 #pragma once
 
-#include "ridgeline/terrain/Progress.hpp"
+#include "ridgeline/grid/Progress.hpp"
 
 namespace ridgeline::cli {
 
 //! A progress callback that prints "stage NN%" lines on stderr (in place on a terminal), unless
 //! `quiet`. It returns false (cancel) once InterruptGuard::interrupted(), so that a pipeline run
 //! under an InterruptGuard stops with ErrorCode::kCancelled on SIGINT/SIGTERM.
-terrain::ProgressCallback stderr_progress(bool quiet);
+grid::ProgressCallback stderr_progress(bool quiet);
 
 }  // namespace ridgeline::cli

@@ -3,7 +3,7 @@
 #include <cstddef>
 #include <string>
 
-#include "ridgeline/terrain/Limits.hpp"
+#include "ridgeline/grid/Limits.hpp"
 #include "ridgeline/terrain/Traversability.hpp"
 
 namespace ridgeline::cli {

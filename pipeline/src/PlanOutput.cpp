@@ -11,8 +11,8 @@
 namespace ridgeline::pipeline {
 namespace {
 
-nlohmann::json point_json(const terrain::RoutePoint& p, const terrain::GridGeometry& g) {
-  const terrain::Index c = g.cell_at(p.xy_m);
+nlohmann::json point_json(const terrain::RoutePoint& p, const grid::GridGeometry& g) {
+  const grid::Index c = g.cell_at(p.xy_m);
   nlohmann::json j{{"cell", {c.x(), c.y()}}, {"world", {p.xy_m.x(), p.xy_m.y()}}};
   if (p.has_z()) {
     j["z"] = p.z_m;
@@ -24,7 +24,7 @@ nlohmann::json point_json(const terrain::RoutePoint& p, const terrain::GridGeome
   return j;
 }
 
-nlohmann::json points_json(const std::vector<terrain::RoutePoint>& ps, const terrain::GridGeometry& g) {
+nlohmann::json points_json(const std::vector<terrain::RoutePoint>& ps, const grid::GridGeometry& g) {
   nlohmann::json a = nlohmann::json::array();
   for (const auto& p : ps) {
     a.push_back(point_json(p, g));
@@ -32,7 +32,7 @@ nlohmann::json points_json(const std::vector<terrain::RoutePoint>& ps, const ter
   return a;
 }
 
-nlohmann::json grid_json(const terrain::GridGeometry& g) {
+nlohmann::json grid_json(const grid::GridGeometry& g) {
   nlohmann::json j{{"width", g.width},
                    {"height", g.height},
                    {"resolution_m", g.resolution_m},
@@ -53,7 +53,7 @@ nlohmann::json terms_json(const planning::SegmentTerms& t) {
 }  // namespace
 
 std::string plan_json_text(const PlanDocument& doc) {
-  const terrain::GridGeometry& g = doc.geometry;
+  const grid::GridGeometry& g = doc.geometry;
   nlohmann::json j;
   j["status"] = doc.status;
   if (!doc.message.empty()) {

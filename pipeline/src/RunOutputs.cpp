@@ -103,15 +103,15 @@ nlohmann::json events_json(const planning::SimulationResult& r) {
   return a;
 }
 
-Expected<PlanDocument> plan_document(const Scene& scene, const terrain::CostGrid& grid,
-                                     const terrain::LayeredGrid& layers, const planning::SimulationResult& r) {
+Expected<PlanDocument> plan_document(const Scene& scene, const grid::CostGrid& grid, const grid::LayeredGrid& layers,
+                                     const planning::SimulationResult& r) {
   const auto& geo = grid.geometry;
   const std::vector<float>* elevation = layers.has("elevation") ? &layers.layer("elevation") : nullptr;
   PlanDocument doc;
   doc.status = r.plan.path.empty() ? "no_path" : "found";
   doc.search = scene.params.search;
   doc.geometry = geo;
-  std::vector<terrain::Index> cells;
+  std::vector<grid::Index> cells;
   for (const auto& p : r.plan.path) {
     cells.push_back(geo.cell_at(p));
   }
@@ -137,7 +137,7 @@ Expected<PlanDocument> plan_document(const Scene& scene, const terrain::CostGrid
   return doc;
 }
 
-Expected<terrain::Route> run_route(const PlanDocument& doc, const terrain::LayeredGrid& layers,
+Expected<terrain::Route> run_route(const PlanDocument& doc, const grid::LayeredGrid& layers,
                                    const planning::SimulationResult& r) {
   std::vector<Position> driven;
   driven.reserve(r.trajectory.size());
@@ -194,17 +194,17 @@ bool is_run_output(const std::string& relative) {
          (name == "frames.csv" || is_frame_name(name));
 }
 
-terrain::Raster cost_raster(const terrain::CostGrid& grid) {
-  terrain::Raster r{grid.geometry, grid.cost};
+grid::Raster cost_raster(const grid::CostGrid& grid) {
+  grid::Raster r{grid.geometry, grid.cost};
   for (float& v : r.values) {
-    if (terrain::CostGrid::is_lethal(v)) {
+    if (grid::CostGrid::is_lethal(v)) {
       v = -1.0F;
     }
   }
   return r;  // NaN (unknown) is written as NODATA
 }
 
-terrain::Image run_figure(const Scene& scene, const terrain::CostGrid& grid, const planning::SimulationResult& r) {
+raster::Image run_figure(const Scene& scene, const grid::CostGrid& grid, const planning::SimulationResult& r) {
   const auto& geo = grid.geometry;
   render::GridFigureStyle style;
   style.cell_px = std::clamp(900 / std::max({geo.width, geo.height, 1}), 1, 40);
@@ -212,22 +212,22 @@ terrain::Image run_figure(const Scene& scene, const terrain::CostGrid& grid, con
   const int s = style.cell_px;
   render::GridFigureContent content;
   for (const auto& p : r.plan.path) {
-    const terrain::Index c = geo.cell_at(p);
+    const grid::Index c = geo.cell_at(p);
     if (geo.contains(c) && (content.path.empty() || (content.path.back() != c).any())) {
       content.path.push_back(c);
     }
   }
   for (const auto& p : r.plan.waypoints) {
-    const terrain::Index c = geo.cell_at(p);
+    const grid::Index c = geo.cell_at(p);
     if (geo.contains(c)) {
       content.pruned.push_back(c);  // the sub-goals, yellow
     }
   }
-  const terrain::Index start = geo.cell_at(scene.setup.start);
-  const terrain::Index goal = geo.cell_at(scene.setup.goal);
+  const grid::Index start = geo.cell_at(scene.setup.start);
+  const grid::Index goal = geo.cell_at(scene.setup.goal);
   content.start = &start;
   content.goal = &goal;
-  const terrain::Image base = render::draw_grid_figure(grid, content, style);
+  const raster::Image base = render::draw_grid_figure(grid, content, style);
   render::Canvas canvas(base.width, base.height);
   canvas.image() = base;
   auto px = [&](const Position& p) {

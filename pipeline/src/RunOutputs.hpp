@@ -7,8 +7,8 @@
 
 #include "ridgeline/pipeline/PlanOutput.hpp"
 #include "ridgeline/pipeline/Scene.hpp"
+#include "ridgeline/raster/Image.hpp"
 #include "ridgeline/terrain/EsriAscii.hpp"
-#include "ridgeline/terrain/Image.hpp"
 
 namespace ridgeline::pipeline {
 
@@ -30,15 +30,15 @@ std::string trajectory_csv(const planning::SimulationResult& r, const std::vecto
 std::string obstacles_csv(const planning::SimulationResult& r);
 nlohmann::json events_json(const planning::SimulationResult& r);
 //! plan.json of a run: the first plan, its replans, points with z (elevation layer) and lon/lat.
-Expected<PlanDocument> plan_document(const Scene& scene, const terrain::CostGrid& grid,
-                                     const terrain::LayeredGrid& layers, const planning::SimulationResult& r);
+Expected<PlanDocument> plan_document(const Scene& scene, const grid::CostGrid& grid, const grid::LayeredGrid& layers,
+                                     const planning::SimulationResult& r);
 //! route.geojson of a run: the plan's route and the driven trajectory.
-Expected<terrain::Route> run_route(const PlanDocument& doc, const terrain::LayeredGrid& layers,
+Expected<terrain::Route> run_route(const PlanDocument& doc, const grid::LayeredGrid& layers,
                                    const planning::SimulationResult& r);
 //! The cost grid as written to grid/cost.asc: lethal -1, unknown NaN (NODATA).
-terrain::Raster cost_raster(const terrain::CostGrid& grid);
+grid::Raster cost_raster(const grid::CostGrid& grid);
 //! run.png: the run from above on the cost grid (plans, driven path, obstacle tracks, events).
-terrain::Image run_figure(const Scene& scene, const terrain::CostGrid& grid, const planning::SimulationResult& r);
+raster::Image run_figure(const Scene& scene, const grid::CostGrid& grid, const planning::SimulationResult& r);
 //! True for the paths (relative to the run directory) of the files a run writes, whatever the run:
 //! trajectory.csv, run.json, summary.png, grid/<layer>.{asc,png}, frames/<camera>/frame_N.png ...
 //! Only these are replaced or removed in a run directory; anything else there is the user's.

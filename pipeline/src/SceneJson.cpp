@@ -1,7 +1,7 @@
 // run.json's `parameters`: every parameter of a scene under the key a scene file gives it.
 #include "RunOutputs.hpp"
 #include "VehicleLimitsJson.hpp"
-#include "ridgeline/terrain/Units.hpp"
+#include "ridgeline/grid/Units.hpp"
 
 namespace ridgeline::pipeline {
 
@@ -21,13 +21,13 @@ nlohmann::json scene_parameters(const Scene& scene) {
   j["max_time_s"] = p.max_time_s;
   j["start"] = point(scene.setup.start);
   j["goal"] = point(scene.setup.goal);
-  j["start_heading_deg"] = finite_or_null(scene.setup.start_heading_rad * terrain::kRadToDeg);
+  j["start_heading_deg"] = finite_or_null(scene.setup.start_heading_rad * kRadToDeg);
   j["vehicle"] = {{"length_m", v.length_m},
                   {"width_m", v.width_m},
                   {"footprint_radius_m", v.footprint_radius_m},
                   {"max_speed_mps", v.max_speed_mps},
                   {"max_accel_mps2", v.max_accel_mps2},
-                  {"max_turn_rate_degps", v.max_turn_rate_radps * terrain::kRadToDeg},
+                  {"max_turn_rate_degps", v.max_turn_rate_radps * kRadToDeg},
                   {"slope_slowdown_start_deg", v.slope_slowdown_start_deg},
                   {"max_slope_deg", v.max_slope_deg},
                   {"min_slope_speed_factor", v.min_slope_speed_factor},
@@ -74,7 +74,7 @@ nlohmann::json scene_parameters(const Scene& scene) {
                  {"filter_horizon_s", sf.filter_horizon_s},
                  {"filter_step_s", sf.filter_step_s},
                  {"filter_buffer_m", sf.filter_buffer_m},
-                 {"filter_turn_gate_deg", sf.filter_turn_gate_rad * terrain::kRadToDeg},
+                 {"filter_turn_gate_deg", sf.filter_turn_gate_rad * kRadToDeg},
                  {"filter_fan_headings", sf.filter_fan_headings},
                  {"predict_with_model", sf.predict_with_model}};
   json terrain{{"source", to_string(t.kind)}};

@@ -14,11 +14,11 @@
 
 #include "SceneYaml.hpp"
 #include "YamlSection.hpp"
+#include "ridgeline/grid/Format.hpp"
+#include "ridgeline/grid/Limits.hpp"
 #include "ridgeline/pipeline/Scene.hpp"
 #include "ridgeline/pipeline/VehicleFile.hpp"
-#include "ridgeline/terrain/Format.hpp"
 #include "ridgeline/terrain/Georeference.hpp"
-#include "ridgeline/terrain/Limits.hpp"
 
 namespace ridgeline::pipeline {
 
@@ -265,11 +265,11 @@ void parse_terrain(Section s, TerrainSource& t, const std::string& base_dir, con
     t.up_axis = *axis;
   }
   // CRSs and raster resampling, as grid's --t-srs, --s-srs and --resample.
-  for (const auto& [key, crs] : {std::pair<const char*, terrain::Crs*>{"t_srs", &t.target_crs},
-                                 std::pair<const char*, terrain::Crs*>{"s_srs", &t.source_crs}}) {
+  for (const auto& [key, crs] : {std::pair<const char*, grid::Crs*>{"t_srs", &t.target_crs},
+                                 std::pair<const char*, grid::Crs*>{"s_srs", &t.source_crs}}) {
     std::string text;
     if (s.text(key, text)) {
-      Expected<terrain::Crs> parsed = terrain::crs_from_user_input(text);
+      Expected<grid::Crs> parsed = terrain::crs_from_user_input(text);
       if (!parsed) {
         s.fail(s.node()[key], "`" + s.name(key) + "`: " + parsed.error().message);
       }

@@ -22,6 +22,8 @@
 
 #include "RunOutputs.hpp"
 #include "SceneYaml.hpp"
+#include "ridgeline/grid/AtomicFile.hpp"
+#include "ridgeline/grid/Units.hpp"
 #include "ridgeline/pipeline/CrsJson.hpp"
 #include "ridgeline/pipeline/VehicleModel.hpp"
 #include "ridgeline/render/Replay.hpp"
@@ -29,14 +31,12 @@
 #include "ridgeline/render/RunData.hpp"
 #include "ridgeline/render/TerrainFigures.hpp"
 #include "ridgeline/report/RunReport.hpp"
-#include "ridgeline/terrain/AtomicFile.hpp"
 #include "ridgeline/terrain/EsriAscii.hpp"
 #include "ridgeline/terrain/GridDirectory.hpp"
 #include "ridgeline/terrain/OccupancyMap.hpp"
 #include "ridgeline/terrain/Rasterize.hpp"
 #include "ridgeline/terrain/RouteIo.hpp"
 #include "ridgeline/terrain/TerrainIo.hpp"
-#include "ridgeline/terrain/Units.hpp"
 
 namespace ridgeline::pipeline {
 
@@ -73,7 +73,7 @@ Status add_layer(GroundMap& ground, const std::string& path, const char* name, c
   if (path.empty()) {
     return {};
   }
-  Expected<terrain::Raster> r = terrain::read_esri_ascii(path);
+  Expected<grid::Raster> r = terrain::read_esri_ascii(path);
   if (!r) {
     return r.error();
   }
@@ -117,7 +117,7 @@ double max_along_route(const GroundMap& ground, const char* layer, const plannin
   const auto& geo = ground.layers.geometry();
   double worst = std::numeric_limits<double>::quiet_NaN();
   for (const auto& row : r.trajectory) {
-    const terrain::Index c = geo.cell_at(row.state.position);
+    const grid::Index c = geo.cell_at(row.state.position);
     if (!geo.contains(c)) {
       continue;
     }
@@ -136,7 +136,7 @@ void driven_terms(const GroundMap& ground, const planning::VehicleParams& vehicl
   if (!ground.layers.has("elevation")) {
     return;
   }
-  constexpr double kDeg = terrain::kRadToDeg;
+  constexpr double kDeg = kRadToDeg;
   const planning::TerrainSampler sampler(ground.layers);
   const double h = 0.5 * ground.layers.geometry().resolution_m;
   outcome.max_pitch_deg = 0.0;
@@ -429,7 +429,7 @@ nlohmann::json run_json(const Scene& scene, const GroundMap& ground, const RunOu
                   {"footprint_radius_m", p.vehicle.footprint_radius_m},
                   {"max_speed_mps", p.vehicle.max_speed_mps},
                   {"max_accel_mps2", p.vehicle.max_accel_mps2},
-                  {"max_turn_rate_degps", p.vehicle.max_turn_rate_radps * terrain::kRadToDeg}};
+                  {"max_turn_rate_degps", p.vehicle.max_turn_rate_radps * kRadToDeg}};
   j["mode"] = planning::to_string(p.mode);
   j["apf_variant"] = planning::to_string(p.apf.variant);
   j["algorithm"] = planning::to_string(p.search.algorithm);
@@ -474,7 +474,7 @@ terrain::TraversabilityParams ground_traversability(const Scene& scene) {
   return t;
 }
 
-Expected<GroundMap> load_ground(const TerrainSource& source, const terrain::ProgressCallback& progress) {
+Expected<GroundMap> load_ground(const TerrainSource& source, const grid::ProgressCallback& progress) {
   const auto t0 = Clock::now();
   if (source.kind == TerrainSourceKind::kMap) {
     Expected<GroundMap> ground = Error{ErrorCode::kIo, ""};
@@ -482,13 +482,13 @@ Expected<GroundMap> load_ground(const TerrainSource& source, const terrain::Prog
     if (fs::is_directory(source.path, ec)) {
       ground = load_grid_directory(source.path);
     } else {
-      Expected<terrain::CostGrid> cost = terrain::load_planning_map(source.path);
+      Expected<grid::CostGrid> cost = terrain::load_planning_map(source.path);
       if (!cost) {
         return cost.error();
       }
       GroundMap g;
       g.cost = std::move(*cost);
-      g.layers = terrain::LayeredGrid(g.cost.geometry);
+      g.layers = grid::LayeredGrid(g.cost.geometry);
       g.input_kind = "occupancy map";
       g.input_samples = g.cost.cost.size();
       ground = std::move(g);
@@ -552,7 +552,7 @@ Expected<GroundMap> load_ground(const TerrainSource& source, const terrain::Prog
 
 SceneRunner::SceneRunner(Scene scene) : scene_(std::move(scene)) {}
 
-Status SceneRunner::setup(const terrain::ProgressCallback& progress) {
+Status SceneRunner::setup(const grid::ProgressCallback& progress) {
   if (ground_) {
     return {};
   }
@@ -638,8 +638,8 @@ Expected<RunOutcome> SceneRunner::run(const RunOptions& options) {
   outcome.timings.push_back({"simulate", seconds_since(t0)});
   const auto& r = outcome.result;
   outcome.astar_length_m = polyline_length(r.plan.path);
-  outcome.max_slope_deg = max_along_route(*ground_, terrain::layers::kSlope, r);
-  outcome.max_step_m = max_along_route(*ground_, terrain::layers::kStep, r);
+  outcome.max_slope_deg = max_along_route(*ground_, grid::layers::kSlope, r);
+  outcome.max_step_m = max_along_route(*ground_, grid::layers::kStep, r);
   driven_terms(*ground_, scene_.params.vehicle, r, outcome);
   {
     char line[200];
@@ -662,11 +662,11 @@ Expected<RunOutcome> SceneRunner::run(const RunOptions& options) {
     outcome.files.push_back(relative);
     return write_file_atomically(stage.path(relative), text);
   };
-  auto write_png = [&](const std::string& relative, const terrain::Image& image) -> Status {
+  auto write_png = [&](const std::string& relative, const raster::Image& image) -> Status {
     outcome.files.push_back(relative);
-    return terrain::write_png(stage.path(relative), image);
+    return raster::write_png(stage.path(relative), image);
   };
-  auto write_asc = [&](const std::string& relative, const terrain::Raster& raster) -> Status {
+  auto write_asc = [&](const std::string& relative, const grid::Raster& raster) -> Status {
     outcome.files.push_back(relative);
     return terrain::write_esri_ascii(stage.path(relative), raster);
   };
@@ -718,7 +718,7 @@ Expected<RunOutcome> SceneRunner::run(const RunOptions& options) {
     }
     const auto& values = ground_->layers.layer(layer.name);
     const std::string base = std::string("grid/") + layer.name;
-    if (Status s = write_asc(base + ".asc", terrain::Raster{geo, values}); !s) {
+    if (Status s = write_asc(base + ".asc", grid::Raster{geo, values}); !s) {
       return s.error();
     }
     if (Status s = write_png(base + ".png", draw_layer(geo, values, elevation, layer.style)); !s) {
@@ -755,7 +755,7 @@ Expected<RunOutcome> SceneRunner::run(const RunOptions& options) {
     params.layer = rs.layer;
     params.colormap = rs.colormap;
     params.z_scale = rs.z_scale;
-    Expected<std::shared_ptr<const terrain::TriangleMesh>> model = load_vehicle_model(rs.vehicle_model);
+    Expected<std::shared_ptr<const TriangleMesh>> model = load_vehicle_model(rs.vehicle_model);
     if (!model) {
       return model.error();
     }
@@ -804,7 +804,7 @@ Expected<RunOutcome> SceneRunner::run(const RunOptions& options) {
     if (rs.summary) {
       render::CameraParams top;
       top.mode = render::CameraMode::kTop;
-      Expected<terrain::Image> summary = (*renderer)->render_summary(top);
+      Expected<raster::Image> summary = (*renderer)->render_summary(top);
       if (!summary) {
         return summary.error();
       }

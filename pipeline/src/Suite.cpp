@@ -13,8 +13,8 @@
 #include "RunOutputs.hpp"
 #include "SceneYaml.hpp"
 #include "YamlSection.hpp"
+#include "ridgeline/grid/Deadline.hpp"
 #include "ridgeline/report/Markup.hpp"
-#include "ridgeline/terrain/Deadline.hpp"
 
 namespace ridgeline::pipeline {
 namespace {

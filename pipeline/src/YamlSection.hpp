@@ -10,8 +10,8 @@
 #include <string>
 #include <utility>
 
-#include "ridgeline/terrain/Expected.hpp"
-#include "ridgeline/terrain/Units.hpp"
+#include "ridgeline/grid/Expected.hpp"
+#include "ridgeline/grid/Units.hpp"
 
 namespace ridgeline::pipeline::yaml {
 
@@ -78,7 +78,6 @@ class Section {
     }
   }
   void angle_deg(const std::string& key, double& out_rad) {
-    using terrain::kDegToRad;
     double deg = out_rad / kDegToRad;
     number(key, deg);
     out_rad = deg * kDegToRad;

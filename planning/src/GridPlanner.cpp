@@ -1,8 +1,8 @@
 #include "ridgeline/planning/GridPlanner.hpp"
 
 #include "OpenList.hpp"
-#include "ridgeline/terrain/Deadline.hpp"
-#include "ridgeline/terrain/Units.hpp"
+#include "ridgeline/grid/Deadline.hpp"
+#include "ridgeline/grid/Units.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -365,7 +365,7 @@ void GridPlanner::build_table() {
     for (int a = 0; a < 16; ++a) {
       for (int b = 0; b < 16; ++b) {
         const double change =
-            std::abs(std::remainder(std::atan2(kDy[b], kDx[b]) - std::atan2(kDy[a], kDx[a]), 2.0 * terrain::kPi));
+            std::abs(std::remainder(std::atan2(kDy[b], kDx[b]) - std::atan2(kDy[a], kDx[a]), 2.0 * kPi));
         turn_[static_cast<std::size_t>(a) * 16 + b] = per_rad * change;
       }
     }

@@ -2,24 +2,24 @@
 
 #include <cmath>
 
+#include "ridgeline/grid/Random.hpp"
 #include "ridgeline/planning/GridPlanner.hpp"
-#include "ridgeline/terrain/Random.hpp"
 
 namespace ridgeline::planning {
 namespace {
 
-terrain::GridGeometry paper_geometry() {
-  terrain::GridGeometry g;
+grid::GridGeometry paper_geometry() {
+  grid::GridGeometry g;
   g.width = 36;
   g.height = 36;
   g.resolution_m = 1.0;
   return g;
 }
 
-void block_rect(terrain::CostGrid& grid, int x0, int y0, int x1, int y1) {
+void block_rect(grid::CostGrid& grid, int x0, int y0, int x1, int y1) {
   for (int y = y0; y <= y1; ++y) {
     for (int x = x0; x <= x1; ++x) {
-      grid.at(terrain::Index(x, y)) = terrain::CostGrid::kLethal;
+      grid.at(grid::Index(x, y)) = grid::CostGrid::kLethal;
     }
   }
 }
@@ -27,7 +27,7 @@ void block_rect(terrain::CostGrid& grid, int x0, int y0, int x1, int y1) {
 }  // namespace
 
 PaperMap paper_l_shape_map() {
-  PaperMap m{terrain::CostGrid(paper_geometry()), terrain::Index(4, 2), terrain::Index(31, 32)};
+  PaperMap m{grid::CostGrid(paper_geometry()), grid::Index(4, 2), grid::Index(31, 32)};
   block_rect(m.grid, 16, 8, 17, 22);  // the upright of the L, across the line from start to goal
   block_rect(m.grid, 8, 21, 17, 22);  // its foot at the top, pointing back over the start
   return m;
@@ -35,7 +35,7 @@ PaperMap paper_l_shape_map() {
 
 PaperMap paper_mountain_map(std::uint64_t seed) {
   for (;; ++seed) {
-    PaperMap m{terrain::CostGrid(paper_geometry()), terrain::Index(0, 26), terrain::Index(35, 20)};
+    PaperMap m{grid::CostGrid(paper_geometry()), grid::Index(0, 26), grid::Index(35, 20)};
     Random rng(seed);
     // Clustered blobs of irregular outline, like outcrops and stands of trees on a slope.
     const int blobs = 15;
@@ -56,7 +56,7 @@ PaperMap paper_mountain_map(std::uint64_t seed) {
           const double theta = std::atan2(v, u);
           const double edge = r * (1.0 + 0.25 * std::sin(3.0 * theta + phase));
           if (u * u + v * v <= edge * edge) {
-            m.grid.at(terrain::Index(x, y)) = terrain::CostGrid::kLethal;
+            m.grid.at(grid::Index(x, y)) = grid::CostGrid::kLethal;
           }
         }
       }
@@ -64,9 +64,9 @@ PaperMap paper_mountain_map(std::uint64_t seed) {
     for (const auto& c : {m.start, m.goal}) {
       for (int dy = -1; dy <= 1; ++dy) {
         for (int dx = -1; dx <= 1; ++dx) {
-          const terrain::Index n = c + terrain::Index(dx, dy);
+          const grid::Index n = c + grid::Index(dx, dy);
           if (m.grid.geometry.contains(n)) {
-            m.grid.at(n) = terrain::CostGrid::kFree;
+            m.grid.at(n) = grid::CostGrid::kFree;
           }
         }
       }

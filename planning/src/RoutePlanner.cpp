@@ -4,13 +4,13 @@
 #include <cmath>
 #include <limits>
 
+#include "ridgeline/grid/DistanceTransform.hpp"
 #include "ridgeline/planning/GridPlanner.hpp"
-#include "ridgeline/terrain/DistanceTransform.hpp"
 
 namespace ridgeline::planning {
 namespace {
 
-int radius_cells(double radius_m, const terrain::GridGeometry& geo) {
+int radius_cells(double radius_m, const grid::GridGeometry& geo) {
   return static_cast<int>(
       std::min(std::ceil(radius_m / geo.resolution_m), static_cast<double>(std::max(geo.width, geo.height))));
 }
@@ -18,7 +18,7 @@ int radius_cells(double radius_m, const terrain::GridGeometry& geo) {
 // The cell of p, or when the model blocks it the nearest free cell within r cells (p's own cell
 // when none is).
 Index nearest_free(const CostModel& model, const Position& p, int r) {
-  const terrain::GridGeometry& geo = model.geometry();
+  const grid::GridGeometry& geo = model.geometry();
   const Index c = geo.cell_at(p);
   if (!model.blocked(c)) {
     return c;
@@ -41,7 +41,7 @@ Index nearest_free(const CostModel& model, const Position& p, int r) {
 // The route in metres: the path through the cell centres, and the sub-goals from the pruned
 // waypoints (the first skipped when the search started in the vehicle's own cell, the last
 // replaced by the goal, with the goal's free neighbour kept when the goal lay in a blocked band).
-GlobalPlan in_metres(const terrain::GridGeometry& geo, const Position& from, const Position& goal, const PlanResult& r,
+GlobalPlan in_metres(const grid::GridGeometry& geo, const Position& from, const Position& goal, const PlanResult& r,
                      const PrunedPath* pruned) {
   GlobalPlan plan;
   plan.path.push_back(from);
@@ -70,11 +70,11 @@ GlobalPlan in_metres(const terrain::GridGeometry& geo, const Position& from, con
 
 }  // namespace
 
-Route plan_route(const terrain::CostGrid& grid, const Position& start, const Position& goal,
+Route plan_route(const grid::CostGrid& grid, const Position& start, const Position& goal,
                  const std::vector<float>& elevation_m, const RouteParams& params) {
   Route route;
   route.grid = grid;
-  const terrain::GridGeometry& geo = route.grid.geometry;
+  const grid::GridGeometry& geo = route.grid.geometry;
   for (const Position& m : params.marks) {
     const int r = radius_cells(params.mark_radius_m, geo) + 1;
     const Index c = geo.cell_at(m);
@@ -82,13 +82,13 @@ Route plan_route(const terrain::CostGrid& grid, const Position& start, const Pos
       for (int x = c.x() - r; x <= c.x() + r; ++x) {
         const Index q(x, y);
         if (geo.contains(q) && (geo.center(q) - m).norm() <= params.mark_radius_m) {
-          route.grid.at(q) = terrain::CostGrid::kLethal;
+          route.grid.at(q) = grid::CostGrid::kLethal;
         }
       }
     }
   }
   if (params.inflation_m > 0.0) {
-    route.grid = terrain::inflate_lethal(route.grid, params.inflation_m);
+    route.grid = grid::inflate_lethal(route.grid, params.inflation_m);
   }
   if (params.vehicle || !elevation_m.empty()) {
     route.terrain.emplace(route.grid, elevation_m, params.vehicle.value_or(VehicleParams{}), params.search);

@@ -5,12 +5,10 @@
 #include <cstddef>
 #include <limits>
 
-#include "ridgeline/terrain/Units.hpp"
+#include "ridgeline/grid/Units.hpp"
 
 namespace ridgeline::planning {
 namespace {
-
-using terrain::kPi;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 }  // namespace

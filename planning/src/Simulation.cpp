@@ -6,13 +6,13 @@
 #include <cstdio>
 #include <sstream>
 
+#include "ridgeline/grid/DistanceTransform.hpp"
+#include "ridgeline/grid/Units.hpp"
 #include "ridgeline/planning/PathPruning.hpp"
 #include "ridgeline/planning/RoutePlanner.hpp"
 #include "ridgeline/planning/RunMonitors.hpp"
 #include "ridgeline/planning/SafetyFilter.hpp"
 #include "ridgeline/planning/StaticField.hpp"
-#include "ridgeline/terrain/DistanceTransform.hpp"
-#include "ridgeline/terrain/Units.hpp"
 
 namespace ridgeline::planning {
 
@@ -76,8 +76,6 @@ Expected<LocalMode> local_mode_from_string(const std::string& word) {
 }
 
 namespace {
-
-using terrain::kPi;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // A search radius in cells, clipped to the grid (equivalent: no cell lies farther away), so that
@@ -376,7 +374,7 @@ Expected<Simulation> Simulation::create(SimulationScene scene, const SimulationP
       return invalid(std::string(what) + " " + fmt_position(p) + " lies outside the map");
     }
     const float c = scene.grid.at(geo.cell_at(p));
-    if (terrain::CostGrid::is_lethal(c)) {
+    if (grid::CostGrid::is_lethal(c)) {
       return invalid(std::string(what) + " " + fmt_position(p) + " lies in an obstacle cell");
     }
     return {};

@@ -4,14 +4,14 @@
 #include <cmath>
 #include <limits>
 
-#include "ridgeline/terrain/DistanceTransform.hpp"
+#include "ridgeline/grid/DistanceTransform.hpp"
 
 namespace ridgeline::planning {
 
-using terrain::Index;
-using terrain::Position;
+using grid::Index;
+using grid::Position;
 
-StaticField::StaticField(const terrain::CostGrid& grid, bool unknown_is_obstacle, double exact_within_m)
+StaticField::StaticField(const grid::CostGrid& grid, bool unknown_is_obstacle, double exact_within_m)
     : geometry_(grid.geometry), exact_within_m_(exact_within_m) {
   padded_ = geometry_;
   padded_.width += 2;
@@ -21,11 +21,11 @@ StaticField::StaticField(const terrain::CostGrid& grid, bool unknown_is_obstacle
   for (int y = 0; y < geometry_.height; ++y) {
     for (int x = 0; x < geometry_.width; ++x) {
       const float c = grid.at(Index(x, y));
-      const bool b = terrain::CostGrid::is_lethal(c) || (unknown_is_obstacle && terrain::CostGrid::is_unknown(c));
+      const bool b = grid::CostGrid::is_lethal(c) || (unknown_is_obstacle && grid::CostGrid::is_unknown(c));
       blocked_[padded_.linear(Index(x + 1, y + 1))] = b ? 1 : 0;
     }
   }
-  distance_ = terrain::distance_transform(padded_, blocked_);
+  distance_ = grid::distance_transform(padded_, blocked_);
   const int w = padded_.width;
   const int h = padded_.height;
   grad_x_.assign(distance_.size(), 0.0F);

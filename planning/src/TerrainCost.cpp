@@ -1,5 +1,7 @@
 #include "ridgeline/planning/TerrainCost.hpp"
-#include "ridgeline/terrain/Units.hpp"
+#include "ridgeline/grid/Bilinear.hpp"
+#include "ridgeline/grid/Slope.hpp"
+#include "ridgeline/grid/Units.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -12,7 +14,6 @@ namespace ridgeline::planning {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-using terrain::kRadToDeg;
 
 // The cost grid with every cell of unknown elevation made lethal.
 CostGrid block_unknown_elevation(const CostGrid& grid, const std::vector<float>& elevation_m) {
@@ -75,42 +76,9 @@ TerrainCost::TerrainCost(const CostGrid& grid, std::vector<float> elevation_m, c
   if (elevation_.empty()) {
     return;
   }
-  const GridGeometry& g = geometry();
-  const int w = g.width;
-  const int h = g.height;
-  const double res = g.resolution_m;
-  grad_x_.assign(elevation_.size(), 0.0);
-  grad_y_.assign(elevation_.size(), 0.0);
-  auto z = [&](int x, int y) { return static_cast<double>(elevation_[static_cast<std::size_t>(y) * w + x]); };
-  // Central difference where both neighbours are known, else one-sided, else flat.
-  auto derivative = [res](double lo, double mid, double hi) {
-    const bool has_lo = !std::isnan(lo);
-    const bool has_hi = !std::isnan(hi);
-    if (has_lo && has_hi) {
-      return (hi - lo) / (2.0 * res);
-    }
-    if (has_hi) {
-      return (hi - mid) / res;
-    }
-    if (has_lo) {
-      return (mid - lo) / res;
-    }
-    return 0.0;
-  };
-  constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      const std::size_t i = static_cast<std::size_t>(y) * w + x;
-      const double zc = z(x, y);
-      if (std::isnan(zc)) {
-        grad_x_[i] = kNan;
-        grad_y_[i] = kNan;
-        continue;
-      }
-      grad_x_[i] = derivative(x > 0 ? z(x - 1, y) : kNan, zc, x + 1 < w ? z(x + 1, y) : kNan);
-      grad_y_[i] = derivative(y > 0 ? z(x, y - 1) : kNan, zc, y + 1 < h ? z(x, y + 1) : kNan);
-    }
-  }
+  grid::GradientLayers gradient = grid::central_gradient(geometry(), elevation_);
+  grad_x_ = std::move(gradient.x);
+  grad_y_ = std::move(gradient.y);
 }
 
 double TerrainCost::least_cost_per_m() const {
@@ -222,30 +190,21 @@ SegmentTerms TerrainCost::measure_move(const Index& a, int dx, int dy) const {
 }
 
 bool TerrainCost::interpolate(double u, double v, double& z, double& gx, double& gy) const {
-  const GridGeometry& g = geometry();
-  const int w = g.width;
-  const int h = g.height;
-  u = std::clamp(u, 0.0, w - 1.0);
-  v = std::clamp(v, 0.0, h - 1.0);
-  const int x0 = std::min(static_cast<int>(u), std::max(w - 2, 0));
-  const int y0 = std::min(static_cast<int>(v), std::max(h - 2, 0));
-  const double fx = u - x0;
-  const double fy = v - y0;
+  const grid::BilinearStencil s = grid::bilinear_stencil(geometry(), u, v);
   z = 0.0;
   gx = 0.0;
   gy = 0.0;
-  const double weights[4] = {(1 - fx) * (1 - fy), fx * (1 - fy), (1 - fx) * fy, fx * fy};
   for (int k = 0; k < 4; ++k) {
-    if (weights[k] == 0.0) {
-      continue;  // also keeps a corner past the last row or column out
+    if (s.weight[k] == 0.0) {
+      continue;  // a corner with no weight does not need known elevation
     }
-    const std::size_t i = g.linear(Index(x0 + (k & 1), y0 + (k >> 1)));
+    const std::size_t i = s.cell[k];
     if (std::isnan(elevation_[i])) {
       return false;
     }
-    z += weights[k] * elevation_[i];
-    gx += weights[k] * grad_x_[i];
-    gy += weights[k] * grad_y_[i];
+    z += s.weight[k] * elevation_[i];
+    gx += s.weight[k] * grad_x_[i];
+    gy += s.weight[k] * grad_y_[i];
   }
   return true;
 }

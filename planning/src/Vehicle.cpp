@@ -1,16 +1,14 @@
 #include "ridgeline/planning/Vehicle.hpp"
-#include "ridgeline/terrain/Slope.hpp"
-#include "ridgeline/terrain/Units.hpp"
+#include "ridgeline/grid/Bilinear.hpp"
+#include "ridgeline/grid/Slope.hpp"
+#include "ridgeline/grid/Units.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 namespace ridgeline::planning {
 
-namespace {
-using terrain::kPi;
-using terrain::kRadToDeg;
-}  // namespace
+namespace {}  // namespace
 
 double wrap_angle(double a) {
   a = std::fmod(a + kPi, 2.0 * kPi);
@@ -86,7 +84,7 @@ Status validate_terrain_limits(const VehicleParams& p) {
   return {};
 }
 
-TerrainSampler::TerrainSampler(const terrain::LayeredGrid& layers) : geometry_(layers.geometry()) {
+TerrainSampler::TerrainSampler(const grid::LayeredGrid& layers) : geometry_(layers.geometry()) {
   if (layers.has("elevation")) {
     elevation_ = layers.layer("elevation");
   }
@@ -95,7 +93,7 @@ TerrainSampler::TerrainSampler(const terrain::LayeredGrid& layers) : geometry_(l
   } else if (!elevation_.empty()) {
     // The slope layer the terrain pipeline would give (Horn's method), 0 where the elevation is
     // unknown [deg].
-    slope_ = terrain::compute_slope_deg(geometry_, elevation_);
+    slope_ = grid::compute_slope_deg(geometry_, elevation_);
     for (float& v : slope_) {
       v = std::isnan(v) ? 0.0F : v;
     }
@@ -103,23 +101,10 @@ TerrainSampler::TerrainSampler(const terrain::LayeredGrid& layers) : geometry_(l
 }
 
 double TerrainSampler::bilinear(const std::vector<float>& layer, const Position& p) const {
-  const double res = geometry_.resolution_m;
-  const int w = geometry_.width;
-  const int h = geometry_.height;
-  const double u = std::clamp((p.x() - geometry_.origin_m.x()) / res - 0.5, 0.0, w - 1.0);
-  const double v = std::clamp((p.y() - geometry_.origin_m.y()) / res - 0.5, 0.0, h - 1.0);
-  const int x0 = std::min(static_cast<int>(u), std::max(w - 2, 0));
-  const int y0 = std::min(static_cast<int>(v), std::max(h - 2, 0));
-  const int x1 = std::min(x0 + 1, w - 1);
-  const int y1 = std::min(y0 + 1, h - 1);
-  const double fx = u - x0;
-  const double fy = v - y0;
-  auto at = [&](int x, int y) {
-    const float val = layer[static_cast<std::size_t>(y) * w + x];
+  return grid::bilinear_stencil_at(geometry_, p).apply([&](std::size_t i) {
+    const float val = layer[i];
     return std::isnan(val) ? 0.0 : static_cast<double>(val);
-  };
-  return (1 - fx) * (1 - fy) * at(x0, y0) + fx * (1 - fy) * at(x1, y0) + (1 - fx) * fy * at(x0, y1) +
-         fx * fy * at(x1, y1);
+  });
 }
 
 double TerrainSampler::elevation_m(const Position& p) const {

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "ridgeline/terrain/Units.hpp"
+#include "ridgeline/grid/Units.hpp"
 
 namespace ridgeline::render {
 
@@ -112,14 +112,13 @@ Eigen::Matrix4d top(const CameraScene& scene) {
 }
 
 Eigen::Matrix4d orbit(const CameraScene& scene, std::size_t step, const CameraParams& cam) {
-  const double fov = terrain::deg_to_rad(cam.fov_deg);
+  const double fov = deg_to_rad(cam.fov_deg);
   const Vec3 target(0.0, 0.0, 0.5 * (scene.z_min_m + scene.z_max_m));
   const double radius = 0.5 * Vec3(scene.extent_m.x(), scene.extent_m.y(), scene.z_max_m - scene.z_min_m).norm();
   const double distance = radius / std::sin(0.5 * fov) * 0.72;
   const double n = std::max<double>(static_cast<double>(scene.trajectory.size()) - 1.0, 1.0);
-  const double azimuth =
-      -0.5 * terrain::kPi - 0.25 * terrain::kPi + 2.0 * terrain::kPi * cam.orbit_revolutions * step / n;
-  const double el = terrain::deg_to_rad(cam.orbit_elevation_deg);
+  const double azimuth = -0.5 * kPi - 0.25 * kPi + 2.0 * kPi * cam.orbit_revolutions * step / n;
+  const double el = deg_to_rad(cam.orbit_elevation_deg);
   const Vec3 eye =
       target + distance * Vec3(std::cos(el) * std::cos(azimuth), std::cos(el) * std::sin(azimuth), std::sin(el));
   double near_m = 0.0;
@@ -157,8 +156,7 @@ Eigen::Matrix4d chase(const CameraScene& scene, std::size_t step, const CameraPa
   double far_m = 0.0;
   near_far(scene, eye, near_m, far_m);
   near_m = std::min(near_m, 0.05 * distance);
-  return perspective(terrain::deg_to_rad(cam.fov_deg), static_cast<double>(scene.width_px) / scene.height_px, near_m,
-                     far_m) *
+  return perspective(deg_to_rad(cam.fov_deg), static_cast<double>(scene.width_px) / scene.height_px, near_m, far_m) *
          look_at(eye, target, Vec3(0, 0, 1));
 }
 
@@ -187,9 +185,9 @@ Expected<Eigen::Matrix4d> camera_view_projection(const CameraScene& scene, std::
       double near_m = 0.0;
       double far_m = 0.0;
       near_far(scene, eye, near_m, far_m);
-      return Eigen::Matrix4d(perspective(terrain::deg_to_rad(pose->fov_deg),
-                                         static_cast<double>(scene.width_px) / scene.height_px, near_m, far_m) *
-                             look_at(eye, target, Vec3(0, 0, 1)));
+      return Eigen::Matrix4d(
+          perspective(deg_to_rad(pose->fov_deg), static_cast<double>(scene.width_px) / scene.height_px, near_m, far_m) *
+          look_at(eye, target, Vec3(0, 0, 1)));
     }
   }
   return Error{ErrorCode::kInvalidArgument, "unknown camera mode"};

@@ -49,7 +49,7 @@ Rgb interpolate(const std::array<Rgb, N>& table, double t) {
   return out;
 }
 
-void fill(terrain::Image& image, int x0, int y0, int x1, int y1, Rgb color) {
+void fill(raster::Image& image, int x0, int y0, int x1, int y1, Rgb color) {
   for (int y = std::max(y0, 0); y < std::min(y1, image.height); ++y) {
     for (int x = std::max(x0, 0); x < std::min(x1, image.width); ++x) {
       std::uint8_t* px = image.at(x, y);
@@ -85,7 +85,7 @@ Expected<ColorMap> color_map_from_string(const std::string& word) {
   return parse_enum(color_map_names(), word, "colormap");
 }
 
-int draw_colorbar(terrain::Image& image, int x, int y, int bar_height_px, ColorMap map, double min_value,
+int draw_colorbar(raster::Image& image, int x, int y, int bar_height_px, ColorMap map, double min_value,
                   double max_value, const std::string& title, int scale, int ticks) {
   const Rgb ink{20, 20, 20};
   const int bar_width = 14 * scale;
@@ -114,7 +114,7 @@ int draw_colorbar(terrain::Image& image, int x, int y, int bar_height_px, ColorM
   return widest;
 }
 
-int draw_categorical_legend(terrain::Image& image, int x, int y, const std::vector<LegendEntry>& entries,
+int draw_categorical_legend(raster::Image& image, int x, int y, const std::vector<LegendEntry>& entries,
                             const std::string& title, int scale) {
   const Rgb ink{20, 20, 20};
   int widest = 0;

@@ -124,9 +124,9 @@ bool smooth_pixel(const Frame& f, int x, int y, std::uint8_t* dst) {
 
 }  // namespace
 
-void smooth_edges(const std::vector<std::uint8_t>& rgba, int width, int height, terrain::Image& out) {
+void smooth_edges(const std::vector<std::uint8_t>& rgba, int width, int height, raster::Image& out) {
   if (out.width != width || out.height != height || out.channels != 3) {
-    out = terrain::Image(width, height, 3);
+    out = raster::Image(width, height, 3);
   }
   Frame f{rgba, width, height, std::vector<std::uint8_t>(static_cast<std::size_t>(width) * height)};
   for (std::size_t i = 0; i < f.luma.size(); ++i) {

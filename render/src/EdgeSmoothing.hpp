@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "ridgeline/terrain/Image.hpp"
+#include "ridgeline/raster/Image.hpp"
 
 namespace ridgeline::render::detail {
 
@@ -19,6 +19,6 @@ namespace ridgeline::render::detail {
  * line) is in its 3x3 neighbourhood. Runs on the calling thread: no GPU pass, which costs llvmpipe
  * several times more than this.
  */
-void smooth_edges(const std::vector<std::uint8_t>& rgba, int width, int height, terrain::Image& out);
+void smooth_edges(const std::vector<std::uint8_t>& rgba, int width, int height, raster::Image& out);
 
 }  // namespace ridgeline::render::detail

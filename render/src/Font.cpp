@@ -128,7 +128,7 @@ const GlyphTable& table() {
   return t;
 }
 
-void blend_pixel(terrain::Image& image, int x, int y, Rgb color, double alpha) {
+void blend_pixel(raster::Image& image, int x, int y, Rgb color, double alpha) {
   if (x < 0 || y < 0 || x >= image.width || y >= image.height || image.channels < 3) {
     return;
   }
@@ -170,7 +170,7 @@ int Font::text_height_px(const std::string& text, int scale) {
   return ((lines - 1) * kLineAdvance + kGlyphHeight) * scale;
 }
 
-void draw_text(terrain::Image& image, int x, int y, const std::string& text, Rgb color, int scale, double alpha) {
+void draw_text(raster::Image& image, int x, int y, const std::string& text, Rgb color, int scale, double alpha) {
   scale = std::max(scale, 1);
   alpha = std::clamp(alpha, 0.0, 1.0);
   int pen_x = x;
@@ -204,7 +204,7 @@ void draw_text(Canvas& canvas, int x, int y, const std::string& text, Rgb color,
   draw_text(canvas.image(), x, y, text, color, scale, alpha);
 }
 
-void blend_rect(terrain::Image& image, int x0, int y0, int x1, int y1, Rgb color, double alpha) {
+void blend_rect(raster::Image& image, int x0, int y0, int x1, int y1, Rgb color, double alpha) {
   for (int y = std::max(y0, 0); y < std::min(y1, image.height); ++y) {
     for (int x = std::max(x0, 0); x < std::min(x1, image.width); ++x) {
       blend_pixel(image, x, y, color, alpha);

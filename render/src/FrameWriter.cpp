@@ -23,11 +23,11 @@ FrameWriter::~FrameWriter() {
   }
 }
 
-Status FrameWriter::submit(terrain::Image image, std::string path) {
+Status FrameWriter::submit(raster::Image image, std::string path) {
   std::unique_lock<std::mutex> lock(mutex_);
   if (workers_.empty()) {  // no pipeline: write here and now
     if (first_error_) {
-      first_error_ = terrain::write_png(path, image, terrain::PngSpeed::kFast);
+      first_error_ = raster::write_png(path, image, raster::PngSpeed::kFast);
       written_ += first_error_ ? 1 : 0;
     }
     return first_error_;
@@ -66,7 +66,7 @@ void FrameWriter::work() {
     const bool write = static_cast<bool>(first_error_);  // after an error, drop the rest
     lock.unlock();
     has_room_.notify_all();
-    const Status s = write ? terrain::write_png(job.path, job.image, terrain::PngSpeed::kFast) : Status{};
+    const Status s = write ? raster::write_png(job.path, job.image, raster::PngSpeed::kFast) : Status{};
     lock.lock();
     --busy_;
     if (write && s) {

@@ -184,10 +184,10 @@ const std::vector<unsigned char>& GlContext::read_rgba() {
   return rgba_;
 }
 
-void GlContext::read_rgb(terrain::Image& out) {
+void GlContext::read_rgb(raster::Image& out) {
   read_rgba();
   if (out.width != width_ || out.height != height_ || out.channels != 3) {
-    out = terrain::Image(width_, height_, 3);
+    out = raster::Image(width_, height_, 3);
   }
   // OpenGL's rows come bottom-up; the image's go top-down.
   for (int y = 0; y < height_; ++y) {

@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "ridgeline/terrain/Expected.hpp"
-#include "ridgeline/terrain/Image.hpp"
+#include "ridgeline/grid/Expected.hpp"
+#include "ridgeline/raster/Image.hpp"
 
 namespace ridgeline::render::detail {
 
@@ -34,7 +34,7 @@ class GlContext {
   void store_background();
   void restore_background();
   //! Resolves the multisampled image and reads it back as RGB, rows top-down.
-  void read_rgb(terrain::Image& out);
+  void read_rgb(raster::Image& out);
   //! The same as OpenGL's RGBA, rows bottom-up (valid until the next read).
   const std::vector<unsigned char>& read_rgba();
   int width() const { return width_; }

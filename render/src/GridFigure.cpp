@@ -5,8 +5,8 @@
 
 namespace ridgeline::render {
 
-terrain::Image draw_grid_figure(const terrain::CostGrid& grid, const GridFigureContent& content,
-                                const GridFigureStyle& style) {
+raster::Image draw_grid_figure(const grid::CostGrid& grid, const GridFigureContent& content,
+                               const GridFigureStyle& style) {
   const auto& geo = grid.geometry;
   int s = style.cell_px;
   if (s <= 0) {
@@ -17,14 +17,13 @@ terrain::Image draw_grid_figure(const terrain::CostGrid& grid, const GridFigureC
   auto px_y = [s, &geo](double cy) { return (geo.height - cy) * s; };
   for (int y = 0; y < geo.height; ++y) {
     for (int x = 0; x < geo.width; ++x) {
-      const float c = grid.at(terrain::Index(x, y));
+      const float c = grid.at(grid::Index(x, y));
       Rgb color{255, 255, 255};
-      if (terrain::CostGrid::is_lethal(c)) {
+      if (grid::CostGrid::is_lethal(c)) {
         color = {0, 0, 0};
-      } else if (content.inflated != nullptr &&
-                 terrain::CostGrid::is_lethal(content.inflated->at(terrain::Index(x, y)))) {
+      } else if (content.inflated != nullptr && grid::CostGrid::is_lethal(content.inflated->at(grid::Index(x, y)))) {
         color = {150, 150, 150};
-      } else if (terrain::CostGrid::is_unknown(c)) {
+      } else if (grid::CostGrid::is_unknown(c)) {
         color = {214, 196, 170};
       } else if (c > 0.0F) {
         const auto v = static_cast<std::uint8_t>(255 - std::lround(std::min(c, 1.0F) * 140.0F));
@@ -35,7 +34,7 @@ terrain::Image draw_grid_figure(const terrain::CostGrid& grid, const GridFigureC
     }
   }
   for (const std::uint32_t i : content.expanded) {
-    const terrain::Index c = geo.cell_of_linear(i);
+    const grid::Index c = geo.cell_of_linear(i);
     const int top = (geo.height - 1 - c.y()) * s;
     for (int y = top; y < top + s; ++y) {
       for (int x = c.x() * s; x < (c.x() + 1) * s; ++x) {
@@ -52,7 +51,7 @@ terrain::Image draw_grid_figure(const terrain::CostGrid& grid, const GridFigureC
     }
   }
   const double thick = std::max(2.0, s * 0.22);
-  auto polyline = [&](const std::vector<terrain::Index>& cells, double width, Rgb color) {
+  auto polyline = [&](const std::vector<grid::Index>& cells, double width, Rgb color) {
     for (std::size_t i = 1; i < cells.size(); ++i) {
       canvas.line(px_x(cells[i - 1].x() + 0.5), px_y(cells[i - 1].y() + 0.5), px_x(cells[i].x() + 0.5),
                   px_y(cells[i].y() + 0.5), width, color);

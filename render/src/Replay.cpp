@@ -3,8 +3,8 @@
 #include <cstdio>
 #include <sstream>
 
+#include "ridgeline/grid/AtomicFile.hpp"
 #include "ridgeline/render/FrameWriter.hpp"
-#include "ridgeline/terrain/AtomicFile.hpp"
 
 namespace ridgeline::render {
 
@@ -23,7 +23,7 @@ Expected<ReplayFrames> render_replay_frames(ReplayRenderer& renderer, const RunD
   index << "frame,step,t\n";
   FrameWriter writer(params.writers, 4);
   for (std::size_t step = 0; step < renderer.step_count(); step += params.every) {
-    Expected<terrain::Image> image = renderer.render_frame(step, camera);
+    Expected<raster::Image> image = renderer.render_frame(step, camera);
     if (!image) {
       return image.error();
     }

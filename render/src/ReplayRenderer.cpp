@@ -12,8 +12,8 @@
 #include "Shaders.hpp"
 #include "TerrainSurface.hpp"
 #include "VehicleModel.hpp"
+#include "ridgeline/grid/Units.hpp"
 #include "ridgeline/render/Font.hpp"
-#include "ridgeline/terrain/Units.hpp"
 
 namespace ridgeline::render {
 
@@ -147,7 +147,7 @@ struct ReplayRenderer::Impl {
   double lift_m{0.1};
   double ui_scale{1.0};
   int legend_width_px{0};
-  terrain::Image legend;
+  raster::Image legend;
 
   GLuint terrain_program{0};
   GLuint depth_program{0};
@@ -245,7 +245,7 @@ struct ReplayRenderer::Impl {
   double top_pixels_per_metre() const { return render::top_pixels_per_metre(camera_scene); }
 
   // A scale bar of a round length (1, 2 or 5 times a power of ten) at the bottom left, top view.
-  void paste_scale_bar(terrain::Image& image) const {
+  void paste_scale_bar(raster::Image& image) const {
     if (!params.overlay) {
       return;
     }
@@ -299,7 +299,7 @@ struct ReplayRenderer::Impl {
   }
 
   Status build() {
-    const terrain::GridGeometry& g = run.cost.geometry;
+    const grid::GridGeometry& g = run.cost.geometry;
     offset = g.origin_m + 0.5 * g.extent_m();
     ui_scale = std::max(1.0, params.height_px / 720.0);
     const double max_triangles =
@@ -387,8 +387,8 @@ struct ReplayRenderer::Impl {
     std::vector<float> cyl;
     const int segments = 32;
     for (int i = 0; i < segments; ++i) {
-      const double a0 = 2.0 * terrain::kPi * i / segments;
-      const double a1 = 2.0 * terrain::kPi * (i + 1) / segments;
+      const double a0 = 2.0 * kPi * i / segments;
+      const double a1 = 2.0 * kPi * (i + 1) / segments;
       const float c0 = static_cast<float>(std::cos(a0));
       const float s0 = static_cast<float>(std::sin(a0));
       const float c1 = static_cast<float>(std::cos(a1));
@@ -445,7 +445,7 @@ struct ReplayRenderer::Impl {
       return;
     }
     const int scale = text_scale();
-    terrain::Image scratch(400 * scale, params.height_px, 3, 255);
+    raster::Image scratch(400 * scale, params.height_px, 3, 255);
     int widest = 0;
     int y = 10 * scale;
     const int x = 10 * scale;
@@ -471,7 +471,7 @@ struct ReplayRenderer::Impl {
     // sanitizer build found the copy below reading past the scratch image).
     const int w = std::min(widest + 20 * scale, scratch.width);
     const int h = std::min(y + 6 * scale, scratch.height);
-    legend = terrain::Image(w, h, 3);
+    legend = raster::Image(w, h, 3);
     for (int row = 0; row < h; ++row) {
       std::copy_n(scratch.at(0, row), static_cast<std::size_t>(w) * 3, legend.at(0, row));
     }
@@ -601,7 +601,7 @@ struct ReplayRenderer::Impl {
     glDisable(GL_CULL_FACE);
     glUseProgram(terrain_program);
     set_mvp(terrain_program, vp);
-    const terrain::GridGeometry& g = run.cost.geometry;
+    const grid::GridGeometry& g = run.cost.geometry;
     const Eigen::Vector2d origin = g.origin_m - offset;
     glUniform2f(glGetUniformLocation(terrain_program, "u_uv_origin"), static_cast<float>(origin.x()),
                 static_cast<float>(origin.y()));
@@ -676,7 +676,7 @@ struct ReplayRenderer::Impl {
     return static_cast<std::size_t>(&plan - run.plans.data());
   }
 
-  void read_image(terrain::Image& image) const {
+  void read_image(raster::Image& image) const {
     if (params.fxaa) {
       detail::smooth_edges(gl->read_rgba(), params.width_px, params.height_px, image);
     } else {
@@ -684,7 +684,7 @@ struct ReplayRenderer::Impl {
     }
   }
 
-  void paste_legend(terrain::Image& image) const {
+  void paste_legend(raster::Image& image) const {
     if (!params.overlay || legend.width == 0) {
       return;
     }
@@ -703,7 +703,7 @@ struct ReplayRenderer::Impl {
     }
   }
 
-  void paste_text(terrain::Image& image, const std::string& text) const {
+  void paste_text(raster::Image& image, const std::string& text) const {
     if (!params.overlay) {
       return;
     }
@@ -716,7 +716,7 @@ struct ReplayRenderer::Impl {
     draw_text(image, x0 + pad, y0 + pad, text, {255, 255, 255}, scale);
   }
 
-  Expected<terrain::Image> frame(std::size_t step, const CameraParams& cam) {
+  Expected<raster::Image> frame(std::size_t step, const CameraParams& cam) {
     if (!gl->make_current()) {
       return Error{ErrorCode::kUnsupported, "cannot bind the OSMesa context to this thread"};
     }
@@ -780,7 +780,7 @@ struct ReplayRenderer::Impl {
     upload(dynamic_markers, markers, {3, 4, 2}, true);
     draw_markers(dynamic_markers, vp, bias * 3);
 
-    terrain::Image image;
+    raster::Image image;
     read_image(image);
     paste_legend(image);
     if (cam.mode == CameraMode::kTop) {
@@ -796,7 +796,7 @@ struct ReplayRenderer::Impl {
     return image;
   }
 
-  Expected<terrain::Image> summary(const CameraParams& cam) {
+  Expected<raster::Image> summary(const CameraParams& cam) {
     if (!gl->make_current()) {
       return Error{ErrorCode::kUnsupported, "cannot bind the OSMesa context to this thread"};
     }
@@ -866,7 +866,7 @@ struct ReplayRenderer::Impl {
     upload(dynamic_markers, markers, {3, 4, 2}, true);
     draw_markers(dynamic_markers, vp, bias * 3);
 
-    terrain::Image image;
+    raster::Image image;
     read_image(image);
     paste_legend(image);
     if (cam.mode == CameraMode::kTop) {
@@ -911,7 +911,7 @@ Expected<std::unique_ptr<ReplayRenderer>> ReplayRenderer::create(const RunData& 
 
 std::size_t ReplayRenderer::step_count() const { return impl_->run.trajectory.size(); }
 
-Expected<terrain::Image> ReplayRenderer::render_frame(std::size_t step, const CameraParams& camera) {
+Expected<raster::Image> ReplayRenderer::render_frame(std::size_t step, const CameraParams& camera) {
   if (step >= step_count()) {
     return Error{ErrorCode::kInvalidArgument, "step " + std::to_string(step) + " is past the trajectory's " +
                                                   std::to_string(step_count()) + " steps"};
@@ -919,7 +919,7 @@ Expected<terrain::Image> ReplayRenderer::render_frame(std::size_t step, const Ca
   return impl_->frame(step, camera);
 }
 
-Expected<terrain::Image> ReplayRenderer::render_summary(const CameraParams& camera) { return impl_->summary(camera); }
+Expected<raster::Image> ReplayRenderer::render_summary(const CameraParams& camera) { return impl_->summary(camera); }
 
 Expected<Eigen::Matrix4d> ReplayRenderer::view_projection(std::size_t step, const CameraParams& camera) const {
   if (step >= step_count()) {

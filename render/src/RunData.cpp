@@ -1,7 +1,5 @@
 #include "ridgeline/render/RunData.hpp"
 
-#include <yaml-cpp/yaml.h>
-
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -140,34 +138,6 @@ Expected<CameraPose> camera_from_json(const json& j, const std::string& where) {
   pose.target_m = {j["target"][0].get<double>(), j["target"][1].get<double>(), j["target"][2].get<double>()};
   pose.fov_deg = number_or(j, "fov_deg", 45.0);
   return pose;
-}
-
-// The scene file's `camera:` (or `render: camera:`) mapping, if there is one.
-Expected<std::optional<CameraPose>> camera_from_scene(const std::string& path) {
-  try {
-    const YAML::Node root = YAML::LoadFile(path);
-    // (Assigning to a YAML::Node that came from a missing key throws: pick the node first.)
-    const bool top_level = static_cast<bool>(root["camera"]);
-    const bool in_render = !top_level && root["render"] && root["render"].IsMap() && root["render"]["camera"];
-    if (!top_level && !in_render) {
-      return std::optional<CameraPose>{};
-    }
-    const YAML::Node cam = top_level ? root["camera"] : root["render"]["camera"];
-    CameraPose pose;
-    const YAML::Node eye = cam["eye"];
-    const YAML::Node target = cam["target"];
-    if (!eye || !target || eye.size() != 3 || target.size() != 3) {
-      return parse_error(path + ": camera: needs eye: [x, y, z] and target: [x, y, z]");
-    }
-    pose.eye_m = {eye[0].as<double>(), eye[1].as<double>(), eye[2].as<double>()};
-    pose.target_m = {target[0].as<double>(), target[1].as<double>(), target[2].as<double>()};
-    if (cam["fov_deg"]) {
-      pose.fov_deg = cam["fov_deg"].as<double>();
-    }
-    return std::optional<CameraPose>{pose};
-  } catch (const YAML::Exception& e) {
-    return parse_error(path + ": " + e.what());
-  }
 }
 
 Status read_run_json(const std::string& path, RunData& run) {
@@ -363,18 +333,18 @@ Status read_events(const std::string& path, RunData& run) {
 }
 
 Status read_grids(const std::string& dir, RunData& run) {
-  Expected<terrain::Raster> cost = terrain::read_esri_ascii_grid(dir + "/grid/cost.asc");
+  Expected<grid::Raster> cost = raster::read_esri_ascii_grid(dir + "/grid/cost.asc");
   if (!cost) {
     return cost.error();
   }
-  run.cost = terrain::CostGrid(cost->geometry);
+  run.cost = grid::CostGrid(cost->geometry);
   for (std::size_t i = 0; i < cost->values.size(); ++i) {
     const float v = cost->values[i];
-    run.cost.cost[i] = std::isnan(v) ? terrain::CostGrid::kUnknown : (v < 0.0F ? terrain::CostGrid::kLethal : v);
+    run.cost.cost[i] = std::isnan(v) ? grid::CostGrid::kUnknown : (v < 0.0F ? grid::CostGrid::kLethal : v);
   }
   const std::string elevation_path = dir + "/grid/elevation.asc";
   if (run.lists("grid/elevation.asc") && file_exists(elevation_path)) {
-    Expected<terrain::Raster> elevation = terrain::read_esri_ascii_grid(elevation_path);
+    Expected<grid::Raster> elevation = raster::read_esri_ascii_grid(elevation_path);
     if (!elevation) {
       return elevation.error();
     }
@@ -419,19 +389,6 @@ Expected<RunData> read_run(const std::string& directory) {
                           read_events(directory + "/events.json", run), read_grids(directory, run)}) {
     if (!s) {
       return s.error();
-    }
-  }
-  if (!run.fixed_camera && !run.scene_path.empty()) {
-    std::string scene = run.scene_path;
-    if (!file_exists(scene) && scene.front() != '/') {
-      scene = directory + "/" + run.scene_path;
-    }
-    if (file_exists(scene)) {
-      Expected<std::optional<CameraPose>> pose = camera_from_scene(scene);
-      if (!pose) {
-        return pose.error();
-      }
-      run.fixed_camera = *pose;
     }
   }
   return run;

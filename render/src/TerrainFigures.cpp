@@ -5,10 +5,10 @@
 #include <cstdio>
 #include <tuple>
 
+#include "ridgeline/grid/Slope.hpp"
+#include "ridgeline/grid/Units.hpp"
 #include "ridgeline/render/Canvas.hpp"
 #include "ridgeline/render/Font.hpp"
-#include "ridgeline/terrain/Slope.hpp"
-#include "ridgeline/terrain/Units.hpp"
 
 namespace ridgeline::render {
 namespace {
@@ -61,8 +61,8 @@ std::string number(double v) {
 
 }  // namespace
 
-terrain::Image draw_layer(const terrain::GridGeometry& g, const std::vector<float>& values,
-                          const std::vector<float>& elevation, const LayerFigure& figure) {
+raster::Image draw_layer(const grid::GridGeometry& g, const std::vector<float>& values,
+                         const std::vector<float>& elevation, const LayerFigure& figure) {
   double lo = figure.lo;
   double hi = figure.hi;
   if (std::isnan(lo) || std::isnan(hi)) {
@@ -107,7 +107,7 @@ terrain::Image draw_layer(const terrain::GridGeometry& g, const std::vector<floa
         c = figure.infinite_unknown ? kUnknown : kLethal;
       } else if (!std::isnan(v)) {
         c = colour(figure.style, (v - lo) / (hi - lo));
-        const float shade = shaded ? terrain::hillshade_at(g, elevation, x, y) : NAN;
+        const float shade = shaded ? grid::hillshade_at(g, elevation, x, y) : NAN;
         if (!std::isnan(shade)) {
           const double s = 0.35 + 0.65 * shade;
           for (auto& ch : c) {
@@ -218,11 +218,10 @@ void draw_profile(render::Canvas& canvas, int top, const AttitudeProfile& p) {
 
 }  // namespace
 
-terrain::Image draw_terrain_plan(const terrain::CostGrid& cost, const std::vector<float>& elevation,
-                                 const std::vector<terrain::Index>& path, const std::vector<terrain::Index>& pruned,
-                                 const terrain::Index* start, const terrain::Index* goal,
-                                 const AttitudeProfile* profile) {
-  const terrain::GridGeometry& g = cost.geometry;
+raster::Image draw_terrain_plan(const grid::CostGrid& cost, const std::vector<float>& elevation,
+                                const std::vector<grid::Index>& path, const std::vector<grid::Index>& pruned,
+                                const grid::Index* start, const grid::Index* goal, const AttitudeProfile* profile) {
+  const grid::GridGeometry& g = cost.geometry;
   const int longer = std::max(g.width, g.height);
   const double scale = std::min(8.0, 900.0 / std::max(longer, 1));  // pixels per cell (may be < 1)
   const int map_w = std::max(1, static_cast<int>(std::lround(g.width * scale)));
@@ -242,7 +241,7 @@ terrain::Image draw_terrain_plan(const terrain::CostGrid& cost, const std::vecto
       const std::size_t i = static_cast<std::size_t>(y) * g.width + x;
       const float c = cost.cost[i];
       Rgb col = kUnknown;
-      const float shade = terrain::hillshade_at(g, elevation, x, y);
+      const float shade = grid::hillshade_at(g, elevation, x, y);
       if (!std::isnan(shade)) {
         const auto grey = static_cast<std::uint8_t>(std::lround(60 + 180 * shade));
         col = {grey, grey, grey};
@@ -255,7 +254,7 @@ terrain::Image draw_terrain_plan(const terrain::CostGrid& cost, const std::vecto
       canvas.fill_rect(px, py, px + 1, py + 1, col);
     }
   }
-  auto to_px = [&](const terrain::Index& c) {
+  auto to_px = [&](const grid::Index& c) {
     return std::pair<double, double>((c.x() + 0.5) * scale, (g.height - c.y() - 0.5) * scale);
   };
   const double thick = std::max(2.0, scale * 0.4);

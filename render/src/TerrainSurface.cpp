@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include "ridgeline/terrain/Slope.hpp"
-#include "ridgeline/terrain/Units.hpp"
+#include "ridgeline/grid/Slope.hpp"
+#include "ridgeline/grid/Units.hpp"
 
 namespace ridgeline::render::detail {
 namespace {
@@ -108,7 +108,7 @@ std::vector<float> TerrainSurface::vertices(const Eigen::Vector2d& offset) const
   out.reserve(static_cast<std::size_t>(nx_) * ny_ * 3);
   for (int j = 0; j < ny_; ++j) {
     for (int i = 0; i < nx_; ++i) {
-      const terrain::Position p = geometry_.center(terrain::Index(vx_[i], vy_[j]));
+      const grid::Position p = geometry_.center(grid::Index(vx_[i], vy_[j]));
       out.push_back(static_cast<float>(p.x() - offset.x()));
       out.push_back(static_cast<float>(p.y() - offset.y()));
       out.push_back(lod_z_[static_cast<std::size_t>(j) * nx_ + i]);
@@ -147,8 +147,8 @@ std::vector<TerrainSurface::Chunk> TerrainSurface::chunks(const Eigen::Vector2d&
       c.first_index = first;
       c.index_count = static_cast<std::uint32_t>(6 * (i1 - ci) * (j1 - cj));
       first += c.index_count;
-      const terrain::Position p0 = geometry_.center(terrain::Index(vx_[ci], vy_[cj]));
-      const terrain::Position p1 = geometry_.center(terrain::Index(vx_[i1], vy_[j1]));
+      const grid::Position p0 = geometry_.center(grid::Index(vx_[ci], vy_[cj]));
+      const grid::Position p1 = geometry_.center(grid::Index(vx_[i1], vy_[j1]));
       float z_lo = std::numeric_limits<float>::max();
       float z_hi = std::numeric_limits<float>::lowest();
       for (int j = cj; j <= j1; ++j) {
@@ -170,7 +170,7 @@ std::vector<TerrainSurface::Chunk> TerrainSurface::chunks(const Eigen::Vector2d&
 std::vector<float> TerrainSurface::skirt(const Eigen::Vector2d& offset, double base_z) const {
   std::vector<float> out;
   const auto vertex = [&](int i, int j) {
-    const terrain::Position p = geometry_.center(terrain::Index(vx_[i], vy_[j]));
+    const grid::Position p = geometry_.center(grid::Index(vx_[i], vy_[j]));
     return Eigen::Vector3f(static_cast<float>(p.x() - offset.x()), static_cast<float>(p.y() - offset.y()),
                            lod_z_[static_cast<std::size_t>(j) * nx_ + i]);
   };
@@ -194,7 +194,7 @@ std::vector<float> TerrainSurface::skirt(const Eigen::Vector2d& offset, double b
 
 std::vector<std::uint8_t> build_terrain_texture(const RunData& run, const TerrainSurface& surface, ColorLayer layer,
                                                 ColorMap map, LayerLegend& legend) {
-  const terrain::GridGeometry& g = surface.geometry();
+  const grid::GridGeometry& g = surface.geometry();
   const int w = g.width;
   const int h = g.height;
   const double res = g.resolution_m;
@@ -205,7 +205,7 @@ std::vector<std::uint8_t> build_terrain_texture(const RunData& run, const Terrai
   // method); 0 where the elevation is unknown [deg].
   std::vector<float> slope;
   if (layer == ColorLayer::kSlope && has_elevation) {
-    slope = terrain::compute_slope_deg(g, run.elevation.values);
+    slope = grid::compute_slope_deg(g, run.elevation.values);
     for (float& v : slope) {
       v = std::isnan(v) ? 0.0F : v;
     }
@@ -217,8 +217,8 @@ std::vector<std::uint8_t> build_terrain_texture(const RunData& run, const Terrai
   bool any_lethal = false;
   bool any_unknown = false;
   for (float c : run.cost.cost) {
-    any_lethal = any_lethal || terrain::CostGrid::is_lethal(c);
-    any_unknown = any_unknown || terrain::CostGrid::is_unknown(c);
+    any_lethal = any_lethal || grid::CostGrid::is_lethal(c);
+    any_unknown = any_unknown || grid::CostGrid::is_unknown(c);
   }
   legend = LayerLegend{};
   switch (layer) {
@@ -263,7 +263,7 @@ std::vector<std::uint8_t> build_terrain_texture(const RunData& run, const Terrai
   }
 
   // Hillshade: light from the north-west, 45 degrees up; 1 on flat ground.
-  const double alt = terrain::deg_to_rad(45.0);
+  const double alt = deg_to_rad(45.0);
   const Eigen::Vector3d light(-std::cos(alt) * M_SQRT1_2, std::cos(alt) * M_SQRT1_2, std::sin(alt));
   const auto z_at = [&](int x, int y) { return surface.cell_z(std::clamp(x, 0, w - 1), std::clamp(y, 0, h - 1)); };
   for (int y = 0; y < h; ++y) {
@@ -271,9 +271,9 @@ std::vector<std::uint8_t> build_terrain_texture(const RunData& run, const Terrai
       const std::size_t i = static_cast<std::size_t>(y) * w + x;
       const float cost = run.cost.cost[i];
       Rgb base{};
-      if (terrain::CostGrid::is_lethal(cost)) {
+      if (grid::CostGrid::is_lethal(cost)) {
         base = kLethalColor;
-      } else if (terrain::CostGrid::is_unknown(cost)) {
+      } else if (grid::CostGrid::is_unknown(cost)) {
         base = kUnknownColor;
       } else {
         double value = 0.0;

@@ -49,12 +49,12 @@ class TerrainSurface {
   int stride() const { return stride_; }
   double z_min() const { return z_min_; }
   double z_max() const { return z_max_; }
-  const terrain::GridGeometry& geometry() const { return geometry_; }
+  const grid::GridGeometry& geometry() const { return geometry_; }
   //! Full-resolution drawn height of a cell [m].
   float cell_z(int x, int y) const { return z_[static_cast<std::size_t>(y) * geometry_.width + x]; }
 
  private:
-  terrain::GridGeometry geometry_;
+  grid::GridGeometry geometry_;
   std::vector<float> z_;
   int stride_{1};
   int nx_{0};

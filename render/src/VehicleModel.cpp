@@ -62,7 +62,7 @@ void add_box(ModelPart& part, Eigen::Vector3f lo, Eigen::Vector3f hi) {
 // the triangle's angle there (so that a quad counts the same whichever way it was split).
 // read_mesh joins only vertices that are identical in the file (normals included), so the edges
 // that a model's own normals keep sharp stay sharp.
-std::vector<Eigen::Vector3f> vertex_normals(const terrain::TriangleMesh& mesh) {
+std::vector<Eigen::Vector3f> vertex_normals(const TriangleMesh& mesh) {
   std::vector<Eigen::Vector3f> normals(mesh.vertices.size(), Eigen::Vector3f::Zero());
   for (const auto& t : mesh.triangles) {
     const Eigen::Vector3f face =
@@ -85,7 +85,7 @@ std::vector<Eigen::Vector3f> vertex_normals(const terrain::TriangleMesh& mesh) {
 
 }  // namespace
 
-Expected<VehicleModel> vehicle_model_from_mesh(const terrain::TriangleMesh& mesh) {
+Expected<VehicleModel> vehicle_model_from_mesh(const TriangleMesh& mesh) {
   if (mesh.triangles.empty()) {
     return Error{ErrorCode::kInvalidArgument, "the vehicle model has no triangles"};
   }
@@ -100,13 +100,13 @@ Expected<VehicleModel> vehicle_model_from_mesh(const terrain::TriangleMesh& mesh
       return Error{ErrorCode::kInvalidArgument, "the vehicle model has a part beyond its triangles"};
     }
   }
-  std::vector<terrain::TriangleMesh::Part> pieces = mesh.parts;
+  std::vector<TriangleMesh::Part> pieces = mesh.parts;
   if (pieces.empty()) {
     pieces.push_back({0, mesh.triangles.size(), Eigen::Vector3f(0.8F, 0.8F, 0.8F)});
   }
   const std::vector<Eigen::Vector3f> normals = vertex_normals(mesh);
   VehicleModel model;
-  for (const terrain::TriangleMesh::Part& piece : pieces) {
+  for (const TriangleMesh::Part& piece : pieces) {
     ModelPart part;
     part.color = piece.color;
     for (std::size_t t = piece.first_triangle; t < piece.first_triangle + piece.triangle_count; ++t) {

@@ -5,8 +5,8 @@
 
 #include <Eigen/Core>
 
-#include "ridgeline/terrain/Expected.hpp"
-#include "ridgeline/terrain/PointCloud.hpp"
+#include "ridgeline/grid/Expected.hpp"
+#include "ridgeline/grid/TriangleMesh.hpp"
 
 namespace ridgeline::render::detail {
 
@@ -31,7 +31,7 @@ struct VehicleModel {
  * per material (mesh.parts; all one grey part without), smooth normals from the triangles. A mesh
  * without triangles, with a vertex index or a part out of range is kInvalidArgument.
  */
-Expected<VehicleModel> vehicle_model_from_mesh(const terrain::TriangleMesh& mesh);
+Expected<VehicleModel> vehicle_model_from_mesh(const TriangleMesh& mesh);
 //! A plain box with a dark nose, for when no model file is available.
 VehicleModel box_vehicle_model();
 

@@ -11,15 +11,16 @@
 #include <map>
 #include <optional>
 
-#include "ridgeline/terrain/EsriAsciiGrid.hpp"
-#include "ridgeline/terrain/Slope.hpp"
-#include "ridgeline/terrain/Units.hpp"
+#include "ridgeline/grid/Bilinear.hpp"
+#include "ridgeline/grid/Slope.hpp"
+#include "ridgeline/grid/Units.hpp"
+#include "ridgeline/raster/EsriAsciiGrid.hpp"
 
 namespace ridgeline::report {
 namespace {
 
 namespace fs = std::filesystem;
-using terrain::Raster;
+using grid::Raster;
 
 std::string trim(std::string s) {
   const auto not_space = [](unsigned char c) { return std::isspace(c) == 0; };
@@ -62,13 +63,13 @@ double slope_of_cell(const Raster& elevation, int x, int y) {
   if (x < 0 || y < 0 || x >= g.width || y >= g.height) {
     return NAN;
   }
-  return terrain::slope_deg_at(g, elevation.values, x, y);
+  return grid::slope_deg_at(g, elevation.values, x, y);
 }
 
 // Bilinear sample between cell centres of `value(x, y)`; the nearest cell where one of the four
 // is no data; NaN outside the grid.
 template <class CellValue>
-double sample(const terrain::GridGeometry& g, double px, double py, CellValue value) {
+double sample(const grid::GridGeometry& g, double px, double py, CellValue value) {
   const double u = (px - g.origin_m.x()) / g.resolution_m;
   const double v = (py - g.origin_m.y()) / g.resolution_m;
   if (!(u >= 0.0 && v >= 0.0 && u <= g.width && v <= g.height)) {
@@ -76,22 +77,18 @@ double sample(const terrain::GridGeometry& g, double px, double py, CellValue va
   }
   const int nx = std::min(static_cast<int>(u), g.width - 1);
   const int ny = std::min(static_cast<int>(v), g.height - 1);
-  const double cu = std::clamp(u - 0.5, 0.0, g.width - 1.0);
-  const double cv = std::clamp(v - 0.5, 0.0, g.height - 1.0);
-  const int x0 = std::min(static_cast<int>(cu), std::max(g.width - 2, 0));
-  const int y0 = std::min(static_cast<int>(cv), std::max(g.height - 2, 0));
-  const int x1 = std::min(x0 + 1, g.width - 1);
-  const int y1 = std::min(y0 + 1, g.height - 1);
-  const double fx = cu - x0;
-  const double fy = cv - y0;
-  const double v00 = value(x0, y0);
-  const double v10 = value(x1, y0);
-  const double v01 = value(x0, y1);
-  const double v11 = value(x1, y1);
+  const grid::BilinearStencil s = grid::bilinear_stencil(g, u - 0.5, v - 0.5);
+  const auto at = [&](std::size_t i) {
+    return value(static_cast<int>(i % static_cast<std::size_t>(g.width)), static_cast<int>(i / g.width));
+  };
+  const double v00 = at(s.cell[0]);
+  const double v10 = at(s.cell[1]);
+  const double v01 = at(s.cell[2]);
+  const double v11 = at(s.cell[3]);
   if (!(std::isfinite(v00) && std::isfinite(v10) && std::isfinite(v01) && std::isfinite(v11))) {
     return value(nx, ny);
   }
-  return (v00 * (1 - fx) + v10 * fx) * (1 - fy) + (v01 * (1 - fx) + v11 * fx) * fy;
+  return s.weight[0] * v00 + s.weight[1] * v10 + s.weight[2] * v01 + s.weight[3] * v11;
 }
 
 Expected<std::optional<Raster>> read_optional_grid(const fs::path& path) {
@@ -99,7 +96,7 @@ Expected<std::optional<Raster>> read_optional_grid(const fs::path& path) {
   if (!fs::exists(path, ec)) {
     return std::optional<Raster>();
   }
-  Expected<Raster> raster = terrain::read_esri_ascii_grid(path.string());
+  Expected<Raster> raster = raster::read_esri_ascii_grid(path.string());
   if (!raster) {
     return raster.error();
   }

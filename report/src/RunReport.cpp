@@ -23,8 +23,8 @@
 #include "Base64.hpp"
 #include "Html.hpp"
 #include "ProfilePlot.hpp"
+#include "ridgeline/grid/AtomicFile.hpp"
 #include "ridgeline/report/RouteProfile.hpp"
-#include "ridgeline/terrain/AtomicFile.hpp"
 
 namespace ridgeline::report {
 namespace {

@@ -11,7 +11,7 @@
 #include <cstring>
 #include <vector>
 
-#include "LayerMemory.hpp"
+#include "ridgeline/grid/detail/LayerMemory.hpp"
 
 namespace ridgeline::terrain::detail {
 

@@ -19,7 +19,7 @@
 #include <new>
 #include <sstream>
 
-#include "ridgeline/terrain/Deadline.hpp"
+#include "ridgeline/grid/Deadline.hpp"
 
 #if defined(__has_feature)
 #if __has_feature(address_sanitizer)
@@ -239,7 +239,7 @@ int import_helper_main(int argc, char** argv) {
 }
 
 Expected<std::vector<char>> run_in_child(const std::string& path, const std::string& what, const ChildLimits& limits,
-                                         const ProgressCallback& progress, const char* stage,
+                                         const grid::ProgressCallback& progress, const char* stage,
                                          const std::function<void(std::vector<char>& out)>& work,
                                          const std::vector<std::string>& helper_args) {
   int fds[2] = {-1, -1};

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "ridgeline/terrain/Expected.hpp"
-#include "ridgeline/terrain/Progress.hpp"
+#include "ridgeline/grid/Expected.hpp"
+#include "ridgeline/grid/Progress.hpp"
 
 namespace ridgeline::terrain::detail {
 
@@ -51,7 +51,7 @@ struct ChildLimits {
  * and for running out of memory (limit "memory"); kCancelled.
  */
 Expected<std::vector<char>> run_in_child(const std::string& path, const std::string& what, const ChildLimits& limits,
-                                         const ProgressCallback& progress, const char* stage,
+                                         const grid::ProgressCallback& progress, const char* stage,
                                          const std::function<void(std::vector<char>& out)>& work,
                                          const std::vector<std::string>& helper_args = {});
 

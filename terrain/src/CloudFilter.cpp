@@ -12,7 +12,7 @@
 
 #include <cmath>
 
-#include "ridgeline/terrain/Format.hpp"
+#include "ridgeline/grid/Format.hpp"
 
 namespace ridgeline::terrain {
 namespace {

@@ -7,13 +7,13 @@
 
 namespace ridgeline::terrain {
 
-Expected<Raster> read_esri_ascii(const std::string& path, std::size_t max_cells) {
-  Expected<Raster> r = read_esri_ascii_grid(path, max_cells);
+Expected<grid::Raster> read_esri_ascii(const std::string& path, std::size_t max_cells) {
+  Expected<grid::Raster> r = raster::read_esri_ascii_grid(path, max_cells);
   if (!r) {
     return r;
   }
   // The CRS, when a .prj file stands beside the grid (as ArcGIS and GDAL write it).
-  const std::string prj = prj_path_of(path);
+  const std::string prj = raster::prj_path_of(path);
   if (std::FILE* f = std::fopen(prj.c_str(), "rb"); f != nullptr) {
     std::fclose(f);
     auto crs = read_prj(prj);
@@ -25,12 +25,12 @@ Expected<Raster> read_esri_ascii(const std::string& path, std::size_t max_cells)
   return r;
 }
 
-Status write_esri_ascii(const std::string& path, const Raster& raster, double nodata) {
-  if (Status s = write_esri_ascii_grid(path, raster, nodata); !s) {
+Status write_esri_ascii(const std::string& path, const grid::Raster& raster, double nodata) {
+  if (Status s = raster::write_esri_ascii_grid(path, raster, nodata); !s) {
     return s;
   }
   // A .prj beside the grid carries its CRS; a stale one from an earlier grid must not stay.
-  const std::string prj = prj_path_of(path);
+  const std::string prj = raster::prj_path_of(path);
   if (raster.geometry.crs.known()) {
     return write_prj(prj, raster.geometry.crs);
   }

@@ -1,13 +1,13 @@
 #include "ridgeline/terrain/Features.hpp"
-#include "ridgeline/terrain/Units.hpp"
+#include "ridgeline/grid/Units.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 #include <Eigen/Dense>
 
-#include "LayerMemory.hpp"
-#include "Parallel.hpp"
+#include "ridgeline/grid/detail/LayerMemory.hpp"
+#include "ridgeline/grid/detail/Parallel.hpp"
 
 namespace ridgeline::terrain {
 namespace {
@@ -34,9 +34,9 @@ std::vector<Offset> disk(double radius_cells) {
 
 }  // namespace
 
-Expected<std::vector<float>> compute_roughness(const GridGeometry& g, const std::vector<float>& z, double radius_m,
-                                               const ProgressCallback& progress) {
-  std::vector<float> out = detail::layer_of(z.size(), NAN);
+Expected<std::vector<float>> compute_roughness(const grid::GridGeometry& g, const std::vector<float>& z,
+                                               double radius_m, const grid::ProgressCallback& progress) {
+  std::vector<float> out = grid::detail::layer_of(z.size(), NAN);
   // No cell lies farther than the grid's diagonal: the window is clipped to it, to the same result.
   const std::vector<Offset> window = disk(std::min(radius_m / g.resolution_m, std::hypot(g.width, g.height)));
   const int w = g.width;
@@ -51,7 +51,7 @@ Expected<std::vector<float>> compute_roughness(const GridGeometry& g, const std:
     sum_dy2 += o.dy * o.dy;
   }
   const double n_full = static_cast<double>(window.size()) + 1.0;
-  const bool finished = detail::parallel_rows(h, progress, "features", [&](int y_begin, int y_end) {
+  const bool finished = grid::detail::parallel_rows(h, progress, "features", [&](int y_begin, int y_end) {
     for (int y = y_begin; y < y_end; ++y) {
       for (int x = 0; x < w; ++x) {
         const float zc = z[static_cast<std::size_t>(y) * w + x];
@@ -130,12 +130,12 @@ Expected<std::vector<float>> compute_roughness(const GridGeometry& g, const std:
   return out;
 }
 
-Expected<StepLayers> compute_step(const GridGeometry& g, const std::vector<float>& z, double radius_m,
-                                  const ProgressCallback& progress) {
+Expected<StepLayers> compute_step(const grid::GridGeometry& g, const std::vector<float>& z, double radius_m,
+                                  const grid::ProgressCallback& progress) {
   StepLayers s;
-  s.rise = detail::layer_of(z.size(), NAN);
-  s.drop = detail::layer_of(z.size(), NAN);
-  s.step = detail::layer_of(z.size(), NAN);
+  s.rise = grid::detail::layer_of(z.size(), NAN);
+  s.drop = grid::detail::layer_of(z.size(), NAN);
+  s.step = grid::detail::layer_of(z.size(), NAN);
   // No cell lies farther than the grid's diagonal: the window is clipped to it, to the same result.
   const std::vector<Offset> window = disk(std::min(radius_m / g.resolution_m, std::hypot(g.width, g.height)));
   const int w = g.width;
@@ -161,7 +161,7 @@ Expected<StepLayers> compute_step(const GridGeometry& g, const std::vector<float
     }
     return std::abs(a) < std::abs(b) ? a : b;
   };
-  const bool finished = detail::parallel_rows(h, progress, "features", [&](int y_begin, int y_end) {
+  const bool finished = grid::detail::parallel_rows(h, progress, "features", [&](int y_begin, int y_end) {
     for (int y = y_begin; y < y_end; ++y) {
       for (int x = 0; x < w; ++x) {
         const std::size_t i = static_cast<std::size_t>(y) * w + x;
@@ -194,13 +194,14 @@ Expected<StepLayers> compute_step(const GridGeometry& g, const std::vector<float
   return s;
 }
 
-Expected<std::vector<float>> compute_gully_depth(const GridGeometry& g, const std::vector<float>& z, double max_width_m,
-                                                 double min_depth_m, const ProgressCallback& progress) {
-  std::vector<float> out = detail::layer_of(z.size(), NAN);
+Expected<std::vector<float>> compute_gully_depth(const grid::GridGeometry& g, const std::vector<float>& z,
+                                                 double max_width_m, double min_depth_m,
+                                                 const grid::ProgressCallback& progress) {
+  std::vector<float> out = grid::detail::layer_of(z.size(), NAN);
   const int w = g.width;
   const int h = g.height;
   const Offset dirs[4] = {{1, 0}, {0, 1}, {1, 1}, {1, -1}};
-  const bool finished = detail::parallel_rows(h, progress, "features", [&](int y_begin, int y_end) {
+  const bool finished = grid::detail::parallel_rows(h, progress, "features", [&](int y_begin, int y_end) {
     for (int y = y_begin; y < y_end; ++y) {
       for (int x = 0; x < w; ++x) {
         const std::size_t i = static_cast<std::size_t>(y) * w + x;

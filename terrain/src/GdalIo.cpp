@@ -18,9 +18,9 @@
 #include <thread>
 
 #include "IoUtil.hpp"
-#include "LayerMemory.hpp"
 #include "OgrCrs.hpp"
-#include "ridgeline/terrain/AtomicFile.hpp"
+#include "ridgeline/grid/AtomicFile.hpp"
+#include "ridgeline/grid/detail/LayerMemory.hpp"
 #include "ridgeline/terrain/Georeference.hpp"
 #include "ridgeline/terrain/TerrainIo.hpp"
 
@@ -52,7 +52,7 @@ Expected<Dataset> open_dataset(const std::string& path, const char* const* drive
   return Dataset(ds);
 }
 
-Crs crs_of_dataset(GDALDatasetH ds) {
+grid::Crs crs_of_dataset(GDALDatasetH ds) {
   if (const OGRSpatialReferenceH srs = GDALGetSpatialRef(ds); srs != nullptr) {
     return detail::crs_of(*OGRSpatialReference::FromHandle(srs));
   }
@@ -116,7 +116,7 @@ bool is_tiff(const std::string& path) {
 // Band 1 of a north-up dataset with square cells as a Raster (nodata and NaN as NaN). With
 // `reopen` (ds is the file at `path`), the strips are decoded on every core, each thread through
 // a dataset of its own (a GDAL dataset is not to be shared between threads).
-Expected<Raster> read_band(GDALDatasetH ds, const std::string& path, std::size_t max_cells, bool reopen = false) {
+Expected<grid::Raster> read_band(GDALDatasetH ds, const std::string& path, std::size_t max_cells, bool reopen = false) {
   if (Status s = check_dataset_size(ds, path, max_cells); !s) {
     return s.error();
   }
@@ -139,13 +139,13 @@ Expected<Raster> read_band(GDALDatasetH ds, const std::string& path, std::size_t
   GDALRasterBandH band = GDALGetRasterBand(ds, 1);
   int has_nodata = 0;
   const double nodata = GDALGetRasterNoDataValue(band, &has_nodata);
-  Raster r;
+  grid::Raster r;
   r.geometry.width = w;
   r.geometry.height = h;
   r.geometry.resolution_m = cell;
-  r.geometry.origin_m = Position(gt[0], north_up ? gt[3] + gt[5] * h : gt[3]);
+  r.geometry.origin_m = grid::Position(gt[0], north_up ? gt[3] + gt[5] * h : gt[3]);
   r.geometry.crs = crs_of_dataset(ds);
-  r.values = detail::layer_of(r.geometry.cell_count(), NAN);
+  r.values = grid::detail::layer_of(r.geometry.cell_count(), NAN);
   // Strips of whole blocks (at least 256 rows), read into a buffer and put in place bottom-up.
   int block_w = 0;
   int block_h = 0;
@@ -219,7 +219,7 @@ Expected<Raster> read_band(GDALDatasetH ds, const std::string& path, std::size_t
 }
 
 // An in-memory GDAL dataset holding a Raster (NaN as nodata), for warping rasters read by hand.
-Expected<Dataset> memory_dataset(const Raster& raster) {
+Expected<Dataset> memory_dataset(const grid::Raster& raster) {
   const auto& g = raster.geometry;
   GDALDriverH driver = GDALGetDriverByName("MEM");
   if (driver == nullptr) {
@@ -255,7 +255,7 @@ std::string format_number(double v) {
 
 }  // namespace
 
-Expected<Raster> read_geotiff(const std::string& path, std::size_t max_cells) {
+Expected<grid::Raster> read_geotiff(const std::string& path, std::size_t max_cells) {
   register_gdal();
   QuietGdal quiet;
   static const char* const kDrivers[] = {"GTiff", nullptr};
@@ -287,14 +287,14 @@ Expected<Resample> resample_from_string(const std::string& name) {
   return Error{ErrorCode::kInvalidArgument, "resampling must be nearest, bilinear or cubic, not '" + name + "'"};
 }
 
-Expected<Raster> load_raster(const std::string& path, const RasterLoadOptions& options,
-                             std::vector<std::string>* notes) {
+Expected<grid::Raster> load_raster(const std::string& path, const RasterLoadOptions& options,
+                                   std::vector<std::string>* notes) {
   register_gdal();
   QuietGdal quiet;
   const std::string ext = detail::lower_extension(path);
   // The dataset to read: the file itself, or an ESRI ASCII grid read by hand (with its .prj).
   Dataset ds;
-  Raster hand_read;
+  grid::Raster hand_read;
   if (ext == "asc") {
     auto r = read_esri_ascii(path, options.max_cells);
     if (!r) {
@@ -312,14 +312,14 @@ Expected<Raster> load_raster(const std::string& path, const RasterLoadOptions& o
       return s.error();
     }
   }
-  const Crs file_crs = ds ? crs_of_dataset(ds.get()) : hand_read.geometry.crs;
-  const Crs source = options.source_crs.known() ? options.source_crs : file_crs;
+  const grid::Crs file_crs = ds ? crs_of_dataset(ds.get()) : hand_read.geometry.crs;
+  const grid::Crs source = options.source_crs.known() ? options.source_crs : file_crs;
   double z_unit_m = source.vertical_unit_m;
   if (ds && z_unit_m == 1.0) {
     z_unit_m = band_unit_m(GDALGetRasterBand(ds.get(), 1));
   }
   // Where the grid must end up: the requested CRS, else the UTM zone of a non-metric one.
-  Crs target;
+  grid::Crs target;
   if (options.target_crs.known()) {
     target = options.target_crs;
   } else if (source.known() && !source.metric()) {
@@ -374,9 +374,9 @@ Expected<Raster> load_raster(const std::string& path, const RasterLoadOptions& o
                    "max_cells"};
     }
   }
-  Expected<Raster> out = Error{};
+  Expected<grid::Raster> out = Error{};
   if (!reproject && !resample && square) {
-    out = ds ? read_band(ds.get(), path, options.max_cells, true) : Expected<Raster>(std::move(hand_read));
+    out = ds ? read_band(ds.get(), path, options.max_cells, true) : Expected<grid::Raster>(std::move(hand_read));
     if (out && options.source_crs.known()) {
       out->geometry.crs = options.source_crs;
     }
@@ -450,14 +450,14 @@ Expected<Raster> load_raster(const std::string& path, const RasterLoadOptions& o
   return out;
 }
 
-Status write_geotiff(const std::string& path, const Raster& raster, double nodata) {
+Status write_geotiff(const std::string& path, const grid::Raster& raster, double nodata) {
   if (raster.values.size() != raster.geometry.cell_count()) {
     return Error{ErrorCode::kInvalidArgument, path + ": raster values do not match its geometry"};
   }
   return write_geotiff(path, raster.geometry, raster.values.data(), nodata);
 }
 
-Status write_geotiff(const std::string& path, const GridGeometry& g, const float* values, double nodata,
+Status write_geotiff(const std::string& path, const grid::GridGeometry& g, const float* values, double nodata,
                      float infinity_as, bool float_predictor) {
   if (values == nullptr || g.empty()) {
     return Error{ErrorCode::kInvalidArgument, path + ": raster values do not match its geometry"};

@@ -15,7 +15,7 @@
 
 #include "IoUtil.hpp"
 #include "OgrCrs.hpp"
-#include "ridgeline/terrain/AtomicFile.hpp"
+#include "ridgeline/grid/AtomicFile.hpp"
 #include "ridgeline/terrain/PointCloud.hpp"
 
 namespace ridgeline::terrain {
@@ -36,8 +36,8 @@ std::string QuietGdal::last() {
   return m != nullptr && *m != '\0' ? std::string(": ") + m : std::string();
 }
 
-Crs crs_of(const OGRSpatialReference& srs_in) {
-  Crs crs;
+grid::Crs crs_of(const OGRSpatialReference& srs_in) {
+  grid::Crs crs;
   if (srs_in.IsEmpty()) {
     return crs;
   }
@@ -95,7 +95,7 @@ Crs crs_of(const OGRSpatialReference& srs_in) {
   return crs;
 }
 
-Expected<OGRSpatialReference> srs_of(const Crs& crs) {
+Expected<OGRSpatialReference> srs_of(const grid::Crs& crs) {
   if (!crs.known()) {
     return Error{ErrorCode::kInvalidArgument, "no CRS is known"};
   }
@@ -116,7 +116,7 @@ std::string shorten(const std::string& text) { return text.size() > 80 ? text.su
 
 }  // namespace
 
-Expected<Crs> crs_from_user_input(const std::string& text) {
+Expected<grid::Crs> crs_from_user_input(const std::string& text) {
   detail::QuietGdal quiet;
   OGRSpatialReference srs;
   if (text.empty() || srs.SetFromUserInput(text.c_str()) != OGRERR_NONE) {
@@ -127,7 +127,7 @@ Expected<Crs> crs_from_user_input(const std::string& text) {
   return detail::crs_of(srs);
 }
 
-Expected<Crs> crs_from_epsg(int code) {
+Expected<grid::Crs> crs_from_epsg(int code) {
   detail::QuietGdal quiet;
   OGRSpatialReference srs;
   if (code <= 0 || srs.importFromEPSG(code) != OGRERR_NONE) {
@@ -136,7 +136,7 @@ Expected<Crs> crs_from_epsg(int code) {
   return detail::crs_of(srs);
 }
 
-Expected<Crs> crs_from_wkt(const std::string& wkt) {
+Expected<grid::Crs> crs_from_wkt(const std::string& wkt) {
   detail::QuietGdal quiet;
   OGRSpatialReference srs;
   if (wkt.empty() || srs.importFromWkt(wkt.c_str()) != OGRERR_NONE) {
@@ -151,7 +151,7 @@ Expected<Crs> crs_from_wkt(const std::string& wkt) {
   return detail::crs_of(srs);
 }
 
-Crs utm_crs_for(double lon_deg, double lat_deg) {
+grid::Crs utm_crs_for(double lon_deg, double lat_deg) {
   const double lon = std::remainder(lon_deg, 360.0);  // [-180, 180]
   int zone = static_cast<int>(std::floor((lon + 180.0) / 6.0)) + 1;
   zone = std::clamp(zone, 1, 60);
@@ -164,7 +164,7 @@ Crs utm_crs_for(double lon_deg, double lat_deg) {
   return *crs;
 }
 
-Expected<Crs> utm_crs_at(const Crs& crs, const Eigen::Vector2d& xy) {
+Expected<grid::Crs> utm_crs_at(const grid::Crs& crs, const Eigen::Vector2d& xy) {
   auto ll = to_lon_lat(crs, {xy});
   if (!ll) {
     return ll.error();
@@ -172,7 +172,7 @@ Expected<Crs> utm_crs_at(const Crs& crs, const Eigen::Vector2d& xy) {
   return utm_crs_for(ll->front().x(), ll->front().y());
 }
 
-std::string crs_to_esri_wkt(const Crs& crs) {
+std::string crs_to_esri_wkt(const grid::Crs& crs) {
   auto srs = detail::srs_of(crs);
   if (!srs) {
     return {};
@@ -188,7 +188,7 @@ std::string crs_to_esri_wkt(const Crs& crs) {
   return out;
 }
 
-Status write_prj(const std::string& path, const Crs& crs) {
+Status write_prj(const std::string& path, const grid::Crs& crs) {
   if (!crs.known()) {
     return {};
   }
@@ -207,7 +207,7 @@ Status write_prj(const std::string& path, const Crs& crs) {
   return file.commit();
 }
 
-Expected<Crs> read_prj(const std::string& path) {
+Expected<grid::Crs> read_prj(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     return detail::io_error(path, std::strerror(errno));
@@ -229,7 +229,7 @@ Expected<Crs> read_prj(const std::string& path) {
   return crs;
 }
 
-Status transform_points(const Crs& from, const Crs& to, std::vector<Eigen::Vector3d>& points) {
+Status transform_points(const grid::Crs& from, const grid::Crs& to, std::vector<Eigen::Vector3d>& points) {
   auto src = detail::srs_of(from);
   if (!src) {
     return Error{src.error().code, "source CRS: " + src.error().message};
@@ -271,7 +271,7 @@ Status transform_points(const Crs& from, const Crs& to, std::vector<Eigen::Vecto
   return {};
 }
 
-Expected<std::vector<Eigen::Vector2d>> to_lon_lat(const Crs& crs, const std::vector<Eigen::Vector2d>& xy) {
+Expected<std::vector<Eigen::Vector2d>> to_lon_lat(const grid::Crs& crs, const std::vector<Eigen::Vector2d>& xy) {
   if (!crs.known()) {
     return Error{ErrorCode::kInvalidArgument, "the map has no CRS, so positions have no longitude and latitude"};
   }
@@ -297,11 +297,12 @@ Expected<std::vector<Eigen::Vector2d>> to_lon_lat(const Crs& crs, const std::vec
 
 namespace ridgeline::terrain {
 
-Status georeference_cloud(PointCloud& cloud, const Crs& source, const Crs& target, std::vector<std::string>* notes) {
+Status georeference_cloud(PointCloud& cloud, const grid::Crs& source, const grid::Crs& target,
+                          std::vector<std::string>* notes) {
   if (source.known()) {
     cloud.crs = source;
   }
-  const Crs from = cloud.crs;
+  const grid::Crs from = cloud.crs;
   if (!from.known()) {
     if (target.known()) {
       return Error{ErrorCode::kInvalidArgument,
@@ -309,7 +310,7 @@ Status georeference_cloud(PointCloud& cloud, const Crs& source, const Crs& targe
     }
     return {};
   }
-  Crs to = target;
+  grid::Crs to = target;
   if (!to.known() && !from.metric()) {
     const Bounds3 b = bounds_of(cloud);
     auto utm = utm_crs_at(from, 0.5 * (b.min_m + b.max_m).head<2>());

@@ -60,7 +60,7 @@ Expected<GridDirectory> read_grid_directory(const std::string& dir, std::size_t 
   }
   const std::string layer_ext = ext == "yaml" ? "tif" : ext;  // `grid --format ros`: layers as GeoTIFF
   // Every file is read on a thread of its own: GDAL decodes each dataset on one core.
-  std::vector<std::pair<std::string, std::future<Expected<Raster>>>> layers;
+  std::vector<std::pair<std::string, std::future<Expected<grid::Raster>>>> layers;
   for (const std::string& name : layer_names) {
     if (present(name + "." + layer_ext)) {
       const std::string path = dir + "/" + name + "." + layer_ext;
@@ -71,13 +71,13 @@ Expected<GridDirectory> read_grid_directory(const std::string& dir, std::size_t 
   GridDirectory ground;
   if (ext == "yaml") {
     // `grid --format ros`: the cost as map_server cost.yaml + cost.pgm, the layers as GeoTIFF.
-    Expected<CostGrid> cost = load_map_server(dir + "/cost.yaml", max_cells);
+    Expected<grid::CostGrid> cost = load_map_server(dir + "/cost.yaml", max_cells);
     if (!cost) {
       return cost.error();
     }
     ground.cost = std::move(*cost);
   } else {
-    Expected<Raster> cost = read_raster(dir + "/cost." + ext, max_cells);
+    Expected<grid::Raster> cost = read_raster(dir + "/cost." + ext, max_cells);
     if (!cost) {
       return cost.error();
     }
@@ -85,13 +85,13 @@ Expected<GridDirectory> read_grid_directory(const std::string& dir, std::size_t 
     ground.cost.cost = std::move(cost->values);
     for (float& c : ground.cost.cost) {
       if (c < 0.0F) {
-        c = CostGrid::kLethal;
+        c = grid::CostGrid::kLethal;
       }
     }
   }
   std::vector<std::pair<std::string, std::vector<float>>> loaded;
   for (std::size_t i = 0; i < layers.size(); ++i) {
-    Expected<Raster> layer = layers[i].second.get();
+    Expected<grid::Raster> layer = layers[i].second.get();
     const std::string& path = layers[i].first;
     if (!layer) {
       return layer.error();  // the futures still running are waited for by their destructors
@@ -104,7 +104,7 @@ Expected<GridDirectory> read_grid_directory(const std::string& dir, std::size_t 
     }
     loaded.emplace_back(fs::path(path).stem().string(), std::move(layer->values));
   }
-  ground.layers = LayeredGrid(ground.cost.geometry);
+  ground.layers = grid::LayeredGrid(ground.cost.geometry);
   for (auto& [name, values] : loaded) {
     ground.layers.add(name, NAN) = std::move(values);
   }

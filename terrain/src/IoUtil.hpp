@@ -14,10 +14,10 @@
 #include <utility>
 #include <vector>
 
-#include "ridgeline/terrain/Expected.hpp"
-#include "ridgeline/terrain/Format.hpp"
+#include "ridgeline/grid/Expected.hpp"
+#include "ridgeline/grid/Format.hpp"
+#include "ridgeline/grid/Progress.hpp"
 #include "ridgeline/terrain/PointCloud.hpp"
-#include "ridgeline/terrain/Progress.hpp"
 
 namespace ridgeline::terrain::detail {
 
@@ -196,7 +196,7 @@ class LineReader {
 //! Calls a progress callback at most every 1/256 of the work; false when the user cancelled.
 class ProgressTicker {
  public:
-  ProgressTicker(const ProgressCallback& cb, const char* stage, std::size_t total)
+  ProgressTicker(const grid::ProgressCallback& cb, const char* stage, std::size_t total)
       : cb_(cb), stage_(stage), total_(total), step_(std::max<std::size_t>(total / 256, 1)), next_(step_) {}
   bool tick(std::size_t done) {
     if (!cb_ || done < next_) {
@@ -208,7 +208,7 @@ class ProgressTicker {
   bool finish() { return !cb_ || cb_(stage_, 1.0); }
 
  private:
-  const ProgressCallback& cb_;
+  const grid::ProgressCallback& cb_;
   const char* stage_;
   std::size_t total_;
   std::size_t step_;

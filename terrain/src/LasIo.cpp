@@ -13,8 +13,8 @@
 
 #include "BlockReader.hpp"
 #include "IoUtil.hpp"
-#include "ridgeline/terrain/AtomicFile.hpp"
-#include "ridgeline/terrain/Format.hpp"
+#include "ridgeline/grid/AtomicFile.hpp"
+#include "ridgeline/grid/Format.hpp"
 #include "ridgeline/terrain/Georeference.hpp"
 #include "ridgeline/terrain/TerrainIo.hpp"
 
@@ -156,7 +156,7 @@ double metres_per_unit_code(int code) {
 }
 
 // The CRS of the GeoKey directory (GeoTIFF 1.1): EPSG codes and units; `why` when it cannot tell.
-Crs crs_from_geokeys(const ProjectionRecords& r, std::string& why) {
+grid::Crs crs_from_geokeys(const ProjectionRecords& r, std::string& why) {
   const auto& k = r.keys;
   if (k.size() < 4 || k[0] != 1 || k.size() < 4 + 4 * static_cast<std::size_t>(k[3])) {
     why = "the GeoKey directory (LASF_Projection 34735) is malformed";
@@ -242,10 +242,10 @@ double nested_vertical_unit_m(const std::string& wkt) {
 }
 
 // The file's CRS from its records (see read_las); warnings say what could not be read.
-Crs crs_of_records(const ProjectionRecords& r, bool wkt_flag, const std::string& path,
-                   std::vector<std::string>& warnings) {
+grid::Crs crs_of_records(const ProjectionRecords& r, bool wkt_flag, const std::string& path,
+                         std::vector<std::string>& warnings) {
   std::string why;
-  Crs crs;
+  grid::Crs crs;
   const bool wkt_is_text = std::all_of(r.wkt.begin(), r.wkt.end(), [](char c) {
     return std::isprint(static_cast<unsigned char>(c)) || std::isspace(static_cast<unsigned char>(c));
   });
@@ -452,7 +452,7 @@ Expected<PointCloud> read_las(const std::string& path, const LoadOptions& option
   }
   std::array<std::size_t, 4> dropped{};
   cloud.points.resize(count);
-  detail::prefer_huge_pages(cloud.points.data(), cloud.points.size() * sizeof(Eigen::Vector3f));
+  grid::detail::prefer_huge_pages(cloud.points.data(), cloud.points.size() * sizeof(Eigen::Vector3f));
   std::size_t kept = 0;
   detail::ProgressTicker ticker(options.progress, "read", count);
   for (std::uint64_t done = 0; done < count;) {

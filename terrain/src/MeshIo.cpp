@@ -10,7 +10,7 @@
 
 #include "ChildProcess.hpp"
 #include "IoUtil.hpp"
-#include "ridgeline/terrain/AtomicFile.hpp"
+#include "ridgeline/grid/AtomicFile.hpp"
 #include "ridgeline/terrain/TerrainIo.hpp"
 
 namespace ridgeline::terrain {

@@ -10,9 +10,9 @@
 #include <sstream>
 
 #include "IoUtil.hpp"
-#include "ridgeline/terrain/AtomicFile.hpp"
-#include "ridgeline/terrain/Image.hpp"
-#include "ridgeline/terrain/Limits.hpp"
+#include "ridgeline/grid/AtomicFile.hpp"
+#include "ridgeline/grid/Limits.hpp"
+#include "ridgeline/raster/Image.hpp"
 
 namespace ridgeline::terrain {
 namespace {
@@ -59,7 +59,8 @@ Expected<T> scalar(const std::string& path, const YAML::Node& root, const char* 
 
 }  // namespace
 
-Expected<CostGrid> load_map_server(const std::string& yaml_path, std::size_t max_cells, std::size_t max_yaml_bytes) {
+Expected<grid::CostGrid> load_map_server(const std::string& yaml_path, std::size_t max_cells,
+                                         std::size_t max_yaml_bytes) {
   YAML::Node root;
   try {
     Expected<std::string> text = read_text_file(yaml_path, max_yaml_bytes, "max_yaml_bytes");  // bounded: may be a FIFO
@@ -129,19 +130,19 @@ Expected<CostGrid> load_map_server(const std::string& yaml_path, std::size_t max
   if (image_path.front() != '/') {
     image_path = directory_of(yaml_path) + image_path;
   }
-  auto image = read_image(image_path, max_cells);
+  auto image = raster::read_image(image_path, max_cells);
   if (!image) {
     // The image of a map is its grid: its pixel limit is the map's cell limit.
     return Error{image.error().code, yaml_path + ": image: " + image.error().message,
                  image.error().limit.empty() ? std::string() : std::string("max_cells")};
   }
 
-  GridGeometry geometry;
-  geometry.origin_m = Position(ox, oy);
+  grid::GridGeometry geometry;
+  geometry.origin_m = grid::Position(ox, oy);
   geometry.resolution_m = *resolution;
   geometry.width = image->width;
   geometry.height = image->height;
-  CostGrid grid(geometry);
+  grid::CostGrid grid(geometry);
   const int ch = image->channels;
   const bool has_alpha = ch == 2 || ch == 4;
   const int color_channels = has_alpha ? ch - 1 : ch;
@@ -154,25 +155,25 @@ Expected<CostGrid> load_map_server(const std::string& yaml_path, std::size_t max
         sum += px[c];
       }
       const double value = static_cast<double>(sum) / color_channels;
-      float& cost = grid.at(Index(x, y));
+      float& cost = grid.at(grid::Index(x, y));
       if (mode == "raw") {
-        cost = value > 100.0 ? CostGrid::kUnknown
-                             : (value >= 100.0 ? CostGrid::kLethal : static_cast<float>(value / 100.0));
+        cost = value > 100.0 ? grid::CostGrid::kUnknown
+                             : (value >= 100.0 ? grid::CostGrid::kLethal : static_cast<float>(value / 100.0));
         continue;
       }
       if (mode == "scale" && has_alpha && px[ch - 1] == 0) {
-        cost = CostGrid::kUnknown;
+        cost = grid::CostGrid::kUnknown;
         continue;
       }
       const double occ = *negate != 0 ? value / 255.0 : (255.0 - value) / 255.0;
       if (occ > *occupied) {
-        cost = CostGrid::kLethal;
+        cost = grid::CostGrid::kLethal;
       } else if (occ < *free_thresh) {
-        cost = CostGrid::kFree;
+        cost = grid::CostGrid::kFree;
       } else if (mode == "scale") {
         cost = static_cast<float>((occ - *free_thresh) / (*occupied - *free_thresh));
       } else {
-        cost = CostGrid::kUnknown;
+        cost = grid::CostGrid::kUnknown;
       }
     }
   }
@@ -195,8 +196,8 @@ std::string shortest(double v) {
 
 }  // namespace
 
-Status write_map_server(const std::string& yaml_path, const CostGrid& grid, MapServerMode mode) {
-  const GridGeometry& g = grid.geometry;
+Status write_map_server(const std::string& yaml_path, const grid::CostGrid& grid, MapServerMode mode) {
+  const grid::GridGeometry& g = grid.geometry;
   if (g.empty() || grid.cost.size() != g.cell_count()) {
     return Error{ErrorCode::kInvalidArgument, yaml_path + ": the cost grid does not match its geometry"};
   }
@@ -211,11 +212,11 @@ Status write_map_server(const std::string& yaml_path, const CostGrid& grid, MapS
   for (int r = 0; r < g.height; ++r) {
     const int y = g.height - 1 - r;  // the image's top row is the grid's north row
     for (int x = 0; x < g.width; ++x) {
-      const float c = grid.at(Index(x, y));
+      const float c = grid.at(grid::Index(x, y));
       int v = 0;
-      if (CostGrid::is_unknown(c)) {
+      if (grid::CostGrid::is_unknown(c)) {
         v = raw ? 255 : 205;
-      } else if (CostGrid::is_lethal(c)) {
+      } else if (grid::CostGrid::is_lethal(c)) {
         v = raw ? 100 : 0;
       } else {
         v = raw ? std::clamp(static_cast<int>(std::lround(c * 100.0F)), 0, 99) : 254;
@@ -236,7 +237,7 @@ Status write_map_server(const std::string& yaml_path, const CostGrid& grid, MapS
   return write_file_atomically(yaml_path, yaml.str());
 }
 
-Expected<CostGrid> load_movingai_map(const std::string& path, std::size_t max_cells, std::size_t max_file_bytes) {
+Expected<grid::CostGrid> load_movingai_map(const std::string& path, std::size_t max_cells, std::size_t max_file_bytes) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     return Error{ErrorCode::kIo, path + ": " + std::strerror(errno)};
@@ -289,10 +290,10 @@ Expected<CostGrid> load_movingai_map(const std::string& path, std::size_t max_ce
                      " cells exceeds the limit of " + std::to_string(max_cells) + " cells",
                  "max_cells"};
   }
-  GridGeometry geometry;
+  grid::GridGeometry geometry;
   geometry.width = width;
   geometry.height = height;
-  CostGrid grid(geometry);
+  grid::CostGrid grid(geometry);
   reader.set_max_line(static_cast<std::size_t>(width) + 4096);  // a row a little long is reported as such
   for (int row = 0; row < height; ++row) {
     if (!reader.next(line)) {
@@ -313,13 +314,13 @@ Expected<CostGrid> load_movingai_map(const std::string& path, std::size_t max_ce
         case '.':
         case 'G':
         case 'S':
-          cost = CostGrid::kFree;
+          cost = grid::CostGrid::kFree;
           break;
         case '@':
         case 'O':
         case 'T':
         case 'W':
-          cost = CostGrid::kLethal;
+          cost = grid::CostGrid::kLethal;
           break;
         default:
           return parse_error(path, "line " + std::to_string(line_no) + ", column " + std::to_string(x + 1) +
@@ -384,8 +385,8 @@ Expected<std::vector<MovingAiProblem>> load_movingai_scenario(const std::string&
         p.optimal_length < 0.0) {
       return parse_error(path, "line " + std::to_string(line_no) + ": coordinates or length out of range");
     }
-    p.start = Index(sx, sy);
-    p.goal = Index(gx, gy);
+    p.start = grid::Index(sx, sy);
+    p.goal = grid::Index(gx, gy);
     problems.push_back(std::move(p));
   }
   if (reader.error()) {
@@ -394,8 +395,8 @@ Expected<std::vector<MovingAiProblem>> load_movingai_scenario(const std::string&
   return problems;
 }
 
-Expected<CostGrid> load_planning_map(const std::string& path, std::size_t max_cells, std::size_t max_file_bytes,
-                                     std::size_t max_yaml_bytes) {
+Expected<grid::CostGrid> load_planning_map(const std::string& path, std::size_t max_cells, std::size_t max_file_bytes,
+                                           std::size_t max_yaml_bytes) {
   const std::string ext = lowercase_extension(path);
   if (ext == "yaml" || ext == "yml") {
     return load_map_server(path, max_cells, max_yaml_bytes);

@@ -16,7 +16,7 @@
 #include <sstream>
 
 #include "IoUtil.hpp"
-#include "ridgeline/terrain/AtomicFile.hpp"
+#include "ridgeline/grid/AtomicFile.hpp"
 #include "ridgeline/terrain/Rasterize.hpp"
 
 namespace ridgeline::terrain {
@@ -78,8 +78,8 @@ struct Voxel {
   float z_hi;
 };
 
-Expected<LayeredGrid> ground_of_tree(const std::string& name, const octomap::OcTree& tree,
-                                     const OctreeGroundParams& params) {
+Expected<grid::LayeredGrid> ground_of_tree(const std::string& name, const octomap::OcTree& tree,
+                                           const OctreeGroundParams& params) {
   if (!(params.clearance_height_m >= 0.0) || !(params.cell_size_m >= 0.0)) {
     return Error{ErrorCode::kInvalidArgument, name + ": clearance height and cell size must be non-negative"};
   }
@@ -111,7 +111,7 @@ Expected<LayeredGrid> ground_of_tree(const std::string& name, const octomap::OcT
   if (!geometry) {
     return Error{geometry.error().code, name + ": " + geometry.error().message, geometry.error().limit};
   }
-  const GridGeometry& g = *geometry;
+  const grid::GridGeometry& g = *geometry;
   std::vector<Voxel> voxels;
   voxels.reserve(leaves);
   detail::ProgressTicker ticker(params.progress, "octree", leaves);
@@ -123,11 +123,11 @@ Expected<LayeredGrid> ground_of_tree(const std::string& name, const octomap::OcT
     const octomap::point3d c = it.getCoordinate();
     const double h = it.getSize() / 2.0;
     // Every cell whose centre lies in the voxel's footprint, or the cell of its centre if none does.
-    const Index lo = g.cell_at(Position(c.x() - h + 0.5 * cell, c.y() - h + 0.5 * cell));
-    const Index hi = g.cell_at(Position(c.x() + h - 0.5 * cell, c.y() + h - 0.5 * cell));
+    const grid::Index lo = g.cell_at(grid::Position(c.x() - h + 0.5 * cell, c.y() - h + 0.5 * cell));
+    const grid::Index hi = g.cell_at(grid::Position(c.x() + h - 0.5 * cell, c.y() + h - 0.5 * cell));
     const Voxel proto{0, static_cast<float>(c.z() - h), static_cast<float>(c.z() + h)};
     if (lo.x() > hi.x() || lo.y() > hi.y()) {
-      const Index ci = g.cell_at(Position(c.x(), c.y()));
+      const grid::Index ci = g.cell_at(grid::Position(c.x(), c.y()));
       if (g.contains(ci)) {
         voxels.push_back(proto);
         voxels.back().cell = static_cast<std::uint32_t>(g.linear(ci));
@@ -136,7 +136,7 @@ Expected<LayeredGrid> ground_of_tree(const std::string& name, const octomap::OcT
       for (int y = std::max(lo.y(), 0); y <= std::min(hi.y(), g.height - 1); ++y) {
         for (int x = std::max(lo.x(), 0); x <= std::min(hi.x(), g.width - 1); ++x) {
           voxels.push_back(proto);
-          voxels.back().cell = static_cast<std::uint32_t>(g.linear(Index(x, y)));
+          voxels.back().cell = static_cast<std::uint32_t>(g.linear(grid::Index(x, y)));
         }
       }
     }
@@ -146,12 +146,12 @@ Expected<LayeredGrid> ground_of_tree(const std::string& name, const octomap::OcT
   }
   std::sort(voxels.begin(), voxels.end(),
             [](const Voxel& a, const Voxel& b) { return a.cell != b.cell ? a.cell < b.cell : a.z_lo < b.z_lo; });
-  LayeredGrid grid(g);
-  auto& elevation = grid.add(layers::kElevation, NAN);
-  auto& zmin = grid.add(layers::kMin, NAN);
-  auto& zmax = grid.add(layers::kMax, NAN);
-  auto& count = grid.add(layers::kCount, 0.0F);
-  auto& clutter = grid.add(layers::kClutter, NAN);
+  grid::LayeredGrid grid(g);
+  auto& elevation = grid.add(grid::layers::kElevation, NAN);
+  auto& zmin = grid.add(grid::layers::kMin, NAN);
+  auto& zmax = grid.add(grid::layers::kMax, NAN);
+  auto& count = grid.add(grid::layers::kCount, 0.0F);
+  auto& clutter = grid.add(grid::layers::kClutter, NAN);
   const auto clearance = static_cast<float>(params.clearance_height_m);
   for (std::size_t i = 0; i < voxels.size();) {
     std::size_t j = i;
@@ -205,7 +205,7 @@ bool starts_with_line(const std::string& path, const std::string& prefix) {
 
 }  // namespace
 
-Expected<LayeredGrid> read_octree_ground(const std::string& path, const OctreeGroundParams& params) {
+Expected<grid::LayeredGrid> read_octree_ground(const std::string& path, const OctreeGroundParams& params) {
   {
     std::ifstream probe(path, std::ios::binary);
     if (!probe) {
@@ -291,8 +291,8 @@ Status write_octree(const std::string& path, const PointCloud& cloud, double res
   return file.commit();
 }
 
-Expected<LayeredGrid> octree_ground_from_cloud(const PointCloud& cloud, double resolution_m,
-                                               const OctreeGroundParams& params) {
+Expected<grid::LayeredGrid> octree_ground_from_cloud(const PointCloud& cloud, double resolution_m,
+                                                     const OctreeGroundParams& params) {
   auto tree = tree_of_cloud(cloud, resolution_m);
   if (!tree) {
     return tree.error();

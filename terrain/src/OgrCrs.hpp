@@ -5,15 +5,15 @@
 
 #include <string>
 
-#include "ridgeline/terrain/Crs.hpp"
-#include "ridgeline/terrain/Expected.hpp"
+#include "ridgeline/grid/Crs.hpp"
+#include "ridgeline/grid/Expected.hpp"
 
 namespace ridgeline::terrain::detail {
 
 //! Fills a Crs from an OGR spatial reference (WKT2, EPSG code, units).
-Crs crs_of(const OGRSpatialReference& srs);
+grid::Crs crs_of(const OGRSpatialReference& srs);
 //! An OGR spatial reference from a known Crs, in traditional GIS axis order (x east, y north).
-Expected<OGRSpatialReference> srs_of(const Crs& crs);
+Expected<OGRSpatialReference> srs_of(const grid::Crs& crs);
 //! Registers GDAL's drivers once.
 void register_gdal();
 

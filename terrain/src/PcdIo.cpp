@@ -17,8 +17,8 @@
 #include <vector>
 
 #include "IoUtil.hpp"
-#include "Parallel.hpp"
 #include "PlyBody.hpp"
+#include "ridgeline/grid/detail/Parallel.hpp"
 #include "ridgeline/terrain/TerrainIo.hpp"
 
 namespace ridgeline::terrain {
@@ -349,10 +349,10 @@ Expected<PointCloud> read_pcd_compressed(const std::string& path, const PcdHeade
   // Left uninitialised (and so untouched until written: huge pages can still be asked for). One
   // thread reads the LZF block in 4 MiB pieces while this one decodes what has arrived.
   std::unique_ptr<std::uint8_t[]> lzf(new std::uint8_t[compressed]);
-  detail::prefer_huge_pages(lzf.get(), compressed);
+  grid::detail::prefer_huge_pages(lzf.get(), compressed);
   const std::size_t plain_size = record * h.points;
   std::unique_ptr<std::uint8_t[]> plain(new std::uint8_t[plain_size]);
-  detail::prefer_huge_pages(plain.get(), plain_size);
+  grid::detail::prefer_huge_pages(plain.get(), plain_size);
   LzfInput input;
   std::atomic<bool> stop{false};
   std::thread reader([&] {
@@ -389,7 +389,7 @@ Expected<PointCloud> read_pcd_compressed(const std::string& path, const PcdHeade
   const bool organised = h.height > 1;
   PointCloud cloud;
   cloud.points.resize(h.points);
-  detail::prefer_huge_pages(cloud.points.data(), cloud.points.size() * sizeof(Eigen::Vector3f));
+  grid::detail::prefer_huge_pages(cloud.points.data(), cloud.points.size() * sizeof(Eigen::Vector3f));
   std::size_t kept = 0;
   std::uint64_t k0 = 0;
   auto point_at = [&](std::uint64_t k, double* v) {
@@ -411,7 +411,7 @@ Expected<PointCloud> read_pcd_compressed(const std::string& path, const PcdHeade
     constexpr std::uint64_t kBlock = 8192;
     const auto blocks = static_cast<int>((h.points - 1 + kBlock - 1) / kBlock);
     std::atomic<bool> all_finite{true};
-    detail::parallel_rows(blocks, [&](int b0, int b1) {
+    grid::detail::parallel_rows(blocks, [&](int b0, int b1) {
       const std::uint64_t end = std::min<std::uint64_t>(h.points, 1 + b1 * kBlock);
       for (std::uint64_t k = 1 + b0 * kBlock; k < end; ++k) {
         double v[3];

@@ -21,7 +21,7 @@
 #include "ChildProcess.hpp"
 #include "IoUtil.hpp"
 #include "PlyBody.hpp"
-#include "ridgeline/terrain/AtomicFile.hpp"
+#include "ridgeline/grid/AtomicFile.hpp"
 #include "ridgeline/terrain/TerrainIo.hpp"
 
 namespace ridgeline::terrain {

@@ -13,7 +13,7 @@
 #include <cstring>
 #include <set>
 
-#include "LayerMemory.hpp"
+#include "ridgeline/grid/detail/LayerMemory.hpp"
 
 namespace ridgeline::terrain::detail {
 namespace {
@@ -259,7 +259,7 @@ Expected<PointCloud> read_ply_body(const std::string& path, const PlyBodyLayout&
   // Room for every vertex (Eigen leaves it uninitialised), cut to the points kept at the end.
   cloud.points.resize(static_cast<std::size_t>(layout.vertex_count));
   // On a VM the page faults of a 10 M point cloud cost more than reading it.
-  prefer_huge_pages(cloud.points.data(), cloud.points.size() * sizeof(Eigen::Vector3f));
+  grid::detail::prefer_huge_pages(cloud.points.data(), cloud.points.size() * sizeof(Eigen::Vector3f));
   std::size_t kept = 0;
   for (std::uint64_t k = 0; k < layout.vertex_count;) {
     const auto n = static_cast<std::size_t>(std::min<std::uint64_t>(per_block, layout.vertex_count - k));

@@ -1,5 +1,5 @@
 #include "ridgeline/terrain/PointCloud.hpp"
-#include "ridgeline/terrain/Units.hpp"
+#include "ridgeline/grid/Units.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -28,7 +28,7 @@ Bounds3 bounds_of_points(const Eigen::Vector3d& offset, const std::vector<Eigen:
 
 // Metres per unit of x and y at `centre` (in the cloud's units): the CRS's linear unit, or for
 // degrees the meridian and parallel arc lengths of one degree on WGS 84 at that latitude.
-Eigen::Vector2d metres_per_unit(const Crs& crs, const Eigen::Vector2d& centre) {
+Eigen::Vector2d metres_per_unit(const grid::Crs& crs, const Eigen::Vector2d& centre) {
   if (crs.geographic) {
     const double phi = deg_to_rad(centre.y());
     return {111412.84 * std::cos(phi) - 93.5 * std::cos(3 * phi) + 0.118 * std::cos(5 * phi),
@@ -77,7 +77,7 @@ double median_point_spacing_m(const PointCloud& cloud, std::size_t max_samples) 
   auto search = [&](auto index_type) -> double {
     using Idx = decltype(index_type);
     // end[b]: the end of bucket b's points in `order` (and so the start of bucket b + 1).
-    std::vector<Idx> end = detail::layer_of(static_cast<std::size_t>(w) * ht, Idx{0});
+    std::vector<Idx> end = grid::detail::layer_of(static_cast<std::size_t>(w) * ht, Idx{0});
     for (std::size_t i = 0; i < n; ++i) {
       ++end[bucket_of(i)];
     }
@@ -86,7 +86,7 @@ double median_point_spacing_m(const PointCloud& cloud, std::size_t max_samples) 
       total += e;
       e = static_cast<Idx>(total - e);  // for now, the start
     }
-    std::vector<Idx> order = detail::layer_of(n, Idx{0});
+    std::vector<Idx> order = grid::detail::layer_of(n, Idx{0});
     for (std::size_t i = 0; i < n; ++i) {
       order[end[bucket_of(i)]++] = static_cast<Idx>(i);
     }

@@ -12,10 +12,10 @@
 
 #include "BlockReader.hpp"
 #include "IoUtil.hpp"
-#include "LayerMemory.hpp"
-#include "Parallel.hpp"
-#include "ridgeline/terrain/DistanceTransform.hpp"
-#include "ridgeline/terrain/Format.hpp"
+#include "ridgeline/grid/DistanceTransform.hpp"
+#include "ridgeline/grid/Format.hpp"
+#include "ridgeline/grid/detail/LayerMemory.hpp"
+#include "ridgeline/grid/detail/Parallel.hpp"
 
 namespace ridgeline::terrain {
 namespace {
@@ -97,7 +97,7 @@ Plane fit_plane(const PlaneSums& s, double cell_m) {
 // a band's edge that the next band reads are copied before any band writes, so no full copy of
 // the heights is needed. The move keeps which cells are known (a known height stays finite), so
 // the written rows still tell it.
-void move_to_cell_centres(const GridGeometry& g, const std::vector<float>& count, const std::vector<float>& dx,
+void move_to_cell_centres(const grid::GridGeometry& g, const std::vector<float>& count, const std::vector<float>& dx,
                           const std::vector<float>& dy, std::vector<float>& elevation) {
   const int w = g.width;
   const int h = g.height;
@@ -225,7 +225,7 @@ void move_to_cell_centres(const GridGeometry& g, const std::vector<float>& count
 
 // The layers bin_samples fills.
 struct Layers {
-  LayeredGrid grid;
+  grid::LayeredGrid grid;
   std::vector<float> point_roughness;
   std::vector<float> ground_dx;
   std::vector<float> ground_dy;
@@ -233,18 +233,18 @@ struct Layers {
 
 // Allocates and fills the layers bin_samples writes, on a thread of its own: mostly page faults,
 // they overlap the sorting of the samples.
-std::future<Layers> start_layers(const GridGeometry& g, bool fit_cell_planes) {
+std::future<Layers> start_layers(const grid::GridGeometry& g, bool fit_cell_planes) {
   return std::async(std::launch::async, [g, fit_cell_planes] {
     const std::size_t n = fit_cell_planes ? g.cell_count() : 0;
-    Layers made{LayeredGrid(g), {}, {}, {}};
-    made.grid.add(layers::kElevation, NAN);
-    made.grid.add(layers::kMin, NAN);
-    made.grid.add(layers::kMax, NAN);
-    made.grid.add(layers::kCount, 0.0F);
-    made.grid.add(layers::kClutter, NAN);
-    made.point_roughness = detail::layer_of(n, NAN);
-    made.ground_dx = detail::layer_of(n, 0.0F);
-    made.ground_dy = detail::layer_of(n, 0.0F);
+    Layers made{grid::LayeredGrid(g), {}, {}, {}};
+    made.grid.add(grid::layers::kElevation, NAN);
+    made.grid.add(grid::layers::kMin, NAN);
+    made.grid.add(grid::layers::kMax, NAN);
+    made.grid.add(grid::layers::kCount, 0.0F);
+    made.grid.add(grid::layers::kClutter, NAN);
+    made.point_roughness = grid::detail::layer_of(n, NAN);
+    made.ground_dx = grid::detail::layer_of(n, 0.0F);
+    made.ground_dy = grid::detail::layer_of(n, 0.0F);
     return made;
   });
 }
@@ -254,8 +254,9 @@ std::future<Layers> start_layers(const GridGeometry& g, bool fit_cell_planes) {
 template <class Body>
 std::size_t for_chunks(std::size_t n, const Body& body) {
   const std::size_t chunks = std::clamp<std::size_t>(n / 16384, 1, 256);
-  detail::parallel_rows(static_cast<int>(chunks),
-                        [&](int k, int) { body(static_cast<std::size_t>(k), k * n / chunks, (k + 1) * n / chunks); });
+  grid::detail::parallel_rows(static_cast<int>(chunks), [&](int k, int) {
+    body(static_cast<std::size_t>(k), k * n / chunks, (k + 1) * n / chunks);
+  });
   return chunks;
 }
 
@@ -276,9 +277,9 @@ std::size_t for_chunks(std::size_t n, const Body& body) {
 // one block's counts, besides the layers. locate() is called three times a sample (to count, to
 // place and within its block), so it must give the same answer each time.
 template <class LocateOf, class ZOf, class XyOf>
-Expected<LayeredGrid> bin_samples(const GridGeometry& g, std::size_t n, const LocateOf& locate, const ZOf& z_of,
-                                  const XyOf& xy_of, double z_offset, const RasterizeParams& params,
-                                  std::future<Layers> made_layers) {
+Expected<grid::LayeredGrid> bin_samples(const grid::GridGeometry& g, std::size_t n, const LocateOf& locate,
+                                        const ZOf& z_of, const XyOf& xy_of, double z_offset,
+                                        const RasterizeParams& params, std::future<Layers> made_layers) {
   const std::size_t n_cells = g.cell_count();
   const auto width = static_cast<std::size_t>(g.width);
   // Blocks of a power of two of rows, 513 to 1024 of them (so both cores share the work evenly).
@@ -314,7 +315,7 @@ Expected<LayeredGrid> bin_samples(const GridGeometry& g, std::size_t n, const Lo
   block_start[n_blocks] = placed;
   // Written in parallel, first touched there (no zero fill).
   std::unique_ptr<std::uint32_t[]> order(new std::uint32_t[std::max<std::size_t>(placed, 1)]);
-  detail::prefer_huge_pages(order.get(), placed * sizeof(std::uint32_t));
+  grid::detail::prefer_huge_pages(order.get(), placed * sizeof(std::uint32_t));
   for_chunks(n, [&](std::size_t k, std::size_t begin, std::size_t end) {
     std::uint32_t* next = &at[k * n_blocks];
     for (std::size_t i = begin; i < end; ++i) {
@@ -327,12 +328,12 @@ Expected<LayeredGrid> bin_samples(const GridGeometry& g, std::size_t n, const Lo
   at = std::vector<std::uint32_t>();
 
   Layers made = made_layers.get();
-  LayeredGrid& grid = made.grid;
-  auto& elevation = grid.layer(layers::kElevation);
-  auto& zmin = grid.layer(layers::kMin);
-  auto& zmax = grid.layer(layers::kMax);
-  auto& count = grid.layer(layers::kCount);
-  auto& clutter = grid.layer(layers::kClutter);
+  grid::LayeredGrid& grid = made.grid;
+  auto& elevation = grid.layer(grid::layers::kElevation);
+  auto& zmin = grid.layer(grid::layers::kMin);
+  auto& zmax = grid.layer(grid::layers::kMax);
+  auto& count = grid.layer(grid::layers::kCount);
+  auto& clutter = grid.layer(grid::layers::kClutter);
   std::vector<float>& point_roughness = made.point_roughness;
   std::atomic<bool> any_plane{false};
   // Where the ground samples of the other cells lie relative to their centre [m].
@@ -359,7 +360,7 @@ Expected<LayeredGrid> bin_samples(const GridGeometry& g, std::size_t n, const Lo
     }
     if (need_xy) {
       xys.resize(m);
-      const Index cell = g.cell_of_linear(c);
+      const grid::Index cell = g.cell_of_linear(c);
       const Eigen::Vector2d corner = g.resolution_m * Eigen::Vector2d(cell.x(), cell.y());
       for (std::size_t k = 0; k < m; ++k) {
         xys[k] = xy_of(s[k], corner);
@@ -441,8 +442,8 @@ Expected<LayeredGrid> bin_samples(const GridGeometry& g, std::size_t n, const Lo
   };
 
   // Level 2: each block's samples sorted by cell, then its cells judged.
-  const bool finished =
-      detail::parallel_rows(static_cast<int>(n_blocks), params.progress, "rasterize", [&](int b_begin, int b_end) {
+  const bool finished = grid::detail::parallel_rows(
+      static_cast<int>(n_blocks), params.progress, "rasterize", [&](int b_begin, int b_end) {
         std::vector<std::uint32_t> start;
         std::vector<std::uint32_t> local;  // each sample's cell within its block
         std::vector<std::uint32_t> sorted;
@@ -485,7 +486,7 @@ Expected<LayeredGrid> bin_samples(const GridGeometry& g, std::size_t n, const Lo
     return Error{ErrorCode::kCancelled, "rasterize: cancelled"};
   }
   if (any_plane.load()) {
-    grid.add(layers::kPointRoughness, NAN) = std::move(point_roughness);
+    grid.add(grid::layers::kPointRoughness, NAN) = std::move(point_roughness);
   }
   if (params.fit_cell_planes) {
     move_to_cell_centres(g, count, ground_dx, ground_dy, elevation);
@@ -496,7 +497,7 @@ Expected<LayeredGrid> bin_samples(const GridGeometry& g, std::size_t n, const Lo
   return std::move(made.grid);
 }
 
-Status check_params(const GridGeometry& g, const RasterizeParams& params) {
+Status check_params(const grid::GridGeometry& g, const RasterizeParams& params) {
   if (g.empty() || !(g.resolution_m > 0.0)) {
     return Error{ErrorCode::kInvalidArgument, "rasterize: the grid geometry is empty"};
   }
@@ -511,7 +512,7 @@ Status check_params(const GridGeometry& g, const RasterizeParams& params) {
 
 }  // namespace
 
-Expected<GridGeometry> geometry_from_bounds(const Bounds3& bounds, double cell_size_m, std::size_t max_cells) {
+Expected<grid::GridGeometry> geometry_from_bounds(const Bounds3& bounds, double cell_size_m, std::size_t max_cells) {
   if (!(cell_size_m > 0.0) || !std::isfinite(cell_size_m)) {
     return Error{ErrorCode::kInvalidArgument, "cell size must be a positive number of metres"};
   }
@@ -520,7 +521,7 @@ Expected<GridGeometry> geometry_from_bounds(const Bounds3& bounds, double cell_s
     // empty cloud) or coordinates too far apart for the map frame.
     return Error{ErrorCode::kParse, "the data have no extent (no points, or coordinates not finite or too far apart)"};
   }
-  GridGeometry g;
+  grid::GridGeometry g;
   g.resolution_m = cell_size_m;
   const Eigen::Vector2d lo = (bounds.min_m.head<2>() / cell_size_m).array().floor() * cell_size_m;
   const Eigen::Vector2d cells = ((bounds.max_m.head<2>() - lo) / cell_size_m).array().floor() + 1.0;
@@ -537,7 +538,8 @@ Expected<GridGeometry> geometry_from_bounds(const Bounds3& bounds, double cell_s
   return g;
 }
 
-Expected<LayeredGrid> rasterize(const PointCloud& cloud, const GridGeometry& g, const RasterizeParams& params) {
+Expected<grid::LayeredGrid> rasterize(const PointCloud& cloud, const grid::GridGeometry& g,
+                                      const RasterizeParams& params) {
   if (Status s = check_params(g, params); !s) {
     return s.error();
   }
@@ -568,7 +570,8 @@ Expected<LayeredGrid> rasterize(const PointCloud& cloud, const GridGeometry& g, 
       params, std::move(made_layers));
 }
 
-Expected<LayeredGrid> rasterize(const TriangleMesh& mesh, const GridGeometry& g, const RasterizeParams& params) {
+Expected<grid::LayeredGrid> rasterize(const TriangleMesh& mesh, const grid::GridGeometry& g,
+                                      const RasterizeParams& params) {
   if (Status s = check_params(g, params); !s) {
     return s.error();
   }
@@ -587,7 +590,7 @@ Expected<LayeredGrid> rasterize(const TriangleMesh& mesh, const GridGeometry& g,
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
     const Eigen::Vector3f& p = mesh.vertices[i];
     uv[i] = Eigen::Vector2d((shift.x() + p.x()) * inv, (shift.y() + p.y()) * inv);
-    const Index c(static_cast<int>(std::floor(uv[i].x())), static_cast<int>(std::floor(uv[i].y())));
+    const grid::Index c(static_cast<int>(std::floor(uv[i].x())), static_cast<int>(std::floor(uv[i].y())));
     if (g.contains(c) && std::isfinite(p.z())) {
       cells.push_back(static_cast<std::uint32_t>(g.linear(c)));
       z.push_back(p.z());
@@ -642,13 +645,13 @@ Expected<LayeredGrid> rasterize(const TriangleMesh& mesh, const GridGeometry& g,
       std::move(made_layers));
 }
 
-LayeredGrid grid_from_raster(const Raster& raster) {
-  LayeredGrid grid(raster.geometry);
-  grid.add(layers::kElevation, NAN) = raster.values;
-  grid.add(layers::kMin, NAN) = raster.values;
-  grid.add(layers::kMax, NAN) = raster.values;
-  auto& count = grid.add(layers::kCount, 0.0F);
-  auto& clutter = grid.add(layers::kClutter, NAN);
+grid::LayeredGrid grid_from_raster(const grid::Raster& raster) {
+  grid::LayeredGrid grid(raster.geometry);
+  grid.add(grid::layers::kElevation, NAN) = raster.values;
+  grid.add(grid::layers::kMin, NAN) = raster.values;
+  grid.add(grid::layers::kMax, NAN) = raster.values;
+  auto& count = grid.add(grid::layers::kCount, 0.0F);
+  auto& clutter = grid.add(grid::layers::kClutter, NAN);
   for (std::size_t i = 0; i < raster.values.size(); ++i) {
     if (!std::isnan(raster.values[i])) {
       count[i] = 1.0F;
@@ -658,9 +661,9 @@ LayeredGrid grid_from_raster(const Raster& raster) {
   return grid;
 }
 
-Expected<std::size_t> fill_holes(LayeredGrid& grid, double radius_m, const ProgressCallback& progress) {
-  const GridGeometry& g = grid.geometry();
-  auto& elevation = grid.layer(layers::kElevation);
+Expected<std::size_t> fill_holes(grid::LayeredGrid& grid, double radius_m, const grid::ProgressCallback& progress) {
+  const grid::GridGeometry& g = grid.geometry();
+  auto& elevation = grid.layer(grid::layers::kElevation);
   if (!(radius_m > 0.0)) {
     return std::size_t{0};
   }
@@ -676,8 +679,8 @@ Expected<std::size_t> fill_holes(LayeredGrid& grid, double radius_m, const Progr
   const int h = g.height;
   // next_known[i]: the first column at or right of cell i's whose cell in the row is known (w if
   // none), so that a row of the window without a known cell costs one look-up.
-  std::vector<int> next_known = detail::layer_of(elevation.size(), 0);
-  detail::parallel_rows(h, [&](int y_begin, int y_end) {
+  std::vector<int> next_known = grid::detail::layer_of(elevation.size(), 0);
+  grid::detail::parallel_rows(h, [&](int y_begin, int y_end) {
     for (int y = y_begin; y < y_end; ++y) {
       const std::size_t row = static_cast<std::size_t>(y) * w;
       int next = w;
@@ -692,7 +695,7 @@ Expected<std::size_t> fill_holes(LayeredGrid& grid, double radius_m, const Progr
   // known cell within the radius is, and its distance is taken as the float that the exact
   // distance transform gives (sqrt of the integer squared distance in cells, times the cell size).
   std::vector<std::vector<std::pair<int, float>>> filled_rows(static_cast<std::size_t>(h));
-  const bool finished = detail::parallel_rows(h, progress, "fill", [&](int y_begin, int y_end) {
+  const bool finished = grid::detail::parallel_rows(h, progress, "fill", [&](int y_begin, int y_end) {
     for (int y = y_begin; y < y_end; ++y) {
       const std::size_t row = static_cast<std::size_t>(y) * w;
       for (int x = 0; x < w; ++x) {
@@ -730,9 +733,9 @@ Expected<std::size_t> fill_holes(LayeredGrid& grid, double radius_m, const Progr
   if (!finished) {
     return Error{ErrorCode::kCancelled, "fill: cancelled"};
   }
-  std::vector<float>* zmin = grid.has(layers::kMin) ? &grid.layer(layers::kMin) : nullptr;
-  std::vector<float>* zmax = grid.has(layers::kMax) ? &grid.layer(layers::kMax) : nullptr;
-  std::vector<float>* clutter = grid.has(layers::kClutter) ? &grid.layer(layers::kClutter) : nullptr;
+  std::vector<float>* zmin = grid.has(grid::layers::kMin) ? &grid.layer(grid::layers::kMin) : nullptr;
+  std::vector<float>* zmax = grid.has(grid::layers::kMax) ? &grid.layer(grid::layers::kMax) : nullptr;
+  std::vector<float>* clutter = grid.has(grid::layers::kClutter) ? &grid.layer(grid::layers::kClutter) : nullptr;
   std::size_t filled = 0;
   for (int y = 0; y < h; ++y) {
     for (const auto& [x, v] : filled_rows[static_cast<std::size_t>(y)]) {

@@ -11,7 +11,7 @@
 
 #include "IoUtil.hpp"
 #include "OgrCrs.hpp"
-#include "ridgeline/terrain/AtomicFile.hpp"
+#include "ridgeline/grid/AtomicFile.hpp"
 #include "ridgeline/terrain/Georeference.hpp"
 
 namespace ridgeline::terrain {
@@ -238,13 +238,13 @@ bool all_geolocated(const Route& route) {
 
 bool is_route_extension(const std::string& path) { return format_of(path) != Format::kNone; }
 
-Expected<std::vector<RoutePoint>> route_points(const GridGeometry& geometry, const std::vector<float>* elevation,
-                                               const std::vector<Position>& xy) {
+Expected<std::vector<RoutePoint>> route_points(const grid::GridGeometry& geometry, const std::vector<float>* elevation,
+                                               const std::vector<grid::Position>& xy) {
   std::vector<RoutePoint> out(xy.size());
   const bool has_elevation = elevation != nullptr && elevation->size() == geometry.cell_count() && !geometry.empty();
   for (std::size_t i = 0; i < xy.size(); ++i) {
     out[i].xy_m = xy[i];
-    const Index c = geometry.cell_at(xy[i]);
+    const grid::Index c = geometry.cell_at(xy[i]);
     if (has_elevation && geometry.contains(c)) {
       out[i].z_m = (*elevation)[geometry.linear(c)];
     }

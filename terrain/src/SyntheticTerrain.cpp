@@ -4,8 +4,8 @@
 #include <cmath>
 #include <unordered_map>
 
-#include "ridgeline/terrain/Random.hpp"
-#include "ridgeline/terrain/Units.hpp"
+#include "ridgeline/grid/Random.hpp"
+#include "ridgeline/grid/Units.hpp"
 
 namespace ridgeline::terrain {
 namespace {
@@ -265,15 +265,15 @@ TriangleMesh SyntheticTerrain::mesh(double spacing_m) const {
   return mesh;
 }
 
-Raster SyntheticTerrain::raster(double cell_size_m) const {
-  Raster r;
+grid::Raster SyntheticTerrain::raster(double cell_size_m) const {
+  grid::Raster r;
   r.geometry.resolution_m = cell_size_m;
   r.geometry.width = std::max(1, static_cast<int>(std::round(params_.size_m / cell_size_m)));
   r.geometry.height = r.geometry.width;
   r.values.resize(r.geometry.cell_count());
   for (int y = 0; y < r.geometry.height; ++y) {
     for (int x = 0; x < r.geometry.width; ++x) {
-      const Position c = r.geometry.center(Index(x, y));
+      const grid::Position c = r.geometry.center(grid::Index(x, y));
       r.values[static_cast<std::size_t>(y) * r.geometry.width + x] = static_cast<float>(height(c.x(), c.y()));
     }
   }

@@ -93,7 +93,7 @@ Expected<PointCloud> read_point_cloud(const std::string& path, const LoadOptions
   return cloud;
 }
 
-Expected<Raster> read_raster(const std::string& path, std::size_t max_cells) {
+Expected<grid::Raster> read_raster(const std::string& path, std::size_t max_cells) {
   const std::string ext = detail::lower_extension(path);
   if (ext == "asc") {
     return read_esri_ascii(path, max_cells);

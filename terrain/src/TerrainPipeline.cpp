@@ -50,7 +50,7 @@ LoadOptions load_options(const PipelineParams& p) {
   return o;
 }
 
-Expected<LayeredGrid> grid_of_cloud(const PointCloud& cloud, const PipelineParams& p);
+Expected<grid::LayeredGrid> grid_of_cloud(const PointCloud& cloud, const PipelineParams& p);
 
 // The median nearest-neighbour spacing of a cloud in metres, 0 when there is none.
 double point_spacing_of(const PointCloud& cloud) {
@@ -59,7 +59,7 @@ double point_spacing_of(const PointCloud& cloud) {
 }
 
 // The given geometry, or one from the data's extent.
-Expected<GridGeometry> geometry_for(const Bounds3& bounds, const PipelineParams& p) {
+Expected<grid::GridGeometry> geometry_for(const Bounds3& bounds, const PipelineParams& p) {
   if (p.use_geometry) {
     if (p.geometry.empty() || !(p.geometry.resolution_m > 0.0)) {
       return Error{ErrorCode::kInvalidArgument, "the given grid geometry is empty"};
@@ -76,8 +76,8 @@ Expected<GridGeometry> geometry_for(const Bounds3& bounds, const PipelineParams&
 }
 
 // Filters (when asked) and grids a cloud, timing both.
-Expected<LayeredGrid> filter_and_grid(const PointCloud& cloud, const PipelineParams& p,
-                                      std::vector<StageTiming>& timings, CloudFilterStats& stats) {
+Expected<grid::LayeredGrid> filter_and_grid(const PointCloud& cloud, const PipelineParams& p,
+                                            std::vector<StageTiming>& timings, CloudFilterStats& stats) {
   stats.input = cloud.size();
   auto t0 = Clock::now();
   if (any_filter(p.filter)) {
@@ -97,7 +97,7 @@ Expected<LayeredGrid> filter_and_grid(const PointCloud& cloud, const PipelinePar
   return grid;
 }
 
-Expected<LayeredGrid> grid_of_cloud(const PointCloud& cloud, const PipelineParams& p) {
+Expected<grid::LayeredGrid> grid_of_cloud(const PointCloud& cloud, const PipelineParams& p) {
   if (!(p.cell_size_m > 0.0) && !p.use_geometry) {
     return Error{ErrorCode::kInvalidArgument, "a point cloud needs a cell size (--cell)"};
   }
@@ -140,7 +140,7 @@ std::string metres(double v) {
 // decides it, the data's resolution and the option that would change it.
 std::vector<std::string> diagnose(const TerrainMap& map, const TraversabilityParams& v) {
   std::vector<std::string> out;
-  const GridGeometry& g = map.grid.geometry();
+  const grid::GridGeometry& g = map.grid.geometry();
   const auto& cost = map.traversability.cost.cost;
   const std::size_t total = cost.size();
   std::size_t lethal = 0;
@@ -201,7 +201,8 @@ double peak_rss_mib() {
   return ::getrusage(RUSAGE_SELF, &usage) == 0 ? static_cast<double>(usage.ru_maxrss) / 1024.0 : 0.0;
 }
 
-Expected<TerrainMap> finish_terrain_map(LayeredGrid grid, const PipelineParams& p, std::vector<StageTiming> timings) {
+Expected<TerrainMap> finish_terrain_map(grid::LayeredGrid grid, const PipelineParams& p,
+                                        std::vector<StageTiming> timings) {
   if (Status s = validate(p.vehicle); !s) {
     return s.error();
   }
@@ -289,7 +290,7 @@ Expected<TerrainMap> build_terrain_map(const std::string& path, const PipelinePa
   }
   std::vector<StageTiming> timings;
   auto t0 = Clock::now();
-  Expected<LayeredGrid> grid = Error{};
+  Expected<grid::LayeredGrid> grid = Error{};
   std::string kind_name;
   std::size_t samples = 0;
   CloudFilterStats filter_stats;
@@ -351,7 +352,7 @@ Expected<TerrainMap> build_terrain_map(const std::string& path, const PipelinePa
       kind_name = "octree";
       grid = read_octree_ground(path, o);
       if (grid) {
-        const auto& count = grid->layer(layers::kCount);
+        const auto& count = grid->layer(grid::layers::kCount);
         for (float c : count) {
           samples += static_cast<std::size_t>(c);
         }

@@ -6,13 +6,13 @@
 #include <optional>
 #include <string>
 
-#include "LayerMemory.hpp"
-#include "Parallel.hpp"
-#include "ridgeline/terrain/DistanceTransform.hpp"
+#include "ridgeline/grid/DistanceTransform.hpp"
+#include "ridgeline/grid/Format.hpp"
+#include "ridgeline/grid/Units.hpp"
+#include "ridgeline/grid/detail/LayerMemory.hpp"
+#include "ridgeline/grid/detail/Parallel.hpp"
 #include "ridgeline/terrain/Features.hpp"
-#include "ridgeline/terrain/Format.hpp"
 #include "ridgeline/terrain/Rasterize.hpp"
-#include "ridgeline/terrain/Units.hpp"
 
 namespace ridgeline::terrain {
 
@@ -47,7 +47,7 @@ float feature_cost(float v, double safe, double max) {
     return NAN;
   }
   if (v > max) {
-    return CostGrid::kLethal;
+    return grid::CostGrid::kLethal;
   }
   if (v <= safe) {
     return 0.0F;
@@ -142,13 +142,13 @@ Status validate(const TraversabilityParams& p) {
   return {};
 }
 
-ResolutionReport resolve_features(const LayeredGrid& grid, const TraversabilityParams& p) {
+ResolutionReport resolve_features(const grid::LayeredGrid& grid, const TraversabilityParams& p) {
   const double c = grid.geometry().resolution_m;
   const std::string cell = "cells of " + compact_number(c) + " m";
   // Dense cells: the median sample count of the known cells reaches the in-cell plane's minimum.
   bool dense = false;
-  if (grid.has(layers::kCount) && grid.has(layers::kPointRoughness)) {
-    const std::optional<float> median = median_positive_count(grid.layer(layers::kCount));
+  if (grid.has(grid::layers::kCount) && grid.has(grid::layers::kPointRoughness)) {
+    const std::optional<float> median = median_positive_count(grid.layer(grid::layers::kCount));
     if (median) {
       dense = is_dense_cell(*median, c, step_scale_m(p));
     }
@@ -196,11 +196,11 @@ ResolutionReport resolve_features(const LayeredGrid& grid, const TraversabilityP
   return r;
 }
 
-Expected<ResolutionReport> compute_features(LayeredGrid& grid, const TraversabilityParams& p,
-                                            const ProgressCallback& progress) {
-  const GridGeometry& g = grid.geometry();
+Expected<ResolutionReport> compute_features(grid::LayeredGrid& grid, const TraversabilityParams& p,
+                                            const grid::ProgressCallback& progress) {
+  const grid::GridGeometry& g = grid.geometry();
   const ResolutionReport r = resolve_features(grid, p);
-  const std::vector<float>& z = grid.layer(layers::kElevation);
+  const std::vector<float>& z = grid.layer(grid::layers::kElevation);
   // Computed before any layer is added, so that a cancelled call leaves the grid as it was.
   std::optional<std::vector<float>> roughness;
   if (r.roughness.source == "grid") {
@@ -227,82 +227,82 @@ Expected<ResolutionReport> compute_features(LayeredGrid& grid, const Traversabil
     }
     gully = std::move(*computed);
   }
-  grid.add(layers::kSlope, compute_slope_deg(g, z));
+  grid.add(grid::layers::kSlope, grid::compute_slope_deg(g, z));
   if (roughness) {
-    grid.add(layers::kRoughness, std::move(*roughness));
+    grid.add(grid::layers::kRoughness, std::move(*roughness));
   } else if (r.roughness.source == "points") {
-    grid.add(layers::kRoughness, detail::copy_of(grid.layer(layers::kPointRoughness)));
+    grid.add(grid::layers::kRoughness, grid::detail::copy_of(grid.layer(grid::layers::kPointRoughness)));
   } else {
-    grid.add(layers::kRoughness, NAN);
+    grid.add(grid::layers::kRoughness, NAN);
   }
   if (step) {
-    grid.add(layers::kRise, std::move(step->rise));
-    grid.add(layers::kDrop, std::move(step->drop));
-    grid.add(layers::kStep, std::move(step->step));
+    grid.add(grid::layers::kRise, std::move(step->rise));
+    grid.add(grid::layers::kDrop, std::move(step->drop));
+    grid.add(grid::layers::kStep, std::move(step->step));
   } else {
     // Not measured between cells; compute_cost still counts the clutter above each cell's ground.
-    grid.add(layers::kRise, NAN);
-    grid.add(layers::kDrop, NAN);
-    if (r.step.source == "points" && grid.has(layers::kClutter)) {
-      grid.add(layers::kStep, detail::copy_of(grid.layer(layers::kClutter)));
+    grid.add(grid::layers::kRise, NAN);
+    grid.add(grid::layers::kDrop, NAN);
+    if (r.step.source == "points" && grid.has(grid::layers::kClutter)) {
+      grid.add(grid::layers::kStep, grid::detail::copy_of(grid.layer(grid::layers::kClutter)));
     } else {
-      grid.add(layers::kStep, NAN);
+      grid.add(grid::layers::kStep, NAN);
     }
   }
   if (gully) {
-    grid.add(layers::kGully, std::move(*gully));
+    grid.add(grid::layers::kGully, std::move(*gully));
   } else {
-    grid.add(layers::kGully, NAN);
+    grid.add(grid::layers::kGully, NAN);
   }
   return r;
 }
 
-Expected<TraversabilityResult> compute_cost(const LayeredGrid& grid, const TraversabilityParams& p) {
+Expected<TraversabilityResult> compute_cost(const grid::LayeredGrid& grid, const TraversabilityParams& p) {
   if (Status s = validate(p); !s) {
     return s.error();
   }
-  for (const char* name :
-       {layers::kElevation, layers::kSlope, layers::kRoughness, layers::kRise, layers::kDrop, layers::kGully}) {
+  for (const char* name : {grid::layers::kElevation, grid::layers::kSlope, grid::layers::kRoughness,
+                           grid::layers::kRise, grid::layers::kDrop, grid::layers::kGully}) {
     if (!grid.has(name)) {
       return invalid(std::string("the grid has no '") + name + "' layer (run compute_features first)");
     }
   }
-  const GridGeometry& g = grid.geometry();
-  const auto& elevation = grid.layer(layers::kElevation);
-  const auto& slope = grid.layer(layers::kSlope);
-  const auto& roughness = grid.layer(layers::kRoughness);
-  const auto& rise = grid.layer(layers::kRise);
-  const auto& drop = grid.layer(layers::kDrop);
-  const auto& gully = grid.layer(layers::kGully);
+  const grid::GridGeometry& g = grid.geometry();
+  const auto& elevation = grid.layer(grid::layers::kElevation);
+  const auto& slope = grid.layer(grid::layers::kSlope);
+  const auto& roughness = grid.layer(grid::layers::kRoughness);
+  const auto& rise = grid.layer(grid::layers::kRise);
+  const auto& drop = grid.layer(grid::layers::kDrop);
+  const auto& gully = grid.layer(grid::layers::kGully);
   // Clutter counts as a rise. In cells coarser than the step scale that are too sparse for an
   // in-cell plane, the samples also spread by the relief across the cell: that part (up to
   // sqrt(2) c tan(slope)) is not clutter.
-  const std::vector<float>* clutter = grid.has(layers::kClutter) ? &grid.layer(layers::kClutter) : nullptr;
-  const std::vector<float>* count = grid.has(layers::kCount) ? &grid.layer(layers::kCount) : nullptr;
+  const std::vector<float>* clutter = grid.has(grid::layers::kClutter) ? &grid.layer(grid::layers::kClutter) : nullptr;
+  const std::vector<float>* count = grid.has(grid::layers::kCount) ? &grid.layer(grid::layers::kCount) : nullptr;
   const bool coarse = g.resolution_m > step_scale_m(p);
   const double diagonal = std::sqrt(2.0) * g.resolution_m;
   TraversabilityResult result;
   result.cost.geometry = g;
-  result.cost.cost = detail::layer_of(g.cell_count(), CostGrid::kFree);
+  result.cost.cost = grid::detail::layer_of(g.cell_count(), grid::CostGrid::kFree);
   std::vector<float>& cost = result.cost.cost;
-  std::vector<std::uint8_t> lethal = detail::layer_of<std::uint8_t>(cost.size(), 0);
+  std::vector<std::uint8_t> lethal = grid::detail::layer_of<std::uint8_t>(cost.size(), 0);
   // Rows are independent: each counts its lethal cells by cause, and the counts are summed after.
   struct Counts {
     std::size_t slope{0}, step{0}, roughness{0}, gully{0}, lethal{0};
   };
   std::vector<Counts> row_counts(static_cast<std::size_t>(g.height));
   const int w = g.width;
-  detail::parallel_rows(g.height, [&](int y_begin, int y_end) {
+  grid::detail::parallel_rows(g.height, [&](int y_begin, int y_end) {
     for (int y = y_begin; y < y_end; ++y) {
       Counts& counted = row_counts[static_cast<std::size_t>(y)];
       for (std::size_t i = static_cast<std::size_t>(y) * w; i < static_cast<std::size_t>(y + 1) * w; ++i) {
         if (std::isnan(elevation[i])) {
           switch (p.unknown_policy) {
             case UnknownPolicy::kUnknown:
-              cost[i] = CostGrid::kUnknown;
+              cost[i] = grid::CostGrid::kUnknown;
               break;
             case UnknownPolicy::kLethal:
-              cost[i] = CostGrid::kLethal;
+              cost[i] = grid::CostGrid::kLethal;
               lethal[i] = 1;
               ++counted.lethal;
               break;
@@ -352,7 +352,7 @@ Expected<TraversabilityResult> compute_cost(const LayeredGrid& grid, const Trave
           wsum += weight;
         }
         if (is_lethal) {
-          cost[i] = CostGrid::kLethal;
+          cost[i] = grid::CostGrid::kLethal;
           lethal[i] = 1;
           ++counted.lethal;
         } else {
@@ -370,15 +370,15 @@ Expected<TraversabilityResult> compute_cost(const LayeredGrid& grid, const Trave
     lethal_cells += c.lethal;
   }
   result.lethal_before_inflation = lethal_cells;
-  result.obstacle_distance_m = distance_transform(g, lethal);
+  result.obstacle_distance_m = grid::distance_transform(g, lethal);
   const double radius = p.footprint_radius_m + p.safety_margin_m;
   if (radius > 0.0) {
     const auto limit = static_cast<float>(radius * (1.0 + 1e-9));
     const std::vector<float>& distance = result.obstacle_distance_m;
-    detail::parallel_rows(g.height, [&](int y_begin, int y_end) {
+    grid::detail::parallel_rows(g.height, [&](int y_begin, int y_end) {
       for (std::size_t i = static_cast<std::size_t>(y_begin) * w; i < static_cast<std::size_t>(y_end) * w; ++i) {
         if (distance[i] <= limit) {
-          cost[i] = CostGrid::kLethal;
+          cost[i] = grid::CostGrid::kLethal;
         }
       }
     });

@@ -13,7 +13,7 @@
 
 #include "BlockReader.hpp"
 #include "IoUtil.hpp"
-#include "ridgeline/terrain/AtomicFile.hpp"
+#include "ridgeline/grid/AtomicFile.hpp"
 #include "ridgeline/terrain/TerrainIo.hpp"
 
 namespace ridgeline::terrain {
@@ -125,7 +125,7 @@ std::optional<Text> read_regular_file(const std::string& path) {
   Text t;
   t.size = static_cast<std::size_t>(st.st_size);
   t.data.reset(new char[t.size]);
-  detail::prefer_huge_pages(t.data.get(), t.size);
+  grid::detail::prefer_huge_pages(t.data.get(), t.size);
   if (!detail::read_range(file.fd, 0, reinterpret_cast<std::uint8_t*>(t.data.get()), t.size)) {
     return std::nullopt;
   }
@@ -169,7 +169,7 @@ std::optional<Expected<PointCloud>> read_xyz_parallel(const std::string& path, c
     auto& out = points[k];
     const std::size_t cap = static_cast<std::size_t>(cut[k + 1] - cut[k]) / 20 + 16;
     out.reserve(cap);
-    detail::prefer_huge_pages(out.data(), cap * sizeof(Eigen::Vector3f));
+    grid::detail::prefer_huge_pages(out.data(), cap * sizeof(Eigen::Vector3f));
     const Eigen::Vector3d origin = cloud.offset_m;
     bool over = false;
     result[k] = scan_lines(
@@ -221,7 +221,7 @@ std::optional<Expected<PointCloud>> read_xyz_parallel(const std::string& path, c
     return std::nullopt;
   }
   cloud.points.reserve(total);
-  detail::prefer_huge_pages(cloud.points.data(), total * sizeof(Eigen::Vector3f));
+  grid::detail::prefer_huge_pages(cloud.points.data(), total * sizeof(Eigen::Vector3f));
   for (std::size_t k = 0; k < parts; ++k) {
     cloud.points.insert(cloud.points.end(), points[k].begin(), points[k].end());
     points[k] = std::vector<Eigen::Vector3f>();

@@ -13,7 +13,7 @@
 #include <string>
 
 #include "../common/RunCommand.hpp"
-#include "ridgeline/terrain/Image.hpp"
+#include "ridgeline/raster/Image.hpp"
 
 namespace fs = std::filesystem;
 
@@ -79,7 +79,7 @@ TEST_F(CliTest, PlanWritesJsonAndFigure) {
   EXPECT_TRUE(through_gap);
   EXPECT_LT(j["pruned"]["waypoints"].size(), j["path"].size());
   EXPECT_LE(j["pruned"]["length_after_m"].get<double>(), j["pruned"]["length_before_m"].get<double>());
-  const auto image = ridgeline::terrain::read_image(path("p.png"));
+  const auto image = ridgeline::raster::read_image(path("p.png"));
   ASSERT_TRUE(image.has_value()) << image.error().message;
   EXPECT_EQ(image->width % 20, 0);
   EXPECT_EQ(image->width / 20 * 10, image->height);

@@ -7,7 +7,7 @@
 
 #include "../render/SyntheticRun.hpp"
 #include "cli/Cli.hpp"
-#include "ridgeline/terrain/Image.hpp"
+#include "ridgeline/raster/Image.hpp"
 
 namespace ridgeline::cli {
 namespace {
@@ -65,7 +65,7 @@ TEST(RenderCommand, WritesNumberedFramesAndASummary) {
   }
   EXPECT_EQ(header, "frame,step,t");
   EXPECT_EQ(last.substr(0, 5), "3,15,");  // frame 3 shows step 15 with --every 5
-  const Expected<terrain::Image> summary = terrain::read_image(out + "/summary.png");
+  const Expected<raster::Image> summary = raster::read_image(out + "/summary.png");
   ASSERT_TRUE(summary);
   EXPECT_EQ(summary->width, 160);
   EXPECT_EQ(summary->height, 120);

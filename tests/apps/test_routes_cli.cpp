@@ -15,6 +15,7 @@
 #include "ridgeline/terrain/TerrainIo.hpp"
 
 namespace rt = ridgeline::terrain;
+namespace rg = ridgeline::grid;
 namespace fs = std::filesystem;
 using ridgeline::test::run;
 
@@ -32,8 +33,8 @@ nlohmann::json read_json(const fs::path& p) {
 // A 60 x 40 m DEM in UTM 32N (1 m cells) near 9 E, 47 N: a gentle ramp, a 6 m wall across most of
 // it (lethal) and a hole of nodata (unknown).
 fs::path write_utm_dem(const fs::path& dir) {
-  rt::Raster dem;
-  dem.geometry.origin_m = rt::Position(500000.0, 5200000.0);
+  rg::Raster dem;
+  dem.geometry.origin_m = rg::Position(500000.0, 5200000.0);
   dem.geometry.resolution_m = 1.0;
   dem.geometry.width = 60;
   dem.geometry.height = 40;
@@ -48,7 +49,7 @@ fs::path write_utm_dem(const fs::path& dir) {
       if (x >= 10 && x < 22 && y >= 25 && y < 37) {
         z = NAN;
       }
-      dem.values[dem.geometry.linear(rt::Index(x, y))] = z;
+      dem.values[dem.geometry.linear(rg::Index(x, y))] = z;
     }
   }
   const fs::path path = dir / "dem.tif";
@@ -103,9 +104,9 @@ TEST(RoutesCli, GridRosReadsBackToTheSameCells) {
     lethal += is_lethal ? 1 : 0;
     unknown += is_unknown ? 1 : 0;
     free += !is_lethal && !is_unknown ? 1 : 0;
-    for (const rt::CostGrid* g : {&*trinary, &*costs}) {
-      EXPECT_EQ(rt::CostGrid::is_lethal(g->cost[i]), is_lethal) << i;
-      EXPECT_EQ(rt::CostGrid::is_unknown(g->cost[i]), is_unknown) << i;
+    for (const rg::CostGrid* g : {&*trinary, &*costs}) {
+      EXPECT_EQ(rg::CostGrid::is_lethal(g->cost[i]), is_lethal) << i;
+      EXPECT_EQ(rg::CostGrid::is_unknown(g->cost[i]), is_unknown) << i;
     }
     if (!is_lethal && !is_unknown) {
       EXPECT_EQ(trinary->cost[i], 0.0F) << i;
@@ -157,7 +158,7 @@ TEST(RoutesCli, PlanRouteGpxGeoJsonOnAUtmMapMatchGdaltransform) {
     const Eigen::Vector2d ll = lon_lat(x, y);
     EXPECT_NEAR(w["lon"].get<double>(), ll.x(), 1e-8);
     EXPECT_NEAR(w["lat"].get<double>(), ll.y(), 1e-8);
-    const rt::Index c(w["cell"][0].get<int>(), w["cell"][1].get<int>());
+    const rg::Index c(w["cell"][0].get<int>(), w["cell"][1].get<int>());
     EXPECT_NEAR(w["z"].get<double>(), elevation->values[elevation->geometry.linear(c)], 1e-4);
   }
   // The GPX as ogrinfo reads it: the waypoints at the JSON's lon/lat, a route and no track.

@@ -13,12 +13,13 @@
 #include "cli/MapInput.hpp"
 #include "cli/VehicleConfig.hpp"
 #include "ridgeline/pipeline/SceneRunner.hpp"
+#include "ridgeline/raster/Image.hpp"
 #include "ridgeline/terrain/EsriAscii.hpp"
-#include "ridgeline/terrain/Image.hpp"
 #include "ridgeline/terrain/TerrainIo.hpp"
 
 namespace rc = ridgeline::cli;
 namespace rt = ridgeline::terrain;
+namespace rg = ridgeline::grid;
 
 namespace {
 
@@ -194,11 +195,11 @@ TEST(TerrainCli, OctreeRouteKeepsTheGroundUnderABridge) {
   auto zp = rt::read_esri_ascii(plain + "/elevation.asc");
   auto zo = rt::read_esri_ascii(octree + "/elevation.asc");
   ASSERT_TRUE(zp && zo);
-  const rt::Index under = zo->geometry.cell_at(rt::Position(5.0, 2.0));
+  const rg::Index under = zo->geometry.cell_at(rg::Position(5.0, 2.0));
   EXPECT_NEAR(zo->values[zo->geometry.linear(under)], 0.05, 0.06);
   // Plain binning also takes the lowest band as the ground (the deck is clutter above the
   // clearance), so both agree here; the OcTree route matters for overhangs the cloud samples only.
-  const rt::Index under_p = zp->geometry.cell_at(rt::Position(5.0, 2.0));
+  const rg::Index under_p = zp->geometry.cell_at(rg::Position(5.0, 2.0));
   EXPECT_NEAR(zp->values[zp->geometry.linear(under_p)], 0.05, 0.06);
 }
 
@@ -387,7 +388,7 @@ TEST(TerrainCli, PlanDirectionAwareKeepsToTheLimitsAndReportsTheRoute) {
   ASSERT_EQ(
       run("plan --map " + grid + " --start 2,2 --goal 55,55 --max-climb-deg 10 --connectivity 16 --image " + figure),
       0);
-  const auto image = ridgeline::terrain::read_image(figure);
+  const auto image = ridgeline::raster::read_image(figure);
   ASSERT_TRUE(image) << image.error().message;
   EXPECT_EQ(image->height, 480 + 180);
   int pitch_ink = 0;

@@ -8,23 +8,23 @@
 #include <string>
 #include <vector>
 
+#include "ridgeline/grid/Random.hpp"
 #include "ridgeline/planning/Simulation.hpp"
-#include "ridgeline/terrain/Random.hpp"
 
 namespace rp = ridgeline::planning;
-namespace rt = ridgeline::terrain;
+namespace rg = ridgeline::grid;
 using rp::Position;
 
 namespace {
 
 rp::SimulationScene scene_with(int obstacles, std::uint64_t seed) {
   ridgeline::Random rng(seed);
-  rt::GridGeometry g;
+  rg::GridGeometry g;
   g.resolution_m = 0.5;
   g.width = 120;
   g.height = 120;
   rp::SimulationScene s;
-  s.grid = rt::CostGrid(g);
+  s.grid = rg::CostGrid(g);
   // A dozen blocks away from the start and goal.
   for (int k = 0; k < 12; ++k) {
     const int cx = rng.uniform_int(20, 100);
@@ -33,7 +33,7 @@ rp::SimulationScene scene_with(int obstacles, std::uint64_t seed) {
     const int hh = rng.uniform_int(1, 6);
     for (int y = std::max(0, cy - hh); y < std::min(g.height, cy + hh); ++y) {
       for (int x = std::max(0, cx - hw); x < std::min(g.width, cx + hw); ++x) {
-        s.grid.at(rt::Index(x, y)) = rt::CostGrid::kLethal;
+        s.grid.at(rg::Index(x, y)) = rg::CostGrid::kLethal;
       }
     }
   }

@@ -21,18 +21,18 @@
 #include <utility>
 #include <vector>
 
+#include "ridgeline/grid/Random.hpp"
 #include "ridgeline/planning/GridPlanner.hpp"
 #include "ridgeline/planning/TerrainCost.hpp"
-#include "ridgeline/terrain/Random.hpp"
 
 namespace {
 
 using ridgeline::Random;
+using ridgeline::grid::CostGrid;
+using ridgeline::grid::Index;
 using ridgeline::planning::GridPlanner;
 using ridgeline::planning::Heuristic;
 using ridgeline::planning::SearchParams;
-using ridgeline::terrain::CostGrid;
-using ridgeline::terrain::Index;
 
 struct Args {
   int size{2048};
@@ -79,7 +79,7 @@ Args parse(int argc, char** argv) {
 // Terrain-like grid: clustered obstacles (blobs) covering about `blocked` of the cells, and a
 // smooth cost field on the free ones.
 CostGrid make_grid(const Args& a) {
-  ridgeline::terrain::GridGeometry g;
+  ridgeline::grid::GridGeometry g;
   g.width = a.size;
   g.height = a.size;
   g.resolution_m = 0.5;

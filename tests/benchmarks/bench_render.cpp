@@ -72,7 +72,7 @@ Result run_case(const rr::RunData& run, const Case& c, int frames, const std::st
     rr::FrameWriter writer(c.pipeline ? 1 : 0, 4);
     const std::size_t steps = (*renderer)->step_count();
     for (int i = 0; i < frames; ++i) {
-      ridgeline::Expected<ridgeline::terrain::Image> image = (*renderer)->render_frame(i % steps, cam);
+      ridgeline::Expected<ridgeline::raster::Image> image = (*renderer)->render_frame(i % steps, cam);
       char name[32];
       std::snprintf(name, sizeof name, "/frame_%06d.png", i);
       if (!image || !writer.submit(std::move(*image), out_dir + name)) {

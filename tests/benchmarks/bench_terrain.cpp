@@ -37,8 +37,8 @@
 #include <thread>
 #include <vector>
 
+#include "ridgeline/grid/DistanceTransform.hpp"
 #include "ridgeline/pipeline/SceneRunner.hpp"
-#include "ridgeline/terrain/DistanceTransform.hpp"
 #include "ridgeline/terrain/Features.hpp"
 #include "ridgeline/terrain/Rasterize.hpp"
 #include "ridgeline/terrain/SyntheticTerrain.hpp"
@@ -46,6 +46,7 @@
 #include "ridgeline/terrain/TerrainPipeline.hpp"
 
 namespace rt = ridgeline::terrain;
+namespace rg = ridgeline::grid;
 using Clock = std::chrono::steady_clock;
 
 namespace {
@@ -164,18 +165,18 @@ bool bench_read(const char* title, const rt::PointCloud& cloud, const std::strin
 // floating-point predictor on the smooth layers only, one layer per task on up to 4 threads (GDAL
 // compressing each file's tiles on every core). No PNG figures (`grid --no-png`).
 bool write_grid_layers(const rt::TerrainMap& map, const std::string& dir) {
-  const rt::GridGeometry& g = map.grid.geometry();
+  const rg::GridGeometry& g = map.grid.geometry();
   struct Output {
     const char* name;
     const std::vector<float>* values;
     float infinity_as;
     bool smooth;
   };
-  const Output outputs[] = {{"elevation", &map.grid.layer(rt::layers::kElevation), INFINITY, true},
-                            {"slope", &map.grid.layer(rt::layers::kSlope), INFINITY, false},
-                            {"roughness", &map.grid.layer(rt::layers::kRoughness), INFINITY, false},
-                            {"step", &map.grid.layer(rt::layers::kStep), INFINITY, false},
-                            {"gully", &map.grid.layer(rt::layers::kGully), INFINITY, false},
+  const Output outputs[] = {{"elevation", &map.grid.layer(rg::layers::kElevation), INFINITY, true},
+                            {"slope", &map.grid.layer(rg::layers::kSlope), INFINITY, false},
+                            {"roughness", &map.grid.layer(rg::layers::kRoughness), INFINITY, false},
+                            {"step", &map.grid.layer(rg::layers::kStep), INFINITY, false},
+                            {"gully", &map.grid.layer(rg::layers::kGully), INFINITY, false},
                             {"cost", &map.traversability.cost.cost, -1.0F, false},
                             {"distance", &map.traversability.obstacle_distance_m, NAN, true}};
   std::atomic<std::size_t> next{0};
@@ -547,7 +548,7 @@ int main(int argc, char** argv) {
   print_rss("pipeline");
 
   // The feature and cost stages one by one, on the same grid.
-  const auto& z = best.grid.layer(rt::layers::kElevation);
+  const auto& z = best.grid.layer(rg::layers::kElevation);
   const auto& v = params.vehicle;
   auto time_it = [](const char* name, auto&& f) {
     const auto t = Clock::now();
@@ -555,12 +556,12 @@ int main(int argc, char** argv) {
     std::printf("  %-26s %10.3f\n", name, since(t));
   };
   std::printf("\n%-28s %10s\n", "feature stages", "time [s]");
-  time_it("slope (Horn)", [&] { (void)rt::compute_slope_deg(g, z); });
+  time_it("slope (Horn)", [&] { (void)rg::compute_slope_deg(g, z); });
   time_it("roughness (plane fit)", [&] { (void)rt::compute_roughness(g, z, v.roughness_radius_m); });
   time_it("step (rise/drop)", [&] { (void)rt::compute_step(g, z, v.step_radius_m); });
   time_it("gully", [&] { (void)rt::compute_gully_depth(g, z, v.gully_max_width_m, v.gully_min_depth_m); });
   time_it("cost + EDT inflation", [&] { (void)rt::compute_cost(best.grid, v); });
-  time_it("EDT alone", [&] { (void)rt::obstacle_distance(best.traversability.cost); });
+  time_it("EDT alone", [&] { (void)rg::obstacle_distance(best.traversability.cost); });
 
   if (!bench_binning(cloud, cell, repeat, params.max_cells)) {
     return 1;

@@ -14,15 +14,15 @@
 #include <ridgeline/terrain/TerrainIo.hpp>
 
 int main() {
-  ridgeline::terrain::GridGeometry geometry;
+  ridgeline::grid::GridGeometry geometry;
   geometry.width = 10;
   geometry.height = 10;
-  ridgeline::terrain::CostGrid grid(geometry);
+  ridgeline::grid::CostGrid grid(geometry);
   for (int y = 0; y < 8; ++y) {
-    grid.at({5, y}) = ridgeline::terrain::CostGrid::kLethal;
+    grid.at({5, y}) = ridgeline::grid::CostGrid::kLethal;
   }
   ridgeline::planning::GridPlanner planner(grid, ridgeline::planning::SearchParams{});
-  const auto result = planner.plan(ridgeline::terrain::Index(0, 0), ridgeline::terrain::Index(9, 0));
+  const auto result = planner.plan(ridgeline::grid::Index(0, 0), ridgeline::grid::Index(9, 0));
   if (!result.found()) {
     std::printf("no path: %s\n", result.message.c_str());
     return 1;

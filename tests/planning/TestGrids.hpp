@@ -7,29 +7,29 @@
 #include <utility>
 #include <vector>
 
-#include "ridgeline/terrain/CostGrid.hpp"
-#include "ridgeline/terrain/Random.hpp"
+#include "ridgeline/grid/CostGrid.hpp"
+#include "ridgeline/grid/Random.hpp"
 
 namespace ridgeline::test {
 
 //! A free grid of width x height cells.
-inline terrain::CostGrid empty_grid(int width, int height, double resolution_m = 1.0) {
-  terrain::GridGeometry g;
+inline grid::CostGrid empty_grid(int width, int height, double resolution_m = 1.0) {
+  grid::GridGeometry g;
   g.width = width;
   g.height = height;
   g.resolution_m = resolution_m;
-  return terrain::CostGrid(g);
+  return grid::CostGrid(g);
 }
 
 //! A seeded random grid: `blocked` fraction of lethal cells, and with `with_costs` a random cost
 //! in [0, 1) on the free ones.
-inline terrain::CostGrid random_grid(std::uint64_t seed, int width, int height, double blocked, bool with_costs,
-                                     double resolution_m = 1.0) {
-  terrain::CostGrid grid = empty_grid(width, height, resolution_m);
+inline grid::CostGrid random_grid(std::uint64_t seed, int width, int height, double blocked, bool with_costs,
+                                  double resolution_m = 1.0) {
+  grid::CostGrid grid = empty_grid(width, height, resolution_m);
   Random rng(seed);
   for (auto& c : grid.cost) {
     if (rng.uniform() < blocked) {
-      c = terrain::CostGrid::kLethal;
+      c = grid::CostGrid::kLethal;
     } else if (with_costs) {
       c = static_cast<float>(rng.uniform());
     }
@@ -43,8 +43,8 @@ inline terrain::CostGrid random_grid(std::uint64_t seed, int width, int height, 
  * refuse steps that leave the grid). Returns the cost to `goal`, +infinity when unreachable.
  */
 template <class Edge>
-double dijkstra(const terrain::GridGeometry& geo, const terrain::Index& start, const terrain::Index& goal,
-                const std::vector<terrain::Index>& steps, const Edge& edge) {
+double dijkstra(const grid::GridGeometry& geo, const grid::Index& start, const grid::Index& goal,
+                const std::vector<grid::Index>& steps, const Edge& edge) {
   std::vector<double> dist(geo.cell_count(), INFINITY);
   using Item = std::pair<double, std::size_t>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> q;
@@ -56,11 +56,11 @@ double dijkstra(const terrain::GridGeometry& geo, const terrain::Index& start, c
     if (d > dist[i]) {
       continue;
     }
-    const terrain::Index c = geo.cell_of_linear(i);
+    const grid::Index c = geo.cell_of_linear(i);
     if ((c == goal).all()) {
       return d;
     }
-    for (const terrain::Index& s : steps) {
+    for (const grid::Index& s : steps) {
       const double e = edge(c, s);
       if (std::isinf(e)) {
         continue;

@@ -8,8 +8,8 @@
 namespace ridgeline::planning {
 namespace {
 
-using terrain::CostGrid;
-using terrain::Index;
+using grid::CostGrid;
+using grid::Index;
 
 using test::empty_grid;
 

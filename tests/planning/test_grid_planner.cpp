@@ -10,8 +10,8 @@
 namespace ridgeline::planning {
 namespace {
 
-using terrain::CostGrid;
-using terrain::Index;
+using grid::CostGrid;
+using grid::Index;
 
 // A plain Dijkstra written independently of the planner: the reference for optimal costs.
 double dijkstra_cost(const CostGrid& grid, const SearchParams& p, const Index& start, const Index& goal) {
@@ -202,14 +202,14 @@ TEST(GridPlanner, GoalTolerance) {
 }
 
 TEST(GridPlanner, MetricQueriesUseTheGridFrame) {
-  terrain::GridGeometry g;
+  grid::GridGeometry g;
   g.width = 10;
   g.height = 10;
   g.resolution_m = 0.5;
-  g.origin_m = terrain::Position(-2.0, 3.0);
+  g.origin_m = grid::Position(-2.0, 3.0);
   CostGrid grid(g);
   GridPlanner planner(grid, SearchParams{});
-  const PlanResult r = planner.plan(terrain::Position(-1.9, 3.1), terrain::Position(2.9, 3.1));
+  const PlanResult r = planner.plan(grid::Position(-1.9, 3.1), grid::Position(2.9, 3.1));
   ASSERT_TRUE(r.found());
   EXPECT_TRUE((r.cells.front() == Index(0, 0)).all());
   EXPECT_TRUE((r.cells.back() == Index(9, 0)).all());

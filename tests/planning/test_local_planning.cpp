@@ -17,6 +17,7 @@
 #include <map>
 #include <string>
 
+#include "ridgeline/grid/Random.hpp"
 #include "ridgeline/pipeline/Scene.hpp"
 #include "ridgeline/pipeline/SceneRunner.hpp"
 #include "ridgeline/planning/MovingObstacle.hpp"
@@ -24,10 +25,9 @@
 #include "ridgeline/planning/Simulation.hpp"
 #include "ridgeline/planning/StaticField.hpp"
 #include "ridgeline/planning/Vehicle.hpp"
-#include "ridgeline/terrain/Random.hpp"
 
 namespace rp = ridgeline::planning;
-namespace rt = ridgeline::terrain;
+namespace rg = ridgeline::grid;
 using rp::Position;
 
 namespace {
@@ -94,34 +94,34 @@ double distance_to_polyline(const Position& p, const std::vector<Position>& line
   return best;
 }
 
-rt::CostGrid open_grid(int w, int h, double res) {
-  rt::GridGeometry g;
+rg::CostGrid open_grid(int w, int h, double res) {
+  rg::GridGeometry g;
   g.resolution_m = res;
   g.width = w;
   g.height = h;
-  return rt::CostGrid(g);
+  return rg::CostGrid(g);
 }
 
 // Layers on `g` with an `elevation` of height(x, y) [m] at each cell centre.
 template <class Height>
-rt::LayeredGrid elevation_layers(const rt::GridGeometry& g, Height height) {
-  rt::LayeredGrid layers(g);
+rg::LayeredGrid elevation_layers(const rg::GridGeometry& g, Height height) {
+  rg::LayeredGrid layers(g);
   auto& z = layers.add("elevation", 0.0F);
   for (int y = 0; y < g.height; ++y) {
     for (int x = 0; x < g.width; ++x) {
-      const Position c = g.center(rt::Index(x, y));
-      z[g.linear(rt::Index(x, y))] = static_cast<float>(height(c.x(), c.y()));
+      const Position c = g.center(rg::Index(x, y));
+      z[g.linear(rg::Index(x, y))] = static_cast<float>(height(c.x(), c.y()));
     }
   }
   return layers;
 }
 
-void block(rt::CostGrid& grid, double x0, double x1, double y0, double y1) {
+void block(rg::CostGrid& grid, double x0, double x1, double y0, double y1) {
   for (int y = 0; y < grid.geometry.height; ++y) {
     for (int x = 0; x < grid.geometry.width; ++x) {
-      const Position c = grid.geometry.center(rt::Index(x, y));
+      const Position c = grid.geometry.center(rg::Index(x, y));
       if (c.x() >= x0 && c.x() < x1 && c.y() >= y0 && c.y() < y1) {
-        grid.at(rt::Index(x, y)) = rt::CostGrid::kLethal;
+        grid.at(rg::Index(x, y)) = rg::CostGrid::kLethal;
       }
     }
   }
@@ -188,12 +188,12 @@ TEST(PotentialField, AttractionIsLinearThenSaturated) {
 
 TEST(StaticField, ClearanceMatchesBruteForceAndGradientPointsAway) {
   ridgeline::Random rng(11);
-  rt::CostGrid grid = open_grid(40, 30, 0.5);
+  rg::CostGrid grid = open_grid(40, 30, 0.5);
   for (int k = 0; k < 25; ++k) {
     const int c_second = rng.uniform_int(0, 29);  // drawn first, as gcc evaluated the arguments
     const int c_first = rng.uniform_int(0, 39);
-    const rt::Index c(c_first, c_second);
-    grid.at(c) = rt::CostGrid::kLethal;
+    const rg::Index c(c_first, c_second);
+    grid.at(c) = rg::CostGrid::kLethal;
   }
   const rp::StaticField field(grid, true, 3.0);
   int checked = 0;
@@ -213,10 +213,10 @@ TEST(StaticField, ClearanceMatchesBruteForceAndGradientPointsAway) {
   }
   EXPECT_GT(checked, 500);
   // One obstacle: the gradient points away from it.
-  rt::CostGrid one = open_grid(40, 40, 0.5);
-  one.at(rt::Index(20, 20)) = rt::CostGrid::kLethal;
+  rg::CostGrid one = open_grid(40, 40, 0.5);
+  one.at(rg::Index(20, 20)) = rg::CostGrid::kLethal;
   const rp::StaticField f1(one);
-  const Position o = one.geometry.center(rt::Index(20, 20));
+  const Position o = one.geometry.center(rg::Index(20, 20));
   for (const Position& d : {Position(2.0, 0.3), Position(-1.5, 1.5), Position(0.2, -3.0)}) {
     const auto s = f1.sample(o + d);
     EXPECT_GT(s.gradient.normalized().dot(d.normalized()), 0.95);
@@ -313,7 +313,7 @@ TEST(Vehicle, SlopeSpeedFactorAndTerrainSampling) {
     EXPECT_GE(rp::slope_speed_factor(a, p), rp::slope_speed_factor(a + 1, p));
   }
   // A plane tilted 20 degrees along x: the derived slope reads 20 degrees, z is the plane.
-  rt::GridGeometry g;
+  rg::GridGeometry g;
   g.resolution_m = 0.5;
   g.width = 20;
   g.height = 10;
@@ -329,7 +329,7 @@ TEST(Vehicle, SlopeSpeedFactorAndTerrainSampling) {
 // limit gets 0. On a plane z = a x + b y, pitch = atan(a cos h + b sin h) and roll =
 // atan(|-a sin h + b cos h|).
 TEST(Vehicle, AttitudeAndItsSpeedRule) {
-  rt::GridGeometry g;
+  rg::GridGeometry g;
   g.resolution_m = 0.5;
   g.width = 40;
   g.height = 40;
@@ -489,7 +489,7 @@ TEST(Simulation, AGoalTheMarginMakesUnreachableIsRefusedUpFront) {
   rp::SimulationScene scene;
   scene.grid = open_grid(40, 20, 1.0);
   for (int y = 3; y <= 16; ++y) {
-    scene.grid.at(rt::Index(30, y)) = rt::CostGrid::kLethal;  // a wall from x = 30 m
+    scene.grid.at(rg::Index(30, y)) = rg::CostGrid::kLethal;  // a wall from x = 30 m
   }
   scene.start = Position(3.0, 10.0);
   scene.goal = Position(29.45, 10.0);  // footprint gap 0.25 m; + tolerance 0.3 m < margin 0.5 + buffer 0.1 m
@@ -659,7 +659,7 @@ TEST(Simulation, TerrainGivesHeightAndSlowsOnSlopes) {
   EXPECT_GT(r.metrics.path_length_3d_m, r.metrics.path_length_m + 0.1);
   // Slower than on the same map without terrain.
   auto flat = s;
-  flat.scene.layers = rt::LayeredGrid(flat.scene.grid.geometry);
+  flat.scene.layers = rg::LayeredGrid(flat.scene.grid.geometry);
   EXPECT_GT(r.metrics.time_to_goal_s, run(flat).metrics.time_to_goal_s + 1.0);
 }
 

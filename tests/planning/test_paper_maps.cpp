@@ -34,8 +34,8 @@ TEST(PaperMaps, MountainMapIsDeterministicAndPruningHelps) {
   const PaperMap a = paper_mountain_map(7);
   const PaperMap b = paper_mountain_map(7);
   ASSERT_EQ(a.grid.cost, b.grid.cost);
-  EXPECT_TRUE((a.start == terrain::Index(0, 26)).all());
-  EXPECT_TRUE((a.goal == terrain::Index(35, 20)).all());
+  EXPECT_TRUE((a.start == grid::Index(0, 26)).all());
+  EXPECT_TRUE((a.goal == grid::Index(35, 20)).all());
   for (const auto alg :
        {Algorithm::kAStar, Algorithm::kImprovedHeuristic, Algorithm::kExpWeighted, Algorithm::kImprovedExpWeighted}) {
     SearchParams p;

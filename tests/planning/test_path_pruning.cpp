@@ -9,8 +9,8 @@
 namespace ridgeline::planning {
 namespace {
 
-using terrain::CostGrid;
-using terrain::Index;
+using grid::CostGrid;
+using grid::Index;
 
 TEST(PathPruning, StraightensAnOpenGrid) {
   const CostGrid grid = test::empty_grid(30, 30);

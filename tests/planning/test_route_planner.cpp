@@ -6,30 +6,30 @@
 #include <vector>
 
 #include "TestGrids.hpp"
+#include "ridgeline/grid/DistanceTransform.hpp"
 #include "ridgeline/planning/GridPlanner.hpp"
 #include "ridgeline/planning/PathPruning.hpp"
 #include "ridgeline/planning/RoutePlanner.hpp"
-#include "ridgeline/terrain/DistanceTransform.hpp"
 
 namespace rp = ridgeline::planning;
-namespace rt = ridgeline::terrain;
+namespace rg = ridgeline::grid;
 using ridgeline::test::empty_grid;
 using ridgeline::test::random_grid;
 
 namespace {
 
 // A 60 x 40 grid of 0.5 m cells with a wall across x = 30 open only near the top.
-rt::CostGrid walled() {
-  rt::CostGrid grid = empty_grid(60, 40, 0.5);
+rg::CostGrid walled() {
+  rg::CostGrid grid = empty_grid(60, 40, 0.5);
   for (int y = 0; y < 32; ++y) {
-    grid.at(rt::Index(30, y)) = rt::CostGrid::kLethal;
+    grid.at(rg::Index(30, y)) = rg::CostGrid::kLethal;
   }
   return grid;
 }
 
-bool same_cells(const std::vector<rt::Index>& a, const std::vector<rt::Index>& b) {
+bool same_cells(const std::vector<rg::Index>& a, const std::vector<rg::Index>& b) {
   return std::equal(a.begin(), a.end(), b.begin(), b.end(),
-                    [](const rt::Index& p, const rt::Index& q) { return (p == q).all(); });
+                    [](const rg::Index& p, const rg::Index& q) { return (p == q).all(); });
 }
 
 }  // namespace
@@ -37,7 +37,7 @@ bool same_cells(const std::vector<rt::Index>& a, const std::vector<rt::Index>& b
 TEST(RoutePlanner, IsTheInflatedSearchAndItsPruningInMetres) {
   int found = 0;
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
-    rt::CostGrid grid = random_grid(seed, 50, 40, seed == 6 ? 0.3 : 0.015, true, 0.5);
+    rg::CostGrid grid = random_grid(seed, 50, 40, seed == 6 ? 0.3 : 0.015, true, 0.5);
     const rp::Position start(1.2, 1.3);
     const rp::Position goal(23.6, 18.9);
     for (std::size_t i = 0; i < grid.cost.size() && seed != 6; ++i) {  // room to stand at both ends
@@ -50,7 +50,7 @@ TEST(RoutePlanner, IsTheInflatedSearchAndItsPruningInMetres) {
     params.inflation_m = 0.6;
     const rp::Route route = rp::plan_route(grid, start, goal, {}, params);
     // The same steps one by one.
-    const rt::CostGrid inflated = rt::inflate_lethal(grid, 0.6);
+    const rg::CostGrid inflated = rg::inflate_lethal(grid, 0.6);
     EXPECT_EQ(route.grid.cost, inflated.cost);
     rp::GridPlanner planner(inflated, params.search);
     const rp::PlanResult direct = planner.plan(start, goal);
@@ -79,7 +79,7 @@ TEST(RoutePlanner, IsTheInflatedSearchAndItsPruningInMetres) {
 }
 
 TEST(RoutePlanner, AMarkClosesTheWayThroughAndTheRouteGoesAround) {
-  const rt::CostGrid grid = walled();
+  const rg::CostGrid grid = walled();
   const rp::Position start(5.0, 17.0);
   const rp::Position goal(25.0, 17.0);
   rp::RouteParams params;
@@ -95,14 +95,14 @@ TEST(RoutePlanner, AMarkClosesTheWayThroughAndTheRouteGoesAround) {
   params.mark_radius_m = 0.8;
   const rp::Route around = rp::plan_route(grid, start, goal, {}, params);
   ASSERT_TRUE(around.result.found());
-  for (const rt::Index& c : around.result.cells) {
+  for (const rg::Index& c : around.result.cells) {
     EXPECT_GT((grid.geometry.center(c) - params.marks[0]).norm(), params.mark_radius_m);
   }
   EXPECT_GT(around.result.stats.length_m, open.result.stats.length_m);
 }
 
 TEST(RoutePlanner, SnapsABlockedStartOrGoalToTheNearestFreeCell) {
-  const rt::CostGrid grid = walled();
+  const rg::CostGrid grid = walled();
   rp::RouteParams params;
   params.inflation_m = 1.0;
   const rp::Position start(14.6, 5.0);  // 0.35 m from the wall's cells: inside the inflated band
@@ -117,7 +117,7 @@ TEST(RoutePlanner, SnapsABlockedStartOrGoalToTheNearestFreeCell) {
   double nearest = INFINITY;
   for (int y = 0; y < grid.geometry.height; ++y) {
     for (int x = 0; x < grid.geometry.width; ++x) {
-      const rt::Index q(x, y);
+      const rg::Index q(x, y);
       if (!std::isinf(snapped.grid.at(q))) {
         nearest = std::min(nearest, (grid.geometry.center(q) - start).norm());
       }
@@ -128,7 +128,7 @@ TEST(RoutePlanner, SnapsABlockedStartOrGoalToTheNearestFreeCell) {
 }
 
 TEST(RoutePlanner, DirectionAwareWithAVehicleAndMeasuredWithElevationAlone) {
-  rt::CostGrid grid = empty_grid(40, 30, 1.0);
+  rg::CostGrid grid = empty_grid(40, 30, 1.0);
   std::vector<float> elevation(grid.cost.size());
   for (int y = 0; y < 30; ++y) {
     for (int x = 0; x < 40; ++x) {

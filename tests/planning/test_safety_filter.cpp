@@ -8,7 +8,7 @@
 #include "ridgeline/planning/SafetyFilter.hpp"
 
 namespace rp = ridgeline::planning;
-namespace rt = ridgeline::terrain;
+namespace rg = ridgeline::grid;
 
 namespace {
 
@@ -23,11 +23,11 @@ class FlatSpeed : public rp::SpeedRule {
 };
 
 // A 30 x 20 m field of 0.5 m cells, with a wall of lethal cells from x = 15 m on when `wall`.
-rt::CostGrid field_grid(bool wall) {
-  rt::CostGrid grid = ridgeline::test::empty_grid(60, 40, 0.5);
+rg::CostGrid field_grid(bool wall) {
+  rg::CostGrid grid = ridgeline::test::empty_grid(60, 40, 0.5);
   for (int y = 0; wall && y < 40; ++y) {
     for (int x = 30; x < 60; ++x) {
-      grid.at(rt::Index(x, y)) = rt::CostGrid::kLethal;
+      grid.at(rg::Index(x, y)) = rg::CostGrid::kLethal;
     }
   }
   return grid;

@@ -15,8 +15,8 @@
 namespace ridgeline::planning {
 namespace {
 
-using terrain::CostGrid;
-using terrain::Index;
+using grid::CostGrid;
+using grid::Index;
 
 constexpr double kPi = 3.14159265358979323846;
 double deg(double rad) { return rad * 180.0 / kPi; }
@@ -309,7 +309,7 @@ double angle_between(const Index& a, const Index& b) {
 double dijkstra_turning(const Reference& ref, const Index& start, const Index& goal, double per_rad) {
   const std::vector<Index> moves = ref.moves();
   const std::size_t m = moves.size();
-  const terrain::GridGeometry& geo = ref.grid.geometry;
+  const grid::GridGeometry& geo = ref.grid.geometry;
   if ((start == goal).all()) {
     return 0.0;
   }

@@ -16,9 +16,9 @@
 
 #include <Eigen/Core>
 
-#include "ridgeline/terrain/AtomicFile.hpp"
+#include "ridgeline/grid/AtomicFile.hpp"
+#include "ridgeline/grid/Random.hpp"
 #include "ridgeline/terrain/EsriAscii.hpp"
-#include "ridgeline/terrain/Random.hpp"
 
 namespace ridgeline::testing {
 
@@ -64,7 +64,7 @@ inline SyntheticRun write_synthetic_run(const std::string& dir, const SyntheticR
   SyntheticRun out;
   const int n = spec.cells;
   const double res = spec.resolution_m;
-  terrain::GridGeometry g;
+  grid::GridGeometry g;
   g.origin_m = spec.origin_m;
   g.resolution_m = res;
   g.width = n;
@@ -80,7 +80,7 @@ inline SyntheticRun write_synthetic_run(const std::string& dir, const SyntheticR
     hills.push_back({rng.uniform(0.0, n * res), rng.uniform(0.0, n * res), rng.uniform(0.08, 0.2) * n * res,
                      rng.uniform(0.3, 1.0) * spec.relief_m});
   }
-  terrain::Raster elevation{g, std::vector<float>(g.cell_count(), 0.0F)};
+  grid::Raster elevation{g, std::vector<float>(g.cell_count(), 0.0F)};
   for (int y = 0; y < n; ++y) {
     for (int x = 0; x < n; ++x) {
       const double px = (x + 0.5) * res;
@@ -110,7 +110,7 @@ inline SyntheticRun write_synthetic_run(const std::string& dir, const SyntheticR
   };
 
   // Cost: slope in [0, 1], rock fields lethal (-1), an unknown corner (NODATA).
-  terrain::Raster cost{g, std::vector<float>(g.cell_count(), 0.0F)};
+  grid::Raster cost{g, std::vector<float>(g.cell_count(), 0.0F)};
   std::vector<Eigen::Vector2d> rocks;
   while (rocks.size() < 6) {
     const double fy = rng.uniform(0.1, 0.9);  // y drawn first: the order gcc evaluated the arguments in
@@ -130,7 +130,7 @@ inline SyntheticRun write_synthetic_run(const std::string& dir, const SyntheticR
       };
       const double slope = std::atan(std::hypot(z(x + 1, y) - z(x - 1, y), z(x, y + 1) - z(x, y - 1)) / (2.0 * res));
       float c = static_cast<float>(std::min(1.0, slope / (30.0 * M_PI / 180.0)));
-      const Eigen::Vector2d p = g.center(terrain::Index(x, y));
+      const Eigen::Vector2d p = g.center(grid::Index(x, y));
       for (const Eigen::Vector2d& r : rocks) {
         if ((p - r).cwiseAbs().maxCoeff() < 0.04 * n * res) {
           c = -1.0F;

@@ -4,8 +4,8 @@
 
 #include <cmath>
 
+#include "ridgeline/grid/Units.hpp"
 #include "ridgeline/render/Camera.hpp"
-#include "ridgeline/terrain/Units.hpp"
 
 namespace rr = ridgeline::render;
 using Eigen::Vector3d;
@@ -154,6 +154,6 @@ TEST(Camera, FixedNeedsAPoseAndUsesTheScenesOwn) {
 }
 
 TEST(Units, DegreesAndRadians) {
-  EXPECT_DOUBLE_EQ(ridgeline::terrain::deg_to_rad(180.0), ridgeline::terrain::kPi);
-  EXPECT_DOUBLE_EQ(ridgeline::terrain::rad_to_deg(ridgeline::terrain::kPi / 2), 90.0);
+  EXPECT_DOUBLE_EQ(ridgeline::deg_to_rad(180.0), ridgeline::kPi);
+  EXPECT_DOUBLE_EQ(ridgeline::rad_to_deg(ridgeline::kPi / 2), 90.0);
 }

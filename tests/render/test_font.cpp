@@ -24,7 +24,7 @@ TEST(Font, EveryPrintableCharacterHasItsOwnGlyph) {
 }
 
 TEST(Font, TextStaysInsideItsMeasuredBox) {
-  terrain::Image image(200, 60, 3, 0);
+  raster::Image image(200, 60, 3, 0);
   const std::string text = "t 12.5 s\nmode: tracking";
   const int scale = 2;
   draw_text(image, 10, 5, text, {255, 255, 255}, scale);

@@ -44,11 +44,11 @@ Scene make_scene(const std::string& name, testing::SyntheticRunSpec spec) {
 }
 
 // The repository's rover (what `ridgeline render` draws by default), read once.
-std::shared_ptr<const terrain::TriangleMesh> rover() {
-  static const std::shared_ptr<const terrain::TriangleMesh> mesh = [] {
-    Expected<terrain::TriangleMesh> m = terrain::read_mesh(RIDGELINE_SOURCE_DIR "/data/models/rover.obj");
+std::shared_ptr<const TriangleMesh> rover() {
+  static const std::shared_ptr<const TriangleMesh> mesh = [] {
+    Expected<TriangleMesh> m = terrain::read_mesh(RIDGELINE_SOURCE_DIR "/data/models/rover.obj");
     EXPECT_TRUE(m) << m.error().message;
-    return m ? std::make_shared<const terrain::TriangleMesh>(std::move(*m)) : nullptr;
+    return m ? std::make_shared<const TriangleMesh>(std::move(*m)) : nullptr;
   }();
   return mesh;
 }
@@ -76,7 +76,7 @@ Eigen::Vector2d project(const ReplayRenderer& r, std::size_t step, const CameraP
   return {(ndc.x() + 1.0) * 0.5 * params.width_px, (1.0 - ndc.y()) * 0.5 * params.height_px};
 }
 
-Rgb pixel(const terrain::Image& image, const Eigen::Vector2d& px) {
+Rgb pixel(const raster::Image& image, const Eigen::Vector2d& px) {
   const int x = std::clamp(static_cast<int>(std::floor(px.x())), 0, image.width - 1);
   const int y = std::clamp(static_cast<int>(std::floor(px.y())), 0, image.height - 1);
   const std::uint8_t* p = image.at(x, y);
@@ -126,7 +126,7 @@ TEST(ReplayRenderer, FramesAreNotBlank) {
   for (CameraMode mode : {CameraMode::kTop, CameraMode::kOrbit, CameraMode::kChase}) {
     CameraParams cam;
     cam.mode = mode;
-    const Expected<terrain::Image> image = r->render_frame(60, cam);
+    const Expected<raster::Image> image = r->render_frame(60, cam);
     ASSERT_TRUE(image) << image.error().message;
     ASSERT_EQ(image->width, 320);
     ASSERT_EQ(image->height, 240);
@@ -136,7 +136,7 @@ TEST(ReplayRenderer, FramesAreNotBlank) {
     }
     EXPECT_GT(colors.size(), 500U) << to_string(mode) << " frame has too few colours";
   }
-  const Expected<terrain::Image> summary = r->render_summary(CameraParams{});
+  const Expected<raster::Image> summary = r->render_summary(CameraParams{});
   ASSERT_TRUE(summary);
   EXPECT_EQ(summary->width, 320);
 }
@@ -150,7 +150,7 @@ TEST(ReplayRenderer, TopViewShowsPathVehicleAndObstacleWhereTheyProject) {
   ASSERT_TRUE(r);
   CameraParams cam;  // top-down
   const std::size_t step = 40;
-  const terrain::Image image = *r->render_frame(step, cam);
+  const raster::Image image = *r->render_frame(step, cam);
   const auto ground = [&](const Eigen::Vector2d& p) {
     return Eigen::Vector3d(p.x(), p.y(), r->ground_z(p.x(), p.y()));
   };
@@ -197,7 +197,7 @@ TEST(ReplayRenderer, PerspectiveViewsShowTheVehicleAndObstacles) {
   const std::size_t step = 70;
   CameraParams chase;
   chase.mode = CameraMode::kChase;
-  const terrain::Image image = *r->render_frame(step, chase);
+  const raster::Image image = *r->render_frame(step, chase);
   const Eigen::Vector3d v = scene.written.trajectory[step];
   const Eigen::Vector2d fwd(std::cos(v.z()), std::sin(v.z()));
   const Eigen::Vector2d left(-fwd.y(), fwd.x());
@@ -219,14 +219,14 @@ TEST(ReplayRenderer, PerspectiveViewsShowTheVehicleAndObstacles) {
                                (0.43 / 0.85) * 0.5 * (length + width) * up;
   const Eigen::Vector2d px = project(*r, step, chase, deck, params);
   if (std::getenv("RIDGELINE_KEEP_IMAGES") != nullptr) {
-    EXPECT_TRUE(terrain::write_png("/tmp/chase_test.png", image));
+    EXPECT_TRUE(raster::write_png("/tmp/chase_test.png", image));
   }
   EXPECT_NEAR(px.x(), 240.0, 120.0);  // the chase camera keeps the vehicle near the middle
   EXPECT_TRUE(is_white(pixel(image, px))) << "vehicle deck in the chase view " << str(pixel(image, px));
 
   CameraParams orbit;
   orbit.mode = CameraMode::kOrbit;
-  const terrain::Image o_image = *r->render_frame(step, orbit);
+  const raster::Image o_image = *r->render_frame(step, orbit);
   int orange = 0;
   for (const ObstacleSample& o : scene.run.obstacles[step]) {
     const double oz = r->ground_z(o.x_m, o.y_m) + 0.5 * o.radius_m;
@@ -247,17 +247,17 @@ TEST(ReplayRenderer, FlatMapDrawsGroundAtZeroWithTheClassLayer) {
   params.layer = ColorLayer::kClass;
   auto r = make_renderer(scene.run, params);
   ASSERT_TRUE(r);
-  const terrain::GridGeometry& g = scene.run.cost.geometry;
+  const grid::GridGeometry& g = scene.run.cost.geometry;
   const Eigen::Vector2d centre = g.origin_m + 0.5 * g.extent_m();
   EXPECT_EQ(r->ground_z(centre.x(), centre.y()), 0.0);
   const CameraParams top;
-  const terrain::Image image = *r->render_frame(10, top);
+  const raster::Image image = *r->render_frame(10, top);
   // A lethal cell far from everything drawn on top of the ground is charcoal, a free one light.
   int lethal_checked = 0;
   int free_checked = 0;
   for (int y = 4; y < g.height - 4 && (lethal_checked < 3 || free_checked < 3); y += 7) {
     for (int x = 4; x < g.width - 4; x += 7) {
-      const Eigen::Vector2d p = g.center(terrain::Index(x, y));
+      const Eigen::Vector2d p = g.center(grid::Index(x, y));
       bool near_drawing = false;
       for (const Eigen::Vector2d& q : scene.written.path) {
         near_drawing = near_drawing || (q - p).norm() < 8.0;
@@ -271,13 +271,13 @@ TEST(ReplayRenderer, FlatMapDrawsGroundAtZeroWithTheClassLayer) {
         }
       }
       // the cell and its neighbours share its class, so texture filtering cannot blur it
-      const float cost = scene.run.cost.cost[g.linear(terrain::Index(x, y))];
+      const float cost = scene.run.cost.cost[g.linear(grid::Index(x, y))];
       bool uniform = true;
       for (int dy = -2; dy <= 2; ++dy) {
         for (int dx = -2; dx <= 2; ++dx) {
-          const float n = scene.run.cost.cost[g.linear(terrain::Index(x + dx, y + dy))];
-          uniform = uniform && terrain::CostGrid::is_lethal(n) == terrain::CostGrid::is_lethal(cost) &&
-                    terrain::CostGrid::is_unknown(n) == terrain::CostGrid::is_unknown(cost);
+          const float n = scene.run.cost.cost[g.linear(grid::Index(x + dx, y + dy))];
+          uniform = uniform && grid::CostGrid::is_lethal(n) == grid::CostGrid::is_lethal(cost) &&
+                    grid::CostGrid::is_unknown(n) == grid::CostGrid::is_unknown(cost);
         }
       }
       const Eigen::Vector2d px = project(*r, 10, top, {p.x(), p.y(), 0.0}, params);
@@ -285,10 +285,10 @@ TEST(ReplayRenderer, FlatMapDrawsGroundAtZeroWithTheClassLayer) {
         continue;  // away from the overlays and the text panel
       }
       const Rgb c = pixel(image, px);
-      if (terrain::CostGrid::is_lethal(cost)) {
+      if (grid::CostGrid::is_lethal(cost)) {
         EXPECT_TRUE(is_dark(c)) << "lethal cell " << x << "," << y << " " << str(c);
         ++lethal_checked;
-      } else if (!terrain::CostGrid::is_unknown(cost)) {
+      } else if (!grid::CostGrid::is_unknown(cost)) {
         EXPECT_GT(std::min({c[0], c[1], c[2]}), 170) << "free cell " << x << "," << y << " " << str(c);
         ++free_checked;
       }
@@ -313,8 +313,8 @@ TEST(ReplayRenderer, LevelOfDetailBoundsTheTriangles) {
   EXPECT_LE(static_cast<double>(lod->terrain_triangle_count()), 320.0 * 240.0 / params.pixels_per_triangle);
   // the ground under the vehicle follows the drawn (decimated) mesh: between the LOD vertices it
   // stays within the terrain's local relief
-  const terrain::GridGeometry& g = scene.run.cost.geometry;
-  const Eigen::Vector2d p = g.center(terrain::Index(150, 150));
+  const grid::GridGeometry& g = scene.run.cost.geometry;
+  const Eigen::Vector2d p = g.center(grid::Index(150, 150));
   EXPECT_NEAR(lod->ground_z(p.x(), p.y()), scene.run.elevation.values[150 * 300 + 150], 1.0);
 
   params.level_of_detail = false;
@@ -337,7 +337,7 @@ TEST(ReplayRenderer, ReportsBadRequestsAsErrors) {
   ASSERT_TRUE(r);
   CameraParams fixed;
   fixed.mode = CameraMode::kFixed;
-  const Expected<terrain::Image> no_pose = r->render_frame(0, fixed);
+  const Expected<raster::Image> no_pose = r->render_frame(0, fixed);
   ASSERT_FALSE(no_pose);
   EXPECT_EQ(no_pose.error().code, ErrorCode::kInvalidArgument);
   EXPECT_FALSE(r->render_frame(10, CameraParams{}));  // past the last step
@@ -349,7 +349,7 @@ TEST(ReplayRenderer, ReportsBadRequestsAsErrors) {
   EXPECT_TRUE(r->render_frame(0, fixed));
 
   // A model mesh that does not hold together is an error, not a crash.
-  auto broken = std::make_shared<terrain::TriangleMesh>();
+  auto broken = std::make_shared<TriangleMesh>();
   broken->vertices = {Eigen::Vector3f(0, 0, 0), Eigen::Vector3f(1, 0, 0), Eigen::Vector3f(0, 1, 0)};
   broken->triangles = {{0, 1, 3}};
   params.vehicle_model = broken;
@@ -360,7 +360,7 @@ TEST(ReplayRenderer, ReportsBadRequestsAsErrors) {
   broken->triangles = {{0, 1, 2}};
   broken->parts = {{0, 2, Eigen::Vector3f(1, 0, 0)}};
   EXPECT_FALSE(ReplayRenderer::create(scene.run, params));
-  params.vehicle_model = std::make_shared<terrain::TriangleMesh>();
+  params.vehicle_model = std::make_shared<TriangleMesh>();
   EXPECT_FALSE(ReplayRenderer::create(scene.run, params));
   params.vehicle_model = nullptr;  // a plain box
   EXPECT_TRUE(ReplayRenderer::create(scene.run, params));
@@ -382,12 +382,12 @@ TEST(ReplayRenderer, TopViewMatchesTheGoldenImage) {
   params.height_px = 300;
   auto r = make_renderer(scene.run, params);
   ASSERT_TRUE(r);
-  const terrain::Image image = *r->render_frame(30, CameraParams{});
+  const raster::Image image = *r->render_frame(30, CameraParams{});
   const std::string golden_path = std::string(RIDGELINE_SOURCE_DIR) + "/tests/render/golden/top_small.png";
   if (std::getenv("RIDGELINE_UPDATE_GOLDEN") != nullptr) {
-    ASSERT_TRUE(terrain::write_png(golden_path, image));
+    ASSERT_TRUE(raster::write_png(golden_path, image));
   }
-  const Expected<terrain::Image> golden = terrain::read_image(golden_path);
+  const Expected<raster::Image> golden = raster::read_image(golden_path);
   ASSERT_TRUE(golden) << golden.error().message;
   ASSERT_EQ(golden->width, image.width);
   ASSERT_EQ(golden->height, image.height);
@@ -412,9 +412,9 @@ TEST(ReplayRenderer, TopViewMatchesTheGoldenImage) {
 // The edge smoothing is new with issue 13; the default (4x MSAA) images, golden one included, are
 // unchanged by it.
 struct AntiAliasedFrames {
-  terrain::Image aliased;
-  terrain::Image fxaa;
-  terrain::Image msaa4;
+  raster::Image aliased;
+  raster::Image fxaa;
+  raster::Image msaa4;
 };
 
 RenderParams sized(int width_px, int height_px) {
@@ -442,14 +442,14 @@ AntiAliasedFrames render_three_ways(const RunData& run, RenderParams params, std
   out.msaa4 = second_frame();
   if (std::getenv("RIDGELINE_KEEP_IMAGES") != nullptr) {  // to look at them: /tmp/<camera>_<aa>.png
     const std::string stem = std::string("/tmp/") + to_string(cam.mode);
-    EXPECT_TRUE(terrain::write_png(stem + "_aliased.png", out.aliased));
-    EXPECT_TRUE(terrain::write_png(stem + "_fxaa.png", out.fxaa));
-    EXPECT_TRUE(terrain::write_png(stem + "_msaa4.png", out.msaa4));
+    EXPECT_TRUE(raster::write_png(stem + "_aliased.png", out.aliased));
+    EXPECT_TRUE(raster::write_png(stem + "_fxaa.png", out.fxaa));
+    EXPECT_TRUE(raster::write_png(stem + "_msaa4.png", out.msaa4));
   }
   return out;
 }
 
-int channel_difference(const terrain::Image& a, const terrain::Image& b, int x, int y) {
+int channel_difference(const raster::Image& a, const raster::Image& b, int x, int y) {
   int d = 0;
   for (int c = 0; c < 3; ++c) {
     d += std::abs(int{a.at(x, y)[c]} - int{b.at(x, y)[c]});
@@ -562,7 +562,7 @@ TEST(Replay, WritesEveryKthStepAndListsWhatItWrote) {
   EXPECT_EQ(rows, expected);
   char last[32];
   std::snprintf(last, sizeof last, "/frame_%06zu.png", expected - 1);
-  EXPECT_TRUE(terrain::read_image(dir + last));
+  EXPECT_TRUE(raster::read_image(dir + last));
 
   // Stopped after the third frame: three frames, all three listed, nothing after them.
   const std::string stopped_dir = fresh_dir("replay_loop_stopped");
@@ -592,21 +592,21 @@ TEST(FrameWriter, WritesEveryFrameAndReportsTheFirstError) {
   {
     FrameWriter writer(2, 2);
     for (int i = 0; i < 6; ++i) {
-      terrain::Image image(32, 16, 3, static_cast<std::uint8_t>(i * 40));
+      raster::Image image(32, 16, 3, static_cast<std::uint8_t>(i * 40));
       ASSERT_TRUE(writer.submit(std::move(image), dir + "/f" + std::to_string(i) + ".png"));
     }
     ASSERT_TRUE(writer.finish());
     EXPECT_EQ(writer.written(), 6U);
   }
-  const Expected<terrain::Image> back = terrain::read_image(dir + "/f5.png");
+  const Expected<raster::Image> back = raster::read_image(dir + "/f5.png");
   ASSERT_TRUE(back);
   EXPECT_EQ(back->pixels[0], 200);
   FrameWriter writer(1, 1);
-  ASSERT_TRUE(writer.submit(terrain::Image(8, 8, 3), dir + "/no/such/dir/f.png"));
+  ASSERT_TRUE(writer.submit(raster::Image(8, 8, 3), dir + "/no/such/dir/f.png"));
   const Status s = writer.finish();
   ASSERT_FALSE(s);
   EXPECT_NE(s.error().message.find("no/such/dir"), std::string::npos);
-  EXPECT_FALSE(writer.submit(terrain::Image(8, 8, 3), dir + "/g.png"));
+  EXPECT_FALSE(writer.submit(raster::Image(8, 8, 3), dir + "/g.png"));
 }
 
 }  // namespace

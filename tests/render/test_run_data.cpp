@@ -44,15 +44,17 @@ TEST(RunData, ReadsEveryFileOfTheRunDirectory) {
   bool lethal = false;
   bool unknown = false;
   for (float c : run->cost.cost) {
-    lethal = lethal || terrain::CostGrid::is_lethal(c);
-    unknown = unknown || terrain::CostGrid::is_unknown(c);
+    lethal = lethal || grid::CostGrid::is_lethal(c);
+    unknown = unknown || grid::CostGrid::is_unknown(c);
   }
   EXPECT_TRUE(lethal);
   EXPECT_TRUE(unknown);
   EXPECT_FALSE(run->fixed_camera);
 }
 
-TEST(RunData, FlatMapHasNoElevationAndSceneCameraIsRead) {
+// render parses no scene YAML: a scene file's camera reaches a replay through run.json (or
+// pipeline::read_run_for_replay, tested in tests/apps/test_replay_run.cpp).
+TEST(RunData, FlatMapHasNoElevationAndTheSceneFileIsNotRead) {
   const std::string dir = fresh_dir("run_flat");
   testing::SyntheticRunSpec spec;
   spec.cells = 20;
@@ -63,9 +65,8 @@ TEST(RunData, FlatMapHasNoElevationAndSceneCameraIsRead) {
   const Expected<RunData> run = read_run(dir);
   ASSERT_TRUE(run) << run.error().message;
   EXPECT_TRUE(run->elevation.values.empty());
-  ASSERT_TRUE(run->fixed_camera);
-  EXPECT_DOUBLE_EQ(run->fixed_camera->eye_m.z(), 30.0);
-  EXPECT_DOUBLE_EQ(run->fixed_camera->fov_deg, 40.0);
+  EXPECT_EQ(run->scene_path, "scene.yaml");
+  EXPECT_FALSE(run->fixed_camera);
 }
 
 TEST(RunData, NullMetricsOfAnUnfinishedRunAreAccepted) {

@@ -10,11 +10,11 @@
 #include <string>
 #include <vector>
 
+#include "ridgeline/raster/Image.hpp"
 #include "ridgeline/report/Markup.hpp"
 #include "ridgeline/report/RouteProfile.hpp"
 #include "ridgeline/report/RunReport.hpp"
 #include "ridgeline/terrain/EsriAscii.hpp"
-#include "ridgeline/terrain/Image.hpp"
 
 namespace fs = std::filesystem;
 using ridgeline::ErrorCode;
@@ -158,8 +158,8 @@ std::string check_balanced(const std::string& html) {
   return open.empty() ? "" : "<" + open.back() + "> never closed";
 }
 
-ridgeline::terrain::Image test_image(std::uint8_t shade) {
-  ridgeline::terrain::Image image(6, 4, 3, shade);
+ridgeline::raster::Image test_image(std::uint8_t shade) {
+  ridgeline::raster::Image image(6, 4, 3, shade);
   image.at(1, 1)[0] = 255;  // a few distinct pixels so every file differs
   image.at(2, 3)[2] = static_cast<std::uint8_t>(shade ^ 0x5a);
   return image;
@@ -205,7 +205,7 @@ void write_full_run(const RunDir& dir) {
              R"([{"t": 1.5, "type": "subgoal_reached", "subgoal": 1},
                  {"t": 3.25, "type": "margin_violation", "kind": "<b>static</b>", "clearance_m": 0.125},
                  {"t": 4.9, "type": "goal_reached", "distance_m": 0.2}])");
-  ridgeline::terrain::Raster elevation;
+  ridgeline::grid::Raster elevation;
   elevation.geometry.width = 20;
   elevation.geometry.height = 10;
   elevation.geometry.resolution_m = 1.0;
@@ -217,12 +217,12 @@ void write_full_run(const RunDir& dir) {
   fs::create_directories(dir / "grid");
   fs::create_directories(dir / "frames");
   ASSERT_TRUE(ridgeline::terrain::write_esri_ascii((dir / "grid/elevation.asc").string(), elevation));
-  ASSERT_TRUE(ridgeline::terrain::write_png((dir / "grid/cost.png").string(), test_image(10)));
-  ASSERT_TRUE(ridgeline::terrain::write_png((dir / "summary.png").string(), test_image(20)));
+  ASSERT_TRUE(ridgeline::raster::write_png((dir / "grid/cost.png").string(), test_image(10)));
+  ASSERT_TRUE(ridgeline::raster::write_png((dir / "summary.png").string(), test_image(20)));
   for (int f = 0; f < 5; ++f) {
     char name[64];
     std::snprintf(name, sizeof name, "frames/frame_%05d.png", f);
-    ASSERT_TRUE(ridgeline::terrain::write_png((dir / name).string(), test_image(static_cast<std::uint8_t>(100 + f))));
+    ASSERT_TRUE(ridgeline::raster::write_png((dir / name).string(), test_image(static_cast<std::uint8_t>(100 + f))));
   }
 }
 
@@ -477,7 +477,7 @@ TEST(RunReport, NonPngAndOversizedImagesAreLeftOutWithANote) {
   RunDir dir;
   write_text(dir / "run.json", R"({"status": "reached"})");
   write_text(dir / "run.png", "GIF89a");  // under the size limit, but no PNG
-  ASSERT_TRUE(ridgeline::terrain::write_png((dir / "summary.png").string(), test_image(1)));
+  ASSERT_TRUE(ridgeline::raster::write_png((dir / "summary.png").string(), test_image(1)));
   ridgeline::report::ReportParams params;
   params.max_image_bytes = 10;
   const auto html = build_run_report(dir.str(), params);
@@ -523,13 +523,13 @@ TEST(RouteProfile, SlopeFromElevationByCentralDifferencesReadsThePlaneSlope) {
 TEST(RouteProfile, SlopeGridIsPreferredAndSampledBilinearly) {
   RunDir dir;
   write_text(dir / "trajectory.csv", "t,x,y\n0,0.5,0.5\n1,1.0,0.5\n2,1.5,0.5\n3,9,9\n");
-  ridgeline::terrain::Raster slope;
+  ridgeline::grid::Raster slope;
   slope.geometry.width = 2;
   slope.geometry.height = 1;
   slope.values = {10.0f, 20.0f};
   fs::create_directories(dir / "grid");
   ASSERT_TRUE(ridgeline::terrain::write_esri_ascii((dir / "grid/slope.asc").string(), slope));
-  ridgeline::terrain::Raster elevation = slope;
+  ridgeline::grid::Raster elevation = slope;
   elevation.values = {0.0f, 100.0f};
   ASSERT_TRUE(ridgeline::terrain::write_esri_ascii((dir / "grid/elevation.asc").string(), elevation));
   const auto profile = read_route_profile(dir.str());

@@ -1,6 +1,6 @@
-# Tests of ridgeline::grid and ridgeline::terrain.
-ridgeline_add_test(test_grid
-  SOURCES test_distance_transform.cpp test_map_loaders.cpp test_esri_ascii.cpp test_atomic_file.cpp
+# Tests of ridgeline::raster and ridgeline::terrain.
+ridgeline_add_test(test_maps
+  SOURCES test_map_loaders.cpp test_esri_ascii.cpp
   LIBS ridgeline::terrain
   LABELS terrain)
 ridgeline_add_test(test_terrain

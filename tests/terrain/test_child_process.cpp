@@ -16,8 +16,8 @@
 #include <thread>
 #include <vector>
 
+#include "../common/TestFiles.hpp"
 #include "ChildProcess.hpp"
-#include "TestFiles.hpp"
 #include "ridgeline/terrain/TerrainIo.hpp"
 
 namespace rd = ridgeline::terrain::detail;
@@ -37,7 +37,7 @@ namespace {
 
 ridgeline::Expected<std::vector<char>> run(const std::function<void(std::vector<char>&)>& work,
                                            const rd::ChildLimits& limits = {},
-                                           const ridgeline::terrain::ProgressCallback& progress = {}) {
+                                           const ridgeline::grid::ProgressCallback& progress = {}) {
   return rd::run_in_child("/data/scan.obj", "the importer", limits, progress, "read", work);
 }
 

@@ -16,11 +16,11 @@ std::string temp(const std::string& name) {
 }
 
 TEST(EsriAscii, RoundTripKeepsGeometryValuesAndNoData) {
-  Raster r;
+  grid::Raster r;
   r.geometry.width = 4;
   r.geometry.height = 3;
   r.geometry.resolution_m = 0.5;
-  r.geometry.origin_m = Position(100.0, -20.0);
+  r.geometry.origin_m = grid::Position(100.0, -20.0);
   r.values = {1.5F, 2.0F, NAN, 4.25F, 5, 6, 7, 8, -9.125F, 10, 11, 12};
   const std::string path = temp("rt.asc");
   ASSERT_TRUE(write_esri_ascii(path, r).ok());
@@ -42,9 +42,9 @@ TEST(EsriAscii, FirstRowIsNorthAndCentreOriginsShift) {
   std::ofstream(path) << "ncols 2\nnrows 2\nxllcenter 0.5\nyllcenter 0.5\ncellsize 1\n1 2\n3 4\n";
   const auto r = read_esri_ascii(path);
   ASSERT_TRUE(r.has_value()) << r.error().message;
-  EXPECT_EQ(r->geometry.origin_m, Position(0.0, 0.0));
-  EXPECT_EQ(r->values[r->geometry.linear(Index(0, 1))], 1.0F);  // top-left of the file
-  EXPECT_EQ(r->values[r->geometry.linear(Index(1, 0))], 4.0F);
+  EXPECT_EQ(r->geometry.origin_m, grid::Position(0.0, 0.0));
+  EXPECT_EQ(r->values[r->geometry.linear(grid::Index(0, 1))], 1.0F);  // top-left of the file
+  EXPECT_EQ(r->values[r->geometry.linear(grid::Index(1, 0))], 4.0F);
   std::filesystem::remove(path);
 }
 

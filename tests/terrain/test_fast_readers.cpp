@@ -12,8 +12,8 @@
 #include <functional>
 #include <string>
 
-#include "TestFiles.hpp"
-#include "ridgeline/terrain/Random.hpp"
+#include "../common/TestFiles.hpp"
+#include "ridgeline/grid/Random.hpp"
 #include "ridgeline/terrain/TerrainIo.hpp"
 
 namespace rt = ridgeline::terrain;

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "TestFiles.hpp"
+#include "../common/TestFiles.hpp"
 #include "ridgeline/terrain/TerrainIo.hpp"
 
 namespace fs = std::filesystem;

@@ -8,13 +8,14 @@
 #include <memory>
 #include <string>
 
-#include "TestFiles.hpp"
+#include "../common/TestFiles.hpp"
 #include "ridgeline/terrain/EsriAscii.hpp"
 #include "ridgeline/terrain/Georeference.hpp"
 #include "ridgeline/terrain/TerrainIo.hpp"
 #include "ridgeline/terrain/TerrainPipeline.hpp"
 
 namespace rt = ridgeline::terrain;
+namespace rg = ridgeline::grid;
 using ridgeline::test::temp_path;
 
 namespace {
@@ -42,18 +43,18 @@ std::string trim(std::string s) {
   return s;
 }
 
-rt::Crs epsg(int code) {
+rg::Crs epsg(int code) {
   auto crs = rt::crs_from_epsg(code);
   EXPECT_TRUE(crs) << code;
-  return crs ? *crs : rt::Crs{};
+  return crs ? *crs : rg::Crs{};
 }
 
 // The bounding box of the known cells of a raster [m].
-Eigen::Vector4d known_extent(const rt::Raster& r) {
+Eigen::Vector4d known_extent(const rg::Raster& r) {
   Eigen::Vector4d e(INFINITY, INFINITY, -INFINITY, -INFINITY);
   for (std::size_t i = 0; i < r.values.size(); ++i) {
     if (!std::isnan(r.values[i])) {
-      const rt::Position c = r.geometry.center(r.geometry.cell_of_linear(i));
+      const rg::Position c = r.geometry.center(r.geometry.cell_of_linear(i));
       e = Eigen::Vector4d(std::min(e[0], c.x()), std::min(e[1], c.y()), std::max(e[2], c.x()), std::max(e[3], c.y()));
     }
   }
@@ -97,7 +98,7 @@ TEST(Georeference, LonLatAgreesWithGdaltransform) {
     EXPECT_NEAR((*ll)[i].x(), lon, 1e-7);
     EXPECT_NEAR((*ll)[i].y(), lat, 1e-7);
   }
-  EXPECT_FALSE(rt::to_lon_lat(rt::Crs{}, xy));  // no CRS, no longitude
+  EXPECT_FALSE(rt::to_lon_lat(rg::Crs{}, xy));  // no CRS, no longitude
 }
 
 TEST(Georeference, LuxembourgDemBecomesAUtmGridOfAbout56By83Km) {
@@ -126,11 +127,11 @@ TEST(Georeference, LuxembourgDemBecomesAUtmGridOfAbout56By83Km) {
 
 TEST(Georeference, ResamplingARasterLeavesNoUnknownCellInsideItsData) {
   // A fully valid 30 m raster in UTM, resampled to 10 m: every cell centre inside it gets a value.
-  rt::Raster r;
+  rg::Raster r;
   r.geometry.resolution_m = 30.0;
   r.geometry.width = 40;
   r.geometry.height = 30;
-  r.geometry.origin_m = rt::Position(500010.0, 5500020.0);
+  r.geometry.origin_m = rg::Position(500010.0, 5500020.0);
   r.geometry.crs = epsg(32632);
   for (int y = 0; y < r.geometry.height; ++y) {
     for (int x = 0; x < r.geometry.width; ++x) {
@@ -149,8 +150,8 @@ TEST(Georeference, ResamplingARasterLeavesNoUnknownCellInsideItsData) {
     EXPECT_EQ(out->geometry.crs.epsg, 32632);
     std::size_t inside = 0;
     for (std::size_t i = 0; i < out->values.size(); ++i) {
-      const rt::Position c = out->geometry.center(out->geometry.cell_of_linear(i));
-      const rt::Position q = (c - r.geometry.origin_m) / 30.0;
+      const rg::Position c = out->geometry.center(out->geometry.cell_of_linear(i));
+      const rg::Position q = (c - r.geometry.origin_m) / 30.0;
       if (q.x() > 0.0 && q.y() > 0.0 && q.x() < 40.0 && q.y() < 30.0) {
         ++inside;
         ASSERT_FALSE(std::isnan(out->values[i])) << rt::to_string(kernel) << " cell " << i;
@@ -165,11 +166,11 @@ TEST(Georeference, ResamplingARasterLeavesNoUnknownCellInsideItsData) {
 }
 
 TEST(Georeference, GeotiffAndPrjCarryTheCrsForGdalsrsinfo) {
-  rt::Raster r;
+  rg::Raster r;
   r.geometry.resolution_m = 10.0;
   r.geometry.width = 4;
   r.geometry.height = 3;
-  r.geometry.origin_m = rt::Position(500000.0, 5500000.0);
+  r.geometry.origin_m = rg::Position(500000.0, 5500000.0);
   r.geometry.crs = epsg(32632);
   r.values.assign(12, 1.0F);
   const std::string tif = temp_path("layer.tif");
@@ -192,11 +193,11 @@ TEST(Georeference, GeotiffAndPrjCarryTheCrsForGdalsrsinfo) {
 
 TEST(Georeference, RasterInFeetIsReprojectedToMetres) {
   // EPSG:2992 (Oregon Lambert, international feet), 100 ft cells.
-  rt::Raster r;
+  rg::Raster r;
   r.geometry.resolution_m = 100.0;
   r.geometry.width = 20;
   r.geometry.height = 20;
-  r.geometry.origin_m = rt::Position(1250000.0, 850000.0);
+  r.geometry.origin_m = rg::Position(1250000.0, 850000.0);
   r.geometry.crs = epsg(2992);
   r.values.assign(400, 500.0F);
   const std::string path = temp_path("feet.tif");

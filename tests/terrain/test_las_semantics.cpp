@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "TestFiles.hpp"
+#include "../common/TestFiles.hpp"
 #include "ridgeline/terrain/Georeference.hpp"
 #include "ridgeline/terrain/TerrainIo.hpp"
 

@@ -10,14 +10,15 @@
 #include <filesystem>
 #include <vector>
 
-#include "TestFiles.hpp"
+#include "../common/TestFiles.hpp"
+#include "ridgeline/grid/Random.hpp"
 #include "ridgeline/terrain/EsriAscii.hpp"
 #include "ridgeline/terrain/GridDirectory.hpp"
 #include "ridgeline/terrain/OctreeGround.hpp"
-#include "ridgeline/terrain/Random.hpp"
 #include "ridgeline/terrain/TerrainIo.hpp"
 
 namespace rt = ridgeline::terrain;
+namespace rg = ridgeline::grid;
 using ridgeline::ErrorCode;
 using ridgeline::test::expect_error;
 using ridgeline::test::read_text;
@@ -372,7 +373,7 @@ TEST(Ply, BadFilesGiveErrors) {
 
 // ---- Meshes through assimp ----------------------------------------------------------------------
 TEST(Mesh, ReadsObjAndStlAndRoundTripsTheWriter) {
-  rt::TriangleMesh m;
+  ridgeline::TriangleMesh m;
   m.vertices = {{0, 0, 0}, {4, 0, 1}, {4, 4, 2}, {0, 4, 1}};
   m.triangles = {{0, 1, 2}, {0, 2, 3}};
   const std::string p = temp_path("m.obj");
@@ -409,7 +410,7 @@ TEST(Mesh, MaterialsBecomePartsWithTheirColours) {
   ASSERT_TRUE(mesh) << mesh.error().message;
   ASSERT_EQ(mesh->parts.size(), 2U);
   std::size_t covered = 0;
-  for (const rt::TriangleMesh::Part& part : mesh->parts) {
+  for (const ridgeline::TriangleMesh::Part& part : mesh->parts) {
     const bool red = part.color.x() > 0.5F;
     EXPECT_TRUE(part.color.isApprox(red ? Eigen::Vector3f(0.9F, 0.1F, 0.2F) : Eigen::Vector3f(0.1F, 0.2F, 0.7F), 1e-5F))
         << part.color.transpose();
@@ -484,9 +485,9 @@ TEST(Mesh, BadFilesGiveErrors) {
 // ---- Rasters --------------------------------------------------------------------------------------
 namespace {
 
-rt::Raster sample_raster() {
-  rt::Raster r;
-  r.geometry.origin_m = rt::Position(1000.0, 2000.0);
+rg::Raster sample_raster() {
+  rg::Raster r;
+  r.geometry.origin_m = rg::Position(1000.0, 2000.0);
   r.geometry.resolution_m = 2.0;
   r.geometry.width = 4;
   r.geometry.height = 3;
@@ -496,7 +497,7 @@ rt::Raster sample_raster() {
   return r;
 }
 
-void expect_same_raster(const rt::Raster& a, const rt::Raster& b) {
+void expect_same_raster(const rg::Raster& a, const rg::Raster& b) {
   EXPECT_EQ(a.geometry, b.geometry);
   ASSERT_EQ(a.values.size(), b.values.size());
   for (std::size_t i = 0; i < a.values.size(); ++i) {
@@ -511,7 +512,7 @@ void expect_same_raster(const rt::Raster& a, const rt::Raster& b) {
 }  // namespace
 
 TEST(Raster, GeoTiffAndEsriAsciiRoundTripWithNodata) {
-  const rt::Raster r = sample_raster();
+  const rg::Raster r = sample_raster();
   const std::string t = temp_path("r.tif");
   ASSERT_TRUE(rt::write_geotiff(t, r));
   auto back = rt::read_raster(t);
@@ -545,7 +546,7 @@ TEST(Raster, GeoTiffBadFilesGiveErrors) {
   const std::string p = temp_path("bad.tif");
   write_text(p, "II*\0garbage that is not a tiff");
   expect_error(rt::read_geotiff(p), ErrorCode::kParse, {p});
-  const rt::Raster r = sample_raster();
+  const rg::Raster r = sample_raster();
   ASSERT_TRUE(rt::write_geotiff(p, r));
   expect_error(rt::read_geotiff(p, 5), ErrorCode::kLimitExceeded, {p, "limit"});
   expect_error(rt::read_geotiff(temp_path("none.tif")), ErrorCode::kIo, {"none.tif"});
@@ -573,7 +574,7 @@ TEST(Octree, BadFilesGiveErrors) {
 }
 
 TEST(Raster, TruncatedGeoTiffGivesAnError) {
-  rt::Raster r;
+  rg::Raster r;
   r.geometry.width = 300;
   r.geometry.height = 300;
   ridgeline::Random rng(3);
@@ -661,13 +662,13 @@ TEST(GridDirectory, ReadsTheListedLayersAndNamesWhatIsWrong) {
   const std::string dir = temp_path("grid");
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
-  rt::Raster cost;
+  rg::Raster cost;
   cost.geometry.width = 4;
   cost.geometry.height = 3;
   cost.geometry.resolution_m = 2.0;
   cost.values = {0.0F, 0.5F, -1.0F, NAN, 0.0F, 0.0F, 0.0F, 0.0F, 0.25F, 0.0F, 0.0F, 1.0F};
   ASSERT_TRUE(rt::write_esri_ascii(dir + "/cost.asc", cost));
-  rt::Raster elevation = cost;
+  rg::Raster elevation = cost;
   elevation.values.assign(12, 100.0F);
   ASSERT_TRUE(rt::write_esri_ascii(dir + "/elevation.asc", elevation));
   ASSERT_TRUE(rt::write_esri_ascii(dir + "/slope.asc", elevation));
@@ -690,7 +691,7 @@ TEST(GridDirectory, ReadsTheListedLayersAndNamesWhatIsWrong) {
   EXPECT_FALSE(listed->layers.has("slope"));
 
   expect_error(rt::read_grid_directory(dir, 10), ErrorCode::kLimitExceeded, {"cost.asc"});
-  rt::Raster wrong = elevation;
+  rg::Raster wrong = elevation;
   wrong.geometry.resolution_m = 1.0;
   ASSERT_TRUE(rt::write_esri_ascii(dir + "/elevation.asc", wrong));
   expect_error(rt::read_grid_directory(dir), ErrorCode::kParse, {"elevation.asc", "geometry"});

@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <string>
 
-#include "TestFiles.hpp"
+#include "../common/TestFiles.hpp"
 #include "ridgeline/terrain/TerrainIo.hpp"
 
 namespace rt = ridgeline::terrain;
@@ -48,7 +48,7 @@ std::string y_up_patch(const std::string& path) {
   return write_patch(path, [](double e, double n, double h) { return Eigen::Vector3d(e, h, -n); });
 }
 
-void expect_patch(const rt::TriangleMesh& mesh) {
+void expect_patch(const ridgeline::TriangleMesh& mesh) {
   const rt::Bounds3 b = rt::bounds_of(mesh);
   EXPECT_NEAR(b.max_m.x() - b.min_m.x(), kEast, 1e-3);
   EXPECT_NEAR(b.max_m.y() - b.min_m.y(), kNorth, 1e-3);
@@ -74,7 +74,7 @@ TEST(MeshUpAxis, AutoTakesAnObjAsZUpAndWarnsWhenItIsTallerThanWide) {
   const std::string path = y_up_patch(temp_path("yup.obj"));
   std::size_t seen = 0;
   rt::LoadOptions o;
-  o.on_mesh = [&seen](const rt::TriangleMesh& m) { seen += m.warnings.size(); };
+  o.on_mesh = [&seen](const ridgeline::TriangleMesh& m) { seen += m.warnings.size(); };
   auto mesh = rt::read_mesh(path, o);
   ASSERT_TRUE(mesh) << mesh.error().message;
   const rt::Bounds3 b = rt::bounds_of(*mesh);

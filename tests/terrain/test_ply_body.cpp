@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "../common/TestFiles.hpp"
 #include "PlyBody.hpp"
-#include "TestFiles.hpp"
 #include "ridgeline/terrain/TerrainIo.hpp"
 
 namespace rt = ridgeline::terrain;

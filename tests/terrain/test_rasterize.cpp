@@ -4,21 +4,22 @@
 #include <cmath>
 #include <vector>
 
-#include "TestFiles.hpp"
+#include "../common/TestFiles.hpp"
+#include "ridgeline/grid/Random.hpp"
 #include "ridgeline/terrain/OctreeGround.hpp"
-#include "ridgeline/terrain/Random.hpp"
 #include "ridgeline/terrain/Rasterize.hpp"
 
 namespace rt = ridgeline::terrain;
-namespace layers = rt::layers;
+namespace rg = ridgeline::grid;
+namespace layers = rg::layers;
 using ridgeline::ErrorCode;
 using ridgeline::test::expect_error;
 using ridgeline::test::temp_path;
 
 namespace {
 
-rt::GridGeometry square(double cell, int n, rt::Position origin = rt::Position(0, 0)) {
-  rt::GridGeometry g;
+rg::GridGeometry square(double cell, int n, rg::Position origin = rg::Position(0, 0)) {
+  rg::GridGeometry g;
   g.origin_m = origin;
   g.resolution_m = cell;
   g.width = n;
@@ -54,10 +55,10 @@ TEST(Rasterize, CloudCellsGetMinMaxCountGroundAndClutter) {
   c.points.emplace_back(1.5F, 0.5F, 2.0F);
   c.points.emplace_back(1.6F, 0.4F, 2.2F);
   c.points.emplace_back(99.0F, 99.0F, 0.0F);  // outside: ignored
-  const rt::GridGeometry g = square(1.0, 2, rt::Position(1000, 2000));
+  const rg::GridGeometry g = square(1.0, 2, rg::Position(1000, 2000));
   auto grid = rt::rasterize(c, g);
   ASSERT_TRUE(grid) << grid.error().message;
-  const auto at = [&](const char* layer, int x, int y) { return grid->at(layer, rt::Index(x, y)); };
+  const auto at = [&](const char* layer, int x, int y) { return grid->at(layer, rg::Index(x, y)); };
   EXPECT_FLOAT_EQ(at(layers::kMin, 0, 0), 500.0F);
   EXPECT_FLOAT_EQ(at(layers::kMax, 0, 0), 506.0F);
   EXPECT_FLOAT_EQ(at(layers::kCount, 0, 0), 6.0F);
@@ -103,7 +104,7 @@ TEST(Rasterize, SparseCellsMoveToTheirCentresInEveryBandOfRows) {
       }
     }
   }
-  rt::GridGeometry g = square(kCell, kW);
+  rg::GridGeometry g = square(kCell, kW);
   g.height = kH;
   auto grid = rt::rasterize(c, g);
   ASSERT_TRUE(grid) << grid.error().message;
@@ -119,7 +120,7 @@ TEST(Rasterize, SparseCellsMoveToTheirCentresInEveryBandOfRows) {
   int moved_both = 0;
   for (int y = 0; y < kH; ++y) {
     for (int x = 0; x < kW; ++x) {
-      const float z = grid->at(layers::kElevation, rt::Index(x, y));
+      const float z = grid->at(layers::kElevation, rg::Index(x, y));
       if (!is_known(x, y)) {
         EXPECT_TRUE(std::isnan(z)) << x << "," << y;
         continue;
@@ -142,24 +143,24 @@ TEST(Rasterize, ALoneLowOutlierIsNotTheGround) {
   for (float z : {0.0F, 0.05F, 0.1F, 0.08F, -1.0F}) {
     c.points.emplace_back(0.5F, 0.5F, z);
   }
-  rt::GridGeometry g;
+  rg::GridGeometry g;
   g.width = g.height = 1;
   auto grid = rt::rasterize(c, g);
   ASSERT_TRUE(grid) << grid.error().message;
-  EXPECT_NEAR(grid->at(layers::kElevation, rt::Index(0, 0)), 0.0575, 1e-4);
-  EXPECT_FLOAT_EQ(grid->at(layers::kClutter, rt::Index(0, 0)), 0.0F);
-  EXPECT_FLOAT_EQ(grid->at(layers::kMin, rt::Index(0, 0)), -1.0F);
+  EXPECT_NEAR(grid->at(layers::kElevation, rg::Index(0, 0)), 0.0575, 1e-4);
+  EXPECT_FLOAT_EQ(grid->at(layers::kClutter, rg::Index(0, 0)), 0.0F);
+  EXPECT_FLOAT_EQ(grid->at(layers::kMin, rg::Index(0, 0)), -1.0F);
 }
 
 TEST(Rasterize, ACoarseMeshFillsEveryCellWithItsPlane) {
-  rt::TriangleMesh m;
+  ridgeline::TriangleMesh m;
   m.vertices = {{0, 0, 0}, {10, 0, 5}, {10, 10, 7}, {0, 10, 2}};  // the plane z = 0.5 x + 0.2 y
   m.triangles = {{0, 1, 2}, {0, 2, 3}};
   auto grid = rt::rasterize(m, square(0.5, 20));
   ASSERT_TRUE(grid) << grid.error().message;
   const auto& g = grid->geometry();
   for (std::size_t i = 0; i < g.cell_count(); ++i) {
-    const rt::Position c = g.center(g.cell_of_linear(i));
+    const rg::Position c = g.center(g.cell_of_linear(i));
     ASSERT_FALSE(std::isnan(grid->layer(layers::kElevation)[i])) << "cell " << i;
     EXPECT_NEAR(grid->layer(layers::kElevation)[i], 0.5 * c.x() + 0.2 * c.y(), 0.2 + 1e-4);  // vertices add samples
     EXPECT_NEAR(grid->layer(layers::kMin)[i], 0.5 * c.x() + 0.2 * c.y(), 0.2 + 1e-4);
@@ -169,7 +170,7 @@ TEST(Rasterize, ACoarseMeshFillsEveryCellWithItsPlane) {
 TEST(Rasterize, MeshMatchesItsDenseSampling) {
   // A smooth surface meshed at 1 m, against 60 random samples per cell on the same triangles.
   auto f = [](double x, double y) { return 3.0 * std::sin(x / 5.0) * std::cos(y / 7.0) + 0.1 * x; };
-  rt::TriangleMesh m;
+  ridgeline::TriangleMesh m;
   const int n = 30;
   for (int j = 0; j <= n; ++j) {
     for (int i = 0; i <= n; ++i) {
@@ -200,7 +201,7 @@ TEST(Rasterize, MeshMatchesItsDenseSampling) {
   rt::RasterizeParams params;
   params.ground_band_m = 10.0;  // the mean of every sample, like the interpolated centre
   params.clearance_height_m = 10.0;
-  const rt::GridGeometry g = square(0.5, 60);
+  const rg::GridGeometry g = square(0.5, 60);
   auto from_mesh = rt::rasterize(m, g, params);
   auto from_cloud = rt::rasterize(dense, g, params);
   ASSERT_TRUE(from_mesh && from_cloud);
@@ -217,38 +218,38 @@ TEST(Rasterize, MeshMatchesItsDenseSampling) {
 }
 
 TEST(Rasterize, HoleFillingIsBoundedByItsRadius) {
-  const rt::GridGeometry g = square(0.5, 40);
-  rt::Raster r{g, std::vector<float>(g.cell_count(), 0.0F)};
+  const rg::GridGeometry g = square(0.5, 40);
+  rg::Raster r{g, std::vector<float>(g.cell_count(), 0.0F)};
   // A plane z = 0.1 x with a small hole (radius 1 m) and a big one (radius 5 m).
   for (std::size_t i = 0; i < g.cell_count(); ++i) {
-    const rt::Position c = g.center(g.cell_of_linear(i));
+    const rg::Position c = g.center(g.cell_of_linear(i));
     r.values[i] = static_cast<float>(0.1 * c.x());
-    if ((c - rt::Position(4, 4)).norm() < 1.0 || (c - rt::Position(13, 13)).norm() < 5.0) {
+    if ((c - rg::Position(4, 4)).norm() < 1.0 || (c - rg::Position(13, 13)).norm() < 5.0) {
       r.values[i] = NAN;
     }
   }
-  rt::LayeredGrid grid = rt::grid_from_raster(r);
+  rg::LayeredGrid grid = rt::grid_from_raster(r);
   const std::size_t filled = *rt::fill_holes(grid, 1.5);
   EXPECT_GT(filled, 0U);
   for (std::size_t i = 0; i < g.cell_count(); ++i) {
-    const rt::Position c = g.center(g.cell_of_linear(i));
+    const rg::Position c = g.center(g.cell_of_linear(i));
     const float z = grid.layer(layers::kElevation)[i];
-    if ((c - rt::Position(4, 4)).norm() < 1.0) {
+    if ((c - rg::Position(4, 4)).norm() < 1.0) {
       EXPECT_NEAR(z, 0.1 * c.x(), 0.06) << "small hole cell " << c.transpose();
     }
-    if ((c - rt::Position(13, 13)).norm() < 3.4) {
+    if ((c - rg::Position(13, 13)).norm() < 3.4) {
       EXPECT_TRUE(std::isnan(z)) << "the middle of the big hole stays unknown " << c.transpose();
     }
   }
 }
 
 TEST(Rasterize, HoleFillingCanBeCancelledAndThenLeavesTheGrid) {
-  const rt::GridGeometry g = square(0.5, 200);
-  rt::Raster r{g, std::vector<float>(g.cell_count(), 1.0F)};
+  const rg::GridGeometry g = square(0.5, 200);
+  rg::Raster r{g, std::vector<float>(g.cell_count(), 1.0F)};
   for (std::size_t i = 0; i < g.cell_count(); i += 3) {
     r.values[i] = NAN;
   }
-  rt::LayeredGrid grid = rt::grid_from_raster(r);
+  rg::LayeredGrid grid = rt::grid_from_raster(r);
   const ridgeline::Expected<std::size_t> filled = rt::fill_holes(grid, 2.0, [](const char* stage, double) {
     EXPECT_STREQ(stage, "fill");
     return false;
@@ -279,16 +280,16 @@ rt::PointCloud bridge_scene() {
   return c;
 }
 
-void expect_bridge_ground(const rt::LayeredGrid& grid) {
+void expect_bridge_ground(const rg::LayeredGrid& grid) {
   const auto& g = grid.geometry();
   int checked = 0;
   for (int y = 0; y < g.height; ++y) {
     for (int x = 0; x < g.width; ++x) {
-      const rt::Position c = g.center(rt::Index(x, y));
-      const float z = grid.at(layers::kElevation, rt::Index(x, y));
+      const rg::Position c = g.center(rg::Index(x, y));
+      const float z = grid.at(layers::kElevation, rg::Index(x, y));
       if (c.x() > 4.2 && c.x() < 5.8) {
         EXPECT_NEAR(z, 0.05, 0.06) << "under the bridge at " << c.transpose();
-        EXPECT_NEAR(grid.at(layers::kMax, rt::Index(x, y)), 3.1, 0.06);
+        EXPECT_NEAR(grid.at(layers::kMax, rg::Index(x, y)), 3.1, 0.06);
         ++checked;
       } else if (c.x() > 8.2 && c.x() < 9.8) {
         EXPECT_NEAR(z, 1.05, 0.06) << "the overhang lower than the clearance is the surface at " << c.transpose();

@@ -11,6 +11,7 @@
 #include "ridgeline/terrain/TerrainPipeline.hpp"
 
 namespace rt = ridgeline::terrain;
+namespace rg = ridgeline::grid;
 
 namespace {
 
@@ -43,14 +44,14 @@ Surface hills(double cell_m, double slope_deg) {
   return [a, k](double x, double y) { return 500.0 + a * std::sin(k * x) * std::sin(k * y); };
 }
 
-rt::LayeredGrid raster_of(double cell_m, const Surface& f) {
-  rt::Raster r;
+rg::LayeredGrid raster_of(double cell_m, const Surface& f) {
+  rg::Raster r;
   r.geometry.resolution_m = cell_m;
   r.geometry.width = cells_for(cell_m);
   r.geometry.height = cells_for(cell_m);
   for (int y = 0; y < r.geometry.height; ++y) {
     for (int x = 0; x < r.geometry.width; ++x) {
-      const rt::Position c = r.geometry.center(rt::Index(x, y));
+      const rg::Position c = r.geometry.center(rg::Index(x, y));
       r.values.push_back(static_cast<float>(f(c.x(), c.y())));
     }
   }
@@ -108,7 +109,7 @@ double mean_of(const std::vector<float>& v) {
 
 // The surface is seen: a plane's slope reads true on average, hills reach most of their steepest.
 void expect_slope_seen(const rt::TerrainMap& map, const std::string& name, double slope, const std::string& what) {
-  const auto& s = map.grid.layer(rt::layers::kSlope);
+  const auto& s = map.grid.layer(rg::layers::kSlope);
   if (name == "plane") {
     EXPECT_NEAR(mean_of(s), slope, 1.0) << what;
   } else {
@@ -171,7 +172,7 @@ TEST(Resolution, CoarseCellsOverDensePointsStillSeeABoulder) {
   // 2 m cells, 100 points per cell, a 15-degree slope with a 0.6 m boulder (1 m across) on it.
   const double cell = 2.0;
   const Surface ground = plane(15.0);
-  const rt::Position boulder(30.5 * cell, 20.5 * cell);  // the centre of cell (30, 20)
+  const rg::Position boulder(30.5 * cell, 20.5 * cell);  // the centre of cell (30, 20)
   auto f = [&](double x, double y) {
     const bool on = std::abs(x - boulder.x()) < 0.5 && std::abs(y - boulder.y()) < 0.5;
     return ground(x, y) + (on ? 0.6 : 0.0);
@@ -180,11 +181,11 @@ TEST(Resolution, CoarseCellsOverDensePointsStillSeeABoulder) {
   ASSERT_TRUE(map) << map.error().message;
   EXPECT_EQ(map->resolution.step.source, "points");
   EXPECT_EQ(map->resolution.roughness.source, "points");
-  const rt::GridGeometry& g = map->grid.geometry();
-  const auto& clutter = map->grid.layer(rt::layers::kClutter);
+  const rg::GridGeometry& g = map->grid.geometry();
+  const auto& clutter = map->grid.layer(rg::layers::kClutter);
   std::size_t lethal_cells = 0;
   for (std::size_t i = 0; i < clutter.size(); ++i) {
-    const rt::Position c = g.center(g.cell_of_linear(i));
+    const rg::Position c = g.center(g.cell_of_linear(i));
     const bool boulder_cell = (c - boulder).norm() < 1e-9;
     if (boulder_cell) {
       EXPECT_NEAR(clutter[i], 0.6, 0.1) << "cell " << i << " at " << c.transpose();
@@ -215,7 +216,7 @@ TEST(Resolution, SummaryOfWhatACellSizeResolves) {
   EXPECT_FALSE(coarse->resolution.gully.resolved);
   EXPECT_NE(coarse->resolution.gully.reason.find("gully_max_width_m"), std::string::npos);
   // Unresolved layers are unknown (NaN), not zero and not invented.
-  for (const char* layer : {rt::layers::kRoughness, rt::layers::kRise, rt::layers::kGully}) {
+  for (const char* layer : {rg::layers::kRoughness, rg::layers::kRise, rg::layers::kGully}) {
     for (float v : coarse->grid.layer(layer)) {
       ASSERT_TRUE(std::isnan(v)) << layer;
     }

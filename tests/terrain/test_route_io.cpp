@@ -18,6 +18,7 @@
 #include "ridgeline/terrain/RouteIo.hpp"
 
 namespace rt = ridgeline::terrain;
+namespace rg = ridgeline::grid;
 namespace fs = std::filesystem;
 
 namespace {
@@ -27,7 +28,7 @@ fs::path temp_dir() { return ridgeline::test::fresh_test_dir("ridgeline_route_")
 std::string shell(const std::string& cmd) { return ridgeline::test::shell(cmd).output; }
 
 // lon, lat of a UTM 32N position by gdaltransform (PROJ through another path than the library's).
-Eigen::Vector2d gdaltransform_lon_lat(const rt::Position& p) {
+Eigen::Vector2d gdaltransform_lon_lat(const rg::Position& p) {
   char cmd[200];
   std::snprintf(cmd, sizeof cmd, "echo %.6f %.6f | gdaltransform -s_srs EPSG:32632 -t_srs EPSG:4326 -output_xy", p.x(),
                 p.y());
@@ -40,10 +41,10 @@ Eigen::Vector2d gdaltransform_lon_lat(const rt::Position& p) {
 
 // A UTM 32N grid of 40 x 30 cells of 2 m near 9 E, 47 N, with elevation 400 + x/10 m (cell centres).
 struct UtmMap {
-  rt::GridGeometry geometry;
+  rg::GridGeometry geometry;
   std::vector<float> elevation;
   UtmMap() {
-    geometry.origin_m = rt::Position(500000.0, 5200000.0);
+    geometry.origin_m = rg::Position(500000.0, 5200000.0);
     geometry.resolution_m = 2.0;
     geometry.width = 40;
     geometry.height = 30;
@@ -55,11 +56,11 @@ struct UtmMap {
   }
 };
 
-rt::Route sample_route(const rt::GridGeometry& g, const std::vector<float>* elevation) {
-  const std::vector<rt::Position> waypoints = {{500001.0, 5200001.0}, {500041.0, 5200021.0}, {500079.0, 5200059.0}};
-  const std::vector<rt::Position> path = {
+rt::Route sample_route(const rg::GridGeometry& g, const std::vector<float>* elevation) {
+  const std::vector<rg::Position> waypoints = {{500001.0, 5200001.0}, {500041.0, 5200021.0}, {500079.0, 5200059.0}};
+  const std::vector<rg::Position> path = {
       {500001.0, 5200001.0}, {500021.0, 5200011.0}, {500041.0, 5200021.0}, {500079.0, 5200059.0}};
-  const std::vector<rt::Position> driven = {{500001.0, 5200001.0}, {500030.0, 5200020.0}, {500078.5, 5200058.5}};
+  const std::vector<rg::Position> driven = {{500001.0, 5200001.0}, {500030.0, 5200020.0}, {500078.5, 5200058.5}};
   rt::Route route;
   route.crs = g.crs;
   route.waypoints = *rt::route_points(g, elevation, waypoints);
@@ -109,7 +110,7 @@ TEST(RouteIo, RoutePointsCarryElevationAndLonLat) {
   EXPECT_LT(ll.x(), 9.1);
   EXPECT_GT(ll.y(), 46.9);
   EXPECT_LT(ll.y(), 47.0);
-  rt::GridGeometry local = map.geometry;
+  rg::GridGeometry local = map.geometry;
   local.crs = {};
   const auto no_crs = rt::route_points(local, nullptr, {{500041.0, 5200021.0}});
   ASSERT_TRUE(no_crs);
@@ -219,7 +220,7 @@ TEST(RouteIo, KmlAndCsvCarryLonLat) {
 
 TEST(RouteIo, WithoutCrsGeoJsonAndCsvStayInTheMapFrameAndGpxKmlFail) {
   const fs::path dir = temp_dir();
-  rt::GridGeometry local = UtmMap().geometry;
+  rg::GridGeometry local = UtmMap().geometry;
   local.crs = {};
   const rt::Route route = sample_route(local, nullptr);
   ASSERT_TRUE(rt::write_route((dir / "route.geojson").string(), route));
@@ -250,17 +251,17 @@ TEST(RouteIo, WithoutCrsGeoJsonAndCsvStayInTheMapFrameAndGpxKmlFail) {
 
 TEST(MapServerWriter, TrinaryAndRawReadBackToTheSameCells) {
   const fs::path dir = temp_dir();
-  rt::GridGeometry g;
-  g.origin_m = rt::Position(-3.25, 12.1);
+  rg::GridGeometry g;
+  g.origin_m = rg::Position(-3.25, 12.1);
   g.resolution_m = 0.1;
   g.width = 7;
   g.height = 5;
-  rt::CostGrid grid(g);
+  rg::CostGrid grid(g);
   for (std::size_t i = 0; i < grid.cost.size(); ++i) {
-    grid.cost[i] = i % 5 == 0 ? rt::CostGrid::kLethal : i % 7 == 3 ? rt::CostGrid::kUnknown : (i % 11) / 10.0F;
+    grid.cost[i] = i % 5 == 0 ? rg::CostGrid::kLethal : i % 7 == 3 ? rg::CostGrid::kUnknown : (i % 11) / 10.0F;
   }
-  grid.cost[g.linear(rt::Index(0, 4))] = rt::CostGrid::kLethal;  // north-west corner: the image's first pixel
-  grid.cost[g.linear(rt::Index(1, 4))] = 0.999F;                 // nearly lethal stays passable in raw mode
+  grid.cost[g.linear(rg::Index(0, 4))] = rg::CostGrid::kLethal;  // north-west corner: the image's first pixel
+  grid.cost[g.linear(rg::Index(1, 4))] = 0.999F;                 // nearly lethal stays passable in raw mode
   ASSERT_TRUE(rt::write_map_server((dir / "cost.yaml").string(), grid));
   // The image as map_server sees it: P5, top row north, lethal black (0) with negate 0.
   std::ifstream pgm(dir / "cost.pgm", std::ios::binary);
@@ -292,8 +293,8 @@ TEST(MapServerWriter, TrinaryAndRawReadBackToTheSameCells) {
     for (std::size_t i = 0; i < grid.cost.size(); ++i) {
       const float a = grid.cost[i];
       const float b = back->cost[i];
-      EXPECT_EQ(rt::CostGrid::is_lethal(a), rt::CostGrid::is_lethal(b)) << i;
-      EXPECT_EQ(rt::CostGrid::is_unknown(a), rt::CostGrid::is_unknown(b)) << i;
+      EXPECT_EQ(rg::CostGrid::is_lethal(a), rg::CostGrid::is_lethal(b)) << i;
+      EXPECT_EQ(rg::CostGrid::is_unknown(a), rg::CostGrid::is_unknown(b)) << i;
       if (std::isfinite(a)) {
         EXPECT_NEAR(b, raw ? a : 0.0F, raw ? 0.01F : 0.0F) << i;
       }

@@ -8,6 +8,7 @@
 #include "ridgeline/terrain/SyntheticTerrain.hpp"
 
 namespace rt = ridgeline::terrain;
+namespace rg = ridgeline::grid;
 
 namespace {
 rt::SyntheticTerrainParams small(std::uint64_t seed) {
@@ -39,7 +40,7 @@ TEST(Synthetic, SameSeedSameCloudAndOtherSeedOtherCloud) {
 
 TEST(Synthetic, HasMountainReliefGulliesAndGaps) {
   const rt::SyntheticTerrain terrain(small(11));
-  const rt::Raster r = terrain.raster(0.5);
+  const rg::Raster r = terrain.raster(0.5);
   float lo = INFINITY;
   float hi = -INFINITY;
   for (float v : r.values) {
@@ -56,16 +57,16 @@ TEST(Synthetic, HasMountainReliefGulliesAndGaps) {
   ASSERT_TRUE(g);
   auto grid = rt::rasterize(cloud, *g);
   ASSERT_TRUE(grid);
-  const auto& count = grid->layer(rt::layers::kCount);
+  const auto& count = grid->layer(rg::layers::kCount);
   const auto empty = std::count(count.begin(), count.end(), 0.0F);
   EXPECT_GT(empty, 0) << "gaps leave unknown cells";
-  const auto& clutter = grid->layer(rt::layers::kClutter);
+  const auto& clutter = grid->layer(rg::layers::kClutter);
   EXPECT_GT(std::count_if(clutter.begin(), clutter.end(), [](float c) { return c > 0.5F; }), 0) << "trunks are clutter";
 }
 
 TEST(Synthetic, MeshFollowsTheHeightFunction) {
   const rt::SyntheticTerrain terrain(small(5));
-  const rt::TriangleMesh m = terrain.mesh(2.0);
+  const ridgeline::TriangleMesh m = terrain.mesh(2.0);
   EXPECT_EQ(m.vertices.size(), 31U * 31U);
   EXPECT_EQ(m.triangles.size(), 2U * 30U * 30U);
   EXPECT_FLOAT_EQ(m.vertices[31 * 5 + 7].z(), static_cast<float>(terrain.height(14.0, 10.0)));

@@ -3,31 +3,32 @@
 
 #include <cmath>
 
-#include "TestFiles.hpp"
+#include "../common/TestFiles.hpp"
 #include "ridgeline/terrain/Rasterize.hpp"
 #include "ridgeline/terrain/Traversability.hpp"
 
 namespace rt = ridgeline::terrain;
+namespace rg = ridgeline::grid;
 using ridgeline::ErrorCode;
 using ridgeline::test::expect_error;
 
 namespace {
 
-rt::LayeredGrid grid_of(int n, double cell, const std::function<double(double, double)>& f) {
-  rt::Raster r;
+rg::LayeredGrid grid_of(int n, double cell, const std::function<double(double, double)>& f) {
+  rg::Raster r;
   r.geometry.resolution_m = cell;
   r.geometry.width = n;
   r.geometry.height = n;
   for (int y = 0; y < n; ++y) {
     for (int x = 0; x < n; ++x) {
-      const rt::Position c = r.geometry.center(rt::Index(x, y));
+      const rg::Position c = r.geometry.center(rg::Index(x, y));
       r.values.push_back(static_cast<float>(f(c.x(), c.y())));
     }
   }
   return rt::grid_from_raster(r);
 }
 
-rt::TraversabilityResult cost_of(rt::LayeredGrid grid, const rt::TraversabilityParams& p) {
+rt::TraversabilityResult cost_of(rg::LayeredGrid grid, const rt::TraversabilityParams& p) {
   EXPECT_TRUE(rt::compute_features(grid, p));
   auto r = rt::compute_cost(grid, p);
   EXPECT_TRUE(r) << (r ? "" : r.error().message);
@@ -53,7 +54,7 @@ TEST(Traversability, ValidateRejectsInconsistentParams) {
   p = {};
   p.unknown_cost = 2.0;
   EXPECT_FALSE(rt::validate(p));
-  rt::LayeredGrid bare = grid_of(4, 1.0, [](double, double) { return 0.0; });
+  rg::LayeredGrid bare = grid_of(4, 1.0, [](double, double) { return 0.0; });
   expect_error(rt::compute_cost(bare, {}), ErrorCode::kInvalidArgument, {"slope", "compute_features"});
 }
 
@@ -81,7 +82,7 @@ TEST(Traversability, SlopeCostIsLinearBetweenSafeAndMaxAndLethalBeyond) {
   const double t35 = std::tan(35.0 * 0.017453292519943295);
   r = cost_of(grid_of(20, 0.5, [&](double x, double) { return t35 * x; }), p);
   for (float c : r.cost.cost) {
-    EXPECT_TRUE(rt::CostGrid::is_lethal(c));
+    EXPECT_TRUE(rg::CostGrid::is_lethal(c));
   }
 }
 
@@ -101,13 +102,13 @@ TEST(Traversability, RiseAndDropHaveSeparateLimits) {
   int lethal_high = 0;
   for (int y = 0; y < g.height; ++y) {
     for (int x = 0; x < g.width; ++x) {
-      const float c = r.cost.at(rt::Index(x, y));
-      const double cx = g.center(rt::Index(x, y)).x();
+      const float c = r.cost.at(rg::Index(x, y));
+      const double cx = g.center(rg::Index(x, y)).x();
       if (cx < 5.0) {
-        lethal_low += rt::CostGrid::is_lethal(c) ? 1 : 0;
+        lethal_low += rg::CostGrid::is_lethal(c) ? 1 : 0;
       } else {
-        lethal_high += rt::CostGrid::is_lethal(c) ? 1 : 0;
-        EXPECT_FALSE(rt::CostGrid::is_lethal(c));
+        lethal_high += rg::CostGrid::is_lethal(c) ? 1 : 0;
+        EXPECT_FALSE(rg::CostGrid::is_lethal(c));
         if (cx < 5.5) {
           EXPECT_NEAR(c, (0.4 - 0.1) / (0.5 - 0.1), 1e-4);  // drop cost, the only non-zero feature
         }
@@ -131,7 +132,7 @@ TEST(Traversability, InflationMakesEveryCellWithinFootprintPlusMarginLethal) {
   ASSERT_GT(r.lethal_before_inflation, 0U);
   // Brute force: distance from each cell to the nearest cell that is lethal before inflation,
   // i.e. whose obstacle distance is 0.
-  std::vector<rt::Index> obstacles;
+  std::vector<rg::Index> obstacles;
   for (std::size_t i = 0; i < g.cell_count(); ++i) {
     if (r.obstacle_distance_m[i] == 0.0F) {
       obstacles.push_back(g.cell_of_linear(i));
@@ -139,26 +140,26 @@ TEST(Traversability, InflationMakesEveryCellWithinFootprintPlusMarginLethal) {
   }
   ASSERT_EQ(obstacles.size(), r.lethal_before_inflation);
   for (std::size_t i = 0; i < g.cell_count(); ++i) {
-    const rt::Index c = g.cell_of_linear(i);
+    const rg::Index c = g.cell_of_linear(i);
     double best = INFINITY;
     for (const auto& o : obstacles) {
       best = std::min(best, g.resolution_m * std::hypot(c.x() - o.x(), c.y() - o.y()));
     }
     EXPECT_NEAR(r.obstacle_distance_m[i], best, 1e-4);
-    EXPECT_EQ(rt::CostGrid::is_lethal(r.cost.cost[i]), best <= 1.5 + 1e-9) << "cell " << c.transpose();
+    EXPECT_EQ(rg::CostGrid::is_lethal(r.cost.cost[i]), best <= 1.5 + 1e-9) << "cell " << c.transpose();
   }
 }
 
 TEST(Traversability, UnknownPolicies) {
-  rt::LayeredGrid grid = grid_of(10, 1.0, [](double, double) { return 0.0; });
-  grid.layer(rt::layers::kElevation)[55] = NAN;
+  rg::LayeredGrid grid = grid_of(10, 1.0, [](double, double) { return 0.0; });
+  grid.layer(rg::layers::kElevation)[55] = NAN;
   rt::TraversabilityParams p;
   p.footprint_radius_m = p.safety_margin_m = 0.0;
   p.unknown_policy = rt::UnknownPolicy::kUnknown;
-  EXPECT_TRUE(rt::CostGrid::is_unknown(cost_of(grid, p).cost.cost[55]));
+  EXPECT_TRUE(rg::CostGrid::is_unknown(cost_of(grid, p).cost.cost[55]));
   p.unknown_policy = rt::UnknownPolicy::kLethal;
   const auto lethal = cost_of(grid, p);
-  EXPECT_TRUE(rt::CostGrid::is_lethal(lethal.cost.cost[55]));
+  EXPECT_TRUE(rg::CostGrid::is_lethal(lethal.cost.cost[55]));
   EXPECT_EQ(lethal.lethal_before_inflation, 1U);
   p.unknown_policy = rt::UnknownPolicy::kCost;
   p.unknown_cost = 0.7;
@@ -166,11 +167,11 @@ TEST(Traversability, UnknownPolicies) {
 }
 
 TEST(Traversability, ClutterBelowTheClearanceIsAnObstacle) {
-  rt::LayeredGrid grid = grid_of(10, 1.0, [](double, double) { return 0.0; });
-  grid.layer(rt::layers::kClutter)[44] = 1.2F;  // a trunk
+  rg::LayeredGrid grid = grid_of(10, 1.0, [](double, double) { return 0.0; });
+  grid.layer(rg::layers::kClutter)[44] = 1.2F;  // a trunk
   rt::TraversabilityParams p;
   p.footprint_radius_m = p.safety_margin_m = 0.0;
   const auto r = cost_of(grid, p);
-  EXPECT_TRUE(rt::CostGrid::is_lethal(r.cost.cost[44]));
+  EXPECT_TRUE(rg::CostGrid::is_lethal(r.cost.cost[44]));
   EXPECT_EQ(r.lethal_before_inflation, 1U);
 }

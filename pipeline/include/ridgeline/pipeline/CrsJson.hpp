@@ -4,13 +4,13 @@
 
 #include <nlohmann/json.hpp>
 
-#include "ridgeline/terrain/Crs.hpp"
+#include "ridgeline/grid/Crs.hpp"
 
 namespace ridgeline::pipeline {
 
 //! `{"name": "EPSG:32632", "epsg": 32632 (null if none), "wkt": ..., "linear_unit": "metre",
 //! "linear_unit_m": 1}`, or null for an unknown CRS (a local frame).
-inline nlohmann::json crs_json(const terrain::Crs& crs) {
+inline nlohmann::json crs_json(const grid::Crs& crs) {
   if (!crs.known()) {
     return nullptr;
   }

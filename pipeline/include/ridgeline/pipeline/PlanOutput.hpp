@@ -6,11 +6,11 @@
 #include <string>
 #include <vector>
 
+#include "ridgeline/grid/GridGeometry.hpp"
 #include "ridgeline/planning/PathPruning.hpp"
 #include "ridgeline/planning/PlanResult.hpp"
 #include "ridgeline/planning/SearchParams.hpp"
 #include "ridgeline/planning/TerrainCost.hpp"
-#include "ridgeline/terrain/GridGeometry.hpp"
 #include "ridgeline/terrain/RouteIo.hpp"
 
 namespace ridgeline::pipeline {
@@ -34,7 +34,7 @@ struct PlanDocument {
   std::string status{"found"};
   std::string message;
   planning::SearchParams search;
-  terrain::GridGeometry geometry;
+  grid::GridGeometry geometry;
   planning::PlanStats stats;
   std::vector<terrain::RoutePoint> path;
   //! The route's sub-goals: the pruned waypoints, else the path's start, turns and goal.

@@ -5,12 +5,12 @@
 #include <string>
 #include <vector>
 
+#include "ridgeline/grid/Expected.hpp"
+#include "ridgeline/grid/Limits.hpp"
 #include "ridgeline/planning/Simulation.hpp"
 #include "ridgeline/render/ColorMap.hpp"
 #include "ridgeline/render/ReplayRenderer.hpp"
 #include "ridgeline/render/RunData.hpp"
-#include "ridgeline/terrain/Expected.hpp"
-#include "ridgeline/terrain/Limits.hpp"
 #include "ridgeline/terrain/SyntheticTerrain.hpp"
 #include "ridgeline/terrain/TerrainIo.hpp"
 #include "ridgeline/terrain/Traversability.hpp"
@@ -81,8 +81,8 @@ struct TerrainSource {
   terrain::UpAxis up_axis{terrain::UpAxis::kAuto};
   //! kFile: the grid's CRS (`t_srs`; unknown: the input's if metric, else its UTM zone), the input's
   //! CRS when the file has none (`s_srs`), and the kernel that resamples rasters (`resample`).
-  terrain::Crs target_crs;
-  terrain::Crs source_crs;
+  grid::Crs target_crs;
+  grid::Crs source_crs;
   terrain::Resample resample{terrain::Resample::kBilinear};
 };
 

@@ -8,20 +8,20 @@
 #include <string>
 #include <vector>
 
+#include "ridgeline/grid/CostGrid.hpp"
+#include "ridgeline/grid/LayeredGrid.hpp"
+#include "ridgeline/grid/Progress.hpp"
 #include "ridgeline/pipeline/Scene.hpp"
-#include "ridgeline/terrain/CostGrid.hpp"
-#include "ridgeline/terrain/LayeredGrid.hpp"
-#include "ridgeline/terrain/Progress.hpp"
 #include "ridgeline/terrain/TerrainPipeline.hpp"
 
 namespace ridgeline::pipeline {
 
 //! The ground a scene runs on: the cost grid and, from terrain, its layers.
 struct GroundMap {
-  terrain::CostGrid cost;
+  grid::CostGrid cost;
   //! elevation [m], slope [deg], roughness [m], step [m], gully [m], ... on cost.geometry; only
   //! the given ones (or none) for a 2D map.
-  terrain::LayeredGrid layers;
+  grid::LayeredGrid layers;
   //! "occupancy map", "point cloud", "mesh", "octree", "raster", "generated point cloud", ...
   std::string input_kind;
   std::size_t input_samples{0};
@@ -38,7 +38,7 @@ Expected<GroundMap> load_grid_directory(const std::string& dir, std::size_t max_
                                         const std::vector<std::string>& layers = {"elevation", "slope", "roughness",
                                                                                   "step", "gully"});
 
-Expected<GroundMap> load_ground(const TerrainSource& source, const terrain::ProgressCallback& progress = {});
+Expected<GroundMap> load_ground(const TerrainSource& source, const grid::ProgressCallback& progress = {});
 
 //! What SceneRunner::run does besides simulating.
 struct RunOptions {
@@ -104,7 +104,7 @@ class SceneRunner {
   const Scene& scene() const { return scene_; }
 
   //! Loads or generates the ground (once; later calls return at once).
-  Status setup(const terrain::ProgressCallback& progress = {});
+  Status setup(const grid::ProgressCallback& progress = {});
   //! Uses a ground already loaded (suites share one between cases on the same terrain).
   void set_ground(std::shared_ptr<const GroundMap> ground);
   //! The ground; valid after setup() succeeded.

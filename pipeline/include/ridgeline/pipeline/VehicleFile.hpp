@@ -3,8 +3,8 @@
 #include <cstddef>
 #include <string>
 
-#include "ridgeline/terrain/Expected.hpp"
-#include "ridgeline/terrain/Limits.hpp"
+#include "ridgeline/grid/Expected.hpp"
+#include "ridgeline/grid/Limits.hpp"
 #include "ridgeline/terrain/Traversability.hpp"
 
 namespace ridgeline::pipeline {

@@ -4,7 +4,7 @@
 #include <memory>
 #include <string>
 
-#include "ridgeline/terrain/Expected.hpp"
+#include "ridgeline/grid/Expected.hpp"
 #include "ridgeline/terrain/PointCloud.hpp"
 
 namespace ridgeline::pipeline {
@@ -16,6 +16,6 @@ namespace ridgeline::pipeline {
  * of the source tree or its installed copy (share/ridgeline/models/), and null (a plain box) when
  * neither can be read; a `path` that cannot be opened is kIo naming it.
  */
-Expected<std::shared_ptr<const terrain::TriangleMesh>> load_vehicle_model(const std::string& path);
+Expected<std::shared_ptr<const TriangleMesh>> load_vehicle_model(const std::string& path);
 
 }  // namespace ridgeline::pipeline

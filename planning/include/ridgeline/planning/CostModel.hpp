@@ -2,15 +2,15 @@
 
 #include <vector>
 
+#include "ridgeline/grid/CostGrid.hpp"
 #include "ridgeline/planning/SearchParams.hpp"
-#include "ridgeline/terrain/CostGrid.hpp"
 
 namespace ridgeline::planning {
 
-using terrain::CostGrid;
-using terrain::GridGeometry;
-using terrain::Index;
-using terrain::Position;
+using grid::CostGrid;
+using grid::GridGeometry;
+using grid::Index;
+using grid::Position;
 
 /**
  * The price of moving over a cost grid under given search parameters: every cell gets a

@@ -2,15 +2,15 @@
 
 #include <cstdint>
 
-#include "ridgeline/terrain/CostGrid.hpp"
+#include "ridgeline/grid/CostGrid.hpp"
 
 namespace ridgeline::planning {
 
 //! A map with its start and goal cells, for the experiments of Chen et al. (Vehicles 2025).
 struct PaperMap {
-  terrain::CostGrid grid;
-  terrain::Index start;
-  terrain::Index goal;
+  grid::CostGrid grid;
+  grid::Index start;
+  grid::Index goal;
 };
 
 /**

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "ridgeline/terrain/TypeDefs.hpp"
+#include "ridgeline/grid/TypeDefs.hpp"
 
 namespace ridgeline::planning {
 
@@ -48,7 +48,7 @@ struct PlanResult {
   //! Why the search did not find a path (empty when found).
   std::string message;
   //! The path as cells, start first and goal (or the accepted cell near it) last.
-  std::vector<terrain::Index> cells;
+  std::vector<grid::Index> cells;
   PlanStats stats;
   //! Linear indices (GridGeometry::linear) of expanded cells in order, with record_expanded.
   std::vector<std::uint32_t> expanded;
@@ -57,9 +57,9 @@ struct PlanResult {
 };
 
 //! Cells where a cell path changes direction, as indices into `path`; start and goal included.
-std::vector<std::size_t> inflection_indices(const std::vector<terrain::Index>& path);
+std::vector<std::size_t> inflection_indices(const std::vector<grid::Index>& path);
 
 //! Length of a polyline through cell centres [m].
-double polyline_length(const std::vector<terrain::Index>& cells, double resolution_m);
+double polyline_length(const std::vector<grid::Index>& cells, double resolution_m);
 
 }  // namespace ridgeline::planning

@@ -2,12 +2,12 @@
 
 #include <string>
 
-#include "ridgeline/terrain/EnumNames.hpp"
-#include "ridgeline/terrain/TypeDefs.hpp"
+#include "ridgeline/grid/EnumNames.hpp"
+#include "ridgeline/grid/TypeDefs.hpp"
 
 namespace ridgeline::planning {
 
-using terrain::Position;
+using grid::Position;
 
 /**
  * Artificial potential fields for the local planner (Chen et al., Vehicles 2025, Sec. 2.2 and 3.2;

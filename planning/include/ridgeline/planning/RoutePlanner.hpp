@@ -5,12 +5,12 @@
 #include <optional>
 #include <vector>
 
+#include "ridgeline/grid/CostGrid.hpp"
 #include "ridgeline/planning/PathPruning.hpp"
 #include "ridgeline/planning/PlanResult.hpp"
 #include "ridgeline/planning/SearchParams.hpp"
 #include "ridgeline/planning/TerrainCost.hpp"
 #include "ridgeline/planning/Vehicle.hpp"
-#include "ridgeline/terrain/CostGrid.hpp"
 
 namespace ridgeline::planning {
 
@@ -45,7 +45,7 @@ struct RouteParams {
 
 //! Everything plan_route produced, for callers that report more than the route.
 struct Route {
-  terrain::CostGrid grid;              //!< the grid searched: marked and inflated
+  grid::CostGrid grid;                 //!< the grid searched: marked and inflated
   std::optional<TerrainCost> terrain;  //!< the terrain's costs (direction-aware, or an elevation given)
   Index start;                         //!< the cells searched from and to (after snap_to_free)
   Index goal;
@@ -65,7 +65,7 @@ struct Route {
  * validate() or validate_terrain_limits() refuse (check them first) or an elevation layer of the
  * wrong size.
  */
-Route plan_route(const terrain::CostGrid& grid, const Position& start, const Position& goal,
+Route plan_route(const grid::CostGrid& grid, const Position& start, const Position& goal,
                  const std::vector<float>& elevation_m, const RouteParams& params);
 
 }  // namespace ridgeline::planning

@@ -3,8 +3,8 @@
 #include <cstddef>
 #include <string>
 
-#include "ridgeline/terrain/EnumNames.hpp"
-#include "ridgeline/terrain/Expected.hpp"
+#include "ridgeline/grid/EnumNames.hpp"
+#include "ridgeline/grid/Expected.hpp"
 
 namespace ridgeline::planning {
 

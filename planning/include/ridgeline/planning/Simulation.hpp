@@ -6,14 +6,14 @@
 #include <string>
 #include <vector>
 
+#include "ridgeline/grid/CostGrid.hpp"
+#include "ridgeline/grid/Expected.hpp"
+#include "ridgeline/grid/LayeredGrid.hpp"
 #include "ridgeline/planning/MovingObstacle.hpp"
 #include "ridgeline/planning/PotentialField.hpp"
 #include "ridgeline/planning/RoutePlanner.hpp"
 #include "ridgeline/planning/SearchParams.hpp"
 #include "ridgeline/planning/Vehicle.hpp"
-#include "ridgeline/terrain/CostGrid.hpp"
-#include "ridgeline/terrain/Expected.hpp"
-#include "ridgeline/terrain/LayeredGrid.hpp"
 
 namespace ridgeline::planning {
 
@@ -145,9 +145,9 @@ struct SimulationParams {
 Status validate(const SimulationParams& params);
 
 struct SimulationScene {
-  terrain::CostGrid grid;
+  grid::CostGrid grid;
   //! Optional `elevation` [m] / `slope` [deg] layers on the grid's geometry; empty for a flat map.
-  terrain::LayeredGrid layers;
+  grid::LayeredGrid layers;
   Position start{0.0, 0.0};
   Position goal{0.0, 0.0};
   //! Initial heading; NaN faces the first sub-goal (or the goal) [rad].

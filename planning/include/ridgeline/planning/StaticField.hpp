@@ -3,13 +3,13 @@
 #include <cstdint>
 #include <vector>
 
-#include "ridgeline/terrain/CostGrid.hpp"
+#include "ridgeline/grid/CostGrid.hpp"
 
 namespace ridgeline::planning {
 
 /**
  * The static obstacles as the local planner sees them: the exact Euclidean distance from every
- * cell centre to the nearest blocked cell centre (terrain::obstacle_distance) and its gradient by
+ * cell centre to the nearest blocked cell centre (grid::obstacle_distance) and its gradient by
  * central differences, both read with bilinear interpolation, so a query costs O(1) whatever the
  * number of obstacle cells. Blocked cells are the lethal ones (and unknown ones when asked), and
  * everything outside the grid: the field is built on the grid padded with a one-cell blocked
@@ -19,16 +19,16 @@ class StaticField {
  public:
   StaticField() = default;
   //! `exact_within_m`: up to this distance from obstacles, clearance_m() is exact [m].
-  explicit StaticField(const terrain::CostGrid& grid, bool unknown_is_obstacle = true, double exact_within_m = 3.0);
+  explicit StaticField(const grid::CostGrid& grid, bool unknown_is_obstacle = true, double exact_within_m = 3.0);
 
   struct Sample {
     //! Interpolated distance to the nearest blocked cell centre [m].
     double distance_m{0.0};
     //! Interpolated gradient of that distance (points away from obstacles; norm about 1) [m/m].
-    terrain::Position gradient{0.0, 0.0};
+    grid::Position gradient{0.0, 0.0};
   };
   //! O(1): four cells read.
-  Sample sample(const terrain::Position& p) const;
+  Sample sample(const grid::Position& p) const;
 
   /**
    * Distance from `p` to the nearest blocked cell (its square, not its centre) [m]; 0 inside one.
@@ -37,21 +37,21 @@ class StaticField {
    * against brute force to within 2% of a cell). Where an obstacle lies farther than
    * `exact_within_m`, the lower bound distance_m - resolution / sqrt(2).
    */
-  double clearance_m(const terrain::Position& p) const;
+  double clearance_m(const grid::Position& p) const;
   //! The same by brute force over all blocked cells within reach (for tests), O((d / resolution)^2).
-  double clearance_exact_m(const terrain::Position& p) const;
+  double clearance_exact_m(const grid::Position& p) const;
   //! The lower bound distance_m - resolution / sqrt(2) [m], O(1); what the safety filter uses.
-  double clearance_bound_m(const terrain::Position& p) const;
+  double clearance_bound_m(const grid::Position& p) const;
   //! True when p lies in a blocked cell or outside the grid.
-  bool blocked(const terrain::Position& p) const;
+  bool blocked(const grid::Position& p) const;
 
-  const terrain::GridGeometry& geometry() const { return geometry_; }
+  const grid::GridGeometry& geometry() const { return geometry_; }
   double exact_within_m() const { return exact_within_m_; }
 
  private:
-  terrain::GridGeometry geometry_;  // the unpadded grid
-  terrain::GridGeometry padded_;    // one cell more on every side
-  std::vector<float> distance_;     // padded, [m]
+  grid::GridGeometry geometry_;  // the unpadded grid
+  grid::GridGeometry padded_;    // one cell more on every side
+  std::vector<float> distance_;  // padded, [m]
   std::vector<float> grad_x_;
   std::vector<float> grad_y_;
   std::vector<std::uint8_t> blocked_;  // padded

@@ -2,12 +2,12 @@
 
 #include <vector>
 
-#include "ridgeline/terrain/Expected.hpp"
-#include "ridgeline/terrain/LayeredGrid.hpp"
+#include "ridgeline/grid/Expected.hpp"
+#include "ridgeline/grid/LayeredGrid.hpp"
 
 namespace ridgeline::planning {
 
-using terrain::Position;
+using grid::Position;
 
 /**
  * A ground vehicle as the simulation drives it: a unicycle (it may turn on the spot, as a tracked or
@@ -110,13 +110,13 @@ double speed_on_attitude_mps(const Attitude& attitude, const VehicleParams& para
 /**
  * Ground height and slope under the vehicle, bilinear in the layers `elevation` [m] and `slope`
  * [deg] of a LayeredGrid when they exist (a missing slope layer is derived from elevation as the
- * terrain pipeline does, terrain::compute_slope_deg); without them the ground is flat at z = 0.
+ * terrain pipeline does, grid::compute_slope_deg); without them the ground is flat at z = 0.
  * NaN cells read as 0 / flat.
  */
 class TerrainSampler {
  public:
   TerrainSampler() = default;
-  explicit TerrainSampler(const terrain::LayeredGrid& layers);
+  explicit TerrainSampler(const grid::LayeredGrid& layers);
   bool has_elevation() const { return !elevation_.empty(); }
   bool has_slope() const { return !slope_.empty(); }
   double elevation_m(const Position& p) const;
@@ -129,7 +129,7 @@ class TerrainSampler {
 
  private:
   double bilinear(const std::vector<float>& layer, const Position& p) const;
-  terrain::GridGeometry geometry_;
+  grid::GridGeometry geometry_;
   std::vector<float> elevation_;
   std::vector<float> slope_;
 };

@@ -8,9 +8,9 @@
 
 #include <Eigen/Core>
 
+#include "ridgeline/grid/EnumNames.hpp"
+#include "ridgeline/grid/Expected.hpp"
 #include "ridgeline/render/RunData.hpp"
-#include "ridgeline/terrain/EnumNames.hpp"
-#include "ridgeline/terrain/Expected.hpp"
 
 namespace ridgeline::render {
 

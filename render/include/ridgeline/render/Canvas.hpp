@@ -3,7 +3,7 @@
 #include <array>
 #include <cstdint>
 
-#include "ridgeline/terrain/Image.hpp"
+#include "ridgeline/raster/Image.hpp"
 
 namespace ridgeline::render {
 
@@ -26,11 +26,11 @@ class Canvas {
   //! Blends `color` into one pixel with coverage alpha in [0, 1].
   void blend(int x, int y, Rgb color, double alpha);
 
-  const terrain::Image& image() const { return image_; }
-  terrain::Image& image() { return image_; }
+  const raster::Image& image() const { return image_; }
+  raster::Image& image() { return image_; }
 
  private:
-  terrain::Image image_;
+  raster::Image image_;
 };
 
 }  // namespace ridgeline::render

@@ -3,9 +3,9 @@
 #include <string>
 #include <vector>
 
+#include "ridgeline/grid/EnumNames.hpp"
+#include "ridgeline/raster/Image.hpp"
 #include "ridgeline/render/Canvas.hpp"
-#include "ridgeline/terrain/EnumNames.hpp"
-#include "ridgeline/terrain/Image.hpp"
 
 namespace ridgeline::render {
 
@@ -33,11 +33,11 @@ struct LegendEntry {
  * the bar (low values at the bottom) and `ticks` labelled values between `min_value` and
  * `max_value`. Returns the legend's width [px].
  */
-int draw_colorbar(terrain::Image& image, int x, int y, int bar_height_px, ColorMap map, double min_value,
+int draw_colorbar(raster::Image& image, int x, int y, int bar_height_px, ColorMap map, double min_value,
                   double max_value, const std::string& title, int scale = 1, int ticks = 5);
 
 //! Draws swatches with labels, one per line, from (x, y); returns the legend's width [px].
-int draw_categorical_legend(terrain::Image& image, int x, int y, const std::vector<LegendEntry>& entries,
+int draw_categorical_legend(raster::Image& image, int x, int y, const std::vector<LegendEntry>& entries,
                             const std::string& title, int scale = 1);
 
 }  // namespace ridgeline::render

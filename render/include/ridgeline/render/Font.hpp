@@ -4,8 +4,8 @@
 #include <cstdint>
 #include <string>
 
+#include "ridgeline/raster/Image.hpp"
 #include "ridgeline/render/Canvas.hpp"
-#include "ridgeline/terrain/Image.hpp"
 
 namespace ridgeline::render {
 
@@ -29,11 +29,11 @@ struct Font {
 };
 
 //! Draws `text` with its top-left corner at (x, y); `alpha` in [0, 1] blends it over the image.
-void draw_text(terrain::Image& image, int x, int y, const std::string& text, Rgb color, int scale = 1,
+void draw_text(raster::Image& image, int x, int y, const std::string& text, Rgb color, int scale = 1,
                double alpha = 1.0);
 void draw_text(Canvas& canvas, int x, int y, const std::string& text, Rgb color, int scale = 1, double alpha = 1.0);
 
 //! Darkens (alpha < 1 blends toward `color`) the rectangle [x0, x1) x [y0, y1): a panel behind text.
-void blend_rect(terrain::Image& image, int x0, int y0, int x1, int y1, Rgb color, double alpha);
+void blend_rect(raster::Image& image, int x0, int y0, int x1, int y1, Rgb color, double alpha);
 
 }  // namespace ridgeline::render

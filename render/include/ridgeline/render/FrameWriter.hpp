@@ -8,8 +8,8 @@
 #include <thread>
 #include <vector>
 
-#include "ridgeline/terrain/Expected.hpp"
-#include "ridgeline/terrain/Image.hpp"
+#include "ridgeline/grid/Expected.hpp"
+#include "ridgeline/raster/Image.hpp"
 
 namespace ridgeline::render {
 
@@ -27,14 +27,14 @@ class FrameWriter {
   FrameWriter& operator=(const FrameWriter&) = delete;
 
   //! Queues one image for `path`; returns the first error seen so far (then nothing is queued).
-  Status submit(terrain::Image image, std::string path);
+  Status submit(raster::Image image, std::string path);
   //! Waits until every queued frame is written; returns the first error.
   Status finish();
   std::size_t written() const;
 
  private:
   struct Job {
-    terrain::Image image;
+    raster::Image image;
     std::string path;
   };
   void work();

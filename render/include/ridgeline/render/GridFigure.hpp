@@ -3,8 +3,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "ridgeline/grid/CostGrid.hpp"
 #include "ridgeline/render/Canvas.hpp"
-#include "ridgeline/terrain/CostGrid.hpp"
 
 namespace ridgeline::render {
 
@@ -13,12 +13,12 @@ struct GridFigureContent {
   //! Linear cell indices to shade as "expanded by the search".
   std::vector<std::uint32_t> expanded;
   //! The raw planned path (drawn red) and the pruned waypoints (drawn yellow).
-  std::vector<terrain::Index> path;
-  std::vector<terrain::Index> pruned;
-  const terrain::Index* start{nullptr};
-  const terrain::Index* goal{nullptr};
+  std::vector<grid::Index> path;
+  std::vector<grid::Index> pruned;
+  const grid::Index* start{nullptr};
+  const grid::Index* goal{nullptr};
   //! The grid after inflation by the vehicle's radius, if any: cells lethal only there are grey.
-  const terrain::CostGrid* inflated{nullptr};
+  const grid::CostGrid* inflated{nullptr};
 };
 
 struct GridFigureStyle {
@@ -33,7 +33,7 @@ struct GridFigureStyle {
  * cells blue, lethal cells black, unknown cells light brown, the path red, the pruned path yellow,
  * the start a red and the goal a blue marker. The grid's last row is the image's top row.
  */
-terrain::Image draw_grid_figure(const terrain::CostGrid& grid, const GridFigureContent& content,
-                                const GridFigureStyle& style = {});
+raster::Image draw_grid_figure(const grid::CostGrid& grid, const GridFigureContent& content,
+                               const GridFigureStyle& style = {});
 
 }  // namespace ridgeline::render

@@ -4,9 +4,9 @@
 #include <functional>
 #include <string>
 
+#include "ridgeline/grid/Expected.hpp"
 #include "ridgeline/render/Camera.hpp"
 #include "ridgeline/render/ReplayRenderer.hpp"
-#include "ridgeline/terrain/Expected.hpp"
 
 namespace ridgeline::render {
 

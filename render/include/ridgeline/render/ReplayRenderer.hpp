@@ -6,12 +6,12 @@
 
 #include <Eigen/Core>
 
+#include "ridgeline/grid/Expected.hpp"
+#include "ridgeline/grid/TriangleMesh.hpp"
+#include "ridgeline/raster/Image.hpp"
 #include "ridgeline/render/Camera.hpp"
 #include "ridgeline/render/ColorMap.hpp"
 #include "ridgeline/render/RunData.hpp"
-#include "ridgeline/terrain/Expected.hpp"
-#include "ridgeline/terrain/Image.hpp"
-#include "ridgeline/terrain/PointCloud.hpp"
 
 namespace ridgeline::render {
 
@@ -48,7 +48,7 @@ struct RenderParams {
   //! The vehicle's shape, a mesh of any size (its footprint is scaled to the vehicle's): e.g. from
   //! terrain::read_mesh, or pipeline::load_vehicle_model (which finds data/models/rover.obj); null
   //! draws a plain box.
-  std::shared_ptr<const terrain::TriangleMesh> vehicle_model;
+  std::shared_ptr<const TriangleMesh> vehicle_model;
   //! Length of the moving obstacles' motion trails [s].
   double trail_s{3.0};
   //! Draw the text overlay (time, speed, mode) and the colour legend.
@@ -75,9 +75,9 @@ class ReplayRenderer {
 
   std::size_t step_count() const;
   //! The frame of trajectory step `step` (RGB, rows top-down).
-  Expected<terrain::Image> render_frame(std::size_t step, const CameraParams& camera);
+  Expected<raster::Image> render_frame(std::size_t step, const CameraParams& camera);
   //! The whole run in one image: every plan, the full trajectory and obstacle tracks, the events.
-  Expected<terrain::Image> render_summary(const CameraParams& camera);
+  Expected<raster::Image> render_summary(const CameraParams& camera);
 
   /**
    * The camera of step `step`: maps map-frame points [m] (with z as drawn, i.e. ground_z + height)

@@ -6,9 +6,9 @@
 
 #include <Eigen/Core>
 
-#include "ridgeline/terrain/CostGrid.hpp"
-#include "ridgeline/terrain/EsriAsciiGrid.hpp"
-#include "ridgeline/terrain/Expected.hpp"
+#include "ridgeline/grid/CostGrid.hpp"
+#include "ridgeline/grid/Expected.hpp"
+#include "ridgeline/raster/EsriAsciiGrid.hpp"
 
 namespace ridgeline::render {
 
@@ -53,7 +53,7 @@ struct VehicleInfo {
   double max_speed_mps{1.0};
 };
 
-//! A camera placed by the user (scene file `camera:` or run.json `camera`) [m, deg].
+//! A camera placed by the user (the scene file's `camera:`, kept in run.json `camera`) [m, deg].
 struct CameraPose {
   Eigen::Vector3d eye_m{0.0, 0.0, 10.0};
   Eigen::Vector3d target_m{0.0, 0.0, 0.0};
@@ -90,9 +90,9 @@ struct RunData {
   //! The initial plan (t_s = 0) followed by each replan in time order.
   std::vector<PlanRecord> plans;
 
-  terrain::CostGrid cost;
+  grid::CostGrid cost;
   //! Ground elevation [m]; empty values when the run has no grid/elevation.asc (flat ground, z = 0).
-  terrain::Raster elevation;
+  grid::Raster elevation;
   std::optional<CameraPose> fixed_camera;
 
   //! The plan in force at time t_s (the latest one that started at or before it).
@@ -102,9 +102,10 @@ struct RunData {
 /**
  * Reads a run directory. Required: run.json, trajectory.csv (at least one row), plan.json and
  * grid/cost.asc; optional: obstacles.csv, events.json, grid/elevation.asc (must have the cost
- * grid's size; optional files count only when run.json `files` lists them, if it has the list), and a fixed camera from
- * run.json `camera` {eye, target, fov_deg} or from the scene file's `camera:` mapping. Errors name the file, the line
- * and what is wrong.
+ * grid's size; optional files count only when run.json `files` lists them, if it has the list), and
+ * a fixed camera from run.json `camera` {eye, target, fov_deg}. The scene file is not read (render
+ * parses no scene YAML): pipeline::read_run_for_replay adds the scene's camera for run directories
+ * written before run.json recorded it. Errors name the file, the line and what is wrong.
  */
 Expected<RunData> read_run(const std::string& directory);
 

@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "ridgeline/terrain/CostGrid.hpp"
-#include "ridgeline/terrain/GridGeometry.hpp"
-#include "ridgeline/terrain/Image.hpp"
+#include "ridgeline/grid/CostGrid.hpp"
+#include "ridgeline/grid/GridGeometry.hpp"
+#include "ridgeline/raster/Image.hpp"
 
 namespace ridgeline::render {
 
@@ -36,8 +36,8 @@ struct LayerFigure {
  * a legend below: the colour bar with its end values and the title; swatches for unknown and
  * lethal. Large grids are subsampled to about 1200 px on the longer side.
  */
-terrain::Image draw_layer(const terrain::GridGeometry& geometry, const std::vector<float>& values,
-                          const std::vector<float>& elevation, const LayerFigure& figure);
+raster::Image draw_layer(const grid::GridGeometry& geometry, const std::vector<float>& values,
+                         const std::vector<float>& elevation, const LayerFigure& figure);
 
 //! Pitch and roll along a route (one value per move, at the distance where it ends) and the
 //! vehicle's limits when the plan had them.
@@ -56,9 +56,9 @@ struct AttitudeProfile {
  * North up; about 900 px on the longer side. With a `profile` (non-empty), a strip below the map
  * plots pitch (red) and roll (blue) against the distance along the route, with the limits dashed.
  */
-terrain::Image draw_terrain_plan(const terrain::CostGrid& cost, const std::vector<float>& elevation,
-                                 const std::vector<terrain::Index>& path, const std::vector<terrain::Index>& pruned,
-                                 const terrain::Index* start, const terrain::Index* goal,
-                                 const AttitudeProfile* profile = nullptr);
+raster::Image draw_terrain_plan(const grid::CostGrid& cost, const std::vector<float>& elevation,
+                                const std::vector<grid::Index>& path, const std::vector<grid::Index>& pruned,
+                                const grid::Index* start, const grid::Index* goal,
+                                const AttitudeProfile* profile = nullptr);
 
 }  // namespace ridgeline::render

@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "ridgeline/terrain/Expected.hpp"
+#include "ridgeline/grid/Expected.hpp"
 
 namespace ridgeline::report {
 
@@ -37,7 +37,7 @@ struct RouteProfile {
 /**
  * Reads run_dir/trajectory.csv (columns x and y required, t, z, speed, pitch and roll optional) and samples the
  * slope under each row from grid/slope.asc, or, without it, from grid/elevation.asc (the slope the
- * terrain pipeline's slope layer would have: terrain::slope_deg_at, Horn's method). Samples are
+ * terrain pipeline's slope layer would have: grid::slope_deg_at, Horn's method). Samples are
  * bilinear between cell centres; where one of the four cells has no data, the nearest cell is used.
  * A missing trajectory.csv gives an empty profile. Errors name the file and line (kParse) or the
  * file (kIo).

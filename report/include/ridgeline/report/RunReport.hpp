@@ -3,7 +3,7 @@
 #include <cstddef>
 #include <string>
 
-#include "ridgeline/terrain/Expected.hpp"
+#include "ridgeline/grid/Expected.hpp"
 
 namespace ridgeline::report {
 

@@ -2,7 +2,7 @@
 
 #include <cstddef>
 
-#include "ridgeline/terrain/Expected.hpp"
+#include "ridgeline/grid/Expected.hpp"
 #include "ridgeline/terrain/PointCloud.hpp"
 
 namespace ridgeline::terrain {

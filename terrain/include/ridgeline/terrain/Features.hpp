@@ -2,10 +2,10 @@
 
 #include <vector>
 
-#include "ridgeline/terrain/Expected.hpp"
-#include "ridgeline/terrain/GridGeometry.hpp"
-#include "ridgeline/terrain/Progress.hpp"
-#include "ridgeline/terrain/Slope.hpp"  // compute_slope_deg
+#include "ridgeline/grid/Expected.hpp"
+#include "ridgeline/grid/GridGeometry.hpp"
+#include "ridgeline/grid/Progress.hpp"
+#include "ridgeline/grid/Slope.hpp"  // compute_slope_deg
 
 namespace ridgeline::terrain {
 
@@ -20,8 +20,8 @@ namespace ridgeline::terrain {
  * cells whose centres lie within radius_m of the cell's centre (at least the 3x3 neighbourhood)
  * [m]. Cells with fewer than 4 known samples are NaN.
  */
-Expected<std::vector<float>> compute_roughness(const GridGeometry& geometry, const std::vector<float>& elevation,
-                                               double radius_m, const ProgressCallback& progress = {});
+Expected<std::vector<float>> compute_roughness(const grid::GridGeometry& geometry, const std::vector<float>& elevation,
+                                               double radius_m, const grid::ProgressCallback& progress = {});
 
 //! Step height within a window: rise = highest neighbour above the cell, drop = lowest below it.
 struct StepLayers {
@@ -37,8 +37,8 @@ struct StepLayers {
  * agree in sign, 0 when they do not), so that a ledge, a wall or a rock keeps its full height, also
  * on sloping ground. On a plane every step is 0; a ledge of height H reads H.
  */
-Expected<StepLayers> compute_step(const GridGeometry& geometry, const std::vector<float>& elevation, double radius_m,
-                                  const ProgressCallback& progress = {});
+Expected<StepLayers> compute_step(const grid::GridGeometry& geometry, const std::vector<float>& elevation,
+                                  double radius_m, const grid::ProgressCallback& progress = {});
 
 /**
  * Gully (negative obstacle) depth [m]: along each of 4 directions (the axes and diagonals), the
@@ -48,8 +48,8 @@ Expected<StepLayers> compute_step(const GridGeometry& geometry, const std::vecto
  * reports its depth inside and 0 outside, and a drop-off edge next to a ravine narrower than that
  * is found from both banks.
  */
-Expected<std::vector<float>> compute_gully_depth(const GridGeometry& geometry, const std::vector<float>& elevation,
-                                                 double max_width_m, double min_depth_m,
-                                                 const ProgressCallback& progress = {});
+Expected<std::vector<float>> compute_gully_depth(const grid::GridGeometry& geometry,
+                                                 const std::vector<float>& elevation, double max_width_m,
+                                                 double min_depth_m, const grid::ProgressCallback& progress = {});
 
 }  // namespace ridgeline::terrain

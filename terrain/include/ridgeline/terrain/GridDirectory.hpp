@@ -4,17 +4,17 @@
 #include <string>
 #include <vector>
 
-#include "ridgeline/terrain/CostGrid.hpp"
-#include "ridgeline/terrain/Expected.hpp"
-#include "ridgeline/terrain/LayeredGrid.hpp"
-#include "ridgeline/terrain/Limits.hpp"
+#include "ridgeline/grid/CostGrid.hpp"
+#include "ridgeline/grid/Expected.hpp"
+#include "ridgeline/grid/LayeredGrid.hpp"
+#include "ridgeline/grid/Limits.hpp"
 
 namespace ridgeline::terrain {
 
 //! A grid directory's contents: the cost grid (lethal, unknown) and the terrain layers read.
 struct GridDirectory {
-  CostGrid cost;
-  LayeredGrid layers;
+  grid::CostGrid cost;
+  grid::LayeredGrid layers;
 };
 
 /**

@@ -3,9 +3,9 @@
 #include <string>
 #include <vector>
 
-#include "ridgeline/terrain/CostGrid.hpp"
-#include "ridgeline/terrain/Expected.hpp"
-#include "ridgeline/terrain/Limits.hpp"
+#include "ridgeline/grid/CostGrid.hpp"
+#include "ridgeline/grid/Expected.hpp"
+#include "ridgeline/grid/Limits.hpp"
 
 namespace ridgeline::terrain {
 
@@ -21,8 +21,8 @@ namespace ridgeline::terrain {
  * refused before they are decoded (kLimitExceeded, Error::limit "max_cells"), and so is a YAML file
  * of more than `max_yaml_bytes` (read with that bound, so a FIFO fails too: "max_yaml_bytes").
  */
-Expected<CostGrid> load_map_server(const std::string& yaml_path, std::size_t max_cells = kDefaultMaxCells,
-                                   std::size_t max_yaml_bytes = kDefaultMaxYamlBytes);
+Expected<grid::CostGrid> load_map_server(const std::string& yaml_path, std::size_t max_cells = kDefaultMaxCells,
+                                         std::size_t max_yaml_bytes = kDefaultMaxYamlBytes);
 
 //! How write_map_server() encodes costs (map_server's `mode`).
 enum class MapServerMode {
@@ -39,7 +39,7 @@ enum class MapServerMode {
  * files are written atomically; load_map_server() reads them back to the same lethal, free and
  * unknown cells (raw: costs within 1/100). The CRS is not written (map_server has none).
  */
-Status write_map_server(const std::string& yaml_path, const CostGrid& grid,
+Status write_map_server(const std::string& yaml_path, const grid::CostGrid& grid,
                         MapServerMode mode = MapServerMode::kTrinary);
 
 /**
@@ -51,12 +51,12 @@ Status write_map_server(const std::string& yaml_path, const CostGrid& grid,
  * read with bounded lines and at most `max_file_bytes` (kLimitExceeded, "max_file_bytes"), so a
  * FIFO or /dev/zero fails too.
  */
-Expected<CostGrid> load_movingai_map(const std::string& path, std::size_t max_cells = kDefaultMaxCells,
-                                     std::size_t max_file_bytes = kDefaultMaxFileBytes);
+Expected<grid::CostGrid> load_movingai_map(const std::string& path, std::size_t max_cells = kDefaultMaxCells,
+                                           std::size_t max_file_bytes = kDefaultMaxFileBytes);
 
 //! Converts a Moving AI (x, y) (y from the top row) to a grid cell, and back.
-inline Index movingai_to_cell(int x, int y, int height) { return Index(x, height - 1 - y); }
-inline Index cell_to_movingai(const Index& c, int height) { return Index(c.x(), height - 1 - c.y()); }
+inline grid::Index movingai_to_cell(int x, int y, int height) { return grid::Index(x, height - 1 - y); }
+inline grid::Index cell_to_movingai(const grid::Index& c, int height) { return grid::Index(c.x(), height - 1 - c.y()); }
 
 //! One problem of a Moving AI scenario file, in Moving AI coordinates.
 struct MovingAiProblem {
@@ -64,8 +64,8 @@ struct MovingAiProblem {
   std::string map;
   int map_width{0};
   int map_height{0};
-  Index start{0, 0};
-  Index goal{0, 0};
+  grid::Index start{0, 0};
+  grid::Index goal{0, 0};
   double optimal_length{0.0};
 };
 
@@ -75,8 +75,8 @@ Expected<std::vector<MovingAiProblem>> load_movingai_scenario(const std::string&
                                                               std::size_t max_file_bytes = kDefaultMaxFileBytes);
 
 //! Loads a 2D planning map by its extension: `.yaml`/`.yml` (map_server) or `.map` (Moving AI).
-Expected<CostGrid> load_planning_map(const std::string& path, std::size_t max_cells = kDefaultMaxCells,
-                                     std::size_t max_file_bytes = kDefaultMaxFileBytes,
-                                     std::size_t max_yaml_bytes = kDefaultMaxYamlBytes);
+Expected<grid::CostGrid> load_planning_map(const std::string& path, std::size_t max_cells = kDefaultMaxCells,
+                                           std::size_t max_file_bytes = kDefaultMaxFileBytes,
+                                           std::size_t max_yaml_bytes = kDefaultMaxYamlBytes);
 
 }  // namespace ridgeline::terrain

@@ -3,10 +3,10 @@
 #include <cstddef>
 #include <string>
 
-#include "ridgeline/terrain/Expected.hpp"
-#include "ridgeline/terrain/LayeredGrid.hpp"
+#include "ridgeline/grid/Expected.hpp"
+#include "ridgeline/grid/LayeredGrid.hpp"
+#include "ridgeline/grid/Progress.hpp"
 #include "ridgeline/terrain/PointCloud.hpp"
-#include "ridgeline/terrain/Progress.hpp"
 
 namespace ridgeline::terrain {
 
@@ -18,7 +18,7 @@ struct OctreeGroundParams {
   double cell_size_m{0.0};
   //! Refuse grids with more cells than this [cells].
   std::size_t max_cells{std::size_t{1} << 26};
-  ProgressCallback progress;
+  grid::ProgressCallback progress;
 };
 
 /**
@@ -32,7 +32,7 @@ struct OctreeGroundParams {
  * count (occupied voxels in the column), clutter (height above the ground of the highest occupied
  * voxel below ground + clearance, 0 if none) [m]. Columns without occupied voxels are NaN.
  */
-Expected<LayeredGrid> read_octree_ground(const std::string& path, const OctreeGroundParams& params = {});
+Expected<grid::LayeredGrid> read_octree_ground(const std::string& path, const OctreeGroundParams& params = {});
 
 /**
  * Inserts a cloud's points into an OcTree of the given resolution (each point marks its voxel
@@ -41,7 +41,7 @@ Expected<LayeredGrid> read_octree_ground(const std::string& path, const OctreeGr
 Status write_octree(const std::string& path, const PointCloud& cloud, double resolution_m);
 
 //! The same ground extraction on a cloud inserted into an in-memory OcTree of `resolution_m`.
-Expected<LayeredGrid> octree_ground_from_cloud(const PointCloud& cloud, double resolution_m,
-                                               const OctreeGroundParams& params = {});
+Expected<grid::LayeredGrid> octree_ground_from_cloud(const PointCloud& cloud, double resolution_m,
+                                                     const OctreeGroundParams& params = {});
 
 }  // namespace ridgeline::terrain

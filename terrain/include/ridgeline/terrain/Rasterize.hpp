@@ -3,30 +3,14 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "ridgeline/grid/Expected.hpp"
+#include "ridgeline/grid/LayerNames.hpp"
+#include "ridgeline/grid/LayeredGrid.hpp"
+#include "ridgeline/grid/Progress.hpp"
 #include "ridgeline/terrain/EsriAscii.hpp"
-#include "ridgeline/terrain/Expected.hpp"
-#include "ridgeline/terrain/LayeredGrid.hpp"
 #include "ridgeline/terrain/PointCloud.hpp"
-#include "ridgeline/terrain/Progress.hpp"
 
 namespace ridgeline::terrain {
-
-//! Names of the layers that the terrain pipeline writes into a LayeredGrid.
-namespace layers {
-inline constexpr const char* kElevation = "elevation";  //!< ground height [m]
-inline constexpr const char* kMin = "min";              //!< lowest sample [m]
-inline constexpr const char* kMax = "max";              //!< highest sample [m]
-inline constexpr const char* kCount = "count";          //!< samples in the cell
-inline constexpr const char* kClutter = "clutter";      //!< obstacle height above ground, below clearance [m]
-inline constexpr const char* kSlope = "slope";          //!< [deg]
-inline constexpr const char* kRoughness = "roughness";  //!< plane-fit RMS residual [m]
-inline constexpr const char* kStep = "step";            //!< signed step: + rise, - drop [m]
-inline constexpr const char* kRise = "rise";            //!< [m]
-inline constexpr const char* kDrop = "drop";            //!< [m]
-inline constexpr const char* kGully = "gully";          //!< depth below both banks [m]
-//! RMS residual of a dense cell's ground samples about their own plane [m] (clouds only).
-inline constexpr const char* kPointRoughness = "point_roughness";
-}  // namespace layers
 
 //! How samples become cells.
 struct RasterizeParams {
@@ -40,7 +24,7 @@ struct RasterizeParams {
   //! side is not clutter; also gives their in-cell roughness (layer point_roughness).
   bool fit_cell_planes{true};
   static constexpr std::uint32_t kMinPlaneSamples = 8;
-  ProgressCallback progress;
+  grid::ProgressCallback progress;
 };
 
 //! A cell of `count` samples is dense when it has at least kMinPlaneSamples of them, spaced at
@@ -55,8 +39,8 @@ inline bool is_dense_cell(double count, double cell_m, double spacing_m) {
  * empty or non-finite bounds (bad data) and with kLimitExceeded when the grid would have more than
  * `max_cells` cells.
  */
-Expected<GridGeometry> geometry_from_bounds(const Bounds3& bounds, double cell_size_m,
-                                            std::size_t max_cells = std::size_t{1} << 26);
+Expected<grid::GridGeometry> geometry_from_bounds(const Bounds3& bounds, double cell_size_m,
+                                                  std::size_t max_cells = std::size_t{1} << 26);
 
 /**
  * Bins a cloud into `geometry` (points outside are ignored), O(points + cells).
@@ -70,19 +54,19 @@ Expected<GridGeometry> geometry_from_bounds(const Bounds3& bounds, double cell_s
  * ground as ground and still see the rocks on it.
  * Cells without points are NaN (count 0).
  */
-Expected<LayeredGrid> rasterize(const PointCloud& cloud, const GridGeometry& geometry,
-                                const RasterizeParams& params = {});
+Expected<grid::LayeredGrid> rasterize(const PointCloud& cloud, const grid::GridGeometry& geometry,
+                                      const RasterizeParams& params = {});
 
 /**
  * Rasterises a mesh by its triangles: every cell centre inside a triangle's xy projection gets the
  * triangle's interpolated height (so a coarse mesh fills the grid), and every vertex is binned too
  * (so triangles smaller than a cell count). Then the same layers as for clouds.
  */
-Expected<LayeredGrid> rasterize(const TriangleMesh& mesh, const GridGeometry& geometry,
-                                const RasterizeParams& params = {});
+Expected<grid::LayeredGrid> rasterize(const TriangleMesh& mesh, const grid::GridGeometry& geometry,
+                                      const RasterizeParams& params = {});
 
 //! A raster as a grid: elevation = min = max = the raster, count 1 (0 where NaN), clutter 0.
-LayeredGrid grid_from_raster(const Raster& raster);
+grid::LayeredGrid grid_from_raster(const grid::Raster& raster);
 
 /**
  * Fills unknown elevation cells whose nearest known cell is within `radius_m`, by inverse-distance
@@ -91,6 +75,6 @@ LayeredGrid grid_from_raster(const Raster& raster);
  * `progress` is asked as the rows go (stage "fill"); false from it gives ErrorCode::kCancelled and
  * leaves the grid as it was.
  */
-Expected<std::size_t> fill_holes(LayeredGrid& grid, double radius_m, const ProgressCallback& progress = {});
+Expected<std::size_t> fill_holes(grid::LayeredGrid& grid, double radius_m, const grid::ProgressCallback& progress = {});
 
 }  // namespace ridgeline::terrain

@@ -5,16 +5,16 @@
 #include <string>
 #include <vector>
 
-#include "ridgeline/terrain/Crs.hpp"
-#include "ridgeline/terrain/Expected.hpp"
-#include "ridgeline/terrain/GridGeometry.hpp"
+#include "ridgeline/grid/Crs.hpp"
+#include "ridgeline/grid/Expected.hpp"
+#include "ridgeline/grid/GridGeometry.hpp"
 
 namespace ridgeline::terrain {
 
 //! One point of a route: map-frame position, height and, when the map's CRS is known, WGS 84.
 struct RoutePoint {
   //! Map-frame position (easting, northing in the map's CRS when it has one) [m].
-  Position xy_m{0.0, 0.0};
+  grid::Position xy_m{0.0, 0.0};
   //! Height from the elevation layer; NaN without one or outside the grid [m].
   double z_m{std::numeric_limits<double>::quiet_NaN()};
   //! WGS 84 longitude and latitude; NaN when the map has no CRS [deg].
@@ -37,7 +37,7 @@ struct RouteLine {
 //! A route to export: its waypoints (the pruned sub-goals) and its lines, in one map frame.
 struct Route {
   //! The map frame's CRS; unknown for a local frame (then no point has lon/lat).
-  Crs crs;
+  grid::Crs crs;
   std::vector<RoutePoint> waypoints;
   std::vector<RouteLine> lines;
 };
@@ -47,8 +47,8 @@ struct Route {
  * (NaN when `elevation` is null or empty, the cell lies outside `geometry` or is unknown), lon/lat
  * come from `geometry.crs` (NaN when it is unknown). Fails only when PROJ cannot transform a point.
  */
-Expected<std::vector<RoutePoint>> route_points(const GridGeometry& geometry, const std::vector<float>* elevation,
-                                               const std::vector<Position>& xy);
+Expected<std::vector<RoutePoint>> route_points(const grid::GridGeometry& geometry, const std::vector<float>* elevation,
+                                               const std::vector<grid::Position>& xy);
 
 /**
  * Writes a route through GDAL/OGR, atomically, in the format of the path's extension:

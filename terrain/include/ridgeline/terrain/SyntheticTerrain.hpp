@@ -55,7 +55,7 @@ class SyntheticTerrain {
   //! The ground as a regular triangulated heightfield with `spacing_m` between vertices.
   TriangleMesh mesh(double spacing_m = 1.0) const;
   //! The ground as an elevation raster with cells of cell_size_m.
-  Raster raster(double cell_size_m) const;
+  grid::Raster raster(double cell_size_m) const;
 
   const SyntheticTerrainParams& params() const { return params_; }
 

@@ -6,13 +6,13 @@
 #include <string>
 #include <vector>
 
-#include "ridgeline/terrain/Crs.hpp"
+#include "ridgeline/grid/Crs.hpp"
+#include "ridgeline/grid/Expected.hpp"
+#include "ridgeline/grid/LayeredGrid.hpp"
+#include "ridgeline/grid/Limits.hpp"
+#include "ridgeline/grid/Progress.hpp"
 #include "ridgeline/terrain/EsriAscii.hpp"
-#include "ridgeline/terrain/Expected.hpp"
-#include "ridgeline/terrain/LayeredGrid.hpp"
-#include "ridgeline/terrain/Limits.hpp"
 #include "ridgeline/terrain/PointCloud.hpp"
-#include "ridgeline/terrain/Progress.hpp"
 
 namespace ridgeline::terrain {
 
@@ -46,7 +46,7 @@ struct LoadOptions {
   //! mesh is taller than wide).
   UpAxis up_axis{UpAxis::kAuto};
   //! Called as the load goes; returning false cancels it (kCancelled).
-  ProgressCallback progress;
+  grid::ProgressCallback progress;
   //! Called with each cloud (read_point_cloud) or mesh (read_mesh) as read, in the file's units,
   //! before a pipeline reprojects, filters or grids it: how a caller of build_terrain_map sees the
   //! class counts, warnings and point spacing of its input. May be empty.
@@ -136,7 +136,7 @@ Status write_obj(const std::string& path, const TriangleMesh& mesh);
  * `.hgt`, DTED, `.img`, VRT, ...). No reprojection or resampling: see load_raster. Errors name
  * the file.
  */
-Expected<Raster> read_geotiff(const std::string& path, std::size_t max_cells = std::size_t{1} << 28);
+Expected<grid::Raster> read_geotiff(const std::string& path, std::size_t max_cells = std::size_t{1} << 28);
 
 //! Resampling kernels, as `gdalwarp -r`.
 enum class Resample { kNearest, kBilinear, kCubic };
@@ -152,10 +152,10 @@ struct RasterLoadOptions {
   double cell_size_m{0.0};
   Resample resample{Resample::kBilinear};
   //! Taken as the raster's CRS instead of the file's (for files without one), as `-s_srs`.
-  Crs source_crs;
+  grid::Crs source_crs;
   //! Reproject to this CRS. Unknown: a metric CRS is kept, and a CRS in degrees or feet is
   //! reprojected to the WGS 84 / UTM zone of the raster's centre.
-  Crs target_crs;
+  grid::Crs target_crs;
 };
 
 /**
@@ -166,10 +166,10 @@ struct RasterLoadOptions {
  * elevations in feet (band unit or vertical CRS) converted to metres. Each such step adds one
  * line to `notes`. The result's geometry.crs is the CRS of its cells (unknown if the file had none).
  */
-Expected<Raster> load_raster(const std::string& path, const RasterLoadOptions& options,
-                             std::vector<std::string>* notes = nullptr);
+Expected<grid::Raster> load_raster(const std::string& path, const RasterLoadOptions& options,
+                                   std::vector<std::string>* notes = nullptr);
 //! Writes a Float32 GeoTIFF (deflate-compressed) with NaN written as `nodata`, atomically.
-Status write_geotiff(const std::string& path, const Raster& raster, double nodata = -9999.0);
+Status write_geotiff(const std::string& path, const grid::Raster& raster, double nodata = -9999.0);
 /**
  * write_geotiff of geometry.cell_count() values laid out as Raster::values, read in place (no
  * copy of the layer), with infinite values written as `infinity_as` (NaN: as nodata). Safe to
@@ -177,7 +177,7 @@ Status write_geotiff(const std::string& path, const Raster& raster, double nodat
  * shrinks smooth surfaces such as elevation; without it (no predictor) derived layers full of
  * repeated values and noise come out smaller and decode about 20 % faster.
  */
-Status write_geotiff(const std::string& path, const GridGeometry& geometry, const float* values,
+Status write_geotiff(const std::string& path, const grid::GridGeometry& geometry, const float* values,
                      double nodata = -9999.0, float infinity_as = INFINITY, bool float_predictor = true);
 
 //! What load_terrain_file() recognised in a file.
@@ -190,6 +190,6 @@ Expected<TerrainKind> terrain_kind_of(const std::string& path);
 Expected<PointCloud> read_point_cloud(const std::string& path, const LoadOptions& options = {});
 //! Reads a raster by extension: .asc (ESRI ASCII grid, with the CRS of a `.prj` beside it) or any
 //! other raster GDAL reads (see read_geotiff), as stored.
-Expected<Raster> read_raster(const std::string& path, std::size_t max_cells = std::size_t{1} << 28);
+Expected<grid::Raster> read_raster(const std::string& path, std::size_t max_cells = std::size_t{1} << 28);
 
 }  // namespace ridgeline::terrain

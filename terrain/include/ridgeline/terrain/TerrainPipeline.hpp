@@ -4,12 +4,12 @@
 #include <string>
 #include <vector>
 
+#include "ridgeline/grid/Expected.hpp"
+#include "ridgeline/grid/LayeredGrid.hpp"
+#include "ridgeline/grid/Limits.hpp"
+#include "ridgeline/grid/Progress.hpp"
 #include "ridgeline/terrain/CloudFilter.hpp"
-#include "ridgeline/terrain/Expected.hpp"
-#include "ridgeline/terrain/LayeredGrid.hpp"
-#include "ridgeline/terrain/Limits.hpp"
 #include "ridgeline/terrain/PointCloud.hpp"
-#include "ridgeline/terrain/Progress.hpp"
 #include "ridgeline/terrain/Rasterize.hpp"
 #include "ridgeline/terrain/TerrainIo.hpp"
 #include "ridgeline/terrain/Traversability.hpp"
@@ -24,7 +24,7 @@ struct PipelineParams {
   //! When set, clouds and meshes are gridded on this geometry (its resolution wins over
   //! cell_size_m) instead of one from their extent; samples outside it are ignored.
   bool use_geometry{false};
-  GridGeometry geometry;
+  grid::GridGeometry geometry;
   //! Refuse grids with more cells than this before allocating them: the pipeline holds its ~13
   //! output layers (grid, features, cost, distance) and at most about 2 more float layers at a
   //! time, so 2^28 cells (16 k x 16 k) take about 15 GiB besides the input [cells].
@@ -52,14 +52,14 @@ struct PipelineParams {
   //! Rasters: the kernel that resamples them to cell_size_m or reprojects them (`--resample`).
   Resample resample{Resample::kBilinear};
   //! Taken as the input's CRS instead of the file's own (`--s-srs`).
-  Crs source_crs;
+  grid::Crs source_crs;
   //! The CRS of the grid (`--t-srs`). Unknown: a metric input CRS is kept, and one in degrees or
   //! feet is reprojected to the WGS 84 / UTM zone of the data's centre.
-  Crs target_crs;
+  grid::Crs target_crs;
   //! PCL preprocessing of point clouds (none by default).
   CloudFilterParams filter;
   TraversabilityParams vehicle;
-  ProgressCallback progress;
+  grid::ProgressCallback progress;
 };
 
 //! The largest roughness and step window radius the pipeline computes, in cells: each cell's
@@ -79,7 +79,7 @@ double peak_rss_mib();
 
 //! The pipeline's result: the layers, the cost grid and distance field, and what it took.
 struct TerrainMap {
-  LayeredGrid grid;
+  grid::LayeredGrid grid;
   TraversabilityResult traversability;
   std::vector<StageTiming> timings;
   //! What the input was ("point cloud", "mesh", "octree", "raster") and its size (points, vertices,
@@ -111,7 +111,7 @@ Expected<TerrainMap> build_terrain_map(const std::string& path, const PipelinePa
 Expected<TerrainMap> build_terrain_map(const PointCloud& cloud, const PipelineParams& params);
 
 //! The pipeline's stages after gridding: hole filling, features and cost on `grid` (timed).
-Expected<TerrainMap> finish_terrain_map(LayeredGrid grid, const PipelineParams& params,
+Expected<TerrainMap> finish_terrain_map(grid::LayeredGrid grid, const PipelineParams& params,
                                         std::vector<StageTiming> timings);
 
 }  // namespace ridgeline::terrain

@@ -4,11 +4,11 @@
 #include <string>
 #include <vector>
 
-#include "ridgeline/terrain/CostGrid.hpp"
-#include "ridgeline/terrain/EnumNames.hpp"
-#include "ridgeline/terrain/Expected.hpp"
-#include "ridgeline/terrain/LayeredGrid.hpp"
-#include "ridgeline/terrain/Progress.hpp"
+#include "ridgeline/grid/CostGrid.hpp"
+#include "ridgeline/grid/EnumNames.hpp"
+#include "ridgeline/grid/Expected.hpp"
+#include "ridgeline/grid/LayeredGrid.hpp"
+#include "ridgeline/grid/Progress.hpp"
 
 namespace ridgeline::terrain {
 
@@ -118,7 +118,7 @@ struct ResolutionReport {
  * An unresolved feature is left out of the cost (its layer is NaN) instead of being invented from
  * the differences between coarse cells.
  */
-ResolutionReport resolve_features(const LayeredGrid& grid, const TraversabilityParams& params);
+ResolutionReport resolve_features(const grid::LayeredGrid& grid, const TraversabilityParams& params);
 
 /**
  * Adds the feature layers (slope, roughness, step, rise, drop, gully) computed from the
@@ -127,12 +127,12 @@ ResolutionReport resolve_features(const LayeredGrid& grid, const TraversabilityP
  * the windows go (stage "features"); false from it gives ErrorCode::kCancelled and leaves the
  * grid as it was.
  */
-Expected<ResolutionReport> compute_features(LayeredGrid& grid, const TraversabilityParams& params,
-                                            const ProgressCallback& progress = {});
+Expected<ResolutionReport> compute_features(grid::LayeredGrid& grid, const TraversabilityParams& params,
+                                            const grid::ProgressCallback& progress = {});
 
 //! The cost grid for the planner and what the local planner needs beside it.
 struct TraversabilityResult {
-  CostGrid cost;
+  grid::CostGrid cost;
   //! Distance from each cell centre to the nearest lethal cell before inflation [m] (+inf if none).
   std::vector<float> obstacle_distance_m;
   std::size_t lethal_before_inflation{0};
@@ -147,6 +147,6 @@ struct TraversabilityResult {
  * The cost grid from a grid with feature layers (see compute_features; the clutter layer, when
  * present, counts as a rise). Fails with kInvalidArgument for invalid params or a missing layer.
  */
-Expected<TraversabilityResult> compute_cost(const LayeredGrid& grid, const TraversabilityParams& params);
+Expected<TraversabilityResult> compute_cost(const grid::LayeredGrid& grid, const TraversabilityParams& params);
 
 }  // namespace ridgeline::terrain

@@ -1,0 +1,76 @@
+#pragma once
+// Splits a loop over rows between the machine's cores (internal to ridgeline::grid and ridgeline::terrain; not an API).
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <thread>
+#include <vector>
+
+#include "ridgeline/grid/Progress.hpp"
+
+namespace ridgeline::grid::detail {
+
+/**
+ * Calls body(row, row + 1) for every row of [0, rows), the rows handed out one at a time to the
+ * machine's cores (a thread for every 64 rows at most). The calling thread works too and, between
+ * its rows, reports `progress(stage, done fraction)` every 1/256 of the rows or every second,
+ * whichever comes first, and once more when no row is left to take; false from it stops every
+ * thread after its current row, and then the function returns false (some rows may not be
+ * computed). Each row must be independent of the others, so
+ * the result does not depend on the order or the number of threads.
+ */
+template <class Body>
+bool parallel_rows(int rows, const ProgressCallback& progress, const char* stage, const Body& body) {
+  using Clock = std::chrono::steady_clock;
+  const int threads = std::max(1, std::min<int>(static_cast<int>(std::thread::hardware_concurrency()), rows / 64));
+  std::atomic<int> next{0};
+  std::atomic<int> done{0};
+  std::atomic<bool> stop{false};
+  auto work = [&](bool report) {
+    int reported = 0;
+    Clock::time_point last = Clock::now();
+    for (;;) {
+      if (stop.load(std::memory_order_relaxed)) {
+        return;
+      }
+      const int y = next.fetch_add(1, std::memory_order_relaxed);
+      if (y >= rows) {
+        // The other threads may have taken every row: ask once more, so that a cancel is seen.
+        if (report && progress && reported < done.load() && !progress(stage, static_cast<double>(done.load()) / rows)) {
+          stop.store(true, std::memory_order_relaxed);
+        }
+        return;
+      }
+      body(y, y + 1);
+      const int d = done.fetch_add(1, std::memory_order_relaxed) + 1;
+      if (report && progress) {
+        const Clock::time_point now = Clock::now();
+        if (static_cast<long long>(d - reported) * 256 >= rows || now - last >= std::chrono::seconds(1)) {
+          reported = d;
+          last = now;
+          if (!progress(stage, static_cast<double>(d) / rows)) {
+            stop.store(true, std::memory_order_relaxed);
+          }
+        }
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) {
+    pool.emplace_back(work, false);
+  }
+  work(true);
+  for (auto& th : pool) {
+    th.join();
+  }
+  return !stop.load();
+}
+
+//! parallel_rows without progress or cancelling.
+template <class Body>
+void parallel_rows(int rows, const Body& body) {
+  (void)parallel_rows(rows, ProgressCallback{}, "", body);
+}
+
+}  // namespace ridgeline::grid::detail
