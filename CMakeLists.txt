@@ -49,6 +49,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 add_subdirectory(grid)
 add_subdirectory(raster)
+add_subdirectory(run)
 add_subdirectory(terrain)
 add_subdirectory(planning)
 add_subdirectory(render)

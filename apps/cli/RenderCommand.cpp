@@ -19,7 +19,7 @@
 #include "ridgeline/pipeline/VehicleModel.hpp"
 #include "ridgeline/render/Replay.hpp"
 #include "ridgeline/render/ReplayRenderer.hpp"
-#include "ridgeline/render/RunData.hpp"
+#include "ridgeline/run/RunRecord.hpp"
 
 namespace ridgeline::cli {
 namespace {
@@ -122,14 +122,14 @@ int run_render(const RenderOptions& o) {
     if (o.eye.empty() || o.target.empty()) {
       throw CliError(kExitUsage, "--eye and --target go together");
     }
-    render::CameraPose pose;
+    run::CameraPose pose;
     pose.eye_m = parse_triple(o.eye, "--eye");
     pose.target_m = parse_triple(o.target, "--target");
     pose.fov_deg = o.fov_deg;
     camera.fixed = pose;
   }
 
-  const render::RunData run = value_or_exit(pipeline::read_run_for_replay(o.run_dir));
+  const run::RunRecord run = value_or_exit(pipeline::read_run_for_replay(o.run_dir));
   if (camera.mode == render::CameraMode::kFixed && !camera.fixed && !run.fixed_camera) {
     throw CliError(kExitUsage,
                    "--camera fixed needs --eye X,Y,Z --target X,Y,Z, or a camera: {eye, target} in the "

@@ -11,17 +11,17 @@ namespace {
 Error parse_error(const std::string& message) { return Error{ErrorCode::kParse, message}; }
 
 // The scene file's `camera:` (or `render: camera:`) mapping, if there is one.
-Expected<std::optional<render::CameraPose>> camera_from_scene(const std::string& path) {
+Expected<std::optional<run::CameraPose>> camera_from_scene(const std::string& path) {
   try {
     const YAML::Node root = YAML::LoadFile(path);
     // (Assigning to a YAML::Node that came from a missing key throws: pick the node first.)
     const bool top_level = static_cast<bool>(root["camera"]);
     const bool in_render = !top_level && root["render"] && root["render"].IsMap() && root["render"]["camera"];
     if (!top_level && !in_render) {
-      return std::optional<render::CameraPose>{};
+      return std::optional<run::CameraPose>{};
     }
     const YAML::Node cam = top_level ? root["camera"] : root["render"]["camera"];
-    render::CameraPose pose;
+    run::CameraPose pose;
     const YAML::Node eye = cam["eye"];
     const YAML::Node target = cam["target"];
     if (!eye || !target || eye.size() != 3 || target.size() != 3) {
@@ -32,7 +32,7 @@ Expected<std::optional<render::CameraPose>> camera_from_scene(const std::string&
     if (cam["fov_deg"]) {
       pose.fov_deg = cam["fov_deg"].as<double>();
     }
-    return std::optional<render::CameraPose>{pose};
+    return std::optional<run::CameraPose>{pose};
   } catch (const YAML::Exception& e) {
     return parse_error(path + ": " + e.what());
   }
@@ -45,8 +45,8 @@ bool is_file(const std::string& path) {
 
 }  // namespace
 
-Expected<render::RunData> read_run_for_replay(const std::string& directory) {
-  Expected<render::RunData> run = render::read_run(directory);
+Expected<run::RunRecord> read_run_for_replay(const std::string& directory) {
+  Expected<run::RunRecord> run = run::read_run_record(directory);
   if (!run || run->fixed_camera || run->scene_path.empty()) {
     return run;
   }
@@ -55,7 +55,7 @@ Expected<render::RunData> read_run_for_replay(const std::string& directory) {
     scene = directory + "/" + run->scene_path;
   }
   if (is_file(scene)) {
-    Expected<std::optional<render::CameraPose>> pose = camera_from_scene(scene);
+    Expected<std::optional<run::CameraPose>> pose = camera_from_scene(scene);
     if (!pose) {
       return pose.error();
     }

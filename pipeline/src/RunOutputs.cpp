@@ -9,6 +9,7 @@
 
 #include "ridgeline/render/Canvas.hpp"
 #include "ridgeline/render/GridFigure.hpp"
+#include "ridgeline/run/RunRecord.hpp"
 
 namespace ridgeline::pipeline {
 
@@ -27,80 +28,80 @@ nlohmann::json points(const std::vector<Position>& ps) {
 // A JSON number, or null for +-inf/NaN (JSON has no infinity).
 nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
-std::string csv_number(double v) {
-  if (std::isinf(v)) {
-    return v > 0 ? "inf" : "-inf";
-  }
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6f", v);
-  return buf;
-}
-
 std::string trajectory_csv(const planning::SimulationResult& r, const std::vector<double>& pitch_deg,
                            const std::vector<double>& roll_deg) {
   const bool attitude =
       pitch_deg.size() == r.trajectory.size() && roll_deg.size() == r.trajectory.size() && !r.trajectory.empty();
-  std::string s = attitude ? "t,x,y,z,heading,speed,subgoal,dist_static,dist_moving,mode,pitch,roll\n"
-                           : "t,x,y,z,heading,speed,subgoal,dist_static,dist_moving,mode\n";
-  s.reserve(r.trajectory.size() * (attitude ? 110 : 90));
-  for (std::size_t i = 0; i < r.trajectory.size(); ++i) {
-    const auto& row = r.trajectory[i];
-    s += csv_number(row.t_s) + "," + csv_number(row.state.position.x()) + "," + csv_number(row.state.position.y()) +
-         "," + csv_number(row.state.z_m) + "," + csv_number(row.state.heading_rad) + "," +
-         csv_number(row.state.speed_mps) + "," + std::to_string(row.subgoal) + "," +
-         csv_number(row.clearance_static_m) + "," + csv_number(row.clearance_moving_m) + "," +
-         planning::to_string(row.mode);
+  std::vector<run::TrajectorySample> rows(r.trajectory.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto& from = r.trajectory[i];
+    run::TrajectorySample& row = rows[i];
+    row.t_s = from.t_s;
+    row.x_m = from.state.position.x();
+    row.y_m = from.state.position.y();
+    row.z_m = from.state.z_m;
+    row.heading_rad = from.state.heading_rad;
+    row.speed_mps = from.state.speed_mps;
+    row.subgoal = from.subgoal;
+    row.dist_static_m = from.clearance_static_m;
+    row.dist_moving_m = from.clearance_moving_m;
+    row.mode = planning::to_string(from.mode);
     if (attitude) {
-      s += "," + csv_number(pitch_deg[i]) + "," + csv_number(roll_deg[i]);
+      row.pitch_deg = pitch_deg[i];
+      row.roll_deg = roll_deg[i];
     }
-    s += "\n";
   }
-  return s;
+  return run::trajectory_csv(rows, attitude);
 }
 
 std::string obstacles_csv(const planning::SimulationResult& r) {
-  std::string s = "t,id,x,y,radius\n";
-  s.reserve(r.obstacles.size() * 50);
+  std::vector<run::ObstacleSample> rows;
+  rows.reserve(r.obstacles.size());
   for (const auto& o : r.obstacles) {
-    s += csv_number(o.t_s) + "," + std::to_string(o.id) + "," + csv_number(o.position.x()) + "," +
-         csv_number(o.position.y()) + "," + csv_number(o.radius_m) + "\n";
+    rows.push_back({o.t_s, o.id, o.position.x(), o.position.y(), o.radius_m});
   }
-  return s;
+  return run::obstacles_csv(rows);
 }
 
-nlohmann::json events_json(const planning::SimulationResult& r) {
-  nlohmann::json a = nlohmann::json::array();
+std::vector<run::RunEvent> run_events(const planning::SimulationResult& r) {
+  std::vector<run::RunEvent> events;
+  events.reserve(r.events.size());
   for (const auto& e : r.events) {
-    nlohmann::json j{{"t", e.t_s}, {"type", planning::to_string(e.type)}, {"position", point(e.position)}};
+    run::RunEvent out;
+    out.t_s = e.t_s;
+    out.type = planning::to_string(e.type);
+    auto& f = out.fields;
+    f.emplace_back("position", std::vector<double>{e.position.x(), e.position.y()});
     switch (e.type) {
       case planning::EventType::kSubgoalReached:
-        j["subgoal"] = e.index;
+        f.emplace_back("subgoal", std::int64_t{e.index});
         break;
       case planning::EventType::kLocalMinimum:
-        j["kind"] = e.kind;
-        j["progress_m"] = e.value;
+        f.emplace_back("kind", e.kind);
+        f.emplace_back("progress_m", e.value);
         break;
       case planning::EventType::kReplan:
-        j["replan"] = e.index;
-        j["status"] = e.kind;
-        j["waypoints"] = static_cast<int>(e.value);
+        f.emplace_back("replan", std::int64_t{e.index});
+        f.emplace_back("status", e.kind);
+        f.emplace_back("waypoints", std::int64_t{static_cast<int>(e.value)});
         break;
       case planning::EventType::kMarginViolation:
       case planning::EventType::kStartInMargin:
       case planning::EventType::kCollision:
-        j["kind"] = e.kind;
+        f.emplace_back("kind", e.kind);
         if (e.kind == "moving") {
-          j["obstacle"] = e.index;
+          f.emplace_back("obstacle", std::int64_t{e.index});
         }
-        j["clearance_m"] = e.value;
+        f.emplace_back("clearance_m", e.value);
         break;
       case planning::EventType::kGoalReached:
-        j["distance_m"] = e.value;
+        f.emplace_back("distance_m", e.value);
         break;
     }
-    a.push_back(j);
+    std::sort(f.begin(), f.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    events.push_back(std::move(out));
   }
-  return a;
+  return events;
 }
 
 Expected<PlanDocument> plan_document(const Scene& scene, const grid::CostGrid& grid, const grid::LayeredGrid& layers,

@@ -8,6 +8,7 @@
 #include "ridgeline/pipeline/PlanOutput.hpp"
 #include "ridgeline/pipeline/Scene.hpp"
 #include "ridgeline/raster/Image.hpp"
+#include "ridgeline/run/RunRecord.hpp"
 #include "ridgeline/terrain/EsriAscii.hpp"
 
 namespace ridgeline::pipeline {
@@ -28,7 +29,8 @@ std::string trajectory_csv(const planning::SimulationResult& r, const std::vecto
                            const std::vector<double>& roll_deg = {});
 //! obstacles.csv: t,id,x,y,radius.
 std::string obstacles_csv(const planning::SimulationResult& r);
-nlohmann::json events_json(const planning::SimulationResult& r);
+//! The run's events as events.json records them (run::events_json writes them).
+std::vector<run::RunEvent> run_events(const planning::SimulationResult& r);
 //! plan.json of a run: the first plan, its replans, points with z (elevation layer) and lon/lat.
 Expected<PlanDocument> plan_document(const Scene& scene, const grid::CostGrid& grid, const grid::LayeredGrid& layers,
                                      const planning::SimulationResult& r);

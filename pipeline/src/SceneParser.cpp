@@ -436,7 +436,7 @@ Scene scene_from_yaml(const YAML::Node& root, const std::string& file, const std
   }
   if (s.has("camera")) {
     Section c = s.section("camera");
-    render::CameraPose cam;
+    run::CameraPose cam;
     c.require("eye");
     c.require("target");
     c.vector("eye", cam.eye_m, 3, "a list of three numbers [x, y, z] (metres)");

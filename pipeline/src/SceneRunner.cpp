@@ -28,9 +28,9 @@
 #include "ridgeline/pipeline/VehicleModel.hpp"
 #include "ridgeline/render/Replay.hpp"
 #include "ridgeline/render/ReplayRenderer.hpp"
-#include "ridgeline/render/RunData.hpp"
 #include "ridgeline/render/TerrainFigures.hpp"
 #include "ridgeline/report/RunReport.hpp"
+#include "ridgeline/run/RunRecord.hpp"
 #include "ridgeline/terrain/EsriAscii.hpp"
 #include "ridgeline/terrain/GridDirectory.hpp"
 #include "ridgeline/terrain/OccupancyMap.hpp"
@@ -684,7 +684,7 @@ Expected<RunOutcome> SceneRunner::run(const RunOptions& options) {
   const std::function<Status()> writes[] = {
       [&] { return write("trajectory.csv", trajectory_csv(r, outcome.pitch_deg, outcome.roll_deg)); },
       [&] { return write("obstacles.csv", obstacles_csv(r)); },
-      [&] { return write("events.json", json_text(events_json(r), 2) + "\n"); },
+      [&] { return write("events.json", run::events_json(run_events(r))); },
       [&] { return write("plan.json", plan_json_text(*plan)); },
       [&] { return terrain::write_route(stage.path("route.geojson"), *route); },
       [&] { return write_asc("grid/cost.asc", cost_raster(ground_->cost)); },
@@ -743,7 +743,7 @@ Expected<RunOutcome> SceneRunner::run(const RunOptions& options) {
   if (options.render && scene_.render.enabled) {
     t0 = Clock::now();
     const RenderSettings& rs = scene_.render;
-    Expected<render::RunData> run = render::read_run(stage.dir().string());
+    Expected<run::RunRecord> run = run::read_run_record(stage.dir().string());
     if (!run) {
       return run.error();
     }

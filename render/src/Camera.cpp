@@ -133,7 +133,7 @@ Eigen::Matrix4d chase(const CameraScene& scene, std::size_t step, const CameraPa
     return top(scene);
   }
   step = std::min(step, scene.trajectory.size() - 1);
-  const TrajectorySample& s = scene.trajectory[step];
+  const run::TrajectorySample& s = scene.trajectory[step];
   Eigen::Vector2d dir(0.0, 0.0);
   const std::size_t window = static_cast<std::size_t>(std::max(1.0, std::round(1.5 / std::max(scene.dt_s, 1e-3))));
   for (std::size_t k = step >= window ? step - window : 0; k <= step; ++k) {
@@ -171,7 +171,7 @@ Expected<Eigen::Matrix4d> camera_view_projection(const CameraScene& scene, std::
     case CameraMode::kChase:
       return chase(scene, step, cam);
     case CameraMode::kFixed: {
-      const std::optional<CameraPose> pose = cam.fixed ? cam.fixed : scene.scene_camera;
+      const std::optional<run::CameraPose> pose = cam.fixed ? cam.fixed : scene.scene_camera;
       if (!pose) {
         return Error{ErrorCode::kInvalidArgument,
                      "the fixed camera needs a pose: none given and the run's scene has no camera: {eye, target}"};

@@ -8,8 +8,8 @@
 
 namespace ridgeline::render {
 
-Expected<ReplayFrames> render_replay_frames(ReplayRenderer& renderer, const RunData& run, const CameraParams& camera,
-                                            const ReplayFramesParams& params,
+Expected<ReplayFrames> render_replay_frames(ReplayRenderer& renderer, const run::RunRecord& run,
+                                            const CameraParams& camera, const ReplayFramesParams& params,
                                             const std::function<bool(std::size_t, std::size_t)>& keep_going) {
   if (params.every == 0 || params.writers < 0) {
     return Error{ErrorCode::kInvalidArgument, "render every K-th step needs K >= 1 and writers >= 0"};

@@ -8,8 +8,9 @@
 #include <map>
 
 #include "EdgeSmoothing.hpp"
+#include "GlBuffers.hpp"
 #include "GlContext.hpp"
-#include "Shaders.hpp"
+#include "Overlays.hpp"
 #include "TerrainSurface.hpp"
 #include "VehicleModel.hpp"
 #include "ridgeline/grid/Units.hpp"
@@ -43,7 +44,13 @@ Expected<ColorLayer> color_layer_from_string(const std::string& word) {
 
 namespace {
 
+using detail::Buffer;
 using detail::GlContext;
+using detail::push_line_vertex;
+using detail::push_marker;
+using detail::push_segments;
+using detail::release;
+using detail::upload;
 using Vec3 = Eigen::Vector3d;
 using Vec4f = Eigen::Vector4f;
 
@@ -55,7 +62,6 @@ const Vec4f kSubgoalColor(1.0F, 0.25F, 0.95F, 1.0F);
 const Vec4f kStartColor(0.20F, 0.80F, 0.30F, 1.0F);
 const Vec4f kGoalColor(1.0F, 1.0F, 1.0F, 1.0F);
 const Vec4f kObstacleColor(0.98F, 0.50F, 0.05F, 1.0F);
-const Vec4f kCasingColor(0.05F, 0.05F, 0.07F, 0.85F);
 const Vec4f kCollisionColor(0.95F, 0.1F, 0.1F, 1.0F);
 const Vec4f kReplanColor(0.55F, 0.30F, 0.85F, 1.0F);
 const Vec4f kMinimumColor(0.10F, 0.85F, 0.85F, 1.0F);
@@ -63,69 +69,6 @@ const Vec4f kMinimumColor(0.10F, 0.85F, 0.85F, 1.0F);
 Rgb to_rgb(const Vec4f& c) {
   return {static_cast<std::uint8_t>(c.x() * 255.0F), static_cast<std::uint8_t>(c.y() * 255.0F),
           static_cast<std::uint8_t>(c.z() * 255.0F)};
-}
-
-struct Buffer {
-  GLuint vao{0};
-  GLuint vbo{0};
-  GLsizei count{0};  //!< vertices
-};
-
-// Uploads interleaved floats; `layout` lists the component count of each attribute.
-void upload(Buffer& b, const std::vector<float>& data, std::initializer_list<int> layout, bool dynamic = false) {
-  if (b.vao == 0) {
-    glGenVertexArrays(1, &b.vao);
-    glGenBuffers(1, &b.vbo);
-    glBindVertexArray(b.vao);
-    glBindBuffer(GL_ARRAY_BUFFER, b.vbo);
-    int stride = 0;
-    for (int n : layout) {
-      stride += n;
-    }
-    int offset = 0;
-    GLuint index = 0;
-    for (int n : layout) {
-      glEnableVertexAttribArray(index);
-      glVertexAttribPointer(index, n, GL_FLOAT, GL_FALSE, stride * static_cast<GLsizei>(sizeof(float)),
-                            reinterpret_cast<const void*>(static_cast<std::uintptr_t>(offset) * sizeof(float)));
-      offset += n;
-      ++index;
-    }
-    b.count = 0;
-  }
-  glBindBuffer(GL_ARRAY_BUFFER, b.vbo);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)),
-               data.empty() ? nullptr : data.data(), dynamic ? GL_STREAM_DRAW : GL_STATIC_DRAW);
-  int stride = 0;
-  for (int n : layout) {
-    stride += n;
-  }
-  b.count = static_cast<GLsizei>(data.size() / static_cast<std::size_t>(stride));
-}
-
-void release(Buffer& b) {
-  if (b.vao != 0) {
-    glDeleteVertexArrays(1, &b.vao);
-    glDeleteBuffers(1, &b.vbo);
-    b = Buffer{};
-  }
-}
-
-void push_line_vertex(std::vector<float>& out, const Vec3& p, const Vec4f& c) {
-  out.insert(out.end(),
-             {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()), c[0], c[1], c[2], c[3]});
-}
-
-void push_segments(std::vector<float>& out, const std::vector<Vec3>& points, const Vec4f& color) {
-  for (std::size_t i = 0; i + 1 < points.size(); ++i) {
-    push_line_vertex(out, points[i], color);
-    push_line_vertex(out, points[i + 1], color);
-  }
-}
-
-void push_marker(std::vector<float>& out, const Vec3& p, const Vec4f& c, float radius_px, float style) {
-  out.insert(out.end(), {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()), c[0], c[1],
-                         c[2], c[3], radius_px, style});
 }
 
 std::string format(const char* fmt, double a) {
@@ -137,7 +80,7 @@ std::string format(const char* fmt, double a) {
 }  // namespace
 
 struct ReplayRenderer::Impl {
-  RunData run;
+  run::RunRecord run;
   RenderParams params;
   std::unique_ptr<GlContext> gl;
   std::unique_ptr<detail::TerrainSurface> surface;
@@ -149,16 +92,8 @@ struct ReplayRenderer::Impl {
   int legend_width_px{0};
   raster::Image legend;
 
-  GLuint terrain_program{0};
-  GLuint depth_program{0};
-  GLuint lit_program{0};
-  GLuint line_program{0};
-  GLuint marker_program{0};
-  GLuint terrain_vao{0};
-  GLuint terrain_vbo{0};
-  GLuint terrain_ibo{0};
-  GLuint terrain_texture{0};
-  std::vector<detail::TerrainSurface::Chunk> terrain_chunks;
+  detail::GlPainter painter;
+  detail::TerrainMesh terrain;
   std::vector<Buffer> vehicle_parts;
   Buffer cylinder;
   Buffer skirt;
@@ -183,13 +118,8 @@ struct ReplayRenderer::Impl {
           release(b);
         }
       }
-      glDeleteVertexArrays(1, &terrain_vao);
-      glDeleteBuffers(1, &terrain_vbo);
-      glDeleteBuffers(1, &terrain_ibo);
-      glDeleteTextures(1, &terrain_texture);
-      for (GLuint p : {terrain_program, depth_program, lit_program, line_program, marker_program}) {
-        glDeleteProgram(p);
-      }
+      terrain.release();
+      painter.release();
     }
   }
 
@@ -220,7 +150,7 @@ struct ReplayRenderer::Impl {
 
   // Pose of the vehicle on the ground: heading from the run, pitch and roll from the surface.
   Eigen::Matrix4d vehicle_transform(std::size_t step) const {
-    const TrajectorySample& s = run.trajectory[step];
+    const run::TrajectorySample& s = run.trajectory[step];
     const double l = run.vehicle.length_m;
     const double w = run.vehicle.width_m;
     const Eigen::Vector2d fwd(std::cos(s.heading_rad), std::sin(s.heading_rad));
@@ -244,34 +174,18 @@ struct ReplayRenderer::Impl {
 
   double top_pixels_per_metre() const { return render::top_pixels_per_metre(camera_scene); }
 
-  // A scale bar of a round length (1, 2 or 5 times a power of ten) at the bottom left, top view.
-  void paste_scale_bar(raster::Image& image) const {
+  // The overlays (Overlays.hpp), when params.overlay asks for them.
+  void paste_overlays(raster::Image& image, bool top_view, const std::string& caption) const {
     if (!params.overlay) {
       return;
     }
-    const double ppm = top_pixels_per_metre();
-    const double target_m = 0.18 * (params.width_px - legend_width_px) / ppm;
-    const double decade = std::pow(10.0, std::floor(std::log10(target_m)));
-    double length_m = decade;
-    for (double f : {2.0, 5.0, 10.0}) {
-      if (f * decade <= target_m) {
-        length_m = f * decade;
-      }
+    if (legend.width > 0) {
+      detail::paste_legend(image, legend, ui_scale);
     }
-    const int scale = text_scale();
-    const int bar = static_cast<int>(std::lround(length_m * ppm));
-    const std::string label = length_m >= 1.0 ? format("%.0f m", length_m) : format("%.1f m", length_m);
-    const int x0 = 8 * scale;
-    const int y1 = image.height - 8 * scale;
-    const int panel_w = std::max(bar, Font::text_width_px(label, scale)) + 16 * scale;
-    const int panel_h = Font::text_height_px(label, scale) + 22 * scale;
-    blend_rect(image, x0, y1 - panel_h, x0 + panel_w, y1, {15, 18, 24}, 0.72);
-    const int bx = x0 + 8 * scale;
-    const int by = y1 - 9 * scale;
-    blend_rect(image, bx, by, bx + bar, by + 3 * scale, {255, 255, 255}, 1.0);
-    blend_rect(image, bx, by - 4 * scale, bx + scale, by + 3 * scale, {255, 255, 255}, 1.0);
-    blend_rect(image, bx + bar - scale, by - 4 * scale, bx + bar, by + 3 * scale, {255, 255, 255}, 1.0);
-    draw_text(image, bx, y1 - panel_h + 6 * scale, label, {255, 255, 255}, scale);
+    if (top_view) {
+      detail::paste_scale_bar(image, top_pixels_per_metre(), params.width_px - legend_width_px);
+    }
+    detail::paste_caption(image, caption, ui_scale);
   }
 
   // The camera of a step in the scene frame.
@@ -319,60 +233,21 @@ struct ReplayRenderer::Impl {
       vehicle_model = detail::box_vehicle_model();
     }
 
-    using namespace detail::shaders;
-    const std::pair<GLuint*, std::array<const char*, 3>> programs[] = {
-        {&terrain_program, {kTerrainVertex, "", kTerrainFragment}},
-        {&depth_program, {kDepthVertex, "", kDepthFragment}},
-        {&lit_program, {kLitVertex, "", kLitFragment}},
-        {&line_program, {kLineVertex, kLineGeometry, kLineFragment}},
-        {&marker_program, {kMarkerVertex, kMarkerGeometry, kMarkerFragment}}};
-    for (const auto& [target, sources] : programs) {
-      Expected<GLuint> p = detail::build_program(sources[0], sources[1], sources[2]);
-      if (!p) {
-        return p.error();
-      }
-      *target = *p;
+    if (Status s = painter.build(params.width_px, params.height_px, ui_scale); !s) {
+      return s;
     }
 
     // Terrain mesh and texture.
-    const std::vector<float> vertices = surface->vertices(offset);
-    const std::vector<std::uint32_t> indices = surface->indices();
-    glGenVertexArrays(1, &terrain_vao);
-    glBindVertexArray(terrain_vao);
-    glGenBuffers(1, &terrain_vbo);
-    glBindBuffer(GL_ARRAY_BUFFER, terrain_vbo);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(float)), vertices.data(),
-                 GL_STATIC_DRAW);
-    glEnableVertexAttribArray(0);
-    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
-    glGenBuffers(1, &terrain_ibo);
-    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, terrain_ibo);
-    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(std::uint32_t)),
-                 indices.data(), GL_STATIC_DRAW);
-    terrain_chunks = surface->chunks(offset);
-    GLint max_texture = 0;
-    glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_texture);
-    if (g.width > max_texture || g.height > max_texture) {
-      return Error{ErrorCode::kLimitExceeded, "the grid (" + std::to_string(g.width) + "x" + std::to_string(g.height) +
-                                                  " cells) exceeds this OpenGL's texture limit of " +
-                                                  std::to_string(max_texture)};
+    if (Status s = terrain.upload_mesh(*surface, offset, g.width, g.height); !s) {
+      return s;
     }
     // A flat map has no elevation or slope to show: it shows its classes instead.
     const bool flat = run.elevation.values.empty();
     const ColorLayer layer = flat && (params.layer == ColorLayer::kElevation || params.layer == ColorLayer::kSlope)
                                  ? ColorLayer::kClass
                                  : params.layer;
-    const std::vector<std::uint8_t> texels =
-        detail::build_terrain_texture(run, *surface, layer, params.colormap, layer_legend);
-    glGenTextures(1, &terrain_texture);
-    glBindTexture(GL_TEXTURE_2D, terrain_texture);
-    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, g.width, g.height, 0, GL_RGBA, GL_UNSIGNED_BYTE, texels.data());
-    glGenerateMipmap(GL_TEXTURE_2D);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_NEAREST);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    terrain.upload_texture(detail::build_terrain_texture(run, *surface, layer, params.colormap, layer_legend), g.width,
+                           g.height);
 
     const double relief = surface->z_max() - surface->z_min();
     const double base_z = surface->z_min() - std::max(0.15 * relief, 0.02 * g.extent_m().maxCoeff());
@@ -401,7 +276,7 @@ struct ReplayRenderer::Impl {
 
     // The trajectory, draped, with the line vertex count at each step.
     std::vector<Eigen::Vector2d> xy;
-    for (const TrajectorySample& s : run.trajectory) {
+    for (const run::TrajectorySample& s : run.trajectory) {
       xy.emplace_back(s.x_m, s.y_m);
     }
     std::vector<float> traj;
@@ -416,7 +291,7 @@ struct ReplayRenderer::Impl {
     upload(trajectory, traj, {3, 4});
 
     // Plans: path lines and waypoint markers.
-    for (const PlanRecord& plan : run.plans) {
+    for (const run::PlanRecord& plan : run.plans) {
       std::vector<float> lines;
       push_segments(lines, drape(plan.path), kPathColor);
       Buffer path;
@@ -431,111 +306,30 @@ struct ReplayRenderer::Impl {
       upload(m, markers, {3, 4, 2});
       plan_markers.push_back(m);
     }
-    build_legend();
+    if (params.overlay) {
+      const std::vector<LegendEntry> symbols = {
+          {to_rgb(kPathColor), "planned path"},     {to_rgb(kWaypointColor), "waypoints"},
+          {to_rgb(kSubgoalColor), "sub-goal"},      {to_rgb(kTrajectoryColor), "driven"},
+          {to_rgb(kObstacleColor), "moving obst."}, {to_rgb(kStartColor), "start"}};
+      detail::Legend built = detail::build_legend(layer_legend, params.colormap, symbols, params.height_px);
+      legend = std::move(built.image);
+      legend_width_px = built.reserved_width_px;
+    }
     build_camera_scene();
     return {};
   }
 
-  // Scale of the legend's and scale bar's text: 2 at 720 rows, 1 below 540.
-  int text_scale() const { return std::max(1, static_cast<int>(std::lround(params.height_px / 360.0))); }
-
-  void build_legend() {
-    if (!params.overlay) {
-      legend_width_px = 0;
-      return;
-    }
-    const int scale = text_scale();
-    raster::Image scratch(400 * scale, params.height_px, 3, 255);
-    int widest = 0;
-    int y = 10 * scale;
-    const int x = 10 * scale;
-    if (layer_legend.colorbar) {
-      const int bar = std::min(200 * scale, params.height_px / 3);
-      widest = std::max(widest, draw_colorbar(scratch, x, y, bar, params.colormap, layer_legend.min_value,
-                                              layer_legend.max_value, layer_legend.title, scale));
-      y += Font::text_height_px(layer_legend.title, scale) + bar + 16 * scale;
-    }
-    if (!layer_legend.entries.empty()) {
-      const std::string title = layer_legend.colorbar ? "" : layer_legend.title;
-      widest = std::max(widest, draw_categorical_legend(scratch, x, y, layer_legend.entries, title, scale));
-      y += (title.empty() ? 0 : Font::text_height_px(title, scale) + 6 * scale) +
-           static_cast<int>(layer_legend.entries.size()) * 15 * scale + 8 * scale;
-    }
-    const std::vector<LegendEntry> symbols = {
-        {to_rgb(kPathColor), "planned path"},     {to_rgb(kWaypointColor), "waypoints"},
-        {to_rgb(kSubgoalColor), "sub-goal"},      {to_rgb(kTrajectoryColor), "driven"},
-        {to_rgb(kObstacleColor), "moving obst."}, {to_rgb(kStartColor), "start"}};
-    widest = std::max(widest, draw_categorical_legend(scratch, x, y, symbols, "", scale));
-    y += static_cast<int>(symbols.size()) * 15 * scale;
-    // Clipped to the scratch image: on small frames the legend is taller than the frame (the
-    // sanitizer build found the copy below reading past the scratch image).
-    const int w = std::min(widest + 20 * scale, scratch.width);
-    const int h = std::min(y + 6 * scale, scratch.height);
-    legend = raster::Image(w, h, 3);
-    for (int row = 0; row < h; ++row) {
-      std::copy_n(scratch.at(0, row), static_cast<std::size_t>(w) * 3, legend.at(0, row));
-    }
-    legend_width_px = w + 14 * scale;
-  }
-
-  void set_mvp(GLuint program, const Eigen::Matrix4d& mvp) const {
-    const Eigen::Matrix4f m = mvp.cast<float>();
-    glUniformMatrix4fv(glGetUniformLocation(program, "u_mvp"), 1, GL_FALSE, m.data());
-  }
-
   void draw_lines(const Buffer& b, GLint first, GLsizei count, const Eigen::Matrix4d& vp, double radius_px, bool casing,
                   double bias, const Vec4f* color = nullptr) const {
-    if (count < 2) {
-      return;
-    }
-    glUseProgram(line_program);
-    set_mvp(line_program, vp);
-    glUniform2f(glGetUniformLocation(line_program, "u_viewport"), static_cast<float>(params.width_px),
-                static_cast<float>(params.height_px));
-    glUniform1f(glGetUniformLocation(line_program, "u_depth_bias"), static_cast<float>(bias));
-    glBindVertexArray(b.vao);
-    if (casing) {
-      glUniform1i(glGetUniformLocation(line_program, "u_use_override"), 1);
-      glUniform4fv(glGetUniformLocation(line_program, "u_override"), 1, kCasingColor.data());
-      glUniform1f(glGetUniformLocation(line_program, "u_radius_px"), static_cast<float>(radius_px + 1.3 * ui_scale));
-      glDrawArrays(GL_LINES, first, count);
-    }
-    glUniform1i(glGetUniformLocation(line_program, "u_use_override"), color != nullptr ? 1 : 0);
-    if (color != nullptr) {
-      glUniform4fv(glGetUniformLocation(line_program, "u_override"), 1, color->data());
-    }
-    glUniform1f(glGetUniformLocation(line_program, "u_radius_px"), static_cast<float>(radius_px));
-    glDrawArrays(GL_LINES, first, count);
+    painter.lines(b, first, count, vp, radius_px, casing, bias, color);
   }
-
-  void draw_markers(const Buffer& b, const Eigen::Matrix4d& vp, double bias) const {
-    if (b.count == 0) {
-      return;
-    }
-    glUseProgram(marker_program);
-    set_mvp(marker_program, vp);
-    glUniform2f(glGetUniformLocation(marker_program, "u_viewport"), static_cast<float>(params.width_px),
-                static_cast<float>(params.height_px));
-    glUniform1f(glGetUniformLocation(marker_program, "u_depth_bias"), static_cast<float>(bias));
-    glBindVertexArray(b.vao);
-    glDrawArrays(GL_POINTS, 0, b.count);
-  }
-
+  void draw_markers(const Buffer& b, const Eigen::Matrix4d& vp, double bias) const { painter.markers(b, vp, bias); }
   void draw_solid(const Buffer& b, const Eigen::Matrix4d& vp, const Eigen::Matrix4d& model,
                   const Eigen::Vector3f& color) const {
-    glUseProgram(lit_program);
-    set_mvp(lit_program, vp * model);
-    const Eigen::Matrix3f normal = model.block<3, 3>(0, 0).inverse().transpose().cast<float>();
-    glUniformMatrix3fv(glGetUniformLocation(lit_program, "u_normal_matrix"), 1, GL_FALSE, normal.data());
-    const Eigen::Vector3f light = Eigen::Vector3f(-0.45F, 0.55F, 0.70F).normalized();
-    glUniform3fv(glGetUniformLocation(lit_program, "u_light"), 1, light.data());
-    const Eigen::Vector4f c(color.x(), color.y(), color.z(), 1.0F);
-    glUniform4fv(glGetUniformLocation(lit_program, "u_color"), 1, c.data());
-    glBindVertexArray(b.vao);
-    glDrawArrays(GL_TRIANGLES, 0, b.count);
+    painter.solid(b, vp, model, color);
   }
 
-  void draw_obstacle(const ObstacleSample& o, const Eigen::Matrix4d& vp) const {
+  void draw_obstacle(const run::ObstacleSample& o, const Eigen::Matrix4d& vp) const {
     Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
     m(0, 0) = o.radius_m;
     m(1, 1) = o.radius_m;
@@ -558,81 +352,10 @@ struct ReplayRenderer::Impl {
     glDepthMask(GL_TRUE);  // glClear honours the depth mask, which the overlays turn off
   }
 
-  struct VisibleChunks {
-    std::vector<GLsizei> counts;
-    std::vector<const void*> offsets;  //!< into the index buffer [bytes]
-  };
-
-  // The terrain chunks whose bounding boxes the camera may see, nearest first (depth-tested
-  // fragments behind drawn ground are not shaded, so near-to-far saves shading on hills).
-  VisibleChunks visible_chunks(const Eigen::Matrix4d& vp) const {
-    std::vector<std::pair<double, const detail::TerrainSurface::Chunk*>> order;
-    for (const detail::TerrainSurface::Chunk& c : terrain_chunks) {
-      int outside[6] = {0, 0, 0, 0, 0, 0};
-      for (int corner = 0; corner < 8; ++corner) {
-        const Eigen::Vector4d p =
-            vp * Eigen::Vector4d((corner & 1) ? c.hi.x() : c.lo.x(), (corner & 2) ? c.hi.y() : c.lo.y(),
-                                 (corner & 4) ? c.hi.z() : c.lo.z(), 1.0);
-        for (int axis = 0; axis < 3; ++axis) {
-          outside[2 * axis] += p[axis] < -p.w() ? 1 : 0;
-          outside[2 * axis + 1] += p[axis] > p.w() ? 1 : 0;
-        }
-      }
-      if (std::find(std::begin(outside), std::end(outside), 8) == std::end(outside)) {
-        const Eigen::Vector3f centre = 0.5F * (c.lo + c.hi);
-        order.emplace_back((vp.row(3) * Eigen::Vector4d(centre.x(), centre.y(), centre.z(), 1.0))(0), &c);
-      }
-    }
-    std::sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-    VisibleChunks out;
-    for (const auto& [depth, c] : order) {
-      out.counts.push_back(static_cast<GLsizei>(c->index_count));
-      out.offsets.push_back(
-          reinterpret_cast<const void*>(static_cast<std::uintptr_t>(c->first_index) * sizeof(std::uint32_t)));
-    }
-    return out;
-  }
-
   void draw_terrain(const Eigen::Matrix4d& vp, bool crisp_cells) const {
-    glEnable(GL_DEPTH_TEST);
-    glDepthFunc(GL_LEQUAL);
-    glDepthMask(GL_TRUE);
-    glDisable(GL_BLEND);
-    glDisable(GL_CULL_FACE);
-    glUseProgram(terrain_program);
-    set_mvp(terrain_program, vp);
     const grid::GridGeometry& g = run.cost.geometry;
-    const Eigen::Vector2d origin = g.origin_m - offset;
-    glUniform2f(glGetUniformLocation(terrain_program, "u_uv_origin"), static_cast<float>(origin.x()),
-                static_cast<float>(origin.y()));
-    glUniform2f(glGetUniformLocation(terrain_program, "u_uv_scale"), static_cast<float>(1.0 / g.extent_m().x()),
-                static_cast<float>(1.0 / g.extent_m().y()));
-    glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D, terrain_texture);
-    // Top-down, cells are drawn as the crisp squares they are; in perspective, smoothly.
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, crisp_cells ? GL_NEAREST : GL_LINEAR);
-    glUniform1i(glGetUniformLocation(terrain_program, "u_texture"), 0);
-    glUniform1f(glGetUniformLocation(terrain_program, "u_edge_alpha"), crisp_cells ? 0.5F : 1.0F);
-    glBindVertexArray(terrain_vao);
-    const VisibleChunks visible = visible_chunks(vp);
-    const auto draw = [&] {
-      glMultiDrawElements(GL_TRIANGLES, visible.counts.data(), GL_UNSIGNED_INT, visible.offsets.data(),
-                          static_cast<GLsizei>(visible.counts.size()));
-    };
-    // The terrain is the bulk of the fragments and has no edges worth smoothing but its outline:
-    // its colour is shaded once per pixel (a fraction of multisampled shading). Without
-    // multisampling llvmpipe leaves the other samples' depth untouched, so a depth-only
-    // multisampled pass follows; the solids drawn later are then hidden by hills correctly.
-    glDisable(GL_MULTISAMPLE);
-    draw();
-    glEnable(GL_MULTISAMPLE);
-    if (gl->samples() > 1) {
-      glUseProgram(depth_program);
-      set_mvp(depth_program, vp);
-      glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-      draw();
-      glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-    }
+    terrain.draw(painter, vp, crisp_cells, g.origin_m - offset,
+                 Eigen::Vector2d(1.0 / g.extent_m().x(), 1.0 / g.extent_m().y()), gl->samples() > 1);
   }
 
   // Clears and draws the terrain, or, for a camera that has not moved since the last frame of a
@@ -672,7 +395,7 @@ struct ReplayRenderer::Impl {
   }
 
   std::size_t plan_index_at(double t_s) const {
-    const PlanRecord& plan = run.plan_at(t_s);
+    const run::PlanRecord& plan = run.plan_at(t_s);
     return static_cast<std::size_t>(&plan - run.plans.data());
   }
 
@@ -682,38 +405,6 @@ struct ReplayRenderer::Impl {
     } else {
       gl->read_rgb(image);
     }
-  }
-
-  void paste_legend(raster::Image& image) const {
-    if (!params.overlay || legend.width == 0) {
-      return;
-    }
-    const int scale = static_cast<int>(ui_scale + 0.5);
-    const int x0 = image.width - legend.width - 8 * scale;
-    const int y0 = 8 * scale;
-    blend_rect(image, x0 - 2, y0 - 2, x0 + legend.width + 2, y0 + legend.height + 2, {40, 40, 40}, 0.5);
-    for (int y = 0; y < legend.height && y0 + y < image.height; ++y) {
-      for (int x = 0; x < legend.width && x0 + x < image.width; ++x) {
-        const std::uint8_t* s = legend.at(x, y);
-        std::uint8_t* d = image.at(x0 + x, y0 + y);
-        for (int c = 0; c < 3; ++c) {
-          d[c] = static_cast<std::uint8_t>((s[c] * 9 + d[c]) / 10);
-        }
-      }
-    }
-  }
-
-  void paste_text(raster::Image& image, const std::string& text) const {
-    if (!params.overlay) {
-      return;
-    }
-    const int scale = static_cast<int>(ui_scale + 0.5) * (params.height_px >= 480 ? 2 : 1);
-    const int pad = 6 * scale;
-    const int x0 = 8 * static_cast<int>(ui_scale + 0.5);
-    const int y0 = x0;
-    blend_rect(image, x0, y0, x0 + Font::text_width_px(text, scale) + 2 * pad,
-               y0 + Font::text_height_px(text, scale) + 2 * pad, {15, 18, 24}, 0.72);
-    draw_text(image, x0 + pad, y0 + pad, text, {255, 255, 255}, scale);
   }
 
   Expected<raster::Image> frame(std::size_t step, const CameraParams& cam) {
@@ -727,8 +418,8 @@ struct ReplayRenderer::Impl {
     const Eigen::Matrix4d& vp = *vp_or;
     const bool persp = cam.mode != CameraMode::kTop;
     draw_background(vp, cam);
-    const TrajectorySample& s = run.trajectory[step];
-    for (const ObstacleSample& o : run.obstacles[step]) {
+    const run::TrajectorySample& s = run.trajectory[step];
+    for (const run::ObstacleSample& o : run.obstacles[step]) {
       draw_obstacle(o, vp);
     }
     draw_vehicle(step, vp);
@@ -743,12 +434,12 @@ struct ReplayRenderer::Impl {
     // motion trails of the moving obstacles
     std::vector<float> lines;
     const std::size_t trail_steps = static_cast<std::size_t>(std::round(params.trail_s / std::max(run.dt_s, 1e-3)));
-    for (const ObstacleSample& o : run.obstacles[step]) {
+    for (const run::ObstacleSample& o : run.obstacles[step]) {
       std::vector<Vec3> points;
       std::vector<float> alphas;
       const std::size_t first = step >= trail_steps ? step - trail_steps : 0;
       for (std::size_t k = first; k <= step; ++k) {
-        for (const ObstacleSample& q : run.obstacles[k]) {
+        for (const run::ObstacleSample& q : run.obstacles[k]) {
           if (q.id == o.id) {
             points.push_back(scene_point(q.x_m, q.y_m, lift_m));
             alphas.push_back(static_cast<float>(0.9 * (static_cast<double>(k - first) + 1.0) / (step - first + 1.0)));
@@ -768,7 +459,7 @@ struct ReplayRenderer::Impl {
 
     draw_markers(plan_markers[plan], vp, bias * 2);
     std::vector<float> markers;
-    const PlanRecord& active = run.plans[plan];
+    const run::PlanRecord& active = run.plans[plan];
     push_marker(markers, scene_point(run.start_m.x(), run.start_m.y(), lift_m), kStartColor,
                 static_cast<float>(6.0 * ui_scale), 0.0F);
     push_marker(markers, scene_point(run.goal_m.x(), run.goal_m.y(), lift_m), kGoalColor,
@@ -782,17 +473,13 @@ struct ReplayRenderer::Impl {
 
     raster::Image image;
     read_image(image);
-    paste_legend(image);
-    if (cam.mode == CameraMode::kTop) {
-      paste_scale_bar(image);
-    }
     std::string text =
         "t    " + format("%.1f s", s.t_s) + "\nv    " + format("%.2f m/s", s.speed_mps) + "\nmode " + s.mode;
     if (!active.waypoints.empty()) {
       text += "\nwp   " + std::to_string(std::min<int>(s.subgoal + 1, static_cast<int>(active.waypoints.size()))) +
               "/" + std::to_string(active.waypoints.size());
     }
-    paste_text(image, text);
+    paste_overlays(image, cam.mode == CameraMode::kTop, text);
     return image;
   }
 
@@ -808,7 +495,7 @@ struct ReplayRenderer::Impl {
     const Eigen::Matrix4d& vp = *vp_or;
     const bool persp = cam.mode != CameraMode::kTop;
     draw_background(vp, cam);
-    for (const ObstacleSample& o : run.obstacles[last]) {
+    for (const run::ObstacleSample& o : run.obstacles[last]) {
       draw_obstacle(o, vp);
     }
     draw_vehicle(last, vp);
@@ -825,7 +512,7 @@ struct ReplayRenderer::Impl {
     std::vector<float> lines;
     std::map<int, Vec3> previous;
     for (std::size_t k = 0; k <= last; ++k) {
-      for (const ObstacleSample& o : run.obstacles[k]) {
+      for (const run::ObstacleSample& o : run.obstacles[k]) {
         const Vec3 p = scene_point(o.x_m, o.y_m, lift_m);
         const auto it = previous.find(o.id);
         if (it != previous.end()) {
@@ -845,7 +532,7 @@ struct ReplayRenderer::Impl {
                 static_cast<float>(6.0 * ui_scale), 0.0F);
     push_marker(markers, scene_point(run.goal_m.x(), run.goal_m.y(), lift_m), kGoalColor,
                 static_cast<float>(7.0 * ui_scale), 2.0F);
-    for (const RunEvent& e : run.events) {
+    for (const run::RunEvent& e : run.events) {
       Vec4f color;
       float style = 0.0F;
       if (e.type == "collision") {
@@ -859,8 +546,8 @@ struct ReplayRenderer::Impl {
         continue;
       }
       const auto it = std::lower_bound(run.trajectory.begin(), run.trajectory.end(), e.t_s,
-                                       [](const TrajectorySample& s, double t) { return s.t_s < t; });
-      const TrajectorySample& s = it == run.trajectory.end() ? run.trajectory.back() : *it;
+                                       [](const run::TrajectorySample& s, double t) { return s.t_s < t; });
+      const run::TrajectorySample& s = it == run.trajectory.end() ? run.trajectory.back() : *it;
       push_marker(markers, scene_point(s.x_m, s.y_m, lift_m), color, static_cast<float>(6.0 * ui_scale), style);
     }
     upload(dynamic_markers, markers, {3, 4, 2}, true);
@@ -868,14 +555,10 @@ struct ReplayRenderer::Impl {
 
     raster::Image image;
     read_image(image);
-    paste_legend(image);
-    if (cam.mode == CameraMode::kTop) {
-      paste_scale_bar(image);
-    }
-    const TrajectorySample& end = run.trajectory[last];
+    const run::TrajectorySample& end = run.trajectory[last];
     std::string text = "run  " + run.status + "\ntime " + format("%.1f s", end.t_s) + "\npath " +
                        format("%.1f m", run.path_length_m) + "\nreplans " + std::to_string(run.replan_count);
-    paste_text(image, text);
+    paste_overlays(image, cam.mode == CameraMode::kTop, text);
     return image;
   }
 };
@@ -883,7 +566,8 @@ struct ReplayRenderer::Impl {
 ReplayRenderer::ReplayRenderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 ReplayRenderer::~ReplayRenderer() = default;
 
-Expected<std::unique_ptr<ReplayRenderer>> ReplayRenderer::create(const RunData& run, const RenderParams& params) {
+Expected<std::unique_ptr<ReplayRenderer>> ReplayRenderer::create(const run::RunRecord& run,
+                                                                 const RenderParams& params) {
   if (run.trajectory.empty() || run.plans.empty() || run.cost.geometry.empty()) {
     return Error{ErrorCode::kInvalidArgument, "the run has no trajectory, plan or grid to render"};
   }

@@ -48,7 +48,7 @@ int choose_lod_stride(int width, int height, double max_triangles) {
   return static_cast<int>(std::ceil(std::sqrt(full / max_triangles)));
 }
 
-TerrainSurface::TerrainSurface(const RunData& run, double z_scale, int stride)
+TerrainSurface::TerrainSurface(const run::RunRecord& run, double z_scale, int stride)
     : geometry_(run.cost.geometry), stride_(std::max(stride, 1)) {
   const std::size_t n = geometry_.cell_count();
   z_.assign(n, 0.0F);
@@ -192,8 +192,8 @@ std::vector<float> TerrainSurface::skirt(const Eigen::Vector2d& offset, double b
   return out;
 }
 
-std::vector<std::uint8_t> build_terrain_texture(const RunData& run, const TerrainSurface& surface, ColorLayer layer,
-                                                ColorMap map, LayerLegend& legend) {
+std::vector<std::uint8_t> build_terrain_texture(const run::RunRecord& run, const TerrainSurface& surface,
+                                                ColorLayer layer, ColorMap map, LayerLegend& legend) {
   const grid::GridGeometry& g = surface.geometry();
   const int w = g.width;
   const int h = g.height;

@@ -7,9 +7,10 @@
 
 #include <Eigen/Core>
 
+#include "Overlays.hpp"
 #include "ridgeline/render/ColorMap.hpp"
 #include "ridgeline/render/ReplayRenderer.hpp"
-#include "ridgeline/render/RunData.hpp"
+#include "ridgeline/run/RunRecord.hpp"
 
 namespace ridgeline::render::detail {
 
@@ -23,7 +24,7 @@ int choose_lod_stride(int width, int height, double max_triangles);
  */
 class TerrainSurface {
  public:
-  TerrainSurface(const RunData& run, double z_scale, int stride);
+  TerrainSurface(const run::RunRecord& run, double z_scale, int stride);
 
   //! Height of the drawn surface at a map position (clamped to the grid) [m].
   double ground_z(double x_m, double y_m) const;
@@ -66,20 +67,11 @@ class TerrainSurface {
   double z_max_{0.0};
 };
 
-//! What the legend shows for the chosen layer.
-struct LayerLegend {
-  bool colorbar{true};
-  double min_value{0.0};
-  double max_value{1.0};
-  std::string title;
-  std::vector<LegendEntry> entries;  //!< categorical entries (lethal, unknown, classes)
-};
-
 /**
  * The colour texture (RGBA, one texel per cell, row 0 = grid row 0): the layer through the colour
  * map, lethal cells dark, unknown cells grey, hillshaded from the north-west.
  */
-std::vector<std::uint8_t> build_terrain_texture(const RunData& run, const TerrainSurface& surface, ColorLayer layer,
-                                                ColorMap map, LayerLegend& legend);
+std::vector<std::uint8_t> build_terrain_texture(const run::RunRecord& run, const TerrainSurface& surface,
+                                                ColorLayer layer, ColorMap map, LayerLegend& legend);
 
 }  // namespace ridgeline::render::detail

@@ -15,37 +15,13 @@
 #include "ridgeline/grid/Slope.hpp"
 #include "ridgeline/grid/Units.hpp"
 #include "ridgeline/raster/EsriAsciiGrid.hpp"
+#include "ridgeline/run/RunRecord.hpp"
 
 namespace ridgeline::report {
 namespace {
 
 namespace fs = std::filesystem;
 using grid::Raster;
-
-std::string trim(std::string s) {
-  const auto not_space = [](unsigned char c) { return std::isspace(c) == 0; };
-  while (!s.empty() && !not_space(static_cast<unsigned char>(s.back()))) {
-    s.pop_back();
-  }
-  std::size_t i = 0;
-  while (i < s.size() && !not_space(static_cast<unsigned char>(s[i]))) {
-    ++i;
-  }
-  return s.substr(i);
-}
-
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> fields;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = line.find(',', start);
-    fields.push_back(trim(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
-    if (comma == std::string::npos) {
-      return fields;
-    }
-    start = comma + 1;
-  }
-}
 
 // Value of cell (x, y), or NaN outside the grid.
 double cell_value(const Raster& r, int x, int y) {
@@ -113,87 +89,34 @@ Expected<RouteProfile> read_route_profile(const std::string& run_dir) {
   if (!fs::exists(csv_path, ec)) {
     return profile;
   }
-  const std::string name = csv_path.string();
-  std::ifstream in(csv_path, std::ios::binary);
-  if (!in) {
-    return Error{ErrorCode::kIo, name + ": " + std::strerror(errno)};
+  // The one trajectory.csv reader (ridgeline::run); the report needs only x and y.
+  Expected<run::TrajectoryTable> table = run::read_trajectory_csv(csv_path.string(), {"x", "y"});
+  if (!table) {
+    return table.error();
   }
-  std::string line;
-  if (!std::getline(in, line)) {
-    return Error{ErrorCode::kParse, name + ": line 1: empty file, expected a header line"};
-  }
-  const std::vector<std::string> header = split_csv(line);
-  std::map<std::string, std::size_t> column;
-  for (std::size_t i = 0; i < header.size(); ++i) {
-    column.emplace(header[i], i);
-  }
-  for (const char* required : {"x", "y"}) {
-    if (column.count(required) == 0) {
-      return Error{ErrorCode::kParse, name + ": line 1: missing column '" + required + "'"};
-    }
-  }
-  const bool has_z = column.count("z") != 0;
-  const bool has_speed = column.count("speed") != 0;
-  const bool has_t = column.count("t") != 0;
-  const bool has_attitude = column.count("pitch") != 0 && column.count("roll") != 0;
+  const bool has_z = table->has("z");
+  const bool has_speed = table->has("speed");
+  const bool has_t = table->has("t");
+  const bool has_attitude = table->has("pitch") && table->has("roll");
 
   std::vector<double> xs;
   std::vector<double> ys;
   std::vector<double> zs;
-  int line_number = 1;
-  while (std::getline(in, line)) {
-    ++line_number;
-    if (trim(line).empty()) {
-      continue;
-    }
-    const std::vector<std::string> fields = split_csv(line);
-    if (fields.size() != header.size()) {
-      return Error{ErrorCode::kParse, name + ": line " + std::to_string(line_number) + ": expected " +
-                                          std::to_string(header.size()) + " fields, got " +
-                                          std::to_string(fields.size())};
-    }
-    const auto number = [&](const std::string& col, double& out) -> Status {
-      const std::string& text = fields[column.at(col)];
-      char* end = nullptr;
-      out = std::strtod(text.c_str(), &end);
-      if (text.empty() || *end != '\0') {
-        return Error{ErrorCode::kParse, name + ": line " + std::to_string(line_number) + ": column '" + col + "': '" +
-                                            text + "' is not a number"};
-      }
-      return Status();
-    };
-    double x = 0.0;
-    double y = 0.0;
-    double z = NAN;
-    double speed = NAN;
-    double t = NAN;
-    double pitch = NAN;
-    double roll = NAN;
-    for (const Status& s :
-         {number("x", x), number("y", y), has_z ? number("z", z) : Status(),
-          has_speed ? number("speed", speed) : Status(), has_t ? number("t", t) : Status(),
-          has_attitude ? number("pitch", pitch) : Status(), has_attitude ? number("roll", roll) : Status()}) {
-      if (!s) {
-        return s.error();
-      }
-    }
-    if (!std::isfinite(x) || !std::isfinite(y)) {
-      return Error{ErrorCode::kParse, name + ": line " + std::to_string(line_number) + ": x and y must be finite"};
-    }
-    const double step = xs.empty() ? 0.0 : std::hypot(x - xs.back(), y - ys.back());
+  for (const run::TrajectorySample& row : table->rows) {
+    const double step = xs.empty() ? 0.0 : std::hypot(row.x_m - xs.back(), row.y_m - ys.back());
     profile.distance_m.push_back(profile.distance_m.empty() ? 0.0 : profile.distance_m.back() + step);
-    xs.push_back(x);
-    ys.push_back(y);
-    zs.push_back(z);
+    xs.push_back(row.x_m);
+    ys.push_back(row.y_m);
+    zs.push_back(has_z ? row.z_m : NAN);
     if (has_speed) {
-      profile.speed_mps.push_back(speed);
+      profile.speed_mps.push_back(row.speed_mps);
     }
     if (has_t) {
-      profile.time_s.push_back(t);
+      profile.time_s.push_back(row.t_s);
     }
     if (has_attitude) {
-      profile.pitch_deg.push_back(pitch);
-      profile.roll_deg.push_back(roll);
+      profile.pitch_deg.push_back(row.pitch_deg);
+      profile.roll_deg.push_back(row.roll_deg);
     }
   }
 

@@ -16,6 +16,7 @@
 #include <string>
 #include <tuple>
 #include <utility>
+#include <variant>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -25,6 +26,7 @@
 #include "ProfilePlot.hpp"
 #include "ridgeline/grid/AtomicFile.hpp"
 #include "ridgeline/report/RouteProfile.hpp"
+#include "ridgeline/run/RunRecord.hpp"
 
 namespace ridgeline::report {
 namespace {
@@ -462,7 +464,8 @@ double distance_at(const RouteProfile& profile, double t) {
 }
 
 // Dashed lines in the profile plot where the notable events happened.
-std::vector<PlotMarker> event_markers(const RouteProfile& profile, const Json* events, std::size_t max_markers) {
+std::vector<PlotMarker> event_markers(const RouteProfile& profile, const std::vector<run::RunEvent>* events,
+                                      std::size_t max_markers) {
   static const std::vector<std::pair<std::string, std::pair<const char*, const char*>>> kKinds = {
       {"collision", {"collision", "#c5221f"}},
       {"margin_violation", {"margin violation", "#e37400"}},
@@ -474,14 +477,12 @@ std::vector<PlotMarker> event_markers(const RouteProfile& profile, const Json* e
   if (events == nullptr || !std::is_sorted(profile.time_s.begin(), profile.time_s.end())) {
     return markers;
   }
-  for (const Json& e : *events) {
-    if (markers.size() >= max_markers || !e.contains("t") || !e["t"].is_number() || !e.contains("type") ||
-        !e["type"].is_string()) {
+  for (const run::RunEvent& e : *events) {
+    if (markers.size() >= max_markers || !std::isfinite(e.t_s) || e.type.empty()) {
       continue;
     }
-    const std::string type = e["type"].get<std::string>();
-    const auto kind = std::find_if(kKinds.begin(), kKinds.end(), [&](const auto& k) { return k.first == type; });
-    const double d = distance_at(profile, e["t"].get<double>());
+    const auto kind = std::find_if(kKinds.begin(), kKinds.end(), [&](const auto& k) { return k.first == e.type; });
+    const double d = distance_at(profile, e.t_s);
     if (kind != kKinds.end() && std::isfinite(d)) {
       markers.push_back({d, kind->second.first, kind->second.second});
     }
@@ -489,7 +490,8 @@ std::vector<PlotMarker> event_markers(const RouteProfile& profile, const Json* e
   return markers;
 }
 
-Status profile_section(const fs::path& dir, const Json* events, const ReportParams& params, Page& page) {
+Status profile_section(const fs::path& dir, const std::vector<run::RunEvent>* events, const ReportParams& params,
+                       Page& page) {
   Expected<RouteProfile> profile = read_route_profile(dir.string());
   if (!profile) {
     return profile.error();
@@ -549,36 +551,49 @@ Status profile_section(const fs::path& dir, const Json* events, const ReportPara
   return Status();
 }
 
-// events.json as an array of objects, or nullopt when there is none.
-Expected<std::optional<Json>> read_events(const fs::path& dir) {
+// events.json (through ridgeline::run, its one reader), or nullopt when there is none.
+Expected<std::optional<std::vector<run::RunEvent>>> read_events(const fs::path& dir) {
   const fs::path path = dir / "events.json";
-  Expected<std::optional<Json>> events = read_json(path, false);
-  if (!events || !events->has_value()) {
-    return events;
+  if (!file_exists(path)) {
+    return std::optional<std::vector<run::RunEvent>>();
   }
-  const Json& list = **events;
-  if (!list.is_array()) {
-    return Error{ErrorCode::kParse, path.string() + ": line 1: expected a JSON array of events"};
+  Expected<std::vector<run::RunEvent>> events = run::read_events_json(path.string());
+  if (!events) {
+    return events.error();
   }
-  for (std::size_t i = 0; i < list.size(); ++i) {
-    if (!list[i].is_object()) {
-      return Error{ErrorCode::kParse, path.string() + ": event " + std::to_string(i) + " is not a JSON object"};
-    }
-  }
-  return events;
+  return std::optional<std::vector<run::RunEvent>>(std::move(*events));
 }
 
-void events_section(const Json* events, const ReportParams& params, Page& page) {
+// An event's field as table-cell text, not yet escaped (as value_text gives JSON values).
+std::string event_value_text(const run::EventValue& value) {
+  struct Text {
+    std::string operator()(std::nullptr_t) const { return "\u2014"; }
+    std::string operator()(bool b) const { return b ? "true" : "false"; }
+    std::string operator()(std::int64_t i) const { return std::to_string(i); }
+    std::string operator()(double d) const { return format_number(d); }
+    std::string operator()(const std::string& s) const { return s; }
+    std::string operator()(const std::vector<double>& v) const {
+      std::string s = "[";
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        s += (i ? ", " : "") + format_number(v[i]);
+      }
+      return s + "]";
+    }
+  };
+  return std::visit(Text{}, value);
+}
+
+void events_section(const std::vector<run::RunEvent>* events, const ReportParams& params, Page& page) {
   if (events == nullptr) {
     page.notes.push_back("events: no events.json");
     return;
   }
-  const Json& list = *events;
+  const std::vector<run::RunEvent>& list = *events;
   std::vector<std::pair<std::string, int>> counts;
   std::string rows;
   for (std::size_t i = 0; i < list.size(); ++i) {
-    const Json& e = list[i];
-    const std::string type = e.contains("type") ? value_text(e["type"]) : "(no type)";
+    const run::RunEvent& e = list[i];
+    const std::string type = e.type.empty() ? "(no type)" : e.type;
     auto count = std::find_if(counts.begin(), counts.end(), [&](const auto& c) { return c.first == type; });
     if (count == counts.end()) {
       counts.emplace_back(type, 1);
@@ -589,20 +604,18 @@ void events_section(const Json* events, const ReportParams& params, Page& page) 
       continue;
     }
     std::string details;
-    for (auto it = e.begin(); it != e.end(); ++it) {
-      if (it.key() == "t" || it.key() == "type") {
-        continue;
-      }
-      details += (details.empty() ? "" : ", ") + it.key() + " = " + value_text(it.value());
-      const std::string unit = unit_of_key(it.key());
-      if (!unit.empty() && it.value().is_number()) {
+    for (const auto& [key, value] : e.fields) {
+      details += (details.empty() ? "" : ", ") + key + " = " + event_value_text(value);
+      const std::string unit = unit_of_key(key);
+      const bool number = std::holds_alternative<double>(value) || std::holds_alternative<std::int64_t>(value);
+      if (!unit.empty() && number) {
         details += " " + unit;
       }
     }
     const bool bad = type == "collision" || type == "margin_violation" || type == "local_minimum";
     rows += std::string("<tr") + (bad ? " class=\"bad\"" : "") + "><td class=\"num\">" +
-            (e.contains("t") ? escape_markup(value_text(e["t"])) : "\u2014") + "</td><td>" + escape_markup(type) +
-            "</td><td>" + escape_markup(details) + "</td></tr>\n";
+            (std::isfinite(e.t_s) ? escape_markup(format_number(e.t_s)) : "\u2014") + "</td><td>" +
+            escape_markup(type) + "</td><td>" + escape_markup(details) + "</td></tr>\n";
   }
   if (list.size() > params.max_event_rows) {
     rows += "<tr><td></td><td colspan=\"2\">\u2026 " + std::to_string(list.size() - params.max_event_rows) +
@@ -751,11 +764,11 @@ Expected<std::string> build_run_report(const std::string& run_dir, const ReportP
   headline_section(run, page);
   images_section(dir, run_files(dir, run), params, page);
   metrics_section(run, page);
-  Expected<std::optional<Json>> events = read_events(dir);
+  Expected<std::optional<std::vector<run::RunEvent>>> events = read_events(dir);
   if (!events) {
     return events.error();
   }
-  const Json* event_list = events->has_value() ? &**events : nullptr;
+  const std::vector<run::RunEvent>* event_list = events->has_value() ? &**events : nullptr;
   if (Status s = profile_section(dir, event_list, params, page); !s) {
     return s.error();
   }

@@ -5,7 +5,7 @@
 #include <fstream>
 #include <vector>
 
-#include "../render/SyntheticRun.hpp"
+#include "../common/SyntheticRun.hpp"
 #include "cli/Cli.hpp"
 #include "ridgeline/raster/Image.hpp"
 

@@ -7,7 +7,7 @@
 #include <fstream>
 #include <string>
 
-#include "../render/SyntheticRun.hpp"
+#include "../common/SyntheticRun.hpp"
 #include "ridgeline/pipeline/ReplayRun.hpp"
 
 namespace ridgeline::pipeline {
@@ -26,7 +26,7 @@ std::string synthetic_run(const std::string& name) {
 TEST(ReplayRun, TakesTheSceneCameraWhenRunJsonHasNone) {
   const std::string dir = synthetic_run("scene_camera");
   std::ofstream(dir + "/scene.yaml") << "camera:\n  eye: [1, 2, 30]\n  target: [4, 5, 0]\n  fov_deg: 40\n";
-  Expected<render::RunData> run = read_run_for_replay(dir);
+  Expected<run::RunRecord> run = read_run_for_replay(dir);
   ASSERT_TRUE(run) << run.error().message;
   ASSERT_TRUE(run->fixed_camera);
   EXPECT_DOUBLE_EQ(run->fixed_camera->eye_m.z(), 30.0);
@@ -49,7 +49,7 @@ TEST(ReplayRun, RunJsonCameraWinsAndAMissingSceneIsNoCamera) {
   in.close();
   j["camera"] = {{"eye", {7, 8, 9}}, {"target", {0, 0, 0}}, {"fov_deg", 60}};
   std::ofstream(dir + "/run.json") << j.dump();
-  Expected<render::RunData> run = read_run_for_replay(dir);
+  Expected<run::RunRecord> run = read_run_for_replay(dir);
   ASSERT_TRUE(run) << run.error().message;
   ASSERT_TRUE(run->fixed_camera);
   EXPECT_DOUBLE_EQ(run->fixed_camera->eye_m.z(), 9.0);
@@ -63,7 +63,7 @@ TEST(ReplayRun, RunJsonCameraWinsAndAMissingSceneIsNoCamera) {
 TEST(ReplayRun, ABrokenSceneCameraIsAParseErrorNamingTheFile) {
   const std::string dir = synthetic_run("bad_camera");
   std::ofstream(dir + "/scene.yaml") << "camera:\n  eye: [1, 2]\n  target: [4, 5, 0]\n";
-  const Expected<render::RunData> run = read_run_for_replay(dir);
+  const Expected<run::RunRecord> run = read_run_for_replay(dir);
   ASSERT_FALSE(run);
   EXPECT_EQ(run.error().code, ErrorCode::kParse);
   EXPECT_NE(run.error().message.find("scene.yaml"), std::string::npos) << run.error().message;

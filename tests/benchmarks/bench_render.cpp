@@ -18,13 +18,14 @@
 #include <thread>
 #include <vector>
 
-#include "../render/SyntheticRun.hpp"
+#include "../common/SyntheticRun.hpp"
 #include "ridgeline/pipeline/VehicleModel.hpp"
 #include "ridgeline/render/FrameWriter.hpp"
 #include "ridgeline/render/ReplayRenderer.hpp"
-#include "ridgeline/render/RunData.hpp"
+#include "ridgeline/run/RunRecord.hpp"
 
 namespace rr = ridgeline::render;
+namespace run = ridgeline::run;
 
 namespace {
 
@@ -42,7 +43,7 @@ struct Result {
   double render_ms{0.0};  //!< rendering thread time per frame, waiting for the writer included
 };
 
-Result run_case(const rr::RunData& run, const Case& c, int frames, const std::string& out_dir,
+Result run_case(const run::RunRecord& run, const Case& c, int frames, const std::string& out_dir,
                 const std::string& keep_middle) {
   rr::RenderParams params;
   params.level_of_detail = c.lod;
@@ -122,7 +123,7 @@ int main(int argc, char** argv) {
   spec.steps = frames;
   spec.relief_m = 0.12 * cells;
   ridgeline::testing::write_synthetic_run(base + "/run", spec);
-  const auto run = rr::read_run(base + "/run");
+  const auto run = run::read_run_record(base + "/run");
   if (!run) {
     std::fprintf(stderr, "bench_render: %s\n", run.error().message.c_str());
     return 1;

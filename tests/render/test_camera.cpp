@@ -8,6 +8,7 @@
 #include "ridgeline/render/Camera.hpp"
 
 namespace rr = ridgeline::render;
+namespace run = ridgeline::run;
 using Eigen::Vector3d;
 using ridgeline::ErrorCode;
 
@@ -28,7 +29,7 @@ rr::CameraScene tilted_scene() {
   s.vehicle_height_m = 1.0;
   s.dt_s = 0.1;
   for (int i = 0; i < 100; ++i) {
-    rr::TrajectorySample t;
+    run::TrajectorySample t;
     t.t_s = 0.1 * i;
     t.x_m = 950.0 + 0.1 * i;
     t.y_m = 2000.0;
@@ -108,7 +109,7 @@ TEST(Camera, ChaseLooksPastTheVehicleFromBehindAndAboveTheGround) {
   const std::size_t step = 50;
   const auto vp = rr::camera_view_projection(s, step, cam);
   ASSERT_TRUE(vp) << vp.error().message;
-  const rr::TrajectorySample& v = s.trajectory[step];
+  const run::TrajectorySample& v = s.trajectory[step];
   const Vector3d vehicle(v.x_m - s.offset_m.x(), v.y_m - s.offset_m.y(), s.ground_z(v.x_m, v.y_m));
   const Vector3d px = project(*vp, vehicle, s);
   ASSERT_TRUE(in_view(px, s));
@@ -136,7 +137,7 @@ TEST(Camera, FixedNeedsAPoseAndUsesTheScenesOwn) {
   ASSERT_FALSE(vp);
   EXPECT_EQ(vp.error().code, ErrorCode::kInvalidArgument);
   EXPECT_NE(vp.error().message.find("needs a pose"), std::string::npos);
-  rr::CameraPose pose;
+  run::CameraPose pose;
   pose.eye_m = {1000.0, 1900.0, 50.0};  // map frame
   pose.target_m = {1000.0, 2000.0, 0.0};
   s.scene_camera = pose;

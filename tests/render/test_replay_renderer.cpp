@@ -9,11 +9,11 @@
 #include <memory>
 #include <set>
 
-#include "SyntheticRun.hpp"
+#include "../common/SyntheticRun.hpp"
 #include "ridgeline/render/FrameWriter.hpp"
 #include "ridgeline/render/Replay.hpp"
 #include "ridgeline/render/ReplayRenderer.hpp"
-#include "ridgeline/render/RunData.hpp"
+#include "ridgeline/run/RunRecord.hpp"
 #include "ridgeline/terrain/TerrainIo.hpp"
 
 namespace ridgeline::render {
@@ -27,14 +27,14 @@ std::string fresh_dir(const std::string& name) {
 
 struct Scene {
   testing::SyntheticRun written;
-  RunData run;
+  run::RunRecord run;
 };
 
 Scene make_scene(const std::string& name, testing::SyntheticRunSpec spec) {
   Scene s;
   const std::string dir = fresh_dir(name);
   s.written = testing::write_synthetic_run(dir, spec);
-  Expected<RunData> run = read_run(dir);
+  Expected<run::RunRecord> run = run::read_run_record(dir);
   if (!run) {
     ADD_FAILURE() << run.error().message;
     return s;
@@ -54,7 +54,7 @@ std::shared_ptr<const TriangleMesh> rover() {
 }
 
 // A renderer with `params`, drawing the rover unless params names another model.
-std::unique_ptr<ReplayRenderer> make_renderer(const RunData& run, RenderParams params) {
+std::unique_ptr<ReplayRenderer> make_renderer(const run::RunRecord& run, RenderParams params) {
   if (!params.vehicle_model) {
     params.vehicle_model = rover();
   }
@@ -182,7 +182,7 @@ TEST(ReplayRenderer, TopViewShowsPathVehicleAndObstacleWhereTheyProject) {
 
   // A moving obstacle: orange at its centre.
   ASSERT_FALSE(scene.run.obstacles[step].empty());
-  const ObstacleSample& o = scene.run.obstacles[step][0];
+  const run::ObstacleSample& o = scene.run.obstacles[step][0];
   const Rgb obstacle = pixel(image, project(*r, step, cam, ground({o.x_m, o.y_m}), params));
   EXPECT_TRUE(is_orange(obstacle)) << "obstacle pixel " << str(obstacle);
 }
@@ -228,7 +228,7 @@ TEST(ReplayRenderer, PerspectiveViewsShowTheVehicleAndObstacles) {
   orbit.mode = CameraMode::kOrbit;
   const raster::Image o_image = *r->render_frame(step, orbit);
   int orange = 0;
-  for (const ObstacleSample& o : scene.run.obstacles[step]) {
+  for (const run::ObstacleSample& o : scene.run.obstacles[step]) {
     const double oz = r->ground_z(o.x_m, o.y_m) + 0.5 * o.radius_m;
     const Rgb oc = pixel(o_image, project(*r, step, orbit, {o.x_m, o.y_m, oz}, params));
     orange += is_orange(oc) ? 1 : 0;
@@ -266,7 +266,7 @@ TEST(ReplayRenderer, FlatMapDrawsGroundAtZeroWithTheClassLayer) {
         near_drawing = near_drawing || (q.head<2>() - p).norm() < 8.0;
       }
       for (const auto& step : scene.run.obstacles) {
-        for (const ObstacleSample& o : step) {
+        for (const run::ObstacleSample& o : step) {
           near_drawing = near_drawing || (Eigen::Vector2d(o.x_m, o.y_m) - p).norm() < 8.0;
         }
       }
@@ -342,7 +342,7 @@ TEST(ReplayRenderer, ReportsBadRequestsAsErrors) {
   EXPECT_EQ(no_pose.error().code, ErrorCode::kInvalidArgument);
   EXPECT_FALSE(r->render_frame(10, CameraParams{}));  // past the last step
 
-  CameraPose pose;
+  run::CameraPose pose;
   pose.eye_m = {1000.0, 2000.0, 40.0};
   pose.target_m = {1016.0, 2016.0, 0.0};
   fixed.fixed = pose;
@@ -425,7 +425,7 @@ RenderParams sized(int width_px, int height_px) {
 }
 
 // Each renders the step before first, as in a replay (static cameras then reuse the terrain).
-AntiAliasedFrames render_three_ways(const RunData& run, RenderParams params, std::size_t step,
+AntiAliasedFrames render_three_ways(const run::RunRecord& run, RenderParams params, std::size_t step,
                                     const CameraParams& cam) {
   AntiAliasedFrames out;
   const auto second_frame = [&] {
@@ -477,7 +477,7 @@ TEST(ReplayRenderer, FxaaTopViewSmoothsOnlyTheSolids) {
   };
   solids.push_back(project(*r, step, top, {v.x(), v.y(), r->ground_z(v.x(), v.y())}, params));
   radii.push_back(px_per_m(v.head<2>()) * 0.6 * (scene.run.vehicle.length_m + scene.run.vehicle.width_m) + 3.0);
-  for (const ObstacleSample& o : scene.run.obstacles[step]) {
+  for (const run::ObstacleSample& o : scene.run.obstacles[step]) {
     solids.push_back(project(*r, step, top, {o.x_m, o.y_m, r->ground_z(o.x_m, o.y_m)}, params));
     radii.push_back(px_per_m({o.x_m, o.y_m}) * o.radius_m * 1.5 + 3.0);
   }

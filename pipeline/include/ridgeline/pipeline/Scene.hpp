@@ -10,7 +10,7 @@
 #include "ridgeline/planning/Simulation.hpp"
 #include "ridgeline/render/ColorMap.hpp"
 #include "ridgeline/render/ReplayRenderer.hpp"
-#include "ridgeline/render/RunData.hpp"
+#include "ridgeline/run/RunRecord.hpp"
 #include "ridgeline/terrain/SyntheticTerrain.hpp"
 #include "ridgeline/terrain/TerrainIo.hpp"
 #include "ridgeline/terrain/Traversability.hpp"
@@ -124,7 +124,7 @@ struct Scene {
   planning::SimulationScene setup;
   planning::SimulationParams params;
   //! The fixed camera (`camera:`), used by render::CameraMode::kFixed.
-  std::optional<render::CameraPose> camera;
+  std::optional<run::CameraPose> camera;
   RenderSettings render;
 };
 

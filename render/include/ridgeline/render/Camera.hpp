@@ -10,7 +10,7 @@
 
 #include "ridgeline/grid/EnumNames.hpp"
 #include "ridgeline/grid/Expected.hpp"
-#include "ridgeline/render/RunData.hpp"
+#include "ridgeline/run/RunRecord.hpp"
 
 namespace ridgeline::render {
 
@@ -31,7 +31,7 @@ Expected<CameraMode> camera_mode_from_string(const std::string& name);
 struct CameraParams {
   CameraMode mode{CameraMode::kTop};
   //! The pose for kFixed; when empty, the run's fixed camera (scene file) is used.
-  std::optional<CameraPose> fixed;
+  std::optional<run::CameraPose> fixed;
   double orbit_elevation_deg{35.0};
   //! Turns of the orbit over the whole replay.
   double orbit_revolutions{0.25};
@@ -59,9 +59,9 @@ struct CameraScene {
   double vehicle_length_m{1.0};
   double vehicle_height_m{0.5};  //!< as drawn
   double dt_s{0.1};              //!< the trajectory's time step (the chase camera's smoothing window)
-  std::vector<TrajectorySample> trajectory;
+  std::vector<run::TrajectorySample> trajectory;
   //! The run's own fixed camera (scene file), for kFixed without CameraParams::fixed.
-  std::optional<CameraPose> scene_camera;
+  std::optional<run::CameraPose> scene_camera;
   //! The drawn ground height at a map-frame position [m].
   std::function<double(double x_m, double y_m)> ground_z;
 };

@@ -39,7 +39,7 @@ inline std::size_t replay_frame_count(std::size_t step_count, std::size_t every)
  * first render or write error.
  */
 Expected<ReplayFrames> render_replay_frames(
-    ReplayRenderer& renderer, const RunData& run, const CameraParams& camera, const ReplayFramesParams& params,
+    ReplayRenderer& renderer, const run::RunRecord& run, const CameraParams& camera, const ReplayFramesParams& params,
     const std::function<bool(std::size_t done, std::size_t total)>& keep_going = {});
 
 }  // namespace ridgeline::render

@@ -11,7 +11,7 @@
 #include "ridgeline/raster/Image.hpp"
 #include "ridgeline/render/Camera.hpp"
 #include "ridgeline/render/ColorMap.hpp"
-#include "ridgeline/render/RunData.hpp"
+#include "ridgeline/run/RunRecord.hpp"
 
 namespace ridgeline::render {
 
@@ -68,7 +68,7 @@ class ReplayRenderer {
    * Builds the context, the framebuffer and the scene. Fails (kUnsupported) with the reason when
    * no OpenGL 3.3 core context can be created, and with kInvalidArgument for bad parameters.
    */
-  static Expected<std::unique_ptr<ReplayRenderer>> create(const RunData& run, const RenderParams& params);
+  static Expected<std::unique_ptr<ReplayRenderer>> create(const run::RunRecord& run, const RenderParams& params);
   ~ReplayRenderer();
   ReplayRenderer(const ReplayRenderer&) = delete;
   ReplayRenderer& operator=(const ReplayRenderer&) = delete;

@@ -1,7 +1,12 @@
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
+#include <utility>
+#include <variant>
 #include <vector>
 
 #include <Eigen/Core>
@@ -10,9 +15,10 @@
 #include "ridgeline/grid/Expected.hpp"
 #include "ridgeline/raster/EsriAsciiGrid.hpp"
 
-namespace ridgeline::render {
+namespace ridgeline::run {
 
-//! One row of trajectory.csv: the vehicle's state at time t_s.
+//! One row of trajectory.csv: the vehicle's state at time t_s. A column the file lacks keeps the
+//! default below (TrajectoryTable::has says which it had).
 struct TrajectorySample {
   double t_s{0.0};
   double x_m{0.0};
@@ -24,19 +30,45 @@ struct TrajectorySample {
   double dist_static_m{0.0};
   double dist_moving_m{0.0};
   std::string mode;  //!< tracking | avoiding | replanning
+  //! The vehicle's attitude on the elevation (climbing > 0) [deg]; runs on terrain only.
+  double pitch_deg{std::numeric_limits<double>::quiet_NaN()};
+  double roll_deg{std::numeric_limits<double>::quiet_NaN()};
+};
+
+//! trajectory.csv as read: its rows and its header.
+struct TrajectoryTable {
+  std::vector<TrajectorySample> rows;
+  std::vector<int> lines;            //!< the file line of each row, for messages
+  std::vector<std::string> columns;  //!< the header, in file order
+
+  bool has(const std::string& column) const;
 };
 
 //! One row of obstacles.csv: a moving obstacle (a disc) at time t_s.
 struct ObstacleSample {
+  double t_s{0.0};
   int id{0};
   double x_m{0.0};
   double y_m{0.0};
   double radius_m{0.0};
 };
 
+/**
+ * One field of an event: null, a flag, an integer, a number, a word or a list of numbers (a
+ * position [x, y]). Any other JSON value a file holds is kept as its JSON text, a word.
+ */
+using EventValue = std::variant<std::nullptr_t, bool, std::int64_t, double, std::string, std::vector<double>>;
+
+//! One entry of events.json.
 struct RunEvent {
-  double t_s{0.0};
-  std::string type;  //!< subgoal_reached | local_minimum | replan | margin_violation | collision | goal_reached
+  double t_s{0.0};   //!< NaN when the entry has no number `t`
+  std::string type;  //!< subgoal_reached | local_minimum | replan | margin_violation | collision | goal_reached ...
+  //! Its other fields (position, subgoal, kind, clearance_m, ...: docs/simulation.md) in the file's
+  //! order (events_json writes them in alphabetical order).
+  std::vector<std::pair<std::string, EventValue>> fields;
+
+  //! The field `key`, or null when the event has none.
+  const EventValue* field(const std::string& key) const;
 };
 
 //! A global plan: the raw path and the pruned sub-goals, valid from t_s on [m, s].
@@ -61,12 +93,43 @@ struct CameraPose {
 };
 
 /**
+ * Reads a trajectory.csv (docs/simulation.md, "Run directory"): a header, then one row per step.
+ * The columns it knows are t, x, y, z, heading, speed, subgoal, dist_static, dist_moving, mode,
+ * pitch and roll; others are ignored. Every column in `required` must be there and, but for mode,
+ * hold a finite number on every row; the other known columns are read when present (numbers, nan
+ * and inf allowed). Blank lines are skipped. Errors name the file, the line and the column
+ * (kParse), or the file (kIo). The one reader of the format: read_run_record and the report's
+ * route profile both use it.
+ */
+Expected<TrajectoryTable> read_trajectory_csv(const std::string& path, const std::vector<std::string>& required);
+
+/**
+ * trajectory.csv's text, the one writer of the format: t,x,y,z,heading,speed,subgoal,dist_static,
+ * dist_moving,mode and, with `attitude`, pitch,roll. Numbers are written with 6 decimals (inf and
+ * -inf as such: a clearance to no obstacle is +inf), so read_trajectory_csv gives them back to 5e-7.
+ */
+std::string trajectory_csv(const std::vector<TrajectorySample>& rows, bool attitude);
+
+//! obstacles.csv's text: t,id,x,y,radius, one row per obstacle and step, 6 decimals.
+std::string obstacles_csv(const std::vector<ObstacleSample>& rows);
+
+/**
+ * Reads events.json: a JSON array of objects, each with `t` [s], `type` and the type's own fields.
+ * Errors name the file and the line (not JSON, not an array) or the entry (not an object).
+ */
+Expected<std::vector<RunEvent>> read_events_json(const std::string& path);
+
+//! events.json's text, the one writer of the format: 2-space indent, keys in alphabetical order,
+//! a final newline.
+std::string events_json(const std::vector<RunEvent>& events);
+
+/**
  * A saved simulation run (the run directory of `ridgeline simulate`, see docs/simulation.md): the vehicle's
  * trajectory, the moving obstacles per step, the plans, the cost grid and, when the map came from
  * terrain, the elevation. Obstacles are grouped per trajectory step (obstacles[i] holds the
  * obstacles at trajectory[i].t_s).
  */
-struct RunData {
+struct RunRecord {
   std::string directory;
   std::string status;
   double time_to_goal_s{-1.0};  //!< -1 when the goal was not reached (null in run.json)
@@ -107,6 +170,6 @@ struct RunData {
  * parses no scene YAML): pipeline::read_run_for_replay adds the scene's camera for run directories
  * written before run.json recorded it. Errors name the file, the line and what is wrong.
  */
-Expected<RunData> read_run(const std::string& directory);
+Expected<RunRecord> read_run_record(const std::string& directory);
 
-}  // namespace ridgeline::render
+}  // namespace ridgeline::run

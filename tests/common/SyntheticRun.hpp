@@ -18,7 +18,7 @@
 
 #include "ridgeline/grid/AtomicFile.hpp"
 #include "ridgeline/grid/Random.hpp"
-#include "ridgeline/terrain/EsriAscii.hpp"
+#include "ridgeline/raster/EsriAsciiGrid.hpp"
 
 namespace ridgeline::testing {
 
@@ -142,9 +142,9 @@ inline SyntheticRun write_synthetic_run(const std::string& dir, const SyntheticR
       cost.values[i] = c;
     }
   }
-  must(terrain::write_esri_ascii(dir + "/grid/cost.asc", cost));
+  must(raster::write_esri_ascii_grid(dir + "/grid/cost.asc", cost));
   if (spec.elevation) {
-    must(terrain::write_esri_ascii(dir + "/grid/elevation.asc", elevation));
+    must(raster::write_esri_ascii_grid(dir + "/grid/elevation.asc", elevation));
   } else {
     std::filesystem::remove(dir + "/grid/elevation.asc");
   }
