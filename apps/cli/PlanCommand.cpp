@@ -103,6 +103,7 @@ grid::Index to_cell(const std::string& text, const std::string& what, bool cells
 pipeline::PlanDocument plan_document(const planning::PlanResult& result, const planning::SearchParams& params,
                                      const grid::GridGeometry& geometry, const grid::LayeredGrid& layers,
                                      const planning::PrunedPath* pruned, const planning::TerrainCost* terrain,
+                                     const std::optional<planning::SegmentTerms>& route_terms,
                                      const std::optional<planning::VehicleParams>& vehicle) {
   pipeline::PlanDocument doc;
   doc.status = planning::to_string(result.status);
@@ -111,8 +112,8 @@ pipeline::PlanDocument plan_document(const planning::PlanResult& result, const p
   doc.geometry = geometry;
   doc.stats = result.stats;
   doc.vehicle = vehicle;
-  if (terrain != nullptr && terrain->has_elevation() && result.found()) {
-    doc.route = planning::measure_path(*terrain, result.cells);
+  if (route_terms) {
+    doc.route = route_terms;
     if (pruned != nullptr) {
       doc.pruned_route = planning::measure_path(*terrain, pruned->waypoints);
     }
@@ -205,8 +206,11 @@ int run_plan(const PlanOptions& o) {
   if (aware) {
     std::printf("objective   %s\n", planning::to_string(params.objective));
   }
+  // The route's pitch, roll, time and energy, measured once for the printout and plan.json.
+  std::optional<planning::SegmentTerms> route_terms;
   if (terrain && terrain->has_elevation() && result.found()) {
-    const planning::SegmentTerms t = planning::measure_path(*terrain, result.cells);
+    route_terms = planning::measure_path(*terrain, result.cells);
+    const planning::SegmentTerms& t = *route_terms;
     std::printf("pitch       %.2f deg max (climb %.2f, descent %.2f)\nroll        %.2f deg max\n", t.max_pitch_deg(),
                 t.max_climb_deg, t.max_descent_deg, t.max_roll_deg);
     std::printf("drive time  %.3f s\nenergy      %.1f J\n", t.time_s, t.energy_j);
@@ -219,7 +223,7 @@ int run_plan(const PlanOptions& o) {
   InterruptGuard::throw_if_interrupted("plan");
   if (!o.json.empty() || !o.route.empty()) {
     const pipeline::PlanDocument doc =
-        plan_document(result, params, grid.geometry, input.layers, pruned, terrain, vehicle);
+        plan_document(result, params, grid.geometry, input.layers, pruned, terrain, route_terms, vehicle);
     if (!o.json.empty()) {
       check_or_exit(write_file_atomically(json_path, pipeline::plan_json_text(doc)));
     }
