@@ -390,17 +390,34 @@ Status check_inputs_outside_outputs(const Scene& scene, const std::string& out_d
   return {};
 }
 
-nlohmann::json run_json(const Scene& scene, const GroundMap& ground, const RunOutcome& outcome) {
+// run.json: the record's keys (run::run_json_record_keys, read back by run::read_run_record) and
+// what the pipeline adds: the rest of the metrics, the terrain, timings and every parameter.
+nlohmann::json run_json(const Scene& scene, const GroundMap& ground, const RunOutcome& outcome,
+                        const std::vector<std::string>& files = {}) {
   const auto& r = outcome.result;
   const auto& m = r.metrics;
   const auto& p = scene.params;
-  nlohmann::json j;
+  run::RunRecord record;
+  record.status = planning::to_string(m.status);
+  record.time_to_goal_s = m.time_to_goal_s >= 0.0 ? m.time_to_goal_s : -1.0;
+  record.path_length_m = m.path_length_m;
+  record.replan_count = m.replans;
+  record.dt_s = p.dt_s;
+  record.start_m = scene.setup.start;
+  record.goal_m = scene.setup.goal;
+  record.vehicle.length_m = p.vehicle.length_m;
+  record.vehicle.width_m = p.vehicle.width_m;
+  record.vehicle.footprint_radius_m = p.vehicle.footprint_radius_m;
+  record.vehicle.max_speed_mps = p.vehicle.max_speed_mps;
+  record.vehicle.max_accel_mps2 = p.vehicle.max_accel_mps2;
+  record.vehicle.max_turn_rate_degps = p.vehicle.max_turn_rate_radps * kRadToDeg;
+  record.scene_path = scene.path;
+  record.fixed_camera = scene.camera;
+  record.files = files;
+  nlohmann::json j = nlohmann::json::parse(run::run_json_record_keys(record));
   j["name"] = scene.name;
-  j["status"] = planning::to_string(m.status);
   j["reason"] = m.reason;
-  j["time_to_goal_s"] = m.time_to_goal_s >= 0.0 ? nlohmann::json(m.time_to_goal_s) : nlohmann::json(nullptr);
   j["time_s"] = m.time_s;
-  j["path_length_m"] = m.path_length_m;
   j["path_length_3d_m"] = m.path_length_3d_m;
   j["astar_length_m"] = outcome.astar_length_m;
   j["min_clearance_static_m"] = finite_or_null(m.min_clearance_static_m);
@@ -413,28 +430,17 @@ nlohmann::json run_json(const Scene& scene, const GroundMap& ground, const RunOu
   j["max_roll_deg"] = finite_or_null(outcome.max_roll_deg);
   j["energy_j"] = finite_or_null(outcome.energy_j);
   j["margin_violations"] = m.margin_violations;
-  j["replans"] = m.replans;
   j["local_minima"] = m.local_minima;
   j["filter_overrides"] = m.filter_overrides;
   j["steps"] = m.steps;
   j["step_compute_us"] = m.step_compute_us;
   j["step_compute_max_us"] = m.step_compute_max_us;
   j["frames"] = outcome.frames;
-  j["dt_s"] = p.dt_s;
-  j["start"] = point(scene.setup.start);
-  j["goal"] = point(scene.setup.goal);
   j["crs"] = crs_json(ground.cost.geometry.crs);
-  j["vehicle"] = {{"length_m", p.vehicle.length_m},
-                  {"width_m", p.vehicle.width_m},
-                  {"footprint_radius_m", p.vehicle.footprint_radius_m},
-                  {"max_speed_mps", p.vehicle.max_speed_mps},
-                  {"max_accel_mps2", p.vehicle.max_accel_mps2},
-                  {"max_turn_rate_degps", p.vehicle.max_turn_rate_radps * kRadToDeg}};
   j["mode"] = planning::to_string(p.mode);
   j["apf_variant"] = planning::to_string(p.apf.variant);
   j["algorithm"] = planning::to_string(p.search.algorithm);
   j["moving_obstacles"] = static_cast<int>(scene.setup.moving_obstacles.size());
-  j["scene"] = scene.path;
   j["map"] = scene.terrain.path;
   const auto& geo = ground.cost.geometry;
   j["terrain"] = {{"source", to_string(scene.terrain.kind)},
@@ -444,12 +450,6 @@ nlohmann::json run_json(const Scene& scene, const GroundMap& ground, const RunOu
                   {"width", geo.width},
                   {"height", geo.height},
                   {"origin_m", {geo.origin_m.x(), geo.origin_m.y()}}};
-  if (scene.camera) {
-    const auto& c = *scene.camera;
-    j["camera"] = {{"eye", {c.eye_m.x(), c.eye_m.y(), c.eye_m.z()}},
-                   {"target", {c.target_m.x(), c.target_m.y(), c.target_m.z()}},
-                   {"fov_deg", c.fov_deg}};
-  }
   nlohmann::json timings = nlohmann::json::object();
   for (const auto& t : outcome.timings) {
     timings[t.stage] = t.seconds;
@@ -818,7 +818,6 @@ Expected<RunOutcome> SceneRunner::run(const RunOptions& options) {
     return stop_error();
   }
   // The final run.json lists every file of the run: readers take those and ignore anything else.
-  nlohmann::json final_json = run_json(scene_, *ground_, outcome);
   std::vector<std::string> files = stage.files();
   files.push_back("run.json");
   if (options.report) {
@@ -826,7 +825,7 @@ Expected<RunOutcome> SceneRunner::run(const RunOptions& options) {
   }
   std::sort(files.begin(), files.end());
   files.erase(std::unique(files.begin(), files.end()), files.end());
-  final_json["files"] = files;
+  const nlohmann::json final_json = run_json(scene_, *ground_, outcome, files);
   if (Status s = write_file_atomically(stage.path("run.json"), json_text(final_json, 2) + "\n"); !s) {
     return s.error();
   }

@@ -213,6 +213,8 @@ Status read_run_json(const std::string& path, RunRecord& run) {
       run.vehicle.footprint_radius_m =
           number_or(v, "footprint_radius_m", 0.5 * std::hypot(run.vehicle.length_m, run.vehicle.width_m));
       run.vehicle.max_speed_mps = number_or(v, "max_speed_mps", run.vehicle.max_speed_mps);
+      run.vehicle.max_accel_mps2 = number_or(v, "max_accel_mps2", run.vehicle.max_accel_mps2);
+      run.vehicle.max_turn_rate_degps = number_or(v, "max_turn_rate_degps", run.vehicle.max_turn_rate_degps);
     }
     if (run.vehicle.length_m <= 0.0 || run.vehicle.width_m <= 0.0) {
       return parse_error(path + ": vehicle length_m and width_m must be positive");
@@ -472,6 +474,39 @@ std::string events_json(const std::vector<RunEvent>& events) {
     list.push_back(std::move(j));
   }
   return list.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
+}
+
+std::string run_json_record_keys(const RunRecord& r) {
+  json j = json::object();
+  j["status"] = r.status;
+  j["time_to_goal_s"] = r.time_to_goal_s >= 0.0 ? json(r.time_to_goal_s) : json(nullptr);
+  j["path_length_m"] = r.path_length_m;
+  j["replans"] = r.replan_count;
+  j["dt_s"] = r.dt_s;
+  j["start"] = json::array({r.start_m.x(), r.start_m.y()});
+  j["goal"] = json::array({r.goal_m.x(), r.goal_m.y()});
+  json vehicle = {{"length_m", r.vehicle.length_m},
+                  {"width_m", r.vehicle.width_m},
+                  {"footprint_radius_m", r.vehicle.footprint_radius_m},
+                  {"max_speed_mps", r.vehicle.max_speed_mps}};
+  if (std::isfinite(r.vehicle.max_accel_mps2)) {
+    vehicle["max_accel_mps2"] = r.vehicle.max_accel_mps2;
+  }
+  if (std::isfinite(r.vehicle.max_turn_rate_degps)) {
+    vehicle["max_turn_rate_degps"] = r.vehicle.max_turn_rate_degps;
+  }
+  j["vehicle"] = std::move(vehicle);
+  j["scene"] = r.scene_path;
+  if (r.fixed_camera) {
+    const CameraPose& c = *r.fixed_camera;
+    j["camera"] = {{"eye", {c.eye_m.x(), c.eye_m.y(), c.eye_m.z()}},
+                   {"target", {c.target_m.x(), c.target_m.y(), c.target_m.z()}},
+                   {"fov_deg", c.fov_deg}};
+  }
+  if (!r.files.empty()) {
+    j["files"] = r.files;
+  }
+  return j.dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
 bool TrajectoryTable::has(const std::string& column) const {

@@ -279,5 +279,60 @@ TEST(RunRecord, EventsRoundTripThroughTheWriterAndTheReader) {
   EXPECT_EQ(std::get<std::string>((*other)[0].fields[1].second), "{\"a\":1}");  // kept as its JSON text
 }
 
+// run.json's record keys: written by run_json_record_keys, read back by read_run_record.
+TEST(RunRecord, RunJsonRecordKeysRoundTrip) {
+  const std::string dir = fresh_dir("run_json_keys");
+  testing::SyntheticRunSpec spec;
+  spec.cells = 20;
+  spec.steps = 10;
+  testing::write_synthetic_run(dir, spec);
+  RunRecord record;
+  record.status = "timeout";
+  record.time_to_goal_s = -1.0;  // not reached: null in run.json
+  record.path_length_m = 123.456789012345;
+  record.replan_count = 3;
+  record.dt_s = 0.05;
+  record.start_m = {512001.125, 5400002.75};
+  record.goal_m = {512090.5, 5400100.25};
+  record.vehicle = {1.2, 0.8, 0.75, 1.5, 0.9, 45.0};
+  record.scene_path = "scenes/\xc3\xa9t\xc3\xa9.yaml";
+  record.fixed_camera = CameraPose{{1.0, 2.0, 30.0}, {4.0, 5.0, 0.0}, 40.0};
+  record.files = {"grid/cost.asc", "plan.json", "run.json", "trajectory.csv"};
+  write_text(dir + "/run.json", run_json_record_keys(record));
+  Expected<RunRecord> read = read_run_record(dir);
+  ASSERT_TRUE(read) << read.error().message;
+  EXPECT_EQ(read->status, record.status);
+  EXPECT_EQ(read->time_to_goal_s, -1.0);
+  EXPECT_EQ(read->path_length_m, record.path_length_m);  // JSON keeps every digit
+  EXPECT_EQ(read->replan_count, 3);
+  EXPECT_EQ(read->dt_s, 0.05);
+  EXPECT_EQ(read->start_m, record.start_m);
+  EXPECT_EQ(read->goal_m, record.goal_m);
+  EXPECT_EQ(read->vehicle.length_m, 1.2);
+  EXPECT_EQ(read->vehicle.footprint_radius_m, 0.75);
+  EXPECT_EQ(read->vehicle.max_accel_mps2, 0.9);
+  EXPECT_EQ(read->vehicle.max_turn_rate_degps, 45.0);
+  EXPECT_EQ(read->scene_path, record.scene_path);
+  ASSERT_TRUE(read->fixed_camera);
+  EXPECT_EQ(read->fixed_camera->eye_m, record.fixed_camera->eye_m);
+  EXPECT_EQ(read->fixed_camera->fov_deg, 40.0);
+  EXPECT_EQ(read->files, record.files);
+  EXPECT_TRUE(read->lists("plan.json"));
+  EXPECT_FALSE(read->lists("obstacles.csv"));  // not listed: not read
+
+  // A reached run keeps its time; no camera and no list write no key.
+  record.time_to_goal_s = 42.5;
+  record.fixed_camera.reset();
+  record.files.clear();
+  const std::string text = run_json_record_keys(record);
+  EXPECT_EQ(text.find("\"camera\""), std::string::npos);
+  EXPECT_EQ(text.find("\"files\""), std::string::npos);
+  write_text(dir + "/run.json", text);
+  read = read_run_record(dir);
+  ASSERT_TRUE(read) << read.error().message;
+  EXPECT_EQ(read->time_to_goal_s, 42.5);
+  EXPECT_FALSE(read->fixed_camera);
+}
+
 }  // namespace
 }  // namespace ridgeline::run

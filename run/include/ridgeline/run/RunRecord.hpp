@@ -83,6 +83,8 @@ struct VehicleInfo {
   double width_m{0.6};
   double footprint_radius_m{0.6};
   double max_speed_mps{1.0};
+  double max_accel_mps2{std::numeric_limits<double>::quiet_NaN()};       //!< NaN: not recorded
+  double max_turn_rate_degps{std::numeric_limits<double>::quiet_NaN()};  //!< NaN: not recorded
 };
 
 //! A camera placed by the user (the scene file's `camera:`, kept in run.json `camera`) [m, deg].
@@ -171,5 +173,13 @@ struct RunRecord {
  * written before run.json recorded it. Errors name the file, the line and what is wrong.
  */
 Expected<RunRecord> read_run_record(const std::string& directory);
+
+/**
+ * The keys of run.json that a RunRecord holds, as a JSON object's text: status, time_to_goal_s
+ * (null unless reached), path_length_m, replans, dt_s, start, goal, vehicle, scene, camera (when
+ * fixed) and files (when listed). The one writer of those keys (read_run_record is their one
+ * reader); the pipeline adds the rest of run.json (its metrics, parameters, timings, terrain).
+ */
+std::string run_json_record_keys(const RunRecord& record);
 
 }  // namespace ridgeline::run
