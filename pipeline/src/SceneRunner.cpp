@@ -399,7 +399,7 @@ nlohmann::json run_json(const Scene& scene, const GroundMap& ground, const RunOu
   const auto& p = scene.params;
   run::RunRecord record;
   record.status = planning::to_string(m.status);
-  record.time_to_goal_s = m.time_to_goal_s >= 0.0 ? m.time_to_goal_s : -1.0;
+  record.time_to_goal_s = m.time_to_goal_s;  // < 0 unless reached: null in run.json
   record.path_length_m = m.path_length_m;
   record.replan_count = m.replans;
   record.dt_s = p.dt_s;

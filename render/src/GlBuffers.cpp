@@ -18,15 +18,15 @@ const Eigen::Vector4f kCasingColor(0.05F, 0.05F, 0.07F, 0.85F);
 }  // namespace
 
 void upload(Buffer& b, const std::vector<float>& data, std::initializer_list<int> layout, bool dynamic) {
+  int stride = 0;
+  for (int n : layout) {
+    stride += n;
+  }
   if (b.vao == 0) {
     glGenVertexArrays(1, &b.vao);
     glGenBuffers(1, &b.vbo);
     glBindVertexArray(b.vao);
     glBindBuffer(GL_ARRAY_BUFFER, b.vbo);
-    int stride = 0;
-    for (int n : layout) {
-      stride += n;
-    }
     int offset = 0;
     GLuint index = 0;
     for (int n : layout) {
@@ -41,10 +41,6 @@ void upload(Buffer& b, const std::vector<float>& data, std::initializer_list<int
   glBindBuffer(GL_ARRAY_BUFFER, b.vbo);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)),
                data.empty() ? nullptr : data.data(), dynamic ? GL_STREAM_DRAW : GL_STATIC_DRAW);
-  int stride = 0;
-  for (int n : layout) {
-    stride += n;
-  }
   b.count = static_cast<GLsizei>(data.size() / static_cast<std::size_t>(stride));
 }
 

@@ -319,16 +319,6 @@ struct ReplayRenderer::Impl {
     return {};
   }
 
-  void draw_lines(const Buffer& b, GLint first, GLsizei count, const Eigen::Matrix4d& vp, double radius_px, bool casing,
-                  double bias, const Vec4f* color = nullptr) const {
-    painter.lines(b, first, count, vp, radius_px, casing, bias, color);
-  }
-  void draw_markers(const Buffer& b, const Eigen::Matrix4d& vp, double bias) const { painter.markers(b, vp, bias); }
-  void draw_solid(const Buffer& b, const Eigen::Matrix4d& vp, const Eigen::Matrix4d& model,
-                  const Eigen::Vector3f& color) const {
-    painter.solid(b, vp, model, color);
-  }
-
   void draw_obstacle(const run::ObstacleSample& o, const Eigen::Matrix4d& vp) const {
     Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
     m(0, 0) = o.radius_m;
@@ -336,7 +326,7 @@ struct ReplayRenderer::Impl {
     m(2, 2) = obstacle_height_m(o.radius_m);
     m.block<3, 1>(0, 3) = scene_point(o.x_m, o.y_m, 0.0) - Vec3(0, 0, 0.2 * o.radius_m);
     m(2, 2) += 0.2 * o.radius_m;
-    draw_solid(cylinder, vp, m, kObstacleColor.head<3>());
+    painter.solid(cylinder, vp, m, kObstacleColor.head<3>());
   }
 
   // Alpha tells the edge smoothing (RenderParams::fxaa) what it may change: 1 what it smooths
@@ -371,7 +361,7 @@ struct ReplayRenderer::Impl {
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     draw_terrain(vp, !perspective_camera);
     if (perspective_camera) {
-      draw_solid(skirt, vp, Eigen::Matrix4d::Identity(), Eigen::Vector3f(0.50F, 0.46F, 0.41F));
+      painter.solid(skirt, vp, Eigen::Matrix4d::Identity(), Eigen::Vector3f(0.50F, 0.46F, 0.41F));
     }
     if (cacheable) {
       gl->store_background();
@@ -383,7 +373,7 @@ struct ReplayRenderer::Impl {
   void draw_vehicle(std::size_t step, const Eigen::Matrix4d& vp) const {
     const Eigen::Matrix4d m = vehicle_transform(step);
     for (std::size_t i = 0; i < vehicle_parts.size(); ++i) {
-      draw_solid(vehicle_parts[i], vp, m, vehicle_model.parts[i].color);
+      painter.solid(vehicle_parts[i], vp, m, vehicle_model.parts[i].color);
     }
   }
 
@@ -428,8 +418,8 @@ struct ReplayRenderer::Impl {
     const double bias = persp ? 2e-5 : 1e-3;
     const std::size_t plan = plan_index_at(s.t_s);
     const double line_r = 2.2 * ui_scale;
-    draw_lines(plan_paths[plan], 0, plan_paths[plan].count, vp, line_r, true, bias);
-    draw_lines(trajectory, 0, static_cast<GLsizei>(trajectory_end[step]), vp, line_r * 1.1, true, bias * 1.5);
+    painter.lines(plan_paths[plan], 0, plan_paths[plan].count, vp, line_r, true, bias);
+    painter.lines(trajectory, 0, static_cast<GLsizei>(trajectory_end[step]), vp, line_r * 1.1, true, bias * 1.5);
 
     // motion trails of the moving obstacles
     std::vector<float> lines;
@@ -455,9 +445,9 @@ struct ReplayRenderer::Impl {
       }
     }
     upload(dynamic_lines, lines, {3, 4}, true);
-    draw_lines(dynamic_lines, 0, dynamic_lines.count, vp, 1.8 * ui_scale, false, bias);
+    painter.lines(dynamic_lines, 0, dynamic_lines.count, vp, 1.8 * ui_scale, false, bias);
 
-    draw_markers(plan_markers[plan], vp, bias * 2);
+    painter.markers(plan_markers[plan], vp, bias * 2);
     std::vector<float> markers;
     const run::PlanRecord& active = run.plans[plan];
     push_marker(markers, scene_point(run.start_m.x(), run.start_m.y(), lift_m), kStartColor,
@@ -469,7 +459,7 @@ struct ReplayRenderer::Impl {
       push_marker(markers, scene_point(g.x(), g.y(), lift_m), kSubgoalColor, static_cast<float>(11.0 * ui_scale), 1.0F);
     }
     upload(dynamic_markers, markers, {3, 4, 2}, true);
-    draw_markers(dynamic_markers, vp, bias * 3);
+    painter.markers(dynamic_markers, vp, bias * 3);
 
     raster::Image image;
     read_image(image);
@@ -503,11 +493,11 @@ struct ReplayRenderer::Impl {
     const double bias = persp ? 2e-5 : 1e-3;
     // earlier plans faded, the last plan in full
     for (std::size_t p = 0; p + 1 < plan_paths.size(); ++p) {
-      draw_lines(plan_paths[p], 0, plan_paths[p].count, vp, 1.4 * ui_scale, false, bias, &kOldPathColor);
+      painter.lines(plan_paths[p], 0, plan_paths[p].count, vp, 1.4 * ui_scale, false, bias, &kOldPathColor);
     }
     const std::size_t final_plan = plan_paths.size() - 1;
-    draw_lines(plan_paths[final_plan], 0, plan_paths[final_plan].count, vp, 2.2 * ui_scale, true, bias);
-    draw_lines(trajectory, 0, static_cast<GLsizei>(trajectory_end[last]), vp, 2.4 * ui_scale, true, bias * 1.5);
+    painter.lines(plan_paths[final_plan], 0, plan_paths[final_plan].count, vp, 2.2 * ui_scale, true, bias);
+    painter.lines(trajectory, 0, static_cast<GLsizei>(trajectory_end[last]), vp, 2.4 * ui_scale, true, bias * 1.5);
     // the full tracks of the moving obstacles
     std::vector<float> lines;
     std::map<int, Vec3> previous;
@@ -525,8 +515,8 @@ struct ReplayRenderer::Impl {
       }
     }
     upload(dynamic_lines, lines, {3, 4}, true);
-    draw_lines(dynamic_lines, 0, dynamic_lines.count, vp, 1.2 * ui_scale, false, bias);
-    draw_markers(plan_markers[final_plan], vp, bias * 2);
+    painter.lines(dynamic_lines, 0, dynamic_lines.count, vp, 1.2 * ui_scale, false, bias);
+    painter.markers(plan_markers[final_plan], vp, bias * 2);
     std::vector<float> markers;
     push_marker(markers, scene_point(run.start_m.x(), run.start_m.y(), lift_m), kStartColor,
                 static_cast<float>(6.0 * ui_scale), 0.0F);
@@ -551,7 +541,7 @@ struct ReplayRenderer::Impl {
       push_marker(markers, scene_point(s.x_m, s.y_m, lift_m), color, static_cast<float>(6.0 * ui_scale), style);
     }
     upload(dynamic_markers, markers, {3, 4, 2}, true);
-    draw_markers(dynamic_markers, vp, bias * 3);
+    painter.markers(dynamic_markers, vp, bias * 3);
 
     raster::Image image;
     read_image(image);

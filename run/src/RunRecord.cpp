@@ -518,47 +518,57 @@ Expected<TrajectoryTable> read_trajectory_csv(const std::string& path, const std
   if (!csv) {
     return csv.error();
   }
-  const auto is_required = [&](const std::string& name) {
-    return std::find(required.begin(), required.end(), name) != required.end();
-  };
-  TrajectoryTable table;
-  table.columns = csv->header;
-  table.rows.reserve(csv->rows.size());
-  table.lines.reserve(csv->rows.size());
   const auto find = [&](const char* name) {
     const auto it = csv->columns.find(name);
     return it == csv->columns.end() ? std::string::npos : it->second;
   };
+  const auto is_required = [&](const char* name) {
+    return std::find(required.begin(), required.end(), name) != required.end();
+  };
+  // The file's number columns, found once: where each is, where it goes, whether it must be finite.
+  struct Present {
+    const NumberColumn* column;
+    std::size_t index;
+    bool finite;
+  };
+  std::vector<Present> present;
+  for (const NumberColumn& c : kNumberColumns) {
+    if (const std::size_t col = find(c.name); col != std::string::npos) {
+      present.push_back({&c, col, is_required(c.name)});
+    }
+  }
   const std::size_t subgoal_col = find("subgoal");
+  const bool subgoal_finite = is_required("subgoal");
   const std::size_t mode_col = find("mode");
+  TrajectoryTable table;
+  table.columns = csv->header;
+  table.rows.reserve(csv->rows.size());
+  table.lines.reserve(csv->rows.size());
   for (std::size_t r = 0; r < csv->rows.size(); ++r) {
     const std::vector<std::string>& f = csv->rows[r];
-    const std::string where = path + ": line " + std::to_string(csv->line_numbers[r]);
     TrajectorySample s;
-    const auto number = [&](const char* name, std::size_t col, double& out) -> Status {
-      if (!parse_number(f[col], out)) {
-        return parse_error(where + ": column '" + name + "': '" + f[col] + "' is not a number");
+    const auto number = [&](const char* name, std::size_t col, bool finite, double& out) -> Status {
+      const bool parsed = parse_number(f[col], out);
+      if (parsed && (!finite || std::isfinite(out))) {
+        return {};
       }
-      if (!std::isfinite(out) && is_required(name)) {
-        return parse_error(where + ": column '" + name + "': '" + f[col] + "' is not a finite number");
-      }
-      return {};
+      const std::string where = path + ": line " + std::to_string(csv->line_numbers[r]);
+      return parse_error(where + ": column '" + name + "': '" + f[col] + "' is not a " +
+                         (parsed ? "finite number" : "number"));
     };
-    for (const NumberColumn& c : kNumberColumns) {
-      const std::size_t col = find(c.name);
-      if (col != std::string::npos) {
-        if (Status st = number(c.name, col, s.*c.field); !st) {
-          return st.error();
-        }
+    for (const Present& c : present) {
+      if (Status st = number(c.column->name, c.index, c.finite, s.*(c.column->field)); !st) {
+        return st.error();
       }
     }
     if (subgoal_col != std::string::npos) {
       double subgoal = 0.0;
-      if (Status st = number("subgoal", subgoal_col, subgoal); !st) {
+      if (Status st = number("subgoal", subgoal_col, subgoal_finite, subgoal); !st) {
         return st.error();
       }
       if (!(std::abs(subgoal) <= 1e9)) {
-        return parse_error(where + ": column 'subgoal': '" + f[subgoal_col] + "' is not a waypoint index");
+        return parse_error(path + ": line " + std::to_string(csv->line_numbers[r]) + ": column 'subgoal': '" +
+                           f[subgoal_col] + "' is not a waypoint index");
       }
       s.subgoal = static_cast<int>(subgoal);
     }

@@ -40,6 +40,8 @@ TEST(Bilinear, ReproducesAPlaneInsideAndClampsOntoTheEdgeCentres) {
   for (const Position& p : {Position(101.0, -49.0), Position(105.3, -44.1), Position(112.9, -41.0)}) {
     const BilinearStencil s = bilinear_stencil_at(g, p);
     EXPECT_NEAR(s.weight[0] + s.weight[1] + s.weight[2] + s.weight[3], 1.0, 1e-15);
+    // The plane is stored as floats of about 10 m: one float step there is 1e-6 m, so 1e-5 m is
+    // rounding, not interpolation error.
     EXPECT_NEAR(s.apply(value), 10.0 + 0.25 * (p.x() - 100.0) - 0.5 * (p.y() + 50.0), 1e-5) << p.transpose();
   }
   // Beyond the outermost centres (the first is at 101, -49; the last at 113, -41): clamped.

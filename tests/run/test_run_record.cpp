@@ -19,6 +19,17 @@ std::string fresh_dir(const std::string& name) {
   return dir;
 }
 
+// A small synthetic run (20 x 20 cells, 10 steps) in a fresh directory.
+std::string small_run(const std::string& name, bool elevation = true) {
+  const std::string dir = fresh_dir(name);
+  testing::SyntheticRunSpec spec;
+  spec.cells = 20;
+  spec.steps = 10;
+  spec.elevation = elevation;
+  testing::write_synthetic_run(dir, spec);
+  return dir;
+}
+
 TEST(RunRecord, ReadsEveryFileOfTheRunDirectory) {
   const std::string dir = fresh_dir("run_data");
   testing::SyntheticRunSpec spec;
@@ -59,12 +70,7 @@ TEST(RunRecord, ReadsEveryFileOfTheRunDirectory) {
 // render parses no scene YAML: a scene file's camera reaches a replay through run.json (or
 // pipeline::read_run_for_replay, tested in tests/apps/test_replay_run.cpp).
 TEST(RunRecord, FlatMapHasNoElevationAndTheSceneFileIsNotRead) {
-  const std::string dir = fresh_dir("run_flat");
-  testing::SyntheticRunSpec spec;
-  spec.cells = 20;
-  spec.steps = 10;
-  spec.elevation = false;
-  testing::write_synthetic_run(dir, spec);
+  const std::string dir = small_run("run_flat", false);
   std::ofstream(dir + "/scene.yaml") << "camera:\n  eye: [1, 2, 30]\n  target: [4, 5, 0]\n  fov_deg: 40\n";
   const Expected<RunRecord> run = read_run_record(dir);
   ASSERT_TRUE(run) << run.error().message;
@@ -74,11 +80,7 @@ TEST(RunRecord, FlatMapHasNoElevationAndTheSceneFileIsNotRead) {
 }
 
 TEST(RunRecord, NullMetricsOfAnUnfinishedRunAreAccepted) {
-  const std::string dir = fresh_dir("run_null");
-  testing::SyntheticRunSpec spec;
-  spec.cells = 20;
-  spec.steps = 10;
-  testing::write_synthetic_run(dir, spec);
+  const std::string dir = small_run("run_null");
   nlohmann::json run_json;
   std::ifstream(dir + "/run.json") >> run_json;
   run_json["status"] = "timeout";
@@ -94,11 +96,7 @@ TEST(RunRecord, NullMetricsOfAnUnfinishedRunAreAccepted) {
 }
 
 TEST(RunRecord, ErrorsNameTheFileAndTheProblem) {
-  const std::string dir = fresh_dir("run_bad");
-  testing::SyntheticRunSpec spec;
-  spec.cells = 20;
-  spec.steps = 10;
-  testing::write_synthetic_run(dir, spec);
+  const std::string dir = small_run("run_bad");
   std::filesystem::remove(dir + "/trajectory.csv");
   Expected<RunRecord> run = read_run_record(dir);
   ASSERT_FALSE(run);
@@ -119,7 +117,8 @@ TEST(RunRecord, ErrorsNameTheFileAndTheProblem) {
 
 void write_text(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
 
-// Written to 6 decimals: equal to half a unit of the last, or the same infinity.
+// Written to 6 decimals: equal to half a unit of the last (5e-7), or the same infinity. The 1e-9
+// relative term covers the double rounding of large values (an easting of 5e5 m has a 1e-10 m ulp).
 void expect_written(double read, double wrote, const char* what) {
   if (std::isinf(wrote)) {
     EXPECT_EQ(read, wrote) << what;
@@ -281,11 +280,7 @@ TEST(RunRecord, EventsRoundTripThroughTheWriterAndTheReader) {
 
 // run.json's record keys: written by run_json_record_keys, read back by read_run_record.
 TEST(RunRecord, RunJsonRecordKeysRoundTrip) {
-  const std::string dir = fresh_dir("run_json_keys");
-  testing::SyntheticRunSpec spec;
-  spec.cells = 20;
-  spec.steps = 10;
-  testing::write_synthetic_run(dir, spec);
+  const std::string dir = small_run("run_json_keys");
   RunRecord record;
   record.status = "timeout";
   record.time_to_goal_s = -1.0;  // not reached: null in run.json
