@@ -4,4 +4,5 @@
 find_package(nlohmann_json 3 REQUIRED)
 ridgeline_add_library(run SOURCES
   src/RunRecord.cpp)
-target_link_libraries(ridgeline_run PUBLIC ridgeline::grid ridgeline::raster PRIVATE nlohmann_json::nlohmann_json)
+# nlohmann_json is public: RunJson.hpp hands run.json to viewers as a document.
+target_link_libraries(ridgeline_run PUBLIC ridgeline::grid ridgeline::raster nlohmann_json::nlohmann_json)

@@ -26,6 +26,7 @@
 #include "ProfilePlot.hpp"
 #include "ridgeline/grid/AtomicFile.hpp"
 #include "ridgeline/report/RouteProfile.hpp"
+#include "ridgeline/run/RunJson.hpp"
 #include "ridgeline/run/RunRecord.hpp"
 
 namespace ridgeline::report {
@@ -88,40 +89,6 @@ std::string read_bytes(const fs::path& path, bool& ok) {
 bool file_exists(const fs::path& path) {
   std::error_code ec;
   return fs::exists(path, ec);
-}
-
-// The 1-based line of a byte offset in `text`.
-int line_of(const std::string& text, std::size_t byte) {
-  const std::size_t end = std::min(byte, text.size());
-  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(end), '\n'));
-}
-
-// A JSON file, or nullopt when it does not exist; parse errors name the file and line.
-Expected<std::optional<Json>> read_json(const fs::path& path, bool required) {
-  const std::string name = path.string();
-  if (!file_exists(path)) {
-    if (required) {
-      return Error{ErrorCode::kIo, name + ": no such file"};
-    }
-    return std::optional<Json>();
-  }
-  bool ok = false;
-  const std::string text = read_bytes(path, ok);
-  if (!ok) {
-    return Error{ErrorCode::kIo, name + ": " + std::strerror(errno)};
-  }
-  try {
-    return std::optional<Json>(Json::parse(text));
-  } catch (const Json::parse_error& e) {
-    const std::size_t byte = e.byte > 0 ? e.byte - 1 : 0;
-    std::string what = e.what();
-    const std::size_t colon = what.rfind(": ");
-    if (colon != std::string::npos) {
-      what = what.substr(colon + 2);
-    }
-    return Error{ErrorCode::kParse,
-                 name + ": line " + std::to_string(line_of(text, byte)) + ": not valid JSON: " + what};
-  }
 }
 
 bool is_scalar(const Json& j) { return j.is_primitive(); }
@@ -252,16 +219,10 @@ struct RunFiles {
   }
 };
 
-RunFiles run_files(const fs::path& dir, const Json& run) {
+RunFiles run_files(const fs::path& dir, const run::RunJson& run) {
   RunFiles files{dir, std::nullopt};
-  const auto it = run.find("files");
-  if (it != run.end() && it->is_array()) {
-    files.listed.emplace();
-    for (const Json& f : *it) {
-      if (f.is_string()) {
-        files.listed->insert(f.get<std::string>());
-      }
-    }
+  if (run.files) {
+    files.listed.emplace(run.files->begin(), run.files->end());
   }
   return files;
 }
@@ -749,20 +710,22 @@ Expected<std::string> build_run_report(const std::string& run_dir, const ReportP
     return Error{ErrorCode::kIo, run_dir + ": not a run directory (no such directory)"};
   }
   const fs::path run_path = dir / "run.json";
-  Expected<std::optional<Json>> run_file = read_json(run_path, true);
+  if (!file_exists(run_path)) {
+    return Error{ErrorCode::kIo, run_path.string() + ": no such file"};
+  }
+  // run.json through ridgeline::run, its one reader; the report shows every key, so it takes the
+  // document (a partial or failed run has no trajectory for read_run_record).
+  Expected<run::RunJson> run_file = run::read_run_json(run_path.string());
   if (!run_file) {
     return run_file.error();
   }
-  const Json& run = **run_file;
-  if (!run.is_object()) {
-    return Error{ErrorCode::kParse, run_path.string() + ": line 1: expected a JSON object"};
-  }
+  const Json& run = run_file->document;
 
   Page page;
   std::string title;
   page.body += header(params.run_dir_name.empty() ? dir : fs::path(params.run_dir_name), run, title);
   headline_section(run, page);
-  images_section(dir, run_files(dir, run), params, page);
+  images_section(dir, run_files(dir, *run_file), params, page);
   metrics_section(run, page);
   Expected<std::optional<std::vector<run::RunEvent>>> events = read_events(dir);
   if (!events) {

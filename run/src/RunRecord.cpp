@@ -1,5 +1,7 @@
 #include "ridgeline/run/RunRecord.hpp"
 
+#include "ridgeline/run/RunJson.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -163,12 +165,13 @@ Expected<std::vector<Eigen::Vector2d>> read_points(const json& j, const std::str
 
 // A number from a JSON object, or `fallback` when the key is absent, null (e.g. no time to goal) or
 // not a number.
-double number_or(const json& j, const char* key, double fallback) {
+template <class Json>
+double number_or(const Json& j, const char* key, double fallback) {
   const auto it = j.find(key);
-  return it != j.end() && it->is_number() ? it->get<double>() : fallback;
+  return it != j.end() && it->is_number() ? it->template get<double>() : fallback;
 }
 
-Expected<CameraPose> camera_from_json(const json& j, const std::string& where) {
+Expected<CameraPose> camera_from_json(const nlohmann::ordered_json& j, const std::string& where) {
   CameraPose pose;
   for (const char* key : {"eye", "target"}) {
     if (!j.contains(key) || !j[key].is_array() || j[key].size() != 3) {
@@ -181,14 +184,15 @@ Expected<CameraPose> camera_from_json(const json& j, const std::string& where) {
   return pose;
 }
 
-Status read_run_json(const std::string& path, RunRecord& run) {
-  Expected<json> doc = read_json(path);
+// The record's keys of run.json (run_json_record_keys writes them).
+Status read_record_keys(const std::string& path, RunRecord& run) {
+  Expected<RunJson> doc = read_run_json(path);
   if (!doc) {
     return doc.error();
   }
-  const json& j = *doc;
-  if (!j.is_object()) {
-    return parse_error(path + ": expected a JSON object");
+  const nlohmann::ordered_json& j = doc->document;
+  if (doc->files) {
+    run.files = *doc->files;
   }
   try {
     run.status = j.value("status", std::string("unknown"));
@@ -196,10 +200,6 @@ Status read_run_json(const std::string& path, RunRecord& run) {
     run.path_length_m = number_or(j, "path_length_m", 0.0);
     run.replan_count = static_cast<int>(number_or(j, "replans", 0.0));
     run.dt_s = number_or(j, "dt_s", 0.1);
-    if (j.contains("files")) {
-      run.files = j["files"].get<std::vector<std::string>>();
-      std::sort(run.files.begin(), run.files.end());
-    }
     if (j.contains("start")) {
       run.start_m = {j["start"][0].get<double>(), j["start"][1].get<double>()};
     }
@@ -229,7 +229,7 @@ Status read_run_json(const std::string& path, RunRecord& run) {
       }
       run.fixed_camera = *pose;
     }
-  } catch (const json::exception& e) {
+  } catch (const nlohmann::ordered_json::exception& e) {
     return parse_error(path + ": " + e.what());
   }
   return {};
@@ -312,45 +312,11 @@ Status read_obstacles(const std::string& path, RunRecord& run) {
 }
 
 Status read_plan(const std::string& path, RunRecord& run) {
-  Expected<json> doc = read_json(path);
-  if (!doc) {
-    return doc.error();
+  Expected<std::vector<PlanRecord>> plans = read_plans_json(path);
+  if (!plans) {
+    return plans.error();
   }
-  const json& j = *doc;
-  PlanRecord first;
-  if (!j.is_object() || !j.contains("path")) {
-    return parse_error(path + ": expected an object with 'path'");
-  }
-  Expected<std::vector<Eigen::Vector2d>> p = read_points(j["path"], path + ": path");
-  if (!p) {
-    return p.error();
-  }
-  first.path = std::move(*p);
-  if (j.contains("waypoints")) {
-    Expected<std::vector<Eigen::Vector2d>> w = read_points(j["waypoints"], path + ": waypoints");
-    if (!w) {
-      return w.error();
-    }
-    first.waypoints = std::move(*w);
-  }
-  run.plans.push_back(std::move(first));
-  if (j.contains("replans") && j["replans"].is_array()) {
-    for (const json& r : j["replans"]) {
-      PlanRecord rec;
-      rec.t_s = number_or(r, "t", 0.0);
-      Expected<std::vector<Eigen::Vector2d>> rp = read_points(r.value("path", json::array()), path + ": replans.path");
-      Expected<std::vector<Eigen::Vector2d>> rw =
-          read_points(r.value("waypoints", json::array()), path + ": replans.waypoints");
-      if (!rp || !rw) {
-        return !rp ? rp.error() : rw.error();
-      }
-      rec.path = std::move(*rp);
-      rec.waypoints = std::move(*rw);
-      run.plans.push_back(std::move(rec));
-    }
-  }
-  std::stable_sort(run.plans.begin() + 1, run.plans.end(),
-                   [](const PlanRecord& a, const PlanRecord& b) { return a.t_s < b.t_s; });
+  run.plans = std::move(*plans);
   return {};
 }
 
@@ -634,11 +600,74 @@ const PlanRecord& RunRecord::plan_at(double t_s) const {
   return plans.at(best);
 }
 
+Expected<std::vector<PlanRecord>> read_plans_json(const std::string& path) {
+  Expected<json> doc = read_json(path);
+  if (!doc) {
+    return doc.error();
+  }
+  const json& j = *doc;
+  if (!j.is_object() || !j.contains("path")) {
+    return parse_error(path + ": expected an object with 'path'");
+  }
+  std::vector<PlanRecord> plans(1);
+  Expected<std::vector<Eigen::Vector2d>> p = read_points(j["path"], path + ": path");
+  if (!p) {
+    return p.error();
+  }
+  plans[0].path = std::move(*p);
+  if (j.contains("waypoints")) {
+    Expected<std::vector<Eigen::Vector2d>> w = read_points(j["waypoints"], path + ": waypoints");
+    if (!w) {
+      return w.error();
+    }
+    plans[0].waypoints = std::move(*w);
+  }
+  if (j.contains("replans") && j["replans"].is_array()) {
+    for (const json& r : j["replans"]) {
+      PlanRecord rec;
+      rec.t_s = number_or(r, "t", 0.0);
+      Expected<std::vector<Eigen::Vector2d>> rp = read_points(r.value("path", json::array()), path + ": replans.path");
+      Expected<std::vector<Eigen::Vector2d>> rw =
+          read_points(r.value("waypoints", json::array()), path + ": replans.waypoints");
+      if (!rp || !rw) {
+        return !rp ? rp.error() : rw.error();
+      }
+      rec.path = std::move(*rp);
+      rec.waypoints = std::move(*rw);
+      plans.push_back(std::move(rec));
+    }
+  }
+  std::stable_sort(plans.begin() + 1, plans.end(),
+                   [](const PlanRecord& a, const PlanRecord& b) { return a.t_s < b.t_s; });
+  return plans;
+}
+
+Expected<RunJson> read_run_json(const std::string& path) {
+  Expected<nlohmann::ordered_json> doc = read_json<nlohmann::ordered_json>(path);
+  if (!doc) {
+    return doc.error();
+  }
+  if (!doc->is_object()) {
+    return parse_error(path + ": line 1: expected a JSON object");
+  }
+  RunJson run;
+  run.document = std::move(*doc);
+  const auto files = run.document.find("files");
+  if (files != run.document.end()) {
+    if (!files->is_array() || !std::all_of(files->begin(), files->end(), [](const auto& f) { return f.is_string(); })) {
+      return parse_error(path + ": files must be a list of file names");
+    }
+    run.files = files->get<std::vector<std::string>>();
+    std::sort(run.files->begin(), run.files->end());
+  }
+  return run;
+}
+
 Expected<RunRecord> read_run_record(const std::string& directory) {
   RunRecord run;
   run.directory = directory;
   for (const Status& s :
-       {read_run_json(directory + "/run.json", run), read_trajectory(directory + "/trajectory.csv", run)}) {
+       {read_record_keys(directory + "/run.json", run), read_trajectory(directory + "/trajectory.csv", run)}) {
     if (!s) {
       return s.error();
     }

@@ -35,8 +35,8 @@ ridgeline_add_test(test_render_command
 
 # The library facade (scenes, SceneRunner, suites) and the run / demo / check commands.
 ridgeline_add_test(test_pipeline
-  SOURCES test_pipeline.cpp test_replay_run.cpp
-  LIBS ridgeline::pipeline nlohmann_json::nlohmann_json
+  SOURCES test_pipeline.cpp test_replay_run.cpp test_plan_output.cpp
+  LIBS ridgeline::pipeline ridgeline::run nlohmann_json::nlohmann_json
   LABELS apps)
 target_compile_definitions(test_pipeline PRIVATE RIDGELINE_EXE="$<TARGET_FILE:ridgeline>")
 add_dependencies(test_pipeline ridgeline)

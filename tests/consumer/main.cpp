@@ -1,7 +1,8 @@
-// Plans across a small grid with a wall using the installed ridgeline::planning, and asks the
-// installed ridgeline::report for the report of a missing run directory (an Error, not a crash), and
-// runs a small generated scene end to end with the installed ridgeline::pipeline, and imports a
-// mesh through the installed import helper (libexec/ridgeline/ridgeline-import).
+// Plans across a small grid with a wall using the installed ridgeline::planning, asks the installed
+// ridgeline::report and ridgeline::run for the report and run.json of a missing run directory (an
+// Error, not a crash), runs a small generated scene end to end with the installed
+// ridgeline::pipeline, and imports a mesh through the installed import helper
+// (libexec/ridgeline/ridgeline-import).
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -11,6 +12,7 @@
 #include <ridgeline/planning/GridPlanner.hpp>
 #include <ridgeline/planning/PathPruning.hpp>
 #include <ridgeline/report/RunReport.hpp>
+#include <ridgeline/run/RunJson.hpp>
 #include <ridgeline/terrain/TerrainIo.hpp>
 
 int main() {
@@ -30,6 +32,12 @@ int main() {
   const auto report = ridgeline::report::build_run_report("no/such/run");
   if (report.has_value() || report.error().code != ridgeline::ErrorCode::kIo) {
     std::printf("report of a missing run directory did not fail with an I/O error\n");
+    return 1;
+  }
+  // RunJson.hpp hands out an nlohmann document: the installed package finds nlohmann_json.
+  const auto run_json = ridgeline::run::read_run_json("no/such/run/run.json");
+  if (run_json.has_value() || run_json.error().code != ridgeline::ErrorCode::kIo) {
+    std::printf("run.json of a missing run directory did not fail with an I/O error\n");
     return 1;
   }
   auto scene = ridgeline::pipeline::parse_scene(

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "../common/SyntheticRun.hpp"
+#include "ridgeline/run/RunJson.hpp"
 #include "ridgeline/run/RunRecord.hpp"
 
 namespace ridgeline::run {
@@ -116,6 +117,62 @@ TEST(RunRecord, ErrorsNameTheFileAndTheProblem) {
 }
 
 void write_text(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+
+// A run that stopped before its first step has run.json alone: the report still shows it, so
+// read_run_json needs nothing else, while read_run_record refuses it.
+TEST(RunJson, APartialRunIsReadInTheFilesKeyOrder) {
+  const std::string dir = fresh_dir("run_json_partial");
+  std::filesystem::create_directories(dir);
+  write_text(dir + "/run.json",
+             "{\"status\": \"error\", \"reason\": \"start in a lethal cell\",\n"
+             " \"timings\": {\"load_s\": 0.5, \"plan_s\": 0.25, \"grid_s\": 1},\n"
+             " \"files\": [\"run.json\", \"plan.json\"]}\n");
+  const Expected<RunJson> run = read_run_json(dir + "/run.json");
+  ASSERT_TRUE(run) << run.error().message;
+  EXPECT_EQ(run->document.at("status"), "error");
+  std::vector<std::string> stages;
+  for (const auto& item : run->document.at("timings").items()) {
+    stages.push_back(item.key());
+  }
+  EXPECT_EQ(stages, (std::vector<std::string>{"load_s", "plan_s", "grid_s"}));  // stage order, not sorted
+  ASSERT_TRUE(run->files);
+  EXPECT_EQ(*run->files, (std::vector<std::string>{"plan.json", "run.json"}));
+
+  const Expected<RunRecord> record = read_run_record(dir);
+  ASSERT_FALSE(record);
+  EXPECT_NE(record.error().message.find("trajectory.csv"), std::string::npos) << record.error().message;
+}
+
+TEST(RunJson, ARunWithoutAFileListHasNone) {
+  const std::string dir = fresh_dir("run_json_no_files");
+  std::filesystem::create_directories(dir);
+  write_text(dir + "/run.json", "{\"status\": \"reached\"}");
+  const Expected<RunJson> run = read_run_json(dir + "/run.json");
+  ASSERT_TRUE(run) << run.error().message;
+  EXPECT_FALSE(run->files);
+}
+
+TEST(RunJson, ErrorsNameTheFileAndTheLine) {
+  const std::string dir = fresh_dir("run_json_bad");
+  std::filesystem::create_directories(dir);
+  const std::string path = dir + "/run.json";
+  const auto error_of = [&](const std::string& text) {
+    write_text(path, text);
+    const Expected<RunJson> run = read_run_json(path);
+    return run ? std::string("accepted") : run.error().message;
+  };
+  EXPECT_NE(error_of("{\n\"status\": \"reached\",\n\"dt_s\": 0.1,,\n}").find(path + ": line 3: not valid JSON"),
+            std::string::npos)
+      << error_of("{\n\"status\": \"reached\",\n\"dt_s\": 0.1,,\n}");
+  EXPECT_NE(error_of("[1, 2]").find("expected a JSON object"), std::string::npos);
+  EXPECT_NE(error_of("{\"files\": \"run.json\"}").find("files must be a list"), std::string::npos);
+  EXPECT_NE(error_of("{\"files\": [\"run.json\", 3]}").find("files must be a list"), std::string::npos);
+  std::filesystem::remove(path);
+  const Expected<RunJson> missing = read_run_json(path);
+  ASSERT_FALSE(missing);
+  EXPECT_EQ(missing.error().code, ErrorCode::kIo);
+  EXPECT_NE(missing.error().message.find(path), std::string::npos);
+}
 
 // Written to 6 decimals: equal to half a unit of the last (5e-7), or the same infinity. The 1e-9
 // relative term covers the double rounding of large values (an easting of 5e5 m has a 1e-10 m ulp).

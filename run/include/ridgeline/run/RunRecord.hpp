@@ -165,6 +165,13 @@ struct RunRecord {
 };
 
 /**
+ * Reads plan.json's plans: the first plan (t_s = 0), then each of `replans` in time order. Points
+ * are {"world": [x, y], ...} (pipeline::plan_json_text writes them, with cell, z, lon and lat) or,
+ * in older runs, [x, y]. The one reader of the file's paths: read_run_record uses it.
+ */
+Expected<std::vector<PlanRecord>> read_plans_json(const std::string& path);
+
+/**
  * Reads a run directory. Required: run.json, trajectory.csv (at least one row), plan.json and
  * grid/cost.asc; optional: obstacles.csv, events.json, grid/elevation.asc (must have the cost
  * grid's size; optional files count only when run.json `files` lists them, if it has the list), and
