@@ -5,6 +5,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
 ridgeline_add_library(pipeline SOURCES
+  src/DynamicBench.cpp
   src/PlanOutput.cpp
   src/ReplayRun.cpp
   src/RunOutputs.cpp

@@ -1,5 +1,8 @@
 // `ridgeline bench paper`: the paper's Tables 1 and 2 and its Figure 2/3 images, reproduced.
+// `ridgeline bench dynamic`: the local planner's configurations over seeded random dynamic scenes.
 #include <CLI/CLI.hpp>
+
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -9,6 +12,8 @@
 #include "cli/Checks.hpp"
 #include "cli/Cli.hpp"
 #include "cli/SearchOptions.hpp"
+#include "ridgeline/grid/AtomicFile.hpp"
+#include "ridgeline/pipeline/DynamicBench.hpp"
 #include "ridgeline/planning/GridPlanner.hpp"
 #include "ridgeline/planning/PaperMaps.hpp"
 #include "ridgeline/planning/PathPruning.hpp"
@@ -131,6 +136,73 @@ int run_bench_paper(const BenchPaperOptions& o) {
   return kExitOk;
 }
 
+struct BenchDynamicOptions {
+  int scenes{500};
+  std::uint64_t seed{1};
+  int jobs{2};
+  std::string out;
+  int max_failures{50};
+};
+
+// The scenes where the default configuration failed or broke a margin, written as scene files under
+// <out>/failures/seed_<S>/ (at most max_failures), each headed by every configuration's outcome.
+int write_failures(const pipeline::DynamicBenchResult& r, const BenchDynamicOptions& o) {
+  int written = 0;
+  for (std::size_t i = 0; i < r.scenes.size() && written < o.max_failures; ++i) {
+    const pipeline::SceneOutcome& first = r.outcomes[0][i];
+    if (first.status == planning::RunStatus::kReached && first.margin_violations == 0) {
+      continue;
+    }
+    std::string comment = "ridgeline bench dynamic --seed " + std::to_string(r.scenes[i].seed) +
+                          " --scenes 1: a scene where " + r.configurations[0].name + " did not succeed.";
+    for (std::size_t c = 0; c < r.configurations.size(); ++c) {
+      const pipeline::SceneOutcome& oc = r.outcomes[c][i];
+      comment += "\n" + r.configurations[c].name + ": " +
+                 (oc.stuck ? std::string("stuck") : std::string(planning::to_string(oc.status))) +
+                 (oc.margin_violations > 0 ? ", " + std::to_string(oc.margin_violations) + " margin violations" : "") +
+                 (oc.status == planning::RunStatus::kReached || oc.reason.empty() ? "" : " (" + oc.reason + ")");
+    }
+    comment += "\nThe scene runs the " + r.configurations[0].name + " configuration.";
+    check_or_exit(pipeline::write_dynamic_scene(r.scenes[i], r.configurations[0].params,
+                                                o.out + "/failures/seed_" + std::to_string(r.scenes[i].seed), comment));
+    ++written;
+  }
+  return written;
+}
+
+int run_bench_dynamic(const BenchDynamicOptions& o) {
+  InterruptGuard interrupt_guard;
+  if (!o.out.empty()) {
+    ensure_directory(o.out);
+  }
+  pipeline::DynamicBenchOptions options;
+  options.scenes = o.scenes;
+  options.seed = o.seed;
+  options.jobs = o.jobs;
+  options.base.max_time_s = 120.0;
+  options.cancel = &InterruptGuard::flag();
+  const bool tty = isatty(2) != 0;
+  options.progress = [tty](int done, int total) {
+    if (tty || done == total || done % 50 == 0) {
+      std::fprintf(stderr, "%sbench dynamic: %d/%d scenes%s", tty ? "\r" : "", done, total,
+                   tty && done < total ? "" : "\n");
+    }
+  };
+  const auto result = value_or_exit(pipeline::run_dynamic_bench(options));
+  InterruptGuard::throw_if_interrupted("bench dynamic");
+  const std::string md = pipeline::dynamic_bench_markdown(result);
+  std::printf("%s", md.c_str());
+  if (!o.out.empty()) {
+    check_or_exit(write_file_atomically(o.out + "/bench_dynamic.md", md));
+    check_or_exit(write_file_atomically(o.out + "/bench_dynamic.json", pipeline::dynamic_bench_json(result)));
+    check_or_exit(write_file_atomically(o.out + "/bench_dynamic.svg", pipeline::dynamic_bench_svg(result)));
+    const int failures = write_failures(result, o);
+    std::printf("\nWritten to %s/: bench_dynamic.md, .json, .svg and %d failing scene(s) under failures/.\n",
+                o.out.c_str(), failures);
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 void register_bench(CLI::App& app, Runner& run) {
@@ -144,6 +216,23 @@ void register_bench(CLI::App& app, Runner& run) {
       ->check(finite_number(NumberRange::kPositive))
       ->capture_default_str();
   paper->callback([o, &run] { run = [o] { return run_bench_paper(*o); }; });
+
+  auto d = std::make_shared<BenchDynamicOptions>();
+  CLI::App* dynamic =
+      bench->add_subcommand("dynamic", "The local planner's configurations over seeded random dynamic scenes");
+  dynamic->add_option("--scenes", d->scenes, "Number of scenes (scene i has the seed seed + i)")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  dynamic->add_option("--seed", d->seed, "Seed of the first scene")->capture_default_str();
+  dynamic->add_option("--jobs", d->jobs, "Scenes run at once")->check(CLI::Range(1, 256))->capture_default_str();
+  dynamic
+      ->add_option("--out", d->out,
+                   "Directory for bench_dynamic.md, .json, .svg and the failing scenes (failures/seed_S/scene.yaml)")
+      ->check(non_empty_path());
+  dynamic->add_option("--max-failures", d->max_failures, "Failing scenes written out at most")
+      ->check(CLI::Range(0, 100000))
+      ->capture_default_str();
+  dynamic->callback([d, &run] { run = [d] { return run_bench_dynamic(*d); }; });
 }
 
 }  // namespace ridgeline::cli

@@ -74,6 +74,14 @@ safety:
   filter_turn_gate_deg: 30.0       # a rollout turns on the spot first beyond this heading error
   filter_fan_headings: 16          # alternative headings of the fan (even, 4-64), 4 speeds each
   predict_with_model: true
+sensing:
+  observed: false                  # true: moving obstacles measured in range, tracked by a Kalman filter
+  range_m: 15.0                    # obstacles whose centre is this close are measured
+  rate_hz: 10.0                    # measurements per second
+  position_noise_m: 0.05           # standard deviation per axis
+  accel_noise_mps2: 1.0            # the filter's process noise (white acceleration)
+  track_timeout_s: 1.0             # a track not measured for this long is dropped
+  seed: 1                          # measurement noise
 moving_obstacles:
   - id: 1                          # default: its index in the list
     model: reciprocal              # reciprocal | sinusoidal | constant_velocity

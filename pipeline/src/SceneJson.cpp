@@ -77,6 +77,14 @@ nlohmann::json scene_parameters(const Scene& scene) {
                  {"filter_turn_gate_deg", sf.filter_turn_gate_rad * kRadToDeg},
                  {"filter_fan_headings", sf.filter_fan_headings},
                  {"predict_with_model", sf.predict_with_model}};
+  const planning::SensingParams& se = p.sensing;
+  j["sensing"] = {{"observed", se.observed},
+                  {"range_m", se.range_m},
+                  {"rate_hz", se.rate_hz},
+                  {"position_noise_m", se.position_noise_m},
+                  {"accel_noise_mps2", se.accel_noise_mps2},
+                  {"track_timeout_s", se.track_timeout_s},
+                  {"seed", se.seed}};
   json terrain{{"source", to_string(t.kind)}};
   if (t.kind == TerrainSourceKind::kGenerator) {
     const auto& g = t.generator;

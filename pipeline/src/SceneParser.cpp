@@ -166,6 +166,17 @@ void parse_safety(Section s, planning::SafetyParams& p) {
   s.finish();
 }
 
+void parse_sensing(Section s, planning::SensingParams& p) {
+  s.boolean("observed", p.observed);
+  s.positive("range_m", p.range_m);
+  s.positive("rate_hz", p.rate_hz);
+  s.number("position_noise_m", p.position_noise_m);
+  s.positive("accel_noise_mps2", p.accel_noise_mps2);
+  s.positive("track_timeout_s", p.track_timeout_s);
+  s.integer("seed", p.seed, 0, std::numeric_limits<long long>::max());
+  s.finish();
+}
+
 planning::MovingObstacle parse_obstacle(Section s, int index) {
   planning::MovingObstacle o;
   o.id = index;
@@ -433,6 +444,9 @@ Scene scene_from_yaml(const YAML::Node& root, const std::string& file, const std
   }
   if (s.has("safety")) {
     parse_safety(s.section("safety"), p.safety);
+  }
+  if (s.has("sensing")) {
+    parse_sensing(s.section("sensing"), p.sensing);
   }
   if (s.has("camera")) {
     Section c = s.section("camera");

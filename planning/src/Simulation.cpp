@@ -136,6 +136,11 @@ Status validate(const SimulationParams& p) {
        "safety.filter_turn_gate_rad must be in (0, pi]"},
       {p.safety.filter_fan_headings >= 4 && p.safety.filter_fan_headings <= 64 && p.safety.filter_fan_headings % 2 == 0,
        "safety.filter_fan_headings must be an even number in [4, 64]"},
+      {positive(p.sensing.range_m), "sensing.range_m must be > 0"},
+      {positive(p.sensing.rate_hz) && p.sensing.rate_hz <= 1000.0, "sensing.rate_hz must be in (0, 1000]"},
+      {non_negative(p.sensing.position_noise_m), "sensing.position_noise_m must be >= 0"},
+      {positive(p.sensing.accel_noise_mps2), "sensing.accel_noise_mps2 must be > 0"},
+      {positive(p.sensing.track_timeout_s), "sensing.track_timeout_s must be > 0"},
       {positive(p.vehicle.length_m), "vehicle.length_m must be > 0"},
       {positive(p.vehicle.width_m), "vehicle.width_m must be > 0"},
       {non_negative(p.vehicle.footprint_radius_m), "vehicle.footprint_radius_m must be >= 0"},
@@ -186,6 +191,12 @@ struct Simulation::Impl : SpeedRule {
   // Per-step buffers.
   std::vector<Position> obs_pos;
   std::vector<Position> obs_vel;
+  // What the planner knows of them: the obstacles it sees (indices into scene.moving_obstacles),
+  // with their positions and velocities; all of them, exactly, unless sensing.observed.
+  std::vector<int> seen;
+  std::vector<Position> seen_pos;
+  std::vector<Position> seen_vel;
+  std::optional<ObstacleSensor> sensor;
   std::vector<int> relevant;
   std::vector<Position> predicted;
   std::vector<double> relevant_radius;
@@ -249,6 +260,27 @@ struct Simulation::Impl : SpeedRule {
     for (std::size_t i = 0; i < obs.size(); ++i) {
       obs_pos[i] = obs[i].position(t);
       obs_vel[i] = obs[i].velocity(t);
+    }
+  }
+
+  // The obstacles as the planner knows them at t: the truth, or the sensor's tracks.
+  void perceive(double t) {
+    seen.clear();
+    seen_pos.clear();
+    seen_vel.clear();
+    if (!sensor) {
+      for (std::size_t i = 0; i < obs_pos.size(); ++i) {
+        seen.push_back(static_cast<int>(i));
+        seen_pos.push_back(obs_pos[i]);
+        seen_vel.push_back(obs_vel[i]);
+      }
+      return;
+    }
+    sensor->sense(t, state.position, scene.moving_obstacles, obs_pos);
+    for (const ObstacleTracker::Track& track : sensor->tracker().tracks()) {
+      seen.push_back(track.id);
+      seen_pos.push_back(track.position());
+      seen_vel.push_back(track.velocity());
     }
   }
 
@@ -332,14 +364,14 @@ struct Simulation::Impl : SpeedRule {
     for (int k = 0; k < steps; ++k) {
       const double tau = safety->time_of(k);
       for (std::size_t j = 0; j < relevant.size(); ++j) {
-        const int i = relevant[j];
-        predicted[k * relevant.size() + j] = sp.predict_with_model ? scene.moving_obstacles[i].position(t + tau)
-                                                                   : Position(obs_pos[i] + tau * obs_vel[i]);
+        const int r = relevant[j];  // index into seen
+        predicted[k * relevant.size() + j] = sp.predict_with_model ? scene.moving_obstacles[seen[r]].position(t + tau)
+                                                                   : Position(seen_pos[r] + tau * seen_vel[r]);
       }
     }
     relevant_radius.resize(relevant.size());
     for (std::size_t j = 0; j < relevant.size(); ++j) {
-      relevant_radius[j] = scene.moving_obstacles[relevant[j]].radius_m;
+      relevant_radius[j] = scene.moving_obstacles[seen[relevant[j]]].radius_m;
     }
     safety->set_obstacles(relevant_radius, predicted);
   }
@@ -409,6 +441,9 @@ Expected<Simulation> Simulation::create(SimulationScene scene, const SimulationP
                             2.0 * m.scene.grid.geometry.resolution_m + 1.0);
   m.terrain = TerrainSampler(m.scene.layers);
   m.safety.emplace(m.params, m.field, m);
+  if (m.params.sensing.observed) {
+    m.sensor.emplace(m.params.sensing);
+  }
   if (m.field.clearance_m(m.scene.start) < params.vehicle.footprint_radius_m) {
     return invalid("start " + fmt_position(m.scene.start) + ": the vehicle's footprint overlaps a static obstacle");
   }
@@ -584,24 +619,26 @@ bool Simulation::Impl::step() {
   relevant.clear();
   bool avoiding = false;
   const double lambda_m = apf.moving_influence_radius_m;
-  for (std::size_t i = 0; i < obs.size(); ++i) {
-    const Position rel = obs_pos[i] - p;
+  perceive(t);
+  for (std::size_t j = 0; j < seen.size(); ++j) {
+    const auto i = static_cast<std::size_t>(seen[j]);
+    const Position rel = seen_pos[j] - p;
     const double dist = rel.norm();
     const double gap = dist - obs[i].radius_m - footprint();
-    const double closing = vmax + obs_vel[i].norm();
+    const double closing = vmax + seen_vel[j].norm();
     if (gap > closing * std::max(sp.filter_horizon_s, sp.threat_horizon_s) + sp.moving_margin_m + lambda_m) {
       continue;
     }
     // The safety filter only needs the obstacles it could meet within its own horizon.
     if (gap <= closing * (sp.filter_horizon_s + params.dt_s) + sp.moving_margin_m + sp.filter_buffer_m) {
-      relevant.push_back(static_cast<int>(i));
+      relevant.push_back(static_cast<int>(j));
     }
     if (gap < lambda_m && dist > 1e-9) {
       force +=
           repulsive_force(gap, -rel / dist, rho, apf.k_rep_moving, lambda_m, ApfVariant::kTraditional, 1.0).total();
       avoiding = true;
     }
-    const Position w = obs_vel[i] - v_self;
+    const Position w = seen_vel[j] - v_self;
     const ClosestApproach ca = closest_approach(rel, w, sp.threat_horizon_s);
     const double safe = obs[i].radius_m + footprint() + sp.moving_margin_m + sp.threat_buffer_m;
     if (ca.distance_m < safe && ca.time_s > 0.0) {

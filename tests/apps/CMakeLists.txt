@@ -35,7 +35,7 @@ ridgeline_add_test(test_render_command
 
 # The library facade (scenes, SceneRunner, suites) and the run / demo / check commands.
 ridgeline_add_test(test_pipeline
-  SOURCES test_pipeline.cpp test_replay_run.cpp test_plan_output.cpp
+  SOURCES test_pipeline.cpp test_replay_run.cpp test_plan_output.cpp test_dynamic_bench.cpp
   LIBS ridgeline::pipeline ridgeline::run nlohmann_json::nlohmann_json
   LABELS apps)
 target_compile_definitions(test_pipeline PRIVATE RIDGELINE_EXE="$<TARGET_FILE:ridgeline>")

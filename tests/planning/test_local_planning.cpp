@@ -765,6 +765,36 @@ TEST(Simulation, MovingObstacleOnTheRouteIsAvoidedNotHit) {
   EXPECT_EQ(blind.metrics.status, rp::RunStatus::kCollision);
 }
 
+// The same head-on obstacle seen by the sensor and tracked by the Kalman filter: avoided as well;
+// with a sensor range too short to see it in time, it is not (so the sensor is what avoids it).
+TEST(Simulation, AnObservedObstacleIsAvoidedOnceInSensorRange) {
+  rp::SimulationScene scene;
+  scene.grid = open_grid(60, 30, 0.5);
+  scene.start = Position(2, 7.5);
+  scene.goal = Position(28, 7.5);
+  rp::MovingObstacle o;
+  o.model = rp::MotionModel::kConstantVelocity;
+  o.from = Position(24, 7.5);
+  o.to = Position(0, 7.5);
+  o.speed_mps = 1.0;
+  o.radius_m = 0.6;
+  scene.moving_obstacles.push_back(o);
+  rp::SimulationParams params;
+  params.sensing.observed = true;
+  params.safety.predict_with_model = false;
+  const auto seen = rp::Simulation::create(scene, params)->run();
+  EXPECT_EQ(seen.metrics.status, rp::RunStatus::kReached) << seen.metrics.reason;
+  EXPECT_GE(seen.metrics.min_clearance_moving_m, params.safety.moving_margin_m - 0.1);
+  const auto again = rp::Simulation::create(scene, params)->run();
+  ASSERT_EQ(again.trajectory.size(), seen.trajectory.size());  // seeded noise: repeatable
+  EXPECT_EQ(again.trajectory.back().state.position, seen.trajectory.back().state.position);
+  params.sensing.range_m = 1.0;  // seen only when its centre is within 1 m: too late
+  const auto short_sighted = rp::Simulation::create(scene, params)->run();
+  EXPECT_LT(short_sighted.metrics.min_clearance_moving_m, 0.3);
+  params.sensing.rate_hz = 0.0;
+  EXPECT_FALSE(rp::validate(params));
+}
+
 TEST(Simulation, AStartInsideTheMarginIsNotAViolationUntilLeft) {
   // A wall 0.6 m above the start: 0.3 m of clearance after the 0.3 m footprint, inside the 0.5 m
   // static margin from t = 0. The goal lies away from the wall.
@@ -962,6 +992,15 @@ TEST(SceneFile, ReferenceSceneStatesTheDefaults) {
   EXPECT_EQ(p.safety.predict_with_model, d.safety.predict_with_model);
   EXPECT_NEAR(p.safety.filter_turn_gate_rad, d.safety.filter_turn_gate_rad, 1e-12);
   EXPECT_EQ(p.safety.filter_fan_headings, d.safety.filter_fan_headings);
+  EXPECT_EQ(p.sensing.observed, d.sensing.observed);
+  const double se[] = {p.sensing.range_m, p.sensing.rate_hz, p.sensing.position_noise_m, p.sensing.accel_noise_mps2,
+                       p.sensing.track_timeout_s};
+  const double dse[] = {d.sensing.range_m, d.sensing.rate_hz, d.sensing.position_noise_m, d.sensing.accel_noise_mps2,
+                        d.sensing.track_timeout_s};
+  for (std::size_t i = 0; i < std::size(se); ++i) {
+    EXPECT_EQ(se[i], dse[i]) << "sensing value " << i;
+  }
+  EXPECT_EQ(p.sensing.seed, d.sensing.seed);
   ASSERT_EQ(f->setup.moving_obstacles.size(), 1U);
   const rp::MovingObstacle o = f->setup.moving_obstacles[0];
   const rp::MovingObstacle od;

@@ -10,6 +10,7 @@
 #include "ridgeline/grid/Expected.hpp"
 #include "ridgeline/grid/LayeredGrid.hpp"
 #include "ridgeline/planning/MovingObstacle.hpp"
+#include "ridgeline/planning/ObstacleTracker.hpp"
 #include "ridgeline/planning/PotentialField.hpp"
 #include "ridgeline/planning/RoutePlanner.hpp"
 #include "ridgeline/planning/SearchParams.hpp"
@@ -98,7 +99,8 @@ struct SafetyParams {
   /**
    * How the safety filter predicts the moving obstacles over its horizon: from their motion models
    * (known, as in the paper's simulation; the default), or by extrapolating their current velocity
-   * (what a vehicle that only measures them would do; reversals then come as surprises).
+   * (what a vehicle that only measures them would do; reversals then come as surprises). The
+   * velocity is the true one, or with sensing.observed the Kalman filter's estimate.
    */
   bool predict_with_model{true};
   //! The filter keeps the margins plus this much, for what happens between its rollout points [m].
@@ -128,6 +130,10 @@ struct SimulationParams {
   ApfParams apf{};
   FusionParams fusion{};
   SafetyParams safety{};
+  //! How the planner knows the moving obstacles: exactly (the default), or observed by a sensor
+  //! and tracked by a constant-velocity Kalman filter (sensing.observed). Clearances, margins and
+  //! collisions are always judged on the true positions.
+  SensingParams sensing{};
   VehicleParams vehicle{};
   /**
    * Plan direction-aware (TerrainCost on the scene's `elevation` layer, flat without one) with the

@@ -1,0 +1,93 @@
+#pragma once
+// Moving obstacles as a vehicle sees them: noisy positions within a sensor range, at a sensor rate,
+// and their velocity estimated by a constant-velocity Kalman filter per obstacle.
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "ridgeline/grid/Random.hpp"
+#include "ridgeline/planning/MovingObstacle.hpp"
+
+namespace ridgeline::planning {
+
+//! The obstacle sensor and its filter (scene keys `sensing.*`, docs/simulation.md).
+struct SensingParams {
+  //! Off: the planner reads every obstacle's true position and velocity (the paper's simulation).
+  bool observed{false};
+  //! Obstacles whose centre is within this distance of the vehicle are measured [m].
+  double range_m{15.0};
+  //! Measurements per second [Hz].
+  double rate_hz{10.0};
+  //! Standard deviation of the measured position, per axis; the filter assumes at least 1 cm [m].
+  double position_noise_m{0.05};
+  //! The filter's process noise: a white acceleration of this standard deviation [m/s^2].
+  double accel_noise_mps2{1.0};
+  //! A track that has not been measured for this long is dropped [s].
+  double track_timeout_s{1.0};
+  //! Seed of the measurement noise (runs stay repeatable bit for bit).
+  std::uint64_t seed{1};
+};
+
+/**
+ * One constant-velocity Kalman filter per obstacle id: state [x, y, vx, vy], measurement [x, y].
+ * A new track starts at its first measurement with zero velocity and a velocity variance of
+ * (2 m/s)^2; later measurements update it. Deterministic.
+ */
+class ObstacleTracker {
+ public:
+  struct Track {
+    int id{0};        //!< the key given to measure() (ObstacleSensor: the obstacle's index in its list)
+    double t_s{0.0};  //!< time of the state below
+    Eigen::Vector4d x{Eigen::Vector4d::Zero()};
+    Eigen::Matrix4d p{Eigen::Matrix4d::Identity()};
+    double last_measured_s{0.0};
+    int measurements{0};
+
+    Position position() const { return x.head<2>(); }
+    Position velocity() const { return x.tail<2>(); }
+  };
+
+  explicit ObstacleTracker(const SensingParams& params = {});
+
+  //! Predicts every track to t_s, then updates the one of `id` with a measured position.
+  void measure(int id, double t_s, const Position& measured);
+  //! Predicts every track to t_s and drops those not measured within track_timeout_s.
+  void advance(double t_s);
+
+  //! The tracks, in the order they were first seen; predicted to the last advance() or measure().
+  const std::vector<Track>& tracks() const { return tracks_; }
+  //! The track of `id`, or null.
+  const Track* find(int id) const;
+
+ private:
+  void predict(Track& track, double t_s) const;
+
+  SensingParams params_;
+  std::vector<Track> tracks_;
+};
+
+/**
+ * The sensor: every 1 / rate_hz it measures the obstacles within range of the vehicle with
+ * Gaussian noise and feeds the tracker. sense() is called every simulation step; it measures when a
+ * sensor period has passed.
+ */
+class ObstacleSensor {
+ public:
+  explicit ObstacleSensor(const SensingParams& params = {});
+
+  //! Measures (when due) and advances the tracks to t_s; `truth` are the obstacles' true positions.
+  void sense(double t_s, const Position& vehicle, const std::vector<MovingObstacle>& obstacles,
+             const std::vector<Position>& truth);
+
+  const ObstacleTracker& tracker() const { return tracker_; }
+
+ private:
+  SensingParams params_;
+  ObstacleTracker tracker_;
+  Random noise_;
+  double next_measurement_s_{0.0};
+};
+
+}  // namespace ridgeline::planning

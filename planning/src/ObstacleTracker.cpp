@@ -1,0 +1,100 @@
+#include "ridgeline/planning/ObstacleTracker.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/LU>
+
+namespace ridgeline::planning {
+
+ObstacleTracker::ObstacleTracker(const SensingParams& params) : params_(params) {}
+
+void ObstacleTracker::predict(Track& track, double t_s) const {
+  const double dt = t_s - track.t_s;
+  if (!(dt > 0.0)) {
+    return;
+  }
+  Eigen::Matrix4d f = Eigen::Matrix4d::Identity();
+  f(0, 2) = dt;
+  f(1, 3) = dt;
+  // Discrete white-acceleration noise (Bar-Shalom): per axis [dt^4/4, dt^3/2; dt^3/2, dt^2] q.
+  const double q = params_.accel_noise_mps2 * params_.accel_noise_mps2;
+  const double a = 0.25 * dt * dt * dt * dt * q;
+  const double b = 0.5 * dt * dt * dt * q;
+  const double c = dt * dt * q;
+  Eigen::Matrix4d noise = Eigen::Matrix4d::Zero();
+  noise(0, 0) = noise(1, 1) = a;
+  noise(0, 2) = noise(2, 0) = noise(1, 3) = noise(3, 1) = b;
+  noise(2, 2) = noise(3, 3) = c;
+  track.x = f * track.x;
+  track.p = f * track.p * f.transpose() + noise;
+  track.t_s = t_s;
+}
+
+void ObstacleTracker::measure(int id, double t_s, const Position& measured) {
+  advance(t_s);
+  auto it = std::find_if(tracks_.begin(), tracks_.end(), [id](const Track& t) { return t.id == id; });
+  // The measurement variance, at least (1 cm)^2: an exact sensor would make the filter a two-point
+  // difference whose velocity rings at every turn.
+  const double r = std::max(params_.position_noise_m * params_.position_noise_m, 1e-4);
+  if (it == tracks_.end()) {
+    Track t;
+    t.id = id;
+    t.t_s = t_s;
+    t.x << measured.x(), measured.y(), 0.0, 0.0;
+    t.p = Eigen::Matrix4d::Zero();
+    t.p(0, 0) = t.p(1, 1) = r;
+    t.p(2, 2) = t.p(3, 3) = 4.0;  // (2 m/s)^2: the obstacles move at up to about that
+    t.last_measured_s = t_s;
+    t.measurements = 1;
+    tracks_.push_back(t);
+    return;
+  }
+  Track& t = *it;
+  // H = [I 0]: the innovation covariance is the position block plus R.
+  const Eigen::Vector2d innovation = measured - t.x.head<2>();
+  Eigen::Matrix2d s = t.p.topLeftCorner<2, 2>();
+  s(0, 0) += r;
+  s(1, 1) += r;
+  const Eigen::Matrix<double, 4, 2> gain = t.p.leftCols<2>() * s.inverse();
+  t.x += gain * innovation;
+  const Eigen::Matrix4d p = t.p;
+  t.p = p - gain * p.topRows<2>();
+  t.p = 0.5 * (t.p + t.p.transpose());  // stays symmetric against rounding
+  t.last_measured_s = t_s;
+  ++t.measurements;
+}
+
+void ObstacleTracker::advance(double t_s) {
+  for (Track& t : tracks_) {
+    predict(t, t_s);
+  }
+  tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(),
+                               [&](const Track& t) { return t_s - t.last_measured_s > params_.track_timeout_s; }),
+                tracks_.end());
+}
+
+const ObstacleTracker::Track* ObstacleTracker::find(int id) const {
+  const auto it = std::find_if(tracks_.begin(), tracks_.end(), [id](const Track& t) { return t.id == id; });
+  return it == tracks_.end() ? nullptr : &*it;
+}
+
+ObstacleSensor::ObstacleSensor(const SensingParams& params) : params_(params), tracker_(params), noise_(params.seed) {}
+
+void ObstacleSensor::sense(double t_s, const Position& vehicle, const std::vector<MovingObstacle>& obstacles,
+                           const std::vector<Position>& truth) {
+  // A small tolerance: t_s is step_index * dt, the schedule a sum of periods.
+  if (t_s + 1e-9 >= next_measurement_s_) {
+    for (std::size_t i = 0; i < obstacles.size(); ++i) {
+      const double dx = noise_.normal(0.0, params_.position_noise_m);
+      const double dy = noise_.normal(0.0, params_.position_noise_m);  // drawn for every obstacle: repeatable
+      if ((truth[i] - vehicle).norm() <= params_.range_m) {
+        tracker_.measure(static_cast<int>(i), t_s, truth[i] + Position(dx, dy));
+      }
+    }
+    next_measurement_s_ = t_s + 1.0 / params_.rate_hz;
+  }
+  tracker_.advance(t_s);
+}
+
+}  // namespace ridgeline::planning

@@ -1,0 +1,224 @@
+// `ridgeline bench dynamic`: its scene generator, its summary, its scene files and a 50-scene smoke run.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "../common/RunCommand.hpp"
+#include "ridgeline/pipeline/DynamicBench.hpp"
+#include "ridgeline/pipeline/Scene.hpp"
+#include "ridgeline/pipeline/SceneRunner.hpp"
+#include "ridgeline/planning/StaticField.hpp"
+
+namespace ridgeline::pipeline {
+namespace {
+
+using planning::Position;
+using planning::RunStatus;
+
+planning::SimulationParams bench_params() {
+  planning::SimulationParams p;
+  p.max_time_s = 120.0;
+  return p;
+}
+
+double distance_to_path(const Position& p, const std::vector<Position>& path) {
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const Position d = path[i] - path[i - 1];
+    const double t = std::clamp((p - path[i - 1]).dot(d) / std::max(d.squaredNorm(), 1e-12), 0.0, 1.0);
+    best = std::min(best, (p - (path[i - 1] + t * d)).norm());
+  }
+  return best;
+}
+
+// Every scene is well posed as documented: start and goal clear, a route, and every obstacle
+// crossing that route while keeping away from the start, the goal and the rocks.
+TEST(DynamicBench, ScenesAreWellPosedAndTheirObstaclesCrossTheRoute) {
+  const planning::SimulationParams params = bench_params();
+  const DynamicSceneParams sp;
+  const double need = params.vehicle.footprint_radius_m + params.safety.static_margin_m + 0.25;
+  int obstacles = 0;
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+    const Expected<DynamicScene> d = generate_dynamic_scene(seed, sp, params);
+    ASSERT_TRUE(d) << d.error().message;
+    const planning::SimulationScene& s = d->scene;
+    const planning::StaticField field(s.grid);
+    EXPECT_GE(field.clearance_exact_m(s.start), need - 1e-9) << seed;
+    EXPECT_GE(field.clearance_exact_m(s.goal), need - 1e-9) << seed;
+    auto sim = planning::Simulation::create(s, params);
+    ASSERT_TRUE(sim) << sim.error().message;
+    ASSERT_FALSE(sim->finished()) << seed << ": " << sim->result().metrics.reason;
+    const std::vector<Position>& route = sim->result().plan.path;
+    EXPECT_GT(d->route_length_m, (s.goal - s.start).norm() - 1e-9);
+    EXPECT_GE(static_cast<int>(s.moving_obstacles.size()), 1);
+    EXPECT_LE(static_cast<int>(s.moving_obstacles.size()), sp.max_obstacles);
+    for (const planning::MovingObstacle& o : s.moving_obstacles) {
+      ++obstacles;
+      EXPECT_GE(o.speed_mps, sp.min_speed_mps);
+      EXPECT_LE(o.speed_mps, sp.max_speed_mps);
+      const double keep = o.radius_m + params.vehicle.footprint_radius_m + params.safety.moving_margin_m + 0.5;
+      double closest_to_route = std::numeric_limits<double>::infinity();
+      for (double t = 0.0; t <= 120.0; t += 0.1) {
+        const Position p = o.position(t);
+        EXPECT_GE((p - s.start).norm(), keep - 0.05) << seed << " obstacle " << o.id << " t " << t;
+        EXPECT_GE((p - s.goal).norm(), keep - 0.05) << seed << " obstacle " << o.id << " t " << t;
+        closest_to_route = std::min(closest_to_route, distance_to_path(p, route));
+      }
+      EXPECT_LT(closest_to_route, 0.5) << seed << " obstacle " << o.id << " never crosses the route";
+    }
+  }
+  EXPECT_GT(obstacles, 60);  // 1-6 per scene
+}
+
+TEST(DynamicBench, TheSameSeedGivesTheSameSceneAndOthersDiffer) {
+  const planning::SimulationParams params = bench_params();
+  const Expected<DynamicScene> a = generate_dynamic_scene(42, {}, params);
+  const Expected<DynamicScene> b = generate_dynamic_scene(42, {}, params);
+  const Expected<DynamicScene> c = generate_dynamic_scene(43, {}, params);
+  ASSERT_TRUE(a && b && c);
+  EXPECT_EQ(a->scene.grid.cost, b->scene.grid.cost);
+  EXPECT_EQ(a->scene.start, b->scene.start);
+  ASSERT_EQ(a->scene.moving_obstacles.size(), b->scene.moving_obstacles.size());
+  for (std::size_t i = 0; i < a->scene.moving_obstacles.size(); ++i) {
+    EXPECT_EQ(a->scene.moving_obstacles[i].from, b->scene.moving_obstacles[i].from);
+    EXPECT_EQ(a->scene.moving_obstacles[i].phase_s, b->scene.moving_obstacles[i].phase_s);
+  }
+  EXPECT_NE(a->scene.start, c->scene.start);
+}
+
+TEST(DynamicBench, ImpossibleSceneParametersAreRefused) {
+  DynamicSceneParams sp;
+  sp.rocks = 900;  // on 10 x 10 m: no room left for a route
+  sp.width_m = 10.0;
+  sp.height_m = 10.0;
+  const Expected<DynamicScene> crowded = generate_dynamic_scene(1, sp, bench_params());
+  ASSERT_FALSE(crowded);
+  EXPECT_NE(crowded.error().message.find("no well-posed scene"), std::string::npos) << crowded.error().message;
+  sp = DynamicSceneParams{};
+  sp.max_obstacles = 0;
+  EXPECT_FALSE(generate_dynamic_scene(1, sp, bench_params()));
+  DynamicBenchOptions options;
+  options.scenes = 0;
+  EXPECT_FALSE(run_dynamic_bench(options));
+}
+
+TEST(DynamicBench, TheSummaryCountsRatesMediansAndComputeBySteps) {
+  std::vector<SceneOutcome> outcomes(5);
+  outcomes[0].status = RunStatus::kReached;
+  outcomes[0].time_ratio = 1.0;
+  outcomes[0].steps = 100;
+  outcomes[0].step_compute_us = 10.0;
+  outcomes[0].step_compute_max_us = 50.0;
+  outcomes[0].min_clearance_static_m = 0.6;
+  outcomes[0].min_clearance_moving_m = std::numeric_limits<double>::infinity();
+  outcomes[1] = outcomes[0];
+  outcomes[1].time_ratio = 2.0;
+  outcomes[1].margin_violations = 2;
+  outcomes[1].min_clearance_moving_m = 0.9;
+  outcomes[2] = outcomes[0];
+  outcomes[2].time_ratio = 4.0;
+  outcomes[2].steps = 300;
+  outcomes[2].step_compute_us = 30.0;
+  outcomes[2].step_compute_max_us = 80.0;
+  outcomes[3].status = RunStatus::kUnreachable;
+  outcomes[3].stuck = true;
+  outcomes[3].time_ratio = std::nan("");
+  outcomes[3].steps = 100;
+  outcomes[3].step_compute_us = 10.0;
+  outcomes[3].min_clearance_static_m = 0.4;
+  outcomes[3].min_clearance_moving_m = 1.2;
+  outcomes[4].status = RunStatus::kCollision;
+  outcomes[4].time_ratio = std::nan("");
+  const ConfigurationSummary s = summarize(outcomes);
+  EXPECT_EQ(s.scenes, 5);
+  EXPECT_EQ(s.reached, 3);
+  EXPECT_EQ(s.stuck, 1);
+  EXPECT_EQ(s.unreachable, 0);  // the stuck run is not counted twice
+  EXPECT_EQ(s.collisions, 1);
+  EXPECT_EQ(s.runs_with_violations, 1);
+  EXPECT_DOUBLE_EQ(s.time_ratio_mean, 7.0 / 3.0);
+  EXPECT_DOUBLE_EQ(s.time_ratio_median, 2.0);
+  EXPECT_DOUBLE_EQ(s.step_compute_mean_us, (1000.0 + 1000.0 + 9000.0 + 1000.0) / 600.0);
+  EXPECT_DOUBLE_EQ(s.step_compute_max_us, 80.0);
+  EXPECT_DOUBLE_EQ(s.min_clearance_static_m, 0.4);  // the collision ran no step: not counted
+  EXPECT_DOUBLE_EQ(s.min_clearance_moving_m, 0.9);
+  outcomes.pop_back();
+  outcomes[3].status = RunStatus::kReached;
+  outcomes[3].stuck = false;
+  outcomes[3].time_ratio = 3.0;
+  EXPECT_DOUBLE_EQ(summarize(outcomes).time_ratio_median, 2.5);  // even count: the middle two
+}
+
+// A scene written out as a scene file runs the same, to the last bit, as the scene in memory.
+TEST(DynamicBench, AWrittenSceneFileRunsLikeTheSceneInMemory) {
+  const planning::SimulationParams params = bench_params();
+  const Expected<DynamicScene> d = generate_dynamic_scene(109, {}, params);
+  ASSERT_TRUE(d) << d.error().message;
+  const std::filesystem::path dir = test::fresh_test_dir("ridgeline_dynamic_scene_");
+  ASSERT_TRUE(write_dynamic_scene(*d, params, (dir / "seed_109").string(), "a test\nof two lines"));
+  Expected<Scene> scene = load_scene((dir / "seed_109" / "scene.yaml").string());
+  ASSERT_TRUE(scene) << scene.error().message;
+  Expected<GroundMap> ground = load_ground(scene->terrain);
+  ASSERT_TRUE(ground) << ground.error().message;
+  EXPECT_EQ(ground->cost.cost, d->scene.grid.cost);
+  planning::SimulationScene loaded = scene->setup;
+  loaded.grid = ground->cost;
+  auto from_file = planning::Simulation::create(loaded, scene->params);
+  auto in_memory = planning::Simulation::create(d->scene, params);
+  ASSERT_TRUE(from_file && in_memory);
+  const planning::RunMetrics a = from_file->run().metrics;
+  const planning::RunMetrics b = in_memory->run().metrics;
+  EXPECT_EQ(a.status, b.status);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.path_length_m, b.path_length_m);
+  EXPECT_EQ(a.min_clearance_moving_m, b.min_clearance_moving_m);
+  EXPECT_EQ(a.margin_violations, b.margin_violations);
+}
+
+// CI's smoke version of the benchmark: 50 scenes, the default configuration without a collision and
+// nearly always reaching the goal; the table, the JSON, the plot and the failing scenes written.
+TEST(DynamicBench, FiftySceneSmokeRun) {
+  const std::filesystem::path dir = test::fresh_test_dir("ridgeline_bench_dynamic_");
+  std::ofstream(dir / "keep.txt") << "the user's file\n";
+  const auto r = test::run("bench dynamic --scenes 50 --seed 1 --jobs 2 --out '" + dir.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("| default |"), std::string::npos) << r.output;
+  std::ifstream in(dir / "bench_dynamic.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["scenes"], 50);
+  ASSERT_EQ(j["configurations"][0]["name"], "default");
+  const nlohmann::json& s = j["configurations"][0]["summary"];
+  EXPECT_EQ(s["collisions"], 0);
+  EXPECT_GE(s["reached"].get<int>(), 49);
+  EXPECT_EQ(j["configurations"][0]["runs"].size(), 50U);
+  std::ifstream svg(dir / "bench_dynamic.svg");
+  const std::string svg_text((std::istreambuf_iterator<char>(svg)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(svg_text.rfind("<svg", 0), 0U);
+  EXPECT_NE(svg_text.find("</svg>"), std::string::npos);
+  // Every failing scene written is a scene file that loads.
+  if (std::filesystem::exists(dir / "failures")) {
+    for (const auto& entry : std::filesystem::directory_iterator(dir / "failures")) {
+      const Expected<Scene> scene = load_scene((entry.path() / "scene.yaml").string());
+      EXPECT_TRUE(scene) << entry.path() << ": " << scene.error().message;
+    }
+  }
+  std::ifstream keep(dir / "keep.txt");
+  std::string line;
+  std::getline(keep, line);
+  EXPECT_EQ(line, "the user's file");
+}
+
+TEST(DynamicBench, BadOptionsAreUsageErrors) {
+  for (const char* args : {"--scenes 0", "--jobs 0", "--scenes abc", "--out ''"}) {
+    const auto r = test::run(std::string("bench dynamic ") + args);
+    EXPECT_EQ(r.exit_code, 2) << args << ": " << r.output;
+  }
+}
+
+}  // namespace
+}  // namespace ridgeline::pipeline

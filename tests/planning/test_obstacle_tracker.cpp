@@ -1,0 +1,102 @@
+// The obstacle sensor and its constant-velocity Kalman filter (ObstacleTracker.hpp).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "ridgeline/grid/Random.hpp"
+#include "ridgeline/planning/ObstacleTracker.hpp"
+
+namespace ridgeline::planning {
+namespace {
+
+// An obstacle at constant velocity measured with noise at 10 Hz: the estimate converges to the
+// true velocity, and its position error falls below the measurement noise.
+TEST(ObstacleTracker, ConstantVelocityIsEstimatedFromNoisyPositions) {
+  SensingParams params;
+  params.position_noise_m = 0.1;
+  ObstacleTracker tracker(params);
+  Random noise(7);
+  const Position p0(2.0, -1.0);
+  const Position v(0.8, -0.3);
+  double raw_error = 0.0;
+  double filtered_error = 0.0;
+  int late = 0;
+  for (int k = 0; k <= 100; ++k) {
+    const double t = 0.1 * k;
+    const Position truth = p0 + t * v;
+    const double nx = noise.normal(0.0, params.position_noise_m);
+    const double ny = noise.normal(0.0, params.position_noise_m);
+    const Position measured = truth + Position(nx, ny);
+    tracker.measure(3, t, measured);
+    if (k >= 50) {
+      raw_error += (measured - truth).squaredNorm();
+      filtered_error += (tracker.find(3)->position() - truth).squaredNorm();
+      ++late;
+    }
+  }
+  const ObstacleTracker::Track* track = tracker.find(3);
+  ASSERT_NE(track, nullptr);
+  EXPECT_EQ(track->measurements, 101);
+  EXPECT_NEAR(track->velocity().x(), v.x(), 0.1);
+  EXPECT_NEAR(track->velocity().y(), v.y(), 0.1);
+  EXPECT_LT(std::sqrt(filtered_error / late), 0.6 * std::sqrt(raw_error / late));  // smoother than the raw data
+  // Predicted ahead without a measurement, it follows the motion, less sure of it.
+  const double variance = track->p(0, 0);
+  tracker.advance(10.5);
+  EXPECT_NEAR(tracker.find(3)->position().x(), (p0 + 10.5 * v).x(), 0.2);
+  EXPECT_GT(tracker.find(3)->p(0, 0), variance);
+}
+
+TEST(ObstacleTracker, ATurnIsFollowedAndAStaleTrackIsDropped) {
+  SensingParams params;
+  params.position_noise_m = 0.0;  // exact measurements: only the turn is tested
+  params.track_timeout_s = 0.5;
+  ObstacleTracker tracker(params);
+  for (int k = 0; k <= 30; ++k) {
+    tracker.measure(0, 0.1 * k, Position(0.1 * k, 0.0));  // 1 m/s along +x
+  }
+  EXPECT_NEAR(tracker.find(0)->velocity().x(), 1.0, 1e-3);
+  for (int k = 1; k <= 30; ++k) {
+    tracker.measure(0, 3.0 + 0.1 * k, Position(3.0, -0.1 * k));  // turned to -y
+  }
+  EXPECT_NEAR(tracker.find(0)->velocity().x(), 0.0, 0.05);
+  EXPECT_NEAR(tracker.find(0)->velocity().y(), -1.0, 0.05);
+  tracker.advance(6.4);
+  EXPECT_NE(tracker.find(0), nullptr);
+  tracker.advance(6.6);
+  EXPECT_EQ(tracker.find(0), nullptr);  // 0.6 s without a measurement
+}
+
+// The sensor measures at its rate, only within range, and repeats itself for the same seed.
+TEST(ObstacleSensor, MeasuresInRangeAtItsRateAndIsRepeatable) {
+  SensingParams params;
+  params.range_m = 5.0;
+  params.rate_hz = 5.0;
+  MovingObstacle near;
+  near.model = MotionModel::kConstantVelocity;
+  near.from = Position(3.0, 0.0);
+  near.to = Position(3.0, 1.0);
+  near.speed_mps = 0.5;
+  MovingObstacle far = near;
+  far.from = Position(30.0, 0.0);
+  far.to = Position(30.0, 1.0);
+  const std::vector<MovingObstacle> obstacles{near, far};
+  ObstacleSensor a(params);
+  ObstacleSensor b(params);
+  for (int k = 0; k <= 20; ++k) {  // 2 s at dt 0.1
+    const double t = 0.1 * k;
+    const std::vector<Position> truth{near.position(t), far.position(t)};
+    a.sense(t, Position(0.0, 0.0), obstacles, truth);
+    b.sense(t, Position(0.0, 0.0), obstacles, truth);
+  }
+  ASSERT_EQ(a.tracker().tracks().size(), 1U);  // the far one is out of range
+  const ObstacleTracker::Track& track = a.tracker().tracks()[0];
+  EXPECT_EQ(track.id, 0);
+  EXPECT_EQ(track.measurements, 11);  // at 5 Hz over 0..2 s: t = 0, 0.2, ..., 2.0
+  EXPECT_EQ(track.x, b.tracker().tracks()[0].x);
+  EXPECT_NEAR(track.velocity().y(), 0.5, 0.25);
+}
+
+}  // namespace
+}  // namespace ridgeline::planning
