@@ -9,6 +9,7 @@ ridgeline_add_library(planning SOURCES
   src/PotentialField.cpp
   src/RoutePlanner.cpp
   src/RunMonitors.cpp
+  src/DynamicWindow.cpp
   src/ObstacleTracker.cpp
   src/SafetyFilter.cpp
   src/SearchParams.cpp

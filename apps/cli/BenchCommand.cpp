@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <vector>
@@ -21,6 +22,12 @@
 
 namespace ridgeline::cli {
 namespace {
+
+std::string fixed_text(double v, int decimals) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.*f", decimals, v);
+  return text;
+}
 
 struct BenchPaperOptions {
   std::string out{"paper"};
@@ -87,6 +94,37 @@ void write_figure(const std::string& path, const planning::PaperMap& map, const 
   check_or_exit(raster::write_png(path, render::draw_grid_figure(map.grid, content, style)));
 }
 
+std::string gap_text(double gap_m) { return std::isfinite(gap_m) ? fixed_text(gap_m, 2) : std::string("-"); }
+
+// Figs. 6 and 7 with the default profile and with the paper's equations as printed, side by side.
+void local_planning_table(std::uint64_t seed) {
+  std::printf(
+      "\n## Figures 6 and 7: local planning, default profile and the paper's equations (apf.profile: paper)\n\n"
+      "| scene | profile | outcome | time to goal (s) | min gap static / moving (m) | margin violations | replans |\n"
+      "| --- | --- | --- | --- | --- | --- | --- |\n");
+  for (const planning::PaperLocalScene& scene : planning::paper_local_scenes({}, seed)) {
+    for (const bool paper : {false, true}) {
+      InterruptGuard::throw_if_interrupted("bench paper");
+      const planning::SimulationParams params = paper ? planning::paper_profile(scene.params) : scene.params;
+      auto sim = planning::Simulation::create(scene.scene, params);
+      if (!sim) {
+        std::printf("| %s | %s | refused: %s | | | | |\n", scene.name.c_str(), paper ? "paper" : "default",
+                    sim.error().message.c_str());
+        continue;
+      }
+      const planning::RunMetrics m = sim->run().metrics;
+      std::printf("| %s | %s | %s | %s | %s / %s | %d | %d |\n", scene.name.c_str(), paper ? "paper" : "default",
+                  m.status == planning::RunStatus::kReached ? "reached" : m.reason.c_str(),
+                  m.time_to_goal_s >= 0.0 ? fixed_text(m.time_to_goal_s, 1).c_str() : "-",
+                  gap_text(m.min_clearance_static_m).c_str(), gap_text(m.min_clearance_moving_m).c_str(),
+                  m.margin_violations, m.replans);
+    }
+  }
+  std::printf(
+      "\nMargins: 0.5 m static, 1.0 m moving. The paper profile has no safety filter: its margins are the "
+      "repulsive field's alone.\n");
+}
+
 int run_bench_paper(const BenchPaperOptions& o) {
   // SIGINT/SIGTERM stop the benchmark between algorithms with exit code 130 (each figure already
   // written is complete: write_png is atomic).
@@ -128,6 +166,7 @@ int run_bench_paper(const BenchPaperOptions& o) {
                 run.pruned.length_after_m);
     write_figure(o.out + "/figure3_" + std::string(planning::to_string(a)) + ".png", mountain, run, true);
   }
+  local_planning_table(o.seed);
   std::printf(
       "\nFigures written to %s/ (figure2_*.png: Table 1, figure3_*.png: Table 2 with the pruned path).\n"
       "The exponential variants use the normalised weight exp(h / h_start); all but traditional A* are "

@@ -7,7 +7,7 @@ map: ../maps/dynamic.yaml          # required: map_server YAML or Moving AI .map
 start: [2.0, 10.0]                 # required [x, y] m, map frame
 goal: [38.0, 10.0]                 # required [x, y] m
 # start_heading_deg: 0             # default: facing the first sub-goal
-mode: fusion                       # fusion | apf
+mode: fusion                       # fusion | apf | dwa
 dt_s: 0.1                          # s
 max_time_s: 300.0                  # s
 vehicle:
@@ -53,6 +53,7 @@ planner:
   oscillation_factor: 3.0          # a local minimum is "oscillation" above this x min_progress_m driven
   goal_braking_fraction: 0.5       # approach the goal braking at this fraction of max_accel_mps2
 apf:
+  profile: default                 # default | paper (the equations as printed; sets the other keys' defaults)
   variant: improved                # improved | traditional
   k_att: 1.0
   k_rep: 0.5
@@ -74,6 +75,13 @@ safety:
   filter_turn_gate_deg: 30.0       # a rollout turns on the spot first beyond this heading error
   filter_fan_headings: 16          # alternative headings of the fan (even, 4-64), 4 speeds each
   predict_with_model: true
+dwa:                               # mode dwa: the dynamic window approach instead of the APF
+  speed_samples: 7                 # speeds sampled across the window
+  turn_samples: 15                 # turn rates sampled
+  heading_weight: 0.8              # objective: heading + clearance + velocity terms, each in [0, 1]
+  clearance_weight: 0.4
+  velocity_weight: 0.3
+  clearance_cap_m: 1.5             # the clearance term saturates this far beyond the margins
 sensing:
   observed: false                  # true: moving obstacles measured in range, tracked by a Kalman filter
   range_m: 15.0                    # obstacles whose centre is this close are measured

@@ -323,6 +323,11 @@ std::vector<BenchConfiguration> dynamic_bench_configurations(const planning::Sim
   BenchConfiguration traditional{"traditional-apf", "the fusion with Khatib's repulsion (no |rho|^n factor)", base};
   traditional.params.apf.variant = planning::ApfVariant::kTraditional;
   out.push_back(traditional);
+  out.push_back({"paper", "the paper's equations as printed (apf.profile: paper): no safety filter",
+                 planning::paper_profile(base)});
+  BenchConfiguration dwa{"dwa", "the A* sub-goals followed by the dynamic window approach (Fox et al. 1997)", base};
+  dwa.params.mode = planning::LocalMode::kDwa;
+  out.push_back(dwa);
   BenchConfiguration apf_only{"apf-only", "the improved APF attracted by the goal alone: no global plan", base};
   apf_only.params.mode = planning::LocalMode::kApfOnly;
   out.push_back(apf_only);
@@ -612,7 +617,8 @@ Status write_dynamic_scene(const DynamicScene& scene, const planning::Simulation
   y += "map: map.yaml\nstart: " + xy(s.start) + "\ngoal: " + xy(s.goal) + "\n";
   y += std::string("mode: ") + planning::to_string(params.mode) + "\n";
   y += "dt_s: " + exact(params.dt_s) + "\nmax_time_s: " + exact(params.max_time_s) + "\n";
-  y += std::string("apf:\n  variant: ") + planning::to_string(params.apf.variant) + "\n";
+  y += std::string("apf:\n  profile: ") + planning::to_string(params.profile) +
+       "\n  variant: " + planning::to_string(params.apf.variant) + "\n";
   y += "safety:\n  static_margin_m: " + exact(params.safety.static_margin_m) +
        "\n  moving_margin_m: " + exact(params.safety.moving_margin_m) +
        "\n  predict_with_model: " + (params.safety.predict_with_model ? "true" : "false") + "\n";

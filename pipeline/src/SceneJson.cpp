@@ -57,7 +57,8 @@ nlohmann::json scene_parameters(const Scene& scene) {
                   {"mark_ahead_m", f.mark_ahead_m},
                   {"oscillation_factor", f.oscillation_factor},
                   {"goal_braking_fraction", f.goal_braking_fraction}};
-  j["apf"] = {{"variant", planning::to_string(a.variant)},
+  j["apf"] = {{"profile", planning::to_string(p.profile)},
+              {"variant", planning::to_string(a.variant)},
               {"k_att", a.k_att},
               {"k_rep", a.k_rep},
               {"influence_radius_m", a.influence_radius_m},
@@ -77,6 +78,9 @@ nlohmann::json scene_parameters(const Scene& scene) {
                  {"filter_turn_gate_deg", sf.filter_turn_gate_rad * kRadToDeg},
                  {"filter_fan_headings", sf.filter_fan_headings},
                  {"predict_with_model", sf.predict_with_model}};
+  j["dwa"] = {{"speed_samples", p.dwa.speed_samples},     {"turn_samples", p.dwa.turn_samples},
+              {"heading_weight", p.dwa.heading_weight},   {"clearance_weight", p.dwa.clearance_weight},
+              {"velocity_weight", p.dwa.velocity_weight}, {"clearance_cap_m", p.dwa.clearance_cap_m}};
   const planning::SensingParams& se = p.sensing;
   j["sensing"] = {{"observed", se.observed},
                   {"range_m", se.range_m},

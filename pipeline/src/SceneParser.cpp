@@ -139,6 +139,7 @@ void parse_planner(Section s, planning::SimulationParams& p) {
 }
 
 void parse_apf(Section s, planning::ApfParams& a) {
+  s.get("profile");  // read first, by parse_scene: it sets the defaults of the other keys
   s.choice("variant", a.variant, planning::apf_variant_names());
   s.number("k_att", a.k_att);
   s.number("k_rep", a.k_rep);
@@ -163,6 +164,16 @@ void parse_safety(Section s, planning::SafetyParams& p) {
   s.angle_deg("filter_turn_gate_deg", p.filter_turn_gate_rad);
   s.integer("filter_fan_headings", p.filter_fan_headings, 4, 64);
   s.boolean("predict_with_model", p.predict_with_model);
+  s.finish();
+}
+
+void parse_dwa(Section s, planning::DwaParams& p) {
+  s.integer("speed_samples", p.speed_samples, 2, 100);
+  s.integer("turn_samples", p.turn_samples, 2, 200);
+  s.number("heading_weight", p.heading_weight);
+  s.number("clearance_weight", p.clearance_weight);
+  s.number("velocity_weight", p.velocity_weight);
+  s.positive("clearance_cap_m", p.clearance_cap_m);
   s.finish();
 }
 
@@ -430,6 +441,14 @@ Scene scene_from_yaml(const YAML::Node& root, const std::string& file, const std
     scene.setup.start_heading_rad = h;
   }
   auto& p = scene.params;
+  if (s.has("apf")) {
+    // apf.profile: paper gives every other key the paper's value as its default (keys given override).
+    planning::ApfProfile profile = planning::ApfProfile::kDefault;
+    s.section("apf").choice("profile", profile, planning::apf_profile_names());
+    if (profile == planning::ApfProfile::kPaper) {
+      p = planning::paper_profile(p);
+    }
+  }
   s.choice("mode", p.mode, planning::local_mode_names());
   s.positive("dt_s", p.dt_s);
   s.positive("max_time_s", p.max_time_s);
@@ -447,6 +466,9 @@ Scene scene_from_yaml(const YAML::Node& root, const std::string& file, const std
   }
   if (s.has("sensing")) {
     parse_sensing(s.section("sensing"), p.sensing);
+  }
+  if (s.has("dwa")) {
+    parse_dwa(s.section("dwa"), p.dwa);
   }
   if (s.has("camera")) {
     Section c = s.section("camera");

@@ -8,6 +8,7 @@
 
 #include "ridgeline/grid/DistanceTransform.hpp"
 #include "ridgeline/grid/Units.hpp"
+#include "ridgeline/planning/DynamicWindow.hpp"
 #include "ridgeline/planning/PathPruning.hpp"
 #include "ridgeline/planning/RoutePlanner.hpp"
 #include "ridgeline/planning/RunMonitors.hpp"
@@ -64,15 +65,49 @@ const char* to_string(EventType type) {
   return "unknown";
 }
 
-const char* to_string(LocalMode mode) { return mode == LocalMode::kApfOnly ? "apf" : "fusion"; }
+const char* to_string(LocalMode mode) {
+  switch (mode) {
+    case LocalMode::kApfOnly:
+      return "apf";
+    case LocalMode::kDwa:
+      return "dwa";
+    case LocalMode::kFusion:
+      break;
+  }
+  return "fusion";
+}
 
 const EnumNames<LocalMode>& local_mode_names() {
-  static const auto table = enum_names({LocalMode::kFusion, LocalMode::kApfOnly});
+  static const auto table = enum_names({LocalMode::kFusion, LocalMode::kApfOnly, LocalMode::kDwa});
   return table;
 }
 
 Expected<LocalMode> local_mode_from_string(const std::string& word) {
   return parse_enum(local_mode_names(), word, "mode");
+}
+
+const char* to_string(ApfProfile profile) { return profile == ApfProfile::kPaper ? "paper" : "default"; }
+
+const EnumNames<ApfProfile>& apf_profile_names() {
+  static const auto table = enum_names({ApfProfile::kDefault, ApfProfile::kPaper});
+  return table;
+}
+
+Expected<ApfProfile> apf_profile_from_string(const std::string& word) {
+  return parse_enum(apf_profile_names(), word, "profile");
+}
+
+SimulationParams paper_profile(SimulationParams p) {
+  p.profile = ApfProfile::kPaper;
+  p.fusion.route_lookahead_m = 0.0;      // attraction to the sub-goal itself
+  p.apf.attraction_saturation_m = 0.0;   // F_att = k_att rho, unbounded
+  p.apf.goal_factor_saturation_m = 0.0;  // the literal |rho|^n
+  p.apf.k_rep_moving = p.apf.k_rep;      // one repulsive field for every obstacle
+  p.apf.moving_influence_radius_m = p.apf.influence_radius_m;
+  p.fusion.mark_ahead_m = 0.0;                // secondary planning marks the current position
+  p.search.exp_weight = ExpWeight::kLiteral;  // exp(h), h in metres
+  p.safety.safety_filter = false;             // the margins are the repulsive field's alone
+  return p;
 }
 
 namespace {
@@ -136,6 +171,12 @@ Status validate(const SimulationParams& p) {
        "safety.filter_turn_gate_rad must be in (0, pi]"},
       {p.safety.filter_fan_headings >= 4 && p.safety.filter_fan_headings <= 64 && p.safety.filter_fan_headings % 2 == 0,
        "safety.filter_fan_headings must be an even number in [4, 64]"},
+      {p.dwa.speed_samples >= 2 && p.dwa.speed_samples <= 100, "dwa.speed_samples must be in [2, 100]"},
+      {p.dwa.turn_samples >= 2 && p.dwa.turn_samples <= 200, "dwa.turn_samples must be in [2, 200]"},
+      {non_negative(p.dwa.heading_weight) && non_negative(p.dwa.clearance_weight) &&
+           non_negative(p.dwa.velocity_weight),
+       "dwa weights must be >= 0"},
+      {positive(p.dwa.clearance_cap_m), "dwa.clearance_cap_m must be > 0"},
       {positive(p.sensing.range_m), "sensing.range_m must be > 0"},
       {positive(p.sensing.rate_hz) && p.sensing.rate_hz <= 1000.0, "sensing.rate_hz must be in (0, 1000]"},
       {non_negative(p.sensing.position_noise_m), "sensing.position_noise_m must be >= 0"},
@@ -197,6 +238,9 @@ struct Simulation::Impl : SpeedRule {
   std::vector<Position> seen_pos;
   std::vector<Position> seen_vel;
   std::optional<ObstacleSensor> sensor;
+  // mode dwa: the dynamic window, and its rollout times (the safety filter's).
+  std::optional<DynamicWindow> dwa;
+  std::vector<double> rollout_times;
   std::vector<int> relevant;
   std::vector<Position> predicted;
   std::vector<double> relevant_radius;
@@ -444,6 +488,13 @@ Expected<Simulation> Simulation::create(SimulationScene scene, const SimulationP
   if (m.params.sensing.observed) {
     m.sensor.emplace(m.params.sensing);
   }
+  if (m.params.mode == LocalMode::kDwa) {
+    m.dwa.emplace(m.params.dwa, m.params.vehicle, m.field, m.params.safety.static_margin_m,
+                  m.params.safety.moving_margin_m);
+    for (int k = 0; k < m.safety->steps(); ++k) {
+      m.rollout_times.push_back(m.safety->time_of(k));
+    }
+  }
   if (m.field.clearance_m(m.scene.start) < params.vehicle.footprint_radius_m) {
     return invalid("start " + fmt_position(m.scene.start) + ": the vehicle's footprint overlaps a static obstacle");
   }
@@ -476,7 +527,7 @@ Expected<Simulation> Simulation::create(SimulationScene scene, const SimulationP
   m.state.position = m.scene.start;
   m.state.z_m = m.terrain.elevation_m(m.scene.start);
   m.state.speed_mps = 0.0;
-  if (params.mode == LocalMode::kFusion) {
+  if (params.mode != LocalMode::kApfOnly) {
     std::string status;
     if (m.plan_from(m.scene.start, m.result.plan, status)) {
       m.waypoints = m.result.plan.waypoints;
@@ -588,7 +639,7 @@ bool Simulation::Impl::step() {
 
   // Attraction: to the sub-goal, or to a point ahead on the route segment leading to it.
   Position target = subgoal;
-  if (params.fusion.route_lookahead_m > 0.0 && active > 0 && params.mode == LocalMode::kFusion) {
+  if (params.fusion.route_lookahead_m > 0.0 && active > 0 && params.mode != LocalMode::kApfOnly) {
     const Position a = waypoints[active - 1];
     const Position ab = subgoal - a;
     const double len = ab.norm();
@@ -619,6 +670,7 @@ bool Simulation::Impl::step() {
   relevant.clear();
   bool avoiding = false;
   const double lambda_m = apf.moving_influence_radius_m;
+  const bool paper = params.profile == ApfProfile::kPaper;
   perceive(t);
   for (std::size_t j = 0; j < seen.size(); ++j) {
     const auto i = static_cast<std::size_t>(seen[j]);
@@ -634,9 +686,16 @@ bool Simulation::Impl::step() {
       relevant.push_back(static_cast<int>(j));
     }
     if (gap < lambda_m && dist > 1e-9) {
+      // The paper's profile repels moving obstacles with the static field's equation (|rho|^n too).
       force +=
-          repulsive_force(gap, -rel / dist, rho, apf.k_rep_moving, lambda_m, ApfVariant::kTraditional, 1.0).total();
+          (paper ? repulsive_force(gap, -rel / dist, rho, apf.k_rep_moving, lambda_m, apf.variant, apf.goal_exponent,
+                                   apf.goal_factor_saturation_m)
+                 : repulsive_force(gap, -rel / dist, rho, apf.k_rep_moving, lambda_m, ApfVariant::kTraditional, 1.0))
+              .total();
       avoiding = true;
+    }
+    if (paper) {
+      continue;  // no threat term: the paper's field reacts to where obstacles are, not where they go
     }
     const Position w = seen_vel[j] - v_self;
     const ClosestApproach ca = closest_approach(rel, w, sp.threat_horizon_s);
@@ -674,7 +733,7 @@ bool Simulation::Impl::step() {
                                                                                                  : "no_progress",
           stalled->progress_m);
     ++mt.local_minima;
-    if (params.mode == LocalMode::kFusion && mt.replans < params.fusion.max_replans) {
+    if (params.mode != LocalMode::kApfOnly && mt.replans < params.fusion.max_replans) {
       // Secondary planning: mark the stagnation point and plan again from here.
       const double rn = rho.norm();
       marks.push_back(rn > 1e-9 ? Position(p + std::min(params.fusion.mark_ahead_m, rn) * rho / rn) : p);
@@ -709,7 +768,7 @@ bool Simulation::Impl::step() {
     } else {
       record(clear_static, clear_moving, DriveMode::kTracking);
       finish(RunStatus::kUnreachable,
-             params.mode == LocalMode::kFusion
+             params.mode != LocalMode::kApfOnly
                  ? "local minimum at " + fmt_position(p) + " with no replans left (max_replans " +
                        std::to_string(params.fusion.max_replans) + ")"
                  : "local minimum at " + fmt_position(p) + " (APF only: no secondary planning)");
@@ -730,7 +789,13 @@ bool Simulation::Impl::step() {
                               (p - scene.goal).norm()));
   }
   cmd.speed_mps = fnorm > 1e-12 ? v : 0.0;
-  if (sp.safety_filter) {
+  if (dwa) {
+    // The dynamic window instead of the field, heading for the sub-goal (in sight: the pruning
+    // keeps sub-goals visible from each other) with the same margins and obstacle predictions.
+    predict_obstacles(t);
+    cmd =
+        dwa->plan(state, subgoal, params.dt_s, rollout_times, relevant_radius, predicted, speed_limit(state.position));
+  } else if (sp.safety_filter) {
     predict_obstacles(t);
     bool overridden = false;
     cmd = safety->filter(state, cmd, speed_limit(state.position), overridden);

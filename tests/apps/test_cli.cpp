@@ -212,6 +212,10 @@ TEST_F(CliTest, BenchPaperPrintsTablesAndWritesFigures) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("## Table 1"), std::string::npos);
   EXPECT_NE(r.output.find("## Table 2"), std::string::npos);
+  // Figs. 6 and 7 with both profiles: the printed equations collide on Fig. 6(a).
+  EXPECT_NE(r.output.find("## Figures 6 and 7"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("| fig6_apf_only | paper | collided"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("| fig7_mountain | default | reached"), std::string::npos) << r.output;
   for (const char* a : {"astar", "improved-heuristic", "exp-weighted", "improved-exp-weighted"}) {
     EXPECT_TRUE(fs::exists(path(std::string("paper/figure2_") + a + ".png"))) << a;
     EXPECT_TRUE(fs::exists(path(std::string("paper/figure3_") + a + ".png"))) << a;

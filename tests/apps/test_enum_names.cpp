@@ -47,8 +47,9 @@ TEST(EnumNames, PlanningWords) {
   expect_table(rp::exp_weight_names(), {"literal", "normalized"}, rp::exp_weight_from_string, "exp_weight");
   expect_table(rp::unknown_policy_names(), {"cost", "free", "lethal"}, rp::unknown_policy_from_string, "unknown");
   expect_table(rp::objective_names(), {"distance", "energy", "time"}, rp::objective_from_string, "objective");
-  expect_table(rp::local_mode_names(), {"apf", "fusion"}, rp::local_mode_from_string, "mode");
+  expect_table(rp::local_mode_names(), {"apf", "dwa", "fusion"}, rp::local_mode_from_string, "mode");
   expect_table(rp::apf_variant_names(), {"improved", "traditional"}, rp::apf_variant_from_string, "variant");
+  expect_table(rp::apf_profile_names(), {"default", "paper"}, rp::apf_profile_from_string, "profile");
   expect_table(rp::motion_model_names(), {"constant_velocity", "reciprocal", "sinusoidal"},
                rp::motion_model_from_string, "model");
 }

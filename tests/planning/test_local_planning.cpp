@@ -21,6 +21,7 @@
 #include "ridgeline/pipeline/Scene.hpp"
 #include "ridgeline/pipeline/SceneRunner.hpp"
 #include "ridgeline/planning/MovingObstacle.hpp"
+#include "ridgeline/planning/PaperMaps.hpp"
 #include "ridgeline/planning/PotentialField.hpp"
 #include "ridgeline/planning/Simulation.hpp"
 #include "ridgeline/planning/StaticField.hpp"
@@ -632,6 +633,116 @@ TEST(PaperExperiments, GoalNextToObstacleStopsTraditionalApfNotImproved) {
   EXPECT_EQ(run(s).metrics.status, rp::RunStatus::kReached);
 }
 
+// `bench paper` builds the Fig. 6 and 7 scenes in code: they are the shipped scene files, cell for
+// cell, with the same obstacles and settings.
+TEST(PaperExperiments, TheScenesInCodeAreTheSceneFiles) {
+  const std::vector<rp::PaperLocalScene> scenes = rp::paper_local_scenes();
+  ASSERT_EQ(scenes.size(), 5U);
+  for (const rp::PaperLocalScene& code : scenes) {
+    if (code.name == "fig7_mountain") {
+      continue;  // no file: checked below
+    }
+    const LoadedScene file = load(code.name);
+    EXPECT_EQ(code.scene.grid.geometry.width, file.scene.grid.geometry.width) << code.name;
+    EXPECT_EQ(code.scene.grid.cost, file.scene.grid.cost) << code.name;
+    EXPECT_EQ(code.scene.start, file.scene.start) << code.name;
+    EXPECT_EQ(code.scene.goal, file.scene.goal) << code.name;
+    ASSERT_EQ(code.scene.moving_obstacles.size(), file.scene.moving_obstacles.size()) << code.name;
+    for (std::size_t i = 0; i < code.scene.moving_obstacles.size(); ++i) {
+      EXPECT_EQ(code.scene.moving_obstacles[i].from, file.scene.moving_obstacles[i].from) << code.name;
+      EXPECT_EQ(code.scene.moving_obstacles[i].to, file.scene.moving_obstacles[i].to) << code.name;
+      EXPECT_EQ(code.scene.moving_obstacles[i].speed_mps, file.scene.moving_obstacles[i].speed_mps) << code.name;
+    }
+    EXPECT_EQ(code.params.mode, file.params.mode) << code.name;
+    EXPECT_EQ(code.params.apf.variant, file.params.apf.variant) << code.name;
+    EXPECT_EQ(code.params.apf.k_rep, file.params.apf.k_rep) << code.name;
+    EXPECT_EQ(code.params.apf.influence_radius_m, file.params.apf.influence_radius_m) << code.name;
+    EXPECT_EQ(code.params.search.algorithm, file.params.search.algorithm) << code.name;
+  }
+  // The mountain scene: the paper's start and goal cells, a route with turns, three obstacles
+  // crossing it within 6 m of a turn.
+  const rp::PaperLocalScene& m = scenes.back();
+  ASSERT_EQ(m.name, "fig7_mountain");
+  EXPECT_TRUE((m.scene.grid.geometry.cell_at(m.scene.start) == rg::Index(0, 26)).all());
+  EXPECT_TRUE((m.scene.grid.geometry.cell_at(m.scene.goal) == rg::Index(35, 20)).all());
+  auto sim = rp::Simulation::create(m.scene, m.params);
+  ASSERT_TRUE(sim);
+  const std::vector<Position> waypoints = sim->result().plan.waypoints;
+  EXPECT_GE(waypoints.size(), 4U);
+  ASSERT_EQ(m.scene.moving_obstacles.size(), 3U);
+  for (const rp::MovingObstacle& o : m.scene.moving_obstacles) {
+    const Position centre = 0.5 * (o.from + o.to);
+    double nearest_turn = 1e9;
+    for (std::size_t w = 1; w + 1 < waypoints.size(); ++w) {
+      nearest_turn = std::min(nearest_turn, (centre - waypoints[w]).norm());
+    }
+    EXPECT_LE(nearest_turn, 6.0 + 1e-9) << "obstacle " << o.id;
+  }
+}
+
+// The paper's equations as printed: the profile sets every parameter it names, and a scene's own
+// keys still override it.
+TEST(PaperProfile, SetsTheParametersAndSceneKeysOverrideThem) {
+  const rp::SimulationParams d;
+  const rp::SimulationParams p = rp::paper_profile();
+  EXPECT_EQ(p.profile, rp::ApfProfile::kPaper);
+  EXPECT_EQ(p.fusion.route_lookahead_m, 0.0);
+  EXPECT_EQ(p.apf.attraction_saturation_m, 0.0);
+  EXPECT_EQ(p.apf.goal_factor_saturation_m, 0.0);
+  EXPECT_EQ(p.apf.k_rep_moving, d.apf.k_rep);
+  EXPECT_EQ(p.apf.moving_influence_radius_m, d.apf.influence_radius_m);
+  EXPECT_EQ(p.fusion.mark_ahead_m, 0.0);
+  EXPECT_EQ(p.search.exp_weight, rp::ExpWeight::kLiteral);
+  EXPECT_FALSE(p.safety.safety_filter);
+  EXPECT_TRUE(rp::validate(p));
+  auto scene = ridgeline::pipeline::parse_scene(
+      "map: m.yaml\nstart: [1, 1]\ngoal: [5, 5]\napf:\n  profile: paper\n  k_rep: 2.0\nsafety:\n  filter: true\n",
+      "paper.yaml", ".");
+  ASSERT_TRUE(scene) << scene.error().message;
+  EXPECT_EQ(scene->params.profile, rp::ApfProfile::kPaper);
+  EXPECT_EQ(scene->params.apf.attraction_saturation_m, 0.0);
+  EXPECT_EQ(scene->params.apf.k_rep, 2.0);
+  EXPECT_TRUE(scene->params.safety.safety_filter);
+  auto bad = ridgeline::pipeline::parse_scene("map: m.yaml\nstart: [1, 1]\ngoal: [5, 5]\napf:\n  profile: papr\n",
+                                              "bad.yaml", ".");
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.error().message.find("bad.yaml:5"), std::string::npos) << bad.error().message;
+}
+
+// As the issue measured: with the printed equations and no safety filter, the APF alone collides on
+// Fig. 6(a) (the default stops in a local minimum) and Fig. 7 breaks the moving margin.
+TEST(PaperProfile, ThePrintedEquationsCollideOnFig6aAndBreakTheMarginOnFig7) {
+  for (const rp::PaperLocalScene& s : rp::paper_local_scenes()) {
+    if (s.name != "fig6_apf_only" && s.name != "fig7_dynamic") {
+      continue;
+    }
+    auto sim = rp::Simulation::create(s.scene, rp::paper_profile(s.params));
+    ASSERT_TRUE(sim) << sim.error().message;
+    const rp::SimulationResult r = sim->run();
+    EXPECT_EQ(r.metrics.filter_overrides, 0) << s.name;  // no safety filter
+    if (s.name == "fig6_apf_only") {
+      EXPECT_EQ(r.metrics.status, rp::RunStatus::kCollision) << r.metrics.reason;
+    } else {
+      EXPECT_EQ(r.metrics.status, rp::RunStatus::kReached) << r.metrics.reason;
+      EXPECT_LT(r.metrics.min_clearance_moving_m, 1.0);
+      EXPECT_GT(r.metrics.margin_violations, 0);
+    }
+  }
+}
+
+// mode dwa: the A* sub-goals followed by the dynamic window on Fig. 6(b)'s strips: reached, slower
+// than the fusion, without touching a strip.
+TEST(PaperExperiments, DwaFollowsTheSubgoalsAroundTheStrips) {
+  LoadedScene s = load("fig6_fusion");
+  const double fusion_time = run(s).metrics.time_to_goal_s;
+  s.params.mode = rp::LocalMode::kDwa;
+  const auto r = run(s);
+  EXPECT_EQ(r.metrics.status, rp::RunStatus::kReached) << r.metrics.reason;
+  EXPECT_GT(r.metrics.min_clearance_static_m, 0.0);
+  EXPECT_EQ(r.metrics.filter_overrides, 0);  // DWA keeps the margins itself: no safety filter
+  EXPECT_GT(r.metrics.time_to_goal_s, fusion_time);
+}
+
 TEST(PaperExperiments, OtherMotionModelsAvoidedWithMargins) {
   const auto s = load("sinusoidal_and_constant");
   const auto r = run(s);
@@ -960,6 +1071,7 @@ TEST(SceneFile, ReferenceSceneStatesTheDefaults) {
   }
   EXPECT_EQ(p.fusion.max_replans, d.fusion.max_replans);
   EXPECT_EQ(p.apf.variant, d.apf.variant);
+  EXPECT_EQ(p.profile, d.profile);
   const double a[] = {p.apf.k_att,
                       p.apf.k_rep,
                       p.apf.influence_radius_m,
@@ -1001,6 +1113,13 @@ TEST(SceneFile, ReferenceSceneStatesTheDefaults) {
     EXPECT_EQ(se[i], dse[i]) << "sensing value " << i;
   }
   EXPECT_EQ(p.sensing.seed, d.sensing.seed);
+  EXPECT_EQ(p.dwa.speed_samples, d.dwa.speed_samples);
+  EXPECT_EQ(p.dwa.turn_samples, d.dwa.turn_samples);
+  const double dw[] = {p.dwa.heading_weight, p.dwa.clearance_weight, p.dwa.velocity_weight, p.dwa.clearance_cap_m};
+  const double ddw[] = {d.dwa.heading_weight, d.dwa.clearance_weight, d.dwa.velocity_weight, d.dwa.clearance_cap_m};
+  for (std::size_t i = 0; i < std::size(dw); ++i) {
+    EXPECT_EQ(dw[i], ddw[i]) << "dwa value " << i;
+  }
   ASSERT_EQ(f->setup.moving_obstacles.size(), 1U);
   const rp::MovingObstacle o = f->setup.moving_obstacles[0];
   const rp::MovingObstacle od;

@@ -64,8 +64,9 @@ struct BenchConfiguration {
  * "observed" (the obstacles measured by the sensor and tracked by the Kalman filter, whose
  * estimate the safety filter extrapolates: sensing.observed, no predict_with_model),
  * "velocity-prediction" (the safety filter extrapolates the obstacles' current velocity instead of
- * knowing their motion models), "traditional-apf" (the fusion with Khatib's repulsion) and
- * "apf-only" (the APF attracted by the goal alone, no global plan: the paper's baseline).
+ * knowing their motion models), "traditional-apf" (the fusion with Khatib's repulsion), "paper"
+ * (planning::paper_profile: the equations as printed, no safety filter), "dwa" (the A* sub-goals followed by the
+ * dynamic window approach) and "apf-only" (the APF attracted by the goal alone, no global plan: the paper's baseline).
  */
 std::vector<BenchConfiguration> dynamic_bench_configurations(const planning::SimulationParams& base);
 

@@ -9,6 +9,7 @@
 #include "ridgeline/grid/CostGrid.hpp"
 #include "ridgeline/grid/Expected.hpp"
 #include "ridgeline/grid/LayeredGrid.hpp"
+#include "ridgeline/planning/DynamicWindow.hpp"
 #include "ridgeline/planning/MovingObstacle.hpp"
 #include "ridgeline/planning/ObstacleTracker.hpp"
 #include "ridgeline/planning/PotentialField.hpp"
@@ -33,12 +34,29 @@ namespace ridgeline::planning {
 enum class LocalMode {
   kFusion,   //!< A* sub-goals + APF + secondary planning (the paper's method)
   kApfOnly,  //!< the APF attracted by the goal alone: no global plan, no secondary planning
+  //! A* sub-goals + the dynamic window approach (Fox et al. 1997) + secondary planning: a reference
+  //! local planner on the same grid, obstacles and margins (no safety filter: DWA keeps them itself)
+  kDwa,
 };
 
-//! "fusion", "apf".
+//! "fusion", "apf", "dwa".
 const char* to_string(LocalMode mode);
 const EnumNames<LocalMode>& local_mode_names();
 Expected<LocalMode> local_mode_from_string(const std::string& word);
+
+/**
+ * Which equations the local planner runs. kDefault: the paper's method with the decisions recorded
+ * here (attraction towards a look-ahead point on the route and saturated, the goal factor
+ * saturated and on static obstacles only, a stronger field and a threat term for moving
+ * obstacles, the mark ahead of the vehicle, the normalised exp weight, the safety filter).
+ * kPaper: the equations as printed (paper_profile()).
+ */
+enum class ApfProfile { kDefault, kPaper };
+
+//! "default", "paper".
+const char* to_string(ApfProfile profile);
+const EnumNames<ApfProfile>& apf_profile_names();
+Expected<ApfProfile> apf_profile_from_string(const std::string& word);
 
 struct FusionParams {
   //! Distance at which the active sub-goal counts as reached and the next one becomes active [m].
@@ -121,6 +139,9 @@ struct SimulationParams {
   double dt_s{0.1};
   double max_time_s{300.0};
   LocalMode mode{LocalMode::kFusion};
+  //! kPaper also repels moving obstacles with the static field's equation (variant, |rho|^n) and
+  //! drops the threat term; set it through paper_profile(), which sets the parameters too.
+  ApfProfile profile{ApfProfile::kDefault};
   //! The global planner; defaults to the paper's choice, the improved exponential-weighted A*.
   SearchParams search{[] {
     SearchParams p;
@@ -134,6 +155,8 @@ struct SimulationParams {
   //! and tracked by a constant-velocity Kalman filter (sensing.observed). Clearances, margins and
   //! collisions are always judged on the true positions.
   SensingParams sensing{};
+  //! mode dwa: the dynamic window's sampling and objective.
+  DwaParams dwa{};
   VehicleParams vehicle{};
   /**
    * Plan direction-aware (TerrainCost on the scene's `elevation` layer, flat without one) with the
@@ -146,6 +169,18 @@ struct SimulationParams {
    */
   bool direction_aware{false};
 };
+
+/**
+ * `params` with the paper's equations as printed (Chen et al. 2025, Sec. 2.2-3.3): profile kPaper,
+ * attraction to the current sub-goal without saturation (fusion.route_lookahead_m = 0,
+ * apf.attraction_saturation_m = 0), the literal |rho|^n (apf.goal_factor_saturation_m = 0) on
+ * static and moving obstacles alike with one gain and radius (k_rep_moving = k_rep,
+ * moving_influence_radius_m = influence_radius_m), no threat term, secondary planning marking the
+ * current position (fusion.mark_ahead_m = 0), the literal exp(h) weight of the search, and the
+ * margins kept by the repulsive field alone (no safety filter). F_rep2 is the gradient's form,
+ * (n/2) k_rep (1/q - 1/lambda)^2 |rho|^(n-1), not the printed one that drops the square and n.
+ */
+SimulationParams paper_profile(SimulationParams params = {});
 
 //! Checks every parameter's range; the Error names the parameter.
 Status validate(const SimulationParams& params);
