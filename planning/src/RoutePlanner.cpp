@@ -89,6 +89,19 @@ Route plan_route(const grid::CostGrid& grid, const Position& start, const Positi
   }
   if (params.inflation_m > 0.0) {
     route.grid = grid::inflate_lethal(route.grid, params.inflation_m);
+    if (params.inflate_from_edge) {
+      // The centre of the virtual lethal cell beyond the nearest edge, as inflate_lethal measures.
+      const double res = geo.resolution_m;
+      const double limit = params.inflation_m + 1e-6 * res;
+      for (int y = 0; y < geo.height; ++y) {
+        for (int x = 0; x < geo.width; ++x) {
+          const int cells = 1 + std::min(std::min(x, geo.width - 1 - x), std::min(y, geo.height - 1 - y));
+          if (cells * res <= limit) {
+            route.grid.at(Index(x, y)) = grid::CostGrid::kLethal;
+          }
+        }
+      }
+    }
   }
   if (params.vehicle || !elevation_m.empty()) {
     route.terrain.emplace(route.grid, elevation_m, params.vehicle.value_or(VehicleParams{}), params.search);

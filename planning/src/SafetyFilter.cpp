@@ -1,6 +1,7 @@
 #include "ridgeline/planning/SafetyFilter.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -36,13 +37,19 @@ SafetyFilter::Slack SafetyFilter::hold_slack(const VehicleState& state, const Ve
 bool SafetyFilter::better(const Slack& a, const Slack& b) const {
   const auto& sp = params_.safety;
   const double touch = 0.5 * sp.filter_buffer_m;
-  const double a_keys[4] = {std::min(0.0, a.static_m + sp.static_margin_m - touch),
-                            std::min(0.0, a.moving_m + sp.moving_margin_m - touch),
-                            std::min(0.0, a.static_m + sp.filter_buffer_m), a.moving_m};
-  const double b_keys[4] = {std::min(0.0, b.static_m + sp.static_margin_m - touch),
-                            std::min(0.0, b.moving_m + sp.moving_margin_m - touch),
-                            std::min(0.0, b.static_m + sp.filter_buffer_m), b.moving_m};
-  for (int k = 0; k < 4; ++k) {
+  // Last but one: out of the static buffer at the end, so that a vehicle pushed into it (where
+  // every rollout's first point is within it, and none is safe) drives out instead of standing.
+  auto keys = [&](const Slack& s) {
+    return std::array<double, 6>{std::min(0.0, s.static_m + sp.static_margin_m - touch),
+                                 std::min(0.0, s.moving_m + sp.moving_margin_m - touch),
+                                 std::min(0.0, s.static_m + sp.filter_buffer_m),
+                                 std::min(0.0, s.moving_m + sp.filter_buffer_m),
+                                 std::min(0.0, s.static_end_m),
+                                 s.moving_m};
+  };
+  const std::array<double, 6> a_keys = keys(a);
+  const std::array<double, 6> b_keys = keys(b);
+  for (std::size_t k = 0; k < a_keys.size(); ++k) {
     if (std::abs(a_keys[k] - b_keys[k]) > 1e-9) {
       return a_keys[k] > b_keys[k];
     }
@@ -60,7 +67,7 @@ SafetyFilter::Slack SafetyFilter::rollout(const VehicleState& state, const Vehic
   const double static_need = params_.vehicle.footprint_radius_m + sp.static_margin_m + sp.filter_buffer_m;
   const double moving_need = params_.vehicle.footprint_radius_m + sp.moving_margin_m + sp.filter_buffer_m;
   VehicleState s = state;
-  Slack slack{kInf, kInf};
+  Slack slack{kInf, kInf, kInf};
   for (int k = 0; k < steps_; ++k) {
     VehicleCommand c = command;
     if (how == Continuation::kBrake && k > 0) {
@@ -79,7 +86,8 @@ SafetyFilter::Slack SafetyFilter::rollout(const VehicleState& state, const Vehic
       s.position = before.position + 0.5 * (before.speed_mps + s.speed_mps) * sp.filter_step_s *
                                          Position(std::cos(s.heading_rad), std::sin(s.heading_rad));
     }
-    slack.static_m = std::min(slack.static_m, field_.clearance_m(s.position) - static_need);
+    slack.static_end_m = field_.clearance_m(s.position) - static_need;
+    slack.static_m = std::min(slack.static_m, slack.static_end_m);
     for (std::size_t j = 0; j < radius_m_.size(); ++j) {
       const double gap = (s.position - predicted_[k * radius_m_.size() + j]).norm() - radius_m_[j];
       slack.moving_m = std::min(slack.moving_m, gap - moving_need);

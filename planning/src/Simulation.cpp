@@ -276,6 +276,7 @@ struct Simulation::Impl : SpeedRule {
     RouteParams route_params;
     route_params.search = params.search;
     route_params.inflation_m = footprint() + params.safety.static_margin_m + params.fusion.plan_clearance_extra_m;
+    route_params.inflate_from_edge = true;  // clearances count the map's edge
     route_params.marks = marks;
     route_params.mark_radius_m = params.fusion.mark_radius_m;
     route_params.snap_to_free = true;

@@ -159,3 +159,26 @@ TEST(RoutePlanner, DirectionAwareWithAVehicleAndMeasuredWithElevationAlone) {
   EXPECT_TRUE(same_cells(aware.result.cells, direct.cells));
   EXPECT_LE(rp::measure_path(*aware.terrain, aware.result.cells).max_climb_deg, 12.0 + 1e-9);
 }
+
+// With inflate_from_edge the map's edge is an obstacle to the inflation as well: a 2 m gap between
+// a wall and the map's top edge stays open to a 1.2 m inflation from the wall alone (its last two
+// rows), but not once the edge counts; and on open ground the route keeps off the edge's band.
+TEST(RoutePlanner, InflatingFromTheEdgeKeepsTheRouteOffIt) {
+  rg::CostGrid grid = empty_grid(60, 40, 0.5);
+  for (int y = 0; y < 36; ++y) {  // a wall at x = 15 m from y = 0 to 18 m: a 2 m gap at the top
+    grid.at(rg::Index(30, y)) = rg::CostGrid::kLethal;
+  }
+  rp::RouteParams params;
+  params.inflation_m = 1.2;
+  params.snap_to_free = true;
+  EXPECT_TRUE(rp::plan_route(grid, {5.0, 10.0}, {25.0, 10.0}, {}, params).result.found());
+  params.inflate_from_edge = true;
+  EXPECT_FALSE(rp::plan_route(grid, {5.0, 10.0}, {25.0, 10.0}, {}, params).result.found());
+  // Open ground, start and goal 0.75 m from the bottom edge (snapped out of the band).
+  const rg::CostGrid open = empty_grid(60, 40, 0.5);
+  const rp::Route r = rp::plan_route(open, {2.0, 0.75}, {28.0, 0.75}, {}, params);
+  ASSERT_TRUE(r.result.found());
+  for (const rg::Index& c : r.result.cells) {
+    EXPECT_GE(c.y(), 2) << "cell " << c.x() << ", " << c.y();  // rows 0 and 1 lie within 1.2 m
+  }
+}

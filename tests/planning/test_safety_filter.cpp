@@ -102,3 +102,23 @@ TEST(SafetyFilter, YieldsToAMovingObstacleOnlyWhenItsPredictionComesClose) {
   (void)filter.filter(s, east, v, overridden);
   EXPECT_FALSE(overridden);
 }
+
+// Standing inside the filter's buffer beside a wall (pushed there while avoiding), no rollout can
+// be safe: its first point is in the buffer too. The fallback must still drive out of the buffer,
+// not stand there for good (a stall the random-scene benchmark found).
+TEST(SafetyFilter, AVehicleInsideTheBufferDrivesOutOfIt) {
+  rp::SimulationParams params;
+  const FlatSpeed speed(params.vehicle.max_speed_mps);
+  const rp::StaticField walled(field_grid(true));  // wall from x = 15 m
+  rp::SafetyFilter filter(params, walled, speed);
+  // Footprint gap 0.52 m: within margin + buffer (0.6 m), outside the margin (0.5 m).
+  const double x = 15.0 - params.vehicle.footprint_radius_m - 0.52;
+  const rp::VehicleState s = at(x, 10.0, (0.5 * M_PI), 0.0);  // facing along the wall (north)
+  ASSERT_FALSE(filter.hold_slack(s, rp::VehicleCommand{(0.5 * M_PI), 0.0}).safe());
+  bool overridden = false;
+  // The planner wants to go on along the wall: nothing is safe, and what is driven leaves the buffer.
+  const rp::VehicleCommand c = filter.filter(s, rp::VehicleCommand{(0.5 * M_PI), 1.0}, 1.5, overridden);
+  const rp::SafetyFilter::Slack end = filter.hold_slack(s, c);
+  EXPECT_GT(end.static_end_m, filter.hold_slack(s, rp::VehicleCommand{(0.5 * M_PI), 0.0}).static_end_m);
+  EXPECT_GE(end.static_m + params.safety.filter_buffer_m, 0.0);  // and keeps the margin itself
+}

@@ -28,6 +28,10 @@ struct RouteParams {
   SearchParams search;
   //! Lethal cells are inflated by this radius before the search (footprint + margins) [m]; 0: not.
   double inflation_m{0.0};
+  //! The map's edge counts as an obstacle for the inflation, as if lethal cells lay all round the
+  //! map (the simulation keeps its margins from the edge too; a route hugging it is a route the
+  //! vehicle cannot follow).
+  bool inflate_from_edge{false};
   //! Discs of mark_radius_m around these points are made lethal before the inflation (secondary
   //! planning's stagnation marks).
   std::vector<Position> marks;

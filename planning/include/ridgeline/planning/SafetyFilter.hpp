@@ -26,7 +26,8 @@ class SpeedRule {
  * and then braked, or turned on the spot first (until within filter_turn_gate_rad) and then driven;
  * else the fan (filter_fan_headings headings x 4 speeds) is tried, cheapest deviation first; when
  * none is safe, the least unsafe by a fixed order (never touch a static obstacle, then a moving one,
- * then keep the static margin, then as much of the moving margin as possible).
+ * then keep the static margin, then the moving margin, then end as far out of the static buffer as
+ * possible, then keep as much of the moving margin as possible).
  */
 class SafetyFilter {
  public:
@@ -56,6 +57,8 @@ class SafetyFilter {
   struct Slack {
     double static_m;
     double moving_m;
+    //! The static slack at the rollout's last point: where it leaves the vehicle.
+    double static_end_m{0.0};
     bool safe() const { return static_m >= 0.0 && moving_m >= 0.0; }
   };
   //! The slacks of holding `command` from `state` over the whole horizon (for tests and reports).
