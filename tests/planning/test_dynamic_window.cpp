@@ -18,6 +18,21 @@ grid::CostGrid open_map(int w, int h) {
   return grid::CostGrid(g);
 }
 
+// The planner on `grid` with the default vehicle and the paper's margins (0.5 m static, 1.0 m moving).
+struct Window {
+  explicit Window(const grid::CostGrid& grid) : field(grid), dwa({}, vehicle, field, 0.5, 1.0) {}
+  StaticField field;
+  VehicleParams vehicle;
+  DynamicWindow dwa;
+};
+
+VehicleState at(double x, double y, double speed_mps) {
+  VehicleState s;
+  s.position = Position(x, y);
+  s.speed_mps = speed_mps;
+  return s;
+}
+
 std::vector<double> times() {
   std::vector<double> t{0.1};
   for (int k = 1; k <= 10; ++k) {
@@ -27,20 +42,15 @@ std::vector<double> times() {
 }
 
 TEST(DynamicWindow, DrivesTowardsAVisibleTargetWithinTheWindow) {
-  const grid::CostGrid grid = open_map(60, 60);
-  const StaticField field(grid);
-  const VehicleParams vehicle;
-  const DynamicWindow dwa({}, vehicle, field, 0.5, 1.0);
-  VehicleState s;
-  s.position = Position(10, 15);
-  s.heading_rad = 0.0;
-  s.speed_mps = 0.5;
-  const VehicleCommand c = dwa.plan(s, Position(20, 15), 0.1, times(), {}, {}, vehicle.max_speed_mps);
+  const Window w(open_map(60, 60));
+  const VehicleParams& vehicle = w.vehicle;
+  const VehicleState s = at(10, 15, 0.5);
+  const VehicleCommand c = w.dwa.plan(s, Position(20, 15), 0.1, times(), {}, {}, vehicle.max_speed_mps);
   EXPECT_NEAR(c.heading_rad, 0.0, 1e-9);  // straight at it
   EXPECT_GT(c.speed_mps, s.speed_mps);    // and faster, by at most one step of acceleration
   EXPECT_LE(c.speed_mps, s.speed_mps + vehicle.max_accel_mps2 * 0.1 + 1e-12);
   // A target to the left: it turns left, by no more than one step of the turn rate.
-  const VehicleCommand left = dwa.plan(s, Position(10, 25), 0.1, times(), {}, {}, vehicle.max_speed_mps);
+  const VehicleCommand left = w.dwa.plan(s, Position(10, 25), 0.1, times(), {}, {}, vehicle.max_speed_mps);
   EXPECT_GT(left.heading_rad, 0.0);
   EXPECT_LE(left.heading_rad, vehicle.max_turn_rate_radps * 0.1 + 1e-12);
 }
@@ -48,19 +58,14 @@ TEST(DynamicWindow, DrivesTowardsAVisibleTargetWithinTheWindow) {
 // An obstacle disc coming straight at the vehicle: the chosen arc keeps the moving margin to its
 // predicted positions, where driving on would not.
 TEST(DynamicWindow, KeepsTheMovingMarginToPredictedObstacles) {
-  const grid::CostGrid grid = open_map(60, 60);
-  const StaticField field(grid);
-  const VehicleParams vehicle;
-  const DynamicWindow dwa({}, vehicle, field, 0.5, 1.0);
-  VehicleState s;
-  s.position = Position(10, 15);
-  s.speed_mps = 1.0;
+  const Window w(open_map(60, 60));
+  const VehicleState s = at(10, 15, 1.0);
   const std::vector<double> t = times();
   std::vector<Position> predicted;
   for (double tk : t) {
     predicted.emplace_back(16.0 - 1.0 * tk, 15.0);  // 6 m ahead, closing at 1 m/s
   }
-  const VehicleCommand c = dwa.plan(s, Position(25, 15), 0.1, t, {0.5}, predicted, vehicle.max_speed_mps);
+  const VehicleCommand c = w.dwa.plan(s, Position(25, 15), 0.1, t, {0.5}, predicted, w.vehicle.max_speed_mps);
   // Held, the straight arc would close to 6 - 2 * 2.6 m: inside the margin. The chosen one is not straight on.
   const bool turned = std::abs(c.heading_rad) > 1e-6;
   const bool slowed = c.speed_mps < s.speed_mps;
@@ -76,13 +81,9 @@ TEST(DynamicWindow, BrakesBeforeAWallItCannotPass) {
       grid.at(grid::Index(x, y)) = grid::CostGrid::kLethal;  // a wall at x = 15-16 m
     }
   }
-  const StaticField field(grid);
-  const VehicleParams vehicle;
-  const DynamicWindow dwa({}, vehicle, field, 0.5, 1.0);
-  VehicleState s;
-  s.position = Position(13.0, 15);  // 2 m from the wall: 1.2 m beyond footprint and margin
-  s.speed_mps = 1.5;
-  const VehicleCommand c = dwa.plan(s, Position(25, 15), 0.1, times(), {}, {}, vehicle.max_speed_mps);
+  const Window w(grid);
+  const VehicleState s = at(13.0, 15, 1.5);  // 2 m from the wall: 1.2 m beyond footprint and margin
+  const VehicleCommand c = w.dwa.plan(s, Position(25, 15), 0.1, times(), {}, {}, w.vehicle.max_speed_mps);
   EXPECT_LT(c.speed_mps, s.speed_mps);
 }
 

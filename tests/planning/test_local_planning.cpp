@@ -852,8 +852,8 @@ TEST(Simulation, UnreachableGoalAndBadInputsHaveClearStatuses) {
   EXPECT_EQ(rp::Simulation::create(scene, params)->run().metrics.status, rp::RunStatus::kTimeout);
 }
 
-TEST(Simulation, MovingObstacleOnTheRouteIsAvoidedNotHit) {
-  // A head-on obstacle on a straight corridor-free route: no collision, margin kept, goal reached.
+// A head-on obstacle at 1 m/s on a straight route across open ground.
+rp::SimulationScene head_on_scene() {
   rp::SimulationScene scene;
   scene.grid = open_grid(60, 30, 0.5);
   scene.start = Position(2, 7.5);
@@ -865,6 +865,12 @@ TEST(Simulation, MovingObstacleOnTheRouteIsAvoidedNotHit) {
   o.speed_mps = 1.0;
   o.radius_m = 0.6;
   scene.moving_obstacles.push_back(o);
+  return scene;
+}
+
+TEST(Simulation, MovingObstacleOnTheRouteIsAvoidedNotHit) {
+  // A head-on obstacle on a straight corridor-free route: no collision, margin kept, goal reached.
+  const rp::SimulationScene scene = head_on_scene();
   rp::SimulationParams params;
   const auto r = rp::Simulation::create(scene, params)->run();
   EXPECT_EQ(r.metrics.status, rp::RunStatus::kReached) << r.metrics.reason;
@@ -879,17 +885,7 @@ TEST(Simulation, MovingObstacleOnTheRouteIsAvoidedNotHit) {
 // The same head-on obstacle seen by the sensor and tracked by the Kalman filter: avoided as well;
 // with a sensor range too short to see it in time, it is not (so the sensor is what avoids it).
 TEST(Simulation, AnObservedObstacleIsAvoidedOnceInSensorRange) {
-  rp::SimulationScene scene;
-  scene.grid = open_grid(60, 30, 0.5);
-  scene.start = Position(2, 7.5);
-  scene.goal = Position(28, 7.5);
-  rp::MovingObstacle o;
-  o.model = rp::MotionModel::kConstantVelocity;
-  o.from = Position(24, 7.5);
-  o.to = Position(0, 7.5);
-  o.speed_mps = 1.0;
-  o.radius_m = 0.6;
-  scene.moving_obstacles.push_back(o);
+  const rp::SimulationScene scene = head_on_scene();
   rp::SimulationParams params;
   params.sensing.observed = true;
   params.safety.predict_with_model = false;
