@@ -66,10 +66,17 @@ TEST(DynamicWindow, KeepsTheMovingMarginToPredictedObstacles) {
     predicted.emplace_back(16.0 - 1.0 * tk, 15.0);  // 6 m ahead, closing at 1 m/s
   }
   const VehicleCommand c = w.dwa.plan(s, Position(25, 15), 0.1, t, {0.5}, predicted, w.vehicle.max_speed_mps);
-  // Held, the straight arc would close to 6 - 2 * 2.6 m: inside the margin. The chosen one is not straight on.
-  const bool turned = std::abs(c.heading_rad) > 1e-6;
-  const bool slowed = c.speed_mps < s.speed_mps;
-  EXPECT_TRUE(turned || slowed);
+  // Held, the straight arc at 1 m/s ends 6 - 2 * 2.6 = 0.8 m from the obstacle's centre: inside
+  // the margin. The chosen arc (its turn rate spread over the step) keeps footprint + radius +
+  // margin = 0.3 + 0.5 + 1.0 m from every predicted position.
+  const double rate = wrap_angle(c.heading_rad - s.heading_rad) / 0.1;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    const double h = rate * t[k];
+    const Position p = std::abs(rate) < 1e-9
+                           ? s.position + c.speed_mps * t[k] * Position(1.0, 0.0)
+                           : s.position + (c.speed_mps / rate) * Position(std::sin(h), 1.0 - std::cos(h));
+    EXPECT_GE((p - predicted[k]).norm(), 1.8 - 1e-9) << "t " << t[k];
+  }
 }
 
 // A wall across the way: the arcs into it are not admissible once the vehicle could no longer stop
