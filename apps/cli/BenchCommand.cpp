@@ -181,6 +181,7 @@ struct BenchDynamicOptions {
   int jobs{2};
   std::string out;
   int max_failures{50};
+  std::vector<std::string> configurations;
 };
 
 // The scenes where the default configuration failed or broke a margin, written as scene files under
@@ -219,6 +220,14 @@ int run_bench_dynamic(const BenchDynamicOptions& o) {
   options.seed = o.seed;
   options.jobs = o.jobs;
   options.base.max_time_s = 120.0;
+  if (!o.configurations.empty()) {
+    const std::vector<pipeline::BenchConfiguration> all = pipeline::dynamic_bench_configurations(options.base);
+    for (const std::string& name : o.configurations) {  // the names are checked by the option
+      const auto it =
+          std::find_if(all.begin(), all.end(), [&](const pipeline::BenchConfiguration& c) { return c.name == name; });
+      options.configurations.push_back(*it);
+    }
+  }
   options.cancel = &InterruptGuard::flag();
   const bool tty = isatty(2) != 0;
   options.progress = [tty](int done, int total) {
@@ -240,6 +249,14 @@ int run_bench_dynamic(const BenchDynamicOptions& o) {
                 o.out.c_str(), failures);
   }
   return kExitOk;
+}
+
+std::vector<std::string> configuration_names() {
+  std::vector<std::string> names;
+  for (const pipeline::BenchConfiguration& c : pipeline::dynamic_bench_configurations({})) {
+    names.push_back(c.name);
+  }
+  return names;
 }
 
 }  // namespace
@@ -271,6 +288,11 @@ void register_bench(CLI::App& app, Runner& run) {
   dynamic->add_option("--max-failures", d->max_failures, "Failing scenes written out at most")
       ->check(CLI::Range(0, 100000))
       ->capture_default_str();
+  dynamic
+      ->add_option("--configurations", d->configurations,
+                   "Configurations to run, in this order (default: all); failing scenes are the first one's")
+      ->delimiter(',')
+      ->check(CLI::IsMember(configuration_names()));
   dynamic->callback([d, &run] { run = [d] { return run_bench_dynamic(*d); }; });
 }
 
