@@ -69,12 +69,15 @@ safety:
   threat_horizon_s: 4.0
   threat_buffer_m: 0.5
   filter: true
-  filter_horizon_s: 2.5
+  filter_horizon_s: 4
   filter_step_s: 0.25
   filter_buffer_m: 0.1
   filter_turn_gate_deg: 30.0       # a rollout turns on the spot first beyond this heading error
   filter_fan_headings: 16          # alternative headings of the fan (even, 4-64), 4 speeds each
   predict_with_model: true
+  predict_turn_back: true
+  turn_back_margin_m: 0.5
+  prediction_sigmas: 0.5
 dwa:                               # mode dwa: the dynamic window approach instead of the APF
   speed_samples: 7                 # speeds sampled across the window
   turn_samples: 15                 # turn rates sampled
@@ -82,6 +85,7 @@ dwa:                               # mode dwa: the dynamic window approach inste
   clearance_weight: 0.4
   velocity_weight: 0.3
   clearance_cap_m: 1.5             # the clearance term saturates this far beyond the margins
+  horizon_s: 2.5                   # arcs held this long (at most safety.filter_horizon_s)
 sensing:
   observed: false                  # true: moving obstacles measured in range, tracked by a Kalman filter
   range_m: 15.0                    # obstacles whose centre is this close are measured

@@ -621,7 +621,10 @@ Status write_dynamic_scene(const DynamicScene& scene, const planning::Simulation
        "\n  variant: " + planning::to_string(params.apf.variant) + "\n";
   y += "safety:\n  static_margin_m: " + exact(params.safety.static_margin_m) +
        "\n  moving_margin_m: " + exact(params.safety.moving_margin_m) +
-       "\n  predict_with_model: " + (params.safety.predict_with_model ? "true" : "false") + "\n";
+       "\n  predict_with_model: " + (params.safety.predict_with_model ? "true" : "false") +
+       "\n  predict_turn_back: " + (params.safety.predict_turn_back ? "true" : "false") +
+       "\n  turn_back_margin_m: " + exact(params.safety.turn_back_margin_m) +
+       "\n  prediction_sigmas: " + exact(params.safety.prediction_sigmas) + "\n";
   y += std::string("sensing:\n  observed: ") + (params.sensing.observed ? "true" : "false") + "\n";
   if (!s.moving_obstacles.empty()) {
     y += "moving_obstacles:\n";

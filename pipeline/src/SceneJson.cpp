@@ -77,10 +77,17 @@ nlohmann::json scene_parameters(const Scene& scene) {
                  {"filter_buffer_m", sf.filter_buffer_m},
                  {"filter_turn_gate_deg", sf.filter_turn_gate_rad * kRadToDeg},
                  {"filter_fan_headings", sf.filter_fan_headings},
-                 {"predict_with_model", sf.predict_with_model}};
-  j["dwa"] = {{"speed_samples", p.dwa.speed_samples},     {"turn_samples", p.dwa.turn_samples},
-              {"heading_weight", p.dwa.heading_weight},   {"clearance_weight", p.dwa.clearance_weight},
-              {"velocity_weight", p.dwa.velocity_weight}, {"clearance_cap_m", p.dwa.clearance_cap_m}};
+                 {"predict_with_model", sf.predict_with_model},
+                 {"predict_turn_back", sf.predict_turn_back},
+                 {"turn_back_margin_m", sf.turn_back_margin_m},
+                 {"prediction_sigmas", sf.prediction_sigmas}};
+  j["dwa"] = {{"speed_samples", p.dwa.speed_samples},
+              {"turn_samples", p.dwa.turn_samples},
+              {"heading_weight", p.dwa.heading_weight},
+              {"clearance_weight", p.dwa.clearance_weight},
+              {"velocity_weight", p.dwa.velocity_weight},
+              {"clearance_cap_m", p.dwa.clearance_cap_m},
+              {"horizon_s", p.dwa.horizon_s}};
   const planning::SensingParams& se = p.sensing;
   j["sensing"] = {{"observed", se.observed},
                   {"range_m", se.range_m},

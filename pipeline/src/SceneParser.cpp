@@ -164,6 +164,9 @@ void parse_safety(Section s, planning::SafetyParams& p) {
   s.angle_deg("filter_turn_gate_deg", p.filter_turn_gate_rad);
   s.integer("filter_fan_headings", p.filter_fan_headings, 4, 64);
   s.boolean("predict_with_model", p.predict_with_model);
+  s.boolean("predict_turn_back", p.predict_turn_back);
+  s.number("turn_back_margin_m", p.turn_back_margin_m);
+  s.number("prediction_sigmas", p.prediction_sigmas);
   s.finish();
 }
 
@@ -174,6 +177,7 @@ void parse_dwa(Section s, planning::DwaParams& p) {
   s.number("clearance_weight", p.clearance_weight);
   s.number("velocity_weight", p.velocity_weight);
   s.positive("clearance_cap_m", p.clearance_cap_m);
+  s.positive("horizon_s", p.horizon_s);
   s.finish();
 }
 

@@ -9,12 +9,8 @@
 namespace ridgeline::planning {
 
 DynamicWindow::DynamicWindow(const DwaParams& params, const VehicleParams& vehicle, const StaticField& field,
-                             double static_margin_m, double moving_margin_m)
-    : params_(params),
-      vehicle_(vehicle),
-      field_(field),
-      static_margin_m_(static_margin_m),
-      moving_margin_m_(moving_margin_m) {}
+                             double static_margin_m)
+    : params_(params), vehicle_(vehicle), field_(field), static_margin_m_(static_margin_m) {}
 
 namespace {
 
@@ -30,20 +26,20 @@ Position arc_point(const Position& p, double h, double v, double w, double t) {
 }  // namespace
 
 VehicleCommand DynamicWindow::plan(const VehicleState& state, const Position& target, double dt_s,
-                                   const std::vector<double>& times_s, const std::vector<double>& radius_m,
-                                   const std::vector<Position>& predicted, double vmax) const {
+                                   const std::vector<double>& times_s, const std::vector<PredictedObstacle>& predicted,
+                                   double vmax) const {
   const double r0 = vehicle_.footprint_radius_m;
   const double v_lo = std::max(0.0, state.speed_mps - vehicle_.max_accel_mps2 * dt_s);
   const double v_hi = std::min(vmax, state.speed_mps + vehicle_.max_accel_mps2 * dt_s);
   const double w_max = vehicle_.max_turn_rate_radps;
   const int nv = std::max(2, params_.speed_samples);
   const int nw = std::max(2, params_.turn_samples);
-  const std::size_t n = radius_m.size();
+  const std::size_t n = times_s.empty() ? 0 : predicted.size() / times_s.size();
   // Admissible: an arc that keeps the margins, or, where the vehicle is inside one already (the
   // start), that does not go deeper.
   double slack_now = field_.clearance_m(state.position) - r0 - static_margin_m_;
-  for (std::size_t j = 0; j < n && !times_s.empty(); ++j) {
-    slack_now = std::min(slack_now, (state.position - predicted[j]).norm() - radius_m[j] - r0 - moving_margin_m_);
+  for (std::size_t j = 0; j < n; ++j) {
+    slack_now = std::min(slack_now, predicted[j].gap_m(state.position) - r0 - predicted[j].margin_m);
   }
   const double admissible = std::min(0.0, slack_now);
   double best = -std::numeric_limits<double>::infinity();
@@ -73,8 +69,7 @@ VehicleCommand DynamicWindow::plan(const VehicleState& state, const Position& ta
         }
         end = p;
         for (std::size_t j = 0; j < n; ++j) {
-          moving_slack =
-              std::min(moving_slack, (p - predicted[k * n + j]).norm() - radius_m[j] - r0 - moving_margin_m_);
+          moving_slack = std::min(moving_slack, predicted[k * n + j].gap_m(p) - r0 - predicted[k * n + j].margin_m);
         }
       }
       const bool stoppable = v * v <= 2.0 * vehicle_.max_accel_mps2 * v * break_s;

@@ -7,6 +7,23 @@
 
 namespace ridgeline::planning {
 
+namespace {
+
+// Square root of the larger eigenvalue of the symmetric 2x2 block of `p` at (i, i).
+double largest_sigma(const Eigen::Matrix4d& p, int i) {
+  const double a = p(i, i);
+  const double c = p(i + 1, i + 1);
+  const double b = p(i, i + 1);
+  const double mean = 0.5 * (a + c);
+  const double spread = std::sqrt(0.25 * (a - c) * (a - c) + b * b);
+  return std::sqrt(std::max(0.0, mean + spread));
+}
+
+}  // namespace
+
+double ObstacleTracker::Track::position_sigma_m() const { return largest_sigma(p, 0); }
+double ObstacleTracker::Track::velocity_sigma_mps() const { return largest_sigma(p, 2); }
+
 ObstacleTracker::ObstacleTracker(const SensingParams& params) : params_(params) {}
 
 void ObstacleTracker::predict(Track& track, double t_s) const {
@@ -32,8 +49,10 @@ void ObstacleTracker::predict(Track& track, double t_s) const {
 }
 
 void ObstacleTracker::measure(int id, double t_s, const Position& measured) {
-  advance(t_s);
   auto it = std::find_if(tracks_.begin(), tracks_.end(), [id](const Track& t) { return t.id == id; });
+  if (it != tracks_.end()) {
+    predict(*it, t_s);  // only this one: the others wait for advance() (a sensor sweep is O(n), not O(n^2))
+  }
   // The measurement variance, at least (1 cm)^2: an exact sensor would make the filter a two-point
   // difference whose velocity rings at every turn.
   const double r = std::max(params_.position_noise_m * params_.position_noise_m, 1e-4);

@@ -22,9 +22,9 @@ SafetyFilter::SafetyFilter(const SimulationParams& params, const StaticField& fi
 
 double SafetyFilter::time_of(int k) const { return params_.dt_s + k * params_.safety.filter_step_s; }
 
-void SafetyFilter::set_obstacles(const std::vector<double>& radius_m, const std::vector<Position>& predicted) {
-  radius_m_.assign(radius_m.begin(), radius_m.end());
-  predicted_.assign(predicted.begin(), predicted.end());
+void SafetyFilter::set_obstacles(const std::vector<PredictedObstacle>& predicted) {
+  obstacles_ = predicted.size() / static_cast<std::size_t>(steps_);
+  predicted_.assign(predicted.begin(), predicted.begin() + static_cast<std::ptrdiff_t>(obstacles_ * steps_));
 }
 
 SafetyFilter::Slack SafetyFilter::hold_slack(const VehicleState& state, const VehicleCommand& command) const {
@@ -37,13 +37,15 @@ SafetyFilter::Slack SafetyFilter::hold_slack(const VehicleState& state, const Ve
 bool SafetyFilter::better(const Slack& a, const Slack& b) const {
   const auto& sp = params_.safety;
   const double touch = 0.5 * sp.filter_buffer_m;
+  // The margins with half the buffer: the rollouts' coarse steps may be off by a few millimetres.
+  const double half_buffer = 0.5 * sp.filter_buffer_m;
   // Last but one: out of the static buffer at the end, so that a vehicle pushed into it (where
   // every rollout's first point is within it, and none is safe) drives out instead of standing.
   auto keys = [&](const Slack& s) {
     return std::array<double, 6>{std::min(0.0, s.static_m + sp.static_margin_m - touch),
                                  std::min(0.0, s.moving_m + sp.moving_margin_m - touch),
-                                 std::min(0.0, s.static_m + sp.filter_buffer_m),
-                                 std::min(0.0, s.moving_m + sp.filter_buffer_m),
+                                 std::min(0.0, s.static_m + half_buffer),
+                                 std::min(0.0, s.moving_m + half_buffer),
                                  std::min(0.0, s.static_end_m),
                                  s.moving_m};
   };
@@ -65,7 +67,7 @@ SafetyFilter::Slack SafetyFilter::rollout(const VehicleState& state, const Vehic
                                           bool full) const {
   const auto& sp = params_.safety;
   const double static_need = params_.vehicle.footprint_radius_m + sp.static_margin_m + sp.filter_buffer_m;
-  const double moving_need = params_.vehicle.footprint_radius_m + sp.moving_margin_m + sp.filter_buffer_m;
+  const double moving_need = params_.vehicle.footprint_radius_m + sp.filter_buffer_m;  // plus each one's margin
   VehicleState s = state;
   Slack slack{kInf, kInf, kInf};
   for (int k = 0; k < steps_; ++k) {
@@ -88,9 +90,9 @@ SafetyFilter::Slack SafetyFilter::rollout(const VehicleState& state, const Vehic
     }
     slack.static_end_m = field_.clearance_m(s.position) - static_need;
     slack.static_m = std::min(slack.static_m, slack.static_end_m);
-    for (std::size_t j = 0; j < radius_m_.size(); ++j) {
-      const double gap = (s.position - predicted_[k * radius_m_.size() + j]).norm() - radius_m_[j];
-      slack.moving_m = std::min(slack.moving_m, gap - moving_need);
+    for (std::size_t j = 0; j < obstacles_; ++j) {
+      const PredictedObstacle& o = predicted_[k * obstacles_ + j];
+      slack.moving_m = std::min(slack.moving_m, o.gap_m(s.position) - o.margin_m - moving_need);
     }
     if (!full && !slack.safe()) {
       break;
@@ -101,8 +103,12 @@ SafetyFilter::Slack SafetyFilter::rollout(const VehicleState& state, const Vehic
 
 // A command is as safe as the best of its continuations; `command` becomes that continuation's
 // first step (what the vehicle will really be told to do now).
-SafetyFilter::Slack SafetyFilter::rollout(const VehicleState& state, VehicleCommand& command, bool full) const {
+SafetyFilter::Slack SafetyFilter::rollout(const VehicleState& state, VehicleCommand& command, bool full,
+                                          Slack* held) const {
   Slack best = rollout(state, command, Continuation::kHold, full);
+  if (held != nullptr) {
+    *held = best;
+  }
   if (best.safe()) {
     return best;
   }
@@ -136,14 +142,26 @@ VehicleCommand SafetyFilter::filter(const VehicleState& state, const VehicleComm
                                     bool& overridden) {
   overridden = false;
   VehicleCommand first = desired;
-  if (rollout(state, first, false).safe()) {
+  Slack held;
+  const Slack desired_slack = rollout(state, first, false, &held);
+  yielded_to_moving_ = held.moving_m < 0.0;
+  if (desired_slack.safe()) {
     overridden = first.speed_mps != desired.speed_mps;
+    last_ = first;
+    has_last_ = true;
     return first;
   }
   // The fan, cheapest deviation first: the first safe candidate is the closest safe one.
   const int half_fan = params_.safety.filter_fan_headings / 2;
-  fan_.resize(static_cast<std::size_t>(params_.safety.filter_fan_headings) * 4);
+  fan_.resize(static_cast<std::size_t>(params_.safety.filter_fan_headings) * 4 + 2);
   std::size_t n = 0;
+  if (has_last_) {
+    // The last command, held and braked: last step's plan, still safe unless the world changed,
+    // which a fan around today's desired heading need not contain.
+    const double dh = std::abs(wrap_angle(last_.heading_rad - desired.heading_rad));
+    fan_[n++] = {dh + std::abs(last_.speed_mps - desired.speed_mps) / std::max(vmax, 1e-9), last_};
+    fan_[n++] = {dh + std::abs(desired.speed_mps) / std::max(vmax, 1e-9), VehicleCommand{last_.heading_rad, 0.0}};
+  }
   const double speeds[4] = {desired.speed_mps, 0.5 * vmax, vmax, 0.0};
   for (int k = -(half_fan - 1); k <= half_fan; ++k) {
     const double dh = k * kPi / static_cast<double>(half_fan);
@@ -182,6 +200,8 @@ VehicleCommand SafetyFilter::filter(const VehicleState& state, const VehicleComm
     }
   }
   overridden = best.heading_rad != desired.heading_rad || best.speed_mps != desired.speed_mps;
+  last_ = best;
+  has_last_ = true;
   return best;
 }
 

@@ -167,6 +167,8 @@ Status validate(const SimulationParams& p) {
       {positive(p.safety.filter_horizon_s), "safety.filter_horizon_s must be > 0"},
       {positive(p.safety.filter_step_s), "safety.filter_step_s must be > 0"},
       {non_negative(p.safety.filter_buffer_m), "safety.filter_buffer_m must be >= 0"},
+      {non_negative(p.safety.prediction_sigmas), "safety.prediction_sigmas must be >= 0"},
+      {non_negative(p.safety.turn_back_margin_m), "safety.turn_back_margin_m must be >= 0"},
       {p.safety.filter_turn_gate_rad > 0.0 && p.safety.filter_turn_gate_rad <= kPi,
        "safety.filter_turn_gate_rad must be in (0, pi]"},
       {p.safety.filter_fan_headings >= 4 && p.safety.filter_fan_headings <= 64 && p.safety.filter_fan_headings % 2 == 0,
@@ -177,6 +179,7 @@ Status validate(const SimulationParams& p) {
            non_negative(p.dwa.velocity_weight),
        "dwa weights must be >= 0"},
       {positive(p.dwa.clearance_cap_m), "dwa.clearance_cap_m must be > 0"},
+      {positive(p.dwa.horizon_s), "dwa.horizon_s must be > 0"},
       {positive(p.sensing.range_m), "sensing.range_m must be > 0"},
       {positive(p.sensing.rate_hz) && p.sensing.rate_hz <= 1000.0, "sensing.rate_hz must be in (0, 1000]"},
       {non_negative(p.sensing.position_noise_m), "sensing.position_noise_m must be >= 0"},
@@ -237,13 +240,16 @@ struct Simulation::Impl : SpeedRule {
   std::vector<int> seen;
   std::vector<Position> seen_pos;
   std::vector<Position> seen_vel;
+  // Standard deviations of each seen obstacle's position and velocity (0 unless observed).
+  std::vector<double> seen_sigma_pos;
+  std::vector<double> seen_sigma_vel;
   std::optional<ObstacleSensor> sensor;
   // mode dwa: the dynamic window, and its rollout times (the safety filter's).
   std::optional<DynamicWindow> dwa;
   std::vector<double> rollout_times;
   std::vector<int> relevant;
-  std::vector<Position> predicted;
-  std::vector<double> relevant_radius;
+  std::vector<PredictedObstacle> predicted;
+  std::vector<PredictedObstacle> dwa_predicted;
   // The safety filter (made in create, once the parameters and the field are set).
   std::optional<SafetyFilter> safety;
   double compute_total_us{0.0};
@@ -313,11 +319,15 @@ struct Simulation::Impl : SpeedRule {
     seen.clear();
     seen_pos.clear();
     seen_vel.clear();
+    seen_sigma_pos.clear();
+    seen_sigma_vel.clear();
     if (!sensor) {
       for (std::size_t i = 0; i < obs_pos.size(); ++i) {
         seen.push_back(static_cast<int>(i));
         seen_pos.push_back(obs_pos[i]);
         seen_vel.push_back(obs_vel[i]);
+        seen_sigma_pos.push_back(0.0);
+        seen_sigma_vel.push_back(0.0);
       }
       return;
     }
@@ -326,6 +336,8 @@ struct Simulation::Impl : SpeedRule {
       seen.push_back(track.id);
       seen_pos.push_back(track.position());
       seen_vel.push_back(track.velocity());
+      seen_sigma_pos.push_back(track.position_sigma_m());
+      seen_sigma_vel.push_back(track.velocity_sigma_mps());
     }
   }
 
@@ -400,26 +412,44 @@ struct Simulation::Impl : SpeedRule {
     }
   }
 
-  // Predicted positions of the relevant moving obstacles at every rollout time: the first one
-  // step dt ahead (where the vehicle really is next), then every filter step.
+  // Where the relevant moving obstacles may be at every rollout time (the first one step dt ahead,
+  // where the vehicle really is next, then every filter step): by their motion models, or from
+  // their velocity, going on and perhaps turning back, widened by the track's uncertainty.
   void predict_obstacles(double t) {
     const auto& sp = params.safety;
     const int steps = safety->steps();
-    predicted.resize(static_cast<std::size_t>(steps) * relevant.size());
+    // Without the models, an obstacle that may turn back with a smaller margin than the moving one
+    // is two regions: where it goes on, with the moving margin, and the whole segment, with less.
+    const bool turn_back = !sp.predict_with_model && sp.predict_turn_back;
+    const std::size_t per = turn_back && sp.turn_back_margin_m < sp.moving_margin_m ? 2 : 1;
+    const std::size_t n = per * relevant.size();
+    predicted.resize(static_cast<std::size_t>(steps) * n);
     for (int k = 0; k < steps; ++k) {
       const double tau = safety->time_of(k);
       for (std::size_t j = 0; j < relevant.size(); ++j) {
-        const int r = relevant[j];  // index into seen
-        predicted[k * relevant.size() + j] = sp.predict_with_model ? scene.moving_obstacles[seen[r]].position(t + tau)
-                                                                   : Position(seen_pos[r] + tau * seen_vel[r]);
+        const auto r = static_cast<std::size_t>(relevant[j]);  // index into seen
+        const MovingObstacle& o = scene.moving_obstacles[static_cast<std::size_t>(seen[r])];
+        PredictedObstacle* q = &predicted[k * n + per * j];
+        if (sp.predict_with_model) {
+          q[0] = {o.position(t + tau), o.position(t + tau), o.radius_m, sp.moving_margin_m};
+          continue;
+        }
+        const double radius = o.radius_m + sp.prediction_sigmas * (seen_sigma_pos[r] + tau * seen_sigma_vel[r]);
+        const Position on = seen_pos[r] + tau * seen_vel[r];
+        const Position back = turn_back ? Position(seen_pos[r] - tau * seen_vel[r]) : on;
+        if (per == 2) {
+          q[0] = {on, on, radius, sp.moving_margin_m};
+          q[1] = {on, back, radius, sp.turn_back_margin_m};
+        } else {
+          q[0] = {on, back, radius, sp.moving_margin_m};
+        }
       }
     }
-    relevant_radius.resize(relevant.size());
-    for (std::size_t j = 0; j < relevant.size(); ++j) {
-      relevant_radius[j] = scene.moving_obstacles[seen[relevant[j]]].radius_m;
-    }
-    safety->set_obstacles(relevant_radius, predicted);
+    safety->set_obstacles(predicted);
   }
+
+  // The number of predicted regions at each rollout time (per relevant obstacle, one or two).
+  std::size_t relevant_regions() const { return predicted.size() / static_cast<std::size_t>(safety->steps()); }
 
   void record(double clear_static, double clear_moving, DriveMode mode) {
     TrajectorySample s;
@@ -490,9 +520,8 @@ Expected<Simulation> Simulation::create(SimulationScene scene, const SimulationP
     m.sensor.emplace(m.params.sensing);
   }
   if (m.params.mode == LocalMode::kDwa) {
-    m.dwa.emplace(m.params.dwa, m.params.vehicle, m.field, m.params.safety.static_margin_m,
-                  m.params.safety.moving_margin_m);
-    for (int k = 0; k < m.safety->steps(); ++k) {
+    m.dwa.emplace(m.params.dwa, m.params.vehicle, m.field, m.params.safety.static_margin_m);
+    for (int k = 0; k < m.safety->steps() && (k == 0 || m.safety->time_of(k) <= m.params.dwa.horizon_s + 1e-9); ++k) {
       m.rollout_times.push_back(m.safety->time_of(k));
     }
   }
@@ -682,8 +711,12 @@ bool Simulation::Impl::step() {
     if (gap > closing * std::max(sp.filter_horizon_s, sp.threat_horizon_s) + sp.moving_margin_m + lambda_m) {
       continue;
     }
-    // The safety filter only needs the obstacles it could meet within its own horizon.
-    if (gap <= closing * (sp.filter_horizon_s + params.dt_s) + sp.moving_margin_m + sp.filter_buffer_m) {
+    // The safety filter only needs the obstacles it could meet within its own horizon (their
+    // predictions widened by the track's uncertainty, when that counts).
+    const double horizon = sp.filter_horizon_s + params.dt_s;
+    const double widening =
+        sp.predict_with_model ? 0.0 : sp.prediction_sigmas * (seen_sigma_pos[j] + horizon * seen_sigma_vel[j]);
+    if (gap <= closing * horizon + sp.moving_margin_m + sp.filter_buffer_m + widening) {
       relevant.push_back(static_cast<int>(j));
     }
     if (gap < lambda_m && dist > 1e-9) {
@@ -726,7 +759,10 @@ bool Simulation::Impl::step() {
 
   // Local minimum: no progress towards the active sub-goal over the window (a longer one while
   // avoiding a moving obstacle, which may legitimately mean waiting for it to pass).
-  const double window = avoiding ? params.fusion.stagnation_window_avoiding_s : params.fusion.stagnation_window_s;
+  // The safety filter yielding to a moving obstacle on the last step is waiting for it, too.
+  const bool yielding = safety && safety->yielded_to_moving();
+  const double window =
+      avoiding || yielding ? params.fusion.stagnation_window_avoiding_s : params.fusion.stagnation_window_s;
   if (const std::optional<StagnationMonitor::Stagnation> stalled =
           stagnation.update(t, rho.norm(), mt.path_length_m, window, params.fusion.min_progress_m)) {
     event(EventType::kLocalMinimum, -1,
@@ -794,8 +830,10 @@ bool Simulation::Impl::step() {
     // The dynamic window instead of the field, heading for the sub-goal (in sight: the pruning
     // keeps sub-goals visible from each other) with the same margins and obstacle predictions.
     predict_obstacles(t);
-    cmd =
-        dwa->plan(state, subgoal, params.dt_s, rollout_times, relevant_radius, predicted, speed_limit(state.position));
+    // The predictions over the dynamic window's own (shorter) horizon: the first rollout times'.
+    dwa_predicted.assign(predicted.begin(),
+                         predicted.begin() + static_cast<std::ptrdiff_t>(rollout_times.size() * relevant_regions()));
+    cmd = dwa->plan(state, subgoal, params.dt_s, rollout_times, dwa_predicted, speed_limit(state.position));
   } else if (sp.safety_filter) {
     predict_obstacles(t);
     bool overridden = false;

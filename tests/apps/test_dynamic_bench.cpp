@@ -195,6 +195,7 @@ TEST(DynamicBench, FiftySceneSmokeRun) {
   const nlohmann::json& s = j["configurations"][0]["summary"];
   EXPECT_EQ(s["collisions"], 0);
   EXPECT_GE(s["reached"].get<int>(), 49);
+  EXPECT_EQ(s["runs_with_margin_violations"], 0);  // these 50 keep both margins throughout
   EXPECT_EQ(j["configurations"][0]["runs"].size(), 50U);
   std::ifstream svg(dir / "bench_dynamic.svg");
   const std::string svg_text((std::istreambuf_iterator<char>(svg)), std::istreambuf_iterator<char>());
@@ -211,6 +212,66 @@ TEST(DynamicBench, FiftySceneSmokeRun) {
   std::string line;
   std::getline(keep, line);
   EXPECT_EQ(line, "the user's file");
+}
+
+// Predicting by velocity alone, an obstacle that turns back comes as a surprise: on these two
+// generated scenes (found by running 400) the vehicle passes so close behind one that it collides
+// or keeps a tenth of the margin. Predicting that it may turn back at any moment keeps the moving
+// margin on both, from the same true velocities.
+TEST(DynamicBench, PredictingTurnsBackKeepsClearOfObstaclesThatTurnBack) {
+  for (const std::uint64_t seed : {161U, 289U}) {
+    planning::SimulationParams on = bench_params();
+    on.safety.predict_with_model = false;
+    planning::SimulationParams off = on;
+    off.safety.predict_turn_back = false;
+    const Expected<DynamicScene> d = generate_dynamic_scene(seed, {}, on);
+    ASSERT_TRUE(d) << d.error().message;
+    auto surprised = planning::Simulation::create(d->scene, off);
+    auto warned = planning::Simulation::create(d->scene, on);
+    ASSERT_TRUE(surprised && warned);
+    const planning::RunMetrics a = surprised->run().metrics;
+    const planning::RunMetrics b = warned->run().metrics;
+    EXPECT_LT(a.min_clearance_moving_m, 0.5 * on.safety.moving_margin_m) << seed;
+    EXPECT_EQ(b.status, RunStatus::kReached) << seed << ": " << b.reason;
+    EXPECT_GE(b.min_clearance_moving_m, on.safety.moving_margin_m) << seed;
+  }
+}
+
+// Observed obstacles: the Kalman filter's estimates are uncertain, and the prediction widens by
+// prediction_sigmas of it. On these two generated scenes (found by running 600) a prediction that
+// takes the estimates as exact collides; the widened one keeps the moving margin.
+TEST(DynamicBench, ObservedPredictionsWidenByTheTracksUncertainty) {
+  for (const std::uint64_t seed : {22U, 563U}) {
+    planning::SimulationParams widened = bench_params();
+    widened.sensing.observed = true;
+    widened.safety.predict_with_model = false;
+    planning::SimulationParams exact = widened;
+    exact.safety.prediction_sigmas = 0.0;
+    const Expected<DynamicScene> d = generate_dynamic_scene(seed, {}, widened);
+    ASSERT_TRUE(d) << d.error().message;
+    auto a = planning::Simulation::create(d->scene, exact);
+    auto b = planning::Simulation::create(d->scene, widened);
+    ASSERT_TRUE(a && b);
+    EXPECT_EQ(a->run().metrics.status, RunStatus::kCollision) << seed;
+    const planning::RunMetrics m = b->run().metrics;
+    EXPECT_EQ(m.status, RunStatus::kReached) << seed << ": " << m.reason;
+    EXPECT_GE(m.min_clearance_moving_m, widened.safety.moving_margin_m) << seed;
+  }
+}
+
+// --configurations runs those configurations in that order; a name not in the list is a usage error.
+TEST(DynamicBench, ConfigurationsCanBeChosen) {
+  const auto r = test::run("bench dynamic --scenes 2 --configurations observed,default");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::size_t observed = r.output.find("| observed |");
+  const std::size_t def = r.output.find("| default |");
+  ASSERT_NE(observed, std::string::npos) << r.output;
+  ASSERT_NE(def, std::string::npos) << r.output;
+  EXPECT_LT(observed, def);
+  EXPECT_EQ(r.output.find("| dwa |"), std::string::npos);
+  const auto bad = test::run("bench dynamic --scenes 2 --configurations default,bogus");
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("bogus"), std::string::npos) << bad.output;
 }
 
 TEST(DynamicBench, BadOptionsAreUsageErrors) {

@@ -129,6 +129,9 @@ int main() {
   no_filter.safety.safety_filter = false;
   rp::SimulationParams cv_prediction = base;
   cv_prediction.safety.predict_with_model = false;
+  rp::SimulationParams observed = cv_prediction;
+  observed.sensing.observed = true;
+  observed.sensing.range_m = 1000.0;  // every obstacle tracked: the most work
 
   std::vector<Row> rows;
   for (const int n : {0, 10, 50, 100}) {
@@ -137,6 +140,8 @@ int main() {
   rows.push_back(measure("fusion, traditional APF", 50, traditional, runs));
   rows.push_back(measure("fusion, no safety filter", 50, no_filter, runs));
   rows.push_back(measure("fusion, constant-velocity prediction", 50, cv_prediction, runs));
+  rows.push_back(measure("fusion, observed (Kalman filter)", 10, observed, runs));
+  rows.push_back(measure("fusion, observed (Kalman filter)", 50, observed, runs));
 
   const double peer = rows.front().median_us;
   std::printf(
@@ -150,7 +155,17 @@ int main() {
                 r.mean_us, r.median_us, r.p95_us, r.internal_us, peer > 0 ? r.median_us / peer : 0.0, r.reached, r.runs,
                 r.collisions);
   }
+  const Row& ten = rows[1];
   const Row& fifty = rows[2];
+  const Row& observed_ten = rows[rows.size() - 2];
+  const Row& observed_fifty = rows.back();
+  auto verdict = [](double us, double target) { return us < target ? "met" : "NOT met"; };
+  std::printf(
+      "\nissue 14 targets, mean planning compute per step: 10 obstacles < 20 us: default %.2f us (%s), observed "
+      "%.2f us (%s); 50 obstacles < 50 us: default %.2f us (%s), observed %.2f us (%s)\n",
+      ten.internal_us, verdict(ten.internal_us, 20.0), observed_ten.internal_us,
+      verdict(observed_ten.internal_us, 20.0), fifty.internal_us, verdict(fifty.internal_us, 50.0),
+      observed_fifty.internal_us, verdict(observed_fifty.internal_us, 50.0));
   std::printf(
       "\npeer: the obstacle-free run (median %.2f us). compute = the run's own step_compute_us (planning only, no "
       "recording).\n",

@@ -279,6 +279,19 @@ TEST(MovingObstacle, ClosestApproach) {
   EXPECT_EQ(ca.time_s, 0.0);
 }
 
+// A predicted region: a disc, or the capsule of an obstacle that may turn back.
+TEST(MovingObstacle, PredictedRegionGap) {
+  const rp::PredictedObstacle disc{Position(1, 1), Position(1, 1), 0.5, 1.0};
+  EXPECT_NEAR(disc.gap_m(Position(4, 5)), 5.0 - 0.5, 1e-12);
+  EXPECT_NEAR(disc.gap_m(Position(1, 1.2)), -0.3, 1e-12);  // inside
+  // From going on at (4, 0) to having turned back at (-2, 0), radius 0.5.
+  const rp::PredictedObstacle capsule{Position(4, 0), Position(-2, 0), 0.5, 0.5};
+  EXPECT_NEAR(capsule.gap_m(Position(1, 3)), 2.5, 1e-12);   // beside the segment
+  EXPECT_NEAR(capsule.gap_m(Position(7, 4)), 4.5, 1e-12);   // beyond the far end (3-4-5)
+  EXPECT_NEAR(capsule.gap_m(Position(-5, 0)), 2.5, 1e-12);  // beyond the near end
+  EXPECT_NEAR(capsule.gap_m(Position(0, 0.25)), -0.25, 1e-12);
+}
+
 // ---- Vehicle ------------------------------------------------------------------------------------
 
 TEST(Vehicle, RespectsSpeedAccelerationAndTurnRate) {
@@ -1087,17 +1100,18 @@ TEST(SceneFile, ReferenceSceneStatesTheDefaults) {
   for (std::size_t i = 0; i < std::size(a); ++i) {
     EXPECT_EQ(a[i], da[i]) << "apf value " << i;
   }
-  const double sf[] = {p.safety.static_margin_m, p.safety.moving_margin_m,  p.safety.threat_horizon_s,
-                       p.safety.threat_buffer_m, p.safety.filter_horizon_s, p.safety.filter_step_s,
-                       p.safety.filter_buffer_m};
-  const double dsf[] = {d.safety.static_margin_m, d.safety.moving_margin_m,  d.safety.threat_horizon_s,
-                        d.safety.threat_buffer_m, d.safety.filter_horizon_s, d.safety.filter_step_s,
-                        d.safety.filter_buffer_m};
+  const double sf[] = {p.safety.static_margin_m, p.safety.moving_margin_m,    p.safety.threat_horizon_s,
+                       p.safety.threat_buffer_m, p.safety.filter_horizon_s,   p.safety.filter_step_s,
+                       p.safety.filter_buffer_m, p.safety.turn_back_margin_m, p.safety.prediction_sigmas};
+  const double dsf[] = {d.safety.static_margin_m, d.safety.moving_margin_m,    d.safety.threat_horizon_s,
+                        d.safety.threat_buffer_m, d.safety.filter_horizon_s,   d.safety.filter_step_s,
+                        d.safety.filter_buffer_m, d.safety.turn_back_margin_m, d.safety.prediction_sigmas};
   for (std::size_t i = 0; i < std::size(sf); ++i) {
     EXPECT_EQ(sf[i], dsf[i]) << "safety value " << i;
   }
   EXPECT_EQ(p.safety.safety_filter, d.safety.safety_filter);
   EXPECT_EQ(p.safety.predict_with_model, d.safety.predict_with_model);
+  EXPECT_EQ(p.safety.predict_turn_back, d.safety.predict_turn_back);
   EXPECT_NEAR(p.safety.filter_turn_gate_rad, d.safety.filter_turn_gate_rad, 1e-12);
   EXPECT_EQ(p.safety.filter_fan_headings, d.safety.filter_fan_headings);
   EXPECT_EQ(p.sensing.observed, d.sensing.observed);
@@ -1111,8 +1125,10 @@ TEST(SceneFile, ReferenceSceneStatesTheDefaults) {
   EXPECT_EQ(p.sensing.seed, d.sensing.seed);
   EXPECT_EQ(p.dwa.speed_samples, d.dwa.speed_samples);
   EXPECT_EQ(p.dwa.turn_samples, d.dwa.turn_samples);
-  const double dw[] = {p.dwa.heading_weight, p.dwa.clearance_weight, p.dwa.velocity_weight, p.dwa.clearance_cap_m};
-  const double ddw[] = {d.dwa.heading_weight, d.dwa.clearance_weight, d.dwa.velocity_weight, d.dwa.clearance_cap_m};
+  const double dw[] = {p.dwa.heading_weight, p.dwa.clearance_weight, p.dwa.velocity_weight, p.dwa.clearance_cap_m,
+                       p.dwa.horizon_s};
+  const double ddw[] = {d.dwa.heading_weight, d.dwa.clearance_weight, d.dwa.velocity_weight, d.dwa.clearance_cap_m,
+                        d.dwa.horizon_s};
   for (std::size_t i = 0; i < std::size(dw); ++i) {
     EXPECT_EQ(dw[i], ddw[i]) << "dwa value " << i;
   }
@@ -1303,7 +1319,8 @@ BatchStats run_batch(int count, std::uint64_t seed0) {
 
 }  // namespace
 
-// 200 seeded random dynamic scenes: no collision at all, and the success rate held below.
+// 200 seeded random dynamic scenes: no collision and no margin broken at all, and the success rate
+// held below.
 TEST(RandomDynamicScenes, TwoHundredSeededScenesNoCollisions) {
   const BatchStats b = run_batch(200, 1000);
   std::printf("random dynamic scenes: %d runs, %d reached (%.1f%%), %d unreachable, %d timeouts, %d collisions\n",
@@ -1313,6 +1330,7 @@ TEST(RandomDynamicScenes, TwoHundredSeededScenesNoCollisions) {
   EXPECT_EQ(b.runs, 200);
   EXPECT_EQ(b.collisions, 0);
   EXPECT_GE(b.reached, kRandomBatchMinReached);
+  EXPECT_EQ(b.runs_with_violations, 0);  // measured: 0 since the 4 s filter horizon (6 runs before)
 }
 
 // ---- The `ridgeline simulate` run directory (the contract with the renderer) --------------------

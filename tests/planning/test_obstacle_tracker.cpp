@@ -48,6 +48,43 @@ TEST(ObstacleTracker, ConstantVelocityIsEstimatedFromNoisyPositions) {
   EXPECT_GT(tracker.find(3)->p(0, 0), variance);
 }
 
+// The standard deviations the prediction widens by are the filter's own, and never over-confident:
+// over many noisy runs the true position falls within 2 sigma about as often as a 2D Gaussian's
+// does (1 - e^-2 = 86.5 %); the velocity at least as often (the filter allows for accelerations of
+// accel_noise_mps2 that this obstacle does not make).
+TEST(ObstacleTracker, SigmasMatchTheActualErrors) {
+  SensingParams params;
+  {
+    ObstacleTracker fresh(params);
+    fresh.measure(1, 0.0, Position(1.0, 2.0));
+    EXPECT_NEAR(fresh.find(1)->position_sigma_m(), params.position_noise_m, 1e-12);
+    EXPECT_NEAR(fresh.find(1)->velocity_sigma_mps(), 2.0, 1e-12);  // a new track's (2 m/s)^2
+  }
+  Random noise(11);
+  const Position v(0.7, 0.4);
+  const int runs = 400;
+  int position_in = 0;
+  int velocity_in = 0;
+  for (int r = 0; r < runs; ++r) {
+    ObstacleTracker tracker(params);
+    for (int k = 0; k <= 50; ++k) {
+      const double t = 0.1 * k;
+      const double nx = noise.normal(0.0, params.position_noise_m);
+      const double ny = noise.normal(0.0, params.position_noise_m);
+      tracker.measure(0, t, t * v + Position(nx, ny));
+    }
+    const ObstacleTracker::Track& track = *tracker.find(0);
+    position_in += (track.position() - 5.0 * v).norm() <= 2.0 * track.position_sigma_m();
+    velocity_in += (track.velocity() - v).norm() <= 2.0 * track.velocity_sigma_mps();
+    if (r == 0) {
+      EXPECT_LT(track.position_sigma_m(), params.position_noise_m);  // better than one measurement
+      EXPECT_LT(track.velocity_sigma_mps(), 0.5);
+    }
+  }
+  EXPECT_NEAR(position_in / static_cast<double>(runs), 0.865, 0.08);
+  EXPECT_GE(velocity_in / static_cast<double>(runs), 0.865 - 0.08);
+}
+
 TEST(ObstacleTracker, ATurnIsFollowedAndAStaleTrackIsDropped) {
   SensingParams params;
   params.position_noise_m = 0.0;  // exact measurements: only the turn is tested

@@ -84,23 +84,26 @@ TEST(SafetyFilter, YieldsToAMovingObstacleOnlyWhenItsPredictionComesClose) {
   const rp::VehicleState s = at(5.0, 10.0, 0.0, v);
   const rp::VehicleCommand east{0.0, v};
   // An obstacle of 0.5 m coming head-on at 1 m/s from 4 m ahead, predicted at every rollout time.
-  std::vector<rp::Position> predicted;
+  std::vector<rp::PredictedObstacle> predicted;
   for (int k = 0; k < filter.steps(); ++k) {
-    predicted.emplace_back(9.0 - filter.time_of(k), 10.0);
+    const rp::Position at_k(9.0 - filter.time_of(k), 10.0);
+    predicted.push_back({at_k, at_k, 0.5, 1.0});
   }
-  filter.set_obstacles({0.5}, predicted);
+  filter.set_obstacles(predicted);
   EXPECT_FALSE(filter.hold_slack(s, east).safe());
   bool overridden = false;
   (void)filter.filter(s, east, v, overridden);
   EXPECT_TRUE(overridden);
+  EXPECT_TRUE(filter.yielded_to_moving());  // waiting for it: not a local minimum
   // The same obstacle predicted to stay 15 m away: nothing to yield to.
   for (auto& p : predicted) {
-    p = rp::Position(20.0, 10.0);
+    p.a = p.b = rp::Position(20.0, 10.0);
   }
-  filter.set_obstacles({0.5}, predicted);
+  filter.set_obstacles(predicted);
   EXPECT_TRUE(filter.hold_slack(s, east).safe());
   (void)filter.filter(s, east, v, overridden);
   EXPECT_FALSE(overridden);
+  EXPECT_FALSE(filter.yielded_to_moving());
 }
 
 // Standing inside the filter's buffer beside a wall (pushed there while avoiding), no rollout can

@@ -4,6 +4,7 @@
 
 #include <vector>
 
+#include "ridgeline/planning/MovingObstacle.hpp"
 #include "ridgeline/planning/StaticField.hpp"
 #include "ridgeline/planning/Vehicle.hpp"
 
@@ -19,6 +20,9 @@ struct DwaParams {
   double velocity_weight{0.3};
   //! The clearance term saturates at this distance along the arc [m].
   double clearance_cap_m{1.5};
+  //! Arcs are held this long: the safety filter's rollout times up to it (Fox et al.'s short
+  //! horizon; a longer one finds every arc inadmissible among crossing obstacles) [s].
+  double horizon_s{2.5};
 };
 
 /**
@@ -34,24 +38,23 @@ struct DwaParams {
  */
 class DynamicWindow {
  public:
-  DynamicWindow(const DwaParams& params, const VehicleParams& vehicle, const StaticField& field, double static_margin_m,
-                double moving_margin_m);
+  DynamicWindow(const DwaParams& params, const VehicleParams& vehicle, const StaticField& field,
+                double static_margin_m);
 
   /**
    * The command from `state` towards `target`: `times_s` are the rollout times after now (the
-   * first one step dt_s), `radius_m[j]` and `predicted[k * radius_m.size() + j]` the moving
-   * obstacles at times_s[k]; `vmax` the speed limit here [m/s].
+   * first one step dt_s), `predicted[k * n + j]` where moving obstacle j may be at times_s[k] (n =
+   * predicted.size() / times_s.size()); `vmax` the speed limit here [m/s].
    */
   VehicleCommand plan(const VehicleState& state, const Position& target, double dt_s,
-                      const std::vector<double>& times_s, const std::vector<double>& radius_m,
-                      const std::vector<Position>& predicted, double vmax) const;
+                      const std::vector<double>& times_s, const std::vector<PredictedObstacle>& predicted,
+                      double vmax) const;
 
  private:
   DwaParams params_;
   VehicleParams vehicle_;
   const StaticField& field_;
   double static_margin_m_;
-  double moving_margin_m_;
 };
 
 }  // namespace ridgeline::planning

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <algorithm>
 #include <string>
 
 #include "ridgeline/grid/EnumNames.hpp"
@@ -44,6 +45,28 @@ struct MovingObstacle {
 
   Position position(double t_s) const;
   Position velocity(double t_s) const;
+};
+
+/**
+ * Where a moving obstacle may be at one instant, as the planner predicts it: within radius_m of the
+ * segment from `a` to `b`. With a == b it is a disc (one predicted position); a segment covers an
+ * obstacle that may turn back at any moment, from going on (a) to having turned back at once (b).
+ */
+struct PredictedObstacle {
+  Position a{Position::Zero()};
+  Position b{Position::Zero()};
+  double radius_m{0.0};
+  //! The margin to keep from the region [m] (SafetyParams::moving_margin_m, or less for a region
+  //! that is only possible).
+  double margin_m{0.0};
+
+  //! Distance from `p` to the region (negative inside it) [m]. Inline: the safety filter's inner loop.
+  double gap_m(const Position& p) const {
+    const Position d = b - a;
+    const double dd = d.squaredNorm();
+    const double t = dd > 0.0 ? std::clamp((p - a).dot(d) / dd, 0.0, 1.0) : 0.0;
+    return (p - (a + t * d)).norm() - radius_m;
+  }
 };
 
 //! Time and distance of the closest approach of two points moving at constant velocity.

@@ -47,16 +47,20 @@ class ObstacleTracker {
 
     Position position() const { return x.head<2>(); }
     Position velocity() const { return x.tail<2>(); }
+    //! Standard deviation of the position and of the velocity along their most uncertain axis.
+    double position_sigma_m() const;
+    double velocity_sigma_mps() const;
   };
 
   explicit ObstacleTracker(const SensingParams& params = {});
 
-  //! Predicts every track to t_s, then updates the one of `id` with a measured position.
+  //! Predicts the track of `id` to t_s and updates it with a measured position (or starts it).
   void measure(int id, double t_s, const Position& measured);
   //! Predicts every track to t_s and drops those not measured within track_timeout_s.
   void advance(double t_s);
 
-  //! The tracks, in the order they were first seen; predicted to the last advance() or measure().
+  //! The tracks, in the order they were first seen; each predicted to the last advance(), or to its
+  //! own last measure().
   const std::vector<Track>& tracks() const { return tracks_; }
   //! The track of `id`, or null.
   const Track* find(int id) const;

@@ -39,11 +39,11 @@ class SafetyFilter {
   double time_of(int k) const;
 
   /**
-   * The moving obstacles the next filter() must keep clear of: radius_m[j], and predicted[k *
-   * radius_m.size() + j] obstacle j's position at time_of(k) (steps() of them each). Copied; no
-   * allocation once the vectors have grown.
+   * The moving obstacles the next filter() must keep clear of: predicted[k * n + j] is where
+   * obstacle j may be at time_of(k), for n = predicted.size() / steps() obstacles. Copied; no
+   * allocation once the vector has grown.
    */
-  void set_obstacles(const std::vector<double>& radius_m, const std::vector<Position>& predicted);
+  void set_obstacles(const std::vector<PredictedObstacle>& predicted);
 
   /**
    * The command to drive from `state`: `desired` (perhaps braked or turned first) when safe, else
@@ -52,6 +52,10 @@ class SafetyFilter {
    * result differs from `desired`.
    */
   VehicleCommand filter(const VehicleState& state, const VehicleCommand& desired, double vmax, bool& overridden);
+
+  //! Whether the last filter() found the desired command unsafe because of a moving obstacle (the
+  //! vehicle is yielding to one, which is waiting, not a local minimum).
+  bool yielded_to_moving() const { return yielded_to_moving_; }
 
   //! Margin slacks over a rollout (negative: a margin, with the filter's buffer, would be broken) [m].
   struct Slack {
@@ -72,15 +76,19 @@ class SafetyFilter {
   };
   bool better(const Slack& a, const Slack& b) const;
   Slack rollout(const VehicleState& state, const VehicleCommand& command, Continuation how, bool full) const;
-  Slack rollout(const VehicleState& state, VehicleCommand& command, bool full) const;
+  //! `held`, when given, gets the slack of holding the command.
+  Slack rollout(const VehicleState& state, VehicleCommand& command, bool full, Slack* held = nullptr) const;
 
   const SimulationParams& params_;
   const StaticField& field_;
   const SpeedRule& speed_;
   int steps_{1};
-  std::vector<double> radius_m_;
-  std::vector<Position> predicted_;
+  std::size_t obstacles_{0};
+  std::vector<PredictedObstacle> predicted_;
   std::vector<FanCandidate> fan_;  // kept between calls: no allocation per step
+  bool yielded_to_moving_{false};
+  VehicleCommand last_{};  // the last command filter() returned
+  bool has_last_{false};
 };
 
 }  // namespace ridgeline::planning

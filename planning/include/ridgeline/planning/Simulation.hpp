@@ -112,7 +112,7 @@ struct SafetyParams {
    * keeps the most moving margin.
    */
   bool safety_filter{true};
-  double filter_horizon_s{2.5};
+  double filter_horizon_s{4.0};
   double filter_step_s{0.25};
   /**
    * How the safety filter predicts the moving obstacles over its horizon: from their motion models
@@ -121,6 +121,21 @@ struct SafetyParams {
    * velocity is the true one, or with sensing.observed the Kalman filter's estimate.
    */
   bool predict_with_model{true};
+  /**
+   * Without the motion models: an obstacle may also turn back at any moment (reciprocal ones do, and
+   * a vehicle that only measures them cannot tell when), so its prediction at time t ahead covers
+   * the segment from going on at its velocity to having turned back at once. Off: the one position
+   * its velocity gives.
+   */
+  bool predict_turn_back{true};
+  //! The margin kept from where such an obstacle may be had it turned back [m]; moving_margin_m is
+  //! kept from where it goes on. At or above moving_margin_m: the moving margin from the whole segment.
+  double turn_back_margin_m{0.5};
+  /**
+   * With sensing.observed and without the models: the prediction widens by this many standard
+   * deviations of the track's position, plus as many of its velocity times the time ahead.
+   */
+  double prediction_sigmas{0.5};
   //! The filter keeps the margins plus this much, for what happens between its rollout points [m].
   double filter_buffer_m{0.1};
   //! A rollout's "turn on the spot first" continuation stands still while the heading is further

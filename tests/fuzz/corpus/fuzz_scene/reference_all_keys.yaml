@@ -68,12 +68,15 @@ safety:
   threat_horizon_s: 4.0
   threat_buffer_m: 0.5
   filter: true
-  filter_horizon_s: 2.5
+  filter_horizon_s: 4
   filter_step_s: 0.25
   filter_buffer_m: 0.1
   filter_turn_gate_deg: 30.0       # a rollout turns on the spot first beyond this heading error
   filter_fan_headings: 16          # alternative headings of the fan (even, 4-64), 4 speeds each
   predict_with_model: true
+  predict_turn_back: true
+  turn_back_margin_m: 0.5
+  prediction_sigmas: 0.5
 moving_obstacles:
   - id: 1                          # default: its index in the list
     model: reciprocal              # reciprocal | sinusoidal | constant_velocity
