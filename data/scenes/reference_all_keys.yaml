@@ -77,6 +77,7 @@ safety:
   predict_with_model: true
   predict_turn_back: true
   turn_back_margin_m: 0.5
+  predict_turn_rate: true
   prediction_sigmas: 0.5
 dwa:                               # mode dwa: the dynamic window approach instead of the APF
   speed_samples: 7                 # speeds sampled across the window

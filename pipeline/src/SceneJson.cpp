@@ -79,6 +79,7 @@ nlohmann::json scene_parameters(const Scene& scene) {
                  {"filter_fan_headings", sf.filter_fan_headings},
                  {"predict_with_model", sf.predict_with_model},
                  {"predict_turn_back", sf.predict_turn_back},
+                 {"predict_turn_rate", sf.predict_turn_rate},
                  {"turn_back_margin_m", sf.turn_back_margin_m},
                  {"prediction_sigmas", sf.prediction_sigmas}};
   j["dwa"] = {{"speed_samples", p.dwa.speed_samples},

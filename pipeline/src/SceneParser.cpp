@@ -165,6 +165,7 @@ void parse_safety(Section s, planning::SafetyParams& p) {
   s.integer("filter_fan_headings", p.filter_fan_headings, 4, 64);
   s.boolean("predict_with_model", p.predict_with_model);
   s.boolean("predict_turn_back", p.predict_turn_back);
+  s.boolean("predict_turn_rate", p.predict_turn_rate);
   s.number("turn_back_margin_m", p.turn_back_margin_m);
   s.number("prediction_sigmas", p.prediction_sigmas);
   s.finish();

@@ -82,6 +82,32 @@ void ObstacleTracker::measure(int id, double t_s, const Position& measured) {
   t.p = 0.5 * (t.p + t.p.transpose());  // stays symmetric against rounding
   t.last_measured_s = t_s;
   ++t.measurements;
+  update_turn_rate(t);
+}
+
+double turn_rate(const Position& now, const Position& then, double dt_s) {
+  if (!(dt_s > 0.0) || now.norm() < 0.2 || then.norm() < 0.2) {
+    return 0.0;
+  }
+  return std::atan2(then.x() * now.y() - then.y() * now.x(), then.dot(now)) / dt_s;
+}
+
+// The turn rate since the newest update at least kTurnBaselineS old (a long baseline: between
+// single updates a 5 cm noise turns a 1 m/s estimate by about a radian per second).
+void ObstacleTracker::update_turn_rate(Track& t) const {
+  constexpr int kRing = static_cast<int>(std::tuple_size<decltype(t.history)>::value);
+  t.history[static_cast<std::size_t>(t.history_next)] = Eigen::Vector3d(t.t_s, t.x(2), t.x(3));
+  t.history_next = (t.history_next + 1) % kRing;
+  t.history_size = std::min(t.history_size + 1, kRing);
+  t.turn_rate_rps = 0.0;
+  for (int i = 1; i < t.history_size; ++i) {
+    const Eigen::Vector3d& h = t.history[static_cast<std::size_t>((t.history_next - 1 - i + kRing) % kRing)];
+    const double dt = t.t_s - h(0);
+    if (dt + 1e-9 >= kTurnBaselineS) {
+      t.turn_rate_rps = turn_rate(t.velocity(), Position(h(1), h(2)), dt);
+      return;
+    }
+  }
 }
 
 void ObstacleTracker::advance(double t_s) {

@@ -243,6 +243,7 @@ struct Simulation::Impl : SpeedRule {
   // Standard deviations of each seen obstacle's position and velocity (0 unless observed).
   std::vector<double> seen_sigma_pos;
   std::vector<double> seen_sigma_vel;
+  std::vector<double> seen_turn;
   std::optional<ObstacleSensor> sensor;
   // mode dwa: the dynamic window, and its rollout times (the safety filter's).
   std::optional<DynamicWindow> dwa;
@@ -321,11 +322,14 @@ struct Simulation::Impl : SpeedRule {
     seen_vel.clear();
     seen_sigma_pos.clear();
     seen_sigma_vel.clear();
+    seen_turn.clear();
     if (!sensor) {
       for (std::size_t i = 0; i < obs_pos.size(); ++i) {
         seen.push_back(static_cast<int>(i));
         seen_pos.push_back(obs_pos[i]);
         seen_vel.push_back(obs_vel[i]);
+        seen_turn.push_back(
+            turn_rate(obs_vel[i], scene.moving_obstacles[i].velocity(t - kTurnBaselineS), kTurnBaselineS));
         seen_sigma_pos.push_back(0.0);
         seen_sigma_vel.push_back(0.0);
       }
@@ -336,6 +340,7 @@ struct Simulation::Impl : SpeedRule {
       seen.push_back(track.id);
       seen_pos.push_back(track.position());
       seen_vel.push_back(track.velocity());
+      seen_turn.push_back(track.turn_rate_rps);
       seen_sigma_pos.push_back(track.position_sigma_m());
       seen_sigma_vel.push_back(track.velocity_sigma_mps());
     }
@@ -412,6 +417,18 @@ struct Simulation::Impl : SpeedRule {
     }
   }
 
+  // Where an obstacle at `p` with velocity `v`, turning at `w`, is `tau` later, along the arc
+  // (the turn rate at most 1 rad/s: beyond it the estimate is noise or a turn-back, which
+  // predict_turn_back covers).
+  static Position turned(const Position& p, const Position& v, double w, double tau) {
+    w = std::clamp(w, -1.0, 1.0);
+    if (std::abs(w) < 1e-3) {
+      return p + tau * v;
+    }
+    const double h = std::atan2(v.y(), v.x());
+    return p + (v.norm() / w) * Position(std::sin(h + w * tau) - std::sin(h), std::cos(h) - std::cos(h + w * tau));
+  }
+
   // Where the relevant moving obstacles may be at every rollout time (the first one step dt ahead,
   // where the vehicle really is next, then every filter step): by their motion models, or from
   // their velocity, going on and perhaps turning back, widened by the track's uncertainty.
@@ -436,9 +453,10 @@ struct Simulation::Impl : SpeedRule {
         }
         const double radius = o.radius_m + sp.prediction_sigmas * (seen_sigma_pos[r] + tau * seen_sigma_vel[r]);
         const Position on = seen_pos[r] + tau * seen_vel[r];
+        const Position curve = sp.predict_turn_rate ? turned(seen_pos[r], seen_vel[r], seen_turn[r], tau) : on;
         const Position back = turn_back ? Position(seen_pos[r] - tau * seen_vel[r]) : on;
         if (per == 2) {
-          q[0] = {on, on, radius, sp.moving_margin_m};
+          q[0] = {on, curve, radius, sp.moving_margin_m};
           q[1] = {on, back, radius, sp.turn_back_margin_m};
         } else {
           q[0] = {on, back, radius, sp.moving_margin_m};

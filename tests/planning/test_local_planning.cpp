@@ -1112,6 +1112,7 @@ TEST(SceneFile, ReferenceSceneStatesTheDefaults) {
   EXPECT_EQ(p.safety.safety_filter, d.safety.safety_filter);
   EXPECT_EQ(p.safety.predict_with_model, d.safety.predict_with_model);
   EXPECT_EQ(p.safety.predict_turn_back, d.safety.predict_turn_back);
+  EXPECT_EQ(p.safety.predict_turn_rate, d.safety.predict_turn_rate);
   EXPECT_NEAR(p.safety.filter_turn_gate_rad, d.safety.filter_turn_gate_rad, 1e-12);
   EXPECT_EQ(p.safety.filter_fan_headings, d.safety.filter_fan_headings);
   EXPECT_EQ(p.sensing.observed, d.sensing.observed);

@@ -85,6 +85,55 @@ TEST(ObstacleTracker, SigmasMatchTheActualErrors) {
   EXPECT_GE(velocity_in / static_cast<double>(runs), 0.865 - 0.08);
 }
 
+TEST(ObstacleTracker, TurnRateOfTwoVelocities) {
+  EXPECT_NEAR(turn_rate(Position(0, 1), Position(1, 0), 2.0), 0.25 * 3.14159265358979, 1e-12);  // left
+  EXPECT_NEAR(turn_rate(Position(0, -1), Position(1, 0), 1.0), -0.5 * 3.14159265358979, 1e-12);
+  EXPECT_EQ(turn_rate(Position(0.1, 0), Position(1, 0), 1.0), 0.0);  // too slow to have a direction
+  EXPECT_EQ(turn_rate(Position(1, 0), Position(0, 1), 0.0), 0.0);
+}
+
+// A track's turn rate from its noisy estimates: an obstacle circling at 0.5 rad/s, one going
+// straight, one standing (too slow to have a direction).
+TEST(ObstacleTracker, TurnRateIsEstimatedFromTheTrack) {
+  SensingParams params;
+  ObstacleTracker tracker(params);
+  Random noise(5);
+  double sum[2] = {0.0, 0.0};
+  double sum_sq[2] = {0.0, 0.0};
+  int samples = 0;
+  for (int k = 0; k <= 80; ++k) {
+    const double t = 0.1 * k;
+    const Position circling = 2.0 * Position(std::cos(0.5 * t), std::sin(0.5 * t));  // 1 m/s, r = 2 m
+    const Position straight(0.8 * t, 5.0);
+    const Position standing(-3.0, -3.0);
+    const Position* truth[] = {&circling, &straight, &standing};
+    for (int id = 0; id < 3; ++id) {
+      const double nx = noise.normal(0.0, params.position_noise_m);
+      const double ny = noise.normal(0.0, params.position_noise_m);
+      tracker.measure(id, t, *truth[id] + Position(nx, ny));
+    }
+    if (k == 5) {
+      EXPECT_EQ(tracker.find(0)->turn_rate_rps, 0.0);  // not a baseline's worth of history yet
+    }
+    if (k >= 30) {
+      for (int id = 0; id < 2; ++id) {
+        const double w = tracker.find(id)->turn_rate_rps;
+        sum[id] += w;
+        sum_sq[id] += w * w;
+      }
+      ++samples;
+    }
+  }
+  // Over the last 5 s: unbiased, with the spread of the noise (about 0.17 rad/s at 5 cm).
+  const double expected[2] = {0.5, 0.0};
+  for (int id = 0; id < 2; ++id) {
+    const double mean = sum[id] / samples;
+    EXPECT_NEAR(mean, expected[id], 0.1) << id;
+    EXPECT_LT(std::sqrt(sum_sq[id] / samples - mean * mean), 0.25) << id;
+  }
+  EXPECT_EQ(tracker.find(2)->turn_rate_rps, 0.0);
+}
+
 TEST(ObstacleTracker, ATurnIsFollowedAndAStaleTrackIsDropped) {
   SensingParams params;
   params.position_noise_m = 0.0;  // exact measurements: only the turn is tested

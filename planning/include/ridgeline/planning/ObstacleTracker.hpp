@@ -2,6 +2,7 @@
 // Moving obstacles as a vehicle sees them: noisy positions within a sensor range, at a sensor rate,
 // and their velocity estimated by a constant-velocity Kalman filter per obstacle.
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -30,6 +31,16 @@ struct SensingParams {
   std::uint64_t seed{1};
 };
 
+//! The baseline of a turn-rate estimate: the velocity now against the velocity this long ago [s].
+inline constexpr double kTurnBaselineS = 0.8;
+
+/**
+ * The rate at which the direction of motion turned from velocity `then` to velocity `now`, `dt_s`
+ * apart (counter-clockwise positive) [rad/s]; 0 when either speed is below 0.2 m/s, where the
+ * direction of an estimate is mostly noise.
+ */
+double turn_rate(const Position& now, const Position& then, double dt_s);
+
 /**
  * One constant-velocity Kalman filter per obstacle id: state [x, y, vx, vy], measurement [x, y].
  * A new track starts at its first measurement with zero velocity and a velocity variance of
@@ -44,6 +55,12 @@ class ObstacleTracker {
     Eigen::Matrix4d p{Eigen::Matrix4d::Identity()};
     double last_measured_s{0.0};
     int measurements{0};
+    //! turn_rate() of the estimated velocity over the last kTurnBaselineS or more (0 until then).
+    double turn_rate_rps{0.0};
+    //! Time and estimated velocity after the latest updates, a ring (for turn_rate_rps).
+    std::array<Eigen::Vector3d, 16> history{};
+    int history_size{0};
+    int history_next{0};
 
     Position position() const { return x.head<2>(); }
     Position velocity() const { return x.tail<2>(); }
@@ -67,6 +84,7 @@ class ObstacleTracker {
 
  private:
   void predict(Track& track, double t_s) const;
+  void update_turn_rate(Track& track) const;
 
   SensingParams params_;
   std::vector<Track> tracks_;

@@ -128,6 +128,12 @@ struct SafetyParams {
    * its velocity gives.
    */
   bool predict_turn_back{true};
+  /**
+   * Without the motion models: an obstacle whose direction of motion has been turning (over the
+   * last kTurnBaselineS, at most 1 rad/s counted) may keep turning, so where it goes on covers the
+   * segment from straight on to along that arc.
+   */
+  bool predict_turn_rate{true};
   //! The margin kept from where such an obstacle may be had it turned back [m]; moving_margin_m is
   //! kept from where it goes on. At or above moving_margin_m: the moving margin from the whole segment.
   double turn_back_margin_m{0.5};

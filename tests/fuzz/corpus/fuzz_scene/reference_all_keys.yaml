@@ -76,6 +76,7 @@ safety:
   predict_with_model: true
   predict_turn_back: true
   turn_back_margin_m: 0.5
+  predict_turn_rate: true
   prediction_sigmas: 0.5
 moving_obstacles:
   - id: 1                          # default: its index in the list
