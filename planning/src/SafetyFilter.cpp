@@ -14,6 +14,25 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 }  // namespace
 
+int regions_per_obstacle(const SafetyParams& params) { return params.predict_turn_back ? 2 : 1; }
+
+void predict_regions(const ObstacleEstimate& o, double tau_s, const SafetyParams& params, PredictedObstacle* out) {
+  const Position on = o.position + tau_s * o.velocity;
+  Position curve = on;
+  const double w = std::clamp(o.turn_rate_rps, -1.0, 1.0);  // beyond: noise, or a turn-back
+  if (params.predict_turn_rate && std::abs(w) >= 1e-3) {
+    const double h = std::atan2(o.velocity.y(), o.velocity.x());
+    curve = o.position + (o.velocity.norm() / w) *
+                             Position(std::sin(h + w * tau_s) - std::sin(h), std::cos(h) - std::cos(h + w * tau_s));
+  }
+  const double radius = o.radius_m + params.prediction_sigmas * (o.position_sigma_m + tau_s * o.velocity_sigma_mps);
+  out[0] = {on, curve, radius, params.moving_margin_m};
+  if (params.predict_turn_back) {
+    out[1] = {on, Position(o.position - tau_s * o.velocity), radius,
+              std::min(params.turn_back_margin_m, params.moving_margin_m)};
+  }
+}
+
 SafetyFilter::SafetyFilter(const SimulationParams& params, const StaticField& field, const SpeedRule& speed)
     : params_(params), field_(field), speed_(speed) {
   const auto& sp = params.safety;

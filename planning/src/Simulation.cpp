@@ -417,28 +417,13 @@ struct Simulation::Impl : SpeedRule {
     }
   }
 
-  // Where an obstacle at `p` with velocity `v`, turning at `w`, is `tau` later, along the arc
-  // (the turn rate at most 1 rad/s: beyond it the estimate is noise or a turn-back, which
-  // predict_turn_back covers).
-  static Position turned(const Position& p, const Position& v, double w, double tau) {
-    w = std::clamp(w, -1.0, 1.0);
-    if (std::abs(w) < 1e-3) {
-      return p + tau * v;
-    }
-    const double h = std::atan2(v.y(), v.x());
-    return p + (v.norm() / w) * Position(std::sin(h + w * tau) - std::sin(h), std::cos(h) - std::cos(h + w * tau));
-  }
-
   // Where the relevant moving obstacles may be at every rollout time (the first one step dt ahead,
   // where the vehicle really is next, then every filter step): by their motion models, or from
   // their velocity, going on and perhaps turning back, widened by the track's uncertainty.
   void predict_obstacles(double t) {
     const auto& sp = params.safety;
     const int steps = safety->steps();
-    // Without the models, an obstacle that may turn back with a smaller margin than the moving one
-    // is two regions: where it goes on, with the moving margin, and the whole segment, with less.
-    const bool turn_back = !sp.predict_with_model && sp.predict_turn_back;
-    const std::size_t per = turn_back && sp.turn_back_margin_m < sp.moving_margin_m ? 2 : 1;
+    const std::size_t per = sp.predict_with_model ? 1 : static_cast<std::size_t>(regions_per_obstacle(sp));
     const std::size_t n = per * relevant.size();
     predicted.resize(static_cast<std::size_t>(steps) * n);
     for (int k = 0; k < steps; ++k) {
@@ -451,16 +436,9 @@ struct Simulation::Impl : SpeedRule {
           q[0] = {o.position(t + tau), o.position(t + tau), o.radius_m, sp.moving_margin_m};
           continue;
         }
-        const double radius = o.radius_m + sp.prediction_sigmas * (seen_sigma_pos[r] + tau * seen_sigma_vel[r]);
-        const Position on = seen_pos[r] + tau * seen_vel[r];
-        const Position curve = sp.predict_turn_rate ? turned(seen_pos[r], seen_vel[r], seen_turn[r], tau) : on;
-        const Position back = turn_back ? Position(seen_pos[r] - tau * seen_vel[r]) : on;
-        if (per == 2) {
-          q[0] = {on, curve, radius, sp.moving_margin_m};
-          q[1] = {on, back, radius, sp.turn_back_margin_m};
-        } else {
-          q[0] = {on, back, radius, sp.moving_margin_m};
-        }
+        const ObstacleEstimate e{seen_pos[r],       seen_vel[r],       seen_turn[r],
+                                 seen_sigma_pos[r], seen_sigma_vel[r], o.radius_m};
+        predict_regions(e, tau, sp, q);
       }
     }
     safety->set_obstacles(predicted);

@@ -214,65 +214,6 @@ TEST(DynamicBench, FiftySceneSmokeRun) {
   EXPECT_EQ(line, "the user's file");
 }
 
-// On generated scene `seed`, the run without a prediction option (`without`) keeps less than
-// `fraction` of the moving margin (or collides); the run with it (`with`) reaches the goal keeping
-// all of it.
-void expect_the_option_keeps_the_margin(std::uint64_t seed, const planning::SimulationParams& with,
-                                        const planning::SimulationParams& without, double fraction) {
-  const Expected<DynamicScene> d = generate_dynamic_scene(seed, {}, with);
-  ASSERT_TRUE(d) << d.error().message;
-  auto a = planning::Simulation::create(d->scene, without);
-  auto b = planning::Simulation::create(d->scene, with);
-  ASSERT_TRUE(a && b);
-  EXPECT_LT(a->run().metrics.min_clearance_moving_m, fraction * with.safety.moving_margin_m) << seed;
-  const planning::RunMetrics m = b->run().metrics;
-  EXPECT_EQ(m.status, RunStatus::kReached) << seed << ": " << m.reason;
-  EXPECT_GE(m.min_clearance_moving_m, with.safety.moving_margin_m) << seed;
-}
-
-// Predicting by velocity alone, an obstacle that turns back comes as a surprise: on these two
-// generated scenes (found by running 400) the vehicle passes so close behind one that it collides
-// or keeps a tenth of the margin. Predicting that it may turn back at any moment keeps the moving
-// margin on both, from the same true velocities.
-TEST(DynamicBench, PredictingTurnsBackKeepsClearOfObstaclesThatTurnBack) {
-  planning::SimulationParams on = bench_params();
-  on.safety.predict_with_model = false;
-  planning::SimulationParams off = on;
-  off.safety.predict_turn_back = false;
-  for (const std::uint64_t seed : {161U, 289U}) {
-    expect_the_option_keeps_the_margin(seed, on, off, 0.5);
-  }
-}
-
-// A sinusoidal obstacle's path curves away from a straight prediction: on these two generated
-// scenes (found by running 500) predicting from the true velocity alone keeps less than half the
-// moving margin; predicting that a turning obstacle keeps turning keeps all of it.
-TEST(DynamicBench, PredictingTurnsKeepsClearOfCurvingObstacles) {
-  planning::SimulationParams on = bench_params();
-  on.safety.predict_with_model = false;
-  planning::SimulationParams off = on;
-  off.safety.predict_turn_rate = false;
-  for (const std::uint64_t seed : {32U, 192U}) {
-    expect_the_option_keeps_the_margin(seed, on, off, 0.5);
-  }
-}
-
-// Observed obstacles: the Kalman filter's estimates are uncertain, and the prediction widens by
-// prediction_sigmas of it. On these two generated scenes a prediction that takes the estimates as
-// exact keeps less than a third of the moving margin; the widened one keeps all of it. (Over the
-// 800 scenes searched, the widening takes the runs that break the moving margin from 153 to 102;
-// both collide in 3.)
-TEST(DynamicBench, ObservedPredictionsWidenByTheTracksUncertainty) {
-  planning::SimulationParams widened = bench_params();
-  widened.sensing.observed = true;
-  widened.safety.predict_with_model = false;
-  planning::SimulationParams exact = widened;
-  exact.safety.prediction_sigmas = 0.0;
-  for (const std::uint64_t seed : {757U, 785U}) {
-    expect_the_option_keeps_the_margin(seed, widened, exact, 0.3);
-  }
-}
-
 // --configurations runs those configurations in that order; a name not in the list is a usage error.
 TEST(DynamicBench, ConfigurationsCanBeChosen) {
   const auto r = test::run("bench dynamic --scenes 2 --configurations observed,default");

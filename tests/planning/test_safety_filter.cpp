@@ -125,3 +125,48 @@ TEST(SafetyFilter, AVehicleInsideTheBufferDrivesOutOfIt) {
   EXPECT_GT(end.static_end_m, filter.hold_slack(s, rp::VehicleCommand{(0.5 * M_PI), 0.0}).static_end_m);
   EXPECT_GE(end.static_m + params.safety.filter_buffer_m, 0.0);  // and keeps the margin itself
 }
+
+// Without the motion models: where an obstacle may be 2 s ahead, checked against positions an
+// obstacle that behaves so would really reach.
+TEST(PredictRegions, CoverTurningBackTurningAndTheTracksUncertainty) {
+  rp::SimulationParams params;
+  const rp::SafetyParams& sp = params.safety;
+  ASSERT_EQ(rp::regions_per_obstacle(sp), 2);
+  rp::ObstacleEstimate e;
+  e.position = rp::Position(10, 0);
+  e.velocity = rp::Position(1, 0);
+  e.radius_m = 0.5;
+  rp::PredictedObstacle q[2];
+  rp::predict_regions(e, 2.0, sp, q);
+  // Going on: at (12, 0), the moving margin; not turning, so a disc.
+  EXPECT_NEAR(q[0].gap_m(rp::Position(12, 0)), -0.5, 1e-12);
+  EXPECT_NEAR(q[0].gap_m(rp::Position(10, 0)), 1.5, 1e-12);
+  EXPECT_EQ(q[0].margin_m, sp.moving_margin_m);
+  // Turning back at any moment in the next 2 s puts it anywhere from (8, 0) to (12, 0).
+  for (double turned_at : {0.0, 0.5, 1.0, 2.0}) {
+    const rp::Position there(10.0 + turned_at - (2.0 - turned_at), 0.0);
+    EXPECT_LE(q[1].gap_m(there), -0.5 + 1e-12) << turned_at;
+  }
+  EXPECT_EQ(q[1].margin_m, sp.turn_back_margin_m);
+  // Turning left at 0.5 rad/s: the arc's end, (10 + 2 sin 1, 2 (1 - cos 1)), is in the region; a
+  // straight prediction misses it by more than the obstacle's radius.
+  e.turn_rate_rps = 0.5;
+  rp::predict_regions(e, 2.0, sp, q);
+  const rp::Position arc(10.0 + 2.0 * std::sin(1.0), 2.0 * (1.0 - std::cos(1.0)));
+  EXPECT_LE(q[0].gap_m(arc), -0.5 + 1e-9);
+  rp::SafetyParams straight = sp;
+  straight.predict_turn_rate = false;
+  rp::predict_regions(e, 2.0, straight, q);
+  EXPECT_GT(q[0].gap_m(arc), 0.0);
+  // A track's uncertainty widens both: 0.5 x (0.1 + 2 x 0.2) = 0.25 m.
+  e.turn_rate_rps = 0.0;
+  e.position_sigma_m = 0.1;
+  e.velocity_sigma_mps = 0.2;
+  rp::predict_regions(e, 2.0, sp, q);
+  EXPECT_NEAR(q[0].radius_m, 0.75, 1e-12);
+  EXPECT_NEAR(q[1].radius_m, 0.75, 1e-12);
+  // Without the turn-back, one region.
+  rp::SafetyParams no_back = sp;
+  no_back.predict_turn_back = false;
+  EXPECT_EQ(rp::regions_per_obstacle(no_back), 1);
+}

@@ -18,6 +18,30 @@ class SpeedRule {
   virtual double limit(const VehicleState& s, const VehicleCommand& c, double dt_s) const = 0;
 };
 
+//! What the planner knows of a moving obstacle now: the truth, or a track's estimate.
+struct ObstacleEstimate {
+  Position position{Position::Zero()};
+  Position velocity{Position::Zero()};
+  double turn_rate_rps{0.0};       //!< turn_rate() of its velocity
+  double position_sigma_m{0.0};    //!< 0 when known exactly
+  double velocity_sigma_mps{0.0};  //!< 0 when known exactly
+  double radius_m{0.0};
+};
+
+//! The regions predict_regions() writes per obstacle: 2 with predict_turn_back, else 1.
+int regions_per_obstacle(const SafetyParams& params);
+
+/**
+ * Where an obstacle may be `tau_s` ahead without its motion model (SafetyParams::predict_turn_back,
+ * turn_back_margin_m, predict_turn_rate, prediction_sigmas): out[0] from going on straight to going
+ * on along the arc of its turn rate (at most 1 rad/s), kept moving_margin_m from; with
+ * predict_turn_back, out[1] from going on to having turned back at once, kept the smaller of
+ * turn_back_margin_m and moving_margin_m from. Both widened by prediction_sigmas x (position sigma
+ * + tau_s x velocity sigma). Writes regions_per_obstacle(params) regions.
+ */
+void predict_regions(const ObstacleEstimate& obstacle, double tau_s, const SafetyParams& params,
+                     PredictedObstacle* out);
+
 /**
  * Rolls a command out over SafetyParams::filter_horizon_s (the first step of dt_s exactly as the
  * vehicle will take it, then steps of filter_step_s) against the static field and the moving
