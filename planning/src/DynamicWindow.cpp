@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "ridgeline/grid/Units.hpp"
 
@@ -27,14 +28,17 @@ Position arc_point(const Position& p, double h, double v, double w, double t) {
 
 VehicleCommand DynamicWindow::plan(const VehicleState& state, const Position& target, double dt_s,
                                    const std::vector<double>& times_s, const std::vector<PredictedObstacle>& predicted,
-                                   double vmax) const {
+                                   std::size_t regions, double vmax) const {
   const double r0 = vehicle_.footprint_radius_m;
   const double v_lo = std::max(0.0, state.speed_mps - vehicle_.max_accel_mps2 * dt_s);
   const double v_hi = std::min(vmax, state.speed_mps + vehicle_.max_accel_mps2 * dt_s);
   const double w_max = vehicle_.max_turn_rate_radps;
   const int nv = std::max(2, params_.speed_samples);
   const int nw = std::max(2, params_.turn_samples);
-  const std::size_t n = times_s.empty() ? 0 : predicted.size() / times_s.size();
+  const std::size_t n = regions;
+  if (predicted.size() < times_s.size() * n) {
+    throw std::invalid_argument("DynamicWindow::plan: fewer predictions than rollout times x regions");
+  }
   // Admissible: an arc that keeps the margins, or, where the vehicle is inside one already (the
   // start), that does not go deeper.
   double slack_now = field_.clearance_m(state.position) - r0 - static_margin_m_;

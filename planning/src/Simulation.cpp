@@ -235,22 +235,16 @@ struct Simulation::Impl : SpeedRule {
   // Per-step buffers.
   std::vector<Position> obs_pos;
   std::vector<Position> obs_vel;
-  // What the planner knows of them: the obstacles it sees (indices into scene.moving_obstacles),
-  // with their positions and velocities; all of them, exactly, unless sensing.observed.
+  // What the planner knows of them: the obstacles it sees (indices into scene.moving_obstacles)
+  // and its estimate of each; all of them, exactly (sigmas 0), unless sensing.observed.
   std::vector<int> seen;
-  std::vector<Position> seen_pos;
-  std::vector<Position> seen_vel;
-  // Standard deviations of each seen obstacle's position and velocity (0 unless observed).
-  std::vector<double> seen_sigma_pos;
-  std::vector<double> seen_sigma_vel;
-  std::vector<double> seen_turn;
+  std::vector<ObstacleEstimate> estimates;
   std::optional<ObstacleSensor> sensor;
   // mode dwa: the dynamic window, and its rollout times (the safety filter's).
   std::optional<DynamicWindow> dwa;
   std::vector<double> rollout_times;
   std::vector<int> relevant;
   std::vector<PredictedObstacle> predicted;
-  std::vector<PredictedObstacle> dwa_predicted;
   // The safety filter (made in create, once the parameters and the field are set).
   std::optional<SafetyFilter> safety;
   double compute_total_us{0.0};
@@ -317,32 +311,23 @@ struct Simulation::Impl : SpeedRule {
 
   // The obstacles as the planner knows them at t: the truth, or the sensor's tracks.
   void perceive(double t) {
+    const auto& obs = scene.moving_obstacles;
     seen.clear();
-    seen_pos.clear();
-    seen_vel.clear();
-    seen_sigma_pos.clear();
-    seen_sigma_vel.clear();
-    seen_turn.clear();
+    estimates.clear();
     if (!sensor) {
       for (std::size_t i = 0; i < obs_pos.size(); ++i) {
         seen.push_back(static_cast<int>(i));
-        seen_pos.push_back(obs_pos[i]);
-        seen_vel.push_back(obs_vel[i]);
-        seen_turn.push_back(
-            turn_rate(obs_vel[i], scene.moving_obstacles[i].velocity(t - kTurnBaselineS), kTurnBaselineS));
-        seen_sigma_pos.push_back(0.0);
-        seen_sigma_vel.push_back(0.0);
+        estimates.push_back({obs_pos[i], obs_vel[i],
+                             turn_rate(obs_vel[i], obs[i].velocity(t - kTurnBaselineS), kTurnBaselineS), 0.0, 0.0,
+                             obs[i].radius_m});
       }
       return;
     }
-    sensor->sense(t, state.position, scene.moving_obstacles, obs_pos);
+    sensor->sense(t, state.position, obs, obs_pos);
     for (const ObstacleTracker::Track& track : sensor->tracker().tracks()) {
       seen.push_back(track.id);
-      seen_pos.push_back(track.position());
-      seen_vel.push_back(track.velocity());
-      seen_turn.push_back(track.turn_rate_rps);
-      seen_sigma_pos.push_back(track.position_sigma_m());
-      seen_sigma_vel.push_back(track.velocity_sigma_mps());
+      estimates.push_back({track.position(), track.velocity(), track.turn_rate_rps, track.position_sigma_m(),
+                           track.velocity_sigma_mps(), obs[static_cast<std::size_t>(track.id)].radius_m});
     }
   }
 
@@ -436,9 +421,7 @@ struct Simulation::Impl : SpeedRule {
           q[0] = {o.position(t + tau), o.position(t + tau), o.radius_m, sp.moving_margin_m};
           continue;
         }
-        const ObstacleEstimate e{seen_pos[r],       seen_vel[r],       seen_turn[r],
-                                 seen_sigma_pos[r], seen_sigma_vel[r], o.radius_m};
-        predict_regions(e, tau, sp, q);
+        predict_regions(estimates[r], tau, sp, q);
       }
     }
     safety->set_obstacles(predicted);
@@ -700,10 +683,11 @@ bool Simulation::Impl::step() {
   perceive(t);
   for (std::size_t j = 0; j < seen.size(); ++j) {
     const auto i = static_cast<std::size_t>(seen[j]);
-    const Position rel = seen_pos[j] - p;
+    const ObstacleEstimate& e = estimates[j];
+    const Position rel = e.position - p;
     const double dist = rel.norm();
     const double gap = dist - obs[i].radius_m - footprint();
-    const double closing = vmax + seen_vel[j].norm();
+    const double closing = vmax + e.velocity.norm();
     if (gap > closing * std::max(sp.filter_horizon_s, sp.threat_horizon_s) + sp.moving_margin_m + lambda_m) {
       continue;
     }
@@ -711,7 +695,7 @@ bool Simulation::Impl::step() {
     // predictions widened by the track's uncertainty, when that counts).
     const double horizon = sp.filter_horizon_s + params.dt_s;
     const double widening =
-        sp.predict_with_model ? 0.0 : sp.prediction_sigmas * (seen_sigma_pos[j] + horizon * seen_sigma_vel[j]);
+        sp.predict_with_model ? 0.0 : sp.prediction_sigmas * (e.position_sigma_m + horizon * e.velocity_sigma_mps);
     if (gap <= closing * horizon + sp.moving_margin_m + sp.filter_buffer_m + widening) {
       relevant.push_back(static_cast<int>(j));
     }
@@ -727,7 +711,7 @@ bool Simulation::Impl::step() {
     if (paper) {
       continue;  // no threat term: the paper's field reacts to where obstacles are, not where they go
     }
-    const Position w = seen_vel[j] - v_self;
+    const Position w = e.velocity - v_self;
     const ClosestApproach ca = closest_approach(rel, w, sp.threat_horizon_s);
     const double safe = obs[i].radius_m + footprint() + sp.moving_margin_m + sp.threat_buffer_m;
     if (ca.distance_m < safe && ca.time_s > 0.0) {
@@ -826,10 +810,9 @@ bool Simulation::Impl::step() {
     // The dynamic window instead of the field, heading for the sub-goal (in sight: the pruning
     // keeps sub-goals visible from each other) with the same margins and obstacle predictions.
     predict_obstacles(t);
-    // The predictions over the dynamic window's own (shorter) horizon: the first rollout times'.
-    dwa_predicted.assign(predicted.begin(),
-                         predicted.begin() + static_cast<std::ptrdiff_t>(rollout_times.size() * relevant_regions()));
-    cmd = dwa->plan(state, subgoal, params.dt_s, rollout_times, dwa_predicted, speed_limit(state.position));
+    // The dynamic window's own (shorter) horizon uses the first rollout times' predictions.
+    cmd = dwa->plan(state, subgoal, params.dt_s, rollout_times, predicted, relevant_regions(),
+                    speed_limit(state.position));
   } else if (sp.safety_filter) {
     predict_obstacles(t);
     bool overridden = false;

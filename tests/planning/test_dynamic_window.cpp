@@ -46,12 +46,12 @@ TEST(DynamicWindow, DrivesTowardsAVisibleTargetWithinTheWindow) {
   const Window w(open_map(60, 60));
   const VehicleParams& vehicle = w.vehicle;
   const VehicleState s = at(10, 15, 0.5);
-  const VehicleCommand c = w.dwa.plan(s, Position(20, 15), 0.1, times(), {}, vehicle.max_speed_mps);
+  const VehicleCommand c = w.dwa.plan(s, Position(20, 15), 0.1, times(), {}, 0, vehicle.max_speed_mps);
   EXPECT_NEAR(c.heading_rad, 0.0, 1e-9);  // straight at it
   EXPECT_GT(c.speed_mps, s.speed_mps);    // and faster, by at most one step of acceleration
   EXPECT_LE(c.speed_mps, s.speed_mps + vehicle.max_accel_mps2 * 0.1 + 1e-12);
   // A target to the left: it turns left, by no more than one step of the turn rate.
-  const VehicleCommand left = w.dwa.plan(s, Position(10, 25), 0.1, times(), {}, vehicle.max_speed_mps);
+  const VehicleCommand left = w.dwa.plan(s, Position(10, 25), 0.1, times(), {}, 0, vehicle.max_speed_mps);
   EXPECT_GT(left.heading_rad, 0.0);
   EXPECT_LE(left.heading_rad, vehicle.max_turn_rate_radps * 0.1 + 1e-12);
 }
@@ -67,7 +67,7 @@ TEST(DynamicWindow, KeepsTheMovingMarginToPredictedObstacles) {
     const Position at_k(16.0 - 1.0 * tk, 15.0);  // 6 m ahead, closing at 1 m/s
     predicted.push_back({at_k, at_k, 0.5, 1.0});
   }
-  const VehicleCommand c = w.dwa.plan(s, Position(25, 15), 0.1, t, predicted, w.vehicle.max_speed_mps);
+  const VehicleCommand c = w.dwa.plan(s, Position(25, 15), 0.1, t, predicted, 1, w.vehicle.max_speed_mps);
   // Held, the straight arc at 1 m/s ends 6 - 2 * 2.6 = 0.8 m from the obstacle's centre: inside
   // the margin. The chosen arc (its turn rate spread over the step) keeps footprint + radius +
   // margin = 0.3 + 0.5 + 1.0 m from every predicted position.
@@ -92,7 +92,7 @@ TEST(DynamicWindow, BrakesBeforeAWallItCannotPass) {
   }
   const Window w(grid);
   const VehicleState s = at(13.0, 15, 1.5);  // 2 m from the wall: 1.2 m beyond footprint and margin
-  const VehicleCommand c = w.dwa.plan(s, Position(25, 15), 0.1, times(), {}, w.vehicle.max_speed_mps);
+  const VehicleCommand c = w.dwa.plan(s, Position(25, 15), 0.1, times(), {}, 0, w.vehicle.max_speed_mps);
   EXPECT_LT(c.speed_mps, s.speed_mps);
 }
 

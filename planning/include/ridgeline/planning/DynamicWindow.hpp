@@ -43,12 +43,13 @@ class DynamicWindow {
 
   /**
    * The command from `state` towards `target`: `times_s` are the rollout times after now (the
-   * first one step dt_s), `predicted[k * n + j]` where moving obstacle j may be at times_s[k] (n =
-   * predicted.size() / times_s.size()); `vmax` the speed limit here [m/s].
+   * first one step dt_s), `predicted[k * regions + j]` where moving obstacle region j may be at
+   * times_s[k] (`predicted` holds at least times_s.size() * regions; the rest, predictions beyond
+   * the window's horizon, is ignored); `vmax` the speed limit here [m/s].
    */
   VehicleCommand plan(const VehicleState& state, const Position& target, double dt_s,
                       const std::vector<double>& times_s, const std::vector<PredictedObstacle>& predicted,
-                      double vmax) const;
+                      std::size_t regions, double vmax) const;
 
  private:
   DwaParams params_;

@@ -49,8 +49,10 @@ struct MovingObstacle {
 
 /**
  * Where a moving obstacle may be at one instant, as the planner predicts it: within radius_m of the
- * segment from `a` to `b`. With a == b it is a disc (one predicted position); a segment covers an
- * obstacle that may turn back at any moment, from going on (a) to having turned back at once (b).
+ * segment from `a` to `b`. With a == b it is a disc (one predicted position); predict_regions()
+ * makes segments that span its possible motions: from going on straight to going on along the arc
+ * of its turn rate, and from going on to having turned back at once. radius_m includes the widening
+ * for the track's uncertainty.
  */
 struct PredictedObstacle {
   Position a{Position::Zero()};
