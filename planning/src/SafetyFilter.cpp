@@ -17,19 +17,31 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 int regions_per_obstacle(const SafetyParams& params) { return params.predict_turn_back ? 2 : 1; }
 
 void predict_regions(const ObstacleEstimate& o, double tau_s, const SafetyParams& params, PredictedObstacle* out) {
-  const Position on = o.position + tau_s * o.velocity;
-  Position curve = on;
+  predict_regions(o, &tau_s, 1, 0, params, out);
+}
+
+void predict_regions(const ObstacleEstimate& o, const double* taus_s, std::size_t count, std::size_t stride,
+                     const SafetyParams& params, PredictedObstacle* out) {
   const double w = std::clamp(o.turn_rate_rps, -1.0, 1.0);  // beyond: noise, or a turn-back
-  if (params.predict_turn_rate && std::abs(w) >= 1e-3) {
-    const double h = std::atan2(o.velocity.y(), o.velocity.x());
-    curve = o.position + (o.velocity.norm() / w) *
-                             Position(std::sin(h + w * tau_s) - std::sin(h), std::cos(h) - std::cos(h + w * tau_s));
-  }
-  const double radius = o.radius_m + params.prediction_sigmas * (o.position_sigma_m + tau_s * o.velocity_sigma_mps);
-  out[0] = {on, curve, radius, params.moving_margin_m};
-  if (params.predict_turn_back) {
-    out[1] = {on, Position(o.position - tau_s * o.velocity), radius,
-              std::min(params.turn_back_margin_m, params.moving_margin_m)};
+  const bool turning = params.predict_turn_rate && std::abs(w) >= 1e-3;
+  const double h = turning ? std::atan2(o.velocity.y(), o.velocity.x()) : 0.0;
+  const double sin_h = std::sin(h);
+  const double cos_h = std::cos(h);
+  const double arc_radius = turning ? o.velocity.norm() / w : 0.0;
+  const double back_margin = std::min(params.turn_back_margin_m, params.moving_margin_m);
+  for (std::size_t k = 0; k < count; ++k) {
+    const double tau_s = taus_s[k];
+    PredictedObstacle* q = out + k * stride;
+    const Position on = o.position + tau_s * o.velocity;
+    Position curve = on;
+    if (turning) {
+      curve = o.position + arc_radius * Position(std::sin(h + w * tau_s) - sin_h, cos_h - std::cos(h + w * tau_s));
+    }
+    const double radius = o.radius_m + params.prediction_sigmas * (o.position_sigma_m + tau_s * o.velocity_sigma_mps);
+    q[0] = {on, curve, radius, params.moving_margin_m};
+    if (params.predict_turn_back) {
+      q[1] = {on, Position(o.position - tau_s * o.velocity), radius, back_margin};
+    }
   }
 }
 
@@ -37,6 +49,9 @@ SafetyFilter::SafetyFilter(const SimulationParams& params, const StaticField& fi
     : params_(params), field_(field), speed_(speed) {
   const auto& sp = params.safety;
   steps_ = 1 + std::max(0, static_cast<int>(std::ceil((sp.filter_horizon_s - params.dt_s) / sp.filter_step_s)));
+  for (int k = 0; k < steps_; ++k) {
+    times_.push_back(time_of(k));
+  }
 }
 
 double SafetyFilter::time_of(int k) const { return params_.dt_s + k * params_.safety.filter_step_s; }
@@ -44,6 +59,40 @@ double SafetyFilter::time_of(int k) const { return params_.dt_s + k * params_.sa
 void SafetyFilter::set_obstacles(const std::vector<PredictedObstacle>& predicted) {
   obstacles_ = predicted.size() / static_cast<std::size_t>(steps_);
   predicted_.assign(predicted.begin(), predicted.begin() + static_cast<std::ptrdiff_t>(obstacles_ * steps_));
+  near_valid_ = false;
+}
+
+void SafetyFilter::select_near(const VehicleState& state) const {
+  if (near_valid_ && state.position == near_origin_.position && state.speed_mps == near_origin_.speed_mps) {
+    return;
+  }
+  near_valid_ = true;
+  near_origin_ = state;
+  near_.clear();
+  near_begin_.assign(static_cast<std::size_t>(steps_) + 1, 0);
+  near_reach_.resize(static_cast<std::size_t>(steps_));
+  // No step_vehicle ever goes faster than the larger of the speed now and the vehicle's top speed,
+  // and a gap to a region changes by at most the distance moved (a distance to a segment).
+  const double vcap = std::max(state.speed_mps, params_.vehicle.max_speed_mps);
+  for (int k = 0; k < steps_; ++k) {
+    const double reach = vcap * time_of(k) * (1.0 + 1e-9) + 1e-9;
+    near_reach_[static_cast<std::size_t>(k)] = reach;
+    const PredictedObstacle* at_k = predicted_.data() + static_cast<std::size_t>(k) * obstacles_;
+    near_gap_.resize(obstacles_);
+    double nearest = kInf;
+    for (std::size_t j = 0; j < obstacles_; ++j) {
+      near_gap_[j] = at_k[j].gap_m(state.position) - at_k[j].margin_m;
+      nearest = std::min(nearest, near_gap_[j]);
+    }
+    // No rollout point's slack exceeds nearest + reach; a region whose slack is certainly above
+    // that at every point is never the minimum.
+    for (std::size_t j = 0; j < obstacles_; ++j) {
+      if (near_gap_[j] - reach <= nearest + reach + 1e-6) {
+        near_.push_back(at_k[j]);
+      }
+    }
+    near_begin_[static_cast<std::size_t>(k) + 1] = near_.size();
+  }
 }
 
 SafetyFilter::Slack SafetyFilter::hold_slack(const VehicleState& state, const VehicleCommand& command) const {
@@ -87,8 +136,16 @@ SafetyFilter::Slack SafetyFilter::rollout(const VehicleState& state, const Vehic
   const auto& sp = params_.safety;
   const double static_need = params_.vehicle.footprint_radius_m + sp.static_margin_m + sp.filter_buffer_m;
   const double moving_need = params_.vehicle.footprint_radius_m + sp.filter_buffer_m;  // plus each one's margin
+  select_near(state);
   VehicleState s = state;
   Slack slack{kInf, kInf, kInf};
+  // The direction of the last coarse step's heading: once the heading has turned to the command,
+  // it stays, and its cosine and sine need not be computed again.
+  double dir_heading = kInf;
+  Position dir = Position::Zero();
+  // The last point whose static slack was computed exactly, and that slack.
+  Position exact_at(kInf, kInf);
+  double exact_slack = kInf;
   for (int k = 0; k < steps_; ++k) {
     VehicleCommand c = command;
     if (how == Continuation::kBrake && k > 0) {
@@ -103,16 +160,45 @@ SafetyFilter::Slack SafetyFilter::rollout(const VehicleState& state, const Vehic
       // Coarser steps move by the mean speed over the step (constant acceleration), which never
       // under-estimates a braking distance of the fine semi-implicit steps the vehicle really takes.
       const VehicleState before = s;
-      s = step_vehicle(s, c, speed_.limit(s, c, sp.filter_step_s), params_.vehicle, sp.filter_step_s);
-      s.position = before.position + 0.5 * (before.speed_mps + s.speed_mps) * sp.filter_step_s *
-                                         Position(std::cos(s.heading_rad), std::sin(s.heading_rad));
+      s = turn_and_accelerate(s, c, speed_.limit(s, c, sp.filter_step_s), params_.vehicle, sp.filter_step_s);
+      if (s.heading_rad != dir_heading) {
+        dir_heading = s.heading_rad;
+        dir = Position(std::cos(dir_heading), std::sin(dir_heading));
+      }
+      s.position = before.position + 0.5 * (before.speed_mps + s.speed_mps) * sp.filter_step_s * dir;
     }
-    slack.static_end_m = field_.clearance_m(s.position) - static_need;
-    slack.static_m = std::min(slack.static_m, slack.static_end_m);
-    for (std::size_t j = 0; j < obstacles_; ++j) {
-      const PredictedObstacle& o = predicted_[k * obstacles_ + j];
-      slack.moving_m = std::min(slack.moving_m, o.gap_m(s.position) - o.margin_m - moving_need);
+    const auto ku = static_cast<std::size_t>(k);
+    if ((s.position - state.position).norm() <= near_reach_[ku]) {
+      for (std::size_t j = near_begin_[ku]; j < near_begin_[ku + 1]; ++j) {
+        const PredictedObstacle& o = near_[j];
+        // Farther than the distance that would give the present minimum: no square root needed.
+        // (1e-9 m more than that covers the rounding of both sides.)
+        const double reach_m = slack.moving_m + moving_need + o.margin_m + o.radius_m + 1e-9;
+        const double d2 = o.squared_distance_to_segment(s.position);
+        if (reach_m > 0.0 && d2 > reach_m * reach_m) {
+          continue;
+        }
+        slack.moving_m = std::min(slack.moving_m, (std::sqrt(d2) - o.radius_m) - o.margin_m - moving_need);
+      }
+    } else {  // never, unless the vehicle model changes: then every region
+      for (std::size_t j = 0; j < obstacles_; ++j) {
+        const PredictedObstacle& o = predicted_[ku * obstacles_ + j];
+        slack.moving_m = std::min(slack.moving_m, o.gap_m(s.position) - o.margin_m - moving_need);
+      }
     }
+    // The exact static slack only where it can matter: a new minimum, the last point (static_end_m),
+    // the point the rollout stops at. Elsewhere the floor shows it changes nothing. A vehicle that
+    // stands keeps the slack it had.
+    const bool stops = k + 1 == steps_ || (!full && slack.moving_m < 0.0);
+    if (s.position != exact_at) {
+      if (!stops && field_.clearance_floor_m(s.position) - static_need >= slack.static_m) {
+        continue;
+      }
+      exact_at = s.position;
+      exact_slack = field_.clearance_m(s.position) - static_need;
+    }
+    slack.static_end_m = exact_slack;
+    slack.static_m = std::min(slack.static_m, exact_slack);
     if (!full && !slack.safe()) {
       break;
     }

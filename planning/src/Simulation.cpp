@@ -411,17 +411,17 @@ struct Simulation::Impl : SpeedRule {
     const std::size_t per = sp.predict_with_model ? 1 : static_cast<std::size_t>(regions_per_obstacle(sp));
     const std::size_t n = per * relevant.size();
     predicted.resize(static_cast<std::size_t>(steps) * n);
-    for (int k = 0; k < steps; ++k) {
-      const double tau = safety->time_of(k);
-      for (std::size_t j = 0; j < relevant.size(); ++j) {
-        const auto r = static_cast<std::size_t>(relevant[j]);  // index into seen
-        const MovingObstacle& o = scene.moving_obstacles[static_cast<std::size_t>(seen[r])];
-        PredictedObstacle* q = &predicted[k * n + per * j];
-        if (sp.predict_with_model) {
-          q[0] = {o.position(t + tau), o.position(t + tau), o.radius_m, sp.moving_margin_m};
-          continue;
-        }
-        predict_regions(estimates[r], tau, sp, q);
+    const std::vector<double>& taus = safety->times();
+    for (std::size_t j = 0; j < relevant.size(); ++j) {
+      const auto r = static_cast<std::size_t>(relevant[j]);  // index into seen
+      if (!sp.predict_with_model) {
+        predict_regions(estimates[r], taus.data(), taus.size(), n, sp, &predicted[per * j]);
+        continue;
+      }
+      const MovingObstacle& o = scene.moving_obstacles[static_cast<std::size_t>(seen[r])];
+      for (std::size_t k = 0; k < taus.size(); ++k) {
+        const Position at = o.position(t + taus[k]);
+        predicted[k * n + j] = {at, at, o.radius_m, sp.moving_margin_m};
       }
     }
     safety->set_obstacles(predicted);

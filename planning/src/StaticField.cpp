@@ -44,14 +44,14 @@ StaticField::StaticField(const grid::CostGrid& grid, bool unknown_is_obstacle, d
     }
   }
   // The nearest blocked cell of every cell centre within reach (a local search at the known distance).
-  nearest_.assign(distance_.size(), -1);
+  nearest_.assign(distance_.size(), Index(-1, -1));
   const double reach = exact_within_m_ + 3.0 * padded_.resolution_m;
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
       const std::size_t i = static_cast<std::size_t>(y) * w + x;
       const double di = distance_[i];
       if (blocked_[i] != 0) {
-        nearest_[i] = static_cast<std::int32_t>(i);
+        nearest_[i] = Index(x, y);
         continue;
       }
       if (di > reach) {
@@ -68,7 +68,7 @@ StaticField::StaticField(const grid::CostGrid& grid, bool unknown_is_obstacle, d
           const double dd = std::hypot(static_cast<double>(xx - x), static_cast<double>(yy - y));
           if (dd < best) {
             best = dd;
-            nearest_[i] = static_cast<std::int32_t>(j);
+            nearest_[i] = Index(xx, yy);
           }
         }
       }
@@ -109,6 +109,24 @@ double StaticField::clearance_bound_m(const Position& p) const {
   return std::max(0.0, sample(p).distance_m - padded_.resolution_m * 0.70710678118654752);
 }
 
+// clearance_m is never below the true distance to the nearest blocked square, which is at least
+// the centre distance D(c) of p's cell c less |p - c| and the square's half diagonal (each at most
+// resolution / sqrt(2)); where it falls back to clearance_bound_m, the interpolated distance is at
+// least D(c) less the diagonal of a cell (the four centres read are within it of c, and D changes
+// by at most the distance moved), less resolution / sqrt(2). Both exceed D(c) - 2.1214 resolutions;
+// the rest of 2.125 and the relative term cover D's float rounding.
+double StaticField::clearance_floor_m(const Position& p) const {
+  const Index c = padded_.cell_at(p);
+  if (distance_.empty()) {
+    return std::numeric_limits<double>::infinity();
+  }
+  if (!padded_.contains(c)) {
+    return -std::numeric_limits<double>::infinity();
+  }
+  const double d = distance_[padded_.linear(c)];
+  return d * (1.0 - 1e-6) - 2.125 * padded_.resolution_m;
+}
+
 bool StaticField::blocked(const Position& p) const {
   const Index c = padded_.cell_at(p);
   return !padded_.contains(c) || blocked_[padded_.linear(c)] != 0;
@@ -132,11 +150,11 @@ double StaticField::clearance_m(const Position& p) const {
   double best2 = std::numeric_limits<double>::infinity();
   for (int y = std::max(0, y0 - 1); y <= std::min(h - 1, y0 + 2); ++y) {
     for (int x = std::max(0, x0 - 1); x <= std::min(w - 1, x0 + 2); ++x) {
-      const std::int32_t j = nearest_[static_cast<std::size_t>(y) * w + x];
-      if (j < 0) {
+      const Index& j = nearest_[static_cast<std::size_t>(y) * w + x];
+      if (j.x() < 0) {
         return clearance_bound_m(p);  // far from every obstacle
       }
-      const Position cc = padded_.center(padded_.cell_of_linear(static_cast<std::size_t>(j)));
+      const Position cc = padded_.center(j);
       const double dx = std::max(std::abs(p.x() - cc.x()) - half, 0.0);
       const double dy = std::max(std::abs(p.y() - cc.y()) - half, 0.0);
       best2 = std::min(best2, dx * dx + dy * dy);

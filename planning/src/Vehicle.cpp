@@ -11,6 +11,11 @@ namespace ridgeline::planning {
 namespace {}  // namespace
 
 double wrap_angle(double a) {
+  // Already within one turn (nearly always): what fmod would give, without it (fmod of x in
+  // (0, 2 pi) is x exactly; of 2 pi, 0, which the branch below turns back into 2 pi).
+  if (const double x = a + kPi; x > 0.0 && x <= 2.0 * kPi) {
+    return x - kPi;
+  }
   a = std::fmod(a + kPi, 2.0 * kPi);
   if (a <= 0.0) {
     a += 2.0 * kPi;
@@ -18,8 +23,8 @@ double wrap_angle(double a) {
   return a - kPi;
 }
 
-VehicleState step_vehicle(const VehicleState& state, const VehicleCommand& command, double speed_limit_mps,
-                          const VehicleParams& params, double dt_s) {
+VehicleState turn_and_accelerate(const VehicleState& state, const VehicleCommand& command, double speed_limit_mps,
+                                 const VehicleParams& params, double dt_s) {
   VehicleState next = state;
   const double max_turn = params.max_turn_rate_radps * dt_s;
   const double turn = std::clamp(wrap_angle(command.heading_rad - state.heading_rad), -max_turn, max_turn);
@@ -28,6 +33,12 @@ VehicleState step_vehicle(const VehicleState& state, const VehicleCommand& comma
       std::clamp(command.speed_mps, 0.0, std::max(0.0, std::min(speed_limit_mps, params.max_speed_mps)));
   const double max_dv = params.max_accel_mps2 * dt_s;
   next.speed_mps = std::max(0.0, state.speed_mps + std::clamp(target - state.speed_mps, -max_dv, max_dv));
+  return next;
+}
+
+VehicleState step_vehicle(const VehicleState& state, const VehicleCommand& command, double speed_limit_mps,
+                          const VehicleParams& params, double dt_s) {
+  VehicleState next = turn_and_accelerate(state, command, speed_limit_mps, params, dt_s);
   next.position =
       state.position + next.speed_mps * dt_s * Position(std::cos(next.heading_rad), std::sin(next.heading_rad));
   return next;

@@ -14,8 +14,10 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "ridgeline/grid/Random.hpp"
 #include "ridgeline/pipeline/Scene.hpp"
@@ -227,6 +229,34 @@ TEST(StaticField, ClearanceMatchesBruteForceAndGradientPointsAway) {
   EXPECT_NEAR(f1.clearance_m(Position(0.3, 10.0)), 0.3, 1e-9);
 }
 
+// The floor the safety filter skips clearance_m with is never above it, near obstacles, far from
+// them (clearance_m's interpolated branch), on the border and off the map, and never far below.
+TEST(StaticField, ClearanceFloorIsALowerBoundWithinThreeCells) {
+  ridgeline::Random rng(12);
+  rg::CostGrid grid = open_grid(80, 60, 0.5);
+  for (int k = 0; k < 12; ++k) {
+    const int c_second = rng.uniform_int(0, 59);  // drawn first, as gcc evaluated the arguments
+    const int c_first = rng.uniform_int(0, 79);
+    grid.at(rg::Index(c_first, c_second)) = rg::CostGrid::kLethal;
+  }
+  const rp::StaticField field(grid, true, 1.0);  // exact within 1 m only: the far branch is common
+  int far = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const double p_second = rng.uniform(-1.0, 31.0);  // drawn first, as gcc evaluated the arguments
+    const double p_first = rng.uniform(-1.0, 41.0);
+    const Position p(p_first, p_second);
+    const double floor = field.clearance_floor_m(p);
+    const double clearance = field.clearance_m(p);
+    ASSERT_LE(floor, clearance) << p.transpose();
+    if (grid.geometry.contains(grid.geometry.cell_at(p))) {
+      EXPECT_GE(floor, clearance - 3.0 * 0.5) << p.transpose();
+      far += field.clearance_exact_m(p) > 1.0 + 1.5;
+    }
+  }
+  EXPECT_GT(far, 2000);
+  EXPECT_EQ(field.clearance_floor_m(Position(-5.0, 3.0)), -std::numeric_limits<double>::infinity());
+}
+
 // ---- Moving obstacles ---------------------------------------------------------------------------
 
 TEST(MovingObstacle, ModelsMoveAsSpecifiedAndVelocityIsTheDerivative) {
@@ -293,6 +323,38 @@ TEST(MovingObstacle, PredictedRegionGap) {
 }
 
 // ---- Vehicle ------------------------------------------------------------------------------------
+
+// wrap_angle skips fmod within one turn: the same result to the bit as fmod everywhere.
+TEST(Vehicle, WrapAngleIsFmodsResultToTheBit) {
+  auto by_fmod = [](double a) {
+    a = std::fmod(a + kPi, 2.0 * kPi);
+    if (a <= 0.0) {
+      a += 2.0 * kPi;
+    }
+    return a - kPi;
+  };
+  ridgeline::Random rng(5);
+  std::vector<double> angles = {0.0,
+                                kPi,
+                                -kPi,
+                                2.0 * kPi,
+                                -2.0 * kPi,
+                                std::nextafter(kPi, 0.0),
+                                std::nextafter(-kPi, 0.0),
+                                std::nextafter(-kPi, -4.0),
+                                1e-300,
+                                -1e-300,
+                                7.5,
+                                -7.5};
+  for (int k = 0; k < 100000; ++k) {
+    angles.push_back(rng.uniform(-12.0, 12.0));
+  }
+  for (const double a : angles) {
+    const double w = rp::wrap_angle(a);
+    ASSERT_EQ(w, by_fmod(a)) << a;
+    ASSERT_TRUE(w > -kPi - 1e-15 && w <= kPi) << a;
+  }
+}
 
 TEST(Vehicle, RespectsSpeedAccelerationAndTurnRate) {
   rp::VehicleParams p;

@@ -2,9 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "TestGrids.hpp"
+#include "ridgeline/grid/Random.hpp"
 #include "ridgeline/planning/SafetyFilter.hpp"
 
 namespace rp = ridgeline::planning;
@@ -124,6 +126,121 @@ TEST(SafetyFilter, AVehicleInsideTheBufferDrivesOutOfIt) {
   const rp::SafetyFilter::Slack end = filter.hold_slack(s, c);
   EXPECT_GT(end.static_end_m, filter.hold_slack(s, rp::VehicleCommand{(0.5 * M_PI), 0.0}).static_end_m);
   EXPECT_GE(end.static_m + params.safety.filter_buffer_m, 0.0);  // and keeps the margin itself
+}
+
+// The filter only looks at the regions that can be nearest to a rollout. The oracle: a held
+// rollout does not depend on the obstacles, so its slack against many regions is the least of its
+// slacks against each alone (which no pruning can drop), to the bit.
+TEST(SafetyFilter, SlackAgainstManyObstaclesIsTheLeastAgainstEachAlone) {
+  rp::SimulationParams params;
+  const FlatSpeed speed(params.vehicle.max_speed_mps);
+  const rp::StaticField walled(field_grid(true));
+  rp::SafetyFilter all(params, walled, speed);
+  rp::SafetyFilter one(params, walled, speed);
+  ridgeline::Random rng(8);
+  const int n = 60;
+  const auto steps = static_cast<std::size_t>(all.steps());
+  int nearest_changed = 0;  // trials where the nearest region along the rollout is not the nearest now
+  for (int trial = 0; trial < 200; ++trial) {
+    const double y = rng.uniform(5.0, 15.0);  // drawn first, as gcc evaluated the arguments
+    const double x = rng.uniform(3.0, 10.0);
+    const double heading = rng.uniform(-M_PI, M_PI);
+    // Up to above the top speed (a vehicle that still has to slow down).
+    const rp::VehicleState s = at(x, y, heading, rng.uniform(0.5, 1.3) * params.vehicle.max_speed_mps);
+    const rp::VehicleCommand c{heading + rng.uniform(-0.5, 0.5), params.vehicle.max_speed_mps};
+    // Regions within 12 m, some capsules, each moving on its own.
+    std::vector<rp::PredictedObstacle> predicted(steps * n);
+    for (int j = 0; j < n; ++j) {
+      const double dy = rng.uniform(-12.0, 12.0);  // drawn first, as gcc evaluated the arguments
+      const double dx = rng.uniform(-12.0, 12.0);
+      const double vy = rng.uniform(-1.0, 1.0);
+      const double vx = rng.uniform(-1.0, 1.0);
+      const double r = rng.uniform(0.2, 0.8);
+      const double margin = rng.uniform(0.5, 1.0);
+      const bool capsule = rng.uniform(0.0, 1.0) < 0.5;
+      for (std::size_t k = 0; k < steps; ++k) {
+        const double t = all.time_of(static_cast<int>(k));
+        const rp::Position on(x + dx + t * vx, y + dy + t * vy);
+        predicted[k * n + j] = {on, capsule ? rp::Position(x + dx - t * vx, y + dy - t * vy) : on, r, margin};
+      }
+    }
+    all.set_obstacles(predicted);
+    const rp::SafetyFilter::Slack together = all.hold_slack(s, c);
+    double least = std::numeric_limits<double>::infinity();
+    int least_j = -1;
+    int nearest_now = -1;
+    std::vector<rp::PredictedObstacle> single(steps);
+    for (int j = 0; j < n; ++j) {
+      for (std::size_t k = 0; k < steps; ++k) {
+        single[k] = predicted[k * n + j];
+      }
+      one.set_obstacles(single);
+      const rp::SafetyFilter::Slack alone = one.hold_slack(s, c);
+      if (alone.moving_m < least) {
+        least = alone.moving_m;
+        least_j = j;
+      }
+      const auto gap_now = [&](int i) { return predicted[i].gap_m(s.position) - predicted[i].margin_m; };
+      if (nearest_now < 0 || gap_now(j) < gap_now(nearest_now)) {
+        nearest_now = j;
+      }
+      ASSERT_EQ(alone.static_m, together.static_m);
+      ASSERT_EQ(alone.static_end_m, together.static_end_m);
+    }
+    ASSERT_EQ(together.moving_m, least) << trial;
+    nearest_changed += least_j != nearest_now;
+  }
+  EXPECT_GT(nearest_changed, 40);
+}
+
+// The tight case of that pruning: at the last rollout point a region behind the vehicle is the
+// nearest from where it stands, and one ahead, 2 x the distance driven - 0.1 m farther, is the
+// nearest from where it will be. The filter must keep the second.
+TEST(SafetyFilter, KeepsTheRegionOnlyTheRolloutComesNearest) {
+  rp::SimulationParams params;
+  const double v = params.vehicle.max_speed_mps;
+  const FlatSpeed speed(v);
+  const rp::StaticField open(field_grid(false));
+  rp::SafetyFilter all(params, open, speed);
+  const auto steps = static_cast<std::size_t>(all.steps());
+  const std::size_t last = steps - 1;
+  const double driven = v * all.time_of(static_cast<int>(last));
+  const rp::VehicleState s = at(5.0, 10.0, 0.0, v);
+  const rp::Position far(28.0, 19.0);
+  std::vector<rp::PredictedObstacle> predicted(steps * 2, rp::PredictedObstacle{far, far, 0.3, 0.5});
+  const rp::Position behind(5.0 - 1.5, 10.0);
+  const rp::Position ahead(5.0 + 1.5 + 2.0 * driven - 0.1, 10.0);
+  predicted[last * 2] = {behind, behind, 0.3, 0.5};
+  predicted[last * 2 + 1] = {ahead, ahead, 0.3, 0.5};
+  all.set_obstacles(predicted);
+  const double need = params.vehicle.footprint_radius_m + params.safety.filter_buffer_m;
+  // Driven to (5 + driven, 10): the region ahead is 1.5 + driven - 0.1 m away, the one behind 1.5 + driven.
+  EXPECT_NEAR(all.hold_slack(s, rp::VehicleCommand{0.0, v}).moving_m, 1.5 + driven - 0.1 - 0.3 - 0.5 - need, 1e-9);
+}
+
+// Predicting at many times at once gives what one time at a time gives, to the bit.
+TEST(PredictRegions, ManyTimesAtOnceAsOneAtATime) {
+  rp::SimulationParams params;
+  rp::ObstacleEstimate e;
+  e.position = rp::Position(3, 4);
+  e.velocity = rp::Position(0.6, -0.7);
+  e.turn_rate_rps = -0.4;
+  e.position_sigma_m = 0.05;
+  e.velocity_sigma_mps = 0.1;
+  e.radius_m = 0.4;
+  const std::vector<double> taus = {0.1, 0.3, 0.7, 1.5, 3.9};
+  std::vector<rp::PredictedObstacle> batch(taus.size() * 3);
+  rp::predict_regions(e, taus.data(), taus.size(), 3, params.safety, batch.data());
+  for (std::size_t k = 0; k < taus.size(); ++k) {
+    rp::PredictedObstacle q[2];
+    rp::predict_regions(e, taus[k], params.safety, q);
+    for (int i = 0; i < 2; ++i) {
+      EXPECT_EQ(batch[k * 3 + i].a, q[i].a) << k;
+      EXPECT_EQ(batch[k * 3 + i].b, q[i].b) << k;
+      EXPECT_EQ(batch[k * 3 + i].radius_m, q[i].radius_m) << k;
+      EXPECT_EQ(batch[k * 3 + i].margin_m, q[i].margin_m) << k;
+    }
+  }
 }
 
 // Without the motion models: where an obstacle may be 2 s ahead, checked against positions an

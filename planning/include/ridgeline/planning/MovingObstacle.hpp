@@ -1,6 +1,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "ridgeline/grid/EnumNames.hpp"
@@ -63,11 +64,13 @@ struct PredictedObstacle {
   double margin_m{0.0};
 
   //! Distance from `p` to the region (negative inside it) [m]. Inline: the safety filter's inner loop.
-  double gap_m(const Position& p) const {
+  double gap_m(const Position& p) const { return std::sqrt(squared_distance_to_segment(p)) - radius_m; }
+  //! Squared distance from `p` to the segment from a to b [m^2].
+  double squared_distance_to_segment(const Position& p) const {
     const Position d = b - a;
     const double dd = d.squaredNorm();
     const double t = dd > 0.0 ? std::clamp((p - a).dot(d) / dd, 0.0, 1.0) : 0.0;
-    return (p - (a + t * d)).norm() - radius_m;
+    return (p - (a + t * d)).squaredNorm();
   }
 };
 

@@ -41,6 +41,10 @@ int regions_per_obstacle(const SafetyParams& params);
  */
 void predict_regions(const ObstacleEstimate& obstacle, double tau_s, const SafetyParams& params,
                      PredictedObstacle* out);
+//! The same at `count` times: the regions at taus_s[k] from out[k * stride] on (the obstacle's
+//! heading and its sine and cosine computed once).
+void predict_regions(const ObstacleEstimate& obstacle, const double* taus_s, std::size_t count, std::size_t stride,
+                     const SafetyParams& params, PredictedObstacle* out);
 
 /**
  * Rolls a command out over SafetyParams::filter_horizon_s (the first step of dt_s exactly as the
@@ -61,6 +65,8 @@ class SafetyFilter {
   //! The number of rollout points, and the time of point k after now: dt_s + k filter_step_s [s].
   int steps() const { return steps_; }
   double time_of(int k) const;
+  //! time_of(k) for every k < steps() [s].
+  const std::vector<double>& times() const { return times_; }
 
   /**
    * The moving obstacles the next filter() must keep clear of: predicted[k * n + j] is where
@@ -102,13 +108,26 @@ class SafetyFilter {
   Slack rollout(const VehicleState& state, const VehicleCommand& command, Continuation how, bool full) const;
   //! `held`, when given, gets the slack of holding the command.
   Slack rollout(const VehicleState& state, VehicleCommand& command, bool full, Slack* held = nullptr) const;
+  //! Selects, for every rollout point, the regions that can be the nearest to a rollout from `state`.
+  void select_near(const VehicleState& state) const;
 
   const SimulationParams& params_;
   const StaticField& field_;
   const SpeedRule& speed_;
   int steps_{1};
+  std::vector<double> times_;
   std::size_t obstacles_{0};
   std::vector<PredictedObstacle> predicted_;
+  // The regions that can be nearest to a rollout from near_origin_ at point k (a cache that
+  // select_near rebuilds when the state or the obstacles change): near_[near_begin_[k] ..
+  // near_begin_[k + 1]). A region whose gap from the origin exceeds another's by more than twice
+  // the distance the vehicle can drive by then is never the nearest, so skipping it changes no slack.
+  mutable std::vector<PredictedObstacle> near_;
+  mutable std::vector<std::size_t> near_begin_;
+  mutable std::vector<double> near_reach_;  // how far a rollout can be from the origin at point k [m]
+  mutable std::vector<double> near_gap_;    // scratch: each region's gap less its margin at the origin
+  mutable VehicleState near_origin_{};
+  mutable bool near_valid_{false};
   std::vector<FanCandidate> fan_;  // kept between calls: no allocation per step
   bool yielded_to_moving_{false};
   VehicleCommand last_{};  // the last command filter() returned

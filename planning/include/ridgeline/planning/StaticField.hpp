@@ -42,6 +42,10 @@ class StaticField {
   double clearance_exact_m(const grid::Position& p) const;
   //! The lower bound distance_m - resolution / sqrt(2) [m], O(1); what the safety filter uses.
   double clearance_bound_m(const grid::Position& p) const;
+  //! A lower bound of clearance_m(p), O(1), one cell read: the distance at the centre of p's cell
+  //! less 2.125 resolutions (how far p, and the sampled or nearest cells, can be from that centre);
+  //! -infinity outside the grid. For skipping clearance_m where it cannot matter.
+  double clearance_floor_m(const grid::Position& p) const;
   //! True when p lies in a blocked cell or outside the grid.
   bool blocked(const grid::Position& p) const;
 
@@ -55,7 +59,7 @@ class StaticField {
   std::vector<float> grad_x_;
   std::vector<float> grad_y_;
   std::vector<std::uint8_t> blocked_;  // padded
-  std::vector<std::int32_t> nearest_;  // padded: linear index of the nearest blocked cell, -1 if beyond reach
+  std::vector<grid::Index> nearest_;   // padded: the nearest blocked cell, (-1, -1) if beyond reach
   double exact_within_m_{3.0};
 };
 

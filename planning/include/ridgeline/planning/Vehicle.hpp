@@ -62,9 +62,16 @@ struct VehicleCommand {
 double wrap_angle(double a);
 
 /**
- * One step of dt_s: the heading turns towards the command by at most max_turn_rate * dt, the speed
- * moves towards min(command, speed_limit) by at most max_accel * dt, then the position advances
- * along the new heading (semi-implicit Euler). z is left to the caller (TerrainSampler).
+ * The heading and speed after one step of dt_s, the position left as it is: the heading turns
+ * towards the command by at most max_turn_rate * dt, the speed moves towards min(command,
+ * speed_limit) by at most max_accel * dt.
+ */
+VehicleState turn_and_accelerate(const VehicleState& state, const VehicleCommand& command, double speed_limit_mps,
+                                 const VehicleParams& params, double dt_s);
+
+/**
+ * One step of dt_s: turn_and_accelerate, then the position advances along the new heading
+ * (semi-implicit Euler). z is left to the caller (TerrainSampler).
  */
 VehicleState step_vehicle(const VehicleState& state, const VehicleCommand& command, double speed_limit_mps,
                           const VehicleParams& params, double dt_s);
