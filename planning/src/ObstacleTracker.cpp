@@ -31,20 +31,33 @@ void ObstacleTracker::predict(Track& track, double t_s) const {
   if (!(dt > 0.0)) {
     return;
   }
-  Eigen::Matrix4d f = Eigen::Matrix4d::Identity();
-  f(0, 2) = dt;
-  f(1, 3) = dt;
   // Discrete white-acceleration noise (Bar-Shalom): per axis [dt^4/4, dt^3/2; dt^3/2, dt^2] q.
   const double q = params_.accel_noise_mps2 * params_.accel_noise_mps2;
   const double a = 0.25 * dt * dt * dt * dt * q;
   const double b = 0.5 * dt * dt * dt * q;
   const double c = dt * dt * q;
-  Eigen::Matrix4d noise = Eigen::Matrix4d::Zero();
-  noise(0, 0) = noise(1, 1) = a;
-  noise(0, 2) = noise(2, 0) = noise(1, 3) = noise(3, 1) = b;
-  noise(2, 2) = noise(3, 3) = c;
-  track.x = f * track.x;
-  track.p = f * track.p * f.transpose() + noise;
+  // x = F x and P = F P F^T + Q for F = [I dt I; 0 I], written out: the terms a dense product adds
+  // are exact zeros, so this is its result to the bit, at a fifth of the arithmetic.
+  Eigen::Vector4d& x = track.x;
+  x(0) += dt * x(2);
+  x(1) += dt * x(3);
+  Eigen::Matrix4d& p = track.p;
+  for (int j = 0; j < 4; ++j) {  // F P: rows 0 and 1 gain dt x rows 2 and 3
+    p(0, j) = p(0, j) + dt * p(2, j);
+    p(1, j) = p(1, j) + dt * p(3, j);
+  }
+  for (int i = 0; i < 4; ++i) {  // (F P) F^T: columns 0 and 1 gain dt x columns 2 and 3
+    p(i, 0) = p(i, 0) + dt * p(i, 2);
+    p(i, 1) = p(i, 1) + dt * p(i, 3);
+  }
+  p(0, 0) += a;
+  p(1, 1) += a;
+  p(0, 2) += b;
+  p(2, 0) += b;
+  p(1, 3) += b;
+  p(3, 1) += b;
+  p(2, 2) += c;
+  p(3, 3) += c;
   track.t_s = t_s;
 }
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <vector>
 
+#include <Eigen/LU>
+
 #include "ridgeline/grid/Random.hpp"
 #include "ridgeline/planning/ObstacleTracker.hpp"
 
@@ -46,6 +48,70 @@ TEST(ObstacleTracker, ConstantVelocityIsEstimatedFromNoisyPositions) {
   tracker.advance(10.5);
   EXPECT_NEAR(tracker.find(3)->position().x(), (p0 + 10.5 * v).x(), 0.2);
   EXPECT_GT(tracker.find(3)->p(0, 0), variance);
+}
+
+// The tracker against the textbook filter written with dense matrices (F, Q, H, K as in
+// Bar-Shalom), at irregular times, with predictions between measurements: the same estimate.
+TEST(ObstacleTracker, IsTheTextbookConstantVelocityKalmanFilter) {
+  SensingParams params;
+  params.position_noise_m = 0.07;
+  params.accel_noise_mps2 = 0.8;
+  params.track_timeout_s = 100.0;
+  ObstacleTracker tracker(params);
+  Random noise(21);
+  const double r = params.position_noise_m * params.position_noise_m;
+  const double q = params.accel_noise_mps2 * params.accel_noise_mps2;
+  Eigen::Vector4d x = Eigen::Vector4d::Zero();
+  Eigen::Matrix4d p = Eigen::Matrix4d::Zero();
+  double t_prev = 0.0;
+  double t = 0.0;
+  auto predict = [&](double to) {
+    const double dt = to - t_prev;
+    Eigen::Matrix4d f = Eigen::Matrix4d::Identity();
+    f(0, 2) = f(1, 3) = dt;
+    Eigen::Matrix4d qm = Eigen::Matrix4d::Zero();
+    qm(0, 0) = qm(1, 1) = 0.25 * dt * dt * dt * dt * q;
+    qm(0, 2) = qm(2, 0) = qm(1, 3) = qm(3, 1) = 0.5 * dt * dt * dt * q;
+    qm(2, 2) = qm(3, 3) = dt * dt * q;
+    x = f * x;
+    p = f * p * f.transpose() + qm;
+    t_prev = to;
+  };
+  for (int k = 0; k < 60; ++k) {
+    t += noise.uniform(0.05, 0.3);
+    const Position truth(1.0 + 0.7 * t, -2.0 + 0.4 * t + 0.1 * std::sin(t));
+    const double ny = noise.normal(0.0, params.position_noise_m);  // drawn first, as gcc evaluated the arguments
+    const double nx = noise.normal(0.0, params.position_noise_m);
+    const Position measured = truth + Position(nx, ny);
+    tracker.measure(0, t, measured);
+    if (k == 0) {
+      x << measured.x(), measured.y(), 0.0, 0.0;
+      p.diagonal() << r, r, 4.0, 4.0;
+      t_prev = t;
+    } else {
+      predict(t);
+      Eigen::Matrix<double, 2, 4> h = Eigen::Matrix<double, 2, 4>::Zero();
+      h(0, 0) = h(1, 1) = 1.0;
+      const Eigen::Matrix2d s = h * p * h.transpose() + r * Eigen::Matrix2d::Identity();
+      const Eigen::Matrix<double, 4, 2> gain = p * h.transpose() * s.inverse();
+      x += gain * (measured - h * x);
+      p = (Eigen::Matrix4d::Identity() - gain * h) * p;
+    }
+    if (k % 3 == 0) {  // a prediction between measurements, as every simulation step makes
+      const double between = t + 0.04;
+      tracker.advance(between);
+      predict(between);
+      t = between;
+    }
+    const ObstacleTracker::Track* track = tracker.find(0);
+    ASSERT_NE(track, nullptr);
+    for (int i = 0; i < 4; ++i) {
+      ASSERT_NEAR(track->x(i), x(i), 1e-12 * (1.0 + std::abs(x(i)))) << k;
+      for (int j = 0; j < 4; ++j) {
+        ASSERT_NEAR(track->p(i, j), p(i, j), 1e-12 * (1.0 + std::abs(p(i, j)))) << k << " " << i << j;
+      }
+    }
+  }
 }
 
 // The standard deviations the prediction widens by are the filter's own, and never over-confident:
