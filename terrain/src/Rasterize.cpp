@@ -28,6 +28,15 @@ struct Located {
   std::uint32_t row;
 };
 
+// A sample as a cell is judged from it: its cell (linear index), its height relative to the
+// binning's z offset and its position relative to the cell's centre [m] (0 when not needed).
+struct Sample {
+  std::uint32_t cell;
+  float z;
+  float x;
+  float y;
+};
+
 // Least-squares sums of the samples of one cell, in coordinates relative to the cell's centre
 // [m] (z relative to the binning's z offset).
 struct PlaneSums {
@@ -261,10 +270,8 @@ std::size_t for_chunks(std::size_t n, const Body& body) {
 }
 
 // The binning shared by clouds and meshes: locate(i) gives the cell of sample i and its row (both
-// kOutside for none),
-// z_of(i) its height relative to z_offset and xy_of(i, corner) its position relative to the centre
-// of its cell, whose lower-left corner is `corner` (the cell's index times the resolution, relative
-// to the grid's origin).
+// kOutside for none), sample_of(i) for a sample inside the grid its cell, its height relative to
+// z_offset and its position relative to the centre of its cell.
 // Cells with at least kMinPlaneSamples samples are judged about the plane through them (so a
 // sloping cell's high side is not taken for clutter); the others about the horizontal, as cells
 // of a few samples cannot show a tilt.
@@ -274,12 +281,14 @@ std::size_t for_chunks(std::size_t n, const Body& body) {
 // in the order they came (the sums add up in the same order as one pass over the samples would:
 // the layers do not depend on the number of threads). The blocks of rows go to the machine's
 // cores, each writing only its own rows. Memory: the sorted sample indices (4 bytes a sample) and
-// one block's counts, besides the layers. locate() is called three times a sample (to count, to
-// place and within its block), so it must give the same answer each time.
-template <class LocateOf, class ZOf, class XyOf>
+// one block's counts and samples (16 bytes each, twice), besides the layers. A block's samples
+// are copied in cell order, so that a cell reads its own contiguously. locate() is called twice a
+// sample (to count and to place) and sample_of() once within its block; they must give the same
+// cell each time.
+template <class LocateOf, class SampleOf>
 Expected<grid::LayeredGrid> bin_samples(const grid::GridGeometry& g, std::size_t n, const LocateOf& locate,
-                                        const ZOf& z_of, const XyOf& xy_of, double z_offset,
-                                        const RasterizeParams& params, std::future<Layers> made_layers) {
+                                        const SampleOf& sample_of, double z_offset, const RasterizeParams& params,
+                                        std::future<Layers> made_layers) {
   const std::size_t n_cells = g.cell_count();
   const auto width = static_cast<std::size_t>(g.width);
   // Blocks of a power of two of rows, 513 to 1024 of them (so both cores share the work evenly).
@@ -342,29 +351,16 @@ Expected<grid::LayeredGrid> bin_samples(const grid::GridGeometry& g, std::size_t
   const auto band = static_cast<float>(params.ground_band_m);
   const auto clearance = static_cast<float>(params.clearance_height_m);
 
-  // One cell from its samples s[0, m) (in their order), gathered first into zs and xys (their
-  // heights, and positions relative to the cell's centre when needed).
-  const bool need_xy = params.fit_cell_planes;
-  auto judge_cell = [&](std::size_t c, const std::uint32_t* s, std::size_t m, std::vector<float>& zs,
-                        std::vector<Eigen::Vector2f>& xys) {
-    zs.resize(m);
+  // One cell from its samples s[0, m) (in their order).
+  auto judge_cell = [&](std::size_t c, const Sample* s, std::size_t m) {
     float lo = INFINITY;
     float lo2 = INFINITY;  // the second-lowest sample
     float hi = -INFINITY;
     for (std::size_t k = 0; k < m; ++k) {
-      const float z = z_of(s[k]);
-      zs[k] = z;
+      const float z = s[k].z;
       lo2 = std::min(lo2, std::max(lo, z));
       lo = std::min(lo, z);
       hi = std::max(hi, z);
-    }
-    if (need_xy) {
-      xys.resize(m);
-      const grid::Index cell = g.cell_of_linear(c);
-      const Eigen::Vector2d corner = g.resolution_m * Eigen::Vector2d(cell.x(), cell.y());
-      for (std::size_t k = 0; k < m; ++k) {
-        xys[k] = xy_of(s[k], corner);
-      }
     }
     const float raw_lo = lo;
     // Dense cells are judged about their plane: the lowest samples again, about it.
@@ -373,15 +369,15 @@ Expected<grid::LayeredGrid> bin_samples(const grid::GridGeometry& g, std::size_t
     if (dense) {
       PlaneSums sums;
       for (std::size_t k = 0; k < m; ++k) {
-        sums.add(xys[k].x(), xys[k].y(), zs[k]);
+        sums.add(s[k].x, s[k].y, s[k].z);
       }
       tilt = fit_plane(sums, g.resolution_m);
     }
     auto detrended = [&](std::size_t k) -> float {
       if (!tilt.tilted) {
-        return zs[k];
+        return s[k].z;
       }
-      return static_cast<float>(zs[k] - tilt.a * xys[k].x() - tilt.b * xys[k].y());
+      return static_cast<float>(s[k].z - tilt.a * s[k].x - tilt.b * s[k].y);
     };
     if (tilt.tilted) {
       lo = lo2 = INFINITY;
@@ -410,10 +406,10 @@ Expected<grid::LayeredGrid> bin_samples(const grid::GridGeometry& g, std::size_t
         sum += z;
         ++ground_n;
         if (dense) {
-          ground_sums.add(xys[k].x(), xys[k].y(), zs[k]);
-        } else if (need_xy) {
-          dx += xys[k].x();
-          dy += xys[k].y();
+          ground_sums.add(s[k].x, s[k].y, s[k].z);
+        } else {
+          dx += s[k].x;
+          dy += s[k].y;
         }
       } else if (above <= clearance) {
         clutter_top = std::max(clutter_top, z);
@@ -445,10 +441,8 @@ Expected<grid::LayeredGrid> bin_samples(const grid::GridGeometry& g, std::size_t
   const bool finished = grid::detail::parallel_rows(
       static_cast<int>(n_blocks), params.progress, "rasterize", [&](int b_begin, int b_end) {
         std::vector<std::uint32_t> start;
-        std::vector<std::uint32_t> local;  // each sample's cell within its block
-        std::vector<std::uint32_t> sorted;
-        std::vector<float> zs;
-        std::vector<Eigen::Vector2f> xys;
+        std::vector<Sample> unsorted;  // the block's samples in their order, cells within the block
+        std::vector<Sample> sorted;
         bool dense_seen = false;
         for (int b = b_begin; b < b_end; ++b) {
           const std::size_t c0 = static_cast<std::size_t>(b) * cells_per_block;
@@ -456,24 +450,26 @@ Expected<grid::LayeredGrid> bin_samples(const grid::GridGeometry& g, std::size_t
           const std::uint32_t* samples = order.get() + block_start[b];
           const std::size_t m = block_start[b + 1] - block_start[b];
           start.assign(c1 - c0 + 1, 0);
-          local.resize(m);
+          unsorted.resize(m);
           for (std::size_t k = 0; k < m; ++k) {
-            local[k] = static_cast<std::uint32_t>(locate(samples[k]).cell - c0);
-            ++start[local[k] + 1];
+            Sample& sample = unsorted[k];
+            sample = sample_of(samples[k]);
+            sample.cell -= static_cast<std::uint32_t>(c0);
+            ++start[sample.cell + 1];
           }
           for (std::size_t c = 1; c < start.size(); ++c) {
             start[c] += start[c - 1];
           }
           sorted.resize(m);
           for (std::size_t k = 0; k < m; ++k) {
-            sorted[start[local[k]]++] = samples[k];
+            sorted[start[unsorted[k].cell]++] = unsorted[k];
           }
           // start[c] is now the end of cell c's samples (the start of cell c + 1).
           std::uint32_t begin = 0;
           for (std::size_t c = c0; c < c1; ++c) {
             const std::uint32_t end = start[c - c0];
             if (end > begin) {
-              dense_seen = judge_cell(c, sorted.data() + begin, end - begin, zs, xys) || dense_seen;
+              dense_seen = judge_cell(c, sorted.data() + begin, end - begin) || dense_seen;
             }
             begin = end;
           }
@@ -558,16 +554,20 @@ Expected<grid::LayeredGrid> rasterize(const PointCloud& cloud, const grid::GridG
     }
     return {kOutside, kOutside};
   };
-  // Positions relative to each sample's cell centre [m], for the in-cell plane.
-  const Eigen::Vector2d half(0.5 * g.resolution_m, 0.5 * g.resolution_m);
-  auto xy_of = [&](std::size_t i, const Eigen::Vector2d& corner) -> Eigen::Vector2f {
+  // A located sample's cell, and its position relative to the cell's centre [m] (for the in-cell
+  // plane and the move to the centre).
+  const double res = g.resolution_m;
+  const double half = 0.5 * g.resolution_m;
+  auto sample_of = [&](std::size_t i) -> Sample {
     const Eigen::Vector3f& p = cloud.points[i];
-    const Eigen::Vector2d q(shift.x() + p.x(), shift.y() + p.y());
-    return (q - corner - half).cast<float>();
+    const double qx = shift.x() + p.x();
+    const double qy = shift.y() + p.y();
+    const auto column = static_cast<std::uint32_t>(qx * inv);
+    const auto row = static_cast<std::uint32_t>(qy * inv);
+    return {row * width + column, p.z(), static_cast<float>(qx - res * column - half),
+            static_cast<float>(qy - res * row - half)};
   };
-  return bin_samples(
-      g, cloud.size(), locate, [&cloud](std::size_t i) { return cloud.points[i].z(); }, xy_of, cloud.offset_m.z(),
-      params, std::move(made_layers));
+  return bin_samples(g, cloud.size(), locate, sample_of, cloud.offset_m.z(), params, std::move(made_layers));
 }
 
 Expected<grid::LayeredGrid> rasterize(const TriangleMesh& mesh, const grid::GridGeometry& g,
@@ -640,9 +640,10 @@ Expected<grid::LayeredGrid> rasterize(const TriangleMesh& mesh, const grid::Grid
       [&cells, width = static_cast<std::uint32_t>(g.width)](std::size_t i) {
         return Located{cells[i], cells[i] / width};
       },
-      [&z](std::size_t i) { return z[i]; },
-      [](std::size_t, const Eigen::Vector2d&) { return Eigen::Vector2f(0.0F, 0.0F); }, mesh.offset_m.z(), mesh_params,
-      std::move(made_layers));
+      [&cells, &z](std::size_t i) {
+        return Sample{cells[i], z[i], 0.0F, 0.0F};
+      },
+      mesh.offset_m.z(), mesh_params, std::move(made_layers));
 }
 
 grid::LayeredGrid grid_from_raster(const grid::Raster& raster) {
