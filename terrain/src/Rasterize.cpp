@@ -1,5 +1,9 @@
 #include "ridgeline/terrain/Rasterize.hpp"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -127,10 +131,21 @@ void move_to_cell_centres(const grid::GridGeometry& g, const std::vector<float>&
       }
     }
   }
-  // The minmod of two one-sided slopes (0 unless both agree in sign; NaN gives 0).
+  // The minmod of two one-sided slopes (0 unless both agree in sign; NaN gives 0), without
+  // branches: the signs of noisy slopes agree at random, which a branch would mispredict.
   auto minmod = [](double s1, double s2) {
+#if defined(__SSE2__)
+    const __m128d v1 = _mm_set_sd(s1);
+    const __m128d v2 = _mm_set_sd(s2);
+    const __m128d magnitude = _mm_castsi128_pd(_mm_set1_epi64x(0x7FFFFFFFFFFFFFFF));
+    const __m128d first = _mm_cmplt_sd(_mm_and_pd(v1, magnitude), _mm_and_pd(v2, magnitude));
+    const __m128d gentler = _mm_or_pd(_mm_and_pd(first, v1), _mm_andnot_pd(first, v2));
+    const __m128d agree = _mm_cmpgt_sd(_mm_mul_sd(v1, v2), _mm_setzero_pd());
+    return _mm_cvtsd_f64(_mm_and_pd(agree, gentler));
+#else
     const double gentler = std::abs(s1) < std::abs(s2) ? s1 : s2;
     return s1 * s2 > 0.0 ? gentler : 0.0;
+#endif
   };
   constexpr auto kPlane = static_cast<float>(RasterizeParams::kMinPlaneSamples);
   auto run_band = [&](int b) {
