@@ -93,6 +93,24 @@ Plane fit_plane(const PlaneSums& s, double cell_m) {
   return p;
 }
 
+// a where `p`, else b, without a branch (which would mispredict where p varies at random).
+double pick(bool p, double a, double b) {
+#if defined(__SSE2__)
+  const __m128d m = _mm_castsi128_pd(_mm_set1_epi64x(-static_cast<long long>(p)));
+  return _mm_cvtsd_f64(_mm_or_pd(_mm_and_pd(m, _mm_set_sd(a)), _mm_andnot_pd(m, _mm_set_sd(b))));
+#else
+  return p ? a : b;
+#endif
+}
+float pick(bool p, float a, float b) {
+#if defined(__SSE2__)
+  const __m128 m = _mm_castsi128_ps(_mm_set1_epi32(-static_cast<int>(p)));
+  return _mm_cvtss_f32(_mm_or_ps(_mm_and_ps(m, _mm_set_ss(a)), _mm_andnot_ps(m, _mm_set_ss(b))));
+#else
+  return p ? a : b;
+#endif
+}
+
 // The mean of a sparse cell's ground samples is the ground's height where they lie, not at the
 // centre: shifted there along the local gradient, so that a slope of sparse points reads as the
 // same slope on the grid.
@@ -175,7 +193,13 @@ void move_to_cell_centres(const grid::GridGeometry& g, const std::vector<float>&
         p[x] = (zb[x] - za[x]) / (c + db[x] - da[x]);
       }
     };
-    std::vector<double> along_x(uw);  // along_x[x]: from column x to x + 1 in the row at hand
+    // along_x[x]: from column x to x + 1 in the row at hand, known[x]: whether its cell x is; both
+    // with two columns of room on either side (never chosen), so that every cell reads the same.
+    std::vector<double> along_x_room(uw + 4, 0.0);
+    double* along_x = along_x_room.data() + 2;
+    std::vector<char> known_room(uw + 4, 0);
+    char* known = known_room.data() + 2;
+    const std::vector<float> outside(uw, NAN);  // the rows beyond the grid's edges
     for (int r = y0 - 2; r < y0 + 1; ++r) {
       fill_pair(r);
     }
@@ -189,45 +213,37 @@ void move_to_cell_centres(const grid::GridGeometry& g, const std::vector<float>&
       for (std::size_t x = 0; x + 1 < uw; ++x) {
         along_x[x] = (z[x + 1] - z[x]) / (c + rdx[x + 1] - rdx[x]);
       }
-      const float* up1 = y + 1 < h ? row(y + 1) : nullptr;
-      const float* up2 = y + 2 < h ? row(y + 2) : nullptr;
-      const float* down1 = y >= 1 ? row(y - 1) : nullptr;
-      const float* down2 = y >= 2 ? row(y - 2) : nullptr;
+      for (std::size_t x = 0; x < uw; ++x) {
+        known[x] = std::isnan(z[x]) ? 0 : 1;
+      }
+      const float* up1 = y + 1 < h ? row(y + 1) : outside.data();
+      const float* up2 = y + 2 < h ? row(y + 2) : outside.data();
+      const float* down1 = y >= 1 ? row(y - 1) : outside.data();
+      const float* down2 = y >= 2 ? row(y - 2) : outside.data();
       const double* p_down2 = pair.data() + static_cast<std::size_t>((y - 2) & 3) * uw;
       const double* p_down1 = pair.data() + static_cast<std::size_t>((y - 1) & 3) * uw;
       const double* p_here = pair.data() + static_cast<std::size_t>(y & 3) * uw;
       const double* p_up1 = pair.data() + static_cast<std::size_t>((y + 1) & 3) * uw;
+      // Every cell computed and the result kept or not by masks: which neighbours are known, and
+      // so which slopes count, varies from cell to cell where cells are sparse.
       for (int x = 0; x < w; ++x) {
-        if (std::isnan(z[x]) || rcount[x] >= kPlane || (rdx[x] == 0.0F && rdy[x] == 0.0F)) {
-          continue;
-        }
-        const bool l1 = x >= 1 && !std::isnan(z[x - 1]);
-        const bool l2 = x >= 2 && !std::isnan(z[x - 2]);
-        const bool r1 = x + 1 < w && !std::isnan(z[x + 1]);
-        const bool r2 = x + 2 < w && !std::isnan(z[x + 2]);
-        double gx = 0.0;
-        if (l1 && r1) {
-          gx = minmod(along_x[x - 1], along_x[x]);
-        } else if (r1 && r2) {
-          gx = minmod(along_x[x], along_x[x + 1]);
-        } else if (l1 && l2) {
-          gx = minmod(along_x[x - 1], along_x[x - 2]);
-        }
-        const bool d1 = down1 != nullptr && !std::isnan(down1[x]);
-        const bool d2 = down2 != nullptr && !std::isnan(down2[x]);
-        const bool u1 = up1 != nullptr && !std::isnan(up1[x]);
-        const bool u2 = up2 != nullptr && !std::isnan(up2[x]);
-        double gy = 0.0;
-        if (d1 && u1) {
-          gy = minmod(p_down1[x], p_here[x]);
-        } else if (u1 && u2) {
-          gy = minmod(p_here[x], p_up1[x]);
-        } else if (d1 && d2) {
-          gy = minmod(p_down1[x], p_down2[x]);
-        }
-        if (std::isfinite(gx) && std::isfinite(gy)) {
-          z[x] = static_cast<float>(z[x] - gx * rdx[x] - gy * rdy[x]);
-        }
+        const bool l1 = known[x - 1] != 0;
+        const bool l2 = known[x - 2] != 0;
+        const bool r1 = known[x + 1] != 0;
+        const bool r2 = known[x + 2] != 0;
+        const double gx = pick(l1 && r1, minmod(along_x[x - 1], along_x[x]),
+                               pick(r1 && r2, minmod(along_x[x], along_x[x + 1]),
+                                    pick(l1 && l2, minmod(along_x[x - 1], along_x[x - 2]), 0.0)));
+        const bool d1 = !std::isnan(down1[x]);
+        const bool d2 = !std::isnan(down2[x]);
+        const bool u1 = !std::isnan(up1[x]);
+        const bool u2 = !std::isnan(up2[x]);
+        const double gy =
+            pick(d1 && u1, minmod(p_down1[x], p_here[x]),
+                 pick(u1 && u2, minmod(p_here[x], p_up1[x]), pick(d1 && d2, minmod(p_down1[x], p_down2[x]), 0.0)));
+        const bool moves = known[x] != 0 && rcount[x] < kPlane && !(rdx[x] == 0.0F && rdy[x] == 0.0F) &&
+                           std::isfinite(gx) && std::isfinite(gy);
+        z[x] = pick(moves, static_cast<float>(z[x] - gx * rdx[x] - gy * rdy[x]), z[x]);
       }
     }
   };
