@@ -47,7 +47,7 @@ planner:
   stagnation_window_s: 4.0
   stagnation_window_avoiding_s: 12.0
   min_progress_m: 0.5
-  max_replans: 3
+  max_replans: 6
   mark_radius_m: 1.0
   mark_ahead_m: 1.5
   oscillation_factor: 3.0          # a local minimum is "oscillation" above this x min_progress_m driven
@@ -79,6 +79,8 @@ safety:
   turn_back_margin_m: 0.5
   predict_turn_rate: true
   prediction_sigmas: 0.5
+  predict_weave: true
+  weave_margin_m: 0.75
 dwa:                               # mode dwa: the dynamic window approach instead of the APF
   speed_samples: 7                 # speeds sampled across the window
   turn_samples: 15                 # turn rates sampled

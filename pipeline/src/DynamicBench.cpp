@@ -625,7 +625,9 @@ Status write_dynamic_scene(const DynamicScene& scene, const planning::Simulation
        "\n  predict_turn_back: " + (params.safety.predict_turn_back ? "true" : "false") +
        "\n  turn_back_margin_m: " + exact(params.safety.turn_back_margin_m) +
        "\n  predict_turn_rate: " + (params.safety.predict_turn_rate ? "true" : "false") +
-       "\n  prediction_sigmas: " + exact(params.safety.prediction_sigmas) + "\n";
+       "\n  prediction_sigmas: " + exact(params.safety.prediction_sigmas) +
+       "\n  predict_weave: " + (params.safety.predict_weave ? "true" : "false") +
+       "\n  weave_margin_m: " + exact(params.safety.weave_margin_m) + "\n";
   y += std::string("sensing:\n  observed: ") + (params.sensing.observed ? "true" : "false") + "\n";
   if (!s.moving_obstacles.empty()) {
     y += "moving_obstacles:\n";

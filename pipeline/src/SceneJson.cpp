@@ -81,7 +81,9 @@ nlohmann::json scene_parameters(const Scene& scene) {
                  {"predict_turn_back", sf.predict_turn_back},
                  {"predict_turn_rate", sf.predict_turn_rate},
                  {"turn_back_margin_m", sf.turn_back_margin_m},
-                 {"prediction_sigmas", sf.prediction_sigmas}};
+                 {"prediction_sigmas", sf.prediction_sigmas},
+                 {"predict_weave", sf.predict_weave},
+                 {"weave_margin_m", sf.weave_margin_m}};
   j["dwa"] = {{"speed_samples", p.dwa.speed_samples},
               {"turn_samples", p.dwa.turn_samples},
               {"heading_weight", p.dwa.heading_weight},

@@ -168,6 +168,8 @@ void parse_safety(Section s, planning::SafetyParams& p) {
   s.boolean("predict_turn_rate", p.predict_turn_rate);
   s.number("turn_back_margin_m", p.turn_back_margin_m);
   s.number("prediction_sigmas", p.prediction_sigmas);
+  s.boolean("predict_weave", p.predict_weave);
+  s.number("weave_margin_m", p.weave_margin_m);
   s.finish();
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <Eigen/LU>
 
@@ -96,6 +97,74 @@ void ObstacleTracker::measure(int id, double t_s, const Position& measured) {
   t.last_measured_s = t_s;
   ++t.measurements;
   update_turn_rate(t);
+  update_sway(t);
+}
+
+bool ObstacleTracker::Track::sway(Position& axis, double& low, double& high) const {
+  axis = Position::Zero();
+  low = high = 0.0;
+  if (sway_axis.squaredNorm() == 0.0) {
+    return false;
+  }
+  const Position across(-sway_axis.y(), sway_axis.x());
+  const double now = across.dot(position() - sway_centre);
+  axis = sway_axis;
+  low = std::min(0.0, sway_min_m - now);
+  high = std::max(0.0, sway_max_m - now);
+  return true;
+}
+
+void ObstacleTracker::update_sway(Track& t) {
+  constexpr int kTrail = static_cast<int>(std::tuple_size<decltype(t.trail)>::value);
+  t.trail[static_cast<std::size_t>(t.trail_next)] = Eigen::Vector3d(t.t_s, t.x(0), t.x(1));
+  t.trail_next = (t.trail_next + 1) % kTrail;
+  t.trail_size = std::min(t.trail_size + 1, kTrail);
+  t.sway_axis = Position::Zero();
+  const auto at = [&](int i) -> const Eigen::Vector3d& {
+    return t.trail[static_cast<std::size_t>((t.trail_next - 1 - i + kTrail) % kTrail)];
+  };
+  if (at(0)(0) - at(t.trail_size - 1)(0) + 1e-9 < kSwayMinSpanS) {
+    return;
+  }
+  // One pass for the mean and the scatter, about the newest position (a local origin: no
+  // cancellation of large coordinates).
+  const Position origin = at(0).tail<2>();
+  double sx = 0.0;
+  double sy = 0.0;
+  double sxx = 0.0;
+  double sxy = 0.0;
+  double syy = 0.0;
+  for (int i = 0; i < t.trail_size; ++i) {
+    const double x = at(i)(1) - origin.x();
+    const double y = at(i)(2) - origin.y();
+    sx += x;
+    sy += y;
+    sxx += x * x;
+    sxy += x * y;
+    syy += y * y;
+  }
+  const double n = t.trail_size;
+  const Position mean = origin + Position(sx / n, sy / n);
+  Eigen::Matrix2d c;
+  c << sxx - sx * sx / n, sxy - sx * sy / n, sxy - sx * sy / n, syy - sy * sy / n;
+  // The principal direction of the positions' scatter (of a symmetric 2x2 matrix, in closed form).
+  const double angle = 0.5 * std::atan2(2.0 * c(0, 1), c(0, 0) - c(1, 1));
+  const Position dir(std::cos(angle), std::sin(angle));
+  const Position across(-dir.y(), dir.x());
+  double lo = std::numeric_limits<double>::infinity();
+  double hi = -lo;
+  for (int i = 0; i < t.trail_size; ++i) {
+    const double l = across.dot(at(i).tail<2>() - mean);
+    lo = std::min(lo, l);
+    hi = std::max(hi, l);
+  }
+  if (hi - lo < kSwayMinWidthM) {
+    return;
+  }
+  t.sway_axis = dir;
+  t.sway_centre = mean;
+  t.sway_min_m = lo;
+  t.sway_max_m = hi;
 }
 
 double turn_rate(const Position& now, const Position& then, double dt_s) {

@@ -14,7 +14,9 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 }  // namespace
 
-int regions_per_obstacle(const SafetyParams& params) { return params.predict_turn_back ? 2 : 1; }
+int regions_per_obstacle(const SafetyParams& params) {
+  return 1 + (params.predict_turn_back ? 1 : 0) + (params.predict_weave ? 1 : 0);
+}
 
 void predict_regions(const ObstacleEstimate& o, double tau_s, const SafetyParams& params, PredictedObstacle* out) {
   predict_regions(o, &tau_s, 1, 0, params, out);
@@ -39,8 +41,19 @@ void predict_regions(const ObstacleEstimate& o, const double* taus_s, std::size_
     }
     const double radius = o.radius_m + params.prediction_sigmas * (o.position_sigma_m + tau_s * o.velocity_sigma_mps);
     q[0] = {on, curve, radius, params.moving_margin_m};
+    int next = 1;
     if (params.predict_turn_back) {
-      q[1] = {on, Position(o.position - tau_s * o.velocity), radius, back_margin};
+      q[next++] = {on, Position(o.position - tau_s * o.velocity), radius, back_margin};
+    }
+    if (params.predict_weave) {
+      if (o.sway_axis.squaredNorm() > 0.0) {
+        const Position across(-o.sway_axis.y(), o.sway_axis.x());
+        const Position along = o.position + (tau_s * o.velocity.dot(o.sway_axis)) * o.sway_axis;
+        q[next] = {Position(along + o.sway_low_m * across), Position(along + o.sway_high_m * across), radius,
+                   params.weave_margin_m};
+      } else {
+        q[next] = {on, on, -kInf, params.weave_margin_m};  // no sway seen: empty, never near
+      }
     }
   }
 }

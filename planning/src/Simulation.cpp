@@ -169,6 +169,7 @@ Status validate(const SimulationParams& p) {
       {non_negative(p.safety.filter_buffer_m), "safety.filter_buffer_m must be >= 0"},
       {non_negative(p.safety.prediction_sigmas), "safety.prediction_sigmas must be >= 0"},
       {non_negative(p.safety.turn_back_margin_m), "safety.turn_back_margin_m must be >= 0"},
+      {non_negative(p.safety.weave_margin_m), "safety.weave_margin_m must be >= 0"},
       {p.safety.filter_turn_gate_rad > 0.0 && p.safety.filter_turn_gate_rad <= kPi,
        "safety.filter_turn_gate_rad must be in (0, pi]"},
       {p.safety.filter_fan_headings >= 4 && p.safety.filter_fan_headings <= 64 && p.safety.filter_fan_headings % 2 == 0,
@@ -328,6 +329,10 @@ struct Simulation::Impl : SpeedRule {
       seen.push_back(track.id);
       estimates.push_back({track.position(), track.velocity(), track.turn_rate_rps, track.position_sigma_m(),
                            track.velocity_sigma_mps(), obs[static_cast<std::size_t>(track.id)].radius_m});
+      if (params.safety.predict_weave) {
+        ObstacleEstimate& e = estimates.back();
+        track.sway(e.sway_axis, e.sway_low_m, e.sway_high_m);
+      }
     }
   }
 
@@ -694,8 +699,13 @@ bool Simulation::Impl::step() {
     // The safety filter only needs the obstacles it could meet within its own horizon (their
     // predictions widened by the track's uncertainty, when that counts).
     const double horizon = sp.filter_horizon_s + params.dt_s;
-    const double widening =
-        sp.predict_with_model ? 0.0 : sp.prediction_sigmas * (e.position_sigma_m + horizon * e.velocity_sigma_mps);
+    // (and by the band of its sway, which reaches that far across its path, kept its own margin).
+    const double widening = sp.predict_with_model
+                                ? 0.0
+                                : sp.prediction_sigmas * (e.position_sigma_m + horizon * e.velocity_sigma_mps) +
+                                      (sp.predict_weave ? std::max(-e.sway_low_m, e.sway_high_m) +
+                                                              std::max(0.0, sp.weave_margin_m - sp.moving_margin_m)
+                                                        : 0.0);
     if (gap <= closing * horizon + sp.moving_margin_m + sp.filter_buffer_m + widening) {
       relevant.push_back(static_cast<int>(j));
     }

@@ -140,6 +140,9 @@ int main() {
   rows.push_back(measure("fusion, traditional APF", 50, traditional, runs));
   rows.push_back(measure("fusion, no safety filter", 50, no_filter, runs));
   rows.push_back(measure("fusion, constant-velocity prediction", 50, cv_prediction, runs));
+  rp::SimulationParams observed_no_weave = observed;
+  observed_no_weave.safety.predict_weave = false;
+  rows.push_back(measure("fusion, observed, no weave prediction", 50, observed_no_weave, runs));
   rows.push_back(measure("fusion, observed (Kalman filter)", 10, observed, runs));
   rows.push_back(measure("fusion, observed (Kalman filter)", 50, observed, runs));
 
@@ -159,13 +162,16 @@ int main() {
   const Row& fifty = rows[2];
   const Row& observed_ten = rows[rows.size() - 2];
   const Row& observed_fifty = rows.back();
+  const Row& no_weave_fifty = rows[rows.size() - 3];
   auto verdict = [](double us, double target) { return us < target ? "met" : "NOT met"; };
   std::printf(
       "\nissue 14 targets, mean planning compute per step: 10 obstacles < 20 us: default %.2f us (%s), observed "
-      "%.2f us (%s); 50 obstacles < 50 us: default %.2f us (%s), observed %.2f us (%s)\n",
+      "%.2f us (%s); 50 obstacles < 50 us: default %.2f us (%s), observed %.2f us (%s; without the weave "
+      "prediction %.2f us, %s)\n",
       ten.internal_us, verdict(ten.internal_us, 20.0), observed_ten.internal_us,
       verdict(observed_ten.internal_us, 20.0), fifty.internal_us, verdict(fifty.internal_us, 50.0),
-      observed_fifty.internal_us, verdict(observed_fifty.internal_us, 50.0));
+      observed_fifty.internal_us, verdict(observed_fifty.internal_us, 50.0), no_weave_fifty.internal_us,
+      verdict(no_weave_fifty.internal_us, 50.0));
   std::printf(
       "\npeer: the obstacle-free run (median %.2f us). compute = the run's own step_compute_us (planning only, no "
       "recording).\n",

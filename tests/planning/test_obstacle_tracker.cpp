@@ -114,6 +114,52 @@ TEST(ObstacleTracker, IsTheTextbookConstantVelocityKalmanFilter) {
   }
 }
 
+// A weaving obstacle (a sinusoidal one, measured with noise) shows a sway: its main direction is
+// that of its line, its band the amplitude either side, and where it is in the band now; a straight
+// one shows none, nor does a track younger than kSwayMinSpanS.
+TEST(ObstacleTracker, SwayOfAWeavingTrackAndNoneOfAStraightOne) {
+  SensingParams params;
+  MovingObstacle weaving;
+  weaving.model = MotionModel::kSinusoidal;
+  weaving.from = Position(0.0, 0.0);
+  weaving.to = Position(30.0, 30.0);
+  weaving.speed_mps = 0.8;
+  weaving.amplitude_m = 1.0;
+  weaving.wavelength_m = 5.0;
+  MovingObstacle straight = weaving;
+  straight.model = MotionModel::kConstantVelocity;
+  ObstacleTracker tracker(params);
+  Random noise(4);
+  Position axis;
+  double low = 0.0;
+  double high = 0.0;
+  for (int k = 0; k <= 80; ++k) {
+    const double t = 0.1 * k;
+    for (int id : {0, 1}) {
+      const double ny = noise.normal(0.0, params.position_noise_m);  // drawn first, as gcc evaluated the arguments
+      const double nx = noise.normal(0.0, params.position_noise_m);
+      tracker.measure(id, t, (id == 0 ? weaving : straight).position(t) + Position(nx, ny));
+    }
+    if (k == 25) {
+      EXPECT_FALSE(tracker.find(0)->sway(axis, low, high));  // 2.5 s: too young
+    }
+  }
+  ASSERT_TRUE(tracker.find(0)->sway(axis, low, high));
+  EXPECT_GT(std::abs(axis.dot(Position(1.0, 1.0).normalized())), 0.95);  // along its line
+  // The band around the track: about 2 x the amplitude wide (6.4 s of a 5 m wavelength at 0.8 m/s
+  // covers every phase), and it holds where the obstacle is now.
+  EXPECT_NEAR(high - low, 2.0, 0.35);
+  EXPECT_LE(low, 0.0);
+  EXPECT_GE(high, 0.0);
+  const Position across(-axis.y(), axis.x());
+  const Position line_point =
+      Position(1.0, 1.0).normalized() * Position(1.0, 1.0).normalized().dot(weaving.position(8.0));
+  const double offset_now = across.dot(weaving.position(8.0) - line_point);  // where it is across its line
+  EXPECT_NEAR(high + low, -2.0 * offset_now, 0.5);  // the band is centred on the line, not on the track
+  EXPECT_FALSE(tracker.find(1)->sway(axis, low, high));
+  EXPECT_EQ(axis, Position::Zero());
+}
+
 // The standard deviations the prediction widens by are the filter's own, and never over-confident:
 // over many noisy runs the true position falls within 2 sigma about as often as a 2D Gaussian's
 // does (1 - e^-2 = 86.5 %); the velocity at least as often (the filter allows for accelerations of

@@ -229,16 +229,22 @@ TEST(PredictRegions, ManyTimesAtOnceAsOneAtATime) {
   e.velocity_sigma_mps = 0.1;
   e.radius_m = 0.4;
   const std::vector<double> taus = {0.1, 0.3, 0.7, 1.5, 3.9};
-  std::vector<rp::PredictedObstacle> batch(taus.size() * 3);
-  rp::predict_regions(e, taus.data(), taus.size(), 3, params.safety, batch.data());
+  e.sway_axis = rp::Position(0.6, -0.8);
+  e.sway_low_m = -0.7;
+  e.sway_high_m = 0.4;
+  const auto per = static_cast<std::size_t>(rp::regions_per_obstacle(params.safety));
+  ASSERT_EQ(per, 3U);
+  const std::size_t stride = per + 1;  // room for another obstacle's regions in between
+  std::vector<rp::PredictedObstacle> batch(taus.size() * stride);
+  rp::predict_regions(e, taus.data(), taus.size(), stride, params.safety, batch.data());
   for (std::size_t k = 0; k < taus.size(); ++k) {
-    rp::PredictedObstacle q[2];
+    rp::PredictedObstacle q[3];
     rp::predict_regions(e, taus[k], params.safety, q);
-    for (int i = 0; i < 2; ++i) {
-      EXPECT_EQ(batch[k * 3 + i].a, q[i].a) << k;
-      EXPECT_EQ(batch[k * 3 + i].b, q[i].b) << k;
-      EXPECT_EQ(batch[k * 3 + i].radius_m, q[i].radius_m) << k;
-      EXPECT_EQ(batch[k * 3 + i].margin_m, q[i].margin_m) << k;
+    for (std::size_t i = 0; i < per; ++i) {
+      EXPECT_EQ(batch[k * stride + i].a, q[i].a) << k;
+      EXPECT_EQ(batch[k * stride + i].b, q[i].b) << k;
+      EXPECT_EQ(batch[k * stride + i].radius_m, q[i].radius_m) << k;
+      EXPECT_EQ(batch[k * stride + i].margin_m, q[i].margin_m) << k;
     }
   }
 }
@@ -248,12 +254,12 @@ TEST(PredictRegions, ManyTimesAtOnceAsOneAtATime) {
 TEST(PredictRegions, CoverTurningBackTurningAndTheTracksUncertainty) {
   rp::SimulationParams params;
   const rp::SafetyParams& sp = params.safety;
-  ASSERT_EQ(rp::regions_per_obstacle(sp), 2);
+  ASSERT_EQ(rp::regions_per_obstacle(sp), 3);
   rp::ObstacleEstimate e;
   e.position = rp::Position(10, 0);
   e.velocity = rp::Position(1, 0);
   e.radius_m = 0.5;
-  rp::PredictedObstacle q[2];
+  rp::PredictedObstacle q[3];
   rp::predict_regions(e, 2.0, sp, q);
   // Going on: at (12, 0), the moving margin; not turning, so a disc.
   EXPECT_NEAR(q[0].gap_m(rp::Position(12, 0)), -0.5, 1e-12);
@@ -283,7 +289,25 @@ TEST(PredictRegions, CoverTurningBackTurningAndTheTracksUncertainty) {
   EXPECT_NEAR(q[0].radius_m, 0.75, 1e-12);
   EXPECT_NEAR(q[1].radius_m, 0.75, 1e-12);
   // Without the turn-back, one region.
-  rp::SafetyParams no_back = sp;
-  no_back.predict_turn_back = false;
-  EXPECT_EQ(rp::regions_per_obstacle(no_back), 1);
+  // No sway seen: the weave region is empty (never near anything).
+  EXPECT_EQ(q[2].gap_m(rp::Position(12, 0)), std::numeric_limits<double>::infinity());
+  // A sway 1.2 m to the left and 0.8 m to the right of a track heading along +x: 2 s ahead, the
+  // weave region spans that band where it gets to along x, (12, -0.8) to (12, 1.2), kept
+  // weave_margin_m from; a position 1 m to the left there is inside it (the straight prediction's
+  // disc of 0.75 m misses it).
+  e.sway_axis = rp::Position(-1, 0);  // either sense of the axis
+  e.sway_low_m = -1.2;                // across (-y, x) of (-1, 0) is (0, -1): low is to the left
+  e.sway_high_m = 0.8;
+  rp::predict_regions(e, 2.0, sp, q);
+  EXPECT_LE(q[2].gap_m(rp::Position(12, 1.0)), -0.75 + 1e-12);
+  EXPECT_LE(q[2].gap_m(rp::Position(12, -0.8)), -0.75 + 1e-12);
+  EXPECT_NEAR(q[2].gap_m(rp::Position(12, 2.0)), 0.8 - 0.75, 1e-12);
+  EXPECT_GT(q[0].gap_m(rp::Position(12, 1.0)), 0.0);
+  EXPECT_EQ(q[2].margin_m, sp.weave_margin_m);
+  // Without the turn-back and the weave, one region.
+  rp::SafetyParams one = sp;
+  one.predict_turn_back = false;
+  EXPECT_EQ(rp::regions_per_obstacle(one), 2);
+  one.predict_weave = false;
+  EXPECT_EQ(rp::regions_per_obstacle(one), 1);
 }

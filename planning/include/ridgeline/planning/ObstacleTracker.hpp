@@ -33,6 +33,11 @@ struct SensingParams {
 
 //! The baseline of a turn-rate estimate: the velocity now against the velocity this long ago [s].
 inline constexpr double kTurnBaselineS = 0.8;
+//! A track's sway is known once its trail spans this long [s] ...
+inline constexpr double kSwayMinSpanS = 3.0;
+//! ... and counts when the trail's band across its main direction is at least this wide [m] (a
+//! straight track's band is the filtered noise, a few centimetres).
+inline constexpr double kSwayMinWidthM = 0.3;
 
 /**
  * The rate at which the direction of motion turned from velocity `then` to velocity `now`, `dt_s`
@@ -61,6 +66,23 @@ class ObstacleTracker {
     std::array<Eigen::Vector3d, 16> history{};
     int history_size{0};
     int history_next{0};
+    //! Time and estimated position after the latest updates, a longer ring (for the sway).
+    std::array<Eigen::Vector3d, 64> trail{};
+    int trail_size{0};
+    int trail_next{0};
+    //! The sway of the trail, updated with it: the principal direction of its positions (zero:
+    //! none yet), their mean, and how far across that direction they reached from the mean [m].
+    Position sway_axis{Position::Zero()};
+    Position sway_centre{Position::Zero()};
+    double sway_min_m{0.0};
+    double sway_max_m{0.0};
+    /**
+     * The sway of the track across its main direction of motion (a weaving obstacle): `axis` the
+     * principal direction of the positions in the trail, `low` and `high` how far the trail reached
+     * to either side of it from the present position [m]. False (axis zero) until the trail spans
+     * kSwayMinSpanS, or while its band is narrower than kSwayMinWidthM.
+     */
+    bool sway(Position& axis, double& low, double& high) const;
 
     Position position() const { return x.head<2>(); }
     Position velocity() const { return x.tail<2>(); }
@@ -85,6 +107,7 @@ class ObstacleTracker {
  private:
   void predict(Track& track, double t_s) const;
   void update_turn_rate(Track& track) const;
+  static void update_sway(Track& track);
 
   SensingParams params_;
   std::vector<Track> tracks_;

@@ -26,18 +26,26 @@ struct ObstacleEstimate {
   double position_sigma_m{0.0};    //!< 0 when known exactly
   double velocity_sigma_mps{0.0};  //!< 0 when known exactly
   double radius_m{0.0};
+  //! The track's sway (ObstacleTracker::Track::sway): its main direction of motion (zero: none)
+  //! and the band across it, from the present position [m].
+  Position sway_axis{Position::Zero()};
+  double sway_low_m{0.0};
+  double sway_high_m{0.0};
 };
 
-//! The regions predict_regions() writes per obstacle: 2 with predict_turn_back, else 1.
+//! The regions predict_regions() writes per obstacle: 1, plus 1 with predict_turn_back, plus 1 with
+//! predict_weave.
 int regions_per_obstacle(const SafetyParams& params);
 
 /**
  * Where an obstacle may be `tau_s` ahead without its motion model (SafetyParams::predict_turn_back,
- * turn_back_margin_m, predict_turn_rate, prediction_sigmas): out[0] from going on straight to going
- * on along the arc of its turn rate (at most 1 rad/s), kept moving_margin_m from; with
- * predict_turn_back, out[1] from going on to having turned back at once, kept the smaller of
- * turn_back_margin_m and moving_margin_m from. Both widened by prediction_sigmas x (position sigma
- * + tau_s x velocity sigma). Writes regions_per_obstacle(params) regions.
+ * turn_back_margin_m, predict_turn_rate, prediction_sigmas, predict_weave, weave_margin_m): out[0]
+ * from going on straight to going on along the arc of its turn rate (at most 1 rad/s), kept
+ * moving_margin_m from; with predict_turn_back, next, from going on to having turned back at once,
+ * kept the smaller of turn_back_margin_m and moving_margin_m from; with predict_weave, last, across
+ * the band of its sway where its speed along the sway's axis takes it, kept weave_margin_m from (an
+ * empty region, radius -infinity, when the estimate has no sway). All widened by prediction_sigmas
+ * x (position sigma + tau_s x velocity sigma). Writes regions_per_obstacle(params) regions.
  */
 void predict_regions(const ObstacleEstimate& obstacle, double tau_s, const SafetyParams& params,
                      PredictedObstacle* out);

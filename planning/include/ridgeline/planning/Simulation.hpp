@@ -76,7 +76,7 @@ struct FusionParams {
   double stagnation_window_avoiding_s{12.0};
   double min_progress_m{0.5};
   //! Secondary planning: at most this many replans; 0 disables secondary planning.
-  int max_replans{3};
+  int max_replans{6};
   /**
    * The stagnation point is marked as a lethal disc of this radius in the planning grid. It is
    * centred mark_ahead_m ahead of the vehicle towards its active sub-goal: marking the cell the
@@ -142,6 +142,13 @@ struct SafetyParams {
    * deviations of the track's position, plus as many of its velocity times the time ahead.
    */
   double prediction_sigmas{0.5};
+  /**
+   * Observed, without the models: an obstacle whose track has swayed across its main direction of
+   * motion (over the last seconds) may be anywhere across that band when it gets there, so a third
+   * region spans the band at the point its speed along that direction gives, kept weave_margin_m from.
+   */
+  bool predict_weave{true};
+  double weave_margin_m{0.75};
   //! The filter keeps the margins plus this much, for what happens between its rollout points [m].
   double filter_buffer_m{0.1};
   //! A rollout's "turn on the spot first" continuation stands still while the heading is further
