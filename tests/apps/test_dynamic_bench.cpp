@@ -5,6 +5,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -201,6 +203,35 @@ TEST(DynamicBench, FiftySceneSmokeRun) {
   const std::string svg_text((std::istreambuf_iterator<char>(svg)), std::istreambuf_iterator<char>());
   EXPECT_EQ(svg_text.rfind("<svg", 0), 0U);
   EXPECT_NE(svg_text.find("</svg>"), std::string::npos);
+  // The plot shows the table: each configuration's bars, one per outcome it had, laid end to end
+  // on its row, each as wide as its share of the 480-pixel bar, and titled with that share.
+  const std::regex bar(
+      R"re(<rect x="([0-9.]+)" y="([0-9]+)" width="([0-9.]+)" height="24" fill="#[0-9a-f]{6}"><title>([a-z]+) ([0-9.]+) %</title></rect>)re");
+  std::map<int, std::vector<std::smatch>> rows;
+  for (auto it = std::sregex_iterator(svg_text.begin(), svg_text.end(), bar); it != std::sregex_iterator(); ++it) {
+    rows[std::stoi((*it)[2].str())].push_back(*it);
+  }
+  ASSERT_EQ(rows.size(), j["configurations"].size());
+  std::size_t c = 0;
+  for (const auto& [y, bars] : rows) {
+    const nlohmann::json& sc = j["configurations"][c++]["summary"];
+    const std::map<std::string, std::string> key = {{"reached", "reached"},
+                                                    {"stuck", "stuck"},
+                                                    {"timeout", "timeouts"},
+                                                    {"unreachable", "unreachable"},
+                                                    {"collision", "collisions"}};
+    double x = 170.0;
+    int counted = 0;
+    for (const std::smatch& m : bars) {
+      const int n = sc[key.at(m[4].str())].get<int>();
+      counted += n;
+      EXPECT_NEAR(std::stod(m[1].str()), x, 0.11) << y;
+      EXPECT_NEAR(std::stod(m[3].str()), 480.0 * n / 50.0, 0.051) << m[4].str();
+      EXPECT_NEAR(std::stod(m[5].str()), 100.0 * n / 50.0, 0.051) << m[4].str();
+      x += 480.0 * n / 50.0;
+    }
+    EXPECT_EQ(counted, 50) << y;  // every scene ends in one of the outcomes drawn
+  }
   // Every failing scene written is a scene file that loads.
   if (std::filesystem::exists(dir / "failures")) {
     for (const auto& entry : std::filesystem::directory_iterator(dir / "failures")) {
