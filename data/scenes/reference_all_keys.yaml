@@ -81,6 +81,7 @@ safety:
   prediction_sigmas: 0.5
   predict_weave: true
   weave_margin_m: 0.75
+  predict_turn_points: true
 dwa:                               # mode dwa: the dynamic window approach instead of the APF
   speed_samples: 7                 # speeds sampled across the window
   turn_samples: 15                 # turn rates sampled

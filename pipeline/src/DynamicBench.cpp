@@ -627,7 +627,8 @@ Status write_dynamic_scene(const DynamicScene& scene, const planning::Simulation
        "\n  predict_turn_rate: " + (params.safety.predict_turn_rate ? "true" : "false") +
        "\n  prediction_sigmas: " + exact(params.safety.prediction_sigmas) +
        "\n  predict_weave: " + (params.safety.predict_weave ? "true" : "false") +
-       "\n  weave_margin_m: " + exact(params.safety.weave_margin_m) + "\n";
+       "\n  weave_margin_m: " + exact(params.safety.weave_margin_m) +
+       "\n  predict_turn_points: " + (params.safety.predict_turn_points ? "true" : "false") + "\n";
   y += std::string("sensing:\n  observed: ") + (params.sensing.observed ? "true" : "false") + "\n";
   if (!s.moving_obstacles.empty()) {
     y += "moving_obstacles:\n";

@@ -83,7 +83,8 @@ nlohmann::json scene_parameters(const Scene& scene) {
                  {"turn_back_margin_m", sf.turn_back_margin_m},
                  {"prediction_sigmas", sf.prediction_sigmas},
                  {"predict_weave", sf.predict_weave},
-                 {"weave_margin_m", sf.weave_margin_m}};
+                 {"weave_margin_m", sf.weave_margin_m},
+                 {"predict_turn_points", sf.predict_turn_points}};
   j["dwa"] = {{"speed_samples", p.dwa.speed_samples},
               {"turn_samples", p.dwa.turn_samples},
               {"heading_weight", p.dwa.heading_weight},

@@ -114,6 +114,41 @@ bool ObstacleTracker::Track::sway(Position& axis, double& low, double& high) con
   return true;
 }
 
+void ObstacleTracker::update_turn_points(Track& t, const Position& then) {
+  const Position now = t.velocity();
+  const double speeds = now.norm() * then.norm();
+  if (now.norm() < 0.3 || then.norm() < 0.3 || now.dot(then) > -0.7071 * speeds) {
+    return;
+  }
+  // The farthest the trail got along the old direction over the last 2 s: where it turned.
+  constexpr int kTrail = static_cast<int>(std::tuple_size<decltype(t.trail)>::value);
+  const Position dir = then.normalized();
+  Position turned = t.position();
+  double best = -std::numeric_limits<double>::infinity();
+  for (int i = 0; i < t.trail_size; ++i) {
+    const Eigen::Vector3d& s = t.trail[static_cast<std::size_t>((t.trail_next - 1 - i + kTrail) % kTrail)];
+    if (t.t_s - s(0) > 2.0) {
+      break;
+    }
+    const double along = dir.dot(s.tail<2>());
+    if (along > best) {
+      best = along;
+      turned = s.tail<2>();
+    }
+  }
+  for (int i = 0; i < t.turn_point_count; ++i) {
+    if ((t.turn_points[static_cast<std::size_t>(i)] - turned).norm() < 1.5) {
+      t.turn_points[static_cast<std::size_t>(i)] = turned;  // the same place, seen again
+      return;
+    }
+  }
+  if (t.turn_point_count == 2) {
+    t.turn_points[0] = t.turn_points[1];  // the older one goes
+    t.turn_point_count = 1;
+  }
+  t.turn_points[static_cast<std::size_t>(t.turn_point_count++)] = turned;
+}
+
 void ObstacleTracker::update_sway(Track& t) {
   constexpr int kTrail = static_cast<int>(std::tuple_size<decltype(t.trail)>::value);
   t.trail[static_cast<std::size_t>(t.trail_next)] = Eigen::Vector3d(t.t_s, t.x(0), t.x(1));
@@ -187,6 +222,7 @@ void ObstacleTracker::update_turn_rate(Track& t) const {
     const double dt = t.t_s - h(0);
     if (dt + 1e-9 >= kTurnBaselineS) {
       t.turn_rate_rps = turn_rate(t.velocity(), Position(h(1), h(2)), dt);
+      update_turn_points(t, Position(h(1), h(2)));
       return;
     }
   }

@@ -15,7 +15,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 }  // namespace
 
 int regions_per_obstacle(const SafetyParams& params) {
-  return 1 + (params.predict_turn_back ? 1 : 0) + (params.predict_weave ? 1 : 0);
+  return 1 + (params.predict_turn_back ? 1 : 0) + (params.predict_weave ? 1 : 0) + (params.predict_turn_points ? 1 : 0);
 }
 
 void predict_regions(const ObstacleEstimate& o, double tau_s, const SafetyParams& params, PredictedObstacle* out) {
@@ -31,6 +31,19 @@ void predict_regions(const ObstacleEstimate& o, const double* taus_s, std::size_
   const double cos_h = std::cos(h);
   const double arc_radius = turning ? o.velocity.norm() / w : 0.0;
   const double back_margin = std::min(params.turn_back_margin_m, params.moving_margin_m);
+  // The known turning point the obstacle heads for: ahead on its line (within 1 m of it).
+  const double speed = o.velocity.norm();
+  double to_turn = kInf;  // distance along the line to that point [m]
+  if (params.predict_turn_points && speed >= 0.2) {
+    const Position dir = o.velocity / speed;
+    for (int i = 0; i < o.turn_point_count; ++i) {
+      const Position d = o.turn_points[static_cast<std::size_t>(i)] - o.position;
+      const double along = d.dot(dir);
+      if (along > 0.0 && std::abs(dir.x() * d.y() - dir.y() * d.x()) < 1.0) {
+        to_turn = std::min(to_turn, along);
+      }
+    }
+  }
   for (std::size_t k = 0; k < count; ++k) {
     const double tau_s = taus_s[k];
     PredictedObstacle* q = out + k * stride;
@@ -53,6 +66,15 @@ void predict_regions(const ObstacleEstimate& o, const double* taus_s, std::size_
                    params.weave_margin_m};
       } else {
         q[next] = {on, on, -kInf, params.weave_margin_m};  // no sway seen: empty, never near
+      }
+      ++next;
+    }
+    if (params.predict_turn_points) {
+      if (speed * tau_s > to_turn) {
+        const Position turned(o.position + ((2.0 * to_turn - speed * tau_s) / speed) * o.velocity);
+        q[next] = {turned, turned, radius, params.moving_margin_m};
+      } else {
+        q[next] = {on, on, -kInf, params.moving_margin_m};  // not there yet, or no point known: empty
       }
     }
   }

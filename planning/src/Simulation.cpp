@@ -329,10 +329,12 @@ struct Simulation::Impl : SpeedRule {
       seen.push_back(track.id);
       estimates.push_back({track.position(), track.velocity(), track.turn_rate_rps, track.position_sigma_m(),
                            track.velocity_sigma_mps(), obs[static_cast<std::size_t>(track.id)].radius_m});
+      ObstacleEstimate& e = estimates.back();
       if (params.safety.predict_weave) {
-        ObstacleEstimate& e = estimates.back();
         track.sway(e.sway_axis, e.sway_low_m, e.sway_high_m);
       }
+      e.turn_points = track.turn_points;
+      e.turn_point_count = track.turn_point_count;
     }
   }
 

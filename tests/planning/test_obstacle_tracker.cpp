@@ -160,6 +160,41 @@ TEST(ObstacleTracker, SwayOfAWeavingTrackAndNoneOfAStraightOne) {
   EXPECT_EQ(axis, Position::Zero());
 }
 
+// A reciprocal obstacle, measured with noise, is seen to turn back at both ends of its line: the
+// tracker keeps both places (to within 0.3 m), and a straight one gives none.
+TEST(ObstacleTracker, LearnsWhereATrackTurnsBack) {
+  SensingParams params;
+  MovingObstacle shuttle;
+  shuttle.model = MotionModel::kReciprocal;
+  shuttle.from = Position(2.0, 1.0);
+  shuttle.to = Position(8.0, 9.0);  // 10 m
+  shuttle.speed_mps = 1.0;
+  MovingObstacle straight = shuttle;
+  straight.model = MotionModel::kConstantVelocity;
+  ObstacleTracker tracker(params);
+  Random noise(9);
+  for (int k = 0; k <= 250; ++k) {  // 25 s: out, back, out
+    const double t = 0.1 * k;
+    for (int id : {0, 1}) {
+      const double ny = noise.normal(0.0, params.position_noise_m);  // drawn first, as gcc evaluated the arguments
+      const double nx = noise.normal(0.0, params.position_noise_m);
+      tracker.measure(id, t, (id == 0 ? shuttle : straight).position(t) + Position(nx, ny));
+    }
+    if (k == 95) {
+      EXPECT_EQ(tracker.find(0)->turn_point_count, 0);  // not turned yet
+    }
+  }
+  const ObstacleTracker::Track* track = tracker.find(0);
+  ASSERT_EQ(track->turn_point_count, 2);
+  std::vector<Position> ends = {track->turn_points[0], track->turn_points[1]};
+  if ((ends[0] - shuttle.to).norm() > (ends[1] - shuttle.to).norm()) {
+    std::swap(ends[0], ends[1]);
+  }
+  EXPECT_LT((ends[0] - shuttle.to).norm(), 0.3);
+  EXPECT_LT((ends[1] - shuttle.from).norm(), 0.3);
+  EXPECT_EQ(tracker.find(1)->turn_point_count, 0);
+}
+
 // The standard deviations the prediction widens by are the filter's own, and never over-confident:
 // over many noisy runs the true position falls within 2 sigma about as often as a 2D Gaussian's
 // does (1 - e^-2 = 86.5 %); the velocity at least as often (the filter allows for accelerations of

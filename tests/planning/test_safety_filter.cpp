@@ -232,13 +232,15 @@ TEST(PredictRegions, ManyTimesAtOnceAsOneAtATime) {
   e.sway_axis = rp::Position(0.6, -0.8);
   e.sway_low_m = -0.7;
   e.sway_high_m = 0.4;
+  e.turn_points[0] = e.position + 1.5 * e.velocity;  // reached within the times below
+  e.turn_point_count = 1;
   const auto per = static_cast<std::size_t>(rp::regions_per_obstacle(params.safety));
-  ASSERT_EQ(per, 3U);
+  ASSERT_EQ(per, 4U);
   const std::size_t stride = per + 1;  // room for another obstacle's regions in between
   std::vector<rp::PredictedObstacle> batch(taus.size() * stride);
   rp::predict_regions(e, taus.data(), taus.size(), stride, params.safety, batch.data());
   for (std::size_t k = 0; k < taus.size(); ++k) {
-    rp::PredictedObstacle q[3];
+    rp::PredictedObstacle q[4];
     rp::predict_regions(e, taus[k], params.safety, q);
     for (std::size_t i = 0; i < per; ++i) {
       EXPECT_EQ(batch[k * stride + i].a, q[i].a) << k;
@@ -254,12 +256,12 @@ TEST(PredictRegions, ManyTimesAtOnceAsOneAtATime) {
 TEST(PredictRegions, CoverTurningBackTurningAndTheTracksUncertainty) {
   rp::SimulationParams params;
   const rp::SafetyParams& sp = params.safety;
-  ASSERT_EQ(rp::regions_per_obstacle(sp), 3);
+  ASSERT_EQ(rp::regions_per_obstacle(sp), 4);
   rp::ObstacleEstimate e;
   e.position = rp::Position(10, 0);
   e.velocity = rp::Position(1, 0);
   e.radius_m = 0.5;
-  rp::PredictedObstacle q[3];
+  rp::PredictedObstacle q[4];
   rp::predict_regions(e, 2.0, sp, q);
   // Going on: at (12, 0), the moving margin; not turning, so a disc.
   EXPECT_NEAR(q[0].gap_m(rp::Position(12, 0)), -0.5, 1e-12);
@@ -304,10 +306,27 @@ TEST(PredictRegions, CoverTurningBackTurningAndTheTracksUncertainty) {
   EXPECT_NEAR(q[2].gap_m(rp::Position(12, 2.0)), 0.8 - 0.75, 1e-12);
   EXPECT_GT(q[0].gap_m(rp::Position(12, 1.0)), 0.0);
   EXPECT_EQ(q[2].margin_m, sp.weave_margin_m);
-  // Without the turn-back and the weave, one region.
+  // A turning point seen before, 1.2 m ahead on its line: 2 s ahead, turned back there, it is at
+  // 1.2 - (2 - 1.2) = 0.4 m ahead, (10.4, 0), kept the whole moving margin from (the turn-back
+  // region keeps only half); none ahead, or one off its line, or not reached yet: empty.
+  e.sway_axis = rp::Position::Zero();
+  e.turn_points[0] = rp::Position(11.2, 0.3);
+  e.turn_points[1] = rp::Position(7.0, 0.0);  // behind it
+  e.turn_point_count = 2;
+  rp::predict_regions(e, 2.0, sp, q);
+  EXPECT_NEAR(q[3].gap_m(rp::Position(10.4, 0.0)), -0.75, 1e-12);
+  EXPECT_EQ(q[3].margin_m, sp.moving_margin_m);
+  rp::predict_regions(e, 1.0, sp, q);  // 1 m on: not there yet
+  EXPECT_EQ(q[3].gap_m(rp::Position(11.0, 0.0)), std::numeric_limits<double>::infinity());
+  e.turn_points[0] = rp::Position(11.2, 1.5);  // off its line
+  rp::predict_regions(e, 2.0, sp, q);
+  EXPECT_EQ(q[3].gap_m(rp::Position(10.4, 0.0)), std::numeric_limits<double>::infinity());
+  // Each prediction off, one region fewer.
   rp::SafetyParams one = sp;
   one.predict_turn_back = false;
-  EXPECT_EQ(rp::regions_per_obstacle(one), 2);
+  EXPECT_EQ(rp::regions_per_obstacle(one), 3);
   one.predict_weave = false;
+  EXPECT_EQ(rp::regions_per_obstacle(one), 2);
+  one.predict_turn_points = false;
   EXPECT_EQ(rp::regions_per_obstacle(one), 1);
 }

@@ -72,6 +72,11 @@ class ObstacleTracker {
     int trail_next{0};
     //! The sway of the trail, updated with it: the principal direction of its positions (zero:
     //! none yet), their mean, and how far across that direction they reached from the mean [m].
+    //! Where the track has been seen to turn back, the two latest distinct places (1.5 m apart):
+    //! a reversal of its velocity (over kTurnBaselineS, by more than 135 degrees, at 0.3 m/s or
+    //! more either way) puts the trail's farthest point along the old direction here.
+    std::array<Position, 2> turn_points{};
+    int turn_point_count{0};
     Position sway_axis{Position::Zero()};
     Position sway_centre{Position::Zero()};
     double sway_min_m{0.0};
@@ -108,6 +113,7 @@ class ObstacleTracker {
   void predict(Track& track, double t_s) const;
   void update_turn_rate(Track& track) const;
   static void update_sway(Track& track);
+  static void update_turn_points(Track& track, const Position& velocity_then);
 
   SensingParams params_;
   std::vector<Track> tracks_;

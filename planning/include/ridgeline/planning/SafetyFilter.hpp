@@ -1,4 +1,6 @@
 #pragma once
+
+#include <array>
 // The simulation's safety filter (SafetyParams::safety_filter) on its own: a command is kept only
 // when rolling it out over a short horizon keeps the margins; else the closest command that does.
 
@@ -31,10 +33,13 @@ struct ObstacleEstimate {
   Position sway_axis{Position::Zero()};
   double sway_low_m{0.0};
   double sway_high_m{0.0};
+  //! Where the track has been seen to turn back (ObstacleTracker::Track::turn_points).
+  std::array<Position, 2> turn_points{};
+  int turn_point_count{0};
 };
 
 //! The regions predict_regions() writes per obstacle: 1, plus 1 with predict_turn_back, plus 1 with
-//! predict_weave.
+//! predict_weave, plus 1 with predict_turn_points.
 int regions_per_obstacle(const SafetyParams& params);
 
 /**
@@ -44,7 +49,9 @@ int regions_per_obstacle(const SafetyParams& params);
  * moving_margin_m from; with predict_turn_back, next, from going on to having turned back at once,
  * kept the smaller of turn_back_margin_m and moving_margin_m from; with predict_weave, last, across
  * the band of its sway where its speed along the sway's axis takes it, kept weave_margin_m from (an
- * empty region, radius -infinity, when the estimate has no sway). All widened by prediction_sigmas
+ * empty region, radius -infinity, when the estimate has no sway); with predict_turn_points, last,
+ * where turning back at the known turning point it heads for puts it, kept moving_margin_m from
+ * (empty until it would have got there, or with no such point). All widened by prediction_sigmas
  * x (position sigma + tau_s x velocity sigma). Writes regions_per_obstacle(params) regions.
  */
 void predict_regions(const ObstacleEstimate& obstacle, double tau_s, const SafetyParams& params,

@@ -149,6 +149,13 @@ struct SafetyParams {
    */
   bool predict_weave{true};
   double weave_margin_m{0.75};
+  /**
+   * Observed, without the models: where a track has been seen to turn back (its turning points,
+   * ObstacleTracker::Track::turn_points), an obstacle heading for one is predicted to turn back
+   * there again, and a fourth region at where that puts it is kept moving_margin_m from (the
+   * turn-back region, kept only turn_back_margin_m from, covers turning back anywhere else).
+   */
+  bool predict_turn_points{true};
   //! The filter keeps the margins plus this much, for what happens between its rollout points [m].
   double filter_buffer_m{0.1};
   //! A rollout's "turn on the spot first" continuation stands still while the heading is further

@@ -80,6 +80,7 @@ safety:
   prediction_sigmas: 0.5
   predict_weave: true
   weave_margin_m: 0.75
+  predict_turn_points: true
 moving_obstacles:
   - id: 1                          # default: its index in the list
     model: reciprocal              # reciprocal | sinusoidal | constant_velocity
