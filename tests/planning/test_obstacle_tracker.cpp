@@ -12,6 +12,17 @@
 namespace ridgeline::planning {
 namespace {
 
+// Measures obstacle 0 and obstacle 1 at t with the sensor's noise (drawn y first, as gcc evaluated
+// the arguments when the tests were written).
+void measure_pair(ObstacleTracker& tracker, Random& noise, double sigma, double t, const MovingObstacle& first,
+                  const MovingObstacle& second) {
+  for (int id : {0, 1}) {
+    const double ny = noise.normal(0.0, sigma);
+    const double nx = noise.normal(0.0, sigma);
+    tracker.measure(id, t, (id == 0 ? first : second).position(t) + Position(nx, ny));
+  }
+}
+
 // An obstacle at constant velocity measured with noise at 10 Hz: the estimate converges to the
 // true velocity, and its position error falls below the measurement noise.
 TEST(ObstacleTracker, ConstantVelocityIsEstimatedFromNoisyPositions) {
@@ -134,12 +145,7 @@ TEST(ObstacleTracker, SwayOfAWeavingTrackAndNoneOfAStraightOne) {
   double low = 0.0;
   double high = 0.0;
   for (int k = 0; k <= 80; ++k) {
-    const double t = 0.1 * k;
-    for (int id : {0, 1}) {
-      const double ny = noise.normal(0.0, params.position_noise_m);  // drawn first, as gcc evaluated the arguments
-      const double nx = noise.normal(0.0, params.position_noise_m);
-      tracker.measure(id, t, (id == 0 ? weaving : straight).position(t) + Position(nx, ny));
-    }
+    measure_pair(tracker, noise, params.position_noise_m, 0.1 * k, weaving, straight);
     if (k == 25) {
       EXPECT_FALSE(tracker.find(0)->sway(axis, low, high));  // 2.5 s: too young
     }
@@ -174,12 +180,7 @@ TEST(ObstacleTracker, LearnsWhereATrackTurnsBack) {
   ObstacleTracker tracker(params);
   Random noise(9);
   for (int k = 0; k <= 250; ++k) {  // 25 s: out, back, out
-    const double t = 0.1 * k;
-    for (int id : {0, 1}) {
-      const double ny = noise.normal(0.0, params.position_noise_m);  // drawn first, as gcc evaluated the arguments
-      const double nx = noise.normal(0.0, params.position_noise_m);
-      tracker.measure(id, t, (id == 0 ? shuttle : straight).position(t) + Position(nx, ny));
-    }
+    measure_pair(tracker, noise, params.position_noise_m, 0.1 * k, shuttle, straight);
     if (k == 95) {
       EXPECT_EQ(tracker.find(0)->turn_point_count, 0);  // not turned yet
     }
