@@ -29,10 +29,10 @@ void predict_regions(const ObstacleEstimate& o, const double* taus_s, std::size_
   const double h = turning ? std::atan2(o.velocity.y(), o.velocity.x()) : 0.0;
   const double sin_h = std::sin(h);
   const double cos_h = std::cos(h);
-  const double arc_radius = turning ? o.velocity.norm() / w : 0.0;
+  const double speed = o.velocity.norm();
+  const double arc_radius = turning ? speed / w : 0.0;
   const double back_margin = std::min(params.turn_back_margin_m, params.moving_margin_m);
   // The known turning point the obstacle heads for: ahead on its line (within 1 m of it).
-  const double speed = o.velocity.norm();
   double to_turn = kInf;  // distance along the line to that point [m]
   if (params.predict_turn_points && speed >= 0.2) {
     const Position dir = o.velocity / speed;
@@ -78,6 +78,17 @@ void predict_regions(const ObstacleEstimate& o, const double* taus_s, std::size_
       }
     }
   }
+}
+
+double prediction_widening_m(const ObstacleEstimate& o, double tau_s, const SafetyParams& params) {
+  if (params.predict_with_model) {
+    return 0.0;
+  }
+  const double sigmas = params.prediction_sigmas * (o.position_sigma_m + tau_s * o.velocity_sigma_mps);
+  const double band = params.predict_weave ? std::max(-o.sway_low_m, o.sway_high_m) +
+                                                 std::max(0.0, params.weave_margin_m - params.moving_margin_m)
+                                           : 0.0;
+  return sigmas + band;
 }
 
 SafetyFilter::SafetyFilter(const SimulationParams& params, const StaticField& field, const SpeedRule& speed)

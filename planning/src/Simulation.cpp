@@ -507,8 +507,10 @@ Expected<Simulation> Simulation::create(SimulationScene scene, const SimulationP
   }
   if (m.params.mode == LocalMode::kDwa) {
     m.dwa.emplace(m.params.dwa, m.params.vehicle, m.field, m.params.safety.static_margin_m);
-    for (int k = 0; k < m.safety->steps() && (k == 0 || m.safety->time_of(k) <= m.params.dwa.horizon_s + 1e-9); ++k) {
-      m.rollout_times.push_back(m.safety->time_of(k));
+    const std::vector<double>& times = m.safety->times();
+    m.rollout_times.push_back(times.front());
+    for (std::size_t k = 1; k < times.size() && times[k] <= m.params.dwa.horizon_s + 1e-9; ++k) {
+      m.rollout_times.push_back(times[k]);
     }
   }
   if (m.field.clearance_m(m.scene.start) < params.vehicle.footprint_radius_m) {
@@ -701,14 +703,8 @@ bool Simulation::Impl::step() {
     // The safety filter only needs the obstacles it could meet within its own horizon (their
     // predictions widened by the track's uncertainty, when that counts).
     const double horizon = sp.filter_horizon_s + params.dt_s;
-    // (and by the band of its sway, which reaches that far across its path, kept its own margin).
-    const double widening = sp.predict_with_model
-                                ? 0.0
-                                : sp.prediction_sigmas * (e.position_sigma_m + horizon * e.velocity_sigma_mps) +
-                                      (sp.predict_weave ? std::max(-e.sway_low_m, e.sway_high_m) +
-                                                              std::max(0.0, sp.weave_margin_m - sp.moving_margin_m)
-                                                        : 0.0);
-    if (gap <= closing * horizon + sp.moving_margin_m + sp.filter_buffer_m + widening) {
+    // (and by the band of its sway).
+    if (gap <= closing * horizon + sp.moving_margin_m + sp.filter_buffer_m + prediction_widening_m(e, horizon, sp)) {
       relevant.push_back(static_cast<int>(j));
     }
     if (gap < lambda_m && dist > 1e-9) {

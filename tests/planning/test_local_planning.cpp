@@ -97,6 +97,15 @@ double distance_to_polyline(const Position& p, const std::vector<Position>& line
   return best;
 }
 
+// `n` lethal cells at random places.
+void scatter_lethal(rg::CostGrid& grid, ridgeline::Random& rng, int n) {
+  for (int k = 0; k < n; ++k) {
+    const int c_second = rng.uniform_int(0, grid.geometry.height - 1);  // drawn first, as gcc evaluated the arguments
+    const int c_first = rng.uniform_int(0, grid.geometry.width - 1);
+    grid.at(rg::Index(c_first, c_second)) = rg::CostGrid::kLethal;
+  }
+}
+
 rg::CostGrid open_grid(int w, int h, double res) {
   rg::GridGeometry g;
   g.resolution_m = res;
@@ -192,12 +201,7 @@ TEST(PotentialField, AttractionIsLinearThenSaturated) {
 TEST(StaticField, ClearanceMatchesBruteForceAndGradientPointsAway) {
   ridgeline::Random rng(11);
   rg::CostGrid grid = open_grid(40, 30, 0.5);
-  for (int k = 0; k < 25; ++k) {
-    const int c_second = rng.uniform_int(0, 29);  // drawn first, as gcc evaluated the arguments
-    const int c_first = rng.uniform_int(0, 39);
-    const rg::Index c(c_first, c_second);
-    grid.at(c) = rg::CostGrid::kLethal;
-  }
+  scatter_lethal(grid, rng, 25);
   const rp::StaticField field(grid, true, 3.0);
   int checked = 0;
   for (int k = 0; k < 3000; ++k) {
@@ -234,11 +238,7 @@ TEST(StaticField, ClearanceMatchesBruteForceAndGradientPointsAway) {
 TEST(StaticField, ClearanceFloorIsALowerBoundWithinThreeCells) {
   ridgeline::Random rng(12);
   rg::CostGrid grid = open_grid(80, 60, 0.5);
-  for (int k = 0; k < 12; ++k) {
-    const int c_second = rng.uniform_int(0, 59);  // drawn first, as gcc evaluated the arguments
-    const int c_first = rng.uniform_int(0, 79);
-    grid.at(rg::Index(c_first, c_second)) = rg::CostGrid::kLethal;
-  }
+  scatter_lethal(grid, rng, 12);
   const rp::StaticField field(grid, true, 1.0);  // exact within 1 m only: the far branch is common
   int far = 0;
   for (int k = 0; k < 20000; ++k) {

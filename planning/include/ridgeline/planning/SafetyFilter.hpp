@@ -56,6 +56,14 @@ int regions_per_obstacle(const SafetyParams& params);
  */
 void predict_regions(const ObstacleEstimate& obstacle, double tau_s, const SafetyParams& params,
                      PredictedObstacle* out);
+/**
+ * How much farther than going on at its speed, kept moving_margin_m from, predict_regions() can
+ * reach from the obstacle `tau_s` ahead [m]: the widening by the track's uncertainty, and the band of
+ * its sway with what its margin adds (0 with predict_with_model). For telling which obstacles a
+ * rollout can meet.
+ */
+double prediction_widening_m(const ObstacleEstimate& obstacle, double tau_s, const SafetyParams& params);
+
 //! The same at `count` times: the regions at taus_s[k] from out[k * stride] on (the obstacle's
 //! heading and its sine and cosine computed once).
 void predict_regions(const ObstacleEstimate& obstacle, const double* taus_s, std::size_t count, std::size_t stride,
