@@ -2,9 +2,11 @@
 // detection, safety filter, vehicle model and recording) with 0 to 100 moving obstacles on a
 // 60 m x 60 m map, against the obstacle-free run as its peer. Target: under 20 us per step with 50
 // moving obstacles. Prints a table; exits 0 (timings are machine-dependent, never asserted).
+// `--observed-only`: the peer and the observed row with 50 obstacles alone (for profiling).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -119,7 +121,12 @@ Row measure(const std::string& name, int obstacles, const rp::SimulationParams& 
 
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+  const bool observed_only = argc > 1 && std::strcmp(argv[1], "--observed-only") == 0;
+  if (argc > 1 && !observed_only) {
+    std::fprintf(stderr, "usage: %s [--observed-only]\n", argv[0]);
+    return 2;
+  }
   const int runs = 6;
   rp::SimulationParams base;
   base.max_time_s = 120.0;
@@ -134,17 +141,26 @@ int main() {
   observed.sensing.range_m = 1000.0;  // every obstacle tracked: the most work
 
   std::vector<Row> rows;
+  if (observed_only) {
+    rows.push_back(measure("fusion, improved APF", 0, base, runs));
+    rows.push_back(measure("fusion, observed (Kalman filter)", 50, observed, runs));
+  }
   for (const int n : {0, 10, 50, 100}) {
+    if (observed_only) {
+      break;
+    }
     rows.push_back(measure("fusion, improved APF", n, base, runs));
   }
-  rows.push_back(measure("fusion, traditional APF", 50, traditional, runs));
-  rows.push_back(measure("fusion, no safety filter", 50, no_filter, runs));
-  rows.push_back(measure("fusion, constant-velocity prediction", 50, cv_prediction, runs));
-  rp::SimulationParams observed_no_weave = observed;
-  observed_no_weave.safety.predict_weave = false;
-  rows.push_back(measure("fusion, observed, no weave prediction", 50, observed_no_weave, runs));
-  rows.push_back(measure("fusion, observed (Kalman filter)", 10, observed, runs));
-  rows.push_back(measure("fusion, observed (Kalman filter)", 50, observed, runs));
+  if (!observed_only) {
+    rows.push_back(measure("fusion, traditional APF", 50, traditional, runs));
+    rows.push_back(measure("fusion, no safety filter", 50, no_filter, runs));
+    rows.push_back(measure("fusion, constant-velocity prediction", 50, cv_prediction, runs));
+    rp::SimulationParams observed_no_weave = observed;
+    observed_no_weave.safety.predict_weave = false;
+    rows.push_back(measure("fusion, observed, no weave prediction", 50, observed_no_weave, runs));
+    rows.push_back(measure("fusion, observed (Kalman filter)", 10, observed, runs));
+    rows.push_back(measure("fusion, observed (Kalman filter)", 50, observed, runs));
+  }
 
   const double peer = rows.front().median_us;
   std::printf(
@@ -157,6 +173,11 @@ int main() {
     std::printf("%-38s %9d %7zu %9.2f %11.2f %9.2f %11.2f %8.2f %6d/%-2d %10d\n", r.name.c_str(), r.obstacles, r.steps,
                 r.mean_us, r.median_us, r.p95_us, r.internal_us, peer > 0 ? r.median_us / peer : 0.0, r.reached, r.runs,
                 r.collisions);
+  }
+  if (observed_only) {
+    std::printf("\nissue 14 target, mean planning compute per step with 50 obstacles < 50 us: observed %.2f us (%s)\n",
+                rows.back().internal_us, rows.back().internal_us < 50.0 ? "met" : "NOT met");
+    return 0;
   }
   const Row& ten = rows[1];
   const Row& fifty = rows[2];
