@@ -4,6 +4,8 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 
 #include "ridgeline/grid/Units.hpp"
@@ -98,6 +100,20 @@ SafetyFilter::SafetyFilter(const SimulationParams& params, const StaticField& fi
   for (int k = 0; k < steps_; ++k) {
     times_.push_back(time_of(k));
   }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::uint64_t nan_bits = 0;
+  std::memcpy(&nan_bits, &nan, sizeof nan);
+  directions_.fill(Direction{nan_bits, Position(std::cos(nan), std::sin(nan))});
+}
+
+Position SafetyFilter::direction(double heading_rad) const {
+  std::uint64_t bits = 0;
+  std::memcpy(&bits, &heading_rad, sizeof heading_rad);
+  Direction& d = directions_[static_cast<std::size_t>((bits * 0x9E3779B97F4A7C15ull) >> 58)];
+  if (d.heading_bits != bits) {
+    d = Direction{bits, Position(std::cos(heading_rad), std::sin(heading_rad))};
+  }
+  return d.dir;
 }
 
 double SafetyFilter::time_of(int k) const { return params_.dt_s + k * params_.safety.filter_step_s; }
@@ -116,6 +132,9 @@ void SafetyFilter::select_near(const VehicleState& state) const {
   near_origin_ = state;
   near_.clear();
   near_begin_.assign(static_cast<std::size_t>(steps_) + 1, 0);
+  danger_.clear();
+  danger_begin_.assign(static_cast<std::size_t>(steps_) + 1, 0);
+  const double moving_need = params_.vehicle.footprint_radius_m + params_.safety.filter_buffer_m;
   near_reach_.resize(static_cast<std::size_t>(steps_));
   // No step_vehicle ever goes faster than the larger of the speed now and the vehicle's top speed,
   // and a gap to a region changes by at most the distance moved (a distance to a segment).
@@ -134,40 +153,68 @@ void SafetyFilter::select_near(const VehicleState& state) const {
     // that at every point is never the minimum.
     for (std::size_t j = 0; j < obstacles_; ++j) {
       if (near_gap_[j] - reach <= nearest + reach + 1e-6) {
-        near_.push_back(at_k[j]);
+        const PredictedObstacle& o = at_k[j];
+        const Position d = o.b - o.a;
+        const double dd = d.squaredNorm();
+        near_.push_back({o.a, d, dd, Position(o.a + 0.5 * d), 0.5 * std::sqrt(dd) * (1.0 + 1e-12) + 1e-12, o.radius_m,
+                         o.margin_m, moving_need + o.margin_m + o.radius_m + 1e-9});
+        // A point within reach of the origin is at least near_gap_ - reach from the region, less
+        // its margin: below moving_need only when that is.
+        if (near_gap_[j] - reach - moving_need <= 1e-6) {
+          danger_.push_back(near_.back());
+        }
       }
     }
     near_begin_[static_cast<std::size_t>(k) + 1] = near_.size();
+    danger_begin_[static_cast<std::size_t>(k) + 1] = danger_.size();
   }
 }
 
 SafetyFilter::Slack SafetyFilter::hold_slack(const VehicleState& state, const VehicleCommand& command) const {
-  return rollout(state, command, Continuation::kHold, true);
+  return rollout<false>(state, command, Continuation::kHold, true);
+}
+
+bool SafetyFilter::hold_is_safe(const VehicleState& state, const VehicleCommand& command) const {
+  return rollout<true>(state, command, Continuation::kHold, false).safe();
 }
 
 // Orders rollouts when none is safe: first never touch a static obstacle, then never touch a
 // moving one, then keep the static margin (static obstacles are certain, a moving one's
 // prediction is not), then keep as much of the moving margin as possible.
-bool SafetyFilter::better(const Slack& a, const Slack& b) const {
+std::array<double, 6> SafetyFilter::order_keys(const Slack& s) const {
   const auto& sp = params_.safety;
   const double touch = 0.5 * sp.filter_buffer_m;
   // The margins with half the buffer: the rollouts' coarse steps may be off by a few millimetres.
   const double half_buffer = 0.5 * sp.filter_buffer_m;
   // Last but one: out of the static buffer at the end, so that a vehicle pushed into it (where
   // every rollout's first point is within it, and none is safe) drives out instead of standing.
-  auto keys = [&](const Slack& s) {
-    return std::array<double, 6>{std::min(0.0, s.static_m + sp.static_margin_m - touch),
-                                 std::min(0.0, s.moving_m + sp.moving_margin_m - touch),
-                                 std::min(0.0, s.static_m + half_buffer),
-                                 std::min(0.0, s.moving_m + half_buffer),
-                                 std::min(0.0, s.static_end_m),
-                                 s.moving_m};
-  };
-  const std::array<double, 6> a_keys = keys(a);
-  const std::array<double, 6> b_keys = keys(b);
+  return {std::min(0.0, s.static_m + sp.static_margin_m - touch),
+          std::min(0.0, s.moving_m + sp.moving_margin_m - touch),
+          std::min(0.0, s.static_m + half_buffer),
+          std::min(0.0, s.moving_m + half_buffer),
+          std::min(0.0, s.static_end_m),
+          s.moving_m};
+}
+
+bool SafetyFilter::better(const Slack& a, const Slack& b) const {
+  const std::array<double, 6> a_keys = order_keys(a);
+  const std::array<double, 6> b_keys = order_keys(b);
   for (std::size_t k = 0; k < a_keys.size(); ++k) {
     if (std::abs(a_keys[k] - b_keys[k]) > 1e-9) {
       return a_keys[k] > b_keys[k];
+    }
+  }
+  return false;
+}
+
+// The first four keys only fall as points are added: once one of them is below the bound's (the
+// keys before it level), the rollout's own can only end below too, or fall below earlier.
+bool SafetyFilter::cannot_beat(const Slack& partial, const Slack& bound) const {
+  const std::array<double, 6> p = order_keys(partial);
+  const std::array<double, 6> b = order_keys(bound);
+  for (std::size_t k = 0; k < 4; ++k) {
+    if (std::abs(p[k] - b[k]) > 1e-9) {
+      return p[k] < b[k];
     }
   }
   return false;
@@ -177,8 +224,9 @@ bool SafetyFilter::better(const Slack& a, const Slack& b) const {
 // braking to a stop (kBrake), or turning on the spot until the heading is within 30 degrees and
 // only then driving (kTurnThenGo, how a vehicle facing a wall gets away along it). Unless `full`,
 // it stops as soon as the rollout is unsafe (enough to find safe commands).
+template <bool kDecide>
 SafetyFilter::Slack SafetyFilter::rollout(const VehicleState& state, const VehicleCommand& command, Continuation how,
-                                          bool full) const {
+                                          bool full, const Slack* bound) const {
   const auto& sp = params_.safety;
   const double static_need = params_.vehicle.footprint_radius_m + sp.static_margin_m + sp.filter_buffer_m;
   const double moving_need = params_.vehicle.footprint_radius_m + sp.filter_buffer_m;  // plus each one's margin
@@ -193,6 +241,9 @@ SafetyFilter::Slack SafetyFilter::rollout(const VehicleState& state, const Vehic
   Position exact_at(kInf, kInf);
   double exact_slack = kInf;
   for (int k = 0; k < steps_; ++k) {
+    if (bound != nullptr && k > 0 && cannot_beat(slack, *bound)) {
+      return Slack{-kInf, -kInf, -kInf};
+    }
     VehicleCommand c = command;
     if (how == Continuation::kBrake && k > 0) {
       c.speed_mps = 0.0;
@@ -201,7 +252,10 @@ SafetyFilter::Slack SafetyFilter::rollout(const VehicleState& state, const Vehic
       c.speed_mps = 0.0;
     }
     if (k == 0) {
-      s = step_vehicle(s, c, speed_.limit(s, c, params_.dt_s), params_.vehicle, params_.dt_s);  // exactly the next step
+      // Exactly the next step: step_vehicle, with the direction from the cache.
+      const Position from = s.position;
+      s = turn_and_accelerate(s, c, speed_.limit(s, c, params_.dt_s), params_.vehicle, params_.dt_s);
+      s.position = from + s.speed_mps * params_.dt_s * direction(s.heading_rad);
     } else {
       // Coarser steps move by the mean speed over the step (constant acceleration), which never
       // under-estimates a braking distance of the fine semi-implicit steps the vehicle really takes.
@@ -209,18 +263,38 @@ SafetyFilter::Slack SafetyFilter::rollout(const VehicleState& state, const Vehic
       s = turn_and_accelerate(s, c, speed_.limit(s, c, sp.filter_step_s), params_.vehicle, sp.filter_step_s);
       if (s.heading_rad != dir_heading) {
         dir_heading = s.heading_rad;
-        dir = Position(std::cos(dir_heading), std::sin(dir_heading));
+        dir = direction(dir_heading);
       }
       s.position = before.position + 0.5 * (before.speed_mps + s.speed_mps) * sp.filter_step_s * dir;
     }
     const auto ku = static_cast<std::size_t>(k);
-    if ((s.position - state.position).norm() <= near_reach_[ku]) {
+    if (kDecide && (s.position - state.position).norm() <= near_reach_[ku]) {
+      // Only whether some region breaks the margin: the same test, on the regions that can.
+      for (std::size_t j = danger_begin_[ku]; j < danger_begin_[ku + 1]; ++j) {
+        const NearRegion& o = danger_[j];
+        if (o.beyond(s.position, o.breaks_within_m)) {
+          continue;
+        }
+        const double d2 = o.squared_distance(s.position);
+        if (d2 > o.breaks_within_m * o.breaks_within_m) {
+          continue;
+        }
+        slack.moving_m = std::min(slack.moving_m, (std::sqrt(d2) - o.radius_m) - o.margin_m - moving_need);
+        if (slack.moving_m < 0.0) {
+          break;
+        }
+      }
+    } else if ((s.position - state.position).norm() <= near_reach_[ku]) {
       for (std::size_t j = near_begin_[ku]; j < near_begin_[ku + 1]; ++j) {
-        const PredictedObstacle& o = near_[j];
+        const NearRegion& o = near_[j];
         // Farther than the distance that would give the present minimum: no square root needed.
-        // (1e-9 m more than that covers the rounding of both sides.)
+        // (1e-9 m more than that covers the rounding of both sides.) Beyond the segment's bounding
+        // circle by more than that, not even the distance to the segment.
         const double reach_m = slack.moving_m + moving_need + o.margin_m + o.radius_m + 1e-9;
-        const double d2 = o.squared_distance_to_segment(s.position);
+        if (reach_m > 0.0 && o.beyond(s.position, reach_m)) {
+          continue;
+        }
+        const double d2 = o.squared_distance(s.position);
         if (reach_m > 0.0 && d2 > reach_m * reach_m) {
           continue;
         }
@@ -236,8 +310,13 @@ SafetyFilter::Slack SafetyFilter::rollout(const VehicleState& state, const Vehic
     // the point the rollout stops at. Elsewhere the floor shows it changes nothing. A vehicle that
     // stands keeps the slack it had.
     const bool stops = k + 1 == steps_ || (!full && slack.moving_m < 0.0);
+    if (kDecide && slack.moving_m < 0.0) {
+      break;  // unsafe: the static slack need not be known
+    }
     if (s.position != exact_at) {
-      if (!stops && field_.clearance_floor_m(s.position) - static_need >= slack.static_m) {
+      // Deciding, the exact slack is needed only where the floor is below the margin.
+      const double keep = kDecide ? 0.0 : slack.static_m;
+      if ((kDecide || !stops) && field_.clearance_floor_m(s.position) - static_need >= keep) {
         continue;
       }
       exact_at = s.position;
@@ -254,9 +333,9 @@ SafetyFilter::Slack SafetyFilter::rollout(const VehicleState& state, const Vehic
 
 // A command is as safe as the best of its continuations; `command` becomes that continuation's
 // first step (what the vehicle will really be told to do now).
-SafetyFilter::Slack SafetyFilter::rollout(const VehicleState& state, VehicleCommand& command, bool full,
-                                          Slack* held) const {
-  Slack best = rollout(state, command, Continuation::kHold, full);
+SafetyFilter::Slack SafetyFilter::rollout(const VehicleState& state, VehicleCommand& command, bool full, Slack* held,
+                                          const Slack* bound) const {
+  Slack best = rollout<false>(state, command, Continuation::kHold, full, bound);
   if (held != nullptr) {
     *held = best;
   }
@@ -273,7 +352,7 @@ SafetyFilter::Slack SafetyFilter::rollout(const VehicleState& state, VehicleComm
     if (how == Continuation::kTurnThenGo && !turning) {
       continue;  // already within the turn gate: the same as holding
     }
-    const Slack s = rollout(state, command, how, full);
+    const Slack s = rollout<false>(state, command, how, full, bound);
     if (s.safe() || better(s, best)) {
       best = s;
       best_how = how;
@@ -287,6 +366,26 @@ SafetyFilter::Slack SafetyFilter::rollout(const VehicleState& state, VehicleComm
     command.speed_mps = 0.0;
   }
   return best;
+}
+
+bool SafetyFilter::safe(const VehicleState& state, VehicleCommand& command) const {
+  if (rollout<true>(state, command, Continuation::kHold, false).safe()) {
+    return true;
+  }
+  if (command.speed_mps <= 0.0) {
+    return false;  // braking or turning first would do the same
+  }
+  if (rollout<true>(state, command, Continuation::kBrake, false).safe()) {
+    return true;
+  }
+  if (std::abs(wrap_angle(command.heading_rad - state.heading_rad)) <= params_.safety.filter_turn_gate_rad) {
+    return false;  // already within the turn gate: the same as holding
+  }
+  if (rollout<true>(state, command, Continuation::kTurnThenGo, false).safe()) {
+    command.speed_mps = 0.0;  // turn first
+    return true;
+  }
+  return false;
 }
 
 VehicleCommand SafetyFilter::filter(const VehicleState& state, const VehicleCommand& desired, double vmax,
@@ -332,7 +431,7 @@ VehicleCommand SafetyFilter::filter(const VehicleState& state, const VehicleComm
   bool found = false;
   for (std::size_t i = 0; i < n && !found; ++i) {
     VehicleCommand c = fan_[i].command;
-    if (rollout(state, c, false).safe()) {
+    if (safe(state, c)) {
       best = c;
       found = true;
     }
@@ -343,7 +442,8 @@ VehicleCommand SafetyFilter::filter(const VehicleState& state, const VehicleComm
     Slack best_slack = rollout(state, best, true);
     for (std::size_t i = 0; i < n; ++i) {
       VehicleCommand c = fan_[i].command;
-      const Slack slack = rollout(state, c, true);
+      // Rollouts that cannot beat the best so far stop early (a branch and bound: the same choice).
+      const Slack slack = rollout(state, c, true, nullptr, &best_slack);
       if (better(slack, best_slack)) {
         best = c;
         best_slack = slack;

@@ -43,6 +43,30 @@ rp::VehicleState at(double x, double y, double heading, double speed) {
   return s;
 }
 
+// n regions around (x, y), within `spread` m, some capsules, each moving on its own, at the
+// filter's rollout times; those from `live` on are empty (radius -infinity).
+std::vector<rp::PredictedObstacle> random_regions(ridgeline::Random& rng, const rp::SafetyFilter& filter, double x,
+                                                  double y, int n, double spread, int live) {
+  const auto steps = static_cast<std::size_t>(filter.steps());
+  std::vector<rp::PredictedObstacle> predicted(steps * n);
+  for (int j = 0; j < n; ++j) {
+    const double dy = rng.uniform(-spread, spread);  // drawn first, as gcc evaluated the arguments
+    const double dx = rng.uniform(-spread, spread);
+    const double vy = rng.uniform(-1.0, 1.0);
+    const double vx = rng.uniform(-1.0, 1.0);
+    const double drawn_r = rng.uniform(0.2, 0.8);  // drawn for every region: the same draws whatever `live`
+    const double r = j < live ? drawn_r : -std::numeric_limits<double>::infinity();
+    const double margin = rng.uniform(0.5, 1.0);
+    const bool capsule = rng.uniform(0.0, 1.0) < 0.5;
+    for (std::size_t k = 0; k < steps; ++k) {
+      const double t = filter.time_of(static_cast<int>(k));
+      const rp::Position on(x + dx + t * vx, y + dy + t * vy);
+      predicted[k * n + j] = {on, capsule ? rp::Position(x + dx - t * vx, y + dy - t * vy) : on, r, margin};
+    }
+  }
+  return predicted;
+}
+
 }  // namespace
 
 TEST(SafetyFilter, KeepsASafeCommandAndTurnsAwayFromAWall) {
@@ -149,21 +173,7 @@ TEST(SafetyFilter, SlackAgainstManyObstaclesIsTheLeastAgainstEachAlone) {
     const rp::VehicleState s = at(x, y, heading, rng.uniform(0.5, 1.3) * params.vehicle.max_speed_mps);
     const rp::VehicleCommand c{heading + rng.uniform(-0.5, 0.5), params.vehicle.max_speed_mps};
     // Regions within 12 m, some capsules, each moving on its own.
-    std::vector<rp::PredictedObstacle> predicted(steps * n);
-    for (int j = 0; j < n; ++j) {
-      const double dy = rng.uniform(-12.0, 12.0);  // drawn first, as gcc evaluated the arguments
-      const double dx = rng.uniform(-12.0, 12.0);
-      const double vy = rng.uniform(-1.0, 1.0);
-      const double vx = rng.uniform(-1.0, 1.0);
-      const double r = rng.uniform(0.2, 0.8);
-      const double margin = rng.uniform(0.5, 1.0);
-      const bool capsule = rng.uniform(0.0, 1.0) < 0.5;
-      for (std::size_t k = 0; k < steps; ++k) {
-        const double t = all.time_of(static_cast<int>(k));
-        const rp::Position on(x + dx + t * vx, y + dy + t * vy);
-        predicted[k * n + j] = {on, capsule ? rp::Position(x + dx - t * vx, y + dy - t * vy) : on, r, margin};
-      }
-    }
+    const std::vector<rp::PredictedObstacle> predicted = random_regions(rng, all, x, y, n, 12.0, n);
     all.set_obstacles(predicted);
     const rp::SafetyFilter::Slack together = all.hold_slack(s, c);
     double least = std::numeric_limits<double>::infinity();
@@ -329,4 +339,45 @@ TEST(PredictRegions, CoverTurningBackTurningAndTheTracksUncertainty) {
   EXPECT_EQ(rp::regions_per_obstacle(one), 2);
   one.predict_turn_points = false;
   EXPECT_EQ(rp::regions_per_obstacle(one), 1);
+}
+
+// The fan's first pass decides by the regions and cells that can break a margin alone: the same
+// verdict as the whole rollout, near a wall and among regions close enough to break margins.
+TEST(SafetyFilter, DecidingAloneGivesTheWholeRolloutsVerdict) {
+  rp::SimulationParams params;
+  const FlatSpeed speed(params.vehicle.max_speed_mps);
+  const rp::StaticField walled(field_grid(true));
+  rp::SafetyFilter filter(params, walled, speed);
+  ridgeline::Random rng(21);
+  const int n = 30;
+  int safe = 0;
+  int unsafe_static = 0;
+  int unsafe_moving = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    const double y = rng.uniform(3.0, 17.0);  // drawn first, as gcc evaluated the arguments
+    double x = rng.uniform(3.0, 13.0);
+    double heading = rng.uniform(-M_PI, M_PI);
+    double turn = rng.uniform(-2.0, 2.0);
+    if (trial % 2 == 1) {
+      // Along the wall (x = 15 m), about where its margin ends: the verdicts hang on single cells.
+      x = 15.0 - (params.vehicle.footprint_radius_m + params.safety.static_margin_m + params.safety.filter_buffer_m) +
+          0.25 * std::sin(heading);
+      heading = 0.5 * M_PI + 0.05 * std::cos(heading);
+      turn = 0.02 * turn;
+    }
+    const rp::VehicleState s = at(x, y, heading, rng.uniform(0.0, 1.2) * params.vehicle.max_speed_mps);
+    const rp::VehicleCommand c{heading + turn, rng.uniform(0.0, 1.0) * params.vehicle.max_speed_mps};
+    const int live = rng.uniform_int(0, n);
+    const std::vector<rp::PredictedObstacle> predicted = random_regions(rng, filter, x, y, n, 15.0, live);
+    filter.set_obstacles(predicted);
+    const rp::SafetyFilter::Slack whole = filter.hold_slack(s, c);
+    ASSERT_EQ(filter.hold_is_safe(s, c), whole.safe()) << trial;
+    safe += whole.safe();
+    unsafe_static += whole.static_m < 0.0;
+    unsafe_moving += whole.moving_m < 0.0;
+  }
+  // Both verdicts, for both reasons, often.
+  EXPECT_GT(safe, 100);
+  EXPECT_GT(unsafe_static, 50);
+  EXPECT_GT(unsafe_moving, 100);
 }

@@ -1,6 +1,8 @@
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <cstdint>
 // The simulation's safety filter (SafetyParams::safety_filter) on its own: a command is kept only
 // when rolling it out over a short horizon keeps the margins; else the closest command that does.
 
@@ -120,6 +122,9 @@ class SafetyFilter {
   };
   //! The slacks of holding `command` from `state` over the whole horizon (for tests and reports).
   Slack hold_slack(const VehicleState& state, const VehicleCommand& command) const;
+  //! hold_slack(state, command).safe(), by the decision alone (how the fan's first pass tests its
+  //! candidates: only the regions and cells that can break a margin are measured).
+  bool hold_is_safe(const VehicleState& state, const VehicleCommand& command) const;
 
  private:
   enum class Continuation { kHold, kBrake, kTurnThenGo };
@@ -127,11 +132,26 @@ class SafetyFilter {
     double cost;
     VehicleCommand command;
   };
+  //! The order's keys, compared one after the other (better()); the first four never rise as a
+  //! rollout goes on.
+  std::array<double, 6> order_keys(const Slack& s) const;
   bool better(const Slack& a, const Slack& b) const;
-  Slack rollout(const VehicleState& state, const VehicleCommand& command, Continuation how, bool full) const;
+  //! Whether a rollout whose slacks so far are `partial` cannot end better() than `bound`.
+  bool cannot_beat(const Slack& partial, const Slack& bound) const;
+  //! The rollout's slacks; with kDecide, only whether it is safe (Slack::safe() as without, the
+  //! values are not the minima) against the regions that can break a margin alone: the fan's first pass.
+  //! With a `bound`, a full rollout that cannot_beat() it stops, and gives slacks of -infinity.
+  template <bool kDecide>
+  Slack rollout(const VehicleState& state, const VehicleCommand& command, Continuation how, bool full,
+                const Slack* bound = nullptr) const;
   //! `held`, when given, gets the slack of holding the command.
-  Slack rollout(const VehicleState& state, VehicleCommand& command, bool full, Slack* held = nullptr) const;
-  //! Selects, for every rollout point, the regions that can be the nearest to a rollout from `state`.
+  Slack rollout(const VehicleState& state, VehicleCommand& command, bool full, Slack* held = nullptr,
+                const Slack* bound = nullptr) const;
+  //! Whether some continuation of `command` is safe (the first of hold, brake, turn first; `command`
+  //! becomes its first step), as rollout(state, command, false).safe() tells, for less work.
+  bool safe(const VehicleState& state, VehicleCommand& command) const;
+  //! Selects, for every rollout point, the regions that can be the nearest to a rollout from `state`,
+  //! and those that can break a margin there.
   void select_near(const VehicleState& state) const;
 
   const SimulationParams& params_;
@@ -145,12 +165,47 @@ class SafetyFilter {
   // select_near rebuilds when the state or the obstacles change): near_[near_begin_[k] ..
   // near_begin_[k + 1]). A region whose gap from the origin exceeds another's by more than twice
   // the distance the vehicle can drive by then is never the nearest, so skipping it changes no slack.
-  mutable std::vector<PredictedObstacle> near_;
+  // A region as the rollout's inner loop reads it: the segment from a along d (dd = |d|^2, as
+  // PredictedObstacle::squared_distance_to_segment computes them) and its bounding circle.
+  struct NearRegion {
+    Position a;
+    Position d;
+    double dd;
+    Position mid;
+    double half_m;  // half the segment's length, rounded up [m]
+    double radius_m;
+    double margin_m;
+    //! Beyond this distance the region leaves a point's moving slack non-negative [m].
+    double breaks_within_m;
+    //! Whether `p` is certainly farther than `reach_m` from the segment (outside its bounding circle).
+    bool beyond(const Position& p, double reach_m) const {
+      const double circle_m = reach_m + half_m + 1e-9;
+      return (p - mid).squaredNorm() > circle_m * circle_m;
+    }
+    //! PredictedObstacle::squared_distance_to_segment, to the bit [m^2].
+    double squared_distance(const Position& p) const {
+      const double t = dd > 0.0 ? std::clamp((p - a).dot(d) / dd, 0.0, 1.0) : 0.0;
+      return (p - (a + t * d)).squaredNorm();
+    }
+  };
+  mutable std::vector<NearRegion> near_;
   mutable std::vector<std::size_t> near_begin_;
+  // The regions that can break the moving margin at point k (a subset of the near ones):
+  // danger_[danger_begin_[k] .. danger_begin_[k + 1]).
+  mutable std::vector<NearRegion> danger_;
+  mutable std::vector<std::size_t> danger_begin_;
   mutable std::vector<double> near_reach_;  // how far a rollout can be from the origin at point k [m]
   mutable std::vector<double> near_gap_;    // scratch: each region's gap less its margin at the origin
   mutable VehicleState near_origin_{};
   mutable bool near_valid_{false};
+  //! (cos, sin) of `heading_rad`, from a small cache: the rollouts from one state turn through the
+  //! same headings, to the bit.
+  Position direction(double heading_rad) const;
+  struct Direction {
+    std::uint64_t heading_bits;
+    Position dir;
+  };
+  mutable std::array<Direction, 64> directions_;
   std::vector<FanCandidate> fan_;  // kept between calls: no allocation per step
   bool yielded_to_moving_{false};
   VehicleCommand last_{};  // the last command filter() returned
