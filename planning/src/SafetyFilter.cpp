@@ -146,7 +146,8 @@ void SafetyFilter::select_near(const VehicleState& state) const {
     near_gap_.resize(obstacles_);
     double nearest = kInf;
     for (std::size_t j = 0; j < obstacles_; ++j) {
-      near_gap_[j] = at_k[j].gap_m(state.position) - at_k[j].margin_m;
+      // An empty region (radius -infinity) is infinitely far: gap_m() would say so too.
+      near_gap_[j] = at_k[j].radius_m == -kInf ? kInf : at_k[j].gap_m(state.position) - at_k[j].margin_m;
       nearest = std::min(nearest, near_gap_[j]);
     }
     // No rollout point's slack exceeds nearest + reach; a region whose slack is certainly above
@@ -333,12 +334,9 @@ SafetyFilter::Slack SafetyFilter::rollout(const VehicleState& state, const Vehic
 
 // A command is as safe as the best of its continuations; `command` becomes that continuation's
 // first step (what the vehicle will really be told to do now).
-SafetyFilter::Slack SafetyFilter::rollout(const VehicleState& state, VehicleCommand& command, bool full, Slack* held,
+SafetyFilter::Slack SafetyFilter::rollout(const VehicleState& state, VehicleCommand& command, bool full,
                                           const Slack* bound) const {
   Slack best = rollout<false>(state, command, Continuation::kHold, full, bound);
-  if (held != nullptr) {
-    *held = best;
-  }
   if (best.safe()) {
     return best;
   }
@@ -368,8 +366,15 @@ SafetyFilter::Slack SafetyFilter::rollout(const VehicleState& state, VehicleComm
   return best;
 }
 
-bool SafetyFilter::safe(const VehicleState& state, VehicleCommand& command) const {
-  if (rollout<true>(state, command, Continuation::kHold, false).safe()) {
+bool SafetyFilter::safe(const VehicleState& state, VehicleCommand& command, bool* held_breaks_moving) const {
+  // Deciding, a rollout checks a point's moving regions before its cells and stops at the first
+  // breach, as a rollout that is not full does: it stops at the same point, with a moving slack
+  // below 0 exactly when that one's is.
+  const Slack held = rollout<true>(state, command, Continuation::kHold, false);
+  if (held_breaks_moving != nullptr) {
+    *held_breaks_moving = held.moving_m < 0.0;
+  }
+  if (held.safe()) {
     return true;
   }
   if (command.speed_mps <= 0.0) {
@@ -392,10 +397,7 @@ VehicleCommand SafetyFilter::filter(const VehicleState& state, const VehicleComm
                                     bool& overridden) {
   overridden = false;
   VehicleCommand first = desired;
-  Slack held;
-  const Slack desired_slack = rollout(state, first, false, &held);
-  yielded_to_moving_ = held.moving_m < 0.0;
-  if (desired_slack.safe()) {
+  if (safe(state, first, &yielded_to_moving_)) {
     overridden = first.speed_mps != desired.speed_mps;
     last_ = first;
     has_last_ = true;
@@ -443,7 +445,7 @@ VehicleCommand SafetyFilter::filter(const VehicleState& state, const VehicleComm
     for (std::size_t i = 0; i < n; ++i) {
       VehicleCommand c = fan_[i].command;
       // Rollouts that cannot beat the best so far stop early (a branch and bound: the same choice).
-      const Slack slack = rollout(state, c, true, nullptr, &best_slack);
+      const Slack slack = rollout(state, c, true, &best_slack);
       if (better(slack, best_slack)) {
         best = c;
         best_slack = slack;

@@ -144,12 +144,13 @@ class SafetyFilter {
   template <bool kDecide>
   Slack rollout(const VehicleState& state, const VehicleCommand& command, Continuation how, bool full,
                 const Slack* bound = nullptr) const;
-  //! `held`, when given, gets the slack of holding the command.
-  Slack rollout(const VehicleState& state, VehicleCommand& command, bool full, Slack* held = nullptr,
-                const Slack* bound = nullptr) const;
+  //! The best of the command's continuations by better() (`command` becomes its first step).
+  Slack rollout(const VehicleState& state, VehicleCommand& command, bool full, const Slack* bound = nullptr) const;
   //! Whether some continuation of `command` is safe (the first of hold, brake, turn first; `command`
   //! becomes its first step), as rollout(state, command, false).safe() tells, for less work.
-  bool safe(const VehicleState& state, VehicleCommand& command) const;
+  //! `held_breaks_moving`, when given, tells whether holding the command breaks a moving margin
+  //! where that rollout first breaks one (as rollout(..., false, &held) gives held.moving_m < 0).
+  bool safe(const VehicleState& state, VehicleCommand& command, bool* held_breaks_moving = nullptr) const;
   //! Selects, for every rollout point, the regions that can be the nearest to a rollout from `state`,
   //! and those that can break a margin there.
   void select_near(const VehicleState& state) const;
