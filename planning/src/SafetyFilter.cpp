@@ -121,27 +121,48 @@ double SafetyFilter::time_of(int k) const { return params_.dt_s + k * params_.sa
 void SafetyFilter::set_obstacles(const std::vector<PredictedObstacle>& predicted) {
   obstacles_ = predicted.size() / static_cast<std::size_t>(steps_);
   predicted_.assign(predicted.begin(), predicted.begin() + static_cast<std::ptrdiff_t>(obstacles_ * steps_));
-  near_valid_ = false;
+  near_.valid = false;
+  danger_.valid = false;
 }
 
-void SafetyFilter::select_near(const VehicleState& state) const {
-  if (near_valid_ && state.position == near_origin_.position && state.speed_mps == near_origin_.speed_mps) {
-    return;
-  }
-  near_valid_ = true;
-  near_origin_ = state;
-  near_.clear();
-  near_begin_.assign(static_cast<std::size_t>(steps_) + 1, 0);
-  danger_.clear();
-  danger_begin_.assign(static_cast<std::size_t>(steps_) + 1, 0);
+SafetyFilter::NearRegion SafetyFilter::near_region(const PredictedObstacle& o) const {
   const double moving_need = params_.vehicle.footprint_radius_m + params_.safety.filter_buffer_m;
-  near_reach_.resize(static_cast<std::size_t>(steps_));
+  const Position d = o.b - o.a;
+  const double dd = d.squaredNorm();
+  return {o.a,
+          d,
+          dd,
+          Position(o.a + 0.5 * d),
+          0.5 * std::sqrt(dd) * (1.0 + 1e-12) + 1e-12,
+          o.radius_m,
+          o.margin_m,
+          moving_need + o.margin_m + o.radius_m + 1e-9};
+}
+
+bool SafetyFilter::restart(RegionLists& lists, const VehicleState& state) const {
+  if (lists.valid && state.position == lists.origin.position && state.speed_mps == lists.origin.speed_mps) {
+    return false;
+  }
+  lists.valid = true;
+  lists.origin = state;
+  lists.regions.clear();
+  lists.begin.assign(static_cast<std::size_t>(steps_) + 1, 0);
+  lists.reach_m.resize(static_cast<std::size_t>(steps_));
   // No step_vehicle ever goes faster than the larger of the speed now and the vehicle's top speed,
   // and a gap to a region changes by at most the distance moved (a distance to a segment).
   const double vcap = std::max(state.speed_mps, params_.vehicle.max_speed_mps);
   for (int k = 0; k < steps_; ++k) {
-    const double reach = vcap * time_of(k) * (1.0 + 1e-9) + 1e-9;
-    near_reach_[static_cast<std::size_t>(k)] = reach;
+    lists.reach_m[static_cast<std::size_t>(k)] = vcap * time_of(k) * (1.0 + 1e-9) + 1e-9;
+  }
+  return true;
+}
+
+void SafetyFilter::select_near(const VehicleState& state) const {
+  if (!restart(near_, state)) {
+    return;
+  }
+  for (int k = 0; k < steps_; ++k) {
+    const double reach = near_.reach_m[static_cast<std::size_t>(k)];
     const PredictedObstacle* at_k = predicted_.data() + static_cast<std::size_t>(k) * obstacles_;
     near_gap_.resize(obstacles_);
     double nearest = kInf;
@@ -154,20 +175,38 @@ void SafetyFilter::select_near(const VehicleState& state) const {
     // that at every point is never the minimum.
     for (std::size_t j = 0; j < obstacles_; ++j) {
       if (near_gap_[j] - reach <= nearest + reach + 1e-6) {
-        const PredictedObstacle& o = at_k[j];
-        const Position d = o.b - o.a;
-        const double dd = d.squaredNorm();
-        near_.push_back({o.a, d, dd, Position(o.a + 0.5 * d), 0.5 * std::sqrt(dd) * (1.0 + 1e-12) + 1e-12, o.radius_m,
-                         o.margin_m, moving_need + o.margin_m + o.radius_m + 1e-9});
-        // A point within reach of the origin is at least near_gap_ - reach from the region, less
-        // its margin: below moving_need only when that is.
-        if (near_gap_[j] - reach - moving_need <= 1e-6) {
-          danger_.push_back(near_.back());
-        }
+        near_.regions.push_back(near_region(at_k[j]));
       }
     }
-    near_begin_[static_cast<std::size_t>(k) + 1] = near_.size();
-    danger_begin_[static_cast<std::size_t>(k) + 1] = danger_.size();
+    near_.begin[static_cast<std::size_t>(k) + 1] = near_.regions.size();
+  }
+}
+
+void SafetyFilter::select_danger(const VehicleState& state) const {
+  if (!restart(danger_, state)) {
+    return;
+  }
+  const double moving_need = params_.vehicle.footprint_radius_m + params_.safety.filter_buffer_m;
+  const Position& p = state.position;
+  for (int k = 0; k < steps_; ++k) {
+    const double reach = danger_.reach_m[static_cast<std::size_t>(k)];
+    const PredictedObstacle* at_k = predicted_.data() + static_cast<std::size_t>(k) * obstacles_;
+    for (std::size_t j = 0; j < obstacles_; ++j) {
+      const PredictedObstacle& o = at_k[j];
+      // A point within reach of the origin is at least gap - reach from the region: it can break
+      // the margin only where gap - margin - reach < moving_need. First the segment's bounding box
+      // grown by that much (no square root, no division; empty regions never pass).
+      const double within = reach + moving_need + o.margin_m + o.radius_m + 1e-6;
+      if (!(within > 0.0) || p.x() < std::min(o.a.x(), o.b.x()) - within ||
+          p.x() > std::max(o.a.x(), o.b.x()) + within || p.y() < std::min(o.a.y(), o.b.y()) - within ||
+          p.y() > std::max(o.a.y(), o.b.y()) + within) {
+        continue;
+      }
+      if (o.gap_m(p) - o.margin_m - reach - moving_need <= 1e-6) {
+        danger_.regions.push_back(near_region(o));
+      }
+    }
+    danger_.begin[static_cast<std::size_t>(k) + 1] = danger_.regions.size();
   }
 }
 
@@ -231,7 +270,12 @@ SafetyFilter::Slack SafetyFilter::rollout(const VehicleState& state, const Vehic
   const auto& sp = params_.safety;
   const double static_need = params_.vehicle.footprint_radius_m + sp.static_margin_m + sp.filter_buffer_m;
   const double moving_need = params_.vehicle.footprint_radius_m + sp.filter_buffer_m;  // plus each one's margin
-  select_near(state);
+  if (kDecide) {
+    select_danger(state);
+  } else {
+    select_near(state);
+  }
+  const RegionLists& lists = kDecide ? danger_ : near_;
   VehicleState s = state;
   Slack slack{kInf, kInf, kInf};
   // The direction of the last coarse step's heading: once the heading has turned to the command,
@@ -269,10 +313,10 @@ SafetyFilter::Slack SafetyFilter::rollout(const VehicleState& state, const Vehic
       s.position = before.position + 0.5 * (before.speed_mps + s.speed_mps) * sp.filter_step_s * dir;
     }
     const auto ku = static_cast<std::size_t>(k);
-    if (kDecide && (s.position - state.position).norm() <= near_reach_[ku]) {
+    if (kDecide && (s.position - state.position).norm() <= lists.reach_m[ku]) {
       // Only whether some region breaks the margin: the same test, on the regions that can.
-      for (std::size_t j = danger_begin_[ku]; j < danger_begin_[ku + 1]; ++j) {
-        const NearRegion& o = danger_[j];
+      for (std::size_t j = lists.begin[ku]; j < lists.begin[ku + 1]; ++j) {
+        const NearRegion& o = lists.regions[j];
         if (o.beyond(s.position, o.breaks_within_m)) {
           continue;
         }
@@ -285,9 +329,9 @@ SafetyFilter::Slack SafetyFilter::rollout(const VehicleState& state, const Vehic
           break;
         }
       }
-    } else if ((s.position - state.position).norm() <= near_reach_[ku]) {
-      for (std::size_t j = near_begin_[ku]; j < near_begin_[ku + 1]; ++j) {
-        const NearRegion& o = near_[j];
+    } else if ((s.position - state.position).norm() <= lists.reach_m[ku]) {
+      for (std::size_t j = lists.begin[ku]; j < lists.begin[ku + 1]; ++j) {
+        const NearRegion& o = lists.regions[j];
         // Farther than the distance that would give the present minimum: no square root needed.
         // (1e-9 m more than that covers the rounding of both sides.) Beyond the segment's bounding
         // circle by more than that, not even the distance to the segment.

@@ -151,9 +151,11 @@ class SafetyFilter {
   //! `held_breaks_moving`, when given, tells whether holding the command breaks a moving margin
   //! where that rollout first breaks one (as rollout(..., false, &held) gives held.moving_m < 0).
   bool safe(const VehicleState& state, VehicleCommand& command, bool* held_breaks_moving = nullptr) const;
-  //! Selects, for every rollout point, the regions that can be the nearest to a rollout from `state`,
-  //! and those that can break a margin there.
+  //! Selects, for every rollout point, the regions that can be the nearest to a rollout from `state`
+  //! (for the full rollouts).
   void select_near(const VehicleState& state) const;
+  //! Selects, for every rollout point, the regions that can break a margin there (for deciding).
+  void select_danger(const VehicleState& state) const;
 
   const SimulationParams& params_;
   const StaticField& field_;
@@ -162,10 +164,6 @@ class SafetyFilter {
   std::vector<double> times_;
   std::size_t obstacles_{0};
   std::vector<PredictedObstacle> predicted_;
-  // The regions that can be nearest to a rollout from near_origin_ at point k (a cache that
-  // select_near rebuilds when the state or the obstacles change): near_[near_begin_[k] ..
-  // near_begin_[k + 1]). A region whose gap from the origin exceeds another's by more than twice
-  // the distance the vehicle can drive by then is never the nearest, so skipping it changes no slack.
   // A region as the rollout's inner loop reads it: the segment from a along d (dd = |d|^2, as
   // PredictedObstacle::squared_distance_to_segment computes them) and its bounding circle.
   struct NearRegion {
@@ -189,16 +187,26 @@ class SafetyFilter {
       return (p - (a + t * d)).squaredNorm();
     }
   };
-  mutable std::vector<NearRegion> near_;
-  mutable std::vector<std::size_t> near_begin_;
-  // The regions that can break the moving margin at point k (a subset of the near ones):
-  // danger_[danger_begin_[k] .. danger_begin_[k + 1]).
-  mutable std::vector<NearRegion> danger_;
-  mutable std::vector<std::size_t> danger_begin_;
-  mutable std::vector<double> near_reach_;  // how far a rollout can be from the origin at point k [m]
-  mutable std::vector<double> near_gap_;    // scratch: each region's gap less its margin at the origin
-  mutable VehicleState near_origin_{};
-  mutable bool near_valid_{false};
+  NearRegion near_region(const PredictedObstacle& o) const;
+  // The regions a rollout from `origin` must look at, per point: regions[begin[k] .. begin[k + 1])
+  // at point k, which is at most reach_m[k] from the origin. A cache, rebuilt when the state or the
+  // obstacles change.
+  struct RegionLists {
+    std::vector<NearRegion> regions;
+    std::vector<std::size_t> begin;
+    std::vector<double> reach_m;
+    VehicleState origin{};
+    bool valid{false};
+  };
+  //! Whether `lists` must be rebuilt for `state`; if so, empties them and sets their reach.
+  bool restart(RegionLists& lists, const VehicleState& state) const;
+  // The regions that can be the nearest (select_near): a region whose gap from the origin exceeds
+  // another's by more than twice the distance the vehicle can drive by then is never the nearest,
+  // so skipping it changes no slack.
+  mutable RegionLists near_;
+  // The regions that can break the moving margin (select_danger).
+  mutable RegionLists danger_;
+  mutable std::vector<double> near_gap_;  // scratch: each region's gap less its margin at the origin
   //! (cos, sin) of `heading_rad`, from a small cache: the rollouts from one state turn through the
   //! same headings, to the bit.
   Position direction(double heading_rad) const;
