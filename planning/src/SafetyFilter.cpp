@@ -211,11 +211,11 @@ void SafetyFilter::select_danger(const VehicleState& state) const {
 }
 
 SafetyFilter::Slack SafetyFilter::hold_slack(const VehicleState& state, const VehicleCommand& command) const {
-  return rollout<false>(state, command, Continuation::kHold, true);
+  return rollout<false>(state, command, Continuation::kHold);
 }
 
 bool SafetyFilter::hold_is_safe(const VehicleState& state, const VehicleCommand& command) const {
-  return rollout<true>(state, command, Continuation::kHold, false).safe();
+  return rollout<true>(state, command, Continuation::kHold).safe();
 }
 
 // Orders rollouts when none is safe: first never touch a static obstacle, then never touch a
@@ -262,11 +262,11 @@ bool SafetyFilter::cannot_beat(const Slack& partial, const Slack& bound) const {
 
 // The command rolled out over the filter horizon: held (kHold), held for the first step then
 // braking to a stop (kBrake), or turning on the spot until the heading is within 30 degrees and
-// only then driving (kTurnThenGo, how a vehicle facing a wall gets away along it). Unless `full`,
-// it stops as soon as the rollout is unsafe (enough to find safe commands).
+// only then driving (kTurnThenGo, how a vehicle facing a wall gets away along it). Deciding, it
+// stops as soon as the rollout is unsafe (enough to find safe commands).
 template <bool kDecide>
 SafetyFilter::Slack SafetyFilter::rollout(const VehicleState& state, const VehicleCommand& command, Continuation how,
-                                          bool full, const Slack* bound) const {
+                                          const Slack* bound) const {
   const auto& sp = params_.safety;
   const double static_need = params_.vehicle.footprint_radius_m + sp.static_margin_m + sp.filter_buffer_m;
   const double moving_need = params_.vehicle.footprint_radius_m + sp.filter_buffer_m;  // plus each one's margin
@@ -354,14 +354,14 @@ SafetyFilter::Slack SafetyFilter::rollout(const VehicleState& state, const Vehic
     // The exact static slack only where it can matter: a new minimum, the last point (static_end_m),
     // the point the rollout stops at. Elsewhere the floor shows it changes nothing. A vehicle that
     // stands keeps the slack it had.
-    const bool stops = k + 1 == steps_ || (!full && slack.moving_m < 0.0);
+    const bool last = k + 1 == steps_;
     if (kDecide && slack.moving_m < 0.0) {
       break;  // unsafe: the static slack need not be known
     }
     if (s.position != exact_at) {
       // Deciding, the exact slack is needed only where the floor is below the margin.
       const double keep = kDecide ? 0.0 : slack.static_m;
-      if ((kDecide || !stops) && field_.clearance_floor_m(s.position) - static_need >= keep) {
+      if ((kDecide || !last) && field_.clearance_floor_m(s.position) - static_need >= keep) {
         continue;
       }
       exact_at = s.position;
@@ -369,7 +369,7 @@ SafetyFilter::Slack SafetyFilter::rollout(const VehicleState& state, const Vehic
     }
     slack.static_end_m = exact_slack;
     slack.static_m = std::min(slack.static_m, exact_slack);
-    if (!full && !slack.safe()) {
+    if (kDecide && !slack.safe()) {
       break;
     }
   }
@@ -378,9 +378,9 @@ SafetyFilter::Slack SafetyFilter::rollout(const VehicleState& state, const Vehic
 
 // A command is as safe as the best of its continuations; `command` becomes that continuation's
 // first step (what the vehicle will really be told to do now).
-SafetyFilter::Slack SafetyFilter::rollout(const VehicleState& state, VehicleCommand& command, bool full,
-                                          const Slack* bound) const {
-  Slack best = rollout<false>(state, command, Continuation::kHold, full, bound);
+SafetyFilter::Slack SafetyFilter::best_continuation(const VehicleState& state, VehicleCommand& command,
+                                                    const Slack* bound) const {
+  Slack best = rollout<false>(state, command, Continuation::kHold, bound);
   if (best.safe()) {
     return best;
   }
@@ -394,7 +394,7 @@ SafetyFilter::Slack SafetyFilter::rollout(const VehicleState& state, VehicleComm
     if (how == Continuation::kTurnThenGo && !turning) {
       continue;  // already within the turn gate: the same as holding
     }
-    const Slack s = rollout<false>(state, command, how, full, bound);
+    const Slack s = rollout<false>(state, command, how, bound);
     if (s.safe() || better(s, best)) {
       best = s;
       best_how = how;
@@ -412,9 +412,8 @@ SafetyFilter::Slack SafetyFilter::rollout(const VehicleState& state, VehicleComm
 
 bool SafetyFilter::safe(const VehicleState& state, VehicleCommand& command, bool* held_breaks_moving) const {
   // Deciding, a rollout checks a point's moving regions before its cells and stops at the first
-  // breach, as a rollout that is not full does: it stops at the same point, with a moving slack
-  // below 0 exactly when that one's is.
-  const Slack held = rollout<true>(state, command, Continuation::kHold, false);
+  // breach: its moving slack is below 0 exactly when the breach is a moving one.
+  const Slack held = rollout<true>(state, command, Continuation::kHold);
   if (held_breaks_moving != nullptr) {
     *held_breaks_moving = held.moving_m < 0.0;
   }
@@ -424,13 +423,13 @@ bool SafetyFilter::safe(const VehicleState& state, VehicleCommand& command, bool
   if (command.speed_mps <= 0.0) {
     return false;  // braking or turning first would do the same
   }
-  if (rollout<true>(state, command, Continuation::kBrake, false).safe()) {
+  if (rollout<true>(state, command, Continuation::kBrake).safe()) {
     return true;
   }
   if (std::abs(wrap_angle(command.heading_rad - state.heading_rad)) <= params_.safety.filter_turn_gate_rad) {
     return false;  // already within the turn gate: the same as holding
   }
-  if (rollout<true>(state, command, Continuation::kTurnThenGo, false).safe()) {
+  if (rollout<true>(state, command, Continuation::kTurnThenGo).safe()) {
     command.speed_mps = 0.0;  // turn first
     return true;
   }
@@ -482,14 +481,14 @@ VehicleCommand SafetyFilter::filter(const VehicleState& state, const VehicleComm
       found = true;
     }
   }
-  // None is safe: full rollouts, and the best by the fallback order.
+  // None is safe: whole rollouts, and the best by the fallback order.
   if (!found) {
     best = desired;
-    Slack best_slack = rollout(state, best, true);
+    Slack best_slack = best_continuation(state, best);
     for (std::size_t i = 0; i < n; ++i) {
       VehicleCommand c = fan_[i].command;
       // Rollouts that cannot beat the best so far stop early (a branch and bound: the same choice).
-      const Slack slack = rollout(state, c, true, &best_slack);
+      const Slack slack = best_continuation(state, c, &best_slack);
       if (better(slack, best_slack)) {
         best = c;
         best_slack = slack;

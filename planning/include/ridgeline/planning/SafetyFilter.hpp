@@ -138,21 +138,23 @@ class SafetyFilter {
   bool better(const Slack& a, const Slack& b) const;
   //! Whether a rollout whose slacks so far are `partial` cannot end better() than `bound`.
   bool cannot_beat(const Slack& partial, const Slack& bound) const;
-  //! The rollout's slacks; with kDecide, only whether it is safe (Slack::safe() as without, the
-  //! values are not the minima) against the regions that can break a margin alone: the fan's first pass.
-  //! With a `bound`, a full rollout that cannot_beat() it stops, and gives slacks of -infinity.
+  //! The rollout's slacks over the whole horizon; with kDecide, only whether it is safe
+  //! (Slack::safe() as without; the values are not the minima): it looks only at the regions and
+  //! cells that can break a margin, and stops at the first breach. With a `bound`, a whole rollout
+  //! that cannot_beat() it stops, and gives slacks of -infinity.
   template <bool kDecide>
-  Slack rollout(const VehicleState& state, const VehicleCommand& command, Continuation how, bool full,
+  Slack rollout(const VehicleState& state, const VehicleCommand& command, Continuation how,
                 const Slack* bound = nullptr) const;
-  //! The best of the command's continuations by better() (`command` becomes its first step).
-  Slack rollout(const VehicleState& state, VehicleCommand& command, bool full, const Slack* bound = nullptr) const;
-  //! Whether some continuation of `command` is safe (the first of hold, brake, turn first; `command`
-  //! becomes its first step), as rollout(state, command, false).safe() tells, for less work.
-  //! `held_breaks_moving`, when given, tells whether holding the command breaks a moving margin
-  //! where that rollout first breaks one (as rollout(..., false, &held) gives held.moving_m < 0).
+  //! The best of the command's continuations by better(), rolled out whole (`command` becomes the
+  //! chosen one's first step).
+  Slack best_continuation(const VehicleState& state, VehicleCommand& command, const Slack* bound = nullptr) const;
+  //! Whether some continuation of `command` is safe (the first safe of hold, brake, turn first;
+  //! `command` becomes its first step): best_continuation(state, command).safe(), for less work.
+  //! `held_breaks_moving`, when given, tells whether holding the command breaks a moving margin at
+  //! the first point where it breaks any.
   bool safe(const VehicleState& state, VehicleCommand& command, bool* held_breaks_moving = nullptr) const;
   //! Selects, for every rollout point, the regions that can be the nearest to a rollout from `state`
-  //! (for the full rollouts).
+  //! (for whole rollouts).
   void select_near(const VehicleState& state) const;
   //! Selects, for every rollout point, the regions that can break a margin there (for deciding).
   void select_danger(const VehicleState& state) const;
