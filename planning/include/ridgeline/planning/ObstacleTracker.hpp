@@ -75,7 +75,7 @@ class ObstacleTracker {
     //! Where the track has been seen to turn back, the two latest distinct places (1.5 m apart):
     //! a reversal of its velocity (over kTurnBaselineS, by more than 135 degrees, at 0.3 m/s or
     //! more either way) puts the trail's farthest point along the old direction here.
-    std::array<Position, 2> turn_points{};
+    std::array<Position, 2> turn_points{Position::Zero(), Position::Zero()};  // Eigen leaves {} uninitialised
     int turn_point_count{0};
     Position sway_axis{Position::Zero()};
     Position sway_centre{Position::Zero()};

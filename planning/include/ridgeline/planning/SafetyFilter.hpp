@@ -36,7 +36,7 @@ struct ObstacleEstimate {
   double sway_low_m{0.0};
   double sway_high_m{0.0};
   //! Where the track has been seen to turn back (ObstacleTracker::Track::turn_points).
-  std::array<Position, 2> turn_points{};
+  std::array<Position, 2> turn_points{Position::Zero(), Position::Zero()};  // Eigen leaves {} uninitialised
   int turn_point_count{0};
 };
 
