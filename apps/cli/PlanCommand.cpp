@@ -179,6 +179,7 @@ int run_plan(const PlanOptions& o) {
   route_params.inflation_m = std::max(0.0, o.robot_radius_m);
   route_params.vehicle = vehicle;
   route_params.prune = o.prune;
+  route_params.prune_max_cells = o.limits.max_path_cells;  // longer paths are refused below: no pruning first
   static const std::vector<float> kNoElevation;
   const planning::Route route =
       planning::plan_route(original, original.geometry.center(start), original.geometry.center(goal),

@@ -120,7 +120,7 @@ Route plan_route(const grid::CostGrid& grid, const Position& start, const Positi
   if (!route.result.found()) {
     return route;
   }
-  if (params.prune) {
+  if (params.prune && route.result.cells.size() <= params.prune_max_cells) {
     route.pruned =
         params.vehicle ? prune_path(*route.terrain, route.result.cells) : prune_path(model, route.result.cells);
   }

@@ -175,6 +175,12 @@ TEST_F(HardeningCli, LimitsNameTheFileTheValueAndTheOption) {
   EXPECT_EQ(path_cells.exit_code, 3) << path_cells.output;
   EXPECT_NE(path_cells.output.find("--max-path-cells"), std::string::npos) << path_cells.output;
   EXPECT_FALSE(fs::exists(path("plan.json")));
+  // With --prune too: refused the same way (and not pruned first).
+  const auto pruned_cells = run("plan --map " + path("open.map") +
+                                " --start 0,0 --goal 19,29 --prune --max-path-cells 5 --json " + path("plan.json"));
+  EXPECT_EQ(pruned_cells.exit_code, 3) << pruned_cells.output;
+  EXPECT_NE(pruned_cells.output.find("--max-path-cells"), std::string::npos) << pruned_cells.output;
+  EXPECT_FALSE(fs::exists(path("plan.json")));
 
   write("cloud.xyz", "0 0 0\n1 0 0\n0 1 0\n1 1 1\n");
   const auto points = run("grid --input " + path("cloud.xyz") + " --cell 0.5 --out " + path("g") + " --max-points 3");

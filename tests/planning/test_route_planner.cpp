@@ -182,3 +182,22 @@ TEST(RoutePlanner, InflatingFromTheEdgeKeepsTheRouteOffIt) {
     EXPECT_GE(c.y(), 2) << "cell " << c.x() << ", " << c.y();  // rows 0 and 1 lie within 1.2 m
   }
 }
+
+// A path longer than prune_max_cells is found but not pruned (its caller refuses it).
+TEST(RoutePlanner, LeavesAPathLongerThanTheLimitUnpruned) {
+  const rg::CostGrid grid = walled();
+  const rp::Position start(2.0, 2.0);
+  const rp::Position goal(28.0, 2.0);
+  rp::RouteParams params;
+  const rp::Route whole = rp::plan_route(grid, start, goal, {}, params);
+  ASSERT_TRUE(whole.result.found());
+  ASSERT_TRUE(whole.pruned);
+  const std::size_t cells = whole.result.cells.size();
+  params.prune_max_cells = cells;  // at the limit: pruned
+  EXPECT_TRUE(rp::plan_route(grid, start, goal, {}, params).pruned);
+  params.prune_max_cells = cells - 1;
+  const rp::Route over = rp::plan_route(grid, start, goal, {}, params);
+  ASSERT_TRUE(over.result.found());
+  EXPECT_TRUE(same_cells(over.result.cells, whole.result.cells));
+  EXPECT_FALSE(over.pruned);
+}

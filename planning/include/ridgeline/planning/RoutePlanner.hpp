@@ -1,6 +1,7 @@
 #pragma once
 // The global route in one call (as OMPL's SimpleSetup is): mark, inflate, search, prune, metres.
 
+#include <cstddef>
 #include <limits>
 #include <optional>
 #include <vector>
@@ -41,6 +42,9 @@ struct RouteParams {
   std::optional<VehicleParams> vehicle;
   //! Prune the path to its visible inflection points (the sub-goals of GlobalPlan::waypoints).
   bool prune{true};
+  //! A found path of more cells than this is not pruned (a caller that refuses such paths need
+  //! not wait for the pruning, which costs more than the search on a long path).
+  std::size_t prune_max_cells{std::numeric_limits<std::size_t>::max()};
   //! A start or goal cell that the inflation or a mark blocked is replaced by the nearest free cell
   //! within inflation_m + mark_radius_m + 2 cells (so a vehicle standing in the band still gets a
   //! route); off, the search reports it blocked.
@@ -54,7 +58,7 @@ struct Route {
   Index start;                         //!< the cells searched from and to (after snap_to_free)
   Index goal;
   PlanResult result;
-  std::optional<PrunedPath> pruned;  //!< with prune, when a path was found
+  std::optional<PrunedPath> pruned;  //!< with prune, when a path of at most prune_max_cells was found
   //! When found: start, the path's cell centres, goal; the sub-goals (with prune): start, the pruned
   //! inflection points, the goal's free neighbour when the goal itself was blocked, goal.
   GlobalPlan plan;
