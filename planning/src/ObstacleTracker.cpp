@@ -121,12 +121,11 @@ void ObstacleTracker::update_turn_points(Track& t, const Position& then) {
     return;
   }
   // The farthest the trail got along the old direction over the last 2 s: where it turned.
-  constexpr int kTrail = static_cast<int>(std::tuple_size<decltype(t.trail)>::value);
   const Position dir = then.normalized();
   Position turned = t.position();
   double best = -std::numeric_limits<double>::infinity();
   for (int i = 0; i < t.trail_size; ++i) {
-    const Eigen::Vector3d& s = t.trail[static_cast<std::size_t>((t.trail_next - 1 - i + kTrail) % kTrail)];
+    const Eigen::Vector3d& s = t.trail_back(i);
     if (t.t_s - s(0) > 2.0) {
       break;
     }
@@ -155,23 +154,20 @@ void ObstacleTracker::update_sway(Track& t) {
   t.trail_next = (t.trail_next + 1) % kTrail;
   t.trail_size = std::min(t.trail_size + 1, kTrail);
   t.sway_axis = Position::Zero();
-  const auto at = [&](int i) -> const Eigen::Vector3d& {
-    return t.trail[static_cast<std::size_t>((t.trail_next - 1 - i + kTrail) % kTrail)];
-  };
-  if (at(0)(0) - at(t.trail_size - 1)(0) + 1e-9 < kSwayMinSpanS) {
+  if (t.trail_back(0)(0) - t.trail_back(t.trail_size - 1)(0) + 1e-9 < kSwayMinSpanS) {
     return;
   }
   // One pass for the mean and the scatter, about the newest position (a local origin: no
   // cancellation of large coordinates).
-  const Position origin = at(0).tail<2>();
+  const Position origin = t.trail_back(0).tail<2>();
   double sx = 0.0;
   double sy = 0.0;
   double sxx = 0.0;
   double sxy = 0.0;
   double syy = 0.0;
   for (int i = 0; i < t.trail_size; ++i) {
-    const double x = at(i)(1) - origin.x();
-    const double y = at(i)(2) - origin.y();
+    const double x = t.trail_back(i)(1) - origin.x();
+    const double y = t.trail_back(i)(2) - origin.y();
     sx += x;
     sy += y;
     sxx += x * x;
@@ -189,7 +185,7 @@ void ObstacleTracker::update_sway(Track& t) {
   double lo = std::numeric_limits<double>::infinity();
   double hi = -lo;
   for (int i = 0; i < t.trail_size; ++i) {
-    const double l = across.dot(at(i).tail<2>() - mean);
+    const double l = across.dot(t.trail_back(i).tail<2>() - mean);
     lo = std::min(lo, l);
     hi = std::max(hi, l);
   }

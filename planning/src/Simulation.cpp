@@ -701,9 +701,8 @@ bool Simulation::Impl::step() {
       continue;
     }
     // The safety filter only needs the obstacles it could meet within its own horizon (their
-    // predictions widened by the track's uncertainty, when that counts).
+    // predictions widened by the track's uncertainty and the band of its sway, when those count).
     const double horizon = sp.filter_horizon_s + params.dt_s;
-    // (and by the band of its sway).
     if (gap <= closing * horizon + sp.moving_margin_m + sp.filter_buffer_m + prediction_widening_m(e, horizon, sp)) {
       relevant.push_back(static_cast<int>(j));
     }

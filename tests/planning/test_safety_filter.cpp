@@ -376,7 +376,8 @@ TEST(SafetyFilter, DecidingAloneGivesTheWholeRolloutsVerdict) {
     unsafe_static += whole.static_m < 0.0;
     unsafe_moving += whole.moving_m < 0.0;
   }
-  // Both verdicts, for both reasons, often.
+  // Both verdicts, for both reasons, often (coverage bounds, not derived: measured 232 safe, 221
+  // unsafe by a cell and 224 by a region of the 600, so each bound has a 2x margin or more).
   EXPECT_GT(safe, 100);
   EXPECT_GT(unsafe_static, 50);
   EXPECT_GT(unsafe_moving, 100);

@@ -55,6 +55,12 @@ struct MovingObstacle {
  * of its turn rate, and from going on to having turned back at once. radius_m includes the widening
  * for the track's uncertainty.
  */
+//! Squared distance from `p` to the segment from `a` along `d`, whose squared length is `dd` [m^2].
+inline double squared_distance_to_segment(const Position& p, const Position& a, const Position& d, double dd) {
+  const double t = dd > 0.0 ? std::clamp((p - a).dot(d) / dd, 0.0, 1.0) : 0.0;
+  return (p - (a + t * d)).squaredNorm();
+}
+
 struct PredictedObstacle {
   Position a{Position::Zero()};
   Position b{Position::Zero()};
@@ -68,9 +74,7 @@ struct PredictedObstacle {
   //! Squared distance from `p` to the segment from a to b [m^2].
   double squared_distance_to_segment(const Position& p) const {
     const Position d = b - a;
-    const double dd = d.squaredNorm();
-    const double t = dd > 0.0 ? std::clamp((p - a).dot(d) / dd, 0.0, 1.0) : 0.0;
-    return (p - (a + t * d)).squaredNorm();
+    return planning::squared_distance_to_segment(p, a, d, d.squaredNorm());
   }
 };
 

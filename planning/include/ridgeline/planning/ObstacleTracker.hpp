@@ -70,13 +70,18 @@ class ObstacleTracker {
     std::array<Eigen::Vector3d, 64> trail{};
     int trail_size{0};
     int trail_next{0};
-    //! The sway of the trail, updated with it: the principal direction of its positions (zero:
-    //! none yet), their mean, and how far across that direction they reached from the mean [m].
+    //! The trail's i-th newest entry (i < trail_size).
+    const Eigen::Vector3d& trail_back(int i) const {
+      constexpr int kTrail = static_cast<int>(std::tuple_size<decltype(trail)>::value);
+      return trail[static_cast<std::size_t>((trail_next - 1 - i + kTrail) % kTrail)];
+    }
     //! Where the track has been seen to turn back, the two latest distinct places (1.5 m apart):
     //! a reversal of its velocity (over kTurnBaselineS, by more than 135 degrees, at 0.3 m/s or
     //! more either way) puts the trail's farthest point along the old direction here.
     std::array<Position, 2> turn_points{Position::Zero(), Position::Zero()};  // Eigen leaves {} uninitialised
     int turn_point_count{0};
+    //! The sway of the trail, updated with it: the principal direction of its positions (zero:
+    //! none yet), their mean, and how far across that direction they reached from the mean [m].
     Position sway_axis{Position::Zero()};
     Position sway_centre{Position::Zero()};
     double sway_min_m{0.0};

@@ -1,6 +1,5 @@
 #pragma once
 
-#include <algorithm>
 #include <array>
 #include <cstdint>
 // The simulation's safety filter (SafetyParams::safety_filter) on its own: a command is kept only
@@ -184,10 +183,7 @@ class SafetyFilter {
       return (p - mid).squaredNorm() > circle_m * circle_m;
     }
     //! PredictedObstacle::squared_distance_to_segment, to the bit [m^2].
-    double squared_distance(const Position& p) const {
-      const double t = dd > 0.0 ? std::clamp((p - a).dot(d) / dd, 0.0, 1.0) : 0.0;
-      return (p - (a + t * d)).squaredNorm();
-    }
+    double squared_distance(const Position& p) const { return squared_distance_to_segment(p, a, d, dd); }
   };
   NearRegion near_region(const PredictedObstacle& o) const;
   // The regions a rollout from `origin` must look at, per point: regions[begin[k] .. begin[k + 1])
