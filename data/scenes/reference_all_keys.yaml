@@ -74,7 +74,7 @@ safety:
   filter_buffer_m: 0.1
   filter_turn_gate_deg: 30.0       # a rollout turns on the spot first beyond this heading error
   filter_fan_headings: 16          # alternative headings of the fan (even, 4-64), 4 speeds each
-  predict_with_model: true
+  predict_with_model: false         # true: predicted by the obstacles' true motion models (an oracle)
   predict_turn_back: true
   turn_back_margin_m: 0.5
   predict_turn_rate: true
@@ -91,7 +91,7 @@ dwa:                               # mode dwa: the dynamic window approach inste
   clearance_cap_m: 1.5             # the clearance term saturates this far beyond the margins
   horizon_s: 2.5                   # arcs held this long (at most safety.filter_horizon_s)
 sensing:
-  observed: false                  # true: moving obstacles measured in range, tracked by a Kalman filter
+  observed: true                   # false: the planner reads the obstacles' true positions and velocities
   range_m: 15.0                    # obstacles whose centre is this close are measured
   rate_hz: 10.0                    # measurements per second
   position_noise_m: 0.05           # standard deviation per axis

@@ -308,16 +308,19 @@ Expected<DynamicScene> generate_dynamic_scene(std::uint64_t seed, const DynamicS
 
 std::vector<BenchConfiguration> dynamic_bench_configurations(const planning::SimulationParams& base) {
   std::vector<BenchConfiguration> out;
-  out.push_back({"default", "A*-APF fusion, improved APF, safety filter predicting by the motion models", base});
-  BenchConfiguration observed{"observed",
-                              "the default, obstacles measured within 15 m at 10 Hz with 5 cm noise, velocities "
-                              "from a constant-velocity Kalman filter, predicted by it",
-                              base};
-  observed.params.sensing.observed = true;
-  observed.params.safety.predict_with_model = false;
-  out.push_back(observed);
+  out.push_back({"default",
+                 "A*-APF fusion, improved APF, obstacles measured within 15 m at 10 Hz with 5 cm noise, velocities "
+                 "from a constant-velocity Kalman filter, the safety filter predicting from the tracks",
+                 base});
+  BenchConfiguration model{"model-prediction",
+                           "the default, the obstacles known exactly and predicted by their motion models (an oracle)",
+                           base};
+  model.params.sensing.observed = false;
+  model.params.safety.predict_with_model = true;
+  out.push_back(model);
   BenchConfiguration velocity{"velocity-prediction",
-                              "the default, the safety filter extrapolating the obstacles' current velocity", base};
+                              "the default, the obstacles' true velocity extrapolated instead of the tracks'", base};
+  velocity.params.sensing.observed = false;
   velocity.params.safety.predict_with_model = false;
   out.push_back(velocity);
   BenchConfiguration traditional{"traditional-apf", "the fusion with Khatib's repulsion (no |rho|^n factor)", base};

@@ -1,7 +1,8 @@
 // Benchmark of the local planner's step: wall time of Simulation::step() (APF forces, threat
 // detection, safety filter, vehicle model and recording) with 0 to 100 moving obstacles on a
-// 60 m x 60 m map, against the obstacle-free run as its peer. Target: under 20 us per step with 50
-// moving obstacles. Prints a table; exits 0 (timings are machine-dependent, never asserted).
+// 60 m x 60 m map, against the obstacle-free run as its peer. Targets (issue 14): a mean planning
+// compute per step under 20 us with 10 moving obstacles and under 50 us with 50, observed. Prints a table; exits 0
+// (timings are machine-dependent, never asserted).
 // `--observed-only`: the peer and the observed row with 50 obstacles alone (for profiling).
 #include <algorithm>
 #include <chrono>
@@ -128,8 +129,12 @@ int main(int argc, char** argv) {
     return 2;
   }
   const int runs = 6;
+  // The rows' reference: obstacles known exactly and predicted by their motion models (the oracle
+  // configuration; observed obstacles, the default, are the rows below that say so).
   rp::SimulationParams base;
   base.max_time_s = 120.0;
+  base.sensing.observed = false;
+  base.safety.predict_with_model = true;
   rp::SimulationParams traditional = base;
   traditional.apf.variant = rp::ApfVariant::kTraditional;
   rp::SimulationParams no_filter = base;
@@ -142,14 +147,14 @@ int main(int argc, char** argv) {
 
   std::vector<Row> rows;
   if (observed_only) {
-    rows.push_back(measure("fusion, improved APF", 0, base, runs));
-    rows.push_back(measure("fusion, observed (Kalman filter)", 50, observed, runs));
+    rows.push_back(measure("fusion, model prediction", 0, base, runs));
+    rows.push_back(measure("fusion, observed (default)", 50, observed, runs));
   }
   for (const int n : {0, 10, 50, 100}) {
     if (observed_only) {
       break;
     }
-    rows.push_back(measure("fusion, improved APF", n, base, runs));
+    rows.push_back(measure("fusion, model prediction", n, base, runs));
   }
   if (!observed_only) {
     rows.push_back(measure("fusion, traditional APF", 50, traditional, runs));
@@ -158,8 +163,8 @@ int main(int argc, char** argv) {
     rp::SimulationParams observed_no_weave = observed;
     observed_no_weave.safety.predict_weave = false;
     rows.push_back(measure("fusion, observed, no weave prediction", 50, observed_no_weave, runs));
-    rows.push_back(measure("fusion, observed (Kalman filter)", 10, observed, runs));
-    rows.push_back(measure("fusion, observed (Kalman filter)", 50, observed, runs));
+    rows.push_back(measure("fusion, observed (default)", 10, observed, runs));
+    rows.push_back(measure("fusion, observed (default)", 50, observed, runs));
   }
 
   const double peer = rows.front().median_us;
@@ -186,9 +191,9 @@ int main(int argc, char** argv) {
   const Row& no_weave_fifty = rows[rows.size() - 3];
   auto verdict = [](double us, double target) { return us < target ? "met" : "NOT met"; };
   std::printf(
-      "\nissue 14 targets, mean planning compute per step: 10 obstacles < 20 us: default %.2f us (%s), observed "
-      "%.2f us (%s); 50 obstacles < 50 us: default %.2f us (%s), observed %.2f us (%s; without the weave "
-      "prediction %.2f us, %s)\n",
+      "\nissue 14 targets, mean planning compute per step: 10 obstacles < 20 us: model prediction %.2f us (%s), "
+      "observed (the default) %.2f us (%s); 50 obstacles < 50 us: model prediction %.2f us (%s), observed %.2f us "
+      "(%s; without the weave prediction %.2f us, %s)\n",
       ten.internal_us, verdict(ten.internal_us, 20.0), observed_ten.internal_us,
       verdict(observed_ten.internal_us, 20.0), fifty.internal_us, verdict(fifty.internal_us, 50.0),
       observed_fifty.internal_us, verdict(observed_fifty.internal_us, 50.0), no_weave_fifty.internal_us,
@@ -198,7 +203,8 @@ int main(int argc, char** argv) {
       "recording).\n",
       peer);
   std::printf(
-      "target: step with 50 moving obstacles under 20 us: median %.2f us (%s), mean planning compute %.2f us (%s),"
+      "earlier target, model prediction, step with 50 moving obstacles under 20 us: median %.2f us (%s), mean planning "
+      "compute %.2f us (%s),"
       " mean wall %.2f us (%s)\n",
       fifty.median_us, fifty.median_us < 20.0 ? "met" : "NOT met", fifty.internal_us,
       fifty.internal_us < 20.0 ? "met" : "NOT met", fifty.mean_us, fifty.mean_us < 20.0 ? "met" : "NOT met");

@@ -60,11 +60,12 @@ struct BenchConfiguration {
 };
 
 /**
- * The configurations compared by default, each derived from `base`: "default" (base itself),
- * "observed" (the obstacles measured by the sensor and tracked by the Kalman filter, whose
- * estimate the safety filter extrapolates: sensing.observed, no predict_with_model),
- * "velocity-prediction" (the safety filter extrapolates the obstacles' current velocity instead of
- * knowing their motion models), "traditional-apf" (the fusion with Khatib's repulsion), "paper"
+ * The configurations compared by default, each derived from `base`: "default" (base itself: with
+ * the defaults, the obstacles measured by the sensor and tracked by the Kalman filter, whose
+ * estimates the safety filter extrapolates), "model-prediction" (the obstacles known exactly and
+ * predicted by their motion models, an oracle: no sensing.observed, predict_with_model),
+ * "velocity-prediction" (known exactly, their current velocity extrapolated: neither),
+ * "traditional-apf" (the fusion with Khatib's repulsion), "paper"
  * (planning::paper_profile: the equations as printed, no safety filter), "dwa" (the A* sub-goals followed by the
  * dynamic window approach) and "apf-only" (the APF attracted by the goal alone, no global plan: the paper's baseline).
  */

@@ -15,8 +15,9 @@ namespace ridgeline::planning {
 
 //! The obstacle sensor and its filter (scene keys `sensing.*`, docs/simulation.md).
 struct SensingParams {
-  //! Off: the planner reads every obstacle's true position and velocity (the paper's simulation).
-  bool observed{false};
+  //! On (the default): the planner knows the moving obstacles only from this sensor and its
+  //! tracks. Off: it reads every obstacle's true position and velocity (the paper's simulation).
+  bool observed{true};
   //! Obstacles whose centre is within this distance of the vehicle are measured [m].
   double range_m{15.0};
   //! Measurements per second [Hz].

@@ -115,12 +115,12 @@ struct SafetyParams {
   double filter_horizon_s{4.0};
   double filter_step_s{0.25};
   /**
-   * How the safety filter predicts the moving obstacles over its horizon: from their motion models
-   * (known, as in the paper's simulation; the default), or by extrapolating their current velocity
-   * (what a vehicle that only measures them would do; reversals then come as surprises). The
-   * velocity is the true one, or with sensing.observed the Kalman filter's estimate.
+   * How the safety filter predicts the moving obstacles over its horizon: by extrapolating their
+   * current velocity (what a vehicle that only measures them can do; the default), or from their
+   * true motion models (known, as in the paper's simulation: an oracle). The velocity is the
+   * Kalman filter's estimate with sensing.observed (the default), else the true one.
    */
-  bool predict_with_model{true};
+  bool predict_with_model{false};
   /**
    * Without the motion models: an obstacle may also turn back at any moment (reciprocal ones do, and
    * a vehicle that only measures them cannot tell when), so its prediction at time t ahead covers
@@ -186,8 +186,8 @@ struct SimulationParams {
   ApfParams apf{};
   FusionParams fusion{};
   SafetyParams safety{};
-  //! How the planner knows the moving obstacles: exactly (the default), or observed by a sensor
-  //! and tracked by a constant-velocity Kalman filter (sensing.observed). Clearances, margins and
+  //! How the planner knows the moving obstacles: observed by a sensor and tracked by a
+  //! constant-velocity Kalman filter (sensing.observed, the default), or exactly. Clearances, margins and
   //! collisions are always judged on the true positions.
   SensingParams sensing{};
   //! mode dwa: the dynamic window's sampling and objective.
