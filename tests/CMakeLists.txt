@@ -4,14 +4,18 @@ include(GoogleTest)
 
 # ridgeline_add_test(<name> SOURCES ... LIBS ...): a GoogleTest executable registered with CTest.
 # Tests run from the build directory; RIDGELINE_SOURCE_DIR points at the repository for tests that
-# read shipped files (tests/data/, data/).
+# read shipped files (tests/data/, data/). Their scratch files (::testing::TempDir()) go under the
+# build directory, so that two builds' test runs on one machine never share them.
+set(RIDGELINE_TEST_TMPDIR "${CMAKE_BINARY_DIR}/test-tmp/")
+file(MAKE_DIRECTORY "${RIDGELINE_TEST_TMPDIR}")
 function(ridgeline_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_compile_features(${name} PRIVATE cxx_std_17)  # also for tests that link no ridgeline library
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main ridgeline_warnings)
   target_compile_definitions(${name} PRIVATE RIDGELINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}" ENVIRONMENT
+                       "TEST_TMPDIR=${RIDGELINE_TEST_TMPDIR}")
   add_dependencies(${name} ridgeline_import)  # threaded tests import through it
 endfunction()
 

@@ -76,12 +76,13 @@ safety:
   filter_fan_headings: 16          # alternative headings of the fan (even, 4-64), 4 speeds each
   predict_with_model: false         # true: predicted by the obstacles' true motion models (an oracle)
   predict_turn_back: true
-  turn_back_margin_m: 0.5
+  turn_back_margin_m: 1.0
   predict_turn_rate: true
   prediction_sigmas: 0.5
   predict_weave: true
   weave_margin_m: 0.75
   predict_turn_points: true
+  predict_patrol: true             # a track seen to turn back at two places patrols between them
 dwa:                               # mode dwa: the dynamic window approach instead of the APF
   speed_samples: 7                 # speeds sampled across the window
   turn_samples: 15                 # turn rates sampled

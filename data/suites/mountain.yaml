@@ -31,6 +31,12 @@ cases:
       - {start: [6.0, 6.0], goal: [72.0, 70.0]}
       - {start: [10.0, 72.0], goal: [62.0, 20.0]}
       - {start: [40.0, 4.0], goal: [40.0, 76.0]}
+    expect:
+      # Route 1 crosses the 28 m patrol line of obstacle 1, whose ends the vehicle has not seen,
+      # and keeps the whole moving margin from wherever a reversal could put it: it circles there
+      # until the line is clear (15.9 % longer than the plan; 3 % shorter when a reversal could
+      # cost half the margin, before 2026-12-18).
+      path_length_within_pct: 20
   # The paper's dynamic-obstacle experiment on a flat 2D map.
   - name: fig7_dynamic
     scene: ../scenes/fig7_dynamic.yaml

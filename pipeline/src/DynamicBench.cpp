@@ -619,11 +619,13 @@ Status write_dynamic_scene(const DynamicScene& scene, const planning::Simulation
   }
   y += "map: map.yaml\nstart: " + xy(s.start) + "\ngoal: " + xy(s.goal) + "\n";
   y += std::string("mode: ") + planning::to_string(params.mode) + "\n";
+  y += "planner:\n  max_replans: " + std::to_string(params.fusion.max_replans) + "\n";
   y += "dt_s: " + exact(params.dt_s) + "\nmax_time_s: " + exact(params.max_time_s) + "\n";
   y += std::string("apf:\n  profile: ") + planning::to_string(params.profile) +
        "\n  variant: " + planning::to_string(params.apf.variant) + "\n";
   y += "safety:\n  static_margin_m: " + exact(params.safety.static_margin_m) +
        "\n  moving_margin_m: " + exact(params.safety.moving_margin_m) +
+       "\n  filter_buffer_m: " + exact(params.safety.filter_buffer_m) +
        "\n  predict_with_model: " + (params.safety.predict_with_model ? "true" : "false") +
        "\n  predict_turn_back: " + (params.safety.predict_turn_back ? "true" : "false") +
        "\n  turn_back_margin_m: " + exact(params.safety.turn_back_margin_m) +
@@ -631,7 +633,8 @@ Status write_dynamic_scene(const DynamicScene& scene, const planning::Simulation
        "\n  prediction_sigmas: " + exact(params.safety.prediction_sigmas) +
        "\n  predict_weave: " + (params.safety.predict_weave ? "true" : "false") +
        "\n  weave_margin_m: " + exact(params.safety.weave_margin_m) +
-       "\n  predict_turn_points: " + (params.safety.predict_turn_points ? "true" : "false") + "\n";
+       "\n  predict_turn_points: " + (params.safety.predict_turn_points ? "true" : "false") +
+       "\n  predict_patrol: " + (params.safety.predict_patrol ? "true" : "false") + "\n";
   y += std::string("sensing:\n  observed: ") + (params.sensing.observed ? "true" : "false") + "\n";
   if (!s.moving_obstacles.empty()) {
     y += "moving_obstacles:\n";

@@ -84,7 +84,8 @@ nlohmann::json scene_parameters(const Scene& scene) {
                  {"prediction_sigmas", sf.prediction_sigmas},
                  {"predict_weave", sf.predict_weave},
                  {"weave_margin_m", sf.weave_margin_m},
-                 {"predict_turn_points", sf.predict_turn_points}};
+                 {"predict_turn_points", sf.predict_turn_points},
+                 {"predict_patrol", sf.predict_patrol}};
   j["dwa"] = {{"speed_samples", p.dwa.speed_samples},
               {"turn_samples", p.dwa.turn_samples},
               {"heading_weight", p.dwa.heading_weight},

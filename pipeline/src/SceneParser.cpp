@@ -171,6 +171,7 @@ void parse_safety(Section s, planning::SafetyParams& p) {
   s.boolean("predict_weave", p.predict_weave);
   s.number("weave_margin_m", p.weave_margin_m);
   s.boolean("predict_turn_points", p.predict_turn_points);
+  s.boolean("predict_patrol", p.predict_patrol);
   s.finish();
 }
 

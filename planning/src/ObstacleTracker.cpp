@@ -80,6 +80,14 @@ void ObstacleTracker::measure(int id, double t_s, const Position& measured) {
     t.p(2, 2) = t.p(3, 3) = 4.0;  // (2 m/s)^2: the obstacles move at up to about that
     t.last_measured_s = t_s;
     t.measurements = 1;
+    // The same obstacle seen again: where it was seen to turn back still holds.
+    if (const auto m =
+            std::find_if(remembered_.begin(), remembered_.end(), [id](const Remembered& x) { return x.id == id; });
+        m != remembered_.end()) {
+      t.turn_points = m->turn_points;
+      t.turn_point_count = m->turn_point_count;
+      t.turn_speed_mps = m->turn_speed_mps;
+    }
     tracks_.push_back(t);
     return;
   }
@@ -135,6 +143,7 @@ void ObstacleTracker::update_turn_points(Track& t, const Position& then) {
       turned = s.tail<2>();
     }
   }
+  t.turn_speed_mps = then.norm();
   for (int i = 0; i < t.turn_point_count; ++i) {
     if ((t.turn_points[static_cast<std::size_t>(i)] - turned).norm() < 1.5) {
       t.turn_points[static_cast<std::size_t>(i)] = turned;  // the same place, seen again
@@ -227,6 +236,18 @@ void ObstacleTracker::update_turn_rate(Track& t) const {
 void ObstacleTracker::advance(double t_s) {
   for (Track& t : tracks_) {
     predict(t, t_s);
+  }
+  for (const Track& t : tracks_) {
+    if (t_s - t.last_measured_s > params_.track_timeout_s && t.turn_point_count > 0) {
+      const Remembered r{t.id, t.turn_points, t.turn_point_count, t.turn_speed_mps};
+      const auto m =
+          std::find_if(remembered_.begin(), remembered_.end(), [&](const Remembered& x) { return x.id == t.id; });
+      if (m == remembered_.end()) {
+        remembered_.push_back(r);
+      } else {
+        *m = r;
+      }
+    }
   }
   tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(),
                                [&](const Track& t) { return t_s - t.last_measured_s > params_.track_timeout_s; }),

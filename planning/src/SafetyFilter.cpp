@@ -46,6 +46,47 @@ void predict_regions(const ObstacleEstimate& o, const double* taus_s, std::size_
       }
     }
   }
+  // A track seen to turn back at two places patrols between them (predict_patrol): it turns back at
+  // the end it heads for, not anywhere. So it is taken once it lies between them (within its sway
+  // and 1 m of their line), moving along that line at 0.2 m/s or more, or slower within 1 m of an
+  // end (turning back there, heading for the other). Its speed along the line is anywhere from the
+  // estimate's to the speed it came to its last turn at (the estimate lags a reversal).
+  bool patrol = false;
+  Position axis = Position::Zero();  // along the line, towards the end it heads for
+  double to_end = kInf;              // how far along the line that end is [m]
+  double slow = 0.0;                 // the least and most speed along the line [m/s]
+  double fast = 0.0;
+  double band = 0.0;  // how far its sway takes it across the line [m]
+  if (params.predict_turn_points && params.predict_patrol && o.turn_point_count == 2) {
+    const Position ab = o.turn_points[1] - o.turn_points[0];
+    const double length = ab.norm();
+    if (length >= 2.0) {
+      const Position u = ab / length;
+      const Position rel = o.position - o.turn_points[0];
+      const double s_along = rel.dot(u);
+      const double off = std::abs(u.x() * rel.y() - u.y() * rel.x());
+      const double v_along = o.velocity.dot(u);
+      band = o.sway_axis.squaredNorm() > 0.0 ? std::max(-o.sway_low_m, o.sway_high_m) : 0.0;
+      if (s_along >= -0.5 && s_along <= length + 0.5 && off <= band + 1.0) {
+        double sense = 0.0;
+        if (std::abs(v_along) >= 0.2) {
+          sense = v_along > 0.0 ? 1.0 : -1.0;
+        } else if (s_along <= 1.0 || s_along >= length - 1.0) {
+          sense = s_along <= 1.0 ? 1.0 : -1.0;  // turning at this end, for the other
+        }
+        if (sense != 0.0) {
+          patrol = true;
+          axis = sense * u;
+          to_end = std::max(0.0, sense > 0.0 ? length - s_along : s_along);
+          slow = std::max(0.0, sense * v_along);
+          fast = std::max(slow, o.turn_speed_mps);
+        }
+      }
+    }
+  }
+  // Where along the line, from its position, a patroller at speed v is after tau_s: on to its end,
+  // then back [m].
+  auto along = [&](double v, double tau_s) { return v * tau_s <= to_end ? v * tau_s : 2.0 * to_end - v * tau_s; };
   for (std::size_t k = 0; k < count; ++k) {
     const double tau_s = taus_s[k];
     PredictedObstacle* q = out + k * stride;
@@ -58,7 +99,11 @@ void predict_regions(const ObstacleEstimate& o, const double* taus_s, std::size_
     q[0] = {on, curve, radius, params.moving_margin_m};
     int next = 1;
     if (params.predict_turn_back) {
-      q[next++] = {on, Position(o.position - tau_s * o.velocity), radius, back_margin};
+      if (patrol) {
+        q[next++] = {on, on, -kInf, back_margin};  // a patroller turns back at its ends only
+      } else {
+        q[next++] = {on, Position(o.position - tau_s * o.velocity), radius, back_margin};
+      }
     }
     if (params.predict_weave) {
       if (o.sway_axis.squaredNorm() > 0.0) {
@@ -71,7 +116,17 @@ void predict_regions(const ObstacleEstimate& o, const double* taus_s, std::size_
       }
       ++next;
     }
-    if (params.predict_turn_points) {
+    if (params.predict_turn_points && patrol) {
+      // Everywhere along the line its speeds can take it (to the end and back), widened across it by
+      // the sway.
+      const double a = along(slow, tau_s);
+      const double b = along(fast, tau_s);
+      const bool folds = slow * tau_s < to_end && fast * tau_s > to_end;  // the end lies between
+      const double lo = std::min(a, b);
+      const double hi = folds ? to_end : std::max(a, b);
+      q[next] = {Position(o.position + lo * axis), Position(o.position + hi * axis), radius + band,
+                 params.moving_margin_m};
+    } else if (params.predict_turn_points) {
       if (speed * tau_s > to_turn) {
         const Position turned(o.position + ((2.0 * to_turn - speed * tau_s) / speed) * o.velocity);
         q[next] = {turned, turned, radius, params.moving_margin_m};

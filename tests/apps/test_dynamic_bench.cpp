@@ -198,9 +198,9 @@ TEST(DynamicBench, FiftySceneSmokeRun) {
   const nlohmann::json& s = j["configurations"][0]["summary"];
   EXPECT_EQ(s["collisions"], 0);
   EXPECT_GE(s["reached"].get<int>(), 49);
-  // Observed, a margin is broken in some (issue 14's target is none): held where it was measured,
-  // to catch a regression.
-  EXPECT_LE(s["runs_with_margin_violations"].get<int>(), 2);  // measured: 2 (2026-12-18)
+  // Observed, a margin is broken in a few scenes of a thousand (issue 14's target is none); these
+  // 50 keep both (measured: 0 since the patrol prediction, 2 before).
+  EXPECT_EQ(s["runs_with_margin_violations"], 0);
   ASSERT_EQ(j["configurations"][1]["name"], "model-prediction");
   const nlohmann::json& oracle = j["configurations"][1]["summary"];
   EXPECT_EQ(oracle["collisions"], 0);

@@ -23,6 +23,16 @@ void measure_pair(ObstacleTracker& tracker, Random& noise, double sigma, double 
   }
 }
 
+// A reciprocal obstacle on a 10 m line at 1 m/s.
+MovingObstacle shuttle_obstacle() {
+  MovingObstacle shuttle;
+  shuttle.model = MotionModel::kReciprocal;
+  shuttle.from = Position(2.0, 1.0);
+  shuttle.to = Position(8.0, 9.0);
+  shuttle.speed_mps = 1.0;
+  return shuttle;
+}
+
 // An obstacle at constant velocity measured with noise at 10 Hz: the estimate converges to the
 // true velocity, and its position error falls below the measurement noise.
 TEST(ObstacleTracker, ConstantVelocityIsEstimatedFromNoisyPositions) {
@@ -170,11 +180,7 @@ TEST(ObstacleTracker, SwayOfAWeavingTrackAndNoneOfAStraightOne) {
 // tracker keeps both places (to within 0.3 m), and a straight one gives none.
 TEST(ObstacleTracker, LearnsWhereATrackTurnsBack) {
   SensingParams params;
-  MovingObstacle shuttle;
-  shuttle.model = MotionModel::kReciprocal;
-  shuttle.from = Position(2.0, 1.0);
-  shuttle.to = Position(8.0, 9.0);  // 10 m
-  shuttle.speed_mps = 1.0;
+  const MovingObstacle shuttle = shuttle_obstacle();
   MovingObstacle straight = shuttle;
   straight.model = MotionModel::kConstantVelocity;
   ObstacleTracker tracker(params);
@@ -194,6 +200,37 @@ TEST(ObstacleTracker, LearnsWhereATrackTurnsBack) {
   EXPECT_LT((ends[0] - shuttle.to).norm(), 0.3);
   EXPECT_LT((ends[1] - shuttle.from).norm(), 0.3);
   EXPECT_EQ(tracker.find(1)->turn_point_count, 0);
+}
+
+// A track dropped out of range and seen again starts with where it was seen to turn back (the
+// same id: the same obstacle); another id does not.
+TEST(ObstacleTracker, RemembersWhereADroppedTrackTurnedBack) {
+  SensingParams params;
+  const MovingObstacle shuttle = shuttle_obstacle();
+  MovingObstacle straight = shuttle;
+  straight.model = MotionModel::kConstantVelocity;
+  ObstacleTracker tracker(params);
+  Random noise(9);
+  for (int k = 0; k <= 250; ++k) {
+    measure_pair(tracker, noise, params.position_noise_m, 0.1 * k, shuttle, straight);
+  }
+  const std::array<Position, 2> seen = tracker.find(0)->turn_points;
+  const double speed = tracker.find(0)->turn_speed_mps;
+  ASSERT_EQ(tracker.find(0)->turn_point_count, 2);
+  tracker.advance(25.0 + 2.0 * params.track_timeout_s);
+  ASSERT_EQ(tracker.find(0), nullptr);  // dropped
+  tracker.measure(0, 30.0, shuttle.position(30.0));
+  tracker.measure(2, 30.0, shuttle.position(30.0));
+  ASSERT_NE(tracker.find(0), nullptr);
+  EXPECT_EQ(tracker.find(0)->measurements, 1);      // a new track ...
+  EXPECT_EQ(tracker.find(0)->turn_point_count, 2);  // ... that knows both places
+  EXPECT_EQ(tracker.find(0)->turn_points[0], seen[0]);
+  EXPECT_EQ(tracker.find(0)->turn_points[1], seen[1]);
+  EXPECT_EQ(tracker.find(0)->turn_speed_mps, speed);
+  // About what it came to the turn at (the estimate already slowing with the turn).
+  EXPECT_GT(speed, 0.5 * shuttle.speed_mps);
+  EXPECT_LT(speed, 1.1 * shuttle.speed_mps);
+  EXPECT_EQ(tracker.find(2)->turn_point_count, 0);
 }
 
 // The standard deviations the prediction widens by are the filter's own, and never over-confident:

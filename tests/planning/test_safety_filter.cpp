@@ -243,20 +243,23 @@ TEST(PredictRegions, ManyTimesAtOnceAsOneAtATime) {
   e.sway_low_m = -0.7;
   e.sway_high_m = 0.4;
   e.turn_points[0] = e.position + 1.5 * e.velocity;  // reached within the times below
-  e.turn_point_count = 1;
+  e.turn_points[1] = e.position - 2.0 * e.velocity;  // with it, a patrol
   const auto per = static_cast<std::size_t>(rp::regions_per_obstacle(params.safety));
   ASSERT_EQ(per, 4U);
   const std::size_t stride = per + 1;  // room for another obstacle's regions in between
-  std::vector<rp::PredictedObstacle> batch(taus.size() * stride);
-  rp::predict_regions(e, taus.data(), taus.size(), stride, params.safety, batch.data());
-  for (std::size_t k = 0; k < taus.size(); ++k) {
-    rp::PredictedObstacle q[4];
-    rp::predict_regions(e, taus[k], params.safety, q);
-    for (std::size_t i = 0; i < per; ++i) {
-      EXPECT_EQ(batch[k * stride + i].a, q[i].a) << k;
-      EXPECT_EQ(batch[k * stride + i].b, q[i].b) << k;
-      EXPECT_EQ(batch[k * stride + i].radius_m, q[i].radius_m) << k;
-      EXPECT_EQ(batch[k * stride + i].margin_m, q[i].margin_m) << k;
+  for (const int points : {1, 2}) {
+    e.turn_point_count = points;
+    std::vector<rp::PredictedObstacle> batch(taus.size() * stride);
+    rp::predict_regions(e, taus.data(), taus.size(), stride, params.safety, batch.data());
+    for (std::size_t k = 0; k < taus.size(); ++k) {
+      rp::PredictedObstacle q[4];
+      rp::predict_regions(e, taus[k], params.safety, q);
+      for (std::size_t i = 0; i < per; ++i) {
+        EXPECT_EQ(batch[k * stride + i].a, q[i].a) << k;
+        EXPECT_EQ(batch[k * stride + i].b, q[i].b) << k;
+        EXPECT_EQ(batch[k * stride + i].radius_m, q[i].radius_m) << k;
+        EXPECT_EQ(batch[k * stride + i].margin_m, q[i].margin_m) << k;
+      }
     }
   }
 }
@@ -316,6 +319,9 @@ TEST(PredictRegions, CoverTurningBackTurningAndTheTracksUncertainty) {
   EXPECT_NEAR(q[2].gap_m(rp::Position(12, 2.0)), 0.8 - 0.75, 1e-12);
   EXPECT_GT(q[0].gap_m(rp::Position(12, 1.0)), 0.0);
   EXPECT_EQ(q[2].margin_m, sp.weave_margin_m);
+  // (Two turning points make a patrol, below: here the one ahead on its line alone counts.)
+  rp::SafetyParams line = sp;
+  line.predict_patrol = false;
   // A turning point seen before, 1.2 m ahead on its line: 2 s ahead, turned back there, it is at
   // 1.2 - (2 - 1.2) = 0.4 m ahead, (10.4, 0), kept the whole moving margin from (the turn-back
   // region keeps only half); none ahead, or one off its line, or not reached yet: empty.
@@ -323,13 +329,13 @@ TEST(PredictRegions, CoverTurningBackTurningAndTheTracksUncertainty) {
   e.turn_points[0] = rp::Position(11.2, 0.3);
   e.turn_points[1] = rp::Position(7.0, 0.0);  // behind it
   e.turn_point_count = 2;
-  rp::predict_regions(e, 2.0, sp, q);
+  rp::predict_regions(e, 2.0, line, q);
   EXPECT_NEAR(q[3].gap_m(rp::Position(10.4, 0.0)), -0.75, 1e-12);
   EXPECT_EQ(q[3].margin_m, sp.moving_margin_m);
-  rp::predict_regions(e, 1.0, sp, q);  // 1 m on: not there yet
+  rp::predict_regions(e, 1.0, line, q);  // 1 m on: not there yet
   EXPECT_EQ(q[3].gap_m(rp::Position(11.0, 0.0)), std::numeric_limits<double>::infinity());
   e.turn_points[0] = rp::Position(11.2, 1.5);  // off its line
-  rp::predict_regions(e, 2.0, sp, q);
+  rp::predict_regions(e, 2.0, line, q);
   EXPECT_EQ(q[3].gap_m(rp::Position(10.4, 0.0)), std::numeric_limits<double>::infinity());
   // Each prediction off, one region fewer.
   rp::SafetyParams one = sp;
@@ -339,6 +345,90 @@ TEST(PredictRegions, CoverTurningBackTurningAndTheTracksUncertainty) {
   EXPECT_EQ(rp::regions_per_obstacle(one), 2);
   one.predict_turn_points = false;
   EXPECT_EQ(rp::regions_per_obstacle(one), 1);
+}
+
+// A track seen to turn back at both ends of its line patrols between them: it is predicted to turn
+// back at the end it heads for (measured along their line, at speeds from the estimate's to the
+// one it last came to a turn at, widened by its sway), and no longer anywhere. Off the line,
+// across it, with one end known or with predict_patrol off: as before.
+TEST(PredictRegions, APatrolTurnsBackAtItsEndsOnly) {
+  rp::SimulationParams params;
+  const rp::SafetyParams& sp = params.safety;
+  rp::ObstacleEstimate e;
+  e.position = rp::Position(10, 0);
+  e.velocity = rp::Position(1, 0);
+  e.radius_m = 0.5;
+  e.turn_points[0] = rp::Position(4, 0);
+  e.turn_points[1] = rp::Position(12, 0);  // 2 m ahead
+  e.turn_point_count = 2;
+  e.turn_speed_mps = 1.0;
+  const double inf = std::numeric_limits<double>::infinity();
+  rp::PredictedObstacle q[4];
+  rp::predict_regions(e, 1.0, sp, q);
+  EXPECT_EQ(q[1].gap_m(rp::Position(9, 0)), inf);  // no turning back anywhere
+  EXPECT_NEAR(q[3].gap_m(rp::Position(11, 0)), -0.5, 1e-12);
+  EXPECT_NEAR(q[0].gap_m(rp::Position(11, 0)), -0.5, 1e-12);
+  // 3 s ahead: 2 m to the end and 1 m back, at (11, 0), the whole moving margin kept.
+  rp::predict_regions(e, 3.0, sp, q);
+  EXPECT_NEAR(q[3].gap_m(rp::Position(11, 0)), -0.5, 1e-12);
+  EXPECT_EQ(q[3].margin_m, sp.moving_margin_m);
+  EXPECT_EQ(q[1].gap_m(rp::Position(9, 0)), inf);
+  // Just turned at (12, 0), the estimate still slow (0.1 m/s outwards): it heads back for (4, 0) at
+  // up to the 1 m/s it came at, so 2 s ahead anywhere from (11.8, 0) to (9.8, 0). Its velocity
+  // alone (going on, or turned back at 0.1 m/s) puts it within 0.4 m of where it is.
+  rp::ObstacleEstimate turned = e;
+  turned.position = rp::Position(11.8, 0);
+  turned.velocity = rp::Position(0.1, 0);
+  rp::predict_regions(turned, 2.0, sp, q);
+  EXPECT_NEAR(q[3].gap_m(rp::Position(9.8, 0)), -0.5, 1e-12);
+  EXPECT_NEAR(q[3].gap_m(rp::Position(10.8, 0)), -0.5, 1e-12);
+  rp::SafetyParams off = sp;
+  off.predict_patrol = false;
+  rp::predict_regions(turned, 2.0, off, q);
+  EXPECT_GT(q[0].gap_m(rp::Position(9.8, 0)), 1.0);
+  EXPECT_GT(q[1].gap_m(rp::Position(9.8, 0)), 1.0);
+  // 1 m from its end at 0.25 m/s (a lagging estimate) to 1 m/s: 2 s ahead, anywhere from short of
+  // the end, through the end and back: from (11, 0) to (12, 0).
+  rp::ObstacleEstimate lagging = e;
+  lagging.position = rp::Position(11, 0);
+  lagging.velocity = rp::Position(0.25, 0);
+  rp::predict_regions(lagging, 2.0, sp, q);
+  EXPECT_NEAR(q[3].gap_m(rp::Position(12, 0)), -0.5, 1e-12);
+  EXPECT_NEAR(q[3].gap_m(rp::Position(11, 0)), -0.5, 1e-12);
+  EXPECT_NEAR(q[3].gap_m(rp::Position(10, 0)), 0.5, 1e-12);
+  // Weaving along the line (a sinusoid's velocity swings across it): its speed along the line
+  // counts, 0.6 m/s, and the region widens by the sway, 0.8 m: 4 s ahead it is 2 m to the end and
+  // 0.4 m back, at (11.6, 0), within 0.5 + 0.8 m.
+  e.velocity = rp::Position(0.6, 0.8);
+  e.turn_speed_mps = 0.6;
+  e.sway_axis = rp::Position(1, 0);
+  e.sway_low_m = -0.8;
+  e.sway_high_m = 0.3;
+  rp::predict_regions(e, 4.0, sp, q);
+  EXPECT_NEAR(q[3].gap_m(rp::Position(11.6, 0)), -1.3, 1e-12);
+  EXPECT_EQ(q[1].gap_m(rp::Position(9, 0)), inf);
+  // Not a patrol: the turn-back segment from going on to turned back at once is back.
+  auto turns_back_anywhere = [&](const rp::ObstacleEstimate& x, const rp::SafetyParams& p) {
+    rp::PredictedObstacle r[4];
+    rp::predict_regions(x, 1.0, p, r);
+    return r[1].gap_m(x.position - x.velocity) < 0.0;
+  };
+  e.velocity = rp::Position(1, 0);
+  e.sway_axis = rp::Position::Zero();
+  EXPECT_FALSE(turns_back_anywhere(e, sp));
+  EXPECT_TRUE(turns_back_anywhere(e, off));
+  rp::ObstacleEstimate one = e;
+  one.turn_point_count = 1;
+  EXPECT_TRUE(turns_back_anywhere(one, sp));
+  rp::ObstacleEstimate away = e;
+  away.position = rp::Position(10, 1.2);  // 1.2 m off their line, no sway
+  EXPECT_TRUE(turns_back_anywhere(away, sp));
+  rp::ObstacleEstimate across = e;
+  across.velocity = rp::Position(0.1, 1);  // 0.1 m/s along it
+  EXPECT_TRUE(turns_back_anywhere(across, sp));
+  rp::ObstacleEstimate beyond = e;
+  beyond.position = rp::Position(13, 0);  // past an end by more than 0.5 m
+  EXPECT_TRUE(turns_back_anywhere(beyond, sp));
 }
 
 // The fan's first pass decides by the regions and cells that can break a margin alone: the same

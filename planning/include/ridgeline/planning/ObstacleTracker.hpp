@@ -78,9 +78,14 @@ class ObstacleTracker {
     }
     //! Where the track has been seen to turn back, the two latest distinct places (1.5 m apart):
     //! a reversal of its velocity (over kTurnBaselineS, by more than 135 degrees, at 0.3 m/s or
-    //! more either way) puts the trail's farthest point along the old direction here.
+    //! more either way) puts the trail's farthest point along the old direction here. Kept for the
+    //! id when the track is dropped: a new track of the same id starts with them.
     std::array<Position, 2> turn_points{Position::Zero(), Position::Zero()};  // Eigen leaves {} uninitialised
     int turn_point_count{0};
+    //! Its speed as it came to the latest of them (the estimate kTurnBaselineS before the reversal
+    //! was seen, already slowing with it): about what it goes back at, while the estimate lags the
+    //! reversal [m/s]. Kept with them.
+    double turn_speed_mps{0.0};
     //! The sway of the trail, updated with it: the principal direction of its positions (zero:
     //! none yet), their mean, and how far across that direction they reached from the mean [m].
     Position sway_axis{Position::Zero()};
@@ -123,6 +128,14 @@ class ObstacleTracker {
 
   SensingParams params_;
   std::vector<Track> tracks_;
+  // The turning points of dropped tracks, by id (one entry per obstacle ever dropped with some).
+  struct Remembered {
+    int id;
+    std::array<Position, 2> turn_points;
+    int turn_point_count;
+    double turn_speed_mps;
+  };
+  std::vector<Remembered> remembered_;
 };
 
 /**

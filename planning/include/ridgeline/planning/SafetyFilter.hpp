@@ -37,6 +37,7 @@ struct ObstacleEstimate {
   //! Where the track has been seen to turn back (ObstacleTracker::Track::turn_points).
   std::array<Position, 2> turn_points{Position::Zero(), Position::Zero()};  // Eigen leaves {} uninitialised
   int turn_point_count{0};
+  double turn_speed_mps{0.0};  //!< ObstacleTracker::Track::turn_speed_mps
 };
 
 //! The regions predict_regions() writes per obstacle: 1, plus 1 with predict_turn_back, plus 1 with

@@ -136,7 +136,7 @@ struct SafetyParams {
   bool predict_turn_rate{true};
   //! The margin kept from where such an obstacle may be had it turned back [m]; moving_margin_m is
   //! kept from where it goes on. At or above moving_margin_m: the moving margin from the whole segment.
-  double turn_back_margin_m{0.5};
+  double turn_back_margin_m{1.0};
   /**
    * With sensing.observed and without the models: the prediction widens by this many standard
    * deviations of the track's position, plus as many of its velocity times the time ahead.
@@ -156,6 +156,13 @@ struct SafetyParams {
    * turn-back region, kept only turn_back_margin_m from, covers turning back anywhere else).
    */
   bool predict_turn_points{true};
+  /**
+   * With predict_turn_points: a track seen to turn back at two places at least 2 m apart, lying
+   * between them (within its sway and 1 m of their line) and moving along them, patrols between
+   * them. It turns back at the end it heads for and nowhere else: the turn-back region is left
+   * out, and the turning-point region follows their line, widened across it by the track's sway.
+   */
+  bool predict_patrol{true};
   //! The filter keeps the margins plus this much, for what happens between its rollout points [m].
   double filter_buffer_m{0.1};
   //! A rollout's "turn on the spot first" continuation stands still while the heading is further
