@@ -145,7 +145,11 @@ double prediction_widening_m(const ObstacleEstimate& o, double tau_s, const Safe
   const double band = params.predict_weave ? std::max(-o.sway_low_m, o.sway_high_m) +
                                                  std::max(0.0, params.weave_margin_m - params.moving_margin_m)
                                            : 0.0;
-  return sigmas + band;
+  // A patrol's region reaches as far as the speed it came to its last turn at takes it.
+  const double patrol = params.predict_turn_points && params.predict_patrol && o.turn_point_count == 2
+                            ? std::max(0.0, o.turn_speed_mps - o.velocity.norm()) * tau_s
+                            : 0.0;
+  return sigmas + band + patrol;
 }
 
 SafetyFilter::SafetyFilter(const SimulationParams& params, const StaticField& field, const SpeedRule& speed)

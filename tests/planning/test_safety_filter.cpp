@@ -382,6 +382,10 @@ TEST(PredictRegions, APatrolTurnsBackAtItsEndsOnly) {
   rp::predict_regions(turned, 2.0, sp, q);
   EXPECT_NEAR(q[3].gap_m(rp::Position(9.8, 0)), -0.5, 1e-12);
   EXPECT_NEAR(q[3].gap_m(rp::Position(10.8, 0)), -0.5, 1e-12);
+  // Which obstacles the filter must look at knows it: 2 m along the line against 0.2 m going on.
+  const double reach = std::max((q[3].a - turned.position).norm(), (q[3].b - turned.position).norm());
+  EXPECT_NEAR(reach, 2.0, 1e-12);
+  EXPECT_GE(0.1 * 2.0 + rp::prediction_widening_m(turned, 2.0, sp), reach - 1e-12);
   rp::SafetyParams off = sp;
   off.predict_patrol = false;
   rp::predict_regions(turned, 2.0, off, q);

@@ -60,8 +60,9 @@ void predict_regions(const ObstacleEstimate& obstacle, double tau_s, const Safet
                      PredictedObstacle* out);
 /**
  * How much farther than going on at its speed, kept moving_margin_m from, predict_regions() can
- * reach from the obstacle `tau_s` ahead [m]: the widening by the track's uncertainty, and the band of
- * its sway with what its margin adds (0 with predict_with_model). For telling which obstacles a
+ * reach from the obstacle `tau_s` ahead [m]: the widening by the track's uncertainty, the band of
+ * its sway with what its margin adds, and a patrol's speed at its last turn beyond the estimate's
+ * (0 with predict_with_model). For telling which obstacles a
  * rollout can meet.
  */
 double prediction_widening_m(const ObstacleEstimate& obstacle, double tau_s, const SafetyParams& params);
