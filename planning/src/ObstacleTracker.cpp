@@ -81,9 +81,7 @@ void ObstacleTracker::measure(int id, double t_s, const Position& measured) {
     t.last_measured_s = t_s;
     t.measurements = 1;
     // The same obstacle seen again: where it was seen to turn back still holds.
-    if (const auto m =
-            std::find_if(remembered_.begin(), remembered_.end(), [id](const Remembered& x) { return x.id == id; });
-        m != remembered_.end()) {
+    if (const auto m = remembered(id); m != remembered_.end()) {
       t.turn_points = m->turn_points;
       t.turn_point_count = m->turn_point_count;
       t.turn_speed_mps = m->turn_speed_mps;
@@ -237,21 +235,22 @@ void ObstacleTracker::advance(double t_s) {
   for (Track& t : tracks_) {
     predict(t, t_s);
   }
+  const auto stale = [&](const Track& t) { return t_s - t.last_measured_s > params_.track_timeout_s; };
   for (const Track& t : tracks_) {
-    if (t_s - t.last_measured_s > params_.track_timeout_s && t.turn_point_count > 0) {
+    if (stale(t) && t.turn_point_count > 0) {
       const Remembered r{t.id, t.turn_points, t.turn_point_count, t.turn_speed_mps};
-      const auto m =
-          std::find_if(remembered_.begin(), remembered_.end(), [&](const Remembered& x) { return x.id == t.id; });
-      if (m == remembered_.end()) {
-        remembered_.push_back(r);
-      } else {
+      if (const auto m = remembered(t.id); m != remembered_.end()) {
         *m = r;
+      } else {
+        remembered_.push_back(r);
       }
     }
   }
-  tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(),
-                               [&](const Track& t) { return t_s - t.last_measured_s > params_.track_timeout_s; }),
-                tracks_.end());
+  tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(), stale), tracks_.end());
+}
+
+std::vector<ObstacleTracker::Remembered>::iterator ObstacleTracker::remembered(int id) {
+  return std::find_if(remembered_.begin(), remembered_.end(), [id](const Remembered& r) { return r.id == id; });
 }
 
 const ObstacleTracker::Track* ObstacleTracker::find(int id) const {

@@ -7,12 +7,63 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <optional>
 
 #include "ridgeline/grid/Units.hpp"
 
 namespace ridgeline::planning {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// How far the band of a track's sway reaches to either side of where it is [m] (0: no sway seen).
+double sway_reach_m(const ObstacleEstimate& o) { return std::max(-o.sway_low_m, o.sway_high_m); }
+
+// A track patrolling between its two turning points (SafetyParams::predict_patrol), along their
+// line towards the end it heads for.
+struct Patrol {
+  Position axis;    // unit, along the line towards that end
+  double to_end_m;  // how far along the line that end is
+  double slow_mps;  // the least and most speed along the line: the estimate's, and the speed it
+  double fast_mps;  // came to its last turn at (the estimate lags a reversal)
+  double band_m;    // how far its sway takes it across the line
+  //! Where along the line, from its position, it is after tau_s at speed v: on to the end, then
+  //! back [m].
+  double along(double v, double tau_s) const { return v * tau_s <= to_end_m ? v * tau_s : 2.0 * to_end_m - v * tau_s; }
+};
+
+// A track seen to turn back at two places at least 2 m apart patrols between them: it turns back at
+// the end it heads for, not anywhere. So it is taken once it lies between them (within its sway
+// and 1 m of their line), moving along that line at 0.2 m/s or more, or slower within 1 m of an
+// end (turning back there, heading for the other).
+std::optional<Patrol> patrol_of(const ObstacleEstimate& o, const SafetyParams& params) {
+  if (!params.predict_turn_points || !params.predict_patrol || o.turn_point_count != 2) {
+    return std::nullopt;
+  }
+  const Position ab = o.turn_points[1] - o.turn_points[0];
+  const double length = ab.norm();
+  if (length < 2.0) {
+    return std::nullopt;
+  }
+  const Position u = ab / length;
+  const Position rel = o.position - o.turn_points[0];
+  const double s_along = rel.dot(u);
+  const double v_along = o.velocity.dot(u);
+  const double band = o.sway_axis.squaredNorm() > 0.0 ? sway_reach_m(o) : 0.0;
+  if (s_along < -0.5 || s_along > length + 0.5 || std::abs(u.x() * rel.y() - u.y() * rel.x()) > band + 1.0) {
+    return std::nullopt;
+  }
+  double sense = 0.0;
+  if (std::abs(v_along) >= 0.2) {
+    sense = v_along > 0.0 ? 1.0 : -1.0;
+  } else if (s_along <= 1.0 || s_along >= length - 1.0) {
+    sense = s_along <= 1.0 ? 1.0 : -1.0;  // turning at this end, for the other
+  } else {
+    return std::nullopt;
+  }
+  const double slow = std::max(0.0, sense * v_along);
+  return Patrol{sense * u, std::max(0.0, sense > 0.0 ? length - s_along : s_along), slow,
+                std::max(slow, o.turn_speed_mps), band};
+}
 
 }  // namespace
 
@@ -46,47 +97,7 @@ void predict_regions(const ObstacleEstimate& o, const double* taus_s, std::size_
       }
     }
   }
-  // A track seen to turn back at two places patrols between them (predict_patrol): it turns back at
-  // the end it heads for, not anywhere. So it is taken once it lies between them (within its sway
-  // and 1 m of their line), moving along that line at 0.2 m/s or more, or slower within 1 m of an
-  // end (turning back there, heading for the other). Its speed along the line is anywhere from the
-  // estimate's to the speed it came to its last turn at (the estimate lags a reversal).
-  bool patrol = false;
-  Position axis = Position::Zero();  // along the line, towards the end it heads for
-  double to_end = kInf;              // how far along the line that end is [m]
-  double slow = 0.0;                 // the least and most speed along the line [m/s]
-  double fast = 0.0;
-  double band = 0.0;  // how far its sway takes it across the line [m]
-  if (params.predict_turn_points && params.predict_patrol && o.turn_point_count == 2) {
-    const Position ab = o.turn_points[1] - o.turn_points[0];
-    const double length = ab.norm();
-    if (length >= 2.0) {
-      const Position u = ab / length;
-      const Position rel = o.position - o.turn_points[0];
-      const double s_along = rel.dot(u);
-      const double off = std::abs(u.x() * rel.y() - u.y() * rel.x());
-      const double v_along = o.velocity.dot(u);
-      band = o.sway_axis.squaredNorm() > 0.0 ? std::max(-o.sway_low_m, o.sway_high_m) : 0.0;
-      if (s_along >= -0.5 && s_along <= length + 0.5 && off <= band + 1.0) {
-        double sense = 0.0;
-        if (std::abs(v_along) >= 0.2) {
-          sense = v_along > 0.0 ? 1.0 : -1.0;
-        } else if (s_along <= 1.0 || s_along >= length - 1.0) {
-          sense = s_along <= 1.0 ? 1.0 : -1.0;  // turning at this end, for the other
-        }
-        if (sense != 0.0) {
-          patrol = true;
-          axis = sense * u;
-          to_end = std::max(0.0, sense > 0.0 ? length - s_along : s_along);
-          slow = std::max(0.0, sense * v_along);
-          fast = std::max(slow, o.turn_speed_mps);
-        }
-      }
-    }
-  }
-  // Where along the line, from its position, a patroller at speed v is after tau_s: on to its end,
-  // then back [m].
-  auto along = [&](double v, double tau_s) { return v * tau_s <= to_end ? v * tau_s : 2.0 * to_end - v * tau_s; };
+  const std::optional<Patrol> patrol = patrol_of(o, params);
   for (std::size_t k = 0; k < count; ++k) {
     const double tau_s = taus_s[k];
     PredictedObstacle* q = out + k * stride;
@@ -116,15 +127,17 @@ void predict_regions(const ObstacleEstimate& o, const double* taus_s, std::size_
       }
       ++next;
     }
-    if (params.predict_turn_points && patrol) {
+    if (patrol) {
       // Everywhere along the line its speeds can take it (to the end and back), widened across it by
       // the sway.
-      const double a = along(slow, tau_s);
-      const double b = along(fast, tau_s);
-      const bool folds = slow * tau_s < to_end && fast * tau_s > to_end;  // the end lies between
+      const Patrol& pa = *patrol;
+      const double a = pa.along(pa.slow_mps, tau_s);
+      const double b = pa.along(pa.fast_mps, tau_s);
+      const bool folds =
+          pa.slow_mps * tau_s < pa.to_end_m && pa.fast_mps * tau_s > pa.to_end_m;  // the end lies between
       const double lo = std::min(a, b);
-      const double hi = folds ? to_end : std::max(a, b);
-      q[next] = {Position(o.position + lo * axis), Position(o.position + hi * axis), radius + band,
+      const double hi = folds ? pa.to_end_m : std::max(a, b);
+      q[next] = {Position(o.position + lo * pa.axis), Position(o.position + hi * pa.axis), radius + pa.band_m,
                  params.moving_margin_m};
     } else if (params.predict_turn_points) {
       if (speed * tau_s > to_turn) {
@@ -142,9 +155,8 @@ double prediction_widening_m(const ObstacleEstimate& o, double tau_s, const Safe
     return 0.0;
   }
   const double sigmas = params.prediction_sigmas * (o.position_sigma_m + tau_s * o.velocity_sigma_mps);
-  const double band = params.predict_weave ? std::max(-o.sway_low_m, o.sway_high_m) +
-                                                 std::max(0.0, params.weave_margin_m - params.moving_margin_m)
-                                           : 0.0;
+  const double band =
+      params.predict_weave ? sway_reach_m(o) + std::max(0.0, params.weave_margin_m - params.moving_margin_m) : 0.0;
   // A patrol's region reaches as far as the speed it came to its last turn at takes it.
   const double patrol = params.predict_turn_points && params.predict_patrol && o.turn_point_count == 2
                             ? std::max(0.0, o.turn_speed_mps - o.velocity.norm()) * tau_s

@@ -33,6 +33,17 @@ MovingObstacle shuttle_obstacle() {
   return shuttle;
 }
 
+// Measures the shuttle (id 0) and an obstacle going straight on from its start (id 1) at steps
+// [from, to] of 0.1 s, with the sensor's noise.
+void measure_shuttle(ObstacleTracker& tracker, Random& noise, const SensingParams& params, int from, int to) {
+  const MovingObstacle shuttle = shuttle_obstacle();
+  MovingObstacle straight = shuttle;
+  straight.model = MotionModel::kConstantVelocity;
+  for (int k = from; k <= to; ++k) {
+    measure_pair(tracker, noise, params.position_noise_m, 0.1 * k, shuttle, straight);
+  }
+}
+
 // An obstacle at constant velocity measured with noise at 10 Hz: the estimate converges to the
 // true velocity, and its position error falls below the measurement noise.
 TEST(ObstacleTracker, ConstantVelocityIsEstimatedFromNoisyPositions) {
@@ -181,16 +192,11 @@ TEST(ObstacleTracker, SwayOfAWeavingTrackAndNoneOfAStraightOne) {
 TEST(ObstacleTracker, LearnsWhereATrackTurnsBack) {
   SensingParams params;
   const MovingObstacle shuttle = shuttle_obstacle();
-  MovingObstacle straight = shuttle;
-  straight.model = MotionModel::kConstantVelocity;
   ObstacleTracker tracker(params);
   Random noise(9);
-  for (int k = 0; k <= 250; ++k) {  // 25 s: out, back, out
-    measure_pair(tracker, noise, params.position_noise_m, 0.1 * k, shuttle, straight);
-    if (k == 95) {
-      EXPECT_EQ(tracker.find(0)->turn_point_count, 0);  // not turned yet
-    }
-  }
+  measure_shuttle(tracker, noise, params, 0, 95);
+  EXPECT_EQ(tracker.find(0)->turn_point_count, 0);   // not turned yet
+  measure_shuttle(tracker, noise, params, 96, 250);  // to 25 s: out, back, out
   const ObstacleTracker::Track* track = tracker.find(0);
   ASSERT_EQ(track->turn_point_count, 2);
   std::vector<Position> ends = {track->turn_points[0], track->turn_points[1]};
@@ -207,13 +213,9 @@ TEST(ObstacleTracker, LearnsWhereATrackTurnsBack) {
 TEST(ObstacleTracker, RemembersWhereADroppedTrackTurnedBack) {
   SensingParams params;
   const MovingObstacle shuttle = shuttle_obstacle();
-  MovingObstacle straight = shuttle;
-  straight.model = MotionModel::kConstantVelocity;
   ObstacleTracker tracker(params);
   Random noise(9);
-  for (int k = 0; k <= 250; ++k) {
-    measure_pair(tracker, noise, params.position_noise_m, 0.1 * k, shuttle, straight);
-  }
+  measure_shuttle(tracker, noise, params, 0, 250);
   const std::array<Position, 2> seen = tracker.find(0)->turn_points;
   const double speed = tracker.find(0)->turn_speed_mps;
   ASSERT_EQ(tracker.find(0)->turn_point_count, 2);
@@ -227,7 +229,8 @@ TEST(ObstacleTracker, RemembersWhereADroppedTrackTurnedBack) {
   EXPECT_EQ(tracker.find(0)->turn_points[0], seen[0]);
   EXPECT_EQ(tracker.find(0)->turn_points[1], seen[1]);
   EXPECT_EQ(tracker.find(0)->turn_speed_mps, speed);
-  // About what it came to the turn at (the estimate already slowing with the turn).
+  // About what it came to the turn at, the estimate already slowing with the turn (measured 0.74
+  // m/s): coverage bounds, not derived.
   EXPECT_GT(speed, 0.5 * shuttle.speed_mps);
   EXPECT_LT(speed, 1.1 * shuttle.speed_mps);
   EXPECT_EQ(tracker.find(2)->turn_point_count, 0);

@@ -48,6 +48,12 @@ struct MovingObstacle {
   Position velocity(double t_s) const;
 };
 
+//! Squared distance from `p` to the segment from `a` along `d`, whose squared length is `dd` [m^2].
+inline double squared_distance_to_segment(const Position& p, const Position& a, const Position& d, double dd) {
+  const double t = dd > 0.0 ? std::clamp((p - a).dot(d) / dd, 0.0, 1.0) : 0.0;
+  return (p - (a + t * d)).squaredNorm();
+}
+
 /**
  * Where a moving obstacle may be at one instant, as the planner predicts it: within radius_m of the
  * segment from `a` to `b`. With a == b it is a disc (one predicted position); predict_regions()
@@ -55,12 +61,6 @@ struct MovingObstacle {
  * of its turn rate, and from going on to having turned back at once. radius_m includes the widening
  * for the track's uncertainty.
  */
-//! Squared distance from `p` to the segment from `a` along `d`, whose squared length is `dd` [m^2].
-inline double squared_distance_to_segment(const Position& p, const Position& a, const Position& d, double dd) {
-  const double t = dd > 0.0 ? std::clamp((p - a).dot(d) / dd, 0.0, 1.0) : 0.0;
-  return (p - (a + t * d)).squaredNorm();
-}
-
 struct PredictedObstacle {
   Position a{Position::Zero()};
   Position b{Position::Zero()};

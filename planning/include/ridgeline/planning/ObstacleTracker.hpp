@@ -136,6 +136,8 @@ class ObstacleTracker {
     double turn_speed_mps;
   };
   std::vector<Remembered> remembered_;
+  //! The entry of `id` in remembered_, or its end.
+  std::vector<Remembered>::iterator remembered(int id);
 };
 
 /**
