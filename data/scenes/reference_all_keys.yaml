@@ -83,6 +83,7 @@ safety:
   weave_margin_m: 0.75
   predict_turn_points: true
   predict_patrol: true             # a track seen to turn back at two places patrols between them
+  predict_weave_path: true         # a track whose path fits a sinusoid goes on along it
 dwa:                               # mode dwa: the dynamic window approach instead of the APF
   speed_samples: 7                 # speeds sampled across the window
   turn_samples: 15                 # turn rates sampled

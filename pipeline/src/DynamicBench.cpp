@@ -634,7 +634,8 @@ Status write_dynamic_scene(const DynamicScene& scene, const planning::Simulation
        "\n  predict_weave: " + (params.safety.predict_weave ? "true" : "false") +
        "\n  weave_margin_m: " + exact(params.safety.weave_margin_m) +
        "\n  predict_turn_points: " + (params.safety.predict_turn_points ? "true" : "false") +
-       "\n  predict_patrol: " + (params.safety.predict_patrol ? "true" : "false") + "\n";
+       "\n  predict_patrol: " + (params.safety.predict_patrol ? "true" : "false") +
+       "\n  predict_weave_path: " + (params.safety.predict_weave_path ? "true" : "false") + "\n";
   y += std::string("sensing:\n  observed: ") + (params.sensing.observed ? "true" : "false") + "\n";
   if (!s.moving_obstacles.empty()) {
     y += "moving_obstacles:\n";

@@ -85,7 +85,8 @@ nlohmann::json scene_parameters(const Scene& scene) {
                  {"predict_weave", sf.predict_weave},
                  {"weave_margin_m", sf.weave_margin_m},
                  {"predict_turn_points", sf.predict_turn_points},
-                 {"predict_patrol", sf.predict_patrol}};
+                 {"predict_patrol", sf.predict_patrol},
+                 {"predict_weave_path", sf.predict_weave_path}};
   j["dwa"] = {{"speed_samples", p.dwa.speed_samples},
               {"turn_samples", p.dwa.turn_samples},
               {"heading_weight", p.dwa.heading_weight},

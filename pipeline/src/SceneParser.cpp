@@ -172,6 +172,7 @@ void parse_safety(Section s, planning::SafetyParams& p) {
   s.number("weave_margin_m", p.weave_margin_m);
   s.boolean("predict_turn_points", p.predict_turn_points);
   s.boolean("predict_patrol", p.predict_patrol);
+  s.boolean("predict_weave_path", p.predict_weave_path);
   s.finish();
 }
 

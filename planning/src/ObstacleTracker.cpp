@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Cholesky>
 #include <Eigen/LU>
 
 namespace ridgeline::planning {
@@ -104,6 +105,250 @@ void ObstacleTracker::measure(int id, double t_s, const Position& measured) {
   ++t.measurements;
   update_turn_rate(t);
   update_sway(t);
+  update_weave(t, measured);
+}
+
+namespace {
+
+constexpr double kTwoPi = 6.283185307179586;
+constexpr int kMaxPathPoints = 256;
+
+// A sinusoid fitted across the line through `mean` at `angle`, its wavenumber searched over
+// [k_lo, k_hi]: the path (its rms), the points' span along the line, and whether the best
+// wavenumber lay inside the grid (a minimum, not the grid's end).
+struct AxisFit {
+  WeavePath path;
+  double span_m{0.0};
+  bool interior{false};
+  bool ok{false};
+};
+
+AxisFit fit_about_axis(const Position* points, int n, const Position& mean, double angle, double k_lo, double k_hi) {
+  AxisFit out;
+  const Position u(std::cos(angle), std::sin(angle));
+  const Position across(-u.y(), u.x());
+  std::array<double, kMaxPathPoints> s{};
+  std::array<double, kMaxPathPoints> l{};
+  double s_lo = std::numeric_limits<double>::infinity();
+  double s_hi = -s_lo;
+  // The sums of the basis [sin, cos, 1, s] that do not depend on the wavenumber.
+  double ss = 0.0;
+  double s1 = 0.0;
+  double l1 = 0.0;
+  double sl = 0.0;
+  double ll = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const Position d = points[i] - mean;
+    s[i] = u.dot(d);
+    l[i] = across.dot(d);
+    s_lo = std::min(s_lo, s[i]);
+    s_hi = std::max(s_hi, s[i]);
+    s1 += s[i];
+    ss += s[i] * s[i];
+    l1 += l[i];
+    sl += s[i] * l[i];
+    ll += l[i] * l[i];
+  }
+  out.span_m = s_hi - s_lo;
+  if (!(k_hi > k_lo) || !(out.span_m > 0.0)) {
+    return out;
+  }
+  // Steps of the wavenumber that shift the phase at the span's ends by at most 0.2 rad.
+  const double dk = std::min(0.05, 0.4 / out.span_m);
+  struct Fit {
+    Eigen::Vector4d beta{Eigen::Vector4d::Zero()};
+    double sse{std::numeric_limits<double>::infinity()};
+  };
+  // The least-squares fit from sin(k s_i) and cos(k s_i).
+  const auto solve = [&](const double* sn, const double* cs) {
+    double a00 = 0.0, a01 = 0.0, a02 = 0.0, a03 = 0.0, a11 = 0.0, a12 = 0.0, a13 = 0.0, r0 = 0.0, r1 = 0.0;
+    for (int i = 0; i < n; ++i) {
+      a00 += sn[i] * sn[i];
+      a01 += sn[i] * cs[i];
+      a02 += sn[i];
+      a03 += sn[i] * s[i];
+      a11 += cs[i] * cs[i];
+      a12 += cs[i];
+      a13 += cs[i] * s[i];
+      r0 += sn[i] * l[i];
+      r1 += cs[i] * l[i];
+    }
+    Eigen::Matrix4d a;
+    a << a00, a01, a02, a03, a01, a11, a12, a13, a02, a12, n, s1, a03, a13, s1, ss;
+    const Eigen::Vector4d r(r0, r1, l1, sl);
+    Fit f;
+    const Eigen::LDLT<Eigen::Matrix4d> ldlt(a);
+    if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) {
+      return f;
+    }
+    f.beta = ldlt.solve(r);
+    f.sse = std::max(0.0, ll - f.beta.dot(r));
+    return f;
+  };
+  // Every wavenumber of the grid, sin and cos by rotation (two sincos a point, not one a step).
+  std::array<double, kMaxPathPoints> sn{};
+  std::array<double, kMaxPathPoints> cs{};
+  std::array<double, kMaxPathPoints> rs{};
+  std::array<double, kMaxPathPoints> rc{};
+  for (int i = 0; i < n; ++i) {
+    sn[i] = std::sin(k_lo * s[i]);
+    cs[i] = std::cos(k_lo * s[i]);
+    rs[i] = std::sin(dk * s[i]);
+    rc[i] = std::cos(dk * s[i]);
+  }
+  std::array<double, 256> sse{};
+  const int m = std::min(1 + static_cast<int>(std::ceil((k_hi - k_lo) / dk)), static_cast<int>(sse.size()));
+  int best = -1;
+  for (int j = 0; j < m; ++j) {
+    sse[static_cast<std::size_t>(j)] = solve(sn.data(), cs.data()).sse;
+    if (best < 0 || sse[static_cast<std::size_t>(j)] < sse[static_cast<std::size_t>(best)]) {
+      best = j;
+    }
+    for (int i = 0; i < n; ++i) {
+      const double sn_next = sn[i] * rc[i] + cs[i] * rs[i];
+      cs[i] = cs[i] * rc[i] - sn[i] * rs[i];
+      sn[i] = sn_next;
+    }
+  }
+  if (best < 0 || !std::isfinite(sse[static_cast<std::size_t>(best)])) {
+    return out;
+  }
+  // The parabola's vertex through the best and its neighbours, then the fit there exactly.
+  double offset = 0.0;
+  out.interior = best > 0 && best + 1 < m;
+  if (out.interior) {
+    const double e0 = sse[static_cast<std::size_t>(best - 1)];
+    const double e1 = sse[static_cast<std::size_t>(best)];
+    const double e2 = sse[static_cast<std::size_t>(best + 1)];
+    const double curvature = e0 - 2.0 * e1 + e2;
+    if (curvature > 0.0) {
+      offset = std::clamp(0.5 * (e0 - e2) / curvature, -0.5, 0.5);
+    }
+  }
+  const double k = k_lo + (best + offset) * dk;
+  for (int i = 0; i < n; ++i) {
+    sn[i] = std::sin(k * s[i]);
+    cs[i] = std::cos(k * s[i]);
+  }
+  const Fit fit = solve(sn.data(), cs.data());
+  if (!std::isfinite(fit.sse)) {
+    return out;
+  }
+  out.path.origin = mean;
+  out.path.axis = u;
+  out.path.k_radpm = k;
+  out.path.a_m = fit.beta(0);
+  out.path.b_m = fit.beta(1);
+  out.path.c_m = fit.beta(2);
+  out.path.d = fit.beta(3);
+  out.path.rms_m = std::sqrt(fit.sse / n);
+  out.ok = true;
+  return out;
+}
+
+}  // namespace
+
+WeavePath fit_weave_path(const Position* points, int count, double noise_m, const WeavePath& previous) {
+  const int n = std::min(count, kMaxPathPoints);
+  if (n < 16) {
+    return {};
+  }
+  // The principal line of the points, about their mean.
+  Position mean = Position::Zero();
+  for (int i = 0; i < n; ++i) {
+    mean += points[i];
+  }
+  mean /= n;
+  double cxx = 0.0;
+  double cxy = 0.0;
+  double cyy = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const Position d = points[i] - mean;
+    cxx += d.x() * d.x();
+    cxy += d.x() * d.y();
+    cyy += d.y() * d.y();
+  }
+  double angle = 0.5 * std::atan2(2.0 * cxy, cxx - cyy);
+  constexpr double kLongestM = 20.0;
+  constexpr double kShortestM = 3.0;
+  // The whole range of wavelengths, or the previous fit's neighbourhood (within 15 %).
+  double k_lo = kTwoPi / kLongestM;
+  double k_hi = kTwoPi / kShortestM;
+  const bool local = previous.fitted();
+  if (local) {
+    k_lo = std::max(k_lo, previous.k_radpm * 0.85);
+    k_hi = std::min(k_hi, previous.k_radpm * 1.15);
+  }
+  if (local) {
+    angle = std::atan2(previous.axis.y(), previous.axis.x());  // already turned to its tilt
+  }
+  AxisFit fit = fit_about_axis(points, n, mean, angle, k_lo, k_hi);
+  // The principal line of a stretch of sinusoid that is not a whole number of periods is tilted
+  // against the sinusoid's own: turned by the fitted tilt, and fitted again near the wavenumber
+  // found (twice), when that fits better. A large tilt is no principal line's error but a wrong
+  // wavenumber's.
+  for (int pass = 0; pass < 2 && fit.ok && std::abs(fit.path.d) < 0.35 && std::abs(fit.path.d) > 0.01; ++pass) {
+    const double k = fit.path.k_radpm;
+    const AxisFit again = fit_about_axis(points, n, mean, angle + std::atan(fit.path.d),
+                                         std::max(kTwoPi / kLongestM, 0.9 * k), std::min(kTwoPi / kShortestM, 1.1 * k));
+    if (!again.ok || !(again.path.rms_m < fit.path.rms_m)) {
+      break;
+    }
+    angle += std::atan(fit.path.d);
+    const bool interior = fit.interior;
+    fit = again;
+    fit.interior = interior;
+  }
+  if (!fit.ok) {
+    return {};
+  }
+  const WeavePath& w = fit.path;
+  const double amp = w.amplitude_m();
+  // A best wavenumber at the grid's end is no minimum found (the sum of squares still falls beyond
+  // it), unless the grid was cut to the previous fit's neighbourhood. Less than kWeaveMinPeriods of
+  // a period leaves the wavelength and the amplitude undetermined.
+  // The residual the sensor's noise leaves: across the path, and along it times the path's slope
+  // (the RMS of a k cos(k s) is a k / sqrt 2), 1.5 times, and 2 cm for the model's own error.
+  const double slope = amp * w.k_radpm;
+  const double max_rms_m = 1.5 * noise_m * std::sqrt(1.0 + 0.5 * slope * slope) + 0.02;
+  if (!(fit.interior || local) || !(w.rms_m <= max_rms_m) || amp < 0.15 || w.rms_m > 0.25 * amp ||
+      fit.span_m < kWeaveMinPeriods * kTwoPi / w.k_radpm) {
+    return {};
+  }
+  return w;
+}
+
+void ObstacleTracker::update_weave(Track& t, const Position& measured) const {
+  constexpr int kPath = static_cast<int>(std::tuple_size<decltype(t.path)>::value);
+  // The path is kept from the first measurement, and fitted while the track sways.
+  const bool sways = t.sway_axis.squaredNorm() > 0.0;
+  if (!sways) {
+    t.weave = WeavePath{};
+  }
+  const double noise = std::max(params_.position_noise_m, 0.01);
+  if (t.weave.fitted()) {
+    // How far the measurement lies from the path: across the axis, over the path's slope there.
+    const WeavePath& w = t.weave;
+    const double s = w.along_m(measured);
+    const double slope = w.d + w.k_radpm * (w.a_m * std::cos(w.k_radpm * s) - w.b_m * std::sin(w.k_radpm * s));
+    const double miss = std::abs(w.lateral_m(s) - Position(-w.axis.y(), w.axis.x()).dot(measured - w.origin)) /
+                        std::sqrt(1.0 + slope * slope);
+    if (miss > 4.0 * noise + 3.0 * w.rms_m + 0.1) {
+      t.weave = WeavePath{};  // it left the path: refitted from the points to come
+    }
+  }
+  if (t.path_size > 0 &&
+      (measured - t.path[static_cast<std::size_t>((t.path_next - 1 + kPath) % kPath)]).norm() < kWeavePathStepM) {
+    return;
+  }
+  t.path[static_cast<std::size_t>(t.path_next)] = measured;
+  t.path_next = (t.path_next + 1) % kPath;
+  t.path_size = std::min(t.path_size + 1, kPath);
+  if (++t.path_unfitted < kWeaveRefitPoints || !sways) {
+    return;
+  }
+  t.path_unfitted = 0;
+  t.weave = fit_weave_path(t.path.data(), t.path_size, noise, t.weave);
 }
 
 bool ObstacleTracker::Track::sway(Position& axis, double& low, double& high) const {

@@ -98,6 +98,29 @@ void predict_regions(const ObstacleEstimate& o, const double* taus_s, std::size_
     }
   }
   const std::optional<Patrol> patrol = patrol_of(o, params);
+  // A track on a fitted weave path goes on along it: where along its axis it is, how fast it moves
+  // along it, and the patrol's direction along it.
+  const WeavePath& path = o.weave;
+  const bool on_path = params.predict_weave_path && path.fitted();
+  const double s_now = on_path ? path.along_m(o.position) : 0.0;
+  const double v_s = on_path ? o.velocity.dot(path.axis) : 0.0;
+  const double patrol_sense = on_path && patrol ? patrol->axis.dot(path.axis) : 0.0;
+  // The stretch of the path from s_a to s_b along its axis: its chord, widened by how far the path
+  // strays from it and by the fit's residual.
+  const auto stretch = [&](double s_a, double s_b, double radius, double margin) {
+    return PredictedObstacle{path.at(s_a), path.at(s_b),
+                             radius + path.rms_m + path.chord_deviation_m(std::abs(s_b - s_a)), margin};
+  };
+  // The path's turning point ahead (a known turning point, projected on the axis).
+  double turn_s = kInf;
+  if (on_path && params.predict_turn_points && std::abs(v_s) >= 0.2) {
+    for (int i = 0; i < o.turn_point_count; ++i) {
+      const double s_tp = path.along_m(o.turn_points[static_cast<std::size_t>(i)]);
+      if ((s_tp - s_now) * v_s > 0.0 && std::abs(s_tp - s_now) < std::abs(turn_s - s_now)) {
+        turn_s = s_tp;
+      }
+    }
+  }
   for (std::size_t k = 0; k < count; ++k) {
     const double tau_s = taus_s[k];
     PredictedObstacle* q = out + k * stride;
@@ -106,18 +129,30 @@ void predict_regions(const ObstacleEstimate& o, const double* taus_s, std::size_
     if (turning) {
       curve = o.position + arc_radius * Position(std::sin(h + w * tau_s) - sin_h, cos_h - std::cos(h + w * tau_s));
     }
-    const double radius = o.radius_m + params.prediction_sigmas * (o.position_sigma_m + tau_s * o.velocity_sigma_mps);
-    q[0] = {on, curve, radius, params.moving_margin_m};
+    const double spread = params.prediction_sigmas * (o.position_sigma_m + tau_s * o.velocity_sigma_mps);
+    const double radius = o.radius_m + spread;
+    const double s_on = s_now + v_s * tau_s;
+    if (on_path) {
+      q[0] = stretch(s_on - spread, s_on + spread, radius, params.moving_margin_m);
+    } else {
+      q[0] = {on, curve, radius, params.moving_margin_m};
+    }
     int next = 1;
     if (params.predict_turn_back) {
       if (patrol) {
         q[next++] = {on, on, -kInf, back_margin};  // a patroller turns back at its ends only
+      } else if (on_path) {
+        // Between going on and having turned back at once along the path: its chord (a cover of the
+        // stretch in between would be the band of its sway, which keeps a vehicle waiting).
+        q[next++] = {path.at(s_now - v_s * tau_s), v_s >= 0.0 ? q[0].b : q[0].a, radius + path.rms_m, back_margin};
       } else {
         q[next++] = {on, Position(o.position - tau_s * o.velocity), radius, back_margin};
       }
     }
     if (params.predict_weave) {
-      if (o.sway_axis.squaredNorm() > 0.0) {
+      if (on_path) {
+        q[next] = {on, on, -kInf, params.weave_margin_m};  // its path, not the band: above
+      } else if (o.sway_axis.squaredNorm() > 0.0) {
         const Position across(-o.sway_axis.y(), o.sway_axis.x());
         const Position along = o.position + (tau_s * o.velocity.dot(o.sway_axis)) * o.sway_axis;
         q[next] = {Position(along + o.sway_low_m * across), Position(along + o.sway_high_m * across), radius,
@@ -137,8 +172,20 @@ void predict_regions(const ObstacleEstimate& o, const double* taus_s, std::size_
           pa.slow_mps * tau_s < pa.to_end_m && pa.fast_mps * tau_s > pa.to_end_m;  // the end lies between
       const double lo = std::min(a, b);
       const double hi = folds ? pa.to_end_m : std::max(a, b);
-      q[next] = {Position(o.position + lo * pa.axis), Position(o.position + hi * pa.axis), radius + pa.band_m,
-                 params.moving_margin_m};
+      if (on_path) {
+        q[next] = stretch(s_now + patrol_sense * lo, s_now + patrol_sense * hi, radius, params.moving_margin_m);
+      } else {
+        q[next] = {Position(o.position + lo * pa.axis), Position(o.position + hi * pa.axis), radius + pa.band_m,
+                   params.moving_margin_m};
+      }
+    } else if (on_path && params.predict_turn_points) {
+      const double beyond = std::abs(v_s) * tau_s - std::abs(turn_s - s_now);
+      if (beyond > 0.0) {
+        const double s_back = turn_s - (v_s > 0.0 ? beyond : -beyond);
+        q[next] = stretch(s_back, s_back, radius, params.moving_margin_m);
+      } else {
+        q[next] = {on, on, -kInf, params.moving_margin_m};  // not there yet, or no point known: empty
+      }
     } else if (params.predict_turn_points) {
       if (speed * tau_s > to_turn) {
         const Position turned(o.position + ((2.0 * to_turn - speed * tau_s) / speed) * o.velocity);
@@ -161,7 +208,9 @@ double prediction_widening_m(const ObstacleEstimate& o, double tau_s, const Safe
   const double patrol = params.predict_turn_points && params.predict_patrol && o.turn_point_count == 2
                             ? std::max(0.0, o.turn_speed_mps - o.velocity.norm()) * tau_s
                             : 0.0;
-  return sigmas + band + patrol;
+  // A weave path's stretches reach across its whole amplitude, both ways, beyond the band.
+  const double path = params.predict_weave_path && o.weave.fitted() ? 2.0 * o.weave.amplitude_m() + o.weave.rms_m : 0.0;
+  return sigmas + band + patrol + path;
 }
 
 SafetyFilter::SafetyFilter(const SimulationParams& params, const StaticField& field, const SpeedRule& speed)

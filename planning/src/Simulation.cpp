@@ -336,6 +336,7 @@ struct Simulation::Impl : SpeedRule {
       e.turn_points = track.turn_points;
       e.turn_point_count = track.turn_point_count;
       e.turn_speed_mps = track.turn_speed_mps;
+      e.weave = track.weave;
     }
   }
 

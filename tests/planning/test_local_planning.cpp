@@ -1179,6 +1179,7 @@ TEST(SceneFile, ReferenceSceneStatesTheDefaults) {
   EXPECT_EQ(p.safety.weave_margin_m, d.safety.weave_margin_m);
   EXPECT_EQ(p.safety.predict_turn_points, d.safety.predict_turn_points);
   EXPECT_EQ(p.safety.predict_patrol, d.safety.predict_patrol);
+  EXPECT_EQ(p.safety.predict_weave_path, d.safety.predict_weave_path);
   EXPECT_NEAR(p.safety.filter_turn_gate_rad, d.safety.filter_turn_gate_rad, 1e-12);
   EXPECT_EQ(p.safety.filter_fan_headings, d.safety.filter_fan_headings);
   EXPECT_EQ(p.sensing.observed, d.sensing.observed);
@@ -1417,10 +1418,10 @@ TEST(RandomDynamicScenes, TwoHundredSeededScenesNoCollisionsObserved) {
   print_batch("observed (the default)", b);
   EXPECT_EQ(b.runs, 200);
   EXPECT_EQ(b.collisions, 0);
-  // Measured: 194 reached (4 unreachable, 2 time-outs), 7 runs breaking a margin; before the patrol
-  // prediction and the whole turn-back margin, 196 and 21.
-  EXPECT_GE(b.reached, 194);
-  EXPECT_LE(b.runs_with_violations, 7);
+  // Measured: 196 reached (4 unreachable), 5 runs breaking a margin; before the weave paths, 194
+  // (and 2 time-outs) and 7; before the patrol prediction and the whole turn-back margin, 196 and 21.
+  EXPECT_GE(b.reached, 196);
+  EXPECT_LE(b.runs_with_violations, 5);
 }
 
 // ---- The `ridgeline simulate` run directory (the contract with the renderer) --------------------

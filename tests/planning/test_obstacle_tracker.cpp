@@ -1,6 +1,7 @@
 // The obstacle sensor and its constant-velocity Kalman filter (ObstacleTracker.hpp).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -11,6 +12,8 @@
 
 namespace ridgeline::planning {
 namespace {
+
+constexpr double kTwoPi = 6.283185307179586;
 
 // Measures obstacle 0 and obstacle 1 at t with the sensor's noise (drawn y first, as gcc evaluated
 // the arguments when the tests were written).
@@ -23,24 +26,42 @@ void measure_pair(ObstacleTracker& tracker, Random& noise, double sigma, double 
   }
 }
 
-// A reciprocal obstacle on a 10 m line at 1 m/s.
-MovingObstacle shuttle_obstacle() {
-  MovingObstacle shuttle;
-  shuttle.model = MotionModel::kReciprocal;
-  shuttle.from = Position(2.0, 1.0);
-  shuttle.to = Position(8.0, 9.0);
-  shuttle.speed_mps = 1.0;
-  return shuttle;
+// An obstacle moving by `model` from `from` towards `to`.
+MovingObstacle line_obstacle(MotionModel model, const Position& from, const Position& to, double speed_mps) {
+  MovingObstacle o;
+  o.model = model;
+  o.from = from;
+  o.to = to;
+  o.speed_mps = speed_mps;
+  return o;
 }
 
-// Measures the shuttle (id 0) and an obstacle going straight on from its start (id 1) at steps
-// [from, to] of 0.1 s, with the sensor's noise.
-void measure_shuttle(ObstacleTracker& tracker, Random& noise, const SensingParams& params, int from, int to) {
-  const MovingObstacle shuttle = shuttle_obstacle();
-  MovingObstacle straight = shuttle;
+// A reciprocal obstacle on a 10 m line at 1 m/s.
+MovingObstacle shuttle_obstacle() {
+  return line_obstacle(MotionModel::kReciprocal, Position(2.0, 1.0), Position(8.0, 9.0), 1.0);
+}
+
+// A sinusoidal obstacle along the diagonal at 0.8 m/s, 1 m either side, every 5 m.
+MovingObstacle weaving_obstacle() {
+  MovingObstacle weaving = line_obstacle(MotionModel::kSinusoidal, Position(0.0, 0.0), Position(30.0, 30.0), 0.8);
+  weaving.amplitude_m = 1.0;
+  weaving.wavelength_m = 5.0;
+  return weaving;
+}
+
+// Measures `o` (id 0) and an obstacle going straight on from its start (id 1) at step k of 0.1 s,
+// with the sensor's noise.
+void measure_with_straight(ObstacleTracker& tracker, Random& noise, const SensingParams& params,
+                           const MovingObstacle& o, int k) {
+  MovingObstacle straight = o;
   straight.model = MotionModel::kConstantVelocity;
+  measure_pair(tracker, noise, params.position_noise_m, 0.1 * k, o, straight);
+}
+
+// The shuttle and the straight one at steps [from, to].
+void measure_shuttle(ObstacleTracker& tracker, Random& noise, const SensingParams& params, int from, int to) {
   for (int k = from; k <= to; ++k) {
-    measure_pair(tracker, noise, params.position_noise_m, 0.1 * k, shuttle, straight);
+    measure_with_straight(tracker, noise, params, shuttle_obstacle(), k);
   }
 }
 
@@ -151,22 +172,14 @@ TEST(ObstacleTracker, IsTheTextbookConstantVelocityKalmanFilter) {
 // one shows none, nor does a track younger than kSwayMinSpanS.
 TEST(ObstacleTracker, SwayOfAWeavingTrackAndNoneOfAStraightOne) {
   SensingParams params;
-  MovingObstacle weaving;
-  weaving.model = MotionModel::kSinusoidal;
-  weaving.from = Position(0.0, 0.0);
-  weaving.to = Position(30.0, 30.0);
-  weaving.speed_mps = 0.8;
-  weaving.amplitude_m = 1.0;
-  weaving.wavelength_m = 5.0;
-  MovingObstacle straight = weaving;
-  straight.model = MotionModel::kConstantVelocity;
+  const MovingObstacle weaving = weaving_obstacle();
   ObstacleTracker tracker(params);
   Random noise(4);
   Position axis;
   double low = 0.0;
   double high = 0.0;
   for (int k = 0; k <= 80; ++k) {
-    measure_pair(tracker, noise, params.position_noise_m, 0.1 * k, weaving, straight);
+    measure_with_straight(tracker, noise, params, weaving, k);
     if (k == 25) {
       EXPECT_FALSE(tracker.find(0)->sway(axis, low, high));  // 2.5 s: too young
     }
@@ -185,6 +198,110 @@ TEST(ObstacleTracker, SwayOfAWeavingTrackAndNoneOfAStraightOne) {
   EXPECT_NEAR(high + low, -2.0 * offset_now, 0.5);  // the band is centred on the line, not on the track
   EXPECT_FALSE(tracker.find(1)->sway(axis, low, high));
   EXPECT_EQ(axis, Position::Zero());
+}
+
+// Path points every 0.2 m along where `o` goes from t = 0, measured with 5 cm of noise per axis.
+std::vector<Position> path_points(const MovingObstacle& o, int count, Random& noise) {
+  std::vector<Position> points;
+  Position last = o.position(0.0);
+  for (double t = 0.0; static_cast<int>(points.size()) < count && t < 600.0; t += 0.01) {
+    const Position p = o.position(t);
+    if ((p - last).norm() >= kWeavePathStepM || points.empty()) {
+      const double nx = noise.normal(0.0, 0.05);
+      const double ny = noise.normal(0.0, 0.05);
+      points.push_back(p + Position(nx, ny));
+      last = p;
+    }
+  }
+  return points;
+}
+
+// A sinusoid across a tilted line, measured with noise along 10 m of its path (more than a period
+// of 5.5 m): the fit recovers its wavelength and amplitude, and its path lies within the noise of
+// the true one; started from that fit, a refit finds it again. Points along a straight line, back
+// and forth on one (a shuttle), a third of a period, or a noise blob fit nothing.
+TEST(WeavePath, FitsASinusoidAndNothingElse) {
+  MovingObstacle weaving;
+  weaving.model = MotionModel::kSinusoidal;
+  weaving.from = Position(3.0, 2.0);
+  weaving.to = weaving.from + 30.0 * Position(std::cos(0.5), std::sin(0.5));
+  weaving.speed_mps = 0.7;
+  weaving.amplitude_m = 1.1;
+  weaving.wavelength_m = 5.5;
+  weaving.phase_s = 2.0;
+  Random noise(11);
+  const std::vector<Position> points = path_points(weaving, 64, noise);
+  const WeavePath fit = fit_weave_path(points.data(), static_cast<int>(points.size()), 0.05);
+  ASSERT_TRUE(fit.fitted());
+  EXPECT_NEAR(fit.k_radpm, kTwoPi / 5.5, 0.03 * kTwoPi / 5.5);
+  EXPECT_NEAR(fit.amplitude_m(), 1.1, 0.08);
+  EXPECT_LT(fit.rms_m, 0.12);
+  EXPECT_GT(std::abs(fit.axis.dot(Position(std::cos(0.5), std::sin(0.5)))), 0.999);
+  // Where the obstacle really went, over the points' stretch: within 8 cm of the fitted path (2 cm
+  // here).
+  double worst = 0.0;
+  for (double t = 0.0; t < 12.0; t += 0.1) {
+    const Position p = weaving.position(t + 0.5);
+    worst = std::max(worst, (fit.at(fit.along_m(p)) - p).norm());
+  }
+  EXPECT_LT(worst, 0.08);
+  const WeavePath again = fit_weave_path(points.data(), static_cast<int>(points.size()), 0.05, fit);
+  ASSERT_TRUE(again.fitted());
+  EXPECT_NEAR(again.k_radpm, fit.k_radpm, 0.01);
+  // Nothing else fits.
+  MovingObstacle straight = weaving;
+  straight.model = MotionModel::kConstantVelocity;
+  std::vector<Position> line = path_points(straight, 64, noise);
+  EXPECT_FALSE(fit_weave_path(line.data(), static_cast<int>(line.size()), 0.05).fitted());
+  MovingObstacle shuttle = weaving;
+  shuttle.model = MotionModel::kReciprocal;
+  shuttle.to = weaving.from + 5.0 * Position(std::cos(0.5), std::sin(0.5));
+  line = path_points(shuttle, 64, noise);  // 12.8 m of path on a 5 m line
+  EXPECT_FALSE(fit_weave_path(line.data(), static_cast<int>(line.size()), 0.05).fitted());
+  std::vector<Position> third = path_points(weaving, 16, noise);  // 3.2 m of path: under 0.4 periods
+  EXPECT_FALSE(fit_weave_path(third.data(), static_cast<int>(third.size()), 0.05).fitted());
+  std::vector<Position> blob;
+  for (int i = 0; i < 64; ++i) {
+    const double nx = noise.normal(0.0, 1.0);
+    const double ny = noise.normal(0.0, 1.0);
+    blob.push_back(Position(5.0 + nx, 5.0 + ny));
+  }
+  EXPECT_FALSE(fit_weave_path(blob.data(), static_cast<int>(blob.size()), 0.05).fitted());
+  EXPECT_FALSE(fit_weave_path(points.data(), 10, 0.05).fitted());  // too few points
+}
+
+// The tracker fits a weaving track's path once it has swayed over most of a period, keeps it as
+// it is measured on, and fits none to a straight track or a shuttle.
+TEST(ObstacleTracker, FitsTheWeavingPathOfAWeavingTrack) {
+  SensingParams params;
+  const MovingObstacle weaving = weaving_obstacle();
+  ObstacleTracker tracker(params);
+  Random noise(5);
+  int first_fit = -1;
+  for (int k = 0; k <= 200; ++k) {
+    measure_with_straight(tracker, noise, params, weaving, k);
+    if (first_fit < 0 && tracker.find(0)->weave.fitted()) {
+      first_fit = k;
+    }
+    if (k > 0 && k % 10 == 0) {
+      EXPECT_FALSE(tracker.find(1)->weave.fitted()) << k;
+    }
+  }
+  // Not before the sway counts (3 s) nor 0.7 of a 5 m wavelength along the line at 0.8 m/s (4.4 s);
+  // here at 7.3 s, the first fit with a clear minimum and a residual the noise explains.
+  EXPECT_GE(first_fit, 44);
+  EXPECT_LE(first_fit, 100);
+  const WeavePath& w = tracker.find(0)->weave;
+  ASSERT_TRUE(w.fitted());
+  EXPECT_NEAR(w.k_radpm, kTwoPi / 5.0, 0.05);
+  EXPECT_NEAR(w.amplitude_m(), 1.0, 0.1);
+  for (double t = 14.0; t <= 20.0; t += 0.5) {
+    EXPECT_LT((w.at(w.along_m(weaving.position(t))) - weaving.position(t)).norm(), 0.1) << t;
+  }
+  ObstacleTracker shuttles(params);
+  measure_shuttle(shuttles, noise, params, 0, 200);
+  EXPECT_FALSE(shuttles.find(0)->weave.fitted());
+  EXPECT_FALSE(shuttles.find(1)->weave.fitted());
 }
 
 // A reciprocal obstacle, measured with noise, is seen to turn back at both ends of its line: the

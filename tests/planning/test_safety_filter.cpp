@@ -247,8 +247,18 @@ TEST(PredictRegions, ManyTimesAtOnceAsOneAtATime) {
   const auto per = static_cast<std::size_t>(rp::regions_per_obstacle(params.safety));
   ASSERT_EQ(per, 4U);
   const std::size_t stride = per + 1;  // room for another obstacle's regions in between
-  for (const int points : {1, 2}) {
-    e.turn_point_count = points;
+  rp::WeavePath path;                  // and on a weave path
+  path.origin = rp::Position(1, 6);
+  path.axis = e.velocity.normalized();
+  path.k_radpm = 1.1;
+  path.a_m = 0.7;
+  path.b_m = -0.3;
+  path.c_m = 0.2;
+  path.d = 0.05;
+  path.rms_m = 0.04;
+  for (const int points : {1, 2, -1, -2}) {
+    e.turn_point_count = std::abs(points);
+    e.weave = points < 0 ? path : rp::WeavePath{};
     std::vector<rp::PredictedObstacle> batch(taus.size() * stride);
     rp::predict_regions(e, taus.data(), taus.size(), stride, params.safety, batch.data());
     for (std::size_t k = 0; k < taus.size(); ++k) {
@@ -433,6 +443,98 @@ TEST(PredictRegions, APatrolTurnsBackAtItsEndsOnly) {
   rp::ObstacleEstimate beyond = e;
   beyond.position = rp::Position(13, 0);  // past an end by more than 0.5 m
   EXPECT_TRUE(turns_back_anywhere(beyond, sp));
+}
+
+// A track on a fitted weave path is predicted along it. Over the filter's horizon, where a
+// sinusoidal obstacle really gets to lies in the going-on region (extrapolating its velocity misses
+// it by more than its radius), the band of its sway is no longer kept from, and turning back at once
+// lies in the turn-back region. On patrol, past the end it heads for, it is in the turning-point
+// region, back along the path. Every region stays within what prediction_widening_m() reaches, and
+// with predict_weave_path off the regions are those without the fit.
+TEST(PredictRegions, AWeavingTrackGoesOnAlongItsPath) {
+  rp::SimulationParams params;
+  const rp::SafetyParams& sp = params.safety;
+  rp::MovingObstacle o;
+  o.model = rp::MotionModel::kSinusoidal;
+  o.from = rp::Position(0, 0);
+  o.to = rp::Position(20, 0);
+  o.speed_mps = 0.8;
+  o.amplitude_m = 1.2;
+  o.wavelength_m = 6.0;
+  o.radius_m = 0.4;
+  const auto estimate = [&](double t) {
+    rp::ObstacleEstimate e;
+    e.position = o.position(t);
+    e.velocity = o.velocity(t);
+    e.position_sigma_m = 0.03;
+    e.velocity_sigma_mps = 0.1;
+    e.radius_m = o.radius_m;
+    e.sway_axis = rp::Position(1, 0);
+    e.sway_low_m = -1.2 - e.position.y();  // across (-y, x) of (1, 0) is (0, 1)
+    e.sway_high_m = 1.2 - e.position.y();
+    e.weave.origin = rp::Position(0, 0);
+    e.weave.axis = rp::Position(1, 0);
+    e.weave.k_radpm = 2.0 * 3.14159265358979323846 / 6.0;
+    e.weave.a_m = 1.2;
+    e.weave.rms_m = 0.03;
+    return e;
+  };
+  rp::SafetyParams off = sp;
+  off.predict_weave_path = false;
+  const double inf = std::numeric_limits<double>::infinity();
+  // Reach of a region from the estimate, as the relevance test must cover it.
+  const auto reach = [](const rp::PredictedObstacle& q, const rp::ObstacleEstimate& e) {
+    return std::max((q.a - e.position).norm(), (q.b - e.position).norm()) + q.radius_m - e.radius_m;
+  };
+  const rp::ObstacleEstimate e = estimate(4.0);  // at x = 3.2, heading for (20, 0)
+  int straight_misses = 0;
+  for (double tau = 0.1; tau <= 4.1; tau += 0.5) {
+    rp::PredictedObstacle q[4];
+    rp::predict_regions(e, tau, sp, q);
+    const rp::Position truth = o.position(4.0 + tau);
+    EXPECT_LE(q[0].gap_m(truth), -o.radius_m) << tau;
+    EXPECT_EQ(q[0].margin_m, sp.moving_margin_m);
+    EXPECT_EQ(q[2].gap_m(truth), inf) << tau;  // no band
+    // Turned back at once: back along the path at its speed along the line.
+    EXPECT_LE(q[1].gap_m(o.position(4.0 - tau)), -o.radius_m) << tau;
+    for (const rp::PredictedObstacle& r : q) {
+      if (r.radius_m > -inf) {
+        EXPECT_LE(reach(r, e), e.velocity.norm() * tau + rp::prediction_widening_m(e, tau, sp) + 1e-9) << tau;
+      }
+    }
+    rp::PredictedObstacle without[4];
+    rp::ObstacleEstimate unfitted = e;
+    unfitted.weave = rp::WeavePath{};
+    rp::predict_regions(unfitted, tau, sp, without);
+    rp::predict_regions(e, tau, off, q);
+    for (int i = 0; i < 4; ++i) {
+      EXPECT_EQ(q[i].a, without[i].a);
+      EXPECT_EQ(q[i].b, without[i].b);
+      EXPECT_EQ(q[i].radius_m, without[i].radius_m);
+    }
+    straight_misses += q[0].gap_m(truth) > -o.radius_m ? 1 : 0;
+  }
+  EXPECT_GE(straight_misses, 5);
+  // On patrol between its ends (where it turned back, at x = 0 and x = 20), 1 m from the end: after
+  // the turn, back along the path within the turning-point region.
+  rp::ObstacleEstimate p = estimate(23.75);  // x = 19
+  p.turn_points[0] = o.position(0.0);
+  p.turn_points[1] = o.position(25.0);  // x = 20
+  p.turn_point_count = 2;
+  p.turn_speed_mps = o.velocity(24.9).norm();
+  for (double tau = 1.6; tau <= 4.1; tau += 0.5) {
+    rp::PredictedObstacle q[4];
+    rp::predict_regions(p, tau, sp, q);
+    const rp::Position truth = o.position(23.75 + tau);
+    ASSERT_LT(truth.x(), 20.0 - 0.5 * (tau - 1.25));  // turned back
+    EXPECT_LE(q[3].gap_m(truth), -o.radius_m) << tau;
+    EXPECT_EQ(q[1].gap_m(truth), inf) << tau;  // a patroller turns back at its ends only
+    for (const rp::PredictedObstacle& r : q) {
+      if (r.radius_m > -inf) {
+        EXPECT_LE(reach(r, p), p.velocity.norm() * tau + rp::prediction_widening_m(p, tau, sp) + 1e-9) << tau;
+      }
+    }
+  }
 }
 
 // The fan's first pass decides by the regions and cells that can break a margin alone: the same

@@ -48,6 +48,37 @@ struct MovingObstacle {
   Position velocity(double t_s) const;
 };
 
+/**
+ * A weaving obstacle's path as its track has fitted it (ObstacleTracker::Track::weave): the point s
+ * along `axis` from `origin` lies lateral_m(s) = c + d s + a sin(k s) + b cos(k s) to the left of
+ * the axis, the shape MotionModel::kSinusoidal moves along whichever way it goes. None (axis zero)
+ * until a path fits.
+ */
+struct WeavePath {
+  Position origin{Position::Zero()};
+  Position axis{Position::Zero()};  //!< unit, or zero: no fit
+  double k_radpm{0.0};              //!< 2 pi / wavelength [rad/m]
+  double a_m{0.0};
+  double b_m{0.0};
+  double c_m{0.0};
+  double d{0.0};      //!< the axis's tilt against the path's line
+  double rms_m{0.0};  //!< the fit's RMS residual across the axis [m]
+
+  bool fitted() const { return axis.squaredNorm() > 0.0; }
+  //! How far along the axis `p` lies [m].
+  double along_m(const Position& p) const { return axis.dot(p - origin); }
+  double lateral_m(double s) const { return c_m + d * s + a_m * std::sin(k_radpm * s) + b_m * std::cos(k_radpm * s); }
+  //! The path's point at s along the axis.
+  Position at(double s) const { return origin + s * axis + lateral_m(s) * Position(-axis.y(), axis.x()); }
+  double amplitude_m() const { return std::sqrt(a_m * a_m + b_m * b_m); }
+  //! At most how far the path over `length_m` along the axis strays from its chord [m]: its
+  //! curvature's bound (a k^2) times length^2 / 8, and never more than twice the amplitude.
+  double chord_deviation_m(double length_m) const {
+    const double amp = amplitude_m();
+    return std::min(2.0 * amp, amp * k_radpm * k_radpm * length_m * length_m / 8.0);
+  }
+};
+
 //! Squared distance from `p` to the segment from `a` along `d`, whose squared length is `dd` [m^2].
 inline double squared_distance_to_segment(const Position& p, const Position& a, const Position& d, double dd) {
   const double t = dd > 0.0 ? std::clamp((p - a).dot(d) / dd, 0.0, 1.0) : 0.0;

@@ -39,6 +39,22 @@ inline constexpr double kSwayMinSpanS = 3.0;
 //! ... and counts when the trail's band across its main direction is at least this wide [m] (a
 //! straight track's band is the filtered noise, a few centimetres).
 inline constexpr double kSwayMinWidthM = 0.3;
+//! A swaying track's path keeps a measured position every this far [m] (Track::path) ...
+inline constexpr double kWeavePathStepM = 0.2;
+//! ... and is fitted again (Track::weave) after this many new ones ...
+inline constexpr int kWeaveRefitPoints = 5;
+//! ... a fit counting once the path spans this many of its periods.
+inline constexpr double kWeaveMinPeriods = 0.7;
+
+/**
+ * The sinusoid across a line that fits `count` path points best (WeavePath: least squares across
+ * the line, wavelengths 3 to 20 m, the line turned to the fit's tilt), measured with a position
+ * noise of `noise_m` per axis: none when the points span less than kWeaveMinPeriods of its period,
+ * its amplitude is under 0.15 m, or its RMS residual exceeds what that noise explains (1.5 times,
+ * plus 2 cm) or a quarter of the amplitude. Searched near `previous`'s wavenumber (within 15 %)
+ * when that one fitted.
+ */
+WeavePath fit_weave_path(const Position* points, int count, double noise_m, const WeavePath& previous = {});
 
 /**
  * The rate at which the direction of motion turned from velocity `then` to velocity `now`, `dt_s`
@@ -100,6 +116,16 @@ class ObstacleTracker {
      */
     bool sway(Position& axis, double& low, double& high) const;
 
+    //! Where it was measured, a point every kWeavePathStepM while it sways, a ring (for the weave).
+    std::array<Position, 64> path{};
+    int path_size{0};
+    int path_next{0};
+    int path_unfitted{0};  //!< points added since the last fit
+    //! Its path fitted as a sinusoid across a line, refitted every kWeaveRefitPoints new points of
+    //! its path while the sway counts, and dropped when a measurement strays from it (none while
+    //! it does not sway).
+    WeavePath weave;
+
     Position position() const { return x.head<2>(); }
     Position velocity() const { return x.tail<2>(); }
     //! Standard deviation of the position and of the velocity along their most uncertain axis.
@@ -124,6 +150,7 @@ class ObstacleTracker {
   void predict(Track& track, double t_s) const;
   void update_turn_rate(Track& track) const;
   static void update_sway(Track& track);
+  void update_weave(Track& track, const Position& measured) const;
   static void update_turn_points(Track& track, const Position& velocity_then);
 
   SensingParams params_;

@@ -38,6 +38,7 @@ struct ObstacleEstimate {
   std::array<Position, 2> turn_points{Position::Zero(), Position::Zero()};  // Eigen leaves {} uninitialised
   int turn_point_count{0};
   double turn_speed_mps{0.0};  //!< ObstacleTracker::Track::turn_speed_mps
+  WeavePath weave{};           //!< ObstacleTracker::Track::weave
 };
 
 //! The regions predict_regions() writes per obstacle: 1, plus 1 with predict_turn_back, plus 1 with
@@ -54,15 +55,18 @@ int regions_per_obstacle(const SafetyParams& params);
  * empty region, radius -infinity, when the estimate has no sway); with predict_turn_points, last,
  * where turning back at the known turning point it heads for puts it, kept moving_margin_m from
  * (empty until it would have got there, or with no such point). All widened by prediction_sigmas
- * x (position sigma + tau_s x velocity sigma). Writes regions_per_obstacle(params) regions.
+ * x (position sigma + tau_s x velocity sigma). With predict_weave_path and a fitted weave path
+ * (ObstacleEstimate::weave), going on, turning back and the turning points follow that path instead
+ * (chords of its stretches, widened by how far it strays from them and by the fit's residual) and
+ * the weave region is empty. Writes regions_per_obstacle(params) regions.
  */
 void predict_regions(const ObstacleEstimate& obstacle, double tau_s, const SafetyParams& params,
                      PredictedObstacle* out);
 /**
  * How much farther than going on at its speed, kept moving_margin_m from, predict_regions() can
  * reach from the obstacle `tau_s` ahead [m]: the widening by the track's uncertainty, the band of
- * its sway with what its margin adds, and a patrol's speed at its last turn beyond the estimate's
- * (0 with predict_with_model). For telling which obstacles a
+ * its sway with what its margin adds, a patrol's speed at its last turn beyond the estimate's, and
+ * a weave path's amplitude both ways (0 with predict_with_model). For telling which obstacles a
  * rollout can meet.
  */
 double prediction_widening_m(const ObstacleEstimate& obstacle, double tau_s, const SafetyParams& params);

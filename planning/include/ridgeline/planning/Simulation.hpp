@@ -163,6 +163,13 @@ struct SafetyParams {
    * out, and the turning-point region follows their line, widened across it by the track's sway.
    */
   bool predict_patrol{true};
+  /**
+   * Observed, without the models: a track whose path fits a sinusoid across a line
+   * (ObstacleTracker::Track::weave) is predicted along that path: going on along it at its speed
+   * along the line (and at a patrol's ends, back along it), kept moving_margin_m from, in place of
+   * going on straight and of the band of its sway.
+   */
+  bool predict_weave_path{true};
   //! The filter keeps the margins plus this much, for what happens between its rollout points [m].
   double filter_buffer_m{0.1};
   //! A rollout's "turn on the spot first" continuation stands still while the heading is further
