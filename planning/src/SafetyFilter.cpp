@@ -126,7 +126,7 @@ void predict_regions(const ObstacleEstimate& o, const double* taus_s, std::size_
     PredictedObstacle* q = out + k * stride;
     const Position on = o.position + tau_s * o.velocity;
     Position curve = on;
-    if (turning) {
+    if (turning && !on_path) {  // on a path, going on follows it instead
       curve = o.position + arc_radius * Position(std::sin(h + w * tau_s) - sin_h, cos_h - std::cos(h + w * tau_s));
     }
     const double spread = params.prediction_sigmas * (o.position_sigma_m + tau_s * o.velocity_sigma_mps);

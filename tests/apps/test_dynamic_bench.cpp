@@ -182,6 +182,61 @@ TEST(DynamicBench, AWrittenSceneFileRunsLikeTheSceneInMemory) {
   EXPECT_EQ(a.margin_violations, b.margin_violations);
 }
 
+// A written scene file carries the configuration it ran with, not the defaults: every setting it
+// writes, each away from its default, reads back the same.
+TEST(DynamicBench, AWrittenSceneFileKeepsItsConfiguration) {
+  planning::SimulationParams params = bench_params();
+  params.mode = planning::LocalMode::kDwa;
+  params.fusion.max_replans = 4;
+  params.dt_s = 0.05;
+  params.max_time_s = 90.0;
+  params.profile = planning::ApfProfile::kPaper;
+  params.apf.variant = planning::ApfVariant::kTraditional;
+  planning::SafetyParams& sf = params.safety;
+  sf.static_margin_m = 0.45;
+  sf.moving_margin_m = 1.2;
+  sf.filter_buffer_m = 0.23;
+  sf.predict_with_model = !sf.predict_with_model;
+  sf.predict_turn_back = !sf.predict_turn_back;
+  sf.turn_back_margin_m = 0.7;
+  sf.predict_turn_rate = !sf.predict_turn_rate;
+  sf.prediction_sigmas = 0.9;
+  sf.predict_weave = !sf.predict_weave;
+  sf.weave_margin_m = 0.6;
+  sf.predict_turn_points = !sf.predict_turn_points;
+  sf.predict_patrol = !sf.predict_patrol;
+  sf.predict_weave_path = !sf.predict_weave_path;
+  params.sensing.observed = !params.sensing.observed;
+  const Expected<DynamicScene> d = generate_dynamic_scene(109, {}, bench_params());
+  ASSERT_TRUE(d) << d.error().message;
+  const std::filesystem::path dir = test::fresh_test_dir("ridgeline_dynamic_config_");
+  ASSERT_TRUE(write_dynamic_scene(*d, params, (dir / "seed_109").string(), "settings"));
+  Expected<Scene> scene = load_scene((dir / "seed_109" / "scene.yaml").string());
+  ASSERT_TRUE(scene) << scene.error().message;
+  const planning::SimulationParams& p = scene->params;
+  EXPECT_EQ(p.mode, params.mode);
+  EXPECT_EQ(p.fusion.max_replans, 4);
+  EXPECT_EQ(p.dt_s, 0.05);
+  EXPECT_EQ(p.max_time_s, 90.0);
+  EXPECT_EQ(p.profile, params.profile);
+  EXPECT_EQ(p.apf.variant, params.apf.variant);
+  const planning::SafetyParams& q = p.safety;
+  EXPECT_EQ(q.static_margin_m, 0.45);
+  EXPECT_EQ(q.moving_margin_m, 1.2);
+  EXPECT_EQ(q.filter_buffer_m, 0.23);
+  EXPECT_EQ(q.predict_with_model, sf.predict_with_model);
+  EXPECT_EQ(q.predict_turn_back, sf.predict_turn_back);
+  EXPECT_EQ(q.turn_back_margin_m, 0.7);
+  EXPECT_EQ(q.predict_turn_rate, sf.predict_turn_rate);
+  EXPECT_EQ(q.prediction_sigmas, 0.9);
+  EXPECT_EQ(q.predict_weave, sf.predict_weave);
+  EXPECT_EQ(q.weave_margin_m, 0.6);
+  EXPECT_EQ(q.predict_turn_points, sf.predict_turn_points);
+  EXPECT_EQ(q.predict_patrol, sf.predict_patrol);
+  EXPECT_EQ(q.predict_weave_path, sf.predict_weave_path);
+  EXPECT_EQ(p.sensing.observed, params.sensing.observed);
+}
+
 // CI's smoke version of the benchmark: 50 scenes, the default configuration (observed obstacles)
 // without a collision and nearly always reaching the goal, the model-prediction oracle keeping both
 // margins throughout; the table, the JSON, the plot and the failing scenes written.

@@ -7,7 +7,7 @@ map: ../maps/dynamic.yaml          # required: map_server YAML or Moving AI .map
 start: [2.0, 10.0]                 # required [x, y] m, map frame
 goal: [38.0, 10.0]                 # required [x, y] m
 # start_heading_deg: 0             # default: facing the first sub-goal
-mode: fusion                       # fusion | apf
+mode: fusion                       # fusion | apf | dwa
 dt_s: 0.1                          # s
 max_time_s: 300.0                  # s
 vehicle:
@@ -53,6 +53,7 @@ planner:
   oscillation_factor: 3.0          # a local minimum is "oscillation" above this x min_progress_m driven
   goal_braking_fraction: 0.5       # approach the goal braking at this fraction of max_accel_mps2
 apf:
+  profile: default                 # default | paper (the equations as printed; sets the other keys' defaults)
   variant: improved                # improved | traditional
   k_att: 1.0
   k_rep: 0.5
@@ -73,14 +74,32 @@ safety:
   filter_buffer_m: 0.1
   filter_turn_gate_deg: 30.0       # a rollout turns on the spot first beyond this heading error
   filter_fan_headings: 16          # alternative headings of the fan (even, 4-64), 4 speeds each
-  predict_with_model: true
+  predict_with_model: false         # true: predicted by the obstacles' true motion models (an oracle)
   predict_turn_back: true
-  turn_back_margin_m: 0.5
+  turn_back_margin_m: 1.0
   predict_turn_rate: true
   prediction_sigmas: 0.5
   predict_weave: true
   weave_margin_m: 0.75
   predict_turn_points: true
+  predict_patrol: true             # a track seen to turn back at two places patrols between them
+  predict_weave_path: true         # a track whose path fits a sinusoid goes on along it
+dwa:                               # mode dwa: the dynamic window approach instead of the APF
+  speed_samples: 7                 # speeds sampled across the window
+  turn_samples: 15                 # turn rates sampled
+  heading_weight: 0.8              # objective: heading + clearance + velocity terms, each in [0, 1]
+  clearance_weight: 0.4
+  velocity_weight: 0.3
+  clearance_cap_m: 1.5             # the clearance term saturates this far beyond the margins
+  horizon_s: 2.5                   # arcs held this long (at most safety.filter_horizon_s)
+sensing:
+  observed: true                   # false: the planner reads the obstacles' true positions and velocities
+  range_m: 15.0                    # obstacles whose centre is this close are measured
+  rate_hz: 10.0                    # measurements per second
+  position_noise_m: 0.05           # standard deviation per axis
+  accel_noise_mps2: 1.0            # the filter's process noise (white acceleration)
+  track_timeout_s: 1.0             # a track not measured for this long is dropped
+  seed: 1                          # measurement noise
 moving_obstacles:
   - id: 1                          # default: its index in the list
     model: reciprocal              # reciprocal | sinusoidal | constant_velocity
