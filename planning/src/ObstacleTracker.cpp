@@ -21,6 +21,10 @@ double largest_sigma(const Eigen::Matrix4d& p, int i) {
   return std::sqrt(std::max(0.0, mean + spread));
 }
 
+// The direction of the principal axis of a scatter with second moments cxx, cxy and cyy (of a
+// symmetric 2x2 matrix, in closed form) [rad].
+double principal_angle(double cxx, double cxy, double cyy) { return 0.5 * std::atan2(2.0 * cxy, cxx - cyy); }
+
 }  // namespace
 
 double ObstacleTracker::Track::position_sigma_m() const { return largest_sigma(p, 0); }
@@ -112,6 +116,7 @@ namespace {
 
 constexpr double kTwoPi = 6.283185307179586;
 constexpr int kMaxPathPoints = 256;
+constexpr int kMaxWavenumbers = 256;  // of the grid searched
 
 // A sinusoid fitted across the line through `mean` at `angle`, its wavenumber searched over
 // [k_lo, k_hi]: the path (its rms), the points' span along the line, and whether the best
@@ -127,8 +132,8 @@ AxisFit fit_about_axis(const Position* points, int n, const Position& mean, doub
   AxisFit out;
   const Position u(std::cos(angle), std::sin(angle));
   const Position across(-u.y(), u.x());
-  std::array<double, kMaxPathPoints> s{};
-  std::array<double, kMaxPathPoints> l{};
+  std::array<double, kMaxPathPoints> s;
+  std::array<double, kMaxPathPoints> l;
   double s_lo = std::numeric_limits<double>::infinity();
   double s_hi = -s_lo;
   // The sums of the basis [sin, cos, 1, s] that do not depend on the wavenumber.
@@ -186,18 +191,18 @@ AxisFit fit_about_axis(const Position* points, int n, const Position& mean, doub
     return f;
   };
   // Every wavenumber of the grid, sin and cos by rotation (two sincos a point, not one a step).
-  std::array<double, kMaxPathPoints> sn{};
-  std::array<double, kMaxPathPoints> cs{};
-  std::array<double, kMaxPathPoints> rs{};
-  std::array<double, kMaxPathPoints> rc{};
+  std::array<double, kMaxPathPoints> sn;
+  std::array<double, kMaxPathPoints> cs;
+  std::array<double, kMaxPathPoints> rs;
+  std::array<double, kMaxPathPoints> rc;
   for (int i = 0; i < n; ++i) {
     sn[i] = std::sin(k_lo * s[i]);
     cs[i] = std::cos(k_lo * s[i]);
     rs[i] = std::sin(dk * s[i]);
     rc[i] = std::cos(dk * s[i]);
   }
-  std::array<double, 256> sse{};
-  const int m = std::min(1 + static_cast<int>(std::ceil((k_hi - k_lo) / dk)), static_cast<int>(sse.size()));
+  std::array<double, kMaxWavenumbers> sse;
+  const int m = std::min(1 + static_cast<int>(std::ceil((k_hi - k_lo) / dk)), kMaxWavenumbers);
   int best = -1;
   for (int j = 0; j < m; ++j) {
     sse[static_cast<std::size_t>(j)] = solve(sn.data(), cs.data()).sse;
@@ -268,7 +273,7 @@ WeavePath fit_weave_path(const Position* points, int count, double noise_m, cons
     cxy += d.x() * d.y();
     cyy += d.y() * d.y();
   }
-  double angle = 0.5 * std::atan2(2.0 * cxy, cxx - cyy);
+  double angle = principal_angle(cxx, cxy, cyy);
   constexpr double kLongestM = 20.0;
   constexpr double kShortestM = 3.0;
   // The whole range of wavelengths, or the previous fit's neighbourhood (within 15 %).
@@ -278,8 +283,6 @@ WeavePath fit_weave_path(const Position* points, int count, double noise_m, cons
   if (local) {
     k_lo = std::max(k_lo, previous.k_radpm * 0.85);
     k_hi = std::min(k_hi, previous.k_radpm * 1.15);
-  }
-  if (local) {
     angle = std::atan2(previous.axis.y(), previous.axis.x());  // already turned to its tilt
   }
   AxisFit fit = fit_about_axis(points, n, mean, angle, k_lo, k_hi);
@@ -304,13 +307,13 @@ WeavePath fit_weave_path(const Position* points, int count, double noise_m, cons
   }
   const WeavePath& w = fit.path;
   const double amp = w.amplitude_m();
-  // A best wavenumber at the grid's end is no minimum found (the sum of squares still falls beyond
-  // it), unless the grid was cut to the previous fit's neighbourhood. Less than kWeaveMinPeriods of
-  // a period leaves the wavelength and the amplitude undetermined.
   // The residual the sensor's noise leaves: across the path, and along it times the path's slope
   // (the RMS of a k cos(k s) is a k / sqrt 2), 1.5 times, and 2 cm for the model's own error.
   const double slope = amp * w.k_radpm;
   const double max_rms_m = 1.5 * noise_m * std::sqrt(1.0 + 0.5 * slope * slope) + 0.02;
+  // A best wavenumber at the grid's end is no minimum found (the sum of squares still falls beyond
+  // it), unless the grid was cut to the previous fit's neighbourhood. Less than kWeaveMinPeriods of
+  // a period leaves the wavelength and the amplitude undetermined.
   if (!(fit.interior || local) || !(w.rms_m <= max_rms_m) || amp < 0.15 || w.rms_m > 0.25 * amp ||
       fit.span_m < kWeaveMinPeriods * kTwoPi / w.k_radpm) {
     return {};
@@ -330,9 +333,7 @@ void ObstacleTracker::update_weave(Track& t, const Position& measured) const {
     // How far the measurement lies from the path: across the axis, over the path's slope there.
     const WeavePath& w = t.weave;
     const double s = w.along_m(measured);
-    const double slope = w.d + w.k_radpm * (w.a_m * std::cos(w.k_radpm * s) - w.b_m * std::sin(w.k_radpm * s));
-    const double miss = std::abs(w.lateral_m(s) - Position(-w.axis.y(), w.axis.x()).dot(measured - w.origin)) /
-                        std::sqrt(1.0 + slope * slope);
+    const double miss = std::abs(w.lateral_m(s) - w.across_m(measured)) / std::sqrt(1.0 + w.slope(s) * w.slope(s));
     if (miss > 4.0 * noise + 3.0 * w.rms_m + 0.1) {
       t.weave = WeavePath{};  // it left the path: refitted from the points to come
     }
@@ -430,8 +431,8 @@ void ObstacleTracker::update_sway(Track& t) {
   const Position mean = origin + Position(sx / n, sy / n);
   Eigen::Matrix2d c;
   c << sxx - sx * sx / n, sxy - sx * sy / n, sxy - sx * sy / n, syy - sy * sy / n;
-  // The principal direction of the positions' scatter (of a symmetric 2x2 matrix, in closed form).
-  const double angle = 0.5 * std::atan2(2.0 * c(0, 1), c(0, 0) - c(1, 1));
+  // The principal direction of the positions' scatter.
+  const double angle = principal_angle(c(0, 0), c(0, 1), c(1, 1));
   const Position dir(std::cos(angle), std::sin(angle));
   const Position across(-dir.y(), dir.x());
   double lo = std::numeric_limits<double>::infinity();

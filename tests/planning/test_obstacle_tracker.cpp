@@ -235,6 +235,8 @@ TEST(WeavePath, FitsASinusoidAndNothingElse) {
   ASSERT_TRUE(fit.fitted());
   EXPECT_NEAR(fit.k_radpm, kTwoPi / 5.5, 0.03 * kTwoPi / 5.5);
   EXPECT_NEAR(fit.amplitude_m(), 1.1, 0.08);
+  // The noise's own residual: 0.05 m x sqrt(1 + (a k)^2 / 2) = 0.067 m; the fit's limit 1.5 x that
+  // + 2 cm.
   EXPECT_LT(fit.rms_m, 0.12);
   EXPECT_GT(std::abs(fit.axis.dot(Position(std::cos(0.5), std::sin(0.5)))), 0.999);
   // Where the obstacle really went, over the points' stretch: within 8 cm of the fitted path (2 cm

@@ -482,12 +482,17 @@ TEST(PredictRegions, AWeavingTrackGoesOnAlongItsPath) {
   rp::SafetyParams off = sp;
   off.predict_weave_path = false;
   const double inf = std::numeric_limits<double>::infinity();
-  // Reach of a region from the estimate, as the relevance test must cover it.
-  const auto reach = [](const rp::PredictedObstacle& q, const rp::ObstacleEstimate& e) {
-    return std::max((q.a - e.position).norm(), (q.b - e.position).norm()) + q.radius_m - e.radius_m;
+  // Every region reaches no farther from the estimate than the relevance test covers.
+  const auto expect_within_reach = [&](const rp::ObstacleEstimate& x, double tau, const rp::PredictedObstacle* q) {
+    for (int i = 0; i < 4; ++i) {
+      if (q[i].radius_m > -inf) {
+        const double reach = std::max((q[i].a - x.position).norm(), (q[i].b - x.position).norm()) + q[i].radius_m;
+        EXPECT_LE(reach - x.radius_m, x.velocity.norm() * tau + rp::prediction_widening_m(x, tau, sp) + 1e-9)
+            << tau << " region " << i;
+      }
+    }
   };
   const rp::ObstacleEstimate e = estimate(4.0);  // at x = 3.2, heading for (20, 0)
-  int straight_misses = 0;
   for (double tau = 0.1; tau <= 4.1; tau += 0.5) {
     rp::PredictedObstacle q[4];
     rp::predict_regions(e, tau, sp, q);
@@ -497,11 +502,7 @@ TEST(PredictRegions, AWeavingTrackGoesOnAlongItsPath) {
     EXPECT_EQ(q[2].gap_m(truth), inf) << tau;  // no band
     // Turned back at once: back along the path at its speed along the line.
     EXPECT_LE(q[1].gap_m(o.position(4.0 - tau)), -o.radius_m) << tau;
-    for (const rp::PredictedObstacle& r : q) {
-      if (r.radius_m > -inf) {
-        EXPECT_LE(reach(r, e), e.velocity.norm() * tau + rp::prediction_widening_m(e, tau, sp) + 1e-9) << tau;
-      }
-    }
+    expect_within_reach(e, tau, q);
     rp::PredictedObstacle without[4];
     rp::ObstacleEstimate unfitted = e;
     unfitted.weave = rp::WeavePath{};
@@ -512,9 +513,12 @@ TEST(PredictRegions, AWeavingTrackGoesOnAlongItsPath) {
       EXPECT_EQ(q[i].b, without[i].b);
       EXPECT_EQ(q[i].radius_m, without[i].radius_m);
     }
-    straight_misses += q[0].gap_m(truth) > -o.radius_m ? 1 : 0;
+    // Its velocity's straight line leaves the path: 1.1 s ahead already 0.25 m across it, against
+    // a widening of 0.5 x (0.03 + 1.1 x 0.1) = 0.07 m.
+    if (tau > 1.0) {
+      EXPECT_GT(without[0].gap_m(truth), -o.radius_m) << tau;
+    }
   }
-  EXPECT_GE(straight_misses, 5);
   // On patrol between its ends (where it turned back, at x = 0 and x = 20), 1 m from the end: after
   // the turn, back along the path within the turning-point region.
   rp::ObstacleEstimate p = estimate(23.75);  // x = 19
@@ -529,11 +533,7 @@ TEST(PredictRegions, AWeavingTrackGoesOnAlongItsPath) {
     ASSERT_LT(truth.x(), 20.0 - 0.5 * (tau - 1.25));  // turned back
     EXPECT_LE(q[3].gap_m(truth), -o.radius_m) << tau;
     EXPECT_EQ(q[1].gap_m(truth), inf) << tau;  // a patroller turns back at its ends only
-    for (const rp::PredictedObstacle& r : q) {
-      if (r.radius_m > -inf) {
-        EXPECT_LE(reach(r, p), p.velocity.norm() * tau + rp::prediction_widening_m(p, tau, sp) + 1e-9) << tau;
-      }
-    }
+    expect_within_reach(p, tau, q);
   }
 }
 

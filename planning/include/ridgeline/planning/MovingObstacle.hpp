@@ -67,7 +67,11 @@ struct WeavePath {
   bool fitted() const { return axis.squaredNorm() > 0.0; }
   //! How far along the axis `p` lies [m].
   double along_m(const Position& p) const { return axis.dot(p - origin); }
+  //! How far `p` lies to the left of the axis [m].
+  double across_m(const Position& p) const { return Position(-axis.y(), axis.x()).dot(p - origin); }
   double lateral_m(double s) const { return c_m + d * s + a_m * std::sin(k_radpm * s) + b_m * std::cos(k_radpm * s); }
+  //! d lateral_m / d s at s.
+  double slope(double s) const { return d + k_radpm * (a_m * std::cos(k_radpm * s) - b_m * std::sin(k_radpm * s)); }
   //! The path's point at s along the axis.
   Position at(double s) const { return origin + s * axis + lateral_m(s) * Position(-axis.y(), axis.x()); }
   double amplitude_m() const { return std::sqrt(a_m * a_m + b_m * b_m); }
