@@ -192,10 +192,14 @@ const char* outcome_word(const SceneOutcome& o) {
   return planning::to_string(o.status);
 }
 
-SceneOutcome run_one(const DynamicScene& scene, const BenchConfiguration& config) {
+}  // namespace
+
+SceneOutcome run_dynamic_scene(const DynamicScene& scene, const BenchConfiguration& config) {
   SceneOutcome out;
   out.seed = scene.seed;
-  auto sim = planning::Simulation::create(scene.scene, config.params);
+  planning::SimulationParams params = config.params;
+  params.sensing.seed = scene.sensing_seed;
+  auto sim = planning::Simulation::create(scene.scene, params);
   if (!sim) {
     out.status = RunStatus::kUnreachable;
     out.reason = sim.error().message;
@@ -220,6 +224,8 @@ SceneOutcome run_one(const DynamicScene& scene, const BenchConfiguration& config
   return out;
 }
 
+namespace {
+
 // JSON has no infinity: a clearance to no moving obstacle at all is written as null.
 nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
@@ -243,6 +249,14 @@ std::string exact(double v) {
 
 std::string xy(const Position& p) { return "[" + exact(p.x()) + ", " + exact(p.y()) + "]"; }
 
+// A scene's sensor noise seed: a hash of the scene's seed (salted, so that the noise is not the
+// sequence the scene was drawn from) mixed with the base sensing seed; below 2^63, as a scene
+// file's sensing.seed must be.
+std::uint64_t sensing_seed_of(std::uint64_t scene_seed, std::uint64_t base_seed) {
+  constexpr std::uint64_t kSalt = 0xD1B54A32D192ED03ULL;
+  return Random(Random(scene_seed ^ kSalt).next() + base_seed).next() >> 1;
+}
+
 }  // namespace
 
 Expected<DynamicScene> generate_dynamic_scene(std::uint64_t seed, const DynamicSceneParams& sp,
@@ -262,6 +276,7 @@ Expected<DynamicScene> generate_dynamic_scene(std::uint64_t seed, const DynamicS
   for (int draw = 0; draw < kMaxDraws; ++draw) {
     DynamicScene out;
     out.seed = seed;
+    out.sensing_seed = sensing_seed_of(seed, params.sensing.seed);
     planning::SimulationScene& s = out.scene;
     s.grid = grid::CostGrid(geometry);
     s.start = Position(2.5, rng.uniform(3.0, sp.height_m - 3.0));
@@ -420,7 +435,7 @@ Expected<DynamicBenchResult> run_dynamic_bench(DynamicBenchOptions options) {
         continue;
       }
       for (const BenchConfiguration& c : result.configurations) {
-        per_scene[i].push_back(run_one(*scene, c));
+        per_scene[i].push_back(run_dynamic_scene(*scene, c));
       }
       scenes[i] = std::move(*scene);
       if (options.progress) {
@@ -636,7 +651,11 @@ Status write_dynamic_scene(const DynamicScene& scene, const planning::Simulation
        "\n  predict_turn_points: " + (params.safety.predict_turn_points ? "true" : "false") +
        "\n  predict_patrol: " + (params.safety.predict_patrol ? "true" : "false") +
        "\n  predict_weave_path: " + (params.safety.predict_weave_path ? "true" : "false") + "\n";
-  y += std::string("sensing:\n  observed: ") + (params.sensing.observed ? "true" : "false") + "\n";
+  const planning::SensingParams& se = params.sensing;
+  y += std::string("sensing:\n  observed: ") + (se.observed ? "true" : "false") + "\n  range_m: " + exact(se.range_m) +
+       "\n  rate_hz: " + exact(se.rate_hz) + "\n  position_noise_m: " + exact(se.position_noise_m) +
+       "\n  accel_noise_mps2: " + exact(se.accel_noise_mps2) + "\n  track_timeout_s: " + exact(se.track_timeout_s) +
+       "\n  seed: " + std::to_string(scene.sensing_seed) + "\n";
   if (!s.moving_obstacles.empty()) {
     y += "moving_obstacles:\n";
     for (const planning::MovingObstacle& o : s.moving_obstacles) {

@@ -1332,6 +1332,7 @@ BatchStats run_batch(int count, std::uint64_t seed0, rp::SimulationParams params
   params.max_time_s = 120.0;
   for (int i = 0; i < count; ++i) {
     const rp::SimulationScene scene = random_scene(seed0 + static_cast<std::uint64_t>(i), params);
+    params.sensing.seed = seed0 + static_cast<std::uint64_t>(i);  // each scene's sensor noise its own
     auto sim = rp::Simulation::create(scene, params);
     if (!sim) {
       ADD_FAILURE() << "scene " << i << ": " << sim.error().message;
@@ -1418,10 +1419,11 @@ TEST(RandomDynamicScenes, TwoHundredSeededScenesNoCollisionsObserved) {
   print_batch("observed (the default)", b);
   EXPECT_EQ(b.runs, 200);
   EXPECT_EQ(b.collisions, 0);
-  // Measured: 196 reached (4 unreachable), 5 runs breaking a margin; before the weave paths, 194
-  // (and 2 time-outs) and 7; before the patrol prediction and the whole turn-back margin, 196 and 21.
-  EXPECT_GE(b.reached, 196);
-  EXPECT_LE(b.runs_with_violations, 5);
+  // Measured: 198 reached (2 unreachable), 6 runs breaking a margin, since each scene has its own
+  // sensor noise. With one noise seed for all scenes: 196 and 5; before the weave paths, 194 (and
+  // 2 time-outs) and 7; before the patrol prediction and the whole turn-back margin, 196 and 21.
+  EXPECT_GE(b.reached, 198);
+  EXPECT_LE(b.runs_with_violations, 6);
 }
 
 // ---- The `ridgeline simulate` run directory (the contract with the renderer) --------------------

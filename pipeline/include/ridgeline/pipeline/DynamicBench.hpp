@@ -39,6 +39,10 @@ struct DynamicScene {
   planning::SimulationScene scene;
   //! The global route's length (the default planner, static obstacles only) [m].
   double route_length_m{0.0};
+  //! The seed of the obstacle sensor's noise in this scene's runs (sensing.seed): drawn from the
+  //! scene's seed and the base parameters' sensing seed, so that scenes do not share one noise
+  //! sequence and the noise is not the scene's own random draws again.
+  std::uint64_t sensing_seed{1};
 };
 
 /**
@@ -88,6 +92,13 @@ struct SceneOutcome {
   double step_compute_us{0.0};
   double step_compute_max_us{0.0};
 };
+
+/**
+ * One configuration on one scene, as run_dynamic_bench runs it: `config.params` with the scene's
+ * sensing seed (DynamicScene::sensing_seed). The scene file write_dynamic_scene writes runs the
+ * same.
+ */
+SceneOutcome run_dynamic_scene(const DynamicScene& scene, const BenchConfiguration& config);
 
 //! The rates and figures of one configuration over all scenes.
 struct ConfigurationSummary {
