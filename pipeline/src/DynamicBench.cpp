@@ -641,6 +641,7 @@ Status write_dynamic_scene(const DynamicScene& scene, const planning::Simulation
   y += "safety:\n  static_margin_m: " + exact(params.safety.static_margin_m) +
        "\n  moving_margin_m: " + exact(params.safety.moving_margin_m) +
        "\n  filter_buffer_m: " + exact(params.safety.filter_buffer_m) +
+       "\n  filter_comfort_m: " + exact(params.safety.filter_comfort_m) +
        "\n  predict_with_model: " + (params.safety.predict_with_model ? "true" : "false") +
        "\n  predict_turn_back: " + (params.safety.predict_turn_back ? "true" : "false") +
        "\n  turn_back_margin_m: " + exact(params.safety.turn_back_margin_m) +

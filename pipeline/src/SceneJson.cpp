@@ -75,6 +75,7 @@ nlohmann::json scene_parameters(const Scene& scene) {
                  {"filter_horizon_s", sf.filter_horizon_s},
                  {"filter_step_s", sf.filter_step_s},
                  {"filter_buffer_m", sf.filter_buffer_m},
+                 {"filter_comfort_m", sf.filter_comfort_m},
                  {"filter_turn_gate_deg", sf.filter_turn_gate_rad * kRadToDeg},
                  {"filter_fan_headings", sf.filter_fan_headings},
                  {"predict_with_model", sf.predict_with_model},

@@ -161,6 +161,7 @@ void parse_safety(Section s, planning::SafetyParams& p) {
   s.number("filter_horizon_s", p.filter_horizon_s);
   s.number("filter_step_s", p.filter_step_s);
   s.number("filter_buffer_m", p.filter_buffer_m);
+  s.number("filter_comfort_m", p.filter_comfort_m);
   s.angle_deg("filter_turn_gate_deg", p.filter_turn_gate_rad);
   s.integer("filter_fan_headings", p.filter_fan_headings, 4, 64);
   s.boolean("predict_with_model", p.predict_with_model);

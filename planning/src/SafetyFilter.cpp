@@ -246,7 +246,9 @@ void SafetyFilter::set_obstacles(const std::vector<PredictedObstacle>& predicted
 }
 
 SafetyFilter::NearRegion SafetyFilter::near_region(const PredictedObstacle& o) const {
-  const double moving_need = params_.vehicle.footprint_radius_m + params_.safety.filter_buffer_m;
+  // With the comfort room: the regions the comfort pass must see are a superset of the others.
+  const auto& sp = params_.safety;
+  const double moving_need = params_.vehicle.footprint_radius_m + sp.filter_buffer_m + sp.filter_comfort_m;
   const Position d = o.b - o.a;
   const double dd = d.squaredNorm();
   return {o.a,
@@ -306,7 +308,9 @@ void SafetyFilter::select_danger(const VehicleState& state) const {
   if (!restart(danger_, state)) {
     return;
   }
-  const double moving_need = params_.vehicle.footprint_radius_m + params_.safety.filter_buffer_m;
+  // With the comfort room: the regions the comfort pass must see are a superset of the others.
+  const auto& sp = params_.safety;
+  const double moving_need = params_.vehicle.footprint_radius_m + sp.filter_buffer_m + sp.filter_comfort_m;
   const Position& p = state.position;
   for (int k = 0; k < steps_; ++k) {
     const double reach = danger_.reach_m[static_cast<std::size_t>(k)];
@@ -388,8 +392,12 @@ template <bool kDecide>
 SafetyFilter::Slack SafetyFilter::rollout(const VehicleState& state, const VehicleCommand& command, Continuation how,
                                           const Slack* bound) const {
   const auto& sp = params_.safety;
-  const double static_need = params_.vehicle.footprint_radius_m + sp.static_margin_m + sp.filter_buffer_m;
-  const double moving_need = params_.vehicle.footprint_radius_m + sp.filter_buffer_m;  // plus each one's margin
+  // The comfort pass asks for filter_comfort_m more from the moving obstacles, and of the
+  // alternatives to the desired command as much more from the static ones too.
+  const double static_need = params_.vehicle.footprint_radius_m + sp.static_margin_m + sp.filter_buffer_m +
+                             (comfort_static_ ? sp.filter_comfort_m : 0.0);
+  const double moving_need = params_.vehicle.footprint_radius_m + sp.filter_buffer_m +
+                             (comfort_ ? sp.filter_comfort_m : 0.0);  // plus each one's margin
   if (kDecide) {
     select_danger(state);
   } else {
@@ -556,16 +564,7 @@ bool SafetyFilter::safe(const VehicleState& state, VehicleCommand& command, bool
   return false;
 }
 
-VehicleCommand SafetyFilter::filter(const VehicleState& state, const VehicleCommand& desired, double vmax,
-                                    bool& overridden) {
-  overridden = false;
-  VehicleCommand first = desired;
-  if (safe(state, first, &yielded_to_moving_)) {
-    overridden = first.speed_mps != desired.speed_mps;
-    last_ = first;
-    has_last_ = true;
-    return first;
-  }
+std::size_t SafetyFilter::build_fan(const VehicleCommand& desired, double vmax) {
   // The fan, cheapest deviation first: the first safe candidate is the closest safe one.
   const int half_fan = params_.safety.filter_fan_headings / 2;
   fan_.resize(static_cast<std::size_t>(params_.safety.filter_fan_headings) * 4 + 2);
@@ -591,14 +590,62 @@ VehicleCommand SafetyFilter::filter(const VehicleState& state, const VehicleComm
   }
   std::stable_sort(fan_.begin(), fan_.begin() + static_cast<std::ptrdiff_t>(n),
                    [](const FanCandidate& a, const FanCandidate& b) { return a.cost < b.cost; });
-  // First pass: the first safe candidate (rollouts stop at the first unsafe point).
+  return n;
+}
+
+VehicleCommand SafetyFilter::filter(const VehicleState& state, const VehicleCommand& desired, double vmax,
+                                    bool& overridden) {
+  overridden = false;
+  VehicleCommand first = desired;
+  const bool desired_safe = safe(state, first, &yielded_to_moving_);
   VehicleCommand best = first;
   bool found = false;
-  for (std::size_t i = 0; i < n && !found; ++i) {
-    VehicleCommand c = fan_[i].command;
-    if (safe(state, c)) {
+  std::size_t n = 0;
+  const auto& sp = params_.safety;
+  // The comfort pass, when some moving obstacle's region is within reach (the first safe()
+  // selected them): the closest command that keeps the comfort room from them too. The desired
+  // command is judged by the moving obstacles alone (a passage narrower than the room between
+  // static obstacles must not stop the vehicle); an alternative, which the vehicle would take only
+  // for the room, must keep it from the static ones as well (making room from a moving obstacle
+  // must not squeeze it against a static one).
+  if (sp.filter_comfort_m > 0.0 && !danger_.regions.empty()) {
+    comfort_ = true;
+    VehicleCommand c = desired;
+    if (desired_safe && safe(state, c)) {
       best = c;
       found = true;
+    } else {
+      // Leaving a safe desired command for more room from a moving obstacle is yielding to it (a
+      // wait, not a local minimum).
+      yielded_to_moving_ = yielded_to_moving_ || desired_safe;
+      comfort_static_ = true;
+      n = build_fan(desired, vmax);
+      for (std::size_t i = 0; i < n && !found; ++i) {
+        c = fan_[i].command;
+        if (safe(state, c)) {
+          best = c;
+          found = true;
+        }
+      }
+      comfort_static_ = false;
+    }
+    comfort_ = false;
+  }
+  if (!found && desired_safe) {
+    best = first;
+    found = true;
+  }
+  if (!found) {
+    if (n == 0) {
+      n = build_fan(desired, vmax);
+    }
+    // First pass: the first safe candidate (rollouts stop at the first unsafe point).
+    for (std::size_t i = 0; i < n && !found; ++i) {
+      VehicleCommand c = fan_[i].command;
+      if (safe(state, c)) {
+        best = c;
+        found = true;
+      }
     }
   }
   // None is safe: whole rollouts, and the best by the fallback order.

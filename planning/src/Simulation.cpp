@@ -167,6 +167,7 @@ Status validate(const SimulationParams& p) {
       {positive(p.safety.filter_horizon_s), "safety.filter_horizon_s must be > 0"},
       {positive(p.safety.filter_step_s), "safety.filter_step_s must be > 0"},
       {non_negative(p.safety.filter_buffer_m), "safety.filter_buffer_m must be >= 0"},
+      {non_negative(p.safety.filter_comfort_m), "safety.filter_comfort_m must be >= 0"},
       {non_negative(p.safety.prediction_sigmas), "safety.prediction_sigmas must be >= 0"},
       {non_negative(p.safety.turn_back_margin_m), "safety.turn_back_margin_m must be >= 0"},
       {non_negative(p.safety.weave_margin_m), "safety.weave_margin_m must be >= 0"},
@@ -705,7 +706,8 @@ bool Simulation::Impl::step() {
     // The safety filter only needs the obstacles it could meet within its own horizon (their
     // predictions widened by the track's uncertainty and the band of its sway, when those count).
     const double horizon = sp.filter_horizon_s + params.dt_s;
-    if (gap <= closing * horizon + sp.moving_margin_m + sp.filter_buffer_m + prediction_widening_m(e, horizon, sp)) {
+    if (gap <= closing * horizon + sp.moving_margin_m + sp.filter_buffer_m + sp.filter_comfort_m +
+                   prediction_widening_m(e, horizon, sp)) {
       relevant.push_back(static_cast<int>(j));
     }
     if (gap < lambda_m && dist > 1e-9) {

@@ -230,6 +230,7 @@ TEST(DynamicBench, AWrittenSceneFileKeepsItsConfiguration) {
   sf.static_margin_m = 0.45;
   sf.moving_margin_m = 1.2;
   sf.filter_buffer_m = 0.23;
+  sf.filter_comfort_m = 0.45;
   sf.predict_with_model = !sf.predict_with_model;
   sf.predict_turn_back = !sf.predict_turn_back;
   sf.turn_back_margin_m = 0.7;
@@ -264,6 +265,7 @@ TEST(DynamicBench, AWrittenSceneFileKeepsItsConfiguration) {
   EXPECT_EQ(q.static_margin_m, 0.45);
   EXPECT_EQ(q.moving_margin_m, 1.2);
   EXPECT_EQ(q.filter_buffer_m, 0.23);
+  EXPECT_EQ(q.filter_comfort_m, 0.45);
   EXPECT_EQ(q.predict_with_model, sf.predict_with_model);
   EXPECT_EQ(q.predict_turn_back, sf.predict_turn_back);
   EXPECT_EQ(q.turn_back_margin_m, 0.7);
@@ -299,10 +301,10 @@ TEST(DynamicBench, FiftySceneSmokeRun) {
   const nlohmann::json& s = j["configurations"][0]["summary"];
   EXPECT_EQ(s["collisions"], 0);
   EXPECT_GE(s["reached"].get<int>(), 49);
-  // Observed, a margin is broken in a few scenes of a hundred (issue 14's target is none): held
-  // where measured, 1 of these 50 since each scene has its own sensor noise (0 with one noise seed
-  // for all scenes since the patrol prediction, 2 before it).
-  EXPECT_LE(s["runs_with_margin_violations"].get<int>(), 1);
+  // Observed, a margin is broken in about one scene of a hundred (issue 14's target is none): held
+  // where measured, 0 of these 50 since the filter's comfort room (1 before it with each scene's own
+  // sensor noise; 0 with one noise seed for all scenes since the patrol prediction, 2 before it).
+  EXPECT_EQ(s["runs_with_margin_violations"], 0);
   ASSERT_EQ(j["configurations"][1]["name"], "model-prediction");
   const nlohmann::json& oracle = j["configurations"][1]["summary"];
   EXPECT_EQ(oracle["collisions"], 0);

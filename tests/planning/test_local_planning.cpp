@@ -1180,6 +1180,7 @@ TEST(SceneFile, ReferenceSceneStatesTheDefaults) {
   EXPECT_EQ(p.safety.predict_turn_points, d.safety.predict_turn_points);
   EXPECT_EQ(p.safety.predict_patrol, d.safety.predict_patrol);
   EXPECT_EQ(p.safety.predict_weave_path, d.safety.predict_weave_path);
+  EXPECT_EQ(p.safety.filter_comfort_m, d.safety.filter_comfort_m);
   EXPECT_NEAR(p.safety.filter_turn_gate_rad, d.safety.filter_turn_gate_rad, 1e-12);
   EXPECT_EQ(p.safety.filter_fan_headings, d.safety.filter_fan_headings);
   EXPECT_EQ(p.sensing.observed, d.sensing.observed);
@@ -1419,11 +1420,13 @@ TEST(RandomDynamicScenes, TwoHundredSeededScenesNoCollisionsObserved) {
   print_batch("observed (the default)", b);
   EXPECT_EQ(b.runs, 200);
   EXPECT_EQ(b.collisions, 0);
-  // Measured: 198 reached (2 unreachable), 6 runs breaking a margin, since each scene has its own
-  // sensor noise. With one noise seed for all scenes: 196 and 5; before the weave paths, 194 (and
-  // 2 time-outs) and 7; before the patrol prediction and the whole turn-back margin, 196 and 21.
-  EXPECT_GE(b.reached, 198);
-  EXPECT_LE(b.runs_with_violations, 6);
+  // Measured: 192 reached (6 local minima and 2 time-outs in crowded scenes, up to six obstacles
+  // on a 30 x 20 m map, where the filter's comfort room keeps the vehicle back), 3 runs breaking a
+  // margin, since the comfort room; before it, 198 and 6 (each scene with its own sensor noise).
+  // With one noise seed for all scenes: 196 and 5; before the weave paths, 194 (and 2 time-outs)
+  // and 7; before the patrol prediction, 196 and 21.
+  EXPECT_GE(b.reached, 192);
+  EXPECT_LE(b.runs_with_violations, 3);
 }
 
 // ---- The `ridgeline simulate` run directory (the contract with the renderer) --------------------

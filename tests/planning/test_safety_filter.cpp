@@ -132,6 +132,71 @@ TEST(SafetyFilter, YieldsToAMovingObstacleOnlyWhenItsPredictionComesClose) {
   EXPECT_FALSE(filter.yielded_to_moving());
 }
 
+// The comfort pass: a desired command that keeps margin + buffer from a moving obstacle's region,
+// but not the comfort room beyond, is left for the closest command that keeps that room too (and
+// that is yielding to the obstacle); without comfort, or when no command has that much room, the
+// desired command stands.
+TEST(SafetyFilter, PrefersCommandsWithComfortRoomWhenThereAreAny) {
+  rp::SimulationParams params;
+  ASSERT_GT(params.safety.filter_comfort_m, 0.0);
+  const FlatSpeed speed(params.vehicle.max_speed_mps);
+  const double v = params.vehicle.max_speed_mps;
+  const rp::StaticField open(field_grid(false));
+  const rp::VehicleState s = at(5.0, 10.0, 0.0, v);
+  const rp::VehicleCommand east{0.0, v};
+  // A standing obstacle of 0.5 m (margin 1 m) beside the line just ahead: driving east, held or
+  // braked, passes it with half the comfort room to spare beyond margin + buffer.
+  const double spare = 0.5 * params.safety.filter_comfort_m;
+  const double beside = 0.5 + 1.0 + params.vehicle.footprint_radius_m + params.safety.filter_buffer_m + spare;
+  auto run = [&](const rp::SimulationParams& p, bool& overridden, bool& yielded) {
+    rp::SafetyFilter filter(p, open, speed);
+    std::vector<rp::PredictedObstacle> predicted(
+        static_cast<std::size_t>(filter.steps()),
+        {rp::Position(6.5, 10.0 + beside), rp::Position(6.5, 10.0 + beside), 0.5, 1.0});
+    filter.set_obstacles(predicted);
+    EXPECT_TRUE(filter.hold_slack(s, east).safe());
+    EXPECT_NEAR(filter.hold_slack(s, east).moving_m, spare, 0.01);  // the rollout's points near x = 6.5
+    const rp::VehicleCommand c = filter.filter(s, east, v, overridden);
+    yielded = filter.yielded_to_moving();
+    return c;
+  };
+  bool overridden = false;
+  bool yielded = false;
+  const rp::VehicleCommand roomy = run(params, overridden, yielded);
+  EXPECT_TRUE(overridden);
+  EXPECT_TRUE(yielded);
+  // Away from the obstacle (a heading to the right, or slower).
+  EXPECT_TRUE(roomy.heading_rad < 0.0 || roomy.speed_mps < v) << roomy.heading_rad << " rad, " << roomy.speed_mps;
+  // The room it keeps: safe for a filter whose buffer holds the comfort too.
+  rp::SimulationParams wide = params;
+  wide.safety.filter_buffer_m += params.safety.filter_comfort_m;
+  wide.safety.filter_comfort_m = 0.0;
+  {
+    rp::SafetyFilter check(wide, open, speed);
+    check.set_obstacles(std::vector<rp::PredictedObstacle>(
+        static_cast<std::size_t>(check.steps()),
+        {rp::Position(6.5, 10.0 + beside), rp::Position(6.5, 10.0 + beside), 0.5, 1.0}));
+    bool o = false;
+    const rp::VehicleCommand again = check.filter(s, east, v, o);
+    EXPECT_EQ(again.heading_rad, roomy.heading_rad);
+    EXPECT_EQ(again.speed_mps, roomy.speed_mps);
+  }
+  // Without comfort: the closest safe command, the desired one.
+  rp::SimulationParams none = params;
+  none.safety.filter_comfort_m = 0.0;
+  rp::VehicleCommand kept = run(none, overridden, yielded);
+  EXPECT_FALSE(overridden);
+  EXPECT_FALSE(yielded);
+  EXPECT_EQ(kept.heading_rad, east.heading_rad);
+  // More comfort than any command can keep (the obstacle is 3 m away): the desired one too.
+  rp::SimulationParams huge = params;
+  huge.safety.filter_comfort_m = 50.0;
+  kept = run(huge, overridden, yielded);
+  EXPECT_FALSE(overridden);
+  EXPECT_EQ(kept.heading_rad, east.heading_rad);
+  EXPECT_EQ(kept.speed_mps, east.speed_mps);
+}
+
 // Standing inside the filter's buffer beside a wall (pushed there while avoiding), no rollout can
 // be safe: its first point is in the buffer too. The fallback must still drive out of the buffer,
 // not stand there for good (a stall the random-scene benchmark found).

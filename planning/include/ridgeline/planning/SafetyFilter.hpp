@@ -82,8 +82,10 @@ void predict_regions(const ObstacleEstimate& obstacle, const double* taus_s, std
  * obstacles' predicted positions, and keeps it when every point keeps footprint + margin +
  * filter_buffer_m from both. A command that is not safe held may still be safe held for one step
  * and then braked, or turned on the spot first (until within filter_turn_gate_rad) and then driven;
- * else the fan (filter_fan_headings headings x 4 speeds) is tried, cheapest deviation first; when
- * none is safe, the least unsafe by a fixed order (never touch a static obstacle, then a moving one,
+ * else the fan (filter_fan_headings headings x 4 speeds) is tried, cheapest deviation first. The
+ * desired command, then the fan, are tried first keeping filter_comfort_m more from the moving
+ * obstacles' regions (the comfort pass, when some are near), then without (the closest safe
+ * command); when none is safe, the least unsafe by a fixed order (never touch a static obstacle, then a moving one,
  * then keep the static margin, then the moving margin, then end as far out of the static buffer as
  * possible, then keep as much of the moving margin as possible).
  */
@@ -113,8 +115,9 @@ class SafetyFilter {
    */
   VehicleCommand filter(const VehicleState& state, const VehicleCommand& desired, double vmax, bool& overridden);
 
-  //! Whether the last filter() found the desired command unsafe because of a moving obstacle (the
-  //! vehicle is yielding to one, which is waiting, not a local minimum).
+  //! Whether the last filter() found the desired command unsafe because of a moving obstacle, or
+  //! left it, safe, for the comfort room from one (the vehicle is yielding to one, which is
+  //! waiting, not a local minimum).
   bool yielded_to_moving() const { return yielded_to_moving_; }
 
   //! Margin slacks over a rollout (negative: a margin, with the filter's buffer, would be broken) [m].
@@ -158,6 +161,8 @@ class SafetyFilter {
   //! `held_breaks_moving`, when given, tells whether holding the command breaks a moving margin at
   //! the first point where it breaks any.
   bool safe(const VehicleState& state, VehicleCommand& command, bool* held_breaks_moving = nullptr) const;
+  //! Fills fan_ for `desired`, cheapest deviation first; returns its size.
+  std::size_t build_fan(const VehicleCommand& desired, double vmax);
   //! Selects, for every rollout point, the regions that can be the nearest to a rollout from `state`
   //! (for whole rollouts).
   void select_near(const VehicleState& state) const;
@@ -221,7 +226,10 @@ class SafetyFilter {
   mutable std::array<Direction, 64> directions_;
   std::vector<FanCandidate> fan_;  // kept between calls: no allocation per step
   bool yielded_to_moving_{false};
-  VehicleCommand last_{};  // the last command filter() returned
+  // Whether the rollouts at hand keep the comfort room too (SafetyParams::filter_comfort_m).
+  mutable bool comfort_{false};
+  mutable bool comfort_static_{false};  // ... and from the static obstacles
+  VehicleCommand last_{};               // the last command filter() returned
   bool has_last_{false};
 };
 

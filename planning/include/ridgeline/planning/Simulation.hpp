@@ -172,6 +172,17 @@ struct SafetyParams {
   bool predict_weave_path{true};
   //! The filter keeps the margins plus this much, for what happens between its rollout points [m].
   double filter_buffer_m{0.1};
+  /**
+   * Room from the moving obstacles the filter prefers beyond margin + buffer, when some command
+   * keeps it: first the closest command (the desired one, else the fan's cheapest) that keeps
+   * this much more from their predicted regions; only when none does, the closest that keeps
+   * margin + buffer. Not a margin: where there is no such room, nothing changes. It keeps a
+   * prediction's error short of the margin where there is room (0: the closest safe command,
+   * hugging margin + buffer). The desired command is judged by the moving obstacles alone (static
+   * ones are known exactly, and a passage narrower than the room must not stop the vehicle); an
+   * alternative taken for the room must keep as much more from the static obstacles too [m].
+   */
+  double filter_comfort_m{0.3};
   //! A rollout's "turn on the spot first" continuation stands still while the heading is further
   //! than this from the command [rad, in (0, pi]] (scene key filter_turn_gate_deg, default 30 deg).
   double filter_turn_gate_rad{3.14159265358979323846 / 6.0};

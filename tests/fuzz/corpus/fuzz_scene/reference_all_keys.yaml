@@ -72,6 +72,7 @@ safety:
   filter_horizon_s: 4
   filter_step_s: 0.25
   filter_buffer_m: 0.1
+  filter_comfort_m: 0.3     # room preferred beyond margin + buffer when some command keeps it
   filter_turn_gate_deg: 30.0       # a rollout turns on the spot first beyond this heading error
   filter_fan_headings: 16          # alternative headings of the fan (even, 4-64), 4 speeds each
   predict_with_model: false         # true: predicted by the obstacles' true motion models (an oracle)
