@@ -198,6 +198,8 @@ TEST(SceneFormat, ErrorsNameTheFileKeyAndLine) {
       {"map: m.yaml\nstart: [0, 0]\ngoal: [1, 1]\nplanner: {subgoal_radius_m: -1}\n",
        "x.yaml: planner.subgoal_radius_m must be > 0"},
       {"map: m.yaml\nstart: [0, 0]\ngoal: [1, 1]\napf: {n: 0}\n", "x.yaml: apf.n must be > 0"},
+      {"map: m.yaml\nstart: [0, 0]\ngoal: [1, 1]\nsafety: {filter_comfort_m: -0.1}\n",
+       "x.yaml: safety.filter_comfort_m must be >= 0"},
       {"map: m.yaml\nstart: [0, 0]\ngoal: [1, 1]\nplanner: {cost_weight: -2}\n",
        "x.yaml: planner.cost_weight must be finite and >= 0"},
       {"terrain: {file: a.obj, import_timeout_s: 0}\nstart: [0, 0]\ngoal: [1, 1]\n",

@@ -533,6 +533,12 @@ TEST(Simulation, TuningParametersAreCheckedAndAct) {
   bad = {};
   bad.fusion.oscillation_factor = 0.5;
   EXPECT_FALSE(rp::validate(bad));
+  for (const double comfort : {-0.1, std::nan(""), std::numeric_limits<double>::infinity()}) {
+    bad = {};
+    bad.safety.filter_comfort_m = comfort;
+    ASSERT_FALSE(rp::validate(bad)) << comfort;
+    EXPECT_NE(rp::validate(bad).error().message.find("safety.filter_comfort_m must be >= 0"), std::string::npos);
+  }
   bad = {};
   bad.fusion.goal_braking_fraction = 1.5;
   const auto status = rp::validate(bad);
