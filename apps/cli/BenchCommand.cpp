@@ -15,6 +15,7 @@
 #include "cli/SearchOptions.hpp"
 #include "ridgeline/grid/AtomicFile.hpp"
 #include "ridgeline/pipeline/DynamicBench.hpp"
+#include "ridgeline/pipeline/Scene.hpp"
 #include "ridgeline/planning/GridPlanner.hpp"
 #include "ridgeline/planning/PaperMaps.hpp"
 #include "ridgeline/planning/PathPruning.hpp"
@@ -182,6 +183,7 @@ struct BenchDynamicOptions {
   std::string out;
   int max_failures{50};
   std::vector<std::string> configurations;
+  std::string settings;  // a scene file whose settings are the base configuration; empty: the defaults
 };
 
 // The scenes where the default configuration failed or broke a margin, written as scene files under
@@ -220,6 +222,10 @@ int run_bench_dynamic(const BenchDynamicOptions& o) {
   options.seed = o.seed;
   options.jobs = o.jobs;
   options.base.max_time_s = 120.0;
+  if (!o.settings.empty()) {
+    // Its settings, max_time_s included; its map, start, goal and obstacles are not used.
+    options.base = value_or_exit(pipeline::load_scene(o.settings)).params;
+  }
   if (!o.configurations.empty()) {
     const std::vector<pipeline::BenchConfiguration> all = pipeline::dynamic_bench_configurations(options.base);
     for (const std::string& name : o.configurations) {  // the names are checked by the option
@@ -293,6 +299,11 @@ void register_bench(CLI::App& app, Runner& run) {
                    "Configurations to run, in this order (default: all); failing scenes are the first one's")
       ->delimiter(',')
       ->check(CLI::IsMember(configuration_names()));
+  dynamic
+      ->add_option("--settings", d->settings,
+                   "A scene file whose settings (mode, dt_s, max_time_s, vehicle, planner, apf, safety, sensing) are "
+                   "the base of every configuration; its map, start, goal and obstacles are not used")
+      ->check(non_empty_path());
   dynamic->callback([d, &run] { run = [d] { return run_bench_dynamic(*d); }; });
 }
 

@@ -372,6 +372,48 @@ TEST(DynamicBench, ConfigurationsCanBeChosen) {
   EXPECT_NE(bad.output.find("bogus"), std::string::npos) << bad.output;
 }
 
+// --settings: a scene file's settings are the base of every configuration. A file that makes the
+// default the oracle (obstacles known, predicted by their models) gives the model-prediction row,
+// run by run; a missing or malformed file is bad input, named.
+TEST(DynamicBench, SettingsFromASceneFileAreTheBase) {
+  const std::filesystem::path dir = test::fresh_test_dir("ridgeline_dynamic_settings_");
+  const std::string settings = (dir / "oracle.yaml").string();
+  std::ofstream(settings) << "map: m.yaml\nstart: [0, 0]\ngoal: [1, 1]\nmax_time_s: 120\n"
+                             "sensing: {observed: false}\nsafety: {predict_with_model: true}\n";
+  auto runs = [&](const std::string& extra, const std::string& out) {
+    const auto r = test::run(
+        "bench dynamic --scenes 4 --seed 1 --jobs 2 --configurations default,model-prediction"
+        " --out '" +
+        (dir / out).string() + "'" + extra);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    std::ifstream in(dir / out / "bench_dynamic.json");
+    const nlohmann::json j = nlohmann::json::parse(in);
+    return std::make_pair(j["configurations"][0]["runs"], j["configurations"][1]["runs"]);
+  };
+  auto same = [](const nlohmann::json& a, const nlohmann::json& b) {
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      for (const char* key : {"outcome", "steps", "min_clearance_static_m", "min_clearance_moving_m"}) {
+        if (a[i][key] != b[i][key]) {
+          return false;
+        }
+      }
+    }
+    return a.size() == b.size();
+  };
+  const auto [observed, oracle] = runs("", "plain");
+  ASSERT_EQ(observed.size(), 4U);
+  EXPECT_FALSE(same(observed, oracle));  // the default observes its obstacles
+  const auto [as_oracle, oracle_again] = runs(" --settings '" + settings + "'", "oracle");
+  EXPECT_TRUE(same(as_oracle, oracle_again));
+  EXPECT_TRUE(same(as_oracle, oracle));
+  for (const std::string& bad : {(dir / "missing.yaml").string(), (dir / "broken.yaml").string()}) {
+    std::ofstream(dir / "broken.yaml") << "start: [0, 0\n";
+    const auto r = test::run("bench dynamic --scenes 1 --settings '" + bad + "'");
+    EXPECT_EQ(r.exit_code, 3) << r.output;
+    EXPECT_NE(r.output.find(std::filesystem::path(bad).filename().string()), std::string::npos) << r.output;
+  }
+}
+
 TEST(DynamicBench, BadOptionsAreUsageErrors) {
   for (const char* args : {"--scenes 0", "--jobs 0", "--scenes abc", "--out ''"}) {
     const auto r = test::run(std::string("bench dynamic ") + args);
