@@ -602,6 +602,17 @@ VehicleCommand SafetyFilter::filter(const VehicleState& state, const VehicleComm
   bool found = false;
   std::size_t n = 0;
   const auto& sp = params_.safety;
+  // The fan's first safe candidate, cheapest first (rollouts stop at the first unsafe point).
+  auto first_safe_in_fan = [&](VehicleCommand& out) {
+    for (std::size_t i = 0; i < n; ++i) {
+      VehicleCommand c = fan_[i].command;
+      if (safe(state, c)) {
+        out = c;
+        return true;
+      }
+    }
+    return false;
+  };
   // The comfort pass, when some moving obstacle's region is within reach (the first safe()
   // selected them): the closest command that keeps the comfort room from them too. The desired
   // command is judged by the moving obstacles alone (a passage narrower than the room between
@@ -620,13 +631,7 @@ VehicleCommand SafetyFilter::filter(const VehicleState& state, const VehicleComm
       yielded_to_moving_ = yielded_to_moving_ || desired_safe;
       comfort_static_ = true;
       n = build_fan(desired, vmax);
-      for (std::size_t i = 0; i < n && !found; ++i) {
-        c = fan_[i].command;
-        if (safe(state, c)) {
-          best = c;
-          found = true;
-        }
-      }
+      found = first_safe_in_fan(best);
       comfort_static_ = false;
     }
     comfort_ = false;
@@ -639,14 +644,7 @@ VehicleCommand SafetyFilter::filter(const VehicleState& state, const VehicleComm
     if (n == 0) {
       n = build_fan(desired, vmax);
     }
-    // First pass: the first safe candidate (rollouts stop at the first unsafe point).
-    for (std::size_t i = 0; i < n && !found; ++i) {
-      VehicleCommand c = fan_[i].command;
-      if (safe(state, c)) {
-        best = c;
-        found = true;
-      }
-    }
+    found = first_safe_in_fan(best);
   }
   // None is safe: whole rollouts, and the best by the fallback order.
   if (!found) {
