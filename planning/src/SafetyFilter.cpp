@@ -245,10 +245,14 @@ void SafetyFilter::set_obstacles(const std::vector<PredictedObstacle>& predicted
   danger_.valid = false;
 }
 
-SafetyFilter::NearRegion SafetyFilter::near_region(const PredictedObstacle& o) const {
-  // With the comfort room: the regions the comfort pass must see are a superset of the others.
+// With the comfort room: the regions the comfort pass must see are a superset of the others.
+double SafetyFilter::listed_moving_need_m() const {
   const auto& sp = params_.safety;
-  const double moving_need = params_.vehicle.footprint_radius_m + sp.filter_buffer_m + sp.filter_comfort_m;
+  return params_.vehicle.footprint_radius_m + sp.filter_buffer_m + sp.filter_comfort_m;
+}
+
+SafetyFilter::NearRegion SafetyFilter::near_region(const PredictedObstacle& o) const {
+  const double moving_need = listed_moving_need_m();
   const Position d = o.b - o.a;
   const double dd = d.squaredNorm();
   return {o.a,
@@ -308,9 +312,7 @@ void SafetyFilter::select_danger(const VehicleState& state) const {
   if (!restart(danger_, state)) {
     return;
   }
-  // With the comfort room: the regions the comfort pass must see are a superset of the others.
-  const auto& sp = params_.safety;
-  const double moving_need = params_.vehicle.footprint_radius_m + sp.filter_buffer_m + sp.filter_comfort_m;
+  const double moving_need = listed_moving_need_m();
   const Position& p = state.position;
   for (int k = 0; k < steps_; ++k) {
     const double reach = danger_.reach_m[static_cast<std::size_t>(k)];
@@ -395,9 +397,9 @@ SafetyFilter::Slack SafetyFilter::rollout(const VehicleState& state, const Vehic
   // The comfort pass asks for filter_comfort_m more from the moving obstacles, and of the
   // alternatives to the desired command as much more from the static ones too.
   const double static_need = params_.vehicle.footprint_radius_m + sp.static_margin_m + sp.filter_buffer_m +
-                             (comfort_static_ ? sp.filter_comfort_m : 0.0);
+                             (room_ == Room::kMovingAndStatic ? sp.filter_comfort_m : 0.0);
   const double moving_need = params_.vehicle.footprint_radius_m + sp.filter_buffer_m +
-                             (comfort_ ? sp.filter_comfort_m : 0.0);  // plus each one's margin
+                             (room_ != Room::kNone ? sp.filter_comfort_m : 0.0);  // plus each one's margin
   if (kDecide) {
     select_danger(state);
   } else {
@@ -620,7 +622,7 @@ VehicleCommand SafetyFilter::filter(const VehicleState& state, const VehicleComm
   // for the room, must keep it from the static ones as well (making room from a moving obstacle
   // must not squeeze it against a static one).
   if (sp.filter_comfort_m > 0.0 && !danger_.regions.empty()) {
-    comfort_ = true;
+    room_ = Room::kMoving;
     VehicleCommand c = desired;
     if (desired_safe && safe(state, c)) {
       best = c;
@@ -629,12 +631,11 @@ VehicleCommand SafetyFilter::filter(const VehicleState& state, const VehicleComm
       // Leaving a safe desired command for more room from a moving obstacle is yielding to it (a
       // wait, not a local minimum).
       yielded_to_moving_ = yielded_to_moving_ || desired_safe;
-      comfort_static_ = true;
+      room_ = Room::kMovingAndStatic;
       n = build_fan(desired, vmax);
       found = first_safe_in_fan(best);
-      comfort_static_ = false;
     }
-    comfort_ = false;
+    room_ = Room::kNone;
   }
   if (!found && desired_safe) {
     best = first;

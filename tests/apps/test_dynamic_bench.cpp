@@ -197,7 +197,7 @@ TEST(DynamicBench, EachSceneHasItsOwnSensorNoise) {
   EXPECT_EQ(a->sensing_seed, again->sensing_seed);
   EXPECT_NE(a->sensing_seed, b->sensing_seed);
   EXPECT_NE(a->sensing_seed, other_base->sensing_seed);
-  EXPECT_NE(a->sensing_seed, 42U);
+  EXPECT_NE(a->sensing_seed, 42U);                     // Random(42) is the scene's own draws
   EXPECT_LT(a->sensing_seed, std::uint64_t{1} << 63);  // a scene file's sensing.seed
   // Over a few scenes, the seeds differ pairwise and the runs' noise with them: the same scene
   // run with two sensing seeds measures its obstacles differently.

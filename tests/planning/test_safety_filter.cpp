@@ -148,14 +148,17 @@ TEST(SafetyFilter, PrefersCommandsWithComfortRoomWhenThereAreAny) {
   // braked, passes it with half the comfort room to spare beyond margin + buffer.
   const double spare = 0.5 * params.safety.filter_comfort_m;
   const double beside = 0.5 + 1.0 + params.vehicle.footprint_radius_m + params.safety.filter_buffer_m + spare;
+  auto standing = [&](const rp::SafetyFilter& f) {
+    const rp::Position at(6.5, 10.0 + beside);
+    return std::vector<rp::PredictedObstacle>(static_cast<std::size_t>(f.steps()), {at, at, 0.5, 1.0});
+  };
   auto run = [&](const rp::SimulationParams& p, bool& overridden, bool& yielded) {
     rp::SafetyFilter filter(p, open, speed);
-    std::vector<rp::PredictedObstacle> predicted(
-        static_cast<std::size_t>(filter.steps()),
-        {rp::Position(6.5, 10.0 + beside), rp::Position(6.5, 10.0 + beside), 0.5, 1.0});
-    filter.set_obstacles(predicted);
+    filter.set_obstacles(standing(filter));
     EXPECT_TRUE(filter.hold_slack(s, east).safe());
-    EXPECT_NEAR(filter.hold_slack(s, east).moving_m, spare, 0.01);  // the rollout's points near x = 6.5
+    // The rollout point nearest x = 6.5 is within half a step of it (0.19 m at 1.5 m/s over
+    // 0.25 s), so at most 0.19^2 / (2 beside) = 0.009 m farther than `spare`.
+    EXPECT_NEAR(filter.hold_slack(s, east).moving_m, spare, 0.01);
     const rp::VehicleCommand c = filter.filter(s, east, v, overridden);
     yielded = filter.yielded_to_moving();
     return c;
@@ -173,9 +176,7 @@ TEST(SafetyFilter, PrefersCommandsWithComfortRoomWhenThereAreAny) {
   wide.safety.filter_comfort_m = 0.0;
   {
     rp::SafetyFilter check(wide, open, speed);
-    check.set_obstacles(std::vector<rp::PredictedObstacle>(
-        static_cast<std::size_t>(check.steps()),
-        {rp::Position(6.5, 10.0 + beside), rp::Position(6.5, 10.0 + beside), 0.5, 1.0}));
+    check.set_obstacles(standing(check));
     bool o = false;
     const rp::VehicleCommand again = check.filter(s, east, v, o);
     EXPECT_EQ(again.heading_rad, roomy.heading_rad);

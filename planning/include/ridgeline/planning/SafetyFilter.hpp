@@ -226,10 +226,14 @@ class SafetyFilter {
   mutable std::array<Direction, 64> directions_;
   std::vector<FanCandidate> fan_;  // kept between calls: no allocation per step
   bool yielded_to_moving_{false};
-  // Whether the rollouts at hand keep the comfort room too (SafetyParams::filter_comfort_m).
-  mutable bool comfort_{false};
-  mutable bool comfort_static_{false};  // ... and from the static obstacles
-  VehicleCommand last_{};               // the last command filter() returned
+  // The comfort room (SafetyParams::filter_comfort_m) the rollouts at hand keep too: none, from the
+  // moving obstacles, or from the static ones as well.
+  enum class Room { kNone, kMoving, kMovingAndStatic };
+  mutable Room room_{Room::kNone};
+  //! Footprint + buffer + comfort room: what the region lists select by (a superset of what any
+  //! pass needs) [m].
+  double listed_moving_need_m() const;
+  VehicleCommand last_{};  // the last command filter() returned
   bool has_last_{false};
 };
 
