@@ -145,6 +145,14 @@ std::optional<planning::MovingObstacle> crossing_obstacle(Random& rng, int id, c
     o.to = p + half * dir;
     o.amplitude_m = rng.uniform(0.5, 1.5);
     o.wavelength_m = rng.uniform(4.0, 10.0);
+    if (o.model == planning::MotionModel::kSinusoidal) {
+      // The drawn speed is the fastest the obstacle moves along its path, where it crosses its
+      // line: speed_mps is its progress along that line, sqrt(1 + (A k)^2) times slower. (Until
+      // 2026-12-25 speed_mps was the drawn speed, so a weaving obstacle moved at up to 2.6 times
+      // it: 2.6 m/s, faster than the vehicle, against the paper's 0.5-1.0 m/s.)
+      const double ak = o.amplitude_m * 2.0 * kPi / o.wavelength_m;
+      o.speed_mps /= std::sqrt(1.0 + ak * ak);
+    }
     const double period = 4.0 * half / o.speed_mps;
     o.phase_s = std::fmod(std::fmod(half / o.speed_mps - meet_s, period) + period, period);
   }
