@@ -225,6 +225,8 @@ SceneOutcome run_dynamic_scene(const DynamicScene& scene, const BenchConfigurati
   out.min_clearance_static_m = m.min_clearance_static_m;
   out.min_clearance_moving_m = m.min_clearance_moving_m;
   out.margin_violations = m.margin_violations;
+  const bool filtered = params.safety.safety_filter && params.mode != planning::LocalMode::kDwa;
+  out.unforeseen_violations = filtered ? m.unforeseen_violations : -1;
   out.replans = m.replans;
   out.steps = m.steps;
   out.step_compute_us = m.step_compute_us;
@@ -375,6 +377,11 @@ ConfigurationSummary summarize(const std::vector<SceneOutcome>& outcomes) {
     s.timeouts += o.status == RunStatus::kTimeout;
     s.unreachable += o.status == RunStatus::kUnreachable && !o.stuck;
     s.runs_with_violations += o.margin_violations > 0;
+    if (o.unforeseen_violations < 0) {
+      s.runs_with_unforeseen_violations = -1;
+    } else if (s.runs_with_unforeseen_violations >= 0) {
+      s.runs_with_unforeseen_violations += o.unforeseen_violations > 0;
+    }
     if (std::isfinite(o.time_ratio)) {
       ratios.push_back(o.time_ratio);
     }
@@ -497,15 +504,17 @@ std::string dynamic_bench_markdown(const DynamicBenchResult& r) {
                    fixed(o.base.safety.static_margin_m, 2) + " m static, " + fixed(o.base.safety.moving_margin_m, 2) +
                    " m moving.\n\n";
   md +=
-      "| configuration | reached | stuck | collision | timeout | unreachable | margin broken | time / A* at full "
-      "speed (mean, median) | min clearance static, moving [m] | compute per step mean, max [us] |\n"
-      "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+      "| configuration | reached | stuck | collision | timeout | unreachable | margin broken | of which unforeseen | "
+      "time / A* at full speed (mean, median) | min clearance static, moving [m] | compute per step mean, max [us] "
+      "|\n"
+      "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   for (std::size_t c = 0; c < r.configurations.size(); ++c) {
     const ConfigurationSummary& s = r.summaries[c];
     md += "| " + r.configurations[c].name + " | " + percent(s.reached, s.scenes) + " | " + percent(s.stuck, s.scenes) +
           " | " + percent(s.collisions, s.scenes) + " | " + percent(s.timeouts, s.scenes) + " | " +
           percent(s.unreachable, s.scenes) + " | " + percent(s.runs_with_violations, s.scenes) + " | " +
-          fixed(s.time_ratio_mean, 2) + ", " + fixed(s.time_ratio_median, 2) + " | " +
+          (s.runs_with_unforeseen_violations >= 0 ? percent(s.runs_with_unforeseen_violations, s.scenes) : "-") +
+          " | " + fixed(s.time_ratio_mean, 2) + ", " + fixed(s.time_ratio_median, 2) + " | " +
           fixed(s.min_clearance_static_m, 3) + ", " + fixed(s.min_clearance_moving_m, 3) + " | " +
           fixed(s.step_compute_mean_us, 1) + ", " + fixed(s.step_compute_max_us, 0) + " |\n";
   }
@@ -544,6 +553,9 @@ std::string dynamic_bench_json(const DynamicBenchResult& r) {
                      {"timeouts", s.timeouts},
                      {"unreachable", s.unreachable},
                      {"runs_with_margin_violations", s.runs_with_violations},
+                     {"runs_with_unforeseen_violations", s.runs_with_unforeseen_violations >= 0
+                                                             ? nlohmann::json(s.runs_with_unforeseen_violations)
+                                                             : nlohmann::json(nullptr)},
                      {"time_ratio_mean", number(s.time_ratio_mean)},
                      {"time_ratio_median", number(s.time_ratio_median)},
                      {"min_clearance_static_m", number(s.min_clearance_static_m)},
@@ -560,6 +572,8 @@ std::string dynamic_bench_json(const DynamicBenchResult& r) {
                       {"min_clearance_static_m", number(o.min_clearance_static_m)},
                       {"min_clearance_moving_m", number(o.min_clearance_moving_m)},
                       {"margin_violations", o.margin_violations},
+                      {"unforeseen_violations", o.unforeseen_violations >= 0 ? nlohmann::json(o.unforeseen_violations)
+                                                                             : nlohmann::json(nullptr)},
                       {"replans", o.replans},
                       {"steps", o.steps},
                       {"step_compute_us", o.step_compute_us},

@@ -93,6 +93,9 @@ std::vector<run::RunEvent> run_events(const planning::SimulationResult& r) {
           f.emplace_back("obstacle", std::int64_t{e.index});
         }
         f.emplace_back("clearance_m", e.value);
+        if (e.filter_unsafe_s >= 0.0) {
+          f.emplace_back("filter_unsafe_s", e.filter_unsafe_s);
+        }
         break;
       case planning::EventType::kGoalReached:
         f.emplace_back("distance_m", e.value);

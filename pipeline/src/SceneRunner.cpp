@@ -432,6 +432,8 @@ nlohmann::json run_json(const Scene& scene, const GroundMap& ground, const RunOu
   j["margin_violations"] = m.margin_violations;
   j["local_minima"] = m.local_minima;
   j["filter_overrides"] = m.filter_overrides;
+  j["filter_unsafe_steps"] = m.filter_unsafe_steps;
+  j["unforeseen_violations"] = m.unforeseen_violations;
   j["steps"] = m.steps;
   j["step_compute_us"] = m.step_compute_us;
   j["step_compute_max_us"] = m.step_compute_max_us;

@@ -647,6 +647,7 @@ VehicleCommand SafetyFilter::filter(const VehicleState& state, const VehicleComm
     }
     found = first_safe_in_fan(best);
   }
+  found_safe_ = found;
   // None is safe: whole rollouts, and the best by the fallback order.
   if (!found) {
     best = desired;

@@ -251,6 +251,20 @@ struct Simulation::Impl : SpeedRule {
   std::optional<SafetyFilter> safety;
   double compute_total_us{0.0};
   int computed_steps{0};
+  // Whether the safety filter has decided a command yet, and since when its decisions have found
+  // no command keeping every margin (-1: the last one found one) [s].
+  bool filter_used{false};
+  double filter_unsafe_since_s{-1.0};
+
+  // For how long the safety filter's commands have been the least unsafe rather than safe, as the
+  // vehicle ends up where it is (0: the last was predicted to keep every margin; -1: no filter) [s].
+  double filter_unsafe_for_s() const {
+    if (!filter_used) {
+      return -1.0;
+    }
+    // Whole steps, rounded so that 11 steps of 0.1 s read 1.1 s.
+    return filter_unsafe_since_s < 0.0 ? 0.0 : std::round((time() - filter_unsafe_since_s) * 1e6) / 1e6;
+  }
 
   double footprint() const { return params.vehicle.footprint_radius_m; }
   double time() const { return static_cast<double>(step_index) * params.dt_s; }
@@ -263,6 +277,9 @@ struct Simulation::Impl : SpeedRule {
     e.index = index;
     e.kind = kind;
     e.value = value;
+    if (type == EventType::kMarginViolation || type == EventType::kCollision) {
+      e.filter_unsafe_s = filter_unsafe_for_s();
+    }
     result.events.push_back(std::move(e));
   }
 
@@ -625,6 +642,7 @@ bool Simulation::Impl::step() {
       const bool violation = entry == MarginMonitor::Entry::kViolation;
       event(violation ? EventType::kMarginViolation : EventType::kStartInMargin, id, kind, clearance);
       mt.margin_violations += violation ? 1 : 0;
+      mt.unforeseen_violations += violation && filter_unsafe_for_s() == 0.0 ? 1 : 0;
     }
   };
   margin_entry(0, clear_static < sp.static_margin_m, -1, "static", clear_static);
@@ -830,6 +848,13 @@ bool Simulation::Impl::step() {
     cmd = safety->filter(state, cmd, speed_limit(state.position), overridden);
     if (overridden) {
       ++mt.filter_overrides;
+    }
+    filter_used = true;
+    if (safety->found_safe()) {
+      filter_unsafe_since_s = -1.0;
+    } else {
+      ++mt.filter_unsafe_steps;
+      filter_unsafe_since_s = filter_unsafe_since_s < 0.0 ? t : filter_unsafe_since_s;
     }
   }
   hold_limits(cmd);

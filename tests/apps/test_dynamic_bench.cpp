@@ -161,6 +161,14 @@ TEST(DynamicBench, TheSummaryCountsRatesMediansAndComputeBySteps) {
   outcomes[3].stuck = false;
   outcomes[3].time_ratio = 3.0;
   EXPECT_DOUBLE_EQ(summarize(outcomes).time_ratio_median, 2.5);  // even count: the middle two
+  // Unforeseen violations: runs with any, when every run had the safety filter; else none to tell.
+  EXPECT_EQ(summarize(outcomes).runs_with_unforeseen_violations, -1);
+  for (SceneOutcome& o : outcomes) {
+    o.unforeseen_violations = 0;
+  }
+  outcomes[1].unforeseen_violations = 1;
+  outcomes[2].unforeseen_violations = 3;
+  EXPECT_EQ(summarize(outcomes).runs_with_unforeseen_violations, 2);
 }
 
 // A scene written out as a scene file runs the same, to the last bit, as the scene in memory.
@@ -311,6 +319,7 @@ TEST(DynamicBench, FiftySceneSmokeRun) {
   // where measured, 0 of these 50 since the filter's comfort room (1 before it with each scene's own
   // sensor noise; 0 with one noise seed for all scenes since the patrol prediction, 2 before it).
   EXPECT_EQ(s["runs_with_margin_violations"], 0);
+  EXPECT_EQ(s["runs_with_unforeseen_violations"], 0);
   ASSERT_EQ(j["configurations"][1]["name"], "model-prediction");
   const nlohmann::json& oracle = j["configurations"][1]["summary"];
   EXPECT_EQ(oracle["collisions"], 0);
@@ -319,6 +328,20 @@ TEST(DynamicBench, FiftySceneSmokeRun) {
   // on the vehicle beside a rock and no command keeps both over the filter's horizon for 4 s (its
   // closest, 27 mm inside the moving margin, is the filter's fallback: no collision).
   EXPECT_LE(oracle["runs_with_margin_violations"], 1);
+  EXPECT_EQ(oracle["runs_with_unforeseen_violations"], 0);  // the filter saw it coming
+  // A run's unforeseen violations are some of its violations; the configurations without the
+  // safety filter (paper, dwa) have none to tell.
+  for (const auto& c : j["configurations"]) {
+    const bool filtered = c["name"] != "paper" && c["name"] != "dwa";
+    EXPECT_EQ(c["summary"]["runs_with_unforeseen_violations"].is_null(), !filtered) << c["name"];
+    for (const auto& run : c["runs"]) {
+      if (filtered) {
+        EXPECT_LE(run["unforeseen_violations"].get<int>(), run["margin_violations"].get<int>());
+      } else {
+        EXPECT_TRUE(run["unforeseen_violations"].is_null());
+      }
+    }
+  }
   EXPECT_EQ(j["configurations"][0]["runs"].size(), 50U);
   std::ifstream svg(dir / "bench_dynamic.svg");
   const std::string svg_text((std::istreambuf_iterator<char>(svg)), std::istreambuf_iterator<char>());

@@ -979,8 +979,50 @@ TEST(Simulation, AnObservedObstacleIsAvoidedOnceInSensorRange) {
   params.sensing.range_m = 1.0;  // seen only when its centre is within 1 m: too late
   const auto short_sighted = rp::Simulation::create(scene, params)->run();
   EXPECT_LT(short_sighted.metrics.min_clearance_moving_m, 0.3);
+  // The margin broke while the filter, not seeing the obstacle, predicted its command safe.
+  EXPECT_GE(short_sighted.metrics.margin_violations, 1);
+  EXPECT_GE(short_sighted.metrics.unforeseen_violations, 1);
+  const auto first = std::find_if(short_sighted.events.begin(), short_sighted.events.end(),
+                                  [](const rp::Event& e) { return e.type == rp::EventType::kMarginViolation; });
+  ASSERT_NE(first, short_sighted.events.end());
+  EXPECT_EQ(first->filter_unsafe_s, 0.0);
+  EXPECT_EQ(seen.metrics.unforeseen_violations, 0);
   params.sensing.rate_hz = 0.0;
   EXPECT_FALSE(rp::validate(params));
+}
+
+// A margin that breaks where the filter had seen it coming (no command kept every margin over its
+// horizon) says for how long; one it did not foresee counts as unforeseen (above).
+TEST(Simulation, MarginViolationsSayWhetherTheFilterForesawThem) {
+  // A corridor 3 m wide, the head-on obstacle in it: no way past with a 1 m moving margin, and the
+  // vehicle, near the corridor's closed end, cannot back away for long. The models known.
+  rp::SimulationScene scene = head_on_scene();
+  block(scene.grid, 0.0, 30.0, 0.0, 6.0);
+  block(scene.grid, 0.0, 30.0, 9.0, 15.0);
+  block(scene.grid, 0.0, 0.5, 6.0, 9.0);
+  rp::SimulationParams params;
+  params.max_time_s = 30.0;
+  const auto r = rp::Simulation::create(scene, params)->run();
+  ASSERT_GE(r.metrics.margin_violations, 1) << r.metrics.reason;
+  EXPECT_EQ(r.metrics.unforeseen_violations, 0);
+  EXPECT_GT(r.metrics.filter_unsafe_steps, 10);
+  int checked = 0;
+  for (const rp::Event& e : r.events) {
+    if (e.type == rp::EventType::kMarginViolation || e.type == rp::EventType::kCollision) {
+      EXPECT_GT(e.filter_unsafe_s, 0.5) << to_string(e.type) << " at " << e.t_s;
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 1);
+  // Without a filter there is nothing to have foreseen: -1.
+  params.safety.safety_filter = false;
+  const auto bare = rp::Simulation::create(scene, params)->run();
+  for (const rp::Event& e : bare.events) {
+    if (e.type == rp::EventType::kMarginViolation || e.type == rp::EventType::kCollision) {
+      EXPECT_EQ(e.filter_unsafe_s, -1.0);
+    }
+  }
+  EXPECT_EQ(bare.metrics.filter_unsafe_steps, 0);
 }
 
 TEST(Simulation, AStartInsideTheMarginIsNotAViolationUntilLeft) {

@@ -87,6 +87,10 @@ struct SceneOutcome {
   double min_clearance_static_m{0.0};
   double min_clearance_moving_m{0.0};
   int margin_violations{0};
+  //! Of them, entered right after a command the safety filter predicted to keep every margin (the
+  //! prediction erred); the others came after it had found no such command (a trap). -1 for a
+  //! configuration without the filter.
+  int unforeseen_violations{-1};
   int replans{0};
   int steps{0};
   double step_compute_us{0.0};
@@ -107,8 +111,11 @@ struct ConfigurationSummary {
   int stuck{0};
   int collisions{0};
   int timeouts{0};
-  int unreachable{0};             //!< unreachable for another reason than a local minimum
-  int runs_with_violations{0};    //!< runs that broke a margin after leaving the start zone
+  int unreachable{0};           //!< unreachable for another reason than a local minimum
+  int runs_with_violations{0};  //!< runs that broke a margin after leaving the start zone
+  //! Of them, runs with an unforeseen violation (SceneOutcome::unforeseen_violations); -1 without
+  //! the safety filter.
+  int runs_with_unforeseen_violations{0};
   double time_ratio_mean{0.0};    //!< over reached runs; NaN without any
   double time_ratio_median{0.0};  //!< over reached runs; NaN without any
   double min_clearance_static_m{0.0};

@@ -120,6 +120,10 @@ class SafetyFilter {
   //! waiting, not a local minimum).
   bool yielded_to_moving() const { return yielded_to_moving_; }
 
+  //! Whether the last filter() found a command that keeps every margin (with the buffer) over the
+  //! horizon; false when it fell back to the least unsafe one.
+  bool found_safe() const { return found_safe_; }
+
   //! Margin slacks over a rollout (negative: a margin, with the filter's buffer, would be broken) [m].
   struct Slack {
     double static_m;
@@ -226,6 +230,7 @@ class SafetyFilter {
   mutable std::array<Direction, 64> directions_;
   std::vector<FanCandidate> fan_;  // kept between calls: no allocation per step
   bool yielded_to_moving_{false};
+  bool found_safe_{true};
   // The comfort room (SafetyParams::filter_comfort_m) the rollouts at hand keep too: none, from the
   // moving obstacles, or from the static ones as well.
   enum class Room { kNone, kMoving, kMovingAndStatic };

@@ -307,6 +307,10 @@ struct Event {
   std::string kind;
   //! margin_violation / start_in_margin / collision: the clearance [m]; local_minimum: progress over the window [m].
   double value{0.0};
+  //! margin_violation and collision with the safety filter on: how long the filter had found no command keeping
+  //! every margin over its horizon when the vehicle entered it (0: its last command was predicted to keep them,
+  //! so the prediction erred); -1 without a filter [s].
+  double filter_unsafe_s{-1.0};
 };
 
 struct RunMetrics {
@@ -323,6 +327,10 @@ struct RunMetrics {
   int margin_violations{0};
   int steps{0};
   int filter_overrides{0};  //!< steps where the safety filter changed the APF's command
+  //! Steps where the safety filter found no command keeping every margin and drove the least unsafe.
+  int filter_unsafe_steps{0};
+  //! Margin violations entered right after a command the safety filter predicted to keep every margin.
+  int unforeseen_violations{0};
   //! Mean and worst wall time of one step (planning, not measuring or recording) [us].
   double step_compute_us{0.0};
   double step_compute_max_us{0.0};
