@@ -50,7 +50,13 @@ void print_summary(const pipeline::Scene& scene, const pipeline::RunOutcome& out
                 outcome.max_step_m);
   }
   std::printf("replans                %d (local minima %d)\n", m.replans, m.local_minima);
-  std::printf("margin_violations      %d\n", m.margin_violations);
+  if (m.margin_violations > 0 && scene.params.safety.safety_filter && scene.params.mode != planning::LocalMode::kDwa) {
+    // Whether the safety filter saw them coming (events.json's filter_unsafe_s says how far ahead).
+    std::printf("margin_violations      %d (%d unforeseen by the safety filter)\n", m.margin_violations,
+                m.unforeseen_violations);
+  } else {
+    std::printf("margin_violations      %d\n", m.margin_violations);
+  }
   std::printf("step_compute           %.2f us mean, %.1f us max over %d steps\n", m.step_compute_us,
               m.step_compute_max_us, m.steps);
   if (outcome.frames > 0) {

@@ -821,6 +821,45 @@ TEST(SceneRunner, ARerunReplacesOnlyItsOwnFilesAndRemovesItsStaleOnes) {
   EXPECT_EQ(read_all(dir / "run/report.html").find("summary.png"), std::string::npos);
 }
 
+// A margin broken where the safety filter had no command left that kept every margin: `run` says
+// none was unforeseen, events.json how long the filter had seen it coming, run.json the counts.
+TEST(RunCommand, SaysWhetherTheSafetyFilterForesawAMarginViolation) {
+  TempDir dir;
+  // A corridor 3 m wide (1 m cells), closed behind the start, and an obstacle coming down it.
+  std::string map = "type octile\nheight 9\nwidth 30\nmap\n";
+  for (int row = 0; row < 9; ++row) {
+    const bool free_row = row >= 3 && row <= 5;
+    map += free_row ? "@" + std::string(29, '.') + "\n" : std::string(30, '@') + "\n";
+  }
+  dir.file("corridor.map", map);
+  const std::string scene = dir.file("corridor.yaml", R"(map: corridor.map
+start: [2, 4.5]
+goal: [28, 4.5]
+max_time_s: 30
+moving_obstacles:
+  - {model: constant_velocity, from: [24, 4.5], to: [0, 4.5], speed_mps: 1.0, radius_m: 0.6}
+)");
+  std::string out;
+  // It ends in a collision too (exit code 5: a run ended in a collision), as foreseen as the margin.
+  ASSERT_EQ(run_cli("run '" + scene + "' --out '" + (dir / "r").string() + "' --no-render", &out), 5) << out;
+  EXPECT_NE(out.find("(0 unforeseen by the safety filter)"), std::string::npos) << out;
+  const nlohmann::json run = nlohmann::json::parse(read_all(dir / "r/run.json"));
+  EXPECT_GE(run["margin_violations"].get<int>(), 1);
+  EXPECT_EQ(run["unforeseen_violations"], 0);
+  EXPECT_GT(run["filter_unsafe_steps"].get<int>(), 0);
+  const nlohmann::json events = nlohmann::json::parse(read_all(dir / "r/events.json"));
+  int violations = 0;
+  for (const auto& e : events) {
+    if (e["type"] == "margin_violation" || e["type"] == "collision") {
+      violations += e["type"] == "margin_violation" ? 1 : 0;
+      EXPECT_GT(e["filter_unsafe_s"].get<double>(), 0.5) << e.dump();
+    } else {
+      EXPECT_FALSE(e.contains("filter_unsafe_s")) << e.dump();
+    }
+  }
+  EXPECT_EQ(violations, run["margin_violations"].get<int>());
+}
+
 // A run directory over the scene's own inputs (its map is that directory's grid/) is refused
 // before anything is written, naming the input.
 TEST(RunCommand, RefusesAnOutThatWouldOverwriteTheScenesInputs) {
