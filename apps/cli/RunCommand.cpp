@@ -50,7 +50,7 @@ void print_summary(const pipeline::Scene& scene, const pipeline::RunOutcome& out
                 outcome.max_step_m);
   }
   std::printf("replans                %d (local minima %d)\n", m.replans, m.local_minima);
-  if (m.margin_violations > 0 && scene.params.safety.safety_filter && scene.params.mode != planning::LocalMode::kDwa) {
+  if (m.margin_violations > 0 && planning::uses_safety_filter(scene.params)) {
     // Whether the safety filter saw them coming (events.json's filter_unsafe_s says how far ahead).
     std::printf("margin_violations      %d (%d unforeseen by the safety filter)\n", m.margin_violations,
                 m.unforeseen_violations);

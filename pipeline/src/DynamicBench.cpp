@@ -225,8 +225,7 @@ SceneOutcome run_dynamic_scene(const DynamicScene& scene, const BenchConfigurati
   out.min_clearance_static_m = m.min_clearance_static_m;
   out.min_clearance_moving_m = m.min_clearance_moving_m;
   out.margin_violations = m.margin_violations;
-  const bool filtered = params.safety.safety_filter && params.mode != planning::LocalMode::kDwa;
-  out.unforeseen_violations = filtered ? m.unforeseen_violations : -1;
+  out.unforeseen_violations = planning::uses_safety_filter(params) ? m.unforeseen_violations : -1;
   out.replans = m.replans;
   out.steps = m.steps;
   out.step_compute_us = m.step_compute_us;

@@ -471,6 +471,10 @@ struct Simulation::Impl : SpeedRule {
   bool step();
 };
 
+bool uses_safety_filter(const SimulationParams& params) {
+  return params.safety.safety_filter && params.mode != LocalMode::kDwa;
+}
+
 Expected<Simulation> Simulation::create(SimulationScene scene, const SimulationParams& params) {
   if (Status s = validate(params); !s) {
     return s.error();
@@ -842,7 +846,7 @@ bool Simulation::Impl::step() {
     // The dynamic window's own (shorter) horizon uses the first rollout times' predictions.
     cmd = dwa->plan(state, subgoal, params.dt_s, rollout_times, predicted, relevant_regions(),
                     speed_limit(state.position));
-  } else if (sp.safety_filter) {
+  } else if (uses_safety_filter(params)) {
     predict_obstacles(t);
     bool overridden = false;
     cmd = safety->filter(state, cmd, speed_limit(state.position), overridden);

@@ -70,15 +70,19 @@ TEST(DynamicBench, ScenesAreWellPosedAndTheirObstaclesCrossTheRoute) {
       double fastest = 0.0;
       for (double t = 0.0; t <= 120.0; t += 0.1) {
         const Position p = o.position(t);
-        const double speed = (o.position(t + 1e-4) - o.position(t - 1e-4)).norm() / 2e-4;
-        EXPECT_LE(speed, sp.max_speed_mps + 1e-3) << seed << " obstacle " << o.id << " t " << t;
+        const double speed = o.velocity(t).norm();
+        EXPECT_LE(speed, sp.max_speed_mps + 1e-9) << seed << " obstacle " << o.id << " t " << t;
         fastest = std::max(fastest, speed);
         EXPECT_GE((p - s.start).norm(), keep - 0.05) << seed << " obstacle " << o.id << " t " << t;
         EXPECT_GE((p - s.goal).norm(), keep - 0.05) << seed << " obstacle " << o.id << " t " << t;
         closest_to_route = std::min(closest_to_route, distance_to_path(p, route));
       }
       EXPECT_LT(closest_to_route, 0.5) << seed << " obstacle " << o.id << " never crosses the route";
-      EXPECT_GE(fastest, sp.min_speed_mps - 1e-3) << seed << " obstacle " << o.id;
+      // Sampled every 0.1 s, a sinusoidal obstacle's fastest point may fall between samples, where
+      // it is faster by at most a relative (k v dt / 2)^2 / 2 (k <= 2 pi / 4 m, the shortest
+      // wavelength drawn).
+      const double dip = 0.5 * std::pow(2.0 * std::acos(-1.0) / 4.0 * sp.max_speed_mps * 0.1 / 2.0, 2);
+      EXPECT_GE(fastest, sp.min_speed_mps * (1.0 - dip)) << seed << " obstacle " << o.id;
     }
   }
   EXPECT_GT(obstacles, 60);  // 1-6 per scene
@@ -325,8 +329,9 @@ TEST(DynamicBench, FiftySceneSmokeRun) {
   EXPECT_EQ(oracle["collisions"], 0);
   EXPECT_GE(oracle["reached"].get<int>(), 49);
   // Knowing the motion models keeps both margins in all but seed 34, where four obstacles close in
-  // on the vehicle beside a rock and no command keeps both over the filter's horizon for 4 s (its
-  // closest, 27 mm inside the moving margin, is the filter's fallback: no collision).
+  // on the vehicle beside a rock and no command keeps both over the filter's horizon for 4 s before
+  // the first breach (the filter's fallback then passes 358 mm inside the moving margin, without a
+  // collision).
   EXPECT_LE(oracle["runs_with_margin_violations"], 1);
   EXPECT_EQ(oracle["runs_with_unforeseen_violations"], 0);  // the filter saw it coming
   // A run's unforeseen violations are some of its violations; the configurations without the

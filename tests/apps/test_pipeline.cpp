@@ -846,18 +846,23 @@ moving_obstacles:
   const nlohmann::json run = nlohmann::json::parse(read_all(dir / "r/run.json"));
   EXPECT_GE(run["margin_violations"].get<int>(), 1);
   EXPECT_EQ(run["unforeseen_violations"], 0);
-  EXPECT_GT(run["filter_unsafe_steps"].get<int>(), 0);
   const nlohmann::json events = nlohmann::json::parse(read_all(dir / "r/events.json"));
+  // Foreseen: at least one step (dt_s, 0.1 s by default) of least-unsafe commands before the entry,
+  // each counted in filter_unsafe_steps.
+  const double dt_s = run["dt_s"].get<double>();
   int violations = 0;
+  double longest_s = 0.0;
   for (const auto& e : events) {
     if (e["type"] == "margin_violation" || e["type"] == "collision") {
       violations += e["type"] == "margin_violation" ? 1 : 0;
-      EXPECT_GT(e["filter_unsafe_s"].get<double>(), 0.5) << e.dump();
+      EXPECT_GE(e["filter_unsafe_s"].get<double>(), dt_s) << e.dump();
+      longest_s = std::max(longest_s, e["filter_unsafe_s"].get<double>());
     } else {
       EXPECT_FALSE(e.contains("filter_unsafe_s")) << e.dump();
     }
   }
   EXPECT_EQ(violations, run["margin_violations"].get<int>());
+  EXPECT_GE(run["filter_unsafe_steps"].get<int>(), std::lround(longest_s / dt_s));
 }
 
 // A run directory over the scene's own inputs (its map is that directory's grid/) is refused

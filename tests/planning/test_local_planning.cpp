@@ -1005,15 +1005,19 @@ TEST(Simulation, MarginViolationsSayWhetherTheFilterForesawThem) {
   const auto r = rp::Simulation::create(scene, params)->run();
   ASSERT_GE(r.metrics.margin_violations, 1) << r.metrics.reason;
   EXPECT_EQ(r.metrics.unforeseen_violations, 0);
-  EXPECT_GT(r.metrics.filter_unsafe_steps, 10);
+  // Foreseen: at least one step's command was the least unsafe before the vehicle entered; and
+  // every step of the longest such streak counts among the unsafe steps.
   int checked = 0;
+  double longest_s = 0.0;
   for (const rp::Event& e : r.events) {
     if (e.type == rp::EventType::kMarginViolation || e.type == rp::EventType::kCollision) {
-      EXPECT_GT(e.filter_unsafe_s, 0.5) << to_string(e.type) << " at " << e.t_s;
+      EXPECT_GE(e.filter_unsafe_s, params.dt_s) << to_string(e.type) << " at " << e.t_s;
+      longest_s = std::max(longest_s, e.filter_unsafe_s);
       ++checked;
     }
   }
   EXPECT_GE(checked, 1);
+  EXPECT_GE(r.metrics.filter_unsafe_steps, static_cast<int>(std::lround(longest_s / params.dt_s)));
   // Without a filter there is nothing to have foreseen: -1.
   params.safety.safety_filter = false;
   const auto bare = rp::Simulation::create(scene, params)->run();

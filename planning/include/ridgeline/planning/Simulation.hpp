@@ -244,6 +244,9 @@ SimulationParams paper_profile(SimulationParams params = {});
 
 //! Checks every parameter's range; the Error names the parameter.
 Status validate(const SimulationParams& params);
+//! Whether a run with `params` drives through the safety filter: on, and not mode dwa (whose
+//! dynamic window keeps the margins itself).
+bool uses_safety_filter(const SimulationParams& params);
 
 struct SimulationScene {
   grid::CostGrid grid;
