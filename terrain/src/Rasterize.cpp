@@ -5,6 +5,7 @@
 #endif
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstdint>
@@ -12,6 +13,7 @@
 #include <limits>
 #include <memory>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "BlockReader.hpp"
@@ -128,8 +130,8 @@ float pick(bool p, float a, float b) {
 // a band's edge that the next band reads are copied before any band writes, so no full copy of
 // the heights is needed. The move keeps which cells are known (a known height stays finite), so
 // the written rows still tell it.
-void move_to_cell_centres(const grid::GridGeometry& g, const std::vector<float>& count, const std::vector<float>& dx,
-                          const std::vector<float>& dy, std::vector<float>& elevation) {
+void move_to_cell_centres(const grid::GridGeometry& g, const std::vector<float>& count, const float* dx,
+                          const float* dy, std::vector<float>& elevation) {
   const int w = g.width;
   const int h = g.height;
   const auto uw = static_cast<std::size_t>(w);
@@ -186,19 +188,20 @@ void move_to_cell_centres(const grid::GridGeometry& g, const std::vector<float>&
       }
       const float* za = row(r);
       const float* zb = row(r + 1);
-      const float* da = dy.data() + static_cast<std::size_t>(r) * uw;
+      const float* da = dy + static_cast<std::size_t>(r) * uw;
       const float* db = da + uw;
       double* p = pair.data() + static_cast<std::size_t>(r & 3) * uw;
       for (std::size_t x = 0; x < uw; ++x) {
         p[x] = (zb[x] - za[x]) / (c + db[x] - da[x]);
       }
     };
-    // along_x[x]: from column x to x + 1 in the row at hand, known[x]: whether its cell x is; both
-    // with two columns of room on either side (never chosen), so that every cell reads the same.
+    // along_x[x]: from column x to x + 1 in the row at hand, before[x]: the row's heights before
+    // the move (NaN where unknown); both with two columns of room on either side (never chosen, and
+    // unknown), so that every cell reads the same.
     std::vector<double> along_x_room(uw + 4, 0.0);
     double* along_x = along_x_room.data() + 2;
-    std::vector<char> known_room(uw + 4, 0);
-    char* known = known_room.data() + 2;
+    std::vector<float> before_room(uw + 4, NAN);
+    float* before = before_room.data() + 2;
     const std::vector<float> outside(uw, NAN);  // the rows beyond the grid's edges
     for (int r = y0 - 2; r < y0 + 1; ++r) {
       fill_pair(r);
@@ -207,15 +210,13 @@ void move_to_cell_centres(const grid::GridGeometry& g, const std::vector<float>&
       fill_pair(y + 1);
       const std::size_t base = static_cast<std::size_t>(y) * uw;
       float* z = elevation.data() + base;
-      const float* rdx = dx.data() + base;
-      const float* rdy = dy.data() + base;
+      const float* rdx = dx + base;
+      const float* rdy = dy + base;
       const float* rcount = count.data() + base;
       for (std::size_t x = 0; x + 1 < uw; ++x) {
         along_x[x] = (z[x + 1] - z[x]) / (c + rdx[x + 1] - rdx[x]);
       }
-      for (std::size_t x = 0; x < uw; ++x) {
-        known[x] = std::isnan(z[x]) ? 0 : 1;
-      }
+      std::copy_n(z, uw, before);
       const float* up1 = y + 1 < h ? row(y + 1) : outside.data();
       const float* up2 = y + 2 < h ? row(y + 2) : outside.data();
       const float* down1 = y >= 1 ? row(y - 1) : outside.data();
@@ -226,11 +227,69 @@ void move_to_cell_centres(const grid::GridGeometry& g, const std::vector<float>&
       const double* p_up1 = pair.data() + static_cast<std::size_t>((y + 1) & 3) * uw;
       // Every cell computed and the result kept or not by masks: which neighbours are known, and
       // so which slopes count, varies from cell to cell where cells are sparse.
-      for (int x = 0; x < w; ++x) {
-        const bool l1 = known[x - 1] != 0;
-        const bool l2 = known[x - 2] != 0;
-        const bool r1 = known[x + 1] != 0;
-        const bool r2 = known[x + 2] != 0;
+      int x = 0;
+#if defined(__SSE2__)
+      // Two cells at a time, the same operations as the one-cell loop below in both lanes (so the
+      // same results to the bit).
+      const __m128d magnitude = _mm_castsi128_pd(_mm_set1_epi64x(0x7FFFFFFFFFFFFFFF));
+      auto minmod2 = [&](__m128d v1, __m128d v2) {
+        const __m128d first = _mm_cmplt_pd(_mm_and_pd(v1, magnitude), _mm_and_pd(v2, magnitude));
+        const __m128d gentler = _mm_or_pd(_mm_and_pd(first, v1), _mm_andnot_pd(first, v2));
+        const __m128d agree = _mm_cmpgt_pd(_mm_mul_pd(v1, v2), _mm_setzero_pd());
+        return _mm_and_pd(agree, gentler);
+      };
+      auto pick2 = [](__m128d m, __m128d yes, __m128d no) {
+        return _mm_or_pd(_mm_and_pd(m, yes), _mm_andnot_pd(m, no));
+      };
+      auto load2 = [](const float* f) {  // two floats as doubles
+        return _mm_cvtps_pd(_mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(f))));
+      };
+      auto known2 = [](const float* f) {  // whether each of two floats is not NaN, as a mask
+        const __m128d v = _mm_cvtps_pd(_mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(f))));
+        return _mm_cmpord_pd(v, v);
+      };
+      const __m128d zero = _mm_setzero_pd();
+      const __m128d plane = _mm_set1_pd(kPlane);
+      const __m128d infinity = _mm_set1_pd(INFINITY);
+      for (; x + 1 < w; x += 2) {
+        const __m128d l1 = known2(before + x - 1);
+        const __m128d l2 = known2(before + x - 2);
+        const __m128d r1 = known2(before + x + 1);
+        const __m128d r2 = known2(before + x + 2);
+        const __m128d ax_m2 = _mm_loadu_pd(along_x + x - 2);
+        const __m128d ax_m1 = _mm_loadu_pd(along_x + x - 1);
+        const __m128d ax_0 = _mm_loadu_pd(along_x + x);
+        const __m128d ax_p1 = _mm_loadu_pd(along_x + x + 1);
+        const __m128d gx = pick2(
+            _mm_and_pd(l1, r1), minmod2(ax_m1, ax_0),
+            pick2(_mm_and_pd(r1, r2), minmod2(ax_0, ax_p1), pick2(_mm_and_pd(l1, l2), minmod2(ax_m1, ax_m2), zero)));
+        const __m128d d1 = known2(down1 + x);
+        const __m128d d2 = known2(down2 + x);
+        const __m128d u1 = known2(up1 + x);
+        const __m128d u2 = known2(up2 + x);
+        const __m128d pd1 = _mm_loadu_pd(p_down1 + x);
+        const __m128d ph = _mm_loadu_pd(p_here + x);
+        const __m128d gy = pick2(_mm_and_pd(d1, u1), minmod2(pd1, ph),
+                                 pick2(_mm_and_pd(u1, u2), minmod2(ph, _mm_loadu_pd(p_up1 + x)),
+                                       pick2(_mm_and_pd(d1, d2), minmod2(pd1, _mm_loadu_pd(p_down2 + x)), zero)));
+        const __m128d zx = load2(z + x);
+        const __m128d ddx = load2(rdx + x);
+        const __m128d ddy = load2(rdy + x);
+        const __m128d centred = _mm_and_pd(_mm_cmpeq_pd(ddx, zero), _mm_cmpeq_pd(ddy, zero));
+        const __m128d finite = _mm_and_pd(_mm_cmplt_pd(_mm_and_pd(gx, magnitude), infinity),
+                                          _mm_cmplt_pd(_mm_and_pd(gy, magnitude), infinity));
+        const __m128d moves = _mm_andnot_pd(
+            centred, _mm_and_pd(_mm_and_pd(_mm_cmpord_pd(zx, zx), _mm_cmplt_pd(load2(rcount + x), plane)), finite));
+        const __m128d moved = _mm_sub_pd(_mm_sub_pd(zx, _mm_mul_pd(gx, ddx)), _mm_mul_pd(gy, ddy));
+        // The unmoved height goes back to float exactly; the moved one rounds as a float cast does.
+        _mm_storel_pi(reinterpret_cast<__m64*>(z + x), _mm_cvtpd_ps(pick2(moves, moved, zx)));
+      }
+#endif
+      for (; x < w; ++x) {
+        const bool l1 = !std::isnan(before[x - 1]);
+        const bool l2 = !std::isnan(before[x - 2]);
+        const bool r1 = !std::isnan(before[x + 1]);
+        const bool r2 = !std::isnan(before[x + 2]);
         const double gx = pick(l1 && r1, minmod(along_x[x - 1], along_x[x]),
                                pick(r1 && r2, minmod(along_x[x], along_x[x + 1]),
                                     pick(l1 && l2, minmod(along_x[x - 1], along_x[x - 2]), 0.0)));
@@ -241,7 +300,7 @@ void move_to_cell_centres(const grid::GridGeometry& g, const std::vector<float>&
         const double gy =
             pick(d1 && u1, minmod(p_down1[x], p_here[x]),
                  pick(u1 && u2, minmod(p_here[x], p_up1[x]), pick(d1 && d2, minmod(p_down1[x], p_down2[x]), 0.0)));
-        const bool moves = known[x] != 0 && rcount[x] < kPlane && !(rdx[x] == 0.0F && rdy[x] == 0.0F) &&
+        const bool moves = !std::isnan(before[x]) && rcount[x] < kPlane && !(rdx[x] == 0.0F && rdy[x] == 0.0F) &&
                            std::isfinite(gx) && std::isfinite(gy);
         z[x] = pick(moves, static_cast<float>(z[x] - gx * rdx[x] - gy * rdy[x]), z[x]);
       }
@@ -267,8 +326,9 @@ void move_to_cell_centres(const grid::GridGeometry& g, const std::vector<float>&
 struct Layers {
   grid::LayeredGrid grid;
   std::vector<float> point_roughness;
-  std::vector<float> ground_dx;
-  std::vector<float> ground_dy;
+  // Written by the binning for every cell (first touched there, on every core), read by the move.
+  std::unique_ptr<float[]> ground_dx;
+  std::unique_ptr<float[]> ground_dy;
 };
 
 // Allocates and fills the layers bin_samples writes, on a thread of its own: mostly page faults,
@@ -283,8 +343,12 @@ std::future<Layers> start_layers(const grid::GridGeometry& g, bool fit_cell_plan
     made.grid.add(grid::layers::kCount, 0.0F);
     made.grid.add(grid::layers::kClutter, NAN);
     made.point_roughness = grid::detail::layer_of(n, NAN);
-    made.ground_dx = grid::detail::layer_of(n, 0.0F);
-    made.ground_dy = grid::detail::layer_of(n, 0.0F);
+    if (n > 0) {
+      made.ground_dx.reset(new float[n]);
+      made.ground_dy.reset(new float[n]);
+      grid::detail::prefer_huge_pages(made.ground_dx.get(), n * sizeof(float));
+      grid::detail::prefer_huge_pages(made.ground_dy.get(), n * sizeof(float));
+    }
     return made;
   });
 }
@@ -377,13 +441,90 @@ Expected<grid::LayeredGrid> bin_samples(const grid::GridGeometry& g, std::size_t
   std::vector<float>& point_roughness = made.point_roughness;
   std::atomic<bool> any_plane{false};
   // Where the ground samples of the other cells lie relative to their centre [m].
-  std::vector<float>& ground_dx = made.ground_dx;
-  std::vector<float>& ground_dy = made.ground_dy;
+  float* ground_dx = made.ground_dx.get();
+  float* ground_dy = made.ground_dy.get();
   const auto band = static_cast<float>(params.ground_band_m);
   const auto clearance = static_cast<float>(params.clearance_height_m);
 
-  // One cell from its samples s[0, m) (in their order).
+  // A cell of at most kFew samples, as judge_cell below judges it, to the bit, with SSE: always
+  // kFew slots read (s[m, kFew) lie beyond the cell and are masked out) and every choice a mask, as
+  // the number of samples and which of them are ground vary at random from cell to cell, so loops
+  // and branches would mispredict. The lowest, second-lowest and highest are the same values
+  // whichever order they are taken in (the heights are finite).
+  constexpr std::size_t kFew = 4;
+#if defined(__SSE2__)
+  auto judge_few = [&](std::size_t c, const Sample* s, std::size_t m) {
+    static_assert(sizeof(Sample) == 4 * sizeof(float) && kFew == 4, "one sample per SSE register");
+    __m128 cells = _mm_loadu_ps(reinterpret_cast<const float*>(s));
+    __m128 z = _mm_loadu_ps(reinterpret_cast<const float*>(s + 1));
+    __m128 x = _mm_loadu_ps(reinterpret_cast<const float*>(s + 2));
+    __m128 y = _mm_loadu_ps(reinterpret_cast<const float*>(s + 3));
+    _MM_TRANSPOSE4_PS(cells, z, x, y);  // now z, x and y of slots 0-3
+    const __m128 in =
+        _mm_castsi128_ps(_mm_cmpgt_epi32(_mm_set1_epi32(static_cast<int>(m)), _mm_setr_epi32(0, 1, 2, 3)));
+    auto pick4 = [](__m128 mask, __m128 yes, __m128 no) {
+      return _mm_or_ps(_mm_and_ps(mask, yes), _mm_andnot_ps(mask, no));
+    };
+    const __m128 inf = _mm_set1_ps(INFINITY);
+    const __m128 minus_inf = _mm_set1_ps(-INFINITY);
+    // The lowest and second-lowest: the pairs (0, 1) and (2, 3) ordered, then merged.
+    const __m128 zlo = pick4(in, z, inf);
+    const __m128 swapped = _mm_shuffle_ps(zlo, zlo, _MM_SHUFFLE(2, 3, 0, 1));
+    const __m128 pair_lo = _mm_min_ps(zlo, swapped);
+    const __m128 pair_hi = _mm_max_ps(zlo, swapped);
+    const __m128 other_lo = _mm_shuffle_ps(pair_lo, pair_lo, _MM_SHUFFLE(1, 0, 3, 2));
+    const __m128 other_hi = _mm_shuffle_ps(pair_hi, pair_hi, _MM_SHUFFLE(1, 0, 3, 2));
+    const float lo = _mm_cvtss_f32(_mm_min_ps(pair_lo, other_lo));
+    const float lo2 = _mm_cvtss_f32(_mm_min_ps(_mm_max_ps(pair_lo, other_lo), _mm_min_ps(pair_hi, other_hi)));
+    auto max_of = [](__m128 v) {
+      const __m128 h = _mm_max_ps(v, _mm_shuffle_ps(v, v, _MM_SHUFFLE(2, 3, 0, 1)));
+      return _mm_cvtss_f32(_mm_max_ps(h, _mm_shuffle_ps(h, h, _MM_SHUFFLE(1, 0, 3, 2))));
+    };
+    const float hi = max_of(pick4(in, z, minus_inf));
+    const float ref = (m >= 4 && lo2 - lo > params.ground_band_m) ? lo2 : lo;
+    const __m128 above = _mm_sub_ps(z, _mm_set1_ps(ref));
+    const __m128 band4 = _mm_set1_ps(band);
+    const __m128 ground = _mm_and_ps(in, _mm_and_ps(_mm_cmpge_ps(above, _mm_setzero_ps()), _mm_cmple_ps(above, band4)));
+    const __m128 clutters =
+        _mm_and_ps(in, _mm_and_ps(_mm_cmpgt_ps(above, band4), _mm_cmple_ps(above, _mm_set1_ps(clearance))));
+    // The sums in the samples' order, adding 0 for the others (which leaves a sum as it was: none
+    // of them can be -0 here).
+    const __m128 zg = _mm_and_ps(ground, z);
+    const __m128d z01 = _mm_cvtps_pd(zg);
+    const __m128d z23 = _mm_cvtps_pd(_mm_movehl_ps(zg, zg));
+    const double sum = ((0.0 + _mm_cvtsd_f64(z01)) + _mm_cvtsd_f64(_mm_unpackhi_pd(z01, z01)) + _mm_cvtsd_f64(z23)) +
+                       _mm_cvtsd_f64(_mm_unpackhi_pd(z23, z23));
+    auto in_order = [](__m128 v) {
+      const float v0 = _mm_cvtss_f32(v);
+      const float v1 = _mm_cvtss_f32(_mm_shuffle_ps(v, v, _MM_SHUFFLE(1, 1, 1, 1)));
+      const float v2 = _mm_cvtss_f32(_mm_movehl_ps(v, v));
+      const float v3 = _mm_cvtss_f32(_mm_shuffle_ps(v, v, _MM_SHUFFLE(3, 3, 3, 3)));
+      return (((0.0F + v0) + v1) + v2) + v3;
+    };
+    constexpr std::array<float, 16> kLanes{0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};  // set bits of 0-15
+    const float ground_n = kLanes[static_cast<std::size_t>(_mm_movemask_ps(ground))];
+    const float clutter_top = max_of(pick4(clutters, z, minus_inf));
+    elevation[c] = static_cast<float>(z_offset + sum / ground_n);
+    zmin[c] = static_cast<float>(z_offset + lo);
+    zmax[c] = static_cast<float>(z_offset + hi);
+    count[c] = static_cast<float>(m);
+    clutter[c] = clutter_top > -INFINITY ? static_cast<float>(clutter_top - sum / ground_n) : 0.0F;
+    if (params.fit_cell_planes) {
+      ground_dx[c] = in_order(_mm_and_ps(ground, x)) / ground_n;
+      ground_dy[c] = in_order(_mm_and_ps(ground, y)) / ground_n;
+    }
+  };
+#endif
+  static_assert(kFew < RasterizeParams::kMinPlaneSamples, "a cell of few samples is never dense");
+
+  // One cell from its samples s[0, m) (in their order), of which s[0, kFew) can be read.
   auto judge_cell = [&](std::size_t c, const Sample* s, std::size_t m) {
+#if defined(__SSE2__)
+    if (m <= kFew) {
+      judge_few(c, s, m);
+      return false;
+    }
+#endif
     float lo = INFINITY;
     float lo2 = INFINITY;  // the second-lowest sample
     float hi = -INFINITY;
@@ -491,7 +632,7 @@ Expected<grid::LayeredGrid> bin_samples(const grid::GridGeometry& g, std::size_t
           for (std::size_t c = 1; c < start.size(); ++c) {
             start[c] += start[c - 1];
           }
-          sorted.resize(m);
+          sorted.resize(m + kFew);  // judge_few reads kFew slots from a cell's first
           for (std::size_t k = 0; k < m; ++k) {
             sorted[start[unsorted[k].cell]++] = unsorted[k];
           }
@@ -501,6 +642,9 @@ Expected<grid::LayeredGrid> bin_samples(const grid::GridGeometry& g, std::size_t
             const std::uint32_t end = start[c - c0];
             if (end > begin) {
               dense_seen = judge_cell(c, sorted.data() + begin, end - begin) || dense_seen;
+            } else if (params.fit_cell_planes) {
+              ground_dx[c] = 0.0F;
+              ground_dy[c] = 0.0F;
             }
             begin = end;
           }
@@ -573,8 +717,46 @@ Expected<grid::LayeredGrid> rasterize(const PointCloud& cloud, const grid::GridG
   std::future<Layers> made_layers = start_layers(g, params.fit_cell_planes);
   const double inv = 1.0 / g.resolution_m;
   const Eigen::Vector2d shift = cloud.offset_m.head<2>() - g.origin_m;
-  // A point's cell, computed again each time it is asked for (cheaper than keeping 4 bytes a point).
+  // A point's cell, computed again each time it is asked for (cheaper than keeping 4 bytes a point),
+  // and for a located sample also its position relative to the cell's centre [m] (for the in-cell
+  // plane and the move to the centre).
   const auto width = static_cast<std::uint32_t>(g.width);
+#if defined(__SSE2__)
+  // x and y in the two lanes at once, with the same operations as the one-lane code below (so the
+  // same cells and offsets to the bit): the column and row truncated from the position in cells
+  // (below 2^31 inside the grid), the offset from the centre rounded from double to float.
+  const __m128d shift2 = _mm_set_pd(shift.y(), shift.x());
+  const __m128d inv2 = _mm_set1_pd(inv);
+  const __m128d size2 = _mm_set_pd(g.height, g.width);
+  const __m128d res2 = _mm_set1_pd(g.resolution_m);
+  const __m128d half2 = _mm_set1_pd(0.5 * g.resolution_m);
+  auto shifted = [&](const float* p) {  // (x, y) + shift [m]
+    return _mm_add_pd(shift2, _mm_cvtps_pd(_mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p)))));
+  };
+  auto column_row = [](__m128i cr) {
+    return std::pair{static_cast<std::uint32_t>(_mm_cvtsi128_si32(cr)),
+                     static_cast<std::uint32_t>(_mm_cvtsi128_si32(_mm_shuffle_epi32(cr, _MM_SHUFFLE(1, 1, 1, 1))))};
+  };
+  auto locate = [&](std::size_t i) -> Located {
+    const float* p = cloud.points[i].data();
+    const __m128d f = _mm_mul_pd(shifted(p), inv2);
+    const __m128d inside = _mm_and_pd(_mm_cmpge_pd(f, _mm_setzero_pd()), _mm_cmplt_pd(f, size2));
+    if (_mm_movemask_pd(inside) == 3 && std::isfinite(p[2])) {
+      const auto [column, row] = column_row(_mm_cvttpd_epi32(f));
+      return {row * width + column, row};
+    }
+    return {kOutside, kOutside};
+  };
+  auto sample_of = [&](std::size_t i) -> Sample {
+    const float* p = cloud.points[i].data();
+    const __m128d q = shifted(p);
+    const __m128i cr = _mm_cvttpd_epi32(_mm_mul_pd(q, inv2));
+    const __m128 offset = _mm_cvtpd_ps(_mm_sub_pd(_mm_sub_pd(q, _mm_mul_pd(res2, _mm_cvtepi32_pd(cr))), half2));
+    const auto [column, row] = column_row(cr);
+    return {row * width + column, p[2], _mm_cvtss_f32(offset),
+            _mm_cvtss_f32(_mm_shuffle_ps(offset, offset, _MM_SHUFFLE(1, 1, 1, 1)))};
+  };
+#else
   auto locate = [&](std::size_t i) -> Located {
     const Eigen::Vector3f& p = cloud.points[i];
     const double fx = (shift.x() + p.x()) * inv;
@@ -585,8 +767,6 @@ Expected<grid::LayeredGrid> rasterize(const PointCloud& cloud, const grid::GridG
     }
     return {kOutside, kOutside};
   };
-  // A located sample's cell, and its position relative to the cell's centre [m] (for the in-cell
-  // plane and the move to the centre).
   const double res = g.resolution_m;
   const double half = 0.5 * g.resolution_m;
   auto sample_of = [&](std::size_t i) -> Sample {
@@ -598,6 +778,7 @@ Expected<grid::LayeredGrid> rasterize(const PointCloud& cloud, const grid::GridG
     return {row * width + column, p.z(), static_cast<float>(qx - res * column - half),
             static_cast<float>(qy - res * row - half)};
   };
+#endif
   return bin_samples(g, cloud.size(), locate, sample_of, cloud.offset_m.z(), params, std::move(made_layers));
 }
 

@@ -1,7 +1,9 @@
 // Binning, mesh rasterisation, hole filling and the OcTree ground.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "../common/TestFiles.hpp"
@@ -136,6 +138,137 @@ TEST(Rasterize, SparseCellsMoveToTheirCentresInEveryBandOfRows) {
     }
   }
   EXPECT_GT(moved_both, kW * kH / 2);
+}
+
+// Cells of 1 to 7 samples at random heights (ground, clutter, canopy, now and then a low outlier),
+// against each cell judged here from its own samples as Rasterize.hpp describes it: cells of up to
+// 4 samples take a branch-free path of their own, the others the general one.
+TEST(Rasterize, CellsOfFewSamplesMatchTheirDefinition) {
+  constexpr int kN = 60;
+  ridgeline::Random rng(2026);
+  rt::PointCloud c;
+  c.offset_m = Eigen::Vector3d(0, 0, 120);
+  std::vector<std::vector<float>> cells(static_cast<std::size_t>(kN) * kN);
+  for (int y = 0; y < kN; ++y) {
+    for (int x = 0; x < kN; ++x) {
+      const int m = rng.uniform_int(0, 7);
+      const double ground = rng.uniform(-3.0, 3.0);
+      for (int k = 0; k < m; ++k) {
+        const double kind = rng.uniform();
+        double z = ground + rng.uniform(0.0, 0.3);  // within the 0.2 m band or just above it
+        if (kind < 0.2) {
+          z = ground + rng.uniform(0.3, 2.5);  // clutter, or higher than the clearance
+        } else if (kind < 0.3) {
+          z = ground - rng.uniform(0.0, 1.0);  // lower: an outlier when it is alone in a cell of 4 or more
+        }
+        const auto zf = static_cast<float>(z);
+        cells[static_cast<std::size_t>(y) * kN + x].push_back(zf);
+        c.points.emplace_back(static_cast<float>(x + rng.uniform(0.01, 0.99)),
+                              static_cast<float>(y + rng.uniform(0.01, 0.99)), zf);
+      }
+    }
+  }
+  rt::RasterizeParams params;
+  params.fit_cell_planes = false;  // no in-cell planes, and the heights stay where the samples are
+  auto grid = rt::rasterize(c, square(1.0, kN), params);
+  ASSERT_TRUE(grid) << grid.error().message;
+  int few = 0;
+  int outliers = 0;
+  int with_clutter = 0;
+  for (int y = 0; y < kN; ++y) {
+    for (int x = 0; x < kN; ++x) {
+      std::vector<float> z = cells[static_cast<std::size_t>(y) * kN + x];
+      const rg::Index at(x, y);
+      ASSERT_FLOAT_EQ(grid->at(layers::kCount, at), static_cast<float>(z.size()));
+      if (z.empty()) {
+        EXPECT_TRUE(std::isnan(grid->at(layers::kElevation, at)));
+        continue;
+      }
+      few += z.size() <= 4 ? 1 : 0;
+      std::vector<float> sorted = z;
+      std::sort(sorted.begin(), sorted.end());
+      double ref = sorted[0];
+      if (sorted.size() >= 4 && sorted[1] - sorted[0] > params.ground_band_m) {
+        ref = sorted[1];
+        ++outliers;
+      }
+      double sum = 0.0;
+      int n = 0;
+      double top = -INFINITY;
+      for (const float v : z) {
+        const double above = v - ref;
+        if (above >= 0.0 && above <= params.ground_band_m + 1e-6) {
+          sum += v;
+          ++n;
+        } else if (above > params.ground_band_m && above <= params.clearance_height_m) {
+          top = std::max(top, static_cast<double>(v));
+        }
+      }
+      ASSERT_GT(n, 0);
+      with_clutter += std::isfinite(top) ? 1 : 0;
+      const std::string cell = std::to_string(x) + "," + std::to_string(y) + " of " + std::to_string(z.size());
+      EXPECT_FLOAT_EQ(grid->at(layers::kMin, at), 120.0F + sorted.front()) << cell;
+      EXPECT_FLOAT_EQ(grid->at(layers::kMax, at), 120.0F + sorted.back()) << cell;
+      EXPECT_NEAR(grid->at(layers::kElevation, at), 120.0 + sum / n, 2e-5) << cell;
+      EXPECT_NEAR(grid->at(layers::kClutter, at), std::isfinite(top) ? top - sum / n : 0.0, 2e-5) << cell;
+    }
+  }
+  // Every path was taken, many times.
+  EXPECT_GT(few, kN * kN / 3);
+  EXPECT_GT(outliers, 20);
+  EXPECT_GT(with_clutter, kN * kN / 4);
+}
+
+// Cells of 1 to 4 ground samples on a gentle plane, spread around a point offset from the cell's
+// centre by a random amount per column along x and per row along y (as in the test above, so that
+// the one-sided slopes are the plane's), and in half of them a bush 1 m above the plane somewhere
+// else in the cell: every cell moves to the plane's height at its centre, by where its ground samples
+// lie on average (the bush's place does not count).
+TEST(Rasterize, CellsOfFewSamplesMoveByWhereTheirGroundSamplesLie) {
+  constexpr int kN = 48;
+  constexpr double kCell = 0.5;
+  constexpr double kA = 0.1;    // dz/dx
+  constexpr double kB = -0.15;  // dz/dy: a cell spans 0.125 m of height, within the ground band
+  ridgeline::Random rng(7);
+  std::vector<double> ox(kN);
+  std::vector<double> oy(kN);
+  for (int k = 0; k < kN; ++k) {
+    ox[k] = rng.uniform(-0.1, 0.1);
+    oy[k] = rng.uniform(-0.1, 0.1);
+  }
+  rt::PointCloud c;
+  auto plane = [&](double px, double py) { return kA * px + kB * py; };
+  auto add = [&](double px, double py, double above) {
+    c.points.emplace_back(static_cast<float>(px), static_cast<float>(py), static_cast<float>(plane(px, py) + above));
+  };
+  for (int y = 0; y < kN; ++y) {
+    for (int x = 0; x < kN; ++x) {
+      const double px = (x + 0.5) * kCell + ox[x];
+      const double py = (y + 0.5) * kCell + oy[y];
+      const int m = rng.uniform_int(1, 4);
+      // Pairs symmetric about the point, and the point itself for an odd count.
+      for (int pair = 0; pair < m / 2; ++pair) {
+        const double ux = rng.uniform(-0.1, 0.1);
+        const double uy = rng.uniform(-0.1, 0.1);
+        add(px + ux, py + uy, 0.0);
+        add(px - ux, py - uy, 0.0);
+      }
+      if (m % 2 == 1) {
+        add(px, py, 0.0);
+      }
+      if (rng.uniform() < 0.5) {
+        add((x + rng.uniform(0.02, 0.98)) * kCell, (y + rng.uniform(0.02, 0.98)) * kCell, 1.0);
+      }
+    }
+  }
+  auto grid = rt::rasterize(c, square(kCell, kN));
+  ASSERT_TRUE(grid) << grid.error().message;
+  for (int y = 0; y < kN; ++y) {
+    for (int x = 0; x < kN; ++x) {
+      const double expected = plane((x + 0.5) * kCell, (y + 0.5) * kCell);
+      ASSERT_NEAR(grid->at(layers::kElevation, rg::Index(x, y)), expected, 1e-5) << "cell " << x << "," << y;
+    }
+  }
 }
 
 TEST(Rasterize, ALoneLowOutlierIsNotTheGround) {
