@@ -124,33 +124,19 @@ float pick(bool p, float a, float b) {
 // the two sides disagree, keeps its full height. At an edge the two one-sided slopes come from the
 // two cells on the inner side.
 //
-// Every cell is computed from the heights before the move, in bands of rows, one band per core at
-// a time. Within a band the rows go in order and each one-sided slope is computed once: along x
-// for the row at hand, along y for the pairs of rows kept in a ring of four. The rows within two of
-// a band's edge that the next band reads are copied before any band writes, so no full copy of
-// the heights is needed. The move keeps which cells are known (a known height stays finite), so
-// the written rows still tell it.
-void move_to_cell_centres(const grid::GridGeometry& g, const std::vector<float>& count, const float* dx,
-                          const float* dy, std::vector<float>& elevation) {
+// Rows [y0, y1) are moved in order, each one-sided slope computed once: along x for the row at
+// hand, along y for the pairs of rows kept in a ring of four. `row(r)`, for r in [y0 - 2, y1 + 2)
+// inside the grid, gives row r's heights before the move, except that a row of [y0, y1) already
+// moved may be given as it is after (only which of its cells are known is read from it then: the
+// move keeps which cells are known, a known height staying finite). `count`, `dx` and `dy` are the
+// whole grid's layers; `elevation` the whole grid's heights, of which rows [y0, y1) are written.
+template <class RowOf>
+void move_rows(const grid::GridGeometry& g, const float* count, const float* dx, const float* dy, float* elevation,
+               int y0, int y1, const RowOf& row) {
   const int w = g.width;
   const int h = g.height;
   const auto uw = static_cast<std::size_t>(w);
   const double c = g.resolution_m;
-  constexpr int kMinBandRows = 16;
-  const int threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  const int bands = std::clamp(h / kMinBandRows, 1, 4 * threads);
-  auto band_start = [&](int b) { return static_cast<int>(static_cast<long long>(b) * h / bands); };
-  // Rows [B - 2, B + 2) of every inner band start B, before the move.
-  std::vector<float> saved(static_cast<std::size_t>(std::max(0, bands - 1)) * 4 * uw);
-  for (int b = 1; b < bands; ++b) {
-    for (int k = 0; k < 4; ++k) {
-      const int r = band_start(b) - 2 + k;
-      if (r >= 0 && r < h) {
-        std::copy_n(elevation.data() + static_cast<std::size_t>(r) * uw, uw,
-                    saved.data() + (static_cast<std::size_t>(b - 1) * 4 + k) * uw);
-      }
-    }
-  }
   // The minmod of two one-sided slopes (0 unless both agree in sign; NaN gives 0), without
   // branches: the signs of noisy slopes agree at random, which a branch would mispredict.
   auto minmod = [](double s1, double s2) {
@@ -168,143 +154,164 @@ void move_to_cell_centres(const grid::GridGeometry& g, const std::vector<float>&
 #endif
   };
   constexpr auto kPlane = static_cast<float>(RasterizeParams::kMinPlaneSamples);
+  // pair[(r & 3)][x]: the one-sided slope from row r to row r + 1 in column x.
+  std::vector<double> pair(4 * uw);
+  auto fill_pair = [&](int r) {
+    if (r < 0 || r + 1 >= h) {
+      return;
+    }
+    const float* za = row(r);
+    const float* zb = row(r + 1);
+    const float* da = dy + static_cast<std::size_t>(r) * uw;
+    const float* db = da + uw;
+    double* p = pair.data() + static_cast<std::size_t>(r & 3) * uw;
+    for (std::size_t x = 0; x < uw; ++x) {
+      p[x] = (zb[x] - za[x]) / (c + db[x] - da[x]);
+    }
+  };
+  // along_x[x]: from column x to x + 1 in the row at hand, before[x]: the row's heights before
+  // the move (NaN where unknown); both with two columns of room on either side (never chosen, and
+  // unknown), so that every cell reads the same.
+  std::vector<double> along_x_room(uw + 4, 0.0);
+  double* along_x = along_x_room.data() + 2;
+  std::vector<float> before_room(uw + 4, NAN);
+  float* before = before_room.data() + 2;
+  const std::vector<float> outside(uw, NAN);  // the rows beyond the grid's edges
+  for (int r = y0 - 2; r < y0 + 1; ++r) {
+    fill_pair(r);
+  }
+  for (int y = y0; y < y1; ++y) {
+    fill_pair(y + 1);
+    const std::size_t base = static_cast<std::size_t>(y) * uw;
+    float* z = elevation + base;
+    const float* rdx = dx + base;
+    const float* rdy = dy + base;
+    const float* rcount = count + base;
+    for (std::size_t x = 0; x + 1 < uw; ++x) {
+      along_x[x] = (z[x + 1] - z[x]) / (c + rdx[x + 1] - rdx[x]);
+    }
+    std::copy_n(z, uw, before);
+    const float* up1 = y + 1 < h ? row(y + 1) : outside.data();
+    const float* up2 = y + 2 < h ? row(y + 2) : outside.data();
+    const float* down1 = y >= 1 ? row(y - 1) : outside.data();
+    const float* down2 = y >= 2 ? row(y - 2) : outside.data();
+    const double* p_down2 = pair.data() + static_cast<std::size_t>((y - 2) & 3) * uw;
+    const double* p_down1 = pair.data() + static_cast<std::size_t>((y - 1) & 3) * uw;
+    const double* p_here = pair.data() + static_cast<std::size_t>(y & 3) * uw;
+    const double* p_up1 = pair.data() + static_cast<std::size_t>((y + 1) & 3) * uw;
+    // Every cell computed and the result kept or not by masks: which neighbours are known, and
+    // so which slopes count, varies from cell to cell where cells are sparse.
+    int x = 0;
+#if defined(__SSE2__)
+    // Two cells at a time, the same operations as the one-cell loop below in both lanes (so the
+    // same results to the bit).
+    const __m128d magnitude = _mm_castsi128_pd(_mm_set1_epi64x(0x7FFFFFFFFFFFFFFF));
+    auto minmod2 = [&](__m128d v1, __m128d v2) {
+      const __m128d first = _mm_cmplt_pd(_mm_and_pd(v1, magnitude), _mm_and_pd(v2, magnitude));
+      const __m128d gentler = _mm_or_pd(_mm_and_pd(first, v1), _mm_andnot_pd(first, v2));
+      const __m128d agree = _mm_cmpgt_pd(_mm_mul_pd(v1, v2), _mm_setzero_pd());
+      return _mm_and_pd(agree, gentler);
+    };
+    auto pick2 = [](__m128d m, __m128d yes, __m128d no) { return _mm_or_pd(_mm_and_pd(m, yes), _mm_andnot_pd(m, no)); };
+    auto load2 = [](const float* f) {  // two floats as doubles
+      return _mm_cvtps_pd(_mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(f))));
+    };
+    auto known2 = [](const float* f) {  // whether each of two floats is not NaN, as a mask
+      const __m128d v = _mm_cvtps_pd(_mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(f))));
+      return _mm_cmpord_pd(v, v);
+    };
+    const __m128d zero = _mm_setzero_pd();
+    const __m128d plane = _mm_set1_pd(kPlane);
+    const __m128d infinity = _mm_set1_pd(INFINITY);
+    for (; x + 1 < w; x += 2) {
+      const __m128d l1 = known2(before + x - 1);
+      const __m128d l2 = known2(before + x - 2);
+      const __m128d r1 = known2(before + x + 1);
+      const __m128d r2 = known2(before + x + 2);
+      const __m128d ax_m2 = _mm_loadu_pd(along_x + x - 2);
+      const __m128d ax_m1 = _mm_loadu_pd(along_x + x - 1);
+      const __m128d ax_0 = _mm_loadu_pd(along_x + x);
+      const __m128d ax_p1 = _mm_loadu_pd(along_x + x + 1);
+      const __m128d gx = pick2(
+          _mm_and_pd(l1, r1), minmod2(ax_m1, ax_0),
+          pick2(_mm_and_pd(r1, r2), minmod2(ax_0, ax_p1), pick2(_mm_and_pd(l1, l2), minmod2(ax_m1, ax_m2), zero)));
+      const __m128d d1 = known2(down1 + x);
+      const __m128d d2 = known2(down2 + x);
+      const __m128d u1 = known2(up1 + x);
+      const __m128d u2 = known2(up2 + x);
+      const __m128d pd1 = _mm_loadu_pd(p_down1 + x);
+      const __m128d ph = _mm_loadu_pd(p_here + x);
+      const __m128d gy = pick2(_mm_and_pd(d1, u1), minmod2(pd1, ph),
+                               pick2(_mm_and_pd(u1, u2), minmod2(ph, _mm_loadu_pd(p_up1 + x)),
+                                     pick2(_mm_and_pd(d1, d2), minmod2(pd1, _mm_loadu_pd(p_down2 + x)), zero)));
+      const __m128d zx = load2(z + x);
+      const __m128d ddx = load2(rdx + x);
+      const __m128d ddy = load2(rdy + x);
+      const __m128d centred = _mm_and_pd(_mm_cmpeq_pd(ddx, zero), _mm_cmpeq_pd(ddy, zero));
+      const __m128d finite = _mm_and_pd(_mm_cmplt_pd(_mm_and_pd(gx, magnitude), infinity),
+                                        _mm_cmplt_pd(_mm_and_pd(gy, magnitude), infinity));
+      const __m128d moves = _mm_andnot_pd(
+          centred, _mm_and_pd(_mm_and_pd(_mm_cmpord_pd(zx, zx), _mm_cmplt_pd(load2(rcount + x), plane)), finite));
+      const __m128d moved = _mm_sub_pd(_mm_sub_pd(zx, _mm_mul_pd(gx, ddx)), _mm_mul_pd(gy, ddy));
+      // The unmoved height goes back to float exactly; the moved one rounds as a float cast does.
+      _mm_storel_pi(reinterpret_cast<__m64*>(z + x), _mm_cvtpd_ps(pick2(moves, moved, zx)));
+    }
+#endif
+    for (; x < w; ++x) {
+      const bool l1 = !std::isnan(before[x - 1]);
+      const bool l2 = !std::isnan(before[x - 2]);
+      const bool r1 = !std::isnan(before[x + 1]);
+      const bool r2 = !std::isnan(before[x + 2]);
+      const double gx = pick(l1 && r1, minmod(along_x[x - 1], along_x[x]),
+                             pick(r1 && r2, minmod(along_x[x], along_x[x + 1]),
+                                  pick(l1 && l2, minmod(along_x[x - 1], along_x[x - 2]), 0.0)));
+      const bool d1 = !std::isnan(down1[x]);
+      const bool d2 = !std::isnan(down2[x]);
+      const bool u1 = !std::isnan(up1[x]);
+      const bool u2 = !std::isnan(up2[x]);
+      const double gy =
+          pick(d1 && u1, minmod(p_down1[x], p_here[x]),
+               pick(u1 && u2, minmod(p_here[x], p_up1[x]), pick(d1 && d2, minmod(p_down1[x], p_down2[x]), 0.0)));
+      const bool moves = !std::isnan(before[x]) && rcount[x] < kPlane && !(rdx[x] == 0.0F && rdy[x] == 0.0F) &&
+                         std::isfinite(gx) && std::isfinite(gy);
+      z[x] = pick(moves, static_cast<float>(z[x] - gx * rdx[x] - gy * rdy[x]), z[x]);
+    }
+  }
+}
+
+// The move of the whole grid at once, after the binning (when its bands of rows cannot follow the
+// binning: see bin_samples), in bands of rows, one band per core at a time. The rows within two of
+// a band's edge that the next band reads are copied before any band writes, so no full copy of the
+// heights is needed.
+void move_to_cell_centres(const grid::GridGeometry& g, const std::vector<float>& count, const float* dx,
+                          const float* dy, std::vector<float>& elevation) {
+  const int h = g.height;
+  const auto uw = static_cast<std::size_t>(g.width);
+  constexpr int kMinBandRows = 16;
+  const int threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int bands = std::clamp(h / kMinBandRows, 1, 4 * threads);
+  auto band_start = [&](int b) { return static_cast<int>(static_cast<long long>(b) * h / bands); };
+  // Rows [B - 2, B + 2) of every inner band start B, before the move.
+  std::vector<float> saved(static_cast<std::size_t>(std::max(0, bands - 1)) * 4 * uw);
+  for (int b = 1; b < bands; ++b) {
+    for (int k = 0; k < 4; ++k) {
+      const int r = band_start(b) - 2 + k;
+      if (r >= 0 && r < h) {
+        std::copy_n(elevation.data() + static_cast<std::size_t>(r) * uw, uw,
+                    saved.data() + (static_cast<std::size_t>(b - 1) * 4 + k) * uw);
+      }
+    }
+  }
   auto run_band = [&](int b) {
     const int y0 = band_start(b);
     const int y1 = band_start(b + 1);
-    // Row r's heights before the move (rows of the band not yet written, else their copy); for a
-    // row of the band already written, its heights after it (which tell the same cells known).
-    auto row = [&](int r) -> const float* {
+    move_rows(g, count.data(), dx, dy, elevation.data(), y0, y1, [&](int r) -> const float* {
       if (r >= y0 && r < y1) {
         return elevation.data() + static_cast<std::size_t>(r) * uw;
       }
       const int bb = r < y0 ? b : b + 1;  // the band start B with r in [B - 2, B + 2)
       return saved.data() + (static_cast<std::size_t>(bb - 1) * 4 + (r - band_start(bb) + 2)) * uw;
-    };
-    // pair[(r & 3)][x]: the one-sided slope from row r to row r + 1 in column x.
-    std::vector<double> pair(4 * uw);
-    auto fill_pair = [&](int r) {
-      if (r < 0 || r + 1 >= h) {
-        return;
-      }
-      const float* za = row(r);
-      const float* zb = row(r + 1);
-      const float* da = dy + static_cast<std::size_t>(r) * uw;
-      const float* db = da + uw;
-      double* p = pair.data() + static_cast<std::size_t>(r & 3) * uw;
-      for (std::size_t x = 0; x < uw; ++x) {
-        p[x] = (zb[x] - za[x]) / (c + db[x] - da[x]);
-      }
-    };
-    // along_x[x]: from column x to x + 1 in the row at hand, before[x]: the row's heights before
-    // the move (NaN where unknown); both with two columns of room on either side (never chosen, and
-    // unknown), so that every cell reads the same.
-    std::vector<double> along_x_room(uw + 4, 0.0);
-    double* along_x = along_x_room.data() + 2;
-    std::vector<float> before_room(uw + 4, NAN);
-    float* before = before_room.data() + 2;
-    const std::vector<float> outside(uw, NAN);  // the rows beyond the grid's edges
-    for (int r = y0 - 2; r < y0 + 1; ++r) {
-      fill_pair(r);
-    }
-    for (int y = y0; y < y1; ++y) {
-      fill_pair(y + 1);
-      const std::size_t base = static_cast<std::size_t>(y) * uw;
-      float* z = elevation.data() + base;
-      const float* rdx = dx + base;
-      const float* rdy = dy + base;
-      const float* rcount = count.data() + base;
-      for (std::size_t x = 0; x + 1 < uw; ++x) {
-        along_x[x] = (z[x + 1] - z[x]) / (c + rdx[x + 1] - rdx[x]);
-      }
-      std::copy_n(z, uw, before);
-      const float* up1 = y + 1 < h ? row(y + 1) : outside.data();
-      const float* up2 = y + 2 < h ? row(y + 2) : outside.data();
-      const float* down1 = y >= 1 ? row(y - 1) : outside.data();
-      const float* down2 = y >= 2 ? row(y - 2) : outside.data();
-      const double* p_down2 = pair.data() + static_cast<std::size_t>((y - 2) & 3) * uw;
-      const double* p_down1 = pair.data() + static_cast<std::size_t>((y - 1) & 3) * uw;
-      const double* p_here = pair.data() + static_cast<std::size_t>(y & 3) * uw;
-      const double* p_up1 = pair.data() + static_cast<std::size_t>((y + 1) & 3) * uw;
-      // Every cell computed and the result kept or not by masks: which neighbours are known, and
-      // so which slopes count, varies from cell to cell where cells are sparse.
-      int x = 0;
-#if defined(__SSE2__)
-      // Two cells at a time, the same operations as the one-cell loop below in both lanes (so the
-      // same results to the bit).
-      const __m128d magnitude = _mm_castsi128_pd(_mm_set1_epi64x(0x7FFFFFFFFFFFFFFF));
-      auto minmod2 = [&](__m128d v1, __m128d v2) {
-        const __m128d first = _mm_cmplt_pd(_mm_and_pd(v1, magnitude), _mm_and_pd(v2, magnitude));
-        const __m128d gentler = _mm_or_pd(_mm_and_pd(first, v1), _mm_andnot_pd(first, v2));
-        const __m128d agree = _mm_cmpgt_pd(_mm_mul_pd(v1, v2), _mm_setzero_pd());
-        return _mm_and_pd(agree, gentler);
-      };
-      auto pick2 = [](__m128d m, __m128d yes, __m128d no) {
-        return _mm_or_pd(_mm_and_pd(m, yes), _mm_andnot_pd(m, no));
-      };
-      auto load2 = [](const float* f) {  // two floats as doubles
-        return _mm_cvtps_pd(_mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(f))));
-      };
-      auto known2 = [](const float* f) {  // whether each of two floats is not NaN, as a mask
-        const __m128d v = _mm_cvtps_pd(_mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(f))));
-        return _mm_cmpord_pd(v, v);
-      };
-      const __m128d zero = _mm_setzero_pd();
-      const __m128d plane = _mm_set1_pd(kPlane);
-      const __m128d infinity = _mm_set1_pd(INFINITY);
-      for (; x + 1 < w; x += 2) {
-        const __m128d l1 = known2(before + x - 1);
-        const __m128d l2 = known2(before + x - 2);
-        const __m128d r1 = known2(before + x + 1);
-        const __m128d r2 = known2(before + x + 2);
-        const __m128d ax_m2 = _mm_loadu_pd(along_x + x - 2);
-        const __m128d ax_m1 = _mm_loadu_pd(along_x + x - 1);
-        const __m128d ax_0 = _mm_loadu_pd(along_x + x);
-        const __m128d ax_p1 = _mm_loadu_pd(along_x + x + 1);
-        const __m128d gx = pick2(
-            _mm_and_pd(l1, r1), minmod2(ax_m1, ax_0),
-            pick2(_mm_and_pd(r1, r2), minmod2(ax_0, ax_p1), pick2(_mm_and_pd(l1, l2), minmod2(ax_m1, ax_m2), zero)));
-        const __m128d d1 = known2(down1 + x);
-        const __m128d d2 = known2(down2 + x);
-        const __m128d u1 = known2(up1 + x);
-        const __m128d u2 = known2(up2 + x);
-        const __m128d pd1 = _mm_loadu_pd(p_down1 + x);
-        const __m128d ph = _mm_loadu_pd(p_here + x);
-        const __m128d gy = pick2(_mm_and_pd(d1, u1), minmod2(pd1, ph),
-                                 pick2(_mm_and_pd(u1, u2), minmod2(ph, _mm_loadu_pd(p_up1 + x)),
-                                       pick2(_mm_and_pd(d1, d2), minmod2(pd1, _mm_loadu_pd(p_down2 + x)), zero)));
-        const __m128d zx = load2(z + x);
-        const __m128d ddx = load2(rdx + x);
-        const __m128d ddy = load2(rdy + x);
-        const __m128d centred = _mm_and_pd(_mm_cmpeq_pd(ddx, zero), _mm_cmpeq_pd(ddy, zero));
-        const __m128d finite = _mm_and_pd(_mm_cmplt_pd(_mm_and_pd(gx, magnitude), infinity),
-                                          _mm_cmplt_pd(_mm_and_pd(gy, magnitude), infinity));
-        const __m128d moves = _mm_andnot_pd(
-            centred, _mm_and_pd(_mm_and_pd(_mm_cmpord_pd(zx, zx), _mm_cmplt_pd(load2(rcount + x), plane)), finite));
-        const __m128d moved = _mm_sub_pd(_mm_sub_pd(zx, _mm_mul_pd(gx, ddx)), _mm_mul_pd(gy, ddy));
-        // The unmoved height goes back to float exactly; the moved one rounds as a float cast does.
-        _mm_storel_pi(reinterpret_cast<__m64*>(z + x), _mm_cvtpd_ps(pick2(moves, moved, zx)));
-      }
-#endif
-      for (; x < w; ++x) {
-        const bool l1 = !std::isnan(before[x - 1]);
-        const bool l2 = !std::isnan(before[x - 2]);
-        const bool r1 = !std::isnan(before[x + 1]);
-        const bool r2 = !std::isnan(before[x + 2]);
-        const double gx = pick(l1 && r1, minmod(along_x[x - 1], along_x[x]),
-                               pick(r1 && r2, minmod(along_x[x], along_x[x + 1]),
-                                    pick(l1 && l2, minmod(along_x[x - 1], along_x[x - 2]), 0.0)));
-        const bool d1 = !std::isnan(down1[x]);
-        const bool d2 = !std::isnan(down2[x]);
-        const bool u1 = !std::isnan(up1[x]);
-        const bool u2 = !std::isnan(up2[x]);
-        const double gy =
-            pick(d1 && u1, minmod(p_down1[x], p_here[x]),
-                 pick(u1 && u2, minmod(p_here[x], p_up1[x]), pick(d1 && d2, minmod(p_down1[x], p_down2[x]), 0.0)));
-        const bool moves = !std::isnan(before[x]) && rcount[x] < kPlane && !(rdx[x] == 0.0F && rdy[x] == 0.0F) &&
-                           std::isfinite(gx) && std::isfinite(gy);
-        z[x] = pick(moves, static_cast<float>(z[x] - gx * rdx[x] - gy * rdy[x]), z[x]);
-      }
-    }
+    });
   };
   std::atomic<int> next{0};
   auto work = [&] {
@@ -609,44 +616,76 @@ Expected<grid::LayeredGrid> bin_samples(const grid::GridGeometry& g, std::size_t
     return dense;
   };
 
-  // Level 2: each block's samples sorted by cell, then its cells judged.
-  const bool finished = grid::detail::parallel_rows(
-      static_cast<int>(n_blocks), params.progress, "rasterize", [&](int b_begin, int b_end) {
+  // Level 2: each block's samples sorted by cell, then its cells judged, in strips of whole blocks.
+  // With fit_cell_planes, when the strips can be of 8 rows or more while every core still gets many,
+  // a strip's inner rows (all but two at either edge) are moved to the cell centres as soon as it is
+  // judged, while its layers are still in the cache; the rows at the strips' edges, which read the
+  // next strip, are moved at the end from copies of the inner rows next to them as they were before
+  // their move. Otherwise the whole grid is moved at the end.
+  const int h = g.height;
+  const auto uw = static_cast<std::size_t>(g.width);
+  const int block_rows = 1 << block_shift;
+  const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int strip_rows_wanted = h / (64 * cores) / block_rows * block_rows;  // parallel_rows: 64 strips a core
+  const bool move_in_strips = params.fit_cell_planes && strip_rows_wanted >= 8;
+  const int strip_blocks = move_in_strips ? strip_rows_wanted / block_rows : 1;
+  const int n_strips = static_cast<int>((n_blocks + strip_blocks - 1) / strip_blocks);
+  auto strip_first_row = [&](int strip) { return std::min(h, strip * strip_blocks * block_rows); };
+  // Rows y0 + 2, y0 + 3, y1 - 4 and y1 - 3 of strip [y0, y1) before its move.
+  std::vector<float> before_move(move_in_strips ? static_cast<std::size_t>(n_strips) * 4 * uw : 0);
+  std::vector<char> moved(move_in_strips ? static_cast<std::size_t>(h) : 0, 0);
+  const bool finished =
+      grid::detail::parallel_rows(n_strips, params.progress, "rasterize", [&](int strip_begin, int strip_end) {
         std::vector<std::uint32_t> start;
         std::vector<Sample> unsorted;  // the block's samples in their order, cells within the block
         std::vector<Sample> sorted;
         bool dense_seen = false;
-        for (int b = b_begin; b < b_end; ++b) {
-          const std::size_t c0 = static_cast<std::size_t>(b) * cells_per_block;
-          const std::size_t c1 = std::min(n_cells, c0 + cells_per_block);
-          const std::uint32_t* samples = order.get() + block_start[b];
-          const std::size_t m = block_start[b + 1] - block_start[b];
-          start.assign(c1 - c0 + 1, 0);
-          unsorted.resize(m);
-          for (std::size_t k = 0; k < m; ++k) {
-            Sample& sample = unsorted[k];
-            sample = sample_of(samples[k]);
-            sample.cell -= static_cast<std::uint32_t>(c0);
-            ++start[sample.cell + 1];
-          }
-          for (std::size_t c = 1; c < start.size(); ++c) {
-            start[c] += start[c - 1];
-          }
-          sorted.resize(m + kFew);  // judge_few reads kFew slots from a cell's first
-          for (std::size_t k = 0; k < m; ++k) {
-            sorted[start[unsorted[k].cell]++] = unsorted[k];
-          }
-          // start[c] is now the end of cell c's samples (the start of cell c + 1).
-          std::uint32_t begin = 0;
-          for (std::size_t c = c0; c < c1; ++c) {
-            const std::uint32_t end = start[c - c0];
-            if (end > begin) {
-              dense_seen = judge_cell(c, sorted.data() + begin, end - begin) || dense_seen;
-            } else if (params.fit_cell_planes) {
-              ground_dx[c] = 0.0F;
-              ground_dy[c] = 0.0F;
+        for (int strip = strip_begin; strip < strip_end; ++strip) {
+          const auto block_end = std::min(n_blocks, static_cast<std::size_t>(strip + 1) * strip_blocks);
+          for (auto b = static_cast<std::size_t>(strip) * strip_blocks; b < block_end; ++b) {
+            const std::size_t c0 = b * cells_per_block;
+            const std::size_t c1 = std::min(n_cells, c0 + cells_per_block);
+            const std::uint32_t* samples = order.get() + block_start[b];
+            const std::size_t m = block_start[b + 1] - block_start[b];
+            start.assign(c1 - c0 + 1, 0);
+            unsorted.resize(m);
+            for (std::size_t k = 0; k < m; ++k) {
+              Sample& sample = unsorted[k];
+              sample = sample_of(samples[k]);
+              sample.cell -= static_cast<std::uint32_t>(c0);
+              ++start[sample.cell + 1];
             }
-            begin = end;
+            for (std::size_t c = 1; c < start.size(); ++c) {
+              start[c] += start[c - 1];
+            }
+            sorted.resize(m + kFew);  // judge_few reads kFew slots from a cell's first
+            for (std::size_t k = 0; k < m; ++k) {
+              sorted[start[unsorted[k].cell]++] = unsorted[k];
+            }
+            // start[c] is now the end of cell c's samples (the start of cell c + 1).
+            std::uint32_t begin = 0;
+            for (std::size_t c = c0; c < c1; ++c) {
+              const std::uint32_t end = start[c - c0];
+              if (end > begin) {
+                dense_seen = judge_cell(c, sorted.data() + begin, end - begin) || dense_seen;
+              } else if (params.fit_cell_planes) {
+                ground_dx[c] = 0.0F;
+                ground_dy[c] = 0.0F;
+              }
+              begin = end;
+            }
+          }
+          const int y0 = strip_first_row(strip);
+          const int y1 = strip_first_row(strip + 1);
+          if (move_in_strips && y1 - y0 >= 8) {
+            const int kept[4] = {y0 + 2, y0 + 3, y1 - 4, y1 - 3};
+            for (int k = 0; k < 4; ++k) {
+              std::copy_n(elevation.data() + static_cast<std::size_t>(kept[k]) * uw, uw,
+                          before_move.data() + (static_cast<std::size_t>(strip) * 4 + k) * uw);
+            }
+            move_rows(g, count.data(), ground_dx, ground_dy, elevation.data(), y0 + 2, y1 - 2,
+                      [&](int r) { return elevation.data() + static_cast<std::size_t>(r) * uw; });
+            std::fill(moved.begin() + y0 + 2, moved.begin() + y1 - 2, 1);
           }
         }
         if (dense_seen) {
@@ -656,11 +695,40 @@ Expected<grid::LayeredGrid> bin_samples(const grid::GridGeometry& g, std::size_t
   if (!finished) {
     return Error{ErrorCode::kCancelled, "rasterize: cancelled"};
   }
+  if (move_in_strips) {
+    // The rows not yet moved, run by run: the rows next to a run were moved with their strip, and
+    // are read from their copies from before.
+    std::vector<std::pair<int, int>> runs;
+    for (int y = 0; y < h;) {
+      if (moved[static_cast<std::size_t>(y)] != 0) {
+        ++y;
+        continue;
+      }
+      const int a = y;
+      while (y < h && moved[static_cast<std::size_t>(y)] == 0) {
+        ++y;
+      }
+      runs.emplace_back(a, y);
+    }
+    auto copy_before = [&](int r) -> const float* {
+      const int strip = (r / block_rows) / strip_blocks;
+      const int y0 = strip_first_row(strip);
+      const int k = r < y0 + 4 ? r - (y0 + 2) : 2 + r - (strip_first_row(strip + 1) - 4);
+      return before_move.data() + (static_cast<std::size_t>(strip) * 4 + k) * uw;
+    };
+    grid::detail::parallel_rows(static_cast<int>(runs.size()), [&](int k_begin, int k_end) {
+      for (int k = k_begin; k < k_end; ++k) {
+        const auto [a, b] = runs[static_cast<std::size_t>(k)];
+        move_rows(g, count.data(), ground_dx, ground_dy, elevation.data(), a, b, [&](int r) -> const float* {
+          return r >= a && r < b ? elevation.data() + static_cast<std::size_t>(r) * uw : copy_before(r);
+        });
+      }
+    });
+  } else if (params.fit_cell_planes) {
+    move_to_cell_centres(g, count, ground_dx, ground_dy, elevation);
+  }
   if (any_plane.load()) {
     grid.add(grid::layers::kPointRoughness, NAN) = std::move(point_roughness);
-  }
-  if (params.fit_cell_planes) {
-    move_to_cell_centres(g, count, ground_dx, ground_dy, elevation);
   }
   if (params.progress) {
     params.progress("rasterize", 1.0);

@@ -3,7 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "../common/TestFiles.hpp"
@@ -78,9 +80,8 @@ TEST(Rasterize, CloudCellsGetMinMaxCountGroundAndClutter) {
 // are then exactly the plane's, so a cell with two known neighbours along an axis (both sides, or
 // two on one side at an edge or a hole) is moved to the plane's height at its centre along it; a
 // cell without keeps its sample's offset along that axis.
-TEST(Rasterize, SparseCellsMoveToTheirCentresInEveryBandOfRows) {
-  constexpr int kW = 40;
-  constexpr int kH = 211;
+namespace {
+void expect_sparse_cells_move_to_their_centres(int kW, int kH) {
   constexpr double kCell = 0.5;
   constexpr double kA = 0.3;    // dz/dx
   constexpr double kB = -0.45;  // dz/dy
@@ -132,12 +133,25 @@ TEST(Rasterize, SparseCellsMoveToTheirCentresInEveryBandOfRows) {
       moved_both += along_x && along_y ? 1 : 0;
       const double expected =
           kA * (x + 0.5) * kCell + kB * (y + 0.5) * kCell + (along_x ? 0.0 : kA * ox[x]) + (along_y ? 0.0 : kB * oy[y]);
-      // Heights reach about 50 m, where a float's step is 3.8e-6 m: a few roundings' worth.
-      ASSERT_NEAR(z, expected, 2e-5) << "cell " << x << "," << y << (along_x ? "" : ", no pair along x")
-                                     << (along_y ? "" : ", no pair along y");
+      // A few roundings' worth: 2e-5 m where a float's step is 3.8e-6 m (about 50 m; the tall
+      // grids reach 300 m), five steps higher up.
+      const double step = std::abs(expected) * std::numeric_limits<float>::epsilon();
+      ASSERT_NEAR(z, expected, std::max(2e-5, 5.0 * step))
+          << "cell " << x << "," << y << (along_x ? "" : ", no pair along x") << (along_y ? "" : ", no pair along y");
     }
   }
   EXPECT_GT(moved_both, kW * kH / 2);
+}
+}  // namespace
+
+TEST(Rasterize, SparseCellsMoveToTheirCentresInEveryBandOfRows) { expect_sparse_cells_move_to_their_centres(40, 211); }
+
+// Tall enough that the binning moves the inner rows of its strips of rows as it goes (64 strips of
+// 8 rows or more for every core), the strips' edge rows at the end.
+TEST(Rasterize, SparseCellsMoveToTheirCentresAsTheyAreBinned) {
+  const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  expect_sparse_cells_move_to_their_centres(9, 8 * 64 * cores + 13);
+  expect_sparse_cells_move_to_their_centres(9, 11 * 64 * cores + 5);
 }
 
 // Cells of 1 to 7 samples at random heights (ground, clutter, canopy, now and then a low outlier),
