@@ -294,7 +294,7 @@ Expected<TraversabilityResult> compute_cost(const grid::LayeredGrid& grid, const
   const int w = g.width;
   grid::detail::parallel_rows(g.height, [&](int y_begin, int y_end) {
     for (int y = y_begin; y < y_end; ++y) {
-      Counts& counted = row_counts[static_cast<std::size_t>(y)];
+      Counts counted;  // in registers, not through memory cell after cell
       for (std::size_t i = static_cast<std::size_t>(y) * w; i < static_cast<std::size_t>(y + 1) * w; ++i) {
         if (std::isnan(elevation[i])) {
           switch (p.unknown_policy) {
@@ -359,6 +359,7 @@ Expected<TraversabilityResult> compute_cost(const grid::LayeredGrid& grid, const
           cost[i] = wsum > 0.0 ? static_cast<float>(std::min(1.0, sum / wsum)) : 0.0F;
         }
       }
+      row_counts[static_cast<std::size_t>(y)] = counted;
     }
   });
   std::size_t lethal_cells = 0;
