@@ -4,8 +4,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
 #include "BlockReader.hpp"
+#include "ridgeline/grid/detail/Parallel.hpp"
 
 namespace ridgeline::terrain {
 namespace {
@@ -15,11 +17,29 @@ Bounds3 bounds_of_points(const Eigen::Vector3d& offset, const std::vector<Eigen:
   if (points.empty()) {
     return b;
   }
+  // In chunks on every core, each from the first point, then merged in their order: the same as
+  // one pass to the bit (the first of equal values is kept, and a NaN only if the first point has it).
+  const std::size_t n = points.size();
+  const std::size_t chunks = std::clamp<std::size_t>(n / 65536, 1, 256);
+  std::vector<Eigen::Vector3f> chunk_lo(chunks, points.front());
+  std::vector<Eigen::Vector3f> chunk_hi(chunks, points.front());
+  grid::detail::parallel_rows(static_cast<int>(chunks), [&](int k_begin, int k_end) {
+    for (int k = k_begin; k < k_end; ++k) {
+      Eigen::Vector3f lo = points.front();
+      Eigen::Vector3f hi = lo;
+      for (std::size_t i = k * n / chunks; i < (k + 1) * n / chunks; ++i) {
+        lo = lo.cwiseMin(points[i]);
+        hi = hi.cwiseMax(points[i]);
+      }
+      chunk_lo[static_cast<std::size_t>(k)] = lo;
+      chunk_hi[static_cast<std::size_t>(k)] = hi;
+    }
+  });
   Eigen::Vector3f lo = points.front();
   Eigen::Vector3f hi = lo;
-  for (const auto& p : points) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
+  for (std::size_t k = 0; k < chunks; ++k) {
+    lo = lo.cwiseMin(chunk_lo[k]);
+    hi = hi.cwiseMax(chunk_hi[k]);
   }
   b.min_m = offset + lo.cast<double>();
   b.max_m = offset + hi.cast<double>();
@@ -65,9 +85,14 @@ double median_point_spacing_m(const PointCloud& cloud, std::size_t max_samples) 
   const double max_side = 4.0 * static_cast<double>(n) + 1.0;
   const int w = static_cast<int>(std::min(extent.x() / h, max_side)) + 1;
   const int ht = static_cast<int>(std::min(extent.y() / h, max_side)) + 1;
+  // Times the inverse rather than divided by h (a division per coordinate was most of the
+  // sorting): a point then lies at most a few 1e-8 h on the far side of its bucket's edge, which
+  // the search's stopping distance allows for (kEdgeSlack).
+  const double inv_h = 1.0 / h;
+  constexpr double kEdgeSlack = 1e-6;  // [h]
   auto cell_of = [&](const Eigen::Vector2d& q) {
-    return Eigen::Vector2i(std::clamp(static_cast<int>(q.x() / h), 0, w - 1),
-                           std::clamp(static_cast<int>(q.y() / h), 0, ht - 1));
+    return Eigen::Vector2i(std::clamp(static_cast<int>(q.x() * inv_h), 0, w - 1),
+                           std::clamp(static_cast<int>(q.y() * inv_h), 0, ht - 1));
   };
   auto bucket_of = [&](std::size_t i) {
     const Eigen::Vector2i c = cell_of(xy(i));
@@ -93,38 +118,51 @@ double median_point_spacing_m(const PointCloud& cloud, std::size_t max_samples) 
     auto start_of = [&](std::size_t k) { return k == 0 ? std::size_t{0} : std::size_t{end[k - 1]}; };
     constexpr double kSameSq = 1e-12;  // closer than 1 micrometre: the same xy position (another return)
     const std::size_t stride = (n + max_samples - 1) / max_samples;
-    std::vector<double> nearest;
-    nearest.reserve(n / stride + 1);
-    for (std::size_t i = 0; i < n; i += stride) {
-      const Eigen::Vector2d qi = xy(i);
-      const Eigen::Vector2i c = cell_of(qi);
-      double best_sq = INFINITY;
-      // Rings of buckets at Chebyshev distance r; every point beyond ring r is at least r * h away.
-      for (int r = 0; r <= std::max(w, ht); ++r) {
-        for (int cy = c.y() - r; cy <= c.y() + r; ++cy) {
-          if (cy < 0 || cy >= ht) {
-            continue;
-          }
-          const bool edge_row = cy == c.y() - r || cy == c.y() + r;
-          for (int cx = c.x() - r; cx <= c.x() + r; cx += edge_row ? 1 : 2 * std::max(r, 1)) {
-            if (cx < 0 || cx >= w) {
+    // The sampled points' nearest neighbours, searched on every core (each on its own).
+    const std::size_t queries = (n + stride - 1) / stride;
+    std::vector<double> found(queries, NAN);
+    grid::detail::parallel_rows(static_cast<int>((queries + 255) / 256), [&](int q_begin, int q_end) {
+      for (std::size_t j = static_cast<std::size_t>(q_begin) * 256;
+           j < std::min(queries, static_cast<std::size_t>(q_end) * 256); ++j) {
+        const std::size_t i = j * stride;
+        const Eigen::Vector2d qi = xy(i);
+        const Eigen::Vector2i c = cell_of(qi);
+        double best_sq = INFINITY;
+        // Rings of buckets at Chebyshev distance r; every point beyond ring r is at least r * h away.
+        for (int r = 0; r <= std::max(w, ht); ++r) {
+          for (int cy = c.y() - r; cy <= c.y() + r; ++cy) {
+            if (cy < 0 || cy >= ht) {
               continue;
             }
-            const std::size_t cell = static_cast<std::size_t>(cy) * w + cx;
-            for (std::size_t k = start_of(cell); k < end[cell]; ++k) {
-              const double d_sq = (xy(order[k]) - qi).squaredNorm();
-              if (d_sq > kSameSq && d_sq < best_sq) {
-                best_sq = d_sq;
+            const bool edge_row = cy == c.y() - r || cy == c.y() + r;
+            for (int cx = c.x() - r; cx <= c.x() + r; cx += edge_row ? 1 : 2 * std::max(r, 1)) {
+              if (cx < 0 || cx >= w) {
+                continue;
+              }
+              const std::size_t cell = static_cast<std::size_t>(cy) * w + cx;
+              for (std::size_t k = start_of(cell); k < end[cell]; ++k) {
+                const double d_sq = (xy(order[k]) - qi).squaredNorm();
+                if (d_sq > kSameSq && d_sq < best_sq) {
+                  best_sq = d_sq;
+                }
               }
             }
           }
+          const double beyond_m = (r - kEdgeSlack) * h;  // no point outside rings 0..r is nearer
+          if (beyond_m > 0.0 && best_sq <= beyond_m * beyond_m) {
+            break;
+          }
         }
-        if (best_sq <= (r * h) * (r * h)) {
-          break;
+        if (std::isfinite(best_sq)) {
+          found[j] = std::sqrt(best_sq);
         }
       }
-      if (std::isfinite(best_sq)) {
-        nearest.push_back(std::sqrt(best_sq));
+    });
+    std::vector<double> nearest;
+    nearest.reserve(queries);
+    for (const double d : found) {
+      if (!std::isnan(d)) {
+        nearest.push_back(d);
       }
     }
     if (nearest.empty()) {

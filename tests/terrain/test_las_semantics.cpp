@@ -312,6 +312,42 @@ TEST(PointSpacing, MatchesBruteForceAndTheoryOnRandomPoints) {
   EXPECT_NEAR(rt::median_point_spacing_m(big), expected, 0.03 * expected);
 }
 
+// Every point queried (max_samples = n), on clusters and on a lattice whose steps fall on bucket
+// edges: the same median as a brute-force search, to the bit (positions taken from the cloud's
+// lower corner, as the search takes them).
+TEST(PointSpacing, EveryPointQueriedMatchesBruteForceExactly) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  rt::PointCloud cloud;
+  for (int c = 0; c < 40; ++c) {
+    const double cx = 500.0 * u(rng);
+    const double cy = 300.0 * u(rng);
+    for (int k = 0; k < 60; ++k) {
+      cloud.add_map_point({cx + 3.0 * u(rng), cy + 3.0 * u(rng), 0.0});
+    }
+  }
+  for (int i = 0; i < 30; ++i) {
+    for (int j = 0; j < 20; ++j) {
+      cloud.add_map_point({17.0 * i, 15.0 * j, 0.0});
+    }
+  }
+  const Eigen::Vector3d lo = rt::bounds_of(cloud).min_m;
+  std::vector<double> nn;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const Eigen::Vector2d qi = (cloud.position(i) - lo).head<2>();
+    double best_sq = INFINITY;
+    for (std::size_t j = 0; j < cloud.size(); ++j) {
+      const double d_sq = ((cloud.position(j) - lo).head<2>() - qi).squaredNorm();
+      if (d_sq > 1e-12) {
+        best_sq = std::min(best_sq, d_sq);
+      }
+    }
+    nn.push_back(std::sqrt(best_sq));
+  }
+  std::nth_element(nn.begin(), nn.begin() + nn.size() / 2, nn.end());
+  EXPECT_DOUBLE_EQ(rt::median_point_spacing_m(cloud, cloud.size()), nn[nn.size() / 2]);
+}
+
 TEST(PointSpacing, LatticeInFeetAndDegreesComesOutInMetres) {
   rt::PointCloud lattice;
   for (int i = 0; i < 50; ++i) {
