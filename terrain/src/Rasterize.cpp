@@ -718,7 +718,8 @@ Expected<grid::LayeredGrid> bin_samples(const grid::GridGeometry& g, std::size_t
     };
     grid::detail::parallel_rows(static_cast<int>(runs.size()), [&](int k_begin, int k_end) {
       for (int k = k_begin; k < k_end; ++k) {
-        const auto [a, b] = runs[static_cast<std::size_t>(k)];
+        const int a = runs[static_cast<std::size_t>(k)].first;  // (no structured binding: captured below)
+        const int b = runs[static_cast<std::size_t>(k)].second;
         move_rows(g, count.data(), ground_dx, ground_dy, elevation.data(), a, b, [&](int r) -> const float* {
           return r >= a && r < b ? elevation.data() + static_cast<std::size_t>(r) * uw : copy_before(r);
         });
