@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include "ridgeline/grid/detail/LayerMemory.hpp"
 #include "ridgeline/grid/detail/Parallel.hpp"
@@ -76,7 +77,10 @@ std::vector<float> distance_transform(const GridGeometry& geometry, const std::v
   // same as the transform of both passes with transform_1d.
   constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
   constexpr int kStripe = 16;
-  std::vector<std::uint32_t> column = detail::layer_of<std::uint32_t>(geometry.cell_count(), 0);
+  // Not filled first: the sweep down writes every cell (and so first touches it, on every core).
+  std::unique_ptr<std::uint32_t[]> column_cells(new std::uint32_t[geometry.cell_count()]);
+  detail::prefer_huge_pages(column_cells.get(), geometry.cell_count() * sizeof(std::uint32_t));
+  std::uint32_t* column = column_cells.get();
   const int stripes = (w + kStripe - 1) / kStripe;
   detail::parallel_rows(stripes, [&](int s_begin, int s_end) {
     for (int s = s_begin; s < s_end; ++s) {
