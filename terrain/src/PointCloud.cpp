@@ -19,21 +19,18 @@ Bounds3 bounds_of_points(const Eigen::Vector3d& offset, const std::vector<Eigen:
   }
   // In chunks on every core, each from the first point, then merged in their order: the same as
   // one pass to the bit (the first of equal values is kept, and a NaN only if the first point has it).
-  const std::size_t n = points.size();
-  const std::size_t chunks = std::clamp<std::size_t>(n / 65536, 1, 256);
-  std::vector<Eigen::Vector3f> chunk_lo(chunks, points.front());
-  std::vector<Eigen::Vector3f> chunk_hi(chunks, points.front());
-  grid::detail::parallel_rows(static_cast<int>(chunks), [&](int k_begin, int k_end) {
-    for (int k = k_begin; k < k_end; ++k) {
-      Eigen::Vector3f lo = points.front();
-      Eigen::Vector3f hi = lo;
-      for (std::size_t i = k * n / chunks; i < (k + 1) * n / chunks; ++i) {
-        lo = lo.cwiseMin(points[i]);
-        hi = hi.cwiseMax(points[i]);
-      }
-      chunk_lo[static_cast<std::size_t>(k)] = lo;
-      chunk_hi[static_cast<std::size_t>(k)] = hi;
+  const std::size_t chunks = grid::detail::chunk_count(points.size());
+  std::vector<Eigen::Vector3f> chunk_lo(chunks);
+  std::vector<Eigen::Vector3f> chunk_hi(chunks);
+  grid::detail::for_chunks(points.size(), [&](std::size_t k, std::size_t begin, std::size_t end) {
+    Eigen::Vector3f lo = points.front();
+    Eigen::Vector3f hi = lo;
+    for (std::size_t i = begin; i < end; ++i) {
+      lo = lo.cwiseMin(points[i]);
+      hi = hi.cwiseMax(points[i]);
     }
+    chunk_lo[k] = lo;
+    chunk_hi[k] = hi;
   });
   Eigen::Vector3f lo = points.front();
   Eigen::Vector3f hi = lo;

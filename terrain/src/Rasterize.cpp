@@ -216,8 +216,8 @@ void move_rows(const grid::GridGeometry& g, const float* count, const float* dx,
     auto load2 = [](const float* f) {  // two floats as doubles
       return _mm_cvtps_pd(_mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(f))));
     };
-    auto known2 = [](const float* f) {  // whether each of two floats is not NaN, as a mask
-      const __m128d v = _mm_cvtps_pd(_mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(f))));
+    auto known2 = [&](const float* f) {  // whether each of two floats is not NaN, as a mask
+      const __m128d v = load2(f);
       return _mm_cmpord_pd(v, v);
     };
     const __m128d zero = _mm_setzero_pd();
@@ -360,17 +360,6 @@ std::future<Layers> start_layers(const grid::GridGeometry& g, bool fit_cell_plan
   });
 }
 
-// Calls body(begin, end) for the chunks of [0, n) (of at least 16384 items, at most 256 chunks),
-// on the machine's cores; chunk k is [k * n / chunks, (k + 1) * n / chunks).
-template <class Body>
-std::size_t for_chunks(std::size_t n, const Body& body) {
-  const std::size_t chunks = std::clamp<std::size_t>(n / 16384, 1, 256);
-  grid::detail::parallel_rows(static_cast<int>(chunks), [&](int k, int) {
-    body(static_cast<std::size_t>(k), k * n / chunks, (k + 1) * n / chunks);
-  });
-  return chunks;
-}
-
 // The binning shared by clouds and meshes: locate(i) gives the cell of sample i and its row (both
 // kOutside for none), sample_of(i) for a sample inside the grid its cell, its height relative to
 // z_offset and its position relative to the centre of its cell.
@@ -402,9 +391,9 @@ Expected<grid::LayeredGrid> bin_samples(const grid::GridGeometry& g, std::size_t
   const std::size_t n_blocks = (n_cells + cells_per_block - 1) / cells_per_block;
   // Level 1: the samples of each chunk counted per block, then placed block by block (chunk by
   // chunk within a block, so in their order).
-  const std::size_t chunks = std::clamp<std::size_t>(n / 16384, 1, 256);
+  const std::size_t chunks = grid::detail::chunk_count(n);
   std::vector<std::uint32_t> at(chunks * n_blocks, 0);
-  for_chunks(n, [&](std::size_t k, std::size_t begin, std::size_t end) {
+  grid::detail::for_chunks(n, [&](std::size_t k, std::size_t begin, std::size_t end) {
     std::uint32_t* h = &at[k * n_blocks];
     for (std::size_t i = begin; i < end; ++i) {
       const Located l = locate(i);
@@ -427,7 +416,7 @@ Expected<grid::LayeredGrid> bin_samples(const grid::GridGeometry& g, std::size_t
   // Written in parallel, first touched there (no zero fill).
   std::unique_ptr<std::uint32_t[]> order(new std::uint32_t[std::max<std::size_t>(placed, 1)]);
   grid::detail::prefer_huge_pages(order.get(), placed * sizeof(std::uint32_t));
-  for_chunks(n, [&](std::size_t k, std::size_t begin, std::size_t end) {
+  grid::detail::for_chunks(n, [&](std::size_t k, std::size_t begin, std::size_t end) {
     std::uint32_t* next = &at[k * n_blocks];
     for (std::size_t i = begin; i < end; ++i) {
       const Located l = locate(i);
@@ -511,11 +500,12 @@ Expected<grid::LayeredGrid> bin_samples(const grid::GridGeometry& g, std::size_t
     constexpr std::array<float, 16> kLanes{0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};  // set bits of 0-15
     const float ground_n = kLanes[static_cast<std::size_t>(_mm_movemask_ps(ground))];
     const float clutter_top = max_of(pick4(clutters, z, minus_inf));
-    elevation[c] = static_cast<float>(z_offset + sum / ground_n);
+    const double ground_mean = sum / ground_n;
+    elevation[c] = static_cast<float>(z_offset + ground_mean);
     zmin[c] = static_cast<float>(z_offset + lo);
     zmax[c] = static_cast<float>(z_offset + hi);
     count[c] = static_cast<float>(m);
-    clutter[c] = clutter_top > -INFINITY ? static_cast<float>(clutter_top - sum / ground_n) : 0.0F;
+    clutter[c] = clutter_top > -INFINITY ? static_cast<float>(clutter_top - ground_mean) : 0.0F;
     if (params.fit_cell_planes) {
       ground_dx[c] = in_order(_mm_and_ps(ground, x)) / ground_n;
       ground_dy[c] = in_order(_mm_and_ps(ground, y)) / ground_n;
@@ -633,7 +623,8 @@ Expected<grid::LayeredGrid> bin_samples(const grid::GridGeometry& g, std::size_t
   auto strip_first_row = [&](int strip) { return std::min(h, strip * strip_blocks * block_rows); };
   // Rows y0 + 2, y0 + 3, y1 - 4 and y1 - 3 of strip [y0, y1) before its move.
   std::vector<float> before_move(move_in_strips ? static_cast<std::size_t>(n_strips) * 4 * uw : 0);
-  std::vector<char> moved(move_in_strips ? static_cast<std::size_t>(h) : 0, 0);
+  // Whether the binning moves a strip's inner rows itself: all but a short last strip.
+  auto moves_inner_rows = [&](int strip) { return strip_first_row(strip + 1) - strip_first_row(strip) >= 8; };
   const bool finished =
       grid::detail::parallel_rows(n_strips, params.progress, "rasterize", [&](int strip_begin, int strip_end) {
         std::vector<std::uint32_t> start;
@@ -677,7 +668,7 @@ Expected<grid::LayeredGrid> bin_samples(const grid::GridGeometry& g, std::size_t
           }
           const int y0 = strip_first_row(strip);
           const int y1 = strip_first_row(strip + 1);
-          if (move_in_strips && y1 - y0 >= 8) {
+          if (move_in_strips && moves_inner_rows(strip)) {
             const int kept[4] = {y0 + 2, y0 + 3, y1 - 4, y1 - 3};
             for (int k = 0; k < 4; ++k) {
               std::copy_n(elevation.data() + static_cast<std::size_t>(kept[k]) * uw, uw,
@@ -685,7 +676,6 @@ Expected<grid::LayeredGrid> bin_samples(const grid::GridGeometry& g, std::size_t
             }
             move_rows(g, count.data(), ground_dx, ground_dy, elevation.data(), y0 + 2, y1 - 2,
                       [&](int r) { return elevation.data() + static_cast<std::size_t>(r) * uw; });
-            std::fill(moved.begin() + y0 + 2, moved.begin() + y1 - 2, 1);
           }
         }
         if (dense_seen) {
@@ -699,16 +689,22 @@ Expected<grid::LayeredGrid> bin_samples(const grid::GridGeometry& g, std::size_t
     // The rows not yet moved, run by run: the rows next to a run were moved with their strip, and
     // are read from their copies from before.
     std::vector<std::pair<int, int>> runs;
-    for (int y = 0; y < h;) {
-      if (moved[static_cast<std::size_t>(y)] != 0) {
-        ++y;
-        continue;
+    auto leave = [&](int a, int b) {  // rows [a, b) not moved yet, joined to the run before
+      if (!runs.empty() && runs.back().second == a) {
+        runs.back().second = b;
+      } else {
+        runs.emplace_back(a, b);
       }
-      const int a = y;
-      while (y < h && moved[static_cast<std::size_t>(y)] == 0) {
-        ++y;
+    };
+    for (int strip = 0; strip < n_strips; ++strip) {
+      const int y0 = strip_first_row(strip);
+      const int y1 = strip_first_row(strip + 1);
+      if (moves_inner_rows(strip)) {
+        leave(y0, y0 + 2);
+        leave(y1 - 2, y1);
+      } else {
+        leave(y0, y1);
       }
-      runs.emplace_back(a, y);
     }
     auto copy_before = [&](int r) -> const float* {
       const int strip = (r / block_rows) / strip_blocks;

@@ -147,7 +147,8 @@ void expect_sparse_cells_move_to_their_centres(int kW, int kH) {
 TEST(Rasterize, SparseCellsMoveToTheirCentresInEveryBandOfRows) { expect_sparse_cells_move_to_their_centres(40, 211); }
 
 // Tall enough that the binning moves the inner rows of its strips of rows as it goes (64 strips of
-// 8 rows or more for every core), the strips' edge rows at the end.
+// 8 rows or more for every core), the strips' edge rows at the end. (On more than 8 cores the
+// blocks of rows outgrow such strips and the whole grid is moved at the end instead.)
 TEST(Rasterize, SparseCellsMoveToTheirCentresAsTheyAreBinned) {
   const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   expect_sparse_cells_move_to_their_centres(9, 8 * 64 * cores + 13);
@@ -201,25 +202,30 @@ TEST(Rasterize, CellsOfFewSamplesMatchTheirDefinition) {
       few += z.size() <= 4 ? 1 : 0;
       std::vector<float> sorted = z;
       std::sort(sorted.begin(), sorted.end());
-      double ref = sorted[0];
+      float ref = sorted[0];
       if (sorted.size() >= 4 && sorted[1] - sorted[0] > params.ground_band_m) {
         ref = sorted[1];
         ++outliers;
       }
+      // Heights above the reference in float, against the band and the clearance in float, as the
+      // binning measures them (a sample right at the band's edge falls on the same side).
+      const auto band = static_cast<float>(params.ground_band_m);
+      const auto clearance = static_cast<float>(params.clearance_height_m);
       double sum = 0.0;
       int n = 0;
       double top = -INFINITY;
       for (const float v : z) {
-        const double above = v - ref;
-        if (above >= 0.0 && above <= params.ground_band_m + 1e-6) {
+        const float above = v - ref;
+        if (above >= 0.0F && above <= band) {
           sum += v;
           ++n;
-        } else if (above > params.ground_band_m && above <= params.clearance_height_m) {
+        } else if (above > band && above <= clearance) {
           top = std::max(top, static_cast<double>(v));
         }
       }
       ASSERT_GT(n, 0);
       with_clutter += std::isfinite(top) ? 1 : 0;
+      // Heights about 120 m, where a float's step is 7.6e-6 m: 2e-5 m is a few roundings.
       const std::string cell = std::to_string(x) + "," + std::to_string(y) + " of " + std::to_string(z.size());
       EXPECT_FLOAT_EQ(grid->at(layers::kMin, at), 120.0F + sorted.front()) << cell;
       EXPECT_FLOAT_EQ(grid->at(layers::kMax, at), 120.0F + sorted.back()) << cell;
@@ -227,7 +233,8 @@ TEST(Rasterize, CellsOfFewSamplesMatchTheirDefinition) {
       EXPECT_NEAR(grid->at(layers::kClutter, at), std::isfinite(top) ? top - sum / n : 0.0, 2e-5) << cell;
     }
   }
-  // Every path was taken, many times.
+  // Every path was taken, many times: 1-4 samples in about half the cells (m is uniform in 0-7);
+  // with this seed 1810 cells of few samples, 659 lone low outliers, 1982 cells with clutter.
   EXPECT_GT(few, kN * kN / 3);
   EXPECT_GT(outliers, 20);
   EXPECT_GT(with_clutter, kN * kN / 4);
@@ -280,6 +287,7 @@ TEST(Rasterize, CellsOfFewSamplesMoveByWhereTheirGroundSamplesLie) {
   for (int y = 0; y < kN; ++y) {
     for (int x = 0; x < kN; ++x) {
       const double expected = plane((x + 0.5) * kCell, (y + 0.5) * kCell);
+      // Heights within 6 m of 0, a float's step there at most 4.8e-7 m: 1e-5 m is a few roundings.
       ASSERT_NEAR(grid->at(layers::kElevation, rg::Index(x, y)), expected, 1e-5) << "cell " << x << "," << y;
     }
   }

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstddef>
 #include <thread>
 #include <vector>
 
@@ -71,6 +72,18 @@ bool parallel_rows(int rows, const ProgressCallback& progress, const char* stage
 template <class Body>
 void parallel_rows(int rows, const Body& body) {
   (void)parallel_rows(rows, ProgressCallback{}, "", body);
+}
+
+//! The number of chunks for_chunks splits `n` items into: of at least 16384 items, at most 256.
+inline std::size_t chunk_count(std::size_t n) { return std::clamp<std::size_t>(n / 16384, 1, 256); }
+
+//! Calls body(k, begin, end) for every chunk k of [0, n), [k * n / chunks, (k + 1) * n / chunks)
+//! with chunks = chunk_count(n), on the machine's cores.
+template <class Body>
+void for_chunks(std::size_t n, const Body& body) {
+  const std::size_t chunks = chunk_count(n);
+  parallel_rows(static_cast<int>(chunks),
+                [&](int k, int) { body(static_cast<std::size_t>(k), k * n / chunks, (k + 1) * n / chunks); });
 }
 
 }  // namespace ridgeline::grid::detail
