@@ -367,15 +367,15 @@ std::future<Layers> start_layers(const grid::GridGeometry& g, bool fit_cell_plan
 // sloping cell's high side is not taken for clutter); the others about the horizontal, as cells
 // of a few samples cannot show a tilt.
 //
-// The samples are sorted by cell first (a stable two-level counting sort: into blocks of rows,
-// then within each block by cell), so that each cell is then judged from its own samples alone,
-// in the order they came (the sums add up in the same order as one pass over the samples would:
-// the layers do not depend on the number of threads). The blocks of rows go to the machine's
-// cores, each writing only its own rows. Memory: the sorted sample indices (4 bytes a sample) and
-// one block's counts and samples (16 bytes each, twice), besides the layers. A block's samples
-// are copied in cell order, so that a cell reads its own contiguously. locate() is called twice a
-// sample (to count and to place) and sample_of() once within its block; they must give the same
-// cell each time.
+// The samples are sorted by cell first (a stable two-level sort: into blocks of rows, by lists of
+// pages, then within each block by cell, a counting sort), so that each cell is then judged from
+// its own samples alone, in the order they came (the sums add up in the same order as one pass
+// over the samples would: the layers do not depend on the number of threads). The blocks of rows
+// go to the machine's cores, each writing only its own rows. Memory: the sample indices by block
+// (4 bytes a sample, and at most a partly filled page of 2 KiB for every block and chunk) and one
+// block's counts and samples (16 bytes each, twice), besides the layers. A block's samples are
+// copied in cell order, so that a cell reads its own contiguously. locate() is called once a
+// sample and sample_of() once within its block; they must give the same cell.
 template <class LocateOf, class SampleOf>
 Expected<grid::LayeredGrid> bin_samples(const grid::GridGeometry& g, std::size_t n, const LocateOf& locate,
                                         const SampleOf& sample_of, double z_offset, const RasterizeParams& params,
@@ -389,43 +389,60 @@ Expected<grid::LayeredGrid> bin_samples(const grid::GridGeometry& g, std::size_t
   }
   const std::size_t cells_per_block = (std::size_t{1} << block_shift) * width;
   const std::size_t n_blocks = (n_cells + cells_per_block - 1) / cells_per_block;
-  // Level 1: the samples of each chunk counted per block, then placed block by block (chunk by
-  // chunk within a block, so in their order).
-  const std::size_t chunks = grid::detail::chunk_count(n);
-  std::vector<std::uint32_t> at(chunks * n_blocks, 0);
-  grid::detail::for_chunks(n, [&](std::size_t k, std::size_t begin, std::size_t end) {
-    std::uint32_t* h = &at[k * n_blocks];
-    for (std::size_t i = begin; i < end; ++i) {
-      const Located l = locate(i);
-      if (l.row != kOutside) {
-        ++h[l.row >> block_shift];
-      }
-    }
-  });
-  std::vector<std::size_t> block_start(n_blocks + 1, 0);
-  std::size_t placed = 0;
-  for (std::size_t b = 0; b < n_blocks; ++b) {
-    block_start[b] = placed;
-    for (std::size_t k = 0; k < chunks; ++k) {
-      const std::uint32_t c = at[k * n_blocks + b];
-      at[k * n_blocks + b] = static_cast<std::uint32_t>(placed);
-      placed += c;
-    }
-  }
-  block_start[n_blocks] = placed;
+  // Level 1: one pass over the samples, in chunks on the machine's cores: each chunk appends the
+  // samples it has of a block to its own list for the block, a chain of pages of kPage indices
+  // taken in turn from the chunk's stretch of `order` (all full but the last). A block's samples are
+  // then its lists' in chunk order: in their order, as a stable sort's.
+  constexpr std::size_t kPage = 512;
+  constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+  const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const std::size_t chunks = std::clamp<std::size_t>(n / 65536, 1, 4 * static_cast<std::size_t>(cores));
+  // A chunk's stretch, of whole pages: its samples, plus a partly filled last page for every block
+  // at most.
+  auto stretch_begin = [&](std::size_t k) {
+    return (k * n / chunks + kPage - 1) / kPage * kPage + k * (n_blocks + 1) * kPage;
+  };
+  const std::size_t stretch_end = stretch_begin(chunks);
+  std::vector<std::size_t> first_page(chunks * n_blocks, kNone);
+  std::vector<std::size_t> tail(chunks * n_blocks, 0);  // where a list's next index goes; 0 before its first page
+  std::vector<std::size_t> next_page(stretch_end / kPage + 1, kNone);  // by page, the list's next page
   // Written in parallel, first touched there (no zero fill).
-  std::unique_ptr<std::uint32_t[]> order(new std::uint32_t[std::max<std::size_t>(placed, 1)]);
-  grid::detail::prefer_huge_pages(order.get(), placed * sizeof(std::uint32_t));
-  grid::detail::for_chunks(n, [&](std::size_t k, std::size_t begin, std::size_t end) {
-    std::uint32_t* next = &at[k * n_blocks];
+  std::unique_ptr<std::uint32_t[]> order(new std::uint32_t[std::max<std::size_t>(stretch_end, 1)]);
+  grid::detail::prefer_huge_pages(order.get(), stretch_end * sizeof(std::uint32_t));
+  grid::detail::for_chunks(n, chunks, [&](std::size_t k, std::size_t begin, std::size_t end) {
+    std::size_t* first = &first_page[k * n_blocks];
+    std::size_t* at = &tail[k * n_blocks];
+    std::size_t free_page = stretch_begin(k);
     for (std::size_t i = begin; i < end; ++i) {
       const Located l = locate(i);
       if (l.row != kOutside) {
-        order[next[l.row >> block_shift]++] = static_cast<std::uint32_t>(i);
+        std::size_t& t = at[l.row >> block_shift];
+        if (t % kPage == 0) {  // no page yet, or its page is full (t > 0: a page never ends at 0)
+          if (t == 0) {
+            first[l.row >> block_shift] = free_page;
+          } else {
+            next_page[t / kPage - 1] = free_page;
+          }
+          t = free_page;
+          free_page += kPage;
+        }
+        order[t++] = static_cast<std::uint32_t>(i);
       }
     }
   });
-  at = std::vector<std::uint32_t>();
+  // Calls visit(indices, count) for every run of block b's sample indices, in their order.
+  auto for_runs_of = [&](std::size_t b, auto&& visit) {
+    for (std::size_t k = 0; k < chunks; ++k) {
+      const std::size_t end = tail[k * n_blocks + b];
+      for (std::size_t p = first_page[k * n_blocks + b]; p != kNone; p = next_page[p / kPage]) {
+        const bool last = end - p <= kPage;
+        visit(order.get() + p, last ? end - p : kPage);
+        if (last) {
+          break;
+        }
+      }
+    }
+  };
 
   Layers made = made_layers.get();
   grid::LayeredGrid& grid = made.grid;
@@ -615,7 +632,6 @@ Expected<grid::LayeredGrid> bin_samples(const grid::GridGeometry& g, std::size_t
   const int h = g.height;
   const auto uw = static_cast<std::size_t>(g.width);
   const int block_rows = 1 << block_shift;
-  const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   const int strip_rows_wanted = h / (64 * cores) / block_rows * block_rows;  // parallel_rows: 64 strips a core
   const bool move_in_strips = params.fit_cell_planes && strip_rows_wanted >= 8;
   const int strip_blocks = move_in_strips ? strip_rows_wanted / block_rows : 1;
@@ -636,16 +652,20 @@ Expected<grid::LayeredGrid> bin_samples(const grid::GridGeometry& g, std::size_t
           for (auto b = static_cast<std::size_t>(strip) * strip_blocks; b < block_end; ++b) {
             const std::size_t c0 = b * cells_per_block;
             const std::size_t c1 = std::min(n_cells, c0 + cells_per_block);
-            const std::uint32_t* samples = order.get() + block_start[b];
-            const std::size_t m = block_start[b + 1] - block_start[b];
+            std::size_t m = 0;
+            for_runs_of(b, [&](const std::uint32_t*, std::size_t run) { m += run; });
             start.assign(c1 - c0 + 1, 0);
             unsorted.resize(m);
-            for (std::size_t k = 0; k < m; ++k) {
-              Sample& sample = unsorted[k];
-              sample = sample_of(samples[k]);
-              sample.cell -= static_cast<std::uint32_t>(c0);
-              ++start[sample.cell + 1];
-            }
+            Sample* into = unsorted.data();
+            for_runs_of(b, [&](const std::uint32_t* samples, std::size_t run) {
+              for (std::size_t k = 0; k < run; ++k) {
+                Sample& sample = into[k];
+                sample = sample_of(samples[k]);
+                sample.cell -= static_cast<std::uint32_t>(c0);
+                ++start[sample.cell + 1];
+              }
+              into += run;
+            });
             for (std::size_t c = 1; c < start.size(); ++c) {
               start[c] += start[c - 1];
             }

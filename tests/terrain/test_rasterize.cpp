@@ -240,6 +240,75 @@ TEST(Rasterize, CellsOfFewSamplesMatchTheirDefinition) {
   EXPECT_GT(with_clutter, kN * kN / 4);
 }
 
+// Many samples in shuffled order, some outside the grid or without a height: the binning's first
+// pass lists each block's samples per chunk of the cloud in pages of 512 (8 chunks on 2 cores), and
+// here every chunk has samples of every block, about 750 of them (a chain of two pages, the last
+// one partly filled). Each cell must get exactly its own samples: its count, lowest and highest,
+// and its ground as the mean of the samples within the band of its lowest.
+TEST(Rasterize, ShuffledSamplesOfEveryChunkLandInTheirCells) {
+  constexpr int kW = 3000;
+  constexpr int kH = 150;
+  ridgeline::Random rng(11);
+  struct Cell {
+    int n{0};
+    float lo{INFINITY}, hi{-INFINITY};
+    std::vector<float> z;
+  };
+  std::vector<Cell> cells(static_cast<std::size_t>(kW) * kH);
+  rt::PointCloud c;
+  for (int y = 0; y < kH; ++y) {
+    for (int x = 0; x < kW; ++x) {
+      Cell& cell = cells[static_cast<std::size_t>(y) * kW + x];
+      const int m = rng.uniform_int(0, 3);
+      const double ground = rng.uniform(-2.0, 2.0);
+      for (int k = 0; k < m; ++k) {
+        const auto z = static_cast<float>(ground + rng.uniform(0.0, 0.15));  // all within the band
+        cell.z.push_back(z);
+        cell.lo = std::min(cell.lo, z);
+        cell.hi = std::max(cell.hi, z);
+        c.points.emplace_back(static_cast<float>(x + rng.uniform(0.01, 0.99)),
+                              static_cast<float>(y + rng.uniform(0.01, 0.99)), z);
+      }
+    }
+  }
+  for (int k = 0; k < 5000; ++k) {  // beyond every edge, and in the grid without a height
+    c.points.emplace_back(static_cast<float>(rng.uniform(-50.0, kW + 50.0)), -3.0F, 1.0F);
+    c.points.emplace_back(-0.5F, static_cast<float>(rng.uniform(-50.0, kH + 50.0)), 1.0F);
+    c.points.emplace_back(static_cast<float>(kW + 0.5), static_cast<float>(rng.uniform(0.0, kH)), 1.0F);
+    c.points.emplace_back(static_cast<float>(rng.uniform(0.0, kW)), static_cast<float>(kH + 0.5), 1.0F);
+    c.points.emplace_back(static_cast<float>(rng.uniform(0.0, kW)), static_cast<float>(rng.uniform(0.0, kH)), NAN);
+  }
+  for (std::size_t i = c.points.size() - 1; i > 0; --i) {  // Fisher-Yates
+    std::swap(c.points[i], c.points[static_cast<std::size_t>(rng.uniform_int(0, static_cast<int>(i)))]);
+  }
+  ASSERT_GT(c.points.size(), 8U * 65536U);
+  rt::RasterizeParams params;
+  params.fit_cell_planes = false;
+  rg::GridGeometry g = square(1.0, kW);
+  g.height = kH;
+  auto grid = rt::rasterize(c, g, params);
+  ASSERT_TRUE(grid) << grid.error().message;
+  for (int y = 0; y < kH; ++y) {
+    for (int x = 0; x < kW; ++x) {
+      const Cell& cell = cells[static_cast<std::size_t>(y) * kW + x];
+      const rg::Index at(x, y);
+      ASSERT_EQ(grid->at(layers::kCount, at), static_cast<float>(cell.z.size())) << x << "," << y;
+      if (cell.z.empty()) {
+        ASSERT_TRUE(std::isnan(grid->at(layers::kElevation, at))) << x << "," << y;
+        continue;
+      }
+      double sum = 0.0;
+      for (const float z : cell.z) {
+        sum += z;
+      }
+      ASSERT_EQ(grid->at(layers::kMin, at), cell.lo) << x << "," << y;
+      ASSERT_EQ(grid->at(layers::kMax, at), cell.hi) << x << "," << y;
+      // The mean of up to 3 heights below 2.2 m, added in another order: well within 1e-6 m.
+      ASSERT_NEAR(grid->at(layers::kElevation, at), sum / static_cast<double>(cell.z.size()), 1e-6) << x << "," << y;
+    }
+  }
+}
+
 // Cells of 1 to 4 ground samples on a gentle plane, spread around a point offset from the cell's
 // centre by a random amount per column along x and per row along y (as in the test above, so that
 // the one-sided slopes are the plane's), and in half of them a bush 1 m above the plane somewhere

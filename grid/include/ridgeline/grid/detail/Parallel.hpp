@@ -22,9 +22,15 @@ namespace ridgeline::grid::detail {
  * the result does not depend on the order or the number of threads.
  */
 template <class Body>
-bool parallel_rows(int rows, const ProgressCallback& progress, const char* stage, const Body& body) {
+bool parallel_rows(int rows, const ProgressCallback& progress, const char* stage, const Body& body);
+
+//! parallel_rows with a thread for every `rows_per_thread` rows at most (and at most one per core).
+template <class Body>
+bool parallel_rows(int rows, int rows_per_thread, const ProgressCallback& progress, const char* stage,
+                   const Body& body) {
   using Clock = std::chrono::steady_clock;
-  const int threads = std::max(1, std::min<int>(static_cast<int>(std::thread::hardware_concurrency()), rows / 64));
+  const int threads = std::max(
+      1, std::min<int>(static_cast<int>(std::thread::hardware_concurrency()), rows / std::max(1, rows_per_thread)));
   std::atomic<int> next{0};
   std::atomic<int> done{0};
   std::atomic<bool> stop{false};
@@ -68,6 +74,11 @@ bool parallel_rows(int rows, const ProgressCallback& progress, const char* stage
   return !stop.load();
 }
 
+template <class Body>
+bool parallel_rows(int rows, const ProgressCallback& progress, const char* stage, const Body& body) {
+  return parallel_rows(rows, 64, progress, stage, body);
+}
+
 //! parallel_rows without progress or cancelling.
 template <class Body>
 void parallel_rows(int rows, const Body& body) {
@@ -84,6 +95,15 @@ void for_chunks(std::size_t n, const Body& body) {
   const std::size_t chunks = chunk_count(n);
   parallel_rows(static_cast<int>(chunks),
                 [&](int k, int) { body(static_cast<std::size_t>(k), k * n / chunks, (k + 1) * n / chunks); });
+}
+
+//! for_chunks into exactly `chunks` chunks (at least 1), handed out one at a time to up to one
+//! thread each (at most one a core).
+template <class Body>
+void for_chunks(std::size_t n, std::size_t chunks, const Body& body) {
+  chunks = std::max<std::size_t>(chunks, 1);
+  (void)parallel_rows(static_cast<int>(chunks), 1, ProgressCallback{}, "",
+                      [&](int k, int) { body(static_cast<std::size_t>(k), k * n / chunks, (k + 1) * n / chunks); });
 }
 
 }  // namespace ridgeline::grid::detail
