@@ -507,13 +507,6 @@ Expected<grid::LayeredGrid> bin_samples(const grid::GridGeometry& g, std::size_t
     const __m128d z23 = _mm_cvtps_pd(_mm_movehl_ps(zg, zg));
     const double sum = ((0.0 + _mm_cvtsd_f64(z01)) + _mm_cvtsd_f64(_mm_unpackhi_pd(z01, z01)) + _mm_cvtsd_f64(z23)) +
                        _mm_cvtsd_f64(_mm_unpackhi_pd(z23, z23));
-    auto in_order = [](__m128 v) {
-      const float v0 = _mm_cvtss_f32(v);
-      const float v1 = _mm_cvtss_f32(_mm_shuffle_ps(v, v, _MM_SHUFFLE(1, 1, 1, 1)));
-      const float v2 = _mm_cvtss_f32(_mm_movehl_ps(v, v));
-      const float v3 = _mm_cvtss_f32(_mm_shuffle_ps(v, v, _MM_SHUFFLE(3, 3, 3, 3)));
-      return (((0.0F + v0) + v1) + v2) + v3;
-    };
     constexpr std::array<float, 16> kLanes{0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};  // set bits of 0-15
     const float ground_n = kLanes[static_cast<std::size_t>(_mm_movemask_ps(ground))];
     const float clutter_top = max_of(pick4(clutters, z, minus_inf));
@@ -524,8 +517,19 @@ Expected<grid::LayeredGrid> bin_samples(const grid::GridGeometry& g, std::size_t
     count[c] = static_cast<float>(m);
     clutter[c] = clutter_top > -INFINITY ? static_cast<float>(clutter_top - ground_mean) : 0.0F;
     if (params.fit_cell_planes) {
-      ground_dx[c] = in_order(_mm_and_ps(ground, x)) / ground_n;
-      ground_dy[c] = in_order(_mm_and_ps(ground, y)) / ground_n;
+      // The sums of x and of y in the samples' order, (((0 + v0) + v1) + v2) + v3, in lanes 0 and
+      // 1 at once, then both divided by the count (the same roundings as one at a time).
+      const __m128 gx = _mm_and_ps(ground, x);
+      const __m128 gy = _mm_and_ps(ground, y);
+      const __m128 xy01 = _mm_unpacklo_ps(gx, gy);  // x0 y0 x1 y1
+      const __m128 xy23 = _mm_unpackhi_ps(gx, gy);  // x2 y2 x3 y3
+      __m128 sums = _mm_add_ps(_mm_setzero_ps(), xy01);
+      sums = _mm_add_ps(sums, _mm_movehl_ps(xy01, xy01));
+      sums = _mm_add_ps(sums, xy23);
+      sums = _mm_add_ps(sums, _mm_movehl_ps(xy23, xy23));
+      const __m128 means = _mm_div_ps(sums, _mm_set1_ps(ground_n));
+      ground_dx[c] = _mm_cvtss_f32(means);
+      ground_dy[c] = _mm_cvtss_f32(_mm_shuffle_ps(means, means, _MM_SHUFFLE(1, 1, 1, 1)));
     }
   };
 #endif
