@@ -242,9 +242,10 @@ TEST(Rasterize, CellsOfFewSamplesMatchTheirDefinition) {
 
 // Many samples in shuffled order, some outside the grid or without a height: the binning's first
 // pass lists each block's samples per chunk of the cloud in pages of 512 (8 chunks on 2 cores), and
-// here every chunk has samples of every block, about 750 of them (a chain of two pages, the last
-// one partly filled). Each cell must get exactly its own samples: its count, lowest and highest,
-// and its ground as the mean of the samples within the band of its lowest.
+// here every chunk has samples of every block (a block is one row of 3000 cells of 1.5 samples on
+// average), about 560 of them (a chain of two pages, the last one partly filled; three on 1 core).
+// Each cell must get exactly its own samples: its count, lowest and highest, and its ground as the
+// mean of the samples within the band of its lowest.
 TEST(Rasterize, ShuffledSamplesOfEveryChunkLandInTheirCells) {
   constexpr int kW = 3000;
   constexpr int kH = 150;
