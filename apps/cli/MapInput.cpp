@@ -62,7 +62,7 @@ MapInput load_map_input(const std::string& path, const InputLimits& limits) {
   MapInput input;
   input.cost = std::move(map.traversability.cost);
   input.layers = std::move(map.grid);
-  input.layers.add("obstacle_distance", NAN) = std::move(map.traversability.obstacle_distance_m);
+  input.layers.add("obstacle_distance", std::move(map.traversability.obstacle_distance_m));
   return input;
 }
 

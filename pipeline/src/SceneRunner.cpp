@@ -86,7 +86,7 @@ Status add_layer(GroundMap& ground, const std::string& path, const char* name, c
                                         ") does not match the map " + map_path + " (" + std::to_string(geo.width) +
                                         "x" + std::to_string(geo.height) + ", same cell size and origin required)"};
   }
-  ground.layers.add(name, 0.0F) = std::move(r->values);
+  ground.layers.add(name, std::move(r->values));
   return {};
 }
 

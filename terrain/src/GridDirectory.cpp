@@ -106,7 +106,7 @@ Expected<GridDirectory> read_grid_directory(const std::string& dir, std::size_t 
   }
   ground.layers = grid::LayeredGrid(ground.cost.geometry);
   for (auto& [name, values] : loaded) {
-    ground.layers.add(name, NAN) = std::move(values);
+    ground.layers.add(name, std::move(values));
   }
   return ground;
 }

@@ -642,7 +642,10 @@ Expected<grid::LayeredGrid> bin_samples(const grid::GridGeometry& g, std::size_t
   const int n_strips = static_cast<int>((n_blocks + strip_blocks - 1) / strip_blocks);
   auto strip_first_row = [&](int strip) { return std::min(h, strip * strip_blocks * block_rows); };
   // Rows y0 + 2, y0 + 3, y1 - 4 and y1 - 3 of strip [y0, y1) before its move.
-  std::vector<float> before_move(move_in_strips ? static_cast<std::size_t>(n_strips) * 4 * uw : 0);
+  // (Not filled first: a strip writes its rows before the end reads them, and only those of
+  // strips that moved their inner rows are read.)
+  std::unique_ptr<float[]> before_move(move_in_strips ? new float[static_cast<std::size_t>(n_strips) * 4 * uw]
+                                                      : nullptr);
   // Whether the binning moves a strip's inner rows itself: all but a short last strip.
   auto moves_inner_rows = [&](int strip) { return strip_first_row(strip + 1) - strip_first_row(strip) >= 8; };
   const bool finished =
@@ -696,7 +699,7 @@ Expected<grid::LayeredGrid> bin_samples(const grid::GridGeometry& g, std::size_t
             const int kept[4] = {y0 + 2, y0 + 3, y1 - 4, y1 - 3};
             for (int k = 0; k < 4; ++k) {
               std::copy_n(elevation.data() + static_cast<std::size_t>(kept[k]) * uw, uw,
-                          before_move.data() + (static_cast<std::size_t>(strip) * 4 + k) * uw);
+                          before_move.get() + (static_cast<std::size_t>(strip) * 4 + k) * uw);
             }
             move_rows(g, count.data(), ground_dx, ground_dy, elevation.data(), y0 + 2, y1 - 2,
                       [&](int r) { return elevation.data() + static_cast<std::size_t>(r) * uw; });
@@ -734,7 +737,7 @@ Expected<grid::LayeredGrid> bin_samples(const grid::GridGeometry& g, std::size_t
       const int strip = (r / block_rows) / strip_blocks;
       const int y0 = strip_first_row(strip);
       const int k = r < y0 + 4 ? r - (y0 + 2) : 2 + r - (strip_first_row(strip + 1) - 4);
-      return before_move.data() + (static_cast<std::size_t>(strip) * 4 + k) * uw;
+      return before_move.get() + (static_cast<std::size_t>(strip) * 4 + k) * uw;
     };
     grid::detail::parallel_rows(static_cast<int>(runs.size()), [&](int k_begin, int k_end) {
       for (int k = k_begin; k < k_end; ++k) {
@@ -749,7 +752,7 @@ Expected<grid::LayeredGrid> bin_samples(const grid::GridGeometry& g, std::size_t
     move_to_cell_centres(g, count, ground_dx, ground_dy, elevation);
   }
   if (any_plane.load()) {
-    grid.add(grid::layers::kPointRoughness, NAN) = std::move(point_roughness);
+    grid.add(grid::layers::kPointRoughness, std::move(point_roughness));
   }
   if (params.progress) {
     params.progress("rasterize", 1.0);
@@ -949,9 +952,9 @@ Expected<grid::LayeredGrid> rasterize(const TriangleMesh& mesh, const grid::Grid
 
 grid::LayeredGrid grid_from_raster(const grid::Raster& raster) {
   grid::LayeredGrid grid(raster.geometry);
-  grid.add(grid::layers::kElevation, NAN) = raster.values;
-  grid.add(grid::layers::kMin, NAN) = raster.values;
-  grid.add(grid::layers::kMax, NAN) = raster.values;
+  grid.add(grid::layers::kElevation, grid::detail::copy_of(raster.values));
+  grid.add(grid::layers::kMin, grid::detail::copy_of(raster.values));
+  grid.add(grid::layers::kMax, grid::detail::copy_of(raster.values));
   auto& count = grid.add(grid::layers::kCount, 0.0F);
   auto& clutter = grid.add(grid::layers::kClutter, NAN);
   for (std::size_t i = 0; i < raster.values.size(); ++i) {
