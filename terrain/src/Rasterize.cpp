@@ -380,6 +380,9 @@ template <class LocateOf, class SampleOf>
 Expected<grid::LayeredGrid> bin_samples(const grid::GridGeometry& g, std::size_t n, const LocateOf& locate,
                                         const SampleOf& sample_of, double z_offset, const RasterizeParams& params,
                                         std::future<Layers> made_layers) {
+  if (n >= kOutside) {  // the samples are sorted by 32-bit index
+    return Error{ErrorCode::kLimitExceeded, "rasterize: 2^32 samples or more", "max_points"};
+  }
   const std::size_t n_cells = g.cell_count();
   const auto width = static_cast<std::size_t>(g.width);
   // Blocks of a power of two of rows, 513 to 1024 of them (so both cores share the work evenly).
