@@ -310,6 +310,73 @@ TEST(Rasterize, ShuffledSamplesOfEveryChunkLandInTheirCells) {
   }
 }
 
+// Extremes of the counting sort within a block of rows: a cell of 6000 samples among cells of a
+// few (its samples judged by the general path, far beyond the few-sample one's slots), and a
+// block of 1.2 M cells (one row), most of them empty. Both against each cell's own samples.
+TEST(Rasterize, CellsOfThousandsOfSamplesAndBlocksOfMillionsOfCells) {
+  rt::RasterizeParams params;
+  params.fit_cell_planes = false;
+  ridgeline::Random rng(5);
+  auto expect_cells = [&](const rt::PointCloud& c, const rg::GridGeometry& g) {
+    auto grid = rt::rasterize(c, g, params);
+    ASSERT_TRUE(grid) << grid.error().message;
+    std::vector<std::vector<float>> cells(g.cell_count());
+    for (const auto& p : c.points) {
+      cells[static_cast<std::size_t>(std::floor(p.y())) * static_cast<std::size_t>(g.width) +
+            static_cast<std::size_t>(std::floor(p.x()))]
+          .push_back(p.z());
+    }
+    std::size_t checked = 0;
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      const rg::Index at(static_cast<int>(i % static_cast<std::size_t>(g.width)),
+                         static_cast<int>(i / static_cast<std::size_t>(g.width)));
+      ASSERT_EQ(grid->at(layers::kCount, at), static_cast<float>(cells[i].size())) << i;
+      if (cells[i].empty()) {
+        continue;
+      }
+      double sum = 0.0;
+      for (const float z : cells[i]) {
+        sum += z;
+      }
+      ASSERT_EQ(grid->at(layers::kMin, at), *std::min_element(cells[i].begin(), cells[i].end())) << i;
+      ASSERT_EQ(grid->at(layers::kMax, at), *std::max_element(cells[i].begin(), cells[i].end())) << i;
+      // Every sample within the ground band (0.15 m of spread): the ground is their mean.
+      ASSERT_NEAR(grid->at(layers::kElevation, at), sum / static_cast<double>(cells[i].size()), 1e-6) << i;
+      ++checked;
+    }
+    EXPECT_GT(checked, 0U);
+  };
+  // 12 x 12 cells, one of them with 6000 samples, its neighbours with 1-3; shuffled.
+  rt::PointCloud dense;
+  for (int k = 0; k < 6000; ++k) {
+    dense.points.emplace_back(static_cast<float>(5 + rng.uniform(0.01, 0.99)),
+                              static_cast<float>(7 + rng.uniform(0.01, 0.99)),
+                              static_cast<float>(1.0 + rng.uniform(0.0, 0.15)));
+  }
+  for (int y = 0; y < 12; ++y) {
+    for (int x = 0; x < 12; ++x) {
+      for (int k = x == 5 && y == 7 ? 0 : rng.uniform_int(1, 3); k > 0; --k) {
+        dense.points.emplace_back(static_cast<float>(x + rng.uniform(0.01, 0.99)),
+                                  static_cast<float>(y + rng.uniform(0.01, 0.99)),
+                                  static_cast<float>(rng.uniform(0.0, 0.15)));
+      }
+    }
+  }
+  for (std::size_t i = dense.points.size() - 1; i > 0; --i) {
+    std::swap(dense.points[i], dense.points[static_cast<std::size_t>(rng.uniform_int(0, static_cast<int>(i)))]);
+  }
+  expect_cells(dense, square(1.0, 12));
+  // One row of 1.2 M cells (a block of more than 2^20), 300 k samples at random along it.
+  rg::GridGeometry row = square(1.0, 1);
+  row.width = 1200000;
+  rt::PointCloud wide;
+  for (int k = 0; k < 300000; ++k) {
+    wide.points.emplace_back(static_cast<float>(rng.uniform_int(0, row.width - 1) + 0.5), 0.5F,
+                             static_cast<float>(rng.uniform(0.0, 0.15)));
+  }
+  expect_cells(wide, row);
+}
+
 // Cells of 1 to 4 ground samples on a gentle plane, spread around a point offset from the cell's
 // centre by a random amount per column along x and per row along y (as in the test above, so that
 // the one-sided slopes are the plane's), and in half of them a bush 1 m above the plane somewhere
