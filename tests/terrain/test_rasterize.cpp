@@ -240,35 +240,70 @@ TEST(Rasterize, CellsOfFewSamplesMatchTheirDefinition) {
   EXPECT_GT(with_clutter, kN * kN / 4);
 }
 
+namespace {
+
+// Every cell of `c` binned without in-cell planes holds exactly its own samples: its count, its
+// lowest and highest, NaN ground when it has none, else the mean of its samples (the callers keep
+// every sample of a cell within the 0.2 m ground band of its lowest). The mean is added up in the
+// cloud's order, as the binning adds it, in double: the binning's result is that mean rounded to
+// float, within half a float step (1.2e-7 m for heights below 2.2 m) of it.
+void expect_cells_hold_their_own_samples(const rt::PointCloud& c, const rg::GridGeometry& g) {
+  rt::RasterizeParams params;
+  params.fit_cell_planes = false;
+  auto grid = rt::rasterize(c, g, params);
+  ASSERT_TRUE(grid) << grid.error().message;
+  const auto w = static_cast<std::size_t>(g.width);
+  std::vector<std::vector<float>> cells(g.cell_count());
+  for (const auto& p : c.points) {
+    if (p.x() >= 0.0F && p.y() >= 0.0F && p.x() < static_cast<float>(g.width) && p.y() < static_cast<float>(g.height) &&
+        std::isfinite(p.z())) {  // 1 m cells from the origin
+      cells[static_cast<std::size_t>(p.y()) * w + static_cast<std::size_t>(p.x())].push_back(p.z());
+    }
+  }
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    const std::vector<float>& z = cells[i];
+    const rg::Index at(static_cast<int>(i % w), static_cast<int>(i / w));
+    const std::string cell = std::to_string(at.x()) + "," + std::to_string(at.y());
+    ASSERT_EQ(grid->at(layers::kCount, at), static_cast<float>(z.size())) << cell;
+    if (z.empty()) {
+      ASSERT_TRUE(std::isnan(grid->at(layers::kElevation, at))) << cell;
+      continue;
+    }
+    double sum = 0.0;
+    for (const float v : z) {
+      sum += v;
+    }
+    ASSERT_EQ(grid->at(layers::kMin, at), *std::min_element(z.begin(), z.end())) << cell;
+    ASSERT_EQ(grid->at(layers::kMax, at), *std::max_element(z.begin(), z.end())) << cell;
+    ASSERT_NEAR(grid->at(layers::kElevation, at), sum / static_cast<double>(z.size()), 1e-6) << cell;
+  }
+}
+
+void shuffle(rt::PointCloud& c, ridgeline::Random& rng) {  // Fisher-Yates
+  for (std::size_t i = c.points.size() - 1; i > 0; --i) {
+    std::swap(c.points[i], c.points[static_cast<std::size_t>(rng.uniform_int(0, static_cast<int>(i)))]);
+  }
+}
+
+}  // namespace
+
 // Many samples in shuffled order, some outside the grid or without a height: the binning's first
 // pass lists each block's samples per chunk of the cloud in pages of 512 (8 chunks on 2 cores), and
 // here every chunk has samples of every block (a block is one row of 3000 cells of 1.5 samples on
 // average), about 560 of them (a chain of two pages, the last one partly filled; three on 1 core).
-// Each cell must get exactly its own samples: its count, lowest and highest, and its ground as the
-// mean of the samples within the band of its lowest.
 TEST(Rasterize, ShuffledSamplesOfEveryChunkLandInTheirCells) {
   constexpr int kW = 3000;
   constexpr int kH = 150;
   ridgeline::Random rng(11);
-  struct Cell {
-    int n{0};
-    float lo{INFINITY}, hi{-INFINITY};
-    std::vector<float> z;
-  };
-  std::vector<Cell> cells(static_cast<std::size_t>(kW) * kH);
   rt::PointCloud c;
   for (int y = 0; y < kH; ++y) {
     for (int x = 0; x < kW; ++x) {
-      Cell& cell = cells[static_cast<std::size_t>(y) * kW + x];
       const int m = rng.uniform_int(0, 3);
       const double ground = rng.uniform(-2.0, 2.0);
       for (int k = 0; k < m; ++k) {
-        const auto z = static_cast<float>(ground + rng.uniform(0.0, 0.15));  // all within the band
-        cell.z.push_back(z);
-        cell.lo = std::min(cell.lo, z);
-        cell.hi = std::max(cell.hi, z);
         c.points.emplace_back(static_cast<float>(x + rng.uniform(0.01, 0.99)),
-                              static_cast<float>(y + rng.uniform(0.01, 0.99)), z);
+                              static_cast<float>(y + rng.uniform(0.01, 0.99)),
+                              static_cast<float>(ground + rng.uniform(0.0, 0.15)));  // all within the band
       }
     }
   }
@@ -279,74 +314,19 @@ TEST(Rasterize, ShuffledSamplesOfEveryChunkLandInTheirCells) {
     c.points.emplace_back(static_cast<float>(rng.uniform(0.0, kW)), static_cast<float>(kH + 0.5), 1.0F);
     c.points.emplace_back(static_cast<float>(rng.uniform(0.0, kW)), static_cast<float>(rng.uniform(0.0, kH)), NAN);
   }
-  for (std::size_t i = c.points.size() - 1; i > 0; --i) {  // Fisher-Yates
-    std::swap(c.points[i], c.points[static_cast<std::size_t>(rng.uniform_int(0, static_cast<int>(i)))]);
-  }
+  shuffle(c, rng);
   ASSERT_GT(c.points.size(), 8U * 65536U);
-  rt::RasterizeParams params;
-  params.fit_cell_planes = false;
   rg::GridGeometry g = square(1.0, kW);
   g.height = kH;
-  auto grid = rt::rasterize(c, g, params);
-  ASSERT_TRUE(grid) << grid.error().message;
-  for (int y = 0; y < kH; ++y) {
-    for (int x = 0; x < kW; ++x) {
-      const Cell& cell = cells[static_cast<std::size_t>(y) * kW + x];
-      const rg::Index at(x, y);
-      ASSERT_EQ(grid->at(layers::kCount, at), static_cast<float>(cell.z.size())) << x << "," << y;
-      if (cell.z.empty()) {
-        ASSERT_TRUE(std::isnan(grid->at(layers::kElevation, at))) << x << "," << y;
-        continue;
-      }
-      double sum = 0.0;
-      for (const float z : cell.z) {
-        sum += z;
-      }
-      ASSERT_EQ(grid->at(layers::kMin, at), cell.lo) << x << "," << y;
-      ASSERT_EQ(grid->at(layers::kMax, at), cell.hi) << x << "," << y;
-      // The mean of up to 3 heights below 2.2 m, added in another order: well within 1e-6 m.
-      ASSERT_NEAR(grid->at(layers::kElevation, at), sum / static_cast<double>(cell.z.size()), 1e-6) << x << "," << y;
-    }
-  }
+  expect_cells_hold_their_own_samples(c, g);
 }
 
 // Extremes of the counting sort within a block of rows: a cell of 6000 samples among cells of a
 // few (its samples judged by the general path, far beyond the few-sample one's slots), and a
-// block of 1.2 M cells (one row), most of them empty. Both against each cell's own samples.
+// block of 1.2 M cells (one row), most of them empty.
 TEST(Rasterize, CellsOfThousandsOfSamplesAndBlocksOfMillionsOfCells) {
-  rt::RasterizeParams params;
-  params.fit_cell_planes = false;
   ridgeline::Random rng(5);
-  auto expect_cells = [&](const rt::PointCloud& c, const rg::GridGeometry& g) {
-    auto grid = rt::rasterize(c, g, params);
-    ASSERT_TRUE(grid) << grid.error().message;
-    std::vector<std::vector<float>> cells(g.cell_count());
-    for (const auto& p : c.points) {
-      cells[static_cast<std::size_t>(std::floor(p.y())) * static_cast<std::size_t>(g.width) +
-            static_cast<std::size_t>(std::floor(p.x()))]
-          .push_back(p.z());
-    }
-    std::size_t checked = 0;
-    for (std::size_t i = 0; i < cells.size(); ++i) {
-      const rg::Index at(static_cast<int>(i % static_cast<std::size_t>(g.width)),
-                         static_cast<int>(i / static_cast<std::size_t>(g.width)));
-      ASSERT_EQ(grid->at(layers::kCount, at), static_cast<float>(cells[i].size())) << i;
-      if (cells[i].empty()) {
-        continue;
-      }
-      double sum = 0.0;
-      for (const float z : cells[i]) {
-        sum += z;
-      }
-      ASSERT_EQ(grid->at(layers::kMin, at), *std::min_element(cells[i].begin(), cells[i].end())) << i;
-      ASSERT_EQ(grid->at(layers::kMax, at), *std::max_element(cells[i].begin(), cells[i].end())) << i;
-      // Every sample within the ground band (0.15 m of spread): the ground is their mean.
-      ASSERT_NEAR(grid->at(layers::kElevation, at), sum / static_cast<double>(cells[i].size()), 1e-6) << i;
-      ++checked;
-    }
-    EXPECT_GT(checked, 0U);
-  };
-  // 12 x 12 cells, one of them with 6000 samples, its neighbours with 1-3; shuffled.
+  // 12 x 12 cells, one of them with 6000 samples, the others with 1-3; shuffled.
   rt::PointCloud dense;
   for (int k = 0; k < 6000; ++k) {
     dense.points.emplace_back(static_cast<float>(5 + rng.uniform(0.01, 0.99)),
@@ -362,11 +342,9 @@ TEST(Rasterize, CellsOfThousandsOfSamplesAndBlocksOfMillionsOfCells) {
       }
     }
   }
-  for (std::size_t i = dense.points.size() - 1; i > 0; --i) {
-    std::swap(dense.points[i], dense.points[static_cast<std::size_t>(rng.uniform_int(0, static_cast<int>(i)))]);
-  }
-  expect_cells(dense, square(1.0, 12));
-  // One row of 1.2 M cells (a block of more than 2^20), 300 k samples at random along it.
+  shuffle(dense, rng);
+  expect_cells_hold_their_own_samples(dense, square(1.0, 12));
+  // One row of 1.2 M cells, 300 k samples at random along it.
   rg::GridGeometry row = square(1.0, 1);
   row.width = 1200000;
   rt::PointCloud wide;
@@ -374,7 +352,7 @@ TEST(Rasterize, CellsOfThousandsOfSamplesAndBlocksOfMillionsOfCells) {
     wide.points.emplace_back(static_cast<float>(rng.uniform_int(0, row.width - 1) + 0.5), 0.5F,
                              static_cast<float>(rng.uniform(0.0, 0.15)));
   }
-  expect_cells(wide, row);
+  expect_cells_hold_their_own_samples(wide, row);
 }
 
 // Cells of 1 to 4 ground samples on a gentle plane, spread around a point offset from the cell's

@@ -14,20 +14,16 @@ namespace ridgeline::grid::detail {
 
 /**
  * Calls body(row, row + 1) for every row of [0, rows), the rows handed out one at a time to the
- * machine's cores (a thread for every 64 rows at most). The calling thread works too and, between
- * its rows, reports `progress(stage, done fraction)` every 1/256 of the rows or every second,
- * whichever comes first, and once more when no row is left to take; false from it stops every
- * thread after its current row, and then the function returns false (some rows may not be
- * computed). Each row must be independent of the others, so
- * the result does not depend on the order or the number of threads.
+ * machine's cores (a thread for every `rows_per_thread` rows at most, 64 unless said). The calling
+ * thread works too and, between its rows, reports `progress(stage, done fraction)` every 1/256 of
+ * the rows or every second, whichever comes first, and once more when no row is left to take;
+ * false from it stops every thread after its current row, and then the function returns false
+ * (some rows may not be computed). Each row must be independent of the others, so the result does
+ * not depend on the order or the number of threads.
  */
 template <class Body>
-bool parallel_rows(int rows, const ProgressCallback& progress, const char* stage, const Body& body);
-
-//! parallel_rows with a thread for every `rows_per_thread` rows at most (and at most one per core).
-template <class Body>
-bool parallel_rows(int rows, int rows_per_thread, const ProgressCallback& progress, const char* stage,
-                   const Body& body) {
+bool parallel_rows(int rows, const ProgressCallback& progress, const char* stage, const Body& body,
+                   int rows_per_thread = 64) {
   using Clock = std::chrono::steady_clock;
   const int threads = std::max(
       1, std::min<int>(static_cast<int>(std::thread::hardware_concurrency()), rows / std::max(1, rows_per_thread)));
@@ -74,11 +70,6 @@ bool parallel_rows(int rows, int rows_per_thread, const ProgressCallback& progre
   return !stop.load();
 }
 
-template <class Body>
-bool parallel_rows(int rows, const ProgressCallback& progress, const char* stage, const Body& body) {
-  return parallel_rows(rows, 64, progress, stage, body);
-}
-
 //! parallel_rows without progress or cancelling.
 template <class Body>
 void parallel_rows(int rows, const Body& body) {
@@ -102,8 +93,9 @@ void for_chunks(std::size_t n, const Body& body) {
 template <class Body>
 void for_chunks(std::size_t n, std::size_t chunks, const Body& body) {
   chunks = std::max<std::size_t>(chunks, 1);
-  (void)parallel_rows(static_cast<int>(chunks), 1, ProgressCallback{}, "",
-                      [&](int k, int) { body(static_cast<std::size_t>(k), k * n / chunks, (k + 1) * n / chunks); });
+  (void)parallel_rows(
+      static_cast<int>(chunks), ProgressCallback{}, "",
+      [&](int k, int) { body(static_cast<std::size_t>(k), k * n / chunks, (k + 1) * n / chunks); }, 1);
 }
 
 }  // namespace ridgeline::grid::detail
